@@ -1,0 +1,12 @@
+# All gamma-rate cells for one gamma, as estimated from rate reports. Published by ccav_ratemap
+# on /ccav/cell_maps/gamma_<gamma> (transient local, reliable); revision increases with every
+# recomputation.
+
+std_msgs/Header header            # frame_id: "map"
+uint64 revision
+float64 gamma_mbps
+float64 epsilon
+float64 bin_length_m
+uint64 esm_revision               # the effective speed map the cells were judged at
+uint64 reports_used               # accepted reports behind this estimate
+GammaCell[] cells

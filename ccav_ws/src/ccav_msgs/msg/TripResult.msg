@@ -1,0 +1,16 @@
+# A finished (or abandoned) trip of a simulated AV. Published on /ccav/trip_results.
+
+std_msgs/Header header
+string av_id
+uint64 trip_id
+string algorithm                  # two_layer, two_layer_paper, shortest_time, greedy, greedy_cc
+int64 start_intersection
+int64 goal_intersection
+float64 gamma_mbps
+bool route_found
+float64 planned_duration_s        # from the route response
+float64 trip_duration_s           # as driven
+float64 length_m
+float64 covered_fraction          # P_c: share of driving time with P(rate > gamma) >= 1 - epsilon
+bool success                      # P_c = 100 %
+int64[] segment_ids

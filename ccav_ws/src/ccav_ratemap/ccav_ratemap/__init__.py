@@ -1,0 +1,1 @@
+"""CCAV rate-map node: aggregates AV rate reports into gamma-rate cells."""

@@ -1,0 +1,17 @@
+# shellcheck shell=bash
+# The CCAV runtime environment: venv as the ROS underlay, the colcon overlay on top.
+# Sourced by ./ccav and by the `ccav` entry point in the venv; expects CCAV_ROOT to be set.
+: "${CCAV_ROOT:?CCAV_ROOT must be set before sourcing env.sh}"
+export CCAV_VENV="${CCAV_VENV:-$CCAV_ROOT/.venv}"
+export VIRTUAL_ENV="$CCAV_VENV"
+export PATH="$CCAV_VENV/bin:$PATH"
+case ":${AMENT_PREFIX_PATH:-}:" in *":$CCAV_VENV:"*) ;; *) export AMENT_PREFIX_PATH="$CCAV_VENV${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}";; esac
+case ":${CMAKE_PREFIX_PATH:-}:" in *":$CCAV_VENV:"*) ;; *) export CMAKE_PREFIX_PATH="$CCAV_VENV${CMAKE_PREFIX_PATH:+:$CMAKE_PREFIX_PATH}";; esac
+# DDS stays on loopback unless the user explicitly chose otherwise (README: "Multi-host use").
+export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
+export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
+export PYTHONDONTWRITEBYTECODE=1
+if [ -f "$CCAV_ROOT/ccav_ws/install/local_setup.bash" ]; then
+  # shellcheck disable=SC1091
+  . "$CCAV_ROOT/ccav_ws/install/local_setup.bash"
+fi
