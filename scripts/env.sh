@@ -12,6 +12,9 @@ export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST
 export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
 export PYTHONDONTWRITEBYTECODE=1
 if [ -f "$CCAV_ROOT/ccav_ws/install/local_setup.bash" ]; then
+  case $- in *u*) _ccav_nounset=1; set +u;; *) _ccav_nounset=;; esac  # colcon's scripts need it off
   # shellcheck disable=SC1091
   . "$CCAV_ROOT/ccav_ws/install/local_setup.bash"
+  [ -n "$_ccav_nounset" ] && set -u
+  unset _ccav_nounset
 fi

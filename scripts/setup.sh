@@ -36,7 +36,7 @@ if [ "$(cat "$CCAV_ROOT/ccav_ws/install/.ccav-src" 2>/dev/null)" != "$src_hash" 
     unset COLCON_PREFIX_PATH
     # shellcheck disable=SC1091
     . "$CCAV_ROOT/scripts/env.sh"
-    cd "$CCAV_ROOT/ccav_ws"
+    cd "$CCAV_ROOT/ccav_ws" && mkdir -p log
     colcon --log-base log build --symlink-install --event-handlers console_cohesion- summary- \
       --cmake-args -DPython3_EXECUTABLE="$VENV/bin/python" -DBUILD_TESTING=OFF >"$CCAV_ROOT/ccav_ws/log/build.out" 2>&1 \
       || { cat "$CCAV_ROOT/ccav_ws/log/build.out" >&2; log "colcon build failed"; exit 1; }

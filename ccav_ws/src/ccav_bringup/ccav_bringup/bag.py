@@ -1,0 +1,269 @@
+"""MCAP bags laid out the way rosbag2's MCAP storage (Jazzy) writes them; no rclpy here.
+
+Profile `ros2`; one `ros2msg` schema per type holding the type's .msg text followed by every
+dependency ("=" * 80, "MSG: pkg/Type", text) depth-first, once each; one `cdr` channel per
+topic with `offered_qos_profiles` (YAML) and `topic_type_hash` metadata; log_time = receive
+time and publish_time = source time, in nanoseconds. Service events (`pkg/srv/Name_Event`)
+get a schema built from the .srv file, so `rosbags` and mcap_ros2 can decode them.
+"""
+from __future__ import annotations
+
+import os
+import pathlib
+import re
+import struct
+from collections import Counter
+from collections.abc import Iterable, Iterator, Sequence
+from dataclasses import dataclass, field
+
+import yaml
+from mcap.exceptions import McapError
+from mcap.reader import NonSeekingReader, make_reader
+from mcap.writer import CompressionType, Writer
+
+PROFILE = "ros2"
+SCHEMA_ENCODING = "ros2msg"
+MESSAGE_ENCODING = "cdr"
+SEPARATOR = "=" * 80
+PRIMITIVE_TYPES = frozenset({
+    "bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16",
+    "int32", "uint32", "int64", "uint64", "string", "wstring", "time", "duration"})
+
+
+class MessageDefinitionNotFound(LookupError):
+    """No .msg/.srv file for a type under any prefix of AMENT_PREFIX_PATH."""
+
+
+def _prefixes() -> list[pathlib.Path]:
+    return [pathlib.Path(p) for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
+
+
+def _interface_file(package: str, kind: str, name: str, prefixes: Sequence[pathlib.Path]) -> str:
+    for prefix in prefixes:
+        path = prefix / "share" / package / kind / f"{name}.{kind}"
+        if path.is_file():
+            return path.read_text()
+    raise MessageDefinitionNotFound(f"{package}/{kind}/{name}: no {name}.{kind} in AMENT_PREFIX_PATH")
+
+
+def _split_type(type_name: str) -> tuple[str, str, str]:
+    """'pkg/msg/Name' or 'pkg/Name' -> (pkg, kind, Name)."""
+    parts = type_name.split("/")
+    if len(parts) == 3:
+        return parts[0], parts[1], parts[2]
+    if len(parts) == 2:
+        return parts[0], "msg", parts[1]
+    raise ValueError(f"not a ROS interface type name: {type_name!r}")
+
+
+def _field_types(text: str, package: str) -> list[str]:
+    """Fully qualified names of the non-primitive field types of a .msg text, in order."""
+    found = []
+    for line in text.splitlines():
+        tokens = line.split("#", 1)[0].split()
+        if len(tokens) < 2:
+            continue
+        base = re.sub(r"\[.*\]$", "", tokens[0])
+        base = re.sub(r"<=\d+$", "", base)
+        if base in PRIMITIVE_TYPES:
+            continue
+        if base == "Header":
+            base = "std_msgs/Header"
+        found.append(base if "/" in base else f"{package}/{base}")
+    return found
+
+
+def _service_parts(package: str, service: str, prefixes: Sequence[pathlib.Path]) -> dict[str, str]:
+    request, _, response = _interface_file(package, "srv", service, prefixes).partition("\n---")
+    return {"Request": request.strip("\n"), "Response": response.strip("\n")}
+
+
+def _definition_text(type_name: str, prefixes: Sequence[pathlib.Path]) -> str:
+    """The interface text of one type: a message, a service part, or a service event.
+
+    Service parts are also accepted as 'pkg/Name_Request' (the two-part form that ros2msg
+    field types use, and that mcap_ros2 requires).
+    """
+    package, kind, name = _split_type(type_name)
+    service, _, part = name.rpartition("_")
+    if kind == "msg" and part in ("Request", "Response"):
+        try:
+            return _interface_file(package, "msg", name, prefixes)
+        except MessageDefinitionNotFound:
+            kind = "srv"
+    if kind == "msg":
+        return _interface_file(package, "msg", name, prefixes)
+    if kind == "srv" and part in ("Request", "Response"):
+        return _service_parts(package, service, prefixes)[part]
+    if kind == "srv" and part == "Event":
+        return (f"service_msgs/ServiceEventInfo info\n{package}/{service}_Request[<=1] request\n"
+                f"{package}/{service}_Response[<=1] response\n")
+    raise MessageDefinitionNotFound(f"unsupported interface type {type_name!r}")
+
+
+def message_definition(type_name: str, prefixes: Sequence[pathlib.Path] | None = None) -> str:
+    """The complete ros2msg definition of `type_name` (rosbag2's message_definition_encoding)."""
+    prefixes = _prefixes() if prefixes is None else prefixes
+    text = _definition_text(type_name, prefixes)
+    package = _split_type(type_name)[0]
+    parts = [text.rstrip("\n")]
+    seen: set[str] = set()
+
+    def add_dependencies(body: str, owner_package: str) -> None:
+        for dependency in _field_types(body, owner_package):
+            pkg, kind, name = _split_type(dependency)
+            key = f"{pkg}/{kind}/{name}"
+            if key in seen:
+                continue
+            seen.add(key)
+            dep_text = _definition_text(key, prefixes)
+            parts.append(f"{SEPARATOR}\nMSG: {pkg}/{name}\n{dep_text.rstrip(chr(10))}")
+            add_dependencies(dep_text, pkg)
+
+    add_dependencies(text, package)
+    return "\n".join(parts) + "\n"
+
+
+def qos_profiles_yaml(profiles: Iterable[dict]) -> str:
+    """offered_qos_profiles metadata: a YAML list of QoS maps, enums spelled as Jazzy does."""
+    return yaml.safe_dump(list(profiles), sort_keys=False, default_flow_style=False)
+
+
+@dataclass
+class BagWriter:
+    """Writes raw CDR messages to one MCAP file; flush() bounds what a kill -9 can lose."""
+
+    path: pathlib.Path
+    chunk_size_bytes: int = 1024 * 1024
+    compression: CompressionType = CompressionType.ZSTD
+    _writer: Writer = field(init=False)
+    _channels: dict[str, int] = field(init=False, default_factory=dict)
+    _schemas: dict[str, int] = field(init=False, default_factory=dict)
+    _sequence: Counter = field(init=False, default_factory=Counter)
+    message_count: int = field(init=False, default=0)
+
+    def __post_init__(self) -> None:
+        self.path = pathlib.Path(self.path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._stream = open(self.path, "wb")  # noqa: SIM115 (closed in close())
+        self._writer = Writer(self._stream, chunk_size=self.chunk_size_bytes,
+                              compression=self.compression)
+        self._writer.start(profile=PROFILE, library="ccav_recorder")
+
+    def has_topic(self, topic: str) -> bool:
+        return topic in self._channels
+
+    def add_topic(self, topic: str, type_name: str, offered_qos_yaml: str = "",
+                  type_hash: str = "", definition: str | None = None) -> None:
+        if topic in self._channels:
+            return
+        if type_name not in self._schemas:
+            text = message_definition(type_name) if definition is None else definition
+            self._schemas[type_name] = self._writer.register_schema(
+                name=type_name, encoding=SCHEMA_ENCODING, data=text.encode())
+        self._channels[topic] = self._writer.register_channel(
+            topic=topic, message_encoding=MESSAGE_ENCODING, schema_id=self._schemas[type_name],
+            metadata={"offered_qos_profiles": offered_qos_yaml, "topic_type_hash": type_hash})
+
+    def write(self, topic: str, data: bytes, log_time_ns: int, publish_time_ns: int) -> None:
+        channel_id = self._channels[topic]
+        self._writer.add_message(channel_id=channel_id, log_time=log_time_ns, data=data,
+                                 publish_time=publish_time_ns,
+                                 sequence=self._sequence[channel_id])
+        self._sequence[channel_id] += 1
+        self.message_count += 1
+
+    def flush(self) -> None:
+        """Close the open chunk and push it to the OS (survives a kill -9 of this process)."""
+        self._writer.flush()
+        self._stream.flush()
+
+    def close(self) -> None:
+        """Write the summary, indexes and footer (what a clean stop must do)."""
+        self._writer.finish()
+        self._stream.close()
+
+
+@dataclass(frozen=True)
+class TopicInfo:
+    topic: str
+    type_name: str
+    message_count: int
+
+
+@dataclass(frozen=True)
+class BagInfo:
+    path: pathlib.Path
+    complete: bool  # summary and footer present (a clean stop)
+    size_bytes: int
+    message_count: int
+    start_ns: int
+    end_ns: int
+    topics: tuple[TopicInfo, ...]
+
+    @property
+    def duration_s(self) -> float:
+        return (self.end_ns - self.start_ns) / 1e9 if self.message_count else 0.0
+
+
+def _iter_records(stream) -> Iterator[tuple]:
+    """(schema, channel, message) records in file order, stopping at a torn end.
+
+    A killed writer leaves no summary or footer: every message of the complete chunks is
+    yielded, then the partial record at the end is dropped.
+    """
+    try:
+        yield from NonSeekingReader(stream).iter_messages(log_time_order=False)
+    except (McapError, EOFError, struct.error):
+        return
+
+
+def iter_raw_messages(path: pathlib.Path | str) -> Iterator[tuple[str, str, bytes, int, int]]:
+    """(topic, type, cdr bytes, log_time_ns, publish_time_ns) in file order (torn files too)."""
+    with open(path, "rb") as stream:
+        for schema, channel, message in _iter_records(stream):
+            yield (channel.topic, schema.name if schema else "", message.data,
+                   message.log_time, message.publish_time)
+
+
+def bag_info(path: pathlib.Path | str) -> BagInfo:
+    """Topics, message counts and time span; from the summary, or by scanning a torn file."""
+    path = pathlib.Path(path)
+    size = path.stat().st_size
+    try:
+        with open(path, "rb") as stream:
+            summary = make_reader(stream).get_summary()
+    except (McapError, EOFError, ValueError, AssertionError):
+        summary = None
+    if summary is not None and summary.statistics is not None:
+        stats = summary.statistics
+        topics = tuple(sorted(
+            (TopicInfo(ch.topic, summary.schemas[ch.schema_id].name if ch.schema_id in summary.schemas else "",
+                       stats.channel_message_counts.get(ch.id, 0))
+             for ch in summary.channels.values()), key=lambda t: t.topic))
+        return BagInfo(path, True, size, stats.message_count, stats.message_start_time,
+                       stats.message_end_time, topics)
+    counts: Counter[tuple[str, str]] = Counter()
+    start, end = None, None
+    for topic, type_name, _data, log_time, _publish in iter_raw_messages(path):
+        counts[(topic, type_name)] += 1
+        start = log_time if start is None else min(start, log_time)
+        end = log_time if end is None else max(end, log_time)
+    topics = tuple(TopicInfo(t, ty, n) for (t, ty), n in sorted(counts.items()))
+    return BagInfo(path, False, size, sum(counts.values()), start or 0, end or 0, topics)
+
+
+def recover(source: pathlib.Path | str, target: pathlib.Path | str) -> int:
+    """Copy every readable message of a (possibly torn) bag into a complete one; return count."""
+    writer = BagWriter(pathlib.Path(target))
+    with open(source, "rb") as stream:
+        try:
+            for schema, channel, message in _iter_records(stream):
+                writer.add_topic(channel.topic, schema.name,
+                                 channel.metadata.get("offered_qos_profiles", ""),
+                                 channel.metadata.get("topic_type_hash", ""),
+                                 definition=schema.data.decode())
+                writer.write(channel.topic, message.data, message.log_time, message.publish_time)
+        finally:
+            writer.close()
+    return writer.message_count

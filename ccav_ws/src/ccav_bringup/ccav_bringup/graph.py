@@ -1,0 +1,45 @@
+"""The CCAV node graph: which nodes run, with which parameters."""
+from __future__ import annotations
+
+import os
+import pathlib
+from collections.abc import Iterable
+
+from ccav_bringup.launcher import NAMESPACE, NodeSpec
+
+PARAMS_FILE_NAME = "ccav.params.yaml"
+
+
+def share_file(package: str, relative: str) -> pathlib.Path:
+    """A file installed in `<prefix>/share/<package>/` (ament_index_python's share directory)."""
+    for prefix in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep):
+        candidate = pathlib.Path(prefix, "share", package, relative)
+        if prefix and candidate.is_file():
+            return candidate
+    raise FileNotFoundError(f"{package}/share/{relative} not found on AMENT_PREFIX_PATH")
+
+
+def default_params_file() -> pathlib.Path:
+    return share_file("ccav_bringup", f"config/{PARAMS_FILE_NAME}")
+
+
+def ccav_graph(bs_ids: Iterable[int], params_file: pathlib.Path | str,
+               bag_path: pathlib.Path | str | None = None) -> list[NodeSpec]:
+    """Rate map, router, allocator, one controller per BS, and (when bag_path) the recorder."""
+    files = (str(params_file),)
+    specs = [
+        NodeSpec("ccav_ratemap", "ratemap_node", "ccav_ratemap.ratemap_node:RateMapNode",
+                 "ratemap", NAMESPACE, files),
+        NodeSpec("ccav_router", "router_node", "ccav_router.router_node:RouterNode",
+                 "router", NAMESPACE, files),
+        NodeSpec("ccav_cell_controller", "allocator_node",
+                 "ccav_cell_controller.allocator_node:AllocatorNode", "allocator", NAMESPACE, files),
+    ]
+    specs += [NodeSpec("ccav_cell_controller", "cell_controller_node",
+                       "ccav_cell_controller.cell_controller_node:CellControllerNode",
+                       "cell_controller", f"{NAMESPACE}/bs_{bs_id}", files, {"bs_id": bs_id})
+              for bs_id in bs_ids]
+    if bag_path is not None:
+        specs.append(NodeSpec("ccav_bringup", "recorder_node", "ccav_bringup.recorder_node:RecorderNode",
+                              "recorder", NAMESPACE, files, {"output": str(bag_path)}))
+    return specs

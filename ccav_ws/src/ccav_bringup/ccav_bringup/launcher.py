@@ -1,0 +1,173 @@
+"""Starts the CCAV node graph as supervised processes (there is no `ros2 launch` here).
+
+Each node is a `NodeSpec`; by default every node is a process of its own (one controller
+process per BS), started like `ros2 run` would (the package's executable with
+`--ros-args -r __node:= -r __ns:= --params-file ... -p ...`). Nodes can instead be composed
+into component-container processes. SIGINT/SIGTERM stop every child cleanly (SIGINT, then
+SIGTERM, then SIGKILL after a grace period; the recorder last, so it finalises its file with
+everything); a child that dies on its own is reported with its exit status, the rest are
+stopped, and the launcher returns non-zero. Children die with the launcher (PDEATHSIG).
+"""
+from __future__ import annotations
+
+import ctypes
+import json
+import os
+import pathlib
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass, field
+
+COMPOSE_MODES = ("none", "controllers", "all")
+NAMESPACE = "/ccav"
+_PR_SET_PDEATHSIG = 1
+
+
+@dataclass(frozen=True)
+class NodeSpec:
+    """One node: how to run it alone (package/executable) and composed (plugin class)."""
+
+    package: str
+    executable: str
+    plugin: str  # "module:Class", for the component container
+    name: str
+    namespace: str = NAMESPACE
+    params_files: tuple[str, ...] = ()
+    parameters: dict = field(default_factory=dict)
+
+    @property
+    def fully_qualified_name(self) -> str:
+        return f"{self.namespace.rstrip('/')}/{self.name}"
+
+    def ros_args(self) -> list[str]:
+        """Node-specific `--ros-args`: remaps, parameter files, then parameter overrides."""
+        args = ["--ros-args", "-r", f"__node:={self.name}", "-r", f"__ns:={self.namespace}"]
+        for params_file in self.params_files:
+            args += ["--params-file", params_file]
+        for key, value in self.parameters.items():
+            args += ["-p", f"{key}:={json.dumps(value)}"]
+        return args
+
+
+def find_executable(package: str, executable: str) -> str:
+    """`<prefix>/lib/<package>/<executable>` on AMENT_PREFIX_PATH (what `ros2 run` runs)."""
+    for prefix in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep):
+        candidate = pathlib.Path(prefix, "lib", package, executable)
+        if prefix and candidate.is_file() and os.access(candidate, os.X_OK):
+            return str(candidate)
+    raise FileNotFoundError(f"no executable {package}/{executable} on AMENT_PREFIX_PATH "
+                            "(is the workspace built? run ./ccav)")
+
+
+def _die_with_parent() -> None:
+    ctypes.CDLL("libc.so.6", use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+
+
+@dataclass
+class Process:
+    label: str
+    command: list[str]
+    popen: subprocess.Popen | None = None
+    is_recorder: bool = False
+
+
+def plan_processes(specs: Sequence[NodeSpec], compose: str = "none") -> list[Process]:
+    """Group the nodes into processes: each alone, or composed into containers."""
+    if compose not in COMPOSE_MODES:
+        raise ValueError(f"compose must be one of {COMPOSE_MODES}, not {compose!r}")
+
+    def composable(spec: NodeSpec) -> bool:
+        if spec.package == "ccav_bringup":  # the recorder always runs alone
+            return False
+        return compose == "all" or (compose == "controllers" and spec.executable == "cell_controller_node")
+
+    processes = [Process(spec.fully_qualified_name,
+                         [find_executable(spec.package, spec.executable), *spec.ros_args()],
+                         is_recorder=spec.package == "ccav_bringup")
+                 for spec in specs if not composable(spec)]
+    grouped = [spec for spec in specs if composable(spec)]
+    if grouped:
+        container = [find_executable("ccav_bringup", "component_container"),
+                     "--nodes", json.dumps([asdict(s) for s in grouped])]
+        processes.insert(0, Process(f"component_container[{len(grouped)} nodes]", container))
+    return processes
+
+
+class Launcher:
+    """Starts processes, supervises them, stops them cleanly."""
+
+    def __init__(self, processes: Sequence[Process], grace_period_s: float = 10.0,
+                 environment: dict[str, str] | None = None) -> None:
+        self.processes = list(processes)
+        self.grace_period_s = grace_period_s
+        self.environment = dict(os.environ if environment is None else environment)
+        # never start DDS here without an explicit discovery range (loopback by default)
+        self.environment.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+        self.failure: str | None = None
+        self._stopping = False
+
+    def start(self) -> None:
+        for process in self.processes:
+            process.popen = subprocess.Popen(process.command, env=self.environment,
+                                             start_new_session=True, preexec_fn=_die_with_parent)
+
+    def pids(self) -> list[int]:
+        return [p.popen.pid for p in self.processes if p.popen is not None]
+
+    def poll(self) -> str | None:
+        """The first unexpected exit, as a message, or None while all children run."""
+        for process in self.processes:
+            status = process.popen.poll() if process.popen else None
+            if status is not None and not self._stopping:
+                how = f"killed by signal {-status}" if status < 0 else f"exit status {status}"
+                return f"{process.label} (pid {process.popen.pid}) exited unexpectedly: {how}"
+        return None
+
+    def wait(self, stop_when: "callable | None" = None, poll_period_s: float = 0.1) -> int:
+        """Supervise until a signal, an unexpected exit, or `stop_when()`; return the status."""
+        stop_signal: list[int] = []
+        handlers = {s: signal.signal(s, lambda signum, _f: stop_signal.append(signum))
+                    for s in (signal.SIGINT, signal.SIGTERM)}
+        try:
+            while not stop_signal:
+                self.failure = self.poll()
+                if self.failure or (stop_when is not None and stop_when()):
+                    break
+                time.sleep(poll_period_s)
+        finally:
+            for signum, handler in handlers.items():
+                signal.signal(signum, handler)
+        if self.failure:
+            print(f"[ccav launch] {self.failure}; stopping the graph", file=sys.stderr)
+        status = self.stop()
+        return 1 if self.failure else status
+
+    def stop(self) -> int:
+        """SIGINT every node process, then the recorder; escalate after the grace period."""
+        self._stopping = True
+        nodes = [p for p in self.processes if p.popen and not p.is_recorder]
+        recorders = [p for p in self.processes if p.popen and p.is_recorder]
+        status = 0
+        for group in (nodes, recorders):
+            for process in group:
+                if process.popen.poll() is None:
+                    process.popen.send_signal(signal.SIGINT)
+            for process in group:
+                status = max(status, self._reap(process))
+        return status
+
+    def _reap(self, process: Process) -> int:
+        for escalate in (signal.SIGTERM, signal.SIGKILL):
+            try:
+                code = process.popen.wait(timeout=self.grace_period_s)
+                break
+            except subprocess.TimeoutExpired:
+                print(f"[ccav launch] {process.label} did not stop; sending {escalate.name}",
+                      file=sys.stderr)
+                process.popen.send_signal(escalate)
+        else:
+            code = process.popen.wait()
+        return 0 if code == 0 else 1

@@ -1,0 +1,121 @@
+"""ccav recorder: records every topic under the CCAV namespace to one MCAP file, raw.
+
+Topics are discovered at runtime; each is subscribed with `raw=True` (serialized CDR, never
+deserialised), with the QoS its publishers offer (transient local when they all are, so
+map-like state published before the recorder started is captured too). Router calls appear
+through service introspection (`/ccav/get_route/_service_event`). SIGINT/SIGTERM finalise the
+file; a periodic flush bounds what a kill -9 loses to the last `flush_period_s`.
+"""
+from __future__ import annotations
+
+import datetime
+import pathlib
+import time
+
+from rclpy.duration import Duration
+from rclpy.node import Node
+from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
+
+from ccav_bringup.bag import BagWriter, qos_profiles_yaml
+from ccav_ros.interfaces import interface_class
+from ccav_ros.runtime import main_for
+
+RECORDER_DEPTH = 1000
+_INFINITE_NS = 9223372036854775807
+
+
+def _duration_map(duration: Duration) -> dict[str, int]:
+    nanoseconds = duration.nanoseconds
+    if nanoseconds <= 0 or nanoseconds >= _INFINITE_NS:
+        return {"sec": 9223372036, "nsec": 854775807}  # RMW_DURATION_INFINITE, as rosbag2 writes it
+    return {"sec": nanoseconds // 1_000_000_000, "nsec": nanoseconds % 1_000_000_000}
+
+
+def qos_map(qos: QoSProfile) -> dict:
+    """One QoS profile as rosbag2 (Jazzy) writes it in offered_qos_profiles."""
+    return {
+        "history": qos.history.name.lower(),
+        "depth": qos.depth,
+        "reliability": qos.reliability.name.lower(),
+        "durability": qos.durability.name.lower(),
+        "deadline": _duration_map(qos.deadline),
+        "lifespan": _duration_map(qos.lifespan),
+        "liveliness": qos.liveliness.name.lower(),
+        "liveliness_lease_duration": _duration_map(qos.liveliness_lease_duration),
+        "avoid_ros_namespace_conventions": qos.avoid_ros_namespace_conventions,
+    }
+
+
+def default_bag_path(directory: str) -> pathlib.Path:
+    stamp = datetime.datetime.now().strftime("%Y%m%d_%H%M%S")
+    return pathlib.Path(directory) / f"ccav_{stamp}.mcap"
+
+
+class RecorderNode(Node):
+    """Discovers and records the CCAV topics."""
+
+    def __init__(self, **node_options) -> None:
+        super().__init__("recorder", **node_options)
+        output = self.declare_parameter("output", "").value
+        directory = self.declare_parameter("output_dir", "bags").value
+        self._prefix = self.declare_parameter("topic_prefix", "/ccav").value.rstrip("/")
+        self._extra_topics = set(self.declare_parameter("extra_topics", ["/diagnostics"]).value)
+        discovery_period_s = self.declare_parameter("discovery_period_s", 0.25).value
+        flush_period_s = self.declare_parameter("flush_period_s", 1.0).value
+        self.path = pathlib.Path(output) if output else default_bag_path(directory)
+        self._writer = BagWriter(self.path)
+        self._recorded: dict[str, object] = {}
+        self._closed = False
+        self.create_timer(discovery_period_s, self._discover)
+        self.create_timer(flush_period_s, self._writer.flush)
+        self.get_logger().info(f"recording {self._prefix}/** to {self.path}")
+        self._discover()
+
+    def _selected(self, topic: str) -> bool:
+        return topic in self._extra_topics or topic.startswith(self._prefix + "/")
+
+    def _discover(self) -> None:
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self._recorded or not self._selected(topic):
+                continue
+            publishers = self.get_publishers_info_by_topic(topic)
+            if not publishers:
+                continue
+            type_name = types[0]
+            try:
+                message_class = interface_class(type_name)
+                offered = [p.qos_profile for p in publishers]
+                self._writer.add_topic(topic, type_name, qos_profiles_yaml(qos_map(q) for q in offered))
+            except (ImportError, AttributeError, LookupError, ValueError) as error:
+                self.get_logger().error(f"cannot record {topic} ({type_name}): {error}")
+                self._recorded[topic] = None  # do not retry every period
+                continue
+            qos = QoSProfile(
+                history=HistoryPolicy.KEEP_LAST, depth=RECORDER_DEPTH,
+                reliability=(ReliabilityPolicy.RELIABLE
+                             if all(q.reliability == ReliabilityPolicy.RELIABLE for q in offered)
+                             else ReliabilityPolicy.BEST_EFFORT),
+                durability=(DurabilityPolicy.TRANSIENT_LOCAL
+                            if all(q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in offered)
+                            else DurabilityPolicy.VOLATILE))
+            self._recorded[topic] = self.create_subscription(
+                message_class, topic, self._make_callback(topic), qos, raw=True)
+            self.get_logger().info(f"recording {topic} [{type_name}]")
+
+    def _make_callback(self, topic: str):
+        write = self._writer.write
+
+        def on_message(data: bytes, info: dict) -> None:
+            received_ns = info.get("received_timestamp") or time.time_ns()
+            write(topic, data, received_ns, info.get("source_timestamp") or received_ns)
+        return on_message
+
+    def close(self) -> None:
+        """Finalise the MCAP file (summary, indexes, footer)."""
+        if not self._closed:
+            self._closed = True
+            self._writer.close()
+            self.get_logger().info(f"wrote {self._writer.message_count} messages to {self.path}")
+
+
+main = main_for(RecorderNode)

@@ -1,0 +1,87 @@
+"""BagWriter, message definitions, torn-file reading and recovery (no DDS)."""
+from __future__ import annotations
+
+import pathlib
+
+import pytest
+from rclpy.serialization import serialize_message
+from rosbags.highlevel import AnyReader
+from rosbags.typesys import Stores, get_typestore
+
+from ccav_bringup.bag import BagWriter, bag_info, message_definition, qos_profiles_yaml, recover
+from ccav_bringup.recorder_node import qos_map
+from ccav_ros.qos import MAP_QOS, STREAM_QOS
+from ccav_msgs.msg import GammaCell, GammaCellMap, RateReport, SegmentCoverage
+
+REPORT = "ccav_msgs/msg/RateReport"
+
+
+def test_definition_lists_each_dependency_once_depth_first() -> None:
+    text = message_definition("ccav_msgs/msg/GammaCellMap")
+    headers = [line for line in text.splitlines() if line.startswith("MSG: ")]
+    assert headers[:2] == ["MSG: std_msgs/Header", "MSG: builtin_interfaces/Time"]
+    assert len(headers) == len(set(headers))
+    assert {"MSG: ccav_msgs/GammaCell", "MSG: ccav_msgs/SegmentCoverage", "MSG: ccav_msgs/CoreNode",
+            "MSG: geometry_msgs/Point"} <= set(headers)
+    assert text.startswith(pathlib.Path(__file__).parents[2].joinpath(
+        "ccav_msgs", "msg", "GammaCellMap.msg").read_text().rstrip("\n"))
+
+
+def test_service_event_definition_names_request_and_response() -> None:
+    text = message_definition("ccav_msgs/srv/GetRoute_Event")
+    assert text.splitlines()[:3] == ["service_msgs/ServiceEventInfo info",
+                                     "ccav_msgs/GetRoute_Request[<=1] request",
+                                     "ccav_msgs/GetRoute_Response[<=1] response"]
+    assert "MSG: ccav_msgs/GetRoute_Response" in text and "uint8 STATUS_OK = 0" in text
+
+
+def write_reports(writer: BagWriter, first: int, count: int) -> None:
+    for index in range(first, first + count):
+        data = serialize_message(RateReport(av_id="a", offset_m=float(index), rate_mbps=50.0))
+        writer.write("/ccav/rate_reports", data, 1_000 + index, 900 + index)
+
+
+def test_written_bag_decodes_with_rosbags(tmp_path) -> None:
+    path = tmp_path / "b.mcap"
+    writer = BagWriter(path)
+    writer.add_topic("/ccav/rate_reports", REPORT, qos_profiles_yaml([qos_map(STREAM_QOS)]))
+    cell_map = GammaCellMap(revision=4, gamma_mbps=55.0, cells=[
+        GammaCell(bs_id=2, intersection_ids=[3, 4], segments=[SegmentCoverage(segment_id=1, end_m=5.0)])])
+    writer.add_topic("/ccav/cell_maps/gamma_55", "ccav_msgs/msg/GammaCellMap",
+                     qos_profiles_yaml([qos_map(MAP_QOS)]))
+    writer.write("/ccav/cell_maps/gamma_55", serialize_message(cell_map), 5, 5)
+    write_reports(writer, 0, 10)
+    writer.close()
+    with AnyReader([path], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
+        decoded = {c.topic: [reader.deserialize(raw, c.msgtype) for c2, _t, raw in reader.messages([c])]
+                   for c in reader.connections}
+    assert [m.offset_m for m in decoded["/ccav/rate_reports"]] == [float(i) for i in range(10)]
+    assert decoded["/ccav/cell_maps/gamma_55"][0].cells[0].segments[0].end_m == 5.0
+    info = bag_info(path)
+    assert info.complete and info.message_count == 11 and info.duration_s == pytest.approx((1009 - 5) / 1e9)
+
+
+def test_torn_bag_keeps_every_flushed_chunk(tmp_path) -> None:
+    """A killed writer loses at most the chunk it had not flushed."""
+    path = tmp_path / "torn.mcap"
+    writer = BagWriter(path)
+    writer.add_topic("/ccav/rate_reports", REPORT, qos_profiles_yaml([qos_map(STREAM_QOS)]))
+    write_reports(writer, 0, 40)
+    writer.flush()
+    write_reports(writer, 40, 25)
+    writer.flush()
+    flushed_size = path.stat().st_size
+    write_reports(writer, 65, 30)
+    writer.flush()
+    # the third chunk is cut in the middle, as a kill -9 during a write would leave it
+    torn = tmp_path / "cut.mcap"
+    third_chunk_bytes = path.stat().st_size - flushed_size
+    assert third_chunk_bytes > 200
+    torn.write_bytes(path.read_bytes()[: flushed_size + 100])
+    info = bag_info(torn)
+    assert not info.complete and info.message_count == 65
+    fixed = tmp_path / "fixed.mcap"
+    assert recover(torn, fixed) == 65
+    with AnyReader([fixed], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
+        offsets = [reader.deserialize(raw, c.msgtype).offset_m for c, _t, raw in reader.messages()]
+    assert offsets == [float(i) for i in range(65)]

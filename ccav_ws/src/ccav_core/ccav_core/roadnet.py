@@ -1,0 +1,357 @@
+"""Road network model G_road(V, E) (paper, section III) and the Manhattan grid generator.
+
+Road intersections (RIs, the nodes V) have ids 0..n-1; directed road segments (RSs, the edges
+E) have ids 0..m-1. A two-way road is two RSs, each the other's ``segment_reverse``. Everything
+is stored as flat numpy arrays (read-only) so that networks of 10^6 RIs stay cheap:
+
+- ``intersection_xy_m``  (n, 2) float64, map coordinates in metres;
+- ``segment_from`` / ``segment_to`` (m,) int64 RI ids, ``segment_length_m`` (m,) float64,
+  ``segment_lanes`` (m,) int32, ``segment_speed_limit_mps`` (m,) float64,
+  ``segment_reverse`` (m,) int64 (-1 for a one-way segment);
+- polylines, flat: ``shape_xy_m`` (k, 2) float64 and ``shape_offsets`` (m + 1,) int64; the
+  points of segment i are ``shape_xy_m[shape_offsets[i]:shape_offsets[i + 1]]`` (at least 2).
+
+An offset along a segment runs from 0 (its start RI) to ``segment_length_m``; it maps linearly
+onto the polyline's arc length (SUMO lengths may differ slightly from the drawn shape).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import networkx as nx
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.spatial import cKDTree
+
+# Map matching: densified polyline points every MATCH_SPACING_M metres in a k-d tree, exact
+# projection onto the polyline pieces of the MATCH_CANDIDATES nearest points.
+MATCH_SPACING_M = 10.0
+MATCH_CANDIDATES = 8
+
+
+class RoadNetworkError(ValueError):
+    """Invalid road network data or query; the message names the offending field."""
+
+
+@dataclass(frozen=True, eq=False)
+class RoadNetwork:
+    """Immutable road network (see the module docstring for the array layout)."""
+
+    intersection_xy_m: NDArray[np.float64]
+    segment_from: NDArray[np.int64]
+    segment_to: NDArray[np.int64]
+    segment_length_m: NDArray[np.float64]
+    segment_lanes: NDArray[np.int32]
+    segment_speed_limit_mps: NDArray[np.float64]
+    segment_reverse: NDArray[np.int64]
+    shape_xy_m: NDArray[np.float64]
+    shape_offsets: NDArray[np.int64]
+    intersection_names: tuple[str, ...] = ()  # e.g. SUMO junction ids; empty when unnamed
+    segment_names: tuple[str, ...] = ()  # e.g. SUMO edge ids; empty when unnamed
+
+    def __post_init__(self) -> None:
+        dtypes = {
+            "intersection_xy_m": np.float64,
+            "segment_from": np.int64,
+            "segment_to": np.int64,
+            "segment_length_m": np.float64,
+            "segment_lanes": np.int32,
+            "segment_speed_limit_mps": np.float64,
+            "segment_reverse": np.int64,
+            "shape_xy_m": np.float64,
+            "shape_offsets": np.int64,
+        }
+        for name, dtype in dtypes.items():
+            array = np.asarray(getattr(self, name), dtype=dtype)
+            if array.flags.writeable:
+                array = array.copy()
+            array.flags.writeable = False
+            object.__setattr__(self, name, array)
+        object.__setattr__(self, "intersection_names", tuple(self.intersection_names))
+        object.__setattr__(self, "segment_names", tuple(self.segment_names))
+        self._validate()
+
+    def _validate(self) -> None:
+        n, m = len(self.intersection_xy_m), len(self.segment_from)
+        _require(self.intersection_xy_m.ndim == 2 and self.intersection_xy_m.shape[1] == 2,
+                 "intersection_xy_m", "must have shape (n, 2)")
+        _require(bool(np.isfinite(self.intersection_xy_m).all()), "intersection_xy_m", "must be finite")
+        for name in ("segment_to", "segment_length_m", "segment_lanes",
+                     "segment_speed_limit_mps", "segment_reverse"):
+            _require(getattr(self, name).shape == (m,), name, f"must have shape ({m},)")
+        for name in ("segment_from", "segment_to"):
+            ids = getattr(self, name)
+            _require(bool(((ids >= 0) & (ids < n)).all()), name, f"must hold RI ids in [0, {n})")
+        length = self.segment_length_m
+        _require(bool((np.isfinite(length) & (length > 0)).all()), "segment_length_m", "must be > 0")
+        _require(bool((self.segment_lanes >= 1).all()), "segment_lanes", "must be >= 1")
+        speed = self.segment_speed_limit_mps
+        _require(bool((np.isfinite(speed) & (speed > 0)).all()), "segment_speed_limit_mps", "must be > 0")
+        reverse = self.segment_reverse
+        _require(bool(((reverse >= -1) & (reverse < m)).all()), "segment_reverse", "must be -1 or a segment id")
+        two_way = np.flatnonzero(reverse >= 0)
+        back = reverse[two_way]
+        _require(bool((reverse[back] == two_way).all()), "segment_reverse", "must be symmetric")
+        _require(bool((self.segment_from[back] == self.segment_to[two_way]).all()
+                      and (self.segment_to[back] == self.segment_from[two_way]).all()),
+                 "segment_reverse", "must join the same RIs in the opposite direction")
+        offsets, shape = self.shape_offsets, self.shape_xy_m
+        _require(shape.ndim == 2 and shape.shape[1] == 2, "shape_xy_m", "must have shape (k, 2)")
+        _require(bool(np.isfinite(shape).all()), "shape_xy_m", "must be finite")
+        _require(offsets.shape == (m + 1,) and offsets[0] == 0 and offsets[-1] == len(shape),
+                 "shape_offsets", f"must have shape ({m + 1},), start at 0 and end at len(shape_xy_m)")
+        _require(bool((np.diff(offsets) >= 2).all()), "shape_offsets", "every polyline needs >= 2 points")
+        for name, size, label in (("intersection_names", n, "RIs"), ("segment_names", m, "RSs")):
+            names = getattr(self, name)
+            _require(len(names) in (0, size), name, f"must be empty or name all {size} {label}")
+
+    # ------------------------------------------------------------------ sizes and views
+    @property
+    def n_intersections(self) -> int:
+        return len(self.intersection_xy_m)
+
+    @property
+    def n_segments(self) -> int:
+        return len(self.segment_from)
+
+    def segment_shape(self, segment_id: int) -> NDArray[np.float64]:
+        """The polyline of one segment, (p, 2) metres (a read-only view)."""
+        i = self._check_segments(segment_id)
+        return self.shape_xy_m[self.shape_offsets[i]:self.shape_offsets[i + 1]]
+
+    def bounding_box_m(self) -> tuple[float, float, float, float]:
+        """(x_min, y_min, x_max, y_max) over RIs and polyline points."""
+        points = np.vstack([self.intersection_xy_m, self.shape_xy_m])
+        (x0, y0), (x1, y1) = points.min(axis=0), points.max(axis=0)
+        return float(x0), float(y0), float(x1), float(y1)
+
+    # ------------------------------------------------------------------ polyline geometry
+    @cached_property
+    def _pieces(self) -> dict[str, NDArray]:
+        """Polyline pieces (consecutive point pairs; piece index = point index - segment id) and
+        the arc length at every shape point, from its segment's start (``arc``) and cumulated
+        over all segments (``global_arc``, monotone, for vectorised look-up)."""
+        offsets, shape = self.shape_offsets, self.shape_xy_m
+        counts = np.diff(offsets)
+        start = np.delete(np.arange(len(shape)), offsets[1:] - 1)  # a piece per non-last point
+        delta = shape[start + 1] - shape[start]
+        piece_length = np.hypot(delta[:, 0], delta[:, 1])
+        global_arc = np.zeros(len(shape))
+        global_arc[start + 1] = piece_length
+        global_arc = np.cumsum(global_arc)
+        arc = global_arc - np.repeat(global_arc[offsets[:-1]], counts)
+        polyline_length = arc[offsets[1:] - 1]
+        return {"start": start, "segment": np.repeat(np.arange(self.n_segments), counts - 1),
+                "delta": delta, "length": piece_length, "arc": arc, "global_arc": global_arc,
+                "scale": polyline_length / self.segment_length_m}  # arc metres per offset metre
+
+    def _locate(self, segment_id: ArrayLike, offset_m: ArrayLike):
+        """(piece index, fraction along it) of positions given by segment and offset."""
+        seg, offset = np.broadcast_arrays(self._check_segments(segment_id),
+                                          np.asarray(offset_m, dtype=np.float64))
+        if not np.isfinite(offset).all():
+            raise RoadNetworkError("offset_m: must be finite")
+        pieces, offsets = self._pieces, self.shape_offsets
+        arc = np.clip(offset, 0.0, self.segment_length_m[seg]) * pieces["scale"][seg]
+        first = offsets[seg]
+        point = np.searchsorted(pieces["global_arc"], pieces["global_arc"][first] + arc, side="right") - 1
+        point = np.clip(point, first, offsets[seg + 1] - 2)
+        piece = point - seg
+        length = pieces["length"][piece]
+        t = np.divide(arc - pieces["arc"][point], length, out=np.zeros_like(arc), where=length > 0)
+        return piece, np.clip(t, 0.0, 1.0)
+
+    def point_at(self, segment_id: ArrayLike, offset_m: ArrayLike) -> NDArray[np.float64]:
+        """Map position (..., 2) of the points at ``offset_m`` along ``segment_id`` (broadcast;
+        offsets are clipped to [0, length])."""
+        piece, t = self._locate(segment_id, offset_m)
+        pieces = self._pieces
+        return self.shape_xy_m[pieces["start"][piece]] + t[..., None] * pieces["delta"][piece]
+
+    def heading_at(self, segment_id: ArrayLike, offset_m: ArrayLike) -> NDArray[np.float64]:
+        """Unit tangent (..., 2) in the segment's driving direction at ``offset_m``."""
+        piece, _ = self._locate(segment_id, offset_m)
+        delta, length = self._pieces["delta"][piece], self._pieces["length"][piece]
+        return np.divide(delta, length[..., None], out=np.zeros_like(delta),
+                         where=length[..., None] > 0)
+
+    # ------------------------------------------------------------------ map matching
+    @cached_property
+    def coincides_with_reverse(self) -> NDArray[np.bool_]:
+        """(m,) True where the reverse segment has the same polyline, reversed (a shared
+        centre line, as in the grid generator)."""
+        offsets, shape, reverse = self.shape_offsets, self.shape_xy_m, self.segment_reverse
+        counts = np.diff(offsets)
+        candidate = np.flatnonzero((reverse >= 0) & (counts == counts[np.maximum(reverse, 0)]))
+        same = np.zeros(self.n_segments, dtype=bool)
+        if len(candidate):
+            rev = reverse[candidate]
+            c = counts[candidate]
+            position = np.arange(c.sum()) - np.repeat(np.cumsum(c) - c, c)
+            mine = np.repeat(offsets[candidate], c) + position
+            theirs = np.repeat(offsets[rev + 1], c) - 1 - position
+            close = np.all(np.abs(shape[mine] - shape[theirs]) <= 1e-6, axis=1)
+            same[candidate] = np.logical_and.reduceat(close, np.cumsum(c) - c)
+        same.flags.writeable = False
+        return same
+
+    @cached_property
+    def _matcher(self) -> tuple[cKDTree, NDArray[np.int64]]:
+        """k-d tree over densified polyline points (one of each coincident reverse pair)."""
+        pieces = self._pieces
+        keep = ~(self.coincides_with_reverse & (np.arange(self.n_segments) > self.segment_reverse))
+        piece_ids = np.flatnonzero(keep[pieces["segment"]])
+        steps = np.maximum(1, np.ceil(pieces["length"][piece_ids] / MATCH_SPACING_M)).astype(np.int64)
+        piece_of_point = np.repeat(piece_ids, steps + 1)
+        t = (np.arange(len(piece_of_point)) - np.repeat(np.cumsum(steps + 1) - steps - 1, steps + 1))
+        t = t / np.repeat(steps, steps + 1)
+        points = self.shape_xy_m[pieces["start"][piece_of_point]] + t[:, None] * pieces["delta"][piece_of_point]
+        return cKDTree(points), piece_of_point
+
+    def _candidates(self, xy_m: ArrayLike):
+        """Exact projections of points (n, 2) onto the pieces of their MATCH_CANDIDATES nearest
+        densified points: (piece, t, distance_m), each (n, c), t the fraction along the piece."""
+        xy = np.asarray(xy_m, dtype=np.float64).reshape(-1, 2)
+        tree, piece_of_point = self._matcher
+        c = min(MATCH_CANDIDATES, tree.n)
+        _, nearest = tree.query(xy, k=c)
+        piece = piece_of_point[nearest.reshape(len(xy), c)]
+        pieces = self._pieces
+        rel = xy[:, None, :] - self.shape_xy_m[pieces["start"][piece]]
+        delta, length2 = pieces["delta"][piece], pieces["length"][piece] ** 2
+        t = rel[..., 0] * delta[..., 0] + rel[..., 1] * delta[..., 1]
+        t = np.clip(np.divide(t, length2, out=np.zeros_like(t), where=length2 > 0), 0.0, 1.0)
+        rel -= t[..., None] * delta
+        return piece, t, np.hypot(rel[..., 0], rel[..., 1])
+
+    def _piece_offset(self, piece: NDArray[np.int64], t: NDArray[np.float64]):
+        """(segment id, offset_m) of the point at fraction t along each piece."""
+        pieces = self._pieces
+        segment = pieces["segment"][piece]
+        arc = pieces["arc"][pieces["start"][piece]] + t * pieces["length"][piece]
+        scale = pieces["scale"][segment]
+        offset = np.divide(arc, scale, out=np.zeros_like(arc), where=scale > 0)
+        return segment, np.minimum(offset, self.segment_length_m[segment])
+
+    def project(self, xy_m: ArrayLike, max_distance_m: float = np.inf):
+        """Map-match positions (..., 2) onto the nearest segment.
+
+        Returns (segment_id int64, offset_m float64, distance_m float64), each of shape
+        ``xy_m.shape[:-1]``; points farther than ``max_distance_m`` (or non-finite) get segment
+        -1, offset NaN and distance inf. Of two coincident reverse segments the lower id wins.
+        """
+        xy = np.asarray(xy_m, dtype=np.float64)
+        if xy.shape[-1:] != (2,):
+            raise RoadNetworkError("xy_m: last axis must have length 2")
+        flat = xy.reshape(-1, 2)
+        segment = np.full(len(flat), -1, dtype=np.int64)
+        offset = np.full(len(flat), np.nan)
+        distance = np.full(len(flat), np.inf)
+        valid = np.flatnonzero(np.isfinite(flat).all(axis=1))
+        if len(valid):
+            piece, t, dist = self._candidates(flat[valid])
+            best = np.argmin(dist, axis=1)
+            rows = np.arange(len(valid))
+            near = dist[rows, best] <= max_distance_m
+            valid, rows, best = valid[near], rows[near], best[near]
+            distance[valid] = dist[rows, best]
+            segment[valid], offset[valid] = self._piece_offset(piece[rows, best], t[rows, best])
+        shape = xy.shape[:-1]
+        return segment.reshape(shape), offset.reshape(shape), distance.reshape(shape)
+
+    @cached_property
+    def _intersection_tree(self) -> cKDTree:
+        return cKDTree(self.intersection_xy_m)
+
+    def nearest_intersection(self, xy_m: ArrayLike, tolerance_m: float = np.inf) -> NDArray[np.int64]:
+        """Id of the nearest RI within ``tolerance_m`` of each position (..., 2), else -1."""
+        xy = np.asarray(xy_m, dtype=np.float64)
+        if xy.shape[-1:] != (2,):
+            raise RoadNetworkError("xy_m: last axis must have length 2")
+        flat = xy.reshape(-1, 2)
+        ids = np.full(len(flat), -1, dtype=np.int64)
+        finite = np.isfinite(flat).all(axis=1)
+        distance, index = self._intersection_tree.query(flat[finite], k=1,
+                                                       distance_upper_bound=tolerance_m)
+        ids[finite] = np.where(np.isfinite(distance), index, -1)
+        return ids.reshape(xy.shape[:-1])
+
+    # ------------------------------------------------------------------ graph view
+    def to_networkx(self) -> nx.DiGraph:
+        """G_road as a DiGraph: nodes are RI ids (attribute ``xy_m``), edges carry
+        ``segment_id`` and ``length_m``. Of parallel segments (same from/to) the shortest is kept."""
+        graph = nx.DiGraph()
+        graph.add_nodes_from((i, {"xy_m": (float(x), float(y))})
+                             for i, (x, y) in enumerate(self.intersection_xy_m.tolist()))
+        order = np.argsort(-self.segment_length_m, kind="stable")  # shortest added last, wins
+        graph.add_edges_from(
+            (int(u), int(v), {"segment_id": int(s), "length_m": float(length)})
+            for s, u, v, length in zip(order.tolist(), self.segment_from[order].tolist(),
+                                       self.segment_to[order].tolist(),
+                                       self.segment_length_m[order].tolist()))
+        return graph
+
+    def _check_segments(self, segment_id: ArrayLike) -> NDArray[np.int64]:
+        seg = np.asarray(segment_id)
+        if not np.issubdtype(seg.dtype, np.integer):
+            raise RoadNetworkError("segment_id: must be integer")
+        if ((seg < 0) | (seg >= self.n_segments)).any():
+            raise RoadNetworkError(f"segment_id: must lie in [0, {self.n_segments})")
+        return seg.astype(np.int64)
+
+
+def _require(condition: bool, field: str, message: str) -> None:
+    if not condition:
+        raise RoadNetworkError(f"{field}: {message}")
+
+
+def manhattan_grid(avenues: int = 11, streets: int = 51, block_length_m: float = 250.0,
+                   block_width_m: float = 100.0, lanes: int = 2, speed_limit_mps: float = 30.0,
+                   two_way: bool = True) -> RoadNetwork:
+    """Manhattan-like grid (paper, section III-B): ``avenues`` north-south lines ``block_length_m``
+    apart and ``streets`` east-west lines ``block_width_m`` apart; RI (street s, avenue a) has id
+    s * avenues + a at (a * block_length_m, s * block_width_m). Two-way roads give RS pairs
+    (2k, 2k + 1), each the other's reverse; with ``two_way=False`` avenues and streets are one-way
+    with alternating directions. Default: the paper's 11 x 51 grid, 561 RIs, 2120 RSs."""
+    for name, value in (("avenues", avenues), ("streets", streets)):
+        if int(value) != value or value < 2:
+            raise RoadNetworkError(f"{name}: must be an integer >= 2")
+    for name, value in (("block_length_m", block_length_m), ("block_width_m", block_width_m),
+                        ("speed_limit_mps", speed_limit_mps)):
+        if not (np.isfinite(value) and value > 0):
+            raise RoadNetworkError(f"{name}: must be > 0")
+    if int(lanes) != lanes or lanes < 1:
+        raise RoadNetworkError("lanes: must be an integer >= 1")
+    a_count, s_count = int(avenues), int(streets)
+    grid_s, grid_a = np.divmod(np.arange(a_count * s_count, dtype=np.int64), a_count)
+    xy = np.column_stack([grid_a * float(block_length_m), grid_s * float(block_width_m)])
+    ids = np.arange(a_count * s_count, dtype=np.int64).reshape(s_count, a_count)
+    # Undirected roads: avenue blocks (northward from, to), then street blocks (eastward).
+    road_from = np.concatenate([ids[:-1, :].ravel(), ids[:, :-1].ravel()])
+    road_to = np.concatenate([ids[1:, :].ravel(), ids[:, 1:].ravel()])
+    if two_way:
+        seg_from = np.column_stack([road_from, road_to]).ravel()
+        seg_to = np.column_stack([road_to, road_from]).ravel()
+        reverse = np.arange(len(seg_from), dtype=np.int64) ^ 1
+    else:  # avenue a runs north when a is even; street s runs east when s is even
+        flip = np.concatenate([np.broadcast_to(np.arange(a_count) % 2 == 1, (s_count - 1, a_count)).ravel(),
+                               np.broadcast_to((np.arange(s_count) % 2 == 1)[:, None],
+                                               (s_count, a_count - 1)).ravel()])
+        seg_from = np.where(flip, road_to, road_from)
+        seg_to = np.where(flip, road_from, road_to)
+        reverse = np.full(len(seg_from), -1, dtype=np.int64)
+    m = len(seg_from)
+    length = np.hypot(*(xy[seg_to] - xy[seg_from]).T)
+    return RoadNetwork(
+        intersection_xy_m=xy,
+        segment_from=seg_from,
+        segment_to=seg_to,
+        segment_length_m=length,
+        segment_lanes=np.full(m, int(lanes), dtype=np.int32),
+        segment_speed_limit_mps=np.full(m, float(speed_limit_mps)),
+        segment_reverse=reverse,
+        shape_xy_m=np.stack([xy[seg_from], xy[seg_to]], axis=1).reshape(-1, 2),
+        shape_offsets=np.arange(0, 2 * m + 1, 2, dtype=np.int64),
+    )

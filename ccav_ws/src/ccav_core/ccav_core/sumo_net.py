@@ -1,0 +1,66 @@
+"""Load SUMO ``.net.xml`` road networks (e.g. imported from OpenStreetMap) as a RoadNetwork.
+
+Only normal edges are kept: internal junction edges, crossings, walking areas and connectors are
+dropped, and so are edges the given vehicle class may not use (default ``passenger``; OSM imports
+hold footpaths and rail). Every kept edge becomes one RS: length and speed limit from the file
+(the first lane's length, the edge speed), lanes = number of lanes, polyline = the edge shape
+(SUMO's centre line of the edge's lanes, so the two directions of a road are a few metres
+apart). RIs are the junctions the kept edges join. An edge's reverse is an edge joining the same
+junctions the other way (the first such edge in file order), else -1.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import sumolib
+
+from .roadnet import RoadNetwork
+
+
+class SumoNetError(ValueError):
+    """A SUMO network file that cannot be used; the message names the file or field."""
+
+
+def load_sumo_net(path: str | Path, vclass: str | None = "passenger") -> RoadNetwork:
+    """Read ``path`` (.net.xml or .net.xml.gz) into a RoadNetwork (see the module docstring)."""
+    path = Path(path)
+    if not path.is_file():
+        raise SumoNetError(f"path: no such SUMO network file: {path}")
+    try:
+        net = sumolib.net.readNet(str(path), withInternal=False)
+    except Exception as error:  # sumolib raises parser-specific errors
+        raise SumoNetError(f"path: cannot parse {path}: {error}") from error
+    edges = [edge for edge in net.getEdges(withInternal=False)
+             if edge.getFunction() == "" and (vclass is None or edge.allows(vclass))]
+    if not edges:
+        raise SumoNetError(f"path: {path} has no normal edges usable by vclass {vclass!r}")
+    nodes = {node.getID(): node for edge in edges for node in (edge.getFromNode(), edge.getToNode())}
+    junction_ids = {name: i for i, name in enumerate(nodes)}
+    xy = np.array([node.getCoord()[:2] for node in nodes.values()], dtype=np.float64)
+    seg_from = np.array([junction_ids[e.getFromNode().getID()] for e in edges], dtype=np.int64)
+    seg_to = np.array([junction_ids[e.getToNode().getID()] for e in edges], dtype=np.int64)
+    shapes = [np.asarray(e.getShape(), dtype=np.float64).reshape(-1, 2) for e in edges]
+    shapes = [s if len(s) >= 2 else xy[[f, t]] for s, f, t in zip(shapes, seg_from, seg_to)]
+    first_by_pair: dict[tuple[int, int], int] = {}
+    for i, pair in enumerate(zip(seg_from.tolist(), seg_to.tolist())):
+        first_by_pair.setdefault(pair, i)
+    reverse = np.array([first_by_pair.get((t, f), -1) for f, t in zip(seg_from.tolist(), seg_to.tolist())],
+                       dtype=np.int64)
+    # Keep mutual pairs only (parallel edges could pair asymmetrically); loops have no reverse.
+    reverse[(reverse >= 0) & (reverse[np.maximum(reverse, 0)] != np.arange(len(edges)))] = -1
+    reverse[seg_from == seg_to] = -1
+    return RoadNetwork(
+        intersection_xy_m=xy,
+        segment_from=seg_from,
+        segment_to=seg_to,
+        segment_length_m=np.array([e.getLength() for e in edges], dtype=np.float64),
+        segment_lanes=np.array([e.getLaneNumber() for e in edges], dtype=np.int32),
+        segment_speed_limit_mps=np.array([e.getSpeed() for e in edges], dtype=np.float64),
+        segment_reverse=reverse,
+        shape_xy_m=np.vstack(shapes),
+        shape_offsets=np.concatenate([[0], np.cumsum([len(s) for s in shapes])]).astype(np.int64),
+        intersection_names=tuple(junction_ids),
+        segment_names=tuple(e.getID() for e in edges),
+    )

@@ -1,0 +1,39 @@
+"""Counters published as diagnostic_msgs/DiagnosticArray on /diagnostics."""
+from __future__ import annotations
+
+from collections import Counter
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.node import Node
+
+DIAGNOSTICS_TOPIC = "/diagnostics"
+DIAGNOSTICS_PERIOD_S = 1.0
+
+
+class DiagnosticCounters:
+    """Named counters of one node (accepted, rejected by reason, ...), published periodically."""
+
+    def __init__(self, node: Node, hardware_id: str = "") -> None:
+        self._node = node
+        self._hardware_id = hardware_id
+        self.counts: Counter[str] = Counter()
+        self.values: dict[str, str] = {}
+        self._publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, 10)
+        node.create_timer(DIAGNOSTICS_PERIOD_S, self.publish)
+
+    def increment(self, key: str, by: int = 1) -> None:
+        self.counts[key] += by
+
+    def publish(self) -> None:
+        errors = sum(v for k, v in self.counts.items() if k.startswith(("rejected", "error")))
+        status = DiagnosticStatus(
+            level=DiagnosticStatus.WARN if errors else DiagnosticStatus.OK,
+            name=self._node.get_fully_qualified_name(),
+            message=f"{errors} rejected or failed" if errors else "ok",
+            hardware_id=self._hardware_id,
+            values=[KeyValue(key=k, value=str(v)) for k, v in sorted(self.counts.items())]
+            + [KeyValue(key=k, value=v) for k, v in sorted(self.values.items())],
+        )
+        array = DiagnosticArray(status=[status])
+        array.header.stamp = self._node.get_clock().now().to_msg()
+        self._publisher.publish(array)

@@ -1,0 +1,98 @@
+"""Process runtime shared by every CCAV node: the loopback guard, signals, spinning.
+
+A node process (or a component container holding several nodes) is started with `run_nodes`,
+which refuses to start DDS without an explicit discovery range, turns SIGINT/SIGTERM into a
+clean shutdown (each node's `close()` runs, so a recorder finalises its file), and returns
+the process exit status.
+"""
+from __future__ import annotations
+
+import os
+import signal
+import sys
+import traceback
+from collections.abc import Callable, Sequence
+
+import rclpy
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+
+DISCOVERY_RANGE_VARIABLE = "ROS_AUTOMATIC_DISCOVERY_RANGE"
+EXIT_NO_DISCOVERY_RANGE = 78  # EX_CONFIG
+DISCOVERY_RANGE_HELP = (
+    f"{DISCOVERY_RANGE_VARIABLE} is not set: refusing to start DDS, whose default discovery "
+    "multicasts on every interface. Set it to LOCALHOST (what ./ccav does), or to SUBNET for "
+    "an explicit multi-host deployment (README, 'Multi-host use')."
+)
+
+NodeFactory = Callable[[], Node]
+
+
+class DiscoveryRangeNotSet(RuntimeError):
+    """The environment does not say how far DDS discovery may reach."""
+
+
+def require_discovery_range(environ: os._Environ[str] | dict[str, str] = os.environ) -> str:
+    """Return the configured discovery range, or raise when it is unset or empty."""
+    value = environ.get(DISCOVERY_RANGE_VARIABLE, "").strip()
+    if not value:
+        raise DiscoveryRangeNotSet(DISCOVERY_RANGE_HELP)
+    return value
+
+
+def run_nodes(factories: Sequence[NodeFactory], args: Sequence[str] | None = None,
+              threads: int = 1) -> int:
+    """Create the nodes, spin them until SIGINT/SIGTERM, close them cleanly; return the status."""
+    try:
+        require_discovery_range()
+    except DiscoveryRangeNotSet as error:
+        print(f"[ccav] {error}", file=sys.stderr)
+        return EXIT_NO_DISCOVERY_RANGE
+    rclpy.init(args=list(sys.argv if args is None else args),
+               signal_handler_options=SignalHandlerOptions.NO)
+    stop_requested: list[int] = []
+
+    def request_stop(signum: int, _frame: object) -> None:
+        stop_requested.append(signum)
+
+    previous = {s: signal.signal(s, request_stop) for s in (signal.SIGINT, signal.SIGTERM)}
+    nodes: list[Node] = []
+    executor = MultiThreadedExecutor(num_threads=threads) if threads > 1 else rclpy.get_global_executor()
+    status = 0
+    try:
+        for factory in factories:
+            node = factory()
+            nodes.append(node)
+            executor.add_node(node)
+        while not stop_requested and rclpy.ok():
+            executor.spin_once(timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except Exception as error:  # a node failed to start or raised while spinning
+        print(f"[ccav] node failure: {type(error).__name__}: {error}", file=sys.stderr)
+        traceback.print_exc()
+        status = 1
+    finally:
+        for node in reversed(nodes):
+            close = getattr(node, "close", None)
+            if callable(close):
+                try:
+                    close()
+                except Exception as error:
+                    print(f"[ccav] {node.get_name()}: close failed: {error}", file=sys.stderr)
+                    status = status or 1
+            executor.remove_node(node)
+            node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+    return status
+
+
+def main_for(node_class: type[Node]) -> Callable[[], None]:
+    """A console-script `main` that runs one node of `node_class` in its own process."""
+    def main() -> None:
+        sys.exit(run_nodes([node_class]))
+    return main

@@ -1,0 +1,87 @@
+"""Shared fixtures: the loopback discovery policy, a private ROS_DOMAIN_ID, process helpers."""
+from __future__ import annotations
+
+import fcntl
+import os
+import pathlib
+import subprocess
+import sys
+import time
+
+import pytest
+
+REPO = pathlib.Path(__file__).resolve().parents[1]
+HELPERS = pathlib.Path(__file__).resolve().parent / "helpers"
+
+
+@pytest.fixture(scope="session", autouse=True)
+def loopback_discovery() -> None:
+    """Every node this suite starts inherits this environment: DDS must stay on loopback."""
+    assert os.environ.get("ROS_AUTOMATIC_DISCOVERY_RANGE") == "LOCALHOST", (
+        "run the suite with ./ccav test: ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST is required")
+
+
+@pytest.fixture
+def ros_domain(monkeypatch: pytest.MonkeyPatch):
+    """A ROS_DOMAIN_ID no other test (in this or a parallel run) holds, set in os.environ."""
+    for domain_id in range(10, 100):
+        lock = open(f"/tmp/ccav-ros-domain-{domain_id}.lock", "w")  # noqa: SIM115
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            lock.close()
+            continue
+        monkeypatch.setenv("ROS_DOMAIN_ID", str(domain_id))
+        try:
+            yield domain_id
+        finally:
+            lock.close()
+        return
+    pytest.fail("no free ROS domain id")
+
+
+def run_helper(name: str, *args: str, **popen_options) -> subprocess.Popen:
+    """Start tests/helpers/<name>.py as a separate process (a real, separate DDS participant)."""
+    return subprocess.Popen([sys.executable, str(HELPERS / f"{name}.py"), *args],
+                            env=dict(os.environ), **popen_options)
+
+
+def wait_for(predicate, timeout_s: float = 20.0, period_s: float = 0.1, what: str = "condition"):
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(period_s)
+    raise AssertionError(f"timed out after {timeout_s} s waiting for {what}")
+
+
+def pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    try:  # a zombie has exited; it only waits to be reaped
+        return pathlib.Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"
+    except FileNotFoundError:
+        return False
+
+
+@pytest.fixture
+def ros_probe(ros_domain):
+    """A node in the test process, on the test's private domain, to observe the graph."""
+    import rclpy
+    from rclpy.context import Context
+
+    context = Context()
+    rclpy.init(context=context, domain_id=ros_domain)
+    node = rclpy.create_node("ccav_test_probe", context=context)
+    try:
+        yield node
+    finally:
+        node.destroy_node()
+        rclpy.shutdown(context=context)
+
+
+def graph_node_names(node) -> set[str]:
+    return {f"{ns.rstrip('/')}/{name}" for name, ns in node.get_node_names_and_namespaces()}
