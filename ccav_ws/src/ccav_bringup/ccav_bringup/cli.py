@@ -89,7 +89,7 @@ def build_parser() -> argparse.ArgumentParser:
     recover.set_defaults(handler=lambda a: _recover(a.path, a.output))
 
     test = commands.add_parser("test", help="run the whole test suite (pytest)")
-    test.add_argument("pytest_args", nargs=argparse.REMAINDER, help="passed to pytest")
+    test.epilog = "Any further arguments are passed to pytest (e.g. -k launcher -x)."
     test.set_defaults(handler=run_tests)
     return parser
 
@@ -103,7 +103,11 @@ def _recover(path: str, output: str | None) -> int:
 
 
 def main(argv: list[str] | None = None) -> None:
-    arguments = build_parser().parse_args(argv)
+    parser = build_parser()
+    arguments, extra = parser.parse_known_args(argv)
+    if extra and arguments.command != "test":
+        parser.error(f"unrecognized arguments: {' '.join(extra)}")
+    arguments.pytest_args = extra
     sys.exit(arguments.handler(arguments))
 
 
