@@ -54,6 +54,11 @@ def _require_positive(name: str, value: float) -> None:
     _require(math.isfinite(value) and value > 0, name, "finite and > 0", value)
 
 
+def _require_count(name: str, value: object, minimum: int) -> None:
+    is_integer = isinstance(value, (int, np.integer)) and not isinstance(value, bool)
+    _require(is_integer and value >= minimum, name, f"an integer >= {minimum}", value)
+
+
 def _floor(x: np.ndarray | float) -> np.ndarray:
     return np.floor(np.asarray(x, dtype=float) * (1 + _REL_TOL) + _REL_TOL)
 
@@ -93,14 +98,7 @@ class CctcParameters:
             "< 1 (lambda_m T_m < 1)",
             self.message_load,
         )
-        _require(
-            isinstance(self.mimo_users, (int, np.integer))
-            and not isinstance(self.mimo_users, bool)
-            and self.mimo_users >= 1,
-            "mimo_users",
-            "an integer >= 1",
-            self.mimo_users,
-        )
+        _require_count("mimo_users", self.mimo_users, 1)
         _require(
             math.isfinite(self.min_headway_m) and self.min_headway_m >= 0,
             "min_headway_m",
@@ -128,14 +126,7 @@ class CellGeometry:
     road_area_m2: float
 
     def __post_init__(self) -> None:
-        _require(
-            isinstance(self.lanes, (int, np.integer))
-            and not isinstance(self.lanes, bool)
-            and self.lanes >= 1,
-            "lanes",
-            "an integer >= 1",
-            self.lanes,
-        )
+        _require_count("lanes", self.lanes, 1)
         _require_positive("road_area_m2", self.road_area_m2)
 
 
@@ -179,10 +170,10 @@ def pilot_interval_s(
 ) -> float | np.ndarray:
     """T_v = 1 / (alpha f_D(v)), inf at v = 0; `whole_slots` rounds it down to whole T_slot."""
     doppler_hz = np.asarray(doppler_frequency_hz(speed_mps, params.carrier_frequency_hz))
-    with np.errstate(divide="ignore"):
+    with np.errstate(divide="ignore", over="ignore"):  # v -> 0: T_v -> inf
         interval_s = 1.0 / (params.alpha * doppler_hz)
-    if whole_slots:
-        interval_s = _floor(interval_s / params.t_slot_s) * params.t_slot_s
+        if whole_slots:
+            interval_s = _floor(interval_s / params.t_slot_s) * params.t_slot_s
     return _output(interval_s)
 
 
@@ -252,7 +243,9 @@ def max_avs_closed_form(speed_mps: float, params: CctcParameters) -> int:
     """N_Gamma^v(1) by the paper's closed form, eq. (gL2), for v > 0.
 
     The branch for j L < N <= (j+1) L is floor((1 - (j+1) q) T_v / T_pilot); the branch N = i L
-    is the cap k L of k groups: N = max_k min(k L, floor((1 - k q) T_v / T_pilot)).
+    is the cap k L of k groups: N = max_k min(k L, floor((1 - k q) T_v / T_pilot)). (Read
+    literally, that branch's floor(1 / (T_pilot/T_v + q/L)) is right only when it is a multiple
+    of L; e.g. T_pilot/T_v = 0.06, q = 0.25, L = 10 gives 11 where N = 10.)
     """
     _require(math.isfinite(speed_mps) and speed_mps > 0, "speed_mps", "finite and > 0", speed_mps)
     groups = np.arange(1, _max_group_count(params) + 1)
@@ -262,9 +255,10 @@ def max_avs_closed_form(speed_mps: float, params: CctcParameters) -> int:
     return int(max(0, np.max(np.minimum(groups * params.mimo_users, pilot_bound))))
 
 
-def _channel_count(channels: float) -> float:
+def _avs_on_channels(channels: float, avs_per_channel: int | np.ndarray) -> np.ndarray:
+    """Linearity: N_Gamma^v(B) = floor(B N_Gamma^v(1)), whole AVs on B (possibly fractional) channels."""
     _require(math.isfinite(channels) and channels >= 0, "channels", "finite and >= 0", channels)
-    return channels
+    return _floor(channels * np.asarray(avs_per_channel)).astype(int)
 
 
 def max_controllable_avs(
@@ -277,7 +271,7 @@ def max_controllable_avs(
 ) -> int | np.ndarray:
     """N_Gamma^v(B) = floor(B N_Gamma^v(1)) (linearity; fractional B are subchannels)."""
     per_channel = max_avs_per_channel(speed_mps, params, horizon_s=horizon_s, whole_slots=whole_slots)
-    return _output(_floor(_channel_count(channels) * np.asarray(per_channel)).astype(int))
+    return _output(_avs_on_channels(channels, per_channel))
 
 
 def cell_sum_flow_av_per_min(
@@ -315,7 +309,7 @@ def _operating_point(
     whole_slots: bool,
 ) -> OperatingPoint:
     per_channel = int(max_avs_per_channel(speed_mps, params, horizon_s=horizon_s, whole_slots=whole_slots))
-    controllable = int(_floor(channels * per_channel))
+    controllable = int(_avs_on_channels(channels, per_channel))
     return OperatingPoint(
         speed_mps=float(speed_mps),
         avs_per_channel=per_channel,
@@ -328,9 +322,7 @@ def lemma1_operating_point(
     params: CctcParameters, geometry: CellGeometry, channels: float = 1.0
 ) -> OperatingPoint:
     """The cell at the closed-form v*: N_Gamma^{v*}(B) and F_m* (eq. (flow)/(Fm))."""
-    return _operating_point(
-        lemma1_optimal_speed_mps(params), params, geometry, _channel_count(channels), None, False
-    )
+    return _operating_point(lemma1_optimal_speed_mps(params), params, geometry, channels, None, False)
 
 
 def maximise_cell_flow(
@@ -348,20 +340,20 @@ def maximise_cell_flow(
     AVs still fit, for some N, or v_l. Among equal flows the slowest speed (most AVs) is chosen,
     which reproduces the paper's v* when its assumptions hold.
     """
-    channels = _channel_count(channels)
     thresholds_s = _pilot_interval_thresholds_s(params, horizon_s)
     if whole_slots:
         thresholds_s = _ceil(thresholds_s / params.t_slot_s) * params.t_slot_s
     candidates_mps = np.minimum(_speed_at_pilot_interval_mps(thresholds_s, params), params.speed_limit_mps)
     candidates_mps = np.unique(np.append(candidates_mps, params.speed_limit_mps))
     candidates_mps = candidates_mps[np.isfinite(candidates_mps) & (candidates_mps > 0)]
-    avs = _floor(
-        channels
-        * np.asarray(max_avs_per_channel(candidates_mps, params, horizon_s=horizon_s, whole_slots=whole_slots))
-    )
+    per_channel = max_avs_per_channel(candidates_mps, params, horizon_s=horizon_s, whole_slots=whole_slots)
+    avs = _avs_on_channels(channels, per_channel)
     flows = np.asarray(cell_sum_flow_av_per_min(avs, candidates_mps, geometry, params))
     if flows.size == 0 or flows.max() <= 0:
-        raise InvalidCctcParameters("no speed > 0 lets the cell control any AV (horizon_s too short?)")
+        raise InvalidCctcParameters(
+            "no speed in (0, speed_limit_mps] lets the cell control a whole AV with these channels "
+            "(too few channels, or horizon_s too short)"
+        )
     best = int(np.argmax(flows >= flows.max() * (1 - _REL_TOL)))  # slowest of the (near-)ties
     return _operating_point(float(candidates_mps[best]), params, geometry, channels, horizon_s, whole_slots)
 
@@ -395,13 +387,8 @@ def boundary_speed_profile_mps(
 
 def cell_admission(capacity_avs: int, active_avs: int) -> AdmissionState:
     """The cell's admission state: it accepts new AVs while it controls fewer than N_Gamma^v(B)."""
-    for name, value in (("capacity_avs", capacity_avs), ("active_avs", active_avs)):
-        _require(
-            isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value >= 0,
-            name,
-            "an integer >= 0",
-            value,
-        )
+    _require_count("capacity_avs", capacity_avs, 0)
+    _require_count("active_avs", active_avs, 0)
     return AdmissionState(
         capacity_avs=int(capacity_avs),
         active_avs=int(active_avs),

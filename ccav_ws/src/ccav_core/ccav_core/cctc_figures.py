@@ -137,7 +137,9 @@ def _write_csv(points: list[ThroughputPoint], path: pathlib.Path) -> None:
             writer.writerow((p.approach, p.alpha, p.f_c_hz, p.lambda_m_t_m, p.throughput_av_per_min))
 
 
-def _plot(points: list[ThroughputPoint], x_field: str, x_scale: float, x_label: str, title: str, path: pathlib.Path) -> None:
+def _plot(
+    points: list[ThroughputPoint], x_field: str, x_scale: float, x_label: str, title: str, path: pathlib.Path
+) -> None:
     figure = Figure(figsize=(6.4, 4.8))
     axes = figure.add_subplot()
     styles = {"naive": ":", "lemma1": "--", "lemma1_2": "-"}

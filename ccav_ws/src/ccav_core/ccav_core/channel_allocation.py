@@ -8,13 +8,15 @@ A cell's channels control its AVs uniformly, so every lane of cell i carries F_i
     F_ij = (l_ij / L_i) phi_i B_i                       (road j's flow capacity in cell i)
     f_j  = min_i F_ij                                   (road throughput: its bottleneck cell)
     road-network throughput = sum_j f_j                 (AVs per minute).
-Lemma 2: the allocation is Pareto-optimal for the road throughputs when every road's F_ij are equal
-in all the cells it crosses. `allocate_channels` picks one such point by an objective, as a linear
-programme (continuous channels, B_i real) or a mixed-integer one (B_i whole multiples of a
-granularity), both solved by HiGHS through `scipy.optimize.milp`. With whole channels the flows
-can only match to within one granule, as the paper notes for integer constraints.
-Under uniform control, matched flows exist only when the lane geometry is consistent along the
-roads; `match_flows=False` drops the condition and optimises the bottleneck flows alone.
+Lemma 2: road throughputs are Pareto-optimal when every road's F_ij are equal in all the cells it
+crosses (necessary and sufficient with per-road channel assignments B_ij, as in the paper; under
+uniform control it stays sufficient when all B_0 channels go to cells that carry roads).
+`allocate_channels` picks one such point by an objective, as a linear programme (continuous
+channels, B_i real) or a mixed-integer one (B_i whole multiples of a granularity), both solved by
+HiGHS through `scipy.optimize.milp`. With whole channels the flows can only match to within one
+granule, as the paper notes for integer constraints. Under uniform control, matched flows exist
+only when the lane geometry is consistent along the roads; `match_flows=False` drops the
+condition and optimises the bottleneck flows alone.
 """
 from __future__ import annotations
 
@@ -110,7 +112,9 @@ def _validated_cells(cells: Sequence[Cell], roads: Sequence[Road]) -> dict[str, 
                 f"got {cell.flow_per_channel_av_per_min!r}"
             )
         if not _is_lane_count(cell.lanes):
-            raise ChannelAllocationError(f"cell {cell.name!r}: lanes must be an integer >= 1, got {cell.lanes!r}")
+            raise ChannelAllocationError(
+                f"cell {cell.name!r}: lanes must be an integer >= 1, got {cell.lanes!r}"
+            )
     used_lanes = dict.fromkeys(index, 0)
     for road in roads:
         if not road.segments:
@@ -127,7 +131,8 @@ def _validated_cells(cells: Sequence[Cell], roads: Sequence[Road]) -> dict[str, 
     for cell in cells:
         if used_lanes[cell.name] > cell.lanes:
             raise ChannelAllocationError(
-                f"cell {cell.name!r}: its roads have {used_lanes[cell.name]} lanes, more than its {cell.lanes}"
+                f"cell {cell.name!r}: its roads have {used_lanes[cell.name]} lanes, "
+                f"more than its {cell.lanes}"
             )
     return index
 
@@ -213,7 +218,9 @@ def allocate_channels(
     if granularity_channels is not None and not (
         math.isfinite(granularity_channels) and granularity_channels > 0
     ):
-        raise ChannelAllocationError(f"granularity_channels must be finite and > 0, got {granularity_channels!r}")
+        raise ChannelAllocationError(
+            f"granularity_channels must be finite and > 0, got {granularity_channels!r}"
+        )
     if demand_weights is None:
         weights = np.ones(len(roads))
     else:
@@ -224,13 +231,21 @@ def allocate_channels(
             raise ChannelAllocationError("demand weights must be finite and > 0")
 
     unit = granularity_channels or 1.0
+    # sum_i B_i <= B_0 (no channel in two cells), in units; whole granules when integer
+    budget_units = (
+        math.floor(total_channels / unit * (1 + _REL_TOL)) if granularity_channels else total_channels
+    )
+    if budget_units < 1 and granularity_channels:
+        raise ChannelAllocationError(
+            f"granularity_channels {granularity_channels!r} exceeds total_channels {total_channels!r}"
+        )
     n_cells, n_roads = len(cells), len(roads)
     fair = objective is Objective.MAX_MIN_FAIRNESS
     n_vars = n_cells + n_roads + int(fair)  # [y_i | f_j | t]
     road_var = n_cells + np.arange(n_roads)
 
     budget = np.zeros((1, n_vars))
-    budget[0, :n_cells] = unit  # sum_i B_i <= B_0: no channel in two cells
+    budget[0, :n_cells] = 1.0
     rows, upper = [], []
     for j, road in enumerate(roads):
         for segment in road.segments:
@@ -241,7 +256,7 @@ def allocate_channels(
             rows.append(row)
             upper.append((per_unit if granularity_channels else 0.0) if match_flows else np.inf)
     constraints = [
-        LinearConstraint(budget, -np.inf, total_channels),
+        LinearConstraint(budget, -np.inf, budget_units),
         LinearConstraint(np.array(rows), 0.0, np.array(upper)),  # f_j <= F_ij (<= f_j + tol_ij)
     ]
     total = np.zeros(n_vars)
@@ -252,7 +267,7 @@ def allocate_channels(
         shares[:, -1] = -weights  # f_j - w_j t >= 0
         constraints.append(LinearConstraint(shares, 0.0, np.inf))
     upper_bounds = np.full(n_vars, np.inf)
-    upper_bounds[:n_cells] = total_channels / unit
+    upper_bounds[:n_cells] = budget_units
     bounds = Bounds(np.zeros(n_vars), upper_bounds)
     integrality = np.zeros(n_vars)
     if granularity_channels:
@@ -274,12 +289,13 @@ def allocate_channels(
     flows = allocation_flows(cells, roads, channels)
     if flows.throughput_av_per_min <= 0:
         raise ChannelAllocationError(
-            "no allocation gives a positive road-network throughput"
+            "no allocation gives a positive road-network throughput: "
             + (
-                ": under uniform control no allocation makes every road's flows equal in all its "
-                "cells for this lane geometry (pass match_flows=False to optimise bottlenecks alone)"
-                if match_flows
-                else " (granularity_channels larger than total_channels?)"
+                "under uniform control this lane geometry admits no allocation that makes every "
+                "road's flows equal in all its cells (pass match_flows=False to optimise the "
+                "bottlenecks alone)"
+                if match_flows and not granularity_channels
+                else "too few channels (or granules) to give every cell of a road at least one"
             )
         )
     return ChannelAllocation(
