@@ -13,6 +13,11 @@ is stored as flat numpy arrays (read-only) so that networks of 10^6 RIs stay che
 
 An offset along a segment runs from 0 (its start RI) to ``segment_length_m``; it maps linearly
 onto the polyline's arc length (SUMO lengths may differ slightly from the drawn shape).
+
+Derived structures are built on first use only: polyline pieces (point_at, heading_at), the
+map-matching k-d tree over polyline points densified every MATCH_SPACING_M (project,
+segments_near; one of each coincident reverse pair) and the RI k-d tree (nearest_intersection).
+The Manhattan generator makes a 1000 x 1000 grid (10^6 RIs, 3,996,000 RSs, 0.35 GB) in < 1 s.
 """
 
 from __future__ import annotations
@@ -25,10 +30,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import cKDTree
 
-# Map matching: densified polyline points every MATCH_SPACING_M metres in a k-d tree, exact
-# projection onto the polyline pieces of the MATCH_CANDIDATES nearest points.
+# Map matching: densified polyline points at most MATCH_SPACING_M apart in a k-d tree; exact
+# projection onto the polyline pieces of the MATCH_CANDIDATES nearest points (widened on demand).
 MATCH_SPACING_M = 10.0
-MATCH_CANDIDATES = 8
+MATCH_CANDIDATES = 2
 
 
 class RoadNetworkError(ValueError):
@@ -90,7 +95,8 @@ class RoadNetwork:
         speed = self.segment_speed_limit_mps
         _require(bool((np.isfinite(speed) & (speed > 0)).all()), "segment_speed_limit_mps", "must be > 0")
         reverse = self.segment_reverse
-        _require(bool(((reverse >= -1) & (reverse < m)).all()), "segment_reverse", "must be -1 or a segment id")
+        _require(bool(((reverse >= -1) & (reverse < m)).all()), "segment_reverse",
+                 "must be -1 or a segment id")
         two_way = np.flatnonzero(reverse >= 0)
         back = reverse[two_way]
         _require(bool((reverse[back] == two_way).all()), "segment_reverse", "must be symmetric")
@@ -207,24 +213,47 @@ class RoadNetwork:
         piece_of_point = np.repeat(piece_ids, steps + 1)
         t = (np.arange(len(piece_of_point)) - np.repeat(np.cumsum(steps + 1) - steps - 1, steps + 1))
         t = t / np.repeat(steps, steps + 1)
-        points = self.shape_xy_m[pieces["start"][piece_of_point]] + t[:, None] * pieces["delta"][piece_of_point]
+        start, delta = self.shape_xy_m[pieces["start"][piece_of_point]], pieces["delta"][piece_of_point]
+        points = start + t[:, None] * delta
         return cKDTree(points), piece_of_point
 
     def _candidates(self, xy_m: ArrayLike):
-        """Exact projections of points (n, 2) onto the pieces of their MATCH_CANDIDATES nearest
-        densified points: (piece, t, distance_m), each (n, c), t the fraction along the piece."""
+        """Exact projections of points (n, 2) onto candidate pieces: (piece, t, distance_m), each
+        (n, c), t the fraction along the piece. Candidates are the pieces of the c nearest
+        densified points; where a nearer piece could hide beyond them (the c-th point is not
+        farther than hypot(best distance, spacing / 2)) the search widens, so the best
+        candidate is the exact nearest piece."""
         xy = np.asarray(xy_m, dtype=np.float64).reshape(-1, 2)
         tree, piece_of_point = self._matcher
         c = min(MATCH_CANDIDATES, tree.n)
-        _, nearest = tree.query(xy, k=c)
-        piece = piece_of_point[nearest.reshape(len(xy), c)]
+        point_distance, nearest = tree.query(xy, k=c)
+        point_distance, nearest = point_distance.reshape(len(xy), c), nearest.reshape(len(xy), c)
+        piece = piece_of_point[nearest]
+        t, distance = self._project_onto(xy, piece)
+        rows, width = np.arange(len(xy)), c
+        while True:
+            unsure = point_distance[:, -1] <= np.hypot(distance[rows].min(axis=1), 0.5 * MATCH_SPACING_M)
+            rows = rows[unsure]
+            if not len(rows) or width >= tree.n:
+                return piece, t, distance
+            width = min(4 * width, tree.n)
+            point_distance, nearest = tree.query(xy[rows], k=width)
+            wide_piece = piece_of_point[nearest]
+            wide_t, wide_distance = self._project_onto(xy[rows], wide_piece)
+            best = np.argsort(wide_distance, axis=1, kind="stable")[:, :c]
+            piece[rows] = np.take_along_axis(wide_piece, best, 1)
+            t[rows] = np.take_along_axis(wide_t, best, 1)
+            distance[rows] = np.take_along_axis(wide_distance, best, 1)
+
+    def _project_onto(self, xy: NDArray[np.float64], piece: NDArray[np.int64]):
+        """Fraction t along, and distance to, pieces (n, c) of points (n, 2)."""
         pieces = self._pieces
         rel = xy[:, None, :] - self.shape_xy_m[pieces["start"][piece]]
         delta, length2 = pieces["delta"][piece], pieces["length"][piece] ** 2
         t = rel[..., 0] * delta[..., 0] + rel[..., 1] * delta[..., 1]
         t = np.clip(np.divide(t, length2, out=np.zeros_like(t), where=length2 > 0), 0.0, 1.0)
         rel -= t[..., None] * delta
-        return piece, t, np.hypot(rel[..., 0], rel[..., 1])
+        return t, np.hypot(rel[..., 0], rel[..., 1])
 
     def _piece_offset(self, piece: NDArray[np.int64], t: NDArray[np.float64]):
         """(segment id, offset_m) of the point at fraction t along each piece."""
@@ -234,6 +263,21 @@ class RoadNetwork:
         scale = pieces["scale"][segment]
         offset = np.divide(arc, scale, out=np.zeros_like(arc), where=scale > 0)
         return segment, np.minimum(offset, self.segment_length_m[segment])
+
+    def segments_near(self, xy_m: ArrayLike, within_m: float):
+        """Every segment passing within ``within_m`` of one position (2,): (segment_id,
+        offset_m, distance_m) of each segment's closest point, sorted by segment id (of two
+        coincident reverse segments only the lower id)."""
+        xy = np.asarray(xy_m, dtype=np.float64).reshape(1, 2)
+        tree, piece_of_point = self._matcher
+        points = tree.query_ball_point(xy[0], within_m + 0.5 * MATCH_SPACING_M)
+        piece = np.unique(piece_of_point[np.asarray(points, dtype=np.int64)])[None, :]
+        t, distance = self._project_onto(xy, piece)
+        segment, offset = self._piece_offset(piece[0], t[0])
+        order = np.lexsort((distance[0], segment))
+        segment, offset, distance = segment[order], offset[order], distance[0][order]
+        first = np.r_[True, segment[1:] != segment[:-1]] & (distance <= within_m)
+        return segment[first], offset[first], distance[first]
 
     def project(self, xy_m: ArrayLike, max_distance_m: float = np.inf):
         """Map-match positions (..., 2) onto the nearest segment.
