@@ -12,6 +12,7 @@ import pytest
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
 HELPERS = pathlib.Path(__file__).resolve().parent / "helpers"
+SMALL_SCENARIO = pathlib.Path(__file__).resolve().parent / "data" / "small_grid.yaml"
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -85,3 +86,39 @@ def ros_probe(ros_domain):
 
 def graph_node_names(node) -> set[str]:
     return {f"{ns.rstrip('/')}/{name}" for name, ns in node.get_node_names_and_namespaces()}
+
+
+def spin_until(node, predicate, timeout_s: float = 30.0, what: str = "condition"):
+    """Spin `node` (on its own context) until predicate() is truthy; return its value."""
+    from rclpy.executors import SingleThreadedExecutor
+
+    executor = SingleThreadedExecutor(context=node.context)
+    executor.add_node(node)
+    try:
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+            value = predicate()
+            if value:
+                return value
+    finally:
+        executor.remove_node(node)
+    raise AssertionError(f"timed out after {timeout_s} s waiting for {what}")
+
+
+def start_graph(tmp_path: pathlib.Path, *options: str) -> subprocess.Popen:
+    """`ccav launch` on the small test scenario, logging to tmp_path/launcher.log."""
+    log = open(tmp_path / "launcher.log", "w")  # noqa: SIM115
+    return subprocess.Popen([sys.executable, "-m", "ccav_bringup.cli", "launch", "--scenario",
+                             str(SMALL_SCENARIO), *options],
+                            env=dict(os.environ), stdout=log, stderr=subprocess.STDOUT)
+
+
+def stop_graph(launcher: subprocess.Popen) -> int:
+    import signal
+    if launcher.poll() is None:
+        launcher.send_signal(signal.SIGINT)
+    try:
+        return launcher.wait(timeout=60)
+    finally:
+        launcher.kill()

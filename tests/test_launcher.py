@@ -5,12 +5,11 @@ import os
 import pathlib
 import signal
 import subprocess
-import sys
 
 import pytest
 
 from ccav_bringup.bag import bag_info
-from conftest import graph_node_names, pid_alive, wait_for
+from conftest import graph_node_names, pid_alive, start_graph, wait_for
 
 pytestmark = pytest.mark.ros
 
@@ -19,10 +18,7 @@ GRAPH = {"/ccav/ratemap", "/ccav/router", "/ccav/allocator", "/ccav/bs_0/cell_co
 
 
 def start_launcher(tmp_path: pathlib.Path, *options: str) -> subprocess.Popen:
-    log = open(tmp_path / "launcher.log", "w")  # noqa: SIM115
-    return subprocess.Popen([sys.executable, "-m", "ccav_bringup.cli", "launch", "--bs-count", "2",
-                             "--bag", str(tmp_path / "graph.mcap"), *options],
-                            env=dict(os.environ), stdout=log, stderr=subprocess.STDOUT)
+    return start_graph(tmp_path, "--bag", str(tmp_path / "graph.mcap"), *options)
 
 
 def children(pid: int) -> list[int]:

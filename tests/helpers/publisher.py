@@ -43,6 +43,8 @@ def main() -> None:
     while arguments.calls and node.count_subscribers("/ccav/get_route/_service_event") < 1 \
             and time.monotonic() < deadline:  # the recorder records calls once it subscribed
         rclpy.spin_once(node, timeout_sec=0.05)
+    if arguments.calls:
+        time.sleep(1.0)  # and once the router's event writer has matched the recorder's reader
     for call in range(arguments.calls):
         if not client.wait_for_service(timeout_sec=20):
             print("no router", flush=True)

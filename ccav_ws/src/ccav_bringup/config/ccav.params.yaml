@@ -1,5 +1,51 @@
 # CCAV node parameters, in the standard ROS 2 parameter-file format: the same file works with
-# `--ros-args --params-file` on a full ROS install. Nodes live in the /ccav namespace.
+# `--ros-args --params-file` on a full ROS install. Nodes live in the /ccav namespace; the
+# cell controllers in /ccav/bs_<id>. A node reads only the parameters it declares.
 /**:
   ros__parameters:
-    scenario: ""                          # scenario YAML; "" = the packaged default (Manhattan)
+    scenario: ""                  # scenario YAML; "" = the packaged default (Manhattan, 21 BSs)
+    min_samples: 10               # reports per bin, BS and speed class before a bin is known
+                                  # (rate map), = survey passes per speed class (fleet)
+
+/ccav/ratemap:
+  ros__parameters:
+    recompute_period_s: 1.0       # debounce: cells recomputed at most this often, after new data
+
+/ccav/router:
+  ros__parameters:
+    snap_tolerance_m: 50.0        # map positions farther than this from every RI are refused
+    max_top_layer_paths: 10000    # two_layer_paper enumeration bound
+
+/ccav/allocator:
+  ros__parameters:
+    total_channels: 10.0          # B_0
+    objective: max_total_throughput   # or max_min_fairness
+    granularity_channels: 0.0     # 0: continuous channels; 1.0: whole channels (MILP)
+    solve_period_s: 1.0
+
+/**/cell_controller:
+  ros__parameters:
+    total_channels: 10.0          # B_0, for the equal share used until an allocation arrives
+    publish_period_s: 1.0
+    alpha: 2.0                    # T_v = 1 / (alpha f_D(v))
+    t_pilot_s: 0.0005
+    t_slot_s: 0.0001
+    message_rate_hz: 50.0         # lambda_m (lambda_m T_m = 0.25)
+    t_message_s: 0.005            # T_m
+    mimo_users: 10                # L
+    lane_width_m: 3.0             # W
+    min_headway_m: 0.0            # D(v); 0 = neglected (eq. flow)
+    speed_limit_mps: 30.0         # v_l
+
+/ccav/fleet:
+  ros__parameters:
+    algorithms: [two_layer, shortest_time, greedy, greedy_cc]
+    trips_per_algorithm: 25
+    max_concurrent_trips: 50
+    step_s: 1.0                   # simulated seconds per tick
+    sim_rate: 100.0               # simulated seconds per wall second
+    bs_per_report: 2              # strongest BSs each AV measures per sample
+    gps_noise_m: 0.0
+    settle_s: 3.0                 # the ESM must be unchanged this long (wall s) before trips start
+    convergence_timeout_s: 120.0
+    seed: 7

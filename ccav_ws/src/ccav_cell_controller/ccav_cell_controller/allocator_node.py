@@ -1,18 +1,119 @@
-"""ccav_cell_controller allocator: channel allocation across cells (Lemma 2)."""
+"""ccav_cell_controller allocator: channels across cells (Lemma 2) and the ESM.
+
+Gathers every controller's /ccav/bs_<id>/cell_control and the cell map, solves Lemma 2 over
+the one-way roads crossing the cells (ccav_core.channel_allocation, HiGHS) and publishes
+/ccav/channel_allocation; builds the effective speed map from the controllers' v*
+(ccav_core.esm) and publishes /ccav/esm with a new revision whenever it changes. Both topics
+are transient local, for late joiners (router, rate map, controllers).
+"""
 from __future__ import annotations
 
+import numpy as np
+from ccav_msgs.msg import CellControl, ChannelAllocation as ChannelAllocationMsg, EffectiveSpeedMap, GammaCellMap
 from rclpy.node import Node
 
+from ccav_core.channel_allocation import (Cell, ChannelAllocationError, Objective, allocate_channels)
+from ccav_core.cctc import CellGeometry, cell_sum_flow_av_per_min, max_avs_per_channel
+from ccav_core.esm import effective_speed_map
+from ccav_core.traffic_geometry import roads_through_cells
+from ccav_ros.conversions import cctc_parameters_from_msg, cell_map_from_msg, esm_to_msg, gamma_topic
 from ccav_ros.diagnostics import DiagnosticCounters
+from ccav_ros.qos import MAP_QOS
 from ccav_ros.runtime import main_for
+from ccav_ros.scenario_param import declare_scenario
+
+
+def flow_per_channel_av_per_min(control: CellControl) -> float:
+    """phi_i: the cell's sum traffic flow with one channel at its v* (eq. flow, B = 1)."""
+    parameters = cctc_parameters_from_msg(control.parameters)
+    speed_mps = control.optimal_speed_mps
+    return float(cell_sum_flow_av_per_min(max_avs_per_channel(speed_mps, parameters), speed_mps,
+                                          CellGeometry(control.lanes, control.road_area_m2), parameters))
 
 
 class AllocatorNode(Node):
-    """Gathers the cells' states and publishes /ccav/channel_allocation."""
+    """The area's traffic control centre: Lemma 2 and the ESM."""
 
     def __init__(self, **node_options) -> None:
         super().__init__("allocator", **node_options)
+        self.scenario = declare_scenario(self)
+        gamma_mbps = float(self.declare_parameter("gamma_mbps", self.scenario.gamma_mbps).value)
+        self.total_channels = float(self.declare_parameter("total_channels", 10.0).value)
+        self.objective = Objective(self.declare_parameter("objective", Objective.MAX_TOTAL_THROUGHPUT.value).value)
+        granularity = float(self.declare_parameter("granularity_channels", 0.0).value)
+        self.granularity = granularity if granularity > 0 else None
+        period_s = float(self.declare_parameter("solve_period_s", 1.0).value)
         self._diagnostics = DiagnosticCounters(self)
+        self._controls: dict[int, CellControl] = {}
+        self._cell_map = None
+        self._solved_inputs = None
+        self._allocation_revision = 0
+        self._esm_revision = 0
+        self._esm_speeds_mps: np.ndarray | None = None
+        self._allocation = self.create_publisher(ChannelAllocationMsg, "channel_allocation", MAP_QOS)
+        self._esm = self.create_publisher(EffectiveSpeedMap, "esm", MAP_QOS)
+        self.create_subscription(GammaCellMap, gamma_topic(gamma_mbps), self._on_cells, MAP_QOS)
+        for bs_id in range(len(self.scenario.bs_xy_m)):
+            self.create_subscription(CellControl, f"bs_{bs_id}/cell_control", self._on_control, MAP_QOS)
+        self.create_timer(period_s, self._solve)
+
+    def _on_cells(self, message: GammaCellMap) -> None:
+        self._cell_map = cell_map_from_msg(message, self.scenario.network.segment_length_m)
+
+    def _on_control(self, message: CellControl) -> None:
+        self._controls[message.bs_id] = message
+
+    def _solve(self) -> None:
+        if self._cell_map is None:
+            return
+        controls = {bs: c for bs, c in self._controls.items() if c.optimal_speed_mps > 0 and c.lanes > 0}
+        inputs = (self._cell_map.revision,
+                  tuple(sorted((bs, c.optimal_speed_mps, flow_per_channel_av_per_min(c), c.lanes)
+                               for bs, c in controls.items())))
+        if inputs == self._solved_inputs:
+            return
+        self._solved_inputs = inputs
+        self._publish_esm({bs: c.optimal_speed_mps for bs, c in controls.items()})
+        if controls:
+            self._publish_allocation(controls)
+
+    def _publish_esm(self, optimal_speeds_mps: dict[int, float]) -> None:
+        speeds = effective_speed_map(self.scenario.network, self._cell_map, optimal_speeds_mps)
+        if self._esm_speeds_mps is not None and np.array_equal(speeds, self._esm_speeds_mps):
+            return
+        self._esm_speeds_mps = speeds
+        self._esm_revision += 1
+        self._esm.publish(esm_to_msg(speeds, self._esm_revision, self.get_clock().now().to_msg()))
+        self._diagnostics.values["esm_revision"] = str(self._esm_revision)
+
+    def _publish_allocation(self, controls: dict[int, CellControl]) -> None:
+        cells = [Cell(str(bs), flow_per_channel_av_per_min(c), c.lanes) for bs, c in sorted(controls.items())]
+        known = {cell.name for cell in cells}
+        roads = [road for road in roads_through_cells(self.scenario.network, self._cell_map)
+                 if all(part.cell in known for part in road.segments)]
+        objective = self.objective.value
+        try:
+            try:
+                result = allocate_channels(cells, roads, self.total_channels, objective=self.objective,
+                                           granularity_channels=self.granularity)
+            except ChannelAllocationError:  # no allocation equalises every road: bottlenecks only
+                result = allocate_channels(cells, roads, self.total_channels, objective=self.objective,
+                                           granularity_channels=self.granularity, match_flows=False)
+                objective += " (flows not matchable on every road)"
+        except ChannelAllocationError as error:
+            self._diagnostics.increment("error_allocation")
+            self.get_logger().error(f"channel allocation failed: {error}", throttle_duration_sec=10.0)
+            return
+        self._allocation_revision += 1
+        message = ChannelAllocationMsg(
+            revision=self._allocation_revision, objective=objective, total_channels=self.total_channels,
+            granularity=self.granularity or 0.0, bs_ids=[int(c.name) for c in cells],
+            channels=[float(result.channels[c.name]) for c in cells],
+            cell_flows_av_per_min=[float(result.flows.cell_flows_av_per_min[c.name]) for c in cells],
+            road_throughput_av_per_min=float(result.flows.throughput_av_per_min))
+        message.header.stamp = self.get_clock().now().to_msg()
+        self._allocation.publish(message)
+        self._diagnostics.values["allocation_revision"] = str(self._allocation_revision)
 
 
 main = main_for(AllocatorNode)

@@ -1,19 +1,127 @@
-"""ccav_cell_controller: the traffic controller of one BS (parameter bs_id)."""
+"""ccav_cell_controller: the traffic controller of one BS (parameter `bs_id`).
+
+Knows its gamma-rate cell (from /ccav/cell_maps/gamma_<g>), hence its lanes L and road area
+C; applies its channels from /ccav/channel_allocation (an equal share until one arrives);
+counts the AVs it serves (/ccav/av_states); publishes /ccav/bs_<id>/cell_control with the
+flow-maximising speed v* (Lemma 1), N, B, F_m* and its admission state, every
+`publish_period_s` and whenever it changes. Model parameters are ROS parameters, validated in
+a parameter callback: a bad value is refused with its reason and the previous value stays.
+"""
 from __future__ import annotations
 
+import copy
+from ccav_msgs.msg import AvState, CellControl, ChannelAllocation, GammaCellMap
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 
+from ccav_core.cctc import CctcParameters, InvalidCctcParameters, cell_admission, maximise_cell_flow
+from ccav_core.traffic_geometry import cell_geometry
+from ccav_ros.conversions import cctc_parameters_to_msg, cell_map_from_msg, gamma_topic
 from ccav_ros.diagnostics import DiagnosticCounters
+from ccav_ros.qos import MAP_QOS, STREAM_QOS
 from ccav_ros.runtime import main_for
+from ccav_ros.scenario_param import declare_scenario
+
+# ROS parameter name -> default; the names are CctcParameters' fields (ccav_msgs/CctcParameters)
+MODEL_DEFAULTS = {
+    "alpha": 2.0, "t_pilot_s": 0.5e-3, "t_slot_s": 0.1e-3, "message_rate_hz": 50.0,
+    "t_message_s": 5.0e-3, "mimo_users": 10, "lane_width_m": 3.0, "min_headway_m": 0.0,
+    "speed_limit_mps": 30.0}
+AV_STATE_TIMEOUT_S = 5.0
 
 
 class CellControllerNode(Node):
-    """Publishes the cell's control message (Lemma 1) for the BS given by `bs_id`."""
+    """One BS's CCTC: Lemma 1 on its own cell, with the channels Lemma 2 gave it."""
 
     def __init__(self, **node_options) -> None:
         super().__init__("cell_controller", **node_options)
-        self.bs_id = self.declare_parameter("bs_id", -1).value
+        self.scenario = declare_scenario(self)
+        self.bs_id = int(self.declare_parameter("bs_id", -1).value)
+        if not 0 <= self.bs_id < len(self.scenario.bs_xy_m):
+            raise ValueError(f"bs_id {self.bs_id} is not a BS of scenario {self.scenario.name!r}")
+        self.gamma_mbps = float(self.declare_parameter("gamma_mbps", self.scenario.gamma_mbps).value)
+        self.total_channels = float(self.declare_parameter("total_channels", 10.0).value)
+        period_s = float(self.declare_parameter("publish_period_s", 1.0).value)
+        self.declare_parameter("carrier_frequency_hz", self.scenario.radio.carrier_frequency_hz)
+        for name, default in MODEL_DEFAULTS.items():
+            self.declare_parameter(name, default)
+        self.add_on_set_parameters_callback(self._validate_parameters)
+        self.add_post_set_parameters_callback(lambda _parameters: self._update())
+        self.parameters = self._model_parameters({})
         self._diagnostics = DiagnosticCounters(self, hardware_id=f"bs_{self.bs_id}")
+        self._geometry = None
+        self._channels = self.total_channels / len(self.scenario.bs_xy_m)
+        self._av_seen_s: dict[str, float] = {}
+        self._last: CellControl | None = None
+        self._publisher = self.create_publisher(CellControl, "cell_control", MAP_QOS)
+        self.create_subscription(GammaCellMap, f"/ccav/{gamma_topic(self.gamma_mbps)}", self._on_cells, MAP_QOS)
+        self.create_subscription(ChannelAllocation, "/ccav/channel_allocation", self._on_allocation, MAP_QOS)
+        self.create_subscription(AvState, "/ccav/av_states", self._on_av_state, STREAM_QOS)
+        self.create_timer(period_s, lambda: self._update(force=True))
+
+    def _model_parameters(self, changes: dict) -> CctcParameters:
+        values = {p.name: p.value for p in self.get_parameters(["carrier_frequency_hz", *MODEL_DEFAULTS])}
+        values.update(changes)
+        return CctcParameters(**values)
+
+    def _validate_parameters(self, parameters: list[Parameter]) -> SetParametersResult:
+        model = {p.name: p.value for p in parameters if p.name in MODEL_DEFAULTS or p.name == "carrier_frequency_hz"}
+        try:
+            if model:
+                self._model_parameters(model)
+            for p in parameters:
+                if p.name == "total_channels" and not (isinstance(p.value, float) and p.value > 0):
+                    raise InvalidCctcParameters("total_channels must be a float > 0")
+                if p.name in ("bs_id", "scenario", "gamma_mbps") and hasattr(self, "_publisher"):
+                    raise InvalidCctcParameters(f"{p.name} is fixed at start-up")
+        except (InvalidCctcParameters, TypeError) as error:
+            self._diagnostics.increment("rejected_parameter")
+            return SetParametersResult(successful=False, reason=str(error))
+        return SetParametersResult(successful=True)
+
+    def _on_cells(self, message: GammaCellMap) -> None:
+        cells = cell_map_from_msg(message, self.scenario.network.segment_length_m)
+        self._geometry = cell_geometry(self.scenario.network, cells, self.bs_id, self.parameters.lane_width_m)
+        self._update()
+
+    def _on_allocation(self, message: ChannelAllocation) -> None:
+        if self.bs_id in message.bs_ids:
+            self._channels = float(message.channels[list(message.bs_ids).index(self.bs_id)])
+            self._update()
+
+    def _on_av_state(self, state: AvState) -> None:
+        now_s = self.get_clock().now().nanoseconds / 1e9
+        if state.serving_bs_id == self.bs_id:
+            self._av_seen_s[state.av_id] = now_s
+        else:
+            self._av_seen_s.pop(state.av_id, None)
+
+    def _update(self, force: bool = False) -> None:
+        self.parameters = self._model_parameters({})
+        message = CellControl(bs_id=self.bs_id, allocated_channels=self._channels,
+                              parameters=cctc_parameters_to_msg(self.parameters))
+        now_s = self.get_clock().now().nanoseconds / 1e9
+        self._av_seen_s = {av: t for av, t in self._av_seen_s.items() if now_s - t <= AV_STATE_TIMEOUT_S}
+        message.active_avs = len(self._av_seen_s)
+        if self._geometry is not None and self._channels > 0:
+            try:
+                point = maximise_cell_flow(self.parameters, self._geometry, self._channels)  # Lemma 1
+            except InvalidCctcParameters as error:
+                self.get_logger().warn(f"no operating point: {error}", throttle_duration_sec=10.0)
+            else:
+                admission = cell_admission(point.controllable_avs, message.active_avs)
+                message.optimal_speed_mps = point.speed_mps
+                message.max_controllable_avs = point.controllable_avs
+                message.cell_sum_flow_av_per_min = point.flow_av_per_min
+                message.lanes = self._geometry.lanes
+                message.road_area_m2 = self._geometry.road_area_m2
+                message.admission_remaining = admission.remaining_avs
+        if force or message != self._last:  # compared before stamping: content only
+            self._last = copy.deepcopy(message)
+            message.header.stamp = self.get_clock().now().to_msg()
+            self._publisher.publish(message)
+            self._diagnostics.values["optimal_speed_mps"] = f"{message.optimal_speed_mps:.3f}"
 
 
 main = main_for(CellControllerNode)

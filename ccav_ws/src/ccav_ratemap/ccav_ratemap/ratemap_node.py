@@ -1,28 +1,101 @@
-"""ccav_ratemap: aggregates AV rate reports (/ccav/rate_reports, /ccav/rate_report_batches)."""
+"""ccav_ratemap: AV rate reports in, one gamma-rate cell map per configured gamma out.
+
+Subscribes /ccav/rate_reports (RateReport), /ccav/rate_report_batches (RateReportArray) and
+/ccav/esm; publishes /ccav/cell_maps/gamma_<g> (GammaCellMap, transient local), the cells as
+/ccav/cell_markers (MarkerArray) and report counters on /diagnostics. Recomputation is
+debounced: at most once per `recompute_period_s`, and only after new data or a new ESM.
+"""
 from __future__ import annotations
 
-from ccav_msgs.msg import RateReport, RateReportArray
-from rclpy.node import Node
+import dataclasses
 
+import numpy as np
+from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap, RateReport, RateReportArray
+from rclpy.node import Node
+from visualization_msgs.msg import MarkerArray
+
+from ccav_core.gamma_cells import RateMapEstimator
+from ccav_ros.conversions import InvalidSpeedMap, cell_map_to_msg, esm_from_msg, gamma_topic
 from ccav_ros.diagnostics import DiagnosticCounters
-from ccav_ros.qos import STREAM_QOS
+from ccav_ros.markers import cell_markers
+from ccav_ros.qos import MAP_QOS, STREAM_QOS
 from ccav_ros.runtime import main_for
+from ccav_ros.scenario_param import declare_scenario
 
 
 class RateMapNode(Node):
-    """Receives rate reports; gamma-rate cell estimation is attached to these callbacks."""
+    """Holds the estimator; the core (ccav_core.gamma_cells) does the estimation."""
 
     def __init__(self, **node_options) -> None:
         super().__init__("ratemap", **node_options)
+        self.scenario = declare_scenario(self)
+        period_s = self.declare_parameter("recompute_period_s", 1.0).value
+        min_samples = self.declare_parameter("min_samples", self.scenario.min_samples).value
+        self._estimator = RateMapEstimator(
+            self.scenario.network, self.scenario.bs_xy_m, self.scenario.bin_length_m,
+            self.scenario.speed_classes_mps, self.scenario.gamma_levels_mbps, min_samples)
+        self._esm_speeds_mps = np.array(self.scenario.esm_speeds_mps)
+        self._esm_revision = 0
+        self._revision = 0
+        self._published_state: tuple[int, int] | None = None
         self._diagnostics = DiagnosticCounters(self)
+        self._cell_publishers = {g: self.create_publisher(GammaCellMap, gamma_topic(g), MAP_QOS)
+                                 for g in self.scenario.gamma_levels_mbps}
+        self._markers = self.create_publisher(MarkerArray, "cell_markers", MAP_QOS)
         self.create_subscription(RateReport, "rate_reports", self._on_report, STREAM_QOS)
         self.create_subscription(RateReportArray, "rate_report_batches", self._on_batch, STREAM_QOS)
+        self.create_subscription(EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS)
+        self.create_timer(period_s, self._recompute)
+
+    def _ingest(self, bs, x, y, speed, rate, segment, offset) -> None:
+        before = sum(self._estimator.rejections.values())
+        accepted = self._estimator.add_reports(bs, x, y, speed, rate, segment, offset)
+        self._diagnostics.increment("reports_accepted", accepted)
+        rejected = sum(self._estimator.rejections.values()) - before
+        if rejected:
+            self.get_logger().warn(f"rejected {rejected} rate reports: "
+                                   f"{dict((k, v) for k, v in self._estimator.rejections.items() if v)}",
+                                   throttle_duration_sec=5.0)
+        for reason, count in self._estimator.rejections.items():
+            self._diagnostics.counts[f"rejected_{reason}"] = count
 
     def _on_report(self, report: RateReport) -> None:
-        self._diagnostics.increment("reports_received")
+        self._ingest([report.bs_id], [report.position.x], [report.position.y], [report.speed_mps],
+                     [report.rate_mbps], [report.segment_id], [report.offset_m])
 
     def _on_batch(self, batch: RateReportArray) -> None:
-        self._diagnostics.increment("reports_received", len(batch.rates_mbps))
+        self._ingest(batch.bs_ids, batch.x_m, batch.y_m, batch.speeds_mps, batch.rates_mbps,
+                     batch.segment_ids, batch.offsets_m)
+
+    def _on_esm(self, message: EffectiveSpeedMap) -> None:
+        try:
+            self._esm_speeds_mps = esm_from_msg(message, self.scenario.network.n_segments,
+                                                self._esm_speeds_mps)
+        except InvalidSpeedMap as error:
+            self._diagnostics.increment("rejected_esm")
+            self.get_logger().error(f"ignoring ESM revision {message.revision}: {error}")
+            return
+        self._esm_revision = message.revision
+
+    def _recompute(self) -> None:
+        state = (self._estimator.revision, self._esm_revision)
+        if state == self._published_state or self._estimator.reports_accepted == 0:
+            return
+        self._published_state = state
+        self._revision += 1
+        stamp = self.get_clock().now().to_msg()
+        markers = MarkerArray()
+        for gamma_mbps, publisher in self._cell_publishers.items():
+            cell_map = dataclasses.replace(
+                self._estimator.cells(gamma_mbps, self.scenario.epsilon, self._esm_speeds_mps,
+                                      self._esm_revision), revision=self._revision)
+            publisher.publish(cell_map_to_msg(cell_map, stamp, self.scenario.bin_length_m,
+                                              self._estimator.reports_accepted))
+            if gamma_mbps == self.scenario.gamma_mbps:
+                markers = cell_markers(self.scenario.network, cell_map, stamp)
+        self._markers.publish(markers)
+        self._diagnostics.values["cell_map_revision"] = str(self._revision)
+        self._diagnostics.values["esm_revision"] = str(self._esm_revision)
 
 
 main = main_for(RateMapNode)

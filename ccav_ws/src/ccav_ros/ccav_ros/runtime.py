@@ -10,6 +10,7 @@ from __future__ import annotations
 import os
 import signal
 import sys
+import threading
 import traceback
 from collections.abc import Callable, Sequence
 
@@ -27,6 +28,14 @@ DISCOVERY_RANGE_HELP = (
 )
 
 NodeFactory = Callable[[], Node]
+_STOP = threading.Event()
+_STOP_STATUS: list[int] = []
+
+
+def request_stop(exit_status: int = 0) -> None:
+    """Ask run_nodes to stop this process cleanly with `exit_status` (a node whose job ended)."""
+    _STOP_STATUS.append(exit_status)
+    _STOP.set()
 
 
 class DiscoveryRangeNotSet(RuntimeError):
@@ -65,7 +74,7 @@ def run_nodes(factories: Sequence[NodeFactory], args: Sequence[str] | None = Non
             node = factory()
             nodes.append(node)
             executor.add_node(node)
-        while not stop_requested and rclpy.ok():
+        while not stop_requested and not _STOP.is_set() and rclpy.ok():
             executor.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
@@ -86,6 +95,8 @@ def run_nodes(factories: Sequence[NodeFactory], args: Sequence[str] | None = Non
             node.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()
+        if _STOP_STATUS:
+            status = status or max(_STOP_STATUS)
         for signum, handler in previous.items():
             signal.signal(signum, handler)
     return status

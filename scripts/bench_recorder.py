@@ -1,0 +1,109 @@
+"""Recorder throughput: messages/s written without loss, from a separate publisher process.
+
+usage: ./ccav  (once, to set up) then
+       CCAV_ROOT=$PWD . scripts/env.sh && python scripts/bench_recorder.py [--seconds S]
+
+For each offered rate, a publisher process sends small ccav_msgs/RateReport messages for S
+seconds to a recorder process; the bag is then counted. Baseline measured in the same run:
+the MCAP writer alone (same messages, in-process, no DDS), so the figure is also a ratio.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import pathlib
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+RATES_HZ = (1_000, 2_000, 5_000, 10_000, 20_000)
+
+
+def publish(rate_hz: float, seconds: float) -> None:
+    import rclpy
+    from ccav_msgs.msg import RateReport
+    from ccav_ros.qos import STREAM_QOS
+
+    rclpy.init()
+    node = rclpy.create_node("bench_publisher", namespace="/ccav")
+    publisher = node.create_publisher(RateReport, "rate_reports", STREAM_QOS)
+    while publisher.get_subscription_count() < 1:
+        rclpy.spin_once(node, timeout_sec=0.05)
+    time.sleep(0.5)
+    count = int(rate_hz * seconds)
+    message = RateReport(av_id="av", bs_id=1, speed_mps=10.0, rate_mbps=55.0)
+    start = time.monotonic()
+    for index in range(count):
+        message.segment_id = index
+        publisher.publish(message)
+        lag_s = start + (index + 1) / rate_hz - time.monotonic()
+        if lag_s > 0:
+            time.sleep(lag_s)
+    elapsed_s = time.monotonic() - start
+    print(f"{count} {elapsed_s:.3f}", flush=True)
+    time.sleep(1.0)  # let the reliable writer deliver its history
+    node.destroy_node()
+    rclpy.shutdown()
+
+
+def writer_baseline(count: int, directory: pathlib.Path) -> float:
+    from rclpy.serialization import serialize_message
+    from ccav_bringup.bag import BagWriter
+    from ccav_msgs.msg import RateReport
+
+    data = serialize_message(RateReport(av_id="av", bs_id=1, speed_mps=10.0, rate_mbps=55.0))
+    writer = BagWriter(directory / "baseline.mcap")
+    writer.add_topic("/ccav/rate_reports", "ccav_msgs/msg/RateReport")
+    start = time.perf_counter()
+    for index in range(count):
+        writer.write("/ccav/rate_reports", data, index, index)
+    writer.close()
+    return count / (time.perf_counter() - start)
+
+
+def measure(rate_hz: int, seconds: float, directory: pathlib.Path) -> tuple[int, int, float]:
+    from ccav_bringup.bag import bag_info
+    from ccav_bringup.launcher import NodeSpec, find_executable
+
+    bag = directory / f"rate_{rate_hz}.mcap"
+    spec = NodeSpec("ccav_bringup", "recorder_node", "", "recorder", parameters={"output": str(bag)})
+    recorder = subprocess.Popen([find_executable(spec.package, spec.executable), *spec.ros_args()],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    publisher = subprocess.run([sys.executable, __file__, "--publish", str(rate_hz), "--seconds", str(seconds)],
+                               capture_output=True, text=True, check=True)
+    sent, elapsed_s = publisher.stdout.split()
+    recorder.send_signal(signal.SIGINT)
+    recorder.wait(timeout=60)
+    counts = {t.topic: t.message_count for t in bag_info(bag).topics}
+    return int(sent), counts.get("/ccav/rate_reports", 0), int(sent) / float(elapsed_s)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--seconds", type=float, default=3.0)
+    parser.add_argument("--publish", type=float, help=argparse.SUPPRESS)
+    arguments = parser.parse_args()
+    if arguments.publish:
+        publish(arguments.publish, arguments.seconds)
+        return
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    os.environ.setdefault("ROS_DOMAIN_ID", "77")
+    with tempfile.TemporaryDirectory() as temporary:
+        directory = pathlib.Path(temporary)
+        baseline_hz = writer_baseline(100_000, directory)
+        print(f"baseline: MCAP writer alone, in-process: {baseline_hz:,.0f} msg/s")
+        print(f"{'offered msg/s':>14} {'achieved':>10} {'sent':>8} {'recorded':>9} {'lost':>6} {'ratio to baseline':>18}")
+        best = 0.0
+        for rate_hz in RATES_HZ:
+            sent, recorded, achieved_hz = measure(rate_hz, arguments.seconds, directory)
+            lost = sent - recorded
+            if lost == 0:
+                best = max(best, achieved_hz)
+            print(f"{rate_hz:>14,} {achieved_hz:>10,.0f} {sent:>8} {recorded:>9} {lost:>6} {achieved_hz / baseline_hz:>18.3f}")
+        print(f"highest lossless rate: {best:,.0f} msg/s ({best / baseline_hz:.3f} of the writer baseline)")
+
+
+if __name__ == "__main__":
+    main()

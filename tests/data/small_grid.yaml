@@ -1,0 +1,53 @@
+# A small test scenario: 4 x 6 grid, 2 BSs (otherwise the Manhattan defaults).
+# Units are in the key names. Loaded by ccav_core.scenario.load_scenario().
+name: small_grid
+seed: 1                          # shadowing field; random BS placement and ESM derive from it
+
+network:
+  kind: grid                     # grid | sumo
+  avenues: 4                    # A, north-south lines block_length_m apart
+  streets: 6                    # S, east-west lines block_width_m apart
+  block_length_m: 250.0          # L
+  block_width_m: 100.0           # W
+  lanes: 2                       # per direction
+  speed_limit_mps: 30.0
+  two_way: true                  # the paper assumes two-way streets and avenues
+  # kind: sumo
+  # path: city.net.xml           # relative to this file
+  # vclass: passenger            # keep edges this SUMO vehicle class may use
+
+base_stations:
+  count: 2                      # K
+  antennas: 128                  # N_t
+  placement: lattice             # lattice (uniform) | random | explicit
+  snap_to_intersection: true
+  # positions_m: [[500.0, 400.0], [1250.0, 1100.0]]   # placement: explicit
+
+radio:                           # see ccav_core/radio.py for the model and its sources
+  carrier_frequency_hz: 2.0e9
+  bandwidth_hz: 20.0e6
+  tx_power_dbm: 46.0
+  users_per_bs: 6
+  noise_figure_db: 9.0
+  bs_height_m: 25.0
+  ms_height_m: 1.5
+  csi_delay_s: 1.0e-3            # tau, the LTE-A slot (paper, section III-B)
+  los_half_width_m: 10.0
+  shadowing_scale: 1.0
+  shadowing_decorrelation_m: 50.0
+  shadowing_grid_m: 10.0
+  hardening_scale: 1.0
+  measurement_noise_std: 0.02
+
+gamma_levels_mbps: [40.0, 55.0, 70.0]
+gamma_mbps: 55.0                 # the paper's main requirement
+epsilon: 0.05
+bin_length_m: 10.0
+speed_classes_mps: [10.0, 20.0, 30.0]
+min_samples: 20                  # reports per bin, BS and speed class before a bin is known
+
+esm:
+  kind: random                   # constant | per_segment | random | speed_limit
+  speeds_mps: [10.0, 20.0, 30.0] # random: choices (the paper's); per_segment: one per RS
+  # speed_mps: 20.0              # constant
+  # seed: 1                      # random; defaults to the scenario seed
