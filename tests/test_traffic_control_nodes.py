@@ -7,7 +7,8 @@ from ccav_msgs.msg import CellControl, ChannelAllocation, EffectiveSpeedMap, Gam
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 
-from ccav_core.cctc import CctcParameters, maximise_cell_flow
+from ccav_core.cctc import (CctcParameters, cell_sum_flow_av_per_min, lemma1_optimal_speed_mps,
+                            max_controllable_avs, maximise_cell_flow)
 from ccav_core.esm import effective_speed_map
 from ccav_core.gamma_cells import cells_from_model
 from ccav_core.scenario import load_scenario
@@ -53,11 +54,14 @@ def test_controllers_and_allocator_follow_the_cell_map(ros_probe, tmp_path) -> N
         for bs, key in ((0, "control_0"), (1, "control_1")):
             control = spin_until(ros_probe, lambda: applied(key, bs), what=f"bs {bs} applying its channels")
             geometry = cell_geometry(scenario.network, cells, bs, 3.0)
-            expected = maximise_cell_flow(cctc_parameters_from_msg(control.parameters), geometry,
-                                          control.allocated_channels)
-            assert control.optimal_speed_mps == pytest.approx(expected.speed_mps)  # Lemma 1
-            assert control.max_controllable_avs == expected.controllable_avs
-            assert control.cell_sum_flow_av_per_min == pytest.approx(expected.flow_av_per_min)
+            parameters = cctc_parameters_from_msg(control.parameters)
+            v_star = maximise_cell_flow(parameters, geometry).speed_mps
+            assert control.optimal_speed_mps == pytest.approx(v_star)  # Lemma 1
+            assert v_star == pytest.approx(lemma1_optimal_speed_mps(parameters))  # = the closed form here
+            n = max_controllable_avs(v_star, parameters, control.allocated_channels)
+            assert control.max_controllable_avs == n
+            assert control.cell_sum_flow_av_per_min == pytest.approx(
+                cell_sum_flow_av_per_min(n, v_star, geometry, parameters))
             assert (control.lanes, control.road_area_m2) == (geometry.lanes, pytest.approx(geometry.road_area_m2))
         v_star = {0: received["control_0"][-1].optimal_speed_mps, 1: received["control_1"][-1].optimal_speed_mps}
         expected_esm = effective_speed_map(scenario.network, cells, v_star)

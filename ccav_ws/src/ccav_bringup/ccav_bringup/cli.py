@@ -8,12 +8,11 @@ import sys
 import time
 
 from ccav_bringup import bag
+from ccav_bringup.evaluate import NotAnEvaluableBag, evaluate, print_evaluation
 from ccav_bringup.graph import ccav_graph, default_params_file
 from ccav_bringup.launcher import COMPOSE_MODES, Launcher, plan_processes
 from ccav_bringup.recorder_node import default_bag_path
-
-DEFAULT_BS_COUNT = 21  # the paper's Manhattan deployment
-
+from ccav_core.scenario import load_scenario
 
 def repository_root() -> pathlib.Path:
     return pathlib.Path(os.environ.get("CCAV_ROOT", os.getcwd()))
@@ -32,10 +31,13 @@ def print_bag_info(info: bag.BagInfo) -> None:
         print(f"  {topic.topic:<{width}}  {topic.message_count:>8}  {topic.type_name}")
 
 
-def run_graph(arguments: argparse.Namespace) -> int:
-    """Start the graph, supervise it until Ctrl-C / --duration / a failure, then stop it."""
+def run_graph(arguments: argparse.Namespace, fleet: dict | None = None) -> tuple[int, pathlib.Path | None]:
+    """Start the graph, supervise it until Ctrl-C / --duration / the fleet's end / a failure."""
     bag_path = None if arguments.no_record else pathlib.Path(arguments.bag or default_bag_path(str(bags_dir())))
-    specs = ccav_graph(range(arguments.bs_count), arguments.params_file or default_params_file(), bag_path)
+    scenario = load_scenario(arguments.scenario)
+    specs = ccav_graph(range(len(scenario.bs_xy_m)), arguments.params_file or default_params_file(), bag_path,
+                       scenario=str(pathlib.Path(arguments.scenario).resolve()) if arguments.scenario else "",
+                       fleet=fleet)
     launcher = Launcher(plan_processes(specs, arguments.compose))
     print(f"[ccav] starting {len(specs)} nodes in {len(launcher.processes)} processes "
           f"(compose={arguments.compose}); Ctrl-C stops", file=sys.stderr)
@@ -44,7 +46,34 @@ def run_graph(arguments: argparse.Namespace) -> int:
     status = launcher.wait(stop_when=(lambda: time.monotonic() >= deadline) if deadline else None)
     if bag_path is not None and bag_path.exists():
         print_bag_info(bag.bag_info(bag_path))
-    return status
+    return status, bag_path
+
+
+def run_launch(arguments: argparse.Namespace) -> int:
+    fleet = {} if arguments.simulate else None
+    return run_graph(arguments, fleet)[0]
+
+
+def run_demo(arguments: argparse.Namespace) -> int:
+    """The whole graph with the simulated fleet, recorded; then the bag is replayed and evaluated."""
+    started = time.monotonic()
+    fleet = {"trips_per_algorithm": arguments.trips} if arguments.trips else {}
+    status, bag_path = run_graph(arguments, fleet)
+    if status != 0 or bag_path is None:
+        return status
+    print(f"[ccav] graph stopped after {time.monotonic() - started:.0f} s; evaluating {bag_path} "
+          "(replay of the recording alone)", file=sys.stderr)
+    print_evaluation(evaluate(bag_path, pathlib.Path(arguments.output)))
+    return 0
+
+
+def run_eval(arguments: argparse.Namespace) -> int:
+    try:
+        print_evaluation(evaluate(arguments.bag, pathlib.Path(arguments.output)))
+    except NotAnEvaluableBag as error:
+        print(f"ccav eval: {error}", file=sys.stderr)
+        return 2
+    return 0
 
 
 def add_graph_arguments(parser: argparse.ArgumentParser) -> None:
@@ -52,7 +81,7 @@ def add_graph_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--compose", choices=COMPOSE_MODES, default="none",
                         help="none: one process per node (default); controllers: all cell "
                              "controllers in one component container; all: every node but the recorder in one")
-    parser.add_argument("--bs-count", type=int, default=DEFAULT_BS_COUNT, help="base stations (controllers)")
+    parser.add_argument("--scenario", help="scenario YAML (default: the packaged Manhattan scenario)")
     parser.add_argument("--duration", type=float, help="stop after this many seconds (default: Ctrl-C)")
     parser.add_argument("--bag", help="MCAP output path (default: bags/ccav_<time>.mcap)")
     parser.add_argument("--no-record", action="store_true", help="do not start the recorder")
@@ -70,13 +99,22 @@ def build_parser() -> argparse.ArgumentParser:
                                      "routing and traffic control for autonomous vehicles (ROS 2 Jazzy).")
     commands = parser.add_subparsers(dest="command", required=True)
 
-    demo = commands.add_parser("demo", help="the main job: run the node graph on the default scenario and record it")
+    demo = commands.add_parser("demo", help="the main job: the whole graph with a simulated fleet on the "
+                               "default scenario, recorded to bags/, then replayed and evaluated")
     add_graph_arguments(demo)
-    demo.set_defaults(handler=run_graph)
+    demo.add_argument("--trips", type=int, help="trips per algorithm (default: the parameter file's)")
+    demo.add_argument("--output", default="out/demo", help="directory for the figures and summary.csv")
+    demo.set_defaults(handler=run_demo)
 
     launch = commands.add_parser("launch", help="start the CCAV node graph (the launcher)")
     add_graph_arguments(launch)
-    launch.set_defaults(handler=run_graph)
+    launch.add_argument("--simulate", action="store_true", help="also start the simulated AV fleet")
+    launch.set_defaults(handler=run_launch)
+
+    evaluation = commands.add_parser("eval", help="replay a recording: trip metrics and figures from the bag alone")
+    evaluation.add_argument("bag")
+    evaluation.add_argument("--output", default="out/eval", help="directory for the figures and summary.csv")
+    evaluation.set_defaults(handler=run_eval)
 
     bag_parser = commands.add_parser("bag", help="MCAP recordings")
     bag_commands = bag_parser.add_subparsers(dest="bag_command", required=True)
@@ -88,10 +126,23 @@ def build_parser() -> argparse.ArgumentParser:
     recover.add_argument("output", nargs="?", help="default: <path>.recovered.mcap")
     recover.set_defaults(handler=lambda a: _recover(a.path, a.output))
 
+    cctc = commands.add_parser("cctc", help="communication-constrained traffic control (Lemmas 1 and 2)")
+    cctc_commands = cctc.add_subparsers(dest="cctc_command", required=True)
+    figures = cctc_commands.add_parser("figures", help="the paper's traffic_020 / traffic_040 figures and CSVs")
+    figures.add_argument("--output", default="out/cctc", help="directory for the PNGs and CSVs")
+    figures.set_defaults(handler=_cctc_figures)
+
     test = commands.add_parser("test", help="run the whole test suite (pytest)")
     test.epilog = "Any further arguments are passed to pytest (e.g. -k launcher -x)."
     test.set_defaults(handler=run_tests)
     return parser
+
+
+def _cctc_figures(arguments: argparse.Namespace) -> int:
+    from ccav_core.cctc_figures import write_figures
+    for path in write_figures(pathlib.Path(arguments.output)):
+        print(path)
+    return 0
 
 
 def _recover(path: str, output: str | None) -> int:

@@ -24,21 +24,31 @@ def default_params_file() -> pathlib.Path:
 
 
 def ccav_graph(bs_ids: Iterable[int], params_file: pathlib.Path | str,
-               bag_path: pathlib.Path | str | None = None) -> list[NodeSpec]:
-    """Rate map, router, allocator, one controller per BS, and (when bag_path) the recorder."""
+               bag_path: pathlib.Path | str | None = None, scenario: str = "",
+               fleet: dict | None = None) -> list[NodeSpec]:
+    """Rate map, router, allocator, one controller per BS, (when bag_path) the recorder, and
+    (when `fleet` is given: its parameter overrides) the simulated fleet, whose end ends the graph.
+
+    `scenario` (a scenario YAML path) overrides the parameter files' `scenario` for every node.
+    """
     files = (str(params_file),)
+    shared = {"scenario": scenario} if scenario else {}
     specs = [
         NodeSpec("ccav_ratemap", "ratemap_node", "ccav_ratemap.ratemap_node:RateMapNode",
-                 "ratemap", NAMESPACE, files),
+                 "ratemap", NAMESPACE, files, shared),
         NodeSpec("ccav_router", "router_node", "ccav_router.router_node:RouterNode",
-                 "router", NAMESPACE, files),
+                 "router", NAMESPACE, files, shared),
         NodeSpec("ccav_cell_controller", "allocator_node",
-                 "ccav_cell_controller.allocator_node:AllocatorNode", "allocator", NAMESPACE, files),
+                 "ccav_cell_controller.allocator_node:AllocatorNode", "allocator", NAMESPACE, files, shared),
     ]
     specs += [NodeSpec("ccav_cell_controller", "cell_controller_node",
                        "ccav_cell_controller.cell_controller_node:CellControllerNode",
-                       "cell_controller", f"{NAMESPACE}/bs_{bs_id}", files, {"bs_id": bs_id})
+                       "cell_controller", f"{NAMESPACE}/bs_{bs_id}", files, {**shared, "bs_id": bs_id})
               for bs_id in bs_ids]
+    if fleet is not None:
+        specs.append(NodeSpec("ccav_sim", "fleet_node", "ccav_sim.fleet_node:FleetNode", "fleet", NAMESPACE,
+                              files, {**shared, "report_subscribers": 1 + (bag_path is not None), **fleet},
+                              ends_graph=True))
     if bag_path is not None:
         specs.append(NodeSpec("ccav_bringup", "recorder_node", "ccav_bringup.recorder_node:RecorderNode",
                               "recorder", NAMESPACE, files, {"output": str(bag_path)}))

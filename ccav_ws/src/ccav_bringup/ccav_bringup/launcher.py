@@ -10,16 +10,21 @@ stopped, and the launcher returns non-zero. Children die with the launcher (PDEA
 """
 from __future__ import annotations
 
+import atexit
 import ctypes
 import json
 import os
 import pathlib
+import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
+
+import yaml
 
 COMPOSE_MODES = ("none", "controllers", "all")
 NAMESPACE = "/ccav"
@@ -37,19 +42,38 @@ class NodeSpec:
     namespace: str = NAMESPACE
     params_files: tuple[str, ...] = ()
     parameters: dict = field(default_factory=dict)
+    ends_graph: bool = False  # its clean exit (status 0) stops the graph: OnProcessExit -> Shutdown
 
     @property
     def fully_qualified_name(self) -> str:
         return f"{self.namespace.rstrip('/')}/{self.name}"
 
     def ros_args(self) -> list[str]:
-        """Node-specific `--ros-args`: remaps, parameter files, then parameter overrides."""
+        """Node-specific `--ros-args`: remaps, parameter files, then the overrides.
+
+        The overrides go in a parameter file of their own after the others (as `ros2 launch`
+        does), because rcl lets a node's entry in a parameter file win over `-p` arguments.
+        """
         args = ["--ros-args", "-r", f"__node:={self.name}", "-r", f"__ns:={self.namespace}"]
         for params_file in self.params_files:
             args += ["--params-file", params_file]
-        for key, value in self.parameters.items():
-            args += ["-p", f"{key}:={json.dumps(value)}"]
+        if self.parameters:
+            args += ["--params-file", str(_overrides_file(self.fully_qualified_name, self.parameters))]
         return args
+
+
+def _overrides_file(node: str, parameters: dict) -> pathlib.Path:
+    """A parameter file holding `parameters` for `node` (in a directory removed at exit)."""
+    global _OVERRIDES_DIR
+    if _OVERRIDES_DIR is None:
+        _OVERRIDES_DIR = pathlib.Path(tempfile.mkdtemp(prefix="ccav_params_"))
+        atexit.register(shutil.rmtree, _OVERRIDES_DIR, ignore_errors=True)
+    path = _OVERRIDES_DIR / (node.strip("/").replace("/", "__") + ".yaml")
+    path.write_text(yaml.safe_dump({node: {"ros__parameters": parameters}}))
+    return path
+
+
+_OVERRIDES_DIR: pathlib.Path | None = None
 
 
 def find_executable(package: str, executable: str) -> str:
@@ -72,6 +96,7 @@ class Process:
     command: list[str]
     popen: subprocess.Popen | None = None
     is_recorder: bool = False
+    ends_graph: bool = False
 
 
 def plan_processes(specs: Sequence[NodeSpec], compose: str = "none") -> list[Process]:
@@ -80,13 +105,13 @@ def plan_processes(specs: Sequence[NodeSpec], compose: str = "none") -> list[Pro
         raise ValueError(f"compose must be one of {COMPOSE_MODES}, not {compose!r}")
 
     def composable(spec: NodeSpec) -> bool:
-        if spec.package == "ccav_bringup":  # the recorder always runs alone
+        if spec.package == "ccav_bringup" or spec.ends_graph:  # the recorder and the job run alone
             return False
         return compose == "all" or (compose == "controllers" and spec.executable == "cell_controller_node")
 
     processes = [Process(spec.fully_qualified_name,
                          [find_executable(spec.package, spec.executable), *spec.ros_args()],
-                         is_recorder=spec.package == "ccav_bringup")
+                         is_recorder=spec.package == "ccav_bringup", ends_graph=spec.ends_graph)
                  for spec in specs if not composable(spec)]
     grouped = [spec for spec in specs if composable(spec)]
     if grouped:
@@ -117,11 +142,15 @@ class Launcher:
     def pids(self) -> list[int]:
         return [p.popen.pid for p in self.processes if p.popen is not None]
 
+    def job_done(self) -> bool:
+        """A process whose clean exit ends the graph has exited cleanly."""
+        return any(p.ends_graph and p.popen and p.popen.poll() == 0 for p in self.processes)
+
     def poll(self) -> str | None:
         """The first unexpected exit, as a message, or None while all children run."""
         for process in self.processes:
             status = process.popen.poll() if process.popen else None
-            if status is not None and not self._stopping:
+            if status is not None and not self._stopping and not (process.ends_graph and status == 0):
                 how = f"killed by signal {-status}" if status < 0 else f"exit status {status}"
                 return f"{process.label} (pid {process.popen.pid}) exited unexpectedly: {how}"
         return None
@@ -134,7 +163,7 @@ class Launcher:
         try:
             while not stop_signal:
                 self.failure = self.poll()
-                if self.failure or (stop_when is not None and stop_when()):
+                if self.failure or self.job_done() or (stop_when is not None and stop_when()):
                     break
                 time.sleep(poll_period_s)
         finally:

@@ -59,7 +59,7 @@ class RecorderNode(Node):
         output = self.declare_parameter("output", "").value
         directory = self.declare_parameter("output_dir", "bags").value
         self._prefix = self.declare_parameter("topic_prefix", "/ccav").value.rstrip("/")
-        self._extra_topics = set(self.declare_parameter("extra_topics", ["/diagnostics"]).value)
+        self._extra_topics = set(self.declare_parameter("extra_topics", ["/diagnostics", "/clock"]).value)
         discovery_period_s = self.declare_parameter("discovery_period_s", 0.25).value
         flush_period_s = self.declare_parameter("flush_period_s", 1.0).value
         self.path = pathlib.Path(output) if output else default_bag_path(directory)

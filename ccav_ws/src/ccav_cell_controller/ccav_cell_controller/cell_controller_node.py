@@ -3,7 +3,8 @@
 Knows its gamma-rate cell (from /ccav/cell_maps/gamma_<g>), hence its lanes L and road area
 C; applies its channels from /ccav/channel_allocation (an equal share until one arrives);
 counts the AVs it serves (/ccav/av_states); publishes /ccav/bs_<id>/cell_control with the
-flow-maximising speed v* (Lemma 1), N, B, F_m* and its admission state, every
+flow-maximising speed v* (Lemma 1, on one channel: exact numeric optimum, equal to the closed
+form where its assumptions hold), N = N(B), B, F_m* and its admission state, every
 `publish_period_s` and whenever it changes. Model parameters are ROS parameters, validated in
 a parameter callback: a bad value is refused with its reason and the previous value stays.
 """
@@ -15,7 +16,8 @@ from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-from ccav_core.cctc import CctcParameters, InvalidCctcParameters, cell_admission, maximise_cell_flow
+from ccav_core.cctc import (CctcParameters, InvalidCctcParameters, cell_admission, cell_sum_flow_av_per_min,
+                            max_controllable_avs, maximise_cell_flow)
 from ccav_core.traffic_geometry import cell_geometry
 from ccav_ros.conversions import cctc_parameters_to_msg, cell_map_from_msg, gamma_topic
 from ccav_ros.diagnostics import DiagnosticCounters
@@ -106,14 +108,18 @@ class CellControllerNode(Node):
         message.active_avs = len(self._av_seen_s)
         if self._geometry is not None and self._channels > 0:
             try:
-                point = maximise_cell_flow(self.parameters, self._geometry, self._channels)  # Lemma 1
+                # Lemma 1 on one channel (the paper's analysis, with N(B) = B N(1)): v* does not
+                # depend on B, so the ESM built from it does not move with the allocation
+                speed_mps = maximise_cell_flow(self.parameters, self._geometry, 1.0).speed_mps
             except InvalidCctcParameters as error:
                 self.get_logger().warn(f"no operating point: {error}", throttle_duration_sec=10.0)
             else:
-                admission = cell_admission(point.controllable_avs, message.active_avs)
-                message.optimal_speed_mps = point.speed_mps
-                message.max_controllable_avs = point.controllable_avs
-                message.cell_sum_flow_av_per_min = point.flow_av_per_min
+                controllable = max_controllable_avs(speed_mps, self.parameters, self._channels)
+                admission = cell_admission(int(controllable), message.active_avs)
+                message.optimal_speed_mps = speed_mps
+                message.max_controllable_avs = int(controllable)
+                message.cell_sum_flow_av_per_min = float(
+                    cell_sum_flow_av_per_min(controllable, speed_mps, self._geometry, self.parameters))
                 message.lanes = self._geometry.lanes
                 message.road_area_m2 = self._geometry.road_area_m2
                 message.admission_remaining = admission.remaining_avs

@@ -1,0 +1,91 @@
+"""Replay evaluation: trips, metrics and figures from one MCAP recording alone (no live nodes).
+
+Reads /ccav/trip_results, the last /ccav/cell_maps/gamma_<g> and /ccav/scenario (the scenario
+YAML the fleet ran, for the road network); messages are taken in file order, so evaluating
+the same bag twice gives identical numbers.
+"""
+from __future__ import annotations
+
+import csv
+import dataclasses
+import pathlib
+import tempfile
+
+from rclpy.serialization import deserialize_message
+
+from ccav_bringup.bag import iter_raw_messages
+from ccav_core.metrics import AlgorithmSummary, TripOutcome, format_table, summarise
+from ccav_core.plots import plot_cdfs, plot_route_map
+from ccav_core.scenario import Scenario, load_scenario
+from ccav_ros.conversions import cell_map_from_msg, gamma_topic
+from ccav_ros.interfaces import interface_class
+
+TRIP_TOPIC = "/ccav/trip_results"
+SCENARIO_TOPIC = "/ccav/scenario"
+
+
+class NotAnEvaluableBag(ValueError):
+    """The recording has no trip results or no scenario."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Evaluation:
+    summaries: list[AlgorithmSummary]
+    outcomes: list[TripOutcome]
+    figures: list[pathlib.Path]
+    gamma_mbps: float
+
+
+def _scenario_from_text(text: str) -> Scenario:
+    with tempfile.NamedTemporaryFile("w", suffix=".yaml") as file:
+        file.write(text)
+        file.flush()
+        return load_scenario(file.name)
+
+
+def evaluate(bag: pathlib.Path | str, output_dir: pathlib.Path) -> Evaluation:
+    trips, scenario_text, cell_messages = [], None, {}
+    for topic, type_name, data, _log, _publish in iter_raw_messages(bag):
+        if topic == TRIP_TOPIC:
+            trips.append(deserialize_message(data, interface_class(type_name)))
+        elif topic == SCENARIO_TOPIC:
+            scenario_text = deserialize_message(data, interface_class(type_name)).data
+        elif topic.startswith("/ccav/cell_maps/"):
+            cell_messages[topic] = (type_name, data)  # the last one counts
+    if not trips or scenario_text is None:
+        raise NotAnEvaluableBag(f"{bag}: needs {TRIP_TOPIC} and {SCENARIO_TOPIC} (record a `ccav demo` run)")
+    scenario = _scenario_from_text(scenario_text)
+    gamma_mbps = trips[0].gamma_mbps
+    outcomes = [TripOutcome(t.algorithm, t.route_found, t.trip_duration_s, t.covered_fraction) for t in trips]
+    summaries = summarise(outcomes)
+    output_dir.mkdir(parents=True, exist_ok=True)
+    figures = plot_cdfs(outcomes, output_dir, gamma_mbps)
+    topic = f"/ccav/{gamma_topic(gamma_mbps)}"
+    if topic in cell_messages:
+        type_name, data = cell_messages[topic]
+        cell_map = cell_map_from_msg(deserialize_message(data, interface_class(type_name)),
+                                     scenario.network.segment_length_m)
+        by_trip: dict[int, dict[str, list[int]]] = {}
+        for t in trips:
+            if t.route_found:
+                by_trip.setdefault(t.trip_id, {})[t.algorithm] = list(t.segment_ids)
+        algorithms = {t.algorithm for t in trips}
+        query = next((trip for trip, routes in sorted(by_trip.items()) if set(routes) == algorithms), None)
+        if query is not None:
+            first = next(t for t in trips if t.trip_id == query)
+            figures.append(plot_route_map(
+                scenario.network, cell_map, scenario.bs_xy_m, by_trip[query], output_dir / "route_map.png",
+                f"Trip {query}: RI {first.start_intersection} to RI {first.goal_intersection}, "
+                f"gamma = {gamma_mbps:g} Mbit/s"))
+    with open(output_dir / "summary.csv", "w", newline="") as file:
+        writer = csv.writer(file)
+        writer.writerow([f.name for f in dataclasses.fields(AlgorithmSummary)])
+        writer.writerows(dataclasses.astuple(s) for s in summaries)
+    return Evaluation(summaries, outcomes, figures, gamma_mbps)
+
+
+def print_evaluation(evaluation: Evaluation) -> None:
+    print(f"gamma = {evaluation.gamma_mbps:g} Mbit/s, {len(evaluation.outcomes)} trips")
+    print(format_table(evaluation.summaries))
+    for path in evaluation.figures:
+        print(f"figure: {path}")

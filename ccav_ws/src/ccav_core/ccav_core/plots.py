@@ -1,0 +1,86 @@
+"""The routing figures (paper, section III-B): CDFs per algorithm and a route map (Fig. route2)."""
+from __future__ import annotations
+
+import pathlib
+from collections.abc import Mapping, Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
+
+from .gamma_cells import CellMap  # noqa: E402
+from .metrics import ALGORITHM_LABELS, TripOutcome  # noqa: E402
+from .roadnet import RoadNetwork  # noqa: E402
+
+ROUTE_COLOURS = {"two_layer": "tab:blue", "two_layer_paper": "tab:cyan", "shortest_time": "tab:purple",
+                 "greedy": "tab:red", "greedy_cc": "gold"}
+
+
+def _cdf(axis, values: np.ndarray, label: str) -> None:
+    values = np.sort(values)
+    axis.step(values, np.arange(1, len(values) + 1) / len(values), where="post", label=label)
+
+
+def plot_cdfs(outcomes: Sequence[TripOutcome], output_dir: pathlib.Path, gamma_mbps: float) -> list[pathlib.Path]:
+    """cdf_time.png (trip duration, found routes) and cdf_coverage.png (P_c, no route = 0 %)."""
+    output_dir.mkdir(parents=True, exist_ok=True)
+    algorithms = list(dict.fromkeys(o.algorithm for o in outcomes))
+    paths = []
+    for name, xlabel, value in (
+            ("cdf_time", "trip duration (s)", lambda o: o.trip_duration_s if o.route_found else np.nan),
+            ("cdf_coverage", "share of trip time covered, P_c (%)",
+             lambda o: 100.0 * (o.covered_fraction if o.route_found else 0.0))):
+        figure, axis = plt.subplots(figsize=(6.4, 4.2))
+        for algorithm in algorithms:
+            values = np.array([value(o) for o in outcomes if o.algorithm == algorithm])
+            values = values[np.isfinite(values)]
+            if len(values):
+                _cdf(axis, values, ALGORITHM_LABELS.get(algorithm, algorithm))
+        axis.set_xlabel(xlabel)
+        axis.set_ylabel("CDF")
+        axis.set_title(f"{xlabel.split(' (')[0].capitalize()} (gamma = {gamma_mbps:g} Mbit/s)")
+        axis.grid(alpha=0.3)
+        axis.legend()
+        path = output_dir / f"{name}.png"
+        figure.tight_layout()
+        figure.savefig(path, dpi=120)
+        plt.close(figure)
+        paths.append(path)
+    return paths
+
+
+def _segment_lines(network: RoadNetwork, segments) -> list[np.ndarray]:
+    return [network.segment_shape(int(s)) for s in segments]
+
+
+def plot_route_map(network: RoadNetwork, cell_map: CellMap, bs_xy_m: np.ndarray,
+                   routes: Mapping[str, Sequence[int]], path: pathlib.Path, title: str = "") -> pathlib.Path:
+    """The network (grey), every cell's covered road (one colour per BS), the BSs, and the
+    route of one query under each algorithm (as in the paper's Fig. route2)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    width, height = np.ptp(network.intersection_xy_m, axis=0) + 1.0
+    figure, axis = plt.subplots(figsize=(5.5, max(4.0, 5.5 * height / width)))
+    axis.add_collection(LineCollection(_segment_lines(network, range(network.n_segments)), colors="0.85", linewidths=0.6))
+    colours = plt.get_cmap("tab20")
+    for cell in cell_map.cells:
+        pieces = [network.point_at(np.full(2, c.segment_id), np.array([c.start_m, c.end_m])) for c in cell.segments]
+        axis.add_collection(LineCollection(pieces, colors=[colours(cell.bs_id % 20)], linewidths=2.0, alpha=0.55))
+    axis.scatter(bs_xy_m[:, 0], bs_xy_m[:, 1], marker="^", s=40, c="black", zorder=5, label="BS")
+    for algorithm, segments in routes.items():
+        lines = _segment_lines(network, segments)
+        if lines:
+            axis.add_collection(LineCollection(lines, colors=ROUTE_COLOURS.get(algorithm, "black"), linewidths=2.6,
+                                               label=ALGORITHM_LABELS.get(algorithm, algorithm), zorder=4))
+    axis.autoscale()
+    axis.set_aspect("equal")
+    axis.set_xlabel("x (m)")
+    axis.set_ylabel("y (m)")
+    axis.set_title(title or f"gamma = {cell_map.gamma_mbps:g} Mbit/s cells and routes")
+    axis.legend(loc="upper right", fontsize=7)
+    figure.tight_layout()
+    figure.savefig(path, dpi=120)
+    plt.close(figure)
+    return path

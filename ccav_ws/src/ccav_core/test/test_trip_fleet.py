@@ -1,0 +1,103 @@
+"""Driving traces, P_c, measurements, the fleet's trip records and the metrics."""
+import math
+
+import numpy as np
+import pytest
+
+from ccav_core.fleet import Fleet, survey_traces
+from ccav_core.metrics import TripOutcome, summarise
+from ccav_core.radio import RadioModel
+from ccav_core.roadnet import manhattan_grid
+from ccav_core.trip import best_coverage_probability, covered_fraction, drive, measure
+
+
+@pytest.fixture(scope="module")
+def world():
+    network = manhattan_grid(avenues=4, streets=5)
+    radio = RadioModel(network, np.array([[250.0, 200.0], [500.0, 300.0]]))
+    return network, radio
+
+
+def route(network, nodes):
+    return [int(np.flatnonzero((network.segment_from == a) & (network.segment_to == b))[0])
+            for a, b in zip(nodes, nodes[1:])]
+
+
+def test_drive_samples_every_spacing_and_takes_length_over_speed(world) -> None:
+    network, _ = world
+    segments = route(network, [0, 1, 2, 6])
+    speeds = np.full(network.n_segments, 10.0)
+    speeds[segments[1]] = 20.0
+    trace = drive(network, segments, speeds, spacing_m=10.0)
+    lengths = network.segment_length_m[segments]
+    assert len(trace) == int(sum(np.ceil(lengths / 10.0)))
+    assert trace.duration_s == pytest.approx(float(np.sum(lengths / speeds[segments])))
+    assert np.all(np.diff(trace.t_s) > 0) and np.all(trace.offset_m < network.segment_length_m[trace.segment_id])
+    np.testing.assert_allclose(trace.xy_m, network.point_at(trace.segment_id, trace.offset_m))
+
+
+def test_covered_fraction_is_the_time_share_with_some_bs_meeting_gamma(world) -> None:
+    network, radio = world
+    segments = route(network, [0, 1, 2, 3, 7, 11])
+    for speed_mps in (10.0, 30.0):
+        trace = drive(network, segments, np.full(network.n_segments, speed_mps), 10.0)
+        covered = best_coverage_probability(radio, trace.xy_m, trace.speed_mps, 55.0) >= 0.95
+        expected = float(np.sum(trace.dt_s[covered]) / trace.duration_s)
+        assert covered_fraction(radio, trace, 55.0, 0.05) == pytest.approx(expected)
+    slow = covered_fraction(radio, drive(network, segments, np.full(network.n_segments, 10.0), 10.0), 55.0, 0.05)
+    fast = covered_fraction(radio, drive(network, segments, np.full(network.n_segments, 30.0), 10.0), 55.0, 0.05)
+    assert fast <= slow  # channel aging: faster is never better covered
+    assert covered_fraction(radio, drive(network, [], np.ones(network.n_segments), 10.0), 55.0, 0.05) == 1.0
+
+
+def test_measurements_report_the_strongest_bss(world) -> None:
+    network, radio = world
+    trace = drive(network, route(network, [0, 1, 2]), np.full(network.n_segments, 10.0), 10.0)
+    m = measure(radio, trace, np.random.default_rng(1), bs_per_sample=2)
+    assert len(m.bs_id) == 2 * len(trace)
+    gain = radio.large_scale_gain_db(trace.xy_m)
+    assert set(m.bs_id[0::2]) <= set(np.argmax(gain, axis=1))  # first report: the strongest BS
+    assert np.all(m.rate_mbps > 0)
+
+
+def test_fleet_finishes_trips_with_reports_and_records(world) -> None:
+    network, radio = world
+    fleet = Fleet(network, radio, 55.0, 0.05, 10.0, seed=3)
+    speeds = np.full(network.n_segments, 10.0)
+    segments = route(network, [0, 1, 2, 6])
+    fleet.start_trip("av", 4, "two_layer", 0, 6, 45.0, segments, speeds, t_s=100.0)
+    reports, finished = 0, []
+    t_s = 100.0
+    while fleet.active:
+        t_s += 1.0
+        out = fleet.step(t_s)
+        reports += len(out.report_bs_id)
+        assert all(100.0 <= stamp <= t_s for stamp in out.report_t_s)
+        finished += out.finished
+    trace = drive(network, segments, speeds, 10.0)
+    assert reports == 2 * len(trace)  # every sample reported exactly once
+    (record,) = finished
+    assert record.trip_duration_s == pytest.approx(trace.duration_s)
+    assert record.covered_fraction == pytest.approx(covered_fraction(radio, trace, 55.0, 0.05))
+    assert record.segment_ids == tuple(segments) and t_s - 100.0 >= trace.duration_s
+
+
+def test_survey_drives_every_road_once_per_pass_and_speed(world) -> None:
+    network, _ = world
+    traces = list(survey_traces(network, (10.0, 20.0), passes=2, spacing_m=10.0))
+    assert len(traces) == 4
+    driven = set(traces[0].segment_id.tolist())
+    reverse = network.segment_reverse
+    assert all(s in driven or reverse[s] in driven for s in range(network.n_segments))
+    assert {float(t.speed_mps[0]) for t in traces} == {10.0, 20.0}
+
+
+def test_summary_counts_trips_without_a_route_as_unsuccessful() -> None:
+    outcomes = [TripOutcome("two_layer", True, 100.0, 1.0), TripOutcome("two_layer", True, 300.0, 1.0),
+                TripOutcome("two_layer", False, math.nan, 0.0), TripOutcome("greedy", True, 50.0, 0.5)]
+    two_layer, greedy = summarise(outcomes)
+    assert (two_layer.algorithm, two_layer.trips, two_layer.routes_found) == ("two_layer", 3, 2)
+    assert two_layer.median_duration_s == 200.0 and two_layer.p90_duration_s == pytest.approx(280.0)
+    assert two_layer.mean_covered_fraction == pytest.approx(2 / 3)
+    assert two_layer.success_pct == pytest.approx(200 / 3)
+    assert greedy.success_pct == 0.0 and greedy.mean_covered_fraction == 0.5

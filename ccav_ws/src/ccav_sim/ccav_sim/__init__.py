@@ -1,0 +1,1 @@
+"""CCAV simulated AV fleet."""

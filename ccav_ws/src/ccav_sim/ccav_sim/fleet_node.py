@@ -1,0 +1,286 @@
+"""ccav_sim fleet: simulated AVs that survey, request routes, drive them and report.
+
+Simulated time: this node is the graph's only clock for simulated events. It advances
+`step_s` of simulated time every `step_s / sim_rate` of wall time, publishes it on /clock
+(rosgraph_msgs/Clock, so any node may run with use_sim_time), and stamps every AvState,
+rate report and TripResult with it; other nodes only react to those stamped messages.
+
+Phases: survey (every road at every speed class, `min_samples` passes, so the rate map has
+enough reports per bin; batched on /ccav/rate_report_batches) -> wait until the cell map and
+the ESM have converged (a cell map built from every survey report at the latest ESM, and no
+new ESM for `settle_s`) -> trips: the same random start/goal pairs for each algorithm, routed
+over /ccav/get_route, driven at the ESM speeds, with /ccav/av_states, reports and, at the
+end, /ccav/trip_results (P_c from the radio model at the speeds driven) -> done: the process
+exits 0 so the launcher stops the graph.
+"""
+from __future__ import annotations
+
+import enum
+import math
+import pathlib
+
+import numpy as np
+from builtin_interfaces.msg import Time
+from ccav_msgs.msg import AvState, EffectiveSpeedMap, GammaCellMap, RateReport, RateReportArray, TripResult
+from ccav_msgs.srv import GetRoute
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import String
+
+from ccav_core.fleet import Fleet, StepOutput, TripRecord, survey_traces
+from ccav_core.gamma_cells import cells_from_model
+from ccav_core.trip import measure
+from ccav_ros.conversions import InvalidSpeedMap, cell_map_from_msg, esm_from_msg, gamma_topic
+from ccav_ros.diagnostics import DiagnosticCounters
+from ccav_ros.qos import MAP_QOS, STREAM_QOS
+from ccav_ros.runtime import main_for, request_stop
+from ccav_ros.scenario_param import declare_scenario
+
+ALGORITHMS = ["two_layer", "shortest_time", "greedy", "greedy_cc"]
+ROUTE_ATTEMPTS = 3
+
+
+class Phase(enum.Enum):
+    SURVEY = "survey"
+    CONVERGING = "converging"
+    TRIPS = "trips"
+    DONE = "done"
+
+
+def sim_stamp(t_s: float) -> Time:
+    seconds = math.floor(t_s)
+    return Time(sec=int(seconds), nanosec=int(round((t_s - seconds) * 1e9)) % 1_000_000_000)
+
+
+class FleetNode(Node):
+    """Drives the simulation; the state lives in ccav_core.fleet.Fleet."""
+
+    def __init__(self, **node_options) -> None:
+        super().__init__("fleet", **node_options)
+        self.scenario = declare_scenario(self)
+        p = self.declare_parameter
+        self.gamma_mbps = float(p("gamma_mbps", self.scenario.gamma_mbps).value)
+        self.algorithms = list(p("algorithms", ALGORITHMS).value)
+        self.trips_per_algorithm = int(p("trips_per_algorithm", 25).value)
+        self.max_concurrent_trips = int(p("max_concurrent_trips", 50).value)
+        self.step_s = float(p("step_s", 1.0).value)
+        self.sim_rate = float(p("sim_rate", 100.0).value)
+        self.survey_passes = int(p("min_samples", self.scenario.min_samples).value)
+        self.report_subscribers = int(p("report_subscribers", 1).value)
+        self.route_timeout_s = float(p("route_timeout_s", 5.0).value)
+        self.settle_s = float(p("settle_s", 3.0).value)
+        self.convergence_timeout_s = float(p("convergence_timeout_s", 120.0).value)
+        self._converging_since_s: float | None = None
+        self.exit_when_done = bool(p("exit_when_done", True).value)
+        seed = int(p("seed", 7).value)
+        self.radio = self.scenario.radio_model()
+        self.fleet = Fleet(self.scenario.network, self.radio, self.gamma_mbps, self.scenario.epsilon,
+                           self.scenario.bin_length_m, seed, int(p("bs_per_report", 2).value),
+                           float(p("gps_noise_m", 0.0).value))
+        self.rng = np.random.default_rng(seed)
+        self.t_s = self.get_clock().now().nanoseconds / 1e9  # simulated time starts at wall time
+        self.phase = Phase.SURVEY
+        self._survey = survey_traces(self.scenario.network, self.scenario.speed_classes_mps,
+                                     self.survey_passes, self.scenario.bin_length_m)
+        self.survey_reports = 0
+        self.esm_speeds_mps = np.array(self.scenario.esm_speeds_mps)
+        self.esm_revision = 0
+        self._esm_changed_wall_s = None
+        self.cell_map: GammaCellMap | None = None
+        self._queue = self._plan_trips()
+        self._pending: dict[str, tuple] = {}
+        self.results: list[TripRecord] = []
+        self._diagnostics = DiagnosticCounters(self)
+        self._clock_publisher = self.create_publisher(Clock, "/clock", 10)
+        self._reports = self.create_publisher(RateReportArray, "rate_report_batches", STREAM_QOS)
+        self._states = self.create_publisher(AvState, "av_states", STREAM_QOS)
+        self._results = self.create_publisher(TripResult, "trip_results", STREAM_QOS)
+        self._router = self.create_client(GetRoute, "get_route")
+        # the scenario itself, so that a recording can be evaluated alone (ccav eval)
+        self.create_publisher(String, "scenario", MAP_QOS).publish(
+            String(data=pathlib.Path(self.scenario.source).read_text()))
+        self.create_subscription(EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS)
+        self.create_subscription(GammaCellMap, gamma_topic(self.gamma_mbps), self._on_cells, MAP_QOS)
+        self.create_timer(self.step_s / self.sim_rate, self._tick)
+
+    # ------------------------------------------------------------------ inputs
+    def _plan_trips(self) -> list[tuple[str, int, str, int, int]]:
+        """The same random start/goal pairs for every algorithm (a fair comparison)."""
+        n = self.scenario.network.n_intersections
+        pairs = []
+        while len(pairs) < self.trips_per_algorithm:
+            start, goal = (int(v) for v in self.rng.integers(0, n, size=2))
+            if start != goal:
+                pairs.append((start, goal))
+        return [(f"{algorithm}_{i}", i, algorithm, start, goal)
+                for i, (start, goal) in enumerate(pairs) for algorithm in self.algorithms]
+
+    def _on_esm(self, message: EffectiveSpeedMap) -> None:
+        try:
+            self.esm_speeds_mps = esm_from_msg(message, self.scenario.network.n_segments, self.esm_speeds_mps)
+        except InvalidSpeedMap as error:
+            self.get_logger().error(f"ignoring ESM: {error}")
+            return
+        self.esm_revision = message.revision
+        self._esm_changed_wall_s = self._wall_s()
+
+    def _on_cells(self, message: GammaCellMap) -> None:
+        self.cell_map = message
+
+    def _wall_s(self) -> float:
+        return self.get_clock().now().nanoseconds / 1e9
+
+    # ------------------------------------------------------------------ the tick
+    def _tick(self) -> None:
+        self.t_s += self.step_s
+        self._clock_publisher.publish(Clock(clock=sim_stamp(self.t_s)))
+        if self.phase is Phase.SURVEY:
+            self._survey_tick()
+        elif self.phase is Phase.CONVERGING:
+            self._converging_tick()
+        elif self.phase is Phase.TRIPS:
+            self._trips_tick()
+        self._diagnostics.values.update(phase=self.phase.value, trips_done=str(len(self.results)),
+                                        active_avs=str(len(self.fleet.active)))
+
+    def _survey_tick(self) -> None:
+        if self._reports.get_subscription_count() < self.report_subscribers:
+            return  # the rate map (and the recorder) must hear the survey from its first report
+        trace = next(self._survey, None)
+        if trace is None:
+            self.get_logger().info(f"survey done: {self.survey_reports} reports; waiting for the cells to converge")
+            self.phase = Phase.CONVERGING
+            return
+        m = measure(self.radio, trace, self.fleet.rng, self.fleet.bs_per_report, self.fleet.gps_noise_m)
+        self._publish_reports(["survey"] * len(m.bs_id), m.bs_id, m.xy_m, m.speed_mps, m.rate_mbps,
+                              m.t_s + self.t_s)
+        self.survey_reports += len(m.bs_id)
+
+    def _converging_tick(self) -> None:
+        cells = self.cell_map
+        if self._converging_since_s is None:
+            self._converging_since_s = self._wall_s()
+        settled = self._esm_changed_wall_s is not None and self._wall_s() - self._esm_changed_wall_s >= self.settle_s
+        if cells is None or cells.reports_used < self.survey_reports or cells.esm_revision != self.esm_revision \
+                or not settled:
+            if self._wall_s() - self._converging_since_s < self.convergence_timeout_s:
+                return
+            if cells is None:
+                self.get_logger().error("no cell map after the survey: stopping")
+                self.phase = Phase.DONE
+                request_stop(exit_status=1)
+                return
+            self.get_logger().warn("cells and ESM did not settle in time: starting the trips anyway")
+        agreement = self._agreement_with_model(cells)
+        self.get_logger().info(f"cells converged (revision {cells.revision}, ESM revision {self.esm_revision}); "
+                               f"covered length agreement with the radio model's cells: {agreement:.1%}")
+        self._diagnostics.values["cell_agreement_with_model"] = f"{agreement:.4f}"
+        self.phase = Phase.TRIPS
+
+    def _agreement_with_model(self, message: GammaCellMap) -> float:
+        """Jaccard index of covered road length (any cell), estimated vs the radio model's."""
+        network = self.scenario.network
+        estimated = cell_map_from_msg(message, network.segment_length_m)
+        model = cells_from_model(network, self.radio, self.scenario.bs_xy_m, self.esm_speeds_mps,
+                                 self.gamma_mbps, self.scenario.epsilon, self.scenario.bin_length_m)
+
+        def covered(cell_map) -> np.ndarray:
+            marks = np.zeros((network.n_segments, int(np.ceil(network.segment_length_m.max()))), dtype=bool)
+            for cell in cell_map.cells:
+                for c in cell.segments:
+                    marks[c.segment_id, int(c.start_m):int(math.ceil(c.end_m))] = True
+            return marks
+
+        a, b = covered(estimated), covered(model)
+        union = np.logical_or(a, b).sum()
+        return float(np.logical_and(a, b).sum() / union) if union else 1.0
+
+    def _trips_tick(self) -> None:
+        while self._queue and len(self.fleet.active) + len(self._pending) < self.max_concurrent_trips:
+            if not self._router.service_is_ready():
+                break
+            av_id, trip_id, algorithm, start, goal = self._queue.pop(0)
+            self._request_route(av_id, trip_id, algorithm, start, goal, attempt=1)
+        for av_id, (trip_id, algorithm, start, goal, future, sent_s, attempt) in list(self._pending.items()):
+            if future.done():
+                response = future.result()
+            elif self._wall_s() - sent_s <= self.route_timeout_s:
+                continue
+            else:
+                self._router.remove_pending_request(future)
+                if attempt < ROUTE_ATTEMPTS:  # a response can be lost while the reply path is
+                    self._diagnostics.increment("route_request_retries")  # still being discovered
+                    self._request_route(av_id, trip_id, algorithm, start, goal, attempt + 1)
+                    continue
+                response = None
+            del self._pending[av_id]
+            if response is not None and response.status == GetRoute.Response.STATUS_OK:
+                self.fleet.start_trip(av_id, trip_id, algorithm, start, goal, response.trip_duration_s,
+                                      list(response.segment_ids), self.esm_speeds_mps, self.t_s)
+            else:
+                reason = "no response" if response is None else f"status {response.status}: {response.message}"
+                self._record(TripRecord(av_id, trip_id, algorithm, start, goal, math.nan, math.nan, 0.0, 0.0, ()),
+                             route_found=False)
+                self._diagnostics.increment(f"no_route_{algorithm}")
+                self.get_logger().debug(f"{av_id}: {reason}")
+        out = self.fleet.step(self.t_s)
+        self._publish_step(out)
+        if not self._queue and not self._pending and not self.fleet.active:
+            self.phase = Phase.DONE
+            self.get_logger().info(f"all {len(self.results)} trips done")
+            if self.exit_when_done:
+                request_stop()
+
+    def _request_route(self, av_id: str, trip_id: int, algorithm: str, start: int, goal: int, attempt: int) -> None:
+        request = GetRoute.Request(start_intersection=start, goal_intersection=goal,
+                                   gamma_mbps=self.gamma_mbps, algorithm=algorithm, seed=trip_id)
+        self._pending[av_id] = (trip_id, algorithm, start, goal, self._router.call_async(request),
+                                self._wall_s(), attempt)
+
+    # ------------------------------------------------------------------ outputs
+    def _publish_reports(self, av_ids, bs, xy, speed, rate, t_s) -> None:
+        if not len(bs):
+            return
+        batch = RateReportArray(
+            av_ids=list(av_ids), bs_ids=bs.astype(np.int32).tolist(), x_m=xy[:, 0].tolist(),
+            y_m=xy[:, 1].tolist(), segment_ids=[RateReport.NO_SEGMENT] * len(bs),
+            offsets_m=[math.nan] * len(bs), speeds_mps=speed.tolist(), rates_mbps=rate.tolist(),
+            stamps_ns=(t_s * 1e9).astype(np.int64).tolist())
+        batch.header.stamp = sim_stamp(self.t_s)
+        batch.header.frame_id = "map"
+        self._reports.publish(batch)
+        self._diagnostics.increment("reports_published", len(bs))
+
+    def _publish_step(self, out: StepOutput) -> None:
+        self._publish_reports(out.report_av_ids, out.report_bs_id, out.report_xy_m, out.report_speed_mps,
+                              out.report_rate_mbps, out.report_t_s)
+        stamp = sim_stamp(self.t_s)
+        for s in out.states:
+            state = AvState(av_id=s.av_id, trip_id=s.trip_id, segment_id=s.segment_id, offset_m=s.offset_m,
+                            speed_mps=s.speed_mps, serving_bs_id=s.serving_bs_id, rate_mbps=s.rate_mbps)
+            state.header.stamp = stamp
+            state.header.frame_id = "map"
+            state.pose.position.x, state.pose.position.y = s.xy_m
+            state.pose.orientation.z = math.sin(s.heading_rad / 2)
+            state.pose.orientation.w = math.cos(s.heading_rad / 2)
+            self._states.publish(state)
+        for record in out.finished:
+            self._record(record, route_found=True)
+
+    def _record(self, record: TripRecord, route_found: bool) -> None:
+        self.results.append(record)
+        result = TripResult(av_id=record.av_id, trip_id=record.trip_id, algorithm=record.algorithm,
+                            start_intersection=record.start, goal_intersection=record.goal,
+                            gamma_mbps=self.gamma_mbps, route_found=route_found,
+                            planned_duration_s=record.planned_duration_s, trip_duration_s=record.trip_duration_s,
+                            length_m=record.length_m, covered_fraction=record.covered_fraction,
+                            success=route_found and record.success, segment_ids=list(record.segment_ids))
+        result.header.stamp = sim_stamp(self.t_s)
+        self._results.publish(result)
+        done = len(self.results)
+        total = done + len(self._queue) + len(self._pending) + len(self.fleet.active)
+        if done % max(1, total // 10) == 0 or done == total:
+            self.get_logger().info(f"trips: {done}/{total} done")
+
+
+main = main_for(FleetNode)

@@ -1,0 +1,21 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>ccav_sim</name>
+  <version>0.1.0</version>
+  <description>CCAV simulated AV fleet: survey drives, routed trips over /ccav/get_route, rate reports, AV states and trip results, in simulated time (/clock).</description>
+  <maintainer email="ccav-team@example.com">CCAV team</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>ccav_msgs</exec_depend>
+  <exec_depend>ccav_core</exec_depend>
+  <exec_depend>ccav_ros</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>
