@@ -57,8 +57,10 @@ def recorded_bag(ros_domain, tmp_path):
     try:
         lines = wait_done(publisher)
         assert lines[-1] == "done", lines
-        wait_for(lambda: "recording /ccav/get_route/_service_event" in (tmp_path / "recorder.log").read_text(),
-                 what="the service event topic")
+        def recorded(topic: str) -> int:  # read from the flushed chunks of the open file
+            return {t.topic: t.message_count for t in bag_info(bag).topics}.get(topic, 0)
+        wait_for(lambda: recorded("/ccav/get_route/_service_event") >= 2 * CALLS
+                 and recorded("/ccav/rate_reports") >= REPORTS, what="every message flushed")
         recorder.send_signal(signal.SIGINT)
         assert recorder.wait(timeout=30) == 0
     finally:

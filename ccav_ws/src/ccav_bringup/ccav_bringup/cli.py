@@ -90,7 +90,8 @@ def add_graph_arguments(parser: argparse.ArgumentParser) -> None:
 def run_tests(arguments: argparse.Namespace) -> int:
     import pytest
     root = repository_root()
-    targets = [str(root / "tests")] + sorted(str(p) for p in (root / "ccav_ws" / "src").glob("*/test"))
+    chosen = [a for a in arguments.pytest_args if not a.startswith("-") and pathlib.Path(a.split("::")[0]).exists()]
+    targets = [] if chosen else [str(root / "tests")] + sorted(str(p) for p in (root / "ccav_ws" / "src").glob("*/test"))
     return pytest.main(["-c", str(root / "pytest.ini"), "--rootdir", str(root), *targets, *arguments.pytest_args])
 
 
@@ -132,10 +133,135 @@ def build_parser() -> argparse.ArgumentParser:
     figures.add_argument("--output", default="out/cctc", help="directory for the PNGs and CSVs")
     figures.set_defaults(handler=_cctc_figures)
 
+    cells = commands.add_parser("cells", help="a scenario's gamma-rate cells from the radio model, with coverage statistics")
+    cells.add_argument("--scenario", help="scenario YAML (default: the packaged Manhattan scenario)")
+    cells.add_argument("--gamma", type=float, help="Mbit/s (default: the scenario's gamma)")
+    cells.set_defaults(handler=_cells)
+
+    scenario_parser = commands.add_parser("scenario", help="scenario tools")
+    scenario_commands = scenario_parser.add_subparsers(dest="scenario_command", required=True)
+    export = scenario_commands.add_parser("export", help="network, BSs, ESM and model cells as one JSON document")
+    export.add_argument("--scenario", help="scenario YAML (default: the packaged Manhattan scenario)")
+    export.add_argument("--gamma", type=float, required=True, help="Mbit/s")
+    export.add_argument("--output", required=True, help="JSON file to write")
+    export.set_defaults(handler=_scenario_export)
+
+    route_parser = commands.add_parser("route", help="one route query (in-process, or --live against the running graph), "
+                                       "or --batch FILE of JSON lines")
+    route_parser.add_argument("start", type=int, nargs="?", help="start intersection id")
+    route_parser.add_argument("goal", type=int, nargs="?", help="goal intersection id")
+    route_parser.add_argument("--gamma", type=float, help="Mbit/s (default: the scenario's gamma)")
+    route_parser.add_argument("--algorithm", default="two_layer",
+                              help="two_layer, two_layer_paper, shortest_time, greedy, greedy_cc")
+    route_parser.add_argument("--seed", type=int, default=0)
+    route_parser.add_argument("--relax", action="store_true", help="lower gamma when no route exists (Remark 1)")
+    route_parser.add_argument("--scenario", help="scenario YAML (default: the packaged Manhattan scenario)")
+    route_parser.add_argument("--live", action="store_true", help="call /ccav/get_route of the running graph")
+    route_parser.add_argument("--timeout", type=float, default=10.0, help="--live: seconds to wait")
+    route_parser.add_argument("--batch", help="JSON lines {start, goal, gamma_mbps, algorithm[, seed]}; '-' = stdin")
+    route_parser.set_defaults(handler=_route)
+
     test = commands.add_parser("test", help="run the whole test suite (pytest)")
     test.epilog = "Any further arguments are passed to pytest (e.g. -k launcher -x)."
     test.set_defaults(handler=run_tests)
     return parser
+
+
+def _cells(arguments: argparse.Namespace) -> int:
+    from ccav_core.offline import coverage_statistics, model_cell_maps
+    scenario = load_scenario(arguments.scenario)
+    (cell_map,) = model_cell_maps(scenario, [arguments.gamma or scenario.gamma_mbps])
+    print(f"scenario {scenario.name}: gamma {cell_map.gamma_mbps:g} Mbit/s, epsilon {cell_map.epsilon:g}, "
+          f"cells from the radio model at the scenario's ESM")
+    print(f"{'bs':>3} {'RIs':>5} {'whole RSs':>9} {'covered km':>10} {'core nodes':>10}  neighbours")
+    for cell in cell_map.cells:
+        neighbours = sorted({k.neighbour_bs_id for k in cell.core_nodes})
+        print(f"{cell.bs_id:>3} {len(cell.intersections):>5} {len(cell.full_segments):>9} "
+              f"{cell.covered_length_m / 1e3:>10.2f} {len(cell.core_nodes):>10}  {neighbours}")
+    stats = coverage_statistics(scenario, cell_map)
+    print(f"covered: {stats['covered_length_m'] / 1e3:.1f} of {stats['road_length_m'] / 1e3:.1f} km of road "
+          f"({100 * stats['covered_fraction']:.1f} %); {stats['empty_cells']} empty cells; G_BS has "
+          f"{stats['g_bs_edges']} edges in {stats['g_bs_components']} component(s)")
+    return 0
+
+
+def _scenario_export(arguments: argparse.Namespace) -> int:
+    import json
+    from ccav_core.offline import export_document, model_cell_maps
+    scenario = load_scenario(arguments.scenario)
+    (cell_map,) = model_cell_maps(scenario, [arguments.gamma])
+    output = pathlib.Path(arguments.output)
+    output.parent.mkdir(parents=True, exist_ok=True)
+    output.write_text(json.dumps(export_document(scenario, cell_map)))
+    print(f"wrote {output}")
+    return 0
+
+
+def _route(arguments: argparse.Namespace) -> int:
+    import json
+    from ccav_core import offline
+    from ccav_core.routing import route
+    if arguments.batch:
+        scenario = load_scenario(arguments.scenario)
+        source = sys.stdin if arguments.batch == "-" else open(arguments.batch)
+        with source:
+            for answer in offline.answer_batch(scenario, source):
+                print(json.dumps(answer), flush=True)
+        return 0
+    if arguments.start is None or arguments.goal is None:
+        print("ccav route: give START and GOAL (or --batch FILE)", file=sys.stderr)
+        return 2
+    if arguments.live:
+        return _route_live(arguments)
+    scenario = load_scenario(arguments.scenario)
+    gamma = arguments.gamma or scenario.gamma_mbps
+    snapshot = offline.model_snapshot(scenario, [*scenario.gamma_levels_mbps, gamma])
+    result = route(snapshot, arguments.start, arguments.goal, gamma, arguments.algorithm,
+                   arguments.relax, arguments.seed)
+    print(json.dumps(offline.result_document(result), indent=2))
+    return 0 if result.status.name == "OK" else 1
+
+
+def _route_live(arguments: argparse.Namespace) -> int:
+    """What `ros2 service call /ccav/get_route ccav_msgs/srv/GetRoute ...` does on a full install."""
+    import json
+    import rclpy
+    from ccav_msgs.srv import GetRoute
+    from ccav_ros.qos import SERVICE_QOS
+    from ccav_ros.runtime import DiscoveryRangeNotSet, require_discovery_range
+    try:
+        require_discovery_range()
+    except DiscoveryRangeNotSet as error:
+        print(f"ccav route: {error}", file=sys.stderr)
+        return 2
+    rclpy.init()
+    node = rclpy.create_node("ccav_route_cli")
+    try:
+        client = node.create_client(GetRoute, "/ccav/get_route", qos_profile=SERVICE_QOS)
+        if not client.wait_for_service(timeout_sec=arguments.timeout):
+            print("ccav route: /ccav/get_route is not available (is the graph running? ./ccav launch)", file=sys.stderr)
+            return 2
+        request = GetRoute.Request(start_intersection=arguments.start, goal_intersection=arguments.goal,
+                                   gamma_mbps=arguments.gamma or 55.0, algorithm=arguments.algorithm,
+                                   allow_gamma_relaxation=arguments.relax, seed=arguments.seed)
+        future = client.call_async(request)
+        rclpy.spin_until_future_complete(node, future, timeout_sec=arguments.timeout)
+        response = future.result()
+        if response is None:
+            print("ccav route: no response", file=sys.stderr)
+            return 2
+        status = next(n[7:] for n in dir(GetRoute.Response) if n.startswith("STATUS_")
+                      and getattr(GetRoute.Response, n) == response.status)
+        print(json.dumps({"status": status, "message": response.message, "algorithm": response.algorithm,
+                          "trip_duration_s": response.trip_duration_s, "length_m": response.length_m,
+                          "intersections": list(response.intersection_ids), "segments": list(response.segment_ids),
+                          "covered_fraction": response.covered_fraction, "cells": list(response.cell_sequence),
+                          "gamma_used_mbps": response.gamma_used_mbps, "planning_time_s": response.planning_time_s},
+                         indent=2))
+        return 0 if response.status == GetRoute.Response.STATUS_OK else 1
+    finally:
+        node.destroy_node()
+        rclpy.shutdown()
 
 
 def _cctc_figures(arguments: argparse.Namespace) -> int:

@@ -100,7 +100,7 @@ class RecorderNode(Node):
                             else DurabilityPolicy.VOLATILE))
             self._recorded[topic] = self.create_subscription(
                 message_class, topic, self._make_callback(topic), qos, raw=True)
-            self.get_logger().info(f"recording {topic} [{type_name}]")
+            self.get_logger().debug(f"recording {topic} [{type_name}]")
 
     def _make_callback(self, topic: str):
         write = self._writer.write

@@ -15,7 +15,7 @@ from rclpy.node import Node
 from ccav_core.channel_allocation import (Cell, ChannelAllocationError, Objective, allocate_channels)
 from ccav_core.cctc import CellGeometry, cell_sum_flow_av_per_min, max_avs_per_channel
 from ccav_core.esm import effective_speed_map
-from ccav_core.traffic_geometry import roads_through_cells
+from ccav_core.traffic_geometry import cell_lanes, roads_through_cells
 from ccav_ros.conversions import cctc_parameters_from_msg, cell_map_from_msg, esm_to_msg, gamma_topic
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.qos import MAP_QOS
@@ -87,10 +87,12 @@ class AllocatorNode(Node):
         self._diagnostics.values["esm_revision"] = str(self._esm_revision)
 
     def _publish_allocation(self, controls: dict[int, CellControl]) -> None:
-        cells = [Cell(str(bs), flow_per_channel_av_per_min(c), c.lanes) for bs, c in sorted(controls.items())]
+        roads = roads_through_cells(self.scenario.network, self._cell_map)
+        lanes = cell_lanes(roads)  # from this cell map (a controller may still hold an older one)
+        cells = [Cell(str(bs), flow_per_channel_av_per_min(c), lanes[str(bs)])
+                 for bs, c in sorted(controls.items()) if lanes[str(bs)] > 0]
         known = {cell.name for cell in cells}
-        roads = [road for road in roads_through_cells(self.scenario.network, self._cell_map)
-                 if all(part.cell in known for part in road.segments)]
+        roads = [road for road in roads if all(part.cell in known for part in road.segments)]
         objective = self.objective.value
         try:
             try:

@@ -8,6 +8,7 @@ and, when it arrives, yields its trip record with the ground-truth P_c.
 from __future__ import annotations
 
 from collections.abc import Iterator
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -16,7 +17,7 @@ from numpy.typing import NDArray
 from .radio import RadioModel
 from .roadnet import RoadNetwork
 from .traffic_geometry import one_way_roads
-from .trip import TripTrace, best_coverage_probability, covered_fraction, drive, measure
+from .trip import TripTrace, covered_fraction, drive, empty_trace, measure
 
 
 @dataclass(frozen=True)
@@ -48,7 +49,7 @@ class AvSnapshot:
     segment_id: int
     offset_m: float
     speed_mps: float
-    serving_bs_id: int  # strongest BS meeting the requirement, or -1
+    serving_bs_id: int  # the strongest BS when it meets the requirement, else -1
     rate_mbps: float
 
 
@@ -108,17 +109,15 @@ class Fleet:
             float(self.network.segment_length_m[list(segments)].sum()) if segments else 0.0)
 
     def step(self, t_s: float) -> StepOutput:
-        av_ids: list[str] = []
-        rows = []
-        states, finished = [], []
+        parts, owners = [], []
+        moving, finished = [], []
         for trip in list(self.active.values()):
             elapsed_s = t_s - trip.t_start_s
             due = int(np.searchsorted(trip.trace.t_s, elapsed_s, side="right"))
-            if due > trip.reported:
+            if due > trip.reported:  # samples passed since the last tick: report them
                 part = _slice(trip.trace, trip.reported, due)
-                m = measure(self.radio, part, self.rng, self.bs_per_report, self.gps_noise_m)
-                rows.append((m.bs_id, m.xy_m, m.speed_mps, m.rate_mbps, m.t_s + trip.t_start_s))
-                av_ids += [trip.av_id] * len(m.bs_id)
+                parts.append(dataclasses.replace(part, t_s=part.t_s + trip.t_start_s))
+                owners += [trip.av_id] * len(part)
                 trip.reported = due
             if elapsed_s >= trip.trace.duration_s:
                 del self.active[trip.av_id]
@@ -126,27 +125,36 @@ class Fleet:
                                            trip.planned_duration_s, trip.trace.duration_s, trip.length_m,
                                            trip.covered_fraction, trip.segment_ids))
             elif len(trip.trace):
-                states.append(self._snapshot(trip, max(due - 1, 0)))
-        if rows:
-            bs, xy, speed, rate, stamp = (np.concatenate(c) for c in zip(*rows))
-        else:
-            bs, xy, speed, rate, stamp = (np.zeros(0, dtype=np.int64), np.zeros((0, 2)), np.zeros(0),
-                                          np.zeros(0), np.zeros(0))
-        return StepOutput(av_ids, bs, xy, speed, rate, stamp, states, finished)
+                moving.append((trip, max(due - 1, 0)))
+        samples = _concatenate(parts)
+        m = measure(self.radio, samples, self.rng, self.bs_per_report, self.gps_noise_m)  # one radio call
+        av_ids = [owner for owner in owners for _ in range(min(self.bs_per_report, self.radio.n_bs))]
+        return StepOutput(av_ids, m.bs_id, m.xy_m, m.speed_mps, m.rate_mbps, m.t_s, self._snapshots(moving),
+                          finished)
 
-    def _snapshot(self, trip: _ActiveTrip, sample: int) -> AvSnapshot:
-        trace = trip.trace
-        xy, speed = trace.xy_m[sample], trace.speed_mps[sample]
-        segment, offset = int(trace.segment_id[sample]), float(trace.offset_m[sample])
+    def _snapshots(self, moving: list[tuple[_ActiveTrip, int]]) -> list[AvSnapshot]:
+        """Where the moving AVs are, their serving BS (the strongest, if it meets gamma) and rate."""
+        if not moving:
+            return []
+        xy = np.array([trip.trace.xy_m[i] for trip, i in moving])
+        speed = np.array([trip.trace.speed_mps[i] for trip, i in moving])
+        segment = np.array([trip.trace.segment_id[i] for trip, i in moving])
+        offset = np.array([trip.trace.offset_m[i] for trip, i in moving])
         tangent = self.network.heading_at(segment, offset)
-        heading = float(np.arctan2(tangent[1], tangent[0]))
-        probability = best_coverage_probability(self.radio, xy[None, :], np.array([speed]), self.gamma_mbps)[0]
-        gain_db = self.radio.large_scale_gain_db(xy[None, :])[0]
-        strongest = int(np.argmax(gain_db))
-        rate = float(self.radio.rate_mbps(np.array([strongest]), xy[None, :], np.array([speed]))[0])
-        serving = strongest if probability >= 1.0 - self.epsilon else -1
-        return AvSnapshot(trip.av_id, trip.trip_id, (float(xy[0]), float(xy[1])), heading, segment, offset,
-                          float(speed), serving, rate)
+        strongest = np.argmax(self.radio.large_scale_gain_db(xy), axis=1)
+        rate = self.radio.rate_mbps(strongest, xy, speed)
+        meets = self.radio.coverage_probability(strongest, xy, speed, self.gamma_mbps) >= 1.0 - self.epsilon
+        return [AvSnapshot(trip.av_id, trip.trip_id, (float(xy[k, 0]), float(xy[k, 1])),
+                           float(np.arctan2(tangent[k, 1], tangent[k, 0])), int(segment[k]), float(offset[k]),
+                           float(speed[k]), int(strongest[k]) if meets[k] else -1, float(rate[k]))
+                for k, (trip, _i) in enumerate(moving)]
+
+
+def _concatenate(traces: list[TripTrace]) -> TripTrace:
+    if not traces:
+        return empty_trace()
+    return TripTrace(*(np.concatenate([getattr(t, f.name) for t in traces])
+                       for f in dataclasses.fields(TripTrace)))
 
 
 def _slice(trace: TripTrace, start: int, stop: int) -> TripTrace:

@@ -38,13 +38,16 @@ class TripTrace:
         return len(self.t_s)
 
 
+def empty_trace() -> TripTrace:
+    return TripTrace(np.zeros(0), np.zeros(0), np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros((0, 2)), np.zeros(0))
+
+
 def drive(network: RoadNetwork, segment_ids, driven_speed_mps: NDArray[np.float64],
           spacing_m: float) -> TripTrace:
     """Sample a route every ~`spacing_m`; `driven_speed_mps[s]` is the speed on segment s."""
     segments = np.asarray(segment_ids, dtype=np.int64)
     if segments.size == 0:
-        empty = np.zeros(0)
-        return TripTrace(empty, empty, np.zeros(0, dtype=np.int64), empty, np.zeros((0, 2)), empty)
+        return empty_trace()
     length_m = network.segment_length_m[segments]
     per_segment = np.maximum(1, np.ceil(length_m / spacing_m).astype(np.int64))
     segment = np.repeat(segments, per_segment)
@@ -75,7 +78,7 @@ def covered_fraction(radio: RadioModel, trace: TripTrace, gamma_mbps: float, eps
     if len(trace) == 0:
         return 1.0
     covered = best_coverage_probability(radio, trace.xy_m, trace.speed_mps, gamma_mbps) >= 1.0 - epsilon
-    return float(np.dot(covered, trace.dt_s) / trace.dt_s.sum())
+    return 1.0 - float(np.dot(~covered, trace.dt_s) / trace.dt_s.sum())  # exactly 1 when all covered
 
 
 @dataclass(frozen=True)

@@ -17,10 +17,10 @@ def segment_between(network, a: int, b: int) -> int:
     return int(np.flatnonzero((network.segment_from == a) & (network.segment_to == b))[0])
 
 
-def cell(bs_id, network, covers, intersections) -> GammaCell:
+def cell(bs_id, network, covers, intersections, bs_xy_m=(0.0, 0.0)) -> GammaCell:
     segments = tuple(SegmentCoverage(s, a, b) for s, a, b in covers)
     full = frozenset(s for s, a, b in covers if a == 0 and b == network.segment_length_m[s])
-    return GammaCell(bs_id, (0.0, 0.0), 55.0, 0.05, frozenset(intersections), segments, full, ())
+    return GammaCell(bs_id, bs_xy_m, 55.0, 0.05, frozenset(intersections), segments, full, ())
 
 
 def test_one_way_roads_are_the_grid_lines_in_each_direction(grid) -> None:
@@ -67,9 +67,11 @@ def test_roads_through_cells_follow_the_road_order(grid) -> None:
 
 def test_esm_takes_the_slowest_covering_cell_capped_by_the_limit(grid) -> None:
     a, b, c = 0, 1, 2
-    cells = CellMap(55.0, 0.05, (cell(0, grid, [(a, 0.0, 10.0), (b, 0.0, 5.0)], set()),
-                                 cell(1, grid, [(b, 5.0, 20.0)], set())), 1, 0)
+    near_c = tuple(grid.point_at([c], [grid.segment_length_m[c] / 2])[0])
+    cells = CellMap(55.0, 0.05, (cell(0, grid, [(a, 0.0, 10.0), (b, 0.0, 5.0)], set(), (1e4, 1e4)),
+                                 cell(1, grid, [(b, 5.0, 20.0)], set(), near_c)), 1, 0)
     speeds = effective_speed_map(grid, cells, {0: 12.0, 1: 8.0})
     assert speeds[a] == 12.0 and speeds[b] == 8.0  # b is in both cells: the slower v*
-    assert speeds[c] == grid.segment_speed_limit_mps[c]  # uncovered: the speed limit
-    assert effective_speed_map(grid, cells, {0: 1e6})[a] == grid.segment_speed_limit_mps[a]
+    assert speeds[c] == 8.0  # uncovered: the v* of the BS nearest to it
+    assert effective_speed_map(grid, cells, {0: 1e6})[a] == grid.segment_speed_limit_mps[a]  # capped
+    assert np.array_equal(effective_speed_map(grid, cells, {}), grid.segment_speed_limit_mps)

@@ -3,7 +3,8 @@
 Subscribes /ccav/rate_reports (RateReport), /ccav/rate_report_batches (RateReportArray) and
 /ccav/esm; publishes /ccav/cell_maps/gamma_<g> (GammaCellMap, transient local), the cells as
 /ccav/cell_markers (MarkerArray) and report counters on /diagnostics. Recomputation is
-debounced: at most once per `recompute_period_s`, and only after new data or a new ESM.
+debounced: at most once per `recompute_period_s`, only after new data or a new ESM, and a map
+is republished (with a new revision) only when its cells changed.
 """
 from __future__ import annotations
 
@@ -38,6 +39,7 @@ class RateMapNode(Node):
         self._esm_revision = 0
         self._revision = 0
         self._published_state: tuple[int, int] | None = None
+        self._last_cells: dict[float, tuple] = {}  # gamma -> (cells, esm revision) last published
         self._diagnostics = DiagnosticCounters(self)
         self._cell_publishers = {g: self.create_publisher(GammaCellMap, gamma_topic(g), MAP_QOS)
                                  for g in self.scenario.gamma_levels_mbps}
@@ -78,22 +80,28 @@ class RateMapNode(Node):
         self._esm_revision = message.revision
 
     def _recompute(self) -> None:
+        """Rebuild every gamma's cells after new data or a new ESM; publish the ones that changed."""
         state = (self._estimator.revision, self._esm_revision)
         if state == self._published_state or self._estimator.reports_accepted == 0:
             return
         self._published_state = state
+        changed = {}
+        for gamma_mbps in self._cell_publishers:
+            cells = self._estimator.cells(gamma_mbps, self.scenario.epsilon, self._esm_speeds_mps,
+                                          self._esm_revision)
+            if self._last_cells.get(gamma_mbps) != (cells.cells, cells.esm_revision):
+                changed[gamma_mbps] = cells
+        if not changed:
+            return
         self._revision += 1
         stamp = self.get_clock().now().to_msg()
-        markers = MarkerArray()
-        for gamma_mbps, publisher in self._cell_publishers.items():
-            cell_map = dataclasses.replace(
-                self._estimator.cells(gamma_mbps, self.scenario.epsilon, self._esm_speeds_mps,
-                                      self._esm_revision), revision=self._revision)
-            publisher.publish(cell_map_to_msg(cell_map, stamp, self.scenario.bin_length_m,
-                                              self._estimator.reports_accepted))
+        for gamma_mbps, cells in changed.items():
+            self._last_cells[gamma_mbps] = (cells.cells, cells.esm_revision)
+            cell_map = dataclasses.replace(cells, revision=self._revision)
+            self._cell_publishers[gamma_mbps].publish(cell_map_to_msg(
+                cell_map, stamp, self.scenario.bin_length_m, self._estimator.reports_accepted))
             if gamma_mbps == self.scenario.gamma_mbps:
-                markers = cell_markers(self.scenario.network, cell_map, stamp)
-        self._markers.publish(markers)
+                self._markers.publish(cell_markers(self.scenario.network, cell_map, stamp))
         self._diagnostics.values["cell_map_revision"] = str(self._revision)
         self._diagnostics.values["esm_revision"] = str(self._esm_revision)
 

@@ -9,3 +9,8 @@ MAP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
 STREAM_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
                         reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.VOLATILE)
+# Services: a deep request queue, so a burst of route requests (a fleet, 8 clients) is queued,
+# never dropped, while the router is busy (the default depth is 10).
+SERVICE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.VOLATILE)

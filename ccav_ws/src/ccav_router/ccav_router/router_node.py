@@ -1,34 +1,168 @@
-"""ccav_router: serves /ccav/get_route (ccav_msgs/srv/GetRoute)."""
+"""ccav_router: serves /ccav/get_route (ccav_msgs/srv/GetRoute) with the two-layer scheme.
+
+Subscribes the cell map of every configured gamma and the ESM; each update builds a new
+immutable routing snapshot (ccav_core.routing, recomputing only the cells that changed) and
+swaps it in with one assignment, so a query always sees one consistent state. Service
+introspection publishes every call on /ccav/get_route/_service_event (recorded). The last
+route is published on /ccav/route (nav_msgs/Path). Bad requests get a status code and a
+message, never an exception.
+"""
 from __future__ import annotations
 
+import math
+import time
+
+import numpy as np
+from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap
 from ccav_msgs.srv import GetRoute
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Path
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 from rclpy.service_introspection import ServiceIntrospectionState
 
+from ccav_core.gamma_cells import CellMap
+from ccav_core.routing import DEFAULT_MAX_TOP_LAYER_PATHS, RouteResult, RouteStatus, build_snapshot, route, update_snapshot
+from ccav_ros.conversions import MAP_FRAME, InvalidSpeedMap, cell_map_from_msg, esm_from_msg, gamma_topic, point
 from ccav_ros.diagnostics import DiagnosticCounters
-from ccav_ros.qos import STREAM_QOS
-from ccav_ros.runtime import main_for
+from ccav_ros.qos import MAP_QOS, SERVICE_QOS, STREAM_QOS
+from ccav_ros.runtime import run_nodes
+from ccav_ros.scenario_param import declare_scenario
+
+NONE = GetRoute.Request.NONE
+
+
+def route_path(network, result: RouteResult, stamp) -> Path:
+    """nav_msgs/Path along the route's segment polylines (map frame)."""
+    path = Path()
+    path.header.frame_id = MAP_FRAME
+    path.header.stamp = stamp
+    points = [network.intersection_xy_m[result.intersection_ids[0]]] if result.intersection_ids else []
+    for segment in result.segment_ids:
+        points.extend(network.segment_shape(segment)[1:])
+    for xy in points:
+        pose = PoseStamped()
+        pose.header = path.header
+        pose.pose.position = point(xy)
+        pose.pose.orientation.w = 1.0
+        path.poses.append(pose)
+    return path
 
 
 class RouterNode(Node):
-    """Answers route requests on the latest cell-map snapshot."""
+    """Holds the latest routing snapshot; ccav_core.routing does the routing."""
 
     def __init__(self, **node_options) -> None:
         super().__init__("router", **node_options)
-        self.declare_parameter("snap_tolerance_m", 50.0)
+        self.scenario = declare_scenario(self)
+        self.snap_tolerance_m = float(self.declare_parameter("snap_tolerance_m", 50.0).value)
+        self.max_top_layer_paths = int(self.declare_parameter("max_top_layer_paths", DEFAULT_MAX_TOP_LAYER_PATHS).value)
         self._diagnostics = DiagnosticCounters(self)
-        self._service = self.create_service(GetRoute, "get_route", self._on_get_route)
-        # Service introspection: every call appears on get_route/_service_event (recorded).
-        self._service.configure_introspection(self.get_clock(), STREAM_QOS,
-                                              ServiceIntrospectionState.CONTENTS)
+        self._cell_maps: dict[float, CellMap] = {}
+        self._snapshot = build_snapshot(self.scenario.network, self.scenario.esm_speeds_mps)
+        updates = MutuallyExclusiveCallbackGroup()  # rebuilds never block queries (own thread)
+        for gamma_mbps in self.scenario.gamma_levels_mbps:
+            self.create_subscription(GammaCellMap, gamma_topic(gamma_mbps), self._on_cells, MAP_QOS,
+                                     callback_group=updates)
+        self.create_subscription(EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS, callback_group=updates)
+        self._route_publisher = self.create_publisher(Path, "route", MAP_QOS)
+        self._service = self.create_service(GetRoute, "get_route", self._on_get_route, qos_profile=SERVICE_QOS,
+                                            callback_group=MutuallyExclusiveCallbackGroup())
+        self._service.configure_introspection(self.get_clock(), STREAM_QOS, ServiceIntrospectionState.CONTENTS)
 
-    def _on_get_route(self, request: GetRoute.Request,
-                      response: GetRoute.Response) -> GetRoute.Response:
-        response.algorithm = request.algorithm or "two_layer"
-        response.status = GetRoute.Response.STATUS_NO_CELL_MAP
-        response.message = "no gamma-rate cell map received yet"
-        self._diagnostics.increment("requests_no_cell_map")
+    # ------------------------------------------------------------------ state updates
+    def _swap(self, **changes) -> None:
+        started = time.perf_counter()
+        try:
+            self._snapshot = update_snapshot(self._snapshot, **changes)  # one atomic assignment
+        except ValueError as error:
+            self._diagnostics.increment("rejected_update")
+            self.get_logger().error(f"kept the previous routing state: {error}")
+            return
+        self._diagnostics.values["snapshot_build_s"] = f"{time.perf_counter() - started:.4f}"
+        self._diagnostics.values["esm_revision"] = str(self._snapshot.esm_revision)
+
+    def _on_cells(self, message: GammaCellMap) -> None:
+        cell_map = cell_map_from_msg(message, self.scenario.network.segment_length_m)
+        if any(c.bs_id != i for i, c in enumerate(cell_map.cells)):
+            self._diagnostics.increment("rejected_cell_map")
+            self.get_logger().error(f"cell map revision {message.revision}: cells must be listed by BS id")
+            return
+        self._cell_maps[cell_map.gamma_mbps] = cell_map
+        self._swap(cell_maps=list(self._cell_maps.values()))
+
+    def _on_esm(self, message: EffectiveSpeedMap) -> None:
+        try:
+            speeds = esm_from_msg(message, self.scenario.network.n_segments, self._snapshot.esm_speeds_mps)
+        except InvalidSpeedMap as error:
+            self._diagnostics.increment("rejected_esm")
+            self.get_logger().error(f"ignoring ESM revision {message.revision}: {error}")
+            return
+        self._swap(esm_speeds_mps=speeds, esm_revision=message.revision)
+
+    # ------------------------------------------------------------------ the service
+    def _endpoint(self, intersection: int, position) -> int | None:
+        if intersection != NONE:
+            return intersection
+        xy = np.array([[position.x, position.y]])
+        if not np.all(np.isfinite(xy)):
+            return None
+        nearest = int(self.scenario.network.nearest_intersection(xy, self.snap_tolerance_m)[0])
+        return None if nearest < 0 else nearest
+
+    def _on_get_route(self, request: GetRoute.Request, response: GetRoute.Response) -> GetRoute.Response:
+        started = time.perf_counter()
+        snapshot = self._snapshot  # one consistent state for the whole query
+        try:
+            start = self._endpoint(request.start_intersection, request.start_position)
+            goal = self._endpoint(request.goal_intersection, request.goal_position)
+            if start is None or goal is None:
+                response.status = GetRoute.Response.STATUS_OFF_NETWORK
+                response.message = (f"{'start' if start is None else 'goal'} position is farther than "
+                                    f"{self.snap_tolerance_m:g} m from every intersection")
+                response.algorithm = request.algorithm or "two_layer"
+            else:
+                result = route(snapshot, start, goal, request.gamma_mbps, request.algorithm,
+                               request.allow_gamma_relaxation, request.seed,
+                               request.max_top_layer_paths or self.max_top_layer_paths)
+                self._fill(response, result)
+        except Exception as error:  # never let a request take the node down
+            self.get_logger().error(f"route request failed: {type(error).__name__}: {error}")
+            response.status = GetRoute.Response.STATUS_INTERNAL_ERROR
+            response.message = f"internal error: {type(error).__name__}: {error}"
+        response.planning_time_s = time.perf_counter() - started
+        self._diagnostics.increment(f"requests_{_status_name(response.status).lower()}")
         return response
 
+    def _fill(self, response: GetRoute.Response, result: RouteResult) -> None:
+        response.status = getattr(GetRoute.Response, f"STATUS_{result.status.name}")
+        response.message = result.message
+        response.algorithm = result.algorithm
+        response.gamma_used_mbps = _finite(result.gamma_used_mbps)
+        response.top_layer_paths = result.top_layer_paths
+        response.enumeration_truncated = result.enumeration_truncated
+        response.cell_map_revision = result.cell_map_revision
+        response.esm_revision = result.esm_revision
+        if result.status is not RouteStatus.OK:
+            return
+        response.intersection_ids = list(result.intersection_ids)
+        response.segment_ids = list(result.segment_ids)
+        response.trip_duration_s = result.trip_duration_s
+        response.length_m = result.length_m
+        response.covered_fraction = result.covered_fraction
+        response.cell_sequence = list(result.cell_sequence)
+        response.path = route_path(self.scenario.network, result, self.get_clock().now().to_msg())
+        self._route_publisher.publish(response.path)
 
-main = main_for(RouterNode)
+
+def _finite(value: float) -> float:
+    return value if math.isfinite(value) else 0.0
+
+
+def _status_name(code: int) -> str:
+    return next((n[len("STATUS_"):] for n in dir(GetRoute.Response)
+                 if n.startswith("STATUS_") and getattr(GetRoute.Response, n) == code), str(code))
+
+
+def main() -> None:
+    raise SystemExit(run_nodes([RouterNode], threads=2))

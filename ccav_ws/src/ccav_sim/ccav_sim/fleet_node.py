@@ -7,8 +7,8 @@ rate report and TripResult with it; other nodes only react to those stamped mess
 
 Phases: survey (every road at every speed class, `min_samples` passes, so the rate map has
 enough reports per bin; batched on /ccav/rate_report_batches) -> wait until the cell map and
-the ESM have converged (a cell map built from every survey report at the latest ESM, and no
-new ESM for `settle_s`) -> trips: the same random start/goal pairs for each algorithm, routed
+the ESM have converged (a cell map at the latest ESM, neither changed for `settle_s`) ->
+trips: the same random start/goal pairs (both inside the converged cells) for each algorithm, routed
 over /ccav/get_route, driven at the ESM speeds, with /ccav/av_states, reports and, at the
 end, /ccav/trip_results (P_c from the radio model at the speeds driven) -> done: the process
 exits 0 so the launcher stops the graph.
@@ -28,11 +28,11 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 
 from ccav_core.fleet import Fleet, StepOutput, TripRecord, survey_traces
-from ccav_core.gamma_cells import cells_from_model
+from ccav_core.gamma_cells import CellMap, cells_from_model
 from ccav_core.trip import measure
 from ccav_ros.conversions import InvalidSpeedMap, cell_map_from_msg, esm_from_msg, gamma_topic
 from ccav_ros.diagnostics import DiagnosticCounters
-from ccav_ros.qos import MAP_QOS, STREAM_QOS
+from ccav_ros.qos import MAP_QOS, SERVICE_QOS, STREAM_QOS
 from ccav_ros.runtime import main_for, request_stop
 from ccav_ros.scenario_param import declare_scenario
 
@@ -87,7 +87,8 @@ class FleetNode(Node):
         self.esm_revision = 0
         self._esm_changed_wall_s = None
         self.cell_map: GammaCellMap | None = None
-        self._queue = self._plan_trips()
+        self._cells_changed_wall_s = 0.0
+        self._queue: list[tuple[str, int, str, int, int]] = []
         self._pending: dict[str, tuple] = {}
         self.results: list[TripRecord] = []
         self._diagnostics = DiagnosticCounters(self)
@@ -95,7 +96,7 @@ class FleetNode(Node):
         self._reports = self.create_publisher(RateReportArray, "rate_report_batches", STREAM_QOS)
         self._states = self.create_publisher(AvState, "av_states", STREAM_QOS)
         self._results = self.create_publisher(TripResult, "trip_results", STREAM_QOS)
-        self._router = self.create_client(GetRoute, "get_route")
+        self._router = self.create_client(GetRoute, "get_route", qos_profile=SERVICE_QOS)
         # the scenario itself, so that a recording can be evaluated alone (ccav eval)
         self.create_publisher(String, "scenario", MAP_QOS).publish(
             String(data=pathlib.Path(self.scenario.source).read_text()))
@@ -104,12 +105,15 @@ class FleetNode(Node):
         self.create_timer(self.step_s / self.sim_rate, self._tick)
 
     # ------------------------------------------------------------------ inputs
-    def _plan_trips(self) -> list[tuple[str, int, str, int, int]]:
-        """The same random start/goal pairs for every algorithm (a fair comparison)."""
-        n = self.scenario.network.n_intersections
+    def _plan_trips(self, cells: CellMap) -> list[tuple[str, int, str, int, int]]:
+        """The same random start/goal pairs for every algorithm (a fair comparison), drawn among
+        the intersections inside the converged cells: trips that start and end in coverage."""
+        covered = sorted(set().union(*(cell.intersections for cell in cells.cells)))
+        if len(covered) < 2:
+            covered = list(range(self.scenario.network.n_intersections))
         pairs = []
         while len(pairs) < self.trips_per_algorithm:
-            start, goal = (int(v) for v in self.rng.integers(0, n, size=2))
+            start, goal = (covered[int(i)] for i in self.rng.integers(0, len(covered), size=2))
             if start != goal:
                 pairs.append((start, goal))
         return [(f"{algorithm}_{i}", i, algorithm, start, goal)
@@ -126,6 +130,7 @@ class FleetNode(Node):
 
     def _on_cells(self, message: GammaCellMap) -> None:
         self.cell_map = message
+        self._cells_changed_wall_s = self._wall_s()
 
     def _wall_s(self) -> float:
         return self.get_clock().now().nanoseconds / 1e9
@@ -157,13 +162,16 @@ class FleetNode(Node):
         self.survey_reports += len(m.bs_id)
 
     def _converging_tick(self) -> None:
-        cells = self.cell_map
+        """Converged: a cell map at the latest ESM, and neither has changed for `settle_s`."""
+        now_s = self._wall_s()
         if self._converging_since_s is None:
-            self._converging_since_s = self._wall_s()
-        settled = self._esm_changed_wall_s is not None and self._wall_s() - self._esm_changed_wall_s >= self.settle_s
-        if cells is None or cells.reports_used < self.survey_reports or cells.esm_revision != self.esm_revision \
-                or not settled:
-            if self._wall_s() - self._converging_since_s < self.convergence_timeout_s:
+            self._converging_since_s = now_s
+        cells = self.cell_map
+        quiet_since_s = max(self._converging_since_s, self._esm_changed_wall_s or 0.0, self._cells_changed_wall_s)
+        converged = (cells is not None and cells.esm_revision == self.esm_revision
+                     and self._esm_changed_wall_s is not None and now_s - quiet_since_s >= self.settle_s)
+        if not converged:
+            if now_s - self._converging_since_s < self.convergence_timeout_s:
                 return
             if cells is None:
                 self.get_logger().error("no cell map after the survey: stopping")
@@ -172,9 +180,11 @@ class FleetNode(Node):
                 return
             self.get_logger().warn("cells and ESM did not settle in time: starting the trips anyway")
         agreement = self._agreement_with_model(cells)
-        self.get_logger().info(f"cells converged (revision {cells.revision}, ESM revision {self.esm_revision}); "
-                               f"covered length agreement with the radio model's cells: {agreement:.1%}")
+        self.get_logger().info(f"cells converged (revision {cells.revision}, ESM revision {self.esm_revision}, "
+                               f"{cells.reports_used} reports); covered road length agreement with the "
+                               f"radio model's cells: {agreement:.1%}")
         self._diagnostics.values["cell_agreement_with_model"] = f"{agreement:.4f}"
+        self._queue = self._plan_trips(cell_map_from_msg(cells, self.scenario.network.segment_length_m))
         self.phase = Phase.TRIPS
 
     def _agreement_with_model(self, message: GammaCellMap) -> float:
@@ -277,8 +287,7 @@ class FleetNode(Node):
                             success=route_found and record.success, segment_ids=list(record.segment_ids))
         result.header.stamp = sim_stamp(self.t_s)
         self._results.publish(result)
-        done = len(self.results)
-        total = done + len(self._queue) + len(self._pending) + len(self.fleet.active)
+        done, total = len(self.results), self.trips_per_algorithm * len(self.algorithms)
         if done % max(1, total // 10) == 0 or done == total:
             self.get_logger().info(f"trips: {done}/{total} done")
 

@@ -1,0 +1,221 @@
+"""Routing benchmark: two_layer (default mode) beside Dijkstra on the oracle graph (networkx,
+scipy.sparse.csgraph), measured in one run on the same queries.
+
+Sizes: ``manhattan`` (the default scenario, 11 x 51 RIs, model gamma-rate cells from the radio
+model at 55 and 40 Mbit/s) and synthetic Manhattan-like grids of about 10^4, 10^5 and 10^6 RIs
+(blocks 250 m x 100 m, square areas) with synthetic cells: ``disc_cells.uniform_disc_cells``,
+21 BSs per 561 RIs as in the paper (so cells keep their size), its default layout: NLOS discs of
+0.45 x the BS spacing and line-of-sight arms along each BS's own streets to 0.7 x the spacing
+(neighbouring cells meet on those streets, as the model cells do). ESM speeds are drawn from {10, 20, 30} m/s.
+Queries are random pairs of RIs inside cells; the fast mode is timed through the façade
+(``routing.route``), the baselines on the oracle graph (layered expansion with terminals):
+networkx ``dijkstra_path_length`` (stops at the target) and scipy ``dijkstra`` (one source).
+Every query's duration is checked against scipy's (exact to 1e-9 relative).
+
+Also timed: an incremental update after one cell loses coverage of one road (both RSs) and
+after the ESM of one cell's segments changes ("cell tables" is the Step 2 Dijkstras of the
+rebuilt cells alone; "update" the whole ``update_snapshot``), and the memory of the
+precomputed tables. On Manhattan, two_layer_paper runs too and its differences are counted.
+
+    python bench/bench_routing.py [--sizes manhattan,1e4,1e5,1e6] [--queries N] [--seed S]
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+import time
+from pathlib import Path
+
+import networkx as nx
+import numpy as np
+from scipy.sparse import csr_array
+from scipy.sparse.csgraph import dijkstra
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from ccav_core.disc_cells import uniform_disc_cells  # noqa: E402
+from ccav_core.gamma_cells import CellMap  # noqa: E402
+from ccav_core.roadnet import manhattan_grid  # noqa: E402
+from ccav_core.routing import RoutingSnapshot, build_snapshot, route, update_snapshot  # noqa: E402
+from ccav_core.routing_oracle import oracle_graph  # noqa: E402
+from ccav_core.two_layer import build_cell_table  # noqa: E402
+
+GRIDS = {"1e4": (63, 158), "1e5": (200, 500), "1e6": (632, 1581)}  # avenues x streets
+QUERIES = {"manhattan": 1000, "1e4": 200, "1e5": 50, "1e6": 20}
+BS_PER_RI = 21 / 561
+REL = 1e-9
+
+
+def manhattan_case():
+    from ccav_core.gamma_cells import cells_from_model
+    from ccav_core.scenario import load_scenario
+
+    scenario = load_scenario()
+    maps = [cells_from_model(scenario.network, scenario.radio_model(), scenario.bs_xy_m, scenario.esm_speeds_mps,
+                             gamma, scenario.epsilon, scenario.bin_length_m) for gamma in scenario.gamma_levels_mbps]
+    return scenario.network, scenario.esm_speeds_mps, maps
+
+
+def grid_case(avenues: int, streets: int, seed: int):
+    network = manhattan_grid(avenues=avenues, streets=streets)
+    esm = np.random.default_rng((seed, 1)).choice([10.0, 20.0, 30.0], network.n_segments)
+    n_bs = max(1, round(network.n_intersections * BS_PER_RI))
+    return network, esm, [uniform_disc_cells(network, n_bs, gamma_mbps=55.0)]
+
+
+def percentile_ms(values, q: float) -> float:
+    return float(np.percentile(values, q) * 1e3) if len(values) else float("nan")
+
+
+def oracle_csr(snapshot: RoutingSnapshot, index: int) -> tuple[csr_array, int]:
+    """The oracle graph as CSR, and the id of RI 0's start terminal (goal terminals follow)."""
+    tail, head, weight = snapshot.maps[index].layered.expanded_edges()
+    total = int(snapshot.maps[index].layered.node_offset[-1])
+    n = total + 2 * snapshot.network.n_intersections
+    order = np.lexsort((head, tail))
+    return csr_array((weight[order], head[order], np.searchsorted(tail[order], np.arange(n + 1))), shape=(n, n)), total
+
+
+def drop_one_road(cell_map: CellMap, cell_id: int, network) -> CellMap:
+    """The map with one road (both RSs) of ``cell_id`` no longer covered: a whole RS of the cell
+    whose RIs are not core nodes."""
+    cell = cell_map.cells[cell_id]
+    core_ris = {q.intersection_id for q in cell.core_nodes}
+    seg = next(s for s in sorted(cell.full_segments) if network.segment_from[s] not in core_ris
+               and network.segment_to[s] not in core_ris)
+    gone = {seg, int(network.segment_reverse[seg])}
+    changed = dataclasses.replace(cell, full_segments=cell.full_segments - gone,
+                                  segments=tuple(r for r in cell.segments if r.segment_id not in gone))
+    cells = tuple(changed if c.bs_id == cell_id else c for c in cell_map.cells)
+    return dataclasses.replace(cell_map, cells=cells, revision=cell_map.revision + 1)
+
+
+def run(name: str, network, esm, maps, gamma: float, n_queries: int, seed: int, paper: bool) -> None:
+    began = time.perf_counter()
+    snapshot = build_snapshot(network, esm, maps)
+    build_s = time.perf_counter() - began
+    index = snapshot.gammas_mbps.index(gamma)
+    prepared = snapshot.maps[index]
+    overlay = prepared.index.overlay
+    cores = sum(len(t.cores) for t in prepared.index.tables) / len(prepared.index.tables)
+    print(f"[{name}] {network.n_intersections} RIs, {network.n_segments} RSs, {len(prepared.cell_map.cells)} cells "
+          f"at {gamma:g} Mbit/s ({cores:.1f} core nodes/cell); overlay {overlay.shape[0]} nodes, {overlay.nnz} edges"
+          f"{', all-pairs cached' if prepared.index.all_pairs_s is not None else ''}; snapshot build {build_s:.2f} s "
+          f"({len(maps)} map(s)); tables {snapshot.tables_nbytes / 2**20:.1f} MiB")
+    began = time.perf_counter()
+    csr, terminals = oracle_csr(snapshot, index)
+    graph = oracle_graph(prepared.layered)
+    print(f"[{name}] oracle graph: {csr.shape[0]} nodes, {csr.nnz} edges (CSR + networkx built in "
+          f"{time.perf_counter() - began:.2f} s)")
+    covered = np.unique(np.concatenate([list(c.intersections) for c in prepared.cell_map.cells]))
+    queries = np.random.default_rng((seed, 2)).choice(covered, size=(n_queries, 2)).tolist()
+    n = network.n_intersections
+    fast_s, results = [], []
+    for start, goal in queries:  # each method in its own loop over the same queries
+        t0 = time.perf_counter()
+        results.append(route(snapshot, start, goal, gamma))
+        fast_s.append(time.perf_counter() - t0)
+    scipy_s, best = [], []
+    for start, goal in queries:
+        t0 = time.perf_counter()
+        best.append(dijkstra(csr, indices=terminals + start)[terminals + n + goal] if start != goal else 0.0)
+        scipy_s.append(time.perf_counter() - t0)
+    nx_s = []
+    for start, goal in queries:
+        t0 = time.perf_counter()
+        try:
+            nx.dijkstra_path_length(graph, ("start", start), ("goal", goal), weight="time_s")
+        except (nx.NetworkXNoPath, nx.NodeNotFound):
+            pass
+        nx_s.append(time.perf_counter() - t0)
+    ok_s = [t for t, r in zip(fast_s, results) if r.status.name == "OK"]
+    found = len(ok_s)
+    mismatches = sum((r.status.name == "OK") != bool(np.isfinite(b))
+                     or (np.isfinite(b) and abs(r.trip_duration_s - b) > REL * max(1.0, b))
+                     for r, b in zip(results, best))
+    print(f"[{name}] {n_queries} queries, {found} with a route, {mismatches} not exact | per query p50 / p90 ms: "
+          f"two_layer {percentile_ms(fast_s, 50):.3f} / {percentile_ms(fast_s, 90):.3f} "
+          f"(routes found: {percentile_ms(ok_s, 50):.3f} / {percentile_ms(ok_s, 90):.3f}) | "
+          f"scipy dijkstra {percentile_ms(scipy_s, 50):.3f} / {percentile_ms(scipy_s, 90):.3f} | "
+          f"networkx dijkstra {percentile_ms(nx_s, 50):.3f} / {percentile_ms(nx_s, 90):.3f}")
+    if paper:
+        compare_paper(name, snapshot, queries[:500], gamma)
+    update_timings(name, snapshot, network, esm, maps, index)
+
+
+def compare_paper(name: str, snapshot: RoutingSnapshot, queries, gamma: float) -> None:
+    times, slower, reentry, no_route, truncated = [], 0, 0, 0, 0
+    for start, goal in queries:
+        fast = route(snapshot, start, goal, gamma)
+        paper = route(snapshot, start, goal, gamma, "two_layer_paper")
+        times.append(paper.planning_time_s)
+        truncated += paper.enumeration_truncated
+        if fast.status.name != "OK":
+            continue
+        if paper.status.name != "OK" or paper.trip_duration_s > fast.trip_duration_s * (1 + REL):
+            slower += paper.status.name == "OK"
+            no_route += paper.status.name != "OK"
+            reentry += len(set(fast.cell_sequence)) < len(fast.cell_sequence)
+    print(f"[{name}] two_layer_paper on {len(queries)} queries: p50 {percentile_ms(times, 50):.2f} ms, "
+          f"p90 {percentile_ms(times, 90):.2f} ms; enumeration truncated {truncated}; worse than two_layer "
+          f"{slower + no_route} (slower {slower}, no route {no_route}), of which the optimum enters a cell "
+          f"twice: {reentry}")
+
+
+def update_timings(name: str, snapshot: RoutingSnapshot, network, esm, maps, index: int) -> None:
+    cell_map = maps[index]
+    cell_id = max(range(len(cell_map.cells)), key=lambda c: len(cell_map.cells[c].full_segments))
+    changed = drop_one_road(cell_map, cell_id, network)
+    new_maps = [changed if i == index else m for i, m in enumerate(maps)]
+    began = time.perf_counter()
+    updated = update_snapshot(snapshot, cell_maps=new_maps)
+    update_s = time.perf_counter() - began
+    old_tables, new_tables = snapshot.maps[index].index.tables, updated.maps[index].index.tables
+    rebuilt = [c for c in range(len(new_tables)) if new_tables[c] is not old_tables[c]]
+    began = time.perf_counter()
+    for c in rebuilt:
+        build_cell_table(new_tables[c].graph)
+    tables_s = time.perf_counter() - began
+    print(f"[{name}] coverage change (cell {cell_id} loses one road): cells rebuilt {rebuilt}, cell tables "
+          f"{tables_s * 1e3:.2f} ms, update {update_s * 1e3:.1f} ms")
+    slower = esm.copy()
+    segments = sorted(cell_map.cells[cell_id].full_segments)
+    slower[segments] *= 0.5
+    began = time.perf_counter()
+    updated = update_snapshot(snapshot, esm_speeds_mps=slower, esm_revision=1)
+    update_s = time.perf_counter() - began
+    new_tables = updated.maps[index].index.tables
+    rebuilt = [c for c in range(len(new_tables)) if new_tables[c] is not old_tables[c]]
+    began = time.perf_counter()
+    for c in rebuilt:
+        build_cell_table(new_tables[c].graph)
+    tables_s = time.perf_counter() - began
+    print(f"[{name}] ESM change ({len(segments)} RSs of cell {cell_id} at half speed): {len(rebuilt)} cells "
+          f"rebuilt (all maps), cell tables {tables_s * 1e3:.2f} ms, update {update_s * 1e3:.1f} ms")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--sizes", default="manhattan,1e4,1e5,1e6",
+                        help="comma-separated subset of manhattan,1e4,1e5,1e6")
+    parser.add_argument("--queries", type=int, default=None, help="queries per size (default: per size)")
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args()
+    began = time.perf_counter()
+    for size in args.sizes.split(","):
+        n_queries = args.queries or QUERIES[size]
+        if size == "manhattan":
+            network, esm, maps = manhattan_case()
+            for gamma in (55.0, 40.0):
+                run(f"manhattan {gamma:g}", network, esm, maps, gamma, n_queries, args.seed, paper=True)
+        else:
+            network, esm, maps = grid_case(*GRIDS[size], args.seed)
+            run(size, network, esm, maps, 55.0, n_queries, args.seed, paper=False)
+        sys.stdout.flush()
+    print(f"total {time.perf_counter() - began:.0f} s")
+
+
+if __name__ == "__main__":
+    main()

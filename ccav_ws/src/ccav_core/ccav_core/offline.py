@@ -1,0 +1,126 @@
+"""A scenario's ground-truth cells and routing state, without ROS: what the CLI's offline
+commands (`ccav cells`, `ccav scenario export`, `ccav route`, `ccav route --batch`) share.
+
+Cells come from the radio model at the scenario's ESM (each segment's bins judged at its ESM
+speed), one map per gamma; they are exactly what `ccav scenario export` writes.
+"""
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Iterable, Iterator
+
+import networkx as nx
+
+from .gamma_cells import CellMap, bs_graph, cells_from_model
+from .routing import RouteResult, RoutingSnapshot, build_snapshot, route
+from .scenario import Scenario
+
+
+class InvalidRouteQuery(ValueError):
+    """A batch line that is not a route query."""
+
+
+def model_cell_maps(scenario: Scenario, gammas_mbps: Iterable[float]) -> list[CellMap]:
+    radio = scenario.radio_model()
+    return [cells_from_model(scenario.network, radio, scenario.bs_xy_m, scenario.esm_speeds_mps, gamma,
+                             scenario.epsilon, scenario.bin_length_m)
+            for gamma in sorted(set(float(g) for g in gammas_mbps))]
+
+
+def model_snapshot(scenario: Scenario, gammas_mbps: Iterable[float]) -> RoutingSnapshot:
+    return build_snapshot(scenario.network, scenario.esm_speeds_mps, model_cell_maps(scenario, gammas_mbps))
+
+
+def coverage_statistics(scenario: Scenario, cell_map: CellMap) -> dict:
+    """Covered share of the road length (any cell), per-cell sizes and G_BS connectivity."""
+    network = scenario.network
+    covered = [set() for _ in range(network.n_segments)]
+    for cell in cell_map.cells:
+        for c in cell.segments:
+            covered[c.segment_id].add((c.start_m, c.end_m))
+    covered_m = sum(_union_length(intervals) for intervals in covered)
+    top = bs_graph(cell_map)
+    return {"road_length_m": float(network.segment_length_m.sum()), "covered_length_m": covered_m,
+            "covered_fraction": covered_m / float(network.segment_length_m.sum()),
+            "cells": len(cell_map.cells), "empty_cells": sum(c.is_empty for c in cell_map.cells),
+            "g_bs_edges": top.number_of_edges(), "g_bs_components": nx.number_connected_components(top)}
+
+
+def _union_length(intervals: set[tuple[float, float]]) -> float:
+    total, end = 0.0, -math.inf
+    for a, b in sorted(intervals):
+        if b > end:
+            total += b - max(a, end)
+            end = b
+    return total
+
+
+def export_document(scenario: Scenario, cell_map: CellMap) -> dict:
+    """The `ccav scenario export` JSON document (ids are integers)."""
+    network = scenario.network
+    return {
+        "scenario": scenario.name, "gamma_mbps": cell_map.gamma_mbps, "epsilon": cell_map.epsilon,
+        "bin_length_m": scenario.bin_length_m,
+        "intersections": [{"id": i, "x_m": float(x), "y_m": float(y)}
+                          for i, (x, y) in enumerate(network.intersection_xy_m)],
+        "segments": [{"id": s, "from": int(network.segment_from[s]), "to": int(network.segment_to[s]),
+                      "length_m": float(network.segment_length_m[s]),
+                      "speed_mps": float(scenario.esm_speeds_mps[s]), "lanes": int(network.segment_lanes[s]),
+                      "speed_limit_mps": float(network.segment_speed_limit_mps[s])}
+                     for s in range(network.n_segments)],
+        "base_stations": [{"id": b, "x_m": float(x), "y_m": float(y)} for b, (x, y) in enumerate(scenario.bs_xy_m)],
+        "cells": [{"bs_id": cell.bs_id, "intersections": sorted(cell.intersections),
+                   "segments": [{"id": c.segment_id, "start_m": c.start_m, "end_m": c.end_m} for c in cell.segments],
+                   "core_nodes": [{"neighbour_bs_id": k.neighbour_bs_id, "intersection": k.intersection_id,
+                                   "segment": k.segment_id, "offset_m": k.offset_m} for k in cell.core_nodes]}
+                  for cell in cell_map.cells],
+    }
+
+
+def result_document(result: RouteResult) -> dict:
+    """One `ccav route` answer as JSON-ready values (status by name; NaN as null)."""
+    def number(value: float) -> float | None:
+        return value if math.isfinite(value) else None
+    return {"status": result.status.name, "message": result.message, "algorithm": result.algorithm,
+            "trip_duration_s": number(result.trip_duration_s), "length_m": number(result.length_m),
+            "intersections": list(result.intersection_ids), "segments": list(result.segment_ids),
+            "covered_fraction": number(result.covered_fraction), "cells": list(result.cell_sequence),
+            "gamma_used_mbps": number(result.gamma_used_mbps), "planning_time_s": result.planning_time_s,
+            "top_layer_paths": result.top_layer_paths, "enumeration_truncated": result.enumeration_truncated}
+
+
+def parse_query(line: str) -> dict:
+    """A batch line: {"start": RI, "goal": RI, "gamma_mbps": G, "algorithm": A[, "seed": S]}."""
+    try:
+        query = json.loads(line)
+    except json.JSONDecodeError as error:
+        raise InvalidRouteQuery(f"not JSON: {error}") from None
+    if not isinstance(query, dict) or not {"start", "goal", "gamma_mbps"} <= set(query):
+        raise InvalidRouteQuery("needs the keys start, goal and gamma_mbps")
+    if not isinstance(query.get("seed", 0), int) or not isinstance(query.get("algorithm", ""), str):
+        raise InvalidRouteQuery("seed must be an integer and algorithm a string")
+    return query
+
+
+def answer_batch(scenario: Scenario, lines: Iterable[str]) -> Iterator[dict]:
+    """Answers, in order, on the model cells of every gamma the batch asks for."""
+    parsed = []
+    for line in lines:
+        if line.strip():
+            try:
+                parsed.append(parse_query(line))
+            except InvalidRouteQuery as error:
+                parsed.append(error)
+    gammas = [q["gamma_mbps"] for q in parsed if isinstance(q, dict) and _positive(q["gamma_mbps"])]
+    snapshot = model_snapshot(scenario, gammas) if gammas else build_snapshot(scenario.network, scenario.esm_speeds_mps)
+    for query in parsed:
+        if isinstance(query, InvalidRouteQuery):
+            yield {"status": "INVALID_QUERY", "message": str(query)}
+            continue
+        yield result_document(route(snapshot, query["start"], query["goal"], query["gamma_mbps"],
+                                    query.get("algorithm", "two_layer"), seed=query.get("seed", 0)))
+
+
+def _positive(value: object) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value) and value > 0

@@ -1,0 +1,174 @@
+"""two_layer is the CCR optimum: equal to the oracle on random small cases and on the model
+cells of the default scenario; CC-feasible; never faster than Shortest Time; paper mode
+agrees unless the optimum enters a cell twice; incremental updates equal a full rebuild."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from test_routing_helpers import walk_is_cc_feasible
+
+from ccav_core.disc_cells import disc_cell_map
+from ccav_core.gamma_cells import cells_from_model
+from ccav_core.roadnet import manhattan_grid
+from ccav_core.routing import build_snapshot, route, update_snapshot
+from ccav_core.routing_oracle import oracle_graph, oracle_route
+from ccav_core.scenario import load_scenario
+
+REL = 1e-9
+
+
+def same_time(a: float, b: float) -> bool:
+    return abs(a - b) <= REL * max(1.0, abs(a), abs(b))
+
+
+@st.composite
+def cases(draw):
+    """A random small grid, random disc cells (split segments arise where discs overlap
+    between RIs), an ESM from {10, 20, 30} m/s and random queries."""
+    network = manhattan_grid(avenues=draw(st.integers(2, 5)), streets=draw(st.integers(2, 5)),
+                             block_length_m=draw(st.sampled_from([60.0, 100.0, 150.0])),
+                             block_width_m=draw(st.sampled_from([60.0, 100.0])),
+                             two_way=draw(st.booleans()))
+    x0, y0, x1, y1 = network.bounding_box_m()
+    n_bs = draw(st.integers(1, 6))
+    bs_xy = [(draw(st.floats(x0, x1)), draw(st.floats(y0, y1))) for _ in range(n_bs)]
+    radius = [draw(st.floats(40.0, 220.0)) for _ in range(n_bs)]
+    esm = np.array(draw(st.lists(st.sampled_from([10.0, 20.0, 30.0]), min_size=network.n_segments,
+                                 max_size=network.n_segments)))
+    ids = st.integers(0, network.n_intersections - 1)
+    queries = draw(st.lists(st.tuples(ids, ids), min_size=1, max_size=8))
+    return network, disc_cell_map(network, bs_xy, radius), esm, queries
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(cases())
+def test_two_layer_is_the_oracle_optimum_and_cc_feasible(case):
+    network, cells, esm, queries = case
+    snapshot = build_snapshot(network, esm, [cells])
+    layered = snapshot.maps[0].layered
+    graph = oracle_graph(layered)
+    for start, goal in queries:
+        fast = route(snapshot, start, goal, 55.0)
+        best = oracle_route(graph, layered, start, goal)
+        if start == goal:
+            assert fast.status.name == "OK" and fast.intersection_ids == (start,) and fast.trip_duration_s == 0
+            continue
+        assert (fast.status.name == "OK") == (best is not None)
+        if best is None:
+            continue
+        assert same_time(fast.trip_duration_s, best.trip_duration_s)
+        assert fast.intersection_ids[0] == start and fast.intersection_ids[-1] == goal
+        assert walk_is_cc_feasible(network, cells, fast.intersection_ids, fast.segment_ids)
+        free = route(snapshot, start, goal, 55.0, "shortest_time")
+        assert fast.trip_duration_s >= free.trip_duration_s * (1 - REL)
+        assert same_time(fast.trip_duration_s, float(np.sum(network.segment_length_m[list(fast.segment_ids)]
+                                                             / esm[list(fast.segment_ids)])))
+        paper = route(snapshot, start, goal, 55.0, "two_layer_paper")
+        if paper.status.name == "OK":
+            assert paper.trip_duration_s >= fast.trip_duration_s * (1 - REL)
+            assert walk_is_cc_feasible(network, cells, paper.intersection_ids, paper.segment_ids)
+        if not paper.enumeration_truncated and len(set(fast.cell_sequence)) == len(fast.cell_sequence):
+            assert paper.status.name == "OK" and same_time(paper.trip_duration_s, fast.trip_duration_s)
+        for algorithm in ("greedy", "greedy_cc"):
+            greedy = route(snapshot, start, goal, 55.0, algorithm, seed=start)
+            if greedy.status.name == "OK" and walk_is_cc_feasible(network, cells, greedy.intersection_ids,
+                                                                  greedy.segment_ids):
+                assert fast.trip_duration_s <= greedy.trip_duration_s * (1 + REL)
+
+
+@pytest.fixture(scope="module")
+def model_snapshot():
+    scenario = load_scenario()
+    maps = [cells_from_model(scenario.network, scenario.radio_model(), scenario.bs_xy_m, scenario.esm_speeds_mps,
+                             gamma, scenario.epsilon, scenario.bin_length_m) for gamma in (40.0, 55.0)]
+    return build_snapshot(scenario.network, scenario.esm_speeds_mps, maps)
+
+
+def test_two_layer_equals_the_oracle_on_model_cells(model_snapshot):
+    rng = np.random.default_rng(7)
+    for prepared in model_snapshot.maps:
+        layered, cells = prepared.layered, prepared.cell_map
+        graph = oracle_graph(layered)
+        covered = np.unique(np.concatenate([list(c.intersections) for c in cells.cells]))
+        found = 0
+        for start, goal in rng.choice(covered, size=(60, 2)).tolist():
+            fast = route(model_snapshot, start, goal, prepared.gamma_mbps)
+            best = oracle_route(graph, layered, start, goal)
+            if start == goal or best is None:
+                assert fast.status.name == "OK" if start == goal else fast.status.name == "NO_ROUTE"
+                continue
+            found += 1
+            assert same_time(fast.trip_duration_s, best.trip_duration_s)
+            assert walk_is_cc_feasible(layered.network, cells, fast.intersection_ids, fast.segment_ids)
+        assert found > 10
+
+
+def test_paper_mode_on_model_cells(model_snapshot):
+    rng = np.random.default_rng(3)
+    for start, goal in rng.integers(0, model_snapshot.network.n_intersections, size=(15, 2)).tolist():
+        fast = route(model_snapshot, start, goal, 55.0)
+        paper = route(model_snapshot, start, goal, 55.0, "two_layer_paper", max_top_layer_paths=2000)
+        if fast.status.name != "OK" or start == goal:
+            assert paper.status == fast.status
+            continue
+        if not paper.enumeration_truncated and len(set(fast.cell_sequence)) == len(fast.cell_sequence):
+            assert same_time(paper.trip_duration_s, fast.trip_duration_s)
+        elif paper.status.name == "OK":
+            assert paper.trip_duration_s >= fast.trip_duration_s * (1 - REL)
+
+
+def test_paper_enumeration_bound_is_reported(model_snapshot):
+    cells = model_snapshot.maps[0].cell_map.cells  # 40 Mbit/s: G_BS is connected
+    start, goal = next((s, g) for s in sorted(cells[0].intersections) for g in sorted(cells[-1].intersections)
+                       if route(model_snapshot, s, g, 40.0).status.name == "OK")
+    cut = route(model_snapshot, start, goal, 40.0, "two_layer_paper", max_top_layer_paths=3)
+    assert cut.enumeration_truncated and cut.top_layer_paths <= 3
+    full = route(model_snapshot, start, goal, 40.0, "two_layer_paper", max_top_layer_paths=10**6)
+    assert not full.enumeration_truncated and full.top_layer_paths > 3 and full.status.name == "OK"
+    assert same_time(full.trip_duration_s, route(model_snapshot, start, goal, 40.0).trip_duration_s)
+
+
+def _assert_same_index(updated, rebuilt) -> None:
+    for new, ref in zip(updated.maps, rebuilt.maps):
+        for t1, t2 in zip(new.index.tables, ref.index.tables):
+            g1, g2 = t1.graph, t2.graph
+            for f in dataclasses.fields(g1):
+                assert np.array_equal(getattr(g1, f.name), getattr(g2, f.name), equal_nan=True), f.name
+            for name in ("cores", "from_core_s", "from_core_pred", "from_core_piece", "to_core_s", "to_core_next",
+                         "to_core_piece", "overlay_pairs", "overlay_pair_s"):
+                assert np.array_equal(getattr(t1, name), getattr(t2, name)), name
+        for m1, m2 in zip(new.layered.transitions, ref.layered.transitions):
+            assert np.array_equal(m1, m2)
+        assert (new.index.overlay != ref.index.overlay).nnz == 0
+        assert np.array_equal(new.index.overlay_cell, ref.index.overlay_cell)
+
+
+def test_incremental_update_equals_rebuild():
+    network = manhattan_grid(avenues=6, streets=8, block_length_m=150.0, block_width_m=100.0)
+    rng = np.random.default_rng(11)
+    bs_xy = rng.uniform((0, 0), (750, 700), size=(6, 2))
+    radius = np.full(6, 200.0)
+    esm = rng.choice([10.0, 20.0, 30.0], network.n_segments)
+    snapshot = build_snapshot(network, esm, [disc_cell_map(network, bs_xy, radius)])
+    # One cell's coverage changes (its neighbours' core nodes change with it).
+    radius[2] = 140.0
+    changed = disc_cell_map(network, bs_xy, radius)
+    updated = update_snapshot(snapshot, cell_maps=[changed])
+    rebuilt = build_snapshot(network, esm, [changed])
+    _assert_same_index(updated, rebuilt)
+    old_tables, new_tables = snapshot.maps[0].index.tables, updated.maps[0].index.tables
+    reused = [c for c in range(6) if new_tables[c] is old_tables[c]]
+    assert 2 not in reused and reused == [c for c in range(6) if changed.cells[c] == snapshot.maps[0].cell_map.cells[c]]
+    # The ESM of a few segments changes: only cells holding them are recomputed.
+    esm2 = esm.copy()
+    touched = sorted(updated.maps[0].cell_map.cells[4].full_segments)[:3]
+    esm2[touched] = 5.0
+    updated2 = update_snapshot(updated, esm_speeds_mps=esm2, esm_revision=1)
+    _assert_same_index(updated2, build_snapshot(network, esm2, [changed], esm_revision=1))
+    assert updated2.maps[0].index.tables[4] is not new_tables[4]
+    for start, goal in rng.integers(0, network.n_intersections, size=(30, 2)).tolist():
+        a, b = route(updated2, start, goal, 55.0), route(build_snapshot(network, esm2, [changed]), start, goal, 55.0)
+        assert a.status == b.status and a.segment_ids == b.segment_ids

@@ -1,0 +1,48 @@
+"""The real node graph, briefly, on the small scenario: the recorded bag replays into trips."""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import pytest
+from rosbags.highlevel import AnyReader
+from rosbags.typesys import Stores, get_typestore
+
+from ccav_bringup.bag import bag_info
+from ccav_bringup.evaluate import evaluate
+from conftest import SMALL_SCENARIO
+
+pytestmark = pytest.mark.ros
+TRIPS = 3
+ALGORITHMS = ("two_layer", "shortest_time", "greedy", "greedy_cc")
+
+
+def test_demo_graph_records_a_bag_that_replays_into_trips(ros_domain, tmp_path) -> None:
+    bag = tmp_path / "demo.mcap"
+    result = subprocess.run([sys.executable, "-m", "ccav_bringup.cli", "demo", "--scenario", str(SMALL_SCENARIO),
+                             "--trips", str(TRIPS), "--bag", str(bag), "--output", str(tmp_path / "figures")],
+                            env=dict(os.environ), capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr[-3000:]
+    info = bag_info(bag)
+    counts = {t.topic: t.message_count for t in info.topics}
+    assert info.complete
+    assert counts["/ccav/trip_results"] == TRIPS * len(ALGORITHMS)
+    assert counts["/ccav/get_route/_service_event"] >= 2 * TRIPS * len(ALGORITHMS)
+    assert counts["/ccav/av_states"] > 0 and counts["/ccav/rate_report_batches"] > 0
+    assert counts["/ccav/cell_maps/gamma_55"] >= 1 and counts["/ccav/esm"] >= 1
+
+    first = evaluate(bag, tmp_path / "eval_1")
+    second = evaluate(bag, tmp_path / "eval_2")
+    assert first.summaries == second.summaries  # replaying the same bag gives the same numbers
+    assert {s.algorithm for s in first.summaries} == set(ALGORITHMS)
+    assert all(s.trips == TRIPS for s in first.summaries)
+    assert {p.name for p in first.figures} >= {"cdf_time.png", "cdf_coverage.png"}
+    assert "Two Layer" in result.stdout  # the demo printed the summary table
+    with AnyReader([bag], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
+        trips = [reader.deserialize(raw, c.msgtype) for c, _t, raw in reader.messages()
+                 if c.topic == "/ccav/trip_results"]
+    for trip in trips:
+        if trip.route_found:
+            assert trip.trip_duration_s > 0 and len(trip.segment_ids) > 0
+            assert 0.0 <= trip.covered_fraction <= 1.0

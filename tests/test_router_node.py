@@ -1,0 +1,92 @@
+"""The router node over ROS: routes equal the core's, and every bad request gets its status."""
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+
+import pytest
+from ccav_msgs.msg import GammaCellMap
+from ccav_msgs.srv import GetRoute
+
+from ccav_bringup.launcher import NodeSpec, find_executable
+from ccav_core.gamma_cells import cells_from_model
+from ccav_core.routing import build_snapshot, route
+from ccav_core.scenario import load_scenario
+from ccav_ros.conversions import cell_map_to_msg, gamma_topic
+from ccav_ros.qos import MAP_QOS
+from conftest import SMALL_SCENARIO, spin_until
+
+pytestmark = pytest.mark.ros
+R = GetRoute.Response
+
+
+def call(node, client, **fields) -> GetRoute.Response:
+    request = GetRoute.Request(start_intersection=fields.pop("start", 0), goal_intersection=fields.pop("goal", 1),
+                               gamma_mbps=fields.pop("gamma", 55.0), **fields)
+    future = client.call_async(request)
+    spin_until(node, future.done, what="a route response")
+    return future.result()
+
+
+@pytest.fixture
+def router(ros_probe, tmp_path):
+    spec = NodeSpec("ccav_router", "router_node", "", "router", parameters={"scenario": str(SMALL_SCENARIO)})
+    process = subprocess.Popen([find_executable(spec.package, spec.executable), *spec.ros_args()],
+                               env=dict(os.environ), stdout=open(tmp_path / "router.log", "w"), stderr=subprocess.STDOUT)
+    client = ros_probe.create_client(GetRoute, "/ccav/get_route")
+    assert spin_until(ros_probe, client.service_is_ready, what="the router service")
+    yield client
+    process.terminate()
+    assert process.wait(timeout=30) == 0, (tmp_path / "router.log").read_text()
+
+
+def test_router_answers_bad_requests_with_status_codes_and_routes_like_the_core(ros_probe, router) -> None:
+    client = router
+    assert call(ros_probe, client).status == R.STATUS_NO_CELL_MAP  # before any cell map
+    scenario = load_scenario(str(SMALL_SCENARIO))
+    radio = scenario.radio_model()
+    maps = [cells_from_model(scenario.network, radio, scenario.bs_xy_m, scenario.esm_speeds_mps, g,
+                             scenario.epsilon, scenario.bin_length_m, revision=1) for g in scenario.gamma_levels_mbps]
+    publishers = [ros_probe.create_publisher(GammaCellMap, f"/ccav/{gamma_topic(m.gamma_mbps)}", MAP_QOS) for m in maps]
+    for publisher, cell_map in zip(publishers, maps):
+        publisher.publish(cell_map_to_msg(cell_map, ros_probe.get_clock().now().to_msg(), scenario.bin_length_m, 0))
+    snapshot = build_snapshot(scenario.network, scenario.esm_speeds_mps, maps)
+    covered = sorted(set().union(*(c.intersections for c in maps[1].cells)))
+    start, goal = covered[0], covered[-1]
+    expected = route(snapshot, start, goal, 55.0)
+    assert expected.status.name == "OK"
+    response = spin_until(ros_probe, lambda: (r := call(ros_probe, client, start=start, goal=goal)).status == R.STATUS_OK and r,
+                          what="a route once the maps arrived")
+    assert response.trip_duration_s == pytest.approx(expected.trip_duration_s)
+    assert list(response.segment_ids) == list(expected.segment_ids)
+    assert response.covered_fraction == pytest.approx(1.0) and response.gamma_used_mbps == 55.0
+    assert response.path.header.frame_id == "map" and len(response.path.poses) >= len(response.segment_ids) + 1
+    assert response.planning_time_s > 0 and response.algorithm == "two_layer"
+
+    same = call(ros_probe, client, start=start, goal=start)
+    assert same.status == R.STATUS_OK and list(same.intersection_ids) == [start] and same.trip_duration_s == 0.0
+    assert call(ros_probe, client, start=10**6).status == R.STATUS_UNKNOWN_START
+    assert call(ros_probe, client, goal=-7).status == R.STATUS_UNKNOWN_GOAL
+    for gamma in (math.nan, -1.0, 0.0, math.inf):
+        assert call(ros_probe, client, gamma=gamma).status == R.STATUS_INVALID_GAMMA
+    assert call(ros_probe, client, gamma=500.0).status == R.STATUS_GAMMA_UNAVAILABLE
+    unknown = call(ros_probe, client, algorithm="teleport")
+    assert unknown.status == R.STATUS_UNKNOWN_ALGORITHM and "teleport" in unknown.message
+    far = GetRoute.Request.NONE
+    off = call(ros_probe, client, start=far, start_position=_point(1e6, 1e6))
+    assert off.status == R.STATUS_OFF_NETWORK and off.message
+    xy = scenario.network.intersection_xy_m[start]
+    snapped = call(ros_probe, client, start=far, start_position=_point(xy[0] + 3.0, xy[1] - 2.0), goal=goal)
+    assert snapped.status == R.STATUS_OK and snapped.intersection_ids[0] == start
+    relaxed = call(ros_probe, client, start=start, goal=goal, gamma=45.0)  # served by the 55 map
+    assert relaxed.status == R.STATUS_OK and relaxed.gamma_used_mbps == 55.0
+    for algorithm in ("shortest_time", "greedy", "greedy_cc", "two_layer_paper"):
+        answer = call(ros_probe, client, start=start, goal=goal, algorithm=algorithm, seed=3)
+        assert answer.status in (R.STATUS_OK, R.STATUS_NO_ROUTE) and answer.algorithm == algorithm
+    assert call(ros_probe, client, start=start, goal=goal).status == R.STATUS_OK  # still serving
+
+
+def _point(x: float, y: float):
+    from geometry_msgs.msg import Point
+    return Point(x=x, y=y)
