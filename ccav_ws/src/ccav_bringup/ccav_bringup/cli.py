@@ -285,7 +285,11 @@ def main(argv: list[str] | None = None) -> None:
     if extra and arguments.command != "test":
         parser.error(f"unrecognized arguments: {' '.join(extra)}")
     arguments.pytest_args = extra
-    sys.exit(arguments.handler(arguments))
+    try:
+        sys.exit(arguments.handler(arguments))
+    except BrokenPipeError:  # e.g. `ccav bag info X | head`
+        sys.stderr.close()
+        sys.exit(0)
 
 
 if __name__ == "__main__":

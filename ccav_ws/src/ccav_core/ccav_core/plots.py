@@ -9,6 +9,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib import patheffects  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 
 from .gamma_cells import CellMap  # noqa: E402
@@ -67,13 +68,15 @@ def plot_route_map(network: RoadNetwork, cell_map: CellMap, bs_xy_m: np.ndarray,
     colours = plt.get_cmap("tab20")
     for cell in cell_map.cells:
         pieces = [network.point_at(np.full(2, c.segment_id), np.array([c.start_m, c.end_m])) for c in cell.segments]
-        axis.add_collection(LineCollection(pieces, colors=[colours(cell.bs_id % 20)], linewidths=2.0, alpha=0.55))
+        axis.add_collection(LineCollection(pieces, colors=[colours(cell.bs_id % 20)], linewidths=2.0, alpha=0.3))
     axis.scatter(bs_xy_m[:, 0], bs_xy_m[:, 1], marker="^", s=40, c="black", zorder=5, label="BS")
     for algorithm, segments in routes.items():
         lines = _segment_lines(network, segments)
         if lines:
-            axis.add_collection(LineCollection(lines, colors=ROUTE_COLOURS.get(algorithm, "black"), linewidths=2.6,
-                                               label=ALGORITHM_LABELS.get(algorithm, algorithm), zorder=4))
+            axis.add_collection(LineCollection(lines, colors=ROUTE_COLOURS.get(algorithm, "black"), linewidths=3.5,
+                                               label=ALGORITHM_LABELS.get(algorithm, algorithm), zorder=4,
+                                               path_effects=[patheffects.Stroke(linewidth=5.0, foreground="black"),
+                                                             patheffects.Normal()]))
     axis.autoscale()
     axis.set_aspect("equal")
     axis.set_xlabel("x (m)")
