@@ -1,9 +1,11 @@
 """The router node over ROS: routes equal the core's, and every bad request gets its status."""
 from __future__ import annotations
 
+import json
 import math
 import os
 import subprocess
+import sys
 
 import pytest
 from ccav_msgs.msg import GammaCellMap
@@ -85,6 +87,11 @@ def test_router_answers_bad_requests_with_status_codes_and_routes_like_the_core(
         answer = call(ros_probe, client, start=start, goal=goal, algorithm=algorithm, seed=3)
         assert answer.status in (R.STATUS_OK, R.STATUS_NO_ROUTE) and answer.algorithm == algorithm
     assert call(ros_probe, client, start=start, goal=goal).status == R.STATUS_OK  # still serving
+    live = subprocess.run([sys.executable, "-m", "ccav_bringup.cli", "route", str(start), str(goal), "--live"],
+                          capture_output=True, text=True, env=dict(os.environ), timeout=120)
+    assert live.returncode == 0, live.stderr
+    answer = json.loads(live.stdout)  # `ccav route --live`: what `ros2 service call` would do
+    assert answer["status"] == "OK" and answer["segments"] == list(expected.segment_ids)
 
 
 def _point(x: float, y: float):
