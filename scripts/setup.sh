@@ -24,8 +24,8 @@ fi
 # other file (package.xml, setup.py, CMakeLists.txt, .msg, YAML) and any added or removed
 # file does.
 src_hash="$(cd "$CCAV_ROOT/ccav_ws/src" && {
-  find . -type f ! -path '*/__pycache__/*' ! -name '*.pyc' | LC_ALL=C sort
-  find . -type f ! -path '*/__pycache__/*' ! -name '*.pyc' \( ! -name '*.py' -o -name setup.py \) -print0 \
+  find . -type f ! -path '*/__pycache__/*' ! -path '*/.hypothesis/*' ! -name '*.pyc' | LC_ALL=C sort
+  find . -type f ! -path '*/__pycache__/*' ! -path '*/.hypothesis/*' ! -name '*.pyc' \( ! -name '*.py' -o -name setup.py \) -print0 \
     | LC_ALL=C sort -z | xargs -0 -r sha1sum
 } | sha1sum | cut -d' ' -f1)"
 if [ "$(cat "$CCAV_ROOT/ccav_ws/install/.ccav-src" 2>/dev/null)" != "$src_hash" ]; then
