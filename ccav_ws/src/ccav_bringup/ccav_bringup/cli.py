@@ -161,6 +161,13 @@ def build_parser() -> argparse.ArgumentParser:
     route_parser.add_argument("--batch", help="JSON lines {start, goal, gamma_mbps, algorithm[, seed]}; '-' = stdin")
     route_parser.set_defaults(handler=_route)
 
+    experiment = commands.add_parser("experiment", help="the paper's routing experiment offline (section III-B): "
+                                     "10,000 random ESMs, the four algorithms, gamma and BS-count sweeps")
+    experiment.add_argument("--quick", action="store_true", help="a small run (200 ESMs, coarser sweeps)")
+    experiment.add_argument("--output", default="out/experiment", help="directory for the figures and CSVs")
+    experiment.add_argument("--seed", type=int, help="master seed (default: ccav_core.experiment.DEFAULT_SEED)")
+    experiment.set_defaults(handler=_experiment)
+
     test = commands.add_parser("test", help="run the whole test suite (pytest)")
     test.epilog = "Any further arguments are passed to pytest (e.g. -k launcher -x)."
     test.set_defaults(handler=run_tests)
@@ -267,6 +274,18 @@ def _route_live(arguments: argparse.Namespace) -> int:
 def _cctc_figures(arguments: argparse.Namespace) -> int:
     from ccav_core.cctc_figures import write_figures
     for path in write_figures(pathlib.Path(arguments.output)):
+        print(path)
+    return 0
+
+
+def _experiment(arguments: argparse.Namespace) -> int:
+    from ccav_core.experiment import DEFAULT_SEED, run_experiment
+    from ccav_core.metrics import format_table
+    seed = DEFAULT_SEED if arguments.seed is None else arguments.seed
+    result = run_experiment(pathlib.Path(arguments.output), quick=arguments.quick, seed=seed)
+    print(f"gamma = {result.parameters['gamma_mbps']:g} Mbit/s, {result.parameters['trials']} ESMs, seed {seed}")
+    print(format_table(result.summaries))
+    for path in result.paths:
         print(path)
     return 0
 

@@ -17,11 +17,12 @@ routes are computed once per trial and only their P_c is evaluated per point.
 
 Seeds: trial t uses ``trial_seed(seed, t)`` for its ESM (``EsmSpec.speeds``), its query
 (``default_rng((trial seed, 2))``) and the greedy baselines, so results do not depend on how
-trials are spread over the workers.
+trials are spread over the workers (forked processes, Linux, one BLAS thread each).
 """
 from __future__ import annotations
 
 import csv
+import ctypes
 import dataclasses
 import json
 import math
@@ -43,7 +44,7 @@ from tqdm import tqdm  # noqa: E402
 
 from .gamma_cells import BinLayout, CellBuilder, CellMap, model_covered_bins  # noqa: E402
 from .metrics import ALGORITHM_LABELS, AlgorithmSummary, TripOutcome, summarise  # noqa: E402
-from .plots import ROUTE_COLOURS, plot_cdfs  # noqa: E402
+from .plots import plot_cdfs  # noqa: E402
 from .radio import RadioModel  # noqa: E402
 from .roadnet import RoadNetwork  # noqa: E402
 from .routing import RouteResult, RouteStatus, RoutingSnapshot, build_snapshot, route  # noqa: E402
@@ -56,6 +57,11 @@ DEFAULT_SEED = 2020
 TRIAL_COLUMNS = ("trial", "algorithm", "gamma_mbps", "n_bs", "route_found", "trip_duration_s",
                  "covered_fraction", "success")
 CHUNK_TRIALS = 8  # trials per task sent to a worker
+SWEEP_FIGURES = (  # name, x column, summary field, x label, y label, title
+    ("coverage_snr", "gamma_mbps", "success_pct", "gamma (Mbit/s)", "successful trips (%)", "Successful trips vs gamma"),
+    ("coverage_bs", "n_bs", "mean_covered_fraction", "number of BSs", "mean P_c (%)", "Mean P_c vs BSs"),
+    ("satisfactory_bs", "n_bs", "success_pct", "number of BSs", "successful trips (%)", "Successful trips vs BSs"),
+)
 
 
 @dataclass(frozen=True)
@@ -70,10 +76,10 @@ class ExperimentConfig:
 
 
 FULL = ExperimentConfig(trials=10_000, sweep_trials=1_000, gamma_mbps=55.0,
-                        gamma_sweep_mbps=tuple(float(g) for g in range(30, 81, 5)),
-                        bs_counts=tuple(range(9, 34, 3)))
-QUICK = ExperimentConfig(trials=200, sweep_trials=60, gamma_mbps=55.0,
-                         gamma_sweep_mbps=(30.0, 55.0, 80.0), bs_counts=(9, 21, 33))
+                        gamma_sweep_mbps=(30.0, 40.0, 50.0, 55.0, 60.0, 70.0, 80.0),
+                        bs_counts=tuple(range(9, 34, 4)))
+QUICK = ExperimentConfig(trials=200, sweep_trials=100, gamma_mbps=55.0,
+                         gamma_sweep_mbps=(30.0, 40.0, 55.0, 70.0, 80.0), bs_counts=(9, 21, 33))
 
 
 @dataclass(frozen=True)
@@ -133,7 +139,7 @@ def lookup_covered_fraction(trace: TripTrace, layout: BinLayout, best_covered: N
     if len(trace) == 0:
         return 1.0
     covered = best_covered[speed_class(trace.speed_mps, speeds_mps), layout.bin_index(trace.segment_id, trace.offset_m)]
-    return float(np.dot(covered, trace.dt_s) / trace.dt_s.sum())
+    return 1.0 - float(np.dot(~covered, trace.dt_s) / trace.dt_s.sum())  # as trip.covered_fraction
 
 
 @dataclass(frozen=True, eq=False)
@@ -172,16 +178,16 @@ class PointModel:
 
 
 # ---------------------------------------------------------------------- workers
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class _Setup:
-    """What a worker needs, picklable: deployments (BS positions) and per point (deployment,
-    gamma, coverage table); point 0 is the main run."""
+    """What a worker needs (inherited by the forked workers, not pickled); points[0] is the main run."""
 
-    scenario_path: str | None
+    network: RoadNetwork
+    bin_length_m: float
+    speeds_mps: tuple[float, ...]
     seed: int
     sweep_trials: int
-    deployments: tuple[NDArray[np.float64], ...]
-    points: tuple[tuple[int, float, NDArray[np.bool_]], ...]
+    points: tuple[PointModel, ...]
 
 
 @dataclass(frozen=True)
@@ -193,30 +199,40 @@ class _TrialOutcome:
     covered_fraction: NDArray[np.float64]
 
 
-_WORKER: dict = {}  # per-process state, set once by _init_worker
+_WORKER: dict[str, _Setup] = {}  # this process's setup, set once per worker by _init_worker
+OPENBLAS_SET_THREADS = ("scipy_openblas_set_num_threads64_", "scipy_openblas_set_num_threads", "openblas_set_num_threads")
 
 
-def _init_worker(setup: _Setup) -> None:
-    scenario = load_scenario(setup.scenario_path)
-    layout = BinLayout(scenario.network, scenario.bin_length_m)
-    builders = [CellBuilder(layout, xy) for xy in setup.deployments]
-    _WORKER.update(scenario=scenario, setup=setup, points=[
-        PointModel(gamma, scenario.epsilon, scenario.speed_classes_mps, builders[d], covered)
-        for d, gamma, covered in setup.points])
+def _one_blas_thread() -> None:
+    """One OpenBLAS thread in this process (Linux): two workers' spin-waiting BLAS threads on two
+    cores halve the speed of CellBuilder.build's matrix products."""
+    with open("/proc/self/maps") as maps:
+        libraries = sorted({line.split()[-1] for line in maps if "openblas" in line.rsplit("/", 1)[-1]})
+    for path in libraries:
+        library = ctypes.CDLL(path)
+        setter = next((getattr(library, name) for name in OPENBLAS_SET_THREADS if hasattr(library, name)), None)
+        if setter is not None:
+            setter(1)
+
+
+def _init_worker(setup: _Setup, pool: bool) -> None:
+    if pool:
+        _one_blas_thread()
+    _WORKER["setup"] = setup
 
 
 def _run_trials(trials: Sequence[int]) -> list[_TrialOutcome]:
-    return [_run_trial(t) for t in trials]
+    return [_run_trial(_WORKER["setup"], t) for t in trials]
 
 
-def _run_trial(index: int) -> _TrialOutcome:
-    scenario, setup, points = _WORKER["scenario"], _WORKER["setup"], _WORKER["points"]
-    network = scenario.network
-    trial = random_trial(network, scenario.speed_classes_mps, setup.seed, index)
-    computed = points if index < setup.sweep_trials else points[:1]
+def _run_trial(setup: _Setup, index: int) -> _TrialOutcome:
+    """Trial ``index`` at the main point and, for the first sweep_trials, at every sweep point."""
+    network = setup.network
+    trial = random_trial(network, setup.speeds_mps, setup.seed, index)
+    computed = setup.points if index < setup.sweep_trials else setup.points[:1]
     shape = (len(computed), len(ALGORITHMS))
     outcome = _TrialOutcome(np.zeros(shape, bool), np.full(shape, np.nan), np.zeros(shape))
-    road: dict[str, tuple[RouteResult, TripTrace | None]] = {}
+    road: dict[str, tuple[RouteResult, TripTrace | None]] = {}  # cell-independent routes, once
     for p, point in enumerate(computed):
         snapshot = point.snapshot(trial)
         for a, algorithm in enumerate(ALGORITHMS):
@@ -224,7 +240,7 @@ def _run_trial(index: int) -> _TrialOutcome:
                 result, trace = road[algorithm]
             else:
                 result = point.route(snapshot, trial, algorithm)
-                trace = (drive(network, result.segment_ids, trial.esm_speeds_mps, scenario.bin_length_m)
+                trace = (drive(network, result.segment_ids, trial.esm_speeds_mps, setup.bin_length_m)
                          if result.status == RouteStatus.OK else None)
                 if algorithm in ROAD_ALGORITHMS:
                     road[algorithm] = result, trace
@@ -233,6 +249,28 @@ def _run_trial(index: int) -> _TrialOutcome:
                 outcome.duration_s[p, a] = result.trip_duration_s
                 outcome.covered_fraction[p, a] = point.covered_fraction(trace)
     return outcome
+
+
+def _run_all(setup: _Setup, trials: int, workers: int) -> list[_TrialOutcome]:
+    """All trials in order, on ``workers`` forked processes (1: in this process)."""
+    chunks = [range(i, min(i + CHUNK_TRIALS, trials)) for i in range(0, trials, CHUNK_TRIALS)]
+    results: list[_TrialOutcome] = []
+    with tqdm(total=trials, desc="ESMs", unit="ESM", file=sys.stderr) as bar:
+        if workers <= 1:
+            _init_worker(setup, pool=False)
+            try:
+                for chunk in chunks:
+                    results += _run_trials(chunk)
+                    bar.update(len(chunk))
+            finally:
+                _WORKER.clear()
+        else:
+            with ProcessPoolExecutor(workers, multiprocessing.get_context("fork"), _init_worker,
+                                     (setup, True)) as pool:
+                for batch in pool.map(_run_trials, chunks):
+                    results += batch
+                    bar.update(len(batch))
+    return results
 
 
 # ---------------------------------------------------------------------- the experiment
@@ -252,29 +290,30 @@ def deployments(scenario: Scenario, bs_counts: Sequence[int]) -> tuple[list[NDAr
 
 def run_experiment(output_dir: pathlib.Path, quick: bool = False, seed: int = DEFAULT_SEED, workers: int = 2,
                    scenario: str | None = None, config: ExperimentConfig | None = None) -> ExperimentResult:
-    """Run the experiment (``config`` or FULL / QUICK) on ``scenario`` (None: the packaged
-    Manhattan one) with ``workers`` processes; write figures, CSVs and parameters.json."""
+    """Run the experiment (``config``, else FULL or QUICK) on ``scenario`` (a YAML path; None:
+    the packaged Manhattan one) with ``workers`` processes; write the figures, their CSVs,
+    trials.csv, summary.csv and parameters.json into ``output_dir``."""
     config = config or (QUICK if quick else FULL)
     loaded = load_scenario(scenario)
-    layout = BinLayout(loaded.network, loaded.bin_length_m)
+    network, speeds = loaded.network, loaded.speed_classes_mps
+    layout = BinLayout(network, loaded.bin_length_m)
     bs_xy, bs_index = deployments(loaded, config.bs_counts)
+    builders = [CellBuilder(layout, xy) for xy in bs_xy]
+    radios = [loaded.radio_model()] + [RadioModel(network, xy, loaded.radio, loaded.seed) for xy in bs_xy[1:]]
     keys = list(dict.fromkeys([(0, config.gamma_mbps), *((0, g) for g in config.gamma_sweep_mbps),
                                *((bs_index[k], config.gamma_mbps) for k in config.bs_counts)]))
-    radios = [loaded.radio_model()] + [RadioModel(loaded.network, xy, loaded.radio, loaded.seed) for xy in bs_xy[1:]]
-    points = tuple((d, g, coverage_table(layout, radios[d], loaded.speed_classes_mps, g, loaded.epsilon))
+    points = tuple(PointModel(g, loaded.epsilon, speeds, builders[d],
+                              coverage_table(layout, radios[d], speeds, g, loaded.epsilon))
                    for d, g in tqdm(keys, desc="coverage tables", file=sys.stderr))
-    setup = _Setup(scenario, seed, min(config.sweep_trials, config.trials), tuple(bs_xy), points)
+    setup = _Setup(network, loaded.bin_length_m, speeds, seed, min(config.sweep_trials, config.trials), points)
     outcomes = _run_all(setup, config.trials, workers)
 
-    def point_outcomes(key: tuple[int, float], trials: int) -> list[TripOutcome]:
-        p = keys.index(key)
-        return [TripOutcome(a, bool(o.found[p, i]), float(o.duration_s[p, i]), float(o.covered_fraction[p, i]))
-                for o in outcomes[:trials] for i, a in enumerate(ALGORITHMS)]
+    def summary(key: tuple[int, float], trials: int) -> list[AlgorithmSummary]:
+        return summarise(_point_outcomes(outcomes[:trials], keys.index(key)))
 
-    main = point_outcomes(keys[0], config.trials)
-    gamma_sweep = {g: summarise(point_outcomes((0, g), setup.sweep_trials)) for g in config.gamma_sweep_mbps}
-    bs_sweep = {k: summarise(point_outcomes((bs_index[k], config.gamma_mbps), setup.sweep_trials))
-                for k in config.bs_counts}
+    main = _point_outcomes(outcomes, 0)
+    gamma_sweep = {g: summary((0, g), setup.sweep_trials) for g in config.gamma_sweep_mbps}
+    bs_sweep = {k: summary((bs_index[k], config.gamma_mbps), setup.sweep_trials) for k in config.bs_counts}
     parameters = _parameters(loaded, config, seed, quick, bs_xy, bs_index)
     summaries = summarise(main)
     paths = _write_outputs(output_dir, main, len(loaded.bs_xy_m), summaries, gamma_sweep, bs_sweep, parameters,
@@ -282,26 +321,10 @@ def run_experiment(output_dir: pathlib.Path, quick: bool = False, seed: int = DE
     return ExperimentResult(summaries, gamma_sweep, bs_sweep, parameters, paths)
 
 
-def _run_all(setup: _Setup, trials: int, workers: int) -> list[_TrialOutcome]:
-    """All trials in order, on ``workers`` processes (1: in this process)."""
-    chunks = [range(i, min(i + CHUNK_TRIALS, trials)) for i in range(0, trials, CHUNK_TRIALS)]
-    bar = tqdm(total=trials, desc="ESMs", unit="ESM", file=sys.stderr)
-    results: list[_TrialOutcome] = []
-    if workers <= 1:
-        _init_worker(setup)
-        batches = map(_run_trials, chunks)
-    else:
-        pool = ProcessPoolExecutor(workers, multiprocessing.get_context("spawn"), _init_worker, (setup,))
-        batches = pool.map(_run_trials, chunks)
-    try:
-        for batch in batches:
-            results += batch
-            bar.update(len(batch))
-    finally:
-        bar.close()
-        if workers > 1:
-            pool.shutdown(cancel_futures=True)
-    return results
+def _point_outcomes(outcomes: Sequence[_TrialOutcome], point: int) -> list[TripOutcome]:
+    """TripOutcomes of every trial (in order) and algorithm at one point."""
+    return [TripOutcome(a, bool(o.found[point, i]), float(o.duration_s[point, i]),
+                        float(o.covered_fraction[point, i])) for o in outcomes for i, a in enumerate(ALGORITHMS)]
 
 
 def _parameters(scenario: Scenario, config: ExperimentConfig, seed: int, quick: bool,
@@ -335,16 +358,15 @@ def _write_outputs(output_dir: pathlib.Path, main: list[TripOutcome], n_bs: int,
     _write_csv(paths[2], [f.name for f in dataclasses.fields(AlgorithmSummary)],
                [dataclasses.astuple(s) for s in summaries])
     paths += plot_cdfs(main, output_dir, gamma_mbps)  # Figs. cdf_time, cdf_coverage
-    for name, sweep, x_name, field, ylabel in (
-            ("coverage_snr", gamma_sweep, "gamma_mbps", "success_pct", "successful trips (%)"),
-            ("coverage_bs", bs_sweep, "n_bs", "mean_covered_fraction", "mean P_c (%)"),
-            ("satisfactory_bs", bs_sweep, "n_bs", "success_pct", "successful trips (%)")):
+    for name, x_name, field, xlabel, ylabel, title in SWEEP_FIGURES:
+        sweep, fixed = (gamma_sweep, f"{n_bs} BSs") if x_name == "gamma_mbps" else \
+            (bs_sweep, f"gamma = {gamma_mbps:g} Mbit/s")
         rows = [(x, s.algorithm, s.trips, s.routes_found, getattr(s, field)) for x, ss in sweep.items() for s in ss]
         _write_csv(output_dir / f"{name}.csv", (x_name, "algorithm", "trips", "routes_found", field), rows)
         scale = 100.0 if field == "mean_covered_fraction" else 1.0
-        xlabel = "gamma (Mbit/s)" if x_name == "gamma_mbps" else "number of BSs"
-        paths += [output_dir / f"{name}.csv",
-                  _plot_sweep(rows, scale, xlabel, ylabel, output_dir / f"{name}.png")]
+        paths += [output_dir / f"{name}.csv", _plot_sweep(rows, scale, xlabel, ylabel,
+                                                          f"{title} ({fixed}, {rows[0][2]} ESMs)",
+                                                          output_dir / f"{name}.png")]
     return paths
 
 
@@ -355,15 +377,17 @@ def _write_csv(path: pathlib.Path, header: Sequence[str], rows) -> None:
         writer.writerows(rows)
 
 
-def _plot_sweep(rows: list[tuple], scale: float, xlabel: str, ylabel: str, path: pathlib.Path) -> pathlib.Path:
-    """Figs. coverage_snr, coverage_bs, satisfactory_bs: one line per algorithm over the sweep."""
+def _plot_sweep(rows: list[tuple], scale: float, xlabel: str, ylabel: str, title: str,
+                path: pathlib.Path) -> pathlib.Path:
+    """One line per algorithm over a sweep, in plot_cdfs' colours (C0.. in ALGORITHMS order)."""
     figure, axis = plt.subplots(figsize=(6.4, 4.2))
-    for algorithm in ALGORITHMS:
+    for i, algorithm in enumerate(ALGORITHMS):
         points = [(x, y * scale) for x, a, _, _, y in rows if a == algorithm]
-        axis.plot(*zip(*points), marker="o", color=ROUTE_COLOURS[algorithm], label=ALGORITHM_LABELS[algorithm])
+        axis.plot(*zip(*points), marker="o", color=f"C{i}", label=ALGORITHM_LABELS[algorithm])
     axis.set_xlabel(xlabel)
     axis.set_ylabel(ylabel)
     axis.set_ylim(-2, 102)
+    axis.set_title(title)
     axis.grid(alpha=0.3)
     axis.legend()
     figure.tight_layout()
