@@ -142,6 +142,20 @@ def bs_graph(cell_map: CellMap) -> nx.Graph:
     return graph
 
 
+def covered_length_agreement(network: RoadNetwork, a: CellMap, b: CellMap) -> float:
+    """Jaccard index of the road length covered by any cell of `a` and of `b` (1 m resolution)."""
+    def covered(cell_map: CellMap) -> NDArray[np.bool_]:
+        marks = np.zeros((network.n_segments, int(np.ceil(network.segment_length_m.max()))), dtype=bool)
+        for cell in cell_map.cells:
+            for c in cell.segments:
+                marks[c.segment_id, int(c.start_m):int(np.ceil(c.end_m))] = True
+        return marks
+
+    first, second = covered(a), covered(b)
+    union = np.logical_or(first, second).sum()
+    return float(np.logical_and(first, second).sum() / union) if union else 1.0
+
+
 # ---------------------------------------------------------------------- bins
 @dataclass(frozen=True, eq=False)
 class BinLayout:

@@ -101,3 +101,15 @@ def test_summary_counts_trips_without_a_route_as_unsuccessful() -> None:
     assert two_layer.mean_covered_fraction == pytest.approx(2 / 3)
     assert two_layer.success_pct == pytest.approx(200 / 3)
     assert greedy.success_pct == 0.0 and greedy.mean_covered_fraction == 0.5
+
+
+def test_covered_length_agreement_is_a_jaccard_index(world) -> None:
+    from ccav_core.gamma_cells import CellMap, GammaCell, SegmentCoverage, covered_length_agreement
+    network, _ = world
+
+    def cells(*pieces):
+        return CellMap(55.0, 0.05, (GammaCell(0, (0.0, 0.0), 55.0, 0.05, frozenset(),
+                                               tuple(SegmentCoverage(*p) for p in pieces), frozenset(), ()),), 0, 0)
+    a, b = cells((0, 0.0, 100.0)), cells((0, 50.0, 150.0), (1, 0.0, 50.0))
+    assert covered_length_agreement(network, a, b) == pytest.approx(50.0 / 200.0)
+    assert covered_length_agreement(network, a, a) == 1.0

@@ -28,7 +28,7 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 
 from ccav_core.fleet import Fleet, StepOutput, TripRecord, survey_traces
-from ccav_core.gamma_cells import CellMap, cells_from_model
+from ccav_core.gamma_cells import CellMap, cells_from_model, covered_length_agreement
 from ccav_core.trip import measure
 from ccav_ros.conversions import InvalidSpeedMap, cell_map_from_msg, esm_from_msg, gamma_topic
 from ccav_ros.diagnostics import DiagnosticCounters
@@ -179,31 +179,16 @@ class FleetNode(Node):
                 request_stop(exit_status=1)
                 return
             self.get_logger().warn("cells and ESM did not settle in time: starting the trips anyway")
-        agreement = self._agreement_with_model(cells)
+        estimated = cell_map_from_msg(cells, self.scenario.network.segment_length_m)
+        model = cells_from_model(self.scenario.network, self.radio, self.scenario.bs_xy_m, self.esm_speeds_mps,
+                                 self.gamma_mbps, self.scenario.epsilon, self.scenario.bin_length_m)
+        agreement = covered_length_agreement(self.scenario.network, estimated, model)
         self.get_logger().info(f"cells converged (revision {cells.revision}, ESM revision {self.esm_revision}, "
                                f"{cells.reports_used} reports); covered road length agreement with the "
                                f"radio model's cells: {agreement:.1%}")
         self._diagnostics.values["cell_agreement_with_model"] = f"{agreement:.4f}"
-        self._queue = self._plan_trips(cell_map_from_msg(cells, self.scenario.network.segment_length_m))
+        self._queue = self._plan_trips(estimated)
         self.phase = Phase.TRIPS
-
-    def _agreement_with_model(self, message: GammaCellMap) -> float:
-        """Jaccard index of covered road length (any cell), estimated vs the radio model's."""
-        network = self.scenario.network
-        estimated = cell_map_from_msg(message, network.segment_length_m)
-        model = cells_from_model(network, self.radio, self.scenario.bs_xy_m, self.esm_speeds_mps,
-                                 self.gamma_mbps, self.scenario.epsilon, self.scenario.bin_length_m)
-
-        def covered(cell_map) -> np.ndarray:
-            marks = np.zeros((network.n_segments, int(np.ceil(network.segment_length_m.max()))), dtype=bool)
-            for cell in cell_map.cells:
-                for c in cell.segments:
-                    marks[c.segment_id, int(c.start_m):int(math.ceil(c.end_m))] = True
-            return marks
-
-        a, b = covered(estimated), covered(model)
-        union = np.logical_or(a, b).sum()
-        return float(np.logical_and(a, b).sum() / union) if union else 1.0
 
     def _trips_tick(self) -> None:
         while self._queue and len(self.fleet.active) + len(self._pending) < self.max_concurrent_trips:
