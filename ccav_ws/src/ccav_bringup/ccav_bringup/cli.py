@@ -63,7 +63,10 @@ def run_demo(arguments: argparse.Namespace) -> int:
         return status
     print(f"[ccav] graph stopped after {time.monotonic() - started:.0f} s; evaluating {bag_path} "
           "(replay of the recording alone)", file=sys.stderr)
-    print_evaluation(evaluate(bag_path, pathlib.Path(arguments.output)))
+    try:
+        print_evaluation(evaluate(bag_path, pathlib.Path(arguments.output)))
+    except NotAnEvaluableBag:  # stopped (Ctrl-C) before the first trip ended: the bag is still valid
+        print(f"[ccav] no finished trip to evaluate yet; the recording is {bag_path}", file=sys.stderr)
     return 0
 
 
