@@ -237,6 +237,7 @@ def _route_live(arguments: argparse.Namespace) -> int:
     import json
     import rclpy
     from ccav_msgs.srv import GetRoute
+    from ccav_ros.conversions import route_status_name
     from ccav_ros.qos import SERVICE_QOS
     from ccav_ros.runtime import DiscoveryRangeNotSet, require_discovery_range
     try:
@@ -260,9 +261,7 @@ def _route_live(arguments: argparse.Namespace) -> int:
         if response is None:
             print("ccav route: no response", file=sys.stderr)
             return 2
-        status = next(n[7:] for n in dir(GetRoute.Response) if n.startswith("STATUS_")
-                      and getattr(GetRoute.Response, n) == response.status)
-        print(json.dumps({"status": status, "message": response.message, "algorithm": response.algorithm,
+        print(json.dumps({"status": route_status_name(response.status), "message": response.message, "algorithm": response.algorithm,
                           "trip_duration_s": response.trip_duration_s, "length_m": response.length_m,
                           "intersections": list(response.intersection_ids), "segments": list(response.segment_ids),
                           "covered_fraction": response.covered_fraction, "cells": list(response.cell_sequence),

@@ -104,3 +104,10 @@ def cctc_parameters_to_msg(parameters: CctcParameters) -> CctcParametersMsg:
 def cctc_parameters_from_msg(message: CctcParametersMsg) -> CctcParameters:
     """Validated (raises InvalidCctcParameters) model parameters of a CellControl message."""
     return CctcParameters(**{f.name: getattr(message, f.name) for f in dataclasses.fields(CctcParameters)})
+
+
+def route_status_name(code: int) -> str:
+    """'OK', 'NO_ROUTE', ... for a GetRoute.Response status code."""
+    from ccav_msgs.srv import GetRoute
+    return next((n[len("STATUS_"):] for n in dir(GetRoute.Response)
+                 if n.startswith("STATUS_") and getattr(GetRoute.Response, n) == code), str(code))

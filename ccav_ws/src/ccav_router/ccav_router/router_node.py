@@ -23,7 +23,8 @@ from rclpy.service_introspection import ServiceIntrospectionState
 
 from ccav_core.gamma_cells import CellMap
 from ccav_core.routing import DEFAULT_MAX_TOP_LAYER_PATHS, RouteResult, RouteStatus, build_snapshot, route, update_snapshot
-from ccav_ros.conversions import MAP_FRAME, InvalidSpeedMap, cell_map_from_msg, esm_from_msg, gamma_topic, point
+from ccav_ros.conversions import (MAP_FRAME, InvalidSpeedMap, cell_map_from_msg, esm_from_msg, gamma_topic, point,
+                                  route_status_name)
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.qos import MAP_QOS, SERVICE_QOS, STREAM_QOS
 from ccav_ros.runtime import run_nodes
@@ -131,7 +132,7 @@ class RouterNode(Node):
             response.status = GetRoute.Response.STATUS_INTERNAL_ERROR
             response.message = f"internal error: {type(error).__name__}: {error}"
         response.planning_time_s = time.perf_counter() - started
-        self._diagnostics.increment(f"requests_{_status_name(response.status).lower()}")
+        self._diagnostics.increment(f"requests_{route_status_name(response.status).lower()}")
         return response
 
     def _fill(self, response: GetRoute.Response, result: RouteResult) -> None:
@@ -157,11 +158,6 @@ class RouterNode(Node):
 
 def _finite(value: float) -> float:
     return value if math.isfinite(value) else 0.0
-
-
-def _status_name(code: int) -> str:
-    return next((n[len("STATUS_"):] for n in dir(GetRoute.Response)
-                 if n.startswith("STATUS_") and getattr(GetRoute.Response, n) == code), str(code))
 
 
 def main() -> None:
