@@ -13,7 +13,7 @@ from matplotlib import patheffects  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 
 from .gamma_cells import CellMap  # noqa: E402
-from .metrics import ALGORITHM_LABELS, TripOutcome  # noqa: E402
+from .metrics import ALGORITHM_LABELS, ALGORITHM_ORDER, TripOutcome  # noqa: E402
 from .roadnet import RoadNetwork  # noqa: E402
 
 ROUTE_COLOURS = {"two_layer": "tab:blue", "two_layer_paper": "tab:cyan", "shortest_time": "tab:purple",
@@ -70,12 +70,15 @@ def plot_route_map(network: RoadNetwork, cell_map: CellMap, bs_xy_m: np.ndarray,
         pieces = [network.point_at(np.full(2, c.segment_id), np.array([c.start_m, c.end_m])) for c in cell.segments]
         axis.add_collection(LineCollection(pieces, colors=[colours(cell.bs_id % 20)], linewidths=2.0, alpha=0.3))
     axis.scatter(bs_xy_m[:, 0], bs_xy_m[:, 1], marker="^", s=40, c="black", zorder=5, label="BS")
-    for algorithm, segments in routes.items():
-        lines = _segment_lines(network, segments)
+    # the baselines first and widest, Two Layer last and narrowest: shared roads show every route
+    order = sorted(routes, key=lambda a: -(ALGORITHM_ORDER.index(a) if a in ALGORITHM_ORDER else 99))
+    for rank, algorithm in enumerate(order):
+        lines = _segment_lines(network, routes[algorithm])
+        width = 2.5 + 1.8 * (len(order) - 1 - rank)
         if lines:
-            axis.add_collection(LineCollection(lines, colors=ROUTE_COLOURS.get(algorithm, "black"), linewidths=3.5,
-                                               label=ALGORITHM_LABELS.get(algorithm, algorithm), zorder=4,
-                                               path_effects=[patheffects.Stroke(linewidth=5.0, foreground="black"),
+            axis.add_collection(LineCollection(lines, colors=ROUTE_COLOURS.get(algorithm, "black"), linewidths=width,
+                                               label=ALGORITHM_LABELS.get(algorithm, algorithm), zorder=4 + rank,
+                                               path_effects=[patheffects.Stroke(linewidth=width + 1.5, foreground="black"),
                                                              patheffects.Normal()]))
     axis.autoscale()
     axis.set_aspect("equal")
