@@ -9,7 +9,8 @@ Phases: survey (every road at every speed class, `min_samples` passes, so the ra
 enough reports per bin; batched on /ccav/rate_report_batches) -> wait until the cell map and
 the ESM have converged (a cell map at the latest ESM, neither changed for `settle_s`) ->
 trips: the same random start/goal pairs (both inside the converged cells) for each algorithm, routed
-over /ccav/get_route, driven at the ESM speeds, with /ccav/av_states, reports and, at the
+over /ccav/get_route, driven at the ESM speeds (never above the v* that the controller of a
+segment's serving BS publishes on /ccav/bs_<id>/cell_control), with /ccav/av_states, reports and, at the
 end, /ccav/trip_results (P_c from the radio model at the speeds driven) -> done: the process
 exits 0 so the launcher stops the graph.
 """
@@ -21,8 +22,9 @@ import pathlib
 
 import numpy as np
 from builtin_interfaces.msg import Time
-from ccav_msgs.msg import AvState, EffectiveSpeedMap, GammaCellMap, RateReport, RateReportArray, TripResult
+from ccav_msgs.msg import AvState, CellControl, EffectiveSpeedMap, GammaCellMap, RateReport, RateReportArray, TripResult
 from ccav_msgs.srv import GetRoute
+from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
@@ -38,6 +40,7 @@ from ccav_ros.scenario_param import declare_scenario
 
 ALGORITHMS = ["two_layer", "shortest_time", "greedy", "greedy_cc"]
 ROUTE_ATTEMPTS = 3
+ACK_TIMEOUT_S = 10.0
 
 
 class Phase(enum.Enum):
@@ -101,6 +104,13 @@ class FleetNode(Node):
         self.create_publisher(String, "scenario", MAP_QOS).publish(
             String(data=pathlib.Path(self.scenario.source).read_text()))
         self.create_subscription(EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS)
+        # as real AVs: each listens to the controller of the BS serving it (its v*)
+        self._controller_speed_mps = np.full(len(self.scenario.bs_xy_m), np.inf)
+        network = self.scenario.network
+        midpoints = network.point_at(np.arange(network.n_segments), network.segment_length_m / 2)
+        self._serving_bs = np.argmax(self.radio.large_scale_gain_db(midpoints), axis=1)  # per segment
+        for bs_id in range(len(self.scenario.bs_xy_m)):
+            self.create_subscription(CellControl, f"bs_{bs_id}/cell_control", self._on_control, MAP_QOS)
         self.create_subscription(GammaCellMap, gamma_topic(self.gamma_mbps), self._on_cells, MAP_QOS)
         self.create_timer(self.step_s / self.sim_rate, self._tick)
 
@@ -127,6 +137,14 @@ class FleetNode(Node):
             return
         self.esm_revision = message.revision
         self._esm_changed_wall_s = self._wall_s()
+
+    def _on_control(self, message: CellControl) -> None:
+        if 0 <= message.bs_id < len(self._controller_speed_mps) and message.optimal_speed_mps > 0:
+            self._controller_speed_mps[message.bs_id] = message.optimal_speed_mps
+
+    def driven_speeds_mps(self) -> np.ndarray:
+        """The ESM speed of each segment, never above the v* its serving BS's controller publishes."""
+        return np.minimum(self.esm_speeds_mps, self._controller_speed_mps[self._serving_bs])
 
     def _on_cells(self, message: GammaCellMap) -> None:
         self.cell_map = message
@@ -211,7 +229,7 @@ class FleetNode(Node):
             del self._pending[av_id]
             if response is not None and response.status == GetRoute.Response.STATUS_OK:
                 self.fleet.start_trip(av_id, trip_id, algorithm, start, goal, response.trip_duration_s,
-                                      list(response.segment_ids), self.esm_speeds_mps, self.t_s)
+                                      list(response.segment_ids), self.driven_speeds_mps(), self.t_s)
             else:
                 reason = "no response" if response is None else f"status {response.status}: {response.message}"
                 self._record(TripRecord(av_id, trip_id, algorithm, start, goal, math.nan, math.nan, 0.0, 0.0, ()),
@@ -224,6 +242,9 @@ class FleetNode(Node):
             self.phase = Phase.DONE
             self.get_logger().info(f"all {len(self.results)} trips done")
             if self.exit_when_done:
+                for publisher in (self._results, self._reports, self._states):  # delivered before we exit
+                    if not publisher.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT_S)):
+                        self.get_logger().warn(f"{publisher.topic_name}: not every subscriber acknowledged")
                 request_stop()
 
     def _request_route(self, av_id: str, trip_id: int, algorithm: str, start: int, goal: int, attempt: int) -> None:
