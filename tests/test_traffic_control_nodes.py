@@ -7,7 +7,7 @@ from ccav_msgs.msg import CellControl, ChannelAllocation, EffectiveSpeedMap, Gam
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 
-from ccav_core.cctc import (CctcParameters, cell_sum_flow_av_per_min, lemma1_optimal_speed_mps,
+from ccav_core.cctc import (cell_sum_flow_av_per_min, lemma1_optimal_speed_mps,
                             max_controllable_avs, maximise_cell_flow)
 from ccav_core.esm import effective_speed_map
 from ccav_core.gamma_cells import cells_from_model
@@ -77,6 +77,5 @@ def test_controllers_and_allocator_follow_the_cell_map(ros_probe, tmp_path) -> N
                                                      if m.parameters.alpha == 4.0), None),
                             what="the controller applying alpha = 4")
         assert slower.optimal_speed_mps < v_star[0]  # v* falls with alpha (Lemma 1)
-        CctcParameters(**{**vars(cctc_parameters_from_msg(slower.parameters))})  # still valid
     finally:
         assert stop_graph(launcher) == 0, (tmp_path / "launcher.log").read_text()

@@ -21,7 +21,7 @@ import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
 
 import yaml
@@ -155,7 +155,7 @@ class Launcher:
                 return f"{process.label} (pid {process.popen.pid}) exited unexpectedly: {how}"
         return None
 
-    def wait(self, stop_when: "callable | None" = None, poll_period_s: float = 0.1) -> int:
+    def wait(self, stop_when: Callable[[], bool] | None = None, poll_period_s: float = 0.1) -> int:
         """Supervise until a signal, an unexpected exit, or `stop_when()`; return the status."""
         stop_signal: list[int] = []
         handlers = {s: signal.signal(s, lambda signum, _f: stop_signal.append(signum))
