@@ -1,7 +1,6 @@
 """Tests of gamma-rate cell construction, the model ground truth and the report estimator."""
 
 import dataclasses
-import time
 from dataclasses import replace
 
 import networkx as nx
@@ -342,7 +341,7 @@ def test_counts_are_per_speed_class_and_gamma_level():
     assert np.isnan(estimator.coverage_estimate(55.0, esm)[0, 1])  # no reports for BS 1
 
 
-def test_estimator_memory_and_speed():
+def test_estimator_memory_and_batch_ingestion():  # speeds: bench/bench_ratemap.py
     estimator = new_estimator()
     assert estimator.memory_bytes < 200e6
     assert estimator.bytes_per_bin == 21 * 3 * 4 * 4
@@ -353,13 +352,5 @@ def test_estimator_memory_and_speed():
     xy = GRID.point_at(segment, offset)
     bs, speed = rng.integers(0, 21, n), rng.choice([10.0, 20.0, 30.0], n)
     rate = rng.uniform(0, 120, n)
-    start = time.perf_counter()
     assert estimator.add_reports(bs, xy[:, 0], xy[:, 1], speed, rate, segment, offset) == n
-    assert n / (time.perf_counter() - start) > 500_000
-    truth = model_covered_bins(LAYOUT, RADIO, ESM, 55.0, 0.05)  # a realistic covered mask
-    builder = CellBuilder(LAYOUT, SCENARIO.bs_xy_m)
-    builder.build(truth, 55.0, 0.05)
-    start = time.perf_counter()
-    builder.build(truth, 55.0, 0.05)
-    estimator.cells(55.0, 0.05, ESM)
-    assert time.perf_counter() - start < 0.3  # both; the benchmark reports the split
+    assert estimator.reports_accepted == n

@@ -1,6 +1,5 @@
 """Tests of the road network model, the Manhattan grid generator and scenario loading."""
 
-import time
 from pathlib import Path
 
 import numpy as np
@@ -55,12 +54,9 @@ def test_one_way_grid_alternates_directions():
     assert (east[~avenue] == ((y[~avenue] / 100) % 2 == 0)).all()
 
 
-def test_large_grid_is_fast():
-    start = time.perf_counter()
+def test_large_grid_has_the_stated_size():  # size only: timings belong to the benchmarks
     net = manhattan_grid(1000, 1000)
-    elapsed = time.perf_counter() - start
     assert net.n_intersections == 10 ** 6 and net.n_segments == 4 * 999 * 1000
-    assert elapsed < 5.0
 
 
 def test_immutable():
