@@ -10,7 +10,7 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
     ],
-    package_data={PACKAGE: ["scenarios/*.yaml"]},
+    package_data={PACKAGE: ["scenarios/*.yaml", "scenarios/*.net.xml", "scenarios/*.csv", "scenarios/*.md"]},
     zip_safe=True,
     maintainer="CCAV team",
     maintainer_email="ccav-team@example.com",

@@ -12,7 +12,10 @@ from ccav_bringup.evaluate import NotAnEvaluableBag, evaluate, print_evaluation
 from ccav_bringup.graph import ccav_graph, default_params_file
 from ccav_bringup.launcher import COMPOSE_MODES, Launcher, plan_processes
 from ccav_bringup.recorder_node import default_bag_path
-from ccav_core.scenario import load_scenario
+from ccav_core.scenario import ScenarioError, load_scenario, scenario_path
+
+SCENARIO_HELP = "scenario YAML file, or a packaged scenario's name: manhattan (default), city"
+
 
 def repository_root() -> pathlib.Path:
     return pathlib.Path(os.environ.get("CCAV_ROOT", os.getcwd()))
@@ -36,7 +39,7 @@ def run_graph(arguments: argparse.Namespace, fleet: dict | None = None) -> tuple
     bag_path = None if arguments.no_record else pathlib.Path(arguments.bag or default_bag_path(str(bags_dir())))
     scenario = load_scenario(arguments.scenario)
     specs = ccav_graph(range(len(scenario.bs_xy_m)), arguments.params_file or default_params_file(), bag_path,
-                       scenario=str(pathlib.Path(arguments.scenario).resolve()) if arguments.scenario else "",
+                       scenario=str(scenario_path(arguments.scenario).resolve()) if arguments.scenario else "",
                        fleet=fleet)
     launcher = Launcher(plan_processes(specs, arguments.compose))
     print(f"[ccav] starting {len(specs)} nodes in {len(launcher.processes)} processes "
@@ -65,8 +68,8 @@ def run_demo(arguments: argparse.Namespace) -> int:
           "(replay of the recording alone)", file=sys.stderr)
     try:
         print_evaluation(evaluate(bag_path, pathlib.Path(arguments.output)))
-    except NotAnEvaluableBag:  # stopped (Ctrl-C) before the first trip ended: the bag is still valid
-        print(f"[ccav] no finished trip to evaluate yet; the recording is {bag_path}", file=sys.stderr)
+    except NotAnEvaluableBag as error:  # e.g. stopped (Ctrl-C) before the first trip ended
+        print(f"[ccav] nothing to evaluate: {error}; the recording is {bag_path}", file=sys.stderr)
     return 0
 
 
@@ -84,7 +87,7 @@ def add_graph_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--compose", choices=COMPOSE_MODES, default="none",
                         help="none: one process per node (default); controllers: all cell "
                              "controllers in one component container; all: every node but the recorder in one")
-    parser.add_argument("--scenario", help="scenario YAML (default: the packaged Manhattan scenario)")
+    parser.add_argument("--scenario", help=SCENARIO_HELP)
     parser.add_argument("--duration", type=float, help="stop after this many seconds (default: Ctrl-C)")
     parser.add_argument("--bag", help="MCAP output path (default: bags/ccav_<time>.mcap)")
     parser.add_argument("--no-record", action="store_true", help="do not start the recorder")
@@ -137,14 +140,14 @@ def build_parser() -> argparse.ArgumentParser:
     figures.set_defaults(handler=_cctc_figures)
 
     cells = commands.add_parser("cells", help="a scenario's gamma-rate cells from the radio model, with coverage statistics")
-    cells.add_argument("--scenario", help="scenario YAML (default: the packaged Manhattan scenario)")
+    cells.add_argument("--scenario", help=SCENARIO_HELP)
     cells.add_argument("--gamma", type=float, help="Mbit/s (default: the scenario's gamma)")
     cells.set_defaults(handler=_cells)
 
     scenario_parser = commands.add_parser("scenario", help="scenario tools")
     scenario_commands = scenario_parser.add_subparsers(dest="scenario_command", required=True)
     export = scenario_commands.add_parser("export", help="network, BSs, ESM and model cells as one JSON document")
-    export.add_argument("--scenario", help="scenario YAML (default: the packaged Manhattan scenario)")
+    export.add_argument("--scenario", help=SCENARIO_HELP)
     export.add_argument("--gamma", type=float, required=True, help="Mbit/s")
     export.add_argument("--output", required=True, help="JSON file to write")
     export.set_defaults(handler=_scenario_export)
@@ -158,7 +161,7 @@ def build_parser() -> argparse.ArgumentParser:
                               help="two_layer, two_layer_paper, shortest_time, greedy, greedy_cc")
     route_parser.add_argument("--seed", type=int, default=0)
     route_parser.add_argument("--relax", action="store_true", help="lower gamma when no route exists (Remark 1)")
-    route_parser.add_argument("--scenario", help="scenario YAML (default: the packaged Manhattan scenario)")
+    route_parser.add_argument("--scenario", help=SCENARIO_HELP)
     route_parser.add_argument("--live", action="store_true", help="call /ccav/get_route of the running graph")
     route_parser.add_argument("--timeout", type=float, default=10.0, help="--live: seconds to wait")
     route_parser.add_argument("--batch", help="JSON lines {start, goal, gamma_mbps, algorithm[, seed]}; '-' = stdin")
@@ -308,6 +311,9 @@ def main(argv: list[str] | None = None) -> None:
     arguments.pytest_args = extra
     try:
         sys.exit(arguments.handler(arguments))
+    except ScenarioError as error:  # a bad scenario or network file: one line, no traceback
+        print(f"ccav {arguments.command}: scenario: {error}", file=sys.stderr)
+        sys.exit(2)
     except BrokenPipeError:  # e.g. `ccav bag info X | head`
         sys.stderr.close()
         sys.exit(0)

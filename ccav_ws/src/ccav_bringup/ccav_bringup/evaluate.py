@@ -1,22 +1,21 @@
 """Replay evaluation: trips, metrics and figures from one MCAP recording alone (no live nodes).
 
 Reads /ccav/trip_results, the last /ccav/cell_maps/gamma_<g> and /ccav/scenario (the scenario
-YAML the fleet ran, for the road network); messages are taken in file order, so evaluating
-the same bag twice gives identical numbers.
+YAML the fleet ran, with its road network file and BS sites embedded: the bag needs no other
+file); messages are taken in file order, so evaluating the same bag twice gives identical numbers.
 """
 from __future__ import annotations
 
 import csv
 import dataclasses
 import pathlib
-import tempfile
 
 from rclpy.serialization import deserialize_message
 
 from ccav_bringup.bag import iter_raw_messages
 from ccav_core.metrics import AlgorithmSummary, TripOutcome, format_table, summarise
 from ccav_core.plots import plot_cdfs, plot_route_map
-from ccav_core.scenario import Scenario, load_scenario
+from ccav_core.scenario import ScenarioError, load_scenario_text
 from ccav_ros.conversions import cell_map_from_msg, gamma_topic
 from ccav_ros.interfaces import interface_class
 
@@ -25,7 +24,7 @@ SCENARIO_TOPIC = "/ccav/scenario"
 
 
 class NotAnEvaluableBag(ValueError):
-    """The recording has no trip results or no scenario."""
+    """The recording has no trip results, no scenario, or a scenario that cannot be loaded alone."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -34,13 +33,6 @@ class Evaluation:
     outcomes: list[TripOutcome]
     figures: list[pathlib.Path]
     gamma_mbps: float
-
-
-def _scenario_from_text(text: str) -> Scenario:
-    with tempfile.NamedTemporaryFile("w", suffix=".yaml") as file:
-        file.write(text)
-        file.flush()
-        return load_scenario(file.name)
 
 
 def evaluate(bag: pathlib.Path | str, output_dir: pathlib.Path) -> Evaluation:
@@ -54,7 +46,10 @@ def evaluate(bag: pathlib.Path | str, output_dir: pathlib.Path) -> Evaluation:
             cell_messages[topic] = (type_name, data)  # the last one counts
     if not trips or scenario_text is None:
         raise NotAnEvaluableBag(f"{bag}: needs {TRIP_TOPIC} and {SCENARIO_TOPIC} (record a `ccav demo` run)")
-    scenario = _scenario_from_text(scenario_text)
+    try:
+        scenario = load_scenario_text(scenario_text, f"{bag}:{SCENARIO_TOPIC}")
+    except ScenarioError as error:  # e.g. a bag recorded before scenarios were self-contained
+        raise NotAnEvaluableBag(f"{bag}: the recorded scenario cannot be loaded: {error}") from error
     gamma_mbps = trips[0].gamma_mbps
     outcomes = [TripOutcome(t.algorithm, t.route_found, t.trip_duration_s, t.covered_fraction) for t in trips]
     summaries = summarise(outcomes)

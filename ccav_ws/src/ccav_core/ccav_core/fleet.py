@@ -162,16 +162,23 @@ def _slice(trace: TripTrace, start: int, stop: int) -> TripTrace:
                      trace.offset_m[start:stop], trace.xy_m[start:stop], trace.speed_mps[start:stop])
 
 
-def survey_traces(network: RoadNetwork, speeds_mps, passes: int, spacing_m: float) -> Iterator[TripTrace]:
-    """Warm-up survey: every one-way road driven end to end `passes` times at each speed.
+def survey_segments(network: RoadNetwork) -> NDArray[np.int64]:
+    """The segments a survey drives, chained along the one-way roads: every directed RS, except
+    the higher id of each pair whose two directions share one centre line (the grid's two-way
+    roads), since reports carry GPS positions only and map-matching credits such a pair's both
+    directions (ccav_core.gamma_cells). Where the two directions are separate polylines (SUMO
+    networks draw each on its own side), both are driven: a report matches only the direction
+    it was measured on."""
+    reverse, shared = network.segment_reverse, network.coincides_with_reverse
+    return np.array([s for road in one_way_roads(network) for s in road
+                     if not shared[s] or s < reverse[s]], dtype=np.int64)
 
-    Reports carry GPS positions only, so each drive also credits the coincident opposite
-    direction (ccav_core.gamma_cells map-matching); roads are driven in one direction where
-    the reverse exists, to halve the survey. Yields one trace per (pass, speed): all roads.
-    """
-    reverse = network.segment_reverse
-    segments = np.array([s for road in one_way_roads(network) for s in road
-                         if reverse[s] < 0 or s < reverse[s]], dtype=np.int64)
+
+def survey_traces(network: RoadNetwork, speeds_mps, passes: int, spacing_m: float) -> Iterator[TripTrace]:
+    """Warm-up survey: the `survey_segments` driven end to end `passes` times at each speed, so
+    that every bin of every directed RS gets `passes` reports per speed class. Yields one trace
+    per (pass, speed): all roads."""
+    segments = survey_segments(network)
     for _pass in range(passes):
         for speed_mps in speeds_mps:
             yield drive(network, segments, np.full(network.n_segments, float(speed_mps)), spacing_m)

@@ -9,13 +9,30 @@ Every key is checked: unknown keys and bad values raise ScenarioError naming the
 Seeds: the radio model's shadowing uses ``seed``; random ESM speeds use
 ``default_rng((esm.seed, 1))`` (``esm.seed`` defaults to ``seed``); random BS placement uses
 ``default_rng((seed, 2))``.
+
+Packaged scenarios (``scenarios/<name>.yaml``: ``manhattan``, ``city``) load by name as well as
+by path. BS sites: a lattice over the network's bounding box, random points, or explicit sites
+(``positions_m`` inline, or ``sites_file``: a CSV ``x_m,y_m[,name]`` or a GeoJSON file of
+Points in the network's metre frame, as nav2_route keeps its graphs); snapped sites go to
+distinct intersections, and a placement that degenerates is logged and kept in
+``Scenario.warnings``. ``self_contained_yaml`` writes a scenario as one YAML document that
+embeds its road network file (gzip + base64, with its sha256) and its resolved BS sites, so that
+a recording evaluates anywhere (``load_scenario_text``).
 """
 
 from __future__ import annotations
 
+import base64
+import csv
+import gzip
+import hashlib
+import io
+import json
+import logging
 import math
 import re
-from dataclasses import dataclass, fields
+import tempfile
+from dataclasses import dataclass, field, fields
 from functools import cached_property
 from importlib import resources
 from pathlib import Path
@@ -29,8 +46,10 @@ from .radio import RadioModel, RadioModelError, RadioParameters
 from .roadnet import RoadNetwork, RoadNetworkError, manhattan_grid
 
 DEFAULT_SCENARIO = "manhattan.yaml"
+EMBEDDED_ENCODING = "gzip+base64"
 ESM_KINDS = ("constant", "per_segment", "random", "speed_limit")
 PLACEMENTS = ("lattice", "random", "explicit")
+LOGGER = logging.getLogger(__name__)
 
 
 class _Loader(yaml.SafeLoader):
@@ -45,6 +64,10 @@ _Loader.add_implicit_resolver("tag:yaml.org,2002:float",
 
 class ScenarioError(ValueError):
     """A scenario file that cannot be used; the message starts with the offending key path."""
+
+
+class PlacementError(ScenarioError):
+    """BS sites that cannot be placed (more BSs than intersections, two BSs on one site)."""
 
 
 @dataclass(frozen=True)
@@ -94,6 +117,10 @@ class Scenario:
     esm: EsmSpec
     esm_speeds_mps: NDArray[np.float64]
     source: str
+    text: str = ""  # the YAML the scenario was loaded from
+    network_file: Path | None = None  # the SUMO network file (kind sumo)
+    bs_names: tuple[str, ...] = ()  # from a sites file; empty when unnamed
+    warnings: tuple[str, ...] = field(default=())  # degenerate placement, already logged
 
     @cached_property
     def _radio_model(self) -> RadioModel:
@@ -103,21 +130,66 @@ class Scenario:
         return self._radio_model
 
 
+def packaged_scenarios() -> list[str]:
+    """Names of the scenarios shipped in ``ccav_core/scenarios`` (``ccav demo --scenario NAME``)."""
+    folder = resources.files("ccav_core") / "scenarios"
+    return sorted(entry.name[:-len(".yaml")] for entry in folder.iterdir() if entry.name.endswith(".yaml"))
+
+
+def scenario_path(spec: str | None) -> Path:
+    """The file a scenario argument names: an existing path, else a packaged scenario's name
+    (``city`` or ``city.yaml``); None is the packaged default."""
+    if spec is None:
+        spec = DEFAULT_SCENARIO
+    file = Path(spec)
+    if file.is_file():
+        return file
+    name = spec if spec.endswith(".yaml") else f"{spec}.yaml"
+    packaged = Path(str(resources.files("ccav_core") / "scenarios" / name))
+    if "/" not in spec and packaged.is_file():
+        return packaged
+    raise ScenarioError(f"path: no such scenario file or packaged scenario: {spec} "
+                        f"(packaged: {', '.join(packaged_scenarios())})")
+
+
 def load_scenario(path: str | None = None) -> Scenario:
-    """Load a scenario YAML file (None: the packaged default Manhattan scenario)."""
-    if path is None:
-        resource = resources.files("ccav_core") / "scenarios" / DEFAULT_SCENARIO
-        text, source, base_dir = resource.read_text(encoding="utf-8"), str(resource), None
-    else:
-        file = Path(path)
-        if not file.is_file():
-            raise ScenarioError(f"path: no such scenario file: {path}")
-        text, source, base_dir = file.read_text(encoding="utf-8"), str(file), file.parent
+    """Load a scenario YAML file or packaged scenario name (None: the default, Manhattan)."""
+    file = scenario_path(path)
+    return load_scenario_text(file.read_text(encoding="utf-8"), str(file), file.parent)
+
+
+def load_scenario_text(text: str, source: str = "<text>", base_dir: Path | None = None) -> Scenario:
+    """Load a scenario from its YAML text; relative file paths in it resolve against
+    ``base_dir`` (None: only absolute paths and embedded networks work)."""
     try:
         data = yaml.load(text, Loader=_Loader)
     except yaml.YAMLError as error:
         raise ScenarioError(f"path: {source} is not valid YAML: {error}") from error
-    return _parse(_Section(data, ""), source, base_dir)
+    return _parse(_Section(data, ""), source, base_dir, text)
+
+
+def self_contained_yaml(scenario: Scenario) -> str:
+    """The scenario as one YAML document that needs no other file: the SUMO network embedded
+    (gzip + base64 of the file's bytes, with their sha256) and the BS sites as resolved
+    explicit positions. ``load_scenario_text`` of it gives the same network, BSs and ESM."""
+    data = yaml.load(scenario.text, Loader=_Loader) if scenario.text else {}
+    data = dict(data or {})
+    if scenario.network_file is not None:
+        raw = scenario.network_file.read_bytes()
+        network = {key: value for key, value in dict(data.get("network") or {}).items() if key != "path"}
+        network["embedded"] = {"name": scenario.network_file.name, "encoding": EMBEDDED_ENCODING,
+                               "sha256": hashlib.sha256(raw).hexdigest(),
+                               "data": base64.b64encode(gzip.compress(raw, mtime=0)).decode("ascii")}
+        data["network"] = network
+    stations = dict(data.get("base_stations") or {})
+    for key in ("count", "placement", "positions_m", "sites_file", "snap_to_intersection", "names"):
+        stations.pop(key, None)
+    stations.update(placement="explicit", snap_to_intersection=False,
+                    positions_m=scenario.bs_xy_m.tolist())
+    if scenario.bs_names:
+        stations["names"] = list(scenario.bs_names)
+    data["base_stations"] = stations
+    return yaml.safe_dump(data, sort_keys=False)
 
 
 # ---------------------------------------------------------------------- parsing
@@ -181,14 +253,14 @@ class _Section:
             raise ScenarioError(f"{self.key(str(unknown[0]))}: unknown key")
 
 
-def _parse(root: _Section, source: str, base_dir: Path | None) -> Scenario:
+def _parse(root: _Section, source: str, base_dir: Path | None, text: str) -> Scenario:
     name = root.raw("name", "scenario")
     if not isinstance(name, str):
         raise ScenarioError("name: must be a string")
     seed = root.integer("seed", 0)
-    network = _parse_network(root.section("network"), base_dir)
+    network, network_file = _parse_network(root.section("network"), base_dir)
     bs_section = root.section("base_stations")
-    bs_xy = _parse_bs(bs_section, network, seed)
+    bs_xy, bs_names, warnings = _parse_bs(bs_section, network, seed, base_dir)
     radio = _parse_radio(root.section("radio"), bs_section.integer("antennas", 128, minimum=1))
     bs_section.done()
     gammas = root.numbers("gamma_levels_mbps", [40.0, 55.0, 70.0], strict=True)
@@ -211,10 +283,12 @@ def _parse(root: _Section, source: str, base_dir: Path | None) -> Scenario:
                     gamma_levels_mbps=gammas, gamma_mbps=gamma, epsilon=epsilon,
                     bin_length_m=bin_length, speed_classes_mps=speed_classes,
                     min_samples=min_samples, esm=esm, esm_speeds_mps=esm.speeds(network),
-                    source=source)
+                    source=source, text=text, network_file=network_file, bs_names=bs_names,
+                    warnings=warnings)
 
 
-def _parse_network(section: _Section, base_dir: Path | None) -> RoadNetwork:
+def _parse_network(section: _Section, base_dir: Path | None) -> tuple[RoadNetwork, Path | None]:
+    """The road network, and the SUMO file it came from (None: a grid or an embedded network)."""
     kind = section.choice("kind", ("grid", "sumo"), "grid")
     if kind == "grid":
         kwargs = dict(avenues=section.integer("avenues", 11, minimum=2),
@@ -228,48 +302,228 @@ def _parse_network(section: _Section, base_dir: Path | None) -> RoadNetwork:
             raise ScenarioError(f"{section.key('two_way')}: must be true or false")
         section.done()
         try:
-            return manhattan_grid(two_way=two_way, **kwargs)
+            return manhattan_grid(two_way=two_way, **kwargs), None
         except RoadNetworkError as error:
             raise ScenarioError(f"{section.path}.{error}") from error
+    vclass = section.raw("vclass", "passenger")
+    if section.has("embedded"):
+        embedded = section.section("embedded")
+        section.done()
+        return _load_sumo(section, _embedded_bytes(embedded), vclass), None
+    path = section.raw("path")
+    section.done()
+    if not isinstance(path, str) or not path:
+        raise ScenarioError(f"{section.key('path')}: must be a file path")
+    file = Path(path)
+    if not file.is_absolute():
+        if base_dir is None:
+            raise ScenarioError(f"{section.key('path')}: relative path {path!r} in a scenario read "
+                                "from text: give an absolute path or embed the network")
+        file = base_dir / path
+    if not file.is_file():
+        raise ScenarioError(f"{section.key('path')}: no such SUMO network file: {file}")
+    return _load_sumo(section, file, vclass), file.resolve()
+
+
+def _load_sumo(section: _Section, source: Path | tuple[str, bytes], vclass: Any) -> RoadNetwork:
+    """A SUMO network from a file, or from (file name, bytes) of an embedded one."""
     from .sumo_net import SumoNetError, load_sumo_net  # sumolib is needed for SUMO networks only
 
-    path = section.raw("path")
-    vclass = section.raw("vclass", "passenger")
-    section.done()
-    if not isinstance(path, str):
-        raise ScenarioError(f"{section.key('path')}: must be a file path")
-    file = Path(path) if Path(path).is_absolute() or base_dir is None else base_dir / path
+    if vclass is not None and not isinstance(vclass, str):
+        raise ScenarioError(f"{section.key('vclass')}: must be a SUMO vehicle class name")
     try:
-        return load_sumo_net(file, vclass)
+        if isinstance(source, Path):
+            return load_sumo_net(source, vclass)
+        name, raw = source
+        with tempfile.TemporaryDirectory(prefix="ccav_net_") as folder:
+            file = Path(folder) / name
+            file.write_bytes(raw)
+            return load_sumo_net(file, vclass)
     except SumoNetError as error:
         raise ScenarioError(f"{section.path}.{error}") from error
 
 
-def _parse_bs(section: _Section, network: RoadNetwork, seed: int) -> NDArray[np.float64]:
+def _embedded_bytes(section: _Section) -> tuple[str, bytes]:
+    """(file name, bytes) of ``network.embedded``, checked against its sha256."""
+    name = section.raw("name", "network.net.xml")
+    encoding = section.choice("encoding", (EMBEDDED_ENCODING,), EMBEDDED_ENCODING)
+    digest, data = section.raw("sha256"), section.raw("data")
+    section.done()
+    if not isinstance(name, str) or Path(name).name != name or name in ("", ".", ".."):
+        raise ScenarioError(f"{section.key('name')}: must be a plain file name, got {name!r}")
+    try:
+        raw = gzip.decompress(base64.b64decode(str(data), validate=True))
+    except (ValueError, OSError, EOFError) as error:
+        raise ScenarioError(f"{section.key('data')}: not {encoding} data: {error}") from error
+    if hashlib.sha256(raw).hexdigest() != digest:
+        raise ScenarioError(f"{section.key('sha256')}: does not match the embedded network's content")
+    return name, raw
+
+
+def _parse_bs(section: _Section, network: RoadNetwork, seed: int, base_dir: Path | None
+              ) -> tuple[NDArray[np.float64], tuple[str, ...], tuple[str, ...]]:
+    """BS positions, their names (explicit sites only) and placement warnings."""
     placement = section.choice("placement", PLACEMENTS, "lattice")
     snap = section.raw("snap_to_intersection", True)
     if not isinstance(snap, bool):
         raise ScenarioError(f"{section.key('snap_to_intersection')}: must be true or false")
-    x0, y0, x1, y1 = network.bounding_box_m()
+    names: tuple[str, ...] = ()
     if placement == "explicit":
-        positions = section.raw("positions_m")
-        xy = np.array(positions, dtype=object)
-        if xy.ndim != 2 or xy.shape[1] != 2 or len(xy) == 0:
-            raise ScenarioError(f"{section.key('positions_m')}: must be a non-empty list of [x, y]")
-        holder = _Section({str(i): v for i, v in enumerate(xy.ravel().tolist())},
-                          section.key("positions_m"))
-        xy = np.array([holder.number(str(i)) for i in range(xy.size)]).reshape(-1, 2)
+        if section.has("sites_file") == section.has("positions_m"):
+            raise ScenarioError(f"{section.key('positions_m')}: explicit placement needs exactly one of "
+                                "positions_m and sites_file")
+        if section.has("sites_file"):
+            xy, names = _read_sites_file(section, base_dir, network)
+        else:
+            xy = _positions(section, "positions_m")
+            names = _names(section, len(xy))
+        key = section.key("sites_file" if section.has("sites_file") else "positions_m")
     else:
         count = section.integer("count", 21, minimum=1)
+        box = network.bounding_box_m()
         if placement == "lattice":
-            xy = lattice_positions(count, (x0, y0, x1, y1))
+            xy = lattice_positions(count, box)
         else:
-            xy = np.random.default_rng((seed, 2)).uniform((x0, y0), (x1, y1), size=(count, 2))
+            xy = np.random.default_rng((seed, 2)).uniform(box[:2], box[2:], size=(count, 2))
+        key = section.key("count")
+    warnings: list[str] = []
     if snap:
-        xy = network.intersection_xy_m[network.nearest_intersection(xy)]
+        try:
+            ids, notes = snap_to_distinct_intersections(network, xy)
+        except PlacementError as error:
+            raise PlacementError(f"{key}: {error}") from error
+        warnings += [f"{key}: {note}" for note in notes]
+        xy = network.intersection_xy_m[ids]
+    else:
+        _require_distinct(xy, key)
+    x0, y0, x1, y1 = network.bounding_box_m()
+    outside = np.flatnonzero((xy[:, 0] < x0) | (xy[:, 0] > x1) | (xy[:, 1] < y0) | (xy[:, 1] > y1))
+    warnings += [f"{key}: BS {b} at ({xy[b, 0]:.1f}, {xy[b, 1]:.1f}) m lies outside the road network's "
+                 f"bounding box" for b in outside.tolist()]
+    for warning in warnings:
+        LOGGER.warning("BS placement: %s", warning)
     xy = np.array(xy, dtype=np.float64)
     xy.flags.writeable = False
-    return xy
+    return xy, names, tuple(warnings)
+
+
+def _positions(section: _Section, name: str) -> NDArray[np.float64]:
+    positions = section.raw(name)
+    xy = np.array(positions, dtype=object)
+    if xy.ndim != 2 or xy.shape[1] != 2 or len(xy) == 0:
+        raise ScenarioError(f"{section.key(name)}: must be a non-empty list of [x, y]")
+    holder = _Section({str(i): v for i, v in enumerate(xy.ravel().tolist())}, section.key(name))
+    return np.array([holder.number(str(i)) for i in range(xy.size)]).reshape(-1, 2)
+
+
+def _names(section: _Section, count: int) -> tuple[str, ...]:
+    names = section.raw("names", [])
+    if not isinstance(names, list) or not all(isinstance(n, str) for n in names) \
+            or len(names) not in (0, count):
+        raise ScenarioError(f"{section.key('names')}: must be a list of {count} strings (one per site)")
+    return tuple(names)
+
+
+def _read_sites_file(section: _Section, base_dir: Path | None, network: RoadNetwork
+                     ) -> tuple[NDArray[np.float64], tuple[str, ...]]:
+    """Operator sites: CSV with header ``x_m,y_m[,name]``, or GeoJSON (.geojson / .json) Points
+    (a FeatureCollection, Features or geometries) whose coordinates are map metres in the
+    network's frame, ``properties.name`` (or ``id``) naming them."""
+    key = section.key("sites_file")
+    value = section.raw("sites_file")
+    if not isinstance(value, str) or not value:
+        raise ScenarioError(f"{key}: must be a file path")
+    file = Path(value)
+    if not file.is_absolute():
+        if base_dir is None:
+            raise ScenarioError(f"{key}: relative path {value!r} in a scenario read from text")
+        file = base_dir / file
+    if not file.is_file():
+        raise ScenarioError(f"{key}: no such sites file: {file}")
+    text = file.read_text(encoding="utf-8")
+    sites = _geojson_sites(text, key) if file.suffix.lower() in (".geojson", ".json") else _csv_sites(text, key)
+    if not sites:
+        raise ScenarioError(f"{key}: {file} holds no sites")
+    xy = np.array([(x, y) for x, y, _ in sites], dtype=np.float64)
+    names = tuple(name for _, _, name in sites)
+    x0, y0, x1, y1 = network.bounding_box_m()
+    looks_geographic = (np.abs(xy[:, 0]) <= 180).all() and (np.abs(xy[:, 1]) <= 90).all()
+    if looks_geographic and not ((xy >= (x0, y0)) & (xy <= (x1, y1))).all():
+        raise ScenarioError(f"{key}: the sites look like longitude/latitude degrees; give map metres "
+                            "in the road network's frame")
+    return xy, names if any(names) else ()
+
+
+def _csv_sites(text: str, key: str) -> list[tuple[float, float, str]]:
+    rows = list(csv.DictReader(io.StringIO(text)))
+    sites = []
+    for line, row in enumerate(rows, start=2):
+        try:
+            x, y = float(row["x_m"]), float(row["y_m"])
+        except (KeyError, TypeError, ValueError):
+            raise ScenarioError(f"{key}: line {line}: needs numbers in columns x_m and y_m "
+                                "(header x_m,y_m[,name])") from None
+        if not (math.isfinite(x) and math.isfinite(y)):
+            raise ScenarioError(f"{key}: line {line}: x_m and y_m must be finite")
+        sites.append((x, y, (row.get("name") or "").strip()))
+    return sites
+
+
+def _geojson_sites(text: str, key: str) -> list[tuple[float, float, str]]:
+    try:
+        document = json.loads(text)
+    except json.JSONDecodeError as error:
+        raise ScenarioError(f"{key}: not valid JSON: {error}") from None
+    features = document.get("features") if isinstance(document, dict) else None
+    items = features if isinstance(features, list) else [document]
+    sites = []
+    for i, item in enumerate(items):
+        geometry = item.get("geometry", item) if isinstance(item, dict) else None
+        properties = (item.get("properties") or {}) if isinstance(item, dict) else {}
+        coordinates = geometry.get("coordinates") if isinstance(geometry, dict) else None
+        if not isinstance(geometry, dict) or geometry.get("type") != "Point" or not isinstance(coordinates, list) \
+                or len(coordinates) < 2 or not all(isinstance(c, (int, float)) and not isinstance(c, bool)
+                                                   and math.isfinite(c) for c in coordinates[:2]):
+            raise ScenarioError(f"{key}: feature {i}: must be a Point with finite [x, y] coordinates")
+        name = properties.get("name", properties.get("id", item.get("id", "") if isinstance(item, dict) else ""))
+        sites.append((float(coordinates[0]), float(coordinates[1]), str(name)))
+    return sites
+
+
+def _require_distinct(xy: NDArray[np.float64], key: str) -> None:
+    _, first, counts = np.unique(xy, axis=0, return_index=True, return_counts=True)
+    if (counts > 1).any():
+        b = int(first[np.flatnonzero(counts > 1)[0]])
+        raise PlacementError(f"{key}: two BSs on one site ({xy[b, 0]:g}, {xy[b, 1]:g}) m")
+
+
+def snap_to_distinct_intersections(network: RoadNetwork, xy_m: NDArray[np.float64]
+                                   ) -> tuple[NDArray[np.int64], list[str]]:
+    """Each position's nearest RI, no RI twice: positions whose nearest RIs coincide are
+    served nearest first, the others take their nearest free RI. Returns the RI ids and a
+    note for every BS moved off its nearest RI or snapped farther than half the distance
+    between placement positions (an area without roads there)."""
+    xy = np.asarray(xy_m, dtype=np.float64)
+    if len(xy) > network.n_intersections:
+        raise PlacementError(f"{len(xy)} BSs but only {network.n_intersections} intersections to place "
+                             "them on")
+    nearest = network.nearest_intersection(xy)
+    ri_xy = network.intersection_xy_m
+    distance = np.hypot(*(xy - ri_xy[nearest]).T)
+    ids, used, notes = nearest.copy(), set(), []
+    for b in np.argsort(distance, kind="stable").tolist():
+        if int(nearest[b]) in used:
+            order = np.argsort(np.hypot(*(ri_xy - xy[b]).T), kind="stable")
+            ids[b] = next(int(r) for r in order.tolist() if r not in used)
+            notes.append(f"BS {b} shares its nearest intersection {int(nearest[b])} with another BS: "
+                         f"moved to intersection {int(ids[b])}")
+        used.add(int(ids[b]))
+    if len(xy) > 1:
+        spacing_m = float(np.min([np.hypot(*(xy[b] - np.delete(xy, b, axis=0)).T).min() for b in range(len(xy))]))
+        moved = np.hypot(*(xy - ri_xy[ids]).T)
+        notes += [f"BS {b} snapped {moved[b]:.0f} m from its position (sites are {spacing_m:.0f} m apart): "
+                  "no road near it" for b in np.flatnonzero(moved > 0.5 * spacing_m).tolist()]
+    return ids, notes
 
 
 def lattice_positions(count: int, bounding_box_m: tuple[float, float, float, float]) -> NDArray[np.float64]:

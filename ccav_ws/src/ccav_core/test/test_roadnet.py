@@ -215,7 +215,7 @@ esm: {kind: constant, speed_mps: 15}
     random_bs = load_scenario(write(tmp_path, "seed: 3\nbase_stations: {placement: random, count: 4}\n"
                                               "esm: {kind: speed_limit}\n"))
     assert random_bs.bs_xy_m.shape == (4, 2) and (random_bs.esm_speeds_mps == 30.0).all()
-    per_segment = load_scenario(write(tmp_path, "network: {avenues: 2, streets: 2}\nesm: {kind: "
+    per_segment = load_scenario(write(tmp_path, "network: {avenues: 2, streets: 2}\nbase_stations: {count: 2}\nesm: {kind: "
                                                 "per_segment, speeds_mps: [1, 2, 3, 4, 5, 6, 7, 8]}\n"))
     assert per_segment.esm_speeds_mps.tolist() == [1, 2, 3, 4, 5, 6, 7, 8]
 

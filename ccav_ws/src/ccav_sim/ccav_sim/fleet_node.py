@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import enum
 import math
-import pathlib
 
 import numpy as np
 from builtin_interfaces.msg import Time
@@ -31,6 +30,7 @@ from std_msgs.msg import String
 
 from ccav_core.fleet import Fleet, StepOutput, TripRecord, survey_traces
 from ccav_core.gamma_cells import CellMap, cells_from_model, covered_length_agreement
+from ccav_core.scenario import self_contained_yaml
 from ccav_core.trip import measure
 from ccav_ros.conversions import InvalidSpeedMap, cell_map_from_msg, esm_from_msg, gamma_topic
 from ccav_ros.diagnostics import DiagnosticCounters
@@ -100,9 +100,9 @@ class FleetNode(Node):
         self._states = self.create_publisher(AvState, "av_states", STREAM_QOS)
         self._results = self.create_publisher(TripResult, "trip_results", STREAM_QOS)
         self._router = self.create_client(GetRoute, "get_route", qos_profile=SERVICE_QOS)
-        # the scenario itself, so that a recording can be evaluated alone (ccav eval)
-        self.create_publisher(String, "scenario", MAP_QOS).publish(
-            String(data=pathlib.Path(self.scenario.source).read_text()))
+        # the scenario itself, road network file and BS sites embedded, so that a recording
+        # can be evaluated alone, anywhere (ccav eval)
+        self.create_publisher(String, "scenario", MAP_QOS).publish(String(data=self_contained_yaml(self.scenario)))
         self.create_subscription(EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS)
         # as real AVs: each listens to the controller of the BS serving it (its v*)
         self._controller_speed_mps = np.full(len(self.scenario.bs_xy_m), np.inf)

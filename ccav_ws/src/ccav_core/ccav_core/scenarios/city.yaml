@@ -1,0 +1,44 @@
+# CCAV packaged city: a real street network, cut from an OpenStreetMap import of Berlin
+# (city.net.xml; see CITY_ATTRIBUTION.md for its source, licence and how it was made).
+# 138 intersections, 250 directed road segments, 12.8 km of road, about 0.9 km x 0.8 km,
+# every segment in one strongly connected component. Four BSs at four-way junctions about
+# 430 m apart, as an operator gives them (city_sites.csv). Run: ./ccav demo --scenario city
+name: city
+seed: 1
+
+network:
+  kind: sumo
+  path: city.net.xml             # relative to this file
+  vclass: passenger
+
+base_stations:
+  antennas: 128
+  placement: explicit
+  sites_file: city_sites.csv     # x_m,y_m,name in the network's frame
+  snap_to_intersection: true
+
+radio:                           # the Manhattan scenario's radio (ccav_core/radio.py)
+  carrier_frequency_hz: 2.0e9
+  bandwidth_hz: 20.0e6
+  tx_power_dbm: 46.0
+  users_per_bs: 6
+  noise_figure_db: 9.0
+  bs_height_m: 25.0
+  ms_height_m: 1.5
+  csi_delay_s: 1.0e-3
+  los_half_width_m: 10.0
+  shadowing_scale: 1.0
+  shadowing_decorrelation_m: 50.0
+  shadowing_grid_m: 10.0
+  hardening_scale: 1.0
+  measurement_noise_std: 0.02
+
+gamma_levels_mbps: [40.0, 55.0, 70.0]
+gamma_mbps: 55.0
+epsilon: 0.05
+bin_length_m: 10.0
+speed_classes_mps: [5.0, 10.0, 15.0]   # urban streets: 50 km/h (13.89 m/s) and living streets (2.78 m/s)
+min_samples: 20
+
+esm:
+  kind: speed_limit              # each segment's posted limit (the live ESM comes from the controllers)
