@@ -197,8 +197,12 @@ class BinLayout:
 
     @cached_property
     def bin_end_m(self) -> NDArray[np.float64]:
-        """Exactly the next bin's start within a segment."""
-        return _frozen((self._local_index + 1) * self._bin_size_m[self.bin_segment])
+        """Exactly the next bin's start within a segment, and exactly the segment's length at its
+        last bin (so a whole segment's run ends at its length, whatever the rounding)."""
+        end = (self._local_index + 1) * self._bin_size_m[self.bin_segment]
+        last = self.segment_bin_offsets[1:] - 1
+        end[last] = self.network.segment_length_m
+        return _frozen(end)
 
     @cached_property
     def bin_center_xy_m(self) -> NDArray[np.float64]:

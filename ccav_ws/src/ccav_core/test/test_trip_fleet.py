@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from ccav_core.fleet import Fleet, survey_traces
+from ccav_core.fleet import Fleet, survey_segments, survey_traces
 from ccav_core.metrics import TripOutcome, summarise
 from ccav_core.radio import RadioModel
 from ccav_core.roadnet import manhattan_grid
@@ -90,6 +90,39 @@ def test_survey_drives_every_road_once_per_pass_and_speed(world) -> None:
     reverse = network.segment_reverse
     assert all(s in driven or reverse[s] in driven for s in range(network.n_segments))
     assert {float(t.speed_mps[0]) for t in traces} == {10.0, 20.0}
+
+
+def test_survey_drives_each_direction_that_has_its_own_polyline() -> None:
+    grid = manhattan_grid(avenues=11, streets=51)  # the paper's grid: one centre line per road
+    assert len(survey_segments(grid)) == grid.n_segments // 2  # the survey costs what it did
+    pytest.importorskip("sumolib")
+    from ccav_core.scenario import load_scenario
+    city = load_scenario("city").network  # SUMO: each direction drawn on its own side
+    assert not city.coincides_with_reverse.any()
+    assert sorted(survey_segments(city).tolist()) == list(range(city.n_segments))
+
+
+def test_estimated_cells_agree_with_the_model_on_a_real_network_as_on_the_grid() -> None:
+    """The survey's reports alone (GPS positions, map-matched) give the model's cells on the
+    OSM-derived city, both directions of every two-way road included."""
+    pytest.importorskip("sumolib")
+    from ccav_core.gamma_cells import RateMapEstimator, cells_from_model, covered_length_agreement
+    from ccav_core.scenario import load_scenario
+    scenario = load_scenario("city")
+    network, radio, passes = scenario.network, scenario.radio_model(), 10
+    estimator = RateMapEstimator(network, scenario.bs_xy_m, scenario.bin_length_m, scenario.speed_classes_mps,
+                                 scenario.gamma_levels_mbps, min_samples=passes)
+    rng = np.random.default_rng(7)
+    for trace in survey_traces(network, scenario.speed_classes_mps, passes, scenario.bin_length_m):
+        m = measure(radio, trace, rng)
+        estimator.add_reports(m.bs_id, m.xy_m[:, 0], m.xy_m[:, 1], m.speed_mps, m.rate_mbps)
+    samples = estimator.sample_counts(scenario.esm_speeds_mps).sum(axis=1)
+    assert (samples >= passes).all()  # every bin of every directed RS is known
+    for gamma in (40.0, 55.0):
+        estimated = estimator.cells(gamma, scenario.epsilon, scenario.esm_speeds_mps)
+        model = cells_from_model(network, radio, scenario.bs_xy_m, scenario.esm_speeds_mps, gamma,
+                                 scenario.epsilon, scenario.bin_length_m)
+        assert covered_length_agreement(network, estimated, model) >= 0.95
 
 
 def test_summary_counts_trips_without_a_route_as_unsuccessful() -> None:
