@@ -5,8 +5,9 @@ Simulated time: this node is the graph's only clock for simulated events. It adv
 (rosgraph_msgs/Clock, so any node may run with use_sim_time), and stamps every AvState,
 rate report and TripResult with it; other nodes only react to those stamped messages.
 
-Phases: survey (every road at every speed class, `min_samples` passes, so the rate map has
-enough reports per bin; batched on /ccav/rate_report_batches) -> wait until the cell map and
+Phases: survey (every directed road segment, both directions of a two-way road wherever they
+are separate polylines, at every speed class, `min_samples` passes, so the rate map has enough
+reports per bin; ccav_core.fleet.survey_segments; batched on /ccav/rate_report_batches) -> wait until the cell map and
 the ESM have converged (a cell map at the latest ESM, neither changed for `settle_s`) ->
 trips: the same random start/goal pairs (both inside the converged cells) for each algorithm, routed
 over /ccav/get_route, driven at the ESM speeds (never above the v* that the controller of a
