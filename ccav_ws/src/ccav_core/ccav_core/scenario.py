@@ -119,6 +119,7 @@ class Scenario:
     source: str
     text: str = ""  # the YAML the scenario was loaded from
     network_file: Path | None = None  # the SUMO network file (kind sumo)
+    network_sha256: str = ""  # of the SUMO network file's bytes as loaded
     bs_names: tuple[str, ...] = ()  # from a sites file; empty when unnamed
     warnings: tuple[str, ...] = field(default=())  # degenerate placement, already logged
 
@@ -176,9 +177,12 @@ def self_contained_yaml(scenario: Scenario) -> str:
     data = dict(data or {})
     if scenario.network_file is not None:
         raw = scenario.network_file.read_bytes()
+        digest = hashlib.sha256(raw).hexdigest()
+        if digest != scenario.network_sha256:
+            raise ScenarioError(f"network.path: {scenario.network_file} changed since the scenario was loaded")
         network = {key: value for key, value in dict(data.get("network") or {}).items() if key != "path"}
         network["embedded"] = {"name": scenario.network_file.name, "encoding": EMBEDDED_ENCODING,
-                               "sha256": hashlib.sha256(raw).hexdigest(),
+                               "sha256": digest,
                                "data": base64.b64encode(gzip.compress(raw, mtime=0)).decode("ascii")}
         data["network"] = network
     stations = dict(data.get("base_stations") or {})
@@ -283,7 +287,8 @@ def _parse(root: _Section, source: str, base_dir: Path | None, text: str) -> Sce
                     gamma_levels_mbps=gammas, gamma_mbps=gamma, epsilon=epsilon,
                     bin_length_m=bin_length, speed_classes_mps=speed_classes,
                     min_samples=min_samples, esm=esm, esm_speeds_mps=esm.speeds(network),
-                    source=source, text=text, network_file=network_file, bs_names=bs_names,
+                    source=source, text=text, network_file=network_file,
+                    network_sha256=_sha256(network_file), bs_names=bs_names,
                     warnings=warnings)
 
 
@@ -323,6 +328,10 @@ def _parse_network(section: _Section, base_dir: Path | None) -> tuple[RoadNetwor
     if not file.is_file():
         raise ScenarioError(f"{section.key('path')}: no such SUMO network file: {file}")
     return _load_sumo(section, file, vclass), file.resolve()
+
+
+def _sha256(file: Path | None) -> str:
+    return hashlib.sha256(file.read_bytes()).hexdigest() if file is not None else ""
 
 
 def _load_sumo(section: _Section, source: Path | tuple[str, bytes], vclass: Any) -> RoadNetwork:

@@ -119,6 +119,11 @@ def test_self_contained_yaml_loads_anywhere_with_the_same_network_bss_and_esm(ci
         load_scenario_text(tampered)
     with pytest.raises(ScenarioError, match="^network.path: relative path 'city.net.xml' in a scenario read from text"):
         load_scenario_text(city.text)
+    (tmp_path / "net.net.xml").write_bytes(Path(city.network_file).read_bytes())
+    edited = load_scenario(write(tmp_path, "network: {kind: sumo, path: net.net.xml}\nbase_stations: {count: 2}\n"))
+    (tmp_path / "net.net.xml").write_text("<net/>")  # not the network that was loaded any more
+    with pytest.raises(ScenarioError, match="^network.path: .* changed since the scenario was loaded"):
+        self_contained_yaml(edited)
 
 
 @pytest.mark.parametrize("network, message", [
