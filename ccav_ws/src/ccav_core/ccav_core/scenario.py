@@ -32,7 +32,7 @@ import logging
 import math
 import re
 import tempfile
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, fields
 from functools import cached_property
 from importlib import resources
 from pathlib import Path
@@ -121,7 +121,7 @@ class Scenario:
     network_file: Path | None = None  # the SUMO network file (kind sumo)
     network_sha256: str = ""  # of the SUMO network file's bytes as loaded
     bs_names: tuple[str, ...] = ()  # from a sites file; empty when unnamed
-    warnings: tuple[str, ...] = field(default=())  # degenerate placement, already logged
+    warnings: tuple[str, ...] = ()  # degenerate placement, already logged
 
     @cached_property
     def _radio_model(self) -> RadioModel:
