@@ -10,6 +10,10 @@ Seeds: the radio model's shadowing uses ``seed``; random ESM speeds use
 ``default_rng((esm.seed, 1))`` (``esm.seed`` defaults to ``seed``); random BS placement uses
 ``default_rng((seed, 2))``.
 
+Road networks: ``network.kind`` grid (the paper's Manhattan generator), sumo (a SUMO
+``.net.xml``, e.g. imported from OpenStreetMap) or nav2 (a nav2_route GeoJSON graph, with
+``lanes`` and ``speed_limit_mps`` for its edges).
+
 Packaged scenarios (``scenarios/<name>.yaml``: ``manhattan``, ``city``) load by name as well as
 by path. BS sites: a lattice over the network's bounding box, random points, or explicit sites
 (``positions_m`` inline, or ``sites_file``: a CSV ``x_m,y_m[,name]`` or a GeoJSON file of
@@ -49,6 +53,7 @@ DEFAULT_SCENARIO = "manhattan.yaml"
 EMBEDDED_ENCODING = "gzip+base64"
 ESM_KINDS = ("constant", "per_segment", "random", "speed_limit")
 PLACEMENTS = ("lattice", "random", "explicit")
+NETWORK_KINDS = ("grid", "sumo", "nav2")  # nav2: a nav2_route GeoJSON graph file
 LOGGER = logging.getLogger(__name__)
 
 
@@ -293,8 +298,8 @@ def _parse(root: _Section, source: str, base_dir: Path | None, text: str) -> Sce
 
 
 def _parse_network(section: _Section, base_dir: Path | None) -> tuple[RoadNetwork, Path | None]:
-    """The road network, and the SUMO file it came from (None: a grid or an embedded network)."""
-    kind = section.choice("kind", ("grid", "sumo"), "grid")
+    """The road network, and the file it came from (None: a grid or an embedded network)."""
+    kind = section.choice("kind", NETWORK_KINDS, "grid")
     if kind == "grid":
         kwargs = dict(avenues=section.integer("avenues", 11, minimum=2),
                       streets=section.integer("streets", 51, minimum=2),
@@ -310,11 +315,22 @@ def _parse_network(section: _Section, base_dir: Path | None) -> tuple[RoadNetwor
             return manhattan_grid(two_way=two_way, **kwargs), None
         except RoadNetworkError as error:
             raise ScenarioError(f"{section.path}.{error}") from error
-    vclass = section.raw("vclass", "passenger")
+    if kind == "sumo":
+        vclass = section.raw("vclass", "passenger")
+        if vclass is not None and not isinstance(vclass, str):
+            raise ScenarioError(f"{section.key('vclass')}: must be a SUMO vehicle class name")
+        options: dict[str, Any] = {"vclass": vclass}
+    else:
+        options = {"lanes": section.integer("lanes", 1, minimum=1),
+                   "speed_limit_mps": section.number("speed_limit_mps", 13.89, minimum=0.0, strict=True)}
     if section.has("embedded"):
         embedded = section.section("embedded")
         section.done()
-        return _load_sumo(section, _embedded_bytes(embedded), vclass), None
+        name, raw = _embedded_bytes(embedded)
+        with tempfile.TemporaryDirectory(prefix="ccav_net_") as folder:
+            file = Path(folder) / name
+            file.write_bytes(raw)
+            return _load_network_file(section, kind, file, options), None
     path = section.raw("path")
     section.done()
     if not isinstance(path, str) or not path:
@@ -326,29 +342,24 @@ def _parse_network(section: _Section, base_dir: Path | None) -> tuple[RoadNetwor
                                 "from text: give an absolute path or embed the network")
         file = base_dir / path
     if not file.is_file():
-        raise ScenarioError(f"{section.key('path')}: no such SUMO network file: {file}")
-    return _load_sumo(section, file, vclass), file.resolve()
+        what = "SUMO network" if kind == "sumo" else "Nav2 graph"
+        raise ScenarioError(f"{section.key('path')}: no such {what} file: {file}")
+    return _load_network_file(section, kind, file, options), file.resolve()
 
 
 def _sha256(file: Path | None) -> str:
     return hashlib.sha256(file.read_bytes()).hexdigest() if file is not None else ""
 
 
-def _load_sumo(section: _Section, source: Path | tuple[str, bytes], vclass: Any) -> RoadNetwork:
-    """A SUMO network from a file, or from (file name, bytes) of an embedded one."""
-    from .sumo_net import SumoNetError, load_sumo_net  # sumolib is needed for SUMO networks only
-
-    if vclass is not None and not isinstance(vclass, str):
-        raise ScenarioError(f"{section.key('vclass')}: must be a SUMO vehicle class name")
+def _load_network_file(section: _Section, kind: str, file: Path, options: dict[str, Any]) -> RoadNetwork:
+    """A SUMO .net.xml or a nav2_route GeoJSON graph; the loader's error prefixed with the section."""
+    if kind == "sumo":
+        from .sumo_net import SumoNetError as LoaderError, load_sumo_net as load  # needs sumolib
+    else:
+        from .nav2_graph import Nav2GraphError as LoaderError, load_nav2_graph as load
     try:
-        if isinstance(source, Path):
-            return load_sumo_net(source, vclass)
-        name, raw = source
-        with tempfile.TemporaryDirectory(prefix="ccav_net_") as folder:
-            file = Path(folder) / name
-            file.write_bytes(raw)
-            return load_sumo_net(file, vclass)
-    except SumoNetError as error:
+        return load(file, **options)
+    except LoaderError as error:
         raise ScenarioError(f"{section.path}.{error}") from error
 
 

@@ -4,7 +4,7 @@ name: manhattan
 seed: 1                          # shadowing field; random BS placement and ESM derive from it
 
 network:
-  kind: grid                     # grid | sumo
+  kind: grid                     # grid | sumo | nav2 (a nav2_route GeoJSON graph)
   avenues: 11                    # A, north-south lines block_length_m apart
   streets: 51                    # S, east-west lines block_width_m apart
   block_length_m: 250.0          # L
