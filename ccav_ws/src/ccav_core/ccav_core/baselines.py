@@ -1,14 +1,20 @@
-"""The paper's baselines (section III-B) on G_road with ESM travel times.
+"""The paper's baselines (section III-B) on G_road with ESM travel times, turn-aware.
 
-- Shortest Time: Dijkstra without the communication constraint (scipy.sparse.csgraph).
-- Greedy without CC: at each RI, a uniformly random choice among the RSs whose end RI is
-  closer (straight-line distance) to the destination than the current RI. When none is closer
-  (possible off grids), the least-bad RS: the one ending nearest to the destination, RIs not
-  yet visited first.
+Every baseline moves on the turn states of ``RoadNetwork.turn_states`` (the exact compact
+form of the segment line graph): at an RI it may only take the RSs the move rules allow after
+the RS it arrived on (at the start, every RS leaving the start RI).
+
+- Shortest Time: edge-based Dijkstra without the communication constraint (scipy.sparse.csgraph
+  on the turn-state graph; without move restrictions that graph is G_road itself).
+- Greedy without CC: at each RI, a uniformly random choice among the allowed RSs whose end RI
+  is closer (straight-line distance) to the destination than the current RI. When none is closer
+  (possible off grids), the least-bad allowed RS: the one ending nearest to the destination,
+  RIs not yet visited first.
 - Greedy subject to CC: the same choice restricted to RSs inside gamma-rate cells (CC-drivable,
   ``LayeredCells.segment_cc_drivable``) and not yet tried from that RI; when none is left the AV
-  backtracks with a U-turn (the reverse RS) to the previous RI. After ``max_cc_segments`` RSs
-  travelled, or when it cannot backtrack, it switches to Greedy without CC, as the paper does.
+  backtracks with a U-turn (the reverse RS) to the previous RI, but only where that U-turn is an
+  allowed move. After ``max_cc_segments`` RSs travelled, or when it cannot backtrack (no reverse
+  RS, not drivable, or the U-turn forbidden), it switches to Greedy without CC, as the paper does.
 
 Greedy routes are seeded (numpy Generator) and stop after ``max_segments`` RSs in total
 (None: no route), so they always terminate.
@@ -37,31 +43,44 @@ class RoadGraph:
     esm_speeds_mps: NDArray[np.float64]
 
     @cached_property
-    def _out(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-        """Drivable RSs by start RI: RI u leaves by out_segments[out_ptr[u]:out_ptr[u + 1]]."""
-        drivable = np.flatnonzero(self.esm_speeds_mps > 0)
-        order = drivable[np.argsort(self.network.segment_from[drivable], kind="stable")]
-        ptr = np.searchsorted(self.network.segment_from[order], np.arange(self.network.n_intersections + 1))
-        return ptr, order
+    def _allowed(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """Drivable RSs allowed from each turn state q: segments[ptr[q]:ptr[q + 1]]."""
+        states = self.network.turn_states
+        tail, _, seg = states.edges(self.esm_speeds_mps > 0)
+        return np.searchsorted(tail, np.arange(states.n_states + 1)), seg
 
-    def out_segments(self, intersection_id: int) -> NDArray[np.int64]:
-        ptr, order = self._out
-        return order[ptr[intersection_id]:ptr[intersection_id + 1]]
+    def options(self, state: int) -> NDArray[np.int64]:
+        """Drivable RSs a vehicle in turn state ``state`` may take (at the start of a trip from
+        RI r: state r, every drivable RS leaving r)."""
+        ptr, seg = self._allowed
+        return seg[ptr[state]:ptr[state + 1]]
 
     @cached_property
     def fastest(self) -> tuple[csr_array, NDArray[np.int64]]:
-        """Travel-time CSR (fastest RS per RI pair) and the RS of each CSR entry."""
+        """Travel-time CSR over turn states (fastest RS per state pair) and the RS of each entry."""
         net, speed = self.network, self.esm_speeds_mps
-        seg = np.flatnonzero(speed > 0)
+        tail, head, seg = net.turn_states.edges(speed > 0)
         time_s = net.segment_length_m[seg] / speed[seg]
-        tail, head = net.segment_from[seg], net.segment_to[seg]
         order = np.lexsort((time_s, head, tail))
         seg, time_s, tail, head = seg[order], time_s[order], tail[order], head[order]
         first = np.ones(len(seg), dtype=bool)
         first[1:] = (tail[1:] != tail[:-1]) | (head[1:] != head[:-1])
         seg, time_s, tail, head = seg[first], time_s[first], tail[first], head[first]
-        n = net.n_intersections
+        n = net.turn_states.n_states
         return csr_array((time_s, head, np.searchsorted(tail, np.arange(n + 1))), shape=(n, n)), seg
+
+    @cached_property
+    def components(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """``RoadNetwork.strong_components`` over the drivable RSs (ESM speed > 0)."""
+        return self.network.strong_components(self.esm_speeds_mps > 0)
+
+    def reachable(self, start: int, goal: int) -> bool:
+        """True when some trip from RI ``start`` arrives at RI ``goal`` on drivable RSs, by
+        allowed moves (a component look-up, else one Dijkstra)."""
+        label, _ = self.components
+        if start == goal or (label[start] >= 0 and label[start] == label[goal]):
+            return True
+        return shortest_time_route(self, start, goal) is not None
 
     def distance_to_m(self, goal: int, intersection_ids: NDArray[np.int64]) -> NDArray[np.float64]:
         xy = self.network.intersection_xy_m
@@ -69,12 +88,16 @@ class RoadGraph:
 
 
 def shortest_time_route(road: RoadGraph, start: int, goal: int) -> RoadPath | None:
-    """Shortest Time: Dijkstra on G_road, no communication constraint."""
+    """Shortest Time: edge-based Dijkstra from RI ``start``'s free state to the nearest turn
+    state of RI ``goal``, no communication constraint."""
     graph, segment_of = road.fastest
-    _, pred = dijkstra(graph, indices=start, return_predecessors=True)
-    if pred[goal] < 0:
+    time_s, pred = dijkstra(graph, indices=start, return_predecessors=True)
+    ptr, by_ri = road.network.turn_states.by_intersection
+    goals = by_ri[ptr[goal]:ptr[goal + 1]]
+    end = int(goals[np.argmin(time_s[goals])])
+    if not np.isfinite(time_s[end]):
         return None
-    nodes = [goal]
+    nodes = [end]
     while nodes[-1] != start:
         nodes.append(int(pred[nodes[-1]]))
     nodes.reverse()
@@ -95,17 +118,19 @@ def default_max_cc_segments(road: RoadGraph, start: int, goal: int) -> int:
     return 3 * math.ceil(float(road.distance_to_m(goal, np.array([start]))[0]) / shortest_m) + 10
 
 
-def _greedy_walk(road: RoadGraph, start: int, goal: int, rng: np.random.Generator,
+def _greedy_walk(road: RoadGraph, start: int, state: int, goal: int, rng: np.random.Generator,
                  max_segments: int) -> list[int] | None:
-    """Greedy without CC from ``start``: RS ids, None when the bound is hit or the AV is stuck."""
-    segment_to = road.network.segment_to
+    """Greedy without CC from RI ``start`` in turn state ``state``: RS ids, None when the bound
+    is hit or the AV is stuck."""
+    net = road.network
+    arrival = net.turn_states.segment_arrival_state
     route, visited, here = [], {start}, start
     here_m = float(road.distance_to_m(goal, np.array([start]))[0])
     while here != goal:
-        options = road.out_segments(here)
+        options = road.options(state)
         if len(route) >= max_segments or not len(options):
             return None
-        heads = segment_to[options]
+        heads = net.segment_to[options]
         head_m = road.distance_to_m(goal, heads)
         closer = np.flatnonzero(head_m < here_m)
         if len(closer):
@@ -114,7 +139,7 @@ def _greedy_walk(road: RoadGraph, start: int, goal: int, rng: np.random.Generato
             seen = np.fromiter((h in visited for h in heads.tolist()), bool, len(heads))
             pick = int(np.lexsort((head_m, seen))[0])
         route.append(int(options[pick]))
-        here, here_m = int(heads[pick]), float(head_m[pick])
+        here, here_m, state = int(heads[pick]), float(head_m[pick]), int(arrival[options[pick]])
         visited.add(here)
     return route
 
@@ -123,7 +148,7 @@ def greedy_route(road: RoadGraph, start: int, goal: int, rng: np.random.Generato
                  max_segments: int | None = None) -> RoadPath | None:
     """Greedy routing without communication constraints."""
     bound = default_max_segments(road) if max_segments is None else max_segments
-    route = _greedy_walk(road, start, goal, rng, bound)
+    route = _greedy_walk(road, start, start, goal, rng, bound)
     return None if route is None else road_path_from_segments(road.network, road.esm_speeds_mps, start, route)
 
 
@@ -137,26 +162,28 @@ def greedy_cc_route(road: RoadGraph, cc_drivable: NDArray[np.bool_], start: int,
     route: list[int] = []
     arrived_by: list[int] = []  # RS that led to each RI on the current branch
     tried: dict[int, set[int]] = {}
-    here = start
+    arrival = net.turn_states.segment_arrival_state
+    here = state = start
     while here != goal and len(route) < min(cc_bound, bound):
         here_m = float(road.distance_to_m(goal, np.array([here]))[0])
-        options = road.out_segments(here)
+        options = road.options(state)
         used = tried.setdefault(here, set())
         ok = [s for s, d in zip(options.tolist(), road.distance_to_m(goal, net.segment_to[options]).tolist())
               if cc_drivable[s] and d < here_m and s not in used]
+        back = int(net.segment_reverse[arrived_by[-1]]) if arrived_by else -1
         if ok:
             step = ok[int(rng.integers(len(ok)))]
             used.add(step)
             arrived_by.append(step)
-        elif arrived_by and net.segment_reverse[arrived_by[-1]] >= 0 \
-                and road.esm_speeds_mps[net.segment_reverse[arrived_by[-1]]] > 0:
-            step = int(net.segment_reverse[arrived_by.pop()])  # backtrack: U-turn
+        elif back >= 0 and back in options.tolist():  # backtrack: an allowed, drivable U-turn
+            step = back
+            arrived_by.pop()
         else:
             break
         route.append(step)
-        here = int(net.segment_to[step])
+        here, state = int(net.segment_to[step]), int(arrival[step])
     if here != goal:
-        rest = _greedy_walk(road, here, goal, rng, bound - len(route))
+        rest = _greedy_walk(road, here, state, goal, rng, bound - len(route))
         if rest is None:
             return None
         route += rest

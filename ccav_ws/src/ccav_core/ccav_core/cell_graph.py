@@ -1,21 +1,28 @@
 """What a CC-feasible route is (paper, section III-A), shared by every router mode.
 
-*Locations* are RIs (an int id) and core nodes inside segments, "points" ((segment_id,
-offset_m)). The graph G_cell^m of a gamma-rate cell (``CellGraph``) has a node per RI of the
-cell and per core node of the cell; its edges, *pieces*, are the drivable parts of segments in
-the cell: every covered run of a segment (``GammaCell.segments``; a segment of
-``full_segments`` is the run [0, length]) is cut at the locations on it (its end RIs when the
+*Locations* are RI turn states (an int: ``RoadNetwork.turn_states``; state r < n is RI r's
+free state, so without move restrictions the location is the RI id) and core nodes inside
+segments, "points" ((segment_id, offset_m); a point lies on one directed segment, so it needs no
+state). The graph G_cell^m of a gamma-rate cell (``CellGraph``) has a node per turn state of
+every RI of the cell and per core node of the cell; its edges, *pieces*, are the drivable parts
+of segments in the cell: every covered run of a segment (``GammaCell.segments``; a segment of
+``full_segments`` is the run [0, length]) is cut at the locations on it (at its end RIs when the
 run reaches them and the RI is in the cell, the cell's core nodes inside the run), and
 consecutive locations are joined in the segment's direction with weight = piece length / ESM
-speed. A split segment is thus drivable in cell A from its covered end up to the core node at
-the overlap midpoint and in cell B from there on. Segments with ESM speed 0 are not drivable;
-of parallel pieces between two nodes the fastest is kept.
+speed. A piece ending at an RI ends in the state its segment arrives in; a piece starting at an
+RI leaves from every state of that RI that allows its segment (the turn-expanded, edge-based
+formulation, so every walk uses allowed moves only). A split segment is thus drivable in cell A
+from its covered end up to the core node at the overlap midpoint and in cell B from there on.
+Segments with ESM speed 0 are not drivable; of parallel pieces between two nodes the fastest is
+kept.
 
 *Transitions* are zero-cost moves between cells A and B at a location that A lists as a core
-node towards B and B towards A. A route is CC-feasible when it is a walk in the cell-layered
-expansion (``LayeredCells``): nodes are (location, cell) pairs, pieces inside each layer,
-transitions between layers. Routes start and end at RIs; the start (goal) may lie in any cell
-containing it.
+node towards B and B towards A; a core RI is a core location in each of its turn states, so a
+handover at an RI keeps the direction the vehicle arrived from (and with it the moves it may
+make next). A route is CC-feasible when it is a walk in the cell-layered expansion
+(``LayeredCells``): nodes are (location, cell) pairs, pieces inside each layer, transitions
+between layers. Routes start at an RI's free state and end in any state of the goal RI; the
+start (goal) may lie in any cell containing it.
 """
 
 from __future__ import annotations
@@ -31,12 +38,12 @@ from scipy.sparse import csr_array
 from scipy.sparse.csgraph import dijkstra
 
 from .gamma_cells import CellMap, GammaCell
-from .roadnet import RoadNetwork
+from .roadnet import RoadNetwork, TurnStates
 from .route_path import RoadPath
 
 END_TOLERANCE_M = 1e-6  # a run ending within this of a segment end reaches the RI there
 
-Location = int | tuple[int, float]  # an RI id, or (segment_id, offset_m) of a point
+Location = int | tuple[int, float]  # an RI turn state, or (segment_id, offset_m) of a point
 Leg = tuple[int, Sequence[int]]  # (cell, its local piece ids in driving order); may be empty
 
 
@@ -46,11 +53,12 @@ class CellGraphError(ValueError):
 
 @dataclass(frozen=True, eq=False)
 class CellGraph:
-    """G_cell^m of cell ``bs_id`` with local node ids 0..n_nodes-1 (RIs by id, then points by
-    segment and offset). Pieces are sorted by (tail, head), one per node pair."""
+    """G_cell^m of cell ``bs_id`` with local node ids 0..n_nodes-1 (RI turn states by id, then
+    points by segment and offset). Pieces are sorted by (tail, head), one per node pair."""
 
     bs_id: int
     node_intersection: NDArray[np.int64]  # RI id, -1 for a point
+    node_state: NDArray[np.int64]  # turn state id, -1 for a point
     node_segment: NDArray[np.int64]  # -1 for an RI
     node_offset_m: NDArray[np.float64]  # NaN for an RI
     piece_tail: NDArray[np.int64]
@@ -96,8 +104,8 @@ class CellGraph:
         return self.piece_index(nodes[:-1], nodes[1:]).tolist()
 
     def location(self, node: int) -> Location:
-        ri = int(self.node_intersection[node])
-        return ri if ri >= 0 else (int(self.node_segment[node]), float(self.node_offset_m[node]))
+        state = int(self.node_state[node])
+        return state if state >= 0 else (int(self.node_segment[node]), float(self.node_offset_m[node]))
 
     @cached_property
     def core_lookup(self) -> dict[tuple[int, Location], int]:
@@ -110,6 +118,8 @@ def build_cell_graphs(network: RoadNetwork, esm_speeds_mps: NDArray[np.float64],
                       cells: Sequence[GammaCell]) -> tuple[CellGraph, ...]:
     """G_cell^m of each cell (see the module docstring), built for all ``cells`` at once."""
     n, m, k = network.n_intersections, network.n_segments, len(cells)
+    states = network.turn_states
+    n_states = states.n_states
     length = network.segment_length_m
     # Flatten the cells' Python objects.
     ri_cell = np.repeat(np.arange(k), [len(c.intersections) for c in cells])
@@ -133,12 +143,22 @@ def build_cell_graphs(network: RoadNetwork, esm_speeds_mps: NDArray[np.float64],
     if ((run_seg < 0) | (run_seg >= m)).any() or ((ri_id < 0) | (ri_id >= n)).any() \
             or (core_ri >= n).any() or (core_seg >= m).any() or ((core_ri < 0) & (core_seg < 0)).any():
         raise CellGraphError("cell map: RI or segment ids outside the road network")
-
-    # Nodes: the cells' RIs and core locations, unique per cell, sorted (cell, kind, id, offset).
+    # Every RI (and core RI) stands for all its turn states.
+    ri_cell, ri_id = _expand_states(states, ri_cell, ri_id)
     is_point = core_ri < 0
+    point_rows = np.flatnonzero(is_point)
+    ri_rows, core_state = _expand_states(states, np.flatnonzero(~is_point), core_ri[~is_point])
+    core_rows = np.concatenate([ri_rows, point_rows])
+    by_row = np.argsort(core_rows, kind="stable")  # back in cell order
+    core_rows = core_rows[by_row]
+    core_cell, core_neighbour, core_off = core_cell[core_rows], core_neighbour[core_rows], core_off[core_rows]
+    core_id = np.concatenate([core_state, core_seg[point_rows]])[by_row]
+    is_point = np.concatenate([np.zeros(len(ri_rows), bool), np.ones(len(point_rows), bool)])[by_row]
+
+    # Nodes: the cells' states and core locations, unique per cell, sorted (cell, kind, id, offset).
     cand_cell = np.concatenate([ri_cell, core_cell])
     cand_kind = np.concatenate([np.zeros(len(ri_cell), np.int64), is_point.astype(np.int64)])
-    cand_id = np.concatenate([ri_id, np.where(is_point, core_seg, core_ri)])
+    cand_id = np.concatenate([ri_id, core_id])
     cand_off = np.concatenate([np.zeros(len(ri_cell)), np.where(is_point, core_off, 0.0)])
     order = np.lexsort((cand_off, cand_id, cand_kind, cand_cell))
     sorted_rows = (cand_cell[order], cand_kind[order], cand_id[order], cand_off[order])
@@ -149,19 +169,19 @@ def build_cell_graphs(network: RoadNetwork, esm_speeds_mps: NDArray[np.float64],
     node_cell, node_kind, node_id, node_off = (col[first] for col in sorted_rows)
     node_start = np.searchsorted(node_cell, np.arange(k + 1))
     ri_nodes = np.flatnonzero(node_kind == 0)
-    ri_keys = node_cell[ri_nodes] * n + node_id[ri_nodes]  # ascending
+    ri_keys = node_cell[ri_nodes] * n_states + node_id[ri_nodes]  # ascending
 
-    def ri_node(cell: NDArray[np.int64], ri: NDArray[np.int64]) -> NDArray[np.int64]:
-        """Node of RI ``ri`` in ``cell``, -1 where the RI is not in the cell."""
-        keys = cell * n + ri
+    def ri_node(cell: NDArray[np.int64], state: NDArray[np.int64]) -> NDArray[np.int64]:
+        """Node of turn state ``state`` in ``cell``, -1 where its RI is not in the cell."""
+        keys = cell * n_states + state
         pos = np.minimum(np.searchsorted(ri_keys, keys), max(len(ri_keys) - 1, 0))
         found = (ri_keys[pos] == keys) if len(ri_keys) else np.zeros(len(keys), dtype=bool)
         return np.where(found, ri_nodes[pos] if len(ri_nodes) else -1, -1)
 
     # Locations on each run: RI ends the run reaches, the cell's points inside it.
     seg_len = length[run_seg]
-    start_node = ri_node(run_cell, network.segment_from[run_seg])
-    end_node = ri_node(run_cell, network.segment_to[run_seg])
+    start_node = ri_node(run_cell, network.segment_from[run_seg])  # the free state
+    end_node = ri_node(run_cell, states.segment_arrival_state[run_seg])
     start_ok = (run_a <= END_TOLERANCE_M) & (start_node >= 0)
     end_ok = (run_b >= seg_len - END_TOLERANCE_M) & (end_node >= 0)
     point_nodes = np.flatnonzero(node_kind == 1)
@@ -181,6 +201,17 @@ def build_cell_graphs(network: RoadNetwork, esm_speeds_mps: NDArray[np.float64],
     tail, head = at_node[join], at_node[join + 1]
     start_m, end_m = at_off[join], at_off[join + 1]
     time_s = (end_m - start_m) / speed
+    # Pieces leaving an RI (from its free state) also leave from its other states allowing them.
+    leaves = np.flatnonzero(node_kind[tail] == 0)
+    count = states.departure_ptr[seg[leaves] + 1] - states.departure_ptr[seg[leaves]]
+    copy = np.repeat(leaves, count)
+    position = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
+    copy_state = states.departure_state[states.departure_ptr[seg[copy]] + position]
+    extra = copy_state != network.segment_from[seg[copy]]
+    copy, copy_state = copy[extra], copy_state[extra]
+    copy_tail = ri_node(node_cell[tail[copy]], copy_state)
+    tail = np.concatenate([tail, copy_tail])
+    head, seg, start_m, end_m, time_s = (np.concatenate([a, a[copy]]) for a in (head, seg, start_m, end_m, time_s))
     # Fastest piece per node pair, sorted by (cell, tail, head).
     order = np.lexsort((time_s, head, tail))  # nodes are numbered cell by cell
     tail, head, seg, start_m, end_m, time_s = (a[order] for a in (tail, head, seg, start_m, end_m, time_s))
@@ -201,7 +232,8 @@ def build_cell_graphs(network: RoadNetwork, esm_speeds_mps: NDArray[np.float64],
         is_ri = node_kind[nodes] == 0
         graphs.append(CellGraph(
             bs_id=int(cell.bs_id),
-            node_intersection=_frozen(np.where(is_ri, node_id[nodes], -1)),
+            node_intersection=_frozen(np.where(is_ri, states.state_intersection[np.where(is_ri, node_id[nodes], 0)], -1)),
+            node_state=_frozen(np.where(is_ri, node_id[nodes], -1)),
             node_segment=_frozen(np.where(is_ri, -1, node_id[nodes])),
             node_offset_m=_frozen(np.where(is_ri, np.nan, node_off[nodes])),
             piece_tail=_frozen(tail[pieces] - base), piece_head=_frozen(head[pieces] - base),
@@ -211,6 +243,15 @@ def build_cell_graphs(network: RoadNetwork, esm_speeds_mps: NDArray[np.float64],
             core_entry_neighbour=_frozen(core_neighbour[cores]),
             run_segments=_frozen(np.unique(run_seg[run_start[c]:run_start[c + 1]]))))
     return tuple(graphs)
+
+
+def _expand_states(states: TurnStates, rows: NDArray[np.int64], ris: NDArray[np.int64]
+                   ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """Each (row, RI) pair repeated once per turn state of the RI: (rows, states)."""
+    ptr, by_ri = states.by_intersection
+    count = ptr[ris + 1] - ptr[ris]
+    position = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
+    return np.repeat(rows, count), by_ri[np.repeat(ptr[ris], count) + position]
 
 
 def _run_of_points(run_key: NDArray[np.int64], run_a: NDArray[np.float64], run_b: NDArray[np.float64],
@@ -262,21 +303,32 @@ class LayeredCells:
         return self.cell_map.gamma_mbps
 
     @cached_property
-    def _ri_index(self) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]:
+    def _state_index(self) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]:
+        """Expanded nodes of turn states sorted by (state, cell): CSR over the states."""
         offset = self.node_offset
         cells = np.repeat(np.arange(len(self.graphs)), np.diff(offset))
-        ri = _concatenate([g.node_intersection for g in self.graphs], np.int64)
+        state = _concatenate([g.node_state for g in self.graphs], np.int64)
         local = np.arange(int(offset[-1])) - offset[cells]
-        keep = ri >= 0
-        order = np.lexsort((cells[keep], ri[keep]))
-        ptr = np.searchsorted(ri[keep][order], np.arange(self.network.n_intersections + 1))
+        keep = state >= 0
+        order = np.lexsort((cells[keep], state[keep]))
+        ptr = np.searchsorted(state[keep][order], np.arange(self.network.turn_states.n_states + 1))
         return ptr, cells[keep][order], local[keep][order]
 
     def cells_at(self, intersection_id: int) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-        """(cells, local nodes) of the cells containing an RI, by cell id."""
-        ptr, cells, local = self._ri_index
-        lo, hi = ptr[intersection_id], ptr[intersection_id + 1]
-        return cells[lo:hi], local[lo:hi]
+        """(cells, local nodes) of the cells containing an RI, by cell id, at the RI's free
+        state: where a trip starts."""
+        return self._state_nodes([intersection_id])
+
+    def arrivals_at(self, intersection_id: int) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """(cells, local nodes) of every turn state of an RI in every cell containing it: where
+        a trip may end (one cell may appear several times)."""
+        ptr, by_ri = self.network.turn_states.by_intersection
+        return self._state_nodes(by_ri[ptr[intersection_id]:ptr[intersection_id + 1]].tolist())
+
+    def _state_nodes(self, states: list[int]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        ptr, cells, local = self._state_index
+        rows = np.concatenate([np.arange(ptr[q], ptr[q + 1]) for q in states]).astype(np.int64)
+        return cells[rows], local[rows]
 
     @cached_property
     def node_offset(self) -> NDArray[np.int64]:
@@ -285,8 +337,9 @@ class LayeredCells:
 
     def expanded_edges(self) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]]:
         """(tail, head, travel time) of the expansion over expanded node ids, plus terminals:
-        RI r has a start terminal N + r (-> every (r, cell), cost 0) and a goal terminal
-        N + n + r (<- every (r, cell)), N = node_offset[-1], n = number of RIs."""
+        RI r has a start terminal N + r (-> its free state in every cell, cost 0) and a goal
+        terminal N + n + r (<- each of its states in every cell), N = node_offset[-1], n =
+        number of RIs."""
         offset, n = self.node_offset, self.network.n_intersections
         total = int(offset[-1])
         tails, heads, weights = [], [], []
@@ -294,11 +347,11 @@ class LayeredCells:
             tails += [offset[c] + g.piece_tail, offset[c] + t[:, 0]]
             heads += [offset[c] + g.piece_head, offset[t[:, 1]] + t[:, 2]]
             weights += [g.piece_time_s, np.zeros(len(t))]
+            free_local = np.flatnonzero((g.node_state >= 0) & (g.node_state < n))
             ri_local = np.flatnonzero(g.node_intersection >= 0)
-            ri = g.node_intersection[ri_local]
-            tails += [total + ri, offset[c] + ri_local]
-            heads += [offset[c] + ri_local, total + n + ri]
-            weights += [np.zeros(len(ri)), np.zeros(len(ri))]
+            tails += [total + g.node_state[free_local], offset[c] + ri_local]
+            heads += [offset[c] + free_local, total + n + g.node_intersection[ri_local]]
+            weights += [np.zeros(len(free_local)), np.zeros(len(ri_local))]
         return _concatenate(tails, np.int64), _concatenate(heads, np.int64), _concatenate(weights, np.float64)
 
     @cached_property
@@ -420,7 +473,7 @@ def build_layered_cells(network: RoadNetwork, esm_speeds_mps: ArrayLike, cell_ma
 
 def _indexed(layered: LayeredCells) -> LayeredCells:
     """Build the query-time indexes (RI -> cells, piece table) now rather than on a first query."""
-    _ = layered._ri_index, layered._pieces
+    _ = layered._state_index, layered._pieces
     return layered
 
 

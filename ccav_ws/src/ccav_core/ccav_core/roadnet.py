@@ -9,7 +9,18 @@ is stored as flat numpy arrays (read-only) so that networks of 10^6 RIs stay che
   ``segment_lanes`` (m,) int32, ``segment_speed_limit_mps`` (m,) float64,
   ``segment_reverse`` (m,) int64 (-1 for a one-way segment);
 - polylines, flat: ``shape_xy_m`` (k, 2) float64 and ``shape_offsets`` (m + 1,) int64; the
-  points of segment i are ``shape_xy_m[shape_offsets[i]:shape_offsets[i + 1]]`` (at least 2).
+  points of segment i are ``shape_xy_m[shape_offsets[i]:shape_offsets[i + 1]]`` (at least 2);
+- allowed moves (turns), optional: ``move_from_segment`` / ``move_to_segment`` (q,) int64, the
+  pairs (s, t) a vehicle arriving on s may continue on (segment_to[s] == segment_from[t]; e.g.
+  SUMO ``<connection>``s). **Rule when they are absent** (``None``, as for the Manhattan grid):
+  every pair meeting at an RI is allowed, U-turns included.
+
+Turn states (``turn_states``) are the exact, compact form of the turn-expanded graph: what a
+vehicle may do next depends only on the set of segments allowed after the one it arrived on, so
+the arrivals at an RI with equal sets share a state. State r (< n) is RI r's *free* state (every
+outgoing segment allowed: a trip's start, and every arrival without restriction); restricted
+arrivals get states >= n. Without restrictions there are exactly n states, state r = RI r, so
+the graph every router searches is G_road itself.
 
 An offset along a segment runs from 0 (its start RI) to ``segment_length_m``; it maps linearly
 onto the polyline's arc length (SUMO lengths may differ slightly from the drawn shape).
@@ -28,6 +39,8 @@ from functools import cached_property
 import networkx as nx
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from scipy.sparse import csr_array
+from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
 # Map matching: densified polyline points at most MATCH_SPACING_M apart in a k-d tree; exact
@@ -55,6 +68,8 @@ class RoadNetwork:
     shape_offsets: NDArray[np.int64]
     intersection_names: tuple[str, ...] = ()  # e.g. SUMO junction ids; empty when unnamed
     segment_names: tuple[str, ...] = ()  # e.g. SUMO edge ids; empty when unnamed
+    move_from_segment: NDArray[np.int64] | None = None  # allowed moves; None: all allowed
+    move_to_segment: NDArray[np.int64] | None = None
 
     def __post_init__(self) -> None:
         dtypes = {
@@ -76,6 +91,17 @@ class RoadNetwork:
             object.__setattr__(self, name, array)
         object.__setattr__(self, "intersection_names", tuple(self.intersection_names))
         object.__setattr__(self, "segment_names", tuple(self.segment_names))
+        if (self.move_from_segment is None) != (self.move_to_segment is None):
+            raise RoadNetworkError("move_from_segment: give both move arrays or neither")
+        if self.move_from_segment is not None:
+            a = np.asarray(self.move_from_segment, dtype=np.int64).ravel()
+            b = np.asarray(self.move_to_segment, dtype=np.int64).ravel()
+            _require(a.shape == b.shape, "move_to_segment", "must have the length of move_from_segment")
+            pairs = np.unique(np.column_stack([a, b]), axis=0)  # sorted by (from, to), no duplicates
+            for name, column in (("move_from_segment", pairs[:, 0]), ("move_to_segment", pairs[:, 1])):
+                column = column.copy()
+                column.flags.writeable = False
+                object.__setattr__(self, name, column)
         self._validate()
 
     def _validate(self) -> None:
@@ -112,6 +138,12 @@ class RoadNetwork:
         for name, size, label in (("intersection_names", n, "RIs"), ("segment_names", m, "RSs")):
             names = getattr(self, name)
             _require(len(names) in (0, size), name, f"must be empty or name all {size} {label}")
+        if self.move_from_segment is not None:
+            a, b = self.move_from_segment, self.move_to_segment
+            _require(bool(((a >= 0) & (a < m) & (b >= 0) & (b < m)).all()), "move_from_segment",
+                     f"moves must join segment ids in [0, {m})")
+            _require(bool((self.segment_to[a] == self.segment_from[b]).all()), "move_to_segment",
+                     "a move must continue at the RI where its first segment ends")
 
     # ------------------------------------------------------------------ sizes and views
     @property
@@ -322,6 +354,116 @@ class RoadNetwork:
         ids[finite] = np.where(np.isfinite(distance), index, -1)
         return ids.reshape(xy.shape[:-1])
 
+    # ------------------------------------------------------------------ allowed moves
+    @property
+    def has_move_restrictions(self) -> bool:
+        """True when the moves are given explicitly (else every pair is allowed, U-turns too)."""
+        return self.move_from_segment is not None
+
+    @cached_property
+    def _out(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """RI u leaves by segments order[ptr[u]:ptr[u + 1]] (ascending ids)."""
+        order = np.argsort(self.segment_from, kind="stable")
+        return np.searchsorted(self.segment_from[order], np.arange(self.n_intersections + 1)), order
+
+    def allowed_moves(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """Every allowed move as (from_segment, to_segment) arrays, sorted; without explicit
+        moves every pair meeting at an RI (materialised here, 4 per segment on a grid)."""
+        if self.move_from_segment is not None:
+            return self.move_from_segment, self.move_to_segment
+        ptr, order = self._out
+        head = self.segment_to
+        count = ptr[head + 1] - ptr[head]
+        first = np.repeat(np.arange(self.n_segments), count)
+        position = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
+        return first, order[ptr[head[first]] + position]
+
+    @cached_property
+    def turn_states(self) -> TurnStates:
+        """The turn states of the network (see the module docstring)."""
+        n, m = self.n_intersections, self.n_segments
+        ptr, order = self._out
+        if self.move_from_segment is None:
+            return TurnStates(n, np.arange(n, dtype=np.int64), self.segment_to.copy(), ptr, order,
+                              np.arange(m + 1, dtype=np.int64), self.segment_from.copy())
+        a, b = self.move_from_segment, self.move_to_segment
+        move_ptr = np.searchsorted(a, np.arange(m + 1))
+        arrival = self.segment_to.copy()
+        state_of: dict[tuple[int, tuple[int, ...]], int] = {}
+        extra_ri: list[int] = []
+        extra_out: list[tuple[int, ...]] = []
+        for s in range(m):
+            r = int(self.segment_to[s])
+            allowed = tuple(b[move_ptr[s]:move_ptr[s + 1]].tolist())
+            if allowed == tuple(order[ptr[r]:ptr[r + 1]].tolist()):
+                continue
+            key = (r, allowed)
+            if key not in state_of:
+                state_of[key] = n + len(extra_ri)
+                extra_ri.append(r)
+                extra_out.append(allowed)
+            arrival[s] = state_of[key]
+        # Allowed segments per state: free states first (all outgoing), then the restricted ones.
+        sizes = np.concatenate([np.diff(ptr), [len(o) for o in extra_out]]).astype(np.int64)
+        out = np.concatenate([order, np.fromiter((t for o in extra_out for t in o), np.int64)])
+        state_ri = np.concatenate([np.arange(n), np.asarray(extra_ri, dtype=np.int64)]).astype(np.int64)
+        state_ptr = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+        owner = np.repeat(np.arange(len(state_ri)), sizes)
+        by_segment = np.lexsort((owner, out))
+        depart_ptr = np.searchsorted(out[by_segment], np.arange(m + 1))
+        return TurnStates(n, state_ri, arrival, state_ptr, out, depart_ptr, owner[by_segment])
+
+    def moves_out_of(self, segment_id: int) -> NDArray[np.int64]:
+        """Segments a vehicle arriving on ``segment_id`` may continue on."""
+        return self.turn_states.segments_from(int(self.turn_states.segment_arrival_state[segment_id]))
+
+    def forbidden_moves(self, segment_ids: ArrayLike) -> int:
+        """Number of consecutive pairs of a segment sequence that are not allowed moves
+        (including pairs that do not even meet at an RI)."""
+        seg = np.asarray(segment_ids, dtype=np.int64)
+        if len(seg) < 2:
+            return 0
+        a, b = seg[:-1], seg[1:]
+        if self.move_from_segment is None:
+            return int((self.segment_to[a] != self.segment_from[b]).sum())
+        keys = self.move_from_segment * self.n_segments + self.move_to_segment
+        query = a * self.n_segments + b
+        position = np.minimum(np.searchsorted(keys, query), max(len(keys) - 1, 0))
+        return int(len(query) - (keys[position] == query).sum()) if len(keys) else len(query)
+
+    def strong_components(self, drivable: NDArray[np.bool_] | None = None
+                          ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """Strongly connected components of the turn-aware graph (only ``drivable`` segments,
+        default all): (label per RI, RIs per label), labels by decreasing size, -1 for an RI
+        no cycle passes. Two RIs with the same label are reachable from each other both ways
+        (as trips: start at one, arrive at the other, respecting every move). Computed on the
+        turn states: an RI takes the largest component among its states; a trip from RI a
+        enters the states of a's component through a's free state, which allows every move
+        any state of a allows."""
+        states = self.turn_states
+        tail, head, _ = states.edges(drivable)
+        count = len(states.state_intersection)
+        graph = csr_array((np.ones(len(tail)), (tail, head)), shape=(count, count))
+        _, label = connected_components(graph, directed=True, connection="strong")
+        on_cycle = np.zeros(count, dtype=bool)
+        sizes = np.bincount(label, minlength=count)
+        on_cycle[sizes[label] > 1] = True
+        on_cycle[tail[tail == head]] = True
+        ri = states.state_intersection
+        # RIs per state component (an RI counts once per component), and each RI's largest.
+        pairs = np.unique(np.column_stack([label[on_cycle], ri[on_cycle]]), axis=0)
+        ri_count = np.bincount(pairs[:, 0], minlength=count)
+        best = np.full(self.n_intersections, -1, dtype=np.int64)
+        order = np.lexsort((-pairs[:, 0], ri_count[pairs[:, 0]]))  # ascending size: largest written last
+        best[pairs[order, 1]] = pairs[order, 0]
+        kept = best[best >= 0]
+        rank = np.full(count, -1, dtype=np.int64)
+        unique, members = np.unique(kept, return_counts=True)
+        ranked = unique[np.lexsort((unique, -members))]
+        rank[ranked] = np.arange(len(ranked))
+        ri_label = np.where(best >= 0, rank[np.maximum(best, 0)], -1)
+        return ri_label, np.bincount(ri_label[ri_label >= 0], minlength=len(ranked)).astype(np.int64)
+
     # ------------------------------------------------------------------ graph view
     def to_networkx(self) -> nx.DiGraph:
         """G_road as a DiGraph: nodes are RI ids (attribute ``xy_m``), edges carry
@@ -349,6 +491,45 @@ class RoadNetwork:
 def _require(condition: bool, field: str, message: str) -> None:
     if not condition:
         raise RoadNetworkError(f"{field}: {message}")
+
+
+@dataclass(frozen=True, eq=False)
+class TurnStates:
+    """Turn states (see the module docstring): state q lies at RI ``state_intersection[q]`` and
+    may leave by ``segments_from(q)``; arriving on segment s puts a vehicle in state
+    ``segment_arrival_state[s]``; segment t may be taken from the states
+    ``departure_state[departure_ptr[t]:departure_ptr[t + 1]]`` (ascending)."""
+
+    n_intersections: int
+    state_intersection: NDArray[np.int64]
+    segment_arrival_state: NDArray[np.int64]
+    state_ptr: NDArray[np.int64]
+    state_segment: NDArray[np.int64]
+    departure_ptr: NDArray[np.int64]
+    departure_state: NDArray[np.int64]
+
+    @property
+    def n_states(self) -> int:
+        return len(self.state_intersection)
+
+    def segments_from(self, state: int) -> NDArray[np.int64]:
+        return self.state_segment[self.state_ptr[state]:self.state_ptr[state + 1]]
+
+    @cached_property
+    def by_intersection(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """RI r has the states ``states[ptr[r]:ptr[r + 1]]`` (its free state r first)."""
+        order = np.argsort(self.state_intersection, kind="stable")
+        return np.searchsorted(self.state_intersection[order], np.arange(self.n_intersections + 1)), order
+
+    def edges(self, drivable: NDArray[np.bool_] | None = None
+              ) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]:
+        """The state graph: (tail state, head state, segment) per allowed (state, segment)."""
+        tail = np.repeat(np.arange(self.n_states), np.diff(self.state_ptr))
+        segment = self.state_segment
+        if drivable is not None:
+            keep = np.asarray(drivable, dtype=bool)[segment]
+            tail, segment = tail[keep], segment[keep]
+        return tail, self.segment_arrival_state[segment], segment
 
 
 def manhattan_grid(avenues: int = 11, streets: int = 51, block_length_m: float = 250.0,

@@ -7,7 +7,9 @@ two-layer tables). Build it once per cell-map / ESM update (``build_snapshot``;
 it. A request for gamma uses the map of the smallest available gamma_map >= gamma
 (conservative); above every map is GAMMA_UNAVAILABLE. Remark 1: with
 ``allow_gamma_relaxation`` a CC algorithm that finds no route retries on the next lower maps.
-``route`` never raises for a bad request; it answers a status.
+``route`` never raises for a bad request; it answers a status. A query without a route is
+UNREACHABLE when no trip at all joins start to goal on the road network (drivable segments,
+allowed moves: ``RoadGraph.reachable``), else NO_ROUTE (no route satisfying the algorithm).
 """
 
 from __future__ import annotations
@@ -39,7 +41,7 @@ GAMMA_TOLERANCE_MBPS = 1e-9  # a map serves requests up to this much above its g
 NO_ROUTE_REASONS = {
     "two_layer": "no CC-feasible route",
     "two_layer_paper": "no CC-feasible route over the enumerated top-layer paths",
-    "shortest_time": "the goal is unreachable",
+    "shortest_time": "no route",  # never used: Shortest Time fails only when the goal is unreachable
     "greedy": "greedy routing did not reach the goal within its segment bound",
     "greedy_cc": "greedy routing did not reach the goal within its segment bound",
 }
@@ -56,6 +58,7 @@ class RouteStatus(IntEnum):
     GAMMA_UNAVAILABLE = 6
     UNKNOWN_ALGORITHM = 7
     NO_CELL_MAP = 8
+    UNREACHABLE = 10
 
 
 @dataclass(frozen=True)
@@ -188,6 +191,9 @@ def route(snapshot: RoutingSnapshot, start: int, goal: int, gamma_mbps: float,
             break
     fields = dict(gamma_used_mbps=prepared.gamma_mbps, top_layer_paths=paths_evaluated,
                   enumeration_truncated=truncated, cell_map_revision=prepared.cell_map.revision)
+    if path is None and not snapshot.road.reachable(int(start), int(goal)):
+        return answer(RouteStatus.UNREACHABLE, f"goal {goal} is unreachable from start {start} on the road network "
+                      "(drivable segments, allowed turns), whatever gamma", **fields)
     if path is None:
         lowest = f" (relaxed down to {prepared.gamma_mbps:g})" if relax else ""
         reason = NO_ROUTE_REASONS[name]

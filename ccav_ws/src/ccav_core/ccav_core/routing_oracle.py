@@ -1,9 +1,11 @@
 """The CCR oracle: Dijkstra (networkx) on the cell-layered expansion of ``LayeredCells``.
 
-Nodes are (location, cell) pairs (location: RI id or (segment_id, offset_m)); edges are the
-cells' pieces and the zero-cost transitions at shared core nodes; each RI r also has terminals
-("start", r) -> every (r, cell) and every (r, cell) -> ("goal", r). The fastest terminal-to-
-terminal path is the CCR optimum by definition; every other mode is checked against it.
+Nodes are (location, cell) pairs (location: an RI turn state or (segment_id, offset_m)), so the
+expansion is turn-expanded (edge-based): a piece leaves an RI only from the states whose
+arrival allows its segment. Edges are the cells' pieces and the zero-cost transitions at shared
+core nodes; each RI r also has terminals ("start", r) -> (free state r, cell) for every cell
+holding r and (every state of r, cell) -> ("goal", r). The fastest terminal-to-terminal path
+is the turn-aware CCR optimum by definition; every other mode is checked against it.
 """
 
 from __future__ import annotations
@@ -55,6 +57,6 @@ def oracle_route(graph: nx.DiGraph, layered: LayeredCells, start: int, goal: int
 def _local(layered: LayeredCells, cell: int, location) -> int:
     graph = layered.graphs[cell]
     if isinstance(location, int):
-        return int(np.flatnonzero(graph.node_intersection == location)[0])
+        return int(np.flatnonzero(graph.node_state == location)[0])
     segment, offset = location
     return int(np.flatnonzero((graph.node_segment == segment) & (graph.node_offset_m == offset))[0])

@@ -7,11 +7,23 @@ hold footpaths and rail). Every kept edge becomes one RS: length and speed limit
 (SUMO's centre line of the edge's lanes, so the two directions of a road are a few metres
 apart). RIs are the junctions the kept edges join. An edge's reverse is an edge joining the same
 junctions the other way (the first such edge in file order), else -1.
+
+Allowed moves are the file's ``<connection>``s between kept edges whose lanes the vehicle class
+may use (any lane pair suffices): a vehicle arriving on edge s may continue on edge t exactly
+when some connection leads from a lane of s to a lane of t. A U-turn is allowed only where the
+file has that connection (netconvert writes turnarounds only where it allows them).
+
+Bad files raise ``SumoNetError`` with one line naming the file and the problem: missing file,
+unreadable or truncated XML, a root that is not ``<net>``, no edges the vehicle class may use.
+The loader needs no ``<location>`` (positions are taken in the file's metric x/y as they are).
 """
 
 from __future__ import annotations
 
+import gzip
+import xml.sax
 from pathlib import Path
+from xml.etree import ElementTree
 
 import numpy as np
 import sumolib
@@ -28,10 +40,14 @@ def load_sumo_net(path: str | Path, vclass: str | None = "passenger") -> RoadNet
     path = Path(path)
     if not path.is_file():
         raise SumoNetError(f"path: no such SUMO network file: {path}")
+    _check_root(path)
     try:
         net = sumolib.net.readNet(str(path), withInternal=False)
-    except Exception as error:  # sumolib raises parser-specific errors
-        raise SumoNetError(f"path: cannot parse {path}: {error}") from error
+    except xml.sax.SAXParseException as error:
+        raise SumoNetError(f"path: {path} is not valid XML (truncated?): line {error.getLineNumber()}: "
+                           f"{error.getMessage()}") from None
+    except Exception as error:  # sumolib raises parser-specific errors (e.g. KeyError of an attribute)
+        raise SumoNetError(f"path: cannot read SUMO network {path}: {type(error).__name__}: {error}") from None
     edges = [edge for edge in net.getEdges(withInternal=False)
              if edge.getFunction() == "" and (vclass is None or edge.allows(vclass))]
     if not edges:
@@ -51,6 +67,12 @@ def load_sumo_net(path: str | Path, vclass: str | None = "passenger") -> RoadNet
     # Keep mutual pairs only (parallel edges could pair asymmetrically); loops have no reverse.
     reverse[(reverse >= 0) & (reverse[np.maximum(reverse, 0)] != np.arange(len(edges)))] = -1
     reverse[seg_from == seg_to] = -1
+    segment_of = {edge.getID(): i for i, edge in enumerate(edges)}
+    moves = sorted({(i, segment_of[target.getID()])
+                    for i, edge in enumerate(edges)
+                    for target, connections in edge.getOutgoing().items()
+                    if target.getID() in segment_of and any(_usable(c, vclass) for c in connections)})
+    move_array = np.array(moves, dtype=np.int64).reshape(-1, 2)
     return RoadNetwork(
         intersection_xy_m=xy,
         segment_from=seg_from,
@@ -63,4 +85,28 @@ def load_sumo_net(path: str | Path, vclass: str | None = "passenger") -> RoadNet
         shape_offsets=np.concatenate([[0], np.cumsum([len(s) for s in shapes])]).astype(np.int64),
         intersection_names=tuple(junction_ids),
         segment_names=tuple(e.getID() for e in edges),
+        move_from_segment=move_array[:, 0],
+        move_to_segment=move_array[:, 1],
     )
+
+
+def _usable(connection, vclass: str | None) -> bool:
+    """A connection the vehicle class may drive: both its lanes allow the class."""
+    return vclass is None or (connection.getFromLane().allows(vclass) and connection.getToLane().allows(vclass))
+
+
+def _check_root(path: Path) -> None:
+    """Raise SumoNetError unless the file parses as far as a ``<net>`` root element."""
+    opener = gzip.open if path.suffix == ".gz" else open
+    try:
+        with opener(path, "rb") as stream:
+            for _, element in ElementTree.iterparse(stream, events=("start",)):
+                if element.tag != "net":
+                    raise SumoNetError(f"path: {path} is not a SUMO network (root element <{element.tag}>, "
+                                       "expected <net>)")
+                return
+    except ElementTree.ParseError as error:
+        raise SumoNetError(f"path: {path} is not valid XML: {error}") from None
+    except (OSError, EOFError) as error:
+        raise SumoNetError(f"path: cannot read {path}: {error}") from None
+    raise SumoNetError(f"path: {path} is empty")

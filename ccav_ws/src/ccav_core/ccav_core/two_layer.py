@@ -194,7 +194,7 @@ class TwoLayerIndex:
     def route(self, start: int, goal: int) -> RoadPath | None:
         """The fastest CC-feasible route between two RIs (None when there is none)."""
         s_cells, s_local = self.layered.cells_at(start)
-        g_cells, g_local = self.layered.cells_at(goal)
+        g_cells, g_local = self.layered.arrivals_at(goal)
         if not len(s_cells) or not len(g_cells):
             return None
         best_s, best_legs = np.inf, None

@@ -59,9 +59,11 @@ def enumerate_top_layer_paths(adjacency: dict[int, list[int]], sources: list[int
 def paper_route(index: TwoLayerIndex, start: int, goal: int, max_paths: int) -> PaperResult:
     """Steps 1-3 for one query."""
     s_cells, s_local = index.layered.cells_at(start)
-    g_cells, g_local = index.layered.cells_at(goal)
+    g_cells, g_local = index.layered.arrivals_at(goal)
     source = dict(zip(s_cells.tolist(), s_local.tolist()))
-    target = dict(zip(g_cells.tolist(), g_local.tolist()))
+    target: dict[int, list[int]] = {}  # cell -> the goal RI's turn states in it
+    for cell, local in zip(g_cells.tolist(), g_local.tolist()):
+        target.setdefault(cell, []).append(local)
     adjacency: dict[int, list[int]] = {}
     for a, b in index.cell_pairs:
         adjacency.setdefault(a, []).append(b)
@@ -75,12 +77,13 @@ def paper_route(index: TwoLayerIndex, start: int, goal: int, max_paths: int) -> 
     return PaperResult(road_path, len(paths), truncated)
 
 
-def _dynamic_programming(index: TwoLayerIndex, path: tuple[int, ...], start: int, goal: int
+def _dynamic_programming(index: TwoLayerIndex, path: tuple[int, ...], start: int, goals: list[int]
                          ) -> tuple[float, list[Leg] | None]:
-    """Step 3 along one top-layer path: the fastest time and its legs (inf, None if none)."""
+    """Step 3 along one top-layer path to any of the goal nodes (the goal RI's turn states in
+    the last cell): the fastest time and its legs (inf, None if none)."""
     tables = index.tables
     if len(path) == 1:
-        time_s, pieces = path_in_cell(tables[path[0]], start, goal)
+        time_s, pieces = min((path_in_cell(tables[path[0]], start, goal) for goal in goals), key=lambda r: r[0])
         return time_s, None if pieces is None else [(path[0], pieces)]
     exits, entries = index.cell_pairs[path[0], path[1]]  # K^{i,1}: rows in C_1, rows in C_2
     best = tables[path[0]].to_core_s[exits, start]  # T_opt^{i,1}: source -> each core of K^{i,1}
@@ -93,10 +96,11 @@ def _dynamic_programming(index: TwoLayerIndex, path: tuple[int, ...], start: int
         best = candidates[choice, np.arange(len(next_exits))]
         choices.append(choice)
         exits, entries = next_exits, next_entries
-    last = best + tables[path[-1]].from_core_s[entries, goal]
-    n = int(np.argmin(last))
-    if not np.isfinite(last[n]):
+    last = best[:, None] + tables[path[-1]].from_core_s[np.ix_(entries, goals)]
+    n, g = (int(i) for i in np.unravel_index(np.argmin(last), last.shape))
+    if not np.isfinite(last[n, g]):
         return np.inf, None
+    goal = goals[g]
     # Back through the choices: the core (row index into K^{i,j}) used at every boundary.
     picks = [n]
     for choice in reversed(choices):
@@ -115,4 +119,4 @@ def _dynamic_programming(index: TwoLayerIndex, path: tuple[int, ...], start: int
         else:
             exit_row = int(index.cell_pairs[cell, path[j + 1]][0][picks[j]])
             legs.append((cell, path_from_core(table, entry_row, int(table.cores[exit_row]))))
-    return float(last[n]), legs
+    return float(last[n, g]), legs

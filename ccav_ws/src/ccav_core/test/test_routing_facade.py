@@ -150,7 +150,12 @@ def test_greedy_terminates_when_the_goal_is_unreachable():
     assert greedy_route(road, 0, 2, np.random.default_rng(0)) is None  # the default bound
     snapshot = build_snapshot(net, np.full(2, 10.0), [cell_map(make_cell(net, 0, {0, 1}, [(0, 1), (1, 0)]))])
     for algorithm in ("greedy", "greedy_cc", "shortest_time", "two_layer", "two_layer_paper"):
-        assert route(snapshot, 0, 2, 55.0, algorithm).status == RouteStatus.NO_ROUTE
+        answer = route(snapshot, 0, 2, 55.0, algorithm)
+        assert answer.status == RouteStatus.UNREACHABLE and "road network" in answer.message
+    # Reachable on the road but not inside the cells: NO_ROUTE for the CC router.
+    assert route(snapshot, 0, 1, 55.0, "two_layer").status == RouteStatus.OK
+    uncovered = build_snapshot(net, np.full(2, 10.0), [cell_map(make_cell(net, 0, {0}, []))])
+    assert route(uncovered, 0, 1, 55.0, "two_layer").status == RouteStatus.NO_ROUTE
 
 
 def test_update_snapshot_keeps_unchanged_parts():
