@@ -14,7 +14,8 @@ when some connection leads from a lane of s to a lane of t. A U-turn is allowed 
 file has that connection (netconvert writes turnarounds only where it allows them).
 
 Bad files raise ``SumoNetError`` with one line naming the file and the problem: missing file,
-unreadable or truncated XML, a root that is not ``<net>``, no edges the vehicle class may use.
+unreadable or truncated XML (the whole file is checked first), a root that is not a versioned
+``<net>``, no edges the vehicle class may use.
 The loader needs no ``<location>`` (positions are taken in the file's metric x/y as they are).
 """
 
@@ -96,17 +97,22 @@ def _usable(connection, vclass: str | None) -> bool:
 
 
 def _check_root(path: Path) -> None:
-    """Raise SumoNetError unless the file parses as far as a ``<net>`` root element."""
+    """Raise SumoNetError unless the whole file is well-formed XML with a versioned ``<net>``
+    root (sumolib itself fails on those with parser errors that name neither file nor cause)."""
     opener = gzip.open if path.suffix == ".gz" else open
+    root, tag, versioned = None, "", False
     try:
         with opener(path, "rb") as stream:
-            for _, element in ElementTree.iterparse(stream, events=("start",)):
-                if element.tag != "net":
-                    raise SumoNetError(f"path: {path} is not a SUMO network (root element <{element.tag}>, "
-                                       "expected <net>)")
-                return
+            for event, element in ElementTree.iterparse(stream, events=("start", "end")):
+                if root is None:
+                    root, tag, versioned = element, element.tag, "version" in element.attrib
+                elif event == "end" and element is not root:
+                    root.clear()  # keep memory flat on large files
     except ElementTree.ParseError as error:
-        raise SumoNetError(f"path: {path} is not valid XML: {error}") from None
+        raise SumoNetError(f"path: {path} is not valid XML (truncated?): {error}") from None
     except (OSError, EOFError) as error:
         raise SumoNetError(f"path: cannot read {path}: {error}") from None
-    raise SumoNetError(f"path: {path} is empty")
+    if tag != "net":
+        raise SumoNetError(f"path: {path} is not a SUMO network (root element <{tag}>, expected <net>)")
+    if not versioned:
+        raise SumoNetError(f"path: {path} is not a netconvert network (<net> has no version)")

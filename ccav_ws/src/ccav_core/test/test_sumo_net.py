@@ -85,14 +85,112 @@ def test_scenario_with_sumo_net(tmp_path, grid_net):
     np.testing.assert_allclose(scenario.esm_speeds_mps, 13.89)
 
 
+def test_grid_net_connections_are_the_allowed_moves(grid_net):
+    net = load_sumo_net(grid_net)
+    raw = sumolib.net.readNet(str(grid_net))
+    expected = {(edge.getID(), target.getID()) for edge in raw.getEdges(withInternal=False)
+                for target in edge.getOutgoing()}
+    a, b = net.allowed_moves()
+    names = net.segment_names
+    assert {(names[i], names[j]) for i, j in zip(a.tolist(), b.tolist())} == expected
+    assert net.has_move_restrictions and (net.segment_to[a] == net.segment_from[b]).all()
+    # netgenerate --no-turnarounds: no U-turn anywhere, so every arrival is a restricted state.
+    assert not (net.segment_from[a] == net.segment_to[b]).any()
+    assert net.forbidden_moves([0, int(net.segment_reverse[0])]) == 1
+    label, sizes = net.strong_components()
+    assert (label == 0).all() and sizes.tolist() == [12]
+
+
+def osm_net(relative: str) -> Path:
+    import sumo
+
+    path = Path(sumo.SUMO_HOME) / relative
+    if not path.is_file():
+        pytest.skip(f"{relative} is not in this SUMO package")
+    return path
+
+
 def test_bad_files(tmp_path):
-    with pytest.raises(SumoNetError, match="^path:"):
+    with pytest.raises(SumoNetError, match="^path: no such SUMO network file: .*missing.net.xml"):
         load_sumo_net(tmp_path / "missing.net.xml")
     broken = tmp_path / "broken.net.xml"
     broken.write_text("<net><edge id='a'")
-    with pytest.raises(SumoNetError, match="^path:"):
+    with pytest.raises(SumoNetError, match="^path: .*broken.net.xml is not valid XML"):
         load_sumo_net(broken)
     empty = tmp_path / "empty.net.xml"
     empty.write_text('<net version="1.20"></net>')
-    with pytest.raises(SumoNetError, match="no normal edges"):
+    with pytest.raises(SumoNetError, match="empty.net.xml has no normal edges"):
         load_sumo_net(empty)
+    unversioned = tmp_path / "unversioned.net.xml"
+    unversioned.write_text('<net><edge id="a"/></net>')
+    with pytest.raises(SumoNetError, match="unversioned.net.xml is not a netconvert network"):
+        load_sumo_net(unversioned)
+    blank = tmp_path / "blank.net.xml"
+    blank.write_text("")
+    with pytest.raises(SumoNetError, match="^path: .*blank.net.xml is not valid XML"):
+        load_sumo_net(blank)
+    other = tmp_path / "routes.rou.xml"
+    other.write_text('<routes><vehicle id="v"/></routes>')
+    with pytest.raises(SumoNetError, match="not a SUMO network \\(root element <routes>"):
+        load_sumo_net(other)
+    folder = tmp_path / "folder.net.xml"
+    folder.mkdir()
+    with pytest.raises(SumoNetError, match="^path: no such SUMO network file"):
+        load_sumo_net(folder)
+
+
+@pytest.mark.parametrize("cut", [0.3, 0.7, 0.999])
+def test_truncated_real_network(tmp_path, cut):
+    data = osm_net("tools/game/DRT/osm.net.xml").read_bytes()
+    truncated = tmp_path / "osm.net.xml"
+    truncated.write_bytes(data[:int(cut * len(data))])
+    with pytest.raises(SumoNetError) as caught:
+        load_sumo_net(truncated)
+    message = str(caught.value)
+    assert message.startswith(f"path: {truncated} ") and "\n" not in message
+    assert "not valid XML" in message or "cannot read" in message
+
+
+def test_truncated_gzip_and_garbage(tmp_path):
+    import gzip
+
+    data = gzip.compress(osm_net("tools/game/bs3d/bs.net.xml").read_bytes())
+    cut = tmp_path / "bs.net.xml.gz"
+    cut.write_bytes(data[:len(data) // 2])
+    with pytest.raises(SumoNetError, match="^path: .*bs.net.xml.gz"):
+        load_sumo_net(cut)
+    garbage = tmp_path / "garbage.net.xml.gz"
+    garbage.write_bytes(b"not gzip at all")
+    with pytest.raises(SumoNetError, match="^path: cannot read .*garbage.net.xml.gz"):
+        load_sumo_net(garbage)
+
+
+def test_no_edges_for_the_vehicle_class():
+    with pytest.raises(SumoNetError, match="osm.net.xml has no normal edges usable by vclass 'ship'"):
+        load_sumo_net(osm_net("tools/game/DRT/osm.net.xml"), "ship")
+
+
+def test_a_scenario_names_the_bad_network(tmp_path):
+    from ccav_core.scenario import ScenarioError
+
+    (tmp_path / "city.net.xml").write_text("<net><edge")
+    scenario_file = tmp_path / "scenario.yaml"
+    scenario_file.write_text("network: {kind: sumo, path: city.net.xml}\n")
+    with pytest.raises(ScenarioError, match="^network.path: .*city.net.xml is not valid XML"):
+        load_scenario(str(scenario_file))
+
+
+def test_osm_networks_load_with_their_connections():
+    for relative in ("tools/game/DRT/osm.net.xml", "tools/game/bs3d/bs.net.xml", "tools/game/A10KW/osm.net.xml"):
+        path = osm_net(relative)
+        net = load_sumo_net(path)
+        raw = sumolib.net.readNet(str(path))
+        names = set(net.segment_names)
+        expected = {(e.getID(), t.getID()) for e in raw.getEdges(withInternal=False) if e.getID() in names
+                    for t, connections in e.getOutgoing().items()
+                    if t.getID() in names and any(c.getFromLane().allows("passenger")
+                                                  and c.getToLane().allows("passenger") for c in connections)}
+        a, b = net.allowed_moves()
+        assert len(a) == len(expected) > net.n_segments
+        label, sizes = net.strong_components()
+        assert sizes[0] >= 0.4 * net.n_intersections and (np.diff(sizes) <= 0).all()
