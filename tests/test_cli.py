@@ -42,6 +42,14 @@ def test_export_has_the_documented_keys_and_consistent_ids(exported) -> None:
             assert (core["intersection"] is None) != (core["segment"] is None)
 
 
+def test_export_lists_every_allowed_move(exported) -> None:
+    ends = {s["id"]: (s["from"], s["to"]) for s in exported["segments"]}
+    pairs = {tuple(p) for p in exported["connections"]}
+    assert len(pairs) == len(exported["connections"])
+    # The grid has no move rules: every pair of RSs meeting at an RI, U-turns included.
+    assert pairs == {(a, b) for a in ends for b in ends if ends[a][1] == ends[b][0]}
+
+
 def test_batch_routes_stay_inside_the_exported_cells(exported) -> None:
     inside = sorted(set().union(*(c["intersections"] for c in exported["cells"])))
     queries = [{"start": inside[0], "goal": inside[-1], "gamma_mbps": 55.0, "algorithm": a, "seed": 1}

@@ -148,6 +148,10 @@ def build_parser() -> argparse.ArgumentParser:
     export.add_argument("--gamma", type=float, required=True, help="Mbit/s")
     export.add_argument("--output", required=True, help="JSON file to write")
     export.set_defaults(handler=_scenario_export)
+    check = scenario_commands.add_parser("check", help="network size, allowed moves, strongly connected components, "
+                                         "BS sites and warnings")
+    check.add_argument("--scenario", help="scenario YAML (default: the packaged Manhattan scenario)")
+    check.set_defaults(handler=_scenario_check)
 
     route_parser = commands.add_parser("route", help="one route query (in-process, or --live against the running graph), "
                                        "or --batch FILE of JSON lines")
@@ -204,6 +208,27 @@ def _scenario_export(arguments: argparse.Namespace) -> int:
     output.parent.mkdir(parents=True, exist_ok=True)
     output.write_text(json.dumps(export_document(scenario, cell_map)))
     print(f"wrote {output}")
+    return 0
+
+
+def _scenario_check(arguments: argparse.Namespace) -> int:
+    from ccav_core.offline import scenario_check
+    from ccav_core.scenario import ScenarioError
+    try:
+        report = scenario_check(load_scenario(arguments.scenario))
+    except ScenarioError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    print(f"scenario {report['scenario']}: {report['intersections']} RIs, {report['segments']} RSs "
+          f"({report['two_way_segments']} in two-way pairs), {report['road_length_m'] / 1e3:.1f} km of road")
+    print(f"moves: {report['allowed_moves']} allowed ({report['allowed_u_turns']} U-turns), {report['move_rules']}; "
+          f"{report['turn_states']} turn states")
+    print(f"strongly connected components: {report['components']} (largest first: {report['component_sizes']}); "
+          f"the largest holds {report['largest_component']} RIs ({100 * report['largest_component_share']:.1f} %), "
+          "trips are drawn inside it")
+    print(f"base stations: {report['base_stations']} on {report['bs_sites']} distinct sites")
+    for warning in report["warnings"]:
+        print(f"warning: {warning}")
     return 0
 
 

@@ -111,10 +111,13 @@ def trial_seed(seed: int, trial: int) -> int:
 
 
 def random_trial(network: RoadNetwork, speeds_mps: Sequence[float], seed: int, trial: int) -> Trial:
-    """Trial ``trial``: each RS's ESM speed uniform from ``speeds_mps``, two distinct random RIs."""
+    """Trial ``trial``: each RS's ESM speed uniform from ``speeds_mps``, two distinct random RIs
+    of the network's largest strongly connected component (every RI on the grid), so that the
+    road network always joins them."""
     own = trial_seed(seed, trial)
     esm = EsmSpec("random", tuple(speeds_mps)).speeds(network, seed=own)
-    start, goal = np.random.default_rng((own, 2)).choice(network.n_intersections, 2, replace=False)
+    candidates = network.largest_component
+    start, goal = candidates[np.random.default_rng((own, 2)).choice(len(candidates), 2, replace=False)]
     return Trial(trial, own, esm, int(start), int(goal))
 
 
@@ -339,8 +342,10 @@ def _parameters(scenario: Scenario, config: ExperimentConfig, seed: int, quick: 
         "bs_sweep_xy_m": {str(k): bs_xy[d].tolist() for k, d in bs_index.items()},
         "algorithms": list(ALGORITHMS),
         "seeding": "trial t: s = SeedSequence((seed, t)).generate_state(1)[0]; ESM = EsmSpec('random', "
-                   "speed_classes_mps).speeds(network, seed=s); start, goal = default_rng((s, 2)).choice("
-                   "n_intersections, 2, replace=False); greedy baselines: route(..., seed=s)",
+                   "speed_classes_mps).speeds(network, seed=s); start, goal = C[default_rng((s, 2)).choice("
+                   "len(C), 2, replace=False)], C = the RIs of the largest strongly connected component; "
+                   "greedy baselines: route(..., seed=s)",
+        "pairs_component_intersections": int(len(scenario.network.largest_component)),
     }
 
 

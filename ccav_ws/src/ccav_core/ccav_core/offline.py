@@ -1,5 +1,6 @@
 """A scenario's ground-truth cells and routing state, without ROS: what the CLI's offline
-commands (`ccav cells`, `ccav scenario export`, `ccav route`, `ccav route --batch`) share.
+commands (`ccav cells`, `ccav scenario export`, `ccav scenario check`, `ccav route`,
+`ccav route --batch`) share.
 
 Cells come from the radio model at the scenario's ESM (each segment's bins judged at its ESM
 speed), one map per gamma; they are exactly what `ccav scenario export` writes.
@@ -11,6 +12,7 @@ import math
 from collections.abc import Iterable, Iterator
 
 import networkx as nx
+import numpy as np
 
 from .gamma_cells import CellMap, bs_graph, cells_from_model
 from .routing import RouteResult, RoutingSnapshot, build_snapshot, route
@@ -69,6 +71,7 @@ def export_document(scenario: Scenario, cell_map: CellMap) -> dict:
                       "speed_mps": float(scenario.esm_speeds_mps[s]), "lanes": int(network.segment_lanes[s]),
                       "speed_limit_mps": float(network.segment_speed_limit_mps[s])}
                      for s in range(network.n_segments)],
+        "connections": np.column_stack(network.allowed_moves()).tolist(),  # every allowed move, grid included
         "base_stations": [{"id": b, "x_m": float(x), "y_m": float(y)} for b, (x, y) in enumerate(scenario.bs_xy_m)],
         "cells": [{"bs_id": cell.bs_id, "intersections": sorted(cell.intersections),
                    "segments": [{"id": c.segment_id, "start_m": c.start_m, "end_m": c.end_m} for c in cell.segments],
@@ -76,6 +79,43 @@ def export_document(scenario: Scenario, cell_map: CellMap) -> dict:
                                    "segment": k.segment_id, "offset_m": k.offset_m} for k in cell.core_nodes]}
                   for cell in cell_map.cells],
     }
+
+
+LARGEST_COMPONENT_WARNING_SHARE = 0.9  # warn when fewer RIs than this share are mutually reachable
+
+
+def scenario_check(scenario: Scenario) -> dict:
+    """What `ccav scenario check` reports: network size, allowed moves, turn states, strongly
+    connected components (``RoadNetwork.strong_components``; trips are drawn inside the
+    largest), BS sites, and warnings."""
+    network = scenario.network
+    a, b = network.allowed_moves()
+    label, sizes = network.strong_components()  # all RSs, as the fleet and the experiment draw pairs
+    n = network.n_intersections
+    largest = int(sizes[0]) if len(sizes) else 0
+    dead_ends = int(np.sum(np.diff(network.turn_states.state_ptr)[network.turn_states.segment_arrival_state] == 0))
+    sites, count = np.unique(np.round(scenario.bs_xy_m, 3), axis=0, return_counts=True)
+    warnings = []
+    if largest < LARGEST_COMPONENT_WARNING_SHARE * n:
+        warnings.append(f"only {largest} of {n} RIs ({100 * largest / max(n, 1):.1f} %) are in the largest strongly "
+                        f"connected component; trips are drawn inside it, routes between components are UNREACHABLE")
+    if (label < 0).any():
+        warnings.append(f"{int((label < 0).sum())} RIs lie on no cycle of the road network (one-way access only)")
+    if dead_ends:
+        warnings.append(f"{dead_ends} RSs allow no move at their end (dead ends without a U-turn)")
+    if (count > 1).any():
+        warnings.append(f"{int((count > 1).sum())} BS sites hold more than one BS ({int(count.max())} at most)")
+    if not (scenario.esm_speeds_mps > 0).all():
+        warnings.append(f"{int((scenario.esm_speeds_mps <= 0).sum())} RSs have ESM speed 0 (not drivable)")
+    return {"scenario": scenario.name, "intersections": n, "segments": network.n_segments,
+            "two_way_segments": int((network.segment_reverse >= 0).sum()),
+            "road_length_m": float(network.segment_length_m.sum()),
+            "move_rules": "explicit" if network.has_move_restrictions else "all moves allowed (U-turns included)",
+            "allowed_moves": int(len(a)), "allowed_u_turns": int(np.sum(network.segment_from[a] == network.segment_to[b])),
+            "turn_states": network.turn_states.n_states, "components": int(len(sizes)),
+            "component_sizes": sizes[:10].tolist(), "largest_component": largest,
+            "largest_component_share": largest / max(n, 1), "base_stations": int(len(scenario.bs_xy_m)),
+            "bs_sites": int(len(sites)), "warnings": warnings}
 
 
 def result_document(result: RouteResult) -> dict:

@@ -464,6 +464,17 @@ class RoadNetwork:
         ri_label = np.where(best >= 0, rank[np.maximum(best, 0)], -1)
         return ri_label, np.bincount(ri_label[ri_label >= 0], minlength=len(ranked)).astype(np.int64)
 
+    @cached_property
+    def largest_component(self) -> NDArray[np.int64]:
+        """RI ids (ascending) of the largest strongly connected component over all segments
+        (``strong_components``): any two are joined by trips both ways, so trip pairs drawn
+        from them always have a route on the road network. Every RI on a strongly connected
+        network (e.g. the two-way grid)."""
+        label, _ = self.strong_components()
+        ids = np.flatnonzero(label == 0).astype(np.int64)
+        ids.flags.writeable = False
+        return ids
+
     # ------------------------------------------------------------------ graph view
     def to_networkx(self) -> nx.DiGraph:
         """G_road as a DiGraph: nodes are RI ids (attribute ``xy_m``), edges carry

@@ -291,3 +291,31 @@ def test_sumo_nets_every_route_is_legal_and_two_layer_is_the_oracle(sumo_snapsho
             elif paper.status is RouteStatus.OK:
                 assert paper.trip_duration_s >= fast.trip_duration_s * (1 - REL)
     assert outcomes["OK"] >= 10 and outcomes["NO_ROUTE"] >= 1, outcomes
+
+
+def test_export_connections_are_the_moves_batch_routes_use(tmp_path):
+    import json
+
+    from ccav_core.offline import answer_batch, export_document, model_cell_maps
+    from ccav_core.scenario import load_scenario
+
+    scenario_file = tmp_path / "scenario.yaml"
+    scenario_file.write_text(f"network: {{kind: sumo, path: '{sumo_file('tools/game/fokr_bs_demo/fokr_bs.net.xml.gz')}'}}\n"
+                             "base_stations: {count: 6}\n")
+    scenario = load_scenario(str(scenario_file))
+    (cells,) = model_cell_maps(scenario, [40.0])
+    document = json.loads(json.dumps(export_document(scenario, cells)))
+    connections = {tuple(pair) for pair in document["connections"]}
+    network = scenario.network
+    assert connections == set(zip(network.move_from_segment.tolist(), network.move_to_segment.tolist()))
+    every_pair = dataclasses.replace(network, move_from_segment=None, move_to_segment=None).allowed_moves()
+    assert connections < set(zip(*(a.tolist() for a in every_pair)))  # some turns are forbidden
+    component = network.largest_component.tolist()
+    queries = [json.dumps({"start": a, "goal": b, "gamma_mbps": 40.0, "algorithm": algorithm, "seed": a})
+               for a in component[:6] for b in component[-6:] for algorithm in ALGORITHMS]
+    routes = 0
+    for answer in answer_batch(scenario, queries):
+        segments = answer["segments"]
+        routes += answer["status"] == "OK" and len(segments) > 1
+        assert all(pair in connections for pair in zip(segments, segments[1:]))
+    assert routes > 50

@@ -117,10 +117,15 @@ class FleetNode(Node):
     # ------------------------------------------------------------------ inputs
     def _plan_trips(self, cells: CellMap) -> list[tuple[str, int, str, int, int]]:
         """The same random start/goal pairs for every algorithm (a fair comparison), drawn among
-        the intersections inside the converged cells: trips that start and end in coverage."""
-        covered = sorted(set().union(*(cell.intersections for cell in cells.cells)))
+        the intersections inside the converged cells and inside the road network's largest
+        strongly connected component: trips that start and end in coverage, and that the road
+        network always joins (turn rules included)."""
+        joined = set(self.scenario.network.largest_component.tolist())
+        self.get_logger().info(f"trip pairs drawn inside the largest strongly connected component of the road "
+                               f"network: {len(joined)} of {self.scenario.network.n_intersections} RIs")
+        covered = sorted(joined & set().union(*(cell.intersections for cell in cells.cells)))
         if len(covered) < 2:
-            covered = list(range(self.scenario.network.n_intersections))
+            covered = sorted(joined)
         pairs = []
         while len(pairs) < self.trips_per_algorithm:
             start, goal = (covered[int(i)] for i in self.rng.integers(0, len(covered), size=2))
