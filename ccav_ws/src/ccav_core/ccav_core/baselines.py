@@ -9,7 +9,11 @@ the RS it arrived on (at the start, every RS leaving the start RI).
 - Greedy without CC: at each RI, a uniformly random choice among the allowed RSs whose end RI
   is closer (straight-line distance) to the destination than the current RI. When none is closer
   (possible off grids), the least-bad allowed RS: the one ending nearest to the destination,
-  RIs not yet visited first.
+  RIs not yet visited first. Off grids two rules keep the walk going where a grid needs neither
+  (so on the paper's grid nothing changes: every RS there leads on to the goal, and every step
+  is a closer one, never repeated): an RS after which the goal cannot be reached any more (a
+  dead end, a one-way exit; ``RoadGraph.leads_to``) is taken only if nothing else is allowed,
+  and RSs already driven are chosen only when no other is allowed.
 - Greedy subject to CC: the same choice restricted to RSs inside gamma-rate cells (CC-drivable,
   ``LayeredCells.segment_cc_drivable``) and not yet tried from that RI; when none is left the AV
   backtracks with a U-turn (the reverse RS) to the previous RI, but only where that U-turn is an
@@ -54,6 +58,14 @@ class RoadGraph:
         RI r: state r, every drivable RS leaving r)."""
         ptr, seg = self._allowed
         return seg[ptr[state]:ptr[state + 1]]
+
+    def leads_to(self, goal: int) -> NDArray[np.bool_]:
+        """(m,) True where a vehicle arriving on the RS can still reach RI ``goal`` (drivable
+        RSs, allowed moves): one breadth-first search on the reversed turn-state graph."""
+        graph, _ = self.fastest
+        ptr, by_ri = self.network.turn_states.by_intersection
+        reach = dijkstra(graph.T.tocsr(), indices=by_ri[ptr[goal]:ptr[goal + 1]], min_only=True, unweighted=True)
+        return np.isfinite(reach)[self.network.turn_states.segment_arrival_state]
 
     @cached_property
     def fastest(self) -> tuple[csr_array, NDArray[np.int64]]:
@@ -125,11 +137,18 @@ def _greedy_walk(road: RoadGraph, start: int, state: int, goal: int, rng: np.ran
     net = road.network
     arrival = net.turn_states.segment_arrival_state
     route, visited, here = [], {start}, start
+    traversed: set[int] = set()
+    useful = road.leads_to(goal)
     here_m = float(road.distance_to_m(goal, np.array([start]))[0])
     while here != goal:
         options = road.options(state)
         if len(route) >= max_segments or not len(options):
             return None
+        if useful[options].any():  # never where the goal is out of reach (e.g. a dead end)
+            options = options[useful[options]]
+        fresh = np.fromiter((s not in traversed for s in options.tolist()), bool, len(options))
+        if fresh.any():  # RSs already driven come last (a closer RS is never one of them on a grid)
+            options = options[fresh]
         heads = net.segment_to[options]
         head_m = road.distance_to_m(goal, heads)
         closer = np.flatnonzero(head_m < here_m)
@@ -139,6 +158,7 @@ def _greedy_walk(road: RoadGraph, start: int, state: int, goal: int, rng: np.ran
             seen = np.fromiter((h in visited for h in heads.tolist()), bool, len(heads))
             pick = int(np.lexsort((head_m, seen))[0])
         route.append(int(options[pick]))
+        traversed.add(route[-1])
         here, here_m, state = int(heads[pick]), float(head_m[pick]), int(arrival[options[pick]])
         visited.add(here)
     return route

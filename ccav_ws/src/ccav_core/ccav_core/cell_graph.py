@@ -316,18 +316,20 @@ class LayeredCells:
 
     def cells_at(self, intersection_id: int) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
         """(cells, local nodes) of the cells containing an RI, by cell id, at the RI's free
-        state: where a trip starts."""
-        return self._state_nodes([intersection_id])
+        state (state id = RI id): where a trip starts."""
+        ptr, cells, local = self._state_index
+        lo, hi = ptr[intersection_id], ptr[intersection_id + 1]
+        return cells[lo:hi], local[lo:hi]
 
     def arrivals_at(self, intersection_id: int) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
         """(cells, local nodes) of every turn state of an RI in every cell containing it: where
         a trip may end (one cell may appear several times)."""
-        ptr, by_ri = self.network.turn_states.by_intersection
-        return self._state_nodes(by_ri[ptr[intersection_id]:ptr[intersection_id + 1]].tolist())
-
-    def _state_nodes(self, states: list[int]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        states_ptr, by_ri = self.network.turn_states.by_intersection
+        first, last = states_ptr[intersection_id], states_ptr[intersection_id + 1]
+        if last - first == 1:  # the free state only (always so without move restrictions)
+            return self.cells_at(intersection_id)
         ptr, cells, local = self._state_index
-        rows = np.concatenate([np.arange(ptr[q], ptr[q + 1]) for q in states]).astype(np.int64)
+        rows = np.concatenate([np.arange(ptr[q], ptr[q + 1]) for q in by_ri[first:last].tolist()])
         return cells[rows], local[rows]
 
     @cached_property
