@@ -61,5 +61,8 @@ def test_status_codes_are_distinct_and_named() -> None:
              for name in dir(srv.GetRoute.Response) if name.startswith("STATUS_")}
     assert {"STATUS_OK", "STATUS_NO_ROUTE", "STATUS_UNKNOWN_START", "STATUS_UNKNOWN_GOAL",
             "STATUS_INVALID_GAMMA", "STATUS_GAMMA_UNAVAILABLE", "STATUS_UNKNOWN_ALGORITHM",
-            "STATUS_NO_CELL_MAP", "STATUS_OFF_NETWORK"} <= set(codes)
+            "STATUS_NO_CELL_MAP", "STATUS_OFF_NETWORK", "STATUS_UNREACHABLE"} <= set(codes)
     assert len(set(codes.values())) == len(codes)
+    from ccav_core.routing import RouteStatus  # the router maps the core's statuses by name
+
+    assert all(codes[f"STATUS_{status.name}"] == status.value for status in RouteStatus)

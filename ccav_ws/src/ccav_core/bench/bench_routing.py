@@ -7,7 +7,9 @@ model at 55 and 40 Mbit/s) and synthetic Manhattan-like grids of about 10^4, 10^
 21 BSs per 561 RIs as in the paper (so cells keep their size), its default layout: NLOS discs of
 0.45 x the BS spacing and line-of-sight arms along each BS's own streets to 0.7 x the spacing
 (neighbouring cells meet on those streets, as the model cells do). ESM speeds are drawn from {10, 20, 30} m/s.
-Queries are random pairs of RIs inside cells; the fast mode is timed through the façade
+``drt``: the OSM-imported SUMO network ``tools/game/DRT/osm.net.xml`` of the eclipse-sumo
+package (its connections as the turn rules), 9 BSs on the default lattice, model cells at 55
+and 40 Mbit/s, random ESM. Queries are random pairs of RIs inside cells; the fast mode is timed through the façade
 (``routing.route``), the baselines on the oracle graph (layered expansion with terminals):
 networkx ``dijkstra_path_length`` (stops at the target) and scipy ``dijkstra`` (one source).
 Every query's duration is checked against scipy's (exact to 1e-9 relative).
@@ -17,7 +19,7 @@ after the ESM of one cell's segments changes ("cell tables" is the Step 2 Dijkst
 rebuilt cells alone; "update" the whole ``update_snapshot``), and the memory of the
 precomputed tables. On Manhattan, two_layer_paper runs too and its differences are counted.
 
-    python bench/bench_routing.py [--sizes manhattan,1e4,1e5,1e6] [--queries N] [--seed S]
+    python bench/bench_routing.py [--sizes manhattan,drt,1e4,1e5,1e6] [--queries N] [--seed S]
 """
 
 from __future__ import annotations
@@ -43,7 +45,7 @@ from ccav_core.routing_oracle import oracle_graph  # noqa: E402
 from ccav_core.two_layer import build_cell_table  # noqa: E402
 
 GRIDS = {"1e4": (63, 158), "1e5": (200, 500), "1e6": (632, 1581)}  # avenues x streets
-QUERIES = {"manhattan": 1000, "1e4": 200, "1e5": 50, "1e6": 20}
+QUERIES = {"manhattan": 1000, "drt": 1000, "1e4": 200, "1e5": 50, "1e6": 20}
 BS_PER_RI = 21 / 561
 REL = 1e-9
 
@@ -55,6 +57,25 @@ def manhattan_case():
     scenario = load_scenario()
     maps = [cells_from_model(scenario.network, scenario.radio_model(), scenario.bs_xy_m, scenario.esm_speeds_mps,
                              gamma, scenario.epsilon, scenario.bin_length_m) for gamma in scenario.gamma_levels_mbps]
+    return scenario.network, scenario.esm_speeds_mps, maps
+
+
+def drt_case(seed: int):
+    import tempfile
+
+    import sumo
+
+    from ccav_core.gamma_cells import cells_from_model
+    from ccav_core.scenario import load_scenario
+
+    net = Path(sumo.SUMO_HOME) / "tools" / "game" / "DRT" / "osm.net.xml"
+    with tempfile.TemporaryDirectory() as folder:
+        file = Path(folder) / "drt.yaml"
+        file.write_text(f"name: drt\nseed: {seed + 1}\nnetwork: {{kind: sumo, path: '{net}'}}\n"
+                        "base_stations: {count: 9}\nesm: {kind: random}\n")
+        scenario = load_scenario(str(file))
+    maps = [cells_from_model(scenario.network, scenario.radio_model(), scenario.bs_xy_m, scenario.esm_speeds_mps,
+                             gamma, scenario.epsilon, scenario.bin_length_m) for gamma in (40.0, 55.0)]
     return scenario.network, scenario.esm_speeds_mps, maps
 
 
@@ -85,7 +106,7 @@ def drop_one_road(cell_map: CellMap, cell_id: int, network) -> CellMap:
     core_ris = {q.intersection_id for q in cell.core_nodes}
     seg = next(s for s in sorted(cell.full_segments) if network.segment_from[s] not in core_ris
                and network.segment_to[s] not in core_ris)
-    gone = {seg, int(network.segment_reverse[seg])}
+    gone = {seg, int(network.segment_reverse[seg])}  # -1 (no reverse RS) removes nothing
     changed = dataclasses.replace(cell, full_segments=cell.full_segments - gone,
                                   segments=tuple(r for r in cell.segments if r.segment_id not in gone))
     cells = tuple(changed if c.bs_id == cell_id else c for c in cell_map.cells)
@@ -109,7 +130,7 @@ def run(name: str, network, esm, maps, gamma: float, n_queries: int, seed: int, 
     graph = oracle_graph(prepared.layered)
     print(f"[{name}] oracle graph: {csr.shape[0]} nodes, {csr.nnz} edges (CSR + networkx built in "
           f"{time.perf_counter() - began:.2f} s)")
-    covered = np.unique(np.concatenate([list(c.intersections) for c in prepared.cell_map.cells]))
+    covered = np.unique(np.concatenate([np.fromiter(c.intersections, np.int64) for c in prepared.cell_map.cells]))
     queries = np.random.default_rng((seed, 2)).choice(covered, size=(n_queries, 2)).tolist()
     n = network.n_intersections
     fast_s, results = [], []
@@ -199,17 +220,17 @@ def update_timings(name: str, snapshot: RoutingSnapshot, network, esm, maps, ind
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--sizes", default="manhattan,1e4,1e5,1e6",
-                        help="comma-separated subset of manhattan,1e4,1e5,1e6")
+                        help="comma-separated subset of manhattan,drt,1e4,1e5,1e6")
     parser.add_argument("--queries", type=int, default=None, help="queries per size (default: per size)")
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
     began = time.perf_counter()
     for size in args.sizes.split(","):
         n_queries = args.queries or QUERIES[size]
-        if size == "manhattan":
-            network, esm, maps = manhattan_case()
+        if size in ("manhattan", "drt"):
+            network, esm, maps = manhattan_case() if size == "manhattan" else drt_case(args.seed)
             for gamma in (55.0, 40.0):
-                run(f"manhattan {gamma:g}", network, esm, maps, gamma, n_queries, args.seed, paper=True)
+                run(f"{size} {gamma:g}", network, esm, maps, gamma, n_queries, args.seed, paper=True)
         else:
             network, esm, maps = grid_case(*GRIDS[size], args.seed)
             run(size, network, esm, maps, 55.0, n_queries, args.seed, paper=False)

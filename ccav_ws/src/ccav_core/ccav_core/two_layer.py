@@ -13,6 +13,13 @@ virtual source (scipy.sparse.csgraph); the direct route inside a cell holding bo
 other candidate. This replaces Steps 1 and 3 (enumerating top-layer paths, DP along each) by
 one shortest-path search, exact also for routes that enter a cell more than once.
 
+Turn rules need nothing extra here: the cell graphs are turn-expanded (``cell_graph``), so a
+core RI is one core node per turn state (the direction a vehicle arrived from and hence the
+moves it may make next), a handover at such an RI keeps that state, and a core point inside a
+segment has its segment's one direction. The source attaches at the start RI's free state, the
+destination at every state of the goal RI. Every table, overlay edge and route is therefore a
+walk of allowed moves, and the optimum is the turn-aware one (checked against the oracle).
+
 Overlays of at most ``ALL_PAIRS_MAX_NODES`` nodes (e.g. the paper's Manhattan scenario) keep the
 overlay Dijkstra from every node (all pairs), so a query is a min-plus product of small arrays.
 When a cell or the ESM of its segments changes, only that cell's table is recomputed

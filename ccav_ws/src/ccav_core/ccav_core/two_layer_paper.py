@@ -8,7 +8,10 @@ query). Step 3 is the DP T_opt^{i,j} = min_n (T_n^{i,j-1} + T_{n,m}^{i,j}) along
 the minimum over paths. Enumeration is exponential, so it stops after generating
 ``max_paths`` top-layer paths (partial ones included) and says so. A simple top-layer path
 enters every cell once: an optimum entering some cell twice is out of reach (a limit of the
-paper's Remark 2), so this mode can be slower than ``two_layer``, never faster.
+paper's Remark 2), so this mode can be slower than ``two_layer``, never faster. With turn rules
+the tables are those of the turn-expanded cell graphs (``two_layer``), the core nodes K shared
+by two cells include one per turn state of a shared RI, and Step 3 ends in the best of the
+goal RI's turn states: every route uses allowed moves only.
 """
 
 from __future__ import annotations
