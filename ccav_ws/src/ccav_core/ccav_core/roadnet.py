@@ -478,7 +478,8 @@ class RoadNetwork:
     # ------------------------------------------------------------------ graph view
     def to_networkx(self) -> nx.DiGraph:
         """G_road as a DiGraph: nodes are RI ids (attribute ``xy_m``), edges carry
-        ``segment_id`` and ``length_m``. Of parallel segments (same from/to) the shortest is kept."""
+        ``segment_id`` and ``length_m``. Of parallel segments (same from/to) the shortest is kept.
+        The view ignores move rules; the turn-aware graph is ``turn_states``."""
         graph = nx.DiGraph()
         graph.add_nodes_from((i, {"xy_m": (float(x), float(y))})
                              for i, (x, y) in enumerate(self.intersection_xy_m.tolist()))

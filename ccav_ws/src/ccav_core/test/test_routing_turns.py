@@ -319,3 +319,19 @@ def test_export_connections_are_the_moves_batch_routes_use(tmp_path):
         routes += answer["status"] == "OK" and len(segments) > 1
         assert all(pair in connections for pair in zip(segments, segments[1:]))
     assert routes > 50
+
+
+def test_experiment_pairs_lie_in_the_largest_component(tmp_path):
+    from ccav_core.experiment import random_trial
+    from ccav_core.scenario import load_scenario
+
+    scenario_file = tmp_path / "scenario.yaml"
+    scenario_file.write_text(f"network: {{kind: sumo, path: '{sumo_file('tools/game/A10KW/osm.net.xml')}'}}\n")
+    network = load_scenario(str(scenario_file)).network
+    largest = set(network.largest_component.tolist())
+    assert len(largest) < network.n_intersections  # the net has several components
+    esm = np.full(network.n_segments, 10.0)
+    for trial in range(40):
+        t = random_trial(network, (10.0, 20.0, 30.0), 2020, trial)
+        assert {t.start, t.goal} <= largest and t.start != t.goal
+        assert np.isfinite(line_graph_time(network, esm, t.start, t.goal))
