@@ -83,8 +83,10 @@ class RoadGraph:
 
     @cached_property
     def components(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-        """``RoadNetwork.strong_components`` over the drivable RSs (ESM speed > 0)."""
-        return self.network.strong_components(self.esm_speeds_mps > 0)
+        """``RoadNetwork.strong_components`` over the drivable RSs (ESM speed > 0; the network's
+        cached ones when every RS is drivable)."""
+        drivable = self.esm_speeds_mps > 0
+        return self.network.components if drivable.all() else self.network.strong_components(drivable)
 
     def reachable(self, start: int, goal: int) -> bool:
         """True when some trip from RI ``start`` arrives at RI ``goal`` on drivable RSs, by

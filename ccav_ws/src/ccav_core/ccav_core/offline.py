@@ -90,7 +90,7 @@ def scenario_check(scenario: Scenario) -> dict:
     largest), BS sites, and warnings."""
     network = scenario.network
     a, b = network.allowed_moves()
-    label, sizes = network.strong_components()  # all RSs, as the fleet and the experiment draw pairs
+    label, sizes = network.components  # all RSs, as the fleet and the experiment draw pairs
     n = network.n_intersections
     largest = int(sizes[0]) if len(sizes) else 0
     dead_ends = int(np.sum(np.diff(network.turn_states.state_ptr)[network.turn_states.segment_arrival_state] == 0))

@@ -465,12 +465,17 @@ class RoadNetwork:
         return ri_label, np.bincount(ri_label[ri_label >= 0], minlength=len(ranked)).astype(np.int64)
 
     @cached_property
+    def components(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """``strong_components()`` over all segments, computed once."""
+        return self.strong_components()
+
+    @cached_property
     def largest_component(self) -> NDArray[np.int64]:
         """RI ids (ascending) of the largest strongly connected component over all segments
         (``strong_components``): any two are joined by trips both ways, so trip pairs drawn
         from them always have a route on the road network. Every RI on a strongly connected
         network (e.g. the two-way grid)."""
-        label, _ = self.strong_components()
+        label, _ = self.components
         ids = np.flatnonzero(label == 0).astype(np.int64)
         ids.flags.writeable = False
         return ids
