@@ -3,9 +3,9 @@
 Only normal edges are kept: internal junction edges, crossings, walking areas and connectors are
 dropped, and so are edges the given vehicle class may not use (default ``passenger``; OSM imports
 hold footpaths and rail). Every kept edge becomes one RS: length and speed limit from the file
-(the first lane's length, the edge speed), lanes = number of lanes, polyline = the edge shape
-(SUMO's centre line of the edge's lanes, so the two directions of a road are a few metres
-apart). RIs are the junctions the kept edges join. An edge's reverse is an edge joining the same
+(the first lane's length, the edge speed), lanes = the lanes the vehicle class may use
+(sidewalks and bus lanes do not count), polyline = the edge shape (SUMO's centre line of the
+edge's lanes, so the two directions of a road are a few metres apart). RIs are the junctions the kept edges join. An edge's reverse is an edge joining the same
 junctions the other way (the first such edge in file order), else -1.
 
 Allowed moves are the file's ``<connection>``s between kept edges whose lanes the vehicle class
@@ -79,7 +79,7 @@ def load_sumo_net(path: str | Path, vclass: str | None = "passenger") -> RoadNet
         segment_from=seg_from,
         segment_to=seg_to,
         segment_length_m=np.array([e.getLength() for e in edges], dtype=np.float64),
-        segment_lanes=np.array([e.getLaneNumber() for e in edges], dtype=np.int32),
+        segment_lanes=np.array([_usable_lanes(e, vclass) for e in edges], dtype=np.int32),
         segment_speed_limit_mps=np.array([e.getSpeed() for e in edges], dtype=np.float64),
         segment_reverse=reverse,
         shape_xy_m=np.vstack(shapes),
@@ -89,6 +89,12 @@ def load_sumo_net(path: str | Path, vclass: str | None = "passenger") -> RoadNet
         move_from_segment=move_array[:, 0],
         move_to_segment=move_array[:, 1],
     )
+
+
+def _usable_lanes(edge, vclass: str | None) -> int:
+    """Lanes of ``edge`` that ``vclass`` may use (all of them when no class is given)."""
+    lanes = edge.getLanes()
+    return len(lanes) if vclass is None else sum(lane.allows(vclass) for lane in lanes)
 
 
 def _usable(connection, vclass: str | None) -> bool:

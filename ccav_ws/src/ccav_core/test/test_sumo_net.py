@@ -194,3 +194,17 @@ def test_osm_networks_load_with_their_connections():
         assert len(a) == len(expected) > net.n_segments
         label, sizes = net.strong_components()
         assert sizes[0] >= 0.4 * net.n_intersections and (np.diff(sizes) <= 0).all()
+
+
+def test_lanes_count_only_what_the_vehicle_class_may_use():
+    """The shipped city's OSM edges carry sidewalks; L (traffic control) counts car lanes only."""
+    import sumolib
+
+    path = Path(__file__).resolve().parents[1] / "ccav_core" / "scenarios" / "city.net.xml"
+    network = load_sumo_net(path)
+    edges = {edge.getID(): edge for edge in sumolib.net.readNet(str(path)).getEdges()}
+    all_lanes = np.array([edges[name].getLaneNumber() for name in network.segment_names])
+    car_lanes = np.array([sum(lane.allows("passenger") for lane in edges[name].getLanes())
+                          for name in network.segment_names])
+    assert (network.segment_lanes == car_lanes).all() and (car_lanes >= 1).all()
+    assert (car_lanes < all_lanes).sum() > 0  # sidewalks exist and are not counted
