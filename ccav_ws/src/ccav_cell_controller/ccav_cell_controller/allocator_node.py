@@ -4,7 +4,9 @@ Gathers every controller's /ccav/bs_<id>/cell_control and the cell map, solves L
 the one-way roads crossing the cells (ccav_core.channel_allocation, HiGHS) and publishes
 /ccav/channel_allocation; builds the effective speed map from the controllers' v*
 (ccav_core.esm) and publishes /ccav/esm with a new revision whenever it changes. Both topics
-are transient local, for late joiners (router, rate map, controllers).
+are transient local, for late joiners (router, rate map, controllers). Cell maps and cell
+controls are validated on arrival (ccav_core.validation); a bad one is ignored, counted as
+rejected_<reason> on /diagnostics and logged.
 """
 from __future__ import annotations
 
@@ -13,10 +15,11 @@ from ccav_msgs.msg import CellControl, ChannelAllocation as ChannelAllocationMsg
 from rclpy.node import Node
 
 from ccav_core.channel_allocation import (Cell, ChannelAllocationError, Objective, allocate_channels)
-from ccav_core.cctc import CellGeometry, cell_sum_flow_av_per_min, max_avs_per_channel
+from ccav_core.cctc import CellGeometry, InvalidCctcParameters, cell_sum_flow_av_per_min, max_avs_per_channel
 from ccav_core.esm import effective_speed_map
 from ccav_core.traffic_geometry import cell_lanes, roads_through_cells
-from ccav_ros.conversions import cctc_parameters_from_msg, cell_map_from_msg, esm_to_msg, gamma_topic
+from ccav_core.validation import InvalidInput, MapBounds, check_cell_control, check_cell_map
+from ccav_ros.conversions import InvalidCellMap, cctc_parameters_from_msg, cell_map_from_msg, esm_to_msg, gamma_topic
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.qos import MAP_QOS
 from ccav_ros.runtime import main_for
@@ -44,6 +47,7 @@ class AllocatorNode(Node):
         self.granularity = granularity if granularity > 0 else None
         period_s = float(self.declare_parameter("solve_period_s", 1.0).value)
         self._diagnostics = DiagnosticCounters(self)
+        self._bounds = MapBounds.of(self.scenario.network, 0.0)
         self._controls: dict[int, CellControl] = {}
         self._cell_map = None
         self._solved_inputs = None
@@ -54,13 +58,35 @@ class AllocatorNode(Node):
         self._esm = self.create_publisher(EffectiveSpeedMap, "esm", MAP_QOS)
         self.create_subscription(GammaCellMap, gamma_topic(gamma_mbps), self._on_cells, MAP_QOS)
         for bs_id in range(len(self.scenario.bs_xy_m)):
-            self.create_subscription(CellControl, f"bs_{bs_id}/cell_control", self._on_control, MAP_QOS)
+            self.create_subscription(CellControl, f"bs_{bs_id}/cell_control",
+                                     lambda message, topic_bs=bs_id: self._on_control(message, topic_bs), MAP_QOS)
         self.create_timer(period_s, self._solve)
 
-    def _on_cells(self, message: GammaCellMap) -> None:
-        self._cell_map = cell_map_from_msg(message, self.scenario.network.segment_length_m)
+    def _reject(self, error: Exception, what: str) -> None:
+        reason = error.reason if isinstance(error, InvalidInput) else "invalid_input"
+        self._diagnostics.increment(f"rejected_{reason}")
+        self.get_logger().warn(f"ignoring {what}: {error}", throttle_duration_sec=5.0)
 
-    def _on_control(self, message: CellControl) -> None:
+    def _on_cells(self, message: GammaCellMap) -> None:
+        try:
+            self._cell_map = check_cell_map(cell_map_from_msg(message, self.scenario.network.segment_length_m),
+                                            self.scenario.network, self.scenario.bs_xy_m, self._bounds)
+        except (InvalidCellMap, InvalidInput) as error:
+            self._reject(error, f"cell map revision {message.revision}")
+
+    def _on_control(self, message: CellControl, topic_bs_id: int) -> None:
+        try:
+            if message.bs_id != topic_bs_id:
+                raise InvalidInput("invalid_cell_control", f"bs_id {message.bs_id} on bs_{topic_bs_id}'s topic")
+            check_cell_control(message.bs_id, message.optimal_speed_mps, message.lanes, message.road_area_m2,
+                               len(self.scenario.bs_xy_m))
+            if message.optimal_speed_mps > 0 and message.lanes > 0:  # what _solve uses: it must compute
+                with np.errstate(all="ignore"):
+                    if not np.isfinite(flow_per_channel_av_per_min(message)):
+                        raise InvalidInput("invalid_cell_control", "no finite flow at this operating point")
+        except (InvalidInput, InvalidCctcParameters) as error:
+            self._reject(error, f"cell control of BS {topic_bs_id}")
+            return
         self._controls[message.bs_id] = message
 
     def _solve(self) -> None:

@@ -7,6 +7,8 @@ flow-maximising speed v* (Lemma 1, on one channel: exact numeric optimum, equal 
 form where its assumptions hold), N = N(B), B, F_m* and its admission state, every
 `publish_period_s` and whenever it changes. Model parameters are ROS parameters, validated in
 a parameter callback: a bad value is refused with its reason and the previous value stays.
+Every input message is validated first (ccav_core.validation); a bad one is ignored, counted
+as rejected_<reason> on /diagnostics and logged.
 """
 from __future__ import annotations
 
@@ -19,7 +21,8 @@ from rclpy.parameter import Parameter
 from ccav_core.cctc import (CctcParameters, InvalidCctcParameters, cell_admission, cell_sum_flow_av_per_min,
                             max_controllable_avs, maximise_cell_flow)
 from ccav_core.traffic_geometry import cell_geometry
-from ccav_ros.conversions import cctc_parameters_to_msg, cell_map_from_msg, gamma_topic
+from ccav_core.validation import InvalidInput, MapBounds, bounded_name, check_allocation, check_cell_map
+from ccav_ros.conversions import InvalidCellMap, cctc_parameters_to_msg, cell_map_from_msg, gamma_topic
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.qos import MAP_QOS, STREAM_QOS
 from ccav_ros.runtime import main_for
@@ -52,6 +55,7 @@ class CellControllerNode(Node):
         self.add_post_set_parameters_callback(lambda _parameters: self._update())
         self.parameters = self._model_parameters({})
         self._diagnostics = DiagnosticCounters(self, hardware_id=f"bs_{self.bs_id}")
+        self._bounds = MapBounds.of(self.scenario.network, 0.0)
         self._geometry = None
         self._channels = self.total_channels / len(self.scenario.bs_xy_m)
         self._av_seen_s: dict[str, float] = {}
@@ -82,22 +86,42 @@ class CellControllerNode(Node):
             return SetParametersResult(successful=False, reason=str(error))
         return SetParametersResult(successful=True)
 
+    def _reject(self, error: Exception, what: str) -> None:
+        reason = error.reason if isinstance(error, InvalidInput) else "invalid_cell_map"
+        self._diagnostics.increment(f"rejected_{reason}")
+        self.get_logger().warn(f"ignoring {what}: {error}", throttle_duration_sec=5.0)
+
     def _on_cells(self, message: GammaCellMap) -> None:
-        cells = cell_map_from_msg(message, self.scenario.network.segment_length_m)
+        try:
+            cells = check_cell_map(cell_map_from_msg(message, self.scenario.network.segment_length_m),
+                                   self.scenario.network, self.scenario.bs_xy_m, self._bounds)
+        except (InvalidCellMap, InvalidInput) as error:
+            self._reject(error, f"cell map revision {message.revision}")
+            return
         self._geometry = cell_geometry(self.scenario.network, cells, self.bs_id, self.parameters.lane_width_m)
         self._update()
 
     def _on_allocation(self, message: ChannelAllocation) -> None:
-        if self.bs_id in message.bs_ids:
-            self._channels = float(message.channels[list(message.bs_ids).index(self.bs_id)])
+        try:
+            channels = check_allocation(list(message.bs_ids), list(message.channels), len(self.scenario.bs_xy_m))
+        except InvalidInput as error:
+            self._reject(error, f"channel allocation revision {message.revision}")
+            return
+        if self.bs_id in channels:
+            self._channels = channels[self.bs_id]
             self._update()
 
     def _on_av_state(self, state: AvState) -> None:
+        try:
+            av_id = bounded_name(state.av_id, "av_id")
+        except InvalidInput as error:
+            self._reject(error, "an AV state")
+            return
         now_s = self.get_clock().now().nanoseconds / 1e9
         if state.serving_bs_id == self.bs_id:
-            self._av_seen_s[state.av_id] = now_s
+            self._av_seen_s[av_id] = now_s
         else:
-            self._av_seen_s.pop(state.av_id, None)
+            self._av_seen_s.pop(av_id, None)
 
     def _update(self, force: bool = False) -> None:
         self.parameters = self._model_parameters({})

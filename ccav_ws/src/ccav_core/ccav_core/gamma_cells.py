@@ -51,6 +51,7 @@ from scipy.sparse.csgraph import connected_components
 
 from .radio import RadioModel
 from .roadnet import RoadNetwork
+from .validation import MapBounds
 
 ANCHOR_TOLERANCE_M = 1.0
 OVERLAP_TOLERANCE_M = 1e-6  # segment stretches of two cells overlap when longer than this
@@ -384,8 +385,8 @@ class RateMapEstimator:
     selects the class its bins are judged at.
     """
 
-    REJECTION_REASONS = ("malformed_batch", "invalid_bs", "invalid_value", "invalid_segment",
-                         "invalid_offset", "off_network")
+    REJECTION_REASONS = ("malformed_batch", "invalid_bs", "invalid_value", "out_of_bounds",
+                         "invalid_segment", "invalid_offset", "off_network")
 
     def __init__(self, network: RoadNetwork, bs_xy_m: ArrayLike, bin_length_m: float = 10.0,
                  speed_classes_mps: ArrayLike = (10.0, 20.0, 30.0),
@@ -409,6 +410,7 @@ class RateMapEstimator:
         self.gamma_levels_mbps = _frozen(gammas)
         self.min_samples = int(min_samples)
         self.match_tolerance_m = float(match_tolerance_m)
+        self._bounds = MapBounds.of(network, self.match_tolerance_m)
         self.counts = np.zeros((len(speeds), self.layout.n_bins, self._builder.n_bs, len(gammas) + 1),
                                dtype=np.uint32)
         self.rejections: Counter[str] = Counter({reason: 0 for reason in self.REJECTION_REASONS})
@@ -477,6 +479,7 @@ class RateMapEstimator:
         inside = (offset >= -tolerance) & (offset <= length + tolerance)
         self._reject("invalid_offset", direct & ~inside, ok)
         direct &= ok
+        self._reject("out_of_bounds", ~direct & ~self._bounds.contains(x, y), ok)  # before any geometry
         matched = np.flatnonzero(ok & ~direct)
         if len(matched):
             m_seg, m_off, _ = net.project(np.column_stack([x[matched], y[matched]]), tolerance)

@@ -34,6 +34,7 @@ from scipy.spatial import cKDTree
 # projection onto the polyline pieces of the MATCH_CANDIDATES nearest points (widened on demand).
 MATCH_SPACING_M = 10.0
 MATCH_CANDIDATES = 2
+MAX_COORDINATE_M = 1e150  # positions farther out are never matched
 
 
 class RoadNetworkError(ValueError):
@@ -293,7 +294,12 @@ class RoadNetwork:
         segment = np.full(len(flat), -1, dtype=np.int64)
         offset = np.full(len(flat), np.nan)
         distance = np.full(len(flat), np.inf)
-        valid = np.flatnonzero(np.isfinite(flat).all(axis=1))
+        x0, y0, x1, y1 = self.bounding_box_m()  # farther from the box is farther from every road;
+        # beyond MAX_COORDINATE_M squared distances overflow (the KD tree then finds nothing)
+        low = np.maximum(np.array([x0, y0]) - max_distance_m, -MAX_COORDINATE_M)
+        high = np.minimum(np.array([x1, y1]) + max_distance_m, MAX_COORDINATE_M)
+        valid = np.flatnonzero(np.isfinite(flat).all(axis=1) & (flat >= low).all(axis=1)
+                               & (flat <= high).all(axis=1))
         if len(valid):
             piece, t, dist = self._candidates(flat[valid])
             best = np.argmin(dist, axis=1)

@@ -309,7 +309,7 @@ def test_ingestion_validates_and_counts_rejections():
     accepted = estimator.add_reports(bs, x, y, speed, rate, segment, offset)
     np.testing.assert_array_equal(offset, offset_before)  # the caller's arrays are left alone
     assert accepted == 4  # rows 0, 1, 2 (map-matched), 10 (direct: its NaN x is not needed)
-    assert dict(estimator.rejections) == {"malformed_batch": 0, "invalid_bs": 2, "invalid_value": 2,
+    assert dict(estimator.rejections) == {"malformed_batch": 0, "invalid_bs": 2, "invalid_value": 2, "out_of_bounds": 0,
                                           "invalid_segment": 1, "invalid_offset": 1, "off_network": 1}
     assert estimator.reports_accepted == 4 and estimator.revision == 1
     # row 2 was map-matched to the avenue x = 0 at y = 52 and counted for both directions

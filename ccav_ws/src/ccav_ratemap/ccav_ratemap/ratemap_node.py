@@ -5,23 +5,37 @@ Subscribes /ccav/rate_reports (RateReport), /ccav/rate_report_batches (RateRepor
 /ccav/cell_markers (MarkerArray) and report counters on /diagnostics. Recomputation is
 debounced: at most once per `recompute_period_s`, only after new data or a new ESM, and a map
 is republished (with a new revision) only when its cells changed.
+
+Every message is validated before it is queued (ccav_core.validation: bounded batch size and
+strings, equal column lengths; rows are then checked by the estimator), and the queue is
+ingested in slices of at most `ingest_slice_reports` rows per timer step, so one large batch
+never blocks the node for longer than a slice. Counters (all in reports, on /diagnostics):
+reports_received, reports_accepted, rejected_<reason>, dropped_queue_full (no room in the
+`max_queued_reports` queue) and lost_messages (messages DDS reports lost before delivery).
 """
 from __future__ import annotations
 
 import dataclasses
+import time
+from collections import Counter
 
 import numpy as np
 from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap, RateReport, RateReportArray
+from rclpy.event_handler import QoSMessageLostInfo, SubscriptionEventCallbacks
 from rclpy.node import Node
 from visualization_msgs.msg import MarkerArray
 
 from ccav_core.gamma_cells import RateMapEstimator
+from ccav_core.report_queue import Columns, ReportQueue
+from ccav_core.validation import REPORT_COLUMNS, InvalidInput, bounded_name, check_report_batch
 from ccav_ros.conversions import InvalidSpeedMap, cell_map_to_msg, esm_from_msg, gamma_topic
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.markers import cell_markers
-from ccav_ros.qos import MAP_QOS, STREAM_QOS
+from ccav_ros.qos import MAP_QOS, REPORT_QOS
 from ccav_ros.runtime import main_for
 from ccav_ros.scenario_param import declare_scenario
+
+DRAIN_PERIOD_S = 0.002  # the ingestion timer's period while reports are queued
 
 
 class RateMapNode(Node):
@@ -40,34 +54,95 @@ class RateMapNode(Node):
         self._revision = 0
         self._published_state: tuple[int, int] | None = None
         self._last_cells: dict[float, tuple] = {}  # gamma -> (cells, esm revision) last published
+        self.max_batch_reports = int(self.declare_parameter("max_batch_reports", 100_000).value)
+        self.ingest_slice_reports = int(self.declare_parameter("ingest_slice_reports", 20_000).value)
+        self._queue = ReportQueue(int(self.declare_parameter("max_queued_reports", 2_000_000).value))
+        self._rejected: Counter[str] = Counter()  # whole messages refused, in reports, by reason
         self._diagnostics = DiagnosticCounters(self)
         self._cell_publishers = {g: self.create_publisher(GammaCellMap, gamma_topic(g), MAP_QOS)
                                  for g in self.scenario.gamma_levels_mbps}
         self._markers = self.create_publisher(MarkerArray, "cell_markers", MAP_QOS)
-        self.create_subscription(RateReport, "rate_reports", self._on_report, STREAM_QOS)
-        self.create_subscription(RateReportArray, "rate_report_batches", self._on_batch, STREAM_QOS)
+        lost = SubscriptionEventCallbacks(message_lost=self._on_lost)
+        self.create_subscription(RateReport, "rate_reports", self._on_report, REPORT_QOS, event_callbacks=lost)
+        self.create_subscription(RateReportArray, "rate_report_batches", self._on_batch, REPORT_QOS,
+                                 event_callbacks=lost)
         self.create_subscription(EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS)
         self.create_timer(period_s, self._recompute)
+        self._drain_timer = self.create_timer(DRAIN_PERIOD_S, self._drain)
+        self._drain_timer.cancel()  # runs only while reports are queued
+        self._update_counters()
 
-    def _ingest(self, bs, x, y, speed, rate, segment, offset) -> None:
-        before = sum(self._estimator.rejections.values())
-        accepted = self._estimator.add_reports(bs, x, y, speed, rate, segment, offset)
-        self._diagnostics.increment("reports_accepted", accepted)
-        rejected = sum(self._estimator.rejections.values()) - before
-        if rejected:
-            self.get_logger().warn(f"rejected {rejected} rate reports: "
-                                   f"{dict((k, v) for k, v in self._estimator.rejections.items() if v)}",
-                                   throttle_duration_sec=5.0)
-        for reason, count in self._estimator.rejections.items():
-            self._diagnostics.counts[f"rejected_{reason}"] = count
+    # ------------------------------------------------------------------ reports
+    def _on_lost(self, info: QoSMessageLostInfo) -> None:
+        self._diagnostics.increment("lost_messages", info.total_count_change)
+        self.get_logger().warn(f"DDS lost {info.total_count} report messages so far", throttle_duration_sec=5.0)
+
+    def _refuse(self, error: InvalidInput, n_reports: int) -> None:
+        self._rejected[error.reason] += n_reports
+        self.get_logger().warn(f"refused a report message ({n_reports} reports): {error}", throttle_duration_sec=5.0)
+        self._update_counters()
+
+    def _enqueue(self, columns: Columns) -> None:
+        self._diagnostics.increment("reports_received", len(columns[0]))
+        if not self._queue.push(columns):
+            self.get_logger().warn(f"ingestion queue full ({len(self._queue)} reports): dropped "
+                                   f"{self._queue.dropped} so far", throttle_duration_sec=5.0)
+            self._update_counters()
+        elif self._drain_timer.is_canceled():
+            self._drain_timer.reset()
 
     def _on_report(self, report: RateReport) -> None:
-        self._ingest([report.bs_id], [report.position.x], [report.position.y], [report.speed_mps],
-                     [report.rate_mbps], [report.segment_id], [report.offset_m])
+        try:
+            bounded_name(report.av_id, "av_id")
+        except InvalidInput as error:
+            self._diagnostics.increment("reports_received")
+            self._refuse(error, 1)
+            return
+        self._enqueue(tuple(np.array([v], dtype=np.float64) for v in (
+            report.bs_id, report.position.x, report.position.y, report.speed_mps, report.rate_mbps,
+            report.segment_id, report.offset_m)))
 
     def _on_batch(self, batch: RateReportArray) -> None:
-        self._ingest(batch.bs_ids, batch.x_m, batch.y_m, batch.speeds_mps, batch.rates_mbps,
-                     batch.segment_ids, batch.offsets_m)
+        try:
+            check_report_batch({name: getattr(batch, name) for name in REPORT_COLUMNS}, self.max_batch_reports)
+        except InvalidInput as error:
+            n = max(len(getattr(batch, name)) for name in REPORT_COLUMNS)
+            self._diagnostics.increment("reports_received", n)
+            self._refuse(error, n)
+            return
+        self._enqueue(tuple(np.asarray(c) for c in (batch.bs_ids, batch.x_m, batch.y_m, batch.speeds_mps,
+                                                   batch.rates_mbps, batch.segment_ids, batch.offsets_m)))
+
+    def _drain(self) -> None:
+        """Ingest one slice of the queue (at most `ingest_slice_reports` rows)."""
+        started = time.perf_counter()
+        columns = self._queue.pop(max(1, self.ingest_slice_reports))
+        if columns is not None:
+            accepted = self._estimator.add_reports(*columns)
+            self._diagnostics.increment("reports_accepted", accepted)
+            rejected = len(columns[0]) - accepted
+            if rejected:
+                self.get_logger().warn(f"rejected {rejected} rate reports: "
+                                       f"{dict((k, v) for k, v in self._estimator.rejections.items() if v)}",
+                                       throttle_duration_sec=5.0)
+        if not len(self._queue):
+            self._drain_timer.cancel()
+        self._update_counters()
+        self._record_stall("ingest_slice", started)
+
+    def _record_stall(self, what: str, started: float) -> None:
+        """Keep the longest time one callback of kind `what` held the node (ms)."""
+        elapsed_ms = 1e3 * (time.perf_counter() - started)
+        key = f"max_{what}_ms"
+        if elapsed_ms > float(self._diagnostics.values.get(key, "0")):
+            self._diagnostics.values[key] = f"{elapsed_ms:.1f}"
+
+    def _update_counters(self) -> None:
+        counts = self._diagnostics.counts
+        for reason in set(self._estimator.rejections) | set(self._rejected):
+            counts[f"rejected_{reason}"] = self._estimator.rejections[reason] + self._rejected[reason]
+        counts["dropped_queue_full"] = self._queue.dropped
+        self._diagnostics.values["queued_reports"] = str(len(self._queue))
 
     def _on_esm(self, message: EffectiveSpeedMap) -> None:
         try:
@@ -81,6 +156,11 @@ class RateMapNode(Node):
 
     def _recompute(self) -> None:
         """Rebuild every gamma's cells after new data or a new ESM; publish the ones that changed."""
+        started = time.perf_counter()
+        self._publish_changed_cells()
+        self._record_stall("recompute", started)
+
+    def _publish_changed_cells(self) -> None:
         state = (self._estimator.revision, self._esm_revision)
         if state == self._published_state or self._estimator.reports_accepted == 0:
             return

@@ -48,12 +48,20 @@ def cell_map_to_msg(cell_map: CellMap, stamp: Time, bin_length_m: float, reports
     return message
 
 
+class InvalidCellMap(ValueError):
+    """A GammaCellMap message that names segments the road network does not have."""
+
+
 def cell_map_from_msg(message: GammaCellMap, full_length_m: np.ndarray) -> CellMap:
-    """The core CellMap of a message; `full_length_m[segment]` decides which segments are whole."""
+    """The core CellMap of a message; `full_length_m[segment]` decides which segments are whole.
+    Raises InvalidCellMap for an unknown segment id (validate the rest with
+    ccav_core.validation.check_cell_map)."""
     cells = []
     for cell in message.cells:
         segments = tuple(SegmentCoverage(int(s.segment_id), float(s.start_m), float(s.end_m))
                          for s in cell.segments)
+        if any(not 0 <= s.segment_id < len(full_length_m) for s in segments):
+            raise InvalidCellMap(f"cell {cell.bs_id}: segment ids outside 0..{len(full_length_m) - 1}")
         cells.append(GammaCell(
             bs_id=int(cell.bs_id), bs_xy_m=(cell.bs_position.x, cell.bs_position.y),
             gamma_mbps=float(cell.gamma_mbps), epsilon=float(cell.epsilon),

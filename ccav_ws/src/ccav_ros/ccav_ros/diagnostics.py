@@ -11,7 +11,8 @@ DIAGNOSTICS_PERIOD_S = 1.0
 
 
 class DiagnosticCounters:
-    """Named counters of one node (accepted, rejected by reason, ...), published periodically."""
+    """Named counters of one node (accepted, rejected by reason, ...), published periodically;
+    keys starting with rejected/error/dropped/lost make the status WARN."""
 
     def __init__(self, node: Node, hardware_id: str = "") -> None:
         self._node = node
@@ -25,11 +26,11 @@ class DiagnosticCounters:
         self.counts[key] += by
 
     def publish(self) -> None:
-        errors = sum(v for k, v in self.counts.items() if k.startswith(("rejected", "error")))
+        errors = sum(v for k, v in self.counts.items() if k.startswith(("rejected", "error", "dropped", "lost")))
         status = DiagnosticStatus(
             level=DiagnosticStatus.WARN if errors else DiagnosticStatus.OK,
             name=self._node.get_fully_qualified_name(),
-            message=f"{errors} rejected or failed" if errors else "ok",
+            message=f"{errors} rejected, dropped or failed" if errors else "ok",
             hardware_id=self._hardware_id,
             values=[KeyValue(key=k, value=str(v)) for k, v in sorted(self.counts.items())]
             + [KeyValue(key=k, value=v) for k, v in sorted(self.values.items())],

@@ -9,6 +9,14 @@ MAP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
 STREAM_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
                         reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.VOLATILE)
+# Rate reports (singles and batches): reliable with a deep history on both sides, so a burst is
+# queued, not overwritten, while the rate map is busy: a report is lost only when more than
+# REPORT_HISTORY_DEPTH messages wait unacknowledged (the rate map counts such losses from the
+# DDS message-lost event). Publishers never block (keep-last), unlike keep-all.
+REPORT_HISTORY_DEPTH = 10_000
+REPORT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=REPORT_HISTORY_DEPTH,
+                        reliability=ReliabilityPolicy.RELIABLE,
+                        durability=DurabilityPolicy.VOLATILE)
 # Services: a deep request queue, so a burst of route requests (a fleet, 8 clients) is queued,
 # never dropped, while the router is busy (the default depth is 10).
 SERVICE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,

@@ -5,7 +5,10 @@ immutable routing snapshot (ccav_core.routing, recomputing only the cells that c
 swaps it in with one assignment, so a query always sees one consistent state. Service
 introspection publishes every call on /ccav/get_route/_service_event (recorded). The last
 route is published on /ccav/route (nav_msgs/Path). Bad requests get a status code and a
-message, never an exception.
+message, never an exception: each request is validated first (ccav_core.validation: an
+algorithm name of at most 64 bytes, never echoed; finite positions inside the map's bounding
+box plus the snap tolerance; the enumeration bound capped at the router's), and so is every cell
+map and ESM before it replaces the routing state; refusals are counted by reason on /diagnostics.
 """
 from __future__ import annotations
 
@@ -23,8 +26,9 @@ from rclpy.service_introspection import ServiceIntrospectionState
 
 from ccav_core.gamma_cells import CellMap
 from ccav_core.routing import DEFAULT_MAX_TOP_LAYER_PATHS, RouteResult, RouteStatus, build_snapshot, route, update_snapshot
-from ccav_ros.conversions import (MAP_FRAME, InvalidSpeedMap, cell_map_from_msg, esm_from_msg, gamma_topic, point,
-                                  route_status_name)
+from ccav_core.validation import InvalidInput, MapBounds, bounded_name, check_cell_map
+from ccav_ros.conversions import (MAP_FRAME, InvalidCellMap, InvalidSpeedMap, cell_map_from_msg, esm_from_msg,
+                                  gamma_topic, point, route_status_name)
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.qos import MAP_QOS, SERVICE_QOS, STREAM_QOS
 from ccav_ros.runtime import run_nodes
@@ -58,6 +62,7 @@ class RouterNode(Node):
         self.scenario = declare_scenario(self)
         self.snap_tolerance_m = float(self.declare_parameter("snap_tolerance_m", 50.0).value)
         self.max_top_layer_paths = int(self.declare_parameter("max_top_layer_paths", DEFAULT_MAX_TOP_LAYER_PATHS).value)
+        self._bounds = MapBounds.of(self.scenario.network, self.snap_tolerance_m)
         self._diagnostics = DiagnosticCounters(self)
         self._cell_maps: dict[float, CellMap] = {}
         self._snapshot = build_snapshot(self.scenario.network, self.scenario.esm_speeds_mps)
@@ -84,10 +89,13 @@ class RouterNode(Node):
         self._diagnostics.values["esm_revision"] = str(self._snapshot.esm_revision)
 
     def _on_cells(self, message: GammaCellMap) -> None:
-        cell_map = cell_map_from_msg(message, self.scenario.network.segment_length_m)
-        if any(c.bs_id != i for i, c in enumerate(cell_map.cells)):
+        try:
+            cell_map = check_cell_map(cell_map_from_msg(message, self.scenario.network.segment_length_m),
+                                      self.scenario.network, self.scenario.bs_xy_m, self._bounds)
+        except (InvalidCellMap, InvalidInput) as error:
             self._diagnostics.increment("rejected_cell_map")
-            self.get_logger().error(f"cell map revision {message.revision}: cells must be listed by BS id")
+            self.get_logger().error(f"ignoring cell map revision {message.revision}: {error}",
+                                    throttle_duration_sec=5.0)
             return
         self._cell_maps[cell_map.gamma_mbps] = cell_map
         self._swap(cell_maps=list(self._cell_maps.values()))
@@ -97,7 +105,7 @@ class RouterNode(Node):
             speeds = esm_from_msg(message, self.scenario.network.n_segments, self._snapshot.esm_speeds_mps)
         except InvalidSpeedMap as error:
             self._diagnostics.increment("rejected_esm")
-            self.get_logger().error(f"ignoring ESM revision {message.revision}: {error}")
+            self.get_logger().error(f"ignoring ESM revision {message.revision}: {error}", throttle_duration_sec=5.0)
             return
         self._swap(esm_speeds_mps=speeds, esm_revision=message.revision)
 
@@ -105,9 +113,9 @@ class RouterNode(Node):
     def _endpoint(self, intersection: int, position) -> int | None:
         if intersection != NONE:
             return intersection
-        xy = np.array([[position.x, position.y]])
-        if not np.all(np.isfinite(xy)):
+        if not self._bounds.contains(position.x, position.y):
             return None
+        xy = np.array([[position.x, position.y]])
         nearest = int(self.scenario.network.nearest_intersection(xy, self.snap_tolerance_m)[0])
         return None if nearest < 0 else nearest
 
@@ -115,22 +123,29 @@ class RouterNode(Node):
         started = time.perf_counter()
         snapshot = self._snapshot  # one consistent state for the whole query
         try:
+            algorithm = bounded_name(request.algorithm, "algorithm")
             start = self._endpoint(request.start_intersection, request.start_position)
             goal = self._endpoint(request.goal_intersection, request.goal_position)
             if start is None or goal is None:
                 response.status = GetRoute.Response.STATUS_OFF_NETWORK
-                response.message = (f"{'start' if start is None else 'goal'} position is farther than "
-                                    f"{self.snap_tolerance_m:g} m from every intersection")
-                response.algorithm = request.algorithm or "two_layer"
+                response.message = (f"{'start' if start is None else 'goal'} position is not finite or farther "
+                                    f"than {self.snap_tolerance_m:g} m from every intersection")
+                response.algorithm = algorithm or "two_layer"
             else:
-                result = route(snapshot, start, goal, request.gamma_mbps, request.algorithm,
-                               request.allow_gamma_relaxation, request.seed,
-                               request.max_top_layer_paths or self.max_top_layer_paths)
+                bound = min(request.max_top_layer_paths or self.max_top_layer_paths, self.max_top_layer_paths)
+                result = route(snapshot, start, goal, request.gamma_mbps, algorithm,
+                               request.allow_gamma_relaxation, request.seed, bound)
                 self._fill(response, result)
+        except InvalidInput as error:  # the string is neither echoed nor logged
+            self._diagnostics.increment(f"rejected_{error.reason}")
+            self.get_logger().warn(f"refused a route request: {error}", throttle_duration_sec=5.0)
+            response.status = GetRoute.Response.STATUS_UNKNOWN_ALGORITHM
+            response.message = str(error)
         except Exception as error:  # never let a request take the node down
-            self.get_logger().error(f"route request failed: {type(error).__name__}: {error}")
+            self.get_logger().error(f"route request failed: {type(error).__name__}: {error}",
+                                    throttle_duration_sec=5.0)
             response.status = GetRoute.Response.STATUS_INTERNAL_ERROR
-            response.message = f"internal error: {type(error).__name__}: {error}"
+            response.message = f"internal error: {type(error).__name__}"
         response.planning_time_s = time.perf_counter() - started
         self._diagnostics.increment(f"requests_{route_status_name(response.status).lower()}")
         return response

@@ -32,9 +32,10 @@ from std_msgs.msg import String
 from ccav_core.fleet import Fleet, StepOutput, TripRecord, survey_traces
 from ccav_core.gamma_cells import CellMap, cells_from_model, covered_length_agreement
 from ccav_core.trip import measure
-from ccav_ros.conversions import InvalidSpeedMap, cell_map_from_msg, esm_from_msg, gamma_topic
+from ccav_core.validation import InvalidInput, MapBounds, check_cell_control, check_cell_map
+from ccav_ros.conversions import InvalidCellMap, InvalidSpeedMap, cell_map_from_msg, esm_from_msg, gamma_topic
 from ccav_ros.diagnostics import DiagnosticCounters
-from ccav_ros.qos import MAP_QOS, SERVICE_QOS, STREAM_QOS
+from ccav_ros.qos import MAP_QOS, REPORT_QOS, SERVICE_QOS, STREAM_QOS
 from ccav_ros.runtime import main_for, request_stop
 from ccav_ros.scenario_param import declare_scenario
 
@@ -95,8 +96,9 @@ class FleetNode(Node):
         self._pending: dict[str, tuple] = {}
         self.results: list[TripRecord] = []
         self._diagnostics = DiagnosticCounters(self)
+        self._bounds = MapBounds.of(self.scenario.network, 0.0)
         self._clock_publisher = self.create_publisher(Clock, "/clock", 10)
-        self._reports = self.create_publisher(RateReportArray, "rate_report_batches", STREAM_QOS)
+        self._reports = self.create_publisher(RateReportArray, "rate_report_batches", REPORT_QOS)
         self._states = self.create_publisher(AvState, "av_states", STREAM_QOS)
         self._results = self.create_publisher(TripResult, "trip_results", STREAM_QOS)
         self._router = self.create_client(GetRoute, "get_route", qos_profile=SERVICE_QOS)
@@ -129,17 +131,28 @@ class FleetNode(Node):
         return [(f"{algorithm}_{i}", i, algorithm, start, goal)
                 for i, (start, goal) in enumerate(pairs) for algorithm in self.algorithms]
 
+    def _reject(self, error: Exception, what: str) -> None:
+        reason = error.reason if isinstance(error, InvalidInput) else "invalid_input"
+        self._diagnostics.increment(f"rejected_{reason}")
+        self.get_logger().warn(f"ignoring {what}: {error}", throttle_duration_sec=5.0)
+
     def _on_esm(self, message: EffectiveSpeedMap) -> None:
         try:
             self.esm_speeds_mps = esm_from_msg(message, self.scenario.network.n_segments, self.esm_speeds_mps)
         except InvalidSpeedMap as error:
-            self.get_logger().error(f"ignoring ESM: {error}")
+            self._reject(InvalidInput("invalid_esm", str(error)), f"ESM revision {message.revision}")
             return
         self.esm_revision = message.revision
         self._esm_changed_wall_s = self._wall_s()
 
     def _on_control(self, message: CellControl) -> None:
-        if 0 <= message.bs_id < len(self._controller_speed_mps) and message.optimal_speed_mps > 0:
+        try:
+            check_cell_control(message.bs_id, message.optimal_speed_mps, message.lanes, message.road_area_m2,
+                               len(self._controller_speed_mps))
+        except InvalidInput as error:
+            self._reject(error, "a cell control")
+            return
+        if message.optimal_speed_mps > 0:
             self._controller_speed_mps[message.bs_id] = message.optimal_speed_mps
 
     def driven_speeds_mps(self) -> np.ndarray:
@@ -147,6 +160,12 @@ class FleetNode(Node):
         return np.minimum(self.esm_speeds_mps, self._controller_speed_mps[self._serving_bs])
 
     def _on_cells(self, message: GammaCellMap) -> None:
+        try:
+            check_cell_map(cell_map_from_msg(message, self.scenario.network.segment_length_m),
+                           self.scenario.network, self.scenario.bs_xy_m, self._bounds)
+        except (InvalidCellMap, InvalidInput) as error:
+            self._reject(error, f"cell map revision {message.revision}")
+            return
         self.cell_map = message
         self._cells_changed_wall_s = self._wall_s()
 
