@@ -61,7 +61,7 @@ def test_bad_reports_are_counted_and_the_map_keeps_coming(ros_probe, tmp_path) -
                    and maps[-1].reports_used == good, what="the good batch accepted and a map published")
         c = counters()
         assert c["rejected_invalid_value"] == 3 and c["rejected_invalid_bs"] == 1
-        assert c["rejected_off_network"] == 1 and c["rejected_malformed_batch"] == 2
+        assert c["rejected_out_of_bounds"] == 1 and c["rejected_malformed_batch"] == 2
         cell_map = maps[-1]
         assert cell_map.gamma_mbps == 55.0 and len(cell_map.cells) == len(scenario.bs_xy_m)
         assert process.poll() is None  # still serving

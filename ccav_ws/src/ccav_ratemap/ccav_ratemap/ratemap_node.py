@@ -88,7 +88,7 @@ class RateMapNode(Node):
             self.get_logger().warn(f"ingestion queue full ({len(self._queue)} reports): dropped "
                                    f"{self._queue.dropped} so far", throttle_duration_sec=5.0)
             self._update_counters()
-        elif self._drain_timer.is_canceled():
+        elif len(self._queue) and self._drain_timer.is_canceled():
             self._drain_timer.reset()
 
     def _on_report(self, report: RateReport) -> None:
