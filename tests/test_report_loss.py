@@ -1,0 +1,47 @@
+"""No silent loss in an ordinary simulated run (issue 9: the rate map took in 630 of the fleet's
+5,120 trip-phase reports): on the small scenario, the rate map receives and accepts every report
+the fleet published, and DDS reports no lost message."""
+from __future__ import annotations
+
+import time
+
+import pytest
+import yaml
+from diagnostic_msgs.msg import DiagnosticArray
+
+from ccav_bringup.graph import default_params_file
+from conftest import spin_until, start_graph, stop_graph
+
+pytestmark = pytest.mark.ros
+
+
+def test_rate_map_accepts_every_report_the_fleet_sent(ros_probe, tmp_path) -> None:
+    params = yaml.safe_load(default_params_file().read_text())
+    params["/ccav/fleet"]["ros__parameters"].update(trips_per_algorithm=5, exit_when_done=False)
+    params_file = tmp_path / "params.yaml"
+    params_file.write_text(yaml.safe_dump(params))
+    status: dict[str, dict[str, str]] = {}
+    ros_probe.create_subscription(DiagnosticArray, "/diagnostics", lambda m: status.update(
+        {s.name: {kv.key: kv.value for kv in s.values} for s in m.status}), 100)
+    launcher = start_graph(tmp_path, "--simulate", "--params-file", str(params_file), "--bag",
+                           str(tmp_path / "run.mcap"))
+    try:
+        spin_until(ros_probe, lambda: status.get("/ccav/fleet", {}).get("phase") == "done", timeout_s=300,
+                   what="the fleet's trips to finish")
+        time.sleep(0.1)
+        fleet, ratemap = (lambda: status["/ccav/fleet"]), (lambda: status["/ccav/ratemap"])
+
+        def settled() -> bool:
+            return (ratemap().get("reports_received") == fleet().get("reports_published")
+                    and ratemap().get("queued_reports") == "0")
+        try:
+            spin_until(ros_probe, settled, timeout_s=15, what="the rate map to receive every report")
+        finally:
+            print({k: v for k, v in ratemap().items() if k.startswith(("reports", "rejected", "dropped", "lost"))},
+                  "fleet published", fleet().get("reports_published"))
+        sent = int(fleet()["reports_published"])
+        assert sent > 0 and int(ratemap()["reports_accepted"]) == sent
+        assert int(ratemap().get("lost_messages", "0")) == 0 and int(ratemap()["dropped_queue_full"]) == 0
+        assert launcher.poll() is None
+    finally:
+        stop_graph(launcher)
