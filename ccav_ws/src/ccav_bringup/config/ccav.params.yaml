@@ -11,7 +11,7 @@
   ros__parameters:
     recompute_period_s: 1.0       # debounce: cells recomputed at most this often, after new data
     max_batch_reports: 100000     # larger RateReportArray messages are refused whole (counted)
-    ingest_slice_reports: 20000   # reports ingested per step: bounds how long one batch holds the node
+    ingest_slice_reports: 10000   # reports ingested per step: one step holds the node < 100 ms (Manhattan)
     max_queued_reports: 2000000   # reports waiting for ingestion; beyond, messages are dropped (counted)
 
 /ccav/router:

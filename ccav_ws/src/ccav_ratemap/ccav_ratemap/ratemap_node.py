@@ -55,7 +55,7 @@ class RateMapNode(Node):
         self._published_state: tuple[int, int] | None = None
         self._last_cells: dict[float, tuple] = {}  # gamma -> (cells, esm revision) last published
         self.max_batch_reports = int(self.declare_parameter("max_batch_reports", 100_000).value)
-        self.ingest_slice_reports = int(self.declare_parameter("ingest_slice_reports", 20_000).value)
+        self.ingest_slice_reports = int(self.declare_parameter("ingest_slice_reports", 10_000).value)
         self._queue = ReportQueue(int(self.declare_parameter("max_queued_reports", 2_000_000).value))
         self._rejected: Counter[str] = Counter()  # whole messages refused, in reports, by reason
         self._diagnostics = DiagnosticCounters(self)
