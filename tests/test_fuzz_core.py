@@ -208,9 +208,9 @@ def test_cell_control_check(bs_id, speed, lanes, area) -> None:
 @given(st.lists(any_int, max_size=4), st.lists(any_float, max_size=4))
 def test_allocation_check(bs_ids, channels) -> None:
     try:
-        result = check_allocation(bs_ids, channels, 3)
+        result = check_allocation(bs_ids, channels, 3, 10.0)
     except InvalidInput as error:
         assert error.reason == "invalid_allocation"
     else:
         assert sorted(result) == sorted(bs_ids) and all(0 <= b < 3 for b in result)
-        assert all(math.isfinite(c) and c >= 0 for c in result.values()) and len(bs_ids) == len(channels)
+        assert all(0 <= c <= 10.0 for c in result.values()) and len(bs_ids) == len(channels)

@@ -136,9 +136,14 @@ def test_controller_allocator_and_fleet_callbacks(ros_context) -> None:
     fleet = make(FleetNode, ros_context, exit_when_done=False)
     nodes = (controller, allocator, fleet)
     try:
+        for node in nodes:  # a valid state first, so that the controller computes v* on its cell
+            node._on_cells(valid_cell_map())
+        assert controller._geometry is not None
+        controller._on_allocation(ChannelAllocation(bs_ids=[0, 1], channels=[1e300, 1.0]))  # found by the soak
+        assert controller._channels < 1e300
         @FUZZ
         @given(st.lists(cell_maps() | esms() | controls() | st.builds(
-            ChannelAllocation, bs_ids=st.lists(int32, max_size=3), channels=st.lists(floats, max_size=3))
+            ChannelAllocation, bs_ids=st.lists(st.integers(0, 1) | int32, max_size=3), channels=st.lists(floats, max_size=3))
             | st.builds(AvState, av_id=names, serving_bs_id=int32), min_size=1, max_size=6))
         def fuzz(messages) -> None:
             for message in messages:

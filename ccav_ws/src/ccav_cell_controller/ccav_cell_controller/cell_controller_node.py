@@ -103,7 +103,8 @@ class CellControllerNode(Node):
 
     def _on_allocation(self, message: ChannelAllocation) -> None:
         try:
-            channels = check_allocation(list(message.bs_ids), list(message.channels), len(self.scenario.bs_xy_m))
+            channels = check_allocation(list(message.bs_ids), list(message.channels), len(self.scenario.bs_xy_m),
+                                        self.total_channels)
         except InvalidInput as error:
             self._reject(error, f"channel allocation revision {message.revision}")
             return
@@ -135,11 +136,11 @@ class CellControllerNode(Node):
                 # Lemma 1 on one channel (the paper's analysis, with N(B) = B N(1)): v* does not
                 # depend on B, so the ESM built from it does not move with the allocation
                 speed_mps = maximise_cell_flow(self.parameters, self._geometry, 1.0).speed_mps
+                controllable = max_controllable_avs(speed_mps, self.parameters, self._channels)
+                admission = cell_admission(int(controllable), message.active_avs)
             except InvalidCctcParameters as error:
                 self.get_logger().warn(f"no operating point: {error}", throttle_duration_sec=10.0)
             else:
-                controllable = max_controllable_avs(speed_mps, self.parameters, self._channels)
-                admission = cell_admission(int(controllable), message.active_avs)
                 message.optimal_speed_mps = speed_mps
                 message.max_controllable_avs = int(controllable)
                 message.cell_sum_flow_av_per_min = float(

@@ -142,13 +142,15 @@ def check_cell_control(bs_id: int, optimal_speed_mps: float, lanes: int, road_ar
         raise InvalidInput("invalid_cell_control", "lanes and road_area_m2 must be finite and >= 0")
 
 
-def check_allocation(bs_ids: Sequence[int], channels: Sequence[float], n_bs: int) -> dict[int, float]:
-    """Channels per BS of an allocation: equal lengths, known distinct BSs, finite channels >= 0."""
+def check_allocation(bs_ids: Sequence[int], channels: Sequence[float], n_bs: int,
+                     total_channels: float) -> dict[int, float]:
+    """Channels per BS of an allocation: equal lengths, known distinct BSs, channels in
+    [0, total_channels] (no cell gets more than the area's B_0)."""
     if len(bs_ids) != len(channels):
         raise InvalidInput("invalid_allocation", f"{len(bs_ids)} BS ids but {len(channels)} channel counts")
     if len(set(bs_ids)) != len(bs_ids) or any(not 0 <= b < n_bs for b in bs_ids):
         raise InvalidInput("invalid_allocation", "BS ids must be distinct BSs of the scenario")
     values = np.asarray(channels, dtype=np.float64)
-    if not np.all(np.isfinite(values) & (values >= 0)):
-        raise InvalidInput("invalid_allocation", "channels must be finite and >= 0")
+    if not np.all((values >= 0) & (values <= total_channels * (1 + 1e-9))):
+        raise InvalidInput("invalid_allocation", f"channels must be in [0, {total_channels:g}]")
     return {int(b): float(c) for b, c in zip(bs_ids, values)}
