@@ -153,6 +153,40 @@ class Fuzzer:
         return request
 
 
+def probe(scenario_path: str) -> None:
+    """Probe process: a valid GetRoute every PROBE_PERIOD_S until SIGINT; prints each latency in
+    ms (-1: unanswered within 10 s). A process of its own, so the fuzzer never delays it."""
+    import rclpy
+    from ccav_msgs.srv import GetRoute
+    from rclpy.signals import SignalHandlerOptions
+
+    from ccav_core.scenario import load_scenario
+
+    network = load_scenario(scenario_path).network
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+    stop: list[int] = []
+    signal.signal(signal.SIGINT, lambda *_: stop.append(1))
+    node = rclpy.create_node("ccav_soak_probe")
+    client = node.create_client(GetRoute, "/ccav/get_route")
+    client.wait_for_service(timeout_sec=60)
+    request = GetRoute.Request(start_intersection=0, goal_intersection=network.n_intersections - 1,
+                               gamma_mbps=load_scenario(scenario_path).gamma_mbps)
+    latencies_ms = []
+    while not stop:
+        started = time.perf_counter()
+        future = client.call_async(request)
+        rclpy.spin_until_future_complete(node, future, timeout_sec=10.0)
+        if future.done():
+            latencies_ms.append(1e3 * (time.perf_counter() - started))
+        else:
+            client.remove_pending_request(future)
+            latencies_ms.append(-1.0)
+        time.sleep(PROBE_PERIOD_S)
+    print(" ".join(f"{v:.2f}" for v in latencies_ms), flush=True)
+    node.destroy_node()
+    rclpy.shutdown()
+
+
 def start_graph(scenario: str, directory: pathlib.Path) -> subprocess.Popen:
     from ccav_bringup.graph import default_params_file
 
@@ -171,8 +205,12 @@ def main() -> None:
     parser.add_argument("--scenario", default=str(SMALL))
     parser.add_argument("--attach", action="store_true", help="fuzz the graph already running on this domain")
     parser.add_argument("--seed", type=int, default=9)
+    parser.add_argument("--probe", action="store_true", help=argparse.SUPPRESS)
     arguments = parser.parse_args()
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    if arguments.probe:
+        probe(arguments.scenario)
+        return
 
     import rclpy
     from ccav_msgs.msg import (AvState, CellControl, ChannelAllocation, EffectiveSpeedMap, GammaCellMap, RateReport,
@@ -234,28 +272,9 @@ def main() -> None:
     sent: Counter[str] = Counter()
     pending: list = []
     failed_calls = 0
-    latencies_s: list[float] = []
-    probe_failures = 0
-    stop = threading.Event()
-
-    def probe() -> None:
-        nonlocal probe_failures
-        request = GetRoute.Request(start_intersection=0, goal_intersection=scenario.network.n_intersections - 1,
-                                   gamma_mbps=g)
-        while not stop.is_set():
-            started = time.perf_counter()
-            future = client.call_async(request)
-            done = threading.Event()
-            future.add_done_callback(lambda _f: done.set())
-            if done.wait(timeout=10.0) and future.result() is not None:
-                latencies_s.append(time.perf_counter() - started)
-            else:
-                probe_failures += 1
-                client.remove_pending_request(future)
-            stop.wait(PROBE_PERIOD_S)
-
-    prober = threading.Thread(target=probe, daemon=True)
-    prober.start()
+    prober = subprocess.Popen([sys.executable, __file__, "--probe", "--scenario", arguments.scenario],
+                              stdout=subprocess.PIPE, text=True)
+    time.sleep(3.0)  # the probe discovers the service before the fuzzing starts
     started = time.monotonic()
     for index in range(arguments.messages):
         kind = fuzz.rng.choice(kinds)
@@ -282,8 +301,10 @@ def main() -> None:
     for publisher in (*publishers.values(), *controls):
         publisher.wait_for_all_acked()
     time.sleep(3.0)  # two diagnostics periods after the last message
-    stop.set()
-    prober.join()
+    prober.send_signal(signal.SIGINT)
+    latencies_ms = sorted(float(v) for v in prober.communicate(timeout=30)[0].split())
+    probe_failures = sum(v < 0 for v in latencies_ms)
+    latencies_ms = [v for v in latencies_ms if v >= 0]
     elapsed_s = time.monotonic() - started
     after = graph_nodes()
     crashed = sorted(before - after)
@@ -304,12 +325,11 @@ def main() -> None:
     for group, counts in totals.items():
         print(f"  {group}: " + ", ".join(f"{k} {v:,}" for k, v in sorted(counts.items())))
     ratemap = status.get("/ccav/ratemap", {})
-    latencies_s.sort()
-    if latencies_s:
-        p99 = latencies_s[min(len(latencies_s) - 1, int(0.99 * len(latencies_s)))]
-        print(f"worst stall: probe GetRoute latency max {1e3 * latencies_s[-1]:.0f} ms, p99 {1e3 * p99:.0f} ms, "
-              f"median {1e3 * latencies_s[len(latencies_s) // 2]:.1f} ms over {len(latencies_s)} calls "
-              f"({probe_failures} unanswered); rate map longest step: ingestion "
+    if latencies_ms:
+        p99 = latencies_ms[min(len(latencies_ms) - 1, int(0.99 * len(latencies_ms)))]
+        print(f"worst stall: probe GetRoute latency max {latencies_ms[-1]:.0f} ms, p99 {p99:.0f} ms, "
+              f"median {latencies_ms[len(latencies_ms) // 2]:.1f} ms over {len(latencies_ms)} calls "
+              f"({probe_failures} unanswered in 10 s); rate map longest step: ingestion "
               f"{ratemap.get('max_ingest_slice_ms', '?')} ms, recompute {ratemap.get('max_recompute_ms', '?')} ms")
     executor.shutdown()
     node.destroy_node()
