@@ -192,7 +192,8 @@ def main() -> None:
                       f"{m['accepted']:>9} ({m['accepted'] / m['sent']:6.1%})      "
                       f"{m['recorded']:>9} ({m['recorded'] / m['sent']:6.1%}) {m['lost']:>12}", flush=True)
             print(f"rate map: lost_messages {graph.counter('lost_messages')}, "
-                  f"dropped_queue_full {graph.counter('dropped_queue_full')}")
+                  f"dropped_queue_full {graph.counter('dropped_queue_full')}, longest cell recompute "
+                  f"{graph.status.get('max_recompute_ms', '?')} ms")
             sliced_ms = graph.stall()
         finally:
             graph.close()

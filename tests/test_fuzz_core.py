@@ -178,7 +178,9 @@ def test_corrupted_cell_maps_are_refused(data) -> None:
     elif bad == "bs_xy":
         cell = dataclasses.replace(cell, bs_xy_m=(value if value == value and abs(value) < 1 else 1e9, 0.0))
     elif bad == "core":
-        cell = dataclasses.replace(cell, core_nodes=(CoreNode(0, None, None, None, (1e300, value)),))
+        core = data.draw(st.sampled_from([CoreNode(0, None, None, None, (1e300, value)),  # off the map
+                                          CoreNode(0, None, None, None, tuple(NET.intersection_xy_m[0]))]))
+        cell = dataclasses.replace(cell, core_nodes=(core,))
     cell_map = dataclasses.replace(CELLS, cells=tuple(cells[:i] + [cell] + cells[i + 1:]))
     if bad == "gamma":
         cell_map = dataclasses.replace(CELLS, gamma_mbps=value if not (math.isfinite(value) and value > 0) else -1.0)

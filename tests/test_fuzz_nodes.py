@@ -122,6 +122,7 @@ def test_router_callbacks(ros_context) -> None:
         fuzz()
         counts = node._diagnostics.counts
         assert counts["rejected_cell_map"] > 0 and counts["rejected_oversized_string"] > 0
+        assert counts["rejected_update"] == 0  # validation caught every map the routing core refuses
     finally:
         node.destroy_node()
 

@@ -62,17 +62,12 @@ class AllocatorNode(Node):
                                      lambda message, topic_bs=bs_id: self._on_control(message, topic_bs), MAP_QOS)
         self.create_timer(period_s, self._solve)
 
-    def _reject(self, error: Exception, what: str) -> None:
-        reason = error.reason if isinstance(error, InvalidInput) else "invalid_input"
-        self._diagnostics.increment(f"rejected_{reason}")
-        self.get_logger().warn(f"ignoring {what}: {error}", throttle_duration_sec=5.0)
-
     def _on_cells(self, message: GammaCellMap) -> None:
         try:
             self._cell_map = check_cell_map(cell_map_from_msg(message, self.scenario.network.segment_length_m),
                                             self.scenario.network, self.scenario.bs_xy_m, self._bounds)
         except (InvalidCellMap, InvalidInput) as error:
-            self._reject(error, f"cell map revision {message.revision}")
+            self._diagnostics.reject(error, f"cell map revision {message.revision}")
 
     def _on_control(self, message: CellControl, topic_bs_id: int) -> None:
         try:
@@ -85,7 +80,7 @@ class AllocatorNode(Node):
                     if not np.isfinite(flow_per_channel_av_per_min(message)):
                         raise InvalidInput("invalid_cell_control", "no finite flow at this operating point")
         except (InvalidInput, InvalidCctcParameters) as error:
-            self._reject(error, f"cell control of BS {topic_bs_id}")
+            self._diagnostics.reject(error, f"cell control of BS {topic_bs_id}")
             return
         self._controls[message.bs_id] = message
 

@@ -86,17 +86,12 @@ class CellControllerNode(Node):
             return SetParametersResult(successful=False, reason=str(error))
         return SetParametersResult(successful=True)
 
-    def _reject(self, error: Exception, what: str) -> None:
-        reason = error.reason if isinstance(error, InvalidInput) else "invalid_cell_map"
-        self._diagnostics.increment(f"rejected_{reason}")
-        self.get_logger().warn(f"ignoring {what}: {error}", throttle_duration_sec=5.0)
-
     def _on_cells(self, message: GammaCellMap) -> None:
         try:
             cells = check_cell_map(cell_map_from_msg(message, self.scenario.network.segment_length_m),
                                    self.scenario.network, self.scenario.bs_xy_m, self._bounds)
         except (InvalidCellMap, InvalidInput) as error:
-            self._reject(error, f"cell map revision {message.revision}")
+            self._diagnostics.reject(error, f"cell map revision {message.revision}")
             return
         self._geometry = cell_geometry(self.scenario.network, cells, self.bs_id, self.parameters.lane_width_m)
         self._update()
@@ -106,7 +101,7 @@ class CellControllerNode(Node):
             channels = check_allocation(list(message.bs_ids), list(message.channels), len(self.scenario.bs_xy_m),
                                         self.total_channels)
         except InvalidInput as error:
-            self._reject(error, f"channel allocation revision {message.revision}")
+            self._diagnostics.reject(error, f"channel allocation revision {message.revision}")
             return
         if self.bs_id in channels:
             self._channels = channels[self.bs_id]
@@ -116,7 +111,7 @@ class CellControllerNode(Node):
         try:
             av_id = bounded_name(state.av_id, "av_id")
         except InvalidInput as error:
-            self._reject(error, "an AV state")
+            self._diagnostics.reject(error, "an AV state")
             return
         now_s = self.get_clock().now().nanoseconds / 1e9
         if state.serving_bs_id == self.bs_id:

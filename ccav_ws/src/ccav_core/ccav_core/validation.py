@@ -123,6 +123,8 @@ def check_cell_map(cell_map: CellMap, network: RoadNetwork, bs_xy_m: ArrayLike, 
         for core in cell.core_nodes:
             if not 0 <= core.neighbour_bs_id < n_bs:
                 raise InvalidInput("invalid_cell_map", where + "core node of an unknown BS")
+            if core.intersection_id is None and core.segment_id is None:
+                raise InvalidInput("invalid_cell_map", where + "core node at no intersection and no segment")
             if core.intersection_id is not None and not 0 <= core.intersection_id < network.n_intersections:
                 raise InvalidInput("invalid_cell_map", where + "core node at an unknown intersection")
             if core.segment_id is not None and not (

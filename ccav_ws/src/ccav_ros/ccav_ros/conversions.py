@@ -51,6 +51,8 @@ def cell_map_to_msg(cell_map: CellMap, stamp: Time, bin_length_m: float, reports
 class InvalidCellMap(ValueError):
     """A GammaCellMap message that names segments the road network does not have."""
 
+    reason = "invalid_cell_map"  # its diagnostics counter: rejected_invalid_cell_map
+
 
 def cell_map_from_msg(message: GammaCellMap, full_length_m: np.ndarray) -> CellMap:
     """The core CellMap of a message; `full_length_m[segment]` decides which segments are whole.
@@ -88,6 +90,8 @@ def esm_to_msg(speeds_mps: np.ndarray, revision: int, stamp: Time) -> EffectiveS
 
 class InvalidSpeedMap(ValueError):
     """An ESM message that does not fit the road network."""
+
+    reason = "invalid_esm"
 
 
 def esm_from_msg(message: EffectiveSpeedMap, n_segments: int, base_speeds_mps: np.ndarray) -> np.ndarray:

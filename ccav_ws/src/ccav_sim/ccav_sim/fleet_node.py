@@ -131,16 +131,11 @@ class FleetNode(Node):
         return [(f"{algorithm}_{i}", i, algorithm, start, goal)
                 for i, (start, goal) in enumerate(pairs) for algorithm in self.algorithms]
 
-    def _reject(self, error: Exception, what: str) -> None:
-        reason = error.reason if isinstance(error, InvalidInput) else "invalid_input"
-        self._diagnostics.increment(f"rejected_{reason}")
-        self.get_logger().warn(f"ignoring {what}: {error}", throttle_duration_sec=5.0)
-
     def _on_esm(self, message: EffectiveSpeedMap) -> None:
         try:
             self.esm_speeds_mps = esm_from_msg(message, self.scenario.network.n_segments, self.esm_speeds_mps)
         except InvalidSpeedMap as error:
-            self._reject(InvalidInput("invalid_esm", str(error)), f"ESM revision {message.revision}")
+            self._diagnostics.reject(error, f"ESM revision {message.revision}")
             return
         self.esm_revision = message.revision
         self._esm_changed_wall_s = self._wall_s()
@@ -150,7 +145,7 @@ class FleetNode(Node):
             check_cell_control(message.bs_id, message.optimal_speed_mps, message.lanes, message.road_area_m2,
                                len(self._controller_speed_mps))
         except InvalidInput as error:
-            self._reject(error, "a cell control")
+            self._diagnostics.reject(error, "a cell control")
             return
         if message.optimal_speed_mps > 0:
             self._controller_speed_mps[message.bs_id] = message.optimal_speed_mps
@@ -164,7 +159,7 @@ class FleetNode(Node):
             check_cell_map(cell_map_from_msg(message, self.scenario.network.segment_length_m),
                            self.scenario.network, self.scenario.bs_xy_m, self._bounds)
         except (InvalidCellMap, InvalidInput) as error:
-            self._reject(error, f"cell map revision {message.revision}")
+            self._diagnostics.reject(error, f"cell map revision {message.revision}")
             return
         self.cell_map = message
         self._cells_changed_wall_s = self._wall_s()
