@@ -152,10 +152,11 @@ class Graph:
                     received=self.counter("reports_received") - received, recorded=recorded,
                     lost=(self.counter("lost_messages") - lost) * batch_size)
 
-    def stall(self) -> float:
-        """Longest single ingestion step (ms) after one STALL_BATCH batch."""
+    def stall(self) -> tuple[float, float]:
+        """Longest single ingestion step (wall ms, CPU ms) after one STALL_BATCH batch."""
         self.measure("batch", 1, 1, STALL_BATCH)
-        return float(self.status.get("max_ingest_slice_ms", "nan"))
+        return (float(self.status.get("max_ingest_slice_ms", "nan")),
+                float(self.status.get("max_ingest_slice_cpu_ms", "nan")))
 
     def close(self) -> None:
         self.ratemap.send_signal(signal.SIGINT)
@@ -192,8 +193,9 @@ def main() -> None:
                       f"{m['accepted']:>9} ({m['accepted'] / m['sent']:6.1%})      "
                       f"{m['recorded']:>9} ({m['recorded'] / m['sent']:6.1%}) {m['lost']:>12}", flush=True)
             print(f"rate map: lost_messages {graph.counter('lost_messages')}, "
-                  f"dropped_queue_full {graph.counter('dropped_queue_full')}, longest cell recompute "
-                  f"{graph.status.get('max_recompute_ms', '?')} ms")
+                  f"dropped_queue_full {graph.counter('dropped_queue_full')}, longest cell recompute step (one gamma) "
+                  f"{graph.status.get('max_recompute_step_ms', '?')} ms "
+                  f"({graph.status.get('max_recompute_step_cpu_ms', '?')} ms CPU)")
             sliced_ms = graph.stall()
         finally:
             graph.close()
@@ -202,8 +204,9 @@ def main() -> None:
             whole_ms = whole.stall()
         finally:
             whole.close()
-        print(f"worst stall, one batch of {STALL_BATCH:,} map-matched reports: {sliced_ms:.0f} ms in slices of "
-              f"{SLICE_REPORTS:,} (default), {whole_ms:.0f} ms ingested whole")
+        print(f"worst stall, one batch of {STALL_BATCH:,} map-matched reports: {sliced_ms[0]:.0f} ms "
+              f"({sliced_ms[1]:.0f} ms CPU) in slices of {SLICE_REPORTS:,} (default), {whole_ms[0]:.0f} ms "
+              f"({whole_ms[1]:.0f} ms CPU) ingested whole")
 
 
 if __name__ == "__main__":

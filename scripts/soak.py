@@ -330,7 +330,9 @@ def main() -> None:
         print(f"worst stall: probe GetRoute latency max {latencies_ms[-1]:.0f} ms, p99 {p99:.0f} ms, "
               f"median {latencies_ms[len(latencies_ms) // 2]:.1f} ms over {len(latencies_ms)} calls "
               f"({probe_failures} unanswered in 10 s); rate map longest step: ingestion "
-              f"{ratemap.get('max_ingest_slice_ms', '?')} ms, recompute {ratemap.get('max_recompute_ms', '?')} ms")
+              f"{ratemap.get('max_ingest_slice_ms', '?')} ms ({ratemap.get('max_ingest_slice_cpu_ms', '?')} ms CPU), "
+              f"recompute step {ratemap.get('max_recompute_step_ms', '?')} ms "
+              f"({ratemap.get('max_recompute_step_cpu_ms', '?')} ms CPU)")
     executor.shutdown()
     node.destroy_node()
     rclpy.shutdown()

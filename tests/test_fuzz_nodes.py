@@ -70,13 +70,15 @@ def test_rate_map_callbacks(ros_context) -> None:
                 else:
                     node._on_esm(message)
                 if drain_between:
-                    node._drain()
+                    node._work()
                 received, accounted = rate_map_balance(node)
                 assert received == accounted
-            while len(node._queue):
-                node._drain()
-            assert node._drain_timer.is_canceled()
+            while node.busy:
+                node._work()
             node._recompute()
+            while node.busy:  # one step per gamma, then the maps are published
+                node._work()
+            assert node._work_timer.is_canceled()
             received, accounted = rate_map_balance(node)
             assert received == accounted and len(node._queue) == 0
 
@@ -85,6 +87,7 @@ def test_rate_map_callbacks(ros_context) -> None:
         assert counts["reports_accepted"] > 0 and counts["rejected_malformed_batch"] > 0
         assert counts["rejected_out_of_bounds"] > 0 and counts["rejected_oversized_string"] > 0
         assert float(node._diagnostics.values["max_ingest_slice_ms"]) > 0
+        assert int(node._diagnostics.values["cell_map_revision"]) > 0
     finally:
         node.destroy_node()
 

@@ -7,9 +7,11 @@ debounced: at most once per `recompute_period_s`, only after new data or a new E
 is republished (with a new revision) only when its cells changed.
 
 Every message is validated before it is queued (ccav_core.validation: bounded batch size and
-strings, equal column lengths; rows are then checked by the estimator), and the queue is
-ingested in slices of at most `ingest_slice_reports` rows per timer step, so one large batch
-never blocks the node for longer than a slice. Counters (all in reports, on /diagnostics):
+strings, equal column lengths; rows are then checked by the estimator). Work runs in bounded
+steps of a timer, so no callback holds the node for long: a step ingests at most
+`ingest_slice_reports` queued reports, or computes one gamma's cells (ingestion waits until
+all gammas are done, so they are judged on the same reports). The longest steps are on
+/diagnostics (max_ingest_slice_ms, max_recompute_step_ms). Counters (all in reports, on /diagnostics):
 reports_received, reports_accepted, rejected_<reason>, dropped_queue_full (no room in the
 `max_queued_reports` queue) and lost_messages (messages DDS reports lost before delivery).
 """
@@ -18,6 +20,7 @@ from __future__ import annotations
 import dataclasses
 import time
 from collections import Counter
+from collections.abc import Iterator
 
 import numpy as np
 from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap, RateReport, RateReportArray
@@ -35,7 +38,7 @@ from ccav_ros.qos import MAP_QOS, REPORT_QOS
 from ccav_ros.runtime import main_for
 from ccav_ros.scenario_param import declare_scenario
 
-DRAIN_PERIOD_S = 0.002  # the ingestion timer's period while reports are queued
+WORK_PERIOD_S = 0.002  # the work timer's period while reports are queued or cells recomputed
 
 
 class RateMapNode(Node):
@@ -68,8 +71,9 @@ class RateMapNode(Node):
                                  event_callbacks=lost)
         self.create_subscription(EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS)
         self.create_timer(period_s, self._recompute)
-        self._drain_timer = self.create_timer(DRAIN_PERIOD_S, self._drain)
-        self._drain_timer.cancel()  # runs only while reports are queued
+        self._cell_job: Iterator[None] | None = None
+        self._work_timer = self.create_timer(WORK_PERIOD_S, self._work)
+        self._work_timer.cancel()  # runs only while there is work
         self._update_counters()
 
     # ------------------------------------------------------------------ reports
@@ -88,8 +92,8 @@ class RateMapNode(Node):
             self.get_logger().warn(f"ingestion queue full ({len(self._queue)} reports): dropped "
                                    f"{self._queue.dropped} so far", throttle_duration_sec=5.0)
             self._update_counters()
-        elif len(self._queue) and self._drain_timer.is_canceled():
-            self._drain_timer.reset()
+        elif len(self._queue):
+            self._wake()
 
     def _on_report(self, report: RateReport) -> None:
         try:
@@ -113,29 +117,44 @@ class RateMapNode(Node):
         self._enqueue(tuple(np.asarray(c) for c in (batch.bs_ids, batch.x_m, batch.y_m, batch.speeds_mps,
                                                    batch.rates_mbps, batch.segment_ids, batch.offsets_m)))
 
-    def _drain(self) -> None:
-        """Ingest one slice of the queue (at most `ingest_slice_reports` rows)."""
-        started = time.perf_counter()
-        columns = self._queue.pop(max(1, self.ingest_slice_reports))
-        if columns is not None:
-            accepted = self._estimator.add_reports(*columns)
-            self._diagnostics.increment("reports_accepted", accepted)
-            rejected = len(columns[0]) - accepted
-            if rejected:
-                self.get_logger().warn(f"rejected {rejected} rate reports: "
-                                       f"{dict((k, v) for k, v in self._estimator.rejections.items() if v)}",
-                                       throttle_duration_sec=5.0)
-        if not len(self._queue):
-            self._drain_timer.cancel()
-        self._update_counters()
-        self._record_stall("ingest_slice", started)
+    @property
+    def busy(self) -> bool:
+        """Work is waiting: queued reports or a cell recomputation in progress."""
+        return self._cell_job is not None or len(self._queue) > 0
 
-    def _record_stall(self, what: str, started: float) -> None:
-        """Keep the longest time one callback of kind `what` held the node (ms)."""
-        elapsed_ms = 1e3 * (time.perf_counter() - started)
-        key = f"max_{what}_ms"
-        if elapsed_ms > float(self._diagnostics.values.get(key, "0")):
-            self._diagnostics.values[key] = f"{elapsed_ms:.1f}"
+    def _wake(self) -> None:
+        if self._work_timer.is_canceled():
+            self._work_timer.reset()
+
+    def _work(self) -> None:
+        """One bounded step: one gamma of a cell recomputation, else one slice of the queue (at
+        most `ingest_slice_reports` reports). The timer runs only while there is work."""
+        started = time.perf_counter(), time.thread_time()
+        if self._cell_job is not None:
+            if next(self._cell_job, StopIteration) is StopIteration:
+                self._cell_job = None
+            self._record_stall("recompute_step", started)
+        else:
+            columns = self._queue.pop(max(1, self.ingest_slice_reports))
+            if columns is not None:
+                accepted = self._estimator.add_reports(*columns)
+                self._diagnostics.increment("reports_accepted", accepted)
+                if accepted < len(columns[0]):
+                    self.get_logger().warn(f"rejected {len(columns[0]) - accepted} rate reports: "
+                                           f"{dict((k, v) for k, v in self._estimator.rejections.items() if v)}",
+                                           throttle_duration_sec=5.0)
+            self._update_counters()
+            self._record_stall("ingest_slice", started)
+        if not self.busy:
+            self._work_timer.cancel()
+
+    def _record_stall(self, what: str, started: tuple[float, float]) -> None:
+        """Keep the longest time one step of kind `what` held the node: max_<what>_ms (wall
+        time, grows with the machine's load) and max_<what>_cpu_ms (this thread's CPU time)."""
+        for key, elapsed_s in ((f"max_{what}_ms", time.perf_counter() - started[0]),
+                               (f"max_{what}_cpu_ms", time.thread_time() - started[1])):
+            if 1e3 * elapsed_s > float(self._diagnostics.values.get(key, "0")):
+                self._diagnostics.values[key] = f"{1e3 * elapsed_s:.1f}"
 
     def _update_counters(self) -> None:
         counts = self._diagnostics.counts
@@ -155,22 +174,24 @@ class RateMapNode(Node):
         self._esm_revision = message.revision
 
     def _recompute(self) -> None:
-        """Rebuild every gamma's cells after new data or a new ESM; publish the ones that changed."""
-        started = time.perf_counter()
-        self._publish_changed_cells()
-        self._record_stall("recompute", started)
-
-    def _publish_changed_cells(self) -> None:
+        """After new data or a new ESM, start rebuilding every gamma's cells (in steps, see _work)."""
         state = (self._estimator.revision, self._esm_revision)
-        if state == self._published_state or self._estimator.reports_accepted == 0:
+        if self._cell_job is not None or state == self._published_state or self._estimator.reports_accepted == 0:
             return
         self._published_state = state
+        self._cell_job = self._cell_map_steps()
+        self._wake()
+
+    def _cell_map_steps(self) -> Iterator[None]:
+        """One gamma's cells per step, then publish the maps that changed, under one new revision.
+        Ingestion waits meanwhile (see _work), so every gamma is judged on the same reports."""
+        esm_speeds_mps, esm_revision = self._esm_speeds_mps, self._esm_revision
         changed = {}
         for gamma_mbps in self._cell_publishers:
-            cells = self._estimator.cells(gamma_mbps, self.scenario.epsilon, self._esm_speeds_mps,
-                                          self._esm_revision)
+            cells = self._estimator.cells(gamma_mbps, self.scenario.epsilon, esm_speeds_mps, esm_revision)
             if self._last_cells.get(gamma_mbps) != (cells.cells, cells.esm_revision):
                 changed[gamma_mbps] = cells
+            yield
         if not changed:
             return
         self._revision += 1
@@ -183,7 +204,7 @@ class RateMapNode(Node):
             if gamma_mbps == self.scenario.gamma_mbps:
                 self._markers.publish(cell_markers(self.scenario.network, cell_map, stamp))
         self._diagnostics.values["cell_map_revision"] = str(self._revision)
-        self._diagnostics.values["esm_revision"] = str(self._esm_revision)
+        self._diagnostics.values["esm_revision"] = str(esm_revision)
 
 
 main = main_for(RateMapNode)
