@@ -4,8 +4,9 @@ Every message a node receives is checked here before it computes: finite values,
 inside the map's bounding box plus a tolerance, equal column lengths, bounded strings and batch
 sizes, ids inside the scenario. A failed check raises ``InvalidInput`` carrying a short
 ``reason`` (a diagnostics counter key, e.g. ``oversized_batch``) and a message that never
-echoes the offending string. Row-wise report checks (finite rate, known BS, on the network)
-stay in ``RateMapEstimator.add_reports``; this module holds the whole-message checks.
+echoes the offending string. Row-wise report checks (finite rate, known BS, inside these bounds,
+on the network) stay in ``RateMapEstimator.add_reports``, ESM checks in
+``ccav_ros.conversions.esm_from_msg``; this module holds the other whole-message checks.
 """
 from __future__ import annotations
 
@@ -85,12 +86,6 @@ def check_report_batch(columns: dict[str, Sequence], max_reports: int = DEFAULT_
         raise InvalidInput("malformed_batch", f"column lengths differ ({', '.join(short)} shorter than {n})")
     check_names(columns["av_ids"], "av_ids")
     return n
-
-
-def check_intersection(intersection_id: int, network: RoadNetwork, field: str) -> int:
-    if not 0 <= intersection_id < network.n_intersections:
-        raise InvalidInput("unknown_intersection", f"{field}: no intersection {intersection_id}")
-    return intersection_id
 
 
 def check_cell_map(cell_map: CellMap, network: RoadNetwork, bs_xy_m: ArrayLike, bounds: MapBounds) -> CellMap:

@@ -30,7 +30,8 @@ from visualization_msgs.msg import MarkerArray
 
 from ccav_core.gamma_cells import RateMapEstimator
 from ccav_core.report_queue import Columns, ReportQueue
-from ccav_core.validation import REPORT_COLUMNS, InvalidInput, bounded_name, check_report_batch
+from ccav_core.validation import (DEFAULT_MAX_BATCH_REPORTS, REPORT_COLUMNS, InvalidInput, bounded_name,
+                                  check_report_batch)
 from ccav_ros.conversions import InvalidSpeedMap, cell_map_to_msg, esm_from_msg, gamma_topic
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.markers import cell_markers
@@ -57,7 +58,7 @@ class RateMapNode(Node):
         self._revision = 0
         self._published_state: tuple[int, int] | None = None
         self._last_cells: dict[float, tuple] = {}  # gamma -> (cells, esm revision) last published
-        self.max_batch_reports = int(self.declare_parameter("max_batch_reports", 100_000).value)
+        self.max_batch_reports = int(self.declare_parameter("max_batch_reports", DEFAULT_MAX_BATCH_REPORTS).value)
         self.ingest_slice_reports = int(self.declare_parameter("ingest_slice_reports", 10_000).value)
         self._queue = ReportQueue(int(self.declare_parameter("max_queued_reports", 2_000_000).value))
         self._rejected: Counter[str] = Counter()  # whole messages refused, in reports, by reason
