@@ -11,8 +11,8 @@ from collections import deque
 import numpy as np
 from numpy.typing import NDArray
 
-# bs_index, x_m, y_m, speed_mps, rate_mbps, segment_id, offset_m (RateMapEstimator.add_reports)
-Columns = tuple[NDArray, NDArray, NDArray, NDArray, NDArray, NDArray, NDArray]
+# equal-length columns of one message, e.g. RateMapEstimator.add_reports' arguments in order
+Columns = tuple[NDArray, ...]
 
 
 class ReportQueue:

@@ -149,6 +149,14 @@ class RateMapNode(Node):
         if not self.busy:
             self._work_timer.cancel()
 
+    def close(self) -> None:
+        """On shutdown: ingest every queued report, then publish the final counters (so that a
+        recording ends with the complete account of what the rate map received)."""
+        self._cell_job = None
+        while len(self._queue):
+            self._work()
+        self._diagnostics.flush()
+
     def _record_stall(self, what: str, started: tuple[float, float]) -> None:
         """Keep the longest time one step of kind `what` held the node: max_<what>_ms (wall
         time, grows with the machine's load) and max_<what>_cpu_ms (this thread's CPU time)."""

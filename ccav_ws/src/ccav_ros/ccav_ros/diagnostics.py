@@ -4,6 +4,7 @@ from __future__ import annotations
 from collections import Counter
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.duration import Duration
 from rclpy.node import Node
 
 DIAGNOSTICS_TOPIC = "/diagnostics"
@@ -44,3 +45,8 @@ class DiagnosticCounters:
         array = DiagnosticArray(status=[status])
         array.header.stamp = self._node.get_clock().now().to_msg()
         self._publisher.publish(array)
+
+    def flush(self, timeout_s: float = 2.0) -> None:
+        """Publish now and wait until every subscriber has the message (a node's final counters)."""
+        self.publish()
+        self._publisher.wait_for_all_acked(Duration(seconds=timeout_s))
