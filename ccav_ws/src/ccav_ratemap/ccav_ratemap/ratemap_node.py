@@ -192,8 +192,9 @@ class RateMapNode(Node):
         self._wake()
 
     def _cell_map_steps(self) -> Iterator[None]:
-        """One gamma's cells per step, then publish the maps that changed, under one new revision.
-        Ingestion waits meanwhile (see _work), so every gamma is judged on the same reports."""
+        """One gamma's cells per step, then the maps that changed (one per step, the markers in a
+        step of their own), under one new revision. Ingestion waits meanwhile (see _work), so
+        every gamma is judged on the same reports."""
         esm_speeds_mps, esm_revision = self._esm_speeds_mps, self._esm_revision
         changed = {}
         for gamma_mbps in self._cell_publishers:
@@ -211,7 +212,9 @@ class RateMapNode(Node):
             self._cell_publishers[gamma_mbps].publish(cell_map_to_msg(
                 cell_map, stamp, self.scenario.bin_length_m, self._estimator.reports_accepted))
             if gamma_mbps == self.scenario.gamma_mbps:
+                yield
                 self._markers.publish(cell_markers(self.scenario.network, cell_map, stamp))
+            yield
         self._diagnostics.values["cell_map_revision"] = str(self._revision)
         self._diagnostics.values["esm_revision"] = str(esm_revision)
 
