@@ -59,6 +59,14 @@ def test_rate_map_callbacks(ros_context) -> None:
 
     node = make(RateMapNode, ros_context, max_batch_reports=20, ingest_slice_reports=7, max_queued_reports=50)
     try:
+        crash = RateReport(av_id="av", bs_id=0, segment_id=-1, offset_m=math.nan, speed_mps=10.0, rate_mbps=60.0)
+        crash.position.x = crash.position.y = 1e300  # issue 9: raised IndexError in the rate map
+        node._on_report(crash)
+        node._on_report(RateReport(av_id="x" * (MAX_NAME_BYTES + 1)))
+        while node.busy:
+            node._work()
+        assert node._diagnostics.counts["rejected_out_of_bounds"] == 1
+        assert node._diagnostics.counts["rejected_oversized_string"] == 1
         @FUZZ
         @given(st.lists(reports() | batches() | esms(), min_size=1, max_size=12), st.booleans())
         def fuzz(messages, drain_between) -> None:
@@ -85,7 +93,6 @@ def test_rate_map_callbacks(ros_context) -> None:
         fuzz()
         counts = node._diagnostics.counts
         assert counts["reports_accepted"] > 0 and counts["rejected_malformed_batch"] > 0
-        assert counts["rejected_out_of_bounds"] > 0 and counts["rejected_oversized_string"] > 0
         assert float(node._diagnostics.values["max_ingest_slice_ms"]) > 0
         assert int(node._diagnostics.values["cell_map_revision"]) > 0
     finally:
@@ -100,6 +107,11 @@ def test_router_callbacks(ros_context) -> None:
         node._on_cells(valid_cell_map())
         node._on_esm(esm_to_msg(np.asarray(SCENARIO.esm_speeds_mps), 1, GammaCellMap().header.stamp))
         assert node._diagnostics.counts["rejected_cell_map"] == 0
+        huge = node._on_get_route(GetRoute.Request(algorithm="x" * 100_000, gamma_mbps=55.0), GetRoute.Response())
+        assert huge.status == GetRoute.Response.STATUS_UNKNOWN_ALGORITHM and len(huge.message) < 100
+        bad_map = valid_cell_map()
+        bad_map.cells[0].segments[0].segment_id = -5
+        node._on_cells(bad_map)
 
         @FUZZ
         @given(st.lists(route_requests() | cell_maps() | esms(), min_size=1, max_size=5))
@@ -145,6 +157,10 @@ def test_controller_allocator_and_fleet_callbacks(ros_context) -> None:
         assert controller._geometry is not None
         controller._on_allocation(ChannelAllocation(bs_ids=[0, 1], channels=[1e300, 1.0]))  # found by the soak
         assert controller._channels < 1e300
+        bad_map = valid_cell_map()
+        bad_map.cells[1].bs_id = 0
+        allocator._on_cells(bad_map)
+        fleet._on_cells(bad_map)
         @FUZZ
         @given(st.lists(cell_maps() | esms() | controls() | st.builds(
             ChannelAllocation, bs_ids=st.lists(st.integers(0, 1) | int32, max_size=3), channels=st.lists(floats, max_size=3))
