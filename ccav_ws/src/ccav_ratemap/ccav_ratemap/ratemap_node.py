@@ -5,23 +5,41 @@ Subscribes /ccav/rate_reports (RateReport), /ccav/rate_report_batches (RateRepor
 /ccav/cell_markers (MarkerArray) and report counters on /diagnostics. Recomputation is
 debounced: at most once per `recompute_period_s`, only after new data or a new ESM, and a map
 is republished (with a new revision) only when its cells changed.
+
+Every message is validated before it is queued (ccav_core.validation: bounded batch size and
+strings, equal column lengths; rows are then checked by the estimator). Work runs in bounded
+steps of a timer, so no callback holds the node for long: a step ingests at most
+`ingest_slice_reports` queued reports, or computes one gamma's cells (ingestion waits until
+all gammas are done, so they are judged on the same reports). The longest steps are on
+/diagnostics (max_ingest_slice_ms, max_recompute_step_ms). Counters (all in reports, on /diagnostics):
+reports_received, reports_accepted, rejected_<reason>, dropped_queue_full (no room in the
+`max_queued_reports` queue) and lost_messages (messages DDS reports lost before delivery).
 """
 from __future__ import annotations
 
 import dataclasses
+import time
+from collections import Counter
+from collections.abc import Iterator
 
 import numpy as np
 from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap, RateReport, RateReportArray
+from rclpy.event_handler import QoSMessageLostInfo, SubscriptionEventCallbacks
 from rclpy.node import Node
 from visualization_msgs.msg import MarkerArray
 
 from ccav_core.gamma_cells import RateMapEstimator
+from ccav_core.report_queue import Columns, ReportQueue
+from ccav_core.validation import (DEFAULT_MAX_BATCH_REPORTS, REPORT_COLUMNS, InvalidInput, bounded_name,
+                                  check_report_batch)
 from ccav_ros.conversions import InvalidSpeedMap, cell_map_to_msg, esm_from_msg, gamma_topic
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.markers import cell_markers
-from ccav_ros.qos import MAP_QOS, STREAM_QOS
+from ccav_ros.qos import MAP_QOS, REPORT_QOS
 from ccav_ros.runtime import main_for
 from ccav_ros.scenario_param import declare_scenario
+
+WORK_PERIOD_S = 0.002  # the work timer's period while reports are queued or cells recomputed
 
 
 class RateMapNode(Node):
@@ -40,34 +58,119 @@ class RateMapNode(Node):
         self._revision = 0
         self._published_state: tuple[int, int] | None = None
         self._last_cells: dict[float, tuple] = {}  # gamma -> (cells, esm revision) last published
+        self.max_batch_reports = int(self.declare_parameter("max_batch_reports", DEFAULT_MAX_BATCH_REPORTS).value)
+        self.ingest_slice_reports = int(self.declare_parameter("ingest_slice_reports", 10_000).value)
+        self._queue = ReportQueue(int(self.declare_parameter("max_queued_reports", 2_000_000).value))
+        self._rejected: Counter[str] = Counter()  # whole messages refused, in reports, by reason
         self._diagnostics = DiagnosticCounters(self)
         self._cell_publishers = {g: self.create_publisher(GammaCellMap, gamma_topic(g), MAP_QOS)
                                  for g in self.scenario.gamma_levels_mbps}
         self._markers = self.create_publisher(MarkerArray, "cell_markers", MAP_QOS)
-        self.create_subscription(RateReport, "rate_reports", self._on_report, STREAM_QOS)
-        self.create_subscription(RateReportArray, "rate_report_batches", self._on_batch, STREAM_QOS)
+        lost = SubscriptionEventCallbacks(message_lost=self._on_lost)
+        self.create_subscription(RateReport, "rate_reports", self._on_report, REPORT_QOS, event_callbacks=lost)
+        self.create_subscription(RateReportArray, "rate_report_batches", self._on_batch, REPORT_QOS,
+                                 event_callbacks=lost)
         self.create_subscription(EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS)
         self.create_timer(period_s, self._recompute)
+        self._cell_job: Iterator[None] | None = None
+        self._work_timer = self.create_timer(WORK_PERIOD_S, self._work)
+        self._work_timer.cancel()  # runs only while there is work
+        self._update_counters()
 
-    def _ingest(self, bs, x, y, speed, rate, segment, offset) -> None:
-        before = sum(self._estimator.rejections.values())
-        accepted = self._estimator.add_reports(bs, x, y, speed, rate, segment, offset)
-        self._diagnostics.increment("reports_accepted", accepted)
-        rejected = sum(self._estimator.rejections.values()) - before
-        if rejected:
-            self.get_logger().warn(f"rejected {rejected} rate reports: "
-                                   f"{dict((k, v) for k, v in self._estimator.rejections.items() if v)}",
-                                   throttle_duration_sec=5.0)
-        for reason, count in self._estimator.rejections.items():
-            self._diagnostics.counts[f"rejected_{reason}"] = count
+    # ------------------------------------------------------------------ reports
+    def _on_lost(self, info: QoSMessageLostInfo) -> None:
+        self._diagnostics.increment("lost_messages", info.total_count_change)
+        self.get_logger().warn(f"DDS lost {info.total_count} report messages so far", throttle_duration_sec=5.0)
+
+    def _refuse(self, error: InvalidInput, n_reports: int) -> None:
+        self._rejected[error.reason] += n_reports
+        self.get_logger().warn(f"refused a report message ({n_reports} reports): {error}", throttle_duration_sec=5.0)
+        self._update_counters()
+
+    def _enqueue(self, columns: Columns) -> None:
+        self._diagnostics.increment("reports_received", len(columns[0]))
+        if not self._queue.push(columns):
+            self.get_logger().warn(f"ingestion queue full ({len(self._queue)} reports): dropped "
+                                   f"{self._queue.dropped} so far", throttle_duration_sec=5.0)
+            self._update_counters()
+        elif len(self._queue):
+            self._wake()
 
     def _on_report(self, report: RateReport) -> None:
-        self._ingest([report.bs_id], [report.position.x], [report.position.y], [report.speed_mps],
-                     [report.rate_mbps], [report.segment_id], [report.offset_m])
+        try:
+            bounded_name(report.av_id, "av_id")
+        except InvalidInput as error:
+            self._diagnostics.increment("reports_received")
+            self._refuse(error, 1)
+            return
+        self._enqueue(tuple(np.array([v], dtype=np.float64) for v in (
+            report.bs_id, report.position.x, report.position.y, report.speed_mps, report.rate_mbps,
+            report.segment_id, report.offset_m)))
 
     def _on_batch(self, batch: RateReportArray) -> None:
-        self._ingest(batch.bs_ids, batch.x_m, batch.y_m, batch.speeds_mps, batch.rates_mbps,
-                     batch.segment_ids, batch.offsets_m)
+        try:
+            check_report_batch({name: getattr(batch, name) for name in REPORT_COLUMNS}, self.max_batch_reports)
+        except InvalidInput as error:
+            n = max(len(getattr(batch, name)) for name in REPORT_COLUMNS)
+            self._diagnostics.increment("reports_received", n)
+            self._refuse(error, n)
+            return
+        self._enqueue(tuple(np.asarray(c) for c in (batch.bs_ids, batch.x_m, batch.y_m, batch.speeds_mps,
+                                                   batch.rates_mbps, batch.segment_ids, batch.offsets_m)))
+
+    @property
+    def busy(self) -> bool:
+        """Work is waiting: queued reports or a cell recomputation in progress."""
+        return self._cell_job is not None or len(self._queue) > 0
+
+    def _wake(self) -> None:
+        if self._work_timer.is_canceled():
+            self._work_timer.reset()
+
+    def _work(self) -> None:
+        """One bounded step: one gamma of a cell recomputation, else one slice of the queue (at
+        most `ingest_slice_reports` reports). The timer runs only while there is work."""
+        started = time.perf_counter(), time.thread_time()
+        if self._cell_job is not None:
+            if next(self._cell_job, StopIteration) is StopIteration:
+                self._cell_job = None
+            self._record_stall("recompute_step", started)
+        else:
+            columns = self._queue.pop(max(1, self.ingest_slice_reports))
+            if columns is not None:
+                accepted = self._estimator.add_reports(*columns)
+                self._diagnostics.increment("reports_accepted", accepted)
+                if accepted < len(columns[0]):
+                    self.get_logger().warn(f"rejected {len(columns[0]) - accepted} rate reports: "
+                                           f"{dict((k, v) for k, v in self._estimator.rejections.items() if v)}",
+                                           throttle_duration_sec=5.0)
+            self._update_counters()
+            self._record_stall("ingest_slice", started)
+        if not self.busy:
+            self._work_timer.cancel()
+
+    def close(self) -> None:
+        """On shutdown: ingest every queued report, then publish the final counters (so that a
+        recording ends with the complete account of what the rate map received)."""
+        self._cell_job = None
+        while len(self._queue):
+            self._work()
+        self._diagnostics.flush()
+
+    def _record_stall(self, what: str, started: tuple[float, float]) -> None:
+        """Keep the longest time one step of kind `what` held the node: max_<what>_ms (wall
+        time, grows with the machine's load) and max_<what>_cpu_ms (this thread's CPU time)."""
+        for key, elapsed_s in ((f"max_{what}_ms", time.perf_counter() - started[0]),
+                               (f"max_{what}_cpu_ms", time.thread_time() - started[1])):
+            if 1e3 * elapsed_s > float(self._diagnostics.values.get(key, "0")):
+                self._diagnostics.values[key] = f"{1e3 * elapsed_s:.1f}"
+
+    def _update_counters(self) -> None:
+        counts = self._diagnostics.counts
+        for reason in set(self._estimator.rejections) | set(self._rejected):
+            counts[f"rejected_{reason}"] = self._estimator.rejections[reason] + self._rejected[reason]
+        counts["dropped_queue_full"] = self._queue.dropped
+        self._diagnostics.values["queued_reports"] = str(len(self._queue))
 
     def _on_esm(self, message: EffectiveSpeedMap) -> None:
         try:
@@ -80,17 +183,25 @@ class RateMapNode(Node):
         self._esm_revision = message.revision
 
     def _recompute(self) -> None:
-        """Rebuild every gamma's cells after new data or a new ESM; publish the ones that changed."""
+        """After new data or a new ESM, start rebuilding every gamma's cells (in steps, see _work)."""
         state = (self._estimator.revision, self._esm_revision)
-        if state == self._published_state or self._estimator.reports_accepted == 0:
+        if self._cell_job is not None or state == self._published_state or self._estimator.reports_accepted == 0:
             return
         self._published_state = state
+        self._cell_job = self._cell_map_steps()
+        self._wake()
+
+    def _cell_map_steps(self) -> Iterator[None]:
+        """One gamma's cells per step, then the maps that changed (one per step, the markers in a
+        step of their own), under one new revision. Ingestion waits meanwhile (see _work), so
+        every gamma is judged on the same reports."""
+        esm_speeds_mps, esm_revision = self._esm_speeds_mps, self._esm_revision
         changed = {}
         for gamma_mbps in self._cell_publishers:
-            cells = self._estimator.cells(gamma_mbps, self.scenario.epsilon, self._esm_speeds_mps,
-                                          self._esm_revision)
+            cells = self._estimator.cells(gamma_mbps, self.scenario.epsilon, esm_speeds_mps, esm_revision)
             if self._last_cells.get(gamma_mbps) != (cells.cells, cells.esm_revision):
                 changed[gamma_mbps] = cells
+            yield
         if not changed:
             return
         self._revision += 1
@@ -101,9 +212,11 @@ class RateMapNode(Node):
             self._cell_publishers[gamma_mbps].publish(cell_map_to_msg(
                 cell_map, stamp, self.scenario.bin_length_m, self._estimator.reports_accepted))
             if gamma_mbps == self.scenario.gamma_mbps:
+                yield
                 self._markers.publish(cell_markers(self.scenario.network, cell_map, stamp))
+            yield
         self._diagnostics.values["cell_map_revision"] = str(self._revision)
-        self._diagnostics.values["esm_revision"] = str(self._esm_revision)
+        self._diagnostics.values["esm_revision"] = str(esm_revision)
 
 
 main = main_for(RateMapNode)

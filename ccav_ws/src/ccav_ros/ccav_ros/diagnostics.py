@@ -4,6 +4,7 @@ from __future__ import annotations
 from collections import Counter
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.duration import Duration
 from rclpy.node import Node
 
 DIAGNOSTICS_TOPIC = "/diagnostics"
@@ -11,7 +12,8 @@ DIAGNOSTICS_PERIOD_S = 1.0
 
 
 class DiagnosticCounters:
-    """Named counters of one node (accepted, rejected by reason, ...), published periodically."""
+    """Named counters of one node (accepted, rejected by reason, ...), published periodically;
+    keys starting with rejected/error/dropped/lost make the status WARN."""
 
     def __init__(self, node: Node, hardware_id: str = "") -> None:
         self._node = node
@@ -24,12 +26,18 @@ class DiagnosticCounters:
     def increment(self, key: str, by: int = 1) -> None:
         self.counts[key] += by
 
+    def reject(self, error: Exception, what: str, reason: str = "invalid_input") -> None:
+        """Count an ignored input as rejected_<reason> (the error's own reason when it has one,
+        e.g. ccav_core.validation.InvalidInput) and log it, throttled to one line per 5 s."""
+        self.increment(f"rejected_{getattr(error, 'reason', reason)}")
+        self._node.get_logger().warn(f"ignoring {what}: {error}", throttle_duration_sec=5.0)
+
     def publish(self) -> None:
-        errors = sum(v for k, v in self.counts.items() if k.startswith(("rejected", "error")))
+        errors = sum(v for k, v in self.counts.items() if k.startswith(("rejected", "error", "dropped", "lost")))
         status = DiagnosticStatus(
             level=DiagnosticStatus.WARN if errors else DiagnosticStatus.OK,
             name=self._node.get_fully_qualified_name(),
-            message=f"{errors} rejected or failed" if errors else "ok",
+            message=f"{errors} rejected, dropped or failed" if errors else "ok",
             hardware_id=self._hardware_id,
             values=[KeyValue(key=k, value=str(v)) for k, v in sorted(self.counts.items())]
             + [KeyValue(key=k, value=v) for k, v in sorted(self.values.items())],
@@ -37,3 +45,8 @@ class DiagnosticCounters:
         array = DiagnosticArray(status=[status])
         array.header.stamp = self._node.get_clock().now().to_msg()
         self._publisher.publish(array)
+
+    def flush(self, timeout_s: float = 2.0) -> None:
+        """Publish now and wait until every subscriber has the message (a node's final counters)."""
+        self.publish()
+        self._publisher.wait_for_all_acked(Duration(seconds=timeout_s))

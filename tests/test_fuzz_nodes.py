@@ -1,0 +1,193 @@
+"""Property-based fuzzing of every node's callbacks, in process (the nodes are real rclpy nodes on
+a private domain; the tests call their callbacks directly with generated messages).
+
+The properties: no callback raises; the rate map accounts for every report it received
+(accepted + rejected by reason + dropped + still queued); the router answers every request
+with a status code (never INTERNAL_ERROR) and never echoes a long string; the controllers,
+the allocator and the fleet ignore bad maps, allocations and controls and count them.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from ccav_msgs.msg import AvState, CellControl, ChannelAllocation, EffectiveSpeedMap, GammaCellMap, RateReport, RateReportArray
+from ccav_msgs.srv import GetRoute
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from rclpy.parameter import Parameter
+
+from ccav_core.validation import MAX_NAME_BYTES
+from ccav_ros.conversions import esm_to_msg
+from conftest import SMALL_SCENARIO
+from fuzz_strategies import (SCENARIO, batches, cell_maps, controls, esms, floats, int32, names, reports,
+                             route_requests, valid_cell_map)
+
+pytestmark = pytest.mark.ros
+
+FUZZ = settings(max_examples=60, deadline=None,
+                suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+
+@pytest.fixture
+def ros_context(ros_domain):
+    import rclpy
+    from rclpy.context import Context
+
+    context = Context()
+    rclpy.init(context=context, domain_id=ros_domain)
+    yield context
+    rclpy.shutdown(context=context)
+
+
+def make(node_class, context, **parameters):
+    overrides = [Parameter("scenario", value=str(SMALL_SCENARIO))] + [Parameter(k, value=v) for k, v in parameters.items()]
+    return node_class(context=context, parameter_overrides=overrides)
+
+
+def rate_map_balance(node) -> tuple[int, int]:
+    """(received, accounted for): accepted + rejected by every reason + dropped + queued."""
+    counts = node._diagnostics.counts
+    rejected = sum(v for k, v in counts.items() if k.startswith("rejected_") and k != "rejected_esm")
+    accounted = (counts["reports_accepted"] + rejected
+                 + counts["dropped_queue_full"] + len(node._queue))
+    return counts["reports_received"], accounted
+
+
+def test_rate_map_callbacks(ros_context) -> None:
+    from ccav_ratemap.ratemap_node import RateMapNode
+
+    node = make(RateMapNode, ros_context, max_batch_reports=20, ingest_slice_reports=7, max_queued_reports=50)
+    try:
+        crash = RateReport(av_id="av", bs_id=0, segment_id=-1, offset_m=math.nan, speed_mps=10.0, rate_mbps=60.0)
+        crash.position.x = crash.position.y = 1e300  # issue 9: raised IndexError in the rate map
+        node._on_report(crash)
+        node._on_report(RateReport(av_id="x" * (MAX_NAME_BYTES + 1)))
+        while node.busy:
+            node._work()
+        assert node._diagnostics.counts["rejected_out_of_bounds"] == 1
+        assert node._diagnostics.counts["rejected_oversized_string"] == 1
+        @FUZZ
+        @given(st.lists(reports() | batches() | esms(), min_size=1, max_size=12), st.booleans())
+        def fuzz(messages, drain_between) -> None:
+            for message in messages:
+                if isinstance(message, RateReport):
+                    node._on_report(message)
+                elif isinstance(message, RateReportArray):
+                    node._on_batch(message)
+                else:
+                    node._on_esm(message)
+                if drain_between:
+                    node._work()
+                received, accounted = rate_map_balance(node)
+                assert received == accounted
+            while node.busy:
+                node._work()
+            node._recompute()
+            while node.busy:  # one step per gamma, then the maps are published
+                node._work()
+            assert node._work_timer.is_canceled()
+            received, accounted = rate_map_balance(node)
+            assert received == accounted and len(node._queue) == 0
+
+        fuzz()
+        counts = node._diagnostics.counts
+        assert counts["reports_accepted"] > 0 and counts["rejected_malformed_batch"] > 0
+        assert float(node._diagnostics.values["max_ingest_slice_ms"]) > 0
+        assert int(node._diagnostics.values["cell_map_revision"]) > 0
+    finally:
+        node.destroy_node()
+
+
+def test_router_callbacks(ros_context) -> None:
+    from ccav_router.router_node import RouterNode
+
+    node = make(RouterNode, ros_context, max_top_layer_paths=200)
+    try:
+        node._on_cells(valid_cell_map())
+        node._on_esm(esm_to_msg(np.asarray(SCENARIO.esm_speeds_mps), 1, GammaCellMap().header.stamp))
+        assert node._diagnostics.counts["rejected_cell_map"] == 0
+        huge = node._on_get_route(GetRoute.Request(algorithm="x" * 100_000, gamma_mbps=55.0), GetRoute.Response())
+        assert huge.status == GetRoute.Response.STATUS_UNKNOWN_ALGORITHM and len(huge.message) < 100
+        bad_map = valid_cell_map()
+        bad_map.cells[0].segments[0].segment_id = -5
+        node._on_cells(bad_map)
+
+        @FUZZ
+        @given(st.lists(route_requests() | cell_maps() | esms(), min_size=1, max_size=5))
+        def fuzz(messages) -> None:
+            for message in messages:
+                if isinstance(message, GammaCellMap):
+                    node._on_cells(message)
+                elif isinstance(message, EffectiveSpeedMap):
+                    node._on_esm(message)
+                else:
+                    response = node._on_get_route(message, GetRoute.Response())
+                    assert response.status != GetRoute.Response.STATUS_INTERNAL_ERROR, response.message
+                    assert len(response.algorithm.encode()) <= MAX_NAME_BYTES
+                    assert len(response.message) < 400
+                    if len(message.algorithm.encode()) > MAX_NAME_BYTES:
+                        assert response.status == GetRoute.Response.STATUS_UNKNOWN_ALGORITHM
+            # a valid request still gets a route after whatever came before
+            node._on_cells(valid_cell_map())
+            ok = node._on_get_route(GetRoute.Request(start_intersection=0, goal_intersection=0, gamma_mbps=55.0),
+                                    GetRoute.Response())
+            assert ok.status == GetRoute.Response.STATUS_OK
+
+        fuzz()
+        counts = node._diagnostics.counts
+        assert counts["rejected_cell_map"] > 0 and counts["rejected_oversized_string"] > 0
+        assert counts["rejected_update"] == 0  # validation caught every map the routing core refuses
+    finally:
+        node.destroy_node()
+
+
+def test_controller_allocator_and_fleet_callbacks(ros_context) -> None:
+    from ccav_cell_controller.allocator_node import AllocatorNode
+    from ccav_cell_controller.cell_controller_node import CellControllerNode
+    from ccav_sim.fleet_node import FleetNode
+
+    controller = make(CellControllerNode, ros_context, bs_id=0)
+    allocator = make(AllocatorNode, ros_context)
+    fleet = make(FleetNode, ros_context, exit_when_done=False)
+    nodes = (controller, allocator, fleet)
+    try:
+        for node in nodes:  # a valid state first, so that the controller computes v* on its cell
+            node._on_cells(valid_cell_map())
+        assert controller._geometry is not None
+        controller._on_allocation(ChannelAllocation(bs_ids=[0, 1], channels=[1e300, 1.0]))  # found by the soak
+        assert controller._channels < 1e300
+        bad_map = valid_cell_map()
+        bad_map.cells[1].bs_id = 0
+        allocator._on_cells(bad_map)
+        fleet._on_cells(bad_map)
+        @FUZZ
+        @given(st.lists(cell_maps() | esms() | controls() | st.builds(
+            ChannelAllocation, bs_ids=st.lists(st.integers(0, 1) | int32, max_size=3), channels=st.lists(floats, max_size=3))
+            | st.builds(AvState, av_id=names, serving_bs_id=int32), min_size=1, max_size=6))
+        def fuzz(messages) -> None:
+            for message in messages:
+                if isinstance(message, GammaCellMap):
+                    for node in nodes:
+                        node._on_cells(message)
+                elif isinstance(message, EffectiveSpeedMap):
+                    fleet._on_esm(message)
+                elif isinstance(message, CellControl):
+                    allocator._on_control(message, 0)
+                    fleet._on_control(message)
+                elif isinstance(message, ChannelAllocation):
+                    controller._on_allocation(message)
+                else:
+                    controller._on_av_state(message)
+            controller._update(force=True)
+            allocator._solve()
+            assert math.isfinite(controller._channels) and controller._channels >= 0
+            assert np.all(fleet.driven_speeds_mps() > 0)
+
+        fuzz()
+        for node in nodes:
+            counts = node._diagnostics.counts
+            assert sum(v for k, v in counts.items() if k.startswith("rejected_")) > 0, node.get_name()
+    finally:
+        for node in nodes:
+            node.destroy_node()
