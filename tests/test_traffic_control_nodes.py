@@ -40,7 +40,7 @@ def test_controllers_and_allocator_follow_the_cell_map(ros_probe, tmp_path) -> N
     ros_probe.create_subscription(EffectiveSpeedMap, "/ccav/esm", received["esm"].append, MAP_QOS)
     publisher = ros_probe.create_publisher(GammaCellMap, "/ccav/cell_maps/gamma_55", MAP_QOS)
     publisher.publish(cell_map_to_msg(cells, ros_probe.get_clock().now().to_msg(), scenario.bin_length_m, 0))
-    launcher = start_graph(tmp_path, "--no-record", "--compose", "all")
+    launcher = start_graph(tmp_path, "--no-record", "--compose", "all", "--insecure")  # injects an unsigned map
     try:
         allocation = spin_until(ros_probe, lambda: received["allocation"] and received["allocation"][-1],
                                 what="a channel allocation")

@@ -2,9 +2,12 @@
 from __future__ import annotations
 
 import argparse
+import atexit
 import os
 import pathlib
+import shutil
 import sys
+import tempfile
 import time
 
 from ccav_bringup import bag
@@ -12,6 +15,7 @@ from ccav_bringup.evaluate import NotAnEvaluableBag, evaluate, print_evaluation
 from ccav_bringup.graph import ccav_graph, default_params_file
 from ccav_bringup.launcher import COMPOSE_MODES, Launcher, plan_processes
 from ccav_bringup.recorder_node import default_bag_path
+from ccav_core import auth
 from ccav_core.scenario import load_scenario
 
 def repository_root() -> pathlib.Path:
@@ -31,13 +35,35 @@ def print_bag_info(info: bag.BagInfo) -> None:
         print(f"  {topic.topic:<{width}}  {topic.message_count:>8}  {topic.type_name}")
 
 
+def graph_security(arguments: argparse.Namespace, bag_path: pathlib.Path | None, bs_count: int) -> dict:
+    """The nodes' security parameters: off with --insecure; else the keys of --keys DIR, or keys
+    provisioned for this run next to its recording (<bag>.keys/, 0600 files) or in a temporary
+    directory removed at exit."""
+    if arguments.insecure:
+        print("[ccav] --insecure: SECURITY OFF, messages are neither signed nor verified", file=sys.stderr)
+        return {"security": "off"}
+    if arguments.keys:
+        return {"security": "on", "keys_dir": str(pathlib.Path(arguments.keys).resolve())}
+    if bag_path is not None:
+        keys_dir = bag_path.with_suffix(".keys")
+    else:
+        keys_dir = pathlib.Path(tempfile.mkdtemp(prefix="ccav_keys_"))
+        atexit.register(shutil.rmtree, keys_dir, ignore_errors=True)
+    auth.provision(keys_dir, auth.av_ids(RUN_AVS), range(bs_count))
+    print(f"[ccav] security on: keys for this run in {keys_dir}", file=sys.stderr)
+    return {"security": "on", "keys_dir": str(keys_dir.resolve())}
+
+
+RUN_AVS = 256  # AV keys provisioned for a run (the simulated fleet's survey passes and trips)
+
+
 def run_graph(arguments: argparse.Namespace, fleet: dict | None = None) -> tuple[int, pathlib.Path | None]:
     """Start the graph, supervise it until Ctrl-C / --duration / the fleet's end / a failure."""
     bag_path = None if arguments.no_record else pathlib.Path(arguments.bag or default_bag_path(str(bags_dir())))
     scenario = load_scenario(arguments.scenario)
     specs = ccav_graph(range(len(scenario.bs_xy_m)), arguments.params_file or default_params_file(), bag_path,
                        scenario=str(pathlib.Path(arguments.scenario).resolve()) if arguments.scenario else "",
-                       fleet=fleet)
+                       fleet=fleet, security=graph_security(arguments, bag_path, len(scenario.bs_xy_m)))
     launcher = Launcher(plan_processes(specs, arguments.compose))
     print(f"[ccav] starting {len(specs)} nodes in {len(launcher.processes)} processes "
           f"(compose={arguments.compose}); Ctrl-C stops", file=sys.stderr)
@@ -88,6 +114,9 @@ def add_graph_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--duration", type=float, help="stop after this many seconds (default: Ctrl-C)")
     parser.add_argument("--bag", help="MCAP output path (default: bags/ccav_<time>.mcap)")
     parser.add_argument("--no-record", action="store_true", help="do not start the recorder")
+    parser.add_argument("--keys", help="keys directory (ccav keys generate); default: fresh keys for the run")
+    parser.add_argument("--insecure", action="store_true",
+                        help="security off: nothing signed or verified (quick local runs only)")
 
 
 def run_tests(arguments: argparse.Namespace) -> int:
@@ -170,6 +199,15 @@ def build_parser() -> argparse.ArgumentParser:
     experiment.add_argument("--output", default="out/experiment", help="directory for the figures and CSVs")
     experiment.add_argument("--seed", type=int, help="master seed (default: ccav_core.experiment.DEFAULT_SEED)")
     experiment.set_defaults(handler=_experiment)
+
+    keys = commands.add_parser("keys", help="key material for authenticated reports and signed maps")
+    keys_commands = keys.add_subparsers(dest="keys_command", required=True)
+    generate = keys_commands.add_parser("generate", help="a keys directory: keyring.json (AV and BS relay "
+                                        "HMAC keys), <role>.pem (Ed25519, per signing node), trust.json")
+    generate.add_argument("--avs", type=int, required=True, help="AV ids av_0000 ... in the keyring")
+    generate.add_argument("--out", required=True, help="directory to write (created 0700; files 0600)")
+    generate.add_argument("--scenario", help="scenario YAML whose BSs get keys (default: Manhattan)")
+    generate.set_defaults(handler=_keys_generate)
 
     test = commands.add_parser("test", help="run the whole test suite (pytest)")
     test.epilog = "Any further arguments are passed to pytest (e.g. -k launcher -x)."
@@ -289,6 +327,17 @@ def _experiment(arguments: argparse.Namespace) -> int:
     print(format_table(result.summaries))
     for path in result.paths:
         print(path)
+    return 0
+
+
+def _keys_generate(arguments: argparse.Namespace) -> int:
+    if arguments.avs < 0:
+        print("ccav keys generate: --avs must be >= 0", file=sys.stderr)
+        return 2
+    bs_count = len(load_scenario(arguments.scenario).bs_xy_m)
+    directory = auth.provision(arguments.out, auth.av_ids(arguments.avs), range(bs_count))
+    print(f"wrote {directory}: {arguments.avs} AV keys, {bs_count} BS relay keys, "
+          f"{len(auth.signer_roles(range(bs_count)))} signing keys, {auth.TRUST_FILE}")
     return 0
 
 

@@ -25,14 +25,15 @@ def default_params_file() -> pathlib.Path:
 
 def ccav_graph(bs_ids: Iterable[int], params_file: pathlib.Path | str,
                bag_path: pathlib.Path | str | None = None, scenario: str = "",
-               fleet: dict | None = None) -> list[NodeSpec]:
+               fleet: dict | None = None, security: dict | None = None) -> list[NodeSpec]:
     """Rate map, router, allocator, one controller per BS, (when bag_path) the recorder, and
     (when `fleet` is given: its parameter overrides) the simulated fleet, whose end ends the graph.
 
-    `scenario` (a scenario YAML path) overrides the parameter files' `scenario` for every node.
+    `scenario` (a scenario YAML path) overrides the parameter files' `scenario` for every node;
+    `security` (`security`, `keys_dir`: ccav_ros.auth) is given to every node but the recorder.
     """
     files = (str(params_file),)
-    shared = {"scenario": scenario} if scenario else {}
+    shared = {**({"scenario": scenario} if scenario else {}), **(security or {})}
     specs = [
         NodeSpec("ccav_ratemap", "ratemap_node", "ccav_ratemap.ratemap_node:RateMapNode",
                  "ratemap", NAMESPACE, files, shared),

@@ -12,10 +12,12 @@ import numpy as np
 from ccav_msgs.msg import CellControl, ChannelAllocation as ChannelAllocationMsg, EffectiveSpeedMap, GammaCellMap
 from rclpy.node import Node
 
+from ccav_core.auth import ALLOCATOR_ROLE
 from ccav_core.channel_allocation import (Cell, ChannelAllocationError, Objective, allocate_channels)
 from ccav_core.cctc import CellGeometry, cell_sum_flow_av_per_min, max_avs_per_channel
 from ccav_core.esm import effective_speed_map
 from ccav_core.traffic_geometry import cell_lanes, roads_through_cells
+from ccav_ros.auth import Security
 from ccav_ros.conversions import cctc_parameters_from_msg, cell_map_from_msg, esm_to_msg, gamma_topic
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.qos import MAP_QOS
@@ -44,6 +46,7 @@ class AllocatorNode(Node):
         self.granularity = granularity if granularity > 0 else None
         period_s = float(self.declare_parameter("solve_period_s", 1.0).value)
         self._diagnostics = DiagnosticCounters(self)
+        self._security = Security(self, self._diagnostics, ALLOCATOR_ROLE)
         self._controls: dict[int, CellControl] = {}
         self._cell_map = None
         self._solved_inputs = None
@@ -58,9 +61,13 @@ class AllocatorNode(Node):
         self.create_timer(period_s, self._solve)
 
     def _on_cells(self, message: GammaCellMap) -> None:
+        if not self._security.verify(message):
+            return
         self._cell_map = cell_map_from_msg(message, self.scenario.network.segment_length_m)
 
     def _on_control(self, message: CellControl) -> None:
+        if not self._security.verify(message):
+            return
         self._controls[message.bs_id] = message
 
     def _solve(self) -> None:
@@ -83,7 +90,7 @@ class AllocatorNode(Node):
             return
         self._esm_speeds_mps = speeds
         self._esm_revision += 1
-        self._esm.publish(esm_to_msg(speeds, self._esm_revision, self.get_clock().now().to_msg()))
+        self._esm.publish(self._security.sign(esm_to_msg(speeds, self._esm_revision, self.get_clock().now().to_msg())))
         self._diagnostics.values["esm_revision"] = str(self._esm_revision)
 
     def _publish_allocation(self, controls: dict[int, CellControl]) -> None:
@@ -114,7 +121,7 @@ class AllocatorNode(Node):
             cell_flows_av_per_min=[float(result.flows.cell_flows_av_per_min[c.name]) for c in cells],
             road_throughput_av_per_min=float(result.flows.throughput_av_per_min))
         message.header.stamp = self.get_clock().now().to_msg()
-        self._allocation.publish(message)
+        self._allocation.publish(self._security.sign(message))
         self._diagnostics.values["allocation_revision"] = str(self._allocation_revision)
 
 

@@ -16,9 +16,11 @@ from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
+from ccav_core.auth import controller_role
 from ccav_core.cctc import (CctcParameters, InvalidCctcParameters, cell_admission, cell_sum_flow_av_per_min,
                             max_controllable_avs, maximise_cell_flow)
 from ccav_core.traffic_geometry import cell_geometry
+from ccav_ros.auth import Security
 from ccav_ros.conversions import cctc_parameters_to_msg, cell_map_from_msg, gamma_topic
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.qos import MAP_QOS, STREAM_QOS
@@ -48,10 +50,11 @@ class CellControllerNode(Node):
         self.declare_parameter("carrier_frequency_hz", self.scenario.radio.carrier_frequency_hz)
         for name, default in MODEL_DEFAULTS.items():
             self.declare_parameter(name, default)
+        self._diagnostics = DiagnosticCounters(self, hardware_id=f"bs_{self.bs_id}")
+        self._security = Security(self, self._diagnostics, controller_role(self.bs_id))
         self.add_on_set_parameters_callback(self._validate_parameters)
         self.add_post_set_parameters_callback(lambda _parameters: self._update())
         self.parameters = self._model_parameters({})
-        self._diagnostics = DiagnosticCounters(self, hardware_id=f"bs_{self.bs_id}")
         self._geometry = None
         self._channels = self.total_channels / len(self.scenario.bs_xy_m)
         self._av_seen_s: dict[str, float] = {}
@@ -83,11 +86,15 @@ class CellControllerNode(Node):
         return SetParametersResult(successful=True)
 
     def _on_cells(self, message: GammaCellMap) -> None:
+        if not self._security.verify(message):
+            return
         cells = cell_map_from_msg(message, self.scenario.network.segment_length_m)
         self._geometry = cell_geometry(self.scenario.network, cells, self.bs_id, self.parameters.lane_width_m)
         self._update()
 
     def _on_allocation(self, message: ChannelAllocation) -> None:
+        if not self._security.verify(message):
+            return
         if self.bs_id in message.bs_ids:
             self._channels = float(message.channels[list(message.bs_ids).index(self.bs_id)])
             self._update()
@@ -126,7 +133,7 @@ class CellControllerNode(Node):
         if force or message != self._last:  # compared before stamping: content only
             self._last = copy.deepcopy(message)
             message.header.stamp = self.get_clock().now().to_msg()
-            self._publisher.publish(message)
+            self._publisher.publish(self._security.sign(message))
             self._diagnostics.values["optimal_speed_mps"] = f"{message.optimal_speed_mps:.3f}"
 
 

@@ -40,6 +40,7 @@ P(rate > gamma_g) = sum_{k > g} counts[..., k] / sum_k counts[..., k]; bins with
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -51,6 +52,7 @@ from scipy.sparse.csgraph import connected_components
 
 from .radio import RadioModel
 from .roadnet import RoadNetwork
+from .sender_votes import SenderVotes
 
 ANCHOR_TOLERANCE_M = 1.0
 OVERLAP_TOLERANCE_M = 1e-6  # segment stretches of two cells overlap when longer than this
@@ -382,15 +384,26 @@ class RateMapEstimator:
     the module docstring), i.e. 4 S K (G + 1) bytes per bin (1008 B, 36.8 MB in all for the
     default scenario). Reports are binned at the nearest speed class; the ESM speed of a segment
     selects the class its bins are judged at.
+
+    Robustness to lying senders (issue 9; ccav_core.sender_votes): reports that name their
+    senders give each sender one vote per (speed class, bin, BS) and spend its token bucket
+    (`sender_rate_per_s`, `sender_burst`); a bin's estimate leaves out its `trim_senders`
+    lowest votes. Breakdown points, for k = trim_senders: up to k liars on a bin cannot uncover
+    a bin whose honest votes alone (untrimmed) give P >= 1 - epsilon; a bin whose n honest votes all lie below gamma
+    stays uncovered against fewer than (1 - epsilon) (n - k) / epsilon liars (171 for n = 10,
+    k = 1, epsilon = 0.05); a bin no honest sender reported needs min_samples liars. Reports
+    without senders (trusted bulk input) are counted as they come.
     """
 
     REJECTION_REASONS = ("malformed_batch", "invalid_bs", "invalid_value", "invalid_segment",
                          "invalid_offset", "off_network")
+    SENDER_REJECTION_REASONS = ("rate_limited", "duplicate_vote")  # counted once they occur
 
     def __init__(self, network: RoadNetwork, bs_xy_m: ArrayLike, bin_length_m: float = 10.0,
                  speed_classes_mps: ArrayLike = (10.0, 20.0, 30.0),
                  gamma_levels_mbps: ArrayLike = (40.0, 55.0, 70.0), min_samples: int = 20,
-                 match_tolerance_m: float = 20.0) -> None:
+                 match_tolerance_m: float = 20.0, trim_senders: int = 0,
+                 sender_rate_per_s: float = np.inf, sender_burst: float = np.inf) -> None:
         speeds = np.sort(np.asarray(speed_classes_mps, dtype=np.float64).ravel())
         gammas = np.sort(np.asarray(gamma_levels_mbps, dtype=np.float64).ravel())
         if len(speeds) == 0 or not (np.isfinite(speeds) & (speeds >= 0)).all() \
@@ -403,6 +416,8 @@ class RateMapEstimator:
             raise RateMapError("min_samples: must be an integer >= 1")
         if not match_tolerance_m > 0:
             raise RateMapError("match_tolerance_m: must be > 0")
+        if int(trim_senders) != trim_senders or trim_senders < 0:
+            raise RateMapError("trim_senders: must be an integer >= 0")
         self.layout = BinLayout(network, bin_length_m)
         self._builder = CellBuilder(self.layout, bs_xy_m)
         self.speed_classes_mps = _frozen(speeds)
@@ -411,6 +426,11 @@ class RateMapEstimator:
         self.match_tolerance_m = float(match_tolerance_m)
         self.counts = np.zeros((len(speeds), self.layout.n_bins, self._builder.n_bs, len(gammas) + 1),
                                dtype=np.uint32)
+        self.trim_senders = int(trim_senders)
+        try:
+            self.votes = SenderVotes(self.counts[..., 0].size, sender_rate_per_s, sender_burst)
+        except ValueError as error:
+            raise RateMapError(str(error)) from None
         self.rejections: Counter[str] = Counter({reason: 0 for reason in self.REJECTION_REASONS})
         self.reports_accepted = 0
         self.revision = 0  # increases with every batch that adds data
@@ -439,8 +459,12 @@ class RateMapEstimator:
 
     def add_reports(self, bs_index: ArrayLike, x_m: ArrayLike, y_m: ArrayLike, speed_mps: ArrayLike,
                     rate_mbps: ArrayLike, segment_id: ArrayLike | None = None,
-                    offset_m: ArrayLike | None = None) -> int:
+                    offset_m: ArrayLike | None = None, senders: Sequence[str] | None = None,
+                    now_s: float = 0.0) -> int:
         """Ingest a batch (1-D arrays of equal length); returns the number accepted.
+
+        ``senders`` (one id per row) turns on the per-sender limits (class docstring), with the
+        token buckets refilled up to ``now_s``.
 
         Rows with ``segment_id`` >= 0 and a finite ``offset_m`` are binned directly; the others
         (segment -1 / NaN offset, or no arrays given) are map-matched from (x_m, y_m) and credited
@@ -460,6 +484,9 @@ class RateMapEstimator:
             return 0
         if any(len(c) != n for c in (*columns, segment, offset)):
             self.rejections["malformed_batch"] += max(len(c) for c in (*columns, segment, offset))
+            return 0
+        if senders is not None and len(senders) != n:
+            self.rejections["malformed_batch"] += max(n, len(senders))
             return 0
         bs, x, y, speed, rate = columns
         net, k_bs = self.network, self._builder.n_bs
@@ -487,6 +514,11 @@ class RateMapEstimator:
             offset = offset.copy()  # never write into the caller's array
             offset[matched] = m_off
         rows = np.flatnonzero(ok)
+        if senders is not None:
+            sender = self.votes.indices(senders)
+            within = self.votes.within_rate(sender[rows], now_s)
+            self._reject_senders("rate_limited", int((~within).sum()))
+            rows = rows[within]
         twin = rows[~direct[rows] & net.coincides_with_reverse[seg[rows]]]
         all_rows = np.concatenate([rows, twin])
         all_seg = np.concatenate([seg[rows], net.segment_reverse[seg[twin]]])
@@ -496,10 +528,19 @@ class RateMapEstimator:
         shape = self.counts.shape
         flat = ((self.speed_class(speed[all_rows]) * shape[1] + bins) * shape[2]
                 + bs[all_rows].astype(np.int64)) * shape[3] + level
+        if senders is not None:  # one vote per sender per (speed class, bin, BS)
+            first = self.votes.first_votes(sender[all_rows], flat // shape[3])
+            flat, voted = flat[first], np.unique(all_rows[first])
+            self._reject_senders("duplicate_vote", len(rows) - len(voted))
+            rows = voted
         np.add.at(self.counts.reshape(-1), flat, 1)
         self.reports_accepted += len(rows)
         self.revision += bool(len(rows))
         return len(rows)
+
+    def _reject_senders(self, reason: str, count: int) -> None:
+        if count:
+            self.rejections[reason] += count
 
     def _reject(self, reason: str, bad: NDArray[np.bool_], ok: NDArray[np.bool_]) -> None:
         """Count the still-accepted rows that are ``bad`` under ``reason`` and drop them from ``ok``."""
@@ -522,8 +563,12 @@ class RateMapEstimator:
         level = self._level(gamma_mbps)
         counts = self._esm_counts(esm_speeds_mps)
         total, above = _sum_levels(counts, 0), _sum_levels(counts, level + 1)
+        kept = total
+        if self.trim_senders:  # leave out the k lowest votes: k = trim_senders, lowest levels first
+            left_out = np.minimum(total, self.trim_senders)
+            kept, above = total - left_out, above - np.maximum(left_out - (total - above), 0)
         with np.errstate(invalid="ignore", divide="ignore"):
-            return np.where(total >= self.min_samples, above / total, np.nan)
+            return np.where((total >= self.min_samples) & (kept > 0), above / kept, np.nan)
 
     def covered_bins(self, gamma_mbps: float, epsilon: float,
                      esm_speeds_mps: ArrayLike) -> NDArray[np.bool_]:

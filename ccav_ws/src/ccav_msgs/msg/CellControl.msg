@@ -12,3 +12,6 @@ float64 road_area_m2              # C: road surface covered by the cell
 int32 active_avs                  # AVs currently controlled
 int32 admission_remaining         # AVs the cell can still accept now
 CctcParameters parameters
+string key_id                     # signing role (ccav_core.auth.expected_signer)
+uint8[] signature                 # Ed25519 over this message's CDR serialization with signature
+                                  # empty (ccav_ros.auth); empty when security is off

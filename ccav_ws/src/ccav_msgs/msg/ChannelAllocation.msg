@@ -10,3 +10,6 @@ int32[] bs_ids
 float64[] channels                # same length as bs_ids
 float64[] cell_flows_av_per_min   # resulting F_m per cell
 float64 road_throughput_av_per_min
+string key_id                     # signing role (ccav_core.auth.expected_signer)
+uint8[] signature                 # Ed25519 over this message's CDR serialization with signature
+                                  # empty (ccav_ros.auth); empty when security is off

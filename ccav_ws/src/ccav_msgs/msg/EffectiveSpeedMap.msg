@@ -6,3 +6,6 @@ std_msgs/Header header
 uint64 revision
 int64[] segment_ids
 float64[] speeds_mps              # same length as segment_ids
+string key_id                     # signing role (ccav_core.auth.expected_signer)
+uint8[] signature                 # Ed25519 over this message's CDR serialization with signature
+                                  # empty (ccav_ros.auth); empty when security is off

@@ -10,3 +10,6 @@ float64 bin_length_m
 uint64 esm_revision               # the effective speed map the cells were judged at
 uint64 reports_used               # accepted reports behind this estimate
 GammaCell[] cells
+string key_id                     # signing role (ccav_core.auth.expected_signer)
+uint8[] signature                 # Ed25519 over this message's CDR serialization with signature
+                                  # empty (ccav_ros.auth); empty when security is off

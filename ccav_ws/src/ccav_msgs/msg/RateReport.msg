@@ -11,3 +11,6 @@ int64 segment_id                  # road segment the AV was on, or NO_SEGMENT (t
 float64 offset_m                  # distance along segment_id from its start; NaN when unknown
 float64 speed_mps                 # AV speed while measuring
 float64 rate_mbps                 # measured downlink rate, Mbit/s
+uint64 sequence                   # per av_id, strictly increasing (replays are rejected)
+uint8[] mac                       # HMAC-SHA256 with av_id's key over every field above
+                                  # (ccav_core.auth.report_bytes); empty when security is off

@@ -12,3 +12,7 @@ float64[] offsets_m
 float64[] speeds_mps
 float64[] rates_mbps
 int64[] stamps_ns                 # measurement times, nanoseconds since the epoch of header.stamp
+string key_id                     # the relaying BS, "bs_<id>", whose key signs the batch
+uint64 sequence                   # per key_id, strictly increasing (replays are rejected)
+uint8[] mac                       # HMAC-SHA256 with key_id's key over every field above
+                                  # (ccav_core.auth.batch_bytes); empty when security is off

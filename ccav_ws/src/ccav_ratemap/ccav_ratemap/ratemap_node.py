@@ -15,7 +15,9 @@ from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap, RateReport, RateRepor
 from rclpy.node import Node
 from visualization_msgs.msg import MarkerArray
 
+from ccav_core.auth import RATEMAP_ROLE
 from ccav_core.gamma_cells import RateMapEstimator
+from ccav_ros.auth import Security
 from ccav_ros.conversions import InvalidSpeedMap, cell_map_to_msg, esm_from_msg, gamma_topic
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.markers import cell_markers
@@ -32,15 +34,18 @@ class RateMapNode(Node):
         self.scenario = declare_scenario(self)
         period_s = self.declare_parameter("recompute_period_s", 1.0).value
         min_samples = self.declare_parameter("min_samples", self.scenario.min_samples).value
+        sender_limits = {name: self.declare_parameter(name, default).value for name, default in (  # issue 9
+            ("trim_senders", 0), ("sender_rate_per_s", 1000.0), ("sender_burst", 100000.0))}
         self._estimator = RateMapEstimator(
             self.scenario.network, self.scenario.bs_xy_m, self.scenario.bin_length_m,
-            self.scenario.speed_classes_mps, self.scenario.gamma_levels_mbps, min_samples)
+            self.scenario.speed_classes_mps, self.scenario.gamma_levels_mbps, min_samples, **sender_limits)
         self._esm_speeds_mps = np.array(self.scenario.esm_speeds_mps)
         self._esm_revision = 0
         self._revision = 0
         self._published_state: tuple[int, int] | None = None
         self._last_cells: dict[float, tuple] = {}  # gamma -> (cells, esm revision) last published
         self._diagnostics = DiagnosticCounters(self)
+        self._security = Security(self, self._diagnostics, RATEMAP_ROLE, keyring=True)
         self._cell_publishers = {g: self.create_publisher(GammaCellMap, gamma_topic(g), MAP_QOS)
                                  for g in self.scenario.gamma_levels_mbps}
         self._markers = self.create_publisher(MarkerArray, "cell_markers", MAP_QOS)
@@ -49,9 +54,11 @@ class RateMapNode(Node):
         self.create_subscription(EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS)
         self.create_timer(period_s, self._recompute)
 
-    def _ingest(self, bs, x, y, speed, rate, segment, offset) -> None:
+    def _ingest(self, bs, x, y, speed, rate, segment, offset, senders) -> None:
         before = sum(self._estimator.rejections.values())
-        accepted = self._estimator.add_reports(bs, x, y, speed, rate, segment, offset)
+        senders = senders if self._security.enabled else None  # sender limits need authentic ids
+        accepted = self._estimator.add_reports(bs, x, y, speed, rate, segment, offset, senders,
+                                               self.get_clock().now().nanoseconds / 1e9)
         self._diagnostics.increment("reports_accepted", accepted)
         rejected = sum(self._estimator.rejections.values()) - before
         if rejected:
@@ -62,14 +69,20 @@ class RateMapNode(Node):
             self._diagnostics.counts[f"rejected_{reason}"] = count
 
     def _on_report(self, report: RateReport) -> None:
+        if not self._security.verify_report(report):
+            return
         self._ingest([report.bs_id], [report.position.x], [report.position.y], [report.speed_mps],
-                     [report.rate_mbps], [report.segment_id], [report.offset_m])
+                     [report.rate_mbps], [report.segment_id], [report.offset_m], [report.av_id])
 
     def _on_batch(self, batch: RateReportArray) -> None:
+        if not self._security.verify_batch(batch):
+            return
         self._ingest(batch.bs_ids, batch.x_m, batch.y_m, batch.speeds_mps, batch.rates_mbps,
-                     batch.segment_ids, batch.offsets_m)
+                     batch.segment_ids, batch.offsets_m, batch.av_ids)
 
     def _on_esm(self, message: EffectiveSpeedMap) -> None:
+        if not self._security.verify(message):
+            return
         try:
             self._esm_speeds_mps = esm_from_msg(message, self.scenario.network.n_segments,
                                                 self._esm_speeds_mps)
@@ -98,8 +111,8 @@ class RateMapNode(Node):
         for gamma_mbps, cells in changed.items():
             self._last_cells[gamma_mbps] = (cells.cells, cells.esm_revision)
             cell_map = dataclasses.replace(cells, revision=self._revision)
-            self._cell_publishers[gamma_mbps].publish(cell_map_to_msg(
-                cell_map, stamp, self.scenario.bin_length_m, self._estimator.reports_accepted))
+            self._cell_publishers[gamma_mbps].publish(self._security.sign(cell_map_to_msg(
+                cell_map, stamp, self.scenario.bin_length_m, self._estimator.reports_accepted)))
             if gamma_mbps == self.scenario.gamma_mbps:
                 self._markers.publish(cell_markers(self.scenario.network, cell_map, stamp))
         self._diagnostics.values["cell_map_revision"] = str(self._revision)

@@ -23,6 +23,7 @@ from rclpy.service_introspection import ServiceIntrospectionState
 
 from ccav_core.gamma_cells import CellMap
 from ccav_core.routing import DEFAULT_MAX_TOP_LAYER_PATHS, RouteResult, RouteStatus, build_snapshot, route, update_snapshot
+from ccav_ros.auth import Security
 from ccav_ros.conversions import (MAP_FRAME, InvalidSpeedMap, cell_map_from_msg, esm_from_msg, gamma_topic, point,
                                   route_status_name)
 from ccav_ros.diagnostics import DiagnosticCounters
@@ -59,6 +60,7 @@ class RouterNode(Node):
         self.snap_tolerance_m = float(self.declare_parameter("snap_tolerance_m", 50.0).value)
         self.max_top_layer_paths = int(self.declare_parameter("max_top_layer_paths", DEFAULT_MAX_TOP_LAYER_PATHS).value)
         self._diagnostics = DiagnosticCounters(self)
+        self._security = Security(self, self._diagnostics)
         self._cell_maps: dict[float, CellMap] = {}
         self._snapshot = build_snapshot(self.scenario.network, self.scenario.esm_speeds_mps)
         updates = MutuallyExclusiveCallbackGroup()  # rebuilds never block queries (own thread)
@@ -84,6 +86,8 @@ class RouterNode(Node):
         self._diagnostics.values["esm_revision"] = str(self._snapshot.esm_revision)
 
     def _on_cells(self, message: GammaCellMap) -> None:
+        if not self._security.verify(message):
+            return
         cell_map = cell_map_from_msg(message, self.scenario.network.segment_length_m)
         if any(c.bs_id != i for i, c in enumerate(cell_map.cells)):
             self._diagnostics.increment("rejected_cell_map")
@@ -93,6 +97,8 @@ class RouterNode(Node):
         self._swap(cell_maps=list(self._cell_maps.values()))
 
     def _on_esm(self, message: EffectiveSpeedMap) -> None:
+        if not self._security.verify(message):
+            return
         try:
             speeds = esm_from_msg(message, self.scenario.network.n_segments, self._snapshot.esm_speeds_mps)
         except InvalidSpeedMap as error:

@@ -32,6 +32,7 @@ from std_msgs.msg import String
 from ccav_core.fleet import Fleet, StepOutput, TripRecord, survey_traces
 from ccav_core.gamma_cells import CellMap, cells_from_model, covered_length_agreement
 from ccav_core.trip import measure
+from ccav_ros.auth import Security, relay_of
 from ccav_ros.conversions import InvalidSpeedMap, cell_map_from_msg, esm_from_msg, gamma_topic
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.qos import MAP_QOS, SERVICE_QOS, STREAM_QOS
@@ -86,6 +87,7 @@ class FleetNode(Node):
         self._survey = survey_traces(self.scenario.network, self.scenario.speed_classes_mps,
                                      self.survey_passes, self.scenario.bin_length_m)
         self.survey_reports = 0
+        self._survey_traces = 0
         self.esm_speeds_mps = np.array(self.scenario.esm_speeds_mps)
         self.esm_revision = 0
         self._esm_changed_wall_s = None
@@ -95,6 +97,8 @@ class FleetNode(Node):
         self._pending: dict[str, tuple] = {}
         self.results: list[TripRecord] = []
         self._diagnostics = DiagnosticCounters(self)
+        self._security = Security(self, self._diagnostics, keyring=True)  # the AVs' and BSs' keys
+        self._credentials: dict[str, str] = {}  # simulated AV -> the keyring AV id it reports as
         self._clock_publisher = self.create_publisher(Clock, "/clock", 10)
         self._reports = self.create_publisher(RateReportArray, "rate_report_batches", STREAM_QOS)
         self._states = self.create_publisher(AvState, "av_states", STREAM_QOS)
@@ -130,6 +134,8 @@ class FleetNode(Node):
                 for i, (start, goal) in enumerate(pairs) for algorithm in self.algorithms]
 
     def _on_esm(self, message: EffectiveSpeedMap) -> None:
+        if not self._security.verify(message):
+            return
         try:
             self.esm_speeds_mps = esm_from_msg(message, self.scenario.network.n_segments, self.esm_speeds_mps)
         except InvalidSpeedMap as error:
@@ -139,6 +145,8 @@ class FleetNode(Node):
         self._esm_changed_wall_s = self._wall_s()
 
     def _on_control(self, message: CellControl) -> None:
+        if not self._security.verify(message):
+            return
         if 0 <= message.bs_id < len(self._controller_speed_mps) and message.optimal_speed_mps > 0:
             self._controller_speed_mps[message.bs_id] = message.optimal_speed_mps
 
@@ -147,6 +155,8 @@ class FleetNode(Node):
         return np.minimum(self.esm_speeds_mps, self._controller_speed_mps[self._serving_bs])
 
     def _on_cells(self, message: GammaCellMap) -> None:
+        if not self._security.verify(message):
+            return
         self.cell_map = message
         self._cells_changed_wall_s = self._wall_s()
 
@@ -175,7 +185,9 @@ class FleetNode(Node):
             self.phase = Phase.CONVERGING
             return
         m = measure(self.radio, trace, self.fleet.rng, self.fleet.bs_per_report, self.fleet.gps_noise_m)
-        self._publish_reports(["survey"] * len(m.bs_id), m.bs_id, m.xy_m, m.speed_mps, m.rate_mbps,
+        survey_pass = self._survey_traces // len(self.scenario.speed_classes_mps)  # one AV per pass
+        self._survey_traces += 1
+        self._publish_reports([f"survey_{survey_pass}"] * len(m.bs_id), m.bs_id, m.xy_m, m.speed_mps, m.rate_mbps,
                               m.t_s + self.t_s)
         self.survey_reports += len(m.bs_id)
 
@@ -254,17 +266,31 @@ class FleetNode(Node):
                                 self._wall_s(), attempt)
 
     # ------------------------------------------------------------------ outputs
+    def _credential(self, av: str) -> str:
+        """The AV id a simulated AV reports under: with security on, a keyring AV of its own
+        (in order of first use; reused cyclically when the keyring has fewer AVs, with a warning)."""
+        if self._security.keyring is None:
+            return av
+        credential = self._credentials.get(av)
+        if credential is None:
+            ids = sorted(self._security.keyring.avs)
+            if len(self._credentials) == len(ids):
+                self.get_logger().warn(f"more simulated AVs than the keyring's {len(ids)}: reusing ids",
+                                       once=True)
+            credential = self._credentials[av] = ids[len(self._credentials) % len(ids)]
+        return credential
+
     def _publish_reports(self, av_ids, bs, xy, speed, rate, t_s) -> None:
         if not len(bs):
             return
         batch = RateReportArray(
-            av_ids=list(av_ids), bs_ids=bs.astype(np.int32).tolist(), x_m=xy[:, 0].tolist(),
+            av_ids=[self._credential(av) for av in av_ids], bs_ids=bs.astype(np.int32).tolist(), x_m=xy[:, 0].tolist(),
             y_m=xy[:, 1].tolist(), segment_ids=[RateReport.NO_SEGMENT] * len(bs),
             offsets_m=[math.nan] * len(bs), speeds_mps=speed.tolist(), rates_mbps=rate.tolist(),
             stamps_ns=(t_s * 1e9).astype(np.int64).tolist())
         batch.header.stamp = sim_stamp(self.t_s)
         batch.header.frame_id = "map"
-        self._reports.publish(batch)
+        self._reports.publish(self._security.sign_batch(batch, relay_of(batch.bs_ids)))
         self._diagnostics.increment("reports_published", len(bs))
 
     def _publish_step(self, out: StepOutput) -> None:

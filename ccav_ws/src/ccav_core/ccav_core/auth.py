@@ -1,0 +1,304 @@
+"""Application-level authentication of CCAV messages (issue 9): keys, canonical encodings,
+replay rules. Pure Python (no rclpy); the ROS shell (ccav_ros.auth) applies it to messages.
+
+DDS Security is not in the Fast DDS build used here, so CCAV authenticates above DDS:
+
+- rate reports: HMAC-SHA256 with the AV's own secret key (the *keyring*, shared by the AV and
+  the rate map) over `report_bytes`, every field of the report and its sequence number;
+- batches relayed by a BS (RateReportArray): HMAC-SHA256 with that BS's relay key over
+  `batch_bytes`, every column, the header, the relay id and the sequence number;
+- maps (GammaCellMap, EffectiveSpeedMap, ChannelAllocation, CellControl): an Ed25519 signature
+  (the `cryptography` library) by the node that owns them, checked against the *trust file*
+  (public keys per publisher role); `expected_signer` says which role signs which message;
+- replays: `ReplayGuard` accepts a sender's message only when its sequence number is above the
+  last one accepted from that sender and its stamp is not older than the last accepted stamp by
+  more than a window.
+
+Keys directory (`provision`): keyring.json (0600: the HMAC keys of every AV and BS relay),
+<role>.pem (0600: the Ed25519 private key of each signing role: ratemap, allocator,
+cell_controller_<bs>), trust.json (0644: the public keys of those roles).
+"""
+from __future__ import annotations
+
+import hashlib
+import hmac
+import json
+import os
+import pathlib
+import secrets
+import stat
+import struct
+import time
+from collections import Counter
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from cryptography.exceptions import InvalidSignature
+from cryptography.hazmat.primitives import serialization
+from cryptography.hazmat.primitives.asymmetric.ed25519 import Ed25519PrivateKey, Ed25519PublicKey
+
+KEYRING_FILE = "keyring.json"
+TRUST_FILE = "trust.json"
+KEYRING_FORMAT = "ccav-keyring-1"
+TRUST_FORMAT = "ccav-trust-1"
+HMAC_KEY_BYTES = 32
+MAC_BYTES = 32  # HMAC-SHA256
+SIGNATURE_BYTES = 64  # Ed25519
+RATEMAP_ROLE = "ratemap"
+ALLOCATOR_ROLE = "allocator"
+REJECTION_REASONS = ("unknown_sender", "bad_mac", "replayed", "stale")
+
+
+class KeyFileError(ValueError):
+    """A keys file that is missing, unreadable, malformed or readable by others."""
+
+
+def av_ids(count: int) -> list[str]:
+    """The AV ids a generated keyring holds: av_0000, av_0001, ..."""
+    return [f"av_{i:04d}" for i in range(count)]
+
+
+def relay_id(bs_id: int) -> str:
+    return f"bs_{bs_id}"
+
+
+def controller_role(bs_id: int) -> str:
+    return f"cell_controller_{bs_id}"
+
+
+def signer_roles(bs_ids: Iterable[int]) -> list[str]:
+    return [RATEMAP_ROLE, ALLOCATOR_ROLE, *(controller_role(b) for b in bs_ids)]
+
+
+def expected_signer(kind: str, bs_id: int = -1) -> str:
+    """The only role whose signature a message of `kind` may carry (CellControl: its BS's
+    controller)."""
+    if kind == "GammaCellMap":
+        return RATEMAP_ROLE
+    if kind in ("EffectiveSpeedMap", "ChannelAllocation"):
+        return ALLOCATOR_ROLE
+    if kind == "CellControl":
+        return controller_role(bs_id)
+    raise ValueError(f"no signer for message kind {kind!r}")
+
+
+# ---------------------------------------------------------------------- canonical encodings
+def _text(value: str) -> bytes:
+    data = value.encode("utf-8", "surrogatepass")
+    return struct.pack("<I", len(data)) + data
+
+
+def report_bytes(av_id: str, frame_id: str, stamp_ns: int, bs_id: int, xyz_m: Sequence[float],
+                 segment_id: int, offset_m: float, speed_mps: float, rate_mbps: float,
+                 sequence: int) -> bytes:
+    """Canonical encoding of one RateReport (every field, the sequence number; fixed-width
+    little-endian numbers, length-prefixed strings, a domain tag)."""
+    return b"".join((b"ccav/RateReport/1\0", _text(av_id), _text(frame_id),
+                     struct.pack("<qiddd qddd Q", int(stamp_ns), int(bs_id), *map(float, xyz_m),
+                                 int(segment_id), float(offset_m), float(speed_mps), float(rate_mbps),
+                                 int(sequence))))
+
+
+BATCH_COLUMNS = (("bs_ids", "<i4"), ("x_m", "<f8"), ("y_m", "<f8"), ("segment_ids", "<i8"),
+                 ("offsets_m", "<f8"), ("speeds_mps", "<f8"), ("rates_mbps", "<f8"), ("stamps_ns", "<i8"))
+
+
+def batch_bytes(key_id: str, frame_id: str, stamp_ns: int, sequence: int, av_ids_: Sequence[str],
+                columns: dict[str, object]) -> bytes:
+    """Canonical encoding of a RateReportArray: relay id, header, sequence, then every column
+    length-prefixed (av_ids as length-prefixed strings; `columns` keyed as BATCH_COLUMNS)."""
+    parts = [b"ccav/RateReportArray/1\0", _text(key_id), _text(frame_id),
+             struct.pack("<qQI", int(stamp_ns), int(sequence), len(av_ids_)), *map(_text, av_ids_)]
+    for name, dtype in BATCH_COLUMNS:
+        column = np.asarray(columns[name], dtype=dtype)
+        parts += [struct.pack("<I", len(column)), column.tobytes()]
+    return b"".join(parts)
+
+
+def hmac_tag(key: bytes, data: bytes) -> bytes:
+    return hmac.new(key, data, hashlib.sha256).digest()
+
+
+def hmac_ok(key: bytes, data: bytes, tag: bytes) -> bool:
+    return len(tag) == MAC_BYTES and hmac.compare_digest(hmac_tag(key, data), tag)
+
+
+# ---------------------------------------------------------------------- key files
+@dataclass(frozen=True)
+class Keyring:
+    """Secret HMAC keys: per AV id, and per BS relay id (bs_<id>)."""
+
+    avs: dict[str, bytes]
+    relays: dict[str, bytes]
+
+
+class TrustStore:
+    """Ed25519 public keys per publisher role (the trust file)."""
+
+    def __init__(self, public_keys: dict[str, bytes]) -> None:
+        self.roles = {role: Ed25519PublicKey.from_public_bytes(raw) for role, raw in public_keys.items()}
+
+    def verify(self, role: str, data: bytes, signature: bytes) -> bool:
+        key = self.roles.get(role)
+        if key is None or len(signature) != SIGNATURE_BYTES:
+            return False
+        try:
+            key.verify(signature, data)
+        except InvalidSignature:
+            return False
+        return True
+
+
+def _read_private(path: pathlib.Path) -> bytes:
+    """A secret file's bytes; refused when group or others may read it (like ssh does)."""
+    try:
+        mode = path.stat().st_mode
+        if mode & (stat.S_IRWXG | stat.S_IRWXO):
+            raise KeyFileError(f"{path}: permissions {stat.S_IMODE(mode):04o}, must be 0600 (owner only)")
+        return path.read_bytes()
+    except OSError as error:
+        raise KeyFileError(f"{path}: {error.strerror or error}") from error
+
+
+def _hex_keys(table: object, what: str, size: int) -> dict[str, bytes]:
+    if not isinstance(table, dict):
+        raise KeyFileError(f"{what}: must be a mapping of id to hex key")
+    try:
+        keys = {str(k): bytes.fromhex(v) for k, v in table.items()}
+    except (TypeError, ValueError) as error:
+        raise KeyFileError(f"{what}: a key is not hex: {error}") from error
+    if any(len(k) != size for k in keys.values()):
+        raise KeyFileError(f"{what}: every key must be {size} bytes")
+    return keys
+
+
+def load_keyring(path: str | os.PathLike) -> Keyring:
+    try:
+        document = json.loads(_read_private(pathlib.Path(path)))
+    except json.JSONDecodeError as error:
+        raise KeyFileError(f"{path}: not JSON: {error}") from error
+    if not isinstance(document, dict) or document.get("format") != KEYRING_FORMAT:
+        raise KeyFileError(f"{path}: not a {KEYRING_FORMAT} file")
+    return Keyring(_hex_keys(document.get("avs"), f"{path}: avs", HMAC_KEY_BYTES),
+                   _hex_keys(document.get("relays"), f"{path}: relays", HMAC_KEY_BYTES))
+
+
+def load_trust(path: str | os.PathLike) -> TrustStore:
+    try:
+        document = json.loads(pathlib.Path(path).read_text())
+    except (OSError, json.JSONDecodeError) as error:
+        raise KeyFileError(f"{path}: {error}") from error
+    if not isinstance(document, dict) or document.get("format") != TRUST_FORMAT:
+        raise KeyFileError(f"{path}: not a {TRUST_FORMAT} file")
+    try:
+        return TrustStore(_hex_keys(document.get("publishers"), f"{path}: publishers", 32))
+    except ValueError as error:
+        raise KeyFileError(f"{path}: {error}") from error
+
+
+def load_signing_key(path: str | os.PathLike) -> Ed25519PrivateKey:
+    try:
+        key = serialization.load_pem_private_key(_read_private(pathlib.Path(path)), password=None)
+    except (ValueError, TypeError) as error:
+        raise KeyFileError(f"{path}: not a PEM private key: {error}") from error
+    if not isinstance(key, Ed25519PrivateKey):
+        raise KeyFileError(f"{path}: not an Ed25519 key")
+    return key
+
+
+def signing_key_path(keys_dir: str | os.PathLike, role: str) -> pathlib.Path:
+    return pathlib.Path(keys_dir) / f"{role}.pem"
+
+
+def _write(path: pathlib.Path, data: bytes, mode: int) -> None:
+    """Atomically (rename) write `data` to `path`, created with `mode` (never wider)."""
+    temporary = path.with_name(f".{path.name}.tmp")
+    descriptor = os.open(temporary, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, mode)
+    with os.fdopen(descriptor, "wb") as file:
+        os.fchmod(file.fileno(), mode)
+        file.write(data)
+    os.replace(temporary, path)
+
+
+def provision(keys_dir: str | os.PathLike, av_ids_: Iterable[str], bs_ids: Iterable[int]) -> pathlib.Path:
+    """Fresh keys for a deployment: the keyring (AVs, BS relays), one Ed25519 key per signing role
+    and the trust file, in `keys_dir` (created 0700). Returns the directory."""
+    directory = pathlib.Path(keys_dir)
+    directory.mkdir(parents=True, exist_ok=True, mode=0o700)
+    bs = list(bs_ids)
+    keyring = {"format": KEYRING_FORMAT,
+               "avs": {av: secrets.token_hex(HMAC_KEY_BYTES) for av in av_ids_},
+               "relays": {relay_id(b): secrets.token_hex(HMAC_KEY_BYTES) for b in bs}}
+    _write(directory / KEYRING_FILE, json.dumps(keyring, indent=1).encode(), 0o600)
+    public = {}
+    for role in signer_roles(bs):
+        key = Ed25519PrivateKey.generate()
+        _write(signing_key_path(directory, role), key.private_bytes(
+            serialization.Encoding.PEM, serialization.PrivateFormat.PKCS8, serialization.NoEncryption()), 0o600)
+        public[role] = key.public_key().public_bytes(serialization.Encoding.Raw,
+                                                     serialization.PublicFormat.Raw).hex()
+    _write(directory / TRUST_FILE, json.dumps({"format": TRUST_FORMAT, "publishers": public}, indent=1).encode(),
+           0o644)
+    return directory
+
+
+# ---------------------------------------------------------------------- replay and sequences
+class ReplayGuard:
+    """Per sender: the sequence number must rise, and the stamp must not fall more than
+    `window_ns` below the last accepted one. Holds one entry per sender that passed its MAC."""
+
+    def __init__(self, window_ns: int) -> None:
+        self.window_ns = int(window_ns)
+        self._last: dict[str, tuple[int, int]] = {}
+
+    def admit(self, sender: str, sequence: int, stamp_ns: int) -> str | None:
+        """None (and remembered) when fresh; else the rejection reason."""
+        last = self._last.get(sender)
+        if last is not None:
+            if sequence <= last[0]:
+                return "replayed"
+            if stamp_ns < last[1] - self.window_ns:
+                return "stale"
+        self._last[sender] = (sequence, max(stamp_ns, last[1]) if last else stamp_ns)
+        return None
+
+
+class SequenceCounter:
+    """Strictly increasing sequence numbers, above every earlier run's (wall-clock nanoseconds),
+    so a restarted sender is not taken for a replay."""
+
+    def __init__(self) -> None:
+        self._last = 0
+
+    def next(self) -> int:
+        self._last = max(self._last + 1, time.time_ns())
+        return self._last
+
+
+class ReportAuthenticator:
+    """The rate map's check of reports and relayed batches: known sender, valid HMAC, fresh.
+    Rejections are counted in `rejections` by reason (REJECTION_REASONS)."""
+
+    def __init__(self, keyring: Keyring, replay_window_s: float = 60.0) -> None:
+        self.keyring = keyring
+        self.guard = ReplayGuard(int(replay_window_s * 1e9))
+        self.rejections: Counter[str] = Counter({reason: 0 for reason in REJECTION_REASONS})
+
+    def _check(self, table: dict[str, bytes], sender: str, data: bytes, tag: bytes, sequence: int,
+               stamp_ns: int, weight: int) -> str | None:
+        key = table.get(sender)
+        reason = ("unknown_sender" if key is None else "bad_mac" if not hmac_ok(key, data, tag)
+                  else self.guard.admit(sender, sequence, stamp_ns))
+        if reason:
+            self.rejections[reason] += weight
+        return reason
+
+    def check_report(self, av_id: str, data: bytes, mac: bytes, sequence: int, stamp_ns: int) -> str | None:
+        """None when the report (canonical `data`) is authentic and fresh, else the reason."""
+        return self._check(self.keyring.avs, av_id, data, mac, sequence, stamp_ns, 1)
+
+    def check_batch(self, relay: str, data: bytes, mac: bytes, sequence: int, stamp_ns: int,
+                    rows: int) -> str | None:
+        """The same for a batch relayed by BS `relay`; a rejection counts every row."""
+        return self._check(self.keyring.relays, relay, data, mac, sequence, stamp_ns, max(rows, 1))

@@ -1,0 +1,171 @@
+"""Message authentication for the CCAV nodes (issue 9): parameters, keys, sign and verify.
+
+ccav_core.auth holds the rules (encodings, key files, replay guard); this is the ROS side.
+Every node declares `security` ("on" | "off") and `keys_dir` (the layout of
+ccav_core.auth.provision) through `Security`. Security off is loud: a warning at start and
+`security: OFF ...` among the node's /diagnostics values.
+
+Maps (GammaCellMap, EffectiveSpeedMap, ChannelAllocation, CellControl) are signed with Ed25519
+over their CDR serialization (rclpy.serialization.serialize_message) with `signature` empty:
+every field, nested ones included. A verified map must also carry the owner's role as key_id
+(ccav_core.auth.expected_signer) and a stamp not older than the last one accepted on its
+stream (so an old genuine map cannot be replayed). Forged maps are counted
+(`rejected_forged_<Kind>`), logged (throttled) and ignored. Rate reports and relayed batches
+carry HMAC-SHA256 tags (ccav_core.auth.report_bytes / batch_bytes).
+"""
+from __future__ import annotations
+
+import pathlib
+
+import numpy as np
+from ccav_msgs.msg import RateReport, RateReportArray
+from rclpy.node import Node
+from rclpy.serialization import serialize_message
+
+from ccav_core import auth
+from ccav_ros.diagnostics import DiagnosticCounters
+
+SECURITY_MODES = ("on", "off")
+OFF_WARNING = ("SECURITY OFF: messages are neither signed nor verified; any participant on the "
+               "DDS domain can inject rate reports and forge maps (unauthenticated mode, for "
+               "quick local runs only)")
+LOG_THROTTLE_S = 5.0
+
+
+class SecurityConfigError(ValueError):
+    """Bad security parameters or key files: the node refuses to start, with the reason."""
+
+
+def stamp_ns(stamp) -> int:
+    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
+
+
+def report_bytes(report: RateReport) -> bytes:
+    p = report.position
+    return auth.report_bytes(report.av_id, report.header.frame_id, stamp_ns(report.header.stamp),
+                             report.bs_id, (p.x, p.y, p.z), report.segment_id, report.offset_m,
+                             report.speed_mps, report.rate_mbps, report.sequence)
+
+
+def batch_bytes(batch: RateReportArray) -> bytes:
+    return auth.batch_bytes(batch.key_id, batch.header.frame_id, stamp_ns(batch.header.stamp),
+                            batch.sequence, batch.av_ids,
+                            {name: getattr(batch, name) for name, _ in auth.BATCH_COLUMNS})
+
+
+def _unsigned_bytes(message) -> bytes:
+    """CDR of `message` with its signature field empty (restored afterwards)."""
+    signature = message.signature
+    message.signature = []
+    try:
+        return serialize_message(message)
+    finally:
+        message.signature = signature
+
+
+class Security:
+    """One node's keys: the trust file always, its own signing key (`role`), the keyring
+    (`keyring=True`: the rate map, which checks reports, and the fleet, which makes them)."""
+
+    def __init__(self, node: Node, diagnostics: DiagnosticCounters, role: str | None = None,
+                 keyring: bool = False) -> None:
+        mode = str(node.declare_parameter("security", "off").value).strip().lower()
+        keys_dir = str(node.declare_parameter("keys_dir", "").value)
+        if mode not in SECURITY_MODES:
+            raise SecurityConfigError(f"security: must be one of {SECURITY_MODES}, not {mode!r}")
+        self._node, self._diagnostics, self.role = node, diagnostics, role
+        self.enabled = mode == "on"
+        self.keyring: auth.Keyring | None = None
+        self.authenticator: auth.ReportAuthenticator | None = None
+        self._sequence = auth.SequenceCounter()
+        self._last_stamp_ns: dict[tuple, int] = {}
+        if not self.enabled:
+            node.get_logger().warn(OFF_WARNING)
+            diagnostics.values["security"] = "OFF (unauthenticated)"
+            return
+        if not keys_dir:
+            raise SecurityConfigError("security is on but keys_dir is empty (ccav keys generate --out DIR)")
+        directory = pathlib.Path(keys_dir)
+        try:
+            self.trust = auth.load_trust(directory / auth.TRUST_FILE)
+            self._signing_key = auth.load_signing_key(auth.signing_key_path(directory, role)) if role else None
+            if keyring:
+                self.keyring = auth.load_keyring(directory / auth.KEYRING_FILE)
+                self.authenticator = auth.ReportAuthenticator(self.keyring)
+        except auth.KeyFileError as error:
+            raise SecurityConfigError(str(error)) from None
+        diagnostics.values["security"] = "on"
+        node.get_logger().info(f"security on: keys from {directory}" + (f", signing as {role}" if role else ""))
+
+    # ------------------------------------------------------------------ maps
+    def sign(self, message):
+        """Sets key_id and the Ed25519 signature (no-op with security off); returns `message`."""
+        if self.enabled:
+            message.key_id = self.role
+            message.signature = self._signing_key.sign(_unsigned_bytes(message))
+        return message
+
+    def verify(self, message) -> bool:
+        """Whether to accept a map message: security off, or signed by its owner and fresh."""
+        if not self.enabled:
+            return True
+        kind = type(message).__name__
+        bs_id = int(getattr(message, "bs_id", -1))
+        signer = auth.expected_signer(kind, bs_id)
+        stream = (kind, bs_id, float(getattr(message, "gamma_mbps", 0.0)))
+        stamp = stamp_ns(message.header.stamp)
+        if message.key_id != signer:
+            reason = f"key_id {message.key_id!r}, expected {signer!r}"
+        elif not self.trust.verify(signer, _unsigned_bytes(message), bytes(message.signature)):
+            reason = "bad signature"
+        elif stamp < self._last_stamp_ns.get(stream, stamp):
+            reason = "older than the last accepted (replay)"
+        else:
+            self._last_stamp_ns[stream] = stamp
+            return True
+        self._diagnostics.increment(f"rejected_forged_{kind}")
+        self._node.get_logger().error(f"ignoring a forged {kind}: {reason}", throttle_duration_sec=LOG_THROTTLE_S)
+        return False
+
+    # ------------------------------------------------------------------ rate reports
+    def verify_report(self, report: RateReport) -> bool:
+        if not self.enabled:
+            return True
+        return self._counted(self.authenticator.check_report(
+            report.av_id, report_bytes(report), bytes(report.mac), report.sequence,
+            stamp_ns(report.header.stamp)), f"report from {report.av_id!r}")
+
+    def verify_batch(self, batch: RateReportArray) -> bool:
+        if not self.enabled:
+            return True
+        return self._counted(self.authenticator.check_batch(
+            batch.key_id, batch_bytes(batch), bytes(batch.mac), batch.sequence,
+            stamp_ns(batch.header.stamp), len(batch.av_ids)), f"batch relayed by {batch.key_id!r}")
+
+    def _counted(self, reason: str | None, what: str) -> bool:
+        for name, count in self.authenticator.rejections.items():
+            self._diagnostics.counts[f"rejected_auth_{name}"] = count
+        if reason:
+            self._node.get_logger().warn(f"rejected a {what}: {reason}", throttle_duration_sec=LOG_THROTTLE_S)
+        return reason is None
+
+    def sign_report(self, report: RateReport) -> RateReport:
+        """The AV side (with the keyring): sequence and HMAC of `report.av_id`'s key."""
+        if self.enabled:
+            report.sequence = self._sequence.next()
+            report.mac = auth.hmac_tag(self.keyring.avs[report.av_id], report_bytes(report))
+        return report
+
+    def sign_batch(self, batch: RateReportArray, relay: str) -> RateReportArray:
+        """The BS side: key_id, sequence and HMAC of relay `relay`'s key."""
+        if self.enabled:
+            batch.key_id = relay
+            batch.sequence = self._sequence.next()
+            batch.mac = auth.hmac_tag(self.keyring.relays[relay], batch_bytes(batch))
+        return batch
+
+
+def relay_of(bs_ids) -> str:
+    """The BS that relays a batch: the one most of its rows measured."""
+    counts = np.bincount(np.asarray(bs_ids, dtype=np.int64).clip(0))
+    return auth.relay_id(int(counts.argmax()) if len(counts) else 0)
