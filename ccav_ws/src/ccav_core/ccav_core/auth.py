@@ -84,7 +84,7 @@ def expected_signer(kind: str, bs_id: int = -1) -> str:
 
 
 # ---------------------------------------------------------------------- canonical encodings
-def _text(value: str) -> bytes:
+def text_bytes(value: str) -> bytes:
     data = value.encode("utf-8", "surrogatepass")
     return struct.pack("<I", len(data)) + data
 
@@ -94,7 +94,7 @@ def report_bytes(av_id: str, frame_id: str, stamp_ns: int, bs_id: int, xyz_m: Se
                  sequence: int) -> bytes:
     """Canonical encoding of one RateReport (every field, the sequence number; fixed-width
     little-endian numbers, length-prefixed strings, a domain tag)."""
-    return b"".join((b"ccav/RateReport/1\0", _text(av_id), _text(frame_id),
+    return b"".join((b"ccav/RateReport/1\0", text_bytes(av_id), text_bytes(frame_id),
                      struct.pack("<qiddd qddd Q", int(stamp_ns), int(bs_id), *map(float, xyz_m),
                                  int(segment_id), float(offset_m), float(speed_mps), float(rate_mbps),
                                  int(sequence))))
@@ -108,8 +108,8 @@ def batch_bytes(key_id: str, frame_id: str, stamp_ns: int, sequence: int, av_ids
                 columns: dict[str, object]) -> bytes:
     """Canonical encoding of a RateReportArray: relay id, header, sequence, then every column
     length-prefixed (av_ids as length-prefixed strings; `columns` keyed as BATCH_COLUMNS)."""
-    parts = [b"ccav/RateReportArray/1\0", _text(key_id), _text(frame_id),
-             struct.pack("<qQI", int(stamp_ns), int(sequence), len(av_ids_)), *map(_text, av_ids_)]
+    parts = [b"ccav/RateReportArray/1\0", text_bytes(key_id), text_bytes(frame_id),
+             struct.pack("<qQI", int(stamp_ns), int(sequence), len(av_ids_)), *map(text_bytes, av_ids_)]
     for name, dtype in BATCH_COLUMNS:
         column = np.asarray(columns[name], dtype=dtype)
         parts += [struct.pack("<I", len(column)), column.tobytes()]

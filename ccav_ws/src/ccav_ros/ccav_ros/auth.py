@@ -6,8 +6,9 @@ ccav_core.auth.provision) through `Security`. Security off is loud: a warning at
 `security: OFF ...` among the node's /diagnostics values.
 
 Maps (GammaCellMap, EffectiveSpeedMap, ChannelAllocation, CellControl) are signed with Ed25519
-over their CDR serialization (rclpy.serialization.serialize_message) with `signature` empty:
-every field, nested ones included. A verified map must also carry the owner's role as key_id
+over `canonical_bytes`: the message type and every field but `signature`, nested ones included,
+in declaration order. (Not the CDR serialization: Fast CDR leaves alignment padding
+uninitialised, so two processes serialize the same message to different bytes.) A verified map must also carry the owner's role as key_id
 (ccav_core.auth.expected_signer) and a stamp not older than the last one accepted on its
 stream (so an old genuine map cannot be replayed). Forged maps are counted
 (`rejected_forged_<Kind>`), logged (throttled) and ignored. Rate reports and relayed batches
@@ -15,12 +16,13 @@ carry HMAC-SHA256 tags (ccav_core.auth.report_bytes / batch_bytes).
 """
 from __future__ import annotations
 
+import array
 import pathlib
+import struct
 
 import numpy as np
 from ccav_msgs.msg import RateReport, RateReportArray
 from rclpy.node import Node
-from rclpy.serialization import serialize_message
 
 from ccav_core import auth
 from ccav_ros.diagnostics import DiagnosticCounters
@@ -53,14 +55,55 @@ def batch_bytes(batch: RateReportArray) -> bytes:
                             {name: getattr(batch, name) for name, _ in auth.BATCH_COLUMNS})
 
 
-def _unsigned_bytes(message) -> bytes:
-    """CDR of `message` with its signature field empty (restored afterwards)."""
-    signature = message.signature
-    message.signature = []
-    try:
-        return serialize_message(message)
-    finally:
-        message.signature = signature
+def canonical_bytes(message) -> bytes:
+    """Deterministic encoding of a ROS message without its `signature` field: the type name,
+    then every field in declaration order (numbers little-endian fixed width, strings and
+    sequences length-prefixed)."""
+    parts = [f"{type(message).__module__}.{type(message).__name__}\0".encode()]
+    for name in message.get_fields_and_field_types():
+        if name != "signature":
+            _encode(getattr(message, name), parts)
+    return b"".join(parts)
+
+
+def _encode(value, parts: list[bytes]) -> None:
+    if hasattr(value, "get_fields_and_field_types"):
+        for name in value.get_fields_and_field_types():
+            _encode(getattr(value, name), parts)
+    elif isinstance(value, bool):
+        parts.append(b"\1" if value else b"\0")
+    elif isinstance(value, int):
+        parts.append(value.to_bytes(9, "little", signed=True))
+    elif isinstance(value, float):
+        parts.append(struct.pack("<d", value))
+    elif isinstance(value, str):
+        parts.append(auth.text_bytes(value))
+    elif isinstance(value, (bytes, array.array, np.ndarray)):
+        data = value.tobytes() if not isinstance(value, bytes) else value
+        parts += [struct.pack("<I", len(data)), data]
+    else:  # a sequence of strings or messages
+        parts.append(struct.pack("<I", len(value)))
+        for item in value:
+            _encode(item, parts)
+
+
+def sign_map(message, role: str, key) -> object:
+    """Sets key_id = `role` and the Ed25519 signature of `key` (a private key); returns `message`."""
+    message.key_id = role
+    message.signature = key.sign(canonical_bytes(message))
+    return message
+
+
+def mac_report(report: RateReport, sequence: int, key: bytes) -> RateReport:
+    report.sequence = sequence
+    report.mac = auth.hmac_tag(key, report_bytes(report))
+    return report
+
+
+def mac_batch(batch: RateReportArray, relay: str, sequence: int, key: bytes) -> RateReportArray:
+    batch.key_id, batch.sequence = relay, sequence
+    batch.mac = auth.hmac_tag(key, batch_bytes(batch))
+    return batch
 
 
 class Security:
@@ -100,10 +143,7 @@ class Security:
     # ------------------------------------------------------------------ maps
     def sign(self, message):
         """Sets key_id and the Ed25519 signature (no-op with security off); returns `message`."""
-        if self.enabled:
-            message.key_id = self.role
-            message.signature = self._signing_key.sign(_unsigned_bytes(message))
-        return message
+        return sign_map(message, self.role, self._signing_key) if self.enabled else message
 
     def verify(self, message) -> bool:
         """Whether to accept a map message: security off, or signed by its owner and fresh."""
@@ -116,7 +156,7 @@ class Security:
         stamp = stamp_ns(message.header.stamp)
         if message.key_id != signer:
             reason = f"key_id {message.key_id!r}, expected {signer!r}"
-        elif not self.trust.verify(signer, _unsigned_bytes(message), bytes(message.signature)):
+        elif not self.trust.verify(signer, canonical_bytes(message), bytes(message.signature)):
             reason = "bad signature"
         elif stamp < self._last_stamp_ns.get(stream, stamp):
             reason = "older than the last accepted (replay)"
@@ -149,20 +189,11 @@ class Security:
             self._node.get_logger().warn(f"rejected a {what}: {reason}", throttle_duration_sec=LOG_THROTTLE_S)
         return reason is None
 
-    def sign_report(self, report: RateReport) -> RateReport:
-        """The AV side (with the keyring): sequence and HMAC of `report.av_id`'s key."""
-        if self.enabled:
-            report.sequence = self._sequence.next()
-            report.mac = auth.hmac_tag(self.keyring.avs[report.av_id], report_bytes(report))
-        return report
-
     def sign_batch(self, batch: RateReportArray, relay: str) -> RateReportArray:
         """The BS side: key_id, sequence and HMAC of relay `relay`'s key."""
-        if self.enabled:
-            batch.key_id = relay
-            batch.sequence = self._sequence.next()
-            batch.mac = auth.hmac_tag(self.keyring.relays[relay], batch_bytes(batch))
-        return batch
+        if not self.enabled:
+            return batch
+        return mac_batch(batch, relay, self._sequence.next(), self.keyring.relays[relay])
 
 
 def relay_of(bs_ids) -> str:

@@ -1,0 +1,257 @@
+"""Issue 9, in the core: authentication rules and key files, and the estimator's robustness to
+senders with valid keys that lie (flooding, zero-rate denial), with its breakdown points."""
+from __future__ import annotations
+
+import json
+import math
+import os
+import stat
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from ccav_core import auth
+from ccav_core.gamma_cells import RateMapEstimator, cells_from_model, model_covered_bins
+from ccav_core.radio import RadioModel
+from ccav_core.roadnet import manhattan_grid
+from ccav_core.scenario import load_scenario
+from conftest import SMALL_SCENARIO
+
+SCENARIO = load_scenario(str(SMALL_SCENARIO))
+NET = SCENARIO.network
+ESM = SCENARIO.esm_speeds_mps
+GAMMA, EPSILON = SCENARIO.gamma_mbps, SCENARIO.epsilon
+PASSES = 10  # survey passes, as the demo's min_samples
+
+
+def new_estimator(**limits) -> RateMapEstimator:
+    return RateMapEstimator(NET, SCENARIO.bs_xy_m, SCENARIO.bin_length_m, SCENARIO.speed_classes_mps,
+                            SCENARIO.gamma_levels_mbps, PASSES, **limits)
+
+
+def surveyed(radio: RadioModel, **limits) -> RateMapEstimator:
+    """Every bin and BS reported once by each of PASSES survey AVs, at the ESM speed."""
+    estimator = new_estimator(**limits)
+    layout = estimator.layout
+    k_bs = len(SCENARIO.bs_xy_m)
+    segment = np.repeat(layout.bin_segment, k_bs)
+    offset = np.repeat(0.5 * (layout.bin_start_m + layout.bin_end_m), k_bs)
+    xy = np.repeat(layout.bin_center_xy_m, k_bs, axis=0)
+    bs = np.tile(np.arange(k_bs), layout.n_bins)
+    rng = np.random.default_rng(3)
+    for survey_pass in range(PASSES):
+        rate = radio.sample_rate_mbps(bs, xy, ESM[segment], rng)
+        estimator.add_reports(bs, xy[:, 0], xy[:, 1], ESM[segment], rate, segment, offset,
+                              [f"survey_{survey_pass}"] * len(bs))
+    return estimator
+
+
+def liar_reports(estimator: RateMapEstimator, bins: np.ndarray, bs: int, rate_mbps: float, count: int):
+    """`count` reports of one sender, spread over `bins` (their centres, GPS only)."""
+    layout = estimator.layout
+    chosen = np.resize(bins, count)
+    xy = layout.bin_center_xy_m[chosen]
+    return (np.full(count, bs), xy[:, 0], xy[:, 1], ESM[layout.bin_segment[chosen]], np.full(count, rate_mbps))
+
+
+RADIO = SCENARIO.radio_model()
+
+
+def test_a_flooding_sender_does_not_grow_cells_into_a_dead_zone() -> None:
+    """One AV with a valid key floods 336,000 reports of 75 Mbit/s for one BS into the bins
+    outside its cell (issue 9's attack): its one vote per bin cannot outweigh the survey's."""
+    for limited in (True, False):
+        estimator = surveyed(RADIO)
+        honest = estimator.cells(GAMMA, EPSILON, ESM)
+        bs = 0
+        dead = np.flatnonzero(~estimator.covered_bins(GAMMA, EPSILON, ESM)[:, bs])
+        attack = liar_reports(estimator, dead, bs, 75.0, 336_000)
+        senders = ["av_0007"] * 336_000 if limited else None  # None: every report counts (security off)
+        estimator.add_reports(*attack, senders=senders)
+        attacked = estimator.cells(GAMMA, EPSILON, ESM)
+        grown = attacked.cells[bs].covered_length_m - honest.cells[bs].covered_length_m
+        if limited:
+            assert attacked.cells == honest.cells
+            assert 336_000 - estimator.rejections["duplicate_vote"] <= len(dead)  # a vote per bin at most
+        else:
+            assert grown > 1000.0  # the same flood without sender limits: the attack works
+
+
+def test_zero_rate_denial_does_not_erase_a_cell() -> None:
+    """One AV with a valid key sends 57,600 zero-rate reports over a BS's cell: with
+    trim_senders = 1 its vote is the one left out; without it the cell is erased."""
+    for trim in (1, 0):
+        estimator = surveyed(RADIO, trim_senders=trim)
+        honest = estimator.cells(GAMMA, EPSILON, ESM)
+        bs = int(np.argmax([c.covered_length_m for c in honest.cells]))
+        inside = np.flatnonzero(estimator.covered_bins(GAMMA, EPSILON, ESM)[:, bs])
+        estimator.add_reports(*liar_reports(estimator, inside, bs, 0.0, 57_600), senders=["av_0003"] * 57_600)
+        attacked = estimator.cells(GAMMA, EPSILON, ESM)
+        if trim:
+            assert attacked.cells[bs] == honest.cells[bs]
+        else:
+            assert attacked.cells[bs].covered_length_m < 0.5 * honest.cells[bs].covered_length_m
+
+
+def test_honest_senders_still_give_exactly_the_model_cells() -> None:
+    """The no-liar behaviour: noiseless reports from distinct senders, with the sender limits on."""
+    quiet = RadioModel(NET, SCENARIO.bs_xy_m, replace(SCENARIO.radio, hardening_scale=0.0,
+                                                       measurement_noise_std=0.0), SCENARIO.seed)
+    estimator = surveyed(quiet, trim_senders=1, sender_rate_per_s=1.0, sender_burst=1e6)
+    for gamma in SCENARIO.gamma_levels_mbps:
+        assert estimator.cells(gamma, EPSILON, ESM).cells == cells_from_model(
+            NET, quiet, SCENARIO.bs_xy_m, ESM, gamma, EPSILON, SCENARIO.bin_length_m).cells
+        np.testing.assert_array_equal(estimator.covered_bins(gamma, EPSILON, ESM),
+                                      model_covered_bins(estimator.layout, quiet, ESM, gamma, EPSILON))
+
+
+# ---------------------------------------------------------------------- breakdown points, one bin
+TINY = manhattan_grid(2, 2)
+BELOW, ABOVE = 30.0, 60.0  # rates below / above gamma = 55
+
+
+def one_bin_covered(honest_above: int, honest_below: int, liar_rates: list[float], trim: int,
+                    min_samples: int) -> bool:
+    estimator = RateMapEstimator(TINY, TINY.intersection_xy_m[:1], 10.0, (10.0,), (55.0,), min_samples,
+                                 trim_senders=trim)
+    rates = [ABOVE] * honest_above + [BELOW] * honest_below + liar_rates
+    n = len(rates)
+    senders = [f"honest_{i}" for i in range(honest_above + honest_below)] + [f"liar_{i}" for i in range(len(liar_rates))]
+    estimator.add_reports(np.zeros(n), np.zeros(n), np.zeros(n), np.full(n, 10.0), rates,
+                          np.zeros(n), np.full(n, 1.0), senders)
+    return bool(estimator.covered_bins(55.0, 0.05, np.full(TINY.n_segments, 10.0))[0, 0])
+
+
+@settings(max_examples=150, deadline=None)
+@given(n=st.integers(10, 60), trim=st.integers(0, 4), data=st.data())
+def test_up_to_trim_liars_cannot_uncover_a_covered_bin(n, trim, data) -> None:
+    """Honest votes alone give P >= 1 - epsilon; at most `trim` liars, voting anything."""
+    below = data.draw(st.integers(0, math.floor(0.05 * n)))
+    liars = data.draw(st.lists(st.sampled_from([0.0, BELOW, ABOVE]), max_size=trim))
+    assert one_bin_covered(n - below, below, liars, trim, min_samples=10)
+
+
+@settings(max_examples=150, deadline=None)
+@given(n=st.integers(10, 40), trim=st.integers(0, 3), data=st.data())
+def test_a_dead_bin_needs_many_liars_to_be_covered(n, trim, data) -> None:
+    """n honest votes below gamma: fewer than (1 - eps)(n - k)/eps liars cannot cover it (171 for
+    n = 10, k = 1); that many can (the bound is tight)."""
+    bound = math.ceil(0.95 * (n - trim) / 0.05 - 1e-9)
+    liars = data.draw(st.integers(0, bound - 1))
+    assert not one_bin_covered(0, n, [ABOVE] * liars, trim, min_samples=10)
+    assert one_bin_covered(0, n, [ABOVE] * bound, trim, min_samples=10)
+
+
+def test_an_unreported_bin_needs_min_samples_distinct_senders() -> None:
+    estimator = RateMapEstimator(TINY, TINY.intersection_xy_m[:1], 10.0, (10.0,), (55.0,), 10)
+    n = 5000
+    for senders in (["one_liar"] * n, [f"liar_{i % 8}" for i in range(n)]):  # 9 senders in all
+        estimator.add_reports(np.zeros(n), np.zeros(n), np.zeros(n), np.full(n, 10.0), np.full(n, ABOVE),
+                              np.zeros(n), np.full(n, 1.0), senders)
+        assert not estimator.covered_bins(55.0, 0.05, np.full(TINY.n_segments, 10.0))[0, 0]
+    assert estimator.sample_counts(np.full(TINY.n_segments, 10.0))[0, 0] == 9
+
+
+def test_sender_rate_limit_is_a_token_bucket() -> None:
+    estimator = RateMapEstimator(TINY, TINY.intersection_xy_m[:1], 10.0, (10.0,), (55.0,), 1,
+                                 sender_rate_per_s=2.0, sender_burst=5)
+    length = TINY.segment_length_m[0]
+
+    def send(count: int, now_s: float, sender: str = "av") -> int:
+        offsets = np.linspace(0.5, length - 0.5, count)  # distinct bins: no duplicate votes
+        return estimator.add_reports(np.zeros(count), np.zeros(count), np.zeros(count), np.full(count, 10.0),
+                                     np.full(count, ABOVE), np.zeros(count), offsets, [sender] * count, now_s)
+
+    assert send(8, 0.0) == 5 and estimator.rejections["rate_limited"] == 3
+    assert send(1, 0.1) == 0  # 0.2 tokens
+    assert send(8, 1.6, "other") == 5  # buckets are per sender
+    assert estimator.rejections["rate_limited"] == 3 + 1 + 3
+
+
+# ---------------------------------------------------------------------- authentication rules
+FIELDS = dict(av_id="av_0001", frame_id="map", stamp_ns=1_700_000_000_123, bs_id=3, xyz_m=(10.0, 20.0, 0.0),
+              segment_id=-1, offset_m=math.nan, speed_mps=10.0, rate_mbps=60.0, sequence=41)
+
+
+@settings(max_examples=60, deadline=None)
+@given(field=st.sampled_from(sorted(FIELDS)), seed=st.integers(0, 2 ** 16))
+def test_a_report_mac_covers_every_field(field, seed) -> None:
+    key = bytes(range(32))
+    tag = auth.hmac_tag(key, auth.report_bytes(**FIELDS))
+    rng = np.random.default_rng(seed)
+    value = FIELDS[field]
+    changed = {"av_id": "av_0002", "frame_id": "odom", "xyz_m": (10.0, 20.0, float(rng.integers(1, 9)))}.get(
+        field, value + int(rng.integers(1, 9)) if isinstance(value, int) else 1.5)
+    assert auth.hmac_ok(key, auth.report_bytes(**FIELDS), tag)
+    assert not auth.hmac_ok(key, auth.report_bytes(**{**FIELDS, field: changed}), tag)
+    assert not auth.hmac_ok(bytes(32), auth.report_bytes(**FIELDS), tag)
+
+
+def test_a_batch_encoding_covers_every_column() -> None:
+    columns = {name: np.arange(3) + 1 for name, _ in auth.BATCH_COLUMNS}
+    base = auth.batch_bytes("bs_0", "map", 5, 7, ["a", "b", "c"], columns)
+    variants = [auth.batch_bytes("bs_1", "map", 5, 7, ["a", "b", "c"], columns),
+                auth.batch_bytes("bs_0", "map", 5, 8, ["a", "b", "c"], columns),
+                auth.batch_bytes("bs_0", "map", 5, 7, ["a", "bc", ""], columns),
+                auth.batch_bytes("bs_0", "map", 5, 7, ["a", "b"], columns)]
+    for name, _ in auth.BATCH_COLUMNS:
+        variants.append(auth.batch_bytes("bs_0", "map", 5, 7, ["a", "b", "c"],
+                                         {**columns, name: np.array([1, 2, 4])}))
+        variants.append(auth.batch_bytes("bs_0", "map", 5, 7, ["a", "b", "c"], {**columns, name: np.array([1, 2])}))
+    assert len({base, *variants}) == len(variants) + 1
+
+
+def test_the_authenticator_rejects_unknown_forged_and_replayed_reports() -> None:
+    keyring = auth.Keyring({"av_0": bytes(32), "av_1": bytes([1] * 32)}, {"bs_0": bytes([2] * 32)})
+    checker = auth.ReportAuthenticator(keyring, replay_window_s=10.0)
+
+    def report(av: str, sequence: int, stamp_ns: int, key: bytes | None = None):
+        data = auth.report_bytes(**{**FIELDS, "av_id": av, "sequence": sequence, "stamp_ns": stamp_ns})
+        return av, data, auth.hmac_tag(keyring.avs.get(av, bytes(32)) if key is None else key, data), sequence, stamp_ns
+
+    assert checker.check_report(*report("av_0", 5, 100 * 10 ** 9)) is None
+    assert checker.check_report(*report("av_0", 5, 100 * 10 ** 9)) == "replayed"  # the same report again
+    assert checker.check_report(*report("av_0", 4, 101 * 10 ** 9)) == "replayed"
+    assert checker.check_report(*report("av_0", 6, 80 * 10 ** 9)) == "stale"  # 20 s older than the last
+    assert checker.check_report(*report("av_0", 7, 95 * 10 ** 9)) is None  # within the window
+    assert checker.check_report(*report("mallory", 1, 0)) == "unknown_sender"
+    assert checker.check_report(*report("av_1", 1, 0, key=bytes(32))) == "bad_mac"  # another AV's key
+    data = auth.batch_bytes("bs_0", "map", 0, 1, [], {name: [] for name, _ in auth.BATCH_COLUMNS})
+    assert checker.check_batch("bs_0", data, auth.hmac_tag(keyring.relays["bs_0"], data), 1, 0, 0) is None
+    assert checker.check_batch("bs_9", data, auth.hmac_tag(keyring.relays["bs_0"], data), 2, 0, 40) == "unknown_sender"
+    assert dict(checker.rejections) == {"unknown_sender": 41, "bad_mac": 1, "replayed": 2, "stale": 1}
+
+
+def test_provisioned_keys_sign_verify_and_are_private(tmp_path) -> None:
+    keys = auth.provision(tmp_path / "keys", auth.av_ids(3), range(2))
+    for name in (auth.KEYRING_FILE, "ratemap.pem", "allocator.pem", "cell_controller_1.pem"):
+        assert stat.S_IMODE(os.stat(keys / name).st_mode) == 0o600, name
+    assert stat.S_IMODE(os.stat(keys).st_mode) == 0o700
+    keyring = auth.load_keyring(keys / auth.KEYRING_FILE)
+    assert sorted(keyring.avs) == ["av_0000", "av_0001", "av_0002"] and sorted(keyring.relays) == ["bs_0", "bs_1"]
+    trust = auth.load_trust(keys / auth.TRUST_FILE)
+    signature = auth.load_signing_key(auth.signing_key_path(keys, "ratemap")).sign(b"cells")
+    assert trust.verify("ratemap", b"cells", signature)
+    assert not trust.verify("allocator", b"cells", signature)  # another role's key
+    assert not trust.verify("ratemap", b"cells!", signature)
+    assert not trust.verify("nobody", b"cells", signature)
+    assert auth.expected_signer("CellControl", 1) == "cell_controller_1"
+    os.chmod(keys / auth.KEYRING_FILE, 0o644)
+    with pytest.raises(auth.KeyFileError, match="0600"):
+        auth.load_keyring(keys / auth.KEYRING_FILE)
+    (keys / "bad.json").write_text(json.dumps({"format": auth.KEYRING_FORMAT, "avs": {"a": "zz"}, "relays": {}}))
+    os.chmod(keys / "bad.json", 0o600)
+    with pytest.raises(auth.KeyFileError, match="not hex"):
+        auth.load_keyring(keys / "bad.json")
+    with pytest.raises(auth.KeyFileError):
+        auth.load_trust(keys / "missing.json")
+
+
+def test_sequence_numbers_rise_across_restarts() -> None:
+    first = auth.SequenceCounter()
+    numbers = [first.next() for _ in range(1000)]
+    assert all(b > a for a, b in zip(numbers, numbers[1:]))
+    assert auth.SequenceCounter().next() > numbers[-1]  # a restarted sender is not a replay
