@@ -106,10 +106,13 @@ BATCH_COLUMNS = (("bs_ids", "<i4"), ("x_m", "<f8"), ("y_m", "<f8"), ("segment_id
 
 def batch_bytes(key_id: str, frame_id: str, stamp_ns: int, sequence: int, av_ids_: Sequence[str],
                 columns: dict[str, object]) -> bytes:
-    """Canonical encoding of a RateReportArray: relay id, header, sequence, then every column
-    length-prefixed (av_ids as length-prefixed strings; `columns` keyed as BATCH_COLUMNS)."""
+    """Canonical encoding of a RateReportArray: relay id, header, sequence, the av_ids (count,
+    their lengths, their bytes), then every column length-prefixed (`columns` keyed as
+    BATCH_COLUMNS)."""
+    names = [a.encode("utf-8", "surrogatepass") for a in av_ids_]
     parts = [b"ccav/RateReportArray/1\0", text_bytes(key_id), text_bytes(frame_id),
-             struct.pack("<qQI", int(stamp_ns), int(sequence), len(av_ids_)), *map(text_bytes, av_ids_)]
+             struct.pack("<qQI", int(stamp_ns), int(sequence), len(names)),
+             np.fromiter(map(len, names), dtype="<u4", count=len(names)).tobytes(), *names]
     for name, dtype in BATCH_COLUMNS:
         column = np.asarray(columns[name], dtype=dtype)
         parts += [struct.pack("<I", len(column)), column.tobytes()]

@@ -52,8 +52,9 @@ class SenderVotes:
     def indices(self, senders: Sequence[str]) -> NDArray[np.int64]:
         """Index of each sender (new senders get a full bucket)."""
         index = self._index
-        result = np.fromiter((index.setdefault(s, len(index)) for s in senders), dtype=np.int64,
-                             count=len(senders))
+        for sender in sorted(set(senders) - index.keys()):
+            index[sender] = len(index)
+        result = np.fromiter(map(index.__getitem__, senders), dtype=np.int64, count=len(senders))
         grow = len(index) - len(self._tokens)
         if grow > 0:
             self._tokens = np.concatenate([self._tokens, np.full(grow, self.burst)])
@@ -77,14 +78,23 @@ class SenderVotes:
         """Entries that are their sender's first vote on their cell (earlier batches included);
         records them."""
         keys = sender * self.n_cells + cell
-        unique, first = np.unique(keys, return_index=True)
+        order = np.argsort(keys, kind="stable")
+        ordered = keys[order]
+        first = np.ones(len(keys), dtype=bool)
+        first[1:] = ordered[1:] != ordered[:-1]
+        unique, first_row = ordered[first], order[first]
         new = ~(_contains(self._main, unique) | _contains(self._recent, unique))
         fresh = np.zeros(len(keys), dtype=bool)
-        fresh[first[new]] = True
-        self._recent = np.union1d(self._recent, unique[new])
+        fresh[first_row[new]] = True
+        self._recent = _merge(self._recent, unique[new])
         if len(self._recent) > max(MIN_RECENT, len(self._main) // 4):
-            self._main, self._recent = np.union1d(self._main, self._recent), self._recent[:0]
+            self._main, self._recent = _merge(self._main, self._recent), self._recent[:0]
         return fresh
+
+
+def _merge(a: NDArray[np.int64], b: NDArray[np.int64]) -> NDArray[np.int64]:
+    """The sorted union of two sorted disjoint arrays (timsort merges the two runs in O(n))."""
+    return np.sort(np.concatenate([a, b]), kind="stable")
 
 
 def _contains(sorted_keys: NDArray[np.int64], keys: NDArray[np.int64]) -> NDArray[np.bool_]:

@@ -185,9 +185,8 @@ class FleetNode(Node):
             self.phase = Phase.CONVERGING
             return
         m = measure(self.radio, trace, self.fleet.rng, self.fleet.bs_per_report, self.fleet.gps_noise_m)
-        survey_pass = self._survey_traces // len(self.scenario.speed_classes_mps)  # one AV per pass
-        self._survey_traces += 1
-        self._publish_reports([f"survey_{survey_pass}"] * len(m.bs_id), m.bs_id, m.xy_m, m.speed_mps, m.rate_mbps,
+        self._survey_traces += 1  # one survey AV per trace (pass and speed): one vote per bin each
+        self._publish_reports([f"survey_{self._survey_traces}"] * len(m.bs_id), m.bs_id, m.xy_m, m.speed_mps, m.rate_mbps,
                               m.t_s + self.t_s)
         self.survey_reports += len(m.bs_id)
 

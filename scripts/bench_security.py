@@ -1,0 +1,118 @@
+"""The cost of CCAV's application-level security (issue 9), in process, on the default scenario.
+
+Prints: reports/s ingested by the estimator without and with the sender limits, and with the
+relayed batch's HMAC checked too (one survey trace per batch, map-matched); single-report HMAC
+checks per second; and per-message sign / verify times (canonical encoding + Ed25519) of each
+signed map type. Run after `export CCAV_ROOT=$PWD && . scripts/env.sh`:
+
+    python scripts/bench_security.py
+"""
+from __future__ import annotations
+
+import itertools
+import math
+import statistics
+import time
+
+import numpy as np
+from builtin_interfaces.msg import Time
+from ccav_msgs.msg import CellControl, ChannelAllocation, RateReport, RateReportArray
+from cryptography.hazmat.primitives.asymmetric.ed25519 import Ed25519PrivateKey
+
+from ccav_core import auth
+from ccav_core.fleet import survey_traces
+from ccav_core.gamma_cells import RateMapEstimator
+from ccav_core.offline import model_cell_maps
+from ccav_core.scenario import load_scenario
+from ccav_core.trip import measure
+from ccav_ros.auth import batch_bytes, canonical_bytes, mac_batch, mac_report, report_bytes, sign_map
+from ccav_ros.conversions import cell_map_to_msg, esm_to_msg
+
+
+def best_of(function, repeats: int = 5) -> float:
+    times = []
+    for _ in range(repeats):
+        started = time.perf_counter()
+        function()
+        times.append(time.perf_counter() - started)
+    return min(times)
+
+
+def main() -> None:
+    scenario = load_scenario()
+    radio = scenario.radio_model()
+    traces = survey_traces(scenario.network, scenario.speed_classes_mps, 1, scenario.bin_length_m)
+    m = measure(radio, next(traces), np.random.default_rng(0), 2, 0.0)
+    n = len(m.bs_id)
+    relay_key = bytes(range(32))
+    batch = RateReportArray(av_ids=["av_0001"] * n, bs_ids=m.bs_id.astype(np.int32).tolist(), x_m=m.xy_m[:, 0].tolist(),
+                            y_m=m.xy_m[:, 1].tolist(), segment_ids=[-1] * n, offsets_m=[math.nan] * n,
+                            speeds_mps=m.speed_mps.tolist(), rates_mbps=m.rate_mbps.tolist(), stamps_ns=[0] * n)
+    mac_batch(batch, "bs_0", 1, relay_key)
+
+    def estimator() -> RateMapEstimator:
+        return RateMapEstimator(scenario.network, scenario.bs_xy_m, scenario.bin_length_m, scenario.speed_classes_mps,
+                                scenario.gamma_levels_mbps, scenario.min_samples, sender_rate_per_s=1000.0,
+                                sender_burst=1e9)
+
+    def ingest(senders: bool, verify: bool) -> float:
+        target = estimator()
+        checker = auth.ReportAuthenticator(auth.Keyring({}, {"bs_0": relay_key}))
+        fresh = itertools.count(2)  # sequence numbers, and senders never seen before
+        tags = {}
+        for sequence in range(2, 2 + 4 * 3):  # the relay's tags, made before the clock runs
+            batch.sequence = sequence
+            tags[sequence] = auth.hmac_tag(relay_key, batch_bytes(batch))
+
+        def run() -> None:
+            for _ in range(4):  # four batches, each of another sender
+                i = next(fresh)
+                if verify:
+                    batch.sequence = i
+                    assert checker.check_batch("bs_0", batch_bytes(batch), tags[i], i, 0, n) is None
+                target.add_reports(batch.bs_ids, batch.x_m, batch.y_m, batch.speeds_mps, batch.rates_mbps,
+                                   batch.segment_ids, batch.offsets_m, [f"av_{i}"] * n if senders else None, float(i))
+        return 4 * n / best_of(run, 3)
+
+    print(f"ingestion, map-matched batches of {n:,} reports (one survey trace each), best of 3:")
+    plain, limited, verified = ingest(False, False), ingest(True, False), ingest(True, True)
+    print(f"  no sender limits, no MAC check (security off): {plain:,.0f} reports/s")
+    print(f"  sender votes and rate limits:                   {limited:,.0f} reports/s ({limited / plain:.2f}x)")
+    print(f"  + relay HMAC-SHA256 check of each batch:        {verified:,.0f} reports/s ({verified / plain:.2f}x)")
+    batch_s = best_of(lambda: auth.hmac_ok(relay_key, batch_bytes(batch), bytes(batch.mac)), 20)
+    print(f"  the batch check alone: {batch_s * 1e3:.2f} ms per {n:,}-row batch")
+
+    report = RateReport(av_id="av_0001", bs_id=3, segment_id=-1, offset_m=math.nan, speed_mps=10.0, rate_mbps=60.0)
+    mac_report(report, 7, relay_key)
+    count = 20_000
+    single_s = best_of(lambda: [auth.hmac_ok(relay_key, report_bytes(report), bytes(report.mac)) for _ in range(count)], 3)
+    print(f"single RateReport HMAC check: {single_s / count * 1e6:.1f} us ({count / single_s:,.0f} reports/s)")
+
+    key = Ed25519PrivateKey.generate()
+    public = key.public_key()
+    stamp = Time(sec=1)
+    (cells,) = model_cell_maps(scenario, [scenario.gamma_mbps])
+    k_bs = len(scenario.bs_xy_m)
+    messages = {
+        "GammaCellMap (Manhattan, 21 cells)": cell_map_to_msg(cells, stamp, scenario.bin_length_m, 0),
+        "EffectiveSpeedMap": esm_to_msg(scenario.esm_speeds_mps, 1, stamp),
+        "ChannelAllocation": ChannelAllocation(bs_ids=list(range(k_bs)), channels=[0.5] * k_bs,
+                                               cell_flows_av_per_min=[1.0] * k_bs),
+        "CellControl": CellControl(bs_id=1, optimal_speed_mps=22.5),
+    }
+    print("per message, canonical encoding + Ed25519 (median of 50):")
+    for name, message in messages.items():
+        sign_times, verify_times = [], []
+        for _ in range(50):
+            started = time.perf_counter()
+            sign_map(message, "ratemap", key)
+            sign_times.append(time.perf_counter() - started)
+            started = time.perf_counter()
+            public.verify(bytes(message.signature), canonical_bytes(message))
+            verify_times.append(time.perf_counter() - started)
+        print(f"  {name:<36} sign {statistics.median(sign_times) * 1e3:6.3f} ms  "
+              f"verify {statistics.median(verify_times) * 1e3:6.3f} ms  ({len(canonical_bytes(message)):,} bytes)")
+
+
+if __name__ == "__main__":
+    main()
