@@ -255,3 +255,36 @@ def test_sequence_numbers_rise_across_restarts() -> None:
     numbers = [first.next() for _ in range(1000)]
     assert all(b > a for a, b in zip(numbers, numbers[1:]))
     assert auth.SequenceCounter().next() > numbers[-1]  # a restarted sender is not a replay
+
+
+def test_keys_generate_writes_a_private_keys_directory(tmp_path) -> None:
+    import subprocess
+    import sys
+    out = tmp_path / "keys"
+    result = subprocess.run([sys.executable, "-m", "ccav_bringup.cli", "keys", "generate", "--avs", "5",
+                             "--out", str(out), "--scenario", str(SMALL_SCENARIO)], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert "5 AV keys, 2 BS relay keys, 4 signing keys" in result.stdout
+    assert sorted(p.name for p in out.iterdir()) == ["allocator.pem", "cell_controller_0.pem", "cell_controller_1.pem",
+                                                     "keyring.json", "ratemap.pem", "trust.json"]
+    assert all(stat.S_IMODE(p.stat().st_mode) == 0o600 for p in out.iterdir() if p.name != auth.TRUST_FILE)
+    assert sorted(auth.load_trust(out / auth.TRUST_FILE).roles) == sorted(auth.signer_roles(range(2)))
+
+
+def test_sender_votes_survive_a_state_round_trip() -> None:
+    rows = 6
+    offsets = np.linspace(1.0, NET.segment_length_m[0] - 1.0, rows)  # six bins of segment 0
+
+    def send(target: RateMapEstimator, now_s: float) -> int:
+        return target.add_reports(np.zeros(rows), np.zeros(rows), np.zeros(rows), np.full(rows, 10.0),
+                                  np.full(rows, ABOVE), np.zeros(rows), offsets, ["a"] * rows, now_s)
+
+    estimator = new_estimator(sender_rate_per_s=1.0, sender_burst=3)
+    assert send(estimator, 0.0) == 3  # the bucket admits the first three rows
+    restored = new_estimator(sender_rate_per_s=1.0, sender_burst=3)
+    restored.votes.restore(estimator.votes.state())
+    assert send(restored, 0.5) == 0 and restored.rejections["rate_limited"] == 6  # its bucket is still empty
+    assert send(restored, 10.0) == 0 and restored.rejections["duplicate_vote"] == 3  # rows 0-2: voted already
+    assert restored.votes.pairs == estimator.votes.pairs
+    with pytest.raises(ValueError):
+        restored.votes.restore({**estimator.votes.state(), "tokens": np.zeros(2)})

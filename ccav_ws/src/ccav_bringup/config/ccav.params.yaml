@@ -6,10 +6,19 @@
     scenario: ""                  # scenario YAML; "" = the packaged default (Manhattan, 21 BSs)
     min_samples: 10               # reports per bin, BS and speed class before a bin is known
                                   # (rate map), = survey passes per speed class (fleet)
+    security: "off"               # "on": signed maps, authenticated reports (ccav_ros.auth); ccav
+                                  # launch / demo set "on" and keys_dir (keys made for the run)
+    keys_dir: ""                  # ccav keys generate --out DIR
 
 /ccav/ratemap:
   ros__parameters:
     recompute_period_s: 1.0       # debounce: cells recomputed at most this often, after new data
+    # per-sender limits, applied to authenticated reports (security on): one vote per AV per
+    # bin, BS and speed class, and a token bucket per AV (a Manhattan survey trace: 36,500)
+    trim_senders: 0               # lowest votes left out of each bin's estimate (1: one lying AV
+                                  # per bin cannot uncover it, at a cost in accuracy)
+    sender_rate_per_s: 1000.0
+    sender_burst: 100000.0
 
 /ccav/router:
   ros__parameters:

@@ -49,6 +49,22 @@ class SenderVotes:
     def memory_bytes(self) -> int:
         return int(self._main.nbytes + self._recent.nbytes + self._tokens.nbytes + self._refilled_s.nbytes)
 
+    def state(self) -> dict[str, NDArray]:
+        """Arrays that `restore` takes back (for the estimator's checkpoints)."""
+        return {"senders": np.array(list(self._index), dtype=str), "tokens": self._tokens.copy(),
+                "refilled_s": self._refilled_s.copy(), "pairs": _merge(self._main, self._recent)}
+
+    def restore(self, state: dict[str, NDArray]) -> None:
+        """Take back a `state()`; raises ValueError (nothing changed) when it does not fit."""
+        senders, pairs = [str(s) for s in state["senders"]], np.asarray(state["pairs"], dtype=np.int64)
+        tokens, refilled = (np.asarray(state[k], dtype=np.float64) for k in ("tokens", "refilled_s"))
+        if len(set(senders)) != len(senders) or tokens.shape != (len(senders),) or refilled.shape != tokens.shape:
+            raise ValueError("sender votes: senders, tokens and refill times must match one to one")
+        if len(pairs) and (np.any(np.diff(pairs) <= 0) or pairs[0] < 0 or pairs[-1] >= len(senders) * self.n_cells):
+            raise ValueError("sender votes: pairs must be sorted, distinct and of known senders and cells")
+        self._index = {s: i for i, s in enumerate(senders)}
+        self._tokens, self._refilled_s, self._main, self._recent = tokens, refilled, pairs, pairs[:0]
+
     def indices(self, senders: Sequence[str]) -> NDArray[np.int64]:
         """Index of each sender (new senders get a full bucket)."""
         index = self._index
