@@ -57,7 +57,7 @@ def main() -> None:
 
     def ingest(senders: bool, verify: bool) -> float:
         target = estimator()
-        checker = auth.ReportAuthenticator(auth.Keyring({}, {"bs_0": relay_key}))
+        checker = auth.ReportAuthenticator(auth.Keyring({"av_0001": relay_key}, {"bs_0": relay_key}))
         fresh = itertools.count(2)  # sequence numbers, and senders never seen before
         tags = {}
         for sequence in range(2, 2 + 4 * 3):  # the relay's tags, made before the clock runs
@@ -69,7 +69,7 @@ def main() -> None:
                 i = next(fresh)
                 if verify:
                     batch.sequence = i
-                    assert checker.check_batch("bs_0", batch_bytes(batch), tags[i], i, 0, n) is None
+                    assert checker.check_batch("bs_0", batch_bytes(batch), tags[i], i, 0, batch.av_ids) is None
                 target.add_reports(batch.bs_ids, batch.x_m, batch.y_m, batch.speeds_mps, batch.rates_mbps,
                                    batch.segment_ids, batch.offsets_m, [f"av_{i}"] * n if senders else None, float(i))
         return 4 * n / best_of(run, 3)

@@ -220,9 +220,11 @@ def test_the_authenticator_rejects_unknown_forged_and_replayed_reports() -> None
     assert checker.check_report(*report("mallory", 1, 0)) == "unknown_sender"
     assert checker.check_report(*report("av_1", 1, 0, key=bytes(32))) == "bad_mac"  # another AV's key
     data = auth.batch_bytes("bs_0", "map", 0, 1, [], {name: [] for name, _ in auth.BATCH_COLUMNS})
-    assert checker.check_batch("bs_0", data, auth.hmac_tag(keyring.relays["bs_0"], data), 1, 0, 0) is None
-    assert checker.check_batch("bs_9", data, auth.hmac_tag(keyring.relays["bs_0"], data), 2, 0, 40) == "unknown_sender"
-    assert dict(checker.rejections) == {"unknown_sender": 41, "bad_mac": 1, "replayed": 2, "stale": 1}
+    relay_tag = auth.hmac_tag(keyring.relays["bs_0"], data)
+    assert checker.check_batch("bs_0", data, relay_tag, 1, 0, ["av_0", "av_1"]) is None
+    assert checker.check_batch("bs_9", data, relay_tag, 2, 0, ["av_0"] * 40) == "unknown_sender"  # unknown relay
+    assert checker.check_batch("bs_0", data, relay_tag, 3, 0, ["av_0", "mallory"]) == "unknown_sender"  # row
+    assert dict(checker.rejections) == {"unknown_sender": 43, "bad_mac": 1, "replayed": 2, "stale": 1}
 
 
 def test_provisioned_keys_sign_verify_and_are_private(tmp_path) -> None:

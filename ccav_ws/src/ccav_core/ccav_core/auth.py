@@ -104,12 +104,12 @@ BATCH_COLUMNS = (("bs_ids", "<i4"), ("x_m", "<f8"), ("y_m", "<f8"), ("segment_id
                  ("offsets_m", "<f8"), ("speeds_mps", "<f8"), ("rates_mbps", "<f8"), ("stamps_ns", "<i8"))
 
 
-def batch_bytes(key_id: str, frame_id: str, stamp_ns: int, sequence: int, av_ids_: Sequence[str],
+def batch_bytes(key_id: str, frame_id: str, stamp_ns: int, sequence: int, senders: Sequence[str],
                 columns: dict[str, object]) -> bytes:
     """Canonical encoding of a RateReportArray: relay id, header, sequence, the av_ids (count,
     their lengths, their bytes), then every column length-prefixed (`columns` keyed as
     BATCH_COLUMNS)."""
-    names = [a.encode("utf-8", "surrogatepass") for a in av_ids_]
+    names = [a.encode("utf-8", "surrogatepass") for a in senders]
     parts = [b"ccav/RateReportArray/1\0", text_bytes(key_id), text_bytes(frame_id),
              struct.pack("<qQI", int(stamp_ns), int(sequence), len(names)),
              np.fromiter(map(len, names), dtype="<u4", count=len(names)).tobytes(), *names]
@@ -224,14 +224,14 @@ def _write(path: pathlib.Path, data: bytes, mode: int) -> None:
     os.replace(temporary, path)
 
 
-def provision(keys_dir: str | os.PathLike, av_ids_: Iterable[str], bs_ids: Iterable[int]) -> pathlib.Path:
+def provision(keys_dir: str | os.PathLike, avs: Iterable[str], bs_ids: Iterable[int]) -> pathlib.Path:
     """Fresh keys for a deployment: the keyring (AVs, BS relays), one Ed25519 key per signing role
     and the trust file, in `keys_dir` (created 0700). Returns the directory."""
     directory = pathlib.Path(keys_dir)
     directory.mkdir(parents=True, exist_ok=True, mode=0o700)
     bs = list(bs_ids)
     keyring = {"format": KEYRING_FORMAT,
-               "avs": {av: secrets.token_hex(HMAC_KEY_BYTES) for av in av_ids_},
+               "avs": {av: secrets.token_hex(HMAC_KEY_BYTES) for av in avs},
                "relays": {relay_id(b): secrets.token_hex(HMAC_KEY_BYTES) for b in bs}}
     _write(directory / KEYRING_FILE, json.dumps(keyring, indent=1).encode(), 0o600)
     public = {}
@@ -302,6 +302,11 @@ class ReportAuthenticator:
         return self._check(self.keyring.avs, av_id, data, mac, sequence, stamp_ns, 1)
 
     def check_batch(self, relay: str, data: bytes, mac: bytes, sequence: int, stamp_ns: int,
-                    rows: int) -> str | None:
-        """The same for a batch relayed by BS `relay`; a rejection counts every row."""
-        return self._check(self.keyring.relays, relay, data, mac, sequence, stamp_ns, max(rows, 1))
+                    senders: Sequence[str]) -> str | None:
+        """The same for a batch relayed by BS `relay`, whose rows must all name keyring AVs; a
+        rejection counts every row."""
+        rows = max(len(senders), 1)
+        reason = self._check(self.keyring.relays, relay, data, mac, sequence, stamp_ns, rows)
+        if reason is None and not self.keyring.avs.keys() >= set(senders):
+            self.rejections[reason := "unknown_sender"] += rows
+        return reason

@@ -180,7 +180,7 @@ class Security:
             return True
         return self._counted(self.authenticator.check_batch(
             batch.key_id, batch_bytes(batch), bytes(batch.mac), batch.sequence,
-            stamp_ns(batch.header.stamp), len(batch.av_ids)), f"batch relayed by {batch.key_id!r}")
+            stamp_ns(batch.header.stamp), batch.av_ids), f"batch relayed by {batch.key_id!r}")
 
     def _counted(self, reason: str | None, what: str) -> bool:
         for name, count in self.authenticator.rejections.items():
