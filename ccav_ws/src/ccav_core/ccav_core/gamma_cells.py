@@ -389,15 +389,14 @@ class RateMapEstimator:
     senders give each sender one vote per (speed class, bin, BS) and spend its token bucket
     (`sender_rate_per_s`, `sender_burst`); a bin's estimate leaves out its `trim_senders`
     lowest votes. Breakdown points, for k = trim_senders: up to k liars on a bin cannot uncover
-    a bin whose honest votes alone (untrimmed) give P >= 1 - epsilon; a bin whose n honest votes all lie below gamma
-    stays uncovered against fewer than (1 - epsilon) (n - k) / epsilon liars (171 for n = 10,
-    k = 1, epsilon = 0.05); a bin no honest sender reported needs min_samples liars. Reports
-    without senders (trusted bulk input) are counted as they come.
+    a bin whose honest votes alone (untrimmed) give P >= 1 - epsilon; a bin whose n honest
+    votes all lie below gamma stays uncovered against fewer than (1 - epsilon) (n - k) / epsilon
+    liars (171 for n = 10, k = 1, epsilon = 0.05); a bin no honest sender reported needs
+    min_samples liars. Reports without senders (trusted bulk input) are counted as they come.
     """
 
     REJECTION_REASONS = ("malformed_batch", "invalid_bs", "invalid_value", "invalid_segment",
                          "invalid_offset", "off_network")
-    SENDER_REJECTION_REASONS = ("rate_limited", "duplicate_vote")  # counted once they occur
 
     def __init__(self, network: RoadNetwork, bs_xy_m: ArrayLike, bin_length_m: float = 10.0,
                  speed_classes_mps: ArrayLike = (10.0, 20.0, 30.0),
@@ -539,6 +538,7 @@ class RateMapEstimator:
         return len(rows)
 
     def _reject_senders(self, reason: str, count: int) -> None:
+        """Sender-limit rejections (rate_limited, duplicate_vote): counted once they occur."""
         if count:
             self.rejections[reason] += count
 

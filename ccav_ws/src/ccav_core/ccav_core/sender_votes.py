@@ -5,11 +5,13 @@ An estimator *cell* is one (speed class, bin, BS) counter group of ccav_core.gam
 sender (an authenticated AV id) adds at most one report to each cell, whatever it sends, so
 one AV cannot outvote the others however much it floods; its further reports there are
 duplicate votes. With the estimator's `trim_senders = k` (the k lowest votes of a bin left out
-of its estimate), this gives the breakdown points stated and tested in test_security_core.py.
+of its estimate), this gives the breakdown points stated in RateMapEstimator's docstring and
+tested in tests/test_security_core.py.
 
-Memory: the set of (sender, cell) pairs seen, as sorted int64 keys (8 bytes a pair) in two
-levels: a large main array and a small recent one merged into it when it grows past a quarter
-of the main one, so an insert costs O(batch log) amortised.
+Memory: the set of (sender, cell) pairs seen, as sorted int64 keys (8 bytes a pair, kept for
+ever: 17.5 MB after the Manhattan survey) in two levels: a large main array and a small recent
+one merged into it when it grows past a quarter of the main one, so an insert costs
+O(batch log batch) plus an amortised linear merge.
 """
 from __future__ import annotations
 
@@ -79,6 +81,8 @@ class SenderVotes:
 
     def within_rate(self, sender: NDArray[np.int64], now_s: float) -> NDArray[np.bool_]:
         """Rows (in order) each sender's bucket admits at time `now_s`; spends their tokens."""
+        if not math.isfinite(now_s):
+            raise ValueError(f"now_s: must be finite, not {now_s}")
         if math.isinf(self.rate_per_s) and math.isinf(self.burst):
             return np.ones(len(sender), dtype=bool)
         ids, counts = np.unique(sender, return_counts=True)
