@@ -17,7 +17,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 
 from ccav_bringup.launcher import NodeSpec, find_executable
 from ccav_core import auth
-from ccav_core.gamma_cells import SegmentCoverage, cells_from_model
+from ccav_core.gamma_cells import BinLayout, SegmentCoverage, cells_from_model
 from ccav_core.scenario import load_scenario
 from ccav_ros.auth import canonical_bytes, mac_batch, mac_report, sign_map
 from ccav_ros.conversions import cell_map_to_msg, esm_to_msg, gamma_topic
@@ -174,6 +174,72 @@ def test_the_rate_map_takes_only_authentic_fresh_reports(ros_probe, tmp_path, se
             assert trust.verify("ratemap", canonical_bytes(cell_map), bytes(cell_map.signature))
         else:
             assert len(cell_map.signature) == 0
+        assert process.poll() is None
+    finally:
+        stop_node(process, tmp_path, "ratemap")
+
+
+@pytest.mark.parametrize("security", MODES)
+def test_a_rogue_flood_and_a_zero_rate_denial_do_not_change_the_cells(ros_probe, tmp_path, security) -> None:
+    """Issue 9's attacks over ROS: after an honest signed survey, a rogue node floods 75 Mbit/s
+    reports for BS 0 into the dead bins next to its cell and zero-rate reports over BS 1's cell. With
+    security on they are rejected and the cells stay; with security off both cells change."""
+    process, keys = start_node(tmp_path, "ccav_ratemap", "ratemap_node", "ratemap", security,
+                               min_samples=3, recompute_period_s=0.2)
+    try:
+        relay = auth.load_keyring(keys / auth.KEYRING_FILE).relays["bs_0"]
+        maps, diagnostics = [], []
+        ros_probe.create_subscription(GammaCellMap, "/ccav/cell_maps/gamma_55", maps.append, MAP_QOS)
+        ros_probe.create_subscription(DiagnosticArray, "/diagnostics", lambda m: diagnostics.extend(m.status), 10)
+        batches = ros_probe.create_publisher(RateReportArray, "/ccav/rate_report_batches", STREAM_QOS)
+        spin_until(ros_probe, batches.get_subscription_count, what="the rate map's subscription")
+        truth = cells_from_model(SCENARIO.network, SCENARIO.radio_model(), SCENARIO.bs_xy_m, SCENARIO.esm_speeds_mps,
+                                 55.0, SCENARIO.epsilon, SCENARIO.bin_length_m)
+        layout = BinLayout(SCENARIO.network, SCENARIO.bin_length_m)
+        bins = np.arange(layout.n_bins)
+        covered = {b: np.zeros(len(bins), dtype=bool) for b in (0, 1)}
+        for b in (0, 1):
+            for cover in truth.cells[b].segments:
+                covered[b] |= ((layout.bin_segment == cover.segment_id) & (layout.bin_start_m >= cover.start_m - 1e-6)
+                               & (layout.bin_end_m <= cover.end_m + 1e-6))
+
+        def rows(chosen: np.ndarray, bs: int, rates: np.ndarray, senders: list[str]) -> RateReportArray:
+            segment = layout.bin_segment[chosen]
+            batch = RateReportArray(
+                av_ids=senders, bs_ids=[bs] * len(chosen), x_m=[0.0] * len(chosen), y_m=[0.0] * len(chosen),
+                segment_ids=segment.tolist(), offsets_m=(0.5 * (layout.bin_start_m[chosen]
+                                                                 + layout.bin_end_m[chosen])).tolist(),
+                speeds_mps=SCENARIO.esm_speeds_mps[segment].tolist(), rates_mbps=rates.tolist(),
+                stamps_ns=[0] * len(chosen))
+            batch.header.frame_id = "map"
+            return batch
+
+        for sequence, av in enumerate(auth.av_ids(3), 1):  # the survey: the model's verdict, one vote per bin and BS
+            for b in (0, 1):
+                batches.publish(mac_batch(rows(bins, b, np.where(covered[b], 80.0, 20.0), [av] * len(bins)),
+                                          "bs_0", 2 * sequence + b, relay))
+        honest_count = 3 * 2 * len(bins)
+        honest = spin_until(ros_probe, lambda: maps and maps[-1].reports_used == honest_count and maps[-1],
+                            what="the surveyed cells")
+        lengths = [c.covered_length_m for c in honest.cells]
+        assert lengths[0] > 0 and lengths[1] > 0
+        dead = np.flatnonzero(~covered[0])  # the 200 dead bins nearest BS 0, 100 reports each
+        nearest = dead[np.argsort(np.hypot(*(layout.bin_center_xy_m[dead] - SCENARIO.bs_xy_m[0]).T))[:200]]
+        flood = np.resize(nearest, 20_000)
+        denial = np.resize(np.flatnonzero(covered[1]), 20_000)
+        batches.publish(rows(flood, 0, np.full(len(flood), 75.0), ["av_0001"] * len(flood)))
+        batches.publish(rows(denial, 1, np.zeros(len(denial)), ["av_0002"] * len(denial)))
+        if security == "on":
+            spin_until(ros_probe, lambda: counters(diagnostics, "/ccav/ratemap").get(
+                "rejected_auth_unknown_sender") == "40000", what="the attack rejected")
+            settled = time.monotonic() + 1.0  # five recompute periods later
+            spin_until(ros_probe, lambda: time.monotonic() > settled, what="five recompute periods")
+            assert [c.covered_length_m for c in maps[-1].cells] == lengths
+            assert maps[-1].revision == honest.revision
+        else:
+            attacked = spin_until(ros_probe, lambda: maps[-1].reports_used == honest_count + 40_000 and maps[-1],
+                                  what="the attack taken")
+            assert attacked.cells[0].covered_length_m > lengths[0] and attacked.cells[1].covered_length_m < lengths[1]
         assert process.poll() is None
     finally:
         stop_node(process, tmp_path, "ratemap")
