@@ -29,6 +29,9 @@ from ccav_ros.auth import batch_bytes, canonical_bytes, mac_batch, mac_report, r
 from ccav_ros.conversions import cell_map_to_msg, esm_to_msg
 
 
+ROUNDS = 7
+
+
 def best_of(function, repeats: int = 5) -> float:
     times = []
     for _ in range(repeats):
@@ -48,37 +51,44 @@ def main() -> None:
     batch = RateReportArray(av_ids=["av_0001"] * n, bs_ids=m.bs_id.astype(np.int32).tolist(), x_m=m.xy_m[:, 0].tolist(),
                             y_m=m.xy_m[:, 1].tolist(), segment_ids=[-1] * n, offsets_m=[math.nan] * n,
                             speeds_mps=m.speed_mps.tolist(), rates_mbps=m.rate_mbps.tolist(), stamps_ns=[0] * n)
-    mac_batch(batch, "bs_0", 1, relay_key)
 
     def estimator() -> RateMapEstimator:
         return RateMapEstimator(scenario.network, scenario.bs_xy_m, scenario.bin_length_m, scenario.speed_classes_mps,
                                 scenario.gamma_levels_mbps, scenario.min_samples, sender_rate_per_s=1000.0,
                                 sender_burst=1e9)
 
-    def ingest(senders: bool, verify: bool) -> float:
+    def ingestion(senders: bool, verify: bool):
+        """A function ingesting four batches (each of another, new sender) into one estimator."""
         target = estimator()
         checker = auth.ReportAuthenticator(auth.Keyring({"av_0001": relay_key}, {"bs_0": relay_key}))
         fresh = itertools.count(2)  # sequence numbers, and senders never seen before
         tags = {}
-        for sequence in range(2, 2 + 4 * 3):  # the relay's tags, made before the clock runs
+        for sequence in range(2, 2 + 4 * ROUNDS):  # the relay's tags, made before the clock runs
             batch.sequence = sequence
             tags[sequence] = auth.hmac_tag(relay_key, batch_bytes(batch))
 
         def run() -> None:
-            for _ in range(4):  # four batches, each of another sender
+            for _ in range(4):
                 i = next(fresh)
                 if verify:
                     batch.sequence = i
                     assert checker.check_batch("bs_0", batch_bytes(batch), tags[i], i, 0, batch.av_ids) is None
                 target.add_reports(batch.bs_ids, batch.x_m, batch.y_m, batch.speeds_mps, batch.rates_mbps,
                                    batch.segment_ids, batch.offsets_m, [f"av_{i}"] * n if senders else None, float(i))
-        return 4 * n / best_of(run, 3)
+        return run
 
-    print(f"ingestion, map-matched batches of {n:,} reports (one survey trace each), best of 3:")
-    plain, limited, verified = ingest(False, False), ingest(True, False), ingest(True, True)
+    modes = {"plain": ingestion(False, False), "limited": ingestion(True, False), "verified": ingestion(True, True)}
+    best = dict.fromkeys(modes, math.inf)
+    for _ in range(ROUNDS):  # interleaved, so that load from elsewhere hits every mode alike
+        for mode, run in modes.items():
+            best[mode] = min(best[mode], best_of(run, 1))
+    plain, limited, verified = (4 * n / best[mode] for mode in modes)
+    print(f"ingestion, map-matched batches of {n:,} reports (one survey trace each), best of {ROUNDS} interleaved:")
     print(f"  no sender limits, no MAC check (security off): {plain:,.0f} reports/s")
     print(f"  sender votes and rate limits:                   {limited:,.0f} reports/s ({limited / plain:.2f}x)")
     print(f"  + relay HMAC-SHA256 check of each batch:        {verified:,.0f} reports/s ({verified / plain:.2f}x)")
+    mac_batch(batch, "bs_0", 1, relay_key)
+    assert auth.hmac_ok(relay_key, batch_bytes(batch), bytes(batch.mac))
     batch_s = best_of(lambda: auth.hmac_ok(relay_key, batch_bytes(batch), bytes(batch.mac)), 20)
     print(f"  the batch check alone: {batch_s * 1e3:.2f} ms per {n:,}-row batch")
 
