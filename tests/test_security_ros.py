@@ -14,6 +14,8 @@ from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap, RateReport, RateRepor
 from ccav_msgs.srv import GetRoute
 from cryptography.hazmat.primitives.asymmetric.ed25519 import Ed25519PrivateKey
 from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.parameter import Parameter
+from rclpy.parameter_client import AsyncParameterClient
 
 from ccav_bringup.launcher import NodeSpec, find_executable
 from ccav_core import auth
@@ -117,6 +119,10 @@ def test_forged_cell_maps_and_esm_are_ignored_by_the_router(ros_probe, tmp_path,
             assert answer.esm_revision == 7
             assert spin_until(ros_probe, lambda: counters(diagnostics, "/ccav/router").get("security"),
                               what="the router's diagnostics").startswith("OFF")
+        # parameter services answer anyone: with security on a running node refuses changes
+        future = AsyncParameterClient(ros_probe, "/ccav/router").set_parameters([Parameter("snap_tolerance_m", value=1e6)])
+        result = spin_until(ros_probe, lambda: future.done() and future.result(), what="set_parameters").results[0]
+        assert result.successful == (security == "off"), result.reason
     finally:
         stop_node(process, tmp_path, "router")
 

@@ -12,7 +12,10 @@ uninitialised, so two processes serialize the same message to different bytes.) 
 (ccav_core.auth.expected_signer) and a stamp not older than the last one accepted on its
 stream (so an old genuine map cannot be replayed). Forged maps are counted
 (`rejected_forged_<Kind>`), logged (throttled) and ignored. Rate reports and relayed batches
-carry HMAC-SHA256 tags (ccav_core.auth.report_bytes / batch_bytes).
+carry HMAC-SHA256 tags (ccav_core.auth.report_bytes / batch_bytes). With security on, a
+node also refuses parameter changes once it runs (`rejected_parameter_change`): ROS parameter
+services answer any DDS participant, which could otherwise retune a controller's v* and so the
+ESM and the routes; restart the node with new parameters instead.
 """
 from __future__ import annotations
 
@@ -22,6 +25,7 @@ import struct
 
 import numpy as np
 from ccav_msgs.msg import RateReport, RateReportArray
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 
 from ccav_core import auth
@@ -138,7 +142,25 @@ class Security:
         except auth.KeyFileError as error:
             raise SecurityConfigError(str(error)) from None
         diagnostics.values["security"] = "on"
+        node.add_on_set_parameters_callback(self._refuse_changes)
+        self._running = False
+        self._started = node.create_timer(0.0, self._on_start)  # the first spin: construction is over
         node.get_logger().info(f"security on: keys from {directory}" + (f", signing as {role}" if role else ""))
+
+    def _on_start(self) -> None:
+        self._running = True
+        self._started.cancel()
+        self._node.destroy_timer(self._started)
+
+    def _refuse_changes(self, parameters) -> SetParametersResult:
+        if not self._running:  # declarations while the node is constructed
+            return SetParametersResult(successful=True)
+        self._diagnostics.increment("rejected_parameter_change")
+        names = ", ".join(p.name for p in parameters)
+        self._node.get_logger().warn(f"refused a parameter change ({names}): security is on",
+                                     throttle_duration_sec=LOG_THROTTLE_S)
+        return SetParametersResult(successful=False, reason="security on: parameters are fixed at start-up "
+                                   "(parameter services answer any DDS participant); restart the node to change them")
 
     # ------------------------------------------------------------------ maps
     def sign(self, message):
