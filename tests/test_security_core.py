@@ -217,6 +217,8 @@ def test_the_authenticator_rejects_unknown_forged_and_replayed_reports() -> None
     assert checker.check_report(*report("av_0", 4, 101 * 10 ** 9)) == "replayed"
     assert checker.check_report(*report("av_0", 6, 80 * 10 ** 9)) == "stale"  # 20 s older than the last
     assert checker.check_report(*report("av_0", 7, 95 * 10 ** 9)) is None  # within the window
+    assert checker.check_report(*report("av_0", 8, 96 * 10 ** 9), now_ns=200 * 10 ** 9) == "stale"  # behind the clock
+    assert checker.check_report(*report("av_0", 9, 195 * 10 ** 9), now_ns=200 * 10 ** 9) is None
     assert checker.check_report(*report("mallory", 1, 0)) == "unknown_sender"
     assert checker.check_report(*report("av_1", 1, 0, key=bytes(32))) == "bad_mac"  # another AV's key
     data = auth.batch_bytes("bs_0", "map", 0, 1, [], {name: [] for name, _ in auth.BATCH_COLUMNS})
@@ -224,7 +226,7 @@ def test_the_authenticator_rejects_unknown_forged_and_replayed_reports() -> None
     assert checker.check_batch("bs_0", data, relay_tag, 1, 0, ["av_0", "av_1"]) is None
     assert checker.check_batch("bs_9", data, relay_tag, 2, 0, ["av_0"] * 40) == "unknown_sender"  # unknown relay
     assert checker.check_batch("bs_0", data, relay_tag, 3, 0, ["av_0", "mallory"]) == "unknown_sender"  # row
-    assert dict(checker.rejections) == {"unknown_sender": 43, "bad_mac": 1, "replayed": 2, "stale": 1}
+    assert dict(checker.rejections) == {"unknown_sender": 43, "bad_mac": 1, "replayed": 2, "stale": 2}
 
 
 def test_provisioned_keys_sign_verify_and_are_private(tmp_path) -> None:

@@ -10,6 +10,7 @@ import time
 
 import numpy as np
 import pytest
+from builtin_interfaces.msg import Time
 from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap, RateReport, RateReportArray
 from ccav_msgs.srv import GetRoute
 from cryptography.hazmat.primitives.asymmetric.ed25519 import Ed25519PrivateKey
@@ -43,6 +44,12 @@ def start_node(tmp_path, package: str, executable: str, name: str, security: str
 def stop_node(process, tmp_path, name: str) -> None:
     process.terminate()
     assert process.wait(timeout=30) == 0, (tmp_path / f"{name}.log").read_text()
+
+
+def now_stamp() -> Time:
+    """The wall clock, which the nodes' clocks are: stamps far behind it are stale."""
+    seconds, nanoseconds = divmod(time.time_ns(), 1_000_000_000)
+    return Time(sec=seconds, nanosec=nanoseconds)
 
 
 def counters(diagnostics: list, node: str) -> dict[str, str]:
@@ -132,7 +139,7 @@ def batch_of(rows: int, av_ids: list[str], rate_mbps: float, bs: int = 0) -> Rat
     batch = RateReportArray(av_ids=av_ids, bs_ids=[bs] * rows, x_m=[float(x)] * rows, y_m=[float(y)] * rows,
                             segment_ids=[-1] * rows, offsets_m=[math.nan] * rows, speeds_mps=[10.0] * rows,
                             rates_mbps=[rate_mbps] * rows, stamps_ns=[0] * rows)
-    batch.header.frame_id = "map"
+    batch.header.frame_id, batch.header.stamp = "map", now_stamp()
     return batch
 
 
@@ -161,6 +168,7 @@ def test_the_rate_map_takes_only_authentic_fresh_reports(ros_probe, tmp_path, se
         def report(av: str, sequence: int, key: bytes) -> RateReport:
             message = RateReport(av_id=av, bs_id=0, segment_id=-1, offset_m=math.nan, speed_mps=10.0, rate_mbps=80.0)
             message.position.x, message.position.y = float(x), float(y)
+            message.header.stamp = now_stamp()
             return mac_report(message, sequence, key)
 
         good = report("av_0003", 5, keyring.avs["av_0003"])
@@ -217,7 +225,7 @@ def test_a_rogue_flood_and_a_zero_rate_denial_do_not_change_the_cells(ros_probe,
                                                                  + layout.bin_end_m[chosen])).tolist(),
                 speeds_mps=SCENARIO.esm_speeds_mps[segment].tolist(), rates_mbps=rates.tolist(),
                 stamps_ns=[0] * len(chosen))
-            batch.header.frame_id = "map"
+            batch.header.frame_id, batch.header.stamp = "map", now_stamp()
             return batch
 
         for sequence, av in enumerate(auth.av_ids(3), 1):  # the survey: the model's verdict, one vote per bin and BS

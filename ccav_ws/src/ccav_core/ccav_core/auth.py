@@ -11,8 +11,9 @@ DDS Security is not in the Fast DDS build used here, so CCAV authenticates above
   (the `cryptography` library) by the node that owns them, checked against the *trust file*
   (public keys per publisher role); `expected_signer` says which role signs which message;
 - replays: `ReplayGuard` accepts a sender's message only when its sequence number is above the
-  last one accepted from that sender and its stamp is not older than the last accepted stamp by
-  more than a window.
+  last one accepted from that sender and its stamp is not older, by more than a window, than
+  the last accepted stamp nor than the receiver's clock (so recorded traffic cannot be replayed
+  to a restarted receiver either; simulated time runs ahead of the clock, never behind).
 
 Keys directory (`provision`): keyring.json (0600: the HMAC keys of every AV and BS relay),
 <role>.pem (0600: the Ed25519 private key of each signing role: ratemap, allocator,
@@ -248,15 +249,18 @@ def provision(keys_dir: str | os.PathLike, avs: Iterable[str], bs_ids: Iterable[
 
 # ---------------------------------------------------------------------- replay and sequences
 class ReplayGuard:
-    """Per sender: the sequence number must rise, and the stamp must not fall more than
-    `window_ns` below the last accepted one. Holds one entry per sender that passed its MAC."""
+    """Per sender: the sequence number must rise, and the stamp must not lie more than
+    `window_ns` below the last accepted one, nor below the receiver's clock `now_ns` (when
+    given). Holds one entry per sender that passed its MAC."""
 
     def __init__(self, window_ns: int) -> None:
         self.window_ns = int(window_ns)
         self._last: dict[str, tuple[int, int]] = {}
 
-    def admit(self, sender: str, sequence: int, stamp_ns: int) -> str | None:
+    def admit(self, sender: str, sequence: int, stamp_ns: int, now_ns: int | None = None) -> str | None:
         """None (and remembered) when fresh; else the rejection reason."""
+        if now_ns is not None and stamp_ns < now_ns - self.window_ns:
+            return "stale"
         last = self._last.get(sender)
         if last is not None:
             if sequence <= last[0]:
@@ -289,24 +293,25 @@ class ReportAuthenticator:
         self.rejections: Counter[str] = Counter({reason: 0 for reason in REJECTION_REASONS})
 
     def _check(self, table: dict[str, bytes], sender: str, data: bytes, tag: bytes, sequence: int,
-               stamp_ns: int, weight: int) -> str | None:
+               stamp_ns: int, now_ns: int | None, weight: int) -> str | None:
         key = table.get(sender)
         reason = ("unknown_sender" if key is None else "bad_mac" if not hmac_ok(key, data, tag)
-                  else self.guard.admit(sender, sequence, stamp_ns))
+                  else self.guard.admit(sender, sequence, stamp_ns, now_ns))
         if reason:
             self.rejections[reason] += weight
         return reason
 
-    def check_report(self, av_id: str, data: bytes, mac: bytes, sequence: int, stamp_ns: int) -> str | None:
+    def check_report(self, av_id: str, data: bytes, mac: bytes, sequence: int, stamp_ns: int,
+                     now_ns: int | None = None) -> str | None:
         """None when the report (canonical `data`) is authentic and fresh, else the reason."""
-        return self._check(self.keyring.avs, av_id, data, mac, sequence, stamp_ns, 1)
+        return self._check(self.keyring.avs, av_id, data, mac, sequence, stamp_ns, now_ns, 1)
 
     def check_batch(self, relay: str, data: bytes, mac: bytes, sequence: int, stamp_ns: int,
-                    senders: Sequence[str]) -> str | None:
+                    senders: Sequence[str], now_ns: int | None = None) -> str | None:
         """The same for a batch relayed by BS `relay`, whose rows must all name keyring AVs; a
         rejection counts every row."""
         rows = max(len(senders), 1)
-        reason = self._check(self.keyring.relays, relay, data, mac, sequence, stamp_ns, rows)
+        reason = self._check(self.keyring.relays, relay, data, mac, sequence, stamp_ns, now_ns, rows)
         if reason is None and not self.keyring.avs.keys() >= set(senders):
             self.rejections[reason := "unknown_sender"] += rows
         return reason

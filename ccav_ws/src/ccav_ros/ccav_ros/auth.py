@@ -195,14 +195,17 @@ class Security:
             return True
         return self._counted(self.authenticator.check_report(
             report.av_id, report_bytes(report), bytes(report.mac), report.sequence,
-            stamp_ns(report.header.stamp)), f"report from {report.av_id!r}")
+            stamp_ns(report.header.stamp), self._now_ns()), f"report from {report.av_id!r}")
 
     def verify_batch(self, batch: RateReportArray) -> bool:
         if not self.enabled:
             return True
         return self._counted(self.authenticator.check_batch(
             batch.key_id, batch_bytes(batch), bytes(batch.mac), batch.sequence,
-            stamp_ns(batch.header.stamp), batch.av_ids), f"batch relayed by {batch.key_id!r}")
+            stamp_ns(batch.header.stamp), batch.av_ids, self._now_ns()), f"batch relayed by {batch.key_id!r}")
+
+    def _now_ns(self) -> int:
+        return self._node.get_clock().now().nanoseconds
 
     def _counted(self, reason: str | None, what: str) -> bool:
         for name, count in self.authenticator.rejections.items():
