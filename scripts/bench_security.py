@@ -3,15 +3,18 @@
 Prints: reports/s ingested by the estimator without and with the sender limits, and with the
 relayed batch's HMAC checked too (one survey trace per batch, map-matched); single-report HMAC
 checks per second; and per-message sign / verify times (canonical encoding + Ed25519) of each
-signed map type. Run after `export CCAV_ROOT=$PWD && . scripts/env.sh`:
+signed map type. With --trim, also what `trim_senders` costs in accuracy without liars: the
+cells estimated from the demo's whole survey (10 passes, noisy reports, one AV per trace) with
+trim_senders 0 and 1 against the radio model's. Run after `export CCAV_ROOT=$PWD && . scripts/env.sh`:
 
-    python scripts/bench_security.py
+    python scripts/bench_security.py [--trim]
 """
 from __future__ import annotations
 
 import itertools
 import math
 import statistics
+import sys
 import time
 
 import numpy as np
@@ -21,7 +24,7 @@ from cryptography.hazmat.primitives.asymmetric.ed25519 import Ed25519PrivateKey
 
 from ccav_core import auth
 from ccav_core.fleet import survey_traces
-from ccav_core.gamma_cells import RateMapEstimator
+from ccav_core.gamma_cells import RateMapEstimator, cells_from_model, covered_length_agreement, model_covered_bins
 from ccav_core.offline import model_cell_maps
 from ccav_core.scenario import load_scenario
 from ccav_core.trip import measure
@@ -124,5 +127,30 @@ def main() -> None:
               f"verify {statistics.median(verify_times) * 1e3:6.3f} ms  ({len(canonical_bytes(message)):,} bytes)")
 
 
+def trim_accuracy() -> None:
+    scenario = load_scenario()
+    radio = scenario.radio_model()
+    rng = np.random.default_rng(1)
+    estimators = {k: RateMapEstimator(scenario.network, scenario.bs_xy_m, scenario.bin_length_m,
+                                      scenario.speed_classes_mps, scenario.gamma_levels_mbps, 10, trim_senders=k)
+                  for k in (0, 1)}
+    for i, trace in enumerate(survey_traces(scenario.network, scenario.speed_classes_mps, 10, scenario.bin_length_m)):
+        m = measure(radio, trace, rng, 2, 0.0)
+        for estimator in estimators.values():
+            estimator.add_reports(m.bs_id, m.xy_m[:, 0], m.xy_m[:, 1], m.speed_mps, m.rate_mbps,
+                                  senders=[f"survey_{i}"] * len(m.bs_id))
+    esm, gamma, epsilon = scenario.esm_speeds_mps, scenario.gamma_mbps, scenario.epsilon
+    model = cells_from_model(scenario.network, radio, scenario.bs_xy_m, esm, gamma, epsilon, scenario.bin_length_m)
+    truth = model_covered_bins(estimators[0].layout, radio, esm, gamma, epsilon)
+    print(f"accuracy without liars (the demo's survey, gamma {gamma:g}, {truth.sum():,} covered bin-BS pairs in the model):")
+    for k, estimator in estimators.items():
+        covered = estimator.covered_bins(gamma, epsilon, esm)
+        agreement = covered_length_agreement(scenario.network, estimator.cells(gamma, epsilon, esm), model)
+        print(f"  trim_senders {k}: covered length agreement {agreement:.2%}; covered where the model is not "
+              f"{(covered & ~truth).sum():,}, not covered where it is {(~covered & truth).sum():,}")
+
+
 if __name__ == "__main__":
     main()
+    if "--trim" in sys.argv[1:]:
+        trim_accuracy()
