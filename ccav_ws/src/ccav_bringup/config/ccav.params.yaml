@@ -6,6 +6,9 @@
     scenario: ""                  # scenario YAML; "" = the packaged default (Manhattan, 21 BSs)
     min_samples: 10               # reports per bin, BS and speed class before a bin is known
                                   # (rate map), = survey passes per speed class (fleet)
+    security: "off"               # "on": signed maps, authenticated reports (ccav_ros.auth); ccav
+                                  # launch / demo set "on" and keys_dir (keys made for the run)
+    keys_dir: ""                  # ccav keys generate --out DIR
 
 /ccav/ratemap:
   ros__parameters:
@@ -13,6 +16,12 @@
     max_batch_reports: 100000     # larger RateReportArray messages are refused whole (counted)
     ingest_slice_reports: 10000   # reports ingested per step: one step holds the node < 100 ms (Manhattan)
     max_queued_reports: 2000000   # reports waiting for ingestion; beyond, messages are dropped (counted)
+    # per-sender limits, applied to authenticated reports (security on): one vote per AV per
+    # bin, BS and speed class, and a token bucket per AV (a Manhattan survey trace: 36,500)
+    trim_senders: 0               # lowest votes left out of each bin's estimate (1: one lying AV
+                                  # per bin cannot uncover it, at a cost in accuracy)
+    sender_rate_per_s: 1000.0
+    sender_burst: 100000.0
 
 /ccav/router:
   ros__parameters:

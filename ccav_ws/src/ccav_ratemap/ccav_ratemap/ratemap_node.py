@@ -28,10 +28,12 @@ from rclpy.event_handler import QoSMessageLostInfo, SubscriptionEventCallbacks
 from rclpy.node import Node
 from visualization_msgs.msg import MarkerArray
 
+from ccav_core.auth import RATEMAP_ROLE
 from ccav_core.gamma_cells import RateMapEstimator
 from ccav_core.report_queue import Columns, ReportQueue
 from ccav_core.validation import (DEFAULT_MAX_BATCH_REPORTS, REPORT_COLUMNS, InvalidInput, bounded_name,
                                   check_report_batch)
+from ccav_ros.auth import Security
 from ccav_ros.conversions import InvalidSpeedMap, cell_map_to_msg, esm_from_msg, gamma_topic
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.markers import cell_markers
@@ -50,9 +52,11 @@ class RateMapNode(Node):
         self.scenario = declare_scenario(self)
         period_s = self.declare_parameter("recompute_period_s", 1.0).value
         min_samples = self.declare_parameter("min_samples", self.scenario.min_samples).value
+        sender_limits = {name: self.declare_parameter(name, default).value for name, default in (  # issue 9
+            ("trim_senders", 0), ("sender_rate_per_s", 1000.0), ("sender_burst", 100000.0))}
         self._estimator = RateMapEstimator(
             self.scenario.network, self.scenario.bs_xy_m, self.scenario.bin_length_m,
-            self.scenario.speed_classes_mps, self.scenario.gamma_levels_mbps, min_samples)
+            self.scenario.speed_classes_mps, self.scenario.gamma_levels_mbps, min_samples, **sender_limits)
         self._esm_speeds_mps = np.array(self.scenario.esm_speeds_mps)
         self._esm_revision = 0
         self._revision = 0
@@ -63,6 +67,7 @@ class RateMapNode(Node):
         self._queue = ReportQueue(int(self.declare_parameter("max_queued_reports", 2_000_000).value))
         self._rejected: Counter[str] = Counter()  # whole messages refused, in reports, by reason
         self._diagnostics = DiagnosticCounters(self)
+        self._security = Security(self, self._diagnostics, RATEMAP_ROLE, keyring=True)
         self._cell_publishers = {g: self.create_publisher(GammaCellMap, gamma_topic(g), MAP_QOS)
                                  for g in self.scenario.gamma_levels_mbps}
         self._markers = self.create_publisher(MarkerArray, "cell_markers", MAP_QOS)
@@ -103,9 +108,11 @@ class RateMapNode(Node):
             self._diagnostics.increment("reports_received")
             self._refuse(error, 1)
             return
-        self._enqueue(tuple(np.array([v], dtype=np.float64) for v in (
+        if not self._security.verify_report(report):
+            return
+        self._enqueue((*(np.array([v], dtype=np.float64) for v in (
             report.bs_id, report.position.x, report.position.y, report.speed_mps, report.rate_mbps,
-            report.segment_id, report.offset_m)))
+            report.segment_id, report.offset_m)), np.array([report.av_id])))
 
     def _on_batch(self, batch: RateReportArray) -> None:
         try:
@@ -115,8 +122,11 @@ class RateMapNode(Node):
             self._diagnostics.increment("reports_received", n)
             self._refuse(error, n)
             return
+        if not self._security.verify_batch(batch):
+            return
         self._enqueue(tuple(np.asarray(c) for c in (batch.bs_ids, batch.x_m, batch.y_m, batch.speeds_mps,
-                                                   batch.rates_mbps, batch.segment_ids, batch.offsets_m)))
+                                                   batch.rates_mbps, batch.segment_ids, batch.offsets_m,
+                                                   batch.av_ids)))
 
     @property
     def busy(self) -> bool:
@@ -138,7 +148,10 @@ class RateMapNode(Node):
         else:
             columns = self._queue.pop(max(1, self.ingest_slice_reports))
             if columns is not None:
-                accepted = self._estimator.add_reports(*columns)
+                *report_columns, senders = columns
+                senders = senders if self._security.enabled else None  # sender limits need authentic ids
+                accepted = self._estimator.add_reports(*report_columns, senders,
+                                                       self.get_clock().now().nanoseconds / 1e9)
                 self._diagnostics.increment("reports_accepted", accepted)
                 if accepted < len(columns[0]):
                     self.get_logger().warn(f"rejected {len(columns[0]) - accepted} rate reports: "
@@ -173,6 +186,8 @@ class RateMapNode(Node):
         self._diagnostics.values["queued_reports"] = str(len(self._queue))
 
     def _on_esm(self, message: EffectiveSpeedMap) -> None:
+        if not self._security.verify(message):
+            return
         try:
             self._esm_speeds_mps = esm_from_msg(message, self.scenario.network.n_segments,
                                                 self._esm_speeds_mps)
@@ -209,8 +224,8 @@ class RateMapNode(Node):
         for gamma_mbps, cells in changed.items():
             self._last_cells[gamma_mbps] = (cells.cells, cells.esm_revision)
             cell_map = dataclasses.replace(cells, revision=self._revision)
-            self._cell_publishers[gamma_mbps].publish(cell_map_to_msg(
-                cell_map, stamp, self.scenario.bin_length_m, self._estimator.reports_accepted))
+            self._cell_publishers[gamma_mbps].publish(self._security.sign(cell_map_to_msg(
+                cell_map, stamp, self.scenario.bin_length_m, self._estimator.reports_accepted)))
             if gamma_mbps == self.scenario.gamma_mbps:
                 yield
                 self._markers.publish(cell_markers(self.scenario.network, cell_map, stamp))
