@@ -1,17 +1,19 @@
-"""The launcher starts a graph of real node processes and stops it with no orphans left."""
+"""The launcher starts a graph of real node processes, supervises it (restarts with backoff and a
+budget, or stops all on failure) and stops it with no orphans left."""
 from __future__ import annotations
 
 import os
 import pathlib
 import signal
 import subprocess
+import sys
 
 import pytest
 
 from ccav_bringup.bag import bag_info
+from ccav_bringup.launcher import Launcher, Process, RestartPolicy
+from ccav_ros.runtime import EXIT_NO_DISCOVERY_RANGE
 from conftest import graph_node_names, pid_alive, start_graph, wait_for
-
-pytestmark = pytest.mark.ros
 
 GRAPH = {"/ccav/ratemap", "/ccav/router", "/ccav/allocator", "/ccav/bs_0/cell_controller",
          "/ccav/bs_1/cell_controller", "/ccav/recorder"}
@@ -31,8 +33,9 @@ def environment_of(pid: int) -> dict[str, str]:
     return dict(item.decode().split("=", 1) for item in raw if b"=" in item)
 
 
+@pytest.mark.ros
 def test_launcher_starts_every_node_as_a_process_and_sigint_stops_all(ros_probe, tmp_path) -> None:
-    launcher = start_launcher(tmp_path)
+    launcher = start_launcher(tmp_path, "--compose", "none")
     try:
         wait_for(lambda: GRAPH <= graph_node_names(ros_probe), what="the whole graph")
         pids = children(launcher.pid)
@@ -49,12 +52,16 @@ def test_launcher_starts_every_node_as_a_process_and_sigint_stops_all(ros_probe,
     assert info.complete  # the recorder finalised the file on the way down
 
 
-def test_composed_graph_has_the_same_nodes_in_fewer_processes(ros_probe, tmp_path) -> None:
-    launcher = start_launcher(tmp_path, "--compose", "all")
+@pytest.mark.ros
+@pytest.mark.parametrize("compose, processes", [("all", 2), ("controllers", 5)])
+def test_composed_graph_has_the_same_nodes_in_fewer_processes(ros_probe, tmp_path, compose, processes) -> None:
+    """--compose all: one container + the recorder; controllers (the default): every controller
+    in one container, the rate map, router, allocator and recorder alone."""
+    launcher = start_launcher(tmp_path, *(("--compose", compose) if compose != "controllers" else ()))
     try:
         wait_for(lambda: GRAPH <= graph_node_names(ros_probe), what="the composed graph")
         pids = children(launcher.pid)
-        assert len(pids) == 2  # one component container + the recorder
+        assert len(pids) == processes
         launcher.send_signal(signal.SIGTERM)
         assert launcher.wait(timeout=60) == 0, (tmp_path / "launcher.log").read_text()
         assert not [pid for pid in pids if pid_alive(pid)]
@@ -63,8 +70,9 @@ def test_composed_graph_has_the_same_nodes_in_fewer_processes(ros_probe, tmp_pat
     assert bag_info(tmp_path / "graph.mcap").complete
 
 
-def test_a_node_that_dies_is_reported_and_the_launcher_fails(ros_probe, tmp_path) -> None:
-    launcher = start_launcher(tmp_path)
+@pytest.mark.ros
+def test_with_stop_on_failure_a_node_that_dies_stops_the_graph(ros_probe, tmp_path) -> None:
+    launcher = start_launcher(tmp_path, "--stop-on-failure")
     try:
         wait_for(lambda: GRAPH <= graph_node_names(ros_probe), what="the whole graph")
         pids = children(launcher.pid)
@@ -79,6 +87,7 @@ def test_a_node_that_dies_is_reported_and_the_launcher_fails(ros_probe, tmp_path
     assert bag_info(tmp_path / "graph.mcap").complete
 
 
+@pytest.mark.ros
 def test_a_node_refuses_to_start_without_a_discovery_range(tmp_path) -> None:
     from ccav_bringup.launcher import find_executable
     from ccav_ros.runtime import EXIT_NO_DISCOVERY_RANGE
@@ -88,3 +97,61 @@ def test_a_node_refuses_to_start_without_a_discovery_range(tmp_path) -> None:
                             capture_output=True, text=True, timeout=60)
     assert result.returncode == EXIT_NO_DISCOVERY_RANGE
     assert "ROS_AUTOMATIC_DISCOVERY_RANGE is not set" in result.stderr
+
+
+# ---------------------------------------------------------------------- supervision, no ROS
+SERVE = "import signal, time; signal.signal(signal.SIGINT, lambda *_: exit(0)); time.sleep(60)"  # a node
+
+
+def python_process(label: str, code: str, **options) -> Process:
+    return Process(label, [sys.executable, "-c", code], **options)
+
+
+def test_a_dying_process_is_restarted_with_backoff_until_its_budget_is_spent(tmp_path, capfd) -> None:
+    """It dies at once every time: restarted max_restarts times with doubling delays, then the
+    launcher gives up, says so and stops the rest; a sibling is never restarted."""
+    starts = tmp_path / "starts"
+    crasher = python_process("crasher", f"import time; open({str(starts)!r}, 'a').write(f'{{time.monotonic()}}\\n'); "
+                             "raise SystemExit(3)", respawn=True)
+    sibling = python_process("sibling", SERVE, respawn=True)
+    policy = RestartPolicy(initial_delay_s=0.05, max_delay_s=0.2, max_restarts=4, window_s=30.0)
+    launcher = Launcher([crasher, sibling], grace_period_s=5.0, restart_policy=policy)
+    launcher.start()
+    sibling_pid = sibling.popen.pid
+    assert launcher.wait(poll_period_s=0.01) == 1
+    started = [float(line) for line in starts.read_text().split()]
+    assert len(started) == 1 + policy.max_restarts
+    gaps = [b - a for a, b in zip(started, started[1:])]
+    assert all(gap >= policy.delay_s(i) for i, gap in enumerate(gaps))  # 0.05, 0.1, 0.2, 0.2 s at least
+    assert sibling.popen.pid == sibling_pid and not sibling.restarts_s and not pid_alive(sibling_pid)
+    err = capfd.readouterr().err
+    assert "crasher" in err and "exit status 3" in err and "restarting in 0.05 s" in err
+    assert "giving up after 4 restarts within 30 s" in err
+
+
+def test_supervision_restarts_only_what_died_and_the_graph_keeps_running(tmp_path) -> None:
+    """One death, one restart; the job's clean exit then ends the graph normally (status 0)."""
+    flag = tmp_path / "died_once"
+    flaky = python_process("flaky", f"import os, time, pathlib; f = pathlib.Path({str(flag)!r})\n"
+                           "if not f.exists(): f.touch(); os._exit(1)\n" + SERVE, respawn=True)
+    job = python_process("job", "import time; time.sleep(1.5)", ends_graph=True)
+    launcher = Launcher([flaky, job], grace_period_s=5.0, restart_policy=RestartPolicy(initial_delay_s=0.05))
+    launcher.start()
+    first_pid = flaky.popen.pid
+    assert launcher.wait(poll_period_s=0.01) == 0
+    assert len(flaky.restarts_s) == 1 and flaky.popen.pid != first_pid
+    assert not pid_alive(flaky.popen.pid)
+
+
+@pytest.mark.parametrize("case", ["stop_on_failure", "configuration_refused", "job_failed"])
+def test_deaths_that_are_never_restarted_stop_the_graph(case) -> None:
+    """Supervision off; a node refusing its configuration (exit 78); a job that fails."""
+    status = EXIT_NO_DISCOVERY_RANGE if case == "configuration_refused" else 2
+    dying = python_process("dying", f"raise SystemExit({status})", respawn=case != "job_failed",
+                           ends_graph=case == "job_failed")
+    policy = None if case == "stop_on_failure" else RestartPolicy(initial_delay_s=0.01)
+    launcher = Launcher([dying, python_process("other", SERVE, respawn=True)],
+                        grace_period_s=5.0, restart_policy=policy)
+    launcher.start()
+    assert launcher.wait(poll_period_s=0.01) == 1
+    assert not dying.restarts_s and f"exit status {status}" in launcher.failure

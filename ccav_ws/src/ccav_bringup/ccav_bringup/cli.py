@@ -10,8 +10,8 @@ import time
 from ccav_bringup import bag
 from ccav_bringup.evaluate import NotAnEvaluableBag, evaluate, print_evaluation
 from ccav_bringup.graph import ccav_graph, default_params_file
-from ccav_bringup.launcher import COMPOSE_MODES, Launcher, plan_processes
-from ccav_bringup.recorder_node import default_bag_path
+from ccav_bringup.launcher import COMPOSE_MODES, Launcher, RestartPolicy, plan_processes
+from ccav_bringup.recorder_node import default_bag_path, run_files
 from ccav_core.scenario import load_scenario
 
 def repository_root() -> pathlib.Path:
@@ -31,22 +31,31 @@ def print_bag_info(info: bag.BagInfo) -> None:
         print(f"  {topic.topic:<{width}}  {topic.message_count:>8}  {topic.type_name}")
 
 
-def run_graph(arguments: argparse.Namespace, fleet: dict | None = None) -> tuple[int, pathlib.Path | None]:
-    """Start the graph, supervise it until Ctrl-C / --duration / the fleet's end / a failure."""
+def run_graph(arguments: argparse.Namespace, fleet: dict | None = None) -> tuple[int, list[pathlib.Path]]:
+    """Start the graph, supervise it until Ctrl-C / --duration / the fleet's end / a failure;
+    return the status and the recording's files (the bag, then the splits of a restarted recorder)."""
     bag_path = None if arguments.no_record else pathlib.Path(arguments.bag or default_bag_path(str(bags_dir())))
+    if bag_path is not None and bag_path.exists():
+        print(f"ccav: {bag_path} exists; a recording is never overwritten (choose another --bag)", file=sys.stderr)
+        return 2, []
+    state_dir = pathlib.Path(arguments.state_dir) if arguments.state_dir else (
+        (bag_path or default_bag_path(str(bags_dir()))).with_suffix(".state"))
     scenario = load_scenario(arguments.scenario)
     specs = ccav_graph(range(len(scenario.bs_xy_m)), arguments.params_file or default_params_file(), bag_path,
                        scenario=str(pathlib.Path(arguments.scenario).resolve()) if arguments.scenario else "",
-                       fleet=fleet)
-    launcher = Launcher(plan_processes(specs, arguments.compose))
+                       fleet=fleet, state_dir=state_dir)
+    launcher = Launcher(plan_processes(specs, arguments.compose),
+                        restart_policy=None if arguments.stop_on_failure else RestartPolicy())
+    supervision = "stop on failure" if arguments.stop_on_failure else "restart on failure"
     print(f"[ccav] starting {len(specs)} nodes in {len(launcher.processes)} processes "
-          f"(compose={arguments.compose}); Ctrl-C stops", file=sys.stderr)
+          f"(compose={arguments.compose}, {supervision}, state in {state_dir}); Ctrl-C stops", file=sys.stderr)
     launcher.start()
     deadline = None if arguments.duration is None else time.monotonic() + arguments.duration
     status = launcher.wait(stop_when=(lambda: time.monotonic() >= deadline) if deadline else None)
-    if bag_path is not None and bag_path.exists():
-        print_bag_info(bag.bag_info(bag_path))
-    return status, bag_path
+    files = run_files(bag_path) if bag_path is not None else []
+    for path in files:
+        print_bag_info(bag.bag_info(path))
+    return status, files
 
 
 def run_launch(arguments: argparse.Namespace) -> int:
@@ -58,15 +67,15 @@ def run_demo(arguments: argparse.Namespace) -> int:
     """The whole graph with the simulated fleet, recorded; then the bag is replayed and evaluated."""
     started = time.monotonic()
     fleet = {"trips_per_algorithm": arguments.trips} if arguments.trips else {}
-    status, bag_path = run_graph(arguments, fleet)
-    if status != 0 or bag_path is None:
+    status, files = run_graph(arguments, fleet)
+    if status != 0 or not files:
         return status
-    print(f"[ccav] graph stopped after {time.monotonic() - started:.0f} s; evaluating {bag_path} "
-          "(replay of the recording alone)", file=sys.stderr)
+    print(f"[ccav] graph stopped after {time.monotonic() - started:.0f} s; evaluating "
+          f"{', '.join(map(str, files))} (replay of the recording alone)", file=sys.stderr)
     try:
-        print_evaluation(evaluate(bag_path, pathlib.Path(arguments.output)))
+        print_evaluation(evaluate(files, pathlib.Path(arguments.output)))
     except NotAnEvaluableBag:  # stopped (Ctrl-C) before the first trip ended: the bag is still valid
-        print(f"[ccav] no finished trip to evaluate yet; the recording is {bag_path}", file=sys.stderr)
+        print(f"[ccav] no finished trip to evaluate yet; the recording is {files[0]}", file=sys.stderr)
     return 0
 
 
@@ -81,13 +90,17 @@ def run_eval(arguments: argparse.Namespace) -> int:
 
 def add_graph_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--params-file", help="ROS 2 parameter file (default: ccav_bringup's)")
-    parser.add_argument("--compose", choices=COMPOSE_MODES, default="none",
-                        help="none: one process per node (default); controllers: all cell "
-                             "controllers in one component container; all: every node but the recorder in one")
+    parser.add_argument("--compose", choices=COMPOSE_MODES, default="controllers",
+                        help="none: one process per node; controllers (default): all cell controllers "
+                             "in one component container; all: every node but the recorder and the fleet in one")
     parser.add_argument("--scenario", help="scenario YAML (default: the packaged Manhattan scenario)")
     parser.add_argument("--duration", type=float, help="stop after this many seconds (default: Ctrl-C)")
     parser.add_argument("--bag", help="MCAP output path (default: bags/ccav_<time>.mcap)")
     parser.add_argument("--no-record", action="store_true", help="do not start the recorder")
+    parser.add_argument("--stop-on-failure", action="store_true",
+                        help="stop every node when one dies (default: restart it with backoff)")
+    parser.add_argument("--state-dir", help="state kept across node restarts, e.g. the rate map's checkpoint "
+                                            "(default: the bag path with .state; reuse one to resume its estimator)")
 
 
 def run_tests(arguments: argparse.Namespace) -> int:

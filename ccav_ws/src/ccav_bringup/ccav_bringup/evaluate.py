@@ -10,6 +10,7 @@ import csv
 import dataclasses
 import pathlib
 import tempfile
+from collections.abc import Sequence
 
 from rclpy.serialization import deserialize_message
 
@@ -43,9 +44,11 @@ def _scenario_from_text(text: str) -> Scenario:
         return load_scenario(file.name)
 
 
-def evaluate(bag: pathlib.Path | str, output_dir: pathlib.Path) -> Evaluation:
+def evaluate(bag: pathlib.Path | str | Sequence[pathlib.Path | str], output_dir: pathlib.Path) -> Evaluation:
+    """Evaluate one recording, or the files of one run in order (a restarted recorder's splits)."""
+    bags = [bag] if isinstance(bag, (str, pathlib.Path)) else list(bag)
     trips, scenario_text, cell_messages = [], None, {}
-    for topic, type_name, data, _log, _publish in iter_raw_messages(bag):
+    for topic, type_name, data, _log, _publish in (m for path in bags for m in iter_raw_messages(path)):
         if topic == TRIP_TOPIC:
             trips.append(deserialize_message(data, interface_class(type_name)))
         elif topic == SCENARIO_TOPIC:
@@ -53,7 +56,7 @@ def evaluate(bag: pathlib.Path | str, output_dir: pathlib.Path) -> Evaluation:
         elif topic.startswith("/ccav/cell_maps/"):
             cell_messages[topic] = (type_name, data)  # the last one counts
     if not trips or scenario_text is None:
-        raise NotAnEvaluableBag(f"{bag}: needs {TRIP_TOPIC} and {SCENARIO_TOPIC} (record a `ccav demo` run)")
+        raise NotAnEvaluableBag(f"{', '.join(map(str, bags))}: needs {TRIP_TOPIC} and {SCENARIO_TOPIC} (record a `ccav demo` run)")
     scenario = _scenario_from_text(scenario_text)
     gamma_mbps = trips[0].gamma_mbps
     outcomes = [TripOutcome(t.algorithm, t.route_found, t.trip_duration_s, t.covered_fraction) for t in trips]

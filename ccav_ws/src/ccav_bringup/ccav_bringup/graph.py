@@ -8,6 +8,7 @@ from collections.abc import Iterable
 from ccav_bringup.launcher import NAMESPACE, NodeSpec
 
 PARAMS_FILE_NAME = "ccav.params.yaml"
+RATEMAP_CHECKPOINT = "ratemap_estimator.ckpt"
 
 
 def share_file(package: str, relative: str) -> pathlib.Path:
@@ -25,17 +26,20 @@ def default_params_file() -> pathlib.Path:
 
 def ccav_graph(bs_ids: Iterable[int], params_file: pathlib.Path | str,
                bag_path: pathlib.Path | str | None = None, scenario: str = "",
-               fleet: dict | None = None) -> list[NodeSpec]:
+               fleet: dict | None = None, state_dir: pathlib.Path | str | None = None) -> list[NodeSpec]:
     """Rate map, router, allocator, one controller per BS, (when bag_path) the recorder, and
     (when `fleet` is given: its parameter overrides) the simulated fleet, whose end ends the graph.
 
-    `scenario` (a scenario YAML path) overrides the parameter files' `scenario` for every node.
+    `scenario` (a scenario YAML path) overrides the parameter files' `scenario` for every node;
+    `state_dir` is where the run keeps the state that survives a node's restart (the rate map's
+    estimator checkpoint).
     """
     files = (str(params_file),)
     shared = {"scenario": scenario} if scenario else {}
+    ratemap = {**shared, "checkpoint_path": str(pathlib.Path(state_dir, RATEMAP_CHECKPOINT))} if state_dir else shared
     specs = [
         NodeSpec("ccav_ratemap", "ratemap_node", "ccav_ratemap.ratemap_node:RateMapNode",
-                 "ratemap", NAMESPACE, files, shared),
+                 "ratemap", NAMESPACE, files, ratemap),
         NodeSpec("ccav_router", "router_node", "ccav_router.router_node:RouterNode",
                  "router", NAMESPACE, files, shared),
         NodeSpec("ccav_cell_controller", "allocator_node",

@@ -5,8 +5,14 @@ process per BS), started like `ros2 run` would (the package's executable with
 `--ros-args -r __node:= -r __ns:= --params-file ... -p ...`). Nodes can instead be composed
 into component-container processes. SIGINT/SIGTERM stop every child cleanly (SIGINT, then
 SIGTERM, then SIGKILL after a grace period; the recorder last, so it finalises its file with
-everything); a child that dies on its own is reported with its exit status, the rest are
-stopped, and the launcher returns non-zero. Children die with the launcher (PDEATHSIG).
+everything). Children die with the launcher (PDEATHSIG).
+
+Supervision, like `respawn: true` in a ROS launch file: a child that dies on its own is
+reported with its exit status and restarted after an exponential backoff (`RestartPolicy`),
+while the others keep running. A child that exceeds its restart budget (or refuses its
+configuration, exit status 78) ends the graph with a failure, as does any death when
+supervision is off (`restart_policy=None`: `ccav launch --stop-on-failure`). A job's clean
+exit (`ends_graph`, the simulated fleet) ends the graph normally.
 """
 from __future__ import annotations
 
@@ -26,6 +32,8 @@ from dataclasses import asdict, dataclass, field
 
 import yaml
 
+from ccav_ros.runtime import EXIT_NO_DISCOVERY_RANGE
+
 COMPOSE_MODES = ("none", "controllers", "all")
 NAMESPACE = "/ccav"
 _PR_SET_PDEATHSIG = 1
@@ -43,6 +51,7 @@ class NodeSpec:
     params_files: tuple[str, ...] = ()
     parameters: dict = field(default_factory=dict)
     ends_graph: bool = False  # its clean exit (status 0) stops the graph: OnProcessExit -> Shutdown
+    respawn: bool = True  # restarted when it dies (a job that ends the graph never is)
 
     @property
     def fully_qualified_name(self) -> str:
@@ -90,6 +99,23 @@ def _die_with_parent() -> None:
     ctypes.CDLL("libc.so.6", use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
 
 
+@dataclass(frozen=True)
+class RestartPolicy:
+    """Respawn with exponential backoff and a budget (systemd's StartLimitBurst/IntervalSec).
+
+    The n-th restart within `window_s` waits `min(max_delay_s, initial_delay_s * 2 ** (n - 1))`;
+    a death after `max_restarts` restarts within `window_s` is final.
+    """
+
+    initial_delay_s: float = 0.1
+    max_delay_s: float = 5.0
+    max_restarts: int = 5
+    window_s: float = 60.0
+
+    def delay_s(self, recent_restarts: int) -> float:
+        return min(self.max_delay_s, self.initial_delay_s * 2 ** recent_restarts)
+
+
 @dataclass
 class Process:
     label: str
@@ -97,6 +123,9 @@ class Process:
     popen: subprocess.Popen | None = None
     is_recorder: bool = False
     ends_graph: bool = False
+    respawn: bool = False
+    restarts_s: list[float] = field(default_factory=list)  # monotonic times of its restarts
+    restart_at_s: float | None = None  # a restart is scheduled for this monotonic time
 
 
 def plan_processes(specs: Sequence[NodeSpec], compose: str = "none") -> list[Process]:
@@ -111,23 +140,27 @@ def plan_processes(specs: Sequence[NodeSpec], compose: str = "none") -> list[Pro
 
     processes = [Process(spec.fully_qualified_name,
                          [find_executable(spec.package, spec.executable), *spec.ros_args()],
-                         is_recorder=spec.package == "ccav_bringup", ends_graph=spec.ends_graph)
+                         is_recorder=spec.package == "ccav_bringup", ends_graph=spec.ends_graph,
+                         respawn=spec.respawn and not spec.ends_graph)
                  for spec in specs if not composable(spec)]
     grouped = [spec for spec in specs if composable(spec)]
     if grouped:
         container = [find_executable("ccav_bringup", "component_container"),
                      "--nodes", json.dumps([asdict(s) for s in grouped])]
-        processes.insert(0, Process(f"component_container[{len(grouped)} nodes]", container))
+        processes.insert(0, Process(f"component_container[{len(grouped)} nodes]", container,
+                                    respawn=all(s.respawn for s in grouped)))
     return processes
 
 
 class Launcher:
-    """Starts processes, supervises them, stops them cleanly."""
+    """Starts processes, supervises (restarts) them, stops them cleanly."""
 
     def __init__(self, processes: Sequence[Process], grace_period_s: float = 10.0,
-                 environment: dict[str, str] | None = None) -> None:
+                 environment: dict[str, str] | None = None,
+                 restart_policy: RestartPolicy | None = RestartPolicy()) -> None:
         self.processes = list(processes)
         self.grace_period_s = grace_period_s
+        self.restart_policy = restart_policy
         self.environment = dict(os.environ if environment is None else environment)
         # never start DDS here without an explicit discovery range (loopback by default)
         self.environment.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
@@ -136,8 +169,11 @@ class Launcher:
 
     def start(self) -> None:
         for process in self.processes:
-            process.popen = subprocess.Popen(process.command, env=self.environment,
-                                             start_new_session=True, preexec_fn=_die_with_parent)
+            self._spawn(process)
+
+    def _spawn(self, process: Process) -> None:
+        process.popen = subprocess.Popen(process.command, env=self.environment,
+                                         start_new_session=True, preexec_fn=_die_with_parent)
 
     def pids(self) -> list[int]:
         return [p.popen.pid for p in self.processes if p.popen is not None]
@@ -147,16 +183,36 @@ class Launcher:
         return any(p.ends_graph and p.popen and p.popen.poll() == 0 for p in self.processes)
 
     def poll(self) -> str | None:
-        """The first unexpected exit, as a message, or None while all children run."""
+        """Restart what died (when due); return why the graph must stop, or None while it runs."""
+        now_s = time.monotonic()
         for process in self.processes:
+            if process.restart_at_s is not None:
+                if now_s >= process.restart_at_s:
+                    process.restart_at_s = None
+                    process.restarts_s.append(now_s)
+                    self._spawn(process)
+                    print(f"[ccav launch] restarted {process.label} (pid {process.popen.pid})", file=sys.stderr)
+                continue
             status = process.popen.poll() if process.popen else None
-            if status is not None and not self._stopping and not (process.ends_graph and status == 0):
-                how = f"killed by signal {-status}" if status < 0 else f"exit status {status}"
-                return f"{process.label} (pid {process.popen.pid}) exited unexpectedly: {how}"
+            if status is None or self._stopping or (process.ends_graph and status == 0):
+                continue
+            how = f"killed by signal {-status}" if status < 0 else f"exit status {status}"
+            died = f"{process.label} (pid {process.popen.pid}) exited unexpectedly: {how}"
+            policy = self.restart_policy
+            if policy is None or not process.respawn or status == EXIT_NO_DISCOVERY_RANGE:
+                return died
+            process.restarts_s = [t for t in process.restarts_s if now_s - t < policy.window_s]
+            recent = len(process.restarts_s)
+            if recent >= policy.max_restarts:
+                return f"{died}; giving up after {recent} restarts within {policy.window_s:g} s"
+            delay_s = policy.delay_s(recent)
+            process.restart_at_s = now_s + delay_s
+            print(f"[ccav launch] {died}; restarting in {delay_s:.2f} s (restart {recent + 1} of at most "
+                  f"{policy.max_restarts} within {policy.window_s:g} s)", file=sys.stderr)
         return None
 
     def wait(self, stop_when: Callable[[], bool] | None = None, poll_period_s: float = 0.1) -> int:
-        """Supervise until a signal, an unexpected exit, or `stop_when()`; return the status."""
+        """Supervise until a signal, a final failure, or `stop_when()`; return the status."""
         stop_signal: list[int] = []
         handlers = {s: signal.signal(s, lambda signum, _f: stop_signal.append(signum))
                     for s in (signal.SIGINT, signal.SIGTERM)}
@@ -177,6 +233,8 @@ class Launcher:
     def stop(self) -> int:
         """SIGINT every node process, then the recorder; escalate after the grace period."""
         self._stopping = True
+        for process in self.processes:
+            process.restart_at_s = None
         nodes = [p for p in self.processes if p.popen and not p.is_recorder]
         recorders = [p for p in self.processes if p.popen and p.is_recorder]
         status = 0

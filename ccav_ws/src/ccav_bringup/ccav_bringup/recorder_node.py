@@ -5,6 +5,10 @@ deserialised), with the QoS its publishers offer (transient local when they all 
 map-like state published before the recorder started is captured too). Router calls appear
 through service introspection (`/ccav/get_route/_service_event`). SIGINT/SIGTERM finalise the
 file; a periodic flush bounds what a kill -9 loses to the last `flush_period_s`.
+
+The recorder never overwrites a file: when `output` exists (a recorder restarted by the
+launcher after a crash, which leaves the torn file for `ccav bag recover`), it records into
+the next split, `<stem>_1.mcap`, `<stem>_2.mcap`, ... (`run_files` lists a run's files).
 """
 from __future__ import annotations
 
@@ -51,6 +55,25 @@ def default_bag_path(directory: str) -> pathlib.Path:
     return pathlib.Path(directory) / f"ccav_{stamp}.mcap"
 
 
+def split_path(path: pathlib.Path, index: int) -> pathlib.Path:
+    """Split `index` of a recording: 0 is `path` itself, then `<stem>_<index><suffix>`."""
+    return path if index == 0 else path.with_name(f"{path.stem}_{index}{path.suffix}")
+
+
+def run_files(path: pathlib.Path | str) -> list[pathlib.Path]:
+    """The files one recording run wrote to `path`: the file, then its splits, in order."""
+    path = pathlib.Path(path)
+    files = []
+    while split_path(path, len(files)).exists():
+        files.append(split_path(path, len(files)))
+    return files
+
+
+def free_path(path: pathlib.Path) -> pathlib.Path:
+    """`path`, or its first split that does not exist yet."""
+    return split_path(path, len(run_files(path)))
+
+
 class RecorderNode(Node):
     """Discovers and records the CCAV topics."""
 
@@ -62,7 +85,7 @@ class RecorderNode(Node):
         self._extra_topics = set(self.declare_parameter("extra_topics", ["/diagnostics", "/clock"]).value)
         discovery_period_s = self.declare_parameter("discovery_period_s", 0.25).value
         flush_period_s = self.declare_parameter("flush_period_s", 1.0).value
-        self.path = pathlib.Path(output) if output else default_bag_path(directory)
+        self.path = free_path(pathlib.Path(output) if output else default_bag_path(directory))
         self._writer = BagWriter(self.path)
         self._recorded: dict[str, object] = {}
         self._closed = False

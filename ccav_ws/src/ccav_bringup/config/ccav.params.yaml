@@ -10,6 +10,9 @@
 /ccav/ratemap:
   ros__parameters:
     recompute_period_s: 1.0       # debounce: cells recomputed at most this often, after new data
+    checkpoint_period_s: 5.0      # estimator checkpoint (when checkpoint_path is set; ccav launch
+                                  # sets <run state dir>/ratemap_estimator.ckpt): a crash loses at
+                                  # most the reports of this last period
 
 /ccav/router:
   ros__parameters:

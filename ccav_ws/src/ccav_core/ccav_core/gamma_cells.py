@@ -545,6 +545,38 @@ class RateMapEstimator:
                                f"{self.gamma_levels_mbps.tolist()}")
         return int(match[0])
 
+    # ------------------------------------------------------------------ checkpoints
+    def state(self) -> dict[str, NDArray]:
+        """The whole estimator state as arrays (for ccav_core.checkpoint), with the configuration
+        it belongs to (speed classes, gamma levels, BSs, bins), which `restore` checks."""
+        return {"counts": self.counts, "reports_accepted": np.int64(self.reports_accepted),
+                "revision": np.int64(self.revision),
+                "rejection_reasons": np.array(list(self.rejections), dtype=np.str_),
+                "rejection_counts": np.array(list(self.rejections.values()), dtype=np.int64),
+                "speed_classes_mps": self.speed_classes_mps, "gamma_levels_mbps": self.gamma_levels_mbps,
+                "bs_xy_m": self.bs_xy_m, "bin_segment": self.layout.bin_segment}
+
+    def restore(self, state: dict[str, NDArray]) -> None:
+        """Replace the state by one `state()` returned, all or nothing; `RateMapError` (and no
+        change) when it is incomplete or belongs to another configuration."""
+        mine = self.state()
+        if set(state) != set(mine):
+            raise RateMapError(f"state: fields {sorted(set(state) ^ set(mine))} missing or unknown")
+        for name in ("speed_classes_mps", "gamma_levels_mbps", "bs_xy_m", "bin_segment"):
+            if not np.array_equal(state[name], mine[name]):
+                raise RateMapError(f"state: {name} differs from this estimator's (another scenario)")
+        counts = state["counts"]
+        reasons, rejected = state["rejection_reasons"], state["rejection_counts"]
+        if counts.shape != self.counts.shape or counts.dtype != self.counts.dtype \
+                or reasons.shape != rejected.shape or (rejected < 0).any() \
+                or int(state["reports_accepted"]) < 0 or int(state["revision"]) < 0:
+            raise RateMapError("state: counters of the wrong shape, type or sign")
+        self.counts = counts.copy()
+        self.reports_accepted = int(state["reports_accepted"])
+        self.revision = int(state["revision"])
+        self.rejections = Counter({reason: 0 for reason in self.REJECTION_REASONS})
+        self.rejections.update(dict(zip(reasons.tolist(), rejected.tolist(), strict=True)))
+
 
 # ---------------------------------------------------------------------- helpers
 def _check_gamma_epsilon(gamma_mbps: float, epsilon: float) -> None:

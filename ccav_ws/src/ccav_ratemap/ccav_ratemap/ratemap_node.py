@@ -4,7 +4,9 @@ Subscribes /ccav/rate_reports (RateReport), /ccav/rate_report_batches (RateRepor
 /ccav/esm; publishes /ccav/cell_maps/gamma_<g> (GammaCellMap, transient local), the cells as
 /ccav/cell_markers (MarkerArray) and report counters on /diagnostics. Recomputation is
 debounced: at most once per `recompute_period_s`, only after new data or a new ESM, and a map
-is republished (with a new revision) only when its cells changed.
+is republished (with a new revision) only when its cells changed. With `checkpoint_path` set,
+the estimator is checkpointed every `checkpoint_period_s` and restored when the node starts
+(ccav_ros.checkpointing), so a restarted rate map keeps the reports it had.
 """
 from __future__ import annotations
 
@@ -15,8 +17,9 @@ from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap, RateReport, RateRepor
 from rclpy.node import Node
 from visualization_msgs.msg import MarkerArray
 
-from ccav_core.gamma_cells import RateMapEstimator
+from ccav_core.gamma_cells import RateMapError, RateMapEstimator
 from ccav_ros.conversions import InvalidSpeedMap, cell_map_to_msg, esm_from_msg, gamma_topic
+from ccav_ros.checkpointing import PeriodicCheckpoint
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.markers import cell_markers
 from ccav_ros.qos import MAP_QOS, STREAM_QOS
@@ -48,6 +51,11 @@ class RateMapNode(Node):
         self.create_subscription(RateReportArray, "rate_report_batches", self._on_batch, STREAM_QOS)
         self.create_subscription(EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS)
         self.create_timer(period_s, self._recompute)
+        checkpoint_path = self.declare_parameter("checkpoint_path", "").value
+        checkpoint_period_s = self.declare_parameter("checkpoint_period_s", 5.0).value
+        self._checkpoint = checkpoint_path and PeriodicCheckpoint(
+            self, self._diagnostics, checkpoint_path, "ratemap_estimator", checkpoint_period_s,
+            self._checkpoint_state, self._restore_state)
 
     def _ingest(self, bs, x, y, speed, rate, segment, offset) -> None:
         before = sum(self._estimator.rejections.values())
@@ -104,6 +112,23 @@ class RateMapNode(Node):
                 self._markers.publish(cell_markers(self.scenario.network, cell_map, stamp))
         self._diagnostics.values["cell_map_revision"] = str(self._revision)
         self._diagnostics.values["esm_revision"] = str(self._esm_revision)
+
+    # ------------------------------------------------------------------ checkpoints
+    def _checkpoint_state(self) -> tuple[object, dict, dict]:
+        return ((self._estimator.revision, self._revision), self._estimator.state(),
+                {"cell_map_revision": self._revision})
+
+    def _restore_state(self, arrays: dict, metadata: dict) -> None:
+        revision = metadata.get("cell_map_revision")
+        if not isinstance(revision, int) or revision < 0:
+            raise RateMapError(f"checkpoint metadata: cell_map_revision {revision!r} is not an integer >= 0")
+        self._estimator.restore(arrays)
+        self._revision = revision  # published maps keep counting up from the checkpoint's
+
+    def close(self) -> None:
+        """On a clean stop, checkpoint the latest state."""
+        if self._checkpoint:
+            self._checkpoint.close()
 
 
 main = main_for(RateMapNode)
