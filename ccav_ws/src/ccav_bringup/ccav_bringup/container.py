@@ -23,7 +23,9 @@ def node_factory(spec: NodeSpec):
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--nodes", required=True, help="JSON list of node specs")
-    parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--threads", type=int, default=1,
+                        help="executor threads (1: single-threaded; rclpy's multi-threaded executor busy-waits "
+                             "while callbacks run)")
     arguments, ros_arguments = parser.parse_known_args()
     specs = [NodeSpec(**{**d, "params_files": tuple(d["params_files"])})
              for d in json.loads(arguments.nodes)]

@@ -52,6 +52,7 @@ class NodeSpec:
     parameters: dict = field(default_factory=dict)
     ends_graph: bool = False  # its clean exit (status 0) stops the graph: OnProcessExit -> Shutdown
     respawn: bool = True  # restarted when it dies (a job that ends the graph never is)
+    threads: int = 1  # executor threads it needs (rclpy's multi-threaded executor polls: only where needed)
 
     @property
     def fully_qualified_name(self) -> str:
@@ -146,6 +147,7 @@ def plan_processes(specs: Sequence[NodeSpec], compose: str = "none") -> list[Pro
     grouped = [spec for spec in specs if composable(spec)]
     if grouped:
         container = [find_executable("ccav_bringup", "component_container"),
+                     "--threads", str(max(s.threads for s in grouped)),
                      "--nodes", json.dumps([asdict(s) for s in grouped])]
         processes.insert(0, Process(f"component_container[{len(grouped)} nodes]", container,
                                     respawn=all(s.respawn for s in grouped)))

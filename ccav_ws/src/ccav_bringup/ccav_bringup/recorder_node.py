@@ -17,6 +17,7 @@ import pathlib
 import time
 
 from rclpy.duration import Duration
+from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
 
@@ -121,8 +122,9 @@ class RecorderNode(Node):
                 durability=(DurabilityPolicy.TRANSIENT_LOCAL
                             if all(q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in offered)
                             else DurabilityPolicy.VOLATILE))
-            self._recorded[topic] = self.create_subscription(
-                message_class, topic, self._make_callback(topic), qos, raw=True)
+            self._recorded[topic] = self.create_subscription(  # no QoS-event waitables: a smaller
+                message_class, topic, self._make_callback(topic), qos, raw=True,  # wait set per message
+                event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False))
             self.get_logger().debug(f"recording {topic} [{type_name}]")
 
     def _make_callback(self, topic: str):

@@ -29,7 +29,7 @@
 /**/cell_controller:
   ros__parameters:
     total_channels: 10.0          # B_0, for the equal share used until an allocation arrives
-    publish_period_s: 1.0
+    publish_period_s: 1.0         # re-check (AV timeouts); published only on change
     alpha: 2.0                    # T_v = 1 / (alpha f_D(v))
     t_pilot_s: 0.0005
     t_slot_s: 0.0001

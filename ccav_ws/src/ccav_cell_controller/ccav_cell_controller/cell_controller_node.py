@@ -4,8 +4,9 @@ Knows its gamma-rate cell (from /ccav/cell_maps/gamma_<g>), hence its lanes L an
 C; applies its channels from /ccav/channel_allocation (an equal share until one arrives);
 counts the AVs it serves (/ccav/av_states); publishes /ccav/bs_<id>/cell_control with the
 flow-maximising speed v* (Lemma 1, on one channel: exact numeric optimum, equal to the closed
-form where its assumptions hold), N = N(B), B, F_m* and its admission state, every
-`publish_period_s` and whenever it changes. Model parameters are ROS parameters, validated in
+form where its assumptions hold), N = N(B), B, F_m* and its admission state, whenever it
+changes (checked on every input and every `publish_period_s`, when AVs time out; transient
+local, so a late joiner gets the last one). Model parameters are ROS parameters, validated in
 a parameter callback: a bad value is refused with its reason and the previous value stays.
 """
 from __future__ import annotations
@@ -60,7 +61,7 @@ class CellControllerNode(Node):
         self.create_subscription(GammaCellMap, f"/ccav/{gamma_topic(self.gamma_mbps)}", self._on_cells, MAP_QOS)
         self.create_subscription(ChannelAllocation, "/ccav/channel_allocation", self._on_allocation, MAP_QOS)
         self.create_subscription(AvState, "/ccav/av_states", self._on_av_state, STREAM_QOS)
-        self.create_timer(period_s, lambda: self._update(force=True))
+        self.create_timer(period_s, self._update)  # expires AVs; publishes only what changed
 
     def _model_parameters(self, changes: dict) -> CctcParameters:
         values = {p.name: p.value for p in self.get_parameters(["carrier_frequency_hz", *MODEL_DEFAULTS])}
@@ -99,7 +100,7 @@ class CellControllerNode(Node):
         else:
             self._av_seen_s.pop(state.av_id, None)
 
-    def _update(self, force: bool = False) -> None:
+    def _update(self) -> None:
         self.parameters = self._model_parameters({})
         message = CellControl(bs_id=self.bs_id, allocated_channels=self._channels,
                               parameters=cctc_parameters_to_msg(self.parameters))
@@ -123,7 +124,7 @@ class CellControllerNode(Node):
                 message.lanes = self._geometry.lanes
                 message.road_area_m2 = self._geometry.road_area_m2
                 message.admission_remaining = admission.remaining_avs
-        if force or message != self._last:  # compared before stamping: content only
+        if message != self._last:  # compared before stamping: content only (transient local keeps it)
             self._last = copy.deepcopy(message)
             message.header.stamp = self.get_clock().now().to_msg()
             self._publisher.publish(message)

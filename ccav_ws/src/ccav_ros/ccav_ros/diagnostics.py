@@ -7,7 +7,8 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.node import Node
 
 DIAGNOSTICS_TOPIC = "/diagnostics"
-DIAGNOSTICS_PERIOD_S = 1.0
+DIAGNOSTICS_PERIOD_S = 1.0  # checked this often, published when a counter or value changed,
+DIAGNOSTICS_HEARTBEAT_S = 4.0  # and at least this often (diagnostic_aggregator: stale after 5 s)
 
 
 class DiagnosticCounters:
@@ -19,7 +20,15 @@ class DiagnosticCounters:
         self.counts: Counter[str] = Counter()
         self.values: dict[str, str] = {}
         self._publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, 10)
-        node.create_timer(DIAGNOSTICS_PERIOD_S, self.publish)
+        self._published: tuple[dict, dict] | None = None
+        self._published_ns = 0
+        node.create_timer(DIAGNOSTICS_PERIOD_S, self._publish_if_due)
+
+    def _publish_if_due(self) -> None:
+        """Publish on change or heartbeat: an idle graph then sends almost nothing."""
+        now_ns = self._node.get_clock().now().nanoseconds
+        if self._published != (self.counts, self.values) or now_ns - self._published_ns >= DIAGNOSTICS_HEARTBEAT_S * 1e9:
+            self.publish()
 
     def increment(self, key: str, by: int = 1) -> None:
         self.counts[key] += by
@@ -35,5 +44,7 @@ class DiagnosticCounters:
             + [KeyValue(key=k, value=v) for k, v in sorted(self.values.items())],
         )
         array = DiagnosticArray(status=[status])
-        array.header.stamp = self._node.get_clock().now().to_msg()
+        now = self._node.get_clock().now()
+        array.header.stamp = now.to_msg()
         self._publisher.publish(array)
+        self._published, self._published_ns = (dict(self.counts), dict(self.values)), now.nanoseconds

@@ -74,6 +74,7 @@ def run_nodes(factories: Sequence[NodeFactory], args: Sequence[str] | None = Non
             node = factory()
             nodes.append(node)
             executor.add_node(node)
+        _align_timers(nodes)
         while not stop_requested and not _STOP.is_set() and rclpy.ok():
             executor.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
@@ -100,6 +101,15 @@ def run_nodes(factories: Sequence[NodeFactory], args: Sequence[str] | None = Non
         for signum, handler in previous.items():
             signal.signal(signum, handler)
     return status
+
+
+def _align_timers(nodes: Sequence[Node]) -> None:
+    """Restart every timer now, so timers of equal period (each node's 1 Hz diagnostics and
+    periodic work) fire together: one executor wake-up (one wait-set build, the executor's main
+    idle cost) per period for all the nodes of a container, not one per timer."""
+    for node in nodes:
+        for timer in node.timers:
+            timer.reset()
 
 
 def main_for(node_class: type[Node]) -> Callable[[], None]:

@@ -1,0 +1,181 @@
+"""Fault injection: kill -9 the router, the rate map, the controllers and the recorder while the
+fleet drives; each is restarted, nothing else dies, service and state come back.
+
+One graph (`ccav launch --simulate`, small scenario) serves every kill in turn. Measured and
+printed (run with -s): kill-to-service and restart-to-service times per node.
+"""
+from __future__ import annotations
+
+import os
+import pathlib
+import signal
+import time
+
+import pytest
+import yaml
+
+from ccav_bringup.bag import bag_info, recover
+from ccav_bringup.graph import RATEMAP_CHECKPOINT, default_params_file
+from ccav_core import checkpoint
+from conftest import pid_alive, start_graph, stop_graph, wait_for
+
+pytestmark = pytest.mark.ros
+
+ROUTER_RESTART_TO_SERVICE_S = 2.0  # the stated bound: router process up -> first OK route
+CHECKPOINT_PERIOD_S = 1.0
+EXECUTABLES = ("ratemap_node", "router_node", "allocator_node", "component_container", "recorder_node",
+               "fleet_node")
+
+
+def node_pids(launcher_pid: int) -> dict[str, int]:
+    """The launcher's children by executable (one each)."""
+    path = pathlib.Path(f"/proc/{launcher_pid}/task/{launcher_pid}/children")
+    pids = {}
+    for pid in map(int, path.read_text().split()):
+        try:
+            command = pathlib.Path(f"/proc/{pid}/cmdline").read_bytes().decode()
+        except FileNotFoundError:
+            continue
+        pids.update({name: pid for name in EXECUTABLES if name in command and pid_alive(pid)})
+    return pids
+
+
+class Probe:
+    """The test's window on the graph: cell maps, cell control, AV states, the route service."""
+
+    def __init__(self, node) -> None:
+        from ccav_msgs.msg import AvState, CellControl, GammaCellMap
+        from ccav_msgs.srv import GetRoute
+        from rclpy.executors import SingleThreadedExecutor
+
+        from ccav_ros.qos import MAP_QOS, SERVICE_QOS, STREAM_QOS
+        self.GetRoute = GetRoute
+        self.node = node
+        self.cell_maps: list[tuple[float, object]] = []  # (monotonic receive time, message)
+        self.controls: list[float] = []
+        self.av_states = 0
+        node.create_subscription(GammaCellMap, "/ccav/cell_maps/gamma_55",
+                                 lambda m: self.cell_maps.append((time.monotonic(), m)), MAP_QOS)
+        node.create_subscription(CellControl, "/ccav/bs_0/cell_control",
+                                 lambda _m: self.controls.append(time.monotonic()), MAP_QOS)
+        node.create_subscription(AvState, "/ccav/av_states", self._on_state, STREAM_QOS)
+        self.client = node.create_client(GetRoute, "/ccav/get_route", qos_profile=SERVICE_QOS)
+        self.executor = SingleThreadedExecutor(context=node.context)
+        self.executor.add_node(node)
+
+    def _on_state(self, _message) -> None:
+        self.av_states += 1
+
+    def spin_until(self, predicate, timeout_s: float, what: str):
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            self.executor.spin_once(timeout_sec=0.02)
+            value = predicate()
+            if value:
+                return value
+        raise AssertionError(f"timed out after {timeout_s} s waiting for {what}")
+
+    def route_ok(self, start: int, goal: int, timeout_s: float = 0.5) -> bool:
+        """One GetRoute call; True when it answered STATUS_OK within timeout_s."""
+        if not self.client.service_is_ready():
+            self.executor.spin_once(timeout_sec=0.02)
+            return False
+        future = self.client.call_async(self.GetRoute.Request(start_intersection=start, goal_intersection=goal,
+                                                              gamma_mbps=55.0))
+        deadline = time.monotonic() + timeout_s
+        while not future.done() and time.monotonic() < deadline:
+            self.executor.spin_once(timeout_sec=0.01)
+        if not future.done():
+            self.client.remove_pending_request(future)
+            return False
+        return future.result().status == self.GetRoute.Response.STATUS_OK
+
+
+def fault_params(tmp_path: pathlib.Path) -> pathlib.Path:
+    """The default parameters, with a fleet that drives longer than the test and 1 s checkpoints."""
+    params = yaml.safe_load(default_params_file().read_text())
+    params["/ccav/fleet"]["ros__parameters"]["trips_per_algorithm"] = 1000
+    params["/ccav/ratemap"]["ros__parameters"]["checkpoint_period_s"] = CHECKPOINT_PERIOD_S
+    path = tmp_path / "fault.params.yaml"
+    path.write_text(yaml.safe_dump(params))
+    return path
+
+
+def kill_and_wait_for_restart(launcher_pid: int, pids: dict[str, int], name: str) -> tuple[float, float]:
+    """kill -9 one node; return (kill time, time its new process was seen), both monotonic."""
+    os.kill(pids[name], signal.SIGKILL)
+    killed_s = time.monotonic()
+    new = wait_for(lambda: (p := node_pids(launcher_pid).get(name)) and p != pids[name] and p,
+                   timeout_s=20.0, period_s=0.01, what=f"a new {name} process")
+    restarted_s = time.monotonic()
+    others = {n: p for n, p in pids.items() if n != name}
+    assert all(pid_alive(p) for p in others.values()), f"killing {name} took others down"
+    assert {n: p for n, p in node_pids(launcher_pid).items() if n != name} == others
+    pids[name] = new
+    return killed_s, restarted_s
+
+
+def test_killed_nodes_are_restarted_and_state_and_service_come_back(ros_probe, tmp_path) -> None:
+    bag = tmp_path / "graph.mcap"
+    state = tmp_path / "graph.state" / RATEMAP_CHECKPOINT
+    launcher = start_graph(tmp_path, "--simulate", "--params-file", str(fault_params(tmp_path)), "--bag", str(bag))
+    timings: dict[str, str] = {}
+    try:
+        probe = Probe(ros_probe)
+        probe.spin_until(lambda: probe.av_states > 0, 180.0, "the fleet's trips")
+        pids = node_pids(launcher.pid)
+        assert set(pids) == set(EXECUTABLES)
+        cells = max(probe.cell_maps[-1][1].cells, key=lambda c: len(c.intersection_ids))
+        start, goal = cells.intersection_ids[0], cells.intersection_ids[-1]
+        probe.spin_until(lambda: probe.route_ok(start, goal), 10.0, "a route inside the largest cell")
+
+        # router: rebuilds from the transient-local cell maps and ESM
+        killed_s, restarted_s = kill_and_wait_for_restart(launcher.pid, pids, "router_node")
+        probe.spin_until(lambda: probe.route_ok(start, goal), 30.0, "the restarted router's route")
+        served_s = time.monotonic()
+        timings["router"] = (f"kill -> OK route {served_s - killed_s:.2f} s, "
+                             f"restart -> OK route {served_s - restarted_s:.2f} s")
+        assert served_s - restarted_s < ROUTER_RESTART_TO_SERVICE_S, timings["router"]
+
+        # rate map: restores its estimator from the checkpoint (every survey report at least)
+        converged_reports = probe.cell_maps[-1][1].reports_used
+        checkpointed = wait_for(lambda: (n := int(checkpoint.load(state, "ratemap_estimator")[0]["reports_accepted"]))
+                                >= converged_reports and n, timeout_s=5 * CHECKPOINT_PERIOD_S, what="a checkpoint")
+        killed_s, restarted_s = kill_and_wait_for_restart(launcher.pid, pids, "ratemap_node")
+        restored = probe.spin_until(lambda: next((m for t, m in probe.cell_maps if t > killed_s), None), 30.0,
+                                    "a cell map of the restarted rate map")
+        served_s = time.monotonic()
+        assert restored.reports_used >= checkpointed >= converged_reports > 0
+        assert probe.route_ok(start, goal, timeout_s=5.0)
+        timings["ratemap"] = (f"kill -> cell map {served_s - killed_s:.2f} s, restart -> cell map "
+                              f"{served_s - restarted_s:.2f} s, restored {restored.reports_used} reports "
+                              f"(checkpoint held {checkpointed})")
+
+        # the 21 (here 2) controllers, composed in one container
+        killed_s, restarted_s = kill_and_wait_for_restart(launcher.pid, pids, "component_container")
+        probe.spin_until(lambda: probe.controls and probe.controls[-1] > restarted_s, 30.0,
+                         "cell control of the restarted controllers")
+        served_s = time.monotonic()
+        timings["controllers"] = (f"kill -> cell control {served_s - killed_s:.2f} s, "
+                                  f"restart -> cell control {served_s - restarted_s:.2f} s")
+
+        # recorder: a new split file, the killed one kept
+        killed_s, restarted_s = kill_and_wait_for_restart(launcher.pid, pids, "recorder_node")
+        split = tmp_path / "graph_1.mcap"
+        wait_for(lambda: split.exists() and split.stat().st_size > 0, timeout_s=20.0, what="the recorder's split")
+        timings["recorder"] = f"kill -> new file {time.monotonic() - killed_s:.2f} s"
+        states_before = probe.av_states
+        probe.spin_until(lambda: probe.av_states > states_before + 10, 20.0, "the fleet still driving")
+        assert set(node_pids(launcher.pid).items()) == set(pids.items())
+    finally:
+        status = stop_graph(launcher)
+        log = (tmp_path / "launcher.log").read_text()
+        print("\n" + "\n".join(f"{node}: {text}" for node, text in timings.items()))
+    assert status == 0, log[-3000:]
+    assert not [p for p in pids.values() if pid_alive(p)]
+    assert log.count("restarted ") == 4, log[-3000:]
+    torn, second = bag_info(bag), bag_info(split)
+    assert not torn.complete and torn.message_count > 0  # killed: readable up to its last flush
+    assert recover(bag, tmp_path / "recovered.mcap") == torn.message_count
+    assert bag_info(tmp_path / "recovered.mcap").complete
+    assert second.complete and {t.topic for t in second.topics} >= {"/ccav/av_states", "/ccav/cell_maps/gamma_55"}
