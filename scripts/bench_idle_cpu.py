@@ -47,10 +47,13 @@ def cpu_ticks(pid: int) -> int | None:
 
 def label(pid: int) -> str:
     try:
+        comm = pathlib.Path(f"/proc/{pid}/comm").read_text().strip()
         argv = pathlib.Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")
     except FileNotFoundError:
         return str(pid)
     names = [pathlib.Path(a.decode()).name for a in argv[:3] if a]
+    if b"--standby" in argv:  # the router's warm standby: waiting, or woken by a restart
+        return "warm standby" if comm == "ccav-standby" else comm
     if "component_container" in names:
         return "component_container"
     return next((n for n in names if n.endswith("_node")), "launcher")

@@ -6,6 +6,7 @@ printed (run with -s): kill-to-service and restart-to-service times per node.
 """
 from __future__ import annotations
 
+import json
 import os
 import pathlib
 import signal
@@ -27,16 +28,28 @@ EXECUTABLES = ("ratemap_node", "router_node", "allocator_node", "component_conta
                "fleet_node")
 
 
+def executable_of(pid: int) -> str | None:
+    """Which of EXECUTABLES a process runs (a woken warm standby: its node's), None for a
+    standby not woken (still importing, or waiting) or a process that is gone."""
+    try:
+        comm = pathlib.Path(f"/proc/{pid}/comm").read_text().strip()
+        argv = pathlib.Path(f"/proc/{pid}/cmdline").read_bytes().decode().split("\0")
+    except FileNotFoundError:
+        return None
+    if "--standby" in argv:  # woken, it takes its node's name
+        spec = json.loads(argv[argv.index("--nodes") + 1])[0]
+        return spec["executable"] if comm == spec["name"][:15] else None
+    return next((name for name in EXECUTABLES if any(a.endswith(name) for a in argv[:2])), None)
+
+
 def node_pids(launcher_pid: int) -> dict[str, int]:
-    """The launcher's children by executable (one each)."""
+    """The launcher's running children by executable (one each; waiting standbys left out)."""
     path = pathlib.Path(f"/proc/{launcher_pid}/task/{launcher_pid}/children")
     pids = {}
     for pid in map(int, path.read_text().split()):
-        try:
-            command = pathlib.Path(f"/proc/{pid}/cmdline").read_bytes().decode()
-        except FileNotFoundError:
-            continue
-        pids.update({name: pid for name in EXECUTABLES if name in command and pid_alive(pid)})
+        name = executable_of(pid)
+        if name is not None and pid_alive(pid):
+            pids[name] = pid
     return pids
 
 
@@ -133,6 +146,7 @@ def test_killed_nodes_are_restarted_and_state_and_service_come_back(ros_probe, t
         killed_s, restarted_s = kill_and_wait_for_restart(launcher.pid, pids, "router_node")
         probe.spin_until(lambda: probe.route_ok(start, goal), 30.0, "the restarted router's route")
         served_s = time.monotonic()
+        assert "warm standby" in (tmp_path / "launcher.log").read_text()
         timings["router"] = (f"kill -> OK route {served_s - killed_s:.2f} s, "
                              f"restart -> OK route {served_s - restarted_s:.2f} s")
         assert served_s - restarted_s < ROUTER_RESTART_TO_SERVICE_S, timings["router"]

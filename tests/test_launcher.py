@@ -155,3 +155,30 @@ def test_deaths_that_are_never_restarted_stop_the_graph(case) -> None:
     launcher.start()
     assert launcher.wait(poll_period_s=0.01) == 1
     assert not dying.restarts_s and f"exit status {status}" in launcher.failure
+
+
+def test_a_restart_wakes_the_warm_standby_and_a_new_one_is_prepared(tmp_path) -> None:
+    """The standby has started (and imported) before the death; the restart only wakes it."""
+    log = tmp_path / "log"
+    node = f"import os, sys; open({str(log)!r}, 'a').write(f'{{os.getpid()}} {{sys.argv[1]}}\\n'); " + SERVE
+    standby = (f"import os, sys; open({str(log)!r}, 'a').write(f'{{os.getpid()}} waiting\\n'); "
+               "line = sys.stdin.readline()\nif not line: raise SystemExit(0)\n"
+               f"open({str(log)!r}, 'a').write(f'{{os.getpid()}} woken\\n'); " + SERVE)
+    process = Process("node", [sys.executable, "-c", node, "fresh"], respawn=True,
+                      standby_command=[sys.executable, "-c", standby])
+    launcher = Launcher([process], grace_period_s=5.0, restart_policy=RestartPolicy(initial_delay_s=0.01),
+                        standby_delay_s=0.3)
+    launcher.start()
+    first = process.popen.pid
+    supervise = launcher.poll  # what wait() does each period, here step by step
+    wait_for(lambda: supervise() or (process.standby and "waiting" in log.read_text()), 10.0, 0.01, "a standby")
+    spare = process.standby.pid
+    os.kill(first, signal.SIGKILL)
+    wait_for(lambda: supervise() or process.popen.pid == spare, 5.0, 0.01, "the standby woken")
+    wait_for(lambda: supervise() or (process.standby and process.standby.pid != spare), 5.0, 0.01, "the next standby")
+    next_spare = process.standby.pid
+    assert launcher.stop() == 0
+    lines = log.read_text().split("\n")
+    assert f"{first} fresh" in lines and f"{spare} woken" in lines and f"{next_spare} waiting" in lines
+    assert f"{next_spare} woken" not in lines  # stopped without starting
+    assert not any(pid_alive(p) for p in (first, spare, next_spare))

@@ -41,7 +41,7 @@ def ccav_graph(bs_ids: Iterable[int], params_file: pathlib.Path | str,
         NodeSpec("ccav_ratemap", "ratemap_node", "ccav_ratemap.ratemap_node:RateMapNode",
                  "ratemap", NAMESPACE, files, ratemap),
         NodeSpec("ccav_router", "router_node", "ccav_router.router_node:RouterNode",
-                 "router", NAMESPACE, files, shared, threads=2),  # rebuilds beside queries
+                 "router", NAMESPACE, files, shared, threads=2, standby=True),  # rebuilds beside queries
         NodeSpec("ccav_cell_controller", "allocator_node",
                  "ccav_cell_controller.allocator_node:AllocatorNode", "allocator", NAMESPACE, files, shared),
     ]

@@ -13,6 +13,11 @@ while the others keep running. A child that exceeds its restart budget (or refus
 configuration, exit status 78) ends the graph with a failure, as does any death when
 supervision is off (`restart_policy=None`: `ccav launch --stop-on-failure`). A job's clean
 exit (`ends_graph`, the simulated fleet) ends the graph normally.
+
+A node whose restart must be quick (`standby`, the router) gets a warm standby: a component
+container that has already started Python and imported the node's modules, and waits on its
+stdin; a restart wakes it (a newline) instead of starting a process from nothing, and a new
+standby is prepared `standby_delay_s` later, off the critical path.
 """
 from __future__ import annotations
 
@@ -36,6 +41,8 @@ from ccav_ros.runtime import EXIT_NO_DISCOVERY_RANGE
 
 COMPOSE_MODES = ("none", "controllers", "all")
 NAMESPACE = "/ccav"
+STANDBY_DELAY_S = 5.0  # after the start or a restart, before a (new) warm standby is prepared
+STANDBY_NAME = "ccav-standby"  # /proc/<pid>/comm of a waiting standby
 _PR_SET_PDEATHSIG = 1
 
 
@@ -53,6 +60,7 @@ class NodeSpec:
     ends_graph: bool = False  # its clean exit (status 0) stops the graph: OnProcessExit -> Shutdown
     respawn: bool = True  # restarted when it dies (a job that ends the graph never is)
     threads: int = 1  # executor threads it needs (rclpy's multi-threaded executor polls: only where needed)
+    standby: bool = False  # keep a warm standby process for fast restarts (when it runs alone)
 
     @property
     def fully_qualified_name(self) -> str:
@@ -127,6 +135,9 @@ class Process:
     respawn: bool = False
     restarts_s: list[float] = field(default_factory=list)  # monotonic times of its restarts
     restart_at_s: float | None = None  # a restart is scheduled for this monotonic time
+    standby_command: list[str] | None = None  # a warm standby of this process, woken on restart
+    standby: subprocess.Popen | None = None
+    standby_due_s: float | None = None  # prepare a standby at this monotonic time
 
 
 def plan_processes(specs: Sequence[NodeSpec], compose: str = "none") -> list[Process]:
@@ -139,17 +150,19 @@ def plan_processes(specs: Sequence[NodeSpec], compose: str = "none") -> list[Pro
             return False
         return compose == "all" or (compose == "controllers" and spec.executable == "cell_controller_node")
 
+    def container(group: Sequence[NodeSpec], *options: str) -> list[str]:
+        return [find_executable("ccav_bringup", "component_container"), *options,
+                "--threads", str(max(s.threads for s in group)), "--nodes", json.dumps([asdict(s) for s in group])]
+
+    respawns = [spec.respawn and not spec.ends_graph for spec in specs]
     processes = [Process(spec.fully_qualified_name,
                          [find_executable(spec.package, spec.executable), *spec.ros_args()],
-                         is_recorder=spec.package == "ccav_bringup", ends_graph=spec.ends_graph,
-                         respawn=spec.respawn and not spec.ends_graph)
-                 for spec in specs if not composable(spec)]
+                         is_recorder=spec.package == "ccav_bringup", ends_graph=spec.ends_graph, respawn=respawn,
+                         standby_command=container([spec], "--standby") if spec.standby and respawn else None)
+                 for spec, respawn in zip(specs, respawns) if not composable(spec)]
     grouped = [spec for spec in specs if composable(spec)]
     if grouped:
-        container = [find_executable("ccav_bringup", "component_container"),
-                     "--threads", str(max(s.threads for s in grouped)),
-                     "--nodes", json.dumps([asdict(s) for s in grouped])]
-        processes.insert(0, Process(f"component_container[{len(grouped)} nodes]", container,
+        processes.insert(0, Process(f"component_container[{len(grouped)} nodes]", container(grouped),
                                     respawn=all(s.respawn for s in grouped)))
     return processes
 
@@ -159,8 +172,10 @@ class Launcher:
 
     def __init__(self, processes: Sequence[Process], grace_period_s: float = 10.0,
                  environment: dict[str, str] | None = None,
-                 restart_policy: RestartPolicy | None = RestartPolicy()) -> None:
+                 restart_policy: RestartPolicy | None = RestartPolicy(),
+                 standby_delay_s: float = STANDBY_DELAY_S) -> None:
         self.processes = list(processes)
+        self.standby_delay_s = standby_delay_s
         self.grace_period_s = grace_period_s
         self.restart_policy = restart_policy
         self.environment = dict(os.environ if environment is None else environment)
@@ -171,11 +186,33 @@ class Launcher:
 
     def start(self) -> None:
         for process in self.processes:
-            self._spawn(process)
+            process.popen = self._popen(process.command)
+            if process.standby_command:
+                process.standby_due_s = time.monotonic() + self.standby_delay_s
 
-    def _spawn(self, process: Process) -> None:
-        process.popen = subprocess.Popen(process.command, env=self.environment,
-                                         start_new_session=True, preexec_fn=_die_with_parent)
+    def _popen(self, command: list[str], **options) -> subprocess.Popen:
+        return subprocess.Popen(command, env=self.environment, start_new_session=True,
+                                preexec_fn=_die_with_parent, **options)
+
+    def _restart(self, process: Process, now_s: float) -> None:
+        """Wake the warm standby if there is one (then prepare the next), else start anew."""
+        standby, process.standby = process.standby, None
+        if standby is not None and standby.poll() is None:
+            try:
+                standby.stdin.write(b"start\n")
+                standby.stdin.close()
+                process.popen = standby
+            except OSError:  # it died meanwhile
+                process.popen = self._popen(process.command)
+        else:
+            process.popen = self._popen(process.command)
+        if process.standby_command:
+            process.standby_due_s = now_s + self.standby_delay_s
+
+    def _prepare_standby(self, process: Process, now_s: float) -> None:
+        if process.standby_due_s is not None and now_s >= process.standby_due_s and not self._stopping:
+            process.standby_due_s = None
+            process.standby = self._popen(process.standby_command, stdin=subprocess.PIPE)
 
     def pids(self) -> list[int]:
         return [p.popen.pid for p in self.processes if p.popen is not None]
@@ -188,12 +225,15 @@ class Launcher:
         """Restart what died (when due); return why the graph must stop, or None while it runs."""
         now_s = time.monotonic()
         for process in self.processes:
+            self._prepare_standby(process, now_s)
             if process.restart_at_s is not None:
                 if now_s >= process.restart_at_s:
                     process.restart_at_s = None
                     process.restarts_s.append(now_s)
-                    self._spawn(process)
-                    print(f"[ccav launch] restarted {process.label} (pid {process.popen.pid})", file=sys.stderr)
+                    woken = process.standby is not None
+                    self._restart(process, now_s)
+                    print(f"[ccav launch] restarted {process.label} (pid {process.popen.pid}"
+                          f"{', warm standby' if woken else ''})", file=sys.stderr)
                 continue
             status = process.popen.poll() if process.popen else None
             if status is None or self._stopping or (process.ends_graph and status == 0):
@@ -236,7 +276,9 @@ class Launcher:
         """SIGINT every node process, then the recorder; escalate after the grace period."""
         self._stopping = True
         for process in self.processes:
-            process.restart_at_s = None
+            process.restart_at_s = process.standby_due_s = None
+            if process.standby is not None:
+                process.standby.stdin.close()  # end of input: a standby exits without starting
         nodes = [p for p in self.processes if p.popen and not p.is_recorder]
         recorders = [p for p in self.processes if p.popen and p.is_recorder]
         status = 0
@@ -246,6 +288,13 @@ class Launcher:
                     process.popen.send_signal(signal.SIGINT)
             for process in group:
                 status = max(status, self._reap(process))
+        for process in self.processes:
+            if process.standby is not None:
+                try:
+                    process.standby.wait(timeout=self.grace_period_s)
+                except subprocess.TimeoutExpired:
+                    process.standby.kill()
+                    process.standby.wait()
         return status
 
     def _reap(self, process: Process) -> int:
