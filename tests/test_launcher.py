@@ -23,9 +23,11 @@ def start_launcher(tmp_path: pathlib.Path, *options: str) -> subprocess.Popen:
     return start_graph(tmp_path, "--bag", str(tmp_path / "graph.mcap"), *options)
 
 
-def children(pid: int) -> list[int]:
+def children(pid: int, standbys: bool = False) -> list[int]:
+    """The node processes a launcher started (and, when `standbys`, its warm standbys)."""
     path = pathlib.Path(f"/proc/{pid}/task/{pid}/children")
-    return [int(p) for p in path.read_text().split()] if path.exists() else []
+    found = [int(p) for p in path.read_text().split()] if path.exists() else []
+    return [p for p in found if standbys or b"--standby" not in pathlib.Path(f"/proc/{p}/cmdline").read_bytes()]
 
 
 def environment_of(pid: int) -> dict[str, str]:
@@ -43,9 +45,11 @@ def test_launcher_starts_every_node_as_a_process_and_sigint_stops_all(ros_probe,
         for pid in pids:
             assert environment_of(pid)["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
             assert environment_of(pid)["ROS_DOMAIN_ID"] == os.environ["ROS_DOMAIN_ID"]
+        wait_for(lambda: len(children(launcher.pid, standbys=True)) == len(GRAPH) + 1, what="the router's standby")
+        pids = children(launcher.pid, standbys=True)
         launcher.send_signal(signal.SIGINT)
         assert launcher.wait(timeout=60) == 0, (tmp_path / "launcher.log").read_text()
-        assert not [pid for pid in pids if pid_alive(pid)]
+        assert not [pid for pid in pids if pid_alive(pid)]  # the standby too
     finally:
         launcher.kill()
     info = bag_info(tmp_path / "graph.mcap")
