@@ -45,7 +45,8 @@ def test_launcher_starts_every_node_as_a_process_and_sigint_stops_all(ros_probe,
         for pid in pids:
             assert environment_of(pid)["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
             assert environment_of(pid)["ROS_DOMAIN_ID"] == os.environ["ROS_DOMAIN_ID"]
-        wait_for(lambda: len(children(launcher.pid, standbys=True)) == len(GRAPH) + 1, what="the router's standby")
+        wait_for(lambda: len(children(launcher.pid, standbys=True)) == len(GRAPH) + 2,
+                 what="the standbys of the router and the rate map")
         pids = children(launcher.pid, standbys=True)
         launcher.send_signal(signal.SIGINT)
         assert launcher.wait(timeout=60) == 0, (tmp_path / "launcher.log").read_text()

@@ -4,6 +4,7 @@ from __future__ import annotations
 import argparse
 import os
 import pathlib
+import shutil
 import sys
 import time
 
@@ -52,6 +53,8 @@ def run_graph(arguments: argparse.Namespace, fleet: dict | None = None) -> tuple
     launcher.start()
     deadline = None if arguments.duration is None else time.monotonic() + arguments.duration
     status = launcher.wait(stop_when=(lambda: time.monotonic() >= deadline) if deadline else None)
+    if status == 0 and not arguments.state_dir:  # a clean end: nothing to resume (the rate map's
+        shutil.rmtree(state_dir, ignore_errors=True)  # checkpoint is 37 MB on Manhattan)
     files = run_files(bag_path) if bag_path is not None else []
     for path in files:
         print_bag_info(bag.bag_info(path))
@@ -100,7 +103,8 @@ def add_graph_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--stop-on-failure", action="store_true",
                         help="stop every node when one dies (default: restart it with backoff)")
     parser.add_argument("--state-dir", help="state kept across node restarts, e.g. the rate map's checkpoint "
-                                            "(default: the bag path with .state; reuse one to resume its estimator)")
+                                            "(default: the bag path with .state, removed after a clean stop; "
+                                            "a given one is kept, and reusing it resumes its estimator)")
 
 
 def run_tests(arguments: argparse.Namespace) -> int:

@@ -39,7 +39,7 @@ def ccav_graph(bs_ids: Iterable[int], params_file: pathlib.Path | str,
     ratemap = {**shared, "checkpoint_path": str(pathlib.Path(state_dir, RATEMAP_CHECKPOINT))} if state_dir else shared
     specs = [
         NodeSpec("ccav_ratemap", "ratemap_node", "ccav_ratemap.ratemap_node:RateMapNode",
-                 "ratemap", NAMESPACE, files, ratemap),
+                 "ratemap", NAMESPACE, files, ratemap, standby=True),
         NodeSpec("ccav_router", "router_node", "ccav_router.router_node:RouterNode",
                  "router", NAMESPACE, files, shared, threads=2, standby=True),  # rebuilds beside queries
         NodeSpec("ccav_cell_controller", "allocator_node",

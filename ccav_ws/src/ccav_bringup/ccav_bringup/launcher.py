@@ -14,7 +14,7 @@ configuration, exit status 78) ends the graph with a failure, as does any death 
 supervision is off (`restart_policy=None`: `ccav launch --stop-on-failure`). A job's clean
 exit (`ends_graph`, the simulated fleet) ends the graph normally.
 
-A node whose restart must be quick (`standby`, the router) gets a warm standby: a component
+A node whose restart must be quick (`standby`: the router and the rate map) gets a warm standby: a component
 container that has already started Python and imported the node's modules, and waits on its
 stdin; a restart wakes it (a newline) instead of starting a process from nothing, and a new
 standby is prepared `standby_delay_s` later, off the critical path.

@@ -124,6 +124,7 @@ class RateMapNode(Node):
             raise RateMapError(f"checkpoint metadata: cell_map_revision {revision!r} is not an integer >= 0")
         self._estimator.restore(arrays)
         self._revision = revision  # published maps keep counting up from the checkpoint's
+        self._diagnostics.counts["reports_accepted"] = self._estimator.reports_accepted
 
     def close(self) -> None:
         """On a clean stop, checkpoint the latest state."""
