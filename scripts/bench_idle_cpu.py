@@ -95,7 +95,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--compose", nargs="+", default=["none", "controllers"])
     parser.add_argument("--window", type=float, default=30.0, help="seconds measured")
-    parser.add_argument("--warmup", type=float, default=15.0, help="seconds before measuring")
+    parser.add_argument("--warmup", type=float, default=30.0,
+                        help="seconds before measuring (start-up of 28 processes takes long on a loaded machine)")
     parser.add_argument("--scenario", help="scenario YAML (default: the packaged Manhattan, 21 BSs)")
     parser.add_argument("--domain-id", type=int, default=int(os.environ.get("ROS_DOMAIN_ID", "0")))
     arguments = parser.parse_args()
