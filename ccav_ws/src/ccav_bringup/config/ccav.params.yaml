@@ -22,6 +22,9 @@
                                   # per bin cannot uncover it, at a cost in accuracy)
     sender_rate_per_s: 1000.0
     sender_burst: 100000.0
+    checkpoint_period_s: 5.0      # estimator checkpoint (when checkpoint_path is set; ccav launch
+                                  # sets <run state dir>/ratemap_estimator.ckpt): a crash loses at
+                                  # most the reports of this last period
 
 /ccav/router:
   ros__parameters:
@@ -38,7 +41,7 @@
 /**/cell_controller:
   ros__parameters:
     total_channels: 10.0          # B_0, for the equal share used until an allocation arrives
-    publish_period_s: 1.0
+    publish_period_s: 1.0         # re-check (AV timeouts); published only on change
     alpha: 2.0                    # T_v = 1 / (alpha f_D(v))
     t_pilot_s: 0.0005
     t_slot_s: 0.0001

@@ -14,6 +14,10 @@ all gammas are done, so they are judged on the same reports). The longest steps 
 /diagnostics (max_ingest_slice_ms, max_recompute_step_ms). Counters (all in reports, on /diagnostics):
 reports_received, reports_accepted, rejected_<reason>, dropped_queue_full (no room in the
 `max_queued_reports` queue) and lost_messages (messages DDS reports lost before delivery).
+
+With `checkpoint_path` set, the estimator is checkpointed every `checkpoint_period_s` and
+restored when the node starts (ccav_ros.checkpointing), so a restarted rate map keeps the
+reports it had.
 """
 from __future__ import annotations
 
@@ -29,12 +33,13 @@ from rclpy.node import Node
 from visualization_msgs.msg import MarkerArray
 
 from ccav_core.auth import RATEMAP_ROLE
-from ccav_core.gamma_cells import RateMapEstimator
+from ccav_core.gamma_cells import RateMapError, RateMapEstimator
 from ccav_core.report_queue import Columns, ReportQueue
 from ccav_core.validation import (DEFAULT_MAX_BATCH_REPORTS, REPORT_COLUMNS, InvalidInput, bounded_name,
                                   check_report_batch)
 from ccav_ros.auth import Security
 from ccav_ros.conversions import InvalidSpeedMap, cell_map_to_msg, esm_from_msg, gamma_topic
+from ccav_ros.checkpointing import PeriodicCheckpoint
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.markers import cell_markers
 from ccav_ros.qos import MAP_QOS, REPORT_QOS
@@ -81,6 +86,11 @@ class RateMapNode(Node):
         self._work_timer = self.create_timer(WORK_PERIOD_S, self._work)
         self._work_timer.cancel()  # runs only while there is work
         self._update_counters()
+        checkpoint_path = self.declare_parameter("checkpoint_path", "").value
+        checkpoint_period_s = self.declare_parameter("checkpoint_period_s", 5.0).value
+        self._checkpoint = checkpoint_path and PeriodicCheckpoint(
+            self, self._diagnostics, checkpoint_path, "ratemap_estimator", checkpoint_period_s,
+            self._checkpoint_state, self._restore_state)
 
     # ------------------------------------------------------------------ reports
     def _on_lost(self, info: QoSMessageLostInfo) -> None:
@@ -163,11 +173,14 @@ class RateMapNode(Node):
             self._work_timer.cancel()
 
     def close(self) -> None:
-        """On shutdown: ingest every queued report, then publish the final counters (so that a
-        recording ends with the complete account of what the rate map received)."""
+        """On shutdown: ingest every queued report, checkpoint the latest state, then publish the
+        final counters (so that a recording ends with the complete account of what the rate map
+        received)."""
         self._cell_job = None
         while len(self._queue):
             self._work()
+        if self._checkpoint:
+            self._checkpoint.close()
         self._diagnostics.flush()
 
     def _record_stall(self, what: str, started: tuple[float, float]) -> None:
@@ -232,6 +245,19 @@ class RateMapNode(Node):
             yield
         self._diagnostics.values["cell_map_revision"] = str(self._revision)
         self._diagnostics.values["esm_revision"] = str(esm_revision)
+
+    # ------------------------------------------------------------------ checkpoints
+    def _checkpoint_state(self) -> tuple[object, dict, dict]:
+        return ((self._estimator.revision, self._revision), self._estimator.state(),
+                {"cell_map_revision": self._revision})
+
+    def _restore_state(self, arrays: dict, metadata: dict) -> None:
+        revision = metadata.get("cell_map_revision")
+        if not isinstance(revision, int) or revision < 0:
+            raise RateMapError(f"checkpoint metadata: cell_map_revision {revision!r} is not an integer >= 0")
+        self._estimator.restore(arrays)
+        self._revision = revision  # published maps keep counting up from the checkpoint's
+        self._diagnostics.counts["reports_accepted"] = self._estimator.reports_accepted
 
 
 main = main_for(RateMapNode)
