@@ -179,7 +179,7 @@ def test_controller_allocator_and_fleet_callbacks(ros_context) -> None:
                     controller._on_allocation(message)
                 else:
                     controller._on_av_state(message)
-            controller._update(force=True)
+            controller._update()
             allocator._solve()
             assert math.isfinite(controller._channels) and controller._channels >= 0
             assert np.all(fleet.driven_speeds_mps() > 0)

@@ -1,6 +1,8 @@
 """No silent loss in an ordinary simulated run (issue 9: the rate map took in 630 of the fleet's
-5,120 trip-phase reports): on the small scenario, the rate map receives and accepts every report
-the fleet published, and DDS reports no lost message."""
+5,120 trip-phase reports): on the small scenario, the rate map receives every report the fleet
+published, DDS reports no lost message, and every report is either accepted or rejected under a
+counted reason; in this honest run the only rejections are the per-sender vote cap's (an AV that
+reports twice in one bin at one speed class gets one vote: `rejected_duplicate_vote`)."""
 from __future__ import annotations
 
 import time
@@ -40,7 +42,10 @@ def test_rate_map_accepts_every_report_the_fleet_sent(ros_probe, tmp_path) -> No
             print({k: v for k, v in ratemap().items() if k.startswith(("reports", "rejected", "dropped", "lost"))},
                   "fleet published", fleet().get("reports_published"))
         sent = int(fleet()["reports_published"])
-        assert sent > 0 and int(ratemap()["reports_accepted"]) == sent
+        rejected = {k: int(v) for k, v in ratemap().items() if k.startswith("rejected_") and int(v)}
+        assert sent > 0 and int(ratemap()["reports_accepted"]) + sum(rejected.values()) == sent
+        assert set(rejected) <= {"rejected_duplicate_vote"}, rejected
+        assert int(ratemap()["reports_accepted"]) >= 0.99 * sent
         assert int(ratemap().get("lost_messages", "0")) == 0 and int(ratemap()["dropped_queue_full"]) == 0
         assert launcher.poll() is None
     finally:
