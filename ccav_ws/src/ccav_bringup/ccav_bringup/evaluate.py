@@ -13,6 +13,7 @@ import pathlib
 from rclpy.serialization import deserialize_message
 
 from ccav_bringup.bag import iter_raw_messages
+from ccav_core.errors import CcavError
 from ccav_core.metrics import AlgorithmSummary, TripOutcome, format_table, summarise
 from ccav_core.plots import plot_cdfs, plot_route_map
 from ccav_core.scenario import ScenarioError, load_scenario_text
@@ -23,7 +24,7 @@ TRIP_TOPIC = "/ccav/trip_results"
 SCENARIO_TOPIC = "/ccav/scenario"
 
 
-class NotAnEvaluableBag(ValueError):
+class NotAnEvaluableBag(CcavError):
     """The recording has no trip results, no scenario, or a scenario that cannot be loaded alone."""
 
 

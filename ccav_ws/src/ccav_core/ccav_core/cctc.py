@@ -33,6 +33,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .errors import CcavError
+
 SPEED_OF_LIGHT_MPS = 299_792_458.0
 SECONDS_PER_MINUTE = 60.0
 COMFORTABLE_ACCELERATION_MPS2 = 1.5
@@ -41,7 +43,7 @@ COMFORTABLE_ACCELERATION_MPS2 = 1.5
 _REL_TOL = 1e-9
 
 
-class InvalidCctcParameters(ValueError):
+class InvalidCctcParameters(CcavError):
     """A CCTC model parameter or argument is outside its valid range."""
 
 

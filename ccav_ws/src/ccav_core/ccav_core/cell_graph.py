@@ -37,6 +37,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.sparse import csr_array
 from scipy.sparse.csgraph import dijkstra
 
+from .errors import CcavError
 from .gamma_cells import CellMap, GammaCell
 from .roadnet import RoadNetwork, TurnStates
 from .route_path import RoadPath
@@ -47,7 +48,7 @@ Location = int | tuple[int, float]  # an RI turn state, or (segment_id, offset_m
 Leg = tuple[int, Sequence[int]]  # (cell, its local piece ids in driving order); may be empty
 
 
-class CellGraphError(ValueError):
+class CellGraphError(CcavError):
     """A cell map or ESM the routing graphs cannot be built from."""
 
 

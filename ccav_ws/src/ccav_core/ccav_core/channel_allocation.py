@@ -28,11 +28,13 @@ from typing import Mapping, Sequence
 import numpy as np
 from scipy.optimize import Bounds, LinearConstraint, OptimizeResult, milp
 
+from .errors import CcavError
+
 # Relative tolerance for "equal" flows and for the fairness level kept in the second stage.
 _REL_TOL = 1e-7
 
 
-class ChannelAllocationError(ValueError):
+class ChannelAllocationError(CcavError):
     """The allocation problem is malformed, or has no allocation with positive throughput."""
 
 

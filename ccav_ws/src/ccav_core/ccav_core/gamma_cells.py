@@ -49,6 +49,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
+from .errors import CcavError
 from .radio import RadioModel
 from .roadnet import RoadNetwork
 from .validation import MapBounds
@@ -57,7 +58,7 @@ ANCHOR_TOLERANCE_M = 1.0
 OVERLAP_TOLERANCE_M = 1e-6  # segment stretches of two cells overlap when longer than this
 
 
-class RateMapError(ValueError):
+class RateMapError(CcavError):
     """Invalid gamma-cell or estimator input; the message names the field."""
 
 

@@ -22,10 +22,11 @@ from typing import Any
 
 import numpy as np
 
+from .errors import CcavError
 from .roadnet import RoadNetwork, RoadNetworkError
 
 
-class Nav2GraphError(ValueError):
+class Nav2GraphError(CcavError):
     """A Nav2 graph file that cannot be used; the message starts with ``path: <file>`` and names
     the feature or edge at fault."""
 

@@ -14,12 +14,13 @@ from collections.abc import Iterable, Iterator
 import networkx as nx
 import numpy as np
 
+from .errors import CcavError
 from .gamma_cells import CellMap, bs_graph, cells_from_model
 from .routing import RouteResult, RoutingSnapshot, build_snapshot, route
 from .scenario import Scenario
 
 
-class InvalidRouteQuery(ValueError):
+class InvalidRouteQuery(CcavError):
     """A batch line that is not a route query."""
 
 

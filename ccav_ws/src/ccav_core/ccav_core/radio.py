@@ -64,6 +64,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.ndimage import gaussian_filter
 from scipy.special import j0, ndtr
 
+from .errors import CcavError
 from .roadnet import RoadNetwork
 
 SPEED_OF_LIGHT_MPS = 299_792_458.0
@@ -71,7 +72,7 @@ THERMAL_NOISE_DBM_PER_HZ = -174.0
 J0_FIRST_ZERO = 2.404825557695773
 
 
-class RadioModelError(ValueError):
+class RadioModelError(CcavError):
     """Invalid radio parameter or query; the message names the field."""
 
 

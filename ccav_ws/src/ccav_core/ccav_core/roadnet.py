@@ -43,6 +43,8 @@ from scipy.sparse import csr_array
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
+from .errors import CcavError
+
 # Map matching: densified polyline points at most MATCH_SPACING_M apart in a k-d tree; exact
 # projection onto the polyline pieces of the MATCH_CANDIDATES nearest points (widened on demand).
 MATCH_SPACING_M = 10.0
@@ -50,7 +52,7 @@ MATCH_CANDIDATES = 2
 MAX_COORDINATE_M = 1e150  # positions farther out are never matched
 
 
-class RoadNetworkError(ValueError):
+class RoadNetworkError(CcavError):
     """Invalid road network data or query; the message names the offending field."""
 
 

@@ -46,6 +46,7 @@ import numpy as np
 import yaml
 from numpy.typing import NDArray
 
+from .errors import CcavError
 from .radio import RadioModel, RadioModelError, RadioParameters
 from .roadnet import RoadNetwork, RoadNetworkError, manhattan_grid
 
@@ -67,7 +68,7 @@ _Loader.add_implicit_resolver("tag:yaml.org,2002:float",
                               list("-+0123456789."))
 
 
-class ScenarioError(ValueError):
+class ScenarioError(CcavError):
     """A scenario file that cannot be used; the message starts with the offending key path."""
 
 

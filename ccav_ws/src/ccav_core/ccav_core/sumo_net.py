@@ -29,10 +29,11 @@ from xml.etree import ElementTree
 import numpy as np
 import sumolib
 
+from .errors import CcavError
 from .roadnet import RoadNetwork
 
 
-class SumoNetError(ValueError):
+class SumoNetError(CcavError):
     """A SUMO network file that cannot be used; the message names the file or field."""
 
 

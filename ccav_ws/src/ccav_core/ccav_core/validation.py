@@ -18,6 +18,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .errors import CcavError
+
 if TYPE_CHECKING:  # gamma_cells imports this module
     from .gamma_cells import CellMap
     from .roadnet import RoadNetwork
@@ -28,7 +30,7 @@ REPORT_COLUMNS = ("av_ids", "bs_ids", "x_m", "y_m", "segment_ids", "offsets_m", 
                   "rates_mbps", "stamps_ns")
 
 
-class InvalidInput(ValueError):
+class InvalidInput(CcavError):
     """A message refused whole; ``reason`` is its diagnostics counter key."""
 
     def __init__(self, reason: str, message: str) -> None:

@@ -11,6 +11,7 @@ from ccav_msgs.msg import (CctcParameters as CctcParametersMsg, CoreNode as Core
 from geometry_msgs.msg import Point
 
 from ccav_core.cctc import CctcParameters
+from ccav_core.errors import CcavError
 from ccav_core.gamma_cells import CellMap, CoreNode, GammaCell, SegmentCoverage
 
 MAP_FRAME = "map"
@@ -48,7 +49,7 @@ def cell_map_to_msg(cell_map: CellMap, stamp: Time, bin_length_m: float, reports
     return message
 
 
-class InvalidCellMap(ValueError):
+class InvalidCellMap(CcavError):
     """A GammaCellMap message that names segments the road network does not have."""
 
     reason = "invalid_cell_map"  # its diagnostics counter: rejected_invalid_cell_map
@@ -88,7 +89,7 @@ def esm_to_msg(speeds_mps: np.ndarray, revision: int, stamp: Time) -> EffectiveS
     return message
 
 
-class InvalidSpeedMap(ValueError):
+class InvalidSpeedMap(CcavError):
     """An ESM message that does not fit the road network."""
 
     reason = "invalid_esm"
