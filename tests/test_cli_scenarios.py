@@ -26,5 +26,5 @@ def test_a_scenario_whose_network_file_is_missing_or_broken_gives_one_line(tmp_p
         (tmp_path / f"{name}.yaml").write_text(f"network: {network}\n")
         result = ccav("cells", "--scenario", f"{name}.yaml", cwd=tmp_path)
         assert result.returncode == 2, result.stderr
-        assert result.stderr.startswith(f"ccav cells: scenario: {expected}"), result.stderr
+        assert result.stderr.startswith(f"ccav: scenario: {expected}"), result.stderr
         assert result.stderr.count("\n") == 1 and "Traceback" not in result.stderr

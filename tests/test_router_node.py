@@ -87,7 +87,7 @@ def test_router_answers_bad_requests_with_status_codes_and_routes_like_the_core(
         answer = call(ros_probe, client, start=start, goal=goal, algorithm=algorithm, seed=3)
         assert answer.status in (R.STATUS_OK, R.STATUS_NO_ROUTE) and answer.algorithm == algorithm
     assert call(ros_probe, client, start=start, goal=goal).status == R.STATUS_OK  # still serving
-    live = subprocess.run([sys.executable, "-m", "ccav_bringup.cli", "route", str(start), str(goal), "--live"],
+    live = subprocess.run([sys.executable, "-m", "ccav_bringup.cli", "route", str(start), str(goal), "--live", "--json"],
                           capture_output=True, text=True, env=dict(os.environ), timeout=120)
     assert live.returncode == 0, live.stderr
     answer = json.loads(live.stdout)  # `ccav route --live`: what `ros2 service call` would do

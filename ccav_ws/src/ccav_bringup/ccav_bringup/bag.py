@@ -8,18 +8,21 @@ get a schema built from the .srv file, so `rosbags` and mcap_ros2 can decode the
 """
 from __future__ import annotations
 
+import datetime
 import os
 import pathlib
 import re
 import struct
 from collections import Counter
 from collections.abc import Iterable, Iterator, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import yaml
 from mcap.exceptions import McapError
 from mcap.reader import NonSeekingReader, make_reader
-from mcap.writer import CompressionType, Writer
+from mcap.writer import MCAP0_MAGIC, CompressionType, Writer
+
+from ccav_core.errors import CcavError
 
 PROFILE = "ros2"
 SCHEMA_ENCODING = "ros2msg"
@@ -32,6 +35,18 @@ PRIMITIVE_TYPES = frozenset({
 
 class MessageDefinitionNotFound(LookupError):
     """No .msg/.srv file for a type under any prefix of AMENT_PREFIX_PATH."""
+
+
+class NotAnMcapFile(CcavError):
+    """The file does not start with the MCAP magic bytes."""
+
+
+def check_mcap_magic(path: pathlib.Path | str) -> None:
+    """Raise NotAnMcapFile unless the file starts with MCAP's 8 magic bytes (OSError if unreadable)."""
+    with open(path, "rb") as stream:
+        head = stream.read(len(MCAP0_MAGIC))
+    if head != MCAP0_MAGIC:
+        raise NotAnMcapFile(f"{path}: not an MCAP file ({'empty' if not head else 'no MCAP magic bytes at its start'})")
 
 
 def _prefixes() -> list[pathlib.Path]:
@@ -189,6 +204,16 @@ class TopicInfo:
     topic: str
     type_name: str
     message_count: int
+    serialization_format: str = MESSAGE_ENCODING
+    offered_qos_yaml: str = ""  # the channel's offered_qos_profiles metadata
+
+    @property
+    def offered_qos_profiles(self) -> list[dict]:
+        try:
+            profiles = yaml.safe_load(self.offered_qos_yaml) if self.offered_qos_yaml else []
+        except yaml.YAMLError:
+            return []
+        return [p for p in profiles if isinstance(p, dict)] if isinstance(profiles, list) else []
 
 
 @dataclass(frozen=True)
@@ -199,11 +224,17 @@ class BagInfo:
     message_count: int
     start_ns: int
     end_ns: int
-    topics: tuple[TopicInfo, ...]
+    topics: tuple[TopicInfo, ...]  # natural order of topic names (bs_2 before bs_10)
+    ros_distro: str = ""  # from rosbag2's "rosbag2" metadata record, when the file has one
 
     @property
     def duration_s(self) -> float:
         return (self.end_ns - self.start_ns) / 1e9 if self.message_count else 0.0
+
+
+def natural_key(text: str) -> tuple:
+    """Sort key that orders embedded numbers by value: /ccav/bs_2 before /ccav/bs_10."""
+    return tuple(int(part) if part.isdigit() else part for part in re.split(r"(\d+)", text))
 
 
 def _iter_records(stream) -> Iterator[tuple]:
@@ -219,42 +250,137 @@ def _iter_records(stream) -> Iterator[tuple]:
 
 
 def iter_raw_messages(path: pathlib.Path | str) -> Iterator[tuple[str, str, bytes, int, int]]:
-    """(topic, type, cdr bytes, log_time_ns, publish_time_ns) in file order (torn files too)."""
+    """(topic, type, cdr bytes, log_time_ns, publish_time_ns) in file order (torn files too).
+    Raises NotAnMcapFile for a file that is not MCAP at all."""
+    check_mcap_magic(path)
     with open(path, "rb") as stream:
         for schema, channel, message in _iter_records(stream):
             yield (channel.topic, schema.name if schema else "", message.data,
                    message.log_time, message.publish_time)
 
 
+def _ros_distro(reader) -> str:
+    try:
+        return next((m.metadata.get("ros_distro", "") for m in reader.iter_metadata() if m.name == "rosbag2"), "")
+    except (McapError, EOFError, ValueError, AssertionError, struct.error):
+        return ""
+
+
 def bag_info(path: pathlib.Path | str) -> BagInfo:
-    """Topics, message counts and time span; from the summary, or by scanning a torn file."""
+    """Topics, message counts and time span; from the summary, or by scanning a torn file.
+    Raises NotAnMcapFile for a file without the MCAP magic, OSError for a missing one."""
     path = pathlib.Path(path)
     size = path.stat().st_size
+    check_mcap_magic(path)
     try:
         with open(path, "rb") as stream:
-            summary = make_reader(stream).get_summary()
-    except (McapError, EOFError, ValueError, AssertionError):
+            reader = make_reader(stream)
+            summary = reader.get_summary()
+            distro = _ros_distro(reader) if summary is not None else ""
+    except (McapError, EOFError, ValueError, AssertionError, struct.error):
         summary = None
     if summary is not None and summary.statistics is not None:
         stats = summary.statistics
         topics = tuple(sorted(
             (TopicInfo(ch.topic, summary.schemas[ch.schema_id].name if ch.schema_id in summary.schemas else "",
-                       stats.channel_message_counts.get(ch.id, 0))
-             for ch in summary.channels.values()), key=lambda t: t.topic))
+                       stats.channel_message_counts.get(ch.id, 0), ch.message_encoding,
+                       ch.metadata.get("offered_qos_profiles", ""))
+             for ch in summary.channels.values()), key=lambda t: natural_key(t.topic)))
         return BagInfo(path, True, size, stats.message_count, stats.message_start_time,
-                       stats.message_end_time, topics)
-    counts: Counter[tuple[str, str]] = Counter()
+                       stats.message_end_time, topics, distro)
+    counts: Counter[str] = Counter()
+    channels: dict[str, TopicInfo] = {}
     start, end = None, None
-    for topic, type_name, _data, log_time, _publish in iter_raw_messages(path):
-        counts[(topic, type_name)] += 1
-        start = log_time if start is None else min(start, log_time)
-        end = log_time if end is None else max(end, log_time)
-    topics = tuple(TopicInfo(t, ty, n) for (t, ty), n in sorted(counts.items()))
+    with open(path, "rb") as stream:
+        for schema, channel, message in _iter_records(stream):
+            counts[channel.topic] += 1
+            channels.setdefault(channel.topic, TopicInfo(
+                channel.topic, schema.name if schema else "", 0, channel.message_encoding,
+                channel.metadata.get("offered_qos_profiles", "")))
+            start = message.log_time if start is None else min(start, message.log_time)
+            end = message.log_time if end is None else max(end, message.log_time)
+    topics = tuple(replace(channels[t], message_count=counts[t]) for t in sorted(channels, key=natural_key))
     return BagInfo(path, False, size, sum(counts.values()), start or 0, end or 0, topics)
+
+
+SERVICE_EVENT_SUFFIX = "/_service_event"
+
+
+def _size_text(size_bytes: int) -> str:
+    """Bytes as `ros2 bag info` prints them (B, KiB, MiB, GiB)."""
+    value, unit = float(size_bytes), "B"
+    for unit in ("B", "KiB", "MiB", "GiB", "TiB"):
+        if value < 1024 or unit == "TiB":
+            break
+        value /= 1024
+    return f"{size_bytes} B" if unit == "B" else f"{value:.1f} {unit}"
+
+
+def _time_text(stamp_ns: int) -> str:
+    """'Dec 15 2026 01:23:45.123456789 (1765761825.123456789)', local time, like `ros2 bag info`."""
+    seconds, nanoseconds = divmod(stamp_ns, 1_000_000_000)
+    local = datetime.datetime.fromtimestamp(seconds).strftime("%b %d %Y %H:%M:%S")
+    return f"{local}.{nanoseconds:09d} ({seconds}.{nanoseconds:09d})"
+
+
+def _qos_text(profile: dict) -> str:
+    return ", ".join(f"{key} {profile[key]}" for key in ("reliability", "durability", "history", "depth")
+                     if key in profile)
+
+
+def _entry_lines(heading: str, entries: Sequence[TopicInfo], service: bool, verbose: bool) -> list[str]:
+    """One `ros2 bag info` block: the heading, then one line per topic (or service)."""
+    indent = f"{heading} " if len(heading) >= 19 else f"{heading:<19}"
+    lines = [] if entries else [heading]
+    for index, topic in enumerate(entries):
+        lead = indent if index == 0 else " " * len(indent)
+        if service:
+            lines.append(f"{lead}Service: {topic.topic.removesuffix(SERVICE_EVENT_SUFFIX)} | "
+                         f"Type: {topic.type_name.removesuffix('_Event')} | Event Count: {topic.message_count} | "
+                         f"Serialization Format: {topic.serialization_format}")
+        else:
+            lines.append(f"{lead}Topic: {topic.topic} | Type: {topic.type_name} | Count: {topic.message_count} | "
+                         f"Serialization Format: {topic.serialization_format}")
+        if verbose:
+            lines += [f"{' ' * len(indent)}    Offered QoS: {_qos_text(p)}" for p in topic.offered_qos_profiles]
+    return lines
+
+
+def format_bag_info(info: BagInfo, verbose: bool = False) -> str:
+    """`ccav bag info`: the fields of `ros2 bag info`; `verbose` adds each topic's offered QoS."""
+    label = "{:<19}".format
+    lines = [label("Files:") + info.path.name, label("Bag size:") + _size_text(info.size_bytes),
+             label("Storage id:") + "mcap"]
+    if info.ros_distro:
+        lines.append(label("ROS Distro:") + info.ros_distro)
+    if not info.complete:
+        lines.append(label("State:") + f"INCOMPLETE: no summary or footer (recorder killed?); what follows is "
+                     f"what a scan could read; `ccav bag recover {info.path}` rewrites it into a complete file")
+    lines.append(label("Duration:") + f"{info.duration_s:.9f}s")
+    if info.message_count:
+        lines += [label("Start:") + _time_text(info.start_ns), label("End:") + _time_text(info.end_ns)]
+    lines.append(label("Messages:") + str(info.message_count))
+    services = [t for t in info.topics if t.topic.endswith(SERVICE_EVENT_SUFFIX)]
+    lines += _entry_lines("Topic information:", [t for t in info.topics if t not in services], False, verbose)
+    lines.append(label("Service:") + str(len(services)))
+    lines += _entry_lines("Service information:", services, True, verbose)
+    return "\n".join(lines)
+
+
+def bag_info_document(info: BagInfo) -> dict:
+    """`ccav bag info --json`: the same facts as JSON-ready values."""
+    return {"files": [str(info.path)], "bag_size_bytes": info.size_bytes, "storage_id": "mcap",
+            "ros_distro": info.ros_distro or None, "complete": info.complete, "duration_s": info.duration_s,
+            "start_ns": info.start_ns if info.message_count else None,
+            "end_ns": info.end_ns if info.message_count else None, "message_count": info.message_count,
+            "topics": [{"topic": t.topic, "type": t.type_name, "count": t.message_count,
+                        "serialization_format": t.serialization_format,
+                        "offered_qos_profiles": t.offered_qos_profiles} for t in info.topics]}
 
 
 def recover(source: pathlib.Path | str, target: pathlib.Path | str) -> int:
     """Copy every readable message of a (possibly torn) bag into a complete one; return count."""
+    check_mcap_magic(source)
     writer = BagWriter(pathlib.Path(target))
     with open(source, "rb") as stream:
         try:

@@ -1,19 +1,20 @@
-"""The `ccav` command line: demo, launch, bag tools, tests."""
+"""The `ccav` command line: demo, launch, bag tools, tests.
+
+Heavy modules (numpy, rclpy, matplotlib, ccav_core, the launcher...) are imported inside the
+command functions, so `ccav --help` answers at once. User errors (any CcavError, a missing or
+unwritable file, a bad argument) print one line `ccav: <message>` and exit 2; `--debug` shows
+the traceback instead.
+"""
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import pathlib
 import sys
 import time
 
-from ccav_bringup import bag
-from ccav_bringup.evaluate import NotAnEvaluableBag, evaluate, print_evaluation
-from ccav_bringup.graph import ccav_graph, default_params_file
-from ccav_bringup.launcher import COMPOSE_MODES, Launcher, plan_processes
-from ccav_bringup.recorder_node import default_bag_path
-from ccav_core.scenario import ScenarioError, load_scenario, scenario_path
-
+from ccav_bringup.launcher import COMPOSE_MODES  # light: standard library and yaml only
 SCENARIO_HELP = "scenario YAML file, or a packaged scenario's name: manhattan (default), city"
 
 
@@ -25,17 +26,46 @@ def bags_dir() -> pathlib.Path:
     return repository_root() / "bags"
 
 
-def print_bag_info(info: bag.BagInfo) -> None:
-    state = "complete" if info.complete else "INCOMPLETE (no summary: `ccav bag recover` it)"
-    print(f"file:      {info.path}\nstate:     {state}\nsize:      {info.size_bytes / 1e6:.2f} MB\n"
-          f"duration:  {info.duration_s:.3f} s\nmessages:  {info.message_count}\ntopics:    {len(info.topics)}")
-    width = max((len(t.topic) for t in info.topics), default=5)
-    for topic in info.topics:
-        print(f"  {topic.topic:<{width}}  {topic.message_count:>8}  {topic.type_name}")
+class CcavArgumentParser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line `ccav: <message> (see `ccav X --help`)`, status 2."""
+
+    def error(self, message: str):  # type: ignore[override]
+        print(f"ccav: {message} (see `{self.prog} --help`)", file=sys.stderr)
+        sys.exit(2)
+
+
+def gamma_argument(text: str) -> float:
+    """--gamma: a rate requirement in Mbit/s, finite and > 0."""
+    try:
+        gamma = float(text)
+    except ValueError:
+        gamma = math.nan
+    if not (math.isfinite(gamma) and gamma > 0):
+        raise argparse.ArgumentTypeError(f"gamma must be a finite number of Mbit/s > 0, not {text!r}")
+    return gamma
+
+
+def package_version() -> str:
+    """ccav_bringup's version (package.xml and setup.py carry the same one)."""
+    from importlib import metadata
+    try:
+        return metadata.version("ccav_bringup")
+    except metadata.PackageNotFoundError:
+        return "unknown"
+
+
+def print_bag_info(info, verbose: bool = False) -> None:
+    from ccav_bringup import bag
+    print(bag.format_bag_info(info, verbose))
 
 
 def run_graph(arguments: argparse.Namespace, fleet: dict | None = None) -> tuple[int, pathlib.Path | None]:
     """Start the graph, supervise it until Ctrl-C / --duration / the fleet's end / a failure."""
+    from ccav_bringup import bag
+    from ccav_bringup.graph import ccav_graph, default_params_file
+    from ccav_bringup.launcher import Launcher, plan_processes
+    from ccav_bringup.recorder_node import default_bag_path
+    from ccav_core.scenario import load_scenario, scenario_path
     bag_path = None if arguments.no_record else pathlib.Path(arguments.bag or default_bag_path(str(bags_dir())))
     scenario = load_scenario(arguments.scenario)
     specs = ccav_graph(range(len(scenario.bs_xy_m)), arguments.params_file or default_params_file(), bag_path,
@@ -59,6 +89,7 @@ def run_launch(arguments: argparse.Namespace) -> int:
 
 def run_demo(arguments: argparse.Namespace) -> int:
     """The whole graph with the simulated fleet, recorded; then the bag is replayed and evaluated."""
+    from ccav_bringup.evaluate import NotAnEvaluableBag, evaluate, print_evaluation
     started = time.monotonic()
     fleet = {"trips_per_algorithm": arguments.trips} if arguments.trips else {}
     status, bag_path = run_graph(arguments, fleet)
@@ -74,11 +105,8 @@ def run_demo(arguments: argparse.Namespace) -> int:
 
 
 def run_eval(arguments: argparse.Namespace) -> int:
-    try:
-        print_evaluation(evaluate(arguments.bag, pathlib.Path(arguments.output)))
-    except NotAnEvaluableBag as error:
-        print(f"ccav eval: {error}", file=sys.stderr)
-        return 2
+    from ccav_bringup.evaluate import evaluate, print_evaluation
+    print_evaluation(evaluate(arguments.bag, pathlib.Path(arguments.output)))  # NotAnEvaluableBag: main
     return 0
 
 
@@ -102,8 +130,11 @@ def run_tests(arguments: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="ccav", description="CCAV: communication-constrained "
-                                     "routing and traffic control for autonomous vehicles (ROS 2 Jazzy).")
+    parser = CcavArgumentParser(prog="ccav", description="CCAV: communication-constrained "
+                                "routing and traffic control for autonomous vehicles (ROS 2 Jazzy).")
+    parser.add_argument("--version", action=VersionAction, help="print the package version and exit")
+    parser.add_argument("--debug", action="store_true",
+                        help="show the full traceback of an error (also accepted after the command)")
     commands = parser.add_subparsers(dest="command", required=True)
 
     demo = commands.add_parser("demo", help="the main job: the whole graph with a simulated fleet on the "
@@ -125,9 +156,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     bag_parser = commands.add_parser("bag", help="MCAP recordings")
     bag_commands = bag_parser.add_subparsers(dest="bag_command", required=True)
-    info = bag_commands.add_parser("info", help="topics, message counts and duration of a recording")
+    info = bag_commands.add_parser("info", help="what `ros2 bag info` shows: files, size, storage, duration, "
+                                   "start/end, per-topic type, count, serialization (also of a torn file)")
     info.add_argument("path")
-    info.set_defaults(handler=lambda a: print_bag_info(bag.bag_info(a.path)) or 0)
+    info.add_argument("--verbose", "-v", action="store_true", help="also each topic's offered QoS profiles")
+    info.add_argument("--json", action="store_true", help="one JSON document instead of the text")
+    info.set_defaults(handler=_bag_info)
     recover = bag_commands.add_parser("recover", help="rewrite a torn recording (killed recorder) into a complete one")
     recover.add_argument("path")
     recover.add_argument("output", nargs="?", help="default: <path>.recovered.mcap")
@@ -141,14 +175,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     cells = commands.add_parser("cells", help="a scenario's gamma-rate cells from the radio model, with coverage statistics")
     cells.add_argument("--scenario", help=SCENARIO_HELP)
-    cells.add_argument("--gamma", type=float, help="Mbit/s (default: the scenario's gamma)")
+    cells.add_argument("--gamma", type=gamma_argument, help="Mbit/s (default: the scenario's gamma)")
     cells.set_defaults(handler=_cells)
 
     scenario_parser = commands.add_parser("scenario", help="scenario tools")
     scenario_commands = scenario_parser.add_subparsers(dest="scenario_command", required=True)
     export = scenario_commands.add_parser("export", help="network, BSs, ESM and model cells as one JSON document")
     export.add_argument("--scenario", help=SCENARIO_HELP)
-    export.add_argument("--gamma", type=float, required=True, help="Mbit/s")
+    export.add_argument("--gamma", type=gamma_argument, required=True, help="Mbit/s")
     export.add_argument("--output", required=True, help="JSON file to write")
     export.set_defaults(handler=_scenario_export)
     check = scenario_commands.add_parser("check", help="network size, allowed moves, strongly connected components, "
@@ -160,13 +194,16 @@ def build_parser() -> argparse.ArgumentParser:
                                        "or --batch FILE of JSON lines")
     route_parser.add_argument("start", type=int, nargs="?", help="start intersection id")
     route_parser.add_argument("goal", type=int, nargs="?", help="goal intersection id")
-    route_parser.add_argument("--gamma", type=float, help="Mbit/s (default: the scenario's gamma)")
+    route_parser.add_argument("--gamma", type=gamma_argument, help="Mbit/s (default: the scenario's gamma)")
     route_parser.add_argument("--algorithm", default="two_layer",
                               help="two_layer, two_layer_paper, shortest_time, greedy, greedy_cc")
     route_parser.add_argument("--seed", type=int, default=0)
-    route_parser.add_argument("--relax", action="store_true", help="lower gamma when no route exists (Remark 1)")
+    route_parser.add_argument("--relax", action="store_true", help="lower gamma when no route exists (Remark 1; "
+                              "two_layer* only): retries on the scenario's lower gamma levels")
+    route_parser.add_argument("--json", action="store_true", help="the answer as one JSON document")
     route_parser.add_argument("--scenario", help=SCENARIO_HELP)
-    route_parser.add_argument("--live", action="store_true", help="call /ccav/get_route of the running graph")
+    route_parser.add_argument("--live", action="store_true", help="call /ccav/get_route of the running graph "
+                              "(gamma default: --scenario's)")
     route_parser.add_argument("--timeout", type=float, default=10.0, help="--live: seconds to wait")
     route_parser.add_argument("--batch", help="JSON lines {start, goal, gamma_mbps, algorithm[, seed]}; '-' = stdin")
     route_parser.set_defaults(handler=_route)
@@ -186,8 +223,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _cells(arguments: argparse.Namespace) -> int:
     from ccav_core.offline import coverage_statistics, model_cell_maps
+    from ccav_core.scenario import load_scenario
     scenario = load_scenario(arguments.scenario)
-    (cell_map,) = model_cell_maps(scenario, [arguments.gamma or scenario.gamma_mbps])
+    (cell_map,) = model_cell_maps(scenario, [scenario.gamma_mbps if arguments.gamma is None else arguments.gamma])
     print(f"scenario {scenario.name}: gamma {cell_map.gamma_mbps:g} Mbit/s, epsilon {cell_map.epsilon:g}, "
           f"cells from the radio model at the scenario's ESM")
     print(f"{'bs':>3} {'RIs':>5} {'whole RSs':>9} {'covered km':>10} {'core nodes':>10}  neighbours")
@@ -205,6 +243,7 @@ def _cells(arguments: argparse.Namespace) -> int:
 def _scenario_export(arguments: argparse.Namespace) -> int:
     import json
     from ccav_core.offline import export_document, model_cell_maps
+    from ccav_core.scenario import load_scenario
     scenario = load_scenario(arguments.scenario)
     (cell_map,) = model_cell_maps(scenario, [arguments.gamma])
     output = pathlib.Path(arguments.output)
@@ -216,12 +255,8 @@ def _scenario_export(arguments: argparse.Namespace) -> int:
 
 def _scenario_check(arguments: argparse.Namespace) -> int:
     from ccav_core.offline import scenario_check
-    from ccav_core.scenario import ScenarioError
-    try:
-        report = scenario_check(load_scenario(arguments.scenario))
-    except ScenarioError as error:
-        print(f"error: {error}", file=sys.stderr)
-        return 2
+    from ccav_core.scenario import load_scenario
+    report = scenario_check(load_scenario(arguments.scenario))  # ScenarioError: main
     print(f"scenario {report['scenario']}: {report['intersections']} RIs, {report['segments']} RSs "
           f"({report['two_way_segments']} in two-way pairs), {report['road_length_m'] / 1e3:.1f} km of road")
     print(f"moves: {report['allowed_moves']} allowed ({report['allowed_u_turns']} U-turns), {report['move_rules']}; "
@@ -239,6 +274,7 @@ def _route(arguments: argparse.Namespace) -> int:
     import json
     from ccav_core import offline
     from ccav_core.routing import route
+    from ccav_core.scenario import load_scenario
     if arguments.batch:
         scenario = load_scenario(arguments.scenario)
         source = sys.stdin if arguments.batch == "-" else open(arguments.batch)
@@ -247,23 +283,51 @@ def _route(arguments: argparse.Namespace) -> int:
                 print(json.dumps(answer), flush=True)
         return 0
     if arguments.start is None or arguments.goal is None:
-        print("ccav route: give START and GOAL (or --batch FILE)", file=sys.stderr)
+        print("ccav: route: give START and GOAL (or --batch FILE) (see `ccav route --help`)", file=sys.stderr)
         return 2
     if arguments.live:
         return _route_live(arguments)
     scenario = load_scenario(arguments.scenario)
-    gamma = arguments.gamma or scenario.gamma_mbps
+    gamma = scenario.gamma_mbps if arguments.gamma is None else arguments.gamma
     snapshot = offline.model_snapshot(scenario, [*scenario.gamma_levels_mbps, gamma])
     result = route(snapshot, arguments.start, arguments.goal, gamma, arguments.algorithm,
                    arguments.relax, arguments.seed)
-    print(json.dumps(offline.result_document(result), indent=2))
+    document = offline.result_document(result)
+    print(json.dumps(document, indent=2) if arguments.json else format_route(document, arguments.relax))
     return 0 if result.status.name == "OK" else 1
+
+
+def _abbreviated(ids: list[int], keep: int = 4) -> str:
+    """'0 → 11 → 22 → … → 549 → 560': the first and last `keep` ids of a long sequence."""
+    shown = [str(i) for i in ids] if len(ids) <= 2 * keep + 1 else \
+        [*map(str, ids[:keep]), "…", *map(str, ids[-keep:])]
+    return " → ".join(shown)
+
+
+def format_route(document: dict, relax: bool = False) -> str:
+    """A `ccav route` answer (result_document's keys) for a person to read."""
+    lines = [f"{document['status']}: {document['message']}"]
+    if document["status"] == "OK":
+        ris, cells = document["intersections"], document["cells"]
+        lines += [f"  duration        {document['trip_duration_s']:.1f} s",
+                  f"  length          {document['length_m']:.0f} m",
+                  f"  covered         {100 * document['covered_fraction']:.1f} % of the trip time inside "
+                  f"the gamma {document['gamma_used_mbps']:g} Mbit/s cells",
+                  f"  cells crossed   {len(cells)}" + (f" (BS {_abbreviated(cells)})" if cells else ""),
+                  f"  RIs             {len(ris)}: {_abbreviated(ris)}",
+                  f"  RSs             {len(document['segments'])}"]
+    elif document["status"] == "NO_ROUTE" and "in no γ-rate cell" in document["message"] and not relax:
+        lines.append("  hint: --relax retries on the scenario's lower gamma levels; it helps only where that end "
+                     "lies in one of their cells")
+    lines.append(f"  planning time   {1e3 * document['planning_time_s']:.2f} ms (--json for every field)")
+    return "\n".join(lines)
 
 
 def _route_live(arguments: argparse.Namespace) -> int:
     """What `ros2 service call /ccav/get_route ccav_msgs/srv/GetRoute ...` does on a full install."""
     import json
     import rclpy
+    from ccav_core.scenario import load_scenario
     from ccav_msgs.srv import GetRoute
     from ccav_ros.conversions import route_status_name
     from ccav_ros.qos import SERVICE_QOS
@@ -271,30 +335,31 @@ def _route_live(arguments: argparse.Namespace) -> int:
     try:
         require_discovery_range()
     except DiscoveryRangeNotSet as error:
-        print(f"ccav route: {error}", file=sys.stderr)
+        print(f"ccav: {error}", file=sys.stderr)
         return 2
+    gamma = load_scenario(arguments.scenario).gamma_mbps if arguments.gamma is None else arguments.gamma
     rclpy.init()
     node = rclpy.create_node("ccav_route_cli")
     try:
         client = node.create_client(GetRoute, "/ccav/get_route", qos_profile=SERVICE_QOS)
         if not client.wait_for_service(timeout_sec=arguments.timeout):
-            print("ccav route: /ccav/get_route is not available (is the graph running? ./ccav launch)", file=sys.stderr)
+            print("ccav: /ccav/get_route is not available (is the graph running? ./ccav launch)", file=sys.stderr)
             return 2
         request = GetRoute.Request(start_intersection=arguments.start, goal_intersection=arguments.goal,
-                                   gamma_mbps=arguments.gamma or 55.0, algorithm=arguments.algorithm,
+                                   gamma_mbps=gamma, algorithm=arguments.algorithm,
                                    allow_gamma_relaxation=arguments.relax, seed=arguments.seed)
         future = client.call_async(request)
         rclpy.spin_until_future_complete(node, future, timeout_sec=arguments.timeout)
         response = future.result()
         if response is None:
-            print("ccav route: no response", file=sys.stderr)
+            print("ccav: /ccav/get_route gave no response", file=sys.stderr)
             return 2
-        print(json.dumps({"status": route_status_name(response.status), "message": response.message, "algorithm": response.algorithm,
-                          "trip_duration_s": response.trip_duration_s, "length_m": response.length_m,
-                          "intersections": list(response.intersection_ids), "segments": list(response.segment_ids),
-                          "covered_fraction": response.covered_fraction, "cells": list(response.cell_sequence),
-                          "gamma_used_mbps": response.gamma_used_mbps, "planning_time_s": response.planning_time_s},
-                         indent=2))
+        document = {"status": route_status_name(response.status), "message": response.message, "algorithm": response.algorithm,
+                    "trip_duration_s": response.trip_duration_s, "length_m": response.length_m,
+                    "intersections": list(response.intersection_ids), "segments": list(response.segment_ids),
+                    "covered_fraction": response.covered_fraction, "cells": list(response.cell_sequence),
+                    "gamma_used_mbps": response.gamma_used_mbps, "planning_time_s": response.planning_time_s}
+        print(json.dumps(document, indent=2) if arguments.json else format_route(document, arguments.relax))
         return 0 if response.status == GetRoute.Response.STATUS_OK else 1
     finally:
         node.destroy_node()
@@ -320,7 +385,16 @@ def _experiment(arguments: argparse.Namespace) -> int:
     return 0
 
 
+def _bag_info(arguments: argparse.Namespace) -> int:
+    import json
+    from ccav_bringup import bag
+    info = bag.bag_info(arguments.path)  # NotAnMcapFile, OSError: main
+    print(json.dumps(bag.bag_info_document(info), indent=2) if arguments.json else bag.format_bag_info(info, arguments.verbose))
+    return 0
+
+
 def _recover(path: str, output: str | None) -> int:
+    from ccav_bringup import bag
     target = pathlib.Path(output) if output else pathlib.Path(path).with_suffix(".recovered.mcap")
     count = bag.recover(path, target)
     print(f"recovered {count} messages into {target}")
@@ -328,20 +402,60 @@ def _recover(path: str, output: str | None) -> int:
     return 0
 
 
+class VersionAction(argparse.Action):
+    """`ccav --version`: looked up only when asked (keeps --help fast)."""
+
+    def __init__(self, option_strings, dest, **kwargs) -> None:
+        super().__init__(option_strings, dest, nargs=0, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:
+        print(f"ccav {package_version()}")
+        parser.exit()
+
+
+def user_error_message(error: BaseException) -> str | None:
+    """The one line a user error gets (None: not a user error, i.e. a bug)."""
+    from ccav_core.errors import CcavError
+    from ccav_core.scenario import ScenarioError
+    if isinstance(error, ScenarioError):  # its message names the key (or path) at fault
+        text = f"scenario: {error}"
+    elif isinstance(error, CcavError):
+        text = str(error)
+    elif isinstance(error, (FileExistsError, NotADirectoryError)):  # output below a file (mkdir exist_ok)
+        text = f"{error.filename}: not a directory, cannot write into it"
+    elif isinstance(error, OSError) and error.filename is not None:  # missing, unreadable, unwritable
+        text = f"{error.filename}: {error.strerror or error}"
+    elif isinstance(error, OSError):
+        text = str(error)
+    else:
+        return None
+    return " ".join(text.split())  # one line (YAML parser messages span several)
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = build_parser()
     arguments, extra = parser.parse_known_args(argv)
+    if arguments.command != "test" and "--debug" in extra:
+        extra = [a for a in extra if a != "--debug"]
+        arguments.debug = True
     if extra and arguments.command != "test":
         parser.error(f"unrecognized arguments: {' '.join(extra)}")
     arguments.pytest_args = extra
     try:
         sys.exit(arguments.handler(arguments))
-    except ScenarioError as error:  # a bad scenario or network file: one line, no traceback
-        print(f"ccav {arguments.command}: scenario: {error}", file=sys.stderr)
-        sys.exit(2)
     except BrokenPipeError:  # e.g. `ccav bag info X | head`
         sys.stderr.close()
         sys.exit(0)
+    except Exception as error:  # noqa: BLE001 (the CLI's one catch ladder)
+        if arguments.debug:
+            raise
+        message = user_error_message(error)
+        if message is not None:
+            print(f"ccav: {message}", file=sys.stderr)
+            sys.exit(2)
+        print(f"ccav: internal error: {type(error).__name__}: {' '.join(str(error).split())} "
+              "(run again with --debug for the traceback)", file=sys.stderr)
+        sys.exit(1)
 
 
 if __name__ == "__main__":

@@ -12,7 +12,7 @@ import pathlib
 
 from rclpy.serialization import deserialize_message
 
-from ccav_bringup.bag import iter_raw_messages
+from ccav_bringup.bag import bag_info, iter_raw_messages
 from ccav_core.errors import CcavError
 from ccav_core.metrics import AlgorithmSummary, TripOutcome, format_table, summarise
 from ccav_core.plots import plot_cdfs, plot_route_map
@@ -46,6 +46,10 @@ def evaluate(bag: pathlib.Path | str, output_dir: pathlib.Path) -> Evaluation:
         elif topic.startswith("/ccav/cell_maps/"):
             cell_messages[topic] = (type_name, data)  # the last one counts
     if not trips or scenario_text is None:
+        if not bag_info(bag).complete:  # the recorder was killed: its last chunk is lost
+            raise NotAnEvaluableBag(f"{bag}: a torn recording (no summary or footer) without {TRIP_TOPIC} and "
+                                    f"{SCENARIO_TOPIC}; `ccav bag recover {bag}` rewrites what it holds into a "
+                                    "complete file, and a `ccav demo` run that ends by itself records them")
         raise NotAnEvaluableBag(f"{bag}: needs {TRIP_TOPIC} and {SCENARIO_TOPIC} (record a `ccav demo` run)")
     try:
         scenario = load_scenario_text(scenario_text, f"{bag}:{SCENARIO_TOPIC}")

@@ -198,7 +198,9 @@ def route(snapshot: RoutingSnapshot, start: int, goal: int, gamma_mbps: float,
         lowest = f" (relaxed down to {prepared.gamma_mbps:g})" if relax else ""
         reason = NO_ROUTE_REASONS[name]
         cut = "; top-layer enumeration was truncated" if truncated else ""
-        return answer(RouteStatus.NO_ROUTE, f"{reason} at gamma {gammas[first]:g} Mbit/s{lowest}{cut}", **fields)
+        outside = _outside_every_cell(prepared.layered, int(start), int(goal)) if name in CC_ALGORITHMS else ""
+        return answer(RouteStatus.NO_ROUTE, f"{reason} at gamma {gammas[first]:g} Mbit/s{lowest}{cut}{outside}",
+                      **fields)
     relaxed = f", relaxed from {gammas[first]:g}" if prepared is not snapshot.maps[first] else ""
     return answer(RouteStatus.OK, f"{name} route at gamma {prepared.gamma_mbps:g} Mbit/s{relaxed}",
                   intersection_ids=path.intersection_ids, segment_ids=path.segment_ids,
@@ -225,6 +227,13 @@ def _solve(snapshot: RoutingSnapshot, prepared: MapRouting, name: str, start: in
     if name == "greedy":
         return greedy_route(snapshot.road, start, goal, rng), 0, False
     return greedy_cc_route(snapshot.road, layered.segment_cc_drivable, start, goal, rng), 0, False
+
+
+def _outside_every_cell(layered: LayeredCells, start: int, goal: int) -> str:
+    """Why a CC route cannot exist on this map: "; start is in no γ-rate cell" and/or the goal
+    ("" when both ends lie in some cell). With relaxation it is judged on the lowest map tried."""
+    ends = (("start", layered.cells_at(start)[0]), ("goal", layered.arrivals_at(goal)[0]))
+    return "".join(f"; {end} is in no γ-rate cell" for end, cells in ends if not len(cells))
 
 
 def _covered_fraction(layered: LayeredCells, path: RoadPath, cc_route: bool) -> float:

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import base64
 import csv
+import difflib
 import gzip
 import hashlib
 import io
@@ -260,7 +261,9 @@ class _Section:
     def done(self) -> None:
         unknown = sorted(set(self.data) - self.read, key=str)
         if unknown:
-            raise ScenarioError(f"{self.key(str(unknown[0]))}: unknown key")
+            close = difflib.get_close_matches(str(unknown[0]), sorted(self.read), n=1)
+            hint = f" (did you mean {self.key(close[0])}?)" if close else ""
+            raise ScenarioError(f"{self.key(str(unknown[0]))}: unknown key{hint}")
 
 
 def _parse(root: _Section, source: str, base_dir: Path | None, text: str) -> Scenario:

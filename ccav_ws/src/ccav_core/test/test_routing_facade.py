@@ -178,3 +178,24 @@ def test_maps_without_usable_cells():
             result = route(snapshot, 0, 8, 55.0, algorithm, allow_gamma_relaxation=True)
             assert result.status == (RouteStatus.NO_ROUTE if algorithm.startswith("two_layer") else RouteStatus.OK)
             assert result.status == RouteStatus.NO_ROUTE or result.covered_fraction == 0.0
+
+
+def test_no_route_says_which_end_lies_in_no_cell(grid_snapshot):
+    """A CC NO_ROUTE names the end outside every cell of the map (with Remark 1: the lowest one
+    tried); the baselines never add it; a query whose ends both lie in cells does not get it."""
+    s, g = ends(grid_snapshot)
+    layered = {m.gamma_mbps: m.layered for m in grid_snapshot.maps}
+    outside, other = [ri for ri in range(grid_snapshot.network.n_intersections)
+                      if not len(layered[40.0].cells_at(ri)[0]) and not len(layered[40.0].arrivals_at(ri)[0])][:2]
+    for algorithm in ("two_layer", "two_layer_paper"):
+        for relax in (False, True):
+            from_outside = route(grid_snapshot, outside, g, 55.0, algorithm, allow_gamma_relaxation=relax)
+            assert from_outside.status == RouteStatus.NO_ROUTE
+            assert from_outside.message.endswith("; start is in no γ-rate cell"), from_outside.message
+            to_outside = route(grid_snapshot, s, outside, 55.0, algorithm, allow_gamma_relaxation=relax)
+            assert to_outside.message.endswith("; goal is in no γ-rate cell"), to_outside.message
+        both = route(grid_snapshot, outside, other, 40.0, algorithm)
+        assert both.message.endswith("; start is in no γ-rate cell; goal is in no γ-rate cell"), both.message
+    across = route(grid_snapshot, s, g, 70.0)  # both ends in 70 Mbit/s cells that do not connect
+    assert across.status == RouteStatus.NO_ROUTE and "no γ-rate cell" not in across.message
+    assert "no γ-rate cell" not in route(grid_snapshot, outside, g, 55.0, "greedy_cc", seed=1).message
