@@ -8,7 +8,9 @@ from rclpy.serialization import serialize_message
 from rosbags.highlevel import AnyReader
 from rosbags.typesys import Stores, get_typestore
 
-from ccav_bringup.bag import BagWriter, bag_info, message_definition, qos_profiles_yaml, recover
+from ccav_bringup.bag import (BagWriter, NotAnMcapFile, bag_info, bag_info_document, format_bag_info,
+                              iter_raw_messages, message_definition, qos_profiles_yaml, recover)
+from ccav_bringup.evaluate import NotAnEvaluableBag, evaluate
 from ccav_bringup.recorder_node import qos_map
 from ccav_ros.qos import MAP_QOS, STREAM_QOS
 from ccav_msgs.msg import GammaCell, GammaCellMap, RateReport, SegmentCoverage
@@ -85,3 +87,67 @@ def test_torn_bag_keeps_every_flushed_chunk(tmp_path) -> None:
     with AnyReader([fixed], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
         offsets = [reader.deserialize(raw, c.msgtype).offset_m for c, _t, raw in reader.messages()]
     assert offsets == [float(i) for i in range(65)]
+
+
+def write_control_bag(path: pathlib.Path) -> None:
+    """Topics /ccav/bs_<i> for i = 10, 2, 1 (in that order) and a service event topic."""
+    writer = BagWriter(path)
+    topics = [f"/ccav/bs_{i}/reports" for i in (10, 2, 1)]
+    for topic in topics:
+        writer.add_topic(topic, REPORT, qos_profiles_yaml([qos_map(STREAM_QOS)]))
+    writer.add_topic("/ccav/get_route/_service_event", "ccav_msgs/srv/GetRoute_Event",
+                     qos_profiles_yaml([qos_map(MAP_QOS)]))
+    for index in range(4):
+        for topic in topics:
+            writer.write(topic, serialize_message(RateReport(av_id="a")), 1_765_761_825_000_000_000 + index * 10**9, 0)
+    writer.close()
+
+
+def test_bag_info_has_what_ros2_bag_info_shows_in_natural_topic_order(tmp_path) -> None:
+    path = tmp_path / "good.mcap"
+    write_control_bag(path)
+    info = bag_info(path)
+    assert info.complete and info.message_count == 12 and info.duration_s == 3.0
+    assert [t.topic for t in info.topics] == ["/ccav/bs_1/reports", "/ccav/bs_2/reports", "/ccav/bs_10/reports",
+                                              "/ccav/get_route/_service_event"]
+    text = format_bag_info(info).splitlines()
+    assert text[:4] == ["Files:             good.mcap", f"Bag size:          {path.stat().st_size / 1024:.1f} KiB",
+                        "Storage id:        mcap", "Duration:          3.000000000s"]
+    assert text[4].startswith("Start:") and text[4].endswith("(1765761825.000000000)")
+    assert text[5].endswith("(1765761828.000000000)") and text[6] == "Messages:          12"
+    assert text[7] == ("Topic information: Topic: /ccav/bs_1/reports | Type: ccav_msgs/msg/RateReport | Count: 4 | "
+                       "Serialization Format: cdr")
+    assert text[9].startswith("                   Topic: /ccav/bs_10/reports |")
+    assert text[10:] == ["Service:           1", "Service information: Service: /ccav/get_route | "
+                         "Type: ccav_msgs/srv/GetRoute | Event Count: 0 | Serialization Format: cdr"]
+    verbose = format_bag_info(info, verbose=True)
+    assert verbose.count("Offered QoS: reliability reliable, durability volatile, history keep_last") == 3
+    assert "Offered QoS: reliability reliable, durability transient_local, history keep_last, depth 1" in verbose
+    document = bag_info_document(info)
+    assert document["storage_id"] == "mcap" and document["complete"] and document["message_count"] == 12
+    assert document["topics"][0]["offered_qos_profiles"][0]["reliability"] == "reliable"
+
+
+def test_a_torn_bag_is_reported_incomplete_with_the_recover_hint(tmp_path) -> None:
+    path = tmp_path / "good.mcap"
+    write_control_bag(path)
+    torn = tmp_path / "torn.mcap"
+    torn.write_bytes(path.read_bytes()[:-200])  # the summary and footer cut off
+    info = bag_info(torn)
+    assert not info.complete and [t.topic for t in info.topics][:2] == ["/ccav/bs_1/reports", "/ccav/bs_2/reports"]
+    assert "INCOMPLETE: no summary or footer (recorder killed?)" in format_bag_info(info)
+    assert f"`ccav bag recover {torn}`" in format_bag_info(info)
+    with pytest.raises(NotAnEvaluableBag, match=f"torn recording .*`ccav bag recover {torn}`"):
+        evaluate(torn, tmp_path / "out")
+    with pytest.raises(NotAnEvaluableBag, match=r"needs /ccav/trip_results .*record a `ccav demo` run"):
+        evaluate(path, tmp_path / "out")  # complete, but not a demo recording: no recover hint
+
+
+@pytest.mark.parametrize("content", [b"not a bag\n", b"", b"\x89MCAP1\r\n" + bytes(40)])
+def test_a_file_without_the_mcap_magic_is_not_an_mcap_file(tmp_path, content) -> None:
+    path = tmp_path / "x.mcap"
+    path.write_bytes(content)
+    for read in (bag_info, lambda p: list(iter_raw_messages(p)), lambda p: recover(p, tmp_path / "r.mcap")):
+        with pytest.raises(NotAnMcapFile, match="x.mcap: not an MCAP file"):
+            read(path)
+    assert not (tmp_path / "r.mcap").exists()
