@@ -260,8 +260,10 @@ def iter_raw_messages(path: pathlib.Path | str) -> Iterator[tuple[str, str, byte
 
 
 def _ros_distro(reader) -> str:
+    """The distro rosbag2 notes in its "rosbag2" metadata record ("" for our recorder's files)."""
     try:
-        return next((m.metadata.get("ros_distro", "") for m in reader.iter_metadata() if m.name == "rosbag2"), "")
+        return next((m.metadata.get("ROS_DISTRO") or m.metadata.get("ros_distro", "")
+                     for m in reader.iter_metadata() if m.name == "rosbag2"), "")
     except (McapError, EOFError, ValueError, AssertionError, struct.error):
         return ""
 

@@ -13,8 +13,13 @@ import os
 import pathlib
 import sys
 import time
+from typing import TYPE_CHECKING
 
 from ccav_bringup.launcher import COMPOSE_MODES  # light: standard library and yaml only
+
+if TYPE_CHECKING:
+    from ccav_bringup.bag import BagInfo
+
 SCENARIO_HELP = "scenario YAML file, or a packaged scenario's name: manhattan (default), city"
 
 
@@ -54,7 +59,7 @@ def package_version() -> str:
         return "unknown"
 
 
-def print_bag_info(info, verbose: bool = False) -> None:
+def print_bag_info(info: BagInfo, verbose: bool = False) -> None:
     from ccav_bringup import bag
     print(bag.format_bag_info(info, verbose))
 
@@ -389,7 +394,8 @@ def _bag_info(arguments: argparse.Namespace) -> int:
     import json
     from ccav_bringup import bag
     info = bag.bag_info(arguments.path)  # NotAnMcapFile, OSError: main
-    print(json.dumps(bag.bag_info_document(info), indent=2) if arguments.json else bag.format_bag_info(info, arguments.verbose))
+    print(json.dumps(bag.bag_info_document(info), indent=2) if arguments.json
+          else bag.format_bag_info(info, arguments.verbose))
     return 0
 
 

@@ -151,3 +151,15 @@ def test_a_file_without_the_mcap_magic_is_not_an_mcap_file(tmp_path, content) ->
         with pytest.raises(NotAnMcapFile, match="x.mcap: not an MCAP file"):
             read(path)
     assert not (tmp_path / "r.mcap").exists()
+
+
+def test_bag_info_shows_the_ros_distro_rosbag2_recorded(tmp_path) -> None:
+    path = tmp_path / "rosbag2.mcap"
+    writer = BagWriter(path)
+    writer.add_topic("/ccav/rate_reports", REPORT)
+    write_reports(writer, 0, 2)
+    writer._writer.add_metadata("rosbag2", {"serialized_metadata": "", "ROS_DISTRO": "jazzy"})  # as rosbag2 writes
+    writer.close()
+    info = bag_info(path)
+    assert info.ros_distro == "jazzy" and "ROS Distro:        jazzy" in format_bag_info(info).splitlines()
+    assert bag_info_document(info)["ros_distro"] == "jazzy"
