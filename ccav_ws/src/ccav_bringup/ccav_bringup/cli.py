@@ -297,9 +297,22 @@ def _route(arguments: argparse.Namespace) -> int:
     snapshot = offline.model_snapshot(scenario, [*scenario.gamma_levels_mbps, gamma])
     result = route(snapshot, arguments.start, arguments.goal, gamma, arguments.algorithm,
                    arguments.relax, arguments.seed)
-    document = offline.result_document(result)
+    return print_route(offline.result_document(result), arguments)
+
+
+# Route statuses that answer a bad request (a user error: one line, status 2), not a routing outcome.
+REQUEST_ERRORS = frozenset({"UNKNOWN_START", "UNKNOWN_GOAL", "OFF_NETWORK", "INVALID_GAMMA", "GAMMA_UNAVAILABLE",
+                            "UNKNOWN_ALGORITHM"})
+
+
+def print_route(document: dict, arguments: argparse.Namespace) -> int:
+    """Print one route answer (text, or --json); 0 for a route, 1 for none, 2 for a bad request."""
+    import json
+    if document["status"] in REQUEST_ERRORS:
+        print(f"ccav: {document['message']} ({document['status']})", file=sys.stderr)
+        return 2
     print(json.dumps(document, indent=2) if arguments.json else format_route(document, arguments.relax))
-    return 0 if result.status.name == "OK" else 1
+    return 0 if document["status"] == "OK" else 1
 
 
 def _abbreviated(ids: list[int], keep: int = 4) -> str:
@@ -330,7 +343,6 @@ def format_route(document: dict, relax: bool = False) -> str:
 
 def _route_live(arguments: argparse.Namespace) -> int:
     """What `ros2 service call /ccav/get_route ccav_msgs/srv/GetRoute ...` does on a full install."""
-    import json
     import rclpy
     from ccav_core.scenario import load_scenario
     from ccav_msgs.srv import GetRoute
@@ -364,8 +376,7 @@ def _route_live(arguments: argparse.Namespace) -> int:
                     "intersections": list(response.intersection_ids), "segments": list(response.segment_ids),
                     "covered_fraction": response.covered_fraction, "cells": list(response.cell_sequence),
                     "gamma_used_mbps": response.gamma_used_mbps, "planning_time_s": response.planning_time_s}
-        print(json.dumps(document, indent=2) if arguments.json else format_route(document, arguments.relax))
-        return 0 if response.status == GetRoute.Response.STATUS_OK else 1
+        return print_route(document, arguments)
     finally:
         node.destroy_node()
         rclpy.shutdown()
