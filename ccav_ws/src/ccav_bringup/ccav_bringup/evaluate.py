@@ -13,7 +13,8 @@ from collections.abc import Sequence
 
 from rclpy.serialization import deserialize_message
 
-from ccav_bringup.bag import iter_raw_messages
+from ccav_bringup.bag import bag_info, iter_raw_messages
+from ccav_core.errors import CcavError
 from ccav_core.metrics import AlgorithmSummary, TripOutcome, format_table, summarise
 from ccav_core.plots import plot_cdfs, plot_route_map
 from ccav_core.scenario import ScenarioError, load_scenario_text
@@ -24,7 +25,7 @@ TRIP_TOPIC = "/ccav/trip_results"
 SCENARIO_TOPIC = "/ccav/scenario"
 
 
-class NotAnEvaluableBag(ValueError):
+class NotAnEvaluableBag(CcavError):
     """The recording has no trip results, no scenario, or a scenario that cannot be loaded alone."""
 
 
@@ -48,6 +49,11 @@ def evaluate(bag: pathlib.Path | str | Sequence[pathlib.Path | str], output_dir:
         elif topic.startswith("/ccav/cell_maps/"):
             cell_messages[topic] = (type_name, data)  # the last one counts
     if not trips or scenario_text is None:
+        torn = [path for path in bags if not bag_info(path).complete]  # a killed recorder lost its last chunk
+        if torn:
+            raise NotAnEvaluableBag(f"{torn[0]}: a torn recording (no summary or footer) without {TRIP_TOPIC} and "
+                                    f"{SCENARIO_TOPIC}; `ccav bag recover {torn[0]}` rewrites what it holds into "
+                                    "a complete file, and a `ccav demo` run that ends by itself records them")
         raise NotAnEvaluableBag(f"{', '.join(map(str, bags))}: needs {TRIP_TOPIC} and {SCENARIO_TOPIC} "
                                 "(record a `ccav demo` run)")
     try:

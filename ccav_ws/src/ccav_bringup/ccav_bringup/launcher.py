@@ -37,8 +37,6 @@ from dataclasses import asdict, dataclass, field
 
 import yaml
 
-from ccav_ros.runtime import EXIT_NO_DISCOVERY_RANGE
-
 COMPOSE_MODES = ("none", "controllers", "all")
 NAMESPACE = "/ccav"
 STANDBY_DELAY_S = 5.0  # after the start or a restart, before a (new) warm standby is prepared
@@ -241,7 +239,8 @@ class Launcher:
             how = f"killed by signal {-status}" if status < 0 else f"exit status {status}"
             died = f"{process.label} (pid {process.popen.pid}) exited unexpectedly: {how}"
             policy = self.restart_policy
-            if policy is None or not process.respawn or status == EXIT_NO_DISCOVERY_RANGE:
+            # EX_CONFIG: the node refused its configuration (e.g. ccav_ros.runtime's loopback guard)
+            if policy is None or not process.respawn or status == os.EX_CONFIG:
                 return died
             process.restarts_s = [t for t in process.restarts_s if now_s - t < policy.window_s]
             recent = len(process.restarts_s)

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import base64
 import csv
+import difflib
 import gzip
 import hashlib
 import io
@@ -46,6 +47,7 @@ import numpy as np
 import yaml
 from numpy.typing import NDArray
 
+from .errors import CcavError
 from .radio import RadioModel, RadioModelError, RadioParameters
 from .roadnet import RoadNetwork, RoadNetworkError, manhattan_grid
 
@@ -67,7 +69,7 @@ _Loader.add_implicit_resolver("tag:yaml.org,2002:float",
                               list("-+0123456789."))
 
 
-class ScenarioError(ValueError):
+class ScenarioError(CcavError):
     """A scenario file that cannot be used; the message starts with the offending key path."""
 
 
@@ -259,7 +261,9 @@ class _Section:
     def done(self) -> None:
         unknown = sorted(set(self.data) - self.read, key=str)
         if unknown:
-            raise ScenarioError(f"{self.key(str(unknown[0]))}: unknown key")
+            close = difflib.get_close_matches(str(unknown[0]), sorted(self.read), n=1)
+            hint = f" (did you mean {self.key(close[0])}?)" if close else ""
+            raise ScenarioError(f"{self.key(str(unknown[0]))}: unknown key{hint}")
 
 
 def _parse(root: _Section, source: str, base_dir: Path | None, text: str) -> Scenario:

@@ -20,7 +20,7 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 DISCOVERY_RANGE_VARIABLE = "ROS_AUTOMATIC_DISCOVERY_RANGE"
-EXIT_NO_DISCOVERY_RANGE = 78  # EX_CONFIG
+EXIT_NO_DISCOVERY_RANGE = os.EX_CONFIG  # 78: the launcher never restarts a node refusing its configuration
 DISCOVERY_RANGE_HELP = (
     f"{DISCOVERY_RANGE_VARIABLE} is not set: refusing to start DDS, whose default discovery "
     "multicasts on every interface. Set it to LOCALHOST (what ./ccav does), or to SUBNET for "
