@@ -24,6 +24,8 @@ def test_demo_graph_records_a_bag_that_replays_into_trips(ros_domain, tmp_path) 
                              "--trips", str(TRIPS), "--bag", str(bag), "--output", str(tmp_path / "figures")],
                             env=dict(os.environ), capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr[-3000:]
+    # the trips began once the rate map had judged the whole survey, not after a timeout
+    assert "did not settle in time" not in result.stderr and "cells converged" in result.stderr
     info = bag_info(bag)
     counts = {t.topic: t.message_count for t in info.topics}
     assert info.complete

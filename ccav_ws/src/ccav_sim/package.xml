@@ -12,6 +12,7 @@
   <exec_depend>ccav_core</exec_depend>
   <exec_depend>ccav_ros</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -222,8 +222,10 @@ class RateMapNode(Node):
     def _cell_map_steps(self) -> Iterator[None]:
         """One gamma's cells per step, then the maps that changed (one per step, the markers in a
         step of their own), under one new revision. Ingestion waits meanwhile (see _work), so
-        every gamma is judged on the same reports."""
+        every gamma is judged on the same reports. At the end, `reports_judged` on /diagnostics
+        says how many accepted reports the published maps reflect (the fleet waits for it)."""
         esm_speeds_mps, esm_revision = self._esm_speeds_mps, self._esm_revision
+        judged = str(self._estimator.reports_accepted)
         changed = {}
         for gamma_mbps in self._cell_publishers:
             cells = self._estimator.cells(gamma_mbps, self.scenario.epsilon, esm_speeds_mps, esm_revision)
@@ -231,6 +233,7 @@ class RateMapNode(Node):
                 changed[gamma_mbps] = cells
             yield
         if not changed:
+            self._diagnostics.values["reports_judged"] = judged
             return
         self._revision += 1
         stamp = self.get_clock().now().to_msg()
@@ -243,8 +246,8 @@ class RateMapNode(Node):
                 yield
                 self._markers.publish(cell_markers(self.scenario.network, cell_map, stamp))
             yield
-        self._diagnostics.values["cell_map_revision"] = str(self._revision)
-        self._diagnostics.values["esm_revision"] = str(esm_revision)
+        self._diagnostics.values.update(cell_map_revision=str(self._revision), esm_revision=str(esm_revision),
+                                        reports_judged=judged)
 
     # ------------------------------------------------------------------ checkpoints
     def _checkpoint_state(self) -> tuple[object, dict, dict]:

@@ -8,7 +8,8 @@ rate report and TripResult with it; other nodes only react to those stamped mess
 Phases: survey (every directed road segment, both directions of a two-way road wherever they
 are separate polylines, at every speed class, `min_samples` passes, so the rate map has enough
 reports per bin; ccav_core.fleet.survey_segments; batched on /ccav/rate_report_batches) -> wait until the cell map and
-the ESM have converged (a cell map at the latest ESM, neither changed for `settle_s`) ->
+the ESM have converged (the rate map has received and judged every survey report, by its
+/diagnostics; then a cell map at the latest ESM, neither changed for `settle_s`) ->
 trips: the same random start/goal pairs (both inside the converged cells) for each algorithm, routed
 over /ccav/get_route, driven at the ESM speeds (never above the v* that the controller of a
 segment's serving BS publishes on /ccav/bs_<id>/cell_control), with /ccav/av_states, reports and, at the
@@ -24,6 +25,7 @@ import numpy as np
 from builtin_interfaces.msg import Time
 from ccav_msgs.msg import AvState, CellControl, EffectiveSpeedMap, GammaCellMap, RateReport, RateReportArray, TripResult
 from ccav_msgs.srv import GetRoute
+from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
@@ -119,6 +121,9 @@ class FleetNode(Node):
         for bs_id in range(len(self.scenario.bs_xy_m)):
             self.create_subscription(CellControl, f"bs_{bs_id}/cell_control", self._on_control, MAP_QOS)
         self.create_subscription(GammaCellMap, gamma_topic(self.gamma_mbps), self._on_cells, MAP_QOS)
+        self._ratemap_status: dict[str, str] = {}  # the rate map's last /diagnostics values
+        self._ratemap_drained_wall_s: float | None = None
+        self.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, STREAM_QOS)
         self.create_timer(self.step_s / self.sim_rate, self._tick)
 
     # ------------------------------------------------------------------ inputs
@@ -180,6 +185,21 @@ class FleetNode(Node):
         self.cell_map = message
         self._cells_changed_wall_s = self._wall_s()
 
+    def _on_diagnostics(self, message: DiagnosticArray) -> None:
+        for status in message.status:
+            if status.name == f"{self.get_namespace().rstrip('/')}/ratemap":
+                self._ratemap_status = {kv.key: kv.value for kv in status.values}
+
+    def _ratemap_has_judged_the_survey(self) -> bool:
+        """The rate map received every survey report, has none queued, and its cell maps reflect
+        every report it accepted (its /diagnostics: reports_received, queued_reports, reports_judged)."""
+        status = self._ratemap_status
+        try:
+            return (int(status["reports_received"]) >= self.survey_reports and status["queued_reports"] == "0"
+                    and status["reports_judged"] == str(status.get("reports_accepted")))
+        except (KeyError, ValueError):
+            return False
+
     def _wall_s(self) -> float:
         return self.get_clock().now().nanoseconds / 1e9
 
@@ -211,12 +231,16 @@ class FleetNode(Node):
         self.survey_reports += len(m.bs_id)
 
     def _converging_tick(self) -> None:
-        """Converged: a cell map at the latest ESM, and neither has changed for `settle_s`."""
+        """Converged: the rate map has judged the whole survey, a cell map at the latest ESM, and
+        neither has changed for `settle_s` since."""
         now_s = self._wall_s()
         if self._converging_since_s is None:
             self._converging_since_s = now_s
         cells = self.cell_map
-        quiet_since_s = max(self._converging_since_s, self._esm_changed_wall_s or 0.0, self._cells_changed_wall_s)
+        if self._ratemap_drained_wall_s is None and self._ratemap_has_judged_the_survey():
+            self._ratemap_drained_wall_s = now_s  # under load, ingestion can lag the survey by minutes
+        quiet_since_s = max(self._converging_since_s, self._esm_changed_wall_s or 0.0, self._cells_changed_wall_s,
+                            self._ratemap_drained_wall_s or math.inf)
         converged = (cells is not None and cells.esm_revision == self.esm_revision
                      and self._esm_changed_wall_s is not None and now_s - quiet_since_s >= self.settle_s)
         if not converged:
