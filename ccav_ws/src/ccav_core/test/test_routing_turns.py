@@ -229,12 +229,15 @@ def test_invalid_moves_are_rejected():
 # ---------------------------------------------------------------- OSM-imported SUMO networks
 # OSM imports shipped with SUMO (their own connections), and DRT with a random 30 % of its moves
 # and 80 % of its U-turns removed as well (real geometry, many restricted handover RIs).
-SUMO_NETS = (("tools/game/DRT/osm.net.xml", None), ("tools/game/bs3d/bs.net.xml", None),
+SUMO_NETS = (("city", None),  # the packaged OSM city (ccav_core/scenarios/city.net.xml)
+             ("tools/game/DRT/osm.net.xml", None), ("tools/game/bs3d/bs.net.xml", None),
              ("tools/game/A10KW/osm.net.xml", None), ("tools/game/fokr_bs_demo/fokr_bs.net.xml.gz", None),
              ("tools/game/DRT/osm.net.xml", 0.7))
 
 
 def sumo_file(relative: str) -> Path:
+    if relative == "city":
+        return Path(__file__).resolve().parents[1] / "ccav_core" / "scenarios" / "city.net.xml"
     sumo = pytest.importorskip("sumo")
     path = Path(sumo.SUMO_HOME) / relative
     if not path.is_file():
@@ -242,7 +245,7 @@ def sumo_file(relative: str) -> Path:
     return path
 
 
-@pytest.fixture(scope="module", params=SUMO_NETS, ids=lambda p: f"{Path(p[0]).parent.name}-{p[1] or 'file'}")
+@pytest.fixture(scope="module", params=SUMO_NETS, ids=lambda p: f"{Path(p[0]).parent.name or p[0]}-{p[1] or 'file'}")
 def sumo_snapshot(request, tmp_path_factory):
     from ccav_core.offline import model_snapshot
     from ccav_core.scenario import load_scenario
