@@ -41,6 +41,18 @@ def ros_domain(monkeypatch: pytest.MonkeyPatch):
     pytest.fail("no free ROS domain id")
 
 
+@pytest.fixture
+def ros_context(ros_domain):
+    """An rclpy context of its own on the test's private domain, for nodes created in process."""
+    import rclpy
+    from rclpy.context import Context
+
+    context = Context()
+    rclpy.init(context=context, domain_id=ros_domain)
+    yield context
+    rclpy.shutdown(context=context)
+
+
 def run_helper(name: str, *args: str, **popen_options) -> subprocess.Popen:
     """Start tests/helpers/<name>.py as a separate process (a real, separate DDS participant)."""
     return subprocess.Popen([sys.executable, str(HELPERS / f"{name}.py"), *args],

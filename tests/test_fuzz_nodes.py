@@ -29,17 +29,6 @@ pytestmark = pytest.mark.ros
 FUZZ = settings(max_examples=60, deadline=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 
-@pytest.fixture
-def ros_context(ros_domain):
-    import rclpy
-    from rclpy.context import Context
-
-    context = Context()
-    rclpy.init(context=context, domain_id=ros_domain)
-    yield context
-    rclpy.shutdown(context=context)
-
-
 def make(node_class, context, **parameters):
     overrides = [Parameter("scenario", value=str(SMALL_SCENARIO))] + [Parameter(k, value=v) for k, v in parameters.items()]
     return node_class(context=context, parameter_overrides=overrides)

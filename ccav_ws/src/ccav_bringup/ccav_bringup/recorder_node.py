@@ -23,6 +23,7 @@ from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityP
 
 from ccav_bringup.bag import BagWriter, qos_profiles_yaml
 from ccav_ros.interfaces import interface_class
+from ccav_ros.parameters import declare
 from ccav_ros.runtime import main_for
 
 RECORDER_DEPTH = 1000
@@ -80,12 +81,18 @@ class RecorderNode(Node):
 
     def __init__(self, **node_options) -> None:
         super().__init__("recorder", **node_options)
-        output = self.declare_parameter("output", "").value
-        directory = self.declare_parameter("output_dir", "bags").value
-        self._prefix = self.declare_parameter("topic_prefix", "/ccav").value.rstrip("/")
-        self._extra_topics = set(self.declare_parameter("extra_topics", ["/diagnostics", "/clock"]).value)
-        discovery_period_s = self.declare_parameter("discovery_period_s", 0.25).value
-        flush_period_s = self.declare_parameter("flush_period_s", 1.0).value
+        output = declare(self, "output", "", "MCAP file to write (a split suffix _<n> is added when it exists); "
+                         "\"\" = a timestamped file in output_dir")
+        directory = declare(self, "output_dir", "bags", "directory of the timestamped recordings (when output "
+                            "is \"\")")
+        self._prefix = declare(self, "topic_prefix", "/ccav", "topics under this namespace are recorded",
+                               check=lambda p: None if p.startswith("/") else "must be an absolute namespace").rstrip("/")
+        self._extra_topics = set(declare(self, "extra_topics", ["/diagnostics", "/clock"], "topics recorded "
+                                         "besides those under topic_prefix"))
+        discovery_period_s = declare(self, "discovery_period_s", 0.25, "period of the topic discovery [s]",
+                                     min=1e-3, max=3600.0)
+        flush_period_s = declare(self, "flush_period_s", 1.0, "the MCAP file is flushed this often [s]: a crash "
+                                 "loses at most this last period", min=1e-3, max=3600.0)
         self.path = free_path(pathlib.Path(output) if output else default_bag_path(directory))
         self._writer = BagWriter(self.path)
         self._recorded: dict[str, object] = {}

@@ -1,17 +1,22 @@
 # CCAV node parameters, in the standard ROS 2 parameter-file format: the same file works with
 # `--ros-args --params-file` on a full ROS install. Nodes live in the /ccav namespace; the
 # cell controllers in /ccav/bs_<id>. A node reads only the parameters it declares.
+# Scenario-level settings (gamma_mbps, min_samples, ...) come from the scenario file, their one
+# source: the nodes' defaults are the scenario's (set min_samples here only to override it for the
+# live graph alone). `ros2 param describe` shows each parameter's description, units, range and
+# whether it is read-only (most are: read once at start-up).
 /**:
   ros__parameters:
     scenario: ""                  # scenario YAML; "" = the packaged default (Manhattan, 21 BSs)
-    min_samples: 10               # reports per bin, BS and speed class before a bin is known
-                                  # (rate map), = survey passes per speed class (fleet)
     security: "off"               # "on": signed maps, authenticated reports (ccav_ros.auth); ccav
                                   # launch / demo set "on" and keys_dir (keys made for the run)
     keys_dir: ""                  # ccav keys generate --out DIR
+    total_channels: 10.0          # B_0 (allocator; controllers: the equal share until an allocation)
 
 /ccav/ratemap:
   ros__parameters:
+    # QoS of the report streams and cell maps is overridable (read at start-up), e.g.
+    # qos_overrides./ccav/rate_reports.subscription.depth: 50000
     recompute_period_s: 1.0       # debounce: cells recomputed at most this often, after new data
     max_batch_reports: 100000     # larger RateReportArray messages are refused whole (counted)
     ingest_slice_reports: 10000   # reports ingested per step: one step holds the node < 100 ms (Manhattan)
@@ -33,14 +38,12 @@
 
 /ccav/allocator:
   ros__parameters:
-    total_channels: 10.0          # B_0
     objective: max_total_throughput   # or max_min_fairness
     granularity_channels: 0.0     # 0: continuous channels; 1.0: whole channels (MILP)
     solve_period_s: 1.0
 
 /**/cell_controller:
   ros__parameters:
-    total_channels: 10.0          # B_0, for the equal share used until an allocation arrives
     publish_period_s: 1.0         # re-check (AV timeouts); published only on change
     alpha: 2.0                    # T_v = 1 / (alpha f_D(v))
     t_pilot_s: 0.0005

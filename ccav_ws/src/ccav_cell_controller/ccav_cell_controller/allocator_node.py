@@ -15,7 +15,8 @@ from ccav_msgs.msg import CellControl, ChannelAllocation as ChannelAllocationMsg
 from rclpy.node import Node
 
 from ccav_core.auth import ALLOCATOR_ROLE
-from ccav_core.channel_allocation import (Cell, ChannelAllocationError, Objective, allocate_channels)
+from ccav_core.channel_allocation import (DEFAULT_TOTAL_CHANNELS, Cell, ChannelAllocationError, Objective,
+                                          allocate_channels)
 from ccav_core.cctc import CellGeometry, InvalidCctcParameters, cell_sum_flow_av_per_min, max_avs_per_channel
 from ccav_core.esm import effective_speed_map
 from ccav_core.traffic_geometry import cell_lanes, roads_through_cells
@@ -23,9 +24,10 @@ from ccav_core.validation import InvalidInput, MapBounds, check_cell_control, ch
 from ccav_ros.auth import Security
 from ccav_ros.conversions import InvalidCellMap, cctc_parameters_from_msg, cell_map_from_msg, esm_to_msg, gamma_topic
 from ccav_ros.diagnostics import DiagnosticCounters
-from ccav_ros.qos import MAP_QOS
+from ccav_ros.parameters import declare, one_of, positive
+from ccav_ros.qos import MAP_QOS, tunable_publisher
 from ccav_ros.runtime import main_for
-from ccav_ros.scenario_param import declare_scenario
+from ccav_ros.scenario_param import declare_gamma, declare_scenario
 
 
 def flow_per_channel_av_per_min(control: CellControl) -> float:
@@ -42,12 +44,17 @@ class AllocatorNode(Node):
     def __init__(self, **node_options) -> None:
         super().__init__("allocator", **node_options)
         self.scenario = declare_scenario(self)
-        gamma_mbps = float(self.declare_parameter("gamma_mbps", self.scenario.gamma_mbps).value)
-        self.total_channels = float(self.declare_parameter("total_channels", 10.0).value)
-        self.objective = Objective(self.declare_parameter("objective", Objective.MAX_TOTAL_THROUGHPUT.value).value)
-        granularity = float(self.declare_parameter("granularity_channels", 0.0).value)
+        gamma_mbps = declare_gamma(self, self.scenario, "the rate requirement whose cell map is allocated")
+        self.total_channels = declare(self, "total_channels", DEFAULT_TOTAL_CHANNELS, "B_0, total channels shared by the cells "
+                                      "[channels]", min=0.0, max=1e6, check=positive)
+        objectives = [o.value for o in Objective]
+        self.objective = Objective(declare(self, "objective", Objective.MAX_TOTAL_THROUGHPUT.value,
+                                           f"Lemma 2's objective, one of {objectives}", check=one_of(objectives)))
+        granularity = declare(self, "granularity_channels", 0.0, "allocation step [channels]: 0 = continuous, "
+                              "1.0 = whole channels (MILP)", min=0.0, max=1e6)
         self.granularity = granularity if granularity > 0 else None
-        period_s = float(self.declare_parameter("solve_period_s", 1.0).value)
+        period_s = declare(self, "solve_period_s", 1.0, "Lemma 2 / ESM solve period [s] (solved only when the "
+                           "inputs changed)", min=1e-3, max=3600.0)
         self._diagnostics = DiagnosticCounters(self)
         self._bounds = MapBounds.of(self.scenario.network, 0.0)
         self._security = Security(self, self._diagnostics, ALLOCATOR_ROLE)
@@ -57,8 +64,8 @@ class AllocatorNode(Node):
         self._allocation_revision = 0
         self._esm_revision = 0
         self._esm_speeds_mps: np.ndarray | None = None
-        self._allocation = self.create_publisher(ChannelAllocationMsg, "channel_allocation", MAP_QOS)
-        self._esm = self.create_publisher(EffectiveSpeedMap, "esm", MAP_QOS)
+        self._allocation = tunable_publisher(self, ChannelAllocationMsg, "channel_allocation", MAP_QOS)
+        self._esm = tunable_publisher(self, EffectiveSpeedMap, "esm", MAP_QOS)
         self.create_subscription(GammaCellMap, gamma_topic(gamma_mbps), self._on_cells, MAP_QOS)
         for bs_id in range(len(self.scenario.bs_xy_m)):
             self.create_subscription(CellControl, f"bs_{bs_id}/cell_control",

@@ -15,11 +15,11 @@ from __future__ import annotations
 
 import copy
 from ccav_msgs.msg import AvState, CellControl, ChannelAllocation, GammaCellMap
-from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from ccav_core.auth import controller_role
+from ccav_core.channel_allocation import DEFAULT_TOTAL_CHANNELS
 from ccav_core.cctc import (CctcParameters, InvalidCctcParameters, cell_admission, cell_sum_flow_av_per_min,
                             max_controllable_avs, maximise_cell_flow)
 from ccav_core.traffic_geometry import cell_geometry
@@ -27,15 +27,24 @@ from ccav_core.validation import InvalidInput, MapBounds, bounded_name, check_al
 from ccav_ros.auth import Security
 from ccav_ros.conversions import InvalidCellMap, cctc_parameters_to_msg, cell_map_from_msg, gamma_topic
 from ccav_ros.diagnostics import DiagnosticCounters
-from ccav_ros.qos import MAP_QOS, STREAM_QOS
+from ccav_ros.parameters import declare, parameters_of, positive
+from ccav_ros.qos import MAP_QOS, STREAM_QOS, tunable_publisher
 from ccav_ros.runtime import main_for
-from ccav_ros.scenario_param import declare_scenario
+from ccav_ros.scenario_param import declare_gamma, declare_scenario
 
-# ROS parameter name -> default; the names are CctcParameters' fields (ccav_msgs/CctcParameters)
-MODEL_DEFAULTS = {
-    "alpha": 2.0, "t_pilot_s": 0.5e-3, "t_slot_s": 0.1e-3, "message_rate_hz": 50.0,
-    "t_message_s": 5.0e-3, "mimo_users": 10, "lane_width_m": 3.0, "min_headway_m": 0.0,
-    "speed_limit_mps": 30.0}
+# ROS parameter name -> (default, description); the names are CctcParameters' fields
+# (ccav_msgs/CctcParameters), checked together by CctcParameters on every change
+MODEL_PARAMETERS = {
+    "alpha": (2.0, "pilot-rate scaling: T_v = 1 / (alpha f_D(v)) [1], > 1"),
+    "t_pilot_s": (0.5e-3, "pilot duration T_pilot [s], > 0"),
+    "t_slot_s": (0.1e-3, "slot duration T_slot [s], > 0"),
+    "message_rate_hz": (50.0, "safety-message rate lambda_m [Hz], lambda_m T_m < 1"),
+    "t_message_s": (5.0e-3, "safety-message duration T_m [s], > 0"),
+    "mimo_users": (10, "AVs served per channel by MIMO, L [AVs], >= 1"),
+    "lane_width_m": (3.0, "lane width W [m], > 0"),
+    "min_headway_m": (0.0, "minimum headway D(v) [m]; 0 = neglected (eq. flow)"),
+    "speed_limit_mps": (30.0, "speed limit v_l [m/s], > 0"),
+}
 AV_STATE_TIMEOUT_S = 5.0
 
 
@@ -45,50 +54,50 @@ class CellControllerNode(Node):
     def __init__(self, **node_options) -> None:
         super().__init__("cell_controller", **node_options)
         self.scenario = declare_scenario(self)
-        self.bs_id = int(self.declare_parameter("bs_id", -1).value)
+        self.bs_id = declare(self, "bs_id", -1, "the BS this controller runs (index into the scenario's BSs)",
+                             min=-1, max=len(self.scenario.bs_xy_m) - 1)
         if not 0 <= self.bs_id < len(self.scenario.bs_xy_m):
             raise ValueError(f"bs_id {self.bs_id} is not a BS of scenario {self.scenario.name!r}")
-        self.gamma_mbps = float(self.declare_parameter("gamma_mbps", self.scenario.gamma_mbps).value)
-        self.total_channels = float(self.declare_parameter("total_channels", 10.0).value)
-        period_s = float(self.declare_parameter("publish_period_s", 1.0).value)
-        self.declare_parameter("carrier_frequency_hz", self.scenario.radio.carrier_frequency_hz)
-        for name, default in MODEL_DEFAULTS.items():
-            self.declare_parameter(name, default)
+        self.gamma_mbps = declare_gamma(self, self.scenario, "the rate requirement whose cell map this controller follows")
+        self.total_channels = declare(self, "total_channels", DEFAULT_TOTAL_CHANNELS, "B_0, total channels of the area [channels], "
+                                      "for the equal share used until an allocation arrives", min=0.0, max=1e6,
+                                      check=positive)
+        period_s = declare(self, "publish_period_s", 1.0, "re-check period (AV timeouts) [s]; published only on "
+                           "change", min=1e-3, max=3600.0)
+        declare(self, "carrier_frequency_hz", self.scenario.radio.carrier_frequency_hz, "carrier frequency f_c "
+                "[Hz]; default: the scenario's radio", min=0.0, read_only=False)
+        for name, (default, description) in MODEL_PARAMETERS.items():
+            declare(self, name, default, description + "; applied at run time", read_only=False)
         self._diagnostics = DiagnosticCounters(self, hardware_id=f"bs_{self.bs_id}")
         self._security = Security(self, self._diagnostics, controller_role(self.bs_id))
-        self.add_on_set_parameters_callback(self._validate_parameters)
-        self.add_post_set_parameters_callback(lambda _parameters: self._update())
+        parameters_of(self).guard(self._check_model)
         self.parameters = self._model_parameters({})
         self._bounds = MapBounds.of(self.scenario.network, 0.0)
         self._geometry = None
         self._channels = self.total_channels / len(self.scenario.bs_xy_m)
         self._av_seen_s: dict[str, float] = {}
         self._last: CellControl | None = None
-        self._publisher = self.create_publisher(CellControl, "cell_control", MAP_QOS)
+        self._publisher = tunable_publisher(self, CellControl, "cell_control", MAP_QOS)
         self.create_subscription(GammaCellMap, f"/ccav/{gamma_topic(self.gamma_mbps)}", self._on_cells, MAP_QOS)
         self.create_subscription(ChannelAllocation, "/ccav/channel_allocation", self._on_allocation, MAP_QOS)
         self.create_subscription(AvState, "/ccav/av_states", self._on_av_state, STREAM_QOS)
         self.create_timer(period_s, self._update)  # expires AVs; publishes only what changed
+        self.add_post_set_parameters_callback(lambda _parameters: self._update())  # a model change
 
     def _model_parameters(self, changes: dict) -> CctcParameters:
-        values = {p.name: p.value for p in self.get_parameters(["carrier_frequency_hz", *MODEL_DEFAULTS])}
+        values = {p.name: p.value for p in self.get_parameters(["carrier_frequency_hz", *MODEL_PARAMETERS])}
         values.update(changes)
         return CctcParameters(**values)
 
-    def _validate_parameters(self, parameters: list[Parameter]) -> SetParametersResult:
-        model = {p.name: p.value for p in parameters if p.name in MODEL_DEFAULTS or p.name == "carrier_frequency_hz"}
+    def _check_model(self, parameters: list[Parameter]) -> str | None:
+        """The ccav_ros.parameters guard: the changed model must be a valid CctcParameters."""
+        model = {p.name: p.value for p in parameters if p.name in MODEL_PARAMETERS or p.name == "carrier_frequency_hz"}
         try:
             if model:
                 self._model_parameters(model)
-            for p in parameters:
-                if p.name == "total_channels" and not (isinstance(p.value, float) and p.value > 0):
-                    raise InvalidCctcParameters("total_channels must be a float > 0")
-                if p.name in ("bs_id", "scenario", "gamma_mbps") and hasattr(self, "_publisher"):
-                    raise InvalidCctcParameters(f"{p.name} is fixed at start-up")
-        except (InvalidCctcParameters, TypeError) as error:
-            self._diagnostics.increment("rejected_parameter")
-            return SetParametersResult(successful=False, reason=str(error))
-        return SetParametersResult(successful=True)
+        except InvalidCctcParameters as error:
+            return str(error)
+        return None
 
     def _on_cells(self, message: GammaCellMap) -> None:
         if not self._security.verify(message):

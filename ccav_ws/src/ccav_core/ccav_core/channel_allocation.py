@@ -31,6 +31,7 @@ from scipy.optimize import Bounds, LinearConstraint, OptimizeResult, milp
 from .errors import CcavError
 
 # Relative tolerance for "equal" flows and for the fairness level kept in the second stage.
+DEFAULT_TOTAL_CHANNELS = 10.0  # B_0 of the paper's traffic-control setup (the nodes' default)
 _REL_TOL = 1e-7
 
 

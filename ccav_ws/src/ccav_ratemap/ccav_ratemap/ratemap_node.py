@@ -42,7 +42,8 @@ from ccav_ros.conversions import InvalidSpeedMap, cell_map_to_msg, esm_from_msg,
 from ccav_ros.checkpointing import PeriodicCheckpoint
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.markers import cell_markers
-from ccav_ros.qos import MAP_QOS, REPORT_QOS
+from ccav_ros.parameters import declare
+from ccav_ros.qos import MAP_QOS, REPORT_QOS, tunable_publisher, tunable_subscription
 from ccav_ros.runtime import main_for
 from ccav_ros.scenario_param import declare_scenario
 
@@ -55,10 +56,18 @@ class RateMapNode(Node):
     def __init__(self, **node_options) -> None:
         super().__init__("ratemap", **node_options)
         self.scenario = declare_scenario(self)
-        period_s = self.declare_parameter("recompute_period_s", 1.0).value
-        min_samples = self.declare_parameter("min_samples", self.scenario.min_samples).value
-        sender_limits = {name: self.declare_parameter(name, default).value for name, default in (  # issue 9
-            ("trim_senders", 0), ("sender_rate_per_s", 1000.0), ("sender_burst", 100000.0))}
+        period_s = declare(self, "recompute_period_s", 1.0, "debounce [s]: cells are recomputed at most this "
+                           "often, after new reports or a new ESM", min=1e-3, max=3600.0)
+        min_samples = declare(self, "min_samples", self.scenario.min_samples, "reports per bin, BS and speed "
+                              "class before a bin is known [reports]; default: the scenario's min_samples (set it "
+                              "there, so the live graph and the offline commands agree)", min=1, max=1_000_000)
+        sender_limits = {  # issue 9: per-sender limits on authenticated reports
+            "trim_senders": declare(self, "trim_senders", 0, "lowest sender votes left out of each bin's estimate "
+                                    "[senders] (1: one lying AV per bin cannot uncover it)", min=0, max=1000),
+            "sender_rate_per_s": declare(self, "sender_rate_per_s", 1000.0, "token-bucket refill per AV "
+                                         "[reports/s]", min=1e-6, max=1e9),
+            "sender_burst": declare(self, "sender_burst", 100000.0, "token-bucket size per AV [reports]",
+                                    min=1.0, max=1e12)}
         self._estimator = RateMapEstimator(
             self.scenario.network, self.scenario.bs_xy_m, self.scenario.bin_length_m,
             self.scenario.speed_classes_mps, self.scenario.gamma_levels_mbps, min_samples, **sender_limits)
@@ -67,27 +76,36 @@ class RateMapNode(Node):
         self._revision = 0
         self._published_state: tuple[int, int] | None = None
         self._last_cells: dict[float, tuple] = {}  # gamma -> (cells, esm revision) last published
-        self.max_batch_reports = int(self.declare_parameter("max_batch_reports", DEFAULT_MAX_BATCH_REPORTS).value)
-        self.ingest_slice_reports = int(self.declare_parameter("ingest_slice_reports", 10_000).value)
-        self._queue = ReportQueue(int(self.declare_parameter("max_queued_reports", 2_000_000).value))
+        self.max_batch_reports = declare(
+            self, "max_batch_reports", DEFAULT_MAX_BATCH_REPORTS, "larger RateReportArray messages are refused "
+            "whole (counted) [reports]; applied at run time", min=1, max=100_000_000, read_only=False,
+            on_change=lambda value: setattr(self, "max_batch_reports", value))
+        self.ingest_slice_reports = declare(
+            self, "ingest_slice_reports", 10_000, "reports ingested per work step (bounds how long one step holds "
+            "the node) [reports]; applied at run time", min=1, max=100_000_000, read_only=False,
+            on_change=lambda value: setattr(self, "ingest_slice_reports", value))
+        self._queue = ReportQueue(declare(self, "max_queued_reports", 2_000_000, "reports waiting for ingestion; "
+                                          "beyond, messages are dropped (counted) [reports]", min=1, max=1_000_000_000))
         self._rejected: Counter[str] = Counter()  # whole messages refused, in reports, by reason
         self._diagnostics = DiagnosticCounters(self)
         self._security = Security(self, self._diagnostics, RATEMAP_ROLE, keyring=True)
-        self._cell_publishers = {g: self.create_publisher(GammaCellMap, gamma_topic(g), MAP_QOS)
+        self._cell_publishers = {g: tunable_publisher(self, GammaCellMap, gamma_topic(g), MAP_QOS)
                                  for g in self.scenario.gamma_levels_mbps}
         self._markers = self.create_publisher(MarkerArray, "cell_markers", MAP_QOS)
         lost = SubscriptionEventCallbacks(message_lost=self._on_lost)
-        self.create_subscription(RateReport, "rate_reports", self._on_report, REPORT_QOS, event_callbacks=lost)
-        self.create_subscription(RateReportArray, "rate_report_batches", self._on_batch, REPORT_QOS,
-                                 event_callbacks=lost)
+        tunable_subscription(self, RateReport, "rate_reports", self._on_report, REPORT_QOS, event_callbacks=lost)
+        tunable_subscription(self, RateReportArray, "rate_report_batches", self._on_batch, REPORT_QOS,
+                             event_callbacks=lost)
         self.create_subscription(EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS)
         self.create_timer(period_s, self._recompute)
         self._cell_job: Iterator[None] | None = None
         self._work_timer = self.create_timer(WORK_PERIOD_S, self._work)
         self._work_timer.cancel()  # runs only while there is work
         self._update_counters()
-        checkpoint_path = self.declare_parameter("checkpoint_path", "").value
-        checkpoint_period_s = self.declare_parameter("checkpoint_period_s", 5.0).value
+        checkpoint_path = declare(self, "checkpoint_path", "", "estimator checkpoint file, restored at start "
+                                  "(\"\": no checkpoints; ccav launch sets <run state dir>/ratemap_estimator.ckpt)")
+        checkpoint_period_s = declare(self, "checkpoint_period_s", 5.0, "estimator checkpoint period [s]: a crash "
+                                      "loses at most the reports of this last period", min=0.01, max=86400.0)
         self._checkpoint = checkpoint_path and PeriodicCheckpoint(
             self, self._diagnostics, checkpoint_path, "ratemap_estimator", checkpoint_period_s,
             self._checkpoint_state, self._restore_state)

@@ -25,11 +25,11 @@ import struct
 
 import numpy as np
 from ccav_msgs.msg import RateReport, RateReportArray
-from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 
 from ccav_core import auth
 from ccav_ros.diagnostics import DiagnosticCounters
+from ccav_ros.parameters import declare, parameters_of
 
 SECURITY_MODES = ("on", "off")
 OFF_WARNING = ("SECURITY OFF: messages are neither signed nor verified; any participant on the "
@@ -116,8 +116,12 @@ class Security:
 
     def __init__(self, node: Node, diagnostics: DiagnosticCounters, role: str | None = None,
                  keyring: bool = False) -> None:
-        mode = str(node.declare_parameter("security", "off").value).strip().lower()
-        keys_dir = str(node.declare_parameter("keys_dir", "").value)
+        parameters = parameters_of(node)
+        parameters.diagnostics = diagnostics
+        mode = str(declare(node, "security", "off", "message authentication: \"on\" (signed maps, "
+                           "authenticated reports, parameters fixed at start-up) or \"off\"")).strip().lower()
+        keys_dir = str(declare(node, "keys_dir", "", "directory of the key files (ccav keys generate --out DIR); "
+                               "needed when security is on"))
         if mode not in SECURITY_MODES:
             raise SecurityConfigError(f"security: must be one of {SECURITY_MODES}, not {mode!r}")
         self._node, self._diagnostics, self.role = node, diagnostics, role
@@ -142,7 +146,7 @@ class Security:
         except auth.KeyFileError as error:
             raise SecurityConfigError(str(error)) from None
         diagnostics.values["security"] = "on"
-        node.add_on_set_parameters_callback(self._refuse_changes)
+        parameters.guard(self._refuse_changes)
         self._running = False
         self._started = node.create_timer(0.0, self._on_start)  # the first spin: construction is over
         node.get_logger().info(f"security on: keys from {directory}" + (f", signing as {role}" if role else ""))
@@ -152,15 +156,12 @@ class Security:
         self._started.cancel()
         self._node.destroy_timer(self._started)
 
-    def _refuse_changes(self, parameters) -> SetParametersResult:
+    def _refuse_changes(self, parameters) -> str | None:
+        """A ccav_ros.parameters guard (it counts and logs the refusal)."""
         if not self._running:  # declarations while the node is constructed
-            return SetParametersResult(successful=True)
-        self._diagnostics.increment("rejected_parameter_change")
-        names = ", ".join(p.name for p in parameters)
-        self._node.get_logger().warn(f"refused a parameter change ({names}): security is on",
-                                     throttle_duration_sec=LOG_THROTTLE_S)
-        return SetParametersResult(successful=False, reason="security on: parameters are fixed at start-up "
-                                   "(parameter services answer any DDS participant); restart the node to change them")
+            return None
+        return (f"security on: parameters are fixed at start-up (parameter services answer any DDS "
+                f"participant); restart the node to change {', '.join(p.name for p in parameters)}")
 
     # ------------------------------------------------------------------ maps
     def sign(self, message):

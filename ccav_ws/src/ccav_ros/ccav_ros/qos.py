@@ -1,5 +1,16 @@
-"""QoS profiles of the CCAV topics (one place, so publishers and subscribers agree)."""
+"""QoS profiles of the CCAV topics (one place, so publishers and subscribers agree).
+
+Where users tune QoS (the report streams, the maps), entities are made with `tunable_publisher`
+/ `tunable_subscription`: history, depth and reliability become read-only parameters that a
+parameter file sets, e.g. `qos_overrides./ccav/rate_reports.subscription.depth: 50000` for the
+rate map (rclpy's QoSOverridingOptions.with_default_policies).
+"""
+from __future__ import annotations
+import copy
+
+from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos_overriding_options import QoSOverridingOptions
 
 # Map-like state (cell maps, ESM, cell control, allocation): a late joiner gets the latest.
 MAP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
@@ -22,3 +33,18 @@ REPORT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=REPORT_HISTORY_DE
 SERVICE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
                          reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.VOLATILE)
+
+
+def tunable_publisher(node: Node, message_type, topic: str, profile: QoSProfile, **options):
+    """`node.create_publisher` with QoS overridable by parameters (see the module docstring)."""
+    return node.create_publisher(message_type, topic, copy.copy(profile),  # rclpy writes overrides
+                                 qos_overriding_options=OVERRIDABLE, **options)  # into the profile given
+
+
+def tunable_subscription(node: Node, message_type, topic: str, callback, profile: QoSProfile, **options):
+    """`node.create_subscription` with QoS overridable by parameters (see the module docstring)."""
+    return node.create_subscription(message_type, topic, callback, copy.copy(profile),
+                                    qos_overriding_options=OVERRIDABLE, **options)
+
+
+OVERRIDABLE = QoSOverridingOptions.with_default_policies()

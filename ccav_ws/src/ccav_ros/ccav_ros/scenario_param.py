@@ -4,13 +4,25 @@ from __future__ import annotations
 from rclpy.node import Node
 
 from ccav_core.scenario import Scenario, load_scenario
+from ccav_ros.parameters import declare
 
 
 def declare_scenario(node: Node) -> Scenario:
     """Declare `scenario` and load it (a bad file fails the node's start with its reason)."""
-    path = node.declare_parameter("scenario", "").value
+    path = declare(node, "scenario", "", "scenario YAML file (road network, BSs, radio, gamma levels, "
+                   "min_samples, ...); \"\" = the packaged default (Manhattan). The scenario is the one source "
+                   "of scenario-level settings")
     scenario = load_scenario(path or None)
     node.get_logger().info(f"scenario {scenario.name!r} ({scenario.source}): "
                            f"{scenario.network.n_intersections} intersections, "
                            f"{scenario.network.n_segments} segments, {len(scenario.bs_xy_m)} BSs")
     return scenario
+
+
+def declare_gamma(node: Node, scenario: Scenario, role: str) -> float:
+    """Declare the read-only `gamma_mbps` (`role`: what the node does with it), one of the
+    scenario's gamma levels (the rate map publishes cell maps for those only)."""
+    levels = list(scenario.gamma_levels_mbps)
+    return declare(node, "gamma_mbps", scenario.gamma_mbps, f"{role} [Mbit/s]; one of the scenario's "
+                   f"gamma_levels_mbps, default its gamma_mbps", min=0.0,
+                   check=lambda gamma: None if gamma in levels else f"not one of the scenario's gamma levels {levels}")

@@ -9,6 +9,8 @@ message, never an exception: each request is validated first (ccav_core.validati
 algorithm name of at most 64 bytes, never echoed; finite positions inside the map's bounding
 box plus the snap tolerance; the enumeration bound capped at the router's), and so is every cell
 map and ESM before it replaces the routing state; refusals are counted by reason on /diagnostics.
+`snap_tolerance_m` and `max_top_layer_paths` may be changed at run time (security off): the next
+request uses them.
 """
 from __future__ import annotations
 
@@ -31,6 +33,7 @@ from ccav_ros.auth import Security
 from ccav_ros.conversions import (MAP_FRAME, InvalidCellMap, InvalidSpeedMap, cell_map_from_msg, esm_from_msg,
                                   gamma_topic, point, route_status_name)
 from ccav_ros.diagnostics import DiagnosticCounters
+from ccav_ros.parameters import declare
 from ccav_ros.qos import MAP_QOS, SERVICE_QOS, STREAM_QOS
 from ccav_ros.runtime import run_nodes
 from ccav_ros.scenario_param import declare_scenario
@@ -61,9 +64,14 @@ class RouterNode(Node):
     def __init__(self, **node_options) -> None:
         super().__init__("router", **node_options)
         self.scenario = declare_scenario(self)
-        self.snap_tolerance_m = float(self.declare_parameter("snap_tolerance_m", 50.0).value)
-        self.max_top_layer_paths = int(self.declare_parameter("max_top_layer_paths", DEFAULT_MAX_TOP_LAYER_PATHS).value)
-        self._bounds = MapBounds.of(self.scenario.network, self.snap_tolerance_m)
+        self._set_snap_tolerance(declare(
+            self, "snap_tolerance_m", 50.0, "request positions farther than this from every RI are refused, and "
+            "so are cell maps reaching outside the road network's bounding box grown by it [m]; applied at run "
+            "time", min=0.0, max=1e6, read_only=False, on_change=self._set_snap_tolerance))
+        self.max_top_layer_paths = declare(
+            self, "max_top_layer_paths", DEFAULT_MAX_TOP_LAYER_PATHS, "enumeration bound of two_layer_paper, the "
+            "cap on a request's own bound [paths]; applied at run time", min=1, max=10_000_000, read_only=False,
+            on_change=lambda value: setattr(self, "max_top_layer_paths", value))
         self._diagnostics = DiagnosticCounters(self)
         self._security = Security(self, self._diagnostics)
         self._cell_maps: dict[float, CellMap] = {}
@@ -77,6 +85,14 @@ class RouterNode(Node):
         self._service = self.create_service(GetRoute, "get_route", self._on_get_route, qos_profile=SERVICE_QOS,
                                             callback_group=MutuallyExclusiveCallbackGroup())
         self._service.configure_introspection(self.get_clock(), STREAM_QOS, ServiceIntrospectionState.CONTENTS)
+
+    def _set_snap_tolerance(self, tolerance_m: float) -> None:
+        """Applies `snap_tolerance_m`: one assignment of (tolerance, the bounds grown by it)."""
+        self._snap = (tolerance_m, MapBounds.of(self.scenario.network, tolerance_m))
+
+    @property
+    def snap_tolerance_m(self) -> float:
+        return self._snap[0]
 
     # ------------------------------------------------------------------ state updates
     def _swap(self, **changes) -> None:
@@ -95,7 +111,7 @@ class RouterNode(Node):
             return
         try:
             cell_map = check_cell_map(cell_map_from_msg(message, self.scenario.network.segment_length_m),
-                                      self.scenario.network, self.scenario.bs_xy_m, self._bounds)
+                                      self.scenario.network, self.scenario.bs_xy_m, self._snap[1])
         except (InvalidCellMap, InvalidInput) as error:
             self._diagnostics.increment("rejected_cell_map")
             self.get_logger().error(f"ignoring cell map revision {message.revision}: {error}",
@@ -116,26 +132,27 @@ class RouterNode(Node):
         self._swap(esm_speeds_mps=speeds, esm_revision=message.revision)
 
     # ------------------------------------------------------------------ the service
-    def _endpoint(self, intersection: int, position) -> int | None:
+    def _endpoint(self, intersection: int, position, snap: tuple[float, MapBounds]) -> int | None:
         if intersection != NONE:
             return intersection
-        if not self._bounds.contains(position.x, position.y):
+        tolerance_m, bounds = snap
+        if not bounds.contains(position.x, position.y):
             return None
         xy = np.array([[position.x, position.y]])
-        nearest = int(self.scenario.network.nearest_intersection(xy, self.snap_tolerance_m)[0])
+        nearest = int(self.scenario.network.nearest_intersection(xy, tolerance_m)[0])
         return None if nearest < 0 else nearest
 
     def _on_get_route(self, request: GetRoute.Request, response: GetRoute.Response) -> GetRoute.Response:
         started = time.perf_counter()
-        snapshot = self._snapshot  # one consistent state for the whole query
+        snapshot, snap = self._snapshot, self._snap  # one consistent state for the whole query
         try:
             algorithm = bounded_name(request.algorithm, "algorithm")
-            start = self._endpoint(request.start_intersection, request.start_position)
-            goal = self._endpoint(request.goal_intersection, request.goal_position)
+            start = self._endpoint(request.start_intersection, request.start_position, snap)
+            goal = self._endpoint(request.goal_intersection, request.goal_position, snap)
             if start is None or goal is None:
                 response.status = GetRoute.Response.STATUS_OFF_NETWORK
                 response.message = (f"{'start' if start is None else 'goal'} position is not finite or farther "
-                                    f"than {self.snap_tolerance_m:g} m from every intersection")
+                                    f"than {snap[0]:g} m from every intersection")
                 response.algorithm = algorithm or "two_layer"
             else:
                 bound = min(request.max_top_layer_paths or self.max_top_layer_paths, self.max_top_layer_paths)

@@ -33,19 +33,29 @@ from std_msgs.msg import String
 
 from ccav_core.fleet import Fleet, StepOutput, TripRecord, survey_traces
 from ccav_core.gamma_cells import CellMap, cells_from_model, covered_length_agreement
+from ccav_core.routing import ALGORITHMS as ROUTING_ALGORITHMS
 from ccav_core.scenario import self_contained_yaml
 from ccav_core.trip import measure
 from ccav_core.validation import InvalidInput, MapBounds, check_cell_control, check_cell_map
 from ccav_ros.auth import Security, relay_of
 from ccav_ros.conversions import InvalidCellMap, InvalidSpeedMap, cell_map_from_msg, esm_from_msg, gamma_topic
 from ccav_ros.diagnostics import DiagnosticCounters
-from ccav_ros.qos import MAP_QOS, REPORT_QOS, SERVICE_QOS, STREAM_QOS
+from ccav_ros.parameters import declare
+from ccav_ros.qos import MAP_QOS, REPORT_QOS, SERVICE_QOS, STREAM_QOS, tunable_publisher
 from ccav_ros.runtime import main_for, request_stop
-from ccav_ros.scenario_param import declare_scenario
+from ccav_ros.scenario_param import declare_gamma, declare_scenario
 
 ALGORITHMS = ["two_layer", "shortest_time", "greedy", "greedy_cc"]
 ROUTE_ATTEMPTS = 3
 ACK_TIMEOUT_S = 10.0
+
+
+def _names(algorithms: list[str]) -> str | None:
+    """The `algorithms` check: known routing algorithms, at least one."""
+    unknown = [a for a in algorithms if a not in ROUTING_ALGORITHMS]
+    if unknown or not algorithms:
+        return f"unknown {unknown}; use some of {list(ROUTING_ALGORITHMS)}" if unknown else "empty"
+    return None
 
 
 class Phase(enum.Enum):
@@ -66,25 +76,37 @@ class FleetNode(Node):
     def __init__(self, **node_options) -> None:
         super().__init__("fleet", **node_options)
         self.scenario = declare_scenario(self)
-        p = self.declare_parameter
-        self.gamma_mbps = float(p("gamma_mbps", self.scenario.gamma_mbps).value)
-        self.algorithms = list(p("algorithms", ALGORITHMS).value)
-        self.trips_per_algorithm = int(p("trips_per_algorithm", 25).value)
-        self.max_concurrent_trips = int(p("max_concurrent_trips", 50).value)
-        self.step_s = float(p("step_s", 1.0).value)
-        self.sim_rate = float(p("sim_rate", 100.0).value)
-        self.survey_passes = int(p("min_samples", self.scenario.min_samples).value)
-        self.report_subscribers = int(p("report_subscribers", 1).value)
-        self.route_timeout_s = float(p("route_timeout_s", 5.0).value)
-        self.settle_s = float(p("settle_s", 3.0).value)
-        self.convergence_timeout_s = float(p("convergence_timeout_s", 120.0).value)
+        self.gamma_mbps = declare_gamma(self, self.scenario, "the rate requirement of the trips")
+        self.algorithms = list(declare(self, "algorithms", ALGORITHMS, "routing algorithms compared, each over "
+                                       "the same trips (ccav_core.routing names)", check=_names))
+        self.trips_per_algorithm = declare(self, "trips_per_algorithm", 25, "trips per algorithm [trips]",
+                                           min=0, max=1_000_000)
+        self.max_concurrent_trips = declare(self, "max_concurrent_trips", 50, "trips driven at once [trips]",
+                                            min=1, max=1_000_000)
+        self.step_s = declare(self, "step_s", 1.0, "simulated time per tick [s]", min=1e-3, max=60.0)
+        self.sim_rate = declare(self, "sim_rate", 100.0, "simulated seconds per wall second [1]", min=1e-3, max=1e6)
+        self.survey_passes = declare(self, "min_samples", self.scenario.min_samples, "survey passes per speed "
+                                     "class [passes] (= the rate map's min_samples, reports per bin, BS and speed "
+                                     "class); default: the scenario's min_samples", min=1, max=1_000_000)
+        self.report_subscribers = declare(self, "report_subscribers", 1, "rate-report subscribers to wait for "
+                                          "before the survey [subscribers]", min=0, max=1000)
+        self.route_timeout_s = declare(self, "route_timeout_s", 5.0, "time for a route answer before a retry [s]",
+                                       min=1e-3, max=3600.0)
+        self.settle_s = declare(self, "settle_s", 3.0, "the cell map and ESM must be unchanged this long before "
+                                "trips start [wall s]", min=0.0, max=3600.0)
+        self.convergence_timeout_s = declare(self, "convergence_timeout_s", 120.0, "longest wait for the cell "
+                                             "map and ESM to converge [wall s]", min=0.0, max=86400.0)
         self._converging_since_s: float | None = None
-        self.exit_when_done = bool(p("exit_when_done", True).value)
-        seed = int(p("seed", 7).value)
+        self.exit_when_done = declare(self, "exit_when_done", True, "exit 0 when every trip is done (the "
+                                      "launcher then stops the graph)")
+        seed = declare(self, "seed", 7, "seed of the trips and the AVs' measurement noise", min=0, max=2 ** 32 - 1)
+        bs_per_report = declare(self, "bs_per_report", 2, "strongest BSs each AV measures per sample [BSs]",
+                                min=1, max=1000)
+        gps_noise_m = declare(self, "gps_noise_m", 0.0, "standard deviation of the reported positions [m]",
+                              min=0.0, max=1e4)
         self.radio = self.scenario.radio_model()
         self.fleet = Fleet(self.scenario.network, self.radio, self.gamma_mbps, self.scenario.epsilon,
-                           self.scenario.bin_length_m, seed, int(p("bs_per_report", 2).value),
-                           float(p("gps_noise_m", 0.0).value))
+                           self.scenario.bin_length_m, seed, bs_per_report, gps_noise_m)
         self.rng = np.random.default_rng(seed)
         self.t_s = self.get_clock().now().nanoseconds / 1e9  # simulated time starts at wall time
         self.phase = Phase.SURVEY
@@ -105,8 +127,8 @@ class FleetNode(Node):
         self._security = Security(self, self._diagnostics, keyring=True)  # the AVs' and BSs' keys
         self._credentials: dict[str, str] = {}  # simulated AV -> the keyring AV id it reports as
         self._clock_publisher = self.create_publisher(Clock, "/clock", 10)
-        self._reports = self.create_publisher(RateReportArray, "rate_report_batches", REPORT_QOS)
-        self._states = self.create_publisher(AvState, "av_states", STREAM_QOS)
+        self._reports = tunable_publisher(self, RateReportArray, "rate_report_batches", REPORT_QOS)
+        self._states = tunable_publisher(self, AvState, "av_states", STREAM_QOS)
         self._results = self.create_publisher(TripResult, "trip_results", STREAM_QOS)
         self._router = self.create_client(GetRoute, "get_route", qos_profile=SERVICE_QOS)
         # the scenario itself, road network file and BS sites embedded, so that a recording
