@@ -14,8 +14,13 @@
   <exec_depend>ccav_ratemap</exec_depend>
   <exec_depend>ccav_router</exec_depend>
   <exec_depend>ccav_cell_controller</exec_depend>
+  <exec_depend>ccav_sim</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-mcap-pip</exec_depend>
+  <exec_depend>python3-pytest</exec_depend>  <!-- ccav test -->
 
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-rosbags-pip</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

@@ -11,6 +11,8 @@
   <exec_depend>ccav_msgs</exec_depend>
   <exec_depend>ccav_core</exec_depend>
   <exec_depend>ccav_ros</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -12,8 +12,13 @@
   <exec_depend>python3-networkx</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-cryptography</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-tqdm</exec_depend>
+  <exec_depend>python3-sumolib-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
+  <test_depend>python3-eclipse-sumo-pip</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

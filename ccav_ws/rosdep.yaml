@@ -1,0 +1,12 @@
+# rosdep keys that ros/rosdistro (rosdep/python.yaml) lacks, used by the package.xml files.
+# Register: echo "yaml file://$PWD/ccav_ws/rosdep.yaml" | sudo tee /etc/ros/rosdep/sources.list.d/50-ccav.list
+# && rosdep update. (Versions are pinned in requirements.lock.)
+python3-mcap-pip:
+  debian: {pip: {packages: [mcap]}}
+  ubuntu: {pip: {packages: [mcap]}}
+python3-sumolib-pip:
+  debian: {pip: {packages: [sumolib]}}
+  ubuntu: {pip: {packages: [sumolib]}}
+python3-eclipse-sumo-pip:
+  debian: {pip: {packages: [eclipse-sumo]}}
+  ubuntu: {pip: {packages: [eclipse-sumo]}}
