@@ -73,7 +73,8 @@ def test_imports_are_declared_dependencies(package) -> None:
             assert name == package or name in IMPORT_KEYS, (
                 f"{path.relative_to(REPO)} imports {name}: add its rosdep key to IMPORT_KEYS")
             if name != package and IMPORT_KEYS[name] not in declared:
-                missing.append(f"<{tags[-1]}>{IMPORT_KEYS[name]}</{tags[-1]}> ({path.relative_to(REPO)} imports {name})")
+                tag = tags[-1]
+                missing.append(f"<{tag}>{IMPORT_KEYS[name]}</{tag}> ({path.relative_to(REPO)} imports {name})")
     assert not missing, f"{package}/package.xml lacks " + ", ".join(missing)
 
 

@@ -68,8 +68,7 @@ def test_parameters_are_described_and_read_only_ones_refused(name, ros_context, 
         for descriptor in node.describe_parameters(names):
             assert descriptor.description.strip(), f"{name}: {descriptor.name} has no description"
             assert descriptor.type != ParameterType.PARAMETER_NOT_SET, descriptor.name
-            if descriptor.type in (ParameterType.PARAMETER_DOUBLE, ParameterType.PARAMETER_INTEGER) \
-                    and descriptor.name not in MODEL_NAMES:
+            if descriptor.type in (ParameterType.PARAMETER_DOUBLE, ParameterType.PARAMETER_INTEGER):
                 assert descriptor.floating_point_range or descriptor.integer_range, f"{name}: {descriptor.name}"
         read_only, value = CASES[name][1]
         assert node.describe_parameter(read_only).read_only
@@ -88,10 +87,6 @@ def test_an_out_of_range_start_up_value_fails_with_its_reason(name, ros_context,
         close(make(name, ros_context, tmp_path, **{parameter: value}))
 
 
-MODEL_NAMES = {"alpha", "t_pilot_s", "t_slot_s", "message_rate_hz", "t_message_s", "mimo_users",
-               "lane_width_m", "min_headway_m", "speed_limit_mps"}  # checked together (CctcParameters)
-
-
 def close(node) -> None:
     if hasattr(node, "close"):
         node.close()
@@ -106,7 +101,9 @@ def test_run_time_changes_are_validated(ros_context, tmp_path) -> None:
         assert not refused.successful and "out of range" in refused.reason
         assert ratemap.set_parameters([Parameter("ingest_slice_reports", value=5)])[0].successful
         assert ratemap.ingest_slice_reports == 5  # applied
-        refused = controller.set_parameters([Parameter("alpha", value=0.5)])[0]  # in no range, CctcParameters
+        refused = controller.set_parameters([Parameter("alpha", value=0.5)])[0]  # below the range
+        assert not refused.successful and "out of range" in refused.reason
+        refused = controller.set_parameters([Parameter("alpha", value=1.0)])[0]  # in range, not > 1: CctcParameters
         assert not refused.successful and "alpha" in refused.reason
         assert controller.get_parameter("alpha").value == 2.0 and controller.parameters.alpha == 2.0
         assert parameters_of(controller).refused["alpha"] == 1
@@ -178,3 +175,26 @@ def test_min_samples_has_one_source(ros_context, tmp_path) -> None:
     finally:
         close(ratemap)
         close(fleet)
+
+
+def test_security_on_fixes_every_parameter_once_running(ros_context, tmp_path) -> None:
+    """ccav_ros.auth's refusal is one guard of the node's one callback: declarations pass, a run-time
+    change of a mutable parameter is refused with the reason and counted once."""
+    from rclpy.executors import SingleThreadedExecutor
+
+    from ccav_core import auth
+
+    keys = auth.provision(tmp_path / "keys", auth.av_ids(2), range(len(load_scenario(str(SMALL_SCENARIO)).bs_xy_m)))
+    router = make("router", ros_context, tmp_path, security="on", keys_dir=str(keys))
+    try:
+        executor = SingleThreadedExecutor(context=ros_context)
+        executor.add_node(router)
+        executor.spin_once(timeout_sec=1.0)  # the first spin: construction is over, the node runs
+        executor.remove_node(router)
+        executor.shutdown()
+        refused = router.set_parameters([Parameter("snap_tolerance_m", value=500.0)])[0]
+        assert not refused.successful and refused.reason.startswith("security on")
+        assert router.snap_tolerance_m == 50.0
+        assert router._diagnostics.counts["rejected_parameter_change"] == 1
+    finally:
+        close(router)

@@ -86,7 +86,8 @@ class RecorderNode(Node):
         directory = declare(self, "output_dir", "bags", "directory of the timestamped recordings (when output "
                             "is \"\")")
         self._prefix = declare(self, "topic_prefix", "/ccav", "topics under this namespace are recorded",
-                               check=lambda p: None if p.startswith("/") else "must be an absolute namespace").rstrip("/")
+                               check=lambda p: None if p.startswith("/") else "must be an absolute namespace")
+        self._prefix = self._prefix.rstrip("/")
         self._extra_topics = set(declare(self, "extra_topics", ["/diagnostics", "/clock"], "topics recorded "
                                          "besides those under topic_prefix"))
         discovery_period_s = declare(self, "discovery_period_s", 0.25, "period of the topic discovery [s]",

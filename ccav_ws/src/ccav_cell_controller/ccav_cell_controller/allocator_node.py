@@ -45,8 +45,8 @@ class AllocatorNode(Node):
         super().__init__("allocator", **node_options)
         self.scenario = declare_scenario(self)
         gamma_mbps = declare_gamma(self, self.scenario, "the rate requirement whose cell map is allocated")
-        self.total_channels = declare(self, "total_channels", DEFAULT_TOTAL_CHANNELS, "B_0, total channels shared by the cells "
-                                      "[channels]", min=0.0, max=1e6, check=positive)
+        self.total_channels = declare(self, "total_channels", DEFAULT_TOTAL_CHANNELS, "B_0, total channels "
+                                      "shared by the cells [channels]", min=0.0, max=1e6, check=positive)
         objectives = [o.value for o in Objective]
         self.objective = Objective(declare(self, "objective", Objective.MAX_TOTAL_THROUGHPUT.value,
                                            f"Lemma 2's objective, one of {objectives}", check=one_of(objectives)))

@@ -32,18 +32,18 @@ from ccav_ros.qos import MAP_QOS, STREAM_QOS, tunable_publisher
 from ccav_ros.runtime import main_for
 from ccav_ros.scenario_param import declare_gamma, declare_scenario
 
-# ROS parameter name -> (default, description); the names are CctcParameters' fields
+# ROS parameter name -> (default, description, minimum); the names are CctcParameters' fields
 # (ccav_msgs/CctcParameters), checked together by CctcParameters on every change
-MODEL_PARAMETERS = {
-    "alpha": (2.0, "pilot-rate scaling: T_v = 1 / (alpha f_D(v)) [1], > 1"),
-    "t_pilot_s": (0.5e-3, "pilot duration T_pilot [s], > 0"),
-    "t_slot_s": (0.1e-3, "slot duration T_slot [s], > 0"),
-    "message_rate_hz": (50.0, "safety-message rate lambda_m [Hz], lambda_m T_m < 1"),
-    "t_message_s": (5.0e-3, "safety-message duration T_m [s], > 0"),
-    "mimo_users": (10, "AVs served per channel by MIMO, L [AVs], >= 1"),
-    "lane_width_m": (3.0, "lane width W [m], > 0"),
-    "min_headway_m": (0.0, "minimum headway D(v) [m]; 0 = neglected (eq. flow)"),
-    "speed_limit_mps": (30.0, "speed limit v_l [m/s], > 0"),
+MODEL_PARAMETERS = {  # ranges: bounds of each alone; CctcParameters checks the strict ones and lambda_m T_m < 1
+    "alpha": (2.0, "pilot-rate scaling: T_v = 1 / (alpha f_D(v)) [1], > 1", 1.0),
+    "t_pilot_s": (0.5e-3, "pilot duration T_pilot [s], > 0", 0.0),
+    "t_slot_s": (0.1e-3, "slot duration T_slot [s], > 0", 0.0),
+    "message_rate_hz": (50.0, "safety-message rate lambda_m [Hz], lambda_m T_m < 1", 0.0),
+    "t_message_s": (5.0e-3, "safety-message duration T_m [s], > 0", 0.0),
+    "mimo_users": (10, "AVs served per channel by MIMO, L [AVs]", 1),
+    "lane_width_m": (3.0, "lane width W [m], > 0", 0.0),
+    "min_headway_m": (0.0, "minimum headway D(v) [m]; 0 = neglected (eq. flow)", 0.0),
+    "speed_limit_mps": (30.0, "speed limit v_l [m/s], > 0", 0.0),
 }
 AV_STATE_TIMEOUT_S = 5.0
 
@@ -58,16 +58,16 @@ class CellControllerNode(Node):
                              min=-1, max=len(self.scenario.bs_xy_m) - 1)
         if not 0 <= self.bs_id < len(self.scenario.bs_xy_m):
             raise ValueError(f"bs_id {self.bs_id} is not a BS of scenario {self.scenario.name!r}")
-        self.gamma_mbps = declare_gamma(self, self.scenario, "the rate requirement whose cell map this controller follows")
-        self.total_channels = declare(self, "total_channels", DEFAULT_TOTAL_CHANNELS, "B_0, total channels of the area [channels], "
-                                      "for the equal share used until an allocation arrives", min=0.0, max=1e6,
-                                      check=positive)
+        self.gamma_mbps = declare_gamma(self, self.scenario, "the rate requirement whose cell map it follows")
+        self.total_channels = declare(self, "total_channels", DEFAULT_TOTAL_CHANNELS, "B_0, total channels of the "
+                                      "area [channels], for the equal share used until an allocation arrives",
+                                      min=0.0, max=1e6, check=positive)
         period_s = declare(self, "publish_period_s", 1.0, "re-check period (AV timeouts) [s]; published only on "
                            "change", min=1e-3, max=3600.0)
         declare(self, "carrier_frequency_hz", self.scenario.radio.carrier_frequency_hz, "carrier frequency f_c "
                 "[Hz]; default: the scenario's radio", min=0.0, read_only=False)
-        for name, (default, description) in MODEL_PARAMETERS.items():
-            declare(self, name, default, description + "; applied at run time", read_only=False)
+        for name, (default, description, minimum) in MODEL_PARAMETERS.items():
+            declare(self, name, default, description + "; applied at run time", min=minimum, read_only=False)
         self._diagnostics = DiagnosticCounters(self, hardware_id=f"bs_{self.bs_id}")
         self._security = Security(self, self._diagnostics, controller_role(self.bs_id))
         parameters_of(self).guard(self._check_model)
