@@ -406,7 +406,7 @@ class RateMapEstimator:
 
     def __init__(self, network: RoadNetwork, bs_xy_m: ArrayLike, bin_length_m: float = 10.0,
                  speed_classes_mps: ArrayLike = (10.0, 20.0, 30.0),
-                 gamma_levels_mbps: ArrayLike = (40.0, 55.0, 70.0), min_samples: int = 20,
+                 gamma_levels_mbps: ArrayLike = (40.0, 55.0, 70.0), min_samples: int = 10,
                  match_tolerance_m: float = 20.0, trim_senders: int = 0,
                  sender_rate_per_s: float = np.inf, sender_burst: float = np.inf) -> None:
         speeds = np.sort(np.asarray(speed_classes_mps, dtype=np.float64).ravel())

@@ -289,7 +289,7 @@ def _parse(root: _Section, source: str, base_dir: Path | None, text: str) -> Sce
     speed_classes = root.numbers("speed_classes_mps", [10.0, 20.0, 30.0])
     if sorted(set(speed_classes)) != list(speed_classes):
         raise ScenarioError("speed_classes_mps: must be strictly increasing")
-    min_samples = root.integer("min_samples", 20, minimum=1)
+    min_samples = root.integer("min_samples", 10, minimum=1)
     esm = _parse_esm(root.section("esm"), seed)
     root.done()
     return Scenario(name=name, seed=seed, network=network, bs_xy_m=bs_xy, radio=radio,

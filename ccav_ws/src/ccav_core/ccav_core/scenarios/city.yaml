@@ -38,7 +38,7 @@ gamma_mbps: 55.0
 epsilon: 0.05
 bin_length_m: 10.0
 speed_classes_mps: [5.0, 10.0, 15.0]   # urban streets: 50 km/h (13.89 m/s) and living streets (2.78 m/s)
-min_samples: 20
+min_samples: 10                  # reports per bin, BS and speed class before a bin is known (= survey passes)
 
 esm:
   kind: speed_limit              # each segment's posted limit (the live ESM comes from the controllers)

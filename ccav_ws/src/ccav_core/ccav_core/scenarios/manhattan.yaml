@@ -44,7 +44,7 @@ gamma_mbps: 55.0                 # the paper's main requirement
 epsilon: 0.05
 bin_length_m: 10.0
 speed_classes_mps: [10.0, 20.0, 30.0]
-min_samples: 20                  # reports per bin, BS and speed class before a bin is known
+min_samples: 10                  # reports per bin, BS and speed class before a bin is known (= survey passes)
 
 esm:
   kind: random                   # constant | per_segment | random | speed_limit
