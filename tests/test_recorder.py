@@ -147,3 +147,27 @@ def test_kill_9_recording_is_readable_and_recoverable(ros_domain, tmp_path) -> N
     assert info.complete and {t.topic: t.message_count for t in info.topics}["/ccav/rate_reports"] == 300
     with AnyReader([fixed], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
         assert sum(1 for _ in reader.messages()) == torn.message_count
+
+
+def test_oversized_messages_are_counted_not_recorded(ros_context, tmp_path) -> None:
+    """A hostile 50 MB request reaches the introspection topic before the router refuses it: the
+    recorder keeps the bag small and counts what it left out."""
+    from rclpy.parameter import Parameter
+
+    from ccav_bringup.recorder_node import RecorderNode
+
+    node = RecorderNode(context=ros_context, namespace="/ccav", parameter_overrides=[
+        Parameter("output", value=str(tmp_path / "run.mcap")), Parameter("max_service_event_bytes", value=1000)])
+    try:
+        node._writer.add_topic("/ccav/get_route/_service_event", "ccav_msgs/srv/GetRoute_Event")
+        node._writer.add_topic("/ccav/esm", "ccav_msgs/msg/EffectiveSpeedMap")
+        events, esm = (node._make_callback(t) for t in ("/ccav/get_route/_service_event", "/ccav/esm"))
+        events(b"x" * 1000, {})
+        events(b"x" * 1001, {})
+        esm(b"x" * 5000, {})  # other topics: max_message_bytes (64 MiB)
+        assert node._diagnostics.counts["skipped_oversized"] == 1
+    finally:
+        node.close()
+        node.destroy_node()
+    counts = {t.topic: t.message_count for t in bag_info(tmp_path / "run.mcap").topics}
+    assert (counts["/ccav/get_route/_service_event"], counts["/ccav/esm"]) == (1, 1)

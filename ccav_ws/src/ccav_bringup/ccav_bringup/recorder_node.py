@@ -9,6 +9,10 @@ file; a periodic flush bounds what a kill -9 loses to the last `flush_period_s`.
 The recorder never overwrites a file: when `output` exists (a recorder restarted by the
 launcher after a crash, which leaves the torn file for `ccav bag recover`), it records into
 the next split, `<stem>_1.mcap`, `<stem>_2.mcap`, ... (`run_files` lists a run's files).
+
+A message larger than `max_message_bytes` (service events: `max_service_event_bytes`, since a
+hostile client's huge request reaches the introspection topic before the router refuses it) is
+not recorded: it is counted as `skipped_oversized` on /diagnostics and logged.
 """
 from __future__ import annotations
 
@@ -22,6 +26,7 @@ from rclpy.node import Node
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
 
 from ccav_bringup.bag import BagWriter, qos_profiles_yaml
+from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.interfaces import interface_class
 from ccav_ros.parameters import declare
 from ccav_ros.runtime import main_for
@@ -94,6 +99,12 @@ class RecorderNode(Node):
                                      min=1e-3, max=3600.0)
         flush_period_s = declare(self, "flush_period_s", 1.0, "the MCAP file is flushed this often [s]: a crash "
                                  "loses at most this last period", min=1e-3, max=3600.0)
+        self._max_bytes = declare(self, "max_message_bytes", 64 * 2**20, "larger messages are not recorded "
+                                  "(counted as skipped_oversized) [bytes]", min=1, max=2**31 - 1)
+        self._max_event_bytes = declare(self, "max_service_event_bytes", 2**20, "larger service events (a "
+                                        "request or response) are not recorded (counted) [bytes]",
+                                        min=1, max=2**31 - 1)
+        self._diagnostics = DiagnosticCounters(self)
         self.path = free_path(pathlib.Path(output) if output else default_bag_path(directory))
         self._writer = BagWriter(self.path)
         self._recorded: dict[str, object] = {}
@@ -137,8 +148,14 @@ class RecorderNode(Node):
 
     def _make_callback(self, topic: str):
         write = self._writer.write
+        max_bytes = self._max_event_bytes if topic.endswith("/_service_event") else self._max_bytes
 
         def on_message(data: bytes, info: dict) -> None:
+            if len(data) > max_bytes:
+                self._diagnostics.increment("skipped_oversized")
+                self.get_logger().warn(f"not recording a {len(data)}-byte message on {topic} (limit {max_bytes})",
+                                       throttle_duration_sec=5.0)
+                return
             received_ns = info.get("received_timestamp") or time.time_ns()
             write(topic, data, received_ns, info.get("source_timestamp") or received_ns)
         return on_message
