@@ -17,6 +17,7 @@ from ccav_core.routing import build_snapshot, route
 from ccav_core.scenario import load_scenario
 from ccav_ros.conversions import cell_map_to_msg, gamma_topic
 from ccav_ros.qos import MAP_QOS
+from ccav_ros.service_calls import call_with_retries
 from conftest import SMALL_SCENARIO, spin_until
 
 pytestmark = pytest.mark.ros
@@ -26,9 +27,9 @@ R = GetRoute.Response
 def call(node, client, **fields) -> GetRoute.Response:
     request = GetRoute.Request(start_intersection=fields.pop("start", 0), goal_intersection=fields.pop("goal", 1),
                                gamma_mbps=fields.pop("gamma", 55.0), **fields)
-    future = client.call_async(request)
-    spin_until(node, future.done, what="a route response")
-    return future.result()
+    response = call_with_retries(node, client, request, attempt_timeout_s=10.0)
+    assert response is not None, "no route response in 3 attempts of 10 s"
+    return response
 
 
 @pytest.fixture

@@ -404,6 +404,7 @@ def _route_live(arguments: argparse.Namespace) -> int:
     from ccav_ros.conversions import route_status_name
     from ccav_ros.qos import SERVICE_QOS
     from ccav_ros.runtime import DiscoveryRangeNotSet, require_discovery_range
+    from ccav_ros.service_calls import CALL_ATTEMPTS, call_with_retries
     try:
         require_discovery_range()
     except DiscoveryRangeNotSet as error:
@@ -420,9 +421,7 @@ def _route_live(arguments: argparse.Namespace) -> int:
         request = GetRoute.Request(start_intersection=arguments.start, goal_intersection=arguments.goal,
                                    gamma_mbps=gamma, algorithm=arguments.algorithm,
                                    allow_gamma_relaxation=arguments.relax, seed=arguments.seed)
-        future = client.call_async(request)
-        rclpy.spin_until_future_complete(node, future, timeout_sec=arguments.timeout)
-        response = future.result()
+        response = call_with_retries(node, client, request, attempt_timeout_s=arguments.timeout / CALL_ATTEMPTS)
         if response is None:
             print("ccav: /ccav/get_route gave no response", file=sys.stderr)
             return 2

@@ -44,9 +44,9 @@ from ccav_ros.parameters import declare
 from ccav_ros.qos import MAP_QOS, REPORT_QOS, SERVICE_QOS, STREAM_QOS, tunable_publisher
 from ccav_ros.runtime import main_for, request_stop
 from ccav_ros.scenario_param import declare_gamma, declare_scenario
+from ccav_ros.service_calls import CALL_ATTEMPTS
 
 ALGORITHMS = ["two_layer", "shortest_time", "greedy", "greedy_cc"]
-ROUTE_ATTEMPTS = 3
 ACK_TIMEOUT_S = 10.0
 
 
@@ -298,7 +298,7 @@ class FleetNode(Node):
                 continue
             else:
                 self._router.remove_pending_request(future)
-                if attempt < ROUTE_ATTEMPTS:  # a response can be lost while the reply path is
+                if attempt < CALL_ATTEMPTS:  # a response can be lost while the reply path is
                     self._diagnostics.increment("route_request_retries")  # still being discovered
                     self._request_route(av_id, trip_id, algorithm, start, goal, attempt + 1)
                     continue
