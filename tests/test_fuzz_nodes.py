@@ -180,3 +180,36 @@ def test_controller_allocator_and_fleet_callbacks(ros_context) -> None:
     finally:
         for node in nodes:
             node.destroy_node()
+
+
+def test_fleet_waits_for_the_rate_map_whatever_its_diagnostics_say(ros_context) -> None:
+    """/diagnostics is unauthenticated: malformed or huge values never start the trips early,
+    another node's status is ignored, and only a rate map that judged the whole survey counts."""
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+    from ccav_sim.fleet_node import FleetNode
+
+    def status(name: str, **values: str) -> DiagnosticArray:
+        return DiagnosticArray(status=[DiagnosticStatus(
+            name=name, values=[KeyValue(key=k, value=v) for k, v in values.items()])])
+
+    fleet = FleetNode(context=ros_context, namespace="/ccav", parameter_overrides=[
+        Parameter("scenario", value=str(SMALL_SCENARIO)), Parameter("exit_when_done", value=False)])
+    try:
+        fleet.survey_reports = 500
+        judged = {"queued_reports": "0", "reports_accepted": "500", "reports_judged": "500"}
+        for message in (status("/ccav/ratemap", reports_received="1e999", **judged),
+                        status("/ccav/ratemap", reports_received="x" * 100_000, **judged),
+                        status("/ccav/ratemap", reports_received="499", **judged),
+                        status("/ccav/ratemap", reports_received="500", queued_reports="3",
+                               reports_accepted="500", reports_judged="500"),
+                        status("/ccav/ratemap", reports_received="500", queued_reports="0",
+                               reports_accepted="500", reports_judged="400"),
+                        status("/ccav/ratemap", reports_received="500"),
+                        status("/ccav/router", reports_received="500", **judged)):
+            fleet._on_diagnostics(message)
+            assert not fleet._ratemap_has_judged_the_survey()
+        fleet._on_diagnostics(status("/ccav/ratemap", reports_received="500", **judged))
+        assert fleet._ratemap_has_judged_the_survey()
+    finally:
+        fleet.destroy_node()
