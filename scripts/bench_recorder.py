@@ -23,6 +23,7 @@ RATES_HZ = (1_000, 2_000, 5_000, 10_000, 20_000)
 
 def publish(rate_hz: float, seconds: float) -> None:
     import rclpy
+
     from ccav_msgs.msg import RateReport
     from ccav_ros.qos import STREAM_QOS
 
@@ -50,6 +51,7 @@ def publish(rate_hz: float, seconds: float) -> None:
 
 def writer_baseline(count: int, directory: pathlib.Path) -> float:
     from rclpy.serialization import serialize_message
+
     from ccav_bringup.bag import BagWriter
     from ccav_msgs.msg import RateReport
 

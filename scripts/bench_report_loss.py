@@ -32,7 +32,7 @@ SLICE_REPORTS = 10_000  # the rate map's default ingest_slice_reports
 def report_columns(n: int, scenario: str):
     import numpy as np
 
-    from ccav_core.scenario import load_scenario
+    from ccav_core.model.scenario import load_scenario
 
     network = load_scenario(scenario or None).network
     segments = np.arange(n) % network.n_segments
@@ -45,8 +45,8 @@ def publish(kind: str, rate_hz: float, seconds: float, batch_size: int, scenario
     import math
 
     import rclpy
-    from ccav_msgs.msg import RateReport, RateReportArray
 
+    from ccav_msgs.msg import RateReport, RateReportArray
     from ccav_ros.qos import REPORT_QOS
 
     rclpy.init()

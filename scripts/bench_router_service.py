@@ -5,7 +5,7 @@ usage: CCAV_ROOT=$PWD . scripts/env.sh && python scripts/bench_router_service.py
 Starts the router on the default Manhattan scenario, feeds it the radio model's cell maps,
 then times N sequential calls from 1 client process and from 8 concurrent client processes
 (p50 / p99 round trip, failures). Baseline measured in the same run: the same queries answered
-in-process by ccav_core.routing.route (no ROS), so the service overhead is also a ratio.
+in-process by ccav_core.routing.facade.route (no ROS), so the service overhead is also a ratio.
 """
 from __future__ import annotations
 
@@ -23,6 +23,7 @@ ALGORITHM = "two_layer"
 
 def client(calls: int, seed: int) -> None:
     import rclpy
+
     from ccav_msgs.srv import GetRoute
     from ccav_ros.qos import SERVICE_QOS
 
@@ -71,11 +72,12 @@ def main() -> None:
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     os.environ.setdefault("ROS_DOMAIN_ID", "78")
     import rclpy
-    from ccav_msgs.msg import GammaCellMap
+
     from ccav_bringup.launcher import NodeSpec, find_executable
+    from ccav_core.model.scenario import load_scenario
     from ccav_core.offline import model_cell_maps
-    from ccav_core.routing import build_snapshot, route
-    from ccav_core.scenario import load_scenario
+    from ccav_core.routing.facade import build_snapshot, route
+    from ccav_msgs.msg import GammaCellMap
     from ccav_ros.conversions import cell_map_to_msg, gamma_topic
     from ccav_ros.qos import MAP_QOS
 

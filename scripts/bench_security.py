@@ -19,18 +19,26 @@ import time
 
 import numpy as np
 from builtin_interfaces.msg import Time
-from ccav_msgs.msg import CellControl, ChannelAllocation, RateReport, RateReportArray
 from cryptography.hazmat.primitives.asymmetric.ed25519 import Ed25519PrivateKey
 
-from ccav_core import auth
-from ccav_core.fleet import survey_traces
-from ccav_core.gamma_cells import RateMapEstimator, cells_from_model, covered_length_agreement, model_covered_bins
+from ccav_core.cells.estimator import RateMapEstimator
+from ccav_core.cells.model_cells import cells_from_model, model_covered_bins
+from ccav_core.cells.types import covered_length_agreement
+from ccav_core.model.scenario import load_scenario
 from ccav_core.offline import model_cell_maps
-from ccav_core.scenario import load_scenario
-from ccav_core.trip import measure
-from ccav_ros.auth import batch_bytes, canonical_bytes, mac_batch, mac_report, report_bytes, sign_map
+from ccav_core.sim.fleet import survey_traces
+from ccav_core.sim.trip import measure
+from ccav_core.trust import auth
+from ccav_msgs.msg import CellControl, ChannelAllocation, RateReport, RateReportArray
+from ccav_ros.auth import (
+    batch_bytes,
+    canonical_bytes,
+    mac_batch,
+    mac_report,
+    report_bytes,
+    sign_map,
+)
 from ccav_ros.conversions import cell_map_to_msg, esm_to_msg
-
 
 ROUNDS = 7
 

@@ -83,7 +83,7 @@ class Fuzzer:
         if self.rng.random() < 0.2:
             lengths[self.rng.randrange(9)] = max(0, n + self.rng.choice([-1, 1, -n]))
         xy = [self.xy() for _ in range(min(n, 500))] or [(0.0, 0.0)]
-        column = lambda values, k: (values * (k // max(1, len(values)) + 1))[:k]  # noqa: E731
+        column = lambda values, k: (values * (k // max(1, len(values)) + 1))[:k]
         return RateReportArray(
             av_ids=column([self.name() if self.rng.random() < 0.01 else "av"], lengths[0]),
             bs_ids=column([self.int_(self.rng.randrange(self.n_bs), 32) for _ in range(5)], lengths[1]),
@@ -157,10 +157,10 @@ def probe(scenario_path: str) -> None:
     """Probe process: a valid GetRoute every PROBE_PERIOD_S until SIGINT; prints each latency in
     ms (-1: unanswered within 10 s). A process of its own, so the fuzzer never delays it."""
     import rclpy
-    from ccav_msgs.srv import GetRoute
     from rclpy.signals import SignalHandlerOptions
 
-    from ccav_core.scenario import load_scenario
+    from ccav_core.model.scenario import load_scenario
+    from ccav_msgs.srv import GetRoute
 
     network = load_scenario(scenario_path).network
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
@@ -213,14 +213,21 @@ def main() -> None:
         return
 
     import rclpy
-    from ccav_msgs.msg import (AvState, CellControl, ChannelAllocation, EffectiveSpeedMap, GammaCellMap, RateReport,
-                               RateReportArray)
-    from ccav_msgs.srv import GetRoute
     from diagnostic_msgs.msg import DiagnosticArray
     from rclpy.executors import MultiThreadedExecutor
 
-    from ccav_core.gamma_cells import cells_from_model
-    from ccav_core.scenario import load_scenario
+    from ccav_core.cells.model_cells import cells_from_model
+    from ccav_core.model.scenario import load_scenario
+    from ccav_msgs.msg import (
+        AvState,
+        CellControl,
+        ChannelAllocation,
+        EffectiveSpeedMap,
+        GammaCellMap,
+        RateReport,
+        RateReportArray,
+    )
+    from ccav_msgs.srv import GetRoute
     from ccav_ros.conversions import cell_map_to_msg, gamma_topic
     from ccav_ros.qos import MAP_QOS, REPORT_QOS, SERVICE_QOS, STREAM_QOS
 

@@ -26,7 +26,7 @@ def loopback_discovery() -> None:
 def ros_domain(monkeypatch: pytest.MonkeyPatch):
     """A ROS_DOMAIN_ID no other test (in this or a parallel run) holds, set in os.environ."""
     for domain_id in range(10, 100):
-        lock = open(f"/tmp/ccav-ros-domain-{domain_id}.lock", "w")  # noqa: SIM115
+        lock = open(f"/tmp/ccav-ros-domain-{domain_id}.lock", "w")
         try:
             fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
@@ -120,7 +120,7 @@ def spin_until(node, predicate, timeout_s: float = 30.0, what: str = "condition"
 
 def start_graph(tmp_path: pathlib.Path, *options: str) -> subprocess.Popen:
     """`ccav launch` on the small test scenario, logging to tmp_path/launcher.log."""
-    log = open(tmp_path / "launcher.log", "w")  # noqa: SIM115
+    log = open(tmp_path / "launcher.log", "w")
     return subprocess.Popen([sys.executable, "-m", "ccav_bringup.cli", "launch", "--scenario",
                              str(SMALL_SCENARIO), *options],
                             env=dict(os.environ), stdout=log, stderr=subprocess.STDOUT)

@@ -5,16 +5,24 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from ccav_msgs.msg import (CellControl, CoreNode, EffectiveSpeedMap, GammaCell, GammaCellMap, RateReport,
-                           RateReportArray, SegmentCoverage)
-from ccav_msgs.srv import GetRoute
+from conftest import SMALL_SCENARIO
 from hypothesis import strategies as st
 
-from ccav_core.gamma_cells import cells_from_model
-from ccav_core.scenario import load_scenario
-from ccav_core.validation import REPORT_COLUMNS
+from ccav_core.cells.model_cells import cells_from_model
+from ccav_core.model.scenario import load_scenario
+from ccav_core.trust.validation import REPORT_COLUMNS
+from ccav_msgs.msg import (
+    CellControl,
+    CoreNode,
+    EffectiveSpeedMap,
+    GammaCell,
+    GammaCellMap,
+    RateReport,
+    RateReportArray,
+    SegmentCoverage,
+)
+from ccav_msgs.srv import GetRoute
 from ccav_ros.conversions import cell_map_to_msg
-from conftest import SMALL_SCENARIO
 
 SCENARIO = load_scenario(str(SMALL_SCENARIO))
 NET = SCENARIO.network

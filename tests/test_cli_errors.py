@@ -10,7 +10,6 @@ import xml.etree.ElementTree as ElementTree
 from pathlib import Path
 
 import pytest
-
 from conftest import SMALL_SCENARIO
 
 PACKAGE_XML = Path(__file__).resolve().parents[1] / "ccav_ws" / "src" / "ccav_bringup" / "package.xml"

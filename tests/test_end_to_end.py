@@ -6,12 +6,12 @@ import subprocess
 import sys
 
 import pytest
+from conftest import SMALL_SCENARIO
 from rosbags.highlevel import AnyReader
 from rosbags.typesys import Stores, get_typestore
 
 from ccav_bringup.bag import bag_info
 from ccav_bringup.evaluate import evaluate
-from conftest import SMALL_SCENARIO
 
 pytestmark = pytest.mark.ros
 TRIPS = 3

@@ -16,8 +16,7 @@ import time
 
 import pytest
 import yaml
-from ccav_msgs.msg import AvState, CellControl, GammaCellMap, RateReportArray
-from ccav_msgs.srv import GetRoute
+from conftest import SMALL_SCENARIO, pid_alive, spin_until, start_graph, stop_graph, wait_for
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.executors import SingleThreadedExecutor
 
@@ -25,9 +24,10 @@ from ccav_bringup.bag import bag_info, recover
 from ccav_bringup.graph import RATEMAP_CHECKPOINT, default_params_file
 from ccav_bringup.launcher import NodeSpec, find_executable
 from ccav_core import checkpoint
-from ccav_core.scenario import load_scenario
+from ccav_core.model.scenario import load_scenario
+from ccav_msgs.msg import AvState, CellControl, GammaCellMap, RateReportArray
+from ccav_msgs.srv import GetRoute
 from ccav_ros.qos import MAP_QOS, SERVICE_QOS, STREAM_QOS
-from conftest import SMALL_SCENARIO, pid_alive, spin_until, start_graph, stop_graph, wait_for
 
 pytestmark = pytest.mark.ros
 

@@ -10,15 +10,26 @@ import math
 
 import numpy as np
 import pytest
+from conftest import SMALL_SCENARIO
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from ccav_core.gamma_cells import CoreNode, RateMapEstimator, SegmentCoverage, cells_from_model
-from ccav_core.report_queue import ReportQueue
-from ccav_core.scenario import load_scenario
-from ccav_core.validation import (MAX_NAME_BYTES, REPORT_COLUMNS, InvalidInput, MapBounds, bounded_name,
-                                  check_allocation, check_cell_control, check_cell_map, check_report_batch)
-from conftest import SMALL_SCENARIO
+from ccav_core.cells.estimator import RateMapEstimator
+from ccav_core.cells.model_cells import cells_from_model
+from ccav_core.cells.report_queue import ReportQueue
+from ccav_core.cells.types import CoreNode, SegmentCoverage
+from ccav_core.model.scenario import load_scenario
+from ccav_core.trust.validation import (
+    MAX_NAME_BYTES,
+    REPORT_COLUMNS,
+    InvalidInput,
+    MapBounds,
+    bounded_name,
+    check_allocation,
+    check_cell_control,
+    check_cell_map,
+    check_report_batch,
+)
 
 SCENARIO = load_scenario(str(SMALL_SCENARIO))
 NET = SCENARIO.network

@@ -12,17 +12,36 @@ import math
 
 import numpy as np
 import pytest
-from ccav_msgs.msg import AvState, CellControl, ChannelAllocation, EffectiveSpeedMap, GammaCellMap, RateReport, RateReportArray
-from ccav_msgs.srv import GetRoute
+from conftest import SMALL_SCENARIO
+from fuzz_strategies import (
+    SCENARIO,
+    batches,
+    cell_maps,
+    controls,
+    esms,
+    floats,
+    int32,
+    names,
+    reports,
+    route_requests,
+    valid_cell_map,
+)
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from rclpy.parameter import Parameter
 
-from ccav_core.validation import MAX_NAME_BYTES
+from ccav_core.trust.validation import MAX_NAME_BYTES
+from ccav_msgs.msg import (
+    AvState,
+    CellControl,
+    ChannelAllocation,
+    EffectiveSpeedMap,
+    GammaCellMap,
+    RateReport,
+    RateReportArray,
+)
+from ccav_msgs.srv import GetRoute
 from ccav_ros.conversions import esm_to_msg
-from conftest import SMALL_SCENARIO
-from fuzz_strategies import (SCENARIO, batches, cell_maps, controls, esms, floats, int32, names, reports,
-                             route_requests, valid_cell_map)
 
 pytestmark = pytest.mark.ros
 

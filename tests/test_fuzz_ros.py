@@ -9,17 +9,17 @@ import os
 import subprocess
 
 import pytest
-from ccav_msgs.msg import GammaCellMap, RateReport, RateReportArray
-from ccav_msgs.srv import GetRoute
+from conftest import SMALL_SCENARIO, pid_alive, spin_until
 from diagnostic_msgs.msg import DiagnosticArray
+from fuzz_strategies import batches, cell_maps, reports, route_requests
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from ccav_bringup.launcher import NodeSpec, find_executable
-from ccav_core.validation import REPORT_COLUMNS
+from ccav_core.trust.validation import REPORT_COLUMNS
+from ccav_msgs.msg import GammaCellMap, RateReport, RateReportArray
+from ccav_msgs.srv import GetRoute
 from ccav_ros.qos import MAP_QOS, REPORT_QOS
-from conftest import SMALL_SCENARIO, pid_alive, spin_until
-from fuzz_strategies import batches, cell_maps, reports, route_requests
 
 pytestmark = pytest.mark.ros
 
@@ -36,7 +36,7 @@ def report_count(message) -> int:
 
 
 def test_nodes_survive_generated_traffic(ros_probe, tmp_path) -> None:
-    log = open(tmp_path / "nodes.log", "w")  # noqa: SIM115
+    log = open(tmp_path / "nodes.log", "w")
     processes = [start("ccav_ratemap", "ratemap_node", "ratemap", log, recompute_period_s=0.2, max_batch_reports=25),
                  start("ccav_router", "router_node", "router", log)]
     try:

@@ -9,11 +9,11 @@ import subprocess
 import sys
 
 import pytest
+from conftest import graph_node_names, pid_alive, start_graph, wait_for
 
 from ccav_bringup.bag import bag_info
 from ccav_bringup.launcher import Launcher, Process, RestartPolicy
 from ccav_ros.runtime import EXIT_NO_DISCOVERY_RANGE
-from conftest import graph_node_names, pid_alive, start_graph, wait_for
 
 GRAPH = {"/ccav/ratemap", "/ccav/router", "/ccav/allocator", "/ccav/bs_0/cell_controller",
          "/ccav/bs_1/cell_controller", "/ccav/recorder"}

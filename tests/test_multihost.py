@@ -12,16 +12,15 @@ from __future__ import annotations
 
 import json
 import os
-import pathlib
 import shutil
 import subprocess
 import sys
 
 import pytest
+from conftest import HELPERS, SMALL_SCENARIO
 
 from ccav_bringup.graph import ccav_graph, default_params_file
 from ccav_bringup.launcher import plan_processes
-from conftest import HELPERS, SMALL_SCENARIO
 
 pytestmark = pytest.mark.ros
 

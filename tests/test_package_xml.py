@@ -14,7 +14,6 @@ import sys
 import xml.etree.ElementTree as ET
 
 import pytest
-
 from conftest import REPO
 
 SRC = REPO / "ccav_ws" / "src"

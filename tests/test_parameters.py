@@ -13,14 +13,14 @@ import pathlib
 
 import pytest
 import yaml
-from ccav_msgs.srv import GetRoute
+from conftest import REPO, SMALL_SCENARIO
 from rcl_interfaces.msg import ParameterType
 from rclpy.exceptions import InvalidParameterValueException
 from rclpy.parameter import Parameter
 
-from ccav_core.scenario import load_scenario
+from ccav_core.model.scenario import load_scenario
+from ccav_msgs.srv import GetRoute
 from ccav_ros.parameters import parameters_of
-from conftest import REPO, SMALL_SCENARIO
 
 pytestmark = pytest.mark.ros
 
@@ -182,7 +182,7 @@ def test_security_on_fixes_every_parameter_once_running(ros_context, tmp_path) -
     change of a mutable parameter is refused with the reason and counted once."""
     from rclpy.executors import SingleThreadedExecutor
 
-    from ccav_core import auth
+    from ccav_core.trust import auth
 
     keys = auth.provision(tmp_path / "keys", auth.av_ids(2), range(len(load_scenario(str(SMALL_SCENARIO)).bs_xy_m)))
     router = make("router", ros_context, tmp_path, security="on", keys_dir=str(keys))

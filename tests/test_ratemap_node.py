@@ -7,13 +7,13 @@ import subprocess
 
 import numpy as np
 import pytest
-from ccav_msgs.msg import GammaCellMap, RateReport, RateReportArray
+from conftest import SMALL_SCENARIO, spin_until
 from diagnostic_msgs.msg import DiagnosticArray
 
 from ccav_bringup.launcher import NodeSpec, find_executable
-from ccav_core.scenario import load_scenario
+from ccav_core.model.scenario import load_scenario
+from ccav_msgs.msg import GammaCellMap, RateReport, RateReportArray
 from ccav_ros.qos import MAP_QOS, STREAM_QOS
-from conftest import SMALL_SCENARIO, spin_until
 
 pytestmark = pytest.mark.ros
 

@@ -8,6 +8,7 @@ import subprocess
 
 import pytest
 import yaml
+from conftest import run_helper, wait_for
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 from rclpy.serialization import deserialize_message
@@ -18,7 +19,6 @@ from ccav_bringup.bag import bag_info, recover
 from ccav_bringup.launcher import NodeSpec, find_executable
 from ccav_msgs.srv import GetRoute
 from ccav_ros.interfaces import interface_class
-from conftest import run_helper, wait_for
 
 pytestmark = pytest.mark.ros
 REPORTS = 200

@@ -9,10 +9,10 @@ import time
 
 import pytest
 import yaml
+from conftest import spin_until, start_graph, stop_graph
 from diagnostic_msgs.msg import DiagnosticArray
 
 from ccav_bringup.graph import default_params_file
-from conftest import spin_until, start_graph, stop_graph
 
 pytestmark = pytest.mark.ros
 

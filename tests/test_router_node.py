@@ -8,17 +8,17 @@ import subprocess
 import sys
 
 import pytest
-from ccav_msgs.msg import GammaCellMap
-from ccav_msgs.srv import GetRoute
+from conftest import SMALL_SCENARIO, spin_until
 
 from ccav_bringup.launcher import NodeSpec, find_executable
-from ccav_core.gamma_cells import cells_from_model
-from ccav_core.routing import build_snapshot, route
-from ccav_core.scenario import load_scenario
+from ccav_core.cells.model_cells import cells_from_model
+from ccav_core.model.scenario import load_scenario
+from ccav_core.routing.facade import build_snapshot, route
+from ccav_msgs.msg import GammaCellMap
+from ccav_msgs.srv import GetRoute
 from ccav_ros.conversions import cell_map_to_msg, gamma_topic
 from ccav_ros.qos import MAP_QOS
 from ccav_ros.service_calls import call_with_retries
-from conftest import SMALL_SCENARIO, spin_until
 
 pytestmark = pytest.mark.ros
 R = GetRoute.Response

@@ -36,8 +36,8 @@ def osm_scenario(tmp_path) -> Path:
 
 
 def test_check_of_an_osm_network_reports_components_and_warns(osm_scenario) -> None:
+    from ccav_core.model.scenario import load_scenario
     from ccav_core.offline import scenario_check
-    from ccav_core.scenario import load_scenario
 
     result = ccav("scenario", "check", "--scenario", str(osm_scenario))
     assert result.returncode == 0, result.stderr

@@ -10,15 +10,16 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from conftest import SMALL_SCENARIO
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ccav_core import auth
-from ccav_core.gamma_cells import RateMapEstimator, cells_from_model, model_covered_bins
-from ccav_core.radio import RadioModel
-from ccav_core.roadnet import manhattan_grid
-from ccav_core.scenario import load_scenario
-from conftest import SMALL_SCENARIO
+from ccav_core.cells.estimator import RateMapEstimator
+from ccav_core.cells.model_cells import cells_from_model, model_covered_bins
+from ccav_core.model.radio import RadioModel
+from ccav_core.model.roadnet import manhattan_grid
+from ccav_core.model.scenario import load_scenario
+from ccav_core.trust import auth
 
 SCENARIO = load_scenario(str(SMALL_SCENARIO))
 NET = SCENARIO.network

@@ -11,21 +11,23 @@ import time
 import numpy as np
 import pytest
 from builtin_interfaces.msg import Time
-from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap, RateReport, RateReportArray
-from ccav_msgs.srv import GetRoute
+from conftest import SMALL_SCENARIO, spin_until
 from cryptography.hazmat.primitives.asymmetric.ed25519 import Ed25519PrivateKey
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 
 from ccav_bringup.launcher import NodeSpec, find_executable
-from ccav_core import auth
-from ccav_core.gamma_cells import BinLayout, SegmentCoverage, cells_from_model
-from ccav_core.scenario import load_scenario
+from ccav_core.cells.bins import BinLayout
+from ccav_core.cells.model_cells import cells_from_model
+from ccav_core.cells.types import SegmentCoverage
+from ccav_core.model.scenario import load_scenario
+from ccav_core.trust import auth
+from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap, RateReport, RateReportArray
+from ccav_msgs.srv import GetRoute
 from ccav_ros.auth import canonical_bytes, mac_batch, mac_report, sign_map
 from ccav_ros.conversions import cell_map_to_msg, esm_to_msg, gamma_topic
 from ccav_ros.qos import MAP_QOS, STREAM_QOS
-from conftest import SMALL_SCENARIO, spin_until
 
 pytestmark = pytest.mark.ros
 SCENARIO = load_scenario(str(SMALL_SCENARIO))

@@ -3,19 +3,23 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from ccav_msgs.msg import CellControl, ChannelAllocation, EffectiveSpeedMap, GammaCellMap
+from conftest import SMALL_SCENARIO, spin_until, start_graph, stop_graph
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 
-from ccav_core.cctc import (cell_sum_flow_av_per_min, lemma1_optimal_speed_mps,
-                            max_controllable_avs, maximise_cell_flow)
-from ccav_core.esm import effective_speed_map
-from ccav_core.gamma_cells import cells_from_model
-from ccav_core.scenario import load_scenario
-from ccav_core.traffic_geometry import cell_geometry
+from ccav_core.cctc.cell_kpi import (
+    cell_sum_flow_av_per_min,
+    lemma1_optimal_speed_mps,
+    max_controllable_avs,
+    maximise_cell_flow,
+)
+from ccav_core.cctc.esm import effective_speed_map
+from ccav_core.cctc.traffic_geometry import cell_geometry
+from ccav_core.cells.model_cells import cells_from_model
+from ccav_core.model.scenario import load_scenario
+from ccav_msgs.msg import CellControl, ChannelAllocation, EffectiveSpeedMap, GammaCellMap
 from ccav_ros.conversions import cctc_parameters_from_msg, cell_map_to_msg
 from ccav_ros.qos import MAP_QOS
-from conftest import SMALL_SCENARIO, spin_until, start_graph, stop_graph
 
 pytestmark = pytest.mark.ros
 

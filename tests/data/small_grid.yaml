@@ -1,5 +1,5 @@
 # A small test scenario: 4 x 6 grid, 2 BSs (otherwise the Manhattan defaults).
-# Units are in the key names. Loaded by ccav_core.scenario.load_scenario().
+# Units are in the key names. Loaded by ccav_core.model.scenario.load_scenario().
 name: small_grid
 seed: 1                          # shadowing field; random BS placement and ESM derive from it
 

@@ -16,12 +16,12 @@ import time
 
 import numpy as np
 import rclpy
+
+from ccav_core.model.scenario import load_scenario
+from ccav_core.sim.fleet import survey_traces
+from ccav_core.sim.trip import measure
 from ccav_msgs.msg import GammaCellMap, RateReport, RateReportArray
 from ccav_msgs.srv import GetRoute
-
-from ccav_core.fleet import survey_traces
-from ccav_core.scenario import load_scenario
-from ccav_core.trip import measure
 from ccav_ros.conversions import gamma_topic
 from ccav_ros.qos import MAP_QOS, SERVICE_QOS, STREAM_QOS
 

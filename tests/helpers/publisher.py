@@ -11,9 +11,9 @@ import sys
 import time
 
 import rclpy
+
 from ccav_msgs.msg import CellControl, RateReport
 from ccav_msgs.srv import GetRoute
-
 from ccav_ros.qos import MAP_QOS, STREAM_QOS
 
 

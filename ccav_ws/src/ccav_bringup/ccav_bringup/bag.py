@@ -160,7 +160,7 @@ class BagWriter:
     def __post_init__(self) -> None:
         self.path = pathlib.Path(self.path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._stream = open(self.path, "wb")  # noqa: SIM115 (closed in close())
+        self._stream = open(self.path, "wb")
         self._writer = Writer(self._stream, chunk_size=self.chunk_size_bytes,
                               compression=self.compression)
         self._writer.start(profile=PROFILE, library="ccav_recorder")

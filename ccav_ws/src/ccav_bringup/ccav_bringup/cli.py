@@ -71,7 +71,7 @@ def graph_security(arguments: argparse.Namespace, bag_path: pathlib.Path | None,
     """The nodes' security parameters: off with --insecure; else the keys of --keys DIR, or keys
     provisioned for this run next to its recording (<bag>.keys/, 0600 files) or in a temporary
     directory removed at exit."""
-    from ccav_core import auth
+    from ccav_core.trust import auth
     if arguments.insecure:
         print("[ccav] --insecure: SECURITY OFF, messages are neither signed nor verified", file=sys.stderr)
         return {"security": "off"}
@@ -97,7 +97,7 @@ def run_graph(arguments: argparse.Namespace, fleet: dict | None = None) -> tuple
     from ccav_bringup.graph import ccav_graph, default_params_file
     from ccav_bringup.launcher import Launcher, RestartPolicy, plan_processes
     from ccav_bringup.recorder_node import default_bag_path, run_files
-    from ccav_core.scenario import load_scenario, scenario_path
+    from ccav_core.model.scenario import load_scenario, scenario_path
     bag_path = None if arguments.no_record else pathlib.Path(arguments.bag or default_bag_path(str(bags_dir())))
     if bag_path is not None and bag_path.exists():
         print(f"ccav: {bag_path} exists; a recording is never overwritten (choose another --bag)", file=sys.stderr)
@@ -263,7 +263,7 @@ def build_parser() -> argparse.ArgumentParser:
                                      "10,000 random ESMs, the four algorithms, gamma and BS-count sweeps")
     experiment.add_argument("--quick", action="store_true", help="a small run (200 ESMs, coarser sweeps)")
     experiment.add_argument("--output", default="out/experiment", help="directory for the figures and CSVs")
-    experiment.add_argument("--seed", type=int, help="master seed (default: ccav_core.experiment.DEFAULT_SEED)")
+    experiment.add_argument("--seed", type=int, help="master seed (default: ccav_core.experiments.routing_experiment.DEFAULT_SEED)")
     experiment.set_defaults(handler=_experiment)
 
     keys = commands.add_parser("keys", help="key material for authenticated reports and signed maps")
@@ -282,8 +282,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _cells(arguments: argparse.Namespace) -> int:
+    from ccav_core.model.scenario import load_scenario
     from ccav_core.offline import coverage_statistics, model_cell_maps
-    from ccav_core.scenario import load_scenario
     scenario = load_scenario(arguments.scenario)
     (cell_map,) = model_cell_maps(scenario, [scenario.gamma_mbps if arguments.gamma is None else arguments.gamma])
     print(f"scenario {scenario.name}: gamma {cell_map.gamma_mbps:g} Mbit/s, epsilon {cell_map.epsilon:g}, "
@@ -302,8 +302,9 @@ def _cells(arguments: argparse.Namespace) -> int:
 
 def _scenario_export(arguments: argparse.Namespace) -> int:
     import json
+
+    from ccav_core.model.scenario import load_scenario
     from ccav_core.offline import export_document, model_cell_maps
-    from ccav_core.scenario import load_scenario
     scenario = load_scenario(arguments.scenario)
     (cell_map,) = model_cell_maps(scenario, [arguments.gamma])
     output = pathlib.Path(arguments.output)
@@ -314,8 +315,8 @@ def _scenario_export(arguments: argparse.Namespace) -> int:
 
 
 def _scenario_check(arguments: argparse.Namespace) -> int:
+    from ccav_core.model.scenario import load_scenario
     from ccav_core.offline import scenario_check
-    from ccav_core.scenario import load_scenario
     report = scenario_check(load_scenario(arguments.scenario))  # ScenarioError: main
     print(f"scenario {report['scenario']}: {report['intersections']} RIs, {report['segments']} RSs "
           f"({report['two_way_segments']} in two-way pairs), {report['road_length_m'] / 1e3:.1f} km of road")
@@ -332,9 +333,10 @@ def _scenario_check(arguments: argparse.Namespace) -> int:
 
 def _route(arguments: argparse.Namespace) -> int:
     import json
+
     from ccav_core import offline
-    from ccav_core.routing import route
-    from ccav_core.scenario import load_scenario
+    from ccav_core.model.scenario import load_scenario
+    from ccav_core.routing.facade import route
     if arguments.batch:
         scenario = load_scenario(arguments.scenario)
         source = sys.stdin if arguments.batch == "-" else open(arguments.batch)
@@ -399,7 +401,8 @@ def format_route(document: dict, relax: bool = False) -> str:
 def _route_live(arguments: argparse.Namespace) -> int:
     """What `ros2 service call /ccav/get_route ccav_msgs/srv/GetRoute ...` does on a full install."""
     import rclpy
-    from ccav_core.scenario import load_scenario
+
+    from ccav_core.model.scenario import load_scenario
     from ccav_msgs.srv import GetRoute
     from ccav_ros.conversions import route_status_name
     from ccav_ros.qos import SERVICE_QOS
@@ -437,15 +440,15 @@ def _route_live(arguments: argparse.Namespace) -> int:
 
 
 def _cctc_figures(arguments: argparse.Namespace) -> int:
-    from ccav_core.cctc_figures import write_figures
+    from ccav_core.experiments.cctc_figures import write_figures
     for path in write_figures(pathlib.Path(arguments.output)):
         print(path)
     return 0
 
 
 def _experiment(arguments: argparse.Namespace) -> int:
-    from ccav_core.experiment import DEFAULT_SEED, run_experiment
-    from ccav_core.metrics import format_table
+    from ccav_core.experiments.metrics import format_table
+    from ccav_core.experiments.routing_experiment import DEFAULT_SEED, run_experiment
     seed = DEFAULT_SEED if arguments.seed is None else arguments.seed
     result = run_experiment(pathlib.Path(arguments.output), quick=arguments.quick, seed=seed)
     print(f"gamma = {result.parameters['gamma_mbps']:g} Mbit/s, {result.parameters['trials']} ESMs, seed {seed}")
@@ -456,8 +459,8 @@ def _experiment(arguments: argparse.Namespace) -> int:
 
 
 def _keys_generate(arguments: argparse.Namespace) -> int:
-    from ccav_core import auth
-    from ccav_core.scenario import load_scenario
+    from ccav_core.model.scenario import load_scenario
+    from ccav_core.trust import auth
     if arguments.avs < 0:
         print("ccav: keys generate: --avs must be >= 0", file=sys.stderr)
         return 2
@@ -470,6 +473,7 @@ def _keys_generate(arguments: argparse.Namespace) -> int:
 
 def _bag_info(arguments: argparse.Namespace) -> int:
     import json
+
     from ccav_bringup import bag
     info = bag.bag_info(arguments.path)  # NotAnMcapFile, OSError: main
     print(json.dumps(bag.bag_info_document(info), indent=2) if arguments.json
@@ -500,7 +504,7 @@ class VersionAction(argparse.Action):
 def user_error_message(error: BaseException) -> str | None:
     """The one line a user error gets (None: not a user error, i.e. a bug)."""
     from ccav_core.errors import CcavError
-    from ccav_core.scenario import ScenarioError
+    from ccav_core.model.scenario import ScenarioError
     if isinstance(error, ScenarioError):  # its message names the key (or path) at fault
         text = f"scenario: {error}"
     elif isinstance(error, CcavError):
@@ -530,7 +534,7 @@ def main(argv: list[str] | None = None) -> None:
     except BrokenPipeError:  # e.g. `ccav bag info X | head`
         sys.stderr.close()
         sys.exit(0)
-    except Exception as error:  # noqa: BLE001 (the CLI's one catch ladder)
+    except Exception as error:
         if arguments.debug:
             raise
         message = user_error_message(error)

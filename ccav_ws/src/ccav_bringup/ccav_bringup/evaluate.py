@@ -15,9 +15,9 @@ from rclpy.serialization import deserialize_message
 
 from ccav_bringup.bag import bag_info, iter_raw_messages
 from ccav_core.errors import CcavError
-from ccav_core.metrics import AlgorithmSummary, TripOutcome, format_table, summarise
-from ccav_core.plots import plot_cdfs, plot_route_map
-from ccav_core.scenario import ScenarioError, load_scenario_text
+from ccav_core.experiments.metrics import AlgorithmSummary, TripOutcome, format_table, summarise
+from ccav_core.experiments.plots import plot_cdfs, plot_route_map
+from ccav_core.model.scenario import ScenarioError, load_scenario_text
 from ccav_ros.conversions import cell_map_from_msg, gamma_topic
 from ccav_ros.interfaces import interface_class
 

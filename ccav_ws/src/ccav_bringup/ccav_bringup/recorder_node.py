@@ -23,7 +23,7 @@ import time
 from rclpy.duration import Duration
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
-from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from ccav_bringup.bag import BagWriter, qos_profiles_yaml
 from ccav_ros.diagnostics import DiagnosticCounters

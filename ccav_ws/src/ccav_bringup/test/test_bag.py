@@ -8,12 +8,21 @@ from rclpy.serialization import serialize_message
 from rosbags.highlevel import AnyReader
 from rosbags.typesys import Stores, get_typestore
 
-from ccav_bringup.bag import (BagWriter, NotAnMcapFile, bag_info, bag_info_document, format_bag_info,
-                              iter_raw_messages, message_definition, qos_profiles_yaml, recover)
+from ccav_bringup.bag import (
+    BagWriter,
+    NotAnMcapFile,
+    bag_info,
+    bag_info_document,
+    format_bag_info,
+    iter_raw_messages,
+    message_definition,
+    qos_profiles_yaml,
+    recover,
+)
 from ccav_bringup.evaluate import NotAnEvaluableBag, evaluate
 from ccav_bringup.recorder_node import qos_map
-from ccav_ros.qos import MAP_QOS, STREAM_QOS
 from ccav_msgs.msg import GammaCell, GammaCellMap, RateReport, SegmentCoverage
+from ccav_ros.qos import MAP_QOS, STREAM_QOS
 
 REPORT = "ccav_msgs/msg/RateReport"
 

@@ -1,28 +1,45 @@
 """ccav_cell_controller allocator: channels across cells (Lemma 2) and the ESM.
 
 Gathers every controller's /ccav/bs_<id>/cell_control and the cell map, solves Lemma 2 over
-the one-way roads crossing the cells (ccav_core.channel_allocation, HiGHS) and publishes
+the one-way roads crossing the cells (ccav_core.cctc.channel_allocation, HiGHS) and publishes
 /ccav/channel_allocation; builds the effective speed map from the controllers' v*
-(ccav_core.esm) and publishes /ccav/esm with a new revision whenever it changes. Both topics
+(ccav_core.cctc.esm) and publishes /ccav/esm with a new revision whenever it changes. Both topics
 are transient local, for late joiners (router, rate map, controllers). Cell maps and cell
-controls are validated on arrival (ccav_core.validation); a bad one is ignored, counted as
+controls are validated on arrival (ccav_core.trust.validation); a bad one is ignored, counted as
 rejected_<reason> on /diagnostics and logged.
 """
 from __future__ import annotations
 
 import numpy as np
-from ccav_msgs.msg import CellControl, ChannelAllocation as ChannelAllocationMsg, EffectiveSpeedMap, GammaCellMap
 from rclpy.node import Node
 
-from ccav_core.auth import ALLOCATOR_ROLE
-from ccav_core.channel_allocation import (DEFAULT_TOTAL_CHANNELS, Cell, ChannelAllocationError, Objective,
-                                          allocate_channels)
-from ccav_core.cctc import CellGeometry, InvalidCctcParameters, cell_sum_flow_av_per_min, max_avs_per_channel
-from ccav_core.esm import effective_speed_map
-from ccav_core.traffic_geometry import cell_lanes, roads_through_cells
-from ccav_core.validation import InvalidInput, MapBounds, check_cell_control, check_cell_map
+from ccav_core.cctc.cell_kpi import (
+    CellGeometry,
+    InvalidCctcParameters,
+    cell_sum_flow_av_per_min,
+    max_avs_per_channel,
+)
+from ccav_core.cctc.channel_allocation import (
+    DEFAULT_TOTAL_CHANNELS,
+    Cell,
+    ChannelAllocationError,
+    Objective,
+    allocate_channels,
+)
+from ccav_core.cctc.esm import effective_speed_map
+from ccav_core.cctc.traffic_geometry import cell_lanes, roads_through_cells
+from ccav_core.trust.auth import ALLOCATOR_ROLE
+from ccav_core.trust.validation import InvalidInput, MapBounds, check_cell_control, check_cell_map
+from ccav_msgs.msg import CellControl, EffectiveSpeedMap, GammaCellMap
+from ccav_msgs.msg import ChannelAllocation as ChannelAllocationMsg
 from ccav_ros.auth import Security
-from ccav_ros.conversions import InvalidCellMap, cctc_parameters_from_msg, cell_map_from_msg, esm_to_msg, gamma_topic
+from ccav_ros.conversions import (
+    InvalidCellMap,
+    cctc_parameters_from_msg,
+    cell_map_from_msg,
+    esm_to_msg,
+    gamma_topic,
+)
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.parameters import declare, one_of, positive
 from ccav_ros.qos import MAP_QOS, tunable_publisher

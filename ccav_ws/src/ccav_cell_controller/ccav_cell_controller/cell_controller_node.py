@@ -8,24 +8,42 @@ form where its assumptions hold), N = N(B), B, F_m* and its admission state, whe
 changes (checked on every input and every `publish_period_s`, when AVs time out; transient
 local, so a late joiner gets the last one). Model parameters are ROS parameters, validated in
 a parameter callback: a bad value is refused with its reason and the previous value stays.
-Every input message is validated first (ccav_core.validation); a bad one is ignored, counted
+Every input message is validated first (ccav_core.trust.validation); a bad one is ignored, counted
 as rejected_<reason> on /diagnostics and logged.
 """
 from __future__ import annotations
 
 import copy
-from ccav_msgs.msg import AvState, CellControl, ChannelAllocation, GammaCellMap
+
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-from ccav_core.auth import controller_role
-from ccav_core.channel_allocation import DEFAULT_TOTAL_CHANNELS
-from ccav_core.cctc import (CctcParameters, InvalidCctcParameters, cell_admission, cell_sum_flow_av_per_min,
-                            max_controllable_avs, maximise_cell_flow)
-from ccav_core.traffic_geometry import cell_geometry
-from ccav_core.validation import InvalidInput, MapBounds, bounded_name, check_allocation, check_cell_map
+from ccav_core.cctc.cell_kpi import (
+    CctcParameters,
+    InvalidCctcParameters,
+    cell_admission,
+    cell_sum_flow_av_per_min,
+    max_controllable_avs,
+    maximise_cell_flow,
+)
+from ccav_core.cctc.channel_allocation import DEFAULT_TOTAL_CHANNELS
+from ccav_core.cctc.traffic_geometry import cell_geometry
+from ccav_core.trust.auth import controller_role
+from ccav_core.trust.validation import (
+    InvalidInput,
+    MapBounds,
+    bounded_name,
+    check_allocation,
+    check_cell_map,
+)
+from ccav_msgs.msg import AvState, CellControl, ChannelAllocation, GammaCellMap
 from ccav_ros.auth import Security
-from ccav_ros.conversions import InvalidCellMap, cctc_parameters_to_msg, cell_map_from_msg, gamma_topic
+from ccav_ros.conversions import (
+    InvalidCellMap,
+    cctc_parameters_to_msg,
+    cell_map_from_msg,
+    gamma_topic,
+)
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.parameters import declare, parameters_of, positive
 from ccav_ros.qos import MAP_QOS, STREAM_QOS, tunable_publisher

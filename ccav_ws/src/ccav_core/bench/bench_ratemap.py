@@ -11,8 +11,9 @@ import time
 
 import numpy as np
 
-from ccav_core.gamma_cells import RateMapEstimator, cells_from_model
-from ccav_core.scenario import load_scenario
+from ccav_core.cells.estimator import RateMapEstimator
+from ccav_core.cells.model_cells import cells_from_model
+from ccav_core.model.scenario import load_scenario
 
 BATCH = 1_000_000
 LOOP = 2_000

@@ -37,12 +37,12 @@ from scipy.sparse.csgraph import dijkstra
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from ccav_core.disc_cells import uniform_disc_cells  # noqa: E402
-from ccav_core.gamma_cells import CellMap  # noqa: E402
-from ccav_core.roadnet import manhattan_grid  # noqa: E402
-from ccav_core.routing import RoutingSnapshot, build_snapshot, route, update_snapshot  # noqa: E402
-from ccav_core.routing_oracle import oracle_graph  # noqa: E402
-from ccav_core.two_layer import build_cell_table  # noqa: E402
+from ccav_core.cells.disc_cells import uniform_disc_cells
+from ccav_core.cells.types import CellMap
+from ccav_core.model.roadnet import manhattan_grid
+from ccav_core.routing.facade import RoutingSnapshot, build_snapshot, route, update_snapshot
+from ccav_core.routing.oracle import oracle_graph
+from ccav_core.routing.two_layer import build_cell_table
 
 GRIDS = {"1e4": (63, 158), "1e5": (200, 500), "1e6": (632, 1581)}  # avenues x streets
 QUERIES = {"manhattan": 1000, "drt": 1000, "1e4": 200, "1e5": 50, "1e6": 20}
@@ -51,8 +51,8 @@ REL = 1e-9
 
 
 def manhattan_case():
-    from ccav_core.gamma_cells import cells_from_model
-    from ccav_core.scenario import load_scenario
+    from ccav_core.cells.model_cells import cells_from_model
+    from ccav_core.model.scenario import load_scenario
 
     scenario = load_scenario()
     maps = [cells_from_model(scenario.network, scenario.radio_model(), scenario.bs_xy_m, scenario.esm_speeds_mps,
@@ -65,8 +65,8 @@ def drt_case(seed: int):
 
     import sumo
 
-    from ccav_core.gamma_cells import cells_from_model
-    from ccav_core.scenario import load_scenario
+    from ccav_core.cells.model_cells import cells_from_model
+    from ccav_core.model.scenario import load_scenario
 
     net = Path(sumo.SUMO_HOME) / "tools" / "game" / "DRT" / "osm.net.xml"
     with tempfile.TemporaryDirectory() as folder:

@@ -14,10 +14,12 @@ from collections.abc import Iterable, Iterator
 import networkx as nx
 import numpy as np
 
-from .errors import CcavError
-from .gamma_cells import CellMap, bs_graph, cells_from_model
-from .routing import RouteResult, RoutingSnapshot, build_snapshot, route
-from .scenario import Scenario
+from ccav_core.cells.bs_graph import bs_graph
+from ccav_core.cells.model_cells import cells_from_model
+from ccav_core.cells.types import CellMap
+from ccav_core.errors import CcavError
+from ccav_core.model.scenario import Scenario
+from ccav_core.routing.facade import RouteResult, RoutingSnapshot, build_snapshot, route
 
 
 class InvalidRouteQuery(CcavError):

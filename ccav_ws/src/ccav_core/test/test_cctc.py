@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ccav_core.cctc import (
+from ccav_core.cctc.cell_kpi import (
     COMFORTABLE_ACCELERATION_MPS2,
     CctcParameters,
     CellGeometry,

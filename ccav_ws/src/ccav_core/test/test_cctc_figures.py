@@ -8,7 +8,7 @@ from collections import defaultdict
 import numpy as np
 import pytest
 
-from ccav_core.cctc_figures import (
+from ccav_core.experiments.cctc_figures import (
     ALPHAS,
     CARRIER_FREQUENCIES_HZ,
     MESSAGE_LOADS,

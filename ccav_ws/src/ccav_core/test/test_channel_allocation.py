@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ccav_core.channel_allocation import (
+from ccav_core.cctc.channel_allocation import (
     Cell,
     ChannelAllocationError,
     Objective,

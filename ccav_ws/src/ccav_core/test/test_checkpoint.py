@@ -11,9 +11,10 @@ import numpy as np
 import pytest
 
 from ccav_core import checkpoint
+from ccav_core.cells.estimator import RateMapEstimator
+from ccav_core.cells.types import RateMapError
 from ccav_core.checkpoint import CheckpointError
-from ccav_core.gamma_cells import RateMapError, RateMapEstimator
-from ccav_core.roadnet import manhattan_grid
+from ccav_core.model.roadnet import manhattan_grid
 
 GRID = manhattan_grid(3, 4, 250.0, 100.0)
 BS_XY_M = [[0.0, 0.0], [500.0, 300.0]]

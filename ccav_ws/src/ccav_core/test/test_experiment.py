@@ -4,12 +4,21 @@ import csv
 
 import pytest
 
-from ccav_core.experiment import (ALGORITHMS, TRIAL_COLUMNS, ExperimentConfig, PointModel, coverage_table,
-                                  lookup_covered_fraction, random_trial, run_experiment)
-from ccav_core.gamma_cells import BinLayout, CellBuilder
-from ccav_core.routing import RouteStatus
-from ccav_core.scenario import load_scenario
-from ccav_core.trip import covered_fraction, drive
+from ccav_core.cells.bins import BinLayout
+from ccav_core.cells.builder import CellBuilder
+from ccav_core.experiments.routing_experiment import (
+    ALGORITHMS,
+    TRIAL_COLUMNS,
+    ExperimentConfig,
+    PointModel,
+    coverage_table,
+    lookup_covered_fraction,
+    random_trial,
+    run_experiment,
+)
+from ccav_core.model.scenario import load_scenario
+from ccav_core.routing.facade import RouteStatus
+from ccav_core.sim.trip import covered_fraction, drive
 
 SEED = 11
 SCENARIO = """

@@ -9,11 +9,15 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ccav_core.gamma_cells import (BinLayout, CellBuilder, CellMap, RateMapError, RateMapEstimator,
-                                   bs_graph, cells_from_model, model_covered_bins)
-from ccav_core.radio import RadioModel
-from ccav_core.roadnet import manhattan_grid
-from ccav_core.scenario import load_scenario
+from ccav_core.cells.bins import BinLayout
+from ccav_core.cells.bs_graph import bs_graph
+from ccav_core.cells.builder import CellBuilder
+from ccav_core.cells.estimator import RateMapEstimator
+from ccav_core.cells.model_cells import cells_from_model, model_covered_bins
+from ccav_core.cells.types import CellMap, RateMapError
+from ccav_core.model.radio import RadioModel
+from ccav_core.model.roadnet import manhattan_grid
+from ccav_core.model.scenario import load_scenario
 
 SCENARIO = load_scenario()
 GRID = SCENARIO.network

@@ -7,10 +7,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ccav_core.fleet import survey_segments
-from ccav_core.gamma_cells import cells_from_model
-from ccav_core.nav2_graph import Nav2GraphError, load_nav2_graph
-from ccav_core.scenario import ScenarioError, load_scenario, load_scenario_text, self_contained_yaml
+from ccav_core.cells.model_cells import cells_from_model
+from ccav_core.model.nav2_graph import load_nav2_graph
+from ccav_core.model.scenario import (
+    ScenarioError,
+    load_scenario,
+    load_scenario_text,
+    self_contained_yaml,
+)
+from ccav_core.sim.fleet import survey_segments
 
 
 def node(node_id: int, x: float, y: float) -> dict:

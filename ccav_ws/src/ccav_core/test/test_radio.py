@@ -8,10 +8,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.special import j0
 
-from ccav_core.gamma_cells import cells_from_model
-from ccav_core.radio import RadioModel, RadioModelError, RadioParameters
-from ccav_core.roadnet import manhattan_grid
-from ccav_core.scenario import load_scenario
+from ccav_core.cells.model_cells import cells_from_model
+from ccav_core.model.radio import RadioModel, RadioModelError, RadioParameters
+from ccav_core.model.roadnet import manhattan_grid
+from ccav_core.model.scenario import load_scenario
 
 SCENARIO = load_scenario()
 RADIO = SCENARIO.radio_model()

@@ -7,8 +7,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ccav_core.roadnet import RoadNetwork, RoadNetworkError, manhattan_grid
-from ccav_core.scenario import ScenarioError, lattice_positions, load_scenario
+from ccav_core.model.roadnet import RoadNetwork, RoadNetworkError, manhattan_grid
+from ccav_core.model.scenario import ScenarioError, lattice_positions, load_scenario
 
 PAPER_GRID = manhattan_grid()
 

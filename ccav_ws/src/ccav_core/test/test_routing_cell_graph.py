@@ -2,13 +2,20 @@
 
 import numpy as np
 import pytest
-from test_routing_helpers import STRIP, cell_map, make_cell, reentry_cells, segment_between, split_segment_cells
+from test_routing_helpers import (
+    STRIP,
+    cell_map,
+    make_cell,
+    reentry_cells,
+    segment_between,
+    split_segment_cells,
+)
 
-from ccav_core.cell_graph import CellGraphError, build_layered_cells
-from ccav_core.disc_cells import disc_cell_map, uniform_disc_cells
-from ccav_core.roadnet import manhattan_grid
-from ccav_core.routing import build_snapshot, route
-from ccav_core.routing_oracle import oracle_graph, oracle_route
+from ccav_core.cells.disc_cells import disc_cell_map, uniform_disc_cells
+from ccav_core.model.roadnet import manhattan_grid
+from ccav_core.routing.cell_graph import CellGraphError, build_layered_cells
+from ccav_core.routing.facade import build_snapshot, route
+from ccav_core.routing.oracle import oracle_graph, oracle_route
 
 
 def test_split_segment_pieces_end_at_the_core_node():

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 from test_routing_helpers import STRIP, cell_map, make_cell, split_segment_cells
 
-from ccav_core.baselines import RoadGraph, greedy_cc_route, greedy_route
-from ccav_core.disc_cells import disc_cell_map
-from ccav_core.roadnet import RoadNetwork, manhattan_grid
-from ccav_core.routing import ALGORITHMS, RouteStatus, build_snapshot, route, update_snapshot
+from ccav_core.cells.disc_cells import disc_cell_map
+from ccav_core.model.roadnet import RoadNetwork, manhattan_grid
+from ccav_core.routing.baselines import RoadGraph, greedy_cc_route, greedy_route
+from ccav_core.routing.facade import ALGORITHMS, RouteStatus, build_snapshot, route, update_snapshot
 
 
 @pytest.fixture(scope="module")

@@ -1,12 +1,12 @@
 """Shared fixtures for the routing tests: hand-made cells and an independent CC-feasibility
-walker that reads only the raw CellMap (not ccav_core.cell_graph)."""
+walker that reads only the raw CellMap (not ccav_core.routing.cell_graph)."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from ccav_core.gamma_cells import CellMap, CoreNode, GammaCell, SegmentCoverage
-from ccav_core.roadnet import RoadNetwork, manhattan_grid
+from ccav_core.cells.types import CellMap, CoreNode, GammaCell, SegmentCoverage
+from ccav_core.model.roadnet import RoadNetwork, manhattan_grid
 
 TOL_M = 1e-6
 

@@ -12,10 +12,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from test_routing_helpers import cell_map, make_cell, walk_is_cc_feasible
 
-from ccav_core.disc_cells import disc_cell_map
-from ccav_core.roadnet import RoadNetwork, manhattan_grid
-from ccav_core.routing import ALGORITHMS, RouteStatus, build_snapshot, route
-from ccav_core.routing_oracle import oracle_graph, oracle_route
+from ccav_core.cells.disc_cells import disc_cell_map
+from ccav_core.model.roadnet import RoadNetwork, manhattan_grid
+from ccav_core.routing.facade import ALGORITHMS, RouteStatus, build_snapshot, route
+from ccav_core.routing.oracle import oracle_graph, oracle_route
 
 REL = 1e-9
 
@@ -247,8 +247,8 @@ def sumo_file(relative: str) -> Path:
 
 @pytest.fixture(scope="module", params=SUMO_NETS, ids=lambda p: f"{Path(p[0]).parent.name or p[0]}-{p[1] or 'file'}")
 def sumo_snapshot(request, tmp_path_factory):
+    from ccav_core.model.scenario import load_scenario
     from ccav_core.offline import model_snapshot
-    from ccav_core.scenario import load_scenario
 
     relative, keep = request.param
     scenario_file = tmp_path_factory.mktemp("turns") / "scenario.yaml"
@@ -299,8 +299,8 @@ def test_sumo_nets_every_route_is_legal_and_two_layer_is_the_oracle(sumo_snapsho
 def test_export_connections_are_the_moves_batch_routes_use(tmp_path):
     import json
 
+    from ccav_core.model.scenario import load_scenario
     from ccav_core.offline import answer_batch, export_document, model_cell_maps
-    from ccav_core.scenario import load_scenario
 
     scenario_file = tmp_path / "scenario.yaml"
     scenario_file.write_text(f"network: {{kind: sumo, path: '{sumo_file('tools/game/fokr_bs_demo/fokr_bs.net.xml.gz')}'}}\n"
@@ -325,8 +325,8 @@ def test_export_connections_are_the_moves_batch_routes_use(tmp_path):
 
 
 def test_experiment_pairs_lie_in_the_largest_component(tmp_path):
-    from ccav_core.experiment import random_trial
-    from ccav_core.scenario import load_scenario
+    from ccav_core.experiments.routing_experiment import random_trial
+    from ccav_core.model.scenario import load_scenario
 
     scenario_file = tmp_path / "scenario.yaml"
     scenario_file.write_text(f"network: {{kind: sumo, path: '{sumo_file('tools/game/A10KW/osm.net.xml')}'}}\n")

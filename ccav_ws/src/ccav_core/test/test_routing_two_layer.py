@@ -10,12 +10,12 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from test_routing_helpers import walk_is_cc_feasible
 
-from ccav_core.disc_cells import disc_cell_map
-from ccav_core.gamma_cells import cells_from_model
-from ccav_core.roadnet import manhattan_grid
-from ccav_core.routing import build_snapshot, route, update_snapshot
-from ccav_core.routing_oracle import oracle_graph, oracle_route
-from ccav_core.scenario import load_scenario
+from ccav_core.cells.disc_cells import disc_cell_map
+from ccav_core.cells.model_cells import cells_from_model
+from ccav_core.model.roadnet import manhattan_grid
+from ccav_core.model.scenario import load_scenario
+from ccav_core.routing.facade import build_snapshot, route, update_snapshot
+from ccav_core.routing.oracle import oracle_graph, oracle_route
 
 REL = 1e-9
 

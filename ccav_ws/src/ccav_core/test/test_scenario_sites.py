@@ -10,9 +10,16 @@ import numpy as np
 import pytest
 import yaml
 
-from ccav_core.scenario import (PlacementError, ScenarioError, load_scenario, load_scenario_text,
-                                packaged_scenarios, self_contained_yaml, snap_to_distinct_intersections)
-from ccav_core.roadnet import manhattan_grid
+from ccav_core.model.roadnet import manhattan_grid
+from ccav_core.model.scenario import (
+    PlacementError,
+    ScenarioError,
+    load_scenario,
+    load_scenario_text,
+    packaged_scenarios,
+    self_contained_yaml,
+    snap_to_distinct_intersections,
+)
 
 pytest.importorskip("sumolib")
 
@@ -49,7 +56,7 @@ def test_colliding_sites_snap_to_distinct_intersections_and_warn(tmp_path, caplo
     ids, notes = snap_to_distinct_intersections(net, xy)
     assert ids[0] == 0 and ids[2] == 1 and ids[1] not in (0, 1) and len(set(ids.tolist())) == 3
     assert any("BS 1 shares its nearest intersection 0" in note for note in notes)
-    with caplog.at_level(logging.WARNING, logger="ccav_core.scenario"):
+    with caplog.at_level(logging.WARNING, logger="ccav_core.model.scenario"):
         scenario = load_scenario(write(tmp_path, "network: {avenues: 3, streets: 3}\n"
                                                  "base_stations: {placement: explicit, positions_m: "
                                                  "[[10, 10], [20, 5], [240, 0]]}\n"))

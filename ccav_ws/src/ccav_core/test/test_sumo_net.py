@@ -10,8 +10,8 @@ import pytest
 
 sumolib = pytest.importorskip("sumolib")
 
-from ccav_core.scenario import load_scenario  # noqa: E402
-from ccav_core.sumo_net import SumoNetError, load_sumo_net  # noqa: E402
+from ccav_core.model.scenario import load_scenario
+from ccav_core.model.sumo_net import SumoNetError, load_sumo_net
 
 
 def netgenerate_binary() -> str | None:
@@ -171,7 +171,7 @@ def test_no_edges_for_the_vehicle_class():
 
 
 def test_a_scenario_names_the_bad_network(tmp_path):
-    from ccav_core.scenario import ScenarioError
+    from ccav_core.model.scenario import ScenarioError
 
     (tmp_path / "city.net.xml").write_text("<net><edge")
     scenario_file = tmp_path / "scenario.yaml"

@@ -2,10 +2,15 @@
 import numpy as np
 import pytest
 
-from ccav_core.esm import effective_speed_map
-from ccav_core.gamma_cells import CellMap, GammaCell, SegmentCoverage
-from ccav_core.roadnet import manhattan_grid
-from ccav_core.traffic_geometry import cell_geometry, cell_lanes, one_way_roads, roads_through_cells
+from ccav_core.cctc.esm import effective_speed_map
+from ccav_core.cctc.traffic_geometry import (
+    cell_geometry,
+    cell_lanes,
+    one_way_roads,
+    roads_through_cells,
+)
+from ccav_core.cells.types import CellMap, GammaCell, SegmentCoverage
+from ccav_core.model.roadnet import manhattan_grid
 
 
 @pytest.fixture(scope="module")

@@ -4,11 +4,11 @@ import math
 import numpy as np
 import pytest
 
-from ccav_core.fleet import Fleet, survey_segments, survey_traces
-from ccav_core.metrics import TripOutcome, summarise
-from ccav_core.radio import RadioModel
-from ccav_core.roadnet import manhattan_grid
-from ccav_core.trip import best_coverage_probability, covered_fraction, drive, measure
+from ccav_core.experiments.metrics import TripOutcome, summarise
+from ccav_core.model.radio import RadioModel
+from ccav_core.model.roadnet import manhattan_grid
+from ccav_core.sim.fleet import Fleet, survey_segments, survey_traces
+from ccav_core.sim.trip import best_coverage_probability, covered_fraction, drive, measure
 
 
 @pytest.fixture(scope="module")
@@ -96,7 +96,7 @@ def test_survey_drives_each_direction_that_has_its_own_polyline() -> None:
     grid = manhattan_grid(avenues=11, streets=51)  # the paper's grid: one centre line per road
     assert len(survey_segments(grid)) == grid.n_segments // 2  # the survey costs what it did
     pytest.importorskip("sumolib")
-    from ccav_core.scenario import load_scenario
+    from ccav_core.model.scenario import load_scenario
     city = load_scenario("city").network  # SUMO: each direction drawn on its own side
     assert not city.coincides_with_reverse.any()
     assert sorted(survey_segments(city).tolist()) == list(range(city.n_segments))
@@ -106,8 +106,10 @@ def test_estimated_cells_agree_with_the_model_on_a_real_network_as_on_the_grid()
     """The survey's reports alone (GPS positions, map-matched) give the model's cells on the
     OSM-derived city, both directions of every two-way road included."""
     pytest.importorskip("sumolib")
-    from ccav_core.gamma_cells import RateMapEstimator, cells_from_model, covered_length_agreement
-    from ccav_core.scenario import load_scenario
+    from ccav_core.cells.estimator import RateMapEstimator
+    from ccav_core.cells.model_cells import cells_from_model
+    from ccav_core.cells.types import covered_length_agreement
+    from ccav_core.model.scenario import load_scenario
     scenario = load_scenario("city")
     network, radio, passes = scenario.network, scenario.radio_model(), 10
     estimator = RateMapEstimator(network, scenario.bs_xy_m, scenario.bin_length_m, scenario.speed_classes_mps,
@@ -137,7 +139,7 @@ def test_summary_counts_trips_without_a_route_as_unsuccessful() -> None:
 
 
 def test_covered_length_agreement_is_a_jaccard_index(world) -> None:
-    from ccav_core.gamma_cells import CellMap, GammaCell, SegmentCoverage, covered_length_agreement
+    from ccav_core.cells.types import CellMap, GammaCell, SegmentCoverage, covered_length_agreement
     network, _ = world
 
     def cells(*pieces):

@@ -6,7 +6,7 @@ Subscribes /ccav/rate_reports (RateReport), /ccav/rate_report_batches (RateRepor
 debounced: at most once per `recompute_period_s`, only after new data or a new ESM, and a map
 is republished (with a new revision) only when its cells changed.
 
-Every message is validated before it is queued (ccav_core.validation: bounded batch size and
+Every message is validated before it is queued (ccav_core.trust.validation: bounded batch size and
 strings, equal column lengths; rows are then checked by the estimator). Work runs in bounded
 steps of a timer, so no callback holds the node for long: a step ingests at most
 `ingest_slice_reports` queued reports, or computes one gamma's cells (ingestion waits until
@@ -27,19 +27,25 @@ from collections import Counter
 from collections.abc import Iterator
 
 import numpy as np
-from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap, RateReport, RateReportArray
 from rclpy.event_handler import QoSMessageLostInfo, SubscriptionEventCallbacks
 from rclpy.node import Node
 from visualization_msgs.msg import MarkerArray
 
-from ccav_core.auth import RATEMAP_ROLE
-from ccav_core.gamma_cells import RateMapError, RateMapEstimator
-from ccav_core.report_queue import Columns, ReportQueue
-from ccav_core.validation import (DEFAULT_MAX_BATCH_REPORTS, REPORT_COLUMNS, InvalidInput, bounded_name,
-                                  check_report_batch)
+from ccav_core.cells.estimator import RateMapEstimator
+from ccav_core.cells.report_queue import Columns, ReportQueue
+from ccav_core.cells.types import RateMapError
+from ccav_core.trust.auth import RATEMAP_ROLE
+from ccav_core.trust.validation import (
+    DEFAULT_MAX_BATCH_REPORTS,
+    REPORT_COLUMNS,
+    InvalidInput,
+    bounded_name,
+    check_report_batch,
+)
+from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap, RateReport, RateReportArray
 from ccav_ros.auth import Security
-from ccav_ros.conversions import InvalidSpeedMap, cell_map_to_msg, esm_from_msg, gamma_topic
 from ccav_ros.checkpointing import PeriodicCheckpoint
+from ccav_ros.conversions import InvalidSpeedMap, cell_map_to_msg, esm_from_msg, gamma_topic
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.markers import cell_markers
 from ccav_ros.parameters import declare
@@ -51,7 +57,7 @@ WORK_PERIOD_S = 0.002  # the work timer's period while reports are queued or cel
 
 
 class RateMapNode(Node):
-    """Holds the estimator; the core (ccav_core.gamma_cells) does the estimation."""
+    """Holds the estimator; the core (ccav_core.cells) does the estimation."""
 
     def __init__(self, **node_options) -> None:
         super().__init__("ratemap", **node_options)

@@ -1,18 +1,18 @@
 """Message authentication for the CCAV nodes (issue 9): parameters, keys, sign and verify.
 
-ccav_core.auth holds the rules (encodings, key files, replay guard); this is the ROS side.
+ccav_core.trust.auth holds the rules (encodings, key files, replay guard); this is the ROS side.
 Every node declares `security` ("on" | "off") and `keys_dir` (the layout of
-ccav_core.auth.provision) through `Security`. Security off is loud: a warning at start and
+ccav_core.trust.auth.provision) through `Security`. Security off is loud: a warning at start and
 `security: OFF ...` among the node's /diagnostics values.
 
 Maps (GammaCellMap, EffectiveSpeedMap, ChannelAllocation, CellControl) are signed with Ed25519
 over `canonical_bytes`: the message type and every field but `signature`, nested ones included,
 in declaration order. (Not the CDR serialization: Fast CDR leaves alignment padding
 uninitialised, so two processes serialize the same message to different bytes.) A verified map must also carry the owner's role as key_id
-(ccav_core.auth.expected_signer) and a stamp not older than the last one accepted on its
+(ccav_core.trust.auth.expected_signer) and a stamp not older than the last one accepted on its
 stream (so an old genuine map cannot be replayed). Forged maps are counted
 (`rejected_forged_<Kind>`), logged (throttled) and ignored. Rate reports and relayed batches
-carry HMAC-SHA256 tags (ccav_core.auth.report_bytes / batch_bytes). With security on, a
+carry HMAC-SHA256 tags (ccav_core.trust.auth.report_bytes / batch_bytes). With security on, a
 node also refuses parameter changes once it runs (`rejected_parameter_change`): ROS parameter
 services answer any DDS participant, which could otherwise retune a controller's v* and so the
 ESM and the routes; restart the node with new parameters instead.
@@ -24,10 +24,10 @@ import pathlib
 import struct
 
 import numpy as np
-from ccav_msgs.msg import RateReport, RateReportArray
 from rclpy.node import Node
 
-from ccav_core import auth
+from ccav_core.trust import auth
+from ccav_msgs.msg import RateReport, RateReportArray
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.parameters import declare, parameters_of
 

@@ -6,13 +6,16 @@ import math
 
 import numpy as np
 from builtin_interfaces.msg import Time
-from ccav_msgs.msg import (CctcParameters as CctcParametersMsg, CoreNode as CoreNodeMsg, EffectiveSpeedMap, GammaCell as GammaCellMsg,
-                           GammaCellMap, SegmentCoverage as SegmentCoverageMsg)
 from geometry_msgs.msg import Point
 
-from ccav_core.cctc import CctcParameters
+from ccav_core.cctc.cell_kpi import CctcParameters
+from ccav_core.cells.types import CellMap, CoreNode, GammaCell, SegmentCoverage
 from ccav_core.errors import CcavError
-from ccav_core.gamma_cells import CellMap, CoreNode, GammaCell, SegmentCoverage
+from ccav_msgs.msg import CctcParameters as CctcParametersMsg
+from ccav_msgs.msg import CoreNode as CoreNodeMsg
+from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap
+from ccav_msgs.msg import GammaCell as GammaCellMsg
+from ccav_msgs.msg import SegmentCoverage as SegmentCoverageMsg
 
 MAP_FRAME = "map"
 NONE_ID = CoreNodeMsg.NONE
@@ -58,7 +61,7 @@ class InvalidCellMap(CcavError):
 def cell_map_from_msg(message: GammaCellMap, full_length_m: np.ndarray) -> CellMap:
     """The core CellMap of a message; `full_length_m[segment]` decides which segments are whole.
     Raises InvalidCellMap for an unknown segment id (validate the rest with
-    ccav_core.validation.check_cell_map)."""
+    ccav_core.trust.validation.check_cell_map)."""
     cells = []
     for cell in message.cells:
         segments = tuple(SegmentCoverage(int(s.segment_id), float(s.start_m), float(s.end_m))

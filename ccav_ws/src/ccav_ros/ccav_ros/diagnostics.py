@@ -37,7 +37,7 @@ class DiagnosticCounters:
 
     def reject(self, error: Exception, what: str, reason: str = "invalid_input") -> None:
         """Count an ignored input as rejected_<reason> (the error's own reason when it has one,
-        e.g. ccav_core.validation.InvalidInput) and log it, throttled to one line per 5 s."""
+        e.g. ccav_core.trust.validation.InvalidInput) and log it, throttled to one line per 5 s."""
         self.increment(f"rejected_{getattr(error, 'reason', reason)}")
         self._node.get_logger().warn(f"ignoring {what}: {error}", throttle_duration_sec=5.0)
 

@@ -8,8 +8,8 @@ from builtin_interfaces.msg import Time
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from ccav_core.gamma_cells import CellMap
-from ccav_core.roadnet import RoadNetwork
+from ccav_core.cells.types import CellMap
+from ccav_core.model.roadnet import RoadNetwork
 from ccav_ros.conversions import MAP_FRAME, point
 
 

@@ -6,6 +6,7 @@ parameter file sets, e.g. `qos_overrides./ccav/rate_reports.subscription.depth: 
 rate map (rclpy's QoSOverridingOptions.with_default_policies).
 """
 from __future__ import annotations
+
 import copy
 
 from rclpy.node import Node

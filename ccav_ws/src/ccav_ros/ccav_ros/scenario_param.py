@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from rclpy.node import Node
 
-from ccav_core.scenario import Scenario, load_scenario
+from ccav_core.model.scenario import Scenario, load_scenario
 from ccav_ros.parameters import declare
 
 

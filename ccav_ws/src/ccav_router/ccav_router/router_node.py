@@ -1,11 +1,11 @@
 """ccav_router: serves /ccav/get_route (ccav_msgs/srv/GetRoute) with the two-layer scheme.
 
 Subscribes the cell map of every configured gamma and the ESM; each update builds a new
-immutable routing snapshot (ccav_core.routing, recomputing only the cells that changed) and
+immutable routing snapshot (ccav_core.routing.facade, recomputing only the cells that changed) and
 swaps it in with one assignment, so a query always sees one consistent state. Service
 introspection publishes every call on /ccav/get_route/_service_event (recorded). The last
 route is published on /ccav/route (nav_msgs/Path). Bad requests get a status code and a
-message, never an exception: each request is validated first (ccav_core.validation: an
+message, never an exception: each request is validated first (ccav_core.trust.validation: an
 algorithm name of at most 64 bytes, never echoed; finite positions inside the map's bounding
 box plus the snap tolerance; the enumeration bound capped at the router's), and so is every cell
 map and ESM before it replaces the routing state; refusals are counted by reason on /diagnostics.
@@ -18,20 +18,35 @@ import math
 import time
 
 import numpy as np
-from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap
-from ccav_msgs.srv import GetRoute
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 from rclpy.service_introspection import ServiceIntrospectionState
 
-from ccav_core.gamma_cells import CellMap
-from ccav_core.routing import DEFAULT_MAX_TOP_LAYER_PATHS, RouteResult, RouteStatus, build_snapshot, route, update_snapshot
-from ccav_core.validation import InvalidInput, MapBounds, bounded_name, check_cell_map
+from ccav_core.cells.types import CellMap
+from ccav_core.routing.facade import (
+    DEFAULT_MAX_TOP_LAYER_PATHS,
+    RouteResult,
+    RouteStatus,
+    build_snapshot,
+    route,
+    update_snapshot,
+)
+from ccav_core.trust.validation import InvalidInput, MapBounds, bounded_name, check_cell_map
+from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap
+from ccav_msgs.srv import GetRoute
 from ccav_ros.auth import Security
-from ccav_ros.conversions import (MAP_FRAME, InvalidCellMap, InvalidSpeedMap, cell_map_from_msg, esm_from_msg,
-                                  gamma_topic, point, route_status_name)
+from ccav_ros.conversions import (
+    MAP_FRAME,
+    InvalidCellMap,
+    InvalidSpeedMap,
+    cell_map_from_msg,
+    esm_from_msg,
+    gamma_topic,
+    point,
+    route_status_name,
+)
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.parameters import declare
 from ccav_ros.qos import MAP_QOS, SERVICE_QOS, STREAM_QOS
@@ -59,7 +74,7 @@ def route_path(network, result: RouteResult, stamp) -> Path:
 
 
 class RouterNode(Node):
-    """Holds the latest routing snapshot; ccav_core.routing does the routing."""
+    """Holds the latest routing snapshot; ccav_core.routing.facade does the routing."""
 
     def __init__(self, **node_options) -> None:
         super().__init__("router", **node_options)

@@ -7,7 +7,7 @@ rate report and TripResult with it; other nodes only react to those stamped mess
 
 Phases: survey (every directed road segment, both directions of a two-way road wherever they
 are separate polylines, at every speed class, `min_samples` passes, so the rate map has enough
-reports per bin; ccav_core.fleet.survey_segments; batched on /ccav/rate_report_batches) -> wait until the cell map and
+reports per bin; ccav_core.sim.fleet.survey_segments; batched on /ccav/rate_report_batches) -> wait until the cell map and
 the ESM have converged (the rate map has received and judged every survey report, by its
 /diagnostics; then a cell map at the latest ESM, neither changed for `settle_s`) ->
 trips: the same random start/goal pairs (both inside the converged cells) for each algorithm, routed
@@ -23,22 +23,37 @@ import math
 
 import numpy as np
 from builtin_interfaces.msg import Time
-from ccav_msgs.msg import AvState, CellControl, EffectiveSpeedMap, GammaCellMap, RateReport, RateReportArray, TripResult
-from ccav_msgs.srv import GetRoute
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 
-from ccav_core.fleet import Fleet, StepOutput, TripRecord, survey_traces
-from ccav_core.gamma_cells import CellMap, cells_from_model, covered_length_agreement
-from ccav_core.routing import ALGORITHMS as ROUTING_ALGORITHMS
-from ccav_core.scenario import self_contained_yaml
-from ccav_core.trip import measure
-from ccav_core.validation import InvalidInput, MapBounds, check_cell_control, check_cell_map
+from ccav_core.cells.model_cells import cells_from_model
+from ccav_core.cells.types import CellMap, covered_length_agreement
+from ccav_core.model.scenario import self_contained_yaml
+from ccav_core.routing.facade import ALGORITHMS as ROUTING_ALGORITHMS
+from ccav_core.sim.fleet import Fleet, StepOutput, TripRecord, survey_traces
+from ccav_core.sim.trip import measure
+from ccav_core.trust.validation import InvalidInput, MapBounds, check_cell_control, check_cell_map
+from ccav_msgs.msg import (
+    AvState,
+    CellControl,
+    EffectiveSpeedMap,
+    GammaCellMap,
+    RateReport,
+    RateReportArray,
+    TripResult,
+)
+from ccav_msgs.srv import GetRoute
 from ccav_ros.auth import Security, relay_of
-from ccav_ros.conversions import InvalidCellMap, InvalidSpeedMap, cell_map_from_msg, esm_from_msg, gamma_topic
+from ccav_ros.conversions import (
+    InvalidCellMap,
+    InvalidSpeedMap,
+    cell_map_from_msg,
+    esm_from_msg,
+    gamma_topic,
+)
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.parameters import declare
 from ccav_ros.qos import MAP_QOS, REPORT_QOS, SERVICE_QOS, STREAM_QOS, tunable_publisher
@@ -71,14 +86,14 @@ def sim_stamp(t_s: float) -> Time:
 
 
 class FleetNode(Node):
-    """Drives the simulation; the state lives in ccav_core.fleet.Fleet."""
+    """Drives the simulation; the state lives in ccav_core.sim.fleet.Fleet."""
 
     def __init__(self, **node_options) -> None:
         super().__init__("fleet", **node_options)
         self.scenario = declare_scenario(self)
         self.gamma_mbps = declare_gamma(self, self.scenario, "the rate requirement of the trips")
         self.algorithms = list(declare(self, "algorithms", ALGORITHMS, "routing algorithms compared, each over "
-                                       "the same trips (ccav_core.routing names)", check=_names))
+                                       "the same trips (ccav_core.routing.facade names)", check=_names))
         self.trips_per_algorithm = declare(self, "trips_per_algorithm", 25, "trips per algorithm [trips]",
                                            min=0, max=1_000_000)
         self.max_concurrent_trips = declare(self, "max_concurrent_trips", 50, "trips driven at once [trips]",

@@ -1,5 +1,5 @@
 # CCAV default scenario: the paper's Manhattan simulation setup (section III-B).
-# Units are in the key names. Loaded by ccav_core.scenario.load_scenario().
+# Units are in the key names. Loaded by ccav_core.model.scenario.load_scenario().
 name: manhattan
 seed: 1                          # shadowing field; random BS placement and ESM derive from it
 

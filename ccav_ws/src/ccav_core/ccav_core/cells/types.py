@@ -1,0 +1,104 @@
+"""The gamma-rate cell types (paper, section II-B): a cell's segment runs, RIs and core nodes; a
+cell map for one gamma.
+
+Outputs: a segment is an edge of G_cell^m (``full_segments``) when all its bins are in the cell;
+``segments`` lists every covered run of bins of the cell (a segment can hold two runs, one from
+each end). Two cells are connected when they share an RI or a bin; their core nodes are the shared
+RIs and the midpoints of shared bin runs that touch no RI (runs strictly inside a segment, where
+the segment is split between the two cells).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ccav_core.errors import CcavError
+from ccav_core.model.roadnet import RoadNetwork
+
+END_TOLERANCE_M = 1e-6  # a run ending within this of a segment end reaches the RI there
+
+
+class RateMapError(CcavError):
+    """Invalid gamma-cell or estimator input; the message names the field."""
+
+
+
+@dataclass(frozen=True)
+class SegmentCoverage:
+    """The part [start_m, end_m] of segment ``segment_id`` inside a cell."""
+
+    segment_id: int
+    start_m: float
+    end_m: float
+
+
+@dataclass(frozen=True)
+class CoreNode:
+    """A node shared with a connected neighbour cell: a common RI (``intersection_id``) or the
+    midpoint of a common segment overlap containing no RI (``segment_id``, ``offset_m``)."""
+
+    neighbour_bs_id: int
+    intersection_id: int | None
+    segment_id: int | None
+    offset_m: float | None
+    xy_m: tuple[float, float]
+
+
+@dataclass(frozen=True)
+class GammaCell:
+    """The gamma-rate cell of BS ``bs_id``: RIs inside, covered runs of segments (sorted by
+    segment, then start), the edges of G_cell^m (``full_segments``) and the core nodes shared with
+    connected cells. Empty (no segments) when the road at the BS itself is not covered."""
+
+    bs_id: int
+    bs_xy_m: tuple[float, float]
+    gamma_mbps: float
+    epsilon: float
+    intersections: frozenset[int]
+    segments: tuple[SegmentCoverage, ...]
+    full_segments: frozenset[int]
+    core_nodes: tuple[CoreNode, ...]
+
+    @property
+    def covered_length_m(self) -> float:
+        return float(sum(s.end_m - s.start_m for s in self.segments))
+
+    @property
+    def is_empty(self) -> bool:
+        return not self.segments
+
+
+@dataclass(frozen=True)
+class CellMap:
+    """All gamma-rate cells for one gamma (cells[i].bs_id == i)."""
+
+    gamma_mbps: float
+    epsilon: float
+    cells: tuple[GammaCell, ...]
+    revision: int
+    esm_revision: int
+
+
+def covered_length_agreement(network: RoadNetwork, a: CellMap, b: CellMap) -> float:
+    """Jaccard index of the road length covered by any cell of `a` and of `b` (1 m resolution)."""
+    def covered(cell_map: CellMap) -> NDArray[np.bool_]:
+        marks = np.zeros((network.n_segments, int(np.ceil(network.segment_length_m.max()))), dtype=bool)
+        for cell in cell_map.cells:
+            for c in cell.segments:
+                marks[c.segment_id, int(c.start_m):int(np.ceil(c.end_m))] = True
+        return marks
+
+    first, second = covered(a), covered(b)
+    union = np.logical_or(first, second).sum()
+    return float(np.logical_and(first, second).sum() / union) if union else 1.0
+
+
+def check_gamma_epsilon(gamma_mbps: float, epsilon: float) -> None:
+    if not (np.isfinite(gamma_mbps) and gamma_mbps > 0):
+        raise RateMapError("gamma_mbps: must be finite and > 0")
+    if not 0 < epsilon < 1:
+        raise RateMapError("epsilon: must lie in (0, 1)")
+

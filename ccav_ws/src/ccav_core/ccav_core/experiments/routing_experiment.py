@@ -1,0 +1,387 @@
+"""The paper's routing experiment (section III-B), offline and in-process.
+
+Every trial draws a random ESM (each RS's speed uniform from the scenario's speed classes, the
+paper's {10, 20, 30} m/s) and one random start/goal query (two distinct RIs); the four
+algorithms route it. The cells are the radio model's at that ESM: coverage per bin, BS and
+speed class does not depend on the ESM, so it is tabulated once per (BS deployment, gamma)
+(``coverage_table``) and each segment's bins take the row of its ESM speed
+(``CellBuilder.build``). P_c is the ground truth of ``trip.covered_fraction`` (the radio model
+at the speeds driven), looked up per bin (``lookup_covered_fraction``: the trace samples are the
+bins).
+
+Points evaluated: the main run (the scenario's BSs, gamma_mbps) on all trials (Figs. cdf_time,
+cdf_coverage); a gamma sweep on the scenario's BSs (Fig. coverage_snr) and a BS-count sweep
+(lattice placement snapped to RIs, at gamma_mbps; Figs. coverage_bs, satisfactory_bs) on the
+first ``sweep_trials`` trials. Shortest Time and Greedy w/o CC do not look at the cells, so their
+routes are computed once per trial and only their P_c is evaluated per point.
+
+Seeds: trial t uses ``trial_seed(seed, t)`` for its ESM (``EsmSpec.speeds``), its query
+(``default_rng((trial seed, 2))``) and the greedy baselines, so results do not depend on how
+trials are spread over the workers (forked processes, Linux, one BLAS thread each).
+"""
+from __future__ import annotations
+
+import csv
+import ctypes
+import dataclasses
+import json
+import math
+import multiprocessing
+import pathlib
+import sys
+from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from numpy.typing import NDArray
+from tqdm import tqdm
+
+from ccav_core.cells.bins import BinLayout
+from ccav_core.cells.builder import CellBuilder
+from ccav_core.cells.model_cells import model_covered_bins
+from ccav_core.cells.types import CellMap
+from ccav_core.experiments.metrics import AlgorithmSummary, TripOutcome, summarise
+from ccav_core.experiments.plots import plot_cdfs, plot_sweep
+from ccav_core.model.radio import RadioModel
+from ccav_core.model.roadnet import RoadNetwork
+from ccav_core.model.scenario import EsmSpec, Scenario, lattice_positions, load_scenario
+from ccav_core.routing.facade import (
+    RouteResult,
+    RouteStatus,
+    RoutingSnapshot,
+    build_snapshot,
+    route,
+)
+from ccav_core.sim.trip import TripTrace, drive
+
+ALGORITHMS = ("two_layer", "shortest_time", "greedy", "greedy_cc")
+ROAD_ALGORITHMS = ("shortest_time", "greedy")  # routes independent of the cells
+DEFAULT_SEED = 2020
+TRIAL_COLUMNS = ("trial", "algorithm", "gamma_mbps", "n_bs", "route_found", "trip_duration_s",
+                 "covered_fraction", "success")
+CHUNK_TRIALS = 8  # trials per task sent to a worker
+SWEEP_FIGURES = (  # name, x column, summary field, x label, y label, title
+    ("coverage_snr", "gamma_mbps", "success_pct", "gamma (Mbit/s)", "successful trips (%)", "Successful trips vs gamma"),
+    ("coverage_bs", "n_bs", "mean_covered_fraction", "number of BSs", "mean P_c (%)", "Mean P_c vs BSs"),
+    ("satisfactory_bs", "n_bs", "success_pct", "number of BSs", "successful trips (%)", "Successful trips vs BSs"),
+)
+
+
+@dataclass(frozen=True)
+class ExperimentConfig:
+    """Sizes of the experiment (the seed and scenario are separate)."""
+
+    trials: int
+    sweep_trials: int  # the first trials, also evaluated at every sweep point
+    gamma_mbps: float
+    gamma_sweep_mbps: tuple[float, ...]
+    bs_counts: tuple[int, ...]
+
+
+FULL = ExperimentConfig(trials=10_000, sweep_trials=1_000, gamma_mbps=55.0,
+                        gamma_sweep_mbps=(30.0, 40.0, 50.0, 55.0, 60.0, 70.0, 80.0),
+                        bs_counts=tuple(range(9, 34, 4)))
+QUICK = ExperimentConfig(trials=200, sweep_trials=100, gamma_mbps=55.0,
+                         gamma_sweep_mbps=(30.0, 40.0, 55.0, 70.0, 80.0), bs_counts=(9, 21, 33))
+
+
+@dataclass(frozen=True)
+class ExperimentResult:
+    """Summaries of the main run, of every sweep point, and the files written."""
+
+    summaries: list[AlgorithmSummary]
+    gamma_sweep: dict[float, list[AlgorithmSummary]]
+    bs_sweep: dict[int, list[AlgorithmSummary]]
+    parameters: dict
+    paths: list[pathlib.Path]
+
+
+# ---------------------------------------------------------------------- trials
+@dataclass(frozen=True)
+class Trial:
+    """One random ESM and query."""
+
+    index: int
+    seed: int
+    esm_speeds_mps: NDArray[np.float64]
+    start: int
+    goal: int
+
+
+def trial_seed(seed: int, trial: int) -> int:
+    """The seed of trial ``trial``, from the master seed alone."""
+    return int(np.random.SeedSequence((seed, trial)).generate_state(1)[0])
+
+
+def random_trial(network: RoadNetwork, speeds_mps: Sequence[float], seed: int, trial: int) -> Trial:
+    """Trial ``trial``: each RS's ESM speed uniform from ``speeds_mps``, two distinct random RIs
+    of the network's largest strongly connected component (every RI on the grid), so that the
+    road network always joins them."""
+    own = trial_seed(seed, trial)
+    esm = EsmSpec("random", tuple(speeds_mps)).speeds(network, seed=own)
+    candidates = network.largest_component
+    start, goal = candidates[np.random.default_rng((own, 2)).choice(len(candidates), 2, replace=False)]
+    return Trial(trial, own, esm, int(start), int(goal))
+
+
+def speed_class(speeds_mps: NDArray[np.float64], classes_mps: Sequence[float]) -> NDArray[np.int64]:
+    """Index of the nearest speed class of each speed."""
+    classes = np.asarray(classes_mps, dtype=np.float64)
+    return np.searchsorted(0.5 * (classes[1:] + classes[:-1]), speeds_mps)
+
+
+# ---------------------------------------------------------------------- coverage tables
+def coverage_table(layout: BinLayout, radio: RadioModel, speeds_mps: Sequence[float], gamma_mbps: float,
+                   epsilon: float) -> NDArray[np.bool_]:
+    """(S, n_bins, K): P(rate > gamma) >= 1 - epsilon at bin centres, per speed class."""
+    m = layout.network.n_segments
+    return np.stack([model_covered_bins(layout, radio, np.full(m, v), gamma_mbps, epsilon) for v in speeds_mps])
+
+
+def lookup_covered_fraction(trace: TripTrace, layout: BinLayout, best_covered: NDArray[np.bool_],
+                            speeds_mps: Sequence[float]) -> float:
+    """P_c of a trace sampled every bin length: ``trip.covered_fraction`` by table look-up;
+    ``best_covered`` (S, n_bins) says whether some BS meets the requirement in a bin at a class."""
+    if len(trace) == 0:
+        return 1.0
+    covered = best_covered[speed_class(trace.speed_mps, speeds_mps), layout.bin_index(trace.segment_id, trace.offset_m)]
+    return 1.0 - float(np.dot(~covered, trace.dt_s) / trace.dt_s.sum())  # as trip.covered_fraction
+
+
+@dataclass(frozen=True, eq=False)
+class PointModel:
+    """One (BS deployment, gamma) with everything that does not depend on the ESM."""
+
+    gamma_mbps: float
+    epsilon: float
+    speeds_mps: tuple[float, ...]
+    builder: CellBuilder
+    covered: NDArray[np.bool_]  # (S, n_bins, K) coverage_table
+
+    @property
+    def n_bs(self) -> int:
+        return self.builder.n_bs
+
+    @cached_property
+    def best_covered(self) -> NDArray[np.bool_]:
+        """(S, n_bins): some BS meets the requirement (P_c ground truth per bin)."""
+        return self.covered.any(axis=2)
+
+    def cells(self, esm_speeds_mps: NDArray[np.float64]) -> CellMap:
+        """The gamma-rate cells at an ESM: each segment's bins judged at its ESM speed."""
+        layout = self.builder.layout
+        bin_class = speed_class(esm_speeds_mps, self.speeds_mps)[layout.bin_segment]
+        return self.builder.build(self.covered[bin_class, np.arange(layout.n_bins)], self.gamma_mbps, self.epsilon)
+
+    def snapshot(self, trial: Trial) -> RoutingSnapshot:
+        return build_snapshot(self.builder.layout.network, trial.esm_speeds_mps, [self.cells(trial.esm_speeds_mps)])
+
+    def route(self, snapshot: RoutingSnapshot, trial: Trial, algorithm: str) -> RouteResult:
+        return route(snapshot, trial.start, trial.goal, self.gamma_mbps, algorithm, seed=trial.seed)
+
+    def covered_fraction(self, trace: TripTrace) -> float:
+        return lookup_covered_fraction(trace, self.builder.layout, self.best_covered, self.speeds_mps)
+
+
+# ---------------------------------------------------------------------- workers
+@dataclass(frozen=True, eq=False)
+class _Setup:
+    """What a worker needs (inherited by the forked workers, not pickled); points[0] is the main run."""
+
+    network: RoadNetwork
+    bin_length_m: float
+    speeds_mps: tuple[float, ...]
+    seed: int
+    sweep_trials: int
+    points: tuple[PointModel, ...]
+
+
+@dataclass(frozen=True)
+class _TrialOutcome:
+    """Per computed point and algorithm: route found, duration (s), P_c."""
+
+    found: NDArray[np.bool_]
+    duration_s: NDArray[np.float64]
+    covered_fraction: NDArray[np.float64]
+
+
+_WORKER: dict[str, _Setup] = {}  # this process's setup, set once per worker by _init_worker
+OPENBLAS_SET_THREADS = ("scipy_openblas_set_num_threads64_", "scipy_openblas_set_num_threads", "openblas_set_num_threads")
+
+
+def _one_blas_thread() -> None:
+    """One OpenBLAS thread in this process (Linux): two workers' spin-waiting BLAS threads on two
+    cores halve the speed of CellBuilder.build's matrix products."""
+    with open("/proc/self/maps") as maps:
+        libraries = sorted({line.split()[-1] for line in maps if "openblas" in line.rsplit("/", 1)[-1]})
+    for path in libraries:
+        library = ctypes.CDLL(path)
+        setter = next((getattr(library, name) for name in OPENBLAS_SET_THREADS if hasattr(library, name)), None)
+        if setter is not None:
+            setter(1)
+
+
+def _init_worker(setup: _Setup, pool: bool) -> None:
+    if pool:
+        _one_blas_thread()
+    _WORKER["setup"] = setup
+
+
+def _run_trials(trials: Sequence[int]) -> list[_TrialOutcome]:
+    return [_run_trial(_WORKER["setup"], t) for t in trials]
+
+
+def _run_trial(setup: _Setup, index: int) -> _TrialOutcome:
+    """Trial ``index`` at the main point and, for the first sweep_trials, at every sweep point."""
+    network = setup.network
+    trial = random_trial(network, setup.speeds_mps, setup.seed, index)
+    computed = setup.points if index < setup.sweep_trials else setup.points[:1]
+    shape = (len(computed), len(ALGORITHMS))
+    outcome = _TrialOutcome(np.zeros(shape, bool), np.full(shape, np.nan), np.zeros(shape))
+    road: dict[str, tuple[RouteResult, TripTrace | None]] = {}  # cell-independent routes, once
+    for p, point in enumerate(computed):
+        snapshot = point.snapshot(trial)
+        for a, algorithm in enumerate(ALGORITHMS):
+            if algorithm in road:
+                result, trace = road[algorithm]
+            else:
+                result = point.route(snapshot, trial, algorithm)
+                trace = (drive(network, result.segment_ids, trial.esm_speeds_mps, setup.bin_length_m)
+                         if result.status == RouteStatus.OK else None)
+                if algorithm in ROAD_ALGORITHMS:
+                    road[algorithm] = result, trace
+            if trace is not None:
+                outcome.found[p, a] = True
+                outcome.duration_s[p, a] = result.trip_duration_s
+                outcome.covered_fraction[p, a] = point.covered_fraction(trace)
+    return outcome
+
+
+def _run_all(setup: _Setup, trials: int, workers: int) -> list[_TrialOutcome]:
+    """All trials in order, on ``workers`` forked processes (1: in this process)."""
+    chunks = [range(i, min(i + CHUNK_TRIALS, trials)) for i in range(0, trials, CHUNK_TRIALS)]
+    results: list[_TrialOutcome] = []
+    with tqdm(total=trials, desc="ESMs", unit="ESM", file=sys.stderr) as bar:
+        if workers <= 1:
+            _init_worker(setup, pool=False)
+            try:
+                for chunk in chunks:
+                    results += _run_trials(chunk)
+                    bar.update(len(chunk))
+            finally:
+                _WORKER.clear()
+        else:
+            with ProcessPoolExecutor(workers, multiprocessing.get_context("fork"), _init_worker,
+                                     (setup, True)) as pool:
+                for batch in pool.map(_run_trials, chunks):
+                    results += batch
+                    bar.update(len(batch))
+    return results
+
+
+# ---------------------------------------------------------------------- the experiment
+def deployments(scenario: Scenario, bs_counts: Sequence[int]) -> tuple[list[NDArray[np.float64]], dict[int, int]]:
+    """BS deployments: the scenario's first, then ``count`` BSs on a lattice snapped to RIs for
+    each count (the scenario's own when equal); and the deployment index of each count."""
+    network = scenario.network
+    found, index = [scenario.bs_xy_m], {}
+    for count in bs_counts:
+        xy = network.intersection_xy_m[network.nearest_intersection(lattice_positions(count, network.bounding_box_m()))]
+        same = [i for i, other in enumerate(found) if np.array_equal(other, xy)]
+        if not same:
+            found.append(xy)
+        index[count] = same[0] if same else len(found) - 1
+    return found, index
+
+
+def run_experiment(output_dir: pathlib.Path, quick: bool = False, seed: int = DEFAULT_SEED, workers: int = 2,
+                   scenario: str | None = None, config: ExperimentConfig | None = None) -> ExperimentResult:
+    """Run the experiment (``config``, else FULL or QUICK) on ``scenario`` (a YAML path; None:
+    the packaged Manhattan one) with ``workers`` processes; write the figures, their CSVs,
+    trials.csv, summary.csv and parameters.json into ``output_dir``."""
+    config = config or (QUICK if quick else FULL)
+    loaded = load_scenario(scenario)
+    network, speeds = loaded.network, loaded.speed_classes_mps
+    layout = BinLayout(network, loaded.bin_length_m)
+    bs_xy, bs_index = deployments(loaded, config.bs_counts)
+    builders = [CellBuilder(layout, xy) for xy in bs_xy]
+    radios = [loaded.radio_model()] + [RadioModel(network, xy, loaded.radio, loaded.seed) for xy in bs_xy[1:]]
+    keys = list(dict.fromkeys([(0, config.gamma_mbps), *((0, g) for g in config.gamma_sweep_mbps),
+                               *((bs_index[k], config.gamma_mbps) for k in config.bs_counts)]))
+    points = tuple(PointModel(g, loaded.epsilon, speeds, builders[d],
+                              coverage_table(layout, radios[d], speeds, g, loaded.epsilon))
+                   for d, g in tqdm(keys, desc="coverage tables", file=sys.stderr))
+    setup = _Setup(network, loaded.bin_length_m, speeds, seed, min(config.sweep_trials, config.trials), points)
+    outcomes = _run_all(setup, config.trials, workers)
+
+    def summary(key: tuple[int, float], trials: int) -> list[AlgorithmSummary]:
+        return summarise(_point_outcomes(outcomes[:trials], keys.index(key)))
+
+    main = _point_outcomes(outcomes, 0)
+    gamma_sweep = {g: summary((0, g), setup.sweep_trials) for g in config.gamma_sweep_mbps}
+    bs_sweep = {k: summary((bs_index[k], config.gamma_mbps), setup.sweep_trials) for k in config.bs_counts}
+    parameters = _parameters(loaded, config, seed, quick, bs_xy, bs_index)
+    summaries = summarise(main)
+    paths = _write_outputs(output_dir, main, len(loaded.bs_xy_m), summaries, gamma_sweep, bs_sweep, parameters,
+                           config.gamma_mbps)
+    return ExperimentResult(summaries, gamma_sweep, bs_sweep, parameters, paths)
+
+
+def _point_outcomes(outcomes: Sequence[_TrialOutcome], point: int) -> list[TripOutcome]:
+    """TripOutcomes of every trial (in order) and algorithm at one point."""
+    return [TripOutcome(a, bool(o.found[point, i]), float(o.duration_s[point, i]),
+                        float(o.covered_fraction[point, i])) for o in outcomes for i, a in enumerate(ALGORITHMS)]
+
+
+def _parameters(scenario: Scenario, config: ExperimentConfig, seed: int, quick: bool,
+                bs_xy: list[NDArray[np.float64]], bs_index: dict[int, int]) -> dict:
+    """Everything the results depend on (a rerun with these gives identical files)."""
+    return {
+        "seed": seed, "quick": quick, **dataclasses.asdict(config),
+        "scenario": {"name": scenario.name, "source": scenario.source, "radio_seed": scenario.seed,
+                     "epsilon": scenario.epsilon, "bin_length_m": scenario.bin_length_m,
+                     "speed_classes_mps": list(scenario.speed_classes_mps),
+                     "bs_xy_m": scenario.bs_xy_m.tolist()},
+        "bs_sweep_xy_m": {str(k): bs_xy[d].tolist() for k, d in bs_index.items()},
+        "algorithms": list(ALGORITHMS),
+        "seeding": "trial t: s = SeedSequence((seed, t)).generate_state(1)[0]; ESM = EsmSpec('random', "
+                   "speed_classes_mps).speeds(network, seed=s); start, goal = C[default_rng((s, 2)).choice("
+                   "len(C), 2, replace=False)], C = the RIs of the largest strongly connected component; "
+                   "greedy baselines: route(..., seed=s)",
+        "pairs_component_intersections": int(len(scenario.network.largest_component)),
+    }
+
+
+# ---------------------------------------------------------------------- outputs
+def _write_outputs(output_dir: pathlib.Path, main: list[TripOutcome], n_bs: int, summaries: list[AlgorithmSummary],
+                   gamma_sweep: dict[float, list[AlgorithmSummary]], bs_sweep: dict[int, list[AlgorithmSummary]],
+                   parameters: dict, gamma_mbps: float) -> list[pathlib.Path]:
+    output_dir.mkdir(parents=True, exist_ok=True)
+    paths = [output_dir / "parameters.json", output_dir / "trials.csv", output_dir / "summary.csv"]
+    paths[0].write_text(json.dumps(parameters, indent=2) + "\n")
+    _write_csv(paths[1], TRIAL_COLUMNS, [
+        (i // len(ALGORITHMS), o.algorithm, gamma_mbps, n_bs, int(o.route_found),
+         "" if math.isnan(o.trip_duration_s) else repr(o.trip_duration_s), repr(o.covered_fraction), int(o.success))
+        for i, o in enumerate(main)])
+    _write_csv(paths[2], [f.name for f in dataclasses.fields(AlgorithmSummary)],
+               [dataclasses.astuple(s) for s in summaries])
+    paths += plot_cdfs(main, output_dir, gamma_mbps)  # Figs. cdf_time, cdf_coverage
+    for name, x_name, field, xlabel, ylabel, title in SWEEP_FIGURES:
+        sweep, fixed = (gamma_sweep, f"{n_bs} BSs") if x_name == "gamma_mbps" else \
+            (bs_sweep, f"gamma = {gamma_mbps:g} Mbit/s")
+        rows = [(x, s.algorithm, s.trips, s.routes_found, getattr(s, field)) for x, ss in sweep.items() for s in ss]
+        _write_csv(output_dir / f"{name}.csv", (x_name, "algorithm", "trips", "routes_found", field), rows)
+        scale = 100.0 if field == "mean_covered_fraction" else 1.0
+        points = {a: [(x, y * scale) for x, b, _, _, y in rows if b == a] for a in ALGORITHMS}
+        paths += [output_dir / f"{name}.csv", plot_sweep(points, xlabel, ylabel, f"{title} ({fixed}, {rows[0][2]} ESMs)",
+                                                         output_dir / f"{name}.png")]
+    return paths
+
+
+def _write_csv(path: pathlib.Path, header: Sequence[str], rows) -> None:
+    with open(path, "w", newline="") as file:
+        writer = csv.writer(file, lineterminator="\n")
+        writer.writerow(header)
+        writer.writerows(rows)

@@ -1,0 +1,597 @@
+"""Scenario files (YAML): network, BS deployment, radio, gamma levels, epsilon, bins, ESM, seed.
+
+The packaged default, ``scenarios/manhattan.yaml``, is the paper's Manhattan setup (section
+III-B): 11 avenues x 51 streets, blocks 250 m x 100 m, all roads two-way, 21 BSs with 128
+antennas placed uniformly, gamma = 55 Mbit/s, ESM speeds drawn from {10, 20, 30} m/s.
+Every key is checked: unknown keys and bad values raise ScenarioError naming the key path (e.g.
+``network.avenues``). See the default file for the full key set with comments.
+
+Seeds: the radio model's shadowing uses ``seed``; random ESM speeds use
+``default_rng((esm.seed, 1))`` (``esm.seed`` defaults to ``seed``); random BS placement uses
+``default_rng((seed, 2))``.
+
+Road networks: ``network.kind`` grid (the paper's Manhattan generator), sumo (a SUMO
+``.net.xml``, e.g. imported from OpenStreetMap) or nav2 (a nav2_route GeoJSON graph, with
+``lanes`` and ``speed_limit_mps`` for its edges).
+
+Packaged scenarios (``scenarios/<name>.yaml``: ``manhattan``, ``city``) load by name as well as
+by path. BS sites: a lattice over the network's bounding box, random points, or explicit sites
+(``positions_m`` inline, or ``sites_file``: a CSV ``x_m,y_m[,name]`` or a GeoJSON file of
+Points in the network's metre frame, as nav2_route keeps its graphs); snapped sites go to
+distinct intersections, and a placement that degenerates is logged and kept in
+``Scenario.warnings``. ``self_contained_yaml`` writes a scenario as one YAML document that
+embeds its road network file (gzip + base64, with its sha256) and its resolved BS sites, so that
+a recording evaluates anywhere (``load_scenario_text``).
+"""
+
+from __future__ import annotations
+
+import base64
+import csv
+import difflib
+import gzip
+import hashlib
+import io
+import json
+import logging
+import math
+import re
+import tempfile
+from dataclasses import dataclass, fields
+from functools import cached_property
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+from numpy.typing import NDArray
+
+from ccav_core.errors import CcavError
+from ccav_core.model.radio import RadioModel, RadioModelError, RadioParameters
+from ccav_core.model.roadnet import RoadNetwork, RoadNetworkError, manhattan_grid
+
+DEFAULT_SCENARIO = "manhattan.yaml"
+EMBEDDED_ENCODING = "gzip+base64"
+ESM_KINDS = ("constant", "per_segment", "random", "speed_limit")
+PLACEMENTS = ("lattice", "random", "explicit")
+NETWORK_KINDS = ("grid", "sumo", "nav2")  # nav2: a nav2_route GeoJSON graph file
+LOGGER = logging.getLogger(__name__)
+
+
+class _Loader(yaml.SafeLoader):
+    """Safe YAML loader that also reads exponent floats without a dot or exponent sign (1e9,
+    2.0e9), which YAML 1.1 would leave as strings."""
+
+
+_Loader.add_implicit_resolver("tag:yaml.org,2002:float",
+                              re.compile(r"^[-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)[eE][-+]?[0-9]+$"),
+                              list("-+0123456789."))
+
+
+class ScenarioError(CcavError):
+    """A scenario file that cannot be used; the message starts with the offending key path."""
+
+
+class PlacementError(ScenarioError):
+    """BS sites that cannot be placed (more BSs than intersections, two BSs on one site)."""
+
+
+@dataclass(frozen=True)
+class EsmSpec:
+    """How the effective speed map is made: ``constant`` (speeds_mps = (v,)), ``per_segment``
+    (one speed per segment), ``random`` (uniform choice from speeds_mps per segment, with
+    ``seed``) or ``speed_limit`` (each segment's limit)."""
+
+    kind: str
+    speeds_mps: tuple[float, ...] = ()
+    seed: int = 0
+
+    def speeds(self, network: RoadNetwork, seed: int | None = None) -> NDArray[np.float64]:
+        """ESM speeds (m,) for ``network``; ``seed`` overrides the spec's seed (random only)."""
+        m = network.n_segments
+        if self.kind == "constant":
+            speeds = np.full(m, self.speeds_mps[0])
+        elif self.kind == "per_segment":
+            if len(self.speeds_mps) != m:
+                raise ScenarioError(f"esm.speeds_mps: per_segment needs {m} speeds, "
+                                    f"got {len(self.speeds_mps)}")
+            speeds = np.array(self.speeds_mps)
+        elif self.kind == "random":
+            rng = np.random.default_rng((self.seed if seed is None else seed, 1))
+            speeds = rng.choice(np.array(self.speeds_mps), size=m)
+        else:
+            speeds = network.segment_speed_limit_mps.copy()
+        speeds.flags.writeable = False
+        return speeds
+
+
+@dataclass(frozen=True, eq=False)
+class Scenario:
+    """A loaded scenario; ``radio_model()`` builds (once) the radio ground truth."""
+
+    name: str
+    seed: int
+    network: RoadNetwork
+    bs_xy_m: NDArray[np.float64]
+    radio: RadioParameters
+    gamma_levels_mbps: tuple[float, ...]
+    gamma_mbps: float
+    epsilon: float
+    bin_length_m: float
+    speed_classes_mps: tuple[float, ...]
+    min_samples: int
+    esm: EsmSpec
+    esm_speeds_mps: NDArray[np.float64]
+    source: str
+    text: str = ""  # the YAML the scenario was loaded from
+    network_file: Path | None = None  # the SUMO network file (kind sumo)
+    network_sha256: str = ""  # of the SUMO network file's bytes as loaded
+    bs_names: tuple[str, ...] = ()  # from a sites file; empty when unnamed
+    warnings: tuple[str, ...] = ()  # degenerate placement, already logged
+
+    @cached_property
+    def _radio_model(self) -> RadioModel:
+        return RadioModel(self.network, self.bs_xy_m, self.radio, self.seed)
+
+    def radio_model(self) -> RadioModel:
+        return self._radio_model
+
+
+def packaged_scenarios() -> list[str]:
+    """Names of the scenarios shipped in ``ccav_core/scenarios`` (``ccav demo --scenario NAME``)."""
+    folder = resources.files("ccav_core") / "scenarios"
+    return sorted(entry.name[:-len(".yaml")] for entry in folder.iterdir() if entry.name.endswith(".yaml"))
+
+
+def scenario_path(spec: str | None) -> Path:
+    """The file a scenario argument names: an existing path, else a packaged scenario's name
+    (``city`` or ``city.yaml``); None is the packaged default."""
+    if spec is None:
+        spec = DEFAULT_SCENARIO
+    file = Path(spec)
+    if file.is_file():
+        return file
+    name = spec if spec.endswith(".yaml") else f"{spec}.yaml"
+    packaged = Path(str(resources.files("ccav_core") / "scenarios" / name))
+    if "/" not in spec and packaged.is_file():
+        return packaged
+    raise ScenarioError(f"path: no such scenario file or packaged scenario: {spec} "
+                        f"(packaged: {', '.join(packaged_scenarios())})")
+
+
+def load_scenario(path: str | None = None) -> Scenario:
+    """Load a scenario YAML file or packaged scenario name (None: the default, Manhattan)."""
+    file = scenario_path(path)
+    return load_scenario_text(file.read_text(encoding="utf-8"), str(file), file.parent)
+
+
+def load_scenario_text(text: str, source: str = "<text>", base_dir: Path | None = None) -> Scenario:
+    """Load a scenario from its YAML text; relative file paths in it resolve against
+    ``base_dir`` (None: only absolute paths and embedded networks work)."""
+    try:
+        data = yaml.load(text, Loader=_Loader)
+    except yaml.YAMLError as error:
+        raise ScenarioError(f"path: {source} is not valid YAML: {error}") from error
+    return _parse(_Section(data, ""), source, base_dir, text)
+
+
+def self_contained_yaml(scenario: Scenario) -> str:
+    """The scenario as one YAML document that needs no other file: the SUMO network embedded
+    (gzip + base64 of the file's bytes, with their sha256) and the BS sites as resolved
+    explicit positions. ``load_scenario_text`` of it gives the same network, BSs and ESM."""
+    data = yaml.load(scenario.text, Loader=_Loader) if scenario.text else {}
+    data = dict(data or {})
+    if scenario.network_file is not None:
+        raw = scenario.network_file.read_bytes()
+        digest = hashlib.sha256(raw).hexdigest()
+        if digest != scenario.network_sha256:
+            raise ScenarioError(f"network.path: {scenario.network_file} changed since the scenario was loaded")
+        network = {key: value for key, value in dict(data.get("network") or {}).items() if key != "path"}
+        network["embedded"] = {"name": scenario.network_file.name, "encoding": EMBEDDED_ENCODING,
+                               "sha256": digest,
+                               "data": base64.b64encode(gzip.compress(raw, mtime=0)).decode("ascii")}
+        data["network"] = network
+    stations = dict(data.get("base_stations") or {})
+    for key in ("count", "placement", "positions_m", "sites_file", "snap_to_intersection", "names"):
+        stations.pop(key, None)
+    stations.update(placement="explicit", snap_to_intersection=False,
+                    positions_m=scenario.bs_xy_m.tolist())
+    if scenario.bs_names:
+        stations["names"] = list(scenario.bs_names)
+    data["base_stations"] = stations
+    return yaml.safe_dump(data, sort_keys=False)
+
+
+# ---------------------------------------------------------------------- parsing
+class _Section:
+    """A mapping under a key path; every key must be read (unknown keys are errors)."""
+
+    def __init__(self, data: Any, path: str) -> None:
+        if not isinstance(data, dict):
+            raise ScenarioError(f"{path or 'scenario'}: must be a mapping")
+        self.data, self.path, self.read = data, path, set()
+
+    def key(self, name: str) -> str:
+        return f"{self.path}.{name}" if self.path else name
+
+    def has(self, name: str) -> bool:
+        return name in self.data
+
+    def raw(self, name: str, default: Any = ...) -> Any:
+        self.read.add(name)
+        if name not in self.data:
+            if default is ...:
+                raise ScenarioError(f"{self.key(name)}: missing")
+            return default
+        return self.data[name]
+
+    def section(self, name: str) -> _Section:
+        return _Section(self.raw(name, {}), self.key(name))
+
+    def number(self, name: str, default: Any = ..., minimum: float = -math.inf,
+               strict: bool = False) -> float:
+        value = self.raw(name, default)
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
+                or value < minimum or (strict and value == minimum):
+            bound = f"> {minimum}" if strict else f">= {minimum}"
+            raise ScenarioError(f"{self.key(name)}: must be a finite number {bound}, got {value!r}")
+        return float(value)
+
+    def integer(self, name: str, default: Any = ..., minimum: int = 0) -> int:
+        value = self.raw(name, default)
+        if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
+            raise ScenarioError(f"{self.key(name)}: must be an integer >= {minimum}, got {value!r}")
+        return value
+
+    def numbers(self, name: str, default: Any = ..., minimum: float = 0.0,
+                strict: bool = False) -> tuple[float, ...]:
+        values = self.raw(name, default)
+        if not isinstance(values, list) or not values:
+            raise ScenarioError(f"{self.key(name)}: must be a non-empty list of numbers")
+        holder = _Section({str(i): v for i, v in enumerate(values)}, self.key(name))
+        return tuple(holder.number(str(i), minimum=minimum, strict=strict) for i in range(len(values)))
+
+    def choice(self, name: str, options: tuple[str, ...], default: Any = ...) -> str:
+        value = self.raw(name, default)
+        if value not in options:
+            raise ScenarioError(f"{self.key(name)}: must be one of {list(options)}, got {value!r}")
+        return value
+
+    def done(self) -> None:
+        unknown = sorted(set(self.data) - self.read, key=str)
+        if unknown:
+            close = difflib.get_close_matches(str(unknown[0]), sorted(self.read), n=1)
+            hint = f" (did you mean {self.key(close[0])}?)" if close else ""
+            raise ScenarioError(f"{self.key(str(unknown[0]))}: unknown key{hint}")
+
+
+def _parse(root: _Section, source: str, base_dir: Path | None, text: str) -> Scenario:
+    name = root.raw("name", "scenario")
+    if not isinstance(name, str):
+        raise ScenarioError("name: must be a string")
+    seed = root.integer("seed", 0)
+    network, network_file = _parse_network(root.section("network"), base_dir)
+    bs_section = root.section("base_stations")
+    bs_xy, bs_names, warnings = _parse_bs(bs_section, network, seed, base_dir)
+    radio = _parse_radio(root.section("radio"), bs_section.integer("antennas", 128, minimum=1))
+    bs_section.done()
+    gammas = root.numbers("gamma_levels_mbps", [40.0, 55.0, 70.0], strict=True)
+    if sorted(set(gammas)) != list(gammas):
+        raise ScenarioError("gamma_levels_mbps: must be strictly increasing")
+    gamma = root.number("gamma_mbps", 55.0, minimum=0.0, strict=True)
+    if gamma not in gammas:
+        raise ScenarioError(f"gamma_mbps: {gamma} must be one of gamma_levels_mbps {list(gammas)}")
+    epsilon = root.number("epsilon", 0.05, minimum=0.0, strict=True)
+    if epsilon >= 1.0:
+        raise ScenarioError(f"epsilon: must lie in (0, 1), got {epsilon}")
+    bin_length = root.number("bin_length_m", 10.0, minimum=0.0, strict=True)
+    speed_classes = root.numbers("speed_classes_mps", [10.0, 20.0, 30.0])
+    if sorted(set(speed_classes)) != list(speed_classes):
+        raise ScenarioError("speed_classes_mps: must be strictly increasing")
+    min_samples = root.integer("min_samples", 10, minimum=1)
+    esm = _parse_esm(root.section("esm"), seed)
+    root.done()
+    return Scenario(name=name, seed=seed, network=network, bs_xy_m=bs_xy, radio=radio,
+                    gamma_levels_mbps=gammas, gamma_mbps=gamma, epsilon=epsilon,
+                    bin_length_m=bin_length, speed_classes_mps=speed_classes,
+                    min_samples=min_samples, esm=esm, esm_speeds_mps=esm.speeds(network),
+                    source=source, text=text, network_file=network_file,
+                    network_sha256=_sha256(network_file), bs_names=bs_names,
+                    warnings=warnings)
+
+
+def _parse_network(section: _Section, base_dir: Path | None) -> tuple[RoadNetwork, Path | None]:
+    """The road network, and the file it came from (None: a grid or an embedded network)."""
+    kind = section.choice("kind", NETWORK_KINDS, "grid")
+    if kind == "grid":
+        kwargs = dict(avenues=section.integer("avenues", 11, minimum=2),
+                      streets=section.integer("streets", 51, minimum=2),
+                      block_length_m=section.number("block_length_m", 250.0, minimum=0.0, strict=True),
+                      block_width_m=section.number("block_width_m", 100.0, minimum=0.0, strict=True),
+                      lanes=section.integer("lanes", 2, minimum=1),
+                      speed_limit_mps=section.number("speed_limit_mps", 30.0, minimum=0.0, strict=True))
+        two_way = section.raw("two_way", True)
+        if not isinstance(two_way, bool):
+            raise ScenarioError(f"{section.key('two_way')}: must be true or false")
+        section.done()
+        try:
+            return manhattan_grid(two_way=two_way, **kwargs), None
+        except RoadNetworkError as error:
+            raise ScenarioError(f"{section.path}.{error}") from error
+    if kind == "sumo":
+        vclass = section.raw("vclass", "passenger")
+        if vclass is not None and not isinstance(vclass, str):
+            raise ScenarioError(f"{section.key('vclass')}: must be a SUMO vehicle class name")
+        options: dict[str, Any] = {"vclass": vclass}
+    else:
+        options = {"lanes": section.integer("lanes", 1, minimum=1),
+                   "speed_limit_mps": section.number("speed_limit_mps", 13.89, minimum=0.0, strict=True)}
+    if section.has("embedded"):
+        embedded = section.section("embedded")
+        section.done()
+        name, raw = _embedded_bytes(embedded)
+        with tempfile.TemporaryDirectory(prefix="ccav_net_") as folder:
+            file = Path(folder) / name
+            file.write_bytes(raw)
+            return _load_network_file(section, kind, file, options), None
+    path = section.raw("path")
+    section.done()
+    if not isinstance(path, str) or not path:
+        raise ScenarioError(f"{section.key('path')}: must be a file path")
+    file = Path(path)
+    if not file.is_absolute():
+        if base_dir is None:
+            raise ScenarioError(f"{section.key('path')}: relative path {path!r} in a scenario read "
+                                "from text: give an absolute path or embed the network")
+        file = base_dir / path
+    if not file.is_file():
+        what = "SUMO network" if kind == "sumo" else "Nav2 graph"
+        raise ScenarioError(f"{section.key('path')}: no such {what} file: {file}")
+    return _load_network_file(section, kind, file, options), file.resolve()
+
+
+def _sha256(file: Path | None) -> str:
+    return hashlib.sha256(file.read_bytes()).hexdigest() if file is not None else ""
+
+
+def _load_network_file(section: _Section, kind: str, file: Path, options: dict[str, Any]) -> RoadNetwork:
+    """A SUMO .net.xml or a nav2_route GeoJSON graph; the loader's error prefixed with the section."""
+    if kind == "sumo":
+        from ccav_core.model.sumo_net import SumoNetError as LoaderError  # needs sumolib
+        from ccav_core.model.sumo_net import load_sumo_net as load
+    else:
+        from .nav2_graph import Nav2GraphError as LoaderError
+        from .nav2_graph import load_nav2_graph as load
+    try:
+        return load(file, **options)
+    except LoaderError as error:
+        raise ScenarioError(f"{section.path}.{error}") from error
+
+
+def _embedded_bytes(section: _Section) -> tuple[str, bytes]:
+    """(file name, bytes) of ``network.embedded``, checked against its sha256."""
+    name = section.raw("name", "network.net.xml")
+    encoding = section.choice("encoding", (EMBEDDED_ENCODING,), EMBEDDED_ENCODING)
+    digest, data = section.raw("sha256"), section.raw("data")
+    section.done()
+    if not isinstance(name, str) or Path(name).name != name or name in ("", ".", ".."):
+        raise ScenarioError(f"{section.key('name')}: must be a plain file name, got {name!r}")
+    try:
+        raw = gzip.decompress(base64.b64decode(str(data), validate=True))
+    except (ValueError, OSError, EOFError) as error:
+        raise ScenarioError(f"{section.key('data')}: not {encoding} data: {error}") from error
+    if hashlib.sha256(raw).hexdigest() != digest:
+        raise ScenarioError(f"{section.key('sha256')}: does not match the embedded network's content")
+    return name, raw
+
+
+def _parse_bs(section: _Section, network: RoadNetwork, seed: int, base_dir: Path | None
+              ) -> tuple[NDArray[np.float64], tuple[str, ...], tuple[str, ...]]:
+    """BS positions, their names (explicit sites only) and placement warnings."""
+    placement = section.choice("placement", PLACEMENTS, "lattice")
+    snap = section.raw("snap_to_intersection", True)
+    if not isinstance(snap, bool):
+        raise ScenarioError(f"{section.key('snap_to_intersection')}: must be true or false")
+    names: tuple[str, ...] = ()
+    if placement == "explicit":
+        if section.has("sites_file") == section.has("positions_m"):
+            raise ScenarioError(f"{section.key('positions_m')}: explicit placement needs exactly one of "
+                                "positions_m and sites_file")
+        if section.has("sites_file"):
+            xy, names = _read_sites_file(section, base_dir, network)
+        else:
+            xy = _positions(section, "positions_m")
+            names = _names(section, len(xy))
+        key = section.key("sites_file" if section.has("sites_file") else "positions_m")
+    else:
+        count = section.integer("count", 21, minimum=1)
+        box = network.bounding_box_m()
+        if placement == "lattice":
+            xy = lattice_positions(count, box)
+        else:
+            xy = np.random.default_rng((seed, 2)).uniform(box[:2], box[2:], size=(count, 2))
+        key = section.key("count")
+    warnings: list[str] = []
+    if snap:
+        try:
+            ids, notes = snap_to_distinct_intersections(network, xy)
+        except PlacementError as error:
+            raise PlacementError(f"{key}: {error}") from error
+        warnings += [f"{key}: {note}" for note in notes]
+        xy = network.intersection_xy_m[ids]
+    else:
+        _require_distinct(xy, key)
+    x0, y0, x1, y1 = network.bounding_box_m()
+    outside = np.flatnonzero((xy[:, 0] < x0) | (xy[:, 0] > x1) | (xy[:, 1] < y0) | (xy[:, 1] > y1))
+    warnings += [f"{key}: BS {b} at ({xy[b, 0]:.1f}, {xy[b, 1]:.1f}) m lies outside the road network's "
+                 f"bounding box" for b in outside.tolist()]
+    for warning in warnings:
+        LOGGER.warning("BS placement: %s", warning)
+    xy = np.array(xy, dtype=np.float64)
+    xy.flags.writeable = False
+    return xy, names, tuple(warnings)
+
+
+def _positions(section: _Section, name: str) -> NDArray[np.float64]:
+    positions = section.raw(name)
+    xy = np.array(positions, dtype=object)
+    if xy.ndim != 2 or xy.shape[1] != 2 or len(xy) == 0:
+        raise ScenarioError(f"{section.key(name)}: must be a non-empty list of [x, y]")
+    holder = _Section({str(i): v for i, v in enumerate(xy.ravel().tolist())}, section.key(name))
+    return np.array([holder.number(str(i)) for i in range(xy.size)]).reshape(-1, 2)
+
+
+def _names(section: _Section, count: int) -> tuple[str, ...]:
+    names = section.raw("names", [])
+    if not isinstance(names, list) or not all(isinstance(n, str) for n in names) \
+            or len(names) not in (0, count):
+        raise ScenarioError(f"{section.key('names')}: must be a list of {count} strings (one per site)")
+    return tuple(names)
+
+
+def _read_sites_file(section: _Section, base_dir: Path | None, network: RoadNetwork
+                     ) -> tuple[NDArray[np.float64], tuple[str, ...]]:
+    """Operator sites: CSV with header ``x_m,y_m[,name]``, or GeoJSON (.geojson / .json) Points
+    (a FeatureCollection, Features or geometries) whose coordinates are map metres in the
+    network's frame, ``properties.name`` (or ``id``) naming them."""
+    key = section.key("sites_file")
+    value = section.raw("sites_file")
+    if not isinstance(value, str) or not value:
+        raise ScenarioError(f"{key}: must be a file path")
+    file = Path(value)
+    if not file.is_absolute():
+        if base_dir is None:
+            raise ScenarioError(f"{key}: relative path {value!r} in a scenario read from text")
+        file = base_dir / file
+    if not file.is_file():
+        raise ScenarioError(f"{key}: no such sites file: {file}")
+    text = file.read_text(encoding="utf-8")
+    sites = _geojson_sites(text, key) if file.suffix.lower() in (".geojson", ".json") else _csv_sites(text, key)
+    if not sites:
+        raise ScenarioError(f"{key}: {file} holds no sites")
+    xy = np.array([(x, y) for x, y, _ in sites], dtype=np.float64)
+    names = tuple(name for _, _, name in sites)
+    x0, y0, x1, y1 = network.bounding_box_m()
+    looks_geographic = (np.abs(xy[:, 0]) <= 180).all() and (np.abs(xy[:, 1]) <= 90).all()
+    if looks_geographic and not ((xy >= (x0, y0)) & (xy <= (x1, y1))).all():
+        raise ScenarioError(f"{key}: the sites look like longitude/latitude degrees; give map metres "
+                            "in the road network's frame")
+    return xy, names if any(names) else ()
+
+
+def _csv_sites(text: str, key: str) -> list[tuple[float, float, str]]:
+    rows = list(csv.DictReader(io.StringIO(text)))
+    sites = []
+    for line, row in enumerate(rows, start=2):
+        try:
+            x, y = float(row["x_m"]), float(row["y_m"])
+        except (KeyError, TypeError, ValueError):
+            raise ScenarioError(f"{key}: line {line}: needs numbers in columns x_m and y_m "
+                                "(header x_m,y_m[,name])") from None
+        if not (math.isfinite(x) and math.isfinite(y)):
+            raise ScenarioError(f"{key}: line {line}: x_m and y_m must be finite")
+        sites.append((x, y, (row.get("name") or "").strip()))
+    return sites
+
+
+def _geojson_sites(text: str, key: str) -> list[tuple[float, float, str]]:
+    try:
+        document = json.loads(text)
+    except json.JSONDecodeError as error:
+        raise ScenarioError(f"{key}: not valid JSON: {error}") from None
+    features = document.get("features") if isinstance(document, dict) else None
+    items = features if isinstance(features, list) else [document]
+    sites = []
+    for i, item in enumerate(items):
+        geometry = item.get("geometry", item) if isinstance(item, dict) else None
+        properties = (item.get("properties") or {}) if isinstance(item, dict) else {}
+        coordinates = geometry.get("coordinates") if isinstance(geometry, dict) else None
+        if not isinstance(geometry, dict) or geometry.get("type") != "Point" or not isinstance(coordinates, list) \
+                or len(coordinates) < 2 or not all(isinstance(c, (int, float)) and not isinstance(c, bool)
+                                                   and math.isfinite(c) for c in coordinates[:2]):
+            raise ScenarioError(f"{key}: feature {i}: must be a Point with finite [x, y] coordinates")
+        name = properties.get("name", properties.get("id", item.get("id", "") if isinstance(item, dict) else ""))
+        sites.append((float(coordinates[0]), float(coordinates[1]), str(name)))
+    return sites
+
+
+def _require_distinct(xy: NDArray[np.float64], key: str) -> None:
+    _, first, counts = np.unique(xy, axis=0, return_index=True, return_counts=True)
+    if (counts > 1).any():
+        b = int(first[np.flatnonzero(counts > 1)[0]])
+        raise PlacementError(f"{key}: two BSs on one site ({xy[b, 0]:g}, {xy[b, 1]:g}) m")
+
+
+def snap_to_distinct_intersections(network: RoadNetwork, xy_m: NDArray[np.float64]
+                                   ) -> tuple[NDArray[np.int64], list[str]]:
+    """Each position's nearest RI, no RI twice: positions whose nearest RIs coincide are
+    served nearest first, the others take their nearest free RI. Returns the RI ids and a
+    note for every BS moved off its nearest RI or snapped farther than half the distance
+    between placement positions (an area without roads there)."""
+    xy = np.asarray(xy_m, dtype=np.float64)
+    if len(xy) > network.n_intersections:
+        raise PlacementError(f"{len(xy)} BSs but only {network.n_intersections} intersections to place "
+                             "them on")
+    nearest = network.nearest_intersection(xy)
+    ri_xy = network.intersection_xy_m
+    distance = np.hypot(*(xy - ri_xy[nearest]).T)
+    ids, used, notes = nearest.copy(), set(), []
+    for b in np.argsort(distance, kind="stable").tolist():
+        if int(nearest[b]) in used:
+            order = np.argsort(np.hypot(*(ri_xy - xy[b]).T), kind="stable")
+            ids[b] = next(int(r) for r in order.tolist() if r not in used)
+            notes.append(f"BS {b} shares its nearest intersection {int(nearest[b])} with another BS: "
+                         f"moved to intersection {int(ids[b])}")
+        used.add(int(ids[b]))
+    if len(xy) > 1:
+        spacing_m = float(np.min([np.hypot(*(xy[b] - np.delete(xy, b, axis=0)).T).min() for b in range(len(xy))]))
+        moved = np.hypot(*(xy - ri_xy[ids]).T)
+        notes += [f"BS {b} snapped {moved[b]:.0f} m from its position (sites are {spacing_m:.0f} m apart): "
+                  "no road near it" for b in np.flatnonzero(moved > 0.5 * spacing_m).tolist()]
+    return ids, notes
+
+
+def lattice_positions(count: int, bounding_box_m: tuple[float, float, float, float]) -> NDArray[np.float64]:
+    """``count`` positions spread uniformly over a box: centres of a cols x rows lattice with
+    rows = ceil(count / cols) and cols chosen so the lattice cells are closest to square; a
+    partial last row is spread evenly (21 BSs on the paper's grid: 3 x 7)."""
+    x0, y0, x1, y1 = bounding_box_m
+    width, height = max(x1 - x0, 1e-9), max(y1 - y0, 1e-9)
+    cols = min(range(1, count + 1),
+               key=lambda c: abs(math.log((width / c) / (height / math.ceil(count / c)))))
+    rows = math.ceil(count / cols)
+    positions = []
+    for r in range(rows):
+        in_row = min(cols, count - r * cols)
+        positions += [(x0 + width * (c + 0.5) / in_row, y0 + height * (r + 0.5) / rows)
+                      for c in range(in_row)]
+    return np.array(positions)
+
+
+def _parse_radio(section: _Section, antennas: int) -> RadioParameters:
+    values: dict[str, float] = {"antennas": antennas}
+    for f in fields(RadioParameters):
+        if f.name != "antennas" and section.has(f.name):
+            values[f.name] = (section.integer(f.name, minimum=1) if f.type == "int"
+                              else section.number(f.name))
+    section.done()
+    try:
+        return RadioParameters(**values)
+    except RadioModelError as error:
+        owner = "base_stations" if str(error).startswith("antennas") else section.path
+        raise ScenarioError(f"{owner}.{error}") from error
+
+
+def _parse_esm(section: _Section, seed: int) -> EsmSpec:
+    kind = section.choice("kind", ESM_KINDS, "random")
+    if kind == "constant":
+        spec = EsmSpec(kind, (section.number("speed_mps", minimum=0.0),))
+    elif kind in ("per_segment", "random"):
+        default = ... if kind == "per_segment" else [10.0, 20.0, 30.0]
+        spec = EsmSpec(kind, section.numbers("speeds_mps", default),
+                       section.integer("seed", seed) if kind == "random" else 0)
+    else:
+        spec = EsmSpec(kind)
+    section.done()
+    return spec

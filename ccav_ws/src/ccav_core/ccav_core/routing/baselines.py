@@ -1,0 +1,212 @@
+"""The paper's baselines (section III-B) on G_road with ESM travel times, turn-aware.
+
+Every baseline moves on the turn states of ``RoadNetwork.turn_states`` (the exact compact
+form of the segment line graph): at an RI it may only take the RSs the move rules allow after
+the RS it arrived on (at the start, every RS leaving the start RI).
+
+- Shortest Time: edge-based Dijkstra without the communication constraint (scipy.sparse.csgraph
+  on the turn-state graph; without move restrictions that graph is G_road itself).
+- Greedy without CC: at each RI, a uniformly random choice among the allowed RSs whose end RI
+  is closer (straight-line distance) to the destination than the current RI. When none is closer
+  (possible off grids), the least-bad allowed RS: the one ending nearest to the destination,
+  RIs not yet visited first. Off grids two rules keep the walk going where a grid needs neither
+  (so on the paper's grid nothing changes: every RS there leads on to the goal, and every step
+  is a closer one, never repeated): an RS after which the goal cannot be reached any more (a
+  dead end, a one-way exit; ``RoadGraph.leads_to``) is taken only if nothing else is allowed,
+  and RSs already driven are chosen only when no other is allowed.
+- Greedy subject to CC: the same choice restricted to RSs inside gamma-rate cells (CC-drivable,
+  ``LayeredCells.segment_cc_drivable``) and not yet tried from that RI; when none is left the AV
+  backtracks with a U-turn (the reverse RS) to the previous RI, but only where that U-turn is an
+  allowed move. After ``max_cc_segments`` RSs travelled, or when it cannot backtrack (no reverse
+  RS, not drivable, or the U-turn forbidden), it switches to Greedy without CC, as the paper does.
+
+Greedy routes are seeded (numpy Generator) and stop after ``max_segments`` RSs in total
+(None: no route), so they always terminate.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.sparse import csr_array
+from scipy.sparse.csgraph import dijkstra
+
+from ccav_core.model.road_path import RoadPath, road_path_from_segments
+from ccav_core.model.roadnet import RoadNetwork
+
+
+@dataclass(frozen=True, eq=False)
+class RoadGraph:
+    """G_road with ESM travel times; RSs with ESM speed 0 are not drivable."""
+
+    network: RoadNetwork
+    esm_speeds_mps: NDArray[np.float64]
+
+    @cached_property
+    def _allowed(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """Drivable RSs allowed from each turn state q: segments[ptr[q]:ptr[q + 1]]."""
+        states = self.network.turn_states
+        tail, _, seg = states.edges(self.esm_speeds_mps > 0)
+        return np.searchsorted(tail, np.arange(states.n_states + 1)), seg
+
+    def options(self, state: int) -> NDArray[np.int64]:
+        """Drivable RSs a vehicle in turn state ``state`` may take (at the start of a trip from
+        RI r: state r, every drivable RS leaving r)."""
+        ptr, seg = self._allowed
+        return seg[ptr[state]:ptr[state + 1]]
+
+    def leads_to(self, goal: int) -> NDArray[np.bool_]:
+        """(m,) True where a vehicle arriving on the RS can still reach RI ``goal`` (drivable
+        RSs, allowed moves): one breadth-first search on the reversed turn-state graph."""
+        graph, _ = self.fastest
+        ptr, by_ri = self.network.turn_states.by_intersection
+        reach = dijkstra(graph.T.tocsr(), indices=by_ri[ptr[goal]:ptr[goal + 1]], min_only=True, unweighted=True)
+        return np.isfinite(reach)[self.network.turn_states.segment_arrival_state]
+
+    @cached_property
+    def fastest(self) -> tuple[csr_array, NDArray[np.int64]]:
+        """Travel-time CSR over turn states (fastest RS per state pair) and the RS of each entry."""
+        net, speed = self.network, self.esm_speeds_mps
+        tail, head, seg = net.turn_states.edges(speed > 0)
+        time_s = net.segment_length_m[seg] / speed[seg]
+        order = np.lexsort((time_s, head, tail))
+        seg, time_s, tail, head = seg[order], time_s[order], tail[order], head[order]
+        first = np.ones(len(seg), dtype=bool)
+        first[1:] = (tail[1:] != tail[:-1]) | (head[1:] != head[:-1])
+        seg, time_s, tail, head = seg[first], time_s[first], tail[first], head[first]
+        n = net.turn_states.n_states
+        return csr_array((time_s, head, np.searchsorted(tail, np.arange(n + 1))), shape=(n, n)), seg
+
+    @cached_property
+    def components(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """``RoadNetwork.strong_components`` over the drivable RSs (ESM speed > 0; the network's
+        cached ones when every RS is drivable)."""
+        drivable = self.esm_speeds_mps > 0
+        return self.network.components if drivable.all() else self.network.strong_components(drivable)
+
+    def reachable(self, start: int, goal: int) -> bool:
+        """True when some trip from RI ``start`` arrives at RI ``goal`` on drivable RSs, by
+        allowed moves (a component look-up, else one Dijkstra)."""
+        label, _ = self.components
+        if start == goal or (label[start] >= 0 and label[start] == label[goal]):
+            return True
+        return shortest_time_route(self, start, goal) is not None
+
+    def distance_to_m(self, goal: int, intersection_ids: NDArray[np.int64]) -> NDArray[np.float64]:
+        xy = self.network.intersection_xy_m
+        return np.hypot(*(xy[intersection_ids] - xy[goal]).T)
+
+
+def shortest_time_route(road: RoadGraph, start: int, goal: int) -> RoadPath | None:
+    """Shortest Time: edge-based Dijkstra from RI ``start``'s free state to the nearest turn
+    state of RI ``goal``, no communication constraint."""
+    graph, segment_of = road.fastest
+    time_s, pred = dijkstra(graph, indices=start, return_predecessors=True)
+    ptr, by_ri = road.network.turn_states.by_intersection
+    goals = by_ri[ptr[goal]:ptr[goal + 1]]
+    end = int(goals[np.argmin(time_s[goals])])
+    if not np.isfinite(time_s[end]):
+        return None
+    nodes = [end]
+    while nodes[-1] != start:
+        nodes.append(int(pred[nodes[-1]]))
+    nodes.reverse()
+    entry = [graph.indptr[u] + np.searchsorted(graph.indices[graph.indptr[u]:graph.indptr[u + 1]], v)
+             for u, v in zip(nodes[:-1], nodes[1:])]
+    return road_path_from_segments(road.network, road.esm_speeds_mps, start, segment_of[entry].tolist())
+
+
+def default_max_segments(road: RoadGraph) -> int:
+    """Hard bound on the RSs of a greedy route."""
+    return 2 * road.network.n_intersections + 16
+
+
+def default_max_cc_segments(road: RoadGraph, start: int, goal: int) -> int:
+    """Bound on the RSs travelled subject to CC before switching to Greedy without CC: three
+    times the straight-line distance in shortest RS lengths, plus 10."""
+    shortest_m = float(road.network.segment_length_m.min())
+    return 3 * math.ceil(float(road.distance_to_m(goal, np.array([start]))[0]) / shortest_m) + 10
+
+
+def _greedy_walk(road: RoadGraph, start: int, state: int, goal: int, rng: np.random.Generator,
+                 max_segments: int) -> list[int] | None:
+    """Greedy without CC from RI ``start`` in turn state ``state``: RS ids, None when the bound
+    is hit or the AV is stuck."""
+    net = road.network
+    arrival = net.turn_states.segment_arrival_state
+    route, visited, here = [], {start}, start
+    traversed: set[int] = set()
+    useful = road.leads_to(goal)
+    here_m = float(road.distance_to_m(goal, np.array([start]))[0])
+    while here != goal:
+        options = road.options(state)
+        if len(route) >= max_segments or not len(options):
+            return None
+        if useful[options].any():  # never where the goal is out of reach (e.g. a dead end)
+            options = options[useful[options]]
+        fresh = np.fromiter((s not in traversed for s in options.tolist()), bool, len(options))
+        if fresh.any():  # RSs already driven come last (a closer RS is never one of them on a grid)
+            options = options[fresh]
+        heads = net.segment_to[options]
+        head_m = road.distance_to_m(goal, heads)
+        closer = np.flatnonzero(head_m < here_m)
+        if len(closer):
+            pick = int(closer[rng.integers(len(closer))])
+        else:  # least bad: nearest to the goal, unvisited RIs first
+            seen = np.fromiter((h in visited for h in heads.tolist()), bool, len(heads))
+            pick = int(np.lexsort((head_m, seen))[0])
+        route.append(int(options[pick]))
+        traversed.add(route[-1])
+        here, here_m, state = int(heads[pick]), float(head_m[pick]), int(arrival[options[pick]])
+        visited.add(here)
+    return route
+
+
+def greedy_route(road: RoadGraph, start: int, goal: int, rng: np.random.Generator,
+                 max_segments: int | None = None) -> RoadPath | None:
+    """Greedy routing without communication constraints."""
+    bound = default_max_segments(road) if max_segments is None else max_segments
+    route = _greedy_walk(road, start, start, goal, rng, bound)
+    return None if route is None else road_path_from_segments(road.network, road.esm_speeds_mps, start, route)
+
+
+def greedy_cc_route(road: RoadGraph, cc_drivable: NDArray[np.bool_], start: int, goal: int,
+                    rng: np.random.Generator, max_cc_segments: int | None = None,
+                    max_segments: int | None = None) -> RoadPath | None:
+    """Greedy routing subject to communication constraints, with U-turn backtracking."""
+    net = road.network
+    cc_bound = default_max_cc_segments(road, start, goal) if max_cc_segments is None else max_cc_segments
+    bound = default_max_segments(road) if max_segments is None else max_segments
+    route: list[int] = []
+    arrived_by: list[int] = []  # RS that led to each RI on the current branch
+    tried: dict[int, set[int]] = {}
+    arrival = net.turn_states.segment_arrival_state
+    here = state = start
+    while here != goal and len(route) < min(cc_bound, bound):
+        here_m = float(road.distance_to_m(goal, np.array([here]))[0])
+        options = road.options(state)
+        used = tried.setdefault(here, set())
+        ok = [s for s, d in zip(options.tolist(), road.distance_to_m(goal, net.segment_to[options]).tolist())
+              if cc_drivable[s] and d < here_m and s not in used]
+        back = int(net.segment_reverse[arrived_by[-1]]) if arrived_by else -1
+        if ok:
+            step = ok[int(rng.integers(len(ok)))]
+            used.add(step)
+            arrived_by.append(step)
+        elif back >= 0 and back in options.tolist():  # backtrack: an allowed, drivable U-turn
+            step = back
+            arrived_by.pop()
+        else:
+            break
+        route.append(step)
+        here, state = int(net.segment_to[step]), int(arrival[step])
+    if here != goal:
+        rest = _greedy_walk(road, here, state, goal, rng, bound - len(route))
+        if rest is None:
+            return None
+        route += rest
+    return road_path_from_segments(net, road.esm_speeds_mps, start, route)

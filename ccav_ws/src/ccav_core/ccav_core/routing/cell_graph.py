@@ -1,0 +1,484 @@
+"""What a CC-feasible route is (paper, section III-A), shared by every router mode.
+
+*Locations* are RI turn states (an int: ``RoadNetwork.turn_states``; state r < n is RI r's
+free state, so without move restrictions the location is the RI id) and core nodes inside
+segments, "points" ((segment_id, offset_m); a point lies on one directed segment, so it needs no
+state). The graph G_cell^m of a gamma-rate cell (``CellGraph``) has a node per turn state of
+every RI of the cell and per core node of the cell; its edges, *pieces*, are the drivable parts
+of segments in the cell: every covered run of a segment (``GammaCell.segments``; a segment of
+``full_segments`` is the run [0, length]) is cut at the locations on it (at its end RIs when the
+run reaches them and the RI is in the cell, the cell's core nodes inside the run), and
+consecutive locations are joined in the segment's direction with weight = piece length / ESM
+speed. A piece ending at an RI ends in the state its segment arrives in; a piece starting at an
+RI leaves from every state of that RI that allows its segment (the turn-expanded, edge-based
+formulation, so every walk uses allowed moves only). A split segment is thus drivable in cell A
+from its covered end up to the core node at the overlap midpoint and in cell B from there on.
+Segments with ESM speed 0 are not drivable; of parallel pieces between two nodes the fastest is
+kept.
+
+*Transitions* are zero-cost moves between cells A and B at a location that A lists as a core
+node towards B and B towards A; a core RI is a core location in each of its turn states, so a
+handover at an RI keeps the direction the vehicle arrived from (and with it the moves it may
+make next). A route is CC-feasible when it is a walk in the cell-layered expansion
+(``LayeredCells``): nodes are (location, cell) pairs, pieces inside each layer, transitions
+between layers. Routes start at an RI's free state and end in any state of the goal RI; the
+start (goal) may lie in any cell containing it.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.sparse import csr_array
+from scipy.sparse.csgraph import dijkstra
+
+from ccav_core.cells.types import END_TOLERANCE_M, CellMap, GammaCell
+from ccav_core.errors import CcavError
+from ccav_core.model.arrays import check_speeds, frozen
+from ccav_core.model.road_path import RoadPath
+from ccav_core.model.roadnet import RoadNetwork, TurnStates
+
+Location = int | tuple[int, float]  # an RI turn state, or (segment_id, offset_m) of a point
+Leg = tuple[int, Sequence[int]]  # (cell, its local piece ids in driving order); may be empty
+
+
+class CellGraphError(CcavError):
+    """A cell map or ESM the routing graphs cannot be built from."""
+
+
+@dataclass(frozen=True, eq=False)
+class CellGraph:
+    """G_cell^m of cell ``bs_id`` with local node ids 0..n_nodes-1 (RI turn states by id, then
+    points by segment and offset). Pieces are sorted by (tail, head), one per node pair."""
+
+    bs_id: int
+    node_intersection: NDArray[np.int64]  # RI id, -1 for a point
+    node_state: NDArray[np.int64]  # turn state id, -1 for a point
+    node_segment: NDArray[np.int64]  # -1 for an RI
+    node_offset_m: NDArray[np.float64]  # NaN for an RI
+    piece_tail: NDArray[np.int64]
+    piece_head: NDArray[np.int64]
+    piece_segment: NDArray[np.int64]
+    piece_start_m: NDArray[np.float64]
+    piece_end_m: NDArray[np.float64]
+    piece_time_s: NDArray[np.float64]
+    core_entry_node: NDArray[np.int64]  # one per CoreNode of the cell: its local node ...
+    core_entry_neighbour: NDArray[np.int64]  # ... and the neighbour cell it is shared with
+    run_segments: NDArray[np.int64]  # segments with a covered run (their ESM matters)
+
+    @property
+    def n_nodes(self) -> int:
+        return len(self.node_intersection)
+
+    @cached_property
+    def core_nodes(self) -> NDArray[np.int64]:
+        """Local ids of the core nodes, sorted."""
+        return np.unique(self.core_entry_node)
+
+    @cached_property
+    def csr(self) -> csr_array:
+        """Travel-time adjacency (n_nodes x n_nodes) for scipy.sparse.csgraph."""
+        indptr = np.searchsorted(self.piece_tail, np.arange(self.n_nodes + 1))
+        return csr_array((self.piece_time_s, self.piece_head, indptr), shape=(self.n_nodes,) * 2)
+
+    @cached_property
+    def _piece_keys(self) -> NDArray[np.int64]:
+        return self.piece_tail * self.n_nodes + self.piece_head
+
+    def piece_index(self, tail: ArrayLike, head: ArrayLike) -> NDArray[np.int64]:
+        """Index of the piece tail -> head for each pair (they must be pieces)."""
+        keys = np.asarray(tail, dtype=np.int64) * self.n_nodes + np.asarray(head, dtype=np.int64)
+        index = np.searchsorted(self._piece_keys, keys)
+        if keys.size and ((index >= len(self._piece_keys)).any() or (self._piece_keys[index] != keys).any()):
+            raise CellGraphError(f"cell {self.bs_id}: not a piece of the cell graph")
+        return index
+
+    def pieces_along(self, nodes: Sequence[int]) -> list[int]:
+        """Piece ids of a walk given by its local nodes."""
+        nodes = np.asarray(nodes, dtype=np.int64)
+        return self.piece_index(nodes[:-1], nodes[1:]).tolist()
+
+    def location(self, node: int) -> Location:
+        state = int(self.node_state[node])
+        return state if state >= 0 else (int(self.node_segment[node]), float(self.node_offset_m[node]))
+
+    @cached_property
+    def core_lookup(self) -> dict[tuple[int, Location], int]:
+        """(neighbour cell, location) -> local node, over the cell's core nodes."""
+        return {(int(b), self.location(int(u))): int(u)
+                for u, b in zip(self.core_entry_node.tolist(), self.core_entry_neighbour.tolist())}
+
+
+def build_cell_graphs(network: RoadNetwork, esm_speeds_mps: NDArray[np.float64],
+                      cells: Sequence[GammaCell]) -> tuple[CellGraph, ...]:
+    """G_cell^m of each cell (see the module docstring), built for all ``cells`` at once."""
+    n, m, k = network.n_intersections, network.n_segments, len(cells)
+    states = network.turn_states
+    n_states = states.n_states
+    length = network.segment_length_m
+    # Flatten the cells' Python objects.
+    ri_cell = np.repeat(np.arange(k), [len(c.intersections) for c in cells])
+    ri_id = np.fromiter(itertools.chain.from_iterable(c.intersections for c in cells), np.int64, len(ri_cell))
+    runs = [[(s.segment_id, s.start_m, s.end_m) for s in c.segments] for c in cells]
+    for c, cell in enumerate(cells):
+        listed = {s for s, _, _ in runs[c]}
+        runs[c] += [(s, 0.0, float(length[s])) for s in sorted(cell.full_segments - listed)]
+    run_cell = np.repeat(np.arange(k), [len(r) for r in runs])
+    run_table = np.array([r for rs in runs for r in rs], dtype=np.float64).reshape(-1, 3)
+    run_seg = run_table[:, 0].astype(np.int64)
+    run_a, run_b = run_table[:, 1], run_table[:, 2]
+    core_cell = np.repeat(np.arange(k), [len(c.core_nodes) for c in cells])
+    core_table = np.array([(q.neighbour_bs_id,
+                            -1 if q.intersection_id is None else q.intersection_id,
+                            -1 if q.segment_id is None else q.segment_id,
+                            np.nan if q.offset_m is None else q.offset_m)
+                           for c in cells for q in c.core_nodes], dtype=np.float64).reshape(-1, 4)
+    core_neighbour, core_ri, core_seg = (core_table[:, i].astype(np.int64) for i in range(3))
+    core_off = core_table[:, 3]
+    if ((run_seg < 0) | (run_seg >= m)).any() or ((ri_id < 0) | (ri_id >= n)).any() \
+            or (core_ri >= n).any() or (core_seg >= m).any() or ((core_ri < 0) & (core_seg < 0)).any():
+        raise CellGraphError("cell map: RI or segment ids outside the road network")
+    # Every RI (and core RI) stands for all its turn states.
+    ri_cell, ri_id = _expand_states(states, ri_cell, ri_id)
+    is_point = core_ri < 0
+    point_rows = np.flatnonzero(is_point)
+    ri_rows, core_state = _expand_states(states, np.flatnonzero(~is_point), core_ri[~is_point])
+    core_rows = np.concatenate([ri_rows, point_rows])
+    by_row = np.argsort(core_rows, kind="stable")  # back in cell order
+    core_rows = core_rows[by_row]
+    core_cell, core_neighbour, core_off = core_cell[core_rows], core_neighbour[core_rows], core_off[core_rows]
+    core_id = np.concatenate([core_state, core_seg[point_rows]])[by_row]
+    is_point = np.concatenate([np.zeros(len(ri_rows), bool), np.ones(len(point_rows), bool)])[by_row]
+
+    # Nodes: the cells' states and core locations, unique per cell, sorted (cell, kind, id, offset).
+    cand_cell = np.concatenate([ri_cell, core_cell])
+    cand_kind = np.concatenate([np.zeros(len(ri_cell), np.int64), is_point.astype(np.int64)])
+    cand_id = np.concatenate([ri_id, core_id])
+    cand_off = np.concatenate([np.zeros(len(ri_cell)), np.where(is_point, core_off, 0.0)])
+    order = np.lexsort((cand_off, cand_id, cand_kind, cand_cell))
+    sorted_rows = (cand_cell[order], cand_kind[order], cand_id[order], cand_off[order])
+    first = np.ones(len(order), dtype=bool)
+    first[1:] = np.any([np.diff(col) != 0 for col in sorted_rows], axis=0) if len(order) > 1 else True
+    node_of_cand = np.empty(len(order), dtype=np.int64)
+    node_of_cand[order] = np.cumsum(first) - 1
+    node_cell, node_kind, node_id, node_off = (col[first] for col in sorted_rows)
+    node_start = np.searchsorted(node_cell, np.arange(k + 1))
+    ri_nodes = np.flatnonzero(node_kind == 0)
+    ri_keys = node_cell[ri_nodes] * n_states + node_id[ri_nodes]  # ascending
+
+    def ri_node(cell: NDArray[np.int64], state: NDArray[np.int64]) -> NDArray[np.int64]:
+        """Node of turn state ``state`` in ``cell``, -1 where its RI is not in the cell."""
+        keys = cell * n_states + state
+        pos = np.minimum(np.searchsorted(ri_keys, keys), max(len(ri_keys) - 1, 0))
+        found = (ri_keys[pos] == keys) if len(ri_keys) else np.zeros(len(keys), dtype=bool)
+        return np.where(found, ri_nodes[pos] if len(ri_nodes) else -1, -1)
+
+    # Locations on each run: RI ends the run reaches, the cell's points inside it.
+    seg_len = length[run_seg]
+    start_node = ri_node(run_cell, network.segment_from[run_seg])  # the free state
+    end_node = ri_node(run_cell, states.segment_arrival_state[run_seg])
+    start_ok = (run_a <= END_TOLERANCE_M) & (start_node >= 0)
+    end_ok = (run_b >= seg_len - END_TOLERANCE_M) & (end_node >= 0)
+    point_nodes = np.flatnonzero(node_kind == 1)
+    point_run = _run_of_points(run_cell * m + run_seg, run_a, run_b,
+                               node_cell[point_nodes] * m + node_id[point_nodes], node_off[point_nodes])
+    has_run = point_run >= 0
+    at_run = np.concatenate([np.flatnonzero(start_ok), point_run[has_run], np.flatnonzero(end_ok)])
+    at_off = np.concatenate([np.zeros(start_ok.sum()), node_off[point_nodes[has_run]], seg_len[end_ok]])
+    at_node = np.concatenate([start_node[start_ok], point_nodes[has_run], end_node[end_ok]])
+    order = np.lexsort((at_off, at_run))
+    at_run, at_off, at_node = at_run[order], at_off[order], at_node[order]
+    join = np.flatnonzero((at_run[1:] == at_run[:-1]) & (at_node[1:] != at_node[:-1]))
+    seg = run_seg[at_run[join]]
+    speed = esm_speeds_mps[seg]
+    keep = speed > 0
+    join, seg, speed = join[keep], seg[keep], speed[keep]
+    tail, head = at_node[join], at_node[join + 1]
+    start_m, end_m = at_off[join], at_off[join + 1]
+    time_s = (end_m - start_m) / speed
+    # Pieces leaving an RI (from its free state) also leave from its other states allowing them.
+    leaves = np.flatnonzero(node_kind[tail] == 0)
+    count = states.departure_ptr[seg[leaves] + 1] - states.departure_ptr[seg[leaves]]
+    copy = np.repeat(leaves, count)
+    position = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
+    copy_state = states.departure_state[states.departure_ptr[seg[copy]] + position]
+    extra = copy_state != network.segment_from[seg[copy]]
+    copy, copy_state = copy[extra], copy_state[extra]
+    copy_tail = ri_node(node_cell[tail[copy]], copy_state)
+    tail = np.concatenate([tail, copy_tail])
+    head, seg, start_m, end_m, time_s = (np.concatenate([a, a[copy]]) for a in (head, seg, start_m, end_m, time_s))
+    # Fastest piece per node pair, sorted by (cell, tail, head).
+    order = np.lexsort((time_s, head, tail))  # nodes are numbered cell by cell
+    tail, head, seg, start_m, end_m, time_s = (a[order] for a in (tail, head, seg, start_m, end_m, time_s))
+    unique = np.ones(len(tail), dtype=bool)
+    unique[1:] = (tail[1:] != tail[:-1]) | (head[1:] != head[:-1])
+    tail, head, seg, start_m, end_m, time_s = (a[unique] for a in (tail, head, seg, start_m, end_m, time_s))
+    piece_start = np.searchsorted(tail, node_start)
+    core_node = node_of_cand[len(ri_cell):]
+    core_start = np.searchsorted(core_cell, np.arange(k + 1))
+    run_start = np.searchsorted(run_cell, np.arange(k + 1))
+
+    graphs = []
+    for c, cell in enumerate(cells):
+        nodes = slice(node_start[c], node_start[c + 1])
+        pieces = slice(piece_start[c], piece_start[c + 1])
+        cores = slice(core_start[c], core_start[c + 1])
+        base = node_start[c]
+        is_ri = node_kind[nodes] == 0
+        graphs.append(CellGraph(
+            bs_id=int(cell.bs_id),
+            node_intersection=frozen(np.where(is_ri, states.state_intersection[np.where(is_ri, node_id[nodes], 0)], -1)),
+            node_state=frozen(np.where(is_ri, node_id[nodes], -1)),
+            node_segment=frozen(np.where(is_ri, -1, node_id[nodes])),
+            node_offset_m=frozen(np.where(is_ri, np.nan, node_off[nodes])),
+            piece_tail=frozen(tail[pieces] - base), piece_head=frozen(head[pieces] - base),
+            piece_segment=frozen(seg[pieces]), piece_start_m=frozen(start_m[pieces]),
+            piece_end_m=frozen(end_m[pieces]), piece_time_s=frozen(time_s[pieces]),
+            core_entry_node=frozen(core_node[cores] - base),
+            core_entry_neighbour=frozen(core_neighbour[cores]),
+            run_segments=frozen(np.unique(run_seg[run_start[c]:run_start[c + 1]]))))
+    return tuple(graphs)
+
+
+def _expand_states(states: TurnStates, rows: NDArray[np.int64], ris: NDArray[np.int64]
+                   ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """Each (row, RI) pair repeated once per turn state of the RI: (rows, states)."""
+    ptr, by_ri = states.by_intersection
+    count = ptr[ris + 1] - ptr[ris]
+    position = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
+    return np.repeat(rows, count), by_ri[np.repeat(ptr[ris], count) + position]
+
+
+def _run_of_points(run_key: NDArray[np.int64], run_a: NDArray[np.float64], run_b: NDArray[np.float64],
+                   point_key: NDArray[np.int64], point_off: NDArray[np.float64]) -> NDArray[np.int64]:
+    """Index of the run (same cell and segment key, a <= offset <= b) holding each point, -1
+    when none does: a sweep over runs and points sorted by (key, position)."""
+    tol = END_TOLERANCE_M
+    keys = np.concatenate([run_key, point_key])
+    position = np.concatenate([run_a - tol, point_off])
+    is_point = np.concatenate([np.zeros(len(run_key), bool), np.ones(len(point_key), bool)])
+    order = np.lexsort((is_point, position, keys))
+    point_sorted = is_point[order]
+    latest = np.maximum.accumulate(np.where(point_sorted, -1, np.arange(len(order))))  # last run so far
+    runs_for = np.empty(len(point_key), dtype=np.int64)
+    runs_for[order[point_sorted] - len(run_key)] = np.where(latest >= 0, order[np.maximum(latest, 0)], -1)[point_sorted]
+    candidate = np.maximum(runs_for, 0)
+    ok = (runs_for >= 0) & (len(run_key) > 0)
+    if len(run_key):
+        ok &= (run_key[candidate] == point_key) & (point_off <= run_b[candidate] + tol)
+    return np.where(ok, runs_for, -1)
+
+
+def cell_transitions(graphs: Sequence[CellGraph], cell: int) -> NDArray[np.int64]:
+    """Transitions out of ``cell``, (T, 3) rows (local node, neighbour cell, neighbour's local
+    node): core nodes the neighbour lists towards ``cell`` at the same location."""
+    graph = graphs[cell]
+    rows = set()
+    for u, b in zip(graph.core_entry_node.tolist(), graph.core_entry_neighbour.tolist()):
+        if 0 <= b < len(graphs) and b != cell:
+            v = graphs[b].core_lookup.get((cell, graph.location(u)))
+            if v is not None:
+                rows.add((u, b, v))
+    return frozen(np.array(sorted(rows), dtype=np.int64).reshape(-1, 3))
+
+
+@dataclass(frozen=True, eq=False)
+class LayeredCells:
+    """The cell-layered expansion of one cell map: a CellGraph per cell and the transitions
+    out of each cell (``cell_transitions``)."""
+
+    network: RoadNetwork
+    esm_speeds_mps: NDArray[np.float64]
+    cell_map: CellMap
+    graphs: tuple[CellGraph, ...]
+    transitions: tuple[NDArray[np.int64], ...]
+
+    @property
+    def gamma_mbps(self) -> float:
+        return self.cell_map.gamma_mbps
+
+    @cached_property
+    def _state_index(self) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]:
+        """Expanded nodes of turn states sorted by (state, cell): CSR over the states."""
+        offset = self.node_offset
+        cells = np.repeat(np.arange(len(self.graphs)), np.diff(offset))
+        state = _concatenate([g.node_state for g in self.graphs], np.int64)
+        local = np.arange(int(offset[-1])) - offset[cells]
+        keep = state >= 0
+        order = np.lexsort((cells[keep], state[keep]))
+        ptr = np.searchsorted(state[keep][order], np.arange(self.network.turn_states.n_states + 1))
+        return ptr, cells[keep][order], local[keep][order]
+
+    def cells_at(self, intersection_id: int) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """(cells, local nodes) of the cells containing an RI, by cell id, at the RI's free
+        state (state id = RI id): where a trip starts."""
+        ptr, cells, local = self._state_index
+        lo, hi = ptr[intersection_id], ptr[intersection_id + 1]
+        return cells[lo:hi], local[lo:hi]
+
+    def arrivals_at(self, intersection_id: int) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """(cells, local nodes) of every turn state of an RI in every cell containing it: where
+        a trip may end (one cell may appear several times)."""
+        states_ptr, by_ri = self.network.turn_states.by_intersection
+        first, last = states_ptr[intersection_id], states_ptr[intersection_id + 1]
+        if last - first == 1:  # the free state only (always so without move restrictions)
+            return self.cells_at(intersection_id)
+        ptr, cells, local = self._state_index
+        rows = np.concatenate([np.arange(ptr[q], ptr[q + 1]) for q in by_ri[first:last].tolist()])
+        return cells[rows], local[rows]
+
+    @cached_property
+    def node_offset(self) -> NDArray[np.int64]:
+        """Expanded node id of (cell c, local u) = node_offset[c] + u."""
+        return np.concatenate([[0], np.cumsum([g.n_nodes for g in self.graphs], dtype=np.int64)])
+
+    def expanded_edges(self) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]]:
+        """(tail, head, travel time) of the expansion over expanded node ids, plus terminals:
+        RI r has a start terminal N + r (-> its free state in every cell, cost 0) and a goal
+        terminal N + n + r (<- each of its states in every cell), N = node_offset[-1], n =
+        number of RIs."""
+        offset, n = self.node_offset, self.network.n_intersections
+        total = int(offset[-1])
+        tails, heads, weights = [], [], []
+        for c, (g, t) in enumerate(zip(self.graphs, self.transitions)):
+            tails += [offset[c] + g.piece_tail, offset[c] + t[:, 0]]
+            heads += [offset[c] + g.piece_head, offset[t[:, 1]] + t[:, 2]]
+            weights += [g.piece_time_s, np.zeros(len(t))]
+            free_local = np.flatnonzero((g.node_state >= 0) & (g.node_state < n))
+            ri_local = np.flatnonzero(g.node_intersection >= 0)
+            tails += [total + g.node_state[free_local], offset[c] + ri_local]
+            heads += [offset[c] + free_local, total + n + g.node_intersection[ri_local]]
+            weights += [np.zeros(len(free_local)), np.zeros(len(ri_local))]
+        return _concatenate(tails, np.int64), _concatenate(heads, np.int64), _concatenate(weights, np.float64)
+
+    @cached_property
+    def _pieces(self) -> dict[str, NDArray]:
+        """All cells' pieces, cell after cell (``offset[c]`` is cell c's first): segment,
+        offsets, time, expanded tail and head node ids, the RI at the head (-1 for a point)."""
+        graphs, node_offset = self.graphs, self.node_offset
+        cell = np.repeat(np.arange(len(graphs)), [len(g.piece_tail) for g in graphs])
+        columns = {name: _concatenate([getattr(g, "piece_" + name) for g in graphs], dtype)
+                   for name, dtype in (("segment", np.int64), ("start_m", np.float64), ("end_m", np.float64),
+                                       ("time_s", np.float64), ("tail", np.int64), ("head", np.int64))}
+        columns["head_intersection"] = _concatenate([g.node_intersection[g.piece_head] for g in graphs], np.int64)
+        columns["tail"] += node_offset[cell]
+        columns["head"] += node_offset[cell]
+        columns["offset"] = np.concatenate([[0], np.cumsum([len(g.piece_tail) for g in graphs])]).astype(np.int64)
+        return columns
+
+    def describe(self, start: int, legs: Sequence[Leg]) -> RoadPath:
+        """The RoadPath of a walk in the expansion from RI ``start``, given as legs inside
+        successive cells (consecutive legs meet at a transition)."""
+        pieces = self._pieces
+        cells = [c for c, _ in legs]
+        sizes = [len(p) for _, p in legs]
+        index = np.fromiter(itertools.chain.from_iterable(p for _, p in legs), np.int64, sum(sizes)) \
+            + np.repeat(pieces["offset"][cells], sizes)
+        seg, begin, end = pieces["segment"][index], pieces["start_m"][index], pieces["end_m"][index]
+        new_traversal = np.ones(len(seg), dtype=bool)  # a traversal split between cells is one
+        new_traversal[1:] = (seg[1:] != seg[:-1]) | (np.abs(begin[1:] - end[:-1]) > END_TOLERANCE_M)
+        ris = pieces["head_intersection"][index]
+        return RoadPath(intersection_ids=(int(start), *ris[ris >= 0].tolist()),
+                        segment_ids=tuple(seg[new_traversal].tolist()),
+                        trip_duration_s=float(pieces["time_s"][index].sum()), length_m=float((end - begin).sum()),
+                        cell_sequence=tuple(c for i, c in enumerate(cells) if i == 0 or c != cells[i - 1]))
+
+    @cached_property
+    def segment_covered_fraction(self) -> NDArray[np.float64]:
+        """(m,) share of each segment's length inside some cell (union of the covered runs)."""
+        length = self.network.segment_length_m
+        rows = [(s.segment_id, s.start_m, s.end_m) for c in self.cell_map.cells for s in c.segments]
+        rows += [(s, 0.0, float(length[s])) for c in self.cell_map.cells for s in c.full_segments]
+        table = np.array(rows, dtype=np.float64).reshape(-1, 3)
+        seg = table[:, 0].astype(np.int64)
+        a, b = np.clip(table[:, 1], 0, length[seg]), np.clip(table[:, 2], 0, length[seg])
+        events_seg, events_pos = np.concatenate([seg, seg]), np.concatenate([a, b])
+        delta = np.concatenate([np.ones(len(seg), np.int64), -np.ones(len(seg), np.int64)])
+        order = np.lexsort((-delta, events_pos, events_seg))
+        events_seg, events_pos = events_seg[order], events_pos[order]
+        inside = np.cumsum(delta[order])[:-1] > 0  # depth after each event
+        gap = np.diff(events_pos) * (inside & (events_seg[1:] == events_seg[:-1]))
+        covered = np.bincount(events_seg[:-1], weights=gap, minlength=self.network.n_segments) \
+            if len(gap) else np.zeros(self.network.n_segments)
+        return frozen(np.clip(covered / length, 0.0, 1.0))
+
+    @cached_property
+    def segment_cc_drivable(self) -> NDArray[np.bool_]:
+        """(m,) True where a whole segment can be driven CC-feasibly: a chain of its pieces,
+        possibly changing cells at core nodes on it, from its start RI to its end RI."""
+        offset, pieces = self.node_offset, self._pieces
+        total = int(offset[-1])
+        seg, tail, head = pieces["segment"], pieces["tail"], pieces["head"]
+        starts = pieces["start_m"] <= END_TOLERANCE_M
+        ends = pieces["end_m"] >= self.network.segment_length_m[seg] - END_TOLERANCE_M
+        # Sub-expansion with one copy of each node per segment: (segment, expanded node).
+        moves = [np.column_stack([seg * total + tail, seg * total + head])]
+        for c, (g, t) in enumerate(zip(self.graphs, self.transitions)):
+            on_segment = g.node_segment[t[:, 0]]
+            t, on_segment = t[on_segment >= 0], on_segment[on_segment >= 0]
+            moves.append(np.column_stack([on_segment * total + offset[c] + t[:, 0],
+                                          on_segment * total + offset[t[:, 1]] + t[:, 2]]))
+        moves = np.concatenate(moves).astype(np.int64)
+        keys, inverse = np.unique(moves, return_inverse=True)
+        inverse = inverse.reshape(-1, 2)
+        n_keys = len(keys)
+        graph = csr_array((np.ones(len(inverse)), (inverse[:, 0], inverse[:, 1])), shape=(n_keys, n_keys))
+        drivable = np.zeros(self.network.n_segments, dtype=bool)
+        sources = np.unique(inverse[:len(seg)][starts, 0])
+        if len(sources):
+            reached = np.isfinite(dijkstra(graph, indices=sources, min_only=True, unweighted=True))
+            drivable[seg[ends & reached[inverse[:len(seg), 1]]]] = True
+        drivable.flags.writeable = False
+        return drivable
+
+
+def build_layered_cells(network: RoadNetwork, esm_speeds_mps: ArrayLike, cell_map: CellMap,
+                        previous: LayeredCells | None = None) -> LayeredCells:
+    """The expansion of ``cell_map`` at ``esm_speeds_mps``. With ``previous`` (same network,
+    same number of cells), only cells whose GammaCell changed or whose segments' ESM speeds
+    changed are rebuilt, and only their transitions and their neighbours' are recomputed."""
+    esm = check_speeds(esm_speeds_mps, network.n_segments, CellGraphError)
+    cells = cell_map.cells
+    if any(cell.bs_id != i for i, cell in enumerate(cells)):
+        raise CellGraphError("cell_map: cells[i].bs_id must equal i")
+    incremental = (previous is not None and previous.network is network
+                   and len(previous.graphs) == len(cells))
+    if not incremental:
+        graphs = build_cell_graphs(network, esm, cells)
+        return _indexed(LayeredCells(network, esm, cell_map, graphs,
+                                     tuple(cell_transitions(graphs, c) for c in range(len(cells)))))
+    rebuilt = {c for c, (old, new) in enumerate(zip(previous.cell_map.cells, cells)) if old is not new and old != new}
+    changed_speed = previous.esm_speeds_mps != esm
+    if changed_speed.any():
+        run_segments = _concatenate([g.run_segments for g in previous.graphs], np.int64)
+        run_cell = np.repeat(np.arange(len(cells)), [len(g.run_segments) for g in previous.graphs])
+        rebuilt.update(np.unique(run_cell[changed_speed[run_segments]]).tolist())
+    rebuilt = sorted(rebuilt)
+    graphs = list(previous.graphs)
+    for c, graph in zip(rebuilt, build_cell_graphs(network, esm, [cells[c] for c in rebuilt])):
+        graphs[c] = graph
+    graphs = tuple(graphs)
+    affected = set(rebuilt)
+    for c in rebuilt:
+        affected.update(previous.graphs[c].core_entry_neighbour.tolist())
+        affected.update(graphs[c].core_entry_neighbour.tolist())
+    transitions = list(previous.transitions)
+    for c in sorted(a for a in affected if 0 <= a < len(cells)):
+        transitions[c] = cell_transitions(graphs, c)
+    return _indexed(LayeredCells(network, esm, cell_map, graphs, tuple(transitions)))
+
+
+def _indexed(layered: LayeredCells) -> LayeredCells:
+    """Build the query-time indexes (RI -> cells, piece table) now rather than on a first query."""
+    _ = layered._state_index, layered._pieces
+    return layered
+
+
+def _concatenate(arrays: list[NDArray], dtype: type) -> NDArray:
+    """np.concatenate that also takes an empty list."""
+    return np.concatenate([np.zeros(0, dtype), *arrays]).astype(dtype, copy=False)

@@ -1,0 +1,349 @@
+"""Two-layer CCR, fast (the default router mode ``two_layer``; paper, section III-A).
+
+Step 2 (intra-cell routing) does not depend on the query, so it is done once per cell and
+cached, as the paper's Remark 3 suggests: ``CellTable`` holds the shortest travel times inside
+G_cell^m from each core node of the cell to every node and from every node to each core node.
+The core-to-core times of all cells form the *overlay* graph. Its nodes are core locations:
+the (core node, cell) pairs joined by zero-cost transitions are one node (a move between cells
+there is free). Its edges are the finite core-to-core times of each cell, except those a
+third core node of the same cell already splits (T[i,k] + T[k,j] = T[i,j], to 1e-12 relative),
+which change no distance beyond that. A query attaches the source to the core nodes of its cells and the
+destination to those of its cells (table look-ups), then runs Dijkstra on the overlay from a
+virtual source (scipy.sparse.csgraph); the direct route inside a cell holding both ends is the
+other candidate. This replaces Steps 1 and 3 (enumerating top-layer paths, DP along each) by
+one shortest-path search, exact also for routes that enter a cell more than once.
+
+Turn rules need nothing extra here: the cell graphs are turn-expanded (``cell_graph``), so a
+core RI is one core node per turn state (the direction a vehicle arrived from and hence the
+moves it may make next), a handover at such an RI keeps that state, and a core point inside a
+segment has its segment's one direction. The source attaches at the start RI's free state, the
+destination at every state of the goal RI. Every table, overlay edge and route is therefore a
+walk of allowed moves, and the optimum is the turn-aware one (checked against the oracle).
+
+Overlays of at most ``ALL_PAIRS_MAX_NODES`` nodes (e.g. the paper's Manhattan scenario) keep the
+overlay Dijkstra from every node (all pairs), so a query is a min-plus product of small arrays.
+When a cell or the ESM of its segments changes, only that cell's table is recomputed
+(``build_two_layer(layered, previous)``); the overlay is reassembled from the tables.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.sparse import coo_array, csr_array
+from scipy.sparse.csgraph import connected_components, dijkstra
+
+from ccav_core.model.road_path import RoadPath
+from ccav_core.routing.cell_graph import CellGraph, LayeredCells, Leg
+
+ALL_PAIRS_MAX_NODES = 512  # overlays up to this size cache all-pairs results (<= 3 MB)
+SPLIT_TOLERANCE = 1e-12  # relative: T[i,k] + T[k,j] <= T[i,j] (1 + this) splits edge i -> j
+
+
+@dataclass(frozen=True, eq=False)
+class CellTable:
+    """Step 2 for one cell, cached: Dijkstra in G_cell^m from and to each core node.
+
+    Row i is core node ``cores[i]``: ``from_core_s[i, v]`` is the time from it to local node v
+    (``from_core_pred``: predecessor of v on that path, ``from_core_piece``: the piece into v),
+    ``to_core_s[i, v]`` the time from v to it (``to_core_next``: successor of v,
+    ``to_core_piece``: the piece out of v); -9999 / -1 mark none."""
+
+    graph: CellGraph
+    cores: NDArray[np.int64]
+    core_position: NDArray[np.int64]  # (n_nodes,) row of a core node, -1 for other nodes
+    from_core_s: NDArray[np.float64]
+    from_core_pred: NDArray[np.int32]
+    from_core_piece: NDArray[np.int32]
+    to_core_s: NDArray[np.float64]
+    to_core_next: NDArray[np.int32]
+    to_core_piece: NDArray[np.int32]
+    overlay_pairs: NDArray[np.int64]  # (E, 2) core rows (i, j) kept as overlay edges ...
+    overlay_pair_s: NDArray[np.float64]  # ... and their times T[i, j]
+
+    @property
+    def core_table_s(self) -> NDArray[np.float64]:
+        """T_{n,m}: (C, C) core-to-core travel times inside the cell."""
+        return self.from_core_s[:, self.cores]
+
+    @property
+    def nbytes(self) -> int:
+        return sum(a.nbytes for a in (self.cores, self.core_position, self.from_core_s, self.from_core_pred,
+                                      self.from_core_piece, self.to_core_s, self.to_core_next,
+                                      self.to_core_piece, self.overlay_pairs, self.overlay_pair_s))
+
+
+def build_cell_table(graph: CellGraph) -> CellTable:
+    """Step 2 (intra-cell Dijkstra) for one cell, and the core pairs that become overlay edges."""
+    cores, n = graph.core_nodes, graph.n_nodes
+    position = np.full(n, -1, dtype=np.int64)
+    position[cores] = np.arange(len(cores))
+    if len(cores) == 0:
+        empty_s, empty_p = np.zeros((0, n)), np.zeros((0, n), dtype=np.int32)
+        return CellTable(graph, cores, position, empty_s, empty_p, empty_p, empty_s, empty_p, empty_p,
+                         np.zeros((0, 2), np.int64), np.zeros(0))
+    from_s, from_pred = dijkstra(graph.csr, indices=cores, return_predecessors=True)
+    to_s, to_next = dijkstra(graph.csr.T.tocsr(), indices=cores, return_predecessors=True)
+    core_s = from_s[:, cores]
+    pairs = _unsplit_pairs(core_s)
+    return CellTable(graph, cores, position, from_s, from_pred, _tree_pieces(graph, from_pred, into=True),
+                     to_s, to_next, _tree_pieces(graph, to_next, into=False), pairs, core_s[pairs[:, 0], pairs[:, 1]])
+
+
+def _tree_pieces(graph: CellGraph, tree: NDArray[np.int32], into: bool) -> NDArray[np.int32]:
+    """Piece between each node and its tree neighbour (predecessor -> v if ``into``, else
+    v -> successor), -1 where there is none."""
+    has = tree >= 0
+    _, node = np.nonzero(has)
+    other = tree[has]
+    pieces = np.full(tree.shape, -1, dtype=np.int32)
+    pieces[has] = graph.piece_index(other, node) if into else graph.piece_index(node, other)
+    return pieces
+
+
+def _unsplit_pairs(core_s: NDArray[np.float64]) -> NDArray[np.int64]:
+    """Core pairs (i, j), i != j, with a finite time that no third core k splits: min_k
+    T[i,k] + T[k,j] > T[i,j] over k != i, j with both legs > 0 (no zero cycles)."""
+    legs = np.where(core_s > 0, core_s, np.inf)
+    np.fill_diagonal(legs, np.inf)
+    via = np.full(core_s.shape, np.inf)
+    for k in range(len(core_s)):
+        np.minimum(via, legs[:, k, None] + legs[None, k, :], out=via)
+    keep = np.isfinite(core_s) & (via > core_s * (1 + SPLIT_TOLERANCE))
+    np.fill_diagonal(keep, False)
+    return np.argwhere(keep)
+
+
+def path_from_core(table: CellTable, row: int, node: int) -> list[int]:
+    """Pieces of the fastest path in the cell from core ``table.cores[row]`` to ``node``."""
+    pred, piece, core = table.from_core_pred[row].tolist(), table.from_core_piece[row].tolist(), int(table.cores[row])
+    pieces = []
+    while node != core:
+        pieces.append(piece[node])
+        node = pred[node]
+    return pieces[::-1]
+
+
+def path_to_core(table: CellTable, node: int, row: int) -> list[int]:
+    """Pieces of the fastest path in the cell from ``node`` to core ``table.cores[row]``."""
+    succ, piece, core = table.to_core_next[row].tolist(), table.to_core_piece[row].tolist(), int(table.cores[row])
+    pieces = []
+    while node != core:
+        pieces.append(piece[node])
+        node = succ[node]
+    return pieces
+
+
+def path_in_cell(table: CellTable, start: int, goal: int) -> tuple[float, list[int] | None]:
+    """Fastest time and pieces from ``start`` to ``goal`` staying in the cell (inf, None)."""
+    row = table.core_position[start]
+    if row >= 0 and np.isfinite(table.from_core_s[row, goal]):
+        return float(table.from_core_s[row, goal]), path_from_core(table, row, goal)
+    row = table.core_position[goal]
+    if row >= 0 and np.isfinite(table.to_core_s[row, start]):
+        return float(table.to_core_s[row, start]), path_to_core(table, start, row)
+    if table.core_position[start] >= 0 or row >= 0:
+        return np.inf, None
+    time_s, pred = dijkstra(table.graph.csr, indices=start, return_predecessors=True)
+    if not np.isfinite(time_s[goal]):
+        return np.inf, None
+    nodes = [goal]
+    while nodes[-1] != start:
+        nodes.append(int(pred[nodes[-1]]))
+    return float(time_s[goal]), table.graph.pieces_along(nodes[::-1])
+
+
+@dataclass(frozen=True, eq=False)
+class TwoLayerIndex:
+    """The precomputed two-layer structure of one cell map: a CellTable per cell and the
+    overlay. ``core_node_ids[c][i]`` is the overlay node of core row i of cell c; overlay node
+    p gathers the (cell, row) pairs ``member_cell/member_row[member_ptr[p]:member_ptr[p + 1]]``;
+    ``overlay_cell`` / ``overlay_rows`` give the cell whose table yields each overlay edge and
+    the core rows of its ends there (CSR order)."""
+
+    layered: LayeredCells
+    tables: tuple[CellTable, ...]
+    core_node_ids: tuple[NDArray[np.int64], ...]
+    member_ptr: NDArray[np.int64]
+    member_cell: NDArray[np.int64]
+    member_row: NDArray[np.int64]
+    overlay: csr_array
+    overlay_cell: NDArray[np.int64]
+    overlay_rows: NDArray[np.int64]  # (E, 2) core rows of each overlay edge's ends in its cell
+    direct: NDArray[np.bool_]  # per overlay node: every two member cells have a transition
+    all_pairs_s: NDArray[np.float64] | None
+    all_pairs_pred: NDArray[np.int32] | None
+
+    @property
+    def nbytes(self) -> int:
+        """Memory of the precomputed tables, overlay and all-pairs cache."""
+        arrays = [self.member_ptr, self.member_cell, self.member_row, self.overlay_cell, self.overlay_rows,
+                  self.direct, self.overlay.data,
+                  self.overlay.indices, self.overlay.indptr, *self.core_node_ids]
+        if self.all_pairs_s is not None:
+            arrays += [self.all_pairs_s, self.all_pairs_pred]
+        return sum(t.nbytes for t in self.tables) + sum(a.nbytes for a in arrays)
+
+    @cached_property
+    def cell_pairs(self) -> dict[tuple[int, int], tuple[NDArray[np.int64], NDArray[np.int64]]]:
+        """G_BS with its core nodes: (cell A, cell B) -> (core rows in A, core rows in B) of the
+        core nodes shared by A and B (the set K between consecutive cells of a top-layer path)."""
+        pairs: dict[tuple[int, int], tuple[NDArray[np.int64], NDArray[np.int64]]] = {}
+        for a, moves in enumerate(self.layered.transitions):
+            for b in np.unique(moves[:, 1]).tolist():
+                rows = moves[moves[:, 1] == b]
+                pairs[a, b] = (self.tables[a].core_position[rows[:, 0]], self.tables[b].core_position[rows[:, 2]])
+        return pairs
+
+    def route(self, start: int, goal: int) -> RoadPath | None:
+        """The fastest CC-feasible route between two RIs (None when there is none)."""
+        s_cells, s_local = self.layered.cells_at(start)
+        g_cells, g_local = self.layered.arrivals_at(goal)
+        if not len(s_cells) or not len(g_cells):
+            return None
+        best_s, best_legs = np.inf, None
+        for c, ls in zip(s_cells.tolist(), s_local.tolist()):  # the direct route inside one cell
+            for c2, lg in zip(g_cells.tolist(), g_local.tolist()):
+                if c2 == c:
+                    time_s, pieces = path_in_cell(self.tables[c], ls, lg)
+                    if time_s < best_s:
+                        best_s, best_legs = time_s, [(c, pieces)]
+        src, src_s, src_at = self._attach(s_cells, s_local, to_core=True)
+        dst, dst_s, dst_at = self._attach(g_cells, g_local, to_core=False)
+        found = self._search(src, src_s, dst, dst_s, best_s) if len(src) and len(dst) else None
+        if found is not None:
+            i, j, nodes = found
+            best_legs = self._unroll(nodes, s_cells[src_at[i]], s_local[src_at[i]],
+                                     g_cells[dst_at[j]], g_local[dst_at[j]])
+        return None if best_legs is None else self.layered.describe(start, best_legs)
+
+    def _attach(self, cells: NDArray[np.int64], local: NDArray[np.int64], to_core: bool):
+        """Overlay nodes of the cores of ``cells``, the times from (to) the RI to (from) them
+        (inf where unreachable: such attachments never win) and the index of the cell used."""
+        ids = [self.core_node_ids[c] for c in cells.tolist()]
+        times = [(self.tables[c].to_core_s if to_core else self.tables[c].from_core_s)[:, u]
+                 for c, u in zip(cells.tolist(), local.tolist())]
+        at = np.repeat(np.arange(len(cells)), [len(i) for i in ids])
+        return np.concatenate(ids), np.concatenate(times), at
+
+    def _search(self, src, src_s, dst, dst_s, bound_s: float) -> tuple[int, int, list[int]] | None:
+        """Overlay Dijkstra from the attached source to the attached destination, faster than
+        ``bound_s``: (source attachment, destination attachment, overlay nodes), else None."""
+        if self.all_pairs_s is not None:
+            total = src_s[:, None] + self.all_pairs_s[src][:, dst] + dst_s[None, :]
+            i, j = np.unravel_index(np.argmin(total), total.shape)
+            if not total[i, j] < bound_s:
+                return None
+            pred = self.all_pairs_pred[src[i]]
+            nodes = [int(dst[j])]
+            while nodes[-1] != src[i]:
+                nodes.append(int(pred[nodes[-1]]))
+            return int(i), int(j), nodes[::-1]
+        # Virtual source n -> the fastest attachment of each source core (one entry per node).
+        order = np.lexsort((src_s, src))
+        first = np.flatnonzero(np.isfinite(src_s[order]) & np.append(True, src[order][1:] != src[order][:-1]))
+        keep = order[first]
+        n = self.overlay.shape[0]
+        graph = csr_array((np.concatenate([self.overlay.data, src_s[keep]]),
+                           np.concatenate([self.overlay.indices, src[keep].astype(self.overlay.indices.dtype)]),
+                           np.append(self.overlay.indptr, self.overlay.indptr[-1] + len(keep))),
+                          shape=(n + 1, n + 1))
+        time_s, pred = dijkstra(graph, indices=n, return_predecessors=True, limit=bound_s)
+        total = time_s[dst] + dst_s
+        j = int(np.argmin(total))
+        if not total[j] < bound_s:
+            return None
+        nodes = [int(dst[j])]
+        while pred[nodes[-1]] != n:
+            nodes.append(int(pred[nodes[-1]]))
+        i = int(keep[np.searchsorted(src[keep], nodes[-1])])
+        return i, j, nodes[::-1]
+
+    def _row(self, node: int, cell: int) -> int:
+        """Core row of overlay node ``node`` in ``cell``."""
+        lo, hi = self.member_ptr[node], self.member_ptr[node + 1]
+        return int(self.member_row[lo + self.member_cell[lo:hi].tolist().index(cell)])
+
+    def _enter(self, legs: list[Leg], node: int, cell: int) -> None:
+        """Continue the legs in ``cell`` from overlay node ``node``: a transition there from the
+        current cell (through other member cells, breadth first, when not direct)."""
+        here = legs[-1][0]
+        if here == cell:
+            return
+        chain = [cell, here]
+        if not self.direct[node]:
+            members = set(self.member_cell[self.member_ptr[node]:self.member_ptr[node + 1]].tolist())
+            previous, queue = {here: here}, [here]
+            for a in queue:
+                moves = self.layered.transitions[a]
+                for b in moves[moves[:, 0] == self.tables[a].cores[self._row(node, a)], 1].tolist():
+                    if b in members and b not in previous:
+                        previous[b] = a
+                        queue.append(b)
+            chain = [cell]
+            while chain[-1] != here:
+                chain.append(previous[chain[-1]])
+        legs.extend((b, []) for b in reversed(chain[:-1]))
+
+    def _unroll(self, nodes: list[int], first_cell: int, start: int, last_cell: int, goal: int) -> list[Leg]:
+        """Road legs of an overlay path: start -> first core in ``first_cell``, each overlay
+        edge as its cell's Step 2 path, transitions between cells, last core -> goal."""
+        tables, indptr, indices = self.tables, self.overlay.indptr, self.overlay.indices
+        legs: list[Leg] = [(int(first_cell), path_to_core(tables[first_cell], int(start),
+                                                            self._row(nodes[0], first_cell)))]
+        for tail, head in zip(nodes, nodes[1:]):
+            edge = indptr[tail] + np.searchsorted(indices[indptr[tail]:indptr[tail + 1]], head)
+            cell = int(self.overlay_cell[edge])
+            tail_row, head_row = self.overlay_rows[edge].tolist()
+            self._enter(legs, tail, cell)
+            legs[-1][1].extend(path_from_core(tables[cell], tail_row, int(tables[cell].cores[head_row])))
+        self._enter(legs, nodes[-1], int(last_cell))
+        legs[-1][1].extend(path_from_core(tables[last_cell], self._row(nodes[-1], last_cell), int(goal)))
+        return legs
+
+
+def build_two_layer(layered: LayeredCells, previous: TwoLayerIndex | None = None) -> TwoLayerIndex:
+    """Tables and overlay for ``layered``; with ``previous``, tables of cells whose graph is
+    unchanged (the same CellGraph object) are reused and only the others are recomputed."""
+    reuse = {} if previous is None else {id(t.graph): t for t in previous.tables}
+    tables = tuple(reuse.get(id(g)) or build_cell_table(g) for g in layered.graphs)
+    k = len(tables)
+    # (cell, core row) pairs, flat; those joined by transitions form one overlay node.
+    row_base = np.concatenate([[0], np.cumsum([len(t.cores) for t in tables], dtype=np.int64)])
+    row_of_node = np.concatenate([*(t.core_position for t in tables), np.zeros(0, np.int64)])
+    offset = layered.node_offset
+    moves = np.column_stack([np.repeat(np.arange(k), [len(m) for m in layered.transitions]),
+                             np.concatenate([*layered.transitions, np.zeros((0, 3), np.int64)])])
+    flat_tail = row_base[moves[:, 0]] + row_of_node[offset[moves[:, 0]] + moves[:, 1]]
+    flat_head = row_base[moves[:, 2]] + row_of_node[offset[moves[:, 2]] + moves[:, 3]]
+    n_flat = int(row_base[-1])
+    _, node_of_row = connected_components(coo_array((np.ones(len(moves)), (flat_tail, flat_head)),
+                                                    shape=(n_flat, n_flat)), directed=False)
+    n = int(node_of_row.max(initial=-1)) + 1
+    core_node_ids = tuple(node_of_row[row_base[c]:row_base[c + 1]] for c in range(k))
+    flat_cell = np.repeat(np.arange(k), np.diff(row_base))
+    by_node = np.lexsort((flat_cell, node_of_row))
+    member_ptr = np.searchsorted(node_of_row[by_node], np.arange(n + 1))
+    member_cell, member_row = flat_cell[by_node], (np.arange(n_flat) - row_base[flat_cell])[by_node]
+    # A node's member cells are all linked directly when it has m (m - 1) transitions (each
+    # cell's transitions are distinct).
+    direct = np.bincount(node_of_row[flat_tail], minlength=n) == np.diff(member_ptr) * (np.diff(member_ptr) - 1)
+    # Overlay edges: unsplit core pairs of every cell; of parallel ones the fastest.
+    rows = np.concatenate([*(t.overlay_pairs for t in tables), np.zeros((0, 2), np.int64)])
+    cell = np.repeat(np.arange(k), [len(t.overlay_pairs) for t in tables])
+    tail, head = node_of_row[row_base[cell] + rows[:, 0]], node_of_row[row_base[cell] + rows[:, 1]]
+    weight = np.concatenate([np.zeros(0), *(t.overlay_pair_s for t in tables)])
+    order = np.lexsort((weight, head, tail))
+    tail, head, weight, cell, rows = tail[order], head[order], weight[order], cell[order], rows[order]
+    first = np.append(True, (tail[1:] != tail[:-1]) | (head[1:] != head[:-1])) & (tail != head)
+    tail, head, weight, cell, rows = tail[first], head[first], weight[first], cell[first], rows[first]
+    overlay = csr_array((weight, head.astype(np.int32), np.searchsorted(tail, np.arange(n + 1)).astype(np.int32)),
+                        shape=(n, n))
+    all_pairs_s = all_pairs_pred = None
+    if 0 < n <= ALL_PAIRS_MAX_NODES:
+        all_pairs_s, all_pairs_pred = dijkstra(overlay, return_predecessors=True)
+    return TwoLayerIndex(layered, tables, core_node_ids, member_ptr, member_cell, member_row, overlay, cell,
+                         rows, direct, all_pairs_s, all_pairs_pred)

@@ -1,0 +1,1 @@
+"""Simulated AVs: driving a route, what it measures, the fleet's state."""

@@ -1,0 +1,1 @@
+"""Untrusted input: validation of every message, application-level authentication."""
