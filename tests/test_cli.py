@@ -10,6 +10,8 @@ import sys
 import pytest
 from conftest import SMALL_SCENARIO
 
+from ccav_core.routing.registry import ALGORITHMS
+
 
 def ccav(*arguments: str, stdin: str | None = None) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "ccav_bringup.cli", *arguments], input=stdin, text=True,
@@ -52,7 +54,7 @@ def test_export_lists_every_allowed_move(exported) -> None:
 def test_batch_routes_stay_inside_the_exported_cells(exported) -> None:
     inside = sorted(set().union(*(c["intersections"] for c in exported["cells"])))
     queries = [{"start": inside[0], "goal": inside[-1], "gamma_mbps": 55.0, "algorithm": a, "seed": 1}
-               for a in ("two_layer", "two_layer_paper", "shortest_time", "greedy", "greedy_cc")]
+               for a in ALGORITHMS]
     lines = "\n".join(json.dumps(q) for q in queries) + "\nnot json\n" + json.dumps({"start": 0}) + "\n"
     result = ccav("route", "--batch", "-", "--scenario", str(SMALL_SCENARIO), stdin=lines)
     assert result.returncode == 0, result.stderr
@@ -97,3 +99,12 @@ def test_cctc_figures_writes_the_documented_csvs(tmp_path) -> None:
             rows = list(csv.DictReader(file))
         assert list(rows[0]) == ["approach", "alpha", "f_c_hz", "lambda_m_t_m", "throughput_av_per_min"]
         assert {r["approach"] for r in rows} == {"naive", "lemma1", "lemma1_2"}
+
+
+def test_algorithms_lists_the_registry() -> None:
+    result = ccav("algorithms", "--json")
+    assert result.returncode == 0, result.stderr
+    rows = json.loads(result.stdout)
+    assert [r["name"] for r in rows] == list(ALGORITHMS)
+    assert [r["name"] for r in rows if r["default"]] == ["two_layer"]
+    assert {r["name"] for r in rows if r["is_cc"]} == {n for n, a in ALGORITHMS.items() if a.is_cc}

@@ -12,10 +12,10 @@ from rosbags.typesys import Stores, get_typestore
 
 from ccav_bringup.bag import bag_info
 from ccav_bringup.evaluate import evaluate
+from ccav_core.routing.registry import PAPER_COMPARISON as ALGORITHMS
 
 pytestmark = pytest.mark.ros
 TRIPS = 3
-ALGORITHMS = ("two_layer", "shortest_time", "greedy", "greedy_cc")
 
 
 def test_demo_graph_records_a_bag_that_replays_into_trips(ros_domain, tmp_path) -> None:

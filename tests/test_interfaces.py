@@ -63,6 +63,6 @@ def test_status_codes_are_distinct_and_named() -> None:
             "STATUS_INVALID_GAMMA", "STATUS_GAMMA_UNAVAILABLE", "STATUS_UNKNOWN_ALGORITHM",
             "STATUS_NO_CELL_MAP", "STATUS_OFF_NETWORK", "STATUS_UNREACHABLE"} <= set(codes)
     assert len(set(codes.values())) == len(codes)
-    from ccav_core.routing.facade import RouteStatus  # the router maps the core's statuses by name
+    from ccav_core.routing.facade import RouteStatus  # the router maps the core's statuses by value
 
-    assert all(codes[f"STATUS_{status.name}"] == status.value for status in RouteStatus)
+    assert codes == {f"STATUS_{status.name}": status.value for status in RouteStatus}

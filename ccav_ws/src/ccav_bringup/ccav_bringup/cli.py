@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import atexit
+import json
 import math
 import os
 import pathlib
@@ -246,8 +247,8 @@ def build_parser() -> argparse.ArgumentParser:
     route_parser.add_argument("start", type=int, nargs="?", help="start intersection id")
     route_parser.add_argument("goal", type=int, nargs="?", help="goal intersection id")
     route_parser.add_argument("--gamma", type=gamma_argument, help="Mbit/s (default: the scenario's gamma)")
-    route_parser.add_argument("--algorithm", default="two_layer",
-                              help="two_layer, two_layer_paper, shortest_time, greedy, greedy_cc")
+    route_parser.add_argument("--algorithm", default="",
+                              help="a routing algorithm's name (`ccav algorithms` lists them; default two_layer)")
     route_parser.add_argument("--seed", type=int, default=0)
     route_parser.add_argument("--relax", action="store_true", help="lower gamma when no route exists (Remark 1; "
                               "two_layer* only): retries on the scenario's lower gamma levels")
@@ -258,6 +259,11 @@ def build_parser() -> argparse.ArgumentParser:
     route_parser.add_argument("--timeout", type=float, default=10.0, help="--live: seconds to wait")
     route_parser.add_argument("--batch", help="JSON lines {start, goal, gamma_mbps, algorithm[, seed]}; '-' = stdin")
     route_parser.set_defaults(handler=_route)
+
+    algorithms = commands.add_parser("algorithms", help="the routing algorithms of the registry "
+                                     "(built-in and installed plugins)")
+    algorithms.add_argument("--json", action="store_true", help="as one JSON document")
+    algorithms.set_defaults(handler=_algorithms)
 
     experiment = commands.add_parser("experiment", help="the paper's routing experiment offline (section III-B): "
                                      "10,000 random ESMs, the four algorithms, gamma and BS-count sweeps")
@@ -281,6 +287,22 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _algorithms(arguments: argparse.Namespace) -> int:
+    from ccav_core.routing.registry import ALGORITHMS, DEFAULT_ALGORITHM
+    rows = [{"name": a.name, "label": a.label, "is_cc": a.is_cc, "uses_cells": a.uses_cells,
+             "in_paper_comparison": a.in_paper_comparison, "default": a.name == DEFAULT_ALGORITHM}
+            for a in ALGORITHMS.values()]
+    if arguments.json:
+        print(json.dumps(rows, indent=2))
+        return 0
+    print(f"{'name':<16} {'label':<24} {'CC':<4} {'cells':<6} paper")
+    for row in rows:
+        mark = " (default)" if row["default"] else ""
+        print(f"{row['name']:<16} {row['label']:<24} {'yes' if row['is_cc'] else 'no':<4} "
+              f"{'yes' if row['uses_cells'] else 'no':<6} {'yes' if row['in_paper_comparison'] else 'no'}{mark}")
+    return 0
+
+
 def _cells(arguments: argparse.Namespace) -> int:
     from ccav_core.model.scenario import load_scenario
     from ccav_core.offline import coverage_statistics, model_cell_maps
@@ -301,7 +323,6 @@ def _cells(arguments: argparse.Namespace) -> int:
 
 
 def _scenario_export(arguments: argparse.Namespace) -> int:
-    import json
 
     from ccav_core.model.scenario import load_scenario
     from ccav_core.offline import export_document, model_cell_maps
@@ -332,7 +353,6 @@ def _scenario_check(arguments: argparse.Namespace) -> int:
 
 
 def _route(arguments: argparse.Namespace) -> int:
-    import json
 
     from ccav_core import offline
     from ccav_core.model.scenario import load_scenario
@@ -364,7 +384,6 @@ REQUEST_ERRORS = frozenset({"UNKNOWN_START", "UNKNOWN_GOAL", "OFF_NETWORK", "INV
 
 def print_route(document: dict, arguments: argparse.Namespace) -> int:
     """Print one route answer (text, or --json); 0 for a route, 1 for none, 2 for a bad request."""
-    import json
     if document["status"] in REQUEST_ERRORS:
         print(f"ccav: {document['message']} ({document['status']})", file=sys.stderr)
         return 2
@@ -472,7 +491,6 @@ def _keys_generate(arguments: argparse.Namespace) -> int:
 
 
 def _bag_info(arguments: argparse.Namespace) -> int:
-    import json
 
     from ccav_bringup import bag
     info = bag.bag_info(arguments.path)  # NotAnMcapFile, OSError: main

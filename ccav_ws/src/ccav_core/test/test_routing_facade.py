@@ -10,7 +10,8 @@ from test_routing_helpers import STRIP, cell_map, make_cell, split_segment_cells
 from ccav_core.cells.disc_cells import disc_cell_map
 from ccav_core.model.roadnet import RoadNetwork, manhattan_grid
 from ccav_core.routing.baselines import RoadGraph, greedy_cc_route, greedy_route
-from ccav_core.routing.facade import ALGORITHMS, RouteStatus, build_snapshot, route, update_snapshot
+from ccav_core.routing.facade import RouteStatus, build_snapshot, route, update_snapshot
+from ccav_core.routing.registry import ALGORITHMS
 
 
 @pytest.fixture(scope="module")

@@ -14,8 +14,9 @@ from test_routing_helpers import cell_map, make_cell, walk_is_cc_feasible
 
 from ccav_core.cells.disc_cells import disc_cell_map
 from ccav_core.model.roadnet import RoadNetwork, manhattan_grid
-from ccav_core.routing.facade import ALGORITHMS, RouteStatus, build_snapshot, route
+from ccav_core.routing.facade import RouteStatus, build_snapshot, route
 from ccav_core.routing.oracle import oracle_graph, oracle_route
+from ccav_core.routing.registry import ALGORITHMS
 
 REL = 1e-9
 

@@ -11,6 +11,7 @@ from geometry_msgs.msg import Point
 from ccav_core.cctc.cell_kpi import CctcParameters
 from ccav_core.cells.types import CellMap, CoreNode, GammaCell, SegmentCoverage
 from ccav_core.errors import CcavError
+from ccav_core.routing.facade import RouteStatus
 from ccav_msgs.msg import CctcParameters as CctcParametersMsg
 from ccav_msgs.msg import CoreNode as CoreNodeMsg
 from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap
@@ -123,7 +124,8 @@ def cctc_parameters_from_msg(message: CctcParametersMsg) -> CctcParameters:
 
 
 def route_status_name(code: int) -> str:
-    """'OK', 'NO_ROUTE', ... for a GetRoute.Response status code."""
-    from ccav_msgs.srv import GetRoute
-    return next((n[len("STATUS_"):] for n in dir(GetRoute.Response)
-                 if n.startswith("STATUS_") and getattr(GetRoute.Response, n) == code), str(code))
+    """'OK', 'NO_ROUTE', ... for a GetRoute.Response status code (the code itself when unknown)."""
+    try:
+        return RouteStatus(code).name
+    except ValueError:
+        return str(code)

@@ -33,6 +33,7 @@ from ccav_core.routing.facade import (
     route,
     update_snapshot,
 )
+from ccav_core.routing.registry import DEFAULT_ALGORITHM
 from ccav_core.trust.validation import InvalidInput, MapBounds, bounded_name, check_cell_map
 from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap
 from ccav_msgs.srv import GetRoute
@@ -165,10 +166,10 @@ class RouterNode(Node):
             start = self._endpoint(request.start_intersection, request.start_position, snap)
             goal = self._endpoint(request.goal_intersection, request.goal_position, snap)
             if start is None or goal is None:
-                response.status = GetRoute.Response.STATUS_OFF_NETWORK
+                response.status = RouteStatus.OFF_NETWORK
                 response.message = (f"{'start' if start is None else 'goal'} position is not finite or farther "
                                     f"than {snap[0]:g} m from every intersection")
-                response.algorithm = algorithm or "two_layer"
+                response.algorithm = algorithm or DEFAULT_ALGORITHM
             else:
                 bound = min(request.max_top_layer_paths or self.max_top_layer_paths, self.max_top_layer_paths)
                 result = route(snapshot, start, goal, request.gamma_mbps, algorithm,
@@ -177,19 +178,19 @@ class RouterNode(Node):
         except InvalidInput as error:  # the string is neither echoed nor logged
             self._diagnostics.increment(f"rejected_{error.reason}")
             self.get_logger().warn(f"refused a route request: {error}", throttle_duration_sec=5.0)
-            response.status = GetRoute.Response.STATUS_UNKNOWN_ALGORITHM
+            response.status = RouteStatus.UNKNOWN_ALGORITHM
             response.message = str(error)
         except Exception as error:  # never let a request take the node down
             self.get_logger().error(f"route request failed: {type(error).__name__}: {error}",
                                     throttle_duration_sec=5.0)
-            response.status = GetRoute.Response.STATUS_INTERNAL_ERROR
+            response.status = RouteStatus.INTERNAL_ERROR
             response.message = f"internal error: {type(error).__name__}"
         response.planning_time_s = time.perf_counter() - started
         self._diagnostics.increment(f"requests_{route_status_name(response.status).lower()}")
         return response
 
     def _fill(self, response: GetRoute.Response, result: RouteResult) -> None:
-        response.status = getattr(GetRoute.Response, f"STATUS_{result.status.name}")
+        response.status = result.status.value
         response.message = result.message
         response.algorithm = result.algorithm
         response.gamma_used_mbps = _finite(result.gamma_used_mbps)

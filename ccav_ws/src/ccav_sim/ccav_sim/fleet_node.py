@@ -32,7 +32,8 @@ from std_msgs.msg import String
 from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.cells.types import CellMap, covered_length_agreement
 from ccav_core.model.scenario import self_contained_yaml
-from ccav_core.routing.facade import ALGORITHMS as ROUTING_ALGORITHMS
+from ccav_core.routing.registry import ALGORITHMS as ROUTING_ALGORITHMS
+from ccav_core.routing.registry import PAPER_COMPARISON
 from ccav_core.sim.fleet import Fleet, StepOutput, TripRecord, survey_traces
 from ccav_core.sim.trip import measure
 from ccav_core.trust.validation import InvalidInput, MapBounds, check_cell_control, check_cell_map
@@ -61,7 +62,6 @@ from ccav_ros.runtime import main_for, request_stop
 from ccav_ros.scenario_param import declare_gamma, declare_scenario
 from ccav_ros.service_calls import CALL_ATTEMPTS
 
-ALGORITHMS = ["two_layer", "shortest_time", "greedy", "greedy_cc"]
 ACK_TIMEOUT_S = 10.0
 
 
@@ -92,7 +92,7 @@ class FleetNode(Node):
         super().__init__("fleet", **node_options)
         self.scenario = declare_scenario(self)
         self.gamma_mbps = declare_gamma(self, self.scenario, "the rate requirement of the trips")
-        self.algorithms = list(declare(self, "algorithms", ALGORITHMS, "routing algorithms compared, each over "
+        self.algorithms = list(declare(self, "algorithms", list(PAPER_COMPARISON), "routing algorithms compared, each over "
                                        "the same trips (ccav_core.routing.facade names)", check=_names))
         self.trips_per_algorithm = declare(self, "trips_per_algorithm", 25, "trips per algorithm [trips]",
                                            min=0, max=1_000_000)

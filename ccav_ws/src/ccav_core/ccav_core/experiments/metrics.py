@@ -12,9 +12,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-ALGORITHM_ORDER = ("two_layer", "two_layer_paper", "shortest_time", "greedy", "greedy_cc")
-ALGORITHM_LABELS = {"two_layer": "Two Layer", "two_layer_paper": "Two Layer (paper mode)",
-                    "shortest_time": "Shortest Time", "greedy": "Greedy w/o CC", "greedy_cc": "Greedy s.t. CC"}
+from ccav_core.routing.registry import ALGORITHMS
+
+ALGORITHM_ORDER = tuple(ALGORITHMS)
+ALGORITHM_LABELS = {name: algorithm.label for name, algorithm in ALGORITHMS.items()}
 
 
 @dataclass(frozen=True)

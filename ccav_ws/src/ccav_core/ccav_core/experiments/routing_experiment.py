@@ -54,10 +54,12 @@ from ccav_core.routing.facade import (
     build_snapshot,
     route,
 )
+from ccav_core.routing.registry import ALGORITHMS as REGISTRY
+from ccav_core.routing.registry import PAPER_COMPARISON
 from ccav_core.sim.trip import TripTrace, drive
 
-ALGORITHMS = ("two_layer", "shortest_time", "greedy", "greedy_cc")
-ROAD_ALGORITHMS = ("shortest_time", "greedy")  # routes independent of the cells
+ALGORITHMS = PAPER_COMPARISON  # the four methods of section III-B
+ROAD_ALGORITHMS = tuple(a for a in ALGORITHMS if not REGISTRY[a].uses_cells)  # routes independent of the cells
 DEFAULT_SEED = 2020
 TRIAL_COLUMNS = ("trial", "algorithm", "gamma_mbps", "n_bs", "route_found", "trip_duration_s",
                  "covered_fraction", "success")

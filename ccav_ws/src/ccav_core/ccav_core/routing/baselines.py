@@ -29,6 +29,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -37,6 +38,10 @@ from scipy.sparse.csgraph import dijkstra
 
 from ccav_core.model.road_path import RoadPath, road_path_from_segments
 from ccav_core.model.roadnet import RoadNetwork
+from ccav_core.routing.algorithm import RouteQuery, Solution
+
+if TYPE_CHECKING:
+    from ccav_core.routing.facade import MapRouting, RoutingSnapshot
 
 
 @dataclass(frozen=True, eq=False)
@@ -210,3 +215,54 @@ def greedy_cc_route(road: RoadGraph, cc_drivable: NDArray[np.bool_], start: int,
             return None
         route += rest
     return road_path_from_segments(net, road.esm_speeds_mps, start, route)
+
+
+GREEDY_BOUND_REASON = "greedy routing did not reach the goal within its segment bound"
+
+
+class ShortestTime:
+    """Registry entry ``shortest_time``: the fastest route on G_road, cells ignored."""
+
+    name = "shortest_time"
+    label = "Shortest Time"
+    is_cc = False
+    uses_cells = False
+    in_paper_comparison = True
+    no_route_reason = "no route"  # never used: it fails only when the goal is unreachable
+
+    def solve(self, snapshot: RoutingSnapshot, prepared: MapRouting, query: RouteQuery) -> Solution:
+        return Solution(shortest_time_route(snapshot.road, query.start, query.goal))
+
+
+class Greedy:
+    """Registry entry ``greedy``: the randomised greedy walk without the constraint."""
+
+    name = "greedy"
+    label = "Greedy w/o CC"
+    is_cc = False
+    uses_cells = False
+    in_paper_comparison = True
+    no_route_reason = GREEDY_BOUND_REASON
+
+    def solve(self, snapshot: RoutingSnapshot, prepared: MapRouting, query: RouteQuery) -> Solution:
+        rng = np.random.default_rng(query.seed % 2**64)
+        return Solution(greedy_route(snapshot.road, query.start, query.goal, rng))
+
+
+class GreedyCc:
+    """Registry entry ``greedy_cc``: the greedy walk restricted to CC-drivable segments."""
+
+    name = "greedy_cc"
+    label = "Greedy s.t. CC"
+    is_cc = False  # it can leave the cells where a segment is only partly covered
+    uses_cells = True
+    in_paper_comparison = True
+    no_route_reason = GREEDY_BOUND_REASON
+
+    def solve(self, snapshot: RoutingSnapshot, prepared: MapRouting, query: RouteQuery) -> Solution:
+        rng = np.random.default_rng(query.seed % 2**64)
+        cc_drivable = prepared.layered.segment_cc_drivable
+        return Solution(greedy_cc_route(snapshot.road, cc_drivable, query.start, query.goal, rng))
+
+
+SHORTEST_TIME, GREEDY, GREEDY_CC = ShortestTime(), Greedy(), GreedyCc()

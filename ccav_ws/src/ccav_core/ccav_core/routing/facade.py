@@ -29,41 +29,31 @@ from ccav_core.cells.types import CellMap
 from ccav_core.model.arrays import check_speeds
 from ccav_core.model.road_path import RoadPath
 from ccav_core.model.roadnet import RoadNetwork
-from ccav_core.routing.baselines import (
-    RoadGraph,
-    greedy_cc_route,
-    greedy_route,
-    shortest_time_route,
-)
+from ccav_core.routing.algorithm import RouteQuery, RoutingAlgorithm
+from ccav_core.routing.baselines import RoadGraph
 from ccav_core.routing.cell_graph import CellGraphError, LayeredCells, build_layered_cells
+from ccav_core.routing.registry import ALGORITHMS, DEFAULT_ALGORITHM
 from ccav_core.routing.two_layer import TwoLayerIndex, build_two_layer
-from ccav_core.routing.two_layer_paper import paper_route
 
-ALGORITHMS = ("two_layer", "two_layer_paper", "shortest_time", "greedy", "greedy_cc")
-CC_ALGORITHMS = ("two_layer", "two_layer_paper")  # routes that satisfy the constraint (Remark 1 applies)
-DEFAULT_ALGORITHM = "two_layer"
 DEFAULT_MAX_TOP_LAYER_PATHS = 10_000
 GAMMA_TOLERANCE_MBPS = 1e-9  # a map serves requests up to this much above its gamma
-NO_ROUTE_REASONS = {
-    "two_layer": "no CC-feasible route",
-    "two_layer_paper": "no CC-feasible route over the enumerated top-layer paths",
-    "shortest_time": "no route",  # never used: Shortest Time fails only when the goal is unreachable
-    "greedy": "greedy routing did not reach the goal within its segment bound",
-    "greedy_cc": "greedy routing did not reach the goal within its segment bound",
-}
 
 
 class RouteStatus(IntEnum):
-    """Outcome of a route request; values equal ccav_msgs/srv/GetRoute STATUS_* constants."""
+    """Outcome of a route request; values equal ccav_msgs/srv/GetRoute STATUS_* constants (the
+    router maps them by value). OFF_NETWORK and INTERNAL_ERROR are set by the router node: a
+    position beyond the snap tolerance, an exception caught at the service boundary."""
 
     OK = 0
     NO_ROUTE = 1
     UNKNOWN_START = 2
     UNKNOWN_GOAL = 3
+    OFF_NETWORK = 4
     INVALID_GAMMA = 5
     GAMMA_UNAVAILABLE = 6
     UNKNOWN_ALGORITHM = 7
     NO_CELL_MAP = 8
+    INTERNAL_ERROR = 9
     UNREACHABLE = 10
 
 
@@ -158,8 +148,7 @@ def route(snapshot: RoutingSnapshot, start: int, goal: int, gamma_mbps: float,
           max_top_layer_paths: int = DEFAULT_MAX_TOP_LAYER_PATHS) -> RouteResult:
     """Route between RIs ``start`` and ``goal`` for rate requirement ``gamma_mbps``.
 
-    ``algorithm``: two_layer (default, also for ""), two_layer_paper, shortest_time, greedy,
-    greedy_cc. ``seed`` drives the greedy baselines (an integer, taken modulo 2**64);
+    ``algorithm``: a name of ``registry.ALGORITHMS`` ("" is the default, two_layer). ``seed`` drives the greedy baselines (an integer, taken modulo 2**64);
     ``max_top_layer_paths`` bounds two_layer_paper's Step 1 (<= 0: the default). start == goal
     is a zero-length route (OK, one RI, covered_fraction 1 when the RI is in a cell, else 0)."""
     began = time.perf_counter()
@@ -170,7 +159,8 @@ def route(snapshot: RoutingSnapshot, start: int, goal: int, gamma_mbps: float,
                            esm_revision=snapshot.esm_revision, **fields)
 
     n = snapshot.network.n_intersections
-    if name not in ALGORITHMS:
+    algorithm_entry = ALGORITHMS.get(name) if isinstance(name, str) else None
+    if algorithm_entry is None:
         return answer(RouteStatus.UNKNOWN_ALGORITHM, f"unknown algorithm {algorithm!r}; one of {list(ALGORITHMS)}")
     if not _is_intersection(start, n):
         return answer(RouteStatus.UNKNOWN_START, f"start {start!r} is not an intersection id in [0, {n})")
@@ -186,13 +176,15 @@ def route(snapshot: RoutingSnapshot, start: int, goal: int, gamma_mbps: float,
     if first == len(gammas):
         return answer(RouteStatus.GAMMA_UNAVAILABLE,
                       f"gamma {gamma:g} Mbit/s is above every available cell map {list(gammas)}")
-    relax = allow_gamma_relaxation and name in CC_ALGORITHMS
+    cc = algorithm_entry.is_cc
+    relax = allow_gamma_relaxation and cc
     tried = [first, *range(first - 1, -1, -1)] if relax else [first]
     max_paths = (int(max_top_layer_paths) if isinstance(max_top_layer_paths, (int, np.integer))
                  and max_top_layer_paths > 0 else DEFAULT_MAX_TOP_LAYER_PATHS)
     for i in tried:
         prepared = snapshot.maps[i]
-        path, paths_evaluated, truncated = _solve(snapshot, prepared, name, int(start), int(goal), seed, max_paths)
+        path, paths_evaluated, truncated = _solve(snapshot, prepared, algorithm_entry, int(start), int(goal),
+                                                  int(seed), max_paths)
         if path is not None:
             break
     fields = dict(gamma_used_mbps=prepared.gamma_mbps, top_layer_paths=paths_evaluated,
@@ -202,37 +194,26 @@ def route(snapshot: RoutingSnapshot, start: int, goal: int, gamma_mbps: float,
                       "(drivable segments, allowed turns), whatever gamma", **fields)
     if path is None:
         lowest = f" (relaxed down to {prepared.gamma_mbps:g})" if relax else ""
-        reason = NO_ROUTE_REASONS[name]
+        reason = algorithm_entry.no_route_reason
         cut = "; top-layer enumeration was truncated" if truncated else ""
-        outside = _outside_every_cell(prepared.layered, int(start), int(goal)) if name in CC_ALGORITHMS else ""
+        outside = _outside_every_cell(prepared.layered, int(start), int(goal)) if cc else ""
         return answer(RouteStatus.NO_ROUTE, f"{reason} at gamma {gammas[first]:g} Mbit/s{lowest}{cut}{outside}",
                       **fields)
     relaxed = f", relaxed from {gammas[first]:g}" if prepared is not snapshot.maps[first] else ""
     return answer(RouteStatus.OK, f"{name} route at gamma {prepared.gamma_mbps:g} Mbit/s{relaxed}",
                   intersection_ids=path.intersection_ids, segment_ids=path.segment_ids,
                   trip_duration_s=path.trip_duration_s, length_m=path.length_m,
-                  covered_fraction=_covered_fraction(prepared.layered, path, name in CC_ALGORITHMS),
+                  covered_fraction=_covered_fraction(prepared.layered, path, cc),
                   cell_sequence=path.cell_sequence, **fields)
 
 
-def _solve(snapshot: RoutingSnapshot, prepared: MapRouting, name: str, start: int, goal: int,
+def _solve(snapshot: RoutingSnapshot, prepared: MapRouting, algorithm: RoutingAlgorithm, start: int, goal: int,
            seed: int, max_paths: int) -> tuple[RoadPath | None, int, bool]:
     """(route or None, top-layer paths evaluated, enumeration truncated) on one cell map."""
-    layered = prepared.layered
     if start == goal:
-        cells = layered.cells_at(start)[0][:1].tolist() if name in CC_ALGORITHMS else []
+        cells = prepared.layered.cells_at(start)[0][:1].tolist() if algorithm.is_cc else []
         return RoadPath((start,), (), 0.0, 0.0, tuple(cells)), 0, False
-    if name == "two_layer":
-        return prepared.index.route(start, goal), 0, False
-    if name == "two_layer_paper":
-        result = paper_route(prepared.index, start, goal, max_paths)
-        return result.path, result.top_layer_paths, result.truncated
-    if name == "shortest_time":
-        return shortest_time_route(snapshot.road, start, goal), 0, False
-    rng = np.random.default_rng(int(seed) % 2**64)
-    if name == "greedy":
-        return greedy_route(snapshot.road, start, goal, rng), 0, False
-    return greedy_cc_route(snapshot.road, layered.segment_cc_drivable, start, goal, rng), 0, False
+    return tuple(algorithm.solve(snapshot, prepared, RouteQuery(start, goal, seed, max_paths)))
 
 
 def _outside_every_cell(layered: LayeredCells, start: int, goal: int) -> str:

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -37,7 +38,11 @@ from scipy.sparse import coo_array, csr_array
 from scipy.sparse.csgraph import connected_components, dijkstra
 
 from ccav_core.model.road_path import RoadPath
+from ccav_core.routing.algorithm import RouteQuery, Solution
 from ccav_core.routing.cell_graph import CellGraph, LayeredCells, Leg
+
+if TYPE_CHECKING:
+    from ccav_core.routing.facade import MapRouting, RoutingSnapshot
 
 ALL_PAIRS_MAX_NODES = 512  # overlays up to this size cache all-pairs results (<= 3 MB)
 SPLIT_TOLERANCE = 1e-12  # relative: T[i,k] + T[k,j] <= T[i,j] (1 + this) splits edge i -> j
@@ -347,3 +352,20 @@ def build_two_layer(layered: LayeredCells, previous: TwoLayerIndex | None = None
         all_pairs_s, all_pairs_pred = dijkstra(overlay, return_predecessors=True)
     return TwoLayerIndex(layered, tables, core_node_ids, member_ptr, member_cell, member_row, overlay, cell,
                          rows, direct, all_pairs_s, all_pairs_pred)
+
+
+class TwoLayer:
+    """Registry entry ``two_layer``: the scheme's fastest route on the cached Step 2 tables."""
+
+    name = "two_layer"
+    label = "Two Layer"
+    is_cc = True
+    uses_cells = True
+    in_paper_comparison = True
+    no_route_reason = "no CC-feasible route"
+
+    def solve(self, snapshot: RoutingSnapshot, prepared: MapRouting, query: RouteQuery) -> Solution:
+        return Solution(prepared.index.route(query.start, query.goal))
+
+
+TWO_LAYER = TwoLayer()

@@ -18,12 +18,17 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ccav_core.model.road_path import RoadPath
+from ccav_core.routing.algorithm import RouteQuery, Solution
 from ccav_core.routing.cell_graph import Leg
 from ccav_core.routing.two_layer import TwoLayerIndex, path_from_core, path_in_cell, path_to_core
+
+if TYPE_CHECKING:
+    from ccav_core.routing.facade import MapRouting, RoutingSnapshot
 
 
 @dataclass(frozen=True)
@@ -123,3 +128,21 @@ def _dynamic_programming(index: TwoLayerIndex, path: tuple[int, ...], start: int
             exit_row = int(index.cell_pairs[cell, path[j + 1]][0][picks[j]])
             legs.append((cell, path_from_core(table, entry_row, int(table.cores[exit_row]))))
     return float(last[n, g]), legs
+
+
+class TwoLayerPaper:
+    """Registry entry ``two_layer_paper``: Steps 1-3 as the paper states them, Step 1 bounded."""
+
+    name = "two_layer_paper"
+    label = "Two Layer (paper mode)"
+    is_cc = True
+    uses_cells = True
+    in_paper_comparison = False
+    no_route_reason = "no CC-feasible route over the enumerated top-layer paths"
+
+    def solve(self, snapshot: RoutingSnapshot, prepared: MapRouting, query: RouteQuery) -> Solution:
+        result = paper_route(prepared.index, query.start, query.goal, query.max_top_layer_paths)
+        return Solution(result.path, result.top_layer_paths, result.truncated)
+
+
+TWO_LAYER_PAPER = TwoLayerPaper()

@@ -1,0 +1,51 @@
+"""The routing algorithms, enumerated in one place.
+
+``ALGORITHMS`` maps each name to its ``RoutingAlgorithm`` (``routing.algorithm``): the built-in
+ones in a fixed order (the paper's tables), then those that other installed packages declare
+under the entry-point group ``ccav.routing_algorithms`` (the analogue of Nav2's route planner
+plugins). The facade, the router node, the CLI, the fleet, the experiment and the tests all
+enumerate it; adding an algorithm is one module holding one such object.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from importlib.metadata import entry_points
+from types import MappingProxyType
+
+from ccav_core.errors import CcavError
+from ccav_core.routing.algorithm import RoutingAlgorithm
+from ccav_core.routing.baselines import GREEDY, GREEDY_CC, SHORTEST_TIME
+from ccav_core.routing.two_layer import TWO_LAYER
+from ccav_core.routing.two_layer_paper import TWO_LAYER_PAPER
+
+ENTRY_POINT_GROUP = "ccav.routing_algorithms"
+BUILTIN: tuple[RoutingAlgorithm, ...] = (TWO_LAYER, TWO_LAYER_PAPER, SHORTEST_TIME, GREEDY, GREEDY_CC)
+DEFAULT_ALGORITHM = TWO_LAYER.name
+_FIELDS = {"name": str, "label": str, "is_cc": bool, "uses_cells": bool,
+           "in_paper_comparison": bool, "no_route_reason": str}
+
+
+class RegistryError(CcavError):
+    """An algorithm that does not satisfy the protocol, or a name registered twice."""
+
+
+def build_registry(algorithms: Iterable[object]) -> Mapping[str, RoutingAlgorithm]:
+    """A read-only name -> algorithm table, in the given order; RegistryError on a bad entry."""
+    table: dict[str, RoutingAlgorithm] = {}
+    for algorithm in algorithms:
+        for field, kind in _FIELDS.items():
+            if not isinstance(getattr(algorithm, field, None), kind):
+                raise RegistryError(f"routing algorithm {algorithm!r}: {field} must be a {kind.__name__}")
+        if not callable(getattr(algorithm, "solve", None)):
+            raise RegistryError(f"routing algorithm {algorithm!r}: solve must be callable")
+        if not algorithm.name:  # type: ignore[attr-defined]
+            raise RegistryError(f"routing algorithm {algorithm!r}: name must not be empty")
+        if algorithm.name in table:  # type: ignore[attr-defined]
+            raise RegistryError(f"routing algorithm {algorithm.name!r} is registered twice")  # type: ignore[attr-defined]
+        table[algorithm.name] = algorithm  # type: ignore[attr-defined, assignment]
+    return MappingProxyType(table)
+
+
+ALGORITHMS = build_registry([*BUILTIN, *(e.load() for e in entry_points(group=ENTRY_POINT_GROUP))])
+PAPER_COMPARISON = tuple(name for name, a in ALGORITHMS.items() if a.in_paper_comparison)
