@@ -7,6 +7,7 @@ and the ratio between the modes. Run after `export CCAV_ROOT=$PWD && . scripts/e
 
     python scripts/bench_idle_cpu.py [--compose none controllers] [--window 30] [--scenario F]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -59,16 +60,28 @@ def label(pid: int) -> str:
     return next((n for n in names if n.endswith("_node")), "launcher")
 
 
-def measure(compose: str, window_s: float, warmup_s: float, scenario: str | None, domain_id: int) -> dict[str, float]:
+def measure(
+    compose: str, window_s: float, warmup_s: float, scenario: str | None, domain_id: int
+) -> dict[str, float]:
     """CPU share (of one core) per process label over `window_s` of an idle graph."""
     with tempfile.TemporaryDirectory(prefix="ccav_bench_idle_") as directory:
-        command = [sys.executable, "-m", "ccav_bringup.cli", "launch", "--compose", compose,
-                   "--bag", str(pathlib.Path(directory, "idle.mcap"))]
+        command = [
+            sys.executable,
+            "-m",
+            "ccav_bringup.cli",
+            "launch",
+            "--compose",
+            compose,
+            "--bag",
+            str(pathlib.Path(directory, "idle.mcap")),
+        ]
         if scenario:
             command += ["--scenario", scenario]
         environment = {**os.environ, "ROS_DOMAIN_ID": str(domain_id)}
         environment.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-        launcher = subprocess.Popen(command, env=environment, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        launcher = subprocess.Popen(
+            command, env=environment, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+        )
         try:
             time.sleep(warmup_s)
             pids = [launcher.pid, *descendants(launcher.pid)]
@@ -92,21 +105,33 @@ def measure(compose: str, window_s: float, warmup_s: float, scenario: str | None
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("--compose", nargs="+", default=["none", "controllers"])
     parser.add_argument("--window", type=float, default=30.0, help="seconds measured")
-    parser.add_argument("--warmup", type=float, default=30.0,
-                        help="seconds before measuring (start-up of 28 processes takes long on a loaded machine)")
-    parser.add_argument("--scenario", help="scenario YAML (default: the packaged Manhattan, 21 BSs)")
+    parser.add_argument(
+        "--warmup",
+        type=float,
+        default=30.0,
+        help="seconds before measuring (start-up of 28 processes takes long on a loaded machine)",
+    )
+    parser.add_argument(
+        "--scenario", help="scenario YAML (default: the packaged Manhattan, 21 BSs)"
+    )
     parser.add_argument("--domain-id", type=int, default=int(os.environ.get("ROS_DOMAIN_ID", "0")))
     arguments = parser.parse_args()
     totals = {}
     for compose in arguments.compose:
-        usage = measure(compose, arguments.window, arguments.warmup, arguments.scenario, arguments.domain_id)
+        usage = measure(
+            compose, arguments.window, arguments.warmup, arguments.scenario, arguments.domain_id
+        )
         processes = int(usage.pop("processes"))
         totals[compose] = sum(usage.values())
-        print(f"compose={compose}: {processes} processes, idle CPU {100 * totals[compose]:.1f} % of one core "
-              f"over {arguments.window:g} s")
+        print(
+            f"compose={compose}: {processes} processes, idle CPU {100 * totals[compose]:.1f} % of one core "
+            f"over {arguments.window:g} s"
+        )
         for name, share in sorted(usage.items(), key=lambda item: -item[1]):
             print(f"  {name:<24} {100 * share:6.1f} %")
     if len(totals) > 1:

@@ -7,6 +7,7 @@ For each offered rate, a publisher process sends small ccav_msgs/RateReport mess
 seconds to a recorder process; the bag is then counted. Baseline measured in the same run:
 the MCAP writer alone (same messages, in-process, no DDS), so the figure is also a ratio.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -70,11 +71,20 @@ def measure(rate_hz: int, seconds: float, directory: pathlib.Path) -> tuple[int,
     from ccav_bringup.launcher import NodeSpec, find_executable
 
     bag = directory / f"rate_{rate_hz}.mcap"
-    spec = NodeSpec("ccav_bringup", "recorder_node", "", "recorder", parameters={"output": str(bag)})
-    recorder = subprocess.Popen([find_executable(spec.package, spec.executable), *spec.ros_args()],
-                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    publisher = subprocess.run([sys.executable, __file__, "--publish", str(rate_hz), "--seconds", str(seconds)],
-                               capture_output=True, text=True, check=True)
+    spec = NodeSpec(
+        "ccav_bringup", "recorder_node", "", "recorder", parameters={"output": str(bag)}
+    )
+    recorder = subprocess.Popen(
+        [find_executable(spec.package, spec.executable), *spec.ros_args()],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    publisher = subprocess.run(
+        [sys.executable, __file__, "--publish", str(rate_hz), "--seconds", str(seconds)],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     sent, elapsed_s = publisher.stdout.split()
     recorder.send_signal(signal.SIGINT)
     recorder.wait(timeout=60)
@@ -83,7 +93,9 @@ def measure(rate_hz: int, seconds: float, directory: pathlib.Path) -> tuple[int,
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("--seconds", type=float, default=3.0)
     parser.add_argument("--publish", type=float, help=argparse.SUPPRESS)
     arguments = parser.parse_args()
@@ -96,15 +108,22 @@ def main() -> None:
         directory = pathlib.Path(temporary)
         baseline_hz = writer_baseline(100_000, directory)
         print(f"baseline: MCAP writer alone, in-process: {baseline_hz:,.0f} msg/s")
-        print(f"{'offered msg/s':>14} {'achieved':>10} {'sent':>8} {'recorded':>9} {'lost':>6} {'ratio to baseline':>18}")
+        print(
+            f"{'offered msg/s':>14} {'achieved':>10} {'sent':>8} {'recorded':>9} {'lost':>6} {'ratio to baseline':>18}"
+        )
         best = 0.0
         for rate_hz in RATES_HZ:
             sent, recorded, achieved_hz = measure(rate_hz, arguments.seconds, directory)
             lost = sent - recorded
             if lost == 0:
                 best = max(best, achieved_hz)
-            print(f"{rate_hz:>14,} {achieved_hz:>10,.0f} {sent:>8} {recorded:>9} {lost:>6} {achieved_hz / baseline_hz:>18.3f}")
-        print(f"highest lossless rate: {best:,.0f} msg/s ({best / baseline_hz:.3f} of the writer baseline)")
+            print(
+                f"{rate_hz:>14,} {achieved_hz:>10,.0f} {sent:>8} {recorded:>9} {lost:>6} "
+                f"{achieved_hz / baseline_hz:>18.3f}"
+            )
+        print(
+            f"highest lossless rate: {best:,.0f} msg/s ({best / baseline_hz:.3f} of the writer baseline)"
+        )
 
 
 if __name__ == "__main__":

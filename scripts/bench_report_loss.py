@@ -11,6 +11,7 @@ batch of 100,000 reports, ingested in slices (the default) and whole (slice = ba
 longest single callback the rate map reports (max_ingest_slice_ms). "counted lost": reports in
 the messages the rate map's DDS reader reported lost (lost_messages on /diagnostics).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -52,8 +53,11 @@ def publish(kind: str, rate_hz: float, seconds: float, batch_size: int, scenario
     rclpy.init()
     node = rclpy.create_node("bench_report_publisher", namespace="/ccav")
     single = kind == "single"
-    publisher = node.create_publisher(RateReport if single else RateReportArray,
-                                      "rate_reports" if single else "rate_report_batches", REPORT_QOS)
+    publisher = node.create_publisher(
+        RateReport if single else RateReportArray,
+        "rate_reports" if single else "rate_report_batches",
+        REPORT_QOS,
+    )
     while publisher.get_subscription_count() < 2:  # the rate map and the recorder
         rclpy.spin_once(node, timeout_sec=0.05)
     time.sleep(1.0)
@@ -61,14 +65,28 @@ def publish(kind: str, rate_hz: float, seconds: float, batch_size: int, scenario
     xy, bs = report_columns(count if single else batch_size, scenario)
     if not single:
         n = batch_size
-        batch = RateReportArray(av_ids=["bench"] * n, bs_ids=bs.tolist(), x_m=xy[:, 0].tolist(),
-                                y_m=xy[:, 1].tolist(), segment_ids=[-1] * n, offsets_m=[math.nan] * n,
-                                speeds_mps=[10.0] * n, rates_mbps=[60.0] * n, stamps_ns=[0] * n)
+        batch = RateReportArray(
+            av_ids=["bench"] * n,
+            bs_ids=bs.tolist(),
+            x_m=xy[:, 0].tolist(),
+            y_m=xy[:, 1].tolist(),
+            segment_ids=[-1] * n,
+            offsets_m=[math.nan] * n,
+            speeds_mps=[10.0] * n,
+            rates_mbps=[60.0] * n,
+            stamps_ns=[0] * n,
+        )
     start = time.monotonic()
     for index in range(count):
         if single:
-            message = RateReport(av_id="bench", bs_id=int(bs[index]), segment_id=-1, offset_m=math.nan,
-                                 speed_mps=10.0, rate_mbps=60.0)
+            message = RateReport(
+                av_id="bench",
+                bs_id=int(bs[index]),
+                segment_id=-1,
+                offset_m=math.nan,
+                speed_mps=10.0,
+                rate_mbps=60.0,
+            )
             message.position.x, message.position.y = float(xy[index, 0]), float(xy[index, 1])
             publisher.publish(message)
         else:
@@ -94,8 +112,14 @@ class Graph:
 
         self.scenario, self.directory, self._find = scenario, directory, find_executable
         self._spec = NodeSpec
-        self.ratemap = self._start("ccav_ratemap", "ratemap_node", "ratemap", scenario=scenario,
-                                   ingest_slice_reports=slice_reports, max_batch_reports=STALL_BATCH)
+        self.ratemap = self._start(
+            "ccav_ratemap",
+            "ratemap_node",
+            "ratemap",
+            scenario=scenario,
+            ingest_slice_reports=slice_reports,
+            max_batch_reports=STALL_BATCH,
+        )
         rclpy.init()
         self.node = rclpy.create_node("bench_report_probe")
         self.status: dict[str, str] = {}
@@ -104,8 +128,11 @@ class Graph:
 
     def _start(self, package: str, executable: str, name: str, **parameters) -> subprocess.Popen:
         spec = self._spec(package, executable, "", name, parameters=parameters)
-        return subprocess.Popen([self._find(package, executable), *spec.ros_args()],
-                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        return subprocess.Popen(
+            [self._find(package, executable), *spec.ros_args()],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
 
     def _on_diagnostics(self, message) -> None:
         for status in message.status:
@@ -132,70 +159,115 @@ class Graph:
         recorder = self._start("ccav_bringup", "recorder_node", "recorder", output=str(bag))
         received, accepted = self.counter("reports_received"), self.counter("reports_accepted")
         lost = self.counter("lost_messages")
-        publisher = subprocess.Popen([sys.executable, __file__, "--publish", kind, str(rate_hz), "--seconds",
-                                      str(seconds), "--batch-size", str(batch_size), "--scenario", self.scenario],
-                                     stdout=subprocess.PIPE, text=True)
+        publisher = subprocess.Popen(
+            [
+                sys.executable,
+                __file__,
+                "--publish",
+                kind,
+                str(rate_hz),
+                "--seconds",
+                str(seconds),
+                "--batch-size",
+                str(batch_size),
+                "--scenario",
+                self.scenario,
+            ],
+            stdout=subprocess.PIPE,
+            text=True,
+        )
         while publisher.poll() is None:
             self.wait(lambda: False, 0.2)  # keep the probe's /diagnostics reader drained
         sent, messages, elapsed_s = publisher.stdout.read().split()
         sent = int(sent)
-        self.wait(lambda: self.counter("reports_received") - received
-                  + (self.counter("lost_messages") - lost) * batch_size >= sent
-                  and self.status.get("queued_reports") == "0", 10 + seconds)
+        self.wait(
+            lambda: (
+                self.counter("reports_received")
+                - received
+                + (self.counter("lost_messages") - lost) * batch_size
+                >= sent
+                and self.status.get("queued_reports") == "0"
+            ),
+            10 + seconds,
+        )
         self.wait(lambda: False, 1.2)  # one more diagnostics period
         recorder.send_signal(signal.SIGINT)
         recorder.wait(timeout=60)
         topic = "/ccav/rate_reports" if kind == "single" else "/ccav/rate_report_batches"
-        recorded = {t.topic: t.message_count for t in bag_info(bag).topics}.get(topic, 0) * batch_size
-        return dict(sent=sent, achieved=sent / float(elapsed_s),
-                    accepted=self.counter("reports_accepted") - accepted,
-                    received=self.counter("reports_received") - received, recorded=recorded,
-                    lost=(self.counter("lost_messages") - lost) * batch_size)
+        recorded = {t.topic: t.message_count for t in bag_info(bag).topics}.get(
+            topic, 0
+        ) * batch_size
+        return dict(
+            sent=sent,
+            achieved=sent / float(elapsed_s),
+            accepted=self.counter("reports_accepted") - accepted,
+            received=self.counter("reports_received") - received,
+            recorded=recorded,
+            lost=(self.counter("lost_messages") - lost) * batch_size,
+        )
 
     def stall(self) -> tuple[float, float]:
         """Longest single ingestion step (wall ms, CPU ms) after one STALL_BATCH batch."""
         self.measure("batch", 1, 1, STALL_BATCH)
-        return (float(self.status.get("max_ingest_slice_ms", "nan")),
-                float(self.status.get("max_ingest_slice_cpu_ms", "nan")))
+        return (
+            float(self.status.get("max_ingest_slice_ms", "nan")),
+            float(self.status.get("max_ingest_slice_cpu_ms", "nan")),
+        )
 
     def close(self) -> None:
         self.ratemap.send_signal(signal.SIGINT)
         self.ratemap.wait(timeout=60)
         self.node.destroy_node()
         import rclpy
+
         rclpy.shutdown()
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("--seconds", type=float, default=3.0)
     parser.add_argument("--scenario", default="", help="scenario YAML (default: Manhattan)")
     parser.add_argument("--publish", nargs=2, help=argparse.SUPPRESS)
     parser.add_argument("--batch-size", type=int, default=BATCH_SIZE, help=argparse.SUPPRESS)
     arguments = parser.parse_args()
     if arguments.publish:
-        publish(arguments.publish[0], float(arguments.publish[1]), arguments.seconds, arguments.batch_size,
-                arguments.scenario)
+        publish(
+            arguments.publish[0],
+            float(arguments.publish[1]),
+            arguments.seconds,
+            arguments.batch_size,
+            arguments.scenario,
+        )
         return
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     os.environ.setdefault("ROS_DOMAIN_ID", "77")
     with tempfile.TemporaryDirectory() as temporary:
         directory = pathlib.Path(temporary)
         graph = Graph(arguments.scenario, directory, slice_reports=SLICE_REPORTS)
-        print(f"{'kind':>7} {'offered reports/s':>18} {'achieved':>9} {'sent':>8} {'rate map accepted/sent':>23} "
-              f"{'recorder recorded/sent':>23} {'counted lost':>12}")
+        print(
+            f"{'kind':>7} {'offered reports/s':>18} {'achieved':>9} {'sent':>8} {'rate map accepted/sent':>23} "
+            f"{'recorder recorded/sent':>23} {'counted lost':>12}"
+        )
         try:
-            plan = ([("single", r, 1) for r in SINGLE_RATES_HZ]
-                    + [("batch", r, BATCH_SIZE) for r in BATCH_RATES_HZ])
+            plan = [("single", r, 1) for r in SINGLE_RATES_HZ] + [
+                ("batch", r, BATCH_SIZE) for r in BATCH_RATES_HZ
+            ]
             for kind, rate_hz, size in plan:
                 m = graph.measure(kind, rate_hz, arguments.seconds, size)
-                print(f"{kind:>7} {rate_hz * size:>18,} {m['achieved']:>9,.0f} {m['sent']:>8} "
-                      f"{m['accepted']:>9} ({m['accepted'] / m['sent']:6.1%})      "
-                      f"{m['recorded']:>9} ({m['recorded'] / m['sent']:6.1%}) {m['lost']:>12}", flush=True)
-            print(f"rate map: lost_messages {graph.counter('lost_messages')}, "
-                  f"dropped_queue_full {graph.counter('dropped_queue_full')}, longest cell recompute step (one gamma) "
-                  f"{graph.status.get('max_recompute_step_ms', '?')} ms "
-                  f"({graph.status.get('max_recompute_step_cpu_ms', '?')} ms CPU)")
+                print(
+                    f"{kind:>7} {rate_hz * size:>18,} {m['achieved']:>9,.0f} {m['sent']:>8} "
+                    f"{m['accepted']:>9} ({m['accepted'] / m['sent']:6.1%})      "
+                    f"{m['recorded']:>9} ({m['recorded'] / m['sent']:6.1%}) {m['lost']:>12}",
+                    flush=True,
+                )
+            print(
+                f"rate map: lost_messages {graph.counter('lost_messages')}, "
+                f"dropped_queue_full {graph.counter('dropped_queue_full')}, longest cell recompute step (one gamma) "
+                f"{graph.status.get('max_recompute_step_ms', '?')} ms "
+                f"({graph.status.get('max_recompute_step_cpu_ms', '?')} ms CPU)"
+            )
             sliced_ms = graph.stall()
         finally:
             graph.close()
@@ -204,9 +276,11 @@ def main() -> None:
             whole_ms = whole.stall()
         finally:
             whole.close()
-        print(f"worst stall, one batch of {STALL_BATCH:,} map-matched reports: {sliced_ms[0]:.0f} ms "
-              f"({sliced_ms[1]:.0f} ms CPU) in slices of {SLICE_REPORTS:,} (default), {whole_ms[0]:.0f} ms "
-              f"({whole_ms[1]:.0f} ms CPU) ingested whole")
+        print(
+            f"worst stall, one batch of {STALL_BATCH:,} map-matched reports: {sliced_ms[0]:.0f} ms "
+            f"({sliced_ms[1]:.0f} ms CPU) in slices of {SLICE_REPORTS:,} (default), {whole_ms[0]:.0f} ms "
+            f"({whole_ms[1]:.0f} ms CPU) ingested whole"
+        )
 
 
 if __name__ == "__main__":

@@ -9,6 +9,7 @@ trim_senders 0 and 1 against the radio model's. Run after `export CCAV_ROOT=$PWD
 
     python scripts/bench_security.py [--trim]
 """
+
 from __future__ import annotations
 
 import itertools
@@ -59,19 +60,36 @@ def main() -> None:
     m = measure(radio, next(traces), np.random.default_rng(0), 2, 0.0)
     n = len(m.bs_id)
     relay_key = bytes(range(32))
-    batch = RateReportArray(av_ids=["av_0001"] * n, bs_ids=m.bs_id.astype(np.int32).tolist(), x_m=m.xy_m[:, 0].tolist(),
-                            y_m=m.xy_m[:, 1].tolist(), segment_ids=[-1] * n, offsets_m=[math.nan] * n,
-                            speeds_mps=m.speed_mps.tolist(), rates_mbps=m.rate_mbps.tolist(), stamps_ns=[0] * n)
+    batch = RateReportArray(
+        av_ids=["av_0001"] * n,
+        bs_ids=m.bs_id.astype(np.int32).tolist(),
+        x_m=m.xy_m[:, 0].tolist(),
+        y_m=m.xy_m[:, 1].tolist(),
+        segment_ids=[-1] * n,
+        offsets_m=[math.nan] * n,
+        speeds_mps=m.speed_mps.tolist(),
+        rates_mbps=m.rate_mbps.tolist(),
+        stamps_ns=[0] * n,
+    )
 
     def estimator() -> RateMapEstimator:
-        return RateMapEstimator(scenario.network, scenario.bs_xy_m, scenario.bin_length_m, scenario.speed_classes_mps,
-                                scenario.gamma_levels_mbps, scenario.min_samples, sender_rate_per_s=1000.0,
-                                sender_burst=1e9)
+        return RateMapEstimator(
+            scenario.network,
+            scenario.bs_xy_m,
+            scenario.bin_length_m,
+            scenario.speed_classes_mps,
+            scenario.gamma_levels_mbps,
+            scenario.min_samples,
+            sender_rate_per_s=1000.0,
+            sender_burst=1e9,
+        )
 
     def ingestion(senders: bool, verify: bool):
         """A function ingesting four batches (each of another, new sender) into one estimator."""
         target = estimator()
-        checker = auth.ReportAuthenticator(auth.Keyring({"av_0001": relay_key}, {"bs_0": relay_key}))
+        checker = auth.ReportAuthenticator(
+            auth.Keyring({"av_0001": relay_key}, {"bs_0": relay_key})
+        )
         fresh = itertools.count(2)  # sequence numbers, and senders never seen before
         tags = {}
         for sequence in range(2, 2 + 4 * ROUNDS):  # the relay's tags, made before the clock runs
@@ -83,31 +101,63 @@ def main() -> None:
                 i = next(fresh)
                 if verify:
                     batch.sequence = i
-                    assert checker.check_batch("bs_0", batch_bytes(batch), tags[i], i, 0, batch.av_ids) is None
-                target.add_reports(batch.bs_ids, batch.x_m, batch.y_m, batch.speeds_mps, batch.rates_mbps,
-                                   batch.segment_ids, batch.offsets_m, [f"av_{i}"] * n if senders else None, float(i))
+                    assert (
+                        checker.check_batch("bs_0", batch_bytes(batch), tags[i], i, 0, batch.av_ids)
+                        is None
+                    )
+                target.add_reports(
+                    batch.bs_ids,
+                    batch.x_m,
+                    batch.y_m,
+                    batch.speeds_mps,
+                    batch.rates_mbps,
+                    batch.segment_ids,
+                    batch.offsets_m,
+                    [f"av_{i}"] * n if senders else None,
+                    float(i),
+                )
+
         return run
 
-    modes = {"plain": ingestion(False, False), "limited": ingestion(True, False), "verified": ingestion(True, True)}
+    modes = {
+        "plain": ingestion(False, False),
+        "limited": ingestion(True, False),
+        "verified": ingestion(True, True),
+    }
     best = dict.fromkeys(modes, math.inf)
     for _ in range(ROUNDS):  # interleaved, so that load from elsewhere hits every mode alike
         for mode, run in modes.items():
             best[mode] = min(best[mode], best_of(run, 1))
     plain, limited, verified = (4 * n / best[mode] for mode in modes)
-    print(f"ingestion, map-matched batches of {n:,} reports (one survey trace each), best of {ROUNDS} interleaved:")
+    print(
+        f"ingestion, map-matched batches of {n:,} reports (one survey trace each), best of {ROUNDS} interleaved:"
+    )
     print(f"  no sender limits, no MAC check (security off): {plain:,.0f} reports/s")
-    print(f"  sender votes and rate limits:                   {limited:,.0f} reports/s ({limited / plain:.2f}x)")
-    print(f"  + relay HMAC-SHA256 check of each batch:        {verified:,.0f} reports/s ({verified / plain:.2f}x)")
+    print(
+        f"  sender votes and rate limits:                   {limited:,.0f} reports/s ({limited / plain:.2f}x)"
+    )
+    print(
+        f"  + relay HMAC-SHA256 check of each batch:        {verified:,.0f} reports/s ({verified / plain:.2f}x)"
+    )
     mac_batch(batch, "bs_0", 1, relay_key)
     assert auth.hmac_ok(relay_key, batch_bytes(batch), bytes(batch.mac))
     batch_s = best_of(lambda: auth.hmac_ok(relay_key, batch_bytes(batch), bytes(batch.mac)), 20)
     print(f"  the batch check alone: {batch_s * 1e3:.2f} ms per {n:,}-row batch")
 
-    report = RateReport(av_id="av_0001", bs_id=3, segment_id=-1, offset_m=math.nan, speed_mps=10.0, rate_mbps=60.0)
+    report = RateReport(
+        av_id="av_0001", bs_id=3, segment_id=-1, offset_m=math.nan, speed_mps=10.0, rate_mbps=60.0
+    )
     mac_report(report, 7, relay_key)
     count = 20_000
-    single_s = best_of(lambda: [auth.hmac_ok(relay_key, report_bytes(report), bytes(report.mac)) for _ in range(count)], 3)
-    print(f"single RateReport HMAC check: {single_s / count * 1e6:.1f} us ({count / single_s:,.0f} reports/s)")
+    single_s = best_of(
+        lambda: [
+            auth.hmac_ok(relay_key, report_bytes(report), bytes(report.mac)) for _ in range(count)
+        ],
+        3,
+    )
+    print(
+        f"single RateReport HMAC check: {single_s / count * 1e6:.1f} us ({count / single_s:,.0f} reports/s)"
+    )
 
     key = Ed25519PrivateKey.generate()
     public = key.public_key()
@@ -115,10 +165,13 @@ def main() -> None:
     (cells,) = model_cell_maps(scenario, [scenario.gamma_mbps])
     k_bs = len(scenario.bs_xy_m)
     messages = {
-        "GammaCellMap (Manhattan, 21 cells)": cell_map_to_msg(cells, stamp, scenario.bin_length_m, 0),
+        "GammaCellMap (Manhattan, 21 cells)": cell_map_to_msg(
+            cells, stamp, scenario.bin_length_m, 0
+        ),
         "EffectiveSpeedMap": esm_to_msg(scenario.esm_speeds_mps, 1, stamp),
-        "ChannelAllocation": ChannelAllocation(bs_ids=list(range(k_bs)), channels=[0.5] * k_bs,
-                                               cell_flows_av_per_min=[1.0] * k_bs),
+        "ChannelAllocation": ChannelAllocation(
+            bs_ids=list(range(k_bs)), channels=[0.5] * k_bs, cell_flows_av_per_min=[1.0] * k_bs
+        ),
         "CellControl": CellControl(bs_id=1, optimal_speed_mps=22.5),
     }
     print("per message, canonical encoding + Ed25519 (median of 50):")
@@ -131,31 +184,59 @@ def main() -> None:
             started = time.perf_counter()
             public.verify(bytes(message.signature), canonical_bytes(message))
             verify_times.append(time.perf_counter() - started)
-        print(f"  {name:<36} sign {statistics.median(sign_times) * 1e3:6.3f} ms  "
-              f"verify {statistics.median(verify_times) * 1e3:6.3f} ms  ({len(canonical_bytes(message)):,} bytes)")
+        print(
+            f"  {name:<36} sign {statistics.median(sign_times) * 1e3:6.3f} ms  "
+            f"verify {statistics.median(verify_times) * 1e3:6.3f} ms  ({len(canonical_bytes(message)):,} bytes)"
+        )
 
 
 def trim_accuracy() -> None:
     scenario = load_scenario()
     radio = scenario.radio_model()
     rng = np.random.default_rng(1)
-    estimators = {k: RateMapEstimator(scenario.network, scenario.bs_xy_m, scenario.bin_length_m,
-                                      scenario.speed_classes_mps, scenario.gamma_levels_mbps, 10, trim_senders=k)
-                  for k in (0, 1)}
-    for i, trace in enumerate(survey_traces(scenario.network, scenario.speed_classes_mps, 10, scenario.bin_length_m)):
+    estimators = {
+        k: RateMapEstimator(
+            scenario.network,
+            scenario.bs_xy_m,
+            scenario.bin_length_m,
+            scenario.speed_classes_mps,
+            scenario.gamma_levels_mbps,
+            10,
+            trim_senders=k,
+        )
+        for k in (0, 1)
+    }
+    for i, trace in enumerate(
+        survey_traces(scenario.network, scenario.speed_classes_mps, 10, scenario.bin_length_m)
+    ):
         m = measure(radio, trace, rng, 2, 0.0)
         for estimator in estimators.values():
-            estimator.add_reports(m.bs_id, m.xy_m[:, 0], m.xy_m[:, 1], m.speed_mps, m.rate_mbps,
-                                  senders=[f"survey_{i}"] * len(m.bs_id))
+            estimator.add_reports(
+                m.bs_id,
+                m.xy_m[:, 0],
+                m.xy_m[:, 1],
+                m.speed_mps,
+                m.rate_mbps,
+                senders=[f"survey_{i}"] * len(m.bs_id),
+            )
     esm, gamma, epsilon = scenario.esm_speeds_mps, scenario.gamma_mbps, scenario.epsilon
-    model = cells_from_model(scenario.network, radio, scenario.bs_xy_m, esm, gamma, epsilon, scenario.bin_length_m)
+    model = cells_from_model(
+        scenario.network, radio, scenario.bs_xy_m, esm, gamma, epsilon, scenario.bin_length_m
+    )
     truth = model_covered_bins(estimators[0].layout, radio, esm, gamma, epsilon)
-    print(f"accuracy without liars (the demo's survey, gamma {gamma:g}, {truth.sum():,} covered bin-BS pairs in the model):")
+    print(
+        f"accuracy without liars (the demo's survey, gamma {gamma:g}, "
+        f"{truth.sum():,} covered bin-BS pairs in the model):"
+    )
     for k, estimator in estimators.items():
         covered = estimator.covered_bins(gamma, epsilon, esm)
-        agreement = covered_length_agreement(scenario.network, estimator.cells(gamma, epsilon, esm), model)
-        print(f"  trim_senders {k}: covered length agreement {agreement:.2%}; covered where the model is not "
-              f"{(covered & ~truth).sum():,}, not covered where it is {(~covered & truth).sum():,}")
+        agreement = covered_length_agreement(
+            scenario.network, estimator.cells(gamma, epsilon, esm), model
+        )
+        print(
+            f"  trim_senders {k}: covered length agreement {agreement:.2%}; covered where the model is not "
+            f"{(covered & ~truth).sum():,}, not covered where it is {(~covered & truth).sum():,}"
+        )
 
 
 if __name__ == "__main__":

@@ -4,6 +4,7 @@ The `*__rosidl_generator_py` CMake exports carry the wheel builder's paths
 (/opt/python/cp311-cp311/...), which make CMake's generate step fail with "includes
 non-existent path" (quirk 1 of ROS_TOOLCHAIN.md). Idempotent.
 """
+
 import pathlib
 import sys
 import sysconfig

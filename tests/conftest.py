@@ -1,4 +1,5 @@
 """Shared fixtures: the loopback discovery policy, a private ROS_DOMAIN_ID, process helpers."""
+
 from __future__ import annotations
 
 import fcntl
@@ -19,7 +20,8 @@ SMALL_SCENARIO = pathlib.Path(__file__).resolve().parent / "data" / "small_grid.
 def loopback_discovery() -> None:
     """Every node this suite starts inherits this environment: DDS must stay on loopback."""
     assert os.environ.get("ROS_AUTOMATIC_DISCOVERY_RANGE") == "LOCALHOST", (
-        "run the suite with ./ccav test: ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST is required")
+        "run the suite with ./ccav test: ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST is required"
+    )
 
 
 @pytest.fixture
@@ -55,8 +57,9 @@ def ros_context(ros_domain):
 
 def run_helper(name: str, *args: str, **popen_options) -> subprocess.Popen:
     """Start tests/helpers/<name>.py as a separate process (a real, separate DDS participant)."""
-    return subprocess.Popen([sys.executable, str(HELPERS / f"{name}.py"), *args],
-                            env=dict(os.environ), **popen_options)
+    return subprocess.Popen(
+        [sys.executable, str(HELPERS / f"{name}.py"), *args], env=dict(os.environ), **popen_options
+    )
 
 
 def wait_for(predicate, timeout_s: float = 20.0, period_s: float = 0.1, what: str = "condition"):
@@ -121,13 +124,25 @@ def spin_until(node, predicate, timeout_s: float = 30.0, what: str = "condition"
 def start_graph(tmp_path: pathlib.Path, *options: str) -> subprocess.Popen:
     """`ccav launch` on the small test scenario, logging to tmp_path/launcher.log."""
     log = open(tmp_path / "launcher.log", "w")
-    return subprocess.Popen([sys.executable, "-m", "ccav_bringup.cli", "launch", "--scenario",
-                             str(SMALL_SCENARIO), *options],
-                            env=dict(os.environ), stdout=log, stderr=subprocess.STDOUT)
+    return subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "ccav_bringup.cli",
+            "launch",
+            "--scenario",
+            str(SMALL_SCENARIO),
+            *options,
+        ],
+        env=dict(os.environ),
+        stdout=log,
+        stderr=subprocess.STDOUT,
+    )
 
 
 def stop_graph(launcher: subprocess.Popen) -> int:
     import signal
+
     if launcher.poll() is None:
         launcher.send_signal(signal.SIGINT)
     try:

@@ -1,4 +1,5 @@
 """The offline CLI: scenario export, route --batch on the exported cells, cells, cctc figures."""
+
 from __future__ import annotations
 
 import csv
@@ -14,14 +15,29 @@ from ccav_core.routing.registry import ALGORITHMS
 
 
 def ccav(*arguments: str, stdin: str | None = None) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "ccav_bringup.cli", *arguments], input=stdin, text=True,
-                          capture_output=True, env=dict(os.environ), timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "ccav_bringup.cli", *arguments],
+        input=stdin,
+        text=True,
+        capture_output=True,
+        env=dict(os.environ),
+        timeout=300,
+    )
 
 
 @pytest.fixture(scope="module")
 def exported(tmp_path_factory):
     path = tmp_path_factory.mktemp("export") / "small.json"
-    result = ccav("scenario", "export", "--scenario", str(SMALL_SCENARIO), "--gamma", "55", "--output", str(path))
+    result = ccav(
+        "scenario",
+        "export",
+        "--scenario",
+        str(SMALL_SCENARIO),
+        "--gamma",
+        "55",
+        "--output",
+        str(path),
+    )
     assert result.returncode == 0, result.stderr
     return json.loads(path.read_text())
 
@@ -31,7 +47,10 @@ def test_export_has_the_documented_keys_and_consistent_ids(exported) -> None:
     ri_ids = {i["id"] for i in exported["intersections"]}
     assert ri_ids == set(range(len(exported["intersections"])))
     for s in exported["segments"]:
-        assert {"id", "from", "to", "length_m", "speed_mps"} <= set(s) and {s["from"], s["to"]} <= ri_ids
+        assert {"id", "from", "to", "length_m", "speed_mps"} <= set(s) and {
+            s["from"],
+            s["to"],
+        } <= ri_ids
     lengths = {s["id"]: s["length_m"] for s in exported["segments"]}
     assert {b["id"] for b in exported["base_stations"]} == {c["bs_id"] for c in exported["cells"]}
     for cell in exported["cells"]:
@@ -53,9 +72,13 @@ def test_export_lists_every_allowed_move(exported) -> None:
 
 def test_batch_routes_stay_inside_the_exported_cells(exported) -> None:
     inside = sorted(set().union(*(c["intersections"] for c in exported["cells"])))
-    queries = [{"start": inside[0], "goal": inside[-1], "gamma_mbps": 55.0, "algorithm": a, "seed": 1}
-               for a in ALGORITHMS]
-    lines = "\n".join(json.dumps(q) for q in queries) + "\nnot json\n" + json.dumps({"start": 0}) + "\n"
+    queries = [
+        {"start": inside[0], "goal": inside[-1], "gamma_mbps": 55.0, "algorithm": a, "seed": 1}
+        for a in ALGORITHMS
+    ]
+    lines = (
+        "\n".join(json.dumps(q) for q in queries) + "\nnot json\n" + json.dumps({"start": 0}) + "\n"
+    )
     result = ccav("route", "--batch", "-", "--scenario", str(SMALL_SCENARIO), stdin=lines)
     assert result.returncode == 0, result.stderr
     answers = [json.loads(line) for line in result.stdout.splitlines()]
@@ -68,11 +91,20 @@ def test_batch_routes_stay_inside_the_exported_cells(exported) -> None:
     lengths = {s["id"]: s["length_m"] for s in exported["segments"]}
     speeds = {s["id"]: s["speed_mps"] for s in exported["segments"]}
     two_layer = answers[0]
-    for answer in answers[:len(queries)]:
-        assert {"status", "trip_duration_s", "intersections", "segments", "covered_fraction",
-                "gamma_used_mbps", "planning_time_s"} <= set(answer)
+    for answer in answers[: len(queries)]:
+        assert {
+            "status",
+            "trip_duration_s",
+            "intersections",
+            "segments",
+            "covered_fraction",
+            "gamma_used_mbps",
+            "planning_time_s",
+        } <= set(answer)
     assert two_layer["status"] == "OK" and two_layer["covered_fraction"] == pytest.approx(1.0)
-    assert two_layer["trip_duration_s"] == pytest.approx(sum(lengths[s] / speeds[s] for s in two_layer["segments"]))
+    assert two_layer["trip_duration_s"] == pytest.approx(
+        sum(lengths[s] / speeds[s] for s in two_layer["segments"])
+    )
     for segment in two_layer["segments"]:  # every metre of the route is inside some exported cell
         pieces = sorted(covered[segment])
         reach = 0.0
@@ -97,7 +129,13 @@ def test_cctc_figures_writes_the_documented_csvs(tmp_path) -> None:
         assert (tmp_path / f"{name}.png").stat().st_size > 0
         with open(tmp_path / f"{name}.csv") as file:
             rows = list(csv.DictReader(file))
-        assert list(rows[0]) == ["approach", "alpha", "f_c_hz", "lambda_m_t_m", "throughput_av_per_min"]
+        assert list(rows[0]) == [
+            "approach",
+            "alpha",
+            "f_c_hz",
+            "lambda_m_t_m",
+            "throughput_av_per_min",
+        ]
         assert {r["approach"] for r in rows} == {"naive", "lemma1", "lemma1_2"}
 
 

@@ -1,5 +1,6 @@
 """`ccav route` on the default Manhattan scenario, exactly as the README prints it: a route that
 exists, and NO_ROUTE with its reason (start in no γ-rate cell), with and without --relax."""
+
 from __future__ import annotations
 
 import json
@@ -11,13 +12,20 @@ import pytest
 
 
 def ccav(*arguments: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "ccav_bringup.cli", *arguments], text=True,
-                          capture_output=True, env=dict(os.environ), timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "ccav_bringup.cli", *arguments],
+        text=True,
+        capture_output=True,
+        env=dict(os.environ),
+        timeout=300,
+    )
 
 
 def without_planning_time(text: str) -> list[str]:
     lines = text.splitlines()
-    assert lines[-1].startswith("  planning time ") and lines[-1].endswith(" ms (--json for every field)")
+    assert lines[-1].startswith("  planning time ") and lines[-1].endswith(
+        " ms (--json for every field)"
+    )
     return lines[:-1]
 
 
@@ -31,9 +39,14 @@ def test_the_readme_route_that_exists() -> None:
         "  covered         100.0 % of the trip time inside the gamma 55 Mbit/s cells",
         "  cells crossed   11 (BS 6 → 7 → 8 → 11 → … → 15 → 18 → 19 → 20)",
         "  RIs             54: 155 → 166 → 177 → 188 → … → 511 → 500 → 501 → 502",
-        "  RSs             53"]
-    document = json.loads(ccav("route", "155", "502", "--json").stdout)  # the same answer, every field
-    assert document["status"] == "OK" and document["trip_duration_s"] == pytest.approx(491.7, abs=0.05)
+        "  RSs             53",
+    ]
+    document = json.loads(
+        ccav("route", "155", "502", "--json").stdout
+    )  # the same answer, every field
+    assert document["status"] == "OK" and document["trip_duration_s"] == pytest.approx(
+        491.7, abs=0.05
+    )
     assert len(document["intersections"]) == 54 and document["intersections"][::53] == [155, 502]
     assert len(document["cells"]) == 11 and document["covered_fraction"] == 1.0
 
@@ -44,10 +57,16 @@ def test_the_readme_no_route_says_the_start_is_in_no_cell() -> None:
     assert without_planning_time(result.stdout) == [
         "NO_ROUTE: no CC-feasible route at gamma 55 Mbit/s; start is in no γ-rate cell",
         "  hint: --relax retries on the scenario's lower gamma levels; it helps only where that end lies in "
-        "one of their cells"]
+        "one of their cells",
+    ]
     relaxed = ccav("route", "0", "502", "--relax")
     assert relaxed.returncode == 1, relaxed.stderr
     assert without_planning_time(relaxed.stdout) == [
-        "NO_ROUTE: no CC-feasible route at gamma 55 Mbit/s (relaxed down to 40); start is in no γ-rate cell"]
+        "NO_ROUTE: no CC-feasible route at gamma 55 Mbit/s (relaxed down to 40); start is in no γ-rate cell"
+    ]
     document = json.loads(ccav("route", "0", "502", "--json").stdout)
-    assert document["status"] == "NO_ROUTE" and document["intersections"] == [] and document["length_m"] is None
+    assert (
+        document["status"] == "NO_ROUTE"
+        and document["intersections"] == []
+        and document["length_m"] is None
+    )

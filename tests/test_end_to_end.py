@@ -1,4 +1,5 @@
 """The real node graph, briefly, on the small scenario: the recorded bag replays into trips."""
+
 from __future__ import annotations
 
 import os
@@ -20,9 +21,26 @@ TRIPS = 3
 
 def test_demo_graph_records_a_bag_that_replays_into_trips(ros_domain, tmp_path) -> None:
     bag = tmp_path / "demo.mcap"
-    result = subprocess.run([sys.executable, "-m", "ccav_bringup.cli", "demo", "--scenario", str(SMALL_SCENARIO),
-                             "--trips", str(TRIPS), "--bag", str(bag), "--output", str(tmp_path / "figures")],
-                            env=dict(os.environ), capture_output=True, text=True, timeout=600)
+    result = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "ccav_bringup.cli",
+            "demo",
+            "--scenario",
+            str(SMALL_SCENARIO),
+            "--trips",
+            str(TRIPS),
+            "--bag",
+            str(bag),
+            "--output",
+            str(tmp_path / "figures"),
+        ],
+        env=dict(os.environ),
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert result.returncode == 0, result.stderr[-3000:]
     # the trips began once the rate map had judged the whole survey, not after a timeout
     assert "did not settle in time" not in result.stderr and "cells converged" in result.stderr
@@ -42,8 +60,11 @@ def test_demo_graph_records_a_bag_that_replays_into_trips(ros_domain, tmp_path) 
     assert {p.name for p in first.figures} >= {"cdf_time.png", "cdf_coverage.png"}
     assert "Two Layer" in result.stdout  # the demo printed the summary table
     with AnyReader([bag], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
-        trips = [reader.deserialize(raw, c.msgtype) for c, _t, raw in reader.messages()
-                 if c.topic == "/ccav/trip_results"]
+        trips = [
+            reader.deserialize(raw, c.msgtype)
+            for c, _t, raw in reader.messages()
+            if c.topic == "/ccav/trip_results"
+        ]
     for trip in trips:
         if trip.route_found:
             assert trip.trip_duration_s > 0 and len(trip.segment_ids) > 0

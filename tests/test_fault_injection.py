@@ -4,6 +4,7 @@ fleet drives; each is restarted, nothing else dies, service and state come back.
 One graph (`ccav launch --simulate`, small scenario) serves every kill in turn. Measured and
 printed (run with -s): kill-to-service and restart-to-service times per node.
 """
+
 from __future__ import annotations
 
 import json
@@ -36,8 +37,14 @@ pytestmark = pytest.mark.ros
 # up to 3.8 s, so the assertion leaves room for that; without a rebuild it never answers.
 ROUTER_RESTART_TO_SERVICE_S = 5.0
 CHECKPOINT_PERIOD_S = 1.0
-EXECUTABLES = ("ratemap_node", "router_node", "allocator_node", "component_container", "recorder_node",
-               "fleet_node")
+EXECUTABLES = (
+    "ratemap_node",
+    "router_node",
+    "allocator_node",
+    "component_container",
+    "recorder_node",
+    "fleet_node",
+)
 
 
 def executable_of(pid: int) -> str | None:
@@ -73,10 +80,18 @@ class Probe:
         self.cell_maps: list[tuple[float, object]] = []  # (monotonic receive time, message)
         self.controls: list[float] = []
         self.av_states = 0
-        node.create_subscription(GammaCellMap, "/ccav/cell_maps/gamma_55",
-                                 lambda m: self.cell_maps.append((time.monotonic(), m)), MAP_QOS)
-        node.create_subscription(CellControl, "/ccav/bs_0/cell_control",
-                                 lambda _m: self.controls.append(time.monotonic()), MAP_QOS)
+        node.create_subscription(
+            GammaCellMap,
+            "/ccav/cell_maps/gamma_55",
+            lambda m: self.cell_maps.append((time.monotonic(), m)),
+            MAP_QOS,
+        )
+        node.create_subscription(
+            CellControl,
+            "/ccav/bs_0/cell_control",
+            lambda _m: self.controls.append(time.monotonic()),
+            MAP_QOS,
+        )
         node.create_subscription(AvState, "/ccav/av_states", self._on_state, STREAM_QOS)
         self.client = node.create_client(GetRoute, "/ccav/get_route", qos_profile=SERVICE_QOS)
         self.executor = SingleThreadedExecutor(context=node.context)
@@ -99,8 +114,9 @@ class Probe:
         if not self.client.service_is_ready():
             self.executor.spin_once(timeout_sec=0.02)
             return False
-        future = self.client.call_async(GetRoute.Request(start_intersection=start, goal_intersection=goal,
-                                                              gamma_mbps=55.0))
+        future = self.client.call_async(
+            GetRoute.Request(start_intersection=start, goal_intersection=goal, gamma_mbps=55.0)
+        )
         deadline = time.monotonic() + timeout_s
         while not future.done() and time.monotonic() < deadline:
             self.executor.spin_once(timeout_sec=0.01)
@@ -120,12 +136,18 @@ def fault_params(tmp_path: pathlib.Path) -> pathlib.Path:
     return path
 
 
-def kill_and_wait_for_restart(launcher_pid: int, pids: dict[str, int], name: str) -> tuple[float, float]:
+def kill_and_wait_for_restart(
+    launcher_pid: int, pids: dict[str, int], name: str
+) -> tuple[float, float]:
     """kill -9 one node; return (kill time, time its new process was seen), both monotonic."""
     os.kill(pids[name], signal.SIGKILL)
     killed_s = time.monotonic()
-    new = wait_for(lambda: (p := node_pids(launcher_pid).get(name)) and p != pids[name] and p,
-                   timeout_s=20.0, period_s=0.01, what=f"a new {name} process")
+    new = wait_for(
+        lambda: (p := node_pids(launcher_pid).get(name)) and p != pids[name] and p,
+        timeout_s=20.0,
+        period_s=0.01,
+        what=f"a new {name} process",
+    )
     restarted_s = time.monotonic()
     others = {n: p for n, p in pids.items() if n != name}
     assert all(pid_alive(p) for p in others.values()), f"killing {name} took others down"
@@ -137,7 +159,9 @@ def kill_and_wait_for_restart(launcher_pid: int, pids: dict[str, int], name: str
 def test_killed_nodes_are_restarted_and_state_and_service_come_back(ros_probe, tmp_path) -> None:
     bag = tmp_path / "graph.mcap"
     state = tmp_path / "graph.state" / RATEMAP_CHECKPOINT
-    launcher = start_graph(tmp_path, "--simulate", "--params-file", str(fault_params(tmp_path)), "--bag", str(bag))
+    launcher = start_graph(
+        tmp_path, "--simulate", "--params-file", str(fault_params(tmp_path)), "--bag", str(bag)
+    )
     timings: dict[str, str] = {}
     try:
         probe = Probe(ros_probe)
@@ -146,49 +170,82 @@ def test_killed_nodes_are_restarted_and_state_and_service_come_back(ros_probe, t
         assert set(pids) == set(EXECUTABLES)
         cells = max(probe.cell_maps[-1][1].cells, key=lambda c: len(c.intersection_ids))
         start, goal = cells.intersection_ids[0], cells.intersection_ids[-1]
-        probe.spin_until(lambda: probe.route_ok(start, goal), 10.0, "a route inside the largest cell")
+        probe.spin_until(
+            lambda: probe.route_ok(start, goal), 10.0, "a route inside the largest cell"
+        )
 
         # router: rebuilds from the transient-local cell maps and ESM
         killed_s, restarted_s = kill_and_wait_for_restart(launcher.pid, pids, "router_node")
         probe.spin_until(lambda: probe.route_ok(start, goal), 30.0, "the restarted router's route")
         served_s = time.monotonic()
         assert "warm standby" in (tmp_path / "launcher.log").read_text()
-        timings["router"] = (f"kill -> OK route {served_s - killed_s:.2f} s, "
-                             f"restart -> OK route {served_s - restarted_s:.2f} s")
+        timings["router"] = (
+            f"kill -> OK route {served_s - killed_s:.2f} s, "
+            f"restart -> OK route {served_s - restarted_s:.2f} s"
+        )
         assert served_s - restarted_s < ROUTER_RESTART_TO_SERVICE_S, timings["router"]
 
         # rate map: restores its estimator from the checkpoint (every survey report at least)
         converged_reports = probe.cell_maps[-1][1].reports_used
-        checkpointed = wait_for(lambda: (n := int(checkpoint.load(state, "ratemap_estimator")[0]["reports_accepted"]))
-                                >= converged_reports and n, timeout_s=5 * CHECKPOINT_PERIOD_S, what="a checkpoint")
+        checkpointed = wait_for(
+            lambda: (
+                (n := int(checkpoint.load(state, "ratemap_estimator")[0]["reports_accepted"]))
+                >= converged_reports
+                and n
+            ),
+            timeout_s=5 * CHECKPOINT_PERIOD_S,
+            what="a checkpoint",
+        )
         killed_s, restarted_s = kill_and_wait_for_restart(launcher.pid, pids, "ratemap_node")
-        restored = probe.spin_until(lambda: next((m for t, m in probe.cell_maps if t > killed_s), None), 30.0,
-                                    "a cell map of the restarted rate map")
+        restored = probe.spin_until(
+            lambda: next((m for t, m in probe.cell_maps if t > killed_s), None),
+            30.0,
+            "a cell map of the restarted rate map",
+        )
         served_s = time.monotonic()
         assert restored.reports_used >= checkpointed >= converged_reports > 0
         assert probe.route_ok(start, goal, timeout_s=5.0)
-        timings["ratemap"] = (f"kill -> cell map {served_s - killed_s:.2f} s, restart -> cell map "
-                              f"{served_s - restarted_s:.2f} s, restored {restored.reports_used} reports "
-                              f"(checkpoint held {checkpointed})")
+        timings["ratemap"] = (
+            f"kill -> cell map {served_s - killed_s:.2f} s, restart -> cell map "
+            f"{served_s - restarted_s:.2f} s, restored {restored.reports_used} reports "
+            f"(checkpoint held {checkpointed})"
+        )
 
         # the 21 (here 2) controllers, composed in one container
         killed_s, restarted_s = kill_and_wait_for_restart(launcher.pid, pids, "component_container")
-        probe.spin_until(lambda: probe.controls and probe.controls[-1] > restarted_s, 30.0,
-                         "cell control of the restarted controllers")
+        probe.spin_until(
+            lambda: probe.controls and probe.controls[-1] > restarted_s,
+            30.0,
+            "cell control of the restarted controllers",
+        )
         served_s = time.monotonic()
-        timings["controllers"] = (f"kill -> cell control {served_s - killed_s:.2f} s, "
-                                  f"restart -> cell control {served_s - restarted_s:.2f} s")
+        timings["controllers"] = (
+            f"kill -> cell control {served_s - killed_s:.2f} s, "
+            f"restart -> cell control {served_s - restarted_s:.2f} s"
+        )
 
         # recorder: a new split file, the killed one kept
         killed_s, restarted_s = kill_and_wait_for_restart(launcher.pid, pids, "recorder_node")
         split = tmp_path / "graph_1.mcap"
-        wait_for(lambda: split.exists() and split.stat().st_size > 0, timeout_s=20.0, what="the recorder's split")
+        wait_for(
+            lambda: split.exists() and split.stat().st_size > 0,
+            timeout_s=20.0,
+            what="the recorder's split",
+        )
         timings["recorder"] = f"kill -> new file {time.monotonic() - killed_s:.2f} s"
-        recorded = {"/ccav/av_states", "/ccav/cell_maps/gamma_55"}  # the latter re-sent: transient local
-        wait_for(lambda: recorded <= {t.topic for t in bag_info(split).topics}, timeout_s=30.0,
-                 what="the new recorder recording the graph")
+        recorded = {
+            "/ccav/av_states",
+            "/ccav/cell_maps/gamma_55",
+        }  # the latter re-sent: transient local
+        wait_for(
+            lambda: recorded <= {t.topic for t in bag_info(split).topics},
+            timeout_s=30.0,
+            what="the new recorder recording the graph",
+        )
         states_before = probe.av_states
-        probe.spin_until(lambda: probe.av_states > states_before + 10, 20.0, "the fleet still driving")
+        probe.spin_until(
+            lambda: probe.av_states > states_before + 10, 20.0, "the fleet still driving"
+        )
         assert set(node_pids(launcher.pid).items()) == set(pids.items())
     finally:
         status = stop_graph(launcher)
@@ -196,7 +253,9 @@ def test_killed_nodes_are_restarted_and_state_and_service_come_back(ros_probe, t
         print("\n" + "\n".join(f"{node}: {text}" for node, text in timings.items()))
     assert status == 0, log[-3000:]
     assert not [p for p in pids.values() if pid_alive(p)]
-    assert log.count("restarted ") == 4 and log.count("warm standby") == 2, log[-3000:]  # router, rate map
+    assert log.count("restarted ") == 4 and log.count("warm standby") == 2, log[
+        -3000:
+    ]  # router, rate map
     torn, second = bag_info(bag), bag_info(split)
     assert not torn.complete and torn.message_count > 0  # killed: readable up to its last flush
     assert recover(bag, tmp_path / "recovered.mcap") == torn.message_count
@@ -209,39 +268,82 @@ def test_rate_map_ignores_a_corrupt_checkpoint_and_restores_a_good_one(ros_probe
     the next start publishes the restored reports before any new one arrives."""
     path = tmp_path / "state" / RATEMAP_CHECKPOINT
     path.parent.mkdir()
-    path.write_bytes(b'{"format": "ccav-checkpoint", "version": 1, "kind": "ratemap_estimator", '
-                     b'"payload_bytes": 4, "sha256": "0"}\nABCD')
-    spec = NodeSpec("ccav_ratemap", "ratemap_node", "", "ratemap",
-                    parameters={"scenario": str(SMALL_SCENARIO), "recompute_period_s": 0.2,
-                                "checkpoint_path": str(path), "checkpoint_period_s": 0.5})
+    path.write_bytes(
+        b'{"format": "ccav-checkpoint", "version": 1, "kind": "ratemap_estimator", '
+        b'"payload_bytes": 4, "sha256": "0"}\nABCD'
+    )
+    spec = NodeSpec(
+        "ccav_ratemap",
+        "ratemap_node",
+        "",
+        "ratemap",
+        parameters={
+            "scenario": str(SMALL_SCENARIO),
+            "recompute_period_s": 0.2,
+            "checkpoint_path": str(path),
+            "checkpoint_period_s": 0.5,
+        },
+    )
     maps, diagnostics = [], []
     ros_probe.create_subscription(GammaCellMap, "/ccav/cell_maps/gamma_55", maps.append, MAP_QOS)
-    ros_probe.create_subscription(DiagnosticArray, "/diagnostics",
-                                  lambda m: diagnostics.extend(s for s in m.status if s.name == "/ccav/ratemap"), 10)
+    ros_probe.create_subscription(
+        DiagnosticArray,
+        "/diagnostics",
+        lambda m: diagnostics.extend(s for s in m.status if s.name == "/ccav/ratemap"),
+        10,
+    )
     batches = ros_probe.create_publisher(RateReportArray, "/ccav/rate_report_batches", STREAM_QOS)
 
     def start(log: str) -> subprocess.Popen:
-        return subprocess.Popen([find_executable(spec.package, spec.executable), *spec.ros_args()],
-                                env=dict(os.environ), stdout=open(tmp_path / log, "w"), stderr=subprocess.STDOUT)
+        return subprocess.Popen(
+            [find_executable(spec.package, spec.executable), *spec.ros_args()],
+            env=dict(os.environ),
+            stdout=open(tmp_path / log, "w"),
+            stderr=subprocess.STDOUT,
+        )
 
     def counter(key: str) -> int | None:
-        return next((int(kv.value) for kv in diagnostics[-1].values if kv.key == key), None) if diagnostics else None
+        return (
+            next((int(kv.value) for kv in diagnostics[-1].values if kv.key == key), None)
+            if diagnostics
+            else None
+        )
 
     x, y = load_scenario(str(SMALL_SCENARIO)).network.intersection_xy_m[5] + [40.0, 0.0]
     good = 30
     first = start("first.log")
     try:
-        spin_until(ros_probe, lambda: counter("rejected_checkpoint_checksum") == 1, what="the corrupt file reported")
-        spin_until(ros_probe, lambda: batches.get_subscription_count(), what="the rate map's subscription")
-        batches.publish(RateReportArray(bs_ids=[0] * good, x_m=[x] * good, y_m=[y] * good, speeds_mps=[10.0] * good,
-                                        rates_mbps=[80.0] * good, segment_ids=[-1] * good,
-                                        offsets_m=[math.nan] * good, stamps_ns=[0] * good, av_ids=["a"] * good))
-        spin_until(ros_probe, lambda: maps and maps[-1].reports_used == good, what="the reports accepted")
+        spin_until(
+            ros_probe,
+            lambda: counter("rejected_checkpoint_checksum") == 1,
+            what="the corrupt file reported",
+        )
+        spin_until(
+            ros_probe, lambda: batches.get_subscription_count(), what="the rate map's subscription"
+        )
+        batches.publish(
+            RateReportArray(
+                bs_ids=[0] * good,
+                x_m=[x] * good,
+                y_m=[y] * good,
+                speeds_mps=[10.0] * good,
+                rates_mbps=[80.0] * good,
+                segment_ids=[-1] * good,
+                offsets_m=[math.nan] * good,
+                stamps_ns=[0] * good,
+                av_ids=["a"] * good,
+            )
+        )
+        spin_until(
+            ros_probe, lambda: maps and maps[-1].reports_used == good, what="the reports accepted"
+        )
     finally:
         first.send_signal(signal.SIGINT)
         assert first.wait(timeout=30) == 0, (tmp_path / "first.log").read_text()
     assert "ignoring checkpoint (checksum)" in (tmp_path / "first.log").read_text()
-    assert int(checkpoint.load(path, "ratemap_estimator")[0]["reports_accepted"]) == good  # written on stop
+    assert (
+        int(checkpoint.load(path, "ratemap_estimator")[0]["reports_accepted"]) == good
+    )  # written on stop
     maps.clear()
     second = start("second.log")
     try:

@@ -6,6 +6,7 @@ The properties: no callback raises; the rate map accounts for every report it re
 with a status code (never INTERNAL_ERROR) and never echoes a long string; the controllers,
 the allocator and the fleet ignore bad maps, allocations and controls and count them.
 """
+
 from __future__ import annotations
 
 import math
@@ -45,29 +46,46 @@ from ccav_ros.conversions import esm_to_msg
 
 pytestmark = pytest.mark.ros
 
-FUZZ = settings(max_examples=60, deadline=None,
-                suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+FUZZ = settings(
+    max_examples=60,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
+)
+
 
 def make(node_class, context, **parameters):
-    overrides = [Parameter("scenario", value=str(SMALL_SCENARIO))] + [Parameter(k, value=v) for k, v in parameters.items()]
+    overrides = [Parameter("scenario", value=str(SMALL_SCENARIO))] + [
+        Parameter(k, value=v) for k, v in parameters.items()
+    ]
     return node_class(context=context, parameter_overrides=overrides)
 
 
 def rate_map_balance(node) -> tuple[int, int]:
     """(received, accounted for): accepted + rejected by every reason + dropped + queued."""
     counts = node._diagnostics.counts
-    rejected = sum(v for k, v in counts.items() if k.startswith("rejected_") and k != "rejected_esm")
-    accounted = (counts["reports_accepted"] + rejected
-                 + counts["dropped_queue_full"] + len(node._queue))
+    rejected = sum(
+        v for k, v in counts.items() if k.startswith("rejected_") and k != "rejected_esm"
+    )
+    accounted = (
+        counts["reports_accepted"] + rejected + counts["dropped_queue_full"] + len(node._queue)
+    )
     return counts["reports_received"], accounted
 
 
 def test_rate_map_callbacks(ros_context) -> None:
     from ccav_ratemap.ratemap_node import RateMapNode
 
-    node = make(RateMapNode, ros_context, max_batch_reports=20, ingest_slice_reports=7, max_queued_reports=50)
+    node = make(
+        RateMapNode,
+        ros_context,
+        max_batch_reports=20,
+        ingest_slice_reports=7,
+        max_queued_reports=50,
+    )
     try:
-        crash = RateReport(av_id="av", bs_id=0, segment_id=-1, offset_m=math.nan, speed_mps=10.0, rate_mbps=60.0)
+        crash = RateReport(
+            av_id="av", bs_id=0, segment_id=-1, offset_m=math.nan, speed_mps=10.0, rate_mbps=60.0
+        )
         crash.position.x = crash.position.y = 1e300  # issue 9: raised IndexError in the rate map
         node._on_report(crash)
         node._on_report(RateReport(av_id="x" * (MAX_NAME_BYTES + 1)))
@@ -75,6 +93,7 @@ def test_rate_map_callbacks(ros_context) -> None:
             node._work()
         assert node._diagnostics.counts["rejected_out_of_bounds"] == 1
         assert node._diagnostics.counts["rejected_oversized_string"] == 1
+
         @FUZZ
         @given(st.lists(reports() | batches() | esms(), min_size=1, max_size=12), st.booleans())
         def fuzz(messages, drain_between) -> None:
@@ -113,9 +132,13 @@ def test_router_callbacks(ros_context) -> None:
     node = make(RouterNode, ros_context, max_top_layer_paths=200)
     try:
         node._on_cells(valid_cell_map())
-        node._on_esm(esm_to_msg(np.asarray(SCENARIO.esm_speeds_mps), 1, GammaCellMap().header.stamp))
+        node._on_esm(
+            esm_to_msg(np.asarray(SCENARIO.esm_speeds_mps), 1, GammaCellMap().header.stamp)
+        )
         assert node._diagnostics.counts["rejected_cell_map"] == 0
-        huge = node._on_get_route(GetRoute.Request(algorithm="x" * 100_000, gamma_mbps=55.0), GetRoute.Response())
+        huge = node._on_get_route(
+            GetRoute.Request(algorithm="x" * 100_000, gamma_mbps=55.0), GetRoute.Response()
+        )
         assert huge.status == GetRoute.Response.STATUS_UNKNOWN_ALGORITHM and len(huge.message) < 100
         bad_map = valid_cell_map()
         bad_map.cells[0].segments[0].segment_id = -5
@@ -131,21 +154,27 @@ def test_router_callbacks(ros_context) -> None:
                     node._on_esm(message)
                 else:
                     response = node._on_get_route(message, GetRoute.Response())
-                    assert response.status != GetRoute.Response.STATUS_INTERNAL_ERROR, response.message
+                    assert response.status != GetRoute.Response.STATUS_INTERNAL_ERROR, (
+                        response.message
+                    )
                     assert len(response.algorithm.encode()) <= MAX_NAME_BYTES
                     assert len(response.message) < 400
                     if len(message.algorithm.encode()) > MAX_NAME_BYTES:
                         assert response.status == GetRoute.Response.STATUS_UNKNOWN_ALGORITHM
             # a valid request still gets a route after whatever came before
             node._on_cells(valid_cell_map())
-            ok = node._on_get_route(GetRoute.Request(start_intersection=0, goal_intersection=0, gamma_mbps=55.0),
-                                    GetRoute.Response())
+            ok = node._on_get_route(
+                GetRoute.Request(start_intersection=0, goal_intersection=0, gamma_mbps=55.0),
+                GetRoute.Response(),
+            )
             assert ok.status == GetRoute.Response.STATUS_OK
 
         fuzz()
         counts = node._diagnostics.counts
         assert counts["rejected_cell_map"] > 0 and counts["rejected_oversized_string"] > 0
-        assert counts["rejected_update"] == 0  # validation caught every map the routing core refuses
+        assert (
+            counts["rejected_update"] == 0
+        )  # validation caught every map the routing core refuses
     finally:
         node.destroy_node()
 
@@ -163,16 +192,31 @@ def test_controller_allocator_and_fleet_callbacks(ros_context) -> None:
         for node in nodes:  # a valid state first, so that the controller computes v* on its cell
             node._on_cells(valid_cell_map())
         assert controller._geometry is not None
-        controller._on_allocation(ChannelAllocation(bs_ids=[0, 1], channels=[1e300, 1.0]))  # found by the soak
+        controller._on_allocation(
+            ChannelAllocation(bs_ids=[0, 1], channels=[1e300, 1.0])
+        )  # found by the soak
         assert controller._channels < 1e300
         bad_map = valid_cell_map()
         bad_map.cells[1].bs_id = 0
         allocator._on_cells(bad_map)
         fleet._on_cells(bad_map)
+
         @FUZZ
-        @given(st.lists(cell_maps() | esms() | controls() | st.builds(
-            ChannelAllocation, bs_ids=st.lists(st.integers(0, 1) | int32, max_size=3), channels=st.lists(floats, max_size=3))
-            | st.builds(AvState, av_id=names, serving_bs_id=int32), min_size=1, max_size=6))
+        @given(
+            st.lists(
+                cell_maps()
+                | esms()
+                | controls()
+                | st.builds(
+                    ChannelAllocation,
+                    bs_ids=st.lists(st.integers(0, 1) | int32, max_size=3),
+                    channels=st.lists(floats, max_size=3),
+                )
+                | st.builds(AvState, av_id=names, serving_bs_id=int32),
+                min_size=1,
+                max_size=6,
+            )
+        )
         def fuzz(messages) -> None:
             for message in messages:
                 if isinstance(message, GammaCellMap):
@@ -195,7 +239,9 @@ def test_controller_allocator_and_fleet_callbacks(ros_context) -> None:
         fuzz()
         for node in nodes:
             counts = node._diagnostics.counts
-            assert sum(v for k, v in counts.items() if k.startswith("rejected_")) > 0, node.get_name()
+            assert sum(v for k, v in counts.items() if k.startswith("rejected_")) > 0, (
+                node.get_name()
+            )
     finally:
         for node in nodes:
             node.destroy_node()
@@ -209,23 +255,46 @@ def test_fleet_waits_for_the_rate_map_whatever_its_diagnostics_say(ros_context) 
     from ccav_sim.fleet_node import FleetNode
 
     def status(name: str, **values: str) -> DiagnosticArray:
-        return DiagnosticArray(status=[DiagnosticStatus(
-            name=name, values=[KeyValue(key=k, value=v) for k, v in values.items()])])
+        return DiagnosticArray(
+            status=[
+                DiagnosticStatus(
+                    name=name, values=[KeyValue(key=k, value=v) for k, v in values.items()]
+                )
+            ]
+        )
 
-    fleet = FleetNode(context=ros_context, namespace="/ccav", parameter_overrides=[
-        Parameter("scenario", value=str(SMALL_SCENARIO)), Parameter("exit_when_done", value=False)])
+    fleet = FleetNode(
+        context=ros_context,
+        namespace="/ccav",
+        parameter_overrides=[
+            Parameter("scenario", value=str(SMALL_SCENARIO)),
+            Parameter("exit_when_done", value=False),
+        ],
+    )
     try:
         fleet.survey_reports = 500
         judged = {"queued_reports": "0", "reports_accepted": "500", "reports_judged": "500"}
-        for message in (status("/ccav/ratemap", reports_received="1e999", **judged),
-                        status("/ccav/ratemap", reports_received="x" * 100_000, **judged),
-                        status("/ccav/ratemap", reports_received="499", **judged),
-                        status("/ccav/ratemap", reports_received="500", queued_reports="3",
-                               reports_accepted="500", reports_judged="500"),
-                        status("/ccav/ratemap", reports_received="500", queued_reports="0",
-                               reports_accepted="500", reports_judged="400"),
-                        status("/ccav/ratemap", reports_received="500"),
-                        status("/ccav/router", reports_received="500", **judged)):
+        for message in (
+            status("/ccav/ratemap", reports_received="1e999", **judged),
+            status("/ccav/ratemap", reports_received="x" * 100_000, **judged),
+            status("/ccav/ratemap", reports_received="499", **judged),
+            status(
+                "/ccav/ratemap",
+                reports_received="500",
+                queued_reports="3",
+                reports_accepted="500",
+                reports_judged="500",
+            ),
+            status(
+                "/ccav/ratemap",
+                reports_received="500",
+                queued_reports="0",
+                reports_accepted="500",
+                reports_judged="400",
+            ),
+            status("/ccav/ratemap", reports_received="500"),
+            status("/ccav/router", reports_received="500", **judged),
+        ):
             fleet._on_diagnostics(message)
             assert not fleet._ratemap_has_judged_the_survey()
         fleet._on_diagnostics(status("/ccav/ratemap", reports_received="500", **judged))

@@ -3,6 +3,7 @@ map and router (separate processes). Both stay alive, every route request is ans
 status code, and the rate map's /diagnostics account for every report sent: received == sent
 and received == accepted + rejected by reason + dropped + queued.
 """
+
 from __future__ import annotations
 
 import os
@@ -25,44 +26,91 @@ pytestmark = pytest.mark.ros
 
 
 def start(package: str, executable: str, name: str, log, **parameters) -> subprocess.Popen:
-    spec = NodeSpec(package, executable, "", name, parameters={"scenario": str(SMALL_SCENARIO), **parameters})
-    return subprocess.Popen([find_executable(package, executable), *spec.ros_args()], env=dict(os.environ),
-                            stdout=log, stderr=subprocess.STDOUT)
+    spec = NodeSpec(
+        package, executable, "", name, parameters={"scenario": str(SMALL_SCENARIO), **parameters}
+    )
+    return subprocess.Popen(
+        [find_executable(package, executable), *spec.ros_args()],
+        env=dict(os.environ),
+        stdout=log,
+        stderr=subprocess.STDOUT,
+    )
 
 
 def report_count(message) -> int:
     """Reports a message carries, as the rate map counts them (a malformed batch: its longest column)."""
-    return 1 if isinstance(message, RateReport) else max(len(getattr(message, c)) for c in REPORT_COLUMNS)
+    return (
+        1
+        if isinstance(message, RateReport)
+        else max(len(getattr(message, c)) for c in REPORT_COLUMNS)
+    )
 
 
 def test_nodes_survive_generated_traffic(ros_probe, tmp_path) -> None:
     log = open(tmp_path / "nodes.log", "w")
-    processes = [start("ccav_ratemap", "ratemap_node", "ratemap", log, recompute_period_s=0.2, max_batch_reports=25),
-                 start("ccav_router", "router_node", "router", log)]
+    processes = [
+        start(
+            "ccav_ratemap",
+            "ratemap_node",
+            "ratemap",
+            log,
+            recompute_period_s=0.2,
+            max_batch_reports=25,
+        ),
+        start("ccav_router", "router_node", "router", log),
+    ]
     try:
         status: dict[str, dict[str, str]] = {}
-        ros_probe.create_subscription(DiagnosticArray, "/diagnostics", lambda m: status.update(
-            {s.name: {kv.key: kv.value for kv in s.values} for s in m.status}), 10)
+        ros_probe.create_subscription(
+            DiagnosticArray,
+            "/diagnostics",
+            lambda m: status.update(
+                {s.name: {kv.key: kv.value for kv in s.values} for s in m.status}
+            ),
+            10,
+        )
         single = ros_probe.create_publisher(RateReport, "/ccav/rate_reports", REPORT_QOS)
         batch = ros_probe.create_publisher(RateReportArray, "/ccav/rate_report_batches", REPORT_QOS)
         cells = ros_probe.create_publisher(GammaCellMap, "/ccav/cell_maps/gamma_55", MAP_QOS)
         client = ros_probe.create_client(GetRoute, "/ccav/get_route")
-        spin_until(ros_probe, lambda: single.get_subscription_count() and batch.get_subscription_count()
-                   and cells.get_subscription_count() and client.service_is_ready(), what="the nodes' endpoints")
+        spin_until(
+            ros_probe,
+            lambda: (
+                single.get_subscription_count()
+                and batch.get_subscription_count()
+                and cells.get_subscription_count()
+                and client.service_is_ready()
+            ),
+            what="the nodes' endpoints",
+        )
         sent = [0]
 
-        @settings(max_examples=25, deadline=None,
-                  suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
-        @given(st.lists(reports() | batches(), max_size=15), st.lists(route_requests(), max_size=3), cell_maps())
+        @settings(
+            max_examples=25,
+            deadline=None,
+            suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
+        )
+        @given(
+            st.lists(reports() | batches(), max_size=15),
+            st.lists(route_requests(), max_size=3),
+            cell_maps(),
+        )
         def fuzz(report_messages, requests, cell_map) -> None:
             for message in report_messages:
                 (single if isinstance(message, RateReport) else batch).publish(message)
                 sent[0] += report_count(message)
             cells.publish(cell_map)
             futures = [client.call_async(request) for request in requests]
-            spin_until(ros_probe, lambda: all(f.done() for f in futures), timeout_s=20, what="route responses")
+            spin_until(
+                ros_probe,
+                lambda: all(f.done() for f in futures),
+                timeout_s=20,
+                what="route responses",
+            )
             for future in futures:
-                assert future.result().status != GetRoute.Response.STATUS_INTERNAL_ERROR, future.result().message
+                assert future.result().status != GetRoute.Response.STATUS_INTERNAL_ERROR, (
+                    future.result().message
+                )
             assert all(pid_alive(p.pid) for p in processes)
 
         fuzz()
@@ -70,14 +118,27 @@ def test_nodes_survive_generated_traffic(ros_probe, tmp_path) -> None:
 
         def balanced() -> bool:
             counts = {k: int(v) for k, v in status.get("/ccav/ratemap", {}).items() if v.isdigit()}
-            rejected = sum(v for k, v in counts.items() if k.startswith("rejected_") and k != "rejected_esm")
-            return (counts.get("reports_received") == sent[0] and counts.get("queued_reports") == 0
-                    and counts["reports_received"] == counts["reports_accepted"] + rejected
-                    + counts["dropped_queue_full"] and counts.get("lost_messages", 0) == 0)
+            rejected = sum(
+                v for k, v in counts.items() if k.startswith("rejected_") and k != "rejected_esm"
+            )
+            return (
+                counts.get("reports_received") == sent[0]
+                and counts.get("queued_reports") == 0
+                and counts["reports_received"]
+                == counts["reports_accepted"] + rejected + counts["dropped_queue_full"]
+                and counts.get("lost_messages", 0) == 0
+            )
 
-        spin_until(ros_probe, balanced, timeout_s=20, what=f"the rate map to account for all {sent[0]} reports")
+        spin_until(
+            ros_probe,
+            balanced,
+            timeout_s=20,
+            what=f"the rate map to account for all {sent[0]} reports",
+        )
         assert int(status["/ccav/router"].get("rejected_cell_map", "0")) > 0
-        future = client.call_async(GetRoute.Request(start_intersection=0, goal_intersection=3, gamma_mbps=55.0))
+        future = client.call_async(
+            GetRoute.Request(start_intersection=0, goal_intersection=3, gamma_mbps=55.0)
+        )
         spin_until(ros_probe, future.done, what="a valid route request's answer")
         assert future.result().status != GetRoute.Response.STATUS_INTERNAL_ERROR
         assert all(p.poll() is None for p in processes)

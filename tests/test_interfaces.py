@@ -1,4 +1,5 @@
 """ccav_msgs: every interface imports, carries its constants, and round-trips through CDR."""
+
 import math
 
 import pytest
@@ -6,9 +7,20 @@ from rclpy.serialization import deserialize_message, serialize_message
 
 from ccav_msgs import msg, srv
 
-MESSAGES = ["RateReport", "RateReportArray", "SegmentCoverage", "CoreNode", "GammaCell",
-            "GammaCellMap", "EffectiveSpeedMap", "CctcParameters", "CellControl",
-            "ChannelAllocation", "AvState", "TripResult"]
+MESSAGES = [
+    "RateReport",
+    "RateReportArray",
+    "SegmentCoverage",
+    "CoreNode",
+    "GammaCell",
+    "GammaCellMap",
+    "EffectiveSpeedMap",
+    "CctcParameters",
+    "CellControl",
+    "ChannelAllocation",
+    "AvState",
+    "TripResult",
+]
 
 
 @pytest.mark.parametrize("name", MESSAGES)
@@ -19,14 +31,29 @@ def test_default_message_round_trips(name: str) -> None:
 
 
 def test_gamma_cell_map_round_trips_with_content() -> None:
-    cell = msg.GammaCell(bs_id=3, gamma_mbps=55.0, epsilon=0.01, intersection_ids=[1, 2, 5],
-                         segments=[msg.SegmentCoverage(segment_id=7, start_m=0.0, end_m=120.5)],
-                         core_nodes=[msg.CoreNode(neighbour_bs_id=4, intersection_id=msg.CoreNode.NONE,
-                                                  segment_id=9, offset_m=60.0)],
-                         covered_length_m=1234.5)
+    cell = msg.GammaCell(
+        bs_id=3,
+        gamma_mbps=55.0,
+        epsilon=0.01,
+        intersection_ids=[1, 2, 5],
+        segments=[msg.SegmentCoverage(segment_id=7, start_m=0.0, end_m=120.5)],
+        core_nodes=[
+            msg.CoreNode(
+                neighbour_bs_id=4, intersection_id=msg.CoreNode.NONE, segment_id=9, offset_m=60.0
+            )
+        ],
+        covered_length_m=1234.5,
+    )
     cell.bs_position.x, cell.bs_position.y = 100.0, -20.0
-    original = msg.GammaCellMap(revision=12, gamma_mbps=55.0, epsilon=0.01, bin_length_m=10.0,
-                                esm_revision=3, reports_used=10_000, cells=[cell])
+    original = msg.GammaCellMap(
+        revision=12,
+        gamma_mbps=55.0,
+        epsilon=0.01,
+        bin_length_m=10.0,
+        esm_revision=3,
+        reports_used=10_000,
+        cells=[cell],
+    )
     original.header.frame_id = "map"
     decoded = deserialize_message(serialize_message(original), msg.GammaCellMap)
     assert decoded == original
@@ -35,33 +62,66 @@ def test_gamma_cell_map_round_trips_with_content() -> None:
 
 
 def test_rate_report_array_is_columnar() -> None:
-    batch = msg.RateReportArray(av_ids=["a", "b"], bs_ids=[0, 1], x_m=[1.0, 2.0], y_m=[3.0, 4.0],
-                                segment_ids=[msg.RateReport.NO_SEGMENT, 5], offsets_m=[math.nan, 2.5],
-                                speeds_mps=[10.0, 20.0], rates_mbps=[60.0, 40.0], stamps_ns=[1, 2])
+    batch = msg.RateReportArray(
+        av_ids=["a", "b"],
+        bs_ids=[0, 1],
+        x_m=[1.0, 2.0],
+        y_m=[3.0, 4.0],
+        segment_ids=[msg.RateReport.NO_SEGMENT, 5],
+        offsets_m=[math.nan, 2.5],
+        speeds_mps=[10.0, 20.0],
+        rates_mbps=[60.0, 40.0],
+        stamps_ns=[1, 2],
+    )
     decoded = deserialize_message(serialize_message(batch), msg.RateReportArray)
     assert list(decoded.rates_mbps) == [60.0, 40.0]
     assert math.isnan(decoded.offsets_m[0]) and decoded.segment_ids[0] == -1
 
 
 def test_get_route_request_and_response_round_trip() -> None:
-    request = srv.GetRoute.Request(start_intersection=1, goal_intersection=srv.GetRoute.Request.NONE,
-                                   gamma_mbps=55.0, algorithm="greedy_cc",
-                                   allow_gamma_relaxation=True, seed=7, max_top_layer_paths=100)
+    request = srv.GetRoute.Request(
+        start_intersection=1,
+        goal_intersection=srv.GetRoute.Request.NONE,
+        gamma_mbps=55.0,
+        algorithm="greedy_cc",
+        allow_gamma_relaxation=True,
+        seed=7,
+        max_top_layer_paths=100,
+    )
     request.goal_position.x = 250.0
     assert deserialize_message(serialize_message(request), srv.GetRoute.Request) == request
-    response = srv.GetRoute.Response(status=srv.GetRoute.Response.STATUS_OK, message="ok",
-                                     intersection_ids=[1, 2], segment_ids=[3], trip_duration_s=12.5,
-                                     covered_fraction=1.0, cell_sequence=[4], gamma_used_mbps=55.0)
+    response = srv.GetRoute.Response(
+        status=srv.GetRoute.Response.STATUS_OK,
+        message="ok",
+        intersection_ids=[1, 2],
+        segment_ids=[3],
+        trip_duration_s=12.5,
+        covered_fraction=1.0,
+        cell_sequence=[4],
+        gamma_used_mbps=55.0,
+    )
     response.path.header.frame_id = "map"
     assert deserialize_message(serialize_message(response), srv.GetRoute.Response) == response
 
 
 def test_status_codes_are_distinct_and_named() -> None:
-    codes = {name: getattr(srv.GetRoute.Response, name)
-             for name in dir(srv.GetRoute.Response) if name.startswith("STATUS_")}
-    assert {"STATUS_OK", "STATUS_NO_ROUTE", "STATUS_UNKNOWN_START", "STATUS_UNKNOWN_GOAL",
-            "STATUS_INVALID_GAMMA", "STATUS_GAMMA_UNAVAILABLE", "STATUS_UNKNOWN_ALGORITHM",
-            "STATUS_NO_CELL_MAP", "STATUS_OFF_NETWORK", "STATUS_UNREACHABLE"} <= set(codes)
+    codes = {
+        name: getattr(srv.GetRoute.Response, name)
+        for name in dir(srv.GetRoute.Response)
+        if name.startswith("STATUS_")
+    }
+    assert {
+        "STATUS_OK",
+        "STATUS_NO_ROUTE",
+        "STATUS_UNKNOWN_START",
+        "STATUS_UNKNOWN_GOAL",
+        "STATUS_INVALID_GAMMA",
+        "STATUS_GAMMA_UNAVAILABLE",
+        "STATUS_UNKNOWN_ALGORITHM",
+        "STATUS_NO_CELL_MAP",
+        "STATUS_OFF_NETWORK",
+        "STATUS_UNREACHABLE",
+    } <= set(codes)
     assert len(set(codes.values())) == len(codes)
     from ccav_core.routing.facade import RouteStatus  # the router maps the core's statuses by value
 

@@ -1,5 +1,6 @@
 """The launcher starts a graph of real node processes, supervises it (restarts with backoff and a
 budget, or stops all on failure) and stops it with no orphans left."""
+
 from __future__ import annotations
 
 import os
@@ -15,8 +16,14 @@ from ccav_bringup.bag import bag_info
 from ccav_bringup.launcher import Launcher, Process, RestartPolicy
 from ccav_ros.runtime import EXIT_NO_DISCOVERY_RANGE
 
-GRAPH = {"/ccav/ratemap", "/ccav/router", "/ccav/allocator", "/ccav/bs_0/cell_controller",
-         "/ccav/bs_1/cell_controller", "/ccav/recorder"}
+GRAPH = {
+    "/ccav/ratemap",
+    "/ccav/router",
+    "/ccav/allocator",
+    "/ccav/bs_0/cell_controller",
+    "/ccav/bs_1/cell_controller",
+    "/ccav/recorder",
+}
 
 
 def start_launcher(tmp_path: pathlib.Path, *options: str) -> subprocess.Popen:
@@ -27,7 +34,11 @@ def children(pid: int, standbys: bool = False) -> list[int]:
     """The node processes a launcher started (and, when `standbys`, its warm standbys)."""
     path = pathlib.Path(f"/proc/{pid}/task/{pid}/children")
     found = [int(p) for p in path.read_text().split()] if path.exists() else []
-    return [p for p in found if standbys or b"--standby" not in pathlib.Path(f"/proc/{p}/cmdline").read_bytes()]
+    return [
+        p
+        for p in found
+        if standbys or b"--standby" not in pathlib.Path(f"/proc/{p}/cmdline").read_bytes()
+    ]
 
 
 def environment_of(pid: int) -> dict[str, str]:
@@ -39,14 +50,16 @@ def environment_of(pid: int) -> dict[str, str]:
 def test_launcher_starts_every_node_as_a_process_and_sigint_stops_all(ros_probe, tmp_path) -> None:
     launcher = start_launcher(tmp_path, "--compose", "none")
     try:
-        wait_for(lambda: GRAPH <= graph_node_names(ros_probe), what="the whole graph")
+        wait_for(lambda: graph_node_names(ros_probe) >= GRAPH, what="the whole graph")
         pids = children(launcher.pid)
         assert len(pids) == len(GRAPH)  # one process per node, one controller per BS
         for pid in pids:
             assert environment_of(pid)["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
             assert environment_of(pid)["ROS_DOMAIN_ID"] == os.environ["ROS_DOMAIN_ID"]
-        wait_for(lambda: len(children(launcher.pid, standbys=True)) == len(GRAPH) + 2,
-                 what="the standbys of the router and the rate map")
+        wait_for(
+            lambda: len(children(launcher.pid, standbys=True)) == len(GRAPH) + 2,
+            what="the standbys of the router and the rate map",
+        )
         pids = children(launcher.pid, standbys=True)
         launcher.send_signal(signal.SIGINT)
         assert launcher.wait(timeout=60) == 0, (tmp_path / "launcher.log").read_text()
@@ -59,12 +72,16 @@ def test_launcher_starts_every_node_as_a_process_and_sigint_stops_all(ros_probe,
 
 @pytest.mark.ros
 @pytest.mark.parametrize("compose, processes", [("all", 2), ("controllers", 5)])
-def test_composed_graph_has_the_same_nodes_in_fewer_processes(ros_probe, tmp_path, compose, processes) -> None:
+def test_composed_graph_has_the_same_nodes_in_fewer_processes(
+    ros_probe, tmp_path, compose, processes
+) -> None:
     """--compose all: one container + the recorder; controllers (the default): every controller
     in one container, the rate map, router, allocator and recorder alone."""
-    launcher = start_launcher(tmp_path, *(("--compose", compose) if compose != "controllers" else ()))
+    launcher = start_launcher(
+        tmp_path, *(("--compose", compose) if compose != "controllers" else ())
+    )
     try:
-        wait_for(lambda: GRAPH <= graph_node_names(ros_probe), what="the composed graph")
+        wait_for(lambda: graph_node_names(ros_probe) >= GRAPH, what="the composed graph")
         pids = children(launcher.pid)
         assert len(pids) == processes
         launcher.send_signal(signal.SIGTERM)
@@ -79,9 +96,11 @@ def test_composed_graph_has_the_same_nodes_in_fewer_processes(ros_probe, tmp_pat
 def test_with_stop_on_failure_a_node_that_dies_stops_the_graph(ros_probe, tmp_path) -> None:
     launcher = start_launcher(tmp_path, "--stop-on-failure")
     try:
-        wait_for(lambda: GRAPH <= graph_node_names(ros_probe), what="the whole graph")
+        wait_for(lambda: graph_node_names(ros_probe) >= GRAPH, what="the whole graph")
         pids = children(launcher.pid)
-        router = next(pid for pid in pids if "router_node" in pathlib.Path(f"/proc/{pid}/cmdline").read_text())
+        router = next(
+            pid for pid in pids if "router_node" in pathlib.Path(f"/proc/{pid}/cmdline").read_text()
+        )
         os.kill(router, signal.SIGKILL)
         assert launcher.wait(timeout=60) == 1
         assert not [pid for pid in pids if pid_alive(pid)]
@@ -98,8 +117,13 @@ def test_a_node_refuses_to_start_without_a_discovery_range(tmp_path) -> None:
     from ccav_ros.runtime import EXIT_NO_DISCOVERY_RANGE
 
     environment = {k: v for k, v in os.environ.items() if k != "ROS_AUTOMATIC_DISCOVERY_RANGE"}
-    result = subprocess.run([find_executable("ccav_router", "router_node")], env=environment,
-                            capture_output=True, text=True, timeout=60)
+    result = subprocess.run(
+        [find_executable("ccav_router", "router_node")],
+        env=environment,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert result.returncode == EXIT_NO_DISCOVERY_RANGE
     assert "ROS_AUTOMATIC_DISCOVERY_RANGE is not set" in result.stderr
 
@@ -112,12 +136,18 @@ def python_process(label: str, code: str, **options) -> Process:
     return Process(label, [sys.executable, "-c", code], **options)
 
 
-def test_a_dying_process_is_restarted_with_backoff_until_its_budget_is_spent(tmp_path, capfd) -> None:
+def test_a_dying_process_is_restarted_with_backoff_until_its_budget_is_spent(
+    tmp_path, capfd
+) -> None:
     """It dies at once every time: restarted max_restarts times with doubling delays, then the
     launcher gives up, says so and stops the rest; a sibling is never restarted."""
     starts = tmp_path / "starts"
-    crasher = python_process("crasher", f"import time; open({str(starts)!r}, 'a').write(f'{{time.monotonic()}}\\n'); "
-                             "raise SystemExit(3)", respawn=True)
+    crasher = python_process(
+        "crasher",
+        f"import time; open({str(starts)!r}, 'a').write(f'{{time.monotonic()}}\\n'); "
+        "raise SystemExit(3)",
+        respawn=True,
+    )
     sibling = python_process("sibling", SERVE, respawn=True)
     policy = RestartPolicy(initial_delay_s=0.05, max_delay_s=0.2, max_restarts=4, window_s=30.0)
     launcher = Launcher([crasher, sibling], grace_period_s=5.0, restart_policy=policy)
@@ -127,8 +157,12 @@ def test_a_dying_process_is_restarted_with_backoff_until_its_budget_is_spent(tmp
     started = [float(line) for line in starts.read_text().split()]
     assert len(started) == 1 + policy.max_restarts
     gaps = [b - a for a, b in zip(started, started[1:])]
-    assert all(gap >= policy.delay_s(i) for i, gap in enumerate(gaps))  # 0.05, 0.1, 0.2, 0.2 s at least
-    assert sibling.popen.pid == sibling_pid and not sibling.restarts_s and not pid_alive(sibling_pid)
+    assert all(
+        gap >= policy.delay_s(i) for i, gap in enumerate(gaps)
+    )  # 0.05, 0.1, 0.2, 0.2 s at least
+    assert (
+        sibling.popen.pid == sibling_pid and not sibling.restarts_s and not pid_alive(sibling_pid)
+    )
     err = capfd.readouterr().err
     assert "crasher" in err and "exit status 3" in err and "restarting in 0.05 s" in err
     assert "giving up after 4 restarts within 30 s" in err
@@ -137,10 +171,16 @@ def test_a_dying_process_is_restarted_with_backoff_until_its_budget_is_spent(tmp
 def test_supervision_restarts_only_what_died_and_the_graph_keeps_running(tmp_path) -> None:
     """One death, one restart; the job's clean exit then ends the graph normally (status 0)."""
     flag = tmp_path / "died_once"
-    flaky = python_process("flaky", f"import os, time, pathlib; f = pathlib.Path({str(flag)!r})\n"
-                           "if not f.exists(): f.touch(); os._exit(1)\n" + SERVE, respawn=True)
+    flaky = python_process(
+        "flaky",
+        f"import os, time, pathlib; f = pathlib.Path({str(flag)!r})\n"
+        "if not f.exists(): f.touch(); os._exit(1)\n" + SERVE,
+        respawn=True,
+    )
     job = python_process("job", "import time; time.sleep(1.5)", ends_graph=True)
-    launcher = Launcher([flaky, job], grace_period_s=5.0, restart_policy=RestartPolicy(initial_delay_s=0.05))
+    launcher = Launcher(
+        [flaky, job], grace_period_s=5.0, restart_policy=RestartPolicy(initial_delay_s=0.05)
+    )
     launcher.start()
     first_pid = flaky.popen.pid
     assert launcher.wait(poll_period_s=0.01) == 0
@@ -152,11 +192,18 @@ def test_supervision_restarts_only_what_died_and_the_graph_keeps_running(tmp_pat
 def test_deaths_that_are_never_restarted_stop_the_graph(case) -> None:
     """Supervision off; a node refusing its configuration (exit 78); a job that fails."""
     status = EXIT_NO_DISCOVERY_RANGE if case == "configuration_refused" else 2
-    dying = python_process("dying", f"raise SystemExit({status})", respawn=case != "job_failed",
-                           ends_graph=case == "job_failed")
+    dying = python_process(
+        "dying",
+        f"raise SystemExit({status})",
+        respawn=case != "job_failed",
+        ends_graph=case == "job_failed",
+    )
     policy = None if case == "stop_on_failure" else RestartPolicy(initial_delay_s=0.01)
-    launcher = Launcher([dying, python_process("other", SERVE, respawn=True)],
-                        grace_period_s=5.0, restart_policy=policy)
+    launcher = Launcher(
+        [dying, python_process("other", SERVE, respawn=True)],
+        grace_period_s=5.0,
+        restart_policy=policy,
+    )
     launcher.start()
     assert launcher.wait(poll_period_s=0.01) == 1
     assert not dying.restarts_s and f"exit status {status}" in launcher.failure
@@ -165,25 +212,50 @@ def test_deaths_that_are_never_restarted_stop_the_graph(case) -> None:
 def test_a_restart_wakes_the_warm_standby_and_a_new_one_is_prepared(tmp_path) -> None:
     """The standby has started (and imported) before the death; the restart only wakes it."""
     log = tmp_path / "log"
-    node = f"import os, sys; open({str(log)!r}, 'a').write(f'{{os.getpid()}} {{sys.argv[1]}}\\n'); " + SERVE
-    standby = (f"import os, sys; open({str(log)!r}, 'a').write(f'{{os.getpid()}} waiting\\n'); "
-               "line = sys.stdin.readline()\nif not line: raise SystemExit(0)\n"
-               f"open({str(log)!r}, 'a').write(f'{{os.getpid()}} woken\\n'); " + SERVE)
-    process = Process("node", [sys.executable, "-c", node, "fresh"], respawn=True,
-                      standby_command=[sys.executable, "-c", standby])
-    launcher = Launcher([process], grace_period_s=5.0, restart_policy=RestartPolicy(initial_delay_s=0.01),
-                        standby_delay_s=0.3)
+    node = (
+        f"import os, sys; open({str(log)!r}, 'a').write(f'{{os.getpid()}} {{sys.argv[1]}}\\n'); "
+        + SERVE
+    )
+    standby = (
+        f"import os, sys; open({str(log)!r}, 'a').write(f'{{os.getpid()}} waiting\\n'); "
+        "line = sys.stdin.readline()\nif not line: raise SystemExit(0)\n"
+        f"open({str(log)!r}, 'a').write(f'{{os.getpid()}} woken\\n'); " + SERVE
+    )
+    process = Process(
+        "node",
+        [sys.executable, "-c", node, "fresh"],
+        respawn=True,
+        standby_command=[sys.executable, "-c", standby],
+    )
+    launcher = Launcher(
+        [process],
+        grace_period_s=5.0,
+        restart_policy=RestartPolicy(initial_delay_s=0.01),
+        standby_delay_s=0.3,
+    )
     launcher.start()
     first = process.popen.pid
     supervise = launcher.poll  # what wait() does each period, here step by step
-    wait_for(lambda: supervise() or (process.standby and "waiting" in log.read_text()), 10.0, 0.01, "a standby")
+    wait_for(
+        lambda: supervise() or (process.standby and "waiting" in log.read_text()),
+        10.0,
+        0.01,
+        "a standby",
+    )
     spare = process.standby.pid
     os.kill(first, signal.SIGKILL)
     wait_for(lambda: supervise() or process.popen.pid == spare, 5.0, 0.01, "the standby woken")
-    wait_for(lambda: supervise() or (process.standby and process.standby.pid != spare), 5.0, 0.01, "the next standby")
+    wait_for(
+        lambda: supervise() or (process.standby and process.standby.pid != spare),
+        5.0,
+        0.01,
+        "the next standby",
+    )
     next_spare = process.standby.pid
     assert launcher.stop() == 0
     lines = log.read_text().split("\n")
-    assert f"{first} fresh" in lines and f"{spare} woken" in lines and f"{next_spare} waiting" in lines
+    assert (
+        f"{first} fresh" in lines and f"{spare} woken" in lines and f"{next_spare} waiting" in lines
+    )
     assert f"{next_spare} woken" not in lines  # stopped without starting
     assert not any(pid_alive(p) for p in (first, spare, next_spare))

@@ -8,6 +8,7 @@ discovery over the veth) and FASTDDS_BUILTIN_TRANSPORTS=UDPv4 (no shared memory,
 bypass the network between processes of one machine, as two hosts cannot). Skipped, with the
 reason, where namespaces cannot be created (not root, no iproute2, no CAP_NET_ADMIN).
 """
+
 from __future__ import annotations
 
 import json
@@ -31,8 +32,20 @@ def ip(*args: str) -> subprocess.CompletedProcess:
 
 def veth_bytes(namespace: str, device: str) -> tuple[int, int]:
     """(received, transmitted) bytes of a device inside a namespace."""
-    result = subprocess.run(["ip", "netns", "exec", namespace, "cat", f"/sys/class/net/{device}/statistics/rx_bytes",
-                             f"/sys/class/net/{device}/statistics/tx_bytes"], capture_output=True, text=True, check=True)
+    result = subprocess.run(
+        [
+            "ip",
+            "netns",
+            "exec",
+            namespace,
+            "cat",
+            f"/sys/class/net/{device}/statistics/rx_bytes",
+            f"/sys/class/net/{device}/statistics/tx_bytes",
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     received, transmitted = map(int, result.stdout.split())
     return received, transmitted
 
@@ -54,16 +67,24 @@ def two_hosts():
             if result.returncode != 0:
                 pytest.skip(f"cannot create a network namespace: {result.stderr.strip()}")
             created.append(namespace)
-        steps = [("link", "add", veth_a, "type", "veth", "peer", "name", veth_b),
-                 ("link", "set", veth_a, "netns", a), ("link", "set", veth_b, "netns", b)]
+        steps = [
+            ("link", "add", veth_a, "type", "veth", "peer", "name", veth_b),
+            ("link", "set", veth_a, "netns", a),
+            ("link", "set", veth_b, "netns", b),
+        ]
         for namespace, device, address in ((a, veth_a, f"{subnet}.1"), (b, veth_b, f"{subnet}.2")):
-            steps += [("-n", namespace, "addr", "add", f"{address}/24", "dev", device),
-                      ("-n", namespace, "link", "set", device, "up"), ("-n", namespace, "link", "set", "lo", "up"),
-                      ("-n", namespace, "route", "add", "224.0.0.0/4", "dev", device)]  # DDS discovery multicast
+            steps += [
+                ("-n", namespace, "addr", "add", f"{address}/24", "dev", device),
+                ("-n", namespace, "link", "set", device, "up"),
+                ("-n", namespace, "link", "set", "lo", "up"),
+                ("-n", namespace, "route", "add", "224.0.0.0/4", "dev", device),
+            ]  # DDS discovery multicast
         for step in steps:
             result = ip(*step)
             if result.returncode != 0:
-                pytest.skip(f"cannot set up the veth pair (`ip {' '.join(step)}`): {result.stderr.strip()}")
+                pytest.skip(
+                    f"cannot set up the veth pair (`ip {' '.join(step)}`): {result.stderr.strip()}"
+                )
         yield {"a": a, "b": b, "veth_a": veth_a, "veth_b": veth_b, "subnet": subnet}
     finally:
         for namespace in created:
@@ -71,8 +92,14 @@ def two_hosts():
 
 
 def in_namespace(namespace: str, command: list[str], **options) -> subprocess.Popen:
-    environment = {**os.environ, "ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET", "FASTDDS_BUILTIN_TRANSPORTS": "UDPv4"}
-    return subprocess.Popen(["ip", "netns", "exec", namespace, *command], env=environment, **options)
+    environment = {
+        **os.environ,
+        "ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET",
+        "FASTDDS_BUILTIN_TRANSPORTS": "UDPv4",
+    }
+    return subprocess.Popen(
+        ["ip", "netns", "exec", namespace, *command], env=environment, **options
+    )
 
 
 def test_reports_and_routes_cross_between_two_hosts(two_hosts, ros_domain, tmp_path) -> None:
@@ -80,11 +107,29 @@ def test_reports_and_routes_cross_between_two_hosts(two_hosts, ros_domain, tmp_p
     services = plan_processes([s for s in specs if s.name in ("ratemap", "router")])
     assert {p.label for p in services} == {"/ccav/ratemap", "/ccav/router"}
     before_a = veth_bytes(two_hosts["a"], two_hosts["veth_a"])
-    nodes = [in_namespace(two_hosts["a"], p.command, stdout=open(tmp_path / f"{p.label.split('/')[-1]}.log", "w"),
-                          stderr=subprocess.STDOUT) for p in services]
+    nodes = [
+        in_namespace(
+            two_hosts["a"],
+            p.command,
+            stdout=open(tmp_path / f"{p.label.split('/')[-1]}.log", "w"),
+            stderr=subprocess.STDOUT,
+        )
+        for p in services
+    ]
     try:
-        probe = in_namespace(two_hosts["b"], [sys.executable, str(HELPERS / "multihost_probe.py"), str(SMALL_SCENARIO),
-                                              "--timeout", "90"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        probe = in_namespace(
+            two_hosts["b"],
+            [
+                sys.executable,
+                str(HELPERS / "multihost_probe.py"),
+                str(SMALL_SCENARIO),
+                "--timeout",
+                "90",
+            ],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
         out, err = probe.communicate(timeout=120)
         assert probe.returncode == 0, err[-3000:]
         assert all(node.poll() is None for node in nodes)  # the services kept serving
@@ -97,11 +142,17 @@ def test_reports_and_routes_cross_between_two_hosts(two_hosts, ros_domain, tmp_p
             except subprocess.TimeoutExpired:
                 node.kill()
     result = json.loads(out.strip().splitlines()[-1])
-    assert result["reports_used"] == result["reports_sent"] > 10_000  # every report crossed, none lost
+    assert (
+        result["reports_used"] == result["reports_sent"] > 10_000
+    )  # every report crossed, none lost
     assert result["status"] == 0 and result["segments"] and result["covered_fraction"] == 1.0
-    received, transmitted = (after - earlier for after, earlier in
-                             zip(veth_bytes(two_hosts["a"], two_hosts["veth_a"]), before_a))
+    received, transmitted = (
+        after - earlier
+        for after, earlier in zip(veth_bytes(two_hosts["a"], two_hosts["veth_a"]), before_a)
+    )
     # each report is > 40 bytes of CDR on the wire: the reports came over the veth, not shared memory
     assert received > 40 * result["reports_sent"] and transmitted > 0
-    print(f"\nmultihost: {result['reports_sent']} reports B -> A, all used; route {result['start']} -> "
-          f"{result['goal']} OK ({len(result['segments'])} segments); veth A received {received} B, sent {transmitted} B")
+    print(
+        f"\nmultihost: {result['reports_sent']} reports B -> A, all used; route {result['start']} -> "
+        f"{result['goal']} OK ({len(result['segments'])} segments); veth A received {received} B, sent {transmitted} B"
+    )

@@ -7,6 +7,7 @@ applies a new snap_tolerance_m; QoS overrides from a parameter file take effect;
 default scenario-level settings (min_samples) to the scenario, with no override in the
 packaged parameter file.
 """
+
 from __future__ import annotations
 
 import pathlib
@@ -35,8 +36,15 @@ def node_classes():
     from ccav_ratemap.ratemap_node import RateMapNode
     from ccav_router.router_node import RouterNode
     from ccav_sim.fleet_node import FleetNode
-    return {"ratemap": RateMapNode, "router": RouterNode, "cell_controller": CellControllerNode,
-            "allocator": AllocatorNode, "fleet": FleetNode, "recorder": RecorderNode}
+
+    return {
+        "ratemap": RateMapNode,
+        "router": RouterNode,
+        "cell_controller": CellControllerNode,
+        "allocator": AllocatorNode,
+        "fleet": FleetNode,
+        "recorder": RecorderNode,
+    }
 
 
 # node -> (overrides it needs, a read-only parameter and a new value, an out-of-range start-up value)
@@ -54,8 +62,11 @@ def make(name: str, context, tmp_path: pathlib.Path, **overrides):
     parameters = {"scenario": str(SMALL_SCENARIO), **CASES[name][0], **overrides}
     if name == "recorder":
         parameters = {"output": str(tmp_path / "run.mcap"), **overrides}
-    node = node_classes()[name](context=context, namespace="/ccav",
-                                parameter_overrides=[Parameter(k, value=v) for k, v in parameters.items()])
+    node = node_classes()[name](
+        context=context,
+        namespace="/ccav",
+        parameter_overrides=[Parameter(k, value=v) for k, v in parameters.items()],
+    )
     return node
 
 
@@ -63,13 +74,17 @@ def make(name: str, context, tmp_path: pathlib.Path, **overrides):
 def test_parameters_are_described_and_read_only_ones_refused(name, ros_context, tmp_path) -> None:
     node = make(name, ros_context, tmp_path)
     try:
-        names = [n for n in node._parameters if n not in RCLPY_OWN and not n.startswith("qos_overrides.")]
+        names = [
+            n for n in node._parameters if n not in RCLPY_OWN and not n.startswith("qos_overrides.")
+        ]
         assert len(names) >= 2
         for descriptor in node.describe_parameters(names):
             assert descriptor.description.strip(), f"{name}: {descriptor.name} has no description"
             assert descriptor.type != ParameterType.PARAMETER_NOT_SET, descriptor.name
             if descriptor.type in (ParameterType.PARAMETER_DOUBLE, ParameterType.PARAMETER_INTEGER):
-                assert descriptor.floating_point_range or descriptor.integer_range, f"{name}: {descriptor.name}"
+                assert descriptor.floating_point_range or descriptor.integer_range, (
+                    f"{name}: {descriptor.name}"
+                )
         read_only, value = CASES[name][1]
         assert node.describe_parameter(read_only).read_only
         before = node.get_parameter(read_only).value
@@ -103,12 +118,16 @@ def test_run_time_changes_are_validated(ros_context, tmp_path) -> None:
         assert ratemap.ingest_slice_reports == 5  # applied
         refused = controller.set_parameters([Parameter("alpha", value=0.5)])[0]  # below the range
         assert not refused.successful and "out of range" in refused.reason
-        refused = controller.set_parameters([Parameter("alpha", value=1.0)])[0]  # in range, not > 1: CctcParameters
+        refused = controller.set_parameters([Parameter("alpha", value=1.0)])[
+            0
+        ]  # in range, not > 1: CctcParameters
         assert not refused.successful and "alpha" in refused.reason
         assert controller.get_parameter("alpha").value == 2.0 and controller.parameters.alpha == 2.0
         assert parameters_of(controller).refused["alpha"] == 1
         assert controller._diagnostics.counts["rejected_parameter_change"] == 1
-        load = controller.set_parameters([Parameter("message_rate_hz", value=300.0)])[0]  # lambda_m T_m >= 1
+        load = controller.set_parameters([Parameter("message_rate_hz", value=300.0)])[
+            0
+        ]  # lambda_m T_m >= 1
         assert not load.successful and "message_rate_hz" in load.reason
         assert controller.set_parameters([Parameter("alpha", value=4.0)])[0].successful
         assert controller.parameters.alpha == 4.0
@@ -124,7 +143,10 @@ def test_router_applies_a_new_snap_tolerance(ros_context, tmp_path) -> None:
     try:
         x0, y0, x1, y1 = router.scenario.network.bounding_box_m()
         request = GetRoute.Request(start_intersection=GetRoute.Request.NONE, goal_intersection=0)
-        request.start_position.x, request.start_position.y = x1 + 400.0, y0  # 400 m east of the corner RI
+        request.start_position.x, request.start_position.y = (
+            x1 + 400.0,
+            y0,
+        )  # 400 m east of the corner RI
 
         def status() -> int:
             return router._on_get_route(request, GetRoute.Response()).status
@@ -145,20 +167,36 @@ def test_qos_override_from_a_parameter_file_takes_effect(ros_context, tmp_path) 
     from ccav_ratemap.ratemap_node import RateMapNode
 
     params_file = tmp_path / "qos.yaml"
-    params_file.write_text(yaml.safe_dump({"/ccav/ratemap": {"ros__parameters": {
-        "scenario": str(SMALL_SCENARIO),
-        "qos_overrides./ccav/rate_reports.subscription.depth": 37,
-        "qos_overrides./ccav/cell_maps/gamma_55.publisher.depth": 3}}}))
-    node = RateMapNode(context=ros_context, namespace="/ccav",
-                       cli_args=["--ros-args", "--params-file", str(params_file)])
+    params_file.write_text(
+        yaml.safe_dump(
+            {
+                "/ccav/ratemap": {
+                    "ros__parameters": {
+                        "scenario": str(SMALL_SCENARIO),
+                        "qos_overrides./ccav/rate_reports.subscription.depth": 37,
+                        "qos_overrides./ccav/cell_maps/gamma_55.publisher.depth": 3,
+                    }
+                }
+            }
+        )
+    )
+    node = RateMapNode(
+        context=ros_context,
+        namespace="/ccav",
+        cli_args=["--ros-args", "--params-file", str(params_file)],
+    )
     try:
         depths = {s.topic_name: s.qos_profile.depth for s in node.subscriptions}
         assert depths["/ccav/rate_reports"] == 37
         assert depths["/ccav/rate_report_batches"] == 10_000  # not overridden: the default
         publishers = {p.topic_name: p.qos_profile.depth for p in node.publishers}
         assert publishers["/ccav/cell_maps/gamma_55"] == 3
-        assert publishers["/ccav/cell_maps/gamma_40"] == publishers["/ccav/cell_markers"] == 1  # the profile's
-        assert node.describe_parameter("qos_overrides./ccav/rate_reports.subscription.depth").read_only
+        assert (
+            publishers["/ccav/cell_maps/gamma_40"] == publishers["/ccav/cell_markers"] == 1
+        )  # the profile's
+        assert node.describe_parameter(
+            "qos_overrides./ccav/rate_reports.subscription.depth"
+        ).read_only
     finally:
         close(node)
 
@@ -184,7 +222,9 @@ def test_security_on_fixes_every_parameter_once_running(ros_context, tmp_path) -
 
     from ccav_core.trust import auth
 
-    keys = auth.provision(tmp_path / "keys", auth.av_ids(2), range(len(load_scenario(str(SMALL_SCENARIO)).bs_xy_m)))
+    keys = auth.provision(
+        tmp_path / "keys", auth.av_ids(2), range(len(load_scenario(str(SMALL_SCENARIO)).bs_xy_m))
+    )
     router = make("router", ros_context, tmp_path, security="on", keys_dir=str(keys))
     try:
         executor = SingleThreadedExecutor(context=ros_context)

@@ -1,4 +1,5 @@
 """The recorder records real traffic from separate processes; mcap and rosbags decode it."""
+
 from __future__ import annotations
 
 import os
@@ -26,14 +27,25 @@ CALLS = 3
 
 
 def start_node(spec: NodeSpec, log: pathlib.Path) -> subprocess.Popen:
-    return subprocess.Popen([find_executable(spec.package, spec.executable), *spec.ros_args()],
-                            env=dict(os.environ), stdout=open(log, "w"), stderr=subprocess.STDOUT)
+    return subprocess.Popen(
+        [find_executable(spec.package, spec.executable), *spec.ros_args()],
+        env=dict(os.environ),
+        stdout=open(log, "w"),
+        stderr=subprocess.STDOUT,
+    )
 
 
 def start_recorder(path: pathlib.Path, tmp_path: pathlib.Path) -> subprocess.Popen:
-    return start_node(NodeSpec("ccav_bringup", "recorder_node", "", "recorder",
-                               parameters={"output": str(path), "flush_period_s": 0.5}),
-                      tmp_path / "recorder.log")
+    return start_node(
+        NodeSpec(
+            "ccav_bringup",
+            "recorder_node",
+            "",
+            "recorder",
+            parameters={"output": str(path), "flush_period_s": 0.5},
+        ),
+        tmp_path / "recorder.log",
+    )
 
 
 def wait_done(process: subprocess.Popen) -> list[str]:
@@ -50,17 +62,34 @@ def recorded_bag(ros_domain, tmp_path):
     """A bag of a publisher process, a router process and the recorder process."""
     bag = tmp_path / "traffic.mcap"
     # transient-local data published before the recorder exists must still be recorded
-    publisher = run_helper("publisher", str(REPORTS), "--calls", str(CALLS), "--rate-hz", "400",
-                           stdout=subprocess.PIPE, text=True)
-    router = start_node(NodeSpec("ccav_router", "router_node", "", "router"), tmp_path / "router.log")
+    publisher = run_helper(
+        "publisher",
+        str(REPORTS),
+        "--calls",
+        str(CALLS),
+        "--rate-hz",
+        "400",
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    router = start_node(
+        NodeSpec("ccav_router", "router_node", "", "router"), tmp_path / "router.log"
+    )
     recorder = start_recorder(bag, tmp_path)
     try:
         lines = wait_done(publisher)
         assert lines[-1] == "done", lines
+
         def recorded(topic: str) -> int:  # read from the flushed chunks of the open file
             return {t.topic: t.message_count for t in bag_info(bag).topics}.get(topic, 0)
-        wait_for(lambda: recorded("/ccav/get_route/_service_event") >= 2 * CALLS
-                 and recorded("/ccav/rate_reports") >= REPORTS, what="every message flushed")
+
+        wait_for(
+            lambda: (
+                recorded("/ccav/get_route/_service_event") >= 2 * CALLS
+                and recorded("/ccav/rate_reports") >= REPORTS
+            ),
+            what="every message flushed",
+        )
         recorder.send_signal(signal.SIGINT)
         assert recorder.wait(timeout=30) == 0
     finally:
@@ -89,23 +118,40 @@ def test_bag_is_rosbag2_shaped(recorded_bag) -> None:
 def test_mcap_reader_decodes_what_was_published(recorded_bag) -> None:
     """mcap's reader yields the raw CDR; rclpy decodes every message, mcap_ros2 the topics."""
     with open(recorded_bag, "rb") as stream:
-        records = [(schema.name, channel.topic, message)
-                   for schema, channel, message in make_reader(stream).iter_messages()]
+        records = [
+            (schema.name, channel.topic, message)
+            for schema, channel, message in make_reader(stream).iter_messages()
+        ]
     decoded = {}
     for type_name, topic, message in records:
         assert message.publish_time > 0 and message.log_time >= message.publish_time - 10**9
-        decoded.setdefault(topic, []).append(deserialize_message(message.data, interface_class(type_name)))
+        decoded.setdefault(topic, []).append(
+            deserialize_message(message.data, interface_class(type_name))
+        )
     assert [m.offset_m for m in decoded["/ccav/rate_reports"]] == [float(i) for i in range(REPORTS)]
     fifth = decoded["/ccav/rate_reports"][5]
-    assert (fifth.segment_id, fifth.offset_m, fifth.rate_mbps, fifth.av_id) == (5, 5.0, 60.0, "av_1")
+    assert (fifth.segment_id, fifth.offset_m, fifth.rate_mbps, fifth.av_id) == (
+        5,
+        5.0,
+        60.0,
+        "av_1",
+    )
     events = decoded["/ccav/get_route/_service_event"]
-    assert sorted(e.request[0].start_intersection for e in events if e.request) == list(range(CALLS))
-    assert {e.response[0].status for e in events if e.response} == {GetRoute.Response.STATUS_NO_CELL_MAP}
+    assert sorted(e.request[0].start_intersection for e in events if e.request) == list(
+        range(CALLS)
+    )
+    assert {e.response[0].status for e in events if e.response} == {
+        GetRoute.Response.STATUS_NO_CELL_MAP
+    }
     # mcap_ros2 builds its decoders from the recorded ros2msg schemas alone (it rejects the
     # underscore in service event type names, so it is used on the message topics)
     with open(recorded_bag, "rb") as stream:
-        dynamic = [d.offset_m for _s, _c, _m, d in make_reader(stream, decoder_factories=[DecoderFactory()])
-                   .iter_decoded_messages(topics=["/ccav/rate_reports"])]
+        dynamic = [
+            d.offset_m
+            for _s, _c, _m, d in make_reader(
+                stream, decoder_factories=[DecoderFactory()]
+            ).iter_decoded_messages(topics=["/ccav/rate_reports"])
+        ]
     assert dynamic == [float(i) for i in range(REPORTS)]
 
 
@@ -113,26 +159,42 @@ def test_rosbags_decodes_what_was_published(recorded_bag) -> None:
     with AnyReader([recorded_bag], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
         topics = {c.topic: c for c in reader.connections}
         assert topics["/ccav/rate_reports"].msgcount == REPORTS
-        decoded = [reader.deserialize(raw, c.msgtype) for c, _t, raw in
-                   reader.messages(connections=[topics["/ccav/rate_reports"]])]
+        decoded = [
+            reader.deserialize(raw, c.msgtype)
+            for c, _t, raw in reader.messages(connections=[topics["/ccav/rate_reports"]])
+        ]
         assert [m.offset_m for m in decoded] == [float(i) for i in range(REPORTS)]
-        control = [reader.deserialize(raw, c.msgtype) for c, _t, raw in
-                   reader.messages(connections=[topics["/ccav/bs_7/cell_control"]])]
+        control = [
+            reader.deserialize(raw, c.msgtype)
+            for c, _t, raw in reader.messages(connections=[topics["/ccav/bs_7/cell_control"]])
+        ]
         assert control[0].bs_id == 7 and control[0].optimal_speed_mps == 12.5
         # rosbags registers the service event type under "ccav_msgs/srv/msg/GetRoute_Event"
         event_type = next(k for k in reader.typestore.fielddefs if k.endswith("/GetRoute_Event"))
-        events = [reader.typestore.deserialize_cdr(raw, event_type) for _c, _t, raw in
-                  reader.messages(connections=[topics["/ccav/get_route/_service_event"]])]
-        assert sorted(e.request[0].start_intersection for e in events if len(e.request)) == list(range(CALLS))
+        events = [
+            reader.typestore.deserialize_cdr(raw, event_type)
+            for _c, _t, raw in reader.messages(
+                connections=[topics["/ccav/get_route/_service_event"]]
+            )
+        ]
+        assert sorted(e.request[0].start_intersection for e in events if len(e.request)) == list(
+            range(CALLS)
+        )
 
 
 def test_kill_9_recording_is_readable_and_recoverable(ros_domain, tmp_path) -> None:
     bag = tmp_path / "killed.mcap"
-    publisher = run_helper("publisher", "300", "--rate-hz", "600", stdout=subprocess.PIPE, text=True)
+    publisher = run_helper(
+        "publisher", "300", "--rate-hz", "600", stdout=subprocess.PIPE, text=True
+    )
     recorder = start_recorder(bag, tmp_path)
     try:
         assert wait_done(publisher)[-1] == "done"
-        wait_for(lambda: bag_info(bag).message_count >= 301, timeout_s=10, what="a flush of every message")
+        wait_for(
+            lambda: bag_info(bag).message_count >= 301,
+            timeout_s=10,
+            what="a flush of every message",
+        )
         recorder.send_signal(signal.SIGKILL)
         recorder.wait(timeout=10)
     finally:
@@ -144,7 +206,10 @@ def test_kill_9_recording_is_readable_and_recoverable(ros_domain, tmp_path) -> N
     fixed = tmp_path / "fixed.mcap"
     assert recover(bag, fixed) == torn.message_count
     info = bag_info(fixed)
-    assert info.complete and {t.topic: t.message_count for t in info.topics}["/ccav/rate_reports"] == 300
+    assert (
+        info.complete
+        and {t.topic: t.message_count for t in info.topics}["/ccav/rate_reports"] == 300
+    )
     with AnyReader([fixed], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
         assert sum(1 for _ in reader.messages()) == torn.message_count
 
@@ -156,12 +221,20 @@ def test_oversized_messages_are_counted_not_recorded(ros_context, tmp_path) -> N
 
     from ccav_bringup.recorder_node import RecorderNode
 
-    node = RecorderNode(context=ros_context, namespace="/ccav", parameter_overrides=[
-        Parameter("output", value=str(tmp_path / "run.mcap")), Parameter("max_service_event_bytes", value=1000)])
+    node = RecorderNode(
+        context=ros_context,
+        namespace="/ccav",
+        parameter_overrides=[
+            Parameter("output", value=str(tmp_path / "run.mcap")),
+            Parameter("max_service_event_bytes", value=1000),
+        ],
+    )
     try:
         node._writer.add_topic("/ccav/get_route/_service_event", "ccav_msgs/srv/GetRoute_Event")
         node._writer.add_topic("/ccav/esm", "ccav_msgs/msg/EffectiveSpeedMap")
-        events, esm = (node._make_callback(t) for t in ("/ccav/get_route/_service_event", "/ccav/esm"))
+        events, esm = (
+            node._make_callback(t) for t in ("/ccav/get_route/_service_event", "/ccav/esm")
+        )
         events(b"x" * 1000, {})
         events(b"x" * 1001, {})
         esm(b"x" * 5000, {})  # other topics: max_message_bytes (64 MiB)

@@ -3,6 +3,7 @@
 published, DDS reports no lost message, and every report is either accepted or rejected under a
 counted reason; in this honest run the only rejections are the per-sender vote cap's (an AV that
 reports twice in one bin at one speed class gets one vote: `rejected_duplicate_vote`)."""
+
 from __future__ import annotations
 
 import time
@@ -23,30 +24,59 @@ def test_rate_map_accepts_every_report_the_fleet_sent(ros_probe, tmp_path) -> No
     params_file = tmp_path / "params.yaml"
     params_file.write_text(yaml.safe_dump(params))
     status: dict[str, dict[str, str]] = {}
-    ros_probe.create_subscription(DiagnosticArray, "/diagnostics", lambda m: status.update(
-        {s.name: {kv.key: kv.value for kv in s.values} for s in m.status}), 100)
-    launcher = start_graph(tmp_path, "--simulate", "--params-file", str(params_file), "--bag",
-                           str(tmp_path / "run.mcap"))
+    ros_probe.create_subscription(
+        DiagnosticArray,
+        "/diagnostics",
+        lambda m: status.update({s.name: {kv.key: kv.value for kv in s.values} for s in m.status}),
+        100,
+    )
+    launcher = start_graph(
+        tmp_path,
+        "--simulate",
+        "--params-file",
+        str(params_file),
+        "--bag",
+        str(tmp_path / "run.mcap"),
+    )
     try:
-        spin_until(ros_probe, lambda: status.get("/ccav/fleet", {}).get("phase") == "done", timeout_s=300,
-                   what="the fleet's trips to finish")
+        spin_until(
+            ros_probe,
+            lambda: status.get("/ccav/fleet", {}).get("phase") == "done",
+            timeout_s=300,
+            what="the fleet's trips to finish",
+        )
         time.sleep(0.1)
         fleet, ratemap = (lambda: status["/ccav/fleet"]), (lambda: status["/ccav/ratemap"])
 
         def settled() -> bool:
-            return (ratemap().get("reports_received") == fleet().get("reports_published")
-                    and ratemap().get("queued_reports") == "0")
+            return (
+                ratemap().get("reports_received") == fleet().get("reports_published")
+                and ratemap().get("queued_reports") == "0"
+            )
+
         try:
-            spin_until(ros_probe, settled, timeout_s=15, what="the rate map to receive every report")
+            spin_until(
+                ros_probe, settled, timeout_s=15, what="the rate map to receive every report"
+            )
         finally:
-            print({k: v for k, v in ratemap().items() if k.startswith(("reports", "rejected", "dropped", "lost"))},
-                  "fleet published", fleet().get("reports_published"))
+            print(
+                {
+                    k: v
+                    for k, v in ratemap().items()
+                    if k.startswith(("reports", "rejected", "dropped", "lost"))
+                },
+                "fleet published",
+                fleet().get("reports_published"),
+            )
         sent = int(fleet()["reports_published"])
         rejected = {k: int(v) for k, v in ratemap().items() if k.startswith("rejected_") and int(v)}
         assert sent > 0 and int(ratemap()["reports_accepted"]) + sum(rejected.values()) == sent
         assert set(rejected) <= {"rejected_duplicate_vote"}, rejected
         assert int(ratemap()["reports_accepted"]) >= 0.99 * sent
-        assert int(ratemap().get("lost_messages", "0")) == 0 and int(ratemap()["dropped_queue_full"]) == 0
+        assert (
+            int(ratemap().get("lost_messages", "0")) == 0
+            and int(ratemap()["dropped_queue_full"]) == 0
+        )
         assert launcher.poll() is None
     finally:
         stop_graph(launcher)

@@ -1,4 +1,5 @@
 """The router node over ROS: routes equal the core's, and every bad request gets its status."""
+
 from __future__ import annotations
 
 import json
@@ -25,8 +26,12 @@ R = GetRoute.Response
 
 
 def call(node, client, **fields) -> GetRoute.Response:
-    request = GetRoute.Request(start_intersection=fields.pop("start", 0), goal_intersection=fields.pop("goal", 1),
-                               gamma_mbps=fields.pop("gamma", 55.0), **fields)
+    request = GetRoute.Request(
+        start_intersection=fields.pop("start", 0),
+        goal_intersection=fields.pop("goal", 1),
+        gamma_mbps=fields.pop("gamma", 55.0),
+        **fields,
+    )
     response = call_with_retries(node, client, request, attempt_timeout_s=10.0)
     assert response is not None, "no route response in 3 attempts of 10 s"
     return response
@@ -34,9 +39,15 @@ def call(node, client, **fields) -> GetRoute.Response:
 
 @pytest.fixture
 def router(ros_probe, tmp_path):
-    spec = NodeSpec("ccav_router", "router_node", "", "router", parameters={"scenario": str(SMALL_SCENARIO)})
-    process = subprocess.Popen([find_executable(spec.package, spec.executable), *spec.ros_args()],
-                               env=dict(os.environ), stdout=open(tmp_path / "router.log", "w"), stderr=subprocess.STDOUT)
+    spec = NodeSpec(
+        "ccav_router", "router_node", "", "router", parameters={"scenario": str(SMALL_SCENARIO)}
+    )
+    process = subprocess.Popen(
+        [find_executable(spec.package, spec.executable), *spec.ros_args()],
+        env=dict(os.environ),
+        stdout=open(tmp_path / "router.log", "w"),
+        stderr=subprocess.STDOUT,
+    )
     client = ros_probe.create_client(GetRoute, "/ccav/get_route")
     assert spin_until(ros_probe, client.service_is_ready, what="the router service")
     yield client
@@ -44,31 +55,61 @@ def router(ros_probe, tmp_path):
     assert process.wait(timeout=30) == 0, (tmp_path / "router.log").read_text()
 
 
-def test_router_answers_bad_requests_with_status_codes_and_routes_like_the_core(ros_probe, router) -> None:
+def test_router_answers_bad_requests_with_status_codes_and_routes_like_the_core(
+    ros_probe, router
+) -> None:
     client = router
     assert call(ros_probe, client).status == R.STATUS_NO_CELL_MAP  # before any cell map
     scenario = load_scenario(str(SMALL_SCENARIO))
     radio = scenario.radio_model()
-    maps = [cells_from_model(scenario.network, radio, scenario.bs_xy_m, scenario.esm_speeds_mps, g,
-                             scenario.epsilon, scenario.bin_length_m, revision=1) for g in scenario.gamma_levels_mbps]
-    publishers = [ros_probe.create_publisher(GammaCellMap, f"/ccav/{gamma_topic(m.gamma_mbps)}", MAP_QOS) for m in maps]
+    maps = [
+        cells_from_model(
+            scenario.network,
+            radio,
+            scenario.bs_xy_m,
+            scenario.esm_speeds_mps,
+            g,
+            scenario.epsilon,
+            scenario.bin_length_m,
+            revision=1,
+        )
+        for g in scenario.gamma_levels_mbps
+    ]
+    publishers = [
+        ros_probe.create_publisher(GammaCellMap, f"/ccav/{gamma_topic(m.gamma_mbps)}", MAP_QOS)
+        for m in maps
+    ]
     for publisher, cell_map in zip(publishers, maps):
-        publisher.publish(cell_map_to_msg(cell_map, ros_probe.get_clock().now().to_msg(), scenario.bin_length_m, 0))
+        publisher.publish(
+            cell_map_to_msg(
+                cell_map, ros_probe.get_clock().now().to_msg(), scenario.bin_length_m, 0
+            )
+        )
     snapshot = build_snapshot(scenario.network, scenario.esm_speeds_mps, maps)
     covered = sorted(set().union(*(c.intersections for c in maps[1].cells)))
     start, goal = covered[0], covered[-1]
     expected = route(snapshot, start, goal, 55.0)
     assert expected.status.name == "OK"
-    response = spin_until(ros_probe, lambda: (r := call(ros_probe, client, start=start, goal=goal)).status == R.STATUS_OK and r,
-                          what="a route once the maps arrived")
+    response = spin_until(
+        ros_probe,
+        lambda: (r := call(ros_probe, client, start=start, goal=goal)).status == R.STATUS_OK and r,
+        what="a route once the maps arrived",
+    )
     assert response.trip_duration_s == pytest.approx(expected.trip_duration_s)
     assert list(response.segment_ids) == list(expected.segment_ids)
     assert response.covered_fraction == pytest.approx(1.0) and response.gamma_used_mbps == 55.0
-    assert response.path.header.frame_id == "map" and len(response.path.poses) >= len(response.segment_ids) + 1
+    assert (
+        response.path.header.frame_id == "map"
+        and len(response.path.poses) >= len(response.segment_ids) + 1
+    )
     assert response.planning_time_s > 0 and response.algorithm == "two_layer"
 
     same = call(ros_probe, client, start=start, goal=start)
-    assert same.status == R.STATUS_OK and list(same.intersection_ids) == [start] and same.trip_duration_s == 0.0
+    assert (
+        same.status == R.STATUS_OK
+        and list(same.intersection_ids) == [start]
+        and same.trip_duration_s == 0.0
+    )
     assert call(ros_probe, client, start=10**6).status == R.STATUS_UNKNOWN_START
     assert call(ros_probe, client, goal=-7).status == R.STATUS_UNKNOWN_GOAL
     for gamma in (math.nan, -1.0, 0.0, math.inf):
@@ -80,7 +121,9 @@ def test_router_answers_bad_requests_with_status_codes_and_routes_like_the_core(
     off = call(ros_probe, client, start=far, start_position=_point(1e6, 1e6))
     assert off.status == R.STATUS_OFF_NETWORK and off.message
     xy = scenario.network.intersection_xy_m[start]
-    snapped = call(ros_probe, client, start=far, start_position=_point(xy[0] + 3.0, xy[1] - 2.0), goal=goal)
+    snapped = call(
+        ros_probe, client, start=far, start_position=_point(xy[0] + 3.0, xy[1] - 2.0), goal=goal
+    )
     assert snapped.status == R.STATUS_OK and snapped.intersection_ids[0] == start
     relaxed = call(ros_probe, client, start=start, goal=goal, gamma=45.0)  # served by the 55 map
     assert relaxed.status == R.STATUS_OK and relaxed.gamma_used_mbps == 55.0
@@ -88,8 +131,22 @@ def test_router_answers_bad_requests_with_status_codes_and_routes_like_the_core(
         answer = call(ros_probe, client, start=start, goal=goal, algorithm=algorithm, seed=3)
         assert answer.status in (R.STATUS_OK, R.STATUS_NO_ROUTE) and answer.algorithm == algorithm
     assert call(ros_probe, client, start=start, goal=goal).status == R.STATUS_OK  # still serving
-    live = subprocess.run([sys.executable, "-m", "ccav_bringup.cli", "route", str(start), str(goal), "--live", "--json"],
-                          capture_output=True, text=True, env=dict(os.environ), timeout=120)
+    live = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "ccav_bringup.cli",
+            "route",
+            str(start),
+            str(goal),
+            "--live",
+            "--json",
+        ],
+        capture_output=True,
+        text=True,
+        env=dict(os.environ),
+        timeout=120,
+    )
     assert live.returncode == 0, live.stderr
     answer = json.loads(live.stdout)  # `ccav route --live`: what `ros2 service call` would do
     assert answer["status"] == "OK" and answer["segments"] == list(expected.segment_ids)
@@ -97,4 +154,5 @@ def test_router_answers_bad_requests_with_status_codes_and_routes_like_the_core(
 
 def _point(x: float, y: float):
     from geometry_msgs.msg import Point
+
     return Point(x=x, y=y)

@@ -1,4 +1,5 @@
 """`ccav scenario check`: network size, allowed moves, components and warnings, in one report."""
+
 from __future__ import annotations
 
 import json
@@ -11,8 +12,13 @@ import pytest
 
 
 def ccav(*arguments: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "ccav_bringup.cli", *arguments], text=True, capture_output=True,
-                          env=dict(os.environ), timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "ccav_bringup.cli", *arguments],
+        text=True,
+        capture_output=True,
+        env=dict(os.environ),
+        timeout=300,
+    )
 
 
 def test_check_of_the_default_grid() -> None:
@@ -30,8 +36,10 @@ def osm_scenario(tmp_path) -> Path:
     if not net.is_file():
         pytest.skip("A10KW/osm.net.xml is not in this SUMO package")
     scenario = tmp_path / "a10.yaml"
-    scenario.write_text(f"name: a10\nnetwork: {{kind: sumo, path: {json.dumps(str(net))}}}\n"
-                        "base_stations: {count: 4}\n")
+    scenario.write_text(
+        f"name: a10\nnetwork: {{kind: sumo, path: {json.dumps(str(net))}}}\n"
+        "base_stations: {count: 4}\n"
+    )
     return scenario
 
 
@@ -43,12 +51,18 @@ def test_check_of_an_osm_network_reports_components_and_warns(osm_scenario) -> N
     assert result.returncode == 0, result.stderr
     report = scenario_check(load_scenario(str(osm_scenario)))
     network = load_scenario(str(osm_scenario)).network
-    assert report["allowed_moves"] == len(network.move_from_segment) and report["move_rules"] == "explicit"
+    assert (
+        report["allowed_moves"] == len(network.move_from_segment)
+        and report["move_rules"] == "explicit"
+    )
     assert report["largest_component"] == len(network.largest_component) < report["intersections"]
     assert sum(report["component_sizes"]) <= report["intersections"]
     out = result.stdout
     assert f"{report['intersections']} RIs, {report['segments']} RSs" in out
-    assert f"{report['allowed_moves']} allowed" in out and f"components: {report['components']} " in out
+    assert (
+        f"{report['allowed_moves']} allowed" in out
+        and f"components: {report['components']} " in out
+    )
     assert "warning: only" in out and "largest strongly connected component" in out
 
 

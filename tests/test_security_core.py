@@ -1,5 +1,6 @@
 """Issue 9, in the core: authentication rules and key files, and the estimator's robustness to
 senders with valid keys that lie (flooding, zero-rate denial), with its breakdown points."""
+
 from __future__ import annotations
 
 import json
@@ -29,8 +30,15 @@ PASSES = 10  # survey passes, as the demo's min_samples
 
 
 def new_estimator(**limits) -> RateMapEstimator:
-    return RateMapEstimator(NET, SCENARIO.bs_xy_m, SCENARIO.bin_length_m, SCENARIO.speed_classes_mps,
-                            SCENARIO.gamma_levels_mbps, PASSES, **limits)
+    return RateMapEstimator(
+        NET,
+        SCENARIO.bs_xy_m,
+        SCENARIO.bin_length_m,
+        SCENARIO.speed_classes_mps,
+        SCENARIO.gamma_levels_mbps,
+        PASSES,
+        **limits,
+    )
 
 
 def surveyed(radio: RadioModel, **limits) -> RateMapEstimator:
@@ -45,17 +53,33 @@ def surveyed(radio: RadioModel, **limits) -> RateMapEstimator:
     rng = np.random.default_rng(3)
     for survey_pass in range(PASSES):
         rate = radio.sample_rate_mbps(bs, xy, ESM[segment], rng)
-        estimator.add_reports(bs, xy[:, 0], xy[:, 1], ESM[segment], rate, segment, offset,
-                              [f"survey_{survey_pass}"] * len(bs))
+        estimator.add_reports(
+            bs,
+            xy[:, 0],
+            xy[:, 1],
+            ESM[segment],
+            rate,
+            segment,
+            offset,
+            [f"survey_{survey_pass}"] * len(bs),
+        )
     return estimator
 
 
-def liar_reports(estimator: RateMapEstimator, bins: np.ndarray, bs: int, rate_mbps: float, count: int):
+def liar_reports(
+    estimator: RateMapEstimator, bins: np.ndarray, bs: int, rate_mbps: float, count: int
+):
     """`count` reports of one sender, spread over `bins` (their centres, GPS only)."""
     layout = estimator.layout
     chosen = np.resize(bins, count)
     xy = layout.bin_center_xy_m[chosen]
-    return (np.full(count, bs), xy[:, 0], xy[:, 1], ESM[layout.bin_segment[chosen]], np.full(count, rate_mbps))
+    return (
+        np.full(count, bs),
+        xy[:, 0],
+        xy[:, 1],
+        ESM[layout.bin_segment[chosen]],
+        np.full(count, rate_mbps),
+    )
 
 
 RADIO = SCENARIO.radio_model()
@@ -70,13 +94,17 @@ def test_a_flooding_sender_does_not_grow_cells_into_a_dead_zone() -> None:
         bs = 0
         dead = np.flatnonzero(~estimator.covered_bins(GAMMA, EPSILON, ESM)[:, bs])
         attack = liar_reports(estimator, dead, bs, 75.0, 336_000)
-        senders = ["av_0007"] * 336_000 if limited else None  # None: every report counts (security off)
+        senders = (
+            ["av_0007"] * 336_000 if limited else None
+        )  # None: every report counts (security off)
         estimator.add_reports(*attack, senders=senders)
         attacked = estimator.cells(GAMMA, EPSILON, ESM)
         grown = attacked.cells[bs].covered_length_m - honest.cells[bs].covered_length_m
         if limited:
             assert attacked.cells == honest.cells
-            assert 336_000 - estimator.rejections["duplicate_vote"] <= len(dead)  # a vote per bin at most
+            assert 336_000 - estimator.rejections["duplicate_vote"] <= len(
+                dead
+            )  # a vote per bin at most
         else:
             assert grown > 1000.0  # the same flood without sender limits: the attack works
 
@@ -89,7 +117,9 @@ def test_zero_rate_denial_does_not_erase_a_cell() -> None:
         honest = estimator.cells(GAMMA, EPSILON, ESM)
         bs = int(np.argmax([c.covered_length_m for c in honest.cells]))
         inside = np.flatnonzero(estimator.covered_bins(GAMMA, EPSILON, ESM)[:, bs])
-        estimator.add_reports(*liar_reports(estimator, inside, bs, 0.0, 57_600), senders=["av_0003"] * 57_600)
+        estimator.add_reports(
+            *liar_reports(estimator, inside, bs, 0.0, 57_600), senders=["av_0003"] * 57_600
+        )
         attacked = estimator.cells(GAMMA, EPSILON, ESM)
         if trim:
             assert attacked.cells[bs] == honest.cells[bs]
@@ -99,14 +129,24 @@ def test_zero_rate_denial_does_not_erase_a_cell() -> None:
 
 def test_honest_senders_still_give_exactly_the_model_cells() -> None:
     """The no-liar behaviour: noiseless reports from distinct senders, with the sender limits on."""
-    quiet = RadioModel(NET, SCENARIO.bs_xy_m, replace(SCENARIO.radio, hardening_scale=0.0,
-                                                       measurement_noise_std=0.0), SCENARIO.seed)
+    quiet = RadioModel(
+        NET,
+        SCENARIO.bs_xy_m,
+        replace(SCENARIO.radio, hardening_scale=0.0, measurement_noise_std=0.0),
+        SCENARIO.seed,
+    )
     estimator = surveyed(quiet, trim_senders=1, sender_rate_per_s=1.0, sender_burst=1e6)
     for gamma in SCENARIO.gamma_levels_mbps:
-        assert estimator.cells(gamma, EPSILON, ESM).cells == cells_from_model(
-            NET, quiet, SCENARIO.bs_xy_m, ESM, gamma, EPSILON, SCENARIO.bin_length_m).cells
-        np.testing.assert_array_equal(estimator.covered_bins(gamma, EPSILON, ESM),
-                                      model_covered_bins(estimator.layout, quiet, ESM, gamma, EPSILON))
+        assert (
+            estimator.cells(gamma, EPSILON, ESM).cells
+            == cells_from_model(
+                NET, quiet, SCENARIO.bs_xy_m, ESM, gamma, EPSILON, SCENARIO.bin_length_m
+            ).cells
+        )
+        np.testing.assert_array_equal(
+            estimator.covered_bins(gamma, EPSILON, ESM),
+            model_covered_bins(estimator.layout, quiet, ESM, gamma, EPSILON),
+        )
 
 
 # ---------------------------------------------------------------------- breakdown points, one bin
@@ -114,15 +154,27 @@ TINY = manhattan_grid(2, 2)
 BELOW, ABOVE = 30.0, 60.0  # rates below / above gamma = 55
 
 
-def one_bin_covered(honest_above: int, honest_below: int, liar_rates: list[float], trim: int,
-                    min_samples: int) -> bool:
-    estimator = RateMapEstimator(TINY, TINY.intersection_xy_m[:1], 10.0, (10.0,), (55.0,), min_samples,
-                                 trim_senders=trim)
+def one_bin_covered(
+    honest_above: int, honest_below: int, liar_rates: list[float], trim: int, min_samples: int
+) -> bool:
+    estimator = RateMapEstimator(
+        TINY, TINY.intersection_xy_m[:1], 10.0, (10.0,), (55.0,), min_samples, trim_senders=trim
+    )
     rates = [ABOVE] * honest_above + [BELOW] * honest_below + liar_rates
     n = len(rates)
-    senders = [f"honest_{i}" for i in range(honest_above + honest_below)] + [f"liar_{i}" for i in range(len(liar_rates))]
-    estimator.add_reports(np.zeros(n), np.zeros(n), np.zeros(n), np.full(n, 10.0), rates,
-                          np.zeros(n), np.full(n, 1.0), senders)
+    senders = [f"honest_{i}" for i in range(honest_above + honest_below)] + [
+        f"liar_{i}" for i in range(len(liar_rates))
+    ]
+    estimator.add_reports(
+        np.zeros(n),
+        np.zeros(n),
+        np.zeros(n),
+        np.full(n, 10.0),
+        rates,
+        np.zeros(n),
+        np.full(n, 1.0),
+        senders,
+    )
     return bool(estimator.covered_bins(55.0, 0.05, np.full(TINY.n_segments, 10.0))[0, 0])
 
 
@@ -150,21 +202,46 @@ def test_an_unreported_bin_needs_min_samples_distinct_senders() -> None:
     estimator = RateMapEstimator(TINY, TINY.intersection_xy_m[:1], 10.0, (10.0,), (55.0,), 10)
     n = 5000
     for senders in (["one_liar"] * n, [f"liar_{i % 8}" for i in range(n)]):  # 9 senders in all
-        estimator.add_reports(np.zeros(n), np.zeros(n), np.zeros(n), np.full(n, 10.0), np.full(n, ABOVE),
-                              np.zeros(n), np.full(n, 1.0), senders)
+        estimator.add_reports(
+            np.zeros(n),
+            np.zeros(n),
+            np.zeros(n),
+            np.full(n, 10.0),
+            np.full(n, ABOVE),
+            np.zeros(n),
+            np.full(n, 1.0),
+            senders,
+        )
         assert not estimator.covered_bins(55.0, 0.05, np.full(TINY.n_segments, 10.0))[0, 0]
     assert estimator.sample_counts(np.full(TINY.n_segments, 10.0))[0, 0] == 9
 
 
 def test_sender_rate_limit_is_a_token_bucket() -> None:
-    estimator = RateMapEstimator(TINY, TINY.intersection_xy_m[:1], 10.0, (10.0,), (55.0,), 1,
-                                 sender_rate_per_s=2.0, sender_burst=5)
+    estimator = RateMapEstimator(
+        TINY,
+        TINY.intersection_xy_m[:1],
+        10.0,
+        (10.0,),
+        (55.0,),
+        1,
+        sender_rate_per_s=2.0,
+        sender_burst=5,
+    )
     length = TINY.segment_length_m[0]
 
     def send(count: int, now_s: float, sender: str = "av") -> int:
         offsets = np.linspace(0.5, length - 0.5, count)  # distinct bins: no duplicate votes
-        return estimator.add_reports(np.zeros(count), np.zeros(count), np.zeros(count), np.full(count, 10.0),
-                                     np.full(count, ABOVE), np.zeros(count), offsets, [sender] * count, now_s)
+        return estimator.add_reports(
+            np.zeros(count),
+            np.zeros(count),
+            np.zeros(count),
+            np.full(count, 10.0),
+            np.full(count, ABOVE),
+            np.zeros(count),
+            offsets,
+            [sender] * count,
+            now_s,
+        )
 
     assert send(8, 0.0) == 5 and estimator.rejections["rate_limited"] == 3
     assert send(1, 0.1) == 0  # 0.2 tokens
@@ -173,19 +250,32 @@ def test_sender_rate_limit_is_a_token_bucket() -> None:
 
 
 # ---------------------------------------------------------------------- authentication rules
-FIELDS = dict(av_id="av_0001", frame_id="map", stamp_ns=1_700_000_000_123, bs_id=3, xyz_m=(10.0, 20.0, 0.0),
-              segment_id=-1, offset_m=math.nan, speed_mps=10.0, rate_mbps=60.0, sequence=41)
+FIELDS = dict(
+    av_id="av_0001",
+    frame_id="map",
+    stamp_ns=1_700_000_000_123,
+    bs_id=3,
+    xyz_m=(10.0, 20.0, 0.0),
+    segment_id=-1,
+    offset_m=math.nan,
+    speed_mps=10.0,
+    rate_mbps=60.0,
+    sequence=41,
+)
 
 
 @settings(max_examples=60, deadline=None)
-@given(field=st.sampled_from(sorted(FIELDS)), seed=st.integers(0, 2 ** 16))
+@given(field=st.sampled_from(sorted(FIELDS)), seed=st.integers(0, 2**16))
 def test_a_report_mac_covers_every_field(field, seed) -> None:
     key = bytes(range(32))
     tag = auth.hmac_tag(key, auth.report_bytes(**FIELDS))
     rng = np.random.default_rng(seed)
     value = FIELDS[field]
-    changed = {"av_id": "av_0002", "frame_id": "odom", "xyz_m": (10.0, 20.0, float(rng.integers(1, 9)))}.get(
-        field, value + int(rng.integers(1, 9)) if isinstance(value, int) else 1.5)
+    changed = {
+        "av_id": "av_0002",
+        "frame_id": "odom",
+        "xyz_m": (10.0, 20.0, float(rng.integers(1, 9))),
+    }.get(field, value + int(rng.integers(1, 9)) if isinstance(value, int) else 1.5)
     assert auth.hmac_ok(key, auth.report_bytes(**FIELDS), tag)
     assert not auth.hmac_ok(key, auth.report_bytes(**{**FIELDS, field: changed}), tag)
     assert not auth.hmac_ok(bytes(32), auth.report_bytes(**FIELDS), tag)
@@ -194,14 +284,23 @@ def test_a_report_mac_covers_every_field(field, seed) -> None:
 def test_a_batch_encoding_covers_every_column() -> None:
     columns = {name: np.arange(3) + 1 for name, _ in auth.BATCH_COLUMNS}
     base = auth.batch_bytes("bs_0", "map", 5, 7, ["a", "b", "c"], columns)
-    variants = [auth.batch_bytes("bs_1", "map", 5, 7, ["a", "b", "c"], columns),
-                auth.batch_bytes("bs_0", "map", 5, 8, ["a", "b", "c"], columns),
-                auth.batch_bytes("bs_0", "map", 5, 7, ["a", "bc", ""], columns),
-                auth.batch_bytes("bs_0", "map", 5, 7, ["a", "b"], columns)]
+    variants = [
+        auth.batch_bytes("bs_1", "map", 5, 7, ["a", "b", "c"], columns),
+        auth.batch_bytes("bs_0", "map", 5, 8, ["a", "b", "c"], columns),
+        auth.batch_bytes("bs_0", "map", 5, 7, ["a", "bc", ""], columns),
+        auth.batch_bytes("bs_0", "map", 5, 7, ["a", "b"], columns),
+    ]
     for name, _ in auth.BATCH_COLUMNS:
-        variants.append(auth.batch_bytes("bs_0", "map", 5, 7, ["a", "b", "c"],
-                                         {**columns, name: np.array([1, 2, 4])}))
-        variants.append(auth.batch_bytes("bs_0", "map", 5, 7, ["a", "b", "c"], {**columns, name: np.array([1, 2])}))
+        variants.append(
+            auth.batch_bytes(
+                "bs_0", "map", 5, 7, ["a", "b", "c"], {**columns, name: np.array([1, 2, 4])}
+            )
+        )
+        variants.append(
+            auth.batch_bytes(
+                "bs_0", "map", 5, 7, ["a", "b", "c"], {**columns, name: np.array([1, 2])}
+            )
+        )
     assert len({base, *variants}) == len(variants) + 1
 
 
@@ -210,24 +309,49 @@ def test_the_authenticator_rejects_unknown_forged_and_replayed_reports() -> None
     checker = auth.ReportAuthenticator(keyring, replay_window_s=10.0)
 
     def report(av: str, sequence: int, stamp_ns: int, key: bytes | None = None):
-        data = auth.report_bytes(**{**FIELDS, "av_id": av, "sequence": sequence, "stamp_ns": stamp_ns})
-        return av, data, auth.hmac_tag(keyring.avs.get(av, bytes(32)) if key is None else key, data), sequence, stamp_ns
+        data = auth.report_bytes(
+            **{**FIELDS, "av_id": av, "sequence": sequence, "stamp_ns": stamp_ns}
+        )
+        return (
+            av,
+            data,
+            auth.hmac_tag(keyring.avs.get(av, bytes(32)) if key is None else key, data),
+            sequence,
+            stamp_ns,
+        )
 
-    assert checker.check_report(*report("av_0", 5, 100 * 10 ** 9)) is None
-    assert checker.check_report(*report("av_0", 5, 100 * 10 ** 9)) == "replayed"  # the same report again
-    assert checker.check_report(*report("av_0", 4, 101 * 10 ** 9)) == "replayed"
-    assert checker.check_report(*report("av_0", 6, 80 * 10 ** 9)) == "stale"  # 20 s older than the last
-    assert checker.check_report(*report("av_0", 7, 95 * 10 ** 9)) is None  # within the window
-    assert checker.check_report(*report("av_0", 8, 96 * 10 ** 9), now_ns=200 * 10 ** 9) == "stale"  # behind the clock
-    assert checker.check_report(*report("av_0", 9, 195 * 10 ** 9), now_ns=200 * 10 ** 9) is None
+    assert checker.check_report(*report("av_0", 5, 100 * 10**9)) is None
+    assert (
+        checker.check_report(*report("av_0", 5, 100 * 10**9)) == "replayed"
+    )  # the same report again
+    assert checker.check_report(*report("av_0", 4, 101 * 10**9)) == "replayed"
+    assert (
+        checker.check_report(*report("av_0", 6, 80 * 10**9)) == "stale"
+    )  # 20 s older than the last
+    assert checker.check_report(*report("av_0", 7, 95 * 10**9)) is None  # within the window
+    assert (
+        checker.check_report(*report("av_0", 8, 96 * 10**9), now_ns=200 * 10**9) == "stale"
+    )  # behind the clock
+    assert checker.check_report(*report("av_0", 9, 195 * 10**9), now_ns=200 * 10**9) is None
     assert checker.check_report(*report("mallory", 1, 0)) == "unknown_sender"
-    assert checker.check_report(*report("av_1", 1, 0, key=bytes(32))) == "bad_mac"  # another AV's key
+    assert (
+        checker.check_report(*report("av_1", 1, 0, key=bytes(32))) == "bad_mac"
+    )  # another AV's key
     data = auth.batch_bytes("bs_0", "map", 0, 1, [], {name: [] for name, _ in auth.BATCH_COLUMNS})
     relay_tag = auth.hmac_tag(keyring.relays["bs_0"], data)
     assert checker.check_batch("bs_0", data, relay_tag, 1, 0, ["av_0", "av_1"]) is None
-    assert checker.check_batch("bs_9", data, relay_tag, 2, 0, ["av_0"] * 40) == "unknown_sender"  # unknown relay
-    assert checker.check_batch("bs_0", data, relay_tag, 3, 0, ["av_0", "mallory"]) == "unknown_sender"  # row
-    assert dict(checker.rejections) == {"unknown_sender": 43, "bad_mac": 1, "replayed": 2, "stale": 2}
+    assert (
+        checker.check_batch("bs_9", data, relay_tag, 2, 0, ["av_0"] * 40) == "unknown_sender"
+    )  # unknown relay
+    assert (
+        checker.check_batch("bs_0", data, relay_tag, 3, 0, ["av_0", "mallory"]) == "unknown_sender"
+    )  # row
+    assert dict(checker.rejections) == {
+        "unknown_sender": 43,
+        "bad_mac": 1,
+        "replayed": 2,
+        "stale": 2,
+    }
 
 
 def test_provisioned_keys_sign_verify_and_are_private(tmp_path) -> None:
@@ -236,7 +360,10 @@ def test_provisioned_keys_sign_verify_and_are_private(tmp_path) -> None:
         assert stat.S_IMODE(os.stat(keys / name).st_mode) == 0o600, name
     assert stat.S_IMODE(os.stat(keys).st_mode) == 0o700
     keyring = auth.load_keyring(keys / auth.KEYRING_FILE)
-    assert sorted(keyring.avs) == ["av_0000", "av_0001", "av_0002"] and sorted(keyring.relays) == ["bs_0", "bs_1"]
+    assert sorted(keyring.avs) == ["av_0000", "av_0001", "av_0002"] and sorted(keyring.relays) == [
+        "bs_0",
+        "bs_1",
+    ]
     trust = auth.load_trust(keys / auth.TRUST_FILE)
     signature = auth.load_signing_key(auth.signing_key_path(keys, "ratemap")).sign(b"cells")
     assert trust.verify("ratemap", b"cells", signature)
@@ -247,7 +374,9 @@ def test_provisioned_keys_sign_verify_and_are_private(tmp_path) -> None:
     os.chmod(keys / auth.KEYRING_FILE, 0o644)
     with pytest.raises(auth.KeyFileError, match="0600"):
         auth.load_keyring(keys / auth.KEYRING_FILE)
-    (keys / "bad.json").write_text(json.dumps({"format": auth.KEYRING_FORMAT, "avs": {"a": "zz"}, "relays": {}}))
+    (keys / "bad.json").write_text(
+        json.dumps({"format": auth.KEYRING_FORMAT, "avs": {"a": "zz"}, "relays": {}})
+    )
     os.chmod(keys / "bad.json", 0o600)
     with pytest.raises(auth.KeyFileError, match="not hex"):
         auth.load_keyring(keys / "bad.json")
@@ -265,15 +394,41 @@ def test_sequence_numbers_rise_across_restarts() -> None:
 def test_keys_generate_writes_a_private_keys_directory(tmp_path) -> None:
     import subprocess
     import sys
+
     out = tmp_path / "keys"
-    result = subprocess.run([sys.executable, "-m", "ccav_bringup.cli", "keys", "generate", "--avs", "5",
-                             "--out", str(out), "--scenario", str(SMALL_SCENARIO)], capture_output=True, text=True)
+    result = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "ccav_bringup.cli",
+            "keys",
+            "generate",
+            "--avs",
+            "5",
+            "--out",
+            str(out),
+            "--scenario",
+            str(SMALL_SCENARIO),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert result.returncode == 0, result.stderr
     assert "5 AV keys, 2 BS relay keys, 4 signing keys" in result.stdout
-    assert sorted(p.name for p in out.iterdir()) == ["allocator.pem", "cell_controller_0.pem", "cell_controller_1.pem",
-                                                     "keyring.json", "ratemap.pem", "trust.json"]
-    assert all(stat.S_IMODE(p.stat().st_mode) == 0o600 for p in out.iterdir() if p.name != auth.TRUST_FILE)
-    assert sorted(auth.load_trust(out / auth.TRUST_FILE).roles) == sorted(auth.signer_roles(range(2)))
+    assert sorted(p.name for p in out.iterdir()) == [
+        "allocator.pem",
+        "cell_controller_0.pem",
+        "cell_controller_1.pem",
+        "keyring.json",
+        "ratemap.pem",
+        "trust.json",
+    ]
+    assert all(
+        stat.S_IMODE(p.stat().st_mode) == 0o600 for p in out.iterdir() if p.name != auth.TRUST_FILE
+    )
+    assert sorted(auth.load_trust(out / auth.TRUST_FILE).roles) == sorted(
+        auth.signer_roles(range(2))
+    )
 
 
 def test_sender_votes_survive_a_state_round_trip() -> None:
@@ -281,15 +436,28 @@ def test_sender_votes_survive_a_state_round_trip() -> None:
     offsets = np.linspace(1.0, NET.segment_length_m[0] - 1.0, rows)  # six bins of segment 0
 
     def send(target: RateMapEstimator, now_s: float) -> int:
-        return target.add_reports(np.zeros(rows), np.zeros(rows), np.zeros(rows), np.full(rows, 10.0),
-                                  np.full(rows, ABOVE), np.zeros(rows), offsets, ["a"] * rows, now_s)
+        return target.add_reports(
+            np.zeros(rows),
+            np.zeros(rows),
+            np.zeros(rows),
+            np.full(rows, 10.0),
+            np.full(rows, ABOVE),
+            np.zeros(rows),
+            offsets,
+            ["a"] * rows,
+            now_s,
+        )
 
     estimator = new_estimator(sender_rate_per_s=1.0, sender_burst=3)
     assert send(estimator, 0.0) == 3  # the bucket admits the first three rows
     restored = new_estimator(sender_rate_per_s=1.0, sender_burst=3)
     restored.votes.restore(estimator.votes.state())
-    assert send(restored, 0.5) == 0 and restored.rejections["rate_limited"] == 6  # its bucket is still empty
-    assert send(restored, 10.0) == 0 and restored.rejections["duplicate_vote"] == 3  # rows 0-2: voted already
+    assert (
+        send(restored, 0.5) == 0 and restored.rejections["rate_limited"] == 6
+    )  # its bucket is still empty
+    assert (
+        send(restored, 10.0) == 0 and restored.rejections["duplicate_vote"] == 3
+    )  # rows 0-2: voted already
     assert restored.votes.pairs == estimator.votes.pairs
     with pytest.raises(ValueError):
         restored.votes.restore({**estimator.votes.state(), "tokens": np.zeros(2)})

@@ -1,5 +1,6 @@
 """Issue 9 over ROS: a rogue participant on the DDS domain cannot steer routing. Each test runs
 the attack with security on (it fails) and off (it works: the test could fail)."""
+
 from __future__ import annotations
 
 import dataclasses
@@ -36,10 +37,24 @@ MODES = ("on", "off")
 
 def start_node(tmp_path, package: str, executable: str, name: str, security: str, **parameters):
     keys = auth.provision(tmp_path / "keys", auth.av_ids(4), range(len(SCENARIO.bs_xy_m)))
-    spec = NodeSpec(package, executable, "", name, parameters={
-        "scenario": str(SMALL_SCENARIO), "security": security, "keys_dir": str(keys), **parameters})
-    process = subprocess.Popen([find_executable(package, executable), *spec.ros_args()], env=dict(os.environ),
-                               stdout=open(tmp_path / f"{name}.log", "w"), stderr=subprocess.STDOUT)
+    spec = NodeSpec(
+        package,
+        executable,
+        "",
+        name,
+        parameters={
+            "scenario": str(SMALL_SCENARIO),
+            "security": security,
+            "keys_dir": str(keys),
+            **parameters,
+        },
+    )
+    process = subprocess.Popen(
+        [find_executable(package, executable), *spec.ros_args()],
+        env=dict(os.environ),
+        stdout=open(tmp_path / f"{name}.log", "w"),
+        stderr=subprocess.STDOUT,
+    )
     return process, keys
 
 
@@ -67,70 +82,148 @@ def test_forged_cell_maps_and_esm_are_ignored_by_the_router(ros_probe, tmp_path,
     process, keys = start_node(tmp_path, "ccav_router", "router_node", "router", security)
     try:
         diagnostics = []
-        ros_probe.create_subscription(DiagnosticArray, "/diagnostics", lambda m: diagnostics.extend(m.status), 10)
+        ros_probe.create_subscription(
+            DiagnosticArray, "/diagnostics", lambda m: diagnostics.extend(m.status), 10
+        )
         client = ros_probe.create_client(GetRoute, "/ccav/get_route")
         assert spin_until(ros_probe, client.service_is_ready, what="the router service")
         ratemap_key = auth.load_signing_key(auth.signing_key_path(keys, "ratemap"))
-        genuine = {g: cells_from_model(SCENARIO.network, SCENARIO.radio_model(), SCENARIO.bs_xy_m,
-                                       SCENARIO.esm_speeds_mps, g, SCENARIO.epsilon, SCENARIO.bin_length_m, revision=1)
-                   for g in SCENARIO.gamma_levels_mbps}
-        publishers = {g: ros_probe.create_publisher(GammaCellMap, f"/ccav/{gamma_topic(g)}", MAP_QOS) for g in genuine}
+        genuine = {
+            g: cells_from_model(
+                SCENARIO.network,
+                SCENARIO.radio_model(),
+                SCENARIO.bs_xy_m,
+                SCENARIO.esm_speeds_mps,
+                g,
+                SCENARIO.epsilon,
+                SCENARIO.bin_length_m,
+                revision=1,
+            )
+            for g in SCENARIO.gamma_levels_mbps
+        }
+        publishers = {
+            g: ros_probe.create_publisher(GammaCellMap, f"/ccav/{gamma_topic(g)}", MAP_QOS)
+            for g in genuine
+        }
         stamp = ros_probe.get_clock().now().to_msg()
         for g, cells in genuine.items():
-            publishers[g].publish(sign_map(cell_map_to_msg(cells, stamp, SCENARIO.bin_length_m, 0), "ratemap", ratemap_key))
+            publishers[g].publish(
+                sign_map(
+                    cell_map_to_msg(cells, stamp, SCENARIO.bin_length_m, 0), "ratemap", ratemap_key
+                )
+            )
         covered = genuine[55.0].cells[0].intersections
-        start, goal = min(covered), next(i for i in range(SCENARIO.network.n_intersections)
-                                         if not any(i in c.intersections for c in genuine[55.0].cells))
+        start, goal = (
+            min(covered),
+            next(
+                i
+                for i in range(SCENARIO.network.n_intersections)
+                if not any(i in c.intersections for c in genuine[55.0].cells)
+            ),
+        )
 
         def ask(until=lambda response: True, what: str = "a route response") -> GetRoute.Response:
             deadline = time.monotonic() + 30.0
             while time.monotonic() < deadline:
-                future = client.call_async(GetRoute.Request(start_intersection=start, goal_intersection=goal,
-                                                            gamma_mbps=55.0))
-                response = spin_until(ros_probe, lambda: future.done() and future.result(), what="a route response")
+                future = client.call_async(
+                    GetRoute.Request(
+                        start_intersection=start, goal_intersection=goal, gamma_mbps=55.0
+                    )
+                )
+                response = spin_until(
+                    ros_probe, lambda f=future: f.done() and f.result(), what="a route response"
+                )
                 if until(response):
                     return response
             raise AssertionError(f"timed out waiting for {what}")
 
         genuine_answer = ask(lambda r: r.cell_map_revision == 1, "the genuine map")
         assert genuine_answer.status != GetRoute.Response.STATUS_OK  # the goal lies in no cell
-        everything = tuple(SegmentCoverage(s, 0.0, float(SCENARIO.network.segment_length_m[s]))
-                           for s in range(SCENARIO.network.n_segments))
-        forged_cells = dataclasses.replace(genuine[55.0], revision=99, cells=tuple(
-            dataclasses.replace(cell, segments=everything, full_segments=frozenset(range(SCENARIO.network.n_segments)),
-                                intersections=frozenset(range(SCENARIO.network.n_intersections)))
-            if cell.bs_id == 0 else cell for cell in genuine[55.0].cells))
+        everything = tuple(
+            SegmentCoverage(s, 0.0, float(SCENARIO.network.segment_length_m[s]))
+            for s in range(SCENARIO.network.n_segments)
+        )
+        forged_cells = dataclasses.replace(
+            genuine[55.0],
+            revision=99,
+            cells=tuple(
+                dataclasses.replace(
+                    cell,
+                    segments=everything,
+                    full_segments=frozenset(range(SCENARIO.network.n_segments)),
+                    intersections=frozenset(range(SCENARIO.network.n_intersections)),
+                )
+                if cell.bs_id == 0
+                else cell
+                for cell in genuine[55.0].cells
+            ),
+        )
         later = ros_probe.get_clock().now().to_msg()
         unsigned = cell_map_to_msg(forged_cells, later, SCENARIO.bin_length_m, 0)
         unsigned.key_id, unsigned.signature = "ratemap", bytes(64)
-        forgeries = [unsigned,
-                     sign_map(cell_map_to_msg(forged_cells, later, SCENARIO.bin_length_m, 0), "ratemap",
-                              Ed25519PrivateKey.generate()),  # the rogue's own key
-                     sign_map(cell_map_to_msg(forged_cells, later, SCENARIO.bin_length_m, 0), "allocator",
-                              auth.load_signing_key(auth.signing_key_path(keys, "allocator")))]  # another role's
+        forgeries = [
+            unsigned,
+            sign_map(
+                cell_map_to_msg(forged_cells, later, SCENARIO.bin_length_m, 0),
+                "ratemap",
+                Ed25519PrivateKey.generate(),
+            ),  # the rogue's own key
+            sign_map(
+                cell_map_to_msg(forged_cells, later, SCENARIO.bin_length_m, 0),
+                "allocator",
+                auth.load_signing_key(auth.signing_key_path(keys, "allocator")),
+            ),
+        ]  # another role's
         esm = ros_probe.create_publisher(EffectiveSpeedMap, "/ccav/esm", MAP_QOS)
         slow = esm_to_msg(np.full(SCENARIO.network.n_segments, 1.0), 7, later)
         slow.key_id, slow.signature = "allocator", bytes(64)
         esm.publish(slow)
         if security == "on":
-            for count, forged in enumerate(forgeries, 1):  # one at a time: the map topics keep the last only
+            for count, forged in enumerate(
+                forgeries, 1
+            ):  # one at a time: the map topics keep the last only
                 publishers[55.0].publish(forged)
-                spin_until(ros_probe, lambda: int(counters(diagnostics, "/ccav/router").get(
-                    "rejected_forged_GammaCellMap", 0)) == count, what=f"forged map {count} counted")
+                spin_until(
+                    ros_probe,
+                    lambda count=count: (
+                        int(
+                            counters(diagnostics, "/ccav/router").get(
+                                "rejected_forged_GammaCellMap", 0
+                            )
+                        )
+                        == count
+                    ),
+                    what=f"forged map {count} counted",
+                )
             answer = ask()
-            assert (answer.status, answer.cell_map_revision, answer.esm_revision) == (genuine_answer.status, 1, 0)
-            assert int(counters(diagnostics, "/ccav/router")["rejected_forged_EffectiveSpeedMap"]) == 1
+            assert (answer.status, answer.cell_map_revision, answer.esm_revision) == (
+                genuine_answer.status,
+                1,
+                0,
+            )
+            assert (
+                int(counters(diagnostics, "/ccav/router")["rejected_forged_EffectiveSpeedMap"]) == 1
+            )
             assert counters(diagnostics, "/ccav/router")["security"] == "on"
         else:  # the attack works: the rogue's map is taken as-is
             publishers[55.0].publish(forgeries[0])
-            answer = ask(lambda r: r.cell_map_revision == 99 and r.esm_revision == 7, "the forged map")
+            answer = ask(
+                lambda r: r.cell_map_revision == 99 and r.esm_revision == 7, "the forged map"
+            )
             assert answer.status == GetRoute.Response.STATUS_OK and answer.covered_fraction == 1.0
             assert answer.esm_revision == 7
-            assert spin_until(ros_probe, lambda: counters(diagnostics, "/ccav/router").get("security"),
-                              what="the router's diagnostics").startswith("OFF")
+            assert spin_until(
+                ros_probe,
+                lambda: counters(diagnostics, "/ccav/router").get("security"),
+                what="the router's diagnostics",
+            ).startswith("OFF")
         # parameter services answer anyone: with security on a running node refuses changes
-        future = AsyncParameterClient(ros_probe, "/ccav/router").set_parameters([Parameter("snap_tolerance_m", value=1e6)])
-        result = spin_until(ros_probe, lambda: future.done() and future.result(), what="set_parameters").results[0]
+        future = AsyncParameterClient(ros_probe, "/ccav/router").set_parameters(
+            [Parameter("snap_tolerance_m", value=1e6)]
+        )
+        result = spin_until(
+            ros_probe, lambda: future.done() and future.result(), what="set_parameters"
+        ).results[0]
         assert result.successful == (security == "off"), result.reason
     finally:
         stop_node(process, tmp_path, "router")
@@ -138,9 +231,17 @@ def test_forged_cell_maps_and_esm_are_ignored_by_the_router(ros_probe, tmp_path,
 
 def batch_of(rows: int, av_ids: list[str], rate_mbps: float, bs: int = 0) -> RateReportArray:
     x, y = SCENARIO.network.intersection_xy_m[5] + np.array([40.0, 0.0])  # on the road east of RI 5
-    batch = RateReportArray(av_ids=av_ids, bs_ids=[bs] * rows, x_m=[float(x)] * rows, y_m=[float(y)] * rows,
-                            segment_ids=[-1] * rows, offsets_m=[math.nan] * rows, speeds_mps=[10.0] * rows,
-                            rates_mbps=[rate_mbps] * rows, stamps_ns=[0] * rows)
+    batch = RateReportArray(
+        av_ids=av_ids,
+        bs_ids=[bs] * rows,
+        x_m=[float(x)] * rows,
+        y_m=[float(y)] * rows,
+        segment_ids=[-1] * rows,
+        offsets_m=[math.nan] * rows,
+        speeds_mps=[10.0] * rows,
+        rates_mbps=[rate_mbps] * rows,
+        stamps_ns=[0] * rows,
+    )
     batch.header.frame_id, batch.header.stamp = "map", now_stamp()
     return batch
 
@@ -150,41 +251,81 @@ def test_the_rate_map_takes_only_authentic_fresh_reports(ros_probe, tmp_path, se
     """A signed batch of 3 AVs is taken; its replay, a report of an unknown AV, a report with a
     bad MAC, a replayed single report and an unsigned flood of 75 Mbit/s are rejected and
     counted; the published map is signed by the rate map and built on the genuine reports only."""
-    process, keys = start_node(tmp_path, "ccav_ratemap", "ratemap_node", "ratemap", security,
-                               min_samples=3, recompute_period_s=0.2)
+    process, keys = start_node(
+        tmp_path,
+        "ccav_ratemap",
+        "ratemap_node",
+        "ratemap",
+        security,
+        min_samples=3,
+        recompute_period_s=0.2,
+    )
     try:
         keyring = auth.load_keyring(keys / auth.KEYRING_FILE)
         trust = auth.load_trust(keys / auth.TRUST_FILE)
         maps, diagnostics = [], []
-        ros_probe.create_subscription(GammaCellMap, "/ccav/cell_maps/gamma_55", maps.append, MAP_QOS)
-        ros_probe.create_subscription(DiagnosticArray, "/diagnostics", lambda m: diagnostics.extend(m.status), 10)
+        ros_probe.create_subscription(
+            GammaCellMap, "/ccav/cell_maps/gamma_55", maps.append, MAP_QOS
+        )
+        ros_probe.create_subscription(
+            DiagnosticArray, "/diagnostics", lambda m: diagnostics.extend(m.status), 10
+        )
         single = ros_probe.create_publisher(RateReport, "/ccav/rate_reports", STREAM_QOS)
-        batches = ros_probe.create_publisher(RateReportArray, "/ccav/rate_report_batches", STREAM_QOS)
-        spin_until(ros_probe, lambda: single.get_subscription_count() and batches.get_subscription_count(),
-                   what="the rate map's subscriptions")
+        batches = ros_probe.create_publisher(
+            RateReportArray, "/ccav/rate_report_batches", STREAM_QOS
+        )
+        spin_until(
+            ros_probe,
+            lambda: single.get_subscription_count() and batches.get_subscription_count(),
+            what="the rate map's subscriptions",
+        )
         honest = mac_batch(batch_of(3, auth.av_ids(3), 80.0), "bs_0", 10, keyring.relays["bs_0"])
         batches.publish(honest)
         batches.publish(honest)  # replayed as recorded
         x, y = SCENARIO.network.intersection_xy_m[5] + np.array([40.0, 0.0])
 
         def report(av: str, sequence: int, key: bytes) -> RateReport:
-            message = RateReport(av_id=av, bs_id=0, segment_id=-1, offset_m=math.nan, speed_mps=10.0, rate_mbps=80.0)
+            message = RateReport(
+                av_id=av, bs_id=0, segment_id=-1, offset_m=math.nan, speed_mps=10.0, rate_mbps=80.0
+            )
             message.position.x, message.position.y = float(x), float(y)
             message.header.stamp = now_stamp()
             return mac_report(message, sequence, key)
 
         good = report("av_0003", 5, keyring.avs["av_0003"])
-        for message in (good, good, report("mallory", 1, bytes(32)), report("av_0000", 99, bytes(32))):
+        for message in (
+            good,
+            good,
+            report("mallory", 1, bytes(32)),
+            report("av_0000", 99, bytes(32)),
+        ):
             single.publish(message)
         batches.publish(batch_of(5000, ["av_0001"] * 5000, 75.0, bs=1))  # unsigned flood
         sent = 3 + 3 + 4 + 5000
-        expected = {"reports_accepted": 4, "rejected_auth_replayed": 4, "rejected_auth_unknown_sender": 5001,
-                    "rejected_auth_bad_mac": 1} if security == "on" else {"reports_accepted": sent}
-        spin_until(ros_probe, lambda: all(int(counters(diagnostics, "/ccav/ratemap").get(k, -1)) == v
-                                          for k, v in expected.items()), what=f"counters {expected}")
+        expected = (
+            {
+                "reports_accepted": 4,
+                "rejected_auth_replayed": 4,
+                "rejected_auth_unknown_sender": 5001,
+                "rejected_auth_bad_mac": 1,
+            }
+            if security == "on"
+            else {"reports_accepted": sent}
+        )
+        spin_until(
+            ros_probe,
+            lambda: all(
+                int(counters(diagnostics, "/ccav/ratemap").get(k, -1)) == v
+                for k, v in expected.items()
+            ),
+            what=f"counters {expected}",
+        )
         used = 4 if security == "on" else None  # (a map is republished only when its cells change)
-        cell_map = spin_until(ros_probe, lambda: maps and used in (None, maps[-1].reports_used) and maps[-1],
-                              what=f"a cell map of {used} reports")
+        cell_map = spin_until(
+            ros_probe,
+            lambda: maps and used in (None, maps[-1].reports_used) and maps[-1],
+            what=f"a cell map of {used} reports",
+        )
         if security == "on":
             assert cell_map.key_id == "ratemap"
             assert trust.verify("ratemap", canonical_bytes(cell_map), bytes(cell_map.signature))
@@ -196,66 +337,123 @@ def test_the_rate_map_takes_only_authentic_fresh_reports(ros_probe, tmp_path, se
 
 
 @pytest.mark.parametrize("security", MODES)
-def test_a_rogue_flood_and_a_zero_rate_denial_do_not_change_the_cells(ros_probe, tmp_path, security) -> None:
+def test_a_rogue_flood_and_a_zero_rate_denial_do_not_change_the_cells(
+    ros_probe, tmp_path, security
+) -> None:
     """Issue 9's attacks over ROS: after an honest signed survey, a rogue node floods 75 Mbit/s
     reports for BS 0 into the dead bins next to its cell and zero-rate reports over BS 1's cell. With
     security on they are rejected and the cells stay; with security off both cells change."""
-    process, keys = start_node(tmp_path, "ccav_ratemap", "ratemap_node", "ratemap", security,
-                               min_samples=3, recompute_period_s=0.2)
+    process, keys = start_node(
+        tmp_path,
+        "ccav_ratemap",
+        "ratemap_node",
+        "ratemap",
+        security,
+        min_samples=3,
+        recompute_period_s=0.2,
+    )
     try:
         relay = auth.load_keyring(keys / auth.KEYRING_FILE).relays["bs_0"]
         maps, diagnostics = [], []
-        ros_probe.create_subscription(GammaCellMap, "/ccav/cell_maps/gamma_55", maps.append, MAP_QOS)
-        ros_probe.create_subscription(DiagnosticArray, "/diagnostics", lambda m: diagnostics.extend(m.status), 10)
-        batches = ros_probe.create_publisher(RateReportArray, "/ccav/rate_report_batches", STREAM_QOS)
+        ros_probe.create_subscription(
+            GammaCellMap, "/ccav/cell_maps/gamma_55", maps.append, MAP_QOS
+        )
+        ros_probe.create_subscription(
+            DiagnosticArray, "/diagnostics", lambda m: diagnostics.extend(m.status), 10
+        )
+        batches = ros_probe.create_publisher(
+            RateReportArray, "/ccav/rate_report_batches", STREAM_QOS
+        )
         spin_until(ros_probe, batches.get_subscription_count, what="the rate map's subscription")
-        truth = cells_from_model(SCENARIO.network, SCENARIO.radio_model(), SCENARIO.bs_xy_m, SCENARIO.esm_speeds_mps,
-                                 55.0, SCENARIO.epsilon, SCENARIO.bin_length_m)
+        truth = cells_from_model(
+            SCENARIO.network,
+            SCENARIO.radio_model(),
+            SCENARIO.bs_xy_m,
+            SCENARIO.esm_speeds_mps,
+            55.0,
+            SCENARIO.epsilon,
+            SCENARIO.bin_length_m,
+        )
         layout = BinLayout(SCENARIO.network, SCENARIO.bin_length_m)
         bins = np.arange(layout.n_bins)
         covered = {b: np.zeros(len(bins), dtype=bool) for b in (0, 1)}
         for b in (0, 1):
             for cover in truth.cells[b].segments:
-                covered[b] |= ((layout.bin_segment == cover.segment_id) & (layout.bin_start_m >= cover.start_m - 1e-6)
-                               & (layout.bin_end_m <= cover.end_m + 1e-6))
+                covered[b] |= (
+                    (layout.bin_segment == cover.segment_id)
+                    & (layout.bin_start_m >= cover.start_m - 1e-6)
+                    & (layout.bin_end_m <= cover.end_m + 1e-6)
+                )
 
-        def rows(chosen: np.ndarray, bs: int, rates: np.ndarray, senders: list[str]) -> RateReportArray:
+        def rows(
+            chosen: np.ndarray, bs: int, rates: np.ndarray, senders: list[str]
+        ) -> RateReportArray:
             segment = layout.bin_segment[chosen]
             batch = RateReportArray(
-                av_ids=senders, bs_ids=[bs] * len(chosen), x_m=[0.0] * len(chosen), y_m=[0.0] * len(chosen),
-                segment_ids=segment.tolist(), offsets_m=(0.5 * (layout.bin_start_m[chosen]
-                                                                 + layout.bin_end_m[chosen])).tolist(),
-                speeds_mps=SCENARIO.esm_speeds_mps[segment].tolist(), rates_mbps=rates.tolist(),
-                stamps_ns=[0] * len(chosen))
+                av_ids=senders,
+                bs_ids=[bs] * len(chosen),
+                x_m=[0.0] * len(chosen),
+                y_m=[0.0] * len(chosen),
+                segment_ids=segment.tolist(),
+                offsets_m=(0.5 * (layout.bin_start_m[chosen] + layout.bin_end_m[chosen])).tolist(),
+                speeds_mps=SCENARIO.esm_speeds_mps[segment].tolist(),
+                rates_mbps=rates.tolist(),
+                stamps_ns=[0] * len(chosen),
+            )
             batch.header.frame_id, batch.header.stamp = "map", now_stamp()
             return batch
 
-        for sequence, av in enumerate(auth.av_ids(3), 1):  # the survey: the model's verdict, one vote per bin and BS
+        for sequence, av in enumerate(
+            auth.av_ids(3), 1
+        ):  # the survey: the model's verdict, one vote per bin and BS
             for b in (0, 1):
-                batches.publish(mac_batch(rows(bins, b, np.where(covered[b], 80.0, 20.0), [av] * len(bins)),
-                                          "bs_0", 2 * sequence + b, relay))
+                batches.publish(
+                    mac_batch(
+                        rows(bins, b, np.where(covered[b], 80.0, 20.0), [av] * len(bins)),
+                        "bs_0",
+                        2 * sequence + b,
+                        relay,
+                    )
+                )
         honest_count = 3 * 2 * len(bins)
-        honest = spin_until(ros_probe, lambda: maps and maps[-1].reports_used == honest_count and maps[-1],
-                            what="the surveyed cells")
+        honest = spin_until(
+            ros_probe,
+            lambda: maps and maps[-1].reports_used == honest_count and maps[-1],
+            what="the surveyed cells",
+        )
         lengths = [c.covered_length_m for c in honest.cells]
         assert lengths[0] > 0 and lengths[1] > 0
         dead = np.flatnonzero(~covered[0])  # the 200 dead bins nearest BS 0, 100 reports each
-        nearest = dead[np.argsort(np.hypot(*(layout.bin_center_xy_m[dead] - SCENARIO.bs_xy_m[0]).T))[:200]]
+        nearest = dead[
+            np.argsort(np.hypot(*(layout.bin_center_xy_m[dead] - SCENARIO.bs_xy_m[0]).T))[:200]
+        ]
         flood = np.resize(nearest, 20_000)
         denial = np.resize(np.flatnonzero(covered[1]), 20_000)
         batches.publish(rows(flood, 0, np.full(len(flood), 75.0), ["av_0001"] * len(flood)))
         batches.publish(rows(denial, 1, np.zeros(len(denial)), ["av_0002"] * len(denial)))
         if security == "on":
-            spin_until(ros_probe, lambda: counters(diagnostics, "/ccav/ratemap").get(
-                "rejected_auth_unknown_sender") == "40000", what="the attack rejected")
+            spin_until(
+                ros_probe,
+                lambda: (
+                    counters(diagnostics, "/ccav/ratemap").get("rejected_auth_unknown_sender")
+                    == "40000"
+                ),
+                what="the attack rejected",
+            )
             settled = time.monotonic() + 1.0  # five recompute periods later
             spin_until(ros_probe, lambda: time.monotonic() > settled, what="five recompute periods")
             assert [c.covered_length_m for c in maps[-1].cells] == lengths
             assert maps[-1].revision == honest.revision
         else:
-            attacked = spin_until(ros_probe, lambda: maps[-1].reports_used == honest_count + 40_000 and maps[-1],
-                                  what="the attack taken")
-            assert attacked.cells[0].covered_length_m > lengths[0] and attacked.cells[1].covered_length_m < lengths[1]
+            attacked = spin_until(
+                ros_probe,
+                lambda: maps[-1].reports_used == honest_count + 40_000 and maps[-1],
+                what="the attack taken",
+            )
+            assert (
+                attacked.cells[0].covered_length_m > lengths[0]
+                and attacked.cells[1].covered_length_m < lengths[1]
+            )
         assert process.poll() is None
     finally:
         stop_node(process, tmp_path, "ratemap")

@@ -1,4 +1,5 @@
 """One-command setup: idempotent (a second run skips straight to the job) and what CI runs."""
+
 import os
 import pathlib
 import subprocess
@@ -9,8 +10,13 @@ REPO = pathlib.Path(__file__).resolve().parents[1]
 
 def test_second_setup_run_does_nothing_and_is_fast() -> None:
     started = time.monotonic()
-    result = subprocess.run([str(REPO / "scripts" / "setup.sh")], capture_output=True, text=True,
-                            env={k: v for k, v in os.environ.items()}, check=True)
+    result = subprocess.run(
+        [str(REPO / "scripts" / "setup.sh")],
+        capture_output=True,
+        text=True,
+        env={k: v for k, v in os.environ.items()},
+        check=True,
+    )
     elapsed_s = time.monotonic() - started
     assert "installing" not in result.stderr and "building" not in result.stderr, result.stderr
     assert elapsed_s < 5.0, f"warm setup took {elapsed_s:.1f} s"
@@ -18,15 +24,24 @@ def test_second_setup_run_does_nothing_and_is_fast() -> None:
 
 def test_ci_runs_exactly_the_readme_test_command() -> None:
     ci = (REPO / ".ci" / "run").read_text()
-    commands = [line for line in ci.splitlines() if line.strip() and not line.startswith(("#", "set ", "cd "))]
+    commands = [
+        line
+        for line in ci.splitlines()
+        if line.strip() and not line.startswith(("#", "set ", "cd "))
+    ]
     assert commands == ["exec ./ccav test"]
     assert "./ccav test" in (REPO / "README.md").read_text()
 
 
 def test_lock_pins_every_requirement() -> None:
-    lock = {line.split("==")[0].lower() for line in (REPO / "requirements.lock").read_text().splitlines()
-            if "==" in line}
-    wanted = [line.split("[")[0].strip().lower().replace("_", "-")
-              for line in (REPO / "requirements.in").read_text().splitlines()
-              if line.strip() and not line.startswith("#")]
+    lock = {
+        line.split("==")[0].lower()
+        for line in (REPO / "requirements.lock").read_text().splitlines()
+        if "==" in line
+    }
+    wanted = [
+        line.split("[")[0].strip().lower().replace("_", "-")
+        for line in (REPO / "requirements.in").read_text().splitlines()
+        if line.strip() and not line.startswith("#")
+    ]
     assert [w for w in wanted if w not in {x.replace("_", "-") for x in lock}] == []

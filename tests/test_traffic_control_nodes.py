@@ -1,4 +1,5 @@
 """Controllers (Lemma 1) and the allocator (Lemma 2, ESM) as running nodes, fed a cell map."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -34,52 +35,100 @@ def set_parameter(node, target: str, name: str, value):
 
 def test_controllers_and_allocator_follow_the_cell_map(ros_probe, tmp_path) -> None:
     scenario = load_scenario(str(SMALL_SCENARIO))
-    cells = cells_from_model(scenario.network, scenario.radio_model(), scenario.bs_xy_m,
-                             scenario.esm_speeds_mps, scenario.gamma_mbps, scenario.epsilon,
-                             scenario.bin_length_m)
+    cells = cells_from_model(
+        scenario.network,
+        scenario.radio_model(),
+        scenario.bs_xy_m,
+        scenario.esm_speeds_mps,
+        scenario.gamma_mbps,
+        scenario.epsilon,
+        scenario.bin_length_m,
+    )
     received: dict[str, list] = {"control_0": [], "control_1": [], "allocation": [], "esm": []}
-    ros_probe.create_subscription(CellControl, "/ccav/bs_0/cell_control", received["control_0"].append, MAP_QOS)
-    ros_probe.create_subscription(CellControl, "/ccav/bs_1/cell_control", received["control_1"].append, MAP_QOS)
-    ros_probe.create_subscription(ChannelAllocation, "/ccav/channel_allocation", received["allocation"].append, MAP_QOS)
+    ros_probe.create_subscription(
+        CellControl, "/ccav/bs_0/cell_control", received["control_0"].append, MAP_QOS
+    )
+    ros_probe.create_subscription(
+        CellControl, "/ccav/bs_1/cell_control", received["control_1"].append, MAP_QOS
+    )
+    ros_probe.create_subscription(
+        ChannelAllocation, "/ccav/channel_allocation", received["allocation"].append, MAP_QOS
+    )
     ros_probe.create_subscription(EffectiveSpeedMap, "/ccav/esm", received["esm"].append, MAP_QOS)
     publisher = ros_probe.create_publisher(GammaCellMap, "/ccav/cell_maps/gamma_55", MAP_QOS)
-    publisher.publish(cell_map_to_msg(cells, ros_probe.get_clock().now().to_msg(), scenario.bin_length_m, 0))
-    launcher = start_graph(tmp_path, "--no-record", "--compose", "all", "--insecure")  # injects an unsigned map
+    publisher.publish(
+        cell_map_to_msg(cells, ros_probe.get_clock().now().to_msg(), scenario.bin_length_m, 0)
+    )
+    launcher = start_graph(
+        tmp_path, "--no-record", "--compose", "all", "--insecure"
+    )  # injects an unsigned map
     try:
-        allocation = spin_until(ros_probe, lambda: received["allocation"] and received["allocation"][-1],
-                                what="a channel allocation")
+        allocation = spin_until(
+            ros_probe,
+            lambda: received["allocation"] and received["allocation"][-1],
+            what="a channel allocation",
+        )
         assert sum(allocation.channels) == pytest.approx(10.0)
         assert sorted(allocation.bs_ids) == [0, 1]
 
         def applied(key: str, bs: int):
             share = allocation.channels[list(allocation.bs_ids).index(bs)]
-            return next((m for m in reversed(received[key]) if m.allocated_channels == pytest.approx(share)), None)
+            return next(
+                (
+                    m
+                    for m in reversed(received[key])
+                    if m.allocated_channels == pytest.approx(share)
+                ),
+                None,
+            )
 
         for bs, key in ((0, "control_0"), (1, "control_1")):
-            control = spin_until(ros_probe, lambda: applied(key, bs), what=f"bs {bs} applying its channels")
+            control = spin_until(
+                ros_probe,
+                lambda key=key, bs=bs: applied(key, bs),
+                what=f"bs {bs} applying its channels",
+            )
             geometry = cell_geometry(scenario.network, cells, bs, 3.0)
             parameters = cctc_parameters_from_msg(control.parameters)
             v_star = maximise_cell_flow(parameters, geometry).speed_mps
             assert control.optimal_speed_mps == pytest.approx(v_star)  # Lemma 1
-            assert v_star == pytest.approx(lemma1_optimal_speed_mps(parameters))  # = the closed form here
+            assert v_star == pytest.approx(
+                lemma1_optimal_speed_mps(parameters)
+            )  # = the closed form here
             n = max_controllable_avs(v_star, parameters, control.allocated_channels)
             assert control.max_controllable_avs == n
             assert control.cell_sum_flow_av_per_min == pytest.approx(
-                cell_sum_flow_av_per_min(n, v_star, geometry, parameters))
-            assert (control.lanes, control.road_area_m2) == (geometry.lanes, pytest.approx(geometry.road_area_m2))
-        v_star = {0: received["control_0"][-1].optimal_speed_mps, 1: received["control_1"][-1].optimal_speed_mps}
+                cell_sum_flow_av_per_min(n, v_star, geometry, parameters)
+            )
+            assert (control.lanes, control.road_area_m2) == (
+                geometry.lanes,
+                pytest.approx(geometry.road_area_m2),
+            )
+        v_star = {
+            0: received["control_0"][-1].optimal_speed_mps,
+            1: received["control_1"][-1].optimal_speed_mps,
+        }
         expected_esm = effective_speed_map(scenario.network, cells, v_star)
-        spin_until(ros_probe, lambda: received["esm"] and np.allclose(received["esm"][-1].speeds_mps, expected_esm),
-                   what="the ESM of the controllers' v*")
-        assert [e.revision for e in received["esm"]] == sorted({e.revision for e in received["esm"]})
+        spin_until(
+            ros_probe,
+            lambda: received["esm"] and np.allclose(received["esm"][-1].speeds_mps, expected_esm),
+            what="the ESM of the controllers' v*",
+        )
+        assert [e.revision for e in received["esm"]] == sorted(
+            {e.revision for e in received["esm"]}
+        )
 
         refused = set_parameter(ros_probe, "/ccav/bs_0/cell_controller", "alpha", 0.5)
         assert not refused.successful and "alpha" in refused.reason
         accepted = set_parameter(ros_probe, "/ccav/bs_0/cell_controller", "alpha", 4.0)
         assert accepted.successful
-        slower = spin_until(ros_probe, lambda: next((m for m in reversed(received["control_0"])
-                                                     if m.parameters.alpha == 4.0), None),
-                            what="the controller applying alpha = 4")
+        slower = spin_until(
+            ros_probe,
+            lambda: next(
+                (m for m in reversed(received["control_0"]) if m.parameters.alpha == 4.0), None
+            ),
+            what="the controller applying alpha = 4",
+        )
         assert slower.optimal_speed_mps < v_star[0]  # v* falls with alpha (Lemma 1)
     finally:
         assert stop_graph(launcher) == 0, (tmp_path / "launcher.log").read_text()

@@ -8,6 +8,7 @@ subscribes, waits for the gamma cell map that counts every one of those reports,
 intersections of the largest cell.
 Prints one JSON line {reports_sent, reports_used, status, segments, cell_map_revision}.
 """
+
 import argparse
 import json
 import math
@@ -50,37 +51,71 @@ def main() -> None:
     maps: list[GammaCellMap] = []
     node.create_subscription(GammaCellMap, gamma_topic(scenario.gamma_mbps), maps.append, MAP_QOS)
     router = node.create_client(GetRoute, "get_route", qos_profile=SERVICE_QOS)
-    spin_until(node, lambda: reports.get_subscription_count() >= 1, deadline, "the rate map across the link")
+    spin_until(
+        node,
+        lambda: reports.get_subscription_count() >= 1,
+        deadline,
+        "the rate map across the link",
+    )
     sent = 0
-    for trace in survey_traces(scenario.network, scenario.speed_classes_mps, scenario.min_samples,
-                               scenario.bin_length_m):
+    for trace in survey_traces(
+        scenario.network, scenario.speed_classes_mps, scenario.min_samples, scenario.bin_length_m
+    ):
         m = measure(radio, trace, rng)
         n = len(m.bs_id)
-        reports.publish(RateReportArray(
-            av_ids=["survey"] * n, bs_ids=m.bs_id.astype(np.int32).tolist(), x_m=m.xy_m[:, 0].tolist(),
-            y_m=m.xy_m[:, 1].tolist(), segment_ids=[RateReport.NO_SEGMENT] * n, offsets_m=[math.nan] * n,
-            speeds_mps=m.speed_mps.tolist(), rates_mbps=m.rate_mbps.tolist(),
-            stamps_ns=(m.t_s * 1e9).astype(np.int64).tolist()))
+        reports.publish(
+            RateReportArray(
+                av_ids=["survey"] * n,
+                bs_ids=m.bs_id.astype(np.int32).tolist(),
+                x_m=m.xy_m[:, 0].tolist(),
+                y_m=m.xy_m[:, 1].tolist(),
+                segment_ids=[RateReport.NO_SEGMENT] * n,
+                offsets_m=[math.nan] * n,
+                speeds_mps=m.speed_mps.tolist(),
+                rates_mbps=m.rate_mbps.tolist(),
+                stamps_ns=(m.t_s * 1e9).astype(np.int64).tolist(),
+            )
+        )
         sent += n
         rclpy.spin_once(node, timeout_sec=0.0)
-    cell_map = spin_until(node, lambda: next((c for c in maps if c.reports_used >= sent), None), deadline,
-                          f"a cell map counting all {sent} reports")
+    cell_map = spin_until(
+        node,
+        lambda: next((c for c in maps if c.reports_used >= sent), None),
+        deadline,
+        f"a cell map counting all {sent} reports",
+    )
     cell = max(cell_map.cells, key=lambda c: len(c.intersection_ids))
     xy = scenario.network.intersection_xy_m[list(cell.intersection_ids)]
-    far = np.unravel_index(np.argmax(np.linalg.norm(xy[:, None] - xy[None, :], axis=2)), (len(xy), len(xy)))
+    far = np.unravel_index(
+        np.argmax(np.linalg.norm(xy[:, None] - xy[None, :], axis=2)), (len(xy), len(xy))
+    )
     start, goal = (int(cell.intersection_ids[i]) for i in far)
     spin_until(node, router.service_is_ready, deadline, "/ccav/get_route across the link")
     while True:  # until the router answers on that cell map (it may receive it after us)
-        future = router.call_async(GetRoute.Request(start_intersection=start, goal_intersection=goal,
-                                                    gamma_mbps=scenario.gamma_mbps))
-        response = spin_until(node, lambda: future.done() and future.result(), deadline, "the route")
+        future = router.call_async(
+            GetRoute.Request(
+                start_intersection=start, goal_intersection=goal, gamma_mbps=scenario.gamma_mbps
+            )
+        )
+        response = spin_until(node, lambda f=future: f.done() and f.result(), deadline, "the route")
         if response.cell_map_revision >= cell_map.revision or time.monotonic() > deadline:
             break
         time.sleep(0.1)
-    print(json.dumps({"reports_sent": sent, "reports_used": cell_map.reports_used, "status": response.status,
-                      "start": start, "goal": goal, "segments": list(response.segment_ids),
-                      "covered_fraction": response.covered_fraction,
-                      "cell_map_revision": response.cell_map_revision}), flush=True)
+    print(
+        json.dumps(
+            {
+                "reports_sent": sent,
+                "reports_used": cell_map.reports_used,
+                "status": response.status,
+                "start": start,
+                "goal": goal,
+                "segments": list(response.segment_ids),
+                "covered_fraction": response.covered_fraction,
+                "cell_map_revision": response.cell_map_revision,
+            }
+        ),
+        flush=True,
+    )
     node.destroy_node()
     rclpy.shutdown()
 

@@ -5,6 +5,7 @@ Publishes a transient-local CellControl first (before any recorder may be up), t
 RateReports with offset_m = index, then N GetRoute calls; prints 'done' and lingers until
 SIGINT/SIGTERM so transient-local data stays available.
 """
+
 import argparse
 import signal
 import sys
@@ -30,18 +31,32 @@ def main() -> None:
     control.publish(CellControl(bs_id=7, optimal_speed_mps=12.5, max_controllable_avs=10))
     reports = node.create_publisher(RateReport, "rate_reports", STREAM_QOS)
     deadline = time.monotonic() + 30
-    while reports.get_subscription_count() < arguments.wait_subscribers and time.monotonic() < deadline:
+    while (
+        reports.get_subscription_count() < arguments.wait_subscribers
+        and time.monotonic() < deadline
+    ):
         rclpy.spin_once(node, timeout_sec=0.05)
     period_s = 1.0 / arguments.rate_hz if arguments.rate_hz > 0 else 0.0
     start = time.monotonic()
     for index in range(arguments.count):
-        reports.publish(RateReport(av_id="av_1", bs_id=2, segment_id=index, offset_m=float(index),
-                                   speed_mps=10.0, rate_mbps=55.0 + index % 7))
+        reports.publish(
+            RateReport(
+                av_id="av_1",
+                bs_id=2,
+                segment_id=index,
+                offset_m=float(index),
+                speed_mps=10.0,
+                rate_mbps=55.0 + index % 7,
+            )
+        )
         if period_s:
             time.sleep(max(0.0, start + (index + 1) * period_s - time.monotonic()))
     client = node.create_client(GetRoute, "get_route")
-    while arguments.calls and node.count_subscribers("/ccav/get_route/_service_event") < 1 \
-            and time.monotonic() < deadline:  # the recorder records calls once it subscribed
+    while (
+        arguments.calls
+        and node.count_subscribers("/ccav/get_route/_service_event") < 1
+        and time.monotonic() < deadline
+    ):  # the recorder records calls once it subscribed
         rclpy.spin_once(node, timeout_sec=0.05)
     if arguments.calls:
         time.sleep(1.0)  # and once the router's event writer has matched the recorder's reader
@@ -49,8 +64,9 @@ def main() -> None:
         if not client.wait_for_service(timeout_sec=20):
             print("no router", flush=True)
             sys.exit(2)
-        future = client.call_async(GetRoute.Request(start_intersection=call, goal_intersection=5,
-                                                    gamma_mbps=55.0))
+        future = client.call_async(
+            GetRoute.Request(start_intersection=call, goal_intersection=5, gamma_mbps=55.0)
+        )
         rclpy.spin_until_future_complete(node, future, timeout_sec=10)
         print(f"call {call} status {future.result().status}", flush=True)
     print("done", flush=True)

@@ -1,10 +1,16 @@
+import pathlib
+
+from catkin_pkg.package import parse_package
 from setuptools import find_packages, setup
 
-PACKAGE = "ccav_cell_controller"
+# name, version, maintainers, description, licence: package.xml is the one source
+PACKAGE_XML = parse_package(str(pathlib.Path(__file__).resolve().parent))
+
+PACKAGE = PACKAGE_XML.name
 
 setup(
     name=PACKAGE,
-    version="0.1.0",
+    version=PACKAGE_XML.version,
     packages=find_packages(exclude=["test"]),
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
@@ -12,9 +18,14 @@ setup(
     ],
     include_package_data=True,
     zip_safe=True,
-    maintainer="CCAV team",
-    maintainer_email="ccav-team@example.com",
-    description="CCAV per-BS cell controller (Lemma 1) and channel allocator (Lemma 2) nodes; builds the effective speed map.",
-    license="Apache-2.0",
-    entry_points={"console_scripts": ["cell_controller_node = ccav_cell_controller.cell_controller_node:main", "allocator_node = ccav_cell_controller.allocator_node:main"]},
+    maintainer=", ".join(m.name for m in PACKAGE_XML.maintainers),
+    maintainer_email=PACKAGE_XML.maintainers[0].email,
+    description=PACKAGE_XML.description,
+    license=", ".join(PACKAGE_XML.licenses),
+    entry_points={
+        "console_scripts": [
+            "cell_controller_node = ccav_cell_controller.cell_controller_node:main",
+            "allocator_node = ccav_cell_controller.allocator_node:main",
+        ]
+    },
 )

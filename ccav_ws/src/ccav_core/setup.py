@@ -1,20 +1,27 @@
+import pathlib
+
+from catkin_pkg.package import parse_package
 from setuptools import find_packages, setup
 
-PACKAGE = "ccav_core"
+# name, version, maintainers, description, licence: package.xml is the one source
+PACKAGE_XML = parse_package(str(pathlib.Path(__file__).resolve().parent))
+
+PACKAGE = PACKAGE_XML.name
 
 setup(
     name=PACKAGE,
-    version="0.1.0",
+    version=PACKAGE_XML.version,
     packages=find_packages(exclude=["test"]),
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
     ],
-    package_data={PACKAGE: ["scenarios/*.yaml", "scenarios/*.net.xml", "scenarios/*.csv", "scenarios/*.md"]},
+    package_data={
+        PACKAGE: ["scenarios/*.yaml", "scenarios/*.net.xml", "scenarios/*.csv", "scenarios/*.md"]
+    },
     zip_safe=True,
-    maintainer="CCAV team",
-    maintainer_email="ccav-team@example.com",
-    description="CCAV functional core: road networks, radio model, gamma-rate cells, routing, CCTC (Lemmas 1 and 2), metrics. Plain Python, no ROS imports.",
-    license="Apache-2.0",
-    entry_points={"console_scripts": []},
+    maintainer=", ".join(m.name for m in PACKAGE_XML.maintainers),
+    maintainer_email=PACKAGE_XML.maintainers[0].email,
+    description=PACKAGE_XML.description,
+    license=", ".join(PACKAGE_XML.licenses),
 )

@@ -1,10 +1,16 @@
+import pathlib
+
+from catkin_pkg.package import parse_package
 from setuptools import find_packages, setup
 
-PACKAGE = "ccav_router"
+# name, version, maintainers, description, licence: package.xml is the one source
+PACKAGE_XML = parse_package(str(pathlib.Path(__file__).resolve().parent))
+
+PACKAGE = PACKAGE_XML.name
 
 setup(
     name=PACKAGE,
-    version="0.1.0",
+    version=PACKAGE_XML.version,
     packages=find_packages(exclude=["test"]),
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
@@ -12,9 +18,9 @@ setup(
     ],
     include_package_data=True,
     zip_safe=True,
-    maintainer="CCAV team",
-    maintainer_email="ccav-team@example.com",
-    description="CCAV router node: communication-constrained routes (two-layer scheme and baselines) over GetRoute.",
-    license="Apache-2.0",
+    maintainer=", ".join(m.name for m in PACKAGE_XML.maintainers),
+    maintainer_email=PACKAGE_XML.maintainers[0].email,
+    description=PACKAGE_XML.description,
+    license=", ".join(PACKAGE_XML.licenses),
     entry_points={"console_scripts": ["router_node = ccav_router.router_node:main"]},
 )

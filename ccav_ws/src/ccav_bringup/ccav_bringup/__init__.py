@@ -1,1 +1,3 @@
-"""CCAV bring-up: launcher, component container, MCAP recorder, the ccav CLI, parameter files and scenarios."""
+"""CCAV bring-up: launcher, component container, MCAP recorder, the ccav CLI, parameter files and
+scenarios.
+"""

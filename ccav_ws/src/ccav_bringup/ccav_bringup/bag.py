@@ -6,6 +6,7 @@ topic with `offered_qos_profiles` (YAML) and `topic_type_hash` metadata; log_tim
 time and publish_time = source time, in nanoseconds. Service events (`pkg/srv/Name_Event`)
 get a schema built from the .srv file, so `rosbags` and mcap_ros2 can decode them.
 """
+
 from __future__ import annotations
 
 import datetime
@@ -28,9 +29,27 @@ PROFILE = "ros2"
 SCHEMA_ENCODING = "ros2msg"
 MESSAGE_ENCODING = "cdr"
 SEPARATOR = "=" * 80
-PRIMITIVE_TYPES = frozenset({
-    "bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16",
-    "int32", "uint32", "int64", "uint64", "string", "wstring", "time", "duration"})
+PRIMITIVE_TYPES = frozenset(
+    {
+        "bool",
+        "byte",
+        "char",
+        "float32",
+        "float64",
+        "int8",
+        "uint8",
+        "int16",
+        "uint16",
+        "int32",
+        "uint32",
+        "int64",
+        "uint64",
+        "string",
+        "wstring",
+        "time",
+        "duration",
+    }
+)
 
 
 class MessageDefinitionNotFound(LookupError):
@@ -46,7 +65,9 @@ def check_mcap_magic(path: pathlib.Path | str) -> None:
     with open(path, "rb") as stream:
         head = stream.read(len(MCAP0_MAGIC))
     if head != MCAP0_MAGIC:
-        raise NotAnMcapFile(f"{path}: not an MCAP file ({'empty' if not head else 'no MCAP magic bytes at its start'})")
+        raise NotAnMcapFile(
+            f"{path}: not an MCAP file ({'empty' if not head else 'no MCAP magic bytes at its start'})"
+        )
 
 
 def _prefixes() -> list[pathlib.Path]:
@@ -58,7 +79,9 @@ def _interface_file(package: str, kind: str, name: str, prefixes: Sequence[pathl
         path = prefix / "share" / package / kind / f"{name}.{kind}"
         if path.is_file():
             return path.read_text()
-    raise MessageDefinitionNotFound(f"{package}/{kind}/{name}: no {name}.{kind} in AMENT_PREFIX_PATH")
+    raise MessageDefinitionNotFound(
+        f"{package}/{kind}/{name}: no {name}.{kind} in AMENT_PREFIX_PATH"
+    )
 
 
 def _split_type(type_name: str) -> tuple[str, str, str]:
@@ -111,8 +134,10 @@ def _definition_text(type_name: str, prefixes: Sequence[pathlib.Path]) -> str:
     if kind == "srv" and part in ("Request", "Response"):
         return _service_parts(package, service, prefixes)[part]
     if kind == "srv" and part == "Event":
-        return (f"service_msgs/ServiceEventInfo info\n{package}/{service}_Request[<=1] request\n"
-                f"{package}/{service}_Response[<=1] response\n")
+        return (
+            f"service_msgs/ServiceEventInfo info\n{package}/{service}_Request[<=1] request\n"
+            f"{package}/{service}_Response[<=1] response\n"
+        )
     raise MessageDefinitionNotFound(f"unsupported interface type {type_name!r}")
 
 
@@ -161,30 +186,45 @@ class BagWriter:
         self.path = pathlib.Path(self.path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._stream = open(self.path, "wb")
-        self._writer = Writer(self._stream, chunk_size=self.chunk_size_bytes,
-                              compression=self.compression)
+        self._writer = Writer(
+            self._stream, chunk_size=self.chunk_size_bytes, compression=self.compression
+        )
         self._writer.start(profile=PROFILE, library="ccav_recorder")
 
     def has_topic(self, topic: str) -> bool:
         return topic in self._channels
 
-    def add_topic(self, topic: str, type_name: str, offered_qos_yaml: str = "",
-                  type_hash: str = "", definition: str | None = None) -> None:
+    def add_topic(
+        self,
+        topic: str,
+        type_name: str,
+        offered_qos_yaml: str = "",
+        type_hash: str = "",
+        definition: str | None = None,
+    ) -> None:
         if topic in self._channels:
             return
         if type_name not in self._schemas:
             text = message_definition(type_name) if definition is None else definition
             self._schemas[type_name] = self._writer.register_schema(
-                name=type_name, encoding=SCHEMA_ENCODING, data=text.encode())
+                name=type_name, encoding=SCHEMA_ENCODING, data=text.encode()
+            )
         self._channels[topic] = self._writer.register_channel(
-            topic=topic, message_encoding=MESSAGE_ENCODING, schema_id=self._schemas[type_name],
-            metadata={"offered_qos_profiles": offered_qos_yaml, "topic_type_hash": type_hash})
+            topic=topic,
+            message_encoding=MESSAGE_ENCODING,
+            schema_id=self._schemas[type_name],
+            metadata={"offered_qos_profiles": offered_qos_yaml, "topic_type_hash": type_hash},
+        )
 
     def write(self, topic: str, data: bytes, log_time_ns: int, publish_time_ns: int) -> None:
         channel_id = self._channels[topic]
-        self._writer.add_message(channel_id=channel_id, log_time=log_time_ns, data=data,
-                                 publish_time=publish_time_ns,
-                                 sequence=self._sequence[channel_id])
+        self._writer.add_message(
+            channel_id=channel_id,
+            log_time=log_time_ns,
+            data=data,
+            publish_time=publish_time_ns,
+            sequence=self._sequence[channel_id],
+        )
         self._sequence[channel_id] += 1
         self.message_count += 1
 
@@ -255,15 +295,26 @@ def iter_raw_messages(path: pathlib.Path | str) -> Iterator[tuple[str, str, byte
     check_mcap_magic(path)
     with open(path, "rb") as stream:
         for schema, channel, message in _iter_records(stream):
-            yield (channel.topic, schema.name if schema else "", message.data,
-                   message.log_time, message.publish_time)
+            yield (
+                channel.topic,
+                schema.name if schema else "",
+                message.data,
+                message.log_time,
+                message.publish_time,
+            )
 
 
 def _ros_distro(reader) -> str:
     """The distro rosbag2 notes in its "rosbag2" metadata record ("" for our recorder's files)."""
     try:
-        return next((m.metadata.get("ROS_DISTRO") or m.metadata.get("ros_distro", "")
-                     for m in reader.iter_metadata() if m.name == "rosbag2"), "")
+        return next(
+            (
+                m.metadata.get("ROS_DISTRO") or m.metadata.get("ros_distro", "")
+                for m in reader.iter_metadata()
+                if m.name == "rosbag2"
+            ),
+            "",
+        )
     except (McapError, EOFError, ValueError, AssertionError, struct.error):
         return ""
 
@@ -283,25 +334,54 @@ def bag_info(path: pathlib.Path | str) -> BagInfo:
         summary = None
     if summary is not None and summary.statistics is not None:
         stats = summary.statistics
-        topics = tuple(sorted(
-            (TopicInfo(ch.topic, summary.schemas[ch.schema_id].name if ch.schema_id in summary.schemas else "",
-                       stats.channel_message_counts.get(ch.id, 0), ch.message_encoding,
-                       ch.metadata.get("offered_qos_profiles", ""))
-             for ch in summary.channels.values()), key=lambda t: natural_key(t.topic)))
-        return BagInfo(path, True, size, stats.message_count, stats.message_start_time,
-                       stats.message_end_time, topics, distro)
+        topics = tuple(
+            sorted(
+                (
+                    TopicInfo(
+                        ch.topic,
+                        summary.schemas[ch.schema_id].name
+                        if ch.schema_id in summary.schemas
+                        else "",
+                        stats.channel_message_counts.get(ch.id, 0),
+                        ch.message_encoding,
+                        ch.metadata.get("offered_qos_profiles", ""),
+                    )
+                    for ch in summary.channels.values()
+                ),
+                key=lambda t: natural_key(t.topic),
+            )
+        )
+        return BagInfo(
+            path,
+            True,
+            size,
+            stats.message_count,
+            stats.message_start_time,
+            stats.message_end_time,
+            topics,
+            distro,
+        )
     counts: Counter[str] = Counter()
     channels: dict[str, TopicInfo] = {}
     start, end = None, None
     with open(path, "rb") as stream:
         for schema, channel, message in _iter_records(stream):
             counts[channel.topic] += 1
-            channels.setdefault(channel.topic, TopicInfo(
-                channel.topic, schema.name if schema else "", 0, channel.message_encoding,
-                channel.metadata.get("offered_qos_profiles", "")))
+            channels.setdefault(
+                channel.topic,
+                TopicInfo(
+                    channel.topic,
+                    schema.name if schema else "",
+                    0,
+                    channel.message_encoding,
+                    channel.metadata.get("offered_qos_profiles", ""),
+                ),
+            )
             start = message.log_time if start is None else min(start, message.log_time)
             end = message.log_time if end is None else max(end, message.log_time)
-    topics = tuple(replace(channels[t], message_count=counts[t]) for t in sorted(channels, key=natural_key))
+    topics = tuple(
+        replace(channels[t], message_count=counts[t]) for t in sorted(channels, key=natural_key)
+    )
     return BagInfo(path, False, size, sum(counts.values()), start or 0, end or 0, topics)
 
 
@@ -326,44 +406,67 @@ def _time_text(stamp_ns: int) -> str:
 
 
 def _qos_text(profile: dict) -> str:
-    return ", ".join(f"{key} {profile[key]}" for key in ("reliability", "durability", "history", "depth")
-                     if key in profile)
+    return ", ".join(
+        f"{key} {profile[key]}"
+        for key in ("reliability", "durability", "history", "depth")
+        if key in profile
+    )
 
 
-def _entry_lines(heading: str, entries: Sequence[TopicInfo], service: bool, verbose: bool) -> list[str]:
+def _entry_lines(
+    heading: str, entries: Sequence[TopicInfo], service: bool, verbose: bool
+) -> list[str]:
     """One `ros2 bag info` block: the heading, then one line per topic (or service)."""
     indent = f"{heading} " if len(heading) >= 19 else f"{heading:<19}"
     lines = [] if entries else [heading]
     for index, topic in enumerate(entries):
         lead = indent if index == 0 else " " * len(indent)
         if service:
-            lines.append(f"{lead}Service: {topic.topic.removesuffix(SERVICE_EVENT_SUFFIX)} | "
-                         f"Type: {topic.type_name.removesuffix('_Event')} | Event Count: {topic.message_count} | "
-                         f"Serialization Format: {topic.serialization_format}")
+            lines.append(
+                f"{lead}Service: {topic.topic.removesuffix(SERVICE_EVENT_SUFFIX)} | "
+                f"Type: {topic.type_name.removesuffix('_Event')} | Event Count: {topic.message_count} | "
+                f"Serialization Format: {topic.serialization_format}"
+            )
         else:
-            lines.append(f"{lead}Topic: {topic.topic} | Type: {topic.type_name} | Count: {topic.message_count} | "
-                         f"Serialization Format: {topic.serialization_format}")
+            lines.append(
+                f"{lead}Topic: {topic.topic} | Type: {topic.type_name} | Count: {topic.message_count} | "
+                f"Serialization Format: {topic.serialization_format}"
+            )
         if verbose:
-            lines += [f"{' ' * len(indent)}    Offered QoS: {_qos_text(p)}" for p in topic.offered_qos_profiles]
+            lines += [
+                f"{' ' * len(indent)}    Offered QoS: {_qos_text(p)}"
+                for p in topic.offered_qos_profiles
+            ]
     return lines
 
 
 def format_bag_info(info: BagInfo, verbose: bool = False) -> str:
     """`ccav bag info`: the fields of `ros2 bag info`; `verbose` adds each topic's offered QoS."""
     label = "{:<19}".format
-    lines = [label("Files:") + info.path.name, label("Bag size:") + _size_text(info.size_bytes),
-             label("Storage id:") + "mcap"]
+    lines = [
+        label("Files:") + info.path.name,
+        label("Bag size:") + _size_text(info.size_bytes),
+        label("Storage id:") + "mcap",
+    ]
     if info.ros_distro:
         lines.append(label("ROS Distro:") + info.ros_distro)
     if not info.complete:
-        lines.append(label("State:") + f"INCOMPLETE: no summary or footer (recorder killed?); what follows is "
-                     f"what a scan could read; `ccav bag recover {info.path}` rewrites it into a complete file")
+        lines.append(
+            label("State:")
+            + f"INCOMPLETE: no summary or footer (recorder killed?); what follows is "
+            f"what a scan could read; `ccav bag recover {info.path}` rewrites it into a complete file"
+        )
     lines.append(label("Duration:") + f"{info.duration_s:.9f}s")
     if info.message_count:
-        lines += [label("Start:") + _time_text(info.start_ns), label("End:") + _time_text(info.end_ns)]
+        lines += [
+            label("Start:") + _time_text(info.start_ns),
+            label("End:") + _time_text(info.end_ns),
+        ]
     lines.append(label("Messages:") + str(info.message_count))
     services = [t for t in info.topics if t.topic.endswith(SERVICE_EVENT_SUFFIX)]
-    lines += _entry_lines("Topic information:", [t for t in info.topics if t not in services], False, verbose)
+    lines += _entry_lines(
+        "Topic information:", [t for t in info.topics if t not in services], False, verbose
+    )
     lines.append(label("Service:") + str(len(services)))
     lines += _entry_lines("Service information:", services, True, verbose)
     return "\n".join(lines)
@@ -371,13 +474,27 @@ def format_bag_info(info: BagInfo, verbose: bool = False) -> str:
 
 def bag_info_document(info: BagInfo) -> dict:
     """`ccav bag info --json`: the same facts as JSON-ready values."""
-    return {"files": [str(info.path)], "bag_size_bytes": info.size_bytes, "storage_id": "mcap",
-            "ros_distro": info.ros_distro or None, "complete": info.complete, "duration_s": info.duration_s,
-            "start_ns": info.start_ns if info.message_count else None,
-            "end_ns": info.end_ns if info.message_count else None, "message_count": info.message_count,
-            "topics": [{"topic": t.topic, "type": t.type_name, "count": t.message_count,
-                        "serialization_format": t.serialization_format,
-                        "offered_qos_profiles": t.offered_qos_profiles} for t in info.topics]}
+    return {
+        "files": [str(info.path)],
+        "bag_size_bytes": info.size_bytes,
+        "storage_id": "mcap",
+        "ros_distro": info.ros_distro or None,
+        "complete": info.complete,
+        "duration_s": info.duration_s,
+        "start_ns": info.start_ns if info.message_count else None,
+        "end_ns": info.end_ns if info.message_count else None,
+        "message_count": info.message_count,
+        "topics": [
+            {
+                "topic": t.topic,
+                "type": t.type_name,
+                "count": t.message_count,
+                "serialization_format": t.serialization_format,
+                "offered_qos_profiles": t.offered_qos_profiles,
+            }
+            for t in info.topics
+        ],
+    }
 
 
 def recover(source: pathlib.Path | str, target: pathlib.Path | str) -> int:
@@ -387,10 +504,13 @@ def recover(source: pathlib.Path | str, target: pathlib.Path | str) -> int:
     with open(source, "rb") as stream:
         try:
             for schema, channel, message in _iter_records(stream):
-                writer.add_topic(channel.topic, schema.name,
-                                 channel.metadata.get("offered_qos_profiles", ""),
-                                 channel.metadata.get("topic_type_hash", ""),
-                                 definition=schema.data.decode())
+                writer.add_topic(
+                    channel.topic,
+                    schema.name,
+                    channel.metadata.get("offered_qos_profiles", ""),
+                    channel.metadata.get("topic_type_hash", ""),
+                    definition=schema.data.decode(),
+                )
                 writer.write(channel.topic, message.data, message.log_time, message.publish_time)
         finally:
             writer.close()

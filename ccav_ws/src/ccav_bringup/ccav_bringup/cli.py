@@ -5,6 +5,7 @@ command functions, so `ccav --help` answers at once. User errors (any CcavError,
 unwritable file, a bad argument) print one line `ccav: <message>` and exit 2; `--debug` shows
 the traceback instead.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -50,13 +51,16 @@ def gamma_argument(text: str) -> float:
     except ValueError:
         gamma = math.nan
     if not (math.isfinite(gamma) and gamma > 0):
-        raise argparse.ArgumentTypeError(f"gamma must be a finite number of Mbit/s > 0, not {text!r}")
+        raise argparse.ArgumentTypeError(
+            f"gamma must be a finite number of Mbit/s > 0, not {text!r}"
+        )
     return gamma
 
 
 def package_version() -> str:
     """ccav_bringup's version (package.xml and setup.py carry the same one)."""
     from importlib import metadata
+
     try:
         return metadata.version("ccav_bringup")
     except metadata.PackageNotFoundError:
@@ -65,16 +69,23 @@ def package_version() -> str:
 
 def print_bag_info(info: BagInfo, verbose: bool = False) -> None:
     from ccav_bringup import bag
+
     print(bag.format_bag_info(info, verbose))
 
 
-def graph_security(arguments: argparse.Namespace, bag_path: pathlib.Path | None, bs_count: int) -> dict:
+def graph_security(
+    arguments: argparse.Namespace, bag_path: pathlib.Path | None, bs_count: int
+) -> dict:
     """The nodes' security parameters: off with --insecure; else the keys of --keys DIR, or keys
     provisioned for this run next to its recording (<bag>.keys/, 0600 files) or in a temporary
     directory removed at exit."""
     from ccav_core.trust import auth
+
     if arguments.insecure:
-        print("[ccav] --insecure: SECURITY OFF, messages are neither signed nor verified", file=sys.stderr)
+        print(
+            "[ccav] --insecure: SECURITY OFF, messages are neither signed nor verified",
+            file=sys.stderr,
+        )
         return {"security": "off"}
     if arguments.keys:
         return {"security": "on", "keys_dir": str(pathlib.Path(arguments.keys).resolve())}
@@ -91,7 +102,9 @@ def graph_security(arguments: argparse.Namespace, bag_path: pathlib.Path | None,
 RUN_AVS = 256  # AV keys provisioned for a run (the simulated fleet's survey passes and trips)
 
 
-def run_graph(arguments: argparse.Namespace, fleet: dict | None = None) -> tuple[int, list[pathlib.Path]]:
+def run_graph(
+    arguments: argparse.Namespace, fleet: dict | None = None
+) -> tuple[int, list[pathlib.Path]]:
     """Start the graph, supervise it until Ctrl-C / --duration / the fleet's end / a failure;
     return the status and the recording's files (the bag, then the splits of a restarted recorder)."""
     from ccav_bringup import bag
@@ -99,22 +112,43 @@ def run_graph(arguments: argparse.Namespace, fleet: dict | None = None) -> tuple
     from ccav_bringup.launcher import Launcher, RestartPolicy, plan_processes
     from ccav_bringup.recorder_node import default_bag_path, run_files
     from ccav_core.model.scenario import load_scenario, scenario_path
-    bag_path = None if arguments.no_record else pathlib.Path(arguments.bag or default_bag_path(str(bags_dir())))
+
+    bag_path = (
+        None
+        if arguments.no_record
+        else pathlib.Path(arguments.bag or default_bag_path(str(bags_dir())))
+    )
     if bag_path is not None and bag_path.exists():
-        print(f"ccav: {bag_path} exists; a recording is never overwritten (choose another --bag)", file=sys.stderr)
+        print(
+            f"ccav: {bag_path} exists; a recording is never overwritten (choose another --bag)",
+            file=sys.stderr,
+        )
         return 2, []
-    state_dir = pathlib.Path(arguments.state_dir) if arguments.state_dir else (
-        (bag_path or default_bag_path(str(bags_dir()))).with_suffix(".state"))
+    state_dir = (
+        pathlib.Path(arguments.state_dir)
+        if arguments.state_dir
+        else ((bag_path or default_bag_path(str(bags_dir()))).with_suffix(".state"))
+    )
     scenario = load_scenario(arguments.scenario)
-    specs = ccav_graph(range(len(scenario.bs_xy_m)), arguments.params_file or default_params_file(), bag_path,
-                       scenario=str(scenario_path(arguments.scenario).resolve()) if arguments.scenario else "",
-                       fleet=fleet, state_dir=state_dir,
-                       security=graph_security(arguments, bag_path, len(scenario.bs_xy_m)))
-    launcher = Launcher(plan_processes(specs, arguments.compose),
-                        restart_policy=None if arguments.stop_on_failure else RestartPolicy())
+    specs = ccav_graph(
+        range(len(scenario.bs_xy_m)),
+        arguments.params_file or default_params_file(),
+        bag_path,
+        scenario=str(scenario_path(arguments.scenario).resolve()) if arguments.scenario else "",
+        fleet=fleet,
+        state_dir=state_dir,
+        security=graph_security(arguments, bag_path, len(scenario.bs_xy_m)),
+    )
+    launcher = Launcher(
+        plan_processes(specs, arguments.compose),
+        restart_policy=None if arguments.stop_on_failure else RestartPolicy(),
+    )
     supervision = "stop on failure" if arguments.stop_on_failure else "restart on failure"
-    print(f"[ccav] starting {len(specs)} nodes in {len(launcher.processes)} processes "
-          f"(compose={arguments.compose}, {supervision}, state in {state_dir}); Ctrl-C stops", file=sys.stderr)
+    print(
+        f"[ccav] starting {len(specs)} nodes in {len(launcher.processes)} processes "
+        f"(compose={arguments.compose}, {supervision}, state in {state_dir}); Ctrl-C stops",
+        file=sys.stderr,
+    )
     launcher.start()
     deadline = None if arguments.duration is None else time.monotonic() + arguments.duration
     status = launcher.wait(stop_when=(lambda: time.monotonic() >= deadline) if deadline else None)
@@ -134,13 +168,17 @@ def run_launch(arguments: argparse.Namespace) -> int:
 def run_demo(arguments: argparse.Namespace) -> int:
     """The whole graph with the simulated fleet, recorded; then the bag is replayed and evaluated."""
     from ccav_bringup.evaluate import NotAnEvaluableBag, evaluate, print_evaluation
+
     started = time.monotonic()
     fleet = {"trips_per_algorithm": arguments.trips} if arguments.trips else {}
     status, files = run_graph(arguments, fleet)
     if status != 0 or not files:
         return status
-    print(f"[ccav] graph stopped after {time.monotonic() - started:.0f} s; evaluating "
-          f"{', '.join(map(str, files))} (replay of the recording alone)", file=sys.stderr)
+    print(
+        f"[ccav] graph stopped after {time.monotonic() - started:.0f} s; evaluating "
+        f"{', '.join(map(str, files))} (replay of the recording alone)",
+        file=sys.stderr,
+    )
     try:
         print_evaluation(evaluate(files, pathlib.Path(arguments.output)))
     except NotAnEvaluableBag as error:  # e.g. stopped (Ctrl-C) before the first trip ended
@@ -150,50 +188,97 @@ def run_demo(arguments: argparse.Namespace) -> int:
 
 def run_eval(arguments: argparse.Namespace) -> int:
     from ccav_bringup.evaluate import evaluate, print_evaluation
-    print_evaluation(evaluate(arguments.bag, pathlib.Path(arguments.output)))  # NotAnEvaluableBag: main
+
+    print_evaluation(
+        evaluate(arguments.bag, pathlib.Path(arguments.output))
+    )  # NotAnEvaluableBag: main
     return 0
 
 
 def add_graph_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--params-file", help="ROS 2 parameter file (default: ccav_bringup's)")
-    parser.add_argument("--compose", choices=COMPOSE_MODES, default="controllers",
-                        help="none: one process per node; controllers (default): all cell controllers "
-                             "in one component container; all: every node but the recorder and the fleet in one")
+    parser.add_argument(
+        "--compose",
+        choices=COMPOSE_MODES,
+        default="controllers",
+        help="none: one process per node; controllers (default): all cell controllers "
+        "in one component container; all: every node but the recorder and the fleet in one",
+    )
     parser.add_argument("--scenario", help=SCENARIO_HELP)
-    parser.add_argument("--duration", type=float, help="stop after this many seconds (default: Ctrl-C)")
+    parser.add_argument(
+        "--duration", type=float, help="stop after this many seconds (default: Ctrl-C)"
+    )
     parser.add_argument("--bag", help="MCAP output path (default: bags/ccav_<time>.mcap)")
     parser.add_argument("--no-record", action="store_true", help="do not start the recorder")
-    parser.add_argument("--keys", help="keys directory (ccav keys generate); default: fresh keys for the run")
-    parser.add_argument("--insecure", action="store_true",
-                        help="security off: nothing signed or verified (quick local runs only)")
-    parser.add_argument("--stop-on-failure", action="store_true",
-                        help="stop every node when one dies (default: restart it with backoff)")
-    parser.add_argument("--state-dir", help="state kept across node restarts, e.g. the rate map's checkpoint "
-                                            "(default: the bag path with .state, removed after a clean stop; "
-                                            "a given one is kept, and reusing it resumes its estimator)")
+    parser.add_argument(
+        "--keys", help="keys directory (ccav keys generate); default: fresh keys for the run"
+    )
+    parser.add_argument(
+        "--insecure",
+        action="store_true",
+        help="security off: nothing signed or verified (quick local runs only)",
+    )
+    parser.add_argument(
+        "--stop-on-failure",
+        action="store_true",
+        help="stop every node when one dies (default: restart it with backoff)",
+    )
+    parser.add_argument(
+        "--state-dir",
+        help="state kept across node restarts, e.g. the rate map's checkpoint "
+        "(default: the bag path with .state, removed after a clean stop; "
+        "a given one is kept, and reusing it resumes its estimator)",
+    )
 
 
 def run_tests(arguments: argparse.Namespace) -> int:
     import pytest
+
     root = repository_root()
-    chosen = [a for a in arguments.pytest_args if not a.startswith("-") and pathlib.Path(a.split("::")[0]).exists()]
-    targets = [] if chosen else [str(root / "tests")] + sorted(str(p) for p in (root / "ccav_ws" / "src").glob("*/test"))
-    return pytest.main(["-c", str(root / "pytest.ini"), "--rootdir", str(root), *targets, *arguments.pytest_args])
+    chosen = [
+        a
+        for a in arguments.pytest_args
+        if not a.startswith("-") and pathlib.Path(a.split("::")[0]).exists()
+    ]
+    targets = (
+        []
+        if chosen
+        else [str(root / "tests")]
+        + sorted(str(p) for p in (root / "ccav_ws" / "src").glob("*/test"))
+    )
+    return pytest.main(
+        ["-c", str(root / "pytest.ini"), "--rootdir", str(root), *targets, *arguments.pytest_args]
+    )
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = CcavArgumentParser(prog="ccav", description="CCAV: communication-constrained "
-                                "routing and traffic control for autonomous vehicles (ROS 2 Jazzy).")
-    parser.add_argument("--version", action=VersionAction, help="print the package version and exit")
-    parser.add_argument("--debug", action="store_true",
-                        help="show the full traceback of an error (also accepted after the command)")
+    parser = CcavArgumentParser(
+        prog="ccav",
+        description="CCAV: communication-constrained "
+        "routing and traffic control for autonomous vehicles (ROS 2 Jazzy).",
+    )
+    parser.add_argument(
+        "--version", action=VersionAction, help="print the package version and exit"
+    )
+    parser.add_argument(
+        "--debug",
+        action="store_true",
+        help="show the full traceback of an error (also accepted after the command)",
+    )
     commands = parser.add_subparsers(dest="command", required=True)
 
-    demo = commands.add_parser("demo", help="the main job: the whole graph with a simulated fleet on the "
-                               "default scenario, recorded to bags/, then replayed and evaluated")
+    demo = commands.add_parser(
+        "demo",
+        help="the main job: the whole graph with a simulated fleet on the "
+        "default scenario, recorded to bags/, then replayed and evaluated",
+    )
     add_graph_arguments(demo)
-    demo.add_argument("--trips", type=int, help="trips per algorithm (default: the parameter file's)")
-    demo.add_argument("--output", default="out/demo", help="directory for the figures and summary.csv")
+    demo.add_argument(
+        "--trips", type=int, help="trips per algorithm (default: the parameter file's)"
+    )
+    demo.add_argument(
+        "--output", default="out/demo", help="directory for the figures and summary.csv"
+    )
     demo.set_defaults(handler=run_demo)
 
     launch = commands.add_parser("launch", help="start the CCAV node graph (the launcher)")
@@ -201,84 +286,149 @@ def build_parser() -> argparse.ArgumentParser:
     launch.add_argument("--simulate", action="store_true", help="also start the simulated AV fleet")
     launch.set_defaults(handler=run_launch)
 
-    evaluation = commands.add_parser("eval", help="replay a recording: trip metrics and figures from the bag alone")
+    evaluation = commands.add_parser(
+        "eval", help="replay a recording: trip metrics and figures from the bag alone"
+    )
     evaluation.add_argument("bag")
-    evaluation.add_argument("--output", default="out/eval", help="directory for the figures and summary.csv")
+    evaluation.add_argument(
+        "--output", default="out/eval", help="directory for the figures and summary.csv"
+    )
     evaluation.set_defaults(handler=run_eval)
 
     bag_parser = commands.add_parser("bag", help="MCAP recordings")
     bag_commands = bag_parser.add_subparsers(dest="bag_command", required=True)
-    info = bag_commands.add_parser("info", help="what `ros2 bag info` shows: files, size, storage, duration, "
-                                   "start/end, per-topic type, count, serialization (also of a torn file)")
+    info = bag_commands.add_parser(
+        "info",
+        help="what `ros2 bag info` shows: files, size, storage, duration, "
+        "start/end, per-topic type, count, serialization (also of a torn file)",
+    )
     info.add_argument("path")
-    info.add_argument("--verbose", "-v", action="store_true", help="also each topic's offered QoS profiles")
+    info.add_argument(
+        "--verbose", "-v", action="store_true", help="also each topic's offered QoS profiles"
+    )
     info.add_argument("--json", action="store_true", help="one JSON document instead of the text")
     info.set_defaults(handler=_bag_info)
-    recover = bag_commands.add_parser("recover", help="rewrite a torn recording (killed recorder) into a complete one")
+    recover = bag_commands.add_parser(
+        "recover", help="rewrite a torn recording (killed recorder) into a complete one"
+    )
     recover.add_argument("path")
     recover.add_argument("output", nargs="?", help="default: <path>.recovered.mcap")
     recover.set_defaults(handler=lambda a: _recover(a.path, a.output))
 
-    cctc = commands.add_parser("cctc", help="communication-constrained traffic control (Lemmas 1 and 2)")
+    cctc = commands.add_parser(
+        "cctc", help="communication-constrained traffic control (Lemmas 1 and 2)"
+    )
     cctc_commands = cctc.add_subparsers(dest="cctc_command", required=True)
-    figures = cctc_commands.add_parser("figures", help="the paper's traffic_020 / traffic_040 figures and CSVs")
+    figures = cctc_commands.add_parser(
+        "figures", help="the paper's traffic_020 / traffic_040 figures and CSVs"
+    )
     figures.add_argument("--output", default="out/cctc", help="directory for the PNGs and CSVs")
     figures.set_defaults(handler=_cctc_figures)
 
-    cells = commands.add_parser("cells", help="a scenario's gamma-rate cells from the radio model, with coverage statistics")
+    cells = commands.add_parser(
+        "cells", help="a scenario's gamma-rate cells from the radio model, with coverage statistics"
+    )
     cells.add_argument("--scenario", help=SCENARIO_HELP)
-    cells.add_argument("--gamma", type=gamma_argument, help="Mbit/s (default: the scenario's gamma)")
+    cells.add_argument(
+        "--gamma", type=gamma_argument, help="Mbit/s (default: the scenario's gamma)"
+    )
     cells.set_defaults(handler=_cells)
 
     scenario_parser = commands.add_parser("scenario", help="scenario tools")
     scenario_commands = scenario_parser.add_subparsers(dest="scenario_command", required=True)
-    export = scenario_commands.add_parser("export", help="network, BSs, ESM and model cells as one JSON document")
+    export = scenario_commands.add_parser(
+        "export", help="network, BSs, ESM and model cells as one JSON document"
+    )
     export.add_argument("--scenario", help=SCENARIO_HELP)
     export.add_argument("--gamma", type=gamma_argument, required=True, help="Mbit/s")
     export.add_argument("--output", required=True, help="JSON file to write")
     export.set_defaults(handler=_scenario_export)
-    check = scenario_commands.add_parser("check", help="network size, allowed moves, strongly connected components, "
-                                         "BS sites and warnings")
-    check.add_argument("--scenario", help="scenario YAML (default: the packaged Manhattan scenario)")
+    check = scenario_commands.add_parser(
+        "check",
+        help="network size, allowed moves, strongly connected components, BS sites and warnings",
+    )
+    check.add_argument(
+        "--scenario", help="scenario YAML (default: the packaged Manhattan scenario)"
+    )
     check.set_defaults(handler=_scenario_check)
 
-    route_parser = commands.add_parser("route", help="one route query (in-process, or --live against the running graph), "
-                                       "or --batch FILE of JSON lines")
+    route_parser = commands.add_parser(
+        "route",
+        help="one route query (in-process, or --live against the running graph), "
+        "or --batch FILE of JSON lines",
+    )
     route_parser.add_argument("start", type=int, nargs="?", help="start intersection id")
     route_parser.add_argument("goal", type=int, nargs="?", help="goal intersection id")
-    route_parser.add_argument("--gamma", type=gamma_argument, help="Mbit/s (default: the scenario's gamma)")
-    route_parser.add_argument("--algorithm", default="",
-                              help="a routing algorithm's name (`ccav algorithms` lists them; default two_layer)")
+    route_parser.add_argument(
+        "--gamma", type=gamma_argument, help="Mbit/s (default: the scenario's gamma)"
+    )
+    route_parser.add_argument(
+        "--algorithm",
+        default="",
+        help="a routing algorithm's name (`ccav algorithms` lists them; default two_layer)",
+    )
     route_parser.add_argument("--seed", type=int, default=0)
-    route_parser.add_argument("--relax", action="store_true", help="lower gamma when no route exists (Remark 1; "
-                              "two_layer* only): retries on the scenario's lower gamma levels")
+    route_parser.add_argument(
+        "--relax",
+        action="store_true",
+        help="lower gamma when no route exists (Remark 1; "
+        "two_layer* only): retries on the scenario's lower gamma levels",
+    )
     route_parser.add_argument("--json", action="store_true", help="the answer as one JSON document")
     route_parser.add_argument("--scenario", help=SCENARIO_HELP)
-    route_parser.add_argument("--live", action="store_true", help="call /ccav/get_route of the running graph "
-                              "(gamma default: --scenario's)")
+    route_parser.add_argument(
+        "--live",
+        action="store_true",
+        help="call /ccav/get_route of the running graph (gamma default: --scenario's)",
+    )
     route_parser.add_argument("--timeout", type=float, default=10.0, help="--live: seconds to wait")
-    route_parser.add_argument("--batch", help="JSON lines {start, goal, gamma_mbps, algorithm[, seed]}; '-' = stdin")
+    route_parser.add_argument(
+        "--batch", help="JSON lines {start, goal, gamma_mbps, algorithm[, seed]}; '-' = stdin"
+    )
     route_parser.set_defaults(handler=_route)
 
-    algorithms = commands.add_parser("algorithms", help="the routing algorithms of the registry "
-                                     "(built-in and installed plugins)")
+    algorithms = commands.add_parser(
+        "algorithms", help="the routing algorithms of the registry (built-in and installed plugins)"
+    )
     algorithms.add_argument("--json", action="store_true", help="as one JSON document")
     algorithms.set_defaults(handler=_algorithms)
 
-    experiment = commands.add_parser("experiment", help="the paper's routing experiment offline (section III-B): "
-                                     "10,000 random ESMs, the four algorithms, gamma and BS-count sweeps")
-    experiment.add_argument("--quick", action="store_true", help="a small run (200 ESMs, coarser sweeps)")
-    experiment.add_argument("--output", default="out/experiment", help="directory for the figures and CSVs")
-    experiment.add_argument("--seed", type=int, help="master seed (default: ccav_core.experiments.routing_experiment.DEFAULT_SEED)")
+    experiment = commands.add_parser(
+        "experiment",
+        help="the paper's routing experiment offline (section III-B): "
+        "10,000 random ESMs, the four algorithms, gamma and BS-count sweeps",
+    )
+    experiment.add_argument(
+        "--quick", action="store_true", help="a small run (200 ESMs, coarser sweeps)"
+    )
+    experiment.add_argument(
+        "--output", default="out/experiment", help="directory for the figures and CSVs"
+    )
+    experiment.add_argument(
+        "--seed",
+        type=int,
+        help="master seed (default: ccav_core.experiments.routing_experiment.DEFAULT_SEED)",
+    )
     experiment.set_defaults(handler=_experiment)
 
-    keys = commands.add_parser("keys", help="key material for authenticated reports and signed maps")
+    keys = commands.add_parser(
+        "keys", help="key material for authenticated reports and signed maps"
+    )
     keys_commands = keys.add_subparsers(dest="keys_command", required=True)
-    generate = keys_commands.add_parser("generate", help="a keys directory: keyring.json (AV and BS relay "
-                                        "HMAC keys), <role>.pem (Ed25519, per signing node), trust.json")
-    generate.add_argument("--avs", type=int, required=True, help="AV ids av_0000 ... in the keyring")
-    generate.add_argument("--out", required=True, help="directory to write (created 0700; files 0600)")
-    generate.add_argument("--scenario", help="scenario YAML whose BSs get keys (default: Manhattan)")
+    generate = keys_commands.add_parser(
+        "generate",
+        help="a keys directory: keyring.json (AV and BS relay "
+        "HMAC keys), <role>.pem (Ed25519, per signing node), trust.json",
+    )
+    generate.add_argument(
+        "--avs", type=int, required=True, help="AV ids av_0000 ... in the keyring"
+    )
+    generate.add_argument(
+        "--out", required=True, help="directory to write (created 0700; files 0600)"
+    )
+    generate.add_argument(
+        "--scenario", help="scenario YAML whose BSs get keys (default: Manhattan)"
+    )
     generate.set_defaults(handler=_keys_generate)
 
     test = commands.add_parser("test", help="run the whole test suite (pytest)")
@@ -289,36 +439,58 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _algorithms(arguments: argparse.Namespace) -> int:
     from ccav_core.routing.registry import ALGORITHMS, DEFAULT_ALGORITHM
-    rows = [{"name": a.name, "label": a.label, "is_cc": a.is_cc, "uses_cells": a.uses_cells,
-             "in_paper_comparison": a.in_paper_comparison, "default": a.name == DEFAULT_ALGORITHM}
-            for a in ALGORITHMS.values()]
+
+    rows = [
+        {
+            "name": a.name,
+            "label": a.label,
+            "is_cc": a.is_cc,
+            "uses_cells": a.uses_cells,
+            "in_paper_comparison": a.in_paper_comparison,
+            "default": a.name == DEFAULT_ALGORITHM,
+        }
+        for a in ALGORITHMS.values()
+    ]
     if arguments.json:
         print(json.dumps(rows, indent=2))
         return 0
     print(f"{'name':<16} {'label':<24} {'CC':<4} {'cells':<6} paper")
     for row in rows:
         mark = " (default)" if row["default"] else ""
-        print(f"{row['name']:<16} {row['label']:<24} {'yes' if row['is_cc'] else 'no':<4} "
-              f"{'yes' if row['uses_cells'] else 'no':<6} {'yes' if row['in_paper_comparison'] else 'no'}{mark}")
+        print(
+            f"{row['name']:<16} {row['label']:<24} {'yes' if row['is_cc'] else 'no':<4} "
+            f"{'yes' if row['uses_cells'] else 'no':<6} {'yes' if row['in_paper_comparison'] else 'no'}{mark}"
+        )
     return 0
 
 
 def _cells(arguments: argparse.Namespace) -> int:
     from ccav_core.model.scenario import load_scenario
     from ccav_core.offline import coverage_statistics, model_cell_maps
+
     scenario = load_scenario(arguments.scenario)
-    (cell_map,) = model_cell_maps(scenario, [scenario.gamma_mbps if arguments.gamma is None else arguments.gamma])
-    print(f"scenario {scenario.name}: gamma {cell_map.gamma_mbps:g} Mbit/s, epsilon {cell_map.epsilon:g}, "
-          f"cells from the radio model at the scenario's ESM")
-    print(f"{'bs':>3} {'RIs':>5} {'whole RSs':>9} {'covered km':>10} {'core nodes':>10}  neighbours")
+    (cell_map,) = model_cell_maps(
+        scenario, [scenario.gamma_mbps if arguments.gamma is None else arguments.gamma]
+    )
+    print(
+        f"scenario {scenario.name}: gamma {cell_map.gamma_mbps:g} Mbit/s, epsilon {cell_map.epsilon:g}, "
+        f"cells from the radio model at the scenario's ESM"
+    )
+    print(
+        f"{'bs':>3} {'RIs':>5} {'whole RSs':>9} {'covered km':>10} {'core nodes':>10}  neighbours"
+    )
     for cell in cell_map.cells:
         neighbours = sorted({k.neighbour_bs_id for k in cell.core_nodes})
-        print(f"{cell.bs_id:>3} {len(cell.intersections):>5} {len(cell.full_segments):>9} "
-              f"{cell.covered_length_m / 1e3:>10.2f} {len(cell.core_nodes):>10}  {neighbours}")
+        print(
+            f"{cell.bs_id:>3} {len(cell.intersections):>5} {len(cell.full_segments):>9} "
+            f"{cell.covered_length_m / 1e3:>10.2f} {len(cell.core_nodes):>10}  {neighbours}"
+        )
     stats = coverage_statistics(scenario, cell_map)
-    print(f"covered: {stats['covered_length_m'] / 1e3:.1f} of {stats['road_length_m'] / 1e3:.1f} km of road "
-          f"({100 * stats['covered_fraction']:.1f} %); {stats['empty_cells']} empty cells; G_BS has "
-          f"{stats['g_bs_edges']} edges in {stats['g_bs_components']} component(s)")
+    print(
+        f"covered: {stats['covered_length_m'] / 1e3:.1f} of {stats['road_length_m'] / 1e3:.1f} km of road "
+        f"({100 * stats['covered_fraction']:.1f} %); {stats['empty_cells']} empty cells; G_BS has "
+        f"{stats['g_bs_edges']} edges in {stats['g_bs_components']} component(s)"
+    )
     return 0
 
 
@@ -326,6 +498,7 @@ def _scenario_export(arguments: argparse.Namespace) -> int:
 
     from ccav_core.model.scenario import load_scenario
     from ccav_core.offline import export_document, model_cell_maps
+
     scenario = load_scenario(arguments.scenario)
     (cell_map,) = model_cell_maps(scenario, [arguments.gamma])
     output = pathlib.Path(arguments.output)
@@ -338,14 +511,21 @@ def _scenario_export(arguments: argparse.Namespace) -> int:
 def _scenario_check(arguments: argparse.Namespace) -> int:
     from ccav_core.model.scenario import load_scenario
     from ccav_core.offline import scenario_check
+
     report = scenario_check(load_scenario(arguments.scenario))  # ScenarioError: main
-    print(f"scenario {report['scenario']}: {report['intersections']} RIs, {report['segments']} RSs "
-          f"({report['two_way_segments']} in two-way pairs), {report['road_length_m'] / 1e3:.1f} km of road")
-    print(f"moves: {report['allowed_moves']} allowed ({report['allowed_u_turns']} U-turns), {report['move_rules']}; "
-          f"{report['turn_states']} turn states")
-    print(f"strongly connected components: {report['components']} (largest first: {report['component_sizes']}); "
-          f"the largest holds {report['largest_component']} RIs ({100 * report['largest_component_share']:.1f} %), "
-          "trips are drawn inside it")
+    print(
+        f"scenario {report['scenario']}: {report['intersections']} RIs, {report['segments']} RSs "
+        f"({report['two_way_segments']} in two-way pairs), {report['road_length_m'] / 1e3:.1f} km of road"
+    )
+    print(
+        f"moves: {report['allowed_moves']} allowed ({report['allowed_u_turns']} U-turns), {report['move_rules']}; "
+        f"{report['turn_states']} turn states"
+    )
+    print(
+        f"strongly connected components: {report['components']} (largest first: {report['component_sizes']}); "
+        f"the largest holds {report['largest_component']} RIs ({100 * report['largest_component_share']:.1f} %), "
+        "trips are drawn inside it"
+    )
     print(f"base stations: {report['base_stations']} on {report['bs_sites']} distinct sites")
     for warning in report["warnings"]:
         print(f"warning: {warning}")
@@ -357,6 +537,7 @@ def _route(arguments: argparse.Namespace) -> int:
     from ccav_core import offline
     from ccav_core.model.scenario import load_scenario
     from ccav_core.routing.facade import route
+
     if arguments.batch:
         scenario = load_scenario(arguments.scenario)
         source = sys.stdin if arguments.batch == "-" else open(arguments.batch)
@@ -365,21 +546,39 @@ def _route(arguments: argparse.Namespace) -> int:
                 print(json.dumps(answer), flush=True)
         return 0
     if arguments.start is None or arguments.goal is None:
-        print("ccav: route: give START and GOAL (or --batch FILE) (see `ccav route --help`)", file=sys.stderr)
+        print(
+            "ccav: route: give START and GOAL (or --batch FILE) (see `ccav route --help`)",
+            file=sys.stderr,
+        )
         return 2
     if arguments.live:
         return _route_live(arguments)
     scenario = load_scenario(arguments.scenario)
     gamma = scenario.gamma_mbps if arguments.gamma is None else arguments.gamma
     snapshot = offline.model_snapshot(scenario, [*scenario.gamma_levels_mbps, gamma])
-    result = route(snapshot, arguments.start, arguments.goal, gamma, arguments.algorithm,
-                   arguments.relax, arguments.seed)
+    result = route(
+        snapshot,
+        arguments.start,
+        arguments.goal,
+        gamma,
+        arguments.algorithm,
+        arguments.relax,
+        arguments.seed,
+    )
     return print_route(offline.result_document(result), arguments)
 
 
 # Route statuses that answer a bad request (a user error: one line, status 2), not a routing outcome.
-REQUEST_ERRORS = frozenset({"UNKNOWN_START", "UNKNOWN_GOAL", "OFF_NETWORK", "INVALID_GAMMA", "GAMMA_UNAVAILABLE",
-                            "UNKNOWN_ALGORITHM"})
+REQUEST_ERRORS = frozenset(
+    {
+        "UNKNOWN_START",
+        "UNKNOWN_GOAL",
+        "OFF_NETWORK",
+        "INVALID_GAMMA",
+        "GAMMA_UNAVAILABLE",
+        "UNKNOWN_ALGORITHM",
+    }
+)
 
 
 def print_route(document: dict, arguments: argparse.Namespace) -> int:
@@ -387,14 +586,21 @@ def print_route(document: dict, arguments: argparse.Namespace) -> int:
     if document["status"] in REQUEST_ERRORS:
         print(f"ccav: {document['message']} ({document['status']})", file=sys.stderr)
         return 2
-    print(json.dumps(document, indent=2) if arguments.json else format_route(document, arguments.relax))
+    print(
+        json.dumps(document, indent=2)
+        if arguments.json
+        else format_route(document, arguments.relax)
+    )
     return 0 if document["status"] == "OK" else 1
 
 
 def _abbreviated(ids: list[int], keep: int = 4) -> str:
     """'0 → 11 → 22 → … → 549 → 560': the first and last `keep` ids of a long sequence."""
-    shown = [str(i) for i in ids] if len(ids) <= 2 * keep + 1 else \
-        [*map(str, ids[:keep]), "…", *map(str, ids[-keep:])]
+    shown = (
+        [str(i) for i in ids]
+        if len(ids) <= 2 * keep + 1
+        else [*map(str, ids[:keep]), "…", *map(str, ids[-keep:])]
+    )
     return " → ".join(shown)
 
 
@@ -403,17 +609,27 @@ def format_route(document: dict, relax: bool = False) -> str:
     lines = [f"{document['status']}: {document['message']}"]
     if document["status"] == "OK":
         ris, cells = document["intersections"], document["cells"]
-        lines += [f"  duration        {document['trip_duration_s']:.1f} s",
-                  f"  length          {document['length_m']:.0f} m",
-                  f"  covered         {100 * document['covered_fraction']:.1f} % of the trip time inside "
-                  f"the gamma {document['gamma_used_mbps']:g} Mbit/s cells",
-                  f"  cells crossed   {len(cells)}" + (f" (BS {_abbreviated(cells)})" if cells else ""),
-                  f"  RIs             {len(ris)}: {_abbreviated(ris)}",
-                  f"  RSs             {len(document['segments'])}"]
-    elif document["status"] == "NO_ROUTE" and "in no γ-rate cell" in document["message"] and not relax:
-        lines.append("  hint: --relax retries on the scenario's lower gamma levels; it helps only where that end "
-                     "lies in one of their cells")
-    lines.append(f"  planning time   {1e3 * document['planning_time_s']:.2f} ms (--json for every field)")
+        lines += [
+            f"  duration        {document['trip_duration_s']:.1f} s",
+            f"  length          {document['length_m']:.0f} m",
+            f"  covered         {100 * document['covered_fraction']:.1f} % of the trip time inside "
+            f"the gamma {document['gamma_used_mbps']:g} Mbit/s cells",
+            f"  cells crossed   {len(cells)}" + (f" (BS {_abbreviated(cells)})" if cells else ""),
+            f"  RIs             {len(ris)}: {_abbreviated(ris)}",
+            f"  RSs             {len(document['segments'])}",
+        ]
+    elif (
+        document["status"] == "NO_ROUTE"
+        and "in no γ-rate cell" in document["message"]
+        and not relax
+    ):
+        lines.append(
+            "  hint: --relax retries on the scenario's lower gamma levels; it helps only where that end "
+            "lies in one of their cells"
+        )
+    lines.append(
+        f"  planning time   {1e3 * document['planning_time_s']:.2f} ms (--json for every field)"
+    )
     return "\n".join(lines)
 
 
@@ -427,31 +643,52 @@ def _route_live(arguments: argparse.Namespace) -> int:
     from ccav_ros.qos import SERVICE_QOS
     from ccav_ros.runtime import DiscoveryRangeNotSet, require_discovery_range
     from ccav_ros.service_calls import CALL_ATTEMPTS, call_with_retries
+
     try:
         require_discovery_range()
     except DiscoveryRangeNotSet as error:
         print(f"ccav: {error}", file=sys.stderr)
         return 2
-    gamma = load_scenario(arguments.scenario).gamma_mbps if arguments.gamma is None else arguments.gamma
+    gamma = (
+        load_scenario(arguments.scenario).gamma_mbps if arguments.gamma is None else arguments.gamma
+    )
     rclpy.init()
     node = rclpy.create_node("ccav_route_cli")
     try:
         client = node.create_client(GetRoute, "/ccav/get_route", qos_profile=SERVICE_QOS)
         if not client.wait_for_service(timeout_sec=arguments.timeout):
-            print("ccav: /ccav/get_route is not available (is the graph running? ./ccav launch)", file=sys.stderr)
+            print(
+                "ccav: /ccav/get_route is not available (is the graph running? ./ccav launch)",
+                file=sys.stderr,
+            )
             return 2
-        request = GetRoute.Request(start_intersection=arguments.start, goal_intersection=arguments.goal,
-                                   gamma_mbps=gamma, algorithm=arguments.algorithm,
-                                   allow_gamma_relaxation=arguments.relax, seed=arguments.seed)
-        response = call_with_retries(node, client, request, attempt_timeout_s=arguments.timeout / CALL_ATTEMPTS)
+        request = GetRoute.Request(
+            start_intersection=arguments.start,
+            goal_intersection=arguments.goal,
+            gamma_mbps=gamma,
+            algorithm=arguments.algorithm,
+            allow_gamma_relaxation=arguments.relax,
+            seed=arguments.seed,
+        )
+        response = call_with_retries(
+            node, client, request, attempt_timeout_s=arguments.timeout / CALL_ATTEMPTS
+        )
         if response is None:
             print("ccav: /ccav/get_route gave no response", file=sys.stderr)
             return 2
-        document = {"status": route_status_name(response.status), "message": response.message, "algorithm": response.algorithm,
-                    "trip_duration_s": response.trip_duration_s, "length_m": response.length_m,
-                    "intersections": list(response.intersection_ids), "segments": list(response.segment_ids),
-                    "covered_fraction": response.covered_fraction, "cells": list(response.cell_sequence),
-                    "gamma_used_mbps": response.gamma_used_mbps, "planning_time_s": response.planning_time_s}
+        document = {
+            "status": route_status_name(response.status),
+            "message": response.message,
+            "algorithm": response.algorithm,
+            "trip_duration_s": response.trip_duration_s,
+            "length_m": response.length_m,
+            "intersections": list(response.intersection_ids),
+            "segments": list(response.segment_ids),
+            "covered_fraction": response.covered_fraction,
+            "cells": list(response.cell_sequence),
+            "gamma_used_mbps": response.gamma_used_mbps,
+            "planning_time_s": response.planning_time_s,
+        }
         return print_route(document, arguments)
     finally:
         node.destroy_node()
@@ -460,6 +697,7 @@ def _route_live(arguments: argparse.Namespace) -> int:
 
 def _cctc_figures(arguments: argparse.Namespace) -> int:
     from ccav_core.experiments.cctc_figures import write_figures
+
     for path in write_figures(pathlib.Path(arguments.output)):
         print(path)
     return 0
@@ -468,9 +706,12 @@ def _cctc_figures(arguments: argparse.Namespace) -> int:
 def _experiment(arguments: argparse.Namespace) -> int:
     from ccav_core.experiments.metrics import format_table
     from ccav_core.experiments.routing_experiment import DEFAULT_SEED, run_experiment
+
     seed = DEFAULT_SEED if arguments.seed is None else arguments.seed
     result = run_experiment(pathlib.Path(arguments.output), quick=arguments.quick, seed=seed)
-    print(f"gamma = {result.parameters['gamma_mbps']:g} Mbit/s, {result.parameters['trials']} ESMs, seed {seed}")
+    print(
+        f"gamma = {result.parameters['gamma_mbps']:g} Mbit/s, {result.parameters['trials']} ESMs, seed {seed}"
+    )
     print(format_table(result.summaries))
     for path in result.paths:
         print(path)
@@ -480,27 +721,35 @@ def _experiment(arguments: argparse.Namespace) -> int:
 def _keys_generate(arguments: argparse.Namespace) -> int:
     from ccav_core.model.scenario import load_scenario
     from ccav_core.trust import auth
+
     if arguments.avs < 0:
         print("ccav: keys generate: --avs must be >= 0", file=sys.stderr)
         return 2
     bs_count = len(load_scenario(arguments.scenario).bs_xy_m)
     directory = auth.provision(arguments.out, auth.av_ids(arguments.avs), range(bs_count))
-    print(f"wrote {directory}: {arguments.avs} AV keys, {bs_count} BS relay keys, "
-          f"{len(auth.signer_roles(range(bs_count)))} signing keys, {auth.TRUST_FILE}")
+    print(
+        f"wrote {directory}: {arguments.avs} AV keys, {bs_count} BS relay keys, "
+        f"{len(auth.signer_roles(range(bs_count)))} signing keys, {auth.TRUST_FILE}"
+    )
     return 0
 
 
 def _bag_info(arguments: argparse.Namespace) -> int:
 
     from ccav_bringup import bag
+
     info = bag.bag_info(arguments.path)  # NotAnMcapFile, OSError: main
-    print(json.dumps(bag.bag_info_document(info), indent=2) if arguments.json
-          else bag.format_bag_info(info, arguments.verbose))
+    print(
+        json.dumps(bag.bag_info_document(info), indent=2)
+        if arguments.json
+        else bag.format_bag_info(info, arguments.verbose)
+    )
     return 0
 
 
 def _recover(path: str, output: str | None) -> int:
     from ccav_bringup import bag
+
     target = pathlib.Path(output) if output else pathlib.Path(path).with_suffix(".recovered.mcap")
     count = bag.recover(path, target)
     print(f"recovered {count} messages into {target}")
@@ -523,13 +772,18 @@ def user_error_message(error: BaseException) -> str | None:
     """The one line a user error gets (None: not a user error, i.e. a bug)."""
     from ccav_core.errors import CcavError
     from ccav_core.model.scenario import ScenarioError
+
     if isinstance(error, ScenarioError):  # its message names the key (or path) at fault
         text = f"scenario: {error}"
     elif isinstance(error, CcavError):
         text = str(error)
-    elif isinstance(error, (FileExistsError, NotADirectoryError)):  # output below a file (mkdir exist_ok)
+    elif isinstance(
+        error, (FileExistsError, NotADirectoryError)
+    ):  # output below a file (mkdir exist_ok)
         text = f"{error.filename}: not a directory, cannot write into it"
-    elif isinstance(error, OSError) and error.filename is not None:  # missing, unreadable, unwritable
+    elif (
+        isinstance(error, OSError) and error.filename is not None
+    ):  # missing, unreadable, unwritable
         text = f"{error.filename}: {error.strerror or error}"
     elif isinstance(error, OSError):
         text = str(error)
@@ -559,8 +813,11 @@ def main(argv: list[str] | None = None) -> None:
         if message is not None:
             print(f"ccav: {message}", file=sys.stderr)
             sys.exit(2)
-        print(f"ccav: internal error: {type(error).__name__}: {' '.join(str(error).split())} "
-              "(run again with --debug for the traceback)", file=sys.stderr)
+        print(
+            f"ccav: internal error: {type(error).__name__}: {' '.join(str(error).split())} "
+            "(run again with --debug for the traceback)",
+            file=sys.stderr,
+        )
         sys.exit(1)
 
 

@@ -5,6 +5,7 @@ name, namespace, parameter files and overrides through node-specific arguments. 
 `--standby` it is a launcher's warm standby: it imports the nodes' modules, names itself
 `ccav-standby` and waits for a line on stdin (then starts the nodes) or end of input (exits 0).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -28,13 +29,21 @@ def node_factory(spec: NodeSpec):
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--nodes", required=True, help="JSON list of node specs")
-    parser.add_argument("--standby", action="store_true", help="wait for a line on stdin before starting")
-    parser.add_argument("--threads", type=int, default=1,
-                        help="executor threads (1: single-threaded; rclpy's multi-threaded executor busy-waits "
-                             "while callbacks run)")
+    parser.add_argument(
+        "--standby", action="store_true", help="wait for a line on stdin before starting"
+    )
+    parser.add_argument(
+        "--threads",
+        type=int,
+        default=1,
+        help="executor threads (1: single-threaded; rclpy's multi-threaded executor busy-waits "
+        "while callbacks run)",
+    )
     arguments, ros_arguments = parser.parse_known_args()
-    specs = [NodeSpec(**{**d, "params_files": tuple(d["params_files"])})
-             for d in json.loads(arguments.nodes)]
+    specs = [
+        NodeSpec(**{**d, "params_files": tuple(d["params_files"])})
+        for d in json.loads(arguments.nodes)
+    ]
     factories = [node_factory(s) for s in specs]  # imports every module now
     if arguments.standby:
         _set_process_name(STANDBY_NAME)

@@ -4,6 +4,7 @@ Reads /ccav/trip_results, the last /ccav/cell_maps/gamma_<g> and /ccav/scenario 
 YAML the fleet ran, with its road network file and BS sites embedded: the bag needs no other
 file); messages are taken in file order, so evaluating the same bag twice gives identical numbers.
 """
+
 from __future__ import annotations
 
 import csv
@@ -37,11 +38,15 @@ class Evaluation:
     gamma_mbps: float
 
 
-def evaluate(bag: pathlib.Path | str | Sequence[pathlib.Path | str], output_dir: pathlib.Path) -> Evaluation:
+def evaluate(
+    bag: pathlib.Path | str | Sequence[pathlib.Path | str], output_dir: pathlib.Path
+) -> Evaluation:
     """Evaluate one recording, or the files of one run in order (a restarted recorder's splits)."""
     bags = [bag] if isinstance(bag, (str, pathlib.Path)) else list(bag)
     trips, scenario_text, cell_messages = [], None, {}
-    for topic, type_name, data, _log, _publish in (m for path in bags for m in iter_raw_messages(path)):
+    for topic, type_name, data, _log, _publish in (
+        m for path in bags for m in iter_raw_messages(path)
+    ):
         if topic == TRIP_TOPIC:
             trips.append(deserialize_message(data, interface_class(type_name)))
         elif topic == SCENARIO_TOPIC:
@@ -49,39 +54,60 @@ def evaluate(bag: pathlib.Path | str | Sequence[pathlib.Path | str], output_dir:
         elif topic.startswith("/ccav/cell_maps/"):
             cell_messages[topic] = (type_name, data)  # the last one counts
     if not trips or scenario_text is None:
-        torn = [path for path in bags if not bag_info(path).complete]  # a killed recorder lost its last chunk
+        torn = [
+            path for path in bags if not bag_info(path).complete
+        ]  # a killed recorder lost its last chunk
         if torn:
-            raise NotAnEvaluableBag(f"{torn[0]}: a torn recording (no summary or footer) without {TRIP_TOPIC} and "
-                                    f"{SCENARIO_TOPIC}; `ccav bag recover {torn[0]}` rewrites what it holds into "
-                                    "a complete file, and a `ccav demo` run that ends by itself records them")
-        raise NotAnEvaluableBag(f"{', '.join(map(str, bags))}: needs {TRIP_TOPIC} and {SCENARIO_TOPIC} "
-                                "(record a `ccav demo` run)")
+            raise NotAnEvaluableBag(
+                f"{torn[0]}: a torn recording (no summary or footer) without {TRIP_TOPIC} and "
+                f"{SCENARIO_TOPIC}; `ccav bag recover {torn[0]}` rewrites what it holds into "
+                "a complete file, and a `ccav demo` run that ends by itself records them"
+            )
+        raise NotAnEvaluableBag(
+            f"{', '.join(map(str, bags))}: needs {TRIP_TOPIC} and {SCENARIO_TOPIC} "
+            "(record a `ccav demo` run)"
+        )
     try:
         scenario = load_scenario_text(scenario_text, f"{bags[0]}:{SCENARIO_TOPIC}")
     except ScenarioError as error:  # e.g. a bag recorded before scenarios were self-contained
-        raise NotAnEvaluableBag(f"{bags[0]}: the recorded scenario cannot be loaded: {error}") from error
+        raise NotAnEvaluableBag(
+            f"{bags[0]}: the recorded scenario cannot be loaded: {error}"
+        ) from error
     gamma_mbps = trips[0].gamma_mbps
-    outcomes = [TripOutcome(t.algorithm, t.route_found, t.trip_duration_s, t.covered_fraction) for t in trips]
+    outcomes = [
+        TripOutcome(t.algorithm, t.route_found, t.trip_duration_s, t.covered_fraction)
+        for t in trips
+    ]
     summaries = summarise(outcomes)
     output_dir.mkdir(parents=True, exist_ok=True)
     figures = plot_cdfs(outcomes, output_dir, gamma_mbps)
     topic = f"/ccav/{gamma_topic(gamma_mbps)}"
     if topic in cell_messages:
         type_name, data = cell_messages[topic]
-        cell_map = cell_map_from_msg(deserialize_message(data, interface_class(type_name)),
-                                     scenario.network.segment_length_m)
+        cell_map = cell_map_from_msg(
+            deserialize_message(data, interface_class(type_name)), scenario.network.segment_length_m
+        )
         by_trip: dict[int, dict[str, list[int]]] = {}
         for t in trips:
             if t.route_found:
                 by_trip.setdefault(t.trip_id, {})[t.algorithm] = list(t.segment_ids)
         algorithms = {t.algorithm for t in trips}
-        query = next((trip for trip, routes in sorted(by_trip.items()) if set(routes) == algorithms), None)
+        query = next(
+            (trip for trip, routes in sorted(by_trip.items()) if set(routes) == algorithms), None
+        )
         if query is not None:
             first = next(t for t in trips if t.trip_id == query)
-            figures.append(plot_route_map(
-                scenario.network, cell_map, scenario.bs_xy_m, by_trip[query], output_dir / "route_map.png",
-                f"Trip {query}: RI {first.start_intersection} to RI {first.goal_intersection}, "
-                f"gamma = {gamma_mbps:g} Mbit/s"))
+            figures.append(
+                plot_route_map(
+                    scenario.network,
+                    cell_map,
+                    scenario.bs_xy_m,
+                    by_trip[query],
+                    output_dir / "route_map.png",
+                    f"Trip {query}: RI {first.start_intersection} to RI {first.goal_intersection}, "
+                    f"gamma = {gamma_mbps:g} Mbit/s",
+                )
+            )
     with open(output_dir / "summary.csv", "w", newline="") as file:
         writer = csv.writer(file)
         writer.writerow([f.name for f in dataclasses.fields(AlgorithmSummary)])

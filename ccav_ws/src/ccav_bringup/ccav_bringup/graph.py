@@ -1,4 +1,5 @@
 """The CCAV node graph: which nodes run, with which parameters."""
+
 from __future__ import annotations
 
 import os
@@ -24,10 +25,15 @@ def default_params_file() -> pathlib.Path:
     return share_file("ccav_bringup", f"config/{PARAMS_FILE_NAME}")
 
 
-def ccav_graph(bs_ids: Iterable[int], params_file: pathlib.Path | str,
-               bag_path: pathlib.Path | str | None = None, scenario: str = "",
-               fleet: dict | None = None, security: dict | None = None,
-               state_dir: pathlib.Path | str | None = None) -> list[NodeSpec]:
+def ccav_graph(
+    bs_ids: Iterable[int],
+    params_file: pathlib.Path | str,
+    bag_path: pathlib.Path | str | None = None,
+    scenario: str = "",
+    fleet: dict | None = None,
+    security: dict | None = None,
+    state_dir: pathlib.Path | str | None = None,
+) -> list[NodeSpec]:
     """Rate map, router, allocator, one controller per BS, (when bag_path) the recorder, and
     (when `fleet` is given: its parameter overrides) the simulated fleet, whose end ends the graph.
 
@@ -38,24 +44,78 @@ def ccav_graph(bs_ids: Iterable[int], params_file: pathlib.Path | str,
     """
     files = (str(params_file),)
     shared = {**({"scenario": scenario} if scenario else {}), **(security or {})}
-    ratemap = {**shared, "checkpoint_path": str(pathlib.Path(state_dir, RATEMAP_CHECKPOINT))} if state_dir else shared
+    ratemap = (
+        {**shared, "checkpoint_path": str(pathlib.Path(state_dir, RATEMAP_CHECKPOINT))}
+        if state_dir
+        else shared
+    )
     specs = [
-        NodeSpec("ccav_ratemap", "ratemap_node", "ccav_ratemap.ratemap_node:RateMapNode",
-                 "ratemap", NAMESPACE, files, ratemap, standby=True),
-        NodeSpec("ccav_router", "router_node", "ccav_router.router_node:RouterNode",
-                 "router", NAMESPACE, files, shared, threads=2, standby=True),  # rebuilds beside queries
-        NodeSpec("ccav_cell_controller", "allocator_node",
-                 "ccav_cell_controller.allocator_node:AllocatorNode", "allocator", NAMESPACE, files, shared),
+        NodeSpec(
+            "ccav_ratemap",
+            "ratemap_node",
+            "ccav_ratemap.ratemap_node:RateMapNode",
+            "ratemap",
+            NAMESPACE,
+            files,
+            ratemap,
+            standby=True,
+        ),
+        NodeSpec(
+            "ccav_router",
+            "router_node",
+            "ccav_router.router_node:RouterNode",
+            "router",
+            NAMESPACE,
+            files,
+            shared,
+            threads=2,
+            standby=True,
+        ),  # rebuilds beside queries
+        NodeSpec(
+            "ccav_cell_controller",
+            "allocator_node",
+            "ccav_cell_controller.allocator_node:AllocatorNode",
+            "allocator",
+            NAMESPACE,
+            files,
+            shared,
+        ),
     ]
-    specs += [NodeSpec("ccav_cell_controller", "cell_controller_node",
-                       "ccav_cell_controller.cell_controller_node:CellControllerNode",
-                       "cell_controller", f"{NAMESPACE}/bs_{bs_id}", files, {**shared, "bs_id": bs_id})
-              for bs_id in bs_ids]
+    specs += [
+        NodeSpec(
+            "ccav_cell_controller",
+            "cell_controller_node",
+            "ccav_cell_controller.cell_controller_node:CellControllerNode",
+            "cell_controller",
+            f"{NAMESPACE}/bs_{bs_id}",
+            files,
+            {**shared, "bs_id": bs_id},
+        )
+        for bs_id in bs_ids
+    ]
     if fleet is not None:
-        specs.append(NodeSpec("ccav_sim", "fleet_node", "ccav_sim.fleet_node:FleetNode", "fleet", NAMESPACE,
-                              files, {**shared, "report_subscribers": 1 + (bag_path is not None), **fleet},
-                              ends_graph=True))
+        specs.append(
+            NodeSpec(
+                "ccav_sim",
+                "fleet_node",
+                "ccav_sim.fleet_node:FleetNode",
+                "fleet",
+                NAMESPACE,
+                files,
+                {**shared, "report_subscribers": 1 + (bag_path is not None), **fleet},
+                ends_graph=True,
+            )
+        )
     if bag_path is not None:
-        specs.append(NodeSpec("ccav_bringup", "recorder_node", "ccav_bringup.recorder_node:RecorderNode",
-                              "recorder", NAMESPACE, files, {"output": str(bag_path)}))
+        specs.append(
+            NodeSpec(
+                "ccav_bringup",
+                "recorder_node",
+                "ccav_bringup.recorder_node:RecorderNode",
+                "recorder",
+                NAMESPACE,
+                files,
+                {"output": str(bag_path)},
+            )
+        )
     return specs

@@ -19,6 +19,7 @@ container that has already started Python and imported the node's modules, and w
 stdin; a restart wakes it (a newline) instead of starting a process from nothing, and a new
 standby is prepared `standby_delay_s` later, off the critical path.
 """
+
 from __future__ import annotations
 
 import atexit
@@ -57,7 +58,9 @@ class NodeSpec:
     parameters: dict = field(default_factory=dict)
     ends_graph: bool = False  # its clean exit (status 0) stops the graph: OnProcessExit -> Shutdown
     respawn: bool = True  # restarted when it dies (a job that ends the graph never is)
-    threads: int = 1  # executor threads it needs (rclpy's multi-threaded executor polls: only where needed)
+    threads: int = (
+        1  # executor threads it needs (rclpy's multi-threaded executor polls: only where needed)
+    )
     standby: bool = False  # keep a warm standby process for fast restarts (when it runs alone)
 
     @property
@@ -74,7 +77,10 @@ class NodeSpec:
         for params_file in self.params_files:
             args += ["--params-file", params_file]
         if self.parameters:
-            args += ["--params-file", str(_overrides_file(self.fully_qualified_name, self.parameters))]
+            args += [
+                "--params-file",
+                str(_overrides_file(self.fully_qualified_name, self.parameters)),
+            ]
         return args
 
 
@@ -98,8 +104,10 @@ def find_executable(package: str, executable: str) -> str:
         candidate = pathlib.Path(prefix, "lib", package, executable)
         if prefix and candidate.is_file() and os.access(candidate, os.X_OK):
             return str(candidate)
-    raise FileNotFoundError(f"no executable {package}/{executable} on AMENT_PREFIX_PATH "
-                            "(is the workspace built? run ./ccav)")
+    raise FileNotFoundError(
+        f"no executable {package}/{executable} on AMENT_PREFIX_PATH "
+        "(is the workspace built? run ./ccav)"
+    )
 
 
 def _die_with_parent() -> None:
@@ -120,7 +128,7 @@ class RestartPolicy:
     window_s: float = 60.0
 
     def delay_s(self, recent_restarts: int) -> float:
-        return min(self.max_delay_s, self.initial_delay_s * 2 ** recent_restarts)
+        return min(self.max_delay_s, self.initial_delay_s * 2**recent_restarts)
 
 
 @dataclass
@@ -146,32 +154,57 @@ def plan_processes(specs: Sequence[NodeSpec], compose: str = "none") -> list[Pro
     def composable(spec: NodeSpec) -> bool:
         if spec.package == "ccav_bringup" or spec.ends_graph:  # the recorder and the job run alone
             return False
-        return compose == "all" or (compose == "controllers" and spec.executable == "cell_controller_node")
+        return compose == "all" or (
+            compose == "controllers" and spec.executable == "cell_controller_node"
+        )
 
     def container(group: Sequence[NodeSpec], *options: str) -> list[str]:
-        return [find_executable("ccav_bringup", "component_container"), *options,
-                "--threads", str(max(s.threads for s in group)), "--nodes", json.dumps([asdict(s) for s in group])]
+        return [
+            find_executable("ccav_bringup", "component_container"),
+            *options,
+            "--threads",
+            str(max(s.threads for s in group)),
+            "--nodes",
+            json.dumps([asdict(s) for s in group]),
+        ]
 
     respawns = [spec.respawn and not spec.ends_graph for spec in specs]
-    processes = [Process(spec.fully_qualified_name,
-                         [find_executable(spec.package, spec.executable), *spec.ros_args()],
-                         is_recorder=spec.package == "ccav_bringup", ends_graph=spec.ends_graph, respawn=respawn,
-                         standby_command=container([spec], "--standby") if spec.standby and respawn else None)
-                 for spec, respawn in zip(specs, respawns) if not composable(spec)]
+    processes = [
+        Process(
+            spec.fully_qualified_name,
+            [find_executable(spec.package, spec.executable), *spec.ros_args()],
+            is_recorder=spec.package == "ccav_bringup",
+            ends_graph=spec.ends_graph,
+            respawn=respawn,
+            standby_command=container([spec], "--standby") if spec.standby and respawn else None,
+        )
+        for spec, respawn in zip(specs, respawns)
+        if not composable(spec)
+    ]
     grouped = [spec for spec in specs if composable(spec)]
     if grouped:
-        processes.insert(0, Process(f"component_container[{len(grouped)} nodes]", container(grouped),
-                                    respawn=all(s.respawn for s in grouped)))
+        processes.insert(
+            0,
+            Process(
+                f"component_container[{len(grouped)} nodes]",
+                container(grouped),
+                respawn=all(s.respawn for s in grouped),
+            ),
+        )
     return processes
 
 
 class Launcher:
     """Starts processes, supervises (restarts) them, stops them cleanly."""
 
-    def __init__(self, processes: Sequence[Process], grace_period_s: float = 10.0,
-                 environment: dict[str, str] | None = None,
-                 restart_policy: RestartPolicy | None = RestartPolicy(),
-                 standby_delay_s: float = STANDBY_DELAY_S) -> None:
+    def __init__(
+        self,
+        processes: Sequence[Process],
+        grace_period_s: float = 10.0,
+        environment: dict[str, str] | None = None,
+        restart_policy: RestartPolicy | None = RestartPolicy(),
+        standby_delay_s: float = STANDBY_DELAY_S,
+    ) -> None:
         self.processes = list(processes)
         self.standby_delay_s = standby_delay_s
         self.grace_period_s = grace_period_s
@@ -189,8 +222,13 @@ class Launcher:
                 process.standby_due_s = time.monotonic() + self.standby_delay_s
 
     def _popen(self, command: list[str], **options) -> subprocess.Popen:
-        return subprocess.Popen(command, env=self.environment, start_new_session=True,
-                                preexec_fn=_die_with_parent, **options)
+        return subprocess.Popen(
+            command,
+            env=self.environment,
+            start_new_session=True,
+            preexec_fn=_die_with_parent,
+            **options,
+        )
 
     def _restart(self, process: Process, now_s: float) -> None:
         """Wake the warm standby if there is one (then prepare the next), else start anew."""
@@ -208,7 +246,11 @@ class Launcher:
             process.standby_due_s = now_s + self.standby_delay_s
 
     def _prepare_standby(self, process: Process, now_s: float) -> None:
-        if process.standby_due_s is not None and now_s >= process.standby_due_s and not self._stopping:
+        if (
+            process.standby_due_s is not None
+            and now_s >= process.standby_due_s
+            and not self._stopping
+        ):
             process.standby_due_s = None
             process.standby = self._popen(process.standby_command, stdin=subprocess.PIPE)
 
@@ -230,8 +272,11 @@ class Launcher:
                     process.restarts_s.append(now_s)
                     woken = process.standby is not None
                     self._restart(process, now_s)
-                    print(f"[ccav launch] restarted {process.label} (pid {process.popen.pid}"
-                          f"{', warm standby' if woken else ''})", file=sys.stderr)
+                    print(
+                        f"[ccav launch] restarted {process.label} (pid {process.popen.pid}"
+                        f"{', warm standby' if woken else ''})",
+                        file=sys.stderr,
+                    )
                 continue
             status = process.popen.poll() if process.popen else None
             if status is None or self._stopping or (process.ends_graph and status == 0):
@@ -248,15 +293,20 @@ class Launcher:
                 return f"{died}; giving up after {recent} restarts within {policy.window_s:g} s"
             delay_s = policy.delay_s(recent)
             process.restart_at_s = now_s + delay_s
-            print(f"[ccav launch] {died}; restarting in {delay_s:.2f} s (restart {recent + 1} of at most "
-                  f"{policy.max_restarts} within {policy.window_s:g} s)", file=sys.stderr)
+            print(
+                f"[ccav launch] {died}; restarting in {delay_s:.2f} s (restart {recent + 1} of at most "
+                f"{policy.max_restarts} within {policy.window_s:g} s)",
+                file=sys.stderr,
+            )
         return None
 
     def wait(self, stop_when: Callable[[], bool] | None = None, poll_period_s: float = 0.1) -> int:
         """Supervise until a signal, a final failure, or `stop_when()`; return the status."""
         stop_signal: list[int] = []
-        handlers = {s: signal.signal(s, lambda signum, _f: stop_signal.append(signum))
-                    for s in (signal.SIGINT, signal.SIGTERM)}
+        handlers = {
+            s: signal.signal(s, lambda signum, _f: stop_signal.append(signum))
+            for s in (signal.SIGINT, signal.SIGTERM)
+        }
         try:
             while not stop_signal:
                 self.failure = self.poll()
@@ -302,8 +352,10 @@ class Launcher:
                 code = process.popen.wait(timeout=self.grace_period_s)
                 break
             except subprocess.TimeoutExpired:
-                print(f"[ccav launch] {process.label} did not stop; sending {escalate.name}",
-                      file=sys.stderr)
+                print(
+                    f"[ccav launch] {process.label} did not stop; sending {escalate.name}",
+                    file=sys.stderr,
+                )
                 process.popen.send_signal(escalate)
         else:
             code = process.popen.wait()

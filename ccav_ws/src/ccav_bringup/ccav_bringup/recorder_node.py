@@ -14,6 +14,7 @@ A message larger than `max_message_bytes` (service events: `max_service_event_by
 hostile client's huge request reaches the introspection topic before the router refuses it) is
 not recorded: it is counted as `skipped_oversized` on /diagnostics and logged.
 """
+
 from __future__ import annotations
 
 import datetime
@@ -86,24 +87,67 @@ class RecorderNode(Node):
 
     def __init__(self, **node_options) -> None:
         super().__init__("recorder", **node_options)
-        output = declare(self, "output", "", "MCAP file to write (a split suffix _<n> is added when it exists); "
-                         "\"\" = a timestamped file in output_dir")
-        directory = declare(self, "output_dir", "bags", "directory of the timestamped recordings (when output "
-                            "is \"\")")
-        self._prefix = declare(self, "topic_prefix", "/ccav", "topics under this namespace are recorded",
-                               check=lambda p: None if p.startswith("/") else "must be an absolute namespace")
+        output = declare(
+            self,
+            "output",
+            "",
+            "MCAP file to write (a split suffix _<n> is added when it exists); "
+            '"" = a timestamped file in output_dir',
+        )
+        directory = declare(
+            self,
+            "output_dir",
+            "bags",
+            'directory of the timestamped recordings (when output is "")',
+        )
+        self._prefix = declare(
+            self,
+            "topic_prefix",
+            "/ccav",
+            "topics under this namespace are recorded",
+            check=lambda p: None if p.startswith("/") else "must be an absolute namespace",
+        )
         self._prefix = self._prefix.rstrip("/")
-        self._extra_topics = set(declare(self, "extra_topics", ["/diagnostics", "/clock"], "topics recorded "
-                                         "besides those under topic_prefix"))
-        discovery_period_s = declare(self, "discovery_period_s", 0.25, "period of the topic discovery [s]",
-                                     min=1e-3, max=3600.0)
-        flush_period_s = declare(self, "flush_period_s", 1.0, "the MCAP file is flushed this often [s]: a crash "
-                                 "loses at most this last period", min=1e-3, max=3600.0)
-        self._max_bytes = declare(self, "max_message_bytes", 64 * 2**20, "larger messages are not recorded "
-                                  "(counted as skipped_oversized) [bytes]", min=1, max=2**31 - 1)
-        self._max_event_bytes = declare(self, "max_service_event_bytes", 2**20, "larger service events (a "
-                                        "request or response) are not recorded (counted) [bytes]",
-                                        min=1, max=2**31 - 1)
+        self._extra_topics = set(
+            declare(
+                self,
+                "extra_topics",
+                ["/diagnostics", "/clock"],
+                "topics recorded besides those under topic_prefix",
+            )
+        )
+        discovery_period_s = declare(
+            self,
+            "discovery_period_s",
+            0.25,
+            "period of the topic discovery [s]",
+            min=1e-3,
+            max=3600.0,
+        )
+        flush_period_s = declare(
+            self,
+            "flush_period_s",
+            1.0,
+            "the MCAP file is flushed this often [s]: a crash loses at most this last period",
+            min=1e-3,
+            max=3600.0,
+        )
+        self._max_bytes = declare(
+            self,
+            "max_message_bytes",
+            64 * 2**20,
+            "larger messages are not recorded (counted as skipped_oversized) [bytes]",
+            min=1,
+            max=2**31 - 1,
+        )
+        self._max_event_bytes = declare(
+            self,
+            "max_service_event_bytes",
+            2**20,
+            "larger service events (a request or response) are not recorded (counted) [bytes]",
+            min=1,
+            max=2**31 - 1,
+        )
         self._diagnostics = DiagnosticCounters(self)
         self.path = free_path(pathlib.Path(output) if output else default_bag_path(directory))
         self._writer = BagWriter(self.path)
@@ -128,22 +172,35 @@ class RecorderNode(Node):
             try:
                 message_class = interface_class(type_name)
                 offered = [p.qos_profile for p in publishers]
-                self._writer.add_topic(topic, type_name, qos_profiles_yaml(qos_map(q) for q in offered))
+                self._writer.add_topic(
+                    topic, type_name, qos_profiles_yaml(qos_map(q) for q in offered)
+                )
             except (ImportError, AttributeError, LookupError, ValueError) as error:
                 self.get_logger().error(f"cannot record {topic} ({type_name}): {error}")
                 self._recorded[topic] = None  # do not retry every period
                 continue
             qos = QoSProfile(
-                history=HistoryPolicy.KEEP_LAST, depth=RECORDER_DEPTH,
-                reliability=(ReliabilityPolicy.RELIABLE
-                             if all(q.reliability == ReliabilityPolicy.RELIABLE for q in offered)
-                             else ReliabilityPolicy.BEST_EFFORT),
-                durability=(DurabilityPolicy.TRANSIENT_LOCAL
-                            if all(q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in offered)
-                            else DurabilityPolicy.VOLATILE))
+                history=HistoryPolicy.KEEP_LAST,
+                depth=RECORDER_DEPTH,
+                reliability=(
+                    ReliabilityPolicy.RELIABLE
+                    if all(q.reliability == ReliabilityPolicy.RELIABLE for q in offered)
+                    else ReliabilityPolicy.BEST_EFFORT
+                ),
+                durability=(
+                    DurabilityPolicy.TRANSIENT_LOCAL
+                    if all(q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in offered)
+                    else DurabilityPolicy.VOLATILE
+                ),
+            )
             self._recorded[topic] = self.create_subscription(  # no QoS-event waitables: a smaller
-                message_class, topic, self._make_callback(topic), qos, raw=True,  # wait set per message
-                event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False))
+                message_class,
+                topic,
+                self._make_callback(topic),
+                qos,
+                raw=True,  # wait set per message
+                event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False),
+            )
             self.get_logger().debug(f"recording {topic} [{type_name}]")
 
     def _make_callback(self, topic: str):
@@ -153,11 +210,14 @@ class RecorderNode(Node):
         def on_message(data: bytes, info: dict) -> None:
             if len(data) > max_bytes:
                 self._diagnostics.increment("skipped_oversized")
-                self.get_logger().warn(f"not recording a {len(data)}-byte message on {topic} (limit {max_bytes})",
-                                       throttle_duration_sec=5.0)
+                self.get_logger().warn(
+                    f"not recording a {len(data)}-byte message on {topic} (limit {max_bytes})",
+                    throttle_duration_sec=5.0,
+                )
                 return
             received_ns = info.get("received_timestamp") or time.time_ns()
             write(topic, data, received_ns, info.get("source_timestamp") or received_ns)
+
         return on_message
 
     def close(self) -> None:

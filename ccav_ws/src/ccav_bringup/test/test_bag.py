@@ -1,4 +1,5 @@
 """BagWriter, message definitions, torn-file reading and recovery (no DDS)."""
+
 from __future__ import annotations
 
 import pathlib
@@ -32,17 +33,28 @@ def test_definition_lists_each_dependency_once_depth_first() -> None:
     headers = [line for line in text.splitlines() if line.startswith("MSG: ")]
     assert headers[:2] == ["MSG: std_msgs/Header", "MSG: builtin_interfaces/Time"]
     assert len(headers) == len(set(headers))
-    assert {"MSG: ccav_msgs/GammaCell", "MSG: ccav_msgs/SegmentCoverage", "MSG: ccav_msgs/CoreNode",
-            "MSG: geometry_msgs/Point"} <= set(headers)
-    assert text.startswith(pathlib.Path(__file__).parents[2].joinpath(
-        "ccav_msgs", "msg", "GammaCellMap.msg").read_text().rstrip("\n"))
+    assert {
+        "MSG: ccav_msgs/GammaCell",
+        "MSG: ccav_msgs/SegmentCoverage",
+        "MSG: ccav_msgs/CoreNode",
+        "MSG: geometry_msgs/Point",
+    } <= set(headers)
+    assert text.startswith(
+        pathlib.Path(__file__)
+        .parents[2]
+        .joinpath("ccav_msgs", "msg", "GammaCellMap.msg")
+        .read_text()
+        .rstrip("\n")
+    )
 
 
 def test_service_event_definition_names_request_and_response() -> None:
     text = message_definition("ccav_msgs/srv/GetRoute_Event")
-    assert text.splitlines()[:3] == ["service_msgs/ServiceEventInfo info",
-                                     "ccav_msgs/GetRoute_Request[<=1] request",
-                                     "ccav_msgs/GetRoute_Response[<=1] response"]
+    assert text.splitlines()[:3] == [
+        "service_msgs/ServiceEventInfo info",
+        "ccav_msgs/GetRoute_Request[<=1] request",
+        "ccav_msgs/GetRoute_Response[<=1] response",
+    ]
     assert "MSG: ccav_msgs/GetRoute_Response" in text and "uint8 STATUS_OK = 0" in text
 
 
@@ -56,20 +68,38 @@ def test_written_bag_decodes_with_rosbags(tmp_path) -> None:
     path = tmp_path / "b.mcap"
     writer = BagWriter(path)
     writer.add_topic("/ccav/rate_reports", REPORT, qos_profiles_yaml([qos_map(STREAM_QOS)]))
-    cell_map = GammaCellMap(revision=4, gamma_mbps=55.0, cells=[
-        GammaCell(bs_id=2, intersection_ids=[3, 4], segments=[SegmentCoverage(segment_id=1, end_m=5.0)])])
-    writer.add_topic("/ccav/cell_maps/gamma_55", "ccav_msgs/msg/GammaCellMap",
-                     qos_profiles_yaml([qos_map(MAP_QOS)]))
+    cell_map = GammaCellMap(
+        revision=4,
+        gamma_mbps=55.0,
+        cells=[
+            GammaCell(
+                bs_id=2,
+                intersection_ids=[3, 4],
+                segments=[SegmentCoverage(segment_id=1, end_m=5.0)],
+            )
+        ],
+    )
+    writer.add_topic(
+        "/ccav/cell_maps/gamma_55",
+        "ccav_msgs/msg/GammaCellMap",
+        qos_profiles_yaml([qos_map(MAP_QOS)]),
+    )
     writer.write("/ccav/cell_maps/gamma_55", serialize_message(cell_map), 5, 5)
     write_reports(writer, 0, 10)
     writer.close()
     with AnyReader([path], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
-        decoded = {c.topic: [reader.deserialize(raw, c.msgtype) for c2, _t, raw in reader.messages([c])]
-                   for c in reader.connections}
+        decoded = {
+            c.topic: [reader.deserialize(raw, c.msgtype) for c2, _t, raw in reader.messages([c])]
+            for c in reader.connections
+        }
     assert [m.offset_m for m in decoded["/ccav/rate_reports"]] == [float(i) for i in range(10)]
     assert decoded["/ccav/cell_maps/gamma_55"][0].cells[0].segments[0].end_m == 5.0
     info = bag_info(path)
-    assert info.complete and info.message_count == 11 and info.duration_s == pytest.approx((1009 - 5) / 1e9)
+    assert (
+        info.complete
+        and info.message_count == 11
+        and info.duration_s == pytest.approx((1009 - 5) / 1e9)
+    )
 
 
 def test_torn_bag_keeps_every_flushed_chunk(tmp_path) -> None:
@@ -104,11 +134,19 @@ def write_control_bag(path: pathlib.Path) -> None:
     topics = [f"/ccav/bs_{i}/reports" for i in (10, 2, 1)]
     for topic in topics:
         writer.add_topic(topic, REPORT, qos_profiles_yaml([qos_map(STREAM_QOS)]))
-    writer.add_topic("/ccav/get_route/_service_event", "ccav_msgs/srv/GetRoute_Event",
-                     qos_profiles_yaml([qos_map(MAP_QOS)]))
+    writer.add_topic(
+        "/ccav/get_route/_service_event",
+        "ccav_msgs/srv/GetRoute_Event",
+        qos_profiles_yaml([qos_map(MAP_QOS)]),
+    )
     for index in range(4):
         for topic in topics:
-            writer.write(topic, serialize_message(RateReport(av_id="a")), 1_765_761_825_000_000_000 + index * 10**9, 0)
+            writer.write(
+                topic,
+                serialize_message(RateReport(av_id="a")),
+                1_765_761_825_000_000_000 + index * 10**9,
+                0,
+            )
     writer.close()
 
 
@@ -117,23 +155,46 @@ def test_bag_info_has_what_ros2_bag_info_shows_in_natural_topic_order(tmp_path) 
     write_control_bag(path)
     info = bag_info(path)
     assert info.complete and info.message_count == 12 and info.duration_s == 3.0
-    assert [t.topic for t in info.topics] == ["/ccav/bs_1/reports", "/ccav/bs_2/reports", "/ccav/bs_10/reports",
-                                              "/ccav/get_route/_service_event"]
+    assert [t.topic for t in info.topics] == [
+        "/ccav/bs_1/reports",
+        "/ccav/bs_2/reports",
+        "/ccav/bs_10/reports",
+        "/ccav/get_route/_service_event",
+    ]
     text = format_bag_info(info).splitlines()
-    assert text[:4] == ["Files:             good.mcap", f"Bag size:          {path.stat().st_size / 1024:.1f} KiB",
-                        "Storage id:        mcap", "Duration:          3.000000000s"]
+    assert text[:4] == [
+        "Files:             good.mcap",
+        f"Bag size:          {path.stat().st_size / 1024:.1f} KiB",
+        "Storage id:        mcap",
+        "Duration:          3.000000000s",
+    ]
     assert text[4].startswith("Start:") and text[4].endswith("(1765761825.000000000)")
     assert text[5].endswith("(1765761828.000000000)") and text[6] == "Messages:          12"
-    assert text[7] == ("Topic information: Topic: /ccav/bs_1/reports | Type: ccav_msgs/msg/RateReport | Count: 4 | "
-                       "Serialization Format: cdr")
+    assert text[7] == (
+        "Topic information: Topic: /ccav/bs_1/reports | Type: ccav_msgs/msg/RateReport | Count: 4 | "
+        "Serialization Format: cdr"
+    )
     assert text[9].startswith("                   Topic: /ccav/bs_10/reports |")
-    assert text[10:] == ["Service:           1", "Service information: Service: /ccav/get_route | "
-                         "Type: ccav_msgs/srv/GetRoute | Event Count: 0 | Serialization Format: cdr"]
+    assert text[10:] == [
+        "Service:           1",
+        "Service information: Service: /ccav/get_route | "
+        "Type: ccav_msgs/srv/GetRoute | Event Count: 0 | Serialization Format: cdr",
+    ]
     verbose = format_bag_info(info, verbose=True)
-    assert verbose.count("Offered QoS: reliability reliable, durability volatile, history keep_last") == 3
-    assert "Offered QoS: reliability reliable, durability transient_local, history keep_last, depth 1" in verbose
+    assert (
+        verbose.count("Offered QoS: reliability reliable, durability volatile, history keep_last")
+        == 3
+    )
+    assert (
+        "Offered QoS: reliability reliable, durability transient_local, history keep_last, depth 1"
+        in verbose
+    )
     document = bag_info_document(info)
-    assert document["storage_id"] == "mcap" and document["complete"] and document["message_count"] == 12
+    assert (
+        document["storage_id"] == "mcap"
+        and document["complete"]
+        and document["message_count"] == 12
+    )
     assert document["topics"][0]["offered_qos_profiles"][0]["reliability"] == "reliable"
 
 
@@ -143,12 +204,17 @@ def test_a_torn_bag_is_reported_incomplete_with_the_recover_hint(tmp_path) -> No
     torn = tmp_path / "torn.mcap"
     torn.write_bytes(path.read_bytes()[:-200])  # the summary and footer cut off
     info = bag_info(torn)
-    assert not info.complete and [t.topic for t in info.topics][:2] == ["/ccav/bs_1/reports", "/ccav/bs_2/reports"]
+    assert not info.complete and [t.topic for t in info.topics][:2] == [
+        "/ccav/bs_1/reports",
+        "/ccav/bs_2/reports",
+    ]
     assert "INCOMPLETE: no summary or footer (recorder killed?)" in format_bag_info(info)
     assert f"`ccav bag recover {torn}`" in format_bag_info(info)
     with pytest.raises(NotAnEvaluableBag, match=f"torn recording .*`ccav bag recover {torn}`"):
         evaluate(torn, tmp_path / "out")
-    with pytest.raises(NotAnEvaluableBag, match=r"needs /ccav/trip_results .*record a `ccav demo` run"):
+    with pytest.raises(
+        NotAnEvaluableBag, match=r"needs /ccav/trip_results .*record a `ccav demo` run"
+    ):
         evaluate(path, tmp_path / "out")  # complete, but not a demo recording: no recover hint
 
 
@@ -156,7 +222,11 @@ def test_a_torn_bag_is_reported_incomplete_with_the_recover_hint(tmp_path) -> No
 def test_a_file_without_the_mcap_magic_is_not_an_mcap_file(tmp_path, content) -> None:
     path = tmp_path / "x.mcap"
     path.write_bytes(content)
-    for read in (bag_info, lambda p: list(iter_raw_messages(p)), lambda p: recover(p, tmp_path / "r.mcap")):
+    for read in (
+        bag_info,
+        lambda p: list(iter_raw_messages(p)),
+        lambda p: recover(p, tmp_path / "r.mcap"),
+    ):
         with pytest.raises(NotAnMcapFile, match="x.mcap: not an MCAP file"):
             read(path)
     assert not (tmp_path / "r.mcap").exists()
@@ -167,8 +237,13 @@ def test_bag_info_shows_the_ros_distro_rosbag2_recorded(tmp_path) -> None:
     writer = BagWriter(path)
     writer.add_topic("/ccav/rate_reports", REPORT)
     write_reports(writer, 0, 2)
-    writer._writer.add_metadata("rosbag2", {"serialized_metadata": "", "ROS_DISTRO": "jazzy"})  # as rosbag2 writes
+    writer._writer.add_metadata(
+        "rosbag2", {"serialized_metadata": "", "ROS_DISTRO": "jazzy"}
+    )  # as rosbag2 writes
     writer.close()
     info = bag_info(path)
-    assert info.ros_distro == "jazzy" and "ROS Distro:        jazzy" in format_bag_info(info).splitlines()
+    assert (
+        info.ros_distro == "jazzy"
+        and "ROS Distro:        jazzy" in format_bag_info(info).splitlines()
+    )
     assert bag_info_document(info)["ros_distro"] == "jazzy"

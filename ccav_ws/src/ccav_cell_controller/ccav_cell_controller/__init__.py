@@ -1,1 +1,3 @@
-"""CCAV per-BS cell controller (Lemma 1) and channel allocator (Lemma 2) nodes; builds the effective speed map."""
+"""CCAV per-BS cell controller (Lemma 1) and channel allocator (Lemma 2) nodes; builds the
+effective speed map.
+"""

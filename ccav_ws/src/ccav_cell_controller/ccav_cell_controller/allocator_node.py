@@ -8,6 +8,7 @@ are transient local, for late joiners (router, rate map, controllers). Cell maps
 controls are validated on arrival (ccav_core.trust.validation); a bad one is ignored, counted as
 rejected_<reason> on /diagnostics and logged.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -51,8 +52,14 @@ def flow_per_channel_av_per_min(control: CellControl) -> float:
     """phi_i: the cell's sum traffic flow with one channel at its v* (eq. flow, B = 1)."""
     parameters = cctc_parameters_from_msg(control.parameters)
     speed_mps = control.optimal_speed_mps
-    return float(cell_sum_flow_av_per_min(max_avs_per_channel(speed_mps, parameters), speed_mps,
-                                          CellGeometry(control.lanes, control.road_area_m2), parameters))
+    return float(
+        cell_sum_flow_av_per_min(
+            max_avs_per_channel(speed_mps, parameters),
+            speed_mps,
+            CellGeometry(control.lanes, control.road_area_m2),
+            parameters,
+        )
+    )
 
 
 class AllocatorNode(Node):
@@ -61,17 +68,45 @@ class AllocatorNode(Node):
     def __init__(self, **node_options) -> None:
         super().__init__("allocator", **node_options)
         self.scenario = declare_scenario(self)
-        gamma_mbps = declare_gamma(self, self.scenario, "the rate requirement whose cell map is allocated")
-        self.total_channels = declare(self, "total_channels", DEFAULT_TOTAL_CHANNELS, "B_0, total channels "
-                                      "shared by the cells [channels]", min=0.0, max=1e6, check=positive)
+        gamma_mbps = declare_gamma(
+            self, self.scenario, "the rate requirement whose cell map is allocated"
+        )
+        self.total_channels = declare(
+            self,
+            "total_channels",
+            DEFAULT_TOTAL_CHANNELS,
+            "B_0, total channels shared by the cells [channels]",
+            min=0.0,
+            max=1e6,
+            check=positive,
+        )
         objectives = [o.value for o in Objective]
-        self.objective = Objective(declare(self, "objective", Objective.MAX_TOTAL_THROUGHPUT.value,
-                                           f"Lemma 2's objective, one of {objectives}", check=one_of(objectives)))
-        granularity = declare(self, "granularity_channels", 0.0, "allocation step [channels]: 0 = continuous, "
-                              "1.0 = whole channels (MILP)", min=0.0, max=1e6)
+        self.objective = Objective(
+            declare(
+                self,
+                "objective",
+                Objective.MAX_TOTAL_THROUGHPUT.value,
+                f"Lemma 2's objective, one of {objectives}",
+                check=one_of(objectives),
+            )
+        )
+        granularity = declare(
+            self,
+            "granularity_channels",
+            0.0,
+            "allocation step [channels]: 0 = continuous, 1.0 = whole channels (MILP)",
+            min=0.0,
+            max=1e6,
+        )
         self.granularity = granularity if granularity > 0 else None
-        period_s = declare(self, "solve_period_s", 1.0, "Lemma 2 / ESM solve period [s] (solved only when the "
-                           "inputs changed)", min=1e-3, max=3600.0)
+        period_s = declare(
+            self,
+            "solve_period_s",
+            1.0,
+            "Lemma 2 / ESM solve period [s] (solved only when the inputs changed)",
+            min=1e-3,
+            max=3600.0,
+        )
         self._diagnostics = DiagnosticCounters(self)
         self._bounds = MapBounds.of(self.scenario.network, 0.0)
         self._security = Security(self, self._diagnostics, ALLOCATOR_ROLE)
@@ -81,20 +116,30 @@ class AllocatorNode(Node):
         self._allocation_revision = 0
         self._esm_revision = 0
         self._esm_speeds_mps: np.ndarray | None = None
-        self._allocation = tunable_publisher(self, ChannelAllocationMsg, "channel_allocation", MAP_QOS)
+        self._allocation = tunable_publisher(
+            self, ChannelAllocationMsg, "channel_allocation", MAP_QOS
+        )
         self._esm = tunable_publisher(self, EffectiveSpeedMap, "esm", MAP_QOS)
         self.create_subscription(GammaCellMap, gamma_topic(gamma_mbps), self._on_cells, MAP_QOS)
         for bs_id in range(len(self.scenario.bs_xy_m)):
-            self.create_subscription(CellControl, f"bs_{bs_id}/cell_control",
-                                     lambda message, topic_bs=bs_id: self._on_control(message, topic_bs), MAP_QOS)
+            self.create_subscription(
+                CellControl,
+                f"bs_{bs_id}/cell_control",
+                lambda message, topic_bs=bs_id: self._on_control(message, topic_bs),
+                MAP_QOS,
+            )
         self.create_timer(period_s, self._solve)
 
     def _on_cells(self, message: GammaCellMap) -> None:
         if not self._security.verify(message):
             return
         try:
-            self._cell_map = check_cell_map(cell_map_from_msg(message, self.scenario.network.segment_length_m),
-                                            self.scenario.network, self.scenario.bs_xy_m, self._bounds)
+            self._cell_map = check_cell_map(
+                cell_map_from_msg(message, self.scenario.network.segment_length_m),
+                self.scenario.network,
+                self.scenario.bs_xy_m,
+                self._bounds,
+            )
         except (InvalidCellMap, InvalidInput) as error:
             self._diagnostics.reject(error, f"cell map revision {message.revision}")
 
@@ -103,13 +148,24 @@ class AllocatorNode(Node):
             return
         try:
             if message.bs_id != topic_bs_id:
-                raise InvalidInput("invalid_cell_control", f"bs_id {message.bs_id} on bs_{topic_bs_id}'s topic")
-            check_cell_control(message.bs_id, message.optimal_speed_mps, message.lanes, message.road_area_m2,
-                               len(self.scenario.bs_xy_m))
-            if message.optimal_speed_mps > 0 and message.lanes > 0:  # what _solve uses: it must compute
+                raise InvalidInput(
+                    "invalid_cell_control", f"bs_id {message.bs_id} on bs_{topic_bs_id}'s topic"
+                )
+            check_cell_control(
+                message.bs_id,
+                message.optimal_speed_mps,
+                message.lanes,
+                message.road_area_m2,
+                len(self.scenario.bs_xy_m),
+            )
+            if (
+                message.optimal_speed_mps > 0 and message.lanes > 0
+            ):  # what _solve uses: it must compute
                 with np.errstate(all="ignore"):
                     if not np.isfinite(flow_per_channel_av_per_min(message)):
-                        raise InvalidInput("invalid_cell_control", "no finite flow at this operating point")
+                        raise InvalidInput(
+                            "invalid_cell_control", "no finite flow at this operating point"
+                        )
         except (InvalidInput, InvalidCctcParameters) as error:
             self._diagnostics.reject(error, f"cell control of BS {topic_bs_id}")
             return
@@ -118,10 +174,18 @@ class AllocatorNode(Node):
     def _solve(self) -> None:
         if self._cell_map is None:
             return
-        controls = {bs: c for bs, c in self._controls.items() if c.optimal_speed_mps > 0 and c.lanes > 0}
-        inputs = (self._cell_map.revision,
-                  tuple(sorted((bs, c.optimal_speed_mps, flow_per_channel_av_per_min(c), c.lanes)
-                               for bs, c in controls.items())))
+        controls = {
+            bs: c for bs, c in self._controls.items() if c.optimal_speed_mps > 0 and c.lanes > 0
+        }
+        inputs = (
+            self._cell_map.revision,
+            tuple(
+                sorted(
+                    (bs, c.optimal_speed_mps, flow_per_channel_av_per_min(c), c.lanes)
+                    for bs, c in controls.items()
+                )
+            ),
+        )
         if inputs == self._solved_inputs:
             return
         self._solved_inputs = inputs
@@ -135,36 +199,62 @@ class AllocatorNode(Node):
             return
         self._esm_speeds_mps = speeds
         self._esm_revision += 1
-        self._esm.publish(self._security.sign(esm_to_msg(speeds, self._esm_revision, self.get_clock().now().to_msg())))
+        self._esm.publish(
+            self._security.sign(
+                esm_to_msg(speeds, self._esm_revision, self.get_clock().now().to_msg())
+            )
+        )
         self._diagnostics.values["esm_revision"] = str(self._esm_revision)
 
     def _publish_allocation(self, controls: dict[int, CellControl]) -> None:
         roads = roads_through_cells(self.scenario.network, self._cell_map)
         lanes = cell_lanes(roads)  # from this cell map (a controller may still hold an older one)
-        cells = [Cell(str(bs), flow_per_channel_av_per_min(c), lanes[str(bs)])
-                 for bs, c in sorted(controls.items()) if lanes[str(bs)] > 0]
+        cells = [
+            Cell(str(bs), flow_per_channel_av_per_min(c), lanes[str(bs)])
+            for bs, c in sorted(controls.items())
+            if lanes[str(bs)] > 0
+        ]
         known = {cell.name for cell in cells}
         roads = [road for road in roads if all(part.cell in known for part in road.segments)]
         objective = self.objective.value
         try:
             try:
-                result = allocate_channels(cells, roads, self.total_channels, objective=self.objective,
-                                           granularity_channels=self.granularity)
+                result = allocate_channels(
+                    cells,
+                    roads,
+                    self.total_channels,
+                    objective=self.objective,
+                    granularity_channels=self.granularity,
+                )
             except ChannelAllocationError:  # no allocation equalises every road: bottlenecks only
-                result = allocate_channels(cells, roads, self.total_channels, objective=self.objective,
-                                           granularity_channels=self.granularity, match_flows=False)
+                result = allocate_channels(
+                    cells,
+                    roads,
+                    self.total_channels,
+                    objective=self.objective,
+                    granularity_channels=self.granularity,
+                    match_flows=False,
+                )
                 objective += " (flows not matchable on every road)"
         except ChannelAllocationError as error:
             self._diagnostics.increment("error_allocation")
-            self.get_logger().error(f"channel allocation failed: {error}", throttle_duration_sec=10.0)
+            self.get_logger().error(
+                f"channel allocation failed: {error}", throttle_duration_sec=10.0
+            )
             return
         self._allocation_revision += 1
         message = ChannelAllocationMsg(
-            revision=self._allocation_revision, objective=objective, total_channels=self.total_channels,
-            granularity=self.granularity or 0.0, bs_ids=[int(c.name) for c in cells],
+            revision=self._allocation_revision,
+            objective=objective,
+            total_channels=self.total_channels,
+            granularity=self.granularity or 0.0,
+            bs_ids=[int(c.name) for c in cells],
             channels=[float(result.channels[c.name]) for c in cells],
-            cell_flows_av_per_min=[float(result.flows.cell_flows_av_per_min[c.name]) for c in cells],
-            road_throughput_av_per_min=float(result.flows.throughput_av_per_min))
+            cell_flows_av_per_min=[
+                float(result.flows.cell_flows_av_per_min[c.name]) for c in cells
+            ],
+            road_throughput_av_per_min=float(result.flows.throughput_av_per_min),
+        )
         message.header.stamp = self.get_clock().now().to_msg()
         self._allocation.publish(self._security.sign(message))
         self._diagnostics.values["allocation_revision"] = str(self._allocation_revision)

@@ -11,6 +11,7 @@ a parameter callback: a bad value is refused with its reason and the previous va
 Every input message is validated first (ccav_core.trust.validation); a bad one is ignored, counted
 as rejected_<reason> on /diagnostics and logged.
 """
+
 from __future__ import annotations
 
 import copy
@@ -72,20 +73,54 @@ class CellControllerNode(Node):
     def __init__(self, **node_options) -> None:
         super().__init__("cell_controller", **node_options)
         self.scenario = declare_scenario(self)
-        self.bs_id = declare(self, "bs_id", -1, "the BS this controller runs (index into the scenario's BSs)",
-                             min=-1, max=len(self.scenario.bs_xy_m) - 1)
+        self.bs_id = declare(
+            self,
+            "bs_id",
+            -1,
+            "the BS this controller runs (index into the scenario's BSs)",
+            min=-1,
+            max=len(self.scenario.bs_xy_m) - 1,
+        )
         if not 0 <= self.bs_id < len(self.scenario.bs_xy_m):
             raise ValueError(f"bs_id {self.bs_id} is not a BS of scenario {self.scenario.name!r}")
-        self.gamma_mbps = declare_gamma(self, self.scenario, "the rate requirement whose cell map it follows")
-        self.total_channels = declare(self, "total_channels", DEFAULT_TOTAL_CHANNELS, "B_0, total channels of the "
-                                      "area [channels], for the equal share used until an allocation arrives",
-                                      min=0.0, max=1e6, check=positive)
-        period_s = declare(self, "publish_period_s", 1.0, "re-check period (AV timeouts) [s]; published only on "
-                           "change", min=1e-3, max=3600.0)
-        declare(self, "carrier_frequency_hz", self.scenario.radio.carrier_frequency_hz, "carrier frequency f_c "
-                "[Hz]; default: the scenario's radio", min=0.0, read_only=False)
+        self.gamma_mbps = declare_gamma(
+            self, self.scenario, "the rate requirement whose cell map it follows"
+        )
+        self.total_channels = declare(
+            self,
+            "total_channels",
+            DEFAULT_TOTAL_CHANNELS,
+            "B_0, total channels of the "
+            "area [channels], for the equal share used until an allocation arrives",
+            min=0.0,
+            max=1e6,
+            check=positive,
+        )
+        period_s = declare(
+            self,
+            "publish_period_s",
+            1.0,
+            "re-check period (AV timeouts) [s]; published only on change",
+            min=1e-3,
+            max=3600.0,
+        )
+        declare(
+            self,
+            "carrier_frequency_hz",
+            self.scenario.radio.carrier_frequency_hz,
+            "carrier frequency f_c [Hz]; default: the scenario's radio",
+            min=0.0,
+            read_only=False,
+        )
         for name, (default, description, minimum) in MODEL_PARAMETERS.items():
-            declare(self, name, default, description + "; applied at run time", min=minimum, read_only=False)
+            declare(
+                self,
+                name,
+                default,
+                description + "; applied at run time",
+                min=minimum,
+                read_only=False,
+            )
         self._diagnostics = DiagnosticCounters(self, hardware_id=f"bs_{self.bs_id}")
         self._security = Security(self, self._diagnostics, controller_role(self.bs_id))
         parameters_of(self).guard(self._check_model)
@@ -96,20 +131,31 @@ class CellControllerNode(Node):
         self._av_seen_s: dict[str, float] = {}
         self._last: CellControl | None = None
         self._publisher = tunable_publisher(self, CellControl, "cell_control", MAP_QOS)
-        self.create_subscription(GammaCellMap, f"/ccav/{gamma_topic(self.gamma_mbps)}", self._on_cells, MAP_QOS)
-        self.create_subscription(ChannelAllocation, "/ccav/channel_allocation", self._on_allocation, MAP_QOS)
+        self.create_subscription(
+            GammaCellMap, f"/ccav/{gamma_topic(self.gamma_mbps)}", self._on_cells, MAP_QOS
+        )
+        self.create_subscription(
+            ChannelAllocation, "/ccav/channel_allocation", self._on_allocation, MAP_QOS
+        )
         self.create_subscription(AvState, "/ccav/av_states", self._on_av_state, STREAM_QOS)
         self.create_timer(period_s, self._update)  # expires AVs; publishes only what changed
         self.add_post_set_parameters_callback(lambda _parameters: self._update())  # a model change
 
     def _model_parameters(self, changes: dict) -> CctcParameters:
-        values = {p.name: p.value for p in self.get_parameters(["carrier_frequency_hz", *MODEL_PARAMETERS])}
+        values = {
+            p.name: p.value
+            for p in self.get_parameters(["carrier_frequency_hz", *MODEL_PARAMETERS])
+        }
         values.update(changes)
         return CctcParameters(**values)
 
     def _check_model(self, parameters: list[Parameter]) -> str | None:
         """The ccav_ros.parameters guard: the changed model must be a valid CctcParameters."""
-        model = {p.name: p.value for p in parameters if p.name in MODEL_PARAMETERS or p.name == "carrier_frequency_hz"}
+        model = {
+            p.name: p.value
+            for p in parameters
+            if p.name in MODEL_PARAMETERS or p.name == "carrier_frequency_hz"
+        }
         try:
             if model:
                 self._model_parameters(model)
@@ -121,20 +167,30 @@ class CellControllerNode(Node):
         if not self._security.verify(message):
             return
         try:
-            cells = check_cell_map(cell_map_from_msg(message, self.scenario.network.segment_length_m),
-                                   self.scenario.network, self.scenario.bs_xy_m, self._bounds)
+            cells = check_cell_map(
+                cell_map_from_msg(message, self.scenario.network.segment_length_m),
+                self.scenario.network,
+                self.scenario.bs_xy_m,
+                self._bounds,
+            )
         except (InvalidCellMap, InvalidInput) as error:
             self._diagnostics.reject(error, f"cell map revision {message.revision}")
             return
-        self._geometry = cell_geometry(self.scenario.network, cells, self.bs_id, self.parameters.lane_width_m)
+        self._geometry = cell_geometry(
+            self.scenario.network, cells, self.bs_id, self.parameters.lane_width_m
+        )
         self._update()
 
     def _on_allocation(self, message: ChannelAllocation) -> None:
         if not self._security.verify(message):
             return
         try:
-            channels = check_allocation(list(message.bs_ids), list(message.channels), len(self.scenario.bs_xy_m),
-                                        self.total_channels)
+            channels = check_allocation(
+                list(message.bs_ids),
+                list(message.channels),
+                len(self.scenario.bs_xy_m),
+                self.total_channels,
+            )
         except InvalidInput as error:
             self._diagnostics.reject(error, f"channel allocation revision {message.revision}")
             return
@@ -156,10 +212,15 @@ class CellControllerNode(Node):
 
     def _update(self) -> None:
         self.parameters = self._model_parameters({})
-        message = CellControl(bs_id=self.bs_id, allocated_channels=self._channels,
-                              parameters=cctc_parameters_to_msg(self.parameters))
+        message = CellControl(
+            bs_id=self.bs_id,
+            allocated_channels=self._channels,
+            parameters=cctc_parameters_to_msg(self.parameters),
+        )
         now_s = self.get_clock().now().nanoseconds / 1e9
-        self._av_seen_s = {av: t for av, t in self._av_seen_s.items() if now_s - t <= AV_STATE_TIMEOUT_S}
+        self._av_seen_s = {
+            av: t for av, t in self._av_seen_s.items() if now_s - t <= AV_STATE_TIMEOUT_S
+        }
         message.active_avs = len(self._av_seen_s)
         if self._geometry is not None and self._channels > 0:
             try:
@@ -174,11 +235,16 @@ class CellControllerNode(Node):
                 message.optimal_speed_mps = speed_mps
                 message.max_controllable_avs = int(controllable)
                 message.cell_sum_flow_av_per_min = float(
-                    cell_sum_flow_av_per_min(controllable, speed_mps, self._geometry, self.parameters))
+                    cell_sum_flow_av_per_min(
+                        controllable, speed_mps, self._geometry, self.parameters
+                    )
+                )
                 message.lanes = self._geometry.lanes
                 message.road_area_m2 = self._geometry.road_area_m2
                 message.admission_remaining = admission.remaining_avs
-        if message != self._last:  # compared before stamping: content only (transient local keeps it)
+        if (
+            message != self._last
+        ):  # compared before stamping: content only (transient local keeps it)
             self._last = copy.deepcopy(message)
             message.header.stamp = self.get_clock().now().to_msg()
             self._publisher.publish(self._security.sign(message))

@@ -25,6 +25,7 @@ precomputed tables. On Manhattan, two_layer_paper runs too and its differences a
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import sys
 import time
@@ -55,8 +56,18 @@ def manhattan_case():
     from ccav_core.model.scenario import load_scenario
 
     scenario = load_scenario()
-    maps = [cells_from_model(scenario.network, scenario.radio_model(), scenario.bs_xy_m, scenario.esm_speeds_mps,
-                             gamma, scenario.epsilon, scenario.bin_length_m) for gamma in scenario.gamma_levels_mbps]
+    maps = [
+        cells_from_model(
+            scenario.network,
+            scenario.radio_model(),
+            scenario.bs_xy_m,
+            scenario.esm_speeds_mps,
+            gamma,
+            scenario.epsilon,
+            scenario.bin_length_m,
+        )
+        for gamma in scenario.gamma_levels_mbps
+    ]
     return scenario.network, scenario.esm_speeds_mps, maps
 
 
@@ -71,11 +82,23 @@ def drt_case(seed: int):
     net = Path(sumo.SUMO_HOME) / "tools" / "game" / "DRT" / "osm.net.xml"
     with tempfile.TemporaryDirectory() as folder:
         file = Path(folder) / "drt.yaml"
-        file.write_text(f"name: drt\nseed: {seed + 1}\nnetwork: {{kind: sumo, path: '{net}'}}\n"
-                        "base_stations: {count: 9}\nesm: {kind: random}\n")
+        file.write_text(
+            f"name: drt\nseed: {seed + 1}\nnetwork: {{kind: sumo, path: '{net}'}}\n"
+            "base_stations: {count: 9}\nesm: {kind: random}\n"
+        )
         scenario = load_scenario(str(file))
-    maps = [cells_from_model(scenario.network, scenario.radio_model(), scenario.bs_xy_m, scenario.esm_speeds_mps,
-                             gamma, scenario.epsilon, scenario.bin_length_m) for gamma in (40.0, 55.0)]
+    maps = [
+        cells_from_model(
+            scenario.network,
+            scenario.radio_model(),
+            scenario.bs_xy_m,
+            scenario.esm_speeds_mps,
+            gamma,
+            scenario.epsilon,
+            scenario.bin_length_m,
+        )
+        for gamma in (40.0, 55.0)
+    ]
     return scenario.network, scenario.esm_speeds_mps, maps
 
 
@@ -96,7 +119,9 @@ def oracle_csr(snapshot: RoutingSnapshot, index: int) -> tuple[csr_array, int]:
     total = int(snapshot.maps[index].layered.node_offset[-1])
     n = total + 2 * snapshot.network.n_intersections
     order = np.lexsort((head, tail))
-    return csr_array((weight[order], head[order], np.searchsorted(tail[order], np.arange(n + 1))), shape=(n, n)), total
+    return csr_array(
+        (weight[order], head[order], np.searchsorted(tail[order], np.arange(n + 1))), shape=(n, n)
+    ), total
 
 
 def drop_one_road(cell_map: CellMap, cell_id: int, network) -> CellMap:
@@ -104,16 +129,24 @@ def drop_one_road(cell_map: CellMap, cell_id: int, network) -> CellMap:
     whose RIs are not core nodes."""
     cell = cell_map.cells[cell_id]
     core_ris = {q.intersection_id for q in cell.core_nodes}
-    seg = next(s for s in sorted(cell.full_segments) if network.segment_from[s] not in core_ris
-               and network.segment_to[s] not in core_ris)
+    seg = next(
+        s
+        for s in sorted(cell.full_segments)
+        if network.segment_from[s] not in core_ris and network.segment_to[s] not in core_ris
+    )
     gone = {seg, int(network.segment_reverse[seg])}  # -1 (no reverse RS) removes nothing
-    changed = dataclasses.replace(cell, full_segments=cell.full_segments - gone,
-                                  segments=tuple(r for r in cell.segments if r.segment_id not in gone))
+    changed = dataclasses.replace(
+        cell,
+        full_segments=cell.full_segments - gone,
+        segments=tuple(r for r in cell.segments if r.segment_id not in gone),
+    )
     cells = tuple(changed if c.bs_id == cell_id else c for c in cell_map.cells)
     return dataclasses.replace(cell_map, cells=cells, revision=cell_map.revision + 1)
 
 
-def run(name: str, network, esm, maps, gamma: float, n_queries: int, seed: int, paper: bool) -> None:
+def run(
+    name: str, network, esm, maps, gamma: float, n_queries: int, seed: int, paper: bool
+) -> None:
     began = time.perf_counter()
     snapshot = build_snapshot(network, esm, maps)
     build_s = time.perf_counter() - began
@@ -121,16 +154,22 @@ def run(name: str, network, esm, maps, gamma: float, n_queries: int, seed: int, 
     prepared = snapshot.maps[index]
     overlay = prepared.index.overlay
     cores = sum(len(t.cores) for t in prepared.index.tables) / len(prepared.index.tables)
-    print(f"[{name}] {network.n_intersections} RIs, {network.n_segments} RSs, {len(prepared.cell_map.cells)} cells "
-          f"at {gamma:g} Mbit/s ({cores:.1f} core nodes/cell); overlay {overlay.shape[0]} nodes, {overlay.nnz} edges"
-          f"{', all-pairs cached' if prepared.index.all_pairs_s is not None else ''}; snapshot build {build_s:.2f} s "
-          f"({len(maps)} map(s)); tables {snapshot.tables_nbytes / 2**20:.1f} MiB")
+    print(
+        f"[{name}] {network.n_intersections} RIs, {network.n_segments} RSs, {len(prepared.cell_map.cells)} cells "
+        f"at {gamma:g} Mbit/s ({cores:.1f} core nodes/cell); overlay {overlay.shape[0]} nodes, {overlay.nnz} edges"
+        f"{', all-pairs cached' if prepared.index.all_pairs_s is not None else ''}; snapshot build {build_s:.2f} s "
+        f"({len(maps)} map(s)); tables {snapshot.tables_nbytes / 2**20:.1f} MiB"
+    )
     began = time.perf_counter()
     csr, terminals = oracle_csr(snapshot, index)
     graph = oracle_graph(prepared.layered)
-    print(f"[{name}] oracle graph: {csr.shape[0]} nodes, {csr.nnz} edges (CSR + networkx built in "
-          f"{time.perf_counter() - began:.2f} s)")
-    covered = np.unique(np.concatenate([np.fromiter(c.intersections, np.int64) for c in prepared.cell_map.cells]))
+    print(
+        f"[{name}] oracle graph: {csr.shape[0]} nodes, {csr.nnz} edges (CSR + networkx built in "
+        f"{time.perf_counter() - began:.2f} s)"
+    )
+    covered = np.unique(
+        np.concatenate([np.fromiter(c.intersections, np.int64) for c in prepared.cell_map.cells])
+    )
     queries = np.random.default_rng((seed, 2)).choice(covered, size=(n_queries, 2)).tolist()
     n = network.n_intersections
     fast_s, results = [], []
@@ -141,26 +180,30 @@ def run(name: str, network, esm, maps, gamma: float, n_queries: int, seed: int, 
     scipy_s, best = [], []
     for start, goal in queries:
         t0 = time.perf_counter()
-        best.append(dijkstra(csr, indices=terminals + start)[terminals + n + goal] if start != goal else 0.0)
+        best.append(
+            dijkstra(csr, indices=terminals + start)[terminals + n + goal] if start != goal else 0.0
+        )
         scipy_s.append(time.perf_counter() - t0)
     nx_s = []
     for start, goal in queries:
         t0 = time.perf_counter()
-        try:
+        with contextlib.suppress(nx.NetworkXNoPath, nx.NodeNotFound):
             nx.dijkstra_path_length(graph, ("start", start), ("goal", goal), weight="time_s")
-        except (nx.NetworkXNoPath, nx.NodeNotFound):
-            pass
         nx_s.append(time.perf_counter() - t0)
     ok_s = [t for t, r in zip(fast_s, results) if r.status.name == "OK"]
     found = len(ok_s)
-    mismatches = sum((r.status.name == "OK") != bool(np.isfinite(b))
-                     or (np.isfinite(b) and abs(r.trip_duration_s - b) > REL * max(1.0, b))
-                     for r, b in zip(results, best))
-    print(f"[{name}] {n_queries} queries, {found} with a route, {mismatches} not exact | per query p50 / p90 ms: "
-          f"two_layer {percentile_ms(fast_s, 50):.3f} / {percentile_ms(fast_s, 90):.3f} "
-          f"(routes found: {percentile_ms(ok_s, 50):.3f} / {percentile_ms(ok_s, 90):.3f}) | "
-          f"scipy dijkstra {percentile_ms(scipy_s, 50):.3f} / {percentile_ms(scipy_s, 90):.3f} | "
-          f"networkx dijkstra {percentile_ms(nx_s, 50):.3f} / {percentile_ms(nx_s, 90):.3f}")
+    mismatches = sum(
+        (r.status.name == "OK") != bool(np.isfinite(b))
+        or (np.isfinite(b) and abs(r.trip_duration_s - b) > REL * max(1.0, b))
+        for r, b in zip(results, best)
+    )
+    print(
+        f"[{name}] {n_queries} queries, {found} with a route, {mismatches} not exact | per query p50 / p90 ms: "
+        f"two_layer {percentile_ms(fast_s, 50):.3f} / {percentile_ms(fast_s, 90):.3f} "
+        f"(routes found: {percentile_ms(ok_s, 50):.3f} / {percentile_ms(ok_s, 90):.3f}) | "
+        f"scipy dijkstra {percentile_ms(scipy_s, 50):.3f} / {percentile_ms(scipy_s, 90):.3f} | "
+        f"networkx dijkstra {percentile_ms(nx_s, 50):.3f} / {percentile_ms(nx_s, 90):.3f}"
+    )
     if paper:
         compare_paper(name, snapshot, queries[:500], gamma)
     update_timings(name, snapshot, network, esm, maps, index)
@@ -179,10 +222,12 @@ def compare_paper(name: str, snapshot: RoutingSnapshot, queries, gamma: float) -
             slower += paper.status.name == "OK"
             no_route += paper.status.name != "OK"
             reentry += len(set(fast.cell_sequence)) < len(fast.cell_sequence)
-    print(f"[{name}] two_layer_paper on {len(queries)} queries: p50 {percentile_ms(times, 50):.2f} ms, "
-          f"p90 {percentile_ms(times, 90):.2f} ms; enumeration truncated {truncated}; worse than two_layer "
-          f"{slower + no_route} (slower {slower}, no route {no_route}), of which the optimum enters a cell "
-          f"twice: {reentry}")
+    print(
+        f"[{name}] two_layer_paper on {len(queries)} queries: p50 {percentile_ms(times, 50):.2f} ms, "
+        f"p90 {percentile_ms(times, 90):.2f} ms; enumeration truncated {truncated}; worse than two_layer "
+        f"{slower + no_route} (slower {slower}, no route {no_route}), of which the optimum enters a cell "
+        f"twice: {reentry}"
+    )
 
 
 def update_timings(name: str, snapshot: RoutingSnapshot, network, esm, maps, index: int) -> None:
@@ -199,8 +244,10 @@ def update_timings(name: str, snapshot: RoutingSnapshot, network, esm, maps, ind
     for c in rebuilt:
         build_cell_table(new_tables[c].graph)
     tables_s = time.perf_counter() - began
-    print(f"[{name}] coverage change (cell {cell_id} loses one road): cells rebuilt {rebuilt}, cell tables "
-          f"{tables_s * 1e3:.2f} ms, update {update_s * 1e3:.1f} ms")
+    print(
+        f"[{name}] coverage change (cell {cell_id} loses one road): cells rebuilt {rebuilt}, cell tables "
+        f"{tables_s * 1e3:.2f} ms, update {update_s * 1e3:.1f} ms"
+    )
     slower = esm.copy()
     segments = sorted(cell_map.cells[cell_id].full_segments)
     slower[segments] *= 0.5
@@ -213,15 +260,22 @@ def update_timings(name: str, snapshot: RoutingSnapshot, network, esm, maps, ind
     for c in rebuilt:
         build_cell_table(new_tables[c].graph)
     tables_s = time.perf_counter() - began
-    print(f"[{name}] ESM change ({len(segments)} RSs of cell {cell_id} at half speed): {len(rebuilt)} cells "
-          f"rebuilt (all maps), cell tables {tables_s * 1e3:.2f} ms, update {update_s * 1e3:.1f} ms")
+    print(
+        f"[{name}] ESM change ({len(segments)} RSs of cell {cell_id} at half speed): {len(rebuilt)} cells "
+        f"rebuilt (all maps), cell tables {tables_s * 1e3:.2f} ms, update {update_s * 1e3:.1f} ms"
+    )
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--sizes", default="manhattan,1e4,1e5,1e6",
-                        help="comma-separated subset of manhattan,drt,1e4,1e5,1e6")
-    parser.add_argument("--queries", type=int, default=None, help="queries per size (default: per size)")
+    parser.add_argument(
+        "--sizes",
+        default="manhattan,1e4,1e5,1e6",
+        help="comma-separated subset of manhattan,drt,1e4,1e5,1e6",
+    )
+    parser.add_argument(
+        "--queries", type=int, default=None, help="queries per size (default: per size)"
+    )
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
     began = time.perf_counter()
@@ -230,7 +284,9 @@ def main() -> None:
         if size in ("manhattan", "drt"):
             network, esm, maps = manhattan_case() if size == "manhattan" else drt_case(args.seed)
             for gamma in (55.0, 40.0):
-                run(f"{size} {gamma:g}", network, esm, maps, gamma, n_queries, args.seed, paper=True)
+                run(
+                    f"{size} {gamma:g}", network, esm, maps, gamma, n_queries, args.seed, paper=True
+                )
         else:
             network, esm, maps = grid_case(*GRIDS[size], args.seed)
             run(size, network, esm, maps, 55.0, n_queries, args.seed, paper=False)

@@ -12,6 +12,7 @@ length and the checksum before it parses a single array (and never unpickles), s
 corrupt, foreign or wrong-version file raises `CheckpointError` with a reason and nothing of it
 is used.
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -41,18 +42,32 @@ class CheckpointError(ValueError):
         self.reason = reason
 
 
-def save(path: pathlib.Path | str, kind: str, arrays: Mapping[str, NDArray],
-         metadata: Mapping[str, object] | None = None) -> int:
+def save(
+    path: pathlib.Path | str,
+    kind: str,
+    arrays: Mapping[str, NDArray],
+    metadata: Mapping[str, object] | None = None,
+) -> int:
     """Write `arrays` (and JSON-serialisable `metadata`) to `path` atomically; return its size."""
     path = pathlib.Path(path)
     buffer = io.BytesIO()
     np.savez(buffer, **{name: np.asarray(value) for name, value in arrays.items()})
     payload = buffer.getvalue()
-    header = json.dumps({"format": FORMAT, "version": FORMAT_VERSION, "kind": kind,
-                         "payload_bytes": len(payload), "sha256": hashlib.sha256(payload).hexdigest(),
-                         "metadata": dict(metadata or {})}, sort_keys=True).encode()
+    header = json.dumps(
+        {
+            "format": FORMAT,
+            "version": FORMAT_VERSION,
+            "kind": kind,
+            "payload_bytes": len(payload),
+            "sha256": hashlib.sha256(payload).hexdigest(),
+            "metadata": dict(metadata or {}),
+        },
+        sort_keys=True,
+    ).encode()
     path.parent.mkdir(parents=True, exist_ok=True)
-    descriptor, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    descriptor, temporary = tempfile.mkstemp(
+        prefix=f".{path.name}.", suffix=".tmp", dir=path.parent
+    )
     try:
         with os.fdopen(descriptor, "wb") as stream:
             stream.write(header + b"\n")
@@ -90,18 +105,28 @@ def load(path: pathlib.Path | str, kind: str) -> tuple[dict[str, NDArray], dict]
     if header.get("kind") != kind:
         raise CheckpointError("kind", f"{path}: holds {header.get('kind')!r}, not {kind!r}")
     if header.get("version") != FORMAT_VERSION:
-        raise CheckpointError("version", f"{path}: format version {header.get('version')!r}, "
-                                         f"this build reads version {FORMAT_VERSION}")
-    payload = data[end + 1:]
+        raise CheckpointError(
+            "version",
+            f"{path}: format version {header.get('version')!r}, "
+            f"this build reads version {FORMAT_VERSION}",
+        )
+    payload = data[end + 1 :]
     if len(payload) != header.get("payload_bytes"):
-        raise CheckpointError("corrupt", f"{path}: payload is {len(payload)} bytes, the header says "
-                                         f"{header.get('payload_bytes')} (torn or truncated file)")
+        raise CheckpointError(
+            "corrupt",
+            f"{path}: payload is {len(payload)} bytes, the header says "
+            f"{header.get('payload_bytes')} (torn or truncated file)",
+        )
     if hashlib.sha256(payload).hexdigest() != header.get("sha256"):
-        raise CheckpointError("checksum", f"{path}: sha256 of the payload does not match the header")
+        raise CheckpointError(
+            "checksum", f"{path}: sha256 of the payload does not match the header"
+        )
     try:
         with np.load(io.BytesIO(payload), allow_pickle=False) as archive:
             arrays = {name: archive[name] for name in archive.files}
     except (ValueError, OSError, EOFError, KeyError, zipfile.BadZipFile, zlib.error) as error:
-        raise CheckpointError("corrupt", f"{path}: payload is not a valid npz archive: {error}") from None
+        raise CheckpointError(
+            "corrupt", f"{path}: payload is not a valid npz archive: {error}"
+        ) from None
     metadata = header.get("metadata")
     return arrays, metadata if isinstance(metadata, dict) else {}

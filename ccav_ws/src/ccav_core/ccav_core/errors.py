@@ -5,6 +5,7 @@ bag...) derives from ``CcavError``; front ends catch that one class (the ``ccav`
 ``ccav: <message>`` and exits 2). It is a ``ValueError``, so existing ``except ValueError``
 handlers keep working.
 """
+
 from __future__ import annotations
 
 

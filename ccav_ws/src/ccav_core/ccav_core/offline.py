@@ -5,6 +5,7 @@ commands (`ccav cells`, `ccav scenario export`, `ccav scenario check`, `ccav rou
 Cells come from the radio model at the scenario's ESM (each segment's bins judged at its ESM
 speed), one map per gamma; they are exactly what `ccav scenario export` writes.
 """
+
 from __future__ import annotations
 
 import json
@@ -28,13 +29,24 @@ class InvalidRouteQuery(CcavError):
 
 def model_cell_maps(scenario: Scenario, gammas_mbps: Iterable[float]) -> list[CellMap]:
     radio = scenario.radio_model()
-    return [cells_from_model(scenario.network, radio, scenario.bs_xy_m, scenario.esm_speeds_mps, gamma,
-                             scenario.epsilon, scenario.bin_length_m)
-            for gamma in sorted(set(float(g) for g in gammas_mbps))]
+    return [
+        cells_from_model(
+            scenario.network,
+            radio,
+            scenario.bs_xy_m,
+            scenario.esm_speeds_mps,
+            gamma,
+            scenario.epsilon,
+            scenario.bin_length_m,
+        )
+        for gamma in sorted(set(float(g) for g in gammas_mbps))
+    ]
 
 
 def model_snapshot(scenario: Scenario, gammas_mbps: Iterable[float]) -> RoutingSnapshot:
-    return build_snapshot(scenario.network, scenario.esm_speeds_mps, model_cell_maps(scenario, gammas_mbps))
+    return build_snapshot(
+        scenario.network, scenario.esm_speeds_mps, model_cell_maps(scenario, gammas_mbps)
+    )
 
 
 def coverage_statistics(scenario: Scenario, cell_map: CellMap) -> dict:
@@ -46,10 +58,15 @@ def coverage_statistics(scenario: Scenario, cell_map: CellMap) -> dict:
             covered[c.segment_id].add((c.start_m, c.end_m))
     covered_m = sum(_union_length(intervals) for intervals in covered)
     top = bs_graph(cell_map)
-    return {"road_length_m": float(network.segment_length_m.sum()), "covered_length_m": covered_m,
-            "covered_fraction": covered_m / float(network.segment_length_m.sum()),
-            "cells": len(cell_map.cells), "empty_cells": sum(c.is_empty for c in cell_map.cells),
-            "g_bs_edges": top.number_of_edges(), "g_bs_components": nx.number_connected_components(top)}
+    return {
+        "road_length_m": float(network.segment_length_m.sum()),
+        "covered_length_m": covered_m,
+        "covered_fraction": covered_m / float(network.segment_length_m.sum()),
+        "cells": len(cell_map.cells),
+        "empty_cells": sum(c.is_empty for c in cell_map.cells),
+        "g_bs_edges": top.number_of_edges(),
+        "g_bs_components": nx.number_connected_components(top),
+    }
 
 
 def _union_length(intervals: set[tuple[float, float]]) -> float:
@@ -65,22 +82,52 @@ def export_document(scenario: Scenario, cell_map: CellMap) -> dict:
     """The `ccav scenario export` JSON document (ids are integers)."""
     network = scenario.network
     return {
-        "scenario": scenario.name, "gamma_mbps": cell_map.gamma_mbps, "epsilon": cell_map.epsilon,
+        "scenario": scenario.name,
+        "gamma_mbps": cell_map.gamma_mbps,
+        "epsilon": cell_map.epsilon,
         "bin_length_m": scenario.bin_length_m,
-        "intersections": [{"id": i, "x_m": float(x), "y_m": float(y)}
-                          for i, (x, y) in enumerate(network.intersection_xy_m)],
-        "segments": [{"id": s, "from": int(network.segment_from[s]), "to": int(network.segment_to[s]),
-                      "length_m": float(network.segment_length_m[s]),
-                      "speed_mps": float(scenario.esm_speeds_mps[s]), "lanes": int(network.segment_lanes[s]),
-                      "speed_limit_mps": float(network.segment_speed_limit_mps[s])}
-                     for s in range(network.n_segments)],
-        "connections": np.column_stack(network.allowed_moves()).tolist(),  # every allowed move, grid included
-        "base_stations": [{"id": b, "x_m": float(x), "y_m": float(y)} for b, (x, y) in enumerate(scenario.bs_xy_m)],
-        "cells": [{"bs_id": cell.bs_id, "intersections": sorted(cell.intersections),
-                   "segments": [{"id": c.segment_id, "start_m": c.start_m, "end_m": c.end_m} for c in cell.segments],
-                   "core_nodes": [{"neighbour_bs_id": k.neighbour_bs_id, "intersection": k.intersection_id,
-                                   "segment": k.segment_id, "offset_m": k.offset_m} for k in cell.core_nodes]}
-                  for cell in cell_map.cells],
+        "intersections": [
+            {"id": i, "x_m": float(x), "y_m": float(y)}
+            for i, (x, y) in enumerate(network.intersection_xy_m)
+        ],
+        "segments": [
+            {
+                "id": s,
+                "from": int(network.segment_from[s]),
+                "to": int(network.segment_to[s]),
+                "length_m": float(network.segment_length_m[s]),
+                "speed_mps": float(scenario.esm_speeds_mps[s]),
+                "lanes": int(network.segment_lanes[s]),
+                "speed_limit_mps": float(network.segment_speed_limit_mps[s]),
+            }
+            for s in range(network.n_segments)
+        ],
+        "connections": np.column_stack(
+            network.allowed_moves()
+        ).tolist(),  # every allowed move, grid included
+        "base_stations": [
+            {"id": b, "x_m": float(x), "y_m": float(y)} for b, (x, y) in enumerate(scenario.bs_xy_m)
+        ],
+        "cells": [
+            {
+                "bs_id": cell.bs_id,
+                "intersections": sorted(cell.intersections),
+                "segments": [
+                    {"id": c.segment_id, "start_m": c.start_m, "end_m": c.end_m}
+                    for c in cell.segments
+                ],
+                "core_nodes": [
+                    {
+                        "neighbour_bs_id": k.neighbour_bs_id,
+                        "intersection": k.intersection_id,
+                        "segment": k.segment_id,
+                        "offset_m": k.offset_m,
+                    }
+                    for k in cell.core_nodes
+                ],
+            }
+            for cell in cell_map.cells
+        ],
     }
 
 
@@ -96,41 +143,75 @@ def scenario_check(scenario: Scenario) -> dict:
     label, sizes = network.components  # all RSs, as the fleet and the experiment draw pairs
     n = network.n_intersections
     largest = int(sizes[0]) if len(sizes) else 0
-    dead_ends = int(np.sum(np.diff(network.turn_states.state_ptr)[network.turn_states.segment_arrival_state] == 0))
+    dead_ends = int(
+        np.sum(
+            np.diff(network.turn_states.state_ptr)[network.turn_states.segment_arrival_state] == 0
+        )
+    )
     sites, count = np.unique(np.round(scenario.bs_xy_m, 3), axis=0, return_counts=True)
     warnings = []
     if largest < LARGEST_COMPONENT_WARNING_SHARE * n:
-        warnings.append(f"only {largest} of {n} RIs ({100 * largest / max(n, 1):.1f} %) are in the largest strongly "
-                        f"connected component; trips are drawn inside it, routes between components are UNREACHABLE")
+        warnings.append(
+            f"only {largest} of {n} RIs ({100 * largest / max(n, 1):.1f} %) are in the largest strongly "
+            f"connected component; trips are drawn inside it, routes between components are UNREACHABLE"
+        )
     if (label < 0).any():
-        warnings.append(f"{int((label < 0).sum())} RIs lie on no cycle of the road network (one-way access only)")
+        warnings.append(
+            f"{int((label < 0).sum())} RIs lie on no cycle of the road network (one-way access only)"
+        )
     if dead_ends:
         warnings.append(f"{dead_ends} RSs allow no move at their end (dead ends without a U-turn)")
     if (count > 1).any():
-        warnings.append(f"{int((count > 1).sum())} BS sites hold more than one BS ({int(count.max())} at most)")
+        warnings.append(
+            f"{int((count > 1).sum())} BS sites hold more than one BS ({int(count.max())} at most)"
+        )
     if not (scenario.esm_speeds_mps > 0).all():
-        warnings.append(f"{int((scenario.esm_speeds_mps <= 0).sum())} RSs have ESM speed 0 (not drivable)")
-    return {"scenario": scenario.name, "intersections": n, "segments": network.n_segments,
-            "two_way_segments": int((network.segment_reverse >= 0).sum()),
-            "road_length_m": float(network.segment_length_m.sum()),
-            "move_rules": "explicit" if network.has_move_restrictions else "all moves allowed (U-turns included)",
-            "allowed_moves": int(len(a)), "allowed_u_turns": int(np.sum(network.segment_from[a] == network.segment_to[b])),
-            "turn_states": network.turn_states.n_states, "components": int(len(sizes)),
-            "component_sizes": sizes[:10].tolist(), "largest_component": largest,
-            "largest_component_share": largest / max(n, 1), "base_stations": int(len(scenario.bs_xy_m)),
-            "bs_sites": int(len(sites)), "warnings": warnings}
+        warnings.append(
+            f"{int((scenario.esm_speeds_mps <= 0).sum())} RSs have ESM speed 0 (not drivable)"
+        )
+    return {
+        "scenario": scenario.name,
+        "intersections": n,
+        "segments": network.n_segments,
+        "two_way_segments": int((network.segment_reverse >= 0).sum()),
+        "road_length_m": float(network.segment_length_m.sum()),
+        "move_rules": "explicit"
+        if network.has_move_restrictions
+        else "all moves allowed (U-turns included)",
+        "allowed_moves": int(len(a)),
+        "allowed_u_turns": int(np.sum(network.segment_from[a] == network.segment_to[b])),
+        "turn_states": network.turn_states.n_states,
+        "components": int(len(sizes)),
+        "component_sizes": sizes[:10].tolist(),
+        "largest_component": largest,
+        "largest_component_share": largest / max(n, 1),
+        "base_stations": int(len(scenario.bs_xy_m)),
+        "bs_sites": int(len(sites)),
+        "warnings": warnings,
+    }
 
 
 def result_document(result: RouteResult) -> dict:
     """One `ccav route` answer as JSON-ready values (status by name; NaN as null)."""
+
     def number(value: float) -> float | None:
         return value if math.isfinite(value) else None
-    return {"status": result.status.name, "message": result.message, "algorithm": result.algorithm,
-            "trip_duration_s": number(result.trip_duration_s), "length_m": number(result.length_m),
-            "intersections": list(result.intersection_ids), "segments": list(result.segment_ids),
-            "covered_fraction": number(result.covered_fraction), "cells": list(result.cell_sequence),
-            "gamma_used_mbps": number(result.gamma_used_mbps), "planning_time_s": result.planning_time_s,
-            "top_layer_paths": result.top_layer_paths, "enumeration_truncated": result.enumeration_truncated}
+
+    return {
+        "status": result.status.name,
+        "message": result.message,
+        "algorithm": result.algorithm,
+        "trip_duration_s": number(result.trip_duration_s),
+        "length_m": number(result.length_m),
+        "intersections": list(result.intersection_ids),
+        "segments": list(result.segment_ids),
+        "covered_fraction": number(result.covered_fraction),
+        "cells": list(result.cell_sequence),
+        "gamma_used_mbps": number(result.gamma_used_mbps),
+        "planning_time_s": result.planning_time_s,
+        "top_layer_paths": result.top_layer_paths,
+        "enumeration_truncated": result.enumeration_truncated,
+    }
 
 
 def parse_query(line: str) -> dict:
@@ -156,14 +237,31 @@ def answer_batch(scenario: Scenario, lines: Iterable[str]) -> Iterator[dict]:
             except InvalidRouteQuery as error:
                 parsed.append(error)
     gammas = [q["gamma_mbps"] for q in parsed if isinstance(q, dict) and _positive(q["gamma_mbps"])]
-    snapshot = model_snapshot(scenario, gammas) if gammas else build_snapshot(scenario.network, scenario.esm_speeds_mps)
+    snapshot = (
+        model_snapshot(scenario, gammas)
+        if gammas
+        else build_snapshot(scenario.network, scenario.esm_speeds_mps)
+    )
     for query in parsed:
         if isinstance(query, InvalidRouteQuery):
             yield {"status": "INVALID_QUERY", "message": str(query)}
             continue
-        yield result_document(route(snapshot, query["start"], query["goal"], query["gamma_mbps"],
-                                    query.get("algorithm", "two_layer"), seed=query.get("seed", 0)))
+        yield result_document(
+            route(
+                snapshot,
+                query["start"],
+                query["goal"],
+                query["gamma_mbps"],
+                query.get("algorithm", "two_layer"),
+                seed=query.get("seed", 0),
+            )
+        )
 
 
 def _positive(value: object) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value) and value > 0
+    return (
+        isinstance(value, (int, float))
+        and not isinstance(value, bool)
+        and math.isfinite(value)
+        and value > 0
+    )

@@ -1,4 +1,5 @@
 """Tests of the single-cell CCTC model: the KPI N_Gamma^v(B), eq. (flow)/(Fm), Lemma 1, Remark 3."""
+
 from __future__ import annotations
 
 import dataclasses
@@ -64,8 +65,15 @@ def brute_force_gl(speed_mps: float, params: CctcParameters, horizon_s: float) -
     t_v = C_MPS / (params.alpha * params.carrier_frequency_hz * speed_mps)
     best = 0
     for n in range(1, 10_000):
-        slots = math.ceil(n * (horizon_s / t_v) * params.t_pilot_s / params.t_slot_s) * params.t_slot_s
-        messages = math.ceil(n / params.mimo_users) * params.message_rate_hz * horizon_s * params.t_message_s
+        slots = (
+            math.ceil(n * (horizon_s / t_v) * params.t_pilot_s / params.t_slot_s) * params.t_slot_s
+        )
+        messages = (
+            math.ceil(n / params.mimo_users)
+            * params.message_rate_hz
+            * horizon_s
+            * params.t_message_s
+        )
         if slots + messages > horizon_s:
             return best
         best = n
@@ -121,13 +129,17 @@ def test_linearity_in_channels() -> None:
 
 def test_cell_sum_flow_by_hand() -> None:
     # eq. (flow): 60 * 2 lanes * 3 m * 10 AVs * 22.48443435 m/s / 12000 m^2 = 6.745330305 AV/min
-    assert cell_sum_flow_av_per_min(10, V_STAR_MPS, RED, PAPER) == pytest.approx(6.745330305, rel=1e-9)
+    assert cell_sum_flow_av_per_min(10, V_STAR_MPS, RED, PAPER) == pytest.approx(
+        6.745330305, rel=1e-9
+    )
     point = lemma1_operating_point(PAPER, RED, channels=1.0)
     assert (point.avs_per_channel, point.controllable_avs) == (10, 10)
     assert point.flow_av_per_min == pytest.approx(6.745330305, rel=1e-9)
     # eq. (Fm): spacing max(D, C / (W N)) = max(500, 400) m -> 60 * 2 * 22.4844 / 500 = 5.39626
     headway = dataclasses.replace(PAPER, min_headway_m=500.0)
-    assert cell_sum_flow_av_per_min(10, V_STAR_MPS, RED, headway) == pytest.approx(5.396264, rel=1e-6)
+    assert cell_sum_flow_av_per_min(10, V_STAR_MPS, RED, headway) == pytest.approx(
+        5.396264, rel=1e-6
+    )
     assert cell_sum_flow_av_per_min(0, V_STAR_MPS, RED, headway) == 0.0
 
 
@@ -187,7 +199,9 @@ def test_long_horizon_converges_to_small_slot_form() -> None:
     speeds=st.lists(st.floats(0.0, 300.0), min_size=2, max_size=20),
     whole_slots=st.booleans(),
 )
-def test_kpi_decreases_with_speed(params: CctcParameters, speeds: list[float], whole_slots: bool) -> None:
+def test_kpi_decreases_with_speed(
+    params: CctcParameters, speeds: list[float], whole_slots: bool
+) -> None:
     ordered = np.sort(np.array(speeds))
     n = max_avs_per_channel(ordered, params, whole_slots=whole_slots)
     assert np.all(np.diff(n) <= 0)
@@ -212,9 +226,15 @@ def test_closed_form_v_star_is_the_numeric_optimum(params: CctcParameters) -> No
     channels=st.sampled_from([1.0, 2.5, 3.0]),
 )
 def test_numeric_optimum_beats_a_dense_grid_and_the_closed_form(
-    params: CctcParameters, speed_limit_mps: float, min_headway_m: float, whole_slots: bool, channels: float
+    params: CctcParameters,
+    speed_limit_mps: float,
+    min_headway_m: float,
+    whole_slots: bool,
+    channels: float,
 ) -> None:
-    params = dataclasses.replace(params, speed_limit_mps=speed_limit_mps, min_headway_m=min_headway_m)
+    params = dataclasses.replace(
+        params, speed_limit_mps=speed_limit_mps, min_headway_m=min_headway_m
+    )
     geometry = CellGeometry(lanes=3, road_area_m2=6_000.0)
     best = maximise_cell_flow(params, geometry, channels, whole_slots=whole_slots)
     assert best.speed_mps <= speed_limit_mps
@@ -244,7 +264,9 @@ def test_numeric_optimum_where_the_closed_form_fails() -> None:
     # until N < 5: v = 0.75 * 299.792458 / 5 = 44.9689 m/s, F = 26.981 vs 13.491 at v*.
     small = CellGeometry(lanes=2, road_area_m2=3_000.0)
     headway = dataclasses.replace(PAPER, min_headway_m=200.0)
-    assert lemma1_operating_point(headway, small).flow_av_per_min == pytest.approx(13.49066, rel=1e-6)
+    assert lemma1_operating_point(headway, small).flow_av_per_min == pytest.approx(
+        13.49066, rel=1e-6
+    )
     best = maximise_cell_flow(headway, small)
     assert best.speed_mps == pytest.approx(44.968869, rel=1e-7)
     assert best.flow_av_per_min == pytest.approx(26.98132, rel=1e-6)
@@ -289,7 +311,9 @@ def test_no_controllable_av_raises() -> None:
     ],
 )
 def test_invalid_parameters_raise(field: str, value: object) -> None:
-    expected = "message_rate_hz \\* t_message_s" if (field, value) == ("t_message_s", 0.02) else field
+    expected = (
+        "message_rate_hz \\* t_message_s" if (field, value) == ("t_message_s", 0.02) else field
+    )
     with pytest.raises(InvalidCctcParameters, match=expected):
         dataclasses.replace(PAPER, **{field: value})
     assert issubclass(InvalidCctcParameters, ValueError)

@@ -1,4 +1,5 @@
 """Tests of the paper's CCTC numerical results (Figs. traffic_020 and traffic_040)."""
+
 from __future__ import annotations
 
 import csv
@@ -55,10 +56,14 @@ def test_throughputs_by_hand() -> None:
     # Use Lemma 1: equal split 5 + 5: horizontal min(5 kappa, 5 kappa / 2) + vertical 5 kappa / 2.
     # Use Lemma 1 & 2: B_r = 10/3: 2 * 10/3 kappa. Naive: v*/2, N = 13: kappa' = 0.39 v* / 2 = 4.384465.
     params = paper_parameters(2.0, 1e9, 0.25)
-    assert road_network_throughput_av_per_min("lemma1", params) == pytest.approx(5 * 6.745330305, rel=1e-9)
+    assert road_network_throughput_av_per_min("lemma1", params) == pytest.approx(
+        5 * 6.745330305, rel=1e-9
+    )
     lemma1_2 = road_network_throughput_av_per_min("lemma1_2", params)
     assert lemma1_2 == pytest.approx(20 / 3 * 6.745330305, rel=1e-9)
-    assert road_network_throughput_av_per_min("naive", params) == pytest.approx(5 * 4.384464698, rel=1e-9)
+    assert road_network_throughput_av_per_min("naive", params) == pytest.approx(
+        5 * 4.384464698, rel=1e-9
+    )
     with pytest.raises(ValueError, match="approach"):
         road_network_throughput_av_per_min("lemma2", params)
 
@@ -73,7 +78,13 @@ def test_write_figures_files_and_csv_layout(written: list[pathlib.Path]) -> None
         else:
             with path.open(newline="") as stream:
                 header = next(csv.reader(stream))
-            assert header == ["approach", "alpha", "f_c_hz", "lambda_m_t_m", "throughput_av_per_min"]
+            assert header == [
+                "approach",
+                "alpha",
+                "f_c_hz",
+                "lambda_m_t_m",
+                "throughput_av_per_min",
+            ]
     by_name = {p.name: p for p in written}
     points_020 = read_points(by_name["traffic_020.csv"])
     points_040 = read_points(by_name["traffic_040.csv"])
@@ -103,7 +114,8 @@ def test_trends_against_carrier_frequency_and_alpha(written: list[pathlib.Path])
     params = paper_parameters(5.0, 2e9, 0.25)
     for approach in APPROACHES:
         assert road_network_throughput_av_per_min(approach, params) == pytest.approx(
-            road_network_throughput_av_per_min(approach, paper_parameters(5.0, 1e9, 0.25)) / 2, rel=1e-9
+            road_network_throughput_av_per_min(approach, paper_parameters(5.0, 1e9, 0.25)) / 2,
+            rel=1e-9,
         )
 
 

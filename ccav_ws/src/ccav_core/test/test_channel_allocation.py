@@ -1,4 +1,5 @@
 """Tests of Lemma 2's channel allocation across cells."""
+
 from __future__ import annotations
 
 import itertools
@@ -117,7 +118,9 @@ def test_demand_weights() -> None:
     )
     assert sorted(whole.channels.values()) == [1.0, 2.0]
     # max-min with shares 1 : 3 -> f_2 = 3 f_1 -> B = (2.5, 7.5)
-    fair = allocate_channels(cells, roads, 10.0, objective=Objective.MAX_MIN_FAIRNESS, demand_weights=weights)
+    fair = allocate_channels(
+        cells, roads, 10.0, objective=Objective.MAX_MIN_FAIRNESS, demand_weights=weights
+    )
     assert fair.channels == pytest.approx({"a": 2.5, "b": 7.5}, rel=1e-6)
     assert fair.objective == "max_min_fairness_weighted"
     # the weighted total f_1 + 3 f_2 puts every channel on r2
@@ -129,17 +132,19 @@ def test_demand_weights() -> None:
 @SLOW
 @given(
     lanes=st.lists(
-        st.tuples(st.integers(1, 4), st.integers(0, 3), st.floats(0.5, 50.0)), min_size=1, max_size=5
+        st.tuples(st.integers(1, 4), st.integers(0, 3), st.floats(0.5, 50.0)),
+        min_size=1,
+        max_size=5,
     ),
     total=st.floats(1.0, 50.0),
 )
 def test_single_road_chain_is_matched(lanes: list[tuple[int, int, float]], total: float) -> None:
     # A road through cells with l_i of their L_i = l_i + extra_i lanes: F_i = (l_i / L_i) phi_i B_i
     # equal in every cell -> B_i proportional to L_i / (l_i phi_i).
-    cells = [Cell(f"c{i}", phi, l + extra) for i, (l, extra, phi) in enumerate(lanes)]
-    road = Road("r", tuple(RoadSegment(f"c{i}", l) for i, (l, _, _) in enumerate(lanes)))
+    cells = [Cell(f"c{i}", phi, n + extra) for i, (n, extra, phi) in enumerate(lanes)]
+    road = Road("r", tuple(RoadSegment(f"c{i}", n) for i, (n, _, _) in enumerate(lanes)))
     result = allocate_channels(cells, [road], total)
-    share = np.array([(l + extra) / (l * phi) for l, extra, phi in lanes])
+    share = np.array([(n + extra) / (n * phi) for n, extra, phi in lanes])
     expected = total * share / share.sum()
     assert [result.channels[c.name] for c in cells] == pytest.approx(expected, rel=1e-6)
     assert result.flows.flows_matched
@@ -163,7 +168,9 @@ def test_inconsistent_geometry_needs_bottleneck_mode() -> None:
     cells, roads = inconsistent()
     with pytest.raises(ChannelAllocationError, match="match_flows=False"):
         allocate_channels(cells, roads, 10.0)
-    result = allocate_channels(cells, roads, 10.0, match_flows=False, objective=Objective.MAX_MIN_FAIRNESS)
+    result = allocate_channels(
+        cells, roads, 10.0, match_flows=False, objective=Objective.MAX_MIN_FAIRNESS
+    )
     assert not result.flows.flows_matched
     assert min(result.flows.road_flows_av_per_min.values()) > 0
     assert sum(result.channels.values()) <= 10.0 * (1 + 1e-9)
@@ -189,7 +196,9 @@ def networks(max_cells: int) -> st.SearchStrategy:
     )
 
 
-def build(spec: tuple[int, list[float], list[list[tuple[int, int]]]]) -> tuple[list[Cell], list[Road]]:
+def build(
+    spec: tuple[int, list[float], list[list[tuple[int, int]]]],
+) -> tuple[list[Cell], list[Road]]:
     n_cells, phis, road_specs = spec
     used = [0] * n_cells
     for segments in road_specs:
@@ -224,7 +233,9 @@ def test_bottleneck_lp_beats_random_allocations_and_milp(spec, total: float, see
 @given(spec=networks(5), total=st.floats(1.0, 30.0))
 def test_max_min_is_fair_and_pareto(spec, total: float) -> None:
     cells, roads = build(spec)
-    fair = allocate_channels(cells, roads, total, match_flows=False, objective=Objective.MAX_MIN_FAIRNESS)
+    fair = allocate_channels(
+        cells, roads, total, match_flows=False, objective=Objective.MAX_MIN_FAIRNESS
+    )
     best = allocate_channels(cells, roads, total, match_flows=False)
     fair_min = min(fair.flows.road_flows_av_per_min.values())
     assert fair_min >= min(best.flows.road_flows_av_per_min.values()) * (1 - 1e-6)
@@ -241,20 +252,29 @@ def test_whole_channel_optimum_by_enumeration(spec, total: int, objective: Objec
     cells, roads = build(spec)
     try:
         result = allocate_channels(
-            cells, roads, float(total), objective=objective, granularity_channels=1.0, match_flows=False
+            cells,
+            roads,
+            float(total),
+            objective=objective,
+            granularity_channels=1.0,
+            match_flows=False,
         )
     except ChannelAllocationError:  # some road crosses more cells than there are channels
         assert max(len(road.segments) for road in roads) > total
         return
     found = np.array([result.flows.road_flows_av_per_min[road.name] for road in roads])
-    score = (lambda f: f.sum()) if objective is Objective.MAX_TOTAL_THROUGHPUT else (lambda f: f.min())
+    score = (
+        (lambda f: f.sum()) if objective is Objective.MAX_TOTAL_THROUGHPUT else (lambda f: f.min())
+    )
     for counts in itertools.product(range(total + 1), repeat=len(cells)):
         if sum(counts) > total:
             continue
         flows = allocation_flows(cells, roads, {c.name: float(b) for c, b in zip(cells, counts)})
         other = np.array([flows.road_flows_av_per_min[road.name] for road in roads])
         assert score(other) <= score(found) * (1 + 1e-9) + 1e-12
-        dominates = np.all(other >= found * (1 - 1e-9)) and np.any(other > found * (1 + 1e-9) + 1e-12)
+        dominates = np.all(other >= found * (1 - 1e-9)) and np.any(
+            other > found * (1 + 1e-9) + 1e-12
+        )
         assert not dominates, (counts, result.channels)
 
 
@@ -272,7 +292,12 @@ def test_whole_channel_optimum_by_enumeration(spec, total: int, objective: Objec
         ([Cell("a", 1.0, 0)], [Road("r", (RoadSegment("a", 1),))], 10.0, "lanes"),
         ([Cell("a", 1.0, 1)], [Road("r", (RoadSegment("a", 0),))], 10.0, "lanes"),
         ([Cell("a", 1.0, 1)], [Road("r", (RoadSegment("a", 2),))], 10.0, "more than its 1"),
-        ([Cell("a", 1.0, 1), Cell("a", 1.0, 1)], [Road("r", (RoadSegment("a", 1),))], 10.0, "cell names"),
+        (
+            [Cell("a", 1.0, 1), Cell("a", 1.0, 1)],
+            [Road("r", (RoadSegment("a", 1),))],
+            10.0,
+            "cell names",
+        ),
         (
             [Cell("a", 1.0, 2)],
             [Road("r", (RoadSegment("a", 1),)), Road("r", (RoadSegment("a", 1),))],

@@ -1,4 +1,5 @@
 """Estimator checkpoints: an exact round trip; torn, corrupt, foreign or old files are refused whole."""
+
 from __future__ import annotations
 
 import hashlib
@@ -23,13 +24,17 @@ KIND = "ratemap_estimator"
 
 
 def estimator_with_reports(seed: int = 0, n: int = 4000) -> RateMapEstimator:
-    estimator = RateMapEstimator(GRID, BS_XY_M, 10.0, (10.0, 20.0, 30.0), (40.0, 55.0, 70.0), min_samples=3)
+    estimator = RateMapEstimator(
+        GRID, BS_XY_M, 10.0, (10.0, 20.0, 30.0), (40.0, 55.0, 70.0), min_samples=3
+    )
     rng = np.random.default_rng(seed)
     segment = rng.integers(0, GRID.n_segments, n)
     offset = rng.uniform(0, 1, n) * GRID.segment_length_m[segment]
     xy = GRID.point_at(segment, offset)
     rate = rng.uniform(30.0, 90.0, n)
-    estimator.add_reports(rng.integers(0, 2, n), xy[:, 0], xy[:, 1], rng.choice([10.0, 20.0], n), rate)
+    estimator.add_reports(
+        rng.integers(0, 2, n), xy[:, 0], xy[:, 1], rng.choice([10.0, 20.0], n), rate
+    )
     estimator.add_reports([5], [0.0], [0.0], [10.0], [60.0])  # one rejection (invalid_bs)
     return estimator
 
@@ -43,7 +48,10 @@ def test_round_trip_restores_the_estimator_exactly(tmp_path: pathlib.Path) -> No
     restored.restore(arrays)
     assert metadata == {"cell_map_revision": 7}
     np.testing.assert_array_equal(restored.counts, original.counts)
-    assert (restored.reports_accepted, restored.revision) == (original.reports_accepted, original.revision)
+    assert (restored.reports_accepted, restored.revision) == (
+        original.reports_accepted,
+        original.revision,
+    )
     assert restored.rejections == original.rejections and restored.rejections["invalid_bs"] == 1
     assert restored.cells(55.0, 0.05, ESM) == original.cells(55.0, 0.05, ESM)
     assert restored.cells(55.0, 0.05, ESM).cells  # not trivially empty
@@ -56,16 +64,24 @@ def _rewrite_header(path: pathlib.Path, **changes) -> None:
     path.write_bytes(json.dumps(header).encode() + b"\n" + payload)
 
 
-@pytest.mark.parametrize("damage, reason", [
-    (lambda p: p.write_bytes(p.read_bytes()[:-100]), "corrupt"),  # torn write
-    (lambda p: p.write_bytes(p.read_bytes()[:-1] + bytes([p.read_bytes()[-1] ^ 1])), "checksum"),
-    (lambda p: p.write_bytes(b"\x00garbage" * 100), "corrupt"),
-    (lambda p: p.write_bytes(b""), "corrupt"),
-    (lambda p: _rewrite_header(p, version=checkpoint.FORMAT_VERSION + 1), "version"),
-    (lambda p: _rewrite_header(p, kind="router"), "kind"),
-    (lambda p: p.unlink(), "missing"),
-])
-def test_a_damaged_checkpoint_is_refused_with_its_reason(tmp_path: pathlib.Path, damage, reason) -> None:
+@pytest.mark.parametrize(
+    "damage, reason",
+    [
+        (lambda p: p.write_bytes(p.read_bytes()[:-100]), "corrupt"),  # torn write
+        (
+            lambda p: p.write_bytes(p.read_bytes()[:-1] + bytes([p.read_bytes()[-1] ^ 1])),
+            "checksum",
+        ),
+        (lambda p: p.write_bytes(b"\x00garbage" * 100), "corrupt"),
+        (lambda p: p.write_bytes(b""), "corrupt"),
+        (lambda p: _rewrite_header(p, version=checkpoint.FORMAT_VERSION + 1), "version"),
+        (lambda p: _rewrite_header(p, kind="router"), "kind"),
+        (lambda p: p.unlink(), "missing"),
+    ],
+)
+def test_a_damaged_checkpoint_is_refused_with_its_reason(
+    tmp_path: pathlib.Path, damage, reason
+) -> None:
     path = tmp_path / "ratemap.ckpt"
     checkpoint.save(path, KIND, estimator_with_reports().state())
     damage(path)
@@ -75,15 +91,22 @@ def test_a_damaged_checkpoint_is_refused_with_its_reason(tmp_path: pathlib.Path,
 
 
 @pytest.mark.parametrize("payload", [b"PK\x03\x04 not really a zip", "pickle"])
-def test_a_checksummed_payload_that_is_no_plain_npz_is_refused(tmp_path: pathlib.Path, payload) -> None:
+def test_a_checksummed_payload_that_is_no_plain_npz_is_refused(
+    tmp_path: pathlib.Path, payload
+) -> None:
     """A correct checksum over a payload that is not an npz, or needs unpickling, loads nothing."""
     if payload == "pickle":
         buffer = io.BytesIO()
         np.savez(buffer, counts=np.array([{"a": 1}], dtype=object))
         payload = buffer.getvalue()
     path = tmp_path / "ratemap.ckpt"
-    header = {"format": checkpoint.FORMAT, "version": checkpoint.FORMAT_VERSION, "kind": KIND,
-              "payload_bytes": len(payload), "sha256": hashlib.sha256(payload).hexdigest()}
+    header = {
+        "format": checkpoint.FORMAT,
+        "version": checkpoint.FORMAT_VERSION,
+        "kind": KIND,
+        "payload_bytes": len(payload),
+        "sha256": hashlib.sha256(payload).hexdigest(),
+    }
     path.write_bytes(json.dumps(header).encode() + b"\n" + payload)
     with pytest.raises(CheckpointError) as error:
         checkpoint.load(path, KIND)
@@ -92,15 +115,19 @@ def test_a_checksummed_payload_that_is_no_plain_npz_is_refused(tmp_path: pathlib
 
 def test_state_of_another_configuration_is_refused_and_nothing_changes() -> None:
     state = estimator_with_reports().state()
-    other = RateMapEstimator(GRID, [[0.0, 0.0]], 10.0, (10.0, 20.0, 30.0), (40.0, 55.0, 70.0), min_samples=3)
+    other = RateMapEstimator(
+        GRID, [[0.0, 0.0]], 10.0, (10.0, 20.0, 30.0), (40.0, 55.0, 70.0), min_samples=3
+    )
     with pytest.raises(RateMapError, match="bs_xy_m"):
         other.restore(state)
     target = estimator_with_reports(seed=2, n=50)
     before = target.counts.copy()
-    for broken in ({k: v for k, v in state.items() if k != "revision"},
-                   {**state, "counts": state["counts"][:, :-1]},
-                   {**state, "counts": state["counts"].astype(np.int64)},
-                   {**state, "reports_accepted": np.int64(-1)}):
+    for broken in (
+        {k: v for k, v in state.items() if k != "revision"},
+        {**state, "counts": state["counts"][:, :-1]},
+        {**state, "counts": state["counts"].astype(np.int64)},
+        {**state, "reports_accepted": np.int64(-1)},
+    ):
         with pytest.raises(RateMapError):
             target.restore(broken)
         np.testing.assert_array_equal(target.counts, before)
@@ -114,6 +141,7 @@ def test_a_failed_write_keeps_the_previous_checkpoint(tmp_path: pathlib.Path, mo
 
     def crash(*_args) -> None:
         raise OSError("disk full")
+
     monkeypatch.setattr(os, "replace", crash)
     with pytest.raises(OSError):
         checkpoint.save(path, KIND, estimator_with_reports(seed=3).state())
@@ -124,16 +152,35 @@ def test_a_failed_write_keeps_the_previous_checkpoint(tmp_path: pathlib.Path, mo
 
 def test_sender_votes_survive_a_checkpoint(tmp_path: pathlib.Path) -> None:
     """After a restart an AV that already voted on a bin cannot vote on it again."""
-    def one_sender_report(estimator: RateMapEstimator) -> int:
-        return estimator.add_reports([0], [0.0], [50.0], [10.0], [60.0], senders=["av_0001"], now_s=1.0)
 
-    original = RateMapEstimator(GRID, BS_XY_M, 10.0, (10.0, 20.0, 30.0), (40.0, 55.0, 70.0), min_samples=3,
-                                sender_rate_per_s=10.0, sender_burst=100.0)
+    def one_sender_report(estimator: RateMapEstimator) -> int:
+        return estimator.add_reports(
+            [0], [0.0], [50.0], [10.0], [60.0], senders=["av_0001"], now_s=1.0
+        )
+
+    original = RateMapEstimator(
+        GRID,
+        BS_XY_M,
+        10.0,
+        (10.0, 20.0, 30.0),
+        (40.0, 55.0, 70.0),
+        min_samples=3,
+        sender_rate_per_s=10.0,
+        sender_burst=100.0,
+    )
     assert one_sender_report(original) == 1
     path = tmp_path / "ratemap.ckpt"
     checkpoint.save(path, KIND, original.state(), {})
-    restored = RateMapEstimator(GRID, BS_XY_M, 10.0, (10.0, 20.0, 30.0), (40.0, 55.0, 70.0), min_samples=3,
-                                sender_rate_per_s=10.0, sender_burst=100.0)
+    restored = RateMapEstimator(
+        GRID,
+        BS_XY_M,
+        10.0,
+        (10.0, 20.0, 30.0),
+        (40.0, 55.0, 70.0),
+        min_samples=3,
+        sender_rate_per_s=10.0,
+        sender_burst=100.0,
+    )
     restored.restore(checkpoint.load(path, KIND)[0])
     assert one_sender_report(restored) == 0 and restored.rejections["duplicate_vote"] == 1
     np.testing.assert_array_equal(restored.counts, original.counts)

@@ -1,5 +1,6 @@
 """The offline routing experiment (paper, section III-B): file formats, reproducibility and the
 paper's claims on a small seeded run (an 11 x 21 grid with the Manhattan scenario's BS density)."""
+
 import csv
 
 import pytest
@@ -28,8 +29,13 @@ network: {kind: grid, avenues: 11, streets: 21}
 base_stations: {count: 9}
 gamma_levels_mbps: [55.0]
 """
-CONFIG = ExperimentConfig(trials=60, sweep_trials=60, gamma_mbps=55.0, gamma_sweep_mbps=(30.0, 55.0, 70.0),
-                          bs_counts=(4, 9, 16))
+CONFIG = ExperimentConfig(
+    trials=60,
+    sweep_trials=60,
+    gamma_mbps=55.0,
+    gamma_sweep_mbps=(30.0, 55.0, 70.0),
+    bs_counts=(4, 9, 16),
+)
 
 
 @pytest.fixture(scope="module")
@@ -42,7 +48,9 @@ def scenario_path(tmp_path_factory):
 @pytest.fixture(scope="module")
 def run(scenario_path, tmp_path_factory):
     output = tmp_path_factory.mktemp("experiment")
-    return run_experiment(output, seed=SEED, workers=2, scenario=scenario_path, config=CONFIG), output
+    return run_experiment(
+        output, seed=SEED, workers=2, scenario=scenario_path, config=CONFIG
+    ), output
 
 
 def read_trials(output):
@@ -63,10 +71,18 @@ def models(scenario_path):
     scenario = load_scenario(scenario_path)
     layout = BinLayout(scenario.network, scenario.bin_length_m)
     builder = CellBuilder(layout, scenario.bs_xy_m)
-    return scenario, {g: PointModel(g, scenario.epsilon, scenario.speed_classes_mps, builder,
-                                    coverage_table(layout, scenario.radio_model(), scenario.speed_classes_mps, g,
-                                                   scenario.epsilon))
-                      for g in CONFIG.gamma_sweep_mbps}
+    return scenario, {
+        g: PointModel(
+            g,
+            scenario.epsilon,
+            scenario.speed_classes_mps,
+            builder,
+            coverage_table(
+                layout, scenario.radio_model(), scenario.speed_classes_mps, g, scenario.epsilon
+            ),
+        )
+        for g in CONFIG.gamma_sweep_mbps
+    }
 
 
 def test_trials_csv_has_one_row_per_trial_and_algorithm(run):
@@ -74,24 +90,44 @@ def test_trials_csv_has_one_row_per_trial_and_algorithm(run):
     with open(output / "trials.csv", newline="") as file:
         assert tuple(next(csv.reader(file))) == TRIAL_COLUMNS
     rows = read_trials(output)
-    assert [(int(r["trial"]), r["algorithm"]) for r in rows] == \
-        [(t, a) for t in range(CONFIG.trials) for a in ALGORITHMS]
+    assert [(int(r["trial"]), r["algorithm"]) for r in rows] == [
+        (t, a) for t in range(CONFIG.trials) for a in ALGORITHMS
+    ]
     for row in rows:
         assert row["route_found"] in ("0", "1") and row["success"] in ("0", "1")
         assert 0.0 <= float(row["covered_fraction"]) <= 1.0
         assert float(row["gamma_mbps"]) == 55.0 and int(row["n_bs"]) == 9
         if row["route_found"] == "0":
-            assert row["trip_duration_s"] == "" and float(row["covered_fraction"]) == 0.0 and row["success"] == "0"
-    for name in ("parameters.json", "summary.csv", "cdf_time.png", "cdf_coverage.png", "coverage_snr.png",
-                 "coverage_snr.csv", "coverage_bs.png", "coverage_bs.csv", "satisfactory_bs.png",
-                 "satisfactory_bs.csv"):
+            assert (
+                row["trip_duration_s"] == ""
+                and float(row["covered_fraction"]) == 0.0
+                and row["success"] == "0"
+            )
+    for name in (
+        "parameters.json",
+        "summary.csv",
+        "cdf_time.png",
+        "cdf_coverage.png",
+        "coverage_snr.png",
+        "coverage_snr.csv",
+        "coverage_bs.png",
+        "coverage_bs.csv",
+        "satisfactory_bs.png",
+        "satisfactory_bs.csv",
+    ):
         assert output / name in result.paths and (output / name).stat().st_size > 0
 
 
 def test_a_rerun_with_the_same_seed_is_identical_whatever_the_workers(run, scenario_path, tmp_path):
     _, output = run
     run_experiment(tmp_path, seed=SEED, workers=1, scenario=scenario_path, config=CONFIG)
-    for name in ("trials.csv", "parameters.json", "coverage_snr.csv", "coverage_bs.csv", "satisfactory_bs.csv"):
+    for name in (
+        "trials.csv",
+        "parameters.json",
+        "coverage_snr.csv",
+        "coverage_bs.csv",
+        "satisfactory_bs.csv",
+    ):
         assert (tmp_path / name).read_bytes() == (output / name).read_bytes(), name
 
 
@@ -101,7 +137,10 @@ def test_two_layer_routes_are_fully_covered_and_never_faster_than_shortest_time(
     assert found  # the claim is not vacuous
     for t in found:
         assert float(t["two_layer"]["covered_fraction"]) == 1.0 and t["two_layer"]["success"] == "1"
-        assert float(t["two_layer"]["trip_duration_s"]) >= float(t["shortest_time"]["trip_duration_s"]) - 1e-9
+        assert (
+            float(t["two_layer"]["trip_duration_s"])
+            >= float(t["shortest_time"]["trip_duration_s"]) - 1e-9
+        )
 
 
 @pytest.mark.parametrize("gamma_mbps", CONFIG.gamma_sweep_mbps)
@@ -124,7 +163,10 @@ def test_two_layer_is_fastest_among_routes_inside_the_cells(models, gamma_mbps):
             result = results[algorithm]
             if result.status == RouteStatus.OK and drivable[list(result.segment_ids)].all():
                 inside += 1
-                assert best.status == RouteStatus.OK and best.trip_duration_s <= result.trip_duration_s + 1e-9
+                assert (
+                    best.status == RouteStatus.OK
+                    and best.trip_duration_s <= result.trip_duration_s + 1e-9
+                )
     assert inside  # the claim is not vacuous
 
 
@@ -140,9 +182,13 @@ def test_the_pc_lookup_equals_trip_covered_fraction(models):
             result = model.route(snapshot, trial, algorithm)
             if result.status != RouteStatus.OK:
                 continue
-            trace = drive(scenario.network, result.segment_ids, trial.esm_speeds_mps, scenario.bin_length_m)
+            trace = drive(
+                scenario.network, result.segment_ids, trial.esm_speeds_mps, scenario.bin_length_m
+            )
             expected = covered_fraction(radio, trace, model.gamma_mbps, model.epsilon)
-            looked_up = lookup_covered_fraction(trace, model.builder.layout, model.best_covered, model.speeds_mps)
+            looked_up = lookup_covered_fraction(
+                trace, model.builder.layout, model.best_covered, model.speeds_mps
+            )
             assert looked_up == expected
             checked += 0.0 < expected < 1.0
     assert checked  # partly covered routes were compared, not only trivial ones
@@ -166,12 +212,16 @@ def test_two_layer_successful_trips_fall_with_gamma(run):
     assert two_layer == sorted(two_layer, reverse=True) and two_layer[0] > two_layer[-1]
 
 
-ISLANDS = ("not in this radio model at low gamma: many bins covered by some BS (P_c's ground truth) lie in "
-           "no gamma-rate cell (covered islands cut off from their BS, cells that touch without sharing a "
-           "bin), so routes of the other algorithms through them succeed where no CC-feasible route exists")
-INTERFERENCE = ("not in this radio model: all BSs transmit at full power on one channel (interference-limited), "
-                "so more BSs barely widen the covered road while the cells shrink and routes cross more cell "
-                "borders; each BS count also re-places the whole lattice")
+ISLANDS = (
+    "not in this radio model at low gamma: many bins covered by some BS (P_c's ground truth) lie in "
+    "no gamma-rate cell (covered islands cut off from their BS, cells that touch without sharing a "
+    "bin), so routes of the other algorithms through them succeed where no CC-feasible route exists"
+)
+INTERFERENCE = (
+    "not in this radio model: all BSs transmit at full power on one channel (interference-limited), "
+    "so more BSs barely widen the covered road while the cells shrink and routes cross more cell "
+    "borders; each BS count also re-places the whole lattice"
+)
 
 
 @pytest.mark.xfail(strict=True, reason=ISLANDS)
@@ -193,7 +243,11 @@ def test_trip_durations_and_coverage_follow_the_paper(run):
     """Figs. cdf_time and cdf_coverage: Shortest Time has the shortest trips and, driving the
     fast RSs (Doppler), worse coverage than Greedy w/o CC; Greedy s.t. CC has the longest tail."""
     summaries = {s.algorithm: s for s in run[0].summaries}
-    assert all(summaries[a].routes_found == CONFIG.trials for a in ("shortest_time", "greedy", "greedy_cc"))
+    assert all(
+        summaries[a].routes_found == CONFIG.trials for a in ("shortest_time", "greedy", "greedy_cc")
+    )
     assert summaries["shortest_time"].median_duration_s <= summaries["greedy"].median_duration_s
     assert summaries["greedy_cc"].p90_duration_s >= summaries["greedy"].p90_duration_s
-    assert summaries["shortest_time"].mean_covered_fraction < summaries["greedy"].mean_covered_fraction
+    assert (
+        summaries["shortest_time"].mean_covered_fraction < summaries["greedy"].mean_covered_fraction
+    )

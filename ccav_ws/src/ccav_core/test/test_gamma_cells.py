@@ -59,7 +59,9 @@ def cell_bins(layout: BinLayout, cell) -> set[int]:
     return bins
 
 
-def check_cell_map(layout: BinLayout, builder: CellBuilder, cells: CellMap, covered: np.ndarray) -> None:
+def check_cell_map(
+    layout: BinLayout, builder: CellBuilder, cells: CellMap, covered: np.ndarray
+) -> None:
     """Every structural property of a CellMap built from ``covered``."""
     net = layout.network
     members = []
@@ -71,13 +73,17 @@ def check_cell_map(layout: BinLayout, builder: CellBuilder, cells: CellMap, cove
         assert bins == expected_bins and set(cell.intersections) == expected_ris  # contiguous
         if bins:
             assert bins & set(builder.anchors[b].tolist())  # contains its BS
-        full = {s for s in range(net.n_segments)
-                if set(range(layout.segment_bin_offsets[s], layout.segment_bin_offsets[s + 1])) <= bins}
+        full = {
+            s
+            for s in range(net.n_segments)
+            if set(range(layout.segment_bin_offsets[s], layout.segment_bin_offsets[s + 1])) <= bins
+        }
         assert set(cell.full_segments) == full
         for s in cell.full_segments:
             assert {int(net.segment_from[s]), int(net.segment_to[s])} <= set(cell.intersections)
         assert cell.covered_length_m == pytest.approx(
-            sum(layout.bin_end_m[i] - layout.bin_start_m[i] for i in bins))
+            sum(layout.bin_end_m[i] - layout.bin_start_m[i] for i in bins)
+        )
         members.append((bins, set(cell.intersections)))
     graph = bs_graph(cells)
     assert set(graph.nodes) == set(range(len(cells.cells)))
@@ -87,16 +93,20 @@ def check_cell_map(layout: BinLayout, builder: CellBuilder, cells: CellMap, cove
             assert graph.has_edge(a, b)
             if core.intersection_id is not None:
                 assert core.segment_id is None and core.offset_m is None
-                assert core.intersection_id in members[a][1] and core.intersection_id in members[b][1]
+                assert (
+                    core.intersection_id in members[a][1] and core.intersection_id in members[b][1]
+                )
                 assert core.xy_m == tuple(net.intersection_xy_m[core.intersection_id])
             else:
                 shared = int(layout.bin_index(core.segment_id, core.offset_m))
                 assert shared in members[a][0] and shared in members[b][0]
                 np.testing.assert_allclose(core.xy_m, net.point_at(core.segment_id, core.offset_m))
                 for c in (a, b):  # the midpoint lies in both cells' covered runs
-                    assert any(cover.segment_id == core.segment_id
-                               and cover.start_m <= core.offset_m <= cover.end_m
-                               for cover in cells.cells[c].segments)
+                    assert any(
+                        cover.segment_id == core.segment_id
+                        and cover.start_m <= core.offset_m <= cover.end_m
+                        for cover in cells.cells[c].segments
+                    )
     for a, b in graph.edges:
         shares = (members[a][0] & members[b][0]) or (members[a][1] & members[b][1])
         assert shares
@@ -111,22 +121,29 @@ def check_cell_map(layout: BinLayout, builder: CellBuilder, cells: CellMap, cove
 def small_world(dims, block, bin_length, bs_spec):
     net = manhattan_grid(dims[0], dims[1], block_length_m=block[0], block_width_m=block[1])
     x1, y1 = block[0] * (dims[0] - 1), block[1] * (dims[1] - 1)
-    bs_xy = [net.intersection_xy_m[v % net.n_intersections] if kind == 0 else (u * x1, w * y1)
-             for kind, v, u, w in bs_spec]
+    bs_xy = [
+        net.intersection_xy_m[v % net.n_intersections] if kind == 0 else (u * x1, w * y1)
+        for kind, v, u, w in bs_spec
+    ]
     layout = BinLayout(net, bin_length)
     return layout, CellBuilder(layout, np.array(bs_xy, dtype=float))
 
 
-world = st.tuples(st.tuples(st.integers(2, 5), st.integers(2, 5)),
-                  st.sampled_from([(100.0, 60.0), (250.0, 100.0), (40.0, 40.0)]),
-                  st.sampled_from([10.0, 25.0, 45.0, 300.0]),
-                  st.lists(st.tuples(st.integers(0, 1), st.integers(0, 100), st.floats(0, 1),
-                                     st.floats(0, 1)), min_size=1, max_size=4))
+world = st.tuples(
+    st.tuples(st.integers(2, 5), st.integers(2, 5)),
+    st.sampled_from([(100.0, 60.0), (250.0, 100.0), (40.0, 40.0)]),
+    st.sampled_from([10.0, 25.0, 45.0, 300.0]),
+    st.lists(
+        st.tuples(st.integers(0, 1), st.integers(0, 100), st.floats(0, 1), st.floats(0, 1)),
+        min_size=1,
+        max_size=4,
+    ),
+)
 
 
 # ---------------------------------------------------------------------- cell construction
 @settings(max_examples=40, deadline=None)
-@given(world=world, seed=st.integers(0, 2 ** 32 - 1), density=st.floats(0.3, 1.0))
+@given(world=world, seed=st.integers(0, 2**32 - 1), density=st.floats(0.3, 1.0))
 def test_cells_from_random_masks_are_contiguous_and_consistent(world, seed, density):
     layout, builder = small_world(*world)
     covered = np.random.default_rng(seed).random((layout.n_bins, builder.n_bs)) < density
@@ -136,7 +153,12 @@ def test_cells_from_random_masks_are_contiguous_and_consistent(world, seed, dens
 
 
 @settings(max_examples=40, deadline=None)
-@given(world=world, seed=st.integers(0, 2 ** 32 - 1), density=st.floats(0.4, 1.0), keep=st.floats(0.5, 1.0))
+@given(
+    world=world,
+    seed=st.integers(0, 2**32 - 1),
+    density=st.floats(0.4, 1.0),
+    keep=st.floats(0.5, 1.0),
+)
 def test_smaller_covered_sets_give_nested_cells(world, seed, density, keep):
     layout, builder = small_world(*world)
     rng = np.random.default_rng(seed)
@@ -154,13 +176,19 @@ def test_anchor_bins():
     net = layout.network
     # BS 0 at the centre RI: the end bins of its 8 segments
     touching = np.flatnonzero((net.segment_from == 4) | (net.segment_to == 4))
-    expected = {int(layout.segment_bin_offsets[s]) if net.segment_from[s] == 4
-                else int(layout.segment_bin_offsets[s + 1] - 1) for s in touching}
+    expected = {
+        int(layout.segment_bin_offsets[s])
+        if net.segment_from[s] == 4
+        else int(layout.segment_bin_offsets[s + 1] - 1)
+        for s in touching
+    }
     assert set(builder.anchors[0].tolist()) == expected and len(expected) == 8
     # BS 1 at (50, 0), mid-street: the bins of both directions under it
     segment = int(np.flatnonzero((net.segment_from == 0) & (net.segment_to == 1))[0])
-    assert set(builder.anchors[1].tolist()) == {int(layout.bin_index(segment, 50.0)),
-                                               int(layout.bin_index(net.segment_reverse[segment], 50.0))}
+    assert set(builder.anchors[1].tolist()) == {
+        int(layout.bin_index(segment, 50.0)),
+        int(layout.bin_index(net.segment_reverse[segment], 50.0)),
+    }
 
 
 def test_bin_layout():
@@ -176,7 +204,9 @@ def test_bin_layout():
 
 
 def test_cell_types_are_frozen():
-    cells = cells_from_model(GRID, RADIO, SCENARIO.bs_xy_m, np.full(GRID.n_segments, 10.0), 55.0, 0.05)
+    cells = cells_from_model(
+        GRID, RADIO, SCENARIO.bs_xy_m, np.full(GRID.n_segments, 10.0), 55.0, 0.05
+    )
     cell = cells.cells[0]
     for obj, field in ((cells, "revision"), (cell, "segments"), (cell.segments[0], "end_m")):
         with pytest.raises(dataclasses.FrozenInstanceError):
@@ -224,30 +254,49 @@ def test_cells_from_model_checks_its_inputs():
 # ---------------------------------------------------------------------- estimator
 def new_estimator(**kwargs) -> RateMapEstimator:
     min_samples = kwargs.pop("min_samples", SCENARIO.min_samples)
-    return RateMapEstimator(GRID, SCENARIO.bs_xy_m, SCENARIO.bin_length_m, SCENARIO.speed_classes_mps,
-                            SCENARIO.gamma_levels_mbps, min_samples, **kwargs)
+    return RateMapEstimator(
+        GRID,
+        SCENARIO.bs_xy_m,
+        SCENARIO.bin_length_m,
+        SCENARIO.speed_classes_mps,
+        SCENARIO.gamma_levels_mbps,
+        min_samples,
+        **kwargs,
+    )
 
 
 def test_noiseless_reports_reproduce_the_model_cells():
-    quiet = RadioModel(GRID, SCENARIO.bs_xy_m, replace(SCENARIO.radio, hardening_scale=0.0,
-                                                         measurement_noise_std=0.0), SCENARIO.seed)
+    quiet = RadioModel(
+        GRID,
+        SCENARIO.bs_xy_m,
+        replace(SCENARIO.radio, hardening_scale=0.0, measurement_noise_std=0.0),
+        SCENARIO.seed,
+    )
     estimator = new_estimator(min_samples=2)
     # two reports per bin and BS, at the bin centre and at the segment's ESM speed
     segment = np.repeat(LAYOUT.bin_segment, quiet.n_bs)
     offset = np.repeat(0.5 * (LAYOUT.bin_start_m + LAYOUT.bin_end_m), quiet.n_bs)
     xy = np.repeat(LAYOUT.bin_center_xy_m, quiet.n_bs, axis=0)
     bs = np.tile(np.arange(quiet.n_bs), LAYOUT.n_bins)
-    rate = quiet.sample_rate_mbps(np.arange(quiet.n_bs)[None, :], LAYOUT.bin_center_xy_m[:, None, :],
-                                  ESM[LAYOUT.bin_segment][:, None], np.random.default_rng(0)).ravel()
+    rate = quiet.sample_rate_mbps(
+        np.arange(quiet.n_bs)[None, :],
+        LAYOUT.bin_center_xy_m[:, None, :],
+        ESM[LAYOUT.bin_segment][:, None],
+        np.random.default_rng(0),
+    ).ravel()
     for _ in range(2):
-        assert estimator.add_reports(bs, xy[:, 0], xy[:, 1], ESM[segment], rate, segment, offset) == len(bs)
+        assert estimator.add_reports(
+            bs, xy[:, 0], xy[:, 1], ESM[segment], rate, segment, offset
+        ) == len(bs)
     for gamma in SCENARIO.gamma_levels_mbps:
         expected = cells_from_model(GRID, quiet, SCENARIO.bs_xy_m, ESM, gamma, SCENARIO.epsilon)
         estimated = estimator.cells(gamma, SCENARIO.epsilon, ESM, esm_revision=5)
         assert estimated.cells == expected.cells
         assert (estimated.revision, estimated.esm_revision) == (estimator.revision, 5)
-        np.testing.assert_array_equal(estimator.covered_bins(gamma, SCENARIO.epsilon, ESM),
-                                      model_covered_bins(LAYOUT, quiet, ESM, gamma, SCENARIO.epsilon))
+        np.testing.assert_array_equal(
+            estimator.covered_bins(gamma, SCENARIO.epsilon, ESM),
+            model_covered_bins(LAYOUT, quiet, ESM, gamma, SCENARIO.epsilon),
+        )
 
 
 def test_noisy_reports_estimate_the_model_cells():
@@ -256,7 +305,9 @@ def test_noisy_reports_estimate_the_model_cells():
     bs_xy = net.intersection_xy_m[[5, 18]]
     radio = RadioModel(net, bs_xy, SCENARIO.radio, seed=4)
     esm = np.random.default_rng(0).choice([10.0, 20.0, 30.0], net.n_segments)
-    estimator = RateMapEstimator(net, bs_xy, 10.0, (10.0, 20.0, 30.0), (40.0, 55.0, 70.0), min_samples=20)
+    estimator = RateMapEstimator(
+        net, bs_xy, 10.0, (10.0, 20.0, 30.0), (40.0, 55.0, 70.0), min_samples=20
+    )
     layout = estimator.layout
     rng = np.random.default_rng(1)
     reports = 150 * layout.n_bins
@@ -266,14 +317,16 @@ def test_noisy_reports_estimate_the_model_cells():
     xy = net.point_at(segment, offset)
     bs = rng.integers(0, 2, reports)
     rate = radio.sample_rate_mbps(bs, xy, esm[segment], rng)
-    assert estimator.add_reports(bs, xy[:, 0], xy[:, 1], esm[segment], rate) == reports  # map-matched
+    assert (
+        estimator.add_reports(bs, xy[:, 0], xy[:, 1], esm[segment], rate) == reports
+    )  # map-matched
     truth = model_covered_bins(layout, radio, esm, 55.0, 0.05)
     estimate = estimator.covered_bins(55.0, 0.05, esm)
     assert (estimate == truth).mean() > 0.95
 
 
 @settings(max_examples=25, deadline=None)
-@given(seed=st.integers(0, 2 ** 32 - 1), fraction=st.floats(0.05, 0.9), min_samples=st.integers(1, 5))
+@given(seed=st.integers(0, 2**32 - 1), fraction=st.floats(0.05, 0.9), min_samples=st.integers(1, 5))
 def test_cells_never_include_unknown_bins(seed, fraction, min_samples):
     net = manhattan_grid(3, 4)
     bs_xy = net.intersection_xy_m[[4, 7]]
@@ -286,8 +339,15 @@ def test_cells_never_include_unknown_bins(seed, fraction, min_samples):
     offset = rng.uniform(layout.bin_start_m[reports], layout.bin_end_m[reports])
     bs = rng.integers(0, 2, len(reports))
     esm = np.full(net.n_segments, 10.0)
-    estimator.add_reports(bs, np.zeros(len(reports)), np.zeros(len(reports)), np.full(len(reports), 11.0),
-                          np.full(len(reports), 100.0), segment, offset)
+    estimator.add_reports(
+        bs,
+        np.zeros(len(reports)),
+        np.zeros(len(reports)),
+        np.full(len(reports), 11.0),
+        np.full(len(reports), 100.0),
+        segment,
+        offset,
+    )
     counts = estimator.sample_counts(esm)
     covered = estimator.covered_bins(55.0, 0.05, esm)
     assert not (covered & (counts < min_samples)).any()
@@ -312,8 +372,15 @@ def test_ingestion_validates_and_counts_rejections():
     accepted = estimator.add_reports(bs, x, y, speed, rate, segment, offset)
     np.testing.assert_array_equal(offset, offset_before)  # the caller's arrays are left alone
     assert accepted == 4  # rows 0, 1, 2 (map-matched), 10 (direct: its NaN x is not needed)
-    assert dict(estimator.rejections) == {"malformed_batch": 0, "invalid_bs": 2, "invalid_value": 2, "out_of_bounds": 0,
-                                          "invalid_segment": 1, "invalid_offset": 1, "off_network": 1}
+    assert dict(estimator.rejections) == {
+        "malformed_batch": 0,
+        "invalid_bs": 2,
+        "invalid_value": 2,
+        "out_of_bounds": 0,
+        "invalid_segment": 1,
+        "invalid_offset": 1,
+        "off_network": 1,
+    }
     assert estimator.reports_accepted == 4 and estimator.revision == 1
     # row 2 was map-matched to the avenue x = 0 at y = 52 and counted for both directions
     avenue = np.flatnonzero((GRID.segment_from == 0) & (GRID.segment_to == 11))[0]
@@ -337,11 +404,22 @@ def test_counts_are_per_speed_class_and_gamma_level():
     estimator = new_estimator(min_samples=1)
     # rates 30 (< every level), 50 (> 40), 60 (> 55), 80 (> 70) at speeds 12, 16, 26, 100 m/s,
     # i.e. speed classes 10, 20, 30, 30 (the nearest)
-    estimator.add_reports(np.zeros(4), np.zeros(4), np.zeros(4), [12.0, 16.0, 26.0, 100.0],
-                          [30.0, 50.0, 60.0, 80.0], np.zeros(4), np.full(4, 1.0))
+    estimator.add_reports(
+        np.zeros(4),
+        np.zeros(4),
+        np.zeros(4),
+        [12.0, 16.0, 26.0, 100.0],
+        [30.0, 50.0, 60.0, 80.0],
+        np.zeros(4),
+        np.full(4, 1.0),
+    )
     assert estimator.counts[:, 0, 0].tolist() == [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 1]]
     esm = np.full(GRID.n_segments, 30.0)
-    assert [estimator.coverage_estimate(g, esm)[0, 0] for g in (40.0, 55.0, 70.0)] == [1.0, 1.0, 0.5]
+    assert [estimator.coverage_estimate(g, esm)[0, 0] for g in (40.0, 55.0, 70.0)] == [
+        1.0,
+        1.0,
+        0.5,
+    ]
     assert np.isnan(estimator.coverage_estimate(55.0, esm)[0, 1])  # no reports for BS 1
 
 

@@ -25,9 +25,14 @@ def road_points(count: int, seed: int = 0) -> np.ndarray:
 
 
 def test_parameter_validation_names_the_field():
-    for field, value in (("bandwidth_hz", 0.0), ("antennas", 12.5), ("users_per_bs", 200),
-                         ("bs_height_m", 1.0), ("measurement_noise_std", -0.1),
-                         ("carrier_frequency_hz", float("nan"))):
+    for field, value in (
+        ("bandwidth_hz", 0.0),
+        ("antennas", 12.5),
+        ("users_per_bs", 200),
+        ("bs_height_m", 1.0),
+        ("measurement_noise_std", -0.1),
+        ("carrier_frequency_hz", float("nan")),
+    ):
         with pytest.raises(RadioModelError, match=f"^{field}:"):
             RadioParameters(**{field: value})
     with pytest.raises(RadioModelError, match="^bs_xy_m:"):
@@ -52,13 +57,15 @@ def test_winner2_c2_path_loss():
     loss, sigma = radio.path_loss_db(np.vstack([along, blocked]))
     assert d[0] < breakpoint_m < d[1]
     lg = np.log10
-    expected = [26 * lg(d[0]) + 39 + 20 * lg(f / 5),
-                40 * lg(d[1]) + 13.47 - 14 * lg(h_bs) - 14 * lg(h_ms) + 6 * lg(f / 5),
-                (44.9 - 6.55 * lg(25)) * lg(d[2]) + 34.46 + 5.83 * lg(25) + 23 * lg(f / 5)]
+    expected = [
+        26 * lg(d[0]) + 39 + 20 * lg(f / 5),
+        40 * lg(d[1]) + 13.47 - 14 * lg(h_bs) - 14 * lg(h_ms) + 6 * lg(f / 5),
+        (44.9 - 6.55 * lg(25)) * lg(d[2]) + 34.46 + 5.83 * lg(25) + 23 * lg(f / 5),
+    ]
     np.testing.assert_allclose(loss[:, 0], expected)
     assert sigma[:, 0].tolist() == [4.0, 6.0, 8.0]
     # the two LOS branches meet at the breakpoint (WINNER II continuity)
-    at_bp = np.sqrt(breakpoint_m ** 2 - 23.5 ** 2)
+    at_bp = np.sqrt(breakpoint_m**2 - 23.5**2)
     near, far = radio.path_loss_db([[at_bp - 1e-6, 0.0], [at_bp + 1e-6, 0.0]])[0][:, 0]
     assert near == pytest.approx(far, abs=0.01)
     np.testing.assert_allclose(radio.large_scale_gain_db(along)[:, 0], -loss[:2, 0])
@@ -67,8 +74,16 @@ def test_winner2_c2_path_loss():
 def test_los_street_canyon_rule():
     bs = SCENARIO.bs_xy_m[10]  # an RI: (1250, 2500)
     x, y = bs
-    points = np.array([[x, y + 700.0], [x - 230.0, y], [x + 250.0, y + 100.0],
-                       [x + 125.0, y + 50.0], [x + 3.0, y + 1200.0], [x + 20.0, y + 5.0]])
+    points = np.array(
+        [
+            [x, y + 700.0],
+            [x - 230.0, y],
+            [x + 250.0, y + 100.0],
+            [x + 125.0, y + 50.0],
+            [x + 3.0, y + 1200.0],
+            [x + 20.0, y + 5.0],
+        ]
+    )
     los = RADIO.los(points)[:, 10]
     # on its avenue, on its street, another RI, inside a block, on its avenue (3 m off), in the
     # intersection box of its street 20 m along
@@ -119,14 +134,18 @@ def test_rate_falls_with_speed(index, bs, v1, v2):
 
 def test_rate_shapes_and_doppler():
     xy = road_points(50)
-    rates = RADIO.rate_mbps(np.arange(21)[None, :], xy[:, None, :], np.array([[10.0], [30.0]])[:, :, None])
+    rates = RADIO.rate_mbps(
+        np.arange(21)[None, :], xy[:, None, :], np.array([[10.0], [30.0]])[:, :, None]
+    )
     assert rates.shape == (2, 50, 21)
     assert (rates[1] < rates[0]).all() and (rates >= 0).all()
     one = RADIO.rate_mbps(3, xy[4], 10.0)
     assert np.ndim(one) == 0 and one == pytest.approx(rates[0, 4, 3])
     # close to its BS an AV gets far more than at the far side of the area
     bs = SCENARIO.bs_xy_m[0]
-    assert RADIO.rate_mbps(0, bs + [0.0, 30.0], 10.0) > 3 * RADIO.rate_mbps(0, [2500.0, 5000.0], 10.0)
+    assert RADIO.rate_mbps(0, bs + [0.0, 30.0], 10.0) > 3 * RADIO.rate_mbps(
+        0, [2500.0, 5000.0], 10.0
+    )
 
 
 def test_interference_counts():
@@ -156,14 +175,21 @@ def test_sampler_matches_coverage_probability():
 
 
 def test_noiseless_model_is_a_step():
-    quiet = RadioModel(GRID, SCENARIO.bs_xy_m, replace(SCENARIO.radio, hardening_scale=0.0,
-                                                         measurement_noise_std=0.0), SCENARIO.seed)
+    quiet = RadioModel(
+        GRID,
+        SCENARIO.bs_xy_m,
+        replace(SCENARIO.radio, hardening_scale=0.0, measurement_noise_std=0.0),
+        SCENARIO.seed,
+    )
     xy = road_points(100)
     rate = quiet.rate_mbps(2, xy, 20.0)
-    np.testing.assert_array_equal(quiet.sample_rate_mbps(2, xy, 20.0, np.random.default_rng(0)), rate)
+    np.testing.assert_array_equal(
+        quiet.sample_rate_mbps(2, xy, 20.0, np.random.default_rng(0)), rate
+    )
     gamma = np.median(rate)
-    np.testing.assert_array_equal(quiet.coverage_probability(2, xy, 20.0, gamma),
-                                  (rate > gamma).astype(float))
+    np.testing.assert_array_equal(
+        quiet.coverage_probability(2, xy, 20.0, gamma), (rate > gamma).astype(float)
+    )
 
 
 def test_default_calibration_coverage_fractions():
@@ -171,8 +197,15 @@ def test_default_calibration_coverage_fractions():
     total = GRID.segment_length_m.sum()
     fractions = []
     for speed in (10.0, 20.0, 30.0):
-        cells = cells_from_model(GRID, RADIO, SCENARIO.bs_xy_m, np.full(GRID.n_segments, speed),
-                                 55.0, SCENARIO.epsilon, SCENARIO.bin_length_m)
+        cells = cells_from_model(
+            GRID,
+            RADIO,
+            SCENARIO.bs_xy_m,
+            np.full(GRID.n_segments, speed),
+            55.0,
+            SCENARIO.epsilon,
+            SCENARIO.bin_length_m,
+        )
         covered = {}
         for cell in cells.cells:
             for cover in cell.segments:

@@ -20,7 +20,7 @@ def brute_force_distance(net: RoadNetwork, xy: np.ndarray) -> np.ndarray:
         shape = net.segment_shape(i)
         a, d = shape[:-1], np.diff(shape, axis=0)
         rel = xy[:, None, :] - a
-        t = np.clip((rel * d).sum(-1) / (d ** 2).sum(-1), 0, 1)
+        t = np.clip((rel * d).sum(-1) / (d**2).sum(-1), 0, 1)
         best = np.minimum(best, np.linalg.norm(rel - t[..., None] * d, axis=-1).min(axis=1))
     return best
 
@@ -56,7 +56,7 @@ def test_one_way_grid_alternates_directions():
 
 def test_large_grid_has_the_stated_size():  # size only: timings belong to the benchmarks
     net = manhattan_grid(1000, 1000)
-    assert net.n_intersections == 10 ** 6 and net.n_segments == 4 * 999 * 1000
+    assert net.n_intersections == 10**6 and net.n_segments == 4 * 999 * 1000
 
 
 def test_immutable():
@@ -71,16 +71,27 @@ def test_immutable():
 
 def test_constructor_copies_and_validates():
     xy = np.array([[0.0, 0.0], [100.0, 0.0]])
-    fields = dict(intersection_xy_m=xy, segment_from=[0, 1], segment_to=[1, 0],
-                  segment_length_m=[100.0, 100.0], segment_lanes=[1, 1],
-                  segment_speed_limit_mps=[10.0, 10.0], segment_reverse=[1, 0],
-                  shape_xy_m=[[0, 0], [100, 0], [100, 0], [0, 0]], shape_offsets=[0, 2, 4])
+    fields = dict(
+        intersection_xy_m=xy,
+        segment_from=[0, 1],
+        segment_to=[1, 0],
+        segment_length_m=[100.0, 100.0],
+        segment_lanes=[1, 1],
+        segment_speed_limit_mps=[10.0, 10.0],
+        segment_reverse=[1, 0],
+        shape_xy_m=[[0, 0], [100, 0], [100, 0], [0, 0]],
+        shape_offsets=[0, 2, 4],
+    )
     net = RoadNetwork(**fields)
     xy[0, 0] = 5.0  # the caller's array stays writable and the network is unaffected
     assert net.intersection_xy_m[0, 0] == 0.0
-    for field, value in (("segment_length_m", [100.0, -1.0]), ("segment_reverse", [1, -1]),
-                         ("segment_to", [1, 7]), ("shape_offsets", [0, 1, 4]),
-                         ("segment_lanes", [0, 1])):
+    for field, value in (
+        ("segment_length_m", [100.0, -1.0]),
+        ("segment_reverse", [1, -1]),
+        ("segment_to", [1, 7]),
+        ("shape_offsets", [0, 1, 4]),
+        ("segment_lanes", [0, 1]),
+    ):
         with pytest.raises(RoadNetworkError, match=field):
             RoadNetwork(**{**fields, field: value})
     with pytest.raises(RoadNetworkError, match="avenues"):
@@ -91,11 +102,25 @@ def test_constructor_copies_and_validates():
 
 def test_point_heading_and_polyline_scaling():
     # An L-shaped polyline of 20 m drawn length for a segment whose file length is 40 m.
-    net = RoadNetwork(intersection_xy_m=[[0, 0], [10, 10]], segment_from=[0], segment_to=[1],
-                      segment_length_m=[40.0], segment_lanes=[1], segment_speed_limit_mps=[10.0],
-                      segment_reverse=[-1], shape_xy_m=[[0, 0], [10, 0], [10, 10]], shape_offsets=[0, 3])
-    assert net.point_at(0, [0.0, 10.0, 20.0, 30.0, 40.0, 99.0]).tolist() == \
-        [[0, 0], [5, 0], [10, 0], [10, 5], [10, 10], [10, 10]]
+    net = RoadNetwork(
+        intersection_xy_m=[[0, 0], [10, 10]],
+        segment_from=[0],
+        segment_to=[1],
+        segment_length_m=[40.0],
+        segment_lanes=[1],
+        segment_speed_limit_mps=[10.0],
+        segment_reverse=[-1],
+        shape_xy_m=[[0, 0], [10, 0], [10, 10]],
+        shape_offsets=[0, 3],
+    )
+    assert net.point_at(0, [0.0, 10.0, 20.0, 30.0, 40.0, 99.0]).tolist() == [
+        [0, 0],
+        [5, 0],
+        [10, 0],
+        [10, 5],
+        [10, 10],
+        [10, 10],
+    ]
     assert net.heading_at(0, [5.0, 35.0]).tolist() == [[1, 0], [0, 1]]
     segment, offset, distance = net.project([[4.0, 1.0], [12.0, 6.0]])
     assert segment.tolist() == [0, 0]
@@ -104,8 +129,11 @@ def test_point_heading_and_polyline_scaling():
 
 
 @settings(max_examples=30, deadline=None)
-@given(segment=st.integers(0, 2119), fraction=st.floats(0, 1),
-       side=st.floats(-4.0, 4.0).filter(lambda s: abs(s) > 1e-3))
+@given(
+    segment=st.integers(0, 2119),
+    fraction=st.floats(0, 1),
+    side=st.floats(-4.0, 4.0).filter(lambda s: abs(s) > 1e-3),
+)
 def test_project_inverts_point_at(segment, fraction, side):
     net = PAPER_GRID
     offset = fraction * net.segment_length_m[segment]
@@ -143,7 +171,9 @@ def test_segments_near():
     segment, offset, distance = net.segments_near((500.0, 400.0), 1.0)  # an inner RI
     assert len(segment) == 4  # four roads meet; one id per coincident pair
     assert np.allclose(distance, 0.0)
-    assert set(net.segment_from[segment].tolist() + net.segment_to[segment].tolist()) >= {4 * 11 + 2}
+    assert set(net.segment_from[segment].tolist() + net.segment_to[segment].tolist()) >= {
+        4 * 11 + 2
+    }
 
 
 def test_nearest_intersection():
@@ -198,50 +228,70 @@ def write(tmp_path: Path, text: str) -> str:
 
 
 def test_scenario_variants(tmp_path):
-    scenario = load_scenario(write(tmp_path, """
+    scenario = load_scenario(
+        write(
+            tmp_path,
+            """
 network: {avenues: 4, streets: 5, two_way: false}
 base_stations: {placement: explicit, positions_m: [[10.0, 20.0], [700, 400]], snap_to_intersection: false}
 radio: {carrier_frequency_hz: 3.5e9, users_per_bs: 4}
 esm: {kind: constant, speed_mps: 15}
-"""))
+""",
+        )
+    )
     assert scenario.network.n_intersections == 20 and (scenario.network.segment_reverse == -1).all()
     assert scenario.bs_xy_m.tolist() == [[10.0, 20.0], [700.0, 400.0]]
     assert scenario.radio.carrier_frequency_hz == 3.5e9 and scenario.radio.users_per_bs == 4
     assert (scenario.esm_speeds_mps == 15.0).all()
-    random_bs = load_scenario(write(tmp_path, "seed: 3\nbase_stations: {placement: random, count: 4}\n"
-                                              "esm: {kind: speed_limit}\n"))
+    random_bs = load_scenario(
+        write(
+            tmp_path,
+            "seed: 3\nbase_stations: {placement: random, count: 4}\nesm: {kind: speed_limit}\n",
+        )
+    )
     assert random_bs.bs_xy_m.shape == (4, 2) and (random_bs.esm_speeds_mps == 30.0).all()
-    per_segment = load_scenario(write(tmp_path, "network: {avenues: 2, streets: 2}\nbase_stations: {count: 2}\nesm: {kind: "
-                                                "per_segment, speeds_mps: [1, 2, 3, 4, 5, 6, 7, 8]}\n"))
+    per_segment = load_scenario(
+        write(
+            tmp_path,
+            "network: {avenues: 2, streets: 2}\nbase_stations: {count: 2}\nesm: {kind: "
+            "per_segment, speeds_mps: [1, 2, 3, 4, 5, 6, 7, 8]}\n",
+        )
+    )
     assert per_segment.esm_speeds_mps.tolist() == [1, 2, 3, 4, 5, 6, 7, 8]
 
 
-@pytest.mark.parametrize("text, key", [
-    ("network: {avenuez: 3}", "network.avenuez"),
-    ("network: {avenues: 1}", "network.avenues"),
-    ("network: {avenues: 2.5}", "network.avenues"),
-    ("network: {kind: sumo, path: missing.net.xml}", "network.path"),
-    ("network: {kind: tram}", "network.kind"),
-    ("base_stations: {count: 0}", "base_stations.count"),
-    ("base_stations: {antennas: 0}", "base_stations.antennas"),
-    ("base_stations: {antennas: 4}", "radio.users_per_bs"),
-    ("base_stations: {placement: explicit, positions_m: [[1, 2, 3]]}", "base_stations.positions_m"),
-    ("radio: {bandwidth_hz: -1}", "radio.bandwidth_hz"),
-    ("radio: {antennas: 64}", "radio.antennas"),
-    ("radio: {frequency: 2}", "radio.frequency"),
-    ("gamma_levels_mbps: [55, 40]", "gamma_levels_mbps"),
-    ("gamma_mbps: 60", "gamma_mbps"),
-    ("epsilon: 1.5", "epsilon"),
-    ("bin_length_m: 0", "bin_length_m"),
-    ("min_samples: 0", "min_samples"),
-    ("esm: {kind: constant}", "esm.speed_mps"),
-    ("esm: {kind: per_segment, speeds_mps: [1, 2]}", "esm.speeds_mps"),
-    ("esm: {kind: random, speeds_mps: [10, -1]}", "esm.speeds_mps.1"),
-    ("seed: -1", "seed"),
-    ("colour: blue", "colour"),
-    ("[1, 2]", "scenario"),
-    ("network: [", "path"),
-])
+@pytest.mark.parametrize(
+    "text, key",
+    [
+        ("network: {avenuez: 3}", "network.avenuez"),
+        ("network: {avenues: 1}", "network.avenues"),
+        ("network: {avenues: 2.5}", "network.avenues"),
+        ("network: {kind: sumo, path: missing.net.xml}", "network.path"),
+        ("network: {kind: tram}", "network.kind"),
+        ("base_stations: {count: 0}", "base_stations.count"),
+        ("base_stations: {antennas: 0}", "base_stations.antennas"),
+        ("base_stations: {antennas: 4}", "radio.users_per_bs"),
+        (
+            "base_stations: {placement: explicit, positions_m: [[1, 2, 3]]}",
+            "base_stations.positions_m",
+        ),
+        ("radio: {bandwidth_hz: -1}", "radio.bandwidth_hz"),
+        ("radio: {antennas: 64}", "radio.antennas"),
+        ("radio: {frequency: 2}", "radio.frequency"),
+        ("gamma_levels_mbps: [55, 40]", "gamma_levels_mbps"),
+        ("gamma_mbps: 60", "gamma_mbps"),
+        ("epsilon: 1.5", "epsilon"),
+        ("bin_length_m: 0", "bin_length_m"),
+        ("min_samples: 0", "min_samples"),
+        ("esm: {kind: constant}", "esm.speed_mps"),
+        ("esm: {kind: per_segment, speeds_mps: [1, 2]}", "esm.speeds_mps"),
+        ("esm: {kind: random, speeds_mps: [10, -1]}", "esm.speeds_mps.1"),
+        ("seed: -1", "seed"),
+        ("colour: blue", "colour"),
+        ("[1, 2]", "scenario"),
+        ("network: [", "path"),
+    ],
+)
 def test_bad_scenarios_name_the_key(tmp_path, text, key):
     with pytest.raises(ScenarioError) as error:
         load_scenario(write(tmp_path, text))

@@ -24,15 +24,25 @@ def test_split_segment_pieces_end_at_the_core_node():
     layered = build_layered_cells(strip, esm, split_segment_cells(strip))
     a, b = layered.graphs
     s12, s21 = segment_between(strip, 1, 2), segment_between(strip, 2, 1)
-    pieces_a = {(a.location(u), a.location(v)): (int(s), x0, x1, t) for u, v, s, x0, x1, t in zip(
-        a.piece_tail, a.piece_head, a.piece_segment, a.piece_start_m, a.piece_end_m, a.piece_time_s)}
+    pieces_a = {
+        (a.location(u), a.location(v)): (int(s), x0, x1, t)
+        for u, v, s, x0, x1, t in zip(
+            a.piece_tail,
+            a.piece_head,
+            a.piece_segment,
+            a.piece_start_m,
+            a.piece_end_m,
+            a.piece_time_s,
+        )
+    }
     assert pieces_a[(1, (s12, 50.0))] == (s12, 0.0, 50.0, 5.0)  # covered end up to the core node
     assert pieces_a[((s21, 50.0), 1)] == (s21, 50.0, 100.0, 5.0)
     assert len(pieces_a) == 4  # plus 0 -> 1 and 1 -> 0
     pieces_b = {(b.location(u), b.location(v)) for u, v in zip(b.piece_tail, b.piece_head)}
     assert pieces_b == {(2, 3), (3, 2), ((s12, 50.0), 2), (2, (s21, 50.0))}
     assert {tuple(t) for t in layered.transitions[0].tolist()} == {
-        (int(u), 1, int(b.core_lookup[(0, a.location(int(u)))])) for u in a.core_nodes}
+        (int(u), 1, int(b.core_lookup[(0, a.location(int(u)))])) for u in a.core_nodes
+    }
 
 
 def test_route_across_a_split_segment():
@@ -41,7 +51,9 @@ def test_route_across_a_split_segment():
     result = route(snapshot, 0, 3, 55.0)
     assert result.status.name == "OK"
     assert result.intersection_ids == (0, 1, 2, 3)
-    assert result.segment_ids == tuple(segment_between(strip, u, v) for u, v in [(0, 1), (1, 2), (2, 3)])
+    assert result.segment_ids == tuple(
+        segment_between(strip, u, v) for u, v in [(0, 1), (1, 2), (2, 3)]
+    )
     assert result.trip_duration_s == pytest.approx(30.0) and result.length_m == pytest.approx(300.0)
     assert result.cell_sequence == (0, 1) and result.covered_fraction == 1.0
     back = route(snapshot, 3, 0, 55.0)
@@ -77,7 +89,9 @@ def test_runs_that_only_touch_are_not_connected():
     assert not layered.segment_cc_drivable[s12]
     assert layered.segment_cc_drivable[segment_between(strip, 0, 1)]
     split = build_layered_cells(strip, np.full(strip.n_segments, 10.0), split_segment_cells(strip))
-    assert split.segment_cc_drivable[s12] and split.segment_cc_drivable[segment_between(strip, 2, 1)]
+    assert (
+        split.segment_cc_drivable[s12] and split.segment_cc_drivable[segment_between(strip, 2, 1)]
+    )
 
 
 def test_zero_speed_segments_are_not_drivable():
@@ -101,8 +115,12 @@ def test_the_optimum_may_enter_a_cell_twice():
     assert oracle_route(oracle_graph(layered), layered, 0, 3).trip_duration_s == pytest.approx(30.0)
     # Remark 2's limit: no simple top-layer path A -> B -> A, so the paper's scheme detours in A.
     paper = route(snapshot, 0, 3, 55.0, "two_layer_paper")
-    assert paper.status.name == "OK" and not paper.enumeration_truncated and paper.top_layer_paths == 1
-    assert paper.intersection_ids == (0, 1, 5, 6, 2, 3) and paper.trip_duration_s == pytest.approx(50.0)
+    assert (
+        paper.status.name == "OK" and not paper.enumeration_truncated and paper.top_layer_paths == 1
+    )
+    assert paper.intersection_ids == (0, 1, 5, 6, 2, 3) and paper.trip_duration_s == pytest.approx(
+        50.0
+    )
 
 
 def test_cell_map_must_index_cells_by_bs_id():
@@ -114,8 +132,11 @@ def test_cell_map_must_index_cells_by_bs_id():
 
 def test_bad_esm_is_rejected():
     strip = STRIP
-    for esm in (np.full(strip.n_segments - 1, 10.0), np.full(strip.n_segments, np.nan),
-                np.full(strip.n_segments, -1.0)):
+    for esm in (
+        np.full(strip.n_segments - 1, 10.0),
+        np.full(strip.n_segments, np.nan),
+        np.full(strip.n_segments, -1.0),
+    ):
         with pytest.raises(ValueError):
             build_snapshot(strip, esm, [split_segment_cells(strip)])
 
@@ -126,12 +147,23 @@ def test_disc_cells_follow_the_cell_map_contract():
     assert any(not c.is_empty for c in cells)
     for cell in cells:
         for q in cell.core_nodes:  # listed by both cells, inside both
-            twin = [k for k in cells[q.neighbour_bs_id].core_nodes if k.neighbour_bs_id == cell.bs_id
-                    and (k.intersection_id, k.segment_id, k.offset_m) == (q.intersection_id, q.segment_id, q.offset_m)]
+            twin = [
+                k
+                for k in cells[q.neighbour_bs_id].core_nodes
+                if k.neighbour_bs_id == cell.bs_id
+                and (k.intersection_id, k.segment_id, k.offset_m)
+                == (q.intersection_id, q.segment_id, q.offset_m)
+            ]
             assert len(twin) == 1
             for c in (cell, cells[q.neighbour_bs_id]):
-                assert q.intersection_id in c.intersections if q.intersection_id is not None else any(
-                    r.segment_id == q.segment_id and r.start_m < q.offset_m < r.end_m for r in c.segments)
+                assert (
+                    q.intersection_id in c.intersections
+                    if q.intersection_id is not None
+                    else any(
+                        r.segment_id == q.segment_id and r.start_m < q.offset_m < r.end_m
+                        for r in c.segments
+                    )
+                )
         for s in cell.full_segments:
             assert {network.segment_from[s], network.segment_to[s]} <= cell.intersections
     larger = disc_cell_map(network, [c.bs_xy_m for c in cells], 800.0).cells

@@ -20,8 +20,10 @@ def grid_snapshot():
     gamma): at 70 the two ends of the map are not connected, at 55 they are."""
     network = manhattan_grid(avenues=6, streets=10, block_length_m=200.0, block_width_m=100.0)
     bs_xy = [(500.0, 100.0), (500.0, 450.0), (500.0, 800.0)]
-    maps = [disc_cell_map(network, bs_xy, radius, gamma_mbps=gamma)
-            for gamma, radius in ((40.0, 320.0), (55.0, 240.0), (70.0, 160.0))]
+    maps = [
+        disc_cell_map(network, bs_xy, radius, gamma_mbps=gamma)
+        for gamma, radius in ((40.0, 320.0), (55.0, 240.0), (70.0, 160.0))
+    ]
     esm = np.random.default_rng(5).choice([10.0, 20.0, 30.0], network.n_segments)
     return build_snapshot(network, esm, maps, esm_revision=4)
 
@@ -39,8 +41,10 @@ def test_bad_requests_return_a_status(grid_snapshot):
         (dict(algorithm="dijkstra"), RouteStatus.UNKNOWN_ALGORITHM),
         *[(dict(start=bad), RouteStatus.UNKNOWN_START) for bad in (-1, n, 1.5, "3", None, True)],
         *[(dict(goal=bad), RouteStatus.UNKNOWN_GOAL) for bad in (-1, n, 2.0, "x")],
-        *[(dict(gamma_mbps=bad), RouteStatus.INVALID_GAMMA) for bad in (math.nan, math.inf, -math.inf, 0.0, -5.0,
-                                                                         "fast", None, True)],
+        *[
+            (dict(gamma_mbps=bad), RouteStatus.INVALID_GAMMA)
+            for bad in (math.nan, math.inf, -math.inf, 0.0, -5.0, "fast", None, True)
+        ],
         (dict(gamma_mbps=70.5), RouteStatus.GAMMA_UNAVAILABLE),
     ]
     for override, status in cases:
@@ -69,18 +73,32 @@ def test_remark_1_relaxation_picks_the_highest_feasible_gamma(grid_snapshot):
         assert result.status == RouteStatus.OK and result.gamma_used_mbps == 55.0, result
         assert "relaxed from 70" in result.message and result.covered_fraction == 1.0
     direct = route(grid_snapshot, s, g, 55.0)
-    assert direct.trip_duration_s == route(grid_snapshot, s, g, 70.0, allow_gamma_relaxation=True).trip_duration_s
+    assert (
+        direct.trip_duration_s
+        == route(grid_snapshot, s, g, 70.0, allow_gamma_relaxation=True).trip_duration_s
+    )
     # Nothing to relax to: the lowest map is tried once.
     isolated = grid_snapshot.network.n_intersections - 1
-    assert route(grid_snapshot, isolated, s, 40.0, allow_gamma_relaxation=True).status == RouteStatus.NO_ROUTE
+    assert (
+        route(grid_snapshot, isolated, s, 40.0, allow_gamma_relaxation=True).status
+        == RouteStatus.NO_ROUTE
+    )
 
 
 def test_start_equal_goal_is_a_zero_length_route(grid_snapshot):
     s, _ = ends(grid_snapshot)
     for algorithm in (*ALGORITHMS, ""):
         result = route(grid_snapshot, s, s, 55.0, algorithm)
-        assert result.status == RouteStatus.OK and result.intersection_ids == (s,) and result.segment_ids == ()
-        assert result.trip_duration_s == 0.0 and result.length_m == 0.0 and result.covered_fraction == 1.0
+        assert (
+            result.status == RouteStatus.OK
+            and result.intersection_ids == (s,)
+            and result.segment_ids == ()
+        )
+        assert (
+            result.trip_duration_s == 0.0
+            and result.length_m == 0.0
+            and result.covered_fraction == 1.0
+        )
     assert route(grid_snapshot, s, s, 55.0, "").algorithm == "two_layer"
 
 
@@ -93,7 +111,9 @@ def test_every_algorithm_answers_consistently(grid_snapshot):
         seg = np.array(result.segment_ids)
         assert np.array_equal(network.segment_from[seg], result.intersection_ids[:-1])
         assert np.array_equal(network.segment_to[seg], result.intersection_ids[1:])
-        assert result.trip_duration_s == pytest.approx(float(np.sum(network.segment_length_m[seg] / esm[seg])))
+        assert result.trip_duration_s == pytest.approx(
+            float(np.sum(network.segment_length_m[seg] / esm[seg]))
+        )
         assert result.length_m == pytest.approx(float(network.segment_length_m[seg].sum()))
         assert 0.0 <= result.covered_fraction <= 1.0 and result.planning_time_s > 0
     assert results["shortest_time"].trip_duration_s <= results["two_layer"].trip_duration_s
@@ -104,9 +124,14 @@ def test_every_algorithm_answers_consistently(grid_snapshot):
 def test_greedy_is_reproducible_per_seed(grid_snapshot):
     s, g = ends(grid_snapshot)
     for algorithm in ("greedy", "greedy_cc"):
-        runs = [route(grid_snapshot, s, g, 55.0, algorithm, seed=seed) for seed in (0, 0, 1, 2, 3, 2**40, -1)]
+        runs = [
+            route(grid_snapshot, s, g, 55.0, algorithm, seed=seed)
+            for seed in (0, 0, 1, 2, 3, 2**40, -1)
+        ]
         assert runs[0].segment_ids == runs[1].segment_ids
-        assert runs[3].segment_ids == route(grid_snapshot, s, g, 55.0, algorithm, seed=2).segment_ids
+        assert (
+            runs[3].segment_ids == route(grid_snapshot, s, g, 55.0, algorithm, seed=2).segment_ids
+        )
         assert len({r.segment_ids for r in runs}) > 1
         assert all(r.status == RouteStatus.OK for r in runs)
 
@@ -130,11 +155,17 @@ def _network(xy, pairs) -> RoadNetwork:
     pairs = np.array(pairs)
     length = np.hypot(*(xy[pairs[:, 1]] - xy[pairs[:, 0]]).T)
     m = len(pairs)
-    return RoadNetwork(intersection_xy_m=xy, segment_from=pairs[:, 0], segment_to=pairs[:, 1],
-                       segment_length_m=length, segment_lanes=np.ones(m, np.int32),
-                       segment_speed_limit_mps=np.full(m, 20.0), segment_reverse=np.full(m, -1),
-                       shape_xy_m=np.stack([xy[pairs[:, 0]], xy[pairs[:, 1]]], axis=1).reshape(-1, 2),
-                       shape_offsets=np.arange(0, 2 * m + 1, 2))
+    return RoadNetwork(
+        intersection_xy_m=xy,
+        segment_from=pairs[:, 0],
+        segment_to=pairs[:, 1],
+        segment_length_m=length,
+        segment_lanes=np.ones(m, np.int32),
+        segment_speed_limit_mps=np.full(m, 20.0),
+        segment_reverse=np.full(m, -1),
+        shape_xy_m=np.stack([xy[pairs[:, 0]], xy[pairs[:, 1]]], axis=1).reshape(-1, 2),
+        shape_offsets=np.arange(0, 2 * m + 1, 2),
+    )
 
 
 def test_greedy_takes_the_least_bad_rs_when_none_leads_closer():
@@ -149,7 +180,9 @@ def test_greedy_terminates_when_the_goal_is_unreachable():
     road = RoadGraph(net, np.full(2, 10.0))
     assert greedy_route(road, 0, 2, np.random.default_rng(0), max_segments=50) is None
     assert greedy_route(road, 0, 2, np.random.default_rng(0)) is None  # the default bound
-    snapshot = build_snapshot(net, np.full(2, 10.0), [cell_map(make_cell(net, 0, {0, 1}, [(0, 1), (1, 0)]))])
+    snapshot = build_snapshot(
+        net, np.full(2, 10.0), [cell_map(make_cell(net, 0, {0, 1}, [(0, 1), (1, 0)]))]
+    )
     for algorithm in ("greedy", "greedy_cc", "shortest_time", "two_layer", "two_layer_paper"):
         answer = route(snapshot, 0, 2, 55.0, algorithm)
         assert answer.status == RouteStatus.UNREACHABLE and "road network" in answer.message
@@ -164,20 +197,32 @@ def test_update_snapshot_keeps_unchanged_parts():
     snapshot = build_snapshot(strip, np.full(strip.n_segments, 10.0), [split_segment_cells(strip)])
     same = update_snapshot(snapshot)
     assert all(t1 is t2 for t1, t2 in zip(same.maps[0].index.tables, snapshot.maps[0].index.tables))
-    faster = update_snapshot(snapshot, esm_speeds_mps=np.full(strip.n_segments, 20.0), esm_revision=2)
-    assert route(faster, 0, 3, 55.0).trip_duration_s == pytest.approx(15.0) and faster.esm_revision == 2
+    faster = update_snapshot(
+        snapshot, esm_speeds_mps=np.full(strip.n_segments, 20.0), esm_revision=2
+    )
+    assert (
+        route(faster, 0, 3, 55.0).trip_duration_s == pytest.approx(15.0)
+        and faster.esm_revision == 2
+    )
     with pytest.raises(ValueError):
-        build_snapshot(strip, snapshot.esm_speeds_mps, [split_segment_cells(strip)] * 2)  # same gamma twice
+        build_snapshot(
+            strip, snapshot.esm_speeds_mps, [split_segment_cells(strip)] * 2
+        )  # same gamma twice
 
 
 def test_maps_without_usable_cells():
     network = manhattan_grid(avenues=3, streets=3)
     esm = np.full(network.n_segments, 10.0)
-    for cells in (cell_map(), disc_cell_map(network, [(1e6, 1e6)], 10.0)):  # no cells; one empty cell
+    for cells in (
+        cell_map(),
+        disc_cell_map(network, [(1e6, 1e6)], 10.0),
+    ):  # no cells; one empty cell
         snapshot = update_snapshot(build_snapshot(network, esm, [cells]), esm_speeds_mps=2 * esm)
         for algorithm in ALGORITHMS:
             result = route(snapshot, 0, 8, 55.0, algorithm, allow_gamma_relaxation=True)
-            assert result.status == (RouteStatus.NO_ROUTE if algorithm.startswith("two_layer") else RouteStatus.OK)
+            assert result.status == (
+                RouteStatus.NO_ROUTE if algorithm.startswith("two_layer") else RouteStatus.OK
+            )
             assert result.status == RouteStatus.NO_ROUTE or result.covered_fraction == 0.0
 
 
@@ -186,17 +231,30 @@ def test_no_route_says_which_end_lies_in_no_cell(grid_snapshot):
     tried); the baselines never add it; a query whose ends both lie in cells does not get it."""
     s, g = ends(grid_snapshot)
     layered = {m.gamma_mbps: m.layered for m in grid_snapshot.maps}
-    outside, other = [ri for ri in range(grid_snapshot.network.n_intersections)
-                      if not len(layered[40.0].cells_at(ri)[0]) and not len(layered[40.0].arrivals_at(ri)[0])][:2]
+    outside, other = [
+        ri
+        for ri in range(grid_snapshot.network.n_intersections)
+        if not len(layered[40.0].cells_at(ri)[0]) and not len(layered[40.0].arrivals_at(ri)[0])
+    ][:2]
     for algorithm in ("two_layer", "two_layer_paper"):
         for relax in (False, True):
-            from_outside = route(grid_snapshot, outside, g, 55.0, algorithm, allow_gamma_relaxation=relax)
+            from_outside = route(
+                grid_snapshot, outside, g, 55.0, algorithm, allow_gamma_relaxation=relax
+            )
             assert from_outside.status == RouteStatus.NO_ROUTE
-            assert from_outside.message.endswith("; start is in no γ-rate cell"), from_outside.message
-            to_outside = route(grid_snapshot, s, outside, 55.0, algorithm, allow_gamma_relaxation=relax)
+            assert from_outside.message.endswith("; start is in no γ-rate cell"), (
+                from_outside.message
+            )
+            to_outside = route(
+                grid_snapshot, s, outside, 55.0, algorithm, allow_gamma_relaxation=relax
+            )
             assert to_outside.message.endswith("; goal is in no γ-rate cell"), to_outside.message
         both = route(grid_snapshot, outside, other, 40.0, algorithm)
-        assert both.message.endswith("; start is in no γ-rate cell; goal is in no γ-rate cell"), both.message
+        assert both.message.endswith("; start is in no γ-rate cell; goal is in no γ-rate cell"), (
+            both.message
+        )
     across = route(grid_snapshot, s, g, 70.0)  # both ends in 70 Mbit/s cells that do not connect
     assert across.status == RouteStatus.NO_ROUTE and "no γ-rate cell" not in across.message
-    assert "no γ-rate cell" not in route(grid_snapshot, outside, g, 55.0, "greedy_cc", seed=1).message
+    assert (
+        "no γ-rate cell" not in route(grid_snapshot, outside, g, 55.0, "greedy_cc", seed=1).message
+    )

@@ -16,7 +16,9 @@ def segment_between(network: RoadNetwork, u: int, v: int) -> int:
     return int(np.flatnonzero((network.segment_from == u) & (network.segment_to == v))[0])
 
 
-def make_cell(network: RoadNetwork, bs_id: int, intersections, full_pairs=(), partial=(), cores=()) -> GammaCell:
+def make_cell(
+    network: RoadNetwork, bs_id: int, intersections, full_pairs=(), partial=(), cores=()
+) -> GammaCell:
     """A GammaCell from RI ids, whole RSs given as (u, v) pairs, partial runs (u, v, start_m,
     end_m) and core nodes (neighbour, ri) or (neighbour, (u, v), offset_m)."""
     full = [segment_between(network, u, v) for u, v in full_pairs]
@@ -31,9 +33,21 @@ def make_cell(network: RoadNetwork, bs_id: int, intersections, full_pairs=(), pa
         else:
             xy = tuple(network.intersection_xy_m[core[1]].tolist())
             core_nodes.append(CoreNode(core[0], core[1], None, None, xy))
-    xy = tuple(network.intersection_xy_m[min(intersections)].tolist()) if intersections else (0.0, 0.0)
-    return GammaCell(bs_id, xy, 55.0, 0.05, frozenset(intersections), tuple(runs), frozenset(full),
-                     tuple(core_nodes))
+    xy = (
+        tuple(network.intersection_xy_m[min(intersections)].tolist())
+        if intersections
+        else (0.0, 0.0)
+    )
+    return GammaCell(
+        bs_id,
+        xy,
+        55.0,
+        0.05,
+        frozenset(intersections),
+        tuple(runs),
+        frozenset(full),
+        tuple(core_nodes),
+    )
 
 
 def cell_map(*cells: GammaCell, gamma_mbps: float = 55.0) -> CellMap:
@@ -47,10 +61,22 @@ STRIP = manhattan_grid(avenues=4, streets=2, block_length_m=100.0, block_width_m
 def split_segment_cells(network: RoadNetwork) -> CellMap:
     """A covers RIs 0, 1 and RS 1 -> 2 up to 60 m (2 -> 1 from 40 m); B covers RIs 2, 3 and
     the rest from 40 m (from 0 m to 60 m); the overlaps hold core nodes at 50 m."""
-    a = make_cell(network, 0, {0, 1}, [(0, 1), (1, 0)], [(1, 2, 0.0, 60.0), (2, 1, 40.0, 100.0)],
-                  [(1, (1, 2), 50.0), (1, (2, 1), 50.0)])
-    b = make_cell(network, 1, {2, 3}, [(2, 3), (3, 2)], [(1, 2, 40.0, 100.0), (2, 1, 0.0, 60.0)],
-                  [(0, (1, 2), 50.0), (0, (2, 1), 50.0)])
+    a = make_cell(
+        network,
+        0,
+        {0, 1},
+        [(0, 1), (1, 0)],
+        [(1, 2, 0.0, 60.0), (2, 1, 40.0, 100.0)],
+        [(1, (1, 2), 50.0), (1, (2, 1), 50.0)],
+    )
+    b = make_cell(
+        network,
+        1,
+        {2, 3},
+        [(2, 3), (3, 2)],
+        [(1, 2, 40.0, 100.0), (2, 1, 0.0, 60.0)],
+        [(0, (1, 2), 50.0), (0, (2, 1), 50.0)],
+    )
     return cell_map(a, b)
 
 
@@ -74,15 +100,22 @@ def walk_is_cc_feasible(network: RoadNetwork, cells: CellMap, intersections, seg
         return full + [(r.start_m, r.end_m) for r in cell.segments if r.segment_id == seg]
 
     def shared(a: int, b: int, match) -> bool:
-        return any(match(q) for q in by_id[a].core_nodes if q.neighbour_bs_id == b) and \
-            any(match(q) for q in by_id[b].core_nodes if q.neighbour_bs_id == a)
+        return any(match(q) for q in by_id[a].core_nodes if q.neighbour_bs_id == b) and any(
+            match(q) for q in by_id[b].core_nodes if q.neighbour_bs_id == a
+        )
 
     def close_at_ri(state: set[int], ri: int) -> set[int]:
         state = {c for c in state if ri in by_id[c].intersections}
         grown = True
         while grown:
-            extra = {b for a in state for b in by_id if b not in state and ri in by_id[b].intersections
-                     and shared(a, b, lambda q: q.intersection_id == ri)}
+            extra = {
+                b
+                for a in state
+                for b in by_id
+                if b not in state
+                and ri in by_id[b].intersections
+                and shared(a, b, lambda q: q.intersection_id == ri)
+            }
             grown = bool(extra)
             state |= extra
         return state
@@ -90,17 +123,29 @@ def walk_is_cc_feasible(network: RoadNetwork, cells: CellMap, intersections, seg
     state = close_at_ri(set(by_id), intersections[0])
     for seg in segments:
         length = float(network.segment_length_m[seg])
-        reach = {c: max(b for a, b in runs(by_id[c], seg) if a <= TOL_M)
-                 for c in state if any(a <= TOL_M for a, _ in runs(by_id[c], seg))}
+        reach = {
+            c: max(b for a, b in runs(by_id[c], seg) if a <= TOL_M)
+            for c in state
+            if any(a <= TOL_M for a, _ in runs(by_id[c], seg))
+        }
         grown = True
         while grown:
             grown = False
             for a, end in list(reach.items()):
                 for q in by_id[a].core_nodes:
                     b = q.neighbour_bs_id
-                    if q.segment_id == seg and q.offset_m <= end + TOL_M and b in by_id and \
-                            shared(a, b, lambda k, q=q, seg=seg: k.segment_id == seg
-                                                 and abs(k.offset_m - q.offset_m) <= TOL_M):
+                    if (
+                        q.segment_id == seg
+                        and q.offset_m <= end + TOL_M
+                        and b in by_id
+                        and shared(
+                            a,
+                            b,
+                            lambda k, q=q, seg=seg: (
+                                k.segment_id == seg and abs(k.offset_m - q.offset_m) <= TOL_M
+                            ),
+                        )
+                    ):
                         for x0, x1 in runs(by_id[b], seg):
                             if x0 - TOL_M <= q.offset_m <= x1 + TOL_M and x1 > reach.get(b, -1.0):
                                 reach[b], grown = x1, True
@@ -114,7 +159,11 @@ def walk_is_cc_feasible(network: RoadNetwork, cells: CellMap, intersections, seg
 def test_walker_accepts_split_segment_route():
     strip = STRIP
     cells = split_segment_cells(strip)
-    segs = [segment_between(strip, 0, 1), segment_between(strip, 1, 2), segment_between(strip, 2, 3)]
+    segs = [
+        segment_between(strip, 0, 1),
+        segment_between(strip, 1, 2),
+        segment_between(strip, 2, 3),
+    ]
     assert walk_is_cc_feasible(strip, cells, [0, 1, 2, 3], segs)
 
 

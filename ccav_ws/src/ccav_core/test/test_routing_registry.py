@@ -30,9 +30,19 @@ def snapshot():
 
 
 def test_builtin_algorithms_in_the_papers_order():
-    assert list(ALGORITHMS)[: len(BUILTIN)] == ["two_layer", "two_layer_paper", "shortest_time", "greedy",
-                                                 "greedy_cc"]
-    assert PAPER_COMPARISON == ("two_layer", "shortest_time", "greedy", "greedy_cc")  # section III-B
+    assert list(ALGORITHMS)[: len(BUILTIN)] == [
+        "two_layer",
+        "two_layer_paper",
+        "shortest_time",
+        "greedy",
+        "greedy_cc",
+    ]
+    assert PAPER_COMPARISON == (
+        "two_layer",
+        "shortest_time",
+        "greedy",
+        "greedy_cc",
+    )  # section III-B
     assert DEFAULT_ALGORITHM == "two_layer"
     assert {n for n, a in ALGORITHMS.items() if a.is_cc} == {"two_layer", "two_layer_paper"}
     assert {n for n, a in ALGORITHMS.items() if not a.uses_cells} == {"shortest_time", "greedy"}
@@ -45,14 +55,46 @@ def test_every_registered_algorithm_answers_through_the_facade(snapshot):
         assert result.status is RouteStatus.OK and result.algorithm == name, result.message
 
 
-@pytest.mark.parametrize("bad, message", [
-    (SimpleNamespace(name="x", label="X", is_cc="yes", uses_cells=True, in_paper_comparison=False,
-                     no_route_reason="r", solve=lambda *a: None), "is_cc must be a bool"),
-    (SimpleNamespace(name="x", label="X", is_cc=True, uses_cells=True, in_paper_comparison=False,
-                     no_route_reason="r"), "solve must be callable"),
-    (SimpleNamespace(name="", label="X", is_cc=True, uses_cells=True, in_paper_comparison=False,
-                     no_route_reason="r", solve=lambda *a: None), "name must not be empty"),
-])
+@pytest.mark.parametrize(
+    "bad, message",
+    [
+        (
+            SimpleNamespace(
+                name="x",
+                label="X",
+                is_cc="yes",
+                uses_cells=True,
+                in_paper_comparison=False,
+                no_route_reason="r",
+                solve=lambda *a: None,
+            ),
+            "is_cc must be a bool",
+        ),
+        (
+            SimpleNamespace(
+                name="x",
+                label="X",
+                is_cc=True,
+                uses_cells=True,
+                in_paper_comparison=False,
+                no_route_reason="r",
+            ),
+            "solve must be callable",
+        ),
+        (
+            SimpleNamespace(
+                name="",
+                label="X",
+                is_cc=True,
+                uses_cells=True,
+                in_paper_comparison=False,
+                no_route_reason="r",
+                solve=lambda *a: None,
+            ),
+            "name must not be empty",
+        ),
+    ],
+)
 def test_malformed_entries_are_refused(bad, message):
     with pytest.raises(RegistryError, match=message):
         build_registry([bad])
@@ -75,9 +117,16 @@ class StraightOnly:
 
     def solve(self, snapshot, prepared, query):
         network = snapshot.network
-        hops = [s for s in range(network.n_segments)
-                if network.segment_from[s] == query.start and network.segment_to[s] == query.goal]
-        path = road_path_from_segments(network, snapshot.esm_speeds_mps, query.start, hops[:1]) if hops else None
+        hops = [
+            s
+            for s in range(network.n_segments)
+            if network.segment_from[s] == query.start and network.segment_to[s] == query.goal
+        ]
+        path = (
+            road_path_from_segments(network, snapshot.esm_speeds_mps, query.start, hops[:1])
+            if hops
+            else None
+        )
         return Solution(path)
 
 
@@ -88,4 +137,6 @@ def test_a_new_algorithm_is_one_object(snapshot, monkeypatch):
     found = route(snapshot, a, b, 55.0, "straight_only")
     assert found.status is RouteStatus.OK and found.segment_ids == (0,)
     far = route(snapshot, 0, network.n_intersections - 1, 55.0, "straight_only")
-    assert far.status is RouteStatus.NO_ROUTE and far.message.startswith("the goal is not one segment away")
+    assert far.status is RouteStatus.NO_ROUTE and far.message.startswith(
+        "the goal is not one segment away"
+    )

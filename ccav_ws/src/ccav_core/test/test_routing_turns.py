@@ -36,10 +36,15 @@ def line_graph_time(network: RoadNetwork, esm: np.ndarray, start: int, goal: int
     if "start" not in graph:
         return np.inf
     reached = nx.single_source_dijkstra_path_length(graph, "start")
-    return min((d for s, d in reached.items() if s != "start" and network.segment_to[s] == goal), default=np.inf)
+    return min(
+        (d for s, d in reached.items() if s != "start" and network.segment_to[s] == goal),
+        default=np.inf,
+    )
 
 
-def restricted(network: RoadNetwork, rng: np.random.Generator, keep: float, keep_u_turn: float) -> RoadNetwork:
+def restricted(
+    network: RoadNetwork, rng: np.random.Generator, keep: float, keep_u_turn: float
+) -> RoadNetwork:
     """The network with a random subset of its moves allowed."""
     a, b = network.allowed_moves()
     u_turn = network.segment_from[a] == network.segment_to[b]
@@ -64,20 +69,39 @@ def check_every_algorithm(snapshot, start: int, goal: int, gamma: float) -> dict
 
 @st.composite
 def restricted_cases(draw):
-    base = manhattan_grid(avenues=draw(st.integers(2, 4)), streets=draw(st.integers(2, 4)),
-                          block_length_m=draw(st.sampled_from([60.0, 100.0])), block_width_m=100.0,
-                          two_way=draw(st.booleans()))
-    network = restricted(base, np.random.default_rng(draw(st.integers(0, 2**31))),
-                         keep=draw(st.sampled_from([0.5, 0.8, 1.0])), keep_u_turn=draw(st.sampled_from([0.0, 0.3])))
+    base = manhattan_grid(
+        avenues=draw(st.integers(2, 4)),
+        streets=draw(st.integers(2, 4)),
+        block_length_m=draw(st.sampled_from([60.0, 100.0])),
+        block_width_m=100.0,
+        two_way=draw(st.booleans()),
+    )
+    network = restricted(
+        base,
+        np.random.default_rng(draw(st.integers(0, 2**31))),
+        keep=draw(st.sampled_from([0.5, 0.8, 1.0])),
+        keep_u_turn=draw(st.sampled_from([0.0, 0.3])),
+    )
     x0, y0, x1, y1 = network.bounding_box_m()
     n_bs = draw(st.integers(1, 5))
     bs_xy = [(draw(st.floats(x0, x1)), draw(st.floats(y0, y1))) for _ in range(n_bs)]
     radius = [draw(st.floats(40.0, 220.0)) for _ in range(n_bs)]
-    esm = np.array(draw(st.lists(st.sampled_from([10.0, 20.0, 30.0]), min_size=network.n_segments,
-                                 max_size=network.n_segments)))
+    esm = np.array(
+        draw(
+            st.lists(
+                st.sampled_from([10.0, 20.0, 30.0]),
+                min_size=network.n_segments,
+                max_size=network.n_segments,
+            )
+        )
+    )
     ids = st.integers(0, network.n_intersections - 1)
-    return network, disc_cell_map(network, bs_xy, radius), esm, draw(st.lists(st.tuples(ids, ids), min_size=1,
-                                                                           max_size=6))
+    return (
+        network,
+        disc_cell_map(network, bs_xy, radius),
+        esm,
+        draw(st.lists(st.tuples(ids, ids), min_size=1, max_size=6)),
+    )
 
 
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -91,7 +115,11 @@ def test_restricted_grids_two_layer_equals_the_turn_aware_oracle(case):
         answers = check_every_algorithm(snapshot, start, goal, 55.0)
         if start == goal:
             continue
-        fast, paper, free = answers["two_layer"], answers["two_layer_paper"], answers["shortest_time"]
+        fast, paper, free = (
+            answers["two_layer"],
+            answers["two_layer_paper"],
+            answers["shortest_time"],
+        )
         reference = line_graph_time(network, esm, start, goal)
         assert (free.status is RouteStatus.OK) == np.isfinite(reference)
         if np.isfinite(reference):
@@ -107,8 +135,12 @@ def test_restricted_grids_two_layer_equals_the_turn_aware_oracle(case):
         assert same_time(fast.trip_duration_s, best.trip_duration_s)
         assert fast.trip_duration_s >= free.trip_duration_s * (1 - REL)
         assert walk_is_cc_feasible(network, cells, fast.intersection_ids, fast.segment_ids)
-        if not paper.enumeration_truncated and len(set(fast.cell_sequence)) == len(fast.cell_sequence):
-            assert paper.status is RouteStatus.OK and same_time(paper.trip_duration_s, fast.trip_duration_s)
+        if not paper.enumeration_truncated and len(set(fast.cell_sequence)) == len(
+            fast.cell_sequence
+        ):
+            assert paper.status is RouteStatus.OK and same_time(
+                paper.trip_duration_s, fast.trip_duration_s
+            )
         elif paper.status is RouteStatus.OK:
             assert paper.trip_duration_s >= fast.trip_duration_s * (1 - REL)
 
@@ -117,8 +149,12 @@ def test_one_cell_covering_everything_gives_the_line_graph_optimum():
     """Independent check of the turn-expanded cell graphs: with one cell over the whole map the
     CC optimum is the fastest trip on the segment line graph."""
     rng = np.random.default_rng(4)
-    network = restricted(manhattan_grid(avenues=5, streets=5, block_length_m=100.0, block_width_m=80.0),
-                         rng, keep=0.7, keep_u_turn=0.0)
+    network = restricted(
+        manhattan_grid(avenues=5, streets=5, block_length_m=100.0, block_width_m=80.0),
+        rng,
+        keep=0.7,
+        keep_u_turn=0.0,
+    )
     esm = rng.choice([10.0, 20.0, 30.0], network.n_segments)
     snapshot = build_snapshot(network, esm, [disc_cell_map(network, [(200.0, 160.0)], [10_000.0])])
     checked = 0
@@ -152,13 +188,19 @@ def tiny_network(moves) -> RoadNetwork:
     pairs = np.array(TINY_PAIRS)
     m = len(pairs)
     move = np.array(moves, dtype=np.int64).reshape(-1, 2)
-    return RoadNetwork(intersection_xy_m=xy, segment_from=pairs[:, 0], segment_to=pairs[:, 1],
-                       segment_length_m=np.hypot(*(xy[pairs[:, 1]] - xy[pairs[:, 0]]).T),
-                       segment_lanes=np.ones(m, np.int32), segment_speed_limit_mps=np.full(m, 20.0),
-                       segment_reverse=np.full(m, -1),
-                       shape_xy_m=np.stack([xy[pairs[:, 0]], xy[pairs[:, 1]]], axis=1).reshape(-1, 2),
-                       shape_offsets=np.arange(0, 2 * m + 1, 2), move_from_segment=move[:, 0],
-                       move_to_segment=move[:, 1])
+    return RoadNetwork(
+        intersection_xy_m=xy,
+        segment_from=pairs[:, 0],
+        segment_to=pairs[:, 1],
+        segment_length_m=np.hypot(*(xy[pairs[:, 1]] - xy[pairs[:, 0]]).T),
+        segment_lanes=np.ones(m, np.int32),
+        segment_speed_limit_mps=np.full(m, 20.0),
+        segment_reverse=np.full(m, -1),
+        shape_xy_m=np.stack([xy[pairs[:, 0]], xy[pairs[:, 1]]], axis=1).reshape(-1, 2),
+        shape_offsets=np.arange(0, 2 * m + 1, 2),
+        move_from_segment=move[:, 0],
+        move_to_segment=move[:, 1],
+    )
 
 
 def tiny_snapshot(network: RoadNetwork):
@@ -170,7 +212,10 @@ def tiny_snapshot(network: RoadNetwork):
 def test_forbidden_turn_at_a_handover_ri():
     unrestricted = tiny_snapshot(tiny_network([(0, 1), (0, 2), (2, 3), (3, 4)]))
     for algorithm in ("two_layer", "two_layer_paper", "shortest_time"):
-        assert route(unrestricted, 0, 2, 55.0, algorithm).segment_ids == (0, 1)  # the left turn is allowed
+        assert route(unrestricted, 0, 2, 55.0, algorithm).segment_ids == (
+            0,
+            1,
+        )  # the left turn is allowed
     network = tiny_network([(0, 2), (2, 3), (3, 4)])  # 0 -> 1 -> 2 forbidden
     assert network.turn_states.n_states == network.n_intersections + 1  # arriving on RS 0 at RI 1
     snapshot = tiny_snapshot(network)
@@ -205,7 +250,9 @@ def test_strong_components_of_a_grid_and_of_a_restricted_grid():
     label, sizes = network.strong_components()
     assert (np.diff(sizes) <= 0).all() and sizes.sum() == (label >= 0).sum()
     for a, b in rng.integers(0, network.n_intersections, size=(200, 2)).tolist():
-        both = np.isfinite(line_graph_time(network, esm, a, b)) and np.isfinite(line_graph_time(network, esm, b, a))
+        both = np.isfinite(line_graph_time(network, esm, a, b)) and np.isfinite(
+            line_graph_time(network, esm, b, a)
+        )
         if label[a] >= 0 and label[a] == label[b] and a != b:
             assert both
 
@@ -214,7 +261,9 @@ def test_allowed_moves_without_restrictions_are_every_pair():
     grid = manhattan_grid(avenues=3, streets=2)
     a, b = grid.allowed_moves()
     assert (grid.segment_to[a] == grid.segment_from[b]).all()
-    expected = sum(int((grid.segment_from == grid.segment_to[s]).sum()) for s in range(grid.n_segments))
+    expected = sum(
+        int((grid.segment_from == grid.segment_to[s]).sum()) for s in range(grid.n_segments)
+    )
     assert len(a) == expected and len(set(zip(a.tolist(), b.tolist()))) == expected
     assert not grid.has_move_restrictions and grid.turn_states.n_states == grid.n_intersections
     assert grid.forbidden_moves([0, 1]) == 0  # a U-turn is allowed on the grid
@@ -230,10 +279,14 @@ def test_invalid_moves_are_rejected():
 # ---------------------------------------------------------------- OSM-imported SUMO networks
 # OSM imports shipped with SUMO (their own connections), and DRT with a random 30 % of its moves
 # and 80 % of its U-turns removed as well (real geometry, many restricted handover RIs).
-SUMO_NETS = (("city", None),  # the packaged OSM city (ccav_core/scenarios/city.net.xml)
-             ("tools/game/DRT/osm.net.xml", None), ("tools/game/bs3d/bs.net.xml", None),
-             ("tools/game/A10KW/osm.net.xml", None), ("tools/game/fokr_bs_demo/fokr_bs.net.xml.gz", None),
-             ("tools/game/DRT/osm.net.xml", 0.7))
+SUMO_NETS = (
+    ("city", None),  # the packaged OSM city (ccav_core/scenarios/city.net.xml)
+    ("tools/game/DRT/osm.net.xml", None),
+    ("tools/game/bs3d/bs.net.xml", None),
+    ("tools/game/A10KW/osm.net.xml", None),
+    ("tools/game/fokr_bs_demo/fokr_bs.net.xml.gz", None),
+    ("tools/game/DRT/osm.net.xml", 0.7),
+)
 
 
 def sumo_file(relative: str) -> Path:
@@ -246,15 +299,21 @@ def sumo_file(relative: str) -> Path:
     return path
 
 
-@pytest.fixture(scope="module", params=SUMO_NETS, ids=lambda p: f"{Path(p[0]).parent.name or p[0]}-{p[1] or 'file'}")
+@pytest.fixture(
+    scope="module",
+    params=SUMO_NETS,
+    ids=lambda p: f"{Path(p[0]).parent.name or p[0]}-{p[1] or 'file'}",
+)
 def sumo_snapshot(request, tmp_path_factory):
     from ccav_core.model.scenario import load_scenario
     from ccav_core.offline import model_snapshot
 
     relative, keep = request.param
     scenario_file = tmp_path_factory.mktemp("turns") / "scenario.yaml"
-    scenario_file.write_text(f"network: {{kind: sumo, path: '{sumo_file(relative)}'}}\n"
-                             "base_stations: {count: 9}\nesm: {kind: random}\n")
+    scenario_file.write_text(
+        f"network: {{kind: sumo, path: '{sumo_file(relative)}'}}\n"
+        "base_stations: {count: 9}\nesm: {kind: random}\n"
+    )
     scenario = load_scenario(str(scenario_file))
     assert scenario.network.has_move_restrictions
     if keep is not None:
@@ -271,10 +330,15 @@ def test_sumo_nets_every_route_is_legal_and_two_layer_is_the_oracle(sumo_snapsho
     for prepared in sumo_snapshot.maps:
         layered, gamma = prepared.layered, prepared.gamma_mbps
         graph = oracle_graph(layered)
-        covered = np.unique(np.concatenate([np.fromiter(c.intersections, np.int64)
-                                            for c in prepared.cell_map.cells]))
+        covered = np.unique(
+            np.concatenate(
+                [np.fromiter(c.intersections, np.int64) for c in prepared.cell_map.cells]
+            )
+        )
         largest = covered[network.strong_components()[0][covered] == 0]  # reachable both ways
-        pairs = np.concatenate([rng.choice(largest, size=(50, 2)), rng.choice(covered, size=(20, 2))])
+        pairs = np.concatenate(
+            [rng.choice(largest, size=(50, 2)), rng.choice(covered, size=(20, 2))]
+        )
         for start, goal in pairs.tolist():
             answers = check_every_algorithm(sumo_snapshot, start, goal, gamma)
             if start == goal:
@@ -283,15 +347,27 @@ def test_sumo_nets_every_route_is_legal_and_two_layer_is_the_oracle(sumo_snapsho
             best = oracle_route(graph, layered, start, goal)
             outcomes[fast.status.name] += 1
             reachable = answers["shortest_time"].status is RouteStatus.OK
-            assert reachable == np.isfinite(line_graph_time(network, prepared.layered.esm_speeds_mps, start, goal))
+            assert reachable == np.isfinite(
+                line_graph_time(network, prepared.layered.esm_speeds_mps, start, goal)
+            )
             if best is None:
-                assert fast.status is (RouteStatus.NO_ROUTE if reachable else RouteStatus.UNREACHABLE)
+                assert fast.status is (
+                    RouteStatus.NO_ROUTE if reachable else RouteStatus.UNREACHABLE
+                )
                 assert paper.status is fast.status
                 continue
-            assert fast.status is RouteStatus.OK and same_time(fast.trip_duration_s, best.trip_duration_s)
-            assert walk_is_cc_feasible(network, prepared.cell_map, fast.intersection_ids, fast.segment_ids)
-            if not paper.enumeration_truncated and len(set(fast.cell_sequence)) == len(fast.cell_sequence):
-                assert paper.status is RouteStatus.OK and same_time(paper.trip_duration_s, fast.trip_duration_s)
+            assert fast.status is RouteStatus.OK and same_time(
+                fast.trip_duration_s, best.trip_duration_s
+            )
+            assert walk_is_cc_feasible(
+                network, prepared.cell_map, fast.intersection_ids, fast.segment_ids
+            )
+            if not paper.enumeration_truncated and len(set(fast.cell_sequence)) == len(
+                fast.cell_sequence
+            ):
+                assert paper.status is RouteStatus.OK and same_time(
+                    paper.trip_duration_s, fast.trip_duration_s
+                )
             elif paper.status is RouteStatus.OK:
                 assert paper.trip_duration_s >= fast.trip_duration_s * (1 - REL)
     assert outcomes["OK"] >= 10 and outcomes["NO_ROUTE"] >= 1, outcomes
@@ -304,19 +380,29 @@ def test_export_connections_are_the_moves_batch_routes_use(tmp_path):
     from ccav_core.offline import answer_batch, export_document, model_cell_maps
 
     scenario_file = tmp_path / "scenario.yaml"
-    scenario_file.write_text(f"network: {{kind: sumo, path: '{sumo_file('tools/game/fokr_bs_demo/fokr_bs.net.xml.gz')}'}}\n"
-                             "base_stations: {count: 6}\n")
+    scenario_file.write_text(
+        f"network: {{kind: sumo, path: '{sumo_file('tools/game/fokr_bs_demo/fokr_bs.net.xml.gz')}'}}\n"
+        "base_stations: {count: 6}\n"
+    )
     scenario = load_scenario(str(scenario_file))
     (cells,) = model_cell_maps(scenario, [40.0])
     document = json.loads(json.dumps(export_document(scenario, cells)))
     connections = {tuple(pair) for pair in document["connections"]}
     network = scenario.network
-    assert connections == set(zip(network.move_from_segment.tolist(), network.move_to_segment.tolist()))
-    every_pair = dataclasses.replace(network, move_from_segment=None, move_to_segment=None).allowed_moves()
+    assert connections == set(
+        zip(network.move_from_segment.tolist(), network.move_to_segment.tolist())
+    )
+    every_pair = dataclasses.replace(
+        network, move_from_segment=None, move_to_segment=None
+    ).allowed_moves()
     assert connections < set(zip(*(a.tolist() for a in every_pair)))  # some turns are forbidden
     component = network.largest_component.tolist()
-    queries = [json.dumps({"start": a, "goal": b, "gamma_mbps": 40.0, "algorithm": algorithm, "seed": a})
-               for a in component[:6] for b in component[-6:] for algorithm in ALGORITHMS]
+    queries = [
+        json.dumps({"start": a, "goal": b, "gamma_mbps": 40.0, "algorithm": algorithm, "seed": a})
+        for a in component[:6]
+        for b in component[-6:]
+        for algorithm in ALGORITHMS
+    ]
     routes = 0
     for answer in answer_batch(scenario, queries):
         segments = answer["segments"]
@@ -330,7 +416,9 @@ def test_experiment_pairs_lie_in_the_largest_component(tmp_path):
     from ccav_core.model.scenario import load_scenario
 
     scenario_file = tmp_path / "scenario.yaml"
-    scenario_file.write_text(f"network: {{kind: sumo, path: '{sumo_file('tools/game/A10KW/osm.net.xml')}'}}\n")
+    scenario_file.write_text(
+        f"network: {{kind: sumo, path: '{sumo_file('tools/game/A10KW/osm.net.xml')}'}}\n"
+    )
     network = load_scenario(str(scenario_file)).network
     largest = set(network.largest_component.tolist())
     assert len(largest) < network.n_intersections  # the net has several components

@@ -28,16 +28,26 @@ def same_time(a: float, b: float) -> bool:
 def cases(draw):
     """A random small grid, random disc cells (split segments arise where discs overlap
     between RIs), an ESM from {10, 20, 30} m/s and random queries."""
-    network = manhattan_grid(avenues=draw(st.integers(2, 5)), streets=draw(st.integers(2, 5)),
-                             block_length_m=draw(st.sampled_from([60.0, 100.0, 150.0])),
-                             block_width_m=draw(st.sampled_from([60.0, 100.0])),
-                             two_way=draw(st.booleans()))
+    network = manhattan_grid(
+        avenues=draw(st.integers(2, 5)),
+        streets=draw(st.integers(2, 5)),
+        block_length_m=draw(st.sampled_from([60.0, 100.0, 150.0])),
+        block_width_m=draw(st.sampled_from([60.0, 100.0])),
+        two_way=draw(st.booleans()),
+    )
     x0, y0, x1, y1 = network.bounding_box_m()
     n_bs = draw(st.integers(1, 6))
     bs_xy = [(draw(st.floats(x0, x1)), draw(st.floats(y0, y1))) for _ in range(n_bs)]
     radius = [draw(st.floats(40.0, 220.0)) for _ in range(n_bs)]
-    esm = np.array(draw(st.lists(st.sampled_from([10.0, 20.0, 30.0]), min_size=network.n_segments,
-                                 max_size=network.n_segments)))
+    esm = np.array(
+        draw(
+            st.lists(
+                st.sampled_from([10.0, 20.0, 30.0]),
+                min_size=network.n_segments,
+                max_size=network.n_segments,
+            )
+        )
+    )
     ids = st.integers(0, network.n_intersections - 1)
     queries = draw(st.lists(st.tuples(ids, ids), min_size=1, max_size=8))
     return network, disc_cell_map(network, bs_xy, radius), esm, queries
@@ -54,7 +64,11 @@ def test_two_layer_is_the_oracle_optimum_and_cc_feasible(case):
         fast = route(snapshot, start, goal, 55.0)
         best = oracle_route(graph, layered, start, goal)
         if start == goal:
-            assert fast.status.name == "OK" and fast.intersection_ids == (start,) and fast.trip_duration_s == 0
+            assert (
+                fast.status.name == "OK"
+                and fast.intersection_ids == (start,)
+                and fast.trip_duration_s == 0
+            )
             continue
         assert (fast.status.name == "OK") == (best is not None)
         if best is None:
@@ -64,26 +78,47 @@ def test_two_layer_is_the_oracle_optimum_and_cc_feasible(case):
         assert walk_is_cc_feasible(network, cells, fast.intersection_ids, fast.segment_ids)
         free = route(snapshot, start, goal, 55.0, "shortest_time")
         assert fast.trip_duration_s >= free.trip_duration_s * (1 - REL)
-        assert same_time(fast.trip_duration_s, float(np.sum(network.segment_length_m[list(fast.segment_ids)]
-                                                             / esm[list(fast.segment_ids)])))
+        assert same_time(
+            fast.trip_duration_s,
+            float(
+                np.sum(
+                    network.segment_length_m[list(fast.segment_ids)] / esm[list(fast.segment_ids)]
+                )
+            ),
+        )
         paper = route(snapshot, start, goal, 55.0, "two_layer_paper")
         if paper.status.name == "OK":
             assert paper.trip_duration_s >= fast.trip_duration_s * (1 - REL)
             assert walk_is_cc_feasible(network, cells, paper.intersection_ids, paper.segment_ids)
-        if not paper.enumeration_truncated and len(set(fast.cell_sequence)) == len(fast.cell_sequence):
-            assert paper.status.name == "OK" and same_time(paper.trip_duration_s, fast.trip_duration_s)
+        if not paper.enumeration_truncated and len(set(fast.cell_sequence)) == len(
+            fast.cell_sequence
+        ):
+            assert paper.status.name == "OK" and same_time(
+                paper.trip_duration_s, fast.trip_duration_s
+            )
         for algorithm in ("greedy", "greedy_cc"):
             greedy = route(snapshot, start, goal, 55.0, algorithm, seed=start)
-            if greedy.status.name == "OK" and walk_is_cc_feasible(network, cells, greedy.intersection_ids,
-                                                                  greedy.segment_ids):
+            if greedy.status.name == "OK" and walk_is_cc_feasible(
+                network, cells, greedy.intersection_ids, greedy.segment_ids
+            ):
                 assert fast.trip_duration_s <= greedy.trip_duration_s * (1 + REL)
 
 
 @pytest.fixture(scope="module")
 def model_snapshot():
     scenario = load_scenario()
-    maps = [cells_from_model(scenario.network, scenario.radio_model(), scenario.bs_xy_m, scenario.esm_speeds_mps,
-                             gamma, scenario.epsilon, scenario.bin_length_m) for gamma in (40.0, 55.0)]
+    maps = [
+        cells_from_model(
+            scenario.network,
+            scenario.radio_model(),
+            scenario.bs_xy_m,
+            scenario.esm_speeds_mps,
+            gamma,
+            scenario.epsilon,
+            scenario.bin_length_m,
+        )
+        for gamma in (40.0, 55.0)
+    ]
     return build_snapshot(scenario.network, scenario.esm_speeds_mps, maps)
 
 
@@ -102,19 +137,27 @@ def test_two_layer_equals_the_oracle_on_model_cells(model_snapshot):
                 continue
             found += 1
             assert same_time(fast.trip_duration_s, best.trip_duration_s)
-            assert walk_is_cc_feasible(layered.network, cells, fast.intersection_ids, fast.segment_ids)
+            assert walk_is_cc_feasible(
+                layered.network, cells, fast.intersection_ids, fast.segment_ids
+            )
         assert found > 10
 
 
 def test_paper_mode_on_model_cells(model_snapshot):
     rng = np.random.default_rng(3)
-    for start, goal in rng.integers(0, model_snapshot.network.n_intersections, size=(15, 2)).tolist():
+    for start, goal in rng.integers(
+        0, model_snapshot.network.n_intersections, size=(15, 2)
+    ).tolist():
         fast = route(model_snapshot, start, goal, 55.0)
-        paper = route(model_snapshot, start, goal, 55.0, "two_layer_paper", max_top_layer_paths=2000)
+        paper = route(
+            model_snapshot, start, goal, 55.0, "two_layer_paper", max_top_layer_paths=2000
+        )
         if fast.status.name != "OK" or start == goal:
             assert paper.status == fast.status
             continue
-        if not paper.enumeration_truncated and len(set(fast.cell_sequence)) == len(fast.cell_sequence):
+        if not paper.enumeration_truncated and len(set(fast.cell_sequence)) == len(
+            fast.cell_sequence
+        ):
             assert same_time(paper.trip_duration_s, fast.trip_duration_s)
         elif paper.status.name == "OK":
             assert paper.trip_duration_s >= fast.trip_duration_s * (1 - REL)
@@ -122,8 +165,12 @@ def test_paper_mode_on_model_cells(model_snapshot):
 
 def test_paper_enumeration_bound_is_reported(model_snapshot):
     cells = model_snapshot.maps[0].cell_map.cells  # 40 Mbit/s: G_BS is connected
-    start, goal = next((s, g) for s in sorted(cells[0].intersections) for g in sorted(cells[-1].intersections)
-                       if route(model_snapshot, s, g, 40.0).status.name == "OK")
+    start, goal = next(
+        (s, g)
+        for s in sorted(cells[0].intersections)
+        for g in sorted(cells[-1].intersections)
+        if route(model_snapshot, s, g, 40.0).status.name == "OK"
+    )
     cut = route(model_snapshot, start, goal, 40.0, "two_layer_paper", max_top_layer_paths=3)
     assert cut.enumeration_truncated and cut.top_layer_paths <= 3
     full = route(model_snapshot, start, goal, 40.0, "two_layer_paper", max_top_layer_paths=10**6)
@@ -136,9 +183,20 @@ def _assert_same_index(updated, rebuilt) -> None:
         for t1, t2 in zip(new.index.tables, ref.index.tables):
             g1, g2 = t1.graph, t2.graph
             for f in dataclasses.fields(g1):
-                assert np.array_equal(getattr(g1, f.name), getattr(g2, f.name), equal_nan=True), f.name
-            for name in ("cores", "from_core_s", "from_core_pred", "from_core_piece", "to_core_s", "to_core_next",
-                         "to_core_piece", "overlay_pairs", "overlay_pair_s"):
+                assert np.array_equal(getattr(g1, f.name), getattr(g2, f.name), equal_nan=True), (
+                    f.name
+                )
+            for name in (
+                "cores",
+                "from_core_s",
+                "from_core_pred",
+                "from_core_piece",
+                "to_core_s",
+                "to_core_next",
+                "to_core_piece",
+                "overlay_pairs",
+                "overlay_pair_s",
+            ):
                 assert np.array_equal(getattr(t1, name), getattr(t2, name)), name
         for m1, m2 in zip(new.layered.transitions, ref.layered.transitions):
             assert np.array_equal(m1, m2)
@@ -161,7 +219,9 @@ def test_incremental_update_equals_rebuild():
     _assert_same_index(updated, rebuilt)
     old_tables, new_tables = snapshot.maps[0].index.tables, updated.maps[0].index.tables
     reused = [c for c in range(6) if new_tables[c] is old_tables[c]]
-    assert 2 not in reused and reused == [c for c in range(6) if changed.cells[c] == snapshot.maps[0].cell_map.cells[c]]
+    assert 2 not in reused and reused == [
+        c for c in range(6) if changed.cells[c] == snapshot.maps[0].cell_map.cells[c]
+    ]
     # The ESM of a few segments changes: only cells holding them are recomputed.
     esm2 = esm.copy()
     touched = sorted(updated.maps[0].cell_map.cells[4].full_segments)[:3]
@@ -170,5 +230,8 @@ def test_incremental_update_equals_rebuild():
     _assert_same_index(updated2, build_snapshot(network, esm2, [changed], esm_revision=1))
     assert updated2.maps[0].index.tables[4] is not new_tables[4]
     for start, goal in rng.integers(0, network.n_intersections, size=(30, 2)).tolist():
-        a, b = route(updated2, start, goal, 55.0), route(build_snapshot(network, esm2, [changed]), start, goal, 55.0)
+        a, b = (
+            route(updated2, start, goal, 55.0),
+            route(build_snapshot(network, esm2, [changed]), start, goal, 55.0),
+        )
         assert a.status == b.status and a.segment_ids == b.segment_ids

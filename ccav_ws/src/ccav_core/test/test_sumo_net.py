@@ -10,8 +10,8 @@ import pytest
 
 sumolib = pytest.importorskip("sumolib")
 
-from ccav_core.model.scenario import load_scenario
-from ccav_core.model.sumo_net import SumoNetError, load_sumo_net
+from ccav_core.model.scenario import load_scenario  # noqa: E402 (after the skip)
+from ccav_core.model.sumo_net import SumoNetError, load_sumo_net  # noqa: E402
 
 
 def netgenerate_binary() -> str | None:
@@ -32,10 +32,31 @@ def grid_net(tmp_path_factory) -> Path:
     if binary is None:
         pytest.skip("SUMO netgenerate is not available")
     path = tmp_path_factory.mktemp("sumo") / "grid.net.xml"
-    subprocess.run([binary, "--grid", "--grid.x-number", "4", "--grid.y-number", "3",
-                    "--grid.x-length", "200", "--grid.y-length", "100", "--default.lanenumber", "2",
-                    "--default.speed", "13.89", "--no-turnarounds", "true", "-o", str(path)],
-                   check=True, capture_output=True, timeout=60)
+    subprocess.run(
+        [
+            binary,
+            "--grid",
+            "--grid.x-number",
+            "4",
+            "--grid.y-number",
+            "3",
+            "--grid.x-length",
+            "200",
+            "--grid.y-length",
+            "100",
+            "--default.lanenumber",
+            "2",
+            "--default.speed",
+            "13.89",
+            "--no-turnarounds",
+            "true",
+            "-o",
+            str(path),
+        ],
+        check=True,
+        capture_output=True,
+        timeout=60,
+    )
     return path
 
 
@@ -70,7 +91,11 @@ def test_grid_net_map_matching_picks_the_driving_side(grid_net):
     for i in range(net.n_segments):
         mid = 0.5 * net.segment_length_m[i]
         segment, offset, distance = net.project(net.point_at(i, mid))
-        assert segment == i and offset == pytest.approx(mid) and distance == pytest.approx(0.0, abs=1e-9)
+        assert (
+            segment == i
+            and offset == pytest.approx(mid)
+            and distance == pytest.approx(0.0, abs=1e-9)
+        )
     graph = net.to_networkx()
     assert graph.number_of_edges() == net.n_segments
 
@@ -78,8 +103,10 @@ def test_grid_net_map_matching_picks_the_driving_side(grid_net):
 def test_scenario_with_sumo_net(tmp_path, grid_net):
     shutil.copy(grid_net, tmp_path / "city.net.xml")
     scenario_file = tmp_path / "scenario.yaml"
-    scenario_file.write_text("network: {kind: sumo, path: city.net.xml}\nbase_stations: {count: 2}\n"
-                             "esm: {kind: speed_limit}\n")
+    scenario_file.write_text(
+        "network: {kind: sumo, path: city.net.xml}\nbase_stations: {count: 2}\n"
+        "esm: {kind: speed_limit}\n"
+    )
     scenario = load_scenario(str(scenario_file))
     assert scenario.network.n_segments == 34 and scenario.bs_xy_m.shape == (2, 2)
     np.testing.assert_allclose(scenario.esm_speeds_mps, 13.89)
@@ -88,8 +115,11 @@ def test_scenario_with_sumo_net(tmp_path, grid_net):
 def test_grid_net_connections_are_the_allowed_moves(grid_net):
     net = load_sumo_net(grid_net)
     raw = sumolib.net.readNet(str(grid_net))
-    expected = {(edge.getID(), target.getID()) for edge in raw.getEdges(withInternal=False)
-                for target in edge.getOutgoing()}
+    expected = {
+        (edge.getID(), target.getID())
+        for edge in raw.getEdges(withInternal=False)
+        for target in edge.getOutgoing()
+    }
     a, b = net.allowed_moves()
     names = net.segment_names
     assert {(names[i], names[j]) for i, j in zip(a.tolist(), b.tolist())} == expected
@@ -143,7 +173,7 @@ def test_bad_files(tmp_path):
 def test_truncated_real_network(tmp_path, cut):
     data = osm_net("tools/game/DRT/osm.net.xml").read_bytes()
     truncated = tmp_path / "osm.net.xml"
-    truncated.write_bytes(data[:int(cut * len(data))])
+    truncated.write_bytes(data[: int(cut * len(data))])
     with pytest.raises(SumoNetError) as caught:
         load_sumo_net(truncated)
     message = str(caught.value)
@@ -156,7 +186,7 @@ def test_truncated_gzip_and_garbage(tmp_path):
 
     data = gzip.compress(osm_net("tools/game/bs3d/bs.net.xml").read_bytes())
     cut = tmp_path / "bs.net.xml.gz"
-    cut.write_bytes(data[:len(data) // 2])
+    cut.write_bytes(data[: len(data) // 2])
     with pytest.raises(SumoNetError, match="^path: .*bs.net.xml.gz"):
         load_sumo_net(cut)
     garbage = tmp_path / "garbage.net.xml.gz"
@@ -166,7 +196,9 @@ def test_truncated_gzip_and_garbage(tmp_path):
 
 
 def test_no_edges_for_the_vehicle_class():
-    with pytest.raises(SumoNetError, match="osm.net.xml has no normal edges usable by vclass 'ship'"):
+    with pytest.raises(
+        SumoNetError, match="osm.net.xml has no normal edges usable by vclass 'ship'"
+    ):
         load_sumo_net(osm_net("tools/game/DRT/osm.net.xml"), "ship")
 
 
@@ -181,15 +213,26 @@ def test_a_scenario_names_the_bad_network(tmp_path):
 
 
 def test_osm_networks_load_with_their_connections():
-    for relative in ("tools/game/DRT/osm.net.xml", "tools/game/bs3d/bs.net.xml", "tools/game/A10KW/osm.net.xml"):
+    for relative in (
+        "tools/game/DRT/osm.net.xml",
+        "tools/game/bs3d/bs.net.xml",
+        "tools/game/A10KW/osm.net.xml",
+    ):
         path = osm_net(relative)
         net = load_sumo_net(path)
         raw = sumolib.net.readNet(str(path))
         names = set(net.segment_names)
-        expected = {(e.getID(), t.getID()) for e in raw.getEdges(withInternal=False) if e.getID() in names
-                    for t, connections in e.getOutgoing().items()
-                    if t.getID() in names and any(c.getFromLane().allows("passenger")
-                                                  and c.getToLane().allows("passenger") for c in connections)}
+        expected = {
+            (e.getID(), t.getID())
+            for e in raw.getEdges(withInternal=False)
+            if e.getID() in names
+            for t, connections in e.getOutgoing().items()
+            if t.getID() in names
+            and any(
+                c.getFromLane().allows("passenger") and c.getToLane().allows("passenger")
+                for c in connections
+            )
+        }
         a, b = net.allowed_moves()
         assert len(a) == len(expected) > net.n_segments
         label, sizes = net.strong_components()
@@ -204,7 +247,11 @@ def test_lanes_count_only_what_the_vehicle_class_may_use():
     network = load_sumo_net(path)
     edges = {edge.getID(): edge for edge in sumolib.net.readNet(str(path)).getEdges()}
     all_lanes = np.array([edges[name].getLaneNumber() for name in network.segment_names])
-    car_lanes = np.array([sum(lane.allows("passenger") for lane in edges[name].getLanes())
-                          for name in network.segment_names])
+    car_lanes = np.array(
+        [
+            sum(lane.allows("passenger") for lane in edges[name].getLanes())
+            for name in network.segment_names
+        ]
+    )
     assert (network.segment_lanes == car_lanes).all() and (car_lanes >= 1).all()
     assert (car_lanes < all_lanes).sum() > 0  # sidewalks exist and are not counted

@@ -1,4 +1,5 @@
 """Lanes, road area and one-way roads of cells; the ESM rule."""
+
 import numpy as np
 import pytest
 
@@ -33,8 +34,16 @@ def test_one_way_roads_are_the_grid_lines_in_each_direction(grid) -> None:
     assert sorted(s for road in roads for s in road) == list(range(grid.n_segments))  # each once
     assert len(roads) == 2 * (3 + 4)  # every avenue and street, both directions
     for road in roads:
-        headings = {tuple(np.round(grid.intersection_xy_m[grid.segment_to[s]] - grid.intersection_xy_m[grid.segment_from[s]])
-                          / grid.segment_length_m[s]) for s in road}
+        headings = {
+            tuple(
+                np.round(
+                    grid.intersection_xy_m[grid.segment_to[s]]
+                    - grid.intersection_xy_m[grid.segment_from[s]]
+                )
+                / grid.segment_length_m[s]
+            )
+            for s in road
+        }
         assert len(headings) == 1  # straight
         for before, after in zip(road, road[1:]):
             assert grid.segment_to[before] == grid.segment_from[after]  # connected in order
@@ -46,14 +55,26 @@ def test_lanes_sum_the_road_parts_and_area_the_covered_surface(grid) -> None:
     first, second = road[0], road[1]
     reverse = int(grid.segment_reverse[first])
     length = grid.segment_length_m
-    cells = CellMap(55.0, 0.05, (cell(0, grid, [(first, 0.0, length[first]), (reverse, 0.0, 60.0)], set()),
-                                 cell(1, grid, [(second, 0.0, length[second])], set())), 1, 0)
+    cells = CellMap(
+        55.0,
+        0.05,
+        (
+            cell(0, grid, [(first, 0.0, length[first]), (reverse, 0.0, 60.0)], set()),
+            cell(1, grid, [(second, 0.0, length[second])], set()),
+        ),
+        1,
+        0,
+    )
     geometry = cell_geometry(grid, cells, 0, lane_width_m=3.0)
     # cell 0 holds a part of two one-way roads (the road and its reverse direction)
     assert geometry.lanes == grid.segment_lanes[first] + grid.segment_lanes[reverse]
     assert geometry.road_area_m2 == pytest.approx(
-        3.0 * (length[first] * grid.segment_lanes[first] + 60.0 * grid.segment_lanes[reverse]))
-    assert cell_lanes(roads_through_cells(grid, cells)) == {"0": geometry.lanes, "1": grid.segment_lanes[second]}
+        3.0 * (length[first] * grid.segment_lanes[first] + 60.0 * grid.segment_lanes[reverse])
+    )
+    assert cell_lanes(roads_through_cells(grid, cells)) == {
+        "0": geometry.lanes,
+        "1": grid.segment_lanes[second],
+    }
     empty = CellMap(55.0, 0.05, (cell(0, grid, [], set()),), 1, 0)
     assert cell_geometry(grid, empty, 0, 3.0) is None
 
@@ -63,8 +84,16 @@ def test_roads_through_cells_follow_the_road_order(grid) -> None:
     road = next(r for r in roads if len(r) >= 2)
     first, second = road[0], road[1]
     length = grid.segment_length_m
-    cells = CellMap(55.0, 0.05, (cell(0, grid, [(first, 0.0, length[first])], set()),
-                                 cell(1, grid, [(second, 0.0, length[second])], set())), 1, 0)
+    cells = CellMap(
+        55.0,
+        0.05,
+        (
+            cell(0, grid, [(first, 0.0, length[first])], set()),
+            cell(1, grid, [(second, 0.0, length[second])], set()),
+        ),
+        1,
+        0,
+    )
     through = [r for r in roads_through_cells(grid, cells) if len(r.segments) > 1]
     assert len(through) == 1
     assert [part.cell for part in through[0].segments] == ["0", "1"]
@@ -73,10 +102,20 @@ def test_roads_through_cells_follow_the_road_order(grid) -> None:
 def test_esm_takes_the_slowest_covering_cell_capped_by_the_limit(grid) -> None:
     a, b, c = 0, 1, 2
     near_c = tuple(grid.point_at([c], [grid.segment_length_m[c] / 2])[0])
-    cells = CellMap(55.0, 0.05, (cell(0, grid, [(a, 0.0, 10.0), (b, 0.0, 5.0)], set(), (1e4, 1e4)),
-                                 cell(1, grid, [(b, 5.0, 20.0)], set(), near_c)), 1, 0)
+    cells = CellMap(
+        55.0,
+        0.05,
+        (
+            cell(0, grid, [(a, 0.0, 10.0), (b, 0.0, 5.0)], set(), (1e4, 1e4)),
+            cell(1, grid, [(b, 5.0, 20.0)], set(), near_c),
+        ),
+        1,
+        0,
+    )
     speeds = effective_speed_map(grid, cells, {0: 12.0, 1: 8.0})
     assert speeds[a] == 12.0 and speeds[b] == 8.0  # b is in both cells: the slower v*
     assert speeds[c] == 8.0  # uncovered: the v* of the BS nearest to it
-    assert effective_speed_map(grid, cells, {0: 1e6})[a] == grid.segment_speed_limit_mps[a]  # capped
+    assert (
+        effective_speed_map(grid, cells, {0: 1e6})[a] == grid.segment_speed_limit_mps[a]
+    )  # capped
     assert np.array_equal(effective_speed_map(grid, cells, {}), grid.segment_speed_limit_mps)

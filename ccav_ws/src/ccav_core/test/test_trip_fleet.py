@@ -1,4 +1,5 @@
 """Driving traces, P_c, measurements, the fleet's trip records and the metrics."""
+
 import math
 
 import numpy as np
@@ -19,8 +20,10 @@ def world():
 
 
 def route(network, nodes):
-    return [int(np.flatnonzero((network.segment_from == a) & (network.segment_to == b))[0])
-            for a, b in zip(nodes, nodes[1:])]
+    return [
+        int(np.flatnonzero((network.segment_from == a) & (network.segment_to == b))[0])
+        for a, b in zip(nodes, nodes[1:])
+    ]
 
 
 def test_drive_samples_every_spacing_and_takes_length_over_speed(world) -> None:
@@ -32,7 +35,9 @@ def test_drive_samples_every_spacing_and_takes_length_over_speed(world) -> None:
     lengths = network.segment_length_m[segments]
     assert len(trace) == int(sum(np.ceil(lengths / 10.0)))
     assert trace.duration_s == pytest.approx(float(np.sum(lengths / speeds[segments])))
-    assert np.all(np.diff(trace.t_s) > 0) and np.all(trace.offset_m < network.segment_length_m[trace.segment_id])
+    assert np.all(np.diff(trace.t_s) > 0) and np.all(
+        trace.offset_m < network.segment_length_m[trace.segment_id]
+    )
     np.testing.assert_allclose(trace.xy_m, network.point_at(trace.segment_id, trace.offset_m))
 
 
@@ -44,10 +49,17 @@ def test_covered_fraction_is_the_time_share_with_some_bs_meeting_gamma(world) ->
         covered = best_coverage_probability(radio, trace.xy_m, trace.speed_mps, 55.0) >= 0.95
         expected = float(np.sum(trace.dt_s[covered]) / trace.duration_s)
         assert covered_fraction(radio, trace, 55.0, 0.05) == pytest.approx(expected)
-    slow = covered_fraction(radio, drive(network, segments, np.full(network.n_segments, 10.0), 10.0), 55.0, 0.05)
-    fast = covered_fraction(radio, drive(network, segments, np.full(network.n_segments, 30.0), 10.0), 55.0, 0.05)
+    slow = covered_fraction(
+        radio, drive(network, segments, np.full(network.n_segments, 10.0), 10.0), 55.0, 0.05
+    )
+    fast = covered_fraction(
+        radio, drive(network, segments, np.full(network.n_segments, 30.0), 10.0), 55.0, 0.05
+    )
     assert fast <= slow  # channel aging: faster is never better covered
-    assert covered_fraction(radio, drive(network, [], np.ones(network.n_segments), 10.0), 55.0, 0.05) == 1.0
+    assert (
+        covered_fraction(radio, drive(network, [], np.ones(network.n_segments), 10.0), 55.0, 0.05)
+        == 1.0
+    )
 
 
 def test_measurements_report_the_strongest_bss(world) -> None:
@@ -97,6 +109,7 @@ def test_survey_drives_each_direction_that_has_its_own_polyline() -> None:
     assert len(survey_segments(grid)) == grid.n_segments // 2  # the survey costs what it did
     pytest.importorskip("sumolib")
     from ccav_core.model.scenario import load_scenario
+
     city = load_scenario("city").network  # SUMO: each direction drawn on its own side
     assert not city.coincides_with_reverse.any()
     assert sorted(survey_segments(city).tolist()) == list(range(city.n_segments))
@@ -110,10 +123,17 @@ def test_estimated_cells_agree_with_the_model_on_a_real_network_as_on_the_grid()
     from ccav_core.cells.model_cells import cells_from_model
     from ccav_core.cells.types import covered_length_agreement
     from ccav_core.model.scenario import load_scenario
+
     scenario = load_scenario("city")
     network, radio, passes = scenario.network, scenario.radio_model(), 10
-    estimator = RateMapEstimator(network, scenario.bs_xy_m, scenario.bin_length_m, scenario.speed_classes_mps,
-                                 scenario.gamma_levels_mbps, min_samples=passes)
+    estimator = RateMapEstimator(
+        network,
+        scenario.bs_xy_m,
+        scenario.bin_length_m,
+        scenario.speed_classes_mps,
+        scenario.gamma_levels_mbps,
+        min_samples=passes,
+    )
     rng = np.random.default_rng(7)
     for trace in survey_traces(network, scenario.speed_classes_mps, passes, scenario.bin_length_m):
         m = measure(radio, trace, rng)
@@ -122,14 +142,25 @@ def test_estimated_cells_agree_with_the_model_on_a_real_network_as_on_the_grid()
     assert (samples >= passes).all()  # every bin of every directed RS is known
     for gamma in (40.0, 55.0):
         estimated = estimator.cells(gamma, scenario.epsilon, scenario.esm_speeds_mps)
-        model = cells_from_model(network, radio, scenario.bs_xy_m, scenario.esm_speeds_mps, gamma,
-                                 scenario.epsilon, scenario.bin_length_m)
+        model = cells_from_model(
+            network,
+            radio,
+            scenario.bs_xy_m,
+            scenario.esm_speeds_mps,
+            gamma,
+            scenario.epsilon,
+            scenario.bin_length_m,
+        )
         assert covered_length_agreement(network, estimated, model) >= 0.95
 
 
 def test_summary_counts_trips_without_a_route_as_unsuccessful() -> None:
-    outcomes = [TripOutcome("two_layer", True, 100.0, 1.0), TripOutcome("two_layer", True, 300.0, 1.0),
-                TripOutcome("two_layer", False, math.nan, 0.0), TripOutcome("greedy", True, 50.0, 0.5)]
+    outcomes = [
+        TripOutcome("two_layer", True, 100.0, 1.0),
+        TripOutcome("two_layer", True, 300.0, 1.0),
+        TripOutcome("two_layer", False, math.nan, 0.0),
+        TripOutcome("greedy", True, 50.0, 0.5),
+    ]
     two_layer, greedy = summarise(outcomes)
     assert (two_layer.algorithm, two_layer.trips, two_layer.routes_found) == ("two_layer", 3, 2)
     assert two_layer.median_duration_s == 200.0 and two_layer.p90_duration_s == pytest.approx(280.0)
@@ -140,11 +171,29 @@ def test_summary_counts_trips_without_a_route_as_unsuccessful() -> None:
 
 def test_covered_length_agreement_is_a_jaccard_index(world) -> None:
     from ccav_core.cells.types import CellMap, GammaCell, SegmentCoverage, covered_length_agreement
+
     network, _ = world
 
     def cells(*pieces):
-        return CellMap(55.0, 0.05, (GammaCell(0, (0.0, 0.0), 55.0, 0.05, frozenset(),
-                                               tuple(SegmentCoverage(*p) for p in pieces), frozenset(), ()),), 0, 0)
+        return CellMap(
+            55.0,
+            0.05,
+            (
+                GammaCell(
+                    0,
+                    (0.0, 0.0),
+                    55.0,
+                    0.05,
+                    frozenset(),
+                    tuple(SegmentCoverage(*p) for p in pieces),
+                    frozenset(),
+                    (),
+                ),
+            ),
+            0,
+            0,
+        )
+
     a, b = cells((0, 0.0, 100.0)), cells((0, 50.0, 150.0), (1, 0.0, 50.0))
     assert covered_length_agreement(network, a, b) == pytest.approx(50.0 / 200.0)
     assert covered_length_agreement(network, a, a) == 1.0

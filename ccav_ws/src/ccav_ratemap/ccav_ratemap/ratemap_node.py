@@ -19,6 +19,7 @@ With `checkpoint_path` set, the estimator is checkpointed every `checkpoint_peri
 restored when the node starts (ccav_ros.checkpointing), so a restarted rate map keeps the
 reports it had.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -62,75 +63,171 @@ class RateMapNode(Node):
     def __init__(self, **node_options) -> None:
         super().__init__("ratemap", **node_options)
         self.scenario = declare_scenario(self)
-        period_s = declare(self, "recompute_period_s", 1.0, "debounce [s]: cells are recomputed at most this "
-                           "often, after new reports or a new ESM", min=1e-3, max=3600.0)
-        min_samples = declare(self, "min_samples", self.scenario.min_samples, "reports per bin, BS and speed "
-                              "class before a bin is known [reports]; default: the scenario's min_samples (set it "
-                              "there, so the live graph and the offline commands agree)", min=1, max=1_000_000)
+        period_s = declare(
+            self,
+            "recompute_period_s",
+            1.0,
+            "debounce [s]: cells are recomputed at most this often, after new reports or a new ESM",
+            min=1e-3,
+            max=3600.0,
+        )
+        min_samples = declare(
+            self,
+            "min_samples",
+            self.scenario.min_samples,
+            "reports per bin, BS and speed "
+            "class before a bin is known [reports]; default: the scenario's min_samples (set it "
+            "there, so the live graph and the offline commands agree)",
+            min=1,
+            max=1_000_000,
+        )
         sender_limits = {  # issue 9: per-sender limits on authenticated reports
-            "trim_senders": declare(self, "trim_senders", 0, "lowest sender votes left out of each bin's estimate "
-                                    "[senders] (1: one lying AV per bin cannot uncover it)", min=0, max=1000),
-            "sender_rate_per_s": declare(self, "sender_rate_per_s", 1000.0, "token-bucket refill per AV "
-                                         "[reports/s]", min=1e-6, max=1e9),
-            "sender_burst": declare(self, "sender_burst", 100000.0, "token-bucket size per AV [reports]",
-                                    min=1.0, max=1e12)}
+            "trim_senders": declare(
+                self,
+                "trim_senders",
+                0,
+                "lowest sender votes left out of each bin's estimate "
+                "[senders] (1: one lying AV per bin cannot uncover it)",
+                min=0,
+                max=1000,
+            ),
+            "sender_rate_per_s": declare(
+                self,
+                "sender_rate_per_s",
+                1000.0,
+                "token-bucket refill per AV [reports/s]",
+                min=1e-6,
+                max=1e9,
+            ),
+            "sender_burst": declare(
+                self,
+                "sender_burst",
+                100000.0,
+                "token-bucket size per AV [reports]",
+                min=1.0,
+                max=1e12,
+            ),
+        }
         self._estimator = RateMapEstimator(
-            self.scenario.network, self.scenario.bs_xy_m, self.scenario.bin_length_m,
-            self.scenario.speed_classes_mps, self.scenario.gamma_levels_mbps, min_samples, **sender_limits)
+            self.scenario.network,
+            self.scenario.bs_xy_m,
+            self.scenario.bin_length_m,
+            self.scenario.speed_classes_mps,
+            self.scenario.gamma_levels_mbps,
+            min_samples,
+            **sender_limits,
+        )
         self._esm_speeds_mps = np.array(self.scenario.esm_speeds_mps)
         self._esm_revision = 0
         self._revision = 0
         self._published_state: tuple[int, int] | None = None
         self._last_cells: dict[float, tuple] = {}  # gamma -> (cells, esm revision) last published
         self.max_batch_reports = declare(
-            self, "max_batch_reports", DEFAULT_MAX_BATCH_REPORTS, "larger RateReportArray messages are refused "
-            "whole (counted) [reports]; applied at run time", min=1, max=100_000_000, read_only=False,
-            on_change=lambda value: setattr(self, "max_batch_reports", value))
+            self,
+            "max_batch_reports",
+            DEFAULT_MAX_BATCH_REPORTS,
+            "larger RateReportArray messages are refused "
+            "whole (counted) [reports]; applied at run time",
+            min=1,
+            max=100_000_000,
+            read_only=False,
+            on_change=lambda value: setattr(self, "max_batch_reports", value),
+        )
         self.ingest_slice_reports = declare(
-            self, "ingest_slice_reports", 10_000, "reports ingested per work step (bounds how long one step holds "
-            "the node) [reports]; applied at run time", min=1, max=100_000_000, read_only=False,
-            on_change=lambda value: setattr(self, "ingest_slice_reports", value))
-        self._queue = ReportQueue(declare(self, "max_queued_reports", 2_000_000, "reports waiting for ingestion; "
-                                          "beyond, messages are dropped (counted) [reports]", min=1, max=1_000_000_000))
+            self,
+            "ingest_slice_reports",
+            10_000,
+            "reports ingested per work step (bounds how long one step holds "
+            "the node) [reports]; applied at run time",
+            min=1,
+            max=100_000_000,
+            read_only=False,
+            on_change=lambda value: setattr(self, "ingest_slice_reports", value),
+        )
+        self._queue = ReportQueue(
+            declare(
+                self,
+                "max_queued_reports",
+                2_000_000,
+                "reports waiting for ingestion; beyond, messages are dropped (counted) [reports]",
+                min=1,
+                max=1_000_000_000,
+            )
+        )
         self._rejected: Counter[str] = Counter()  # whole messages refused, in reports, by reason
         self._diagnostics = DiagnosticCounters(self)
         self._security = Security(self, self._diagnostics, RATEMAP_ROLE, keyring=True)
-        self._cell_publishers = {g: tunable_publisher(self, GammaCellMap, gamma_topic(g), MAP_QOS)
-                                 for g in self.scenario.gamma_levels_mbps}
+        self._cell_publishers = {
+            g: tunable_publisher(self, GammaCellMap, gamma_topic(g), MAP_QOS)
+            for g in self.scenario.gamma_levels_mbps
+        }
         self._markers = self.create_publisher(MarkerArray, "cell_markers", MAP_QOS)
         lost = SubscriptionEventCallbacks(message_lost=self._on_lost)
-        tunable_subscription(self, RateReport, "rate_reports", self._on_report, REPORT_QOS, event_callbacks=lost)
-        tunable_subscription(self, RateReportArray, "rate_report_batches", self._on_batch, REPORT_QOS,
-                             event_callbacks=lost)
+        tunable_subscription(
+            self, RateReport, "rate_reports", self._on_report, REPORT_QOS, event_callbacks=lost
+        )
+        tunable_subscription(
+            self,
+            RateReportArray,
+            "rate_report_batches",
+            self._on_batch,
+            REPORT_QOS,
+            event_callbacks=lost,
+        )
         self.create_subscription(EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS)
         self.create_timer(period_s, self._recompute)
         self._cell_job: Iterator[None] | None = None
         self._work_timer = self.create_timer(WORK_PERIOD_S, self._work)
         self._work_timer.cancel()  # runs only while there is work
         self._update_counters()
-        checkpoint_path = declare(self, "checkpoint_path", "", "estimator checkpoint file, restored at start "
-                                  "(\"\": no checkpoints; ccav launch sets <run state dir>/ratemap_estimator.ckpt)")
-        checkpoint_period_s = declare(self, "checkpoint_period_s", 5.0, "estimator checkpoint period [s]: a crash "
-                                      "loses at most the reports of this last period", min=0.01, max=86400.0)
+        checkpoint_path = declare(
+            self,
+            "checkpoint_path",
+            "",
+            "estimator checkpoint file, restored at start "
+            '("": no checkpoints; ccav launch sets <run state dir>/ratemap_estimator.ckpt)',
+        )
+        checkpoint_period_s = declare(
+            self,
+            "checkpoint_period_s",
+            5.0,
+            "estimator checkpoint period [s]: a crash "
+            "loses at most the reports of this last period",
+            min=0.01,
+            max=86400.0,
+        )
         self._checkpoint = checkpoint_path and PeriodicCheckpoint(
-            self, self._diagnostics, checkpoint_path, "ratemap_estimator", checkpoint_period_s,
-            self._checkpoint_state, self._restore_state)
+            self,
+            self._diagnostics,
+            checkpoint_path,
+            "ratemap_estimator",
+            checkpoint_period_s,
+            self._checkpoint_state,
+            self._restore_state,
+        )
 
     # ------------------------------------------------------------------ reports
     def _on_lost(self, info: QoSMessageLostInfo) -> None:
         self._diagnostics.increment("lost_messages", info.total_count_change)
-        self.get_logger().warn(f"DDS lost {info.total_count} report messages so far", throttle_duration_sec=5.0)
+        self.get_logger().warn(
+            f"DDS lost {info.total_count} report messages so far", throttle_duration_sec=5.0
+        )
 
     def _refuse(self, error: InvalidInput, n_reports: int) -> None:
         self._rejected[error.reason] += n_reports
-        self.get_logger().warn(f"refused a report message ({n_reports} reports): {error}", throttle_duration_sec=5.0)
+        self.get_logger().warn(
+            f"refused a report message ({n_reports} reports): {error}", throttle_duration_sec=5.0
+        )
         self._update_counters()
 
     def _enqueue(self, columns: Columns) -> None:
         self._diagnostics.increment("reports_received", len(columns[0]))
         if not self._queue.push(columns):
-            self.get_logger().warn(f"ingestion queue full ({len(self._queue)} reports): dropped "
-                                   f"{self._queue.dropped} so far", throttle_duration_sec=5.0)
+            self.get_logger().warn(
+                f"ingestion queue full ({len(self._queue)} reports): dropped "
+                f"{self._queue.dropped} so far",
+                throttle_duration_sec=5.0,
+            )
             self._update_counters()
         elif len(self._queue):
             self._wake()
@@ -144,13 +241,29 @@ class RateMapNode(Node):
             return
         if not self._security.verify_report(report):
             return
-        self._enqueue((*(np.array([v], dtype=np.float64) for v in (
-            report.bs_id, report.position.x, report.position.y, report.speed_mps, report.rate_mbps,
-            report.segment_id, report.offset_m)), np.array([report.av_id])))
+        self._enqueue(
+            (
+                *(
+                    np.array([v], dtype=np.float64)
+                    for v in (
+                        report.bs_id,
+                        report.position.x,
+                        report.position.y,
+                        report.speed_mps,
+                        report.rate_mbps,
+                        report.segment_id,
+                        report.offset_m,
+                    )
+                ),
+                np.array([report.av_id]),
+            )
+        )
 
     def _on_batch(self, batch: RateReportArray) -> None:
         try:
-            check_report_batch({name: getattr(batch, name) for name in REPORT_COLUMNS}, self.max_batch_reports)
+            check_report_batch(
+                {name: getattr(batch, name) for name in REPORT_COLUMNS}, self.max_batch_reports
+            )
         except InvalidInput as error:
             n = max(len(getattr(batch, name)) for name in REPORT_COLUMNS)
             self._diagnostics.increment("reports_received", n)
@@ -158,9 +271,21 @@ class RateMapNode(Node):
             return
         if not self._security.verify_batch(batch):
             return
-        self._enqueue(tuple(np.asarray(c) for c in (batch.bs_ids, batch.x_m, batch.y_m, batch.speeds_mps,
-                                                   batch.rates_mbps, batch.segment_ids, batch.offsets_m,
-                                                   batch.av_ids)))
+        self._enqueue(
+            tuple(
+                np.asarray(c)
+                for c in (
+                    batch.bs_ids,
+                    batch.x_m,
+                    batch.y_m,
+                    batch.speeds_mps,
+                    batch.rates_mbps,
+                    batch.segment_ids,
+                    batch.offsets_m,
+                    batch.av_ids,
+                )
+            )
+        )
 
     @property
     def busy(self) -> bool:
@@ -183,14 +308,19 @@ class RateMapNode(Node):
             columns = self._queue.pop(max(1, self.ingest_slice_reports))
             if columns is not None:
                 *report_columns, senders = columns
-                senders = senders if self._security.enabled else None  # sender limits need authentic ids
-                accepted = self._estimator.add_reports(*report_columns, senders,
-                                                       self.get_clock().now().nanoseconds / 1e9)
+                senders = (
+                    senders if self._security.enabled else None
+                )  # sender limits need authentic ids
+                accepted = self._estimator.add_reports(
+                    *report_columns, senders, self.get_clock().now().nanoseconds / 1e9
+                )
                 self._diagnostics.increment("reports_accepted", accepted)
                 if accepted < len(columns[0]):
-                    self.get_logger().warn(f"rejected {len(columns[0]) - accepted} rate reports: "
-                                           f"{dict((k, v) for k, v in self._estimator.rejections.items() if v)}",
-                                           throttle_duration_sec=5.0)
+                    self.get_logger().warn(
+                        f"rejected {len(columns[0]) - accepted} rate reports: "
+                        f"{dict((k, v) for k, v in self._estimator.rejections.items() if v)}",
+                        throttle_duration_sec=5.0,
+                    )
             self._update_counters()
             self._record_stall("ingest_slice", started)
         if not self.busy:
@@ -210,15 +340,19 @@ class RateMapNode(Node):
     def _record_stall(self, what: str, started: tuple[float, float]) -> None:
         """Keep the longest time one step of kind `what` held the node: max_<what>_ms (wall
         time, grows with the machine's load) and max_<what>_cpu_ms (this thread's CPU time)."""
-        for key, elapsed_s in ((f"max_{what}_ms", time.perf_counter() - started[0]),
-                               (f"max_{what}_cpu_ms", time.thread_time() - started[1])):
+        for key, elapsed_s in (
+            (f"max_{what}_ms", time.perf_counter() - started[0]),
+            (f"max_{what}_cpu_ms", time.thread_time() - started[1]),
+        ):
             if 1e3 * elapsed_s > float(self._diagnostics.values.get(key, "0")):
                 self._diagnostics.values[key] = f"{1e3 * elapsed_s:.1f}"
 
     def _update_counters(self) -> None:
         counts = self._diagnostics.counts
         for reason in set(self._estimator.rejections) | set(self._rejected):
-            counts[f"rejected_{reason}"] = self._estimator.rejections[reason] + self._rejected[reason]
+            counts[f"rejected_{reason}"] = (
+                self._estimator.rejections[reason] + self._rejected[reason]
+            )
         counts["dropped_queue_full"] = self._queue.dropped
         self._diagnostics.values["queued_reports"] = str(len(self._queue))
 
@@ -226,8 +360,9 @@ class RateMapNode(Node):
         if not self._security.verify(message):
             return
         try:
-            self._esm_speeds_mps = esm_from_msg(message, self.scenario.network.n_segments,
-                                                self._esm_speeds_mps)
+            self._esm_speeds_mps = esm_from_msg(
+                message, self.scenario.network.n_segments, self._esm_speeds_mps
+            )
         except InvalidSpeedMap as error:
             self._diagnostics.increment("rejected_esm")
             self.get_logger().error(f"ignoring ESM revision {message.revision}: {error}")
@@ -237,7 +372,11 @@ class RateMapNode(Node):
     def _recompute(self) -> None:
         """After new data or a new ESM, start rebuilding every gamma's cells (in steps, see _work)."""
         state = (self._estimator.revision, self._esm_revision)
-        if self._cell_job is not None or state == self._published_state or self._estimator.reports_accepted == 0:
+        if (
+            self._cell_job is not None
+            or state == self._published_state
+            or self._estimator.reports_accepted == 0
+        ):
             return
         self._published_state = state
         self._cell_job = self._cell_map_steps()
@@ -252,7 +391,9 @@ class RateMapNode(Node):
         judged = str(self._estimator.reports_accepted)
         changed = {}
         for gamma_mbps in self._cell_publishers:
-            cells = self._estimator.cells(gamma_mbps, self.scenario.epsilon, esm_speeds_mps, esm_revision)
+            cells = self._estimator.cells(
+                gamma_mbps, self.scenario.epsilon, esm_speeds_mps, esm_revision
+            )
             if self._last_cells.get(gamma_mbps) != (cells.cells, cells.esm_revision):
                 changed[gamma_mbps] = cells
             yield
@@ -264,24 +405,40 @@ class RateMapNode(Node):
         for gamma_mbps, cells in changed.items():
             self._last_cells[gamma_mbps] = (cells.cells, cells.esm_revision)
             cell_map = dataclasses.replace(cells, revision=self._revision)
-            self._cell_publishers[gamma_mbps].publish(self._security.sign(cell_map_to_msg(
-                cell_map, stamp, self.scenario.bin_length_m, self._estimator.reports_accepted)))
+            self._cell_publishers[gamma_mbps].publish(
+                self._security.sign(
+                    cell_map_to_msg(
+                        cell_map,
+                        stamp,
+                        self.scenario.bin_length_m,
+                        self._estimator.reports_accepted,
+                    )
+                )
+            )
             if gamma_mbps == self.scenario.gamma_mbps:
                 yield
                 self._markers.publish(cell_markers(self.scenario.network, cell_map, stamp))
             yield
-        self._diagnostics.values.update(cell_map_revision=str(self._revision), esm_revision=str(esm_revision),
-                                        reports_judged=judged)
+        self._diagnostics.values.update(
+            cell_map_revision=str(self._revision),
+            esm_revision=str(esm_revision),
+            reports_judged=judged,
+        )
 
     # ------------------------------------------------------------------ checkpoints
     def _checkpoint_state(self) -> tuple[object, dict, dict]:
-        return ((self._estimator.revision, self._revision), self._estimator.state(),
-                {"cell_map_revision": self._revision})
+        return (
+            (self._estimator.revision, self._revision),
+            self._estimator.state(),
+            {"cell_map_revision": self._revision},
+        )
 
     def _restore_state(self, arrays: dict, metadata: dict) -> None:
         revision = metadata.get("cell_map_revision")
         if not isinstance(revision, int) or revision < 0:
-            raise RateMapError(f"checkpoint metadata: cell_map_revision {revision!r} is not an integer >= 0")
+            raise RateMapError(
+                f"checkpoint metadata: cell_map_revision {revision!r} is not an integer >= 0"
+            )
         self._estimator.restore(arrays)
         self._revision = revision  # published maps keep counting up from the checkpoint's
         self._diagnostics.counts["reports_accepted"] = self._estimator.reports_accepted

@@ -5,18 +5,18 @@ Every node declares `security` ("on" | "off") and `keys_dir` (the layout of
 ccav_core.trust.auth.provision) through `Security`. Security off is loud: a warning at start and
 `security: OFF ...` among the node's /diagnostics values.
 
-Maps (GammaCellMap, EffectiveSpeedMap, ChannelAllocation, CellControl) are signed with Ed25519
-over `canonical_bytes`: the message type and every field but `signature`, nested ones included,
-in declaration order. (Not the CDR serialization: Fast CDR leaves alignment padding
-uninitialised, so two processes serialize the same message to different bytes.) A verified map must also carry the owner's role as key_id
-(ccav_core.trust.auth.expected_signer) and a stamp not older than the last one accepted on its
-stream (so an old genuine map cannot be replayed). Forged maps are counted
-(`rejected_forged_<Kind>`), logged (throttled) and ignored. Rate reports and relayed batches
-carry HMAC-SHA256 tags (ccav_core.trust.auth.report_bytes / batch_bytes). With security on, a
-node also refuses parameter changes once it runs (`rejected_parameter_change`): ROS parameter
-services answer any DDS participant, which could otherwise retune a controller's v* and so the
-ESM and the routes; restart the node with new parameters instead.
-"""
+Maps (GammaCellMap, EffectiveSpeedMap, ChannelAllocation, CellControl) are signed with Ed25519 over
+`canonical_bytes`: the message type and every field but `signature`, nested ones included, in
+declaration order. (Not the CDR serialization: Fast CDR leaves alignment padding uninitialised, so
+two processes serialize the same message to different bytes.) A verified map must also carry the
+owner's role as key_id (ccav_core.trust.auth.expected_signer) and a stamp not older than the last
+one accepted on its stream (so an old genuine map cannot be replayed). Forged maps are counted
+(`rejected_forged_<Kind>`), logged (throttled) and ignored. Rate reports and relayed batches carry
+HMAC-SHA256 tags (ccav_core.trust.auth.report_bytes / batch_bytes). With security on, a node also
+refuses parameter changes once it runs (`rejected_parameter_change`): ROS parameter services answer
+any DDS participant, which could otherwise retune a controller's v* and so the ESM and the routes;
+restart the node with new parameters instead."""
+
 from __future__ import annotations
 
 import array
@@ -32,9 +32,11 @@ from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.parameters import declare, parameters_of
 
 SECURITY_MODES = ("on", "off")
-OFF_WARNING = ("SECURITY OFF: messages are neither signed nor verified; any participant on the "
-               "DDS domain can inject rate reports and forge maps (unauthenticated mode, for "
-               "quick local runs only)")
+OFF_WARNING = (
+    "SECURITY OFF: messages are neither signed nor verified; any participant on the "
+    "DDS domain can inject rate reports and forge maps (unauthenticated mode, for "
+    "quick local runs only)"
+)
 LOG_THROTTLE_S = 5.0
 
 
@@ -48,15 +50,29 @@ def stamp_ns(stamp) -> int:
 
 def report_bytes(report: RateReport) -> bytes:
     p = report.position
-    return auth.report_bytes(report.av_id, report.header.frame_id, stamp_ns(report.header.stamp),
-                             report.bs_id, (p.x, p.y, p.z), report.segment_id, report.offset_m,
-                             report.speed_mps, report.rate_mbps, report.sequence)
+    return auth.report_bytes(
+        report.av_id,
+        report.header.frame_id,
+        stamp_ns(report.header.stamp),
+        report.bs_id,
+        (p.x, p.y, p.z),
+        report.segment_id,
+        report.offset_m,
+        report.speed_mps,
+        report.rate_mbps,
+        report.sequence,
+    )
 
 
 def batch_bytes(batch: RateReportArray) -> bytes:
-    return auth.batch_bytes(batch.key_id, batch.header.frame_id, stamp_ns(batch.header.stamp),
-                            batch.sequence, batch.av_ids,
-                            {name: getattr(batch, name) for name, _ in auth.BATCH_COLUMNS})
+    return auth.batch_bytes(
+        batch.key_id,
+        batch.header.frame_id,
+        stamp_ns(batch.header.stamp),
+        batch.sequence,
+        batch.av_ids,
+        {name: getattr(batch, name) for name, _ in auth.BATCH_COLUMNS},
+    )
 
 
 def canonical_bytes(message) -> bytes:
@@ -114,14 +130,37 @@ class Security:
     """One node's keys: the trust file always, its own signing key (`role`), the keyring
     (`keyring=True`: the rate map, which checks reports, and the fleet, which makes them)."""
 
-    def __init__(self, node: Node, diagnostics: DiagnosticCounters, role: str | None = None,
-                 keyring: bool = False) -> None:
+    def __init__(
+        self,
+        node: Node,
+        diagnostics: DiagnosticCounters,
+        role: str | None = None,
+        keyring: bool = False,
+    ) -> None:
         parameters = parameters_of(node)
         parameters.diagnostics = diagnostics
-        mode = str(declare(node, "security", "off", "message authentication: \"on\" (signed maps, "
-                           "authenticated reports, parameters fixed at start-up) or \"off\"")).strip().lower()
-        keys_dir = str(declare(node, "keys_dir", "", "directory of the key files (ccav keys generate --out DIR); "
-                               "needed when security is on"))
+        mode = (
+            str(
+                declare(
+                    node,
+                    "security",
+                    "off",
+                    'message authentication: "on" (signed maps, '
+                    'authenticated reports, parameters fixed at start-up) or "off"',
+                )
+            )
+            .strip()
+            .lower()
+        )
+        keys_dir = str(
+            declare(
+                node,
+                "keys_dir",
+                "",
+                "directory of the key files (ccav keys generate --out DIR); "
+                "needed when security is on",
+            )
+        )
         if mode not in SECURITY_MODES:
             raise SecurityConfigError(f"security: must be one of {SECURITY_MODES}, not {mode!r}")
         self._node, self._diagnostics, self.role = node, diagnostics, role
@@ -135,11 +174,15 @@ class Security:
             diagnostics.values["security"] = "OFF (unauthenticated)"
             return
         if not keys_dir:
-            raise SecurityConfigError("security is on but keys_dir is empty (ccav keys generate --out DIR)")
+            raise SecurityConfigError(
+                "security is on but keys_dir is empty (ccav keys generate --out DIR)"
+            )
         directory = pathlib.Path(keys_dir)
         try:
             self.trust = auth.load_trust(directory / auth.TRUST_FILE)
-            self._signing_key = auth.load_signing_key(auth.signing_key_path(directory, role)) if role else None
+            self._signing_key = (
+                auth.load_signing_key(auth.signing_key_path(directory, role)) if role else None
+            )
             if keyring:
                 self.keyring = auth.load_keyring(directory / auth.KEYRING_FILE)
                 self.authenticator = auth.ReportAuthenticator(self.keyring)
@@ -148,8 +191,12 @@ class Security:
         diagnostics.values["security"] = "on"
         parameters.guard(self._refuse_changes)
         self._running = False
-        self._started = node.create_timer(0.0, self._on_start)  # the first spin: construction is over
-        node.get_logger().info(f"security on: keys from {directory}" + (f", signing as {role}" if role else ""))
+        self._started = node.create_timer(
+            0.0, self._on_start
+        )  # the first spin: construction is over
+        node.get_logger().info(
+            f"security on: keys from {directory}" + (f", signing as {role}" if role else "")
+        )
 
     def _on_start(self) -> None:
         self._running = True
@@ -160,8 +207,10 @@ class Security:
         """A ccav_ros.parameters guard (it counts and logs the refusal)."""
         if not self._running:  # declarations while the node is constructed
             return None
-        return (f"security on: parameters are fixed at start-up (parameter services answer any DDS "
-                f"participant); restart the node to change {', '.join(p.name for p in parameters)}")
+        return (
+            f"security on: parameters are fixed at start-up (parameter services answer any DDS "
+            f"participant); restart the node to change {', '.join(p.name for p in parameters)}"
+        )
 
     # ------------------------------------------------------------------ maps
     def sign(self, message):
@@ -187,23 +236,42 @@ class Security:
             self._last_stamp_ns[stream] = stamp
             return True
         self._diagnostics.increment(f"rejected_forged_{kind}")
-        self._node.get_logger().error(f"ignoring a forged {kind}: {reason}", throttle_duration_sec=LOG_THROTTLE_S)
+        self._node.get_logger().error(
+            f"ignoring a forged {kind}: {reason}", throttle_duration_sec=LOG_THROTTLE_S
+        )
         return False
 
     # ------------------------------------------------------------------ rate reports
     def verify_report(self, report: RateReport) -> bool:
         if not self.enabled:
             return True
-        return self._counted(self.authenticator.check_report(
-            report.av_id, report_bytes(report), bytes(report.mac), report.sequence,
-            stamp_ns(report.header.stamp), self._now_ns()), f"report from {report.av_id!r}")
+        return self._counted(
+            self.authenticator.check_report(
+                report.av_id,
+                report_bytes(report),
+                bytes(report.mac),
+                report.sequence,
+                stamp_ns(report.header.stamp),
+                self._now_ns(),
+            ),
+            f"report from {report.av_id!r}",
+        )
 
     def verify_batch(self, batch: RateReportArray) -> bool:
         if not self.enabled:
             return True
-        return self._counted(self.authenticator.check_batch(
-            batch.key_id, batch_bytes(batch), bytes(batch.mac), batch.sequence,
-            stamp_ns(batch.header.stamp), batch.av_ids, self._now_ns()), f"batch relayed by {batch.key_id!r}")
+        return self._counted(
+            self.authenticator.check_batch(
+                batch.key_id,
+                batch_bytes(batch),
+                bytes(batch.mac),
+                batch.sequence,
+                stamp_ns(batch.header.stamp),
+                batch.av_ids,
+                self._now_ns(),
+            ),
+            f"batch relayed by {batch.key_id!r}",
+        )
 
     def _now_ns(self) -> int:
         return self._node.get_clock().now().nanoseconds
@@ -212,7 +280,9 @@ class Security:
         for name, count in self.authenticator.rejections.items():
             self._diagnostics.counts[f"rejected_auth_{name}"] = count
         if reason:
-            self._node.get_logger().warn(f"rejected a {what}: {reason}", throttle_duration_sec=LOG_THROTTLE_S)
+            self._node.get_logger().warn(
+                f"rejected a {what}: {reason}", throttle_duration_sec=LOG_THROTTLE_S
+            )
         return reason is None
 
     def sign_batch(self, batch: RateReportArray, relay: str) -> RateReportArray:

@@ -7,6 +7,7 @@ a memory copy) and writes it on a background thread (ccav_core.checkpoint: atomi
 versioned, checksummed), and writes a last one on `close()`. A kill -9 therefore loses what
 arrived since the last completed write: at most `period_s` plus one write.
 """
+
 from __future__ import annotations
 
 import pathlib
@@ -19,15 +20,27 @@ from rclpy.node import Node
 from ccav_core import checkpoint
 from ccav_ros.diagnostics import DiagnosticCounters
 
-StateGetter = Callable[[], tuple[object, dict, dict]]  # -> (revision: any comparable, arrays, metadata)
-StateSetter = Callable[[dict, dict], None]  # (arrays, metadata); raises ValueError when they do not fit
+StateGetter = Callable[
+    [], tuple[object, dict, dict]
+]  # -> (revision: any comparable, arrays, metadata)
+StateSetter = Callable[
+    [dict, dict], None
+]  # (arrays, metadata); raises ValueError when they do not fit
 
 
 class PeriodicCheckpoint:
     """Checkpoint `get_state()` to `path` every `period_s` when its revision changed."""
 
-    def __init__(self, node: Node, diagnostics: DiagnosticCounters, path: str, kind: str,
-                 period_s: float, get_state: StateGetter, set_state: StateSetter) -> None:
+    def __init__(
+        self,
+        node: Node,
+        diagnostics: DiagnosticCounters,
+        path: str,
+        kind: str,
+        period_s: float,
+        get_state: StateGetter,
+        set_state: StateSetter,
+    ) -> None:
         self._node, self._diagnostics = node, diagnostics
         self.path, self._kind, self._get_state = pathlib.Path(path), kind, get_state
         self._saved_revision: object = None
@@ -67,7 +80,9 @@ class PeriodicCheckpoint:
         if revision == self._saved_revision:
             return
         arrays = {name: value.copy() for name, value in arrays.items()}  # a consistent copy
-        self._writer = threading.Thread(target=self._write, args=(revision, arrays, metadata), daemon=True)
+        self._writer = threading.Thread(
+            target=self._write, args=(revision, arrays, metadata), daemon=True
+        )
         self._writer.start()
 
     def _write(self, revision: object, arrays: dict, metadata: dict) -> None:
@@ -77,8 +92,9 @@ class PeriodicCheckpoint:
             size = checkpoint.save(self.path, self._kind, arrays, metadata)
         except OSError as error:
             self._outcome = error
-            self._node.get_logger().error(f"checkpoint write to {self.path} failed: {error}",
-                                          throttle_duration_sec=10.0)
+            self._node.get_logger().error(
+                f"checkpoint write to {self.path} failed: {error}", throttle_duration_sec=10.0
+            )
             return
         self._saved_revision = revision
         self._outcome = (revision, size, time.perf_counter() - started)
@@ -91,8 +107,11 @@ class PeriodicCheckpoint:
         elif outcome is not None:
             revision, size, elapsed_s = outcome
             self._diagnostics.increment("checkpoints_written")
-            self._diagnostics.values.update(checkpoint_revision=str(revision), checkpoint_bytes=str(size),
-                                            checkpoint_write_s=f"{elapsed_s:.3f}")
+            self._diagnostics.values.update(
+                checkpoint_revision=str(revision),
+                checkpoint_bytes=str(size),
+                checkpoint_write_s=f"{elapsed_s:.3f}",
+            )
 
     def close(self) -> None:
         """Wait for a running write, then write the latest state (a clean stop loses nothing)."""

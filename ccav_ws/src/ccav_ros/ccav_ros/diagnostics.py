@@ -1,4 +1,5 @@
 """Counters published as diagnostic_msgs/DiagnosticArray on /diagnostics."""
+
 from __future__ import annotations
 
 from collections import Counter
@@ -29,7 +30,10 @@ class DiagnosticCounters:
     def _publish_if_due(self) -> None:
         """Publish on change or heartbeat: an idle graph then sends almost nothing."""
         now_ns = self._node.get_clock().now().nanoseconds
-        if self._published != (self.counts, self.values) or now_ns - self._published_ns >= DIAGNOSTICS_HEARTBEAT_S * 1e9:
+        if (
+            self._published != (self.counts, self.values)
+            or now_ns - self._published_ns >= DIAGNOSTICS_HEARTBEAT_S * 1e9
+        ):
             self.publish()
 
     def increment(self, key: str, by: int = 1) -> None:
@@ -42,7 +46,11 @@ class DiagnosticCounters:
         self._node.get_logger().warn(f"ignoring {what}: {error}", throttle_duration_sec=5.0)
 
     def publish(self) -> None:
-        errors = sum(v for k, v in self.counts.items() if k.startswith(("rejected", "error", "dropped", "lost")))
+        errors = sum(
+            v
+            for k, v in self.counts.items()
+            if k.startswith(("rejected", "error", "dropped", "lost"))
+        )
         status = DiagnosticStatus(
             level=DiagnosticStatus.WARN if errors else DiagnosticStatus.OK,
             name=self._node.get_fully_qualified_name(),
@@ -55,7 +63,10 @@ class DiagnosticCounters:
         now = self._node.get_clock().now()
         array.header.stamp = now.to_msg()
         self._publisher.publish(array)
-        self._published, self._published_ns = (dict(self.counts), dict(self.values)), now.nanoseconds
+        self._published, self._published_ns = (
+            (dict(self.counts), dict(self.values)),
+            now.nanoseconds,
+        )
 
     def flush(self, timeout_s: float = 2.0) -> None:
         """Publish now and wait until every subscriber has the message (a node's final counters)."""

@@ -2,6 +2,7 @@
 
 `rosidl_runtime_py` is not among the PyPI wheels, so this mirrors its `get_message`.
 """
+
 from __future__ import annotations
 
 import importlib

@@ -1,4 +1,5 @@
 """visualization_msgs markers of gamma-rate cells (one colour per BS) for RViz/Foxglove."""
+
 from __future__ import annotations
 
 import colorsys
@@ -23,16 +24,22 @@ def cell_markers(network: RoadNetwork, cell_map: CellMap, stamp: Time) -> Marker
     markers = MarkerArray(markers=[Marker(action=Marker.DELETEALL)])
     for cell in cell_map.cells:
         colour = _colour(cell.bs_id, len(cell_map.cells))
-        lines = Marker(ns=f"cells_gamma_{cell_map.gamma_mbps:g}", id=cell.bs_id, type=Marker.LINE_LIST,
-                       action=Marker.ADD, color=colour)
+        lines = Marker(
+            ns=f"cells_gamma_{cell_map.gamma_mbps:g}",
+            id=cell.bs_id,
+            type=Marker.LINE_LIST,
+            action=Marker.ADD,
+            color=colour,
+        )
         lines.scale.x = 4.0
         for cover in cell.segments:
             offsets = np.linspace(cover.start_m, cover.end_m, 3)
             xy = network.point_at(np.full(len(offsets), cover.segment_id), offsets)
             for a, b in zip(xy[:-1], xy[1:]):
                 lines.points += [point(a), point(b)]
-        station = Marker(ns="base_stations", id=cell.bs_id, type=Marker.SPHERE, action=Marker.ADD,
-                         color=colour)
+        station = Marker(
+            ns="base_stations", id=cell.bs_id, type=Marker.SPHERE, action=Marker.ADD, color=colour
+        )
         station.pose.position = point(cell.bs_xy_m)
         station.pose.orientation.w = 1.0
         station.scale.x = station.scale.y = station.scale.z = 40.0

@@ -15,6 +15,7 @@ rejected_parameter_change once the node attached its DiagnosticCounters) and log
 and type errors are refused by rcl before the callback, also with a reason; a bad value in a
 parameter file fails the node's start with that reason.
 """
+
 from __future__ import annotations
 
 from collections import Counter
@@ -30,7 +31,7 @@ from rcl_interfaces.msg import (
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-INT64_MIN, INT64_MAX = -(2 ** 63), 2 ** 63 - 1
+INT64_MIN, INT64_MAX = -(2**63), 2**63 - 1
 LOG_THROTTLE_S = 5.0
 
 Check = Callable[[Any], "str | None"]  # a reason to refuse the value, or None
@@ -51,20 +52,42 @@ def _parameter_type(default: Any) -> int:
     raise TypeError(f"no parameter type for a default of type {type(default).__name__}")
 
 
-def descriptor(name: str, default: Any, description: str, *, min: float | None = None,
-               max: float | None = None, read_only: bool = True, constraints: str = "") -> ParameterDescriptor:
+def descriptor(
+    name: str,
+    default: Any,
+    description: str,
+    *,
+    min: float | None = None,
+    max: float | None = None,
+    read_only: bool = True,
+    constraints: str = "",
+) -> ParameterDescriptor:
     """The ParameterDescriptor of `declare` (ranges are inclusive, no step)."""
     kind = _parameter_type(default)
-    result = ParameterDescriptor(name=name, type=kind, description=description, read_only=read_only,
-                                 additional_constraints=constraints)
+    result = ParameterDescriptor(
+        name=name,
+        type=kind,
+        description=description,
+        read_only=read_only,
+        additional_constraints=constraints,
+    )
     if min is not None or max is not None:
         if kind == Parameter.Type.DOUBLE.value:
-            result.floating_point_range = [FloatingPointRange(
-                from_value=float("-inf") if min is None else float(min),
-                to_value=float("inf") if max is None else float(max), step=0.0)]
+            result.floating_point_range = [
+                FloatingPointRange(
+                    from_value=float("-inf") if min is None else float(min),
+                    to_value=float("inf") if max is None else float(max),
+                    step=0.0,
+                )
+            ]
         elif kind == Parameter.Type.INTEGER.value:
-            result.integer_range = [IntegerRange(from_value=INT64_MIN if min is None else int(min),
-                                                 to_value=INT64_MAX if max is None else int(max), step=0)]
+            result.integer_range = [
+                IntegerRange(
+                    from_value=INT64_MIN if min is None else int(min),
+                    to_value=INT64_MAX if max is None else int(max),
+                    step=0,
+                )
+            ]
         else:
             raise TypeError(f"{name}: a range needs an integer or float parameter")
     return result
@@ -83,30 +106,63 @@ class NodeParameters:
         node.add_on_set_parameters_callback(self._on_set)
         node.add_post_set_parameters_callback(self._after_set)
 
-    def declare(self, name: str, default: Any, description: str, *, min: float | None = None,
-                max: float | None = None, read_only: bool = True, check: Check | None = None,
-                on_change: Callable[[Any], None] | None = None, constraints: str = "") -> Any:
+    def declare(
+        self,
+        name: str,
+        default: Any,
+        description: str,
+        *,
+        min: float | None = None,
+        max: float | None = None,
+        read_only: bool = True,
+        check: Check | None = None,
+        on_change: Callable[[Any], None] | None = None,
+        constraints: str = "",
+    ) -> Any:
         if check:
             self._checks[name] = check
         if on_change:
             self._appliers[name] = on_change
-        return self._node.declare_parameter(name, default, descriptor(
-            name, default, description, min=min, max=max, read_only=read_only, constraints=constraints)).value
+        return self._node.declare_parameter(
+            name,
+            default,
+            descriptor(
+                name,
+                default,
+                description,
+                min=min,
+                max=max,
+                read_only=read_only,
+                constraints=constraints,
+            ),
+        ).value
 
     def guard(self, guard: Guard) -> None:
         """Add a whole-change check, run after the per-parameter ones."""
         self._guards.append(guard)
 
     def _on_set(self, parameters: list[Parameter]) -> SetParametersResult:
-        reason = next((f"{p.name}: {r}" for p in parameters if p.name in self._checks
-                       for r in [self._checks[p.name](p.value)] if r), None)
-        reason = reason or next((r for guard in self._guards for r in [guard(parameters)] if r), None)
+        reason = next(
+            (
+                f"{p.name}: {r}"
+                for p in parameters
+                if p.name in self._checks
+                for r in [self._checks[p.name](p.value)]
+                if r
+            ),
+            None,
+        )
+        reason = reason or next(
+            (r for guard in self._guards for r in [guard(parameters)] if r), None
+        )
         if reason is None:
             return SetParametersResult(successful=True)
         self.refused.update(p.name for p in parameters)
         if self.diagnostics is not None:
             self.diagnostics.increment("rejected_parameter_change")
-        self._node.get_logger().warn(f"refused a parameter change: {reason}", throttle_duration_sec=LOG_THROTTLE_S)
+        self._node.get_logger().warn(
+            f"refused a parameter change: {reason}", throttle_duration_sec=LOG_THROTTLE_S
+        )
         return SetParametersResult(successful=False, reason=reason)
 
     def _after_set(self, parameters: list[Parameter]) -> None:
@@ -135,4 +191,6 @@ def positive(value: float) -> str | None:
 
 def one_of(choices: Sequence[str]) -> Check:
     """A Check: refuses strings outside `choices`."""
-    return lambda value: None if value in choices else f"must be one of {tuple(choices)}, not {value!r}"
+    return lambda value: (
+        None if value in choices else f"must be one of {tuple(choices)}, not {value!r}"
+    )

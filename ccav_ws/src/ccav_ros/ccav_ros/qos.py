@@ -5,6 +5,7 @@ Where users tune QoS (the report streams, the maps), entities are made with `tun
 parameter file sets, e.g. `qos_overrides./ccav/rate_reports.subscription.depth: 50000` for the
 rate map (rclpy's QoSOverridingOptions.with_default_policies).
 """
+
 from __future__ import annotations
 
 import copy
@@ -14,38 +15,63 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.qos_overriding_options import QoSOverridingOptions
 
 # Map-like state (cell maps, ESM, cell control, allocation): a late joiner gets the latest.
-MAP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                     reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+MAP_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=1,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.TRANSIENT_LOCAL,
+)
 # Event streams (rate reports, AV states, trip results): reliable, no history for late joiners.
-STREAM_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
-                        reliability=ReliabilityPolicy.RELIABLE,
-                        durability=DurabilityPolicy.VOLATILE)
+STREAM_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=100,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.VOLATILE,
+)
 # Rate reports (singles and batches): reliable with a deep history on both sides, so a burst is
 # queued, not overwritten, while the rate map is busy: a report is lost only when more than
 # REPORT_HISTORY_DEPTH messages wait unacknowledged (the rate map counts such losses from the
 # DDS message-lost event). Publishers never block (keep-last), unlike keep-all.
 REPORT_HISTORY_DEPTH = 10_000
-REPORT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=REPORT_HISTORY_DEPTH,
-                        reliability=ReliabilityPolicy.RELIABLE,
-                        durability=DurabilityPolicy.VOLATILE)
+REPORT_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=REPORT_HISTORY_DEPTH,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.VOLATILE,
+)
 # Services: a deep request queue, so a burst of route requests (a fleet, 8 clients) is queued,
 # never dropped, while the router is busy (the default depth is 10).
-SERVICE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
-                         reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.VOLATILE)
+SERVICE_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=1000,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.VOLATILE,
+)
 
 
 def tunable_publisher(node: Node, message_type, topic: str, profile: QoSProfile, **options):
     """`node.create_publisher` with QoS overridable by parameters (see the module docstring)."""
-    return node.create_publisher(message_type, topic, copy.copy(profile),  # rclpy writes overrides
-                                 qos_overriding_options=OVERRIDABLE, **options)  # into the profile given
+    return node.create_publisher(
+        message_type,
+        topic,
+        copy.copy(profile),  # rclpy writes overrides
+        qos_overriding_options=OVERRIDABLE,
+        **options,
+    )  # into the profile given
 
 
-def tunable_subscription(node: Node, message_type, topic: str, callback, profile: QoSProfile, **options):
+def tunable_subscription(
+    node: Node, message_type, topic: str, callback, profile: QoSProfile, **options
+):
     """`node.create_subscription` with QoS overridable by parameters (see the module docstring)."""
-    return node.create_subscription(message_type, topic, callback, copy.copy(profile),
-                                    qos_overriding_options=OVERRIDABLE, **options)
+    return node.create_subscription(
+        message_type,
+        topic,
+        callback,
+        copy.copy(profile),
+        qos_overriding_options=OVERRIDABLE,
+        **options,
+    )
 
 
 OVERRIDABLE = QoSOverridingOptions.with_default_policies()

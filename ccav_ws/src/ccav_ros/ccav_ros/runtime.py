@@ -5,6 +5,7 @@ which refuses to start DDS without an explicit discovery range, turns SIGINT/SIG
 clean shutdown (each node's `close()` runs, so a recorder finalises its file), and returns
 the process exit status.
 """
+
 from __future__ import annotations
 
 import os
@@ -20,7 +21,9 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 DISCOVERY_RANGE_VARIABLE = "ROS_AUTOMATIC_DISCOVERY_RANGE"
-EXIT_NO_DISCOVERY_RANGE = os.EX_CONFIG  # 78: the launcher never restarts a node refusing its configuration
+EXIT_NO_DISCOVERY_RANGE = (
+    os.EX_CONFIG
+)  # 78: the launcher never restarts a node refusing its configuration
 DISCOVERY_RANGE_HELP = (
     f"{DISCOVERY_RANGE_VARIABLE} is not set: refusing to start DDS, whose default discovery "
     "multicasts on every interface. Set it to LOCALHOST (what ./ccav does), or to SUBNET for "
@@ -50,16 +53,19 @@ def require_discovery_range(environ: os._Environ[str] | dict[str, str] = os.envi
     return value
 
 
-def run_nodes(factories: Sequence[NodeFactory], args: Sequence[str] | None = None,
-              threads: int = 1) -> int:
+def run_nodes(
+    factories: Sequence[NodeFactory], args: Sequence[str] | None = None, threads: int = 1
+) -> int:
     """Create the nodes, spin them until SIGINT/SIGTERM, close them cleanly; return the status."""
     try:
         require_discovery_range()
     except DiscoveryRangeNotSet as error:
         print(f"[ccav] {error}", file=sys.stderr)
         return EXIT_NO_DISCOVERY_RANGE
-    rclpy.init(args=list(sys.argv if args is None else args),
-               signal_handler_options=SignalHandlerOptions.NO)
+    rclpy.init(
+        args=list(sys.argv if args is None else args),
+        signal_handler_options=SignalHandlerOptions.NO,
+    )
     stop_requested: list[int] = []
 
     def request_stop(signum: int, _frame: object) -> None:
@@ -67,7 +73,9 @@ def run_nodes(factories: Sequence[NodeFactory], args: Sequence[str] | None = Non
 
     previous = {s: signal.signal(s, request_stop) for s in (signal.SIGINT, signal.SIGTERM)}
     nodes: list[Node] = []
-    executor = MultiThreadedExecutor(num_threads=threads) if threads > 1 else rclpy.get_global_executor()
+    executor = (
+        MultiThreadedExecutor(num_threads=threads) if threads > 1 else rclpy.get_global_executor()
+    )
     status = 0
     try:
         for factory in factories:
@@ -114,6 +122,8 @@ def _align_timers(nodes: Sequence[Node]) -> None:
 
 def main_for(node_class: type[Node]) -> Callable[[], None]:
     """A console-script `main` that runs one node of `node_class` in its own process."""
+
     def main() -> None:
         sys.exit(run_nodes([node_class]))
+
     return main

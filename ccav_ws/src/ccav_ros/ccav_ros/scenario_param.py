@@ -1,4 +1,5 @@
 """The `scenario` parameter every CCAV node shares: a scenario YAML path, "" = the default."""
+
 from __future__ import annotations
 
 from rclpy.node import Node
@@ -9,13 +10,20 @@ from ccav_ros.parameters import declare
 
 def declare_scenario(node: Node) -> Scenario:
     """Declare `scenario` and load it (a bad file fails the node's start with its reason)."""
-    path = declare(node, "scenario", "", "scenario YAML file (road network, BSs, radio, gamma levels, "
-                   "min_samples, ...); \"\" = the packaged default (Manhattan). The scenario is the one source "
-                   "of scenario-level settings")
+    path = declare(
+        node,
+        "scenario",
+        "",
+        "scenario YAML file (road network, BSs, radio, gamma levels, "
+        'min_samples, ...); "" = the packaged default (Manhattan). The scenario is the one source '
+        "of scenario-level settings",
+    )
     scenario = load_scenario(path or None)
-    node.get_logger().info(f"scenario {scenario.name!r} ({scenario.source}): "
-                           f"{scenario.network.n_intersections} intersections, "
-                           f"{scenario.network.n_segments} segments, {len(scenario.bs_xy_m)} BSs")
+    node.get_logger().info(
+        f"scenario {scenario.name!r} ({scenario.source}): "
+        f"{scenario.network.n_intersections} intersections, "
+        f"{scenario.network.n_segments} segments, {len(scenario.bs_xy_m)} BSs"
+    )
     return scenario
 
 
@@ -23,6 +31,13 @@ def declare_gamma(node: Node, scenario: Scenario, role: str) -> float:
     """Declare the read-only `gamma_mbps` (`role`: what the node does with it), one of the
     scenario's gamma levels (the rate map publishes cell maps for those only)."""
     levels = list(scenario.gamma_levels_mbps)
-    return declare(node, "gamma_mbps", scenario.gamma_mbps, f"{role} [Mbit/s]; one of the scenario's "
-                   f"gamma_levels_mbps, default its gamma_mbps", min=0.0,
-                   check=lambda gamma: None if gamma in levels else f"not one of the scenario's gamma levels {levels}")
+    return declare(
+        node,
+        "gamma_mbps",
+        scenario.gamma_mbps,
+        f"{role} [Mbit/s]; one of the scenario's gamma_levels_mbps, default its gamma_mbps",
+        min=0.0,
+        check=lambda gamma: (
+            None if gamma in levels else f"not one of the scenario's gamma levels {levels}"
+        ),
+    )

@@ -5,6 +5,7 @@ yet be matched to the client's reply reader, and a response sent then is lost. A
 resends its request when no answer came within `attempt_timeout_s` (the fleet does the same
 asynchronously, counting `route_request_retries`).
 """
+
 from __future__ import annotations
 
 from typing import Any
@@ -16,8 +17,13 @@ from rclpy.node import Node
 CALL_ATTEMPTS = 3
 
 
-def call_with_retries(node: Node, client: Client, request: Any, attempt_timeout_s: float = 5.0,
-                      attempts: int = CALL_ATTEMPTS) -> Any | None:
+def call_with_retries(
+    node: Node,
+    client: Client,
+    request: Any,
+    attempt_timeout_s: float = 5.0,
+    attempts: int = CALL_ATTEMPTS,
+) -> Any | None:
     """Send `request` up to `attempts` times, spinning `node` (on its own context) meanwhile;
     the response, or None when none came."""
     executor = SingleThreadedExecutor(context=node.context)

@@ -1,1 +1,3 @@
-"""CCAV router node: communication-constrained routes (two-layer scheme and baselines) over GetRoute."""
+"""CCAV router node: communication-constrained routes (two-layer scheme and baselines) over
+GetRoute.
+"""

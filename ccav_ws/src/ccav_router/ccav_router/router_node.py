@@ -12,6 +12,7 @@ map and ESM before it replaces the routing state; refusals are counted by reason
 `snap_tolerance_m` and `max_top_layer_paths` may be changed at run time (security off): the next
 request uses them.
 """
+
 from __future__ import annotations
 
 import math
@@ -62,7 +63,9 @@ def route_path(network, result: RouteResult, stamp) -> Path:
     path = Path()
     path.header.frame_id = MAP_FRAME
     path.header.stamp = stamp
-    points = [network.intersection_xy_m[result.intersection_ids[0]]] if result.intersection_ids else []
+    points = (
+        [network.intersection_xy_m[result.intersection_ids[0]]] if result.intersection_ids else []
+    )
     for segment in result.segment_ids:
         points.extend(network.segment_shape(segment)[1:])
     for xy in points:
@@ -80,27 +83,58 @@ class RouterNode(Node):
     def __init__(self, **node_options) -> None:
         super().__init__("router", **node_options)
         self.scenario = declare_scenario(self)
-        self._set_snap_tolerance(declare(
-            self, "snap_tolerance_m", 50.0, "request positions farther than this from every RI are refused, and "
-            "so are cell maps reaching outside the road network's bounding box grown by it [m]; applied at run "
-            "time", min=0.0, max=1e6, read_only=False, on_change=self._set_snap_tolerance))
+        self._set_snap_tolerance(
+            declare(
+                self,
+                "snap_tolerance_m",
+                50.0,
+                "request positions farther than this from every RI are refused, and "
+                "so are cell maps reaching outside the road network's bounding box grown by it [m]; applied at run "
+                "time",
+                min=0.0,
+                max=1e6,
+                read_only=False,
+                on_change=self._set_snap_tolerance,
+            )
+        )
         self.max_top_layer_paths = declare(
-            self, "max_top_layer_paths", DEFAULT_MAX_TOP_LAYER_PATHS, "enumeration bound of two_layer_paper, the "
-            "cap on a request's own bound [paths]; applied at run time", min=1, max=10_000_000, read_only=False,
-            on_change=lambda value: setattr(self, "max_top_layer_paths", value))
+            self,
+            "max_top_layer_paths",
+            DEFAULT_MAX_TOP_LAYER_PATHS,
+            "enumeration bound of two_layer_paper, the "
+            "cap on a request's own bound [paths]; applied at run time",
+            min=1,
+            max=10_000_000,
+            read_only=False,
+            on_change=lambda value: setattr(self, "max_top_layer_paths", value),
+        )
         self._diagnostics = DiagnosticCounters(self)
         self._security = Security(self, self._diagnostics)
         self._cell_maps: dict[float, CellMap] = {}
         self._snapshot = build_snapshot(self.scenario.network, self.scenario.esm_speeds_mps)
         updates = MutuallyExclusiveCallbackGroup()  # rebuilds never block queries (own thread)
         for gamma_mbps in self.scenario.gamma_levels_mbps:
-            self.create_subscription(GammaCellMap, gamma_topic(gamma_mbps), self._on_cells, MAP_QOS,
-                                     callback_group=updates)
-        self.create_subscription(EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS, callback_group=updates)
+            self.create_subscription(
+                GammaCellMap,
+                gamma_topic(gamma_mbps),
+                self._on_cells,
+                MAP_QOS,
+                callback_group=updates,
+            )
+        self.create_subscription(
+            EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS, callback_group=updates
+        )
         self._route_publisher = self.create_publisher(Path, "route", MAP_QOS)
-        self._service = self.create_service(GetRoute, "get_route", self._on_get_route, qos_profile=SERVICE_QOS,
-                                            callback_group=MutuallyExclusiveCallbackGroup())
-        self._service.configure_introspection(self.get_clock(), STREAM_QOS, ServiceIntrospectionState.CONTENTS)
+        self._service = self.create_service(
+            GetRoute,
+            "get_route",
+            self._on_get_route,
+            qos_profile=SERVICE_QOS,
+            callback_group=MutuallyExclusiveCallbackGroup(),
+        )
+        self._service.configure_introspection(
+            self.get_clock(), STREAM_QOS, ServiceIntrospectionState.CONTENTS
+        )
 
     def _set_snap_tolerance(self, tolerance_m: float) -> None:
         """Applies `snap_tolerance_m`: one assignment of (tolerance, the bounds grown by it)."""
@@ -126,12 +160,17 @@ class RouterNode(Node):
         if not self._security.verify(message):
             return
         try:
-            cell_map = check_cell_map(cell_map_from_msg(message, self.scenario.network.segment_length_m),
-                                      self.scenario.network, self.scenario.bs_xy_m, self._snap[1])
+            cell_map = check_cell_map(
+                cell_map_from_msg(message, self.scenario.network.segment_length_m),
+                self.scenario.network,
+                self.scenario.bs_xy_m,
+                self._snap[1],
+            )
         except (InvalidCellMap, InvalidInput) as error:
             self._diagnostics.increment("rejected_cell_map")
-            self.get_logger().error(f"ignoring cell map revision {message.revision}: {error}",
-                                    throttle_duration_sec=5.0)
+            self.get_logger().error(
+                f"ignoring cell map revision {message.revision}: {error}", throttle_duration_sec=5.0
+            )
             return
         self._cell_maps[cell_map.gamma_mbps] = cell_map
         self._swap(cell_maps=list(self._cell_maps.values()))
@@ -140,10 +179,14 @@ class RouterNode(Node):
         if not self._security.verify(message):
             return
         try:
-            speeds = esm_from_msg(message, self.scenario.network.n_segments, self._snapshot.esm_speeds_mps)
+            speeds = esm_from_msg(
+                message, self.scenario.network.n_segments, self._snapshot.esm_speeds_mps
+            )
         except InvalidSpeedMap as error:
             self._diagnostics.increment("rejected_esm")
-            self.get_logger().error(f"ignoring ESM revision {message.revision}: {error}", throttle_duration_sec=5.0)
+            self.get_logger().error(
+                f"ignoring ESM revision {message.revision}: {error}", throttle_duration_sec=5.0
+            )
             return
         self._swap(esm_speeds_mps=speeds, esm_revision=message.revision)
 
@@ -158,7 +201,9 @@ class RouterNode(Node):
         nearest = int(self.scenario.network.nearest_intersection(xy, tolerance_m)[0])
         return None if nearest < 0 else nearest
 
-    def _on_get_route(self, request: GetRoute.Request, response: GetRoute.Response) -> GetRoute.Response:
+    def _on_get_route(
+        self, request: GetRoute.Request, response: GetRoute.Response
+    ) -> GetRoute.Response:
         started = time.perf_counter()
         snapshot, snap = self._snapshot, self._snap  # one consistent state for the whole query
         try:
@@ -167,13 +212,26 @@ class RouterNode(Node):
             goal = self._endpoint(request.goal_intersection, request.goal_position, snap)
             if start is None or goal is None:
                 response.status = RouteStatus.OFF_NETWORK
-                response.message = (f"{'start' if start is None else 'goal'} position is not finite or farther "
-                                    f"than {snap[0]:g} m from every intersection")
+                response.message = (
+                    f"{'start' if start is None else 'goal'} position is not finite or farther "
+                    f"than {snap[0]:g} m from every intersection"
+                )
                 response.algorithm = algorithm or DEFAULT_ALGORITHM
             else:
-                bound = min(request.max_top_layer_paths or self.max_top_layer_paths, self.max_top_layer_paths)
-                result = route(snapshot, start, goal, request.gamma_mbps, algorithm,
-                               request.allow_gamma_relaxation, request.seed, bound)
+                bound = min(
+                    request.max_top_layer_paths or self.max_top_layer_paths,
+                    self.max_top_layer_paths,
+                )
+                result = route(
+                    snapshot,
+                    start,
+                    goal,
+                    request.gamma_mbps,
+                    algorithm,
+                    request.allow_gamma_relaxation,
+                    request.seed,
+                    bound,
+                )
                 self._fill(response, result)
         except InvalidInput as error:  # the string is neither echoed nor logged
             self._diagnostics.increment(f"rejected_{error.reason}")
@@ -181,8 +239,9 @@ class RouterNode(Node):
             response.status = RouteStatus.UNKNOWN_ALGORITHM
             response.message = str(error)
         except Exception as error:  # never let a request take the node down
-            self.get_logger().error(f"route request failed: {type(error).__name__}: {error}",
-                                    throttle_duration_sec=5.0)
+            self.get_logger().error(
+                f"route request failed: {type(error).__name__}: {error}", throttle_duration_sec=5.0
+            )
             response.status = RouteStatus.INTERNAL_ERROR
             response.message = f"internal error: {type(error).__name__}"
         response.planning_time_s = time.perf_counter() - started

@@ -5,17 +5,17 @@ Simulated time: this node is the graph's only clock for simulated events. It adv
 (rosgraph_msgs/Clock, so any node may run with use_sim_time), and stamps every AvState,
 rate report and TripResult with it; other nodes only react to those stamped messages.
 
-Phases: survey (every directed road segment, both directions of a two-way road wherever they
-are separate polylines, at every speed class, `min_samples` passes, so the rate map has enough
-reports per bin; ccav_core.sim.fleet.survey_segments; batched on /ccav/rate_report_batches) -> wait until the cell map and
-the ESM have converged (the rate map has received and judged every survey report, by its
-/diagnostics; then a cell map at the latest ESM, neither changed for `settle_s`) ->
-trips: the same random start/goal pairs (both inside the converged cells) for each algorithm, routed
-over /ccav/get_route, driven at the ESM speeds (never above the v* that the controller of a
-segment's serving BS publishes on /ccav/bs_<id>/cell_control), with /ccav/av_states, reports and, at the
-end, /ccav/trip_results (P_c from the radio model at the speeds driven) -> done: the process
-exits 0 so the launcher stops the graph.
-"""
+Phases: survey (every directed road segment, both directions of a two-way road wherever they are
+separate polylines, at every speed class, `min_samples` passes, so the rate map has enough reports
+per bin; ccav_core.sim.fleet.survey_segments; batched on /ccav/rate_report_batches) -> wait until
+the cell map and the ESM have converged (the rate map has received and judged every survey report,
+by its /diagnostics; then a cell map at the latest ESM, neither changed for `settle_s`) -> trips:
+the same random start/goal pairs (both inside the converged cells) for each algorithm, routed over
+/ccav/get_route, driven at the ESM speeds (never above the v* that the controller of a segment's
+serving BS publishes on /ccav/bs_<id>/cell_control), with /ccav/av_states, reports and, at the end,
+/ccav/trip_results (P_c from the radio model at the speeds driven) -> done: the process exits 0 so
+the launcher stops the graph."""
+
 from __future__ import annotations
 
 import enum
@@ -92,41 +92,121 @@ class FleetNode(Node):
         super().__init__("fleet", **node_options)
         self.scenario = declare_scenario(self)
         self.gamma_mbps = declare_gamma(self, self.scenario, "the rate requirement of the trips")
-        self.algorithms = list(declare(self, "algorithms", list(PAPER_COMPARISON), "routing algorithms compared, each over "
-                                       "the same trips (ccav_core.routing.facade names)", check=_names))
-        self.trips_per_algorithm = declare(self, "trips_per_algorithm", 25, "trips per algorithm [trips]",
-                                           min=0, max=1_000_000)
-        self.max_concurrent_trips = declare(self, "max_concurrent_trips", 50, "trips driven at once [trips]",
-                                            min=1, max=1_000_000)
-        self.step_s = declare(self, "step_s", 1.0, "simulated time per tick [s]", min=1e-3, max=60.0)
-        self.sim_rate = declare(self, "sim_rate", 100.0, "simulated seconds per wall second [1]", min=1e-3, max=1e6)
-        self.survey_passes = declare(self, "min_samples", self.scenario.min_samples, "survey passes per speed "
-                                     "class [passes] (= the rate map's min_samples, reports per bin, BS and speed "
-                                     "class); default: the scenario's min_samples", min=1, max=1_000_000)
-        self.report_subscribers = declare(self, "report_subscribers", 1, "rate-report subscribers to wait for "
-                                          "before the survey [subscribers]", min=0, max=1000)
-        self.route_timeout_s = declare(self, "route_timeout_s", 5.0, "time for a route answer before a retry [s]",
-                                       min=1e-3, max=3600.0)
-        self.settle_s = declare(self, "settle_s", 3.0, "the cell map and ESM must be unchanged this long before "
-                                "trips start [wall s]", min=0.0, max=3600.0)
-        self.convergence_timeout_s = declare(self, "convergence_timeout_s", 120.0, "longest wait for the cell "
-                                             "map and ESM to converge [wall s]", min=0.0, max=86400.0)
+        self.algorithms = list(
+            declare(
+                self,
+                "algorithms",
+                list(PAPER_COMPARISON),
+                "routing algorithms compared, each over "
+                "the same trips (ccav_core.routing.facade names)",
+                check=_names,
+            )
+        )
+        self.trips_per_algorithm = declare(
+            self, "trips_per_algorithm", 25, "trips per algorithm [trips]", min=0, max=1_000_000
+        )
+        self.max_concurrent_trips = declare(
+            self, "max_concurrent_trips", 50, "trips driven at once [trips]", min=1, max=1_000_000
+        )
+        self.step_s = declare(
+            self, "step_s", 1.0, "simulated time per tick [s]", min=1e-3, max=60.0
+        )
+        self.sim_rate = declare(
+            self, "sim_rate", 100.0, "simulated seconds per wall second [1]", min=1e-3, max=1e6
+        )
+        self.survey_passes = declare(
+            self,
+            "min_samples",
+            self.scenario.min_samples,
+            "survey passes per speed "
+            "class [passes] (= the rate map's min_samples, reports per bin, BS and speed "
+            "class); default: the scenario's min_samples",
+            min=1,
+            max=1_000_000,
+        )
+        self.report_subscribers = declare(
+            self,
+            "report_subscribers",
+            1,
+            "rate-report subscribers to wait for before the survey [subscribers]",
+            min=0,
+            max=1000,
+        )
+        self.route_timeout_s = declare(
+            self,
+            "route_timeout_s",
+            5.0,
+            "time for a route answer before a retry [s]",
+            min=1e-3,
+            max=3600.0,
+        )
+        self.settle_s = declare(
+            self,
+            "settle_s",
+            3.0,
+            "the cell map and ESM must be unchanged this long before trips start [wall s]",
+            min=0.0,
+            max=3600.0,
+        )
+        self.convergence_timeout_s = declare(
+            self,
+            "convergence_timeout_s",
+            120.0,
+            "longest wait for the cell map and ESM to converge [wall s]",
+            min=0.0,
+            max=86400.0,
+        )
         self._converging_since_s: float | None = None
-        self.exit_when_done = declare(self, "exit_when_done", True, "exit 0 when every trip is done (the "
-                                      "launcher then stops the graph)")
-        seed = declare(self, "seed", 7, "seed of the trips and the AVs' measurement noise", min=0, max=2 ** 32 - 1)
-        bs_per_report = declare(self, "bs_per_report", 2, "strongest BSs each AV measures per sample [BSs]",
-                                min=1, max=1000)
-        gps_noise_m = declare(self, "gps_noise_m", 0.0, "standard deviation of the reported positions [m]",
-                              min=0.0, max=1e4)
+        self.exit_when_done = declare(
+            self,
+            "exit_when_done",
+            True,
+            "exit 0 when every trip is done (the launcher then stops the graph)",
+        )
+        seed = declare(
+            self,
+            "seed",
+            7,
+            "seed of the trips and the AVs' measurement noise",
+            min=0,
+            max=2**32 - 1,
+        )
+        bs_per_report = declare(
+            self,
+            "bs_per_report",
+            2,
+            "strongest BSs each AV measures per sample [BSs]",
+            min=1,
+            max=1000,
+        )
+        gps_noise_m = declare(
+            self,
+            "gps_noise_m",
+            0.0,
+            "standard deviation of the reported positions [m]",
+            min=0.0,
+            max=1e4,
+        )
         self.radio = self.scenario.radio_model()
-        self.fleet = Fleet(self.scenario.network, self.radio, self.gamma_mbps, self.scenario.epsilon,
-                           self.scenario.bin_length_m, seed, bs_per_report, gps_noise_m)
+        self.fleet = Fleet(
+            self.scenario.network,
+            self.radio,
+            self.gamma_mbps,
+            self.scenario.epsilon,
+            self.scenario.bin_length_m,
+            seed,
+            bs_per_report,
+            gps_noise_m,
+        )
         self.rng = np.random.default_rng(seed)
         self.t_s = self.get_clock().now().nanoseconds / 1e9  # simulated time starts at wall time
         self.phase = Phase.SURVEY
-        self._survey = survey_traces(self.scenario.network, self.scenario.speed_classes_mps,
-                                     self.survey_passes, self.scenario.bin_length_m)
+        self._survey = survey_traces(
+            self.scenario.network,
+            self.scenario.speed_classes_mps,
+            self.survey_passes,
+            self.scenario.bin_length_m,
+        )
         self.survey_reports = 0
         self._survey_traces = 0
         self.esm_speeds_mps = np.array(self.scenario.esm_speeds_mps)
@@ -148,16 +228,24 @@ class FleetNode(Node):
         self._router = self.create_client(GetRoute, "get_route", qos_profile=SERVICE_QOS)
         # the scenario itself, road network file and BS sites embedded, so that a recording
         # can be evaluated alone, anywhere (ccav eval)
-        self.create_publisher(String, "scenario", MAP_QOS).publish(String(data=self_contained_yaml(self.scenario)))
+        self.create_publisher(String, "scenario", MAP_QOS).publish(
+            String(data=self_contained_yaml(self.scenario))
+        )
         self.create_subscription(EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS)
         # as real AVs: each listens to the controller of the BS serving it (its v*)
         self._controller_speed_mps = np.full(len(self.scenario.bs_xy_m), np.inf)
         network = self.scenario.network
         midpoints = network.point_at(np.arange(network.n_segments), network.segment_length_m / 2)
-        self._serving_bs = np.argmax(self.radio.large_scale_gain_db(midpoints), axis=1)  # per segment
+        self._serving_bs = np.argmax(
+            self.radio.large_scale_gain_db(midpoints), axis=1
+        )  # per segment
         for bs_id in range(len(self.scenario.bs_xy_m)):
-            self.create_subscription(CellControl, f"bs_{bs_id}/cell_control", self._on_control, MAP_QOS)
-        self.create_subscription(GammaCellMap, gamma_topic(self.gamma_mbps), self._on_cells, MAP_QOS)
+            self.create_subscription(
+                CellControl, f"bs_{bs_id}/cell_control", self._on_control, MAP_QOS
+            )
+        self.create_subscription(
+            GammaCellMap, gamma_topic(self.gamma_mbps), self._on_cells, MAP_QOS
+        )
         self._ratemap_status: dict[str, str] = {}  # the rate map's last /diagnostics values
         self._ratemap_drained_wall_s: float | None = None
         self.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, STREAM_QOS)
@@ -170,8 +258,10 @@ class FleetNode(Node):
         strongly connected component: trips that start and end in coverage, and that the road
         network always joins (turn rules included)."""
         joined = set(self.scenario.network.largest_component.tolist())
-        self.get_logger().info(f"trip pairs drawn inside the largest strongly connected component of the road "
-                               f"network: {len(joined)} of {self.scenario.network.n_intersections} RIs")
+        self.get_logger().info(
+            f"trip pairs drawn inside the largest strongly connected component of the road "
+            f"network: {len(joined)} of {self.scenario.network.n_intersections} RIs"
+        )
         covered = sorted(joined & set().union(*(cell.intersections for cell in cells.cells)))
         if len(covered) < 2:
             covered = sorted(joined)
@@ -180,14 +270,19 @@ class FleetNode(Node):
             start, goal = (covered[int(i)] for i in self.rng.integers(0, len(covered), size=2))
             if start != goal:
                 pairs.append((start, goal))
-        return [(f"{algorithm}_{i}", i, algorithm, start, goal)
-                for i, (start, goal) in enumerate(pairs) for algorithm in self.algorithms]
+        return [
+            (f"{algorithm}_{i}", i, algorithm, start, goal)
+            for i, (start, goal) in enumerate(pairs)
+            for algorithm in self.algorithms
+        ]
 
     def _on_esm(self, message: EffectiveSpeedMap) -> None:
         if not self._security.verify(message):
             return
         try:
-            self.esm_speeds_mps = esm_from_msg(message, self.scenario.network.n_segments, self.esm_speeds_mps)
+            self.esm_speeds_mps = esm_from_msg(
+                message, self.scenario.network.n_segments, self.esm_speeds_mps
+            )
         except InvalidSpeedMap as error:
             self._diagnostics.reject(error, f"ESM revision {message.revision}")
             return
@@ -198,8 +293,13 @@ class FleetNode(Node):
         if not self._security.verify(message):
             return
         try:
-            check_cell_control(message.bs_id, message.optimal_speed_mps, message.lanes, message.road_area_m2,
-                               len(self._controller_speed_mps))
+            check_cell_control(
+                message.bs_id,
+                message.optimal_speed_mps,
+                message.lanes,
+                message.road_area_m2,
+                len(self._controller_speed_mps),
+            )
         except InvalidInput as error:
             self._diagnostics.reject(error, "a cell control")
             return
@@ -214,8 +314,12 @@ class FleetNode(Node):
         if not self._security.verify(message):
             return
         try:
-            check_cell_map(cell_map_from_msg(message, self.scenario.network.segment_length_m),
-                           self.scenario.network, self.scenario.bs_xy_m, self._bounds)
+            check_cell_map(
+                cell_map_from_msg(message, self.scenario.network.segment_length_m),
+                self.scenario.network,
+                self.scenario.bs_xy_m,
+                self._bounds,
+            )
         except (InvalidCellMap, InvalidInput) as error:
             self._diagnostics.reject(error, f"cell map revision {message.revision}")
             return
@@ -232,8 +336,11 @@ class FleetNode(Node):
         every report it accepted (its /diagnostics: reports_received, queued_reports, reports_judged)."""
         status = self._ratemap_status
         try:
-            return (int(status["reports_received"]) >= self.survey_reports and status["queued_reports"] == "0"
-                    and status["reports_judged"] == str(status.get("reports_accepted")))
+            return (
+                int(status["reports_received"]) >= self.survey_reports
+                and status["queued_reports"] == "0"
+                and status["reports_judged"] == str(status.get("reports_accepted"))
+            )
         except (KeyError, ValueError):
             return False
 
@@ -250,21 +357,34 @@ class FleetNode(Node):
             self._converging_tick()
         elif self.phase is Phase.TRIPS:
             self._trips_tick()
-        self._diagnostics.values.update(phase=self.phase.value, trips_done=str(len(self.results)),
-                                        active_avs=str(len(self.fleet.active)))
+        self._diagnostics.values.update(
+            phase=self.phase.value,
+            trips_done=str(len(self.results)),
+            active_avs=str(len(self.fleet.active)),
+        )
 
     def _survey_tick(self) -> None:
         if self._reports.get_subscription_count() < self.report_subscribers:
             return  # the rate map (and the recorder) must hear the survey from its first report
         trace = next(self._survey, None)
         if trace is None:
-            self.get_logger().info(f"survey done: {self.survey_reports} reports; waiting for the cells to converge")
+            self.get_logger().info(
+                f"survey done: {self.survey_reports} reports; waiting for the cells to converge"
+            )
             self.phase = Phase.CONVERGING
             return
-        m = measure(self.radio, trace, self.fleet.rng, self.fleet.bs_per_report, self.fleet.gps_noise_m)
+        m = measure(
+            self.radio, trace, self.fleet.rng, self.fleet.bs_per_report, self.fleet.gps_noise_m
+        )
         self._survey_traces += 1  # one survey AV per trace (pass and speed): one vote per bin each
-        self._publish_reports([f"survey_{self._survey_traces}"] * len(m.bs_id), m.bs_id, m.xy_m, m.speed_mps, m.rate_mbps,
-                              m.t_s + self.t_s)
+        self._publish_reports(
+            [f"survey_{self._survey_traces}"] * len(m.bs_id),
+            m.bs_id,
+            m.xy_m,
+            m.speed_mps,
+            m.rate_mbps,
+            m.t_s + self.t_s,
+        )
         self.survey_reports += len(m.bs_id)
 
     def _converging_tick(self) -> None:
@@ -275,11 +395,21 @@ class FleetNode(Node):
             self._converging_since_s = now_s
         cells = self.cell_map
         if self._ratemap_drained_wall_s is None and self._ratemap_has_judged_the_survey():
-            self._ratemap_drained_wall_s = now_s  # under load, ingestion can lag the survey by minutes
-        quiet_since_s = max(self._converging_since_s, self._esm_changed_wall_s or 0.0, self._cells_changed_wall_s,
-                            self._ratemap_drained_wall_s or math.inf)
-        converged = (cells is not None and cells.esm_revision == self.esm_revision
-                     and self._esm_changed_wall_s is not None and now_s - quiet_since_s >= self.settle_s)
+            self._ratemap_drained_wall_s = (
+                now_s  # under load, ingestion can lag the survey by minutes
+            )
+        quiet_since_s = max(
+            self._converging_since_s,
+            self._esm_changed_wall_s or 0.0,
+            self._cells_changed_wall_s,
+            self._ratemap_drained_wall_s or math.inf,
+        )
+        converged = (
+            cells is not None
+            and cells.esm_revision == self.esm_revision
+            and self._esm_changed_wall_s is not None
+            and now_s - quiet_since_s >= self.settle_s
+        )
         if not converged:
             if now_s - self._converging_since_s < self.convergence_timeout_s:
                 return
@@ -288,25 +418,40 @@ class FleetNode(Node):
                 self.phase = Phase.DONE
                 request_stop(exit_status=1)
                 return
-            self.get_logger().warn("cells and ESM did not settle in time: starting the trips anyway")
+            self.get_logger().warn(
+                "cells and ESM did not settle in time: starting the trips anyway"
+            )
         estimated = cell_map_from_msg(cells, self.scenario.network.segment_length_m)
-        model = cells_from_model(self.scenario.network, self.radio, self.scenario.bs_xy_m, self.esm_speeds_mps,
-                                 self.gamma_mbps, self.scenario.epsilon, self.scenario.bin_length_m)
+        model = cells_from_model(
+            self.scenario.network,
+            self.radio,
+            self.scenario.bs_xy_m,
+            self.esm_speeds_mps,
+            self.gamma_mbps,
+            self.scenario.epsilon,
+            self.scenario.bin_length_m,
+        )
         agreement = covered_length_agreement(self.scenario.network, estimated, model)
-        self.get_logger().info(f"cells converged (revision {cells.revision}, ESM revision {self.esm_revision}, "
-                               f"{cells.reports_used} reports); covered road length agreement with the "
-                               f"radio model's cells: {agreement:.1%}")
+        self.get_logger().info(
+            f"cells converged (revision {cells.revision}, ESM revision {self.esm_revision}, "
+            f"{cells.reports_used} reports); covered road length agreement with the "
+            f"radio model's cells: {agreement:.1%}"
+        )
         self._diagnostics.values["cell_agreement_with_model"] = f"{agreement:.4f}"
         self._queue = self._plan_trips(estimated)
         self.phase = Phase.TRIPS
 
     def _trips_tick(self) -> None:
-        while self._queue and len(self.fleet.active) + len(self._pending) < self.max_concurrent_trips:
+        while (
+            self._queue and len(self.fleet.active) + len(self._pending) < self.max_concurrent_trips
+        ):
             if not self._router.service_is_ready():
                 break
             av_id, trip_id, algorithm, start, goal = self._queue.pop(0)
             self._request_route(av_id, trip_id, algorithm, start, goal, attempt=1)
-        for av_id, (trip_id, algorithm, start, goal, future, sent_s, attempt) in list(self._pending.items()):
+        for av_id, (trip_id, algorithm, start, goal, future, sent_s, attempt) in list(
+            self._pending.items()
+        ):
             if future.done():
                 response = future.result()
             elif self._wall_s() - sent_s <= self.route_timeout_s:
@@ -320,12 +465,29 @@ class FleetNode(Node):
                 response = None
             del self._pending[av_id]
             if response is not None and response.status == GetRoute.Response.STATUS_OK:
-                self.fleet.start_trip(av_id, trip_id, algorithm, start, goal, response.trip_duration_s,
-                                      list(response.segment_ids), self.driven_speeds_mps(), self.t_s)
+                self.fleet.start_trip(
+                    av_id,
+                    trip_id,
+                    algorithm,
+                    start,
+                    goal,
+                    response.trip_duration_s,
+                    list(response.segment_ids),
+                    self.driven_speeds_mps(),
+                    self.t_s,
+                )
             else:
-                reason = "no response" if response is None else f"status {response.status}: {response.message}"
-                self._record(TripRecord(av_id, trip_id, algorithm, start, goal, math.nan, math.nan, 0.0, 0.0, ()),
-                             route_found=False)
+                reason = (
+                    "no response"
+                    if response is None
+                    else f"status {response.status}: {response.message}"
+                )
+                self._record(
+                    TripRecord(
+                        av_id, trip_id, algorithm, start, goal, math.nan, math.nan, 0.0, 0.0, ()
+                    ),
+                    route_found=False,
+                )
                 self._diagnostics.increment(f"no_route_{algorithm}")
                 self.get_logger().debug(f"{av_id}: {reason}")
         out = self.fleet.step(self.t_s)
@@ -334,16 +496,36 @@ class FleetNode(Node):
             self.phase = Phase.DONE
             self.get_logger().info(f"all {len(self.results)} trips done")
             if self.exit_when_done:
-                for publisher in (self._results, self._reports, self._states):  # delivered before we exit
+                for publisher in (
+                    self._results,
+                    self._reports,
+                    self._states,
+                ):  # delivered before we exit
                     if not publisher.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT_S)):
-                        self.get_logger().warn(f"{publisher.topic_name}: not every subscriber acknowledged")
+                        self.get_logger().warn(
+                            f"{publisher.topic_name}: not every subscriber acknowledged"
+                        )
                 request_stop()
 
-    def _request_route(self, av_id: str, trip_id: int, algorithm: str, start: int, goal: int, attempt: int) -> None:
-        request = GetRoute.Request(start_intersection=start, goal_intersection=goal,
-                                   gamma_mbps=self.gamma_mbps, algorithm=algorithm, seed=trip_id)
-        self._pending[av_id] = (trip_id, algorithm, start, goal, self._router.call_async(request),
-                                self._wall_s(), attempt)
+    def _request_route(
+        self, av_id: str, trip_id: int, algorithm: str, start: int, goal: int, attempt: int
+    ) -> None:
+        request = GetRoute.Request(
+            start_intersection=start,
+            goal_intersection=goal,
+            gamma_mbps=self.gamma_mbps,
+            algorithm=algorithm,
+            seed=trip_id,
+        )
+        self._pending[av_id] = (
+            trip_id,
+            algorithm,
+            start,
+            goal,
+            self._router.call_async(request),
+            self._wall_s(),
+            attempt,
+        )
 
     # ------------------------------------------------------------------ outputs
     def _credential(self, av: str) -> str:
@@ -355,8 +537,9 @@ class FleetNode(Node):
         if credential is None:
             ids = sorted(self._security.keyring.avs)
             if len(self._credentials) == len(ids):
-                self.get_logger().warn(f"more simulated AVs than the keyring's {len(ids)}: reusing ids",
-                                       once=True)
+                self.get_logger().warn(
+                    f"more simulated AVs than the keyring's {len(ids)}: reusing ids", once=True
+                )
             credential = self._credentials[av] = ids[len(self._credentials) % len(ids)]
         return credential
 
@@ -364,22 +547,41 @@ class FleetNode(Node):
         if not len(bs):
             return
         batch = RateReportArray(
-            av_ids=[self._credential(av) for av in av_ids], bs_ids=bs.astype(np.int32).tolist(), x_m=xy[:, 0].tolist(),
-            y_m=xy[:, 1].tolist(), segment_ids=[RateReport.NO_SEGMENT] * len(bs),
-            offsets_m=[math.nan] * len(bs), speeds_mps=speed.tolist(), rates_mbps=rate.tolist(),
-            stamps_ns=(t_s * 1e9).astype(np.int64).tolist())
+            av_ids=[self._credential(av) for av in av_ids],
+            bs_ids=bs.astype(np.int32).tolist(),
+            x_m=xy[:, 0].tolist(),
+            y_m=xy[:, 1].tolist(),
+            segment_ids=[RateReport.NO_SEGMENT] * len(bs),
+            offsets_m=[math.nan] * len(bs),
+            speeds_mps=speed.tolist(),
+            rates_mbps=rate.tolist(),
+            stamps_ns=(t_s * 1e9).astype(np.int64).tolist(),
+        )
         batch.header.stamp = sim_stamp(self.t_s)
         batch.header.frame_id = "map"
         self._reports.publish(self._security.sign_batch(batch, relay_of(batch.bs_ids)))
         self._diagnostics.increment("reports_published", len(bs))
 
     def _publish_step(self, out: StepOutput) -> None:
-        self._publish_reports(out.report_av_ids, out.report_bs_id, out.report_xy_m, out.report_speed_mps,
-                              out.report_rate_mbps, out.report_t_s)
+        self._publish_reports(
+            out.report_av_ids,
+            out.report_bs_id,
+            out.report_xy_m,
+            out.report_speed_mps,
+            out.report_rate_mbps,
+            out.report_t_s,
+        )
         stamp = sim_stamp(self.t_s)
         for s in out.states:
-            state = AvState(av_id=s.av_id, trip_id=s.trip_id, segment_id=s.segment_id, offset_m=s.offset_m,
-                            speed_mps=s.speed_mps, serving_bs_id=s.serving_bs_id, rate_mbps=s.rate_mbps)
+            state = AvState(
+                av_id=s.av_id,
+                trip_id=s.trip_id,
+                segment_id=s.segment_id,
+                offset_m=s.offset_m,
+                speed_mps=s.speed_mps,
+                serving_bs_id=s.serving_bs_id,
+                rate_mbps=s.rate_mbps,
+            )
             state.header.stamp = stamp
             state.header.frame_id = "map"
             state.pose.position.x, state.pose.position.y = s.xy_m
@@ -391,12 +593,21 @@ class FleetNode(Node):
 
     def _record(self, record: TripRecord, route_found: bool) -> None:
         self.results.append(record)
-        result = TripResult(av_id=record.av_id, trip_id=record.trip_id, algorithm=record.algorithm,
-                            start_intersection=record.start, goal_intersection=record.goal,
-                            gamma_mbps=self.gamma_mbps, route_found=route_found,
-                            planned_duration_s=record.planned_duration_s, trip_duration_s=record.trip_duration_s,
-                            length_m=record.length_m, covered_fraction=record.covered_fraction,
-                            success=route_found and record.success, segment_ids=list(record.segment_ids))
+        result = TripResult(
+            av_id=record.av_id,
+            trip_id=record.trip_id,
+            algorithm=record.algorithm,
+            start_intersection=record.start,
+            goal_intersection=record.goal,
+            gamma_mbps=self.gamma_mbps,
+            route_found=route_found,
+            planned_duration_s=record.planned_duration_s,
+            trip_duration_s=record.trip_duration_s,
+            length_m=record.length_m,
+            covered_fraction=record.covered_fraction,
+            success=route_found and record.success,
+            segment_ids=list(record.segment_ids),
+        )
         result.header.stamp = sim_stamp(self.t_s)
         self._results.publish(result)
         done, total = len(self.results), self.trips_per_algorithm * len(self.algorithms)

@@ -26,6 +26,7 @@ binding speed limit, slot rounding of T_v, a finite horizon, D > 0).
 
 Units: SI throughout (s, Hz, m, m^2, m/s, m/s^2); flows in AVs per minute.
 """
+
 from __future__ import annotations
 
 import math
@@ -91,7 +92,9 @@ class CctcParameters:
 
     def __post_init__(self) -> None:
         _require_positive("carrier_frequency_hz", self.carrier_frequency_hz)
-        _require(math.isfinite(self.alpha) and self.alpha > 1, "alpha", "finite and > 1", self.alpha)
+        _require(
+            math.isfinite(self.alpha) and self.alpha > 1, "alpha", "finite and > 1", self.alpha
+        )
         for name in ("t_pilot_s", "t_slot_s", "message_rate_hz", "t_message_s", "lane_width_m"):
             _require_positive(name, getattr(self, name))
         _require(
@@ -157,11 +160,15 @@ class AdmissionState:
 
 def _speeds(speed_mps: float | np.ndarray) -> np.ndarray:
     speeds = np.asarray(speed_mps, dtype=float)
-    _require(bool(np.all(np.isfinite(speeds) & (speeds >= 0))), "speed_mps", "finite and >= 0", speed_mps)
+    _require(
+        bool(np.all(np.isfinite(speeds) & (speeds >= 0))), "speed_mps", "finite and >= 0", speed_mps
+    )
     return speeds
 
 
-def doppler_frequency_hz(speed_mps: float | np.ndarray, carrier_frequency_hz: float) -> float | np.ndarray:
+def doppler_frequency_hz(
+    speed_mps: float | np.ndarray, carrier_frequency_hz: float
+) -> float | np.ndarray:
     """f_D(v) = v f_c / c."""
     _require_positive("carrier_frequency_hz", carrier_frequency_hz)
     return _output(_speeds(speed_mps) * carrier_frequency_hz / SPEED_OF_LIGHT_MPS)
@@ -272,7 +279,9 @@ def max_controllable_avs(
     whole_slots: bool = False,
 ) -> int | np.ndarray:
     """N_Gamma^v(B) = floor(B N_Gamma^v(1)) (linearity; fractional B are subchannels)."""
-    per_channel = max_avs_per_channel(speed_mps, params, horizon_s=horizon_s, whole_slots=whole_slots)
+    per_channel = max_avs_per_channel(
+        speed_mps, params, horizon_s=horizon_s, whole_slots=whole_slots
+    )
     return _output(_avs_on_channels(channels, per_channel))
 
 
@@ -310,7 +319,9 @@ def _operating_point(
     horizon_s: float | None,
     whole_slots: bool,
 ) -> OperatingPoint:
-    per_channel = int(max_avs_per_channel(speed_mps, params, horizon_s=horizon_s, whole_slots=whole_slots))
+    per_channel = int(
+        max_avs_per_channel(speed_mps, params, horizon_s=horizon_s, whole_slots=whole_slots)
+    )
     controllable = int(_avs_on_channels(channels, per_channel))
     return OperatingPoint(
         speed_mps=float(speed_mps),
@@ -324,7 +335,9 @@ def lemma1_operating_point(
     params: CctcParameters, geometry: CellGeometry, channels: float = 1.0
 ) -> OperatingPoint:
     """The cell at the closed-form v*: N_Gamma^{v*}(B) and F_m* (eq. (flow)/(Fm))."""
-    return _operating_point(lemma1_optimal_speed_mps(params), params, geometry, channels, None, False)
+    return _operating_point(
+        lemma1_optimal_speed_mps(params), params, geometry, channels, None, False
+    )
 
 
 def maximise_cell_flow(
@@ -345,10 +358,14 @@ def maximise_cell_flow(
     thresholds_s = _pilot_interval_thresholds_s(params, horizon_s)
     if whole_slots:
         thresholds_s = _ceil(thresholds_s / params.t_slot_s) * params.t_slot_s
-    candidates_mps = np.minimum(_speed_at_pilot_interval_mps(thresholds_s, params), params.speed_limit_mps)
+    candidates_mps = np.minimum(
+        _speed_at_pilot_interval_mps(thresholds_s, params), params.speed_limit_mps
+    )
     candidates_mps = np.unique(np.append(candidates_mps, params.speed_limit_mps))
     candidates_mps = candidates_mps[np.isfinite(candidates_mps) & (candidates_mps > 0)]
-    per_channel = max_avs_per_channel(candidates_mps, params, horizon_s=horizon_s, whole_slots=whole_slots)
+    per_channel = max_avs_per_channel(
+        candidates_mps, params, horizon_s=horizon_s, whole_slots=whole_slots
+    )
     avs = _avs_on_channels(channels, per_channel)
     flows = np.asarray(cell_sum_flow_av_per_min(avs, candidates_mps, geometry, params))
     if flows.size == 0 or flows.max() <= 0:
@@ -357,7 +374,9 @@ def maximise_cell_flow(
             "(too few channels, or horizon_s too short)"
         )
     best = int(np.argmax(flows >= flows.max() * (1 - _REL_TOL)))  # slowest of the (near-)ties
-    return _operating_point(float(candidates_mps[best]), params, geometry, channels, horizon_s, whole_slots)
+    return _operating_point(
+        float(candidates_mps[best]), params, geometry, channels, horizon_s, whole_slots
+    )
 
 
 def boundary_speed_profile_mps(
@@ -374,16 +393,26 @@ def boundary_speed_profile_mps(
     below its own optimal speed: it slows down before the boundary, reaching `speed_after_mps` at
     it, and speeds up only after it, at the given maximum rates (v^2 = v0^2 + 2 a d).
     """
-    for name, value in (("speed_before_mps", speed_before_mps), ("speed_after_mps", speed_after_mps)):
+    for name, value in (
+        ("speed_before_mps", speed_before_mps),
+        ("speed_after_mps", speed_after_mps),
+    ):
         _require(math.isfinite(value) and value >= 0, name, "finite and >= 0", value)
     _require_positive("max_acceleration_mps2", max_acceleration_mps2)
     _require_positive("max_deceleration_mps2", max_deceleration_mps2)
     offset_m = np.asarray(offset_from_boundary_m, dtype=float)
-    _require(bool(np.all(np.isfinite(offset_m))), "offset_from_boundary_m", "finite", offset_from_boundary_m)
+    _require(
+        bool(np.all(np.isfinite(offset_m))),
+        "offset_from_boundary_m",
+        "finite",
+        offset_from_boundary_m,
+    )
     before = np.sqrt(speed_after_mps**2 + 2 * max_deceleration_mps2 * np.maximum(-offset_m, 0))
     after = np.sqrt(speed_before_mps**2 + 2 * max_acceleration_mps2 * np.maximum(offset_m, 0))
     return _output(
-        np.where(offset_m < 0, np.minimum(speed_before_mps, before), np.minimum(speed_after_mps, after))
+        np.where(
+            offset_m < 0, np.minimum(speed_before_mps, before), np.minimum(speed_after_mps, after)
+        )
     )
 
 

@@ -18,12 +18,13 @@ granule, as the paper notes for integer constraints. Under uniform control, matc
 only when the lane geometry is consistent along the roads; `match_flows=False` drops the
 condition and optimises the bottleneck flows alone.
 """
+
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from enum import Enum
+from enum import StrEnum
 
 import numpy as np
 from scipy.optimize import Bounds, LinearConstraint, OptimizeResult, milp
@@ -39,7 +40,7 @@ class ChannelAllocationError(CcavError):
     """The allocation problem is malformed, or has no allocation with positive throughput."""
 
 
-class Objective(str, Enum):
+class Objective(StrEnum):
     """Which Pareto point to choose."""
 
     MAX_TOTAL_THROUGHPUT = "max_total_throughput"  # max sum_j w_j f_j
@@ -109,7 +110,9 @@ def _validated_cells(cells: Sequence[Cell], roads: Sequence[Road]) -> dict[str, 
     if len({road.name for road in roads}) != len(roads):
         raise ChannelAllocationError("road names are not unique")
     for cell in cells:
-        if not (math.isfinite(cell.flow_per_channel_av_per_min) and cell.flow_per_channel_av_per_min > 0):
+        if not (
+            math.isfinite(cell.flow_per_channel_av_per_min) and cell.flow_per_channel_av_per_min > 0
+        ):
             raise ChannelAllocationError(
                 f"cell {cell.name!r}: flow_per_channel_av_per_min must be finite and > 0, "
                 f"got {cell.flow_per_channel_av_per_min!r}"
@@ -124,7 +127,9 @@ def _validated_cells(cells: Sequence[Cell], roads: Sequence[Road]) -> dict[str, 
             raise ChannelAllocationError(f"road {road.name!r} crosses no cell")
         for segment in road.segments:
             if segment.cell not in index:
-                raise ChannelAllocationError(f"road {road.name!r} crosses unknown cell {segment.cell!r}")
+                raise ChannelAllocationError(
+                    f"road {road.name!r} crosses unknown cell {segment.cell!r}"
+                )
             if not _is_lane_count(segment.lanes):
                 raise ChannelAllocationError(
                     f"road {road.name!r} in cell {segment.cell!r}: lanes must be an integer >= 1, "
@@ -151,23 +156,29 @@ def allocation_flows(
     """The cell, segment and road flows and the road-network throughput of an allocation B_i."""
     index = _validated_cells(cells, roads)
     if set(channels) != set(index):
-        raise ChannelAllocationError(f"channels must be given for exactly the cells {sorted(index)}")
+        raise ChannelAllocationError(
+            f"channels must be given for exactly the cells {sorted(index)}"
+        )
     if not all(math.isfinite(b) and b >= 0 for b in channels.values()):
         raise ChannelAllocationError("channels must be finite and >= 0")
     segment_flows = {
         road.name: tuple(
-            _segment_flow_per_channel(cells[index[s.cell]], s) * channels[s.cell] for s in road.segments
+            _segment_flow_per_channel(cells[index[s.cell]], s) * channels[s.cell]
+            for s in road.segments
         )
         for road in roads
     }
     road_flows = {name: min(flows) for name, flows in segment_flows.items()}
     return AllocationFlows(
-        cell_flows_av_per_min={c.name: c.flow_per_channel_av_per_min * channels[c.name] for c in cells},
+        cell_flows_av_per_min={
+            c.name: c.flow_per_channel_av_per_min * channels[c.name] for c in cells
+        },
         segment_flows_av_per_min=segment_flows,
         road_flows_av_per_min=road_flows,
         throughput_av_per_min=sum(road_flows.values()),
         flows_matched=all(
-            max(flows) - min(flows) <= _REL_TOL * max(1.0, max(flows)) for flows in segment_flows.values()
+            max(flows) - min(flows) <= _REL_TOL * max(1.0, max(flows))
+            for flows in segment_flows.values()
         ),
     )
 
@@ -180,11 +191,16 @@ def equal_split(cells: Sequence[Cell], total_channels: float) -> dict[str, float
 
 def _check_total(total_channels: float) -> None:
     if not (math.isfinite(total_channels) and total_channels > 0):
-        raise ChannelAllocationError(f"total_channels must be finite and > 0, got {total_channels!r}")
+        raise ChannelAllocationError(
+            f"total_channels must be finite and > 0, got {total_channels!r}"
+        )
 
 
 def _solve(
-    objective: np.ndarray, constraints: list[LinearConstraint], bounds: Bounds, integrality: np.ndarray
+    objective: np.ndarray,
+    constraints: list[LinearConstraint],
+    bounds: Bounds,
+    integrality: np.ndarray,
 ) -> OptimizeResult:
     result = milp(
         -objective,  # milp minimises
@@ -236,7 +252,9 @@ def allocate_channels(
     unit = granularity_channels or 1.0
     # sum_i B_i <= B_0 (no channel in two cells), in units; whole granules when integer
     budget_units = (
-        math.floor(total_channels / unit * (1 + _REL_TOL)) if granularity_channels else total_channels
+        math.floor(total_channels / unit * (1 + _REL_TOL))
+        if granularity_channels
+        else total_channels
     )
     if budget_units < 1 and granularity_channels:
         raise ChannelAllocationError(

@@ -6,6 +6,7 @@ it, and the slowest one bounds it); a segment no cell covers takes the v* of the
 its midpoint (the BS that would control AVs there); always capped by the segment's speed limit.
 Without any v*, a segment keeps its speed limit.
 """
+
 from __future__ import annotations
 
 from collections.abc import Mapping
@@ -17,8 +18,9 @@ from ccav_core.cells.types import CellMap
 from ccav_core.model.roadnet import RoadNetwork
 
 
-def effective_speed_map(network: RoadNetwork, cell_map: CellMap,
-                        optimal_speed_by_bs_mps: Mapping[int, float]) -> NDArray[np.float64]:
+def effective_speed_map(
+    network: RoadNetwork, cell_map: CellMap, optimal_speed_by_bs_mps: Mapping[int, float]
+) -> NDArray[np.float64]:
     """Speeds per segment id (m/s)."""
     speeds = np.full(network.n_segments, np.inf)
     known = {bs: v for bs, v in optimal_speed_by_bs_mps.items() if v > 0}
@@ -31,6 +33,8 @@ def effective_speed_map(network: RoadNetwork, cell_map: CellMap,
         bs_ids = np.array(sorted(known))
         bs_xy = np.array([cell_map.cells[bs].bs_xy_m for bs in bs_ids])
         midpoints = network.point_at(uncovered, network.segment_length_m[uncovered] / 2)
-        nearest = np.argmin(np.linalg.norm(midpoints[:, None, :] - bs_xy[None, :, :], axis=2), axis=1)
+        nearest = np.argmin(
+            np.linalg.norm(midpoints[:, None, :] - bs_xy[None, :, :], axis=2), axis=1
+        )
         speeds[uncovered] = [known[int(bs)] for bs in bs_ids[nearest]]
     return np.minimum(speeds, network.segment_speed_limit_mps)

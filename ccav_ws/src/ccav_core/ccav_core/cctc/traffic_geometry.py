@@ -4,6 +4,7 @@ Paper, section IV-A: a cell's lanes L into (= out of) it and its BS coverage C (
 covered, C / W = total lane length); section IV-B: one-way roads as sequences of cells, each
 with its lanes in the cell (the input of Lemma 2).
 """
+
 from __future__ import annotations
 
 import math
@@ -30,8 +31,13 @@ def cell_lanes(roads: Sequence[Road]) -> Counter[str]:
     return lanes
 
 
-def cell_geometry(network: RoadNetwork, cell_map: CellMap, bs_id: int, lane_width_m: float,
-                  roads: Sequence[Road] | None = None) -> CellGeometry | None:
+def cell_geometry(
+    network: RoadNetwork,
+    cell_map: CellMap,
+    bs_id: int,
+    lane_width_m: float,
+    roads: Sequence[Road] | None = None,
+) -> CellGeometry | None:
     """L and C of one cell (C = covered length x lanes x W over its segments); None when the
     cell is empty or no road crosses it."""
     cell = next((c for c in cell_map.cells if c.bs_id == bs_id), None)
@@ -39,8 +45,10 @@ def cell_geometry(network: RoadNetwork, cell_map: CellMap, bs_id: int, lane_widt
     lanes = cell_lanes(roads)[str(bs_id)]
     if cell is None or lanes < 1:
         return None
-    area_m2 = sum((c.end_m - c.start_m) * int(network.segment_lanes[c.segment_id]) * lane_width_m
-                  for c in cell.segments)
+    area_m2 = sum(
+        (c.end_m - c.start_m) * int(network.segment_lanes[c.segment_id]) * lane_width_m
+        for c in cell.segments
+    )
     return CellGeometry(lanes=lanes, road_area_m2=area_m2) if area_m2 > 0 else None
 
 
@@ -50,7 +58,9 @@ def _heading_rad(network: RoadNetwork, segment: int, at_end: bool) -> float:
     return math.atan2(b[1] - a[1], b[0] - a[0])
 
 
-def one_way_roads(network: RoadNetwork, max_turn_deg: float = STRAIGHT_AHEAD_DEG) -> list[list[int]]:
+def one_way_roads(
+    network: RoadNetwork, max_turn_deg: float = STRAIGHT_AHEAD_DEG
+) -> list[list[int]]:
     """Chains of segments that continue (nearly) straight through each RI; every segment in one."""
     successor: dict[int, int] = {}
     outgoing: dict[int, list[int]] = {}
@@ -62,7 +72,10 @@ def one_way_roads(network: RoadNetwork, max_turn_deg: float = STRAIGHT_AHEAD_DEG
         for following in outgoing.get(int(network.segment_to[segment]), []):
             if following == network.segment_reverse[segment]:
                 continue
-            turn = abs((_heading_rad(network, following, at_end=False) - heading + math.pi) % (2 * math.pi) - math.pi)
+            turn = abs(
+                (_heading_rad(network, following, at_end=False) - heading + math.pi) % (2 * math.pi)
+                - math.pi
+            )
             if turn <= best_turn:
                 best, best_turn = following, turn
         if best is not None:
@@ -71,7 +84,9 @@ def one_way_roads(network: RoadNetwork, max_turn_deg: float = STRAIGHT_AHEAD_DEG
     if len(has_predecessor) < len(successor):  # two segments continue onto one: keep the first
         successor = {s: f for f, s in has_predecessor.items()}
     roads, seen = [], set()
-    starts = [s for s in range(network.n_segments) if s not in has_predecessor] + list(range(network.n_segments))
+    starts = [s for s in range(network.n_segments) if s not in has_predecessor] + list(
+        range(network.n_segments)
+    )
     for start in starts:  # chains first, then the remaining cycles
         if start in seen:
             continue

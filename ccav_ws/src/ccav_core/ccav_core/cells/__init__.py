@@ -1,1 +1,3 @@
-"""gamma-rate cells (paper, section II-B): cell types, bins, the cell builder, model (ground-truth) cells, the report estimator, G_BS."""
+"""gamma-rate cells (paper, section II-B): cell types, bins, the cell builder, model (ground-truth)
+cells, the report estimator, G_BS.
+"""

@@ -43,7 +43,9 @@ class BinLayout:
 
     @cached_property
     def bin_segment(self) -> NDArray[np.int64]:
-        return frozen(np.repeat(np.arange(self.network.n_segments), np.diff(self.segment_bin_offsets)))
+        return frozen(
+            np.repeat(np.arange(self.network.n_segments), np.diff(self.segment_bin_offsets))
+        )
 
     @cached_property
     def _bin_size_m(self) -> NDArray[np.float64]:
@@ -68,7 +70,9 @@ class BinLayout:
 
     @cached_property
     def bin_center_xy_m(self) -> NDArray[np.float64]:
-        return frozen(self.network.point_at(self.bin_segment, 0.5 * (self.bin_start_m + self.bin_end_m)))
+        return frozen(
+            self.network.point_at(self.bin_segment, 0.5 * (self.bin_start_m + self.bin_end_m))
+        )
 
     def bin_index(self, segment_id: ArrayLike, offset_m: ArrayLike) -> NDArray[np.int64]:
         """Bin holding each (segment, offset) (offsets clipped to the segment)."""
@@ -85,7 +89,10 @@ class BinLayout:
         offsets, net = self.segment_bin_offsets, self.network
         last = offsets[1:] - 1
         left = np.delete(np.arange(self.n_bins), last)
-        bin_ri = np.concatenate([np.column_stack([offsets[:-1], self.n_bins + net.segment_from]),
-                                 np.column_stack([last, self.n_bins + net.segment_to])])
+        bin_ri = np.concatenate(
+            [
+                np.column_stack([offsets[:-1], self.n_bins + net.segment_from]),
+                np.column_stack([last, self.n_bins + net.segment_to]),
+            ]
+        )
         return {"bin_pairs": frozen(np.column_stack([left, left + 1])), "bin_ri": frozen(bin_ri)}
-

@@ -22,14 +22,22 @@ def bs_graph(cell_map: CellMap) -> nx.Graph:
         for ri in cell.intersections:
             by_ri.setdefault(ri, []).append(cell.bs_id)
         for cover in cell.segments:
-            by_segment.setdefault(cover.segment_id, []).append((cover.start_m, cover.end_m, cell.bs_id))
+            by_segment.setdefault(cover.segment_id, []).append(
+                (cover.start_m, cover.end_m, cell.bs_id)
+            )
     for ids in by_ri.values():
         pairs.update((a, b) for a in ids for b in ids if a < b)
     for runs in by_segment.values():
-        pairs.update((a, b) for s0, e0, a in runs for s1, e1, b in runs
-                     if a < b and min(e0, e1) - max(s0, s1) > OVERLAP_TOLERANCE_M)
+        pairs.update(
+            (a, b)
+            for s0, e0, a in runs
+            for s1, e1, b in runs
+            if a < b and min(e0, e1) - max(s0, s1) > OVERLAP_TOLERANCE_M
+        )
     for a, b in sorted(pairs):
-        graph.add_edge(a, b, core_nodes=tuple(c for c in cell_map.cells[a].core_nodes
-                                              if c.neighbour_bs_id == b))
+        graph.add_edge(
+            a,
+            b,
+            core_nodes=tuple(c for c in cell_map.cells[a].core_nodes if c.neighbour_bs_id == b),
+        )
     return graph
-

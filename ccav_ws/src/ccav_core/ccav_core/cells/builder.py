@@ -43,7 +43,12 @@ class CellBuilder:
 
     def __init__(self, layout: BinLayout, bs_xy_m: ArrayLike) -> None:
         bs_xy = np.array(bs_xy_m, dtype=np.float64)
-        if bs_xy.ndim != 2 or bs_xy.shape[1] != 2 or len(bs_xy) == 0 or not np.isfinite(bs_xy).all():
+        if (
+            bs_xy.ndim != 2
+            or bs_xy.shape[1] != 2
+            or len(bs_xy) == 0
+            or not np.isfinite(bs_xy).all()
+        ):
             raise RateMapError("bs_xy_m: must be a finite (K, 2) array with K >= 1")
         self.layout = layout
         self.bs_xy_m = frozen(bs_xy)
@@ -66,7 +71,9 @@ class CellBuilder:
         anchors = []
         for xy, distance in zip(self.bs_xy_m, nearest):
             seg, off, _ = net.segments_near(xy, distance + ANCHOR_TOLERANCE_M)
-            twin = net.coincides_with_reverse[seg]  # segments_near returns one of each coincident pair
+            twin = net.coincides_with_reverse[
+                seg
+            ]  # segments_near returns one of each coincident pair
             all_seg = np.concatenate([seg, net.segment_reverse[seg[twin]]])
             all_off = np.concatenate([off, net.segment_length_m[seg[twin]] - off[twin]])
             anchors.append(frozen(np.unique(self.layout.bin_index(all_seg, all_off))))
@@ -85,33 +92,55 @@ class CellBuilder:
         anchor_bs = np.repeat(np.arange(k_bs), [len(a) for a in self.anchors])
         keep = mask[anchor_bins, anchor_bs]
         anchor_bins, anchor_bs = anchor_bins[keep], anchor_bs[keep]
-        rows = np.concatenate([pairs[e1, 0] + b1 * n_nodes, bin_ri[e2, 0] + b2 * n_nodes,
-                               anchor_bins + anchor_bs * n_nodes])
-        cols = np.concatenate([pairs[e1, 1] + b1 * n_nodes, bin_ri[e2, 1] + b2 * n_nodes,
-                               (anchor_bs + 1) * n_nodes - 1])
+        rows = np.concatenate(
+            [
+                pairs[e1, 0] + b1 * n_nodes,
+                bin_ri[e2, 0] + b2 * n_nodes,
+                anchor_bins + anchor_bs * n_nodes,
+            ]
+        )
+        cols = np.concatenate(
+            [
+                pairs[e1, 1] + b1 * n_nodes,
+                bin_ri[e2, 1] + b2 * n_nodes,
+                (anchor_bs + 1) * n_nodes - 1,
+            ]
+        )
         size = k_bs * n_nodes
-        graph = coo_matrix((np.ones(len(rows), dtype=np.int8), (rows, cols)), shape=(size, size)).tocsr()
+        graph = coo_matrix(
+            (np.ones(len(rows), dtype=np.int8), (rows, cols)), shape=(size, size)
+        ).tocsr()
         _, labels = connected_components(graph, directed=False)
         labels = labels.reshape(k_bs, n_nodes)
         inside = labels == labels[:, -1:]
-        return inside[:, :layout.n_bins], inside[:, layout.n_bins:-1]
+        return inside[:, : layout.n_bins], inside[:, layout.n_bins : -1]
 
-    def build(self, covered: ArrayLike, gamma_mbps: float, epsilon: float,
-              revision: int = 0, esm_revision: int = 0) -> CellMap:
+    def build(
+        self,
+        covered: ArrayLike,
+        gamma_mbps: float,
+        epsilon: float,
+        revision: int = 0,
+        esm_revision: int = 0,
+    ) -> CellMap:
         """The CellMap for a covered mask (n_bins, K) (see the module docstring)."""
         layout = self.layout
         member_bins, member_ris = self.membership(covered)
         offsets = layout.segment_bin_offsets
         bins_per_segment = np.diff(offsets)
         # G_cell^m edges: segments whose bins are all in the cell (paper, section III).
-        full = np.add.reduceat(member_bins, offsets[:-1], axis=1, dtype=np.int64) == bins_per_segment
+        full = (
+            np.add.reduceat(member_bins, offsets[:-1], axis=1, dtype=np.int64) == bins_per_segment
+        )
         run_bs, run_first, run_last = self._runs(member_bins)
         shared_bins = member_bins.astype(np.float32) @ member_bins.T.astype(np.float32)
         shared_ris = member_ris.astype(np.float32) @ member_ris.T.astype(np.float32)
         # Connected cells share an RI or a bin (paper, section II-B); their core nodes (III-A).
         core: dict[int, list[CoreNode]] = {b: [] for b in range(self.n_bs)}
         for a, b in zip(*np.nonzero(np.triu((shared_bins > 0) | (shared_ris > 0), k=1))):
-            for node in self._core_nodes(member_bins[a] & member_bins[b], member_ris[a] & member_ris[b]):
+            for node in self._core_nodes(
+                member_bins[a] & member_bins[b], member_ris[a] & member_ris[b]
+            ):
                 core[a].append(CoreNode(int(b), *node))
                 core[b].append(CoreNode(int(a), *node))
         run_split = np.searchsorted(run_bs, np.arange(self.n_bs + 1))
@@ -119,16 +148,29 @@ class CellBuilder:
         cells = []
         for b in range(self.n_bs):
             lo, hi = run_split[b], run_split[b + 1]
-            segments = tuple(SegmentCoverage(int(s), float(x0), float(x1)) for s, x0, x1 in zip(
-                run_segment[run_first[lo:hi]].tolist(), start_m[run_first[lo:hi]].tolist(),
-                end_m[run_last[lo:hi]].tolist()))
-            cells.append(GammaCell(
-                bs_id=b, bs_xy_m=(float(self.bs_xy_m[b, 0]), float(self.bs_xy_m[b, 1])),
-                gamma_mbps=float(gamma_mbps), epsilon=float(epsilon),
-                intersections=frozenset(np.flatnonzero(member_ris[b]).tolist()),
-                segments=segments, full_segments=frozenset(np.flatnonzero(full[b]).tolist()),
-                core_nodes=tuple(core[b])))
-        return CellMap(float(gamma_mbps), float(epsilon), tuple(cells), int(revision), int(esm_revision))
+            segments = tuple(
+                SegmentCoverage(int(s), float(x0), float(x1))
+                for s, x0, x1 in zip(
+                    run_segment[run_first[lo:hi]].tolist(),
+                    start_m[run_first[lo:hi]].tolist(),
+                    end_m[run_last[lo:hi]].tolist(),
+                )
+            )
+            cells.append(
+                GammaCell(
+                    bs_id=b,
+                    bs_xy_m=(float(self.bs_xy_m[b, 0]), float(self.bs_xy_m[b, 1])),
+                    gamma_mbps=float(gamma_mbps),
+                    epsilon=float(epsilon),
+                    intersections=frozenset(np.flatnonzero(member_ris[b]).tolist()),
+                    segments=segments,
+                    full_segments=frozenset(np.flatnonzero(full[b]).tolist()),
+                    core_nodes=tuple(core[b]),
+                )
+            )
+        return CellMap(
+            float(gamma_mbps), float(epsilon), tuple(cells), int(revision), int(esm_revision)
+        )
 
     def _runs(self, member: NDArray[np.bool_]):
         """Maximal runs of member bins (rows, n_bins) within segments: (row, first bin, last
@@ -149,16 +191,20 @@ class CellBuilder:
     def _core_nodes(self, common_bins: NDArray[np.bool_], common_ris: NDArray[np.bool_]):
         """(intersection_id, segment_id, offset_m, xy_m) of the core nodes of one cell pair."""
         layout, net = self.layout, self.layout.network
-        nodes = [(int(r), None, None, (float(x), float(y)))
-                 for r, (x, y) in zip(np.flatnonzero(common_ris).tolist(),
-                                      net.intersection_xy_m[common_ris].tolist())]
+        nodes = [
+            (int(r), None, None, (float(x), float(y)))
+            for r, (x, y) in zip(
+                np.flatnonzero(common_ris).tolist(), net.intersection_xy_m[common_ris].tolist()
+            )
+        ]
         _, first, last = self._runs(common_bins[None, :])
         offsets, segment = layout.segment_bin_offsets, layout.bin_segment[first]
         inner = (first > offsets[segment]) & (last < offsets[segment + 1] - 1)  # touches no RI
         first, last, segment = first[inner], last[inner], segment[inner]
         middle = 0.5 * (layout.bin_start_m[first] + layout.bin_end_m[last])
         xy = net.point_at(segment, middle)
-        nodes += [(None, int(s), float(o), (float(x), float(y)))
-                  for s, o, (x, y) in zip(segment.tolist(), middle.tolist(), xy.tolist())]
+        nodes += [
+            (None, int(s), float(o), (float(x), float(y)))
+            for s, o, (x, y) in zip(segment.tolist(), middle.tolist(), xy.tolist())
+        ]
         return nodes
-

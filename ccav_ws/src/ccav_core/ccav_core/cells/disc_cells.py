@@ -34,16 +34,27 @@ DEFAULT_LOS_RADIUS_FACTOR = 0.7
 LOS_LINE_TOLERANCE_M = 1.0  # a segment whose line passes this close to the BS is one of its streets
 
 
-def disc_cell_map(network: RoadNetwork, bs_xy_m: ArrayLike, radius_m: ArrayLike,
-                  los_radius_m: ArrayLike | None = None, gamma_mbps: float = 55.0, epsilon: float = 0.05,
-                  revision: int = 0, esm_revision: int = 0) -> CellMap:
+def disc_cell_map(
+    network: RoadNetwork,
+    bs_xy_m: ArrayLike,
+    radius_m: ArrayLike,
+    los_radius_m: ArrayLike | None = None,
+    gamma_mbps: float = 55.0,
+    epsilon: float = 0.05,
+    revision: int = 0,
+    esm_revision: int = 0,
+) -> CellMap:
     """The CellMap of discs of ``radius_m`` (scalar or one per BS) around ``bs_xy_m``; segments
     whose line passes within 1 m of the BS (its own streets) are covered up to ``los_radius_m``
     (default: ``radius_m``), a street-canyon line-of-sight arm."""
     bs_xy = np.asarray(bs_xy_m, dtype=np.float64).reshape(-1, 2)
     k = len(bs_xy)
     radius = np.broadcast_to(np.asarray(radius_m, dtype=np.float64), (k,))
-    los_radius = radius if los_radius_m is None else np.broadcast_to(np.asarray(los_radius_m, dtype=np.float64), (k,))
+    los_radius = (
+        radius
+        if los_radius_m is None
+        else np.broadcast_to(np.asarray(los_radius_m, dtype=np.float64), (k,))
+    )
     xy, seg_from, seg_to = network.intersection_xy_m, network.segment_from, network.segment_to
     length = network.segment_length_m
     p0, delta = xy[seg_from], xy[seg_to] - xy[seg_from]
@@ -57,10 +68,12 @@ def disc_cell_map(network: RoadNetwork, bs_xy_m: ArrayLike, radius_m: ArrayLike,
     rel = p0[pair_seg] - bs_xy[pair_bs]
     d = delta[pair_seg]
     qa = np.maximum((d * d).sum(axis=1), 1e-300)
-    on_line = np.abs(d[:, 0] * rel[:, 1] - d[:, 1] * rel[:, 0]) <= LOS_LINE_TOLERANCE_M * np.sqrt(qa)
+    on_line = np.abs(d[:, 0] * rel[:, 1] - d[:, 1] * rel[:, 0]) <= LOS_LINE_TOLERANCE_M * np.sqrt(
+        qa
+    )
     r = np.where(on_line, los_radius[pair_bs], radius[pair_bs])
     qb = (d * rel).sum(axis=1)
-    qc = (rel * rel).sum(axis=1) - r ** 2
+    qc = (rel * rel).sum(axis=1) - r**2
     root = np.sqrt(np.maximum(qb * qb - qa * qc, 0.0))
     t0 = np.clip((-qb - root) / qa, 0.0, 1.0)
     t1 = np.clip((-qb + root) / qa, 0.0, 1.0)
@@ -94,29 +107,47 @@ def disc_cell_map(network: RoadNetwork, bs_xy_m: ArrayLike, radius_m: ArrayLike,
         pos = np.minimum(np.searchsorted(keys, key), len(keys) - 1)
         return (keys[pos] == key) & kept_ri[pos]
 
-    keep = ((t0 <= 0.0) & kept(pair_bs, seg_from[pair_seg])) | ((t1 >= 1.0) & kept(pair_bs, seg_to[pair_seg]))
+    keep = ((t0 <= 0.0) & kept(pair_bs, seg_from[pair_seg])) | (
+        (t1 >= 1.0) & kept(pair_bs, seg_to[pair_seg])
+    )
     pair_bs, pair_seg, run_a, run_b = pair_bs[keep], pair_seg[keep], run_a[keep], run_b[keep]
     ri_bs, ri_id = ri_bs[kept_ri], ri_id[kept_ri]
     cores = _core_nodes(network, ri_bs, ri_id, pair_bs, pair_seg, run_a, run_b)
     ri_split = np.searchsorted(ri_bs, np.arange(k + 1))
     run_order = np.lexsort((pair_seg, pair_bs))
-    pair_bs, pair_seg, run_a, run_b = pair_bs[run_order], pair_seg[run_order], run_a[run_order], run_b[run_order]
+    pair_bs, pair_seg, run_a, run_b = (
+        pair_bs[run_order],
+        pair_seg[run_order],
+        run_a[run_order],
+        run_b[run_order],
+    )
     run_split = np.searchsorted(pair_bs, np.arange(k + 1))
     cells = []
     for b in range(k):
         lo, hi = run_split[b], run_split[b + 1]
         segs, a_m, b_m = pair_seg[lo:hi].tolist(), run_a[lo:hi].tolist(), run_b[lo:hi].tolist()
-        cells.append(GammaCell(
-            bs_id=b, bs_xy_m=(float(bs_xy[b, 0]), float(bs_xy[b, 1])), gamma_mbps=float(gamma_mbps),
-            epsilon=float(epsilon), intersections=frozenset(ri_id[ri_split[b]:ri_split[b + 1]].tolist()),
-            segments=tuple(SegmentCoverage(s, x0, x1) for s, x0, x1 in zip(segs, a_m, b_m)),
-            full_segments=frozenset(s for s, x0, x1 in zip(segs, a_m, b_m)
-                                    if x0 == 0.0 and x1 == float(length[s])),
-            core_nodes=tuple(cores[b])))
-    return CellMap(float(gamma_mbps), float(epsilon), tuple(cells), int(revision), int(esm_revision))
+        cells.append(
+            GammaCell(
+                bs_id=b,
+                bs_xy_m=(float(bs_xy[b, 0]), float(bs_xy[b, 1])),
+                gamma_mbps=float(gamma_mbps),
+                epsilon=float(epsilon),
+                intersections=frozenset(ri_id[ri_split[b] : ri_split[b + 1]].tolist()),
+                segments=tuple(SegmentCoverage(s, x0, x1) for s, x0, x1 in zip(segs, a_m, b_m)),
+                full_segments=frozenset(
+                    s for s, x0, x1 in zip(segs, a_m, b_m) if x0 == 0.0 and x1 == float(length[s])
+                ),
+                core_nodes=tuple(cores[b]),
+            )
+        )
+    return CellMap(
+        float(gamma_mbps), float(epsilon), tuple(cells), int(revision), int(esm_revision)
+    )
 
 
-def _core_nodes(network: RoadNetwork, ri_bs, ri_id, run_bs, run_seg, run_a, run_b) -> dict[int, list[CoreNode]]:
+def _core_nodes(
+    network: RoadNetwork, ri_bs, ri_id, run_bs, run_seg, run_a, run_b
+) -> dict[int, list[CoreNode]]:
     """Core nodes per BS: shared RIs, and midpoints of run overlaps touching no RI."""
     cores: dict[int, list[CoreNode]] = defaultdict(list)
     xy = network.intersection_xy_m
@@ -130,14 +161,16 @@ def _core_nodes(network: RoadNetwork, ri_bs, ri_id, run_bs, run_seg, run_a, run_
     length = network.segment_length_m
     for group in _groups(run_seg):
         for x, i in enumerate(group):
-            for j in group[x + 1:]:
+            for j in group[x + 1 :]:
                 lo, hi = max(run_a[i], run_a[j]), min(run_b[i], run_b[j])
                 s = int(run_seg[i])
                 if hi - lo > 0 and lo > END_TOLERANCE_M and hi < length[s] - END_TOLERANCE_M:
                     middle = 0.5 * (lo + hi)
                     px, py = network.point_at(s, middle).tolist()
                     for a, b in ((i, j), (j, i)):
-                        cores[int(run_bs[a])].append(CoreNode(int(run_bs[b]), None, s, float(middle), (px, py)))
+                        cores[int(run_bs[a])].append(
+                            CoreNode(int(run_bs[b]), None, s, float(middle), (px, py))
+                        )
     return cores
 
 
@@ -145,20 +178,31 @@ def _groups(values: np.ndarray) -> list[np.ndarray]:
     """Index groups of two or more equal values."""
     order = np.argsort(values, kind="stable")
     ordered = values[order]
-    starts = np.flatnonzero(np.concatenate([[True], ordered[1:] != ordered[:-1]])) if len(order) else order
+    starts = (
+        np.flatnonzero(np.concatenate([[True], ordered[1:] != ordered[:-1]]))
+        if len(order)
+        else order
+    )
     ends = np.append(starts[1:], len(order))
     multi = ends - starts > 1
     return [order[a:b] for a, b in zip(starts[multi].tolist(), ends[multi].tolist())]
 
 
-def uniform_disc_cells(network: RoadNetwork, n_bs: int, radius_factor: float = DEFAULT_RADIUS_FACTOR,
-                       los_radius_factor: float | None = DEFAULT_LOS_RADIUS_FACTOR, gamma_mbps: float = 55.0,
-                       epsilon: float = 0.05) -> CellMap:
+def uniform_disc_cells(
+    network: RoadNetwork,
+    n_bs: int,
+    radius_factor: float = DEFAULT_RADIUS_FACTOR,
+    los_radius_factor: float | None = DEFAULT_LOS_RADIUS_FACTOR,
+    gamma_mbps: float = 55.0,
+    epsilon: float = 0.05,
+) -> CellMap:
     """Discs around ``n_bs`` BSs placed uniformly (``scenario.lattice_positions``, snapped to the
     nearest RI); radius and LOS arm radius (None: no arms) = factor x the BS spacing
     sqrt(area / n_bs)."""
     x0, y0, x1, y1 = network.bounding_box_m()
-    bs_xy = network.intersection_xy_m[network.nearest_intersection(lattice_positions(n_bs, (x0, y0, x1, y1)))]
+    bs_xy = network.intersection_xy_m[
+        network.nearest_intersection(lattice_positions(n_bs, (x0, y0, x1, y1)))
+    ]
     spacing = math.sqrt(max(x1 - x0, 1.0) * max(y1 - y0, 1.0) / n_bs)
     los = None if los_radius_factor is None else los_radius_factor * spacing
     return disc_cell_map(network, bs_xy, radius_factor * spacing, los, gamma_mbps, epsilon)

@@ -52,21 +52,42 @@ class RateMapEstimator:
     min_samples liars. Reports without senders (trusted bulk input) are counted as they come.
     """
 
-    REJECTION_REASONS = ("malformed_batch", "invalid_bs", "invalid_value", "out_of_bounds",
-                         "invalid_segment", "invalid_offset", "off_network")
+    REJECTION_REASONS = (
+        "malformed_batch",
+        "invalid_bs",
+        "invalid_value",
+        "out_of_bounds",
+        "invalid_segment",
+        "invalid_offset",
+        "off_network",
+    )
 
-    def __init__(self, network: RoadNetwork, bs_xy_m: ArrayLike, bin_length_m: float = 10.0,
-                 speed_classes_mps: ArrayLike = (10.0, 20.0, 30.0),
-                 gamma_levels_mbps: ArrayLike = (40.0, 55.0, 70.0), min_samples: int = 10,
-                 match_tolerance_m: float = 20.0, trim_senders: int = 0,
-                 sender_rate_per_s: float = np.inf, sender_burst: float = np.inf) -> None:
+    def __init__(
+        self,
+        network: RoadNetwork,
+        bs_xy_m: ArrayLike,
+        bin_length_m: float = 10.0,
+        speed_classes_mps: ArrayLike = (10.0, 20.0, 30.0),
+        gamma_levels_mbps: ArrayLike = (40.0, 55.0, 70.0),
+        min_samples: int = 10,
+        match_tolerance_m: float = 20.0,
+        trim_senders: int = 0,
+        sender_rate_per_s: float = np.inf,
+        sender_burst: float = np.inf,
+    ) -> None:
         speeds = np.sort(np.asarray(speed_classes_mps, dtype=np.float64).ravel())
         gammas = np.sort(np.asarray(gamma_levels_mbps, dtype=np.float64).ravel())
-        if len(speeds) == 0 or not (np.isfinite(speeds) & (speeds >= 0)).all() \
-                or (np.diff(speeds) <= 0).any():
+        if (
+            len(speeds) == 0
+            or not (np.isfinite(speeds) & (speeds >= 0)).all()
+            or (np.diff(speeds) <= 0).any()
+        ):
             raise RateMapError("speed_classes_mps: must be distinct finite speeds >= 0")
-        if len(gammas) == 0 or not (np.isfinite(gammas) & (gammas > 0)).all() \
-                or (np.diff(gammas) <= 0).any():
+        if (
+            len(gammas) == 0
+            or not (np.isfinite(gammas) & (gammas > 0)).all()
+            or (np.diff(gammas) <= 0).any()
+        ):
             raise RateMapError("gamma_levels_mbps: must be distinct finite rates > 0")
         if int(min_samples) != min_samples or min_samples < 1:
             raise RateMapError("min_samples: must be an integer >= 1")
@@ -81,8 +102,9 @@ class RateMapEstimator:
         self.min_samples = int(min_samples)
         self.match_tolerance_m = float(match_tolerance_m)
         self._bounds = MapBounds.of(network, self.match_tolerance_m)
-        self.counts = np.zeros((len(speeds), self.layout.n_bins, self._builder.n_bs, len(gammas) + 1),
-                               dtype=np.uint32)
+        self.counts = np.zeros(
+            (len(speeds), self.layout.n_bins, self._builder.n_bs, len(gammas) + 1), dtype=np.uint32
+        )
         self.trim_senders = int(trim_senders)
         try:
             self.votes = SenderVotes(self.counts[..., 0].size, sender_rate_per_s, sender_burst)
@@ -114,10 +136,18 @@ class RateMapEstimator:
         middles = 0.5 * (self.speed_classes_mps[1:] + self.speed_classes_mps[:-1])
         return np.searchsorted(middles, np.asarray(speed_mps, dtype=np.float64))
 
-    def add_reports(self, bs_index: ArrayLike, x_m: ArrayLike, y_m: ArrayLike, speed_mps: ArrayLike,
-                    rate_mbps: ArrayLike, segment_id: ArrayLike | None = None,
-                    offset_m: ArrayLike | None = None, senders: Sequence[str] | None = None,
-                    now_s: float = 0.0) -> int:
+    def add_reports(
+        self,
+        bs_index: ArrayLike,
+        x_m: ArrayLike,
+        y_m: ArrayLike,
+        speed_mps: ArrayLike,
+        rate_mbps: ArrayLike,
+        segment_id: ArrayLike | None = None,
+        offset_m: ArrayLike | None = None,
+        senders: Sequence[str] | None = None,
+        now_s: float = 0.0,
+    ) -> int:
         """Ingest a batch (1-D arrays of equal length); returns the number accepted.
 
         ``senders`` (one id per row) turns on the per-sender limits (class docstring), with the
@@ -129,13 +159,21 @@ class RateMapEstimator:
         in ``rejections`` by reason, never raised.
         """
         try:
-            columns = [np.asarray(c, dtype=np.float64).ravel()
-                       for c in (bs_index, x_m, y_m, speed_mps, rate_mbps)]
+            columns = [
+                np.asarray(c, dtype=np.float64).ravel()
+                for c in (bs_index, x_m, y_m, speed_mps, rate_mbps)
+            ]
             n = len(columns[0])
-            segment = (np.full(n, -1.0) if segment_id is None
-                       else np.asarray(segment_id, dtype=np.float64).ravel())
-            offset = (np.full(n, np.nan) if offset_m is None
-                      else np.asarray(offset_m, dtype=np.float64).ravel())
+            segment = (
+                np.full(n, -1.0)
+                if segment_id is None
+                else np.asarray(segment_id, dtype=np.float64).ravel()
+            )
+            offset = (
+                np.full(n, np.nan)
+                if offset_m is None
+                else np.asarray(offset_m, dtype=np.float64).ravel()
+            )
         except (TypeError, ValueError):
             self.rejections["malformed_batch"] += _batch_length(bs_index)
             return 0
@@ -149,10 +187,17 @@ class RateMapEstimator:
         net, k_bs = self.network, self._builder.n_bs
         ok = np.ones(n, dtype=bool)
         for reason, bad in (
-                ("invalid_bs", ~((bs >= 0) & (bs < k_bs) & (bs == np.floor(bs)))),
-                ("invalid_value", ~(np.isfinite(speed) & (speed >= 0) & np.isfinite(rate) & (rate >= 0))),
-                ("invalid_segment", ~((segment == np.floor(segment)) & (segment >= -1)
-                                      & (segment < net.n_segments)) & ~np.isnan(segment))):
+            ("invalid_bs", ~((bs >= 0) & (bs < k_bs) & (bs == np.floor(bs)))),
+            (
+                "invalid_value",
+                ~(np.isfinite(speed) & (speed >= 0) & np.isfinite(rate) & (rate >= 0)),
+            ),
+            (
+                "invalid_segment",
+                ~((segment == np.floor(segment)) & (segment >= -1) & (segment < net.n_segments))
+                & ~np.isnan(segment),
+            ),
+        ):
             self._reject(reason, bad, ok)
         direct = ok & (segment >= 0) & np.isfinite(offset)
         seg = np.where(direct, segment, 0).astype(np.int64)
@@ -161,7 +206,9 @@ class RateMapEstimator:
         inside = (offset >= -tolerance) & (offset <= length + tolerance)
         self._reject("invalid_offset", direct & ~inside, ok)
         direct &= ok
-        self._reject("out_of_bounds", ~direct & ~self._bounds.contains(x, y), ok)  # before any geometry
+        self._reject(
+            "out_of_bounds", ~direct & ~self._bounds.contains(x, y), ok
+        )  # before any geometry
         matched = np.flatnonzero(ok & ~direct)
         if len(matched):
             m_seg, m_off, _ = net.project(np.column_stack([x[matched], y[matched]]), tolerance)
@@ -182,10 +229,14 @@ class RateMapEstimator:
         all_seg = np.concatenate([seg[rows], net.segment_reverse[seg[twin]]])
         all_off = np.concatenate([offset[rows], net.segment_length_m[seg[twin]] - offset[twin]])
         bins = self.layout.bin_index(all_seg, all_off)
-        level = np.searchsorted(self.gamma_levels_mbps, rate[all_rows], side="left")  # levels below rate
+        level = np.searchsorted(
+            self.gamma_levels_mbps, rate[all_rows], side="left"
+        )  # levels below rate
         shape = self.counts.shape
-        flat = ((self.speed_class(speed[all_rows]) * shape[1] + bins) * shape[2]
-                + bs[all_rows].astype(np.int64)) * shape[3] + level
+        flat = (
+            (self.speed_class(speed[all_rows]) * shape[1] + bins) * shape[2]
+            + bs[all_rows].astype(np.int64)
+        ) * shape[3] + level
         if senders is not None:  # one vote per sender per (speed class, bin, BS)
             first = self.votes.first_votes(sender[all_rows], flat // shape[3])
             flat, voted = flat[first], np.unique(all_rows[first])
@@ -217,7 +268,9 @@ class RateMapEstimator:
         """(n_bins, K) reports behind each bin's estimate at its ESM speed class."""
         return _sum_levels(self._esm_counts(esm_speeds_mps), 0)
 
-    def coverage_estimate(self, gamma_mbps: float, esm_speeds_mps: ArrayLike) -> NDArray[np.float64]:
+    def coverage_estimate(
+        self, gamma_mbps: float, esm_speeds_mps: ArrayLike
+    ) -> NDArray[np.float64]:
         """(n_bins, K) estimated P(rate > gamma); NaN where a bin is unknown (< min_samples)."""
         level = self._level(gamma_mbps)
         counts = self._esm_counts(esm_speeds_mps)
@@ -229,15 +282,17 @@ class RateMapEstimator:
         with np.errstate(invalid="ignore", divide="ignore"):
             return np.where((total >= self.min_samples) & (kept > 0), above / kept, np.nan)
 
-    def covered_bins(self, gamma_mbps: float, epsilon: float,
-                     esm_speeds_mps: ArrayLike) -> NDArray[np.bool_]:
+    def covered_bins(
+        self, gamma_mbps: float, epsilon: float, esm_speeds_mps: ArrayLike
+    ) -> NDArray[np.bool_]:
         """(n_bins, K) covered mask the cells are built from (unknown bins are not covered)."""
         check_gamma_epsilon(gamma_mbps, epsilon)
         with np.errstate(invalid="ignore"):
             return self.coverage_estimate(gamma_mbps, esm_speeds_mps) >= 1.0 - epsilon
 
-    def cells(self, gamma_mbps: float, epsilon: float, esm_speeds_mps: ArrayLike,
-              esm_revision: int = 0) -> CellMap:
+    def cells(
+        self, gamma_mbps: float, epsilon: float, esm_speeds_mps: ArrayLike, esm_revision: int = 0
+    ) -> CellMap:
         """Estimated gamma-rate cells; ``revision`` is the estimator's data revision."""
         covered = self.covered_bins(gamma_mbps, epsilon, esm_speeds_mps)
         return self._builder.build(covered, gamma_mbps, epsilon, self.revision, esm_revision)
@@ -245,21 +300,28 @@ class RateMapEstimator:
     def _level(self, gamma_mbps: float) -> int:
         match = np.flatnonzero(np.isclose(self.gamma_levels_mbps, gamma_mbps, rtol=0, atol=1e-9))
         if len(match) != 1:
-            raise RateMapError(f"gamma_mbps: {gamma_mbps} is not one of the gamma levels "
-                               f"{self.gamma_levels_mbps.tolist()}")
+            raise RateMapError(
+                f"gamma_mbps: {gamma_mbps} is not one of the gamma levels "
+                f"{self.gamma_levels_mbps.tolist()}"
+            )
         return int(match[0])
 
     # ------------------------------------------------------------------ checkpoints
     def state(self) -> dict[str, NDArray]:
         """The whole estimator state as arrays (for ccav_core.checkpoint), with the configuration
         it belongs to (speed classes, gamma levels, BSs, bins), which `restore` checks."""
-        return {"counts": self.counts, "reports_accepted": np.int64(self.reports_accepted),
-                "revision": np.int64(self.revision),
-                "rejection_reasons": np.array(list(self.rejections), dtype=np.str_),
-                "rejection_counts": np.array(list(self.rejections.values()), dtype=np.int64),
-                "speed_classes_mps": self.speed_classes_mps, "gamma_levels_mbps": self.gamma_levels_mbps,
-                "bs_xy_m": self.bs_xy_m, "bin_segment": self.layout.bin_segment,
-                **{f"votes_{name}": value for name, value in self.votes.state().items()}}
+        return {
+            "counts": self.counts,
+            "reports_accepted": np.int64(self.reports_accepted),
+            "revision": np.int64(self.revision),
+            "rejection_reasons": np.array(list(self.rejections), dtype=np.str_),
+            "rejection_counts": np.array(list(self.rejections.values()), dtype=np.int64),
+            "speed_classes_mps": self.speed_classes_mps,
+            "gamma_levels_mbps": self.gamma_levels_mbps,
+            "bs_xy_m": self.bs_xy_m,
+            "bin_segment": self.layout.bin_segment,
+            **{f"votes_{name}": value for name, value in self.votes.state().items()},
+        }
 
     def restore(self, state: dict[str, NDArray]) -> None:
         """Replace the state by one `state()` returned, all or nothing; `RateMapError` (and no
@@ -269,16 +331,28 @@ class RateMapEstimator:
             raise RateMapError(f"state: fields {sorted(set(state) ^ set(mine))} missing or unknown")
         for name in ("speed_classes_mps", "gamma_levels_mbps", "bs_xy_m", "bin_segment"):
             if not np.array_equal(state[name], mine[name]):
-                raise RateMapError(f"state: {name} differs from this estimator's (another scenario)")
+                raise RateMapError(
+                    f"state: {name} differs from this estimator's (another scenario)"
+                )
         counts = state["counts"]
         reasons, rejected = state["rejection_reasons"], state["rejection_counts"]
-        if counts.shape != self.counts.shape or counts.dtype != self.counts.dtype \
-                or reasons.shape != rejected.shape or (rejected < 0).any() \
-                or int(state["reports_accepted"]) < 0 or int(state["revision"]) < 0:
+        if (
+            counts.shape != self.counts.shape
+            or counts.dtype != self.counts.dtype
+            or reasons.shape != rejected.shape
+            or (rejected < 0).any()
+            or int(state["reports_accepted"]) < 0
+            or int(state["revision"]) < 0
+        ):
             raise RateMapError("state: counters of the wrong shape, type or sign")
         try:  # the sender votes last: they raise before changing anything
-            self.votes.restore({name.removeprefix("votes_"): value for name, value in state.items()
-                                if name.startswith("votes_")})
+            self.votes.restore(
+                {
+                    name.removeprefix("votes_"): value
+                    for name, value in state.items()
+                    if name.startswith("votes_")
+                }
+            )
         except ValueError as error:
             raise RateMapError(f"state: {error}") from None
         self.counts = counts.copy()
@@ -286,7 +360,6 @@ class RateMapEstimator:
         self.revision = int(state["revision"])
         self.rejections = Counter({reason: 0 for reason in self.REJECTION_REASONS})
         self.rejections.update(dict(zip(reasons.tolist(), rejected.tolist(), strict=True)))
-
 
 
 def _sum_levels(counts: NDArray[np.uint32], first: int) -> NDArray[np.int64]:
@@ -303,4 +376,3 @@ def _batch_length(column: object) -> int:
         return len(column)  # type: ignore[arg-type]
     except TypeError:
         return 1
-

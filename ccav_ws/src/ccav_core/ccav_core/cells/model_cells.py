@@ -17,20 +17,36 @@ from ccav_core.model.radio import RadioModel
 from ccav_core.model.roadnet import RoadNetwork
 
 
-def model_covered_bins(layout: BinLayout, radio: RadioModel, esm_speeds_mps: ArrayLike,
-                       gamma_mbps: float, epsilon: float) -> NDArray[np.bool_]:
+def model_covered_bins(
+    layout: BinLayout,
+    radio: RadioModel,
+    esm_speeds_mps: ArrayLike,
+    gamma_mbps: float,
+    epsilon: float,
+) -> NDArray[np.bool_]:
     """(n_bins, K): P(rate > gamma) >= 1 - epsilon at bin centres, at each segment's ESM speed."""
     check_gamma_epsilon(gamma_mbps, epsilon)
     speed = check_speeds(esm_speeds_mps, layout.network.n_segments, RateMapError)
-    probability = radio.coverage_probability(np.arange(radio.n_bs)[None, :],
-                                             layout.bin_center_xy_m[:, None, :],
-                                             speed[layout.bin_segment][:, None], gamma_mbps)
+    probability = radio.coverage_probability(
+        np.arange(radio.n_bs)[None, :],
+        layout.bin_center_xy_m[:, None, :],
+        speed[layout.bin_segment][:, None],
+        gamma_mbps,
+    )
     return probability >= 1.0 - epsilon
 
 
-def cells_from_model(network: RoadNetwork, radio: RadioModel, bs_xy_m: ArrayLike,
-                     esm_speeds_mps: ArrayLike, gamma_mbps: float, epsilon: float,
-                     bin_length_m: float = 10.0, revision: int = 0, esm_revision: int = 0) -> CellMap:
+def cells_from_model(
+    network: RoadNetwork,
+    radio: RadioModel,
+    bs_xy_m: ArrayLike,
+    esm_speeds_mps: ArrayLike,
+    gamma_mbps: float,
+    epsilon: float,
+    bin_length_m: float = 10.0,
+    revision: int = 0,
+    esm_revision: int = 0,
+) -> CellMap:
     """Ground-truth cells from the radio model's coverage probability at bin centres."""
     same_bs = np.array_equal(np.asarray(bs_xy_m, dtype=np.float64), radio.bs_xy_m)
     if radio.network is not network or not same_bs:
@@ -38,4 +54,3 @@ def cells_from_model(network: RoadNetwork, radio: RadioModel, bs_xy_m: ArrayLike
     layout = BinLayout(network, bin_length_m)
     covered = model_covered_bins(layout, radio, esm_speeds_mps, gamma_mbps, epsilon)
     return CellBuilder(layout, bs_xy_m).build(covered, gamma_mbps, epsilon, revision, esm_revision)
-

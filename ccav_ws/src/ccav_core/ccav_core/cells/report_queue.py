@@ -4,6 +4,7 @@ The rate map queues every accepted message here and ingests at most ``slice_repo
 step, so one huge batch never stalls the node for longer than one slice takes. The queue holds
 at most ``max_reports`` rows: a message that does not fit is dropped whole and counted.
 """
+
 from __future__ import annotations
 
 from collections import deque

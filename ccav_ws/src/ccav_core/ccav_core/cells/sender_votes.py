@@ -13,6 +13,7 @@ ever: 17.5 MB after the Manhattan survey) in two levels: a large main array and 
 one merged into it when it grows past a quarter of the main one, so an insert costs
 O(batch log batch) plus an amortised linear merge.
 """
+
 from __future__ import annotations
 
 import math
@@ -49,23 +50,47 @@ class SenderVotes:
 
     @property
     def memory_bytes(self) -> int:
-        return int(self._main.nbytes + self._recent.nbytes + self._tokens.nbytes + self._refilled_s.nbytes)
+        return int(
+            self._main.nbytes + self._recent.nbytes + self._tokens.nbytes + self._refilled_s.nbytes
+        )
 
     def state(self) -> dict[str, NDArray]:
         """Arrays that `restore` takes back (for the estimator's checkpoints)."""
-        return {"senders": np.array(list(self._index), dtype=str), "tokens": self._tokens.copy(),
-                "refilled_s": self._refilled_s.copy(), "pairs": _merge(self._main, self._recent)}
+        return {
+            "senders": np.array(list(self._index), dtype=str),
+            "tokens": self._tokens.copy(),
+            "refilled_s": self._refilled_s.copy(),
+            "pairs": _merge(self._main, self._recent),
+        }
 
     def restore(self, state: dict[str, NDArray]) -> None:
         """Take back a `state()`; raises ValueError (nothing changed) when it does not fit."""
-        senders, pairs = [str(s) for s in state["senders"]], np.asarray(state["pairs"], dtype=np.int64)
-        tokens, refilled = (np.asarray(state[k], dtype=np.float64) for k in ("tokens", "refilled_s"))
-        if len(set(senders)) != len(senders) or tokens.shape != (len(senders),) or refilled.shape != tokens.shape:
+        senders, pairs = (
+            [str(s) for s in state["senders"]],
+            np.asarray(state["pairs"], dtype=np.int64),
+        )
+        tokens, refilled = (
+            np.asarray(state[k], dtype=np.float64) for k in ("tokens", "refilled_s")
+        )
+        if (
+            len(set(senders)) != len(senders)
+            or tokens.shape != (len(senders),)
+            or refilled.shape != tokens.shape
+        ):
             raise ValueError("sender votes: senders, tokens and refill times must match one to one")
-        if len(pairs) and (np.any(np.diff(pairs) <= 0) or pairs[0] < 0 or pairs[-1] >= len(senders) * self.n_cells):
-            raise ValueError("sender votes: pairs must be sorted, distinct and of known senders and cells")
+        if len(pairs) and (
+            np.any(np.diff(pairs) <= 0) or pairs[0] < 0 or pairs[-1] >= len(senders) * self.n_cells
+        ):
+            raise ValueError(
+                "sender votes: pairs must be sorted, distinct and of known senders and cells"
+            )
         self._index = {s: i for i, s in enumerate(senders)}
-        self._tokens, self._refilled_s, self._main, self._recent = tokens, refilled, pairs, pairs[:0]
+        self._tokens, self._refilled_s, self._main, self._recent = (
+            tokens,
+            refilled,
+            pairs,
+            pairs[:0],
+        )
 
     def indices(self, senders: Sequence[str]) -> NDArray[np.int64]:
         """Index of each sender (new senders get a full bucket)."""
@@ -87,8 +112,10 @@ class SenderVotes:
             return np.ones(len(sender), dtype=bool)
         ids, counts = np.unique(sender, return_counts=True)
         elapsed = np.maximum(now_s - self._refilled_s[ids], 0.0)
-        tokens = np.minimum(self.burst, self._tokens[ids] + np.nan_to_num(elapsed * self.rate_per_s,
-                                                                          posinf=self.burst))
+        tokens = np.minimum(
+            self.burst,
+            self._tokens[ids] + np.nan_to_num(elapsed * self.rate_per_s, posinf=self.burst),
+        )
         allowed = np.minimum(np.floor(tokens), counts)
         self._tokens[ids] = tokens - allowed
         self._refilled_s[ids] = now_s
@@ -122,8 +149,9 @@ def _contains(sorted_keys: NDArray[np.int64], keys: NDArray[np.int64]) -> NDArra
     return sorted_keys[position] == keys if len(sorted_keys) else np.zeros(len(keys), dtype=bool)
 
 
-def _first_of_each(values: NDArray[np.int64], ids: NDArray[np.int64],
-                   allowed: NDArray[np.float64]) -> NDArray[np.bool_]:
+def _first_of_each(
+    values: NDArray[np.int64], ids: NDArray[np.int64], allowed: NDArray[np.float64]
+) -> NDArray[np.bool_]:
     """True for the first `allowed[i]` occurrences (in order) of each value ids[i]."""
     order = np.argsort(values, kind="stable")
     group = np.searchsorted(ids, values[order])

@@ -25,7 +25,6 @@ class RateMapError(CcavError):
     """Invalid gamma-cell or estimator input; the message names the field."""
 
 
-
 @dataclass(frozen=True)
 class SegmentCoverage:
     """The part [start_m, end_m] of segment ``segment_id`` inside a cell."""
@@ -84,11 +83,14 @@ class CellMap:
 
 def covered_length_agreement(network: RoadNetwork, a: CellMap, b: CellMap) -> float:
     """Jaccard index of the road length covered by any cell of `a` and of `b` (1 m resolution)."""
+
     def covered(cell_map: CellMap) -> NDArray[np.bool_]:
-        marks = np.zeros((network.n_segments, int(np.ceil(network.segment_length_m.max()))), dtype=bool)
+        marks = np.zeros(
+            (network.n_segments, int(np.ceil(network.segment_length_m.max()))), dtype=bool
+        )
         for cell in cell_map.cells:
             for c in cell.segments:
-                marks[c.segment_id, int(c.start_m):int(np.ceil(c.end_m))] = True
+                marks[c.segment_id, int(c.start_m) : int(np.ceil(c.end_m))] = True
         return marks
 
     first, second = covered(a), covered(b)
@@ -101,4 +103,3 @@ def check_gamma_epsilon(gamma_mbps: float, epsilon: float) -> None:
         raise RateMapError("gamma_mbps: must be finite and > 0")
     if not 0 < epsilon < 1:
         raise RateMapError("epsilon: must lie in (0, 1)")
-

@@ -1,1 +1,3 @@
-"""The paper's numerical results: the routing experiment, trip metrics, figures (matplotlib's object API)."""
+"""The paper's numerical results: the routing experiment, trip metrics, figures (matplotlib's
+object API).
+"""

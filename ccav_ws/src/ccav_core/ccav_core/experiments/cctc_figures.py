@@ -12,6 +12,7 @@ traffic_020: throughput against f_c for several alpha at lambda_m T_m = 0.25;
 traffic_040: throughput against lambda_m T_m for the same alphas at f_c = 1 GHz.
 The paper gives neither its alpha values nor its axis ranges; those below are this module's choice.
 """
+
 from __future__ import annotations
 
 import csv
@@ -55,7 +56,11 @@ CARRIER_FREQUENCIES_HZ = np.linspace(0.5e9, 6.0e9, 23)
 MESSAGE_LOADS = np.round(np.arange(0.05, 0.951, 0.01), 2)
 TRAFFIC_020_MESSAGE_LOAD = 0.25
 TRAFFIC_040_CARRIER_FREQUENCY_HZ = 1.0e9
-APPROACH_LABELS = {"naive": "Naive Approach", "lemma1": "Use Lemma 1", "lemma1_2": "Use Lemma 1 & 2"}
+APPROACH_LABELS = {
+    "naive": "Naive Approach",
+    "lemma1": "Use Lemma 1",
+    "lemma1_2": "Use Lemma 1 & 2",
+}
 CSV_COLUMNS = ("approach", "alpha", "f_c_hz", "lambda_m_t_m", "throughput_av_per_min")
 
 
@@ -70,7 +75,9 @@ class ThroughputPoint:
     throughput_av_per_min: float
 
 
-def paper_parameters(alpha: float, carrier_frequency_hz: float, message_load: float) -> CctcParameters:
+def paper_parameters(
+    alpha: float, carrier_frequency_hz: float, message_load: float
+) -> CctcParameters:
     """Both cells' parameters in the paper's numerical results."""
     return CctcParameters(
         carrier_frequency_hz=carrier_frequency_hz,
@@ -88,7 +95,9 @@ def two_cell_cells(params: CctcParameters, speed_mps: float) -> tuple[Cell, Cell
     """The red and green cells at a common speed, with their per-channel flows (eq. (flow), B = 1)."""
     avs = max_avs_per_channel(speed_mps, params)  # eq. (gL22) = eq. (gL2)
     return tuple(
-        Cell(name, float(cell_sum_flow_av_per_min(avs, speed_mps, geometry, params)), geometry.lanes)
+        Cell(
+            name, float(cell_sum_flow_av_per_min(avs, speed_mps, geometry, params)), geometry.lanes
+        )
         for name, geometry in (("red", RED_GEOMETRY), ("green", GREEN_GEOMETRY))
     )
 
@@ -101,7 +110,9 @@ def road_network_throughput_av_per_min(approach: str, params: CctcParameters) ->
     cells = two_cell_cells(params, v_star_mps / 2 if approach == "naive" else v_star_mps)
     if approach == "lemma1_2":
         return allocate_channels(cells, TWO_CELL_ROADS, TOTAL_CHANNELS).flows.throughput_av_per_min
-    return allocation_flows(cells, TWO_CELL_ROADS, equal_split(cells, TOTAL_CHANNELS)).throughput_av_per_min
+    return allocation_flows(
+        cells, TWO_CELL_ROADS, equal_split(cells, TOTAL_CHANNELS)
+    ).throughput_av_per_min
 
 
 def _points(settings: list[tuple[float, float, float]]) -> list[ThroughputPoint]:
@@ -121,12 +132,16 @@ def _points(settings: list[tuple[float, float, float]]) -> list[ThroughputPoint]
 
 def traffic_020_points() -> list[ThroughputPoint]:
     """Fig. traffic_020: throughput against f_c for each alpha, lambda_m T_m = 0.25."""
-    return _points([(a, f, TRAFFIC_020_MESSAGE_LOAD) for a in ALPHAS for f in CARRIER_FREQUENCIES_HZ])
+    return _points(
+        [(a, f, TRAFFIC_020_MESSAGE_LOAD) for a in ALPHAS for f in CARRIER_FREQUENCIES_HZ]
+    )
 
 
 def traffic_040_points() -> list[ThroughputPoint]:
     """Fig. traffic_040: throughput against lambda_m T_m for each alpha, f_c = 1 GHz."""
-    return _points([(a, TRAFFIC_040_CARRIER_FREQUENCY_HZ, q) for a in ALPHAS for q in MESSAGE_LOADS])
+    return _points(
+        [(a, TRAFFIC_040_CARRIER_FREQUENCY_HZ, q) for a in ALPHAS for q in MESSAGE_LOADS]
+    )
 
 
 def _write_csv(points: list[ThroughputPoint], path: pathlib.Path) -> None:
@@ -134,11 +149,18 @@ def _write_csv(points: list[ThroughputPoint], path: pathlib.Path) -> None:
         writer = csv.writer(stream)
         writer.writerow(CSV_COLUMNS)
         for p in points:
-            writer.writerow((p.approach, p.alpha, p.f_c_hz, p.lambda_m_t_m, p.throughput_av_per_min))
+            writer.writerow(
+                (p.approach, p.alpha, p.f_c_hz, p.lambda_m_t_m, p.throughput_av_per_min)
+            )
 
 
 def _plot(
-    points: list[ThroughputPoint], x_field: str, x_scale: float, x_label: str, title: str, path: pathlib.Path
+    points: list[ThroughputPoint],
+    x_field: str,
+    x_scale: float,
+    x_label: str,
+    title: str,
+    path: pathlib.Path,
 ) -> None:
     figure = Figure(figsize=(6.4, 4.8))
     axes = figure.add_subplot()

@@ -4,6 +4,7 @@ Trip duration statistics are over the trips whose route was found; P_c counts a 
 a route as 0 % covered and unsuccessful; the successful-trip percentage is the share of all
 trips (with or without a route) that were covered 100 % of their driving time.
 """
+
 from __future__ import annotations
 
 import math
@@ -46,26 +47,38 @@ def summarise(outcomes: Iterable[TripOutcome]) -> list[AlgorithmSummary]:
     by_algorithm: dict[str, list[TripOutcome]] = {}
     for outcome in outcomes:
         by_algorithm.setdefault(outcome.algorithm, []).append(outcome)
-    order = sorted(by_algorithm, key=lambda a: (ALGORITHM_ORDER.index(a) if a in ALGORITHM_ORDER else 99, a))
+    order = sorted(
+        by_algorithm, key=lambda a: (ALGORITHM_ORDER.index(a) if a in ALGORITHM_ORDER else 99, a)
+    )
     summaries = []
     for algorithm in order:
         trips = by_algorithm[algorithm]
         durations = np.array([t.trip_duration_s for t in trips if t.route_found])
         covered = np.array([t.covered_fraction if t.route_found else 0.0 for t in trips])
-        summaries.append(AlgorithmSummary(
-            algorithm, len(trips), len(durations),
-            float(np.median(durations)) if len(durations) else math.nan,
-            float(np.percentile(durations, 90)) if len(durations) else math.nan,
-            float(covered.mean()), 100.0 * sum(t.success for t in trips) / len(trips)))
+        summaries.append(
+            AlgorithmSummary(
+                algorithm,
+                len(trips),
+                len(durations),
+                float(np.median(durations)) if len(durations) else math.nan,
+                float(np.percentile(durations, 90)) if len(durations) else math.nan,
+                float(covered.mean()),
+                100.0 * sum(t.success for t in trips) / len(trips),
+            )
+        )
     return summaries
 
 
 def format_table(summaries: list[AlgorithmSummary]) -> str:
     """A plain-text table (also valid Markdown)."""
-    lines = ["| algorithm | trips | routes | median duration (s) | p90 duration (s) | mean P_c | successful trips |",
-             "| --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
+    lines = [
+        "| algorithm | trips | routes | median duration (s) | p90 duration (s) | mean P_c | successful trips |",
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: |",
+    ]
     for s in summaries:
-        lines.append(f"| {ALGORITHM_LABELS.get(s.algorithm, s.algorithm)} | {s.trips} | {s.routes_found} | "
-                     f"{s.median_duration_s:.1f} | {s.p90_duration_s:.1f} | {100 * s.mean_covered_fraction:.1f} % | "
-                     f"{s.success_pct:.1f} % |")
+        lines.append(
+            f"| {ALGORITHM_LABELS.get(s.algorithm, s.algorithm)} | {s.trips} | {s.routes_found} | "
+            f"{s.median_duration_s:.1f} | {s.p90_duration_s:.1f} | {100 * s.mean_covered_fraction:.1f} % | "
+            f"{s.success_pct:.1f} % |"
+        )
     return "\n".join(lines)

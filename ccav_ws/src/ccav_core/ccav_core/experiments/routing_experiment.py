@@ -19,6 +19,7 @@ Seeds: trial t uses ``trial_seed(seed, t)`` for its ESM (``EsmSpec.speeds``), it
 (``default_rng((trial seed, 2))``) and the greedy baselines, so results do not depend on how
 trials are spread over the workers (forked processes, Linux, one BLAS thread each).
 """
+
 from __future__ import annotations
 
 import csv
@@ -59,15 +60,46 @@ from ccav_core.routing.registry import PAPER_COMPARISON
 from ccav_core.sim.trip import TripTrace, drive
 
 ALGORITHMS = PAPER_COMPARISON  # the four methods of section III-B
-ROAD_ALGORITHMS = tuple(a for a in ALGORITHMS if not REGISTRY[a].uses_cells)  # routes independent of the cells
+ROAD_ALGORITHMS = tuple(
+    a for a in ALGORITHMS if not REGISTRY[a].uses_cells
+)  # routes independent of the cells
 DEFAULT_SEED = 2020
-TRIAL_COLUMNS = ("trial", "algorithm", "gamma_mbps", "n_bs", "route_found", "trip_duration_s",
-                 "covered_fraction", "success")
+TRIAL_COLUMNS = (
+    "trial",
+    "algorithm",
+    "gamma_mbps",
+    "n_bs",
+    "route_found",
+    "trip_duration_s",
+    "covered_fraction",
+    "success",
+)
 CHUNK_TRIALS = 8  # trials per task sent to a worker
 SWEEP_FIGURES = (  # name, x column, summary field, x label, y label, title
-    ("coverage_snr", "gamma_mbps", "success_pct", "gamma (Mbit/s)", "successful trips (%)", "Successful trips vs gamma"),
-    ("coverage_bs", "n_bs", "mean_covered_fraction", "number of BSs", "mean P_c (%)", "Mean P_c vs BSs"),
-    ("satisfactory_bs", "n_bs", "success_pct", "number of BSs", "successful trips (%)", "Successful trips vs BSs"),
+    (
+        "coverage_snr",
+        "gamma_mbps",
+        "success_pct",
+        "gamma (Mbit/s)",
+        "successful trips (%)",
+        "Successful trips vs gamma",
+    ),
+    (
+        "coverage_bs",
+        "n_bs",
+        "mean_covered_fraction",
+        "number of BSs",
+        "mean P_c (%)",
+        "Mean P_c vs BSs",
+    ),
+    (
+        "satisfactory_bs",
+        "n_bs",
+        "success_pct",
+        "number of BSs",
+        "successful trips (%)",
+        "Successful trips vs BSs",
+    ),
 )
 
 
@@ -82,11 +114,20 @@ class ExperimentConfig:
     bs_counts: tuple[int, ...]
 
 
-FULL = ExperimentConfig(trials=10_000, sweep_trials=1_000, gamma_mbps=55.0,
-                        gamma_sweep_mbps=(30.0, 40.0, 50.0, 55.0, 60.0, 70.0, 80.0),
-                        bs_counts=tuple(range(9, 34, 4)))
-QUICK = ExperimentConfig(trials=200, sweep_trials=100, gamma_mbps=55.0,
-                         gamma_sweep_mbps=(30.0, 40.0, 55.0, 70.0, 80.0), bs_counts=(9, 21, 33))
+FULL = ExperimentConfig(
+    trials=10_000,
+    sweep_trials=1_000,
+    gamma_mbps=55.0,
+    gamma_sweep_mbps=(30.0, 40.0, 50.0, 55.0, 60.0, 70.0, 80.0),
+    bs_counts=tuple(range(9, 34, 4)),
+)
+QUICK = ExperimentConfig(
+    trials=200,
+    sweep_trials=100,
+    gamma_mbps=55.0,
+    gamma_sweep_mbps=(30.0, 40.0, 55.0, 70.0, 80.0),
+    bs_counts=(9, 21, 33),
+)
 
 
 @dataclass(frozen=True)
@@ -124,7 +165,9 @@ def random_trial(network: RoadNetwork, speeds_mps: Sequence[float], seed: int, t
     own = trial_seed(seed, trial)
     esm = EsmSpec("random", tuple(speeds_mps)).speeds(network, seed=own)
     candidates = network.largest_component
-    start, goal = candidates[np.random.default_rng((own, 2)).choice(len(candidates), 2, replace=False)]
+    start, goal = candidates[
+        np.random.default_rng((own, 2)).choice(len(candidates), 2, replace=False)
+    ]
     return Trial(trial, own, esm, int(start), int(goal))
 
 
@@ -135,20 +178,33 @@ def speed_class(speeds_mps: NDArray[np.float64], classes_mps: Sequence[float]) -
 
 
 # ---------------------------------------------------------------------- coverage tables
-def coverage_table(layout: BinLayout, radio: RadioModel, speeds_mps: Sequence[float], gamma_mbps: float,
-                   epsilon: float) -> NDArray[np.bool_]:
+def coverage_table(
+    layout: BinLayout,
+    radio: RadioModel,
+    speeds_mps: Sequence[float],
+    gamma_mbps: float,
+    epsilon: float,
+) -> NDArray[np.bool_]:
     """(S, n_bins, K): P(rate > gamma) >= 1 - epsilon at bin centres, per speed class."""
     m = layout.network.n_segments
-    return np.stack([model_covered_bins(layout, radio, np.full(m, v), gamma_mbps, epsilon) for v in speeds_mps])
+    return np.stack(
+        [model_covered_bins(layout, radio, np.full(m, v), gamma_mbps, epsilon) for v in speeds_mps]
+    )
 
 
-def lookup_covered_fraction(trace: TripTrace, layout: BinLayout, best_covered: NDArray[np.bool_],
-                            speeds_mps: Sequence[float]) -> float:
+def lookup_covered_fraction(
+    trace: TripTrace,
+    layout: BinLayout,
+    best_covered: NDArray[np.bool_],
+    speeds_mps: Sequence[float],
+) -> float:
     """P_c of a trace sampled every bin length: ``trip.covered_fraction`` by table look-up;
     ``best_covered`` (S, n_bins) says whether some BS meets the requirement in a bin at a class."""
     if len(trace) == 0:
         return 1.0
-    covered = best_covered[speed_class(trace.speed_mps, speeds_mps), layout.bin_index(trace.segment_id, trace.offset_m)]
+    covered = best_covered[
+        speed_class(trace.speed_mps, speeds_mps), layout.bin_index(trace.segment_id, trace.offset_m)
+    ]
     return 1.0 - float(np.dot(~covered, trace.dt_s) / trace.dt_s.sum())  # as trip.covered_fraction
 
 
@@ -175,16 +231,22 @@ class PointModel:
         """The gamma-rate cells at an ESM: each segment's bins judged at its ESM speed."""
         layout = self.builder.layout
         bin_class = speed_class(esm_speeds_mps, self.speeds_mps)[layout.bin_segment]
-        return self.builder.build(self.covered[bin_class, np.arange(layout.n_bins)], self.gamma_mbps, self.epsilon)
+        return self.builder.build(
+            self.covered[bin_class, np.arange(layout.n_bins)], self.gamma_mbps, self.epsilon
+        )
 
     def snapshot(self, trial: Trial) -> RoutingSnapshot:
-        return build_snapshot(self.builder.layout.network, trial.esm_speeds_mps, [self.cells(trial.esm_speeds_mps)])
+        return build_snapshot(
+            self.builder.layout.network, trial.esm_speeds_mps, [self.cells(trial.esm_speeds_mps)]
+        )
 
     def route(self, snapshot: RoutingSnapshot, trial: Trial, algorithm: str) -> RouteResult:
         return route(snapshot, trial.start, trial.goal, self.gamma_mbps, algorithm, seed=trial.seed)
 
     def covered_fraction(self, trace: TripTrace) -> float:
-        return lookup_covered_fraction(trace, self.builder.layout, self.best_covered, self.speeds_mps)
+        return lookup_covered_fraction(
+            trace, self.builder.layout, self.best_covered, self.speeds_mps
+        )
 
 
 # ---------------------------------------------------------------------- workers
@@ -210,17 +272,26 @@ class _TrialOutcome:
 
 
 _WORKER: dict[str, _Setup] = {}  # this process's setup, set once per worker by _init_worker
-OPENBLAS_SET_THREADS = ("scipy_openblas_set_num_threads64_", "scipy_openblas_set_num_threads", "openblas_set_num_threads")
+OPENBLAS_SET_THREADS = (
+    "scipy_openblas_set_num_threads64_",
+    "scipy_openblas_set_num_threads",
+    "openblas_set_num_threads",
+)
 
 
 def _one_blas_thread() -> None:
     """One OpenBLAS thread in this process (Linux): two workers' spin-waiting BLAS threads on two
     cores halve the speed of CellBuilder.build's matrix products."""
     with open("/proc/self/maps") as maps:
-        libraries = sorted({line.split()[-1] for line in maps if "openblas" in line.rsplit("/", 1)[-1]})
+        libraries = sorted(
+            {line.split()[-1] for line in maps if "openblas" in line.rsplit("/", 1)[-1]}
+        )
     for path in libraries:
         library = ctypes.CDLL(path)
-        setter = next((getattr(library, name) for name in OPENBLAS_SET_THREADS if hasattr(library, name)), None)
+        setter = next(
+            (getattr(library, name) for name in OPENBLAS_SET_THREADS if hasattr(library, name)),
+            None,
+        )
         if setter is not None:
             setter(1)
 
@@ -250,8 +321,11 @@ def _run_trial(setup: _Setup, index: int) -> _TrialOutcome:
                 result, trace = road[algorithm]
             else:
                 result = point.route(snapshot, trial, algorithm)
-                trace = (drive(network, result.segment_ids, trial.esm_speeds_mps, setup.bin_length_m)
-                         if result.status == RouteStatus.OK else None)
+                trace = (
+                    drive(network, result.segment_ids, trial.esm_speeds_mps, setup.bin_length_m)
+                    if result.status == RouteStatus.OK
+                    else None
+                )
                 if algorithm in ROAD_ALGORITHMS:
                     road[algorithm] = result, trace
             if trace is not None:
@@ -275,8 +349,9 @@ def _run_all(setup: _Setup, trials: int, workers: int) -> list[_TrialOutcome]:
             finally:
                 _WORKER.clear()
         else:
-            with ProcessPoolExecutor(workers, multiprocessing.get_context("fork"), _init_worker,
-                                     (setup, True)) as pool:
+            with ProcessPoolExecutor(
+                workers, multiprocessing.get_context("fork"), _init_worker, (setup, True)
+            ) as pool:
                 for batch in pool.map(_run_trials, chunks):
                     results += batch
                     bar.update(len(batch))
@@ -284,13 +359,17 @@ def _run_all(setup: _Setup, trials: int, workers: int) -> list[_TrialOutcome]:
 
 
 # ---------------------------------------------------------------------- the experiment
-def deployments(scenario: Scenario, bs_counts: Sequence[int]) -> tuple[list[NDArray[np.float64]], dict[int, int]]:
+def deployments(
+    scenario: Scenario, bs_counts: Sequence[int]
+) -> tuple[list[NDArray[np.float64]], dict[int, int]]:
     """BS deployments: the scenario's first, then ``count`` BSs on a lattice snapped to RIs for
     each count (the scenario's own when equal); and the deployment index of each count."""
     network = scenario.network
     found, index = [scenario.bs_xy_m], {}
     for count in bs_counts:
-        xy = network.intersection_xy_m[network.nearest_intersection(lattice_positions(count, network.bounding_box_m()))]
+        xy = network.intersection_xy_m[
+            network.nearest_intersection(lattice_positions(count, network.bounding_box_m()))
+        ]
         same = [i for i, other in enumerate(found) if np.array_equal(other, xy)]
         if not same:
             found.append(xy)
@@ -298,8 +377,14 @@ def deployments(scenario: Scenario, bs_counts: Sequence[int]) -> tuple[list[NDAr
     return found, index
 
 
-def run_experiment(output_dir: pathlib.Path, quick: bool = False, seed: int = DEFAULT_SEED, workers: int = 2,
-                   scenario: str | None = None, config: ExperimentConfig | None = None) -> ExperimentResult:
+def run_experiment(
+    output_dir: pathlib.Path,
+    quick: bool = False,
+    seed: int = DEFAULT_SEED,
+    workers: int = 2,
+    scenario: str | None = None,
+    config: ExperimentConfig | None = None,
+) -> ExperimentResult:
     """Run the experiment (``config``, else FULL or QUICK) on ``scenario`` (a YAML path; None:
     the packaged Manhattan one) with ``workers`` processes; write the figures, their CSVs,
     trials.csv, summary.csv and parameters.json into ``output_dir``."""
@@ -309,13 +394,31 @@ def run_experiment(output_dir: pathlib.Path, quick: bool = False, seed: int = DE
     layout = BinLayout(network, loaded.bin_length_m)
     bs_xy, bs_index = deployments(loaded, config.bs_counts)
     builders = [CellBuilder(layout, xy) for xy in bs_xy]
-    radios = [loaded.radio_model()] + [RadioModel(network, xy, loaded.radio, loaded.seed) for xy in bs_xy[1:]]
-    keys = list(dict.fromkeys([(0, config.gamma_mbps), *((0, g) for g in config.gamma_sweep_mbps),
-                               *((bs_index[k], config.gamma_mbps) for k in config.bs_counts)]))
-    points = tuple(PointModel(g, loaded.epsilon, speeds, builders[d],
-                              coverage_table(layout, radios[d], speeds, g, loaded.epsilon))
-                   for d, g in tqdm(keys, desc="coverage tables", file=sys.stderr))
-    setup = _Setup(network, loaded.bin_length_m, speeds, seed, min(config.sweep_trials, config.trials), points)
+    radios = [loaded.radio_model()] + [
+        RadioModel(network, xy, loaded.radio, loaded.seed) for xy in bs_xy[1:]
+    ]
+    keys = list(
+        dict.fromkeys(
+            [
+                (0, config.gamma_mbps),
+                *((0, g) for g in config.gamma_sweep_mbps),
+                *((bs_index[k], config.gamma_mbps) for k in config.bs_counts),
+            ]
+        )
+    )
+    points = tuple(
+        PointModel(
+            g,
+            loaded.epsilon,
+            speeds,
+            builders[d],
+            coverage_table(layout, radios[d], speeds, g, loaded.epsilon),
+        )
+        for d, g in tqdm(keys, desc="coverage tables", file=sys.stderr)
+    )
+    setup = _Setup(
+        network, loaded.bin_length_m, speeds, seed, min(config.sweep_trials, config.trials), points
+    )
     outcomes = _run_all(setup, config.trials, workers)
 
     def summary(key: tuple[int, float], trials: int) -> list[AlgorithmSummary]:
@@ -323,62 +426,133 @@ def run_experiment(output_dir: pathlib.Path, quick: bool = False, seed: int = DE
 
     main = _point_outcomes(outcomes, 0)
     gamma_sweep = {g: summary((0, g), setup.sweep_trials) for g in config.gamma_sweep_mbps}
-    bs_sweep = {k: summary((bs_index[k], config.gamma_mbps), setup.sweep_trials) for k in config.bs_counts}
+    bs_sweep = {
+        k: summary((bs_index[k], config.gamma_mbps), setup.sweep_trials) for k in config.bs_counts
+    }
     parameters = _parameters(loaded, config, seed, quick, bs_xy, bs_index)
     summaries = summarise(main)
-    paths = _write_outputs(output_dir, main, len(loaded.bs_xy_m), summaries, gamma_sweep, bs_sweep, parameters,
-                           config.gamma_mbps)
+    paths = _write_outputs(
+        output_dir,
+        main,
+        len(loaded.bs_xy_m),
+        summaries,
+        gamma_sweep,
+        bs_sweep,
+        parameters,
+        config.gamma_mbps,
+    )
     return ExperimentResult(summaries, gamma_sweep, bs_sweep, parameters, paths)
 
 
 def _point_outcomes(outcomes: Sequence[_TrialOutcome], point: int) -> list[TripOutcome]:
     """TripOutcomes of every trial (in order) and algorithm at one point."""
-    return [TripOutcome(a, bool(o.found[point, i]), float(o.duration_s[point, i]),
-                        float(o.covered_fraction[point, i])) for o in outcomes for i, a in enumerate(ALGORITHMS)]
+    return [
+        TripOutcome(
+            a,
+            bool(o.found[point, i]),
+            float(o.duration_s[point, i]),
+            float(o.covered_fraction[point, i]),
+        )
+        for o in outcomes
+        for i, a in enumerate(ALGORITHMS)
+    ]
 
 
-def _parameters(scenario: Scenario, config: ExperimentConfig, seed: int, quick: bool,
-                bs_xy: list[NDArray[np.float64]], bs_index: dict[int, int]) -> dict:
+def _parameters(
+    scenario: Scenario,
+    config: ExperimentConfig,
+    seed: int,
+    quick: bool,
+    bs_xy: list[NDArray[np.float64]],
+    bs_index: dict[int, int],
+) -> dict:
     """Everything the results depend on (a rerun with these gives identical files)."""
     return {
-        "seed": seed, "quick": quick, **dataclasses.asdict(config),
-        "scenario": {"name": scenario.name, "source": scenario.source, "radio_seed": scenario.seed,
-                     "epsilon": scenario.epsilon, "bin_length_m": scenario.bin_length_m,
-                     "speed_classes_mps": list(scenario.speed_classes_mps),
-                     "bs_xy_m": scenario.bs_xy_m.tolist()},
+        "seed": seed,
+        "quick": quick,
+        **dataclasses.asdict(config),
+        "scenario": {
+            "name": scenario.name,
+            "source": scenario.source,
+            "radio_seed": scenario.seed,
+            "epsilon": scenario.epsilon,
+            "bin_length_m": scenario.bin_length_m,
+            "speed_classes_mps": list(scenario.speed_classes_mps),
+            "bs_xy_m": scenario.bs_xy_m.tolist(),
+        },
         "bs_sweep_xy_m": {str(k): bs_xy[d].tolist() for k, d in bs_index.items()},
         "algorithms": list(ALGORITHMS),
         "seeding": "trial t: s = SeedSequence((seed, t)).generate_state(1)[0]; ESM = EsmSpec('random', "
-                   "speed_classes_mps).speeds(network, seed=s); start, goal = C[default_rng((s, 2)).choice("
-                   "len(C), 2, replace=False)], C = the RIs of the largest strongly connected component; "
-                   "greedy baselines: route(..., seed=s)",
+        "speed_classes_mps).speeds(network, seed=s); start, goal = C[default_rng((s, 2)).choice("
+        "len(C), 2, replace=False)], C = the RIs of the largest strongly connected component; "
+        "greedy baselines: route(..., seed=s)",
         "pairs_component_intersections": int(len(scenario.network.largest_component)),
     }
 
 
 # ---------------------------------------------------------------------- outputs
-def _write_outputs(output_dir: pathlib.Path, main: list[TripOutcome], n_bs: int, summaries: list[AlgorithmSummary],
-                   gamma_sweep: dict[float, list[AlgorithmSummary]], bs_sweep: dict[int, list[AlgorithmSummary]],
-                   parameters: dict, gamma_mbps: float) -> list[pathlib.Path]:
+def _write_outputs(
+    output_dir: pathlib.Path,
+    main: list[TripOutcome],
+    n_bs: int,
+    summaries: list[AlgorithmSummary],
+    gamma_sweep: dict[float, list[AlgorithmSummary]],
+    bs_sweep: dict[int, list[AlgorithmSummary]],
+    parameters: dict,
+    gamma_mbps: float,
+) -> list[pathlib.Path]:
     output_dir.mkdir(parents=True, exist_ok=True)
     paths = [output_dir / "parameters.json", output_dir / "trials.csv", output_dir / "summary.csv"]
     paths[0].write_text(json.dumps(parameters, indent=2) + "\n")
-    _write_csv(paths[1], TRIAL_COLUMNS, [
-        (i // len(ALGORITHMS), o.algorithm, gamma_mbps, n_bs, int(o.route_found),
-         "" if math.isnan(o.trip_duration_s) else repr(o.trip_duration_s), repr(o.covered_fraction), int(o.success))
-        for i, o in enumerate(main)])
-    _write_csv(paths[2], [f.name for f in dataclasses.fields(AlgorithmSummary)],
-               [dataclasses.astuple(s) for s in summaries])
+    _write_csv(
+        paths[1],
+        TRIAL_COLUMNS,
+        [
+            (
+                i // len(ALGORITHMS),
+                o.algorithm,
+                gamma_mbps,
+                n_bs,
+                int(o.route_found),
+                "" if math.isnan(o.trip_duration_s) else repr(o.trip_duration_s),
+                repr(o.covered_fraction),
+                int(o.success),
+            )
+            for i, o in enumerate(main)
+        ],
+    )
+    _write_csv(
+        paths[2],
+        [f.name for f in dataclasses.fields(AlgorithmSummary)],
+        [dataclasses.astuple(s) for s in summaries],
+    )
     paths += plot_cdfs(main, output_dir, gamma_mbps)  # Figs. cdf_time, cdf_coverage
     for name, x_name, field, xlabel, ylabel, title in SWEEP_FIGURES:
-        sweep, fixed = (gamma_sweep, f"{n_bs} BSs") if x_name == "gamma_mbps" else \
-            (bs_sweep, f"gamma = {gamma_mbps:g} Mbit/s")
-        rows = [(x, s.algorithm, s.trips, s.routes_found, getattr(s, field)) for x, ss in sweep.items() for s in ss]
-        _write_csv(output_dir / f"{name}.csv", (x_name, "algorithm", "trips", "routes_found", field), rows)
+        sweep, fixed = (
+            (gamma_sweep, f"{n_bs} BSs")
+            if x_name == "gamma_mbps"
+            else (bs_sweep, f"gamma = {gamma_mbps:g} Mbit/s")
+        )
+        rows = [
+            (x, s.algorithm, s.trips, s.routes_found, getattr(s, field))
+            for x, ss in sweep.items()
+            for s in ss
+        ]
+        _write_csv(
+            output_dir / f"{name}.csv", (x_name, "algorithm", "trips", "routes_found", field), rows
+        )
         scale = 100.0 if field == "mean_covered_fraction" else 1.0
         points = {a: [(x, y * scale) for x, b, _, _, y in rows if b == a] for a in ALGORITHMS}
-        paths += [output_dir / f"{name}.csv", plot_sweep(points, xlabel, ylabel, f"{title} ({fixed}, {rows[0][2]} ESMs)",
-                                                         output_dir / f"{name}.png")]
+        paths += [
+            output_dir / f"{name}.csv",
+            plot_sweep(
+                points,
+                xlabel,
+                ylabel,
+                f"{title} ({fixed}, {rows[0][2]} ESMs)",
+                output_dir / f"{name}.png",
+            ),
+        ]
     return paths
 
 

@@ -14,7 +14,9 @@ def frozen(array: NDArray) -> NDArray:
     return array
 
 
-def check_speeds(esm_speeds_mps: ArrayLike, n_segments: int, error: type[CcavError]) -> NDArray[np.float64]:
+def check_speeds(
+    esm_speeds_mps: ArrayLike, n_segments: int, error: type[CcavError]
+) -> NDArray[np.float64]:
     """ESM speeds as a read-only (n_segments,) copy; raises `error` unless finite and >= 0."""
     speed = np.array(esm_speeds_mps, dtype=np.float64)
     if speed.shape != (n_segments,) or not (np.isfinite(speed) & (speed >= 0)).all():

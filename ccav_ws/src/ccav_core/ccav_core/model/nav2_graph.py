@@ -13,6 +13,7 @@ from its end node to its start node (the first in file order; mutual pairs only)
 centre line when neither has its own geometry. Nav2 graphs carry no turn restrictions: every
 move at a node is allowed.
 """
+
 from __future__ import annotations
 
 import json
@@ -35,7 +36,9 @@ class _Invalid(ValueError):
     """A fault inside the document (prefixed with the file by load_nav2_graph)."""
 
 
-def load_nav2_graph(path: str | Path, lanes: int = 1, speed_limit_mps: float = 13.89) -> RoadNetwork:
+def load_nav2_graph(
+    path: str | Path, lanes: int = 1, speed_limit_mps: float = 13.89
+) -> RoadNetwork:
     """Read a nav2_route GeoJSON graph file into a RoadNetwork (see the module docstring)."""
     path = Path(path)
     if not path.is_file():
@@ -60,15 +63,26 @@ def _network(document: Any, lanes: int, speed_limit_mps: float) -> RoadNetwork:
         geometry = feature.get("geometry") if isinstance(feature, dict) else None
         properties = feature.get("properties") if isinstance(feature, dict) else None
         kind = geometry.get("type") if isinstance(geometry, dict) else None
-        if not isinstance(properties, dict) or kind not in ("Point", "LineString", "MultiLineString"):
-            raise _Invalid(f"features[{i}]: must be a Point node or a (Multi)LineString edge with properties")
+        if not isinstance(properties, dict) or kind not in (
+            "Point",
+            "LineString",
+            "MultiLineString",
+        ):
+            raise _Invalid(
+                f"features[{i}]: must be a Point node or a (Multi)LineString edge with properties"
+            )
         if kind == "Point":
             node_id = _integer(properties.get("id"), f"features[{i}].properties.id")
             if node_id in nodes:
                 raise _Invalid(f"features[{i}].properties.id: node id {node_id} appears twice")
-            nodes[node_id] = tuple(_points([geometry.get("coordinates")], f"features[{i}].geometry")[0])
+            nodes[node_id] = tuple(
+                _points([geometry.get("coordinates")], f"features[{i}].geometry")[0]
+            )
         else:
-            ends = [_integer(properties.get(k), f"features[{i}].properties.{k}") for k in ("id", "startid", "endid")]
+            ends = [
+                _integer(properties.get(k), f"features[{i}].properties.{k}")
+                for k in ("id", "startid", "endid")
+            ]
             coordinates = geometry.get("coordinates") or []
             parts = coordinates if kind == "MultiLineString" else [coordinates]
             if not isinstance(parts, list) or not all(isinstance(p, list) for p in parts):
@@ -86,7 +100,9 @@ def _network(document: Any, lanes: int, speed_limit_mps: float) -> RoadNetwork:
         for node in (start, end):
             if node not in nodes:
                 raise _Invalid(f"edge {edge_id}: node {node} is not a node of the graph")
-        shape = np.array(points if len(points) >= 2 else [nodes[start], nodes[end]], dtype=np.float64)
+        shape = np.array(
+            points if len(points) >= 2 else [nodes[start], nodes[end]], dtype=np.float64
+        )
         seg_from.append(index[start])
         seg_to.append(index[end])
         shapes.append(shape)
@@ -98,7 +114,9 @@ def _network(document: Any, lanes: int, speed_limit_mps: float) -> RoadNetwork:
     first_by_pair: dict[tuple[int, int], int] = {}
     for k, pair in enumerate(zip(seg_from, seg_to)):
         first_by_pair.setdefault(pair, k)
-    reverse = np.array([first_by_pair.get((t, f), -1) for f, t in zip(seg_from, seg_to)], dtype=np.int64)
+    reverse = np.array(
+        [first_by_pair.get((t, f), -1) for f, t in zip(seg_from, seg_to)], dtype=np.int64
+    )
     reverse[(reverse >= 0) & (reverse[np.maximum(reverse, 0)] != np.arange(len(edges)))] = -1
     reverse[np.array(seg_from) == np.array(seg_to)] = -1
     try:
@@ -106,11 +124,18 @@ def _network(document: Any, lanes: int, speed_limit_mps: float) -> RoadNetwork:
     except (TypeError, ValueError):
         raise _Invalid("metadata.speed_limit_mps: must be numbers") from None
     return RoadNetwork(
-        intersection_xy_m=xy, segment_from=np.array(seg_from), segment_to=np.array(seg_to),
-        segment_length_m=length, segment_lanes=np.array(seg_lanes), segment_speed_limit_mps=speeds,
-        segment_reverse=reverse, shape_xy_m=np.vstack(shapes),
+        intersection_xy_m=xy,
+        segment_from=np.array(seg_from),
+        segment_to=np.array(seg_to),
+        segment_length_m=length,
+        segment_lanes=np.array(seg_lanes),
+        segment_speed_limit_mps=speeds,
+        segment_reverse=reverse,
+        shape_xy_m=np.vstack(shapes),
         shape_offsets=np.concatenate([[0], np.cumsum([len(s) for s in shapes])]),
-        intersection_names=tuple(str(n) for n in used), segment_names=tuple(str(e[0]) for e in edges))
+        intersection_names=tuple(str(n) for n in used),
+        segment_names=tuple(str(e[0]) for e in edges),
+    )
 
 
 def _integer(value: Any, where: str) -> int:
@@ -122,8 +147,14 @@ def _integer(value: Any, where: str) -> int:
 def _points(values: list, where: str) -> list[list[float]]:
     points = []
     for value in values:
-        if not isinstance(value, list) or len(value) < 2 or not all(
-                isinstance(c, (int, float)) and not isinstance(c, bool) and math.isfinite(c) for c in value[:2]):
+        if (
+            not isinstance(value, list)
+            or len(value) < 2
+            or not all(
+                isinstance(c, (int, float)) and not isinstance(c, bool) and math.isfinite(c)
+                for c in value[:2]
+            )
+        ):
             raise _Invalid(f"{where}: coordinates must be finite [x, y] pairs")
         points.append([float(value[0]), float(value[1])])
     return points

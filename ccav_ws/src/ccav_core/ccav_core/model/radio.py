@@ -99,20 +99,35 @@ class RadioParameters:
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
-            if isinstance(value, bool) or not isinstance(value, (int, float, np.number)) \
-                    or not np.isfinite(value):
+            if (
+                isinstance(value, bool)
+                or not isinstance(value, (int, float, np.number))
+                or not np.isfinite(value)
+            ):
                 raise RadioModelError(f"{f.name}: must be a finite number")
             if f.type == "int":
                 if int(value) != value:
                     raise RadioModelError(f"{f.name}: must be an integer")
                 object.__setattr__(self, f.name, int(value))
-        positive = ("carrier_frequency_hz", "bandwidth_hz", "antennas", "users_per_bs",
-                    "csi_delay_s", "los_half_width_m", "shadowing_decorrelation_m",
-                    "shadowing_grid_m")
+        positive = (
+            "carrier_frequency_hz",
+            "bandwidth_hz",
+            "antennas",
+            "users_per_bs",
+            "csi_delay_s",
+            "los_half_width_m",
+            "shadowing_decorrelation_m",
+            "shadowing_grid_m",
+        )
         for name in positive:
             if getattr(self, name) <= 0:
                 raise RadioModelError(f"{name}: must be > 0")
-        for name in ("shadowing_scale", "hardening_scale", "measurement_noise_std", "noise_figure_db"):
+        for name in (
+            "shadowing_scale",
+            "hardening_scale",
+            "measurement_noise_std",
+            "noise_figure_db",
+        ):
             if getattr(self, name) < 0:
                 raise RadioModelError(f"{name}: must be >= 0")
         for name in ("bs_height_m", "ms_height_m"):
@@ -129,10 +144,20 @@ class RadioModel:
     against each other over ``xy_m.shape[:-1]``, and return arrays of the broadcast shape.
     """
 
-    def __init__(self, network: RoadNetwork, bs_xy_m: ArrayLike,
-                 parameters: RadioParameters = RadioParameters(), seed: int = 0) -> None:
+    def __init__(
+        self,
+        network: RoadNetwork,
+        bs_xy_m: ArrayLike,
+        parameters: RadioParameters = RadioParameters(),
+        seed: int = 0,
+    ) -> None:
         bs_xy = np.array(bs_xy_m, dtype=np.float64)
-        if bs_xy.ndim != 2 or bs_xy.shape[1] != 2 or len(bs_xy) == 0 or not np.isfinite(bs_xy).all():
+        if (
+            bs_xy.ndim != 2
+            or bs_xy.shape[1] != 2
+            or len(bs_xy) == 0
+            or not np.isfinite(bs_xy).all()
+        ):
             raise RadioModelError("bs_xy_m: must be a finite (K, 2) array with K >= 1")
         bs_xy.flags.writeable = False
         self.network = network
@@ -166,7 +191,11 @@ class RadioModel:
         origin = np.array([min(x0, bs_x0) - margin, min(y0, bs_y0) - margin])
         size = np.array([max(x1, bs_x1) + margin, max(y1, bs_y1) + margin]) - origin
         nx_, ny_ = (np.ceil(size / p.shadowing_grid_m).astype(int) + 1).tolist()
-        noise = np.random.default_rng(self.seed).standard_normal((self.n_bs, ny_, nx_)).astype(np.float32)
+        noise = (
+            np.random.default_rng(self.seed)
+            .standard_normal((self.n_bs, ny_, nx_))
+            .astype(np.float32)
+        )
         kernel_std = 0.5 * p.shadowing_decorrelation_m / p.shadowing_grid_m
         smooth = gaussian_filter(noise, sigma=(0.0, kernel_std, kernel_std), mode="reflect")
         smooth /= smooth.std(axis=(1, 2), keepdims=True)
@@ -182,8 +211,9 @@ class RadioModel:
         i0 = np.floor(g).astype(np.int64)
         w = g - i0
         ix, iy, wx, wy = i0[..., 0], i0[..., 1], w[..., 0, None], w[..., 1, None]
-        return ((1 - wy) * ((1 - wx) * f[iy, ix] + wx * f[iy, ix + 1])
-                + wy * ((1 - wx) * f[iy + 1, ix] + wx * f[iy + 1, ix + 1]))
+        return (1 - wy) * ((1 - wx) * f[iy, ix] + wx * f[iy, ix + 1]) + wy * (
+            (1 - wx) * f[iy + 1, ix] + wx * f[iy + 1, ix + 1]
+        )
 
     def los(self, xy_m: ArrayLike) -> NDArray[np.bool_]:
         """Line of sight from each position (..., 2) to each BS: (..., K) (street-canyon rule)."""
@@ -191,11 +221,18 @@ class RadioModel:
         width = self.parameters.los_half_width_m
         segment, offset, distance = self.network.project(xy)
         on_road = segment >= 0
-        heading = self.network.heading_at(np.where(on_road, segment, 0), np.where(on_road, offset, 0.0))
+        heading = self.network.heading_at(
+            np.where(on_road, segment, 0), np.where(on_road, offset, 0.0)
+        )
         to_bs = self.bs_xy_m - xy[..., None, :]  # (..., K, 2)
         along_point = np.abs(_cross(heading[..., None, :], to_bs)) <= width  # rule (a)
-        along_bs = np.stack([(np.abs(_cross(direction, xy[..., None, :] - foot)) <= width).any(axis=-1)
-                             for foot, direction in self._street_lines], axis=-1)  # rule (b)
+        along_bs = np.stack(
+            [
+                (np.abs(_cross(direction, xy[..., None, :] - foot)) <= width).any(axis=-1)
+                for foot, direction in self._street_lines
+            ],
+            axis=-1,
+        )  # rule (b)
         return (along_point | along_bs) & (distance <= width)[..., None]
 
     def path_loss_db(self, xy_m: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -209,10 +246,19 @@ class RadioModel:
         breakpoint_m = 4.0 * h_bs * h_ms * p.carrier_frequency_hz / SPEED_OF_LIGHT_MPS
         d_los = np.maximum(d, 10.0)  # WINNER II D1.1.2 Table 4-4, scenario C2
         los_near = 26.0 * np.log10(d_los) + 39.0 + 20.0 * np.log10(f_ghz / 5.0)
-        los_far = (40.0 * np.log10(d_los) + 13.47 - 14.0 * np.log10(h_bs) - 14.0 * np.log10(h_ms)
-                   + 6.0 * np.log10(f_ghz / 5.0))
-        nlos = ((44.9 - 6.55 * np.log10(p.bs_height_m)) * np.log10(np.maximum(d, 50.0)) + 34.46
-                + 5.83 * np.log10(p.bs_height_m) + 23.0 * np.log10(f_ghz / 5.0))
+        los_far = (
+            40.0 * np.log10(d_los)
+            + 13.47
+            - 14.0 * np.log10(h_bs)
+            - 14.0 * np.log10(h_ms)
+            + 6.0 * np.log10(f_ghz / 5.0)
+        )
+        nlos = (
+            (44.9 - 6.55 * np.log10(p.bs_height_m)) * np.log10(np.maximum(d, 50.0))
+            + 34.46
+            + 5.83 * np.log10(p.bs_height_m)
+            + 23.0 * np.log10(f_ghz / 5.0)
+        )
         los = self.los(xy)
         far = d_los >= breakpoint_m
         loss = np.where(los, np.where(far, los_far, los_near), nlos)
@@ -229,8 +275,14 @@ class RadioModel:
     def csi_correlation(self, speed_mps: ArrayLike) -> NDArray[np.float64]:
         """rho = J0(2 pi f_D tau), f_D = v f_c / c; 0 beyond J0's first zero."""
         p = self.parameters
-        x = 2.0 * np.pi * np.abs(np.asarray(speed_mps, dtype=np.float64)) \
-            * p.carrier_frequency_hz / SPEED_OF_LIGHT_MPS * p.csi_delay_s
+        x = (
+            2.0
+            * np.pi
+            * np.abs(np.asarray(speed_mps, dtype=np.float64))
+            * p.carrier_frequency_hz
+            / SPEED_OF_LIGHT_MPS
+            * p.csi_delay_s
+        )
         return np.where(x < J0_FIRST_ZERO, j0(x), 0.0)
 
     def _link(self, bs_index: ArrayLike, xy_m: ArrayLike, speed_mps: ArrayLike):
@@ -246,41 +298,57 @@ class RadioModel:
         shape = np.broadcast_shapes(xy.shape[:-1], bs.shape, speed.shape)
         gain = 10.0 ** (self.large_scale_gain_db(xy) / 10.0)  # (..., K)
         tx_w = 10.0 ** ((p.tx_power_dbm - 30.0) / 10.0)
-        noise_w = 10.0 ** ((THERMAL_NOISE_DBM_PER_HZ + 10.0 * np.log10(p.bandwidth_hz)
-                            + p.noise_figure_db - 30.0) / 10.0)
-        own = np.take_along_axis(np.broadcast_to(gain, shape + gain.shape[-1:]),
-                                 np.broadcast_to(bs, shape)[..., None], axis=-1)[..., 0]
+        noise_w = 10.0 ** (
+            (THERMAL_NOISE_DBM_PER_HZ + 10.0 * np.log10(p.bandwidth_hz) + p.noise_figure_db - 30.0)
+            / 10.0
+        )
+        own = np.take_along_axis(
+            np.broadcast_to(gain, shape + gain.shape[-1:]),
+            np.broadcast_to(bs, shape)[..., None],
+            axis=-1,
+        )[..., 0]
         others = np.broadcast_to(gain.sum(axis=-1), shape) - own
         rho2 = self.csi_correlation(speed) ** 2
         m, k = p.antennas, p.users_per_bs
         # ZF downlink SINR with aged CSI (Truong & Heath 2013; Papazafeiropoulos 2017), simplified
-        sinr = ((m - k) * rho2 * tx_w * own
-                / (k * ((1.0 - rho2) * tx_w * own + tx_w * others + noise_w)))
+        sinr = (
+            (m - k)
+            * rho2
+            * tx_w
+            * own
+            / (k * ((1.0 - rho2) * tx_w * own + tx_w * others + noise_w))
+        )
         rate = p.bandwidth_hz * np.log2(1.0 + sinr) / 1e6
         with np.errstate(divide="ignore", invalid="ignore"):
             elasticity = np.where(sinr > 1e-12, sinr / ((1.0 + sinr) * np.log1p(sinr)), 1.0)
-        log_std = np.hypot(p.hardening_scale * elasticity / np.sqrt(m - k + 1), p.measurement_noise_std)
+        log_std = np.hypot(
+            p.hardening_scale * elasticity / np.sqrt(m - k + 1), p.measurement_noise_std
+        )
         return rate, log_std
 
-    def rate_mbps(self, bs_index: ArrayLike, xy_m: ArrayLike, speed_mps: ArrayLike) -> NDArray[np.float64]:
+    def rate_mbps(
+        self, bs_index: ArrayLike, xy_m: ArrayLike, speed_mps: ArrayLike
+    ) -> NDArray[np.float64]:
         """Deterministic mean downlink rate R_b (Mbit/s) from BS ``bs_index``."""
         return self._link(bs_index, xy_m, speed_mps)[0]
 
-    def sample_rate_mbps(self, bs_index: ArrayLike, xy_m: ArrayLike, speed_mps: ArrayLike,
-                         rng: np.random.Generator) -> NDArray[np.float64]:
+    def sample_rate_mbps(
+        self, bs_index: ArrayLike, xy_m: ArrayLike, speed_mps: ArrayLike, rng: np.random.Generator
+    ) -> NDArray[np.float64]:
         """One measured rate per query: R_b exp(s xi - s^2 / 2), xi ~ N(0, 1)."""
         rate, log_std = self._link(bs_index, xy_m, speed_mps)
-        return rate * np.exp(log_std * rng.standard_normal(rate.shape) - 0.5 * log_std ** 2)
+        return rate * np.exp(log_std * rng.standard_normal(rate.shape) - 0.5 * log_std**2)
 
-    def coverage_probability(self, bs_index: ArrayLike, xy_m: ArrayLike, speed_mps: ArrayLike,
-                             gamma_mbps: ArrayLike) -> NDArray[np.float64]:
+    def coverage_probability(
+        self, bs_index: ArrayLike, xy_m: ArrayLike, speed_mps: ArrayLike, gamma_mbps: ArrayLike
+    ) -> NDArray[np.float64]:
         """P(measured rate > gamma) under the sampler's fluctuation model (closed form)."""
         rate, log_std = self._link(bs_index, xy_m, speed_mps)
         gamma = np.asarray(gamma_mbps, dtype=np.float64)
         if not (np.isfinite(gamma) & (gamma > 0)).all():
             raise RadioModelError("gamma_mbps: must be finite and > 0")
         with np.errstate(divide="ignore", invalid="ignore"):
-            margin = np.log(rate) - np.log(gamma) - 0.5 * log_std ** 2
+            margin = np.log(rate) - np.log(gamma) - 0.5 * log_std**2
             probability = ndtr(margin / log_std)
         return np.where(log_std > 0, probability, (rate > gamma).astype(np.float64))
 

@@ -23,13 +23,16 @@ class RoadPath:
     cell_sequence: tuple[int, ...] = ()
 
 
-def road_path_from_segments(network: RoadNetwork, esm_speeds_mps: NDArray[np.float64],
-                            start: int, segment_ids: list[int]) -> RoadPath:
+def road_path_from_segments(
+    network: RoadNetwork, esm_speeds_mps: NDArray[np.float64], start: int, segment_ids: list[int]
+) -> RoadPath:
     """The RoadPath driving the whole RSs ``segment_ids`` in order from RI ``start`` (a U-turn
     is just the reverse RS)."""
     seg = np.asarray(segment_ids, dtype=np.int64)
     length = network.segment_length_m[seg]
-    return RoadPath(intersection_ids=(int(start), *network.segment_to[seg].tolist()),
-                    segment_ids=tuple(seg.tolist()),
-                    trip_duration_s=float(np.sum(length / esm_speeds_mps[seg])),
-                    length_m=float(np.sum(length)))
+    return RoadPath(
+        intersection_ids=(int(start), *network.segment_to[seg].tolist()),
+        segment_ids=tuple(seg.tolist()),
+        trip_duration_s=float(np.sum(length / esm_speeds_mps[seg])),
+        length_m=float(np.sum(length)),
+    )

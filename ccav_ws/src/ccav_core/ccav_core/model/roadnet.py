@@ -99,9 +99,16 @@ class RoadNetwork:
         if self.move_from_segment is not None:
             a = np.asarray(self.move_from_segment, dtype=np.int64).ravel()
             b = np.asarray(self.move_to_segment, dtype=np.int64).ravel()
-            _require(a.shape == b.shape, "move_to_segment", "must have the length of move_from_segment")
-            pairs = np.unique(np.column_stack([a, b]), axis=0)  # sorted by (from, to), no duplicates
-            for name, column in (("move_from_segment", pairs[:, 0]), ("move_to_segment", pairs[:, 1])):
+            _require(
+                a.shape == b.shape, "move_to_segment", "must have the length of move_from_segment"
+            )
+            pairs = np.unique(
+                np.column_stack([a, b]), axis=0
+            )  # sorted by (from, to), no duplicates
+            for name, column in (
+                ("move_from_segment", pairs[:, 0]),
+                ("move_to_segment", pairs[:, 1]),
+            ):
                 column = column.copy()
                 column.flags.writeable = False
                 object.__setattr__(self, name, column)
@@ -109,44 +116,77 @@ class RoadNetwork:
 
     def _validate(self) -> None:
         n, m = len(self.intersection_xy_m), len(self.segment_from)
-        _require(self.intersection_xy_m.ndim == 2 and self.intersection_xy_m.shape[1] == 2,
-                 "intersection_xy_m", "must have shape (n, 2)")
-        _require(bool(np.isfinite(self.intersection_xy_m).all()), "intersection_xy_m", "must be finite")
-        for name in ("segment_to", "segment_length_m", "segment_lanes",
-                     "segment_speed_limit_mps", "segment_reverse"):
+        _require(
+            self.intersection_xy_m.ndim == 2 and self.intersection_xy_m.shape[1] == 2,
+            "intersection_xy_m",
+            "must have shape (n, 2)",
+        )
+        _require(
+            bool(np.isfinite(self.intersection_xy_m).all()), "intersection_xy_m", "must be finite"
+        )
+        for name in (
+            "segment_to",
+            "segment_length_m",
+            "segment_lanes",
+            "segment_speed_limit_mps",
+            "segment_reverse",
+        ):
             _require(getattr(self, name).shape == (m,), name, f"must have shape ({m},)")
         for name in ("segment_from", "segment_to"):
             ids = getattr(self, name)
             _require(bool(((ids >= 0) & (ids < n)).all()), name, f"must hold RI ids in [0, {n})")
         length = self.segment_length_m
-        _require(bool((np.isfinite(length) & (length > 0)).all()), "segment_length_m", "must be > 0")
+        _require(
+            bool((np.isfinite(length) & (length > 0)).all()), "segment_length_m", "must be > 0"
+        )
         _require(bool((self.segment_lanes >= 1).all()), "segment_lanes", "must be >= 1")
         speed = self.segment_speed_limit_mps
-        _require(bool((np.isfinite(speed) & (speed > 0)).all()), "segment_speed_limit_mps", "must be > 0")
+        _require(
+            bool((np.isfinite(speed) & (speed > 0)).all()), "segment_speed_limit_mps", "must be > 0"
+        )
         reverse = self.segment_reverse
-        _require(bool(((reverse >= -1) & (reverse < m)).all()), "segment_reverse",
-                 "must be -1 or a segment id")
+        _require(
+            bool(((reverse >= -1) & (reverse < m)).all()),
+            "segment_reverse",
+            "must be -1 or a segment id",
+        )
         two_way = np.flatnonzero(reverse >= 0)
         back = reverse[two_way]
         _require(bool((reverse[back] == two_way).all()), "segment_reverse", "must be symmetric")
-        _require(bool((self.segment_from[back] == self.segment_to[two_way]).all()
-                      and (self.segment_to[back] == self.segment_from[two_way]).all()),
-                 "segment_reverse", "must join the same RIs in the opposite direction")
+        _require(
+            bool(
+                (self.segment_from[back] == self.segment_to[two_way]).all()
+                and (self.segment_to[back] == self.segment_from[two_way]).all()
+            ),
+            "segment_reverse",
+            "must join the same RIs in the opposite direction",
+        )
         offsets, shape = self.shape_offsets, self.shape_xy_m
         _require(shape.ndim == 2 and shape.shape[1] == 2, "shape_xy_m", "must have shape (k, 2)")
         _require(bool(np.isfinite(shape).all()), "shape_xy_m", "must be finite")
-        _require(offsets.shape == (m + 1,) and offsets[0] == 0 and offsets[-1] == len(shape),
-                 "shape_offsets", f"must have shape ({m + 1},), start at 0 and end at len(shape_xy_m)")
-        _require(bool((np.diff(offsets) >= 2).all()), "shape_offsets", "every polyline needs >= 2 points")
+        _require(
+            offsets.shape == (m + 1,) and offsets[0] == 0 and offsets[-1] == len(shape),
+            "shape_offsets",
+            f"must have shape ({m + 1},), start at 0 and end at len(shape_xy_m)",
+        )
+        _require(
+            bool((np.diff(offsets) >= 2).all()), "shape_offsets", "every polyline needs >= 2 points"
+        )
         for name, size, label in (("intersection_names", n, "RIs"), ("segment_names", m, "RSs")):
             names = getattr(self, name)
             _require(len(names) in (0, size), name, f"must be empty or name all {size} {label}")
         if self.move_from_segment is not None:
             a, b = self.move_from_segment, self.move_to_segment
-            _require(bool(((a >= 0) & (a < m) & (b >= 0) & (b < m)).all()), "move_from_segment",
-                     f"moves must join segment ids in [0, {m})")
-            _require(bool((self.segment_to[a] == self.segment_from[b]).all()), "move_to_segment",
-                     "a move must continue at the RI where its first segment ends")
+            _require(
+                bool(((a >= 0) & (a < m) & (b >= 0) & (b < m)).all()),
+                "move_from_segment",
+                f"moves must join segment ids in [0, {m})",
+            )
+            _require(
+                bool((self.segment_to[a] == self.segment_from[b]).all()),
+                "move_to_segment",
+                "a move must continue at the RI where its first segment ends",
+            )
 
     # ------------------------------------------------------------------ sizes and views
     @property
@@ -160,7 +200,7 @@ class RoadNetwork:
     def segment_shape(self, segment_id: int) -> NDArray[np.float64]:
         """The polyline of one segment, (p, 2) metres (a read-only view)."""
         i = self._check_segments(segment_id)
-        return self.shape_xy_m[self.shape_offsets[i]:self.shape_offsets[i + 1]]
+        return self.shape_xy_m[self.shape_offsets[i] : self.shape_offsets[i + 1]]
 
     def bounding_box_m(self) -> tuple[float, float, float, float]:
         """(x_min, y_min, x_max, y_max) over RIs and polyline points."""
@@ -184,20 +224,30 @@ class RoadNetwork:
         global_arc = np.cumsum(global_arc)
         arc = global_arc - np.repeat(global_arc[offsets[:-1]], counts)
         polyline_length = arc[offsets[1:] - 1]
-        return {"start": start, "segment": np.repeat(np.arange(self.n_segments), counts - 1),
-                "delta": delta, "length": piece_length, "arc": arc, "global_arc": global_arc,
-                "scale": polyline_length / self.segment_length_m}  # arc metres per offset metre
+        return {
+            "start": start,
+            "segment": np.repeat(np.arange(self.n_segments), counts - 1),
+            "delta": delta,
+            "length": piece_length,
+            "arc": arc,
+            "global_arc": global_arc,
+            "scale": polyline_length / self.segment_length_m,
+        }  # arc metres per offset metre
 
     def _locate(self, segment_id: ArrayLike, offset_m: ArrayLike):
         """(piece index, fraction along it) of positions given by segment and offset."""
-        seg, offset = np.broadcast_arrays(self._check_segments(segment_id),
-                                          np.asarray(offset_m, dtype=np.float64))
+        seg, offset = np.broadcast_arrays(
+            self._check_segments(segment_id), np.asarray(offset_m, dtype=np.float64)
+        )
         if not np.isfinite(offset).all():
             raise RoadNetworkError("offset_m: must be finite")
         pieces, offsets = self._pieces, self.shape_offsets
         arc = np.clip(offset, 0.0, self.segment_length_m[seg]) * pieces["scale"][seg]
         first = offsets[seg]
-        point = np.searchsorted(pieces["global_arc"], pieces["global_arc"][first] + arc, side="right") - 1
+        point = (
+            np.searchsorted(pieces["global_arc"], pieces["global_arc"][first] + arc, side="right")
+            - 1
+        )
         point = np.clip(point, first, offsets[seg + 1] - 2)
         piece = point - seg
         length = pieces["length"][piece]
@@ -215,8 +265,9 @@ class RoadNetwork:
         """Unit tangent (..., 2) in the segment's driving direction at ``offset_m``."""
         piece, _ = self._locate(segment_id, offset_m)
         delta, length = self._pieces["delta"][piece], self._pieces["length"][piece]
-        return np.divide(delta, length[..., None], out=np.zeros_like(delta),
-                         where=length[..., None] > 0)
+        return np.divide(
+            delta, length[..., None], out=np.zeros_like(delta), where=length[..., None] > 0
+        )
 
     # ------------------------------------------------------------------ map matching
     @cached_property
@@ -244,11 +295,16 @@ class RoadNetwork:
         pieces = self._pieces
         keep = ~(self.coincides_with_reverse & (np.arange(self.n_segments) > self.segment_reverse))
         piece_ids = np.flatnonzero(keep[pieces["segment"]])
-        steps = np.maximum(1, np.ceil(pieces["length"][piece_ids] / MATCH_SPACING_M)).astype(np.int64)
+        steps = np.maximum(1, np.ceil(pieces["length"][piece_ids] / MATCH_SPACING_M)).astype(
+            np.int64
+        )
         piece_of_point = np.repeat(piece_ids, steps + 1)
-        t = (np.arange(len(piece_of_point)) - np.repeat(np.cumsum(steps + 1) - steps - 1, steps + 1))
+        t = np.arange(len(piece_of_point)) - np.repeat(np.cumsum(steps + 1) - steps - 1, steps + 1)
         t = t / np.repeat(steps, steps + 1)
-        start, delta = self.shape_xy_m[pieces["start"][piece_of_point]], pieces["delta"][piece_of_point]
+        start, delta = (
+            self.shape_xy_m[pieces["start"][piece_of_point]],
+            pieces["delta"][piece_of_point],
+        )
         points = start + t[:, None] * delta
         return cKDTree(points), piece_of_point
 
@@ -267,7 +323,9 @@ class RoadNetwork:
         t, distance = self._project_onto(xy, piece)
         rows, width = np.arange(len(xy)), c
         while True:
-            unsure = point_distance[:, -1] <= np.hypot(distance[rows].min(axis=1), 0.5 * MATCH_SPACING_M)
+            unsure = point_distance[:, -1] <= np.hypot(
+                distance[rows].min(axis=1), 0.5 * MATCH_SPACING_M
+            )
             rows = rows[unsure]
             if not len(rows) or width >= tree.n:
                 return piece, t, distance
@@ -332,8 +390,9 @@ class RoadNetwork:
         # beyond MAX_COORDINATE_M squared distances overflow (the KD tree then finds nothing)
         low = np.maximum(np.array([x0, y0]) - max_distance_m, -MAX_COORDINATE_M)
         high = np.minimum(np.array([x1, y1]) + max_distance_m, MAX_COORDINATE_M)
-        valid = np.flatnonzero(np.isfinite(flat).all(axis=1) & (flat >= low).all(axis=1)
-                               & (flat <= high).all(axis=1))
+        valid = np.flatnonzero(
+            np.isfinite(flat).all(axis=1) & (flat >= low).all(axis=1) & (flat <= high).all(axis=1)
+        )
         if len(valid):
             piece, t, dist = self._candidates(flat[valid])
             best = np.argmin(dist, axis=1)
@@ -349,7 +408,9 @@ class RoadNetwork:
     def _intersection_tree(self) -> cKDTree:
         return cKDTree(self.intersection_xy_m)
 
-    def nearest_intersection(self, xy_m: ArrayLike, tolerance_m: float = np.inf) -> NDArray[np.int64]:
+    def nearest_intersection(
+        self, xy_m: ArrayLike, tolerance_m: float = np.inf
+    ) -> NDArray[np.int64]:
         """Id of the nearest RI within ``tolerance_m`` of each position (..., 2), else -1."""
         xy = np.asarray(xy_m, dtype=np.float64)
         if xy.shape[-1:] != (2,):
@@ -357,8 +418,9 @@ class RoadNetwork:
         flat = xy.reshape(-1, 2)
         ids = np.full(len(flat), -1, dtype=np.int64)
         finite = np.isfinite(flat).all(axis=1)
-        distance, index = self._intersection_tree.query(flat[finite], k=1,
-                                                       distance_upper_bound=tolerance_m)
+        distance, index = self._intersection_tree.query(
+            flat[finite], k=1, distance_upper_bound=tolerance_m
+        )
         ids[finite] = np.where(np.isfinite(distance), index, -1)
         return ids.reshape(xy.shape[:-1])
 
@@ -392,8 +454,15 @@ class RoadNetwork:
         n, m = self.n_intersections, self.n_segments
         ptr, order = self._out
         if self.move_from_segment is None:
-            return TurnStates(n, np.arange(n, dtype=np.int64), self.segment_to.copy(), ptr, order,
-                              np.arange(m + 1, dtype=np.int64), self.segment_from.copy())
+            return TurnStates(
+                n,
+                np.arange(n, dtype=np.int64),
+                self.segment_to.copy(),
+                ptr,
+                order,
+                np.arange(m + 1, dtype=np.int64),
+                self.segment_from.copy(),
+            )
         a, b = self.move_from_segment, self.move_to_segment
         move_ptr = np.searchsorted(a, np.arange(m + 1))
         arrival = self.segment_to.copy()
@@ -402,8 +471,8 @@ class RoadNetwork:
         extra_out: list[tuple[int, ...]] = []
         for s in range(m):
             r = int(self.segment_to[s])
-            allowed = tuple(b[move_ptr[s]:move_ptr[s + 1]].tolist())
-            if allowed == tuple(order[ptr[r]:ptr[r + 1]].tolist()):
+            allowed = tuple(b[move_ptr[s] : move_ptr[s + 1]].tolist())
+            if allowed == tuple(order[ptr[r] : ptr[r + 1]].tolist()):
                 continue
             key = (r, allowed)
             if key not in state_of:
@@ -414,7 +483,9 @@ class RoadNetwork:
         # Allowed segments per state: free states first (all outgoing), then the restricted ones.
         sizes = np.concatenate([np.diff(ptr), [len(o) for o in extra_out]]).astype(np.int64)
         out = np.concatenate([order, np.fromiter((t for o in extra_out for t in o), np.int64)])
-        state_ri = np.concatenate([np.arange(n), np.asarray(extra_ri, dtype=np.int64)]).astype(np.int64)
+        state_ri = np.concatenate([np.arange(n), np.asarray(extra_ri, dtype=np.int64)]).astype(
+            np.int64
+        )
         state_ptr = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
         owner = np.repeat(np.arange(len(state_ri)), sizes)
         by_segment = np.lexsort((owner, out))
@@ -423,7 +494,9 @@ class RoadNetwork:
 
     def moves_out_of(self, segment_id: int) -> NDArray[np.int64]:
         """Segments a vehicle arriving on ``segment_id`` may continue on."""
-        return self.turn_states.segments_from(int(self.turn_states.segment_arrival_state[segment_id]))
+        return self.turn_states.segments_from(
+            int(self.turn_states.segment_arrival_state[segment_id])
+        )
 
     def forbidden_moves(self, segment_ids: ArrayLike) -> int:
         """Number of consecutive pairs of a segment sequence that are not allowed moves
@@ -439,8 +512,9 @@ class RoadNetwork:
         position = np.minimum(np.searchsorted(keys, query), max(len(keys) - 1, 0))
         return int(len(query) - (keys[position] == query).sum()) if len(keys) else len(query)
 
-    def strong_components(self, drivable: NDArray[np.bool_] | None = None
-                          ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    def strong_components(
+        self, drivable: NDArray[np.bool_] | None = None
+    ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
         """Strongly connected components of the turn-aware graph (only ``drivable`` segments,
         default all): (label per RI, RIs per label), labels by decreasing size, -1 for an RI
         no cycle passes. Two RIs with the same label are reachable from each other both ways
@@ -462,7 +536,9 @@ class RoadNetwork:
         pairs = np.unique(np.column_stack([label[on_cycle], ri[on_cycle]]), axis=0)
         ri_count = np.bincount(pairs[:, 0], minlength=count)
         best = np.full(self.n_intersections, -1, dtype=np.int64)
-        order = np.lexsort((-pairs[:, 0], ri_count[pairs[:, 0]]))  # ascending size: largest written last
+        order = np.lexsort(
+            (-pairs[:, 0], ri_count[pairs[:, 0]])
+        )  # ascending size: largest written last
         best[pairs[order, 1]] = pairs[order, 0]
         kept = best[best >= 0]
         rank = np.full(count, -1, dtype=np.int64)
@@ -470,7 +546,9 @@ class RoadNetwork:
         ranked = unique[np.lexsort((unique, -members))]
         rank[ranked] = np.arange(len(ranked))
         ri_label = np.where(best >= 0, rank[np.maximum(best, 0)], -1)
-        return ri_label, np.bincount(ri_label[ri_label >= 0], minlength=len(ranked)).astype(np.int64)
+        return ri_label, np.bincount(ri_label[ri_label >= 0], minlength=len(ranked)).astype(
+            np.int64
+        )
 
     @cached_property
     def components(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
@@ -494,14 +572,20 @@ class RoadNetwork:
         ``segment_id`` and ``length_m``. Of parallel segments (same from/to) the shortest is kept.
         The view ignores move rules; the turn-aware graph is ``turn_states``."""
         graph = nx.DiGraph()
-        graph.add_nodes_from((i, {"xy_m": (float(x), float(y))})
-                             for i, (x, y) in enumerate(self.intersection_xy_m.tolist()))
+        graph.add_nodes_from(
+            (i, {"xy_m": (float(x), float(y))})
+            for i, (x, y) in enumerate(self.intersection_xy_m.tolist())
+        )
         order = np.argsort(-self.segment_length_m, kind="stable")  # shortest added last, wins
         graph.add_edges_from(
             (int(u), int(v), {"segment_id": int(s), "length_m": float(length)})
-            for s, u, v, length in zip(order.tolist(), self.segment_from[order].tolist(),
-                                       self.segment_to[order].tolist(),
-                                       self.segment_length_m[order].tolist()))
+            for s, u, v, length in zip(
+                order.tolist(),
+                self.segment_from[order].tolist(),
+                self.segment_to[order].tolist(),
+                self.segment_length_m[order].tolist(),
+            )
+        )
         return graph
 
     def _check_segments(self, segment_id: ArrayLike) -> NDArray[np.int64]:
@@ -538,16 +622,19 @@ class TurnStates:
         return len(self.state_intersection)
 
     def segments_from(self, state: int) -> NDArray[np.int64]:
-        return self.state_segment[self.state_ptr[state]:self.state_ptr[state + 1]]
+        return self.state_segment[self.state_ptr[state] : self.state_ptr[state + 1]]
 
     @cached_property
     def by_intersection(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
         """RI r has the states ``states[ptr[r]:ptr[r + 1]]`` (its free state r first)."""
         order = np.argsort(self.state_intersection, kind="stable")
-        return np.searchsorted(self.state_intersection[order], np.arange(self.n_intersections + 1)), order
+        return np.searchsorted(
+            self.state_intersection[order], np.arange(self.n_intersections + 1)
+        ), order
 
-    def edges(self, drivable: NDArray[np.bool_] | None = None
-              ) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]:
+    def edges(
+        self, drivable: NDArray[np.bool_] | None = None
+    ) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]:
         """The state graph: (tail state, head state, segment) per allowed (state, segment)."""
         tail = np.repeat(np.arange(self.n_states), np.diff(self.state_ptr))
         segment = self.state_segment
@@ -557,9 +644,15 @@ class TurnStates:
         return tail, self.segment_arrival_state[segment], segment
 
 
-def manhattan_grid(avenues: int = 11, streets: int = 51, block_length_m: float = 250.0,
-                   block_width_m: float = 100.0, lanes: int = 2, speed_limit_mps: float = 30.0,
-                   two_way: bool = True) -> RoadNetwork:
+def manhattan_grid(
+    avenues: int = 11,
+    streets: int = 51,
+    block_length_m: float = 250.0,
+    block_width_m: float = 100.0,
+    lanes: int = 2,
+    speed_limit_mps: float = 30.0,
+    two_way: bool = True,
+) -> RoadNetwork:
     """Manhattan-like grid (paper, section III-B): ``avenues`` north-south lines ``block_length_m``
     apart and ``streets`` east-west lines ``block_width_m`` apart; RI (street s, avenue a) has id
     s * avenues + a at (a * block_length_m, s * block_width_m). Two-way roads give RS pairs
@@ -568,8 +661,11 @@ def manhattan_grid(avenues: int = 11, streets: int = 51, block_length_m: float =
     for name, value in (("avenues", avenues), ("streets", streets)):
         if int(value) != value or value < 2:
             raise RoadNetworkError(f"{name}: must be an integer >= 2")
-    for name, value in (("block_length_m", block_length_m), ("block_width_m", block_width_m),
-                        ("speed_limit_mps", speed_limit_mps)):
+    for name, value in (
+        ("block_length_m", block_length_m),
+        ("block_width_m", block_width_m),
+        ("speed_limit_mps", speed_limit_mps),
+    ):
         if not (np.isfinite(value) and value > 0):
             raise RoadNetworkError(f"{name}: must be > 0")
     if int(lanes) != lanes or lanes < 1:
@@ -586,9 +682,14 @@ def manhattan_grid(avenues: int = 11, streets: int = 51, block_length_m: float =
         seg_to = np.column_stack([road_to, road_from]).ravel()
         reverse = np.arange(len(seg_from), dtype=np.int64) ^ 1
     else:  # avenue a runs north when a is even; street s runs east when s is even
-        flip = np.concatenate([np.broadcast_to(np.arange(a_count) % 2 == 1, (s_count - 1, a_count)).ravel(),
-                               np.broadcast_to((np.arange(s_count) % 2 == 1)[:, None],
-                                               (s_count, a_count - 1)).ravel()])
+        flip = np.concatenate(
+            [
+                np.broadcast_to(np.arange(a_count) % 2 == 1, (s_count - 1, a_count)).ravel(),
+                np.broadcast_to(
+                    (np.arange(s_count) % 2 == 1)[:, None], (s_count, a_count - 1)
+                ).ravel(),
+            ]
+        )
         seg_from = np.where(flip, road_to, road_from)
         seg_to = np.where(flip, road_from, road_to)
         reverse = np.full(len(seg_from), -1, dtype=np.int64)

@@ -64,9 +64,11 @@ class _Loader(yaml.SafeLoader):
     2.0e9), which YAML 1.1 would leave as strings."""
 
 
-_Loader.add_implicit_resolver("tag:yaml.org,2002:float",
-                              re.compile(r"^[-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)[eE][-+]?[0-9]+$"),
-                              list("-+0123456789."))
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."),
+)
 
 
 class ScenarioError(CcavError):
@@ -94,8 +96,9 @@ class EsmSpec:
             speeds = np.full(m, self.speeds_mps[0])
         elif self.kind == "per_segment":
             if len(self.speeds_mps) != m:
-                raise ScenarioError(f"esm.speeds_mps: per_segment needs {m} speeds, "
-                                    f"got {len(self.speeds_mps)}")
+                raise ScenarioError(
+                    f"esm.speeds_mps: per_segment needs {m} speeds, got {len(self.speeds_mps)}"
+                )
             speeds = np.array(self.speeds_mps)
         elif self.kind == "random":
             rng = np.random.default_rng((self.seed if seed is None else seed, 1))
@@ -141,7 +144,9 @@ class Scenario:
 def packaged_scenarios() -> list[str]:
     """Names of the scenarios shipped in ``ccav_core/scenarios`` (``ccav demo --scenario NAME``)."""
     folder = resources.files("ccav_core") / "scenarios"
-    return sorted(entry.name[:-len(".yaml")] for entry in folder.iterdir() if entry.name.endswith(".yaml"))
+    return sorted(
+        entry.name[: -len(".yaml")] for entry in folder.iterdir() if entry.name.endswith(".yaml")
+    )
 
 
 def scenario_path(spec: str | None) -> Path:
@@ -156,8 +161,10 @@ def scenario_path(spec: str | None) -> Path:
     packaged = Path(str(resources.files("ccav_core") / "scenarios" / name))
     if "/" not in spec and packaged.is_file():
         return packaged
-    raise ScenarioError(f"path: no such scenario file or packaged scenario: {spec} "
-                        f"(packaged: {', '.join(packaged_scenarios())})")
+    raise ScenarioError(
+        f"path: no such scenario file or packaged scenario: {spec} "
+        f"(packaged: {', '.join(packaged_scenarios())})"
+    )
 
 
 def load_scenario(path: str | None = None) -> Scenario:
@@ -186,17 +193,25 @@ def self_contained_yaml(scenario: Scenario) -> str:
         raw = scenario.network_file.read_bytes()
         digest = hashlib.sha256(raw).hexdigest()
         if digest != scenario.network_sha256:
-            raise ScenarioError(f"network.path: {scenario.network_file} changed since the scenario was loaded")
-        network = {key: value for key, value in dict(data.get("network") or {}).items() if key != "path"}
-        network["embedded"] = {"name": scenario.network_file.name, "encoding": EMBEDDED_ENCODING,
-                               "sha256": digest,
-                               "data": base64.b64encode(gzip.compress(raw, mtime=0)).decode("ascii")}
+            raise ScenarioError(
+                f"network.path: {scenario.network_file} changed since the scenario was loaded"
+            )
+        network = {
+            key: value for key, value in dict(data.get("network") or {}).items() if key != "path"
+        }
+        network["embedded"] = {
+            "name": scenario.network_file.name,
+            "encoding": EMBEDDED_ENCODING,
+            "sha256": digest,
+            "data": base64.b64encode(gzip.compress(raw, mtime=0)).decode("ascii"),
+        }
         data["network"] = network
     stations = dict(data.get("base_stations") or {})
     for key in ("count", "placement", "positions_m", "sites_file", "snap_to_intersection", "names"):
         stations.pop(key, None)
-    stations.update(placement="explicit", snap_to_intersection=False,
-                    positions_m=scenario.bs_xy_m.tolist())
+    stations.update(
+        placement="explicit", snap_to_intersection=False, positions_m=scenario.bs_xy_m.tolist()
+    )
     if scenario.bs_names:
         stations["names"] = list(scenario.bs_names)
     data["base_stations"] = stations
@@ -229,11 +244,17 @@ class _Section:
     def section(self, name: str) -> _Section:
         return _Section(self.raw(name, {}), self.key(name))
 
-    def number(self, name: str, default: Any = ..., minimum: float = -math.inf,
-               strict: bool = False) -> float:
+    def number(
+        self, name: str, default: Any = ..., minimum: float = -math.inf, strict: bool = False
+    ) -> float:
         value = self.raw(name, default)
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
-                or value < minimum or (strict and value == minimum):
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, (int, float))
+            or not math.isfinite(value)
+            or value < minimum
+            or (strict and value == minimum)
+        ):
             bound = f"> {minimum}" if strict else f">= {minimum}"
             raise ScenarioError(f"{self.key(name)}: must be a finite number {bound}, got {value!r}")
         return float(value)
@@ -244,13 +265,16 @@ class _Section:
             raise ScenarioError(f"{self.key(name)}: must be an integer >= {minimum}, got {value!r}")
         return value
 
-    def numbers(self, name: str, default: Any = ..., minimum: float = 0.0,
-                strict: bool = False) -> tuple[float, ...]:
+    def numbers(
+        self, name: str, default: Any = ..., minimum: float = 0.0, strict: bool = False
+    ) -> tuple[float, ...]:
         values = self.raw(name, default)
         if not isinstance(values, list) or not values:
             raise ScenarioError(f"{self.key(name)}: must be a non-empty list of numbers")
         holder = _Section({str(i): v for i, v in enumerate(values)}, self.key(name))
-        return tuple(holder.number(str(i), minimum=minimum, strict=strict) for i in range(len(values)))
+        return tuple(
+            holder.number(str(i), minimum=minimum, strict=strict) for i in range(len(values))
+        )
 
     def choice(self, name: str, options: tuple[str, ...], default: Any = ...) -> str:
         value = self.raw(name, default)
@@ -292,25 +316,41 @@ def _parse(root: _Section, source: str, base_dir: Path | None, text: str) -> Sce
     min_samples = root.integer("min_samples", 10, minimum=1)
     esm = _parse_esm(root.section("esm"), seed)
     root.done()
-    return Scenario(name=name, seed=seed, network=network, bs_xy_m=bs_xy, radio=radio,
-                    gamma_levels_mbps=gammas, gamma_mbps=gamma, epsilon=epsilon,
-                    bin_length_m=bin_length, speed_classes_mps=speed_classes,
-                    min_samples=min_samples, esm=esm, esm_speeds_mps=esm.speeds(network),
-                    source=source, text=text, network_file=network_file,
-                    network_sha256=_sha256(network_file), bs_names=bs_names,
-                    warnings=warnings)
+    return Scenario(
+        name=name,
+        seed=seed,
+        network=network,
+        bs_xy_m=bs_xy,
+        radio=radio,
+        gamma_levels_mbps=gammas,
+        gamma_mbps=gamma,
+        epsilon=epsilon,
+        bin_length_m=bin_length,
+        speed_classes_mps=speed_classes,
+        min_samples=min_samples,
+        esm=esm,
+        esm_speeds_mps=esm.speeds(network),
+        source=source,
+        text=text,
+        network_file=network_file,
+        network_sha256=_sha256(network_file),
+        bs_names=bs_names,
+        warnings=warnings,
+    )
 
 
 def _parse_network(section: _Section, base_dir: Path | None) -> tuple[RoadNetwork, Path | None]:
     """The road network, and the file it came from (None: a grid or an embedded network)."""
     kind = section.choice("kind", NETWORK_KINDS, "grid")
     if kind == "grid":
-        kwargs = dict(avenues=section.integer("avenues", 11, minimum=2),
-                      streets=section.integer("streets", 51, minimum=2),
-                      block_length_m=section.number("block_length_m", 250.0, minimum=0.0, strict=True),
-                      block_width_m=section.number("block_width_m", 100.0, minimum=0.0, strict=True),
-                      lanes=section.integer("lanes", 2, minimum=1),
-                      speed_limit_mps=section.number("speed_limit_mps", 30.0, minimum=0.0, strict=True))
+        kwargs = dict(
+            avenues=section.integer("avenues", 11, minimum=2),
+            streets=section.integer("streets", 51, minimum=2),
+            block_length_m=section.number("block_length_m", 250.0, minimum=0.0, strict=True),
+            block_width_m=section.number("block_width_m", 100.0, minimum=0.0, strict=True),
+            lanes=section.integer("lanes", 2, minimum=1),
+            speed_limit_mps=section.number("speed_limit_mps", 30.0, minimum=0.0, strict=True),
+        )
         two_way = section.raw("two_way", True)
         if not isinstance(two_way, bool):
             raise ScenarioError(f"{section.key('two_way')}: must be true or false")
@@ -325,8 +365,10 @@ def _parse_network(section: _Section, base_dir: Path | None) -> tuple[RoadNetwor
             raise ScenarioError(f"{section.key('vclass')}: must be a SUMO vehicle class name")
         options: dict[str, Any] = {"vclass": vclass}
     else:
-        options = {"lanes": section.integer("lanes", 1, minimum=1),
-                   "speed_limit_mps": section.number("speed_limit_mps", 13.89, minimum=0.0, strict=True)}
+        options = {
+            "lanes": section.integer("lanes", 1, minimum=1),
+            "speed_limit_mps": section.number("speed_limit_mps", 13.89, minimum=0.0, strict=True),
+        }
     if section.has("embedded"):
         embedded = section.section("embedded")
         section.done()
@@ -342,8 +384,10 @@ def _parse_network(section: _Section, base_dir: Path | None) -> tuple[RoadNetwor
     file = Path(path)
     if not file.is_absolute():
         if base_dir is None:
-            raise ScenarioError(f"{section.key('path')}: relative path {path!r} in a scenario read "
-                                "from text: give an absolute path or embed the network")
+            raise ScenarioError(
+                f"{section.key('path')}: relative path {path!r} in a scenario read "
+                "from text: give an absolute path or embed the network"
+            )
         file = base_dir / path
     if not file.is_file():
         what = "SUMO network" if kind == "sumo" else "Nav2 graph"
@@ -355,7 +399,9 @@ def _sha256(file: Path | None) -> str:
     return hashlib.sha256(file.read_bytes()).hexdigest() if file is not None else ""
 
 
-def _load_network_file(section: _Section, kind: str, file: Path, options: dict[str, Any]) -> RoadNetwork:
+def _load_network_file(
+    section: _Section, kind: str, file: Path, options: dict[str, Any]
+) -> RoadNetwork:
     """A SUMO .net.xml or a nav2_route GeoJSON graph; the loader's error prefixed with the section."""
     if kind == "sumo":
         from ccav_core.model.sumo_net import SumoNetError as LoaderError  # needs sumolib
@@ -382,12 +428,15 @@ def _embedded_bytes(section: _Section) -> tuple[str, bytes]:
     except (ValueError, OSError, EOFError) as error:
         raise ScenarioError(f"{section.key('data')}: not {encoding} data: {error}") from error
     if hashlib.sha256(raw).hexdigest() != digest:
-        raise ScenarioError(f"{section.key('sha256')}: does not match the embedded network's content")
+        raise ScenarioError(
+            f"{section.key('sha256')}: does not match the embedded network's content"
+        )
     return name, raw
 
 
-def _parse_bs(section: _Section, network: RoadNetwork, seed: int, base_dir: Path | None
-              ) -> tuple[NDArray[np.float64], tuple[str, ...], tuple[str, ...]]:
+def _parse_bs(
+    section: _Section, network: RoadNetwork, seed: int, base_dir: Path | None
+) -> tuple[NDArray[np.float64], tuple[str, ...], tuple[str, ...]]:
     """BS positions, their names (explicit sites only) and placement warnings."""
     placement = section.choice("placement", PLACEMENTS, "lattice")
     snap = section.raw("snap_to_intersection", True)
@@ -396,8 +445,10 @@ def _parse_bs(section: _Section, network: RoadNetwork, seed: int, base_dir: Path
     names: tuple[str, ...] = ()
     if placement == "explicit":
         if section.has("sites_file") == section.has("positions_m"):
-            raise ScenarioError(f"{section.key('positions_m')}: explicit placement needs exactly one of "
-                                "positions_m and sites_file")
+            raise ScenarioError(
+                f"{section.key('positions_m')}: explicit placement needs exactly one of "
+                "positions_m and sites_file"
+            )
         if section.has("sites_file"):
             xy, names = _read_sites_file(section, base_dir, network)
         else:
@@ -424,8 +475,11 @@ def _parse_bs(section: _Section, network: RoadNetwork, seed: int, base_dir: Path
         _require_distinct(xy, key)
     x0, y0, x1, y1 = network.bounding_box_m()
     outside = np.flatnonzero((xy[:, 0] < x0) | (xy[:, 0] > x1) | (xy[:, 1] < y0) | (xy[:, 1] > y1))
-    warnings += [f"{key}: BS {b} at ({xy[b, 0]:.1f}, {xy[b, 1]:.1f}) m lies outside the road network's "
-                 f"bounding box" for b in outside.tolist()]
+    warnings += [
+        f"{key}: BS {b} at ({xy[b, 0]:.1f}, {xy[b, 1]:.1f}) m lies outside the road network's "
+        f"bounding box"
+        for b in outside.tolist()
+    ]
     for warning in warnings:
         LOGGER.warning("BS placement: %s", warning)
     xy = np.array(xy, dtype=np.float64)
@@ -444,14 +498,20 @@ def _positions(section: _Section, name: str) -> NDArray[np.float64]:
 
 def _names(section: _Section, count: int) -> tuple[str, ...]:
     names = section.raw("names", [])
-    if not isinstance(names, list) or not all(isinstance(n, str) for n in names) \
-            or len(names) not in (0, count):
-        raise ScenarioError(f"{section.key('names')}: must be a list of {count} strings (one per site)")
+    if (
+        not isinstance(names, list)
+        or not all(isinstance(n, str) for n in names)
+        or len(names) not in (0, count)
+    ):
+        raise ScenarioError(
+            f"{section.key('names')}: must be a list of {count} strings (one per site)"
+        )
     return tuple(names)
 
 
-def _read_sites_file(section: _Section, base_dir: Path | None, network: RoadNetwork
-                     ) -> tuple[NDArray[np.float64], tuple[str, ...]]:
+def _read_sites_file(
+    section: _Section, base_dir: Path | None, network: RoadNetwork
+) -> tuple[NDArray[np.float64], tuple[str, ...]]:
     """Operator sites: CSV with header ``x_m,y_m[,name]``, or GeoJSON (.geojson / .json) Points
     (a FeatureCollection, Features or geometries) whose coordinates are map metres in the
     network's frame, ``properties.name`` (or ``id``) naming them."""
@@ -467,7 +527,11 @@ def _read_sites_file(section: _Section, base_dir: Path | None, network: RoadNetw
     if not file.is_file():
         raise ScenarioError(f"{key}: no such sites file: {file}")
     text = file.read_text(encoding="utf-8")
-    sites = _geojson_sites(text, key) if file.suffix.lower() in (".geojson", ".json") else _csv_sites(text, key)
+    sites = (
+        _geojson_sites(text, key)
+        if file.suffix.lower() in (".geojson", ".json")
+        else _csv_sites(text, key)
+    )
     if not sites:
         raise ScenarioError(f"{key}: {file} holds no sites")
     xy = np.array([(x, y) for x, y, _ in sites], dtype=np.float64)
@@ -475,8 +539,10 @@ def _read_sites_file(section: _Section, base_dir: Path | None, network: RoadNetw
     x0, y0, x1, y1 = network.bounding_box_m()
     looks_geographic = (np.abs(xy[:, 0]) <= 180).all() and (np.abs(xy[:, 1]) <= 90).all()
     if looks_geographic and not ((xy >= (x0, y0)) & (xy <= (x1, y1))).all():
-        raise ScenarioError(f"{key}: the sites look like longitude/latitude degrees; give map metres "
-                            "in the road network's frame")
+        raise ScenarioError(
+            f"{key}: the sites look like longitude/latitude degrees; give map metres "
+            "in the road network's frame"
+        )
     return xy, names if any(names) else ()
 
 
@@ -487,8 +553,9 @@ def _csv_sites(text: str, key: str) -> list[tuple[float, float, str]]:
         try:
             x, y = float(row["x_m"]), float(row["y_m"])
         except (KeyError, TypeError, ValueError):
-            raise ScenarioError(f"{key}: line {line}: needs numbers in columns x_m and y_m "
-                                "(header x_m,y_m[,name])") from None
+            raise ScenarioError(
+                f"{key}: line {line}: needs numbers in columns x_m and y_m (header x_m,y_m[,name])"
+            ) from None
         if not (math.isfinite(x) and math.isfinite(y)):
             raise ScenarioError(f"{key}: line {line}: x_m and y_m must be finite")
         sites.append((x, y, (row.get("name") or "").strip()))
@@ -507,11 +574,22 @@ def _geojson_sites(text: str, key: str) -> list[tuple[float, float, str]]:
         geometry = item.get("geometry", item) if isinstance(item, dict) else None
         properties = (item.get("properties") or {}) if isinstance(item, dict) else {}
         coordinates = geometry.get("coordinates") if isinstance(geometry, dict) else None
-        if not isinstance(geometry, dict) or geometry.get("type") != "Point" or not isinstance(coordinates, list) \
-                or len(coordinates) < 2 or not all(isinstance(c, (int, float)) and not isinstance(c, bool)
-                                                   and math.isfinite(c) for c in coordinates[:2]):
-            raise ScenarioError(f"{key}: feature {i}: must be a Point with finite [x, y] coordinates")
-        name = properties.get("name", properties.get("id", item.get("id", "") if isinstance(item, dict) else ""))
+        if (
+            not isinstance(geometry, dict)
+            or geometry.get("type") != "Point"
+            or not isinstance(coordinates, list)
+            or len(coordinates) < 2
+            or not all(
+                isinstance(c, (int, float)) and not isinstance(c, bool) and math.isfinite(c)
+                for c in coordinates[:2]
+            )
+        ):
+            raise ScenarioError(
+                f"{key}: feature {i}: must be a Point with finite [x, y] coordinates"
+            )
+        name = properties.get(
+            "name", properties.get("id", item.get("id", "") if isinstance(item, dict) else "")
+        )
         sites.append((float(coordinates[0]), float(coordinates[1]), str(name)))
     return sites
 
@@ -523,16 +601,18 @@ def _require_distinct(xy: NDArray[np.float64], key: str) -> None:
         raise PlacementError(f"{key}: two BSs on one site ({xy[b, 0]:g}, {xy[b, 1]:g}) m")
 
 
-def snap_to_distinct_intersections(network: RoadNetwork, xy_m: NDArray[np.float64]
-                                   ) -> tuple[NDArray[np.int64], list[str]]:
+def snap_to_distinct_intersections(
+    network: RoadNetwork, xy_m: NDArray[np.float64]
+) -> tuple[NDArray[np.int64], list[str]]:
     """Each position's nearest RI, no RI twice: positions whose nearest RIs coincide are
     served nearest first, the others take their nearest free RI. Returns the RI ids and a
     note for every BS moved off its nearest RI or snapped farther than half the distance
     between placement positions (an area without roads there)."""
     xy = np.asarray(xy_m, dtype=np.float64)
     if len(xy) > network.n_intersections:
-        raise PlacementError(f"{len(xy)} BSs but only {network.n_intersections} intersections to place "
-                             "them on")
+        raise PlacementError(
+            f"{len(xy)} BSs but only {network.n_intersections} intersections to place them on"
+        )
     nearest = network.nearest_intersection(xy)
     ri_xy = network.intersection_xy_m
     distance = np.hypot(*(xy - ri_xy[nearest]).T)
@@ -541,31 +621,43 @@ def snap_to_distinct_intersections(network: RoadNetwork, xy_m: NDArray[np.float6
         if int(nearest[b]) in used:
             order = np.argsort(np.hypot(*(ri_xy - xy[b]).T), kind="stable")
             ids[b] = next(int(r) for r in order.tolist() if r not in used)
-            notes.append(f"BS {b} shares its nearest intersection {int(nearest[b])} with another BS: "
-                         f"moved to intersection {int(ids[b])}")
+            notes.append(
+                f"BS {b} shares its nearest intersection {int(nearest[b])} with another BS: "
+                f"moved to intersection {int(ids[b])}"
+            )
         used.add(int(ids[b]))
     if len(xy) > 1:
-        spacing_m = float(np.min([np.hypot(*(xy[b] - np.delete(xy, b, axis=0)).T).min() for b in range(len(xy))]))
+        spacing_m = float(
+            np.min([np.hypot(*(xy[b] - np.delete(xy, b, axis=0)).T).min() for b in range(len(xy))])
+        )
         moved = np.hypot(*(xy - ri_xy[ids]).T)
-        notes += [f"BS {b} snapped {moved[b]:.0f} m from its position (sites are {spacing_m:.0f} m apart): "
-                  "no road near it" for b in np.flatnonzero(moved > 0.5 * spacing_m).tolist()]
+        notes += [
+            f"BS {b} snapped {moved[b]:.0f} m from its position (sites are {spacing_m:.0f} m apart): "
+            "no road near it"
+            for b in np.flatnonzero(moved > 0.5 * spacing_m).tolist()
+        ]
     return ids, notes
 
 
-def lattice_positions(count: int, bounding_box_m: tuple[float, float, float, float]) -> NDArray[np.float64]:
+def lattice_positions(
+    count: int, bounding_box_m: tuple[float, float, float, float]
+) -> NDArray[np.float64]:
     """``count`` positions spread uniformly over a box: centres of a cols x rows lattice with
     rows = ceil(count / cols) and cols chosen so the lattice cells are closest to square; a
     partial last row is spread evenly (21 BSs on the paper's grid: 3 x 7)."""
     x0, y0, x1, y1 = bounding_box_m
     width, height = max(x1 - x0, 1e-9), max(y1 - y0, 1e-9)
-    cols = min(range(1, count + 1),
-               key=lambda c: abs(math.log((width / c) / (height / math.ceil(count / c)))))
+    cols = min(
+        range(1, count + 1),
+        key=lambda c: abs(math.log((width / c) / (height / math.ceil(count / c)))),
+    )
     rows = math.ceil(count / cols)
     positions = []
     for r in range(rows):
         in_row = min(cols, count - r * cols)
-        positions += [(x0 + width * (c + 0.5) / in_row, y0 + height * (r + 0.5) / rows)
-                      for c in range(in_row)]
+        positions += [
+            (x0 + width * (c + 0.5) / in_row, y0 + height * (r + 0.5) / rows) for c in range(in_row)
+        ]
     return np.array(positions)
 
 
@@ -573,8 +665,9 @@ def _parse_radio(section: _Section, antennas: int) -> RadioParameters:
     values: dict[str, float] = {"antennas": antennas}
     for f in fields(RadioParameters):
         if f.name != "antennas" and section.has(f.name):
-            values[f.name] = (section.integer(f.name, minimum=1) if f.type == "int"
-                              else section.number(f.name))
+            values[f.name] = (
+                section.integer(f.name, minimum=1) if f.type == "int" else section.number(f.name)
+            )
     section.done()
     try:
         return RadioParameters(**values)
@@ -589,8 +682,11 @@ def _parse_esm(section: _Section, seed: int) -> EsmSpec:
         spec = EsmSpec(kind, (section.number("speed_mps", minimum=0.0),))
     elif kind in ("per_segment", "random"):
         default = ... if kind == "per_segment" else [10.0, 20.0, 30.0]
-        spec = EsmSpec(kind, section.numbers("speeds_mps", default),
-                       section.integer("seed", seed) if kind == "random" else 0)
+        spec = EsmSpec(
+            kind,
+            section.numbers("speeds_mps", default),
+            section.integer("seed", seed) if kind == "random" else 0,
+        )
     else:
         spec = EsmSpec(kind)
     section.done()

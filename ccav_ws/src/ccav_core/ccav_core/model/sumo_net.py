@@ -2,11 +2,12 @@
 
 Only normal edges are kept: internal junction edges, crossings, walking areas and connectors are
 dropped, and so are edges the given vehicle class may not use (default ``passenger``; OSM imports
-hold footpaths and rail). Every kept edge becomes one RS: length and speed limit from the file
-(the first lane's length, the edge speed), lanes = the lanes the vehicle class may use
-(sidewalks and bus lanes do not count), polyline = the edge shape (SUMO's centre line of the
-edge's lanes, so the two directions of a road are a few metres apart). RIs are the junctions the kept edges join. An edge's reverse is an edge joining the same
-junctions the other way (the first such edge in file order), else -1.
+hold footpaths and rail). Every kept edge becomes one RS: length and speed limit from the file (the
+first lane's length, the edge speed), lanes = the lanes the vehicle class may use (sidewalks and bus
+lanes do not count), polyline = the edge shape (SUMO's centre line of the edge's lanes, so the two
+directions of a road are a few metres apart). RIs are the junctions the kept edges join. An edge's
+reverse is an edge joining the same junctions the other way (the first such edge in file order),
+else -1.
 
 Allowed moves are the file's ``<connection>``s between kept edges whose lanes the vehicle class
 may use (any lane pair suffices): a vehicle arriving on edge s may continue on edge t exactly
@@ -46,15 +47,25 @@ def load_sumo_net(path: str | Path, vclass: str | None = "passenger") -> RoadNet
     try:
         net = sumolib.net.readNet(str(path), withInternal=False)
     except xml.sax.SAXParseException as error:
-        raise SumoNetError(f"path: {path} is not valid XML (truncated?): line {error.getLineNumber()}: "
-                           f"{error.getMessage()}") from None
-    except Exception as error:  # sumolib raises parser-specific errors (e.g. KeyError of an attribute)
-        raise SumoNetError(f"path: cannot read SUMO network {path}: {type(error).__name__}: {error}") from None
-    edges = [edge for edge in net.getEdges(withInternal=False)
-             if edge.getFunction() == "" and (vclass is None or edge.allows(vclass))]
+        raise SumoNetError(
+            f"path: {path} is not valid XML (truncated?): line {error.getLineNumber()}: "
+            f"{error.getMessage()}"
+        ) from None
+    # sumolib raises parser-specific errors (e.g. KeyError of an attribute)
+    except Exception as error:
+        raise SumoNetError(
+            f"path: cannot read SUMO network {path}: {type(error).__name__}: {error}"
+        ) from None
+    edges = [
+        edge
+        for edge in net.getEdges(withInternal=False)
+        if edge.getFunction() == "" and (vclass is None or edge.allows(vclass))
+    ]
     if not edges:
         raise SumoNetError(f"path: {path} has no normal edges usable by vclass {vclass!r}")
-    nodes = {node.getID(): node for edge in edges for node in (edge.getFromNode(), edge.getToNode())}
+    nodes = {
+        node.getID(): node for edge in edges for node in (edge.getFromNode(), edge.getToNode())
+    }
     junction_ids = {name: i for i, name in enumerate(nodes)}
     xy = np.array([node.getCoord()[:2] for node in nodes.values()], dtype=np.float64)
     seg_from = np.array([junction_ids[e.getFromNode().getID()] for e in edges], dtype=np.int64)
@@ -64,16 +75,22 @@ def load_sumo_net(path: str | Path, vclass: str | None = "passenger") -> RoadNet
     first_by_pair: dict[tuple[int, int], int] = {}
     for i, pair in enumerate(zip(seg_from.tolist(), seg_to.tolist())):
         first_by_pair.setdefault(pair, i)
-    reverse = np.array([first_by_pair.get((t, f), -1) for f, t in zip(seg_from.tolist(), seg_to.tolist())],
-                       dtype=np.int64)
+    reverse = np.array(
+        [first_by_pair.get((t, f), -1) for f, t in zip(seg_from.tolist(), seg_to.tolist())],
+        dtype=np.int64,
+    )
     # Keep mutual pairs only (parallel edges could pair asymmetrically); loops have no reverse.
     reverse[(reverse >= 0) & (reverse[np.maximum(reverse, 0)] != np.arange(len(edges)))] = -1
     reverse[seg_from == seg_to] = -1
     segment_of = {edge.getID(): i for i, edge in enumerate(edges)}
-    moves = sorted({(i, segment_of[target.getID()])
-                    for i, edge in enumerate(edges)
-                    for target, connections in edge.getOutgoing().items()
-                    if target.getID() in segment_of and any(_usable(c, vclass) for c in connections)})
+    moves = sorted(
+        {
+            (i, segment_of[target.getID()])
+            for i, edge in enumerate(edges)
+            for target, connections in edge.getOutgoing().items()
+            if target.getID() in segment_of and any(_usable(c, vclass) for c in connections)
+        }
+    )
     move_array = np.array(moves, dtype=np.int64).reshape(-1, 2)
     return RoadNetwork(
         intersection_xy_m=xy,
@@ -100,7 +117,9 @@ def _usable_lanes(edge, vclass: str | None) -> int:
 
 def _usable(connection, vclass: str | None) -> bool:
     """A connection the vehicle class may drive: both its lanes allow the class."""
-    return vclass is None or (connection.getFromLane().allows(vclass) and connection.getToLane().allows(vclass))
+    return vclass is None or (
+        connection.getFromLane().allows(vclass) and connection.getToLane().allows(vclass)
+    )
 
 
 def _check_root(path: Path) -> None:
@@ -120,6 +139,8 @@ def _check_root(path: Path) -> None:
     except (OSError, EOFError) as error:
         raise SumoNetError(f"path: cannot read {path}: {error}") from None
     if tag != "net":
-        raise SumoNetError(f"path: {path} is not a SUMO network (root element <{tag}>, expected <net>)")
+        raise SumoNetError(
+            f"path: {path} is not a SUMO network (root element <{tag}>, expected <net>)"
+        )
     if not versioned:
         raise SumoNetError(f"path: {path} is not a netconvert network (<net> has no version)")

@@ -62,14 +62,19 @@ class RoadGraph:
         """Drivable RSs a vehicle in turn state ``state`` may take (at the start of a trip from
         RI r: state r, every drivable RS leaving r)."""
         ptr, seg = self._allowed
-        return seg[ptr[state]:ptr[state + 1]]
+        return seg[ptr[state] : ptr[state + 1]]
 
     def leads_to(self, goal: int) -> NDArray[np.bool_]:
         """(m,) True where a vehicle arriving on the RS can still reach RI ``goal`` (drivable
         RSs, allowed moves): one breadth-first search on the reversed turn-state graph."""
         graph, _ = self.fastest
         ptr, by_ri = self.network.turn_states.by_intersection
-        reach = dijkstra(graph.T.tocsr(), indices=by_ri[ptr[goal]:ptr[goal + 1]], min_only=True, unweighted=True)
+        reach = dijkstra(
+            graph.T.tocsr(),
+            indices=by_ri[ptr[goal] : ptr[goal + 1]],
+            min_only=True,
+            unweighted=True,
+        )
         return np.isfinite(reach)[self.network.turn_states.segment_arrival_state]
 
     @cached_property
@@ -91,7 +96,9 @@ class RoadGraph:
         """``RoadNetwork.strong_components`` over the drivable RSs (ESM speed > 0; the network's
         cached ones when every RS is drivable)."""
         drivable = self.esm_speeds_mps > 0
-        return self.network.components if drivable.all() else self.network.strong_components(drivable)
+        return (
+            self.network.components if drivable.all() else self.network.strong_components(drivable)
+        )
 
     def reachable(self, start: int, goal: int) -> bool:
         """True when some trip from RI ``start`` arrives at RI ``goal`` on drivable RSs, by
@@ -112,7 +119,7 @@ def shortest_time_route(road: RoadGraph, start: int, goal: int) -> RoadPath | No
     graph, segment_of = road.fastest
     time_s, pred = dijkstra(graph, indices=start, return_predecessors=True)
     ptr, by_ri = road.network.turn_states.by_intersection
-    goals = by_ri[ptr[goal]:ptr[goal + 1]]
+    goals = by_ri[ptr[goal] : ptr[goal + 1]]
     end = int(goals[np.argmin(time_s[goals])])
     if not np.isfinite(time_s[end]):
         return None
@@ -120,9 +127,13 @@ def shortest_time_route(road: RoadGraph, start: int, goal: int) -> RoadPath | No
     while nodes[-1] != start:
         nodes.append(int(pred[nodes[-1]]))
     nodes.reverse()
-    entry = [graph.indptr[u] + np.searchsorted(graph.indices[graph.indptr[u]:graph.indptr[u + 1]], v)
-             for u, v in zip(nodes[:-1], nodes[1:])]
-    return road_path_from_segments(road.network, road.esm_speeds_mps, start, segment_of[entry].tolist())
+    entry = [
+        graph.indptr[u] + np.searchsorted(graph.indices[graph.indptr[u] : graph.indptr[u + 1]], v)
+        for u, v in zip(nodes[:-1], nodes[1:])
+    ]
+    return road_path_from_segments(
+        road.network, road.esm_speeds_mps, start, segment_of[entry].tolist()
+    )
 
 
 def default_max_segments(road: RoadGraph) -> int:
@@ -137,8 +148,9 @@ def default_max_cc_segments(road: RoadGraph, start: int, goal: int) -> int:
     return 3 * math.ceil(float(road.distance_to_m(goal, np.array([start]))[0]) / shortest_m) + 10
 
 
-def _greedy_walk(road: RoadGraph, start: int, state: int, goal: int, rng: np.random.Generator,
-                 max_segments: int) -> list[int] | None:
+def _greedy_walk(
+    road: RoadGraph, start: int, state: int, goal: int, rng: np.random.Generator, max_segments: int
+) -> list[int] | None:
     """Greedy without CC from RI ``start`` in turn state ``state``: RS ids, None when the bound
     is hit or the AV is stuck."""
     net = road.network
@@ -171,20 +183,37 @@ def _greedy_walk(road: RoadGraph, start: int, state: int, goal: int, rng: np.ran
     return route
 
 
-def greedy_route(road: RoadGraph, start: int, goal: int, rng: np.random.Generator,
-                 max_segments: int | None = None) -> RoadPath | None:
+def greedy_route(
+    road: RoadGraph,
+    start: int,
+    goal: int,
+    rng: np.random.Generator,
+    max_segments: int | None = None,
+) -> RoadPath | None:
     """Greedy routing without communication constraints."""
     bound = default_max_segments(road) if max_segments is None else max_segments
     route = _greedy_walk(road, start, start, goal, rng, bound)
-    return None if route is None else road_path_from_segments(road.network, road.esm_speeds_mps, start, route)
+    return (
+        None
+        if route is None
+        else road_path_from_segments(road.network, road.esm_speeds_mps, start, route)
+    )
 
 
-def greedy_cc_route(road: RoadGraph, cc_drivable: NDArray[np.bool_], start: int, goal: int,
-                    rng: np.random.Generator, max_cc_segments: int | None = None,
-                    max_segments: int | None = None) -> RoadPath | None:
+def greedy_cc_route(
+    road: RoadGraph,
+    cc_drivable: NDArray[np.bool_],
+    start: int,
+    goal: int,
+    rng: np.random.Generator,
+    max_cc_segments: int | None = None,
+    max_segments: int | None = None,
+) -> RoadPath | None:
     """Greedy routing subject to communication constraints, with U-turn backtracking."""
     net = road.network
-    cc_bound = default_max_cc_segments(road, start, goal) if max_cc_segments is None else max_cc_segments
+    cc_bound = (
+        default_max_cc_segments(road, start, goal) if max_cc_segments is None else max_cc_segments
+    )
     bound = default_max_segments(road) if max_segments is None else max_segments
     route: list[int] = []
     arrived_by: list[int] = []  # RS that led to each RI on the current branch
@@ -195,8 +224,13 @@ def greedy_cc_route(road: RoadGraph, cc_drivable: NDArray[np.bool_], start: int,
         here_m = float(road.distance_to_m(goal, np.array([here]))[0])
         options = road.options(state)
         used = tried.setdefault(here, set())
-        ok = [s for s, d in zip(options.tolist(), road.distance_to_m(goal, net.segment_to[options]).tolist())
-              if cc_drivable[s] and d < here_m and s not in used]
+        ok = [
+            s
+            for s, d in zip(
+                options.tolist(), road.distance_to_m(goal, net.segment_to[options]).tolist()
+            )
+            if cc_drivable[s] and d < here_m and s not in used
+        ]
         back = int(net.segment_reverse[arrived_by[-1]]) if arrived_by else -1
         if ok:
             step = ok[int(rng.integers(len(ok)))]

@@ -94,7 +94,9 @@ class CellGraph:
         """Index of the piece tail -> head for each pair (they must be pieces)."""
         keys = np.asarray(tail, dtype=np.int64) * self.n_nodes + np.asarray(head, dtype=np.int64)
         index = np.searchsorted(self._piece_keys, keys)
-        if keys.size and ((index >= len(self._piece_keys)).any() or (self._piece_keys[index] != keys).any()):
+        if keys.size and (
+            (index >= len(self._piece_keys)).any() or (self._piece_keys[index] != keys).any()
+        ):
             raise CellGraphError(f"cell {self.bs_id}: not a piece of the cell graph")
         return index
 
@@ -105,17 +107,22 @@ class CellGraph:
 
     def location(self, node: int) -> Location:
         state = int(self.node_state[node])
-        return state if state >= 0 else (int(self.node_segment[node]), float(self.node_offset_m[node]))
+        return (
+            state if state >= 0 else (int(self.node_segment[node]), float(self.node_offset_m[node]))
+        )
 
     @cached_property
     def core_lookup(self) -> dict[tuple[int, Location], int]:
         """(neighbour cell, location) -> local node, over the cell's core nodes."""
-        return {(int(b), self.location(int(u))): int(u)
-                for u, b in zip(self.core_entry_node.tolist(), self.core_entry_neighbour.tolist())}
+        return {
+            (int(b), self.location(int(u))): int(u)
+            for u, b in zip(self.core_entry_node.tolist(), self.core_entry_neighbour.tolist())
+        }
 
 
-def build_cell_graphs(network: RoadNetwork, esm_speeds_mps: NDArray[np.float64],
-                      cells: Sequence[GammaCell]) -> tuple[CellGraph, ...]:
+def build_cell_graphs(
+    network: RoadNetwork, esm_speeds_mps: NDArray[np.float64], cells: Sequence[GammaCell]
+) -> tuple[CellGraph, ...]:
     """G_cell^m of each cell (see the module docstring), built for all ``cells`` at once."""
     n, m, k = network.n_intersections, network.n_segments, len(cells)
     states = network.turn_states
@@ -123,7 +130,9 @@ def build_cell_graphs(network: RoadNetwork, esm_speeds_mps: NDArray[np.float64],
     length = network.segment_length_m
     # Flatten the cells' Python objects.
     ri_cell = np.repeat(np.arange(k), [len(c.intersections) for c in cells])
-    ri_id = np.fromiter(itertools.chain.from_iterable(c.intersections for c in cells), np.int64, len(ri_cell))
+    ri_id = np.fromiter(
+        itertools.chain.from_iterable(c.intersections for c in cells), np.int64, len(ri_cell)
+    )
     runs = [[(s.segment_id, s.start_m, s.end_m) for s in c.segments] for c in cells]
     for c, cell in enumerate(cells):
         listed = {s for s, _, _ in runs[c]}
@@ -133,15 +142,28 @@ def build_cell_graphs(network: RoadNetwork, esm_speeds_mps: NDArray[np.float64],
     run_seg = run_table[:, 0].astype(np.int64)
     run_a, run_b = run_table[:, 1], run_table[:, 2]
     core_cell = np.repeat(np.arange(k), [len(c.core_nodes) for c in cells])
-    core_table = np.array([(q.neighbour_bs_id,
-                            -1 if q.intersection_id is None else q.intersection_id,
-                            -1 if q.segment_id is None else q.segment_id,
-                            np.nan if q.offset_m is None else q.offset_m)
-                           for c in cells for q in c.core_nodes], dtype=np.float64).reshape(-1, 4)
+    core_table = np.array(
+        [
+            (
+                q.neighbour_bs_id,
+                -1 if q.intersection_id is None else q.intersection_id,
+                -1 if q.segment_id is None else q.segment_id,
+                np.nan if q.offset_m is None else q.offset_m,
+            )
+            for c in cells
+            for q in c.core_nodes
+        ],
+        dtype=np.float64,
+    ).reshape(-1, 4)
     core_neighbour, core_ri, core_seg = (core_table[:, i].astype(np.int64) for i in range(3))
     core_off = core_table[:, 3]
-    if ((run_seg < 0) | (run_seg >= m)).any() or ((ri_id < 0) | (ri_id >= n)).any() \
-            or (core_ri >= n).any() or (core_seg >= m).any() or ((core_ri < 0) & (core_seg < 0)).any():
+    if (
+        ((run_seg < 0) | (run_seg >= m)).any()
+        or ((ri_id < 0) | (ri_id >= n)).any()
+        or (core_ri >= n).any()
+        or (core_seg >= m).any()
+        or ((core_ri < 0) & (core_seg < 0)).any()
+    ):
         raise CellGraphError("cell map: RI or segment ids outside the road network")
     # Every RI (and core RI) stands for all its turn states.
     ri_cell, ri_id = _expand_states(states, ri_cell, ri_id)
@@ -151,9 +173,15 @@ def build_cell_graphs(network: RoadNetwork, esm_speeds_mps: NDArray[np.float64],
     core_rows = np.concatenate([ri_rows, point_rows])
     by_row = np.argsort(core_rows, kind="stable")  # back in cell order
     core_rows = core_rows[by_row]
-    core_cell, core_neighbour, core_off = core_cell[core_rows], core_neighbour[core_rows], core_off[core_rows]
+    core_cell, core_neighbour, core_off = (
+        core_cell[core_rows],
+        core_neighbour[core_rows],
+        core_off[core_rows],
+    )
     core_id = np.concatenate([core_state, core_seg[point_rows]])[by_row]
-    is_point = np.concatenate([np.zeros(len(ri_rows), bool), np.ones(len(point_rows), bool)])[by_row]
+    is_point = np.concatenate([np.zeros(len(ri_rows), bool), np.ones(len(point_rows), bool)])[
+        by_row
+    ]
 
     # Nodes: the cells' states and core locations, unique per cell, sorted (cell, kind, id, offset).
     cand_cell = np.concatenate([ri_cell, core_cell])
@@ -163,7 +191,9 @@ def build_cell_graphs(network: RoadNetwork, esm_speeds_mps: NDArray[np.float64],
     order = np.lexsort((cand_off, cand_id, cand_kind, cand_cell))
     sorted_rows = (cand_cell[order], cand_kind[order], cand_id[order], cand_off[order])
     first = np.ones(len(order), dtype=bool)
-    first[1:] = np.any([np.diff(col) != 0 for col in sorted_rows], axis=0) if len(order) > 1 else True
+    first[1:] = (
+        np.any([np.diff(col) != 0 for col in sorted_rows], axis=0) if len(order) > 1 else True
+    )
     node_of_cand = np.empty(len(order), dtype=np.int64)
     node_of_cand[order] = np.cumsum(first) - 1
     node_cell, node_kind, node_id, node_off = (col[first] for col in sorted_rows)
@@ -185,11 +215,18 @@ def build_cell_graphs(network: RoadNetwork, esm_speeds_mps: NDArray[np.float64],
     start_ok = (run_a <= END_TOLERANCE_M) & (start_node >= 0)
     end_ok = (run_b >= seg_len - END_TOLERANCE_M) & (end_node >= 0)
     point_nodes = np.flatnonzero(node_kind == 1)
-    point_run = _run_of_points(run_cell * m + run_seg, run_a, run_b,
-                               node_cell[point_nodes] * m + node_id[point_nodes], node_off[point_nodes])
+    point_run = _run_of_points(
+        run_cell * m + run_seg,
+        run_a,
+        run_b,
+        node_cell[point_nodes] * m + node_id[point_nodes],
+        node_off[point_nodes],
+    )
     has_run = point_run >= 0
     at_run = np.concatenate([np.flatnonzero(start_ok), point_run[has_run], np.flatnonzero(end_ok)])
-    at_off = np.concatenate([np.zeros(start_ok.sum()), node_off[point_nodes[has_run]], seg_len[end_ok]])
+    at_off = np.concatenate(
+        [np.zeros(start_ok.sum()), node_off[point_nodes[has_run]], seg_len[end_ok]]
+    )
     at_node = np.concatenate([start_node[start_ok], point_nodes[has_run], end_node[end_ok]])
     order = np.lexsort((at_off, at_run))
     at_run, at_off, at_node = at_run[order], at_off[order], at_node[order]
@@ -211,15 +248,21 @@ def build_cell_graphs(network: RoadNetwork, esm_speeds_mps: NDArray[np.float64],
     copy, copy_state = copy[extra], copy_state[extra]
     copy_tail = ri_node(node_cell[tail[copy]], copy_state)
     tail = np.concatenate([tail, copy_tail])
-    head, seg, start_m, end_m, time_s = (np.concatenate([a, a[copy]]) for a in (head, seg, start_m, end_m, time_s))
+    head, seg, start_m, end_m, time_s = (
+        np.concatenate([a, a[copy]]) for a in (head, seg, start_m, end_m, time_s)
+    )
     # Fastest piece per node pair, sorted by (cell, tail, head).
     order = np.lexsort((time_s, head, tail))  # nodes are numbered cell by cell
-    tail, head, seg, start_m, end_m, time_s = (a[order] for a in (tail, head, seg, start_m, end_m, time_s))
+    tail, head, seg, start_m, end_m, time_s = (
+        a[order] for a in (tail, head, seg, start_m, end_m, time_s)
+    )
     unique = np.ones(len(tail), dtype=bool)
     unique[1:] = (tail[1:] != tail[:-1]) | (head[1:] != head[:-1])
-    tail, head, seg, start_m, end_m, time_s = (a[unique] for a in (tail, head, seg, start_m, end_m, time_s))
+    tail, head, seg, start_m, end_m, time_s = (
+        a[unique] for a in (tail, head, seg, start_m, end_m, time_s)
+    )
     piece_start = np.searchsorted(tail, node_start)
-    core_node = node_of_cand[len(ri_cell):]
+    core_node = node_of_cand[len(ri_cell) :]
     core_start = np.searchsorted(core_cell, np.arange(k + 1))
     run_start = np.searchsorted(run_cell, np.arange(k + 1))
 
@@ -230,23 +273,34 @@ def build_cell_graphs(network: RoadNetwork, esm_speeds_mps: NDArray[np.float64],
         cores = slice(core_start[c], core_start[c + 1])
         base = node_start[c]
         is_ri = node_kind[nodes] == 0
-        graphs.append(CellGraph(
-            bs_id=int(cell.bs_id),
-            node_intersection=frozen(np.where(is_ri, states.state_intersection[np.where(is_ri, node_id[nodes], 0)], -1)),
-            node_state=frozen(np.where(is_ri, node_id[nodes], -1)),
-            node_segment=frozen(np.where(is_ri, -1, node_id[nodes])),
-            node_offset_m=frozen(np.where(is_ri, np.nan, node_off[nodes])),
-            piece_tail=frozen(tail[pieces] - base), piece_head=frozen(head[pieces] - base),
-            piece_segment=frozen(seg[pieces]), piece_start_m=frozen(start_m[pieces]),
-            piece_end_m=frozen(end_m[pieces]), piece_time_s=frozen(time_s[pieces]),
-            core_entry_node=frozen(core_node[cores] - base),
-            core_entry_neighbour=frozen(core_neighbour[cores]),
-            run_segments=frozen(np.unique(run_seg[run_start[c]:run_start[c + 1]]))))
+        graphs.append(
+            CellGraph(
+                bs_id=int(cell.bs_id),
+                node_intersection=frozen(
+                    np.where(
+                        is_ri, states.state_intersection[np.where(is_ri, node_id[nodes], 0)], -1
+                    )
+                ),
+                node_state=frozen(np.where(is_ri, node_id[nodes], -1)),
+                node_segment=frozen(np.where(is_ri, -1, node_id[nodes])),
+                node_offset_m=frozen(np.where(is_ri, np.nan, node_off[nodes])),
+                piece_tail=frozen(tail[pieces] - base),
+                piece_head=frozen(head[pieces] - base),
+                piece_segment=frozen(seg[pieces]),
+                piece_start_m=frozen(start_m[pieces]),
+                piece_end_m=frozen(end_m[pieces]),
+                piece_time_s=frozen(time_s[pieces]),
+                core_entry_node=frozen(core_node[cores] - base),
+                core_entry_neighbour=frozen(core_neighbour[cores]),
+                run_segments=frozen(np.unique(run_seg[run_start[c] : run_start[c + 1]])),
+            )
+        )
     return tuple(graphs)
 
 
-def _expand_states(states: TurnStates, rows: NDArray[np.int64], ris: NDArray[np.int64]
-                   ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+def _expand_states(
+    states: TurnStates, rows: NDArray[np.int64], ris: NDArray[np.int64]
+) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
     """Each (row, RI) pair repeated once per turn state of the RI: (rows, states)."""
     ptr, by_ri = states.by_intersection
     count = ptr[ris + 1] - ptr[ris]
@@ -254,8 +308,13 @@ def _expand_states(states: TurnStates, rows: NDArray[np.int64], ris: NDArray[np.
     return np.repeat(rows, count), by_ri[np.repeat(ptr[ris], count) + position]
 
 
-def _run_of_points(run_key: NDArray[np.int64], run_a: NDArray[np.float64], run_b: NDArray[np.float64],
-                   point_key: NDArray[np.int64], point_off: NDArray[np.float64]) -> NDArray[np.int64]:
+def _run_of_points(
+    run_key: NDArray[np.int64],
+    run_a: NDArray[np.float64],
+    run_b: NDArray[np.float64],
+    point_key: NDArray[np.int64],
+    point_off: NDArray[np.float64],
+) -> NDArray[np.int64]:
     """Index of the run (same cell and segment key, a <= offset <= b) holding each point, -1
     when none does: a sweep over runs and points sorted by (key, position)."""
     tol = END_TOLERANCE_M
@@ -264,9 +323,13 @@ def _run_of_points(run_key: NDArray[np.int64], run_a: NDArray[np.float64], run_b
     is_point = np.concatenate([np.zeros(len(run_key), bool), np.ones(len(point_key), bool)])
     order = np.lexsort((is_point, position, keys))
     point_sorted = is_point[order]
-    latest = np.maximum.accumulate(np.where(point_sorted, -1, np.arange(len(order))))  # last run so far
+    latest = np.maximum.accumulate(
+        np.where(point_sorted, -1, np.arange(len(order)))
+    )  # last run so far
     runs_for = np.empty(len(point_key), dtype=np.int64)
-    runs_for[order[point_sorted] - len(run_key)] = np.where(latest >= 0, order[np.maximum(latest, 0)], -1)[point_sorted]
+    runs_for[order[point_sorted] - len(run_key)] = np.where(
+        latest >= 0, order[np.maximum(latest, 0)], -1
+    )[point_sorted]
     candidate = np.maximum(runs_for, 0)
     ok = (runs_for >= 0) & (len(run_key) > 0)
     if len(run_key):
@@ -354,7 +417,11 @@ class LayeredCells:
             tails += [total + g.node_state[free_local], offset[c] + ri_local]
             heads += [offset[c] + free_local, total + n + g.node_intersection[ri_local]]
             weights += [np.zeros(len(free_local)), np.zeros(len(ri_local))]
-        return _concatenate(tails, np.int64), _concatenate(heads, np.int64), _concatenate(weights, np.float64)
+        return (
+            _concatenate(tails, np.int64),
+            _concatenate(heads, np.int64),
+            _concatenate(weights, np.float64),
+        )
 
     @cached_property
     def _pieces(self) -> dict[str, NDArray]:
@@ -362,13 +429,25 @@ class LayeredCells:
         offsets, time, expanded tail and head node ids, the RI at the head (-1 for a point)."""
         graphs, node_offset = self.graphs, self.node_offset
         cell = np.repeat(np.arange(len(graphs)), [len(g.piece_tail) for g in graphs])
-        columns = {name: _concatenate([getattr(g, "piece_" + name) for g in graphs], dtype)
-                   for name, dtype in (("segment", np.int64), ("start_m", np.float64), ("end_m", np.float64),
-                                       ("time_s", np.float64), ("tail", np.int64), ("head", np.int64))}
-        columns["head_intersection"] = _concatenate([g.node_intersection[g.piece_head] for g in graphs], np.int64)
+        columns = {
+            name: _concatenate([getattr(g, "piece_" + name) for g in graphs], dtype)
+            for name, dtype in (
+                ("segment", np.int64),
+                ("start_m", np.float64),
+                ("end_m", np.float64),
+                ("time_s", np.float64),
+                ("tail", np.int64),
+                ("head", np.int64),
+            )
+        }
+        columns["head_intersection"] = _concatenate(
+            [g.node_intersection[g.piece_head] for g in graphs], np.int64
+        )
         columns["tail"] += node_offset[cell]
         columns["head"] += node_offset[cell]
-        columns["offset"] = np.concatenate([[0], np.cumsum([len(g.piece_tail) for g in graphs])]).astype(np.int64)
+        columns["offset"] = np.concatenate(
+            [[0], np.cumsum([len(g.piece_tail) for g in graphs])]
+        ).astype(np.int64)
         return columns
 
     def describe(self, start: int, legs: Sequence[Leg]) -> RoadPath:
@@ -377,16 +456,20 @@ class LayeredCells:
         pieces = self._pieces
         cells = [c for c, _ in legs]
         sizes = [len(p) for _, p in legs]
-        index = np.fromiter(itertools.chain.from_iterable(p for _, p in legs), np.int64, sum(sizes)) \
-            + np.repeat(pieces["offset"][cells], sizes)
+        index = np.fromiter(
+            itertools.chain.from_iterable(p for _, p in legs), np.int64, sum(sizes)
+        ) + np.repeat(pieces["offset"][cells], sizes)
         seg, begin, end = pieces["segment"][index], pieces["start_m"][index], pieces["end_m"][index]
         new_traversal = np.ones(len(seg), dtype=bool)  # a traversal split between cells is one
         new_traversal[1:] = (seg[1:] != seg[:-1]) | (np.abs(begin[1:] - end[:-1]) > END_TOLERANCE_M)
         ris = pieces["head_intersection"][index]
-        return RoadPath(intersection_ids=(int(start), *ris[ris >= 0].tolist()),
-                        segment_ids=tuple(seg[new_traversal].tolist()),
-                        trip_duration_s=float(pieces["time_s"][index].sum()), length_m=float((end - begin).sum()),
-                        cell_sequence=tuple(c for i, c in enumerate(cells) if i == 0 or c != cells[i - 1]))
+        return RoadPath(
+            intersection_ids=(int(start), *ris[ris >= 0].tolist()),
+            segment_ids=tuple(seg[new_traversal].tolist()),
+            trip_duration_s=float(pieces["time_s"][index].sum()),
+            length_m=float((end - begin).sum()),
+            cell_sequence=tuple(c for i, c in enumerate(cells) if i == 0 or c != cells[i - 1]),
+        )
 
     @cached_property
     def segment_covered_fraction(self) -> NDArray[np.float64]:
@@ -403,8 +486,11 @@ class LayeredCells:
         events_seg, events_pos = events_seg[order], events_pos[order]
         inside = np.cumsum(delta[order])[:-1] > 0  # depth after each event
         gap = np.diff(events_pos) * (inside & (events_seg[1:] == events_seg[:-1]))
-        covered = np.bincount(events_seg[:-1], weights=gap, minlength=self.network.n_segments) \
-            if len(gap) else np.zeros(self.network.n_segments)
+        covered = (
+            np.bincount(events_seg[:-1], weights=gap, minlength=self.network.n_segments)
+            if len(gap)
+            else np.zeros(self.network.n_segments)
+        )
         return frozen(np.clip(covered / length, 0.0, 1.0))
 
     @cached_property
@@ -421,24 +507,36 @@ class LayeredCells:
         for c, (g, t) in enumerate(zip(self.graphs, self.transitions)):
             on_segment = g.node_segment[t[:, 0]]
             t, on_segment = t[on_segment >= 0], on_segment[on_segment >= 0]
-            moves.append(np.column_stack([on_segment * total + offset[c] + t[:, 0],
-                                          on_segment * total + offset[t[:, 1]] + t[:, 2]]))
+            moves.append(
+                np.column_stack(
+                    [
+                        on_segment * total + offset[c] + t[:, 0],
+                        on_segment * total + offset[t[:, 1]] + t[:, 2],
+                    ]
+                )
+            )
         moves = np.concatenate(moves).astype(np.int64)
         keys, inverse = np.unique(moves, return_inverse=True)
         inverse = inverse.reshape(-1, 2)
         n_keys = len(keys)
-        graph = csr_array((np.ones(len(inverse)), (inverse[:, 0], inverse[:, 1])), shape=(n_keys, n_keys))
+        graph = csr_array(
+            (np.ones(len(inverse)), (inverse[:, 0], inverse[:, 1])), shape=(n_keys, n_keys)
+        )
         drivable = np.zeros(self.network.n_segments, dtype=bool)
-        sources = np.unique(inverse[:len(seg)][starts, 0])
+        sources = np.unique(inverse[: len(seg)][starts, 0])
         if len(sources):
             reached = np.isfinite(dijkstra(graph, indices=sources, min_only=True, unweighted=True))
-            drivable[seg[ends & reached[inverse[:len(seg), 1]]]] = True
+            drivable[seg[ends & reached[inverse[: len(seg), 1]]]] = True
         drivable.flags.writeable = False
         return drivable
 
 
-def build_layered_cells(network: RoadNetwork, esm_speeds_mps: ArrayLike, cell_map: CellMap,
-                        previous: LayeredCells | None = None) -> LayeredCells:
+def build_layered_cells(
+    network: RoadNetwork,
+    esm_speeds_mps: ArrayLike,
+    cell_map: CellMap,
+    previous: LayeredCells | None = None,
+) -> LayeredCells:
     """The expansion of ``cell_map`` at ``esm_speeds_mps``. With ``previous`` (same network,
     same number of cells), only cells whose GammaCell changed or whose segments' ESM speeds
     changed are rebuilt, and only their transitions and their neighbours' are recomputed."""
@@ -446,13 +544,25 @@ def build_layered_cells(network: RoadNetwork, esm_speeds_mps: ArrayLike, cell_ma
     cells = cell_map.cells
     if any(cell.bs_id != i for i, cell in enumerate(cells)):
         raise CellGraphError("cell_map: cells[i].bs_id must equal i")
-    incremental = (previous is not None and previous.network is network
-                   and len(previous.graphs) == len(cells))
+    incremental = (
+        previous is not None and previous.network is network and len(previous.graphs) == len(cells)
+    )
     if not incremental:
         graphs = build_cell_graphs(network, esm, cells)
-        return _indexed(LayeredCells(network, esm, cell_map, graphs,
-                                     tuple(cell_transitions(graphs, c) for c in range(len(cells)))))
-    rebuilt = {c for c, (old, new) in enumerate(zip(previous.cell_map.cells, cells)) if old is not new and old != new}
+        return _indexed(
+            LayeredCells(
+                network,
+                esm,
+                cell_map,
+                graphs,
+                tuple(cell_transitions(graphs, c) for c in range(len(cells))),
+            )
+        )
+    rebuilt = {
+        c
+        for c, (old, new) in enumerate(zip(previous.cell_map.cells, cells))
+        if old is not new and old != new
+    }
     changed_speed = previous.esm_speeds_mps != esm
     if changed_speed.any():
         run_segments = _concatenate([g.run_segments for g in previous.graphs], np.int64)

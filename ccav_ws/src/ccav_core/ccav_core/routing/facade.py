@@ -114,8 +114,13 @@ class RoutingSnapshot:
         return sum(m.index.nbytes for m in self.maps)
 
 
-def build_snapshot(network: RoadNetwork, esm_speeds_mps: ArrayLike, cell_maps: Iterable[CellMap] = (),
-                   esm_revision: int = 0, previous: RoutingSnapshot | None = None) -> RoutingSnapshot:
+def build_snapshot(
+    network: RoadNetwork,
+    esm_speeds_mps: ArrayLike,
+    cell_maps: Iterable[CellMap] = (),
+    esm_revision: int = 0,
+    previous: RoutingSnapshot | None = None,
+) -> RoutingSnapshot:
     """A snapshot for these cell maps (distinct gammas) and ESM. With ``previous``, the map of
     the same gamma is updated incrementally: only cells whose GammaCell or segment speeds
     changed get new graphs and tables. Raises ValueError (CellGraphError) on bad input."""
@@ -124,8 +129,11 @@ def build_snapshot(network: RoadNetwork, esm_speeds_mps: ArrayLike, cell_maps: I
     gammas = [cm.gamma_mbps for cm in ordered]
     if not all(math.isfinite(g) and g > 0 for g in gammas) or len(set(gammas)) != len(gammas):
         raise ValueError("cell_maps: gammas must be finite, > 0 and distinct")
-    old = {} if previous is None or previous.network is not network else \
-        {m.gamma_mbps: m for m in previous.maps}
+    old = (
+        {}
+        if previous is None or previous.network is not network
+        else {m.gamma_mbps: m for m in previous.maps}
+    )
     maps = []
     for cell_map in ordered:
         before = old.get(cell_map.gamma_mbps)
@@ -134,81 +142,141 @@ def build_snapshot(network: RoadNetwork, esm_speeds_mps: ArrayLike, cell_maps: I
     return RoutingSnapshot(network, esm, int(esm_revision), tuple(maps), RoadGraph(network, esm))
 
 
-def update_snapshot(snapshot: RoutingSnapshot, cell_maps: Iterable[CellMap] | None = None,
-                    esm_speeds_mps: ArrayLike | None = None, esm_revision: int | None = None) -> RoutingSnapshot:
+def update_snapshot(
+    snapshot: RoutingSnapshot,
+    cell_maps: Iterable[CellMap] | None = None,
+    esm_speeds_mps: ArrayLike | None = None,
+    esm_revision: int | None = None,
+) -> RoutingSnapshot:
     """A new snapshot with the given parts replaced, recomputing only what changed."""
-    return build_snapshot(snapshot.network,
-                          snapshot.esm_speeds_mps if esm_speeds_mps is None else esm_speeds_mps,
-                          [m.cell_map for m in snapshot.maps] if cell_maps is None else cell_maps,
-                          snapshot.esm_revision if esm_revision is None else esm_revision, previous=snapshot)
+    return build_snapshot(
+        snapshot.network,
+        snapshot.esm_speeds_mps if esm_speeds_mps is None else esm_speeds_mps,
+        [m.cell_map for m in snapshot.maps] if cell_maps is None else cell_maps,
+        snapshot.esm_revision if esm_revision is None else esm_revision,
+        previous=snapshot,
+    )
 
 
-def route(snapshot: RoutingSnapshot, start: int, goal: int, gamma_mbps: float,
-          algorithm: str = DEFAULT_ALGORITHM, allow_gamma_relaxation: bool = False, seed: int = 0,
-          max_top_layer_paths: int = DEFAULT_MAX_TOP_LAYER_PATHS) -> RouteResult:
+def route(
+    snapshot: RoutingSnapshot,
+    start: int,
+    goal: int,
+    gamma_mbps: float,
+    algorithm: str = DEFAULT_ALGORITHM,
+    allow_gamma_relaxation: bool = False,
+    seed: int = 0,
+    max_top_layer_paths: int = DEFAULT_MAX_TOP_LAYER_PATHS,
+) -> RouteResult:
     """Route between RIs ``start`` and ``goal`` for rate requirement ``gamma_mbps``.
 
-    ``algorithm``: a name of ``registry.ALGORITHMS`` ("" is the default, two_layer). ``seed`` drives the greedy baselines (an integer, taken modulo 2**64);
-    ``max_top_layer_paths`` bounds two_layer_paper's Step 1 (<= 0: the default). start == goal
-    is a zero-length route (OK, one RI, covered_fraction 1 when the RI is in a cell, else 0)."""
+    ``algorithm``: a name of ``registry.ALGORITHMS`` ("" is the default, two_layer). ``seed`` drives
+    the greedy baselines (an integer, taken modulo 2**64); ``max_top_layer_paths`` bounds
+    two_layer_paper's Step 1 (<= 0: the default). start == goal is a zero-length route (OK, one RI,
+    covered_fraction 1 when the RI is in a cell, else 0)."""
     began = time.perf_counter()
     name = algorithm or DEFAULT_ALGORITHM
 
     def answer(status: RouteStatus, message: str, **fields) -> RouteResult:
-        return RouteResult(status, message, name, planning_time_s=time.perf_counter() - began,
-                           esm_revision=snapshot.esm_revision, **fields)
+        return RouteResult(
+            status,
+            message,
+            name,
+            planning_time_s=time.perf_counter() - began,
+            esm_revision=snapshot.esm_revision,
+            **fields,
+        )
 
     n = snapshot.network.n_intersections
     algorithm_entry = ALGORITHMS.get(name) if isinstance(name, str) else None
     if algorithm_entry is None:
-        return answer(RouteStatus.UNKNOWN_ALGORITHM, f"unknown algorithm {algorithm!r}; one of {list(ALGORITHMS)}")
+        return answer(
+            RouteStatus.UNKNOWN_ALGORITHM,
+            f"unknown algorithm {algorithm!r}; one of {list(ALGORITHMS)}",
+        )
     if not _is_intersection(start, n):
-        return answer(RouteStatus.UNKNOWN_START, f"start {start!r} is not an intersection id in [0, {n})")
+        return answer(
+            RouteStatus.UNKNOWN_START, f"start {start!r} is not an intersection id in [0, {n})"
+        )
     if not _is_intersection(goal, n):
-        return answer(RouteStatus.UNKNOWN_GOAL, f"goal {goal!r} is not an intersection id in [0, {n})")
+        return answer(
+            RouteStatus.UNKNOWN_GOAL, f"goal {goal!r} is not an intersection id in [0, {n})"
+        )
     gamma = _as_gamma(gamma_mbps)
     if gamma is None:
-        return answer(RouteStatus.INVALID_GAMMA, f"gamma_mbps {gamma_mbps!r} must be finite and > 0")
+        return answer(
+            RouteStatus.INVALID_GAMMA, f"gamma_mbps {gamma_mbps!r} must be finite and > 0"
+        )
     if not snapshot.maps:
         return answer(RouteStatus.NO_CELL_MAP, "no gamma-rate cell map available yet")
     gammas = snapshot.gammas_mbps
     first = bisect.bisect_left(gammas, gamma - GAMMA_TOLERANCE_MBPS)
     if first == len(gammas):
-        return answer(RouteStatus.GAMMA_UNAVAILABLE,
-                      f"gamma {gamma:g} Mbit/s is above every available cell map {list(gammas)}")
+        return answer(
+            RouteStatus.GAMMA_UNAVAILABLE,
+            f"gamma {gamma:g} Mbit/s is above every available cell map {list(gammas)}",
+        )
     cc = algorithm_entry.is_cc
     relax = allow_gamma_relaxation and cc
     tried = [first, *range(first - 1, -1, -1)] if relax else [first]
-    max_paths = (int(max_top_layer_paths) if isinstance(max_top_layer_paths, (int, np.integer))
-                 and max_top_layer_paths > 0 else DEFAULT_MAX_TOP_LAYER_PATHS)
+    max_paths = (
+        int(max_top_layer_paths)
+        if isinstance(max_top_layer_paths, (int, np.integer)) and max_top_layer_paths > 0
+        else DEFAULT_MAX_TOP_LAYER_PATHS
+    )
     for i in tried:
         prepared = snapshot.maps[i]
-        path, paths_evaluated, truncated = _solve(snapshot, prepared, algorithm_entry, int(start), int(goal),
-                                                  int(seed), max_paths)
+        path, paths_evaluated, truncated = _solve(
+            snapshot, prepared, algorithm_entry, int(start), int(goal), int(seed), max_paths
+        )
         if path is not None:
             break
-    fields = dict(gamma_used_mbps=prepared.gamma_mbps, top_layer_paths=paths_evaluated,
-                  enumeration_truncated=truncated, cell_map_revision=prepared.cell_map.revision)
+    fields = dict(
+        gamma_used_mbps=prepared.gamma_mbps,
+        top_layer_paths=paths_evaluated,
+        enumeration_truncated=truncated,
+        cell_map_revision=prepared.cell_map.revision,
+    )
     if path is None and not snapshot.road.reachable(int(start), int(goal)):
-        return answer(RouteStatus.UNREACHABLE, f"goal {goal} is unreachable from start {start} on the road network "
-                      "(drivable segments, allowed turns), whatever gamma", **fields)
+        return answer(
+            RouteStatus.UNREACHABLE,
+            f"goal {goal} is unreachable from start {start} on the road network "
+            "(drivable segments, allowed turns), whatever gamma",
+            **fields,
+        )
     if path is None:
         lowest = f" (relaxed down to {prepared.gamma_mbps:g})" if relax else ""
         reason = algorithm_entry.no_route_reason
         cut = "; top-layer enumeration was truncated" if truncated else ""
         outside = _outside_every_cell(prepared.layered, int(start), int(goal)) if cc else ""
-        return answer(RouteStatus.NO_ROUTE, f"{reason} at gamma {gammas[first]:g} Mbit/s{lowest}{cut}{outside}",
-                      **fields)
+        return answer(
+            RouteStatus.NO_ROUTE,
+            f"{reason} at gamma {gammas[first]:g} Mbit/s{lowest}{cut}{outside}",
+            **fields,
+        )
     relaxed = f", relaxed from {gammas[first]:g}" if prepared is not snapshot.maps[first] else ""
-    return answer(RouteStatus.OK, f"{name} route at gamma {prepared.gamma_mbps:g} Mbit/s{relaxed}",
-                  intersection_ids=path.intersection_ids, segment_ids=path.segment_ids,
-                  trip_duration_s=path.trip_duration_s, length_m=path.length_m,
-                  covered_fraction=_covered_fraction(prepared.layered, path, cc),
-                  cell_sequence=path.cell_sequence, **fields)
+    return answer(
+        RouteStatus.OK,
+        f"{name} route at gamma {prepared.gamma_mbps:g} Mbit/s{relaxed}",
+        intersection_ids=path.intersection_ids,
+        segment_ids=path.segment_ids,
+        trip_duration_s=path.trip_duration_s,
+        length_m=path.length_m,
+        covered_fraction=_covered_fraction(prepared.layered, path, cc),
+        cell_sequence=path.cell_sequence,
+        **fields,
+    )
 
 
-def _solve(snapshot: RoutingSnapshot, prepared: MapRouting, algorithm: RoutingAlgorithm, start: int, goal: int,
-           seed: int, max_paths: int) -> tuple[RoadPath | None, int, bool]:
+def _solve(
+    snapshot: RoutingSnapshot,
+    prepared: MapRouting,
+    algorithm: RoutingAlgorithm,
+    start: int,
+    goal: int,
+    seed: int,
+    max_paths: int,
+) -> tuple[RoadPath | None, int, bool]:
     """(route or None, top-layer paths evaluated, enumeration truncated) on one cell map."""
     if start == goal:
         cells = prepared.layered.cells_at(start)[0][:1].tolist() if algorithm.is_cc else []

@@ -22,9 +22,14 @@ def oracle_graph(layered: LayeredCells) -> nx.DiGraph:
     tail, head, weight = layered.expanded_edges()
     labels = _labels(layered)
     graph = nx.DiGraph()
-    graph.add_weighted_edges_from(zip(map(labels.__getitem__, tail.tolist()),
-                                      map(labels.__getitem__, head.tolist()), weight.tolist()),
-                                  weight="time_s")
+    graph.add_weighted_edges_from(
+        zip(
+            map(labels.__getitem__, tail.tolist()),
+            map(labels.__getitem__, head.tolist()),
+            weight.tolist(),
+        ),
+        weight="time_s",
+    )
     return graph
 
 
@@ -35,7 +40,9 @@ def _labels(layered: LayeredCells) -> list:
     return labels + [("start", r) for r in range(n)] + [("goal", r) for r in range(n)]
 
 
-def oracle_route(graph: nx.DiGraph, layered: LayeredCells, start: int, goal: int) -> RoadPath | None:
+def oracle_route(
+    graph: nx.DiGraph, layered: LayeredCells, start: int, goal: int
+) -> RoadPath | None:
     """The fastest CC-feasible route by Dijkstra on the expansion (None when none exists)."""
     if start == goal or ("start", start) not in graph or ("goal", goal) not in graph:
         return None

@@ -20,10 +20,22 @@ from ccav_core.routing.two_layer import TWO_LAYER
 from ccav_core.routing.two_layer_paper import TWO_LAYER_PAPER
 
 ENTRY_POINT_GROUP = "ccav.routing_algorithms"
-BUILTIN: tuple[RoutingAlgorithm, ...] = (TWO_LAYER, TWO_LAYER_PAPER, SHORTEST_TIME, GREEDY, GREEDY_CC)
+BUILTIN: tuple[RoutingAlgorithm, ...] = (
+    TWO_LAYER,
+    TWO_LAYER_PAPER,
+    SHORTEST_TIME,
+    GREEDY,
+    GREEDY_CC,
+)
 DEFAULT_ALGORITHM = TWO_LAYER.name
-_FIELDS = {"name": str, "label": str, "is_cc": bool, "uses_cells": bool,
-           "in_paper_comparison": bool, "no_route_reason": str}
+_FIELDS = {
+    "name": str,
+    "label": str,
+    "is_cc": bool,
+    "uses_cells": bool,
+    "in_paper_comparison": bool,
+    "no_route_reason": str,
+}
 
 
 class RegistryError(CcavError):
@@ -36,7 +48,9 @@ def build_registry(algorithms: Iterable[object]) -> Mapping[str, RoutingAlgorith
     for algorithm in algorithms:
         for field, kind in _FIELDS.items():
             if not isinstance(getattr(algorithm, field, None), kind):
-                raise RegistryError(f"routing algorithm {algorithm!r}: {field} must be a {kind.__name__}")
+                raise RegistryError(
+                    f"routing algorithm {algorithm!r}: {field} must be a {kind.__name__}"
+                )
         if not callable(getattr(algorithm, "solve", None)):
             raise RegistryError(f"routing algorithm {algorithm!r}: solve must be callable")
         if not algorithm.name:  # type: ignore[attr-defined]

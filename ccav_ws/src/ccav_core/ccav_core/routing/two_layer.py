@@ -76,9 +76,21 @@ class CellTable:
 
     @property
     def nbytes(self) -> int:
-        return sum(a.nbytes for a in (self.cores, self.core_position, self.from_core_s, self.from_core_pred,
-                                      self.from_core_piece, self.to_core_s, self.to_core_next,
-                                      self.to_core_piece, self.overlay_pairs, self.overlay_pair_s))
+        return sum(
+            a.nbytes
+            for a in (
+                self.cores,
+                self.core_position,
+                self.from_core_s,
+                self.from_core_pred,
+                self.from_core_piece,
+                self.to_core_s,
+                self.to_core_next,
+                self.to_core_piece,
+                self.overlay_pairs,
+                self.overlay_pair_s,
+            )
+        )
 
 
 def build_cell_table(graph: CellGraph) -> CellTable:
@@ -88,14 +100,36 @@ def build_cell_table(graph: CellGraph) -> CellTable:
     position[cores] = np.arange(len(cores))
     if len(cores) == 0:
         empty_s, empty_p = np.zeros((0, n)), np.zeros((0, n), dtype=np.int32)
-        return CellTable(graph, cores, position, empty_s, empty_p, empty_p, empty_s, empty_p, empty_p,
-                         np.zeros((0, 2), np.int64), np.zeros(0))
+        return CellTable(
+            graph,
+            cores,
+            position,
+            empty_s,
+            empty_p,
+            empty_p,
+            empty_s,
+            empty_p,
+            empty_p,
+            np.zeros((0, 2), np.int64),
+            np.zeros(0),
+        )
     from_s, from_pred = dijkstra(graph.csr, indices=cores, return_predecessors=True)
     to_s, to_next = dijkstra(graph.csr.T.tocsr(), indices=cores, return_predecessors=True)
     core_s = from_s[:, cores]
     pairs = _unsplit_pairs(core_s)
-    return CellTable(graph, cores, position, from_s, from_pred, _tree_pieces(graph, from_pred, into=True),
-                     to_s, to_next, _tree_pieces(graph, to_next, into=False), pairs, core_s[pairs[:, 0], pairs[:, 1]])
+    return CellTable(
+        graph,
+        cores,
+        position,
+        from_s,
+        from_pred,
+        _tree_pieces(graph, from_pred, into=True),
+        to_s,
+        to_next,
+        _tree_pieces(graph, to_next, into=False),
+        pairs,
+        core_s[pairs[:, 0], pairs[:, 1]],
+    )
 
 
 def _tree_pieces(graph: CellGraph, tree: NDArray[np.int32], into: bool) -> NDArray[np.int32]:
@@ -124,7 +158,11 @@ def _unsplit_pairs(core_s: NDArray[np.float64]) -> NDArray[np.int64]:
 
 def path_from_core(table: CellTable, row: int, node: int) -> list[int]:
     """Pieces of the fastest path in the cell from core ``table.cores[row]`` to ``node``."""
-    pred, piece, core = table.from_core_pred[row].tolist(), table.from_core_piece[row].tolist(), int(table.cores[row])
+    pred, piece, core = (
+        table.from_core_pred[row].tolist(),
+        table.from_core_piece[row].tolist(),
+        int(table.cores[row]),
+    )
     pieces = []
     while node != core:
         pieces.append(piece[node])
@@ -134,7 +172,11 @@ def path_from_core(table: CellTable, row: int, node: int) -> list[int]:
 
 def path_to_core(table: CellTable, node: int, row: int) -> list[int]:
     """Pieces of the fastest path in the cell from ``node`` to core ``table.cores[row]``."""
-    succ, piece, core = table.to_core_next[row].tolist(), table.to_core_piece[row].tolist(), int(table.cores[row])
+    succ, piece, core = (
+        table.to_core_next[row].tolist(),
+        table.to_core_piece[row].tolist(),
+        int(table.cores[row]),
+    )
     pieces = []
     while node != core:
         pieces.append(piece[node])
@@ -185,9 +227,18 @@ class TwoLayerIndex:
     @property
     def nbytes(self) -> int:
         """Memory of the precomputed tables, overlay and all-pairs cache."""
-        arrays = [self.member_ptr, self.member_cell, self.member_row, self.overlay_cell, self.overlay_rows,
-                  self.direct, self.overlay.data,
-                  self.overlay.indices, self.overlay.indptr, *self.core_node_ids]
+        arrays = [
+            self.member_ptr,
+            self.member_cell,
+            self.member_row,
+            self.overlay_cell,
+            self.overlay_rows,
+            self.direct,
+            self.overlay.data,
+            self.overlay.indices,
+            self.overlay.indptr,
+            *self.core_node_ids,
+        ]
         if self.all_pairs_s is not None:
             arrays += [self.all_pairs_s, self.all_pairs_pred]
         return sum(t.nbytes for t in self.tables) + sum(a.nbytes for a in arrays)
@@ -200,7 +251,10 @@ class TwoLayerIndex:
         for a, moves in enumerate(self.layered.transitions):
             for b in np.unique(moves[:, 1]).tolist():
                 rows = moves[moves[:, 1] == b]
-                pairs[a, b] = (self.tables[a].core_position[rows[:, 0]], self.tables[b].core_position[rows[:, 2]])
+                pairs[a, b] = (
+                    self.tables[a].core_position[rows[:, 0]],
+                    self.tables[b].core_position[rows[:, 2]],
+                )
         return pairs
 
     def route(self, start: int, goal: int) -> RoadPath | None:
@@ -221,16 +275,23 @@ class TwoLayerIndex:
         found = self._search(src, src_s, dst, dst_s, best_s) if len(src) and len(dst) else None
         if found is not None:
             i, j, nodes = found
-            best_legs = self._unroll(nodes, s_cells[src_at[i]], s_local[src_at[i]],
-                                     g_cells[dst_at[j]], g_local[dst_at[j]])
+            best_legs = self._unroll(
+                nodes,
+                s_cells[src_at[i]],
+                s_local[src_at[i]],
+                g_cells[dst_at[j]],
+                g_local[dst_at[j]],
+            )
         return None if best_legs is None else self.layered.describe(start, best_legs)
 
     def _attach(self, cells: NDArray[np.int64], local: NDArray[np.int64], to_core: bool):
         """Overlay nodes of the cores of ``cells``, the times from (to) the RI to (from) them
         (inf where unreachable: such attachments never win) and the index of the cell used."""
         ids = [self.core_node_ids[c] for c in cells.tolist()]
-        times = [(self.tables[c].to_core_s if to_core else self.tables[c].from_core_s)[:, u]
-                 for c, u in zip(cells.tolist(), local.tolist())]
+        times = [
+            (self.tables[c].to_core_s if to_core else self.tables[c].from_core_s)[:, u]
+            for c, u in zip(cells.tolist(), local.tolist())
+        ]
         at = np.repeat(np.arange(len(cells)), [len(i) for i in ids])
         return np.concatenate(ids), np.concatenate(times), at
 
@@ -249,13 +310,21 @@ class TwoLayerIndex:
             return int(i), int(j), nodes[::-1]
         # Virtual source n -> the fastest attachment of each source core (one entry per node).
         order = np.lexsort((src_s, src))
-        first = np.flatnonzero(np.isfinite(src_s[order]) & np.append(True, src[order][1:] != src[order][:-1]))
+        first = np.flatnonzero(
+            np.isfinite(src_s[order]) & np.append(True, src[order][1:] != src[order][:-1])
+        )
         keep = order[first]
         n = self.overlay.shape[0]
-        graph = csr_array((np.concatenate([self.overlay.data, src_s[keep]]),
-                           np.concatenate([self.overlay.indices, src[keep].astype(self.overlay.indices.dtype)]),
-                           np.append(self.overlay.indptr, self.overlay.indptr[-1] + len(keep))),
-                          shape=(n + 1, n + 1))
+        graph = csr_array(
+            (
+                np.concatenate([self.overlay.data, src_s[keep]]),
+                np.concatenate(
+                    [self.overlay.indices, src[keep].astype(self.overlay.indices.dtype)]
+                ),
+                np.append(self.overlay.indptr, self.overlay.indptr[-1] + len(keep)),
+            ),
+            shape=(n + 1, n + 1),
+        )
         time_s, pred = dijkstra(graph, indices=n, return_predecessors=True, limit=bound_s)
         total = time_s[dst] + dst_s
         j = int(np.argmin(total))
@@ -280,7 +349,9 @@ class TwoLayerIndex:
             return
         chain = [cell, here]
         if not self.direct[node]:
-            members = set(self.member_cell[self.member_ptr[node]:self.member_ptr[node + 1]].tolist())
+            members = set(
+                self.member_cell[self.member_ptr[node] : self.member_ptr[node + 1]].tolist()
+            )
             previous, queue = {here: here}, [here]
             for a in queue:
                 moves = self.layered.transitions[a]
@@ -293,20 +364,30 @@ class TwoLayerIndex:
                 chain.append(previous[chain[-1]])
         legs.extend((b, []) for b in reversed(chain[:-1]))
 
-    def _unroll(self, nodes: list[int], first_cell: int, start: int, last_cell: int, goal: int) -> list[Leg]:
+    def _unroll(
+        self, nodes: list[int], first_cell: int, start: int, last_cell: int, goal: int
+    ) -> list[Leg]:
         """Road legs of an overlay path: start -> first core in ``first_cell``, each overlay
         edge as its cell's Step 2 path, transitions between cells, last core -> goal."""
         tables, indptr, indices = self.tables, self.overlay.indptr, self.overlay.indices
-        legs: list[Leg] = [(int(first_cell), path_to_core(tables[first_cell], int(start),
-                                                            self._row(nodes[0], first_cell)))]
+        legs: list[Leg] = [
+            (
+                int(first_cell),
+                path_to_core(tables[first_cell], int(start), self._row(nodes[0], first_cell)),
+            )
+        ]
         for tail, head in zip(nodes, nodes[1:]):
-            edge = indptr[tail] + np.searchsorted(indices[indptr[tail]:indptr[tail + 1]], head)
+            edge = indptr[tail] + np.searchsorted(indices[indptr[tail] : indptr[tail + 1]], head)
             cell = int(self.overlay_cell[edge])
             tail_row, head_row = self.overlay_rows[edge].tolist()
             self._enter(legs, tail, cell)
-            legs[-1][1].extend(path_from_core(tables[cell], tail_row, int(tables[cell].cores[head_row])))
+            legs[-1][1].extend(
+                path_from_core(tables[cell], tail_row, int(tables[cell].cores[head_row]))
+            )
         self._enter(legs, nodes[-1], int(last_cell))
-        legs[-1][1].extend(path_from_core(tables[last_cell], self._row(nodes[-1], last_cell), int(goal)))
+        legs[-1][1].extend(
+            path_from_core(tables[last_cell], self._row(nodes[-1], last_cell), int(goal))
+        )
         return legs
 
 
@@ -320,38 +401,72 @@ def build_two_layer(layered: LayeredCells, previous: TwoLayerIndex | None = None
     row_base = np.concatenate([[0], np.cumsum([len(t.cores) for t in tables], dtype=np.int64)])
     row_of_node = np.concatenate([*(t.core_position for t in tables), np.zeros(0, np.int64)])
     offset = layered.node_offset
-    moves = np.column_stack([np.repeat(np.arange(k), [len(m) for m in layered.transitions]),
-                             np.concatenate([*layered.transitions, np.zeros((0, 3), np.int64)])])
+    moves = np.column_stack(
+        [
+            np.repeat(np.arange(k), [len(m) for m in layered.transitions]),
+            np.concatenate([*layered.transitions, np.zeros((0, 3), np.int64)]),
+        ]
+    )
     flat_tail = row_base[moves[:, 0]] + row_of_node[offset[moves[:, 0]] + moves[:, 1]]
     flat_head = row_base[moves[:, 2]] + row_of_node[offset[moves[:, 2]] + moves[:, 3]]
     n_flat = int(row_base[-1])
-    _, node_of_row = connected_components(coo_array((np.ones(len(moves)), (flat_tail, flat_head)),
-                                                    shape=(n_flat, n_flat)), directed=False)
+    _, node_of_row = connected_components(
+        coo_array((np.ones(len(moves)), (flat_tail, flat_head)), shape=(n_flat, n_flat)),
+        directed=False,
+    )
     n = int(node_of_row.max(initial=-1)) + 1
-    core_node_ids = tuple(node_of_row[row_base[c]:row_base[c + 1]] for c in range(k))
+    core_node_ids = tuple(node_of_row[row_base[c] : row_base[c + 1]] for c in range(k))
     flat_cell = np.repeat(np.arange(k), np.diff(row_base))
     by_node = np.lexsort((flat_cell, node_of_row))
     member_ptr = np.searchsorted(node_of_row[by_node], np.arange(n + 1))
     member_cell, member_row = flat_cell[by_node], (np.arange(n_flat) - row_base[flat_cell])[by_node]
     # A node's member cells are all linked directly when it has m (m - 1) transitions (each
     # cell's transitions are distinct).
-    direct = np.bincount(node_of_row[flat_tail], minlength=n) == np.diff(member_ptr) * (np.diff(member_ptr) - 1)
+    direct = np.bincount(node_of_row[flat_tail], minlength=n) == np.diff(member_ptr) * (
+        np.diff(member_ptr) - 1
+    )
     # Overlay edges: unsplit core pairs of every cell; of parallel ones the fastest.
     rows = np.concatenate([*(t.overlay_pairs for t in tables), np.zeros((0, 2), np.int64)])
     cell = np.repeat(np.arange(k), [len(t.overlay_pairs) for t in tables])
     tail, head = node_of_row[row_base[cell] + rows[:, 0]], node_of_row[row_base[cell] + rows[:, 1]]
     weight = np.concatenate([np.zeros(0), *(t.overlay_pair_s for t in tables)])
     order = np.lexsort((weight, head, tail))
-    tail, head, weight, cell, rows = tail[order], head[order], weight[order], cell[order], rows[order]
+    tail, head, weight, cell, rows = (
+        tail[order],
+        head[order],
+        weight[order],
+        cell[order],
+        rows[order],
+    )
     first = np.append(True, (tail[1:] != tail[:-1]) | (head[1:] != head[:-1])) & (tail != head)
-    tail, head, weight, cell, rows = tail[first], head[first], weight[first], cell[first], rows[first]
-    overlay = csr_array((weight, head.astype(np.int32), np.searchsorted(tail, np.arange(n + 1)).astype(np.int32)),
-                        shape=(n, n))
+    tail, head, weight, cell, rows = (
+        tail[first],
+        head[first],
+        weight[first],
+        cell[first],
+        rows[first],
+    )
+    overlay = csr_array(
+        (weight, head.astype(np.int32), np.searchsorted(tail, np.arange(n + 1)).astype(np.int32)),
+        shape=(n, n),
+    )
     all_pairs_s = all_pairs_pred = None
     if 0 < n <= ALL_PAIRS_MAX_NODES:
         all_pairs_s, all_pairs_pred = dijkstra(overlay, return_predecessors=True)
-    return TwoLayerIndex(layered, tables, core_node_ids, member_ptr, member_cell, member_row, overlay, cell,
-                         rows, direct, all_pairs_s, all_pairs_pred)
+    return TwoLayerIndex(
+        layered,
+        tables,
+        core_node_ids,
+        member_ptr,
+        member_cell,
+        member_row,
+        overlay,
+        cell,
+        rows,
+        direct,
+        all_pairs_s,
+        all_pairs_pred,
+    )
 
 
 class TwoLayer:

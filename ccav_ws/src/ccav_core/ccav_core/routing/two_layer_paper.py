@@ -40,8 +40,9 @@ class PaperResult:
     truncated: bool  # Step 1 stopped at max_paths with paths left to explore
 
 
-def enumerate_top_layer_paths(adjacency: dict[int, list[int]], sources: list[int], targets: list[int],
-                              max_paths: int) -> tuple[list[tuple[int, ...]], bool]:
+def enumerate_top_layer_paths(
+    adjacency: dict[int, list[int]], sources: list[int], targets: list[int], max_paths: int
+) -> tuple[list[tuple[int, ...]], bool]:
     """Step 1, inter-cell routing: BFS over the simple paths of G_BS from the source cells;
     a path reaching a destination cell is complete (and is extended further only towards the
     other destination cells). At most ``max_paths`` paths are generated; returns the complete
@@ -75,7 +76,9 @@ def paper_route(index: TwoLayerIndex, start: int, goal: int, max_paths: int) -> 
     adjacency: dict[int, list[int]] = {}
     for a, b in index.cell_pairs:
         adjacency.setdefault(a, []).append(b)
-    paths, truncated = enumerate_top_layer_paths(adjacency, list(source), list(target), max(int(max_paths), 1))
+    paths, truncated = enumerate_top_layer_paths(
+        adjacency, list(source), list(target), max(int(max_paths), 1)
+    )
     best_s, best_legs = np.inf, None
     for path in paths:
         time_s, legs = _dynamic_programming(index, path, source[path[0]], target[path[-1]])
@@ -85,13 +88,16 @@ def paper_route(index: TwoLayerIndex, start: int, goal: int, max_paths: int) -> 
     return PaperResult(road_path, len(paths), truncated)
 
 
-def _dynamic_programming(index: TwoLayerIndex, path: tuple[int, ...], start: int, goals: list[int]
-                         ) -> tuple[float, list[Leg] | None]:
+def _dynamic_programming(
+    index: TwoLayerIndex, path: tuple[int, ...], start: int, goals: list[int]
+) -> tuple[float, list[Leg] | None]:
     """Step 3 along one top-layer path to any of the goal nodes (the goal RI's turn states in
     the last cell): the fastest time and its legs (inf, None if none)."""
     tables = index.tables
     if len(path) == 1:
-        time_s, pieces = min((path_in_cell(tables[path[0]], start, goal) for goal in goals), key=lambda r: r[0])
+        time_s, pieces = min(
+            (path_in_cell(tables[path[0]], start, goal) for goal in goals), key=lambda r: r[0]
+        )
         return time_s, None if pieces is None else [(path[0], pieces)]
     exits, entries = index.cell_pairs[path[0], path[1]]  # K^{i,1}: rows in C_1, rows in C_2
     best = tables[path[0]].to_core_s[exits, start]  # T_opt^{i,1}: source -> each core of K^{i,1}

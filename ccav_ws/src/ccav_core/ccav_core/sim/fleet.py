@@ -5,6 +5,7 @@ tick produced. Every AV drives its whole route at the speeds it was given (the E
 trip started), reports measured rates of its strongest BSs at every sample (every bin length),
 and, when it arrives, yields its trip record with the ground-truth P_c.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -86,8 +87,17 @@ class StepOutput:
 class Fleet:
     """Trips in simulated seconds; `step(t_s)` advances every active AV to time t_s."""
 
-    def __init__(self, network: RoadNetwork, radio: RadioModel, gamma_mbps: float, epsilon: float,
-                 spacing_m: float, seed: int, bs_per_report: int = 2, gps_noise_m: float = 0.0) -> None:
+    def __init__(
+        self,
+        network: RoadNetwork,
+        radio: RadioModel,
+        gamma_mbps: float,
+        epsilon: float,
+        spacing_m: float,
+        seed: int,
+        bs_per_report: int = 2,
+        gps_noise_m: float = 0.0,
+    ) -> None:
         self.network = network
         self.radio = radio
         self.gamma_mbps = gamma_mbps
@@ -98,15 +108,33 @@ class Fleet:
         self.rng = np.random.default_rng(seed)
         self.active: dict[str, _ActiveTrip] = {}
 
-    def start_trip(self, av_id: str, trip_id: int, algorithm: str, start: int, goal: int,
-                   planned_duration_s: float, segment_ids, driven_speed_mps: NDArray[np.float64],
-                   t_s: float) -> None:
+    def start_trip(
+        self,
+        av_id: str,
+        trip_id: int,
+        algorithm: str,
+        start: int,
+        goal: int,
+        planned_duration_s: float,
+        segment_ids,
+        driven_speed_mps: NDArray[np.float64],
+        t_s: float,
+    ) -> None:
         trace = drive(self.network, segment_ids, driven_speed_mps, self.spacing_m)
         segments = tuple(int(s) for s in segment_ids)
         self.active[av_id] = _ActiveTrip(
-            av_id, trip_id, algorithm, start, goal, planned_duration_s, trace, t_s,
-            covered_fraction(self.radio, trace, self.gamma_mbps, self.epsilon), segments,
-            float(self.network.segment_length_m[list(segments)].sum()) if segments else 0.0)
+            av_id,
+            trip_id,
+            algorithm,
+            start,
+            goal,
+            planned_duration_s,
+            trace,
+            t_s,
+            covered_fraction(self.radio, trace, self.gamma_mbps, self.epsilon),
+            segments,
+            float(self.network.segment_length_m[list(segments)].sum()) if segments else 0.0,
+        )
 
     def step(self, t_s: float) -> StepOutput:
         parts, owners = [], []
@@ -121,16 +149,39 @@ class Fleet:
                 trip.reported = due
             if elapsed_s >= trip.trace.duration_s:
                 del self.active[trip.av_id]
-                finished.append(TripRecord(trip.av_id, trip.trip_id, trip.algorithm, trip.start, trip.goal,
-                                           trip.planned_duration_s, trip.trace.duration_s, trip.length_m,
-                                           trip.covered_fraction, trip.segment_ids))
+                finished.append(
+                    TripRecord(
+                        trip.av_id,
+                        trip.trip_id,
+                        trip.algorithm,
+                        trip.start,
+                        trip.goal,
+                        trip.planned_duration_s,
+                        trip.trace.duration_s,
+                        trip.length_m,
+                        trip.covered_fraction,
+                        trip.segment_ids,
+                    )
+                )
             elif len(trip.trace):
                 moving.append((trip, max(due - 1, 0)))
         samples = _concatenate(parts)
-        m = measure(self.radio, samples, self.rng, self.bs_per_report, self.gps_noise_m)  # one radio call
-        av_ids = [owner for owner in owners for _ in range(min(self.bs_per_report, self.radio.n_bs))]
-        return StepOutput(av_ids, m.bs_id, m.xy_m, m.speed_mps, m.rate_mbps, m.t_s, self._snapshots(moving),
-                          finished)
+        m = measure(
+            self.radio, samples, self.rng, self.bs_per_report, self.gps_noise_m
+        )  # one radio call
+        av_ids = [
+            owner for owner in owners for _ in range(min(self.bs_per_report, self.radio.n_bs))
+        ]
+        return StepOutput(
+            av_ids,
+            m.bs_id,
+            m.xy_m,
+            m.speed_mps,
+            m.rate_mbps,
+            m.t_s,
+            self._snapshots(moving),
+            finished,
+        )
 
     def _snapshots(self, moving: list[tuple[_ActiveTrip, int]]) -> list[AvSnapshot]:
         """Where the moving AVs are, their serving BS (the strongest, if it meets gamma) and rate."""
@@ -143,23 +194,46 @@ class Fleet:
         tangent = self.network.heading_at(segment, offset)
         strongest = np.argmax(self.radio.large_scale_gain_db(xy), axis=1)
         rate = self.radio.rate_mbps(strongest, xy, speed)
-        meets = self.radio.coverage_probability(strongest, xy, speed, self.gamma_mbps) >= 1.0 - self.epsilon
-        return [AvSnapshot(trip.av_id, trip.trip_id, (float(xy[k, 0]), float(xy[k, 1])),
-                           float(np.arctan2(tangent[k, 1], tangent[k, 0])), int(segment[k]), float(offset[k]),
-                           float(speed[k]), int(strongest[k]) if meets[k] else -1, float(rate[k]))
-                for k, (trip, _i) in enumerate(moving)]
+        meets = (
+            self.radio.coverage_probability(strongest, xy, speed, self.gamma_mbps)
+            >= 1.0 - self.epsilon
+        )
+        return [
+            AvSnapshot(
+                trip.av_id,
+                trip.trip_id,
+                (float(xy[k, 0]), float(xy[k, 1])),
+                float(np.arctan2(tangent[k, 1], tangent[k, 0])),
+                int(segment[k]),
+                float(offset[k]),
+                float(speed[k]),
+                int(strongest[k]) if meets[k] else -1,
+                float(rate[k]),
+            )
+            for k, (trip, _i) in enumerate(moving)
+        ]
 
 
 def _concatenate(traces: list[TripTrace]) -> TripTrace:
     if not traces:
         return empty_trace()
-    return TripTrace(*(np.concatenate([getattr(t, f.name) for t in traces])
-                       for f in dataclasses.fields(TripTrace)))
+    return TripTrace(
+        *(
+            np.concatenate([getattr(t, f.name) for t in traces])
+            for f in dataclasses.fields(TripTrace)
+        )
+    )
 
 
 def _slice(trace: TripTrace, start: int, stop: int) -> TripTrace:
-    return TripTrace(trace.t_s[start:stop], trace.dt_s[start:stop], trace.segment_id[start:stop],
-                     trace.offset_m[start:stop], trace.xy_m[start:stop], trace.speed_mps[start:stop])
+    return TripTrace(
+        trace.t_s[start:stop],
+        trace.dt_s[start:stop],
+        trace.segment_id[start:stop],
+        trace.offset_m[start:stop],
+        trace.xy_m[start:stop],
+        trace.speed_mps[start:stop],
+    )
 
 
 def survey_segments(network: RoadNetwork) -> NDArray[np.int64]:
@@ -170,11 +244,15 @@ def survey_segments(network: RoadNetwork) -> NDArray[np.int64]:
     networks draw each on its own side), both are driven: a report matches only the direction
     it was measured on."""
     reverse, shared = network.segment_reverse, network.coincides_with_reverse
-    return np.array([s for road in one_way_roads(network) for s in road
-                     if not shared[s] or s < reverse[s]], dtype=np.int64)
+    return np.array(
+        [s for road in one_way_roads(network) for s in road if not shared[s] or s < reverse[s]],
+        dtype=np.int64,
+    )
 
 
-def survey_traces(network: RoadNetwork, speeds_mps, passes: int, spacing_m: float) -> Iterator[TripTrace]:
+def survey_traces(
+    network: RoadNetwork, speeds_mps, passes: int, spacing_m: float
+) -> Iterator[TripTrace]:
     """Warm-up survey: the `survey_segments` driven end to end `passes` times at each speed, so
     that every bin of every directed RS gets `passes` reports per speed class. Yields one trace
     per (pass, speed): all roads."""

@@ -6,6 +6,7 @@ bin length): sample i sits at the middle of its stretch and stands for `dt_s[i]`
 P_c (paper, section III-B) is the share of driving time spent where, by the radio model at the
 speed actually driven, some BS gives P(rate > gamma) >= 1 - epsilon.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -39,11 +40,19 @@ class TripTrace:
 
 
 def empty_trace() -> TripTrace:
-    return TripTrace(np.zeros(0), np.zeros(0), np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros((0, 2)), np.zeros(0))
+    return TripTrace(
+        np.zeros(0),
+        np.zeros(0),
+        np.zeros(0, dtype=np.int64),
+        np.zeros(0),
+        np.zeros((0, 2)),
+        np.zeros(0),
+    )
 
 
-def drive(network: RoadNetwork, segment_ids, driven_speed_mps: NDArray[np.float64],
-          spacing_m: float) -> TripTrace:
+def drive(
+    network: RoadNetwork, segment_ids, driven_speed_mps: NDArray[np.float64], spacing_m: float
+) -> TripTrace:
     """Sample a route every ~`spacing_m`; `driven_speed_mps[s]` is the speed on segment s."""
     segments = np.asarray(segment_ids, dtype=np.int64)
     if segments.size == 0:
@@ -60,25 +69,33 @@ def drive(network: RoadNetwork, segment_ids, driven_speed_mps: NDArray[np.float6
     return TripTrace(t_s, dt_s, segment, offset_m, network.point_at(segment, offset_m), speed_mps)
 
 
-def best_coverage_probability(radio: RadioModel, xy_m: NDArray[np.float64], speed_mps: NDArray[np.float64],
-                              gamma_mbps: float) -> NDArray[np.float64]:
+def best_coverage_probability(
+    radio: RadioModel, xy_m: NDArray[np.float64], speed_mps: NDArray[np.float64], gamma_mbps: float
+) -> NDArray[np.float64]:
     """max over BSs of P(rate > gamma) at each position and speed (exact, all BSs)."""
     result = np.zeros(len(xy_m))
     every_bs = np.arange(radio.n_bs)[None, :]
     for start in range(0, len(xy_m), COVERAGE_CHUNK):
         stop = start + COVERAGE_CHUNK
-        probability = radio.coverage_probability(every_bs, xy_m[start:stop, None, :],
-                                                 speed_mps[start:stop, None], gamma_mbps)
+        probability = radio.coverage_probability(
+            every_bs, xy_m[start:stop, None, :], speed_mps[start:stop, None], gamma_mbps
+        )
         result[start:stop] = probability.max(axis=1)
     return result
 
 
-def covered_fraction(radio: RadioModel, trace: TripTrace, gamma_mbps: float, epsilon: float) -> float:
+def covered_fraction(
+    radio: RadioModel, trace: TripTrace, gamma_mbps: float, epsilon: float
+) -> float:
     """P_c: the time-weighted share of samples where some BS meets the requirement."""
     if len(trace) == 0:
         return 1.0
-    covered = best_coverage_probability(radio, trace.xy_m, trace.speed_mps, gamma_mbps) >= 1.0 - epsilon
-    return 1.0 - float(np.dot(~covered, trace.dt_s) / trace.dt_s.sum())  # exactly 1 when all covered
+    covered = (
+        best_coverage_probability(radio, trace.xy_m, trace.speed_mps, gamma_mbps) >= 1.0 - epsilon
+    )
+    return 1.0 - float(
+        np.dot(~covered, trace.dt_s) / trace.dt_s.sum()
+    )  # exactly 1 when all covered
 
 
 @dataclass(frozen=True)
@@ -92,19 +109,31 @@ class Measurements:
     t_s: NDArray[np.float64]
 
 
-def measure(radio: RadioModel, trace: TripTrace, rng: np.random.Generator, bs_per_sample: int = 2,
-            gps_noise_m: float = 0.0) -> Measurements:
+def measure(
+    radio: RadioModel,
+    trace: TripTrace,
+    rng: np.random.Generator,
+    bs_per_sample: int = 2,
+    gps_noise_m: float = 0.0,
+) -> Measurements:
     """What the AV reports: at each sample, the measured rates of its `bs_per_sample` strongest
     BSs (serving cell and neighbours, as in LTE measurement reports), at its position (with
     optional GPS noise) and speed."""
     count = min(bs_per_sample, radio.n_bs)
     if len(trace) == 0:
-        return Measurements(np.zeros(0, dtype=np.int64), np.zeros((0, 2)), np.zeros(0), np.zeros(0), np.zeros(0))
+        return Measurements(
+            np.zeros(0, dtype=np.int64), np.zeros((0, 2)), np.zeros(0), np.zeros(0), np.zeros(0)
+        )
     gain_db = radio.large_scale_gain_db(trace.xy_m)
     strongest = np.argsort(-gain_db, axis=1)[:, :count]
     rate = radio.sample_rate_mbps(strongest, trace.xy_m[:, None, :], trace.speed_mps[:, None], rng)
     xy = np.repeat(trace.xy_m, count, axis=0)
     if gps_noise_m > 0:
         xy = xy + rng.normal(0.0, gps_noise_m, xy.shape)
-    return Measurements(strongest.ravel(), xy, np.repeat(trace.speed_mps, count), rate.ravel(),
-                        np.repeat(trace.t_s, count))
+    return Measurements(
+        strongest.ravel(),
+        xy,
+        np.repeat(trace.speed_mps, count),
+        rate.ravel(),
+        np.repeat(trace.t_s, count),
+    )

@@ -19,6 +19,7 @@ Keys directory (`provision`): keyring.json (0600: the HMAC keys of every AV and 
 <role>.pem (0600: the Ed25519 private key of each signing role: ratemap, allocator,
 cell_controller_<bs>), trust.json (0644: the public keys of those roles).
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -90,30 +91,72 @@ def text_bytes(value: str) -> bytes:
     return struct.pack("<I", len(data)) + data
 
 
-def report_bytes(av_id: str, frame_id: str, stamp_ns: int, bs_id: int, xyz_m: Sequence[float],
-                 segment_id: int, offset_m: float, speed_mps: float, rate_mbps: float,
-                 sequence: int) -> bytes:
+def report_bytes(
+    av_id: str,
+    frame_id: str,
+    stamp_ns: int,
+    bs_id: int,
+    xyz_m: Sequence[float],
+    segment_id: int,
+    offset_m: float,
+    speed_mps: float,
+    rate_mbps: float,
+    sequence: int,
+) -> bytes:
     """Canonical encoding of one RateReport (every field, the sequence number; fixed-width
     little-endian numbers, length-prefixed strings, a domain tag)."""
-    return b"".join((b"ccav/RateReport/1\0", text_bytes(av_id), text_bytes(frame_id),
-                     struct.pack("<qiddd qddd Q", int(stamp_ns), int(bs_id), *map(float, xyz_m),
-                                 int(segment_id), float(offset_m), float(speed_mps), float(rate_mbps),
-                                 int(sequence))))
+    return b"".join(
+        (
+            b"ccav/RateReport/1\0",
+            text_bytes(av_id),
+            text_bytes(frame_id),
+            struct.pack(
+                "<qiddd qddd Q",
+                int(stamp_ns),
+                int(bs_id),
+                *map(float, xyz_m),
+                int(segment_id),
+                float(offset_m),
+                float(speed_mps),
+                float(rate_mbps),
+                int(sequence),
+            ),
+        )
+    )
 
 
-BATCH_COLUMNS = (("bs_ids", "<i4"), ("x_m", "<f8"), ("y_m", "<f8"), ("segment_ids", "<i8"),
-                 ("offsets_m", "<f8"), ("speeds_mps", "<f8"), ("rates_mbps", "<f8"), ("stamps_ns", "<i8"))
+BATCH_COLUMNS = (
+    ("bs_ids", "<i4"),
+    ("x_m", "<f8"),
+    ("y_m", "<f8"),
+    ("segment_ids", "<i8"),
+    ("offsets_m", "<f8"),
+    ("speeds_mps", "<f8"),
+    ("rates_mbps", "<f8"),
+    ("stamps_ns", "<i8"),
+)
 
 
-def batch_bytes(key_id: str, frame_id: str, stamp_ns: int, sequence: int, senders: Sequence[str],
-                columns: dict[str, object]) -> bytes:
+def batch_bytes(
+    key_id: str,
+    frame_id: str,
+    stamp_ns: int,
+    sequence: int,
+    senders: Sequence[str],
+    columns: dict[str, object],
+) -> bytes:
     """Canonical encoding of a RateReportArray: relay id, header, sequence, the av_ids (count,
     their lengths, their bytes), then every column length-prefixed (`columns` keyed as
     BATCH_COLUMNS)."""
     names = [a.encode("utf-8", "surrogatepass") for a in senders]
-    parts = [b"ccav/RateReportArray/1\0", text_bytes(key_id), text_bytes(frame_id),
-             struct.pack("<qQI", int(stamp_ns), int(sequence), len(names)),
-             np.fromiter(map(len, names), dtype="<u4", count=len(names)).tobytes(), *names]
+    parts = [
+        b"ccav/RateReportArray/1\0",
+        text_bytes(key_id),
+        text_bytes(frame_id),
+        struct.pack("<qQI", int(stamp_ns), int(sequence), len(names)),
+        np.fromiter(map(len, names), dtype="<u4", count=len(names)).tobytes(),
+        *names,
+    ]
     for name, dtype in BATCH_COLUMNS:
         column = np.asarray(columns[name], dtype=dtype)
         parts += [struct.pack("<I", len(column)), column.tobytes()]
@@ -141,7 +184,9 @@ class TrustStore:
     """Ed25519 public keys per publisher role (the trust file)."""
 
     def __init__(self, public_keys: dict[str, bytes]) -> None:
-        self.roles = {role: Ed25519PublicKey.from_public_bytes(raw) for role, raw in public_keys.items()}
+        self.roles = {
+            role: Ed25519PublicKey.from_public_bytes(raw) for role, raw in public_keys.items()
+        }
 
     def verify(self, role: str, data: bytes, signature: bytes) -> bool:
         key = self.roles.get(role)
@@ -159,7 +204,9 @@ def _read_private(path: pathlib.Path) -> bytes:
     try:
         mode = path.stat().st_mode
         if mode & (stat.S_IRWXG | stat.S_IRWXO):
-            raise KeyFileError(f"{path}: permissions {stat.S_IMODE(mode):04o}, must be 0600 (owner only)")
+            raise KeyFileError(
+                f"{path}: permissions {stat.S_IMODE(mode):04o}, must be 0600 (owner only)"
+            )
         return path.read_bytes()
     except OSError as error:
         raise KeyFileError(f"{path}: {error.strerror or error}") from error
@@ -184,8 +231,10 @@ def load_keyring(path: str | os.PathLike) -> Keyring:
         raise KeyFileError(f"{path}: not JSON: {error}") from error
     if not isinstance(document, dict) or document.get("format") != KEYRING_FORMAT:
         raise KeyFileError(f"{path}: not a {KEYRING_FORMAT} file")
-    return Keyring(_hex_keys(document.get("avs"), f"{path}: avs", HMAC_KEY_BYTES),
-                   _hex_keys(document.get("relays"), f"{path}: relays", HMAC_KEY_BYTES))
+    return Keyring(
+        _hex_keys(document.get("avs"), f"{path}: avs", HMAC_KEY_BYTES),
+        _hex_keys(document.get("relays"), f"{path}: relays", HMAC_KEY_BYTES),
+    )
 
 
 def load_trust(path: str | os.PathLike) -> TrustStore:
@@ -225,25 +274,42 @@ def _write(path: pathlib.Path, data: bytes, mode: int) -> None:
     os.replace(temporary, path)
 
 
-def provision(keys_dir: str | os.PathLike, avs: Iterable[str], bs_ids: Iterable[int]) -> pathlib.Path:
+def provision(
+    keys_dir: str | os.PathLike, avs: Iterable[str], bs_ids: Iterable[int]
+) -> pathlib.Path:
     """Fresh keys for a deployment: the keyring (AVs, BS relays), one Ed25519 key per signing role
     and the trust file, in `keys_dir` (created 0700). Returns the directory."""
     directory = pathlib.Path(keys_dir)
     directory.mkdir(parents=True, exist_ok=True, mode=0o700)
     bs = list(bs_ids)
-    keyring = {"format": KEYRING_FORMAT,
-               "avs": {av: secrets.token_hex(HMAC_KEY_BYTES) for av in avs},
-               "relays": {relay_id(b): secrets.token_hex(HMAC_KEY_BYTES) for b in bs}}
+    keyring = {
+        "format": KEYRING_FORMAT,
+        "avs": {av: secrets.token_hex(HMAC_KEY_BYTES) for av in avs},
+        "relays": {relay_id(b): secrets.token_hex(HMAC_KEY_BYTES) for b in bs},
+    }
     _write(directory / KEYRING_FILE, json.dumps(keyring, indent=1).encode(), 0o600)
     public = {}
     for role in signer_roles(bs):
         key = Ed25519PrivateKey.generate()
-        _write(signing_key_path(directory, role), key.private_bytes(
-            serialization.Encoding.PEM, serialization.PrivateFormat.PKCS8, serialization.NoEncryption()), 0o600)
-        public[role] = key.public_key().public_bytes(serialization.Encoding.Raw,
-                                                     serialization.PublicFormat.Raw).hex()
-    _write(directory / TRUST_FILE, json.dumps({"format": TRUST_FORMAT, "publishers": public}, indent=1).encode(),
-           0o644)
+        _write(
+            signing_key_path(directory, role),
+            key.private_bytes(
+                serialization.Encoding.PEM,
+                serialization.PrivateFormat.PKCS8,
+                serialization.NoEncryption(),
+            ),
+            0o600,
+        )
+        public[role] = (
+            key.public_key()
+            .public_bytes(serialization.Encoding.Raw, serialization.PublicFormat.Raw)
+            .hex()
+        )
+    _write(
+        directory / TRUST_FILE,
+        json.dumps({"format": TRUST_FORMAT, "publishers": public}, indent=1).encode(),
+        0o644,
+    )
     return directory
 
 
@@ -257,7 +323,9 @@ class ReplayGuard:
         self.window_ns = int(window_ns)
         self._last: dict[str, tuple[int, int]] = {}
 
-    def admit(self, sender: str, sequence: int, stamp_ns: int, now_ns: int | None = None) -> str | None:
+    def admit(
+        self, sender: str, sequence: int, stamp_ns: int, now_ns: int | None = None
+    ) -> str | None:
         """None (and remembered) when fresh; else the rejection reason."""
         if now_ns is not None and stamp_ns < now_ns - self.window_ns:
             return "stale"
@@ -292,26 +360,57 @@ class ReportAuthenticator:
         self.guard = ReplayGuard(int(replay_window_s * 1e9))
         self.rejections: Counter[str] = Counter({reason: 0 for reason in REJECTION_REASONS})
 
-    def _check(self, table: dict[str, bytes], sender: str, data: bytes, tag: bytes, sequence: int,
-               stamp_ns: int, now_ns: int | None, weight: int) -> str | None:
+    def _check(
+        self,
+        table: dict[str, bytes],
+        sender: str,
+        data: bytes,
+        tag: bytes,
+        sequence: int,
+        stamp_ns: int,
+        now_ns: int | None,
+        weight: int,
+    ) -> str | None:
         key = table.get(sender)
-        reason = ("unknown_sender" if key is None else "bad_mac" if not hmac_ok(key, data, tag)
-                  else self.guard.admit(sender, sequence, stamp_ns, now_ns))
+        reason = (
+            "unknown_sender"
+            if key is None
+            else "bad_mac"
+            if not hmac_ok(key, data, tag)
+            else self.guard.admit(sender, sequence, stamp_ns, now_ns)
+        )
         if reason:
             self.rejections[reason] += weight
         return reason
 
-    def check_report(self, av_id: str, data: bytes, mac: bytes, sequence: int, stamp_ns: int,
-                     now_ns: int | None = None) -> str | None:
+    def check_report(
+        self,
+        av_id: str,
+        data: bytes,
+        mac: bytes,
+        sequence: int,
+        stamp_ns: int,
+        now_ns: int | None = None,
+    ) -> str | None:
         """None when the report (canonical `data`) is authentic and fresh, else the reason."""
         return self._check(self.keyring.avs, av_id, data, mac, sequence, stamp_ns, now_ns, 1)
 
-    def check_batch(self, relay: str, data: bytes, mac: bytes, sequence: int, stamp_ns: int,
-                    senders: Sequence[str], now_ns: int | None = None) -> str | None:
+    def check_batch(
+        self,
+        relay: str,
+        data: bytes,
+        mac: bytes,
+        sequence: int,
+        stamp_ns: int,
+        senders: Sequence[str],
+        now_ns: int | None = None,
+    ) -> str | None:
         """The same for a batch relayed by BS `relay`, whose rows must all name keyring AVs; a
         rejection counts every row."""
         rows = max(len(senders), 1)
-        reason = self._check(self.keyring.relays, relay, data, mac, sequence, stamp_ns, now_ns, rows)
+        reason = self._check(
+            self.keyring.relays, relay, data, mac, sequence, stamp_ns, now_ns, rows
+        )
         if reason is None and not self.keyring.avs.keys() >= set(senders):
             self.rejections[reason := "unknown_sender"] += rows
         return reason

@@ -8,6 +8,7 @@ echoes the offending string. Row-wise report checks (finite rate, known BS, insi
 on the network) stay in ``RateMapEstimator.add_reports``, ESM checks in
 ``ccav_ros.conversions.esm_from_msg``; this module holds the other whole-message checks.
 """
+
 from __future__ import annotations
 
 import math
@@ -26,8 +27,17 @@ if TYPE_CHECKING:  # cells.estimator imports this module
 
 MAX_NAME_BYTES = 64  # algorithm names, av ids: longer strings are refused, never echoed
 DEFAULT_MAX_BATCH_REPORTS = 100_000
-REPORT_COLUMNS = ("av_ids", "bs_ids", "x_m", "y_m", "segment_ids", "offsets_m", "speeds_mps",
-                  "rates_mbps", "stamps_ns")
+REPORT_COLUMNS = (
+    "av_ids",
+    "bs_ids",
+    "x_m",
+    "y_m",
+    "segment_ids",
+    "offsets_m",
+    "speeds_mps",
+    "rates_mbps",
+    "stamps_ns",
+)
 
 
 class InvalidInput(CcavError):
@@ -56,14 +66,21 @@ class MapBounds:
         """True where (x, y) is finite and inside; NaN and infinities are outside."""
         x, y = np.asarray(x_m, dtype=np.float64), np.asarray(y_m, dtype=np.float64)
         with np.errstate(invalid="ignore"):
-            return (x >= self.x_min_m) & (x <= self.x_max_m) & (y >= self.y_min_m) & (y <= self.y_max_m)
+            return (
+                (x >= self.x_min_m)
+                & (x <= self.x_max_m)
+                & (y >= self.y_min_m)
+                & (y <= self.y_max_m)
+            )
 
 
 def bounded_name(value: str, field: str, max_bytes: int = MAX_NAME_BYTES) -> str:
     """``value`` when it is at most ``max_bytes`` of UTF-8, else InvalidInput (not echoed)."""
     size = len(value.encode("utf-8", "surrogatepass"))
     if size > max_bytes:
-        raise InvalidInput("oversized_string", f"{field}: {size} bytes, at most {max_bytes} allowed")
+        raise InvalidInput(
+            "oversized_string", f"{field}: {size} bytes, at most {max_bytes} allowed"
+        )
     return value
 
 
@@ -76,21 +93,29 @@ def check_names(values: Iterable[str], field: str, max_bytes: int = MAX_NAME_BYT
             bounded_name(value, field, max_bytes)
 
 
-def check_report_batch(columns: dict[str, Sequence], max_reports: int = DEFAULT_MAX_BATCH_REPORTS) -> int:
+def check_report_batch(
+    columns: dict[str, Sequence], max_reports: int = DEFAULT_MAX_BATCH_REPORTS
+) -> int:
     """Whole-batch checks of a columnar report batch (RateReportArray's fields): size at most
     ``max_reports``, every column of the same length, av ids bounded. Returns the length."""
     lengths = {name: len(columns[name]) for name in REPORT_COLUMNS}
     n = max(lengths.values())
     if n > max_reports:
-        raise InvalidInput("oversized_batch", f"batch of {n} reports exceeds max_batch_reports={max_reports}")
+        raise InvalidInput(
+            "oversized_batch", f"batch of {n} reports exceeds max_batch_reports={max_reports}"
+        )
     if len(set(lengths.values())) != 1:
         short = sorted(name for name, length in lengths.items() if length != n)
-        raise InvalidInput("malformed_batch", f"column lengths differ ({', '.join(short)} shorter than {n})")
+        raise InvalidInput(
+            "malformed_batch", f"column lengths differ ({', '.join(short)} shorter than {n})"
+        )
     check_names(columns["av_ids"], "av_ids")
     return n
 
 
-def check_cell_map(cell_map: CellMap, network: RoadNetwork, bs_xy_m: ArrayLike, bounds: MapBounds) -> CellMap:
+def check_cell_map(
+    cell_map: CellMap, network: RoadNetwork, bs_xy_m: ArrayLike, bounds: MapBounds
+) -> CellMap:
     """A cell map that fits the scenario: one cell per BS listed by id at the BS's position,
     gamma and epsilon valid, every RI and segment id known, every covered stretch inside its
     segment, every core node finite and on the map."""
@@ -101,7 +126,9 @@ def check_cell_map(cell_map: CellMap, network: RoadNetwork, bs_xy_m: ArrayLike, 
     if not 0.0 < cell_map.epsilon < 1.0:
         raise InvalidInput("invalid_cell_map", "epsilon must be in (0, 1)")
     if len(cell_map.cells) != n_bs or any(c.bs_id != i for i, c in enumerate(cell_map.cells)):
-        raise InvalidInput("invalid_cell_map", f"must list one cell per BS (0..{n_bs - 1}) by BS id")
+        raise InvalidInput(
+            "invalid_cell_map", f"must list one cell per BS (0..{n_bs - 1}) by BS id"
+        )
     length_m = network.segment_length_m
     for cell in cell_map.cells:
         where = f"cell {cell.bs_id}: "
@@ -111,7 +138,9 @@ def check_cell_map(cell_map: CellMap, network: RoadNetwork, bs_xy_m: ArrayLike, 
             if not 0 <= s.segment_id < network.n_segments:
                 raise InvalidInput("invalid_cell_map", where + "unknown segment id")
             if not 0.0 <= s.start_m <= s.end_m <= length_m[s.segment_id] + 1e-6:
-                raise InvalidInput("invalid_cell_map", where + f"stretch outside segment {s.segment_id}")
+                raise InvalidInput(
+                    "invalid_cell_map", where + f"stretch outside segment {s.segment_id}"
+                )
         if not np.allclose(cell.bs_xy_m, bs_xy[cell.bs_id], rtol=0.0, atol=1e-6):
             raise InvalidInput("invalid_cell_map", where + "not at the BS's position")
         xy = [c.xy_m for c in cell.core_nodes]
@@ -121,17 +150,28 @@ def check_cell_map(cell_map: CellMap, network: RoadNetwork, bs_xy_m: ArrayLike, 
             if not 0 <= core.neighbour_bs_id < n_bs:
                 raise InvalidInput("invalid_cell_map", where + "core node of an unknown BS")
             if core.intersection_id is None and core.segment_id is None:
-                raise InvalidInput("invalid_cell_map", where + "core node at no intersection and no segment")
-            if core.intersection_id is not None and not 0 <= core.intersection_id < network.n_intersections:
-                raise InvalidInput("invalid_cell_map", where + "core node at an unknown intersection")
+                raise InvalidInput(
+                    "invalid_cell_map", where + "core node at no intersection and no segment"
+                )
+            if (
+                core.intersection_id is not None
+                and not 0 <= core.intersection_id < network.n_intersections
+            ):
+                raise InvalidInput(
+                    "invalid_cell_map", where + "core node at an unknown intersection"
+                )
             if core.segment_id is not None and not (
-                    0 <= core.segment_id < network.n_segments and core.offset_m is not None
-                    and 0.0 <= core.offset_m <= length_m[core.segment_id] + 1e-6):
+                0 <= core.segment_id < network.n_segments
+                and core.offset_m is not None
+                and 0.0 <= core.offset_m <= length_m[core.segment_id] + 1e-6
+            ):
                 raise InvalidInput("invalid_cell_map", where + "core node off its segment")
     return cell_map
 
 
-def check_cell_control(bs_id: int, optimal_speed_mps: float, lanes: int, road_area_m2: float, n_bs: int) -> None:
+def check_cell_control(
+    bs_id: int, optimal_speed_mps: float, lanes: int, road_area_m2: float, n_bs: int
+) -> None:
     """A controller's operating point: a known BS, finite non-negative speed, lanes and area."""
     if not 0 <= bs_id < n_bs:
         raise InvalidInput("invalid_cell_control", f"unknown BS {bs_id}")
@@ -141,12 +181,15 @@ def check_cell_control(bs_id: int, optimal_speed_mps: float, lanes: int, road_ar
         raise InvalidInput("invalid_cell_control", "lanes and road_area_m2 must be finite and >= 0")
 
 
-def check_allocation(bs_ids: Sequence[int], channels: Sequence[float], n_bs: int,
-                     total_channels: float) -> dict[int, float]:
+def check_allocation(
+    bs_ids: Sequence[int], channels: Sequence[float], n_bs: int, total_channels: float
+) -> dict[int, float]:
     """Channels per BS of an allocation: equal lengths, known distinct BSs, channels in
     [0, total_channels] (no cell gets more than the area's B_0)."""
     if len(bs_ids) != len(channels):
-        raise InvalidInput("invalid_allocation", f"{len(bs_ids)} BS ids but {len(channels)} channel counts")
+        raise InvalidInput(
+            "invalid_allocation", f"{len(bs_ids)} BS ids but {len(channels)} channel counts"
+        )
     if len(set(bs_ids)) != len(bs_ids) or any(not 0 <= b < n_bs for b in bs_ids):
         raise InvalidInput("invalid_allocation", "BS ids must be distinct BSs of the scenario")
     values = np.asarray(channels, dtype=np.float64)
