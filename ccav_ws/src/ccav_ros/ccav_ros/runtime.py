@@ -21,9 +21,8 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 DISCOVERY_RANGE_VARIABLE = "ROS_AUTOMATIC_DISCOVERY_RANGE"
-EXIT_NO_DISCOVERY_RANGE = (
-    os.EX_CONFIG
-)  # 78: the launcher never restarts a node refusing its configuration
+# 78: the launcher never restarts a node refusing its configuration
+EXIT_NO_DISCOVERY_RANGE = os.EX_CONFIG
 DISCOVERY_RANGE_HELP = (
     f"{DISCOVERY_RANGE_VARIABLE} is not set: refusing to start DDS, whose default discovery "
     "multicasts on every interface. Set it to LOCALHOST (what ./ccav does), or to SUBNET for "
@@ -31,12 +30,13 @@ DISCOVERY_RANGE_HELP = (
 )
 
 NodeFactory = Callable[[], Node]
-_STOP = threading.Event()
+_STOP = threading.Event()  # the one stop mechanism: set by a signal or by a node's request
 _STOP_STATUS: list[int] = []
 
 
 def request_stop(exit_status: int = 0) -> None:
-    """Ask run_nodes to stop this process cleanly with `exit_status` (a node whose job ended)."""
+    """Ask run_nodes to stop this process cleanly with `exit_status` (a node whose job ended;
+    SIGINT/SIGTERM ask with 0). Safe from signal handlers and any thread."""
     _STOP_STATUS.append(exit_status)
     _STOP.set()
 
@@ -66,12 +66,12 @@ def run_nodes(
         args=list(sys.argv if args is None else args),
         signal_handler_options=SignalHandlerOptions.NO,
     )
-    stop_requested: list[int] = []
-
-    def request_stop(signum: int, _frame: object) -> None:
-        stop_requested.append(signum)
-
-    previous = {s: signal.signal(s, request_stop) for s in (signal.SIGINT, signal.SIGTERM)}
+    _STOP.clear()
+    _STOP_STATUS.clear()
+    previous = {
+        s: signal.signal(s, lambda _signum, _frame: request_stop())
+        for s in (signal.SIGINT, signal.SIGTERM)
+    }
     nodes: list[Node] = []
     executor = (
         MultiThreadedExecutor(num_threads=threads) if threads > 1 else rclpy.get_global_executor()
@@ -83,7 +83,7 @@ def run_nodes(
             nodes.append(node)
             executor.add_node(node)
         _align_timers(nodes)
-        while not stop_requested and not _STOP.is_set() and rclpy.ok():
+        while not _STOP.is_set() and rclpy.ok():
             executor.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
