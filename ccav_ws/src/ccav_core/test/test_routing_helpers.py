@@ -4,11 +4,28 @@ walker that reads only the raw CellMap (not ccav_core.routing.cell_graph)."""
 from __future__ import annotations
 
 import numpy as np
+from hypothesis import strategies as st
 
+from ccav_core.cells.disc_cells import disc_cell_map
 from ccav_core.cells.types import CellMap, CoreNode, GammaCell, SegmentCoverage
 from ccav_core.model.roadnet import RoadNetwork, manhattan_grid
 
 TOL_M = 1e-6
+
+
+def draw_disc_case(draw, network: RoadNetwork, max_bs: int, max_queries: int) -> tuple:
+    """(network, random disc cells, an ESM from {10, 20, 30} m/s, random (start, goal) queries)
+    for hypothesis strategies (split segments arise where discs overlap between RIs)."""
+    x0, y0, x1, y1 = network.bounding_box_m()
+    n_bs = draw(st.integers(1, max_bs))
+    bs_xy = [(draw(st.floats(x0, x1)), draw(st.floats(y0, y1))) for _ in range(n_bs)]
+    radius = [draw(st.floats(40.0, 220.0)) for _ in range(n_bs)]
+    speeds = st.sampled_from([10.0, 20.0, 30.0])
+    n = network.n_segments
+    esm = np.array(draw(st.lists(speeds, min_size=n, max_size=n)))
+    ids = st.integers(0, network.n_intersections - 1)
+    queries = draw(st.lists(st.tuples(ids, ids), min_size=1, max_size=max_queries))
+    return network, disc_cell_map(network, bs_xy, radius), esm, queries
 
 
 def segment_between(network: RoadNetwork, u: int, v: int) -> int:

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from test_routing_helpers import cell_map, make_cell, walk_is_cc_feasible
+from test_routing_helpers import cell_map, draw_disc_case, make_cell, walk_is_cc_feasible
 
 from ccav_core.cells.disc_cells import disc_cell_map
 from ccav_core.model.roadnet import RoadNetwork, manhattan_grid
@@ -82,26 +82,7 @@ def restricted_cases(draw):
         keep=draw(st.sampled_from([0.5, 0.8, 1.0])),
         keep_u_turn=draw(st.sampled_from([0.0, 0.3])),
     )
-    x0, y0, x1, y1 = network.bounding_box_m()
-    n_bs = draw(st.integers(1, 5))
-    bs_xy = [(draw(st.floats(x0, x1)), draw(st.floats(y0, y1))) for _ in range(n_bs)]
-    radius = [draw(st.floats(40.0, 220.0)) for _ in range(n_bs)]
-    esm = np.array(
-        draw(
-            st.lists(
-                st.sampled_from([10.0, 20.0, 30.0]),
-                min_size=network.n_segments,
-                max_size=network.n_segments,
-            )
-        )
-    )
-    ids = st.integers(0, network.n_intersections - 1)
-    return (
-        network,
-        disc_cell_map(network, bs_xy, radius),
-        esm,
-        draw(st.lists(st.tuples(ids, ids), min_size=1, max_size=6)),
-    )
+    return draw_disc_case(draw, network, max_bs=5, max_queries=6)
 
 
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from test_routing_helpers import walk_is_cc_feasible
+from test_routing_helpers import draw_disc_case, walk_is_cc_feasible
 
 from ccav_core.cells.disc_cells import disc_cell_map
 from ccav_core.cells.model_cells import cells_from_model
@@ -35,22 +35,7 @@ def cases(draw):
         block_width_m=draw(st.sampled_from([60.0, 100.0])),
         two_way=draw(st.booleans()),
     )
-    x0, y0, x1, y1 = network.bounding_box_m()
-    n_bs = draw(st.integers(1, 6))
-    bs_xy = [(draw(st.floats(x0, x1)), draw(st.floats(y0, y1))) for _ in range(n_bs)]
-    radius = [draw(st.floats(40.0, 220.0)) for _ in range(n_bs)]
-    esm = np.array(
-        draw(
-            st.lists(
-                st.sampled_from([10.0, 20.0, 30.0]),
-                min_size=network.n_segments,
-                max_size=network.n_segments,
-            )
-        )
-    )
-    ids = st.integers(0, network.n_intersections - 1)
-    queries = draw(st.lists(st.tuples(ids, ids), min_size=1, max_size=8))
-    return network, disc_cell_map(network, bs_xy, radius), esm, queries
+    return draw_disc_case(draw, network, max_bs=6, max_queries=8)
 
 
 @settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
