@@ -55,6 +55,24 @@ def ros_context(ros_domain):
     rclpy.shutdown(context=context)
 
 
+def ccav(
+    *arguments: str,
+    stdin: str | None = None,
+    cwd: pathlib.Path | None = None,
+    timeout_s: float = 300,
+) -> subprocess.CompletedProcess:
+    """Run the `ccav` CLI in a child process (this interpreter, this environment)."""
+    return subprocess.run(
+        [sys.executable, "-m", "ccav_bringup.cli", *arguments],
+        input=stdin,
+        text=True,
+        cwd=cwd,
+        capture_output=True,
+        env=dict(os.environ),
+        timeout=timeout_s,
+    )
+
+
 def run_helper(name: str, *args: str, **popen_options) -> subprocess.Popen:
     """Start tests/helpers/<name>.py as a separate process (a real, separate DDS participant)."""
     return subprocess.Popen(

@@ -9,6 +9,7 @@ import subprocess
 import sys
 
 import pytest
+from conftest import ccav
 from rclpy.serialization import deserialize_message
 
 from ccav_bringup.bag import iter_raw_messages
@@ -22,25 +23,17 @@ def test_city_demo_finds_covered_two_layer_routes_and_its_moved_bag_evaluates(
     ros_domain, tmp_path
 ) -> None:
     recorded = tmp_path / "run" / "city.mcap"
-    result = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "ccav_bringup.cli",
-            "demo",
-            "--scenario",
-            "city",
-            "--trips",
-            str(TRIPS),
-            "--bag",
-            str(recorded),
-            "--output",
-            str(tmp_path / "figures"),
-        ],
-        env=dict(os.environ),
-        capture_output=True,
-        text=True,
-        timeout=600,
+    result = ccav(
+        "demo",
+        "--scenario",
+        "city",
+        "--trips",
+        str(TRIPS),
+        "--bag",
+        str(recorded),
+        "--output",
+        str(tmp_path / "figures"),
+        timeout_s=600,
     )
     assert result.returncode == 0, result.stderr[-3000:]
     assert (

@@ -4,25 +4,11 @@ from __future__ import annotations
 
 import csv
 import json
-import os
-import subprocess
-import sys
 
 import pytest
-from conftest import SMALL_SCENARIO
+from conftest import SMALL_SCENARIO, ccav
 
 from ccav_core.routing.registry import ALGORITHMS
-
-
-def ccav(*arguments: str, stdin: str | None = None) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "ccav_bringup.cli", *arguments],
-        input=stdin,
-        text=True,
-        capture_output=True,
-        env=dict(os.environ),
-        timeout=300,
-    )
 
 
 @pytest.fixture(scope="module")

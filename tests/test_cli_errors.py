@@ -11,22 +11,11 @@ import xml.etree.ElementTree as ElementTree
 from pathlib import Path
 
 import pytest
-from conftest import SMALL_SCENARIO
+from conftest import SMALL_SCENARIO, ccav
 
 PACKAGE_XML = (
     Path(__file__).resolve().parents[1] / "ccav_ws" / "src" / "ccav_bringup" / "package.xml"
 )
-
-
-def ccav(*arguments: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "ccav_bringup.cli", *arguments],
-        text=True,
-        cwd=cwd,
-        capture_output=True,
-        env=dict(os.environ),
-        timeout=300,
-    )
 
 
 def assert_one_line(result: subprocess.CompletedProcess, expected: str, status: int = 2) -> None:

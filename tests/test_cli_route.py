@@ -4,21 +4,9 @@ exists, and NO_ROUTE with its reason (start in no γ-rate cell), with and withou
 from __future__ import annotations
 
 import json
-import os
-import subprocess
-import sys
 
 import pytest
-
-
-def ccav(*arguments: str) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "ccav_bringup.cli", *arguments],
-        text=True,
-        capture_output=True,
-        env=dict(os.environ),
-        timeout=300,
-    )
+from conftest import ccav
 
 
 def without_planning_time(text: str) -> list[str]:

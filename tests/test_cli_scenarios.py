@@ -2,20 +2,7 @@
 
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
-
-
-def ccav(*arguments: str, cwd=None) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "ccav_bringup.cli", *arguments],
-        text=True,
-        cwd=cwd,
-        capture_output=True,
-        env=dict(os.environ),
-        timeout=300,
-    )
+from conftest import ccav
 
 
 def test_cells_of_the_packaged_city_by_name() -> None:

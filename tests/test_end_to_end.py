@@ -2,12 +2,8 @@
 
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
-
 import pytest
-from conftest import SMALL_SCENARIO
+from conftest import SMALL_SCENARIO, ccav
 from rosbags.highlevel import AnyReader
 from rosbags.typesys import Stores, get_typestore
 
@@ -21,25 +17,17 @@ TRIPS = 3
 
 def test_demo_graph_records_a_bag_that_replays_into_trips(ros_domain, tmp_path) -> None:
     bag = tmp_path / "demo.mcap"
-    result = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "ccav_bringup.cli",
-            "demo",
-            "--scenario",
-            str(SMALL_SCENARIO),
-            "--trips",
-            str(TRIPS),
-            "--bag",
-            str(bag),
-            "--output",
-            str(tmp_path / "figures"),
-        ],
-        env=dict(os.environ),
-        capture_output=True,
-        text=True,
-        timeout=600,
+    result = ccav(
+        "demo",
+        "--scenario",
+        str(SMALL_SCENARIO),
+        "--trips",
+        str(TRIPS),
+        "--bag",
+        str(bag),
+        "--output",
+        str(tmp_path / "figures"),
+        timeout_s=600,
     )
     assert result.returncode == 0, result.stderr[-3000:]
     # the trips began once the rate map had judged the whole survey, not after a timeout

@@ -6,10 +6,9 @@ import json
 import math
 import os
 import subprocess
-import sys
 
 import pytest
-from conftest import SMALL_SCENARIO, spin_until
+from conftest import SMALL_SCENARIO, ccav, spin_until
 
 from ccav_bringup.launcher import NodeSpec, find_executable
 from ccav_core.cells.model_cells import cells_from_model
@@ -131,22 +130,7 @@ def test_router_answers_bad_requests_with_status_codes_and_routes_like_the_core(
         answer = call(ros_probe, client, start=start, goal=goal, algorithm=algorithm, seed=3)
         assert answer.status in (R.STATUS_OK, R.STATUS_NO_ROUTE) and answer.algorithm == algorithm
     assert call(ros_probe, client, start=start, goal=goal).status == R.STATUS_OK  # still serving
-    live = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "ccav_bringup.cli",
-            "route",
-            str(start),
-            str(goal),
-            "--live",
-            "--json",
-        ],
-        capture_output=True,
-        text=True,
-        env=dict(os.environ),
-        timeout=120,
-    )
+    live = ccav("route", str(start), str(goal), "--live", "--json", timeout_s=120)
     assert live.returncode == 0, live.stderr
     answer = json.loads(live.stdout)  # `ccav route --live`: what `ros2 service call` would do
     assert answer["status"] == "OK" and answer["segments"] == list(expected.segment_ids)

@@ -3,22 +3,10 @@
 from __future__ import annotations
 
 import json
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
-
-
-def ccav(*arguments: str) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "ccav_bringup.cli", *arguments],
-        text=True,
-        capture_output=True,
-        env=dict(os.environ),
-        timeout=300,
-    )
+from conftest import ccav
 
 
 def test_check_of_the_default_grid() -> None:

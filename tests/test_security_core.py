@@ -11,7 +11,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from conftest import SMALL_SCENARIO
+from conftest import SMALL_SCENARIO, ccav
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -392,26 +392,10 @@ def test_sequence_numbers_rise_across_restarts() -> None:
 
 
 def test_keys_generate_writes_a_private_keys_directory(tmp_path) -> None:
-    import subprocess
-    import sys
 
     out = tmp_path / "keys"
-    result = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "ccav_bringup.cli",
-            "keys",
-            "generate",
-            "--avs",
-            "5",
-            "--out",
-            str(out),
-            "--scenario",
-            str(SMALL_SCENARIO),
-        ],
-        capture_output=True,
-        text=True,
+    result = ccav(
+        "keys", "generate", "--avs", "5", "--out", str(out), "--scenario", str(SMALL_SCENARIO)
     )
     assert result.returncode == 0, result.stderr
     assert "5 AV keys, 2 BS relay keys, 4 signing keys" in result.stdout
