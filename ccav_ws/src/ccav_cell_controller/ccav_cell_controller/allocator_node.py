@@ -30,16 +30,15 @@ from ccav_core.cctc.channel_allocation import (
 from ccav_core.cctc.esm import effective_speed_map
 from ccav_core.cctc.traffic_geometry import cell_lanes, roads_through_cells
 from ccav_core.trust.auth import ALLOCATOR_ROLE
-from ccav_core.trust.validation import InvalidInput, MapBounds, check_cell_control, check_cell_map
+from ccav_core.trust.validation import InvalidInput, MapBounds, check_cell_control
 from ccav_msgs.msg import CellControl, EffectiveSpeedMap, GammaCellMap
 from ccav_msgs.msg import ChannelAllocation as ChannelAllocationMsg
 from ccav_ros.auth import Security
 from ccav_ros.conversions import (
-    InvalidCellMap,
     cctc_parameters_from_msg,
-    cell_map_from_msg,
     esm_to_msg,
     gamma_topic,
+    verified_cell_map,
 )
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.parameters import declare, one_of, positive
@@ -131,17 +130,11 @@ class AllocatorNode(Node):
         self.create_timer(period_s, self._solve)
 
     def _on_cells(self, message: GammaCellMap) -> None:
-        if not self._security.verify(message):
-            return
-        try:
-            self._cell_map = check_cell_map(
-                cell_map_from_msg(message, self.scenario.network.segment_length_m),
-                self.scenario.network,
-                self.scenario.bs_xy_m,
-                self._bounds,
-            )
-        except (InvalidCellMap, InvalidInput) as error:
-            self._diagnostics.reject(error, f"cell map revision {message.revision}")
+        cells = verified_cell_map(
+            message, self.scenario, self._bounds, self._security, self._diagnostics
+        )
+        if cells is not None:
+            self._cell_map = cells
 
     def _on_control(self, message: CellControl, topic_bs_id: int) -> None:
         if not self._security.verify(message):

@@ -35,15 +35,13 @@ from ccav_core.trust.validation import (
     MapBounds,
     bounded_name,
     check_allocation,
-    check_cell_map,
 )
 from ccav_msgs.msg import AvState, CellControl, ChannelAllocation, GammaCellMap
 from ccav_ros.auth import Security
 from ccav_ros.conversions import (
-    InvalidCellMap,
     cctc_parameters_to_msg,
-    cell_map_from_msg,
     gamma_topic,
+    verified_cell_map,
 )
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.parameters import declare, parameters_of, positive
@@ -164,17 +162,10 @@ class CellControllerNode(Node):
         return None
 
     def _on_cells(self, message: GammaCellMap) -> None:
-        if not self._security.verify(message):
-            return
-        try:
-            cells = check_cell_map(
-                cell_map_from_msg(message, self.scenario.network.segment_length_m),
-                self.scenario.network,
-                self.scenario.bs_xy_m,
-                self._bounds,
-            )
-        except (InvalidCellMap, InvalidInput) as error:
-            self._diagnostics.reject(error, f"cell map revision {message.revision}")
+        cells = verified_cell_map(
+            message, self.scenario, self._bounds, self._security, self._diagnostics
+        )
+        if cells is None:
             return
         self._geometry = cell_geometry(
             self.scenario.network, cells, self.bs_id, self.parameters.lane_width_m

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 from builtin_interfaces.msg import Time
@@ -13,11 +14,17 @@ from ccav_core.cctc.cell_kpi import CctcParameters
 from ccav_core.cells.types import CellMap, CoreNode, GammaCell, SegmentCoverage
 from ccav_core.errors import CcavError
 from ccav_core.routing.facade import RouteStatus
+from ccav_core.trust.validation import InvalidInput, MapBounds, check_cell_map
 from ccav_msgs.msg import CctcParameters as CctcParametersMsg
 from ccav_msgs.msg import CoreNode as CoreNodeMsg
 from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap
 from ccav_msgs.msg import GammaCell as GammaCellMsg
 from ccav_msgs.msg import SegmentCoverage as SegmentCoverageMsg
+
+if TYPE_CHECKING:
+    from ccav_core.model.scenario import Scenario
+    from ccav_ros.auth import Security
+    from ccav_ros.diagnostics import DiagnosticCounters
 
 MAP_FRAME = "map"
 NONE_ID = CoreNodeMsg.NONE
@@ -127,6 +134,29 @@ def cell_map_from_msg(message: GammaCellMap, full_length_m: np.ndarray) -> CellM
         revision=int(message.revision),
         esm_revision=int(message.esm_revision),
     )
+
+
+def verified_cell_map(
+    message: GammaCellMap,
+    scenario: Scenario,
+    bounds: MapBounds,
+    security: Security,
+    diagnostics: DiagnosticCounters,
+) -> CellMap | None:
+    """The message's cell map when its signature verifies and it is valid for `scenario`; else
+    None, the rejection counted and logged (by `security`, or as rejected_<reason>)."""
+    if not security.verify(message):
+        return None
+    try:
+        return check_cell_map(
+            cell_map_from_msg(message, scenario.network.segment_length_m),
+            scenario.network,
+            scenario.bs_xy_m,
+            bounds,
+        )
+    except (InvalidCellMap, InvalidInput) as error:
+        diagnostics.reject(error, f"cell map revision {message.revision}")
+        return None
 
 
 def esm_to_msg(speeds_mps: np.ndarray, revision: int, stamp: Time) -> EffectiveSpeedMap:

@@ -36,7 +36,7 @@ from ccav_core.routing.registry import ALGORITHMS as ROUTING_ALGORITHMS
 from ccav_core.routing.registry import PAPER_COMPARISON
 from ccav_core.sim.fleet import Fleet, StepOutput, TripRecord, survey_traces
 from ccav_core.sim.trip import measure
-from ccav_core.trust.validation import InvalidInput, MapBounds, check_cell_control, check_cell_map
+from ccav_core.trust.validation import InvalidInput, MapBounds, check_cell_control
 from ccav_msgs.msg import (
     AvState,
     CellControl,
@@ -49,11 +49,11 @@ from ccav_msgs.msg import (
 from ccav_msgs.srv import GetRoute
 from ccav_ros.auth import Security, relay_of
 from ccav_ros.conversions import (
-    InvalidCellMap,
     InvalidSpeedMap,
     cell_map_from_msg,
     esm_from_msg,
     gamma_topic,
+    verified_cell_map,
 )
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.parameters import declare
@@ -311,17 +311,12 @@ class FleetNode(Node):
         return np.minimum(self.esm_speeds_mps, self._controller_speed_mps[self._serving_bs])
 
     def _on_cells(self, message: GammaCellMap) -> None:
-        if not self._security.verify(message):
-            return
-        try:
-            check_cell_map(
-                cell_map_from_msg(message, self.scenario.network.segment_length_m),
-                self.scenario.network,
-                self.scenario.bs_xy_m,
-                self._bounds,
+        if (
+            verified_cell_map(
+                message, self.scenario, self._bounds, self._security, self._diagnostics
             )
-        except (InvalidCellMap, InvalidInput) as error:
-            self._diagnostics.reject(error, f"cell map revision {message.revision}")
+            is None
+        ):
             return
         self.cell_map = message
         self._cells_changed_wall_s = self._wall_s()
