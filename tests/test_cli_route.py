@@ -34,21 +34,21 @@ def test_the_readme_route_that_exists() -> None:
     assert result.returncode == 0, result.stderr
     assert without_planning_time(result.stdout) == [
         "OK: two_layer route at gamma 55 Mbit/s",
-        "  duration        491.7 s",
-        "  length          8000 m",
+        "  duration        236.7 s",
+        "  length          4800 m",
         "  covered         100.0 % of the trip time inside the gamma 55 Mbit/s cells",
-        "  cells crossed   11 (BS 6 → 7 → 8 → 11 → … → 15 → 18 → 19 → 20)",
-        "  RIs             54: 155 → 166 → 177 → 188 → … → 511 → 500 → 501 → 502",
-        "  RSs             53",
+        "  cells crossed   14 (BS 6 → 9 → 6 → 9 → … → 17 → 20 → 17 → 20)",
+        "  RIs             40: 155 → 166 → 177 → 188 → … → 469 → 480 → 491 → 502",
+        "  RSs             39",
     ]
     document = json.loads(
         ccav("route", "155", "502", "--json").stdout
     )  # the same answer, every field
     assert document["status"] == "OK" and document["trip_duration_s"] == pytest.approx(
-        491.7, abs=0.05
+        236.7, abs=0.05
     )
-    assert len(document["intersections"]) == 54 and document["intersections"][::53] == [155, 502]
-    assert len(document["cells"]) == 11 and document["covered_fraction"] == 1.0
+    assert len(document["intersections"]) == 40 and document["intersections"][::39] == [155, 502]
+    assert len(document["cells"]) == 14 and document["covered_fraction"] == 1.0
 
 
 def test_the_readme_no_route_says_the_start_is_in_no_cell() -> None:

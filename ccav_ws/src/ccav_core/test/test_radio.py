@@ -9,12 +9,19 @@ from hypothesis import strategies as st
 from scipy.special import j0
 
 from ccav_core.cells.model_cells import cells_from_model
+from ccav_core.model.channel_plan import ChannelPlanError
 from ccav_core.model.radio import RadioModel, RadioModelError, RadioParameters
 from ccav_core.model.roadnet import manhattan_grid
-from ccav_core.model.scenario import load_scenario
+from ccav_core.model.scenario import (
+    lattice_channels,
+    lattice_positions,
+    load_scenario,
+    load_scenario_text,
+)
 
 SCENARIO = load_scenario()
-RADIO = SCENARIO.radio_model()
+RADIO = SCENARIO.radio_model()  # channel reuse 3 (the packaged default)
+ONE_CHANNEL = RADIO.with_channels(np.zeros(21, dtype=np.int64))  # reuse 1
 GRID = SCENARIO.network
 
 
@@ -217,6 +224,156 @@ def test_default_calibration_coverage_fractions():
                 length += max(0.0, stop - max(start, end))
                 end = max(end, stop)
         fractions.append(length / total)
-    assert 0.5 <= fractions[0] <= 0.8
-    assert fractions[0] > fractions[1] > fractions[2] > 0.2
-    np.testing.assert_allclose(fractions, [0.626, 0.560, 0.387], atol=0.005)  # as documented
+    assert 0.9 <= fractions[0] < 1.0  # reuse 3: most, not all, of the roads
+    assert fractions[0] > fractions[1] > fractions[2] > 0.5
+    np.testing.assert_allclose(fractions, [0.960, 0.925, 0.788], atol=0.005)  # as documented
+
+
+def _paper_sinr(
+    radio: RadioModel, bs: int, xy: np.ndarray, speed: float, interferers
+) -> np.ndarray:
+    """The module docstring's ZF SINR with aged CSI, with interference from ``interferers``."""
+    p = radio.parameters
+    beta = 10.0 ** (radio.large_scale_gain_db(xy) / 10.0)
+    tx_w = 10.0 ** ((p.tx_power_dbm - 30.0) / 10.0)
+    noise_w = 10.0 ** ((-174.0 + 10 * np.log10(p.bandwidth_hz) + p.noise_figure_db - 30) / 10)
+    rho2 = j0(2 * np.pi * speed * p.carrier_frequency_hz / 299_792_458.0 * p.csi_delay_s) ** 2
+    m, k = p.antennas, p.users_per_bs
+    interference = beta[..., list(interferers)].sum(axis=-1) if interferers else 0.0
+    return (
+        (m - k)
+        * rho2
+        * tx_w
+        * beta[..., bs]
+        / (k * ((1 - rho2) * tx_w * beta[..., bs] + tx_w * interference + noise_w))
+    )
+
+
+def _rate_from_sinr(radio: RadioModel, sinr: np.ndarray) -> np.ndarray:
+    return radio.parameters.bandwidth_hz * np.log2(1 + sinr) / 1e6
+
+
+def test_sinr_counts_only_co_channel_bss():
+    """SINR_b's interference is the sum over the other BSs on b's channel (paper formula)."""
+    xy = road_points(200, seed=5)
+    plan = np.arange(21) % 4  # 4 channels: BS 1 shares with 5, 9, 13, 17
+    radio = RADIO.with_channels(plan)
+    assert radio.n_channels == 4 and RADIO.n_channels == 3 and ONE_CHANNEL.n_channels == 1
+    co_channel = [j for j in range(21) if j != 1 and plan[j] == plan[1]]
+    np.testing.assert_allclose(
+        radio.rate_mbps(1, xy, 20.0),
+        _rate_from_sinr(radio, _paper_sinr(radio, 1, xy, 20.0, co_channel)),
+        rtol=1e-10,
+    )
+    # every BS on its own channel: no interference at all, only noise and aging
+    alone = RADIO.with_channels(np.arange(21) * 3 + 7)  # ids need not be contiguous
+    np.testing.assert_allclose(
+        alone.rate_mbps(1, xy, 20.0),
+        _rate_from_sinr(alone, _paper_sinr(alone, 1, xy, 20.0, [])),
+        rtol=1e-10,
+    )
+    # and a single-BS model (same shadowing field for BS 0) gives the same rates
+    single = RadioModel(GRID, SCENARIO.bs_xy_m[:1], SCENARIO.radio, seed=SCENARIO.seed)
+    np.testing.assert_allclose(
+        alone.rate_mbps(0, xy, 10.0), single.rate_mbps(0, xy, 10.0), rtol=1e-12
+    )
+
+
+def test_reuse_1_is_the_all_bs_interference_model_bit_for_bit():
+    """One channel for every BS reproduces the model without channel plans exactly."""
+    rng = np.random.default_rng(6)
+    xy = road_points(300, seed=6)
+    bs = rng.integers(0, 21, 300)
+    speed = rng.choice([10.0, 20.0, 30.0], 300)
+    p = RADIO.parameters
+    gain = 10.0 ** (RADIO.large_scale_gain_db(xy) / 10.0)
+    own = gain[np.arange(300), bs]
+    others = gain.sum(axis=-1) - own  # every other BS interferes (the model before plans)
+    tx_w = 10.0 ** ((p.tx_power_dbm - 30.0) / 10.0)
+    noise_w = 10.0 ** ((-174.0 + 10.0 * np.log10(p.bandwidth_hz) + p.noise_figure_db - 30.0) / 10.0)
+    rho2 = RADIO.csi_correlation(speed) ** 2
+    m, k = p.antennas, p.users_per_bs
+    sinr = (m - k) * rho2 * tx_w * own / (k * ((1.0 - rho2) * tx_w * own + tx_w * others + noise_w))
+    expected = p.bandwidth_hz * np.log2(1.0 + sinr) / 1e6
+    for radio in (
+        ONE_CHANNEL,
+        RadioModel(GRID, SCENARIO.bs_xy_m, SCENARIO.radio, SCENARIO.seed),
+        RADIO.with_channels(np.full(21, 5)),
+    ):
+        np.testing.assert_array_equal(radio.rate_mbps(bs, xy, speed), expected)
+    assert "channel_reuse: 3" in SCENARIO.text  # the packaged default, set back to 1 here
+    on_one_channel = load_scenario_text(
+        SCENARIO.text.replace("channel_reuse: 3", "channel_reuse: 1"), base_dir=None
+    ).radio_model()
+    np.testing.assert_array_equal(on_one_channel.rate_mbps(bs, xy, speed), expected)
+
+
+@pytest.mark.parametrize("reuse", [3, 7])
+def test_reuse_k_lowers_interference_to_the_co_channel_bss(reuse):
+    """Reuse k: only the BSs of the serving BS's lattice channel interfere, so rates rise
+    everywhere (strictly where another BS leaves the channel) and coverage grows."""
+    plan = lattice_channels(21, GRID.bounding_box_m(), reuse)
+    assert sorted(set(plan.tolist())) == list(range(reuse))
+    radio = RADIO.with_channels(plan)
+    xy = road_points(500, seed=7)
+    bs = np.arange(500) % 21
+    one, k = ONE_CHANNEL.rate_mbps(bs, xy, 20.0), radio.rate_mbps(bs, xy, 20.0)
+    assert (k > one).all()
+    gain = 10.0 ** (ONE_CHANNEL.large_scale_gain_db(xy) / 10.0)
+    removed = np.array(
+        [gain[i, plan != plan[b]].sum() for i, b in enumerate(bs)]
+    )  # interference power that reuse k takes away
+    assert (removed > 0).all()
+    sinr_k = np.array(
+        [
+            _paper_sinr(
+                radio, b, xy[i], 20.0, [j for j in range(21) if j != b and plan[j] == plan[b]]
+            )
+            for i, b in enumerate(bs)
+        ]
+    )
+    np.testing.assert_allclose(k, _rate_from_sinr(radio, sinr_k), rtol=1e-10)
+    assert (
+        radio.coverage_probability(bs, xy, 20.0, 55.0)
+        >= ONE_CHANNEL.coverage_probability(bs, xy, 20.0, 55.0)
+    ).all()
+
+
+def test_lattice_reuse_keeps_co_channel_bss_apart():
+    box = GRID.bounding_box_m()
+    xy = lattice_positions(21, box)  # 3 columns x 7 rows
+    d = np.hypot(*(xy[:, None] - xy[None]).transpose(2, 0, 1))
+    np.fill_diagonal(d, np.inf)
+    neighbour = d.min()
+    col, row = np.arange(21) % 3, np.arange(21) // 3
+    steps = np.abs(col[:, None] - col[None]) + np.abs(row[:, None] - row[None])
+    for reuse in (3, 7):
+        plan = lattice_channels(21, box, reuse)
+        same = plan[:, None] == plan[None]
+        assert not (same & (steps == 1)).any()  # no two lattice neighbours share a channel
+        co = np.where(same, d, np.inf).min()
+        assert co > 1.5 * neighbour
+        # no other shift of the (c + s r) mod k pattern keeps co-channel BSs farther apart
+        for shift in range(reuse):
+            other = (col + shift * row) % reuse
+            assert np.where(other[:, None] == other[None], d, np.inf).min() <= co
+    np.testing.assert_array_equal(lattice_channels(21, box, 1), np.zeros(21))
+    np.testing.assert_array_equal(lattice_channels(5, box, 7), np.arange(5))  # fewer BSs than k
+
+
+def test_bad_channel_plans_raise_typed_errors():
+    for plan, match in (
+        ([0, 1], "^channels: must be 21"),
+        (np.full(21, -1), "^channels: ids must be >= 0"),
+        (np.full(21, 0.5), "^channels: must be 21 integer"),
+        (np.full(21, np.nan), "^channels: must be integer"),
+        (np.ones(21, dtype=bool), "^channels: must be integer"),
+    ):
+        with pytest.raises(RadioModelError, match=match):
+            RADIO.with_channels(plan)
+        with pytest.raises(RadioModelError, match=match):
+            RadioModel(GRID, SCENARIO.bs_xy_m, SCENARIO.radio, channels=plan)
+    for reuse in (0, 2.0, True):
+        with pytest.raises(ChannelPlanError, match="^channel_reuse:"):
+            lattice_channels(21, GRID.bounding_box_m(), reuse)
+    assert RADIO.n_channels == 3  # a refused plan leaves the model unchanged

@@ -163,8 +163,27 @@ def test_paper_mode_on_model_cells(model_snapshot):
             assert paper.trip_duration_s >= fast.trip_duration_s * (1 - REL)
 
 
-def test_paper_enumeration_bound_is_reported(model_snapshot):
-    cells = model_snapshot.maps[0].cell_map.cells  # 40 Mbit/s: G_BS is connected
+def test_paper_enumeration_bound_is_reported():
+    # on one channel (every BS interferes): G_BS at 40 Mbit/s is connected but sparse enough to
+    # enumerate all its simple paths (under the default reuse 3 there are more than 10^6)
+    scenario = load_scenario()
+    radio = scenario.radio_model().with_channels(np.zeros(len(scenario.bs_xy_m), dtype=int))
+    model_snapshot = build_snapshot(
+        scenario.network,
+        scenario.esm_speeds_mps,
+        [
+            cells_from_model(
+                scenario.network,
+                radio,
+                scenario.bs_xy_m,
+                scenario.esm_speeds_mps,
+                40.0,
+                scenario.epsilon,
+                scenario.bin_length_m,
+            )
+        ],
+    )
+    cells = model_snapshot.maps[0].cell_map.cells
     start, goal = next(
         (s, g)
         for s in sorted(cells[0].intersections)

@@ -34,11 +34,16 @@ never rises with speed. Downlink zero-forcing precoding with M antennas, K users
 power P / K, CSI perfect at the pilot instant and no pilot contamination (a documented
 simplification of the cited deterministic equivalents)::
 
-    SINR_b = (M - K) rho^2 P beta_b / (K [(1 - rho^2) P beta_b + P sum_{j != b} beta_j + N0 B F])
+    SINR_b = (M - K) rho^2 P beta_b / (K [(1 - rho^2) P beta_b + P sum_{j in I_b} beta_j + N0 B F])
     R_b    = B log2(1 + SINR_b)                                            (mean rate, Mbit/s)
 
 beta_j = 10^((-PL_j + S_j) / 10) is the large-scale gain from BS j (path loss and shadowing);
-every other BS transmits at full power and interferes; N0 = -174 dBm/Hz, F the noise figure.
+N0 = -174 dBm/Hz, F the noise figure. Co-channel interference: I_b is the set of the other BSs
+on BS b's frequency channel (``channels``, one id per BS; ``model.channel_plan``), each
+transmitting at full power; BSs on other channels do not interfere (paper, CCTC and Lemma 2:
+cells get frequency channels). Without a plan every BS is on one channel (reuse 1: I_b is every
+other BS). B is the bandwidth of one channel: under reuse k the operator's spectrum is k B, and
+every BS keeps a full channel.
 
 Fluctuation (channel hardening residual plus measurement noise): a measurement is log-normal
 around the mean, R = R_b exp(s xi - s^2 / 2), xi ~ N(0, 1), with
@@ -48,15 +53,17 @@ the rate's elasticity to SINR, h = ``hardening_scale`` and s_m = ``measurement_n
 in closed form P(R > gamma) = Phi((ln(R_b / gamma) - s^2 / 2) / s) (a step when s = 0).
 
 Defaults (calibrated on the packaged Manhattan scenario: 11 x 51 grid, 21 BSs on a 3 x 7
-lattice snapped to RIs, 128 antennas): f_c = 2 GHz, B = 20 MHz, P = 46 dBm, K = 6, F = 9 dB,
-h_BS = 25 m, h_MS = 1.5 m. With them (seed 1) the union of the 55 Mbit/s cells (epsilon = 0.05,
-10 m bins, ``cells.model_cells.cells_from_model``) covers 62.6 % / 56.0 % / 38.7 % of the road length
-at a uniform ESM of 10 / 20 / 30 m/s (54.3 % at the scenario's random {10, 20, 30} m/s ESM); G_BS
-is connected at 10 and 20 m/s, has no edge at 30 m/s and two components at the random ESM.
+lattice snapped to RIs, 128 antennas, channel reuse 3): f_c = 2 GHz, B = 20 MHz, P = 46 dBm,
+K = 6, F = 9 dB, h_BS = 25 m, h_MS = 1.5 m. With them (seed 1) the union of the 55 Mbit/s cells
+(epsilon = 0.05, 10 m bins, ``cells.model_cells.cells_from_model``) covers 96.0 % / 92.5 % /
+78.8 % of the road length at a uniform ESM of 10 / 20 / 30 m/s (91.2 % at the scenario's random
+{10, 20, 30} m/s ESM); on one channel (reuse 1, every BS interferes) 62.6 % / 56.0 % / 38.7 %
+(54.3 %), under reuse 7 99.2 % / 98.0 % / 91.9 % (97.4 %).
 """
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass, fields
 
 import numpy as np
@@ -65,6 +72,7 @@ from scipy.ndimage import gaussian_filter
 from scipy.special import j0, ndtr
 
 from ccav_core.errors import CcavError
+from ccav_core.model.channel_plan import ChannelPlanError, validate_channels
 from ccav_core.model.roadnet import RoadNetwork
 
 SPEED_OF_LIGHT_MPS = 299_792_458.0
@@ -150,6 +158,7 @@ class RadioModel:
         bs_xy_m: ArrayLike,
         parameters: RadioParameters = RadioParameters(),
         seed: int = 0,
+        channels: ArrayLike | None = None,
     ) -> None:
         bs_xy = np.array(bs_xy_m, dtype=np.float64)
         if (
@@ -164,12 +173,39 @@ class RadioModel:
         self.bs_xy_m = bs_xy
         self.parameters = parameters
         self.seed = int(seed)
+        self._set_channels(channels)
         self._street_lines = self._bs_street_lines()
         self._shadow_origin_m, self._shadow_fields = self._shadowing_fields()
 
     @property
     def n_bs(self) -> int:
         return len(self.bs_xy_m)
+
+    def _set_channels(self, channels: ArrayLike | None) -> None:
+        try:
+            plan = validate_channels(
+                np.zeros(self.n_bs, dtype=np.int64) if channels is None else channels, self.n_bs
+            )
+        except ChannelPlanError as error:
+            raise RadioModelError(str(error)) from error
+        ids, dense = np.unique(plan, return_inverse=True)
+        self.channels = plan
+        self._dense_channel = dense.reshape(-1)
+        # (K, C) one-hot: BS j on channel c; None when every BS shares one channel (reuse 1)
+        self._channel_members = None if len(ids) == 1 else np.eye(len(ids))[self._dense_channel]
+
+    @property
+    def n_channels(self) -> int:
+        """Number of distinct channels in the plan (1: every BS interferes with every other)."""
+        return 1 if self._channel_members is None else self._channel_members.shape[1]
+
+    def with_channels(self, channels: ArrayLike) -> RadioModel:
+        """The same radio environment (network, BSs, parameters, shadowing) under another
+        channel plan, one id per BS, e.g. the allocator's actual assignment in the live graph;
+        the shadowing fields are shared, not recomputed."""
+        model = copy.copy(self)
+        model._set_channels(channels)
+        return model
 
     # ------------------------------------------------------------------ large-scale fading
     def _bs_street_lines(self) -> list[tuple[NDArray[np.float64], NDArray[np.float64]]]:
@@ -307,7 +343,7 @@ class RadioModel:
             np.broadcast_to(bs, shape)[..., None],
             axis=-1,
         )[..., 0]
-        others = np.broadcast_to(gain.sum(axis=-1), shape) - own
+        others = self._co_channel_gain(gain, bs, shape) - own
         rho2 = self.csi_correlation(speed) ** 2
         m, k = p.antennas, p.users_per_bs
         # ZF downlink SINR with aged CSI (Truong & Heath 2013; Papazafeiropoulos 2017), simplified
@@ -325,6 +361,20 @@ class RadioModel:
             p.hardening_scale * elasticity / np.sqrt(m - k + 1), p.measurement_noise_std
         )
         return rate, log_std
+
+    def _co_channel_gain(
+        self, gain: NDArray[np.float64], bs: NDArray[np.integer], shape: tuple[int, ...]
+    ) -> NDArray[np.float64]:
+        """sum_j beta_j over the BSs j on the serving BS's channel (own included), broadcast
+        shape; with one channel, the sum over all BSs (reuse 1, the same arithmetic as before
+        channel plans)."""
+        if self._channel_members is None:
+            return np.broadcast_to(gain.sum(axis=-1), shape)
+        per_channel = gain @ self._channel_members  # (..., C)
+        serving = np.broadcast_to(self._dense_channel[bs], shape)[..., None]
+        return np.take_along_axis(
+            np.broadcast_to(per_channel, shape + per_channel.shape[-1:]), serving, axis=-1
+        )[..., 0]
 
     def rate_mbps(
         self, bs_index: ArrayLike, xy_m: ArrayLike, speed_mps: ArrayLike

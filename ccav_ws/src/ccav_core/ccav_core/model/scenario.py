@@ -48,6 +48,11 @@ import yaml
 from numpy.typing import NDArray
 
 from ccav_core.errors import CcavError
+from ccav_core.model.channel_plan import (
+    ChannelPlanError,
+    lattice_reuse_pattern,
+    validate_channels,
+)
 from ccav_core.model.radio import RadioModel, RadioModelError, RadioParameters
 from ccav_core.model.roadnet import RoadNetwork, RoadNetworkError, manhattan_grid
 
@@ -132,10 +137,12 @@ class Scenario:
     network_sha256: str = ""  # of the SUMO network file's bytes as loaded
     bs_names: tuple[str, ...] = ()  # from a sites file; empty when unnamed
     warnings: tuple[str, ...] = ()  # degenerate placement, already logged
+    channel_reuse: int = 1  # base_stations.channel_reuse; 0: an explicit channels list
+    bs_channels: NDArray[np.int64] | None = None  # channel id per BS; None: all on one channel
 
     @cached_property
     def _radio_model(self) -> RadioModel:
-        return RadioModel(self.network, self.bs_xy_m, self.radio, self.seed)
+        return RadioModel(self.network, self.bs_xy_m, self.radio, self.seed, self.bs_channels)
 
     def radio_model(self) -> RadioModel:
         return self._radio_model
@@ -207,11 +214,22 @@ def self_contained_yaml(scenario: Scenario) -> str:
         }
         data["network"] = network
     stations = dict(data.get("base_stations") or {})
-    for key in ("count", "placement", "positions_m", "sites_file", "snap_to_intersection", "names"):
+    for key in (
+        "count",
+        "placement",
+        "positions_m",
+        "sites_file",
+        "snap_to_intersection",
+        "names",
+        "channel_reuse",
+        "channels",
+    ):
         stations.pop(key, None)
     stations.update(
         placement="explicit", snap_to_intersection=False, positions_m=scenario.bs_xy_m.tolist()
     )
+    if scenario.bs_channels is not None:
+        stations["channels"] = scenario.bs_channels.tolist()
     if scenario.bs_names:
         stations["names"] = list(scenario.bs_names)
     data["base_stations"] = stations
@@ -298,6 +316,7 @@ def _parse(root: _Section, source: str, base_dir: Path | None, text: str) -> Sce
     network, network_file = _parse_network(root.section("network"), base_dir)
     bs_section = root.section("base_stations")
     bs_xy, bs_names, warnings = _parse_bs(bs_section, network, seed, base_dir)
+    channel_reuse, bs_channels = _parse_channels(bs_section, network, len(bs_xy))
     radio = _parse_radio(root.section("radio"), bs_section.integer("antennas", 128, minimum=1))
     bs_section.done()
     gammas = root.numbers("gamma_levels_mbps", [40.0, 55.0, 70.0], strict=True)
@@ -336,6 +355,8 @@ def _parse(root: _Section, source: str, base_dir: Path | None, text: str) -> Sce
         network_sha256=_sha256(network_file),
         bs_names=bs_names,
         warnings=warnings,
+        channel_reuse=channel_reuse,
+        bs_channels=bs_channels,
     )
 
 
@@ -485,6 +506,35 @@ def _parse_bs(
     xy = np.array(xy, dtype=np.float64)
     xy.flags.writeable = False
     return xy, names, tuple(warnings)
+
+
+def _parse_channels(
+    section: _Section, network: RoadNetwork, n_bs: int
+) -> tuple[int, NDArray[np.int64]]:
+    """The channel reuse factor (0 for an explicit plan) and each BS's channel id:
+    ``channel_reuse`` k (lattice placement, ``lattice_channels``; 1 for any placement) or an
+    explicit ``channels`` list, one id per BS."""
+    if section.has("channels") and section.has("channel_reuse"):
+        raise ScenarioError(f"{section.key('channels')}: give channel_reuse or channels, not both")
+    if section.has("channels"):
+        values = section.raw("channels")
+        try:
+            if not isinstance(values, list) or not all(
+                isinstance(v, int) and not isinstance(v, bool) for v in values
+            ):
+                raise ChannelPlanError("must be a list of integer channel ids, one per BS")
+            return 0, validate_channels(values, n_bs)
+        except ChannelPlanError as error:
+            message = str(error).removeprefix("channels: ")
+            raise ScenarioError(f"{section.key('channels')}: {message}") from error
+    reuse = section.integer("channel_reuse", 1, minimum=1)
+    placement = section.raw("placement", "lattice")
+    if reuse > 1 and placement != "lattice":
+        raise ScenarioError(
+            f"{section.key('channel_reuse')}: a reuse pattern needs placement lattice; "
+            f"give {section.key('channels')} (one id per BS) for {placement} sites"
+        )
+    return reuse, lattice_channels(n_bs, network.bounding_box_m(), reuse)
 
 
 def _positions(section: _Section, name: str) -> NDArray[np.float64]:
@@ -645,6 +695,22 @@ def lattice_positions(
     """``count`` positions spread uniformly over a box: centres of a cols x rows lattice with
     rows = ceil(count / cols) and cols chosen so the lattice cells are closest to square; a
     partial last row is spread evenly (21 BSs on the paper's grid: 3 x 7)."""
+    return _lattice(count, bounding_box_m)[2]
+
+
+def lattice_channels(
+    count: int, bounding_box_m: tuple[float, float, float, float], reuse: int
+) -> NDArray[np.int64]:
+    """Channel ids of the ``count`` ``lattice_positions`` BSs under reuse ``reuse``
+    (``channel_plan.lattice_reuse_pattern``; reuse 1: all on channel 0)."""
+    col, row, xy = _lattice(count, bounding_box_m)
+    return lattice_reuse_pattern(col, row, xy, reuse)
+
+
+def _lattice(
+    count: int, bounding_box_m: tuple[float, float, float, float]
+) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]]:
+    """Column, row and position of each ``lattice_positions`` site, row-major."""
     x0, y0, x1, y1 = bounding_box_m
     width, height = max(x1 - x0, 1e-9), max(y1 - y0, 1e-9)
     cols = min(
@@ -652,13 +718,15 @@ def lattice_positions(
         key=lambda c: abs(math.log((width / c) / (height / math.ceil(count / c)))),
     )
     rows = math.ceil(count / cols)
-    positions = []
+    sites = []
     for r in range(rows):
         in_row = min(cols, count - r * cols)
-        positions += [
-            (x0 + width * (c + 0.5) / in_row, y0 + height * (r + 0.5) / rows) for c in range(in_row)
+        sites += [
+            (c, r, x0 + width * (c + 0.5) / in_row, y0 + height * (r + 0.5) / rows)
+            for c in range(in_row)
         ]
-    return np.array(positions)
+    table = np.array(sites, dtype=np.float64).reshape(-1, 4)
+    return table[:, 0].astype(np.int64), table[:, 1].astype(np.int64), table[:, 2:]
 
 
 def _parse_radio(section: _Section, antennas: int) -> RadioParameters:

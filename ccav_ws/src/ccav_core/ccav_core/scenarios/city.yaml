@@ -16,6 +16,11 @@ base_stations:
   placement: explicit
   sites_file: city_sites.csv     # x_m,y_m,name in the network's frame
   snap_to_intersection: true
+  # one carrier for the four sites (every BS interferes): with three channels, as on the
+  # Manhattan lattice (channels: [0, 1, 2, 0]), 100 % of this small area's roads lie in the
+  # 55 Mbit/s cells and communication-constrained routing has nothing to avoid; on one
+  # channel 80.9 % do (speed-limit ESM)
+  channel_reuse: 1
 
 radio:                           # the Manhattan scenario's radio (ccav_core/radio.py)
   carrier_frequency_hz: 2.0e9

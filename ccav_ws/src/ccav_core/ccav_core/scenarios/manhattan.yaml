@@ -22,6 +22,13 @@ base_stations:
   placement: lattice             # lattice (uniform) | random | explicit
   snap_to_intersection: true
   # positions_m: [[500.0, 400.0], [1250.0, 1100.0]]   # placement: explicit
+  # Frequency channels (ccav_core/model/channel_plan.py): only BSs on the serving BS's channel
+  # interfere. Reuse 3 on the 3 x 7 lattice: no two neighbouring BSs share a channel, as the
+  # paper has it ("adjacent cells often use different frequencies to avoid inter-cell
+  # interference", Lemma 2), with the fewest channels that achieve it (3 x 20 MHz).
+  # 1 = every BS on one channel (all interfere).
+  channel_reuse: 3
+  # channels: [0, 1, 2, ...]     # instead: one channel id per BS (any placement)
 
 radio:                           # see ccav_core/radio.py for the model and its sources
   carrier_frequency_hz: 2.0e9
