@@ -9,7 +9,15 @@ from ccav_core.experiments.metrics import TripOutcome, summarise
 from ccav_core.model.radio import RadioModel
 from ccav_core.model.roadnet import manhattan_grid
 from ccav_core.sim.fleet import Fleet, survey_segments, survey_traces
-from ccav_core.sim.trip import best_coverage_probability, covered_fraction, drive, measure
+from ccav_core.sim.trip import (
+    REMARK3_ACCELERATION_MPS2,
+    SpeedProfile,
+    TripError,
+    best_coverage_probability,
+    covered_fraction,
+    drive,
+    measure,
+)
 
 
 @pytest.fixture(scope="module")
@@ -31,7 +39,7 @@ def test_drive_samples_every_spacing_and_takes_length_over_speed(world) -> None:
     segments = route(network, [0, 1, 2, 6])
     speeds = np.full(network.n_segments, 10.0)
     speeds[segments[1]] = 20.0
-    trace = drive(network, segments, speeds, spacing_m=10.0)
+    trace = drive(network, segments, speeds, spacing_m=10.0, acceleration_mps2=None)
     lengths = network.segment_length_m[segments]
     assert len(trace) == int(sum(np.ceil(lengths / 10.0)))
     assert trace.duration_s == pytest.approx(float(np.sum(lengths / speeds[segments])))
@@ -39,6 +47,63 @@ def test_drive_samples_every_spacing_and_takes_length_over_speed(world) -> None:
         trace.offset_m < network.segment_length_m[trace.segment_id]
     )
     np.testing.assert_allclose(trace.xy_m, network.point_at(trace.segment_id, trace.offset_m))
+
+
+def test_remark3_profile_slows_down_before_a_slower_segment(world) -> None:
+    """Remark 3: the speed is continuous, never above a segment's cap, decelerates before the
+    slower segment (crossing the boundary at its speed), accelerates after it at most at a, and
+    the duration is the integral of dx / v(x)."""
+    network, _ = world
+    segments = route(network, [0, 1, 2, 6, 7])  # 250 m, 250 m, 100 m, 250 m
+    caps = np.array([30.0, 10.0, 30.0, 20.0])
+    speeds = np.full(network.n_segments, 99.0)
+    speeds[segments] = caps
+    a = REMARK3_ACCELERATION_MPS2
+    lengths = network.segment_length_m[segments]
+    profile = SpeedProfile.of(lengths, caps, a)
+    # dense evaluation along the route: position x, segment k, offset inside it
+    x = np.linspace(0.0, lengths.sum(), 200_001)
+    ends = np.cumsum(lengths)
+    k = np.minimum(np.searchsorted(ends, x, side="right"), len(lengths) - 1)
+    offset = x - (ends[k] - lengths[k])
+    v = profile.speed_mps(k, offset)
+    assert (v <= caps[k] + 1e-9).all() and (v > 0).all()
+    assert np.abs(np.diff(v**2)).max() <= 2 * a * np.diff(x).max() + 1e-9  # continuous, |a| bounded
+    boundary = profile.speed_mps(np.arange(1, 4), np.zeros(3))
+    np.testing.assert_allclose(boundary, [10.0, 10.0, 20.0])  # enters each slower cell slowed down
+    np.testing.assert_allclose(profile.speed_mps([0, 3], [0.0, lengths[3]]), [30.0, 20.0])
+    # before the 10 m/s segment: a ramp from 30 m/s of (30^2 - 10^2) / 2a = 200 m
+    np.testing.assert_allclose(
+        profile.speed_mps(0, [40.0, 150.0]), [30.0, np.sqrt(100 + 2 * a * 100.0)]
+    )
+    # the 100 m segment is too short to reach 30 m/s: it peaks where both ramps meet
+    peak = profile.speed_mps(2, np.linspace(0, 100, 1001)).max()
+    assert 20.0 < peak < 30.0 and peak == pytest.approx(np.sqrt((100 + 400 + 2 * a * 100) / 2))
+    # duration = integral of dx / v(x) (trapezoid on the dense grid), and the trace's
+    integral = float(np.sum(np.diff(x) * 0.5 * (1 / v[1:] + 1 / v[:-1])))
+    assert profile.duration_s == pytest.approx(integral, rel=1e-6)
+    trace = drive(network, segments, speeds, spacing_m=10.0, acceleration_mps2=a)
+    assert trace.duration_s == pytest.approx(profile.duration_s, rel=1e-12)
+    step = drive(network, segments, speeds, spacing_m=10.0, acceleration_mps2=None)
+    assert trace.duration_s > step.duration_s == pytest.approx(float(np.sum(lengths / caps)))
+    assert (trace.speed_mps <= step.speed_mps).all() and np.all(np.diff(trace.t_s) > 0)
+    np.testing.assert_allclose(trace.t_s, profile.time_s(k_of(trace), trace.offset_m))
+    np.testing.assert_allclose(trace.speed_mps, profile.speed_mps(k_of(trace), trace.offset_m))
+    # each sample's dt is the exact time over its stretch: the time at its far end
+    np.testing.assert_allclose(np.cumsum(trace.dt_s)[-1], profile.duration_s)
+    # one speed everywhere: the profile is that speed (nothing to slow down for)
+    flat = SpeedProfile.of(lengths, np.full(4, 20.0), a)
+    assert flat.duration_s == pytest.approx(lengths.sum() / 20.0)
+    for bad in (0.0, -1.0, float("inf"), float("nan")):
+        with pytest.raises(TripError, match="^acceleration_mps2:"):
+            SpeedProfile.of(lengths, caps, bad)
+    with pytest.raises(TripError, match="^cap_mps:"):
+        SpeedProfile.of(lengths, [30.0, 0.0, 30.0, 20.0], a)
+
+
+def k_of(trace) -> np.ndarray:
+    """Route position (index into ``segments``) of each sample of a route without repeats."""
+    return np.concatenate([[0], np.cumsum(np.diff(trace.segment_id) != 0)])
 
 
 def test_covered_fraction_is_the_time_share_with_some_bs_meeting_gamma(world) -> None:
@@ -77,6 +142,7 @@ def test_fleet_finishes_trips_with_reports_and_records(world) -> None:
     fleet = Fleet(network, radio, 55.0, 0.05, 10.0, seed=3)
     speeds = np.full(network.n_segments, 10.0)
     segments = route(network, [0, 1, 2, 6])
+    speeds[segments[1]] = 30.0  # a faster cell in the middle: Remark 3's ramps in and out
     fleet.start_trip("av", 4, "two_layer", 0, 6, 45.0, segments, speeds, t_s=100.0)
     reports, finished = 0, []
     t_s = 100.0
@@ -86,12 +152,16 @@ def test_fleet_finishes_trips_with_reports_and_records(world) -> None:
         reports += len(out.report_bs_id)
         assert all(100.0 <= stamp <= t_s for stamp in out.report_t_s)
         finished += out.finished
-    trace = drive(network, segments, speeds, 10.0)
+    trace = drive(network, segments, speeds, 10.0, REMARK3_ACCELERATION_MPS2)
     assert reports == 2 * len(trace)  # every sample reported exactly once
     (record,) = finished
     assert record.trip_duration_s == pytest.approx(trace.duration_s)
     assert record.covered_fraction == pytest.approx(covered_fraction(radio, trace, 55.0, 0.05))
     assert record.segment_ids == tuple(segments) and t_s - 100.0 >= trace.duration_s
+    lengths = network.segment_length_m[segments]
+    profile = SpeedProfile.of(lengths, speeds[segments], REMARK3_ACCELERATION_MPS2)
+    assert record.trip_duration_s == pytest.approx(profile.duration_s)
+    assert record.trip_duration_s > float(np.sum(lengths / speeds[segments]))  # ramps cost time
 
 
 def test_survey_drives_every_road_once_per_pass_and_speed(world) -> None:

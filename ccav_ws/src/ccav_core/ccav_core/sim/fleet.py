@@ -1,9 +1,11 @@
 """A simulated AV fleet in simulated time: survey drives, routed trips, reports, results.
 
 Pure simulation state (no ROS): the fleet node advances it tick by tick and publishes what a
-tick produced. Every AV drives its whole route at the speeds it was given (the ESM when the
-trip started), reports measured rates of its strongest BSs at every sample (every bin length),
-and, when it arrives, yields its trip record with the ground-truth P_c.
+tick produced. Every AV drives its whole route under the speeds it was given (the ESM when the
+trip started), following Remark 3's speed profile (``sim.trip``: it slows down before a slower
+segment and speeds up after it enters a faster one, at most ``acceleration_mps2``), reports
+measured rates of its strongest BSs at every sample (every bin length), and, when it arrives,
+yields its trip record with the ground-truth P_c.
 """
 
 from __future__ import annotations
@@ -18,7 +20,14 @@ from numpy.typing import NDArray
 from ccav_core.cctc.traffic_geometry import one_way_roads
 from ccav_core.model.radio import RadioModel
 from ccav_core.model.roadnet import RoadNetwork
-from ccav_core.sim.trip import TripTrace, covered_fraction, drive, empty_trace, measure
+from ccav_core.sim.trip import (
+    REMARK3_ACCELERATION_MPS2,
+    TripTrace,
+    covered_fraction,
+    drive,
+    empty_trace,
+    measure,
+)
 
 
 @dataclass(frozen=True)
@@ -97,6 +106,7 @@ class Fleet:
         seed: int,
         bs_per_report: int = 2,
         gps_noise_m: float = 0.0,
+        acceleration_mps2: float | None = REMARK3_ACCELERATION_MPS2,
     ) -> None:
         self.network = network
         self.radio = radio
@@ -105,6 +115,7 @@ class Fleet:
         self.spacing_m = spacing_m
         self.bs_per_report = bs_per_report
         self.gps_noise_m = gps_noise_m
+        self.acceleration_mps2 = acceleration_mps2
         self.rng = np.random.default_rng(seed)
         self.active: dict[str, _ActiveTrip] = {}
 
@@ -120,7 +131,9 @@ class Fleet:
         driven_speed_mps: NDArray[np.float64],
         t_s: float,
     ) -> None:
-        trace = drive(self.network, segment_ids, driven_speed_mps, self.spacing_m)
+        trace = drive(
+            self.network, segment_ids, driven_speed_mps, self.spacing_m, self.acceleration_mps2
+        )
         segments = tuple(int(s) for s in segment_ids)
         self.active[av_id] = _ActiveTrip(
             av_id,
