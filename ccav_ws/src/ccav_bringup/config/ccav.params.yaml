@@ -62,7 +62,8 @@
     max_concurrent_trips: 50
     step_s: 1.0                   # simulated seconds per tick
     sim_rate: 100.0               # simulated seconds per wall second
-    bs_per_report: 2              # strongest BSs each AV measures per sample
+    bs_per_report: 4              # strongest BSs each AV measures per sample (LTE reports up to 8);
+                                  # under channel reuse 3 a BS meets gamma where it is 3rd or 4th strongest
     gps_noise_m: 0.0
     settle_s: 3.0                 # the ESM must be unchanged this long (wall s) before trips start
     convergence_timeout_s: 120.0

@@ -19,7 +19,10 @@ by path. BS sites: a lattice over the network's bounding box, random points, or 
 (``positions_m`` inline, or ``sites_file``: a CSV ``x_m,y_m[,name]`` or a GeoJSON file of
 Points in the network's metre frame, as nav2_route keeps its graphs); snapped sites go to
 distinct intersections, and a placement that degenerates is logged and kept in
-``Scenario.warnings``. ``self_contained_yaml`` writes a scenario as one YAML document that
+``Scenario.warnings``. Frequency channels (only co-channel BSs interfere, ``model.channel_plan``):
+``base_stations.channel_reuse`` k (lattice placement: ``lattice_channels``; 1, every BS on one
+channel, for any placement) or ``base_stations.channels``, one id per BS; the packaged Manhattan
+scenario uses reuse 3. ``self_contained_yaml`` writes a scenario as one YAML document that
 embeds its road network file (gzip + base64, with its sha256) and its resolved BS sites, so that
 a recording evaluates anywhere (``load_scenario_text``).
 """

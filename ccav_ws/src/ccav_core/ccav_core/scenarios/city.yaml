@@ -22,7 +22,7 @@ base_stations:
   # channel 80.9 % do (speed-limit ESM)
   channel_reuse: 1
 
-radio:                           # the Manhattan scenario's radio (ccav_core/radio.py)
+radio:                           # the Manhattan scenario's radio (ccav_core/model/radio.py)
   carrier_frequency_hz: 2.0e9
   bandwidth_hz: 20.0e6
   tx_power_dbm: 46.0

@@ -30,7 +30,7 @@ base_stations:
   channel_reuse: 3
   # channels: [0, 1, 2, ...]     # instead: one channel id per BS (any placement)
 
-radio:                           # see ccav_core/radio.py for the model and its sources
+radio:                           # see ccav_core/model/radio.py for the model and its sources
   carrier_frequency_hz: 2.0e9
   bandwidth_hz: 20.0e6
   tx_power_dbm: 46.0
