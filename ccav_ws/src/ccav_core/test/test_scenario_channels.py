@@ -27,6 +27,8 @@ def test_reuse_follows_the_lattice_pattern_and_reaches_the_radio_model() -> None
     np.testing.assert_array_equal(reused.bs_channels, lattice_channels(9, box, 3))
     assert reused.channel_reuse == 3 and reused.radio_model().n_channels == 3
     np.testing.assert_array_equal(reused.radio_model().channels, reused.bs_channels)
+    np.testing.assert_array_equal(reused.lattice_channels(9), reused.bs_channels)
+    np.testing.assert_array_equal(reused.lattice_channels(13), lattice_channels(13, box, 3))
     default = scenario("count: 9")
     assert default.channel_reuse == 1 and default.radio_model().n_channels == 1
     np.testing.assert_array_equal(default.bs_channels, np.zeros(9))
@@ -39,6 +41,7 @@ def test_explicit_channel_list_for_any_placement() -> None:
     assert explicit.channel_reuse == 0
     np.testing.assert_array_equal(explicit.radio_model().channels, [4, 2, 4])
     assert explicit.radio_model().n_channels == 2
+    np.testing.assert_array_equal(explicit.lattice_channels(4), np.zeros(4))  # reuse 1
 
 
 @pytest.mark.parametrize(

@@ -395,7 +395,8 @@ def run_experiment(
     bs_xy, bs_index = deployments(loaded, config.bs_counts)
     builders = [CellBuilder(layout, xy) for xy in bs_xy]
     radios = [loaded.radio_model()] + [
-        RadioModel(network, xy, loaded.radio, loaded.seed) for xy in bs_xy[1:]
+        RadioModel(network, xy, loaded.radio, loaded.seed, loaded.lattice_channels(len(xy)))
+        for xy in bs_xy[1:]
     ]
     keys = list(
         dict.fromkeys(

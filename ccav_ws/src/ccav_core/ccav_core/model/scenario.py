@@ -150,6 +150,12 @@ class Scenario:
     def radio_model(self) -> RadioModel:
         return self._radio_model
 
+    def lattice_channels(self, count: int) -> NDArray[np.int64]:
+        """Channel ids of ``count`` BSs on the network's lattice (``lattice_positions`` order)
+        under this scenario's reuse (1 when it gives an explicit channel list), e.g. for a
+        sweep over BS counts."""
+        return lattice_channels(count, self.network.bounding_box_m(), max(self.channel_reuse, 1))
+
 
 def packaged_scenarios() -> list[str]:
     """Names of the scenarios shipped in ``ccav_core/scenarios`` (``ccav demo --scenario NAME``)."""
