@@ -4,6 +4,8 @@ exists, and NO_ROUTE with its reason (start in no γ-rate cell), with and withou
 from __future__ import annotations
 
 import json
+import pathlib
+import shlex
 
 import pytest
 from conftest import ccav
@@ -58,3 +60,27 @@ def test_the_readme_no_route_says_the_start_is_in_no_cell() -> None:
         and document["intersections"] == []
         and document["length_m"] is None
     )
+
+
+def readme_examples() -> list[tuple[list[str], list[str]]]:
+    """Every `$ ccav route ...` block of the README: (arguments, printed lines)."""
+    lines = (pathlib.Path(__file__).resolve().parents[1] / "README.md").read_text().splitlines()
+    examples = []
+    for i, line in enumerate(lines):
+        if line.startswith("    $ ccav route "):
+            block = []
+            for out in lines[i + 1 :]:
+                if not out.startswith("    ") or out.startswith("    $ "):
+                    break
+                block.append(out[4:])
+            examples.append((shlex.split(line[len("    $ ccav ") :]), block))
+    return examples
+
+
+def test_the_readme_route_examples_are_what_the_cli_prints() -> None:
+    examples = readme_examples()
+    assert len(examples) >= 2
+    for arguments, printed in examples:
+        result = ccav(*arguments)
+        expected = [line for line in printed if not line.startswith("  planning time ")]
+        assert without_planning_time(result.stdout) == expected, arguments
