@@ -20,6 +20,7 @@ rebuilt cells alone; "update" the whole ``update_snapshot``), and the memory of 
 precomputed tables. On Manhattan, two_layer_paper runs too and its differences are counted.
 
     python bench/bench_routing.py [--sizes manhattan,drt,1e4,1e5,1e6] [--queries N] [--seed S]
+                                  [--no-networkx]
 """
 
 from __future__ import annotations
@@ -145,7 +146,15 @@ def drop_one_road(cell_map: CellMap, cell_id: int, network) -> CellMap:
 
 
 def run(
-    name: str, network, esm, maps, gamma: float, n_queries: int, seed: int, paper: bool
+    name: str,
+    network,
+    esm,
+    maps,
+    gamma: float,
+    n_queries: int,
+    seed: int,
+    paper: bool,
+    with_networkx: bool = True,
 ) -> None:
     began = time.perf_counter()
     snapshot = build_snapshot(network, esm, maps)
@@ -156,13 +165,13 @@ def run(
     cores = sum(len(t.cores) for t in prepared.index.tables) / len(prepared.index.tables)
     print(
         f"[{name}] {network.n_intersections} RIs, {network.n_segments} RSs, {len(prepared.cell_map.cells)} cells "
-        f"at {gamma:g} Mbit/s ({cores:.1f} core nodes/cell); overlay {overlay.shape[0]} nodes, {overlay.nnz} edges"
+        f"at {gamma:g} Mbit/s ({cores:.1f} core nodes/cell); overlay {overlay.n} core rows, {overlay.n_edges} edges"
         f"{', all-pairs cached' if prepared.index.all_pairs_s is not None else ''}; snapshot build {build_s:.2f} s "
         f"({len(maps)} map(s)); tables {snapshot.tables_nbytes / 2**20:.1f} MiB"
     )
     began = time.perf_counter()
     csr, terminals = oracle_csr(snapshot, index)
-    graph = oracle_graph(prepared.layered)
+    graph = oracle_graph(prepared.layered) if with_networkx else None
     print(
         f"[{name}] oracle graph: {csr.shape[0]} nodes, {csr.nnz} edges (CSR + networkx built in "
         f"{time.perf_counter() - began:.2f} s)"
@@ -185,7 +194,7 @@ def run(
         )
         scipy_s.append(time.perf_counter() - t0)
     nx_s = []
-    for start, goal in queries:
+    for start, goal in queries if with_networkx else ():
         t0 = time.perf_counter()
         with contextlib.suppress(nx.NetworkXNoPath, nx.NodeNotFound):
             nx.dijkstra_path_length(graph, ("start", start), ("goal", goal), weight="time_s")
@@ -202,7 +211,8 @@ def run(
         f"two_layer {percentile_ms(fast_s, 50):.3f} / {percentile_ms(fast_s, 90):.3f} "
         f"(routes found: {percentile_ms(ok_s, 50):.3f} / {percentile_ms(ok_s, 90):.3f}) | "
         f"scipy dijkstra {percentile_ms(scipy_s, 50):.3f} / {percentile_ms(scipy_s, 90):.3f} | "
-        f"networkx dijkstra {percentile_ms(nx_s, 50):.3f} / {percentile_ms(nx_s, 90):.3f}"
+        f"networkx dijkstra {percentile_ms(nx_s, 50):.3f} / {percentile_ms(nx_s, 90):.3f} | "
+        f"p50 ratio two_layer / scipy {np.median(fast_s) / np.median(scipy_s):.3f}"
     )
     if paper:
         compare_paper(name, snapshot, queries[:500], gamma)
@@ -277,6 +287,9 @@ def main() -> None:
         "--queries", type=int, default=None, help="queries per size (default: per size)"
     )
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument(
+        "--no-networkx", action="store_true", help="skip the networkx baseline (slow at 10^6)"
+    )
     args = parser.parse_args()
     began = time.perf_counter()
     for size in args.sizes.split(","):
@@ -285,11 +298,29 @@ def main() -> None:
             network, esm, maps = manhattan_case() if size == "manhattan" else drt_case(args.seed)
             for gamma in (55.0, 40.0):
                 run(
-                    f"{size} {gamma:g}", network, esm, maps, gamma, n_queries, args.seed, paper=True
+                    f"{size} {gamma:g}",
+                    network,
+                    esm,
+                    maps,
+                    gamma,
+                    n_queries,
+                    args.seed,
+                    paper=True,
+                    with_networkx=not args.no_networkx,
                 )
         else:
             network, esm, maps = grid_case(*GRIDS[size], args.seed)
-            run(size, network, esm, maps, 55.0, n_queries, args.seed, paper=False)
+            run(
+                size,
+                network,
+                esm,
+                maps,
+                55.0,
+                n_queries,
+                args.seed,
+                paper=False,
+                with_networkx=not args.no_networkx,
+            )
         sys.stdout.flush()
     print(f"total {time.perf_counter() - began:.0f} s")
 

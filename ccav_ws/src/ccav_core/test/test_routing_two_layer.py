@@ -200,8 +200,19 @@ def _assert_same_index(updated, rebuilt) -> None:
                 assert np.array_equal(getattr(t1, name), getattr(t2, name)), name
         for m1, m2 in zip(new.layered.transitions, ref.layered.transitions):
             assert np.array_equal(m1, m2)
-        assert (new.index.overlay != ref.index.overlay).nnz == 0
-        assert np.array_equal(new.index.overlay_cell, ref.index.overlay_cell)
+        o1, o2 = new.index.overlay, ref.index.overlay
+        for name in ("row_base", "edge_base"):
+            assert np.array_equal(getattr(o1, name), getattr(o2, name)), name
+        e = o1.n_edges
+        assert np.array_equal(o1.indptr[:-1], o2.indptr[:-1])
+        assert np.array_equal(o1.indices[:e], o2.indices[:e])
+        assert np.array_equal(o1.time_s[:e], o2.time_s[:e])
+        # Every potential kept by the update is feasible on the new overlay.
+        tail = np.repeat(np.arange(o1.n), np.diff(o1.indptr[: o1.n + 1]))
+        for p, reduced in zip(o1.potential_s, o1.reduced_s):
+            raw = o1.time_s[:e] - p[tail] + p[o1.indices[:e]]
+            assert (raw >= -1e-9 * (1 + np.abs(p[tail]))).all()
+            assert np.allclose(reduced[:e], np.maximum(raw, 0), rtol=0, atol=1e-9)
 
 
 def test_incremental_update_equals_rebuild():

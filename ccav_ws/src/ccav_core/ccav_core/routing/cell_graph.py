@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
@@ -350,16 +350,31 @@ def cell_transitions(graphs: Sequence[CellGraph], cell: int) -> NDArray[np.int64
     return frozen(np.array(sorted(rows), dtype=np.int64).reshape(-1, 3))
 
 
+@dataclass(frozen=True)
+class LayeredUpdate:
+    """How a LayeredCells differs from the one it was updated from (serial ``parent``): the
+    cells with new graphs, and those with new transitions (these and their neighbours)."""
+
+    parent: int
+    rebuilt: tuple[int, ...]
+    affected: tuple[int, ...]
+
+
+_SERIALS = itertools.count()
+
+
 @dataclass(frozen=True, eq=False)
 class LayeredCells:
     """The cell-layered expansion of one cell map: a CellGraph per cell and the transitions
-    out of each cell (``cell_transitions``)."""
+    out of each cell (``cell_transitions``); ``update`` when built incrementally."""
 
     network: RoadNetwork
     esm_speeds_mps: NDArray[np.float64]
     cell_map: CellMap
     graphs: tuple[CellGraph, ...]
     transitions: tuple[NDArray[np.int64], ...]
+    update: LayeredUpdate | None = None
+    serial: int = field(default_factory=lambda: next(_SERIALS))
 
     @property
     def gamma_mbps(self) -> float:
@@ -578,9 +593,11 @@ def build_layered_cells(
         affected.update(previous.graphs[c].core_entry_neighbour.tolist())
         affected.update(graphs[c].core_entry_neighbour.tolist())
     transitions = list(previous.transitions)
-    for c in sorted(a for a in affected if 0 <= a < len(cells)):
+    affected = tuple(sorted(a for a in affected if 0 <= a < len(cells)))
+    for c in affected:
         transitions[c] = cell_transitions(graphs, c)
-    return _indexed(LayeredCells(network, esm, cell_map, graphs, tuple(transitions)))
+    update = LayeredUpdate(previous.serial, tuple(rebuilt), affected)
+    return _indexed(LayeredCells(network, esm, cell_map, graphs, tuple(transitions), update))
 
 
 def _indexed(layered: LayeredCells) -> LayeredCells:

@@ -34,17 +34,17 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.sparse import coo_array, csr_array
-from scipy.sparse.csgraph import connected_components, dijkstra
+from scipy.sparse.csgraph import dijkstra
 
 from ccav_core.model.road_path import RoadPath
 from ccav_core.routing.algorithm import RouteQuery, Solution
 from ccav_core.routing.cell_graph import CellGraph, LayeredCells, Leg
+from ccav_core.routing.overlay import Overlay, build_overlay, update_overlay
 
 if TYPE_CHECKING:
     from ccav_core.routing.facade import MapRouting, RoutingSnapshot
 
-ALL_PAIRS_MAX_NODES = 512  # overlays up to this size cache all-pairs results (<= 3 MB)
+ALL_PAIRS_MAX_NODES = 1024  # overlays up to this size cache all-pairs results (<= 12 MB)
 SPLIT_TOLERANCE = 1e-12  # relative: T[i,k] + T[k,j] <= T[i,j] (1 + this) splits edge i -> j
 
 
@@ -206,42 +206,22 @@ def path_in_cell(table: CellTable, start: int, goal: int) -> tuple[float, list[i
 @dataclass(frozen=True, eq=False)
 class TwoLayerIndex:
     """The precomputed two-layer structure of one cell map: a CellTable per cell and the
-    overlay. ``core_node_ids[c][i]`` is the overlay node of core row i of cell c; overlay node
-    p gathers the (cell, row) pairs ``member_cell/member_row[member_ptr[p]:member_ptr[p + 1]]``;
-    ``overlay_cell`` / ``overlay_rows`` give the cell whose table yields each overlay edge and
-    the core rows of its ends there (CSR order)."""
+    overlay on their core rows (``overlay.Overlay``: row ``row_base[c] + i`` is core row i of
+    cell c), with all-pairs results when it is small."""
 
     layered: LayeredCells
     tables: tuple[CellTable, ...]
-    core_node_ids: tuple[NDArray[np.int64], ...]
-    member_ptr: NDArray[np.int64]
-    member_cell: NDArray[np.int64]
-    member_row: NDArray[np.int64]
-    overlay: csr_array
-    overlay_cell: NDArray[np.int64]
-    overlay_rows: NDArray[np.int64]  # (E, 2) core rows of each overlay edge's ends in its cell
-    direct: NDArray[np.bool_]  # per overlay node: every two member cells have a transition
+    overlay: Overlay
     all_pairs_s: NDArray[np.float64] | None
     all_pairs_pred: NDArray[np.int32] | None
 
     @property
     def nbytes(self) -> int:
         """Memory of the precomputed tables, overlay and all-pairs cache."""
-        arrays = [
-            self.member_ptr,
-            self.member_cell,
-            self.member_row,
-            self.overlay_cell,
-            self.overlay_rows,
-            self.direct,
-            self.overlay.data,
-            self.overlay.indices,
-            self.overlay.indptr,
-            *self.core_node_ids,
-        ]
-        if self.all_pairs_s is not None:
-            arrays += [self.all_pairs_s, self.all_pairs_pred]
-        return sum(t.nbytes for t in self.tables) + sum(a.nbytes for a in arrays)
+        extra = (
+            0 if self.all_pairs_s is None else self.all_pairs_s.nbytes + self.all_pairs_pred.nbytes
+        )
+        return sum(t.nbytes for t in self.tables) + self.overlay.nbytes + extra
 
     @cached_property
     def cell_pairs(self) -> dict[tuple[int, int], tuple[NDArray[np.int64], NDArray[np.int64]]]:
@@ -274,20 +254,15 @@ class TwoLayerIndex:
         dst, dst_s, dst_at = self._attach(g_cells, g_local, to_core=False)
         found = self._search(src, src_s, dst, dst_s, best_s) if len(src) and len(dst) else None
         if found is not None:
-            i, j, nodes = found
-            best_legs = self._unroll(
-                nodes,
-                s_cells[src_at[i]],
-                s_local[src_at[i]],
-                g_cells[dst_at[j]],
-                g_local[dst_at[j]],
-            )
+            i, j, rows = found
+            best_legs = self._unroll(rows, s_local[src_at[i]], g_local[dst_at[j]])
         return None if best_legs is None else self.layered.describe(start, best_legs)
 
     def _attach(self, cells: NDArray[np.int64], local: NDArray[np.int64], to_core: bool):
-        """Overlay nodes of the cores of ``cells``, the times from (to) the RI to (from) them
+        """Overlay rows of the cores of ``cells``, the times from (to) the RI to (from) them
         (inf where unreachable: such attachments never win) and the index of the cell used."""
-        ids = [self.core_node_ids[c] for c in cells.tolist()]
+        base = self.overlay.row_base
+        ids = [np.arange(base[c], base[c + 1]) for c in cells.tolist()]
         times = [
             (self.tables[c].to_core_s if to_core else self.tables[c].from_core_s)[:, u]
             for c, u in zip(cells.tolist(), local.tolist())
@@ -296,177 +271,58 @@ class TwoLayerIndex:
         return np.concatenate(ids), np.concatenate(times), at
 
     def _search(self, src, src_s, dst, dst_s, bound_s: float) -> tuple[int, int, list[int]] | None:
-        """Overlay Dijkstra from the attached source to the attached destination, faster than
-        ``bound_s``: (source attachment, destination attachment, overlay nodes), else None."""
-        if self.all_pairs_s is not None:
-            total = src_s[:, None] + self.all_pairs_s[src][:, dst] + dst_s[None, :]
-            i, j = np.unravel_index(np.argmin(total), total.shape)
-            if not total[i, j] < bound_s:
-                return None
-            pred = self.all_pairs_pred[src[i]]
-            nodes = [int(dst[j])]
-            while nodes[-1] != src[i]:
-                nodes.append(int(pred[nodes[-1]]))
-            return int(i), int(j), nodes[::-1]
-        # Virtual source n -> the fastest attachment of each source core (one entry per node).
-        order = np.lexsort((src_s, src))
-        first = np.flatnonzero(
-            np.isfinite(src_s[order]) & np.append(True, src[order][1:] != src[order][:-1])
-        )
-        keep = order[first]
-        n = self.overlay.shape[0]
-        graph = csr_array(
-            (
-                np.concatenate([self.overlay.data, src_s[keep]]),
-                np.concatenate(
-                    [self.overlay.indices, src[keep].astype(self.overlay.indices.dtype)]
-                ),
-                np.append(self.overlay.indptr, self.overlay.indptr[-1] + len(keep)),
-            ),
-            shape=(n + 1, n + 1),
-        )
-        time_s, pred = dijkstra(graph, indices=n, return_predecessors=True, limit=bound_s)
-        total = time_s[dst] + dst_s
-        j = int(np.argmin(total))
-        if not total[j] < bound_s:
+        """Overlay search from the attached source to the attached destination, faster than
+        ``bound_s``: (source attachment, destination attachment, overlay rows), else None."""
+        if self.all_pairs_s is None:
+            return self.overlay.search(src, src_s, dst, dst_s, bound_s)
+        total = src_s[:, None] + self.all_pairs_s[src][:, dst] + dst_s[None, :]
+        i, j = np.unravel_index(np.argmin(total), total.shape)
+        if not total[i, j] < bound_s:
             return None
-        nodes = [int(dst[j])]
-        while pred[nodes[-1]] != n:
-            nodes.append(int(pred[nodes[-1]]))
-        i = int(keep[np.searchsorted(src[keep], nodes[-1])])
-        return i, j, nodes[::-1]
+        pred = self.all_pairs_pred[src[i]]
+        rows = [int(dst[j])]
+        while rows[-1] != src[i]:
+            rows.append(int(pred[rows[-1]]))
+        return int(i), int(j), rows[::-1]
 
-    def _row(self, node: int, cell: int) -> int:
-        """Core row of overlay node ``node`` in ``cell``."""
-        lo, hi = self.member_ptr[node], self.member_ptr[node + 1]
-        return int(self.member_row[lo + self.member_cell[lo:hi].tolist().index(cell)])
-
-    def _enter(self, legs: list[Leg], node: int, cell: int) -> None:
-        """Continue the legs in ``cell`` from overlay node ``node``: a transition there from the
-        current cell (through other member cells, breadth first, when not direct)."""
-        here = legs[-1][0]
-        if here == cell:
-            return
-        chain = [cell, here]
-        if not self.direct[node]:
-            members = set(
-                self.member_cell[self.member_ptr[node] : self.member_ptr[node + 1]].tolist()
-            )
-            previous, queue = {here: here}, [here]
-            for a in queue:
-                moves = self.layered.transitions[a]
-                for b in moves[moves[:, 0] == self.tables[a].cores[self._row(node, a)], 1].tolist():
-                    if b in members and b not in previous:
-                        previous[b] = a
-                        queue.append(b)
-            chain = [cell]
-            while chain[-1] != here:
-                chain.append(previous[chain[-1]])
-        legs.extend((b, []) for b in reversed(chain[:-1]))
-
-    def _unroll(
-        self, nodes: list[int], first_cell: int, start: int, last_cell: int, goal: int
-    ) -> list[Leg]:
-        """Road legs of an overlay path: start -> first core in ``first_cell``, each overlay
-        edge as its cell's Step 2 path, transitions between cells, last core -> goal."""
-        tables, indptr, indices = self.tables, self.overlay.indptr, self.overlay.indices
-        legs: list[Leg] = [
-            (
-                int(first_cell),
-                path_to_core(tables[first_cell], int(start), self._row(nodes[0], first_cell)),
-            )
-        ]
-        for tail, head in zip(nodes, nodes[1:]):
-            edge = indptr[tail] + np.searchsorted(indices[indptr[tail] : indptr[tail + 1]], head)
-            cell = int(self.overlay_cell[edge])
-            tail_row, head_row = self.overlay_rows[edge].tolist()
-            self._enter(legs, tail, cell)
-            legs[-1][1].extend(
-                path_from_core(tables[cell], tail_row, int(tables[cell].cores[head_row]))
-            )
-        self._enter(legs, nodes[-1], int(last_cell))
-        legs[-1][1].extend(
-            path_from_core(tables[last_cell], self._row(nodes[-1], last_cell), int(goal))
-        )
+    def _unroll(self, rows: list[int], start: int, goal: int) -> list[Leg]:
+        """Road legs of an overlay path: start -> first core, each intra-cell edge as its
+        cell's Step 2 path, each transition a new leg, last core -> goal."""
+        tables, base = self.tables, self.overlay.row_base
+        cells = self.overlay.cell_of(np.asarray(rows)).tolist()
+        local = (np.asarray(rows) - base[cells]).tolist()
+        legs: list[Leg] = [(cells[0], path_to_core(tables[cells[0]], int(start), local[0]))]
+        for a, b, row_a, row_b in zip(cells, cells[1:], local, local[1:]):
+            if a == b:
+                legs[-1][1].extend(path_from_core(tables[a], row_a, int(tables[a].cores[row_b])))
+            else:
+                legs.append((b, []))
+        legs[-1][1].extend(path_from_core(tables[cells[-1]], local[-1], int(goal)))
         return legs
 
 
 def build_two_layer(layered: LayeredCells, previous: TwoLayerIndex | None = None) -> TwoLayerIndex:
-    """Tables and overlay for ``layered``; with ``previous``, tables of cells whose graph is
-    unchanged (the same CellGraph object) are reused and only the others are recomputed."""
-    reuse = {} if previous is None else {id(t.graph): t for t in previous.tables}
-    tables = tuple(reuse.get(id(g)) or build_cell_table(g) for g in layered.graphs)
-    k = len(tables)
-    # (cell, core row) pairs, flat; those joined by transitions form one overlay node.
-    row_base = np.concatenate([[0], np.cumsum([len(t.cores) for t in tables], dtype=np.int64)])
-    row_of_node = np.concatenate([*(t.core_position for t in tables), np.zeros(0, np.int64)])
-    offset = layered.node_offset
-    moves = np.column_stack(
-        [
-            np.repeat(np.arange(k), [len(m) for m in layered.transitions]),
-            np.concatenate([*layered.transitions, np.zeros((0, 3), np.int64)]),
-        ]
-    )
-    flat_tail = row_base[moves[:, 0]] + row_of_node[offset[moves[:, 0]] + moves[:, 1]]
-    flat_head = row_base[moves[:, 2]] + row_of_node[offset[moves[:, 2]] + moves[:, 3]]
-    n_flat = int(row_base[-1])
-    _, node_of_row = connected_components(
-        coo_array((np.ones(len(moves)), (flat_tail, flat_head)), shape=(n_flat, n_flat)),
-        directed=False,
-    )
-    n = int(node_of_row.max(initial=-1)) + 1
-    core_node_ids = tuple(node_of_row[row_base[c] : row_base[c + 1]] for c in range(k))
-    flat_cell = np.repeat(np.arange(k), np.diff(row_base))
-    by_node = np.lexsort((flat_cell, node_of_row))
-    member_ptr = np.searchsorted(node_of_row[by_node], np.arange(n + 1))
-    member_cell, member_row = flat_cell[by_node], (np.arange(n_flat) - row_base[flat_cell])[by_node]
-    # A node's member cells are all linked directly when it has m (m - 1) transitions (each
-    # cell's transitions are distinct).
-    direct = np.bincount(node_of_row[flat_tail], minlength=n) == np.diff(member_ptr) * (
-        np.diff(member_ptr) - 1
-    )
-    # Overlay edges: unsplit core pairs of every cell; of parallel ones the fastest.
-    rows = np.concatenate([*(t.overlay_pairs for t in tables), np.zeros((0, 2), np.int64)])
-    cell = np.repeat(np.arange(k), [len(t.overlay_pairs) for t in tables])
-    tail, head = node_of_row[row_base[cell] + rows[:, 0]], node_of_row[row_base[cell] + rows[:, 1]]
-    weight = np.concatenate([np.zeros(0), *(t.overlay_pair_s for t in tables)])
-    order = np.lexsort((weight, head, tail))
-    tail, head, weight, cell, rows = (
-        tail[order],
-        head[order],
-        weight[order],
-        cell[order],
-        rows[order],
-    )
-    first = np.append(True, (tail[1:] != tail[:-1]) | (head[1:] != head[:-1])) & (tail != head)
-    tail, head, weight, cell, rows = (
-        tail[first],
-        head[first],
-        weight[first],
-        cell[first],
-        rows[first],
-    )
-    overlay = csr_array(
-        (weight, head.astype(np.int32), np.searchsorted(tail, np.arange(n + 1)).astype(np.int32)),
-        shape=(n, n),
-    )
+    """Tables and overlay for ``layered``. With ``previous`` (the index of the LayeredCells
+    ``layered`` was updated from), only the tables of the cells it rebuilt are recomputed and
+    only their overlay blocks and those of cells whose transitions changed are replaced."""
+    update = layered.update
+    if previous is None or update is None or update.parent is not previous.layered.serial:
+        tables = tuple(build_cell_table(g) for g in layered.graphs)
+        overlay = build_overlay(layered, tables)
+    else:
+        changed = list(previous.tables)
+        for c in update.rebuilt:
+            changed[c] = build_cell_table(layered.graphs[c])
+        tables = tuple(changed)
+        overlay = update_overlay(
+            previous.overlay, previous.tables, layered, tables, update.rebuilt, update.affected
+        )
     all_pairs_s = all_pairs_pred = None
-    if 0 < n <= ALL_PAIRS_MAX_NODES:
-        all_pairs_s, all_pairs_pred = dijkstra(overlay, return_predecessors=True)
-    return TwoLayerIndex(
-        layered,
-        tables,
-        core_node_ids,
-        member_ptr,
-        member_cell,
-        member_row,
-        overlay,
-        cell,
-        rows,
-        direct,
-        all_pairs_s,
-        all_pairs_pred,
-    )
+    if 0 < overlay.n <= ALL_PAIRS_MAX_NODES:
+        n = overlay.n
+        graph = overlay.graph()[:n, :n]
+        all_pairs_s, all_pairs_pred = dijkstra(graph, return_predecessors=True)
+    return TwoLayerIndex(layered, tables, overlay, all_pairs_s, all_pairs_pred)
 
 
 class TwoLayer:
