@@ -4,7 +4,8 @@ usage: ./ccav  (once, to set up) then
        CCAV_ROOT=$PWD . scripts/env.sh && python scripts/bench_recorder.py [--seconds S]
 
 For each offered rate, a publisher process sends small ccav_msgs/RateReport messages for S
-seconds to a recorder process; the bag is then counted. Baseline measured in the same run:
+seconds (with the QoS of rate reports, REPORT_QOS) to a recorder process; the bag is then
+counted: lost = sent - recorded. Baseline measured in the same run:
 the MCAP writer alone (same messages, in-process, no DDS), so the figure is also a ratio.
 """
 
@@ -19,18 +20,18 @@ import sys
 import tempfile
 import time
 
-RATES_HZ = (1_000, 2_000, 5_000, 10_000, 20_000)
+RATES_HZ = (5_000, 10_000, 20_000, 50_000, 100_000)
 
 
 def publish(rate_hz: float, seconds: float) -> None:
     import rclpy
 
     from ccav_msgs.msg import RateReport
-    from ccav_ros.qos import STREAM_QOS
+    from ccav_ros.qos import REPORT_QOS
 
     rclpy.init()
     node = rclpy.create_node("bench_publisher", namespace="/ccav")
-    publisher = node.create_publisher(RateReport, "rate_reports", STREAM_QOS)
+    publisher = node.create_publisher(RateReport, "rate_reports", REPORT_QOS)
     while publisher.get_subscription_count() < 1:
         rclpy.spin_once(node, timeout_sec=0.05)
     time.sleep(0.5)
@@ -103,7 +104,7 @@ def main() -> None:
         publish(arguments.publish, arguments.seconds)
         return
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    os.environ.setdefault("ROS_DOMAIN_ID", "77")
+    os.environ.setdefault("ROS_DOMAIN_ID", "77")  # a domain of its own: set ROS_DOMAIN_ID
     with tempfile.TemporaryDirectory() as temporary:
         directory = pathlib.Path(temporary)
         baseline_hz = writer_baseline(100_000, directory)

@@ -244,3 +244,52 @@ def test_oversized_messages_are_counted_not_recorded(ros_context, tmp_path) -> N
         node.destroy_node()
     counts = {t.topic: t.message_count for t in bag_info(tmp_path / "run.mcap").topics}
     assert (counts["/ccav/get_route/_service_event"], counts["/ccav/esm"]) == (1, 1)
+
+
+def test_one_wake_up_records_every_ready_message(ros_context, tmp_path) -> None:
+    """A burst queued while the recorder was busy is taken in a few wake-ups (each takes all
+    ready messages), every message is written and none is counted lost."""
+    import time
+
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.parameter import Parameter
+
+    from ccav_bringup.recorder_node import RecorderNode
+    from ccav_msgs.msg import RateReport
+    from ccav_ros.qos import REPORT_QOS
+
+    recorder = RecorderNode(
+        context=ros_context,
+        namespace="/ccav",
+        parameter_overrides=[Parameter("output", value=str(tmp_path / "run.mcap"))],
+    )
+    source = rclpy.create_node("burst", namespace="/ccav", context=ros_context)
+    publisher = source.create_publisher(RateReport, "rate_reports", REPORT_QOS)
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(recorder)
+    wake_ups = []
+    drain = recorder._drain
+    recorder._drain = lambda *args: (wake_ups.append(1), drain(*args))
+    try:
+        assert wait_for(
+            lambda: executor.spin_once(timeout_sec=0.05) or publisher.get_subscription_count(),
+            timeout_s=20,
+        )
+        for index in range(500):
+            publisher.publish(RateReport(av_id="av", bs_id=1, segment_id=index, rate_mbps=55.0))
+        time.sleep(1.0)  # queued at the recorder's reader while it does not spin
+        assert wait_for(
+            lambda: executor.spin_once(timeout_sec=0.05) or recorder._writer.message_count >= 500,
+            timeout_s=30,
+        )
+        assert recorder._writer.message_count == 500
+        assert 1 <= len(wake_ups) < 500
+        assert recorder._diagnostics.counts["lost"] == 0
+    finally:
+        recorder.close()
+        executor.shutdown()
+        recorder.destroy_node()
+        source.destroy_node()
+    counts = {t.topic: t.message_count for t in bag_info(tmp_path / "run.mcap").topics}
+    assert counts["/ccav/rate_reports"] == 500

@@ -10,6 +10,11 @@ The recorder never overwrites a file: when `output` exists (a recorder restarted
 launcher after a crash, which leaves the torn file for `ccav bag recover`), it records into
 the next split, `<stem>_1.mcap`, `<stem>_2.mcap`, ... (`run_files` lists a run's files).
 
+Throughput: a wake-up of a subscription takes every message ready on it (up to
+`max_batch` of them) straight from its reader, rather than one executor callback per message,
+and the reader history is `queue_depth` deep. Messages DDS reports lost (the reader history
+overflowed before they were taken) are counted as `lost` on /diagnostics and logged.
+
 A message larger than `max_message_bytes` (service events: `max_service_event_bytes`, since a
 hostile client's huge request reaches the introspection topic before the router refuses it) is
 not recorded: it is counted as `skipped_oversized` on /diagnostics and logged.
@@ -32,7 +37,6 @@ from ccav_ros.interfaces import interface_class
 from ccav_ros.parameters import declare
 from ccav_ros.runtime import main_for
 
-RECORDER_DEPTH = 1000
 _INFINITE_NS = 9223372036854775807
 
 
@@ -148,10 +152,27 @@ class RecorderNode(Node):
             min=1,
             max=2**31 - 1,
         )
+        self._depth = declare(
+            self,
+            "queue_depth",
+            10_000,
+            "history depth of each recorded topic's reader (a burst beyond it is lost) [msgs]",
+            min=1,
+            max=1_000_000,
+        )
+        self._max_batch = declare(
+            self,
+            "max_batch",
+            10_000,
+            "messages taken from one reader per wake-up at most (bounds a callback) [msgs]",
+            min=1,
+            max=1_000_000,
+        )
         self._diagnostics = DiagnosticCounters(self)
         self.path = free_path(pathlib.Path(output) if output else default_bag_path(directory))
         self._writer = BagWriter(self.path)
         self._recorded: dict[str, object] = {}
+        self._records: dict[str, object] = {}  # topic -> its record(data, info)
         self._closed = False
         self.create_timer(discovery_period_s, self._discover)
         self.create_timer(flush_period_s, self._writer.flush)
@@ -181,7 +202,7 @@ class RecorderNode(Node):
                 continue
             qos = QoSProfile(
                 history=HistoryPolicy.KEEP_LAST,
-                depth=RECORDER_DEPTH,
+                depth=self._depth,
                 reliability=(
                     ReliabilityPolicy.RELIABLE
                     if all(q.reliability == ReliabilityPolicy.RELIABLE for q in offered)
@@ -193,21 +214,25 @@ class RecorderNode(Node):
                     else DurabilityPolicy.VOLATILE
                 ),
             )
-            self._recorded[topic] = self.create_subscription(  # no QoS-event waitables: a smaller
+            self._recorded[topic] = self.create_subscription(
                 message_class,
                 topic,
                 self._make_callback(topic),
                 qos,
-                raw=True,  # wait set per message
-                event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False),
+                raw=True,
+                event_callbacks=SubscriptionEventCallbacks(
+                    message_lost=self._make_lost_callback(topic), use_default_callbacks=False
+                ),
             )
             self.get_logger().debug(f"recording {topic} [{type_name}]")
 
     def _make_callback(self, topic: str):
+        """The callback of ``topic``: records its message, then every other message ready on
+        the subscription (at most ``max_batch`` in all), taken without the executor."""
         write = self._writer.write
         max_bytes = self._max_event_bytes if topic.endswith("/_service_event") else self._max_bytes
 
-        def on_message(data: bytes, info: dict) -> None:
+        def record(data: bytes, info: dict) -> None:
             if len(data) > max_bytes:
                 self._diagnostics.increment("skipped_oversized")
                 self.get_logger().warn(
@@ -218,12 +243,43 @@ class RecorderNode(Node):
             received_ns = info.get("received_timestamp") or time.time_ns()
             write(topic, data, received_ns, info.get("source_timestamp") or received_ns)
 
+        def on_message(data: bytes, info: dict) -> None:
+            record(data, info)
+            self._drain(topic, record, self._max_batch - 1)
+
+        self._records[topic] = record
         return on_message
 
+    def _drain(self, topic: str, record, limit: int) -> None:
+        """Record up to ``limit`` messages ready on ``topic``'s subscription (if it has one)."""
+        subscription = self._recorded.get(topic)
+        if subscription is None:
+            return
+        handle = subscription.handle
+        with handle:
+            for _ in range(limit):
+                taken = handle.take_message(subscription.msg_type, True)
+                if taken is None:
+                    break
+                record(*taken)
+
+    def _make_lost_callback(self, topic: str):
+        def on_lost(status) -> None:
+            self._diagnostics.increment("lost", status.total_count_change)
+            self.get_logger().warn(
+                f"{status.total_count_change} messages on {topic} lost before they were "
+                f"recorded ({status.total_count} in all)",
+                throttle_duration_sec=5.0,
+            )
+
+        return on_lost
+
     def close(self) -> None:
-        """Finalise the MCAP file (summary, indexes, footer)."""
+        """Record what is still queued, then finalise the MCAP file (summary, indexes, footer)."""
         if not self._closed:
             self._closed = True
+            for topic, record in self._records.items():  # what arrived but was not taken yet
+                self._drain(topic, record, self._depth)
             self._writer.close()
             self.get_logger().info(f"wrote {self._writer.message_count} messages to {self.path}")
 

@@ -350,6 +350,143 @@ def cell_transitions(graphs: Sequence[CellGraph], cell: int) -> NDArray[np.int64
     return frozen(np.array(sorted(rows), dtype=np.int64).reshape(-1, 3))
 
 
+COMPACT_SHARE = 0.125  # a patch over more than this share of the cells is merged into the base
+
+
+def _piece_columns(graphs: Sequence[CellGraph], with_nodes: bool = False) -> dict[str, NDArray]:
+    """The pieces of ``graphs``, graph after graph (``offset[i]``: graph i's first): segment,
+    offsets, time, the RI at the head (-1 for a point); ``with_nodes``: also tail and head as
+    expanded node ids (graphs numbered one after another)."""
+    names = [("segment", np.int64), ("start_m", np.float64), ("end_m", np.float64)]
+    names += [("time_s", np.float64)] + ([("tail", np.int64), ("head", np.int64)] * with_nodes)
+    columns = {
+        name: _concatenate([getattr(g, "piece_" + name) for g in graphs], dtype)
+        for name, dtype in names
+    }
+    columns["head_intersection"] = _concatenate(
+        [g.node_intersection[g.piece_head] for g in graphs], np.int64
+    )
+    sizes = [len(g.piece_tail) for g in graphs]
+    columns["offset"] = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+    if with_nodes:
+        nodes = np.concatenate([[0], np.cumsum([g.n_nodes for g in graphs])]).astype(np.int64)
+        shift = np.repeat(nodes[:-1], sizes)
+        columns["tail"] += shift
+        columns["head"] += shift
+    return columns
+
+
+def _state_entries(graphs: Sequence[CellGraph], cells: NDArray[np.int64]):
+    """(turn state, cell, local node) of every RI node of ``graphs`` (cell ids ``cells``),
+    sorted by (state, cell)."""
+    sizes = [g.n_nodes for g in graphs]
+    cell = np.repeat(cells, sizes)
+    state = _concatenate([g.node_state for g in graphs], np.int64)
+    local = np.arange(len(state)) - np.repeat(np.cumsum(sizes) - sizes, sizes)
+    keep = state >= 0
+    order = np.lexsort((cell[keep], state[keep]))
+    return state[keep][order], cell[keep][order], local[keep][order]
+
+
+@dataclass(frozen=True, eq=False)
+class QueryIndex:
+    """What queries look up in every cell: turn state -> (cell, local node), and the pieces.
+    A *base* covers the cells as built at the last full build; cells rebuilt since
+    (``patched``) are looked up in a small *patch* instead, so an update costs only its cells
+    (the patch is merged into a new base once it covers COMPACT_SHARE of the cells)."""
+
+    patched: NDArray[np.bool_]  # (k,)
+    piece_start: NDArray[np.int64]  # (k,) cell c's first piece in its table (base or patch)
+    base_pieces: dict[str, NDArray]
+    patch_pieces: dict[str, NDArray]
+    base_ptr: NDArray[np.int64]  # CSR over turn states of the base entries ...
+    base_cell: NDArray[np.int64]
+    base_local: NDArray[np.int64]
+    patch_state: NDArray[np.int64]  # patch entries sorted by (state, cell)
+    patch_cell: NDArray[np.int64]
+    patch_local: NDArray[np.int64]
+
+    @classmethod
+    def full(cls, graphs: Sequence[CellGraph], n_states: int) -> QueryIndex:
+        k = len(graphs)
+        pieces = _piece_columns(graphs)
+        state, cell, local = _state_entries(graphs, np.arange(k))
+        empty = _piece_columns([])
+        none = np.zeros(0, np.int64)
+        return cls(
+            np.zeros(k, bool),
+            pieces["offset"][:-1],
+            pieces,
+            empty,
+            np.searchsorted(state, np.arange(n_states + 1)),
+            cell,
+            local,
+            none,
+            none,
+            none,
+        )
+
+    def patch(self, graphs: Sequence[CellGraph], rebuilt: Sequence[int], n_states: int):
+        """The index after ``rebuilt`` cells got new graphs."""
+        patched = self.patched.copy()
+        patched[list(rebuilt)] = True
+        cells = np.flatnonzero(patched)
+        if len(cells) > COMPACT_SHARE * len(graphs):
+            return QueryIndex.full(graphs, n_states)
+        chosen = [graphs[c] for c in cells.tolist()]
+        pieces = _piece_columns(chosen)
+        piece_start = self.piece_start.copy()
+        piece_start[cells] = pieces["offset"][:-1]
+        state, cell, local = _state_entries(chosen, cells)
+        return QueryIndex(
+            patched,
+            piece_start,
+            self.base_pieces,
+            pieces,
+            self.base_ptr,
+            self.base_cell,
+            self.base_local,
+            state,
+            cell,
+            local,
+        )
+
+    @property
+    def max_cells_per_state(self) -> int:
+        """An upper bound on the cells holding one turn state."""
+        return int(np.diff(self.base_ptr).max(initial=0)) + int(self.patched.sum())
+
+    def at_state(self, state: int) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """(cells, local nodes) of a turn state in every cell holding it, by cell id."""
+        lo, hi = self.base_ptr[state], self.base_ptr[state + 1]
+        cells, local = self.base_cell[lo:hi], self.base_local[lo:hi]
+        if not len(self.patch_state):
+            return cells, local
+        keep = ~self.patched[cells]
+        lo = np.searchsorted(self.patch_state, state)
+        hi = np.searchsorted(self.patch_state, state, side="right")
+        cells = np.concatenate([cells[keep], self.patch_cell[lo:hi]])
+        local = np.concatenate([local[keep], self.patch_local[lo:hi]])
+        order = np.argsort(cells, kind="stable")
+        return cells[order], local[order]
+
+    def pieces(self, cells: NDArray[np.int64], local: NDArray[np.int64]) -> dict[str, NDArray]:
+        """Columns (segment, start_m, end_m, time_s, head_intersection) of local pieces."""
+        index = self.piece_start[cells] + local
+        in_patch = self.patched[cells]
+        names = ("segment", "start_m", "end_m", "time_s", "head_intersection")
+        if not in_patch.any():
+            return {name: self.base_pieces[name][index] for name in names}
+        return {
+            name: np.where(
+                in_patch,
+                self.patch_pieces[name][np.where(in_patch, index, 0)],
+                self.base_pieces[name][np.where(in_patch, 0, index)],
+            )
+            for name in names
+        }
+
+
 @dataclass(frozen=True)
 class LayeredUpdate:
     """How a LayeredCells differs from the one it was updated from (serial ``parent``): the
@@ -381,23 +518,15 @@ class LayeredCells:
         return self.cell_map.gamma_mbps
 
     @cached_property
-    def _state_index(self) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]:
-        """Expanded nodes of turn states sorted by (state, cell): CSR over the states."""
-        offset = self.node_offset
-        cells = np.repeat(np.arange(len(self.graphs)), np.diff(offset))
-        state = _concatenate([g.node_state for g in self.graphs], np.int64)
-        local = np.arange(int(offset[-1])) - offset[cells]
-        keep = state >= 0
-        order = np.lexsort((cells[keep], state[keep]))
-        ptr = np.searchsorted(state[keep][order], np.arange(self.network.turn_states.n_states + 1))
-        return ptr, cells[keep][order], local[keep][order]
+    def query_index(self) -> QueryIndex:
+        """RI states -> (cell, local node) and the piece table of ``describe`` (built on
+        construction by ``build_layered_cells``; patched, not rebuilt, by an update)."""
+        return QueryIndex.full(self.graphs, self.network.turn_states.n_states)
 
     def cells_at(self, intersection_id: int) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
         """(cells, local nodes) of the cells containing an RI, by cell id, at the RI's free
         state (state id = RI id): where a trip starts."""
-        ptr, cells, local = self._state_index
-        lo, hi = ptr[intersection_id], ptr[intersection_id + 1]
-        return cells[lo:hi], local[lo:hi]
+        return self.query_index.at_state(intersection_id)
 
     def arrivals_at(self, intersection_id: int) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
         """(cells, local nodes) of every turn state of an RI in every cell containing it: where
@@ -406,9 +535,8 @@ class LayeredCells:
         first, last = states_ptr[intersection_id], states_ptr[intersection_id + 1]
         if last - first == 1:  # the free state only (always so without move restrictions)
             return self.cells_at(intersection_id)
-        ptr, cells, local = self._state_index
-        rows = np.concatenate([np.arange(ptr[q], ptr[q + 1]) for q in by_ri[first:last].tolist()])
-        return cells[rows], local[rows]
+        found = [self.query_index.at_state(q) for q in by_ri[first:last].tolist()]
+        return np.concatenate([c for c, _ in found]), np.concatenate([u for _, u in found])
 
     @cached_property
     def node_offset(self) -> NDArray[np.int64]:
@@ -438,50 +566,21 @@ class LayeredCells:
             _concatenate(weights, np.float64),
         )
 
-    @cached_property
-    def _pieces(self) -> dict[str, NDArray]:
-        """All cells' pieces, cell after cell (``offset[c]`` is cell c's first): segment,
-        offsets, time, expanded tail and head node ids, the RI at the head (-1 for a point)."""
-        graphs, node_offset = self.graphs, self.node_offset
-        cell = np.repeat(np.arange(len(graphs)), [len(g.piece_tail) for g in graphs])
-        columns = {
-            name: _concatenate([getattr(g, "piece_" + name) for g in graphs], dtype)
-            for name, dtype in (
-                ("segment", np.int64),
-                ("start_m", np.float64),
-                ("end_m", np.float64),
-                ("time_s", np.float64),
-                ("tail", np.int64),
-                ("head", np.int64),
-            )
-        }
-        columns["head_intersection"] = _concatenate(
-            [g.node_intersection[g.piece_head] for g in graphs], np.int64
-        )
-        columns["tail"] += node_offset[cell]
-        columns["head"] += node_offset[cell]
-        columns["offset"] = np.concatenate(
-            [[0], np.cumsum([len(g.piece_tail) for g in graphs])]
-        ).astype(np.int64)
-        return columns
-
     def describe(self, start: int, legs: Sequence[Leg]) -> RoadPath:
         """The RoadPath of a walk in the expansion from RI ``start``, given as legs inside
         successive cells (consecutive legs meet at a transition)."""
-        pieces = self._pieces
         cells = [c for c, _ in legs]
         sizes = [len(p) for _, p in legs]
-        index = np.fromiter(
-            itertools.chain.from_iterable(p for _, p in legs), np.int64, sum(sizes)
-        ) + np.repeat(pieces["offset"][cells], sizes)
-        seg, begin, end = pieces["segment"][index], pieces["start_m"][index], pieces["end_m"][index]
+        local = np.fromiter(itertools.chain.from_iterable(p for _, p in legs), np.int64, sum(sizes))
+        pieces = self.query_index.pieces(np.repeat(cells, sizes), local)
+        seg, begin, end = pieces["segment"], pieces["start_m"], pieces["end_m"]
         new_traversal = np.ones(len(seg), dtype=bool)  # a traversal split between cells is one
         new_traversal[1:] = (seg[1:] != seg[:-1]) | (np.abs(begin[1:] - end[:-1]) > END_TOLERANCE_M)
-        ris = pieces["head_intersection"][index]
+        ris = pieces["head_intersection"]
         return RoadPath(
             intersection_ids=(int(start), *ris[ris >= 0].tolist()),
             segment_ids=tuple(seg[new_traversal].tolist()),
-            trip_duration_s=float(pieces["time_s"][index].sum()),
+            trip_duration_s=float(pieces["time_s"].sum()),
             length_m=float((end - begin).sum()),
             cell_sequence=tuple(c for i, c in enumerate(cells) if i == 0 or c != cells[i - 1]),
         )
@@ -512,7 +611,7 @@ class LayeredCells:
     def segment_cc_drivable(self) -> NDArray[np.bool_]:
         """(m,) True where a whole segment can be driven CC-feasibly: a chain of its pieces,
         possibly changing cells at core nodes on it, from its start RI to its end RI."""
-        offset, pieces = self.node_offset, self._pieces
+        offset, pieces = self.node_offset, _piece_columns(self.graphs, with_nodes=True)
         total = int(offset[-1])
         seg, tail, head = pieces["segment"], pieces["tail"], pieces["head"]
         starts = pieces["start_m"] <= END_TOLERANCE_M
@@ -555,13 +654,21 @@ def build_layered_cells(
     """The expansion of ``cell_map`` at ``esm_speeds_mps``. With ``previous`` (same network,
     same number of cells), only cells whose GammaCell changed or whose segments' ESM speeds
     changed are rebuilt, and only their transitions and their neighbours' are recomputed."""
-    esm = check_speeds(esm_speeds_mps, network.n_segments, CellGraphError)
+    same_esm = previous is not None and esm_speeds_mps is previous.esm_speeds_mps
+    esm = (
+        previous.esm_speeds_mps
+        if same_esm
+        else check_speeds(esm_speeds_mps, network.n_segments, CellGraphError)
+    )
     cells = cell_map.cells
-    if any(cell.bs_id != i for i, cell in enumerate(cells)):
-        raise CellGraphError("cell_map: cells[i].bs_id must equal i")
     incremental = (
         previous is not None and previous.network is network and len(previous.graphs) == len(cells)
     )
+    # Cells taken over from the previous map (the same objects) were checked then.
+    old_cells = previous.cell_map.cells if incremental else (None,) * len(cells)
+    new_cells = [i for i, (old, new) in enumerate(zip(old_cells, cells)) if old is not new]
+    if any(cells[i].bs_id != i for i in new_cells):
+        raise CellGraphError("cell_map: cells[i].bs_id must equal i")
     if not incremental:
         graphs = build_cell_graphs(network, esm, cells)
         return _indexed(
@@ -573,13 +680,9 @@ def build_layered_cells(
                 tuple(cell_transitions(graphs, c) for c in range(len(cells))),
             )
         )
-    rebuilt = {
-        c
-        for c, (old, new) in enumerate(zip(previous.cell_map.cells, cells))
-        if old is not new and old != new
-    }
-    changed_speed = previous.esm_speeds_mps != esm
-    if changed_speed.any():
+    rebuilt = {c for c in new_cells if old_cells[c] != cells[c]}
+    changed_speed = None if same_esm else previous.esm_speeds_mps != esm
+    if changed_speed is not None and changed_speed.any():
         run_segments = _concatenate([g.run_segments for g in previous.graphs], np.int64)
         run_cell = np.repeat(np.arange(len(cells)), [len(g.run_segments) for g in previous.graphs])
         rebuilt.update(np.unique(run_cell[changed_speed[run_segments]]).tolist())
@@ -597,12 +700,19 @@ def build_layered_cells(
     for c in affected:
         transitions[c] = cell_transitions(graphs, c)
     update = LayeredUpdate(previous.serial, tuple(rebuilt), affected)
-    return _indexed(LayeredCells(network, esm, cell_map, graphs, tuple(transitions), update))
+    return _indexed(
+        LayeredCells(network, esm, cell_map, graphs, tuple(transitions), update), previous
+    )
 
 
-def _indexed(layered: LayeredCells) -> LayeredCells:
-    """Build the query-time indexes (RI -> cells, piece table) now rather than on a first query."""
-    _ = layered._state_index, layered._pieces
+def _indexed(layered: LayeredCells, previous: LayeredCells | None = None) -> LayeredCells:
+    """Build the query-time indexes now rather than on a first query: patched from those of
+    ``previous`` (when ``layered`` is its update), else over every cell."""
+    n_states = layered.network.turn_states.n_states
+    if previous is not None:
+        index = previous.query_index.patch(layered.graphs, layered.update.rebuilt, n_states)
+        layered.__dict__["query_index"] = index  # fills the cached_property
+    _ = layered.query_index
     return layered
 
 

@@ -124,7 +124,12 @@ def build_snapshot(
     """A snapshot for these cell maps (distinct gammas) and ESM. With ``previous``, the map of
     the same gamma is updated incrementally: only cells whose GammaCell or segment speeds
     changed get new graphs and tables. Raises ValueError (CellGraphError) on bad input."""
-    esm = check_speeds(esm_speeds_mps, network.n_segments, CellGraphError)
+    same_esm = previous is not None and esm_speeds_mps is previous.esm_speeds_mps
+    esm = (
+        previous.esm_speeds_mps
+        if same_esm
+        else check_speeds(esm_speeds_mps, network.n_segments, CellGraphError)
+    )
     ordered = sorted(cell_maps, key=lambda cm: cm.gamma_mbps)
     gammas = [cm.gamma_mbps for cm in ordered]
     if not all(math.isfinite(g) and g > 0 for g in gammas) or len(set(gammas)) != len(gammas):
@@ -137,9 +142,12 @@ def build_snapshot(
     maps = []
     for cell_map in ordered:
         before = old.get(cell_map.gamma_mbps)
-        layered = build_layered_cells(network, esm, cell_map, before and before.layered)
+        # The same ESM as before is passed as the object the previous map holds (not re-checked).
+        map_esm = before.layered.esm_speeds_mps if same_esm and before else esm
+        layered = build_layered_cells(network, map_esm, cell_map, before and before.layered)
         maps.append(MapRouting(layered, build_two_layer(layered, before and before.index)))
-    return RoutingSnapshot(network, esm, int(esm_revision), tuple(maps), RoadGraph(network, esm))
+    road = previous.road if same_esm and previous.network is network else RoadGraph(network, esm)
+    return RoutingSnapshot(network, esm, int(esm_revision), tuple(maps), road)
 
 
 def update_snapshot(

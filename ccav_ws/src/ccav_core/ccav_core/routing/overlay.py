@@ -197,8 +197,7 @@ def cell_block(
 
 def _capacity(layered: LayeredCells, tables: tuple[CellTable, ...]) -> int:
     """Slots for one query's source attachments: most cells at one RI x most core rows."""
-    ptr = layered._state_index[0]
-    cells_per_ri = int(np.diff(ptr).max(initial=0))
+    cells_per_ri = layered.query_index.max_cells_per_state
     cores = max((len(t.cores) for t in tables), default=0)
     return max(1, cells_per_ri * cores)
 
@@ -297,7 +296,8 @@ def update_overlay(
     moved = [
         c for c in rebuilt if _core_locations(tables[c]) != _core_locations(previous_tables[c])
     ]
-    kept = ~np.isin(np.arange(len(tables)), moved)
+    kept = np.ones(len(tables), bool)
+    kept[moved] = False
     potential = np.zeros((len(previous.potential_s), int(row_base[-1])))
     potential[:, np.repeat(kept, new_rows)] = previous.potential_s[:, np.repeat(kept, old_rows)]
     for c in moved:
