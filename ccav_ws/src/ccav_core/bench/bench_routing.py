@@ -216,7 +216,7 @@ def run(
     )
     if paper:
         compare_paper(name, snapshot, queries[:500], gamma)
-    update_timings(name, snapshot, network, esm, maps, index)
+    update_timings(name, snapshot, network, esm, maps, index, build_s, queries[:5], gamma)
 
 
 def compare_paper(name: str, snapshot: RoutingSnapshot, queries, gamma: float) -> None:
@@ -240,7 +240,28 @@ def compare_paper(name: str, snapshot: RoutingSnapshot, queries, gamma: float) -
     )
 
 
-def update_timings(name: str, snapshot: RoutingSnapshot, network, esm, maps, index: int) -> None:
+def first_route_ms(snapshot: RoutingSnapshot, queries, gamma: float) -> float:
+    """Time of the first queries answered on a fresh snapshot (the first pays what an update
+    left to first use), the slowest of them [ms]."""
+    times = []
+    for start, goal in queries:
+        began = time.perf_counter()
+        route(snapshot, start, goal, gamma)
+        times.append(time.perf_counter() - began)
+    return max(times) * 1e3
+
+
+def update_timings(
+    name: str,
+    snapshot: RoutingSnapshot,
+    network,
+    esm,
+    maps,
+    index: int,
+    build_s: float,
+    queries,
+    gamma: float,
+) -> None:
     cell_map = maps[index]
     cell_id = max(range(len(cell_map.cells)), key=lambda c: len(cell_map.cells[c].full_segments))
     changed = drop_one_road(cell_map, cell_id, network)
@@ -254,9 +275,11 @@ def update_timings(name: str, snapshot: RoutingSnapshot, network, esm, maps, ind
     for c in rebuilt:
         build_cell_table(new_tables[c].graph)
     tables_s = time.perf_counter() - began
+    first_ms = first_route_ms(updated, queries, gamma)
     print(
         f"[{name}] coverage change (cell {cell_id} loses one road): cells rebuilt {rebuilt}, cell tables "
-        f"{tables_s * 1e3:.2f} ms, update {update_s * 1e3:.1f} ms"
+        f"{tables_s * 1e3:.2f} ms, update {update_s * 1e3:.1f} ms (full build {build_s:.2f} s, ratio "
+        f"{update_s / build_s:.4f}); slowest of the first {len(queries)} routes on it {first_ms:.1f} ms"
     )
     slower = esm.copy()
     segments = sorted(cell_map.cells[cell_id].full_segments)
@@ -270,9 +293,11 @@ def update_timings(name: str, snapshot: RoutingSnapshot, network, esm, maps, ind
     for c in rebuilt:
         build_cell_table(new_tables[c].graph)
     tables_s = time.perf_counter() - began
+    first_ms = first_route_ms(updated, queries, gamma)
     print(
         f"[{name}] ESM change ({len(segments)} RSs of cell {cell_id} at half speed): {len(rebuilt)} cells "
-        f"rebuilt (all maps), cell tables {tables_s * 1e3:.2f} ms, update {update_s * 1e3:.1f} ms"
+        f"rebuilt (all maps), cell tables {tables_s * 1e3:.2f} ms, update {update_s * 1e3:.1f} ms (ratio to "
+        f"full build {update_s / build_s:.4f}); slowest of the first {len(queries)} routes on it {first_ms:.1f} ms"
     )
 
 

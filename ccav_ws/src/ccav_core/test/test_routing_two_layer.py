@@ -209,7 +209,8 @@ def _assert_same_index(updated, rebuilt) -> None:
         assert np.array_equal(o1.time_s[:e], o2.time_s[:e])
         # Every potential kept by the update is feasible on the new overlay.
         tail = np.repeat(np.arange(o1.n), np.diff(o1.indptr[: o1.n + 1]))
-        for p, reduced in zip(o1.potential_s, o1.reduced_s):
+        for k, p in enumerate(o1.potential_s):
+            reduced = o1.reduced(k)
             raw = o1.time_s[:e] - p[tail] + p[o1.indices[:e]]
             assert (raw >= -1e-9 * (1 + np.abs(p[tail]))).all()
             assert np.allclose(reduced[:e], np.maximum(raw, 0), rtol=0, atol=1e-9)

@@ -40,8 +40,9 @@ LIMIT_SLACK = 1e-9  # relative slack on the limit that proves a route optimal
 @dataclass(frozen=True, eq=False)
 class Overlay:
     """CSR overlay over ``n`` core rows plus a virtual source row ``n`` whose ``capacity``
-    slots a query fills with its attachments (under ``lock``); ``reduced_s[k]`` is the
-    edge data reduced by ``potential_s[k]`` (same CSR structure)."""
+    slots a query fills with its attachments (under ``lock``); ``reduced(k)`` is the edge
+    data reduced by ``potential_s[k]`` (same CSR structure; after an update, spliced from
+    the previous overlay's on first use, so the update itself copies no potential's data)."""
 
     row_base: NDArray[np.int64]  # (k + 1,)
     edge_base: NDArray[np.int64]  # (k + 1,) cell c's edges: edge_base[c]:edge_base[c + 1]
@@ -49,9 +50,16 @@ class Overlay:
     indices: NDArray[np.int32]  # (E + capacity,)
     time_s: NDArray[np.float64]  # (E + capacity,)
     potential_s: NDArray[np.float64]  # (K, n) feasible potentials (rows of 0: none)
-    reduced_s: tuple[NDArray[np.float64], ...]  # K arrays (E + capacity,)
+    reduced_s: list  # K arrays (E + capacity,), or callables that make them
     capacity: int
     lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
+
+    def reduced(self, k: int) -> NDArray[np.float64]:
+        """Edge data reduced by potential k."""
+        value = self.reduced_s[k]
+        if callable(value):
+            value = self.reduced_s[k] = value()
+        return value
 
     @property
     def n(self) -> int:
@@ -72,7 +80,7 @@ class Overlay:
                 self.indices,
                 self.time_s,
                 self.potential_s,
-                *self.reduced_s,
+                *(r for r in self.reduced_s if not callable(r)),
             )
         )
 
@@ -113,9 +121,9 @@ class Overlay:
             return None
         with self.lock:
             if len(src) > self.capacity:
-                graph = self._with_source(src, pot_src[k] - base, self.reduced_s[k])
+                graph = self._with_source(src, pot_src[k] - base, self.reduced(k))
             else:
-                graph = self._fill_source(src, pot_src[k] - base, self.reduced_s[k])
+                graph = self._fill_source(src, pot_src[k] - base, self.reduced(k))
             shift = base - self.potential_s[k, dst] + dst_s  # total_j = D'_j + shift_j
             limit = bound_s - c if np.isfinite(bound_s) else max(FIRST_LIMIT * c, 1.0)
             while True:
@@ -237,9 +245,9 @@ def build_overlay(layered: LayeredCells, tables: tuple[CellTable, ...]) -> Overl
     potential = _landmark_potentials(
         csr_array((time_s, head, indptr[:-1].astype(np.int64)), shape=(n, n)) if n else None, n
     )
-    reduced = tuple(
+    reduced = [
         np.concatenate([_reduce(p, tail, head, time_s), np.zeros(capacity)]) for p in potential
-    )
+    ]
     return Overlay(row_base, edge_base, indptr, indices, data, potential, reduced, capacity)
 
 
@@ -303,7 +311,7 @@ def update_overlay(
     for c in moved:
         _potential_of_cell(potential, c, tables[c], blocks[c], row_base)
     # Splice: unaffected runs of cells keep their edges, affected cells get their new block.
-    parts_head, parts_time, parts_degree, parts_reduced = [], [], [], [[] for _ in potential]
+    parts_head, parts_time, parts_degree, chunks = [], [], [], []
     e_counts = np.diff(previous.edge_base)
     cursor = 0
     for c in [*sorted(affected), len(tables)]:
@@ -311,8 +319,7 @@ def update_overlay(
         parts_head.append(heads[lo:hi])
         parts_time.append(previous.time_s[lo:hi])
         parts_degree.append(old_degree[previous.row_base[cursor] : previous.row_base[c]])
-        for part, reduced in zip(parts_reduced, previous.reduced_s):
-            part.append(reduced[lo:hi])
+        chunks.append((lo, hi))
         if c == len(tables):
             break
         tail, head, time_s = blocks[c]
@@ -329,27 +336,31 @@ def update_overlay(
     indptr = np.concatenate([[0], np.cumsum(degree), [edge_base[-1] + capacity]]).astype(np.int32)
     reduced_s = []
     for k, p in enumerate(potential):
-        new_reduced = {}
-        for c in affected:
+        blocks_k = []
+        for c in sorted(affected):
             tail, head_c, time_c = blocks[c]
             raw = time_c - p[tail] + p[head_c]
             if (raw < -1e-9 * (1.0 + np.abs(p[tail]))).any():
-                break
-            new_reduced[c] = np.maximum(raw, 0.0)
-        else:
-            parts = [
-                item
-                for pair in zip(
-                    parts_reduced[k], [*(new_reduced[c] for c in sorted(affected)), None]
+                potential[k] = (
+                    0.0  # infeasible after this change: plain Dijkstra until a full build
                 )
-                for item in pair
-                if item is not None
-            ]
-            reduced_s.append(np.concatenate([*parts, np.zeros(capacity)]))
-            continue
-        potential[k] = 0.0  # infeasible after this change: plain Dijkstra until a full build
-        reduced_s.append(time_s.copy())
-    return Overlay(row_base, edge_base, indptr, head, time_s, potential, tuple(reduced_s), capacity)
+                reduced_s.append(time_s.copy())
+                break
+            blocks_k.append(np.maximum(raw, 0.0))
+        else:  # previous.reduced(k) is made now if pending: makers chain one level at most
+            reduced_s.append(_splice(previous.reduced(k), chunks, blocks_k, capacity))
+    return Overlay(row_base, edge_base, indptr, head, time_s, potential, reduced_s, capacity)
+
+
+def _splice(old, chunks, blocks, capacity: int):
+    """A maker of reduced data: ``old``'s chunks with the new blocks between them."""
+
+    def make() -> NDArray[np.float64]:
+        parts = [old[lo:hi] for lo, hi in chunks]
+        merged = [x for pair in zip(parts, [*blocks, None]) for x in pair if x is not None]
+        return np.concatenate([*merged, np.zeros(capacity)])
+
+    return make
 
 
 def _core_locations(table: CellTable) -> list:
