@@ -3,13 +3,13 @@
 Step 2 (intra-cell routing) does not depend on the query, so it is done once per cell and
 cached, as the paper's Remark 3 suggests: ``CellTable`` holds the shortest travel times inside
 G_cell^m from each core node of the cell to every node and from every node to each core node.
-The core-to-core times of all cells form the *overlay* graph. Its nodes are core locations:
-the (core node, cell) pairs joined by zero-cost transitions are one node (a move between cells
-there is free). Its edges are the finite core-to-core times of each cell, except those a
-third core node of the same cell already splits (T[i,k] + T[k,j] = T[i,j], to 1e-12 relative),
-which change no distance beyond that. A query attaches the source to the core nodes of its cells and the
-destination to those of its cells (table look-ups), then runs Dijkstra on the overlay from a
-virtual source (scipy.sparse.csgraph); the direct route inside a cell holding both ends is the
+The core-to-core times of all cells form the *overlay* graph (``overlay.Overlay``). Its nodes
+are core rows, one per (cell, core node); its edges are the finite core-to-core times of each
+cell, except those a third core node of the same cell already splits (T[i,k] + T[k,j] = T[i,j],
+to 1e-12 relative), which change no distance, and the zero-cost transitions between cells. A
+query attaches the source to the core rows of its cells and the destination to those of its
+cells (table look-ups), then searches the overlay from a virtual source (A* with landmarks on
+reduced costs, scipy.sparse.csgraph); the direct route inside a cell holding both ends is the
 other candidate. This replaces Steps 1 and 3 (enumerating top-layer paths, DP along each) by
 one shortest-path search, exact also for routes that enter a cell more than once.
 
@@ -20,10 +20,10 @@ segment has its segment's one direction. The source attaches at the start RI's f
 destination at every state of the goal RI. Every table, overlay edge and route is therefore a
 walk of allowed moves, and the optimum is the turn-aware one (checked against the oracle).
 
-Overlays of at most ``ALL_PAIRS_MAX_NODES`` nodes (e.g. the paper's Manhattan scenario) keep the
-overlay Dijkstra from every node (all pairs), so a query is a min-plus product of small arrays.
-When a cell or the ESM of its segments changes, only that cell's table is recomputed
-(``build_two_layer(layered, previous)``); the overlay is reassembled from the tables.
+Overlays of at most ``ALL_PAIRS_MAX_NODES`` rows (e.g. the paper's Manhattan scenario) keep the
+overlay Dijkstra from every row (all pairs), so a query is a min-plus product of small arrays.
+When a cell or the ESM of its segments changes, only that cell's table is recomputed and only
+its overlay block and its neighbours' are replaced (``build_two_layer(layered, previous)``).
 """
 
 from __future__ import annotations
