@@ -2,11 +2,12 @@
 
 usage: ./ccav  (once, to set up) then
        CCAV_ROOT=$PWD . scripts/env.sh && python scripts/bench_recorder.py [--seconds S]
+              [--publishers N]
 
-For each offered rate, a publisher process sends small ccav_msgs/RateReport messages for S
-seconds (with the QoS of rate reports, REPORT_QOS) to a recorder process; the bag is then
-counted: lost = sent - recorded. Baseline measured in the same run:
-the MCAP writer alone (same messages, in-process, no DDS), so the figure is also a ratio.
+For each offered rate, a publisher process (or N of them, sharing the rate) sends small
+ccav_msgs/RateReport messages for S seconds (with the QoS of rate reports, REPORT_QOS) to a
+recorder process; the bag is then counted: lost = sent - recorded. Baseline measured in the
+same run: the MCAP writer alone (same messages, in-process, no DDS), so the figure is also a ratio.
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ def publish(rate_hz: float, seconds: float) -> None:
     from ccav_ros.qos import REPORT_QOS
 
     rclpy.init()
-    node = rclpy.create_node("bench_publisher", namespace="/ccav")
+    node = rclpy.create_node(f"bench_publisher_{os.getpid()}", namespace="/ccav")
     publisher = node.create_publisher(RateReport, "rate_reports", REPORT_QOS)
     while publisher.get_subscription_count() < 1:
         rclpy.spin_once(node, timeout_sec=0.05)
@@ -67,7 +68,9 @@ def writer_baseline(count: int, directory: pathlib.Path) -> float:
     return count / (time.perf_counter() - start)
 
 
-def measure(rate_hz: int, seconds: float, directory: pathlib.Path) -> tuple[int, int, float]:
+def measure(
+    rate_hz: int, seconds: float, directory: pathlib.Path, publishers: int
+) -> tuple[int, int, float]:
     from ccav_bringup.bag import bag_info
     from ccav_bringup.launcher import NodeSpec, find_executable
 
@@ -80,17 +83,28 @@ def measure(rate_hz: int, seconds: float, directory: pathlib.Path) -> tuple[int,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
-    publisher = subprocess.run(
-        [sys.executable, __file__, "--publish", str(rate_hz), "--seconds", str(seconds)],
-        capture_output=True,
-        text=True,
-        check=True,
-    )
-    sent, elapsed_s = publisher.stdout.split()
+    running = [
+        subprocess.Popen(
+            [
+                sys.executable,
+                __file__,
+                "--publish",
+                str(rate_hz / publishers),
+                "--seconds",
+                str(seconds),
+            ],
+            stdout=subprocess.PIPE,
+            text=True,
+        )
+        for _ in range(publishers)
+    ]
+    outputs = [p.communicate()[0].split() for p in running]
+    sent = sum(int(out[0]) for out in outputs)
+    elapsed_s = max(float(out[1]) for out in outputs)
     recorder.send_signal(signal.SIGINT)
     recorder.wait(timeout=60)
     counts = {t.topic: t.message_count for t in bag_info(bag).topics}
-    return int(sent), counts.get("/ccav/rate_reports", 0), int(sent) / float(elapsed_s)
+    return sent, counts.get("/ccav/rate_reports", 0), sent / elapsed_s
 
 
 def main() -> None:
@@ -98,6 +112,9 @@ def main() -> None:
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     parser.add_argument("--seconds", type=float, default=3.0)
+    parser.add_argument(
+        "--publishers", type=int, default=1, help="publisher processes sharing each rate"
+    )
     parser.add_argument("--publish", type=float, help=argparse.SUPPRESS)
     arguments = parser.parse_args()
     if arguments.publish:
@@ -114,7 +131,9 @@ def main() -> None:
         )
         best = 0.0
         for rate_hz in RATES_HZ:
-            sent, recorded, achieved_hz = measure(rate_hz, arguments.seconds, directory)
+            sent, recorded, achieved_hz = measure(
+                rate_hz, arguments.seconds, directory, arguments.publishers
+            )
             lost = sent - recorded
             if lost == 0:
                 best = max(best, achieved_hz)
