@@ -10,3 +10,9 @@ python3-sumolib-pip:
 python3-eclipse-sumo-pip:
   debian: {pip: {packages: [eclipse-sumo]}}
   ubuntu: {pip: {packages: [eclipse-sumo]}}
+python3-libsumo-pip:
+  debian: {pip: {packages: [libsumo]}}
+  ubuntu: {pip: {packages: [libsumo]}}
+python3-traci-pip:
+  debian: {pip: {packages: [traci]}}
+  ubuntu: {pip: {packages: [traci]}}

@@ -35,6 +35,7 @@ ROS_PACKAGES = {
     "ccav_router",
     "ccav_cell_controller",
     "ccav_sim",
+    "ccav_sumo",
     "ccav_bringup",
 }
 # import name -> rosdep key (ros/rosdistro rosdep/python.yaml; the *-pip keys that rosdistro lacks
@@ -53,6 +54,8 @@ IMPORT_KEYS = {
     "mcap": "python3-mcap-pip",
     "sumolib": "python3-sumolib-pip",
     "sumo": "python3-eclipse-sumo-pip",
+    "libsumo": "python3-libsumo-pip",
+    "traci": "python3-traci-pip",
     **{name: name for name in ROS_PACKAGES},
 }
 RUN_TAGS = ("depend", "exec_depend")

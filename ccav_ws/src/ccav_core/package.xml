@@ -15,10 +15,12 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
   <exec_depend>python3-sumolib-pip</exec_depend>
+  <exec_depend>python3-eclipse-sumo-pip</exec_depend>
+  <exec_depend>python3-libsumo-pip</exec_depend>
+  <exec_depend>python3-traci-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>
-  <test_depend>python3-eclipse-sumo-pip</test_depend>
 
   <export>
     <build_type>ament_python</build_type>
