@@ -137,6 +137,7 @@ def run_graph(
         scenario=str(scenario_path(arguments.scenario).resolve()) if arguments.scenario else "",
         fleet=fleet,
         state_dir=state_dir,
+        sim=getattr(arguments, "sim", "kinematic"),
         security=graph_security(arguments, bag_path, len(scenario.bs_xy_m)),
     )
     launcher = Launcher(
@@ -171,6 +172,14 @@ def run_demo(arguments: argparse.Namespace) -> int:
 
     started = time.monotonic()
     fleet = {"trips_per_algorithm": arguments.trips} if arguments.trips else {}
+    if arguments.gui:
+        if arguments.sim != "sumo":
+            print("ccav: --gui opens sumo-gui: it needs --sim sumo", file=sys.stderr)
+            return 2
+        if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+            print("ccav: --gui needs a display (DISPLAY is not set)", file=sys.stderr)
+            return 2
+        fleet["sumo_gui"] = True
     status, files = run_graph(arguments, fleet)
     if status != 0 or not files:
         return status
@@ -278,6 +287,16 @@ def build_parser() -> argparse.ArgumentParser:
     )
     demo.add_argument(
         "--output", default="out/demo", help="directory for the figures and summary.csv"
+    )
+    demo.add_argument(
+        "--sim",
+        choices=("kinematic", "sumo"),
+        default="kinematic",
+        help="who drives the trips: CCAV's kinematic fleet (default) or SUMO, among SUMO "
+        "background traffic (ccav_sumo)",
+    )
+    demo.add_argument(
+        "--gui", action="store_true", help="--sim sumo: show sumo-gui (needs a display)"
     )
     demo.set_defaults(handler=run_demo)
 

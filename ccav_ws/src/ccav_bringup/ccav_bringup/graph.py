@@ -10,6 +10,10 @@ from ccav_bringup.launcher import NAMESPACE, NodeSpec
 
 PARAMS_FILE_NAME = "ccav.params.yaml"
 RATEMAP_CHECKPOINT = "ratemap_estimator.ckpt"
+SIMULATORS = {  # who drives the fleet's trips: package, executable, plugin
+    "kinematic": ("ccav_sim", "fleet_node", "ccav_sim.fleet_node:FleetNode"),
+    "sumo": ("ccav_sumo", "sumo_fleet_node", "ccav_sumo.sumo_fleet_node:SumoFleetNode"),
+}
 
 
 def share_file(package: str, relative: str) -> pathlib.Path:
@@ -33,6 +37,7 @@ def ccav_graph(
     fleet: dict | None = None,
     security: dict | None = None,
     state_dir: pathlib.Path | str | None = None,
+    sim: str = "kinematic",
 ) -> list[NodeSpec]:
     """Rate map, router, allocator, one controller per BS, (when bag_path) the recorder, and
     (when `fleet` is given: its parameter overrides) the simulated fleet, whose end ends the graph.
@@ -40,8 +45,11 @@ def ccav_graph(
     `scenario` (a scenario YAML path) overrides the parameter files' `scenario` for every node;
     `security` (`security`, `keys_dir`: ccav_ros.auth) is given to every node but the recorder;
     `state_dir` is where the run keeps the state that survives a node's restart (the rate map's
-    estimator checkpoint).
+    estimator checkpoint); `sim` (SIMULATORS) is who drives the fleet's trips: CCAV's kinematic
+    model (ccav_sim) or SUMO (ccav_sumo, the same node with SUMO moving the AVs).
     """
+    if sim not in SIMULATORS:
+        raise ValueError(f"sim must be one of {tuple(SIMULATORS)}, not {sim!r}")
     files = (str(params_file),)
     shared = {**({"scenario": scenario} if scenario else {}), **(security or {})}
     ratemap = (
@@ -96,9 +104,7 @@ def ccav_graph(
     if fleet is not None:
         specs.append(
             NodeSpec(
-                "ccav_sim",
-                "fleet_node",
-                "ccav_sim.fleet_node:FleetNode",
+                *SIMULATORS[sim],
                 "fleet",
                 NAMESPACE,
                 files,

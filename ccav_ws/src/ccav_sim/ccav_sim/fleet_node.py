@@ -289,9 +289,10 @@ class FleetNode(Node):
         self.esm_revision = message.revision
         self._esm_changed_wall_s = self._wall_s()
 
-    def _on_control(self, message: CellControl) -> None:
+    def _on_control(self, message: CellControl) -> bool:
+        """Take a verified, valid cell control's v*; whether it was accepted."""
         if not self._security.verify(message):
-            return
+            return False
         try:
             check_cell_control(
                 message.bs_id,
@@ -302,9 +303,10 @@ class FleetNode(Node):
             )
         except InvalidInput as error:
             self._diagnostics.reject(error, "a cell control")
-            return
+            return False
         if message.optimal_speed_mps > 0:
             self._controller_speed_mps[message.bs_id] = message.optimal_speed_mps
+        return True
 
     def driven_speeds_mps(self) -> np.ndarray:
         """The ESM speed of each segment, never above the v* its serving BS's controller publishes."""

@@ -37,6 +37,7 @@ steps of ``step_length_s`` until it reaches ``t_s`` (lock step). Same seed, same
 
 from __future__ import annotations
 
+import hashlib
 import os
 import subprocess
 import sys
@@ -173,6 +174,10 @@ class SumoFleet:
     def sumo_time_s(self) -> float:
         return float(self._sumo.simulation.getTime())
 
+    def vehicle_count(self) -> int:
+        """Vehicles on SUMO's roads now (AVs and background)."""
+        return int(self._sumo.vehicle.getIDCount())
+
     def _ensure_started(self, t_s: float) -> None:
         if self._sumo is not None:
             return
@@ -222,7 +227,9 @@ class SumoFleet:
 
     def _background_trips(self) -> Path:
         s = self.settings
-        trips = self._work / f"background_{self.seed}_{s.background_period_s!r}.trips.xml"
+        key = f"{self.net.path.resolve()}\0{self.seed}\0{s.background_period_s!r}\0{s.background_end_s!r}"
+        digest = hashlib.sha256(key.encode()).hexdigest()[:16]
+        trips = self._work / f"background_{digest}.trips.xml"
         if trips.is_file():
             return trips
         partial = trips.with_suffix(".partial.xml")
@@ -309,7 +316,10 @@ class SumoFleet:
     def _reject(self, trip: _SumoTrip, reason: str) -> None:
         self.rejected_routes += 1
         del self.active[trip.av_id]
-        self._rejections.append((_unrouted(trip), reason))
+        record = unrouted_record(
+            trip.av_id, trip.trip_id, trip.algorithm, trip.start, trip.goal, trip.planned_duration_s
+        )
+        self._rejections.append((record, reason))
 
     def _admit(self) -> None:
         """Insert the waiting AVs their first cell admits (first come, first served)."""
@@ -499,19 +509,12 @@ class SumoFleet:
         ]
 
 
-def _unrouted(trip: _SumoTrip) -> TripRecord:
-    return TripRecord(
-        trip.av_id,
-        trip.trip_id,
-        trip.algorithm,
-        trip.start,
-        trip.goal,
-        trip.planned_duration_s,
-        float("nan"),
-        0.0,
-        0.0,
-        (),
-    )
+def unrouted_record(
+    av_id: str, trip_id: int, algorithm: str, start: int, goal: int, planned_duration_s: float
+) -> TripRecord:
+    """The record of a trip that never drove (its route was rejected)."""
+    nan = float("nan")
+    return TripRecord(av_id, trip_id, algorithm, start, goal, planned_duration_s, nan, 0.0, 0.0, ())
 
 
 def _tail(trace: TripTrace, start: int) -> TripTrace:

@@ -1,0 +1,1 @@
+"""CCAV SUMO co-simulation: the fleet driven by SUMO (issue 11)."""

@@ -1,0 +1,139 @@
+"""ccav_sumo fleet: ccav_sim's fleet node whose trips SUMO drives (issue 11).
+
+Everything the kinematic fleet does stays as it is (ccav_sim.fleet_node: the survey, waiting for
+the cells and ESM, the same random trips per algorithm over /ccav/get_route, signed report
+batches, AV states, trip results, the scenario); only the trips' motion comes from SUMO, through
+ccav_core.sim.sumo_cosim.SumoFleet in lock step: each tick advances SUMO by `step_s` (= SUMO's
+step length), so /clock (SUMO time + a fixed origin) is SUMO's clock, and every AV's reports,
+state and P_c come from its SUMO position and speed. The survey stays the kinematic drive of
+every road (the rate map's warm-up; SUMO starts with the first trip).
+
+Also here: the controllers' N (`max_controllable_avs` of /ccav/bs_<id>/cell_control) is each
+cell's admission limit at departure (SumoFleet.set_admission_limit); a route SUMO rejects is
+published as a trip without a route (`route_found` false), logged as an error and counted
+(`sumo_rejected_routes`, /diagnostics), never replaced.
+"""
+
+from __future__ import annotations
+
+import os
+import pathlib
+import tempfile
+
+from ccav_core.sim.sumo_cosim import SumoFleet, SumoSettings, unrouted_record
+from ccav_core.sim.sumo_network import RouteRejected
+from ccav_msgs.msg import CellControl
+from ccav_ros.parameters import declare
+from ccav_ros.runtime import main_for
+from ccav_sim.fleet_node import FleetNode
+
+
+class _RejectingSumoFleet(SumoFleet):
+    """A SumoFleet whose start_trip turns a rejected route into a rejection (take_rejections)
+    instead of raising, so the fleet node's trip loop goes on."""
+
+    def start_trip(self, av_id, trip_id, algorithm, start, goal, planned_duration_s, *args):
+        try:
+            super().start_trip(av_id, trip_id, algorithm, start, goal, planned_duration_s, *args)
+        except RouteRejected as error:
+            record = unrouted_record(av_id, trip_id, algorithm, start, goal, planned_duration_s)
+            self._rejections.append((record, f"SUMO cannot drive the route: {error}"))
+
+
+class SumoFleetNode(FleetNode):
+    """The fleet node with SUMO driving the trips."""
+
+    def __init__(self, **node_options) -> None:
+        super().__init__(**node_options)
+        gui = declare(self, "sumo_gui", False, "run sumo-gui (needs a display) instead of libsumo")
+        if gui and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+            self.get_logger().warn("sumo_gui: no display; running SUMO without its GUI")
+            gui = False
+        cache_dir = declare(
+            self,
+            "sumo_cache_dir",
+            "",
+            "where the SUMO network generated from a grid and the background demand are kept "
+            "(empty: <tmp>/ccav_sumo)",
+        )
+        settings = SumoSettings(
+            step_length_s=self.step_s,
+            background_period_s=declare(
+                self,
+                "sumo_background_period_s",
+                SumoSettings.background_period_s,
+                "one SUMO background trip (randomTrips.py) every this many SUMO seconds; "
+                "0: no background traffic [s]",
+                min=0.0,
+                max=3600.0,
+            ),
+            background_end_s=declare(
+                self,
+                "sumo_background_end_s",
+                SumoSettings.background_end_s,
+                "last departure of the background traffic [SUMO s]",
+                min=0.0,
+                max=1e6,
+            ),
+            warmup_s=declare(
+                self,
+                "sumo_warmup_s",
+                SumoSettings.warmup_s,
+                "background traffic simulated before the first AV departs [s]",
+                min=0.0,
+                max=1e5,
+            ),
+            time_to_teleport_s=declare(
+                self,
+                "sumo_time_to_teleport_s",
+                SumoSettings.time_to_teleport_s,
+                "SUMO's --time-to-teleport for jammed vehicles; AV teleports are counted [s]",
+                min=-1.0,
+                max=1e6,
+            ),
+            gui=gui,
+            work_dir=pathlib.Path(cache_dir or pathlib.Path(tempfile.gettempdir(), "ccav_sumo")),
+        )
+        self.fleet = _RejectingSumoFleet(
+            self.scenario.network,
+            self.scenario.network_file,
+            self.radio,
+            self.gamma_mbps,
+            self.scenario.epsilon,
+            int(self.get_parameter("seed").value),
+            settings,
+            self.fleet.bs_per_report,
+            self.fleet.gps_noise_m,
+        )
+        self.get_logger().info(
+            f"SUMO network {self.fleet.net.path} ({self.scenario.network.n_segments} edges), "
+            f"background every {settings.background_period_s:g} s"
+        )
+
+    def _on_control(self, message: CellControl) -> bool:
+        accepted = super()._on_control(message)
+        if accepted:
+            self.fleet.set_admission_limit(message.bs_id, message.max_controllable_avs)
+        return accepted
+
+    def _publish_step(self, out) -> None:
+        for record, reason in self.fleet.take_rejections():
+            self.get_logger().error(f"{record.av_id}: route rejected: {reason}")
+            self._diagnostics.increment("sumo_rejected_routes")
+            self._record(record, route_found=False)
+        super()._publish_step(out)
+        if self.fleet.running:
+            self._diagnostics.values.update(
+                sumo_time_s=f"{self.fleet.sumo_time_s():.1f}",
+                sumo_vehicles=str(self.fleet.vehicle_count()),
+                sumo_av_teleports=str(self.fleet.teleports),
+                sumo_changed_routes=str(self.fleet.changed_routes),
+                sumo_admission_waits=str(self.fleet.admission_waits),
+            )
+
+    def destroy_node(self) -> None:
+        self.fleet.close()
+        super().destroy_node()
+
+
+main = main_for(SumoFleetNode)
