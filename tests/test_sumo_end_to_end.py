@@ -148,6 +148,6 @@ def test_sumo_demo_drives_every_route_and_results_follow_the_sumo_trajectories(
         timeout=120,
     )
     assert replay.returncode == 0, replay.stderr[-3000:]
-    assert _table(replay.stdout) == _table(demo.stdout) and len(_table(demo.stdout)) == 2 + len(
-        ALGORITHMS
-    )
+    assert _table(replay.stdout) == _table(demo.stdout)
+    assert sum("| Two Layer |" in line for line in _table(demo.stdout)) == 1
+    assert "Traffic flows (Lemma 1, Lemma 2)" in demo.stdout  # the flows section, both runs

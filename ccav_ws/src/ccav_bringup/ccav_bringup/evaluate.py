@@ -15,10 +15,12 @@ from collections.abc import Sequence
 from rclpy.serialization import deserialize_message
 
 from ccav_bringup.bag import bag_info, iter_raw_messages
+from ccav_bringup.traffic_eval import TrafficMessages, format_flows, plot_flow_measurement
 from ccav_core.errors import CcavError
 from ccav_core.experiments.metrics import AlgorithmSummary, TripOutcome, format_table, summarise
 from ccav_core.experiments.plots import plot_cdfs, plot_route_map
 from ccav_core.model.scenario import ScenarioError, load_scenario_text
+from ccav_core.sim.measured_flows import FlowMeasurement
 from ccav_ros.conversions import cell_map_from_msg, gamma_topic
 from ccav_ros.interfaces import interface_class
 
@@ -36,6 +38,7 @@ class Evaluation:
     outcomes: list[TripOutcome]
     figures: list[pathlib.Path]
     gamma_mbps: float
+    flows: FlowMeasurement | None = None  # Lemma 1 / 2 in traffic (the fleet's AV states)
 
 
 def evaluate(
@@ -44,9 +47,12 @@ def evaluate(
     """Evaluate one recording, or the files of one run in order (a restarted recorder's splits)."""
     bags = [bag] if isinstance(bag, (str, pathlib.Path)) else list(bag)
     trips, scenario_text, cell_messages = [], None, {}
+    traffic = TrafficMessages()
     for topic, type_name, data, _log, _publish in (
         m for path in bags for m in iter_raw_messages(path)
     ):
+        if traffic.take(topic, type_name, data):
+            continue
         if topic == TRIP_TOPIC:
             trips.append(deserialize_message(data, interface_class(type_name)))
         elif topic == SCENARIO_TOPIC:
@@ -82,11 +88,15 @@ def evaluate(
     output_dir.mkdir(parents=True, exist_ok=True)
     figures = plot_cdfs(outcomes, output_dir, gamma_mbps)
     topic = f"/ccav/{gamma_topic(gamma_mbps)}"
+    flows = None
     if topic in cell_messages:
         type_name, data = cell_messages[topic]
         cell_map = cell_map_from_msg(
             deserialize_message(data, interface_class(type_name)), scenario.network.segment_length_m
         )
+        flows = traffic.measure(scenario.network, cell_map)
+        if flows is not None and flows.cells:
+            figures.append(plot_flow_measurement(flows, output_dir / "lemma_flows.png"))
         by_trip: dict[int, dict[str, list[int]]] = {}
         for t in trips:
             if t.route_found:
@@ -112,11 +122,13 @@ def evaluate(
         writer = csv.writer(file)
         writer.writerow([f.name for f in dataclasses.fields(AlgorithmSummary)])
         writer.writerows(dataclasses.astuple(s) for s in summaries)
-    return Evaluation(summaries, outcomes, figures, gamma_mbps)
+    return Evaluation(summaries, outcomes, figures, gamma_mbps, flows)
 
 
 def print_evaluation(evaluation: Evaluation) -> None:
     print(f"gamma = {evaluation.gamma_mbps:g} Mbit/s, {len(evaluation.outcomes)} trips")
     print(format_table(evaluation.summaries))
+    if evaluation.flows is not None and evaluation.flows.cells:
+        print(format_flows(evaluation.flows))
     for path in evaluation.figures:
         print(f"figure: {path}")

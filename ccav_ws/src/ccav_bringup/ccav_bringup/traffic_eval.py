@@ -1,0 +1,124 @@
+"""The `ccav eval` section on Lemma 1 / Lemma 2 in traffic: from a recording's AV states, cell
+controls and channel allocation (ccav_core.sim.measured_flows), a table and a figure."""
+
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+from rclpy.serialization import deserialize_message
+
+from ccav_core.cells.types import CellMap
+from ccav_core.experiments.flow_figure import plot_flow_measurement
+from ccav_core.model.roadnet import RoadNetwork
+from ccav_core.sim.measured_flows import ControllerPoint, FlowMeasurement, measure_flows, spread
+from ccav_ros.interfaces import interface_class
+
+__all__ = ["TrafficMessages", "format_flows", "plot_flow_measurement"]
+STATES_TOPIC = "/ccav/av_states"
+ALLOCATION_TOPIC = "/ccav/channel_allocation"
+CONTROL_TOPIC = re.compile(r"^/ccav/bs_(\d+)/cell_control$")
+
+
+class TrafficMessages:
+    """Collects, in file order, what the flow measurement needs: every AV state, the last cell
+    control of each BS and the last channel allocation."""
+
+    def __init__(self) -> None:
+        self._states: list[tuple[float, str, int, float]] = []
+        self._controls: dict[int, object] = {}
+        self._allocation = None
+
+    def take(self, topic: str, type_name: str, data: bytes) -> bool:
+        """Keep the message if it is one of those; whether it was."""
+        control = CONTROL_TOPIC.match(topic)
+        if topic != STATES_TOPIC and topic != ALLOCATION_TOPIC and control is None:
+            return False
+        message = deserialize_message(data, interface_class(type_name))
+        if topic == STATES_TOPIC:
+            stamp_s = message.header.stamp.sec + message.header.stamp.nanosec * 1e-9
+            key = f"{message.av_id}#{message.trip_id}"
+            self._states.append((stamp_s, key, message.segment_id, message.speed_mps))
+        elif topic == ALLOCATION_TOPIC:
+            self._allocation = message
+        else:
+            self._controls[int(control.group(1))] = message
+        return True
+
+    def measure(self, network: RoadNetwork, cell_map: CellMap) -> FlowMeasurement | None:
+        """The measurement, or None without AV states or controls."""
+        if not self._states or not self._controls:
+            return None
+        t_s, keys, segments, speeds = zip(*self._states)
+        controllers = {
+            bs: ControllerPoint(
+                c.optimal_speed_mps,
+                c.max_controllable_avs,
+                c.lanes,
+                c.road_area_m2,
+                c.allocated_channels,
+                c.cell_sum_flow_av_per_min,
+            )
+            for bs, c in self._controls.items()
+        }
+        allocation = self._allocation
+        channels = (
+            dict(zip(allocation.bs_ids, allocation.channels))
+            if allocation is not None
+            else {bs: c.allocated_channels for bs, c in self._controls.items()}
+        )
+        lane_width_m = next(iter(self._controls.values())).parameters.lane_width_m
+        return measure_flows(
+            network,
+            cell_map,
+            np.array(t_s),
+            np.array(keys),
+            np.array(segments, dtype=np.int64),
+            np.array(speeds),
+            controllers,
+            channels,
+            lane_width_m,
+        )
+
+
+def _number(value: float, digits: int = 1) -> str:
+    return f"{value:.{digits}f}" if math.isfinite(value) else ("∞" if value > 0 else "–")
+
+
+def format_flows(flows: FlowMeasurement) -> str:
+    """Markdown: the cells the AVs drove through, then the roads' flow spreads."""
+    lines = [
+        f"Traffic flows (Lemma 1, Lemma 2) over {flows.window_s:.0f} s of trips, from the AV states:",
+        "| cell | v* (m/s) | N | mean AVs | mean speed (m/s) | measured (AVs/min) "
+        "| eq. (flow) at measured (AVs/min) | Lemma 1 F_m* (AVs/min) |",
+        "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
+    ]
+    for c in flows.cells:
+        if c.mean_avs > 0:
+            lines.append(
+                f"| {c.bs_id} | {_number(c.optimal_speed_mps)} | {c.max_controllable_avs} "
+                f"| {_number(c.mean_avs, 2)} | {_number(c.mean_speed_mps)} "
+                f"| {_number(c.measured_av_per_min, 2)} | {_number(c.model_at_measured_av_per_min, 2)} "
+                f"| {_number(c.lemma1_capacity_av_per_min)} |"
+            )
+    roads = flows.roads
+    if roads:
+        lines += [
+            "",
+            f"Flows along the {len(roads)} one-way roads crossing two or more cells "
+            "(spread = max / min of a road's flows along its cells; 1 = equal, Lemma 2's condition):",
+            "| flows | median spread | roads with spread <= 1.05 |",
+            "| --- | ---: | ---: |",
+        ]
+        for label, per_road in (
+            ("measured (AV entries per minute)", [r.measured_av_per_min for r in roads]),
+            ("Lemma 2 allocation (predicted)", [r.lemma2_av_per_min for r in roads]),
+            ("equal split (predicted)", [r.equal_split_av_per_min for r in roads]),
+        ):
+            spreads = np.array([spread(f) for f in per_road])
+            lines.append(
+                f"| {label} | {_number(float(np.median(spreads)), 2)} "
+                f"| {np.mean(spreads <= 1.05):.0%} |"
+            )
+    return "\n".join(lines)
