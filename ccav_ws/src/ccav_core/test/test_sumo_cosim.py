@@ -196,6 +196,8 @@ def test_admission_holds_an_av_until_its_first_cell_has_room(grid, tmp_path):
     fleet = _fleet(grid, tmp_path, background_period_s=0.0)
     try:
         bs = int(fleet.serving_bs[route[0]])
+        fleet.set_admission_limit(bs, 0)  # N = 0: this BS controls no AV, it holds nobody
+        assert fleet.admission_limit[bs] == np.inf
         fleet.set_admission_limit(bs, 1)
         fleet.start_trip("a", 0, "test", 0, 0, 1.0, route, speeds, 1000.0)
         fleet.start_trip("b", 1, "test", 0, 0, 1.0, route, speeds, 1000.0)

@@ -24,7 +24,8 @@ only who moves the AVs differs:
   controls fewer than N of the fleet's AVs (``set_admission_limit``; the AVs a BS controls are
   those on the segments it serves, the strongest BS at a segment's midpoint). Waiting AVs depart
   first come, first served; the wait is not part of the trip duration. AVs already driving are
-  never stopped: a cell fills only at departures.
+  never stopped: a cell fills only at departures. A BS whose N is 0 (no channels: it controls no
+  AV) holds nobody, or AVs starting there would wait forever.
 - **Reports**: every ``step_length_s``, every AV on the road reports the measured rates of its
   ``bs_per_report`` strongest BSs (RadioModel) at its SUMO position and speed.
 - **Trip results**: duration = SUMO arrival - SUMO departure; P_c = the time-weighted share of
@@ -271,8 +272,9 @@ class SumoFleet:
 
     # ------------------------------------------------------------------ trips
     def set_admission_limit(self, bs_id: int, max_avs: float) -> None:
-        """The controller's N for BS ``bs_id`` (inf: no limit)."""
-        self.admission_limit[bs_id] = max_avs
+        """The controller's N for BS ``bs_id``; N <= 0 (a BS without channels controls no AV)
+        holds no departure: no limit, like inf."""
+        self.admission_limit[bs_id] = max_avs if max_avs > 0 else np.inf
 
     def start_trip(
         self,
