@@ -5,8 +5,10 @@ the cells and ESM, the same random trips per algorithm over /ccav/get_route, sig
 batches, AV states, trip results, the scenario); only the trips' motion comes from SUMO, through
 ccav_core.sim.sumo_cosim.SumoFleet in lock step: each tick advances SUMO by `step_s` (= SUMO's
 step length), so /clock (SUMO time + a fixed origin) is SUMO's clock, and every AV's reports,
-state and P_c come from its SUMO position and speed. The survey stays the kinematic drive of
-every road (the rate map's warm-up; SUMO starts with the first trip).
+state and P_c come from its SUMO position and speed. The clock stands still while routes are
+being asked for, so the traffic does not depend on the router's latency (`_tick`). The survey
+stays the kinematic drive of every road (the rate map's warm-up; SUMO starts with the first
+trip).
 
 Also here: the controllers' N (`max_controllable_avs` of /ccav/bs_<id>/cell_control) is each
 cell's admission limit at departure (SumoFleet.set_admission_limit); a route SUMO rejects is
@@ -25,7 +27,7 @@ from ccav_core.sim.sumo_network import RouteRejected
 from ccav_msgs.msg import CellControl
 from ccav_ros.parameters import declare
 from ccav_ros.runtime import main_for
-from ccav_sim.fleet_node import FleetNode
+from ccav_sim.fleet_node import FleetNode, Phase
 
 
 class _RejectingSumoFleet(SumoFleet):
@@ -109,6 +111,16 @@ class SumoFleetNode(FleetNode):
             f"SUMO network {self.fleet.net.path} ({self.scenario.network.n_segments} edges), "
             f"background every {settings.background_period_s:g} s"
         )
+
+    def _tick(self) -> None:
+        """While a route asked for is unanswered (or the router is not up yet), the clock and
+        SUMO stand still: every AV departs at the SUMO time its route was asked at, whatever
+        the router's wall-clock latency (same seed, same traffic)."""
+        if self.phase is Phase.TRIPS and (
+            self._pending or (self._queue and not self._router.service_is_ready())
+        ):
+            self.t_s -= self.step_s  # FleetNode._tick adds it back: the same time again
+        super()._tick()
 
     def _on_control(self, message: CellControl) -> bool:
         accepted = super()._on_control(message)
