@@ -1,5 +1,6 @@
-"""The `ccav eval` section on Lemma 1 / Lemma 2 in traffic: from a recording's AV states, cell
-controls and channel allocation (ccav_core.sim.measured_flows), a table and a figure."""
+"""The `ccav eval` section on Lemma 1 / Lemma 2 in traffic: from a recording's trip samples (the
+positions and speeds of the AVs' rate reports), cell controls and channel allocation
+(ccav_core.sim.measured_flows), a table and a figure."""
 
 from __future__ import annotations
 
@@ -16,30 +17,35 @@ from ccav_core.sim.measured_flows import ControllerPoint, FlowMeasurement, measu
 from ccav_ros.interfaces import interface_class
 
 __all__ = ["TrafficMessages", "format_flows", "plot_flow_measurement"]
-STATES_TOPIC = "/ccav/av_states"
+REPORTS_TOPIC = "/ccav/rate_report_batches"
 ALLOCATION_TOPIC = "/ccav/channel_allocation"
 CONTROL_TOPIC = re.compile(r"^/ccav/bs_(\d+)/cell_control$")
 
 
 class TrafficMessages:
-    """Collects, in file order, what the flow measurement needs: every AV state, the last cell
-    control of each BS and the last channel allocation."""
+    """Collects, in file order, what the flow measurement needs: the trips' samples (from the
+    signed report batches, which the recorder keeps whole, unlike the per-AV state stream), the
+    last cell control of each BS and the last channel allocation."""
 
     def __init__(self) -> None:
-        self._states: list[tuple[float, str, int, float]] = []
+        self._samples: dict[tuple[str, int], tuple[float, float, float]] = {}  # (AV, ns) -> x, y, v
         self._controls: dict[int, object] = {}
         self._allocation = None
 
     def take(self, topic: str, type_name: str, data: bytes) -> bool:
         """Keep the message if it is one of those; whether it was."""
         control = CONTROL_TOPIC.match(topic)
-        if topic != STATES_TOPIC and topic != ALLOCATION_TOPIC and control is None:
+        if topic != REPORTS_TOPIC and topic != ALLOCATION_TOPIC and control is None:
             return False
         message = deserialize_message(data, interface_class(type_name))
-        if topic == STATES_TOPIC:
-            stamp_s = message.header.stamp.sec + message.header.stamp.nanosec * 1e-9
-            key = f"{message.av_id}#{message.trip_id}"
-            self._states.append((stamp_s, key, message.segment_id, message.speed_mps))
+        if topic == REPORTS_TOPIC:
+            published_ns = message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
+            # a trip batch reports samples already driven; a survey batch, its whole drive ahead
+            if message.stamps_ns and max(message.stamps_ns) <= published_ns + 1000:
+                for row in zip(
+                    message.av_ids, message.stamps_ns, message.x_m, message.y_m, message.speeds_mps
+                ):
+                    self._samples[(row[0], row[1])] = row[2:]  # one per sample, not per BS
         elif topic == ALLOCATION_TOPIC:
             self._allocation = message
         else:
@@ -47,10 +53,15 @@ class TrafficMessages:
         return True
 
     def measure(self, network: RoadNetwork, cell_map: CellMap) -> FlowMeasurement | None:
-        """The measurement, or None without AV states or controls."""
-        if not self._states or not self._controls:
+        """The measurement (samples map-matched to segments), or None without trip samples or
+        controls."""
+        if not self._samples or not self._controls:
             return None
-        t_s, keys, segments, speeds = zip(*self._states)
+        keys = list(self._samples)
+        xyv = np.array([self._samples[k] for k in keys], dtype=np.float64)
+        segments, _offset, _distance = network.project(xyv[:, :2])
+        t_s = np.array([ns for _av, ns in keys], dtype=np.float64) * 1e-9
+        avs, speeds = np.array([av for av, _ns in keys]), xyv[:, 2]
         controllers = {
             bs: ControllerPoint(
                 c.optimal_speed_mps,
@@ -72,10 +83,10 @@ class TrafficMessages:
         return measure_flows(
             network,
             cell_map,
-            np.array(t_s),
-            np.array(keys),
-            np.array(segments, dtype=np.int64),
-            np.array(speeds),
+            t_s,
+            avs,
+            np.asarray(segments, dtype=np.int64),
+            speeds,
             controllers,
             channels,
             lane_width_m,
@@ -89,7 +100,7 @@ def _number(value: float, digits: int = 1) -> str:
 def format_flows(flows: FlowMeasurement) -> str:
     """Markdown: the cells the AVs drove through, then the roads' flow spreads."""
     lines = [
-        f"Traffic flows (Lemma 1, Lemma 2) over {flows.window_s:.0f} s of trips, from the AV states:",
+        f"Traffic flows (Lemma 1, Lemma 2) over {flows.window_s:.0f} s of trips, from the AVs' samples:",
         "| cell | v* (m/s) | N | mean AVs | mean speed (m/s) | measured (AVs/min) "
         "| eq. (flow) at measured (AVs/min) | Lemma 1 F_m* (AVs/min) |",
         "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
