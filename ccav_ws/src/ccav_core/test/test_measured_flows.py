@@ -78,11 +78,12 @@ def test_cell_and_road_flows_follow_from_the_states(area):
     by_bs = {c.bs_id: c for c in result.cells}
     assert by_bs[a].measured_av_per_min == pytest.approx(2 / minutes)  # x and y entered a
     assert by_bs[b].measured_av_per_min == pytest.approx(1 / minutes)
-    assert by_bs[a].mean_avs == pytest.approx(14 / 10) and by_bs[b].mean_avs == pytest.approx(0.6)
+    # occupancy: each sample stands for 1 s (the last of an AV as long as the one before)
+    assert by_bs[a].mean_avs == pytest.approx(14 / 9) and by_bs[b].mean_avs == pytest.approx(6 / 9)
     assert by_bs[a].mean_speed_mps == pytest.approx((4 * 5.0 + 10 * 8.0) / 14)
     point = controllers[b]
     assert by_bs[b].model_at_measured_av_per_min == pytest.approx(
-        60.0 * point.lanes * LANE_WIDTH_M * 0.6 * 10.0 / point.road_area_m2
+        60.0 * point.lanes * LANE_WIDTH_M * (6 / 9) * 10.0 / point.road_area_m2
     )
     assert by_bs[b].lemma1_capacity_av_per_min == point.cell_sum_flow_av_per_min
     # roads: Lemma 2's allocation matches every road's flows, the equal split does not here

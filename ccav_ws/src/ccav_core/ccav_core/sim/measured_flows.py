@@ -9,7 +9,8 @@ ccav_core.cctc.traffic_geometry):
 - measured flow: AVs entering the cell's roads per minute (an AV state in cell i whose previous
   state of the same AV was outside it, or its first state), over the window from the first to
   the last state;
-- measured occupancy N_bar (mean AVs in the cell per tick) and speed v_bar (mean of their speeds);
+- measured occupancy N_bar (AV-seconds in the cell per second of the window; a sample stands
+  for the time until the AV's next one) and speed v_bar (time-weighted mean of their speeds);
 - eq. (flow) at the measured point, F(N_bar, v_bar) = 60 L W N_bar v_bar / C: what Lemma 1's flow
   model predicts for the traffic that was there (checks the model under car following and lights);
 - Lemma 1's F_m* = F(N, v*): the cell's capacity, the most the controller can carry.
@@ -98,7 +99,7 @@ def measure_flows(
     segment_ids, speed_mps = np.asarray(segment_ids)[order], np.asarray(speed_mps)[order]
     window_s = float(t_s.max() - t_s.min()) if len(t_s) else 0.0
     minutes = max(window_s, 1e-9) / SECONDS_PER_MINUTE
-    ticks = max(len(np.unique(t_s)), 1)
+    dt_s = _sample_durations(t_s, av_ids)
     roads = roads_through_cells(network, cell_map)
     owner = _segment_owner(network, cell_map)
     cell_of = np.where(segment_ids >= 0, owner[np.maximum(segment_ids, 0)], -1)
@@ -110,8 +111,13 @@ def measure_flows(
     cells = []
     for bs_id, point in sorted(controllers.items()):
         inside = cell_of == bs_id
-        mean_avs = inside.sum() / ticks
-        mean_speed = float(speed_mps[inside].mean()) if inside.any() else float("nan")
+        time_inside_s = float(dt_s[inside].sum())
+        mean_avs = time_inside_s / max(window_s, 1e-9)
+        mean_speed = (
+            float(np.dot(speed_mps[inside], dt_s[inside]) / time_inside_s)
+            if time_inside_s > 0
+            else float("nan")
+        )
         model = (
             SECONDS_PER_MINUTE
             * point.lanes
@@ -119,7 +125,7 @@ def measure_flows(
             * mean_avs
             * mean_speed
             / point.road_area_m2
-            if inside.any() and point.road_area_m2 > 0
+            if time_inside_s > 0 and point.road_area_m2 > 0
             else 0.0
         )
         cells.append(
@@ -138,6 +144,20 @@ def measure_flows(
         network, roads, owner, segment_ids, new_av, controllers, channels, minutes
     )
     return FlowMeasurement(window_s, tuple(cells), road_flows)
+
+
+def _sample_durations(t_s: NDArray[np.float64], av_ids: NDArray) -> NDArray[np.float64]:
+    """The time each sample stands for (states sorted by AV, then time): until the AV's next
+    sample; an AV's last sample, as long as its sample before (0 for a single sample)."""
+    if len(t_s) == 0:
+        return np.zeros(0)
+    same_next = np.concatenate([av_ids[1:] == av_ids[:-1], [False]])
+    gap = np.concatenate([np.diff(t_s), [0.0]])
+    dt = np.where(same_next, gap, 0.0)
+    last = np.flatnonzero(~same_next)
+    has_previous = (last > 0) & np.concatenate([[False], same_next[:-1]])[last]
+    dt[last[has_previous]] = dt[last[has_previous] - 1]
+    return dt
 
 
 def _segment_owner(network: RoadNetwork, cell_map: CellMap) -> NDArray[np.int64]:
