@@ -17,6 +17,7 @@
   <exec_depend>ccav_sim</exec_depend>
   <exec_depend>ccav_sumo</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-mcap-pip</exec_depend>
   <exec_depend>python3-pytest</exec_depend>  <!-- ccav test -->
 

@@ -153,7 +153,6 @@ class SumoFleet:
         self.net: SumoNet = sumo_network(network, network_file, self._work)
         self.active: dict[str, _SumoTrip] = {}  # waiting for admission or driving
         self.trajectories: dict[str, Trajectory] = {}  # finished trips
-        self.segment_entries: list[tuple[float, int, str]] = []  # (fleet s, segment, AV id)
         self.rejected_routes = 0
         self.changed_routes = 0
         self.teleports = 0
@@ -399,8 +398,6 @@ class SumoFleet:
         lane_length_m = lane_position_m = 0.0  # inside a junction: at the end of the segment
         if segment >= 0:
             trip.segment_id = segment
-            if segment not in trip.trajectory.segment_id[-1:]:
-                self.segment_entries.append((t_s, segment, av))
             lane_length_m = api.lane.getLength(api.vehicle.getLaneID(av))
             lane_position_m = api.vehicle.getLanePosition(av)
             fraction = min(1.0, lane_position_m / lane_length_m)
