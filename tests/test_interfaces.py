@@ -5,7 +5,7 @@ import math
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
 
-from ccav_msgs import msg, srv
+from ccav_msgs import action, msg, srv
 
 MESSAGES = [
     "RateReport",
@@ -20,6 +20,8 @@ MESSAGES = [
     "ChannelAllocation",
     "AvState",
     "TripResult",
+    "RouteRequest",
+    "RouteResponse",
 ]
 
 
@@ -126,3 +128,49 @@ def test_status_codes_are_distinct_and_named() -> None:
     from ccav_core.routing.facade import RouteStatus  # the router maps the core's statuses by value
 
     assert codes == {f"STATUS_{status.name}": status.value for status in RouteStatus}
+
+
+def constants(message_class) -> dict[str, int]:
+    names = (n for n in dir(message_class) if n.isupper() and n != "SLOT_TYPES")
+    return {name: getattr(message_class, name) for name in names}
+
+
+def test_batch_items_have_exactly_get_routes_fields_and_constants() -> None:
+    """RouteRequest / RouteResponse repeat GetRoute's request / response: they stay equal."""
+    for item, single in (
+        (msg.RouteRequest, srv.GetRoute.Request),
+        (msg.RouteResponse, srv.GetRoute.Response),
+    ):
+        assert item.get_fields_and_field_types() == single.get_fields_and_field_types()
+        assert constants(item) == constants(single)
+
+
+def test_batch_and_tracking_statuses_extend_get_routes() -> None:
+    from ccav_core.routing.facade import RouteStatus
+    from ccav_core.routing.tracking import Reason, TrackStatus
+
+    batch = constants(srv.GetRoutes.Response)
+    assert batch["STATUS_OK"] == RouteStatus.OK
+    assert batch["STATUS_BATCH_TOO_LARGE"] not in {s.value for s in RouteStatus}
+    track = {k: v for k, v in constants(action.TrackRoute.Result).items() if k.startswith("STATUS")}
+    shared = {f"STATUS_{s.name}": s.value for s in RouteStatus if s.name != "OFF_NETWORK"}
+    shared.pop("STATUS_OK")  # a tracked route ends OK as ARRIVED, the same value
+    extra = {f"STATUS_{s.name}": s.value for s in TrackStatus}
+    assert track == shared | extra and len(set(track.values())) == len(track)
+    reasons = constants(action.TrackRoute.Feedback)
+    assert reasons == {f"REASON_{r.name}": r.value for r in Reason}
+
+
+def test_batch_and_tracking_round_trip() -> None:
+    request = srv.GetRoutes.Request(
+        requests=[msg.RouteRequest(start_intersection=1, goal_intersection=2, gamma_mbps=55.0)],
+        omit_paths=True,
+    )
+    assert deserialize_message(serialize_message(request), srv.GetRoutes.Request) == request
+    response = srv.GetRoutes.Response(
+        status=0, message="1 requests answered", responses=[msg.RouteResponse(segment_ids=[3, 4])]
+    )
+    assert deserialize_message(serialize_message(response), srv.GetRoutes.Response) == response
+    feedback = action.TrackRoute.Feedback(reason=1, segment_ids=[5, 6], intersection_ids=[1, 2, 3])
+    decoded = deserialize_message(serialize_message(feedback), action.TrackRoute.Feedback)
+    assert decoded == feedback

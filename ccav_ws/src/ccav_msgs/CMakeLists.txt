@@ -7,6 +7,7 @@ find_package(builtin_interfaces REQUIRED)
 find_package(std_msgs REQUIRED)
 find_package(geometry_msgs REQUIRED)
 find_package(nav_msgs REQUIRED)
+find_package(action_msgs REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/RateReport.msg"
@@ -21,8 +22,12 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ChannelAllocation.msg"
   "msg/AvState.msg"
   "msg/TripResult.msg"
+  "msg/RouteRequest.msg"
+  "msg/RouteResponse.msg"
   "srv/GetRoute.srv"
-  DEPENDENCIES builtin_interfaces std_msgs geometry_msgs nav_msgs
+  "srv/GetRoutes.srv"
+  "action/TrackRoute.action"
+  DEPENDENCIES builtin_interfaces std_msgs geometry_msgs nav_msgs action_msgs
 )
 
 ament_export_dependencies(rosidl_default_runtime)

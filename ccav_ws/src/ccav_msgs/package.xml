@@ -3,7 +3,7 @@
 <package format="3">
   <name>ccav_msgs</name>
   <version>0.1.0</version>
-  <description>CCAV public interface: rate reports, gamma-rate cells, effective speed map, cell control, channel allocation, AV state, trip results and the GetRoute service.</description>
+  <description>CCAV public interface: rate reports, gamma-rate cells, effective speed map, cell control, channel allocation, AV state, trip results, the GetRoute and GetRoutes services and the TrackRoute action.</description>
   <maintainer email="ccav-team@example.com">CCAV team</maintainer>
   <license>Apache-2.0</license>
 
@@ -14,6 +14,7 @@
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
+  <depend>action_msgs</depend>
 
   <exec_depend>rosidl_default_runtime</exec_depend>
   <member_of_group>rosidl_interface_packages</member_of_group>

@@ -379,11 +379,19 @@ def build_parser() -> argparse.ArgumentParser:
     route_parser.add_argument(
         "--live",
         action="store_true",
-        help="call /ccav/get_route of the running graph (gamma default: --scenario's)",
+        help="call /ccav/get_route of the running graph (gamma default: --scenario's); "
+        "with --batch, /ccav/get_routes (one batch per --batch-size lines)",
     )
     route_parser.add_argument("--timeout", type=float, default=10.0, help="--live: seconds to wait")
     route_parser.add_argument(
         "--batch", help="JSON lines {start, goal, gamma_mbps, algorithm[, seed]}; '-' = stdin"
+    )
+    route_parser.add_argument(
+        "--batch-size",
+        type=int,
+        default=1000,
+        help="--batch --live: requests per /ccav/get_routes call, each answered on one routing "
+        "snapshot (at most the router's max_batch_routes)",
     )
     route_parser.set_defaults(handler=_route)
 
@@ -538,6 +546,8 @@ def _route(arguments: argparse.Namespace) -> int:
     from ccav_core.model.scenario import load_scenario
     from ccav_core.routing.facade import route
 
+    if arguments.batch and arguments.live:
+        return _route_batch_live(arguments)
     if arguments.batch:
         scenario = load_scenario(arguments.scenario)
         source = sys.stdin if arguments.batch == "-" else open(arguments.batch)
@@ -639,7 +649,6 @@ def _route_live(arguments: argparse.Namespace) -> int:
 
     from ccav_core.model.scenario import load_scenario
     from ccav_msgs.srv import GetRoute
-    from ccav_ros.conversions import route_status_name
     from ccav_ros.qos import SERVICE_QOS
     from ccav_ros.runtime import DiscoveryRangeNotSet, require_discovery_range
     from ccav_ros.service_calls import CALL_ATTEMPTS, call_with_retries
@@ -676,23 +685,119 @@ def _route_live(arguments: argparse.Namespace) -> int:
         if response is None:
             print("ccav: /ccav/get_route gave no response", file=sys.stderr)
             return 2
-        document = {
-            "status": route_status_name(response.status),
-            "message": response.message,
-            "algorithm": response.algorithm,
-            "trip_duration_s": response.trip_duration_s,
-            "length_m": response.length_m,
-            "intersections": list(response.intersection_ids),
-            "segments": list(response.segment_ids),
-            "covered_fraction": response.covered_fraction,
-            "cells": list(response.cell_sequence),
-            "gamma_used_mbps": response.gamma_used_mbps,
-            "planning_time_s": response.planning_time_s,
-        }
-        return print_route(document, arguments)
+        return print_route(_response_document(response), arguments)
     finally:
         node.destroy_node()
         rclpy.shutdown()
+
+
+def _response_document(response) -> dict:
+    """A GetRoute response or RouteResponse as `ccav route`'s JSON document."""
+    from ccav_ros.conversions import route_status_name
+
+    return {
+        "status": route_status_name(response.status),
+        "message": response.message,
+        "algorithm": response.algorithm,
+        "trip_duration_s": response.trip_duration_s,
+        "length_m": response.length_m,
+        "intersections": list(response.intersection_ids),
+        "segments": list(response.segment_ids),
+        "covered_fraction": response.covered_fraction,
+        "cells": list(response.cell_sequence),
+        "gamma_used_mbps": response.gamma_used_mbps,
+        "planning_time_s": response.planning_time_s,
+    }
+
+
+def _route_batch_live(arguments: argparse.Namespace) -> int:
+    """`ccav route --batch FILE --live`: the lines as /ccav/get_routes batches; one JSON answer
+    per line, in order (INVALID_QUERY for a line that is no query, as offline)."""
+    import rclpy
+
+    from ccav_msgs.msg import RouteRequest
+    from ccav_msgs.srv import GetRoutes
+    from ccav_ros.qos import SERVICE_QOS
+    from ccav_ros.runtime import DiscoveryRangeNotSet, require_discovery_range
+    from ccav_ros.service_calls import CALL_ATTEMPTS, call_with_retries
+
+    if arguments.batch_size < 1:
+        print("ccav: route: --batch-size must be at least 1", file=sys.stderr)
+        return 2
+    try:
+        require_discovery_range()
+    except DiscoveryRangeNotSet as error:
+        print(f"ccav: {error}", file=sys.stderr)
+        return 2
+    source = sys.stdin if arguments.batch == "-" else open(arguments.batch)
+    with source:
+        queries = [_route_request(line, RouteRequest) for line in source if line.strip()]
+    valid = [q for q in queries if isinstance(q, RouteRequest)]
+    answers: list[dict] = []
+    rclpy.init()
+    node = rclpy.create_node("ccav_route_cli")
+    try:
+        client = node.create_client(GetRoutes, "/ccav/get_routes", qos_profile=SERVICE_QOS)
+        if valid and not client.wait_for_service(timeout_sec=arguments.timeout):
+            print(
+                "ccav: /ccav/get_routes is not available (is the graph running? ./ccav launch)",
+                file=sys.stderr,
+            )
+            return 2
+        for first in range(0, len(valid), arguments.batch_size):
+            chunk = valid[first : first + arguments.batch_size]
+            response = call_with_retries(
+                node,
+                client,
+                GetRoutes.Request(requests=chunk, omit_paths=True),
+                attempt_timeout_s=arguments.timeout / CALL_ATTEMPTS,
+            )
+            if response is None or response.status != GetRoutes.Response.STATUS_OK:
+                reason = "no response" if response is None else response.message
+                print(f"ccav: /ccav/get_routes: {reason}", file=sys.stderr)
+                return 2
+            answers += [_response_document(r) for r in response.responses]
+    finally:
+        node.destroy_node()
+        rclpy.shutdown()
+    answered = iter(answers)
+    for query in queries:
+        document = (
+            next(answered)
+            if isinstance(query, RouteRequest)
+            else {"status": "INVALID_QUERY", "message": str(query)}
+        )
+        print(json.dumps(document), flush=True)
+    return 0
+
+
+def _route_request(line: str, request_type: type):
+    """A batch line as a ccav_msgs/RouteRequest, or the InvalidRouteQuery saying why not (also
+    for values the message cannot hold: RIs that are not 64-bit integers, a gamma that is not a
+    number, a seed outside uint32; rosidl's C conversion would abort the process on them)."""
+    from ccav_core import offline
+
+    def integer(value: object, low: int, high: int) -> bool:
+        return isinstance(value, int) and not isinstance(value, bool) and low <= value < high
+
+    try:
+        query = offline.parse_query(line)
+    except offline.InvalidRouteQuery as error:
+        return error
+    seed, gamma = query.get("seed", 0), query["gamma_mbps"]
+    if not all(integer(query[end], -(2**63), 2**63) for end in ("start", "goal")):
+        return offline.InvalidRouteQuery("start and goal must be 64-bit integers (RI ids)")
+    if not integer(seed, 0, 2**32):
+        return offline.InvalidRouteQuery("seed must be an integer in [0, 2**32)")
+    if not isinstance(gamma, (int, float)) or isinstance(gamma, bool):
+        return offline.InvalidRouteQuery("gamma_mbps must be a number")
+    return request_type(
+        start_intersection=query["start"],
+        goal_intersection=query["goal"],
+        gamma_mbps=float(gamma),
+        algorithm=query.get("algorithm", ""),
+        seed=seed,
+    )
 
 
 def _cctc_figures(arguments: argparse.Namespace) -> int:

@@ -16,14 +16,18 @@ request uses them.
 from __future__ import annotations
 
 import math
+import threading
 import time
+from dataclasses import dataclass, field
 
 import numpy as np
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.action import ActionServer, CancelResponse
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.node import Node
 from rclpy.service_introspection import ServiceIntrospectionState
+from rclpy.task import Future
 
 from ccav_core.cells.types import CellMap
 from ccav_core.routing.facade import (
@@ -34,10 +38,20 @@ from ccav_core.routing.facade import (
     route,
     update_snapshot,
 )
-from ccav_core.routing.registry import DEFAULT_ALGORITHM
+from ccav_core.routing.registry import ALGORITHMS, DEFAULT_ALGORITHM
+from ccav_core.routing.tracking import (
+    Progress,
+    Reason,
+    TrackStatus,
+    arrived,
+    judge,
+    locate,
+    track_status_name,
+)
 from ccav_core.trust.validation import InvalidInput, MapBounds, bounded_name, check_cell_map
-from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap
-from ccav_msgs.srv import GetRoute
+from ccav_msgs.action import TrackRoute
+from ccav_msgs.msg import AvState, EffectiveSpeedMap, GammaCellMap, RouteResponse
+from ccav_msgs.srv import GetRoute, GetRoutes
 from ccav_ros.auth import Security
 from ccav_ros.conversions import (
     MAP_FRAME,
@@ -135,6 +149,7 @@ class RouterNode(Node):
         self._service.configure_introspection(
             self.get_clock(), STREAM_QOS, ServiceIntrospectionState.CONTENTS
         )
+        self._init_fleet_api(updates)
 
     def _set_snap_tolerance(self, tolerance_m: float) -> None:
         """Applies `snap_tolerance_m`: one assignment of (tolerance, the bounds grown by it)."""
@@ -155,6 +170,7 @@ class RouterNode(Node):
             return
         self._diagnostics.values["snapshot_build_s"] = f"{time.perf_counter() - started:.4f}"
         self._diagnostics.values["esm_revision"] = str(self._snapshot.esm_revision)
+        self._rejudge_tracks()
 
     def _on_cells(self, message: GammaCellMap) -> None:
         if not self._security.verify(message):
@@ -204,8 +220,12 @@ class RouterNode(Node):
     def _on_get_route(
         self, request: GetRoute.Request, response: GetRoute.Response
     ) -> GetRoute.Response:
+        # one consistent state for the whole query
+        return self._answer(request, response, self._snapshot, self._snap, publish=True)
+
+    def _answer(self, request, response, snapshot, snap, publish: bool, with_path: bool = True):
+        """Fills a GetRoute response or a RouteResponse (the same fields) on ``snapshot``."""
         started = time.perf_counter()
-        snapshot, snap = self._snapshot, self._snap  # one consistent state for the whole query
         try:
             algorithm = bounded_name(request.algorithm, "algorithm")
             start = self._endpoint(request.start_intersection, request.start_position, snap)
@@ -232,7 +252,7 @@ class RouterNode(Node):
                     request.seed,
                     bound,
                 )
-                self._fill(response, result)
+                self._fill(response, result, publish, with_path)
         except InvalidInput as error:  # the string is neither echoed nor logged
             self._diagnostics.increment(f"rejected_{error.reason}")
             self.get_logger().warn(f"refused a route request: {error}", throttle_duration_sec=5.0)
@@ -248,7 +268,7 @@ class RouterNode(Node):
         self._diagnostics.increment(f"requests_{route_status_name(response.status).lower()}")
         return response
 
-    def _fill(self, response: GetRoute.Response, result: RouteResult) -> None:
+    def _fill(self, response, result: RouteResult, publish: bool, with_path: bool) -> None:
         response.status = result.status.value
         response.message = result.message
         response.algorithm = result.algorithm
@@ -265,8 +285,275 @@ class RouterNode(Node):
         response.length_m = result.length_m
         response.covered_fraction = result.covered_fraction
         response.cell_sequence = list(result.cell_sequence)
-        response.path = route_path(self.scenario.network, result, self.get_clock().now().to_msg())
-        self._route_publisher.publish(response.path)
+        if with_path:
+            stamp = self.get_clock().now().to_msg()
+            response.path = route_path(self.scenario.network, result, stamp)
+        if publish:
+            self._route_publisher.publish(response.path)
+
+    # ------------------------------------------------------------------ fleet API
+    # /ccav/get_routes (batches on one snapshot) and /ccav/track_route (tracked routes that are
+    # re-judged on every new snapshot; the decisions are ccav_core.routing.tracking's).
+    def _init_fleet_api(self, updates: MutuallyExclusiveCallbackGroup) -> None:
+        self.max_batch_routes = declare(
+            self,
+            "max_batch_routes",
+            10_000,
+            "largest /ccav/get_routes batch answered; larger ones are refused whole [requests]",
+            min=1,
+            max=1_000_000,
+        )
+        self.reroute_min_saving_fraction = declare(
+            self,
+            "reroute_min_saving_fraction",
+            0.1,
+            "a tracked route is replaced by a faster feasible one only when it saves more than "
+            "this share of the remaining trip time [1]",
+            min=0.0,
+            max=1.0,
+        )
+        self.progress_timeout_s = declare(
+            self,
+            "progress_timeout_s",
+            30.0,
+            "a tracked route ends (PROGRESS_TIMEOUT) after this long without an AvState of "
+            "its AV [s, wall time]",
+            min=0.1,
+            max=1e6,
+        )
+        self.max_tracked_routes = declare(
+            self,
+            "max_tracked_routes",
+            10_000,
+            "tracked routes at once; a goal beyond it ends with TOO_MANY_GOALS [goals]",
+            min=1,
+            max=1_000_000,
+        )
+        self._batch_service = self.create_service(
+            GetRoutes,
+            "get_routes",
+            self._on_get_routes,
+            qos_profile=SERVICE_QOS,
+            callback_group=MutuallyExclusiveCallbackGroup(),
+        )
+        self._tracks: dict[tuple[str, int], _Track] = {}
+        self._tracks_lock = threading.Lock()  # tracks change in the updates group and in goals
+        self.create_subscription(
+            AvState, "av_states", self._on_av_state, STREAM_QOS, callback_group=updates
+        )
+        self.create_timer(1.0, self._expire_tracks, callback_group=updates)
+        self._track_server = ActionServer(
+            self,
+            TrackRoute,
+            "track_route",
+            execute_callback=self._execute_track,
+            cancel_callback=lambda _goal: CancelResponse.ACCEPT,
+            callback_group=ReentrantCallbackGroup(),
+        )
+
+    def _on_get_routes(
+        self, request: GetRoutes.Request, response: GetRoutes.Response
+    ) -> GetRoutes.Response:
+        started = time.perf_counter()
+        snapshot, snap = self._snapshot, self._snap  # one snapshot for the whole batch
+        count = len(request.requests)
+        if count > self.max_batch_routes:
+            response.status = GetRoutes.Response.STATUS_BATCH_TOO_LARGE
+            response.message = (
+                f"{count} requests in one batch; at most max_batch_routes = "
+                f"{self.max_batch_routes}: none answered"
+            )
+            self._diagnostics.increment("rejected_batch_too_large")
+            self.get_logger().warn(response.message, throttle_duration_sec=5.0)
+        else:
+            with_path = not request.omit_paths
+            response.responses = [
+                self._answer(r, RouteResponse(), snapshot, snap, False, with_path)
+                for r in request.requests
+            ]
+            response.status = GetRoutes.Response.STATUS_OK
+            response.message = f"{count} requests answered"
+            self._diagnostics.increment("batches_ok")
+        response.esm_revision = snapshot.esm_revision
+        response.planning_time_s = time.perf_counter() - started
+        return response
+
+    async def _execute_track(self, goal_handle) -> TrackRoute.Result:
+        """Plans the first route, then waits until the track ends (arrival, no continuation,
+        cancel, progress timeout); everything in between happens in the update callbacks."""
+        goal = goal_handle.request
+        track, result = self._start_track(goal)
+        if track is None:
+            self._diagnostics.increment(f"track_{track_status_name(result.status).lower()}")
+            goal_handle.abort()
+            return result
+        track.handle = goal_handle
+        goal_handle.publish_feedback(self._feedback(track, Reason.INITIAL, "first route", 0.0))
+        if arrived(self._snapshot, track.segment_ids, track.progress):  # start == goal
+            self._finish(track, TrackStatus.ARRIVED, "the start is the goal")
+        result = await track.done
+        self._diagnostics.increment(f"track_{track_status_name(result.status).lower()}")
+        if result.status == TrackStatus.ARRIVED:
+            goal_handle.succeed()
+        elif result.status == TrackStatus.CANCELED:
+            goal_handle.canceled()
+        else:
+            goal_handle.abort()
+        return result
+
+    def _start_track(self, goal) -> tuple[_Track | None, TrackRoute.Result]:
+        """A registered track with its first route, or None and the result saying why not."""
+        result = TrackRoute.Result()
+        try:
+            av_id = bounded_name(goal.av_id, "av_id")
+            algorithm = bounded_name(goal.algorithm, "algorithm") or DEFAULT_ALGORITHM
+        except InvalidInput as error:  # the string is neither echoed nor logged
+            self._diagnostics.increment(f"rejected_{error.reason}")
+            self.get_logger().warn(f"refused a track goal: {error}", throttle_duration_sec=5.0)
+            result.status, result.message = TrackStatus.INVALID_GOAL, str(error)
+            return None, result
+        entry = ALGORITHMS.get(algorithm)
+        key = (av_id, int(goal.trip_id))
+        with self._tracks_lock:
+            refusal = (
+                "algorithm is not communication-constrained: nothing to track"
+                if entry is not None and not entry.is_cc
+                else "this av_id and trip_id are already tracked"
+                if key in self._tracks
+                else ""
+            )
+            if refusal:
+                result.status, result.message = TrackStatus.INVALID_GOAL, refusal
+            elif len(self._tracks) >= self.max_tracked_routes:
+                result.status = TrackStatus.TOO_MANY_GOALS
+                result.message = f"already tracking max_tracked_routes = {self.max_tracked_routes}"
+            else:
+                first = route(
+                    self._snapshot,
+                    goal.start_intersection,
+                    goal.goal_intersection,
+                    goal.gamma_mbps,
+                    algorithm,
+                )
+                result.status, result.message = first.status.value, first.message
+                if first.status is RouteStatus.OK:
+                    track = _Track(key, goal, algorithm, first, self._wall_s())
+                    self._tracks[key] = track
+                    return track, result
+        self._diagnostics.increment("rejected_track_goal")
+        self.get_logger().warn(f"refused a track goal: {result.message}", throttle_duration_sec=5.0)
+        return None, result
+
+    def _feedback(self, track: _Track, reason: Reason, message: str, saved_s: float):
+        network = self.scenario.network
+        rest = track.segment_ids[track.progress.index :]
+        feedback = TrackRoute.Feedback(reason=int(reason), message=message, saved_s=saved_s)
+        feedback.route_revision = track.revision
+        feedback.segment_ids = list(rest)
+        feedback.intersection_ids = (
+            [int(network.segment_from[rest[0]]), *network.segment_to[list(rest)].tolist()]
+            if rest
+            else [int(track.goal.goal_intersection)]
+        )
+        feedback.remaining_duration_s = track.remaining_s
+        feedback.cell_map_revision = track.cell_map_revision
+        feedback.esm_revision = self._snapshot.esm_revision
+        return feedback
+
+    def _on_av_state(self, message: AvState) -> None:
+        track = self._tracks.get((message.av_id, message.trip_id))
+        if track is None:
+            return
+        index = locate(track.segment_ids, track.progress, message.segment_id)
+        if index is None or not math.isfinite(message.offset_m):
+            self._diagnostics.increment("rejected_off_route_progress")
+            return
+        track.progress = Progress(index, message.offset_m)
+        track.progress_wall_s = self._wall_s()
+        if arrived(self._snapshot, track.segment_ids, track.progress):
+            self._finish(track, TrackStatus.ARRIVED, "arrived at the goal")
+
+    def _rejudge_tracks(self) -> None:
+        """Re-judges every tracked route on the new snapshot (paper's CC condition)."""
+        snapshot = self._snapshot
+        for track in list(self._tracks.values()):
+            if track.handle is None:
+                continue  # its first feedback is not out yet
+            if track.handle.is_cancel_requested:
+                self._finish(track, TrackStatus.CANCELED, "canceled")
+                continue
+            verdict = judge(
+                snapshot,
+                track.segment_ids,
+                track.progress,
+                int(track.goal.goal_intersection),
+                track.goal.gamma_mbps,
+                track.algorithm,
+                self.reroute_min_saving_fraction,
+            )
+            if verdict.no_continuation:
+                self._finish(track, TrackStatus.NO_CONTINUATION, verdict.message)
+            elif verdict.reason is not None:
+                track.segment_ids = verdict.segment_ids
+                track.revision += 1
+                track.remaining_s = verdict.remaining_s
+                track.cell_map_revision = verdict.candidate.cell_map_revision
+                self._diagnostics.increment(f"reroutes_{verdict.reason.name.lower()}")
+                track.handle.publish_feedback(
+                    self._feedback(track, verdict.reason, verdict.message, verdict.saved_s)
+                )
+
+    def _expire_tracks(self) -> None:
+        now_s = self._wall_s()
+        for track in list(self._tracks.values()):
+            if track.handle is not None and track.handle.is_cancel_requested:
+                self._finish(track, TrackStatus.CANCELED, "canceled")
+            elif now_s - track.progress_wall_s > self.progress_timeout_s:
+                self._finish(
+                    track,
+                    TrackStatus.PROGRESS_TIMEOUT,
+                    f"no AvState of {track.key[0]} trip {track.key[1]} for "
+                    f"{self.progress_timeout_s:g} s",
+                )
+
+    def _finish(self, track: _Track, status: int, message: str) -> None:
+        with self._tracks_lock:
+            if self._tracks.pop(track.key, None) is None:
+                return
+        track.done.set_result(
+            TrackRoute.Result(
+                status=status,
+                message=message,
+                segment_ids=list(track.segment_ids),
+                reroutes=track.revision,
+            )
+        )
+
+    def _wall_s(self) -> float:
+        return time.monotonic()
+
+
+@dataclass(eq=False)
+class _Track:
+    """One tracked route: the goal, the full route sent last (start first), the AV's progress."""
+
+    key: tuple[str, int]
+    goal: TrackRoute.Goal
+    algorithm: str
+    first: RouteResult
+    progress_wall_s: float
+    handle: object | None = None
+    segment_ids: tuple[int, ...] = ()
+    progress: Progress = Progress(0, 0.0)
+    revision: int = 0
+    remaining_s: float = 0.0
+    cell_map_revision: int = 0
+    done: Future = field(default_factory=Future)  # set once, with the TrackRoute result
+
+    def __post_init__(self) -> None:
+        self.segment_ids = self.first.segment_ids
+        self.remaining_s = self.first.trip_duration_s
+        self.cell_map_revision = self.first.cell_map_revision
 
 
 def _finite(value: float) -> float:

@@ -1,0 +1,200 @@
+"""Tracked routes: the decisions behind /ccav/track_route (no ROS imports).
+
+A tracked route is the full RS sequence the AV was sent (start first); its progress is the index
+of the RS it is on and the offset along it. When the routing snapshot changes (a new cell map or
+ESM), ``judge`` decides whether the AV keeps its route, gets a new one, or has no feasible
+continuation:
+
+- the *remaining route* is the RSs after the current one (the AV cannot leave the RS it is on);
+  it is *feasible* when every point of it lies inside some γ-rate cell of the map the request
+  is served on (paper, section III: a CC route lies inside the cells everywhere);
+- a *candidate* is the facade's route on the new snapshot from the end RI of the current RS to
+  the goal, usable only when the move from the current RS onto its first RS is allowed;
+- an infeasible remaining route is replaced by a usable candidate (``Reason.INFEASIBLE``), or
+  ends the tracking when there is none; a feasible one is replaced only when a usable candidate
+  saves more than ``min_saving_fraction`` of the remaining trip time (``Reason.FASTER``).
+"""
+
+from __future__ import annotations
+
+import bisect
+import math
+from dataclasses import dataclass
+from enum import IntEnum
+
+import numpy as np
+
+from ccav_core.routing.facade import (
+    GAMMA_TOLERANCE_MBPS,
+    MapRouting,
+    RouteResult,
+    RouteStatus,
+    RoutingSnapshot,
+    route,
+)
+
+COVERED_TOLERANCE = 1e-9  # a segment whose covered share is within this of 1 is inside the cells
+ARRIVAL_TOLERANCE_M = 1e-6
+
+
+class TrackStatus(IntEnum):
+    """Result of a tracked route beyond RouteStatus (whose values it shares for a first route
+    that cannot be planned); values equal ccav_msgs/action/TrackRoute result STATUS_*."""
+
+    ARRIVED = 0  # = RouteStatus.OK
+    NO_CONTINUATION = 12
+    CANCELED = 13
+    PROGRESS_TIMEOUT = 14
+    TOO_MANY_GOALS = 15
+    INVALID_GOAL = 16
+
+
+def track_status_name(code: int) -> str:
+    """'ARRIVED', 'NO_ROUTE', ... for a TrackRoute result status (the code itself when unknown)."""
+    for enum in (TrackStatus, RouteStatus):
+        try:
+            return enum(code).name
+        except ValueError:
+            continue
+    return str(code)
+
+
+class Reason(IntEnum):
+    """Why a route is sent; values equal ccav_msgs/action/TrackRoute feedback REASON_*."""
+
+    INITIAL = 0
+    INFEASIBLE = 1
+    FASTER = 2
+
+
+@dataclass(frozen=True)
+class Progress:
+    """Where the AV is on its tracked route: RS index into the route, offset along that RS."""
+
+    index: int
+    offset_m: float
+
+
+@dataclass(frozen=True)
+class Judgement:
+    """Outcome of ``judge``: ``reason`` None keeps the route; with a reason, ``segment_ids`` is
+    the new full route (unchanged up to and including the current RS) and ``candidate`` the
+    facade's answer for its continuation; ``no_continuation`` ends the tracking."""
+
+    reason: Reason | None
+    message: str
+    segment_ids: tuple[int, ...] = ()
+    candidate: RouteResult | None = None
+    remaining_s: float = math.nan  # of the route kept or sent, from the AV's position
+    saved_s: float = 0.0  # REASON_FASTER: remaining time saved
+    no_continuation: bool = False
+
+
+def locate(segment_ids: tuple[int, ...], progress: Progress, segment_id: int) -> int | None:
+    """Index of the AV's reported RS on its route: the first occurrence at or after its last
+    known index (routes never go back), None when the RS is not ahead on the route."""
+    for index in range(max(progress.index, 0), len(segment_ids)):
+        if segment_ids[index] == segment_id:
+            return index
+    return None
+
+
+def arrived(snapshot: RoutingSnapshot, segment_ids: tuple[int, ...], progress: Progress) -> bool:
+    """True when the AV is at the end of the route's last RS (an empty route: at once)."""
+    if not segment_ids:
+        return True
+    last = len(segment_ids) - 1
+    length_m = float(snapshot.network.segment_length_m[segment_ids[last]])
+    return progress.index == last and progress.offset_m >= length_m - ARRIVAL_TOLERANCE_M
+
+
+def served_map(snapshot: RoutingSnapshot, gamma_mbps: float) -> MapRouting | None:
+    """The map a request for ``gamma_mbps`` is served on (the smallest gamma >= it), as in the
+    facade; None when there is none."""
+    gammas = snapshot.gammas_mbps
+    first = bisect.bisect_left(gammas, gamma_mbps - GAMMA_TOLERANCE_MBPS)
+    return snapshot.maps[first] if first < len(gammas) else None
+
+
+def remaining_feasible(
+    prepared: MapRouting, segment_ids: tuple[int, ...], progress: Progress
+) -> bool:
+    """True when every RS after the current one lies wholly inside the map's cells."""
+    rest = np.asarray(segment_ids[progress.index + 1 :], dtype=np.int64)
+    covered = prepared.layered.segment_covered_fraction[rest]
+    return bool(np.all(covered >= 1.0 - COVERED_TOLERANCE))
+
+
+def remaining_duration_s(
+    snapshot: RoutingSnapshot, segment_ids: tuple[int, ...], progress: Progress
+) -> float:
+    """Trip time from the AV's position to the route's end at the snapshot's ESM speeds."""
+    if not segment_ids:
+        return 0.0
+    seg = np.asarray(segment_ids[progress.index :], dtype=np.int64)
+    length_m = snapshot.network.segment_length_m[seg].astype(np.float64)
+    length_m[0] = max(length_m[0] - progress.offset_m, 0.0)
+    return float(np.sum(length_m / snapshot.esm_speeds_mps[seg]))
+
+
+def judge(
+    snapshot: RoutingSnapshot,
+    segment_ids: tuple[int, ...],
+    progress: Progress,
+    goal: int,
+    gamma_mbps: float,
+    algorithm: str,
+    min_saving_fraction: float,
+) -> Judgement:
+    """Keep, replace or end a tracked route on ``snapshot`` (see the module docstring)."""
+    prepared = served_map(snapshot, gamma_mbps)
+    if prepared is None or not segment_ids:
+        return Judgement(None, "no cell map for this gamma, or nothing left to drive: route kept")
+    current = segment_ids[progress.index]
+    kept_s = remaining_duration_s(snapshot, segment_ids, progress)
+    feasible = remaining_feasible(prepared, segment_ids, progress)
+    head = int(snapshot.network.segment_to[current])
+    candidate = route(snapshot, head, goal, gamma_mbps, algorithm)
+    usable = candidate.status is RouteStatus.OK and _move_allowed(
+        snapshot, current, candidate.segment_ids
+    )
+    if not usable:
+        if feasible:
+            return Judgement(None, "remaining route still inside the cells", remaining_s=kept_s)
+        why = candidate.message if candidate.status is not RouteStatus.OK else "forbidden turn"
+        return Judgement(
+            None,
+            f"the remaining route leaves the gamma-rate cells and no feasible continuation "
+            f"exists from RI {head}: {why}",
+            remaining_s=kept_s,
+            no_continuation=True,
+        )
+    new_ids = (*segment_ids[: progress.index + 1], *candidate.segment_ids)
+    new_s = remaining_duration_s(snapshot, new_ids, progress)
+    if not feasible:
+        return Judgement(
+            Reason.INFEASIBLE,
+            f"the remaining route leaves the gamma-rate cells of gamma "
+            f"{prepared.gamma_mbps:g} Mbit/s: re-routed from RI {head}",
+            new_ids,
+            candidate,
+            new_s,
+            kept_s - new_s,
+        )
+    saved_s = kept_s - new_s
+    if new_ids != segment_ids and saved_s > min_saving_fraction * kept_s:
+        return Judgement(
+            Reason.FASTER,
+            f"a feasible route {saved_s:.1f} s faster ({saved_s / kept_s:.0%} of the remaining "
+            f"{kept_s:.1f} s; threshold {min_saving_fraction:.0%})",
+            new_ids,
+            candidate,
+            new_s,
+            saved_s,
+        )
+    return Judgement(None, "remaining route still inside the cells", remaining_s=kept_s)
+
+
+def _move_allowed(snapshot: RoutingSnapshot, current: int, continuation: tuple[int, ...]) -> bool:
+    """True when the continuation may follow the current RS (an empty one: the goal is its end)."""
+    return not continuation or snapshot.network.forbidden_moves([current, continuation[0]]) == 0

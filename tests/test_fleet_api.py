@@ -1,0 +1,342 @@
+"""The router's fleet API over ROS: /ccav/get_routes (bounded batches, statuses like the core's,
+one snapshot per batch) and /ccav/track_route (a cell shrinking under a tracked route sends the
+new route as feedback; arrival, cancel, no feasible continuation and bad goals end with a
+status)."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import os
+import subprocess
+import sys
+import threading
+
+import pytest
+from conftest import SMALL_SCENARIO, spin_until
+from rclpy.action import ActionClient
+
+from ccav_bringup.launcher import NodeSpec, find_executable
+from ccav_core.cells.model_cells import cells_from_model
+from ccav_core.cells.types import CellMap
+from ccav_core.model.scenario import load_scenario
+from ccav_core.routing.facade import build_snapshot, route, update_snapshot
+from ccav_core.routing.tracking import Progress, Reason, TrackStatus, judge
+from ccav_msgs.action import TrackRoute
+from ccav_msgs.msg import AvState, GammaCellMap, RouteRequest
+from ccav_msgs.srv import GetRoutes
+from ccav_ros.conversions import cell_map_to_msg, gamma_topic
+from ccav_ros.qos import MAP_QOS, STREAM_QOS
+from ccav_ros.service_calls import call_with_retries
+
+pytestmark = pytest.mark.ros
+MAX_BATCH = 200
+SCENARIO = load_scenario(str(SMALL_SCENARIO))
+
+
+def model_maps(revision: int) -> list[CellMap]:
+    radio = SCENARIO.radio_model()
+    return [
+        cells_from_model(
+            SCENARIO.network,
+            radio,
+            SCENARIO.bs_xy_m,
+            SCENARIO.esm_speeds_mps,
+            g,
+            SCENARIO.epsilon,
+            SCENARIO.bin_length_m,
+            revision=revision,
+        )
+        for g in SCENARIO.gamma_levels_mbps
+    ]
+
+
+MAPS = model_maps(1)
+SNAPSHOT = build_snapshot(SCENARIO.network, SCENARIO.esm_speeds_mps, MAPS)
+COVERED = sorted(set().union(*(c.intersections for c in MAPS[1].cells)))
+
+
+@pytest.fixture
+def router(ros_probe, tmp_path):
+    """The router on the small scenario, with every model cell map published to it."""
+    spec = NodeSpec(
+        "ccav_router",
+        "router_node",
+        "",
+        "router",
+        parameters={
+            "scenario": str(SMALL_SCENARIO),
+            "max_batch_routes": MAX_BATCH,
+            "progress_timeout_s": 600.0,
+        },
+    )
+    process = subprocess.Popen(
+        [find_executable(spec.package, spec.executable), *spec.ros_args()],
+        env=dict(os.environ),
+        stdout=open(tmp_path / "router.log", "w"),
+        stderr=subprocess.STDOUT,
+    )
+    publishers = {
+        m.gamma_mbps: ros_probe.create_publisher(
+            GammaCellMap, f"/ccav/{gamma_topic(m.gamma_mbps)}", MAP_QOS
+        )
+        for m in MAPS
+    }
+    for cell_map in MAPS:
+        publish_map(ros_probe, publishers, cell_map)
+    client = ros_probe.create_client(GetRoutes, "/ccav/get_routes")
+    assert spin_until(ros_probe, client.service_is_ready, what="the batch service")
+    start, goal = COVERED[0], COVERED[-1]
+    spin_until(  # the maps arrived
+        ros_probe,
+        lambda: batch(ros_probe, client, [request(start, goal)]).responses[0].status == 0,
+        what="a route once the maps arrived",
+    )
+    yield client, publishers
+    process.terminate()
+    assert process.wait(timeout=30) == 0, (tmp_path / "router.log").read_text()
+
+
+def publish_map(node, publishers, cell_map: CellMap) -> None:
+    stamp = node.get_clock().now().to_msg()
+    publishers[cell_map.gamma_mbps].publish(
+        cell_map_to_msg(cell_map, stamp, SCENARIO.bin_length_m, 0)
+    )
+
+
+def request(start: int, goal: int, gamma: float = 55.0, algorithm: str = "") -> RouteRequest:
+    return RouteRequest(
+        start_intersection=start, goal_intersection=goal, gamma_mbps=gamma, algorithm=algorithm
+    )
+
+
+def batch(node, client, requests, omit_paths: bool = False) -> GetRoutes.Response:
+    answer = call_with_retries(
+        node,
+        client,
+        GetRoutes.Request(requests=requests, omit_paths=omit_paths),
+        attempt_timeout_s=20.0,
+    )
+    assert answer is not None, "no batch response in 3 attempts of 20 s"
+    return answer
+
+
+def test_batch_answers_like_the_core_and_refuses_oversized_batches(ros_probe, router) -> None:
+    client, _ = router
+    n = SCENARIO.network.n_intersections
+    queries = [(COVERED[i], COVERED[-1 - i], 55.0, "") for i in range(len(COVERED))]
+    queries += [
+        (10**6, 0, 55.0, ""),
+        (0, -7, 55.0, ""),
+        (0, 1, math.nan, ""),
+        (0, 1, 500.0, ""),
+        (0, 1, 55.0, "teleport"),
+        (0, n - 1, 55.0, "shortest_time"),
+    ]
+    answer = batch(ros_probe, client, [request(*q) for q in queries])
+    assert answer.status == GetRoutes.Response.STATUS_OK and answer.message
+    assert len(answer.responses) == len(queries)
+    for (start, goal, gamma, algorithm), response in zip(queries, answer.responses):
+        expected = route(SNAPSHOT, start, goal, gamma, algorithm)
+        assert response.status == expected.status.value, (start, goal, gamma, algorithm)
+        assert response.message
+        assert list(response.segment_ids) == list(expected.segment_ids)
+        if expected.status.name == "OK" and expected.segment_ids:
+            assert response.trip_duration_s == pytest.approx(expected.trip_duration_s)
+            assert len(response.path.poses) >= len(response.segment_ids) + 1
+    lean = batch(ros_probe, client, [request(*queries[0][:2])], omit_paths=True)
+    assert lean.responses[0].status == 0 and not lean.responses[0].path.poses
+    assert list(lean.responses[0].segment_ids) == list(answer.responses[0].segment_ids)
+
+    too_large = batch(ros_probe, client, [request(0, 1)] * (MAX_BATCH + 1))
+    assert too_large.status == GetRoutes.Response.STATUS_BATCH_TOO_LARGE
+    assert not too_large.responses and str(MAX_BATCH) in too_large.message
+    assert batch(ros_probe, client, [request(0, 1)] * MAX_BATCH).status == 0  # at the bound: fine
+    assert batch(ros_probe, client, []).status == 0
+
+
+def test_cli_route_batch_live_uses_get_routes(ros_probe, router, tmp_path) -> None:
+    start, goal = COVERED[0], COVERED[-1]
+    lines = [
+        json.dumps({"start": start, "goal": goal, "gamma_mbps": 55.0}),
+        "not json",
+        json.dumps({"start": "x", "goal": goal, "gamma_mbps": 55.0}),
+        json.dumps({"start": 10**6, "goal": goal, "gamma_mbps": 55.0, "algorithm": "greedy"}),
+        json.dumps({"start": goal, "goal": start, "gamma_mbps": 55.0}),
+    ]
+    queries = tmp_path / "queries.jsonl"
+    queries.write_text("\n".join(lines) + "\n")
+    command = [sys.executable, "-m", "ccav_bringup.cli", "route", "--batch", str(queries)]
+    live = subprocess.run(
+        [*command, "--live", "--batch-size", "2", "--timeout", "60"],
+        capture_output=True,
+        text=True,
+        env=dict(os.environ),
+        timeout=120,
+    )
+    assert live.returncode == 0, live.stderr
+    answers = [json.loads(line) for line in live.stdout.splitlines()]
+    assert [a["status"] for a in answers] == [
+        "OK",
+        "INVALID_QUERY",
+        "INVALID_QUERY",
+        "UNKNOWN_START",
+        route(SNAPSHOT, goal, start, 55.0).status.name,
+    ]
+    assert answers[0]["segments"] == list(route(SNAPSHOT, start, goal, 55.0).segment_ids)
+
+
+def test_every_batch_is_answered_on_one_snapshot(ros_probe, router) -> None:
+    """Cell maps of changing revisions arrive while batches are answered: each batch's answers
+    carry one revision, and the revisions do change between batches."""
+    client, publishers = router
+    stop = threading.Event()
+    maps = [dataclasses.replace(MAPS[1], revision=r) for r in range(10, 14)]
+
+    def churn() -> None:
+        i = 0
+        while not stop.is_set():
+            publish_map(ros_probe, publishers, maps[i % len(maps)])
+            i += 1
+            stop.wait(0.005)
+
+    start, goal = COVERED[0], COVERED[-1]
+    thread = threading.Thread(target=churn)
+    thread.start()
+    seen = set()
+    try:
+        for _ in range(15):
+            answer = batch(ros_probe, client, [request(start, goal)] * MAX_BATCH, omit_paths=True)
+            revisions = {r.cell_map_revision for r in answer.responses}
+            assert len(revisions) == 1, revisions
+            seen |= revisions
+    finally:
+        stop.set()
+        thread.join()
+    assert len(seen) > 1, "the cell map never changed between batches"
+
+
+def erased(cell_map: CellMap, segment: int) -> CellMap:
+    """The map with one RS taken out of every cell (its runs and the core nodes on it), as a
+    report stream erasing that stretch would."""
+    cells = tuple(
+        dataclasses.replace(
+            cell,
+            segments=tuple(s for s in cell.segments if s.segment_id != segment),
+            full_segments=cell.full_segments - {segment},
+            core_nodes=tuple(q for q in cell.core_nodes if q.segment_id != segment),
+        )
+        for cell in cell_map.cells
+    )
+    return dataclasses.replace(cell_map, cells=cells, revision=cell_map.revision + 1)
+
+
+def track_pair():
+    """A start/goal pair and an RS of its route (after the first) whose erasure re-routes it,
+    by the core's decision (ccav_core.routing.tracking.judge)."""
+    for start in COVERED:
+        for goal in reversed(COVERED):
+            first = route(SNAPSHOT, start, goal, 55.0)
+            for segment in first.segment_ids[1:]:
+                changed = update_snapshot(
+                    SNAPSHOT, cell_maps=[MAPS[0], erased(MAPS[1], segment), MAPS[2]]
+                )
+                verdict = judge(changed, first.segment_ids, Progress(0, 0.0), goal, 55.0, "", 0.1)
+                if verdict.reason is Reason.INFEASIBLE:
+                    return start, goal, first, segment, verdict
+    raise AssertionError("no RS erasure re-routes any covered pair of the small scenario")
+
+
+class Tracker:
+    """An action client collecting one goal's feedback."""
+
+    def __init__(self, node) -> None:
+        self.node = node
+        self.client = ActionClient(node, TrackRoute, "/ccav/track_route")
+        assert spin_until(node, self.client.server_is_ready, what="the track_route server")
+
+    def send(self, start: int, goal: int, trip_id: int, av_id: str = "av_1", **fields):
+        feedback = []
+        goal_future = self.client.send_goal_async(
+            TrackRoute.Goal(
+                start_intersection=start,
+                goal_intersection=goal,
+                gamma_mbps=fields.pop("gamma", 55.0),
+                av_id=av_id,
+                trip_id=trip_id,
+                **fields,
+            ),
+            feedback_callback=lambda message: feedback.append(message.feedback),
+        )
+        handle = spin_until(self.node, lambda: goal_future.done() and goal_future.result())
+        assert handle.accepted
+        return handle, handle.get_result_async(), feedback
+
+    def result(self, result_future):
+        return spin_until(self.node, lambda: result_future.done() and result_future.result()).result
+
+
+def test_a_cell_shrinking_under_a_tracked_route_reroutes_then_it_arrives(ros_probe, router) -> None:
+    _, publishers = router
+    start, goal, first, segment, verdict = track_pair()
+    tracker = Tracker(ros_probe)
+    states = ros_probe.create_publisher(AvState, "/ccav/av_states", STREAM_QOS)
+    handle, result_future, feedback = tracker.send(start, goal, trip_id=1)
+    spin_until(ros_probe, lambda: feedback, what="the first route")
+    assert feedback[0].reason == TrackRoute.Feedback.REASON_INITIAL
+    assert list(feedback[0].segment_ids) == list(first.segment_ids)
+    assert feedback[0].intersection_ids[0] == start and feedback[0].intersection_ids[-1] == goal
+
+    publish_map(ros_probe, publishers, erased(MAPS[1], segment))
+    spin_until(ros_probe, lambda: len(feedback) > 1, what="the re-route")
+    new = feedback[1]
+    assert new.reason == TrackRoute.Feedback.REASON_INFEASIBLE and new.message
+    assert tuple(new.segment_ids) == verdict.segment_ids and segment not in new.segment_ids
+    assert new.route_revision == 1 and new.cell_map_revision == MAPS[1].revision + 1
+    assert new.remaining_duration_s == pytest.approx(verdict.remaining_s)
+
+    last = new.segment_ids[-1]
+    for index in (0, len(new.segment_ids) - 1):  # progress, then arrival at the goal
+        state = AvState(av_id="av_1", trip_id=1, segment_id=new.segment_ids[index])
+        state.offset_m = float(SCENARIO.network.segment_length_m[last]) if index else 0.0
+        states.publish(state)
+    result = tracker.result(result_future)
+    assert result.status == TrackStatus.ARRIVED and result.reroutes == 1
+    assert tuple(result.segment_ids) == verdict.segment_ids
+
+
+def test_cancel_no_continuation_and_bad_goals_end_with_a_status(ros_probe, router) -> None:
+    _, publishers = router
+    tracker = Tracker(ros_probe)
+    start, goal = COVERED[0], COVERED[-1]
+    handle, canceled, _ = tracker.send(start, goal, trip_id=2)
+    cancel = handle.cancel_goal_async()
+    spin_until(ros_probe, cancel.done, what="the cancel answer")
+    assert tracker.result(canceled).status == TrackStatus.CANCELED
+
+    n = SCENARIO.network.n_intersections
+    for fields, status in (
+        (dict(start=n + 5), TrackRoute.Result.STATUS_UNKNOWN_START),
+        (dict(av_id="x" * 100), TrackStatus.INVALID_GOAL),
+        (dict(algorithm="shortest_time"), TrackStatus.INVALID_GOAL),
+        (dict(algorithm="teleport"), TrackRoute.Result.STATUS_UNKNOWN_ALGORITHM),
+        (dict(gamma=math.inf), TrackRoute.Result.STATUS_INVALID_GAMMA),
+    ):
+        args = dict(start=start, goal=goal, trip_id=3) | fields
+        _, result_future, _ = tracker.send(args.pop("start"), args.pop("goal"), **args)
+        result = tracker.result(result_future)
+        assert result.status == status and result.message, fields
+
+    _, dead_end, feedback = tracker.send(start, goal, trip_id=4)
+    spin_until(ros_probe, lambda: feedback, what="the first route")
+    empty = tuple(
+        dataclasses.replace(
+            c, intersections=frozenset(), segments=(), full_segments=frozenset(), core_nodes=()
+        )
+        for c in MAPS[1].cells
+    )  # every cell gone
+    publish_map(ros_probe, publishers, dataclasses.replace(MAPS[1], cells=empty, revision=50))
+    result = tracker.result(dead_end)
+    assert result.status == TrackStatus.NO_CONTINUATION and "no feasible" in result.message
+    assert len(feedback) == 1  # no new route was sent
