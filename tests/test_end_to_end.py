@@ -48,7 +48,7 @@ def test_demo_graph_records_a_bag_that_replays_into_trips(ros_domain, tmp_path) 
     counts = {t.topic: t.message_count for t in info.topics}
     assert info.complete
     assert counts["/ccav/trip_results"] == TRIPS * len(ALGORITHMS)
-    assert counts["/ccav/get_route/_service_event"] >= 2 * TRIPS * len(ALGORITHMS)
+    assert counts["/ccav/get_routes/_service_event"] >= 2  # the fleet plans in batches
     assert counts["/ccav/av_states"] > 0 and counts["/ccav/rate_report_batches"] > 0
     assert counts["/ccav/cell_maps/gamma_55"] >= 1 and counts["/ccav/esm"] >= 1
 

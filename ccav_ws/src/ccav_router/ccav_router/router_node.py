@@ -336,6 +336,9 @@ class RouterNode(Node):
             qos_profile=SERVICE_QOS,
             callback_group=MutuallyExclusiveCallbackGroup(),
         )
+        self._batch_service.configure_introspection(  # recorded, like /ccav/get_route
+            self.get_clock(), STREAM_QOS, ServiceIntrospectionState.CONTENTS
+        )
         self._tracks: dict[tuple[str, int], _Track] = {}
         self._tracks_lock = threading.Lock()  # tracks change in the updates group and in goals
         self.create_subscription(

@@ -11,8 +11,9 @@ per bin; ccav_core.sim.fleet.survey_segments; batched on /ccav/rate_report_batch
 the cell map and the ESM have converged (the rate map has received and judged every survey report,
 by its /diagnostics; then a cell map at the latest ESM, neither changed for `settle_s`) -> trips:
 the same random start/goal pairs (both inside the converged cells) for each algorithm, routed over
-/ccav/get_route, driven at the ESM speeds (never above the v* that the controller of a segment's
-serving BS publishes on /ccav/bs_<id>/cell_control), with /ccav/av_states, reports and, at the end,
+/ccav/get_routes (the trips that fit the free slots, in one batch on one routing snapshot), driven
+at the ESM speeds (never above the v* that the controller of a segment's serving BS publishes
+on /ccav/bs_<id>/cell_control), with /ccav/av_states, reports and, at the end,
 /ccav/trip_results (P_c from the radio model at the speeds driven) -> done: the process exits 0 so
 the launcher stops the graph."""
 
@@ -44,9 +45,11 @@ from ccav_msgs.msg import (
     GammaCellMap,
     RateReport,
     RateReportArray,
+    RouteRequest,
+    RouteResponse,
     TripResult,
 )
-from ccav_msgs.srv import GetRoute
+from ccav_msgs.srv import GetRoutes
 from ccav_ros.auth import Security, relay_of
 from ccav_ros.conversions import (
     InvalidCellMap,
@@ -63,6 +66,9 @@ from ccav_ros.scenario_param import declare_gamma, declare_scenario
 from ccav_ros.service_calls import CALL_ATTEMPTS
 
 ACK_TIMEOUT_S = 10.0
+FLEET_BATCH_ROUTES = (
+    1000  # trips routed per /ccav/get_routes call (the router's default bound: 10,000)
+)
 
 
 def _names(algorithms: list[str]) -> str | None:
@@ -215,7 +221,7 @@ class FleetNode(Node):
         self.cell_map: GammaCellMap | None = None
         self._cells_changed_wall_s = 0.0
         self._queue: list[tuple[str, int, str, int, int]] = []
-        self._pending: dict[str, tuple] = {}
+        self._batch: tuple | None = None  # (trips, future, sent wall s, attempt) in flight
         self.results: list[TripRecord] = []
         self._diagnostics = DiagnosticCounters(self)
         self._bounds = MapBounds.of(self.scenario.network, 0.0)
@@ -225,7 +231,7 @@ class FleetNode(Node):
         self._reports = tunable_publisher(self, RateReportArray, "rate_report_batches", REPORT_QOS)
         self._states = tunable_publisher(self, AvState, "av_states", STREAM_QOS)
         self._results = self.create_publisher(TripResult, "trip_results", STREAM_QOS)
-        self._router = self.create_client(GetRoute, "get_route", qos_profile=SERVICE_QOS)
+        self._router = self.create_client(GetRoutes, "get_routes", qos_profile=SERVICE_QOS)
         # the scenario itself, road network file and BS sites embedded, so that a recording
         # can be evaluated alone, anywhere (ccav eval)
         self.create_publisher(String, "scenario", MAP_QOS).publish(
@@ -442,57 +448,16 @@ class FleetNode(Node):
         self.phase = Phase.TRIPS
 
     def _trips_tick(self) -> None:
-        while (
-            self._queue and len(self.fleet.active) + len(self._pending) < self.max_concurrent_trips
-        ):
-            if not self._router.service_is_ready():
-                break
-            av_id, trip_id, algorithm, start, goal = self._queue.pop(0)
-            self._request_route(av_id, trip_id, algorithm, start, goal, attempt=1)
-        for av_id, (trip_id, algorithm, start, goal, future, sent_s, attempt) in list(
-            self._pending.items()
-        ):
-            if future.done():
-                response = future.result()
-            elif self._wall_s() - sent_s <= self.route_timeout_s:
-                continue
-            else:
-                self._router.remove_pending_request(future)
-                if attempt < CALL_ATTEMPTS:  # a response can be lost while the reply path is
-                    self._diagnostics.increment("route_request_retries")  # still being discovered
-                    self._request_route(av_id, trip_id, algorithm, start, goal, attempt + 1)
-                    continue
-                response = None
-            del self._pending[av_id]
-            if response is not None and response.status == GetRoute.Response.STATUS_OK:
-                self.fleet.start_trip(
-                    av_id,
-                    trip_id,
-                    algorithm,
-                    start,
-                    goal,
-                    response.trip_duration_s,
-                    list(response.segment_ids),
-                    self.driven_speeds_mps(),
-                    self.t_s,
-                )
-            else:
-                reason = (
-                    "no response"
-                    if response is None
-                    else f"status {response.status}: {response.message}"
-                )
-                self._record(
-                    TripRecord(
-                        av_id, trip_id, algorithm, start, goal, math.nan, math.nan, 0.0, 0.0, ()
-                    ),
-                    route_found=False,
-                )
-                self._diagnostics.increment(f"no_route_{algorithm}")
-                self.get_logger().debug(f"{av_id}: {reason}")
+        room = self.max_concurrent_trips - len(self.fleet.active)
+        if self._batch is None and self._queue and room > 0 and self._router.service_is_ready():
+            planned = self._queue[: min(room, FLEET_BATCH_ROUTES)]
+            del self._queue[: len(planned)]
+            self._request_routes(planned, attempt=1)
+        if self._batch is not None:
+            self._collect_routes()
         out = self.fleet.step(self.t_s)
         self._publish_step(out)
-        if not self._queue and not self._pending and not self.fleet.active:
+        if not self._queue and self._batch is None and not self.fleet.active:
             self.phase = Phase.DONE
             self.get_logger().info(f"all {len(self.results)} trips done")
             if self.exit_when_done:
@@ -507,25 +472,67 @@ class FleetNode(Node):
                         )
                 request_stop()
 
-    def _request_route(
-        self, av_id: str, trip_id: int, algorithm: str, start: int, goal: int, attempt: int
-    ) -> None:
-        request = GetRoute.Request(
-            start_intersection=start,
-            goal_intersection=goal,
-            gamma_mbps=self.gamma_mbps,
-            algorithm=algorithm,
-            seed=trip_id,
-        )
-        self._pending[av_id] = (
-            trip_id,
-            algorithm,
-            start,
-            goal,
-            self._router.call_async(request),
-            self._wall_s(),
-            attempt,
-        )
+    def _request_routes(self, planned: list[tuple[str, int, str, int, int]], attempt: int) -> None:
+        """One /ccav/get_routes batch for these trips: all routed on one routing snapshot."""
+        requests = [
+            RouteRequest(
+                start_intersection=start,
+                goal_intersection=goal,
+                gamma_mbps=self.gamma_mbps,
+                algorithm=algorithm,
+                seed=trip_id,
+            )
+            for _av, trip_id, algorithm, start, goal in planned
+        ]
+        future = self._router.call_async(GetRoutes.Request(requests=requests, omit_paths=True))
+        self._batch = (planned, future, self._wall_s(), attempt)
+
+    def _collect_routes(self) -> None:
+        """Starts the trips of an answered batch; retries a batch without an answer in time."""
+        planned, future, sent_s, attempt = self._batch
+        if future.done():
+            answer = future.result()
+        elif self._wall_s() - sent_s <= self.route_timeout_s:
+            return
+        else:
+            self._router.remove_pending_request(future)
+            if attempt < CALL_ATTEMPTS:  # a response can be lost while the reply path is
+                self._diagnostics.increment("route_request_retries")  # still being discovered
+                self._request_routes(planned, attempt + 1)
+                return
+            answer = None
+        self._batch = None
+        if answer is not None and answer.status != GetRoutes.Response.STATUS_OK:
+            self.get_logger().error(f"route batch refused: {answer.message}")
+        answered = answer is not None and answer.status == GetRoutes.Response.STATUS_OK
+        responses = answer.responses if answered else [None] * len(planned)
+        for (av_id, trip_id, algorithm, start, goal), response in zip(planned, responses):
+            if response is not None and response.status == RouteResponse.STATUS_OK:
+                self.fleet.start_trip(
+                    av_id,
+                    trip_id,
+                    algorithm,
+                    start,
+                    goal,
+                    response.trip_duration_s,
+                    list(response.segment_ids),
+                    self.driven_speeds_mps(),
+                    self.t_s,
+                )
+                continue
+            reason = (
+                "no response"
+                if response is None
+                else f"status {response.status}: {response.message}"
+            )
+            self._record(
+                TripRecord(
+                    av_id, trip_id, algorithm, start, goal, math.nan, math.nan, 0.0, 0.0, ()
+                ),
+                route_found=False,
+            )
+            self._diagnostics.increment(f"no_route_{algorithm}")
+            self.get_logger().debug(f"{av_id}: {reason}")
 
     # ------------------------------------------------------------------ outputs
     def _credential(self, av: str) -> str:
