@@ -13,6 +13,8 @@ from rosbags.typesys import Stores, get_typestore
 
 from ccav_bringup.bag import bag_info
 from ccav_bringup.evaluate import evaluate
+from ccav_core.model.scenario import load_scenario
+from ccav_core.routing.registry import ALGORITHMS as REGISTRY
 from ccav_core.routing.registry import PAPER_COMPARISON as ALGORITHMS
 
 pytestmark = pytest.mark.ros
@@ -65,7 +67,24 @@ def test_demo_graph_records_a_bag_that_replays_into_trips(ros_domain, tmp_path) 
             for c, _t, raw in reader.messages()
             if c.topic == "/ccav/trip_results"
         ]
+        states = [
+            reader.deserialize(raw, c.msgtype)
+            for c, _t, raw in reader.messages()
+            if c.topic == "/ccav/av_states"
+        ]
     for trip in trips:
         if trip.route_found:
             assert trip.trip_duration_s > 0 and len(trip.segment_ids) > 0
             assert 0.0 <= trip.covered_fraction <= 1.0
+    # The fleet tracked its CC trips over /ccav/track_route: each ended with an AvState at the end
+    # of its route's last RS (what the router takes as arrival); untracked trips did not.
+    length_m = load_scenario(str(SMALL_SCENARIO)).network.segment_length_m
+    arrivals = {
+        (s.av_id, s.trip_id)
+        for s in states
+        if s.segment_id >= 0 and s.offset_m == length_m[s.segment_id]
+    }
+    found = {(t.av_id, t.trip_id): t.algorithm for t in trips if t.route_found}
+    assert any(algorithm == "two_layer" for algorithm in found.values())
+    assert arrivals == {key for key, algorithm in found.items() if REGISTRY[algorithm].is_cc}
+    assert "re-routes" in result.stdout

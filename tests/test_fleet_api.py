@@ -328,6 +328,14 @@ def test_cancel_no_continuation_and_bad_goals_end_with_a_status(ros_probe, route
         result = tracker.result(result_future)
         assert result.status == status and result.message, fields
 
+    route_given = route(SNAPSHOT, start, goal, 55.0).segment_ids
+    _, own, feedback = tracker.send(start, goal, trip_id=5, segment_ids=list(route_given))
+    spin_until(ros_probe, lambda: feedback, what="the first route")
+    assert tuple(feedback[0].segment_ids) == route_given  # the AV's own route is tracked
+    detour = (*route_given[:-1], *route_given[:-1])  # does not end at the goal
+    _, bad, _ = tracker.send(start, goal, trip_id=6, segment_ids=list(detour))
+    assert tracker.result(bad).status == TrackStatus.INVALID_GOAL
+
     _, dead_end, feedback = tracker.send(start, goal, trip_id=4)
     spin_until(ros_probe, lambda: feedback, what="the first route")
     empty = tuple(
@@ -340,3 +348,4 @@ def test_cancel_no_continuation_and_bad_goals_end_with_a_status(ros_probe, route
     result = tracker.result(dead_end)
     assert result.status == TrackStatus.NO_CONTINUATION and "no feasible" in result.message
     assert len(feedback) == 1  # no new route was sent
+    assert tracker.result(own).status == TrackStatus.NO_CONTINUATION  # it was tracked too

@@ -1,6 +1,7 @@
 """Replay evaluation: trips, metrics and figures from one MCAP recording alone (no live nodes).
 
-Reads /ccav/trip_results, the last /ccav/cell_maps/gamma_<g> and /ccav/scenario (the scenario
+Reads /ccav/trip_results (also the re-routes of tracked trips and the coverage they saved), the
+last /ccav/cell_maps/gamma_<g> and /ccav/scenario (the scenario
 YAML the fleet ran, with its road network file and BS sites embedded: the bag needs no other
 file); messages are taken in file order, so evaluating the same bag twice gives identical numbers.
 """
@@ -9,6 +10,7 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import math
 import pathlib
 from collections.abc import Sequence
 
@@ -31,11 +33,46 @@ class NotAnEvaluableBag(CcavError):
 
 
 @dataclasses.dataclass(frozen=True)
+class RerouteSummary:
+    """Re-routes of one algorithm's tracked trips (TripResult.reroutes) and the coverage they
+    saved: mean P_c of the re-routed trips as driven minus had they kept their first route."""
+
+    algorithm: str
+    rerouted_trips: int
+    reroutes: int
+    mean_covered_fraction: float  # of the re-routed trips, as driven
+    mean_first_route_covered_fraction: float  # the same trips on their first routes
+
+    @property
+    def coverage_saved(self) -> float:
+        return self.mean_covered_fraction - self.mean_first_route_covered_fraction
+
+
+def reroute_summaries(trips) -> list[RerouteSummary]:
+    """One RerouteSummary per algorithm of the TripResults (zeros and NaN when none re-routed)."""
+    summaries = []
+    for algorithm in sorted({t.algorithm for t in trips}):
+        rerouted = [t for t in trips if t.algorithm == algorithm and t.route_found and t.reroutes]
+        mean = (lambda values: sum(values) / len(values)) if rerouted else (lambda _v: math.nan)
+        summaries.append(
+            RerouteSummary(
+                algorithm,
+                len(rerouted),
+                sum(t.reroutes for t in rerouted),
+                mean([t.covered_fraction for t in rerouted]),
+                mean([t.first_route_covered_fraction for t in rerouted]),
+            )
+        )
+    return summaries
+
+
+@dataclasses.dataclass(frozen=True)
 class Evaluation:
     summaries: list[AlgorithmSummary]
     outcomes: list[TripOutcome]
     figures: list[pathlib.Path]
     gamma_mbps: float
+    reroutes: list[RerouteSummary] = dataclasses.field(default_factory=list)
 
 
 def evaluate(
@@ -112,11 +149,20 @@ def evaluate(
         writer = csv.writer(file)
         writer.writerow([f.name for f in dataclasses.fields(AlgorithmSummary)])
         writer.writerows(dataclasses.astuple(s) for s in summaries)
-    return Evaluation(summaries, outcomes, figures, gamma_mbps)
+    return Evaluation(summaries, outcomes, figures, gamma_mbps, reroute_summaries(trips))
 
 
 def print_evaluation(evaluation: Evaluation) -> None:
     print(f"gamma = {evaluation.gamma_mbps:g} Mbit/s, {len(evaluation.outcomes)} trips")
     print(format_table(evaluation.summaries))
+    for r in evaluation.reroutes:
+        if r.reroutes:
+            print(
+                f"{r.algorithm}: {r.reroutes} re-routes in {r.rerouted_trips} trips; their mean "
+                f"P_c {r.mean_covered_fraction:.1%} vs {r.mean_first_route_covered_fraction:.1%} "
+                f"on their first routes (coverage saved {100 * r.coverage_saved:+.1f} points)"
+            )
+    if not any(r.reroutes for r in evaluation.reroutes):
+        print("re-routes: none")
     for path in evaluation.figures:
         print(f"figure: {path}")

@@ -13,6 +13,7 @@ from ccav_core.routing.tracking import (
     Progress,
     Reason,
     arrived,
+    given_route,
     judge,
     locate,
     remaining_duration_s,
@@ -127,3 +128,15 @@ def test_progress_location_arrival_and_remaining_time(tracked):
     total_s = float(np.sum(NETWORK.segment_length_m[list(ids)]) / 10.0)
     assert remaining_duration_s(snapshot, ids, Progress(0, 0.0)) == pytest.approx(total_s)
     assert remaining_duration_s(snapshot, ids, Progress(0, 50.0)) == pytest.approx(total_s - 5.0)
+
+
+def test_a_clients_route_is_tracked_only_when_it_drives_from_start_to_goal(tracked):
+    snapshot, first = tracked
+    ids = first.segment_ids
+    given = given_route(snapshot, START, GOAL, 55.0, "two_layer", ids)
+    assert given.status is RouteStatus.OK and given.segment_ids == ids
+    assert given.intersection_ids == first.intersection_ids
+    assert given.trip_duration_s == pytest.approx(first.trip_duration_s)
+    assert given.cell_map_revision == snapshot.maps[0].cell_map.revision
+    for bad in ((), ids[1:], ids[:-1], (*ids[:2], *ids[3:]), (*ids[:-1], 10**6)):
+        assert given_route(snapshot, START, GOAL, 55.0, "", bad) is None, bad

@@ -197,3 +197,29 @@ def test_covered_length_agreement_is_a_jaccard_index(world) -> None:
     a, b = cells((0, 0.0, 100.0)), cells((0, 50.0, 150.0), (1, 0.0, 50.0))
     assert covered_length_agreement(network, a, b) == pytest.approx(50.0 / 200.0)
     assert covered_length_agreement(network, a, a) == 1.0
+
+
+def test_a_reroute_replaces_the_rest_of_the_route_and_keeps_the_first_routes_coverage(
+    world,
+) -> None:
+    network, radio = world
+    fleet = Fleet(network, radio, 55.0, 0.05, 10.0, seed=3)
+    speeds = np.full(network.n_segments, 10.0)
+    first = route(network, [0, 1, 2, 6])  # grid RIs: 0-1-2 along a street, then 2 -> 6
+    other = route(network, [0, 1, 5, 6])
+    fleet.start_trip("av", 4, "two_layer", 0, 6, 45.0, first, speeds, t_s=0.0)
+    first_covered = fleet.active["av"].covered_fraction
+    on_second_s = (network.segment_length_m[first[0]] + 15.0) / 10.0  # a sample on RS 1 -> 2
+    assert not fleet.reroute("av", other, t_s=on_second_s)  # already on 1 -> 2: too late
+    assert fleet.reroute("av", other, t_s=1.0)  # still on 0 -> 1: taken
+    assert not fleet.reroute("ghost", other, t_s=1.0)
+    t_s, finished = 1.0, []
+    while fleet.active:
+        t_s += 1.0
+        finished += fleet.step(t_s).finished
+    (record,) = finished
+    driven = drive(network, other, speeds, 10.0)
+    assert record.segment_ids == tuple(other) and record.reroutes == 1
+    assert record.trip_duration_s == pytest.approx(driven.duration_s)
+    assert record.covered_fraction == pytest.approx(covered_fraction(radio, driven, 55.0, 0.05))
+    assert record.first_route_covered_fraction == pytest.approx(first_covered)

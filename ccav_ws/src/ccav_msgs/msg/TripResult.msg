@@ -14,3 +14,5 @@ float64 length_m
 float64 covered_fraction          # P_c: share of driving time with P(rate > gamma) >= 1 - epsilon
 bool success                      # P_c = 100 %
 int64[] segment_ids
+uint32 reroutes                   # routes replaced while driving (/ccav/track_route re-routes taken)
+float64 first_route_covered_fraction  # P_c had the AV kept its first route (NaN: no route)

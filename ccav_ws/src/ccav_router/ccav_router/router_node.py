@@ -44,6 +44,7 @@ from ccav_core.routing.tracking import (
     Reason,
     TrackStatus,
     arrived,
+    given_route,
     judge,
     locate,
     track_status_name,
@@ -431,18 +432,34 @@ class RouterNode(Node):
                 result.status = TrackStatus.TOO_MANY_GOALS
                 result.message = f"already tracking max_tracked_routes = {self.max_tracked_routes}"
             else:
+                snapshot = self._snapshot
                 first = route(
-                    self._snapshot,
+                    snapshot,
                     goal.start_intersection,
                     goal.goal_intersection,
                     goal.gamma_mbps,
                     algorithm,
                 )
-                result.status, result.message = first.status.value, first.message
-                if first.status is RouteStatus.OK:
-                    track = _Track(key, goal, algorithm, first, self._wall_s())
-                    self._tracks[key] = track
-                    return track, result
+                if len(goal.segment_ids) and first.status in (RouteStatus.OK, RouteStatus.NO_ROUTE):
+                    first = given_route(  # the AV's own route; judged at the next update
+                        snapshot,
+                        goal.start_intersection,
+                        goal.goal_intersection,
+                        goal.gamma_mbps,
+                        algorithm,
+                        goal.segment_ids,
+                    )
+                if first is None:
+                    result.status = TrackStatus.INVALID_GOAL
+                    result.message = (
+                        "segment_ids do not drive from start to goal with allowed moves"
+                    )
+                else:
+                    result.status, result.message = first.status.value, first.message
+                    if first.status is RouteStatus.OK:
+                        track = _Track(key, goal, algorithm, first, self._wall_s())
+                        self._tracks[key] = track
+                        return track, result
         self._diagnostics.increment("rejected_track_goal")
         self.get_logger().warn(f"refused a track goal: {result.message}", throttle_duration_sec=5.0)
         return None, result

@@ -25,6 +25,7 @@ import math
 import numpy as np
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.action import ActionClient
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
@@ -35,9 +36,11 @@ from ccav_core.cells.types import CellMap, covered_length_agreement
 from ccav_core.model.scenario import self_contained_yaml
 from ccav_core.routing.registry import ALGORITHMS as ROUTING_ALGORITHMS
 from ccav_core.routing.registry import PAPER_COMPARISON
+from ccav_core.routing.tracking import track_status_name
 from ccav_core.sim.fleet import Fleet, StepOutput, TripRecord, survey_traces
 from ccav_core.sim.trip import measure
 from ccav_core.trust.validation import InvalidInput, MapBounds, check_cell_control, check_cell_map
+from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import (
     AvState,
     CellControl,
@@ -163,6 +166,12 @@ class FleetNode(Node):
             max=86400.0,
         )
         self._converging_since_s: float | None = None
+        self.track_routes = declare(
+            self,
+            "track_routes",
+            True,
+            "CC trips are tracked over /ccav/track_route and drive the re-routes it sends",
+        )
         self.exit_when_done = declare(
             self,
             "exit_when_done",
@@ -232,6 +241,8 @@ class FleetNode(Node):
         self._states = tunable_publisher(self, AvState, "av_states", STREAM_QOS)
         self._results = self.create_publisher(TripResult, "trip_results", STREAM_QOS)
         self._router = self.create_client(GetRoutes, "get_routes", qos_profile=SERVICE_QOS)
+        self._tracker = ActionClient(self, TrackRoute, "track_route")
+        self._tracked: dict[str, object] = {}  # av_id -> its goal handle once accepted
         # the scenario itself, road network file and BS sites embedded, so that a recording
         # can be evaluated alone, anywhere (ccav eval)
         self.create_publisher(String, "scenario", MAP_QOS).publish(
@@ -519,6 +530,7 @@ class FleetNode(Node):
                     self.driven_speeds_mps(),
                     self.t_s,
                 )
+                self._track(av_id, trip_id, algorithm, start, goal, response.segment_ids)
                 continue
             reason = (
                 "no response"
@@ -533,6 +545,80 @@ class FleetNode(Node):
             )
             self._diagnostics.increment(f"no_route_{algorithm}")
             self.get_logger().debug(f"{av_id}: {reason}")
+
+    # ------------------------------------------------------------------ tracked routes
+    def _track(
+        self, av_id: str, trip_id: int, algorithm: str, start: int, goal: int, segment_ids
+    ) -> None:
+        """Has the router track a CC trip's route (the batch answer it drives) over
+        /ccav/track_route; its progress: our AvStates."""
+        if not (
+            self.track_routes
+            and ROUTING_ALGORITHMS[algorithm].is_cc
+            and self._tracker.server_is_ready()
+        ):
+            return
+        goal_message = TrackRoute.Goal(
+            start_intersection=start,
+            goal_intersection=goal,
+            gamma_mbps=self.gamma_mbps,
+            algorithm=algorithm,
+            av_id=av_id,
+            trip_id=trip_id,
+            segment_ids=segment_ids,
+        )
+        self._tracked[av_id] = None
+        sent = self._tracker.send_goal_async(
+            goal_message, feedback_callback=lambda m, av=av_id: self._on_reroute(av, m.feedback)
+        )
+        sent.add_done_callback(lambda future, av=av_id: self._on_track_accepted(av, future))
+        self._diagnostics.increment("tracked_trips")
+
+    def _on_track_accepted(self, av_id: str, future) -> None:
+        handle = future.result()
+        if handle is None or not handle.accepted or av_id not in self._tracked:
+            if handle is not None and handle.accepted:  # the trip ended meanwhile
+                handle.cancel_goal_async()
+            self._tracked.pop(av_id, None)
+            return
+        self._tracked[av_id] = handle
+        handle.get_result_async().add_done_callback(
+            lambda result: self._diagnostics.increment(
+                f"track_result_{track_status_name(result.result().result.status).lower()}"
+            )
+        )
+
+    def _on_reroute(self, av_id: str, feedback: TrackRoute.Feedback) -> None:
+        """Drives a re-route: the rest of the trip from the AV's current RS (feedback's first)."""
+        if feedback.reason == TrackRoute.Feedback.REASON_INITIAL:
+            return
+        if self.fleet.reroute(av_id, list(feedback.segment_ids), self.t_s):
+            self._diagnostics.increment("reroutes_taken")
+            self.get_logger().info(f"{av_id}: re-routed ({feedback.message})")
+            return
+        self._diagnostics.increment("reroutes_too_late")  # the AV has left that RS: stop tracking
+        handle = self._tracked.pop(av_id, None)
+        if handle is not None:
+            handle.cancel_goal_async()
+
+    def _arrived(self, record: TripRecord) -> None:
+        """A tracked trip's last AvState: at the end of its last RS, so the router sees it arrive."""
+        if self._tracked.pop(record.av_id, False) is False or not record.segment_ids:
+            return
+        last = record.segment_ids[-1]
+        state = AvState(
+            av_id=record.av_id,
+            trip_id=record.trip_id,
+            segment_id=last,
+            offset_m=float(self.scenario.network.segment_length_m[last]),
+            serving_bs_id=-1,
+        )
+        state.header.stamp = sim_stamp(self.t_s)
+        state.header.frame_id = "map"
+        state.pose.position.x, state.pose.position.y = self.scenario.network.point_at(
+            last, state.offset_m
+        ).tolist()
+        self._states.publish(state)
 
     # ------------------------------------------------------------------ outputs
     def _credential(self, av: str) -> str:
@@ -596,6 +682,7 @@ class FleetNode(Node):
             state.pose.orientation.w = math.cos(s.heading_rad / 2)
             self._states.publish(state)
         for record in out.finished:
+            self._arrived(record)
             self._record(record, route_found=True)
 
     def _record(self, record: TripRecord, route_found: bool) -> None:
@@ -614,6 +701,8 @@ class FleetNode(Node):
             covered_fraction=record.covered_fraction,
             success=route_found and record.success,
             segment_ids=list(record.segment_ids),
+            reroutes=record.reroutes,
+            first_route_covered_fraction=record.first_route_covered_fraction,
         )
         result.header.stamp = sim_stamp(self.t_s)
         self._results.publish(result)

@@ -116,6 +116,41 @@ def served_map(snapshot: RoutingSnapshot, gamma_mbps: float) -> MapRouting | Non
     return snapshot.maps[first] if first < len(gammas) else None
 
 
+def given_route(
+    snapshot: RoutingSnapshot,
+    start: int,
+    goal: int,
+    gamma_mbps: float,
+    algorithm: str,
+    segment_ids,
+) -> RouteResult | None:
+    """A client's own route (e.g. a batch answer) as the RouteResult to track; None unless it
+    drives from RI ``start`` to RI ``goal`` on the network with allowed moves."""
+    network = snapshot.network
+    ids = tuple(int(s) for s in segment_ids)
+    if not ids or not all(0 <= s < network.n_segments for s in ids):
+        return None
+    if (
+        int(network.segment_from[ids[0]]) != start
+        or int(network.segment_to[ids[-1]]) != goal
+        or network.forbidden_moves(ids)
+    ):
+        return None
+    prepared = served_map(snapshot, gamma_mbps)
+    return RouteResult(
+        RouteStatus.OK,
+        "the client's route",
+        algorithm,
+        intersection_ids=(start, *network.segment_to[list(ids)].tolist()),
+        segment_ids=ids,
+        trip_duration_s=remaining_duration_s(snapshot, ids, Progress(0, 0.0)),
+        length_m=float(network.segment_length_m[list(ids)].sum()),
+        gamma_used_mbps=math.nan if prepared is None else prepared.gamma_mbps,
+        cell_map_revision=0 if prepared is None else prepared.cell_map.revision,
+        esm_revision=snapshot.esm_revision,
+    )
+
+
 def remaining_feasible(
     prepared: MapRouting, segment_ids: tuple[int, ...], progress: Progress
 ) -> bool:

@@ -35,6 +35,8 @@ class TripRecord:
     length_m: float
     covered_fraction: float  # P_c
     segment_ids: tuple[int, ...]
+    reroutes: int = 0  # routes replaced while driving (TrackRoute re-routes taken)
+    first_route_covered_fraction: float = float("nan")  # P_c had it kept its first route
 
     @property
     def success(self) -> bool:
@@ -67,7 +69,10 @@ class _ActiveTrip:
     covered_fraction: float
     segment_ids: tuple[int, ...]
     length_m: float
+    driven_speed_mps: NDArray[np.float64]
+    first_covered_fraction: float
     reported: int = 0  # samples already reported
+    reroutes: int = 0
 
 
 @dataclass(frozen=True)
@@ -122,6 +127,7 @@ class Fleet:
     ) -> None:
         trace = drive(self.network, segment_ids, driven_speed_mps, self.spacing_m)
         segments = tuple(int(s) for s in segment_ids)
+        covered = covered_fraction(self.radio, trace, self.gamma_mbps, self.epsilon)
         self.active[av_id] = _ActiveTrip(
             av_id,
             trip_id,
@@ -131,10 +137,39 @@ class Fleet:
             planned_duration_s,
             trace,
             t_s,
-            covered_fraction(self.radio, trace, self.gamma_mbps, self.epsilon),
+            covered,
             segments,
             float(self.network.segment_length_m[list(segments)].sum()) if segments else 0.0,
+            driven_speed_mps,
+            covered,
         )
+
+    def reroute(self, av_id: str, continuation, t_s: float) -> bool:
+        """Replace the rest of an active trip's route at time ``t_s`` (a re-route): the RSs
+        ``continuation`` start with the RS the AV is on and are driven at the trip's speeds.
+        False, route kept, when the AV is not on a trip or no longer on that first RS."""
+        trip = self.active.get(av_id)
+        tail = tuple(int(s) for s in continuation)
+        if trip is None or not len(trip.trace) or not tail:
+            return False
+        sample = min(
+            max(int(np.searchsorted(trip.trace.t_s, t_s - trip.t_start_s, side="right")) - 1, 0),
+            len(trip.trace) - 1,
+        )
+        length_m = self.network.segment_length_m[list(trip.segment_ids)]
+        per_segment = np.maximum(1, np.ceil(length_m / self.spacing_m).astype(np.int64))
+        index = int(np.searchsorted(np.cumsum(per_segment), sample, side="right"))
+        if trip.segment_ids[index] != tail[0]:
+            return False
+        new = (*trip.segment_ids[:index], *tail)
+        trip.trace = drive(self.network, new, trip.driven_speed_mps, self.spacing_m)
+        trip.segment_ids = new
+        trip.length_m = float(self.network.segment_length_m[list(new)].sum())
+        trip.covered_fraction = covered_fraction(
+            self.radio, trip.trace, self.gamma_mbps, self.epsilon
+        )
+        trip.reroutes += 1
+        return True
 
     def step(self, t_s: float) -> StepOutput:
         parts, owners = [], []
@@ -161,6 +196,8 @@ class Fleet:
                         trip.length_m,
                         trip.covered_fraction,
                         trip.segment_ids,
+                        trip.reroutes,
+                        trip.first_covered_fraction,
                     )
                 )
             elif len(trip.trace):
