@@ -70,14 +70,14 @@ def test_demo_graph_records_a_bag_that_replays_into_trips(ros_domain, tmp_path) 
         states = [
             reader.deserialize(raw, c.msgtype)
             for c, _t, raw in reader.messages()
-            if c.topic == "/ccav/av_states"
+            if c.topic == "/ccav/track_progress"
         ]
     for trip in trips:
         if trip.route_found:
             assert trip.trip_duration_s > 0 and len(trip.segment_ids) > 0
             assert 0.0 <= trip.covered_fraction <= 1.0
-    # The fleet tracked its CC trips over /ccav/track_route: each ended with an AvState at the end
-    # of its route's last RS (what the router takes as arrival); untracked trips did not.
+    # The fleet tracked its CC trips over /ccav/track_route: each ended with a progress AvState at
+    # the end of its route's last RS (what the router takes as arrival); untracked trips had none.
     length_m = load_scenario(str(SMALL_SCENARIO)).network.segment_length_m
     arrivals = {
         (s.av_id, s.trip_id)

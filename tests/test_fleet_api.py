@@ -281,7 +281,7 @@ def test_a_cell_shrinking_under_a_tracked_route_reroutes_then_it_arrives(ros_pro
     _, publishers = router
     start, goal, first, segment, verdict = track_pair()
     tracker = Tracker(ros_probe)
-    states = ros_probe.create_publisher(AvState, "/ccav/av_states", STREAM_QOS)
+    states = ros_probe.create_publisher(AvState, "/ccav/track_progress", STREAM_QOS)
     handle, result_future, feedback = tracker.send(start, goal, trip_id=1)
     spin_until(ros_probe, lambda: feedback, what="the first route")
     assert feedback[0].reason == TrackRoute.Feedback.REASON_INITIAL

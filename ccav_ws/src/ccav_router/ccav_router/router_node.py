@@ -343,7 +343,7 @@ class RouterNode(Node):
         self._tracks: dict[tuple[str, int], _Track] = {}
         self._tracks_lock = threading.Lock()  # tracks change in the updates group and in goals
         self.create_subscription(
-            AvState, "av_states", self._on_av_state, STREAM_QOS, callback_group=updates
+            AvState, "track_progress", self._on_av_state, STREAM_QOS, callback_group=updates
         )
         self.create_timer(1.0, self._expire_tracks, callback_group=updates)
         self._track_server = ActionServer(

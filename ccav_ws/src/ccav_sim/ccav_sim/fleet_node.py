@@ -239,6 +239,9 @@ class FleetNode(Node):
         self._clock_publisher = self.create_publisher(Clock, "/clock", 10)
         self._reports = tunable_publisher(self, RateReportArray, "rate_report_batches", REPORT_QOS)
         self._states = tunable_publisher(self, AvState, "av_states", STREAM_QOS)
+        # tracked AVs' progress for the router: on entering each RS and at arrival only
+        self._progress = self.create_publisher(AvState, "track_progress", STREAM_QOS)
+        self._progress_segment: dict[str, int] = {}  # tracked AV -> RS last announced
         self._results = self.create_publisher(TripResult, "trip_results", STREAM_QOS)
         self._router = self.create_client(GetRoutes, "get_routes", qos_profile=SERVICE_QOS)
         self._tracker = ActionClient(self, TrackRoute, "track_route")
@@ -602,7 +605,8 @@ class FleetNode(Node):
             handle.cancel_goal_async()
 
     def _arrived(self, record: TripRecord) -> None:
-        """A tracked trip's last AvState: at the end of its last RS, so the router sees it arrive."""
+        """A tracked trip's last progress: at the end of its last RS, so the router sees it arrive."""
+        self._progress_segment.pop(record.av_id, None)
         if self._tracked.pop(record.av_id, False) is False or not record.segment_ids:
             return
         last = record.segment_ids[-1]
@@ -618,7 +622,7 @@ class FleetNode(Node):
         state.pose.position.x, state.pose.position.y = self.scenario.network.point_at(
             last, state.offset_m
         ).tolist()
-        self._states.publish(state)
+        self._progress.publish(state)
 
     # ------------------------------------------------------------------ outputs
     def _credential(self, av: str) -> str:
@@ -681,6 +685,9 @@ class FleetNode(Node):
             state.pose.orientation.z = math.sin(s.heading_rad / 2)
             state.pose.orientation.w = math.cos(s.heading_rad / 2)
             self._states.publish(state)
+            if s.av_id in self._tracked and self._progress_segment.get(s.av_id) != s.segment_id:
+                self._progress_segment[s.av_id] = s.segment_id
+                self._progress.publish(state)
         for record in out.finished:
             self._arrived(record)
             self._record(record, route_found=True)
