@@ -11,6 +11,10 @@ box plus the snap tolerance; the enumeration bound capped at the router's), and 
 map and ESM before it replaces the routing state; refusals are counted by reason on /diagnostics.
 `snap_tolerance_m` and `max_top_layer_paths` may be changed at run time (security off): the next
 request uses them.
+
+Fleet API: /ccav/get_routes (ccav_msgs/srv/GetRoutes) answers a bounded batch of route requests on
+one snapshot; /ccav/track_route (ccav_msgs/action/TrackRoute) tracks routes from the AVs' progress
+on /ccav/track_progress and re-judges them on every new snapshot (ccav_core.routing.tracking).
 """
 
 from __future__ import annotations
