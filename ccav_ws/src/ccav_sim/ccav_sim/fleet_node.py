@@ -11,8 +11,9 @@ per bin; ccav_core.sim.fleet.survey_segments; batched on /ccav/rate_report_batch
 the cell map and the ESM have converged (the rate map has received and judged every survey report,
 by its /diagnostics; then a cell map at the latest ESM, neither changed for `settle_s`) -> trips:
 the same random start/goal pairs (both inside the converged cells) for each algorithm, routed over
-/ccav/get_route, driven at the ESM speeds (never above the v* that the controller of a segment's
-serving BS publishes on /ccav/bs_<id>/cell_control), with /ccav/av_states, reports and, at the end,
+/ccav/get_routes (the trips that fit the free slots, in one batch on one routing snapshot), driven
+at the ESM speeds (never above the v* that the controller of a segment's serving BS publishes
+on /ccav/bs_<id>/cell_control), with /ccav/av_states, reports and, at the end,
 /ccav/trip_results (P_c from the radio model at the speeds driven) -> done: the process exits 0 so
 the launcher stops the graph."""
 
@@ -24,6 +25,7 @@ import math
 import numpy as np
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.action import ActionClient
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
@@ -34,9 +36,11 @@ from ccav_core.cells.types import CellMap, covered_length_agreement
 from ccav_core.model.scenario import self_contained_yaml
 from ccav_core.routing.registry import ALGORITHMS as ROUTING_ALGORITHMS
 from ccav_core.routing.registry import PAPER_COMPARISON
+from ccav_core.routing.tracking import track_status_name
 from ccav_core.sim.fleet import Fleet, StepOutput, TripRecord, survey_traces
 from ccav_core.sim.trip import measure
 from ccav_core.trust.validation import InvalidInput, MapBounds, check_cell_control
+from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import (
     AvState,
     CellControl,
@@ -44,9 +48,11 @@ from ccav_msgs.msg import (
     GammaCellMap,
     RateReport,
     RateReportArray,
+    RouteRequest,
+    RouteResponse,
     TripResult,
 )
-from ccav_msgs.srv import GetRoute
+from ccav_msgs.srv import GetRoutes
 from ccav_ros.auth import Security, relay_of
 from ccav_ros.conversions import (
     InvalidSpeedMap,
@@ -63,6 +69,9 @@ from ccav_ros.scenario_param import declare_gamma, declare_scenario
 from ccav_ros.service_calls import CALL_ATTEMPTS
 
 ACK_TIMEOUT_S = 10.0
+FLEET_BATCH_ROUTES = (
+    1000  # trips routed per /ccav/get_routes call (the router's default bound: 10,000)
+)
 
 
 def _names(algorithms: list[str]) -> str | None:
@@ -157,6 +166,12 @@ class FleetNode(Node):
             max=86400.0,
         )
         self._converging_since_s: float | None = None
+        self.track_routes = declare(
+            self,
+            "track_routes",
+            True,
+            "CC trips are tracked over /ccav/track_route and drive the re-routes it sends",
+        )
         self.exit_when_done = declare(
             self,
             "exit_when_done",
@@ -215,7 +230,7 @@ class FleetNode(Node):
         self.cell_map: GammaCellMap | None = None
         self._cells_changed_wall_s = 0.0
         self._queue: list[tuple[str, int, str, int, int]] = []
-        self._pending: dict[str, tuple] = {}
+        self._batch: tuple | None = None  # (trips, future, sent wall s, attempt) in flight
         self.results: list[TripRecord] = []
         self._diagnostics = DiagnosticCounters(self)
         self._bounds = MapBounds.of(self.scenario.network, 0.0)
@@ -224,8 +239,13 @@ class FleetNode(Node):
         self._clock_publisher = self.create_publisher(Clock, "/clock", 10)
         self._reports = tunable_publisher(self, RateReportArray, "rate_report_batches", REPORT_QOS)
         self._states = tunable_publisher(self, AvState, "av_states", STREAM_QOS)
+        # tracked AVs' progress for the router: on entering each RS and at arrival only
+        self._progress = self.create_publisher(AvState, "track_progress", STREAM_QOS)
+        self._progress_segment: dict[str, int] = {}  # tracked AV -> RS last announced
         self._results = self.create_publisher(TripResult, "trip_results", STREAM_QOS)
-        self._router = self.create_client(GetRoute, "get_route", qos_profile=SERVICE_QOS)
+        self._router = self.create_client(GetRoutes, "get_routes", qos_profile=SERVICE_QOS)
+        self._tracker = ActionClient(self, TrackRoute, "track_route")
+        self._tracked: dict[str, object] = {}  # av_id -> its goal handle once accepted
         # the scenario itself, road network file and BS sites embedded, so that a recording
         # can be evaluated alone, anywhere (ccav eval)
         self.create_publisher(String, "scenario", MAP_QOS).publish(
@@ -439,57 +459,16 @@ class FleetNode(Node):
         self.phase = Phase.TRIPS
 
     def _trips_tick(self) -> None:
-        while (
-            self._queue and len(self.fleet.active) + len(self._pending) < self.max_concurrent_trips
-        ):
-            if not self._router.service_is_ready():
-                break
-            av_id, trip_id, algorithm, start, goal = self._queue.pop(0)
-            self._request_route(av_id, trip_id, algorithm, start, goal, attempt=1)
-        for av_id, (trip_id, algorithm, start, goal, future, sent_s, attempt) in list(
-            self._pending.items()
-        ):
-            if future.done():
-                response = future.result()
-            elif self._wall_s() - sent_s <= self.route_timeout_s:
-                continue
-            else:
-                self._router.remove_pending_request(future)
-                if attempt < CALL_ATTEMPTS:  # a response can be lost while the reply path is
-                    self._diagnostics.increment("route_request_retries")  # still being discovered
-                    self._request_route(av_id, trip_id, algorithm, start, goal, attempt + 1)
-                    continue
-                response = None
-            del self._pending[av_id]
-            if response is not None and response.status == GetRoute.Response.STATUS_OK:
-                self.fleet.start_trip(
-                    av_id,
-                    trip_id,
-                    algorithm,
-                    start,
-                    goal,
-                    response.trip_duration_s,
-                    list(response.segment_ids),
-                    self.driven_speeds_mps(),
-                    self.t_s,
-                )
-            else:
-                reason = (
-                    "no response"
-                    if response is None
-                    else f"status {response.status}: {response.message}"
-                )
-                self._record(
-                    TripRecord(
-                        av_id, trip_id, algorithm, start, goal, math.nan, math.nan, 0.0, 0.0, ()
-                    ),
-                    route_found=False,
-                )
-                self._diagnostics.increment(f"no_route_{algorithm}")
-                self.get_logger().debug(f"{av_id}: {reason}")
+        room = self.max_concurrent_trips - len(self.fleet.active)
+        if self._batch is None and self._queue and room > 0 and self._router.service_is_ready():
+            planned = self._queue[: min(room, FLEET_BATCH_ROUTES)]
+            del self._queue[: len(planned)]
+            self._request_routes(planned, attempt=1)
+        if self._batch is not None:
+            self._collect_routes()
         out = self.fleet.step(self.t_s)
         self._publish_step(out)
-        if not self._queue and not self._pending and not self.fleet.active:
+        if not self._queue and self._batch is None and not self.fleet.active:
             self.phase = Phase.DONE
             self.get_logger().info(f"all {len(self.results)} trips done")
             if self.exit_when_done:
@@ -504,25 +483,143 @@ class FleetNode(Node):
                         )
                 request_stop()
 
-    def _request_route(
-        self, av_id: str, trip_id: int, algorithm: str, start: int, goal: int, attempt: int
+    def _request_routes(self, planned: list[tuple[str, int, str, int, int]], attempt: int) -> None:
+        """One /ccav/get_routes batch for these trips: all routed on one routing snapshot."""
+        requests = [
+            RouteRequest(
+                start_intersection=start,
+                goal_intersection=goal,
+                gamma_mbps=self.gamma_mbps,
+                algorithm=algorithm,
+                seed=trip_id,
+            )
+            for _av, trip_id, algorithm, start, goal in planned
+        ]
+        future = self._router.call_async(GetRoutes.Request(requests=requests, omit_paths=True))
+        self._batch = (planned, future, self._wall_s(), attempt)
+
+    def _collect_routes(self) -> None:
+        """Starts the trips of an answered batch; retries a batch without an answer in time."""
+        planned, future, sent_s, attempt = self._batch
+        if future.done():
+            answer = future.result()
+        elif self._wall_s() - sent_s <= self.route_timeout_s:
+            return
+        else:
+            self._router.remove_pending_request(future)
+            if attempt < CALL_ATTEMPTS:  # a response can be lost while the reply path is
+                self._diagnostics.increment("route_request_retries")  # still being discovered
+                self._request_routes(planned, attempt + 1)
+                return
+            answer = None
+        self._batch = None
+        if answer is not None and answer.status != GetRoutes.Response.STATUS_OK:
+            self.get_logger().error(f"route batch refused: {answer.message}")
+        answered = answer is not None and answer.status == GetRoutes.Response.STATUS_OK
+        responses = answer.responses if answered else [None] * len(planned)
+        for (av_id, trip_id, algorithm, start, goal), response in zip(planned, responses):
+            if response is not None and response.status == RouteResponse.STATUS_OK:
+                self.fleet.start_trip(
+                    av_id,
+                    trip_id,
+                    algorithm,
+                    start,
+                    goal,
+                    response.trip_duration_s,
+                    list(response.segment_ids),
+                    self.driven_speeds_mps(),
+                    self.t_s,
+                )
+                self._track(av_id, trip_id, algorithm, start, goal, response.segment_ids)
+                continue
+            reason = (
+                "no response"
+                if response is None
+                else f"status {response.status}: {response.message}"
+            )
+            self._record(
+                TripRecord(
+                    av_id, trip_id, algorithm, start, goal, math.nan, math.nan, 0.0, 0.0, ()
+                ),
+                route_found=False,
+            )
+            self._diagnostics.increment(f"no_route_{algorithm}")
+            self.get_logger().debug(f"{av_id}: {reason}")
+
+    # ------------------------------------------------------------------ tracked routes
+    def _track(
+        self, av_id: str, trip_id: int, algorithm: str, start: int, goal: int, segment_ids
     ) -> None:
-        request = GetRoute.Request(
+        """Has the router track a CC trip's route (the batch answer it drives) over
+        /ccav/track_route; its progress: our AvStates."""
+        if not (
+            self.track_routes
+            and ROUTING_ALGORITHMS[algorithm].is_cc
+            and self._tracker.server_is_ready()
+        ):
+            return
+        goal_message = TrackRoute.Goal(
             start_intersection=start,
             goal_intersection=goal,
             gamma_mbps=self.gamma_mbps,
             algorithm=algorithm,
-            seed=trip_id,
+            av_id=av_id,
+            trip_id=trip_id,
+            segment_ids=segment_ids,
         )
-        self._pending[av_id] = (
-            trip_id,
-            algorithm,
-            start,
-            goal,
-            self._router.call_async(request),
-            self._wall_s(),
-            attempt,
+        self._tracked[av_id] = None
+        sent = self._tracker.send_goal_async(
+            goal_message, feedback_callback=lambda m, av=av_id: self._on_reroute(av, m.feedback)
         )
+        sent.add_done_callback(lambda future, av=av_id: self._on_track_accepted(av, future))
+        self._diagnostics.increment("tracked_trips")
+
+    def _on_track_accepted(self, av_id: str, future) -> None:
+        handle = future.result()
+        if handle is None or not handle.accepted or av_id not in self._tracked:
+            if handle is not None and handle.accepted:  # the trip ended meanwhile
+                handle.cancel_goal_async()
+            self._tracked.pop(av_id, None)
+            return
+        self._tracked[av_id] = handle
+        handle.get_result_async().add_done_callback(
+            lambda result: self._diagnostics.increment(
+                f"track_result_{track_status_name(result.result().result.status).lower()}"
+            )
+        )
+
+    def _on_reroute(self, av_id: str, feedback: TrackRoute.Feedback) -> None:
+        """Drives a re-route: the rest of the trip from the AV's current RS (feedback's first)."""
+        if feedback.reason == TrackRoute.Feedback.REASON_INITIAL:
+            return
+        if self.fleet.reroute(av_id, list(feedback.segment_ids), self.t_s):
+            self._diagnostics.increment("reroutes_taken")
+            self.get_logger().info(f"{av_id}: re-routed ({feedback.message})")
+            return
+        self._diagnostics.increment("reroutes_too_late")  # the AV has left that RS: stop tracking
+        handle = self._tracked.pop(av_id, None)
+        if handle is not None:
+            handle.cancel_goal_async()
+
+    def _arrived(self, record: TripRecord) -> None:
+        """A tracked trip's last progress: at the end of its last RS, so the router sees it arrive."""
+        self._progress_segment.pop(record.av_id, None)
+        if self._tracked.pop(record.av_id, False) is False or not record.segment_ids:
+            return
+        last = record.segment_ids[-1]
+        state = AvState(
+            av_id=record.av_id,
+            trip_id=record.trip_id,
+            segment_id=last,
+            offset_m=float(self.scenario.network.segment_length_m[last]),
+            serving_bs_id=-1,
+        )
+        state.header.stamp = sim_stamp(self.t_s)
+        state.header.frame_id = "map"
+        state.pose.position.x, state.pose.position.y = self.scenario.network.point_at(
+            last, state.offset_m
+        ).tolist()
+        self._progress.publish(state)
 
     # ------------------------------------------------------------------ outputs
     def _credential(self, av: str) -> str:
@@ -585,7 +682,11 @@ class FleetNode(Node):
             state.pose.orientation.z = math.sin(s.heading_rad / 2)
             state.pose.orientation.w = math.cos(s.heading_rad / 2)
             self._states.publish(state)
+            if s.av_id in self._tracked and self._progress_segment.get(s.av_id) != s.segment_id:
+                self._progress_segment[s.av_id] = s.segment_id
+                self._progress.publish(state)
         for record in out.finished:
+            self._arrived(record)
             self._record(record, route_found=True)
 
     def _record(self, record: TripRecord, route_found: bool) -> None:
@@ -604,6 +705,8 @@ class FleetNode(Node):
             covered_fraction=record.covered_fraction,
             success=route_found and record.success,
             segment_ids=list(record.segment_ids),
+            reroutes=record.reroutes,
+            first_route_covered_fraction=record.first_route_covered_fraction,
         )
         result.header.stamp = sim_stamp(self.t_s)
         self._results.publish(result)
