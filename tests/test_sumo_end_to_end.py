@@ -74,16 +74,17 @@ def test_sumo_demo_drives_every_route_and_results_follow_the_sumo_trajectories(
     assert len(results) == TRIPS * len(ALGORITHMS)
 
     # every route the router gave was accepted by SUMO and driven as given
-    requests, responses = {}, {}
-    for event in messages["/ccav/get_route/_service_event"]:
+    requests, responses = {}, {}  # the fleet plans in GetRoutes batches (answers in order)
+    for event in messages["/ccav/get_routes/_service_event"]:
         key = (bytes(event.info.client_gid), event.info.sequence_number)
-        for request in event.request:
-            requests[key] = request
-        for response in event.response:
-            responses[key] = response
+        for batch in event.request:
+            requests[key] = batch.requests
+        for batch in event.response:
+            responses[key] = batch.responses
     answered = {
-        (requests[key].algorithm, requests[key].seed): list(response.segment_ids)
-        for key, response in responses.items()
+        (request.algorithm, request.seed): list(response.segment_ids)
+        for key, batch in responses.items()
+        for request, response in zip(requests[key], batch)
         if response.status == 0  # STATUS_OK
     }
     routed = [r for r in results if r.route_found]

@@ -213,3 +213,29 @@ def test_admission_holds_an_av_until_its_first_cell_has_room(grid, tmp_path):
     assert not fleet.active and fleet.admission_waits > 0
     a_arrival = fleet.trajectories["a"].t_s[-1]
     assert fleet.trajectories["b"].depart_s > a_arrival  # b waited until a left the cell
+
+
+def test_a_reroute_replaces_the_rest_of_the_route_in_sumo(grid, tmp_path):
+    fleet = _fleet(grid, tmp_path)
+    first = [_segment(grid, a, b) for a, b in ((0, 1), (1, 5), (5, 6), (6, 7), (7, 11))]
+    other = [_segment(grid, a, b) for a, b in ((0, 1), (1, 2), (2, 6), (6, 7), (7, 11))]
+    speeds = np.full(grid.n_segments, 10.0)
+    finished, taken, t_s = [], False, 1000.0
+    try:
+        fleet.start_trip("a", 0, "test", 0, 11, 1.0, first, speeds, t_s)
+        assert not fleet.reroute("a", other, t_s)  # not driving yet
+        while fleet.active and t_s < 1600.0:
+            t_s += fleet.settings.step_length_s
+            finished += fleet.step(t_s).finished
+            trip = fleet.active.get("a")
+            if not taken and trip is not None and trip.segment_id == first[0]:
+                assert not fleet.reroute("a", other[1:], t_s)  # must start on the current RS
+                taken = fleet.reroute("a", other, t_s)
+    finally:
+        fleet.close()
+    assert taken and fleet.refused_reroutes == 0 and fleet.changed_routes == 0
+    (record,) = finished
+    assert record.segment_ids == tuple(other) and record.reroutes == 1
+    driven = [s for s in fleet.trajectories["a"].segment_id if s >= 0]
+    assert [s for i, s in enumerate(driven) if i == 0 or driven[i - 1] != s] == other
+    assert record.length_m == pytest.approx(grid.segment_length_m[other].sum())

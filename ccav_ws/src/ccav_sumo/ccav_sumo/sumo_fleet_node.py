@@ -117,7 +117,7 @@ class SumoFleetNode(FleetNode):
         SUMO stand still: every AV departs at the SUMO time its route was asked at, whatever
         the router's wall-clock latency (same seed, same traffic)."""
         if self.phase is Phase.TRIPS and (
-            self._pending or (self._queue and not self._router.service_is_ready())
+            self._batch is not None or (self._queue and not self._router.service_is_ready())
         ):
             self.t_s -= self.step_s  # FleetNode._tick adds it back: the same time again
         super()._tick()

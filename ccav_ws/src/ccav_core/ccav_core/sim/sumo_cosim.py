@@ -123,6 +123,7 @@ class _SumoTrip:
     segment_id: int = -1  # the last CCAV segment it was on
     driven_edges: tuple[str, ...] = ()
     trajectory: Trajectory = field(default_factory=Trajectory)
+    reroutes: int = 0
 
 
 class SumoFleet:
@@ -155,6 +156,7 @@ class SumoFleet:
         self.trajectories: dict[str, Trajectory] = {}  # finished trips
         self.rejected_routes = 0
         self.changed_routes = 0
+        self.refused_reroutes = 0
         self.teleports = 0
         self.admission_waits = 0  # AV-steps spent waiting for admission
         midpoints = network.point_at(np.arange(network.n_segments), network.segment_length_m / 2)
@@ -308,6 +310,29 @@ class SumoFleet:
             t_s,
         )
 
+    def reroute(self, av_id: str, continuation, t_s: float) -> bool:
+        """Replace the rest of a driving AV's route (a TrackRoute re-route): ``continuation``
+        starts with the RS the AV is on, and SUMO's ``vehicle.setRoute`` takes it from there.
+        False, route kept, when the AV is not driving or no longer on that RS (e.g. inside a
+        junction), or SUMO refuses the route (counted in ``refused_reroutes``)."""
+        trip = self.active.get(av_id)
+        tail = tuple(int(s) for s in continuation)
+        if trip is None or trip.depart_s is None or not tail or trip.segment_id != tail[0]:
+            return False
+        api = self._sumo
+        try:
+            edges = self.net.check_route(tail)
+            driven = list(trip.driven_edges[: int(api.vehicle.getRouteIndex(av_id))])
+            api.vehicle.setRoute(av_id, edges)
+        except (RouteRejected, api.TraCIException):
+            self.refused_reroutes += 1
+            return False
+        trip.driven_edges = tuple(driven + edges)
+        trip.edges = list(trip.driven_edges)
+        trip.segment_ids = (*trip.segment_ids[: len(driven)], *tail)
+        trip.reroutes += 1
+        return True
+
     def take_rejections(self) -> list[tuple[TripRecord, str]]:
         """Trips whose route SUMO's ``vehicle.add`` refused since the last call, with SUMO's
         reason; each is counted in ``rejected_routes``."""
@@ -445,6 +470,7 @@ class SumoFleet:
             float(self.network.segment_length_m[list(segments)].sum()),
             covered_fraction(self.radio, trace, self.gamma_mbps, self.epsilon),
             segments,
+            reroutes=trip.reroutes,
         )
 
     def _output(
