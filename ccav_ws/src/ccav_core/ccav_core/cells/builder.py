@@ -53,6 +53,8 @@ class CellBuilder:
         self.layout = layout
         self.bs_xy_m = frozen(bs_xy)
         self.anchors = self._anchor_bins()
+        self._first_bin = np.zeros(layout.n_bins, dtype=bool)  # a segment's first bin
+        self._first_bin[layout.segment_bin_offsets[:-1]] = True
 
     @property
     def n_bs(self) -> int:
@@ -106,13 +108,19 @@ class CellBuilder:
                 (anchor_bs + 1) * n_nodes - 1,
             ]
         )
-        size = k_bs * n_nodes
+        # Components on the nodes that have an edge, plus the BS nodes (the others are alone).
+        bs_nodes = (np.arange(k_bs) + 1) * n_nodes - 1
+        used, compact = np.unique(np.concatenate([rows, cols, bs_nodes]), return_inverse=True)
+        size = len(used)
         graph = coo_matrix(
-            (np.ones(len(rows), dtype=np.int8), (rows, cols)), shape=(size, size)
+            (np.ones(len(rows), dtype=np.int8), (compact[: len(rows)], compact[len(rows) : -k_bs])),
+            shape=(size, size),
         ).tocsr()
         _, labels = connected_components(graph, directed=False)
-        labels = labels.reshape(k_bs, n_nodes)
-        inside = labels == labels[:, -1:]
+        copy = used // n_nodes
+        inside = np.zeros(k_bs * n_nodes, dtype=bool)
+        inside[used] = labels == labels[compact[-k_bs:]][copy]
+        inside = inside.reshape(k_bs, n_nodes)
         return inside[:, : layout.n_bins], inside[:, layout.n_bins : -1]
 
     def build(
@@ -174,19 +182,15 @@ class CellBuilder:
 
     def _runs(self, member: NDArray[np.bool_]):
         """Maximal runs of member bins (rows, n_bins) within segments: (row, first bin, last
-        bin), row-major."""
-        offsets = self.layout.segment_bin_offsets
-        first_bin = np.zeros(self.layout.n_bins, dtype=bool)
-        first_bin[offsets[:-1]] = True
-        last_bin = np.zeros_like(first_bin)
-        last_bin[offsets[1:] - 1] = True
-        before = np.zeros_like(member)
-        before[..., 1:] = member[..., :-1]
-        after = np.zeros_like(member)
-        after[..., :-1] = member[..., 1:]
-        starts = np.nonzero(member & ~(before & ~first_bin))
-        ends = np.nonzero(member & ~(after & ~last_bin))
-        return starts[0], starts[1], ends[1]
+        bin), row-major. Works on the member bins only (a run breaks at a gap, a new row or a
+        segment's first bin, which follows the previous segment's last bin)."""
+        rows, bins = np.nonzero(member)
+        starts = np.ones(len(bins), dtype=bool)
+        starts[1:] = (rows[1:] != rows[:-1]) | (bins[1:] != bins[:-1] + 1)
+        starts |= self._first_bin[bins]
+        ends = np.ones_like(starts)
+        ends[:-1] = starts[1:]
+        return rows[starts], bins[starts], bins[ends]
 
     def _core_nodes(self, common_bins: NDArray[np.bool_], common_ris: NDArray[np.bool_]):
         """(intersection_id, segment_id, offset_m, xy_m) of the core nodes of one cell pair."""

@@ -48,15 +48,18 @@ from ccav_core.experiments.plots import plot_cdfs, plot_sweep
 from ccav_core.model.radio import RadioModel
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.model.scenario import EsmSpec, Scenario, lattice_positions, load_scenario
+from ccav_core.routing.baselines import RoadGraph
+from ccav_core.routing.cell_graph import LayeredCells, build_layered_cells
 from ccav_core.routing.facade import (
+    MapRouting,
     RouteResult,
     RouteStatus,
     RoutingSnapshot,
-    build_snapshot,
     route,
 )
 from ccav_core.routing.registry import ALGORITHMS as REGISTRY
 from ccav_core.routing.registry import PAPER_COMPARISON
+from ccav_core.routing.two_layer import TwoLayerIndex, build_two_layer
 from ccav_core.sim.trip import TripTrace, drive
 
 ALGORITHMS = PAPER_COMPARISON  # the four methods of section III-B
@@ -116,7 +119,7 @@ class ExperimentConfig:
 
 FULL = ExperimentConfig(
     trials=10_000,
-    sweep_trials=1_000,
+    sweep_trials=10_000,
     gamma_mbps=55.0,
     gamma_sweep_mbps=(30.0, 40.0, 50.0, 55.0, 60.0, 70.0, 80.0),
     bs_counts=tuple(range(9, 34, 4)),
@@ -235,10 +238,14 @@ class PointModel:
             self.covered[bin_class, np.arange(layout.n_bins)], self.gamma_mbps, self.epsilon
         )
 
-    def snapshot(self, trial: Trial) -> RoutingSnapshot:
-        return build_snapshot(
-            self.builder.layout.network, trial.esm_speeds_mps, [self.cells(trial.esm_speeds_mps)]
-        )
+    def snapshot(self, trial: Trial, road: RoadGraph | None = None) -> RoutingSnapshot:
+        """What ``build_snapshot`` gives for this point's cells at the trial's ESM, with the
+        two-layer tables built on first use and ``road`` (the trial's RoadGraph, the same at
+        every point) shared."""
+        network, esm = self.builder.layout.network, trial.esm_speeds_mps
+        layered = build_layered_cells(network, esm, self.cells(esm))
+        maps = (_LazyMapRouting(layered),)
+        return RoutingSnapshot(network, esm, 0, maps, road or RoadGraph(network, esm))
 
     def route(self, snapshot: RoutingSnapshot, trial: Trial, algorithm: str) -> RouteResult:
         return route(snapshot, trial.start, trial.goal, self.gamma_mbps, algorithm, seed=trial.seed)
@@ -249,10 +256,31 @@ class PointModel:
         )
 
 
+class _LazyMapRouting(MapRouting):
+    """A MapRouting whose two-layer tables are built on first use: Greedy s.t. CC needs only
+    the layered cells, and Two-Layer needs the tables only when both ends lie in some cell."""
+
+    def __init__(self, layered: LayeredCells) -> None:
+        object.__setattr__(self, "layered", layered)
+
+    @cached_property
+    def index(self) -> TwoLayerIndex:
+        return build_two_layer(self.layered)
+
+
+def _ends_in_cells(snapshot: RoutingSnapshot, trial: Trial) -> bool:
+    """Whether the trial's start RI lies in some cell and its goal can be arrived at in one;
+    otherwise no CC route (``is_cc``) exists, as ``TwoLayerIndex.route`` first tests, and no
+    tables are needed."""
+    layered = snapshot.maps[0].layered
+    return bool(len(layered.cells_at(trial.start)[0]) and len(layered.arrivals_at(trial.goal)[0]))
+
+
 # ---------------------------------------------------------------------- workers
 @dataclass(frozen=True, eq=False)
 class _Setup:
-    """What a worker needs (inherited by the forked workers, not pickled); points[0] is the main run."""
+    """What a worker needs (inherited by forked workers, scattered to Dask ones); points[0] is
+    the main run."""
 
     network: RoadNetwork
     bin_length_m: float
@@ -296,14 +324,66 @@ def _one_blas_thread() -> None:
             setter(1)
 
 
-def _init_worker(setup: _Setup, pool: bool) -> None:
+def _init_worker(shared: object, pool: bool) -> None:
     if pool:
         _one_blas_thread()
-    _WORKER["setup"] = setup
+    _WORKER["shared"] = shared
 
 
-def _run_trials(trials: Sequence[int]) -> list[_TrialOutcome]:
-    return [_run_trial(_WORKER["setup"], t) for t in trials]
+def _call(job: tuple) -> object:
+    """``function(shared, item)`` on this process's shared state (see ``_map``)."""
+    function, item = job
+    return function(_WORKER["shared"], item)
+
+
+def _call_on_dask(shared: object, function, item) -> object:
+    """``function(shared, item)`` in a Dask worker (one BLAS thread per worker process)."""
+    if "blas" not in _WORKER:
+        _one_blas_thread()
+        _WORKER["blas"] = True
+    return function(shared, item)
+
+
+def _map(
+    function, shared: object, items: Sequence, workers: int, scheduler: str | None, desc: str
+) -> list:
+    """``[function(shared, item) for item in items]``, in order: in this process (workers <= 1),
+    on ``workers`` forked processes that inherit ``shared``, or on the Dask distributed
+    scheduler at ``scheduler`` (``shared`` scattered once to every worker)."""
+    results: list = []
+    with tqdm(total=len(items), desc=desc, file=sys.stderr) as bar:
+        if scheduler is not None:
+            from dask.distributed import Client
+
+            with Client(scheduler, set_as_default=False) as client:
+                remote = client.scatter(shared, broadcast=True, hash=False)
+                futures = [
+                    client.submit(_call_on_dask, remote, function, item, pure=False)
+                    for item in items
+                ]
+                for future in futures:
+                    results.append(future.result())
+                    bar.update()
+        elif workers <= 1:
+            _init_worker(shared, pool=False)
+            try:
+                for item in items:
+                    results.append(function(shared, item))
+                    bar.update()
+            finally:
+                _WORKER.clear()
+        else:
+            with ProcessPoolExecutor(
+                workers, multiprocessing.get_context("fork"), _init_worker, (shared, True)
+            ) as pool:
+                for result in pool.map(_call, [(function, item) for item in items]):
+                    results.append(result)
+                    bar.update()
+    return results
+
+
+def _run_chunk(setup: _Setup, trials: Sequence[int]) -> list[_TrialOutcome]:
+    return [_run_trial(setup, t) for t in trials]
 
 
 def _run_trial(setup: _Setup, index: int) -> _TrialOutcome:
@@ -314,11 +394,14 @@ def _run_trial(setup: _Setup, index: int) -> _TrialOutcome:
     shape = (len(computed), len(ALGORITHMS))
     outcome = _TrialOutcome(np.zeros(shape, bool), np.full(shape, np.nan), np.zeros(shape))
     road: dict[str, tuple[RouteResult, TripTrace | None]] = {}  # cell-independent routes, once
+    road_graph = RoadGraph(network, trial.esm_speeds_mps)
     for p, point in enumerate(computed):
-        snapshot = point.snapshot(trial)
+        snapshot = point.snapshot(trial, road_graph)
         for a, algorithm in enumerate(ALGORITHMS):
             if algorithm in road:
                 result, trace = road[algorithm]
+            elif REGISTRY[algorithm].is_cc and not _ends_in_cells(snapshot, trial):
+                continue  # no route: not found, P_c 0
             else:
                 result = point.route(snapshot, trial, algorithm)
                 trace = (
@@ -335,27 +418,42 @@ def _run_trial(setup: _Setup, index: int) -> _TrialOutcome:
     return outcome
 
 
-def _run_all(setup: _Setup, trials: int, workers: int) -> list[_TrialOutcome]:
-    """All trials in order, on ``workers`` forked processes (1: in this process)."""
+def _run_all(
+    setup: _Setup, trials: int, workers: int, scheduler: str | None
+) -> list[_TrialOutcome]:
+    """All trials in order, in chunks of CHUNK_TRIALS (see ``_map``)."""
     chunks = [range(i, min(i + CHUNK_TRIALS, trials)) for i in range(0, trials, CHUNK_TRIALS)]
-    results: list[_TrialOutcome] = []
-    with tqdm(total=trials, desc="ESMs", unit="ESM", file=sys.stderr) as bar:
-        if workers <= 1:
-            _init_worker(setup, pool=False)
-            try:
-                for chunk in chunks:
-                    results += _run_trials(chunk)
-                    bar.update(len(chunk))
-            finally:
-                _WORKER.clear()
-        else:
-            with ProcessPoolExecutor(
-                workers, multiprocessing.get_context("fork"), _init_worker, (setup, True)
-            ) as pool:
-                for batch in pool.map(_run_trials, chunks):
-                    results += batch
-                    bar.update(len(batch))
-    return results
+    batches = _map(_run_chunk, setup, chunks, workers, scheduler, f"ESMs (x{CHUNK_TRIALS})")
+    return [outcome for batch in batches for outcome in batch]
+
+
+@dataclass(frozen=True, eq=False)
+class _TableSetup:
+    """What the coverage-table jobs need: a job (deployment, gamma) builds its radio model."""
+
+    scenario: Scenario
+    layout: BinLayout
+    bs_xy_m: tuple[NDArray[np.float64], ...]
+
+
+def _radio(setup: _TableSetup, deployment: int) -> RadioModel:
+    """The radio model of a deployment (0: the scenario's own)."""
+    loaded = setup.scenario
+    if deployment == 0:
+        return loaded.radio_model()
+    return RadioModel(loaded.network, setup.bs_xy_m[deployment], loaded.radio, loaded.seed)
+
+
+def _table_job(setup: _TableSetup, key: tuple[int, float]) -> NDArray[np.bool_]:
+    deployment, gamma_mbps = key
+    loaded = setup.scenario
+    return coverage_table(
+        setup.layout,
+        _radio(setup, deployment),
+        loaded.speed_classes_mps,
+        gamma_mbps,
+        loaded.epsilon,
+    )
 
 
 # ---------------------------------------------------------------------- the experiment
@@ -384,9 +482,11 @@ def run_experiment(
     workers: int = 2,
     scenario: str | None = None,
     config: ExperimentConfig | None = None,
+    scheduler: str | None = None,
 ) -> ExperimentResult:
     """Run the experiment (``config``, else FULL or QUICK) on ``scenario`` (a YAML path; None:
-    the packaged Manhattan one) with ``workers`` processes; write the figures, their CSVs,
+    the packaged Manhattan one) with ``workers`` processes, or its trials on the Dask distributed
+    scheduler at ``scheduler`` (e.g. "tcp://10.0.0.5:8786"; same results); write the figures, their CSVs,
     trials.csv, summary.csv and parameters.json into ``output_dir``."""
     config = config or (QUICK if quick else FULL)
     loaded = load_scenario(scenario)
@@ -394,9 +494,6 @@ def run_experiment(
     layout = BinLayout(network, loaded.bin_length_m)
     bs_xy, bs_index = deployments(loaded, config.bs_counts)
     builders = [CellBuilder(layout, xy) for xy in bs_xy]
-    radios = [loaded.radio_model()] + [
-        RadioModel(network, xy, loaded.radio, loaded.seed) for xy in bs_xy[1:]
-    ]
     keys = list(
         dict.fromkeys(
             [
@@ -406,20 +503,22 @@ def run_experiment(
             ]
         )
     )
+    tables = _map(
+        _table_job,
+        _TableSetup(loaded, layout, tuple(bs_xy)),
+        keys,
+        workers,
+        None,
+        "coverage tables",
+    )
     points = tuple(
-        PointModel(
-            g,
-            loaded.epsilon,
-            speeds,
-            builders[d],
-            coverage_table(layout, radios[d], speeds, g, loaded.epsilon),
-        )
-        for d, g in tqdm(keys, desc="coverage tables", file=sys.stderr)
+        PointModel(g, loaded.epsilon, speeds, builders[d], table)
+        for (d, g), table in zip(keys, tables)
     )
     setup = _Setup(
         network, loaded.bin_length_m, speeds, seed, min(config.sweep_trials, config.trials), points
     )
-    outcomes = _run_all(setup, config.trials, workers)
+    outcomes = _run_all(setup, config.trials, workers, scheduler)
 
     def summary(key: tuple[int, float], trials: int) -> list[AlgorithmSummary]:
         return summarise(_point_outcomes(outcomes[:trials], keys.index(key)))
