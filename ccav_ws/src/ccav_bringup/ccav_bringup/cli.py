@@ -409,6 +409,12 @@ def build_parser() -> argparse.ArgumentParser:
         type=int,
         help="master seed (default: ccav_core.experiments.routing_experiment.DEFAULT_SEED)",
     )
+    experiment.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="run the trials on this Dask distributed scheduler (e.g. tcp://host:8786) instead "
+        "of the local process pool; results are identical",
+    )
     experiment.set_defaults(handler=_experiment)
 
     keys = commands.add_parser(
@@ -708,7 +714,12 @@ def _experiment(arguments: argparse.Namespace) -> int:
     from ccav_core.experiments.routing_experiment import DEFAULT_SEED, run_experiment
 
     seed = DEFAULT_SEED if arguments.seed is None else arguments.seed
-    result = run_experiment(pathlib.Path(arguments.output), quick=arguments.quick, seed=seed)
+    result = run_experiment(
+        pathlib.Path(arguments.output),
+        quick=arguments.quick,
+        seed=seed,
+        scheduler=arguments.scheduler,
+    )
     print(
         f"gamma = {result.parameters['gamma_mbps']:g} Mbit/s, {result.parameters['trials']} ESMs, seed {seed}"
     )

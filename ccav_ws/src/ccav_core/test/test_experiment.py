@@ -251,3 +251,35 @@ def test_trip_durations_and_coverage_follow_the_paper(run):
     assert (
         summaries["shortest_time"].mean_covered_fraction < summaries["greedy"].mean_covered_fraction
     )
+
+
+DASK_CONFIG = ExperimentConfig(
+    trials=12, sweep_trials=6, gamma_mbps=55.0, gamma_sweep_mbps=(30.0, 55.0), bs_counts=(4, 9)
+)
+
+
+def test_a_run_on_a_local_dask_cluster_is_byte_identical_to_the_local_run(scenario_path, tmp_path):
+    """``ccav experiment --scheduler``: 2 worker processes on loopback, no dashboard."""
+    from dask.distributed import LocalCluster
+
+    local, remote = tmp_path / "local", tmp_path / "dask"
+    run_experiment(local, seed=SEED, workers=2, scenario=scenario_path, config=DASK_CONFIG)
+    with LocalCluster(
+        n_workers=2,
+        threads_per_worker=1,
+        processes=True,
+        host="127.0.0.1",
+        dashboard_address=None,
+    ) as cluster:
+        assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
+        run_experiment(
+            remote,
+            seed=SEED,
+            scenario=scenario_path,
+            config=DASK_CONFIG,
+            scheduler=cluster.scheduler_address,
+        )
+    names = [p.name for p in local.iterdir() if p.suffix in (".csv", ".json")]
+    assert "trials.csv" in names and len(names) >= 5
+    for name in names:
+        assert (remote / name).read_bytes() == (local / name).read_bytes(), name
