@@ -410,6 +410,14 @@ def build_parser() -> argparse.ArgumentParser:
         help="master seed (default: ccav_core.experiments.routing_experiment.DEFAULT_SEED)",
     )
     experiment.add_argument(
+        "--trials", type=int, help="ESMs of the main run (default: 10,000; --quick: 200)"
+    )
+    experiment.add_argument(
+        "--sweep-trials",
+        type=int,
+        help="the first ESMs also run at every sweep point (default: all of them)",
+    )
+    experiment.add_argument(
         "--scheduler",
         metavar="ADDRESS",
         help="run the trials on this Dask distributed scheduler (e.g. tcp://host:8786) instead "
@@ -710,20 +718,38 @@ def _cctc_figures(arguments: argparse.Namespace) -> int:
 
 
 def _experiment(arguments: argparse.Namespace) -> int:
+    import dataclasses
+
+    from ccav_core.experiments.findings import format_findings
     from ccav_core.experiments.metrics import format_table
-    from ccav_core.experiments.routing_experiment import DEFAULT_SEED, run_experiment
+    from ccav_core.experiments.routing_experiment import (
+        DEFAULT_SEED,
+        FULL,
+        QUICK,
+        run_experiment,
+    )
 
     seed = DEFAULT_SEED if arguments.seed is None else arguments.seed
+    config = QUICK if arguments.quick else FULL
+    if arguments.trials is not None or arguments.sweep_trials is not None:
+        trials = config.trials if arguments.trials is None else arguments.trials
+        sweep = trials if arguments.sweep_trials is None else arguments.sweep_trials
+        if trials < 1 or sweep < 1:
+            print("ccav: experiment: --trials and --sweep-trials must be >= 1", file=sys.stderr)
+            return 2
+        config = dataclasses.replace(config, trials=trials, sweep_trials=min(sweep, trials))
     result = run_experiment(
         pathlib.Path(arguments.output),
         quick=arguments.quick,
         seed=seed,
+        config=config,
         scheduler=arguments.scheduler,
     )
     print(
         f"gamma = {result.parameters['gamma_mbps']:g} Mbit/s, {result.parameters['trials']} ESMs, seed {seed}"
     )
     print(format_table(result.summaries))
+    print(format_findings(result.findings))
     for path in result.paths:
         print(path)
     return 0

@@ -43,12 +43,19 @@ from ccav_core.cells.bins import BinLayout
 from ccav_core.cells.builder import CellBuilder
 from ccav_core.cells.model_cells import model_covered_bins
 from ccav_core.cells.types import CellMap
+from ccav_core.experiments.findings import Finding, evaluate, write_findings
 from ccav_core.experiments.metrics import AlgorithmSummary, TripOutcome, summarise
 from ccav_core.experiments.plots import plot_cdfs, plot_sweep
 from ccav_core.model.radio import RadioModel
 from ccav_core.model.roadnet import RoadNetwork
-from ccav_core.model.scenario import EsmSpec, Scenario, lattice_positions, load_scenario
-from ccav_core.routing.baselines import RoadGraph
+from ccav_core.model.scenario import (
+    EsmSpec,
+    Scenario,
+    lattice_channels,
+    lattice_positions,
+    load_scenario,
+)
+from ccav_core.routing.baselines import RoadGraph, default_max_cc_segments
 from ccav_core.routing.cell_graph import LayeredCells, build_layered_cells
 from ccav_core.routing.facade import (
     MapRouting,
@@ -140,6 +147,7 @@ class ExperimentResult:
     summaries: list[AlgorithmSummary]
     gamma_sweep: dict[float, list[AlgorithmSummary]]
     bs_sweep: dict[int, list[AlgorithmSummary]]
+    findings: list[Finding]
     parameters: dict
     paths: list[pathlib.Path]
 
@@ -292,11 +300,14 @@ class _Setup:
 
 @dataclass(frozen=True)
 class _TrialOutcome:
-    """Per computed point and algorithm: route found, duration (s), P_c."""
+    """Per computed point and algorithm: route found, duration (s), P_c, RSs of the route; and
+    the trial's Greedy s.t. CC segment bound (``default_max_cc_segments``)."""
 
     found: NDArray[np.bool_]
     duration_s: NDArray[np.float64]
     covered_fraction: NDArray[np.float64]
+    segments: NDArray[np.int64]
+    cc_segment_bound: int
 
 
 _WORKER: dict[str, _Setup] = {}  # this process's setup, set once per worker by _init_worker
@@ -392,9 +403,15 @@ def _run_trial(setup: _Setup, index: int) -> _TrialOutcome:
     trial = random_trial(network, setup.speeds_mps, setup.seed, index)
     computed = setup.points if index < setup.sweep_trials else setup.points[:1]
     shape = (len(computed), len(ALGORITHMS))
-    outcome = _TrialOutcome(np.zeros(shape, bool), np.full(shape, np.nan), np.zeros(shape))
-    road: dict[str, tuple[RouteResult, TripTrace | None]] = {}  # cell-independent routes, once
     road_graph = RoadGraph(network, trial.esm_speeds_mps)
+    outcome = _TrialOutcome(
+        np.zeros(shape, bool),
+        np.full(shape, np.nan),
+        np.zeros(shape),
+        np.zeros(shape, np.int64),
+        default_max_cc_segments(road_graph, trial.start, trial.goal),
+    )
+    road: dict[str, tuple[RouteResult, TripTrace | None]] = {}  # cell-independent routes, once
     for p, point in enumerate(computed):
         snapshot = point.snapshot(trial, road_graph)
         for a, algorithm in enumerate(ALGORITHMS):
@@ -415,6 +432,7 @@ def _run_trial(setup: _Setup, index: int) -> _TrialOutcome:
                 outcome.found[p, a] = True
                 outcome.duration_s[p, a] = result.trip_duration_s
                 outcome.covered_fraction[p, a] = point.covered_fraction(trace)
+                outcome.segments[p, a] = len(result.segment_ids)
     return outcome
 
 
@@ -434,14 +452,29 @@ class _TableSetup:
     scenario: Scenario
     layout: BinLayout
     bs_xy_m: tuple[NDArray[np.float64], ...]
+    bs_count: tuple[int, ...]  # BSs of each deployment's lattice (0: the scenario's own)
+
+
+def sweep_reuse(scenario: Scenario) -> int:
+    """The channel reuse of the BS-count sweep's lattices: the scenario's ``channel_reuse``, or
+    for an explicit channel list the number of channels it uses."""
+    if scenario.channel_reuse >= 1 or scenario.bs_channels is None:
+        return max(scenario.channel_reuse, 1)
+    return len(np.unique(scenario.bs_channels))
 
 
 def _radio(setup: _TableSetup, deployment: int) -> RadioModel:
-    """The radio model of a deployment (0: the scenario's own)."""
+    """The radio model of a deployment (0: the scenario's own; a sweep lattice of ``count``
+    BSs gets ``lattice_channels`` under ``sweep_reuse``)."""
     loaded = setup.scenario
     if deployment == 0:
         return loaded.radio_model()
-    return RadioModel(loaded.network, setup.bs_xy_m[deployment], loaded.radio, loaded.seed)
+    channels = lattice_channels(
+        setup.bs_count[deployment], loaded.network.bounding_box_m(), sweep_reuse(loaded)
+    )
+    return RadioModel(
+        loaded.network, setup.bs_xy_m[deployment], loaded.radio, loaded.seed, channels
+    )
 
 
 def _table_job(setup: _TableSetup, key: tuple[int, float]) -> NDArray[np.bool_]:
@@ -475,6 +508,15 @@ def deployments(
     return found, index
 
 
+def _deployment_counts(bs_index: dict[int, int], n_deployments: int) -> tuple[int, ...]:
+    """BS count of each deployment's lattice (0 for the scenario's own, deployment 0)."""
+    counts = [0] * n_deployments
+    for count, deployment in bs_index.items():
+        if deployment:
+            counts[deployment] = count
+    return tuple(counts)
+
+
 def run_experiment(
     output_dir: pathlib.Path,
     quick: bool = False,
@@ -505,7 +547,7 @@ def run_experiment(
     )
     tables = _map(
         _table_job,
-        _TableSetup(loaded, layout, tuple(bs_xy)),
+        _TableSetup(loaded, layout, tuple(bs_xy), _deployment_counts(bs_index, len(bs_xy))),
         keys,
         workers,
         None,
@@ -540,7 +582,17 @@ def run_experiment(
         parameters,
         config.gamma_mbps,
     )
-    return ExperimentResult(summaries, gamma_sweep, bs_sweep, parameters, paths)
+    greedy_cc = ALGORITHMS.index("greedy_cc")
+    findings = evaluate(
+        main,
+        summaries,
+        gamma_sweep,
+        bs_sweep,
+        np.array([o.segments[0, greedy_cc] for o in outcomes], dtype=np.int64),
+        np.array([o.cc_segment_bound for o in outcomes], dtype=np.int64),
+    )
+    paths += write_findings(findings, output_dir)
+    return ExperimentResult(summaries, gamma_sweep, bs_sweep, findings, parameters, paths)
 
 
 def _point_outcomes(outcomes: Sequence[_TrialOutcome], point: int) -> list[TripOutcome]:
@@ -578,8 +630,11 @@ def _parameters(
             "bin_length_m": scenario.bin_length_m,
             "speed_classes_mps": list(scenario.speed_classes_mps),
             "bs_xy_m": scenario.bs_xy_m.tolist(),
+            "channel_reuse": scenario.channel_reuse,
+            "bs_channels": None if scenario.bs_channels is None else scenario.bs_channels.tolist(),
         },
         "bs_sweep_xy_m": {str(k): bs_xy[d].tolist() for k, d in bs_index.items()},
+        "bs_sweep_channel_reuse": sweep_reuse(scenario),
         "algorithms": list(ALGORITHMS),
         "seeding": "trial t: s = SeedSequence((seed, t)).generate_state(1)[0]; ESM = EsmSpec('random', "
         "speed_classes_mps).speeds(network, seed=s); start, goal = C[default_rng((s, 2)).choice("
