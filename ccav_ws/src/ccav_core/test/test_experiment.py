@@ -1,8 +1,11 @@
 """The offline routing experiment (paper, section III-B): file formats, reproducibility and the
-paper's claims on a small seeded run (an 11 x 21 grid with the Manhattan scenario's BS density)."""
+paper's findings (experiments/findings.py) on a small seeded run: an 11 x 21 grid with the
+Manhattan scenario's BS density and channel reuse 3, 60 ESMs, every one of them at every sweep
+point (gamma 30/55/70 Mbit/s, 4/9/16 BSs). The full-size values are in the README."""
 
 import csv
 
+import numpy as np
 import pytest
 
 from ccav_core.cells.bins import BinLayout
@@ -26,7 +29,7 @@ SCENARIO = """
 name: small_manhattan
 seed: 1
 network: {kind: grid, avenues: 11, streets: 21}
-base_stations: {count: 9}
+base_stations: {count: 9, channel_reuse: 3}
 gamma_levels_mbps: [55.0]
 """
 CONFIG = ExperimentConfig(
@@ -114,6 +117,8 @@ def test_trials_csv_has_one_row_per_trial_and_algorithm(run):
         "coverage_bs.csv",
         "satisfactory_bs.png",
         "satisfactory_bs.csv",
+        "findings.csv",
+        "findings.json",
     ):
         assert output / name in result.paths and (output / name).stat().st_size > 0
 
@@ -127,6 +132,7 @@ def test_a_rerun_with_the_same_seed_is_identical_whatever_the_workers(run, scena
         "coverage_snr.csv",
         "coverage_bs.csv",
         "satisfactory_bs.csv",
+        "findings.csv",
     ):
         assert (tmp_path / name).read_bytes() == (output / name).read_bytes(), name
 
@@ -206,51 +212,78 @@ def test_two_layer_has_the_most_successful_trips_at_the_papers_gamma(run):
     assert all(main["two_layer"] >= main[a] for a in ALGORITHMS) and main["two_layer"] > 0
 
 
-def test_two_layer_successful_trips_fall_with_gamma(run):
-    """Fig. coverage_snr: the gamma-rate cells are nested, so Two-Layer succeeds less as gamma rises."""
-    two_layer = [success(run[0].gamma_sweep[g])["two_layer"] for g in CONFIG.gamma_sweep_mbps]
-    assert two_layer == sorted(two_layer, reverse=True) and two_layer[0] > two_layer[-1]
-
-
 ISLANDS = (
-    "not in this radio model at low gamma: many bins covered by some BS (P_c's ground truth) lie in "
-    "no gamma-rate cell (covered islands cut off from their BS, cells that touch without sharing a "
-    "bin), so routes of the other algorithms through them succeed where no CC-feasible route exists"
+    "reduced run, gamma 30 Mbit/s: Two-Layer 93.3 % successful trips vs Greedy s.t. CC 100 %, "
+    "Greedy w/o CC 98.3 %, Shortest Time 95.0 %: at low gamma almost every bin is covered by some "
+    "BS (P_c's ground truth), but some covered stretches lie in no gamma-rate cell (islands cut "
+    "off from their BS, cells that touch without sharing a bin), so the other algorithms succeed "
+    "through them on queries where no CC-feasible route exists"
 )
-INTERFERENCE = (
-    "not in this radio model: all BSs transmit at full power on one channel (interference-limited), "
-    "so more BSs barely widen the covered road while the cells shrink and routes cross more cell "
-    "borders; each BS count also re-places the whole lattice"
+RELOCATED = (
+    "reduced run: Two-Layer's mean P_c and successful trips 56.7/81.7/80.0 % at 4/9/16 BSs (the "
+    "other three algorithms rise): each BS count re-places the whole lattice, so the cells move "
+    "rather than only grow, and one query of 60 that 9 BSs join by a chain of overlapping cells "
+    "16 BSs do not"
+)
+EXPECTED_TO_FAIL = {
+    "two_layer_most_successful_every_gamma": ISLANDS,
+    "more_bss_raise_pc": RELOCATED,
+    "more_bss_raise_success": RELOCATED,
+}
+FINDINGS = (
+    "two_layer_full_coverage",
+    "shortest_time_covers_worse_than_greedy",
+    "success_falls_with_gamma",
+    "two_layer_most_successful_every_gamma",
+    "more_bss_raise_pc",
+    "more_bss_raise_success",
+    "two_layer_duration_close_to_shortest_time",
+    "greedy_cc_cdf_steps_at_segment_bound",
 )
 
 
-@pytest.mark.xfail(strict=True, reason=ISLANDS)
-def test_paper_two_layer_has_the_most_successful_trips_at_every_gamma(run):
-    """Fig. coverage_snr as the paper reports it (fails at 30 Mbit/s, see ISLANDS)."""
-    for g in CONFIG.gamma_sweep_mbps:
-        pct = success(run[0].gamma_sweep[g])
-        assert all(pct["two_layer"] >= pct[a] for a in ALGORITHMS), g
+def test_the_findings_files_list_every_finding(run):
+    result, output = run
+    with open(output / "findings.csv", newline="") as file:
+        rows = list(csv.DictReader(file))
+    assert [r["name"] for r in rows] == [f.name for f in result.findings] == list(FINDINGS)
+    assert [r["holds"] for r in rows] == [str(int(f.holds)) for f in result.findings]
 
 
-@pytest.mark.xfail(strict=True, reason=INTERFERENCE)
-def test_paper_two_layer_successful_trips_do_not_fall_with_more_bss(run):
-    """Fig. satisfactory_bs as the paper reports it (see INTERFERENCE)."""
-    by_bs = [success(run[0].bs_sweep[k])["two_layer"] for k in CONFIG.bs_counts]
-    assert by_bs == sorted(by_bs)
+@pytest.mark.parametrize(
+    "name",
+    [
+        pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=EXPECTED_TO_FAIL[n]))
+        if n in EXPECTED_TO_FAIL
+        else n
+        for n in FINDINGS
+    ],
+)
+def test_paper_finding(run, name):
+    """Each finding of section III-B on the reduced run (strict xfail where it fails here)."""
+    finding = {f.name: f for f in run[0].findings}[name]
+    assert finding.holds, f"{finding.claim}: {finding.measured}"
 
 
-def test_trip_durations_and_coverage_follow_the_paper(run):
-    """Figs. cdf_time and cdf_coverage: Shortest Time has the shortest trips and, driving the
-    fast RSs (Doppler), worse coverage than Greedy w/o CC; Greedy s.t. CC has the longest tail."""
+def test_the_duration_finding_is_the_median_ratio_on_queries_both_answer(run):
+    """The metric of two_layer_duration_close_to_shortest_time, recomputed from trials.csv."""
+    ratios = [
+        float(t["two_layer"]["trip_duration_s"]) / float(t["shortest_time"]["trip_duration_s"])
+        for t in by_trial(read_trials(run[1])).values()
+        if t["two_layer"]["route_found"] == "1"
+    ]
+    finding = {f.name: f for f in run[0].findings}["two_layer_duration_close_to_shortest_time"]
+    assert finding.measured == f"{np.median(ratios):.3f} over {len(ratios)} queries"
+
+
+def test_trip_durations_follow_the_paper(run):
+    """Fig. cdf_time: Shortest Time has the shortest trips; Greedy s.t. CC the longest tail."""
     summaries = {s.algorithm: s for s in run[0].summaries}
     assert all(
         summaries[a].routes_found == CONFIG.trials for a in ("shortest_time", "greedy", "greedy_cc")
     )
     assert summaries["shortest_time"].median_duration_s <= summaries["greedy"].median_duration_s
     assert summaries["greedy_cc"].p90_duration_s >= summaries["greedy"].p90_duration_s
-    assert (
-        summaries["shortest_time"].mean_covered_fraction < summaries["greedy"].mean_covered_fraction
-    )
 
 
 DASK_CONFIG = ExperimentConfig(
