@@ -12,12 +12,16 @@ bins).
 Points evaluated: the main run (the scenario's BSs, gamma_mbps) on all trials (Figs. cdf_time,
 cdf_coverage); a gamma sweep on the scenario's BSs (Fig. coverage_snr) and a BS-count sweep
 (lattice placement snapped to RIs, at gamma_mbps; Figs. coverage_bs, satisfactory_bs) on the
-first ``sweep_trials`` trials. Shortest Time and Greedy w/o CC do not look at the cells, so their
-routes are computed once per trial and only their P_c is evaluated per point.
+first ``sweep_trials`` trials (FULL: all 10,000). The BS-count lattices follow the scenario's
+channel reuse (``sweep_reuse``). Shortest Time and Greedy w/o CC do not look at the cells, so
+their routes are computed once per trial and only their P_c is evaluated per point; the trial's
+RoadGraph is shared by its points, and the two-layer tables of a point are built only when both
+ends of the query lie in some cell (else no CC route exists).
 
 Seeds: trial t uses ``trial_seed(seed, t)`` for its ESM (``EsmSpec.speeds``), its query
 (``default_rng((trial seed, 2))``) and the greedy baselines, so results do not depend on how
-trials are spread over the workers (forked processes, Linux, one BLAS thread each).
+trials are spread over the workers (forked processes, Linux, one BLAS thread each; or the
+workers of a Dask distributed cluster, ``scheduler``): both give byte-identical files.
 """
 
 from __future__ import annotations
