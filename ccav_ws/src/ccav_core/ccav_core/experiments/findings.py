@@ -46,6 +46,11 @@ def _fmt(values: Sequence[float], scale: float = 1.0) -> str:
     return "/".join(f"{scale * v:.1f}" for v in values)
 
 
+def _points(values: Sequence[float]) -> str:
+    """Sweep x values: 30/40/50 (no trailing zeros)."""
+    return "/".join(f"{v:g}" for v in values)
+
+
 def evaluate(
     main: Sequence[TripOutcome],
     summaries: Sequence[AlgorithmSummary],
@@ -87,7 +92,7 @@ def evaluate(
         Finding(
             "success_falls_with_gamma",
             "successful trips fall as gamma rises, for every algorithm",
-            f"successful trips (%) at gamma {_fmt(gammas)} Mbit/s: never rising, last < first",
+            f"successful trips (%) at gamma {_points(gammas)} Mbit/s: never rising, last < first",
             "; ".join(f"{a} {_fmt(v)}" for a, v in success.items()),
             all(falls.values()),
         )
@@ -102,7 +107,8 @@ def evaluate(
             "two_layer_most_successful_every_gamma",
             "Two-Layer has the most successful trips at every gamma",
             "gammas where Two-Layer's successful trips >= every other algorithm's",
-            f"{len(best)} of {len(gammas)}; not at {_fmt([g for g in gammas if g not in best])}",
+            f"{len(best)} of {len(gammas)}"
+            + "".join(f"; not at {g:g} Mbit/s" for g in gammas if g not in best),
             len(best) == len(gammas),
         )
     )
@@ -119,7 +125,7 @@ def evaluate(
             Finding(
                 f"more_bss_raise_{'pc' if scale > 1 else 'success'}",
                 f"{label} rise with the number of BSs (with CCR fewer BSs are needed)",
-                f"{label} at {_fmt(counts)} BSs, every algorithm: never falling, last > first",
+                f"{label} at {_points(counts)} BSs, every algorithm: never falling, last > first",
                 "; ".join(f"{a} {_fmt(v, scale)}" for a, v in values.items()),
                 all(rises.values()),
             )
