@@ -10,3 +10,6 @@ python3-sumolib-pip:
 python3-eclipse-sumo-pip:
   debian: {pip: {packages: [eclipse-sumo]}}
   ubuntu: {pip: {packages: [eclipse-sumo]}}
+python3-dask-distributed-pip:
+  debian: {pip: {packages: [dask, distributed]}}
+  ubuntu: {pip: {packages: [dask, distributed]}}

@@ -46,6 +46,7 @@ IMPORT_KEYS = {
     "matplotlib": "python3-matplotlib",
     "yaml": "python3-yaml",
     "tqdm": "python3-tqdm",
+    "dask": "python3-dask-distributed-pip",
     "cryptography": "python3-cryptography",
     "pytest": "python3-pytest",
     "hypothesis": "python3-hypothesis",

@@ -14,6 +14,7 @@
   <exec_depend>python3-cryptography</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
+  <exec_depend>python3-dask-distributed-pip</exec_depend>
   <exec_depend>python3-sumolib-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
