@@ -13,10 +13,10 @@ Points evaluated: the main run (the scenario's BSs, gamma_mbps) on all trials (F
 cdf_coverage); a gamma sweep on the scenario's BSs (Fig. coverage_snr) and a BS-count sweep
 (lattice placement snapped to RIs, at gamma_mbps; Figs. coverage_bs, satisfactory_bs) on the
 first ``sweep_trials`` trials (FULL: all 10,000). The BS-count lattices follow the scenario's
-channel reuse (``sweep_reuse``). Shortest Time and Greedy w/o CC do not look at the cells, so
-their routes are computed once per trial and only their P_c is evaluated per point; the trial's
-RoadGraph is shared by its points, and the two-layer tables of a point are built only when both
-ends of the query lie in some cell (else no CC route exists).
+channel reuse (``Scenario.lattice_channels``). Shortest Time and Greedy w/o CC do not look at
+the cells, so their routes are computed once per trial and only their P_c is evaluated per
+point; the trial's RoadGraph is shared by its points, and the two-layer tables of a point are
+built only when both ends of the query lie in some cell (else no CC route exists).
 
 Seeds: trial t uses ``trial_seed(seed, t)`` for its ESM (``EsmSpec.speeds``), its query
 (``default_rng((trial seed, 2))``) and the greedy baselines, so results do not depend on how
@@ -55,7 +55,6 @@ from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.model.scenario import (
     EsmSpec,
     Scenario,
-    lattice_channels,
     lattice_positions,
     load_scenario,
 )
@@ -459,23 +458,13 @@ class _TableSetup:
     bs_count: tuple[int, ...]  # BSs of each deployment's lattice (0: the scenario's own)
 
 
-def sweep_reuse(scenario: Scenario) -> int:
-    """The channel reuse of the BS-count sweep's lattices: the scenario's ``channel_reuse``, or
-    for an explicit channel list the number of channels it uses."""
-    if scenario.channel_reuse >= 1 or scenario.bs_channels is None:
-        return max(scenario.channel_reuse, 1)
-    return len(np.unique(scenario.bs_channels))
-
-
 def _radio(setup: _TableSetup, deployment: int) -> RadioModel:
     """The radio model of a deployment (0: the scenario's own; a sweep lattice of ``count``
-    BSs gets ``lattice_channels`` under ``sweep_reuse``)."""
+    BSs gets the scenario's reuse pattern, ``Scenario.lattice_channels``)."""
     loaded = setup.scenario
     if deployment == 0:
         return loaded.radio_model()
-    channels = lattice_channels(
-        setup.bs_count[deployment], loaded.network.bounding_box_m(), sweep_reuse(loaded)
-    )
+    channels = loaded.lattice_channels(setup.bs_count[deployment])
     return RadioModel(
         loaded.network, setup.bs_xy_m[deployment], loaded.radio, loaded.seed, channels
     )
@@ -638,7 +627,7 @@ def _parameters(
             "bs_channels": None if scenario.bs_channels is None else scenario.bs_channels.tolist(),
         },
         "bs_sweep_xy_m": {str(k): bs_xy[d].tolist() for k, d in bs_index.items()},
-        "bs_sweep_channel_reuse": sweep_reuse(scenario),
+        "bs_sweep_channel_reuse": max(scenario.channel_reuse, 1),
         "algorithms": list(ALGORITHMS),
         "seeding": "trial t: s = SeedSequence((seed, t)).generate_state(1)[0]; ESM = EsmSpec('random', "
         "speed_classes_mps).speeds(network, seed=s); start, goal = C[default_rng((s, 2)).choice("
