@@ -16,3 +16,6 @@ python3-libsumo-pip:
 python3-traci-pip:
   debian: {pip: {packages: [traci]}}
   ubuntu: {pip: {packages: [traci]}}
+python3-dask-distributed-pip:
+  debian: {pip: {packages: [dask, distributed]}}
+  ubuntu: {pip: {packages: [dask, distributed]}}

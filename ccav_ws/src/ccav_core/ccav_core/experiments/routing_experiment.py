@@ -12,12 +12,16 @@ bins).
 Points evaluated: the main run (the scenario's BSs, gamma_mbps) on all trials (Figs. cdf_time,
 cdf_coverage); a gamma sweep on the scenario's BSs (Fig. coverage_snr) and a BS-count sweep
 (lattice placement snapped to RIs, at gamma_mbps; Figs. coverage_bs, satisfactory_bs) on the
-first ``sweep_trials`` trials. Shortest Time and Greedy w/o CC do not look at the cells, so their
-routes are computed once per trial and only their P_c is evaluated per point.
+first ``sweep_trials`` trials (FULL: all 10,000). The BS-count lattices follow the scenario's
+channel reuse (``Scenario.lattice_channels``). Shortest Time and Greedy w/o CC do not look at
+the cells, so their routes are computed once per trial and only their P_c is evaluated per
+point; the trial's RoadGraph is shared by its points, and the two-layer tables of a point are
+built only when both ends of the query lie in some cell (else no CC route exists).
 
 Seeds: trial t uses ``trial_seed(seed, t)`` for its ESM (``EsmSpec.speeds``), its query
 (``default_rng((trial seed, 2))``) and the greedy baselines, so results do not depend on how
-trials are spread over the workers (forked processes, Linux, one BLAS thread each).
+trials are spread over the workers (forked processes, Linux, one BLAS thread each; or the
+workers of a Dask distributed cluster, ``scheduler``): both give byte-identical files.
 """
 
 from __future__ import annotations
@@ -43,20 +47,29 @@ from ccav_core.cells.bins import BinLayout
 from ccav_core.cells.builder import CellBuilder
 from ccav_core.cells.model_cells import model_covered_bins
 from ccav_core.cells.types import CellMap
+from ccav_core.experiments.findings import Finding, evaluate, write_findings
 from ccav_core.experiments.metrics import AlgorithmSummary, TripOutcome, summarise
 from ccav_core.experiments.plots import plot_cdfs, plot_sweep
 from ccav_core.model.radio import RadioModel
 from ccav_core.model.roadnet import RoadNetwork
-from ccav_core.model.scenario import EsmSpec, Scenario, lattice_positions, load_scenario
+from ccav_core.model.scenario import (
+    EsmSpec,
+    Scenario,
+    lattice_positions,
+    load_scenario,
+)
+from ccav_core.routing.baselines import RoadGraph, default_max_cc_segments
+from ccav_core.routing.cell_graph import LayeredCells, build_layered_cells
 from ccav_core.routing.facade import (
+    MapRouting,
     RouteResult,
     RouteStatus,
     RoutingSnapshot,
-    build_snapshot,
     route,
 )
 from ccav_core.routing.registry import ALGORITHMS as REGISTRY
 from ccav_core.routing.registry import PAPER_COMPARISON
+from ccav_core.routing.two_layer import TwoLayerIndex, build_two_layer
 from ccav_core.sim.trip import TripTrace, drive
 
 ALGORITHMS = PAPER_COMPARISON  # the four methods of section III-B
@@ -116,7 +129,7 @@ class ExperimentConfig:
 
 FULL = ExperimentConfig(
     trials=10_000,
-    sweep_trials=1_000,
+    sweep_trials=10_000,
     gamma_mbps=55.0,
     gamma_sweep_mbps=(30.0, 40.0, 50.0, 55.0, 60.0, 70.0, 80.0),
     bs_counts=tuple(range(9, 34, 4)),
@@ -137,6 +150,7 @@ class ExperimentResult:
     summaries: list[AlgorithmSummary]
     gamma_sweep: dict[float, list[AlgorithmSummary]]
     bs_sweep: dict[int, list[AlgorithmSummary]]
+    findings: list[Finding]
     parameters: dict
     paths: list[pathlib.Path]
 
@@ -235,10 +249,14 @@ class PointModel:
             self.covered[bin_class, np.arange(layout.n_bins)], self.gamma_mbps, self.epsilon
         )
 
-    def snapshot(self, trial: Trial) -> RoutingSnapshot:
-        return build_snapshot(
-            self.builder.layout.network, trial.esm_speeds_mps, [self.cells(trial.esm_speeds_mps)]
-        )
+    def snapshot(self, trial: Trial, road: RoadGraph | None = None) -> RoutingSnapshot:
+        """What ``build_snapshot`` gives for this point's cells at the trial's ESM, with the
+        two-layer tables built on first use and ``road`` (the trial's RoadGraph, the same at
+        every point) shared."""
+        network, esm = self.builder.layout.network, trial.esm_speeds_mps
+        layered = build_layered_cells(network, esm, self.cells(esm))
+        maps = (_LazyMapRouting(layered),)
+        return RoutingSnapshot(network, esm, 0, maps, road or RoadGraph(network, esm))
 
     def route(self, snapshot: RoutingSnapshot, trial: Trial, algorithm: str) -> RouteResult:
         return route(snapshot, trial.start, trial.goal, self.gamma_mbps, algorithm, seed=trial.seed)
@@ -249,10 +267,31 @@ class PointModel:
         )
 
 
+class _LazyMapRouting(MapRouting):
+    """A MapRouting whose two-layer tables are built on first use: Greedy s.t. CC needs only
+    the layered cells, and Two-Layer needs the tables only when both ends lie in some cell."""
+
+    def __init__(self, layered: LayeredCells) -> None:
+        object.__setattr__(self, "layered", layered)
+
+    @cached_property
+    def index(self) -> TwoLayerIndex:
+        return build_two_layer(self.layered)
+
+
+def _ends_in_cells(snapshot: RoutingSnapshot, trial: Trial) -> bool:
+    """Whether the trial's start RI lies in some cell and its goal can be arrived at in one;
+    otherwise no CC route (``is_cc``) exists, as ``TwoLayerIndex.route`` first tests, and no
+    tables are needed."""
+    layered = snapshot.maps[0].layered
+    return bool(len(layered.cells_at(trial.start)[0]) and len(layered.arrivals_at(trial.goal)[0]))
+
+
 # ---------------------------------------------------------------------- workers
 @dataclass(frozen=True, eq=False)
 class _Setup:
-    """What a worker needs (inherited by the forked workers, not pickled); points[0] is the main run."""
+    """What a worker needs (inherited by forked workers, scattered to Dask ones); points[0] is
+    the main run."""
 
     network: RoadNetwork
     bin_length_m: float
@@ -264,11 +303,14 @@ class _Setup:
 
 @dataclass(frozen=True)
 class _TrialOutcome:
-    """Per computed point and algorithm: route found, duration (s), P_c."""
+    """Per computed point and algorithm: route found, duration (s), P_c, RSs of the route; and
+    the trial's Greedy s.t. CC segment bound (``default_max_cc_segments``)."""
 
     found: NDArray[np.bool_]
     duration_s: NDArray[np.float64]
     covered_fraction: NDArray[np.float64]
+    segments: NDArray[np.int64]
+    cc_segment_bound: int
 
 
 _WORKER: dict[str, _Setup] = {}  # this process's setup, set once per worker by _init_worker
@@ -296,14 +338,66 @@ def _one_blas_thread() -> None:
             setter(1)
 
 
-def _init_worker(setup: _Setup, pool: bool) -> None:
+def _init_worker(shared: object, pool: bool) -> None:
     if pool:
         _one_blas_thread()
-    _WORKER["setup"] = setup
+    _WORKER["shared"] = shared
 
 
-def _run_trials(trials: Sequence[int]) -> list[_TrialOutcome]:
-    return [_run_trial(_WORKER["setup"], t) for t in trials]
+def _call(job: tuple) -> object:
+    """``function(shared, item)`` on this process's shared state (see ``_map``)."""
+    function, item = job
+    return function(_WORKER["shared"], item)
+
+
+def _call_on_dask(shared: object, function, item) -> object:
+    """``function(shared, item)`` in a Dask worker (one BLAS thread per worker process)."""
+    if "blas" not in _WORKER:
+        _one_blas_thread()
+        _WORKER["blas"] = True
+    return function(shared, item)
+
+
+def _map(
+    function, shared: object, items: Sequence, workers: int, scheduler: str | None, desc: str
+) -> list:
+    """``[function(shared, item) for item in items]``, in order: in this process (workers <= 1),
+    on ``workers`` forked processes that inherit ``shared``, or on the Dask distributed
+    scheduler at ``scheduler`` (``shared`` scattered once to every worker)."""
+    results: list = []
+    with tqdm(total=len(items), desc=desc, file=sys.stderr) as bar:
+        if scheduler is not None:
+            from dask.distributed import Client
+
+            with Client(scheduler, set_as_default=False) as client:
+                remote = client.scatter(shared, broadcast=True, hash=False)
+                futures = [
+                    client.submit(_call_on_dask, remote, function, item, pure=False)
+                    for item in items
+                ]
+                for future in futures:
+                    results.append(future.result())
+                    bar.update()
+        elif workers <= 1:
+            _init_worker(shared, pool=False)
+            try:
+                for item in items:
+                    results.append(function(shared, item))
+                    bar.update()
+            finally:
+                _WORKER.clear()
+        else:
+            with ProcessPoolExecutor(
+                workers, multiprocessing.get_context("fork"), _init_worker, (shared, True)
+            ) as pool:
+                for result in pool.map(_call, [(function, item) for item in items]):
+                    results.append(result)
+                    bar.update()
+    return results
+
+
+def _run_chunk(setup: _Setup, trials: Sequence[int]) -> list[_TrialOutcome]:
+    return [_run_trial(setup, t) for t in trials]
 
 
 def _run_trial(setup: _Setup, index: int) -> _TrialOutcome:
@@ -312,13 +406,22 @@ def _run_trial(setup: _Setup, index: int) -> _TrialOutcome:
     trial = random_trial(network, setup.speeds_mps, setup.seed, index)
     computed = setup.points if index < setup.sweep_trials else setup.points[:1]
     shape = (len(computed), len(ALGORITHMS))
-    outcome = _TrialOutcome(np.zeros(shape, bool), np.full(shape, np.nan), np.zeros(shape))
+    road_graph = RoadGraph(network, trial.esm_speeds_mps)
+    outcome = _TrialOutcome(
+        np.zeros(shape, bool),
+        np.full(shape, np.nan),
+        np.zeros(shape),
+        np.zeros(shape, np.int64),
+        default_max_cc_segments(road_graph, trial.start, trial.goal),
+    )
     road: dict[str, tuple[RouteResult, TripTrace | None]] = {}  # cell-independent routes, once
     for p, point in enumerate(computed):
-        snapshot = point.snapshot(trial)
+        snapshot = point.snapshot(trial, road_graph)
         for a, algorithm in enumerate(ALGORITHMS):
             if algorithm in road:
                 result, trace = road[algorithm]
+            elif REGISTRY[algorithm].is_cc and not _ends_in_cells(snapshot, trial):
+                continue  # no route: not found, P_c 0
             else:
                 result = point.route(snapshot, trial, algorithm)
                 trace = (
@@ -332,30 +435,51 @@ def _run_trial(setup: _Setup, index: int) -> _TrialOutcome:
                 outcome.found[p, a] = True
                 outcome.duration_s[p, a] = result.trip_duration_s
                 outcome.covered_fraction[p, a] = point.covered_fraction(trace)
+                outcome.segments[p, a] = len(result.segment_ids)
     return outcome
 
 
-def _run_all(setup: _Setup, trials: int, workers: int) -> list[_TrialOutcome]:
-    """All trials in order, on ``workers`` forked processes (1: in this process)."""
+def _run_all(
+    setup: _Setup, trials: int, workers: int, scheduler: str | None
+) -> list[_TrialOutcome]:
+    """All trials in order, in chunks of CHUNK_TRIALS (see ``_map``)."""
     chunks = [range(i, min(i + CHUNK_TRIALS, trials)) for i in range(0, trials, CHUNK_TRIALS)]
-    results: list[_TrialOutcome] = []
-    with tqdm(total=trials, desc="ESMs", unit="ESM", file=sys.stderr) as bar:
-        if workers <= 1:
-            _init_worker(setup, pool=False)
-            try:
-                for chunk in chunks:
-                    results += _run_trials(chunk)
-                    bar.update(len(chunk))
-            finally:
-                _WORKER.clear()
-        else:
-            with ProcessPoolExecutor(
-                workers, multiprocessing.get_context("fork"), _init_worker, (setup, True)
-            ) as pool:
-                for batch in pool.map(_run_trials, chunks):
-                    results += batch
-                    bar.update(len(batch))
-    return results
+    batches = _map(_run_chunk, setup, chunks, workers, scheduler, f"ESMs (x{CHUNK_TRIALS})")
+    return [outcome for batch in batches for outcome in batch]
+
+
+@dataclass(frozen=True, eq=False)
+class _TableSetup:
+    """What the coverage-table jobs need: a job (deployment, gamma) builds its radio model."""
+
+    scenario: Scenario
+    layout: BinLayout
+    bs_xy_m: tuple[NDArray[np.float64], ...]
+    bs_count: tuple[int, ...]  # BSs of each deployment's lattice (0: the scenario's own)
+
+
+def _radio(setup: _TableSetup, deployment: int) -> RadioModel:
+    """The radio model of a deployment (0: the scenario's own; a sweep lattice of ``count``
+    BSs gets the scenario's reuse pattern, ``Scenario.lattice_channels``)."""
+    loaded = setup.scenario
+    if deployment == 0:
+        return loaded.radio_model()
+    channels = loaded.lattice_channels(setup.bs_count[deployment])
+    return RadioModel(
+        loaded.network, setup.bs_xy_m[deployment], loaded.radio, loaded.seed, channels
+    )
+
+
+def _table_job(setup: _TableSetup, key: tuple[int, float]) -> NDArray[np.bool_]:
+    deployment, gamma_mbps = key
+    loaded = setup.scenario
+    return coverage_table(
+        setup.layout,
+        _radio(setup, deployment),
+        loaded.speed_classes_mps,
+        gamma_mbps,
+        loaded.epsilon,
+    )
 
 
 # ---------------------------------------------------------------------- the experiment
@@ -377,6 +501,15 @@ def deployments(
     return found, index
 
 
+def _deployment_counts(bs_index: dict[int, int], n_deployments: int) -> tuple[int, ...]:
+    """BS count of each deployment's lattice (0 for the scenario's own, deployment 0)."""
+    counts = [0] * n_deployments
+    for count, deployment in bs_index.items():
+        if deployment:
+            counts[deployment] = count
+    return tuple(counts)
+
+
 def run_experiment(
     output_dir: pathlib.Path,
     quick: bool = False,
@@ -384,9 +517,11 @@ def run_experiment(
     workers: int = 2,
     scenario: str | None = None,
     config: ExperimentConfig | None = None,
+    scheduler: str | None = None,
 ) -> ExperimentResult:
     """Run the experiment (``config``, else FULL or QUICK) on ``scenario`` (a YAML path; None:
-    the packaged Manhattan one) with ``workers`` processes; write the figures, their CSVs,
+    the packaged Manhattan one) with ``workers`` processes, or its trials on the Dask distributed
+    scheduler at ``scheduler`` (e.g. "tcp://10.0.0.5:8786"; same results); write the figures, their CSVs,
     trials.csv, summary.csv and parameters.json into ``output_dir``."""
     config = config or (QUICK if quick else FULL)
     loaded = load_scenario(scenario)
@@ -394,10 +529,6 @@ def run_experiment(
     layout = BinLayout(network, loaded.bin_length_m)
     bs_xy, bs_index = deployments(loaded, config.bs_counts)
     builders = [CellBuilder(layout, xy) for xy in bs_xy]
-    radios = [loaded.radio_model()] + [
-        RadioModel(network, xy, loaded.radio, loaded.seed, loaded.lattice_channels(len(xy)))
-        for xy in bs_xy[1:]
-    ]
     keys = list(
         dict.fromkeys(
             [
@@ -407,20 +538,22 @@ def run_experiment(
             ]
         )
     )
+    tables = _map(
+        _table_job,
+        _TableSetup(loaded, layout, tuple(bs_xy), _deployment_counts(bs_index, len(bs_xy))),
+        keys,
+        workers,
+        None,
+        "coverage tables",
+    )
     points = tuple(
-        PointModel(
-            g,
-            loaded.epsilon,
-            speeds,
-            builders[d],
-            coverage_table(layout, radios[d], speeds, g, loaded.epsilon),
-        )
-        for d, g in tqdm(keys, desc="coverage tables", file=sys.stderr)
+        PointModel(g, loaded.epsilon, speeds, builders[d], table)
+        for (d, g), table in zip(keys, tables)
     )
     setup = _Setup(
         network, loaded.bin_length_m, speeds, seed, min(config.sweep_trials, config.trials), points
     )
-    outcomes = _run_all(setup, config.trials, workers)
+    outcomes = _run_all(setup, config.trials, workers, scheduler)
 
     def summary(key: tuple[int, float], trials: int) -> list[AlgorithmSummary]:
         return summarise(_point_outcomes(outcomes[:trials], keys.index(key)))
@@ -442,7 +575,17 @@ def run_experiment(
         parameters,
         config.gamma_mbps,
     )
-    return ExperimentResult(summaries, gamma_sweep, bs_sweep, parameters, paths)
+    greedy_cc = ALGORITHMS.index("greedy_cc")
+    findings = evaluate(
+        main,
+        summaries,
+        gamma_sweep,
+        bs_sweep,
+        np.array([o.segments[0, greedy_cc] for o in outcomes], dtype=np.int64),
+        np.array([o.cc_segment_bound for o in outcomes], dtype=np.int64),
+    )
+    paths += write_findings(findings, output_dir)
+    return ExperimentResult(summaries, gamma_sweep, bs_sweep, findings, parameters, paths)
 
 
 def _point_outcomes(outcomes: Sequence[_TrialOutcome], point: int) -> list[TripOutcome]:
@@ -480,8 +623,11 @@ def _parameters(
             "bin_length_m": scenario.bin_length_m,
             "speed_classes_mps": list(scenario.speed_classes_mps),
             "bs_xy_m": scenario.bs_xy_m.tolist(),
+            "channel_reuse": scenario.channel_reuse,
+            "bs_channels": None if scenario.bs_channels is None else scenario.bs_channels.tolist(),
         },
         "bs_sweep_xy_m": {str(k): bs_xy[d].tolist() for k, d in bs_index.items()},
+        "bs_sweep_channel_reuse": max(scenario.channel_reuse, 1),
         "algorithms": list(ALGORITHMS),
         "seeding": "trial t: s = SeedSequence((seed, t)).generate_state(1)[0]; ESM = EsmSpec('random', "
         "speed_classes_mps).speeds(network, seed=s); start, goal = C[default_rng((s, 2)).choice("
