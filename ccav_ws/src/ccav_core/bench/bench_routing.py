@@ -53,22 +53,11 @@ REL = 1e-9
 
 
 def manhattan_case():
-    from ccav_core.cells.model_cells import cells_from_model
     from ccav_core.model.scenario import load_scenario
+    from ccav_core.offline import model_cell_maps
 
     scenario = load_scenario()
-    maps = [
-        cells_from_model(
-            scenario.network,
-            scenario.radio_model(),
-            scenario.bs_xy_m,
-            scenario.esm_speeds_mps,
-            gamma,
-            scenario.epsilon,
-            scenario.bin_length_m,
-        )
-        for gamma in scenario.gamma_levels_mbps
-    ]
+    maps = model_cell_maps(scenario, scenario.gamma_levels_mbps)
     return scenario.network, scenario.esm_speeds_mps, maps
 
 
@@ -77,8 +66,8 @@ def drt_case(seed: int):
 
     import sumo
 
-    from ccav_core.cells.model_cells import cells_from_model
     from ccav_core.model.scenario import load_scenario
+    from ccav_core.offline import model_cell_maps
 
     net = Path(sumo.SUMO_HOME) / "tools" / "game" / "DRT" / "osm.net.xml"
     with tempfile.TemporaryDirectory() as folder:
@@ -88,18 +77,7 @@ def drt_case(seed: int):
             "base_stations: {count: 9}\nesm: {kind: random}\n"
         )
         scenario = load_scenario(str(file))
-    maps = [
-        cells_from_model(
-            scenario.network,
-            scenario.radio_model(),
-            scenario.bs_xy_m,
-            scenario.esm_speeds_mps,
-            gamma,
-            scenario.epsilon,
-            scenario.bin_length_m,
-        )
-        for gamma in (40.0, 55.0)
-    ]
+    maps = model_cell_maps(scenario, (40.0, 55.0))
     return scenario.network, scenario.esm_speeds_mps, maps
 
 

@@ -10,6 +10,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from test_routing_helpers import draw_disc_case, walk_is_cc_feasible
 
+from ccav_core import offline
 from ccav_core.cells.disc_cells import disc_cell_map
 from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.model.roadnet import manhattan_grid
@@ -91,20 +92,7 @@ def test_two_layer_is_the_oracle_optimum_and_cc_feasible(case):
 
 @pytest.fixture(scope="module")
 def model_snapshot():
-    scenario = load_scenario()
-    maps = [
-        cells_from_model(
-            scenario.network,
-            scenario.radio_model(),
-            scenario.bs_xy_m,
-            scenario.esm_speeds_mps,
-            gamma,
-            scenario.epsilon,
-            scenario.bin_length_m,
-        )
-        for gamma in (40.0, 55.0)
-    ]
-    return build_snapshot(scenario.network, scenario.esm_speeds_mps, maps)
+    return offline.model_snapshot(load_scenario(), (40.0, 55.0))
 
 
 def test_two_layer_equals_the_oracle_on_model_cells(model_snapshot):
