@@ -12,6 +12,7 @@ from ccav_core.routing.facade import RouteStatus, build_snapshot, route, update_
 from ccav_core.routing.tracking import (
     Progress,
     Reason,
+    advanced,
     arrived,
     given_route,
     judge,
@@ -140,3 +141,23 @@ def test_a_clients_route_is_tracked_only_when_it_drives_from_start_to_goal(track
     assert given.cell_map_revision == snapshot.maps[0].cell_map.revision
     for bad in ((), ids[1:], ids[:-1], (*ids[:2], *ids[3:]), (*ids[:-1], 10**6)):
         assert given_route(snapshot, START, GOAL, 55.0, "", bad) is None, bad
+
+
+def test_progress_reports_off_route_malformed_huge_or_stale_are_refused(tracked):
+    _, first = tracked
+    ids, lengths = first.segment_ids, NETWORK.segment_length_m
+    here = Progress(2, 40.0)
+    length_m = float(lengths[ids[2]])
+    assert advanced(lengths, ids, here, ids[2], 60.0) == Progress(2, 60.0)
+    assert advanced(lengths, ids, here, ids[4], 0.0) == Progress(4, 0.0)
+    for segment_id, offset_m in (
+        (ids[1], 0.0),  # behind the AV
+        (-3, 0.0),  # no such RS on the route
+        (ids[2], 30.0),  # behind on the same RS: stale or replayed
+        (ids[2], float("nan")),
+        (ids[2], float("inf")),
+        (ids[2], -1.0),
+        (ids[2], length_m + 1.0),  # beyond the RS: would fake an arrival on the last one
+        (ids[-1], 1e300),
+    ):
+        assert advanced(lengths, ids, here, segment_id, offset_m) is None, (segment_id, offset_m)

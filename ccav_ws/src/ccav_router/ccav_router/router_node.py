@@ -47,10 +47,10 @@ from ccav_core.routing.tracking import (
     Progress,
     Reason,
     TrackStatus,
+    advanced,
     arrived,
     given_route,
     judge,
-    locate,
     track_status_name,
 )
 from ccav_core.trust.validation import InvalidInput, MapBounds, bounded_name, check_cell_map
@@ -488,11 +488,17 @@ class RouterNode(Node):
         track = self._tracks.get((message.av_id, message.trip_id))
         if track is None:
             return
-        index = locate(track.segment_ids, track.progress, message.segment_id)
-        if index is None or not math.isfinite(message.offset_m):
+        progress = advanced(
+            self.scenario.network.segment_length_m,
+            track.segment_ids,
+            track.progress,
+            message.segment_id,
+            message.offset_m,
+        )
+        if progress is None:
             self._diagnostics.increment("rejected_off_route_progress")
             return
-        track.progress = Progress(index, message.offset_m)
+        track.progress = progress
         track.progress_wall_s = self._wall_s()
         if arrived(self._snapshot, track.segment_ids, track.progress):
             self._finish(track, TrackStatus.ARRIVED, "arrived at the goal")

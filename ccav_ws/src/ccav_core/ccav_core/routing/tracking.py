@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from enum import IntEnum
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ccav_core.routing.facade import (
     GAMMA_TOLERANCE_MBPS,
@@ -97,6 +98,26 @@ def locate(segment_ids: tuple[int, ...], progress: Progress, segment_id: int) ->
         if segment_ids[index] == segment_id:
             return index
     return None
+
+
+def advanced(
+    lengths_m: NDArray[np.float64],
+    segment_ids: tuple[int, ...],
+    progress: Progress,
+    segment_id: int,
+    offset_m: float,
+) -> Progress | None:
+    """The AV's new progress from its report (RS, offset along it), or None when the RS is not
+    ahead on the route, the offset is not a finite distance within that RS, or the report lies
+    behind the last known position on the same RS (stale or replayed)."""
+    index = locate(segment_ids, progress, segment_id)
+    if index is None or not math.isfinite(offset_m):
+        return None
+    if not 0.0 <= offset_m <= float(lengths_m[segment_ids[index]]) + ARRIVAL_TOLERANCE_M:
+        return None
+    if index == progress.index and offset_m < progress.offset_m:
+        return None
+    return Progress(index, float(offset_m))
 
 
 def arrived(snapshot: RoutingSnapshot, segment_ids: tuple[int, ...], progress: Progress) -> bool:
