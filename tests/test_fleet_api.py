@@ -13,6 +13,7 @@ import subprocess
 import sys
 import threading
 
+import numpy as np
 import pytest
 from conftest import SMALL_SCENARIO, spin_until
 from rclpy.action import ActionClient
@@ -21,13 +22,15 @@ from ccav_bringup.launcher import NodeSpec, find_executable
 from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.cells.types import CellMap
 from ccav_core.model.scenario import load_scenario
-from ccav_core.routing.facade import build_snapshot, route, update_snapshot
+from ccav_core.routing.batch import route_polyline_m, split
+from ccav_core.routing.facade import RouteResult, build_snapshot, route, update_snapshot
 from ccav_core.routing.tracking import Progress, Reason, TrackStatus, judge
 from ccav_msgs.action import TrackRoute
-from ccav_msgs.msg import AvState, GammaCellMap, RouteRequest
+from ccav_msgs.msg import AvState, GammaCellMap, RouteRequests
 from ccav_msgs.srv import GetRoutes
 from ccav_ros.conversions import cell_map_to_msg, gamma_topic
 from ccav_ros.qos import MAP_QOS, STREAM_QOS
+from ccav_ros.route_batch import as_field, columns_of_response, request_columns, view
 from ccav_ros.service_calls import call_with_retries
 
 pytestmark = pytest.mark.ros
@@ -90,7 +93,7 @@ def router(ros_probe, tmp_path):
     start, goal = COVERED[0], COVERED[-1]
     spin_until(  # the maps arrived
         ros_probe,
-        lambda: batch(ros_probe, client, [request(start, goal)]).responses[0].status == 0,
+        lambda: answers(batch(ros_probe, client, requests([(start, goal)])))[0].status.value == 0,
         what="a route once the maps arrived",
     )
     yield client, publishers
@@ -105,21 +108,27 @@ def publish_map(node, publishers, cell_map: CellMap) -> None:
     )
 
 
-def request(start: int, goal: int, gamma: float = 55.0, algorithm: str = "") -> RouteRequest:
-    return RouteRequest(
-        start_intersection=start, goal_intersection=goal, gamma_mbps=gamma, algorithm=algorithm
+def requests(queries) -> RouteRequests:
+    """Columns of (start, goal[, gamma[, algorithm]]) queries (gamma 55, default algorithm)."""
+    full = [(*q, 55.0, "")[:4] for q in queries]
+    return request_columns(
+        [q[0] for q in full], [q[1] for q in full], [q[2] for q in full], [q[3] for q in full]
     )
 
 
-def batch(node, client, requests, omit_paths: bool = False) -> GetRoutes.Response:
+def batch(node, client, columns: RouteRequests, omit_paths: bool = False) -> GetRoutes.Response:
     answer = call_with_retries(
         node,
         client,
-        GetRoutes.Request(requests=requests, omit_paths=omit_paths),
+        GetRoutes.Request(requests=columns, omit_paths=omit_paths),
         attempt_timeout_s=20.0,
     )
     assert answer is not None, "no batch response in 3 attempts of 20 s"
     return answer
+
+
+def answers(response: GetRoutes.Response) -> list[RouteResult]:
+    return columns_of_response(response.responses).results()
 
 
 def test_batch_answers_like_the_core_and_refuses_oversized_batches(ros_probe, router) -> None:
@@ -134,26 +143,57 @@ def test_batch_answers_like_the_core_and_refuses_oversized_batches(ros_probe, ro
         (0, 1, 55.0, "teleport"),
         (0, n - 1, 55.0, "shortest_time"),
     ]
-    answer = batch(ros_probe, client, [request(*q) for q in queries])
+    answer = batch(ros_probe, client, requests(queries))
     assert answer.status == GetRoutes.Response.STATUS_OK and answer.message
-    assert len(answer.responses) == len(queries)
-    for (start, goal, gamma, algorithm), response in zip(queries, answer.responses):
+    results = answers(answer)
+    assert len(results) == len(queries)
+    paths = split(
+        np.column_stack([view(answer.responses.path_x), view(answer.responses.path_y)]),
+        view(answer.responses.path_offsets),
+    )
+    for (start, goal, gamma, algorithm), result, path in zip(queries, results, paths):
         expected = route(SNAPSHOT, start, goal, gamma, algorithm)
-        assert response.status == expected.status.value, (start, goal, gamma, algorithm)
-        assert response.message
-        assert list(response.segment_ids) == list(expected.segment_ids)
+        assert result.status == expected.status, (start, goal, gamma, algorithm)
+        assert result.message
+        assert result.segment_ids == expected.segment_ids
+        assert result.intersection_ids == expected.intersection_ids
+        assert result.cell_sequence == expected.cell_sequence
+        np.testing.assert_allclose(path, route_polyline_m(SCENARIO.network, expected))
         if expected.status.name == "OK" and expected.segment_ids:
-            assert response.trip_duration_s == pytest.approx(expected.trip_duration_s)
-            assert len(response.path.poses) >= len(response.segment_ids) + 1
-    lean = batch(ros_probe, client, [request(*queries[0][:2])], omit_paths=True)
-    assert lean.responses[0].status == 0 and not lean.responses[0].path.poses
-    assert list(lean.responses[0].segment_ids) == list(answer.responses[0].segment_ids)
+            assert result.trip_duration_s == pytest.approx(expected.trip_duration_s)
+            assert len(path) >= len(result.segment_ids) + 1
+    lean = batch(ros_probe, client, requests(queries[:1]), omit_paths=True)
+    assert answers(lean)[0].status.value == 0 and not lean.responses.path_x
+    assert answers(lean)[0].segment_ids == results[0].segment_ids
 
-    too_large = batch(ros_probe, client, [request(0, 1)] * (MAX_BATCH + 1))
+    too_large = batch(ros_probe, client, requests([(0, 1)] * (MAX_BATCH + 1)))
     assert too_large.status == GetRoutes.Response.STATUS_BATCH_TOO_LARGE
-    assert not too_large.responses and str(MAX_BATCH) in too_large.message
-    assert batch(ros_probe, client, [request(0, 1)] * MAX_BATCH).status == 0  # at the bound: fine
-    assert batch(ros_probe, client, []).status == 0
+    assert not too_large.responses.status and str(MAX_BATCH) in too_large.message
+    assert batch(ros_probe, client, requests([(0, 1)] * MAX_BATCH)).status == 0  # at the bound
+    assert batch(ros_probe, client, requests([])).status == 0
+
+
+def test_batch_refuses_inconsistent_columns_and_snaps_positions(ros_probe, router) -> None:
+    """Columns of different lengths refuse the batch whole (a status and a message); positions
+    (NONE ids) snap like GetRoute's, a NaN or far position answers OFF_NETWORK."""
+    client, _ = router
+    mismatched = requests([(COVERED[0], COVERED[-1])] * 3)
+    mismatched.gamma_mbps = as_field([55.0, 55.0], np.float64)
+    refused = batch(ros_probe, client, mismatched)
+    assert refused.status == GetRoutes.Response.STATUS_INVALID_BATCH
+    assert "gamma_mbps (2)" in refused.message and not refused.responses.status
+    extra = requests([(COVERED[0], COVERED[-1])] * 3)
+    extra.seed = as_field([1, 2], np.uint32)  # an optional column: 3 entries or none
+    assert batch(ros_probe, client, extra).status == GetRoutes.Response.STATUS_INVALID_BATCH
+
+    xy = SCENARIO.network.intersection_xy_m
+    goal = COVERED[-1]
+    by_position = requests([(-1, goal)] * 3)
+    by_position.start_position_x = as_field([xy[COVERED[0], 0] + 1.0, math.nan, 1e9], np.float64)
+    by_position.start_position_y = as_field([xy[COVERED[0], 1], 0.0, 0.0], np.float64)
+    snapped, nan, far = answers(batch(ros_probe, client, by_position, omit_paths=True))
+    assert snapped.segment_ids == route(SNAPSHOT, COVERED[0], goal, 55.0).segment_ids
+    assert nan.status.name == far.status.name == "OFF_NETWORK" and "start" in nan.message
 
 
 def test_cli_route_batch_live_uses_get_routes(ros_probe, router, tmp_path) -> None:
@@ -207,8 +247,8 @@ def test_every_batch_is_answered_on_one_snapshot(ros_probe, router) -> None:
     seen = set()
     try:
         for _ in range(15):
-            answer = batch(ros_probe, client, [request(start, goal)] * MAX_BATCH, omit_paths=True)
-            revisions = {r.cell_map_revision for r in answer.responses}
+            answer = batch(ros_probe, client, requests([(start, goal)] * MAX_BATCH), True)
+            revisions = set(view(answer.responses.cell_map_revision).tolist())
             assert len(revisions) == 1, revisions
             seen |= revisions
     finally:

@@ -20,8 +20,8 @@ MESSAGES = [
     "ChannelAllocation",
     "AvState",
     "TripResult",
-    "RouteRequest",
-    "RouteResponse",
+    "RouteRequests",
+    "RouteResponses",
 ]
 
 
@@ -135,14 +135,35 @@ def constants(message_class) -> dict[str, int]:
     return {name: getattr(message_class, name) for name in names}
 
 
-def test_batch_items_have_exactly_get_routes_fields_and_constants() -> None:
-    """RouteRequest / RouteResponse repeat GetRoute's request / response: they stay equal."""
-    for item, single in (
-        (msg.RouteRequest, srv.GetRoute.Request),
-        (msg.RouteResponse, srv.GetRoute.Response),
+def columns_of_fields(single) -> dict[str, str]:
+    """The columns a batch carries for the fields of ``single``: a primitive field is an array of
+    it; a variable-length one its concatenation plus `<field>_offsets`; a Point its x and y; a
+    nav_msgs/Path its points' x and y plus `path_offsets`."""
+    columns = {}
+    for name, kind in single.get_fields_and_field_types().items():
+        if kind == "geometry_msgs/Point":
+            columns |= {f"{name}_x": "sequence<double>", f"{name}_y": "sequence<double>"}
+        elif kind == "nav_msgs/Path":
+            columns |= {f"{name}_{axis}": "sequence<double>" for axis in "xy"}
+            columns[f"{name}_offsets"] = "sequence<uint32>"
+        elif kind.startswith("sequence<"):
+            columns |= {name: kind, f"{name}_offsets": "sequence<uint32>"}
+        else:
+            columns[name] = f"sequence<{kind}>"
+    return columns
+
+
+def test_batch_columns_are_exactly_get_routes_fields_and_constants() -> None:
+    """RouteRequests / RouteResponses are GetRoute's request / response as columns (same
+    fields, same status codes): they stay equal."""
+    for columns, single in (
+        (msg.RouteRequests, srv.GetRoute.Request),
+        (msg.RouteResponses, srv.GetRoute.Response),
     ):
-        assert item.get_fields_and_field_types() == single.get_fields_and_field_types()
-        assert constants(item) == constants(single)
+        fields = columns.get_fields_and_field_types()
+        assert fields == columns_of_fields(single)
+        assert list(fields) == list(columns_of_fields(single))  # in GetRoute's order, too
+        assert constants(columns) == constants(single)
 
 
 def test_batch_and_tracking_statuses_extend_get_routes() -> None:
@@ -152,6 +173,7 @@ def test_batch_and_tracking_statuses_extend_get_routes() -> None:
     batch = constants(srv.GetRoutes.Response)
     assert batch["STATUS_OK"] == RouteStatus.OK
     assert batch["STATUS_BATCH_TOO_LARGE"] not in {s.value for s in RouteStatus}
+    assert batch["STATUS_INVALID_BATCH"] not in {s.value for s in RouteStatus}
     track = {k: v for k, v in constants(action.TrackRoute.Result).items() if k.startswith("STATUS")}
     shared = {f"STATUS_{s.name}": s.value for s in RouteStatus if s.name != "OFF_NETWORK"}
     shared.pop("STATUS_OK")  # a tracked route ends OK as ARRIVED, the same value
@@ -163,12 +185,16 @@ def test_batch_and_tracking_statuses_extend_get_routes() -> None:
 
 def test_batch_and_tracking_round_trip() -> None:
     request = srv.GetRoutes.Request(
-        requests=[msg.RouteRequest(start_intersection=1, goal_intersection=2, gamma_mbps=55.0)],
+        requests=msg.RouteRequests(
+            start_intersection=[1], goal_intersection=[2], gamma_mbps=[55.0]
+        ),
         omit_paths=True,
     )
     assert deserialize_message(serialize_message(request), srv.GetRoutes.Request) == request
     response = srv.GetRoutes.Response(
-        status=0, message="1 requests answered", responses=[msg.RouteResponse(segment_ids=[3, 4])]
+        status=0,
+        message="1 requests answered",
+        responses=msg.RouteResponses(status=[0], segment_ids=[3, 4], segment_ids_offsets=[0, 2]),
     )
     assert deserialize_message(serialize_message(response), srv.GetRoutes.Response) == response
     feedback = action.TrackRoute.Feedback(reason=1, segment_ids=[5, 6], intersection_ids=[1, 2, 3])

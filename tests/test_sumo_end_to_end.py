@@ -23,6 +23,7 @@ from ccav_core.model.scenario import load_scenario_text
 from ccav_core.routing.registry import PAPER_COMPARISON as ALGORITHMS
 from ccav_core.sim.trip import best_coverage_probability
 from ccav_ros.interfaces import interface_class
+from ccav_ros.route_batch import columns_of_response
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 TRIPS = 2
@@ -82,10 +83,14 @@ def test_sumo_demo_drives_every_route_and_results_follow_the_sumo_trajectories(
         for batch in event.response:
             responses[key] = batch.responses
     answered = {
-        (request.algorithm, request.seed): list(response.segment_ids)
+        (algorithm, seed): list(answer.segment_ids)
         for key, batch in responses.items()
-        for request, response in zip(requests[key], batch)
-        if response.status == 0  # STATUS_OK
+        for algorithm, seed, answer in zip(
+            requests[key].algorithm,
+            requests[key].seed,
+            columns_of_response(batch).results(),
+        )
+        if answer.status == 0  # STATUS_OK
     }
     routed = [r for r in results if r.route_found]
     assert routed and len(routed) == len({(r.algorithm, r.trip_id) for r in routed})

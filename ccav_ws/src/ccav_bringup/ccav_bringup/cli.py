@@ -725,7 +725,7 @@ def _route_live(arguments: argparse.Namespace) -> int:
 
 
 def _response_document(response) -> dict:
-    """A GetRoute response or RouteResponse as `ccav route`'s JSON document."""
+    """A GetRoute response as `ccav route`'s JSON document."""
     from ccav_ros.conversions import route_status_name
 
     return {
@@ -748,9 +748,11 @@ def _route_batch_live(arguments: argparse.Namespace) -> int:
     per line, in order (INVALID_QUERY for a line that is no query, as offline)."""
     import rclpy
 
-    from ccav_msgs.msg import RouteRequest
+    from ccav_core import offline
+    from ccav_core.routing.batch import InvalidBatch
     from ccav_msgs.srv import GetRoutes
     from ccav_ros.qos import SERVICE_QOS
+    from ccav_ros.route_batch import columns_of_response, request_columns
     from ccav_ros.runtime import DiscoveryRangeNotSet, require_discovery_range
     from ccav_ros.service_calls import CALL_ATTEMPTS, call_with_retries
 
@@ -764,8 +766,8 @@ def _route_batch_live(arguments: argparse.Namespace) -> int:
         return 2
     source = sys.stdin if arguments.batch == "-" else open(arguments.batch)
     with source:
-        queries = [_route_request(line, RouteRequest) for line in source if line.strip()]
-    valid = [q for q in queries if isinstance(q, RouteRequest)]
+        queries = [_route_request(line) for line in source if line.strip()]
+    valid = [q for q in queries if isinstance(q, dict)]
     answers: list[dict] = []
     rclpy.init()
     node = rclpy.create_node("ccav_route_cli")
@@ -779,17 +781,32 @@ def _route_batch_live(arguments: argparse.Namespace) -> int:
             return 2
         for first in range(0, len(valid), arguments.batch_size):
             chunk = valid[first : first + arguments.batch_size]
+            columns = request_columns(
+                *([q[key] for q in chunk] for key in ("start", "goal", "gamma_mbps", "algorithm")),
+                seeds=[q["seed"] for q in chunk],
+            )
             response = call_with_retries(
                 node,
                 client,
-                GetRoutes.Request(requests=chunk, omit_paths=True),
+                GetRoutes.Request(requests=columns, omit_paths=True),
                 attempt_timeout_s=arguments.timeout / CALL_ATTEMPTS,
             )
             if response is None or response.status != GetRoutes.Response.STATUS_OK:
                 reason = "no response" if response is None else response.message
                 print(f"ccav: /ccav/get_routes: {reason}", file=sys.stderr)
                 return 2
-            answers += [_response_document(r) for r in response.responses]
+            try:
+                results = columns_of_response(response.responses).results()
+            except (InvalidBatch, ValueError) as error:
+                print(f"ccav: /ccav/get_routes: malformed answer: {error}", file=sys.stderr)
+                return 2
+            if len(results) != len(chunk):
+                print(
+                    f"ccav: /ccav/get_routes: {len(results)} answers to {len(chunk)} requests",
+                    file=sys.stderr,
+                )
+                return 2
+            answers += [offline.result_document(r) for r in results]  # as offline
     finally:
         node.destroy_node()
         rclpy.shutdown()
@@ -797,15 +814,16 @@ def _route_batch_live(arguments: argparse.Namespace) -> int:
     for query in queries:
         document = (
             next(answered)
-            if isinstance(query, RouteRequest)
+            if isinstance(query, dict)
             else {"status": "INVALID_QUERY", "message": str(query)}
         )
         print(json.dumps(document), flush=True)
     return 0
 
 
-def _route_request(line: str, request_type: type):
-    """A batch line as a ccav_msgs/RouteRequest, or the InvalidRouteQuery saying why not (also
+def _route_request(line: str):
+    """A batch line as the request's fields (start, goal, gamma_mbps, algorithm, seed), or the
+    InvalidRouteQuery saying why not (also
     for values the message cannot hold: RIs that are not 64-bit integers, a gamma that is not a
     number, a seed outside uint32; rosidl's C conversion would abort the process on them)."""
     from ccav_core import offline
@@ -824,13 +842,13 @@ def _route_request(line: str, request_type: type):
         return offline.InvalidRouteQuery("seed must be an integer in [0, 2**32)")
     if not isinstance(gamma, (int, float)) or isinstance(gamma, bool):
         return offline.InvalidRouteQuery("gamma_mbps must be a number")
-    return request_type(
-        start_intersection=query["start"],
-        goal_intersection=query["goal"],
-        gamma_mbps=float(gamma),
-        algorithm=query.get("algorithm", ""),
-        seed=seed,
-    )
+    return {
+        "start": query["start"],
+        "goal": query["goal"],
+        "gamma_mbps": float(gamma),
+        "algorithm": query.get("algorithm", ""),
+        "seed": seed,
+    }
 
 
 def _cctc_figures(arguments: argparse.Namespace) -> int:

@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 import threading
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from geometry_msgs.msg import PoseStamped
@@ -34,6 +34,13 @@ from rclpy.service_introspection import ServiceIntrospectionState
 from rclpy.task import Future
 
 from ccav_core.cells.types import CellMap
+from ccav_core.routing.batch import (
+    InvalidBatch,
+    batch_size,
+    columns_of,
+    polylines_of,
+    route_polyline_m,
+)
 from ccav_core.routing.facade import (
     DEFAULT_MAX_TOP_LAYER_PATHS,
     RouteResult,
@@ -55,7 +62,7 @@ from ccav_core.routing.tracking import (
 )
 from ccav_core.trust.validation import InvalidInput, MapBounds, bounded_name, check_cell_map
 from ccav_msgs.action import TrackRoute
-from ccav_msgs.msg import AvState, EffectiveSpeedMap, GammaCellMap, RouteResponse
+from ccav_msgs.msg import AvState, EffectiveSpeedMap, GammaCellMap
 from ccav_msgs.srv import GetRoute, GetRoutes
 from ccav_ros.auth import Security
 from ccav_ros.conversions import (
@@ -71,6 +78,12 @@ from ccav_ros.conversions import (
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.parameters import declare
 from ccav_ros.qos import MAP_QOS, SERVICE_QOS, STREAM_QOS
+from ccav_ros.route_batch import (
+    REQUIRED_REQUEST_COLUMNS,
+    request_sizes,
+    response_columns,
+    view,
+)
 from ccav_ros.runtime import run_nodes
 from ccav_ros.scenario_param import declare_scenario
 
@@ -82,12 +95,7 @@ def route_path(network, result: RouteResult, stamp) -> Path:
     path = Path()
     path.header.frame_id = MAP_FRAME
     path.header.stamp = stamp
-    points = (
-        [network.intersection_xy_m[result.intersection_ids[0]]] if result.intersection_ids else []
-    )
-    for segment in result.segment_ids:
-        points.extend(network.segment_shape(segment)[1:])
-    for xy in points:
+    for xy in route_polyline_m(network, result):
         pose = PoseStamped()
         pose.header = path.header
         pose.pose.position = point(xy)
@@ -212,66 +220,96 @@ class RouterNode(Node):
         self._swap(esm_speeds_mps=speeds, esm_revision=message.revision)
 
     # ------------------------------------------------------------------ the service
-    def _endpoint(self, intersection: int, position, snap: tuple[float, MapBounds]) -> int | None:
-        if intersection != NONE:
-            return intersection
-        tolerance_m, bounds = snap
-        if not bounds.contains(position.x, position.y):
-            return None
-        xy = np.array([[position.x, position.y]])
-        nearest = int(self.scenario.network.nearest_intersection(xy, tolerance_m)[0])
-        return None if nearest < 0 else nearest
+    def _endpoints(
+        self, intersections: np.ndarray, x_m, y_m, snap: tuple[float, MapBounds]
+    ) -> list[int | None]:
+        """RI ids; a NONE id takes the RI nearest its position (None: off the network)."""
+        ids = np.array(intersections, dtype=np.int64)
+        by_position = ids == NONE
+        if by_position.any():
+            tolerance_m, bounds = snap
+            xy = np.zeros((len(ids), 2))  # an empty column: GetRoute's default, 0
+            for axis, values in enumerate((x_m, y_m)):
+                if len(values):
+                    xy[:, axis] = values
+            xy = xy[by_position]
+            nearest = self.scenario.network.nearest_intersection(xy, tolerance_m)
+            ids[by_position] = np.where(bounds.contains(xy[:, 0], xy[:, 1]), nearest, -1)
+        off = by_position & (ids < 0)
+        return [None if o else i for i, o in zip(ids.tolist(), off.tolist())]
 
     def _on_get_route(
         self, request: GetRoute.Request, response: GetRoute.Response
     ) -> GetRoute.Response:
-        # one consistent state for the whole query
-        return self._answer(request, response, self._snapshot, self._snap, publish=True)
+        snapshot, snap = self._snapshot, self._snap  # one consistent state for the whole query
+        start, goal = (
+            self._endpoints([r_id], [p.x], [p.y], snap)[0]
+            for r_id, p in (
+                (request.start_intersection, request.start_position),
+                (request.goal_intersection, request.goal_position),
+            )
+        )
+        result = self._route(
+            snapshot,
+            snap,
+            start,
+            goal,
+            request.gamma_mbps,
+            request.algorithm,
+            request.allow_gamma_relaxation,
+            request.seed,
+            request.max_top_layer_paths,
+        )
+        self._diagnostics.increment(f"requests_{result.status.name.lower()}")
+        self._fill(response, result, publish=True, with_path=True)
+        return response
 
-    def _answer(self, request, response, snapshot, snap, publish: bool, with_path: bool = True):
-        """Fills a GetRoute response or a RouteResponse (the same fields) on ``snapshot``."""
+    def _route(
+        self,
+        snapshot,
+        snap,
+        start: int | None,
+        goal: int | None,
+        gamma_mbps: float,
+        algorithm: str,
+        allow_gamma_relaxation: bool,
+        seed: int,
+        max_top_layer_paths: int,
+    ) -> RouteResult:
+        """One request's answer on ``snapshot`` (start / goal None: a position off the network);
+        bad input is a status and a message, never an exception."""
         started = time.perf_counter()
         try:
-            algorithm = bounded_name(request.algorithm, "algorithm")
-            start = self._endpoint(request.start_intersection, request.start_position, snap)
-            goal = self._endpoint(request.goal_intersection, request.goal_position, snap)
+            name = bounded_name(algorithm, "algorithm")
             if start is None or goal is None:
-                response.status = RouteStatus.OFF_NETWORK
-                response.message = (
+                result = RouteResult(
+                    RouteStatus.OFF_NETWORK,
                     f"{'start' if start is None else 'goal'} position is not finite or farther "
-                    f"than {snap[0]:g} m from every intersection"
+                    f"than {snap[0]:g} m from every intersection",
+                    name or DEFAULT_ALGORITHM,
+                    esm_revision=snapshot.esm_revision,
                 )
-                response.algorithm = algorithm or DEFAULT_ALGORITHM
             else:
                 bound = min(
-                    request.max_top_layer_paths or self.max_top_layer_paths,
-                    self.max_top_layer_paths,
+                    max_top_layer_paths or self.max_top_layer_paths, self.max_top_layer_paths
                 )
                 result = route(
-                    snapshot,
-                    start,
-                    goal,
-                    request.gamma_mbps,
-                    algorithm,
-                    request.allow_gamma_relaxation,
-                    request.seed,
-                    bound,
+                    snapshot, start, goal, gamma_mbps, name, allow_gamma_relaxation, seed, bound
                 )
-                self._fill(response, result, publish, with_path)
         except InvalidInput as error:  # the string is neither echoed nor logged
             self._diagnostics.increment(f"rejected_{error.reason}")
             self.get_logger().warn(f"refused a route request: {error}", throttle_duration_sec=5.0)
-            response.status = RouteStatus.UNKNOWN_ALGORITHM
-            response.message = str(error)
+            result = RouteResult(RouteStatus.UNKNOWN_ALGORITHM, str(error), "")
         except Exception as error:  # never let a request take the node down
             self.get_logger().error(
                 f"route request failed: {type(error).__name__}: {error}", throttle_duration_sec=5.0
             )
-            response.status = RouteStatus.INTERNAL_ERROR
-            response.message = f"internal error: {type(error).__name__}"
-        response.planning_time_s = time.perf_counter() - started
-        self._diagnostics.increment(f"requests_{route_status_name(response.status).lower()}")
-        return response
+            result = RouteResult(
+                RouteStatus.INTERNAL_ERROR,
+                f"internal error: {type(error).__name__}",
+                DEFAULT_ALGORITHM,
+            )
+        return replace(result, planning_time_s=time.perf_counter() - started)
 
     def _fill(self, response, result: RouteResult, publish: bool, with_path: bool) -> None:
         response.status = result.status.value
@@ -282,6 +320,7 @@ class RouterNode(Node):
         response.enumeration_truncated = result.enumeration_truncated
         response.cell_map_revision = result.cell_map_revision
         response.esm_revision = result.esm_revision
+        response.planning_time_s = result.planning_time_s
         if result.status is not RouteStatus.OK:
             return
         response.intersection_ids = list(result.intersection_ids)
@@ -364,27 +403,67 @@ class RouterNode(Node):
     ) -> GetRoutes.Response:
         started = time.perf_counter()
         snapshot, snap = self._snapshot, self._snap  # one snapshot for the whole batch
-        count = len(request.requests)
+        columns = request.requests
+        try:
+            count = batch_size(request_sizes(columns), REQUIRED_REQUEST_COLUMNS)
+        except InvalidBatch as error:
+            count, refusal = 0, (GetRoutes.Response.STATUS_INVALID_BATCH, "invalid_batch", error)
+        else:
+            refusal = None
         if count > self.max_batch_routes:
-            response.status = GetRoutes.Response.STATUS_BATCH_TOO_LARGE
-            response.message = (
-                f"{count} requests in one batch; at most max_batch_routes = "
-                f"{self.max_batch_routes}: none answered"
+            error = (
+                f"{count} requests in one batch; at most max_batch_routes = {self.max_batch_routes}"
             )
-            self._diagnostics.increment("rejected_batch_too_large")
+            refusal = (GetRoutes.Response.STATUS_BATCH_TOO_LARGE, "batch_too_large", error)
+        if refusal is not None:
+            response.status, reason, error = refusal
+            response.message = f"{error}: none answered"
+            self._diagnostics.increment(f"rejected_{reason}")
             self.get_logger().warn(response.message, throttle_duration_sec=5.0)
         else:
-            with_path = not request.omit_paths
-            response.responses = [
-                self._answer(r, RouteResponse(), snapshot, snap, False, with_path)
-                for r in request.requests
-            ]
+            results = self._route_batch(columns, count, snapshot, snap)
+            table = columns_of(results)
+            for status, n in zip(*np.unique(table.status, return_counts=True)):
+                name = route_status_name(int(status)).lower()
+                self._diagnostics.increment(f"requests_{name}", int(n))
+            paths = None if request.omit_paths else polylines_of(self.scenario.network, results)
+            response.responses = response_columns(table, paths)
             response.status = GetRoutes.Response.STATUS_OK
             response.message = f"{count} requests answered"
             self._diagnostics.increment("batches_ok")
         response.esm_revision = snapshot.esm_revision
         response.planning_time_s = time.perf_counter() - started
         return response
+
+    def _route_batch(self, columns, count: int, snapshot, snap) -> list[RouteResult]:
+        """The answers to ``count`` requests given as RouteRequests columns, in order (an empty
+        optional column: GetRoute's default for every request)."""
+
+        def column(name: str, default) -> list:
+            values = getattr(columns, name)
+            return values.tolist() if len(values) else [default] * count
+
+        starts, goals = (
+            self._endpoints(
+                view(getattr(columns, f"{end}_intersection")),
+                view(getattr(columns, f"{end}_position_x")),
+                view(getattr(columns, f"{end}_position_y")),
+                snap,
+            )
+            for end in ("start", "goal")
+        )
+        return [
+            self._route(snapshot, snap, *row)
+            for row in zip(
+                starts,
+                goals,
+                view(columns.gamma_mbps).tolist(),
+                list(columns.algorithm) or [""] * count,
+                list(columns.allow_gamma_relaxation) or [False] * count,
+                column("seed", 0),
+                column("max_top_layer_paths", 0),
+            )
+        ]
 
     async def _execute_track(self, goal_handle) -> TrackRoute.Result:
         """Plans the first route, then waits until the track ends (arrival, no continuation,

@@ -34,6 +34,8 @@ from std_msgs.msg import String
 from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.cells.types import CellMap, covered_length_agreement
 from ccav_core.model.scenario import self_contained_yaml
+from ccav_core.routing.batch import InvalidBatch
+from ccav_core.routing.facade import RouteStatus
 from ccav_core.routing.registry import ALGORITHMS as ROUTING_ALGORITHMS
 from ccav_core.routing.registry import PAPER_COMPARISON
 from ccav_core.routing.tracking import track_status_name
@@ -48,8 +50,6 @@ from ccav_msgs.msg import (
     GammaCellMap,
     RateReport,
     RateReportArray,
-    RouteRequest,
-    RouteResponse,
     TripResult,
 )
 from ccav_msgs.srv import GetRoutes
@@ -64,6 +64,7 @@ from ccav_ros.conversions import (
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.parameters import declare
 from ccav_ros.qos import MAP_QOS, REPORT_QOS, SERVICE_QOS, STREAM_QOS, tunable_publisher
+from ccav_ros.route_batch import columns_of_response, request_columns
 from ccav_ros.runtime import main_for, request_stop
 from ccav_ros.scenario_param import declare_gamma, declare_scenario
 from ccav_ros.service_calls import CALL_ATTEMPTS
@@ -485,16 +486,10 @@ class FleetNode(Node):
 
     def _request_routes(self, planned: list[tuple[str, int, str, int, int]], attempt: int) -> None:
         """One /ccav/get_routes batch for these trips: all routed on one routing snapshot."""
-        requests = [
-            RouteRequest(
-                start_intersection=start,
-                goal_intersection=goal,
-                gamma_mbps=self.gamma_mbps,
-                algorithm=algorithm,
-                seed=trip_id,
-            )
-            for _av, trip_id, algorithm, start, goal in planned
-        ]
+        _avs, trip_ids, algorithms, starts, goals = zip(*planned)
+        requests = request_columns(
+            starts, goals, [self.gamma_mbps] * len(planned), algorithms, seeds=trip_ids
+        )
         future = self._router.call_async(GetRoutes.Request(requests=requests, omit_paths=True))
         self._batch = (planned, future, self._wall_s(), attempt)
 
@@ -515,10 +510,21 @@ class FleetNode(Node):
         self._batch = None
         if answer is not None and answer.status != GetRoutes.Response.STATUS_OK:
             self.get_logger().error(f"route batch refused: {answer.message}")
-        answered = answer is not None and answer.status == GetRoutes.Response.STATUS_OK
-        responses = answer.responses if answered else [None] * len(planned)
+        responses = [None] * len(planned)
+        if answer is not None and answer.status == GetRoutes.Response.STATUS_OK:
+            try:
+                results = columns_of_response(answer.responses).results()
+            except (InvalidBatch, ValueError) as error:
+                self._diagnostics.increment("rejected_route_batch")
+                self.get_logger().error(f"malformed route batch answer: {error}")
+            else:
+                if len(results) == len(planned):
+                    responses = results
+                else:
+                    self._diagnostics.increment("rejected_route_batch")
+                    self.get_logger().error(f"{len(results)} answers to {len(planned)} trips")
         for (av_id, trip_id, algorithm, start, goal), response in zip(planned, responses):
-            if response is not None and response.status == RouteResponse.STATUS_OK:
+            if response is not None and response.status is RouteStatus.OK:
                 self.fleet.start_trip(
                     av_id,
                     trip_id,
@@ -535,7 +541,7 @@ class FleetNode(Node):
             reason = (
                 "no response"
                 if response is None
-                else f"status {response.status}: {response.message}"
+                else f"status {response.status.value}: {response.message}"
             )
             self._record(
                 TripRecord(

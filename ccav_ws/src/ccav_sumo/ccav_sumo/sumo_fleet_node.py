@@ -1,7 +1,7 @@
 """ccav_sumo fleet: ccav_sim's fleet node whose trips SUMO drives (issue 11).
 
 Everything the kinematic fleet does stays as it is (ccav_sim.fleet_node: the survey, waiting for
-the cells and ESM, the same random trips per algorithm over /ccav/get_route, signed report
+the cells and ESM, the same random trips per algorithm over /ccav/get_routes, signed report
 batches, AV states, trip results, the scenario); only the trips' motion comes from SUMO, through
 ccav_core.sim.sumo_cosim.SumoFleet in lock step: each tick advances SUMO by `step_s` (= SUMO's
 step length), so /clock (SUMO time + a fixed origin) is SUMO's clock, and every AV's reports,
