@@ -8,9 +8,12 @@ Manhattan scenario) on its own ROS domain and an empty-handler server process (G
 GetRoute servers that answer every request with a default response, no routing), waits until
 the router answers on a gamma-55 cell map, then for --seconds each, from this process (one
 client): GetRoutes batches of --batch requests (without and with paths) to the router and to the
-empty handler, and sequential single GetRoute calls to both. Starts and goals are random RIs
-inside the gamma-55 cells (from the cell map topic). Prints routes/s per case and the ratios
-batch / single and live / empty handler of the same type, all from this one run.
+empty handler, and sequential single GetRoute calls to both; then the same routes in this
+process (ccav_core.routing.facade.route on the model cells, one core: the routing's own cost).
+Starts and goals are random RIs inside the gamma-55 cells (from the cell map topic). Prints
+routes/s per case, the share of a live batch's round trip spent routing in the router
+(planning_time_s), and the ratios batch / single, live / empty handler of the same type and
+live / in process, all from this one run.
 """
 
 from __future__ import annotations
@@ -33,12 +36,29 @@ def empty_server() -> None:
     """GetRoutes and GetRoute servers under /bench that route nothing."""
     import rclpy
 
-    from ccav_msgs.msg import RouteResponse
     from ccav_msgs.srv import GetRoute, GetRoutes
     from ccav_ros.qos import SERVICE_QOS
+    from ccav_ros.route_batch import as_field
 
     def batch(request, response):
-        response.responses = [RouteResponse() for _ in request.requests]
+        """Default answers (zeros, empty strings and sequences), one per request."""
+        count = len(request.requests.start_intersection)
+        columns = response.responses
+        for name, kind in columns.get_fields_and_field_types().items():
+            if kind == "sequence<string>":
+                setattr(columns, name, [""] * count)
+            elif kind == "sequence<boolean>":
+                setattr(columns, name, [False] * count)
+            elif name.endswith("_offsets"):
+                setattr(columns, name, as_field(np.zeros(count + 1), np.uint32))
+            elif name not in (
+                "intersection_ids",
+                "segment_ids",
+                "cell_sequence",
+                "path_x",
+                "path_y",
+            ):
+                setattr(columns, name, as_field(np.zeros(count), getattr(columns, name).typecode))
         return response
 
     rclpy.init()
@@ -75,13 +95,10 @@ def covered_intersections(node, timeout_s: float) -> np.ndarray:
 
 
 def requests(rng, ris: np.ndarray, count: int):
-    from ccav_msgs.msg import RouteRequest
+    from ccav_ros.route_batch import request_columns
 
     pairs = rng.choice(ris, size=(count, 2))
-    return [
-        RouteRequest(start_intersection=int(s), goal_intersection=int(g), gamma_mbps=GAMMA_MBPS)
-        for s, g in pairs
-    ]
+    return request_columns(pairs[:, 0], pairs[:, 1], np.full(count, GAMMA_MBPS))
 
 
 def call(node, client, request, timeout_s: float = 30.0):
@@ -96,10 +113,12 @@ def call(node, client, request, timeout_s: float = 30.0):
 
 
 def batches_per_s(node, client, rng, ris, size: int, seconds: float, paths: bool):
-    """(routes/s, share answered OK) of back-to-back batches for `seconds`."""
+    """(routes/s, share answered OK, failed calls, share of the time the server spent routing)
+    of back-to-back batches for `seconds` (answers decoded as the fleet does)."""
     from ccav_msgs.srv import GetRoutes
+    from ccav_ros.route_batch import columns_of_response
 
-    routes, ok, failed, began = 0, 0, 0, time.perf_counter()
+    routes, ok, failed, server_s, began = 0, 0, 0, 0.0, time.perf_counter()
     while time.perf_counter() - began < seconds:
         answer = call(
             node, client, GetRoutes.Request(requests=requests(rng, ris, size), omit_paths=not paths)
@@ -107,16 +126,34 @@ def batches_per_s(node, client, rng, ris, size: int, seconds: float, paths: bool
         if answer is None or answer.status != GetRoutes.Response.STATUS_OK:
             failed += 1
             continue
-        routes += len(answer.responses)
-        ok += sum(r.status == 0 for r in answer.responses)
-    return routes / (time.perf_counter() - began), ok / max(routes, 1), failed
+        results = columns_of_response(answer.responses).results()
+        routes += len(results)
+        ok += sum(r.status == 0 for r in results)
+        server_s += answer.planning_time_s
+    elapsed_s = time.perf_counter() - began
+    return routes / elapsed_s, ok / max(routes, 1), failed, server_s / elapsed_s
+
+
+def in_process_per_s(scenario: str | None, rng, ris, seconds: float):
+    """(routes/s, share OK) of ccav_core.routing.facade.route on the model cells, here."""
+    from ccav_core.model.scenario import load_scenario
+    from ccav_core.offline import model_snapshot
+    from ccav_core.routing.facade import route
+
+    snapshot = model_snapshot(load_scenario(scenario), [GAMMA_MBPS])
+    routes, ok, began = 0, 0, time.perf_counter()
+    while time.perf_counter() - began < seconds:
+        s, g = (int(v) for v in rng.choice(ris, size=2))
+        routes += 1
+        ok += route(snapshot, s, g, GAMMA_MBPS).status == 0
+    return routes / (time.perf_counter() - began), ok / max(routes, 1), 0, 1.0
 
 
 def singles_per_s(node, client, rng, ris, seconds: float):
     """(calls/s, share answered OK) of sequential single calls for `seconds`."""
     from ccav_msgs.srv import GetRoute
 
-    calls, ok, failed, began = 0, 0, 0, time.perf_counter()
+    calls, ok, failed, server_s, began = 0, 0, 0, 0.0, time.perf_counter()
     while time.perf_counter() - began < seconds:
         s, g = (int(v) for v in rng.choice(ris, size=2))
         answer = call(
@@ -129,7 +166,9 @@ def singles_per_s(node, client, rng, ris, seconds: float):
             continue
         calls += 1
         ok += answer.status == 0
-    return calls / (time.perf_counter() - began), ok / max(calls, 1), failed
+        server_s += answer.planning_time_s
+    elapsed_s = time.perf_counter() - began
+    return calls / elapsed_s, ok / max(calls, 1), failed, server_s / elapsed_s
 
 
 def main() -> None:
@@ -183,7 +222,7 @@ def main() -> None:
                 f"{len(ris)} RIs inside the gamma-{GAMMA_MBPS:g} cells; {arguments.seconds:g} s "
                 f"per case; batches of {arguments.batch}; graph running (fleet driving)"
             )
-            print(f"{'case':<44} {'routes/s':>10} {'OK':>6} {'failed':>6}")
+            print(f"{'case':<44} {'routes/s':>10} {'OK':>6} {'failed':>6} {'routing':>8}")
             rows = {}
             for name, run in (
                 (
@@ -212,17 +251,23 @@ def main() -> None:
                     "GetRoute single calls, empty handler",
                     lambda: singles_per_s(node, empty_single, rng, ris, arguments.seconds),
                 ),
+                (
+                    "route() in process (one core)",
+                    lambda: in_process_per_s(arguments.scenario, rng, ris, arguments.seconds),
+                ),
             ):
-                rate, ok, failed = rows[name] = run()
-                print(f"{name:<44} {rate:>10,.0f} {ok:>6.1%} {failed:>6}")
+                rate, ok, failed, routing = rows[name] = run()
+                print(f"{name:<44} {rate:>10,.0f} {ok:>6.1%} {failed:>6} {routing:>8.0%}")
             batch_rate = rows["GetRoutes batch, live, no paths"][0]
             print(
                 f"ratios: live batch / live single {batch_rate / rows['GetRoute single calls, live'][0]:.1f}x; "
                 f"live batch / empty batch handler {batch_rate / rows['GetRoutes batch, empty handler'][0]:.2f}; "
                 f"live single / empty single handler "
                 f"{rows['GetRoute single calls, live'][0] / rows['GetRoute single calls, empty handler'][0]:.2f}; "
-                f"with paths / without {rows['GetRoutes batch, live, with paths'][0] / batch_rate:.2f}"
+                f"with paths / without {rows['GetRoutes batch, live, with paths'][0] / batch_rate:.2f}; "
+                f"live batch / in process {batch_rate / rows['route() in process (one core)'][0]:.2f}"
             )
+            print("routing: share of the wall time the server spent answering (planning_time_s)")
         finally:
             node.destroy_node()
             rclpy.shutdown()

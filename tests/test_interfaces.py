@@ -200,3 +200,37 @@ def test_batch_and_tracking_round_trip() -> None:
     feedback = action.TrackRoute.Feedback(reason=1, segment_ids=[5, 6], intersection_ids=[1, 2, 3])
     decoded = deserialize_message(serialize_message(feedback), action.TrackRoute.Feedback)
     assert decoded == feedback
+
+
+def test_route_columns_round_trip_through_cdr() -> None:
+    """The router's columns (ccav_ros.route_batch) decode to the same RouteResults after CDR,
+    paths included; columns of a wrong length are refused, not misread."""
+    import numpy as np
+
+    from ccav_core.cells.disc_cells import disc_cell_map
+    from ccav_core.model.roadnet import manhattan_grid
+    from ccav_core.routing.batch import InvalidBatch, columns_of, polylines_of, split
+    from ccav_core.routing.facade import build_snapshot, route
+    from ccav_ros.route_batch import as_field, columns_of_response, response_columns, view
+
+    network = manhattan_grid(avenues=4, streets=5, block_length_m=200.0, block_width_m=100.0)
+    cells = disc_cell_map(network, [(300.0, 200.0)], 400.0, gamma_mbps=55.0)
+    snapshot = build_snapshot(network, np.full(network.n_segments, 10.0), [cells])
+    n = network.n_intersections
+    results = [route(snapshot, s, g, 55.0) for s in range(n) for g in (0, n // 2, n + 3)]
+    assert {r.status.value for r in results} >= {0, 3}
+    points, offsets = polylines_of(network, results)
+    message = srv.GetRoutes.Response(
+        responses=response_columns(columns_of(results), (points, offsets))
+    )
+    decoded = deserialize_message(serialize_message(message), srv.GetRoutes.Response).responses
+    assert [r.segment_ids for r in columns_of_response(decoded).results()] == [
+        r.segment_ids for r in results
+    ]
+    assert [r.status for r in columns_of_response(decoded).results()] == [r.status for r in results]
+    xy = np.column_stack([view(decoded.path_x), view(decoded.path_y)])
+    for got, want in zip(split(xy, view(decoded.path_offsets)), split(points, offsets)):
+        np.testing.assert_array_equal(got, want)
+    decoded.trip_duration_s = as_field(view(decoded.trip_duration_s)[:-1], np.float64)
+    with pytest.raises(InvalidBatch, match="trip_duration_s"):
+        columns_of_response(decoded)

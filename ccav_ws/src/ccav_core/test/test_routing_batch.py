@@ -1,0 +1,101 @@
+"""Route batches as columns: RouteResults survive the columnar form unchanged, request columns of
+the wrong length and inconsistent offsets are refused with a reason, polylines follow the
+segment shapes."""
+
+import math
+
+import numpy as np
+import pytest
+
+from ccav_core.cells.disc_cells import disc_cell_map
+from ccav_core.model.roadnet import manhattan_grid
+from ccav_core.routing.batch import (
+    InvalidBatch,
+    RouteColumns,
+    batch_size,
+    columns_of,
+    offsets_of,
+    polylines_of,
+    route_polyline_m,
+    split,
+)
+from ccav_core.routing.facade import RouteStatus, build_snapshot, route
+
+
+@pytest.fixture(scope="module")
+def snapshot():
+    network = manhattan_grid(avenues=5, streets=6, block_length_m=200.0, block_width_m=100.0)
+    maps = [disc_cell_map(network, [(400.0, 150.0), (400.0, 450.0)], 260.0, gamma_mbps=55.0)]
+    return build_snapshot(network, np.full(network.n_segments, 12.0), maps, esm_revision=3)
+
+
+def results_of(snapshot):
+    """Answers of every status the core gives (OK, zero-length, no route, bad ids and gamma)."""
+    n = snapshot.network.n_intersections
+    covered = sorted(set().union(*(c.intersections for c in snapshot.maps[0].cell_map.cells)))
+    queries = [(s, g, 55.0, "") for s in covered for g in covered[::3]]
+    queries += [(s, g, 55.0, "") for s in range(0, n, 3) for g in range(1, n, 4)]
+    queries += [(2, 2, 55.0, ""), (-1, 0, 55.0, ""), (0, n, 55.0, ""), (0, 1, math.nan, "")]
+    queries += [(0, 1, 90.0, ""), (0, 1, 55.0, "teleport"), (0, n - 1, 55.0, "shortest_time")]
+    return [route(snapshot, *q) for q in queries]
+
+
+def test_results_survive_the_columns(snapshot) -> None:
+    results = results_of(snapshot)
+    assert {r.status for r in results} >= {RouteStatus.OK, RouteStatus.UNKNOWN_START}
+    columns = columns_of(results)
+    assert len(columns) == len(results)
+    back = columns.results()
+    for original, decoded in zip(results, back):
+        for name in original.__dataclass_fields__:
+            a, b = getattr(original, name), getattr(decoded, name)
+            assert a == b or (math.isnan(a) and math.isnan(b)), name
+    assert columns_of([]).results() == []
+
+
+def test_request_columns_must_share_one_length() -> None:
+    required = ("start", "goal", "gamma")
+    assert batch_size({"start": 4, "goal": 4, "gamma": 4, "seed": 0, "algo": 4}, required) == 4
+    with pytest.raises(InvalidBatch, match=r"gamma \(3\)"):
+        batch_size({"start": 4, "goal": 4, "gamma": 3}, required)
+    with pytest.raises(InvalidBatch, match=r"seed \(2\).*neither 4 entries nor none"):
+        batch_size({"start": 4, "goal": 4, "gamma": 4, "seed": 2}, required)
+    assert batch_size({"start": 0, "goal": 0, "gamma": 0}, required) == 0
+
+
+def test_inconsistent_columns_are_refused(snapshot) -> None:
+    good = columns_of([r for r in results_of(snapshot) if r.cell_sequence][:5])
+    fields = {name: getattr(good, name) for name in good.__dataclass_fields__}
+    broken = [
+        ("status", good.status[:-1], "message: 5 entries, expected 4"),
+        ("segment_ids_offsets", good.segment_ids_offsets[:-1], "segment_ids_offsets: 5 entries"),
+        ("segment_ids_offsets", good.segment_ids_offsets[::-1].copy(), "segment_ids_offsets"),
+        ("cell_sequence", good.cell_sequence[:-1], "cell_sequence_offsets: not non-decreasing"),
+        ("esm_revision", good.esm_revision[:2], "esm_revision: 2 entries, expected 5"),
+    ]
+    for name, value, reason in broken:
+        with pytest.raises(InvalidBatch, match=reason):
+            RouteColumns(**(fields | {name: value}))
+
+
+def test_offsets_and_split() -> None:
+    offsets = offsets_of([2, 0, 3])
+    assert offsets.dtype == np.uint32 and offsets.tolist() == [0, 2, 2, 5]
+    assert [s.tolist() for s in split(np.arange(5), offsets)] == [[0, 1], [], [2, 3, 4]]
+    with pytest.raises(InvalidBatch, match="uint32"):
+        offsets_of([2**31, 2**31])
+
+
+def test_polylines_follow_the_segment_shapes(snapshot) -> None:
+    network = snapshot.network
+    results = [route(snapshot, 0, network.n_intersections - 1, 40.0, "shortest_time")]
+    results.append(route(snapshot, -1, 0, 55.0))
+    points, offsets = polylines_of(network, results)
+    first, missing = split(points, offsets)
+    assert len(missing) == 0 and results[1].status is RouteStatus.UNKNOWN_START
+    assert len(results[0].segment_ids) > 2
+    expected = [network.intersection_xy_m[results[0].intersection_ids[0]]]
+    for segment in results[0].segment_ids:
+        expected.extend(network.segment_shape(segment)[1:])
+    np.testing.assert_array_equal(first, np.array(expected))
+    np.testing.assert_array_equal(route_polyline_m(network, results[0]), first)
