@@ -2,12 +2,17 @@
 
 usage: ./ccav  (once, to set up) then
        CCAV_ROOT=$PWD . scripts/env.sh && python scripts/bench_recorder.py [--seconds S]
-              [--publishers N]
+              [--publishers N] [--rates R1,R2,...]
 
 For each offered rate, a publisher process (or N of them, sharing the rate) sends small
 ccav_msgs/RateReport messages for S seconds (with the QoS of rate reports, REPORT_QOS) to a
-recorder process; the bag is then counted: lost = sent - recorded. Baseline measured in the
-same run: the MCAP writer alone (same messages, in-process, no DDS), so the figure is also a ratio.
+recorder process; the bag is then counted: lost = sent - recorded, next to the loss the
+recorder itself counted (`lost` on its last /diagnostics, as recorded in the bag). The
+publishers send pre-serialised CDR (rclpy publishes bytes without converting a message; 4,096
+distinct reports, cycled) in bursts paced to the offered rate, so one process offers far more
+than a message-object loop; "achieved" is what they really sent per second. Baseline measured
+in the same run: the MCAP writer alone (same messages, in-process, no DDS), so the figure is
+also a ratio.
 """
 
 from __future__ import annotations
@@ -21,11 +26,12 @@ import sys
 import tempfile
 import time
 
-RATES_HZ = (5_000, 10_000, 20_000, 50_000, 100_000)
+RATES_HZ = (5_000, 10_000, 20_000, 50_000, 75_000, 100_000)
 
 
 def publish(rate_hz: float, seconds: float) -> None:
     import rclpy
+    from rclpy.serialization import serialize_message
 
     from ccav_msgs.msg import RateReport
     from ccav_ros.qos import REPORT_QOS
@@ -37,14 +43,20 @@ def publish(rate_hz: float, seconds: float) -> None:
         rclpy.spin_once(node, timeout_sec=0.05)
     time.sleep(0.5)
     count = int(rate_hz * seconds)
-    message = RateReport(av_id="av", bs_id=1, speed_mps=10.0, rate_mbps=55.0)
-    start = time.monotonic()
-    for index in range(count):
-        message.segment_id = index
-        publisher.publish(message)
-        lag_s = start + (index + 1) / rate_hz - time.monotonic()
-        if lag_s > 0:
-            time.sleep(lag_s)
+    reports = [
+        serialize_message(
+            RateReport(av_id="av", bs_id=1, segment_id=i, speed_mps=10.0, rate_mbps=55.0)
+        )
+        for i in range(4096)
+    ]
+    start, sent = time.monotonic(), 0
+    while sent < count:  # bursts: every message due by now, then a short sleep
+        due = min(count, int((time.monotonic() - start) * rate_hz) + 1)
+        for index in range(sent, due):
+            publisher.publish(reports[index & 4095])
+        sent = due
+        if sent < count:
+            time.sleep(0.0005)
     elapsed_s = time.monotonic() - start
     print(f"{count} {elapsed_s:.3f}", flush=True)
     time.sleep(1.0)  # let the reliable writer deliver its history
@@ -68,9 +80,27 @@ def writer_baseline(count: int, directory: pathlib.Path) -> float:
     return count / (time.perf_counter() - start)
 
 
+def recorder_lost(bag: pathlib.Path) -> int | None:
+    """`lost` of the recorder's last /diagnostics in the bag (None: not recorded)."""
+    from rclpy.serialization import deserialize_message
+
+    from ccav_bringup.bag import iter_raw_messages
+    from ccav_ros.interfaces import interface_class
+
+    lost = None
+    for topic, type_name, data, _log, _publish in iter_raw_messages(bag):
+        if topic != "/diagnostics":
+            continue
+        for status in deserialize_message(data, interface_class(type_name)).status:
+            if "recorder" in status.name:
+                values = {v.key: v.value for v in status.values}
+                lost = int(values.get("lost", 0))
+    return lost
+
+
 def measure(
     rate_hz: int, seconds: float, directory: pathlib.Path, publishers: int
-) -> tuple[int, int, float]:
+) -> tuple[int, int, float, int | None]:
     from ccav_bringup.bag import bag_info
     from ccav_bringup.launcher import NodeSpec, find_executable
 
@@ -104,7 +134,7 @@ def measure(
     recorder.send_signal(signal.SIGINT)
     recorder.wait(timeout=60)
     counts = {t.topic: t.message_count for t in bag_info(bag).topics}
-    return sent, counts.get("/ccav/rate_reports", 0), sent / elapsed_s
+    return sent, counts.get("/ccav/rate_reports", 0), sent / elapsed_s, recorder_lost(bag)
 
 
 def main() -> None:
@@ -114,6 +144,12 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=3.0)
     parser.add_argument(
         "--publishers", type=int, default=1, help="publisher processes sharing each rate"
+    )
+    parser.add_argument(
+        "--rates",
+        type=lambda text: [int(r) for r in text.split(",")],
+        default=list(RATES_HZ),
+        help="offered rates, comma-separated [msg/s]",
     )
     parser.add_argument("--publish", type=float, help=argparse.SUPPRESS)
     arguments = parser.parse_args()
@@ -127,11 +163,12 @@ def main() -> None:
         baseline_hz = writer_baseline(100_000, directory)
         print(f"baseline: MCAP writer alone, in-process: {baseline_hz:,.0f} msg/s")
         print(
-            f"{'offered msg/s':>14} {'achieved':>10} {'sent':>8} {'recorded':>9} {'lost':>6} {'ratio to baseline':>18}"
+            f"{'offered msg/s':>14} {'achieved':>10} {'sent':>8} {'recorded':>9} {'lost':>6} "
+            f"{'counted lost':>13} {'ratio to baseline':>18}"
         )
         best = 0.0
-        for rate_hz in RATES_HZ:
-            sent, recorded, achieved_hz = measure(
+        for rate_hz in arguments.rates:
+            sent, recorded, achieved_hz, counted = measure(
                 rate_hz, arguments.seconds, directory, arguments.publishers
             )
             lost = sent - recorded
@@ -139,7 +176,7 @@ def main() -> None:
                 best = max(best, achieved_hz)
             print(
                 f"{rate_hz:>14,} {achieved_hz:>10,.0f} {sent:>8} {recorded:>9} {lost:>6} "
-                f"{achieved_hz / baseline_hz:>18.3f}"
+                f"{'-' if counted is None else counted:>13} {achieved_hz / baseline_hz:>18.3f}"
             )
         print(
             f"highest lossless rate: {best:,.0f} msg/s ({best / baseline_hz:.3f} of the writer baseline)"
