@@ -22,7 +22,7 @@ from ccav_bringup.launcher import NodeSpec, find_executable
 from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.cells.types import CellMap
 from ccav_core.model.scenario import load_scenario
-from ccav_core.routing.batch import route_polyline_m, split
+from ccav_core.routing.batch import SegmentShapes, columns_of, split
 from ccav_core.routing.facade import RouteResult, build_snapshot, route, update_snapshot
 from ccav_core.routing.tracking import Progress, Reason, TrackStatus, judge
 from ccav_msgs.action import TrackRoute
@@ -151,6 +151,7 @@ def test_batch_answers_like_the_core_and_refuses_oversized_batches(ros_probe, ro
         np.column_stack([view(answer.responses.path_x), view(answer.responses.path_y)]),
         view(answer.responses.path_offsets),
     )
+    shapes = SegmentShapes.of(SCENARIO.network)  # each polyline checked in the core's tests
     for (start, goal, gamma, algorithm), result, path in zip(queries, results, paths):
         expected = route(SNAPSHOT, start, goal, gamma, algorithm)
         assert result.status == expected.status, (start, goal, gamma, algorithm)
@@ -158,7 +159,7 @@ def test_batch_answers_like_the_core_and_refuses_oversized_batches(ros_probe, ro
         assert result.segment_ids == expected.segment_ids
         assert result.intersection_ids == expected.intersection_ids
         assert result.cell_sequence == expected.cell_sequence
-        np.testing.assert_allclose(path, route_polyline_m(SCENARIO.network, expected))
+        np.testing.assert_array_equal(path, shapes.polylines(columns_of([expected]))[0])
         if expected.status.name == "OK" and expected.segment_ids:
             assert result.trip_duration_s == pytest.approx(expected.trip_duration_s)
             assert len(path) >= len(result.segment_ids) + 1

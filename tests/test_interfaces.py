@@ -209,7 +209,7 @@ def test_route_columns_round_trip_through_cdr() -> None:
 
     from ccav_core.cells.disc_cells import disc_cell_map
     from ccav_core.model.roadnet import manhattan_grid
-    from ccav_core.routing.batch import InvalidBatch, columns_of, polylines_of, split
+    from ccav_core.routing.batch import InvalidBatch, SegmentShapes, columns_of, split
     from ccav_core.routing.facade import build_snapshot, route
     from ccav_ros.route_batch import as_field, columns_of_response, response_columns, view
 
@@ -219,7 +219,7 @@ def test_route_columns_round_trip_through_cdr() -> None:
     n = network.n_intersections
     results = [route(snapshot, s, g, 55.0) for s in range(n) for g in (0, n // 2, n + 3)]
     assert {r.status.value for r in results} >= {0, 3}
-    points, offsets = polylines_of(network, results)
+    points, offsets = SegmentShapes.of(network).polylines(columns_of(results))
     message = srv.GetRoutes.Response(
         responses=response_columns(columns_of(results), (points, offsets))
     )

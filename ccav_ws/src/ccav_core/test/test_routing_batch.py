@@ -8,18 +8,17 @@ import numpy as np
 import pytest
 
 from ccav_core.cells.disc_cells import disc_cell_map
-from ccav_core.model.roadnet import manhattan_grid
+from ccav_core.model.roadnet import RoadNetwork, manhattan_grid
 from ccav_core.routing.batch import (
     InvalidBatch,
     RouteColumns,
+    SegmentShapes,
     batch_size,
     columns_of,
     offsets_of,
-    polylines_of,
-    route_polyline_m,
     split,
 )
-from ccav_core.routing.facade import RouteStatus, build_snapshot, route
+from ccav_core.routing.facade import RouteResult, RouteStatus, build_snapshot, route
 
 
 @pytest.fixture(scope="module")
@@ -86,16 +85,41 @@ def test_offsets_and_split() -> None:
         offsets_of([2**31, 2**31])
 
 
+def polyline(network, result) -> np.ndarray:
+    """The route's first RI, then each segment's shape after its first point."""
+    if not result.intersection_ids:
+        return np.empty((0, 2))
+    points = [network.intersection_xy_m[result.intersection_ids[0]]]
+    for segment in result.segment_ids:
+        points.extend(network.segment_shape(segment)[1:])
+    return np.array(points)
+
+
 def test_polylines_follow_the_segment_shapes(snapshot) -> None:
+    """One gather for a batch gives each route's polyline (bent shapes, zero-length routes and
+    answers without a route included)."""
     network = snapshot.network
-    results = [route(snapshot, 0, network.n_intersections - 1, 40.0, "shortest_time")]
-    results.append(route(snapshot, -1, 0, 55.0))
-    points, offsets = polylines_of(network, results)
-    first, missing = split(points, offsets)
-    assert len(missing) == 0 and results[1].status is RouteStatus.UNKNOWN_START
-    assert len(results[0].segment_ids) > 2
-    expected = [network.intersection_xy_m[results[0].intersection_ids[0]]]
-    for segment in results[0].segment_ids:
-        expected.extend(network.segment_shape(segment)[1:])
-    np.testing.assert_array_equal(first, np.array(expected))
-    np.testing.assert_array_equal(route_polyline_m(network, results[0]), first)
+    results = results_of(snapshot) + [route(snapshot, 0, 23, 40.0, "shortest_time")]
+    points, offsets = SegmentShapes.of(network).polylines(columns_of(results))
+    lines = split(points, offsets)
+    assert len(lines) == len(results) and len(lines[-1]) > 3
+    for result, line in zip(results, lines):
+        np.testing.assert_array_equal(line, polyline(network, result))
+    bent = RoadNetwork(  # 0 -> 1 straight, 1 -> 2 around a corner
+        intersection_xy_m=[[0, 0], [10, 0], [20, 10]],
+        segment_from=[0, 1],
+        segment_to=[1, 2],
+        segment_length_m=[10.0, 20.0],
+        segment_lanes=[1, 1],
+        segment_speed_limit_mps=[10.0, 10.0],
+        segment_reverse=[-1, -1],
+        shape_xy_m=[[0, 0], [10, 0], [10, 0], [20, 0], [20, 10]],
+        shape_offsets=[0, 2, 5],
+    )
+    shapes = SegmentShapes.of(bent)
+    result = RouteResult(RouteStatus.OK, "", "shortest_time", (0, 1, 2), (0, 1))
+    (line,) = split(*shapes.polylines(columns_of([result])))
+    assert len(line) > len(result.segment_ids) + 1  # the bend's points are in
+    np.testing.assert_array_equal(line, polyline(bent, result))
+    empty_points, empty_offsets = shapes.polylines(columns_of([]))
+    assert empty_points.shape == (0, 2) and empty_offsets.tolist() == [0]

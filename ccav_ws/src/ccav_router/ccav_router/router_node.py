@@ -34,13 +34,7 @@ from rclpy.service_introspection import ServiceIntrospectionState
 from rclpy.task import Future
 
 from ccav_core.cells.types import CellMap
-from ccav_core.routing.batch import (
-    InvalidBatch,
-    batch_size,
-    columns_of,
-    polylines_of,
-    route_polyline_m,
-)
+from ccav_core.routing.batch import InvalidBatch, SegmentShapes, batch_size, columns_of
 from ccav_core.routing.facade import (
     DEFAULT_MAX_TOP_LAYER_PATHS,
     RouteResult,
@@ -90,12 +84,12 @@ from ccav_ros.scenario_param import declare_scenario
 NONE = GetRoute.Request.NONE
 
 
-def route_path(network, result: RouteResult, stamp) -> Path:
+def route_path(shapes: SegmentShapes, result: RouteResult, stamp) -> Path:
     """nav_msgs/Path along the route's segment polylines (map frame)."""
     path = Path()
     path.header.frame_id = MAP_FRAME
     path.header.stamp = stamp
-    for xy in route_polyline_m(network, result):
+    for xy in shapes.polylines(columns_of([result]))[0]:
         pose = PoseStamped()
         pose.header = path.header
         pose.pose.position = point(xy)
@@ -139,6 +133,7 @@ class RouterNode(Node):
         self._security = Security(self, self._diagnostics)
         self._cell_maps: dict[float, CellMap] = {}
         self._snapshot = build_snapshot(self.scenario.network, self.scenario.esm_speeds_mps)
+        self._shapes = SegmentShapes.of(self.scenario.network)  # route polylines
         updates = MutuallyExclusiveCallbackGroup()  # rebuilds never block queries (own thread)
         for gamma_mbps in self.scenario.gamma_levels_mbps:
             self.create_subscription(
@@ -331,7 +326,7 @@ class RouterNode(Node):
         response.cell_sequence = list(result.cell_sequence)
         if with_path:
             stamp = self.get_clock().now().to_msg()
-            response.path = route_path(self.scenario.network, result, stamp)
+            response.path = route_path(self._shapes, result, stamp)
         if publish:
             self._route_publisher.publish(response.path)
 
@@ -426,7 +421,7 @@ class RouterNode(Node):
             for status, n in zip(*np.unique(table.status, return_counts=True)):
                 name = route_status_name(int(status)).lower()
                 self._diagnostics.increment(f"requests_{name}", int(n))
-            paths = None if request.omit_paths else polylines_of(self.scenario.network, results)
+            paths = None if request.omit_paths else self._shapes.polylines(table)
             response.responses = response_columns(table, paths)
             response.status = GetRoutes.Response.STATUS_OK
             response.message = f"{count} requests answered"

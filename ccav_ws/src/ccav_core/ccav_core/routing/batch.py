@@ -183,20 +183,48 @@ def columns_of(results: Sequence[RouteResult]) -> RouteColumns:
     )
 
 
-def route_polyline_m(network: RoadNetwork, result: RouteResult) -> NDArray[np.float64]:
-    """(k, 2) map positions along the route: its first RI, then each segment's shape after its
+@dataclass(frozen=True, eq=False)
+class SegmentShapes:
+    """Every RS's shape after its first point as one CSR table, so a batch's route polylines
+    are one gather: a route's polyline is its first RI, then each segment's shape after its
     first point (empty when there is no route)."""
-    if not result.intersection_ids:
-        return np.empty((0, 2))
-    first = network.intersection_xy_m[result.intersection_ids[0]].reshape(1, 2)
-    shapes = [np.asarray(network.segment_shape(s))[1:] for s in result.segment_ids]
-    return np.concatenate([first, *shapes])
 
+    points_m: NDArray[np.float64]  # (k, 2)
+    offsets: NDArray[np.int64]  # n_segments + 1
+    intersection_xy_m: NDArray[np.float64]
 
-def polylines_of(
-    network: RoadNetwork, results: Sequence[RouteResult]
-) -> tuple[NDArray[np.float64], NDArray[np.uint32]]:
-    """The routes' polylines as one (k, 2) array and N + 1 offsets."""
-    lines = [route_polyline_m(network, r) for r in results]
-    points = np.concatenate(lines) if lines else np.empty((0, 2))
-    return points, offsets_of([len(line) for line in lines])
+    @classmethod
+    def of(cls, network: RoadNetwork) -> SegmentShapes:
+        """From the network's shape CSR (every segment's polyline has at least two points)."""
+        tails = np.ones(len(network.shape_xy_m), dtype=bool)
+        tails[network.shape_offsets[:-1]] = False
+        return cls(
+            np.asarray(network.shape_xy_m, dtype=np.float64)[tails],
+            network.shape_offsets.astype(np.int64) - np.arange(network.n_segments + 1),
+            np.asarray(network.intersection_xy_m, dtype=np.float64),
+        )
+
+    def polylines(self, columns: RouteColumns) -> tuple[NDArray[np.float64], NDArray[np.uint32]]:
+        """The answers' polylines as one (k, 2) array and N + 1 offsets."""
+        segments = columns.segment_ids
+        tail_lengths = self.offsets[segments + 1] - self.offsets[segments]
+        route_of_segment = np.repeat(
+            np.arange(len(columns)), np.diff(columns.segment_ids_offsets.astype(np.int64))
+        )
+        has_start = np.diff(columns.intersection_ids_offsets.astype(np.int64)) > 0
+        counts = has_start + np.bincount(
+            route_of_segment, weights=tail_lengths, minlength=len(columns)
+        ).astype(np.int64)
+        offsets = offsets_of(counts)
+        points = np.empty((int(offsets[-1]), 2))
+        firsts = offsets[:-1][has_start].astype(np.int64)
+        starts = columns.intersection_ids[columns.intersection_ids_offsets[:-1][has_start]]
+        points[firsts] = self.intersection_xy_m[starts]
+        tails = np.ones(len(points), dtype=bool)
+        tails[firsts] = False
+        ends = np.cumsum(tail_lengths)
+        gather = np.arange(int(ends[-1]) if len(ends) else 0) + np.repeat(
+            self.offsets[segments] - (ends - tail_lengths), tail_lengths
+        )
+        points[tails] = self.points_m[gather]
+        return points, offsets
