@@ -3,6 +3,7 @@
 # (tests/test_interfaces.py keeps them equal). A variable-length field is one concatenated
 # column plus <field>_offsets, N + 1 entries from 0: answer i's entries are
 # field[offsets[i]:offsets[i + 1]]; the nav_msgs/Path is path_x/path_y with path_offsets.
+# trip_duration_s, length_m, covered_fraction and gamma_used_mbps are NaN without a route.
 
 uint8 STATUS_OK = 0
 uint8 STATUS_NO_ROUTE = 1         # no CC-feasible route at any gamma allowed
