@@ -1,7 +1,7 @@
 """Batch routing throughput: /ccav/get_routes vs single /ccav/get_route calls, graph running.
 
 usage: CCAV_ROOT=$PWD . scripts/env.sh && python scripts/bench_fleet_api.py [--seconds S]
-       [--batch N] [--scenario F] [--domain ID]
+       [--batch N] [--scenario F] [--domain ID] [--message-costs]
 
 Starts `ccav launch --simulate --insecure` (the whole graph with the fleet driving; default the
 Manhattan scenario) on its own ROS domain and an empty-handler server process (GetRoutes and
@@ -14,6 +14,10 @@ Starts and goals are random RIs inside the gamma-55 cells (from the cell map top
 routes/s per case, the share of a live batch's round trip spent routing in the router
 (planning_time_s), and the ratios batch / single, live / empty handler of the same type and
 live / in process, all from this one run.
+
+--message-costs (no graph): the per-route cost of each step of a batch in this process, on the
+model cells — routing, building the answer columns, serialising and parsing request and answer,
+decoding the answers to RouteResults — so the routing is compared with the message handling.
 """
 
 from __future__ import annotations
@@ -171,6 +175,56 @@ def singles_per_s(node, client, rng, ris, seconds: float):
     return calls / elapsed_s, ok / max(calls, 1), failed, server_s / elapsed_s
 
 
+def message_costs(scenario: str | None, size: int) -> None:
+    """Best of 3, per route, of each step of one batch of `size` random covered queries."""
+    from rclpy.serialization import deserialize_message, serialize_message
+
+    from ccav_core.model.scenario import load_scenario
+    from ccav_core.offline import model_cell_maps, model_snapshot
+    from ccav_core.routing.batch import SegmentShapes, columns_of
+    from ccav_core.routing.facade import route
+    from ccav_msgs.srv import GetRoutes
+    from ccav_ros.route_batch import columns_of_response, response_columns
+
+    loaded = load_scenario(scenario)
+    snapshot = model_snapshot(loaded, [GAMMA_MBPS])
+    cells = model_cell_maps(loaded, [GAMMA_MBPS])[0].cells
+    ris = np.unique(np.concatenate([list(c.intersections) for c in cells]))
+    rng = np.random.default_rng(7)
+    request = GetRoutes.Request(requests=requests(rng, ris, size))
+    pairs = list(zip(request.requests.start_intersection, request.requests.goal_intersection))
+    results = [route(snapshot, s, g, GAMMA_MBPS) for s, g in pairs]
+    shapes = SegmentShapes.of(loaded.network)
+    table = columns_of(results)
+    response = GetRoutes.Response(responses=response_columns(table, shapes.polylines(table)))
+    request_bytes, response_bytes = serialize_message(request), serialize_message(response)
+    steps = {
+        "route() per request": lambda: [route(snapshot, s, g, GAMMA_MBPS) for s, g in pairs],
+        "build request columns": lambda: requests(rng, ris, size),
+        "serialise request": lambda: serialize_message(request),
+        "parse request": lambda: deserialize_message(request_bytes, GetRoutes.Request),
+        "answer columns (with paths)": lambda: response_columns(
+            columns_of(results), shapes.polylines(table)
+        ),
+        "serialise answer": lambda: serialize_message(response),
+        "parse answer": lambda: deserialize_message(response_bytes, GetRoutes.Response),
+        "decode answers to RouteResults": lambda: columns_of_response(response.responses).results(),
+    }
+    print(
+        f"per route, batches of {size} ({len(request_bytes) / size:.0f} B request, "
+        f"{len(response_bytes) / size:.0f} B answer per route)"
+    )
+    for name, step in steps.items():
+        best_s = min(_timed(step) for _ in range(3))
+        print(f"{name:<34} {best_s / size * 1e6:>9.2f} us")
+
+
+def _timed(step) -> float:
+    began = time.perf_counter()
+    step()
+    return time.perf_counter() - began
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -181,7 +235,11 @@ def main() -> None:
     parser.add_argument("--domain", type=int, default=int(os.environ.get("ROS_DOMAIN_ID", 44)))
     parser.add_argument("--startup-timeout", type=float, default=600.0, help="s, for cells")
     parser.add_argument("--empty-server", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--message-costs", action="store_true", help="see above; no graph")
     arguments = parser.parse_args()
+    if arguments.message_costs:
+        message_costs(arguments.scenario, arguments.batch)
+        return
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     os.environ["ROS_DOMAIN_ID"] = str(arguments.domain)
     if arguments.empty_server:
