@@ -1,6 +1,7 @@
 """Replay evaluation: trips, metrics and figures from one MCAP recording alone (no live nodes).
 
-Reads /ccav/trip_results (also the re-routes of tracked trips and the coverage they saved), the
+Reads /ccav/trip_results (also the tracked trips' re-routes by reason and the coverage and trips
+they saved against keeping their first routes), the
 last /ccav/cell_maps/gamma_<g> and /ccav/scenario (the scenario
 YAML the fleet ran, with its road network file and BS sites embedded: the bag needs no other
 file); messages are taken in file order, so evaluating the same bag twice gives identical numbers.
@@ -12,6 +13,7 @@ import csv
 import dataclasses
 import math
 import pathlib
+import statistics
 from collections.abc import Sequence
 
 from rclpy.serialization import deserialize_message
@@ -22,6 +24,8 @@ from ccav_core.errors import CcavError
 from ccav_core.experiments.metrics import AlgorithmSummary, TripOutcome, format_table, summarise
 from ccav_core.experiments.plots import plot_cdfs, plot_route_map
 from ccav_core.model.scenario import ScenarioError, load_scenario_text
+from ccav_core.routing.tracking import track_reason_name
+from ccav_core.sim.fleet import is_success
 from ccav_core.sim.measured_flows import FlowMeasurement
 from ccav_ros.conversions import cell_map_from_msg, gamma_topic
 from ccav_ros.interfaces import interface_class
@@ -35,37 +39,82 @@ class NotAnEvaluableBag(CcavError):
 
 
 @dataclasses.dataclass(frozen=True)
-class RerouteSummary:
-    """Re-routes of one algorithm's tracked trips (TripResult.reroutes) and the coverage they
-    saved: mean P_c of the re-routed trips as driven minus had they kept their first route."""
+class TrackingSummary:
+    """One algorithm's tracked trips (TripResult.tracked, a route found): their re-routes by
+    reason, P_c as driven against P_c had each kept its first route (the fleet judges both
+    under the same time-varying radio model), and the trips the re-routes saved or lost."""
 
     algorithm: str
+    tracked_trips: int
     rerouted_trips: int
-    reroutes: int
-    mean_covered_fraction: float  # of the re-routed trips, as driven
-    mean_first_route_covered_fraction: float  # the same trips on their first routes
+    reroutes_by_reason: dict[str, int]  # Reason name (lower case) -> re-routes taken
+    covered_fraction: tuple[float, float]  # (mean, median) P_c of the re-routed trips, driven
+    first_route_covered_fraction: tuple[float, float]  # the same trips on their first routes
+    saved_trips: int  # covered all the way as driven, not on the first route
+    lost_trips: int  # covered all the way on the first route, not as driven
+
+    @property
+    def reroutes(self) -> int:
+        return sum(self.reroutes_by_reason.values())
 
     @property
     def coverage_saved(self) -> float:
-        return self.mean_covered_fraction - self.mean_first_route_covered_fraction
+        """Mean P_c of the re-routed trips as driven minus on their first routes (NaN: none)."""
+        return self.covered_fraction[0] - self.first_route_covered_fraction[0]
 
 
-def reroute_summaries(trips) -> list[RerouteSummary]:
-    """One RerouteSummary per algorithm of the TripResults (zeros and NaN when none re-routed)."""
+def tracking_summaries(trips) -> list[TrackingSummary]:
+    """One TrackingSummary per algorithm with tracked trips among these TripResults."""
     summaries = []
-    for algorithm in sorted({t.algorithm for t in trips}):
-        rerouted = [t for t in trips if t.algorithm == algorithm and t.route_found and t.reroutes]
-        mean = (lambda values: sum(values) / len(values)) if rerouted else (lambda _v: math.nan)
+    for algorithm in sorted({t.algorithm for t in trips if t.tracked}):
+        tracked = [t for t in trips if t.algorithm == algorithm and t.tracked and t.route_found]
+        rerouted = [t for t in tracked if t.reroutes]
+        by_reason: dict[str, int] = {}
+        for t in rerouted:
+            for code in t.reroute_reasons:
+                name = track_reason_name(code)
+                by_reason[name] = by_reason.get(name, 0) + 1
+        first_success = [is_success(t.first_route_covered_fraction) for t in tracked]
         summaries.append(
-            RerouteSummary(
+            TrackingSummary(
                 algorithm,
+                len(tracked),
                 len(rerouted),
-                sum(t.reroutes for t in rerouted),
-                mean([t.covered_fraction for t in rerouted]),
-                mean([t.first_route_covered_fraction for t in rerouted]),
+                dict(sorted(by_reason.items())),
+                _mean_median([t.covered_fraction for t in rerouted]),
+                _mean_median([t.first_route_covered_fraction for t in rerouted]),
+                sum(t.success and not first for t, first in zip(tracked, first_success)),
+                sum(first and not t.success for t, first in zip(tracked, first_success)),
             )
         )
     return summaries
+
+
+def _mean_median(values: list[float]) -> tuple[float, float]:
+    if not values:
+        return math.nan, math.nan
+    return statistics.fmean(values), statistics.median(values)
+
+
+def format_tracking(summary: TrackingSummary) -> str:
+    """`ccav eval`'s lines for one algorithm's tracked trips."""
+    reasons = ", ".join(f"{n} {name}" for name, n in summary.reroutes_by_reason.items())
+    line = (
+        f"{summary.algorithm}: {summary.tracked_trips} tracked trips, {summary.reroutes} "
+        f"re-routes ({reasons or 'none'}) in {summary.rerouted_trips} trips"
+    )
+    if not summary.rerouted_trips:
+        return line
+    (mean, median), (first_mean, first_median) = (
+        summary.covered_fraction,
+        summary.first_route_covered_fraction,
+    )
+    return (
+        f"{line}; their P_c as driven mean {mean:.1%}, median {median:.1%} vs "
+        f"{first_mean:.1%}, {first_median:.1%} on their first routes (coverage saved "
+        f"{100 * summary.coverage_saved:+.1f} points); trips saved {summary.saved_trips}, "
+        f"lost {summary.lost_trips} (covered all the way as driven / on the first route only)"
+    )
 
 
 @dataclasses.dataclass(frozen=True)
@@ -75,7 +124,7 @@ class Evaluation:
     figures: list[pathlib.Path]
     gamma_mbps: float
     flows: FlowMeasurement | None = None  # Lemma 1 / 2 in traffic (the fleet's AV states)
-    reroutes: list[RerouteSummary] = dataclasses.field(default_factory=list)
+    tracking: list[TrackingSummary] = dataclasses.field(default_factory=list)
 
 
 def evaluate(
@@ -159,7 +208,7 @@ def evaluate(
         writer = csv.writer(file)
         writer.writerow([f.name for f in dataclasses.fields(AlgorithmSummary)])
         writer.writerows(dataclasses.astuple(s) for s in summaries)
-    return Evaluation(summaries, outcomes, figures, gamma_mbps, flows, reroute_summaries(trips))
+    return Evaluation(summaries, outcomes, figures, gamma_mbps, flows, tracking_summaries(trips))
 
 
 def print_evaluation(evaluation: Evaluation) -> None:
@@ -167,14 +216,9 @@ def print_evaluation(evaluation: Evaluation) -> None:
     print(format_table(evaluation.summaries))
     if evaluation.flows is not None and evaluation.flows.cells:
         print(format_flows(evaluation.flows))
-    for r in evaluation.reroutes:
-        if r.reroutes:
-            print(
-                f"{r.algorithm}: {r.reroutes} re-routes in {r.rerouted_trips} trips; their mean "
-                f"P_c {r.mean_covered_fraction:.1%} vs {r.mean_first_route_covered_fraction:.1%} "
-                f"on their first routes (coverage saved {100 * r.coverage_saved:+.1f} points)"
-            )
-    if not any(r.reroutes for r in evaluation.reroutes):
+    for summary in evaluation.tracking:
+        print(format_tracking(summary))
+    if not any(summary.reroutes for summary in evaluation.tracking):
         print("re-routes: none")
     for path in evaluation.figures:
         print(f"figure: {path}")

@@ -1,40 +1,55 @@
-"""`ccav eval`'s re-route counts: per algorithm, the re-routed trips, their re-routes and the
-coverage they saved against their first routes."""
+"""`ccav eval`'s tracking report: per algorithm, the tracked trips, their re-routes by reason, P_c
+as driven against on their first routes, and the trips the re-routes saved or lost."""
 
 import math
 
 import pytest
 
-from ccav_bringup.evaluate import reroute_summaries
+from ccav_bringup.evaluate import format_tracking, tracking_summaries
 from ccav_msgs.msg import TripResult
 
+INFEASIBLE, FASTER = 1, 2  # TrackRoute.Feedback.REASON_*
 
-def trip(algorithm: str, reroutes: int, covered: float, first: float, found: bool = True):
+
+def trip(algorithm, reasons, covered, first, found=True, tracked=True):
     return TripResult(
         algorithm=algorithm,
         route_found=found,
-        reroutes=reroutes,
+        tracked=tracked,
+        reroutes=len(reasons),
+        reroute_reasons=list(reasons),
         covered_fraction=covered,
+        success=found and covered == 1.0,
         first_route_covered_fraction=first,
     )
 
 
-def test_reroutes_and_the_coverage_they_saved_per_algorithm() -> None:
+def test_tracked_trips_reroutes_by_reason_and_trips_saved_or_lost() -> None:
     trips = [
-        trip("two_layer", 2, 1.0, 0.8),
-        trip("two_layer", 1, 0.9, 0.6),
-        trip("two_layer", 0, 0.5, 0.5),  # not re-routed: not in the means
-        trip("two_layer", 3, 0.0, math.nan, found=False),  # no route: ignored
-        trip("shortest_time", 0, 0.7, 0.7),
+        trip("two_layer", [INFEASIBLE, FASTER], 1.0, 0.8),  # saved
+        trip("two_layer", [INFEASIBLE], 0.9, 0.6),
+        trip("two_layer", [FASTER], 0.9, 1.0),  # lost
+        trip("two_layer", [], 0.5, 0.5),  # tracked, not re-routed: not in the P_c statistics
+        trip("two_layer", [INFEASIBLE] * 3, 0.0, math.nan, found=False),  # no route: ignored
+        trip("shortest_time", [], 0.7, 0.7, tracked=False),  # not tracked: no summary
+        trip("greedy_cc", [], 1.0, 1.0),
     ]
-    shortest, two_layer = reroute_summaries(trips)
-    assert (two_layer.algorithm, two_layer.rerouted_trips, two_layer.reroutes) == (
+    greedy_cc, two_layer = tracking_summaries(trips)
+    assert (two_layer.algorithm, two_layer.tracked_trips, two_layer.rerouted_trips) == (
         "two_layer",
-        2,
+        4,
         3,
     )
-    assert two_layer.mean_covered_fraction == pytest.approx(0.95)
-    assert two_layer.mean_first_route_covered_fraction == pytest.approx(0.7)
-    assert two_layer.coverage_saved == pytest.approx(0.25)
-    assert (shortest.rerouted_trips, shortest.reroutes) == (0, 0)
-    assert math.isnan(shortest.coverage_saved)
+    assert two_layer.reroutes_by_reason == {"faster": 2, "infeasible": 2}
+    assert two_layer.reroutes == 4
+    assert two_layer.covered_fraction == pytest.approx((2.8 / 3, 0.9))
+    assert two_layer.first_route_covered_fraction == pytest.approx((2.4 / 3, 0.8))
+    assert two_layer.coverage_saved == pytest.approx(0.4 / 3)
+    assert (two_layer.saved_trips, two_layer.lost_trips) == (1, 1)
+    assert "4 tracked trips, 4 re-routes (2 faster, 2 infeasible) in 3 trips" in format_tracking(
+        two_layer
+    )
+    assert "trips saved 1, lost 1" in format_tracking(two_layer)
+    assert (greedy_cc.tracked_trips, greedy_cc.reroutes, greedy_cc.saved_trips) == (1, 0, 0)
+    assert math.isnan(greedy_cc.coverage_saved)
+    assert format_tracking(greedy_cc) == "greedy_cc: 1 tracked trips, 0 re-routes (none) in 0 trips"

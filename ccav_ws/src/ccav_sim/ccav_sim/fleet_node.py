@@ -15,7 +15,11 @@ the same random start/goal pairs (both inside the converged cells) for each algo
 at the ESM speeds (never above the v* that the controller of a segment's serving BS publishes
 on /ccav/bs_<id>/cell_control), with /ccav/av_states, reports and, at the end,
 /ccav/trip_results (P_c from the radio model at the speeds driven) -> done: the process exits 0 so
-the launcher stops the graph."""
+the launcher stops the graph.
+
+Scripted radio events (the scenario's ``events``): their times count from the start of the trips
+phase; from each event's time on, the AVs measure, report and are judged under the changed
+transmit power (ccav_core.sim.fleet), so their reports reshape the rate map's cells."""
 
 from __future__ import annotations
 
@@ -203,6 +207,7 @@ class FleetNode(Node):
             max=1e4,
         )
         self.radio = self.scenario.radio_model()
+        self.radio_schedule = self.scenario.radio_schedule()  # scripted events over time
         self.fleet = Fleet(
             self.scenario.network,
             self.radio,
@@ -212,7 +217,9 @@ class FleetNode(Node):
             seed,
             bs_per_report,
             gps_noise_m,
+            schedule=self.radio_schedule,
         )
+        self._radio_epoch = 0  # scripted radio events applied so far
         self.rng = np.random.default_rng(seed)
         self.t_s = self.get_clock().now().nanoseconds / 1e9  # simulated time starts at wall time
         self.phase = Phase.SURVEY
@@ -246,6 +253,7 @@ class FleetNode(Node):
         self._router = self.create_client(GetRoutes, "get_routes", qos_profile=SERVICE_QOS)
         self._tracker = ActionClient(self, TrackRoute, "track_route")
         self._tracked: dict[str, object] = {}  # av_id -> its goal handle once accepted
+        self._ever_tracked: set[str] = set()  # trips whose goal was sent (TripResult.tracked)
         # the scenario itself, road network file and BS sites embedded, so that a recording
         # can be evaluated alone, anywhere (ccav eval)
         self.create_publisher(String, "scenario", MAP_QOS).publish(
@@ -456,6 +464,7 @@ class FleetNode(Node):
         )
         self._diagnostics.values["cell_agreement_with_model"] = f"{agreement:.4f}"
         self._queue = self._plan_trips(estimated)
+        self.radio_schedule.origin_s = self.t_s  # scripted radio events count from here
         self.phase = Phase.TRIPS
 
     def _trips_tick(self) -> None:
@@ -466,6 +475,7 @@ class FleetNode(Node):
             self._request_routes(planned, attempt=1)
         if self._batch is not None:
             self._collect_routes()
+        self._announce_radio_events()
         out = self.fleet.step(self.t_s)
         self._publish_step(out)
         if not self._queue and self._batch is None and not self.fleet.active:
@@ -482,6 +492,18 @@ class FleetNode(Node):
                             f"{publisher.topic_name}: not every subscriber acknowledged"
                         )
                 request_stop()
+
+    def _announce_radio_events(self) -> None:
+        """A log line and a counter for each scripted radio event whose time has come."""
+        schedule = self.radio_schedule
+        epoch = int(schedule.epoch(self.t_s))
+        for event in schedule.events[self._radio_epoch : epoch]:
+            self.get_logger().info(
+                f"radio event at t = {event.t_s:g} s of the trips: BS {event.bs_id}'s transmit "
+                f"power changes by {event.change_db:+g} dB"
+            )
+            self._diagnostics.increment("radio_events_applied")
+        self._radio_epoch = max(self._radio_epoch, epoch)
 
     def _request_routes(self, planned: list[tuple[str, int, str, int, int]], attempt: int) -> None:
         """One /ccav/get_routes batch for these trips: all routed on one routing snapshot."""
@@ -568,6 +590,7 @@ class FleetNode(Node):
             segment_ids=segment_ids,
         )
         self._tracked[av_id] = None
+        self._ever_tracked.add(av_id)
         sent = self._tracker.send_goal_async(
             goal_message, feedback_callback=lambda m, av=av_id: self._on_reroute(av, m.feedback)
         )
@@ -592,7 +615,7 @@ class FleetNode(Node):
         """Drives a re-route: the rest of the trip from the AV's current RS (feedback's first)."""
         if feedback.reason == TrackRoute.Feedback.REASON_INITIAL:
             return
-        if self.fleet.reroute(av_id, list(feedback.segment_ids), self.t_s):
+        if self.fleet.reroute(av_id, list(feedback.segment_ids), self.t_s, feedback.reason):
             self._diagnostics.increment("reroutes_taken")
             self.get_logger().info(f"{av_id}: re-routed ({feedback.message})")
             return
@@ -707,6 +730,8 @@ class FleetNode(Node):
             segment_ids=list(record.segment_ids),
             reroutes=record.reroutes,
             first_route_covered_fraction=record.first_route_covered_fraction,
+            tracked=record.av_id in self._ever_tracked,
+            reroute_reasons=list(record.reroute_reasons),
         )
         result.header.stamp = sim_stamp(self.t_s)
         self._results.publish(result)

@@ -22,6 +22,7 @@ import os
 import pathlib
 import tempfile
 
+from ccav_core.model.radio import RadioSchedule
 from ccav_core.sim.sumo_cosim import SumoFleet, SumoSettings, unrouted_record
 from ccav_core.sim.sumo_network import RouteRejected
 from ccav_msgs.msg import CellControl
@@ -96,6 +97,9 @@ class SumoFleetNode(FleetNode):
             gui=gui,
             work_dir=pathlib.Path(cache_dir or pathlib.Path(tempfile.gettempdir(), "ccav_sumo")),
         )
+        if self.radio_schedule.events:  # SUMO's fleet judges P_c on the nominal model only
+            self.get_logger().warn("the scenario's scripted radio events are ignored under SUMO")
+            self.radio_schedule = RadioSchedule(self.radio)
         self.fleet = _RejectingSumoFleet(
             self.scenario.network,
             self.scenario.network_file,

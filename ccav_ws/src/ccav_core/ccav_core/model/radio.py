@@ -59,11 +59,19 @@ K = 6, F = 9 dB, h_BS = 25 m, h_MS = 1.5 m. With them (seed 1) the union of the 
 78.8 % of the road length at a uniform ESM of 10 / 20 / 30 m/s (91.2 % at the scenario's random
 {10, 20, 30} m/s ESM); on one channel (reuse 1, every BS interferes) 62.6 % / 56.0 % / 38.7 %
 (54.3 %), under reuse 7 99.2 % / 98.0 % / 91.9 % (97.4 %).
+
+Scripted power changes (``TxPowerEvent``, a scenario's ``events``): a BS's transmit power offset
+o_j (dB, 0 by default) scales its signal and the interference it causes alike, so it enters as
+beta_j 10^(o_j / 10) everywhere (``large_scale_gain_db`` includes it, hence also the choice of the
+strongest BSs). ``RadioSchedule`` is the model over simulated time: before the first event the
+nominal model, from each event's time on the model with every event so far applied.
 """
 
 from __future__ import annotations
 
 import copy
+import math
+from collections.abc import Sequence
 from dataclasses import dataclass, fields
 
 import numpy as np
@@ -174,6 +182,7 @@ class RadioModel:
         self.parameters = parameters
         self.seed = int(seed)
         self._set_channels(channels)
+        self.tx_power_offset_db = np.zeros(self.n_bs)
         self._street_lines = self._bs_street_lines()
         self._shadow_origin_m, self._shadow_fields = self._shadowing_fields()
 
@@ -205,6 +214,17 @@ class RadioModel:
         the shadowing fields are shared, not recomputed."""
         model = copy.copy(self)
         model._set_channels(channels)
+        return model
+
+    def with_tx_power_offsets_db(self, offsets_db: ArrayLike) -> RadioModel:
+        """The same environment with BS j transmitting ``offsets_db[j]`` dB above its nominal
+        power (module docstring); the shadowing fields are shared, not recomputed."""
+        offsets = np.array(offsets_db, dtype=np.float64)
+        if offsets.shape != (self.n_bs,) or not np.isfinite(offsets).all():
+            raise RadioModelError(f"tx_power_offset_db: must be {self.n_bs} finite numbers (dB)")
+        offsets.flags.writeable = False
+        model = copy.copy(self)
+        model.tx_power_offset_db = offsets
         return model
 
     # ------------------------------------------------------------------ large-scale fading
@@ -302,10 +322,12 @@ class RadioModel:
         return loss, sigma
 
     def large_scale_gain_db(self, xy_m: ArrayLike) -> NDArray[np.float64]:
-        """beta_j in dB, -(path loss) + shadowing, from each BS to each position: (..., K)."""
+        """beta_j in dB, -(path loss) + shadowing (+ the BS's transmit power offset), from each
+        BS to each position: (..., K)."""
         xy = _as_points(xy_m)
         loss, sigma = self.path_loss_db(xy)
-        return -loss + self.parameters.shadowing_scale * sigma * self._unit_shadowing(xy)
+        shadowing = self.parameters.shadowing_scale * sigma * self._unit_shadowing(xy)
+        return -loss + shadowing + self.tx_power_offset_db
 
     # ------------------------------------------------------------------ rate
     def csi_correlation(self, speed_mps: ArrayLike) -> NDArray[np.float64]:
@@ -401,6 +423,51 @@ class RadioModel:
             margin = np.log(rate) - np.log(gamma) - 0.5 * log_std**2
             probability = ndtr(margin / log_std)
         return np.where(log_std > 0, probability, (rate > gamma).astype(np.float64))
+
+
+@dataclass(frozen=True)
+class TxPowerEvent:
+    """At simulated time ``t_s`` (seconds after the trips begin), BS ``bs_id``'s transmit power
+    changes by ``change_db`` dB (a scenario's ``events``)."""
+
+    t_s: float
+    bs_id: int
+    change_db: float
+
+
+class RadioSchedule:
+    """The radio model over simulated time: epoch k (k = 0, 1, ...) is the model after the k
+    earliest events, in force from their time on; ``origin_s`` is the simulated time the event
+    times count from (the fleet sets it when its trips begin; infinite: not yet, epoch 0)."""
+
+    def __init__(self, nominal: RadioModel, events: Sequence[TxPowerEvent] = ()) -> None:
+        ordered = sorted(events, key=lambda event: event.t_s)
+        for event in ordered:
+            if not 0 <= event.bs_id < nominal.n_bs:
+                raise RadioModelError(f"event bs_id {event.bs_id}: not in [0, {nominal.n_bs})")
+        self.events = tuple(ordered)
+        self.origin_s = math.inf
+        offsets = np.zeros(nominal.n_bs)
+        self._models = [nominal]
+        for event in self.events:
+            offsets[event.bs_id] += event.change_db
+            self._models.append(nominal.with_tx_power_offsets_db(offsets))
+
+    @property
+    def nominal(self) -> RadioModel:
+        return self._models[0]
+
+    def epoch(self, t_s: ArrayLike) -> NDArray[np.int64]:
+        """Epoch in force at each simulated time (an event applies from its time on)."""
+        times = np.array([self.origin_s + event.t_s for event in self.events])
+        return np.searchsorted(times, np.asarray(t_s, dtype=np.float64), side="right")
+
+    def model(self, epoch: int) -> RadioModel:
+        return self._models[int(epoch)]
+
+    def at(self, t_s: float) -> RadioModel:
+        """The model in force at simulated time ``t_s``."""
+        return self._models[int(self.epoch(t_s))]
 
 
 def _as_points(xy_m: ArrayLike) -> NDArray[np.float64]:

@@ -25,6 +25,12 @@ channel, for any placement) or ``base_stations.channels``, one id per BS; the pa
 scenario uses reuse 3. ``self_contained_yaml`` writes a scenario as one YAML document that
 embeds its road network file (gzip + base64, with its sha256) and its resolved BS sites, so that
 a recording evaluates anywhere (``load_scenario_text``).
+
+Scripted radio events (``events``, optional): a list of ``{t_s, bs, tx_power_change_db}``, each
+changing BS ``bs``'s (index in the BS list) transmit power by that many dB (at most
+``MAX_POWER_CHANGE_DB`` either way, not 0) at ``t_s`` simulated seconds after the fleet's trips
+begin (``model.radio.RadioSchedule``; ``Scenario.radio_schedule``), e.g. a cell that shrinks
+while AVs drive through it (``scenarios/manhattan_shrink.yaml``).
 """
 
 from __future__ import annotations
@@ -56,7 +62,13 @@ from ccav_core.model.channel_plan import (
     lattice_reuse_pattern,
     validate_channels,
 )
-from ccav_core.model.radio import RadioModel, RadioModelError, RadioParameters
+from ccav_core.model.radio import (
+    RadioModel,
+    RadioModelError,
+    RadioParameters,
+    RadioSchedule,
+    TxPowerEvent,
+)
 from ccav_core.model.roadnet import RoadNetwork, RoadNetworkError, manhattan_grid
 
 DEFAULT_SCENARIO = "manhattan.yaml"
@@ -64,6 +76,7 @@ EMBEDDED_ENCODING = "gzip+base64"
 ESM_KINDS = ("constant", "per_segment", "random", "speed_limit")
 PLACEMENTS = ("lattice", "random", "explicit")
 NETWORK_KINDS = ("grid", "sumo", "nav2")  # nav2: a nav2_route GeoJSON graph file
+MAX_POWER_CHANGE_DB = 60.0  # a scripted transmit power change, either way
 LOGGER = logging.getLogger(__name__)
 
 
@@ -142,13 +155,20 @@ class Scenario:
     warnings: tuple[str, ...] = ()  # degenerate placement, already logged
     channel_reuse: int = 1  # base_stations.channel_reuse; 0: an explicit channels list
     bs_channels: NDArray[np.int64] | None = None  # channel id per BS; None: all on one channel
+    events: tuple[TxPowerEvent, ...] = ()  # scripted transmit power changes, by time
 
     @cached_property
     def _radio_model(self) -> RadioModel:
         return RadioModel(self.network, self.bs_xy_m, self.radio, self.seed, self.bs_channels)
 
     def radio_model(self) -> RadioModel:
+        """The nominal radio model (no event applied)."""
         return self._radio_model
+
+    def radio_schedule(self) -> RadioSchedule:
+        """The radio model over simulated time, with this scenario's events (a new schedule
+        each call: its origin is set by whoever drives it)."""
+        return RadioSchedule(self._radio_model, self.events)
 
     def lattice_channels(self, count: int) -> NDArray[np.int64]:
         """Channel ids of ``count`` BSs on the network's lattice (``lattice_positions`` order)
@@ -343,6 +363,7 @@ def _parse(root: _Section, source: str, base_dir: Path | None, text: str) -> Sce
         raise ScenarioError("speed_classes_mps: must be strictly increasing")
     min_samples = root.integer("min_samples", 10, minimum=1)
     esm = _parse_esm(root.section("esm"), seed)
+    events = _parse_events(root, len(bs_xy))
     root.done()
     return Scenario(
         name=name,
@@ -366,7 +387,31 @@ def _parse(root: _Section, source: str, base_dir: Path | None, text: str) -> Sce
         warnings=warnings,
         channel_reuse=channel_reuse,
         bs_channels=bs_channels,
+        events=events,
     )
+
+
+def _parse_events(root: _Section, n_bs: int) -> tuple[TxPowerEvent, ...]:
+    """``events``: scripted transmit power changes (module docstring), sorted by time."""
+    values = root.raw("events", [])
+    if not isinstance(values, list):
+        raise ScenarioError("events: must be a list of {t_s, bs, tx_power_change_db}")
+    events = []
+    for index, value in enumerate(values):
+        section = _Section(value, f"events[{index}]")
+        t_s = section.number("t_s", minimum=0.0)
+        bs = section.integer("bs")
+        if bs >= n_bs:
+            raise ScenarioError(f"{section.key('bs')}: must be a BS index < {n_bs}, got {bs}")
+        change_db = section.number("tx_power_change_db", minimum=-MAX_POWER_CHANGE_DB)
+        if change_db == 0.0 or change_db > MAX_POWER_CHANGE_DB:
+            raise ScenarioError(
+                f"{section.key('tx_power_change_db')}: must be non-zero and within "
+                f"±{MAX_POWER_CHANGE_DB:g} dB, got {change_db:g}"
+            )
+        section.done()
+        events.append(TxPowerEvent(t_s, bs, change_db))
+    return tuple(sorted(events, key=lambda event: event.t_s))
 
 
 def _parse_network(section: _Section, base_dir: Path | None) -> tuple[RoadNetwork, Path | None]:

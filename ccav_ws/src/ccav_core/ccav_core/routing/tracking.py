@@ -68,6 +68,14 @@ class Reason(IntEnum):
     FASTER = 2
 
 
+def track_reason_name(code: int) -> str:
+    """'infeasible', 'faster', ... for a TrackRoute feedback reason (the code when unknown)."""
+    try:
+        return Reason(code).name.lower()
+    except ValueError:
+        return str(code)
+
+
 @dataclass(frozen=True)
 class Progress:
     """Where the AV is on its tracked route: RS index into the route, offset along that RS."""

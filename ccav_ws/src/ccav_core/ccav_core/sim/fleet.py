@@ -6,6 +6,12 @@ trip started), following Remark 3's speed profile (``sim.trip``: it slows down b
 segment and speeds up after it enters a faster one, at most ``acceleration_mps2``), reports
 measured rates of its strongest BSs at every sample (every bin length), and, when it arrives,
 yields its trip record with the ground-truth P_c.
+
+The radio is a ``RadioSchedule``: scripted events (a BS's transmit power changing at a simulated
+time) apply to every sample at or after their time, in the AVs' reports, their states and P_c.
+P_c of a route is judged over the samples' own times, so the P_c a re-routed trip would have had
+on its first route (``first_route_covered_fraction``) is that route driven at the same speeds
+through the same events.
 """
 
 from __future__ import annotations
@@ -18,16 +24,22 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ccav_core.cctc.traffic_geometry import one_way_roads
-from ccav_core.model.radio import RadioModel
+from ccav_core.model.radio import RadioModel, RadioSchedule
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.sim.trip import (
     REMARK3_ACCELERATION_MPS2,
+    Measurements,
     TripTrace,
     covered_fraction,
     drive,
     empty_trace,
     measure,
 )
+
+
+def is_success(covered_fraction: float) -> bool:
+    """A trip succeeds when it is covered all the way (P_c = 100 %, to rounding)."""
+    return covered_fraction >= 1.0 - 1e-12
 
 
 @dataclass(frozen=True)
@@ -46,10 +58,11 @@ class TripRecord:
     segment_ids: tuple[int, ...]
     reroutes: int = 0  # routes replaced while driving (TrackRoute re-routes taken)
     first_route_covered_fraction: float = float("nan")  # P_c had it kept its first route
+    reroute_reasons: tuple[int, ...] = ()  # the reason code of each re-route taken, in order
 
     @property
     def success(self) -> bool:
-        return self.covered_fraction >= 1.0 - 1e-12
+        return is_success(self.covered_fraction)
 
 
 @dataclass(frozen=True)
@@ -81,7 +94,7 @@ class _ActiveTrip:
     driven_speed_mps: NDArray[np.float64]
     first_covered_fraction: float
     reported: int = 0  # samples already reported
-    reroutes: int = 0
+    reroute_reasons: list[int] = field(default_factory=list)
 
 
 @dataclass(frozen=True)
@@ -112,9 +125,12 @@ class Fleet:
         bs_per_report: int = 2,
         gps_noise_m: float = 0.0,
         acceleration_mps2: float | None = REMARK3_ACCELERATION_MPS2,
+        schedule: RadioSchedule | None = None,
     ) -> None:
+        """``radio``: the nominal model; ``schedule`` (its events over time) defaults to none."""
         self.network = network
         self.radio = radio
+        self.schedule = RadioSchedule(radio) if schedule is None else schedule
         self.gamma_mbps = gamma_mbps
         self.epsilon = epsilon
         self.spacing_m = spacing_m
@@ -140,7 +156,7 @@ class Fleet:
             self.network, segment_ids, driven_speed_mps, self.spacing_m, self.acceleration_mps2
         )
         segments = tuple(int(s) for s in segment_ids)
-        covered = covered_fraction(self.radio, trace, self.gamma_mbps, self.epsilon)
+        covered = self.covered_fraction(trace, t_s)
         self.active[av_id] = _ActiveTrip(
             av_id,
             trip_id,
@@ -157,10 +173,11 @@ class Fleet:
             covered,
         )
 
-    def reroute(self, av_id: str, continuation, t_s: float) -> bool:
-        """Replace the rest of an active trip's route at time ``t_s`` (a re-route): the RSs
-        ``continuation`` start with the RS the AV is on and are driven at the trip's speeds.
-        False, route kept, when the AV is not on a trip or no longer on that first RS."""
+    def reroute(self, av_id: str, continuation, t_s: float, reason: int = 0) -> bool:
+        """Replace the rest of an active trip's route at time ``t_s`` (a re-route, for the
+        caller's ``reason`` code): the RSs ``continuation`` start with the RS the AV is on and are
+        driven at the trip's speeds. False, route kept, when the AV is not on a trip or no longer
+        on that first RS."""
         trip = self.active.get(av_id)
         tail = tuple(int(s) for s in continuation)
         if trip is None or not len(trip.trace) or not tail:
@@ -175,14 +192,30 @@ class Fleet:
         if trip.segment_ids[index] != tail[0]:
             return False
         new = (*trip.segment_ids[:index], *tail)
-        trip.trace = drive(self.network, new, trip.driven_speed_mps, self.spacing_m)
+        trip.trace = drive(
+            self.network, new, trip.driven_speed_mps, self.spacing_m, self.acceleration_mps2
+        )  # the same profile as at the start: the samples driven so far are unchanged
         trip.segment_ids = new
         trip.length_m = float(self.network.segment_length_m[list(new)].sum())
-        trip.covered_fraction = covered_fraction(
-            self.radio, trip.trace, self.gamma_mbps, self.epsilon
-        )
-        trip.reroutes += 1
+        trip.covered_fraction = self.covered_fraction(trip.trace, trip.t_start_s)
+        trip.reroute_reasons.append(int(reason))
         return True
+
+    def covered_fraction(self, trace: TripTrace, t_start_s: float) -> float:
+        """P_c of a trace started at simulated time ``t_start_s``: the time-weighted share of
+        its samples where some BS meets the requirement under the radio model in force at the
+        sample's time."""
+        if len(trace) == 0:
+            return 1.0
+        epochs = self.schedule.epoch(trace.t_s + t_start_s)
+        uncovered_s = 0.0
+        for epoch in np.unique(epochs):
+            part = _slice(trace, np.flatnonzero(epochs == epoch))
+            covered = covered_fraction(
+                self.schedule.model(epoch), part, self.gamma_mbps, self.epsilon
+            )
+            uncovered_s += (1.0 - covered) * float(part.dt_s.sum())
+        return 1.0 - uncovered_s / trace.duration_s  # exactly 1 when all covered
 
     def step(self, t_s: float) -> StepOutput:
         parts, owners = [], []
@@ -209,19 +242,14 @@ class Fleet:
                         trip.length_m,
                         trip.covered_fraction,
                         trip.segment_ids,
-                        trip.reroutes,
+                        len(trip.reroute_reasons),
                         trip.first_covered_fraction,
+                        tuple(trip.reroute_reasons),
                     )
                 )
             elif len(trip.trace):
                 moving.append((trip, max(due - 1, 0)))
-        samples = _concatenate(parts)
-        m = measure(
-            self.radio, samples, self.rng, self.bs_per_report, self.gps_noise_m
-        )  # one radio call
-        av_ids = [
-            owner for owner in owners for _ in range(min(self.bs_per_report, self.radio.n_bs))
-        ]
+        m, av_ids = self._measure(_concatenate(parts), owners)
         return StepOutput(
             av_ids,
             m.bs_id,
@@ -229,12 +257,32 @@ class Fleet:
             m.speed_mps,
             m.rate_mbps,
             m.t_s,
-            self._snapshots(moving),
+            self._snapshots(moving, self.schedule.at(t_s)),
             finished,
         )
 
-    def _snapshots(self, moving: list[tuple[_ActiveTrip, int]]) -> list[AvSnapshot]:
-        """Where the moving AVs are, their serving BS (the strongest, if it meets gamma) and rate."""
+    def _measure(self, samples: TripTrace, owners: list[str]) -> tuple[Measurements, list[str]]:
+        """The reports of these samples (one radio call per radio epoch among their times) and
+        the AV of each report row."""
+        per_sample = min(self.bs_per_report, self.radio.n_bs)
+        if not len(samples):
+            return measure(self.radio, samples, self.rng), []
+        epochs = self.schedule.epoch(samples.t_s)
+        parts, av_ids = [], []
+        for epoch in np.unique(epochs):
+            at = np.flatnonzero(epochs == epoch)
+            model = self.schedule.model(epoch)
+            parts.append(
+                measure(model, _slice(samples, at), self.rng, self.bs_per_report, self.gps_noise_m)
+            )
+            av_ids += [owners[i] for i in at for _ in range(per_sample)]
+        return _concatenate_measurements(parts), av_ids
+
+    def _snapshots(
+        self, moving: list[tuple[_ActiveTrip, int]], radio: RadioModel
+    ) -> list[AvSnapshot]:
+        """Where the moving AVs are, their serving BS (the strongest, if it meets gamma) and rate
+        under ``radio``, the model in force now."""
         if not moving:
             return []
         xy = np.array([trip.trace.xy_m[i] for trip, i in moving])
@@ -242,11 +290,10 @@ class Fleet:
         segment = np.array([trip.trace.segment_id[i] for trip, i in moving])
         offset = np.array([trip.trace.offset_m[i] for trip, i in moving])
         tangent = self.network.heading_at(segment, offset)
-        strongest = np.argmax(self.radio.large_scale_gain_db(xy), axis=1)
-        rate = self.radio.rate_mbps(strongest, xy, speed)
+        strongest = np.argmax(radio.large_scale_gain_db(xy), axis=1)
+        rate = radio.rate_mbps(strongest, xy, speed)
         meets = (
-            self.radio.coverage_probability(strongest, xy, speed, self.gamma_mbps)
-            >= 1.0 - self.epsilon
+            radio.coverage_probability(strongest, xy, speed, self.gamma_mbps) >= 1.0 - self.epsilon
         )
         return [
             AvSnapshot(
@@ -275,15 +322,21 @@ def _concatenate(traces: list[TripTrace]) -> TripTrace:
     )
 
 
-def _slice(trace: TripTrace, start: int, stop: int) -> TripTrace:
-    return TripTrace(
-        trace.t_s[start:stop],
-        trace.dt_s[start:stop],
-        trace.segment_id[start:stop],
-        trace.offset_m[start:stop],
-        trace.xy_m[start:stop],
-        trace.speed_mps[start:stop],
+def _concatenate_measurements(parts: list[Measurements]) -> Measurements:
+    if len(parts) == 1:
+        return parts[0]
+    return Measurements(
+        *(
+            np.concatenate([getattr(m, f.name) for m in parts])
+            for f in dataclasses.fields(Measurements)
+        )
     )
+
+
+def _slice(trace: TripTrace, start: int | NDArray[np.int64], stop: int | None = None) -> TripTrace:
+    """Samples ``start:stop`` of a trace, or the samples at the indices ``start``."""
+    at = start if stop is None else slice(start, stop)
+    return TripTrace(*(getattr(trace, f.name)[at] for f in dataclasses.fields(TripTrace)))
 
 
 def survey_segments(network: RoadNetwork) -> NDArray[np.int64]:

@@ -123,7 +123,7 @@ class _SumoTrip:
     segment_id: int = -1  # the last CCAV segment it was on
     driven_edges: tuple[str, ...] = ()
     trajectory: Trajectory = field(default_factory=Trajectory)
-    reroutes: int = 0
+    reroute_reasons: list[int] = field(default_factory=list)  # of the re-routes taken
 
 
 class SumoFleet:
@@ -310,7 +310,7 @@ class SumoFleet:
             t_s,
         )
 
-    def reroute(self, av_id: str, continuation, t_s: float) -> bool:
+    def reroute(self, av_id: str, continuation, t_s: float, reason: int = 0) -> bool:
         """Replace the rest of a driving AV's route (a TrackRoute re-route): ``continuation``
         starts with the RS the AV is on, and SUMO's ``vehicle.setRoute`` takes it from there.
         False, route kept, when the AV is not driving or no longer on that RS (e.g. inside a
@@ -330,7 +330,7 @@ class SumoFleet:
         trip.driven_edges = tuple(driven + edges)
         trip.edges = list(trip.driven_edges)
         trip.segment_ids = (*trip.segment_ids[: len(driven)], *tail)
-        trip.reroutes += 1
+        trip.reroute_reasons.append(int(reason))
         return True
 
     def take_rejections(self) -> list[tuple[TripRecord, str]]:
@@ -470,7 +470,8 @@ class SumoFleet:
             float(self.network.segment_length_m[list(segments)].sum()),
             covered_fraction(self.radio, trace, self.gamma_mbps, self.epsilon),
             segments,
-            reroutes=trip.reroutes,
+            reroutes=len(trip.reroute_reasons),
+            reroute_reasons=tuple(trip.reroute_reasons),
         )
 
     def _output(
