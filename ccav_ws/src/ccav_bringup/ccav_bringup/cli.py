@@ -25,7 +25,10 @@ from ccav_bringup.launcher import COMPOSE_MODES  # light: standard library and y
 if TYPE_CHECKING:
     from ccav_bringup.bag import BagInfo
 
-SCENARIO_HELP = "scenario YAML file, or a packaged scenario's name: manhattan (default), city"
+SCENARIO_HELP = (
+    "scenario YAML file, or a packaged scenario's name: manhattan (default), city, "
+    "manhattan_shrink (a cell shrinks during the trips)"
+)
 
 
 def repository_root() -> pathlib.Path:
@@ -42,6 +45,17 @@ class CcavArgumentParser(argparse.ArgumentParser):
     def error(self, message: str):  # type: ignore[override]
         print(f"ccav: {message} (see `{self.prog} --help`)", file=sys.stderr)
         sys.exit(2)
+
+
+def sim_rate_argument(text: str) -> float:
+    """--sim-rate: simulated seconds per wall second, within the fleet's parameter range."""
+    try:
+        rate = float(text)
+    except ValueError:
+        rate = math.nan
+    if not (math.isfinite(rate) and 1e-3 <= rate <= 1e6):
+        raise argparse.ArgumentTypeError(f"sim rate must be a number in [0.001, 1e6], not {text!r}")
+    return rate
 
 
 def gamma_argument(text: str) -> float:
@@ -172,6 +186,8 @@ def run_demo(arguments: argparse.Namespace) -> int:
 
     started = time.monotonic()
     fleet = {"trips_per_algorithm": arguments.trips} if arguments.trips else {}
+    if arguments.sim_rate:
+        fleet["sim_rate"] = arguments.sim_rate
     if arguments.gui:
         if arguments.sim != "sumo":
             print("ccav: --gui opens sumo-gui: it needs --sim sumo", file=sys.stderr)
@@ -284,6 +300,12 @@ def build_parser() -> argparse.ArgumentParser:
     add_graph_arguments(demo)
     demo.add_argument(
         "--trips", type=int, help="trips per algorithm (default: the parameter file's)"
+    )
+    demo.add_argument(
+        "--sim-rate",
+        type=sim_rate_argument,
+        help="simulated seconds per wall second (default: the parameter file's, 100); lower "
+        "lets the rate map and the router follow a scripted radio event more closely",
     )
     demo.add_argument(
         "--output", default="out/demo", help="directory for the figures and summary.csv"

@@ -1,19 +1,24 @@
 """Tracked routes (ccav_core.routing.tracking): keep a route still inside the cells, re-route
 when a cell shrinks under it or a faster feasible route appears beyond the threshold, end when
-no feasible continuation exists; progress location, arrival and remaining time."""
+no feasible continuation exists; progress location, arrival and remaining time; re-routes
+searched from the current RS's turn state (turn-restricted grids, against the oracle)."""
 
+import networkx as nx
 import numpy as np
 import pytest
 from test_routing_helpers import walk_is_cc_feasible
+from test_routing_turns import restricted
 
 from ccav_core.cells.disc_cells import disc_cell_map
 from ccav_core.model.roadnet import manhattan_grid
 from ccav_core.routing.facade import RouteStatus, build_snapshot, route, update_snapshot
+from ccav_core.routing.oracle import oracle_graph
 from ccav_core.routing.tracking import (
     Progress,
     Reason,
     advanced,
     arrived,
+    continuation_from_state,
     given_route,
     judge,
     locate,
@@ -161,3 +166,110 @@ def test_progress_reports_off_route_malformed_huge_or_stale_are_refused(tracked)
         (ids[-1], 1e300),
     ):
         assert advanced(lengths, ids, here, segment_id, offset_m) is None, (segment_id, offset_m)
+
+
+# ---------------------------------------------------------------- re-routes from the turn state
+def oracle_from_state_s(graph, layered, current: int, goal: int) -> float:
+    """Reference: the oracle's expansion (networkx) searched from the turn state reached at the
+    end of RS ``current``, in every cell holding it (inf when the goal is not reached)."""
+    state = int(layered.network.turn_states.segment_arrival_state[current])
+    searched = graph.copy()
+    for cell in range(len(layered.graphs)):
+        if (state, cell) in searched:
+            searched.add_edge("source", (state, cell), time_s=0.0)
+    if "source" not in searched or ("goal", goal) not in searched:
+        return np.inf
+    try:
+        return nx.dijkstra_path_length(searched, "source", ("goal", goal), weight="time_s")
+    except nx.NetworkXNoPath:
+        return np.inf
+
+
+def line_graph_walk(network, current: int, goal: int) -> list[int] | None:
+    """The fewest-RS legal road walk from the end of RS ``current`` to RI ``goal`` (cells
+    ignored), without ``current``; None when there is none."""
+    graph = nx.DiGraph(list(zip(*(a.tolist() for a in network.allowed_moves()))))
+    ends = [s for s in np.flatnonzero(network.segment_to == goal).tolist() if s in graph]
+    if current not in graph:
+        return None
+    reached = nx.single_source_shortest_path(graph, current)
+    walks = [reached[s] for s in ends if s in reached and s != current]
+    return min(walks, key=len)[1:] if walks else None
+
+
+NO_U_TURNS = restricted(
+    manhattan_grid(avenues=5, streets=6, block_length_m=100.0, block_width_m=80.0),
+    np.random.default_rng(5),
+    keep=0.85,
+    keep_u_turn=0.0,
+)
+
+
+def forbidden_first_moves(seed: int):
+    """(snapshot, current RS, goal) on NO_U_TURNS with random disc cells where the facade's
+    route from the end RI of ``current`` starts with a move forbidden after it."""
+    rng = np.random.default_rng(seed)
+    network = NO_U_TURNS
+    x0, y0, x1, y1 = network.bounding_box_m()
+    bs_xy = list(zip(rng.uniform(x0, x1, 3), rng.uniform(y0, y1, 3)))
+    cell_map = disc_cell_map(network, bs_xy, rng.uniform(120.0, 260.0, 3).tolist(), 55.0)
+    esm = rng.choice([10.0, 20.0, 30.0], network.n_segments)
+    snapshot = build_snapshot(network, esm, [cell_map])
+    for current, goal in zip(
+        rng.integers(0, network.n_segments, 60).tolist(),
+        rng.integers(0, network.n_intersections, 60).tolist(),
+    ):
+        head = int(network.segment_to[current])
+        answer = route(snapshot, head, goal, 55.0)
+        ok = answer.status is RouteStatus.OK and answer.segment_ids
+        if ok and network.forbidden_moves([current, answer.segment_ids[0]]):
+            yield snapshot, current, goal
+
+
+def test_the_continuation_from_a_turn_state_is_the_oracles_and_legal():
+    checked = found = 0
+    for seed in range(12):
+        for snapshot, current, goal in forbidden_first_moves(seed):
+            prepared = snapshot.maps[0]
+            layered = prepared.layered
+            reference_s = oracle_from_state_s(oracle_graph(layered), layered, current, goal)
+            path = continuation_from_state(prepared, current, goal)
+            checked += 1
+            if path is None:
+                assert reference_s == np.inf
+                continue
+            found += 1
+            network = snapshot.network
+            assert network.forbidden_moves([current, *path.segment_ids]) == 0
+            assert path.intersection_ids[0] == network.segment_to[current]
+            assert path.intersection_ids[-1] == goal
+            assert walk_is_cc_feasible(
+                network, prepared.cell_map, path.intersection_ids, path.segment_ids
+            )
+            assert path.trip_duration_s == pytest.approx(reference_s, rel=1e-9)
+            # never faster than from the RI's free state, where every move is open
+            free = route(snapshot, int(network.segment_to[current]), goal, 55.0)
+            assert path.trip_duration_s >= free.trip_duration_s * (1 - 1e-9)
+    assert checked >= 20 and found >= 10, (checked, found)
+
+
+def test_a_reroute_whose_head_route_starts_with_a_forbidden_turn_takes_the_legal_one():
+    """Before: the head RI's route (a forbidden first move) ended the tracking; now the fastest
+    feasible continuation from the turn state is sent."""
+    rerouted = 0
+    for seed in range(12):
+        for snapshot, current, goal in forbidden_first_moves(seed):
+            network, prepared = snapshot.network, snapshot.maps[0]
+            best = continuation_from_state(prepared, current, goal)
+            walk = line_graph_walk(network, current, goal)
+            ids = (current, *(walk or ()))
+            if best is None or walk is None or remaining_feasible(prepared, ids, Progress(0, 0.0)):
+                continue
+            verdict = judge(snapshot, ids, Progress(0, 1.0), goal, 55.0, "two_layer", 0.1)
+            assert verdict.reason is Reason.INFEASIBLE and not verdict.no_continuation
+            assert verdict.segment_ids == (current, *best.segment_ids)
+            assert network.forbidden_moves(verdict.segment_ids) == 0
+            assert verdict.candidate.trip_duration_s == best.trip_duration_s
+            assert "turn state" in verdict.candidate.message
+            rerouted += 1
+    assert rerouted >= 3

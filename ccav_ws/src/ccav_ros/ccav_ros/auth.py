@@ -12,7 +12,8 @@ two processes serialize the same message to different bytes.) A verified map mus
 owner's role as key_id (ccav_core.trust.auth.expected_signer) and a stamp not older than the last
 one accepted on its stream (so an old genuine map cannot be replayed). Forged maps are counted
 (`rejected_forged_<Kind>`), logged (throttled) and ignored. Rate reports and relayed batches carry
-HMAC-SHA256 tags (ccav_core.trust.auth.report_bytes / batch_bytes). With security on, a node also
+HMAC-SHA256 tags (ccav_core.trust.auth.report_bytes / batch_bytes); tracked-route goals and
+progress carry one of the AV's key over canonical_bytes (`sign_av_message`). With security on, a node also
 refuses parameter changes once it runs (`rejected_parameter_change`): ROS parameter services answer
 any DDS participant, which could otherwise retune a controller's v* and so the ESM and the routes;
 restart the node with new parameters instead."""
@@ -128,7 +129,8 @@ def mac_batch(batch: RateReportArray, relay: str, sequence: int, key: bytes) -> 
 
 class Security:
     """One node's keys: the trust file always, its own signing key (`role`), the keyring
-    (`keyring=True`: the rate map, which checks reports, and the fleet, which makes them)."""
+        (`keyring=True`: the rate map, which checks reports, the fleet, which makes them and signs its
+    tracked routes, and the router, which checks those)."""
 
     def __init__(
         self,
@@ -284,6 +286,17 @@ class Security:
                 f"rejected a {what}: {reason}", throttle_duration_sec=LOG_THROTTLE_S
             )
         return reason is None
+
+    # ------------------------------------------------------------------ tracked routes
+    def sign_av_message(self, message, av_key_id: str):
+        """A TrackRoute goal or a progress AvState signed by keyring AV ``av_key_id``: key_id,
+        sequence and the HMAC-SHA256 of its key over canonical_bytes in ``signature`` (no-op
+        with security off); returns ``message``."""
+        if not self.enabled:
+            return message
+        message.key_id, message.sequence = av_key_id, self._sequence.next()
+        message.signature = auth.hmac_tag(self.keyring.avs[av_key_id], canonical_bytes(message))
+        return message
 
     def sign_batch(self, batch: RateReportArray, relay: str) -> RateReportArray:
         """The BS side: key_id, sequence and HMAC of relay `relay`'s key."""

@@ -15,6 +15,9 @@ request uses them.
 Fleet API: /ccav/get_routes (ccav_msgs/srv/GetRoutes) answers a bounded batch of route requests on
 one snapshot; /ccav/track_route (ccav_msgs/action/TrackRoute) tracks routes from the AVs' progress
 on /ccav/track_progress and re-judges them on every new snapshot (ccav_core.routing.tracking).
+With security on, a goal must carry the HMAC of a keyring AV's key and binds its track to that
+key: progress signed otherwise, unsigned or replayed is ignored and counted
+(`rejected_progress_<reason>`, ccav_core.trust.auth.TrackAuthenticator).
 """
 
 from __future__ import annotations
@@ -53,11 +56,12 @@ from ccav_core.routing.tracking import (
     judge,
     track_status_name,
 )
+from ccav_core.trust import auth
 from ccav_core.trust.validation import InvalidInput, MapBounds, bounded_name, check_cell_map
 from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import AvState, EffectiveSpeedMap, GammaCellMap, RouteResponse
 from ccav_msgs.srv import GetRoute, GetRoutes
-from ccav_ros.auth import Security
+from ccav_ros.auth import Security, canonical_bytes, stamp_ns
 from ccav_ros.conversions import (
     MAP_FRAME,
     InvalidCellMap,
@@ -128,7 +132,7 @@ class RouterNode(Node):
             on_change=lambda value: setattr(self, "max_top_layer_paths", value),
         )
         self._diagnostics = DiagnosticCounters(self)
-        self._security = Security(self, self._diagnostics)
+        self._security = Security(self, self._diagnostics, keyring=True)  # AVs' keys: tracking
         self._cell_maps: dict[float, CellMap] = {}
         self._snapshot = build_snapshot(self.scenario.network, self.scenario.esm_speeds_mps)
         updates = MutuallyExclusiveCallbackGroup()  # rebuilds never block queries (own thread)
@@ -344,6 +348,9 @@ class RouterNode(Node):
         self._batch_service.configure_introspection(  # recorded, like /ccav/get_route
             self.get_clock(), STREAM_QOS, ServiceIntrospectionState.CONTENTS
         )
+        self._track_auth = (  # goals and progress signed by the AV's key (security on)
+            auth.TrackAuthenticator(self._security.keyring) if self._security.enabled else None
+        )
         self._tracks: dict[tuple[str, int], _Track] = {}
         self._tracks_lock = threading.Lock()  # tracks change in the updates group and in goals
         self.create_subscription(
@@ -412,6 +419,21 @@ class RouterNode(Node):
     def _start_track(self, goal) -> tuple[_Track | None, TrackRoute.Result]:
         """A registered track with its first route, or None and the result saying why not."""
         result = TrackRoute.Result()
+        reason = self._track_auth and self._track_auth.check_goal(
+            goal.key_id,
+            canonical_bytes(goal),
+            bytes(goal.signature),
+            goal.sequence,
+            self.get_clock().now().nanoseconds,
+        )
+        if reason:
+            self._diagnostics.increment(f"rejected_track_goal_{reason}")
+            self.get_logger().warn(
+                f"refused an unauthenticated track goal: {reason}", throttle_duration_sec=5.0
+            )
+            result.status = TrackStatus.UNAUTHENTICATED
+            result.message = f"security on: the goal must be signed by a keyring AV ({reason})"
+            return None, result
         try:
             av_id = bounded_name(goal.av_id, "av_id")
             algorithm = bounded_name(goal.algorithm, "algorithm") or DEFAULT_ALGORITHM
@@ -487,6 +509,22 @@ class RouterNode(Node):
     def _on_av_state(self, message: AvState) -> None:
         track = self._tracks.get((message.av_id, message.trip_id))
         if track is None:
+            return
+        reason = self._track_auth and self._track_auth.check_progress(
+            track.goal.key_id,
+            message.key_id,
+            canonical_bytes(message),
+            bytes(message.signature),
+            message.sequence,
+            stamp_ns(message.header.stamp),
+            self.get_clock().now().nanoseconds,
+        )
+        if reason:  # forged, replayed or unsigned: the track is left as it was
+            self._diagnostics.increment(f"rejected_progress_{reason}")
+            self.get_logger().warn(
+                f"ignoring progress for a tracked route of {track.key[0]!r}: {reason}",
+                throttle_duration_sec=5.0,
+            )
             return
         progress = advanced(
             self.scenario.network.segment_length_m,

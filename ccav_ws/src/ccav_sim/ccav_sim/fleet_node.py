@@ -589,6 +589,7 @@ class FleetNode(Node):
             trip_id=trip_id,
             segment_ids=segment_ids,
         )
+        self._security.sign_av_message(goal_message, self._credential(av_id))
         self._tracked[av_id] = None
         self._ever_tracked.add(av_id)
         sent = self._tracker.send_goal_async(
@@ -642,7 +643,11 @@ class FleetNode(Node):
         state.pose.position.x, state.pose.position.y = self.scenario.network.point_at(
             last, state.offset_m
         ).tolist()
-        self._progress.publish(state)
+        self._publish_progress(state)
+
+    def _publish_progress(self, state: AvState) -> None:
+        """A tracked AV's progress, signed with the key its TrackRoute goal named."""
+        self._progress.publish(self._security.sign_av_message(state, self._credential(state.av_id)))
 
     # ------------------------------------------------------------------ outputs
     def _credential(self, av: str) -> str:
@@ -707,7 +712,7 @@ class FleetNode(Node):
             self._states.publish(state)
             if s.av_id in self._tracked and self._progress_segment.get(s.av_id) != s.segment_id:
                 self._progress_segment[s.av_id] = s.segment_id
-                self._progress.publish(state)
+                self._publish_progress(state)
         for record in out.finished:
             self._arrived(record)
             self._record(record, route_found=True)

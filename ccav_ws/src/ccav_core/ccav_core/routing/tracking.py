@@ -8,8 +8,11 @@ continuation:
 - the *remaining route* is the RSs after the current one (the AV cannot leave the RS it is on);
   it is *feasible* when every point of it lies inside some γ-rate cell of the map the request
   is served on (paper, section III: a CC route lies inside the cells everywhere);
-- a *candidate* is the facade's route on the new snapshot from the end RI of the current RS to
-  the goal, usable only when the move from the current RS onto its first RS is allowed;
+- a *candidate* is the fastest CC route on the new snapshot from the turn state the AV reaches at
+  the end of its current RS (the moves allowed after that RS only): the facade's route from the
+  end RI when its first move is allowed (it is then also the fastest from that turn state, whose
+  routes are a subset of the RI's), else ``continuation_from_state``, an exact search of the
+  cell-layered expansion from that turn state (the oracle's graph, started at the state);
 - an infeasible remaining route is replaced by a usable candidate (``Reason.INFEASIBLE``), or
   ends the tracking when there is none; a feasible one is replaced only when a usable candidate
   saves more than ``min_saving_fraction`` of the remaining trip time (``Reason.FASTER``).
@@ -18,13 +21,19 @@ continuation:
 from __future__ import annotations
 
 import bisect
+import dataclasses
+import functools
 import math
 from dataclasses import dataclass
 from enum import IntEnum
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.sparse import csr_array
+from scipy.sparse.csgraph import dijkstra
 
+from ccav_core.model.road_path import RoadPath
+from ccav_core.routing.cell_graph import LayeredCells, Leg
 from ccav_core.routing.facade import (
     GAMMA_TOLERANCE_MBPS,
     MapRouting,
@@ -48,6 +57,7 @@ class TrackStatus(IntEnum):
     PROGRESS_TIMEOUT = 14
     TOO_MANY_GOALS = 15
     INVALID_GOAL = 16
+    UNAUTHENTICATED = 17
 
 
 def track_status_name(code: int) -> str:
@@ -219,17 +229,17 @@ def judge(
     feasible = remaining_feasible(prepared, segment_ids, progress)
     head = int(snapshot.network.segment_to[current])
     candidate = route(snapshot, head, goal, gamma_mbps, algorithm)
-    usable = candidate.status is RouteStatus.OK and _move_allowed(
+    if candidate.status is RouteStatus.OK and not _move_allowed(
         snapshot, current, candidate.segment_ids
-    )
-    if not usable:
+    ):  # its first move is forbidden after the current RS: search from the turn state
+        candidate = _from_turn_state(prepared, current, goal, candidate)
+    if candidate.status is not RouteStatus.OK:
         if feasible:
             return Judgement(None, "remaining route still inside the cells", remaining_s=kept_s)
-        why = candidate.message if candidate.status is not RouteStatus.OK else "forbidden turn"
         return Judgement(
             None,
             f"the remaining route leaves the gamma-rate cells and no feasible continuation "
-            f"exists from RI {head}: {why}",
+            f"exists from RI {head}: {candidate.message}",
             remaining_s=kept_s,
             no_continuation=True,
         )
@@ -257,6 +267,85 @@ def judge(
             saved_s,
         )
     return Judgement(None, "remaining route still inside the cells", remaining_s=kept_s)
+
+
+def continuation_from_state(prepared: MapRouting, current: int, goal: int) -> RoadPath | None:
+    """The fastest CC route to RI ``goal`` for an AV at the end of RS ``current``, leaving in the
+    turn state it arrives in (only the moves allowed after ``current``); None when there is none.
+
+    Exact: Dijkstra (scipy) on the cell-layered expansion (``LayeredCells.expanded_edges``, the
+    oracle's graph) from that state in every cell holding it to the goal's terminal."""
+    layered = prepared.layered
+    network = layered.network
+    head = int(network.segment_to[current])
+    cells, local = layered.query_index.at_state(
+        int(network.turn_states.segment_arrival_state[current])
+    )
+    if not len(cells):
+        return None
+    offset = layered.node_offset
+    target = int(offset[-1]) + network.n_intersections + int(goal)  # the goal's terminal
+    distance_s, predecessor, _source = dijkstra(
+        _expansion(layered),
+        indices=offset[cells] + local,
+        min_only=True,
+        return_predecessors=True,
+    )
+    if not np.isfinite(distance_s[target]):
+        return None
+    walk = [int(predecessor[target])]
+    while predecessor[walk[-1]] >= 0:
+        walk.append(int(predecessor[walk[-1]]))
+    walk.reverse()
+    walk_cells = (np.searchsorted(offset, walk, side="right") - 1).tolist()
+    legs: list[Leg] = []  # each stay in a cell: its pieces (consecutive stays meet at a transition)
+    start = 0
+    for i in range(1, len(walk) + 1):
+        if i == len(walk) or walk_cells[i] != walk_cells[start]:
+            cell = walk_cells[start]
+            nodes = [node - int(offset[cell]) for node in walk[start:i]]
+            legs.append((cell, layered.graphs[cell].pieces_along(nodes)))
+            start = i
+    return layered.describe(head, legs)
+
+
+@functools.lru_cache(maxsize=2)
+def _expansion(layered: LayeredCells) -> csr_array:
+    """The expansion of a map as a CSR graph, parallel edges merged to the fastest (cached for
+    the latest maps: re-routes on one map share it)."""
+    tail, head, time_s = layered.expanded_edges()
+    n = int(layered.node_offset[-1]) + 2 * layered.network.n_intersections
+    order = np.lexsort((time_s, head, tail))
+    tail, head, time_s = tail[order], head[order], time_s[order]
+    first = np.ones(len(tail), dtype=bool)
+    first[1:] = (tail[1:] != tail[:-1]) | (head[1:] != head[:-1])
+    indptr = np.searchsorted(tail[first], np.arange(n + 1))
+    return csr_array((time_s[first], head[first], indptr), shape=(n, n))
+
+
+def _from_turn_state(
+    prepared: MapRouting, current: int, goal: int, from_head: RouteResult
+) -> RouteResult:
+    """``from_head`` (the facade's route from the end RI of ``current``, whose first move is
+    forbidden after it) replaced by ``continuation_from_state``, or NO_ROUTE without one."""
+    path = continuation_from_state(prepared, current, goal)
+    if path is None:
+        return dataclasses.replace(
+            from_head,
+            status=RouteStatus.NO_ROUTE,
+            message=f"no CC route from the turn state after RS {current} (its first move "
+            "from the end RI is forbidden)",
+        )
+    return dataclasses.replace(
+        from_head,
+        message=f"{from_head.message}, from the turn state after RS {current}",
+        intersection_ids=path.intersection_ids,
+        segment_ids=path.segment_ids,
+        trip_duration_s=path.trip_duration_s,
+        length_m=path.length_m,
+        covered_fraction=1.0,
+        cell_sequence=path.cell_sequence,
+    )
 
 
 def _move_allowed(snapshot: RoutingSnapshot, current: int, continuation: tuple[int, ...]) -> bool:

@@ -1,5 +1,5 @@
-# The default Manhattan scenario with one scripted radio event (at the end): a cell that shrinks
-# while AVs drive through it.
+# The default Manhattan scenario with scripted radio events (at the end): cells that shrink
+# while AVs drive through them.
 # Units are in the key names. Loaded by ccav_core.model.scenario.load_scenario().
 name: manhattan_shrink
 seed: 1                          # shadowing field; random BS placement and ESM derive from it
@@ -62,9 +62,12 @@ esm:
 
 # Scripted radio events (ccav_core.model.scenario): at t_s simulated seconds after the fleet's
 # trips begin, BS `bs` (index in the BS list) changes its transmit power by tx_power_change_db.
-# BS 10, the centre of the 3 x 7 lattice at (1250, 2500) m, drops 10 dB 60 s into the trips:
-# its own 55 Mbit/s cell shrinks from 28.1 to 9.1 km of road (radio model's cells), 6.3 km of
-# road is left in no cell. The AVs' reports from then on erase it from the rate map's cells,
-# and the router re-routes the tracked trips whose remaining route crosses the lost part.
+# The middle row of the 3 x 7 lattice, BSs 9, 10, 11 at y = 2500 m, drops 10 dB 20 s into the
+# trips: by the radio model's cells at 10 m/s, 10.1 km of road in 132 RSs leave every 55 Mbit/s
+# cell (of 350.5 km covered), a band across the map. The AVs' reports from then on erase it
+# from the rate map's cells, and the router re-routes the tracked trips whose remaining route
+# crosses it (`ccav demo --scenario manhattan_shrink --sim-rate 10`).
 events:
-  - {t_s: 60.0, bs: 10, tx_power_change_db: -10.0}
+  - {t_s: 20.0, bs: 9, tx_power_change_db: -10.0}
+  - {t_s: 20.0, bs: 10, tx_power_change_db: -10.0}
+  - {t_s: 20.0, bs: 11, tx_power_change_db: -10.0}

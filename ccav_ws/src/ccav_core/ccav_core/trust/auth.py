@@ -10,6 +10,9 @@ DDS Security is not in the Fast DDS build used here, so CCAV authenticates above
 - maps (GammaCellMap, EffectiveSpeedMap, ChannelAllocation, CellControl): an Ed25519 signature
   (the `cryptography` library) by the node that owns them, checked against the *trust file*
   (public keys per publisher role); `expected_signer` says which role signs which message;
+- tracked routes (TrackRoute goals and /ccav/track_progress AvStates): HMAC-SHA256 with the
+  AV's keyring key over the message's canonical encoding; a goal binds its track to that key,
+  and `TrackAuthenticator` accepts progress only under the key of its goal;
 - replays: `ReplayGuard` accepts a sender's message only when its sequence number is above the
   last one accepted from that sender and its stamp is not older, by more than a window, than
   the last accepted stamp nor than the receiver's clock (so recorded traffic cannot be replayed
@@ -50,6 +53,7 @@ SIGNATURE_BYTES = 64  # Ed25519
 RATEMAP_ROLE = "ratemap"
 ALLOCATOR_ROLE = "allocator"
 REJECTION_REASONS = ("unknown_sender", "bad_mac", "replayed", "stale")
+TRACK_REJECTION_REASONS = ("unsigned", "wrong_key", *REJECTION_REASONS)
 
 
 class KeyFileError(ValueError):
@@ -413,4 +417,56 @@ class ReportAuthenticator:
         )
         if reason is None and not self.keyring.avs.keys() >= set(senders):
             self.rejections[reason := "unknown_sender"] += rows
+        return reason
+
+
+class TrackAuthenticator:
+    """The router's check of tracked routes: a goal must carry a keyring AV's HMAC (its
+    sequence number, the sender's wall-clock nanoseconds from `SequenceCounter`, is also its
+    stamp), and a progress message the HMAC of the key its goal named, a rising sequence number
+    and a fresh stamp. Rejections are counted in `rejections` by reason
+    (TRACK_REJECTION_REASONS), goals and progress apart."""
+
+    def __init__(self, keyring: Keyring, replay_window_s: float = 60.0) -> None:
+        self._goals = ReportAuthenticator(keyring, replay_window_s)
+        self._progress = ReportAuthenticator(keyring, replay_window_s)
+        self.rejections: dict[str, Counter[str]] = {
+            kind: Counter({reason: 0 for reason in TRACK_REJECTION_REASONS})
+            for kind in ("goal", "progress")
+        }
+
+    def check_goal(
+        self, key_id: str, data: bytes, mac: bytes, sequence: int, now_ns: int | None = None
+    ) -> str | None:
+        """None when the goal (canonical `data`) is signed by keyring AV `key_id` and fresh."""
+        reason = (
+            "unsigned"
+            if not key_id or not mac
+            else self._goals.check_report(key_id, data, mac, sequence, sequence, now_ns)
+        )
+        return self._count("goal", reason)
+
+    def check_progress(
+        self,
+        bound_key_id: str,
+        key_id: str,
+        data: bytes,
+        mac: bytes,
+        sequence: int,
+        stamp_ns: int,
+        now_ns: int | None = None,
+    ) -> str | None:
+        """None when the progress is signed with `bound_key_id` (its goal's key) and fresh."""
+        reason = (
+            "unsigned"
+            if not key_id or not mac
+            else "wrong_key"
+            if key_id != bound_key_id
+            else self._progress.check_report(key_id, data, mac, sequence, stamp_ns, now_ns)
+        )
+        return self._count("progress", reason)
+
+    def _count(self, kind: str, reason: str | None) -> str | None:
+        if reason:
+            self.rejections[kind][reason] += 1
         return reason
