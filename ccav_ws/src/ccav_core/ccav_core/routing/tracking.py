@@ -57,7 +57,7 @@ class TrackStatus(IntEnum):
     PROGRESS_TIMEOUT = 14
     TOO_MANY_GOALS = 15
     INVALID_GOAL = 16
-    UNAUTHENTICATED = 17
+    UNAUTHENTICATED = 18
 
 
 def track_status_name(code: int) -> str:
