@@ -179,6 +179,10 @@ def test_batch_and_tracking_statuses_extend_get_routes() -> None:
     shared.pop("STATUS_OK")  # a tracked route ends OK as ARRIVED, the same value
     extra = {f"STATUS_{s.name}": s.value for s in TrackStatus}
     assert track == shared | extra and len(set(track.values())) == len(track)
+    every = {**batch, **track}  # one namespace: a code means one thing on every interface
+    assert every.pop("STATUS_ARRIVED") == every["STATUS_OK"]  # the one alias
+    assert all(batch[k] == track[k] for k in batch.keys() & track.keys())
+    assert len(set(every.values())) == len(every), every
     reasons = constants(action.TrackRoute.Feedback)
     assert reasons == {f"REASON_{r.name}": r.value for r in Reason}
 
