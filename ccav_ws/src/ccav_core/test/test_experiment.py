@@ -21,7 +21,6 @@ from ccav_core.experiments.routing_experiment import (
     run_experiment,
 )
 from ccav_core.model.scenario import load_scenario
-from ccav_core.routing.facade import RouteStatus
 from ccav_core.sim.trip import covered_fraction, drive
 
 SEED = 11
@@ -137,16 +136,14 @@ def test_a_rerun_with_the_same_seed_is_identical_whatever_the_workers(run, scena
         assert (tmp_path / name).read_bytes() == (output / name).read_bytes(), name
 
 
-def test_two_layer_routes_are_fully_covered_and_never_faster_than_shortest_time(run):
+def test_two_layer_routes_are_fully_covered(run):
+    """(Remark 3 durations: a Two-Layer trip may brake less than Shortest Time's, so the ESM-time
+    order of the two is checked on the routes, below, not on trials.csv.)"""
     trials = by_trial(read_trials(run[1]))
     found = [t for t in trials.values() if t["two_layer"]["route_found"] == "1"]
     assert found  # the claim is not vacuous
     for t in found:
         assert float(t["two_layer"]["covered_fraction"]) == 1.0 and t["two_layer"]["success"] == "1"
-        assert (
-            float(t["two_layer"]["trip_duration_s"])
-            >= float(t["shortest_time"]["trip_duration_s"]) - 1e-9
-        )
 
 
 @pytest.mark.parametrize("gamma_mbps", CONFIG.gamma_sweep_mbps)
@@ -163,16 +160,14 @@ def test_two_layer_is_fastest_among_routes_inside_the_cells(models, gamma_mbps):
         drivable = snapshot.maps[0].layered.segment_cc_drivable
         results = {a: model.route(snapshot, trial, a) for a in ALGORITHMS}
         best = results["two_layer"]
-        if best.status == RouteStatus.OK:
+        if best is not None:
             assert drivable[list(best.segment_ids)].all()
+            assert best.trip_duration_s >= results["shortest_time"].trip_duration_s - 1e-9
         for algorithm in ALGORITHMS[1:]:
             result = results[algorithm]
-            if result.status == RouteStatus.OK and drivable[list(result.segment_ids)].all():
+            if result is not None and drivable[list(result.segment_ids)].all():
                 inside += 1
-                assert (
-                    best.status == RouteStatus.OK
-                    and best.trip_duration_s <= result.trip_duration_s + 1e-9
-                )
+                assert best is not None and best.trip_duration_s <= result.trip_duration_s + 1e-9
     assert inside  # the claim is not vacuous
 
 
@@ -186,7 +181,7 @@ def test_the_pc_lookup_equals_trip_covered_fraction(models):
         snapshot = model.snapshot(trial)
         for algorithm in ALGORITHMS:
             result = model.route(snapshot, trial, algorithm)
-            if result.status != RouteStatus.OK:
+            if result is None:
                 continue
             trace = drive(
                 scenario.network, result.segment_ids, trial.esm_speeds_mps, scenario.bin_length_m

@@ -19,6 +19,9 @@ covered set never shrinks a cell, so gamma1 < gamma2 gives nested cells.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from itertools import starmap
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.sparse import coo_matrix
@@ -35,6 +38,16 @@ from ccav_core.cells.types import (
 from ccav_core.model.arrays import frozen
 
 ANCHOR_TOLERANCE_M = 1.0
+
+
+@dataclass(frozen=True)
+class CoveredRuns:
+    """Maximal runs of covered bins within segments, per BS: run i is bins ``first[i]`` to
+    ``last[i]`` of BS ``bs[i]``, sorted by (BS, first bin)."""
+
+    bs: NDArray[np.int64]
+    first: NDArray[np.int64]
+    last: NDArray[np.int64]
 
 
 class CellBuilder:
@@ -60,11 +73,6 @@ class CellBuilder:
     def n_bs(self) -> int:
         return len(self.bs_xy_m)
 
-    @property
-    def n_nodes(self) -> int:
-        """Nodes per BS copy of the bin graph: bins, RIs, the BS node (last)."""
-        return self.layout.n_bins + self.layout.network.n_intersections + 1
-
     def _anchor_bins(self) -> tuple[NDArray[np.int64], ...]:
         """Per BS, the bins under its nearest road point (segments within ANCHOR_TOLERANCE_M of
         the nearest distance, both directions of coincident pairs)."""
@@ -81,47 +89,49 @@ class CellBuilder:
             anchors.append(frozen(np.unique(self.layout.bin_index(all_seg, all_off))))
         return tuple(anchors)
 
-    def membership(self, covered: ArrayLike) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
-        """Bins (K, n_bins) and RIs (K, n) in each BS's cell, for ``covered`` (n_bins, K)."""
-        layout, k_bs, n_nodes = self.layout, self.n_bs, self.n_nodes
+    def covered_runs(self, covered: ArrayLike) -> CoveredRuns:
+        """The covered runs of a mask (n_bins, K)."""
         mask = np.asarray(covered, dtype=bool)
-        if mask.shape != (layout.n_bins, k_bs):
-            raise RateMapError(f"covered: must have shape ({layout.n_bins}, {k_bs})")
-        pairs, bin_ri = layout.adjacency["bin_pairs"], layout.adjacency["bin_ri"]
-        e1, b1 = np.nonzero(mask[pairs[:, 0]] & mask[pairs[:, 1]])
-        e2, b2 = np.nonzero(mask[bin_ri[:, 0]])
+        if mask.shape != (self.layout.n_bins, self.n_bs):
+            raise RateMapError(f"covered: must have shape ({self.layout.n_bins}, {self.n_bs})")
+        return CoveredRuns(*self._runs(mask.T))
+
+    def membership(self, runs: CoveredRuns) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+        """Runs (R,) and RIs (K, n) in each BS's cell: connected components of the bin graph
+        contracted to its covered runs (a run is a path of adjacent covered bins): nodes are
+        the runs, one copy of the RIs per BS and the BS nodes; a run touching its segment's
+        start (end) RI is adjacent to that RI's copy, a run holding an anchor bin of its BS to
+        the BS node."""
+        layout, net, k_bs = self.layout, self.layout.network, self.n_bs
+        n_ri, n_runs = net.n_intersections, len(runs.bs)
+        offsets = layout.segment_bin_offsets
+        segment = layout.bin_segment[runs.first]
+        ri_base, bs_base = n_runs, n_runs + k_bs * n_ri
+        at_start = np.flatnonzero(runs.first == offsets[segment])
+        at_end = np.flatnonzero(runs.last == offsets[segment + 1] - 1)
         anchor_bins = np.concatenate(self.anchors)
         anchor_bs = np.repeat(np.arange(k_bs), [len(a) for a in self.anchors])
-        keep = mask[anchor_bins, anchor_bs]
-        anchor_bins, anchor_bs = anchor_bins[keep], anchor_bs[keep]
-        rows = np.concatenate(
-            [
-                pairs[e1, 0] + b1 * n_nodes,
-                bin_ri[e2, 0] + b2 * n_nodes,
-                anchor_bins + anchor_bs * n_nodes,
-            ]
-        )
+        key = runs.bs * layout.n_bins + runs.first  # ascending (runs sorted by BS, first bin)
+        holder = np.searchsorted(key, anchor_bs * layout.n_bins + anchor_bins, side="right") - 1
+        safe = np.maximum(holder, 0)
+        held = (holder >= 0) & (runs.bs[safe] == anchor_bs) & (runs.last[safe] >= anchor_bins)
+        rows = np.concatenate([at_start, at_end, holder[held]])
         cols = np.concatenate(
             [
-                pairs[e1, 1] + b1 * n_nodes,
-                bin_ri[e2, 1] + b2 * n_nodes,
-                (anchor_bs + 1) * n_nodes - 1,
+                ri_base + runs.bs[at_start] * n_ri + net.segment_from[segment[at_start]],
+                ri_base + runs.bs[at_end] * n_ri + net.segment_to[segment[at_end]],
+                bs_base + anchor_bs[held],
             ]
         )
-        # Components on the nodes that have an edge, plus the BS nodes (the others are alone).
-        bs_nodes = (np.arange(k_bs) + 1) * n_nodes - 1
-        used, compact = np.unique(np.concatenate([rows, cols, bs_nodes]), return_inverse=True)
-        size = len(used)
+        size = bs_base + k_bs
         graph = coo_matrix(
-            (np.ones(len(rows), dtype=np.int8), (compact[: len(rows)], compact[len(rows) : -k_bs])),
-            shape=(size, size),
+            (np.ones(len(rows), dtype=np.int8), (rows, cols)), shape=(size, size)
         ).tocsr()
         _, labels = connected_components(graph, directed=False)
-        copy = used // n_nodes
-        inside = np.zeros(k_bs * n_nodes, dtype=bool)
-        inside[used] = labels == labels[compact[-k_bs:]][copy]
-        inside = inside.reshape(k_bs, n_nodes)
-        return inside[:, : layout.n_bins], inside[:, layout.n_bins : -1]
+        cell_label = labels[bs_base:]
+        member_runs = labels[:n_runs] == cell_label[runs.bs]
+        member_ris = labels[ri_base:bs_base].reshape(k_bs, n_ri) == cell_label[:, None]
+        return member_runs, member_ris
 
     def build(
         self,
@@ -132,38 +142,41 @@ class CellBuilder:
         esm_revision: int = 0,
     ) -> CellMap:
         """The CellMap for a covered mask (n_bins, K) (see the module docstring)."""
-        layout = self.layout
-        member_bins, member_ris = self.membership(covered)
-        offsets = layout.segment_bin_offsets
-        bins_per_segment = np.diff(offsets)
-        # G_cell^m edges: segments whose bins are all in the cell (paper, section III).
-        full = (
-            np.add.reduceat(member_bins, offsets[:-1], axis=1, dtype=np.int64) == bins_per_segment
+        return self.build_from_runs(
+            self.covered_runs(covered), gamma_mbps, epsilon, revision, esm_revision
         )
-        run_bs, run_first, run_last = self._runs(member_bins)
-        shared_bins = member_bins.astype(np.float32) @ member_bins.T.astype(np.float32)
-        shared_ris = member_ris.astype(np.float32) @ member_ris.T.astype(np.float32)
-        # Connected cells share an RI or a bin (paper, section II-B); their core nodes (III-A).
-        core: dict[int, list[CoreNode]] = {b: [] for b in range(self.n_bs)}
-        for a, b in zip(*np.nonzero(np.triu((shared_bins > 0) | (shared_ris > 0), k=1))):
-            for node in self._core_nodes(
-                member_bins[a] & member_bins[b], member_ris[a] & member_ris[b]
-            ):
-                core[a].append(CoreNode(int(b), *node))
-                core[b].append(CoreNode(int(a), *node))
-        run_split = np.searchsorted(run_bs, np.arange(self.n_bs + 1))
-        start_m, end_m, run_segment = layout.bin_start_m, layout.bin_end_m, layout.bin_segment
+
+    def build_from_runs(
+        self,
+        runs: CoveredRuns,
+        gamma_mbps: float,
+        epsilon: float,
+        revision: int = 0,
+        esm_revision: int = 0,
+    ) -> CellMap:
+        """The CellMap for the covered runs of a mask (``covered_runs``; the experiment selects
+        them per ESM from tables per speed class). A cell's runs are the covered runs in its
+        component: runs are maximal, so they are also its maximal runs of member bins."""
+        layout = self.layout
+        member_runs, member_ris = self.membership(runs)
+        bs, first, last = runs.bs[member_runs], runs.first[member_runs], runs.last[member_runs]
+        offsets, segment = layout.segment_bin_offsets, layout.bin_segment[first]
+        # G_cell^m edges: segments whose bins are all in the cell (paper, section III).
+        full = (first == offsets[segment]) & (last == offsets[segment + 1] - 1)
+        core = self._core_nodes(bs, first, last, member_ris)
+        run_split = np.searchsorted(bs, np.arange(self.n_bs + 1))
+        core_split = np.searchsorted(core[0], np.arange(self.n_bs + 1))
+        run_rows = list(
+            zip(
+                segment.tolist(),
+                layout.bin_start_m[first].tolist(),
+                layout.bin_end_m[last].tolist(),
+            )
+        )
+        core_rows = list(zip(*(column.tolist() for column in core[1:])))
         cells = []
         for b in range(self.n_bs):
             lo, hi = run_split[b], run_split[b + 1]
-            segments = tuple(
-                SegmentCoverage(int(s), float(x0), float(x1))
-                for s, x0, x1 in zip(
-                    run_segment[run_first[lo:hi]].tolist(),
-                    start_m[run_first[lo:hi]].tolist(),
-                    end_m[run_last[lo:hi]].tolist(),
-                )
-            )
             cells.append(
                 GammaCell(
                     bs_id=b,
@@ -171,9 +184,20 @@ class CellBuilder:
                     gamma_mbps=float(gamma_mbps),
                     epsilon=float(epsilon),
                     intersections=frozenset(np.flatnonzero(member_ris[b]).tolist()),
-                    segments=segments,
-                    full_segments=frozenset(np.flatnonzero(full[b]).tolist()),
-                    core_nodes=tuple(core[b]),
+                    segments=tuple(starmap(SegmentCoverage, run_rows[lo:hi])),
+                    full_segments=frozenset(segment[lo:hi][full[lo:hi]].tolist()),
+                    core_nodes=tuple(
+                        CoreNode(
+                            neighbour,
+                            None if ri < 0 else ri,
+                            None if ri >= 0 else seg,
+                            None if ri >= 0 else offset,
+                            (x, y),
+                        )
+                        for neighbour, ri, seg, offset, x, y in core_rows[
+                            core_split[b] : core_split[b + 1]
+                        ]
+                    ),
                 )
             )
         return CellMap(
@@ -192,23 +216,64 @@ class CellBuilder:
         ends[:-1] = starts[1:]
         return rows[starts], bins[starts], bins[ends]
 
-    def _core_nodes(self, common_bins: NDArray[np.bool_], common_ris: NDArray[np.bool_]):
-        """(intersection_id, segment_id, offset_m, xy_m) of the core nodes of one cell pair."""
+    def _core_nodes(
+        self,
+        bs: NDArray[np.int64],
+        first: NDArray[np.int64],
+        last: NDArray[np.int64],
+        member_ris: NDArray[np.bool_],
+    ) -> tuple[NDArray, ...]:
+        """Core nodes of every pair of connected cells (sharing an RI or a bin; paper, section
+        II-B), listed once per cell holding them: columns (cell, neighbour, RI or -1, segment,
+        offset_m, x_m, y_m), sorted by cell, neighbour, the shared RIs (by id) before the
+        midpoints of shared bin runs touching no RI (by bin). The member runs (``bs``,
+        ``first``, ``last``) are sorted by BS and first bin; two cells' shared bins are the
+        overlaps of their runs on a segment, each a maximal shared run (a cell's runs on one
+        segment are separated by uncovered bins)."""
         layout, net = self.layout, self.layout.network
-        nodes = [
-            (int(r), None, None, (float(x), float(y)))
-            for r, (x, y) in zip(
-                np.flatnonzero(common_ris).tolist(), net.intersection_xy_m[common_ris].tolist()
-            )
-        ]
-        _, first, last = self._runs(common_bins[None, :])
-        offsets, segment = layout.segment_bin_offsets, layout.bin_segment[first]
-        inner = (first > offsets[segment]) & (last < offsets[segment + 1] - 1)  # touches no RI
-        first, last, segment = first[inner], last[inner], segment[inner]
-        middle = 0.5 * (layout.bin_start_m[first] + layout.bin_end_m[last])
-        xy = net.point_at(segment, middle)
-        nodes += [
-            (None, int(s), float(o), (float(x), float(y)))
-            for s, o, (x, y) in zip(segment.tolist(), middle.tolist(), xy.tolist())
-        ]
-        return nodes
+        pair_ri = np.argwhere(
+            np.triu(np.ones((self.n_bs, self.n_bs), dtype=bool), k=1)[..., None]
+            & member_ris[:, None, :]
+            & member_ris[None, :, :]
+        )  # (a, b, RI), a < b, sorted
+        # Overlapping runs of two cells on one segment: every pair within a segment's runs.
+        by_segment = np.lexsort((first, layout.bin_segment[first]))
+        seg_sorted = layout.bin_segment[first[by_segment]]
+        group_end = np.searchsorted(seg_sorted, seg_sorted, side="right")
+        partners = group_end - np.arange(len(by_segment)) - 1
+        i = np.repeat(np.arange(len(by_segment)), partners)
+        j = i + 1 + np.arange(len(i)) - np.repeat(np.cumsum(partners) - partners, partners)
+        i, j = by_segment[i], by_segment[j]
+        lo, hi = np.maximum(first[i], first[j]), np.minimum(last[i], last[j])
+        keep = (lo <= hi) & (bs[i] != bs[j])
+        i, j, lo, hi = i[keep], j[keep], lo[keep], hi[keep]
+        segment = layout.bin_segment[lo]
+        offsets = layout.segment_bin_offsets
+        inner = (lo > offsets[segment]) & (hi < offsets[segment + 1] - 1)  # touches no RI
+        a, b = np.minimum(bs[i], bs[j])[inner], np.maximum(bs[i], bs[j])[inner]
+        lo, hi, segment = lo[inner], hi[inner], segment[inner]
+        middle = 0.5 * (layout.bin_start_m[lo] + layout.bin_end_m[hi])
+        point_xy = net.point_at(segment, middle).reshape(-1, 2)
+        ri_xy = net.intersection_xy_m[pair_ri[:, 2]].reshape(-1, 2)
+        n_ri, n_point = len(pair_ri), len(a)
+        pair_a = np.concatenate([pair_ri[:, 0], a])
+        pair_b = np.concatenate([pair_ri[:, 1], b])
+        ri = np.concatenate([pair_ri[:, 2], np.full(n_point, -1)])
+        seg = np.concatenate([np.full(n_ri, -1), segment])
+        offset = np.concatenate([np.full(n_ri, np.nan), middle])
+        position = np.concatenate([pair_ri[:, 2], lo])
+        kind = np.concatenate([np.zeros(n_ri, np.int64), np.ones(n_point, np.int64)])
+        xy = np.concatenate([ri_xy, point_xy])
+        cell = np.concatenate([pair_a, pair_b])
+        neighbour = np.concatenate([pair_b, pair_a])
+        order = np.lexsort((np.tile(position, 2), np.tile(kind, 2), neighbour, cell))
+        twice = np.tile(np.arange(len(ri)), 2)[order]
+        return (
+            cell[order],
+            neighbour[order],
+            ri[twice],
+            seg[twice],
+            offset[twice],
+            xy[twice, 0],
+            xy[twice, 1],
+        )

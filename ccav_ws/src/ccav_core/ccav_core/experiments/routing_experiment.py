@@ -15,8 +15,9 @@ cdf_coverage); a gamma sweep on the scenario's BSs (Fig. coverage_snr) and a BS-
 first ``sweep_trials`` trials (FULL: all 10,000). The BS-count lattices follow the scenario's
 channel reuse (``Scenario.lattice_channels``). Shortest Time and Greedy w/o CC do not look at
 the cells, so their routes are computed once per trial and only their P_c is evaluated per
-point; the trial's RoadGraph is shared by its points, and the two-layer tables of a point are
-built only when both ends of the query lie in some cell (else no CC route exists).
+point; the trial's RoadGraph is shared by its points. Two-Layer answers the trial's one query
+by one search on the cell-layered expansion (``cell_graph.fastest_cc_route``, the scheme's
+optimum, tested equal), run only when both ends of the query lie in some cell.
 
 Seeds: trial t uses ``trial_seed(seed, t)`` for its ESM (``EsmSpec.speeds``), its query
 (``default_rng((trial seed, 2))``) and the greedy baselines, so results do not depend on how
@@ -29,6 +30,7 @@ from __future__ import annotations
 import csv
 import ctypes
 import dataclasses
+import hashlib
 import json
 import math
 import multiprocessing
@@ -38,19 +40,21 @@ from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from functools import cached_property
+from importlib import resources
 
 import numpy as np
 from numpy.typing import NDArray
 from tqdm import tqdm
 
 from ccav_core.cells.bins import BinLayout
-from ccav_core.cells.builder import CellBuilder
+from ccav_core.cells.builder import CellBuilder, CoveredRuns
 from ccav_core.cells.model_cells import model_covered_bins
 from ccav_core.cells.types import CellMap
 from ccav_core.experiments.findings import Finding, evaluate, write_findings
 from ccav_core.experiments.metrics import AlgorithmSummary, TripOutcome, summarise
 from ccav_core.experiments.plots import plot_cdfs, plot_sweep
 from ccav_core.model.radio import RadioModel
+from ccav_core.model.road_path import RoadPath
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.model.scenario import (
     EsmSpec,
@@ -58,19 +62,13 @@ from ccav_core.model.scenario import (
     lattice_positions,
     load_scenario,
 )
+from ccav_core.routing.algorithm import RouteQuery
 from ccav_core.routing.baselines import RoadGraph, default_max_cc_segments
-from ccav_core.routing.cell_graph import LayeredCells, build_layered_cells
-from ccav_core.routing.facade import (
-    MapRouting,
-    RouteResult,
-    RouteStatus,
-    RoutingSnapshot,
-    route,
-)
+from ccav_core.routing.cell_graph import LayeredCells, build_layered_cells, fastest_cc_route
+from ccav_core.routing.facade import DEFAULT_MAX_TOP_LAYER_PATHS, MapRouting, RoutingSnapshot
 from ccav_core.routing.registry import ALGORITHMS as REGISTRY
 from ccav_core.routing.registry import PAPER_COMPARISON
-from ccav_core.routing.two_layer import TwoLayerIndex, build_two_layer
-from ccav_core.sim.trip import TripTrace, drive
+from ccav_core.sim.trip import REMARK3_ACCELERATION_MPS2, SpeedProfile, TripTrace, drive
 
 ALGORITHMS = PAPER_COMPARISON  # the four methods of section III-B
 ROAD_ALGORITHMS = tuple(
@@ -185,6 +183,20 @@ def random_trial(network: RoadNetwork, speeds_mps: Sequence[float], seed: int, t
     return Trial(trial, own, esm, int(start), int(goal))
 
 
+def remark3_duration_s(
+    network: RoadNetwork, segment_ids: Sequence[int], esm_speeds_mps: NDArray[np.float64]
+) -> float:
+    """A route's trip duration when driven with Remark 3's speed profile (``trip.SpeedProfile``,
+    as the fleet drives it): the ESM speed caps each segment, and the AV brakes before a
+    slower segment and accelerates after it at REMARK3_ACCELERATION_MPS2."""
+    segments = np.asarray(segment_ids, dtype=np.int64)
+    return SpeedProfile.of(
+        network.segment_length_m[segments],
+        esm_speeds_mps[segments],
+        REMARK3_ACCELERATION_MPS2,
+    ).duration_s
+
+
 def speed_class(speeds_mps: NDArray[np.float64], classes_mps: Sequence[float]) -> NDArray[np.int64]:
     """Index of the nearest speed class of each speed."""
     classes = np.asarray(classes_mps, dtype=np.float64)
@@ -241,25 +253,43 @@ class PointModel:
         """(S, n_bins): some BS meets the requirement (P_c ground truth per bin)."""
         return self.covered.any(axis=2)
 
-    def cells(self, esm_speeds_mps: NDArray[np.float64]) -> CellMap:
-        """The gamma-rate cells at an ESM: each segment's bins judged at its ESM speed."""
-        layout = self.builder.layout
-        bin_class = speed_class(esm_speeds_mps, self.speeds_mps)[layout.bin_segment]
-        return self.builder.build(
-            self.covered[bin_class, np.arange(layout.n_bins)], self.gamma_mbps, self.epsilon
+    @cached_property
+    def class_runs(self) -> tuple[CoveredRuns, NDArray[np.int64]]:
+        """The covered runs of every speed class's mask (``CellBuilder.covered_runs``), merged
+        and sorted by (BS, first bin, class), and the class of each run."""
+        found = [self.builder.covered_runs(table) for table in self.covered]
+        classes = np.repeat(np.arange(len(found)), [len(r.bs) for r in found])
+        bs, first, last = (
+            np.concatenate([getattr(r, f.name) for r in found])
+            for f in dataclasses.fields(CoveredRuns)
         )
+        order = np.lexsort((classes, first, bs))
+        return CoveredRuns(bs[order], first[order], last[order]), classes[order]
+
+    def cells(self, esm_speeds_mps: NDArray[np.float64]) -> CellMap:
+        """The gamma-rate cells at an ESM: each segment's bins judged at its ESM speed, i.e.
+        the covered runs of each segment's row of its ESM speed class (runs never cross a
+        segment), selected from ``class_runs`` (no per-bin work)."""
+        runs, classes = self.class_runs
+        segment_class = speed_class(esm_speeds_mps, self.speeds_mps)
+        keep = segment_class[self.builder.layout.bin_segment[runs.first]] == classes
+        selected = CoveredRuns(runs.bs[keep], runs.first[keep], runs.last[keep])
+        return self.builder.build_from_runs(selected, self.gamma_mbps, self.epsilon)
 
     def snapshot(self, trial: Trial, road: RoadGraph | None = None) -> RoutingSnapshot:
         """What ``build_snapshot`` gives for this point's cells at the trial's ESM, with the
-        two-layer tables built on first use and ``road`` (the trial's RoadGraph, the same at
+        one-query Two-Layer search (``_OneQueryIndex``) and ``road`` (the trial's RoadGraph, the same at
         every point) shared."""
         network, esm = self.builder.layout.network, trial.esm_speeds_mps
         layered = build_layered_cells(network, esm, self.cells(esm))
-        maps = (_LazyMapRouting(layered),)
+        maps = (_OneQueryMapRouting(layered),)
         return RoutingSnapshot(network, esm, 0, maps, road or RoadGraph(network, esm))
 
-    def route(self, snapshot: RoutingSnapshot, trial: Trial, algorithm: str) -> RouteResult:
-        return route(snapshot, trial.start, trial.goal, self.gamma_mbps, algorithm, seed=trial.seed)
+    def route(self, snapshot: RoutingSnapshot, trial: Trial, algorithm: str) -> RoadPath | None:
+        """The algorithm's route for the trial's query (its ``solve`` on this point's map, as
+        ``facade.route`` calls it; the trial's start and goal are distinct RIs)."""
+        query = RouteQuery(trial.start, trial.goal, trial.seed, DEFAULT_MAX_TOP_LAYER_PATHS)
+        return REGISTRY[algorithm].solve(snapshot, snapshot.maps[0], query).path
 
     def covered_fraction(self, trace: TripTrace) -> float:
         return lookup_covered_fraction(
@@ -267,16 +297,26 @@ class PointModel:
         )
 
 
-class _LazyMapRouting(MapRouting):
-    """A MapRouting whose two-layer tables are built on first use: Greedy s.t. CC needs only
-    the layered cells, and Two-Layer needs the tables only when both ends lie in some cell."""
+class _OneQueryMapRouting(MapRouting):
+    """A MapRouting for the one query of a trial: Greedy s.t. CC needs only the layered cells,
+    and Two-Layer's answer to one query is one search on them (``_OneQueryIndex``)."""
 
     def __init__(self, layered: LayeredCells) -> None:
         object.__setattr__(self, "layered", layered)
+        object.__setattr__(self, "index", _OneQueryIndex(layered))
 
-    @cached_property
-    def index(self) -> TwoLayerIndex:
-        return build_two_layer(self.layered)
+
+@dataclass(frozen=True, eq=False)
+class _OneQueryIndex:
+    """Stands in for the TwoLayerIndex in ``TwoLayer.solve``: the two-layer scheme's route is
+    the fastest walk in the cell-layered expansion (its Step 2 tables and overlay only make
+    many queries fast), so one query is one Dijkstra on it (``fastest_cc_route``; equal
+    durations to ``TwoLayerIndex.route`` are tested)."""
+
+    layered: LayeredCells
+
+    def route(self, start: int, goal: int) -> RoadPath | None:
+        return fastest_cc_route(self.layered, start, goal)
 
 
 def _ends_in_cells(snapshot: RoutingSnapshot, trial: Trial) -> bool:
@@ -414,28 +454,27 @@ def _run_trial(setup: _Setup, index: int) -> _TrialOutcome:
         np.zeros(shape, np.int64),
         default_max_cc_segments(road_graph, trial.start, trial.goal),
     )
-    road: dict[str, tuple[RouteResult, TripTrace | None]] = {}  # cell-independent routes, once
+    road: dict[str, RoadPath | None] = {}  # cell-independent routes, once per trial
     for p, point in enumerate(computed):
         snapshot = point.snapshot(trial, road_graph)
         for a, algorithm in enumerate(ALGORITHMS):
             if algorithm in road:
-                result, trace = road[algorithm]
+                path = road[algorithm]
             elif REGISTRY[algorithm].is_cc and not _ends_in_cells(snapshot, trial):
                 continue  # no route: not found, P_c 0
             else:
-                result = point.route(snapshot, trial, algorithm)
-                trace = (
-                    drive(network, result.segment_ids, trial.esm_speeds_mps, setup.bin_length_m)
-                    if result.status == RouteStatus.OK
-                    else None
-                )
+                path = point.route(snapshot, trial, algorithm)
                 if algorithm in ROAD_ALGORITHMS:
-                    road[algorithm] = result, trace
-            if trace is not None:
+                    road[algorithm] = path
+            if path is not None:
                 outcome.found[p, a] = True
-                outcome.duration_s[p, a] = result.trip_duration_s
-                outcome.covered_fraction[p, a] = point.covered_fraction(trace)
-                outcome.segments[p, a] = len(result.segment_ids)
+                outcome.duration_s[p, a] = remark3_duration_s(
+                    network, path.segment_ids, trial.esm_speeds_mps
+                )
+                outcome.covered_fraction[p, a] = point.covered_fraction(
+                    drive(network, path.segment_ids, trial.esm_speeds_mps, setup.bin_length_m)
+                )
+                outcome.segments[p, a] = len(path.segment_ids)
     return outcome
 
 
@@ -617,7 +656,8 @@ def _parameters(
         **dataclasses.asdict(config),
         "scenario": {
             "name": scenario.name,
-            "source": scenario.source,
+            "source": _relative_source(scenario),
+            "text_sha256": hashlib.sha256(scenario.text.encode()).hexdigest(),
             "radio_seed": scenario.seed,
             "epsilon": scenario.epsilon,
             "bin_length_m": scenario.bin_length_m,
@@ -635,6 +675,14 @@ def _parameters(
         "greedy baselines: route(..., seed=s)",
         "pairs_component_intersections": int(len(scenario.network.largest_component)),
     }
+
+
+def _relative_source(scenario: Scenario) -> str:
+    """The scenario file without the machine's directories: "ccav_core/scenarios/NAME" for a
+    packaged one, else the file name (its text's sha256 identifies it)."""
+    path = pathlib.Path(scenario.source)
+    packaged = pathlib.Path(str(resources.files("ccav_core") / "scenarios")).resolve()
+    return f"ccav_core/scenarios/{path.name}" if path.parent.resolve() == packaged else path.name
 
 
 # ---------------------------------------------------------------------- outputs

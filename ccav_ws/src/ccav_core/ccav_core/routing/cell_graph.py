@@ -719,3 +719,36 @@ def _indexed(layered: LayeredCells, previous: LayeredCells | None = None) -> Lay
 def _concatenate(arrays: list[NDArray], dtype: type) -> NDArray:
     """np.concatenate that also takes an empty list."""
     return np.concatenate([np.zeros(0, dtype), *arrays]).astype(dtype, copy=False)
+
+
+def fastest_cc_route(layered: LayeredCells, start: int, goal: int) -> RoadPath | None:
+    """The fastest CC-feasible route between two RIs by one Dijkstra on the expansion
+    (``expanded_edges``: start terminal of ``start`` to goal terminal of ``goal``), None when
+    there is none. It is the CCR optimum by definition (the oracle's graph), so it answers one
+    query as the two-layer scheme does, without its all-pairs Step 2 tables."""
+    if start == goal:
+        return None
+    tail, head, time_s = layered.expanded_edges()
+    offset, n = layered.node_offset, layered.network.n_intersections
+    total = int(offset[-1])
+    size = total + 2 * n
+    order = np.lexsort((head, tail))
+    graph = csr_array(
+        (time_s[order], head[order], np.searchsorted(tail[order], np.arange(size + 1))),
+        shape=(size, size),
+    )  # explicit zeros (transitions, terminals) are zero-cost edges for csgraph
+    time_to, pred = dijkstra(graph, indices=total + start, return_predecessors=True)
+    if not np.isfinite(time_to[total + n + goal]):
+        return None
+    nodes = [int(pred[total + n + goal])]
+    while pred[nodes[-1]] != total + start:
+        nodes.append(int(pred[nodes[-1]]))
+    expanded = np.asarray(nodes[::-1], dtype=np.int64)
+    cell = np.searchsorted(offset, expanded, side="right") - 1
+    local = expanded - offset[cell]
+    legs: list[Leg] = []
+    cuts = np.flatnonzero(np.diff(cell)) + 1  # a transition between consecutive stays
+    for stay in np.split(np.arange(len(expanded)), cuts):
+        c = int(cell[stay[0]])
+        legs.append((c, layered.graphs[c].pieces_along(local[stay])))
+    return layered.describe(start, legs)

@@ -1,0 +1,258 @@
+"""The experiment's fast path equals the straightforward one (cells from the whole covered mask
+by ``CellBuilder.build``, routes by ``facade.route`` on a full ``build_snapshot`` with the
+two-layer tables), on a small seeded scenario: cells from per-class covered runs, Two-Layer's
+one-query search, Remark 3 durations, and the parameters file."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+
+from ccav_core.cells.bins import BinLayout
+from ccav_core.cells.builder import CellBuilder
+from ccav_core.experiments.routing_experiment import (
+    ALGORITHMS,
+    ExperimentConfig,
+    PointModel,
+    _run_trial,
+    _Setup,
+    coverage_table,
+    random_trial,
+    remark3_duration_s,
+    run_experiment,
+    speed_class,
+)
+from ccav_core.model.scenario import load_scenario
+from ccav_core.routing.baselines import RoadGraph, shortest_time_route
+from ccav_core.routing.cell_graph import build_layered_cells, fastest_cc_route
+from ccav_core.routing.facade import RouteStatus, build_snapshot, route
+from ccav_core.routing.oracle import oracle_graph, oracle_route
+from ccav_core.routing.two_layer import build_two_layer
+from ccav_core.sim.trip import REMARK3_ACCELERATION_MPS2, drive
+
+SEED = 5
+SCENARIO = """
+name: small_fast
+seed: 3
+network: {kind: grid, avenues: 9, streets: 13}
+base_stations: {count: 9, channel_reuse: 3}
+gamma_levels_mbps: [55.0]
+"""
+GAMMAS_MBPS = (30.0, 55.0, 80.0)
+TRIALS = 8
+
+
+@pytest.fixture(scope="module")
+def scenario_path(tmp_path_factory):
+    path = tmp_path_factory.mktemp("scenario") / "small_fast.yaml"
+    path.write_text(SCENARIO)
+    return str(path)
+
+
+@pytest.fixture(scope="module")
+def points(scenario_path):
+    scenario = load_scenario(scenario_path)
+    layout = BinLayout(scenario.network, scenario.bin_length_m)
+    builder = CellBuilder(layout, scenario.bs_xy_m)
+    radio, speeds = scenario.radio_model(), scenario.speed_classes_mps
+    return scenario, tuple(
+        PointModel(
+            g,
+            scenario.epsilon,
+            speeds,
+            builder,
+            coverage_table(layout, radio, speeds, g, scenario.epsilon),
+        )
+        for g in GAMMAS_MBPS
+    )
+
+
+def esm_mask(point: PointModel, esm_speeds_mps) -> np.ndarray:
+    """(n_bins, K) covered mask at an ESM: each bin at its segment's speed class."""
+    layout = point.builder.layout
+    bin_class = speed_class(esm_speeds_mps, point.speeds_mps)[layout.bin_segment]
+    return point.covered[bin_class, np.arange(layout.n_bins)]
+
+
+def reference_membership(builder: CellBuilder, mask: np.ndarray):
+    """Bins (K, n_bins) and RIs (K, n) of each cell from the bin graph itself (the module
+    docstring's definition): one component search per BS."""
+    layout, net = builder.layout, builder.layout.network
+    pairs, bin_ri = layout.adjacency["bin_pairs"], layout.adjacency["bin_ri"]
+    size = layout.n_bins + net.n_intersections + 1
+    bins, ris = [], []
+    for b in range(builder.n_bs):
+        covered = mask[:, b]
+        edges = [pairs[covered[pairs[:, 0]] & covered[pairs[:, 1]]], bin_ri[covered[bin_ri[:, 0]]]]
+        anchors = builder.anchors[b][covered[builder.anchors[b]]]
+        edges.append(np.column_stack([anchors, np.full(len(anchors), size - 1)]))
+        edge = np.concatenate(edges)
+        graph = coo_matrix((np.ones(len(edge)), (edge[:, 0], edge[:, 1])), shape=(size, size))
+        _, labels = connected_components(graph, directed=False)
+        inside = (labels == labels[-1]) & (np.arange(size) < size - 1)
+        if not len(anchors):
+            inside[:] = False
+        bins.append(inside[: layout.n_bins])
+        ris.append(inside[layout.n_bins : -1])
+    return np.array(bins), np.array(ris)
+
+
+def cell_bins(layout: BinLayout, cell) -> np.ndarray:
+    inside = np.zeros(layout.n_bins, dtype=bool)
+    for run in cell.segments:
+        first = layout.bin_index(run.segment_id, run.start_m)
+        last = layout.bin_index(run.segment_id, run.end_m - 1e-9)
+        inside[first : last + 1] = True
+    return inside
+
+
+@pytest.mark.parametrize("density", [0.6, 0.9])
+def test_the_builder_equals_the_bin_graph_definition(points, density):
+    """Cells of random covered masks: member bins and RIs as the bin graph's components, full
+    segments, and core RIs exactly the RIs two cells share."""
+    scenario, models = points
+    builder = models[0].builder
+    layout, net = builder.layout, scenario.network
+    rng = np.random.default_rng(int(density * 10))
+    mask = rng.random((layout.n_bins, builder.n_bs)) < density
+    cells = builder.build(mask, 55.0, 0.05)
+    bins, ris = reference_membership(builder, mask)
+    assert bins.any()
+    for b, cell in enumerate(cells.cells):
+        assert (cell_bins(layout, cell) == bins[b]).all()
+        assert cell.intersections == frozenset(np.flatnonzero(ris[b]).tolist())
+        offsets = layout.segment_bin_offsets
+        full = {s for s in range(net.n_segments) if bins[b, offsets[s] : offsets[s + 1]].all()}
+        assert cell.full_segments == full
+        for other in range(builder.n_bs):
+            core_ris = {q.intersection_id for q in cell.core_nodes if q.neighbour_bs_id == other}
+            shared = set(np.flatnonzero(ris[b] & ris[other]).tolist()) if other != b else set()
+            assert core_ris - {None} == shared
+
+
+def test_cells_from_class_runs_equal_the_builder_on_the_whole_mask(points):
+    scenario, models = points
+    for model in models:
+        for index in range(TRIALS):
+            trial = random_trial(scenario.network, scenario.speed_classes_mps, SEED, index)
+            expected = model.builder.build(
+                esm_mask(model, trial.esm_speeds_mps), model.gamma_mbps, model.epsilon
+            )
+            assert model.cells(trial.esm_speeds_mps) == expected
+
+
+def test_the_one_query_search_equals_the_two_layer_tables_and_the_oracle(points):
+    """``fastest_cc_route`` (Two-Layer in the experiment) against ``TwoLayerIndex.route`` on
+    every pair of a sample of RIs, and against the networkx oracle on some of them."""
+    scenario, models = points
+    network = scenario.network
+    rng = np.random.default_rng(1)
+    compared = routed = 0
+    for model in models:
+        for index in range(3):
+            esm = random_trial(network, scenario.speed_classes_mps, SEED, index).esm_speeds_mps
+            layered = build_layered_cells(network, esm, model.cells(esm))
+            tables, oracle = build_two_layer(layered), oracle_graph(layered)
+            ris = rng.choice(network.n_intersections, 8, replace=False).tolist()
+            for start in ris:
+                for goal in ris:
+                    if start == goal:
+                        continue
+                    fast, two_layer = (
+                        fastest_cc_route(layered, start, goal),
+                        tables.route(start, goal),
+                    )
+                    compared += 1
+                    assert (fast is None) == (two_layer is None)
+                    if fast is None:
+                        continue
+                    routed += 1
+                    assert math.isclose(
+                        fast.trip_duration_s, two_layer.trip_duration_s, rel_tol=1e-12
+                    )
+                    if routed % 7 == 0:
+                        best = oracle_route(oracle, layered, start, goal)
+                        assert math.isclose(
+                            fast.trip_duration_s, best.trip_duration_s, rel_tol=1e-12
+                        )
+    assert routed > compared // 4  # many queries have a CC route, not a vacuous check
+
+
+def test_trial_outcomes_equal_the_facade_on_the_builders_cells(points):
+    """``_run_trial`` against ``facade.route`` on ``build_snapshot`` of ``CellBuilder.build``'s
+    cells: routes found, P_c and Remark 3 durations identical (Two-Layer: identical ESM
+    durations; among equally fast routes the two searches may pick different ones)."""
+    scenario, models = points
+    network = scenario.network
+    setup = _Setup(network, scenario.bin_length_m, scenario.speed_classes_mps, SEED, TRIALS, models)
+    two_layer = ALGORITHMS.index("two_layer")
+    found = 0
+    for index in range(TRIALS):
+        trial = random_trial(network, scenario.speed_classes_mps, SEED, index)
+        outcome = _run_trial(setup, index)
+        for p, model in enumerate(models):
+            esm = trial.esm_speeds_mps
+            cells = model.builder.build(esm_mask(model, esm), model.gamma_mbps, model.epsilon)
+            snapshot = build_snapshot(network, esm, [cells])
+            fast_snapshot = model.snapshot(trial)
+            for a, algorithm in enumerate(ALGORITHMS):
+                result = route(
+                    snapshot, trial.start, trial.goal, model.gamma_mbps, algorithm, seed=trial.seed
+                )
+                ok = result.status == RouteStatus.OK
+                assert outcome.found[p, a] == ok, (index, model.gamma_mbps, algorithm)
+                if not ok:
+                    continue
+                found += a == two_layer
+                trace = drive(network, result.segment_ids, esm, scenario.bin_length_m)
+                assert outcome.covered_fraction[p, a] == model.covered_fraction(trace)
+                if a == two_layer:
+                    fast = model.route(fast_snapshot, trial, algorithm)
+                    assert math.isclose(fast.trip_duration_s, result.trip_duration_s, rel_tol=1e-12)
+                else:
+                    duration = remark3_duration_s(network, result.segment_ids, esm)
+                    assert outcome.duration_s[p, a] == duration
+                    assert outcome.segments[p, a] == len(result.segment_ids)
+    assert found  # Two-Layer routes were compared, not only its misses
+
+
+def test_remark3_durations_brake_before_slower_segments(points):
+    scenario, _ = points
+    network = scenario.network
+    trial = random_trial(network, scenario.speed_classes_mps, SEED, 0)
+    esm = trial.esm_speeds_mps
+    segments = list(
+        shortest_time_route(RoadGraph(network, esm), trial.start, trial.goal).segment_ids
+    )
+    assert len(set(esm[segments].tolist())) > 1  # the speed changes along the route
+    duration = remark3_duration_s(network, segments, esm)
+    planned = float((network.segment_length_m[segments] / esm[segments]).sum())
+    assert duration > planned
+    profiled = drive(network, segments, esm, 1.0, REMARK3_ACCELERATION_MPS2).duration_s
+    assert math.isclose(duration, profiled, rel_tol=1e-12)
+    uniform = np.full(network.n_segments, 20.0)
+    assert math.isclose(
+        remark3_duration_s(network, segments, uniform),
+        float(network.segment_length_m[segments].sum() / 20.0),
+        rel_tol=1e-12,
+    )
+
+
+def test_parameters_name_no_absolute_path(scenario_path, tmp_path):
+    config = ExperimentConfig(2, 1, 55.0, (55.0,), (9,))
+    run_experiment(tmp_path, seed=SEED, workers=1, scenario=scenario_path, config=config)
+    parameters = json.loads((tmp_path / "parameters.json").read_text())
+
+    def strings(value):
+        if isinstance(value, dict):
+            return [s for v in value.values() for s in strings(v)]
+        if isinstance(value, list):
+            return [s for v in value for s in strings(v)]
+        return [value] if isinstance(value, str) else []
+
+    assert not [s for s in strings(parameters) if s.startswith("/") or ":\\" in s]
+    assert parameters["scenario"]["source"] == "small_fast.yaml"
+    assert len(parameters["scenario"]["text_sha256"]) == 64
