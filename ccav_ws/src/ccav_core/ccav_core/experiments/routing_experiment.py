@@ -454,26 +454,28 @@ def _run_trial(setup: _Setup, index: int) -> _TrialOutcome:
         np.zeros(shape, np.int64),
         default_max_cc_segments(road_graph, trial.start, trial.goal),
     )
-    road: dict[str, RoadPath | None] = {}  # cell-independent routes, once per trial
+    road: dict[str, tuple[RoadPath, TripTrace, float] | None] = {}  # cell-independent, once
     for p, point in enumerate(computed):
         snapshot = point.snapshot(trial, road_graph)
         for a, algorithm in enumerate(ALGORITHMS):
             if algorithm in road:
-                path = road[algorithm]
+                driven = road[algorithm]
             elif REGISTRY[algorithm].is_cc and not _ends_in_cells(snapshot, trial):
                 continue  # no route: not found, P_c 0
             else:
                 path = point.route(snapshot, trial, algorithm)
+                driven = path and (
+                    path,
+                    drive(network, path.segment_ids, trial.esm_speeds_mps, setup.bin_length_m),
+                    remark3_duration_s(network, path.segment_ids, trial.esm_speeds_mps),
+                )
                 if algorithm in ROAD_ALGORITHMS:
-                    road[algorithm] = path
-            if path is not None:
+                    road[algorithm] = driven
+            if driven is not None:
+                path, trace, duration_s = driven
                 outcome.found[p, a] = True
-                outcome.duration_s[p, a] = remark3_duration_s(
-                    network, path.segment_ids, trial.esm_speeds_mps
-                )
-                outcome.covered_fraction[p, a] = point.covered_fraction(
-                    drive(network, path.segment_ids, trial.esm_speeds_mps, setup.bin_length_m)
-                )
+                outcome.duration_s[p, a] = duration_s
+                outcome.covered_fraction[p, a] = point.covered_fraction(trace)
                 outcome.segments[p, a] = len(path.segment_ids)
     return outcome
 
