@@ -133,6 +133,19 @@ def test_the_builder_equals_the_bin_graph_definition(points, density):
             assert core_ris - {None} == shared
 
 
+@pytest.mark.parametrize("covered", [False, True])
+def test_the_builder_takes_an_empty_and_a_full_mask(points, covered):
+    _, models = points
+    builder = models[0].builder
+    mask = np.full((builder.layout.n_bins, builder.n_bs), covered)
+    cells = builder.build(mask, 55.0, 0.05)
+    bins, ris = reference_membership(builder, mask)
+    for b, cell in enumerate(cells.cells):
+        assert cell.is_empty != covered
+        assert (cell_bins(builder.layout, cell) == bins[b]).all()
+        assert cell.intersections == frozenset(np.flatnonzero(ris[b]).tolist())
+
+
 def test_cells_from_class_runs_equal_the_builder_on_the_whole_mask(points):
     scenario, models = points
     for model in models:

@@ -113,8 +113,10 @@ class CellBuilder:
         anchor_bs = np.repeat(np.arange(k_bs), [len(a) for a in self.anchors])
         key = runs.bs * layout.n_bins + runs.first  # ascending (runs sorted by BS, first bin)
         holder = np.searchsorted(key, anchor_bs * layout.n_bins + anchor_bins, side="right") - 1
-        safe = np.maximum(holder, 0)
-        held = (holder >= 0) & (runs.bs[safe] == anchor_bs) & (runs.last[safe] >= anchor_bins)
+        held = holder >= 0  # and the run is the anchor's BS's and reaches the anchor bin:
+        held[held] = (runs.bs[holder[held]] == anchor_bs[held]) & (
+            runs.last[holder[held]] >= anchor_bins[held]
+        )
         rows = np.concatenate([at_start, at_end, holder[held]])
         cols = np.concatenate(
             [
