@@ -15,6 +15,12 @@ BS (the paper's condition 2), found as a connected component of the bin adjacenc
 Connectivity is undirected (weak): a one-way segment connects its RIs either way. The cell is the
 component of the BS node; it is empty when no anchor bin is covered. With these rules a larger
 covered set never shrinks a cell, so gamma1 < gamma2 gives nested cells.
+
+The components are found on the bin graph contracted to its *covered runs* (maximal runs of a
+BS's covered bins within a segment, ``CoveredRuns``): a run is connected inside, so it is the
+unit of membership, and only the runs touching an RI or holding an anchor bin have edges. The
+routing experiment builds cells from runs tabulated per speed class (``build_from_runs``);
+``build`` finds the runs of a mask first. Both go through the same code.
 """
 
 from __future__ import annotations

@@ -4,10 +4,12 @@ Every trial draws a random ESM (each RS's speed uniform from the scenario's spee
 paper's {10, 20, 30} m/s) and one random start/goal query (two distinct RIs); the four
 algorithms route it. The cells are the radio model's at that ESM: coverage per bin, BS and
 speed class does not depend on the ESM, so it is tabulated once per (BS deployment, gamma)
-(``coverage_table``) and each segment's bins take the row of its ESM speed
-(``CellBuilder.build``). P_c is the ground truth of ``trip.covered_fraction`` (the radio model
-at the speeds driven), looked up per bin (``lookup_covered_fraction``: the trace samples are the
-bins).
+(``coverage_table``) with its covered runs per speed class (``PointModel.class_runs``), and at
+an ESM each segment keeps the runs of its ESM speed class (``CellBuilder.build_from_runs``).
+Trip durations are those of Remark 3's speed profile (``remark3_duration_s``: braking before a
+slower segment, as the fleet drives). P_c is the ground truth of ``trip.covered_fraction`` (the
+radio model at each segment's ESM speed), looked up per bin (``lookup_covered_fraction``: the
+trace samples are the bins).
 
 Points evaluated: the main run (the scenario's BSs, gamma_mbps) on all trials (Figs. cdf_time,
 cdf_coverage); a gamma sweep on the scenario's BSs (Fig. coverage_snr) and a BS-count sweep
@@ -363,7 +365,7 @@ OPENBLAS_SET_THREADS = (
 
 def _one_blas_thread() -> None:
     """One OpenBLAS thread in this process (Linux): two workers' spin-waiting BLAS threads on two
-    cores halve the speed of CellBuilder.build's matrix products."""
+    cores slow both down."""
     with open("/proc/self/maps") as maps:
         libraries = sorted(
             {line.split()[-1] for line in maps if "openblas" in line.rsplit("/", 1)[-1]}
@@ -591,6 +593,8 @@ def run_experiment(
         PointModel(g, loaded.epsilon, speeds, builders[d], table)
         for (d, g), table in zip(keys, tables)
     )
+    for point in points:
+        _ = point.class_runs  # once here, not in every worker
     setup = _Setup(
         network, loaded.bin_length_m, speeds, seed, min(config.sweep_trials, config.trials), points
     )
