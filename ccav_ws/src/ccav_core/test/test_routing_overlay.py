@@ -98,7 +98,7 @@ def test_incremental_updates_equal_a_rebuild_and_stay_exact(seed, changes):
     queries = rng.integers(0, network.n_intersections, size=(25, 2)).tolist()
     for change in changes:
         cell = int(rng.integers(7))
-        potentials = snapshot.maps[0].index.overlay.potential_s
+        active = snapshot.maps[0].index.overlay.active.sum()
         if change in ("shrink", "grow", "move"):
             if change == "move":
                 bs_xy[cell] += rng.uniform(-60, 60, 2)
@@ -112,9 +112,7 @@ def test_incremental_updates_equal_a_rebuild_and_stay_exact(seed, changes):
             snapshot = update_snapshot(snapshot, esm_speeds_mps=esm)
         overlay = snapshot.maps[0].index.overlay
         if change == "slower":  # slower roads never make a potential infeasible
-            assert (np.abs(overlay.potential_s).sum(axis=1) > 0).sum() >= (
-                np.abs(potentials).sum(axis=1) > 0
-            ).sum()
+            assert overlay.active.sum() >= active
         rebuilt = build_snapshot(network, esm, [disc_cell_map(network, bs_xy, radius)])
         _assert_same_index(snapshot, rebuilt)
         assert_oracle(snapshot, queries)

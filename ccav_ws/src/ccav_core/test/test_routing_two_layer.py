@@ -193,19 +193,23 @@ def _assert_same_index(updated, rebuilt) -> None:
         for m1, m2 in zip(new.layered.transitions, ref.layered.transitions):
             assert np.array_equal(m1, m2)
         o1, o2 = new.index.overlay, ref.index.overlay
-        for name in ("row_base", "edge_base"):
-            assert np.array_equal(getattr(o1, name), getattr(o2, name)), name
-        e = o1.n_edges
-        assert np.array_equal(o1.indptr[:-1], o2.indptr[:-1])
-        assert np.array_equal(o1.indices[:e], o2.indices[:e])
-        assert np.array_equal(o1.time_s[:e], o2.time_s[:e])
-        # Every potential kept by the update is feasible on the new overlay.
-        tail = np.repeat(np.arange(o1.n), np.diff(o1.indptr[: o1.n + 1]))
-        for k, p in enumerate(o1.potential_s):
-            reduced = o1.reduced(k)
-            raw = o1.time_s[:e] - p[tail] + p[o1.indices[:e]]
-            assert (raw >= -1e-9 * (1 + np.abs(p[tail]))).all()
-            assert np.allclose(reduced[:e], np.maximum(raw, 0), rtol=0, atol=1e-9)
+        assert np.array_equal(o1.row_count, o2.row_count)
+        for got, want in zip(_overlay_edges(o1), _overlay_edges(o2)):
+            assert np.array_equal(got, want)
+        # Every potential kept active by the update is feasible on the new overlay.
+        tail, head, time_s = o1.live_edges()
+        for p in o1.potential_s[o1.active]:
+            assert (time_s - p[tail] + p[head] >= -1e-9 * (1 + np.abs(p[tail]))).all()
+
+
+def _overlay_edges(overlay):
+    """The overlay's edges as (tail cell, tail core row, head cell, head core row) and times,
+    sorted: independent of how rows are numbered."""
+    tail, head, time_s = overlay.live_edges()
+    cell, local = overlay.rows.cell, overlay.rows.local
+    keys = np.column_stack([cell[tail], local[tail], cell[head], local[head]])
+    order = np.lexsort((time_s, *keys.T[::-1]))
+    return keys[order], time_s[order]
 
 
 def test_incremental_update_equals_rebuild():

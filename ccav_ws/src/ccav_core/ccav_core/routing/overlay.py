@@ -1,20 +1,21 @@
 """The overlay graph of the two-layer router, its goal-directed search and its update per cell.
 
-Nodes are *core rows*: the (cell, core node) pairs, numbered cell by cell (``row_base[c] + i``
-is row i of cell c's CellTable). Edges are a cell's unsplit core-to-core times (Step 2,
+Nodes are *core rows*, one per (cell, core node): cell c's rows are ``row_first[c] + i`` for
+row i of its CellTable. Edges are a cell's unsplit core-to-core times (Step 2,
 ``CellTable.overlay_pairs``) and the zero-cost transitions between cells (paper, section
-III-A). Since every edge leaves a row of one cell, the edges of cell c's rows form one
-contiguous block of the CSR arrays, so a changed cell replaces its block and those of the
-neighbours whose transitions changed (``update_overlay``); nothing else is recomputed.
+III-A). Row v's edges are the range ``row_start[v]:row_end[v]`` of an append-only
+``EdgePool`` shared by an overlay and its updates: a changed cell appends its new block and
+those of the neighbours whose transitions changed, and the new overlay points those rows at
+them (``update_overlay``); the edge arrays and the potentials are not copied. A rebuilt cell
+whose core nodes moved gets fresh rows (appended to the ``RowPool``); its old rows fall out
+of the graph. When a pool is full, the next update copies the live part into a larger one.
 
-Search: A* with landmarks (ALT; Goldberg & Harrison 2005) run as Dijkstra
-(scipy.sparse.csgraph) on reduced costs w - pi(u) + pi(v) >= 0, precomputed for each
-potential pi: pi = d(., L) (to landmark L) or -d(L, .) (from L), the landmarks picked
-farthest-first. A potential only needs to be feasible (every reduced cost >= 0) for the search
-to be exact; the bound pi(s) - pi(t) it gives makes Dijkstra's ``limit`` stop the search
-near the optimum. The limit grows until the best route found is provably optimal. After an
-update, a potential stays if it is still feasible on every changed edge (coverage losses and
-slower ESM keep it so), else it is dropped to 0 (plain Dijkstra) until the next full build.
+Search: A* with landmarks (ALT; Goldberg & Harrison 2005; ``alt_search``): potentials
+pi = d(., L) (to landmark L) and -d(L, .) (from L), the landmarks picked farthest-first; the
+heuristic is the largest bound over the active potentials. A potential only needs to be
+feasible (w - pi(u) + pi(v) >= 0 on every edge) for the search to be exact. After an update,
+a potential stays active if it is still feasible on every changed edge (coverage losses and
+slower ESM keep it so), else it is deactivated until the next full build.
 """
 
 from __future__ import annotations
@@ -28,71 +29,107 @@ from numpy.typing import NDArray
 from scipy.sparse import csr_array
 from scipy.sparse.csgraph import dijkstra
 
+from ccav_core.routing.alt_search import alt_search
+
 if TYPE_CHECKING:
     from ccav_core.routing.cell_graph import LayeredCells
     from ccav_core.routing.two_layer import CellTable
 
-N_LANDMARKS = 4  # landmarks, each giving a "to" and a "from" potential
-FIRST_LIMIT = 0.05  # first reduced-cost limit, times the landmark lower bound
-LIMIT_SLACK = 1e-9  # relative slack on the limit that proves a route optimal
+N_LANDMARKS = 8  # landmarks, each giving a "to" and a "from" potential
+POOL_SLACK = 0.25  # spare share of a pool for the blocks and rows of later updates
+FEASIBLE_TOLERANCE = 1e-9  # relative: a reduced cost above -this (1 + |pi|) is feasible
+
+
+class EdgePool:
+    """Append-only edge arrays (head row, time) shared by an overlay and its updates: an
+    update writes only past ``used`` (under ``lock``), so older overlays stay valid."""
+
+    def __init__(self, head: NDArray[np.int64], time_s: NDArray[np.float64], used: int):
+        self.head, self.time_s, self.used = head, time_s, used
+        self.lock = threading.Lock()
+
+    def append(self, head: NDArray[np.int64], time_s: NDArray[np.float64]) -> int | None:
+        """Start of the appended edges, None when they do not fit."""
+        with self.lock:
+            start = self.used
+            if start + len(head) > len(self.head):
+                return None
+            self.head[start : start + len(head)] = head
+            self.time_s[start : start + len(head)] = time_s
+            self.used = start + len(head)
+            return start
+
+
+class RowPool:
+    """Append-only per-row arrays (cell, row in the cell, potentials) shared like EdgePool."""
+
+    def __init__(self, cell: NDArray[np.int64], local: NDArray[np.int64], potential_s, used: int):
+        self.cell, self.local, self.potential_s, self.used = cell, local, potential_s, used
+        # (K,) above every value of each potential: the value of rows that cannot reach it
+        self.top_s = 2 * np.maximum(np.abs(potential_s).max(axis=1, initial=0.0), 1.0)
+        self.lock = threading.Lock()
+
+    def reserve(self, count: int) -> int | None:
+        """First of ``count`` new rows (the caller fills them), None when they do not fit."""
+        with self.lock:
+            start = self.used
+            if start + count > len(self.cell):
+                return None
+            self.used = start + count
+            return start
+
+
+def _grown(length: int) -> int:
+    return int(length * (1 + POOL_SLACK)) + 1024
 
 
 @dataclass(frozen=True, eq=False)
 class Overlay:
-    """CSR overlay over ``n`` core rows plus a virtual source row ``n`` whose ``capacity``
-    slots a query fills with its attachments (under ``lock``); ``reduced(k)`` is the edge
-    data reduced by ``potential_s[k]`` (same CSR structure; after an update, spliced from
-    the previous overlay's on first use, so the update itself copies no potential's data)."""
+    """The overlay over rows ``0..n-1`` (some of them dead: rows of cells that got new ones)."""
 
-    row_base: NDArray[np.int64]  # (k + 1,)
-    edge_base: NDArray[np.int64]  # (k + 1,) cell c's edges: edge_base[c]:edge_base[c + 1]
-    indptr: NDArray[np.int32]  # (n + 2,)
-    indices: NDArray[np.int32]  # (E + capacity,)
-    time_s: NDArray[np.float64]  # (E + capacity,)
-    potential_s: NDArray[np.float64]  # (K, n) feasible potentials (rows of 0: none)
-    reduced_s: list  # K arrays (E + capacity,), or callables that make them
-    capacity: int
+    row_first: NDArray[np.int64]  # (k,) first row of each cell ...
+    row_count: NDArray[np.int64]  # (k,) ... and its number of rows (its core nodes)
+    row_start: NDArray[np.int64]  # (n,) row v's edges: pool[row_start[v]:row_end[v]]
+    row_end: NDArray[np.int64]
+    edges: EdgePool
+    rows: RowPool
+    n: int
+    active: NDArray[np.bool_]  # (K,) potentials still feasible
     lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
-
-    def reduced(self, k: int) -> NDArray[np.float64]:
-        """Edge data reduced by potential k."""
-        value = self.reduced_s[k]
-        if callable(value):
-            value = self.reduced_s[k] = value()
-        return value
+    _scratch: list = field(default_factory=list, repr=False)
 
     @property
-    def n(self) -> int:
-        return int(self.row_base[-1])
+    def potential_s(self) -> NDArray[np.float64]:
+        """(K, n) potentials (inactive ones included)."""
+        return self.rows.potential_s[:, : self.n]
 
     @property
     def n_edges(self) -> int:
-        return int(self.edge_base[-1])
+        """Live edges."""
+        return int((self.row_end - self.row_start).sum())
 
     @property
     def nbytes(self) -> int:
-        return sum(
-            a.nbytes
-            for a in (
-                self.row_base,
-                self.edge_base,
-                self.indptr,
-                self.indices,
-                self.time_s,
-                self.potential_s,
-                *(r for r in self.reduced_s if not callable(r)),
-            )
-        )
+        """Memory of this overlay's arrays and of the pools it shares with its updates."""
+        pools = (self.edges.head, self.edges.time_s, self.rows.cell, self.rows.local)
+        own = (self.row_first, self.row_count, self.row_start, self.row_end)
+        return sum(a.nbytes for a in (*pools, *own, self.rows.potential_s))
 
-    def graph(self, data: NDArray[np.float64] | None = None) -> csr_array:
-        """The overlay (with the virtual row) as a scipy CSR array on ``data`` (default: times)."""
-        n = self.n + 1
-        return csr_array(
-            (self.time_s if data is None else data, self.indices, self.indptr), shape=(n, n)
-        )
+    def cell_rows(self, c: int) -> NDArray[np.int64]:
+        return np.arange(self.row_first[c], self.row_first[c] + self.row_count[c])
 
-    def cell_of(self, rows: NDArray[np.int64]) -> NDArray[np.int64]:
-        return np.searchsorted(self.row_base, rows, side="right") - 1
+    def live_edges(self) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]]:
+        """(tail, head, time) of every edge, sorted by tail."""
+        count = self.row_end - self.row_start
+        tail = np.repeat(np.arange(self.n), count)
+        index = np.repeat(self.row_start - np.cumsum(count) + count, count) + np.arange(count.sum())
+        return tail, self.edges.head[index], self.edges.time_s[index]
+
+    def graph(self) -> csr_array:
+        """The overlay as a scipy CSR array of times (n x n)."""
+        tail, head, time_s = self.live_edges()
+        indptr = np.searchsorted(tail, np.arange(self.n + 1))
+        return csr_array((time_s, head, indptr), shape=(self.n, self.n))
 
     def search(
         self,
@@ -102,83 +139,62 @@ class Overlay:
         dst_s: NDArray[np.float64],
         bound_s: float,
     ) -> tuple[int, int, list[int]] | None:
-        """Fastest path virtual source -> src[i] (cost src_s[i]) -> ... -> dst[j] (+ dst_s[j])
-        faster than ``bound_s``: (i, j, overlay rows), else None."""
+        """Fastest path src[i] (start cost src_s[i]) -> ... -> dst[j] (+ dst_s[j]) faster
+        than ``bound_s``: (i, j, overlay rows), else None."""
         ok = np.isfinite(src_s)
         src_i, src, src_s = np.flatnonzero(ok), src[ok], src_s[ok]
         ok = np.isfinite(dst_s)
         dst_j, dst, dst_s = np.flatnonzero(ok), dst[ok], dst_s[ok]
         if not len(src) or not len(dst):
             return None
-        n = self.n
-        # The potential with the best lower bound c_k = pi(n) + min_j (dst_s - pi(dst_j)).
-        pot_src = src_s[None, :] + self.potential_s[:, src]
-        pot_n = pot_src.min(axis=1)
-        lower = pot_n + (dst_s[None, :] - self.potential_s[:, dst]).min(axis=1)
-        k = int(np.argmax(lower))
-        base, c = float(pot_n[k]), float(lower[k])
-        if not c < bound_s:
-            return None
+        potential = self.rows.potential_s
+        const = (dst_s[None, :] - potential[:, dst]).min(axis=1)
         with self.lock:
-            if len(src) > self.capacity:
-                graph = self._with_source(src, pot_src[k] - base, self.reduced(k))
-            else:
-                graph = self._fill_source(src, pot_src[k] - base, self.reduced(k))
-            shift = base - self.potential_s[k, dst] + dst_s  # total_j = D'_j + shift_j
-            limit = bound_s - c if np.isfinite(bound_s) else max(FIRST_LIMIT * c, 1.0)
-            while True:
-                reduced, pred = dijkstra(
-                    graph, indices=n, return_predecessors=True, limit=limit * (1 + LIMIT_SLACK)
-                )
-                total = reduced[dst] + shift
-                j = int(np.argmin(total))
-                best = min(float(total[j]), bound_s)
-                if best - c <= limit:  # no unreached destination can beat it
-                    break
-                if np.isfinite(best):
-                    limit = best - c
-                elif self._exhausted(graph, reduced):
-                    return None
-                else:
-                    limit *= 2
-        if not total[j] < bound_s:
+            scratch, epoch = self._next_epoch()
+            _, j, rows = alt_search(
+                self.row_start,
+                self.row_end,
+                self.edges.head,
+                self.edges.time_s,
+                potential,
+                self.active,
+                const,
+                src,
+                src_s,
+                dst,
+                dst_s,
+                float(bound_s),
+                *scratch,
+                epoch,
+            )
+        if j < 0:
             return None
-        rows = [int(dst[j])]
-        while pred[rows[-1]] != n:
-            rows.append(int(pred[rows[-1]]))
-        return int(src_i[np.flatnonzero(src == rows[-1])[0]]), int(dst_j[j]), rows[::-1]
+        first = int(rows[0])
+        i = int(src_i[np.flatnonzero(src == first)[np.argmin(src_s[src == first])]])
+        return i, int(dst_j[j]), rows.tolist()
 
-    def _fill_source(self, src, cost_s, data) -> csr_array:
-        """The graph on ``data`` with the virtual row's slots set to edges n -> src."""
-        start, n = self.n_edges, self.n
-        end = start + self.capacity
-        self.indices[start : start + len(src)] = src
-        self.indices[start + len(src) : end] = n  # unused slots: loops on the virtual source
-        data[start : start + len(src)] = cost_s
-        data[start + len(src) : end] = 0.0
-        return self.graph(data)
-
-    def _with_source(self, src, cost_s, data) -> csr_array:
-        """Like ``_fill_source`` for more attachments than slots (a copy of the overlay)."""
-        start, n = self.n_edges, self.n
-        indptr = np.append(self.indptr[:-1], start + len(src)).astype(np.int32)
-        return csr_array(
-            (
-                np.concatenate([data[:start], cost_s]),
-                np.concatenate([self.indices[:start], src]).astype(np.int32),
-                indptr,
-            ),
-            shape=(n + 1, n + 1),
-        )
-
-    def _exhausted(self, graph: csr_array, reduced: NDArray[np.float64]) -> bool:
-        """True when no edge leaves the rows reached (the search found all it can)."""
-        reached = np.isfinite(reduced)
-        rows = np.flatnonzero(reached)
-        lo, hi = graph.indptr[rows], graph.indptr[rows + 1]
-        count = hi - lo
-        edges = np.repeat(lo - np.cumsum(count) + count, count) + np.arange(count.sum())
-        return bool(reached[graph.indices[edges]].all())
+    def _next_epoch(self) -> tuple[tuple, int]:
+        """Per-row scratch arrays of the search (made on first use) and a fresh epoch."""
+        if not self._scratch:
+            n = self.n
+            self._scratch[:] = [
+                (
+                    np.empty(n),
+                    np.empty(n, np.int64),
+                    np.empty(n),
+                    np.zeros(n, np.int32),
+                    np.empty(n),
+                    np.empty(n, np.int64),
+                    np.zeros(n, np.int32),
+                ),
+                0,
+            ]
+        scratch, epoch = self._scratch
+        epoch += 1
+        if epoch >= 2**31 - 1:
+            scratch[3][:], scratch[6][:], epoch = 0, 0, 1
+        self._scratch[1] = epoch
+        return scratch, epoch
 
 
 def cell_block(
@@ -186,69 +202,61 @@ def cell_block(
     table: CellTable,
     transitions: NDArray[np.int64],
     tables: tuple[CellTable, ...],
-    row_base: NDArray[np.int64],
+    row_first: NDArray[np.int64],
 ) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]]:
     """(tail, head, time) of the edges leaving cell c's rows, sorted by (tail, head): its
     unsplit core pairs and its transitions (zero cost) to the rows of neighbour cells."""
-    base = row_base[c]
+    base = row_first[c]
     pairs = table.overlay_pairs
     t_tail = table.core_position[transitions[:, 0]]
     t_head = np.array(
         [tables[b].core_position[v] for b, v in transitions[:, 1:].tolist()], dtype=np.int64
     ).reshape(-1)
     tail = np.concatenate([base + pairs[:, 0], base + t_tail])
-    head = np.concatenate([base + pairs[:, 1], row_base[transitions[:, 1]] + t_head])
+    head = np.concatenate([base + pairs[:, 1], row_first[transitions[:, 1]] + t_head])
     time_s = np.concatenate([table.overlay_pair_s, np.zeros(len(transitions))])
     order = np.lexsort((head, tail))
     return tail[order], head[order], time_s[order]
 
 
-def _capacity(layered: LayeredCells, tables: tuple[CellTable, ...]) -> int:
-    """Slots for one query's source attachments: most cells at one RI x most core rows."""
-    cells_per_ri = layered.query_index.max_cells_per_state
-    cores = max((len(t.cores) for t in tables), default=0)
-    return max(1, cells_per_ri * cores)
-
-
-def _assemble(
-    row_base: NDArray[np.int64],
-    edge_base: NDArray[np.int64],
-    tail: NDArray[np.int64],
-    head: NDArray[np.int64],
-    time_s: NDArray[np.float64],
-    capacity: int,
-) -> tuple[NDArray[np.int32], NDArray[np.int32], NDArray[np.float64]]:
-    """CSR arrays (with the virtual row's slots) from edges sorted by tail."""
-    n, e = int(row_base[-1]), len(tail)
-    indptr = np.append(np.searchsorted(tail, np.arange(n + 1)), e + capacity).astype(np.int32)
-    indices = np.concatenate([head, np.full(capacity, n)]).astype(np.int32)
-    return indptr, indices, np.concatenate([time_s, np.zeros(capacity)])
-
-
-def _reduce(potential_s, tail, head, time_s) -> NDArray[np.float64]:
-    return np.maximum(time_s - potential_s[tail] + potential_s[head], 0.0)
-
-
 def build_overlay(layered: LayeredCells, tables: tuple[CellTable, ...]) -> Overlay:
     """The overlay of all cells, with freshly chosen landmarks."""
     k = len(tables)
-    row_base = np.concatenate([[0], np.cumsum([len(t.cores) for t in tables], dtype=np.int64)])
-    blocks = [cell_block(c, tables[c], layered.transitions[c], tables, row_base) for c in range(k)]
-    edge_base = np.concatenate([[0], np.cumsum([len(b[0]) for b in blocks], dtype=np.int64)])
+    row_count = np.array([len(t.cores) for t in tables], dtype=np.int64)
+    row_first = np.cumsum(row_count) - row_count
+    n = int(row_count.sum())
+    blocks = [cell_block(c, tables[c], layered.transitions[c], tables, row_first) for c in range(k)]
     tail, head, time_s = (
         np.concatenate([np.zeros(0, dtype), *(b[i] for b in blocks)])
         for i, dtype in ((0, np.int64), (1, np.int64), (2, np.float64))
     )
-    capacity = _capacity(layered, tables)
-    indptr, indices, data = _assemble(row_base, edge_base, tail, head, time_s, capacity)
-    n = int(row_base[-1])
+    row_start = np.searchsorted(tail, np.arange(n))
+    row_end = np.searchsorted(tail, np.arange(n), side="right")
+    indptr = np.append(row_start, len(tail))
     potential = _landmark_potentials(
-        csr_array((time_s, head, indptr[:-1].astype(np.int64)), shape=(n, n)) if n else None, n
+        csr_array((time_s, head, indptr), shape=(n, n)) if n else None, n
     )
-    reduced = [
-        np.concatenate([_reduce(p, tail, head, time_s), np.zeros(capacity)]) for p in potential
-    ]
-    return Overlay(row_base, edge_base, indptr, indices, data, potential, reduced, capacity)
+    cell = np.repeat(np.arange(k), row_count)
+    local = np.arange(n) - np.repeat(row_first, row_count)
+    return Overlay(
+        row_first,
+        row_count,
+        row_start,
+        row_end,
+        EdgePool(_padded(head, _grown(len(head))), _padded(time_s, _grown(len(head))), len(head)),
+        RowPool(
+            _padded(cell, _grown(n)), _padded(local, _grown(n)), _padded(potential, _grown(n)), n
+        ),
+        n,
+        np.ones(len(potential), dtype=bool),
+    )
+
+
+def _padded(a: NDArray, length: int) -> NDArray:
+    """``a`` with zeros appended along its last axis up to ``length``."""
+    out = np.zeros((*a.shape[:-1], length), dtype=a.dtype)
+    out[..., : a.shape[-1]] = a
+    return out
 
 
 def _landmark_potentials(graph: csr_array | None, n: int) -> NDArray[np.float64]:
@@ -283,100 +291,98 @@ def update_overlay(
     rebuilt: tuple[int, ...],
     affected: tuple[int, ...],
 ) -> Overlay:
-    """``previous`` with the blocks of the ``affected`` cells (``rebuilt`` ones: new tables,
-    the others: new transitions) replaced; rows of later cells are renumbered when a rebuilt
-    cell's core count changed. Potentials keep their values on unchanged rows, get the
-    largest feasible values leaving the cell on rebuilt ones, and are dropped (set to 0) when
-    a changed edge makes them infeasible."""
-    old_rows = np.diff(previous.row_base)
-    new_rows = old_rows.copy()
-    new_rows[list(rebuilt)] = [len(tables[c].cores) for c in rebuilt]
-    row_base = np.concatenate([[0], np.cumsum(new_rows)])
-    old_e, n_old = previous.n_edges, previous.n
-    heads = previous.indices[:old_e].astype(np.int64)
-    if (new_rows != old_rows).any():  # renumber heads in later cells (unaffected blocks)
-        heads = heads + np.repeat(row_base[:-1] - previous.row_base[:-1], old_rows)[heads]
-    old_degree = np.diff(previous.indptr[: n_old + 1])
-    blocks = {
-        c: cell_block(c, tables[c], layered.transitions[c], tables, row_base) for c in affected
-    }
-    # Potentials on the new rows (rebuilt cells: from their neighbours', see the docstring).
+    """``previous`` with the edges of the ``affected`` cells (``rebuilt`` ones: new tables,
+    the others: new transitions) replaced by new blocks appended to the pool. A rebuilt cell
+    whose core nodes moved gets new rows, with the largest potentials that keep its outgoing
+    edges feasible; a potential infeasible on a new edge is deactivated."""
     moved = [
         c for c in rebuilt if _core_locations(tables[c]) != _core_locations(previous_tables[c])
     ]
-    kept = np.ones(len(tables), bool)
-    kept[moved] = False
-    potential = np.zeros((len(previous.potential_s), int(row_base[-1])))
-    potential[:, np.repeat(kept, new_rows)] = previous.potential_s[:, np.repeat(kept, old_rows)]
+    row_first, row_count = previous.row_first.copy(), previous.row_count.copy()
+    rows = previous.rows
+    fresh = sum(len(tables[c].cores) for c in moved)
+    first = rows.reserve(fresh)
+    if first is None:
+        rows = _larger_rows(rows, previous.n, fresh)
+        first = rows.reserve(fresh)
+    n = first + fresh  # rows between previous.n and first (another update's) stay unused
     for c in moved:
-        _potential_of_cell(potential, c, tables[c], blocks[c], row_base)
-    # Splice: unaffected runs of cells keep their edges, affected cells get their new block.
-    parts_head, parts_time, parts_degree, chunks = [], [], [], []
-    e_counts = np.diff(previous.edge_base)
-    cursor = 0
-    for c in [*sorted(affected), len(tables)]:
-        lo, hi = previous.edge_base[cursor], previous.edge_base[c]
-        parts_head.append(heads[lo:hi])
-        parts_time.append(previous.time_s[lo:hi])
-        parts_degree.append(old_degree[previous.row_base[cursor] : previous.row_base[c]])
-        chunks.append((lo, hi))
-        if c == len(tables):
-            break
-        tail, head, time_s = blocks[c]
-        parts_head.append(head)
-        parts_time.append(time_s)
-        parts_degree.append(np.bincount(tail - row_base[c], minlength=new_rows[c]))
-        e_counts[c] = len(tail)
-        cursor = c + 1
-    edge_base = np.concatenate([[0], np.cumsum(e_counts)])
-    capacity, n = previous.capacity, int(row_base[-1])
-    head = np.concatenate([*parts_head, np.full(capacity, n)]).astype(np.int32)
-    time_s = np.concatenate([*parts_time, np.zeros(capacity)])
-    degree = np.concatenate([np.zeros(0, np.int64), *parts_degree])
-    indptr = np.concatenate([[0], np.cumsum(degree), [edge_base[-1] + capacity]]).astype(np.int32)
-    reduced_s = []
-    for k, p in enumerate(potential):
-        blocks_k = []
-        for c in sorted(affected):
-            tail, head_c, time_c = blocks[c]
-            raw = time_c - p[tail] + p[head_c]
-            if (raw < -1e-9 * (1.0 + np.abs(p[tail]))).any():
-                potential[k] = (
-                    0.0  # infeasible after this change: plain Dijkstra until a full build
-                )
-                reduced_s.append(time_s.copy())
-                break
-            blocks_k.append(np.maximum(raw, 0.0))
-        else:  # previous.reduced(k) is made now if pending: makers chain one level at most
-            reduced_s.append(_splice(previous.reduced(k), chunks, blocks_k, capacity))
-    return Overlay(row_base, edge_base, indptr, head, time_s, potential, reduced_s, capacity)
+        row_first[c], row_count[c] = first, len(tables[c].cores)
+        first += row_count[c]
+        rows.cell[row_first[c] : first] = c
+        rows.local[row_first[c] : first] = np.arange(row_count[c])
+    blocks = [cell_block(c, tables[c], layered.transitions[c], tables, row_first) for c in affected]
+    potential = rows.potential_s
+    for c, block in zip(affected, blocks):
+        if c in moved:
+            _potential_of_cell(rows, tables[c], block, row_first[c], row_count[c])
+    tail, head, time_s = (
+        np.concatenate([np.zeros(0, dtype), *(b[i] for b in blocks)])
+        for i, dtype in ((0, np.int64), (1, np.int64), (2, np.float64))
+    )
+    active = previous.active.copy()
+    if len(tail):
+        p_tail = potential[:, tail]
+        raw = time_s[None, :] - p_tail + potential[:, head]
+        active &= (raw >= -FEASIBLE_TOLERANCE * (1.0 + np.abs(p_tail))).all(axis=1)
+    edges, row_start, row_end = previous.edges, previous.row_start, previous.row_end
+    offset = edges.append(head, time_s)
+    if offset is None:
+        edges, row_start, row_end = _larger_edges(previous, len(head))
+        offset = edges.append(head, time_s)
+    row_start = _padded(row_start, n)
+    row_end = _padded(row_end, n)
+    for c in moved:
+        old = previous.cell_rows(c)
+        row_end[old] = row_start[old]  # the old rows lose their edges
+    cursor = offset
+    for c, (tail_c, _, _) in zip(affected, blocks):
+        cell_rows = np.arange(row_first[c], row_first[c] + row_count[c])
+        row_start[cell_rows] = cursor + np.searchsorted(tail_c, cell_rows)
+        row_end[cell_rows] = cursor + np.searchsorted(tail_c, cell_rows, side="right")
+        cursor += len(tail_c)
+    return Overlay(row_first, row_count, row_start, row_end, edges, rows, n, active)
 
 
-def _splice(old, chunks, blocks, capacity: int):
-    """A maker of reduced data: ``old``'s chunks with the new blocks between them."""
+def _larger_rows(rows: RowPool, n: int, extra: int) -> RowPool:
+    """A new row pool with ``rows``' first n rows and room for more."""
+    size = _grown(n + extra)
+    return RowPool(
+        _padded(rows.cell[:n], size),
+        _padded(rows.local[:n], size),
+        _padded(rows.potential_s[:, :n], size),
+        n,
+    )
 
-    def make() -> NDArray[np.float64]:
-        parts = [old[lo:hi] for lo, hi in chunks]
-        merged = [x for pair in zip(parts, [*blocks, None]) for x in pair if x is not None]
-        return np.concatenate([*merged, np.zeros(capacity)])
 
-    return make
+def _larger_edges(overlay: Overlay, extra: int) -> tuple[EdgePool, NDArray, NDArray]:
+    """A new edge pool with the overlay's live edges and room for more, and its row ranges."""
+    tail, head, time_s = overlay.live_edges()
+    size = _grown(len(head) + extra)
+    rows = np.arange(overlay.n)
+    return (
+        EdgePool(_padded(head, size), _padded(time_s, size), len(head)),
+        np.searchsorted(tail, rows),
+        np.searchsorted(tail, rows, side="right"),
+    )
 
 
 def _core_locations(table: CellTable) -> list:
     return [table.graph.location(u) for u in table.cores.tolist()]
 
 
-def _potential_of_cell(potential, c, table, block, row_base) -> None:
-    """Values on cell c's rows: min over its cores y of T[x, y] + the potential of y's
-    transition heads (the largest that keeps every edge leaving the cell feasible), rows
-    without a way out of the cell above every other value."""
+def _potential_of_cell(pool: RowPool, table, block, first: int, count: int) -> None:
+    """Values on a cell's new rows first..first+count-1: min over its cores y of T[x, y] + the
+    potential of y's transition heads (the largest that keeps every edge leaving the cell
+    feasible), rows without a way out of the cell ``pool.top_s`` (above every other value)."""
     tail, head, time_s = block
-    rows = np.arange(row_base[c], row_base[c + 1])
-    out = (head < row_base[c]) | (head >= row_base[c + 1])
-    for p in potential:
-        exit_s = np.full(len(rows), np.inf)
-        np.minimum.at(exit_s, tail[out] - row_base[c], p[head[out]] + time_s[out])
-        value = (table.core_table_s + exit_s[None, :]).min(axis=1) if len(rows) else exit_s
-        top = max(float(np.abs(p).max(initial=0.0)), 1.0) * 2
-        p[rows] = np.where(np.isfinite(value), value, top)
+    rows = np.arange(first, first + count)
+    out = (head < first) | (head >= first + count)
+    for k, p in enumerate(pool.potential_s):
+        exit_s = np.full(count, np.inf)
+        np.minimum.at(exit_s, tail[out] - first, p[head[out]] + time_s[out])
+        value = (table.core_table_s + exit_s[None, :]).min(axis=1) if count else exit_s
+        finite = np.isfinite(value)
+        if finite.any():
+            pool.top_s[k] = max(pool.top_s[k], 2 * float(np.abs(value[finite]).max()))
+        p[rows] = np.where(finite, value, pool.top_s[k])

@@ -8,10 +8,10 @@ are core rows, one per (cell, core node); its edges are the finite core-to-core 
 cell, except those a third core node of the same cell already splits (T[i,k] + T[k,j] = T[i,j],
 to 1e-12 relative), which change no distance, and the zero-cost transitions between cells. A
 query attaches the source to the core rows of its cells and the destination to those of its
-cells (table look-ups), then searches the overlay from a virtual source (A* with landmarks on
-reduced costs, scipy.sparse.csgraph); the direct route inside a cell holding both ends is the
-other candidate. This replaces Steps 1 and 3 (enumerating top-layer paths, DP along each) by
-one shortest-path search, exact also for routes that enter a cell more than once.
+cells (table look-ups), then searches the overlay (A* with landmarks, ``alt_search``); the
+direct route inside a cell holding both ends is the other candidate. This replaces Steps 1
+and 3 (enumerating top-layer paths, DP along each) by one shortest-path search, exact also for
+routes that enter a cell more than once.
 
 Turn rules need nothing extra here: the cell graphs are turn-expanded (``cell_graph``), so a
 core RI is one core node per turn state (the direction a vehicle arrived from and hence the
@@ -23,7 +23,9 @@ walk of allowed moves, and the optimum is the turn-aware one (checked against th
 Overlays of at most ``ALL_PAIRS_MAX_NODES`` rows (e.g. the paper's Manhattan scenario) keep the
 overlay Dijkstra from every row (all pairs), so a query is a min-plus product of small arrays.
 When a cell or the ESM of its segments changes, only that cell's table is recomputed and only
-its overlay block and its neighbours' are replaced (``build_two_layer(layered, previous)``).
+its overlay block and its neighbours' are replaced (``build_two_layer(layered, previous)``;
+the new overlay shares the unchanged edges and rows with the previous one, no array of
+edges is copied).
 """
 
 from __future__ import annotations
@@ -206,7 +208,7 @@ def path_in_cell(table: CellTable, start: int, goal: int) -> tuple[float, list[i
 @dataclass(frozen=True, eq=False)
 class TwoLayerIndex:
     """The precomputed two-layer structure of one cell map: a CellTable per cell and the
-    overlay on their core rows (``overlay.Overlay``: row ``row_base[c] + i`` is core row i of
+    overlay on their core rows (``overlay.Overlay``: row ``row_first[c] + i`` is core row i of
     cell c), with all-pairs results when it is small."""
 
     layered: LayeredCells
@@ -261,8 +263,7 @@ class TwoLayerIndex:
     def _attach(self, cells: NDArray[np.int64], local: NDArray[np.int64], to_core: bool):
         """Overlay rows of the cores of ``cells``, the times from (to) the RI to (from) them
         (inf where unreachable: such attachments never win) and the index of the cell used."""
-        base = self.overlay.row_base
-        ids = [np.arange(base[c], base[c + 1]) for c in cells.tolist()]
+        ids = [self.overlay.cell_rows(c) for c in cells.tolist()]
         times = [
             (self.tables[c].to_core_s if to_core else self.tables[c].from_core_s)[:, u]
             for c, u in zip(cells.tolist(), local.tolist())
@@ -288,9 +289,8 @@ class TwoLayerIndex:
     def _unroll(self, rows: list[int], start: int, goal: int) -> list[Leg]:
         """Road legs of an overlay path: start -> first core, each intra-cell edge as its
         cell's Step 2 path, each transition a new leg, last core -> goal."""
-        tables, base = self.tables, self.overlay.row_base
-        cells = self.overlay.cell_of(np.asarray(rows)).tolist()
-        local = (np.asarray(rows) - base[cells]).tolist()
+        tables, pool = self.tables, self.overlay.rows
+        cells, local = pool.cell[rows].tolist(), pool.local[rows].tolist()
         legs: list[Leg] = [(cells[0], path_to_core(tables[cells[0]], int(start), local[0]))]
         for a, b, row_a, row_b in zip(cells, cells[1:], local, local[1:]):
             if a == b:
@@ -319,9 +319,7 @@ def build_two_layer(layered: LayeredCells, previous: TwoLayerIndex | None = None
         )
     all_pairs_s = all_pairs_pred = None
     if 0 < overlay.n <= ALL_PAIRS_MAX_NODES:
-        n = overlay.n
-        graph = overlay.graph()[:n, :n]
-        all_pairs_s, all_pairs_pred = dijkstra(graph, return_predecessors=True)
+        all_pairs_s, all_pairs_pred = dijkstra(overlay.graph(), return_predecessors=True)
     return TwoLayerIndex(layered, tables, overlay, all_pairs_s, all_pairs_pred)
 
 

@@ -1,0 +1,108 @@
+"""A* with landmarks (ALT; Goldberg & Harrison 2005), compiled with numba, on the two-layer
+router's overlay (``overlay.Overlay``).
+
+The graph is given per row as a range ``row_start[v]:row_end[v]`` of shared edge arrays
+(``head``, ``time_s``), so an updated overlay can point its changed rows at newly appended
+edges and share every other array with its predecessor. The heuristic of a row v is
+``max(0, max_k potential[k, v] + const[k])`` over the active feasible potentials k, where
+``const[k] = min_j (dst_s[j] - potential[k, dst[j]])``: a consistent lower bound on the time
+from v to the best destination (its cost included), so the search is exact and stops as
+soon as no open row can beat the best destination reached. Per-row scratch arrays are valid
+where ``stamp == epoch`` (no per-query O(rows) initialisation).
+"""
+
+from __future__ import annotations
+
+import heapq
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True, nogil=True)
+def alt_search(
+    row_start,
+    row_end,
+    head,
+    time_s,
+    potential,
+    active,
+    const,
+    src,
+    src_s,
+    dst,
+    dst_s,
+    bound_s,
+    dist,
+    pred,
+    heuristic,
+    stamp,
+    goal_s,
+    goal_j,
+    goal_stamp,
+    epoch,
+):
+    """Fastest path from some src[i] (start cost src_s[i]) to some dst[j] (+ dst_s[j]) faster
+    than ``bound_s``: (time, j, its rows from source to dst[j]); j = -1 when there is none."""
+    for j in range(len(dst)):
+        v = dst[j]
+        if goal_stamp[v] != epoch or dst_s[j] < goal_s[v]:
+            goal_stamp[v] = epoch
+            goal_s[v] = dst_s[j]
+            goal_j[v] = j
+    heap = [(0.0, np.int64(0))]
+    heap.pop()
+    best, best_row = bound_s, -1
+    for i in range(len(src)):
+        v = src[i]
+        if stamp[v] != epoch:
+            stamp[v] = epoch
+            dist[v] = np.inf
+            heuristic[v] = _heuristic(potential, active, const, v)
+        if src_s[i] < dist[v]:
+            dist[v] = src_s[i]
+            pred[v] = -1
+            heapq.heappush(heap, (src_s[i] + heuristic[v], v))
+    while heap:
+        f, v = heapq.heappop(heap)
+        if f >= best:
+            break
+        d = dist[v]
+        if f != d + heuristic[v]:
+            continue  # stale entry
+        if goal_stamp[v] == epoch and d + goal_s[v] < best:
+            best, best_row = d + goal_s[v], v
+        for e in range(row_start[v], row_end[v]):
+            u = head[e]
+            nd = d + time_s[e]
+            if stamp[u] != epoch:
+                stamp[u] = epoch
+                dist[u] = np.inf
+                heuristic[u] = _heuristic(potential, active, const, u)
+            if nd < dist[u]:
+                dist[u] = nd
+                pred[u] = v
+                heapq.heappush(heap, (nd + heuristic[u], u))
+    if best_row < 0:
+        return best, -1, np.zeros(0, np.int64)
+    count, v = 1, best_row
+    while pred[v] >= 0:
+        v = pred[v]
+        count += 1
+    rows = np.empty(count, np.int64)
+    v = best_row
+    for i in range(count - 1, -1, -1):
+        rows[i] = v
+        v = pred[v]
+    return best, goal_j[best_row], rows
+
+
+@njit(cache=True, nogil=True)
+def _heuristic(potential, active, const, v):
+    h = 0.0
+    for k in range(len(active)):
+        if active[k]:
+            value = potential[k, v] + const[k]
+            if value > h:
+                h = value
+    return h
