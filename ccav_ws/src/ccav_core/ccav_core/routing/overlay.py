@@ -36,7 +36,8 @@ if TYPE_CHECKING:
     from ccav_core.routing.two_layer import CellTable
 
 N_LANDMARKS = 8  # landmarks, each giving a "to" and a "from" potential
-POOL_SLACK = 0.25  # spare share of a pool for the blocks and rows of later updates
+POOL_SLACK = 0.25  # spare share of a pool for the blocks and rows of later updates ...
+POOL_MARGIN = 1024  # ... plus this many edges or rows
 FEASIBLE_TOLERANCE = 1e-9  # relative: a reduced cost above -this (1 + |pi|) is feasible
 
 
@@ -80,7 +81,7 @@ class RowPool:
 
 
 def _grown(length: int) -> int:
-    return int(length * (1 + POOL_SLACK)) + 1024
+    return int(length * (1 + POOL_SLACK)) + POOL_MARGIN
 
 
 @dataclass(frozen=True, eq=False)

@@ -287,17 +287,27 @@ class TwoLayerIndex:
         return int(i), int(j), rows[::-1]
 
     def _unroll(self, rows: list[int], start: int, goal: int) -> list[Leg]:
-        """Road legs of an overlay path: start -> first core, each intra-cell edge as its
-        cell's Step 2 path, each transition a new leg, last core -> goal."""
+        """Road legs of an overlay path, one per run of rows in one cell (consecutive runs
+        meet at a transition): start -> the first run's last core, each middle run from its
+        first core to its last, the last run's first core -> goal. A run is driven as the
+        cell's Step 2 path between its ends, by the triangle inequality in the cell no slower
+        than its edges, so as fast (the overlay path is optimal)."""
         tables, pool = self.tables, self.overlay.rows
         cells, local = pool.cell[rows].tolist(), pool.local[rows].tolist()
-        legs: list[Leg] = [(cells[0], path_to_core(tables[cells[0]], int(start), local[0]))]
-        for a, b, row_a, row_b in zip(cells, cells[1:], local, local[1:]):
-            if a == b:
-                legs[-1][1].extend(path_from_core(tables[a], row_a, int(tables[a].cores[row_b])))
+        ends = [i for i in range(1, len(rows)) if cells[i] != cells[i - 1]]
+        runs = list(zip([0, *ends], [e - 1 for e in ends] + [len(rows) - 1]))
+        legs: list[Leg] = []
+        for k, (first, last) in enumerate(runs):
+            table = tables[cells[first]]
+            if k == 0:
+                pieces = path_to_core(table, int(start), local[last])
+                if len(runs) == 1:
+                    pieces += path_from_core(table, local[last], int(goal))
+            elif k == len(runs) - 1:
+                pieces = path_from_core(table, local[first], int(goal))
             else:
-                legs.append((b, []))
-        legs[-1][1].extend(path_from_core(tables[cells[-1]], local[-1], int(goal)))
+                pieces = path_from_core(table, local[first], int(table.cores[local[last]]))
+            legs.append((cells[first], pieces))
         return legs
 
 
