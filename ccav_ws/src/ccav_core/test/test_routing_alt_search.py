@@ -67,7 +67,8 @@ def test_alt_search_is_the_optimum(seed):
     dst = rng.integers(0, n, int(rng.integers(1, 5)))
     dst_s = rng.uniform(0, 3, len(dst))
     bound_s = float(rng.choice([np.inf, 5.0, 20.0]))
-    const = (dst_s[None, :] - potential[:, dst]).min(axis=1)
+    potential = np.ascontiguousarray(potential.T)  # (rows, K)
+    const = (dst_s[None, :] - potential[dst].T).min(axis=1)
     scratch = _scratch(n)
     for epoch in (1, 2):  # a second query on the same scratch arrays gives the same answer
         best, j, rows = alt_search(

@@ -4,8 +4,8 @@ router's overlay (``overlay.Overlay``).
 The graph is given per row as a range ``row_start[v]:row_end[v]`` of shared edge arrays
 (``head``, ``time_s``), so an updated overlay can point its changed rows at newly appended
 edges and share every other array with its predecessor. The heuristic of a row v is
-``max(0, max_k potential[k, v] + const[k])`` over the active feasible potentials k, where
-``const[k] = min_j (dst_s[j] - potential[k, dst[j]])``: a consistent lower bound on the time
+``max(0, max_k potential[v, k] + const[k])`` over the active feasible potentials k, where
+``const[k] = min_j (dst_s[j] - potential[dst[j], k])``: a consistent lower bound on the time
 from v to the best destination (its cost included), so the search is exact and stops as
 soon as no open row can beat the best destination reached. Per-row scratch arrays are valid
 where ``stamp == epoch`` (no per-query O(rows) initialisation).
@@ -102,7 +102,7 @@ def _heuristic(potential, active, const, v):
     h = 0.0
     for k in range(len(active)):
         if active[k]:
-            value = potential[k, v] + const[k]
+            value = potential[v, k] + const[k]
             if value > h:
                 h = value
     return h

@@ -35,7 +35,7 @@ if TYPE_CHECKING:
     from ccav_core.routing.cell_graph import LayeredCells
     from ccav_core.routing.two_layer import CellTable
 
-N_LANDMARKS = 8  # landmarks, each giving a "to" and a "from" potential
+N_LANDMARKS = 16  # landmarks, each giving a "to" and a "from" potential
 POOL_SLACK = 0.25  # spare share of a pool for the blocks and rows of later updates ...
 POOL_MARGIN = 1024  # ... plus this many edges or rows
 FEASIBLE_TOLERANCE = 1e-9  # relative: a reduced cost above -this (1 + |pi|) is feasible
@@ -62,12 +62,13 @@ class EdgePool:
 
 
 class RowPool:
-    """Append-only per-row arrays (cell, row in the cell, potentials) shared like EdgePool."""
+    """Append-only per-row arrays (cell, row in the cell, potentials: (rows, K), a row's K
+    values side by side for the search) shared like EdgePool."""
 
     def __init__(self, cell: NDArray[np.int64], local: NDArray[np.int64], potential_s, used: int):
         self.cell, self.local, self.potential_s, self.used = cell, local, potential_s, used
         # (K,) above every value of each potential: the value of rows that cannot reach it
-        self.top_s = 2 * np.maximum(np.abs(potential_s).max(axis=1, initial=0.0), 1.0)
+        self.top_s = 2 * np.maximum(np.abs(potential_s).max(axis=0, initial=0.0), 1.0)
         self.lock = threading.Lock()
 
     def reserve(self, count: int) -> int | None:
@@ -102,7 +103,7 @@ class Overlay:
     @property
     def potential_s(self) -> NDArray[np.float64]:
         """(K, n) potentials (inactive ones included)."""
-        return self.rows.potential_s[:, : self.n]
+        return self.rows.potential_s[: self.n].T
 
     @property
     def n_edges(self) -> int:
@@ -149,7 +150,7 @@ class Overlay:
         if not len(src) or not len(dst):
             return None
         potential = self.rows.potential_s
-        const = (dst_s[None, :] - potential[:, dst]).min(axis=1)
+        const = (dst_s[None, :] - potential[dst].T).min(axis=1)
         with self.lock:
             scratch, epoch = self._next_epoch()
             _, j, rows = alt_search(
@@ -246,7 +247,7 @@ def build_overlay(layered: LayeredCells, tables: tuple[CellTable, ...]) -> Overl
         row_end,
         EdgePool(_padded(head, _grown(len(head))), _padded(time_s, _grown(len(head))), len(head)),
         RowPool(
-            _padded(cell, _grown(n)), _padded(local, _grown(n)), _padded(potential, _grown(n)), n
+            _padded(cell, _grown(n)), _padded(local, _grown(n)), _padded(potential.T, _grown(n)), n
         ),
         n,
         np.ones(len(potential), dtype=bool),
@@ -254,9 +255,9 @@ def build_overlay(layered: LayeredCells, tables: tuple[CellTable, ...]) -> Overl
 
 
 def _padded(a: NDArray, length: int) -> NDArray:
-    """``a`` with zeros appended along its last axis up to ``length``."""
-    out = np.zeros((*a.shape[:-1], length), dtype=a.dtype)
-    out[..., : a.shape[-1]] = a
+    """``a`` with rows of zeros appended up to ``length`` rows."""
+    out = np.zeros((length, *a.shape[1:]), dtype=a.dtype)
+    out[: len(a)] = a
     return out
 
 
@@ -323,8 +324,8 @@ def update_overlay(
     )
     active = previous.active.copy()
     if len(tail):
-        p_tail = potential[:, tail]
-        raw = time_s[None, :] - p_tail + potential[:, head]
+        p_tail = potential[tail].T
+        raw = time_s[None, :] - p_tail + potential[head].T
         active &= (raw >= -FEASIBLE_TOLERANCE * (1.0 + np.abs(p_tail))).all(axis=1)
     edges, row_start, row_end = previous.edges, previous.row_start, previous.row_end
     offset = edges.append(head, time_s)
@@ -351,7 +352,7 @@ def _larger_rows(rows: RowPool, n: int, extra: int) -> RowPool:
     return RowPool(
         _padded(rows.cell[:n], size),
         _padded(rows.local[:n], size),
-        _padded(rows.potential_s[:, :n], size),
+        _padded(rows.potential_s[:n], size),
         n,
     )
 
@@ -379,7 +380,7 @@ def _potential_of_cell(pool: RowPool, table, block, first: int, count: int) -> N
     tail, head, time_s = block
     rows = np.arange(first, first + count)
     out = (head < first) | (head >= first + count)
-    for k, p in enumerate(pool.potential_s):
+    for k, p in enumerate(pool.potential_s.T):
         exit_s = np.full(count, np.inf)
         np.minimum.at(exit_s, tail[out] - first, p[head[out]] + time_s[out])
         value = (table.core_table_s + exit_s[None, :]).min(axis=1) if count else exit_s
