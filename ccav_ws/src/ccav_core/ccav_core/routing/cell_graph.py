@@ -28,6 +28,7 @@ start (goal) may lie in any cell containing it.
 from __future__ import annotations
 
 import itertools
+import operator
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -666,7 +667,9 @@ def build_layered_cells(
     )
     # Cells taken over from the previous map (the same objects) were checked then.
     old_cells = previous.cell_map.cells if incremental else (None,) * len(cells)
-    new_cells = [i for i, (old, new) in enumerate(zip(old_cells, cells)) if old is not new]
+    new_cells = np.flatnonzero(
+        np.fromiter(map(operator.is_not, old_cells, cells), bool, len(cells))
+    ).tolist()
     if any(cells[i].bs_id != i for i in new_cells):
         raise CellGraphError("cell_map: cells[i].bs_id must equal i")
     if not incremental:

@@ -21,7 +21,7 @@ slower ESM keep it so), else it is deactivated until the next full build.
 from __future__ import annotations
 
 import threading
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -70,6 +70,29 @@ class RowPool:
         # (K,) above every value of each potential: the value of rows that cannot reach it
         self.top_s = 2 * np.maximum(np.abs(potential_s).max(axis=0, initial=0.0), 1.0)
         self.lock = threading.Lock()
+        # The search's per-row scratch arrays (made on first use), shared by every overlay on
+        # this pool: a search holds ``search_lock``.
+        self.search_lock = threading.Lock()
+        self._scratch: tuple = ()
+        self._epoch = 0
+
+    def next_epoch(self) -> tuple[tuple, int]:
+        """The scratch arrays and a fresh epoch (call under ``search_lock``)."""
+        if not self._scratch:
+            size = len(self.cell)
+            self._scratch = (
+                np.empty(size),
+                np.empty(size, np.int64),
+                np.empty(size),
+                np.zeros(size, np.int32),
+                np.empty(size),
+                np.empty(size, np.int64),
+                np.zeros(size, np.int32),
+            )
+        self._epoch += 1
+        if self._epoch >= 2**31 - 1:
+            self._scratch[3][:], self._scratch[6][:], self._epoch = 0, 0, 1
+        return self._scratch, self._epoch
 
     def reserve(self, count: int) -> int | None:
         """First of ``count`` new rows (the caller fills them), None when they do not fit."""
@@ -97,8 +120,6 @@ class Overlay:
     rows: RowPool
     n: int
     active: NDArray[np.bool_]  # (K,) potentials still feasible
-    lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
-    _scratch: list = field(default_factory=list, repr=False)
 
     @property
     def potential_s(self) -> NDArray[np.float64]:
@@ -151,8 +172,8 @@ class Overlay:
             return None
         potential = self.rows.potential_s
         const = (dst_s[None, :] - potential[dst].T).min(axis=1)
-        with self.lock:
-            scratch, epoch = self._next_epoch()
+        with self.rows.search_lock:
+            scratch, epoch = self.rows.next_epoch()
             _, j, rows = alt_search(
                 self.row_start,
                 self.row_end,
@@ -174,29 +195,6 @@ class Overlay:
         first = int(rows[0])
         i = int(src_i[np.flatnonzero(src == first)[np.argmin(src_s[src == first])]])
         return i, int(dst_j[j]), rows.tolist()
-
-    def _next_epoch(self) -> tuple[tuple, int]:
-        """Per-row scratch arrays of the search (made on first use) and a fresh epoch."""
-        if not self._scratch:
-            n = self.n
-            self._scratch[:] = [
-                (
-                    np.empty(n),
-                    np.empty(n, np.int64),
-                    np.empty(n),
-                    np.zeros(n, np.int32),
-                    np.empty(n),
-                    np.empty(n, np.int64),
-                    np.zeros(n, np.int32),
-                ),
-                0,
-            ]
-        scratch, epoch = self._scratch
-        epoch += 1
-        if epoch >= 2**31 - 1:
-            scratch[3][:], scratch[6][:], epoch = 0, 0, 1
-        self._scratch[1] = epoch
-        return scratch, epoch
 
 
 def cell_block(
