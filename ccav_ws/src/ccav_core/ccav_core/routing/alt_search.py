@@ -7,8 +7,11 @@ edges and share every other array with its predecessor. The heuristic of a row v
 ``max(0, max_k potential[v, k] + const[k])`` over the active feasible potentials k, where
 ``const[k] = min_j (dst_s[j] - potential[dst[j], k])``: a consistent lower bound on the time
 from v to the best destination (its cost included), so the search is exact and stops as
-soon as no open row can beat the best destination reached. Per-row scratch arrays are valid
-where ``stamp == epoch`` (no per-query O(rows) initialisation).
+soon as no open row can beat the best destination reached. A row reached by a zero-time edge
+(a transition between cells) is expanded with the row it is reached from instead of going
+through the heap: it has the same key or a larger one, and a row whose distance improves
+later is expanded again, so the result is the same. Per-row scratch arrays are valid where
+``stamp == epoch`` (no per-query O(rows) initialisation).
 """
 
 from __future__ import annotations
@@ -63,26 +66,34 @@ def alt_search(
             dist[v] = src_s[i]
             pred[v] = -1
             heapq.heappush(heap, (src_s[i] + heuristic[v], v))
+    stack = [np.int64(0)]
+    stack.pop()
     while heap:
         f, v = heapq.heappop(heap)
         if f >= best:
             break
-        d = dist[v]
-        if f != d + heuristic[v]:
+        if f != dist[v] + heuristic[v]:
             continue  # stale entry
-        if goal_stamp[v] == epoch and d + goal_s[v] < best:
-            best, best_row = d + goal_s[v], v
-        for e in range(row_start[v], row_end[v]):
-            u = head[e]
-            nd = d + time_s[e]
-            if stamp[u] != epoch:
-                stamp[u] = epoch
-                dist[u] = np.inf
-                heuristic[u] = _heuristic(potential, active, const, u)
-            if nd < dist[u]:
-                dist[u] = nd
-                pred[u] = v
-                heapq.heappush(heap, (nd + heuristic[u], u))
+        stack.append(v)
+        while stack:  # v, then the rows a zero-time edge reaches from it, expanded at once
+            x = stack.pop()
+            d = dist[x]
+            if goal_stamp[x] == epoch and d + goal_s[x] < best:
+                best, best_row = d + goal_s[x], x
+            for e in range(row_start[x], row_end[x]):
+                u = head[e]
+                nd = d + time_s[e]
+                if stamp[u] != epoch:
+                    stamp[u] = epoch
+                    dist[u] = np.inf
+                    heuristic[u] = _heuristic(potential, active, const, u)
+                if nd < dist[u]:
+                    dist[u] = nd
+                    pred[u] = x
+                    if time_s[e] == 0.0:
+                        stack.append(u)
+                    else:
+                        heapq.heappush(heap, (nd + heuristic[u], u))
     if best_row < 0:
         return best, -1, np.zeros(0, np.int64)
     count, v = 1, best_row
