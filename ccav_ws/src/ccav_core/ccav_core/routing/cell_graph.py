@@ -28,7 +28,6 @@ start (goal) may lie in any cell containing it.
 from __future__ import annotations
 
 import itertools
-import operator
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -665,11 +664,9 @@ def build_layered_cells(
     incremental = (
         previous is not None and previous.network is network and len(previous.graphs) == len(cells)
     )
-    # Cells taken over from the previous map (the same objects) were checked then.
+    # Cells equal to the previous map's (the same objects, mostly) were checked then.
     old_cells = previous.cell_map.cells if incremental else (None,) * len(cells)
-    new_cells = np.flatnonzero(
-        np.fromiter(map(operator.is_not, old_cells, cells), bool, len(cells))
-    ).tolist()
+    new_cells = _differing(tuple(old_cells), tuple(cells), 0, len(cells))
     if any(cells[i].bs_id != i for i in new_cells):
         raise CellGraphError("cell_map: cells[i].bs_id must equal i")
     if not incremental:
@@ -683,7 +680,7 @@ def build_layered_cells(
                 tuple(cell_transitions(graphs, c) for c in range(len(cells))),
             )
         )
-    rebuilt = {c for c in new_cells if old_cells[c] != cells[c]}
+    rebuilt = set(new_cells)
     changed_speed = None if same_esm else previous.esm_speeds_mps != esm
     if changed_speed is not None and changed_speed.any():
         run_segments = _concatenate([g.run_segments for g in previous.graphs], np.int64)
@@ -706,6 +703,17 @@ def build_layered_cells(
     return _indexed(
         LayeredCells(network, esm, cell_map, graphs, tuple(transitions), update), previous
     )
+
+
+def _differing(old: tuple, new: tuple, lo: int, hi: int) -> list[int]:
+    """Positions in [lo, hi) where ``old`` and ``new`` differ, by halving: tuple equality
+    skips identical items in C, so unchanged runs cost no Python step per item."""
+    if old[lo:hi] == new[lo:hi]:
+        return []
+    if hi - lo == 1:
+        return [lo]
+    mid = (lo + hi) // 2
+    return _differing(old, new, lo, mid) + _differing(old, new, mid, hi)
 
 
 def _indexed(layered: LayeredCells, previous: LayeredCells | None = None) -> LayeredCells:

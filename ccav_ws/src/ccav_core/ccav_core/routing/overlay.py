@@ -254,8 +254,9 @@ def build_overlay(layered: LayeredCells, tables: tuple[CellTable, ...]) -> Overl
 
 def _padded(a: NDArray, length: int) -> NDArray:
     """``a`` with rows of zeros appended up to ``length`` rows."""
-    out = np.zeros((length, *a.shape[1:]), dtype=a.dtype)
+    out = np.empty((length, *a.shape[1:]), dtype=a.dtype)
     out[: len(a)] = a
+    out[len(a) :] = 0
     return out
 
 
