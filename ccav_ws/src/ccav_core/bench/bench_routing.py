@@ -14,8 +14,9 @@ and 40 Mbit/s, random ESM. Queries are random pairs of RIs inside cells; the fas
 networkx ``dijkstra_path_length`` (stops at the target) and scipy ``dijkstra`` (one source).
 Every query's duration is checked against scipy's (exact to 1e-9 relative).
 
-Also timed: an incremental update after one cell loses coverage of one road (both RSs) and
-after the ESM of one cell's segments changes ("cell tables" is the Step 2 Dijkstras of the
+Also timed: an incremental update after one cell loses coverage of one road (both RSs), for
+each of the ``UPDATE_CELLS`` largest cells that have such a road, and after the ESM of the
+largest one's segments changes ("cell tables" is the Step 2 Dijkstras of the
 rebuilt cells alone; "update" the whole ``update_snapshot``), and the memory of the
 precomputed tables. On Manhattan, two_layer_paper runs too and its differences are counted.
 
@@ -49,6 +50,7 @@ from ccav_core.routing.two_layer import build_cell_table
 GRIDS = {"1e4": (63, 158), "1e5": (200, 500), "1e6": (632, 1581)}  # avenues x streets
 QUERIES = {"manhattan": 1000, "drt": 1000, "1e4": 200, "1e5": 50, "1e6": 20}
 BS_PER_RI = 21 / 561
+UPDATE_CELLS = 10  # one-cell coverage changes timed per size
 REL = 1e-9
 
 
@@ -103,16 +105,21 @@ def oracle_csr(snapshot: RoutingSnapshot, index: int) -> tuple[csr_array, int]:
     ), total
 
 
-def drop_one_road(cell_map: CellMap, cell_id: int, network) -> CellMap:
+def drop_one_road(cell_map: CellMap, cell_id: int, network) -> CellMap | None:
     """The map with one road (both RSs) of ``cell_id`` no longer covered: a whole RS of the cell
-    whose RIs are not core nodes."""
+    whose RIs are not core nodes (None when the cell has none)."""
     cell = cell_map.cells[cell_id]
     core_ris = {q.intersection_id for q in cell.core_nodes}
     seg = next(
-        s
-        for s in sorted(cell.full_segments)
-        if network.segment_from[s] not in core_ris and network.segment_to[s] not in core_ris
+        (
+            s
+            for s in sorted(cell.full_segments)
+            if network.segment_from[s] not in core_ris and network.segment_to[s] not in core_ris
+        ),
+        None,
     )
+    if seg is None:
+        return None
     gone = {seg, int(network.segment_reverse[seg])}  # -1 (no reverse RS) removes nothing
     changed = dataclasses.replace(
         cell,
@@ -144,7 +151,7 @@ def run(
     print(
         f"[{name}] {network.n_intersections} RIs, {network.n_segments} RSs, {len(prepared.cell_map.cells)} cells "
         f"at {gamma:g} Mbit/s ({cores:.1f} core nodes/cell); overlay {overlay.n} core rows, {overlay.n_edges} edges"
-        f"{', all-pairs cached' if prepared.index.all_pairs_s is not None else ''}; snapshot build {build_s:.2f} s "
+        f"; snapshot build {build_s:.2f} s "
         f"({len(maps)} map(s)); tables {snapshot.tables_nbytes / 2**20:.1f} MiB"
     )
     began = time.perf_counter()
@@ -241,24 +248,36 @@ def update_timings(
     gamma: float,
 ) -> None:
     cell_map = maps[index]
-    cell_id = max(range(len(cell_map.cells)), key=lambda c: len(cell_map.cells[c].full_segments))
-    changed = drop_one_road(cell_map, cell_id, network)
-    new_maps = [changed if i == index else m for i, m in enumerate(maps)]
-    began = time.perf_counter()
-    updated = update_snapshot(snapshot, cell_maps=new_maps)
-    update_s = time.perf_counter() - began
+    by_size = sorted(
+        range(len(cell_map.cells)), key=lambda c: -len(cell_map.cells[c].full_segments)
+    )
+    update_s, first_ms, timed = [], [], []
+    for cell_id in by_size:  # one change at a time, each from the same snapshot
+        changed = drop_one_road(cell_map, cell_id, network)
+        if changed is None:
+            continue
+        if len(timed) == UPDATE_CELLS:
+            break
+        timed.append(cell_id)
+        new_maps = [changed if i == index else m for i, m in enumerate(maps)]
+        began = time.perf_counter()
+        updated = update_snapshot(snapshot, cell_maps=new_maps)
+        update_s.append(time.perf_counter() - began)
+        first_ms.append(first_route_ms(updated, queries, gamma))
     old_tables, new_tables = snapshot.maps[index].index.tables, updated.maps[index].index.tables
     rebuilt = [c for c in range(len(new_tables)) if new_tables[c] is not old_tables[c]]
     began = time.perf_counter()
     for c in rebuilt:
         build_cell_table(new_tables[c].graph)
     tables_s = time.perf_counter() - began
-    first_ms = first_route_ms(updated, queries, gamma)
     print(
-        f"[{name}] coverage change (cell {cell_id} loses one road): cells rebuilt {rebuilt}, cell tables "
-        f"{tables_s * 1e3:.2f} ms, update {update_s * 1e3:.1f} ms (full build {build_s:.2f} s, ratio "
-        f"{update_s / build_s:.4f}); slowest of the first {len(queries)} routes on it {first_ms:.1f} ms"
+        f"[{name}] coverage change (one of the {len(update_s)} largest cells loses one road; last: cell "
+        f"{timed[-1]}, cells rebuilt {rebuilt}, cell tables {tables_s * 1e3:.2f} ms): update p50 "
+        f"{np.median(update_s) * 1e3:.1f} ms, max {max(update_s) * 1e3:.1f} ms (full build {build_s:.2f} s, ratio "
+        f"{np.median(update_s) / build_s:.5f}); slowest of the first {len(queries)} routes on it: p50 "
+        f"{np.median(first_ms):.1f} ms, max {max(first_ms):.1f} ms"
     )
+    cell_id = timed[0]
     slower = esm.copy()
     segments = sorted(cell_map.cells[cell_id].full_segments)
     slower[segments] *= 0.5

@@ -9,7 +9,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scipy.sparse import csr_array
 from scipy.sparse.csgraph import dijkstra
-from test_routing_overlay import assert_oracle, no_all_pairs  # noqa: F401 (fixture)
+from test_routing_overlay import assert_oracle
 from test_routing_two_layer import _assert_same_index
 
 from ccav_core.cells.disc_cells import disc_cell_map

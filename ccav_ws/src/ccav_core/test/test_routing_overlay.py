@@ -1,5 +1,5 @@
-"""The overlay search (ALT with landmark potentials, ``routing.overlay``) is exact: with the
-all-pairs cache off, two_layer equals the oracle on random grids and turn-restricted SUMO
+"""The overlay search (ALT with landmark potentials, ``routing.overlay``) is exact: two_layer
+equals the oracle on random grids and turn-restricted SUMO
 networks, also after incremental updates (which equal a full rebuild and keep only feasible
 potentials); slower roads keep every potential."""
 
@@ -14,21 +14,14 @@ from test_routing_two_layer import _assert_same_index, cases, same_time
 
 from ccav_core.cells.disc_cells import disc_cell_map
 from ccav_core.model.roadnet import manhattan_grid
-from ccav_core.routing import two_layer
 from ccav_core.routing.facade import build_snapshot, route, update_snapshot
 from ccav_core.routing.oracle import oracle_graph, oracle_route
-
-
-@pytest.fixture(autouse=True)
-def no_all_pairs(monkeypatch):
-    monkeypatch.setattr(two_layer, "ALL_PAIRS_MAX_NODES", 0)
 
 
 def assert_oracle(snapshot, queries) -> int:
     """two_layer equals the oracle on every query of every map; returns the routes found."""
     found = 0
     for prepared in snapshot.maps:
-        assert prepared.index.all_pairs_s is None
         graph = oracle_graph(prepared.layered)
         for start, goal in queries:
             if start == goal:

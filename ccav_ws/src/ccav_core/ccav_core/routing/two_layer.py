@@ -20,8 +20,6 @@ segment has its segment's one direction. The source attaches at the start RI's f
 destination at every state of the goal RI. Every table, overlay edge and route is therefore a
 walk of allowed moves, and the optimum is the turn-aware one (checked against the oracle).
 
-Overlays of at most ``ALL_PAIRS_MAX_NODES`` rows (e.g. the paper's Manhattan scenario) keep the
-overlay Dijkstra from every row (all pairs), so a query is a min-plus product of small arrays.
 When a cell or the ESM of its segments changes, only that cell's table is recomputed and only
 its overlay block and its neighbours' are replaced (``build_two_layer(layered, previous)``;
 the new overlay shares the unchanged edges and rows with the previous one, no array of
@@ -46,7 +44,6 @@ from ccav_core.routing.overlay import Overlay, build_overlay, update_overlay
 if TYPE_CHECKING:
     from ccav_core.routing.facade import MapRouting, RoutingSnapshot
 
-ALL_PAIRS_MAX_NODES = 1024  # overlays up to this size cache all-pairs results (<= 12 MB)
 SPLIT_TOLERANCE = 1e-12  # relative: T[i,k] + T[k,j] <= T[i,j] (1 + this) splits edge i -> j
 
 
@@ -209,21 +206,16 @@ def path_in_cell(table: CellTable, start: int, goal: int) -> tuple[float, list[i
 class TwoLayerIndex:
     """The precomputed two-layer structure of one cell map: a CellTable per cell and the
     overlay on their core rows (``overlay.Overlay``: row ``row_first[c] + i`` is core row i of
-    cell c), with all-pairs results when it is small."""
+    cell c)."""
 
     layered: LayeredCells
     tables: tuple[CellTable, ...]
     overlay: Overlay
-    all_pairs_s: NDArray[np.float64] | None
-    all_pairs_pred: NDArray[np.int32] | None
 
     @property
     def nbytes(self) -> int:
-        """Memory of the precomputed tables, overlay and all-pairs cache."""
-        extra = (
-            0 if self.all_pairs_s is None else self.all_pairs_s.nbytes + self.all_pairs_pred.nbytes
-        )
-        return sum(t.nbytes for t in self.tables) + self.overlay.nbytes + extra
+        """Memory of the precomputed tables and the overlay."""
+        return sum(t.nbytes for t in self.tables) + self.overlay.nbytes
 
     @cached_property
     def cell_pairs(self) -> dict[tuple[int, int], tuple[NDArray[np.int64], NDArray[np.int64]]]:
@@ -254,7 +246,9 @@ class TwoLayerIndex:
                         best_s, best_legs = time_s, [(c, pieces)]
         src, src_s, src_at = self._attach(s_cells, s_local, to_core=True)
         dst, dst_s, dst_at = self._attach(g_cells, g_local, to_core=False)
-        found = self._search(src, src_s, dst, dst_s, best_s) if len(src) and len(dst) else None
+        found = (
+            self.overlay.search(src, src_s, dst, dst_s, best_s) if len(src) and len(dst) else None
+        )
         if found is not None:
             i, j, rows = found
             best_legs = self._unroll(rows, s_local[src_at[i]], g_local[dst_at[j]])
@@ -270,21 +264,6 @@ class TwoLayerIndex:
         ]
         at = np.repeat(np.arange(len(cells)), [len(i) for i in ids])
         return np.concatenate(ids), np.concatenate(times), at
-
-    def _search(self, src, src_s, dst, dst_s, bound_s: float) -> tuple[int, int, list[int]] | None:
-        """Overlay search from the attached source to the attached destination, faster than
-        ``bound_s``: (source attachment, destination attachment, overlay rows), else None."""
-        if self.all_pairs_s is None:
-            return self.overlay.search(src, src_s, dst, dst_s, bound_s)
-        total = src_s[:, None] + self.all_pairs_s[src][:, dst] + dst_s[None, :]
-        i, j = np.unravel_index(np.argmin(total), total.shape)
-        if not total[i, j] < bound_s:
-            return None
-        pred = self.all_pairs_pred[src[i]]
-        rows = [int(dst[j])]
-        while rows[-1] != src[i]:
-            rows.append(int(pred[rows[-1]]))
-        return int(i), int(j), rows[::-1]
 
     def _unroll(self, rows: list[int], start: int, goal: int) -> list[Leg]:
         """Road legs of an overlay path, one per run of rows in one cell (consecutive runs
@@ -319,6 +298,8 @@ def build_two_layer(layered: LayeredCells, previous: TwoLayerIndex | None = None
     if previous is None or update is None or update.parent is not previous.layered.serial:
         tables = tuple(build_cell_table(g) for g in layered.graphs)
         overlay = build_overlay(layered, tables)
+    elif not update.affected:  # nothing changed on this map
+        tables, overlay = previous.tables, previous.overlay
     else:
         changed = list(previous.tables)
         for c in update.rebuilt:
@@ -327,10 +308,7 @@ def build_two_layer(layered: LayeredCells, previous: TwoLayerIndex | None = None
         overlay = update_overlay(
             previous.overlay, previous.tables, layered, tables, update.rebuilt, update.affected
         )
-    all_pairs_s = all_pairs_pred = None
-    if 0 < overlay.n <= ALL_PAIRS_MAX_NODES:
-        all_pairs_s, all_pairs_pred = dijkstra(overlay.graph(), return_predecessors=True)
-    return TwoLayerIndex(layered, tables, overlay, all_pairs_s, all_pairs_pred)
+    return TwoLayerIndex(layered, tables, overlay)
 
 
 class TwoLayer:
