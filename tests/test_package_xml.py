@@ -44,6 +44,7 @@ IMPORT_KEYS = {
     "numpy": "python3-numpy",
     "scipy": "python3-scipy",
     "networkx": "python3-networkx",
+    "numba": "python3-numba",
     "matplotlib": "python3-matplotlib",
     "yaml": "python3-yaml",
     "tqdm": "python3-tqdm",

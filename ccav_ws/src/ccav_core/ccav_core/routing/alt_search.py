@@ -117,3 +117,15 @@ def _heuristic(potential, active, const, v):
             if value > h:
                 h = value
     return h
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) the search for the overlay's array types, so the
+    first route does not pay for it: a query on a one-row graph."""
+    one, none = np.zeros(1, np.int64), np.zeros(0, np.int64)
+    alt_search(
+        one, one, none, np.zeros(0), np.zeros((1, 1)), np.ones(1, np.bool_), np.zeros(1),
+        one, np.zeros(1), one, np.zeros(1), np.inf,
+        np.empty(1), np.empty(1, np.int64), np.empty(1), np.zeros(1, np.int32),
+        np.empty(1), np.empty(1, np.int64), np.zeros(1, np.int32), 1,
+    )  # fmt: skip

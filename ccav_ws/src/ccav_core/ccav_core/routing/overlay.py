@@ -29,7 +29,7 @@ from numpy.typing import NDArray
 from scipy.sparse import csr_array
 from scipy.sparse.csgraph import dijkstra
 
-from ccav_core.routing.alt_search import alt_search
+from ccav_core.routing.alt_search import alt_search, warm_up
 
 if TYPE_CHECKING:
     from ccav_core.routing.cell_graph import LayeredCells
@@ -221,6 +221,7 @@ def cell_block(
 
 def build_overlay(layered: LayeredCells, tables: tuple[CellTable, ...]) -> Overlay:
     """The overlay of all cells, with freshly chosen landmarks."""
+    warm_up()
     k = len(tables)
     row_count = np.array([len(t.cores) for t in tables], dtype=np.int64)
     row_first = np.cumsum(row_count) - row_count
