@@ -1,5 +1,5 @@
-"""The overlay search (ALT with landmark potentials, ``routing.overlay``) is exact: with the
-all-pairs cache off, two_layer equals the oracle on random grids and turn-restricted SUMO
+"""The overlay search (ALT with landmark potentials, ``routing.overlay``) is exact: two_layer
+equals the oracle on random grids and turn-restricted SUMO
 networks, also after incremental updates (which equal a full rebuild and keep only feasible
 potentials); slower roads keep every potential."""
 
@@ -14,21 +14,14 @@ from test_routing_two_layer import _assert_same_index, cases, same_time
 
 from ccav_core.cells.disc_cells import disc_cell_map
 from ccav_core.model.roadnet import manhattan_grid
-from ccav_core.routing import two_layer
 from ccav_core.routing.facade import build_snapshot, route, update_snapshot
 from ccav_core.routing.oracle import oracle_graph, oracle_route
-
-
-@pytest.fixture(autouse=True)
-def no_all_pairs(monkeypatch):
-    monkeypatch.setattr(two_layer, "ALL_PAIRS_MAX_NODES", 0)
 
 
 def assert_oracle(snapshot, queries) -> int:
     """two_layer equals the oracle on every query of every map; returns the routes found."""
     found = 0
     for prepared in snapshot.maps:
-        assert prepared.index.all_pairs_s is None
         graph = oracle_graph(prepared.layered)
         for start, goal in queries:
             if start == goal:
@@ -98,7 +91,7 @@ def test_incremental_updates_equal_a_rebuild_and_stay_exact(seed, changes):
     queries = rng.integers(0, network.n_intersections, size=(25, 2)).tolist()
     for change in changes:
         cell = int(rng.integers(7))
-        potentials = snapshot.maps[0].index.overlay.potential_s
+        active = snapshot.maps[0].index.overlay.active.sum()
         if change in ("shrink", "grow", "move"):
             if change == "move":
                 bs_xy[cell] += rng.uniform(-60, 60, 2)
@@ -112,9 +105,7 @@ def test_incremental_updates_equal_a_rebuild_and_stay_exact(seed, changes):
             snapshot = update_snapshot(snapshot, esm_speeds_mps=esm)
         overlay = snapshot.maps[0].index.overlay
         if change == "slower":  # slower roads never make a potential infeasible
-            assert (np.abs(overlay.potential_s).sum(axis=1) > 0).sum() >= (
-                np.abs(potentials).sum(axis=1) > 0
-            ).sum()
+            assert overlay.active.sum() >= active
         rebuilt = build_snapshot(network, esm, [disc_cell_map(network, bs_xy, radius)])
         _assert_same_index(snapshot, rebuilt)
         assert_oracle(snapshot, queries)

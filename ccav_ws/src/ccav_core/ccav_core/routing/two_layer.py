@@ -8,10 +8,10 @@ are core rows, one per (cell, core node); its edges are the finite core-to-core 
 cell, except those a third core node of the same cell already splits (T[i,k] + T[k,j] = T[i,j],
 to 1e-12 relative), which change no distance, and the zero-cost transitions between cells. A
 query attaches the source to the core rows of its cells and the destination to those of its
-cells (table look-ups), then searches the overlay from a virtual source (A* with landmarks on
-reduced costs, scipy.sparse.csgraph); the direct route inside a cell holding both ends is the
-other candidate. This replaces Steps 1 and 3 (enumerating top-layer paths, DP along each) by
-one shortest-path search, exact also for routes that enter a cell more than once.
+cells (table look-ups), then searches the overlay (A* with landmarks, ``alt_search``); the
+direct route inside a cell holding both ends is the other candidate. This replaces Steps 1
+and 3 (enumerating top-layer paths, DP along each) by one shortest-path search, exact also for
+routes that enter a cell more than once.
 
 Turn rules need nothing extra here: the cell graphs are turn-expanded (``cell_graph``), so a
 core RI is one core node per turn state (the direction a vehicle arrived from and hence the
@@ -20,10 +20,10 @@ segment has its segment's one direction. The source attaches at the start RI's f
 destination at every state of the goal RI. Every table, overlay edge and route is therefore a
 walk of allowed moves, and the optimum is the turn-aware one (checked against the oracle).
 
-Overlays of at most ``ALL_PAIRS_MAX_NODES`` rows (e.g. the paper's Manhattan scenario) keep the
-overlay Dijkstra from every row (all pairs), so a query is a min-plus product of small arrays.
 When a cell or the ESM of its segments changes, only that cell's table is recomputed and only
-its overlay block and its neighbours' are replaced (``build_two_layer(layered, previous)``).
+its overlay block and its neighbours' are replaced (``build_two_layer(layered, previous)``;
+the new overlay shares the unchanged edges and rows with the previous one, no array of
+edges is copied).
 """
 
 from __future__ import annotations
@@ -44,7 +44,6 @@ from ccav_core.routing.overlay import Overlay, build_overlay, update_overlay
 if TYPE_CHECKING:
     from ccav_core.routing.facade import MapRouting, RoutingSnapshot
 
-ALL_PAIRS_MAX_NODES = 1024  # overlays up to this size cache all-pairs results (<= 12 MB)
 SPLIT_TOLERANCE = 1e-12  # relative: T[i,k] + T[k,j] <= T[i,j] (1 + this) splits edge i -> j
 
 
@@ -206,22 +205,17 @@ def path_in_cell(table: CellTable, start: int, goal: int) -> tuple[float, list[i
 @dataclass(frozen=True, eq=False)
 class TwoLayerIndex:
     """The precomputed two-layer structure of one cell map: a CellTable per cell and the
-    overlay on their core rows (``overlay.Overlay``: row ``row_base[c] + i`` is core row i of
-    cell c), with all-pairs results when it is small."""
+    overlay on their core rows (``overlay.Overlay``: row ``row_first[c] + i`` is core row i of
+    cell c)."""
 
     layered: LayeredCells
     tables: tuple[CellTable, ...]
     overlay: Overlay
-    all_pairs_s: NDArray[np.float64] | None
-    all_pairs_pred: NDArray[np.int32] | None
 
     @property
     def nbytes(self) -> int:
-        """Memory of the precomputed tables, overlay and all-pairs cache."""
-        extra = (
-            0 if self.all_pairs_s is None else self.all_pairs_s.nbytes + self.all_pairs_pred.nbytes
-        )
-        return sum(t.nbytes for t in self.tables) + self.overlay.nbytes + extra
+        """Memory of the precomputed tables and the overlay."""
+        return sum(t.nbytes for t in self.tables) + self.overlay.nbytes
 
     @cached_property
     def cell_pairs(self) -> dict[tuple[int, int], tuple[NDArray[np.int64], NDArray[np.int64]]]:
@@ -252,7 +246,9 @@ class TwoLayerIndex:
                         best_s, best_legs = time_s, [(c, pieces)]
         src, src_s, src_at = self._attach(s_cells, s_local, to_core=True)
         dst, dst_s, dst_at = self._attach(g_cells, g_local, to_core=False)
-        found = self._search(src, src_s, dst, dst_s, best_s) if len(src) and len(dst) else None
+        found = (
+            self.overlay.search(src, src_s, dst, dst_s, best_s) if len(src) and len(dst) else None
+        )
         if found is not None:
             i, j, rows = found
             best_legs = self._unroll(rows, s_local[src_at[i]], g_local[dst_at[j]])
@@ -261,8 +257,7 @@ class TwoLayerIndex:
     def _attach(self, cells: NDArray[np.int64], local: NDArray[np.int64], to_core: bool):
         """Overlay rows of the cores of ``cells``, the times from (to) the RI to (from) them
         (inf where unreachable: such attachments never win) and the index of the cell used."""
-        base = self.overlay.row_base
-        ids = [np.arange(base[c], base[c + 1]) for c in cells.tolist()]
+        ids = [self.overlay.cell_rows(c) for c in cells.tolist()]
         times = [
             (self.tables[c].to_core_s if to_core else self.tables[c].from_core_s)[:, u]
             for c, u in zip(cells.tolist(), local.tolist())
@@ -270,34 +265,28 @@ class TwoLayerIndex:
         at = np.repeat(np.arange(len(cells)), [len(i) for i in ids])
         return np.concatenate(ids), np.concatenate(times), at
 
-    def _search(self, src, src_s, dst, dst_s, bound_s: float) -> tuple[int, int, list[int]] | None:
-        """Overlay search from the attached source to the attached destination, faster than
-        ``bound_s``: (source attachment, destination attachment, overlay rows), else None."""
-        if self.all_pairs_s is None:
-            return self.overlay.search(src, src_s, dst, dst_s, bound_s)
-        total = src_s[:, None] + self.all_pairs_s[src][:, dst] + dst_s[None, :]
-        i, j = np.unravel_index(np.argmin(total), total.shape)
-        if not total[i, j] < bound_s:
-            return None
-        pred = self.all_pairs_pred[src[i]]
-        rows = [int(dst[j])]
-        while rows[-1] != src[i]:
-            rows.append(int(pred[rows[-1]]))
-        return int(i), int(j), rows[::-1]
-
     def _unroll(self, rows: list[int], start: int, goal: int) -> list[Leg]:
-        """Road legs of an overlay path: start -> first core, each intra-cell edge as its
-        cell's Step 2 path, each transition a new leg, last core -> goal."""
-        tables, base = self.tables, self.overlay.row_base
-        cells = self.overlay.cell_of(np.asarray(rows)).tolist()
-        local = (np.asarray(rows) - base[cells]).tolist()
-        legs: list[Leg] = [(cells[0], path_to_core(tables[cells[0]], int(start), local[0]))]
-        for a, b, row_a, row_b in zip(cells, cells[1:], local, local[1:]):
-            if a == b:
-                legs[-1][1].extend(path_from_core(tables[a], row_a, int(tables[a].cores[row_b])))
+        """Road legs of an overlay path, one per run of rows in one cell (consecutive runs
+        meet at a transition): start -> the first run's last core, each middle run from its
+        first core to its last, the last run's first core -> goal. A run is driven as the
+        cell's Step 2 path between its ends, by the triangle inequality in the cell no slower
+        than its edges, so as fast (the overlay path is optimal)."""
+        tables, pool = self.tables, self.overlay.rows
+        cells, local = pool.cell[rows].tolist(), pool.local[rows].tolist()
+        ends = [i for i in range(1, len(rows)) if cells[i] != cells[i - 1]]
+        runs = list(zip([0, *ends], [e - 1 for e in ends] + [len(rows) - 1]))
+        legs: list[Leg] = []
+        for k, (first, last) in enumerate(runs):
+            table = tables[cells[first]]
+            if k == 0:
+                pieces = path_to_core(table, int(start), local[last])
+                if len(runs) == 1:
+                    pieces += path_from_core(table, local[last], int(goal))
+            elif k == len(runs) - 1:
+                pieces = path_from_core(table, local[first], int(goal))
             else:
-                legs.append((b, []))
-        legs[-1][1].extend(path_from_core(tables[cells[-1]], local[-1], int(goal)))
+                pieces = path_from_core(table, local[first], int(table.cores[local[last]]))
+            legs.append((cells[first], pieces))
         return legs
 
 
@@ -309,6 +298,8 @@ def build_two_layer(layered: LayeredCells, previous: TwoLayerIndex | None = None
     if previous is None or update is None or update.parent is not previous.layered.serial:
         tables = tuple(build_cell_table(g) for g in layered.graphs)
         overlay = build_overlay(layered, tables)
+    elif not update.affected:  # nothing changed on this map
+        tables, overlay = previous.tables, previous.overlay
     else:
         changed = list(previous.tables)
         for c in update.rebuilt:
@@ -317,12 +308,7 @@ def build_two_layer(layered: LayeredCells, previous: TwoLayerIndex | None = None
         overlay = update_overlay(
             previous.overlay, previous.tables, layered, tables, update.rebuilt, update.affected
         )
-    all_pairs_s = all_pairs_pred = None
-    if 0 < overlay.n <= ALL_PAIRS_MAX_NODES:
-        n = overlay.n
-        graph = overlay.graph()[:n, :n]
-        all_pairs_s, all_pairs_pred = dijkstra(graph, return_predecessors=True)
-    return TwoLayerIndex(layered, tables, overlay, all_pairs_s, all_pairs_pred)
+    return TwoLayerIndex(layered, tables, overlay)
 
 
 class TwoLayer:
