@@ -27,10 +27,14 @@ start (goal) may lie in any cell containing it.
 
 from __future__ import annotations
 
+import ctypes
 import itertools
-from collections.abc import Sequence
+import operator
+import platform
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import Generic, TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -508,8 +512,8 @@ class LayeredCells:
     network: RoadNetwork
     esm_speeds_mps: NDArray[np.float64]
     cell_map: CellMap
-    graphs: tuple[CellGraph, ...]
-    transitions: tuple[NDArray[np.int64], ...]
+    graphs: Chunked[CellGraph]
+    transitions: Chunked[NDArray[np.int64]]
     update: LayeredUpdate | None = None
     serial: int = field(default_factory=lambda: next(_SERIALS))
 
@@ -653,7 +657,8 @@ def build_layered_cells(
 ) -> LayeredCells:
     """The expansion of ``cell_map`` at ``esm_speeds_mps``. With ``previous`` (same network,
     same number of cells), only cells whose GammaCell changed or whose segments' ESM speeds
-    changed are rebuilt, and only their transitions and their neighbours' are recomputed."""
+    changed are rebuilt, and only their transitions and their neighbours' are recomputed; the
+    cost is that of those cells (``changed_items``, ``Chunked``), not of the cell count."""
     same_esm = previous is not None and esm_speeds_mps is previous.esm_speeds_mps
     esm = (
         previous.esm_speeds_mps
@@ -665,21 +670,17 @@ def build_layered_cells(
         previous is not None and previous.network is network and len(previous.graphs) == len(cells)
     )
     # Cells equal to the previous map's (the same objects, mostly) were checked then.
-    old_cells = previous.cell_map.cells if incremental else (None,) * len(cells)
-    new_cells = _differing(tuple(old_cells), tuple(cells), 0, len(cells))
+    new_cells = (
+        changed_items(tuple(previous.cell_map.cells), tuple(cells))
+        if incremental
+        else range(len(cells))
+    )
     if any(cells[i].bs_id != i for i in new_cells):
         raise CellGraphError("cell_map: cells[i].bs_id must equal i")
     if not incremental:
-        graphs = build_cell_graphs(network, esm, cells)
-        return _indexed(
-            LayeredCells(
-                network,
-                esm,
-                cell_map,
-                graphs,
-                tuple(cell_transitions(graphs, c) for c in range(len(cells))),
-            )
-        )
+        graphs = Chunked(build_cell_graphs(network, esm, cells))
+        transitions = Chunked(cell_transitions(graphs, c) for c in range(len(cells)))
+        return _indexed(LayeredCells(network, esm, cell_map, graphs, transitions))
     rebuilt = set(new_cells)
     changed_speed = None if same_esm else previous.esm_speeds_mps != esm
     if changed_speed is not None and changed_speed.any():
@@ -687,33 +688,103 @@ def build_layered_cells(
         run_cell = np.repeat(np.arange(len(cells)), [len(g.run_segments) for g in previous.graphs])
         rebuilt.update(np.unique(run_cell[changed_speed[run_segments]]).tolist())
     rebuilt = sorted(rebuilt)
-    graphs = list(previous.graphs)
-    for c, graph in zip(rebuilt, build_cell_graphs(network, esm, [cells[c] for c in rebuilt])):
-        graphs[c] = graph
-    graphs = tuple(graphs)
+    graphs = previous.graphs.replaced(
+        dict(zip(rebuilt, build_cell_graphs(network, esm, [cells[c] for c in rebuilt])))
+    )
     affected = set(rebuilt)
     for c in rebuilt:
         affected.update(previous.graphs[c].core_entry_neighbour.tolist())
         affected.update(graphs[c].core_entry_neighbour.tolist())
-    transitions = list(previous.transitions)
     affected = tuple(sorted(a for a in affected if 0 <= a < len(cells)))
-    for c in affected:
-        transitions[c] = cell_transitions(graphs, c)
+    transitions = previous.transitions.replaced({c: cell_transitions(graphs, c) for c in affected})
     update = LayeredUpdate(previous.serial, tuple(rebuilt), affected)
-    return _indexed(
-        LayeredCells(network, esm, cell_map, graphs, tuple(transitions), update), previous
-    )
+    return _indexed(LayeredCells(network, esm, cell_map, graphs, transitions, update), previous)
 
 
-def _differing(old: tuple, new: tuple, lo: int, hi: int) -> list[int]:
-    """Positions in [lo, hi) where ``old`` and ``new`` differ, by halving: tuple equality
-    skips identical items in C, so unchanged runs cost no Python step per item."""
-    if old[lo:hi] == new[lo:hi]:
+T = TypeVar("T")
+CHUNK_BITS = 8  # Chunked: 2**CHUNK_BITS items per chunk
+
+
+class Chunked(Sequence[T], Generic[T]):
+    """An immutable sequence stored as a tuple of chunks of 2**CHUNK_BITS items. ``replaced``
+    copies only the chunks it changes and shares the others, so updating a few of 10^4-10^5
+    per-cell objects costs those chunks: a tuple copy would write every item's reference
+    count (a cache miss per cell object)."""
+
+    __slots__ = ("_chunks", "_length")
+
+    def __init__(self, items: Iterable[T] = ()):
+        items = tuple(items)
+        size = 1 << CHUNK_BITS
+        self._chunks = tuple(items[i : i + size] for i in range(0, len(items), size))
+        self._length = len(items)
+
+    def __len__(self) -> int:
+        return self._length
+
+    def __getitem__(self, index):
+        if isinstance(index, slice):
+            return tuple(self)[index]
+        index = operator.index(index)
+        if index < 0:
+            index += self._length
+        if not 0 <= index < self._length:
+            raise IndexError("Chunked index out of range")
+        return self._chunks[index >> CHUNK_BITS][index & ((1 << CHUNK_BITS) - 1)]
+
+    def __iter__(self) -> Iterator[T]:
+        return itertools.chain.from_iterable(self._chunks)
+
+    def __repr__(self) -> str:
+        return f"Chunked(<{self._length} items>)"
+
+    def replaced(self, items: Mapping[int, T]) -> Chunked[T]:
+        """A copy with ``items[i]`` at position i (0 <= i < len), sharing untouched chunks."""
+        chunks = list(self._chunks)
+        edited: dict[int, list] = {}
+        for index, item in items.items():
+            if not 0 <= index < self._length:
+                raise IndexError("Chunked index out of range")
+            chunk = index >> CHUNK_BITS
+            if chunk not in edited:
+                edited[chunk] = list(chunks[chunk])
+            edited[chunk][index & ((1 << CHUNK_BITS) - 1)] = item
+        for chunk, values in edited.items():
+            chunks[chunk] = tuple(values)
+        copy = Chunked.__new__(Chunked)
+        copy._chunks, copy._length = tuple(chunks), self._length
+        return copy
+
+
+def _tuple_addresses(items: tuple) -> NDArray[np.uintp]:
+    """The items' addresses (CPython's ``id``), read from the tuple's own item array: no item
+    is touched (iterating writes each item's reference count)."""
+    array = (ctypes.c_size_t * len(items)).from_address(id(items) + tuple.__basicsize__)
+    return np.ctypeslib.as_array(array) if len(items) else np.zeros(0, np.uintp)
+
+
+def _reads_tuple_addresses() -> bool:
+    """Whether ``_tuple_addresses`` reads this interpreter's tuples right (CPython layout)."""
+    if platform.python_implementation() != "CPython":
+        return False
+    probe = tuple(object() for _ in range(3))
+    return _tuple_addresses(probe).tolist() == [id(item) for item in probe]
+
+
+_TUPLE_ADDRESSES = _reads_tuple_addresses()
+
+
+def changed_items(old: tuple, new: tuple) -> list[int]:
+    """Positions where two tuples of equal length hold unequal items. Candidates are the
+    positions holding different objects, found by comparing the tuples' item addresses in
+    bulk (on CPython; elsewhere every position); only those items are compared by value."""
+    if old is new:
         return []
-    if hi - lo == 1:
-        return [lo]
-    mid = (lo + hi) // 2
-    return _differing(old, new, lo, mid) + _differing(old, new, mid, hi)
+    if _TUPLE_ADDRESSES:
+        candidates = np.flatnonzero(_tuple_addresses(old) != _tuple_addresses(new)).tolist()
+    else:
+        candidates = range(len(new))
+    return [i for i in candidates if old[i] is not new[i] and old[i] != new[i]]
 
 
 def _indexed(layered: LayeredCells, previous: LayeredCells | None = None) -> LayeredCells:

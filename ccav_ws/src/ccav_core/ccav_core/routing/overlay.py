@@ -21,6 +21,7 @@ slower ESM keep it so), else it is deactivated until the next full build.
 from __future__ import annotations
 
 import threading
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -201,7 +202,7 @@ def cell_block(
     c: int,
     table: CellTable,
     transitions: NDArray[np.int64],
-    tables: tuple[CellTable, ...],
+    tables: Sequence[CellTable],
     row_first: NDArray[np.int64],
 ) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]]:
     """(tail, head, time) of the edges leaving cell c's rows, sorted by (tail, head): its
@@ -219,7 +220,7 @@ def cell_block(
     return tail[order], head[order], time_s[order]
 
 
-def build_overlay(layered: LayeredCells, tables: tuple[CellTable, ...]) -> Overlay:
+def build_overlay(layered: LayeredCells, tables: Sequence[CellTable]) -> Overlay:
     """The overlay of all cells, with freshly chosen landmarks."""
     warm_up()
     k = len(tables)
@@ -287,9 +288,9 @@ def _finite(d: NDArray[np.float64]) -> NDArray[np.float64]:
 
 def update_overlay(
     previous: Overlay,
-    previous_tables: tuple[CellTable, ...],
+    previous_tables: Sequence[CellTable],
     layered: LayeredCells,
-    tables: tuple[CellTable, ...],
+    tables: Sequence[CellTable],
     rebuilt: tuple[int, ...],
     affected: tuple[int, ...],
 ) -> Overlay:

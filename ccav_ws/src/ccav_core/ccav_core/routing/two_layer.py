@@ -38,7 +38,7 @@ from scipy.sparse.csgraph import dijkstra
 
 from ccav_core.model.road_path import RoadPath
 from ccav_core.routing.algorithm import RouteQuery, Solution
-from ccav_core.routing.cell_graph import CellGraph, LayeredCells, Leg
+from ccav_core.routing.cell_graph import CellGraph, Chunked, LayeredCells, Leg
 from ccav_core.routing.overlay import Overlay, build_overlay, update_overlay
 
 if TYPE_CHECKING:
@@ -209,7 +209,7 @@ class TwoLayerIndex:
     cell c)."""
 
     layered: LayeredCells
-    tables: tuple[CellTable, ...]
+    tables: Chunked[CellTable]
     overlay: Overlay
 
     @property
@@ -296,15 +296,14 @@ def build_two_layer(layered: LayeredCells, previous: TwoLayerIndex | None = None
     only their overlay blocks and those of cells whose transitions changed are replaced."""
     update = layered.update
     if previous is None or update is None or update.parent is not previous.layered.serial:
-        tables = tuple(build_cell_table(g) for g in layered.graphs)
+        tables = Chunked(build_cell_table(g) for g in layered.graphs)
         overlay = build_overlay(layered, tables)
     elif not update.affected:  # nothing changed on this map
         tables, overlay = previous.tables, previous.overlay
     else:
-        changed = list(previous.tables)
-        for c in update.rebuilt:
-            changed[c] = build_cell_table(layered.graphs[c])
-        tables = tuple(changed)
+        tables = previous.tables.replaced(
+            {c: build_cell_table(layered.graphs[c]) for c in update.rebuilt}
+        )
         overlay = update_overlay(
             previous.overlay, previous.tables, layered, tables, update.rebuilt, update.affected
         )
