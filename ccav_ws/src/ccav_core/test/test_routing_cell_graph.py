@@ -19,6 +19,7 @@ from ccav_core.routing import cell_graph
 from ccav_core.routing.cell_graph import (
     CellGraphError,
     Chunked,
+    SegmentCells,
     build_layered_cells,
     changed_items,
 )
@@ -209,3 +210,31 @@ def test_changed_items_compares_by_value_and_reads_cpython_tuples():
     assert changed_items(old, tuple(new)) == [7, 599]
     assert changed_items(old, old) == []
     assert (platform.python_implementation() == "CPython") == cell_graph._TUPLE_ADDRESSES
+
+
+def test_segment_cells_finds_the_cells_of_base_and_patch():
+    none = np.zeros(0, np.int64)
+    index = SegmentCells(np.array([1, 1, 2, 5]), np.array([0, 1, 1, 2]), none, none)
+    assert index.cells_of(np.array([1])).tolist() == [0, 1]
+    assert index.cells_of(np.array([3])).tolist() == []
+    patched = SegmentCells(index.base_segment, index.base_cell, np.array([5, 7]), np.array([0, 0]))
+    assert patched.cells_of(np.array([5])).tolist() == [0, 2]
+    assert patched.cells_of(np.array([7, 2])).tolist() == [0, 1]
+
+
+def test_segment_cells_after_updates_hold_every_cell_run():
+    network = manhattan_grid(avenues=10, streets=12)
+    cells = uniform_disc_cells(network, 12, gamma_mbps=55.0)
+    esm = np.full(network.n_segments, 10.0)
+    layered = build_layered_cells(network, esm, cells)
+    graphs = layered.graphs
+    patched = layered.segment_cells.added(graphs, (3,))  # a small patch, kept as one
+    assert patched.base_segment is layered.segment_cells.base_segment
+    assert len(patched.patch_segment) == len(graphs[3].run_segments)
+    for c, g in enumerate(graphs):
+        for s in g.run_segments.tolist():
+            assert c in patched.cells_of(np.array([s])).tolist()
+    merged = layered.segment_cells.added(graphs, tuple(range(len(graphs))))  # too large a patch
+    assert len(merged.patch_segment) == 0 and len(merged.base_segment) == len(
+        layered.segment_cells.base_segment
+    )

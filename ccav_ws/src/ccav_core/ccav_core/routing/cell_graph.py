@@ -522,6 +522,11 @@ class LayeredCells:
         return self.cell_map.gamma_mbps
 
     @cached_property
+    def segment_cells(self) -> SegmentCells:
+        """Segment -> the cells with a covered run on it (a superset after updates)."""
+        return SegmentCells.full(self.graphs)
+
+    @cached_property
     def query_index(self) -> QueryIndex:
         """RI states -> (cell, local node) and the piece table of ``describe`` (built on
         construction by ``build_layered_cells``; patched, not rebuilt, by an update)."""
@@ -684,9 +689,7 @@ def build_layered_cells(
     rebuilt = set(new_cells)
     changed_speed = None if same_esm else previous.esm_speeds_mps != esm
     if changed_speed is not None and changed_speed.any():
-        run_segments = _concatenate([g.run_segments for g in previous.graphs], np.int64)
-        run_cell = np.repeat(np.arange(len(cells)), [len(g.run_segments) for g in previous.graphs])
-        rebuilt.update(np.unique(run_cell[changed_speed[run_segments]]).tolist())
+        rebuilt.update(previous.segment_cells.cells_of(np.flatnonzero(changed_speed)).tolist())
     rebuilt = sorted(rebuilt)
     graphs = previous.graphs.replaced(
         dict(zip(rebuilt, build_cell_graphs(network, esm, [cells[c] for c in rebuilt])))
@@ -788,14 +791,56 @@ def changed_items(old: tuple, new: tuple) -> list[int]:
 
 
 def _indexed(layered: LayeredCells, previous: LayeredCells | None = None) -> LayeredCells:
-    """Build the query-time indexes now rather than on a first query: patched from those of
-    ``previous`` (when ``layered`` is its update), else over every cell."""
+    """Build the query-time indexes and ``segment_cells`` now rather than on first use:
+    patched from those of ``previous`` (when ``layered`` is its update), else over every cell."""
     n_states = layered.network.turn_states.n_states
     if previous is not None:
-        index = previous.query_index.patch(layered.graphs, layered.update.rebuilt, n_states)
+        rebuilt = layered.update.rebuilt
+        index = previous.query_index.patch(layered.graphs, rebuilt, n_states)
         layered.__dict__["query_index"] = index  # fills the cached_property
-    _ = layered.query_index
+        layered.__dict__["segment_cells"] = previous.segment_cells.added(layered.graphs, rebuilt)
+    _ = layered.query_index, layered.segment_cells
     return layered
+
+
+@dataclass(frozen=True, eq=False)
+class SegmentCells:
+    """The cells with a covered run on each segment (those a change of its ESM speed rebuilds):
+    a base sorted by segment, from the graphs at the last full build, and the run segments of
+    the cells rebuilt since. A superset of the current runs (rebuilding a cell whose runs moved
+    off a segment changes nothing), so an update costs its cells, not the cell count."""
+
+    base_segment: NDArray[np.int64]
+    base_cell: NDArray[np.int64]
+    patch_segment: NDArray[np.int64]
+    patch_cell: NDArray[np.int64]
+
+    @classmethod
+    def full(cls, graphs: Sequence[CellGraph]) -> SegmentCells:
+        runs = [g.run_segments for g in graphs]
+        segment = _concatenate(runs, np.int64)
+        cell = np.repeat(np.arange(len(runs)), [len(r) for r in runs])
+        order = np.argsort(segment, kind="stable")
+        none = np.zeros(0, np.int64)
+        return cls(segment[order], cell[order], none, none)
+
+    def added(self, graphs: Sequence[CellGraph], rebuilt: Sequence[int]) -> SegmentCells:
+        """The index after ``rebuilt`` cells got new graphs (merged into a new base once the
+        patch exceeds COMPACT_SHARE of it)."""
+        runs = [graphs[c].run_segments for c in rebuilt]
+        segment = _concatenate([self.patch_segment, *runs], np.int64)
+        if len(segment) > COMPACT_SHARE * len(self.base_segment):
+            return SegmentCells.full(graphs)
+        cell = np.concatenate([self.patch_cell, np.repeat(rebuilt, [len(r) for r in runs])])
+        return SegmentCells(self.base_segment, self.base_cell, segment, cell.astype(np.int64))
+
+    def cells_of(self, segments: NDArray[np.int64]) -> NDArray[np.int64]:
+        """Sorted ids of the cells with a run on any of ``segments``."""
+        lo = np.searchsorted(self.base_segment, segments)
+        count = np.searchsorted(self.base_segment, segments, side="right") - lo
+        at = np.repeat(lo - np.cumsum(count) + count, count) + np.arange(count.sum())
+        patch = self.patch_cell[np.isin(self.patch_segment, segments)]
+        return np.unique(np.concatenate([self.base_cell[at], patch]))
 
 
 def _concatenate(arrays: list[NDArray], dtype: type) -> NDArray:
