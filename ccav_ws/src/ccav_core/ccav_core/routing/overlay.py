@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import threading
 from dataclasses import dataclass
+from functools import cached_property
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -138,6 +139,11 @@ class Overlay:
         own = (self.row_first, self.row_count, self.row_start, self.row_end)
         return sum(a.nbytes for a in (*pools, *own, self.rows.potential_s))
 
+    @cached_property
+    def row_ranges(self) -> tuple[list[int], list[int]]:
+        """``row_first`` and ``row_count`` as lists (per-query look-ups without numpy)."""
+        return self.row_first.tolist(), self.row_count.tolist()
+
     def cell_rows(self, c: int) -> NDArray[np.int64]:
         return np.arange(self.row_first[c], self.row_first[c] + self.row_count[c])
 
@@ -164,14 +170,11 @@ class Overlay:
     ) -> tuple[int, int, list[int]] | None:
         """Fastest path src[i] (start cost src_s[i]) -> ... -> dst[j] (+ dst_s[j]) faster
         than ``bound_s``: (i, j, overlay rows), else None."""
-        ok = np.isfinite(src_s)
-        src_i, src, src_s = np.flatnonzero(ok), src[ok], src_s[ok]
-        ok = np.isfinite(dst_s)
-        dst_j, dst, dst_s = np.flatnonzero(ok), dst[ok], dst_s[ok]
         if not len(src) or not len(dst):
             return None
+        # Unreachable ends (inf) need no filtering: the search never starts or ends at them.
         potential = self.rows.potential_s
-        const = (dst_s[None, :] - potential[dst].T).min(axis=1)
+        const = (dst_s[:, None] - potential[dst]).min(axis=0)
         with self.rows.search_lock:
             scratch, epoch = self.rows.next_epoch()
             _, j, rows = alt_search(
@@ -192,9 +195,10 @@ class Overlay:
             )
         if j < 0:
             return None
-        first = int(rows[0])
-        i = int(src_i[np.flatnonzero(src == first)[np.argmin(src_s[src == first])]])
-        return i, int(dst_j[j]), rows.tolist()
+        rows = rows.tolist()
+        first, ids, times = rows[0], src.tolist(), src_s.tolist()
+        i = min((k for k, v in enumerate(ids) if v == first), key=times.__getitem__)
+        return i, int(j), rows
 
 
 def cell_block(

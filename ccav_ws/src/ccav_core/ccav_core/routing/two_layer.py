@@ -157,28 +157,20 @@ def _unsplit_pairs(core_s: NDArray[np.float64]) -> NDArray[np.int64]:
 
 def path_from_core(table: CellTable, row: int, node: int) -> list[int]:
     """Pieces of the fastest path in the cell from core ``table.cores[row]`` to ``node``."""
-    pred, piece, core = (
-        table.from_core_pred[row].tolist(),
-        table.from_core_piece[row].tolist(),
-        int(table.cores[row]),
-    )
+    pred, piece, core = table.from_core_pred[row], table.from_core_piece[row], table.cores[row]
     pieces = []
-    while node != core:
-        pieces.append(piece[node])
+    while node != core:  # item look-ups: a path is short, the row is the whole cell
+        pieces.append(int(piece[node]))
         node = pred[node]
     return pieces[::-1]
 
 
 def path_to_core(table: CellTable, node: int, row: int) -> list[int]:
     """Pieces of the fastest path in the cell from ``node`` to core ``table.cores[row]``."""
-    succ, piece, core = (
-        table.to_core_next[row].tolist(),
-        table.to_core_piece[row].tolist(),
-        int(table.cores[row]),
-    )
+    succ, piece, core = table.to_core_next[row], table.to_core_piece[row], table.cores[row]
     pieces = []
     while node != core:
-        pieces.append(piece[node])
+        pieces.append(int(piece[node]))
         node = succ[node]
     return pieces
 
@@ -257,13 +249,17 @@ class TwoLayerIndex:
     def _attach(self, cells: NDArray[np.int64], local: NDArray[np.int64], to_core: bool):
         """Overlay rows of the cores of ``cells``, the times from (to) the RI to (from) them
         (inf where unreachable: such attachments never win) and the index of the cell used."""
-        ids = [self.overlay.cell_rows(c) for c in cells.tolist()]
-        times = [
-            (self.tables[c].to_core_s if to_core else self.tables[c].from_core_s)[:, u]
-            for c, u in zip(cells.tolist(), local.tolist())
-        ]
-        at = np.repeat(np.arange(len(cells)), [len(i) for i in ids])
-        return np.concatenate(ids), np.concatenate(times), at
+        row_first, row_count = self.overlay.row_ranges
+        ids: list[int] = []
+        times: list[float] = []
+        at: list[int] = []
+        for k, (c, u) in enumerate(zip(cells.tolist(), local.tolist())):
+            table = self.tables[c]
+            first, count = row_first[c], row_count[c]
+            ids += range(first, first + count)
+            times += (table.to_core_s if to_core else table.from_core_s)[:, u].tolist()
+            at += [k] * count
+        return np.array(ids, np.int64), np.array(times, np.float64), at
 
     def _unroll(self, rows: list[int], start: int, goal: int) -> list[Leg]:
         """Road legs of an overlay path, one per run of rows in one cell (consecutive runs
