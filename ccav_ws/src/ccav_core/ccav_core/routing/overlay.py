@@ -26,6 +26,7 @@ from functools import cached_property
 from typing import TYPE_CHECKING
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 from scipy.sparse import csr_array
 from scipy.sparse.csgraph import dijkstra
@@ -174,7 +175,7 @@ class Overlay:
             return None
         # Unreachable ends (inf) need no filtering: the search never starts or ends at them.
         potential = self.rows.potential_s
-        const = (dst_s[:, None] - potential[dst]).min(axis=0)
+        const = goal_constants(potential, dst, dst_s)
         with self.rows.search_lock:
             scratch, epoch = self.rows.next_epoch()
             _, j, rows = alt_search(
@@ -199,6 +200,24 @@ class Overlay:
         first, ids, times = rows[0], src.tolist(), src_s.tolist()
         i = min((k for k, v in enumerate(ids) if v == first), key=times.__getitem__)
         return i, int(j), rows
+
+
+@njit(cache=True, nogil=True)
+def goal_constants(potential, dst, dst_s):
+    """(K,) the goal side of the ALT bounds: min over the reachable ends j (dst_s[j] finite) of
+    dst_s[j] - potential[dst[j], k] (inf when there is none); a loop, as a gather of every
+    end's K values is the costly part of a query with many end rows."""
+    count = potential.shape[1]
+    const = np.full(count, np.inf)
+    for j in range(len(dst)):
+        end_s = dst_s[j]
+        if end_s < np.inf:
+            row = dst[j]
+            for k in range(count):
+                value = end_s - potential[row, k]
+                if value < const[k]:
+                    const[k] = value
+    return const
 
 
 def cell_block(
@@ -226,6 +245,7 @@ def cell_block(
 def build_overlay(layered: LayeredCells, tables: tuple[CellTable, ...]) -> Overlay:
     """The overlay of all cells, with freshly chosen landmarks."""
     warm_up()
+    goal_constants(np.zeros((1, 1)), np.zeros(1, np.int64), np.zeros(1))  # compile / load it
     k = len(tables)
     row_count = np.array([len(t.cores) for t in tables], dtype=np.int64)
     row_first = np.cumsum(row_count) - row_count

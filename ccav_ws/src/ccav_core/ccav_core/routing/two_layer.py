@@ -28,6 +28,7 @@ edges is copied).
 
 from __future__ import annotations
 
+from bisect import bisect_right
 from dataclasses import dataclass
 from functools import cached_property
 from typing import TYPE_CHECKING
@@ -243,23 +244,24 @@ class TwoLayerIndex:
         )
         if found is not None:
             i, j, rows = found
-            best_legs = self._unroll(rows, s_local[src_at[i]], g_local[dst_at[j]])
+            start_at, goal_at = bisect_right(src_at, i) - 1, bisect_right(dst_at, j) - 1
+            best_legs = self._unroll(rows, s_local[start_at], g_local[goal_at])
         return None if best_legs is None else self.layered.describe(start, best_legs)
 
     def _attach(self, cells: NDArray[np.int64], local: NDArray[np.int64], to_core: bool):
         """Overlay rows of the cores of ``cells``, the times from (to) the RI to (from) them
-        (inf where unreachable: such attachments never win) and the index of the cell used."""
+        (inf where unreachable: such attachments never win) and where each cell's rows begin
+        (the cell of entry i is number ``bisect_right(begins, i) - 1``)."""
         row_first, row_count = self.overlay.row_ranges
-        ids: list[int] = []
-        times: list[float] = []
-        at: list[int] = []
-        for k, (c, u) in enumerate(zip(cells.tolist(), local.tolist())):
+        ids, times, begins = [], [], [0]
+        for c, u in zip(cells.tolist(), local.tolist()):
             table = self.tables[c]
-            first, count = row_first[c], row_count[c]
-            ids += range(first, first + count)
-            times += (table.to_core_s if to_core else table.from_core_s)[:, u].tolist()
-            at += [k] * count
-        return np.array(ids, np.int64), np.array(times, np.float64), at
+            ids.append(np.arange(row_first[c], row_first[c] + row_count[c]))
+            times.append((table.to_core_s if to_core else table.from_core_s)[:, u])
+            begins.append(begins[-1] + row_count[c])
+        if len(ids) == 1:
+            return ids[0], np.ascontiguousarray(times[0]), begins
+        return np.concatenate(ids), np.concatenate(times), begins
 
     def _unroll(self, rows: list[int], start: int, goal: int) -> list[Leg]:
         """Road legs of an overlay path, one per run of rows in one cell (consecutive runs
