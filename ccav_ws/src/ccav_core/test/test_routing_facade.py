@@ -2,6 +2,7 @@
 the baselines (seeded, terminating), zero-length routes."""
 
 import math
+import time
 
 import numpy as np
 import pytest
@@ -258,3 +259,15 @@ def test_no_route_says_which_end_lies_in_no_cell(grid_snapshot):
     assert (
         "no γ-rate cell" not in route(grid_snapshot, outside, g, 55.0, "greedy_cc", seed=1).message
     )
+
+
+def test_planning_time_counts_from_started_s(grid_snapshot):
+    """A service passes when it got the request: the answer's planning time includes the wait
+    before route() (here 100 s ago), answered or refused; the route is the same."""
+    s, g = ends(grid_snapshot)
+    plain = route(grid_snapshot, s, g, 40.0)
+    for gamma, status in ((40.0, RouteStatus.OK), (-1.0, RouteStatus.INVALID_GAMMA)):
+        result = route(grid_snapshot, s, g, gamma, started_s=time.perf_counter() - 100.0)
+        assert result.status == status and result.planning_time_s >= 100.0
+    again = route(grid_snapshot, s, g, 40.0, started_s=time.perf_counter() - 100.0)
+    assert again.segment_ids == plain.segment_ids and again.trip_duration_s == plain.trip_duration_s

@@ -292,8 +292,16 @@ class RouterNode(Node):
                 bound = min(
                     max_top_layer_paths or self.max_top_layer_paths, self.max_top_layer_paths
                 )
-                result = route(
-                    snapshot, start, goal, gamma_mbps, name, allow_gamma_relaxation, seed, bound
+                return route(  # its planning_time_s counts from ``started``
+                    snapshot,
+                    start,
+                    goal,
+                    gamma_mbps,
+                    name,
+                    allow_gamma_relaxation,
+                    seed,
+                    bound,
+                    started,
                 )
         except InvalidInput as error:  # the string is neither echoed nor logged
             self._diagnostics.increment(f"rejected_{error.reason}")

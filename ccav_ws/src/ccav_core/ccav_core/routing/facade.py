@@ -175,14 +175,17 @@ def route(
     allow_gamma_relaxation: bool = False,
     seed: int = 0,
     max_top_layer_paths: int = DEFAULT_MAX_TOP_LAYER_PATHS,
+    started_s: float | None = None,
 ) -> RouteResult:
     """Route between RIs ``start`` and ``goal`` for rate requirement ``gamma_mbps``.
 
     ``algorithm``: a name of ``registry.ALGORITHMS`` ("" is the default, two_layer). ``seed`` drives
     the greedy baselines (an integer, taken modulo 2**64); ``max_top_layer_paths`` bounds
     two_layer_paper's Step 1 (<= 0: the default). start == goal is a zero-length route (OK, one RI,
-    covered_fraction 1 when the RI is in a cell, else 0)."""
-    began = time.perf_counter()
+    covered_fraction 1 when the RI is in a cell, else 0). ``planning_time_s`` counts from
+    ``started_s`` (a ``time.perf_counter()`` value, e.g. when a service got the request; default:
+    this call)."""
+    began = time.perf_counter() if started_s is None else started_s
     name = algorithm or DEFAULT_ALGORITHM
 
     def answer(status: RouteStatus, message: str, **fields) -> RouteResult:
