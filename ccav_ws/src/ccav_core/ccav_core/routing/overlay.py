@@ -23,9 +23,11 @@ from __future__ import annotations
 import threading
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 from typing import TYPE_CHECKING
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 from scipy.sparse import csr_array
 from scipy.sparse.csgraph import dijkstra
@@ -139,6 +141,11 @@ class Overlay:
         own = (self.row_first, self.row_count, self.row_start, self.row_end)
         return sum(a.nbytes for a in (*pools, *own, self.rows.potential_s))
 
+    @cached_property
+    def row_ranges(self) -> tuple[list[int], list[int]]:
+        """``row_first`` and ``row_count`` as lists (per-query look-ups without numpy)."""
+        return self.row_first.tolist(), self.row_count.tolist()
+
     def cell_rows(self, c: int) -> NDArray[np.int64]:
         return np.arange(self.row_first[c], self.row_first[c] + self.row_count[c])
 
@@ -165,14 +172,11 @@ class Overlay:
     ) -> tuple[int, int, list[int]] | None:
         """Fastest path src[i] (start cost src_s[i]) -> ... -> dst[j] (+ dst_s[j]) faster
         than ``bound_s``: (i, j, overlay rows), else None."""
-        ok = np.isfinite(src_s)
-        src_i, src, src_s = np.flatnonzero(ok), src[ok], src_s[ok]
-        ok = np.isfinite(dst_s)
-        dst_j, dst, dst_s = np.flatnonzero(ok), dst[ok], dst_s[ok]
         if not len(src) or not len(dst):
             return None
+        # Unreachable ends (inf) need no filtering: the search never starts or ends at them.
         potential = self.rows.potential_s
-        const = (dst_s[None, :] - potential[dst].T).min(axis=1)
+        const = goal_constants(potential, dst, dst_s)
         with self.rows.search_lock:
             scratch, epoch = self.rows.next_epoch()
             _, j, rows = alt_search(
@@ -193,9 +197,28 @@ class Overlay:
             )
         if j < 0:
             return None
-        first = int(rows[0])
-        i = int(src_i[np.flatnonzero(src == first)[np.argmin(src_s[src == first])]])
-        return i, int(dst_j[j]), rows.tolist()
+        rows = rows.tolist()
+        first, ids, times = rows[0], src.tolist(), src_s.tolist()
+        i = min((k for k, v in enumerate(ids) if v == first), key=times.__getitem__)
+        return i, int(j), rows
+
+
+@njit(cache=True, nogil=True)
+def goal_constants(potential, dst, dst_s):
+    """(K,) the goal side of the ALT bounds: min over the reachable ends j (dst_s[j] finite) of
+    dst_s[j] - potential[dst[j], k] (inf when there is none); a loop, as a gather of every
+    end's K values is the costly part of a query with many end rows."""
+    count = potential.shape[1]
+    const = np.full(count, np.inf)
+    for j in range(len(dst)):
+        end_s = dst_s[j]
+        if end_s < np.inf:
+            row = dst[j]
+            for k in range(count):
+                value = end_s - potential[row, k]
+                if value < const[k]:
+                    const[k] = value
+    return const
 
 
 def cell_block(
@@ -223,6 +246,7 @@ def cell_block(
 def build_overlay(layered: LayeredCells, tables: Sequence[CellTable]) -> Overlay:
     """The overlay of all cells, with freshly chosen landmarks."""
     warm_up()
+    goal_constants(np.zeros((1, 1)), np.zeros(1, np.int64), np.zeros(1))  # compile / load it
     k = len(tables)
     row_count = np.array([len(t.cores) for t in tables], dtype=np.int64)
     row_first = np.cumsum(row_count) - row_count

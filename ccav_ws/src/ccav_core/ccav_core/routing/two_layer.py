@@ -28,6 +28,7 @@ edges is copied).
 
 from __future__ import annotations
 
+from bisect import bisect_right
 from dataclasses import dataclass
 from functools import cached_property
 from typing import TYPE_CHECKING
@@ -157,28 +158,20 @@ def _unsplit_pairs(core_s: NDArray[np.float64]) -> NDArray[np.int64]:
 
 def path_from_core(table: CellTable, row: int, node: int) -> list[int]:
     """Pieces of the fastest path in the cell from core ``table.cores[row]`` to ``node``."""
-    pred, piece, core = (
-        table.from_core_pred[row].tolist(),
-        table.from_core_piece[row].tolist(),
-        int(table.cores[row]),
-    )
+    pred, piece, core = table.from_core_pred[row], table.from_core_piece[row], table.cores[row]
     pieces = []
-    while node != core:
-        pieces.append(piece[node])
+    while node != core:  # item look-ups: a path is short, the row is the whole cell
+        pieces.append(int(piece[node]))
         node = pred[node]
     return pieces[::-1]
 
 
 def path_to_core(table: CellTable, node: int, row: int) -> list[int]:
     """Pieces of the fastest path in the cell from ``node`` to core ``table.cores[row]``."""
-    succ, piece, core = (
-        table.to_core_next[row].tolist(),
-        table.to_core_piece[row].tolist(),
-        int(table.cores[row]),
-    )
+    succ, piece, core = table.to_core_next[row], table.to_core_piece[row], table.cores[row]
     pieces = []
     while node != core:
-        pieces.append(piece[node])
+        pieces.append(int(piece[node]))
         node = succ[node]
     return pieces
 
@@ -251,19 +244,24 @@ class TwoLayerIndex:
         )
         if found is not None:
             i, j, rows = found
-            best_legs = self._unroll(rows, s_local[src_at[i]], g_local[dst_at[j]])
+            start_at, goal_at = bisect_right(src_at, i) - 1, bisect_right(dst_at, j) - 1
+            best_legs = self._unroll(rows, s_local[start_at], g_local[goal_at])
         return None if best_legs is None else self.layered.describe(start, best_legs)
 
     def _attach(self, cells: NDArray[np.int64], local: NDArray[np.int64], to_core: bool):
         """Overlay rows of the cores of ``cells``, the times from (to) the RI to (from) them
-        (inf where unreachable: such attachments never win) and the index of the cell used."""
-        ids = [self.overlay.cell_rows(c) for c in cells.tolist()]
-        times = [
-            (self.tables[c].to_core_s if to_core else self.tables[c].from_core_s)[:, u]
-            for c, u in zip(cells.tolist(), local.tolist())
-        ]
-        at = np.repeat(np.arange(len(cells)), [len(i) for i in ids])
-        return np.concatenate(ids), np.concatenate(times), at
+        (inf where unreachable: such attachments never win) and where each cell's rows begin
+        (the cell of entry i is number ``bisect_right(begins, i) - 1``)."""
+        row_first, row_count = self.overlay.row_ranges
+        ids, times, begins = [], [], [0]
+        for c, u in zip(cells.tolist(), local.tolist()):
+            table = self.tables[c]
+            ids.append(np.arange(row_first[c], row_first[c] + row_count[c]))
+            times.append((table.to_core_s if to_core else table.from_core_s)[:, u])
+            begins.append(begins[-1] + row_count[c])
+        if len(ids) == 1:
+            return ids[0], np.ascontiguousarray(times[0]), begins
+        return np.concatenate(ids), np.concatenate(times), begins
 
     def _unroll(self, rows: list[int], start: int, goal: int) -> list[Leg]:
         """Road legs of an overlay path, one per run of rows in one cell (consecutive runs
