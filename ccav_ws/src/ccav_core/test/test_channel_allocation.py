@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from ccav_core.cctc.channel_allocation import (
@@ -247,6 +247,11 @@ def test_max_min_is_fair_and_pareto(spec, total: float) -> None:
 
 @SLOW
 @given(spec=networks(3), total=st.integers(3, 8), objective=st.sampled_from(list(Objective)))
+@example(  # the integrality tolerance once lifted the kept fair level above every whole point
+    spec=(3, [2.5, 0.5, 2.0], [[(0, 2), (1, 1)], [(2, 1)], [(0, 2), (1, 1)]]),
+    total=8,
+    objective=Objective.MAX_MIN_FAIRNESS,
+)
 def test_whole_channel_optimum_by_enumeration(spec, total: int, objective: Objective) -> None:
     # every whole-channel allocation with sum <= B_0: the MILP's point is optimal and Pareto-optimal
     cells, roads = build(spec)

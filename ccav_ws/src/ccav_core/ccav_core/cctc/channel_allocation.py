@@ -297,7 +297,14 @@ def allocate_channels(
     if fair:
         level = np.zeros(n_vars)
         level[-1] = 1.0
-        best_level = _solve(level, constraints, bounds, integrality).x[-1]
+        first = _solve(level, constraints, bounds, integrality).x
+        best_level = first[-1]
+        if granularity_channels:
+            # the level of the whole granules themselves: HiGHS's integrality tolerance lets
+            # y_i be off a whole number by 1e-6, which can lift t just above every integer point
+            whole = {c.name: unit * round(first[i]) for i, c in enumerate(cells)}
+            road_flows = allocation_flows(cells, roads, whole).road_flows_av_per_min
+            best_level = min(road_flows[road.name] / w for road, w in zip(roads, weights))
         # second stage: keep the fair level, then use what is left for the total (Pareto point)
         keep = LinearConstraint(level[np.newaxis, :], best_level * (1 - _REL_TOL), np.inf)
         total[road_var] = 1.0
