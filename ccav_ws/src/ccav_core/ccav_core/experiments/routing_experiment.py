@@ -32,6 +32,7 @@ from __future__ import annotations
 import csv
 import ctypes
 import dataclasses
+import gc
 import hashlib
 import json
 import math
@@ -429,12 +430,21 @@ def _map(
             finally:
                 _WORKER.clear()
         else:
-            with ProcessPoolExecutor(
-                workers, multiprocessing.get_context("fork"), _init_worker, (shared, True)
-            ) as pool:
-                for result in pool.map(_call, [(function, item) for item in items]):
-                    results.append(result)
-                    bar.update()
+            # The children must never collect the parent's objects: garbage of a library with
+            # threads (e.g. rclpy handles in a process that ran nodes) finalised in a forked
+            # child crashes it. So collect here, then freeze every object before the fork
+            # (CPython's fork idiom; the children also share those pages instead of copying).
+            gc.collect()
+            gc.freeze()
+            try:
+                with ProcessPoolExecutor(
+                    workers, multiprocessing.get_context("fork"), _init_worker, (shared, True)
+                ) as pool:
+                    for result in pool.map(_call, [(function, item) for item in items]):
+                        results.append(result)
+                        bar.update()
+            finally:
+                gc.unfreeze()
     return results
 
 
