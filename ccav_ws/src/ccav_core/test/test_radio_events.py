@@ -5,6 +5,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from test_trip_fleet import route
 
 from ccav_core.model.radio import RadioModel, RadioModelError, RadioSchedule, TxPowerEvent
 from ccav_core.model.roadnet import manhattan_grid
@@ -23,15 +24,7 @@ GAMMA_MBPS, EPSILON = 55.0, 0.05
 @pytest.fixture(scope="module")
 def world():
     network = manhattan_grid(avenues=4, streets=5)
-    radio = RadioModel(network, np.array([[250.0, 200.0], [500.0, 300.0]]))
-    return network, radio
-
-
-def route(network, nodes):
-    return [
-        int(np.flatnonzero((network.segment_from == a) & (network.segment_to == b))[0])
-        for a, b in zip(nodes, nodes[1:])
-    ]
+    return network, RadioModel(network, np.array([[250.0, 200.0], [500.0, 300.0]]))
 
 
 def test_a_power_offset_scales_the_bs_signal_and_its_interference(world) -> None:

@@ -15,20 +15,8 @@ from test_routing_two_layer import _assert_same_index
 from ccav_core.cells.disc_cells import disc_cell_map
 from ccav_core.model.roadnet import manhattan_grid
 from ccav_core.routing import overlay as overlay_module
-from ccav_core.routing.alt_search import alt_search
+from ccav_core.routing.alt_search import alt_search, scratch_arrays
 from ccav_core.routing.facade import build_snapshot, update_snapshot
-
-
-def _scratch(n: int) -> tuple:
-    return (
-        np.empty(n),
-        np.empty(n, np.int64),
-        np.empty(n),
-        np.zeros(n, np.int32),
-        np.empty(n),
-        np.empty(n, np.int64),
-        np.zeros(n, np.int32),
-    )
 
 
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -69,7 +57,7 @@ def test_alt_search_is_the_optimum(seed):
     bound_s = float(rng.choice([np.inf, 5.0, 20.0]))
     potential = np.ascontiguousarray(potential.T)  # (rows, K)
     const = (dst_s[None, :] - potential[dst].T).min(axis=1)
-    scratch = _scratch(n)
+    scratch = scratch_arrays(n)
     for epoch in (1, 2):  # a second query on the same scratch arrays gives the same answer
         best, j, rows = alt_search(
             row_start, row_end, pool_head, pool_time, potential, active, const,

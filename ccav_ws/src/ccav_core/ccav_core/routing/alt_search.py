@@ -22,6 +22,20 @@ import numpy as np
 from numba import njit
 
 
+def scratch_arrays(n_rows: int) -> tuple:
+    """Per-row scratch for ``alt_search`` over ``n_rows`` rows, in its argument order: dist, pred,
+    heuristic, stamp, goal_s, goal_j, goal_stamp (stamps 0: no row valid at any epoch >= 1)."""
+    return (
+        np.empty(n_rows),
+        np.empty(n_rows, np.int64),
+        np.empty(n_rows),
+        np.zeros(n_rows, np.int32),
+        np.empty(n_rows),
+        np.empty(n_rows, np.int64),
+        np.zeros(n_rows, np.int32),
+    )
+
+
 @njit(cache=True, nogil=True)
 def alt_search(
     row_start,

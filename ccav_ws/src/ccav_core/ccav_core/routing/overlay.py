@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 from scipy.sparse import csr_array
 from scipy.sparse.csgraph import dijkstra
 
-from ccav_core.routing.alt_search import alt_search, warm_up
+from ccav_core.routing.alt_search import alt_search, scratch_arrays, warm_up
 
 if TYPE_CHECKING:
     from ccav_core.routing.cell_graph import LayeredCells
@@ -82,16 +82,7 @@ class RowPool:
     def next_epoch(self) -> tuple[tuple, int]:
         """The scratch arrays and a fresh epoch (call under ``search_lock``)."""
         if not self._scratch:
-            size = len(self.cell)
-            self._scratch = (
-                np.empty(size),
-                np.empty(size, np.int64),
-                np.empty(size),
-                np.zeros(size, np.int32),
-                np.empty(size),
-                np.empty(size, np.int64),
-                np.zeros(size, np.int32),
-            )
+            self._scratch = scratch_arrays(len(self.cell))
         self._epoch += 1
         if self._epoch >= 2**31 - 1:
             self._scratch[3][:], self._scratch[6][:], self._epoch = 0, 0, 1
