@@ -53,7 +53,7 @@ def executable_of(pid: int) -> str | None:
     try:
         comm = pathlib.Path(f"/proc/{pid}/comm").read_text().strip()
         argv = pathlib.Path(f"/proc/{pid}/cmdline").read_bytes().decode().split("\0")
-    except FileNotFoundError:
+    except (FileNotFoundError, ProcessLookupError):  # gone before or while it is read
         return None
     if "--standby" in argv:  # woken, it takes its node's name
         spec = json.loads(argv[argv.index("--nodes") + 1])[0]
