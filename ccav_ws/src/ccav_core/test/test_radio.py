@@ -181,6 +181,17 @@ def test_sampler_matches_coverage_probability():
     np.testing.assert_allclose(samples.mean(axis=0), mean, rtol=0.02)  # the sampler's mean is R_b
 
 
+def test_a_given_gain_gives_the_same_samples_as_the_model_s_own():
+    """measure() passes the gains it ranked the BSs by: the samples must not change."""
+    xy = road_points(50)[:, None, :]
+    bs = np.arange(3)[None, :].repeat(50, axis=0)
+    own = RADIO.sample_rate_mbps(bs, xy, 15.0, np.random.default_rng(4))
+    given = RADIO.sample_rate_mbps(
+        bs, xy, 15.0, np.random.default_rng(4), RADIO.large_scale_gain_db(xy)
+    )
+    np.testing.assert_array_equal(given, own)
+
+
 def test_noiseless_model_is_a_step():
     quiet = RadioModel(
         GRID,

@@ -8,10 +8,12 @@ with its lanes in the cell (the input of Lemma 2).
 from __future__ import annotations
 
 import math
+import weakref
 from collections import Counter
 from collections.abc import Sequence
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ccav_core.cctc.cell_kpi import CellGeometry
 from ccav_core.cctc.channel_allocation import Road, RoadSegment
@@ -52,28 +54,41 @@ def cell_geometry(
     return CellGeometry(lanes=lanes, road_area_m2=area_m2) if area_m2 > 0 else None
 
 
-def _heading_rad(network: RoadNetwork, segment: int, at_end: bool) -> float:
-    shape = network.segment_shape(segment)
-    a, b = (shape[-2], shape[-1]) if at_end else (shape[0], shape[1])
-    return math.atan2(b[1] - a[1], b[0] - a[0])
+def _end_headings_rad(network: RoadNetwork) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Per segment, the heading of its polyline's first and of its last piece (radians)."""
+    xy, offsets = network.shape_xy_m, network.shape_offsets
+    first, last = xy[offsets[:-1] + 1] - xy[offsets[:-1]], xy[offsets[1:] - 1] - xy[offsets[1:] - 2]
+    return np.arctan2(first[:, 1], first[:, 0]), np.arctan2(last[:, 1], last[:, 0])
+
+
+_ONE_WAY_ROADS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 def one_way_roads(
     network: RoadNetwork, max_turn_deg: float = STRAIGHT_AHEAD_DEG
-) -> list[list[int]]:
-    """Chains of segments that continue (nearly) straight through each RI; every segment in one."""
+) -> tuple[tuple[int, ...], ...]:
+    """Chains of segments that continue (nearly) straight through each RI; every segment in one.
+    A function of the network alone: computed once per network and angle (cached)."""
+    cached = _ONE_WAY_ROADS.setdefault(network, {})
+    if max_turn_deg not in cached:
+        cached[max_turn_deg] = _one_way_roads(network, max_turn_deg)
+    return cached[max_turn_deg]
+
+
+def _one_way_roads(network: RoadNetwork, max_turn_deg: float) -> tuple[tuple[int, ...], ...]:
+    start_heading, end_heading = (h.tolist() for h in _end_headings_rad(network))
+    reverse = network.segment_reverse.tolist()
     successor: dict[int, int] = {}
     outgoing: dict[int, list[int]] = {}
-    for segment in range(network.n_segments):
-        outgoing.setdefault(int(network.segment_from[segment]), []).append(segment)
-    for segment in range(network.n_segments):
-        heading = _heading_rad(network, segment, at_end=True)
+    for segment, tail in enumerate(network.segment_from.tolist()):
+        outgoing.setdefault(tail, []).append(segment)
+    for segment, head in enumerate(network.segment_to.tolist()):
         best, best_turn = None, math.radians(max_turn_deg)
-        for following in outgoing.get(int(network.segment_to[segment]), []):
-            if following == network.segment_reverse[segment]:
+        for following in outgoing.get(head, []):
+            if following == reverse[segment]:
                 continue
             turn = abs(
-                (_heading_rad(network, following, at_end=False) - heading + math.pi) % (2 * math.pi)
+                (start_heading[following] - end_heading[segment] + math.pi) % (2 * math.pi)
                 - math.pi
             )
             if turn <= best_turn:
@@ -95,8 +110,8 @@ def one_way_roads(
             seen.add(segment)
             road.append(segment)
             segment = successor.get(segment)
-        roads.append(road)
-    return roads
+        roads.append(tuple(road))
+    return tuple(roads)
 
 
 def _segment_cells(network: RoadNetwork, cell_map: CellMap) -> np.ndarray:

@@ -343,8 +343,15 @@ class RadioModel:
         )
         return np.where(x < J0_FIRST_ZERO, j0(x), 0.0)
 
-    def _link(self, bs_index: ArrayLike, xy_m: ArrayLike, speed_mps: ArrayLike):
-        """Mean rate (Mbit/s) and log-std s of the measurement, broadcast shape."""
+    def _link(
+        self,
+        bs_index: ArrayLike,
+        xy_m: ArrayLike,
+        speed_mps: ArrayLike,
+        gain_db: NDArray[np.float64] | None = None,
+    ):
+        """Mean rate (Mbit/s) and log-std s of the measurement, broadcast shape; ``gain_db``:
+        ``large_scale_gain_db(xy_m)`` when the caller has it already."""
         p = self.parameters
         xy = _as_points(xy_m)
         bs = np.asarray(bs_index)
@@ -354,7 +361,9 @@ class RadioModel:
         if not (np.isfinite(speed) & (speed >= 0)).all():
             raise RadioModelError("speed_mps: must be finite and >= 0")
         shape = np.broadcast_shapes(xy.shape[:-1], bs.shape, speed.shape)
-        gain = 10.0 ** (self.large_scale_gain_db(xy) / 10.0)  # (..., K)
+        if gain_db is None:
+            gain_db = self.large_scale_gain_db(xy)
+        gain = 10.0 ** (gain_db / 10.0)  # (..., K)
         tx_w = 10.0 ** ((p.tx_power_dbm - 30.0) / 10.0)
         noise_w = 10.0 ** (
             (THERMAL_NOISE_DBM_PER_HZ + 10.0 * np.log10(p.bandwidth_hz) + p.noise_figure_db - 30.0)
@@ -405,10 +414,16 @@ class RadioModel:
         return self._link(bs_index, xy_m, speed_mps)[0]
 
     def sample_rate_mbps(
-        self, bs_index: ArrayLike, xy_m: ArrayLike, speed_mps: ArrayLike, rng: np.random.Generator
+        self,
+        bs_index: ArrayLike,
+        xy_m: ArrayLike,
+        speed_mps: ArrayLike,
+        rng: np.random.Generator,
+        gain_db: NDArray[np.float64] | None = None,
     ) -> NDArray[np.float64]:
-        """One measured rate per query: R_b exp(s xi - s^2 / 2), xi ~ N(0, 1)."""
-        rate, log_std = self._link(bs_index, xy_m, speed_mps)
+        """One measured rate per query: R_b exp(s xi - s^2 / 2), xi ~ N(0, 1) (``gain_db``: as
+        for the mean rate, ``large_scale_gain_db(xy_m)`` if already computed)."""
+        rate, log_std = self._link(bs_index, xy_m, speed_mps, gain_db)
         return rate * np.exp(log_std * rng.standard_normal(rate.shape) - 0.5 * log_std**2)
 
     def coverage_probability(

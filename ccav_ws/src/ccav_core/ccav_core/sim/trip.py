@@ -237,7 +237,9 @@ def measure(
         )
     gain_db = radio.large_scale_gain_db(trace.xy_m)
     strongest = np.argsort(-gain_db, axis=1)[:, :count]
-    rate = radio.sample_rate_mbps(strongest, trace.xy_m[:, None, :], trace.speed_mps[:, None], rng)
+    rate = radio.sample_rate_mbps(
+        strongest, trace.xy_m[:, None, :], trace.speed_mps[:, None], rng, gain_db[:, None, :]
+    )
     xy = np.repeat(trace.xy_m, count, axis=0)
     if gps_noise_m > 0:
         xy = xy + rng.normal(0.0, gps_noise_m, xy.shape)
