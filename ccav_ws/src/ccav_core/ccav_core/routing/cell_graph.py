@@ -37,6 +37,7 @@ from functools import cached_property
 from typing import Generic, TypeVar
 
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike, NDArray
 from scipy.sparse import csr_array
 from scipy.sparse.csgraph import dijkstra
@@ -401,8 +402,8 @@ class QueryIndex:
 
     patched: NDArray[np.bool_]  # (k,)
     piece_start: NDArray[np.int64]  # (k,) cell c's first piece in its table (base or patch)
-    base_pieces: dict[str, NDArray]
-    patch_pieces: dict[str, NDArray]
+    base_pieces: PieceTable
+    patch_pieces: PieceTable
     base_ptr: NDArray[np.int64]  # CSR over turn states of the base entries ...
     base_cell: NDArray[np.int64]
     base_local: NDArray[np.int64]
@@ -413,15 +414,14 @@ class QueryIndex:
     @classmethod
     def full(cls, graphs: Sequence[CellGraph], n_states: int) -> QueryIndex:
         k = len(graphs)
-        pieces = _piece_columns(graphs)
+        pieces = PieceTable.of(graphs)
         state, cell, local = _state_entries(graphs, np.arange(k))
-        empty = _piece_columns([])
         none = np.zeros(0, np.int64)
         return cls(
             np.zeros(k, bool),
-            pieces["offset"][:-1],
+            pieces.offset[:-1],
             pieces,
-            empty,
+            PieceTable.of([]),
             np.searchsorted(state, np.arange(n_states + 1)),
             cell,
             local,
@@ -438,9 +438,9 @@ class QueryIndex:
         if len(cells) > COMPACT_SHARE * len(graphs):
             return QueryIndex.full(graphs, n_states)
         chosen = [graphs[c] for c in cells.tolist()]
-        pieces = _piece_columns(chosen)
+        pieces = PieceTable.of(chosen)
         piece_start = self.piece_start.copy()
-        piece_start[cells] = pieces["offset"][:-1]
+        piece_start[cells] = pieces.offset[:-1]
         state, cell, local = _state_entries(chosen, cells)
         return QueryIndex(
             patched,
@@ -474,21 +474,87 @@ class QueryIndex:
         order = np.argsort(cells, kind="stable")
         return cells[order], local[order]
 
-    def pieces(self, cells: NDArray[np.int64], local: NDArray[np.int64]) -> dict[str, NDArray]:
-        """Columns (segment, start_m, end_m, time_s, head_intersection) of local pieces."""
-        index = self.piece_start[cells] + local
-        in_patch = self.patched[cells]
-        names = ("segment", "start_m", "end_m", "time_s", "head_intersection")
-        if not in_patch.any():
-            return {name: self.base_pieces[name][index] for name in names}
-        return {
-            name: np.where(
-                in_patch,
-                self.patch_pieces[name][np.where(in_patch, index, 0)],
-                self.base_pieces[name][np.where(in_patch, 0, index)],
-            )
-            for name in names
-        }
+    def walk(
+        self, start: int, cells: NDArray[np.int64], sizes: NDArray[np.int64], local: NDArray
+    ) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64], NDArray[np.float64]]:
+        """(RIs passed from ``start``, segments traversed, each piece's time and length) of the
+        pieces ``local``,
+        the first ``sizes[0]`` of them in cell ``cells[0]``, and so on (``_walk``)."""
+        base, patch = self.base_pieces, self.patch_pieces
+        return _walk(
+            start,
+            cells,
+            sizes,
+            local,
+            self.piece_start,
+            self.patched,
+            base.ids,
+            base.numbers,
+            patch.ids,
+            patch.numbers,
+        )
+
+
+@njit(cache=True, nogil=True)
+def _walk(
+    start,
+    cells,
+    sizes,
+    local,
+    piece_start,
+    patched,
+    base_ids,
+    base_numbers,
+    patch_ids,
+    patch_numbers,
+):
+    """The RIs passed and the segments traversed by a sequence of pieces (a traversal split
+    between cells is one: the same segment, the next piece starting where the last ended),
+    and each piece's time and length (summed by the caller, with numpy's summation like every
+    other route's); piece rows as in ``PieceTable``."""
+    count = len(local)
+    intersections = np.empty(count + 1, np.int64)
+    segments = np.empty(count, np.int64)
+    time_s, length_m = np.empty(count), np.empty(count)
+    intersections[0], n_ris, n_segments = start, 1, 0
+    last_segment, last_end_m, p = -1, 0.0, 0
+    for leg in range(len(cells)):
+        c = cells[leg]
+        ids, numbers = (patch_ids, patch_numbers) if patched[c] else (base_ids, base_numbers)
+        for _ in range(sizes[leg]):
+            row = piece_start[c] + local[p]
+            segment, head = ids[row, 0], ids[row, 1]
+            start_m, end_m = numbers[row, 0], numbers[row, 1]
+            if segment != last_segment or abs(start_m - last_end_m) > END_TOLERANCE_M:
+                segments[n_segments] = segment
+                n_segments += 1
+            last_segment, last_end_m = segment, end_m
+            if head >= 0:
+                intersections[n_ris] = head
+                n_ris += 1
+            time_s[p], length_m[p] = numbers[row, 2], end_m - start_m
+            p += 1
+    return intersections[:n_ris], segments[:n_segments], time_s, length_m
+
+
+@dataclass(frozen=True, eq=False)
+class PieceTable:
+    """The pieces of several cell graphs, graph after graph (``offset[i]``: graph i's first),
+    packed for ``_walk``: ``ids`` (segment, RI at the head or -1), ``numbers`` (start_m,
+    end_m, time_s)."""
+
+    ids: NDArray[np.int64]  # (P, 2)
+    numbers: NDArray[np.float64]  # (P, 3)
+    offset: NDArray[np.int64]  # (graphs + 1,)
+
+    @classmethod
+    def of(cls, graphs: Sequence[CellGraph]) -> PieceTable:
+        columns = _piece_columns(graphs)
+        return cls(
+            np.column_stack([columns["segment"], columns["head_intersection"]]),
+            np.column_stack([columns["start_m"], columns["end_m"], columns["time_s"]]),
+            columns["offset"],
+        )
 
 
 @dataclass(frozen=True)
@@ -580,17 +646,15 @@ class LayeredCells:
         successive cells (consecutive legs meet at a transition)."""
         cells = [c for c, _ in legs]
         sizes = [len(p) for _, p in legs]
-        local = np.fromiter(itertools.chain.from_iterable(p for _, p in legs), np.int64, sum(sizes))
-        pieces = self.query_index.pieces(np.repeat(cells, sizes), local)
-        seg, begin, end = pieces["segment"], pieces["start_m"], pieces["end_m"]
-        new_traversal = np.ones(len(seg), dtype=bool)  # a traversal split between cells is one
-        new_traversal[1:] = (seg[1:] != seg[:-1]) | (np.abs(begin[1:] - end[:-1]) > END_TOLERANCE_M)
-        ris = pieces["head_intersection"]
+        local = np.concatenate([np.zeros(0, np.int64), *(np.asarray(p, np.int64) for _, p in legs)])
+        ris, segments, time_s, length_m = self.query_index.walk(
+            int(start), np.array(cells, np.int64), np.array(sizes, np.int64), local
+        )
         return RoadPath(
-            intersection_ids=(int(start), *ris[ris >= 0].tolist()),
-            segment_ids=tuple(seg[new_traversal].tolist()),
-            trip_duration_s=float(pieces["time_s"].sum()),
-            length_m=float((end - begin).sum()),
+            intersection_ids=tuple(ris.tolist()),
+            segment_ids=tuple(segments.tolist()),
+            trip_duration_s=float(time_s.sum()),
+            length_m=float(length_m.sum()),
             cell_sequence=tuple(c for i, c in enumerate(cells) if i == 0 or c != cells[i - 1]),
         )
 

@@ -29,11 +29,13 @@ edges is copied).
 from __future__ import annotations
 
 from bisect import bisect_right
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from typing import TYPE_CHECKING
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 from scipy.sparse.csgraph import dijkstra
 
@@ -156,27 +158,35 @@ def _unsplit_pairs(core_s: NDArray[np.float64]) -> NDArray[np.int64]:
     return np.argwhere(keep)
 
 
-def path_from_core(table: CellTable, row: int, node: int) -> list[int]:
+def path_from_core(table: CellTable, row: int, node: int) -> NDArray[np.int64]:
     """Pieces of the fastest path in the cell from core ``table.cores[row]`` to ``node``."""
-    pred, piece, core = table.from_core_pred[row], table.from_core_piece[row], table.cores[row]
-    pieces = []
-    while node != core:  # item look-ups: a path is short, the row is the whole cell
-        pieces.append(int(piece[node]))
-        node = pred[node]
-    return pieces[::-1]
+    return _tree_path(
+        table.from_core_pred, table.from_core_piece, row, table.cores[row], node, True
+    )
 
 
-def path_to_core(table: CellTable, node: int, row: int) -> list[int]:
+def path_to_core(table: CellTable, node: int, row: int) -> NDArray[np.int64]:
     """Pieces of the fastest path in the cell from ``node`` to core ``table.cores[row]``."""
-    succ, piece, core = table.to_core_next[row], table.to_core_piece[row], table.cores[row]
-    pieces = []
-    while node != core:
-        pieces.append(int(piece[node]))
-        node = succ[node]
-    return pieces
+    return _tree_path(table.to_core_next, table.to_core_piece, row, table.cores[row], node, False)
 
 
-def path_in_cell(table: CellTable, start: int, goal: int) -> tuple[float, list[int] | None]:
+@njit(cache=True, nogil=True)
+def _tree_path(tree, piece, row, root, node, towards_node):
+    """The pieces between ``node`` and the ``root`` of shortest-path tree ``row`` (``tree``: each
+    node's neighbour towards the root, ``piece``: the piece between them), in driving order:
+    root -> node when ``towards_node`` (a predecessor tree), else node -> root."""
+    pieces = np.empty(tree.shape[1], np.int64)
+    count = 0
+    while node != root:
+        if node < 0 or count == len(pieces):
+            raise ValueError("the node is not in the shortest-path tree of the row")
+        pieces[count] = piece[row, node]
+        count += 1
+        node = tree[row, node]
+    return pieces[:count][::-1].copy() if towards_node else pieces[:count]
+
+
+def path_in_cell(table: CellTable, start: int, goal: int) -> tuple[float, Sequence[int] | None]:
     """Fastest time and pieces from ``start`` to ``goal`` staying in the cell (inf, None)."""
     row = table.core_position[start]
     if row >= 0 and np.isfinite(table.from_core_s[row, goal]):
@@ -279,7 +289,7 @@ class TwoLayerIndex:
             if k == 0:
                 pieces = path_to_core(table, int(start), local[last])
                 if len(runs) == 1:
-                    pieces += path_from_core(table, local[last], int(goal))
+                    pieces = np.concatenate([pieces, path_from_core(table, local[last], int(goal))])
             elif k == len(runs) - 1:
                 pieces = path_from_core(table, local[first], int(goal))
             else:
