@@ -417,7 +417,7 @@ class QueryIndex:
         pieces = PieceTable.of(graphs)
         state, cell, local = _state_entries(graphs, np.arange(k))
         none = np.zeros(0, np.int64)
-        return cls(
+        index = cls(
             np.zeros(k, bool),
             pieces.offset[:-1],
             pieces,
@@ -429,6 +429,8 @@ class QueryIndex:
             none,
             none,
         )
+        index.walk(0, none, none, none)  # compile (or load from numba's cache) before a query
+        return index
 
     def patch(self, graphs: Sequence[CellGraph], rebuilt: Sequence[int], n_states: int):
         """The index after ``rebuilt`` cells got new graphs."""

@@ -304,6 +304,8 @@ def build_two_layer(layered: LayeredCells, previous: TwoLayerIndex | None = None
     only their overlay blocks and those of cells whose transitions changed are replaced."""
     update = layered.update
     if previous is None or update is None or update.parent is not previous.layered.serial:
+        one = np.zeros((1, 1), np.int32)
+        _tree_path(one, one, 0, 0, 0, True)  # compile (or load from numba's cache) before a query
         tables = Chunked(build_cell_table(g) for g in layered.graphs)
         overlay = build_overlay(layered, tables)
     elif not update.affected:  # nothing changed on this map
