@@ -238,3 +238,42 @@ def test_route_columns_round_trip_through_cdr() -> None:
     decoded.trip_duration_s = as_field(view(decoded.trip_duration_s)[:-1], np.float64)
     with pytest.raises(InvalidBatch, match="trip_duration_s"):
         columns_of_response(decoded)
+
+
+@pytest.mark.parametrize(
+    "type_name, expected",
+    [
+        ("ccav_msgs/action/TrackRoute_FeedbackMessage", action.TrackRoute.Impl.FeedbackMessage),
+        ("ccav_msgs/action/TrackRoute_Goal", action.TrackRoute.Goal),
+        ("ccav_msgs/action/TrackRoute_Result", action.TrackRoute.Result),
+        (
+            "ccav_msgs/action/TrackRoute_SendGoal_Event",
+            action.TrackRoute.Impl.SendGoalService.Event,
+        ),
+        (
+            "ccav_msgs/action/TrackRoute_GetResult_Response",
+            action.TrackRoute.Impl.GetResultService.Response,
+        ),
+        ("ccav_msgs/srv/GetRoute_Event", srv.GetRoute.Event),
+        ("ccav_msgs/msg/GammaCellMap", msg.GammaCellMap),
+    ],
+)
+def test_interface_class_resolves_action_and_service_parts(type_name, expected) -> None:
+    """The recorder resolves every topic type it discovers, including the action's feedback
+    topic (/ccav/track_route/_action/feedback) and service / action introspection events."""
+    from ccav_ros.interfaces import interface_class
+
+    resolved = interface_class(type_name)
+    assert resolved is expected
+    assert isinstance(deserialize_message(serialize_message(resolved()), resolved), expected)
+
+
+@pytest.mark.parametrize(
+    "type_name",
+    ["ccav_msgs/action/TrackRoute_Nonsense", "ccav_msgs/action/NoSuch_Goal", "ccav_msgs/action"],
+)
+def test_interface_class_refuses_unknown_action_parts(type_name) -> None:
+    from ccav_ros.interfaces import interface_class
+
+    with pytest.raises((AttributeError, ValueError)):
+        interface_class(type_name)
