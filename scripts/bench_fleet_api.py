@@ -1,12 +1,15 @@
 """Batch routing throughput: /ccav/get_routes vs single /ccav/get_route calls, graph running.
 
 usage: CCAV_ROOT=$PWD . scripts/env.sh && python scripts/bench_fleet_api.py [--seconds S]
-       [--batch N] [--scenario F] [--domain ID] [--message-costs]
+       [--batch N] [--scenario F] [--domain ID] [--phase {survey,trips}] [--message-costs]
 
 Starts `ccav launch --simulate --insecure` (the whole graph with the fleet driving; default the
 Manhattan scenario) on its own ROS domain and an empty-handler server process (GetRoutes and
 GetRoute servers that answer every request with a default response, no routing), waits until
-the router answers on a gamma-55 cell map, then for --seconds each, from this process (one
+the router answers on a gamma-55 cell map (--phase trips: also until the fleet has finished its
+survey and drives trips, with enough trips configured to last the whole run; default survey: the
+start-up survey drive, 2.2 M rate reports in about 100 s, is still on), then for --seconds each,
+from this process (one
 client): GetRoutes batches of --batch requests (without and with paths) to the router and to the
 empty handler, and sequential single GetRoute calls to both; then the same routes in this
 process (ccav_core.routing.facade.route on the model cells, one core: the routing's own cost).
@@ -96,6 +99,41 @@ def covered_intersections(node, timeout_s: float) -> np.ndarray:
         if got and any(len(c.intersection_ids) for c in got[-1].cells):
             return np.unique(np.concatenate([c.intersection_ids for c in got[-1].cells]))
     raise SystemExit(f"no gamma-{GAMMA_MBPS:g} cell map within {timeout_s:g} s")
+
+
+def wait_for_fleet_phase(node, phase: str, timeout_s: float) -> None:
+    """Until the fleet's /diagnostics status reports ``phase``."""
+    import rclpy
+    from diagnostic_msgs.msg import DiagnosticArray
+
+    seen: list[str] = []
+
+    def on_diagnostics(message: DiagnosticArray) -> None:
+        for status in message.status:
+            if status.name.endswith("fleet"):
+                seen.extend(v.value for v in status.values if v.key == "phase")
+
+    subscription = node.create_subscription(DiagnosticArray, "/diagnostics", on_diagnostics, 100)
+    deadline = time.monotonic() + timeout_s
+    while phase not in seen:
+        if time.monotonic() > deadline:
+            raise SystemExit(f"the fleet did not reach phase {phase!r} within {timeout_s:g} s")
+        rclpy.spin_once(node, timeout_sec=0.2)
+    node.destroy_subscription(subscription)
+
+
+def long_trips_params(directory: pathlib.Path) -> pathlib.Path:
+    """The default parameter file with enough trips for the fleet to drive during the whole run."""
+    import yaml
+
+    from ccav_bringup.graph import default_params_file
+
+    parameters = yaml.safe_load(default_params_file().read_text())
+    fleet = parameters["/ccav/fleet"]["ros__parameters"]
+    fleet["trips_per_algorithm"] = 100_000
+    path = directory / "long_trips.params.yaml"
+    path.write_text(yaml.safe_dump(parameters))
+    return path
 
 
 def requests(rng, ris: np.ndarray, count: int):
@@ -234,6 +272,9 @@ def main() -> None:
     parser.add_argument("--scenario", help="scenario YAML (default: Manhattan)")
     parser.add_argument("--domain", type=int, default=int(os.environ.get("ROS_DOMAIN_ID", 44)))
     parser.add_argument("--startup-timeout", type=float, default=600.0, help="s, for cells")
+    parser.add_argument(
+        "--phase", choices=("survey", "trips"), default="survey", help="see above (default survey)"
+    )
     parser.add_argument("--empty-server", action="store_true", help=argparse.SUPPRESS)
     parser.add_argument("--message-costs", action="store_true", help="see above; no graph")
     arguments = parser.parse_args()
@@ -255,12 +296,16 @@ def main() -> None:
         graph_command += ["--insecure", "--bag", str(pathlib.Path(directory, "bench.mcap"))]
         if arguments.scenario:
             graph_command += ["--scenario", arguments.scenario]
+        if arguments.phase == "trips":
+            graph_command += ["--params-file", str(long_trips_params(pathlib.Path(directory)))]
         log = open(pathlib.Path(directory, "launch.log"), "w")
         graph = subprocess.Popen(graph_command, stdout=log, stderr=subprocess.STDOUT)
         empty = subprocess.Popen([sys.executable, __file__, "--empty-server"])
         rclpy.init()
         node = rclpy.create_node("bench_fleet_api")
         try:
+            if arguments.phase == "trips":  # first: the cells are those of the converged map
+                wait_for_fleet_phase(node, "trips", arguments.startup_timeout)
             ris = covered_intersections(node, arguments.startup_timeout)
             live_batch = node.create_client(GetRoutes, "/ccav/get_routes", qos_profile=SERVICE_QOS)
             live_single = node.create_client(GetRoute, "/ccav/get_route", qos_profile=SERVICE_QOS)
@@ -278,7 +323,8 @@ def main() -> None:
                 singles_per_s(node, client, rng, ris, 1.0)
             print(
                 f"{len(ris)} RIs inside the gamma-{GAMMA_MBPS:g} cells; {arguments.seconds:g} s "
-                f"per case; batches of {arguments.batch}; graph running (fleet driving)"
+                f"per case; batches of {arguments.batch}; graph running (fleet phase at the "
+                f"start: {arguments.phase})"
             )
             print(f"{'case':<44} {'routes/s':>10} {'OK':>6} {'failed':>6} {'routing':>8}")
             rows = {}
