@@ -320,13 +320,11 @@ def test_the_rate_map_takes_only_authentic_fresh_reports(ros_probe, tmp_path, se
             ),
             what=f"counters {expected}",
         )
-        used = 4 if security == "on" else None  # (a map is republished only when its cells change)
-        cell_map = spin_until(
-            ros_probe,
-            lambda: maps and used in (None, maps[-1].reports_used) and maps[-1],
-            what=f"a cell map of {used} reports",
-        )
+        cell_map = spin_until(ros_probe, lambda: maps and maps[-1], what="a cell map")
         if security == "on":
+            # Built on the genuine reports only: the batch's 3, then (if a recompute came after it
+            # and changed the cells: a map is republished only then) the single report's 4th.
+            assert {m.reports_used for m in maps} <= {3, 4}
             assert cell_map.key_id == "ratemap"
             assert trust.verify("ratemap", canonical_bytes(cell_map), bytes(cell_map.signature))
         else:
