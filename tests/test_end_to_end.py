@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections import Counter
+
 import pytest
 from conftest import SMALL_SCENARIO, ccav
 from rosbags.highlevel import AnyReader
@@ -66,13 +68,14 @@ def test_demo_graph_records_a_bag_that_replays_into_trips(ros_domain, tmp_path) 
             assert 0.0 <= trip.covered_fraction <= 1.0
     # The fleet tracked its CC trips over /ccav/track_route: each ended with a progress AvState at
     # the end of its route's last RS (what the router takes as arrival); untracked trips had none.
+    # Progress goes under the AV's keyring identity (the key that signs it), trip results under
+    # the simulated AV's name: a trip is matched by its id and last RS.
     length_m = load_scenario(str(SMALL_SCENARIO)).network.segment_length_m
-    arrivals = {
-        (s.av_id, s.trip_id)
-        for s in states
-        if s.segment_id >= 0 and s.offset_m == length_m[s.segment_id]
-    }
-    found = {(t.av_id, t.trip_id): t.algorithm for t in trips if t.route_found}
-    assert any(algorithm == "two_layer" for algorithm in found.values())
-    assert arrivals == {key for key, algorithm in found.items() if REGISTRY[algorithm].is_cc}
+    arrived = [s for s in states if s.segment_id >= 0 and s.offset_m == length_m[s.segment_id]]
+    found = [t for t in trips if t.route_found]
+    assert any(t.algorithm == "two_layer" for t in found)
+    assert Counter((s.trip_id, s.segment_id) for s in arrived) == Counter(
+        (t.trip_id, t.segment_ids[-1]) for t in found if REGISTRY[t.algorithm].is_cc
+    )
+    assert all(s.av_id == s.key_id for s in arrived)  # security on: signed by the AV itself
     assert "re-routes" in result.stdout

@@ -119,15 +119,16 @@ def test_forged_replayed_or_unsigned_progress_cannot_end_another_avs_track(
                 start_intersection=start,
                 goal_intersection=goal,
                 gamma_mbps=55.0,
-                av_id="victim",
+                av_id=VICTIM,
                 trip_id=trip_id,
                 segment_ids=list(segments),
             )
 
-        if security == "on":  # goals: unsigned, or signed with a key not in the keyring
-            for forged in (
+        if security == "on":  # goals: unsigned, signed with a key not in the keyring, or by
+            for forged in (  # another keyring AV claiming the victim's av_id (an insider)
                 track_goal(1),
                 signed(track_goal(1), VICTIM, secrets.token_bytes(32)),
+                signed(track_goal(2), OTHER, keyring.avs[OTHER]),
             ):
                 refused = result_of(send(forged)[0])
                 assert refused.status == TrackStatus.UNAUTHENTICATED and refused.message
@@ -141,7 +142,7 @@ def test_forged_replayed_or_unsigned_progress_cannot_end_another_avs_track(
         progress = ros_probe.create_publisher(AvState, "/ccav/track_progress", STREAM_QOS)
 
         def state(segment: int, offset_m: float) -> AvState:
-            message = AvState(av_id="victim", trip_id=2, segment_id=segment, offset_m=offset_m)
+            message = AvState(av_id=VICTIM, trip_id=2, segment_id=segment, offset_m=offset_m)
             message.header.stamp = now_stamp()
             return message
 
@@ -172,6 +173,7 @@ def test_forged_replayed_or_unsigned_progress_cannot_end_another_avs_track(
         assert not result_future.done()  # the track goes on
         assert counters(diagnostics, "/ccav/router").get("rejected_track_goal_unsigned") == "1"
         assert counters(diagnostics, "/ccav/router").get("rejected_track_goal_bad_mac") == "1"
+        assert counters(diagnostics, "/ccav/router").get("rejected_track_goal_other_av") == "1"
         progress.publish(signed(state(last, arrival_m), VICTIM, keyring.avs[VICTIM]))
         result = result_of(result_future)
         assert result.status == TrackStatus.ARRIVED and result.reroutes == 0

@@ -524,6 +524,14 @@ class RouterNode(Node):
             self.get_logger().warn(f"refused a track goal: {error}", throttle_duration_sec=5.0)
             result.status, result.message = TrackStatus.INVALID_GOAL, str(error)
             return None, result
+        if self._track_auth and av_id != goal.key_id:  # an AV tracks its own trips only
+            self._diagnostics.increment("rejected_track_goal_other_av")
+            self.get_logger().warn(
+                "refused a track goal for another AV than its signer", throttle_duration_sec=5.0
+            )
+            result.status = TrackStatus.UNAUTHENTICATED
+            result.message = "security on: a goal's av_id must be the keyring AV that signs it"
+            return None, result
         entry = ALGORITHMS.get(algorithm)
         key = (av_id, int(goal.trip_id))
         with self._tracks_lock:

@@ -591,11 +591,11 @@ class FleetNode(Node):
             goal_intersection=goal,
             gamma_mbps=self.gamma_mbps,
             algorithm=algorithm,
-            av_id=av_id,
+            av_id=self._credential(av_id),  # with security on, the router binds it to the key
             trip_id=trip_id,
             segment_ids=segment_ids,
         )
-        self._security.sign_av_message(goal_message, self._credential(av_id))
+        self._security.sign_av_message(goal_message, goal_message.av_id)
         self._tracked[av_id] = None
         self._ever_tracked.add(av_id)
         sent = self._tracker.send_goal_async(
@@ -652,8 +652,9 @@ class FleetNode(Node):
         self._publish_progress(state)
 
     def _publish_progress(self, state: AvState) -> None:
-        """A tracked AV's progress, signed with the key its TrackRoute goal named."""
-        self._progress.publish(self._security.sign_av_message(state, self._credential(state.av_id)))
+        """A tracked AV's progress under the identity and key its TrackRoute goal named."""
+        state.av_id = self._credential(state.av_id)
+        self._progress.publish(self._security.sign_av_message(state, state.av_id))
 
     # ------------------------------------------------------------------ outputs
     def _credential(self, av: str) -> str:
