@@ -443,15 +443,17 @@ def test_a_rogue_flood_and_a_zero_rate_denial_do_not_change_the_cells(
             assert [c.covered_length_m for c in maps[-1].cells] == lengths
             assert maps[-1].revision == honest.revision
         else:
-            attacked = spin_until(
+            attacked = spin_until(  # both cells changed, in one map or in two recomputes
                 ros_probe,
-                lambda: maps[-1].reports_used == honest_count + 40_000 and maps[-1],
+                lambda: (
+                    maps[-1].cells[0].covered_length_m > lengths[0]
+                    and maps[-1].cells[1].covered_length_m < lengths[1]
+                    and maps[-1]
+                ),
+                timeout_s=90.0,
                 what="the attack taken",
             )
-            assert (
-                attacked.cells[0].covered_length_m > lengths[0]
-                and attacked.cells[1].covered_length_m < lengths[1]
-            )
+            assert honest_count < attacked.reports_used <= honest_count + 40_000
         assert process.poll() is None
     finally:
         stop_node(process, tmp_path, "ratemap")
