@@ -56,6 +56,23 @@ class CoveredRuns:
     last: NDArray[np.int64]
 
 
+@dataclass(frozen=True)
+class CellTable:
+    """Every cell of a mask as arrays (``CellBuilder.cell_table``), what a CellMap's objects
+    hold: the member runs (BS, segment, start and end offsets, whether the run spans the
+    segment), sorted by (BS, first bin); the member RIs (K, n); the core nodes as columns
+    (cell, neighbour, RI or -1, segment, offset_m, x_m, y_m), sorted by cell
+    (``CellBuilder._core_nodes``)."""
+
+    bs: NDArray[np.int64]
+    segment: NDArray[np.int64]
+    start_m: NDArray[np.float64]
+    end_m: NDArray[np.float64]
+    full: NDArray[np.bool_]
+    member_ris: NDArray[np.bool_]
+    core: tuple[NDArray, ...]
+
+
 class CellBuilder:
     """Builds the CellMap of the BSs at ``bs_xy_m`` from a per-bin covered mask; the one place
     cells are constructed, shared by the model and the report estimator."""
@@ -163,24 +180,12 @@ class CellBuilder:
         esm_revision: int = 0,
     ) -> CellMap:
         """The CellMap for the covered runs of a mask (``covered_runs``; the experiment selects
-        them per ESM from tables per speed class). A cell's runs are the covered runs in its
-        component: runs are maximal, so they are also its maximal runs of member bins."""
-        layout = self.layout
-        member_runs, member_ris = self.membership(runs)
-        bs, first, last = runs.bs[member_runs], runs.first[member_runs], runs.last[member_runs]
-        offsets, segment = layout.segment_bin_offsets, layout.bin_segment[first]
-        # G_cell^m edges: segments whose bins are all in the cell (paper, section III).
-        full = (first == offsets[segment]) & (last == offsets[segment + 1] - 1)
-        core = self._core_nodes(bs, first, last, member_ris)
-        run_split = np.searchsorted(bs, np.arange(self.n_bs + 1))
+        them per ESM from tables per speed class): the objects of ``cell_table``."""
+        table = self.cell_table(runs)
+        segment, full, member_ris, core = table.segment, table.full, table.member_ris, table.core
+        run_split = np.searchsorted(table.bs, np.arange(self.n_bs + 1))
         core_split = np.searchsorted(core[0], np.arange(self.n_bs + 1))
-        run_rows = list(
-            zip(
-                segment.tolist(),
-                layout.bin_start_m[first].tolist(),
-                layout.bin_end_m[last].tolist(),
-            )
-        )
+        run_rows = list(zip(segment.tolist(), table.start_m.tolist(), table.end_m.tolist()))
         core_rows = list(zip(*(column.tolist() for column in core[1:])))
         cells = []
         for b in range(self.n_bs):
@@ -211,6 +216,19 @@ class CellBuilder:
         return CellMap(
             float(gamma_mbps), float(epsilon), tuple(cells), int(revision), int(esm_revision)
         )
+
+    def cell_table(self, runs: CoveredRuns) -> CellTable:
+        """The cells of covered runs as arrays (``CellTable``): a cell's runs are the covered
+        runs in its component (``membership``); runs are maximal, so they are also its maximal
+        runs of member bins."""
+        member_runs, member_ris = self.membership(runs)
+        bs, first, last = runs.bs[member_runs], runs.first[member_runs], runs.last[member_runs]
+        offsets, segment = self.layout.segment_bin_offsets, self.layout.bin_segment[first]
+        # G_cell^m edges: segments whose bins are all in the cell (paper, section III).
+        full = (first == offsets[segment]) & (last == offsets[segment + 1] - 1)
+        core = self._core_nodes(bs, first, last, member_ris)
+        start_m, end_m = self.layout.bin_start_m[first], self.layout.bin_end_m[last]
+        return CellTable(bs, segment, start_m, end_m, full, member_ris, core)
 
     def _runs(self, member: NDArray[np.bool_]):
         """Maximal runs of member bins (rows, n_bins) within segments: (row, first bin, last

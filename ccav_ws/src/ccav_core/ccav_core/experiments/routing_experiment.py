@@ -67,10 +67,10 @@ from ccav_core.model.scenario import (
 )
 from ccav_core.routing.algorithm import RouteQuery
 from ccav_core.routing.baselines import RoadGraph, default_max_cc_segments
-from ccav_core.routing.cell_graph import LayeredCells, build_layered_cells, fastest_cc_route
 from ccav_core.routing.facade import DEFAULT_MAX_TOP_LAYER_PATHS, MapRouting, RoutingSnapshot
 from ccav_core.routing.registry import ALGORITHMS as REGISTRY
 from ccav_core.routing.registry import PAPER_COMPARISON
+from ccav_core.routing.run_cells import RunLayered
 from ccav_core.sim.trip import REMARK3_ACCELERATION_MPS2, SpeedProfile, TripTrace, drive
 
 ALGORITHMS = PAPER_COMPARISON  # the four methods of section III-B
@@ -269,22 +269,28 @@ class PointModel:
         order = np.lexsort((classes, first, bs))
         return CoveredRuns(bs[order], first[order], last[order]), classes[order]
 
-    def cells(self, esm_speeds_mps: NDArray[np.float64]) -> CellMap:
-        """The gamma-rate cells at an ESM: each segment's bins judged at its ESM speed, i.e.
-        the covered runs of each segment's row of its ESM speed class (runs never cross a
+    def runs(self, esm_speeds_mps: NDArray[np.float64]) -> CoveredRuns:
+        """The covered runs at an ESM: each segment's bins judged at its ESM speed, i.e. the
+        covered runs of each segment's row of its ESM speed class (runs never cross a
         segment), selected from ``class_runs`` (no per-bin work)."""
         runs, classes = self.class_runs
         segment_class = speed_class(esm_speeds_mps, self.speeds_mps)
         keep = segment_class[self.builder.layout.bin_segment[runs.first]] == classes
-        selected = CoveredRuns(runs.bs[keep], runs.first[keep], runs.last[keep])
-        return self.builder.build_from_runs(selected, self.gamma_mbps, self.epsilon)
+        return CoveredRuns(runs.bs[keep], runs.first[keep], runs.last[keep])
+
+    def cells(self, esm_speeds_mps: NDArray[np.float64]) -> CellMap:
+        """The gamma-rate cells at an ESM (of ``runs``)."""
+        return self.builder.build_from_runs(
+            self.runs(esm_speeds_mps), self.gamma_mbps, self.epsilon
+        )
 
     def snapshot(self, trial: Trial, road: RoadGraph | None = None) -> RoutingSnapshot:
-        """What ``build_snapshot`` gives for this point's cells at the trial's ESM, with the
-        one-query Two-Layer search (``_OneQueryIndex``) and ``road`` (the trial's RoadGraph, the same at
-        every point) shared."""
+        """A RoutingSnapshot of this point's cells at the trial's ESM for the trial's one query:
+        its map is the cell-layered expansion built from the cells' arrays (``RunLayered``, the
+        expansion ``build_layered_cells`` gives for ``cells``, without the CellMap objects),
+        with ``road`` (the trial's RoadGraph, the same at every point) shared."""
         network, esm = self.builder.layout.network, trial.esm_speeds_mps
-        layered = build_layered_cells(network, esm, self.cells(esm))
+        layered = RunLayered.of(network, esm, self.builder.cell_table(self.runs(esm)))
         maps = (_OneQueryMapRouting(layered),)
         return RoutingSnapshot(network, esm, 0, maps, road or RoadGraph(network, esm))
 
@@ -301,10 +307,11 @@ class PointModel:
 
 
 class _OneQueryMapRouting(MapRouting):
-    """A MapRouting for the one query of a trial: Greedy s.t. CC needs only the layered cells,
-    and Two-Layer's answer to one query is one search on them (``_OneQueryIndex``)."""
+    """A MapRouting for the one query of a trial: Greedy s.t. CC reads only
+    ``layered.segment_cc_drivable`` and Two-Layer only ``index.route``, so both are served by a
+    ``RunLayered``."""
 
-    def __init__(self, layered: LayeredCells) -> None:
+    def __init__(self, layered: RunLayered) -> None:
         object.__setattr__(self, "layered", layered)
         object.__setattr__(self, "index", _OneQueryIndex(layered))
 
@@ -313,21 +320,21 @@ class _OneQueryMapRouting(MapRouting):
 class _OneQueryIndex:
     """Stands in for the TwoLayerIndex in ``TwoLayer.solve``: the two-layer scheme's route is
     the fastest walk in the cell-layered expansion (its Step 2 tables and overlay only make
-    many queries fast), so one query is one Dijkstra on it (``fastest_cc_route``; equal
-    durations to ``TwoLayerIndex.route`` are tested)."""
+    many queries fast), so one query is one Dijkstra on it (``RunLayered.fastest_route``, the
+    route of ``fastest_cc_route``; equal durations to ``TwoLayerIndex.route`` are tested)."""
 
-    layered: LayeredCells
+    layered: RunLayered
 
     def route(self, start: int, goal: int) -> RoadPath | None:
-        return fastest_cc_route(self.layered, start, goal)
+        return self.layered.fastest_route(start, goal)
 
 
 def _ends_in_cells(snapshot: RoutingSnapshot, trial: Trial) -> bool:
     """Whether the trial's start RI lies in some cell and its goal can be arrived at in one;
     otherwise no CC route (``is_cc``) exists, as ``TwoLayerIndex.route`` first tests, and no
-    tables are needed."""
+    search is needed."""
     layered = snapshot.maps[0].layered
-    return bool(len(layered.cells_at(trial.start)[0]) and len(layered.arrivals_at(trial.goal)[0]))
+    return layered.starts_in_cells(trial.start) and layered.ends_in_cells(trial.goal)
 
 
 # ---------------------------------------------------------------------- workers
@@ -563,20 +570,12 @@ def _deployment_counts(bs_index: dict[int, int], n_deployments: int) -> tuple[in
     return tuple(counts)
 
 
-def run_experiment(
-    output_dir: pathlib.Path,
-    quick: bool = False,
-    seed: int = DEFAULT_SEED,
-    workers: int = 2,
-    scenario: str | None = None,
-    config: ExperimentConfig | None = None,
-    scheduler: str | None = None,
-) -> ExperimentResult:
-    """Run the experiment (``config``, else FULL or QUICK) on ``scenario`` (a YAML path; None:
-    the packaged Manhattan one) with ``workers`` processes, or its trials on the Dask distributed
-    scheduler at ``scheduler`` (e.g. "tcp://10.0.0.5:8786"; same results); write the figures, their CSVs,
-    trials.csv, summary.csv and parameters.json into ``output_dir``."""
-    config = config or (QUICK if quick else FULL)
+def prepare(
+    config: ExperimentConfig, seed: int, workers: int, scenario: str | None
+) -> tuple[Scenario, _Setup, list[tuple[int, float]], list[NDArray[np.float64]], dict[int, int]]:
+    """The scenario, the workers' setup (coverage tables on ``workers`` processes, covered runs
+    per class), the (deployment, gamma) key of each point, the BS deployments and the
+    deployment of each BS count."""
     loaded = load_scenario(scenario)
     network, speeds = loaded.network, loaded.speed_classes_mps
     layout = BinLayout(network, loaded.bin_length_m)
@@ -608,6 +607,24 @@ def run_experiment(
     setup = _Setup(
         network, loaded.bin_length_m, speeds, seed, min(config.sweep_trials, config.trials), points
     )
+    return loaded, setup, keys, bs_xy, bs_index
+
+
+def run_experiment(
+    output_dir: pathlib.Path,
+    quick: bool = False,
+    seed: int = DEFAULT_SEED,
+    workers: int = 2,
+    scenario: str | None = None,
+    config: ExperimentConfig | None = None,
+    scheduler: str | None = None,
+) -> ExperimentResult:
+    """Run the experiment (``config``, else FULL or QUICK) on ``scenario`` (a YAML path; None:
+    the packaged Manhattan one) with ``workers`` processes, or its trials on the Dask distributed
+    scheduler at ``scheduler`` (e.g. "tcp://10.0.0.5:8786"; same results); write the figures, their CSVs,
+    trials.csv, summary.csv and parameters.json into ``output_dir``."""
+    config = config or (QUICK if quick else FULL)
+    loaded, setup, keys, bs_xy, bs_index = prepare(config, seed, workers, scenario)
     outcomes = _run_all(setup, config.trials, workers, scheduler)
 
     def summary(key: tuple[int, float], trials: int) -> list[AlgorithmSummary]:

@@ -128,10 +128,8 @@ def build_cell_graphs(
     network: RoadNetwork, esm_speeds_mps: NDArray[np.float64], cells: Sequence[GammaCell]
 ) -> tuple[CellGraph, ...]:
     """G_cell^m of each cell (see the module docstring), built for all ``cells`` at once."""
-    n, m, k = network.n_intersections, network.n_segments, len(cells)
-    states = network.turn_states
-    n_states = states.n_states
     length = network.segment_length_m
+    k = len(cells)
     # Flatten the cells' Python objects.
     ri_cell = np.repeat(np.arange(k), [len(c.intersections) for c in cells])
     ri_id = np.fromiter(
@@ -161,6 +159,107 @@ def build_cell_graphs(
     ).reshape(-1, 4)
     core_neighbour, core_ri, core_seg = (core_table[:, i].astype(np.int64) for i in range(3))
     core_off = core_table[:, 3]
+    flat = cell_graph_arrays(
+        network,
+        esm_speeds_mps,
+        k,
+        (ri_cell, ri_id),
+        (run_cell, run_seg, run_a, run_b),
+        (core_cell, core_neighbour, core_ri, core_seg, core_off),
+    )
+    return flat.graphs([int(c.bs_id) for c in cells])
+
+
+@dataclass(frozen=True, eq=False)
+class CellGraphArrays:
+    """The graphs G_cell^m of k cells as one set of arrays (``cell_graph_arrays``): global node
+    ids number the nodes cell after cell (each cell's as its CellGraph numbers them), so the
+    global id of (cell c, local u) is ``node_start[c] + u``, the expanded node id of
+    ``LayeredCells``. Pieces are sorted by (tail, head); core entries are in the cells' order."""
+
+    network: RoadNetwork
+    node_start: NDArray[np.int64]  # (k + 1,)
+    node_kind: NDArray[np.int64]  # 0: a turn state, 1: a point
+    node_id: NDArray[np.int64]  # turn state, or segment of a point
+    node_off: NDArray[np.float64]  # offset of a point, 0 for a turn state
+    tail: NDArray[np.int64]
+    head: NDArray[np.int64]
+    seg: NDArray[np.int64]
+    start_m: NDArray[np.float64]
+    end_m: NDArray[np.float64]
+    time_s: NDArray[np.float64]
+    core_cell: NDArray[np.int64]
+    core_node: NDArray[np.int64]  # global node of each core entry
+    core_neighbour: NDArray[np.int64]
+    run_cell: NDArray[np.int64]
+    run_seg: NDArray[np.int64]
+
+    @property
+    def n_cells(self) -> int:
+        return len(self.node_start) - 1
+
+    @cached_property
+    def node_intersection(self) -> NDArray[np.int64]:
+        """RI of each node, -1 for a point."""
+        states = self.network.turn_states.state_intersection
+        return np.where(
+            self.node_kind == 0, states[np.where(self.node_kind == 0, self.node_id, 0)], -1
+        )
+
+    def graphs(self, bs_ids: Sequence[int]) -> tuple[CellGraph, ...]:
+        """The CellGraph of each cell (cell c has BS id ``bs_ids[c]``)."""
+        k, node_start = self.n_cells, self.node_start
+        piece_start = np.searchsorted(self.tail, node_start)
+        core_start = np.searchsorted(self.core_cell, np.arange(k + 1))
+        run_start = np.searchsorted(self.run_cell, np.arange(k + 1))
+        is_ri_all = self.node_kind == 0
+        graphs = []
+        for c in range(k):
+            nodes = slice(node_start[c], node_start[c + 1])
+            pieces = slice(piece_start[c], piece_start[c + 1])
+            cores = slice(core_start[c], core_start[c + 1])
+            base = node_start[c]
+            is_ri, node_id = is_ri_all[nodes], self.node_id[nodes]
+            graphs.append(
+                CellGraph(
+                    bs_id=int(bs_ids[c]),
+                    node_intersection=frozen(self.node_intersection[nodes]),
+                    node_state=frozen(np.where(is_ri, node_id, -1)),
+                    node_segment=frozen(np.where(is_ri, -1, node_id)),
+                    node_offset_m=frozen(np.where(is_ri, np.nan, self.node_off[nodes])),
+                    piece_tail=frozen(self.tail[pieces] - base),
+                    piece_head=frozen(self.head[pieces] - base),
+                    piece_segment=frozen(self.seg[pieces]),
+                    piece_start_m=frozen(self.start_m[pieces]),
+                    piece_end_m=frozen(self.end_m[pieces]),
+                    piece_time_s=frozen(self.time_s[pieces]),
+                    core_entry_node=frozen(self.core_node[cores] - base),
+                    core_entry_neighbour=frozen(self.core_neighbour[cores]),
+                    run_segments=frozen(np.unique(self.run_seg[run_start[c] : run_start[c + 1]])),
+                )
+            )
+        return tuple(graphs)
+
+
+def cell_graph_arrays(
+    network: RoadNetwork,
+    esm_speeds_mps: NDArray[np.float64],
+    k: int,
+    intersections: tuple[NDArray[np.int64], NDArray[np.int64]],
+    runs: tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64], NDArray[np.float64]],
+    core: tuple[NDArray[np.int64], ...],
+) -> CellGraphArrays:
+    """G_cell^m of k cells given as arrays (see the module docstring): ``intersections`` (cell,
+    RI) rows; ``runs`` (cell, segment, start_m, end_m) of the covered runs (a full segment is
+    its run [0, length]); ``core`` (cell, neighbour cell, RI or -1, segment or -1, offset_m or
+    NaN) of the core nodes, sorted by cell."""
+    n, m = network.n_intersections, network.n_segments
+    states = network.turn_states
+    n_states = states.n_states
+    length = network.segment_length_m
+    ri_cell, ri_id = intersections
+    run_cell, run_seg, run_a, run_b = runs
+    core_cell, core_neighbour, core_ri, core_seg, core_off = core
     if (
         ((run_seg < 0) | (run_seg >= m)).any()
         or ((ri_id < 0) | (ri_id >= n)).any()
@@ -265,41 +364,24 @@ def build_cell_graphs(
     tail, head, seg, start_m, end_m, time_s = (
         a[unique] for a in (tail, head, seg, start_m, end_m, time_s)
     )
-    piece_start = np.searchsorted(tail, node_start)
-    core_node = node_of_cand[len(ri_cell) :]
-    core_start = np.searchsorted(core_cell, np.arange(k + 1))
-    run_start = np.searchsorted(run_cell, np.arange(k + 1))
-
-    graphs = []
-    for c, cell in enumerate(cells):
-        nodes = slice(node_start[c], node_start[c + 1])
-        pieces = slice(piece_start[c], piece_start[c + 1])
-        cores = slice(core_start[c], core_start[c + 1])
-        base = node_start[c]
-        is_ri = node_kind[nodes] == 0
-        graphs.append(
-            CellGraph(
-                bs_id=int(cell.bs_id),
-                node_intersection=frozen(
-                    np.where(
-                        is_ri, states.state_intersection[np.where(is_ri, node_id[nodes], 0)], -1
-                    )
-                ),
-                node_state=frozen(np.where(is_ri, node_id[nodes], -1)),
-                node_segment=frozen(np.where(is_ri, -1, node_id[nodes])),
-                node_offset_m=frozen(np.where(is_ri, np.nan, node_off[nodes])),
-                piece_tail=frozen(tail[pieces] - base),
-                piece_head=frozen(head[pieces] - base),
-                piece_segment=frozen(seg[pieces]),
-                piece_start_m=frozen(start_m[pieces]),
-                piece_end_m=frozen(end_m[pieces]),
-                piece_time_s=frozen(time_s[pieces]),
-                core_entry_node=frozen(core_node[cores] - base),
-                core_entry_neighbour=frozen(core_neighbour[cores]),
-                run_segments=frozen(np.unique(run_seg[run_start[c] : run_start[c + 1]])),
-            )
-        )
-    return tuple(graphs)
+    return CellGraphArrays(
+        network,
+        node_start,
+        node_kind,
+        node_id,
+        node_off,
+        tail,
+        head,
+        seg,
+        start_m,
+        end_m,
+        time_s,
+        core_cell,
+        node_of_cand[len(ri_cell) :],
+        core_neighbour,
+        run_cell,
+        run_seg,
+    )
 
 
 def _expand_states(
@@ -621,37 +703,80 @@ class LayeredCells:
         """(m,) True where a whole segment can be driven CC-feasibly: a chain of its pieces,
         possibly changing cells at core nodes on it, from its start RI to its end RI."""
         offset, pieces = self.node_offset, _piece_columns(self.graphs, with_nodes=True)
-        total = int(offset[-1])
-        seg, tail, head = pieces["segment"], pieces["tail"], pieces["head"]
-        starts = pieces["start_m"] <= END_TOLERANCE_M
-        ends = pieces["end_m"] >= self.network.segment_length_m[seg] - END_TOLERANCE_M
-        # Sub-expansion with one copy of each node per segment: (segment, expanded node).
-        moves = [np.column_stack([seg * total + tail, seg * total + head])]
+        transitions = [np.zeros((0, 2), np.int64)]
         for c, (g, t) in enumerate(zip(self.graphs, self.transitions)):
-            on_segment = g.node_segment[t[:, 0]]
-            t, on_segment = t[on_segment >= 0], on_segment[on_segment >= 0]
-            moves.append(
-                np.column_stack(
-                    [
-                        on_segment * total + offset[c] + t[:, 0],
-                        on_segment * total + offset[t[:, 1]] + t[:, 2],
-                    ]
-                )
-            )
-        moves = np.concatenate(moves).astype(np.int64)
-        keys, inverse = np.unique(moves, return_inverse=True)
-        inverse = inverse.reshape(-1, 2)
-        n_keys = len(keys)
-        graph = csr_array(
-            (np.ones(len(inverse)), (inverse[:, 0], inverse[:, 1])), shape=(n_keys, n_keys)
+            t = t[g.node_segment[t[:, 0]] >= 0]
+            transitions.append(np.column_stack([offset[c] + t[:, 0], offset[t[:, 1]] + t[:, 2]]))
+        transitions = np.concatenate(transitions)
+        node_segment = _concatenate([g.node_segment for g in self.graphs], np.int64)
+        return cc_drivable_segments(
+            self.network,
+            pieces,
+            transitions[:, 0],
+            transitions[:, 1],
+            node_segment[transitions[:, 0]],
+            int(offset[-1]),
         )
-        drivable = np.zeros(self.network.n_segments, dtype=bool)
-        sources = np.unique(inverse[: len(seg)][starts, 0])
-        if len(sources):
-            reached = np.isfinite(dijkstra(graph, indices=sources, min_only=True, unweighted=True))
-            drivable[seg[ends & reached[inverse[: len(seg), 1]]]] = True
-        drivable.flags.writeable = False
-        return drivable
+
+
+def road_path_of_pieces(
+    start: int, cells: Sequence[int], pieces: Mapping[str, NDArray]
+) -> RoadPath:
+    """The RoadPath of a walk from RI ``start`` over ``pieces`` (columns segment, start_m,
+    end_m, time_s, head_intersection, in driving order) through ``cells`` in turn, as
+    ``LayeredCells.describe`` makes it."""
+    seg, begin, end = pieces["segment"], pieces["start_m"], pieces["end_m"]
+    new_traversal = np.ones(len(seg), dtype=bool)  # a traversal split between cells is one
+    new_traversal[1:] = (seg[1:] != seg[:-1]) | (np.abs(begin[1:] - end[:-1]) > END_TOLERANCE_M)
+    ris = pieces["head_intersection"]
+    return RoadPath(
+        intersection_ids=(int(start), *ris[ris >= 0].tolist()),
+        segment_ids=tuple(seg[new_traversal].tolist()),
+        trip_duration_s=float(pieces["time_s"].sum()),
+        length_m=float((end - begin).sum()),
+        cell_sequence=tuple(c for i, c in enumerate(cells) if i == 0 or c != cells[i - 1]),
+    )
+
+
+def cc_drivable_segments(
+    network: RoadNetwork,
+    pieces: Mapping[str, NDArray],
+    transition_tail: NDArray[np.int64],
+    transition_head: NDArray[np.int64],
+    transition_segment: NDArray[np.int64],
+    n_nodes: int,
+) -> NDArray[np.bool_]:
+    """``LayeredCells.segment_cc_drivable`` from expanded node ids (0..n_nodes-1): ``pieces``
+    (segment, tail, head, start_m, end_m) and the transitions at points (tail, head, the
+    point's segment)."""
+    seg, tail, head = pieces["segment"], pieces["tail"], pieces["head"]
+    starts = pieces["start_m"] <= END_TOLERANCE_M
+    ends = pieces["end_m"] >= network.segment_length_m[seg] - END_TOLERANCE_M
+    # Sub-expansion with one copy of each node per segment: (segment, expanded node).
+    moves = np.concatenate(
+        [
+            np.column_stack([seg * n_nodes + tail, seg * n_nodes + head]),
+            np.column_stack(
+                [
+                    transition_segment * n_nodes + transition_tail,
+                    transition_segment * n_nodes + transition_head,
+                ]
+            ),
+        ]
+    ).astype(np.int64)
+    keys, inverse = np.unique(moves, return_inverse=True)
+    inverse = inverse.reshape(-1, 2)
+    n_keys = len(keys)
+    graph = csr_array(
+        (np.ones(len(inverse)), (inverse[:, 0], inverse[:, 1])), shape=(n_keys, n_keys)
+    )
+    drivable = np.zeros(network.n_segments, dtype=bool)
+    sources = np.unique(inverse[: len(seg)][starts, 0])
+    if len(sources):
+        reached = np.isfinite(dijkstra(graph, indices=sources, min_only=True, unweighted=True))
+        drivable[seg[ends & reached[inverse[: len(seg), 1]]]] = True
+    drivable.flags.writeable = False
+    return drivable
 
 
 def build_layered_cells(
