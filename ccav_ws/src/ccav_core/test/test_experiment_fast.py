@@ -1,10 +1,13 @@
 """The experiment's fast path equals the straightforward one (cells from the whole covered mask
 by ``CellBuilder.build``, routes by ``facade.route`` on a full ``build_snapshot`` with the
-two-layer tables), on a small seeded scenario: cells from per-class covered runs, Two-Layer's
-one-query search, Remark 3 durations, and the parameters file."""
+two-layer tables), on a small seeded grid, on the packaged city (a real street network with
+move restrictions) and on Manhattan: cells from per-class covered runs, the layered expansion
+from their arrays (``RunLayered``), Two-Layer's one-query search, Remark 3 durations, and the
+parameters file."""
 
 import json
 import math
+from importlib import resources
 
 import numpy as np
 import pytest
@@ -27,9 +30,10 @@ from ccav_core.experiments.routing_experiment import (
 )
 from ccav_core.model.scenario import load_scenario
 from ccav_core.routing.baselines import RoadGraph, shortest_time_route
-from ccav_core.routing.cell_graph import build_layered_cells, fastest_cc_route
+from ccav_core.routing.cell_graph import build_layered_cells, cell_transitions, fastest_cc_route
 from ccav_core.routing.facade import RouteStatus, build_snapshot, route
 from ccav_core.routing.oracle import oracle_graph, oracle_route
+from ccav_core.routing.run_cells import RunLayered
 from ccav_core.routing.two_layer import build_two_layer
 from ccav_core.sim.trip import REMARK3_ACCELERATION_MPS2, drive
 
@@ -43,6 +47,7 @@ gamma_levels_mbps: [55.0]
 """
 GAMMAS_MBPS = (30.0, 55.0, 80.0)
 TRIALS = 8
+CITY = str(resources.files("ccav_core") / "scenarios" / "city.yaml")
 
 
 @pytest.fixture(scope="module")
@@ -52,9 +57,9 @@ def scenario_path(tmp_path_factory):
     return str(path)
 
 
-@pytest.fixture(scope="module")
-def points(scenario_path):
-    scenario = load_scenario(scenario_path)
+def point_models(path: str | None, gammas_mbps) -> tuple:
+    """The scenario at ``path`` (None: Manhattan) and a PointModel per gamma on its BSs."""
+    scenario = load_scenario(path)
     layout = BinLayout(scenario.network, scenario.bin_length_m)
     builder = CellBuilder(layout, scenario.bs_xy_m)
     radio, speeds = scenario.radio_model(), scenario.speed_classes_mps
@@ -66,8 +71,24 @@ def points(scenario_path):
             builder,
             coverage_table(layout, radio, speeds, g, scenario.epsilon),
         )
-        for g in GAMMAS_MBPS
+        for g in gammas_mbps
     )
+
+
+@pytest.fixture(scope="module")
+def points(scenario_path):
+    return point_models(scenario_path, GAMMAS_MBPS)
+
+
+@pytest.fixture(scope="module")
+def city_points():
+    return point_models(CITY, (30.0, 55.0))
+
+
+@pytest.fixture(params=["points", "city_points"])
+def any_points(request):
+    """The small grid's points, then the city's."""
+    return request.getfixturevalue(request.param)
 
 
 def esm_mask(point: PointModel, esm_speeds_mps) -> np.ndarray:
@@ -157,6 +178,38 @@ def test_cells_from_class_runs_equal_the_builder_on_the_whole_mask(points):
             assert model.cells(trial.esm_speeds_mps) == expected
 
 
+def test_the_expansion_from_arrays_equals_the_layered_cells_of_the_cell_map(any_points):
+    """``RunLayered`` of a point's ``CellTable`` against ``build_layered_cells`` of its CellMap:
+    the same transitions, CC-drivable segments, cells at the ends of a query and fastest route
+    (the same RoadPath: the search graphs are equal edge for edge) on many pairs of RIs."""
+    scenario, models = any_points
+    network = scenario.network
+    rng = np.random.default_rng(2)
+    routed = compared = 0
+    for model in models:
+        for index in range(3):
+            esm = random_trial(network, scenario.speed_classes_mps, SEED, index).esm_speeds_mps
+            layered = build_layered_cells(network, esm, model.cells(esm))
+            fast = RunLayered.of(network, esm, model.builder.cell_table(model.runs(esm)))
+            offset = layered.node_offset
+            expected = {
+                (offset[c] + u, offset[b] + v)
+                for c in range(len(layered.graphs))
+                for u, b, v in cell_transitions(layered.graphs, c).tolist()
+            }
+            assert expected  # cells meet: transitions are compared, not two empty sets
+            assert set(zip(*(t.tolist() for t in fast.transitions))) == expected
+            assert (fast.segment_cc_drivable == layered.segment_cc_drivable).all()
+            for start, goal in rng.choice(network.n_intersections, (30, 2)).tolist():
+                assert fast.starts_in_cells(start) == bool(len(layered.cells_at(start)[0]))
+                assert fast.ends_in_cells(goal) == bool(len(layered.arrivals_at(goal)[0]))
+                route_found = fast.fastest_route(start, goal)
+                assert route_found == fastest_cc_route(layered, start, goal)
+                compared += 1
+                routed += route_found is not None
+    assert routed > compared // 4  # many queries have a CC route, not a vacuous check
+
+
 def test_the_one_query_search_equals_the_two_layer_tables_and_the_oracle(points):
     """``fastest_cc_route`` (Two-Layer in the experiment) against ``TwoLayerIndex.route`` on
     every pair of a sample of RIs, and against the networkx oracle on some of them."""
@@ -194,16 +247,15 @@ def test_the_one_query_search_equals_the_two_layer_tables_and_the_oracle(points)
     assert routed > compared // 4  # many queries have a CC route, not a vacuous check
 
 
-def test_trial_outcomes_equal_the_facade_on_the_builders_cells(points):
+def assert_trials_equal_the_facade(scenario, models, trials: int) -> None:
     """``_run_trial`` against ``facade.route`` on ``build_snapshot`` of ``CellBuilder.build``'s
     cells: routes found, P_c and Remark 3 durations identical (Two-Layer: identical ESM
     durations; among equally fast routes the two searches may pick different ones)."""
-    scenario, models = points
     network = scenario.network
-    setup = _Setup(network, scenario.bin_length_m, scenario.speed_classes_mps, SEED, TRIALS, models)
+    setup = _Setup(network, scenario.bin_length_m, scenario.speed_classes_mps, SEED, trials, models)
     two_layer = ALGORITHMS.index("two_layer")
     found = 0
-    for index in range(TRIALS):
+    for index in range(trials):
         trial = random_trial(network, scenario.speed_classes_mps, SEED, index)
         outcome = _run_trial(setup, index)
         for p, model in enumerate(models):
@@ -230,6 +282,15 @@ def test_trial_outcomes_equal_the_facade_on_the_builders_cells(points):
                     assert outcome.duration_s[p, a] == duration
                     assert outcome.segments[p, a] == len(result.segment_ids)
     assert found  # Two-Layer routes were compared, not only its misses
+
+
+def test_trial_outcomes_equal_the_facade_on_the_builders_cells(any_points):
+    assert_trials_equal_the_facade(*any_points, TRIALS)
+
+
+def test_trial_outcomes_equal_the_facade_on_manhattan():
+    """The packaged scenario of the experiment (21 BSs, reuse 3), at two gammas."""
+    assert_trials_equal_the_facade(*point_models(None, (30.0, 55.0)), 3)
 
 
 def test_remark3_durations_brake_before_slower_segments(points):
