@@ -16,6 +16,7 @@ from scipy.sparse.csgraph import connected_components
 
 from ccav_core.cells.bins import BinLayout
 from ccav_core.cells.builder import CellBuilder
+from ccav_core.cells.types import END_TOLERANCE_M
 from ccav_core.experiments.routing_experiment import (
     ALGORITHMS,
     ExperimentConfig,
@@ -178,6 +179,36 @@ def test_cells_from_class_runs_equal_the_builder_on_the_whole_mask(points):
             assert model.cells(trial.esm_speeds_mps) == expected
 
 
+def reference_cc_drivable(layered) -> np.ndarray:
+    """Segments a chain of pieces drives whole (the ``segment_cc_drivable`` definition), by a
+    search per segment over (cell, local node): its pieces, and the transitions at points on
+    it, from pieces leaving its start to pieces reaching its end."""
+    length = layered.network.segment_length_m
+    moves, starts, ends = {}, {}, {}
+    for c, graph in enumerate(layered.graphs):
+        for p, s in enumerate(graph.piece_segment.tolist()):
+            tail, head = (c, int(graph.piece_tail[p])), (c, int(graph.piece_head[p]))
+            moves.setdefault(s, {}).setdefault(tail, []).append(head)
+            if graph.piece_start_m[p] <= END_TOLERANCE_M:
+                starts.setdefault(s, []).append(tail)
+            if graph.piece_end_m[p] >= length[s] - END_TOLERANCE_M:
+                ends.setdefault(s, set()).add(head)
+        for u, b, v in layered.transitions[c].tolist():
+            s = int(graph.node_segment[u])
+            if s >= 0:
+                moves.setdefault(s, {}).setdefault((c, u), []).append((b, v))
+    drivable = np.zeros(layered.network.n_segments, dtype=bool)
+    for s, sources in starts.items():
+        seen, todo = set(sources), list(sources)
+        while todo:
+            for nxt in moves[s].get(todo.pop(), []):
+                if nxt not in seen:
+                    seen.add(nxt)
+                    todo.append(nxt)
+        drivable[s] = bool(seen & ends.get(s, set()))
+    return drivable
+
+
 def test_the_expansion_from_arrays_equals_the_layered_cells_of_the_cell_map(any_points):
     """``RunLayered`` of a point's ``CellTable`` against ``build_layered_cells`` of its CellMap:
     the same transitions, CC-drivable segments, cells at the ends of a query and fastest route
@@ -199,7 +230,10 @@ def test_the_expansion_from_arrays_equals_the_layered_cells_of_the_cell_map(any_
             }
             assert expected  # cells meet: transitions are compared, not two empty sets
             assert set(zip(*(t.tolist() for t in fast.transitions))) == expected
-            assert (fast.segment_cc_drivable == layered.segment_cc_drivable).all()
+            drivable = reference_cc_drivable(layered)
+            assert drivable.any() and not drivable.all()
+            assert (fast.segment_cc_drivable == drivable).all()
+            assert (layered.segment_cc_drivable == drivable).all()
             for start, goal in rng.choice(network.n_intersections, (30, 2)).tolist():
                 assert fast.starts_in_cells(start) == bool(len(layered.cells_at(start)[0]))
                 assert fast.ends_in_cells(goal) == bool(len(layered.arrivals_at(goal)[0]))

@@ -257,18 +257,14 @@ class CellBuilder:
         overlaps of their runs on a segment, each a maximal shared run (a cell's runs on one
         segment are separated by uncovered bins)."""
         layout, net = self.layout, self.layout.network
-        pair_ri = np.argwhere(
-            np.triu(np.ones((self.n_bs, self.n_bs), dtype=bool), k=1)[..., None]
-            & member_ris[:, None, :]
-            & member_ris[None, :, :]
-        )  # (a, b, RI), a < b, sorted
+        # RIs in two cells: every pair of the cells holding an RI, as (a, b, RI), a < b, sorted.
+        ri_of, cell_of = np.nonzero(member_ris.T)  # sorted by (RI, cell)
+        i, j = _pairs_within_groups(ri_of)
+        pair_ri = np.column_stack([cell_of[i], cell_of[j], ri_of[i]])
+        pair_ri = pair_ri[np.lexsort((pair_ri[:, 2], pair_ri[:, 1], pair_ri[:, 0]))]
         # Overlapping runs of two cells on one segment: every pair within a segment's runs.
         by_segment = np.lexsort((first, layout.bin_segment[first]))
-        seg_sorted = layout.bin_segment[first[by_segment]]
-        group_end = np.searchsorted(seg_sorted, seg_sorted, side="right")
-        partners = group_end - np.arange(len(by_segment)) - 1
-        i = np.repeat(np.arange(len(by_segment)), partners)
-        j = i + 1 + np.arange(len(i)) - np.repeat(np.cumsum(partners) - partners, partners)
+        i, j = _pairs_within_groups(layout.bin_segment[first[by_segment]])
         i, j = by_segment[i], by_segment[j]
         lo, hi = np.maximum(first[i], first[j]), np.minimum(last[i], last[j])
         keep = (lo <= hi) & (bs[i] != bs[j])
@@ -303,3 +299,12 @@ class CellBuilder:
             xy[twice, 0],
             xy[twice, 1],
         )
+
+
+def _pairs_within_groups(key: NDArray[np.int64]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """Every pair of positions i < j of a sorted ``key`` with key[i] == key[j], by (i, j)."""
+    group_end = np.searchsorted(key, key, side="right")
+    partners = group_end - np.arange(len(key)) - 1
+    i = np.repeat(np.arange(len(key)), partners)
+    j = i + 1 + np.arange(len(i)) - np.repeat(np.cumsum(partners) - partners, partners)
+    return i, j

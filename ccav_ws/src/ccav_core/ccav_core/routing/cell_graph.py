@@ -710,12 +710,7 @@ class LayeredCells:
         transitions = np.concatenate(transitions)
         node_segment = _concatenate([g.node_segment for g in self.graphs], np.int64)
         return cc_drivable_segments(
-            self.network,
-            pieces,
-            transitions[:, 0],
-            transitions[:, 1],
-            node_segment[transitions[:, 0]],
-            int(offset[-1]),
+            self.network, pieces, node_segment >= 0, transitions[:, 0], transitions[:, 1]
         )
 
 
@@ -741,40 +736,35 @@ def road_path_of_pieces(
 def cc_drivable_segments(
     network: RoadNetwork,
     pieces: Mapping[str, NDArray],
+    node_is_point: NDArray[np.bool_],
     transition_tail: NDArray[np.int64],
     transition_head: NDArray[np.int64],
-    transition_segment: NDArray[np.int64],
-    n_nodes: int,
 ) -> NDArray[np.bool_]:
-    """``LayeredCells.segment_cc_drivable`` from expanded node ids (0..n_nodes-1): ``pieces``
-    (segment, tail, head, start_m, end_m) and the transitions at points (tail, head, the
-    point's segment)."""
+    """``LayeredCells.segment_cc_drivable`` over expanded node ids: ``pieces`` (segment, tail,
+    head, start_m, end_m), whether each node is a point, and the transitions at points."""
     seg, tail, head = pieces["segment"], pieces["tail"], pieces["head"]
     starts = pieces["start_m"] <= END_TOLERANCE_M
     ends = pieces["end_m"] >= network.segment_length_m[seg] - END_TOLERANCE_M
-    # Sub-expansion with one copy of each node per segment: (segment, expanded node).
-    moves = np.concatenate(
-        [
-            np.column_stack([seg * n_nodes + tail, seg * n_nodes + head]),
-            np.column_stack(
-                [
-                    transition_segment * n_nodes + transition_tail,
-                    transition_segment * n_nodes + transition_head,
-                ]
-            ),
-        ]
-    ).astype(np.int64)
-    keys, inverse = np.unique(moves, return_inverse=True)
-    inverse = inverse.reshape(-1, 2)
-    n_keys = len(keys)
-    graph = csr_array(
-        (np.ones(len(inverse)), (inverse[:, 0], inverse[:, 1])), shape=(n_keys, n_keys)
+    # Sub-expansion with one copy of each node per segment: a point lies on one segment (it is
+    # its own copy, as are the transitions between points); an RI node gets a copy per segment.
+    n_nodes = len(node_is_point)
+    node, node_seg = np.concatenate([tail, head]), np.concatenate([seg, seg])
+    at_ri = ~node_is_point[node]
+    copies, copy_of = np.unique(node_seg[at_ri] * n_nodes + node[at_ri], return_inverse=True)
+    vertex = node.copy()
+    vertex[at_ri] = n_nodes + copy_of
+    piece_tail, piece_head = vertex[: len(seg)], vertex[len(seg) :]
+    size = n_nodes + len(copies)
+    moves = (
+        np.concatenate([piece_tail, transition_tail]),
+        np.concatenate([piece_head, transition_head]),
     )
+    graph = csr_array((np.ones(len(moves[0])), moves), shape=(size, size))
     drivable = np.zeros(network.n_segments, dtype=bool)
-    sources = np.unique(inverse[: len(seg)][starts, 0])
+    sources = np.unique(piece_tail[starts])
     if len(sources):
         reached = np.isfinite(dijkstra(graph, indices=sources, min_only=True, unweighted=True))
-        drivable[seg[ends & reached[inverse[: len(seg), 1]]]] = True
+        drivable[seg[ends & reached[piece_head]]] = True
     drivable.flags.writeable = False
     return drivable
 

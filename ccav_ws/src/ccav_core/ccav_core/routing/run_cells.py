@@ -87,10 +87,9 @@ class RunLayered:
         match = np.searchsorted(sorted_key, wanted, side="right") - 1  # the last, as a dict
         found = valid & (match >= 0)
         found[found] = sorted_key[match[found]] == wanted[found]
-        pairs = np.unique(
-            np.column_stack([node[found], node[by_key[match[found]]]]).reshape(-1, 2), axis=0
-        )
-        return pairs[:, 0], pairs[:, 1]
+        total = self.n_nodes
+        pairs = np.unique(node[found] * total + node[by_key[match[found]]])
+        return pairs // total, pairs % total
 
     @cached_property
     def segment_cc_drivable(self) -> NDArray[np.bool_]:
@@ -101,12 +100,7 @@ class RunLayered:
         pieces = {"segment": g.seg, "tail": g.tail, "head": g.head}
         pieces |= {"start_m": g.start_m, "end_m": g.end_m}
         return cc_drivable_segments(
-            self.network,
-            pieces,
-            tail[at_point],
-            head[at_point],
-            g.node_id[tail[at_point]],
-            self.n_nodes,
+            self.network, pieces, g.node_kind == 1, tail[at_point], head[at_point]
         )
 
     def starts_in_cells(self, intersection_id: int) -> bool:
