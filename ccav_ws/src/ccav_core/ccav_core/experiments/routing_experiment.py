@@ -274,9 +274,13 @@ class PointModel:
         covered runs of each segment's row of its ESM speed class (runs never cross a
         segment), selected from ``class_runs`` (no per-bin work)."""
         runs, classes = self.class_runs
-        segment_class = speed_class(esm_speeds_mps, self.speeds_mps)
-        keep = segment_class[self.builder.layout.bin_segment[runs.first]] == classes
+        keep = speed_class(esm_speeds_mps, self.speeds_mps)[self._run_segment] == classes
         return CoveredRuns(runs.bs[keep], runs.first[keep], runs.last[keep])
+
+    @cached_property
+    def _run_segment(self) -> NDArray[np.int64]:
+        """The segment of each run of ``class_runs``."""
+        return self.builder.layout.bin_segment[self.class_runs[0].first]
 
     def cells(self, esm_speeds_mps: NDArray[np.float64]) -> CellMap:
         """The gamma-rate cells at an ESM (of ``runs``)."""
@@ -603,7 +607,7 @@ def prepare(
         for (d, g), table in zip(keys, tables)
     )
     for point in points:
-        _ = point.class_runs  # once here, not in every worker
+        _ = point._run_segment  # and class_runs: once here, not in every worker
     setup = _Setup(
         network, loaded.bin_length_m, speeds, seed, min(config.sweep_trials, config.trials), points
     )

@@ -126,7 +126,7 @@ class RunLayered:
         head = np.concatenate([g.head, trans_head, free, total + n + g.node_intersection[ri]])
         time_s = np.concatenate([g.time_s, np.zeros(len(tail) - len(g.tail))])
         size = total + 2 * n
-        order = np.lexsort((head, tail))
+        order = np.argsort(tail * size + head)  # by (tail, head), as fastest_cc_route (unique)
         graph = csr_array(
             (time_s[order], head[order], np.searchsorted(tail[order], np.arange(size + 1))),
             shape=(size, size),
