@@ -29,9 +29,8 @@ from dataclasses import dataclass
 from itertools import starmap
 
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike, NDArray
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
 
 from ccav_core.cells.bins import BinLayout
 from ccav_core.cells.types import (
@@ -148,11 +147,7 @@ class CellBuilder:
                 bs_base + anchor_bs[held],
             ]
         )
-        size = bs_base + k_bs
-        graph = coo_matrix(
-            (np.ones(len(rows), dtype=np.int8), (rows, cols)), shape=(size, size)
-        ).tocsr()
-        _, labels = connected_components(graph, directed=False)
+        labels = _component_labels(bs_base + k_bs, rows.astype(np.int64), cols.astype(np.int64))
         cell_label = labels[bs_base:]
         member_runs = labels[:n_runs] == cell_label[runs.bs]
         member_ris = labels[ri_base:bs_base].reshape(k_bs, n_ri) == cell_label[:, None]
@@ -308,3 +303,24 @@ def _pairs_within_groups(key: NDArray[np.int64]) -> tuple[NDArray[np.int64], NDA
     i = np.repeat(np.arange(len(key)), partners)
     j = i + 1 + np.arange(len(i)) - np.repeat(np.cumsum(partners) - partners, partners)
     return i, j
+
+
+@njit(cache=True, nogil=True)
+def _component_labels(size: int, rows: NDArray[np.int64], cols: NDArray[np.int64]) -> NDArray:
+    """A label per node of the undirected graph on ``size`` nodes with edges rows[i]-cols[i],
+    equal exactly within a connected component (its smallest node): union-find with path
+    halving (compiled: the run graphs are small and many, one per ESM and sweep point)."""
+    parent = np.arange(size)
+    for e in range(len(rows)):
+        a, b = rows[e], cols[e]
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        while parent[b] != b:
+            parent[b] = parent[parent[b]]
+            b = parent[b]
+        if a != b:
+            parent[max(a, b)] = min(a, b)
+    for i in range(size):  # ascending: each node's parent is final by then (parent <= node)
+        parent[i] = parent[parent[i]]
+    return parent

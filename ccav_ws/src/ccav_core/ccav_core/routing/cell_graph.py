@@ -37,6 +37,7 @@ from functools import cached_property
 from typing import Generic, TypeVar
 
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike, NDArray
 from scipy.sparse import csr_array
 from scipy.sparse.csgraph import dijkstra
@@ -754,19 +755,52 @@ def cc_drivable_segments(
     vertex = node.copy()
     vertex[at_ri] = n_nodes + copy_of
     piece_tail, piece_head = vertex[: len(seg)], vertex[len(seg) :]
-    size = n_nodes + len(copies)
-    moves = (
+    reached = _reached_from(
+        n_nodes + len(copies),
         np.concatenate([piece_tail, transition_tail]),
         np.concatenate([piece_head, transition_head]),
+        piece_tail[starts],
     )
-    graph = csr_array((np.ones(len(moves[0])), moves), shape=(size, size))
     drivable = np.zeros(network.n_segments, dtype=bool)
-    sources = np.unique(piece_tail[starts])
-    if len(sources):
-        reached = np.isfinite(dijkstra(graph, indices=sources, min_only=True, unweighted=True))
-        drivable[seg[ends & reached[piece_head]]] = True
+    drivable[seg[ends & reached[piece_head]]] = True
     drivable.flags.writeable = False
     return drivable
+
+
+@njit(cache=True, nogil=True)
+def _reached_from(
+    size: int, tail: NDArray[np.int64], head: NDArray[np.int64], sources: NDArray[np.int64]
+) -> NDArray[np.bool_]:
+    """(size,) whether each node of the directed graph tail[i] -> head[i] is reachable from
+    some source (sources included): a depth-first search on its CSR (compiled: one small graph
+    per cell map)."""
+    start = np.zeros(size + 1, np.int64)
+    for t in tail:
+        start[t + 1] += 1
+    start = np.cumsum(start)
+    fill = start[:-1].copy()
+    adjacent = np.empty(len(tail), np.int64)
+    for e in range(len(tail)):
+        adjacent[fill[tail[e]]] = head[e]
+        fill[tail[e]] += 1
+    reached = np.zeros(size, np.bool_)
+    stack = np.empty(size + len(sources), np.int64)
+    top = 0
+    for s in sources:
+        if not reached[s]:
+            reached[s] = True
+            stack[top] = s
+            top += 1
+    while top:
+        top -= 1
+        u = stack[top]
+        for e in range(start[u], start[u + 1]):
+            v = adjacent[e]
+            if not reached[v]:
+                reached[v] = True
+                stack[top] = v
+                top += 1
+    return reached
 
 
 def build_layered_cells(
