@@ -60,8 +60,8 @@ class CellTable:
     """Every cell of a mask as arrays (``CellBuilder.cell_table``), what a CellMap's objects
     hold: the member runs (BS, segment, start and end offsets, whether the run spans the
     segment), sorted by (BS, first bin); the member RIs (K, n); the core nodes as columns
-    (cell, neighbour, RI or -1, segment, offset_m, x_m, y_m), sorted by cell
-    (``CellBuilder._core_nodes``)."""
+    (cell, neighbour, RI or -1, segment, offset_m), sorted by cell (``CellBuilder._core_nodes``;
+    their positions: ``CellBuilder.core_xy``)."""
 
     bs: NDArray[np.int64]
     segment: NDArray[np.int64]
@@ -181,7 +181,9 @@ class CellBuilder:
         run_split = np.searchsorted(table.bs, np.arange(self.n_bs + 1))
         core_split = np.searchsorted(core[0], np.arange(self.n_bs + 1))
         run_rows = list(zip(segment.tolist(), table.start_m.tolist(), table.end_m.tolist()))
-        core_rows = list(zip(*(column.tolist() for column in core[1:])))
+        core_rows = list(
+            zip(*(column.tolist() for column in core[1:]), *self.core_xy(core).T.tolist())
+        )
         cells = []
         for b in range(self.n_bs):
             lo, hi = run_split[b], run_split[b + 1]
@@ -246,12 +248,12 @@ class CellBuilder:
     ) -> tuple[NDArray, ...]:
         """Core nodes of every pair of connected cells (sharing an RI or a bin; paper, section
         II-B), listed once per cell holding them: columns (cell, neighbour, RI or -1, segment,
-        offset_m, x_m, y_m), sorted by cell, neighbour, the shared RIs (by id) before the
+        offset_m; positions by ``core_xy``), sorted by cell, neighbour, the shared RIs (by id) before the
         midpoints of shared bin runs touching no RI (by bin). The member runs (``bs``,
         ``first``, ``last``) are sorted by BS and first bin; two cells' shared bins are the
         overlaps of their runs on a segment, each a maximal shared run (a cell's runs on one
         segment are separated by uncovered bins)."""
-        layout, net = self.layout, self.layout.network
+        layout = self.layout
         # RIs in two cells: every pair of the cells holding an RI, as (a, b, RI), a < b, sorted.
         ri_of, cell_of = np.nonzero(member_ris.T)  # sorted by (RI, cell)
         i, j = _pairs_within_groups(ri_of)
@@ -270,8 +272,6 @@ class CellBuilder:
         a, b = np.minimum(bs[i], bs[j])[inner], np.maximum(bs[i], bs[j])[inner]
         lo, hi, segment = lo[inner], hi[inner], segment[inner]
         middle = 0.5 * (layout.bin_start_m[lo] + layout.bin_end_m[hi])
-        point_xy = net.point_at(segment, middle).reshape(-1, 2)
-        ri_xy = net.intersection_xy_m[pair_ri[:, 2]].reshape(-1, 2)
         n_ri, n_point = len(pair_ri), len(a)
         pair_a = np.concatenate([pair_ri[:, 0], a])
         pair_b = np.concatenate([pair_ri[:, 1], b])
@@ -280,20 +280,20 @@ class CellBuilder:
         offset = np.concatenate([np.full(n_ri, np.nan), middle])
         position = np.concatenate([pair_ri[:, 2], lo])
         kind = np.concatenate([np.zeros(n_ri, np.int64), np.ones(n_point, np.int64)])
-        xy = np.concatenate([ri_xy, point_xy])
         cell = np.concatenate([pair_a, pair_b])
         neighbour = np.concatenate([pair_b, pair_a])
         order = np.lexsort((np.tile(position, 2), np.tile(kind, 2), neighbour, cell))
         twice = np.tile(np.arange(len(ri)), 2)[order]
-        return (
-            cell[order],
-            neighbour[order],
-            ri[twice],
-            seg[twice],
-            offset[twice],
-            xy[twice, 0],
-            xy[twice, 1],
-        )
+        return cell[order], neighbour[order], ri[twice], seg[twice], offset[twice]
+
+    def core_xy(self, core: tuple[NDArray, ...]) -> NDArray[np.float64]:
+        """(C, 2) map positions of core nodes (``_core_nodes`` columns): the RI's, or the
+        point's at its offset along its segment."""
+        net, ri, seg, offset = self.layout.network, core[2], core[3], core[4]
+        xy = net.intersection_xy_m[np.maximum(ri, 0)].reshape(-1, 2)
+        at_point = ri < 0
+        xy[at_point] = net.point_at(seg[at_point], offset[at_point]).reshape(-1, 2)
+        return xy
 
 
 def _pairs_within_groups(key: NDArray[np.int64]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:

@@ -47,14 +47,13 @@ class RunLayered:
         """The expansion of ``table``'s cells (cell c is BS c) at ``esm_speeds_mps``."""
         k = len(table.member_ris)
         ri_cell, ri_id = np.nonzero(table.member_ris)
-        core = table.core
         graphs = cell_graph_arrays(
             network,
             esm_speeds_mps,
             k,
             (ri_cell, ri_id),
             (table.bs, table.segment, table.start_m, table.end_m),
-            (core[0], core[1], core[2], core[3], core[4]),
+            table.core,
         )
         return cls(network, graphs)
 
