@@ -273,14 +273,17 @@ class PointModel:
         """The covered runs at an ESM: each segment's bins judged at its ESM speed, i.e. the
         covered runs of each segment's row of its ESM speed class (runs never cross a
         segment), selected from ``class_runs`` (no per-bin work)."""
-        runs, classes = self.class_runs
-        keep = speed_class(esm_speeds_mps, self.speeds_mps)[self._run_segment] == classes
-        return CoveredRuns(runs.bs[keep], runs.first[keep], runs.last[keep])
+        segment, classes, table = self._run_table
+        bs, first, last = table[:, speed_class(esm_speeds_mps, self.speeds_mps)[segment] == classes]
+        return CoveredRuns(bs, first, last)
 
     @cached_property
-    def _run_segment(self) -> NDArray[np.int64]:
-        """The segment of each run of ``class_runs``."""
-        return self.builder.layout.bin_segment[self.class_runs[0].first]
+    def _run_table(self) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]:
+        """``class_runs`` as the segment and class of each run and one (3, R) array of its BS,
+        first and last bin (one selection per ESM)."""
+        runs, classes = self.class_runs
+        segment = self.builder.layout.bin_segment[runs.first]
+        return segment, classes, np.stack([runs.bs, runs.first, runs.last])
 
     def cells(self, esm_speeds_mps: NDArray[np.float64]) -> CellMap:
         """The gamma-rate cells at an ESM (of ``runs``)."""
@@ -607,7 +610,7 @@ def prepare(
         for (d, g), table in zip(keys, tables)
     )
     for point in points:
-        _ = point._run_segment  # and class_runs: once here, not in every worker
+        _ = point._run_table  # and class_runs: once here, not in every worker
     setup = _Setup(
         network, loaded.bin_length_m, speeds, seed, min(config.sweep_trials, config.trials), points
     )
