@@ -5,7 +5,10 @@ paper's {10, 20, 30} m/s) and one random start/goal query (two distinct RIs); th
 algorithms route it. The cells are the radio model's at that ESM: coverage per bin, BS and
 speed class does not depend on the ESM, so it is tabulated once per (BS deployment, gamma)
 (``coverage_table``) with its covered runs per speed class (``PointModel.class_runs``), and at
-an ESM each segment keeps the runs of its ESM speed class (``CellBuilder.build_from_runs``).
+an ESM each segment keeps the runs of its ESM speed class (``PointModel.runs``). The cells of
+those runs stay arrays (``CellBuilder.cell_table``) and their cell-layered expansion is built
+from the arrays (``run_cells.RunLayered``: the expansion ``build_layered_cells`` gives for the
+CellMap, tested equal), so no CellMap objects are made on the trials' path.
 Trip durations are those of Remark 3's speed profile (``remark3_duration_s``: braking before a
 slower segment, as the fleet drives). P_c is the ground truth of ``trip.covered_fraction`` (the
 radio model at each segment's ESM speed), looked up per bin (``lookup_covered_fraction``: the
@@ -18,8 +21,10 @@ first ``sweep_trials`` trials (FULL: all 10,000). The BS-count lattices follow t
 channel reuse (``Scenario.lattice_channels``). Shortest Time and Greedy w/o CC do not look at
 the cells, so their routes are computed once per trial and only their P_c is evaluated per
 point; the trial's RoadGraph is shared by its points. Two-Layer answers the trial's one query
-by one search on the cell-layered expansion (``cell_graph.fastest_cc_route``, the scheme's
-optimum, tested equal), run only when both ends of the query lie in some cell.
+by one search on the cell-layered expansion (``RunLayered.fastest_route``, the route of
+``cell_graph.fastest_cc_route``: the scheme's optimum, tested equal), run only when both ends
+of the query lie in some cell. ``scripts/bench_experiment.py`` measures the cost per
+ESM-point against a baseline revision on the same ESMs.
 
 Seeds: trial t uses ``trial_seed(seed, t)`` for its ESM (``EsmSpec.speeds``), its query
 (``default_rng((trial seed, 2))``) and the greedy baselines, so results do not depend on how
