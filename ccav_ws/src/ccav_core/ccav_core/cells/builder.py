@@ -29,9 +29,8 @@ from dataclasses import dataclass
 from itertools import starmap
 
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike, NDArray
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
 
 from ccav_core.cells.bins import BinLayout
 from ccav_core.cells.types import (
@@ -54,6 +53,23 @@ class CoveredRuns:
     bs: NDArray[np.int64]
     first: NDArray[np.int64]
     last: NDArray[np.int64]
+
+
+@dataclass(frozen=True)
+class CellTable:
+    """Every cell of a mask as arrays (``CellBuilder.cell_table``), what a CellMap's objects
+    hold: the member runs (BS, segment, start and end offsets, whether the run spans the
+    segment), sorted by (BS, first bin); the member RIs (K, n); the core nodes as columns
+    (cell, neighbour, RI or -1, segment, offset_m), sorted by cell (``CellBuilder._core_nodes``;
+    their positions: ``CellBuilder.core_xy``)."""
+
+    bs: NDArray[np.int64]
+    segment: NDArray[np.int64]
+    start_m: NDArray[np.float64]
+    end_m: NDArray[np.float64]
+    full: NDArray[np.bool_]
+    member_ris: NDArray[np.bool_]
+    core: tuple[NDArray, ...]
 
 
 class CellBuilder:
@@ -131,11 +147,7 @@ class CellBuilder:
                 bs_base + anchor_bs[held],
             ]
         )
-        size = bs_base + k_bs
-        graph = coo_matrix(
-            (np.ones(len(rows), dtype=np.int8), (rows, cols)), shape=(size, size)
-        ).tocsr()
-        _, labels = connected_components(graph, directed=False)
+        labels = _component_labels(bs_base + k_bs, rows.astype(np.int64), cols.astype(np.int64))
         cell_label = labels[bs_base:]
         member_runs = labels[:n_runs] == cell_label[runs.bs]
         member_ris = labels[ri_base:bs_base].reshape(k_bs, n_ri) == cell_label[:, None]
@@ -163,25 +175,15 @@ class CellBuilder:
         esm_revision: int = 0,
     ) -> CellMap:
         """The CellMap for the covered runs of a mask (``covered_runs``; the experiment selects
-        them per ESM from tables per speed class). A cell's runs are the covered runs in its
-        component: runs are maximal, so they are also its maximal runs of member bins."""
-        layout = self.layout
-        member_runs, member_ris = self.membership(runs)
-        bs, first, last = runs.bs[member_runs], runs.first[member_runs], runs.last[member_runs]
-        offsets, segment = layout.segment_bin_offsets, layout.bin_segment[first]
-        # G_cell^m edges: segments whose bins are all in the cell (paper, section III).
-        full = (first == offsets[segment]) & (last == offsets[segment + 1] - 1)
-        core = self._core_nodes(bs, first, last, member_ris)
-        run_split = np.searchsorted(bs, np.arange(self.n_bs + 1))
+        them per ESM from tables per speed class): the objects of ``cell_table``."""
+        table = self.cell_table(runs)
+        segment, full, member_ris, core = table.segment, table.full, table.member_ris, table.core
+        run_split = np.searchsorted(table.bs, np.arange(self.n_bs + 1))
         core_split = np.searchsorted(core[0], np.arange(self.n_bs + 1))
-        run_rows = list(
-            zip(
-                segment.tolist(),
-                layout.bin_start_m[first].tolist(),
-                layout.bin_end_m[last].tolist(),
-            )
+        run_rows = list(zip(segment.tolist(), table.start_m.tolist(), table.end_m.tolist()))
+        core_rows = list(
+            zip(*(column.tolist() for column in core[1:]), *self.core_xy(core).T.tolist())
         )
-        core_rows = list(zip(*(column.tolist() for column in core[1:])))
         cells = []
         for b in range(self.n_bs):
             lo, hi = run_split[b], run_split[b + 1]
@@ -212,6 +214,19 @@ class CellBuilder:
             float(gamma_mbps), float(epsilon), tuple(cells), int(revision), int(esm_revision)
         )
 
+    def cell_table(self, runs: CoveredRuns) -> CellTable:
+        """The cells of covered runs as arrays (``CellTable``): a cell's runs are the covered
+        runs in its component (``membership``); runs are maximal, so they are also its maximal
+        runs of member bins."""
+        member_runs, member_ris = self.membership(runs)
+        bs, first, last = runs.bs[member_runs], runs.first[member_runs], runs.last[member_runs]
+        offsets, segment = self.layout.segment_bin_offsets, self.layout.bin_segment[first]
+        # G_cell^m edges: segments whose bins are all in the cell (paper, section III).
+        full = (first == offsets[segment]) & (last == offsets[segment + 1] - 1)
+        core = self._core_nodes(bs, first, last, member_ris)
+        start_m, end_m = self.layout.bin_start_m[first], self.layout.bin_end_m[last]
+        return CellTable(bs, segment, start_m, end_m, full, member_ris, core)
+
     def _runs(self, member: NDArray[np.bool_]):
         """Maximal runs of member bins (rows, n_bins) within segments: (row, first bin, last
         bin), row-major. Works on the member bins only (a run breaks at a gap, a new row or a
@@ -233,24 +248,20 @@ class CellBuilder:
     ) -> tuple[NDArray, ...]:
         """Core nodes of every pair of connected cells (sharing an RI or a bin; paper, section
         II-B), listed once per cell holding them: columns (cell, neighbour, RI or -1, segment,
-        offset_m, x_m, y_m), sorted by cell, neighbour, the shared RIs (by id) before the
+        offset_m; positions by ``core_xy``), sorted by cell, neighbour, the shared RIs (by id) before the
         midpoints of shared bin runs touching no RI (by bin). The member runs (``bs``,
         ``first``, ``last``) are sorted by BS and first bin; two cells' shared bins are the
         overlaps of their runs on a segment, each a maximal shared run (a cell's runs on one
         segment are separated by uncovered bins)."""
-        layout, net = self.layout, self.layout.network
-        pair_ri = np.argwhere(
-            np.triu(np.ones((self.n_bs, self.n_bs), dtype=bool), k=1)[..., None]
-            & member_ris[:, None, :]
-            & member_ris[None, :, :]
-        )  # (a, b, RI), a < b, sorted
+        layout = self.layout
+        # RIs in two cells: every pair of the cells holding an RI, as (a, b, RI), a < b, sorted.
+        ri_of, cell_of = np.nonzero(member_ris.T)  # sorted by (RI, cell)
+        i, j = _pairs_within_groups(ri_of)
+        pair_ri = np.column_stack([cell_of[i], cell_of[j], ri_of[i]])
+        pair_ri = pair_ri[np.lexsort((pair_ri[:, 2], pair_ri[:, 1], pair_ri[:, 0]))]
         # Overlapping runs of two cells on one segment: every pair within a segment's runs.
         by_segment = np.lexsort((first, layout.bin_segment[first]))
-        seg_sorted = layout.bin_segment[first[by_segment]]
-        group_end = np.searchsorted(seg_sorted, seg_sorted, side="right")
-        partners = group_end - np.arange(len(by_segment)) - 1
-        i = np.repeat(np.arange(len(by_segment)), partners)
-        j = i + 1 + np.arange(len(i)) - np.repeat(np.cumsum(partners) - partners, partners)
+        i, j = _pairs_within_groups(layout.bin_segment[first[by_segment]])
         i, j = by_segment[i], by_segment[j]
         lo, hi = np.maximum(first[i], first[j]), np.minimum(last[i], last[j])
         keep = (lo <= hi) & (bs[i] != bs[j])
@@ -261,8 +272,6 @@ class CellBuilder:
         a, b = np.minimum(bs[i], bs[j])[inner], np.maximum(bs[i], bs[j])[inner]
         lo, hi, segment = lo[inner], hi[inner], segment[inner]
         middle = 0.5 * (layout.bin_start_m[lo] + layout.bin_end_m[hi])
-        point_xy = net.point_at(segment, middle).reshape(-1, 2)
-        ri_xy = net.intersection_xy_m[pair_ri[:, 2]].reshape(-1, 2)
         n_ri, n_point = len(pair_ri), len(a)
         pair_a = np.concatenate([pair_ri[:, 0], a])
         pair_b = np.concatenate([pair_ri[:, 1], b])
@@ -271,17 +280,47 @@ class CellBuilder:
         offset = np.concatenate([np.full(n_ri, np.nan), middle])
         position = np.concatenate([pair_ri[:, 2], lo])
         kind = np.concatenate([np.zeros(n_ri, np.int64), np.ones(n_point, np.int64)])
-        xy = np.concatenate([ri_xy, point_xy])
         cell = np.concatenate([pair_a, pair_b])
         neighbour = np.concatenate([pair_b, pair_a])
         order = np.lexsort((np.tile(position, 2), np.tile(kind, 2), neighbour, cell))
         twice = np.tile(np.arange(len(ri)), 2)[order]
-        return (
-            cell[order],
-            neighbour[order],
-            ri[twice],
-            seg[twice],
-            offset[twice],
-            xy[twice, 0],
-            xy[twice, 1],
-        )
+        return cell[order], neighbour[order], ri[twice], seg[twice], offset[twice]
+
+    def core_xy(self, core: tuple[NDArray, ...]) -> NDArray[np.float64]:
+        """(C, 2) map positions of core nodes (``_core_nodes`` columns): the RI's, or the
+        point's at its offset along its segment."""
+        net, ri, seg, offset = self.layout.network, core[2], core[3], core[4]
+        xy = net.intersection_xy_m[np.maximum(ri, 0)].reshape(-1, 2)
+        at_point = ri < 0
+        xy[at_point] = net.point_at(seg[at_point], offset[at_point]).reshape(-1, 2)
+        return xy
+
+
+def _pairs_within_groups(key: NDArray[np.int64]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """Every pair of positions i < j of a sorted ``key`` with key[i] == key[j], by (i, j)."""
+    group_end = np.searchsorted(key, key, side="right")
+    partners = group_end - np.arange(len(key)) - 1
+    i = np.repeat(np.arange(len(key)), partners)
+    j = i + 1 + np.arange(len(i)) - np.repeat(np.cumsum(partners) - partners, partners)
+    return i, j
+
+
+@njit(cache=True, nogil=True)
+def _component_labels(size: int, rows: NDArray[np.int64], cols: NDArray[np.int64]) -> NDArray:
+    """A label per node of the undirected graph on ``size`` nodes with edges rows[i]-cols[i],
+    equal exactly within a connected component (its smallest node): union-find with path
+    halving (compiled: the run graphs are small and many, one per ESM and sweep point)."""
+    parent = np.arange(size)
+    for e in range(len(rows)):
+        a, b = rows[e], cols[e]
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        while parent[b] != b:
+            parent[b] = parent[parent[b]]
+            b = parent[b]
+        if a != b:
+            parent[max(a, b)] = min(a, b)
+    for i in range(size):  # ascending: each node's parent is final by then (parent <= node)
+        parent[i] = parent[parent[i]]
+    return parent

@@ -5,7 +5,10 @@ paper's {10, 20, 30} m/s) and one random start/goal query (two distinct RIs); th
 algorithms route it. The cells are the radio model's at that ESM: coverage per bin, BS and
 speed class does not depend on the ESM, so it is tabulated once per (BS deployment, gamma)
 (``coverage_table``) with its covered runs per speed class (``PointModel.class_runs``), and at
-an ESM each segment keeps the runs of its ESM speed class (``CellBuilder.build_from_runs``).
+an ESM each segment keeps the runs of its ESM speed class (``PointModel.runs``). The cells of
+those runs stay arrays (``CellBuilder.cell_table``) and their cell-layered expansion is built
+from the arrays (``run_cells.RunLayered``: the expansion ``build_layered_cells`` gives for the
+CellMap, tested equal), so no CellMap objects are made on the trials' path.
 Trip durations are those of Remark 3's speed profile (``remark3_duration_s``: braking before a
 slower segment, as the fleet drives). P_c is the ground truth of ``trip.covered_fraction`` (the
 radio model at each segment's ESM speed), looked up per bin (``lookup_covered_fraction``: the
@@ -18,8 +21,10 @@ first ``sweep_trials`` trials (FULL: all 10,000). The BS-count lattices follow t
 channel reuse (``Scenario.lattice_channels``). Shortest Time and Greedy w/o CC do not look at
 the cells, so their routes are computed once per trial and only their P_c is evaluated per
 point; the trial's RoadGraph is shared by its points. Two-Layer answers the trial's one query
-by one search on the cell-layered expansion (``cell_graph.fastest_cc_route``, the scheme's
-optimum, tested equal), run only when both ends of the query lie in some cell.
+by one search on the cell-layered expansion (``RunLayered.fastest_route``, the route of
+``cell_graph.fastest_cc_route``: the scheme's optimum, tested equal), run only when both ends
+of the query lie in some cell. ``scripts/bench_experiment.py`` measures the cost per
+ESM-point against a baseline revision on the same ESMs.
 
 Seeds: trial t uses ``trial_seed(seed, t)`` for its ESM (``EsmSpec.speeds``), its query
 (``default_rng((trial seed, 2))``) and the greedy baselines, so results do not depend on how
@@ -67,10 +72,10 @@ from ccav_core.model.scenario import (
 )
 from ccav_core.routing.algorithm import RouteQuery
 from ccav_core.routing.baselines import RoadGraph, default_max_cc_segments
-from ccav_core.routing.cell_graph import LayeredCells, build_layered_cells, fastest_cc_route
 from ccav_core.routing.facade import DEFAULT_MAX_TOP_LAYER_PATHS, MapRouting, RoutingSnapshot
 from ccav_core.routing.registry import ALGORITHMS as REGISTRY
 from ccav_core.routing.registry import PAPER_COMPARISON
+from ccav_core.routing.run_cells import RunLayered
 from ccav_core.sim.trip import REMARK3_ACCELERATION_MPS2, SpeedProfile, TripTrace, drive
 
 ALGORITHMS = PAPER_COMPARISON  # the four methods of section III-B
@@ -269,22 +274,35 @@ class PointModel:
         order = np.lexsort((classes, first, bs))
         return CoveredRuns(bs[order], first[order], last[order]), classes[order]
 
-    def cells(self, esm_speeds_mps: NDArray[np.float64]) -> CellMap:
-        """The gamma-rate cells at an ESM: each segment's bins judged at its ESM speed, i.e.
-        the covered runs of each segment's row of its ESM speed class (runs never cross a
+    def runs(self, esm_speeds_mps: NDArray[np.float64]) -> CoveredRuns:
+        """The covered runs at an ESM: each segment's bins judged at its ESM speed, i.e. the
+        covered runs of each segment's row of its ESM speed class (runs never cross a
         segment), selected from ``class_runs`` (no per-bin work)."""
+        segment, classes, table = self._run_table
+        bs, first, last = table[:, speed_class(esm_speeds_mps, self.speeds_mps)[segment] == classes]
+        return CoveredRuns(bs, first, last)
+
+    @cached_property
+    def _run_table(self) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]:
+        """``class_runs`` as the segment and class of each run and one (3, R) array of its BS,
+        first and last bin (one selection per ESM)."""
         runs, classes = self.class_runs
-        segment_class = speed_class(esm_speeds_mps, self.speeds_mps)
-        keep = segment_class[self.builder.layout.bin_segment[runs.first]] == classes
-        selected = CoveredRuns(runs.bs[keep], runs.first[keep], runs.last[keep])
-        return self.builder.build_from_runs(selected, self.gamma_mbps, self.epsilon)
+        segment = self.builder.layout.bin_segment[runs.first]
+        return segment, classes, np.stack([runs.bs, runs.first, runs.last])
+
+    def cells(self, esm_speeds_mps: NDArray[np.float64]) -> CellMap:
+        """The gamma-rate cells at an ESM (of ``runs``)."""
+        return self.builder.build_from_runs(
+            self.runs(esm_speeds_mps), self.gamma_mbps, self.epsilon
+        )
 
     def snapshot(self, trial: Trial, road: RoadGraph | None = None) -> RoutingSnapshot:
-        """What ``build_snapshot`` gives for this point's cells at the trial's ESM, with the
-        one-query Two-Layer search (``_OneQueryIndex``) and ``road`` (the trial's RoadGraph, the same at
-        every point) shared."""
+        """A RoutingSnapshot of this point's cells at the trial's ESM for the trial's one query:
+        its map is the cell-layered expansion built from the cells' arrays (``RunLayered``, the
+        expansion ``build_layered_cells`` gives for ``cells``, without the CellMap objects),
+        with ``road`` (the trial's RoadGraph, the same at every point) shared."""
         network, esm = self.builder.layout.network, trial.esm_speeds_mps
-        layered = build_layered_cells(network, esm, self.cells(esm))
+        layered = RunLayered.of(network, esm, self.builder.cell_table(self.runs(esm)))
         maps = (_OneQueryMapRouting(layered),)
         return RoutingSnapshot(network, esm, 0, maps, road or RoadGraph(network, esm))
 
@@ -301,10 +319,11 @@ class PointModel:
 
 
 class _OneQueryMapRouting(MapRouting):
-    """A MapRouting for the one query of a trial: Greedy s.t. CC needs only the layered cells,
-    and Two-Layer's answer to one query is one search on them (``_OneQueryIndex``)."""
+    """A MapRouting for the one query of a trial: Greedy s.t. CC reads only
+    ``layered.segment_cc_drivable`` and Two-Layer only ``index.route``, so both are served by a
+    ``RunLayered``."""
 
-    def __init__(self, layered: LayeredCells) -> None:
+    def __init__(self, layered: RunLayered) -> None:
         object.__setattr__(self, "layered", layered)
         object.__setattr__(self, "index", _OneQueryIndex(layered))
 
@@ -313,21 +332,21 @@ class _OneQueryMapRouting(MapRouting):
 class _OneQueryIndex:
     """Stands in for the TwoLayerIndex in ``TwoLayer.solve``: the two-layer scheme's route is
     the fastest walk in the cell-layered expansion (its Step 2 tables and overlay only make
-    many queries fast), so one query is one Dijkstra on it (``fastest_cc_route``; equal
-    durations to ``TwoLayerIndex.route`` are tested)."""
+    many queries fast), so one query is one Dijkstra on it (``RunLayered.fastest_route``, the
+    route of ``fastest_cc_route``; equal durations to ``TwoLayerIndex.route`` are tested)."""
 
-    layered: LayeredCells
+    layered: RunLayered
 
     def route(self, start: int, goal: int) -> RoadPath | None:
-        return fastest_cc_route(self.layered, start, goal)
+        return self.layered.fastest_route(start, goal)
 
 
 def _ends_in_cells(snapshot: RoutingSnapshot, trial: Trial) -> bool:
     """Whether the trial's start RI lies in some cell and its goal can be arrived at in one;
     otherwise no CC route (``is_cc``) exists, as ``TwoLayerIndex.route`` first tests, and no
-    tables are needed."""
+    search is needed."""
     layered = snapshot.maps[0].layered
-    return bool(len(layered.cells_at(trial.start)[0]) and len(layered.arrivals_at(trial.goal)[0]))
+    return layered.starts_in_cells(trial.start) and layered.ends_in_cells(trial.goal)
 
 
 # ---------------------------------------------------------------------- workers
@@ -563,20 +582,12 @@ def _deployment_counts(bs_index: dict[int, int], n_deployments: int) -> tuple[in
     return tuple(counts)
 
 
-def run_experiment(
-    output_dir: pathlib.Path,
-    quick: bool = False,
-    seed: int = DEFAULT_SEED,
-    workers: int = 2,
-    scenario: str | None = None,
-    config: ExperimentConfig | None = None,
-    scheduler: str | None = None,
-) -> ExperimentResult:
-    """Run the experiment (``config``, else FULL or QUICK) on ``scenario`` (a YAML path; None:
-    the packaged Manhattan one) with ``workers`` processes, or its trials on the Dask distributed
-    scheduler at ``scheduler`` (e.g. "tcp://10.0.0.5:8786"; same results); write the figures, their CSVs,
-    trials.csv, summary.csv and parameters.json into ``output_dir``."""
-    config = config or (QUICK if quick else FULL)
+def prepare(
+    config: ExperimentConfig, seed: int, workers: int, scenario: str | None
+) -> tuple[Scenario, _Setup, list[tuple[int, float]], list[NDArray[np.float64]], dict[int, int]]:
+    """The scenario, the workers' setup (coverage tables on ``workers`` processes, covered runs
+    per class), the (deployment, gamma) key of each point, the BS deployments and the
+    deployment of each BS count."""
     loaded = load_scenario(scenario)
     network, speeds = loaded.network, loaded.speed_classes_mps
     layout = BinLayout(network, loaded.bin_length_m)
@@ -604,10 +615,28 @@ def run_experiment(
         for (d, g), table in zip(keys, tables)
     )
     for point in points:
-        _ = point.class_runs  # once here, not in every worker
+        _ = point._run_table  # and class_runs: once here, not in every worker
     setup = _Setup(
         network, loaded.bin_length_m, speeds, seed, min(config.sweep_trials, config.trials), points
     )
+    return loaded, setup, keys, bs_xy, bs_index
+
+
+def run_experiment(
+    output_dir: pathlib.Path,
+    quick: bool = False,
+    seed: int = DEFAULT_SEED,
+    workers: int = 2,
+    scenario: str | None = None,
+    config: ExperimentConfig | None = None,
+    scheduler: str | None = None,
+) -> ExperimentResult:
+    """Run the experiment (``config``, else FULL or QUICK) on ``scenario`` (a YAML path; None:
+    the packaged Manhattan one) with ``workers`` processes, or its trials on the Dask distributed
+    scheduler at ``scheduler`` (e.g. "tcp://10.0.0.5:8786"; same results); write the figures, their CSVs,
+    trials.csv, summary.csv and parameters.json into ``output_dir``."""
+    config = config or (QUICK if quick else FULL)
+    loaded, setup, keys, bs_xy, bs_index = prepare(config, seed, workers, scenario)
     outcomes = _run_all(setup, config.trials, workers, scheduler)
 
     def summary(key: tuple[int, float], trials: int) -> list[AlgorithmSummary]:
