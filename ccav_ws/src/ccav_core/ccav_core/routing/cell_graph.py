@@ -634,10 +634,18 @@ class PieceTable:
     @classmethod
     def of(cls, graphs: Sequence[CellGraph]) -> PieceTable:
         columns = _piece_columns(graphs)
+        return cls.of_columns(columns, columns["offset"])
+
+    @classmethod
+    def of_columns(cls, columns: Mapping[str, NDArray], offset: NDArray | None = None):
+        """From piece columns (segment, start_m, end_m, time_s, head_intersection); one graph
+        unless ``offset`` says where each begins."""
         return cls(
-            np.column_stack([columns["segment"], columns["head_intersection"]]),
-            np.column_stack([columns["start_m"], columns["end_m"], columns["time_s"]]),
-            columns["offset"],
+            np.column_stack([columns["segment"], columns["head_intersection"]]).astype(np.int64),
+            np.column_stack([columns["start_m"], columns["end_m"], columns["time_s"]]).astype(
+                np.float64
+            ),
+            np.array([0, len(columns["segment"])]) if offset is None else offset,
         )
 
 
@@ -731,16 +739,10 @@ class LayeredCells:
         cells = [c for c, _ in legs]
         sizes = [len(p) for _, p in legs]
         local = np.concatenate([np.zeros(0, np.int64), *(np.asarray(p, np.int64) for _, p in legs)])
-        ris, segments, time_s, length_m = self.query_index.walk(
+        walked = self.query_index.walk(
             int(start), np.array(cells, np.int64), np.array(sizes, np.int64), local
         )
-        return RoadPath(
-            intersection_ids=tuple(ris.tolist()),
-            segment_ids=tuple(segments.tolist()),
-            trip_duration_s=float(time_s.sum()),
-            length_m=float(length_m.sum()),
-            cell_sequence=tuple(c for i, c in enumerate(cells) if i == 0 or c != cells[i - 1]),
-        )
+        return _road_path(cells, *walked)
 
     @cached_property
     def segment_covered_fraction(self) -> NDArray[np.float64]:
@@ -785,16 +787,30 @@ def road_path_of_pieces(
 ) -> RoadPath:
     """The RoadPath of a walk from RI ``start`` over ``pieces`` (columns segment, start_m,
     end_m, time_s, head_intersection, in driving order) through ``cells`` in turn, as
-    ``LayeredCells.describe`` makes it."""
-    seg, begin, end = pieces["segment"], pieces["start_m"], pieces["end_m"]
-    new_traversal = np.ones(len(seg), dtype=bool)  # a traversal split between cells is one
-    new_traversal[1:] = (seg[1:] != seg[:-1]) | (np.abs(begin[1:] - end[:-1]) > END_TOLERANCE_M)
-    ris = pieces["head_intersection"]
+    ``LayeredCells.describe`` makes it (the same walk, over these pieces as one table)."""
+    table = PieceTable.of_columns(pieces)
+    n = len(table.ids)
+    one = np.zeros(1, np.int64)
+    walked = _walk(
+        int(start), one, np.array([n]), np.arange(n), one, np.zeros(1, np.bool_),
+        table.ids, table.numbers, table.ids, table.numbers,
+    )  # fmt: skip
+    return _road_path(cells, *walked)
+
+
+def _road_path(
+    cells: Sequence[int],
+    intersections: NDArray[np.int64],
+    segments: NDArray[np.int64],
+    time_s: NDArray[np.float64],
+    length_m: NDArray[np.float64],
+) -> RoadPath:
+    """A RoadPath from ``_walk``'s output and the cells of the walk's legs."""
     return RoadPath(
-        intersection_ids=(int(start), *ris[ris >= 0].tolist()),
-        segment_ids=tuple(seg[new_traversal].tolist()),
-        trip_duration_s=float(pieces["time_s"].sum()),
-        length_m=float((end - begin).sum()),
+        intersection_ids=tuple(intersections.tolist()),
+        segment_ids=tuple(segments.tolist()),
+        trip_duration_s=float(time_s.sum()),
+        length_m=float(length_m.sum()),
         cell_sequence=tuple(c for i, c in enumerate(cells) if i == 0 or c != cells[i - 1]),
     )
 
