@@ -2,12 +2,14 @@
 
 usage: ./ccav  (once, to set up) then
        CCAV_ROOT=$PWD . scripts/env.sh && python scripts/bench_recorder.py [--seconds S]
-              [--publishers N] [--rates R1,R2,...]
+              [--publishers N] [--rates R1,R2,...] [--runs K]
 
 For each offered rate, a publisher process (or N of them, sharing the rate) sends small
 ccav_msgs/RateReport messages for S seconds (with the QoS of rate reports, REPORT_QOS) to a
 recorder process; the bag is then counted: lost = sent - recorded, next to the loss the
-recorder itself counted (`lost` on its last /diagnostics, as recorded in the bag). The
+recorder itself counted (`lost`: gaps in the writers' sequence numbers, and `lost_dds`: DDS's
+message-lost events, from the recorder's closing log line); each rate is measured K times and
+every run is printed. The
 publishers send pre-serialised CDR (rclpy publishes bytes without converting a message; 4,096
 distinct reports, cycled) in bursts paced to the offered rate, so one process offers far more
 than a message-object loop; "achieved" is what they really sent per second. Baseline measured
@@ -20,6 +22,7 @@ from __future__ import annotations
 import argparse
 import os
 import pathlib
+import re
 import signal
 import subprocess
 import sys
@@ -80,38 +83,27 @@ def writer_baseline(count: int, directory: pathlib.Path) -> float:
     return count / (time.perf_counter() - start)
 
 
-def recorder_lost(bag: pathlib.Path) -> int | None:
-    """`lost` of the recorder's last /diagnostics in the bag (None: not recorded)."""
-    from rclpy.serialization import deserialize_message
-
-    from ccav_bringup.bag import iter_raw_messages
-    from ccav_ros.interfaces import interface_class
-
-    lost = None
-    for topic, type_name, data, _log, _publish in iter_raw_messages(bag):
-        if topic != "/diagnostics":
-            continue
-        for status in deserialize_message(data, interface_class(type_name)).status:
-            if "recorder" in status.name:
-                values = {v.key: v.value for v in status.values}
-                lost = int(values.get("lost", 0))
-    return lost
+def recorder_counts(log: str) -> tuple[int, int] | None:
+    """(lost, lost_dds) from the recorder's closing log line (None: no such line)."""
+    found = re.search(r"lost=(\d+) lost_dds=(\d+)", log)
+    return (int(found[1]), int(found[2])) if found else None
 
 
 def measure(
     rate_hz: int, seconds: float, directory: pathlib.Path, publishers: int
-) -> tuple[int, int, float, int | None]:
+) -> tuple[int, int, float, tuple[int, int] | None]:
     from ccav_bringup.bag import bag_info
     from ccav_bringup.launcher import NodeSpec, find_executable
 
-    bag = directory / f"rate_{rate_hz}.mcap"
+    bag = directory / f"rate_{rate_hz}_{time.monotonic_ns()}.mcap"
     spec = NodeSpec(
         "ccav_bringup", "recorder_node", "", "recorder", parameters={"output": str(bag)}
     )
+    log_path = bag.with_suffix(".log")
     recorder = subprocess.Popen(
         [find_executable(spec.package, spec.executable), *spec.ros_args()],
         stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
+        stderr=open(log_path, "w"),
     )
     running = [
         subprocess.Popen(
@@ -134,7 +126,8 @@ def measure(
     recorder.send_signal(signal.SIGINT)
     recorder.wait(timeout=60)
     counts = {t.topic: t.message_count for t in bag_info(bag).topics}
-    return sent, counts.get("/ccav/rate_reports", 0), sent / elapsed_s, recorder_lost(bag)
+    recorded = counts.get("/ccav/rate_reports", 0)
+    return sent, recorded, sent / elapsed_s, recorder_counts(log_path.read_text())
 
 
 def main() -> None:
@@ -151,6 +144,7 @@ def main() -> None:
         default=list(RATES_HZ),
         help="offered rates, comma-separated [msg/s]",
     )
+    parser.add_argument("--runs", type=int, default=1, help="runs of each rate (all printed)")
     parser.add_argument("--publish", type=float, help=argparse.SUPPRESS)
     arguments = parser.parse_args()
     if arguments.publish:
@@ -164,20 +158,23 @@ def main() -> None:
         print(f"baseline: MCAP writer alone, in-process: {baseline_hz:,.0f} msg/s")
         print(
             f"{'offered msg/s':>14} {'achieved':>10} {'sent':>8} {'recorded':>9} {'lost':>6} "
-            f"{'counted lost':>13} {'ratio to baseline':>18}"
+            f"{'counted lost':>13} {'DDS lost':>9} {'ratio to baseline':>18}"
         )
         best = 0.0
         for rate_hz in arguments.rates:
-            sent, recorded, achieved_hz, counted = measure(
-                rate_hz, arguments.seconds, directory, arguments.publishers
-            )
-            lost = sent - recorded
-            if lost == 0:
-                best = max(best, achieved_hz)
-            print(
-                f"{rate_hz:>14,} {achieved_hz:>10,.0f} {sent:>8} {recorded:>9} {lost:>6} "
-                f"{'-' if counted is None else counted:>13} {achieved_hz / baseline_hz:>18.3f}"
-            )
+            for _run in range(arguments.runs):
+                sent, recorded, achieved_hz, counted = measure(
+                    rate_hz, arguments.seconds, directory, arguments.publishers
+                )
+                lost = sent - recorded
+                if lost == 0:
+                    best = max(best, achieved_hz)
+                counted_lost, dds_lost = counted or ("-", "-")
+                print(
+                    f"{rate_hz:>14,} {achieved_hz:>10,.0f} {sent:>8} {recorded:>9} {lost:>6} "
+                    f"{counted_lost:>13} {dds_lost:>9} {achieved_hz / baseline_hz:>18.3f}",
+                    flush=True,
+                )
         print(
             f"highest lossless rate: {best:,.0f} msg/s ({best / baseline_hz:.3f} of the writer baseline)"
         )

@@ -15,7 +15,10 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
-        ("share/" + PACKAGE + "/config", ["config/ccav.params.yaml"]),
+        (
+            "share/" + PACKAGE + "/config",
+            ["config/ccav.params.yaml", "config/recorder_fastdds.xml"],
+        ),
     ],
     include_package_data=True,
     zip_safe=True,

@@ -10,10 +10,20 @@ The recorder never overwrites a file: when `output` exists (a recorder restarted
 launcher after a crash, which leaves the torn file for `ccav bag recover`), it records into
 the next split, `<stem>_1.mcap`, `<stem>_2.mcap`, ... (`run_files` lists a run's files).
 
-Throughput: a wake-up of a subscription takes every message ready on it (up to
-`max_batch` of them) straight from its reader, rather than one executor callback per message,
-and the reader history is `queue_depth` deep. Messages DDS reports lost (the reader history
-overflowed before they were taken) are counted as `lost` on /diagnostics and logged.
+Throughput: the recorded subscriptions are waited on by one waitable, `_Drains` (the
+executor never takes their messages one callback at a time), which takes every message ready
+on each (up to `max_batch`) through rcl (`raw_take.RawTaker`) into the file. The reader history is
+`queue_depth` deep: `main` gives Fast DDS a reader profile without resource limits
+(config/recorder_fastdds.xml), since its default caps every reader at 5,000 samples whatever
+the depth.
+
+Loss is counted exactly from the writers' sequence numbers: each message carries its
+publisher's GID and `publication_sequence_number`, and a writer's sequence jumping from s to
+s + k + 1 means k of its messages were never recorded (overwritten in the writer's history, the
+reader's, or lost on the wire). They are counted as `lost` on /diagnostics and logged; messages
+a writer sent before the recorder's first message of it (before discovery) are not counted.
+What DDS itself reports lost (its message-lost event, which misses most of these) is counted as
+`lost_dds`.
 
 A message larger than `max_message_bytes` (service events: `max_service_event_bytes`, since a
 hostile client's huge request reaches the introspection topic before the router refuses it) is
@@ -23,21 +33,32 @@ not recorded: it is counted as `skipped_oversized` on /diagnostics and logged.
 from __future__ import annotations
 
 import datetime
+import functools
+import os
 import pathlib
+import sys
 import time
+from collections.abc import Callable
 
+from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.duration import Duration
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.subscription import Subscription
+from rclpy.waitable import NumberOfEntities, Waitable
 
 from ccav_bringup.bag import BagWriter, qos_profiles_yaml
+from ccav_bringup.graph import share_file
+from ccav_bringup.raw_take import RawTaker
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.interfaces import interface_class
 from ccav_ros.parameters import declare
-from ccav_ros.runtime import main_for
+from ccav_ros.runtime import run_nodes
 
 _INFINITE_NS = 9223372036854775807
+FASTDDS_PROFILES_VARIABLE = "FASTRTPS_DEFAULT_PROFILES_FILE"  # read by Fast DDS 2.14 at init
+FASTDDS_PROFILES_FILE = "config/recorder_fastdds.xml"  # in ccav_bringup's share directory
 
 
 def _duration_map(duration: Duration) -> dict[str, int]:
@@ -84,6 +105,60 @@ def run_files(path: pathlib.Path | str) -> list[pathlib.Path]:
 def free_path(path: pathlib.Path) -> pathlib.Path:
     """`path`, or its first split that does not exist yet."""
     return split_path(path, len(run_files(path)))
+
+
+class _DrainedByWaitable(ReentrantCallbackGroup):
+    """Its subscriptions stay out of the executor's wait set (`_Drains` waits on them and
+    takes their messages); their event handlers run as usual."""
+
+    def can_execute(self, entity) -> bool:
+        return not isinstance(entity, Subscription) and super().can_execute(entity)
+
+
+class _Drains(Waitable):
+    """Waits on every recorded subscription (one waitable for all, so a wake-up costs the
+    executor one entity check) and runs the drain of each that has data."""
+
+    def __init__(self, callback_group) -> None:
+        super().__init__(callback_group)
+        self._handles: list = []
+        self._drains: list[Callable[[], None]] = []
+        self._indices: list[int] = []
+        self._ready: list[Callable[[], None]] = []
+
+    def add(self, subscription: Subscription, drain: Callable[[], None]) -> None:
+        self._handles.append(subscription.handle)
+        self._drains.append(drain)
+
+    def __enter__(self) -> None:
+        for handle in self._handles:
+            handle.__enter__()
+
+    def __exit__(self, *exception) -> None:
+        for handle in self._handles:
+            handle.__exit__(*exception)
+
+    def add_to_wait_set(self, wait_set) -> None:
+        self._indices = [wait_set.add_subscription(handle) for handle in self._handles]
+
+    def is_ready(self, wait_set) -> bool:
+        self._ready = [
+            drain
+            for drain, index in zip(self._drains, self._indices)
+            if wait_set.is_ready("subscription", index)
+        ]
+        return bool(self._ready)
+
+    def take_data(self) -> list[Callable[[], None]]:
+        ready, self._ready = self._ready, []
+        return ready  # execute takes the messages, all of them at once
+
+    async def execute(self, taken_data: list[Callable[[], None]]) -> None:
+        for drain in taken_data:
+            drain()
+
+    def get_num_entities(self) -> NumberOfEntities:
+        return NumberOfEntities(num_subs=len(self._handles))
 
 
 class RecorderNode(Node):
@@ -171,8 +246,12 @@ class RecorderNode(Node):
         self._diagnostics = DiagnosticCounters(self)
         self.path = free_path(pathlib.Path(output) if output else default_bag_path(directory))
         self._writer = BagWriter(self.path)
-        self._recorded: dict[str, object] = {}
-        self._records: dict[str, object] = {}  # topic -> its record(data, info)
+        self._recorded: dict[str, object] = {}  # topic -> its subscription (None: not recordable)
+        self._takers: dict[str, RawTaker] = {}
+        self._last_sequence: dict[bytes, int] = {}  # writer GID -> its last recorded sequence
+        self._drained_group = _DrainedByWaitable()
+        self._drains = _Drains(self.default_callback_group)
+        self.add_waitable(self._drains)
         self._closed = False
         self.create_timer(discovery_period_s, self._discover)
         self.create_timer(flush_period_s, self._writer.flush)
@@ -214,25 +293,32 @@ class RecorderNode(Node):
                     else DurabilityPolicy.VOLATILE
                 ),
             )
-            self._recorded[topic] = self.create_subscription(
+            subscription = self.create_subscription(
                 message_class,
                 topic,
-                self._make_callback(topic),
+                lambda _message: None,  # never called: the drain takes the messages
                 qos,
+                callback_group=self._drained_group,
                 raw=True,
                 event_callbacks=SubscriptionEventCallbacks(
                     message_lost=self._make_lost_callback(topic), use_default_callbacks=False
                 ),
             )
+            self._recorded[topic] = subscription
+            self._takers[topic] = RawTaker(subscription)
+            self._drains.add(
+                subscription,
+                functools.partial(self._drain, topic, self._make_record(topic), self._max_batch),
+            )
             self.get_logger().debug(f"recording {topic} [{type_name}]")
 
-    def _make_callback(self, topic: str):
-        """The callback of ``topic``: records its message, then every other message ready on
-        the subscription (at most ``max_batch`` in all), taken without the executor."""
+    def _make_record(self, topic: str) -> Callable[[bytes, int, int], None]:
+        """`record(cdr, received_ns, source_ns)` of ``topic``: writes one message, or counts
+        and logs it as skipped_oversized."""
         write = self._writer.write
         max_bytes = self._max_event_bytes if topic.endswith("/_service_event") else self._max_bytes
 
-        def record(data: bytes, info: dict) -> None:
+        def record(data: bytes, received_ns: int, source_ns: int) -> None:
             if len(data) > max_bytes:
                 self._diagnostics.increment("skipped_oversized")
                 self.get_logger().warn(
@@ -240,35 +326,37 @@ class RecorderNode(Node):
                     throttle_duration_sec=5.0,
                 )
                 return
-            received_ns = info.get("received_timestamp") or time.time_ns()
-            write(topic, data, received_ns, info.get("source_timestamp") or received_ns)
+            received_ns = received_ns or time.time_ns()
+            write(topic, data, received_ns, source_ns or received_ns)
 
-        def on_message(data: bytes, info: dict) -> None:
-            record(data, info)
-            self._drain(topic, record, self._max_batch - 1)
+        return record
 
-        self._records[topic] = record
-        return on_message
-
-    def _drain(self, topic: str, record, limit: int) -> None:
-        """Record up to ``limit`` messages ready on ``topic``'s subscription (if it has one)."""
-        subscription = self._recorded.get(topic)
-        if subscription is None:
-            return
-        handle = subscription.handle
-        with handle:
-            for _ in range(limit):
-                taken = handle.take_message(subscription.msg_type, True)
-                if taken is None:
-                    break
-                record(*taken)
+    def _drain(self, topic: str, record: Callable[[bytes, int, int], None], limit: int) -> None:
+        """Record up to ``limit`` messages ready on ``topic``; count the gaps in each writer's
+        sequence numbers as lost."""
+        last_sequence = self._last_sequence
+        lost = 0
+        for data, source_ns, received_ns, sequence, writer in self._takers[topic].take(limit):
+            previous = last_sequence.get(writer)
+            if previous is None or sequence > previous:
+                if previous is not None:
+                    lost += sequence - previous - 1  # the writer sent these, we never got them
+                last_sequence[writer] = sequence
+            record(data, received_ns, source_ns)
+        if lost:
+            self._diagnostics.increment("lost", lost)
+            self.get_logger().warn(
+                f"{lost} messages on {topic} were never recorded (gaps in their writers' "
+                f"sequence numbers; {self._diagnostics.counts['lost']} lost in all)",
+                throttle_duration_sec=5.0,
+            )
 
     def _make_lost_callback(self, topic: str):
         def on_lost(status) -> None:
-            self._diagnostics.increment("lost", status.total_count_change)
+            self._diagnostics.increment("lost_dds", status.total_count_change)
             self.get_logger().warn(
-                f"{status.total_count_change} messages on {topic} lost before they were "
-                f"recorded ({status.total_count} in all)",
+                f"DDS reports {status.total_count_change} messages on {topic} lost "
+                f"({status.total_count} in all)",
                 throttle_duration_sec=5.0,
             )
 
@@ -278,10 +366,22 @@ class RecorderNode(Node):
         """Record what is still queued, then finalise the MCAP file (summary, indexes, footer)."""
         if not self._closed:
             self._closed = True
-            for topic, record in self._records.items():  # what arrived but was not taken yet
-                self._drain(topic, record, self._depth)
+            for topic, taker in self._takers.items():  # what arrived but was not taken yet
+                self._drain(topic, self._make_record(topic), self._depth)
+                taker.close()
             self._writer.close()
-            self.get_logger().info(f"wrote {self._writer.message_count} messages to {self.path}")
+            counts = self._diagnostics.counts
+            self.get_logger().info(
+                f"wrote {self._writer.message_count} messages to {self.path}; "
+                f"lost={counts['lost']} lost_dds={counts['lost_dds']} "
+                f"skipped_oversized={counts['skipped_oversized']}"
+            )
 
 
-main = main_for(RecorderNode)
+def main() -> None:
+    """The recorder process: Fast DDS readers without the default 5,000-sample cap (unless
+    the environment names a profiles file of its own), then one RecorderNode."""
+    os.environ.setdefault(
+        FASTDDS_PROFILES_VARIABLE, str(share_file("ccav_bringup", FASTDDS_PROFILES_FILE))
+    )
+    sys.exit(run_nodes([RecorderNode]))

@@ -1,0 +1,137 @@
+"""Raw CDR taken from an rclpy subscription with the writer's identity, through rcl's C API.
+
+rclpy's `take_message(..., raw=True)` returns the message info without the publisher's GID, so
+the per-writer `publication_sequence_number` cannot be told apart when a topic has several
+publishers. `RawTaker` calls `rcl_take_serialized_message` (ctypes, on the rcl library rclpy
+itself loaded) into one reused buffer and returns the whole `rmw_message_info_t`: source and
+receive time, the writer's sequence number and its GID (the `endpoint_gid` that
+`get_publishers_info_by_topic` reports). The structure layouts are those of the installed rmw
+(Jazzy); ROS 2 keeps the ABI of its core packages stable within a distribution.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import struct
+from collections.abc import Iterator
+
+from rclpy.subscription import Subscription
+
+RCL_RET_OK = 0
+RCL_RET_SUBSCRIPTION_TAKE_FAILED = 401  # nothing to take
+RMW_GID_STORAGE_SIZE = 16
+INITIAL_BUFFER_BYTES = 4096
+KEPT_BUFFER_BYTES = 1 << 20  # a larger message's buffer is shrunk back after it is taken
+
+
+class _Allocator(ctypes.Structure):  # rcutils_allocator_t
+    _fields_ = [
+        ("allocate", ctypes.c_void_p),
+        ("deallocate", ctypes.c_void_p),
+        ("reallocate", ctypes.c_void_p),
+        ("zero_allocate", ctypes.c_void_p),
+        ("state", ctypes.c_void_p),
+    ]
+
+
+class _SerializedMessage(ctypes.Structure):  # rcl_serialized_message_t (rcutils_uint8_array_t)
+    _fields_ = [
+        ("buffer", ctypes.c_void_p),
+        ("buffer_length", ctypes.c_size_t),
+        ("buffer_capacity", ctypes.c_size_t),
+        ("allocator", _Allocator),
+    ]
+
+
+class _Gid(ctypes.Structure):  # rmw_gid_t
+    _fields_ = [
+        ("implementation_identifier", ctypes.c_char_p),
+        ("data", ctypes.c_uint8 * RMW_GID_STORAGE_SIZE),
+    ]
+
+
+class _MessageInfo(ctypes.Structure):  # rmw_message_info_t
+    _fields_ = [
+        ("source_timestamp", ctypes.c_int64),
+        ("received_timestamp", ctypes.c_int64),
+        ("publication_sequence_number", ctypes.c_uint64),
+        ("reception_sequence_number", ctypes.c_uint64),
+        ("publisher_gid", _Gid),
+        ("from_intra_process", ctypes.c_bool),
+    ]
+
+
+# source ns, received ns, publication sequence number, writer GID (one unpack per message)
+_INFO = struct.Struct(f"=qqQ{_Gid.data.offset + _MessageInfo.publisher_gid.offset - 24}x16s")
+_rcl = ctypes.CDLL("librcl.so")
+_rcutils = ctypes.CDLL("librcutils.so")
+_rcl.rcl_take_serialized_message.argtypes = [
+    ctypes.c_void_p,
+    ctypes.POINTER(_SerializedMessage),
+    ctypes.POINTER(_MessageInfo),
+    ctypes.c_void_p,
+]
+_rcutils.rcutils_get_default_allocator.restype = _Allocator
+_rcutils.rcutils_uint8_array_init.argtypes = [
+    ctypes.POINTER(_SerializedMessage),
+    ctypes.c_size_t,
+    ctypes.POINTER(_Allocator),
+]
+_rcutils.rcutils_uint8_array_resize.argtypes = [ctypes.POINTER(_SerializedMessage), ctypes.c_size_t]
+_rcutils.rcutils_uint8_array_fini.argtypes = [ctypes.POINTER(_SerializedMessage)]
+_rcutils.rcutils_get_error_string.restype = ctypes.c_char * 1024  # rcutils_error_string_t
+
+
+class RclTakeError(RuntimeError):
+    """rcl_take_serialized_message failed (other than "nothing to take")."""
+
+
+def _rcl_error(what: str, code: int) -> RclTakeError:
+    message = _rcutils.rcutils_get_error_string().value.decode(errors="replace")
+    _rcutils.rcutils_reset_error()
+    return RclTakeError(f"{what} failed ({code}): {message}")
+
+
+class RawTaker:
+    """Takes the serialized messages ready on one rclpy subscription, with their writer."""
+
+    def __init__(self, subscription: Subscription) -> None:
+        self._subscription = subscription
+        self._message = _SerializedMessage()
+        self._allocator = _rcutils.rcutils_get_default_allocator()
+        code = _rcutils.rcutils_uint8_array_init(
+            ctypes.byref(self._message), INITIAL_BUFFER_BYTES, ctypes.byref(self._allocator)
+        )
+        if code != RCL_RET_OK:
+            raise _rcl_error("rcutils_uint8_array_init", code)
+        self._info = _MessageInfo()
+        self._closed = False
+
+    def take(self, limit: int) -> Iterator[tuple[bytes, int, int, int, bytes]]:
+        """Up to `limit` ready messages as (cdr, source_ns, received_ns, sequence, writer_gid);
+        none once closed."""
+        if self._closed:
+            return
+        take = _rcl.rcl_take_serialized_message
+        message, message_ref = self._message, ctypes.byref(self._message)
+        info_ref, info_view = ctypes.byref(self._info), memoryview(self._info).cast("B")
+        unpack, string_at = _INFO.unpack_from, ctypes.string_at
+        handle = self._subscription.handle
+        with handle:
+            pointer = handle.pointer
+            for _ in range(limit):
+                code = take(pointer, message_ref, info_ref, None)
+                if code != RCL_RET_OK:
+                    if code == RCL_RET_SUBSCRIPTION_TAKE_FAILED:
+                        return
+                    raise _rcl_error("rcl_take_serialized_message", code)
+                length = message.buffer_length
+                yield (string_at(message.buffer, length), *unpack(info_view))
+                if length > KEPT_BUFFER_BYTES:  # do not keep a huge message's buffer
+                    _rcutils.rcutils_uint8_array_resize(message_ref, INITIAL_BUFFER_BYTES)
+
+    def close(self) -> None:
+        """Free the take buffer (once)."""
+        if not self._closed:
+            self._closed = True
+            _rcutils.rcutils_uint8_array_fini(ctypes.byref(self._message))
