@@ -233,11 +233,11 @@ def test_oversized_messages_are_counted_not_recorded(ros_context, tmp_path) -> N
         node._writer.add_topic("/ccav/get_route/_service_event", "ccav_msgs/srv/GetRoute_Event")
         node._writer.add_topic("/ccav/esm", "ccav_msgs/msg/EffectiveSpeedMap")
         events, esm = (
-            node._make_callback(t) for t in ("/ccav/get_route/_service_event", "/ccav/esm")
+            node._make_record(t) for t in ("/ccav/get_route/_service_event", "/ccav/esm")
         )
-        events(b"x" * 1000, {})
-        events(b"x" * 1001, {})
-        esm(b"x" * 5000, {})  # other topics: max_message_bytes (64 MiB)
+        events(b"x" * 1000, 0, 0)
+        events(b"x" * 1001, 0, 0)
+        esm(b"x" * 5000, 0, 0)  # other topics: max_message_bytes (64 MiB)
         assert node._diagnostics.counts["skipped_oversized"] == 1
     finally:
         node.close()
@@ -293,3 +293,63 @@ def test_one_wake_up_records_every_ready_message(ros_context, tmp_path) -> None:
         source.destroy_node()
     counts = {t.topic: t.message_count for t in bag_info(tmp_path / "run.mcap").topics}
     assert counts["/ccav/rate_reports"] == 500
+
+
+def test_every_lost_message_is_counted(ros_context, tmp_path) -> None:
+    """Two writers on one topic overflow a 10-deep reader history while the recorder does not
+    spin: the recorder counts, from each writer's sequence numbers, exactly the messages that
+    were sent and not recorded."""
+    import time
+
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.parameter import Parameter
+    from rclpy.serialization import serialize_message
+
+    from ccav_bringup.recorder_node import RecorderNode
+    from ccav_msgs.msg import RateReport
+    from ccav_ros.qos import REPORT_QOS
+
+    burst = 300
+    recorder = RecorderNode(
+        context=ros_context,
+        namespace="/ccav",
+        parameter_overrides=[
+            Parameter("output", value=str(tmp_path / "run.mcap")),
+            Parameter("queue_depth", value=10),
+        ],
+    )
+    source = rclpy.create_node("writers", namespace="/ccav", context=ros_context)
+    writers = [source.create_publisher(RateReport, "rate_reports", REPORT_QOS) for _ in range(2)]
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(recorder)
+    report = serialize_message(RateReport(av_id="av", bs_id=1, rate_mbps=55.0))
+
+    def spin_until(condition) -> bool:
+        return wait_for(lambda: executor.spin_once(timeout_sec=0.05) or condition(), timeout_s=30)
+
+    try:
+        assert spin_until(lambda: all(w.get_subscription_count() for w in writers))
+        for writer in writers:  # each writer's first message: where its sequence starts
+            writer.publish(report)
+        assert spin_until(lambda: recorder._writer.message_count == 2)
+        for _ in range(burst):  # interleaved, while the recorder does not take anything
+            for writer in writers:
+                writer.publish(report)
+        time.sleep(0.5)
+        assert spin_until(lambda: sorted(recorder._last_sequence.values()) == [burst + 1] * 2)
+        sent, recorded = 2 * (burst + 1), recorder._writer.message_count
+        assert recorded < sent  # the history overflowed: a real loss
+        assert recorder._diagnostics.counts["lost"] == sent - recorded
+        gids = {
+            bytes(p.endpoint_gid)
+            for p in source.get_publishers_info_by_topic(writers[0].topic_name)
+        }
+        assert set(recorder._last_sequence) == gids  # the writers as DDS names them
+    finally:
+        recorder.close()
+        executor.shutdown()
+        recorder.destroy_node()
+        source.destroy_node()
+    counts = {t.topic: t.message_count for t in bag_info(tmp_path / "run.mcap").topics}
+    assert counts["/ccav/rate_reports"] == recorded
