@@ -8,10 +8,12 @@ For each offered rate, a publisher process (or N of them, sharing the rate) send
 ccav_msgs/RateReport messages for S seconds (with the QoS of rate reports, REPORT_QOS) to a
 recorder process; the bag is then counted: lost = sent - recorded, next to the loss the
 recorder itself counted (`lost`: gaps in the writers' sequence numbers, and `lost_dds`: DDS's
-message-lost events, from the recorder's closing log line); each rate is measured K times and
-every run is printed. The
+message-lost events, from the recorder's closing log line) and the recorder process's CPU time
+per recorded message (all threads, from /proc, start-up excluded); each rate is measured K
+times and every run is printed. The
 publishers send pre-serialised CDR (rclpy publishes bytes without converting a message; 4,096
-distinct reports, cycled) in bursts paced to the offered rate, so one process offers far more
+distinct reports, cycled) in bursts (of at most MAX_BURST) paced to the offered rate, so one
+process offers far more
 than a message-object loop; "achieved" is what they really sent per second. Baseline measured
 in the same run: the MCAP writer alone (same messages, in-process, no DDS), so the figure is
 also a ratio.
@@ -30,10 +32,13 @@ import tempfile
 import time
 
 RATES_HZ = (5_000, 10_000, 20_000, 50_000, 75_000, 100_000)
+MAX_BURST = 1_000  # messages per burst at most: a starved publisher catches up in steps, never
+# in one burst larger than its writer history (Fast DDS keeps at most 5,000 samples a writer)
 
 
 def publish(rate_hz: float, seconds: float) -> None:
     import rclpy
+    from rclpy.duration import Duration
     from rclpy.serialization import serialize_message
 
     from ccav_msgs.msg import RateReport
@@ -54,7 +59,7 @@ def publish(rate_hz: float, seconds: float) -> None:
     ]
     start, sent = time.monotonic(), 0
     while sent < count:  # bursts: every message due by now, then a short sleep
-        due = min(count, int((time.monotonic() - start) * rate_hz) + 1)
+        due = min(count, int((time.monotonic() - start) * rate_hz) + 1, sent + MAX_BURST)
         for index in range(sent, due):
             publisher.publish(reports[index & 4095])
         sent = due
@@ -62,7 +67,9 @@ def publish(rate_hz: float, seconds: float) -> None:
             time.sleep(0.0005)
     elapsed_s = time.monotonic() - start
     print(f"{count} {elapsed_s:.3f}", flush=True)
-    time.sleep(1.0)  # let the reliable writer deliver its history
+    # every message delivered before the writer goes (a loss is then always followed by a
+    # recorded message of this writer, so the recorder sees the gap)
+    publisher.wait_for_all_acked(Duration(seconds=30))
     node.destroy_node()
     rclpy.shutdown()
 
@@ -83,6 +90,12 @@ def writer_baseline(count: int, directory: pathlib.Path) -> float:
     return count / (time.perf_counter() - start)
 
 
+def cpu_s(pid: int) -> float:
+    """User + system CPU time of a process so far [s] (all its threads: DDS's too)."""
+    fields = pathlib.Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 def recorder_counts(log: str) -> tuple[int, int] | None:
     """(lost, lost_dds) from the recorder's closing log line (None: no such line)."""
     found = re.search(r"lost=(\d+) lost_dds=(\d+)", log)
@@ -91,7 +104,7 @@ def recorder_counts(log: str) -> tuple[int, int] | None:
 
 def measure(
     rate_hz: int, seconds: float, directory: pathlib.Path, publishers: int
-) -> tuple[int, int, float, tuple[int, int] | None]:
+) -> tuple[int, int, float, tuple[int, int] | None, float]:
     from ccav_bringup.bag import bag_info
     from ccav_bringup.launcher import NodeSpec, find_executable
 
@@ -105,6 +118,10 @@ def measure(
         stdout=subprocess.DEVNULL,
         stderr=open(log_path, "w"),
     )
+    deadline = time.monotonic() + 60
+    while "recording" not in log_path.read_text() and time.monotonic() < deadline:
+        time.sleep(0.05)  # started: its start-up CPU is not counted below
+    started_cpu_s = cpu_s(recorder.pid)
     running = [
         subprocess.Popen(
             [
@@ -123,11 +140,12 @@ def measure(
     outputs = [p.communicate()[0].split() for p in running]
     sent = sum(int(out[0]) for out in outputs)
     elapsed_s = max(float(out[1]) for out in outputs)
+    run_cpu_s = cpu_s(recorder.pid) - started_cpu_s
     recorder.send_signal(signal.SIGINT)
     recorder.wait(timeout=60)
     counts = {t.topic: t.message_count for t in bag_info(bag).topics}
     recorded = counts.get("/ccav/rate_reports", 0)
-    return sent, recorded, sent / elapsed_s, recorder_counts(log_path.read_text())
+    return sent, recorded, sent / elapsed_s, recorder_counts(log_path.read_text()), run_cpu_s
 
 
 def main() -> None:
@@ -158,12 +176,13 @@ def main() -> None:
         print(f"baseline: MCAP writer alone, in-process: {baseline_hz:,.0f} msg/s")
         print(
             f"{'offered msg/s':>14} {'achieved':>10} {'sent':>8} {'recorded':>9} {'lost':>6} "
-            f"{'counted lost':>13} {'DDS lost':>9} {'ratio to baseline':>18}"
+            f"{'counted lost':>13} {'DDS lost':>9} {'recorder CPU us/msg':>20} "
+            f"{'ratio to baseline':>18}"
         )
         best = 0.0
         for rate_hz in arguments.rates:
             for _run in range(arguments.runs):
-                sent, recorded, achieved_hz, counted = measure(
+                sent, recorded, achieved_hz, counted, run_cpu_s = measure(
                     rate_hz, arguments.seconds, directory, arguments.publishers
                 )
                 lost = sent - recorded
@@ -172,7 +191,8 @@ def main() -> None:
                 counted_lost, dds_lost = counted or ("-", "-")
                 print(
                     f"{rate_hz:>14,} {achieved_hz:>10,.0f} {sent:>8} {recorded:>9} {lost:>6} "
-                    f"{counted_lost:>13} {dds_lost:>9} {achieved_hz / baseline_hz:>18.3f}",
+                    f"{counted_lost:>13} {dds_lost:>9} {run_cpu_s / max(recorded, 1) * 1e6:>20.1f} "
+                    f"{achieved_hz / baseline_hz:>18.3f}",
                     flush=True,
                 )
         print(

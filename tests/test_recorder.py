@@ -270,7 +270,7 @@ def test_one_wake_up_records_every_ready_message(ros_context, tmp_path) -> None:
     executor.add_node(recorder)
     wake_ups = []
     drain = recorder._drain
-    recorder._drain = lambda *args: (wake_ups.append(1), drain(*args))
+    recorder._drain = lambda *args: (wake_ups.append(1), drain(*args))[1]  # drain calls
     try:
         assert wait_for(
             lambda: executor.spin_once(timeout_sec=0.05) or publisher.get_subscription_count(),

@@ -12,7 +12,9 @@ the next split, `<stem>_1.mcap`, `<stem>_2.mcap`, ... (`run_files` lists a run's
 
 Throughput: the recorded subscriptions are waited on by one waitable, `_Drains` (the
 executor never takes their messages one callback at a time), which takes every message ready
-on each (up to `max_batch`) through rcl (`raw_take.RawTaker`) into the file. The reader history is
+on each (up to `max_batch`) through rcl (`raw_take.RawTaker`) into the file, and while
+messages keep coming drains again every LINGER_S (for at most MAX_LINGER_S) before it returns
+to the executor, whose wake-up costs more than many messages. The reader history is
 `queue_depth` deep: `main` gives Fast DDS a reader profile without resource limits
 (config/recorder_fastdds.xml), since its default caps every reader at 5,000 samples whatever
 the depth.
@@ -21,8 +23,9 @@ Loss is counted exactly from the writers' sequence numbers: each message carries
 publisher's GID and `publication_sequence_number`, and a writer's sequence jumping from s to
 s + k + 1 means k of its messages were never recorded (overwritten in the writer's history, the
 reader's, or lost on the wire). They are counted as `lost` on /diagnostics and logged; messages
-a writer sent before the recorder's first message of it (before discovery) are not counted.
-What DDS itself reports lost (its message-lost event, which misses most of these) is counted as
+a writer sent before the recorder's first message of it (before discovery), and its last
+ones when it exits before delivering them, are not counted.
+What DDS itself reports lost (its message-lost event, which can miss many of these) is counted as
 `lost_dds`.
 
 A message larger than `max_message_bytes` (service events: `max_service_event_bytes`, since a
@@ -59,6 +62,8 @@ from ccav_ros.runtime import run_nodes
 _INFINITE_NS = 9223372036854775807
 FASTDDS_PROFILES_VARIABLE = "FASTRTPS_DEFAULT_PROFILES_FILE"  # read by Fast DDS 2.14 at init
 FASTDDS_PROFILES_FILE = "config/recorder_fastdds.xml"  # in ccav_bringup's share directory
+LINGER_S = 0.001  # a drain that took messages looks again this soon, without the executor,
+MAX_LINGER_S = 0.05  # for this long at most (timers and discovery run at most this late)
 
 
 def _duration_map(duration: Duration) -> dict[str, int]:
@@ -117,16 +122,17 @@ class _DrainedByWaitable(ReentrantCallbackGroup):
 
 class _Drains(Waitable):
     """Waits on every recorded subscription (one waitable for all, so a wake-up costs the
-    executor one entity check) and runs the drain of each that has data."""
+    executor one entity check) and runs the drain of each that has data (a drain returns how
+    many messages it took)."""
 
     def __init__(self, callback_group) -> None:
         super().__init__(callback_group)
         self._handles: list = []
-        self._drains: list[Callable[[], None]] = []
+        self._drains: list[Callable[[], int]] = []
         self._indices: list[int] = []
-        self._ready: list[Callable[[], None]] = []
+        self._ready: list[Callable[[], int]] = []
 
-    def add(self, subscription: Subscription, drain: Callable[[], None]) -> None:
+    def add(self, subscription: Subscription, drain: Callable[[], int]) -> None:
         self._handles.append(subscription.handle)
         self._drains.append(drain)
 
@@ -149,13 +155,19 @@ class _Drains(Waitable):
         ]
         return bool(self._ready)
 
-    def take_data(self) -> list[Callable[[], None]]:
+    def take_data(self) -> list[Callable[[], int]]:
         ready, self._ready = self._ready, []
         return ready  # execute takes the messages, all of them at once
 
-    async def execute(self, taken_data: list[Callable[[], None]]) -> None:
-        for drain in taken_data:
-            drain()
+    async def execute(self, taken_data: list[Callable[[], int]]) -> None:
+        """Drain the ready subscriptions; while messages keep coming, linger (drain every
+        subscription again each LINGER_S, for at most MAX_LINGER_S) instead of paying an
+        executor wake-up, which costs far more than a message, for every few messages."""
+        end = time.monotonic() + MAX_LINGER_S
+        taken = sum(drain() for drain in taken_data)
+        while taken and time.monotonic() < end:
+            time.sleep(LINGER_S)
+            taken = sum(drain() for drain in self._drains)
 
     def get_num_entities(self) -> NumberOfEntities:
         return NumberOfEntities(num_subs=len(self._handles))
@@ -331,12 +343,13 @@ class RecorderNode(Node):
 
         return record
 
-    def _drain(self, topic: str, record: Callable[[bytes, int, int], None], limit: int) -> None:
+    def _drain(self, topic: str, record: Callable[[bytes, int, int], None], limit: int) -> int:
         """Record up to ``limit`` messages ready on ``topic``; count the gaps in each writer's
-        sequence numbers as lost."""
+        sequence numbers as lost. Returns how many messages were taken."""
         last_sequence = self._last_sequence
-        lost = 0
+        lost = taken = 0
         for data, source_ns, received_ns, sequence, writer in self._takers[topic].take(limit):
+            taken += 1
             previous = last_sequence.get(writer)
             if previous is None or sequence > previous:
                 if previous is not None:
@@ -350,6 +363,7 @@ class RecorderNode(Node):
                 f"sequence numbers; {self._diagnostics.counts['lost']} lost in all)",
                 throttle_duration_sec=5.0,
             )
+        return taken
 
     def _make_lost_callback(self, topic: str):
         def on_lost(status) -> None:
