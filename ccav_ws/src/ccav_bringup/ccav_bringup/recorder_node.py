@@ -128,6 +128,7 @@ class _Drains(Waitable):
     def __init__(self, callback_group) -> None:
         super().__init__(callback_group)
         self._handles: list = []
+        self._entered: list = []
         self._drains: list[Callable[[], int]] = []
         self._indices: list[int] = []
         self._ready: list[Callable[[], int]] = []
@@ -137,15 +138,16 @@ class _Drains(Waitable):
         self._drains.append(drain)
 
     def __enter__(self) -> None:
-        for handle in self._handles:
+        self._entered = list(self._handles)  # a topic discovered meanwhile was not entered
+        for handle in self._entered:
             handle.__enter__()
 
     def __exit__(self, *exception) -> None:
-        for handle in self._handles:
+        for handle in self._entered:
             handle.__exit__(*exception)
 
     def add_to_wait_set(self, wait_set) -> None:
-        self._indices = [wait_set.add_subscription(handle) for handle in self._handles]
+        self._indices = [wait_set.add_subscription(handle) for handle in self._entered]
 
     def is_ready(self, wait_set) -> bool:
         self._ready = [
