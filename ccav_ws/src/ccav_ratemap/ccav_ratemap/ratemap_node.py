@@ -46,7 +46,13 @@ from ccav_core.trust.validation import (
 from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap, RateReport, RateReportArray
 from ccav_ros.auth import Security
 from ccav_ros.checkpointing import PeriodicCheckpoint
-from ccav_ros.conversions import InvalidSpeedMap, cell_map_to_msg, esm_from_msg, gamma_topic
+from ccav_ros.conversions import (
+    InvalidSpeedMap,
+    cell_map_to_msg,
+    cell_revisions,
+    esm_from_msg,
+    gamma_topic,
+)
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.markers import cell_markers
 from ccav_ros.parameters import declare
@@ -121,7 +127,7 @@ class RateMapNode(Node):
         self._esm_revision = 0
         self._revision = 0
         self._published_state: tuple[int, int] | None = None
-        self._last_cells: dict[float, tuple] = {}  # gamma -> (cells, esm revision) last published
+        self._last_maps: dict[float, tuple] = {}  # gamma -> (CellMap, cell revisions, message) sent
         self.max_batch_reports = declare(
             self,
             "max_batch_reports",
@@ -394,7 +400,8 @@ class RateMapNode(Node):
             cells = self._estimator.cells(
                 gamma_mbps, self.scenario.epsilon, esm_speeds_mps, esm_revision
             )
-            if self._last_cells.get(gamma_mbps) != (cells.cells, cells.esm_revision):
+            last = self._last_maps.get(gamma_mbps, (None,))[0]
+            if last is None or (last.cells, last.esm_revision) != (cells.cells, cells.esm_revision):
                 changed[gamma_mbps] = cells
             yield
         if not changed:
@@ -403,18 +410,19 @@ class RateMapNode(Node):
         self._revision += 1
         stamp = self.get_clock().now().to_msg()
         for gamma_mbps, cells in changed.items():
-            self._last_cells[gamma_mbps] = (cells.cells, cells.esm_revision)
             cell_map = dataclasses.replace(cells, revision=self._revision)
-            self._cell_publishers[gamma_mbps].publish(
-                self._security.sign(
-                    cell_map_to_msg(
-                        cell_map,
-                        stamp,
-                        self.scenario.bin_length_m,
-                        self._estimator.reports_accepted,
-                    )
-                )
+            last, last_revisions, last_message = self._last_maps.get(gamma_mbps, (None, (), None))
+            revisions = cell_revisions(last, last_revisions, cell_map)  # equal cells keep theirs
+            message = cell_map_to_msg(
+                cell_map,
+                stamp,
+                self.scenario.bin_length_m,
+                self._estimator.reports_accepted,
+                revisions,
+                last_message,
             )
+            self._last_maps[gamma_mbps] = (cell_map, revisions, message)
+            self._cell_publishers[gamma_mbps].publish(self._security.sign(message))
             if gamma_mbps == self.scenario.gamma_mbps:
                 yield
                 self._markers.publish(cell_markers(self.scenario.network, cell_map, stamp))

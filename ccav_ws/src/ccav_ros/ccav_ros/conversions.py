@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Iterable, Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -13,6 +14,7 @@ from geometry_msgs.msg import Point
 from ccav_core.cctc.cell_kpi import CctcParameters
 from ccav_core.cells.types import CellMap, CoreNode, GammaCell, SegmentCoverage
 from ccav_core.errors import CcavError
+from ccav_core.routing.cell_graph import changed_items
 from ccav_core.routing.facade import RouteStatus
 from ccav_core.trust.validation import InvalidInput, MapBounds, check_cell_map
 from ccav_msgs.msg import CctcParameters as CctcParametersMsg
@@ -22,6 +24,7 @@ from ccav_msgs.msg import GammaCell as GammaCellMsg
 from ccav_msgs.msg import SegmentCoverage as SegmentCoverageMsg
 
 if TYPE_CHECKING:
+    from ccav_core.model.roadnet import RoadNetwork
     from ccav_core.model.scenario import Scenario
     from ccav_ros.auth import Security
     from ccav_ros.diagnostics import DiagnosticCounters
@@ -39,9 +42,58 @@ def gamma_topic(gamma_mbps: float) -> str:
     return "cell_maps/gamma_" + f"{gamma_mbps:g}".replace(".", "_").replace("-", "m")
 
 
+def cell_revisions(
+    previous: CellMap | None, previous_revisions: Sequence[int], cell_map: CellMap
+) -> tuple[int, ...]:
+    """GammaCell.revision of every cell of ``cell_map``: ``previous_revisions[i]`` where the cell
+    equals the previous map's cell i (compared by identity first, ``changed_items``), else the
+    new map's revision (every cell when there is no previous map of as many cells)."""
+    if previous is None or len(previous.cells) != len(cell_map.cells):
+        return (cell_map.revision,) * len(cell_map.cells)
+    revisions = list(previous_revisions)
+    for i in changed_items(tuple(previous.cells), tuple(cell_map.cells)):
+        revisions[i] = cell_map.revision
+    return tuple(revisions)
+
+
+def cell_to_msg(cell: GammaCell, revision: int) -> GammaCellMsg:
+    return GammaCellMsg(
+        bs_id=cell.bs_id,
+        bs_position=point(cell.bs_xy_m),
+        gamma_mbps=cell.gamma_mbps,
+        epsilon=cell.epsilon,
+        intersection_ids=sorted(cell.intersections),
+        segments=[
+            SegmentCoverageMsg(segment_id=s.segment_id, start_m=s.start_m, end_m=s.end_m)
+            for s in cell.segments
+        ],
+        core_nodes=[
+            CoreNodeMsg(
+                neighbour_bs_id=c.neighbour_bs_id,
+                intersection_id=NONE_ID if c.intersection_id is None else c.intersection_id,
+                segment_id=NONE_ID if c.segment_id is None else c.segment_id,
+                offset_m=math.nan if c.offset_m is None else c.offset_m,
+                position=point(c.xy_m),
+            )
+            for c in cell.core_nodes
+        ],
+        covered_length_m=cell.covered_length_m,
+        revision=revision,
+    )
+
+
 def cell_map_to_msg(
-    cell_map: CellMap, stamp: Time, bin_length_m: float, reports_used: int
+    cell_map: CellMap,
+    stamp: Time,
+    bin_length_m: float,
+    reports_used: int,
+    revisions: Sequence[int] | None = None,
+    previous: GammaCellMap | None = None,
 ) -> GammaCellMap:
+    """The message of ``cell_map``; ``revisions`` are its cells' GammaCell.revision
+    (``cell_revisions``; default: every cell changed at ``cell_map.revision``). A cell whose
+    revision is that of the same cell in ``previous`` (the caller's last message of this stream,
+    never modified since) reuses that GammaCell message."""
     message = GammaCellMap(
         revision=cell_map.revision,
         gamma_mbps=cell_map.gamma_mbps,
@@ -52,31 +104,15 @@ def cell_map_to_msg(
     )
     message.header.stamp = stamp
     message.header.frame_id = MAP_FRAME
-    for cell in cell_map.cells:
-        message.cells.append(
-            GammaCellMsg(
-                bs_id=cell.bs_id,
-                bs_position=point(cell.bs_xy_m),
-                gamma_mbps=cell.gamma_mbps,
-                epsilon=cell.epsilon,
-                intersection_ids=sorted(cell.intersections),
-                segments=[
-                    SegmentCoverageMsg(segment_id=s.segment_id, start_m=s.start_m, end_m=s.end_m)
-                    for s in cell.segments
-                ],
-                core_nodes=[
-                    CoreNodeMsg(
-                        neighbour_bs_id=c.neighbour_bs_id,
-                        intersection_id=NONE_ID if c.intersection_id is None else c.intersection_id,
-                        segment_id=NONE_ID if c.segment_id is None else c.segment_id,
-                        offset_m=math.nan if c.offset_m is None else c.offset_m,
-                        position=point(c.xy_m),
-                    )
-                    for c in cell.core_nodes
-                ],
-                covered_length_m=cell.covered_length_m,
-            )
-        )
+    if revisions is None:
+        revisions = (cell_map.revision,) * len(cell_map.cells)
+    earlier = previous.cells if previous is not None else []
+    if len(earlier) != len(cell_map.cells):
+        earlier = [None] * len(cell_map.cells)
+    message.cells = [
+        e if e is not None and e.revision == r else cell_to_msg(c, r)
+        for c, r, e in zip(cell_map.cells, revisions, earlier, strict=True)
+    ]
     return message
 
 
@@ -86,47 +122,54 @@ class InvalidCellMap(CcavError):
     reason = "invalid_cell_map"  # its diagnostics counter: rejected_invalid_cell_map
 
 
-def cell_map_from_msg(message: GammaCellMap, full_length_m: np.ndarray) -> CellMap:
+def cell_from_msg(cell: GammaCellMsg, full_length_m: np.ndarray) -> GammaCell:
+    """The core GammaCell of a message cell; raises InvalidCellMap for an unknown segment id."""
+    segments = tuple(
+        SegmentCoverage(int(s.segment_id), float(s.start_m), float(s.end_m)) for s in cell.segments
+    )
+    if any(not 0 <= s.segment_id < len(full_length_m) for s in segments):
+        raise InvalidCellMap(f"cell {cell.bs_id}: segment ids outside 0..{len(full_length_m) - 1}")
+    return GammaCell(
+        bs_id=int(cell.bs_id),
+        bs_xy_m=(cell.bs_position.x, cell.bs_position.y),
+        gamma_mbps=float(cell.gamma_mbps),
+        epsilon=float(cell.epsilon),
+        intersections=frozenset(int(i) for i in cell.intersection_ids),
+        segments=segments,
+        full_segments=frozenset(
+            s.segment_id
+            for s in segments
+            if s.start_m <= 0.0 and s.end_m >= full_length_m[s.segment_id]
+        ),
+        core_nodes=tuple(
+            CoreNode(
+                neighbour_bs_id=int(c.neighbour_bs_id),
+                intersection_id=None if c.intersection_id == NONE_ID else int(c.intersection_id),
+                segment_id=None if c.segment_id == NONE_ID else int(c.segment_id),
+                offset_m=None if math.isnan(c.offset_m) else float(c.offset_m),
+                xy_m=(c.position.x, c.position.y),
+            )
+            for c in cell.core_nodes
+        ),
+    )
+
+
+def cell_map_from_msg(
+    message: GammaCellMap,
+    full_length_m: np.ndarray,
+    base: Sequence[GammaCell] = (),
+    changed: Iterable[int] = (),
+) -> CellMap:
     """The core CellMap of a message; `full_length_m[segment]` decides which segments are whole.
-    Raises InvalidCellMap for an unknown segment id (validate the rest with
-    ccav_core.trust.validation.check_cell_map)."""
-    cells = []
-    for cell in message.cells:
-        segments = tuple(
-            SegmentCoverage(int(s.segment_id), float(s.start_m), float(s.end_m))
-            for s in cell.segments
-        )
-        if any(not 0 <= s.segment_id < len(full_length_m) for s in segments):
-            raise InvalidCellMap(
-                f"cell {cell.bs_id}: segment ids outside 0..{len(full_length_m) - 1}"
-            )
-        cells.append(
-            GammaCell(
-                bs_id=int(cell.bs_id),
-                bs_xy_m=(cell.bs_position.x, cell.bs_position.y),
-                gamma_mbps=float(cell.gamma_mbps),
-                epsilon=float(cell.epsilon),
-                intersections=frozenset(int(i) for i in cell.intersection_ids),
-                segments=segments,
-                full_segments=frozenset(
-                    s.segment_id
-                    for s in segments
-                    if s.start_m <= 0.0 and s.end_m >= full_length_m[s.segment_id]
-                ),
-                core_nodes=tuple(
-                    CoreNode(
-                        neighbour_bs_id=int(c.neighbour_bs_id),
-                        intersection_id=None
-                        if c.intersection_id == NONE_ID
-                        else int(c.intersection_id),
-                        segment_id=None if c.segment_id == NONE_ID else int(c.segment_id),
-                        offset_m=None if math.isnan(c.offset_m) else float(c.offset_m),
-                        xy_m=(c.position.x, c.position.y),
-                    )
-                    for c in cell.core_nodes
-                ),
-            )
-        )
+    With ``base`` (as many cells as the message's), only the cells at positions ``changed`` are
+    converted and the others are ``base``'s objects. Raises InvalidCellMap for an unknown segment
+    id (validate the rest with ccav_core.trust.validation.check_cell_map)."""
+    if base:
+        cells = list(base)
+        for i in changed:
+            cells[i] = cell_from_msg(message.cells[i], full_length_m)
+    else:
+        cells = [cell_from_msg(c, full_length_m) for c in message.cells]
     return CellMap(
         gamma_mbps=float(message.gamma_mbps),
         epsilon=float(message.epsilon),
@@ -134,6 +177,59 @@ def cell_map_from_msg(message: GammaCellMap, full_length_m: np.ndarray) -> CellM
         revision=int(message.revision),
         esm_revision=int(message.esm_revision),
     )
+
+
+class CellMapStream:
+    """The last cell map accepted from one GammaCellMap topic and its cells' revisions; ``accept``
+    converts and validates only the cells a new map changed.
+
+    A cell of the new map whose position, bs_id and GammaCell.revision (> 0) repeat the previous
+    map's is that map's cell object, when the new map continues the stream: a higher map revision,
+    the same gamma, epsilon, cell count and validation bounds. The revision is trusted to name
+    the cell's content: with security on, only the rate map signs maps (the signature covers every
+    cell and its revision, ccav_ros.auth), and a restarted rate map marks every cell of its first
+    map with its new revision; a lower map revision starts the stream anew. With security off, any
+    participant may publish a map, and a forged cell that repeats an existing cell's revision
+    keeps that cell's earlier content until the cell changes again (as a forged map could
+    replace it anyway)."""
+
+    def __init__(self, network: RoadNetwork, bs_xy_m: np.ndarray) -> None:
+        self._network, self._bs_xy_m = network, bs_xy_m
+        self.cell_map: CellMap | None = None
+        self._revisions = np.zeros(0, dtype=np.uint64)
+        self._bounds: MapBounds | None = None
+        self.converted = 0  # cells the last accepted map converted (diagnostics, benchmarks)
+
+    def accept(self, message: GammaCellMap, bounds: MapBounds) -> CellMap:
+        """The message's validated cell map, which becomes the stream's last; raises
+        InvalidCellMap or InvalidInput (the stream unchanged)."""
+        n_cells = len(message.cells)
+        bs_ids = np.fromiter((c.bs_id for c in message.cells), np.int64, n_cells)
+        revisions = np.fromiter((c.revision for c in message.cells), np.uint64, n_cells)
+        if np.any(revisions > message.revision):
+            raise InvalidCellMap(f"cell revisions after the map's revision {message.revision}")
+        previous = self.cell_map
+        continues = (
+            previous is not None
+            and message.revision > previous.revision
+            and message.gamma_mbps == previous.gamma_mbps
+            and message.epsilon == previous.epsilon
+            and len(revisions) == len(self._revisions)
+            and bounds == self._bounds
+        )
+        if continues:
+            kept = (revisions == self._revisions) & (revisions > 0) & (bs_ids == np.arange(n_cells))
+            changed = np.flatnonzero(~kept).tolist()
+            cell_map = cell_map_from_msg(
+                message, self._network.segment_length_m, previous.cells, changed
+            )
+        else:
+            changed = None
+            cell_map = cell_map_from_msg(message, self._network.segment_length_m)
+        check_cell_map(cell_map, self._network, self._bs_xy_m, bounds, changed)
+        self.cell_map, self._revisions, self._bounds = cell_map, revisions, bounds
+        self.converted = len(cell_map.cells) if changed is None else len(changed)
+        return cell_map
 
 
 def verified_cell_map(

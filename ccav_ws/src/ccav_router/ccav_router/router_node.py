@@ -1,8 +1,9 @@
 """ccav_router: serves /ccav/get_route (ccav_msgs/srv/GetRoute) with the two-layer scheme.
 
 Subscribes the cell map of every configured gamma and the ESM; each update builds a new
-immutable routing snapshot (ccav_core.routing.facade, recomputing only the cells that changed) and
-swaps it in with one assignment, so a query always sees one consistent state. Service
+immutable routing snapshot (ccav_core.routing.facade, recomputing only the cells that changed:
+a cell whose GammaCell.revision repeats is not even converted, ccav_ros.conversions.CellMapStream)
+and swaps it in with one assignment, so a query always sees one consistent state. Service
 introspection publishes every call on /ccav/get_route/_service_event (recorded). The last
 route is published on /ccav/route (nav_msgs/Path). Bad requests get a status code and a
 message, never an exception: each request is validated first (ccav_core.trust.validation: an
@@ -58,16 +59,16 @@ from ccav_core.routing.tracking import (
     track_status_name,
 )
 from ccav_core.trust import auth
-from ccav_core.trust.validation import InvalidInput, MapBounds, bounded_name, check_cell_map
+from ccav_core.trust.validation import InvalidInput, MapBounds, bounded_name
 from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import AvState, EffectiveSpeedMap, GammaCellMap
 from ccav_msgs.srv import GetRoute, GetRoutes
 from ccav_ros.auth import Security, canonical_bytes, stamp_ns
 from ccav_ros.conversions import (
     MAP_FRAME,
+    CellMapStream,
     InvalidCellMap,
     InvalidSpeedMap,
-    cell_map_from_msg,
     esm_from_msg,
     gamma_topic,
     point,
@@ -139,6 +140,10 @@ class RouterNode(Node):
         self._snapshot = build_snapshot(self.scenario.network, self.scenario.esm_speeds_mps)
         self._shapes = SegmentShapes.of(self.scenario.network)  # route polylines
         updates = MutuallyExclusiveCallbackGroup()  # rebuilds never block queries (own thread)
+        self._cell_streams = {  # the last map of each gamma (Security's stream: kind and gamma)
+            g: CellMapStream(self.scenario.network, self.scenario.bs_xy_m)
+            for g in self.scenario.gamma_levels_mbps
+        }
         for gamma_mbps in self.scenario.gamma_levels_mbps:
             self.create_subscription(
                 GammaCellMap,
@@ -185,21 +190,22 @@ class RouterNode(Node):
         self._rejudge_tracks()
 
     def _on_cells(self, message: GammaCellMap) -> None:
+        """A new map of one gamma: only the cells it changed are converted and validated (all of
+        them for a gamma the scenario does not list)."""
         if not self._security.verify(message):
             return
+        stream = self._cell_streams.get(message.gamma_mbps) or CellMapStream(
+            self.scenario.network, self.scenario.bs_xy_m
+        )
         try:
-            cell_map = check_cell_map(
-                cell_map_from_msg(message, self.scenario.network.segment_length_m),
-                self.scenario.network,
-                self.scenario.bs_xy_m,
-                self._snap[1],
-            )
+            cell_map = stream.accept(message, self._snap[1])
         except (InvalidCellMap, InvalidInput) as error:
             self._diagnostics.increment("rejected_cell_map")
             self.get_logger().error(
                 f"ignoring cell map revision {message.revision}: {error}", throttle_duration_sec=5.0
             )
             return
+        self._diagnostics.values["cells_converted"] = str(stream.converted)
         self._cell_maps[cell_map.gamma_mbps] = cell_map
         self._swap(cell_maps=list(self._cell_maps.values()))
 

@@ -114,23 +114,29 @@ def check_report_batch(
 
 
 def check_cell_map(
-    cell_map: CellMap, network: RoadNetwork, bs_xy_m: ArrayLike, bounds: MapBounds
+    cell_map: CellMap,
+    network: RoadNetwork,
+    bs_xy_m: ArrayLike,
+    bounds: MapBounds,
+    cells: Iterable[int] | None = None,
 ) -> CellMap:
     """A cell map that fits the scenario: one cell per BS listed by id at the BS's position,
     gamma and epsilon valid, every RI and segment id known, every covered stretch inside its
-    segment, every core node finite and on the map."""
+    segment, every core node finite and on the map. ``cells``: the positions whose cells to
+    check (default every one); the others must have passed this check at their positions."""
     bs_xy = np.asarray(bs_xy_m, dtype=np.float64).reshape(-1, 2)
     n_bs = len(bs_xy)
     if not (math.isfinite(cell_map.gamma_mbps) and cell_map.gamma_mbps > 0):
         raise InvalidInput("invalid_cell_map", "gamma_mbps must be finite and > 0")
     if not 0.0 < cell_map.epsilon < 1.0:
         raise InvalidInput("invalid_cell_map", "epsilon must be in (0, 1)")
-    if len(cell_map.cells) != n_bs or any(c.bs_id != i for i, c in enumerate(cell_map.cells)):
+    positions = range(n_bs) if cells is None else list(cells)
+    if len(cell_map.cells) != n_bs or any(cell_map.cells[i].bs_id != i for i in positions):
         raise InvalidInput(
             "invalid_cell_map", f"must list one cell per BS (0..{n_bs - 1}) by BS id"
         )
     length_m = network.segment_length_m
-    for cell in cell_map.cells:
+    for cell in (cell_map.cells[i] for i in positions):
         where = f"cell {cell.bs_id}: "
         if any(not 0 <= i < network.n_intersections for i in cell.intersections):
             raise InvalidInput("invalid_cell_map", where + "unknown intersection id")
