@@ -1,0 +1,160 @@
+"""The live cell-map path at city scale: one changed cell as a GammaCellMap, publish to first route.
+
+usage: ./ccav  (once, to set up) then
+       CCAV_ROOT=$PWD . scripts/env.sh && python scripts/bench_live_map.py [--size 1e6]
+              [--rounds N] [--seed S]
+
+The network and cells are bench_routing's synthetic ones (``--size`` 1e4, 1e5 or 1e6 RIs; at
+10^6 a 632 x 1581 grid, about 37k disc cells at 55 Mbit/s). One process, one rclpy node: a
+publisher and a subscriber on a private topic with the cell maps' QoS (reliable, transient local,
+over DDS on loopback). It publishes the full map, then ``--rounds`` maps each with one more cell
+losing one road (bench_routing.drop_one_road). The publisher does what the rate map does
+(``cell_revisions``: an unchanged cell keeps its GammaCell.revision and its GammaCell message
+of the previous map); the subscriber does what the
+router does (``CellMapStream.accept``: only the changed cells are converted and validated, then
+``update_snapshot``) and answers one route inside the changed cell on the new snapshot.
+
+Printed per map, in ms from the publish call: the message built (cell_map_to_msg), published
+(rclpy serializes it), received (the callback starts: DDS delivery and rclpy's deserialization),
+converted + validated, snapshot ready, first route. Baselines of the same run on the same
+received message: the full conversion and validation of every cell (what the router did before
+per-cell revisions) and ``update_snapshot`` on its result (every cell a new object, compared by
+value), and ``update_snapshot`` in process with the publisher's changed cell object in the
+previous map (bench_routing's figure).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "ccav_ws" / "src" / "ccav_core" / "bench"))
+
+TOPIC = "bench_live_map/cells"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("--size", default="1e6", choices=("1e4", "1e5", "1e6"))
+    parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--seed", type=int, default=0)
+    arguments = parser.parse_args()
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+
+    import rclpy
+    from bench_routing import GRIDS, drop_one_road, grid_case
+
+    from ccav_core.routing.facade import build_snapshot, route, update_snapshot
+    from ccav_core.trust.validation import MapBounds, check_cell_map
+    from ccav_msgs.msg import GammaCellMap
+    from ccav_ros.conversions import (
+        CellMapStream,
+        cell_map_from_msg,
+        cell_map_to_msg,
+        cell_revisions,
+    )
+    from ccav_ros.qos import MAP_QOS
+
+    began = time.perf_counter()
+    network, esm, (cell_map,) = grid_case(*GRIDS[arguments.size], arguments.seed)
+    cell_map = dataclasses.replace(cell_map, revision=1)  # the rate map's first revision
+    bs_xy_m = np.array([c.bs_xy_m for c in cell_map.cells])
+    bounds = MapBounds.of(network, 50.0)
+    snapshot = build_snapshot(network, esm)  # the router's state before any map
+    print(
+        f"[{arguments.size}] {network.n_intersections} RIs, {len(cell_map.cells)} cells; "
+        f"network, cells and empty snapshot in {time.perf_counter() - began:.1f} s"
+    )
+
+    rclpy.init()
+    node = rclpy.create_node("bench_live_map")
+    stream = CellMapStream(network, bs_xy_m)
+    received: list[tuple[float, GammaCellMap]] = []
+    node.create_subscription(
+        GammaCellMap, TOPIC, lambda m: received.append((time.perf_counter(), m)), MAP_QOS
+    )
+    publisher = node.create_publisher(GammaCellMap, TOPIC, MAP_QOS)
+    while publisher.get_subscription_count() == 0:
+        rclpy.spin_once(node, timeout_sec=0.05)
+
+    by_size = sorted(
+        range(len(cell_map.cells)), key=lambda c: -len(cell_map.cells[c].full_segments)
+    )
+    published, revisions, message = None, (), None
+    maps = [cell_map]
+    for bs_id in by_size:  # each round: one more cell loses one road
+        if len(maps) > arguments.rounds:
+            break
+        changed = drop_one_road(maps[-1], bs_id, network)
+        if changed is not None:
+            maps.append(changed)
+    try:
+        for round_index, sent in enumerate(maps):
+            t0 = time.perf_counter()
+            revisions = cell_revisions(published, revisions, sent)
+            stamp = node.get_clock().now().to_msg()
+            message = cell_map_to_msg(sent, stamp, 10.0, 0, revisions, message)
+            t1 = time.perf_counter()
+            publisher.publish(message)
+            t2 = time.perf_counter()
+            published = sent
+            while not received:
+                rclpy.spin_once(node, timeout_sec=0.05)
+            t3, wired = received.pop()
+            t3a = time.perf_counter()
+            accepted = stream.accept(wired, bounds)
+            t4 = time.perf_counter()
+            previous = snapshot
+            snapshot = update_snapshot(snapshot, cell_maps=[accepted])
+            t5 = time.perf_counter()
+            changed_ids = [i for i, r in enumerate(revisions) if r == sent.revision]
+            inside = sorted(accepted.cells[changed_ids[0]].intersections)
+            answer = route(snapshot, inside[0], inside[-1], 55.0)
+            t6 = time.perf_counter()
+            label = "full map" if round_index == 0 else f"cell {changed_ids[0]} changed"
+            print(
+                f"round {round_index} ({label}, {stream.converted} cells converted): message "
+                f"built {(t1 - t0) * 1e3:.0f}, published {(t2 - t0) * 1e3:.0f}, received "
+                f"{(t3 - t0) * 1e3:.0f}, converted + validated {(t4 - t0) * 1e3:.1f} "
+                f"(+{(t4 - t3) * 1e3:.1f}, of which accept {(t4 - t3a) * 1e3:.1f}), "
+                f"snapshot ready {(t5 - t0) * 1e3:.1f} "
+                f"(+{(t5 - t4) * 1e3:.1f}), first route {(t6 - t0) * 1e3:.1f} "
+                f"(+{(t6 - t5) * 1e3:.1f}, {answer.status.name}) ms"
+            )
+            if round_index == 0:
+                continue
+            b0 = time.perf_counter()
+            full = check_cell_map(
+                cell_map_from_msg(wired, network.segment_length_m), network, bs_xy_m, bounds
+            )
+            b1 = time.perf_counter()
+            update_snapshot(previous, cell_maps=[full])  # every cell a new object: by value
+            b2 = time.perf_counter()
+            before = previous.maps[0].cell_map.cells  # in process: the publisher's changed cells
+            in_process = tuple(
+                sent.cells[i] if i in changed_ids else c for i, c in enumerate(before)
+            )
+            update_snapshot(previous, cell_maps=[dataclasses.replace(sent, cells=in_process)])
+            b3 = time.perf_counter()
+            print(
+                f"  baselines: full conversion + validation {(b1 - b0) * 1e3:.0f} ms (ratio "
+                f"reused / full {(t4 - t3a) / (b1 - b0):.5f}); update_snapshot on it "
+                f"{(b2 - b1) * 1e3:.1f} ms; in-process update_snapshot {(b3 - b2) * 1e3:.1f} ms "
+                f"(ratio live / in process {(t5 - t4) / (b3 - b2):.2f})"
+            )
+    finally:
+        node.destroy_node()
+        rclpy.shutdown()
+
+
+if __name__ == "__main__":
+    main()
