@@ -97,6 +97,26 @@ def main() -> None:
         changed = drop_one_road(maps[-1], bs_id, network)
         if changed is not None:
             maps.append(changed)
+
+    def baselines(wired, previous, sent, changed_ids, accept_s: float, update_s: float) -> None:
+        b0 = time.perf_counter()
+        full = check_cell_map(
+            cell_map_from_msg(wired, network.segment_length_m), network, bs_xy_m, bounds
+        )
+        b1 = time.perf_counter()
+        update_snapshot(previous, cell_maps=[full])  # every cell a new object: by value
+        b2 = time.perf_counter()
+        before = previous.maps[0].cell_map.cells  # in process: the publisher's changed cells
+        in_process = tuple(sent.cells[i] if i in changed_ids else c for i, c in enumerate(before))
+        update_snapshot(previous, cell_maps=[dataclasses.replace(sent, cells=in_process)])
+        b3 = time.perf_counter()
+        print(
+            f"  baselines: full conversion + validation {(b1 - b0) * 1e3:.0f} ms (ratio "
+            f"reused / full {accept_s / (b1 - b0):.5f}); update_snapshot on it "
+            f"{(b2 - b1) * 1e3:.1f} ms; in-process update_snapshot {(b3 - b2) * 1e3:.1f} ms "
+            f"(ratio live / in process {update_s / (b3 - b2):.2f})"
+        )
+
     try:
         for round_index, sent in enumerate(maps):
             t0 = time.perf_counter()
@@ -110,7 +130,6 @@ def main() -> None:
             while not received:
                 rclpy.spin_once(node, timeout_sec=0.05)
             t3, wired = received.pop()
-            t3a = time.perf_counter()
             accepted = stream.accept(wired, bounds)
             t4 = time.perf_counter()
             previous = snapshot
@@ -125,32 +144,15 @@ def main() -> None:
                 f"round {round_index} ({label}, {stream.converted} cells converted): message "
                 f"built {(t1 - t0) * 1e3:.0f}, published {(t2 - t0) * 1e3:.0f}, received "
                 f"{(t3 - t0) * 1e3:.0f}, converted + validated {(t4 - t0) * 1e3:.1f} "
-                f"(+{(t4 - t3) * 1e3:.1f}, of which accept {(t4 - t3a) * 1e3:.1f}), "
-                f"snapshot ready {(t5 - t0) * 1e3:.1f} "
+                f"(+{(t4 - t3) * 1e3:.1f}), snapshot ready {(t5 - t0) * 1e3:.1f} "
                 f"(+{(t5 - t4) * 1e3:.1f}), first route {(t6 - t0) * 1e3:.1f} "
                 f"(+{(t6 - t5) * 1e3:.1f}, {answer.status.name}) ms"
             )
-            if round_index == 0:
-                continue
-            b0 = time.perf_counter()
-            full = check_cell_map(
-                cell_map_from_msg(wired, network.segment_length_m), network, bs_xy_m, bounds
-            )
-            b1 = time.perf_counter()
-            update_snapshot(previous, cell_maps=[full])  # every cell a new object: by value
-            b2 = time.perf_counter()
-            before = previous.maps[0].cell_map.cells  # in process: the publisher's changed cells
-            in_process = tuple(
-                sent.cells[i] if i in changed_ids else c for i, c in enumerate(before)
-            )
-            update_snapshot(previous, cell_maps=[dataclasses.replace(sent, cells=in_process)])
-            b3 = time.perf_counter()
-            print(
-                f"  baselines: full conversion + validation {(b1 - b0) * 1e3:.0f} ms (ratio "
-                f"reused / full {(t4 - t3a) / (b1 - b0):.5f}); update_snapshot on it "
-                f"{(b2 - b1) * 1e3:.1f} ms; in-process update_snapshot {(b3 - b2) * 1e3:.1f} ms "
-                f"(ratio live / in process {(t5 - t4) / (b3 - b2):.2f})"
-            )
+            if round_index:
+                baselines(wired, previous, sent, changed_ids, t4 - t3, t5 - t4)
+            f0 = time.perf_counter()
+            del wired  # as the router's callback returns: the received message's objects freed
+            print(f"  received message freed in {(time.perf_counter() - f0) * 1e3:.0f} ms")
     finally:
         node.destroy_node()
         rclpy.shutdown()
