@@ -20,13 +20,14 @@ converted + validated, snapshot ready, first route. Baselines of the same run on
 received message: the full conversion and validation of every cell (what the router did before
 per-cell revisions) and ``update_snapshot`` on its result (every cell a new object, compared by
 value), and ``update_snapshot`` in process with the publisher's changed cell object in the
-previous map (bench_routing's figure).
+previous map (bench_routing's figure; after a collection of the baselines' garbage).
 """
 
 from __future__ import annotations
 
 import argparse
 import dataclasses
+import gc
 import os
 import sys
 import time
@@ -108,7 +109,10 @@ def main() -> None:
         b2 = time.perf_counter()
         before = previous.maps[0].cell_map.cells  # in process: the publisher's changed cells
         in_process = tuple(sent.cells[i] if i in changed_ids else c for i, c in enumerate(before))
-        update_snapshot(previous, cell_maps=[dataclasses.replace(sent, cells=in_process)])
+        in_process_map = dataclasses.replace(sent, cells=in_process)
+        gc.collect()  # not timed: the collection the full conversion's garbage would trigger
+        b2 = time.perf_counter()
+        update_snapshot(previous, cell_maps=[in_process_map])
         b3 = time.perf_counter()
         print(
             f"  baselines: full conversion + validation {(b1 - b0) * 1e3:.0f} ms (ratio "

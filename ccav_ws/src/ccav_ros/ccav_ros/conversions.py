@@ -188,10 +188,12 @@ class CellMapStream:
     the same gamma, epsilon, cell count and validation bounds. The revision is trusted to name
     the cell's content: with security on, only the rate map signs maps (the signature covers every
     cell and its revision, ccav_ros.auth), and a restarted rate map marks every cell of its first
-    map with its new revision; a lower map revision starts the stream anew. With security off, any
-    participant may publish a map, and a forged cell that repeats an existing cell's revision
-    keeps that cell's earlier content until the cell changes again (as a forged map could
-    replace it anyway)."""
+    map with its new revision; a lower map revision starts the stream anew. (Left open: a receiver
+    that misses a restarted rate map's first maps — the topic keeps the last one only — while the
+    restarted revisions overtake its last map's could keep a cell the old stream gave the same
+    revision.) With security off, any participant may publish a map, and a forged cell that
+    repeats an existing cell's revision keeps that cell's earlier content until the cell changes
+    again (as a forged map could replace it anyway)."""
 
     def __init__(self, network: RoadNetwork, bs_xy_m: np.ndarray) -> None:
         self._network, self._bs_xy_m = network, bs_xy_m
