@@ -106,7 +106,7 @@ def main() -> None:
         )
         b1 = time.perf_counter()
         update_snapshot(previous, cell_maps=[full])  # every cell a new object: by value
-        b2 = time.perf_counter()
+        by_value_s = time.perf_counter() - b1
         before = previous.maps[0].cell_map.cells  # in process: the publisher's changed cells
         in_process = tuple(sent.cells[i] if i in changed_ids else c for i, c in enumerate(before))
         in_process_map = dataclasses.replace(sent, cells=in_process)
@@ -117,7 +117,7 @@ def main() -> None:
         print(
             f"  baselines: full conversion + validation {(b1 - b0) * 1e3:.0f} ms (ratio "
             f"reused / full {accept_s / (b1 - b0):.5f}); update_snapshot on it "
-            f"{(b2 - b1) * 1e3:.1f} ms; in-process update_snapshot {(b3 - b2) * 1e3:.1f} ms "
+            f"{by_value_s * 1e3:.1f} ms; in-process update_snapshot {(b3 - b2) * 1e3:.1f} ms "
             f"(ratio live / in process {update_s / (b3 - b2):.2f})"
         )
 
