@@ -35,6 +35,7 @@ from ccav_msgs.msg import CellControl, EffectiveSpeedMap, GammaCellMap
 from ccav_msgs.msg import ChannelAllocation as ChannelAllocationMsg
 from ccav_ros.auth import Security
 from ccav_ros.conversions import (
+    CellMapStream,
     cctc_parameters_from_msg,
     esm_to_msg,
     gamma_topic,
@@ -119,6 +120,7 @@ class AllocatorNode(Node):
             self, ChannelAllocationMsg, "channel_allocation", MAP_QOS
         )
         self._esm = tunable_publisher(self, EffectiveSpeedMap, "esm", MAP_QOS)
+        self._cell_stream = CellMapStream(self.scenario.network, self.scenario.bs_xy_m)
         self.create_subscription(GammaCellMap, gamma_topic(gamma_mbps), self._on_cells, MAP_QOS)
         for bs_id in range(len(self.scenario.bs_xy_m)):
             self.create_subscription(
@@ -131,7 +133,12 @@ class AllocatorNode(Node):
 
     def _on_cells(self, message: GammaCellMap) -> None:
         cells = verified_cell_map(
-            message, self.scenario, self._bounds, self._security, self._diagnostics
+            message,
+            self.scenario,
+            self._bounds,
+            self._security,
+            self._diagnostics,
+            self._cell_stream,
         )
         if cells is not None:
             self._cell_map = cells

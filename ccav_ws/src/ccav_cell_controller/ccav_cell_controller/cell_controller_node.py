@@ -39,6 +39,7 @@ from ccav_core.trust.validation import (
 from ccav_msgs.msg import AvState, CellControl, ChannelAllocation, GammaCellMap
 from ccav_ros.auth import Security
 from ccav_ros.conversions import (
+    CellMapStream,
     cctc_parameters_to_msg,
     gamma_topic,
     verified_cell_map,
@@ -129,6 +130,7 @@ class CellControllerNode(Node):
         self._av_seen_s: dict[str, float] = {}
         self._last: CellControl | None = None
         self._publisher = tunable_publisher(self, CellControl, "cell_control", MAP_QOS)
+        self._cell_stream = CellMapStream(self.scenario.network, self.scenario.bs_xy_m)
         self.create_subscription(
             GammaCellMap, f"/ccav/{gamma_topic(self.gamma_mbps)}", self._on_cells, MAP_QOS
         )
@@ -163,7 +165,12 @@ class CellControllerNode(Node):
 
     def _on_cells(self, message: GammaCellMap) -> None:
         cells = verified_cell_map(
-            message, self.scenario, self._bounds, self._security, self._diagnostics
+            message,
+            self.scenario,
+            self._bounds,
+            self._security,
+            self._diagnostics,
+            self._cell_stream,
         )
         if cells is None:
             return

@@ -240,12 +240,16 @@ def verified_cell_map(
     bounds: MapBounds,
     security: Security,
     diagnostics: DiagnosticCounters,
+    stream: CellMapStream | None = None,
 ) -> CellMap | None:
     """The message's cell map when its signature verifies and it is valid for `scenario`; else
-    None, the rejection counted and logged (by `security`, or as rejected_<reason>)."""
+    None, the rejection counted and logged (by `security`, or as rejected_<reason>). With the
+    `stream` of the message's topic, only the cells the map changed are converted and checked."""
     if not security.verify(message):
         return None
     try:
+        if stream is not None:
+            return stream.accept(message, bounds)
         return check_cell_map(
             cell_map_from_msg(message, scenario.network.segment_length_m),
             scenario.network,
