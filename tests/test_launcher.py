@@ -31,13 +31,17 @@ def start_launcher(tmp_path: pathlib.Path, *options: str) -> subprocess.Popen:
 
 
 def children(pid: int, standbys: bool = False) -> list[int]:
-    """The node processes a launcher started (and, when `standbys`, its warm standbys)."""
+    """The node processes a launcher started (and, when `standbys`, its warm standbys). A child
+    still between fork and exec (a standby being started) has the launcher's own command line:
+    it is no node process yet."""
     path = pathlib.Path(f"/proc/{pid}/task/{pid}/children")
     found = [int(p) for p in path.read_text().split()] if path.exists() else []
+    launcher = pathlib.Path(f"/proc/{pid}/cmdline").read_bytes()
+    commands = {p: pathlib.Path(f"/proc/{p}/cmdline").read_bytes() for p in found}
     return [
         p
-        for p in found
-        if standbys or b"--standby" not in pathlib.Path(f"/proc/{p}/cmdline").read_bytes()
+        for p, command in commands.items()
+        if command != launcher and (standbys or b"--standby" not in command)
     ]
 
 
