@@ -212,15 +212,15 @@ ISLANDS = (
     "Greedy w/o CC 98.3 %, Shortest Time 95.0 %: at low gamma almost every bin is covered by some "
     "BS (P_c's ground truth), but some covered stretches lie in no gamma-rate cell (islands cut "
     "off from their BS, cells that touch without sharing a bin), so the other algorithms succeed "
-    "through them on queries where no CC-feasible route exists (Manhattan, sweeps over 2,000 ESMs: "
-    "98.3 % vs 99.8 % for Greedy s.t. CC at 30 Mbit/s)"
+    "through them on queries where no CC-feasible route exists (Manhattan, full sweeps over "
+    "10,000 ESMs: 98.5 % vs 99.7 % for Greedy s.t. CC at 30 Mbit/s)"
 )
 RELOCATED = (
     "reduced run: Two-Layer's mean P_c and successful trips 56.7/81.7/80.0 % at 4/9/16 BSs (the "
     "other three algorithms rise): each BS count re-places the whole lattice, so the cells move "
     "rather than only grow, and one query of 60 that 9 BSs join by a chain of overlapping cells "
-    "16 BSs do not (Manhattan, 2,000 ESMs per BS count: Two-Layer 63.7/71.0/87.2/87.9/84.4/87.1/"
-    "88.2 % at 9-33 BSs)"
+    "16 BSs do not (Manhattan, 10,000 ESMs per BS count: Two-Layer 64.6/69.8/87.1/87.7/84.1/"
+    "86.1/87.8 % at 9-33 BSs)"
 )
 EXPECTED_TO_FAIL = {
     "two_layer_most_successful_every_gamma": ISLANDS,
