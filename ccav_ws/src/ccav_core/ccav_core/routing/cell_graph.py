@@ -1078,18 +1078,20 @@ def _concatenate(arrays: list[NDArray], dtype: type) -> NDArray:
     return np.concatenate([np.zeros(0, dtype), *arrays]).astype(dtype, copy=False)
 
 
-def fastest_cc_route(layered: LayeredCells, start: int, goal: int) -> RoadPath | None:
-    """The fastest CC-feasible route between two RIs by one Dijkstra on the expansion
-    (``expanded_edges``: start terminal of ``start`` to goal terminal of ``goal``), None when
-    there is none. It is the CCR optimum by definition (the oracle's graph), so it answers one
-    query as the two-layer scheme does, without its all-pairs Step 2 tables."""
-    if start == goal:
-        return None
-    tail, head, time_s = layered.expanded_edges()
-    offset, n = layered.node_offset, layered.network.n_intersections
-    total = int(offset[-1])
+def terminal_walk(
+    tail: NDArray[np.int64],
+    head: NDArray[np.int64],
+    time_s: NDArray[np.float64],
+    order: NDArray[np.int64],
+    total: int,
+    n: int,
+    start: int,
+    goal: int,
+) -> NDArray[np.int64] | None:
+    """The expanded nodes of the fastest walk from RI ``start``'s start terminal (``total +
+    start``) to ``goal``'s goal terminal (``total + n + goal``), terminals excluded, over the
+    edges (tail, head, time_s) taken in ``order`` (by tail, then head); None when there is none."""
     size = total + 2 * n
-    order = np.lexsort((head, tail))
     graph = csr_array(
         (time_s[order], head[order], np.searchsorted(tail[order], np.arange(size + 1))),
         shape=(size, size),
@@ -1100,7 +1102,22 @@ def fastest_cc_route(layered: LayeredCells, start: int, goal: int) -> RoadPath |
     nodes = [int(pred[total + n + goal])]
     while pred[nodes[-1]] != total + start:
         nodes.append(int(pred[nodes[-1]]))
-    expanded = np.asarray(nodes[::-1], dtype=np.int64)
+    return np.asarray(nodes[::-1], dtype=np.int64)
+
+
+def fastest_cc_route(layered: LayeredCells, start: int, goal: int) -> RoadPath | None:
+    """The fastest CC-feasible route between two RIs by one Dijkstra on the expansion
+    (``expanded_edges``: start terminal of ``start`` to goal terminal of ``goal``), None when
+    there is none. It is the CCR optimum by definition (the oracle's graph), so it answers one
+    query as the two-layer scheme does, without its all-pairs Step 2 tables."""
+    if start == goal:
+        return None
+    tail, head, time_s = layered.expanded_edges()
+    offset, n = layered.node_offset, layered.network.n_intersections
+    total = int(offset[-1])
+    expanded = terminal_walk(tail, head, time_s, np.lexsort((head, tail)), total, n, start, goal)
+    if expanded is None:
+        return None
     cell = np.searchsorted(offset, expanded, side="right") - 1
     local = expanded - offset[cell]
     legs: list[Leg] = []

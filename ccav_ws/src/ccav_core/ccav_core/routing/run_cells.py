@@ -18,8 +18,6 @@ from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.sparse import csr_array
-from scipy.sparse.csgraph import dijkstra
 
 from ccav_core.cells.builder import CellTable
 from ccav_core.model.road_path import RoadPath
@@ -29,6 +27,7 @@ from ccav_core.routing.cell_graph import (
     cc_drivable_segments,
     cell_graph_arrays,
     road_path_of_pieces,
+    terminal_walk,
 )
 
 
@@ -124,19 +123,10 @@ class RunLayered:
         tail = np.concatenate([g.tail, trans_tail, total + g.node_id[free], ri])
         head = np.concatenate([g.head, trans_head, free, total + n + g.node_intersection[ri]])
         time_s = np.concatenate([g.time_s, np.zeros(len(tail) - len(g.tail))])
-        size = total + 2 * n
-        order = np.argsort(tail * size + head)  # by (tail, head), as fastest_cc_route (unique)
-        graph = csr_array(
-            (time_s[order], head[order], np.searchsorted(tail[order], np.arange(size + 1))),
-            shape=(size, size),
-        )  # explicit zeros (transitions, terminals) are zero-cost edges for csgraph
-        time_to, pred = dijkstra(graph, indices=total + start, return_predecessors=True)
-        if not np.isfinite(time_to[total + n + goal]):
+        order = np.argsort(tail * (total + 2 * n) + head)  # by (tail, head), unique
+        walk = terminal_walk(tail, head, time_s, order, total, n, start, goal)
+        if walk is None:
             return None
-        nodes = [int(pred[total + n + goal])]
-        while pred[nodes[-1]] != total + start:
-            nodes.append(int(pred[nodes[-1]]))
-        walk = np.asarray(nodes[::-1], dtype=np.int64)
         cell = np.searchsorted(g.node_start, walk, side="right") - 1
         stay_cells = cell[np.r_[True, cell[1:] != cell[:-1]]]
         inside = cell[1:] == cell[:-1]  # consecutive nodes of one cell: a piece
