@@ -12,6 +12,7 @@ import os
 import subprocess
 import sys
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -62,7 +63,8 @@ COVERED = sorted(set().union(*(c.intersections for c in MAPS[1].cells)))
 
 @pytest.fixture
 def router(ros_probe, tmp_path):
-    """The router on the small scenario, with every model cell map published to it."""
+    """The router on the small scenario, with every model cell map published to it: (batch
+    client, map publishers, router process)."""
     spec = NodeSpec(
         "ccav_router",
         "router_node",
@@ -96,7 +98,7 @@ def router(ros_probe, tmp_path):
         lambda: answers(batch(ros_probe, client, requests([(start, goal)])))[0].status.value == 0,
         what="a route once the maps arrived",
     )
-    yield client, publishers
+    yield client, publishers, process
     process.terminate()
     assert process.wait(timeout=30) == 0, (tmp_path / "router.log").read_text()
 
@@ -132,7 +134,7 @@ def answers(response: GetRoutes.Response) -> list[RouteResult]:
 
 
 def test_batch_answers_like_the_core_and_refuses_oversized_batches(ros_probe, router) -> None:
-    client, _ = router
+    client, _, _ = router
     n = SCENARIO.network.n_intersections
     queries = [(COVERED[i], COVERED[-1 - i], 55.0, "") for i in range(len(COVERED))]
     queries += [
@@ -177,7 +179,7 @@ def test_batch_answers_like_the_core_and_refuses_oversized_batches(ros_probe, ro
 def test_batch_refuses_inconsistent_columns_and_snaps_positions(ros_probe, router) -> None:
     """Columns of different lengths refuse the batch whole (a status and a message); positions
     (NONE ids) snap like GetRoute's, a NaN or far position answers OFF_NETWORK."""
-    client, _ = router
+    client, _, _ = router
     mismatched = requests([(COVERED[0], COVERED[-1])] * 3)
     mismatched.gamma_mbps = as_field([55.0, 55.0], np.float64)
     refused = batch(ros_probe, client, mismatched)
@@ -231,7 +233,7 @@ def test_cli_route_batch_live_uses_get_routes(ros_probe, router, tmp_path) -> No
 def test_every_batch_is_answered_on_one_snapshot(ros_probe, router) -> None:
     """Cell maps of changing revisions arrive while batches are answered: each batch's answers
     carry one revision, and the revisions do change between batches."""
-    client, publishers = router
+    client, publishers, _ = router
     stop = threading.Event()
     maps = [dataclasses.replace(MAPS[1], revision=r) for r in range(10, 14)]
 
@@ -319,7 +321,7 @@ class Tracker:
 
 
 def test_a_cell_shrinking_under_a_tracked_route_reroutes_then_it_arrives(ros_probe, router) -> None:
-    _, publishers = router
+    _, publishers, _ = router
     start, goal, first, segment, verdict = track_pair()
     tracker = Tracker(ros_probe)
     states = ros_probe.create_publisher(AvState, "/ccav/track_progress", STREAM_QOS)
@@ -348,7 +350,7 @@ def test_a_cell_shrinking_under_a_tracked_route_reroutes_then_it_arrives(ros_pro
 
 
 def test_cancel_no_continuation_and_bad_goals_end_with_a_status(ros_probe, router) -> None:
-    _, publishers = router
+    _, publishers, _ = router
     tracker = Tracker(ros_probe)
     start, goal = COVERED[0], COVERED[-1]
     handle, canceled, _ = tracker.send(start, goal, trip_id=2)
@@ -390,3 +392,23 @@ def test_cancel_no_continuation_and_bad_goals_end_with_a_status(ros_probe, route
     assert result.status == TrackStatus.NO_CONTINUATION and "no feasible" in result.message
     assert len(feedback) == 1  # no new route was sent
     assert tracker.result(own).status == TrackStatus.NO_CONTINUATION  # it was tracked too
+
+
+def cpu_s(pid: int) -> float:
+    """User + system CPU time of a process so far (/proc/<pid>/stat)."""
+    fields = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def test_open_tracked_goals_leave_the_router_idle(ros_probe, router) -> None:
+    """A tracked goal waits for its end without a waiting coroutine, which rclpy's executor would
+    resume on every spin: with goals open and nothing happening, the router idles."""
+    _, _, process = router
+    tracker = Tracker(ros_probe)
+    start, goal = COVERED[0], COVERED[-1]
+    feedbacks = [tracker.send(start, goal, trip_id=100 + k)[2] for k in range(50)]
+    spin_until(ros_probe, lambda: all(feedbacks), what="every first route")
+    before_s = cpu_s(process.pid)
+    time.sleep(3.0)
+    busy_s = cpu_s(process.pid) - before_s
+    assert busy_s < 0.5, f"the router used {busy_s:.2f} s of CPU in 3 s with 50 goals open"

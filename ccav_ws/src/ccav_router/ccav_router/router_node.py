@@ -26,16 +26,16 @@ from __future__ import annotations
 import math
 import threading
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path
 from rclpy.action import ActionServer, CancelResponse
+from rclpy.action.server import ServerGoalHandle
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.node import Node
 from rclpy.service_introspection import ServiceIntrospectionState
-from rclpy.task import Future
 
 from ccav_core.cells.types import CellMap
 from ccav_core.routing.batch import InvalidBatch, SegmentShapes, batch_size, columns_of
@@ -400,6 +400,7 @@ class RouterNode(Node):
             auth.TrackAuthenticator(self._security.keyring) if self._security.enabled else None
         )
         self._tracks: dict[tuple[str, int], _Track] = {}
+        self._results: dict[bytes, TrackRoute.Result] = {}  # goal UUID -> its result
         self._tracks_lock = threading.Lock()  # tracks change in the updates group and in goals
         self.create_subscription(
             AvState, "track_progress", self._on_av_state, STREAM_QOS, callback_group=updates
@@ -409,7 +410,8 @@ class RouterNode(Node):
             self,
             TrackRoute,
             "track_route",
-            execute_callback=self._execute_track,
+            execute_callback=self._end_track,
+            handle_accepted_callback=self._track,
             cancel_callback=lambda _goal: CancelResponse.ACCEPT,
             callback_group=ReentrantCallbackGroup(),
         )
@@ -481,20 +483,28 @@ class RouterNode(Node):
             )
         ]
 
-    async def _execute_track(self, goal_handle) -> TrackRoute.Result:
-        """Plans the first route, then waits until the track ends (arrival, no continuation,
-        cancel, progress timeout); everything in between happens in the update callbacks."""
-        goal = goal_handle.request
-        track, result = self._start_track(goal)
+    def _track(self, goal_handle) -> None:
+        """An accepted goal: plans the first route and registers the track. The goal executes
+        only when its track ends (``_finish``: arrival, no continuation, cancel, progress
+        timeout; everything in between happens in the update callbacks), so no coroutine waits
+        meanwhile: rclpy's executor resumes a waiting execute callback on every spin."""
+        track, result = self._start_track(goal_handle)
         if track is None:
-            self._diagnostics.increment(f"track_{track_status_name(result.status).lower()}")
-            goal_handle.abort()
-            return result
-        track.handle = goal_handle
+            self._end(goal_handle, result)
+            return
         goal_handle.publish_feedback(self._feedback(track, Reason.INITIAL, "first route", 0.0))
+        track.announced = True
         if arrived(self._snapshot, track.segment_ids, track.progress):  # start == goal
             self._finish(track, TrackStatus.ARRIVED, "the start is the goal")
-        result = await track.done
+
+    def _end(self, goal_handle, result: TrackRoute.Result) -> None:
+        """Executes the goal with its result (``_end_track``)."""
+        self._results[bytes(goal_handle.goal_id.uuid)] = result
+        goal_handle.execute()
+
+    def _end_track(self, goal_handle) -> TrackRoute.Result:
+        """The action's execute callback: the goal's terminal state and result."""
+        result = self._results.pop(bytes(goal_handle.goal_id.uuid))
         self._diagnostics.increment(f"track_{track_status_name(result.status).lower()}")
         if result.status == TrackStatus.ARRIVED:
             goal_handle.succeed()
@@ -504,9 +514,9 @@ class RouterNode(Node):
             goal_handle.abort()
         return result
 
-    def _start_track(self, goal) -> tuple[_Track | None, TrackRoute.Result]:
+    def _start_track(self, goal_handle) -> tuple[_Track | None, TrackRoute.Result]:
         """A registered track with its first route, or None and the result saying why not."""
-        result = TrackRoute.Result()
+        goal, result = goal_handle.request, TrackRoute.Result()
         reason = self._track_auth and self._track_auth.check_goal(
             goal.key_id,
             canonical_bytes(goal),
@@ -579,7 +589,7 @@ class RouterNode(Node):
                 else:
                     result.status, result.message = first.status.value, first.message
                     if first.status is RouteStatus.OK:
-                        track = _Track(key, goal, algorithm, first, self._wall_s())
+                        track = _Track(key, goal, goal_handle, algorithm, first, self._wall_s())
                         self._tracks[key] = track
                         return track, result
         self._diagnostics.increment("rejected_track_goal")
@@ -641,7 +651,7 @@ class RouterNode(Node):
         """Re-judges every tracked route on the new snapshot (paper's CC condition)."""
         snapshot = self._snapshot
         for track in list(self._tracks.values()):
-            if track.handle is None:
+            if not track.announced:
                 continue  # its first feedback is not out yet
             if track.handle.is_cancel_requested:
                 self._finish(track, TrackStatus.CANCELED, "canceled")
@@ -670,7 +680,7 @@ class RouterNode(Node):
     def _expire_tracks(self) -> None:
         now_s = self._wall_s()
         for track in list(self._tracks.values()):
-            if track.handle is not None and track.handle.is_cancel_requested:
+            if track.handle.is_cancel_requested:
                 self._finish(track, TrackStatus.CANCELED, "canceled")
             elif now_s - track.progress_wall_s > self.progress_timeout_s:
                 self._finish(
@@ -684,14 +694,13 @@ class RouterNode(Node):
         with self._tracks_lock:
             if self._tracks.pop(track.key, None) is None:
                 return
-        track.done.set_result(
-            TrackRoute.Result(
-                status=status,
-                message=message,
-                segment_ids=list(track.segment_ids),
-                reroutes=track.revision,
-            )
+        result = TrackRoute.Result(
+            status=status,
+            message=message,
+            segment_ids=list(track.segment_ids),
+            reroutes=track.revision,
         )
+        self._end(track.handle, result)
 
     def _wall_s(self) -> float:
         return time.monotonic()
@@ -703,16 +712,16 @@ class _Track:
 
     key: tuple[str, int]
     goal: TrackRoute.Goal
+    handle: ServerGoalHandle
     algorithm: str
     first: RouteResult
     progress_wall_s: float
-    handle: object | None = None
+    announced: bool = False  # the first route has gone out as feedback
     segment_ids: tuple[int, ...] = ()
     progress: Progress = Progress(0, 0.0)
     revision: int = 0
     remaining_s: float = 0.0
     cell_map_revision: int = 0
-    done: Future = field(default_factory=Future)  # set once, with the TrackRoute result
 
     def __post_init__(self) -> None:
         self.segment_ids = self.first.segment_ids
