@@ -12,7 +12,8 @@ start-up survey drive, 2.2 M rate reports in about 100 s, is still on), then for
 from this process (one
 client): GetRoutes batches of --batch requests (without and with paths) to the router and to the
 empty handler, and sequential single GetRoute calls to both; then the same routes in this
-process (ccav_core.routing.facade.route on the model cells, one core: the routing's own cost).
+process on the model cells, one core (ccav_core.routing.facade.route one at a time, and
+route_many on batches of --batch, as the batch service routes them: the routing's own cost).
 Starts and goals are random RIs inside the gamma-55 cells (from the cell map topic). Prints
 routes/s per case, the share of a live batch's round trip spent routing in the router
 (planning_time_s), and the ratios batch / single, live / empty handler of the same type and
@@ -176,18 +177,24 @@ def batches_per_s(node, client, rng, ris, size: int, seconds: float, paths: bool
     return routes / elapsed_s, ok / max(routes, 1), failed, server_s / elapsed_s
 
 
-def in_process_per_s(scenario: str | None, rng, ris, seconds: float):
-    """(routes/s, share OK) of ccav_core.routing.facade.route on the model cells, here."""
+def in_process_per_s(scenario: str | None, rng, ris, seconds: float, batch: int = 0):
+    """(routes/s, share OK) on the model cells, here, of ccav_core.routing.facade.route one
+    query at a time, or with ``batch`` of route_many (what the router's batch service calls)."""
     from ccav_core.model.scenario import load_scenario
     from ccav_core.offline import model_snapshot
-    from ccav_core.routing.facade import route
+    from ccav_core.routing.facade import route, route_many
 
     snapshot = model_snapshot(load_scenario(scenario), [GAMMA_MBPS])
     routes, ok, began = 0, 0, time.perf_counter()
     while time.perf_counter() - began < seconds:
-        s, g = (int(v) for v in rng.choice(ris, size=2))
-        routes += 1
-        ok += route(snapshot, s, g, GAMMA_MBPS).status == 0
+        if batch:
+            pairs = rng.choice(ris, size=(batch, 2)).tolist()
+            answers = route_many(snapshot, [(s, g, GAMMA_MBPS, "") for s, g in pairs])
+        else:
+            s, g = (int(v) for v in rng.choice(ris, size=2))
+            answers = [route(snapshot, s, g, GAMMA_MBPS)]
+        routes += len(answers)
+        ok += sum(a.status == 0 for a in answers)
     return routes / (time.perf_counter() - began), ok / max(routes, 1), 0, 1.0
 
 
@@ -220,7 +227,7 @@ def message_costs(scenario: str | None, size: int) -> None:
     from ccav_core.model.scenario import load_scenario
     from ccav_core.offline import model_cell_maps, model_snapshot
     from ccav_core.routing.batch import SegmentShapes, columns_of
-    from ccav_core.routing.facade import route
+    from ccav_core.routing.facade import route, route_many
     from ccav_msgs.srv import GetRoutes
     from ccav_ros.route_batch import columns_of_response, response_columns
 
@@ -238,6 +245,9 @@ def message_costs(scenario: str | None, size: int) -> None:
     request_bytes, response_bytes = serialize_message(request), serialize_message(response)
     steps = {
         "route() per request": lambda: [route(snapshot, s, g, GAMMA_MBPS) for s, g in pairs],
+        "route_many() on the batch": lambda: route_many(
+            snapshot, [(s, g, GAMMA_MBPS, "") for s, g in pairs]
+        ),
         "build request columns": lambda: requests(rng, ris, size),
         "serialise request": lambda: serialize_message(request),
         "parse request": lambda: deserialize_message(request_bytes, GetRoutes.Request),
@@ -359,6 +369,12 @@ def main() -> None:
                     "route() in process (one core)",
                     lambda: in_process_per_s(arguments.scenario, rng, ris, arguments.seconds),
                 ),
+                (
+                    "route_many() in process (one core)",
+                    lambda: in_process_per_s(
+                        arguments.scenario, rng, ris, arguments.seconds, arguments.batch
+                    ),
+                ),
             ):
                 rate, ok, failed, routing = rows[name] = run()
                 print(f"{name:<44} {rate:>10,.0f} {ok:>6.1%} {failed:>6} {routing:>8.0%}")
@@ -369,7 +385,8 @@ def main() -> None:
                 f"live single / empty single handler "
                 f"{rows['GetRoute single calls, live'][0] / rows['GetRoute single calls, empty handler'][0]:.2f}; "
                 f"with paths / without {rows['GetRoutes batch, live, with paths'][0] / batch_rate:.2f}; "
-                f"live batch / in process {batch_rate / rows['route() in process (one core)'][0]:.2f}"
+                f"live batch / route_many in process "
+                f"{batch_rate / rows['route_many() in process (one core)'][0]:.2f}"
             )
             print("routing: share of the wall time the server spent answering (planning_time_s)")
         finally:

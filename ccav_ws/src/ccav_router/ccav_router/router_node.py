@@ -45,6 +45,7 @@ from ccav_core.routing.facade import (
     RouteStatus,
     build_snapshot,
     route,
+    route_many,
     update_snapshot,
 )
 from ccav_core.routing.registry import ALGORITHMS, DEFAULT_ALGORITHM
@@ -295,9 +296,6 @@ class RouterNode(Node):
                     esm_revision=snapshot.esm_revision,
                 )
             else:
-                bound = min(
-                    max_top_layer_paths or self.max_top_layer_paths, self.max_top_layer_paths
-                )
                 return route(  # its planning_time_s counts from ``started``
                     snapshot,
                     start,
@@ -306,7 +304,7 @@ class RouterNode(Node):
                     name,
                     allow_gamma_relaxation,
                     seed,
-                    bound,
+                    self._top_layer_bound(max_top_layer_paths),
                     started,
                 )
         except InvalidInput as error:  # the string is neither echoed nor logged
@@ -439,7 +437,7 @@ class RouterNode(Node):
             self._diagnostics.increment(f"rejected_{reason}")
             self.get_logger().warn(response.message, throttle_duration_sec=5.0)
         else:
-            results = self._route_batch(columns, count, snapshot, snap)
+            results = self._route_batch(columns, count, snapshot, snap, started)
             table = columns_of(results)
             for status, n in zip(*np.unique(table.status, return_counts=True)):
                 name = route_status_name(int(status)).lower()
@@ -453,9 +451,12 @@ class RouterNode(Node):
         response.planning_time_s = time.perf_counter() - started
         return response
 
-    def _route_batch(self, columns, count: int, snapshot, snap) -> list[RouteResult]:
+    def _route_batch(
+        self, columns, count: int, snapshot, snap, started_s: float
+    ) -> list[RouteResult]:
         """The answers to ``count`` requests given as RouteRequests columns, in order (an empty
-        optional column: GetRoute's default for every request)."""
+        optional column: GetRoute's default for every request); the two-layer ones' planning
+        times count from ``started_s``, the batch's arrival."""
 
         def column(name: str, default) -> list:
             values = getattr(columns, name)
@@ -470,9 +471,8 @@ class RouterNode(Node):
             )
             for end in ("start", "goal")
         )
-        return [
-            self._route(snapshot, snap, *row)
-            for row in zip(
+        rows = list(
+            zip(
                 starts,
                 goals,
                 view(columns.gamma_mbps).tolist(),
@@ -481,7 +481,32 @@ class RouterNode(Node):
                 column("seed", 0),
                 column("max_top_layer_paths", 0),
             )
+        )
+        answers: list[RouteResult | None] = [None] * count
+        plain = [  # on the network, two_layer: one compiled pass (facade.route_many)
+            i for i, row in enumerate(rows) if None not in row[:2] and row[3] in ("", "two_layer")
         ]
+        try:
+            many = route_many(
+                snapshot,
+                [(*rows[i][:6], self._top_layer_bound(rows[i][6])) for i in plain],
+                started_s,
+            )
+        except Exception as error:  # answered one by one below, each guarded
+            self.get_logger().error(
+                f"batch routing failed: {type(error).__name__}: {error}", throttle_duration_sec=5.0
+            )
+        else:
+            for i, answer in zip(plain, many):
+                answers[i] = answer
+        return [
+            answer if answer is not None else self._route(snapshot, snap, *row)
+            for answer, row in zip(answers, rows)
+        ]
+
+    def _top_layer_bound(self, requested: int) -> int:
+        """two_layer_paper's Step 1 bound: the request's, at most the node's (0: the node's)."""
+        return min(requested or self.max_top_layer_paths, self.max_top_layer_paths)
 
     def _track(self, goal_handle) -> None:
         """An accepted goal: plans the first route and registers the track. The goal executes

@@ -17,7 +17,7 @@ from __future__ import annotations
 import bisect
 import math
 import time
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from enum import IntEnum
 from functools import cached_property
@@ -33,7 +33,8 @@ from ccav_core.routing.algorithm import RouteQuery, RoutingAlgorithm
 from ccav_core.routing.baselines import RoadGraph
 from ccav_core.routing.cell_graph import CellGraphError, LayeredCells, build_layered_cells
 from ccav_core.routing.registry import ALGORITHMS, DEFAULT_ALGORITHM
-from ccav_core.routing.two_layer import TwoLayerIndex, build_two_layer
+from ccav_core.routing.two_layer import TWO_LAYER, TwoLayerIndex, build_two_layer
+from ccav_core.routing.two_layer_batch import route_many as route_two_layer_many
 
 DEFAULT_MAX_TOP_LAYER_PATHS = 10_000
 GAMMA_TOLERANCE_MBPS = 1e-9  # a map serves requests up to this much above its gamma
@@ -266,17 +267,79 @@ def route(
             **fields,
         )
     relaxed = f", relaxed from {gammas[first]:g}" if prepared is not snapshot.maps[first] else ""
-    return answer(
+    return _found(snapshot, prepared, name, cc, path, paths_evaluated, truncated, relaxed, began)
+
+
+def _found(
+    snapshot: RoutingSnapshot,
+    prepared: MapRouting,
+    name: str,
+    cc: bool,
+    path: RoadPath,
+    paths_evaluated: int,
+    truncated: bool,
+    relaxed: str,
+    began: float,
+) -> RouteResult:
+    """The OK answer of ``route`` for a route found on map ``prepared``."""
+    return RouteResult(
         RouteStatus.OK,
         f"{name} route at gamma {prepared.gamma_mbps:g} Mbit/s{relaxed}",
+        name,
         intersection_ids=path.intersection_ids,
         segment_ids=path.segment_ids,
         trip_duration_s=path.trip_duration_s,
         length_m=path.length_m,
         covered_fraction=_covered_fraction(prepared.layered, path, cc),
         cell_sequence=path.cell_sequence,
-        **fields,
+        gamma_used_mbps=prepared.gamma_mbps,
+        planning_time_s=time.perf_counter() - began,
+        top_layer_paths=paths_evaluated,
+        enumeration_truncated=truncated,
+        cell_map_revision=prepared.cell_map.revision,
+        esm_revision=snapshot.esm_revision,
     )
+
+
+def route_many(
+    snapshot: RoutingSnapshot, queries: Sequence[tuple], started_s: float | None = None
+) -> list[RouteResult]:
+    """``route(snapshot, *query)`` for each query (``route``'s arguments after the snapshot, from
+    start, goal and gamma_mbps on), in order (``planning_time_s`` counts from
+    ``started_s`` for all). The two-layer queries (``two_layer`` or the default algorithm)
+    between distinct RIs are routed in one compiled pass per cell map
+    (``two_layer_batch.route_many``: the same answers); the others, and the queries that pass
+    finds no route for, by ``route``."""
+    began = time.perf_counter() if started_s is None else started_s
+    answers: list[RouteResult | None] = [None] * len(queries)
+    by_map: dict[int, list[int]] = {}
+    n, gammas = snapshot.network.n_intersections, snapshot.gammas_mbps
+    for q, (start, goal, gamma_mbps, algorithm, *_) in enumerate(queries):
+        gamma = _as_gamma(gamma_mbps)
+        if (
+            algorithm in ("", TWO_LAYER.name)
+            and _is_intersection(start, n)
+            and _is_intersection(goal, n)
+            and start != goal
+            and gamma is not None
+        ):
+            first = bisect.bisect_left(gammas, gamma - GAMMA_TOLERANCE_MBPS)
+            if first < len(gammas):
+                by_map.setdefault(first, []).append(q)
+    for first, chosen in by_map.items():
+        prepared = snapshot.maps[first]
+        paths = route_two_layer_many(
+            prepared.index, [queries[q][0] for q in chosen], [queries[q][1] for q in chosen]
+        )
+        for q, path in zip(chosen, paths):
+            if path is not None:
+                answers[q] = _found(
+                    snapshot, prepared, TWO_LAYER.name, True, path, 0, False, "", began
+                )
+    return [
+        answer if answer is not None else route(snapshot, *query, started_s=began)
+        for answer, query in zip(answers, queries)
+    ]
 
 
 def _solve(

@@ -79,14 +79,15 @@ class RowPool:
         self._scratch: tuple = ()
         self._epoch = 0
 
-    def next_epoch(self) -> tuple[tuple, int]:
-        """The scratch arrays and a fresh epoch (call under ``search_lock``)."""
+    def next_epoch(self, count: int = 1) -> tuple[tuple, int]:
+        """The scratch arrays and the first of ``count`` fresh epochs, one per search (call
+        under ``search_lock``)."""
         if not self._scratch:
             self._scratch = scratch_arrays(len(self.cell))
-        self._epoch += 1
-        if self._epoch >= 2**31 - 1:
-            self._scratch[3][:], self._scratch[6][:], self._epoch = 0, 0, 1
-        return self._scratch, self._epoch
+        if self._epoch + count >= 2**31 - 1:
+            self._scratch[3][:], self._scratch[6][:], self._epoch = 0, 0, 0
+        self._epoch += count
+        return self._scratch, self._epoch - count + 1
 
     def reserve(self, count: int) -> int | None:
         """First of ``count`` new rows (the caller fills them), None when they do not fit."""

@@ -43,6 +43,8 @@ from ccav_core.model.road_path import RoadPath
 from ccav_core.routing.algorithm import RouteQuery, Solution
 from ccav_core.routing.cell_graph import CellGraph, Chunked, LayeredCells, Leg
 from ccav_core.routing.overlay import Overlay, build_overlay, update_overlay
+from ccav_core.routing.two_layer_batch import FlatTables, TablePool
+from ccav_core.routing.two_layer_batch import warm_up as batch_warm_up
 
 if TYPE_CHECKING:
     from ccav_core.routing.facade import MapRouting, RoutingSnapshot
@@ -214,11 +216,17 @@ class TwoLayerIndex:
     layered: LayeredCells
     tables: Chunked[CellTable]
     overlay: Overlay
+    table_pool: TablePool  # shared with the indexes updated from this one
 
     @property
     def nbytes(self) -> int:
         """Memory of the precomputed tables and the overlay."""
         return sum(t.nbytes for t in self.tables) + self.overlay.nbytes
+
+    @cached_property
+    def flat(self) -> FlatTables:
+        """The tables in the pool's flat arrays, for ``two_layer_batch.route_many``."""
+        return self.table_pool.flat(self.tables)
 
     @cached_property
     def cell_pairs(self) -> dict[tuple[int, int], tuple[NDArray[np.int64], NDArray[np.int64]]]:
@@ -308,8 +316,10 @@ def build_two_layer(layered: LayeredCells, previous: TwoLayerIndex | None = None
         _tree_path(one, one, 0, 0, 0, True)  # compile (or load from numba's cache) before a query
         tables = Chunked(build_cell_table(g) for g in layered.graphs)
         overlay = build_overlay(layered, tables)
+        batch_warm_up()
+        pool = TablePool()
     elif not update.affected:  # nothing changed on this map
-        tables, overlay = previous.tables, previous.overlay
+        tables, overlay, pool = previous.tables, previous.overlay, previous.table_pool
     else:
         tables = previous.tables.replaced(
             {c: build_cell_table(layered.graphs[c]) for c in update.rebuilt}
@@ -317,7 +327,8 @@ def build_two_layer(layered: LayeredCells, previous: TwoLayerIndex | None = None
         overlay = update_overlay(
             previous.overlay, previous.tables, layered, tables, update.rebuilt, update.affected
         )
-    return TwoLayerIndex(layered, tables, overlay)
+        pool = previous.table_pool
+    return TwoLayerIndex(layered, tables, overlay, pool)
 
 
 class TwoLayer:

@@ -1,0 +1,109 @@
+"""Many routes in one compiled pass (``facade.route_many``, ``two_layer_batch``) answer exactly
+what ``route`` answers, field for field: on random grids, on turn-restricted OSM networks,
+after incremental updates (patched query index, tables appended to the pool) and when the
+table pool grows; older snapshots keep answering on the arrays they were given."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from test_routing_turns import restricted, restricted_cases, sumo_file
+from test_routing_two_layer import cases
+
+from ccav_core.cells.disc_cells import disc_cell_map
+from ccav_core.model.roadnet import manhattan_grid
+from ccav_core.routing import two_layer_batch
+from ccav_core.routing.facade import RouteStatus, build_snapshot, route, route_many, update_snapshot
+
+
+def answered_alike(snapshot, queries) -> list:
+    """route_many's answers equal route's (all but planning_time_s); returns them."""
+    many = route_many(snapshot, queries)
+    assert len(many) == len(queries)
+    for query, answer in zip(queries, many):
+        alone = route(snapshot, *query)
+        assert dataclasses.replace(answer, planning_time_s=0.0) == dataclasses.replace(
+            alone, planning_time_s=0.0
+        ), query
+    return many
+
+
+def all_pairs(n: int, algorithms=("",)) -> list[tuple]:
+    return [(s, g, 55.0, a) for s in range(n) for g in range(n) for a in algorithms]
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(cases())
+def test_many_routes_equal_single_routes_on_random_grids(case):
+    network, cells, esm, _ = case
+    snapshot = build_snapshot(network, esm, [cells])
+    answered_alike(snapshot, all_pairs(network.n_intersections))
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(restricted_cases())
+def test_many_routes_equal_single_routes_with_move_restrictions(case):
+    network, cells, esm, _ = case
+    snapshot = build_snapshot(network, esm, [cells])
+    answered_alike(snapshot, all_pairs(network.n_intersections))
+
+
+@pytest.mark.parametrize("net,keep", [("city", None), ("tools/game/DRT/osm.net.xml", 0.7)])
+def test_many_routes_on_osm_networks(net, keep, tmp_path):
+    from ccav_core.model.scenario import load_scenario
+    from ccav_core.offline import model_snapshot
+
+    file = tmp_path / "scenario.yaml"
+    file.write_text(
+        f"network: {{kind: sumo, path: '{sumo_file(net)}'}}\n"
+        "base_stations: {count: 9}\nesm: {kind: random}\n"
+    )
+    scenario = load_scenario(str(file))
+    if keep is not None:
+        network = restricted(scenario.network, np.random.default_rng(3), keep=keep, keep_u_turn=0.2)
+        scenario = dataclasses.replace(scenario, network=network)
+    snapshot = model_snapshot(scenario, [40.0, 55.0])
+    covered = np.unique(
+        np.concatenate(
+            [np.fromiter(c.intersections, np.int64) for c in snapshot.maps[0].cell_map.cells]
+        )
+    )
+    rng = np.random.default_rng(7)
+    pairs = rng.choice(covered, size=(1000, 2)).tolist()
+    pairs += rng.integers(0, snapshot.network.n_intersections, size=(100, 2)).tolist()
+    queries = [(s, g, gamma, a) for s, g in pairs for gamma, a in ((55.0, ""), (40.0, "two_layer"))]
+    queries += [(0, 1, 55.0, "shortest_time"), (-1, 2, 55.0, ""), (0, 1, 99.0, "")]
+    many = answered_alike(snapshot, queries)
+    assert sum(a.status is RouteStatus.OK for a in many) >= 50
+
+
+def test_updates_and_a_growing_pool_keep_every_snapshot_exact(monkeypatch):
+    monkeypatch.setattr(two_layer_batch, "POOL_MARGIN", 16)  # a pool that must grow
+    rng = np.random.default_rng(11)
+    network = manhattan_grid(avenues=7, streets=8, block_length_m=150.0, block_width_m=100.0)
+    bs_xy = rng.uniform((0, 0), (900, 700), size=(7, 2))
+    radius = rng.uniform(150.0, 260.0, 7)
+    esm = rng.choice([10.0, 20.0, 30.0], network.n_segments)
+    snapshots = [build_snapshot(network, esm, [disc_cell_map(network, bs_xy, radius)])]
+    queries = [(int(s), int(g), 55.0, "") for s, g in rng.integers(0, 56, size=(300, 2))]
+    pool = snapshots[0].maps[0].index.table_pool
+    arrays = []
+    for step in range(8):
+        answered_alike(snapshots[-1], queries)
+        arrays.append(snapshots[-1].maps[0].index.flat.floats)
+        cell = step % 7
+        if step % 2:
+            radius[cell] *= 0.8
+            changed = update_snapshot(
+                snapshots[-1], cell_maps=[disc_cell_map(network, bs_xy, radius)]
+            )
+        else:
+            esm = esm.copy()
+            esm[sorted(snapshots[-1].maps[0].cell_map.cells[cell].full_segments)[:5]] *= 0.5
+            changed = update_snapshot(snapshots[-1], esm_speeds_mps=esm)
+        assert changed.maps[0].index.table_pool is pool  # shared along the updates
+        snapshots.append(changed)
+    assert len({id(a) for a in arrays}) > 1, "the pool never grew"
+    for snapshot in snapshots:  # every one still answers on its own arrays
+        answered_alike(snapshot, queries[:60])
