@@ -43,6 +43,7 @@ GAMMA_MBPS = 55.0
 def empty_server() -> None:
     """GetRoutes and GetRoute servers under /bench that route nothing."""
     import rclpy
+    from rclpy.executors import ExternalShutdownException
 
     from ccav_msgs.srv import GetRoute, GetRoutes
     from ccav_ros.qos import SERVICE_QOS
@@ -77,7 +78,7 @@ def empty_server() -> None:
     )
     try:
         rclpy.spin(node)
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
         node.destroy_node()

@@ -15,6 +15,7 @@ from ccav_core.routing.batch import (
     SegmentShapes,
     batch_size,
     columns_of,
+    merged,
     offsets_of,
     split,
 )
@@ -123,3 +124,17 @@ def test_polylines_follow_the_segment_shapes(snapshot) -> None:
     np.testing.assert_array_equal(line, polyline(bent, result))
     empty_points, empty_offsets = shapes.polylines(columns_of([]))
     assert empty_points.shape == (0, 2) and empty_offsets.tolist() == [0]
+
+
+def test_parts_merge_into_one_batch_in_order(snapshot) -> None:
+    results = results_of(snapshot)
+    order = np.random.default_rng(2).permutation(len(results))
+    parts = [(p, columns_of([results[i] for i in p])) for p in np.array_split(order, 3)]
+    whole = merged(parts, len(results))
+    expected = columns_of(results)
+    for name in expected.__dataclass_fields__:
+        a, b = getattr(whole, name), getattr(expected, name)
+        assert a == b if isinstance(a, list) else np.array_equal(a, b, equal_nan=True), name
+    with pytest.raises(InvalidBatch, match="not each of"):
+        merged([(order[:-1], columns_of([results[i] for i in order[:-1]]))], len(results))
+    assert len(merged([], 0)) == 0

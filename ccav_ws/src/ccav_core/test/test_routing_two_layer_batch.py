@@ -19,13 +19,13 @@ from ccav_core.routing.facade import RouteStatus, build_snapshot, route, route_m
 
 def answered_alike(snapshot, queries) -> list:
     """route_many's answers equal route's (all but planning_time_s); returns them."""
-    many = route_many(snapshot, queries)
+    many = route_many(snapshot, queries).results()
     assert len(many) == len(queries)
     for query, answer in zip(queries, many):
         alone = route(snapshot, *query)
-        assert dataclasses.replace(answer, planning_time_s=0.0) == dataclasses.replace(
-            alone, planning_time_s=0.0
-        ), query
+        for name in alone.__dataclass_fields__:
+            a, b = getattr(answer, name), getattr(alone, name)
+            assert name == "planning_time_s" or a == b or (a != a and b != b), (query, name)
     return many
 
 
@@ -107,3 +107,14 @@ def test_updates_and_a_growing_pool_keep_every_snapshot_exact(monkeypatch):
     assert len({id(a) for a in arrays}) > 1, "the pool never grew"
     for snapshot in snapshots:  # every one still answers on its own arrays
         answered_alike(snapshot, queries[:60])
+
+
+def test_the_kernel_sums_like_numpy():
+    """Durations are summed in the kernel as numpy sums them, bit for bit, at every length."""
+    rng = np.random.default_rng(4)
+    for n in [*range(300), 1000, 4097]:
+        values = rng.uniform(0.1, 100.0, n + 4) * rng.choice([1e-3, 1.0, 1e3], n + 4)
+        first = int(rng.integers(0, 4))
+        assert (
+            0.0 + two_layer_batch._pairwise_sum(values, first, n) == values[first : first + n].sum()
+        )

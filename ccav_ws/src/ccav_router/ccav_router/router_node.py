@@ -38,7 +38,14 @@ from rclpy.node import Node
 from rclpy.service_introspection import ServiceIntrospectionState
 
 from ccav_core.cells.types import CellMap
-from ccav_core.routing.batch import InvalidBatch, SegmentShapes, batch_size, columns_of
+from ccav_core.routing.batch import (
+    InvalidBatch,
+    RouteColumns,
+    SegmentShapes,
+    batch_size,
+    columns_of,
+    merged,
+)
 from ccav_core.routing.facade import (
     DEFAULT_MAX_TOP_LAYER_PATHS,
     RouteResult,
@@ -437,8 +444,7 @@ class RouterNode(Node):
             self._diagnostics.increment(f"rejected_{reason}")
             self.get_logger().warn(response.message, throttle_duration_sec=5.0)
         else:
-            results = self._route_batch(columns, count, snapshot, snap, started)
-            table = columns_of(results)
+            table = self._route_batch(columns, count, snapshot, snap, started)
             for status, n in zip(*np.unique(table.status, return_counts=True)):
                 name = route_status_name(int(status)).lower()
                 self._diagnostics.increment(f"requests_{name}", int(n))
@@ -451,9 +457,7 @@ class RouterNode(Node):
         response.planning_time_s = time.perf_counter() - started
         return response
 
-    def _route_batch(
-        self, columns, count: int, snapshot, snap, started_s: float
-    ) -> list[RouteResult]:
+    def _route_batch(self, columns, count: int, snapshot, snap, started_s: float) -> RouteColumns:
         """The answers to ``count`` requests given as RouteRequests columns, in order (an empty
         optional column: GetRoute's default for every request); the two-layer ones' planning
         times count from ``started_s``, the batch's arrival."""
@@ -482,7 +486,6 @@ class RouterNode(Node):
                 column("max_top_layer_paths", 0),
             )
         )
-        answers: list[RouteResult | None] = [None] * count
         plain = [  # on the network, two_layer: one compiled pass (facade.route_many)
             i for i, row in enumerate(rows) if None not in row[:2] and row[3] in ("", "two_layer")
         ]
@@ -496,13 +499,10 @@ class RouterNode(Node):
             self.get_logger().error(
                 f"batch routing failed: {type(error).__name__}: {error}", throttle_duration_sec=5.0
             )
-        else:
-            for i, answer in zip(plain, many):
-                answers[i] = answer
-        return [
-            answer if answer is not None else self._route(snapshot, snap, *row)
-            for answer, row in zip(answers, rows)
-        ]
+            plain, many = [], columns_of([])
+        rest = sorted(set(range(count)) - set(plain))
+        singles = columns_of([self._route(snapshot, snap, *rows[i]) for i in rest])
+        return merged([(plain, many), (rest, singles)], count)
 
     def _top_layer_bound(self, requested: int) -> int:
         """two_layer_paper's Step 1 bound: the request's, at most the node's (0: the node's)."""

@@ -17,9 +17,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ccav_core.model.roadnet import RoadNetwork
-from ccav_core.routing.facade import RouteResult, RouteStatus
+from ccav_core.routing.result import RouteResult, RouteStatus
 
 MAX_OFFSET = 2**32 - 1  # offsets travel as uint32
+_SEQUENCES = ("intersection_ids", "segment_ids", "cell_sequence")  # the CSR fields
 
 
 class InvalidBatch(ValueError):
@@ -87,7 +88,7 @@ class RouteColumns:
     def __post_init__(self) -> None:
         count = len(self.status)
         for name in (f.name for f in fields(self)):
-            if name in ("intersection_ids", "segment_ids", "cell_sequence"):
+            if name in _SEQUENCES:
                 _check_offsets(name, getattr(self, name), getattr(self, f"{name}_offsets"), count)
             elif not name.endswith("_offsets") and len(getattr(self, name)) != count:
                 raise InvalidBatch(f"{name}: {len(getattr(self, name))} entries, expected {count}")
@@ -129,6 +130,38 @@ class RouteColumns:
             )
             for row in columns
         ]
+
+
+def merged(parts: Sequence[tuple[ArrayLike, RouteColumns]], count: int) -> RouteColumns:
+    """The ``count`` answers held by ``parts`` as one RouteColumns: part (positions, columns)
+    holds answer ``positions[i]`` as its i-th (every position in exactly one part)."""
+    parts = [(np.asarray(p, np.int64), c) for p, c in parts] or [
+        (np.zeros(0, np.int64), columns_of([]))
+    ]
+    positions = np.concatenate([p for p, _ in parts])
+    if len(positions) != count or len(np.unique(positions)) != count:
+        raise InvalidBatch(f"parts hold {len(positions)} answers, not each of {count} once")
+    source = np.empty(count, np.int64)  # answer i is entry source[i] of the parts joined
+    source[positions] = np.arange(count)
+    columns = [c for _, c in parts]
+    values: dict[str, object] = {}
+    for name in (f.name for f in fields(RouteColumns)):
+        joined = [getattr(c, name) for c in columns]
+        if name in ("message", "algorithm"):
+            flat = [v for strings in joined for v in strings]
+            values[name] = [flat[i] for i in source.tolist()]
+        elif name in _SEQUENCES:
+            lengths = np.concatenate(
+                [np.diff(getattr(c, f"{name}_offsets").astype(np.int64)) for c in columns]
+            )
+            firsts = (np.cumsum(lengths) - lengths)[source]
+            offsets = offsets_of(lengths[source])
+            gather = np.repeat(firsts - offsets[:-1], lengths[source]) + np.arange(offsets[-1])
+            values[name] = np.concatenate(joined)[gather]
+            values[f"{name}_offsets"] = offsets
+        elif not name.endswith("_offsets"):
+            values[name] = np.concatenate(joined)[source]
+    return RouteColumns(**values)
 
 
 _SCALARS = (  # RouteResult's scalar fields, in the order RouteColumns.results zips them

@@ -19,7 +19,6 @@ import math
 import time
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
-from enum import IntEnum
 from functools import cached_property
 
 import numpy as np
@@ -31,52 +30,16 @@ from ccav_core.model.road_path import RoadPath
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.routing.algorithm import RouteQuery, RoutingAlgorithm
 from ccav_core.routing.baselines import RoadGraph
+from ccav_core.routing.batch import RouteColumns, columns_of, merged, offsets_of
 from ccav_core.routing.cell_graph import CellGraphError, LayeredCells, build_layered_cells
 from ccav_core.routing.registry import ALGORITHMS, DEFAULT_ALGORITHM
+from ccav_core.routing.result import RouteResult, RouteStatus
 from ccav_core.routing.two_layer import TWO_LAYER, TwoLayerIndex, build_two_layer
+from ccav_core.routing.two_layer_batch import ManyRoutes
 from ccav_core.routing.two_layer_batch import route_many as route_two_layer_many
 
 DEFAULT_MAX_TOP_LAYER_PATHS = 10_000
 GAMMA_TOLERANCE_MBPS = 1e-9  # a map serves requests up to this much above its gamma
-
-
-class RouteStatus(IntEnum):
-    """Outcome of a route request; values equal ccav_msgs/srv/GetRoute STATUS_* constants (the
-    router maps them by value). OFF_NETWORK and INTERNAL_ERROR are set by the router node: a
-    position beyond the snap tolerance, an exception caught at the service boundary."""
-
-    OK = 0
-    NO_ROUTE = 1
-    UNKNOWN_START = 2
-    UNKNOWN_GOAL = 3
-    OFF_NETWORK = 4
-    INVALID_GAMMA = 5
-    GAMMA_UNAVAILABLE = 6
-    UNKNOWN_ALGORITHM = 7
-    NO_CELL_MAP = 8
-    INTERNAL_ERROR = 9
-    UNREACHABLE = 10
-
-
-@dataclass(frozen=True)
-class RouteResult:
-    """Answer to one route request (NaN / empty fields when there is no route)."""
-
-    status: RouteStatus
-    message: str
-    algorithm: str
-    intersection_ids: tuple[int, ...] = ()
-    segment_ids: tuple[int, ...] = ()
-    trip_duration_s: float = math.nan
-    length_m: float = math.nan
-    covered_fraction: float = math.nan  # share of trip time inside the cells of the map used
-    cell_sequence: tuple[int, ...] = ()  # BS ids of the cells crossed (two_layer*)
-    gamma_used_mbps: float = math.nan
-    planning_time_s: float = 0.0
-    top_layer_paths: int = 0  # two_layer_paper: complete top-layer paths evaluated
-    enumeration_truncated: bool = False  # two_layer_paper: the bound cut Step 1 short
-    cell_map_revision: int = 0
-    esm_revision: int = 0
 
 
 @dataclass(frozen=True, eq=False)
@@ -243,31 +206,64 @@ def route(
         )
         if path is not None:
             break
-    fields = dict(
-        gamma_used_mbps=prepared.gamma_mbps,
-        top_layer_paths=paths_evaluated,
-        enumeration_truncated=truncated,
-        cell_map_revision=prepared.cell_map.revision,
-    )
-    if path is None and not snapshot.road.reachable(int(start), int(goal)):
-        return answer(
-            RouteStatus.UNREACHABLE,
-            f"goal {goal} is unreachable from start {start} on the road network "
-            "(drivable segments, allowed turns), whatever gamma",
-            **fields,
-        )
     if path is None:
-        lowest = f" (relaxed down to {prepared.gamma_mbps:g})" if relax else ""
-        reason = algorithm_entry.no_route_reason
-        cut = "; top-layer enumeration was truncated" if truncated else ""
-        outside = _outside_every_cell(prepared.layered, int(start), int(goal)) if cc else ""
-        return answer(
-            RouteStatus.NO_ROUTE,
-            f"{reason} at gamma {gammas[first]:g} Mbit/s{lowest}{cut}{outside}",
-            **fields,
+        return _not_found(
+            snapshot,
+            prepared,
+            algorithm_entry,
+            name,
+            int(start),
+            int(goal),
+            gammas[first],
+            relax,
+            paths_evaluated,
+            truncated,
+            began,
         )
     relaxed = f", relaxed from {gammas[first]:g}" if prepared is not snapshot.maps[first] else ""
     return _found(snapshot, prepared, name, cc, path, paths_evaluated, truncated, relaxed, began)
+
+
+def _not_found(
+    snapshot: RoutingSnapshot,
+    prepared: MapRouting,
+    algorithm: RoutingAlgorithm,
+    name: str,
+    start: int,
+    goal: int,
+    gamma_mbps: float,
+    relax: bool,
+    paths_evaluated: int,
+    truncated: bool,
+    began: float,
+) -> RouteResult:
+    """``route``'s answer when no route was found for gamma_mbps (down to map ``prepared``, the
+    last one tried): UNREACHABLE without any trip on the road network, else NO_ROUTE."""
+    if not snapshot.road.reachable(start, goal):
+        status = RouteStatus.UNREACHABLE
+        message = (
+            f"goal {goal} is unreachable from start {start} on the road network "
+            "(drivable segments, allowed turns), whatever gamma"
+        )
+    else:
+        status = RouteStatus.NO_ROUTE
+        lowest = f" (relaxed down to {prepared.gamma_mbps:g})" if relax else ""
+        cut = "; top-layer enumeration was truncated" if truncated else ""
+        outside = _outside_every_cell(prepared.layered, start, goal) if algorithm.is_cc else ""
+        message = (
+            f"{algorithm.no_route_reason} at gamma {gamma_mbps:g} Mbit/s{lowest}{cut}{outside}"
+        )
+    return RouteResult(
+        status,
+        message,
+        name,
+        gamma_used_mbps=prepared.gamma_mbps,
+        planning_time_s=time.perf_counter() - began,
+        top_layer_paths=paths_evaluated,
+        enumeration_truncated=truncated,
+        cell_map_revision=prepared.cell_map.revision,
+        esm_revision=snapshot.esm_revision,
+    )
 
 
 def _found(
@@ -303,15 +299,14 @@ def _found(
 
 def route_many(
     snapshot: RoutingSnapshot, queries: Sequence[tuple], started_s: float | None = None
-) -> list[RouteResult]:
+) -> RouteColumns:
     """``route(snapshot, *query)`` for each query (``route``'s arguments after the snapshot, from
-    start, goal and gamma_mbps on), in order (``planning_time_s`` counts from
+    start, goal and gamma_mbps on), in order, as columns (``planning_time_s`` counts from
     ``started_s`` for all). The two-layer queries (``two_layer`` or the default algorithm)
     between distinct RIs are routed in one compiled pass per cell map
-    (``two_layer_batch.route_many``: the same answers); the others, and the queries that pass
-    finds no route for, by ``route``."""
+    (``two_layer_batch.route_many``: the same answers); the others, and those that pass finds
+    no route for, by ``route``."""
     began = time.perf_counter() if started_s is None else started_s
-    answers: list[RouteResult | None] = [None] * len(queries)
     by_map: dict[int, list[int]] = {}
     n, gammas = snapshot.network.n_intersections, snapshot.gammas_mbps
     for q, (start, goal, gamma_mbps, algorithm, *_) in enumerate(queries):
@@ -326,20 +321,70 @@ def route_many(
             first = bisect.bisect_left(gammas, gamma - GAMMA_TOLERANCE_MBPS)
             if first < len(gammas):
                 by_map.setdefault(first, []).append(q)
+    parts, answered, unrouted = [], np.zeros(len(queries), bool), []
     for first, chosen in by_map.items():
         prepared = snapshot.maps[first]
-        paths = route_two_layer_many(
+        many = route_two_layer_many(
             prepared.index, [queries[q][0] for q in chosen], [queries[q][1] for q in chosen]
         )
-        for q, path in zip(chosen, paths):
-            if path is not None:
-                answers[q] = _found(
-                    snapshot, prepared, TWO_LAYER.name, True, path, 0, False, "", began
-                )
-    return [
-        answer if answer is not None else route(snapshot, *query, started_s=began)
-        for answer, query in zip(answers, queries)
-    ]
+        routed = many.routed & (many.trip_duration_s > 0)  # else route's covered_fraction rule
+        positions = np.asarray(chosen, np.int64)[routed]
+        parts.append((positions, _found_columns(snapshot, prepared, many, routed, began)))
+        answered[positions] = True
+        for q in np.asarray(chosen)[many.not_found].tolist():  # no gamma relaxation asked
+            if not (len(queries[q]) > 4 and queries[q][4]):
+                unrouted.append((q, prepared, gammas[first]))
+    results = [
+        _not_found(snapshot, prepared, TWO_LAYER, TWO_LAYER.name, *queries[q][:2], gamma_mbps,
+                   False, 0, False, began)
+        for q, prepared, gamma_mbps in unrouted
+    ]  # fmt: skip
+    answered[[q for q, _, _ in unrouted]] = True
+    rest = np.flatnonzero(~answered).tolist()
+    results += [route(snapshot, *queries[q], started_s=began) for q in rest]
+    parts.append(([q for q, _, _ in unrouted] + rest, columns_of(results)))
+    return merged(parts, len(queries))
+
+
+def _found_columns(
+    snapshot: RoutingSnapshot,
+    prepared: MapRouting,
+    many: ManyRoutes,
+    routed: NDArray[np.bool_],
+    began: float,
+) -> RouteColumns:
+    """``route``'s OK answers (``_found``) of the ``routed`` queries of a compiled pass."""
+    count = int(routed.sum())
+
+    def sequence(name: str, dtype) -> tuple[NDArray, NDArray[np.uint32]]:
+        values, offsets = getattr(many, name), getattr(many, f"{name}_offsets")
+        lengths = np.diff(offsets)  # zero where not routed
+        return values.astype(dtype), offsets_of(lengths[routed])
+
+    intersections, intersection_offsets = sequence("intersection_ids", np.int64)
+    segments, segment_offsets = sequence("segment_ids", np.int64)
+    cells, cell_offsets = sequence("cell_sequence", np.int32)
+    message = f"{TWO_LAYER.name} route at gamma {prepared.gamma_mbps:g} Mbit/s"
+    return RouteColumns(
+        status=np.full(count, RouteStatus.OK.value, np.uint8),
+        message=[message] * count,
+        algorithm=[TWO_LAYER.name] * count,
+        intersection_ids=intersections,
+        intersection_ids_offsets=intersection_offsets,
+        segment_ids=segments,
+        segment_ids_offsets=segment_offsets,
+        trip_duration_s=many.trip_duration_s[routed],
+        length_m=many.length_m[routed],
+        covered_fraction=np.ones(count),  # a CC route, trip_duration_s > 0 (_covered_fraction)
+        cell_sequence=cells,
+        cell_sequence_offsets=cell_offsets,
+        gamma_used_mbps=np.full(count, prepared.gamma_mbps),
+        planning_time_s=np.full(count, time.perf_counter() - began),
+        top_layer_paths=np.zeros(count, np.uint32),
+        enumeration_truncated=np.zeros(count, np.bool_),
+        cell_map_revision=np.full(count, prepared.cell_map.revision, np.uint64),
+        esm_revision=np.full(count, snapshot.esm_revision, np.uint64),
+    )
 
 
 def _solve(

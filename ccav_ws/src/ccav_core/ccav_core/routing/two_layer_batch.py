@@ -26,7 +26,6 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
-from ccav_core.model.road_path import RoadPath
 from ccav_core.routing.alt_search import alt_search
 from ccav_core.routing.cell_graph import _walk
 from ccav_core.routing.overlay import goal_constants
@@ -116,19 +115,35 @@ def _sizes(table: CellTable) -> tuple[int, int, int]:
     return 2 * block, 4 * block, len(table.cores) + table.graph.n_nodes
 
 
-def route_many(index: TwoLayerIndex, starts: ArrayLike, goals: ArrayLike) -> list[RoadPath | None]:
-    """``index.route(s, g)`` for every pair (valid RI ids, s != g); None where there is no route
-    or the query is left to ``index.route`` (the caller asks it then)."""
+@dataclass(frozen=True, eq=False)
+class ManyRoutes:
+    """The routes of a batch as CSR columns (``batch.RouteColumns``' layout): ``routed[q]`` says
+    whether query q got a route here (the columns are empty for the others), ``not_found[q]``
+    that it has none."""
+
+    routed: NDArray[np.bool_]
+    not_found: NDArray[np.bool_]  # searched, no route (the others are left to index.route)
+    intersection_ids: NDArray[np.int64]
+    intersection_ids_offsets: NDArray[np.int64]
+    segment_ids: NDArray[np.int64]
+    segment_ids_offsets: NDArray[np.int64]
+    cell_sequence: NDArray[np.int64]
+    cell_sequence_offsets: NDArray[np.int64]
+    trip_duration_s: NDArray[np.float64]  # NaN where not routed
+    length_m: NDArray[np.float64]
+
+
+def route_many(index: TwoLayerIndex, starts: ArrayLike, goals: ArrayLike) -> ManyRoutes:
+    """``index.route(s, g)`` for every pair (valid RI ids, s != g): a route or none, except for
+    the queries left to ``index.route`` (neither routed nor not_found)."""
     starts = np.ascontiguousarray(starts, np.int64)
     goals = np.ascontiguousarray(goals, np.int64)
-    if not len(starts):
-        return []
     layered, overlay, flat = index.layered, index.overlay, index.flat
     query, (states_ptr, by_ri) = layered.query_index, layered.network.turn_states.by_intersection
     rows = overlay.rows
     with rows.search_lock:
-        scratch, epoch = rows.next_epoch(len(starts))
-        outcome, *found = _route_many(
+        scratch, epoch = rows.next_epoch(max(len(starts), 1))
+        outcome, ri_at, ris, segment_at, segments, cell_at, cells, time_s, length_m = _route_many(
             starts, goals,
             query.base_ptr, query.base_cell, query.base_local, query.patched,
             query.patch_state, query.patch_cell, query.patch_local, query.piece_start,
@@ -142,24 +157,18 @@ def route_many(index: TwoLayerIndex, starts: ArrayLike, goals: ArrayLike) -> lis
             rows.cell, rows.local,
             *scratch, epoch,
         )  # fmt: skip
-    ri_at, ris, segment_at, segments, piece_at, time_s, length_m, cell_at, cells = found
-    bounds = [a.tolist() for a in (ri_at, segment_at, piece_at, cell_at)]
-    paths: list[RoadPath | None] = []
-    for q, done in enumerate(outcome.tolist()):
-        if done != ROUTED:
-            paths.append(None)
-            continue
-        r, s, p, c = ((b[q], b[q + 1]) for b in bounds)
-        paths.append(
-            RoadPath(
-                intersection_ids=tuple(ris[r[0] : r[1]].tolist()),
-                segment_ids=tuple(segments[s[0] : s[1]].tolist()),
-                trip_duration_s=float(time_s[p[0] : p[1]].sum()),
-                length_m=float(length_m[p[0] : p[1]].sum()),
-                cell_sequence=tuple(cells[c[0] : c[1]].tolist()),
-            )
-        )
-    return paths
+    return ManyRoutes(
+        outcome == ROUTED,
+        outcome == NOT_FOUND,
+        ris[: ri_at[-1]],
+        ri_at,
+        segments[: segment_at[-1]],
+        segment_at,
+        cells[: cell_at[-1]],
+        cell_at,
+        time_s,
+        length_m,
+    )
 
 
 def warm_up() -> None:
@@ -217,6 +226,53 @@ def _tree_walk(ints, tree_at, piece_at, n, row, root, node, towards_node, out, c
 
 
 @njit(cache=True, nogil=True)
+def _pairwise_sum(values, first, n):
+    """numpy's float64 ``sum`` of ``values[first:first + n]``, bit for bit, so the durations
+    equal a single route's: its pairwise summation (a range of up to 128 in 8 accumulators, a
+    longer one as the sum of its halves, split at a multiple of 8), with an explicit stack (a
+    recursive function does not survive numba's cache)."""
+    todo_first, todo_n = np.empty(128, np.int64), np.empty(128, np.int64)  # n -1: add two
+    done = np.empty(128)
+    todo_first[0], todo_n[0], n_todo, n_done = first, n, 1, 0
+    while n_todo:
+        n_todo -= 1
+        f, m = todo_first[n_todo], todo_n[n_todo]
+        if m < 0:
+            done[n_done - 2] += done[n_done - 1]
+            n_done -= 1
+        elif m <= 128:
+            done[n_done] = _block_sum(values, f, m)
+            n_done += 1
+        else:
+            half = m // 2 - (m // 2) % 8
+            todo_first[n_todo], todo_n[n_todo] = 0, -1
+            todo_first[n_todo + 1], todo_n[n_todo + 1] = f + half, m - half
+            todo_first[n_todo + 2], todo_n[n_todo + 2] = f, half
+            n_todo += 3
+    return done[0]
+
+
+@njit(cache=True, nogil=True)
+def _block_sum(values, first, n):
+    """numpy's pairwise sum of at most 128 values: sequential below 8, else 8 accumulators."""
+    if n < 8:
+        total = 0.0
+        for i in range(first, first + n):
+            total += values[i]
+        return total
+    r = values[first : first + 8].copy()
+    i = 8
+    while i < n - n % 8:
+        for k in range(8):
+            r[k] += values[first + i + k]
+        i += 8
+    total = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]))
+    for k in range(i, n):
+        total += values[first + k]
+    return total
+
+
+@njit(cache=True, nogil=True)
 def _grown(array, needed):
     if needed <= len(array):
         return array
@@ -234,21 +290,21 @@ def _route_many(
     row_first, row_count, row_start, row_end, head, time_s, potential, active, row_cell, row_local,
     dist, pred, heuristic, stamp, goal_s, goal_j, goal_stamp, epoch,
 ):  # fmt: skip
-    """``TwoLayerIndex.route`` for each query (see the module docstring): the outcome per query
-    and CSR columns (offsets, values) of the routed ones' RIs, segments, pieces' times and
-    lengths, and cells."""
+    """``TwoLayerIndex.route`` for each query (see the module docstring): the outcome per query,
+    CSR columns (offsets, values) of the routed ones' RIs, segments and cells, and their
+    durations and lengths."""
     count = len(starts)
     outcome = np.full(count, NOT_FOUND, np.int8)
     ri_at, segment_at = np.zeros(count + 1, np.int64), np.zeros(count + 1, np.int64)
-    piece_at, cell_at = np.zeros(count + 1, np.int64), np.zeros(count + 1, np.int64)
+    cell_at = np.zeros(count + 1, np.int64)
     ris, segments = np.empty(1024, np.int64), np.empty(1024, np.int64)
-    piece_s, piece_m, cells_out = np.empty(1024), np.empty(1024), np.empty(1024, np.int64)
+    cells_out = np.empty(1024, np.int64)
+    duration_s, length_m = np.full(count, np.nan), np.full(count, np.nan)
     pieces = np.empty(1024, np.int64)  # the best candidate's pieces, leg after leg
     legs = np.empty(64, np.int64)  # its legs' cells ...
     sizes = np.empty(64, np.int64)  # ... and piece counts
     for q in range(count):
-        ri_at[q + 1], segment_at[q + 1] = ri_at[q], segment_at[q]
-        piece_at[q + 1], cell_at[q + 1] = piece_at[q], cell_at[q]
+        ri_at[q + 1], segment_at[q + 1], cell_at[q + 1] = ri_at[q], segment_at[q], cell_at[q]
         start, goal = starts[q], goals[q]
         s_cells, s_local = _at_state(
             start, base_ptr, base_cell, base_local, patched, patch_state, patch_cell, patch_local
@@ -417,10 +473,8 @@ def _route_many(
         segments = _grown(segments, b)
         segments[a:b] = walked_segments
         segment_at[q + 1] = b
-        a, b = piece_at[q], piece_at[q] + n_pieces
-        piece_s, piece_m = _grown(piece_s, b), _grown(piece_m, b)
-        piece_s[a:b], piece_m[a:b] = walked_s, walked_m
-        piece_at[q + 1] = b
+        duration_s[q] = 0.0 + _pairwise_sum(walked_s, 0, len(walked_s))
+        length_m[q] = 0.0 + _pairwise_sum(walked_m, 0, len(walked_m))
         cells_out = _grown(cells_out, cell_at[q] + n_legs)
         b = cell_at[q]
         for e in range(n_legs):
@@ -428,4 +482,4 @@ def _route_many(
                 cells_out[b] = legs[e]
                 b += 1
         cell_at[q + 1] = b
-    return outcome, ri_at, ris, segment_at, segments, piece_at, piece_s, piece_m, cell_at, cells_out
+    return outcome, ri_at, ris, segment_at, segments, cell_at, cells_out, duration_s, length_m

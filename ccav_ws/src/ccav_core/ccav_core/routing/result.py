@@ -1,0 +1,47 @@
+"""A route request's answer: ``RouteStatus`` and ``RouteResult`` (the fields of GetRoute's
+response; ``facade.route`` makes them, ``batch.RouteColumns`` holds many)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from enum import IntEnum
+
+
+class RouteStatus(IntEnum):
+    """Outcome of a route request; values equal ccav_msgs/srv/GetRoute STATUS_* constants (the
+    router maps them by value). OFF_NETWORK and INTERNAL_ERROR are set by the router node: a
+    position beyond the snap tolerance, an exception caught at the service boundary."""
+
+    OK = 0
+    NO_ROUTE = 1
+    UNKNOWN_START = 2
+    UNKNOWN_GOAL = 3
+    OFF_NETWORK = 4
+    INVALID_GAMMA = 5
+    GAMMA_UNAVAILABLE = 6
+    UNKNOWN_ALGORITHM = 7
+    NO_CELL_MAP = 8
+    INTERNAL_ERROR = 9
+    UNREACHABLE = 10
+
+
+@dataclass(frozen=True)
+class RouteResult:
+    """Answer to one route request (NaN / empty fields when there is no route)."""
+
+    status: RouteStatus
+    message: str
+    algorithm: str
+    intersection_ids: tuple[int, ...] = ()
+    segment_ids: tuple[int, ...] = ()
+    trip_duration_s: float = math.nan
+    length_m: float = math.nan
+    covered_fraction: float = math.nan  # share of trip time inside the cells of the map used
+    cell_sequence: tuple[int, ...] = ()  # BS ids of the cells crossed (two_layer*)
+    gamma_used_mbps: float = math.nan
+    planning_time_s: float = 0.0
+    top_layer_paths: int = 0  # two_layer_paper: complete top-layer paths evaluated
+    enumeration_truncated: bool = False  # two_layer_paper: the bound cut Step 1 short
+    cell_map_revision: int = 0
+    esm_revision: int = 0
