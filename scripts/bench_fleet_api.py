@@ -191,11 +191,12 @@ def in_process_per_s(scenario: str | None, rng, ris, seconds: float, batch: int 
         if batch:
             pairs = rng.choice(ris, size=(batch, 2)).tolist()
             answers = route_many(snapshot, [(s, g, GAMMA_MBPS, "") for s, g in pairs])
+            routes += len(answers)
+            ok += int((answers.status == 0).sum())
         else:
             s, g = (int(v) for v in rng.choice(ris, size=2))
-            answers = [route(snapshot, s, g, GAMMA_MBPS)]
-        routes += len(answers)
-        ok += sum(a.status == 0 for a in answers)
+            routes += 1
+            ok += route(snapshot, s, g, GAMMA_MBPS).status == 0
     return routes / (time.perf_counter() - began), ok / max(routes, 1), 0, 1.0
 
 
