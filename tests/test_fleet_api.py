@@ -406,8 +406,10 @@ def test_open_tracked_goals_leave_the_router_idle(ros_probe, router) -> None:
     _, _, process = router
     tracker = Tracker(ros_probe)
     start, goal = COVERED[0], COVERED[-1]
-    feedbacks = [tracker.send(start, goal, trip_id=100 + k)[2] for k in range(50)]
-    spin_until(ros_probe, lambda: all(feedbacks), what="every first route")
+    goals = [tracker.send(start, goal, trip_id=100 + k) for k in range(50)]
+    settled = time.monotonic() + 1.0
+    spin_until(ros_probe, lambda: time.monotonic() > settled, what="a second")
+    assert not any(result.done() for _, result, _ in goals), "a goal ended: not tracked"
     before_s = cpu_s(process.pid)
     time.sleep(3.0)
     busy_s = cpu_s(process.pid) - before_s

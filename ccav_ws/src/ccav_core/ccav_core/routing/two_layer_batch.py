@@ -9,8 +9,8 @@ store shared by an index and its updates, which appends the tables of the cells 
 rebuilt, the first time a batch is routed on it, and copies the live ones into larger arrays
 when it is full (older indexes keep the arrays they were given). The answers are
 ``TwoLayerIndex.route``'s, field for field (tested): the same candidates in the same order,
-the same search (``alt_search``) and the same walk (``cell_graph._walk``), durations summed by
-numpy. The kernel leaves to ``TwoLayerIndex.route`` a query whose best candidate may be the
+the same search (``alt_search``) and the same walk (``cell_graph._walk``), durations summed as
+numpy sums them. The kernel leaves to ``TwoLayerIndex.route`` a query whose best candidate may be the
 direct route inside a cell where neither end is a core node (a Dijkstra in the cell).
 """
 
