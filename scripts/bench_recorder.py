@@ -9,14 +9,16 @@ ccav_msgs/RateReport messages for S seconds (with the QoS of rate reports, REPOR
 recorder process; the bag is then counted: lost = sent - recorded, next to the loss the
 recorder itself counted (`lost`: gaps in the writers' sequence numbers, and `lost_dds`: DDS's
 message-lost events, from the recorder's closing log line) and the recorder process's CPU time
-per recorded message (all threads, from /proc, start-up excluded); each rate is measured K
-times and every run is printed. The
-publishers send pre-serialised CDR (rclpy publishes bytes without converting a message; 4,096
-distinct reports, cycled) in bursts (of at most MAX_BURST) paced to the offered rate, so one
-process offers far more
-than a message-object loop; "achieved" is what they really sent per second. Baseline measured
-in the same run: the MCAP writer alone (same messages, in-process, no DDS), so the figure is
-also a ratio.
+per recorded message (all threads, from /proc, start-up excluded), the publishers' CPU time per
+message sent, and the 1-minute load average after the run (other jobs on the machine); each
+rate is measured K times and every run is printed. The publishers send pre-serialised CDR
+(rclpy publishes bytes without converting a message; 4,096 distinct reports, cycled) in bursts
+(of at most MAX_BURST) paced to the offered rate, so one process offers far more than a
+message-object loop; "achieved" is what they really sent per second. Each publisher first
+sends one warm-up message and waits until the recorder acknowledged it (the recorder's reader
+ignores what a writer sent before it matched that writer), and is counted from the next one.
+Baseline measured in the same run: the MCAP writer alone (same messages, in-process, no DDS),
+so the figure is also a ratio.
 """
 
 from __future__ import annotations
@@ -30,10 +32,20 @@ import subprocess
 import sys
 import tempfile
 import time
+from typing import NamedTuple
 
 RATES_HZ = (5_000, 10_000, 20_000, 50_000, 75_000, 100_000)
 MAX_BURST = 1_000  # messages per burst at most: a starved publisher catches up in steps, never
 # in one burst larger than its writer history (Fast DDS keeps at most 5,000 samples a writer)
+
+
+def warm_up_cdr() -> bytes:
+    """The warm-up message each publisher sends before the counted ones."""
+    from rclpy.serialization import serialize_message
+
+    from ccav_msgs.msg import RateReport
+
+    return serialize_message(RateReport(av_id="warm-up"))
 
 
 def publish(rate_hz: float, seconds: float) -> None:
@@ -49,7 +61,11 @@ def publish(rate_hz: float, seconds: float) -> None:
     publisher = node.create_publisher(RateReport, "rate_reports", REPORT_QOS)
     while publisher.get_subscription_count() < 1:
         rclpy.spin_once(node, timeout_sec=0.05)
-    time.sleep(0.5)
+    # the recorder's reader may match this writer later than this writer matched it, and a
+    # volatile reader ignores what was sent before: a warm-up message, acknowledged only once
+    # the reader has matched, starts the counted stream after that (the count leaves it out)
+    publisher.publish(warm_up_cdr())
+    publisher.wait_for_all_acked(Duration(seconds=30))
     count = int(rate_hz * seconds)
     reports = [
         serialize_message(
@@ -57,7 +73,7 @@ def publish(rate_hz: float, seconds: float) -> None:
         )
         for i in range(4096)
     ]
-    start, sent = time.monotonic(), 0
+    start, start_cpu_s, sent = time.monotonic(), time.process_time(), 0
     while sent < count:  # bursts: every message due by now, then a short sleep
         due = min(count, int((time.monotonic() - start) * rate_hz) + 1, sent + MAX_BURST)
         for index in range(sent, due):
@@ -65,8 +81,8 @@ def publish(rate_hz: float, seconds: float) -> None:
         sent = due
         if sent < count:
             time.sleep(0.0005)
-    elapsed_s = time.monotonic() - start
-    print(f"{count} {elapsed_s:.3f}", flush=True)
+    elapsed_s, used_cpu_s = time.monotonic() - start, time.process_time() - start_cpu_s
+    print(f"{count} {elapsed_s:.3f} {used_cpu_s:.3f}", flush=True)
     # every message delivered before the writer goes (a loss is then always followed by a
     # recorded message of this writer, so the recorder sees the gap)
     publisher.wait_for_all_acked(Duration(seconds=30))
@@ -102,10 +118,17 @@ def recorder_counts(log: str) -> tuple[int, int] | None:
     return (int(found[1]), int(found[2])) if found else None
 
 
-def measure(
-    rate_hz: int, seconds: float, directory: pathlib.Path, publishers: int
-) -> tuple[int, int, float, tuple[int, int] | None, float]:
-    from ccav_bringup.bag import bag_info
+class Run(NamedTuple):
+    sent: int
+    recorded: int
+    achieved_hz: float
+    counted: tuple[int, int] | None  # the recorder's (lost, lost_dds)
+    recorder_cpu_s: float
+    publisher_cpu_s: float  # of the publishing loops, all publishers
+
+
+def measure(rate_hz: int, seconds: float, directory: pathlib.Path, publishers: int) -> Run:
+    from ccav_bringup.bag import iter_raw_messages
     from ccav_bringup.launcher import NodeSpec, find_executable
 
     bag = directory / f"rate_{rate_hz}_{time.monotonic_ns()}.mcap"
@@ -121,31 +144,43 @@ def measure(
     deadline = time.monotonic() + 60
     while "recording" not in log_path.read_text() and time.monotonic() < deadline:
         time.sleep(0.05)  # started: its start-up CPU is not counted below
-    started_cpu_s = cpu_s(recorder.pid)
-    running = [
-        subprocess.Popen(
-            [
-                sys.executable,
-                __file__,
-                "--publish",
-                str(rate_hz / publishers),
-                "--seconds",
-                str(seconds),
-            ],
-            stdout=subprocess.PIPE,
-            text=True,
-        )
-        for _ in range(publishers)
-    ]
-    outputs = [p.communicate()[0].split() for p in running]
+    running = []
+    try:  # no process outlives a failed run
+        started_cpu_s = cpu_s(recorder.pid)
+        running = [
+            subprocess.Popen(
+                [
+                    sys.executable,
+                    __file__,
+                    "--publish",
+                    str(rate_hz / publishers),
+                    "--seconds",
+                    str(seconds),
+                ],
+                stdout=subprocess.PIPE,
+                text=True,
+            )
+            for _ in range(publishers)
+        ]
+        outputs = [p.communicate()[0].split() for p in running]
+        run_cpu_s = cpu_s(recorder.pid) - started_cpu_s
+        recorder.send_signal(signal.SIGINT)
+        recorder.wait(timeout=60)
+    finally:
+        for process in (recorder, *running):
+            if process.poll() is None:
+                process.kill()
+                process.wait()
     sent = sum(int(out[0]) for out in outputs)
     elapsed_s = max(float(out[1]) for out in outputs)
-    run_cpu_s = cpu_s(recorder.pid) - started_cpu_s
-    recorder.send_signal(signal.SIGINT)
-    recorder.wait(timeout=60)
-    counts = {t.topic: t.message_count for t in bag_info(bag).topics}
-    recorded = counts.get("/ccav/rate_reports", 0)
-    return sent, recorded, sent / elapsed_s, recorder_counts(log_path.read_text()), run_cpu_s
+    publisher_cpu_s = sum(float(out[2]) for out in outputs)
+    warm_up = warm_up_cdr()
+    recorded = sum(
+        topic == "/ccav/rate_reports" and data != warm_up
+        for topic, _type, data, _log_ns, _publish_ns in iter_raw_messages(bag)
+    )
+    counted = recorder_counts(log_path.read_text())
+    return Run(sent, recorded, sent / elapsed_s, counted, run_cpu_s, publisher_cpu_s)
 
 
 def main() -> None:
@@ -177,22 +212,22 @@ def main() -> None:
         print(
             f"{'offered msg/s':>14} {'achieved':>10} {'sent':>8} {'recorded':>9} {'lost':>6} "
             f"{'counted lost':>13} {'DDS lost':>9} {'recorder CPU us/msg':>20} "
-            f"{'ratio to baseline':>18}"
+            f"{'publisher CPU us/msg':>21} {'ratio to baseline':>18} {'load':>5}"
         )
         best = 0.0
         for rate_hz in arguments.rates:
             for _run in range(arguments.runs):
-                sent, recorded, achieved_hz, counted, run_cpu_s = measure(
-                    rate_hz, arguments.seconds, directory, arguments.publishers
-                )
-                lost = sent - recorded
+                run = measure(rate_hz, arguments.seconds, directory, arguments.publishers)
+                lost = run.sent - run.recorded
                 if lost == 0:
-                    best = max(best, achieved_hz)
-                counted_lost, dds_lost = counted or ("-", "-")
+                    best = max(best, run.achieved_hz)
+                counted_lost, dds_lost = run.counted or ("-", "-")
                 print(
-                    f"{rate_hz:>14,} {achieved_hz:>10,.0f} {sent:>8} {recorded:>9} {lost:>6} "
-                    f"{counted_lost:>13} {dds_lost:>9} {run_cpu_s / max(recorded, 1) * 1e6:>20.1f} "
-                    f"{achieved_hz / baseline_hz:>18.3f}",
+                    f"{rate_hz:>14,} {run.achieved_hz:>10,.0f} {run.sent:>8} {run.recorded:>9} "
+                    f"{lost:>6} {counted_lost:>13} {dds_lost:>9} "
+                    f"{run.recorder_cpu_s / max(run.recorded, 1) * 1e6:>20.1f} "
+                    f"{run.publisher_cpu_s / run.sent * 1e6:>21.1f} "
+                    f"{run.achieved_hz / baseline_hz:>18.3f} {os.getloadavg()[0]:>5.1f}",
                     flush=True,
                 )
         print(
