@@ -214,142 +214,143 @@ def test_kill_9_recording_is_readable_and_recoverable(ros_domain, tmp_path) -> N
         assert sum(1 for _ in reader.messages()) == torn.message_count
 
 
-def test_oversized_messages_are_counted_not_recorded(ros_context, tmp_path) -> None:
+class InProcess:
+    """A RecorderNode, a source node for publishers, and an executor spun only on demand (so a
+    test decides when the recorder takes its messages)."""
+
+    def __init__(self, context, path: pathlib.Path, parameters: dict) -> None:
+        import rclpy
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.parameter import Parameter
+
+        from ccav_bringup.recorder_node import RecorderNode
+
+        self.path = path
+        overrides = [Parameter(k, value=v) for k, v in {"output": str(path), **parameters}.items()]
+        self.recorder = RecorderNode(
+            context=context, namespace="/ccav", parameter_overrides=overrides
+        )
+        self.source = rclpy.create_node("source", namespace="/ccav", context=context)
+        self.executor = SingleThreadedExecutor(context=context)
+        self.executor.add_node(self.recorder)
+        self._closed = False
+
+    def report_publishers(self, count: int) -> list:
+        from ccav_msgs.msg import RateReport
+        from ccav_ros.qos import REPORT_QOS
+
+        writers = [
+            self.source.create_publisher(RateReport, "rate_reports", REPORT_QOS)
+            for _ in range(count)
+        ]
+        assert self.spin_until(lambda: all(w.get_subscription_count() for w in writers))
+        return writers
+
+    def spin_until(self, condition, timeout_s: float = 30.0) -> bool:
+        return wait_for(
+            lambda: self.executor.spin_once(timeout_sec=0.05) or condition(), timeout_s=timeout_s
+        )
+
+    def recorded(self) -> dict[str, int]:
+        """Messages per topic in the finished bag (closes the recorder)."""
+        self.close()
+        return {t.topic: t.message_count for t in bag_info(self.path).topics}
+
+    def close(self) -> None:
+        if not self._closed:
+            self._closed = True
+            self.recorder.close()
+            self.executor.shutdown()
+            self.recorder.destroy_node()
+            self.source.destroy_node()
+
+
+@pytest.fixture
+def in_process(ros_context, tmp_path):
+    """`start(**parameters)` -> an InProcess recorder writing tmp_path/run.mcap; closed after."""
+    started: list[InProcess] = []
+
+    def start(**parameters) -> InProcess:
+        started.append(InProcess(ros_context, tmp_path / "run.mcap", parameters))
+        return started[-1]
+
+    yield start
+    for recording in started:
+        recording.close()
+
+
+def test_oversized_messages_are_counted_not_recorded(in_process) -> None:
     """A hostile 50 MB request reaches the introspection topic before the router refuses it: the
     recorder keeps the bag small and counts what it left out."""
-    from rclpy.parameter import Parameter
-
-    from ccav_bringup.recorder_node import RecorderNode
-
-    node = RecorderNode(
-        context=ros_context,
-        namespace="/ccav",
-        parameter_overrides=[
-            Parameter("output", value=str(tmp_path / "run.mcap")),
-            Parameter("max_service_event_bytes", value=1000),
-        ],
-    )
-    try:
-        node._writer.add_topic("/ccav/get_route/_service_event", "ccav_msgs/srv/GetRoute_Event")
-        node._writer.add_topic("/ccav/esm", "ccav_msgs/msg/EffectiveSpeedMap")
-        events, esm = (
-            node._make_record(t) for t in ("/ccav/get_route/_service_event", "/ccav/esm")
-        )
-        events(b"x" * 1000, 0, 0)
-        events(b"x" * 1001, 0, 0)
-        esm(b"x" * 5000, 0, 0)  # other topics: max_message_bytes (64 MiB)
-        assert node._diagnostics.counts["skipped_oversized"] == 1
-    finally:
-        node.close()
-        node.destroy_node()
-    counts = {t.topic: t.message_count for t in bag_info(tmp_path / "run.mcap").topics}
+    recording = in_process(max_service_event_bytes=1000)
+    node = recording.recorder
+    node._writer.add_topic("/ccav/get_route/_service_event", "ccav_msgs/srv/GetRoute_Event")
+    node._writer.add_topic("/ccav/esm", "ccav_msgs/msg/EffectiveSpeedMap")
+    events, esm = (node._make_record(t) for t in ("/ccav/get_route/_service_event", "/ccav/esm"))
+    events(b"x" * 1000, 0, 0)
+    events(b"x" * 1001, 0, 0)
+    esm(b"x" * 5000, 0, 0)  # other topics: max_message_bytes (64 MiB)
+    assert node._diagnostics.counts["skipped_oversized"] == 1
+    counts = recording.recorded()
     assert (counts["/ccav/get_route/_service_event"], counts["/ccav/esm"]) == (1, 1)
 
 
-def test_one_wake_up_records_every_ready_message(ros_context, tmp_path) -> None:
+def test_one_wake_up_records_every_ready_message(in_process) -> None:
     """A burst queued while the recorder was busy is taken in a few wake-ups (each takes all
     ready messages), every message is written and none is counted lost."""
     import time
 
-    import rclpy
-    from rclpy.executors import SingleThreadedExecutor
-    from rclpy.parameter import Parameter
-
-    from ccav_bringup.recorder_node import RecorderNode
     from ccav_msgs.msg import RateReport
-    from ccav_ros.qos import REPORT_QOS
 
-    recorder = RecorderNode(
-        context=ros_context,
-        namespace="/ccav",
-        parameter_overrides=[Parameter("output", value=str(tmp_path / "run.mcap"))],
-    )
-    source = rclpy.create_node("burst", namespace="/ccav", context=ros_context)
-    publisher = source.create_publisher(RateReport, "rate_reports", REPORT_QOS)
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(recorder)
+    recording = in_process()
+    recorder = recording.recorder
     wake_ups = []
     drain = recorder._drain
     recorder._drain = lambda *args: (wake_ups.append(1), drain(*args))[1]  # drain calls
-    try:
-        assert wait_for(
-            lambda: executor.spin_once(timeout_sec=0.05) or publisher.get_subscription_count(),
-            timeout_s=20,
-        )
-        for index in range(500):
-            publisher.publish(RateReport(av_id="av", bs_id=1, segment_id=index, rate_mbps=55.0))
-        time.sleep(1.0)  # queued at the recorder's reader while it does not spin
-        assert wait_for(
-            lambda: executor.spin_once(timeout_sec=0.05) or recorder._writer.message_count >= 500,
-            timeout_s=30,
-        )
-        assert recorder._writer.message_count == 500
-        assert 1 <= len(wake_ups) < 500
-        assert recorder._diagnostics.counts["lost"] == 0
-    finally:
-        recorder.close()
-        executor.shutdown()
-        recorder.destroy_node()
-        source.destroy_node()
-    counts = {t.topic: t.message_count for t in bag_info(tmp_path / "run.mcap").topics}
-    assert counts["/ccav/rate_reports"] == 500
+    (publisher,) = recording.report_publishers(1)
+    wake_ups.clear()
+    for index in range(500):
+        publisher.publish(RateReport(av_id="av", bs_id=1, segment_id=index, rate_mbps=55.0))
+    time.sleep(1.0)  # queued at the recorder's reader while it does not spin
+    assert recording.spin_until(lambda: recorder._writer.message_count >= 500)
+    assert recorder._writer.message_count == 500
+    assert 1 <= len(wake_ups) < 500
+    assert recorder._diagnostics.counts["lost"] == 0
+    assert recording.recorded()["/ccav/rate_reports"] == 500
 
 
-def test_every_lost_message_is_counted(ros_context, tmp_path) -> None:
-    """Two writers on one topic overflow a 10-deep reader history while the recorder does not
-    spin: the recorder counts, from each writer's sequence numbers, exactly the messages that
-    were sent and not recorded."""
+@pytest.mark.parametrize("writers", [1, 2])
+def test_every_lost_message_is_counted(in_process, writers: int) -> None:
+    """One writer, and two on one topic, overflow a 10-deep reader history while the recorder
+    does not spin: the recorder counts, from each writer's sequence numbers, exactly the
+    messages that were sent and not recorded."""
     import time
 
-    import rclpy
-    from rclpy.executors import SingleThreadedExecutor
-    from rclpy.parameter import Parameter
     from rclpy.serialization import serialize_message
 
-    from ccav_bringup.recorder_node import RecorderNode
     from ccav_msgs.msg import RateReport
-    from ccav_ros.qos import REPORT_QOS
 
     burst = 300
-    recorder = RecorderNode(
-        context=ros_context,
-        namespace="/ccav",
-        parameter_overrides=[
-            Parameter("output", value=str(tmp_path / "run.mcap")),
-            Parameter("queue_depth", value=10),
-        ],
-    )
-    source = rclpy.create_node("writers", namespace="/ccav", context=ros_context)
-    writers = [source.create_publisher(RateReport, "rate_reports", REPORT_QOS) for _ in range(2)]
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(recorder)
+    recording = in_process(queue_depth=10)
+    recorder = recording.recorder
+    publishers = recording.report_publishers(writers)
     report = serialize_message(RateReport(av_id="av", bs_id=1, rate_mbps=55.0))
-
-    def spin_until(condition) -> bool:
-        return wait_for(lambda: executor.spin_once(timeout_sec=0.05) or condition(), timeout_s=30)
-
-    try:
-        assert spin_until(lambda: all(w.get_subscription_count() for w in writers))
-        for writer in writers:  # each writer's first message: where its sequence starts
+    for writer in publishers:  # each writer's first message: where its sequence starts
+        writer.publish(report)
+    assert recording.spin_until(lambda: recorder._writer.message_count == writers)
+    for _ in range(burst):  # interleaved, while the recorder does not take anything
+        for writer in publishers:
             writer.publish(report)
-        assert spin_until(lambda: recorder._writer.message_count == 2)
-        for _ in range(burst):  # interleaved, while the recorder does not take anything
-            for writer in writers:
-                writer.publish(report)
-        time.sleep(0.5)
-        assert spin_until(lambda: sorted(recorder._last_sequence.values()) == [burst + 1] * 2)
-        sent, recorded = 2 * (burst + 1), recorder._writer.message_count
-        assert recorded < sent  # the history overflowed: a real loss
-        assert recorder._diagnostics.counts["lost"] == sent - recorded
-        gids = {
-            bytes(p.endpoint_gid)
-            for p in source.get_publishers_info_by_topic(writers[0].topic_name)
-        }
-        assert set(recorder._last_sequence) == gids  # the writers as DDS names them
-    finally:
-        recorder.close()
-        executor.shutdown()
-        recorder.destroy_node()
-        source.destroy_node()
-    counts = {t.topic: t.message_count for t in bag_info(tmp_path / "run.mcap").topics}
-    assert counts["/ccav/rate_reports"] == recorded
+    time.sleep(0.5)
+    assert recording.spin_until(
+        lambda: sorted(recorder._last_sequence.values()) == [burst + 1] * writers
+    )
+    sent, recorded = writers * (burst + 1), recorder._writer.message_count
+    assert recorded < sent  # the history overflowed: a real loss
+    assert recorder._diagnostics.counts["lost"] == sent - recorded
+    gids = {
+        bytes(p.endpoint_gid)
+        for p in recording.source.get_publishers_info_by_topic(publishers[0].topic_name)
+    }
+    assert set(recorder._last_sequence) == gids  # the writers as DDS names them
+    assert recording.recorded()["/ccav/rate_reports"] == recorded
