@@ -16,7 +16,7 @@ from rclpy.serialization import deserialize_message
 from rosbags.highlevel import AnyReader
 from rosbags.typesys import Stores, get_typestore
 
-from ccav_bringup.bag import bag_info, recover
+from ccav_bringup.bag import bag_info, iter_raw_messages, recover
 from ccav_bringup.launcher import NodeSpec, find_executable
 from ccav_msgs.srv import GetRoute
 from ccav_ros.interfaces import interface_class
@@ -354,3 +354,27 @@ def test_every_lost_message_is_counted(in_process, writers: int) -> None:
     }
     assert set(recorder._last_sequence) == gids  # the writers as DDS names them
     assert recording.recorded()["/ccav/rate_reports"] == recorded
+
+
+def test_a_message_larger_than_the_kept_take_buffer_is_recorded_whole(in_process) -> None:
+    """A 2 MiB message grows the reused take buffer, which is shrunk back after it; the messages
+    before and after it are recorded byte for byte too."""
+    from rclpy.serialization import serialize_message
+
+    from ccav_bringup.raw_take import KEPT_BUFFER_BYTES
+    from ccav_msgs.msg import RateReport
+
+    recording = in_process()
+    (publisher,) = recording.report_publishers(1)
+    sent = [
+        serialize_message(RateReport(av_id=name, bs_id=1))
+        for name in ("small", "x" * (2 * KEPT_BUFFER_BYTES), "after")
+    ]
+    for data in sent:
+        publisher.publish(data)
+    assert recording.spin_until(lambda: recording.recorder._writer.message_count >= 3)
+    recording.close()
+    recorded = iter_raw_messages(recording.path)
+    assert [
+        data for topic, _type, data, _l, _p in recorded if topic == "/ccav/rate_reports"
+    ] == sent

@@ -65,12 +65,9 @@ class _MessageInfo(ctypes.Structure):  # rmw_message_info_t
 _INFO = struct.Struct(f"=qqQ{_Gid.data.offset + _MessageInfo.publisher_gid.offset - 24}x16s")
 _rcl = ctypes.CDLL("librcl.so")
 _rcutils = ctypes.CDLL("librcutils.so")
-_rcl.rcl_take_serialized_message.argtypes = [
-    ctypes.c_void_p,
-    ctypes.POINTER(_SerializedMessage),
-    ctypes.POINTER(_MessageInfo),
-    ctypes.c_void_p,
-]
+# subscription, serialized message, message info, allocation: addresses (plain ints convert
+# fastest; a take through ctypes then costs what rclpy's own take does, about 3.5 us)
+_rcl.rcl_take_serialized_message.argtypes = [ctypes.c_void_p] * 4
 _rcutils.rcutils_get_default_allocator.restype = _Allocator
 _rcutils.rcutils_uint8_array_init.argtypes = [
     ctypes.POINTER(_SerializedMessage),
@@ -113,14 +110,15 @@ class RawTaker:
         if self._closed:
             return
         take = _rcl.rcl_take_serialized_message
-        message, message_ref = self._message, ctypes.byref(self._message)
-        info_ref, info_view = ctypes.byref(self._info), memoryview(self._info).cast("B")
-        unpack, string_at = _INFO.unpack_from, ctypes.string_at
+        message = self._message
+        message_address, info_address = ctypes.addressof(message), ctypes.addressof(self._info)
+        info_view = memoryview(self._info).cast("B")
+        unpack, string_at = _INFO.unpack_from, ctypes._string_at  # string_at without its wrapper
         handle = self._subscription.handle
         with handle:
             pointer = handle.pointer
             for _ in range(limit):
-                code = take(pointer, message_ref, info_ref, None)
+                code = take(pointer, message_address, info_address, None)
                 if code != RCL_RET_OK:
                     if code == RCL_RET_SUBSCRIPTION_TAKE_FAILED:
                         return
@@ -128,7 +126,7 @@ class RawTaker:
                 length = message.buffer_length
                 yield (string_at(message.buffer, length), *unpack(info_view))
                 if length > KEPT_BUFFER_BYTES:  # do not keep a huge message's buffer
-                    _rcutils.rcutils_uint8_array_resize(message_ref, INITIAL_BUFFER_BYTES)
+                    _rcutils.rcutils_uint8_array_resize(ctypes.byref(message), INITIAL_BUFFER_BYTES)
 
     def close(self) -> None:
         """Free the take buffer (once)."""
