@@ -39,13 +39,10 @@ MAX_BURST = 1_000  # messages per burst at most: a starved publisher catches up 
 # in one burst larger than its writer history (Fast DDS keeps at most 5,000 samples a writer)
 
 
-def warm_up_cdr() -> bytes:
-    """The warm-up message each publisher sends before the counted ones."""
-    from rclpy.serialization import serialize_message
-
-    from ccav_msgs.msg import RateReport
-
-    return serialize_message(RateReport(av_id="warm-up"))
+WARM_UP_AV_ID = "warm-up"
+# how its av_id appears in CDR (length with the NUL, then the text), whatever the other bytes:
+# the CDR of two equal messages can differ in its padding (uninitialised bytes)
+WARM_UP_CDR_STRING = b"\x08\x00\x00\x00" + WARM_UP_AV_ID.encode() + b"\x00"
 
 
 def publish(rate_hz: float, seconds: float) -> None:
@@ -64,7 +61,7 @@ def publish(rate_hz: float, seconds: float) -> None:
     # the recorder's reader may match this writer later than this writer matched it, and a
     # volatile reader ignores what was sent before: a warm-up message, acknowledged only once
     # the reader has matched, starts the counted stream after that (the count leaves it out)
-    publisher.publish(warm_up_cdr())
+    publisher.publish(RateReport(av_id=WARM_UP_AV_ID))
     publisher.wait_for_all_acked(Duration(seconds=30))
     count = int(rate_hz * seconds)
     reports = [
@@ -174,9 +171,8 @@ def measure(rate_hz: int, seconds: float, directory: pathlib.Path, publishers: i
     sent = sum(int(out[0]) for out in outputs)
     elapsed_s = max(float(out[1]) for out in outputs)
     publisher_cpu_s = sum(float(out[2]) for out in outputs)
-    warm_up = warm_up_cdr()
     recorded = sum(
-        topic == "/ccav/rate_reports" and data != warm_up
+        topic == "/ccav/rate_reports" and WARM_UP_CDR_STRING not in data
         for topic, _type, data, _log_ns, _publish_ns in iter_raw_messages(bag)
     )
     counted = recorder_counts(log_path.read_text())
