@@ -178,11 +178,12 @@ def qos_profiles_yaml(profiles: Iterable[dict]) -> str:
 class BagWriter:
     """Writes raw CDR messages to one MCAP file; flush() bounds what a kill -9 can lose.
 
-    `mcap.writer.Writer` writes the file; a message is appended by `write` straight to the
-    writer's open chunk as the Message record `Writer.add_message` writes (the same bytes, the
-    same message index and statistics; test_recorder_writer compares the files), at about a
-    quarter of its Python cost: add_message builds a dataclass and makes ~60 calls a message,
-    which at 50,000 msg/s is a third of a core (mcap 1.6.0, pinned).
+    `mcap.writer.Writer` writes the file; `write` appends a message to the writer's open chunk
+    itself, as the Message record `Writer.add_message` writes (the same bytes, message index
+    and statistics: test_recorder_writer compares the files), for a third to a half of its
+    Python cost (measured 2.9-4.7 against 8.6-11.5 us a message): add_message builds a
+    dataclass and makes ~60 calls a message, 0.4-0.6 of a core at 50,000 msg/s (mcap 1.6.0,
+    pinned; the writer's state is reached through its name-mangled attributes).
     """
 
     path: pathlib.Path
