@@ -20,9 +20,7 @@ from dataclasses import dataclass, field, replace
 
 import yaml
 from mcap.exceptions import McapError
-from mcap.opcode import Opcode
 from mcap.reader import NonSeekingReader, make_reader
-from mcap.records import MessageIndex
 from mcap.writer import MCAP0_MAGIC, CompressionType, Writer
 
 from ccav_core.errors import CcavError
@@ -31,9 +29,6 @@ PROFILE = "ros2"
 SCHEMA_ENCODING = "ros2msg"
 MESSAGE_ENCODING = "cdr"
 SEPARATOR = "=" * 80
-# MCAP Message record: opcode, record length, channel id, sequence, log time, publish time, data
-_MESSAGE_HEAD = struct.Struct("<BQHIQQ")
-_MESSAGE_FIELDS_BYTES = 22  # the record length before the data
 PRIMITIVE_TYPES = frozenset(
     {
         "bool",
@@ -176,15 +171,7 @@ def qos_profiles_yaml(profiles: Iterable[dict]) -> str:
 
 @dataclass
 class BagWriter:
-    """Writes raw CDR messages to one MCAP file; flush() bounds what a kill -9 can lose.
-
-    `mcap.writer.Writer` writes the file; `write` appends a message to the writer's open chunk
-    itself, as the Message record `Writer.add_message` writes (the same bytes, message index
-    and statistics: test_recorder_writer compares the files), for a third to a half of its
-    Python cost (measured 2.9-4.7 against 8.6-11.5 us a message): add_message builds a
-    dataclass and makes ~60 calls a message, 0.4-0.6 of a core at 50,000 msg/s (mcap 1.6.0,
-    pinned; the writer's state is reached through its name-mangled attributes).
-    """
+    """Writes raw CDR messages to one MCAP file; flush() bounds what a kill -9 can lose."""
 
     path: pathlib.Path
     chunk_size_bytes: int = 1024 * 1024
@@ -203,10 +190,6 @@ class BagWriter:
             self._stream, chunk_size=self.chunk_size_bytes, compression=self.compression
         )
         self._writer.start(profile=PROFILE, library="ccav_recorder")
-        # the writer's state that its add_message updates (name-mangled attributes of mcap 1.6)
-        self._chunk = self._writer._Writer__chunk_builder
-        self._statistics = self._writer._Writer__statistics
-        self._finish_chunk_if_full = self._writer._Writer__maybe_finalize_chunk
 
     def has_topic(self, topic: str) -> bool:
         return topic in self._channels
@@ -234,40 +217,16 @@ class BagWriter:
         )
 
     def write(self, topic: str, data: bytes, log_time_ns: int, publish_time_ns: int) -> None:
-        """Append one message (what `Writer.add_message` does, in fewer Python steps)."""
         channel_id = self._channels[topic]
-        sequence = self._sequence[channel_id]
-        self._sequence[channel_id] = sequence + 1
-        statistics, chunk = self._statistics, self._chunk
-        if statistics.message_count == 0 or log_time_ns < statistics.message_start_time:
-            statistics.message_start_time = log_time_ns
-        if log_time_ns > statistics.message_end_time:
-            statistics.message_end_time = log_time_ns
-        statistics.channel_message_counts[channel_id] += 1
-        statistics.message_count += 1
-        if chunk.num_messages == 0 or log_time_ns < chunk.message_start_time:
-            chunk.message_start_time = log_time_ns
-        if log_time_ns > chunk.message_end_time:
-            chunk.message_end_time = log_time_ns
-        index = chunk.message_indices.get(channel_id)
-        if not index:
-            index = chunk.message_indices[channel_id] = MessageIndex(channel_id, [])
-        buffer = chunk.record_writer._buffer  # a new one after each chunk
-        index.records.append((log_time_ns, buffer.tell()))
-        buffer.write(
-            _MESSAGE_HEAD.pack(
-                Opcode.MESSAGE,
-                _MESSAGE_FIELDS_BYTES + len(data),
-                channel_id,
-                sequence & 0xFFFFFFFF,
-                log_time_ns,
-                publish_time_ns,
-            )
+        self._writer.add_message(
+            channel_id=channel_id,
+            log_time=log_time_ns,
+            data=data,
+            publish_time=publish_time_ns,
+            sequence=self._sequence[channel_id],
         )
-        buffer.write(data)
-        chunk.num_messages += 1
+        self._sequence[channel_id] += 1
         self.message_count += 1
-        self._finish_chunk_if_full()
 
     def flush(self) -> None:
         """Close the open chunk and push it to the OS (survives a kill -9 of this process)."""
