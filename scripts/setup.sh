@@ -45,6 +45,16 @@ if [ "$(cat "$CCAV_ROOT/ccav_ws/install/.ccav-src" 2>/dev/null)" != "$src_hash" 
   log "workspace built in $(( $(date +%s) - start )) s"
 fi
 
+# numba's cache (cache=True) keys a compiled function by its own file: one that calls compiled
+# functions of other modules would keep their old code after they change. So every cached
+# function is dropped whenever any Python source changed.
+py_hash="$(cd "$CCAV_ROOT/ccav_ws/src" && find . -name '*.py' ! -path '*/__pycache__/*' -print0 \
+  | LC_ALL=C sort -z | xargs -0 -r sha1sum | sha1sum | cut -d' ' -f1)"
+if [ "$(cat "$CCAV_ROOT/ccav_ws/install/.ccav-py" 2>/dev/null)" != "$py_hash" ]; then
+  find "$CCAV_ROOT/ccav_ws/src" -path '*/__pycache__/*' \( -name '*.nbi' -o -name '*.nbc' \) -delete
+  echo "$py_hash" > "$CCAV_ROOT/ccav_ws/install/.ccav-py"
+fi
+
 # The `ccav` entry point in the venv: sets the environment, then runs the CLI.
 shim="$VENV/bin/ccav"
 if [ ! -x "$shim" ] || ! grep -qF "CCAV_ROOT=\"$CCAV_ROOT\"" "$shim"; then
