@@ -122,3 +122,23 @@ def test_pools_grow_and_updates_of_one_snapshot_share_them(seed):
         assert_oracle(base, queries)
     finally:
         overlay_module.POOL_SLACK, overlay_module.POOL_MARGIN = saved
+
+
+def test_the_heap_pops_in_heapqs_order():
+    """The search's array heap pops (key, row) pairs in the order heapq pops such tuples (ties
+    in the key broken by the row), also when pushes and pops interleave."""
+    import heapq
+
+    from ccav_core.routing.alt_search import _pop, _push
+
+    rng = np.random.default_rng(1)
+    keys, rows, size, reference = np.empty(600), np.empty(600, np.int64), 0, []
+    for step in range(2000):
+        if size < 600 and (size == 0 or rng.random() < 0.6):
+            key, row = float(rng.integers(0, 20)), int(rng.integers(0, 50))  # many ties
+            _push(keys, rows, size, key, row)
+            size += 1
+            heapq.heappush(reference, (key, row))
+        else:
+            assert _pop(keys, rows, size) == heapq.heappop(reference), step
+            size -= 1

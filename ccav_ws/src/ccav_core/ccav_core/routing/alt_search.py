@@ -16,8 +16,6 @@ later is expanded again, so the result is the same. Per-row scratch arrays are v
 
 from __future__ import annotations
 
-import heapq
-
 import numpy as np
 from numba import njit
 
@@ -67,8 +65,7 @@ def alt_search(
             goal_stamp[v] = epoch
             goal_s[v] = dst_s[j]
             goal_j[v] = j
-    heap = [(0.0, np.int64(0))]
-    heap.pop()
+    heap_key, heap_row, size = np.empty(64), np.empty(64, np.int64), 0
     best, best_row = bound_s, -1
     for i in range(len(src)):
         v = src[i]
@@ -79,18 +76,22 @@ def alt_search(
         if src_s[i] < dist[v]:
             dist[v] = src_s[i]
             pred[v] = -1
-            heapq.heappush(heap, (src_s[i] + heuristic[v], v))
-    stack = [np.int64(0)]
-    stack.pop()
-    while heap:
-        f, v = heapq.heappop(heap)
+            if size == len(heap_key):
+                heap_key, heap_row = _doubled(heap_key), _doubled(heap_row)
+            _push(heap_key, heap_row, size, src_s[i] + heuristic[v], v)
+            size += 1
+    stack, depth = np.empty(64, np.int64), 0
+    while size:
+        f, v = _pop(heap_key, heap_row, size)
+        size -= 1
         if f >= best:
             break
         if f != dist[v] + heuristic[v]:
             continue  # stale entry
-        stack.append(v)
-        while stack:  # v, then the rows a zero-time edge reaches from it, expanded at once
-            x = stack.pop()
+        stack[0], depth = v, 1
+        while depth:  # v, then the rows a zero-time edge reaches from it, expanded at once
+            depth -= 1
+            x = stack[depth]
             d = dist[x]
             if goal_stamp[x] == epoch and d + goal_s[x] < best:
                 best, best_row = d + goal_s[x], x
@@ -105,9 +106,15 @@ def alt_search(
                     dist[u] = nd
                     pred[u] = x
                     if time_s[e] == 0.0:
-                        stack.append(u)
+                        if depth == len(stack):
+                            stack = _doubled(stack)
+                        stack[depth] = u
+                        depth += 1
                     else:
-                        heapq.heappush(heap, (nd + heuristic[u], u))
+                        if size == len(heap_key):
+                            heap_key, heap_row = _doubled(heap_key), _doubled(heap_row)
+                        _push(heap_key, heap_row, size, nd + heuristic[u], u)
+                        size += 1
     if best_row < 0:
         return best, -1, np.zeros(0, np.int64)
     count, v = 1, best_row
@@ -120,6 +127,49 @@ def alt_search(
         rows[i] = v
         v = pred[v]
     return best, goal_j[best_row], rows
+
+
+@njit(cache=True, nogil=True)
+def _doubled(array):
+    return np.concatenate((array, array))
+
+
+@njit(cache=True, nogil=True)
+def _push(keys, rows, size, key, row):
+    """Adds (key, row) to the binary min-heap ``keys[:size]``, ``rows[:size]`` (ordered by key,
+    then row, as heapq orders such tuples; the arrays have room for one more)."""
+    i = size
+    while i > 0:
+        parent = (i - 1) >> 1
+        if keys[parent] < key or (keys[parent] == key and rows[parent] <= row):
+            break
+        keys[i], rows[i] = keys[parent], rows[parent]
+        i = parent
+    keys[i], rows[i] = key, row
+
+
+@njit(cache=True, nogil=True)
+def _pop(keys, rows, size):
+    """Removes and returns the smallest (key, row) of the heap of ``size`` entries."""
+    top_key, top_row = keys[0], rows[0]
+    size -= 1
+    key, row = keys[size], rows[size]
+    i = 0
+    while True:
+        child = 2 * i + 1
+        if child >= size:
+            break
+        right = child + 1
+        if right < size and (
+            keys[right] < keys[child] or (keys[right] == keys[child] and rows[right] < rows[child])
+        ):
+            child = right
+        if key < keys[child] or (key == keys[child] and row <= rows[child]):
+            break
+        keys[i], rows[i] = keys[child], rows[child]
+        i = child
+    keys[i], rows[i] = key, row
+    return top_key, top_row
 
 
 @njit(cache=True, nogil=True)
