@@ -266,6 +266,10 @@ def _not_found(
     )
 
 
+def _ok_message(name: str, gamma_mbps: float, relaxed: str = "") -> str:
+    return f"{name} route at gamma {gamma_mbps:g} Mbit/s{relaxed}"
+
+
 def _found(
     snapshot: RoutingSnapshot,
     prepared: MapRouting,
@@ -280,7 +284,7 @@ def _found(
     """The OK answer of ``route`` for a route found on map ``prepared``."""
     return RouteResult(
         RouteStatus.OK,
-        f"{name} route at gamma {prepared.gamma_mbps:g} Mbit/s{relaxed}",
+        _ok_message(name, prepared.gamma_mbps, relaxed),
         name,
         intersection_ids=path.intersection_ids,
         segment_ids=path.segment_ids,
@@ -364,7 +368,7 @@ def _found_columns(
     intersections, intersection_offsets = sequence("intersection_ids", np.int64)
     segments, segment_offsets = sequence("segment_ids", np.int64)
     cells, cell_offsets = sequence("cell_sequence", np.int32)
-    message = f"{TWO_LAYER.name} route at gamma {prepared.gamma_mbps:g} Mbit/s"
+    message = _ok_message(TWO_LAYER.name, prepared.gamma_mbps)
     return RouteColumns(
         status=np.full(count, RouteStatus.OK.value, np.uint8),
         message=[message] * count,
