@@ -90,6 +90,10 @@ class CellBuilder:
         self.anchors = self._anchor_bins()
         self._first_bin = np.zeros(layout.n_bins, dtype=bool)  # a segment's first bin
         self._first_bin[layout.segment_bin_offsets[:-1]] = True
+        self._anchor_columns = (  # (BS, anchor bin) of every anchor, sorted by BS
+            np.repeat(np.arange(self.n_bs), [len(a) for a in self.anchors]).astype(np.int64),
+            np.concatenate(self.anchors).astype(np.int64),
+        )
 
     @property
     def n_bs(self) -> int:
@@ -124,34 +128,22 @@ class CellBuilder:
         the runs, one copy of the RIs per BS and the BS nodes; a run touching its segment's
         start (end) RI is adjacent to that RI's copy, a run holding an anchor bin of its BS to
         the BS node."""
-        layout, net, k_bs = self.layout, self.layout.network, self.n_bs
-        n_ri, n_runs = net.n_intersections, len(runs.bs)
-        offsets = layout.segment_bin_offsets
-        segment = layout.bin_segment[runs.first]
-        ri_base, bs_base = n_runs, n_runs + k_bs * n_ri
-        at_start = np.flatnonzero(runs.first == offsets[segment])
-        at_end = np.flatnonzero(runs.last == offsets[segment + 1] - 1)
-        anchor_bins = np.concatenate(self.anchors)
-        anchor_bs = np.repeat(np.arange(k_bs), [len(a) for a in self.anchors])
-        key = runs.bs * layout.n_bins + runs.first  # ascending (runs sorted by BS, first bin)
-        holder = np.searchsorted(key, anchor_bs * layout.n_bins + anchor_bins, side="right") - 1
-        held = holder >= 0  # and the run is the anchor's BS's and reaches the anchor bin:
-        held[held] = (runs.bs[holder[held]] == anchor_bs[held]) & (
-            runs.last[holder[held]] >= anchor_bins[held]
+        layout, net = self.layout, self.layout.network
+        anchor_bs, anchor_bins = self._anchor_columns
+        return _run_membership(
+            runs.bs.astype(np.int64),
+            runs.first.astype(np.int64),
+            runs.last.astype(np.int64),
+            layout.bin_segment,
+            layout.segment_bin_offsets,
+            net.segment_from,
+            net.segment_to,
+            anchor_bs,
+            anchor_bins,
+            layout.n_bins,
+            self.n_bs,
+            net.n_intersections,
         )
-        rows = np.concatenate([at_start, at_end, holder[held]])
-        cols = np.concatenate(
-            [
-                ri_base + runs.bs[at_start] * n_ri + net.segment_from[segment[at_start]],
-                ri_base + runs.bs[at_end] * n_ri + net.segment_to[segment[at_end]],
-                bs_base + anchor_bs[held],
-            ]
-        )
-        labels = _component_labels(bs_base + k_bs, rows.astype(np.int64), cols.astype(np.int64))
-        cell_label = labels[bs_base:]
-        member_runs = labels[:n_runs] == cell_label[runs.bs]
-        member_ris = labels[ri_base:bs_base].reshape(k_bs, n_ri) == cell_label[:, None]
-        return member_runs, member_ris
 
     def build(
         self,
@@ -303,6 +295,62 @@ def _pairs_within_groups(key: NDArray[np.int64]) -> tuple[NDArray[np.int64], NDA
     i = np.repeat(np.arange(len(key)), partners)
     j = i + 1 + np.arange(len(i)) - np.repeat(np.cumsum(partners) - partners, partners)
     return i, j
+
+
+@njit(cache=True, nogil=True)
+def _run_membership(
+    bs: NDArray[np.int64],
+    first: NDArray[np.int64],
+    last: NDArray[np.int64],
+    bin_segment: NDArray[np.int64],
+    segment_bin_offsets: NDArray[np.int64],
+    segment_from: NDArray[np.int64],
+    segment_to: NDArray[np.int64],
+    anchor_bs: NDArray[np.int64],
+    anchor_bins: NDArray[np.int64],
+    n_bins: int,
+    k_bs: int,
+    n_ri: int,
+) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """``CellBuilder.membership`` compiled (one call per ESM and sweep point): the run graph's
+    edges (run - its segment's start / end RI's copy of its BS when the run touches that end;
+    the run holding an anchor bin of its BS - the BS node; runs sorted by (BS, first bin)),
+    its components, and the runs and RI copies in the component of their BS's node."""
+    n_runs = len(bs)
+    ri_base, bs_base = n_runs, n_runs + k_bs * n_ri
+    rows = np.empty(2 * n_runs + len(anchor_bs), dtype=np.int64)
+    cols = np.empty_like(rows)
+    n_edges = 0
+    for r in range(n_runs):
+        segment = bin_segment[first[r]]
+        if first[r] == segment_bin_offsets[segment]:
+            rows[n_edges], cols[n_edges] = r, ri_base + bs[r] * n_ri + segment_from[segment]
+            n_edges += 1
+        if last[r] == segment_bin_offsets[segment + 1] - 1:
+            rows[n_edges], cols[n_edges] = r, ri_base + bs[r] * n_ri + segment_to[segment]
+            n_edges += 1
+    for a in range(len(anchor_bs)):
+        key = anchor_bs[a] * n_bins + anchor_bins[a]
+        lo, hi = 0, n_runs  # the last run with (BS, first bin) <= the anchor's
+        while lo < hi:
+            middle = (lo + hi) // 2
+            if bs[middle] * n_bins + first[middle] <= key:
+                lo = middle + 1
+            else:
+                hi = middle
+        holder = lo - 1
+        if holder >= 0 and bs[holder] == anchor_bs[a] and last[holder] >= anchor_bins[a]:
+            rows[n_edges], cols[n_edges] = holder, bs_base + anchor_bs[a]
+            n_edges += 1
+    labels = _component_labels(bs_base + k_bs, rows[:n_edges], cols[:n_edges])
+    member_runs = np.empty(n_runs, dtype=np.bool_)
+    for r in range(n_runs):
+        member_runs[r] = labels[r] == labels[bs_base + bs[r]]
+    member_ris = np.empty((k_bs, n_ri), dtype=np.bool_)
+    for b in range(k_bs):
+        for i in range(n_ri):
+            member_ris[b, i] = labels[ri_base + b * n_ri + i] == labels[bs_base + b]
+    return member_runs, member_ris
 
 
 @njit(cache=True, nogil=True)

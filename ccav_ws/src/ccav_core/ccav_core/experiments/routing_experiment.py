@@ -51,6 +51,7 @@ from functools import cached_property
 from importlib import resources
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 from tqdm import tqdm
 
@@ -279,8 +280,9 @@ class PointModel:
         covered runs of each segment's row of its ESM speed class (runs never cross a
         segment), selected from ``class_runs`` (no per-bin work)."""
         segment, classes, table = self._run_table
-        bs, first, last = table[:, speed_class(esm_speeds_mps, self.speeds_mps)[segment] == classes]
-        return CoveredRuns(bs, first, last)
+        return CoveredRuns(
+            *_runs_of_classes(segment, classes, table, speed_class(esm_speeds_mps, self.speeds_mps))
+        )
 
     @cached_property
     def _run_table(self) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]:
@@ -316,6 +318,25 @@ class PointModel:
         return lookup_covered_fraction(
             trace, self.builder.layout, self.best_covered, self.speeds_mps
         )
+
+
+@njit(cache=True, nogil=True)
+def _runs_of_classes(
+    run_segment: NDArray[np.int64],
+    run_class: NDArray[np.int64],
+    table: NDArray[np.int64],
+    segment_class: NDArray[np.int64],
+) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]:
+    """The columns of ``table`` (3, R) whose run is of its segment's class, in order (compiled:
+    one selection per ESM and point)."""
+    keep = np.empty(len(run_segment), dtype=np.int64)
+    n_kept = 0
+    for r in range(len(run_segment)):
+        if run_class[r] == segment_class[run_segment[r]]:
+            keep[n_kept] = r
+            n_kept += 1
+    kept = keep[:n_kept]
+    return table[0][kept], table[1][kept], table[2][kept]
 
 
 class _OneQueryMapRouting(MapRouting):

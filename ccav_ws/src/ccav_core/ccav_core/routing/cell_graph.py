@@ -254,21 +254,14 @@ def cell_graph_arrays(
     RI) rows; ``runs`` (cell, segment, start_m, end_m) of the covered runs (a full segment is
     its run [0, length]); ``core`` (cell, neighbour cell, RI or -1, segment or -1, offset_m or
     NaN) of the core nodes, sorted by cell."""
-    n, m = network.n_intersections, network.n_segments
+    m = network.n_segments
     states = network.turn_states
     n_states = states.n_states
     length = network.segment_length_m
     ri_cell, ri_id = intersections
     run_cell, run_seg, run_a, run_b = runs
     core_cell, core_neighbour, core_ri, core_seg, core_off = core
-    if (
-        ((run_seg < 0) | (run_seg >= m)).any()
-        or ((ri_id < 0) | (ri_id >= n)).any()
-        or (core_ri >= n).any()
-        or (core_seg >= m).any()
-        or ((core_ri < 0) & (core_seg < 0)).any()
-    ):
-        raise CellGraphError("cell map: RI or segment ids outside the road network")
+    check_cell_ids(network, ri_id, run_seg, core_ri, core_seg)
     # Every RI (and core RI) stands for all its turn states.
     ri_cell, ri_id = _expand_states(states, ri_cell, ri_id)
     is_point = core_ri < 0
@@ -383,6 +376,26 @@ def cell_graph_arrays(
         run_cell,
         run_seg,
     )
+
+
+def check_cell_ids(
+    network: RoadNetwork,
+    ri_id: NDArray[np.int64],
+    run_seg: NDArray[np.int64],
+    core_ri: NDArray[np.int64],
+    core_seg: NDArray[np.int64],
+) -> None:
+    """Raise CellGraphError unless the cells' RIs, runs' segments and core nodes (an RI, or a
+    segment when the RI is -1) are ids of the road network."""
+    n, m = network.n_intersections, network.n_segments
+    if (
+        ((run_seg < 0) | (run_seg >= m)).any()
+        or ((ri_id < 0) | (ri_id >= n)).any()
+        or (core_ri >= n).any()
+        or (core_seg >= m).any()
+        or ((core_ri < 0) & (core_seg < 0)).any()
+    ):
+        raise CellGraphError("cell map: RI or segment ids outside the road network")
 
 
 def _expand_states(

@@ -17,15 +17,17 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 from ccav_core.cells.builder import CellTable
+from ccav_core.cells.types import END_TOLERANCE_M
 from ccav_core.model.road_path import RoadPath
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.routing.cell_graph import (
     CellGraphArrays,
     cc_drivable_segments,
-    cell_graph_arrays,
+    check_cell_ids,
     road_path_of_pieces,
     terminal_walk,
 )
@@ -46,7 +48,7 @@ class RunLayered:
         """The expansion of ``table``'s cells (cell c is BS c) at ``esm_speeds_mps``."""
         k = len(table.member_ris)
         ri_cell, ri_id = np.nonzero(table.member_ris)
-        graphs = cell_graph_arrays(
+        graphs = fused_cell_graph_arrays(
             network,
             esm_speeds_mps,
             k,
@@ -141,3 +143,277 @@ class RunLayered:
             "head_intersection": g.node_intersection[g.head[piece]],
         }
         return road_path_of_pieces(start, stay_cells.tolist(), pieces)
+
+
+def fused_cell_graph_arrays(
+    network: RoadNetwork,
+    esm_speeds_mps: NDArray[np.float64],
+    k: int,
+    intersections: tuple[NDArray[np.int64], NDArray[np.int64]],
+    runs: tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64], NDArray[np.float64]],
+    core: tuple[NDArray[np.int64], ...],
+) -> CellGraphArrays:
+    """``cell_graph_arrays`` compiled into one call (the experiment builds one per ESM and
+    point; equal array for array, tested), for runs sorted by (cell, segment, start_m) as a
+    ``CellTable``'s are (sorted by BS and first bin)."""
+    run_cell, run_seg, run_a, run_b = runs
+    check_cell_ids(network, intersections[1], run_seg, core[2], core[3])
+    states = network.turn_states
+    ptr, by_ri = states.by_intersection
+    arrays = _fused_graph(
+        k,
+        *(np.asarray(a, dtype=np.int64) for a in intersections),
+        *(np.asarray(a, dtype=np.int64) for a in (run_cell, run_seg)),
+        np.asarray(run_a, dtype=np.float64),
+        np.asarray(run_b, dtype=np.float64),
+        *(np.asarray(a, dtype=np.int64) for a in core[:4]),
+        np.asarray(core[4], dtype=np.float64),
+        np.asarray(esm_speeds_mps, dtype=np.float64),
+        network.segment_length_m,
+        network.segment_from,
+        states.segment_arrival_state,
+        states.departure_ptr,
+        states.departure_state,
+        ptr,
+        by_ri,
+        states.n_states,
+    )
+    return CellGraphArrays(network, *arrays, run_cell, run_seg)
+
+
+@njit(cache=True, nogil=True)
+def _stable_order(primary: NDArray[np.int64], secondary: NDArray[np.float64]) -> NDArray[np.int64]:
+    """``np.lexsort((secondary, primary))``: by primary, then secondary, then position."""
+    order = np.argsort(secondary, kind="mergesort")
+    return order[np.argsort(primary[order], kind="mergesort")]
+
+
+@njit(cache=True, nogil=True)
+def _insertion_sort(order, primary, secondary, lo, hi):  # fmt: skip
+    """Sort ``order[lo:hi]`` stably by (primary, secondary) of its items (short ranges)."""
+    for i in range(lo + 1, hi):
+        item = order[i]
+        j = i - 1
+        while j >= lo and (
+            primary[order[j]] > primary[item]
+            or (primary[order[j]] == primary[item] and secondary[order[j]] > secondary[item])
+        ):
+            order[j + 1] = order[j]
+            j -= 1
+        order[j + 1] = item
+
+
+@njit(cache=True, nogil=True)
+def _fused_graph(
+    k, ri_cell, ri_id, run_cell, run_seg, run_a, run_b, core_cell, core_neighbour, core_ri,
+    core_seg, core_off, esm_speeds_mps, length_m, segment_from, arrival_state, departure_ptr,
+    departure_state, state_ptr, by_ri, n_states,
+):  # fmt: skip
+    """The steps of ``cell_graph_arrays`` as loops giving the same arrays: the same node order
+    (cell, kind, id, offset), pieces in the order its sorts give (ties by position)."""
+    # Nodes: the turn states of each cell's RIs and core RIs (a dense table), then its core
+    # points by (segment, offset), unique.
+    has_state = np.zeros(k * n_states, dtype=np.bool_)
+    for i in range(len(ri_id)):
+        for p in range(state_ptr[ri_id[i]], state_ptr[ri_id[i] + 1]):
+            has_state[ri_cell[i] * n_states + by_ri[p]] = True
+    n_core = 0
+    for i in range(len(core_ri)):
+        if core_ri[i] < 0:
+            n_core += 1
+        else:
+            n_core += state_ptr[core_ri[i] + 1] - state_ptr[core_ri[i]]
+            for p in range(state_ptr[core_ri[i]], state_ptr[core_ri[i] + 1]):
+                has_state[core_cell[i] * n_states + by_ri[p]] = True
+    points = np.flatnonzero(core_ri < 0)
+    point_order = points[_stable_order(core_cell[points] * len(length_m) + core_seg[points],
+                                       core_off[points])]  # fmt: skip
+    n_nodes_max = int(has_state.sum()) + len(points)
+    node_cell = np.empty(n_nodes_max, dtype=np.int64)
+    node_kind = np.empty(n_nodes_max, dtype=np.int64)
+    node_id = np.empty(n_nodes_max, dtype=np.int64)
+    node_off = np.zeros(n_nodes_max, dtype=np.float64)
+    state_node = np.full(k * n_states, -1, dtype=np.int64)  # node of (cell, turn state)
+    point_node = np.empty(len(core_ri), dtype=np.int64)  # node of each core point
+    node_start = np.empty(k + 1, dtype=np.int64)
+    n_nodes, q = 0, 0
+    for c in range(k):
+        node_start[c] = n_nodes
+        for state in range(n_states):
+            if has_state[c * n_states + state]:
+                node_cell[n_nodes], node_kind[n_nodes], node_id[n_nodes] = c, 0, state
+                state_node[c * n_states + state] = n_nodes
+                n_nodes += 1
+        while q < len(point_order) and core_cell[point_order[q]] == c:
+            i = point_order[q]
+            if not (
+                n_nodes > node_start[c]
+                and node_kind[n_nodes - 1] == 1
+                and node_id[n_nodes - 1] == core_seg[i]
+                and node_off[n_nodes - 1] == core_off[i]
+            ):
+                node_cell[n_nodes], node_kind[n_nodes], node_id[n_nodes] = c, 1, core_seg[i]
+                node_off[n_nodes] = core_off[i]
+                n_nodes += 1
+            point_node[i] = n_nodes - 1
+            q += 1
+    node_start[k] = n_nodes
+    node_cell, node_kind = node_cell[:n_nodes], node_kind[:n_nodes]
+    node_id, node_off = node_id[:n_nodes], node_off[:n_nodes]
+    # Core entries (a core RI once per turn state, in place), in the cells' order.
+    out_core_cell = np.empty(n_core, dtype=np.int64)
+    out_core_node = np.empty(n_core, dtype=np.int64)
+    out_core_neighbour = np.empty(n_core, dtype=np.int64)
+    e = 0
+    for i in range(len(core_ri)):
+        if core_ri[i] < 0:
+            out_core_cell[e], out_core_node[e] = core_cell[i], point_node[i]
+            out_core_neighbour[e] = core_neighbour[i]
+            e += 1
+        else:
+            for p in range(state_ptr[core_ri[i]], state_ptr[core_ri[i] + 1]):
+                out_core_cell[e] = core_cell[i]
+                out_core_node[e] = state_node[core_cell[i] * n_states + by_ri[p]]
+                out_core_neighbour[e] = core_neighbour[i]
+                e += 1
+    # Locations on each run: the RI ends it reaches and the points inside it, by offset.
+    n_runs = len(run_seg)
+    point_run = np.full(n_nodes, -1, dtype=np.int64)
+    run_points = np.zeros(n_runs + 1, dtype=np.int64)
+    for u in range(n_nodes):
+        if node_kind[u] != 1:
+            continue
+        lo, hi = 0, n_runs  # the last run at or before (cell, segment, offset + tolerance)
+        while lo < hi:
+            middle = (lo + hi) // 2
+            before = run_cell[middle] < node_cell[u] or (
+                run_cell[middle] == node_cell[u]
+                and (
+                    run_seg[middle] < node_id[u]
+                    or (
+                        run_seg[middle] == node_id[u]
+                        and run_a[middle] - END_TOLERANCE_M <= node_off[u]
+                    )
+                )
+            )
+            if before:
+                lo = middle + 1
+            else:
+                hi = middle
+        r = lo - 1
+        if (
+            r >= 0
+            and run_cell[r] == node_cell[u]
+            and run_seg[r] == node_id[u]
+            and node_off[u] <= run_b[r] + END_TOLERANCE_M
+        ):
+            point_run[u] = r
+            run_points[r + 1] += 1
+    run_points = np.cumsum(run_points)
+    n_at_max = 2 * n_runs + run_points[n_runs]
+    at_off = np.empty(n_at_max, dtype=np.float64)
+    at_node = np.empty(n_at_max, dtype=np.int64)
+    at_kind = np.empty(n_at_max, dtype=np.int64)  # 0 start, 1 point, 2 end: the tie order
+    at_run = np.empty(n_at_max, dtype=np.int64)
+    at_start = np.empty(n_runs + 1, dtype=np.int64)
+    fill = run_points.copy()  # point entries are written run by run below
+    point_at = np.empty(run_points[n_runs], dtype=np.int64)
+    for u in range(n_nodes):
+        if point_run[u] >= 0:
+            point_at[fill[point_run[u]]] = u
+            fill[point_run[u]] += 1
+    n_at = 0
+    for r in range(n_runs):
+        at_start[r] = n_at
+        s = run_seg[r]
+        node = state_node[run_cell[r] * n_states + segment_from[s]]
+        if run_a[r] <= END_TOLERANCE_M and node >= 0:
+            at_off[n_at], at_node[n_at], at_kind[n_at], at_run[n_at] = 0.0, node, 0, r
+            n_at += 1
+        for j in range(run_points[r], run_points[r + 1]):
+            u = point_at[j]
+            at_off[n_at], at_node[n_at], at_kind[n_at], at_run[n_at] = node_off[u], u, 1, r
+            n_at += 1
+        node = state_node[run_cell[r] * n_states + arrival_state[s]]
+        if run_b[r] >= length_m[s] - END_TOLERANCE_M and node >= 0:
+            at_off[n_at], at_node[n_at], at_kind[n_at], at_run[n_at] = length_m[s], node, 2, r
+            n_at += 1
+    at_start[n_runs] = n_at
+    order = np.arange(n_at)
+    tie = at_kind * n_nodes + at_node  # ties: starts, points (by node), ends
+    for r in range(n_runs):
+        _insertion_sort(order, at_off, tie, at_start[r], at_start[r + 1])
+    at_off, at_node, at_run = at_off[order], at_node[order], at_run[order]
+    # Pieces between consecutive locations of a run, then their copies leaving an RI from its
+    # other turn states allowing the segment.
+    n_max = n_at
+    for j in range(n_at - 1):
+        if node_kind[at_node[j]] == 0:
+            s = run_seg[at_run[j]]
+            n_max += departure_ptr[s + 1] - departure_ptr[s]
+    tail = np.empty(n_max, dtype=np.int64)
+    head = np.empty(n_max, dtype=np.int64)
+    seg_of = np.empty(n_max, dtype=np.int64)
+    start_m = np.empty(n_max, dtype=np.float64)
+    end_m = np.empty(n_max, dtype=np.float64)
+    time_s = np.empty(n_max, dtype=np.float64)
+    n_pieces = 0
+    for j in range(n_at - 1):
+        if at_run[j + 1] != at_run[j] or at_node[j + 1] == at_node[j]:
+            continue
+        s = run_seg[at_run[j]]
+        speed = esm_speeds_mps[s]
+        if not speed > 0:
+            continue
+        tail[n_pieces], head[n_pieces], seg_of[n_pieces] = at_node[j], at_node[j + 1], s
+        start_m[n_pieces], end_m[n_pieces] = at_off[j], at_off[j + 1]
+        time_s[n_pieces] = (at_off[j + 1] - at_off[j]) / speed
+        n_pieces += 1
+    n_own = n_pieces
+    for q in range(n_own):
+        if node_kind[tail[q]] != 0:
+            continue
+        s = seg_of[q]
+        for p in range(departure_ptr[s], departure_ptr[s + 1]):
+            if departure_state[p] == segment_from[s]:
+                continue
+            tail[n_pieces] = state_node[node_cell[tail[q]] * n_states + departure_state[p]]
+            head[n_pieces], seg_of[n_pieces] = head[q], s
+            start_m[n_pieces], end_m[n_pieces], time_s[n_pieces] = start_m[q], end_m[q], time_s[q]
+            n_pieces += 1
+    # The fastest piece per node pair, sorted by (tail, head): by tail (a stable counting
+    # sort; a tail is -1 where a state is in no cell), then by (head, time) within a tail.
+    by_tail = np.zeros(n_nodes + 2, dtype=np.int64)
+    for q in range(n_pieces):
+        by_tail[tail[q] + 2] += 1
+    by_tail = np.cumsum(by_tail)
+    order = np.empty(n_pieces, dtype=np.int64)
+    fill = by_tail.copy()
+    for q in range(n_pieces):
+        order[fill[tail[q] + 1]] = q
+        fill[tail[q] + 1] += 1
+    for t in range(n_nodes + 1):
+        _insertion_sort(order, head, time_s, by_tail[t], by_tail[t + 1])
+    keep = np.empty(n_pieces, dtype=np.int64)
+    n_keep = 0
+    for j in range(n_pieces):
+        q = order[j]
+        if j == 0 or tail[q] != tail[order[j - 1]] or head[q] != head[order[j - 1]]:
+            keep[n_keep] = q
+            n_keep += 1
+    keep = keep[:n_keep]
+    return (
+        node_start,
+        node_kind,
+        node_id,
+        node_off,
+        tail[keep],
+        head[keep],
+        seg_of[keep],
+        start_m[keep],
+        end_m[keep],
+        time_s[keep],
+        out_core_cell,
+        out_core_node,
+        out_core_neighbour,
+    )
