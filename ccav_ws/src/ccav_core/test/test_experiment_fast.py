@@ -161,6 +161,57 @@ def test_the_builder_equals_the_bin_graph_definition(points, density):
             assert core_ris - {None} == shared
 
 
+def reference_core_nodes(builder: CellBuilder, table) -> list[tuple]:
+    """Core nodes by their definition (paper, section II-B), from a CellTable's runs and RIs:
+    for each cell a and neighbour b != a, the RIs both hold (by id), then the midpoint of each
+    overlap of a run of a with a run of b touching no RI (by first bin)."""
+    layout = builder.layout
+    offsets = layout.segment_bin_offsets
+    first = layout.bin_index(table.segment, table.start_m)
+    last = layout.bin_index(table.segment, table.end_m - 1e-9)
+    rows = []
+    for a in range(builder.n_bs):
+        for b in range(builder.n_bs):
+            if a == b:
+                continue
+            shared = np.flatnonzero(table.member_ris[a] & table.member_ris[b])
+            rows += [(a, b, int(r), -1, math.nan) for r in shared]
+            overlaps = []
+            for i in np.flatnonzero(table.bs == a):
+                for j in np.flatnonzero((table.bs == b) & (table.segment == table.segment[i])):
+                    lo, hi = max(first[i], first[j]), min(last[i], last[j])
+                    s = table.segment[i]
+                    if lo <= hi and lo > offsets[s] and hi < offsets[s + 1] - 1:
+                        middle = 0.5 * (layout.bin_start_m[lo] + layout.bin_end_m[hi])
+                        overlaps.append((lo, (a, b, -1, int(s), float(middle))))
+            rows += [row for _, row in sorted(overlaps)]
+    return rows
+
+
+def test_core_nodes_are_the_shared_ris_and_the_midpoints_of_shared_runs(points):
+    """``CellBuilder._core_nodes`` (compiled) against the definition, on the cells of ESMs and
+    of random masks (many shared runs)."""
+    scenario, models = points
+    rng = np.random.default_rng(6)
+    n_points = 0
+    for model in models:
+        builder = model.builder
+        for index in range(3):
+            esm = random_trial(scenario.network, scenario.speed_classes_mps, SEED, index)
+            runs = model.runs(esm.esm_speeds_mps)
+            if index == 2:
+                runs = builder.covered_runs(rng.random((builder.layout.n_bins, builder.n_bs)) < 0.8)
+            table = builder.cell_table(runs)
+            got = list(zip(*(column.tolist() for column in table.core)))
+            expected = reference_core_nodes(builder, table)
+            assert len(got) == len(expected)
+            for row, want in zip(got, expected):
+                assert row[:4] == want[:4]
+                assert row[4] == want[4] or (math.isnan(row[4]) and math.isnan(want[4]))
+            n_points += sum(row[2] < 0 for row in got)
+    assert n_points > 0  # midpoints are compared, not only RIs
+
+
 @pytest.mark.parametrize("covered", [False, True])
 def test_the_builder_takes_an_empty_and_a_full_mask(points, covered):
     _, models = points
@@ -405,3 +456,17 @@ def test_parameters_name_no_absolute_path(scenario_path, tmp_path):
     assert not [s for s in strings(parameters) if s.startswith("/") or ":\\" in s]
     assert parameters["scenario"]["source"] == "small_fast.yaml"
     assert len(parameters["scenario"]["text_sha256"]) == 64
+
+
+def test_greedy_cc_reads_the_distances_it_read_one_by_one(points):
+    """``greedy_cc_route`` looks its distances to the goal up in one array of every RI's (once
+    per call): each equals the one-RI ``distance_to_m`` it computed per step before, bit for
+    bit, so its walks are unchanged."""
+    scenario, _ = points
+    network = scenario.network
+    road = RoadGraph(network, np.full(network.n_segments, 10.0))
+    everyone = np.arange(network.n_intersections)
+    for goal in everyone.tolist():
+        all_m = road.distance_to_m(goal, everyone)
+        one_m = [road.distance_to_m(goal, np.array([i]))[0] for i in everyone.tolist()]
+        assert all_m.tolist() == one_m

@@ -246,37 +246,16 @@ class CellBuilder:
         overlaps of their runs on a segment, each a maximal shared run (a cell's runs on one
         segment are separated by uncovered bins)."""
         layout = self.layout
-        # RIs in two cells: every pair of the cells holding an RI, as (a, b, RI), a < b, sorted.
-        ri_of, cell_of = np.nonzero(member_ris.T)  # sorted by (RI, cell)
-        i, j = _pairs_within_groups(ri_of)
-        pair_ri = np.column_stack([cell_of[i], cell_of[j], ri_of[i]])
-        pair_ri = pair_ri[np.lexsort((pair_ri[:, 2], pair_ri[:, 1], pair_ri[:, 0]))]
-        # Overlapping runs of two cells on one segment: every pair within a segment's runs.
-        by_segment = np.lexsort((first, layout.bin_segment[first]))
-        i, j = _pairs_within_groups(layout.bin_segment[first[by_segment]])
-        i, j = by_segment[i], by_segment[j]
-        lo, hi = np.maximum(first[i], first[j]), np.minimum(last[i], last[j])
-        keep = (lo <= hi) & (bs[i] != bs[j])
-        i, j, lo, hi = i[keep], j[keep], lo[keep], hi[keep]
-        segment = layout.bin_segment[lo]
-        offsets = layout.segment_bin_offsets
-        inner = (lo > offsets[segment]) & (hi < offsets[segment + 1] - 1)  # touches no RI
-        a, b = np.minimum(bs[i], bs[j])[inner], np.maximum(bs[i], bs[j])[inner]
-        lo, hi, segment = lo[inner], hi[inner], segment[inner]
-        middle = 0.5 * (layout.bin_start_m[lo] + layout.bin_end_m[hi])
-        n_ri, n_point = len(pair_ri), len(a)
-        pair_a = np.concatenate([pair_ri[:, 0], a])
-        pair_b = np.concatenate([pair_ri[:, 1], b])
-        ri = np.concatenate([pair_ri[:, 2], np.full(n_point, -1)])
-        seg = np.concatenate([np.full(n_ri, -1), segment])
-        offset = np.concatenate([np.full(n_ri, np.nan), middle])
-        position = np.concatenate([pair_ri[:, 2], lo])
-        kind = np.concatenate([np.zeros(n_ri, np.int64), np.ones(n_point, np.int64)])
-        cell = np.concatenate([pair_a, pair_b])
-        neighbour = np.concatenate([pair_b, pair_a])
-        order = np.lexsort((np.tile(position, 2), np.tile(kind, 2), neighbour, cell))
-        twice = np.tile(np.arange(len(ri)), 2)[order]
-        return cell[order], neighbour[order], ri[twice], seg[twice], offset[twice]
+        return _core_node_columns(
+            bs.astype(np.int64),
+            first.astype(np.int64),
+            last.astype(np.int64),
+            member_ris,
+            layout.bin_segment,
+            layout.segment_bin_offsets,
+            layout.bin_start_m,
+            layout.bin_end_m,
+        )
 
     def core_xy(self, core: tuple[NDArray, ...]) -> NDArray[np.float64]:
         """(C, 2) map positions of core nodes (``_core_nodes`` columns): the RI's, or the
@@ -288,13 +267,79 @@ class CellBuilder:
         return xy
 
 
-def _pairs_within_groups(key: NDArray[np.int64]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-    """Every pair of positions i < j of a sorted ``key`` with key[i] == key[j], by (i, j)."""
-    group_end = np.searchsorted(key, key, side="right")
-    partners = group_end - np.arange(len(key)) - 1
-    i = np.repeat(np.arange(len(key)), partners)
-    j = i + 1 + np.arange(len(i)) - np.repeat(np.cumsum(partners) - partners, partners)
-    return i, j
+@njit(cache=True, nogil=True)
+def _core_node_columns(bs, first, last, member_ris, bin_segment, segment_bin_offsets, bin_start_m,
+                       bin_end_m):  # fmt: skip
+    """``CellBuilder._core_nodes`` compiled (one call per ESM and sweep point): the (a, b, RI)
+    of every RI in cells a < b, the (a, b, first bin, last bin) of every overlap of two cells'
+    runs on a segment touching no RI, then each listed for a and for b, sorted by (cell,
+    neighbour, kind, RI or first bin); no two entries tie."""
+    k_bs, n_ri = member_ris.shape
+    n_runs = len(bs)
+    holders = np.empty(k_bs, dtype=np.int64)
+    pair_a, pair_b, pair_ri = [0], [0], [0]  # typed lists (first items dropped)
+    for ri in range(n_ri):
+        n_holders = 0
+        for c in range(k_bs):
+            if member_ris[c, ri]:
+                holders[n_holders] = c
+                n_holders += 1
+        for x in range(n_holders):
+            for y in range(x + 1, n_holders):
+                pair_a.append(holders[x])
+                pair_b.append(holders[y])
+                pair_ri.append(ri)
+    n_ri_pairs = len(pair_a) - 1
+    # Runs by segment (a counting sort), then every two runs of different cells on one segment.
+    n_segments = len(segment_bin_offsets) - 1
+    by_segment = np.zeros(n_segments + 1, dtype=np.int64)
+    for r in range(n_runs):
+        by_segment[bin_segment[first[r]] + 1] += 1
+    by_segment = np.cumsum(by_segment)
+    fill = by_segment.copy()
+    runs_of = np.empty(n_runs, dtype=np.int64)
+    for r in range(n_runs):
+        runs_of[fill[bin_segment[first[r]]]] = r
+        fill[bin_segment[first[r]]] += 1
+    point_lo, point_hi = [0], [0]
+    for segment in range(n_segments):
+        for x in range(by_segment[segment], by_segment[segment + 1]):
+            for y in range(x + 1, by_segment[segment + 1]):
+                i, j = runs_of[x], runs_of[y]
+                lo, hi = max(first[i], first[j]), min(last[i], last[j])
+                if lo > hi or bs[i] == bs[j]:
+                    continue
+                if lo > segment_bin_offsets[segment] and hi < segment_bin_offsets[segment + 1] - 1:
+                    pair_a.append(min(bs[i], bs[j]))
+                    pair_b.append(max(bs[i], bs[j]))
+                    point_lo.append(lo)
+                    point_hi.append(hi)
+    n_pairs = len(pair_a) - 1
+    position_range = max(n_ri, len(bin_segment))
+    key = np.empty(2 * n_pairs, dtype=np.int64)
+    for p in range(n_pairs):
+        kind = 0 if p < n_ri_pairs else 1
+        position = pair_ri[p + 1] if p < n_ri_pairs else point_lo[p - n_ri_pairs + 1]
+        a, b = pair_a[p + 1], pair_b[p + 1]
+        key[p] = ((a * k_bs + b) * 2 + kind) * position_range + position
+        key[n_pairs + p] = ((b * k_bs + a) * 2 + kind) * position_range + position
+    order = np.argsort(key, kind="mergesort")
+    cell = np.empty(2 * n_pairs, dtype=np.int64)
+    neighbour = np.empty(2 * n_pairs, dtype=np.int64)
+    ri = np.full(2 * n_pairs, -1, dtype=np.int64)
+    seg = np.full(2 * n_pairs, -1, dtype=np.int64)
+    offset = np.full(2 * n_pairs, np.nan)
+    for e in range(2 * n_pairs):
+        p = order[e] % n_pairs if n_pairs else 0
+        a, b = pair_a[p + 1], pair_b[p + 1]
+        cell[e], neighbour[e] = (a, b) if order[e] < n_pairs else (b, a)
+        if p < n_ri_pairs:
+            ri[e] = pair_ri[p + 1]
+        else:
+            lo, hi = point_lo[p - n_ri_pairs + 1], point_hi[p - n_ri_pairs + 1]
+            seg[e] = bin_segment[lo]
+            offset[e] = 0.5 * (bin_start_m[lo] + bin_end_m[hi])
+    return cell, neighbour, ri, seg, offset
 
 
 @njit(cache=True, nogil=True)

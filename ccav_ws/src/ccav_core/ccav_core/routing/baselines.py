@@ -219,16 +219,17 @@ def greedy_cc_route(
     arrived_by: list[int] = []  # RS that led to each RI on the current branch
     tried: dict[int, set[int]] = {}
     arrival = net.turn_states.segment_arrival_state
+    # Every RI's distance to the goal, once (the walk looks up ~80 of them).
+    ri_m = road.distance_to_m(goal, np.arange(net.n_intersections))
+    head_m = ri_m[net.segment_to]
     here = state = start
     while here != goal and len(route) < min(cc_bound, bound):
-        here_m = float(road.distance_to_m(goal, np.array([here]))[0])
+        here_m = float(ri_m[here])
         options = road.options(state)
         used = tried.setdefault(here, set())
         ok = [
             s
-            for s, d in zip(
-                options.tolist(), road.distance_to_m(goal, net.segment_to[options]).tolist()
-            )
+            for s, d in zip(options.tolist(), head_m[options].tolist())
             if cc_drivable[s] and d < here_m and s not in used
         ]
         back = int(net.segment_reverse[arrived_by[-1]]) if arrived_by else -1
