@@ -1105,9 +1105,30 @@ def terminal_walk(
     start``) to ``goal``'s goal terminal (``total + n + goal``), terminals excluded, over the
     edges (tail, head, time_s) taken in ``order`` (by tail, then head); None when there is none."""
     size = total + 2 * n
+    return csr_terminal_walk(
+        time_s[order],
+        head[order],
+        np.searchsorted(tail[order], np.arange(size + 1)),
+        total,
+        n,
+        start,
+        goal,
+    )
+
+
+def csr_terminal_walk(
+    time_s: NDArray[np.float64],
+    indices: NDArray[np.int64],
+    indptr: NDArray[np.int64],
+    total: int,
+    n: int,
+    start: int,
+    goal: int,
+) -> NDArray[np.int64] | None:
+    """``terminal_walk`` over its edges already as CSR arrays (rows by tail, each by head)."""
+    size = total + 2 * n
     graph = csr_array(
-        (time_s[order], head[order], np.searchsorted(tail[order], np.arange(size + 1))),
-        shape=(size, size),
+        (time_s, indices, indptr), shape=(size, size)
     )  # explicit zeros (transitions, terminals) are zero-cost edges for csgraph
     time_to, pred = dijkstra(graph, indices=total + start, return_predecessors=True)
     if not np.isfinite(time_to[total + n + goal]):

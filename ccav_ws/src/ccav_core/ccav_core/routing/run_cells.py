@@ -28,8 +28,8 @@ from ccav_core.routing.cell_graph import (
     CellGraphArrays,
     cc_drivable_segments,
     check_cell_ids,
+    csr_terminal_walk,
     road_path_of_pieces,
-    terminal_walk,
 )
 
 
@@ -67,29 +67,16 @@ class RunLayered:
         """(tail, head) node ids of every transition (``cell_transitions`` of every cell): core
         entries of cell A towards B and of B towards A at the same location, B != A."""
         g = self.graphs
-        cell, node, neighbour = g.core_cell, g.core_node, g.core_neighbour
-        k = g.n_cells
-        # A location id per distinct (kind, id, offset) of the core entries' nodes.
-        kind, ident, off = g.node_kind[node], g.node_id[node], g.node_off[node]
-        order = np.lexsort((off, ident, kind))
-        new = np.ones(len(order), dtype=bool)
-        new[1:] = (
-            (np.diff(kind[order]) != 0) | (np.diff(ident[order]) != 0) | (np.diff(off[order]) != 0)
+        return _transition_pairs(
+            g.n_cells,
+            g.core_cell,
+            g.core_node,
+            g.core_neighbour,
+            g.node_kind,
+            g.node_id,
+            g.node_off,
+            max(self.network.turn_states.n_states, self.network.n_segments),
         )
-        location = np.empty(len(order), dtype=np.int64)
-        location[order] = np.cumsum(new) - 1
-        n_locations = int(location.max(initial=-1)) + 1
-        valid = (neighbour >= 0) & (neighbour < k) & (neighbour != cell)
-        key = (cell * k + neighbour) * n_locations + location
-        wanted = (neighbour * k + cell) * n_locations + location
-        by_key = np.argsort(key, kind="stable")
-        sorted_key = key[by_key]
-        match = np.searchsorted(sorted_key, wanted, side="right") - 1  # the last, as a dict
-        found = valid & (match >= 0)
-        found[found] = sorted_key[match[found]] == wanted[found]
-        total = self.n_nodes
-        pairs = np.unique(node[found] * total + node[by_key[match[found]]])
-        return pairs // total, pairs % total
 
     @cached_property
     def segment_cc_drivable(self) -> NDArray[np.bool_]:
@@ -119,14 +106,9 @@ class RunLayered:
         if start == goal:
             return None
         g, n, total = self.graphs, self.network.n_intersections, self.n_nodes
-        trans_tail, trans_head = self.transitions
-        free = np.flatnonzero((g.node_kind == 0) & (g.node_id < n))
-        ri = np.flatnonzero(g.node_kind == 0)
-        tail = np.concatenate([g.tail, trans_tail, total + g.node_id[free], ri])
-        head = np.concatenate([g.head, trans_head, free, total + n + g.node_intersection[ri]])
-        time_s = np.concatenate([g.time_s, np.zeros(len(tail) - len(g.tail))])
-        order = np.argsort(tail * (total + 2 * n) + head)  # by (tail, head), unique
-        walk = terminal_walk(tail, head, time_s, order, total, n, start, goal)
+        csr = _search_csr(g.tail, g.head, g.time_s, *self.transitions, g.node_kind, g.node_id,
+                          g.node_intersection, n)  # fmt: skip
+        walk = csr_terminal_walk(*csr, total, n, start, goal)
         if walk is None:
             return None
         cell = np.searchsorted(g.node_start, walk, side="right") - 1
@@ -201,6 +183,96 @@ def _insertion_sort(order, primary, secondary, lo, hi):  # fmt: skip
             order[j + 1] = order[j]
             j -= 1
         order[j + 1] = item
+
+
+@njit(cache=True, nogil=True)
+def _transition_pairs(k, core_cell, core_node, core_neighbour, node_kind, node_id, node_off,
+                      id_range):  # fmt: skip
+    """``RunLayered.transitions`` compiled: the core entries grouped by location (kind, id, then
+    offset: a counting sort by kind and id), each entry (A, u, towards B) matched with every
+    entry (B, v, towards A) of its location, the (u, v) pairs sorted by (u, v), unique."""
+    n_entries, n_nodes = len(core_node), len(node_kind)
+    slot = np.empty(n_entries, dtype=np.int64)
+    for e in range(n_entries):
+        slot[e] = node_kind[core_node[e]] * id_range + node_id[core_node[e]]
+    bucket = np.zeros(2 * id_range + 1, dtype=np.int64)
+    for e in range(n_entries):
+        bucket[slot[e] + 1] += 1
+    bucket = np.cumsum(bucket)
+    fill = bucket.copy()
+    by_slot = np.empty(n_entries, dtype=np.int64)
+    for e in range(n_entries):
+        by_slot[fill[slot[e]]] = e
+        fill[slot[e]] += 1
+    pairs = [(0, 0)]  # a typed list; the first item is dropped
+    for x in range(n_entries):
+        e = by_slot[x]
+        a, b = core_cell[e], core_neighbour[e]
+        if b < 0 or b >= k or b == a:
+            continue
+        u = core_node[e]
+        for y in range(bucket[slot[e]], bucket[slot[e] + 1]):
+            f = by_slot[y]
+            v = core_node[f]
+            if core_cell[f] == b and core_neighbour[f] == a and node_off[v] == node_off[u]:
+                pairs.append((u, v))
+    tail = np.empty(len(pairs) - 1, dtype=np.int64)
+    head = np.empty(len(pairs) - 1, dtype=np.int64)
+    for p in range(1, len(pairs)):
+        tail[p - 1], head[p - 1] = pairs[p]
+    order = np.argsort(tail * n_nodes + head)
+    n_unique = 0
+    for j in range(len(order)):
+        q = order[j]
+        if j == 0 or tail[q] != tail[order[j - 1]] or head[q] != head[order[j - 1]]:
+            order[n_unique] = q
+            n_unique += 1
+    order = order[:n_unique]
+    return tail[order], head[order]
+
+
+@njit(cache=True, nogil=True)
+def _search_csr(piece_tail, piece_head, piece_time_s, trans_tail, trans_head, node_kind, node_id,
+                node_intersection, n):  # fmt: skip
+    """The CSR (time_s, heads, row pointers; rows by tail, each by head) of the one-query graph
+    of ``fastest_route``: the pieces, the transitions (zero cost), start terminal N + r -> RI
+    r's free state and each turn state of RI r -> goal terminal N + n + r (N nodes)."""
+    total = len(node_kind)
+    size = total + 2 * n
+    n_ri = 0
+    for u in range(total):
+        n_ri += node_kind[u] == 0
+    n_edges = len(piece_tail) + len(trans_tail) + 2 * n_ri
+    tail = np.empty(n_edges, dtype=np.int64)
+    head = np.empty(n_edges, dtype=np.int64)
+    time_s = np.zeros(n_edges, dtype=np.float64)
+    e = 0
+    for p in range(len(piece_tail)):
+        tail[e], head[e], time_s[e] = piece_tail[p], piece_head[p], piece_time_s[p]
+        e += 1
+    for p in range(len(trans_tail)):
+        tail[e], head[e] = trans_tail[p], trans_head[p]
+        e += 1
+    for u in range(total):
+        if node_kind[u] == 0:
+            if node_id[u] < n:  # a free state
+                tail[e], head[e] = total + node_id[u], u
+                e += 1
+            tail[e], head[e] = u, total + n + node_intersection[u]
+            e += 1
+    tail, head, time_s = tail[:e], head[:e], time_s[:e]
+    indptr = np.zeros(size + 1, dtype=np.int64)
+    for q in range(e):
+        indptr[tail[q] + 1] += 1
+    indptr = np.cumsum(indptr)
+    fill = indptr[:-1].copy()
+    order = np.empty(e, dtype=np.int64)
+    for q in range(e):
+        order[fill[tail[q]]] = q
+        fill[tail[q]] += 1
+    for row in range(size):  # (tail, head) pairs are unique
+        _insertion_sort(order, head, time_s, indptr[row], indptr[row + 1])
+    return time_s[order], head[order], indptr
 
 
 @njit(cache=True, nogil=True)
