@@ -235,12 +235,27 @@ def lookup_covered_fraction(
 ) -> float:
     """P_c of a trace sampled every bin length: ``trip.covered_fraction`` by table look-up;
     ``best_covered`` (S, n_bins) says whether some BS meets the requirement in a bin at a class."""
-    if len(trace) == 0:
+    return bins_covered_fraction(best_covered, trace_bins(trace, layout, speeds_mps), trace.dt_s)
+
+
+def trace_bins(
+    trace: TripTrace, layout: BinLayout, speeds_mps: Sequence[float]
+) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """The (speed class, bin) of each sample of a trace (the same at every point)."""
+    return speed_class(trace.speed_mps, speeds_mps), layout.bin_index(
+        trace.segment_id, trace.offset_m
+    )
+
+
+def bins_covered_fraction(
+    best_covered: NDArray[np.bool_],
+    bins: tuple[NDArray[np.int64], NDArray[np.int64]],
+    dt_s: NDArray[np.float64],
+) -> float:
+    """P_c of samples at ``bins`` (``trace_bins``) lasting ``dt_s``, as trip.covered_fraction."""
+    if len(dt_s) == 0:
         return 1.0
-    covered = best_covered[
-        speed_class(trace.speed_mps, speeds_mps), layout.bin_index(trace.segment_id, trace.offset_m)
-    ]
-    return 1.0 - float(np.dot(~covered, trace.dt_s) / trace.dt_s.sum())  # as trip.covered_fraction
+    return 1.0 - float(np.dot(~best_covered[bins], dt_s) / dt_s.sum())
 
 
 @dataclass(frozen=True, eq=False)
@@ -506,29 +521,36 @@ def _run_trial(setup: _Setup, index: int) -> _TrialOutcome:
         np.zeros(shape, np.int64),
         default_max_cc_segments(road_graph, trial.start, trial.goal),
     )
-    road: dict[str, tuple[RoadPath, TripTrace, float] | None] = {}  # cell-independent, once
+    road: dict[str, RoadPath | None] = {}  # the cell-independent routes, once
+    # Per distinct route (many repeat over the points): its Remark 3 duration, the (class,
+    # bin) and duration of its trace's samples (the points share one BinLayout: ``prepare``).
+    driven: dict[tuple[int, ...], tuple[float, tuple, NDArray[np.float64]]] = {}
     for p, point in enumerate(computed):
         snapshot = point.snapshot(trial, road_graph)
         for a, algorithm in enumerate(ALGORITHMS):
             if algorithm in road:
-                driven = road[algorithm]
+                path = road[algorithm]
             elif REGISTRY[algorithm].is_cc and not _ends_in_cells(snapshot, trial):
                 continue  # no route: not found, P_c 0
             else:
                 path = point.route(snapshot, trial, algorithm)
-                driven = path and (
-                    path,
-                    drive(network, path.segment_ids, trial.esm_speeds_mps, setup.bin_length_m),
-                    remark3_duration_s(network, path.segment_ids, trial.esm_speeds_mps),
-                )
                 if algorithm in ROAD_ALGORITHMS:
-                    road[algorithm] = driven
-            if driven is not None:
-                path, trace, duration_s = driven
-                outcome.found[p, a] = True
-                outcome.duration_s[p, a] = duration_s
-                outcome.covered_fraction[p, a] = point.covered_fraction(trace)
-                outcome.segments[p, a] = len(path.segment_ids)
+                    road[algorithm] = path
+            if path is None:
+                continue
+            segments = path.segment_ids
+            if segments not in driven:
+                trace = drive(network, segments, trial.esm_speeds_mps, setup.bin_length_m)
+                driven[segments] = (
+                    remark3_duration_s(network, segments, trial.esm_speeds_mps),
+                    trace_bins(trace, point.builder.layout, point.speeds_mps),
+                    trace.dt_s,
+                )
+            duration_s, bins, dt_s = driven[segments]
+            outcome.found[p, a] = True
+            outcome.duration_s[p, a] = duration_s
+            outcome.covered_fraction[p, a] = bins_covered_fraction(point.best_covered, bins, dt_s)
+            outcome.segments[p, a] = len(segments)
     return outcome
 
 
