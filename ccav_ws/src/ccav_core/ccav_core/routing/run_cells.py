@@ -26,7 +26,7 @@ from ccav_core.model.road_path import RoadPath
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.routing.cell_graph import (
     CellGraphArrays,
-    cc_drivable_segments,
+    _reached_from,
     check_cell_ids,
     csr_terminal_walk,
     road_path_of_pieces,
@@ -80,15 +80,21 @@ class RunLayered:
 
     @cached_property
     def segment_cc_drivable(self) -> NDArray[np.bool_]:
-        """``LayeredCells.segment_cc_drivable`` of the same cells."""
+        """``LayeredCells.segment_cc_drivable`` of the same cells (``cc_drivable_segments``,
+        compiled)."""
         g = self.graphs
-        tail, head = self.transitions
-        at_point = g.node_kind[tail] == 1
-        pieces = {"segment": g.seg, "tail": g.tail, "head": g.head}
-        pieces |= {"start_m": g.start_m, "end_m": g.end_m}
-        return cc_drivable_segments(
-            self.network, pieces, g.node_kind == 1, tail[at_point], head[at_point]
+        drivable = _cc_drivable(
+            g.seg,
+            g.tail,
+            g.head,
+            g.start_m,
+            g.end_m,
+            g.node_kind,
+            *self.transitions,
+            self.network.segment_length_m,
         )
+        drivable.flags.writeable = False
+        return drivable
 
     def starts_in_cells(self, intersection_id: int) -> bool:
         """Whether some cell holds the RI's free state (``LayeredCells.cells_at``)."""
@@ -273,6 +279,70 @@ def _search_csr(piece_tail, piece_head, piece_time_s, trans_tail, trans_head, no
     for row in range(size):  # (tail, head) pairs are unique
         _insertion_sort(order, head, time_s, indptr[row], indptr[row + 1])
     return time_s[order], head[order], indptr
+
+
+@njit(cache=True, nogil=True)
+def _cc_drivable(seg, tail, head, start_m, end_m, node_kind, trans_tail, trans_head,
+                 length_m):  # fmt: skip
+    """``cc_drivable_segments`` as one compiled call: pieces on one node copy per segment for
+    an RI node (a point is its own copy), the transitions between points, the copies reached
+    from the pieces starting their segment; a segment is drivable where a reached piece ends
+    it."""
+    n_nodes, n_pieces, n_trans = len(node_kind), len(seg), len(trans_tail)
+    # The pieces by segment (a counting sort), each RI node's copy on a segment numbered as met.
+    by_seg = np.zeros(len(length_m) + 1, dtype=np.int64)
+    for q in range(n_pieces):
+        by_seg[seg[q] + 1] += 1
+    by_seg = np.cumsum(by_seg)
+    fill = by_seg[:-1].copy()
+    pieces = np.empty(n_pieces, dtype=np.int64)
+    for q in range(n_pieces):
+        pieces[fill[seg[q]]] = q
+        fill[seg[q]] += 1
+    edge_tail = np.empty(n_pieces + n_trans, dtype=np.int64)
+    edge_head = np.empty(n_pieces + n_trans, dtype=np.int64)
+    copy_node = np.empty(2 * n_pieces, dtype=np.int64)  # the RI nodes met on this segment
+    n_vertices = n_nodes
+    for s in range(len(length_m)):
+        met = 0
+        for x in range(by_seg[s], by_seg[s + 1]):
+            q = pieces[x]
+            for end, node in enumerate((tail[q], head[q])):
+                vertex = node
+                if node_kind[node] == 0:
+                    found = -1
+                    for y in range(met):
+                        if copy_node[y] == node:
+                            found = y
+                    if found < 0:
+                        copy_node[met] = node
+                        found = met
+                        met += 1
+                    vertex = n_vertices + found
+                if end == 0:
+                    edge_tail[q] = vertex
+                else:
+                    edge_head[q] = vertex
+        n_vertices += met
+    n_edges = n_pieces
+    for t in range(n_trans):
+        if node_kind[trans_tail[t]] == 1:  # a transition at a point
+            edge_tail[n_edges], edge_head[n_edges] = trans_tail[t], trans_head[t]
+            n_edges += 1
+    sources = np.empty(n_pieces, dtype=np.int64)
+    n_sources = 0
+    for q in range(n_pieces):
+        if start_m[q] <= END_TOLERANCE_M:
+            sources[n_sources] = edge_tail[q]
+            n_sources += 1
+    reached = _reached_from(
+        n_vertices, edge_tail[:n_edges], edge_head[:n_edges], sources[:n_sources]
+    )
+    drivable = np.zeros(len(length_m), dtype=np.bool_)
+    for q in range(n_pieces):
+        if end_m[q] >= length_m[seg[q]] - END_TOLERANCE_M and reached[edge_head[q]]:
+            drivable[seg[q]] = True
+    return drivable
 
 
 @njit(cache=True, nogil=True)
