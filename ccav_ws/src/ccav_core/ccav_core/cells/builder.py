@@ -128,9 +128,23 @@ class CellBuilder:
         the runs, one copy of the RIs per BS and the BS nodes; a run touching its segment's
         start (end) RI is adjacent to that RI's copy, a run holding an anchor bin of its BS to
         the BS node."""
+        rows, cols = self._run_edges(runs)
+        return _run_membership(
+            rows, cols, runs.bs.astype(np.int64), self.n_bs, self.layout.network.n_intersections
+        )
+
+    def linked_runs(self, runs: CoveredRuns) -> NDArray[np.bool_]:
+        """Whether each run has an edge in ``membership``'s run graph (it touches an RI of
+        its segment or holds an anchor bin of its BS): the others lie in no cell."""
+        linked = np.zeros(len(runs.bs), dtype=bool)
+        linked[self._run_edges(runs)[0]] = True
+        return linked
+
+    def _run_edges(self, runs: CoveredRuns) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """The edges (run, RI copy or BS node) of ``membership``'s run graph."""
         layout, net = self.layout, self.layout.network
         anchor_bs, anchor_bins = self._anchor_columns
-        return _run_membership(
+        return _run_graph_edges(
             runs.bs.astype(np.int64),
             runs.first.astype(np.int64),
             runs.last.astype(np.int64),
@@ -343,7 +357,7 @@ def _core_node_columns(bs, first, last, member_ris, bin_segment, segment_bin_off
 
 
 @njit(cache=True, nogil=True)
-def _run_membership(
+def _run_graph_edges(
     bs: NDArray[np.int64],
     first: NDArray[np.int64],
     last: NDArray[np.int64],
@@ -356,11 +370,11 @@ def _run_membership(
     n_bins: int,
     k_bs: int,
     n_ri: int,
-) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
-    """``CellBuilder.membership`` compiled (one call per ESM and sweep point): the run graph's
-    edges (run - its segment's start / end RI's copy of its BS when the run touches that end;
-    the run holding an anchor bin of its BS - the BS node; runs sorted by (BS, first bin)),
-    its components, and the runs and RI copies in the component of their BS's node."""
+) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """The run graph's edges (compiled: one graph per ESM and sweep point): run - its
+    segment's start / end RI's copy of its BS (node R + BS * n + RI) when the run touches that
+    end; the run holding an anchor bin of its BS - the BS node (R + K * n + BS). Runs sorted by
+    (BS, first bin), none overlapping another of its BS."""
     n_runs = len(bs)
     ri_base, bs_base = n_runs, n_runs + k_bs * n_ri
     rows = np.empty(2 * n_runs + len(anchor_bs), dtype=np.int64)
@@ -387,7 +401,17 @@ def _run_membership(
         if holder >= 0 and bs[holder] == anchor_bs[a] and last[holder] >= anchor_bins[a]:
             rows[n_edges], cols[n_edges] = holder, bs_base + anchor_bs[a]
             n_edges += 1
-    labels = _component_labels(bs_base + k_bs, rows[:n_edges], cols[:n_edges])
+    return rows[:n_edges], cols[:n_edges]
+
+
+@njit(cache=True, nogil=True)
+def _run_membership(
+    rows: NDArray[np.int64], cols: NDArray[np.int64], bs: NDArray[np.int64], k_bs: int, n_ri: int
+) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """The runs and RI copies in the component of their BS's node (``_run_graph_edges``)."""
+    n_runs = len(bs)
+    ri_base, bs_base = n_runs, n_runs + k_bs * n_ri
+    labels = _component_labels(bs_base + k_bs, rows, cols)
     member_runs = np.empty(n_runs, dtype=np.bool_)
     for r in range(n_runs):
         member_runs[r] = labels[r] == labels[bs_base + bs[r]]

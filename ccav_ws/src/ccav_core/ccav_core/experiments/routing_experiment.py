@@ -279,9 +279,15 @@ class PointModel:
 
     @cached_property
     def class_runs(self) -> tuple[CoveredRuns, NDArray[np.int64]]:
-        """The covered runs of every speed class's mask (``CellBuilder.covered_runs``), merged
-        and sorted by (BS, first bin, class), and the class of each run."""
-        found = [self.builder.covered_runs(table) for table in self.covered]
+        """The covered runs of every speed class's mask (``CellBuilder.covered_runs``) that can
+        lie in a cell (``CellBuilder.linked_runs``: a run touching no RI and holding no anchor
+        bin is in none, whatever the ESM), merged and sorted by (BS, first bin, class), and the
+        class of each run."""
+        found = []
+        for table in self.covered:
+            runs = self.builder.covered_runs(table)
+            linked = self.builder.linked_runs(runs)
+            found.append(CoveredRuns(runs.bs[linked], runs.first[linked], runs.last[linked]))
         classes = np.repeat(np.arange(len(found)), [len(r.bs) for r in found])
         bs, first, last = (
             np.concatenate([getattr(r, f.name) for r in found])
@@ -291,9 +297,9 @@ class PointModel:
         return CoveredRuns(bs[order], first[order], last[order]), classes[order]
 
     def runs(self, esm_speeds_mps: NDArray[np.float64]) -> CoveredRuns:
-        """The covered runs at an ESM: each segment's bins judged at its ESM speed, i.e. the
-        covered runs of each segment's row of its ESM speed class (runs never cross a
-        segment), selected from ``class_runs`` (no per-bin work)."""
+        """The covered runs at an ESM that can lie in a cell: each segment's bins judged at its
+        ESM speed, i.e. the covered runs of each segment's row of its ESM speed class (runs
+        never cross a segment), selected from ``class_runs`` (no per-bin work)."""
         segment, classes, table = self._run_table
         return CoveredRuns(
             *_runs_of_classes(segment, classes, table, speed_class(esm_speeds_mps, self.speeds_mps))
