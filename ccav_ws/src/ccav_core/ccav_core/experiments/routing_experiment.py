@@ -20,7 +20,8 @@ cdf_coverage); a gamma sweep on the scenario's BSs (Fig. coverage_snr) and a BS-
 first ``sweep_trials`` trials (FULL: all 10,000). The BS-count lattices follow the scenario's
 channel reuse (``Scenario.lattice_channels``). Shortest Time and Greedy w/o CC do not look at
 the cells, so their routes are computed once per trial and only their P_c is evaluated per
-point; the trial's RoadGraph is shared by its points. Two-Layer answers the trial's one query
+point; every distinct route of a trial is driven once (its duration, the bins of its samples);
+the trial's RoadGraph is shared by its points. Two-Layer answers the trial's one query
 by one search on the cell-layered expansion (``RunLayered.fastest_route``, the route of
 ``cell_graph.fastest_cc_route``: the scheme's optimum, tested equal), run only when both ends
 of the query lie in some cell. ``scripts/bench_experiment.py`` measures the cost per
