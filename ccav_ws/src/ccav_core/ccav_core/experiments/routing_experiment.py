@@ -20,7 +20,8 @@ cdf_coverage); a gamma sweep on the scenario's BSs (Fig. coverage_snr) and a BS-
 first ``sweep_trials`` trials (FULL: all 10,000). The BS-count lattices follow the scenario's
 channel reuse (``Scenario.lattice_channels``). Shortest Time and Greedy w/o CC do not look at
 the cells, so their routes are computed once per trial and only their P_c is evaluated per
-point; the trial's RoadGraph is shared by its points. Two-Layer answers the trial's one query
+point; every distinct route of a trial is driven once (its duration, the bins of its samples);
+the trial's RoadGraph is shared by its points. Two-Layer answers the trial's one query
 by one search on the cell-layered expansion (``RunLayered.fastest_route``, the route of
 ``cell_graph.fastest_cc_route``: the scheme's optimum, tested equal), run only when both ends
 of the query lie in some cell. ``scripts/bench_experiment.py`` measures the cost per
@@ -51,6 +52,7 @@ from functools import cached_property
 from importlib import resources
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 from tqdm import tqdm
 
@@ -234,12 +236,27 @@ def lookup_covered_fraction(
 ) -> float:
     """P_c of a trace sampled every bin length: ``trip.covered_fraction`` by table look-up;
     ``best_covered`` (S, n_bins) says whether some BS meets the requirement in a bin at a class."""
-    if len(trace) == 0:
+    return bins_covered_fraction(best_covered, trace_bins(trace, layout, speeds_mps), trace.dt_s)
+
+
+def trace_bins(
+    trace: TripTrace, layout: BinLayout, speeds_mps: Sequence[float]
+) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """The (speed class, bin) of each sample of a trace (the same at every point)."""
+    return speed_class(trace.speed_mps, speeds_mps), layout.bin_index(
+        trace.segment_id, trace.offset_m
+    )
+
+
+def bins_covered_fraction(
+    best_covered: NDArray[np.bool_],
+    bins: tuple[NDArray[np.int64], NDArray[np.int64]],
+    dt_s: NDArray[np.float64],
+) -> float:
+    """P_c of samples at ``bins`` (``trace_bins``) lasting ``dt_s``, as trip.covered_fraction."""
+    if len(dt_s) == 0:
         return 1.0
-    covered = best_covered[
-        speed_class(trace.speed_mps, speeds_mps), layout.bin_index(trace.segment_id, trace.offset_m)
-    ]
-    return 1.0 - float(np.dot(~covered, trace.dt_s) / trace.dt_s.sum())  # as trip.covered_fraction
+    return 1.0 - float(np.dot(~best_covered[bins], dt_s) / dt_s.sum())
 
 
 @dataclass(frozen=True, eq=False)
@@ -263,9 +280,15 @@ class PointModel:
 
     @cached_property
     def class_runs(self) -> tuple[CoveredRuns, NDArray[np.int64]]:
-        """The covered runs of every speed class's mask (``CellBuilder.covered_runs``), merged
-        and sorted by (BS, first bin, class), and the class of each run."""
-        found = [self.builder.covered_runs(table) for table in self.covered]
+        """The covered runs of every speed class's mask (``CellBuilder.covered_runs``) that can
+        lie in a cell (``CellBuilder.linked_runs``: a run touching no RI and holding no anchor
+        bin is in none, whatever the ESM), merged and sorted by (BS, first bin, class), and the
+        class of each run."""
+        found = []
+        for table in self.covered:
+            runs = self.builder.covered_runs(table)
+            linked = self.builder.linked_runs(runs)
+            found.append(CoveredRuns(runs.bs[linked], runs.first[linked], runs.last[linked]))
         classes = np.repeat(np.arange(len(found)), [len(r.bs) for r in found])
         bs, first, last = (
             np.concatenate([getattr(r, f.name) for r in found])
@@ -275,12 +298,13 @@ class PointModel:
         return CoveredRuns(bs[order], first[order], last[order]), classes[order]
 
     def runs(self, esm_speeds_mps: NDArray[np.float64]) -> CoveredRuns:
-        """The covered runs at an ESM: each segment's bins judged at its ESM speed, i.e. the
-        covered runs of each segment's row of its ESM speed class (runs never cross a
-        segment), selected from ``class_runs`` (no per-bin work)."""
+        """The covered runs at an ESM that can lie in a cell: each segment's bins judged at its
+        ESM speed, i.e. the covered runs of each segment's row of its ESM speed class (runs
+        never cross a segment), selected from ``class_runs`` (no per-bin work)."""
         segment, classes, table = self._run_table
-        bs, first, last = table[:, speed_class(esm_speeds_mps, self.speeds_mps)[segment] == classes]
-        return CoveredRuns(bs, first, last)
+        return CoveredRuns(
+            *_runs_of_classes(segment, classes, table, speed_class(esm_speeds_mps, self.speeds_mps))
+        )
 
     @cached_property
     def _run_table(self) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]:
@@ -316,6 +340,25 @@ class PointModel:
         return lookup_covered_fraction(
             trace, self.builder.layout, self.best_covered, self.speeds_mps
         )
+
+
+@njit(cache=True, nogil=True)
+def _runs_of_classes(
+    run_segment: NDArray[np.int64],
+    run_class: NDArray[np.int64],
+    table: NDArray[np.int64],
+    segment_class: NDArray[np.int64],
+) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]:
+    """The columns of ``table`` (3, R) whose run is of its segment's class, in order (compiled:
+    one selection per ESM and point)."""
+    keep = np.empty(len(run_segment), dtype=np.int64)
+    n_kept = 0
+    for r in range(len(run_segment)):
+        if run_class[r] == segment_class[run_segment[r]]:
+            keep[n_kept] = r
+            n_kept += 1
+    kept = keep[:n_kept]
+    return table[0][kept], table[1][kept], table[2][kept]
 
 
 class _OneQueryMapRouting(MapRouting):
@@ -485,29 +528,36 @@ def _run_trial(setup: _Setup, index: int) -> _TrialOutcome:
         np.zeros(shape, np.int64),
         default_max_cc_segments(road_graph, trial.start, trial.goal),
     )
-    road: dict[str, tuple[RoadPath, TripTrace, float] | None] = {}  # cell-independent, once
+    road: dict[str, RoadPath | None] = {}  # the cell-independent routes, once
+    # Per distinct route (many repeat over the points): its Remark 3 duration, the (class,
+    # bin) and duration of its trace's samples (the points share one BinLayout: ``prepare``).
+    driven: dict[tuple[int, ...], tuple[float, tuple, NDArray[np.float64]]] = {}
     for p, point in enumerate(computed):
         snapshot = point.snapshot(trial, road_graph)
         for a, algorithm in enumerate(ALGORITHMS):
             if algorithm in road:
-                driven = road[algorithm]
+                path = road[algorithm]
             elif REGISTRY[algorithm].is_cc and not _ends_in_cells(snapshot, trial):
                 continue  # no route: not found, P_c 0
             else:
                 path = point.route(snapshot, trial, algorithm)
-                driven = path and (
-                    path,
-                    drive(network, path.segment_ids, trial.esm_speeds_mps, setup.bin_length_m),
-                    remark3_duration_s(network, path.segment_ids, trial.esm_speeds_mps),
-                )
                 if algorithm in ROAD_ALGORITHMS:
-                    road[algorithm] = driven
-            if driven is not None:
-                path, trace, duration_s = driven
-                outcome.found[p, a] = True
-                outcome.duration_s[p, a] = duration_s
-                outcome.covered_fraction[p, a] = point.covered_fraction(trace)
-                outcome.segments[p, a] = len(path.segment_ids)
+                    road[algorithm] = path
+            if path is None:
+                continue
+            segments = path.segment_ids
+            if segments not in driven:
+                trace = drive(network, segments, trial.esm_speeds_mps, setup.bin_length_m)
+                driven[segments] = (
+                    remark3_duration_s(network, segments, trial.esm_speeds_mps),
+                    trace_bins(trace, point.builder.layout, point.speeds_mps),
+                    trace.dt_s,
+                )
+            duration_s, bins, dt_s = driven[segments]
+            outcome.found[p, a] = True
+            outcome.duration_s[p, a] = duration_s
+            outcome.covered_fraction[p, a] = bins_covered_fraction(point.best_covered, bins, dt_s)
+            outcome.segments[p, a] = len(segments)
     return outcome
 
 
