@@ -109,3 +109,29 @@ def test_incremental_updates_equal_a_rebuild_and_stay_exact(seed, changes):
         rebuilt = build_snapshot(network, esm, [disc_cell_map(network, bs_xy, radius)])
         _assert_same_index(snapshot, rebuilt)
         assert_oracle(snapshot, queries)
+
+
+def test_a_degraded_small_overlay_is_built_afresh():
+    """Moved cells get derived potentials and changed edges can deactivate potentials; a small
+    overlay is rebuilt before half of its rows are derived or half its potentials inactive,
+    and it stays exact."""
+    from ccav_core.routing.overlay import needs_rebuild
+
+    rng = np.random.default_rng(5)
+    network = manhattan_grid(avenues=7, streets=8, block_length_m=150.0, block_width_m=100.0)
+    bs_xy = rng.uniform((0, 0), (900, 700), size=(7, 2))
+    radius = rng.uniform(150.0, 260.0, 7)
+    esm = rng.choice([10.0, 20.0, 30.0], network.n_segments)
+    snapshot = build_snapshot(network, esm, [disc_cell_map(network, bs_xy, radius)])
+    queries = rng.integers(0, network.n_intersections, size=(25, 2)).tolist()
+    derived = 0
+    for step in range(12):
+        bs_xy[step % 7] += rng.uniform(-80, 80, 2)
+        snapshot = update_snapshot(snapshot, cell_maps=[disc_cell_map(network, bs_xy, radius)])
+        overlay = snapshot.maps[0].index.overlay
+        derived = max(derived, overlay.derived_rows)
+        assert not needs_rebuild(overlay), step
+        assert 2 * overlay.derived_rows <= overlay.live_rows
+        assert 2 * overlay.active.sum() >= len(overlay.active)
+        assert_oracle(snapshot, queries)
+    assert derived > 0  # cells moved, and rows got derived potentials

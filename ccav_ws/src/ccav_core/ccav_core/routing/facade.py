@@ -4,8 +4,9 @@ A ``RoutingSnapshot`` is immutable: the road network, the ESM speeds and their r
 the cell maps of several gammas with everything precomputed for them (``LayeredCells`` and the
 two-layer tables). Build it once per cell-map / ESM update (``build_snapshot``;
 ``update_snapshot`` recomputes only what changed) and answer any number of ``route`` calls on
-it (``route_many``: a batch, as columns, the two-layer queries in one compiled pass). A request for gamma uses the map of the smallest available gamma_map >= gamma
-(conservative); above every map is GAMMA_UNAVAILABLE. Remark 1: with
+it (``route_many``: a batch, as columns, the two-layer queries in one compiled pass). A
+request for gamma uses the map of the smallest available gamma_map >= gamma (conservative);
+above every map is GAMMA_UNAVAILABLE. Remark 1: with
 ``allow_gamma_relaxation`` a CC algorithm that finds no route retries on the next lower maps.
 ``route`` never raises for a bad request; it answers a status. A query without a route is
 UNREACHABLE when no trip at all joins start to goal on the road network (drivable segments,

@@ -15,7 +15,12 @@ pi = d(., L) (to landmark L) and -d(L, .) (from L), the landmarks picked farthes
 heuristic is the largest bound over the active potentials. A potential only needs to be
 feasible (w - pi(u) + pi(v) >= 0 on every edge) for the search to be exact. After an update,
 a potential stays active if it is still feasible on every changed edge (coverage losses and
-slower ESM keep it so), else it is deactivated until the next full build.
+slower ESM keep it so), else it is deactivated until the next full build. A moved cell's new
+rows get derived potentials, feasible but weaker than a landmark's distances (the search then
+settles more rows), and a deactivated potential no longer guides it (after ~100 live map updates
+on Manhattan, every potential was inactive: 4x the time per query). So a small overlay whose
+derived rows pass half of its live rows, or with half of its potentials inactive, is built
+afresh (``needs_rebuild``).
 """
 
 from __future__ import annotations
@@ -42,6 +47,8 @@ N_LANDMARKS = 16  # landmarks, each giving a "to" and a "from" potential
 POOL_SLACK = 0.25  # spare share of a pool for the blocks and rows of later updates ...
 POOL_MARGIN = 1024  # ... plus this many edges or rows
 FEASIBLE_TOLERANCE = 1e-9  # relative: a reduced cost above -this (1 + |pi|) is feasible
+REBUILD_MAX_ROWS = 10_000  # overlays up to this many live rows are rebuilt when degraded (~10 ms
+# per 1,000 rows on Manhattan); larger ones keep their derived potentials until a full build
 
 
 class EdgePool:
@@ -115,6 +122,12 @@ class Overlay:
     rows: RowPool
     n: int
     active: NDArray[np.bool_]  # (K,) potentials still feasible
+    derived_rows: int = 0  # rows given derived potentials since the landmarks were chosen
+
+    @property
+    def live_rows(self) -> int:
+        """Rows of the current cells (the others are dead)."""
+        return int(self.row_count.sum())
 
     @property
     def potential_s(self) -> NDArray[np.float64]:
@@ -360,7 +373,25 @@ def update_overlay(
         row_start[cell_rows] = cursor + np.searchsorted(tail_c, cell_rows)
         row_end[cell_rows] = cursor + np.searchsorted(tail_c, cell_rows, side="right")
         cursor += len(tail_c)
-    return Overlay(row_first, row_count, row_start, row_end, edges, rows, n, active)
+    return Overlay(
+        row_first,
+        row_count,
+        row_start,
+        row_end,
+        edges,
+        rows,
+        n,
+        active,
+        previous.derived_rows + fresh,
+    )
+
+
+def needs_rebuild(overlay: Overlay) -> bool:
+    """Whether an updated overlay is small enough and degraded enough to be built afresh: more
+    than half of its live rows with derived potentials, or half of the potentials inactive."""
+    live = overlay.live_rows
+    degraded = 2 * overlay.derived_rows > live or 2 * overlay.active.sum() < len(overlay.active)
+    return live <= REBUILD_MAX_ROWS and bool(degraded)
 
 
 def _larger_rows(rows: RowPool, n: int, extra: int) -> RowPool:

@@ -42,7 +42,7 @@ from scipy.sparse.csgraph import dijkstra
 from ccav_core.model.road_path import RoadPath
 from ccav_core.routing.algorithm import RouteQuery, Solution
 from ccav_core.routing.cell_graph import CellGraph, Chunked, LayeredCells, Leg
-from ccav_core.routing.overlay import Overlay, build_overlay, update_overlay
+from ccav_core.routing.overlay import Overlay, build_overlay, needs_rebuild, update_overlay
 from ccav_core.routing.two_layer_batch import FlatTables, TablePool
 from ccav_core.routing.two_layer_batch import warm_up as batch_warm_up
 
@@ -327,6 +327,8 @@ def build_two_layer(layered: LayeredCells, previous: TwoLayerIndex | None = None
         overlay = update_overlay(
             previous.overlay, previous.tables, layered, tables, update.rebuilt, update.affected
         )
+        if needs_rebuild(overlay):  # landmarks chosen afresh (overlay module docstring)
+            overlay = build_overlay(layered, tables)
         pool = previous.table_pool
     return TwoLayerIndex(layered, tables, overlay, pool)
 
