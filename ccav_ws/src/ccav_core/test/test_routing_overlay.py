@@ -46,8 +46,9 @@ def test_landmark_search_is_the_oracle_optimum(case):
     assert_oracle(build_snapshot(network, esm, [cells]), queries)
 
 
-@pytest.mark.parametrize("net,keep", [("city", None), ("tools/game/DRT/osm.net.xml", 0.7)])
-def test_landmark_search_on_turn_restricted_networks(net, keep, tmp_path):
+def osm_case(net: str, keep: float | None, tmp_path):
+    """The model snapshot (gammas 40 and 55) of a SUMO network with 9 BSs and a random ESM, a
+    random share ``keep`` of its moves allowed (None: its own rules), and the RIs in its cells."""
     from ccav_core.model.scenario import load_scenario
     from ccav_core.offline import model_snapshot
 
@@ -66,6 +67,12 @@ def test_landmark_search_on_turn_restricted_networks(net, keep, tmp_path):
             [np.fromiter(c.intersections, np.int64) for c in snapshot.maps[0].cell_map.cells]
         )
     )
+    return snapshot, covered
+
+
+@pytest.mark.parametrize("net,keep", [("city", None), ("tools/game/DRT/osm.net.xml", 0.7)])
+def test_landmark_search_on_turn_restricted_networks(net, keep, tmp_path):
+    snapshot, covered = osm_case(net, keep, tmp_path)
     queries = np.random.default_rng(5).choice(covered, size=(60, 2)).tolist()
     assert assert_oracle(snapshot, queries) >= 5
 

@@ -3,12 +3,11 @@ what ``route`` answers, field for field: on random grids, on turn-restricted OSM
 after incremental updates (patched query index, tables appended to the pool) and when the
 table pool grows; older snapshots keep answering on the arrays they were given."""
 
-import dataclasses
-
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
-from test_routing_turns import restricted, restricted_cases, sumo_file
+from test_routing_overlay import osm_case
+from test_routing_turns import restricted_cases
 from test_routing_two_layer import cases
 
 from ccav_core.cells.disc_cells import disc_cell_map
@@ -51,24 +50,7 @@ def test_many_routes_equal_single_routes_with_move_restrictions(case):
 
 @pytest.mark.parametrize("net,keep", [("city", None), ("tools/game/DRT/osm.net.xml", 0.7)])
 def test_many_routes_on_osm_networks(net, keep, tmp_path):
-    from ccav_core.model.scenario import load_scenario
-    from ccav_core.offline import model_snapshot
-
-    file = tmp_path / "scenario.yaml"
-    file.write_text(
-        f"network: {{kind: sumo, path: '{sumo_file(net)}'}}\n"
-        "base_stations: {count: 9}\nesm: {kind: random}\n"
-    )
-    scenario = load_scenario(str(file))
-    if keep is not None:
-        network = restricted(scenario.network, np.random.default_rng(3), keep=keep, keep_u_turn=0.2)
-        scenario = dataclasses.replace(scenario, network=network)
-    snapshot = model_snapshot(scenario, [40.0, 55.0])
-    covered = np.unique(
-        np.concatenate(
-            [np.fromiter(c.intersections, np.int64) for c in snapshot.maps[0].cell_map.cells]
-        )
-    )
+    snapshot, covered = osm_case(net, keep, tmp_path)
     rng = np.random.default_rng(7)
     pairs = rng.choice(covered, size=(1000, 2)).tolist()
     pairs += rng.integers(0, snapshot.network.n_intersections, size=(100, 2)).tolist()
