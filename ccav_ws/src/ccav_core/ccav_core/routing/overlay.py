@@ -25,6 +25,7 @@ afresh (``needs_rebuild``).
 
 from __future__ import annotations
 
+import os
 import threading
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -47,6 +48,7 @@ N_LANDMARKS = 16  # landmarks, each giving a "to" and a "from" potential
 POOL_SLACK = 0.25  # spare share of a pool for the blocks and rows of later updates ...
 POOL_MARGIN = 1024  # ... plus this many edges or rows
 FEASIBLE_TOLERANCE = 1e-9  # relative: a reduced cost above -this (1 + |pi|) is feasible
+SEARCH_THREADS = max(1, min(4, len(os.sched_getaffinity(0))))  # a batch's parallel searches
 REBUILD_MAX_ROWS = 10_000  # overlays up to this many live rows are rebuilt when degraded (~10 ms
 # per 1,000 rows on Manhattan); larger ones keep their derived potentials until a full build
 
@@ -71,6 +73,25 @@ class EdgePool:
             return start
 
 
+class SearchScratch:
+    """A search's per-row scratch arrays (made on first use) and its epochs; one search at a
+    time holds ``lock``."""
+
+    def __init__(self, n_rows: int) -> None:
+        self.lock = threading.Lock()
+        self._n_rows, self._arrays, self._epoch = n_rows, (), 0
+
+    def next_epoch(self, count: int = 1) -> tuple[tuple, int]:
+        """The scratch arrays and the first of ``count`` fresh epochs, one per search (call
+        under ``lock``)."""
+        if not self._arrays:
+            self._arrays = scratch_arrays(self._n_rows)
+        if self._epoch + count >= 2**31 - 1:
+            self._arrays[3][:], self._arrays[6][:], self._epoch = 0, 0, 0
+        self._epoch += count
+        return self._arrays, self._epoch - count + 1
+
+
 class RowPool:
     """Append-only per-row arrays (cell, row in the cell, potentials: (rows, K), a row's K
     values side by side for the search) shared like EdgePool."""
@@ -80,21 +101,9 @@ class RowPool:
         # (K,) above every value of each potential: the value of rows that cannot reach it
         self.top_s = 2 * np.maximum(np.abs(potential_s).max(axis=0, initial=0.0), 1.0)
         self.lock = threading.Lock()
-        # The search's per-row scratch arrays (made on first use), shared by every overlay on
-        # this pool: a search holds ``search_lock``.
-        self.search_lock = threading.Lock()
-        self._scratch: tuple = ()
-        self._epoch = 0
-
-    def next_epoch(self, count: int = 1) -> tuple[tuple, int]:
-        """The scratch arrays and the first of ``count`` fresh epochs, one per search (call
-        under ``search_lock``)."""
-        if not self._scratch:
-            self._scratch = scratch_arrays(len(self.cell))
-        if self._epoch + count >= 2**31 - 1:
-            self._scratch[3][:], self._scratch[6][:], self._epoch = 0, 0, 0
-        self._epoch += count
-        return self._scratch, self._epoch - count + 1
+        # Scratch for searches on every overlay of this pool, one set per concurrent search:
+        # single searches take the first, a batch's parallel searches one each.
+        self.scratches = tuple(SearchScratch(len(cell)) for _ in range(SEARCH_THREADS))
 
     def reserve(self, count: int) -> int | None:
         """First of ``count`` new rows (the caller fills them), None when they do not fit."""
@@ -182,8 +191,9 @@ class Overlay:
         # Unreachable ends (inf) need no filtering: the search never starts or ends at them.
         potential = self.rows.potential_s
         const = goal_constants(potential, dst, dst_s)
-        with self.rows.search_lock:
-            scratch, epoch = self.rows.next_epoch()
+        search = self.rows.scratches[0]
+        with search.lock:
+            scratch, epoch = search.next_epoch()
             _, j, rows = alt_search(
                 self.row_start,
                 self.row_end,

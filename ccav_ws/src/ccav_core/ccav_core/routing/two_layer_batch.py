@@ -19,6 +19,7 @@ from __future__ import annotations
 import threading
 import weakref
 from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -28,7 +29,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ccav_core.routing.alt_search import alt_search
 from ccav_core.routing.cell_graph import _walk
-from ccav_core.routing.overlay import goal_constants
+from ccav_core.routing.overlay import SEARCH_THREADS, goal_constants
 
 if TYPE_CHECKING:
     from ccav_core.routing.two_layer import CellTable, TwoLayerIndex
@@ -36,6 +37,8 @@ if TYPE_CHECKING:
 POOL_SLACK = 0.25  # spare share of a grown pool ...
 POOL_MARGIN = 1 << 16  # ... plus this many values
 ROUTED, NOT_FOUND, PER_QUERY = 0, 1, 2  # the kernel's outcome of a query
+MIN_CHUNK = 128  # queries per thread of a batch, at least
+_THREADS = ThreadPoolExecutor(max(1, SEARCH_THREADS - 1), thread_name_prefix="route_many")
 
 
 @dataclass(frozen=True, eq=False)
@@ -135,40 +138,61 @@ class ManyRoutes:
 
 def route_many(index: TwoLayerIndex, starts: ArrayLike, goals: ArrayLike) -> ManyRoutes:
     """``index.route(s, g)`` for every pair (valid RI ids, s != g): a route or none, except for
-    the queries left to ``index.route`` (neither routed nor not_found)."""
+    the queries left to ``index.route`` (neither routed nor not_found). A batch of at least
+    2 x MIN_CHUNK queries is split between up to SEARCH_THREADS threads (the kernel runs
+    without the GIL), each with its own search scratch."""
     starts = np.ascontiguousarray(starts, np.int64)
     goals = np.ascontiguousarray(goals, np.int64)
     layered, overlay, flat = index.layered, index.overlay, index.flat
     query, (states_ptr, by_ri) = layered.query_index, layered.network.turn_states.by_intersection
     rows = overlay.rows
-    with rows.search_lock:
-        scratch, epoch = rows.next_epoch(max(len(starts), 1))
-        outcome, ri_at, ris, segment_at, segments, cell_at, cells, time_s, length_m = _route_many(
-            starts, goals,
-            query.base_ptr, query.base_cell, query.base_local, query.patched,
-            query.patch_state, query.patch_cell, query.patch_local, query.piece_start,
-            query.base_pieces.ids, query.base_pieces.numbers,
-            query.patch_pieces.ids, query.patch_pieces.numbers,
-            states_ptr, by_ri,
-            flat.floats, flat.ints, flat.longs, flat.float_at, flat.int_at, flat.long_at,
-            flat.n_nodes, flat.n_cores,
-            overlay.row_first, overlay.row_count, overlay.row_start, overlay.row_end,
-            overlay.edges.head, overlay.edges.time_s, rows.potential_s, overlay.active,
-            rows.cell, rows.local,
-            *scratch, epoch,
-        )  # fmt: skip
+    count = max(1, min(len(rows.scratches), len(starts) // MIN_CHUNK))
+    bounds = np.linspace(0, len(starts), count + 1).astype(np.int64).tolist()
+
+    def chunk(i: int) -> tuple:
+        lo, hi, search = bounds[i], bounds[i + 1], rows.scratches[i]
+        with search.lock:
+            scratch, epoch = search.next_epoch(max(hi - lo, 1))
+            return _route_many(
+                starts[lo:hi], goals[lo:hi],
+                query.base_ptr, query.base_cell, query.base_local, query.patched,
+                query.patch_state, query.patch_cell, query.patch_local, query.piece_start,
+                query.base_pieces.ids, query.base_pieces.numbers,
+                query.patch_pieces.ids, query.patch_pieces.numbers,
+                states_ptr, by_ri,
+                flat.floats, flat.ints, flat.longs, flat.float_at, flat.int_at, flat.long_at,
+                flat.n_nodes, flat.n_cores,
+                overlay.row_first, overlay.row_count, overlay.row_start, overlay.row_end,
+                overlay.edges.head, overlay.edges.time_s, rows.potential_s, overlay.active,
+                rows.cell, rows.local,
+                *scratch, epoch,
+            )  # fmt: skip
+
+    others = [_THREADS.submit(chunk, i) for i in range(1, count)]
+    parts = [chunk(0), *(f.result() for f in others)]
+    outcome = np.concatenate([p[0] for p in parts])
+    columns = [_joined([(p[k], p[k + 1]) for p in parts]) for k in (1, 3, 5)]
+    (ri_at, ris), (segment_at, segments), (cell_at, cells) = columns
     return ManyRoutes(
         outcome == ROUTED,
         outcome == NOT_FOUND,
-        ris[: ri_at[-1]],
+        ris,
         ri_at,
-        segments[: segment_at[-1]],
+        segments,
         segment_at,
-        cells[: cell_at[-1]],
+        cells,
         cell_at,
-        time_s,
-        length_m,
+        np.concatenate([p[7] for p in parts]),
+        np.concatenate([p[8] for p in parts]),
     )
+
+
+def _joined(parts: list[tuple[NDArray[np.int64], NDArray]]) -> tuple[NDArray[np.int64], NDArray]:
+    """One CSR column (offsets, values) from consecutive ones (the kernel's values arrays have
+    spare room past their last offset)."""
+    shifts = np.cumsum([0] + [int(at[-1]) for at, _ in parts])
+    offsets = np.concatenate([[0]] + [at[1:] + shift for (at, _), shift in zip(parts, shifts)])
+    return offsets.astype(np.int64), np.concatenate([v[: at[-1]] for at, v in parts])
 
 
 def warm_up() -> None:
