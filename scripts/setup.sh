@@ -47,11 +47,20 @@ fi
 
 # numba's cache (cache=True) keys a compiled function by its own file: one that calls compiled
 # functions of other modules would keep their old code after they change. So every cached
-# function is dropped whenever any Python source changed.
+# function is dropped whenever any Python source changed, and the nodes' kernels are compiled
+# again here (ccav_core.precompile), not by a node at its first map.
 py_hash="$(cd "$CCAV_ROOT/ccav_ws/src" && find . -name '*.py' ! -path '*/__pycache__/*' -print0 \
   | LC_ALL=C sort -z | xargs -0 -r sha1sum | sha1sum | cut -d' ' -f1)"
 if [ "$(cat "$CCAV_ROOT/ccav_ws/install/.ccav-py" 2>/dev/null)" != "$py_hash" ]; then
   find "$CCAV_ROOT/ccav_ws/src" -path '*/__pycache__/*' \( -name '*.nbi' -o -name '*.nbc' \) -delete
+  log "compiling the numba kernels"
+  (
+    export CCAV_ROOT
+    # shellcheck disable=SC1091
+    . "$CCAV_ROOT/scripts/env.sh"
+    "$VENV/bin/python" -m ccav_core.precompile >"$CCAV_ROOT/ccav_ws/log/precompile.out" 2>&1
+  ) || { cat "$CCAV_ROOT/ccav_ws/log/precompile.out" >&2; log "precompile failed"; exit 1; }
+  log "$(tail -1 "$CCAV_ROOT/ccav_ws/log/precompile.out")"
   echo "$py_hash" > "$CCAV_ROOT/ccav_ws/install/.ccav-py"
 fi
 
