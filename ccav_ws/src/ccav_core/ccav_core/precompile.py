@@ -2,7 +2,7 @@
 
 ``python -m ccav_core.precompile`` (``./ccav``'s setup runs it whenever a Python source changed,
 after dropping the old cache): cells from rate counts (the rate map's ``CellBuilder``), a routing
-snapshot, its update, single and batch routes, on the packaged city (a real street network
+snapshot, its update, batch routes and single routes of every algorithm, on the packaged city (a real street network
 with move restrictions), so each kernel is compiled for the argument types the nodes pass.
 Without it a node compiles a kernel the first time it needs one and answers nothing meanwhile:
 the batch-route kernel alone takes 15-45 s to compile on these 2 cores.
@@ -18,6 +18,7 @@ import numpy as np
 from ccav_core.model.scenario import load_scenario
 from ccav_core.offline import model_cell_maps
 from ccav_core.routing.facade import build_snapshot, route, route_many, update_snapshot
+from ccav_core.routing.registry import ALGORITHMS
 
 
 def main() -> None:
@@ -34,8 +35,9 @@ def main() -> None:
     pairs = np.random.default_rng(0).integers(0, scenario.network.n_intersections, (512, 2))
     queries = [(int(s), int(g), gamma, "") for s, g in pairs]
     route_many(snapshot, queries)
-    for query in queries[:8]:
-        route(snapshot, *query)
+    for name in ALGORITHMS:  # each algorithm's kernels (Greedy s.t. CC's drivable segments, ...)
+        for start, goal, *_ in queries[:8]:
+            route(snapshot, start, goal, gamma, name)
     print(f"numba kernels compiled or loaded in {time.perf_counter() - began:.0f} s")
 
 

@@ -3,6 +3,8 @@ what ``route`` answers, field for field: on random grids, on turn-restricted OSM
 after incremental updates (patched query index, tables appended to the pool) and when the
 table pool grows; older snapshots keep answering on the arrays they were given."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -69,6 +71,10 @@ def test_updates_and_a_growing_pool_keep_every_snapshot_exact(monkeypatch):
     esm = rng.choice([10.0, 20.0, 30.0], network.n_segments)
     snapshots = [build_snapshot(network, esm, [disc_cell_map(network, bs_xy, radius)])]
     queries = [(int(s), int(g), 55.0, "") for s, g in rng.integers(0, 56, size=(300, 2))]
+    same = snapshots[0].maps[0].cell_map  # republished unchanged: the update rebuilds no cell
+    snapshots.append(
+        update_snapshot(snapshots[0], cell_maps=[dataclasses.replace(same, revision=2)])
+    )
     pool = snapshots[0].maps[0].index.table_pool
     arrays = []
     for step in range(8):
@@ -89,6 +95,8 @@ def test_updates_and_a_growing_pool_keep_every_snapshot_exact(monkeypatch):
     assert len({id(a) for a in arrays}) > 1, "the pool never grew"
     for snapshot in snapshots:  # every one still answers on its own arrays
         answered_alike(snapshot, queries[:60])
+    # every snapshot passes the kernel the same argument types: it never compiles while serving
+    assert len(two_layer_batch._route_many.signatures) == 1, two_layer_batch._route_many.signatures
 
 
 def test_the_kernel_sums_like_numpy():

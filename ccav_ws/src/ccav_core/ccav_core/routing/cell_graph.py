@@ -479,7 +479,7 @@ def _piece_columns(graphs: Sequence[CellGraph], with_nodes: bool = False) -> dic
 def _state_entries(graphs: Sequence[CellGraph], cells: NDArray[np.int64]):
     """(turn state, cell, local node) of every RI node of ``graphs`` (cell ids ``cells``),
     sorted by (state, cell)."""
-    sizes = [g.n_nodes for g in graphs]
+    sizes = np.array([g.n_nodes for g in graphs], np.int64)  # int64 also when empty
     cell = np.repeat(cells, sizes)
     state = _concatenate([g.node_state for g in graphs], np.int64)
     local = np.arange(len(state)) - np.repeat(np.cumsum(sizes) - sizes, sizes)
