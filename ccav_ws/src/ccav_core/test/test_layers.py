@@ -18,6 +18,7 @@ LAYERS = (
     "sim",
     "experiments",
     "offline",
+    "precompile",
 )
 
 
