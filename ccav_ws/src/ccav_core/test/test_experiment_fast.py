@@ -5,7 +5,6 @@ move restrictions) and on Manhattan: cells from per-class covered runs, the laye
 from their arrays (``RunLayered``), Two-Layer's one-query search, Remark 3 durations, and the
 parameters file."""
 
-import dataclasses
 import json
 import math
 from importlib import resources
@@ -34,13 +33,12 @@ from ccav_core.model.scenario import load_scenario
 from ccav_core.routing.baselines import RoadGraph, shortest_time_route
 from ccav_core.routing.cell_graph import (
     build_layered_cells,
-    cell_graph_arrays,
     cell_transitions,
     fastest_cc_route,
 )
 from ccav_core.routing.facade import RouteStatus, build_snapshot, route
 from ccav_core.routing.oracle import oracle_graph, oracle_route
-from ccav_core.routing.run_cells import RunLayered, fused_cell_graph_arrays
+from ccav_core.routing.run_cells import RunLayered
 from ccav_core.routing.two_layer import build_two_layer
 from ccav_core.sim.trip import REMARK3_ACCELERATION_MPS2, drive
 
@@ -264,41 +262,6 @@ def reference_cc_drivable(layered) -> np.ndarray:
                     todo.append(nxt)
         drivable[s] = bool(seen & ends.get(s, set()))
     return drivable
-
-
-def test_the_fused_expansion_equals_cell_graph_arrays(any_points):
-    """``fused_cell_graph_arrays`` (``RunLayered``'s) against ``cell_graph_arrays``, array for
-    array (values, dtypes, order): on the cells of ESMs, of random masks (many shared runs,
-    so core points) and with segments at ESM speed 0 (not drivable)."""
-    scenario, models = any_points
-    network = scenario.network
-    rng = np.random.default_rng(4)
-    compared = with_points = 0
-    for model in models:
-        builder = model.builder
-        for index in range(4):
-            esm = random_trial(network, scenario.speed_classes_mps, SEED, index).esm_speeds_mps
-            runs = model.runs(esm)
-            if index == 2:
-                runs = builder.covered_runs(rng.random((builder.layout.n_bins, builder.n_bs)) < 0.8)
-            if index == 3:
-                esm = np.where(rng.random(len(esm)) < 0.1, 0.0, esm)
-            table = builder.cell_table(runs)
-            args = (
-                network,
-                esm,
-                len(table.member_ris),
-                np.nonzero(table.member_ris),
-                (table.bs, table.segment, table.start_m, table.end_m),
-                table.core,
-            )
-            expected, fused = cell_graph_arrays(*args), fused_cell_graph_arrays(*args)
-            with_points += bool((expected.node_kind == 1).any()) and len(expected.tail) > 0
-            for field in dataclasses.fields(expected)[1:]:
-                want, got = getattr(expected, field.name), getattr(fused, field.name)
-                assert got.dtype == want.dtype and np.array_equal(got, want), field.name
-            compared += 1
-    assert compared == 4 * len(models) and with_points >= compared // 2  # not vacuous
 
 
 def test_the_expansion_from_arrays_equals_the_layered_cells_of_the_cell_map(any_points):

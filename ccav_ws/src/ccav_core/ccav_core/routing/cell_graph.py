@@ -46,7 +46,7 @@ from ccav_core.cells.types import END_TOLERANCE_M, CellMap, GammaCell
 from ccav_core.errors import CcavError
 from ccav_core.model.arrays import check_speeds, frozen
 from ccav_core.model.road_path import RoadPath
-from ccav_core.model.roadnet import RoadNetwork, TurnStates
+from ccav_core.model.roadnet import RoadNetwork
 
 Location = int | tuple[int, float]  # an RI turn state, or (segment_id, offset_m) of a point
 Leg = tuple[int, Sequence[int]]  # (cell, its local piece ids in driving order); may be empty
@@ -139,7 +139,8 @@ def build_cell_graphs(
     runs = [[(s.segment_id, s.start_m, s.end_m) for s in c.segments] for c in cells]
     for c, cell in enumerate(cells):
         listed = {s for s, _, _ in runs[c]}
-        runs[c] += [(s, 0.0, float(length[s])) for s in sorted(cell.full_segments - listed)]
+        runs[c] += [(s, 0.0, float(length[s])) for s in cell.full_segments - listed]
+        runs[c].sort()  # cell_graph_arrays takes runs by (cell, segment, start_m)
     run_cell = np.repeat(np.arange(k), [len(r) for r in runs])
     run_table = np.array([r for rs in runs for r in rs], dtype=np.float64).reshape(-1, 3)
     run_seg = run_table[:, 0].astype(np.int64)
@@ -252,130 +253,32 @@ def cell_graph_arrays(
 ) -> CellGraphArrays:
     """G_cell^m of k cells given as arrays (see the module docstring): ``intersections`` (cell,
     RI) rows; ``runs`` (cell, segment, start_m, end_m) of the covered runs (a full segment is
-    its run [0, length]); ``core`` (cell, neighbour cell, RI or -1, segment or -1, offset_m or
-    NaN) of the core nodes, sorted by cell."""
-    m = network.n_segments
-    states = network.turn_states
-    n_states = states.n_states
-    length = network.segment_length_m
-    ri_cell, ri_id = intersections
+    its run [0, length]), sorted by (cell, segment, start_m) as a ``CellTable``'s are; ``core``
+    (cell, neighbour cell, RI or -1, segment or -1, offset_m or NaN) of the core nodes, sorted
+    by cell. One compiled call (``_graph_arrays``)."""
     run_cell, run_seg, run_a, run_b = runs
-    core_cell, core_neighbour, core_ri, core_seg, core_off = core
-    check_cell_ids(network, ri_id, run_seg, core_ri, core_seg)
-    # Every RI (and core RI) stands for all its turn states.
-    ri_cell, ri_id = _expand_states(states, ri_cell, ri_id)
-    is_point = core_ri < 0
-    point_rows = np.flatnonzero(is_point)
-    ri_rows, core_state = _expand_states(states, np.flatnonzero(~is_point), core_ri[~is_point])
-    core_rows = np.concatenate([ri_rows, point_rows])
-    by_row = np.argsort(core_rows, kind="stable")  # back in cell order
-    core_rows = core_rows[by_row]
-    core_cell, core_neighbour, core_off = (
-        core_cell[core_rows],
-        core_neighbour[core_rows],
-        core_off[core_rows],
+    check_cell_ids(network, intersections[1], run_seg, core[2], core[3])
+    states = network.turn_states
+    ptr, by_ri = states.by_intersection
+    arrays = _graph_arrays(
+        k,
+        *(np.asarray(a, dtype=np.int64) for a in intersections),
+        *(np.asarray(a, dtype=np.int64) for a in (run_cell, run_seg)),
+        np.asarray(run_a, dtype=np.float64),
+        np.asarray(run_b, dtype=np.float64),
+        *(np.asarray(a, dtype=np.int64) for a in core[:4]),
+        np.asarray(core[4], dtype=np.float64),
+        np.asarray(esm_speeds_mps, dtype=np.float64),
+        network.segment_length_m,
+        network.segment_from,
+        states.segment_arrival_state,
+        states.departure_ptr,
+        states.departure_state,
+        ptr,
+        by_ri,
+        states.n_states,
     )
-    core_id = np.concatenate([core_state, core_seg[point_rows]])[by_row]
-    is_point = np.concatenate([np.zeros(len(ri_rows), bool), np.ones(len(point_rows), bool)])[
-        by_row
-    ]
-
-    # Nodes: the cells' states and core locations, unique per cell, sorted (cell, kind, id, offset).
-    cand_cell = np.concatenate([ri_cell, core_cell])
-    cand_kind = np.concatenate([np.zeros(len(ri_cell), np.int64), is_point.astype(np.int64)])
-    cand_id = np.concatenate([ri_id, core_id])
-    cand_off = np.concatenate([np.zeros(len(ri_cell)), np.where(is_point, core_off, 0.0)])
-    order = np.lexsort((cand_off, cand_id, cand_kind, cand_cell))
-    sorted_rows = (cand_cell[order], cand_kind[order], cand_id[order], cand_off[order])
-    first = np.ones(len(order), dtype=bool)
-    first[1:] = (
-        np.any([np.diff(col) != 0 for col in sorted_rows], axis=0) if len(order) > 1 else True
-    )
-    node_of_cand = np.empty(len(order), dtype=np.int64)
-    node_of_cand[order] = np.cumsum(first) - 1
-    node_cell, node_kind, node_id, node_off = (col[first] for col in sorted_rows)
-    node_start = np.searchsorted(node_cell, np.arange(k + 1))
-    ri_nodes = np.flatnonzero(node_kind == 0)
-    ri_keys = node_cell[ri_nodes] * n_states + node_id[ri_nodes]  # ascending
-
-    def ri_node(cell: NDArray[np.int64], state: NDArray[np.int64]) -> NDArray[np.int64]:
-        """Node of turn state ``state`` in ``cell``, -1 where its RI is not in the cell."""
-        keys = cell * n_states + state
-        pos = np.minimum(np.searchsorted(ri_keys, keys), max(len(ri_keys) - 1, 0))
-        found = (ri_keys[pos] == keys) if len(ri_keys) else np.zeros(len(keys), dtype=bool)
-        return np.where(found, ri_nodes[pos] if len(ri_nodes) else -1, -1)
-
-    # Locations on each run: RI ends the run reaches, the cell's points inside it.
-    seg_len = length[run_seg]
-    start_node = ri_node(run_cell, network.segment_from[run_seg])  # the free state
-    end_node = ri_node(run_cell, states.segment_arrival_state[run_seg])
-    start_ok = (run_a <= END_TOLERANCE_M) & (start_node >= 0)
-    end_ok = (run_b >= seg_len - END_TOLERANCE_M) & (end_node >= 0)
-    point_nodes = np.flatnonzero(node_kind == 1)
-    point_run = _run_of_points(
-        run_cell * m + run_seg,
-        run_a,
-        run_b,
-        node_cell[point_nodes] * m + node_id[point_nodes],
-        node_off[point_nodes],
-    )
-    has_run = point_run >= 0
-    at_run = np.concatenate([np.flatnonzero(start_ok), point_run[has_run], np.flatnonzero(end_ok)])
-    at_off = np.concatenate(
-        [np.zeros(start_ok.sum()), node_off[point_nodes[has_run]], seg_len[end_ok]]
-    )
-    at_node = np.concatenate([start_node[start_ok], point_nodes[has_run], end_node[end_ok]])
-    order = np.lexsort((at_off, at_run))
-    at_run, at_off, at_node = at_run[order], at_off[order], at_node[order]
-    join = np.flatnonzero((at_run[1:] == at_run[:-1]) & (at_node[1:] != at_node[:-1]))
-    seg = run_seg[at_run[join]]
-    speed = esm_speeds_mps[seg]
-    keep = speed > 0
-    join, seg, speed = join[keep], seg[keep], speed[keep]
-    tail, head = at_node[join], at_node[join + 1]
-    start_m, end_m = at_off[join], at_off[join + 1]
-    time_s = (end_m - start_m) / speed
-    # Pieces leaving an RI (from its free state) also leave from its other states allowing them.
-    leaves = np.flatnonzero(node_kind[tail] == 0)
-    count = states.departure_ptr[seg[leaves] + 1] - states.departure_ptr[seg[leaves]]
-    copy = np.repeat(leaves, count)
-    position = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
-    copy_state = states.departure_state[states.departure_ptr[seg[copy]] + position]
-    extra = copy_state != network.segment_from[seg[copy]]
-    copy, copy_state = copy[extra], copy_state[extra]
-    copy_tail = ri_node(node_cell[tail[copy]], copy_state)
-    tail = np.concatenate([tail, copy_tail])
-    head, seg, start_m, end_m, time_s = (
-        np.concatenate([a, a[copy]]) for a in (head, seg, start_m, end_m, time_s)
-    )
-    # Fastest piece per node pair, sorted by (cell, tail, head).
-    order = np.lexsort((time_s, head, tail))  # nodes are numbered cell by cell
-    tail, head, seg, start_m, end_m, time_s = (
-        a[order] for a in (tail, head, seg, start_m, end_m, time_s)
-    )
-    unique = np.ones(len(tail), dtype=bool)
-    unique[1:] = (tail[1:] != tail[:-1]) | (head[1:] != head[:-1])
-    tail, head, seg, start_m, end_m, time_s = (
-        a[unique] for a in (tail, head, seg, start_m, end_m, time_s)
-    )
-    return CellGraphArrays(
-        network,
-        node_start,
-        node_kind,
-        node_id,
-        node_off,
-        tail,
-        head,
-        seg,
-        start_m,
-        end_m,
-        time_s,
-        core_cell,
-        node_of_cand[len(ri_cell) :],
-        core_neighbour,
-        run_cell,
-        run_seg,
-    )
+    return CellGraphArrays(network, *arrays, run_cell, run_seg)
 
 
 def check_cell_ids(
@@ -396,45 +299,6 @@ def check_cell_ids(
         or ((core_ri < 0) & (core_seg < 0)).any()
     ):
         raise CellGraphError("cell map: RI or segment ids outside the road network")
-
-
-def _expand_states(
-    states: TurnStates, rows: NDArray[np.int64], ris: NDArray[np.int64]
-) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-    """Each (row, RI) pair repeated once per turn state of the RI: (rows, states)."""
-    ptr, by_ri = states.by_intersection
-    count = ptr[ris + 1] - ptr[ris]
-    position = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
-    return np.repeat(rows, count), by_ri[np.repeat(ptr[ris], count) + position]
-
-
-def _run_of_points(
-    run_key: NDArray[np.int64],
-    run_a: NDArray[np.float64],
-    run_b: NDArray[np.float64],
-    point_key: NDArray[np.int64],
-    point_off: NDArray[np.float64],
-) -> NDArray[np.int64]:
-    """Index of the run (same cell and segment key, a <= offset <= b) holding each point, -1
-    when none does: a sweep over runs and points sorted by (key, position)."""
-    tol = END_TOLERANCE_M
-    keys = np.concatenate([run_key, point_key])
-    position = np.concatenate([run_a - tol, point_off])
-    is_point = np.concatenate([np.zeros(len(run_key), bool), np.ones(len(point_key), bool)])
-    order = np.lexsort((is_point, position, keys))
-    point_sorted = is_point[order]
-    latest = np.maximum.accumulate(
-        np.where(point_sorted, -1, np.arange(len(order)))
-    )  # last run so far
-    runs_for = np.empty(len(point_key), dtype=np.int64)
-    runs_for[order[point_sorted] - len(run_key)] = np.where(
-        latest >= 0, order[np.maximum(latest, 0)], -1
-    )[point_sorted]
-    candidate = np.maximum(runs_for, 0)
-    ok = (runs_for >= 0) & (len(run_key) > 0)
-    if len(run_key):
-        ok &= (run_key[candidate] == point_key) & (point_off <= run_b[candidate] + tol)
-    return np.where(ok, runs_for, -1)
 
 
 def cell_transitions(graphs: Sequence[CellGraph], cell: int) -> NDArray[np.int64]:
@@ -1160,3 +1024,241 @@ def fastest_cc_route(layered: LayeredCells, start: int, goal: int) -> RoadPath |
         c = int(cell[stay[0]])
         legs.append((c, layered.graphs[c].pieces_along(local[stay])))
     return layered.describe(start, legs)
+
+
+@njit(cache=True, nogil=True)
+def _stable_order(primary: NDArray[np.int64], secondary: NDArray[np.float64]) -> NDArray[np.int64]:
+    """``np.lexsort((secondary, primary))``: by primary, then secondary, then position."""
+    order = np.argsort(secondary, kind="mergesort")
+    return order[np.argsort(primary[order], kind="mergesort")]
+
+
+@njit(cache=True, nogil=True)
+def _insertion_sort(order, primary, secondary, lo, hi):  # fmt: skip
+    """Sort ``order[lo:hi]`` stably by (primary, secondary) of its items (short ranges)."""
+    for i in range(lo + 1, hi):
+        item = order[i]
+        j = i - 1
+        while j >= lo and (
+            primary[order[j]] > primary[item]
+            or (primary[order[j]] == primary[item] and secondary[order[j]] > secondary[item])
+        ):
+            order[j + 1] = order[j]
+            j -= 1
+        order[j + 1] = item
+
+
+@njit(cache=True, nogil=True)
+def _graph_arrays(
+    k, ri_cell, ri_id, run_cell, run_seg, run_a, run_b, core_cell, core_neighbour, core_ri,
+    core_seg, core_off, esm_speeds_mps, length_m, segment_from, arrival_state, departure_ptr,
+    departure_state, state_ptr, by_ri, n_states,
+):  # fmt: skip
+    """``cell_graph_arrays`` as one compiled call: nodes in (cell, kind, id, offset) order,
+    pieces sorted by (tail, head), the fastest of parallel ones kept."""
+    # Nodes: the turn states of each cell's RIs and core RIs (a dense table), then its core
+    # points by (segment, offset), unique.
+    has_state = np.zeros(k * n_states, dtype=np.bool_)
+    for i in range(len(ri_id)):
+        for p in range(state_ptr[ri_id[i]], state_ptr[ri_id[i] + 1]):
+            has_state[ri_cell[i] * n_states + by_ri[p]] = True
+    n_core = 0
+    for i in range(len(core_ri)):
+        if core_ri[i] < 0:
+            n_core += 1
+        else:
+            n_core += state_ptr[core_ri[i] + 1] - state_ptr[core_ri[i]]
+            for p in range(state_ptr[core_ri[i]], state_ptr[core_ri[i] + 1]):
+                has_state[core_cell[i] * n_states + by_ri[p]] = True
+    points = np.flatnonzero(core_ri < 0)
+    point_order = points[_stable_order(core_cell[points] * len(length_m) + core_seg[points],
+                                       core_off[points])]  # fmt: skip
+    n_nodes_max = int(has_state.sum()) + len(points)
+    node_cell = np.empty(n_nodes_max, dtype=np.int64)
+    node_kind = np.empty(n_nodes_max, dtype=np.int64)
+    node_id = np.empty(n_nodes_max, dtype=np.int64)
+    node_off = np.zeros(n_nodes_max, dtype=np.float64)
+    state_node = np.full(k * n_states, -1, dtype=np.int64)  # node of (cell, turn state)
+    point_node = np.empty(len(core_ri), dtype=np.int64)  # node of each core point
+    node_start = np.empty(k + 1, dtype=np.int64)
+    n_nodes, q = 0, 0
+    for c in range(k):
+        node_start[c] = n_nodes
+        for state in range(n_states):
+            if has_state[c * n_states + state]:
+                node_cell[n_nodes], node_kind[n_nodes], node_id[n_nodes] = c, 0, state
+                state_node[c * n_states + state] = n_nodes
+                n_nodes += 1
+        while q < len(point_order) and core_cell[point_order[q]] == c:
+            i = point_order[q]
+            if not (
+                n_nodes > node_start[c]
+                and node_kind[n_nodes - 1] == 1
+                and node_id[n_nodes - 1] == core_seg[i]
+                and node_off[n_nodes - 1] == core_off[i]
+            ):
+                node_cell[n_nodes], node_kind[n_nodes], node_id[n_nodes] = c, 1, core_seg[i]
+                node_off[n_nodes] = core_off[i]
+                n_nodes += 1
+            point_node[i] = n_nodes - 1
+            q += 1
+    node_start[k] = n_nodes
+    node_cell, node_kind = node_cell[:n_nodes], node_kind[:n_nodes]
+    node_id, node_off = node_id[:n_nodes], node_off[:n_nodes]
+    # Core entries (a core RI once per turn state, in place), in the cells' order.
+    out_core_cell = np.empty(n_core, dtype=np.int64)
+    out_core_node = np.empty(n_core, dtype=np.int64)
+    out_core_neighbour = np.empty(n_core, dtype=np.int64)
+    e = 0
+    for i in range(len(core_ri)):
+        if core_ri[i] < 0:
+            out_core_cell[e], out_core_node[e] = core_cell[i], point_node[i]
+            out_core_neighbour[e] = core_neighbour[i]
+            e += 1
+        else:
+            for p in range(state_ptr[core_ri[i]], state_ptr[core_ri[i] + 1]):
+                out_core_cell[e] = core_cell[i]
+                out_core_node[e] = state_node[core_cell[i] * n_states + by_ri[p]]
+                out_core_neighbour[e] = core_neighbour[i]
+                e += 1
+    # Locations on each run: the RI ends it reaches and the points inside it, by offset.
+    n_runs = len(run_seg)
+    point_run = np.full(n_nodes, -1, dtype=np.int64)
+    run_points = np.zeros(n_runs + 1, dtype=np.int64)
+    for u in range(n_nodes):
+        if node_kind[u] != 1:
+            continue
+        lo, hi = 0, n_runs  # the last run at or before (cell, segment, offset + tolerance)
+        while lo < hi:
+            middle = (lo + hi) // 2
+            before = run_cell[middle] < node_cell[u] or (
+                run_cell[middle] == node_cell[u]
+                and (
+                    run_seg[middle] < node_id[u]
+                    or (
+                        run_seg[middle] == node_id[u]
+                        and run_a[middle] - END_TOLERANCE_M <= node_off[u]
+                    )
+                )
+            )
+            if before:
+                lo = middle + 1
+            else:
+                hi = middle
+        r = lo - 1
+        if (
+            r >= 0
+            and run_cell[r] == node_cell[u]
+            and run_seg[r] == node_id[u]
+            and node_off[u] <= run_b[r] + END_TOLERANCE_M
+        ):
+            point_run[u] = r
+            run_points[r + 1] += 1
+    run_points = np.cumsum(run_points)
+    n_at_max = 2 * n_runs + run_points[n_runs]
+    at_off = np.empty(n_at_max, dtype=np.float64)
+    at_node = np.empty(n_at_max, dtype=np.int64)
+    at_kind = np.empty(n_at_max, dtype=np.int64)  # 0 start, 1 point, 2 end: the tie order
+    at_run = np.empty(n_at_max, dtype=np.int64)
+    at_start = np.empty(n_runs + 1, dtype=np.int64)
+    fill = run_points.copy()  # point entries are written run by run below
+    point_at = np.empty(run_points[n_runs], dtype=np.int64)
+    for u in range(n_nodes):
+        if point_run[u] >= 0:
+            point_at[fill[point_run[u]]] = u
+            fill[point_run[u]] += 1
+    n_at = 0
+    for r in range(n_runs):
+        at_start[r] = n_at
+        s = run_seg[r]
+        node = state_node[run_cell[r] * n_states + segment_from[s]]
+        if run_a[r] <= END_TOLERANCE_M and node >= 0:
+            at_off[n_at], at_node[n_at], at_kind[n_at], at_run[n_at] = 0.0, node, 0, r
+            n_at += 1
+        for j in range(run_points[r], run_points[r + 1]):
+            u = point_at[j]
+            at_off[n_at], at_node[n_at], at_kind[n_at], at_run[n_at] = node_off[u], u, 1, r
+            n_at += 1
+        node = state_node[run_cell[r] * n_states + arrival_state[s]]
+        if run_b[r] >= length_m[s] - END_TOLERANCE_M and node >= 0:
+            at_off[n_at], at_node[n_at], at_kind[n_at], at_run[n_at] = length_m[s], node, 2, r
+            n_at += 1
+    at_start[n_runs] = n_at
+    order = np.arange(n_at)
+    tie = at_kind * n_nodes + at_node  # ties: starts, points (by node), ends
+    for r in range(n_runs):
+        _insertion_sort(order, at_off, tie, at_start[r], at_start[r + 1])
+    at_off, at_node, at_run = at_off[order], at_node[order], at_run[order]
+    # Pieces between consecutive locations of a run, then their copies leaving an RI from its
+    # other turn states allowing the segment.
+    n_max = n_at
+    for j in range(n_at - 1):
+        if node_kind[at_node[j]] == 0:
+            s = run_seg[at_run[j]]
+            n_max += departure_ptr[s + 1] - departure_ptr[s]
+    tail = np.empty(n_max, dtype=np.int64)
+    head = np.empty(n_max, dtype=np.int64)
+    seg_of = np.empty(n_max, dtype=np.int64)
+    start_m = np.empty(n_max, dtype=np.float64)
+    end_m = np.empty(n_max, dtype=np.float64)
+    time_s = np.empty(n_max, dtype=np.float64)
+    n_pieces = 0
+    for j in range(n_at - 1):
+        if at_run[j + 1] != at_run[j] or at_node[j + 1] == at_node[j]:
+            continue
+        s = run_seg[at_run[j]]
+        speed = esm_speeds_mps[s]
+        if not speed > 0:
+            continue
+        tail[n_pieces], head[n_pieces], seg_of[n_pieces] = at_node[j], at_node[j + 1], s
+        start_m[n_pieces], end_m[n_pieces] = at_off[j], at_off[j + 1]
+        time_s[n_pieces] = (at_off[j + 1] - at_off[j]) / speed
+        n_pieces += 1
+    n_own = n_pieces
+    for q in range(n_own):
+        if node_kind[tail[q]] != 0:
+            continue
+        s = seg_of[q]
+        for p in range(departure_ptr[s], departure_ptr[s + 1]):
+            if departure_state[p] == segment_from[s]:
+                continue
+            tail[n_pieces] = state_node[node_cell[tail[q]] * n_states + departure_state[p]]
+            head[n_pieces], seg_of[n_pieces] = head[q], s
+            start_m[n_pieces], end_m[n_pieces], time_s[n_pieces] = start_m[q], end_m[q], time_s[q]
+            n_pieces += 1
+    # The fastest piece per node pair, sorted by (tail, head): by tail (a stable counting
+    # sort; a tail is -1 where a state is in no cell), then by (head, time) within a tail.
+    by_tail = np.zeros(n_nodes + 2, dtype=np.int64)
+    for q in range(n_pieces):
+        by_tail[tail[q] + 2] += 1
+    by_tail = np.cumsum(by_tail)
+    order = np.empty(n_pieces, dtype=np.int64)
+    fill = by_tail.copy()
+    for q in range(n_pieces):
+        order[fill[tail[q] + 1]] = q
+        fill[tail[q] + 1] += 1
+    for t in range(n_nodes + 1):
+        _insertion_sort(order, head, time_s, by_tail[t], by_tail[t + 1])
+    keep = np.empty(n_pieces, dtype=np.int64)
+    n_keep = 0
+    for j in range(n_pieces):
+        q = order[j]
+        if j == 0 or tail[q] != tail[order[j - 1]] or head[q] != head[order[j - 1]]:
+            keep[n_keep] = q
+            n_keep += 1
+    keep = keep[:n_keep]
+    return (
+        node_start,
+        node_kind,
+        node_id,
+        node_off,
+        tail[keep],
+        head[keep],
+        seg_of[keep],
+        start_m[keep],
+        end_m[keep],
+        time_s[keep],
+        out_core_cell,
+        out_core_node,
+        out_core_neighbour,
+    )
