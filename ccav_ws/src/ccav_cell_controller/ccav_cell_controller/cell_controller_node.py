@@ -8,8 +8,10 @@ form where its assumptions hold), N = N(B), B, F_m* and its admission state, whe
 changes (checked on every input and every `publish_period_s`, when AVs time out; transient
 local, so a late joiner gets the last one). Model parameters are ROS parameters, validated in
 a parameter callback: a bad value is refused with its reason and the previous value stays.
-Every input message is validated first (ccav_core.trust.validation); a bad one is ignored, counted
-as rejected_<reason> on /diagnostics and logged.
+Composed with the other controllers in one process, it shares their deserialization of each
+input message (ccav_ros.shared_subscription). Every input message is validated first
+(ccav_core.trust.validation); a bad one is ignored, counted as rejected_<reason> on
+/diagnostics and logged.
 """
 
 from __future__ import annotations
@@ -49,6 +51,7 @@ from ccav_ros.parameters import declare, parameters_of, positive
 from ccav_ros.qos import MAP_QOS, STREAM_QOS, tunable_publisher
 from ccav_ros.runtime import main_for
 from ccav_ros.scenario_param import declare_gamma, declare_scenario
+from ccav_ros.shared_subscription import create_shared_subscription
 
 # ROS parameter name -> (default, description, minimum); the names are CctcParameters' fields
 # (ccav_msgs/CctcParameters), checked together by CctcParameters on every change
@@ -131,13 +134,13 @@ class CellControllerNode(Node):
         self._last: CellControl | None = None
         self._publisher = tunable_publisher(self, CellControl, "cell_control", MAP_QOS)
         self._cell_stream = CellMapStream(self.scenario.network, self.scenario.bs_xy_m)
-        self.create_subscription(
-            GammaCellMap, f"/ccav/{gamma_topic(self.gamma_mbps)}", self._on_cells, MAP_QOS
-        )
-        self.create_subscription(
-            ChannelAllocation, "/ccav/channel_allocation", self._on_allocation, MAP_QOS
-        )
-        self.create_subscription(AvState, "/ccav/av_states", self._on_av_state, STREAM_QOS)
+        # The controllers are composed in one process: each message is deserialized once there.
+        for message_type, topic, callback, qos in (
+            (GammaCellMap, f"/ccav/{gamma_topic(self.gamma_mbps)}", self._on_cells, MAP_QOS),
+            (ChannelAllocation, "/ccav/channel_allocation", self._on_allocation, MAP_QOS),
+            (AvState, "/ccav/av_states", self._on_av_state, STREAM_QOS),
+        ):
+            create_shared_subscription(self, message_type, topic, callback, qos, self._diagnostics)
         self.create_timer(period_s, self._update)  # expires AVs; publishes only what changed
         self.add_post_set_parameters_callback(lambda _parameters: self._update())  # a model change
 

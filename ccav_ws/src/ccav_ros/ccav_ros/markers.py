@@ -32,11 +32,11 @@ def cell_markers(network: RoadNetwork, cell_map: CellMap, stamp: Time) -> Marker
             color=colour,
         )
         lines.scale.x = 4.0
-        for cover in cell.segments:
-            offsets = np.linspace(cover.start_m, cover.end_m, 3)
-            xy = network.point_at(np.full(len(offsets), cover.segment_id), offsets)
-            for a, b in zip(xy[:-1], xy[1:]):
-                lines.points += [point(a), point(b)]
+        if cell.segments:  # each covered run as 2 lines: its ends and midpoint, one lookup
+            covers = np.array([(c.segment_id, c.start_m, c.end_m) for c in cell.segments])
+            offsets = np.linspace(covers[:, 1], covers[:, 2], 3, axis=1)
+            xy = network.point_at(np.repeat(covers[:, 0].astype(np.int64), 3), offsets.ravel())
+            lines.points = [point(a) for a in xy.reshape(-1, 3, 2)[:, [0, 1, 1, 2]].reshape(-1, 2)]
         station = Marker(
             ns="base_stations", id=cell.bs_id, type=Marker.SPHERE, action=Marker.ADD, color=colour
         )
