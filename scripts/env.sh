@@ -2,7 +2,10 @@
 # The CCAV runtime environment: venv as the ROS underlay, the colcon overlay on top.
 # Sourced by ./ccav and by the `ccav` entry point in the venv; expects CCAV_ROOT to be set.
 : "${CCAV_ROOT:?CCAV_ROOT must be set before sourcing env.sh}"
-export CCAV_VENV="${CCAV_VENV:-$CCAV_ROOT/.venv}"
+# The venv: the user's CCAV_VENV, else this checkout's (CCAV_VENV_OF names the checkout that
+# chose it, so another checkout's ./ccav run from this shell does not take it for its own).
+[ "${CCAV_VENV_OF:-$CCAV_ROOT}" = "$CCAV_ROOT" ] || unset CCAV_VENV CCAV_VENV_OF
+if [ -z "${CCAV_VENV:-}" ]; then export CCAV_VENV="$CCAV_ROOT/.venv" CCAV_VENV_OF="$CCAV_ROOT"; fi
 export VIRTUAL_ENV="$CCAV_VENV"
 export PATH="$CCAV_VENV/bin:$PATH"
 case ":${AMENT_PREFIX_PATH:-}:" in *":$CCAV_VENV:"*) ;; *) export AMENT_PREFIX_PATH="$CCAV_VENV${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}";; esac

@@ -3,6 +3,7 @@
 # when its inputs changed (stamps hold content hashes). Prints nothing when nothing is to do.
 set -euo pipefail
 CCAV_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+[ "${CCAV_VENV_OF:-$CCAV_ROOT}" = "$CCAV_ROOT" ] || unset CCAV_VENV CCAV_VENV_OF  # another checkout's venv (env.sh)
 VENV="${CCAV_VENV:-$CCAV_ROOT/.venv}"
 PYTHON="${CCAV_PYTHON:-python3}"
 log() { printf '[ccav setup] %s\n' "$*" >&2; }

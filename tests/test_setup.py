@@ -22,6 +22,20 @@ def test_second_setup_run_does_nothing_and_is_fast() -> None:
     assert elapsed_s < 5.0, f"warm setup took {elapsed_s:.1f} s"
 
 
+def test_a_venv_chosen_by_another_checkouts_env_is_not_used(tmp_path) -> None:
+    """A shell that sourced another checkout's scripts/env.sh exports its venv; this checkout's
+    ./ccav must set up and run with its own venv, not create or repoint that one."""
+    other = tmp_path / "other_checkout"
+    environment = {**os.environ, "CCAV_VENV": str(other / ".venv"), "CCAV_VENV_OF": str(other)}
+    result = subprocess.run(
+        [str(REPO / "ccav"), "--help"], capture_output=True, text=True, env=environment
+    )
+    assert result.returncode == 0, result.stderr
+    assert not other.exists()
+    shim = (REPO / ".venv" / "bin" / "ccav").read_text()
+    assert f'CCAV_ROOT="{REPO}"' in shim
+
+
 def test_ci_runs_exactly_the_readme_test_command() -> None:
     ci = (REPO / ".ci" / "run").read_text()
     commands = [

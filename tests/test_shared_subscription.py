@@ -1,5 +1,6 @@
-"""ccav_ros.shared_subscription: nodes of one process deserialize a message once, and bytes that
-are no message of the type are counted and logged while the nodes keep serving."""
+"""ccav_ros.shared_subscription: the nodes of one process share one subscription of a topic, so a
+message is taken and deserialized once; bytes that are no message of the type are counted and
+logged while the nodes keep serving; nodes made after the owner's destruction get a new one."""
 
 from __future__ import annotations
 
@@ -12,10 +13,11 @@ from ccav_ros import shared_subscription
 from ccav_ros.qos import STREAM_QOS
 
 TOPIC = "/test/shared_av_states"
+ROGUE_BYTES = b"\x00\x01\x00\x00\xff"  # a rogue writer's bytes: no AvState
 
 
 @pytest.mark.ros
-def test_composed_nodes_share_one_deserialization_and_count_malformed_bytes(
+def test_composed_nodes_share_one_subscription_and_count_malformed_bytes(
     ros_context, monkeypatch
 ) -> None:
     from rclpy.executors import SingleThreadedExecutor
@@ -31,17 +33,10 @@ def test_composed_nodes_share_one_deserialization_and_count_malformed_bytes(
         return real(raw, message_type)
 
     monkeypatch.setattr(shared_subscription, "deserialize_message", counting)
-    nodes = [Node(f"shared_{i}", context=ros_context) for i in range(3)]
-    received: list[list[AvState]] = [[] for _ in nodes]
-    counters = [DiagnosticCounters(node) for node in nodes]
-    for node, got, diagnostics in zip(nodes, received, counters):
-        shared_subscription.create_shared_subscription(
-            node, AvState, TOPIC, got.append, STREAM_QOS, diagnostics
-        )
-    writer = nodes[0].create_publisher(AvState, TOPIC, STREAM_QOS)
     executor = SingleThreadedExecutor(context=ros_context)
-    for node in nodes:
-        executor.add_node(node)
+    writer_node = Node("shared_writer", context=ros_context)
+    writer = writer_node.create_publisher(AvState, TOPIC, STREAM_QOS)
+    executor.add_node(writer_node)
 
     def spin_until(done, timeout_s: float = 10.0) -> None:
         deadline = time.monotonic() + timeout_s
@@ -49,11 +44,22 @@ def test_composed_nodes_share_one_deserialization_and_count_malformed_bytes(
             executor.spin_once(timeout_sec=0.05)
         assert done()
 
+    def composed(prefix: str, count: int):
+        nodes = [Node(f"{prefix}_{i}", context=ros_context) for i in range(count)]
+        received: list[list[AvState]] = [[] for _ in nodes]
+        counters = [DiagnosticCounters(node) for node in nodes]
+        for node, got, diagnostics in zip(nodes, received, counters):
+            shared_subscription.create_shared_subscription(
+                node, AvState, TOPIC, got.append, STREAM_QOS, diagnostics
+            )
+            executor.add_node(node)
+        return nodes, received, counters
+
     try:
-        deadline = time.monotonic() + 10.0
-        while writer.get_subscription_count() < len(nodes) and time.monotonic() < deadline:
-            executor.spin_once(timeout_sec=0.05)
-        writer.publish(b"\x00\x01\x00\x00\xff")  # a rogue writer's bytes: no AvState
+        nodes, received, counters = composed("first", 3)
+        assert sum(len(list(n.subscriptions)) for n in nodes) == 1
+        spin_until(lambda: writer.get_subscription_count() == 1)
+        writer.publish(ROGUE_BYTES)
         for k in range(5):
             writer.publish(AvState(av_id=f"av{k}", segment_id=k))
         spin_until(lambda: all(len(got) == 5 for got in received))
@@ -61,10 +67,18 @@ def test_composed_nodes_share_one_deserialization_and_count_malformed_bytes(
             assert [m.av_id for m in got] == [f"av{k}" for k in range(5)]
         for k in range(5):  # every node got the same object: deserialized once
             assert received[1][k] is received[0][k] and received[2][k] is received[0][k]
-        assert len(decoded) - decoded.count(b"\x00\x01\x00\x00\xff") == 5
+        assert decoded.count(ROGUE_BYTES) == 1 and len(decoded) == 6
         for diagnostics in counters:
             assert diagnostics.counts["rejected_malformed_AvState"] == 1
+        for node in nodes:  # the process's nodes go together; new ones share a new subscription
+            executor.remove_node(node)
+            node.destroy_node()
+        nodes, received, _ = composed("second", 2)
+        spin_until(lambda: writer.get_subscription_count() == 1)
+        writer.publish(AvState(av_id="again"))
+        spin_until(lambda: all(len(got) == 1 for got in received))
+        assert received[0][0] is received[1][0] and received[0][0].av_id == "again"
     finally:
         executor.shutdown()
-        for node in nodes:
+        for node in executor.get_nodes():
             node.destroy_node()

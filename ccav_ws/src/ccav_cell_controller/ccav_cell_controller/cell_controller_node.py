@@ -8,8 +8,8 @@ form where its assumptions hold), N = N(B), B, F_m* and its admission state, whe
 changes (checked on every input and every `publish_period_s`, when AVs time out; transient
 local, so a late joiner gets the last one). Model parameters are ROS parameters, validated in
 a parameter callback: a bad value is refused with its reason and the previous value stays.
-Composed with the other controllers in one process, it shares their deserialization of each
-input message (ccav_ros.shared_subscription). Every input message is validated first
+Composed with the other controllers in one process, it shares one subscription of each input
+topic with them (ccav_ros.shared_subscription). Every input message is validated first
 (ccav_core.trust.validation); a bad one is ignored, counted as rejected_<reason> on
 /diagnostics and logged.
 """
@@ -134,7 +134,7 @@ class CellControllerNode(Node):
         self._last: CellControl | None = None
         self._publisher = tunable_publisher(self, CellControl, "cell_control", MAP_QOS)
         self._cell_stream = CellMapStream(self.scenario.network, self.scenario.bs_xy_m)
-        # The controllers are composed in one process: each message is deserialized once there.
+        # The controllers are composed in one process: one subscription of each topic there.
         for message_type, topic, callback, qos in (
             (GammaCellMap, f"/ccav/{gamma_topic(self.gamma_mbps)}", self._on_cells, MAP_QOS),
             (ChannelAllocation, "/ccav/channel_allocation", self._on_allocation, MAP_QOS),

@@ -1,18 +1,20 @@
-"""Subscriptions whose messages the nodes of one process deserialize once.
+"""Subscriptions that the nodes of one process share: one take and one deserialization per
+message, then every node's callback.
 
 Nodes composed in one process (the cell controllers: one per BS, 21 on Manhattan) subscribe to
-the same topics (/ccav/av_states, the cell map, the channel allocation); rclpy deserializes each
-subscription's copy of a message into new Python objects, once per node. A shared subscription
-takes the serialized message (``raw=True``) and deserializes it only when its bytes differ from
-the last message of that type this process deserialized, so the nodes' callbacks get the same
-message object: they must treat it as read-only. Equal bytes are equal messages, so what a node
-does with it is unchanged. Bytes that do not deserialize (a rogue writer's) are counted as
-``rejected_malformed_<type>`` on the node's diagnostics and logged; the node keeps serving.
+the same topics (/ccav/av_states, about 500 messages/s while the fleet drives; the cell map; the
+channel allocation). With a subscription each, the executor takes, deserializes and dispatches
+every message once per node. A shared subscription exists once per (context, type, topic, QoS):
+the first node asking for it owns it, and each message is deserialized once and handed to the
+callback of every node that asked, in the order they asked; they get the same object, so they
+must treat it as read-only. The nodes sharing it are destroyed together, as
+``ccav_ros.runtime.run_nodes`` destroys a process's nodes at its exit (the subscription is the
+owner's). Bytes that are no message of the type (a rogue writer's) are counted as
+``rejected_malformed_<type>`` on each node's diagnostics and logged; the nodes keep serving.
 """
 
 from __future__ import annotations
 
-import threading
 from collections.abc import Callable
 
 from rclpy.node import Node
@@ -22,21 +24,9 @@ from rclpy.subscription import Subscription
 
 from ccav_ros.diagnostics import DiagnosticCounters
 
-_lock = threading.Lock()
-_last: dict[type, tuple[bytes, object]] = {}  # per message type: the last bytes and message
-
-
-def deserialized(message_type: type, raw: bytes):
-    """``deserialize_message(raw, message_type)``, the previous call's object when ``raw``
-    repeats the last bytes of that type (raises what deserialize_message raises)."""
-    with _lock:
-        last = _last.get(message_type)
-    if last is not None and last[0] == raw:
-        return last[1]
-    message = deserialize_message(raw, message_type)
-    with _lock:
-        _last[message_type] = (raw, message)
-    return message
+Receiver = tuple[Callable[[object], None], DiagnosticCounters]
+# per shared subscription: its owner, the subscription and its nodes' callbacks
+_shared: dict[tuple, tuple[Node, Subscription, list[Receiver]]] = {}
 
 
 def create_shared_subscription(
@@ -46,18 +36,37 @@ def create_shared_subscription(
     callback: Callable[[object], None],
     qos: QoSProfile,
     diagnostics: DiagnosticCounters,
-) -> Subscription:
-    """``node.create_subscription(message_type, topic, callback, qos)`` whose messages are
-    deserialized once per process (see the module docstring)."""
+) -> None:
+    """``node.create_subscription(message_type, topic, callback, qos)``, shared with the other
+    nodes of this process that ask for the same (see the module docstring)."""
+    key = (
+        id(node.context),
+        message_type,
+        node.resolve_topic_name(topic),
+        (qos.history, qos.depth, qos.reliability, qos.durability),
+    )
+    shared = _shared.get(key)
+    if shared is not None:
+        owner, subscription, receivers = shared
+        if owner.context is node.context and subscription in owner.subscriptions:
+            receivers.append((callback, diagnostics))
+            return
+        # its owner was destroyed (and with it the nodes sharing it): a new one
+    receivers = [(callback, diagnostics)]
 
     def on_raw(raw: bytes) -> None:
         try:
-            message = deserialized(message_type, raw)
+            message = deserialize_message(raw, message_type)
         except RuntimeError as error:  # rclpy's RMWError: not a message of this type
-            diagnostics.reject(
-                error, f"a {message_type.__name__} on {topic}", f"malformed_{message_type.__name__}"
-            )
+            for _, counters in receivers:
+                counters.reject(
+                    error,
+                    f"a {message_type.__name__} on {topic}",
+                    f"malformed_{message_type.__name__}",
+                )
             return
-        callback(message)
+        for receive, _ in receivers:
+            receive(message)
 
-    return node.create_subscription(message_type, topic, on_raw, qos, raw=True)
+    subscription = node.create_subscription(message_type, topic, on_raw, qos, raw=True)
+    _shared[key] = (node, subscription, receivers)
