@@ -205,9 +205,8 @@ class CellControllerNode(Node):
         except InvalidInput as error:
             self._diagnostics.reject(error, "an AV state")
             return
-        now_s = self.get_clock().now().nanoseconds / 1e9
-        if state.serving_bs_id == self.bs_id:
-            self._av_seen_s[av_id] = now_s
+        if state.serving_bs_id == self.bs_id:  # the clock read only here: 1 of 21 controllers
+            self._av_seen_s[av_id] = self.get_clock().now().nanoseconds / 1e9
         else:
             self._av_seen_s.pop(av_id, None)
 

@@ -7,7 +7,10 @@ channel allocation). With a subscription each, the executor takes, deserializes 
 every message once per node. A shared subscription exists once per (context, type, topic, QoS):
 the first node asking for it owns it, and each message is deserialized once and handed to the
 callback of every node that asked, in the order they asked; they get the same object, so they
-must treat it as read-only. The nodes sharing it are destroyed together, as
+must treat it as read-only. Each executor wake-up takes every message already waiting (a
+burst: the fleet publishes its 50 AVs' states at once), since the executor rebuilds its wait
+set over every entity of the process's nodes per wake-up (21 controllers: 126 parameter
+services, 42 timers), which cost more than the messages. The nodes sharing it are destroyed together, as
 ``ccav_ros.runtime.run_nodes`` destroys a process's nodes at its exit (the subscription is the
 owner's). Bytes that are no message of the type (a rogue writer's) are counted as
 ``rejected_malformed_<type>`` on each node's diagnostics and logged; the nodes keep serving.
@@ -24,6 +27,7 @@ from rclpy.subscription import Subscription
 
 from ccav_ros.diagnostics import DiagnosticCounters
 
+DRAIN_MAX = 1_000  # messages taken per executor wake-up beyond the first (others then run)
 Receiver = tuple[Callable[[object], None], DiagnosticCounters]
 # per shared subscription: its owner, the subscription and its nodes' callbacks
 _shared: dict[tuple, tuple[Node, Subscription, list[Receiver]]] = {}
@@ -54,7 +58,7 @@ def create_shared_subscription(
         # its owner was destroyed (and with it the nodes sharing it): a new one
     receivers = [(callback, diagnostics)]
 
-    def on_raw(raw: bytes) -> None:
+    def deliver(raw: bytes) -> None:
         try:
             message = deserialize_message(raw, message_type)
         except RuntimeError as error:  # rclpy's RMWError: not a message of this type
@@ -67,6 +71,17 @@ def create_shared_subscription(
             return
         for receive, _ in receivers:
             receive(message)
+
+    def on_raw(raw: bytes) -> None:
+        """The executor's message, then the others already waiting (at most DRAIN_MAX): one
+        executor wake-up, and wait-set rebuild over all the process's nodes, per burst."""
+        deliver(raw)
+        for _ in range(DRAIN_MAX):
+            with subscription.handle:
+                taken = subscription.handle.take_message(message_type, True)
+            if taken is None:
+                return
+            deliver(taken[0])
 
     subscription = node.create_subscription(message_type, topic, on_raw, qos, raw=True)
     _shared[key] = (node, subscription, receivers)
