@@ -17,13 +17,16 @@ rate is measured K times and every run is printed. The publishers send pre-seria
 message-object loop; "achieved" is what they really sent per second. Each publisher first
 sends one warm-up message and waits until the recorder acknowledged it (the recorder's reader
 ignores what a writer sent before it matched that writer), and is counted from the next one.
-Baseline measured in the same run: the MCAP writer alone (same messages, in-process, no DDS),
-so the figure is also a ratio.
+Baselines measured in the same run: the MCAP writer alone (same messages, in-process, no DDS),
+so the figure is also a ratio; and a floor before each recorder run, the same publishers into a
+take-only subscriber process (the recorder's reader QoS, rclpy's raw take, nothing written),
+which shows what DDS and the take alone cost on this machine (`--no-floor` leaves it out).
 """
 
 from __future__ import annotations
 
 import argparse
+import itertools
 import os
 import pathlib
 import re
@@ -34,6 +37,7 @@ import tempfile
 import time
 from typing import NamedTuple
 
+READER_DEPTH = 5_000  # the take-only reader's history: what the recorder's reader keeps
 RATES_HZ = (5_000, 10_000, 20_000, 50_000, 75_000, 100_000)
 MAX_BURST = 1_000  # messages per burst at most: a starved publisher catches up in steps, never
 # in one burst larger than its writer history (Fast DDS keeps at most 5,000 samples a writer)
@@ -87,6 +91,47 @@ def publish(rate_hz: float, seconds: float) -> None:
     rclpy.shutdown()
 
 
+def take_only(depth: int) -> None:
+    """The floor: take every message as the recorder's reader would, write nothing; on SIGINT
+    print (stderr) how many counted messages were taken (warm-ups left out)."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+    from rclpy.signals import SignalHandlerOptions
+
+    from ccav_msgs.msg import RateReport
+
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+    node = rclpy.create_node("bench_take_only", namespace="/ccav")
+    qos = QoSProfile(  # what the recorder asks of a reliable, volatile topic
+        history=HistoryPolicy.KEEP_LAST,
+        depth=depth,
+        reliability=ReliabilityPolicy.RELIABLE,
+        durability=DurabilityPolicy.VOLATILE,
+    )
+    taken = [0]
+
+    def on_message(data: bytes) -> None:  # this one, then every other ready message
+        handle = subscription.handle
+        with handle:
+            while data is not None:
+                taken[0] += WARM_UP_CDR_STRING not in data
+                message = handle.take_message(RateReport, True)
+                data = message and message[0]
+
+    subscription = node.create_subscription(RateReport, "rate_reports", on_message, qos, raw=True)
+    stopped = []
+    signal.signal(signal.SIGINT, lambda *_: stopped.append(True))
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    print("recording", file=sys.stderr, flush=True)
+    while not stopped:
+        executor.spin_once(timeout_sec=0.1)
+    print(f"taken={taken[0]}", file=sys.stderr, flush=True)
+    node.destroy_node()
+    rclpy.shutdown()
+
+
 def writer_baseline(count: int, directory: pathlib.Path) -> float:
     from rclpy.serialization import serialize_message
 
@@ -124,7 +169,10 @@ class Run(NamedTuple):
     publisher_cpu_s: float  # of the publishing loops, all publishers
 
 
-def measure(rate_hz: int, seconds: float, directory: pathlib.Path, publishers: int) -> Run:
+def measure(
+    rate_hz: int, seconds: float, directory: pathlib.Path, publishers: int, floor: bool
+) -> Run:
+    """One run into the recorder, or (``floor``) into the take-only subscriber."""
     from ccav_bringup.bag import iter_raw_messages
     from ccav_bringup.launcher import NodeSpec, find_executable
 
@@ -133,11 +181,12 @@ def measure(rate_hz: int, seconds: float, directory: pathlib.Path, publishers: i
         "ccav_bringup", "recorder_node", "", "recorder", parameters={"output": str(bag)}
     )
     log_path = bag.with_suffix(".log")
-    recorder = subprocess.Popen(
-        [find_executable(spec.package, spec.executable), *spec.ros_args()],
-        stdout=subprocess.DEVNULL,
-        stderr=open(log_path, "w"),
+    command = (
+        [sys.executable, __file__, "--take-only", str(READER_DEPTH)]
+        if floor
+        else [find_executable(spec.package, spec.executable), *spec.ros_args()]
     )
+    recorder = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=open(log_path, "w"))
     deadline = time.monotonic() + 60
     while "recording" not in log_path.read_text() and time.monotonic() < deadline:
         time.sleep(0.05)  # started: its start-up CPU is not counted below
@@ -171,11 +220,16 @@ def measure(rate_hz: int, seconds: float, directory: pathlib.Path, publishers: i
     sent = sum(int(out[0]) for out in outputs)
     elapsed_s = max(float(out[1]) for out in outputs)
     publisher_cpu_s = sum(float(out[2]) for out in outputs)
-    recorded = sum(
-        topic == "/ccav/rate_reports" and WARM_UP_CDR_STRING not in data
-        for topic, _type, data, _log_ns, _publish_ns in iter_raw_messages(bag)
-    )
-    counted = recorder_counts(log_path.read_text())
+    log = log_path.read_text()
+    if floor:
+        taken = re.search(r"taken=(\d+)", log)
+        recorded = int(taken[1]) if taken else 0
+    else:
+        recorded = sum(
+            topic == "/ccav/rate_reports" and WARM_UP_CDR_STRING not in data
+            for topic, _type, data, _log_ns, _publish_ns in iter_raw_messages(bag)
+        )
+    counted = recorder_counts(log)
     return Run(sent, recorded, sent / elapsed_s, counted, run_cpu_s, publisher_cpu_s)
 
 
@@ -194,10 +248,17 @@ def main() -> None:
         help="offered rates, comma-separated [msg/s]",
     )
     parser.add_argument("--runs", type=int, default=1, help="runs of each rate (all printed)")
+    parser.add_argument(
+        "--no-floor", action="store_true", help="no take-only run before each recorder run"
+    )
     parser.add_argument("--publish", type=float, help=argparse.SUPPRESS)
+    parser.add_argument("--take-only", type=int, help=argparse.SUPPRESS)
     arguments = parser.parse_args()
     if arguments.publish:
         publish(arguments.publish, arguments.seconds)
+        return
+    if arguments.take_only:
+        take_only(arguments.take_only)
         return
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     os.environ.setdefault("ROS_DOMAIN_ID", "77")  # a domain of its own: set ROS_DOMAIN_ID
@@ -206,28 +267,31 @@ def main() -> None:
         baseline_hz = writer_baseline(100_000, directory)
         print(f"baseline: MCAP writer alone, in-process: {baseline_hz:,.0f} msg/s")
         print(
-            f"{'offered msg/s':>14} {'achieved':>10} {'sent':>8} {'recorded':>9} {'lost':>6} "
-            f"{'counted lost':>13} {'DDS lost':>9} {'recorder CPU us/msg':>20} "
+            f"{'into':>9} {'offered msg/s':>14} {'achieved':>10} {'sent':>8} {'recorded':>9} {'lost':>6} "
+            f"{'counted lost':>13} {'DDS lost':>9} {'subscriber CPU us/msg':>22} "
             f"{'publisher CPU us/msg':>21} {'ratio to baseline':>18} {'load':>5}"
         )
         best = 0.0
         for rate_hz in arguments.rates:
-            for _run in range(arguments.runs):
-                run = measure(rate_hz, arguments.seconds, directory, arguments.publishers)
+            for _run, floor in itertools.product(
+                range(arguments.runs), [True, False][arguments.no_floor :]
+            ):
+                run = measure(rate_hz, arguments.seconds, directory, arguments.publishers, floor)
                 lost = run.sent - run.recorded
-                if lost == 0:
+                if lost == 0 and not floor:
                     best = max(best, run.achieved_hz)
                 counted_lost, dds_lost = run.counted or ("-", "-")
                 print(
+                    f"{'take-only' if floor else 'recorder':>9} "
                     f"{rate_hz:>14,} {run.achieved_hz:>10,.0f} {run.sent:>8} {run.recorded:>9} "
                     f"{lost:>6} {counted_lost:>13} {dds_lost:>9} "
-                    f"{run.recorder_cpu_s / max(run.recorded, 1) * 1e6:>20.1f} "
+                    f"{run.recorder_cpu_s / max(run.recorded, 1) * 1e6:>22.1f} "
                     f"{run.publisher_cpu_s / run.sent * 1e6:>21.1f} "
                     f"{run.achieved_hz / baseline_hz:>18.3f} {os.getloadavg()[0]:>5.1f}",
                     flush=True,
                 )
         print(
-            f"highest lossless rate: {best:,.0f} msg/s ({best / baseline_hz:.3f} of the writer baseline)"
+            f"highest rate recorded without loss: {best:,.0f} msg/s ({best / baseline_hz:.3f} of the writer baseline)"
         )
 
 
