@@ -15,9 +15,11 @@ executor never takes their messages one callback at a time), which takes every m
 on each (up to `max_batch`) through rcl (`raw_take.RawTaker`) into the file, and while
 messages keep coming drains again every LINGER_S (for at most MAX_LINGER_S) before it returns
 to the executor, whose wake-up costs more than many messages. The reader history is
-`queue_depth` deep: `main` gives Fast DDS a reader profile without resource limits
-(config/recorder_fastdds.xml), since its default caps every reader at 5,000 samples whatever
-the depth.
+`queue_depth` (5,000) deep, Fast DDS's default cap of a reader: a deeper one (an unlimited
+profile, or 10,000) doubled the recorder's CPU a message at 50,000 msg/s, since Fast DDS then
+keeps and scans more samples held back behind a gap. `main` gives Fast DDS a reader profile
+(config/recorder_fastdds.xml) that acknowledges a writer's heartbeat at once, so the writer frees
+its history sooner.
 
 Loss is counted exactly from the writers' sequence numbers: each message carries its
 publisher's GID and `publication_sequence_number`, and a writer's sequence jumping from s to
@@ -64,6 +66,7 @@ FASTDDS_PROFILES_VARIABLE = "FASTRTPS_DEFAULT_PROFILES_FILE"  # read by Fast DDS
 FASTDDS_PROFILES_FILE = "config/recorder_fastdds.xml"  # in ccav_bringup's share directory
 LINGER_S = 0.001  # a drain that took messages looks again this soon, without the executor,
 MAX_LINGER_S = 0.05  # for this long at most (timers and discovery run at most this late)
+READER_DEPTH = 5_000  # default queue_depth: Fast DDS's default max_samples of a reader
 
 
 def _duration_map(duration: Duration) -> dict[str, int]:
@@ -244,8 +247,9 @@ class RecorderNode(Node):
         self._depth = declare(
             self,
             "queue_depth",
-            10_000,
-            "history depth of each recorded topic's reader (a burst beyond it is lost) [msgs]",
+            READER_DEPTH,
+            "history depth of each recorded topic's reader (a burst beyond it is lost; Fast DDS "
+            "caps it at 5,000 unless a profile raises its max_samples) [msgs]",
             min=1,
             max=1_000_000,
         )
@@ -395,8 +399,8 @@ class RecorderNode(Node):
 
 
 def main() -> None:
-    """The recorder process: Fast DDS readers without the default 5,000-sample cap (unless
-    the environment names a profiles file of its own), then one RecorderNode."""
+    """The recorder process: Fast DDS readers that acknowledge heartbeats at once (unless the
+    environment names a profiles file of its own), then one RecorderNode."""
     os.environ.setdefault(
         FASTDDS_PROFILES_VARIABLE, str(share_file("ccav_bringup", FASTDDS_PROFILES_FILE))
     )

@@ -1,17 +1,19 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- Fast DDS profile of the recorder process (ccav_bringup.recorder_node.main): readers get no
-     sample-count resource limit, so the KEEP_LAST depth the recorder asks for (queue_depth) is
-     the real bound; Fast DDS's default caps every reader at 5,000 samples. -->
+<!-- Fast DDS profile of the recorder process (ccav_bringup.recorder_node.main): its readers
+     acknowledge a writer's heartbeat at once (Fast DDS waits 5 ms by default), so a writer
+     frees its history sooner and overflows it (dropping unacknowledged samples) less often.
+     Readers keep Fast DDS's default resource limits (at most 5,000 samples): a deeper reader
+     history (unlimited, or 10,000) cost the recorder twice the CPU a message and lost more at
+     50,000 msg/s (scripts/bench_recorder.py, same-run A/B, README "recorder throughput"). -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <data_reader profile_name="ccav_recorder_reader" is_default_profile="true">
-      <topic>
-        <resourceLimitsQos>
-          <max_samples>0</max_samples>
-          <max_instances>0</max_instances>
-          <max_samples_per_instance>0</max_samples_per_instance>
-        </resourceLimitsQos>
-      </topic>
+      <times>
+        <heartbeatResponseDelay>
+          <sec>0</sec>
+          <nanosec>0</nanosec>
+        </heartbeatResponseDelay>
+      </times>
     </data_reader>
   </profiles>
 </dds>
