@@ -170,9 +170,15 @@ class Run(NamedTuple):
 
 
 def measure(
-    rate_hz: int, seconds: float, directory: pathlib.Path, publishers: int, floor: bool
+    rate_hz: int,
+    seconds: float,
+    directory: pathlib.Path,
+    publishers: int,
+    floor: bool,
+    publisher_profile: str | None,
 ) -> Run:
-    """One run into the recorder, or (``floor``) into the take-only subscriber."""
+    """One run into the recorder, or (``floor``) into the take-only subscriber; the publishers
+    load ``publisher_profile`` (a Fast DDS profiles file), if given."""
     from ccav_bringup.bag import iter_raw_messages
     from ccav_bringup.launcher import NodeSpec, find_executable
 
@@ -191,6 +197,9 @@ def measure(
     while "recording" not in log_path.read_text() and time.monotonic() < deadline:
         time.sleep(0.05)  # started: its start-up CPU is not counted below
     running = []
+    publisher_environment = dict(os.environ)
+    if publisher_profile:
+        publisher_environment["FASTRTPS_DEFAULT_PROFILES_FILE"] = publisher_profile
     try:  # no process outlives a failed run
         started_cpu_s = cpu_s(recorder.pid)
         running = [
@@ -205,6 +214,7 @@ def measure(
                 ],
                 stdout=subprocess.PIPE,
                 text=True,
+                env=publisher_environment,
             )
             for _ in range(publishers)
         ]
@@ -251,6 +261,9 @@ def main() -> None:
     parser.add_argument(
         "--no-floor", action="store_true", help="no take-only run before each recorder run"
     )
+    parser.add_argument(
+        "--publisher-profile", help="Fast DDS profiles file the publishers load (an A/B)"
+    )
     parser.add_argument("--publish", type=float, help=argparse.SUPPRESS)
     parser.add_argument("--take-only", type=int, help=argparse.SUPPRESS)
     arguments = parser.parse_args()
@@ -276,7 +289,14 @@ def main() -> None:
             for _run, floor in itertools.product(
                 range(arguments.runs), [True, False][arguments.no_floor :]
             ):
-                run = measure(rate_hz, arguments.seconds, directory, arguments.publishers, floor)
+                run = measure(
+                    rate_hz,
+                    arguments.seconds,
+                    directory,
+                    arguments.publishers,
+                    floor,
+                    arguments.publisher_profile,
+                )
                 lost = run.sent - run.recorded
                 if lost == 0 and not floor:
                     best = max(best, run.achieved_hz)
