@@ -99,6 +99,14 @@ def recorded_bag(ros_domain, tmp_path):
     return bag
 
 
+def test_the_recorder_loads_its_fast_dds_profile(recorded_bag) -> None:
+    """Fast DDS parses config/recorder_fastdds.xml (a malformed profile is logged and ignored:
+    its readers would wait 5 ms before acknowledging a heartbeat)."""
+    log = (recorded_bag.parent / "recorder.log").read_text()
+    assert "recording /ccav/**" in log
+    assert "XMLPARSER" not in log, log
+
+
 def test_bag_is_rosbag2_shaped(recorded_bag) -> None:
     with open(recorded_bag, "rb") as stream:
         reader = make_reader(stream)
