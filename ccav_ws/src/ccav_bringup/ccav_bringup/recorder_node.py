@@ -16,8 +16,8 @@ on each (up to `max_batch`) through rcl (`raw_take.RawTaker`) into the file, and
 messages keep coming drains again every LINGER_S (for at most MAX_LINGER_S) before it returns
 to the executor, whose wake-up costs more than many messages. The reader history is
 `queue_depth` (5,000) deep, Fast DDS's default cap of a reader: a deeper one (an unlimited
-profile, or 10,000) doubled the recorder's CPU a message at 50,000 msg/s, since Fast DDS then
-keeps and scans more samples held back behind a gap. `main` gives Fast DDS a reader profile
+profile, or 10,000) doubled the recorder's CPU a message at 50,000 msg/s and lost more (same-run
+A/B, scripts/bench_recorder.py). `main` gives Fast DDS a reader profile
 (config/recorder_fastdds.xml) that acknowledges a writer's heartbeat at once, so the writer frees
 its history sooner.
 
