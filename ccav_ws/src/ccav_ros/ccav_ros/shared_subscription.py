@@ -7,13 +7,14 @@ channel allocation). With a subscription each, the executor takes, deserializes 
 every message once per node. A shared subscription exists once per (context, type, topic, QoS):
 the first node asking for it owns it, and each message is deserialized once and handed to the
 callback of every node that asked, in the order they asked; they get the same object, so they
-must treat it as read-only. Each executor wake-up takes every message already waiting (a
-burst: the fleet publishes its 50 AVs' states at once), since the executor rebuilds its wait
-set over every entity of the process's nodes per wake-up (21 controllers: 126 parameter
-services, 42 timers), which cost more than the messages. The nodes sharing it are destroyed together, as
-``ccav_ros.runtime.run_nodes`` destroys a process's nodes at its exit (the subscription is the
-owner's). Bytes that are no message of the type (a rogue writer's) are counted as
-``rejected_malformed_<type>`` on each node's diagnostics and logged; the nodes keep serving.
+must treat it as read-only. Each executor wake-up takes the messages already waiting (a burst:
+the fleet publishes its 50 AVs' states at once), since the executor rebuilds its wait set over
+every entity of the process's nodes per wake-up (21 controllers: 126 parameter services, 42
+timers), which costs more than the messages. The nodes sharing a subscription are destroyed
+together, as ``ccav_ros.runtime.run_nodes`` destroys a process's nodes at its exit (the
+subscription is the owner's). Bytes that are no message of the type (a rogue writer's) are
+counted as ``rejected_malformed_<type>`` on each node's diagnostics and logged; the nodes keep
+serving.
 """
 
 from __future__ import annotations
