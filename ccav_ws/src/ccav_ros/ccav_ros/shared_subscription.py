@@ -10,9 +10,10 @@ callback of every node that asked, in the order they asked; they get the same ob
 must treat it as read-only. Each executor wake-up takes the messages already waiting (a burst:
 the fleet publishes its 50 AVs' states at once), since the executor rebuilds its wait set over
 every entity of the process's nodes per wake-up (21 controllers: 126 parameter services, 42
-timers), which costs more than the messages. The nodes sharing a subscription are destroyed
-together, as ``ccav_ros.runtime.run_nodes`` destroys a process's nodes at its exit (the
-subscription is the owner's). Bytes that are no message of the type (a rogue writer's) are
+timers), which costs more than the messages. The nodes sharing a subscription are made and
+destroyed together, as ``ccav_ros.runtime.run_nodes`` makes them all before it spins and
+destroys them at its exit: the subscription is the owner's, and a node that joined after it had
+taken a transient-local topic's last message would not get that message. Bytes that are no message of the type (a rogue writer's) are
 counted as ``rejected_malformed_<type>`` on each node's diagnostics and logged; the nodes keep
 serving.
 """
