@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import fcntl
+import gc
 import os
 import pathlib
 import subprocess
@@ -53,6 +54,7 @@ def ros_context(ros_domain):
     rclpy.init(context=context, domain_id=ros_domain)
     yield context
     rclpy.shutdown(context=context)
+    release_ros_handles()
 
 
 def ccav(
@@ -115,6 +117,15 @@ def ros_probe(ros_domain):
     finally:
         node.destroy_node()
         rclpy.shutdown(context=context)
+        release_ros_handles()
+
+
+def release_ros_handles() -> None:
+    """Collect the test's garbage now: rclpy handles held in reference cycles (an action
+    client's, its goals') keep a destroyed node's DDS participant, with its transient-local
+    publishers, alive in this process until collected, and the next test on the same domain
+    would get their messages."""
+    gc.collect()
 
 
 def graph_node_names(node) -> set[str]:

@@ -82,25 +82,38 @@ def router(ros_probe, tmp_path):
         stdout=open(tmp_path / "router.log", "w"),
         stderr=subprocess.STDOUT,
     )
-    publishers = {
-        m.gamma_mbps: ros_probe.create_publisher(
-            GammaCellMap, f"/ccav/{gamma_topic(m.gamma_mbps)}", MAP_QOS
+    try:
+        publishers = {
+            m.gamma_mbps: ros_probe.create_publisher(
+                GammaCellMap, f"/ccav/{gamma_topic(m.gamma_mbps)}", MAP_QOS
+            )
+            for m in MAPS
+        }
+        for cell_map in MAPS:
+            publish_map(ros_probe, publishers, cell_map)
+        client = ros_probe.create_client(GetRoutes, "/ccav/get_routes")
+        assert spin_until(ros_probe, client.service_is_ready, what="the batch service")
+        start, goal = COVERED[0], COVERED[-1]
+        spin_until(  # the maps arrived
+            ros_probe,
+            lambda: (
+                answers(batch(ros_probe, client, requests([(start, goal)])))[0].status.value == 0
+            ),
+            what="a route once the maps arrived",
         )
-        for m in MAPS
-    }
-    for cell_map in MAPS:
-        publish_map(ros_probe, publishers, cell_map)
-    client = ros_probe.create_client(GetRoutes, "/ccav/get_routes")
-    assert spin_until(ros_probe, client.service_is_ready, what="the batch service")
-    start, goal = COVERED[0], COVERED[-1]
-    spin_until(  # the maps arrived
-        ros_probe,
-        lambda: answers(batch(ros_probe, client, requests([(start, goal)])))[0].status.value == 0,
-        what="a route once the maps arrived",
-    )
+    except BaseException:  # no router left running on the domain for the next tests
+        process.kill()
+        process.wait()
+        raise
     yield client, publishers, process
     process.terminate()
-    assert process.wait(timeout=30) == 0, (tmp_path / "router.log").read_text()
+    try:
+        code = process.wait(timeout=30)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.wait()
+        raise
+    assert code == 0, (tmp_path / "router.log").read_text()
 
 
 def publish_map(node, publishers, cell_map: CellMap) -> None:
@@ -320,10 +333,21 @@ class Tracker:
         return spin_until(self.node, lambda: result_future.done() and result_future.result()).result
 
 
-def test_a_cell_shrinking_under_a_tracked_route_reroutes_then_it_arrives(ros_probe, router) -> None:
+@pytest.fixture
+def tracker(ros_probe, router):
+    """A Tracker on the probe; its action client is destroyed after the test (the probe's
+    node.destroy_node leaves an action client, which keeps the probe's DDS participant, with
+    its map publishers, alive in this process for the next tests on the domain)."""
+    tracker = Tracker(ros_probe)
+    yield tracker
+    tracker.client.destroy()
+
+
+def test_a_cell_shrinking_under_a_tracked_route_reroutes_then_it_arrives(
+    ros_probe, router, tracker
+) -> None:
     _, publishers, _ = router
     start, goal, first, segment, verdict = track_pair()
-    tracker = Tracker(ros_probe)
     states = ros_probe.create_publisher(AvState, "/ccav/track_progress", STREAM_QOS)
     handle, result_future, feedback = tracker.send(start, goal, trip_id=1)
     spin_until(ros_probe, lambda: feedback, what="the first route")
@@ -349,9 +373,8 @@ def test_a_cell_shrinking_under_a_tracked_route_reroutes_then_it_arrives(ros_pro
     assert tuple(result.segment_ids) == verdict.segment_ids
 
 
-def test_cancel_no_continuation_and_bad_goals_end_with_a_status(ros_probe, router) -> None:
+def test_cancel_no_continuation_and_bad_goals_end_with_a_status(ros_probe, router, tracker) -> None:
     _, publishers, _ = router
-    tracker = Tracker(ros_probe)
     start, goal = COVERED[0], COVERED[-1]
     handle, canceled, _ = tracker.send(start, goal, trip_id=2)
     cancel = handle.cancel_goal_async()
@@ -400,11 +423,10 @@ def cpu_s(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
-def test_open_tracked_goals_leave_the_router_idle(ros_probe, router) -> None:
+def test_open_tracked_goals_leave_the_router_idle(ros_probe, router, tracker) -> None:
     """A tracked goal waits for its end without a waiting coroutine, which rclpy's executor would
     resume on every spin: with goals open and nothing happening, the router idles."""
     _, _, process = router
-    tracker = Tracker(ros_probe)
     start, goal = COVERED[0], COVERED[-1]
     goals = [tracker.send(start, goal, trip_id=100 + k) for k in range(50)]
     settled = time.monotonic() + 1.0

@@ -47,8 +47,13 @@ def router(ros_probe, tmp_path):
         stdout=open(tmp_path / "router.log", "w"),
         stderr=subprocess.STDOUT,
     )
-    client = ros_probe.create_client(GetRoute, "/ccav/get_route")
-    assert spin_until(ros_probe, client.service_is_ready, what="the router service")
+    try:
+        client = ros_probe.create_client(GetRoute, "/ccav/get_route")
+        assert spin_until(ros_probe, client.service_is_ready, what="the router service")
+    except BaseException:  # no router left running on the domain for the next tests
+        process.kill()
+        process.wait()
+        raise
     yield client
     process.terminate()
     assert process.wait(timeout=30) == 0, (tmp_path / "router.log").read_text()

@@ -5,6 +5,7 @@ move restrictions) and on Manhattan: cells from per-class covered runs, the laye
 from their arrays (``RunLayered``), Two-Layer's one-query search, Remark 3 durations, and the
 parameters file."""
 
+import dataclasses
 import json
 import math
 from importlib import resources
@@ -32,6 +33,8 @@ from ccav_core.experiments.routing_experiment import (
 from ccav_core.model.scenario import load_scenario
 from ccav_core.routing.baselines import RoadGraph, shortest_time_route
 from ccav_core.routing.cell_graph import (
+    _graph_arrays,
+    build_cell_graphs,
     build_layered_cells,
     cell_transitions,
     fastest_cc_route,
@@ -297,6 +300,23 @@ def test_the_expansion_from_arrays_equals_the_layered_cells_of_the_cell_map(any_
                 compared += 1
                 routed += route_found is not None
     assert routed > compared // 4  # many queries have a CC route, not a vacuous check
+
+
+def test_both_paths_build_cell_graphs_with_one_compiled_signature(points):
+    """The live path (``build_cell_graphs`` of a CellMap: strided columns of its tables) and
+    the experiment's (``RunLayered`` of a CellTable), cells with and without core nodes (an
+    empty column is contiguous), call ``cell_graph_arrays``'s kernel with one signature: each
+    other layout would compile another in the router (15-45 s without answers)."""
+    scenario, models = points
+    network, model = scenario.network, models[0]
+    esm = random_trial(network, scenario.speed_classes_mps, SEED, 0).esm_speeds_mps
+    cells = model.cells(esm).cells
+    assert any(c.core_nodes for c in cells)
+    alone = [dataclasses.replace(c, core_nodes=()) for c in cells]
+    build_cell_graphs(network, esm, cells)
+    build_cell_graphs(network, esm, alone)
+    RunLayered.of(network, esm, model.builder.cell_table(model.runs(esm)))
+    assert len(_graph_arrays.signatures) == 1, _graph_arrays.signatures
 
 
 def test_the_one_query_search_equals_the_two_layer_tables_and_the_oracle(points):

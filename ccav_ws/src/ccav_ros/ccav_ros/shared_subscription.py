@@ -13,9 +13,9 @@ every entity of the process's nodes per wake-up (21 controllers: 126 parameter s
 timers), which costs more than the messages. The nodes sharing a subscription are made and
 destroyed together, as ``ccav_ros.runtime.run_nodes`` makes them all before it spins and
 destroys them at its exit: the subscription is the owner's, and a node that joined after it had
-taken a transient-local topic's last message would not get that message. Bytes that are no message of the type (a rogue writer's) are
-counted as ``rejected_malformed_<type>`` on each node's diagnostics and logged; the nodes keep
-serving.
+taken a transient-local topic's last message would not get that message. Bytes that are no
+message of the type (a rogue writer's) are counted as ``rejected_malformed_<type>`` on each
+node's diagnostics and logged; the nodes keep serving.
 """
 
 from __future__ import annotations

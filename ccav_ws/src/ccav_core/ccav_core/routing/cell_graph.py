@@ -33,7 +33,7 @@ import operator
 import platform
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, partial
 from typing import Generic, TypeVar
 
 import numpy as np
@@ -260,15 +260,20 @@ def cell_graph_arrays(
     check_cell_ids(network, intersections[1], run_seg, core[2], core[3])
     states = network.turn_states
     ptr, by_ri = states.by_intersection
+    # Contiguous copies: numba compiles one specialisation per array layout, so a strided
+    # column (or an empty one, which is contiguous) would make callers compile another.
+    ints = partial(np.ascontiguousarray, dtype=np.int64)
+    floats = partial(np.ascontiguousarray, dtype=np.float64)
     arrays = _graph_arrays(
         k,
-        *(np.asarray(a, dtype=np.int64) for a in intersections),
-        *(np.asarray(a, dtype=np.int64) for a in (run_cell, run_seg)),
-        np.asarray(run_a, dtype=np.float64),
-        np.asarray(run_b, dtype=np.float64),
-        *(np.asarray(a, dtype=np.int64) for a in core[:4]),
-        np.asarray(core[4], dtype=np.float64),
-        np.asarray(esm_speeds_mps, dtype=np.float64),
+        *map(ints, intersections),
+        ints(run_cell),
+        ints(run_seg),
+        floats(run_a),
+        floats(run_b),
+        *map(ints, core[:4]),
+        floats(core[4]),
+        floats(esm_speeds_mps),
         network.segment_length_m,
         network.segment_from,
         states.segment_arrival_state,
