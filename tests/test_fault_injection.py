@@ -33,9 +33,11 @@ from ccav_ros.qos import MAP_QOS, SERVICE_QOS, STREAM_QOS
 pytestmark = pytest.mark.ros
 
 # router process up (warm standby woken) -> first OK route: the goal is 2 s, met here at moderate
-# load (1.2 s at load average 17); CPU starvation on a shared 2-core machine (load 15-20) gave
-# up to 3.8 s, so the assertion leaves room for that; without a rebuild it never answers.
-ROUTER_RESTART_TO_SERVICE_S = 5.0
+# load (1.2 s at load average 17); on a shared 2-core machine it took 1.6-3.5 s over 10 runs of
+# this release and 5.1 s once in a fresh-clone CI run (discovery of the new participant and the
+# transient-local maps under load), so the assertion is a liveness bound with room for that, not
+# the speed goal (README: measured figures); without a rebuild it never answers.
+ROUTER_RESTART_TO_SERVICE_S = 8.0
 CHECKPOINT_PERIOD_S = 1.0
 EXECUTABLES = (
     "ratemap_node",
