@@ -33,7 +33,7 @@ from ccav_ros.qos import MAP_QOS, SERVICE_QOS, STREAM_QOS
 pytestmark = pytest.mark.ros
 
 # router process up (warm standby woken) -> first OK route: the goal is 2 s, met here at moderate
-# load (1.2 s at load average 17); on a shared 2-core machine it took 1.6-3.5 s over 10 runs of
+# load (1.2 s at load average 17); on a shared 2-core machine it took 1.6-3.5 s over 11 runs of
 # this release and 5.1 s once in a fresh-clone CI run (discovery of the new participant and the
 # transient-local maps under load), so the assertion is a liveness bound with room for that, not
 # the speed goal (README: measured figures); without a rebuild it never answers.
