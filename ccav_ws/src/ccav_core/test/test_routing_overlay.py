@@ -77,6 +77,19 @@ def test_landmark_search_on_turn_restricted_networks(net, keep, tmp_path):
     assert assert_oracle(snapshot, queries) >= 5
 
 
+def disc_case(seed: int):
+    """A 7 × 8 grid with 7 random disc cells and a random ESM: (rng, network, BS positions,
+    radii, ESM, its snapshot, 25 random queries)."""
+    rng = np.random.default_rng(seed)
+    network = manhattan_grid(avenues=7, streets=8, block_length_m=150.0, block_width_m=100.0)
+    bs_xy = rng.uniform((0, 0), (900, 700), size=(7, 2))
+    radius = rng.uniform(150.0, 260.0, 7)
+    esm = rng.choice([10.0, 20.0, 30.0], network.n_segments)
+    snapshot = build_snapshot(network, esm, [disc_cell_map(network, bs_xy, radius)])
+    queries = rng.integers(0, network.n_intersections, size=(25, 2)).tolist()
+    return rng, network, bs_xy, radius, esm, snapshot, queries
+
+
 @settings(
     max_examples=25,
     deadline=None,
@@ -89,13 +102,7 @@ def test_landmark_search_on_turn_restricted_networks(net, keep, tmp_path):
     ),
 )
 def test_incremental_updates_equal_a_rebuild_and_stay_exact(seed, changes):
-    rng = np.random.default_rng(seed)
-    network = manhattan_grid(avenues=7, streets=8, block_length_m=150.0, block_width_m=100.0)
-    bs_xy = rng.uniform((0, 0), (900, 700), size=(7, 2))
-    radius = rng.uniform(150.0, 260.0, 7)
-    esm = rng.choice([10.0, 20.0, 30.0], network.n_segments)
-    snapshot = build_snapshot(network, esm, [disc_cell_map(network, bs_xy, radius)])
-    queries = rng.integers(0, network.n_intersections, size=(25, 2)).tolist()
+    rng, network, bs_xy, radius, esm, snapshot, queries = disc_case(seed)
     for change in changes:
         cell = int(rng.integers(7))
         active = snapshot.maps[0].index.overlay.active.sum()
@@ -124,13 +131,7 @@ def test_a_degraded_small_overlay_is_built_afresh():
     and it stays exact."""
     from ccav_core.routing.overlay import needs_rebuild
 
-    rng = np.random.default_rng(5)
-    network = manhattan_grid(avenues=7, streets=8, block_length_m=150.0, block_width_m=100.0)
-    bs_xy = rng.uniform((0, 0), (900, 700), size=(7, 2))
-    radius = rng.uniform(150.0, 260.0, 7)
-    esm = rng.choice([10.0, 20.0, 30.0], network.n_segments)
-    snapshot = build_snapshot(network, esm, [disc_cell_map(network, bs_xy, radius)])
-    queries = rng.integers(0, network.n_intersections, size=(25, 2)).tolist()
+    rng, network, bs_xy, radius, esm, snapshot, queries = disc_case(5)
     derived = 0
     for step in range(12):
         bs_xy[step % 7] += rng.uniform(-80, 80, 2)
