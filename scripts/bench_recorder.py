@@ -37,7 +37,6 @@ import tempfile
 import time
 from typing import NamedTuple
 
-READER_DEPTH = 5_000  # the take-only reader's history: what the recorder's reader keeps
 RATES_HZ = (5_000, 10_000, 20_000, 50_000, 75_000, 100_000)
 MAX_BURST = 1_000  # messages per burst at most: a starved publisher catches up in steps, never
 # in one burst larger than its writer history (Fast DDS keeps at most 5,000 samples a writer)
@@ -181,6 +180,7 @@ def measure(
     load ``publisher_profile`` (a Fast DDS profiles file), if given."""
     from ccav_bringup.bag import iter_raw_messages
     from ccav_bringup.launcher import NodeSpec, find_executable
+    from ccav_bringup.recorder_node import READER_DEPTH  # the floor's reader keeps as much
 
     bag = directory / f"rate_{rate_hz}_{time.monotonic_ns()}.mcap"
     spec = NodeSpec(

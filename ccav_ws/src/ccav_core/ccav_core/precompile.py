@@ -2,8 +2,9 @@
 
 ``python -m ccav_core.precompile`` (``./ccav``'s setup runs it whenever a Python source changed,
 after dropping the old cache): cells from rate counts (the rate map's ``CellBuilder``), a routing
-snapshot, its update, batch routes and single routes of every algorithm, on the packaged city (a real street network
-with move restrictions), so each kernel is compiled for the argument types the nodes pass.
+snapshot, its update, batch routes and single routes of every algorithm, on the packaged city
+(a real street network with move restrictions), so each kernel is compiled for the argument
+types the nodes pass.
 Without it a node compiles a kernel the first time it needs one and answers nothing meanwhile:
 the batch-route kernel alone takes 15-45 s to compile on these 2 cores.
 """
