@@ -149,7 +149,7 @@ class Fuzzer:
             cell.intersection_ids.append(self.int_(0))
         elif what == 2:
             core = CoreNode(
-                neighbour_bs_id=self.int_(0, 32),
+                neighbour_cell_id=self.int_(0, 32),
                 intersection_id=self.int_(0),
                 segment_id=self.int_(-1),
                 offset_m=self.float_(math.nan),

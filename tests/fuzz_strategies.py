@@ -131,7 +131,7 @@ def cell_maps(draw) -> GammaCellMap:
         cell.intersection_ids.append(draw(int64))
     elif field == "core":
         core = CoreNode(
-            neighbour_bs_id=draw(int32),
+            neighbour_cell_id=draw(int32),
             intersection_id=draw(int64),
             segment_id=draw(int64),
             offset_m=draw(floats),

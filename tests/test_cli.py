@@ -44,7 +44,7 @@ def test_export_has_the_documented_keys_and_consistent_ids(exported) -> None:
         for piece in cell["segments"]:
             assert 0.0 <= piece["start_m"] < piece["end_m"] <= lengths[piece["id"]] + 1e-9
         for core in cell["core_nodes"]:
-            assert set(core) == {"neighbour_bs_id", "intersection", "segment", "offset_m"}
+            assert set(core) == {"neighbour_cell_id", "intersection", "segment", "offset_m"}
             assert (core["intersection"] is None) != (core["segment"] is None)
 
 

@@ -41,7 +41,7 @@ def test_gamma_cell_map_round_trips_with_content() -> None:
         segments=[msg.SegmentCoverage(segment_id=7, start_m=0.0, end_m=120.5)],
         core_nodes=[
             msg.CoreNode(
-                neighbour_bs_id=4, intersection_id=msg.CoreNode.NONE, segment_id=9, offset_m=60.0
+                neighbour_cell_id=4, intersection_id=msg.CoreNode.NONE, segment_id=9, offset_m=60.0
             )
         ],
         covered_length_m=1234.5,

@@ -543,7 +543,7 @@ def _cells(arguments: argparse.Namespace) -> int:
         f"{'bs':>3} {'RIs':>5} {'whole RSs':>9} {'covered km':>10} {'core nodes':>10}  neighbours"
     )
     for cell in cell_map.cells:
-        neighbours = sorted({k.neighbour_bs_id for k in cell.core_nodes})
+        neighbours = sorted({k.neighbour_cell_id for k in cell.core_nodes})
         print(
             f"{cell.bs_id:>3} {len(cell.intersections):>5} {len(cell.full_segments):>9} "
             f"{cell.covered_length_m / 1e3:>10.2f} {len(cell.core_nodes):>10}  {neighbours}"

@@ -38,6 +38,7 @@ def model_cell_maps(scenario: Scenario, gammas_mbps: Iterable[float]) -> list[Ce
             gamma,
             scenario.epsilon,
             scenario.bin_length_m,
+            cell_rule=scenario.cell_rule,
         )
         for gamma in sorted(set(float(g) for g in gammas_mbps))
     ]
@@ -110,6 +111,7 @@ def export_document(scenario: Scenario, cell_map: CellMap) -> dict:
         ],
         "cells": [
             {
+                "cell_id": cell.cell_id,
                 "bs_id": cell.bs_id,
                 "intersections": sorted(cell.intersections),
                 "segments": [
@@ -118,7 +120,7 @@ def export_document(scenario: Scenario, cell_map: CellMap) -> dict:
                 ],
                 "core_nodes": [
                     {
-                        "neighbour_bs_id": k.neighbour_bs_id,
+                        "neighbour_cell_id": k.neighbour_cell_id,
                         "intersection": k.intersection_id,
                         "segment": k.segment_id,
                         "offset_m": k.offset_m,

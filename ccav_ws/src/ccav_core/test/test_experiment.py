@@ -207,26 +207,6 @@ def test_two_layer_has_the_most_successful_trips_at_the_papers_gamma(run):
     assert all(main["two_layer"] >= main[a] for a in ALGORITHMS) and main["two_layer"] > 0
 
 
-ISLANDS = (
-    "reduced run, gamma 30 Mbit/s: Two-Layer 93.3 % successful trips vs Greedy s.t. CC 100 %, "
-    "Greedy w/o CC 98.3 %, Shortest Time 95.0 %: at low gamma almost every bin is covered by some "
-    "BS (P_c's ground truth), but some covered stretches lie in no gamma-rate cell (islands cut "
-    "off from their BS, cells that touch without sharing a bin), so the other algorithms succeed "
-    "through them on queries where no CC-feasible route exists (Manhattan, full sweeps over "
-    "10,000 ESMs: 98.5 % vs 99.7 % for Greedy s.t. CC at 30 Mbit/s)"
-)
-RELOCATED = (
-    "reduced run: Two-Layer's mean P_c and successful trips 56.7/81.7/80.0 % at 4/9/16 BSs (the "
-    "other three algorithms rise): each BS count re-places the whole lattice, so the cells move "
-    "rather than only grow, and one query of 60 that 9 BSs join by a chain of overlapping cells "
-    "16 BSs do not (Manhattan, 10,000 ESMs per BS count: Two-Layer 64.6/69.8/87.1/87.7/84.1/"
-    "86.1/87.8 % at 9-33 BSs)"
-)
-EXPECTED_TO_FAIL = {
-    "two_layer_most_successful_every_gamma": ISLANDS,
-    "more_bss_raise_pc": RELOCATED,
-    "more_bss_raise_success": RELOCATED,
-}
 FINDINGS = (
     "two_layer_full_coverage",
     "shortest_time_covers_worse_than_greedy",
@@ -247,17 +227,12 @@ def test_the_findings_files_list_every_finding(run):
     assert [r["holds"] for r in rows] == [str(int(f.holds)) for f in result.findings]
 
 
-@pytest.mark.parametrize(
-    "name",
-    [
-        pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=EXPECTED_TO_FAIL[n]))
-        if n in EXPECTED_TO_FAIL
-        else n
-        for n in FINDINGS
-    ],
-)
+@pytest.mark.parametrize("name", FINDINGS)
 def test_paper_finding(run, name):
-    """Each finding of section III-B on the reduced run (strict xfail where it fails here)."""
+    """Each finding of section III-B on the reduced run. Under the paper's cell rule three
+    failed here (Two-Layer less successful than the baselines at 30 Mbit/s, and more BSs
+    lowering its P_c): covered islands cut off from their BS and cells touching without a
+    shared bin, both gone with the ``coverage`` rule."""
     finding = {f.name: f for f in run[0].findings}[name]
     assert finding.holds, f"{finding.claim}: {finding.measured}"
 

@@ -65,11 +65,12 @@ def scenario_path(tmp_path_factory):
     return str(path)
 
 
-def point_models(path: str | None, gammas_mbps) -> tuple:
-    """The scenario at ``path`` (None: Manhattan) and a PointModel per gamma on its BSs."""
+def point_models(path: str | None, gammas_mbps, rule: str = "paper") -> tuple:
+    """The scenario at ``path`` (None: Manhattan) and a PointModel per gamma on its BSs, cells
+    under ``rule`` (the reference definitions below are the paper's)."""
     scenario = load_scenario(path)
     layout = BinLayout(scenario.network, scenario.bin_length_m)
-    builder = CellBuilder(layout, scenario.bs_xy_m)
+    builder = CellBuilder(layout, scenario.bs_xy_m, rule)
     radio, speeds = scenario.radio_model(), scenario.speed_classes_mps
     return scenario, tuple(
         PointModel(
@@ -93,9 +94,14 @@ def city_points():
     return point_models(CITY, (30.0, 55.0))
 
 
-@pytest.fixture(params=["points", "city_points"])
+@pytest.fixture(scope="module")
+def city_coverage_points():
+    return point_models(CITY, (30.0, 55.0), "coverage")
+
+
+@pytest.fixture(params=["points", "city_points", "city_coverage_points"])
 def any_points(request):
-    """The small grid's points, then the city's."""
+    """The small grid's points, then the city's, under the paper's rule and the default."""
     return request.getfixturevalue(request.param)
 
 
@@ -157,7 +163,7 @@ def test_the_builder_equals_the_bin_graph_definition(points, density):
         full = {s for s in range(net.n_segments) if bins[b, offsets[s] : offsets[s + 1]].all()}
         assert cell.full_segments == full
         for other in range(builder.n_bs):
-            core_ris = {q.intersection_id for q in cell.core_nodes if q.neighbour_bs_id == other}
+            core_ris = {q.intersection_id for q in cell.core_nodes if q.neighbour_cell_id == other}
             shared = set(np.flatnonzero(ris[b] & ris[other]).tolist()) if other != b else set()
             assert core_ris - {None} == shared
 
@@ -165,34 +171,36 @@ def test_the_builder_equals_the_bin_graph_definition(points, density):
 def reference_core_nodes(builder: CellBuilder, table) -> list[tuple]:
     """Core nodes by their definition (paper, section II-B), from a CellTable's runs and RIs:
     for each cell a and neighbour b != a, the RIs both hold (by id), then the midpoint of each
-    overlap of a run of a with a run of b touching no RI (by first bin)."""
+    overlap of a run of a with a run of b touching no RI (by first bin); under the ``coverage``
+    rule also the boundary where a run of one ends and a run of the other begins."""
     layout = builder.layout
     offsets = layout.segment_bin_offsets
-    first = layout.bin_index(table.segment, table.start_m)
-    last = layout.bin_index(table.segment, table.end_m - 1e-9)
+    first = layout.bin_index(table.segment, table.start_m + 1e-6)  # inside, off the boundary
+    last = layout.bin_index(table.segment, table.end_m - 1e-6)
+    reach = 1 if builder.rule.value == "coverage" else 0  # bins two runs may be apart
+    ris = [set(table.ri_id[table.ri_cell == c].tolist()) for c in range(table.n_cells)]
     rows = []
-    for a in range(builder.n_bs):
-        for b in range(builder.n_bs):
+    for a in range(table.n_cells):
+        for b in range(table.n_cells):
             if a == b:
                 continue
-            shared = np.flatnonzero(table.member_ris[a] & table.member_ris[b])
-            rows += [(a, b, int(r), -1, math.nan) for r in shared]
+            rows += [(a, b, int(r), -1, math.nan) for r in sorted(ris[a] & ris[b])]
             overlaps = []
-            for i in np.flatnonzero(table.bs == a):
-                for j in np.flatnonzero((table.bs == b) & (table.segment == table.segment[i])):
+            for i in np.flatnonzero(table.cell == a):
+                for j in np.flatnonzero((table.cell == b) & (table.segment == table.segment[i])):
                     lo, hi = max(first[i], first[j]), min(last[i], last[j])
                     s = table.segment[i]
-                    if lo <= hi and lo > offsets[s] and hi < offsets[s + 1] - 1:
+                    if lo <= hi + reach and lo > offsets[s] and hi < offsets[s + 1] - 1:
                         middle = 0.5 * (layout.bin_start_m[lo] + layout.bin_end_m[hi])
                         overlaps.append((lo, (a, b, -1, int(s), float(middle))))
             rows += [row for _, row in sorted(overlaps)]
     return rows
 
 
-def test_core_nodes_are_the_shared_ris_and_the_midpoints_of_shared_runs(points):
+def test_core_nodes_are_the_shared_ris_and_the_midpoints_of_shared_runs(any_points):
     """``CellBuilder._core_nodes`` (compiled) against the definition, on the cells of ESMs and
-    of random masks (many shared runs)."""
-    scenario, models = points
+    of random masks (many shared runs), under both cell rules."""
+    scenario, models = any_points
     rng = np.random.default_rng(6)
     n_points = 0
     for model in models:
@@ -289,7 +297,8 @@ def test_the_expansion_from_arrays_equals_the_layered_cells_of_the_cell_map(any_
             assert expected  # cells meet: transitions are compared, not two empty sets
             assert set(zip(*(t.tolist() for t in fast.transitions))) == expected
             drivable = reference_cc_drivable(layered)
-            assert drivable.any() and not drivable.all()
+            assert drivable.any()
+            assert model.builder.rule.value == "coverage" or not drivable.all()
             assert (fast.segment_cc_drivable == drivable).all()
             assert (layered.segment_cc_drivable == drivable).all()
             for start, goal in rng.choice(network.n_intersections, (30, 2)).tolist():

@@ -85,11 +85,11 @@ def check_cell_map(
             sum(layout.bin_end_m[i] - layout.bin_start_m[i] for i in bins)
         )
         members.append((bins, set(cell.intersections)))
-    graph = bs_graph(cells)
+    graph = bs_graph(cells, touching=False)
     assert set(graph.nodes) == set(range(len(cells.cells)))
     for a, cell in enumerate(cells.cells):
         for core in cell.core_nodes:
-            b = core.neighbour_bs_id
+            b = core.neighbour_cell_id
             assert graph.has_edge(a, b)
             if core.intersection_id is not None:
                 assert core.segment_id is None and core.offset_m is None
@@ -111,14 +111,14 @@ def check_cell_map(
         shares = (members[a][0] & members[b][0]) or (members[a][1] & members[b][1])
         assert shares
         assert graph.edges[a, b]["core_nodes"]
-        assert any(core.neighbour_bs_id == a for core in cells.cells[b].core_nodes)
+        assert any(core.neighbour_cell_id == a for core in cells.cells[b].core_nodes)
     for a in range(len(members)):
         for b in range(a + 1, len(members)):
             if (members[a][0] & members[b][0]) or (members[a][1] & members[b][1]):
                 assert graph.has_edge(a, b)
 
 
-def small_world(dims, block, bin_length, bs_spec):
+def small_world(dims, block, bin_length, bs_spec, rule="paper"):
     net = manhattan_grid(dims[0], dims[1], block_length_m=block[0], block_width_m=block[1])
     x1, y1 = block[0] * (dims[0] - 1), block[1] * (dims[1] - 1)
     bs_xy = [
@@ -126,7 +126,7 @@ def small_world(dims, block, bin_length, bs_spec):
         for kind, v, u, w in bs_spec
     ]
     layout = BinLayout(net, bin_length)
-    return layout, CellBuilder(layout, np.array(bs_xy, dtype=float))
+    return layout, CellBuilder(layout, np.array(bs_xy, dtype=float), rule)
 
 
 world = st.tuples(
@@ -169,6 +169,146 @@ def test_smaller_covered_sets_give_nested_cells(world, seed, density, keep):
     for big, small in zip(low.cells, high.cells):
         assert cell_bins(layout, small) <= cell_bins(layout, big)
         assert small.intersections <= big.intersections and small.full_segments <= big.full_segments
+
+
+def bs_components(builder: CellBuilder, covered: np.ndarray, b: int) -> list[tuple[set, set]]:
+    """Every connected component (bins, RIs) of BS b's covered bins by the documented adjacency
+    rules (the BS node joins its covered anchor bins), with networkx."""
+    layout, net = builder.layout, builder.layout.network
+    graph = nx.Graph()
+    for i in range(net.n_segments):
+        first, stop = int(layout.segment_bin_offsets[i]), int(layout.segment_bin_offsets[i + 1])
+        for j in range(first, stop):
+            if covered[j, b]:
+                graph.add_node(j)
+        for j in range(first, stop - 1):
+            if covered[j, b] and covered[j + 1, b]:
+                graph.add_edge(j, j + 1)
+        if covered[first, b]:
+            graph.add_edge(first, ("ri", int(net.segment_from[i])))
+        if covered[stop - 1, b]:
+            graph.add_edge(stop - 1, ("ri", int(net.segment_to[i])))
+    for a in builder.anchors[b]:
+        if covered[a, b]:
+            graph.add_edge("bs", int(a))
+    return [
+        ({n for n in c if isinstance(n, int)}, {n[1] for n in c if isinstance(n, tuple)})
+        for c in nx.connected_components(graph)
+    ]
+
+
+def check_coverage_cell_map(
+    layout: BinLayout, builder: CellBuilder, cells: CellMap, covered: np.ndarray
+) -> None:
+    """The ``coverage`` rule: every cell is a whole component of its BS's covered bins, the
+    cells hold every covered bin, the BS's own component (the paper's cell) is one of them, and
+    two cells have core nodes exactly where they share an RI or a bin or touch end to end."""
+    net = layout.network
+    members = []
+    for c, cell in enumerate(cells.cells):
+        assert cell.cell_id == c and tuple(builder.bs_xy_m[cell.bs_id]) == cell.bs_xy_m
+        bins = cell_bins(layout, cell)
+        assert bins and (bins, set(cell.intersections)) in bs_components(
+            builder, covered, cell.bs_id
+        )
+        members.append((bins, set(cell.intersections), cell.bs_id))
+    assert [m[2] for m in members] == sorted(m[2] for m in members)  # numbered by BS
+    held = set().union(*(m[0] for m in members)) if members else set()
+    assert held == {int(i) for i in np.flatnonzero(covered.any(axis=1))}  # every covered bin
+    for b in range(builder.n_bs):
+        anchored = [
+            comp for comp in bs_components(builder, covered, b) if comp[0] & set(builder.anchors[b])
+        ]
+        for comp in anchored:  # the paper's cell of BS b is a cell
+            assert any(m[0] == comp[0] and m[2] == b for m in members)
+
+    def touching(a: int, b: int) -> bool:
+        for ca in cells.cells[a].segments:
+            for cb in cells.cells[b].segments:
+                inside = 0 < ca.end_m < net.segment_length_m[ca.segment_id]
+                if (
+                    ca.segment_id == cb.segment_id
+                    and inside
+                    and ca.end_m == pytest.approx(cb.start_m, abs=1e-6)
+                ):
+                    return True
+        return False
+
+    graph = bs_graph(cells)
+    for a in range(len(members)):
+        for b in range(a + 1, len(members)):
+            connected = bool(
+                (members[a][0] & members[b][0])
+                or (members[a][1] & members[b][1])
+                or touching(a, b)
+                or touching(b, a)
+            )
+            has_core = any(k.neighbour_cell_id == b for k in cells.cells[a].core_nodes)
+            assert connected == has_core == graph.has_edge(a, b), (a, b)
+            assert has_core == any(k.neighbour_cell_id == a for k in cells.cells[b].core_nodes)
+    for cell in cells.cells:
+        for core in cell.core_nodes:
+            if core.segment_id is not None:  # inside a run of both cells
+                for c in (cell.cell_id, core.neighbour_cell_id):
+                    assert any(
+                        cover.segment_id == core.segment_id
+                        and cover.start_m - 1e-6 <= core.offset_m <= cover.end_m + 1e-6
+                        for cover in cells.cells[c].segments
+                    )
+
+
+@settings(max_examples=40, deadline=None)
+@given(world=world, seed=st.integers(0, 2**32 - 1), density=st.floats(0.05, 1.0))
+def test_coverage_cells_keep_every_covered_bin(world, seed, density):
+    layout, builder = small_world(*world, rule="coverage")
+    covered = np.random.default_rng(seed).random((layout.n_bins, builder.n_bs)) < density
+    cells = builder.build(covered, 55.0, 0.05)
+    check_coverage_cell_map(layout, builder, cells, covered)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    world=world,
+    seed=st.integers(0, 2**32 - 1),
+    density=st.floats(0.2, 1.0),
+    keep=st.floats(0.5, 1.0),
+)
+def test_smaller_covered_sets_give_nested_coverage(world, seed, density, keep):
+    layout, builder = small_world(*world, rule="coverage")
+    rng = np.random.default_rng(seed)
+    covered_low = rng.random((layout.n_bins, builder.n_bs)) < density
+    covered_high = covered_low & (rng.random(covered_low.shape) < keep)
+
+    def held(cells: CellMap) -> set[int]:
+        return set().union(set(), *(cell_bins(layout, c) for c in cells.cells))
+
+    low, high = builder.build(covered_low, 40.0, 0.05), builder.build(covered_high, 55.0, 0.05)
+    assert held(high) <= held(low)
+
+
+def test_coverage_cells_of_real_shadowing_and_the_bad_inputs():
+    """The default scenario's model cells under both rules: the coverage cells hold every
+    covered bin and the paper's cells among them; a BS covering every bin gives one cell
+    per BS, thousands of single-bin pockets a bounded map, an unknown rule a clear error."""
+    covered = model_covered_bins(LAYOUT, RADIO, ESM, 55.0, SCENARIO.epsilon)
+    builder = CellBuilder(LAYOUT, SCENARIO.bs_xy_m, "coverage")
+    cells = builder.build(covered, 55.0, SCENARIO.epsilon)
+    check_coverage_cell_map(LAYOUT, builder, cells, covered)
+    paper = CellBuilder(LAYOUT, SCENARIO.bs_xy_m, "paper").build(covered, 55.0, 0.05)
+    assert sum(c.covered_length_m for c in paper.cells) < sum(
+        c.covered_length_m for c in cells.cells
+    )
+    everything = builder.build(np.ones_like(covered), 55.0, 0.05)
+    assert [c.bs_id for c in everything.cells] == list(range(builder.n_bs))
+    pockets = np.zeros_like(covered)
+    pockets[::2, :] = True  # every other bin, for every BS: ~18,000 pockets per BS
+    noisy = builder.build(pockets, 55.0, 0.05)
+    assert len(noisy.cells) <= covered.shape[0]  # redundant pockets dropped: one per bin at most
+    assert set().union(*(cell_bins(LAYOUT, c) for c in noisy.cells)) >= set(
+        np.flatnonzero(pockets.any(axis=1)).tolist()
+    )
+    with pytest.raises(RateMapError, match="cell_rule"):
+        CellBuilder(LAYOUT, SCENARIO.bs_xy_m, "largest")
 
 
 def test_anchor_bins():
@@ -216,11 +356,13 @@ def test_cell_types_are_frozen():
 
 # ---------------------------------------------------------------------- ground truth
 def test_model_cells_of_the_default_scenario():
-    builder = CellBuilder(LAYOUT, SCENARIO.bs_xy_m)
+    builder = CellBuilder(LAYOUT, SCENARIO.bs_xy_m, "paper")
     previous = None
     for gamma in SCENARIO.gamma_levels_mbps:
         covered = model_covered_bins(LAYOUT, RADIO, ESM, gamma, SCENARIO.epsilon)
-        cells = cells_from_model(GRID, RADIO, SCENARIO.bs_xy_m, ESM, gamma, SCENARIO.epsilon)
+        cells = cells_from_model(
+            GRID, RADIO, SCENARIO.bs_xy_m, ESM, gamma, SCENARIO.epsilon, cell_rule="paper"
+        )
         assert cells == builder.build(covered, gamma, SCENARIO.epsilon)
         check_cell_map(LAYOUT, builder, cells, covered)
         assert sum(len(c.core_nodes) for c in cells.cells) > 0 or gamma == 70.0
@@ -353,8 +495,8 @@ def test_cells_never_include_unknown_bins(seed, fraction, min_samples):
     assert not (covered & (counts < min_samples)).any()
     assert np.isnan(estimator.coverage_estimate(55.0, esm)[counts < min_samples]).all()
     cells = estimator.cells(55.0, 0.05, esm)
-    for b, cell in enumerate(cells.cells):
-        assert all(counts[i, b] >= min_samples for i in cell_bins(layout, cell))
+    for cell in cells.cells:
+        assert all(counts[i, cell.bs_id] >= min_samples for i in cell_bins(layout, cell))
     # the same reports judged at another speed class are unknown
     assert not estimator.covered_bins(55.0, 0.05, np.full(net.n_segments, 30.0)).any()
 

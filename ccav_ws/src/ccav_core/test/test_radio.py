@@ -223,6 +223,7 @@ def test_default_calibration_coverage_fractions():
             55.0,
             SCENARIO.epsilon,
             SCENARIO.bin_length_m,
+            cell_rule="paper",  # the documented fractions are of the paper's cells
         )
         covered = {}
         for cell in cells.cells:

@@ -158,13 +158,13 @@ def test_disc_cells_follow_the_cell_map_contract():
         for q in cell.core_nodes:  # listed by both cells, inside both
             twin = [
                 k
-                for k in cells[q.neighbour_bs_id].core_nodes
-                if k.neighbour_bs_id == cell.bs_id
+                for k in cells[q.neighbour_cell_id].core_nodes
+                if k.neighbour_cell_id == cell.bs_id
                 and (k.intersection_id, k.segment_id, k.offset_m)
                 == (q.intersection_id, q.segment_id, q.offset_m)
             ]
             assert len(twin) == 1
-            for c in (cell, cells[q.neighbour_bs_id]):
+            for c in (cell, cells[q.neighbour_cell_id]):
                 assert (
                     q.intersection_id in c.intersections
                     if q.intersection_id is not None

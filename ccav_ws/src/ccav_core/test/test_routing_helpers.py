@@ -110,15 +110,15 @@ def reentry_cells(network: RoadNetwork) -> CellMap:
 def walk_is_cc_feasible(network: RoadNetwork, cells: CellMap, intersections, segments) -> bool:
     """Whether a route (RIs, whole RSs) is a sequence of sub-paths each inside one cell, joined
     at core nodes the two cells share; computed from the raw CellMap only."""
-    by_id = {c.bs_id: c for c in cells.cells}
+    by_id = {c.cell_id: c for c in cells.cells}
 
     def runs(cell: GammaCell, seg: int):
         full = [(0.0, float(network.segment_length_m[seg]))] if seg in cell.full_segments else []
         return full + [(r.start_m, r.end_m) for r in cell.segments if r.segment_id == seg]
 
     def shared(a: int, b: int, match) -> bool:
-        return any(match(q) for q in by_id[a].core_nodes if q.neighbour_bs_id == b) and any(
-            match(q) for q in by_id[b].core_nodes if q.neighbour_bs_id == a
+        return any(match(q) for q in by_id[a].core_nodes if q.neighbour_cell_id == b) and any(
+            match(q) for q in by_id[b].core_nodes if q.neighbour_cell_id == a
         )
 
     def close_at_ri(state: set[int], ri: int) -> set[int]:
@@ -150,7 +150,7 @@ def walk_is_cc_feasible(network: RoadNetwork, cells: CellMap, intersections, seg
             grown = False
             for a, end in list(reach.items()):
                 for q in by_id[a].core_nodes:
-                    b = q.neighbour_bs_id
+                    b = q.neighbour_cell_id
                     if (
                         q.segment_id == seg
                         and q.offset_m <= end + TOL_M

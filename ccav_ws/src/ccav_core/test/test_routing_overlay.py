@@ -48,7 +48,8 @@ def test_landmark_search_is_the_oracle_optimum(case):
 
 def osm_case(net: str, keep: float | None, tmp_path):
     """The model snapshot (gammas 40 and 55) of a SUMO network with 9 BSs and a random ESM, a
-    random share ``keep`` of its moves allowed (None: its own rules), and the RIs in its cells."""
+    random share ``keep`` of its moves allowed (None: its own rules), and the RIs in its cells
+    that lie in the largest strongly connected component."""
     from ccav_core.model.scenario import load_scenario
     from ccav_core.offline import model_snapshot
 
@@ -67,7 +68,7 @@ def osm_case(net: str, keep: float | None, tmp_path):
             [np.fromiter(c.intersections, np.int64) for c in snapshot.maps[0].cell_map.cells]
         )
     )
-    return snapshot, covered
+    return snapshot, covered[scenario.network.strong_components()[0][covered] == 0]
 
 
 @pytest.mark.parametrize("net,keep", [("city", None), ("tools/game/DRT/osm.net.xml", 0.7)])

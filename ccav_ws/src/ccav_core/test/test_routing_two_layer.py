@@ -101,7 +101,7 @@ def test_two_layer_equals_the_oracle_on_model_cells(model_snapshot):
     for prepared in model_snapshot.maps:
         layered, cells = prepared.layered, prepared.cell_map
         graph = oracle_graph(layered)
-        covered = np.unique(np.concatenate([list(c.intersections) for c in cells.cells]))
+        covered = np.array(sorted(set().union(*(c.intersections for c in cells.cells))))
         found = 0
         for start, goal in rng.choice(covered, size=(60, 2)).tolist():
             fast = route(model_snapshot, start, goal, prepared.gamma_mbps)
@@ -154,6 +154,7 @@ def test_paper_enumeration_bound_is_reported():
                 40.0,
                 scenario.epsilon,
                 scenario.bin_length_m,
+                cell_rule="paper",
             )
         ],
     )

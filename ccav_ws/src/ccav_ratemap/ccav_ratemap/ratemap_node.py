@@ -122,6 +122,7 @@ class RateMapNode(Node):
             self.scenario.gamma_levels_mbps,
             min_samples,
             **sender_limits,
+            cell_rule=self.scenario.cell_rule,
         )
         self._esm_speeds_mps = np.array(self.scenario.esm_speeds_mps)
         self._esm_revision = 0

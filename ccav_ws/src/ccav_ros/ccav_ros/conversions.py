@@ -58,6 +58,7 @@ def cell_revisions(
 
 def cell_to_msg(cell: GammaCell, revision: int) -> GammaCellMsg:
     return GammaCellMsg(
+        cell_id=cell.cell_id,
         bs_id=cell.bs_id,
         bs_position=point(cell.bs_xy_m),
         gamma_mbps=cell.gamma_mbps,
@@ -69,7 +70,7 @@ def cell_to_msg(cell: GammaCell, revision: int) -> GammaCellMsg:
         ],
         core_nodes=[
             CoreNodeMsg(
-                neighbour_bs_id=c.neighbour_bs_id,
+                neighbour_cell_id=c.neighbour_cell_id,
                 intersection_id=NONE_ID if c.intersection_id is None else c.intersection_id,
                 segment_id=NONE_ID if c.segment_id is None else c.segment_id,
                 offset_m=math.nan if c.offset_m is None else c.offset_m,
@@ -128,8 +129,11 @@ def cell_from_msg(cell: GammaCellMsg, full_length_m: np.ndarray) -> GammaCell:
         SegmentCoverage(int(s.segment_id), float(s.start_m), float(s.end_m)) for s in cell.segments
     )
     if any(not 0 <= s.segment_id < len(full_length_m) for s in segments):
-        raise InvalidCellMap(f"cell {cell.bs_id}: segment ids outside 0..{len(full_length_m) - 1}")
+        raise InvalidCellMap(
+            f"cell {cell.cell_id}: segment ids outside 0..{len(full_length_m) - 1}"
+        )
     return GammaCell(
+        cell_id=int(cell.cell_id),
         bs_id=int(cell.bs_id),
         bs_xy_m=(cell.bs_position.x, cell.bs_position.y),
         gamma_mbps=float(cell.gamma_mbps),
@@ -143,7 +147,7 @@ def cell_from_msg(cell: GammaCellMsg, full_length_m: np.ndarray) -> GammaCell:
         ),
         core_nodes=tuple(
             CoreNode(
-                neighbour_bs_id=int(c.neighbour_bs_id),
+                neighbour_cell_id=int(c.neighbour_cell_id),
                 intersection_id=None if c.intersection_id == NONE_ID else int(c.intersection_id),
                 segment_id=None if c.segment_id == NONE_ID else int(c.segment_id),
                 offset_m=None if math.isnan(c.offset_m) else float(c.offset_m),
@@ -183,7 +187,7 @@ class CellMapStream:
     """The last cell map accepted from one GammaCellMap topic and its cells' revisions; ``accept``
     converts and validates only the cells a new map changed.
 
-    A cell of the new map whose position, bs_id and GammaCell.revision (> 0) repeat the previous
+    A cell of the new map whose position (= cell_id), bs_id and GammaCell.revision (> 0) repeat the previous
     map's is that map's cell object, when the new map continues the stream: a higher map revision,
     the same gamma, epsilon, cell count and validation bounds. The revision is trusted to name
     the cell's content: with security on, only the rate map signs maps (the signature covers every
@@ -206,6 +210,7 @@ class CellMapStream:
         """The message's validated cell map, which becomes the stream's last; raises
         InvalidCellMap or InvalidInput (the stream unchanged)."""
         n_cells = len(message.cells)
+        cell_ids = np.fromiter((c.cell_id for c in message.cells), np.int64, n_cells)
         bs_ids = np.fromiter((c.bs_id for c in message.cells), np.int64, n_cells)
         revisions = np.fromiter((c.revision for c in message.cells), np.uint64, n_cells)
         if np.any(revisions > message.revision):
@@ -220,7 +225,12 @@ class CellMapStream:
             and bounds == self._bounds
         )
         if continues:
-            kept = (revisions == self._revisions) & (revisions > 0) & (bs_ids == np.arange(n_cells))
+            kept = (
+                (revisions == self._revisions)
+                & (revisions > 0)
+                & (cell_ids == np.arange(n_cells))
+                & (bs_ids == np.fromiter((c.bs_id for c in previous.cells), np.int64, n_cells))
+            )
             changed = np.flatnonzero(~kept).tolist()
             cell_map = cell_map_from_msg(
                 message, self._network.segment_length_m, previous.cells, changed

@@ -1,4 +1,5 @@
-"""visualization_msgs markers of gamma-rate cells (one colour per BS) for RViz/Foxglove."""
+"""visualization_msgs markers of gamma-rate cells for RViz/Foxglove: one colour per BS, shared
+by all its cells (marker id = cell id), and one sphere per BS."""
 
 from __future__ import annotations
 
@@ -20,13 +21,15 @@ def _colour(index: int, count: int) -> ColorRGBA:
 
 
 def cell_markers(network: RoadNetwork, cell_map: CellMap, stamp: Time) -> MarkerArray:
-    """Per cell: its covered road pieces (LINE_LIST) and its BS (SPHERE)."""
+    """Per cell: its covered road pieces (LINE_LIST); per BS with a cell: a SPHERE."""
     markers = MarkerArray(markers=[Marker(action=Marker.DELETEALL)])
+    n_bs = 1 + max((cell.bs_id for cell in cell_map.cells), default=0)
+    stations = set()
     for cell in cell_map.cells:
-        colour = _colour(cell.bs_id, len(cell_map.cells))
+        colour = _colour(cell.bs_id, n_bs)
         lines = Marker(
             ns=f"cells_gamma_{cell_map.gamma_mbps:g}",
-            id=cell.bs_id,
+            id=cell.cell_id,
             type=Marker.LINE_LIST,
             action=Marker.ADD,
             color=colour,
@@ -37,13 +40,18 @@ def cell_markers(network: RoadNetwork, cell_map: CellMap, stamp: Time) -> Marker
             offsets = np.linspace(covers[:, 1], covers[:, 2], 3, axis=1)
             xy = network.point_at(np.repeat(covers[:, 0].astype(np.int64), 3), offsets.ravel())
             lines.points = [point(a) for a in xy.reshape(-1, 3, 2)[:, [0, 1, 1, 2]].reshape(-1, 2)]
-        station = Marker(
-            ns="base_stations", id=cell.bs_id, type=Marker.SPHERE, action=Marker.ADD, color=colour
-        )
-        station.pose.position = point(cell.bs_xy_m)
-        station.pose.orientation.w = 1.0
-        station.scale.x = station.scale.y = station.scale.z = 40.0
-        for marker in (lines, station):
+        new = []
+        if cell.bs_id not in stations:
+            stations.add(cell.bs_id)
+            station = Marker(
+                ns="base_stations", id=cell.bs_id, type=Marker.SPHERE, action=Marker.ADD
+            )
+            station.color = colour
+            station.pose.position = point(cell.bs_xy_m)
+            station.pose.orientation.w = 1.0
+            station.scale.x = station.scale.y = station.scale.z = 40.0
+            new.append(station)
+        for marker in (lines, *new):
             marker.header.frame_id = MAP_FRAME
             marker.header.stamp = stamp
             markers.markers.append(marker)

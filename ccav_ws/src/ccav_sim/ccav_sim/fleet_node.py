@@ -456,6 +456,7 @@ class FleetNode(Node):
             self.gamma_mbps,
             self.scenario.epsilon,
             self.scenario.bin_length_m,
+            cell_rule=self.scenario.cell_rule,
         )
         agreement = covered_length_agreement(self.scenario.network, estimated, model)
         self.get_logger().info(

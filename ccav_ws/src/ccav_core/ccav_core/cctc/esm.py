@@ -29,9 +29,10 @@ def effective_speed_map(
             for cover in cell.segments:
                 speeds[cover.segment_id] = min(speeds[cover.segment_id], known[cell.bs_id])
     uncovered = np.flatnonzero(np.isinf(speeds))
-    if known and len(uncovered):
-        bs_ids = np.array(sorted(known))
-        bs_xy = np.array([cell_map.cells[bs].bs_xy_m for bs in bs_ids])
+    if any(cell.bs_id in known for cell in cell_map.cells) and len(uncovered):
+        positions = {cell.bs_id: cell.bs_xy_m for cell in cell_map.cells}
+        bs_ids = np.array(sorted(b for b in known if b in positions))
+        bs_xy = np.array([positions[int(b)] for b in bs_ids]).reshape(-1, 2)
         midpoints = network.point_at(uncovered, network.segment_length_m[uncovered] / 2)
         nearest = np.argmin(
             np.linalg.norm(midpoints[:, None, :] - bs_xy[None, :, :], axis=2), axis=1

@@ -1,8 +1,8 @@
 """gamma-rate cells from covered bins (paper, section II-B).
 
-A BS's bins are *covered* for gamma when P(rate > gamma) >= 1 - epsilon, judged at the speed the effective speed
-map (ESM) gives each segment. The gamma-rate cell is the contiguous covered region holding the
-BS (the paper's condition 2), found as a connected component of the bin adjacency graph:
+A BS's bins are *covered* for gamma when P(rate > gamma) >= 1 - epsilon, judged at the speed the
+effective speed map (ESM) gives each segment. Cells are connected components of the bin
+adjacency graph of one BS's covered bins:
 
 - nodes: bins, RIs and one node for the BS's location;
 - consecutive bins of a segment are adjacent when both are covered;
@@ -12,20 +12,28 @@ BS (the paper's condition 2), found as a connected component of the bin adjacenc
 - the BS node is adjacent to each covered *anchor* bin: the bins under the BS's nearest road
   point (every segment within 1 m of the nearest distance, both directions, all segments at an RI).
 
-Connectivity is undirected (weak): a one-way segment connects its RIs either way. The cell is the
-component of the BS node; it is empty when no anchor bin is covered. With these rules a larger
-covered set never shrinks a cell, so gamma1 < gamma2 gives nested cells.
+Connectivity is undirected (weak): a one-way segment connects its RIs either way. Which
+components are cells is the *cell rule* (``CellRule``):
 
-The components are found on the bin graph contracted to its *covered runs* (maximal runs of a
-BS's covered bins within a segment, ``CoveredRuns``): a run is connected inside, so it is the
-unit of membership, and only the runs touching an RI or holding an anchor bin have edges. The
-routing experiment builds cells from runs tabulated per speed class (``build_from_runs``);
-``build`` finds the runs of a mask first. Both go through the same code.
+- ``coverage`` (the default): every component is a cell, so a BS may have several cells (or
+  none) and every covered metre lies in some cell;
+- ``paper``: the paper's condition 2, the one component holding the BS node (empty when no
+  anchor bin is covered): exactly one cell per BS, cell id = BS id. With it a larger covered
+  set never shrinks a cell, so gamma1 < gamma2 gives nested cells.
+
+With either rule a larger covered set never shrinks the union of the cells. The components are
+found on the bin graph contracted to its *covered runs* (maximal runs of a BS's covered bins
+within a segment, ``CoveredRuns``): a run is connected inside, so it is the unit of membership,
+and only the runs touching an RI or holding an anchor bin have edges. Cells are numbered by
+(BS, first bin of their first run). The routing experiment builds cells from runs tabulated
+per speed class (``build_from_runs``); ``build`` finds the runs of a mask first. Both go
+through the same code.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 from itertools import starmap
 
 import numpy as np
@@ -41,6 +49,7 @@ from ccav_core.cells.types import (
     SegmentCoverage,
 )
 from ccav_core.model.arrays import frozen
+from ccav_core.model.cell_rule import DEFAULT_CELL_RULE, CellRule, cell_rule
 
 ANCHOR_TOLERANCE_M = 1.0
 
@@ -58,25 +67,48 @@ class CoveredRuns:
 @dataclass(frozen=True)
 class CellTable:
     """Every cell of a mask as arrays (``CellBuilder.cell_table``), what a CellMap's objects
-    hold: the member runs (BS, segment, start and end offsets, whether the run spans the
-    segment), sorted by (BS, first bin); the member RIs (K, n); the core nodes as columns
-    (cell, neighbour, RI or -1, segment, offset_m), sorted by cell (``CellBuilder._core_nodes``;
-    their positions: ``CellBuilder.core_xy``)."""
+    hold: the BS of each cell (``cell_bs``, cell c = CellMap.cells[c]); the member runs (cell,
+    BS, segment, start and end offsets, whether the run spans the segment), sorted by (cell,
+    first bin); the member RIs as (cell, RI) pairs sorted by (cell, RI); the core nodes as
+    columns (cell, neighbour cell, RI or -1, segment, offset_m), sorted by cell
+    (``CellBuilder._core_nodes``; their positions: ``CellBuilder.core_xy``)."""
 
+    cell_bs: NDArray[np.int64]
+    cell: NDArray[np.int64]
     bs: NDArray[np.int64]
     segment: NDArray[np.int64]
     start_m: NDArray[np.float64]
     end_m: NDArray[np.float64]
     full: NDArray[np.bool_]
-    member_ris: NDArray[np.bool_]
+    ri_cell: NDArray[np.int64]
+    ri_id: NDArray[np.int64]
     core: tuple[NDArray, ...]
+
+    @property
+    def n_cells(self) -> int:
+        return len(self.cell_bs)
+
+
+@dataclass(frozen=True)
+class Membership:
+    """Cells of covered runs (``CellBuilder.membership``): the BS of each cell, the cell of each
+    run (-1: in none) and the member RIs as (cell, RI) pairs sorted by (cell, RI)."""
+
+    cell_bs: NDArray[np.int64]
+    run_cell: NDArray[np.int64]
+    ri_cell: NDArray[np.int64]
+    ri_id: NDArray[np.int64]
 
 
 class CellBuilder:
-    """Builds the CellMap of the BSs at ``bs_xy_m`` from a per-bin covered mask; the one place
-    cells are constructed, shared by the model and the report estimator."""
+    """Builds the CellMap of the BSs at ``bs_xy_m`` from a per-bin covered mask under a cell
+    ``rule``; the one place cells are constructed, shared by the model and the report
+    estimator."""
 
-    def __init__(self, layout: BinLayout, bs_xy_m: ArrayLike) -> None:
+    def __init__(
+        self, layout: BinLayout, bs_xy_m: ArrayLike, rule: str | CellRule = DEFAULT_CELL_RULE
+    ) -> None:
+        self.rule = cell_rule(rule, RateMapError)
         bs_xy = np.array(bs_xy_m, dtype=np.float64)
         if (
             bs_xy.ndim != 2
@@ -122,20 +154,61 @@ class CellBuilder:
             raise RateMapError(f"covered: must have shape ({self.layout.n_bins}, {self.n_bs})")
         return CoveredRuns(*self._runs(mask.T))
 
-    def membership(self, runs: CoveredRuns) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
-        """Runs (R,) and RIs (K, n) in each BS's cell: connected components of the bin graph
-        contracted to its covered runs (a run is a path of adjacent covered bins): nodes are
-        the runs, one copy of the RIs per BS and the BS nodes; a run touching its segment's
-        start (end) RI is adjacent to that RI's copy, a run holding an anchor bin of its BS to
-        the BS node."""
+    def membership(self, runs: CoveredRuns) -> Membership:
+        """The cells of covered runs: connected components of the bin graph contracted to its
+        covered runs (a run is a path of adjacent covered bins). Nodes are the runs, a copy of
+        an RI per BS whose runs touch it and the BS nodes; a run touching its segment's start
+        (end) RI is adjacent to that RI's copy, a run holding an anchor bin of its BS to the BS
+        node. ``coverage``: every component holding a run is a cell, numbered by its first run,
+        except *redundant* ones (``_redundant_cells``): removing them changes neither the
+        covered road nor the CC-feasible routes; ``paper``: the component of each
+        BS node is BS b's cell b."""
         rows, cols = self._run_edges(runs)
-        return _run_membership(
-            rows, cols, runs.bs.astype(np.int64), self.n_bs, self.layout.network.n_intersections
+        n_runs, n_ri = len(runs.bs), self.layout.network.n_intersections
+        bs_base = n_runs + self.n_bs * n_ri  # _run_graph_edges' node ids
+        copy_keys, copy_index = np.unique(cols[cols < bs_base], return_inverse=True)
+        n_copies = len(copy_keys)
+        # Compressed ids: runs, the RI copies that have edges, the BS nodes.
+        nodes = np.where(cols < bs_base, 0, cols - bs_base + n_runs + n_copies)
+        nodes[cols < bs_base] = n_runs + copy_index
+        labels = _component_labels(n_runs + n_copies + self.n_bs, rows, nodes)
+        run_label = labels[:n_runs]
+        copy_label, copy_bs = labels[n_runs : n_runs + n_copies], (copy_keys - n_runs) // n_ri
+        copy_ri = (copy_keys - n_runs) % n_ri
+        if self.rule is CellRule.PAPER:
+            bs_label = labels[n_runs + n_copies :]
+            run_cell = np.where(run_label == bs_label[runs.bs], runs.bs, -1)
+            member = copy_label == bs_label[copy_bs]
+            cell_bs = np.arange(self.n_bs, dtype=np.int64)
+            ri_cell, ri_id = copy_bs[member], copy_ri[member]
+        else:
+            # A component's label is its smallest node, here its first run (runs come first).
+            roots = np.unique(run_label)
+            run_cell = np.searchsorted(roots, run_label)
+            anchored = np.zeros(len(roots), dtype=bool)
+            anchored[run_cell[rows[cols >= bs_base]]] = True
+            redundant = _redundant_cells(
+                run_cell, runs.first.astype(np.int64), runs.last.astype(np.int64),
+                self.layout.n_bins, len(roots), anchored,
+            )  # fmt: skip
+            number = np.cumsum(~redundant) - 1  # the kept cells renumbered in order
+            run_cell = np.where(redundant[run_cell], -1, number[run_cell])
+            cell_bs = runs.bs[roots[~redundant]].astype(np.int64)
+            kept_copy = ~redundant[np.searchsorted(roots, copy_label)]
+            ri_cell = number[np.searchsorted(roots, copy_label[kept_copy])]
+            ri_id = copy_ri[kept_copy]
+        order = np.lexsort((ri_id, ri_cell))
+        as_ids = partial(np.asarray, dtype=np.int64)
+        return Membership(
+            as_ids(cell_bs), as_ids(run_cell), as_ids(ri_cell[order]), as_ids(ri_id[order])
         )
 
     def linked_runs(self, runs: CoveredRuns) -> NDArray[np.bool_]:
-        """Whether each run has an edge in ``membership``'s run graph (it touches an RI of
-        its segment or holds an anchor bin of its BS): the others lie in no cell."""
+        """Whether each run can lie in a cell whatever the other runs are: every run under the
+        ``coverage`` rule; under ``paper``, a run with an edge in ``membership``'s run graph (it
+        touches an RI of its segment or holds an anchor bin of its BS)."""
+        if self.rule is CellRule.COVERAGE:
+            return np.ones(len(runs.bs), dtype=bool)
         linked = np.zeros(len(runs.bs), dtype=bool)
         linked[self._run_edges(runs)[0]] = True
         return linked
@@ -183,23 +256,26 @@ class CellBuilder:
         """The CellMap for the covered runs of a mask (``covered_runs``; the experiment selects
         them per ESM from tables per speed class): the objects of ``cell_table``."""
         table = self.cell_table(runs)
-        segment, full, member_ris, core = table.segment, table.full, table.member_ris, table.core
-        run_split = np.searchsorted(table.bs, np.arange(self.n_bs + 1))
-        core_split = np.searchsorted(core[0], np.arange(self.n_bs + 1))
+        segment, full, core = table.segment, table.full, table.core
+        cells_at = np.arange(table.n_cells + 1)
+        run_split = np.searchsorted(table.cell, cells_at)
+        ri_split = np.searchsorted(table.ri_cell, cells_at)
+        core_split = np.searchsorted(core[0], cells_at)
         run_rows = list(zip(segment.tolist(), table.start_m.tolist(), table.end_m.tolist()))
         core_rows = list(
             zip(*(column.tolist() for column in core[1:]), *self.core_xy(core).T.tolist())
         )
+        ri_ids = table.ri_id.tolist()
         cells = []
-        for b in range(self.n_bs):
-            lo, hi = run_split[b], run_split[b + 1]
+        for c, b in enumerate(table.cell_bs.tolist()):
+            lo, hi = run_split[c], run_split[c + 1]
             cells.append(
                 GammaCell(
                     bs_id=b,
                     bs_xy_m=(float(self.bs_xy_m[b, 0]), float(self.bs_xy_m[b, 1])),
                     gamma_mbps=float(gamma_mbps),
                     epsilon=float(epsilon),
-                    intersections=frozenset(np.flatnonzero(member_ris[b]).tolist()),
+                    intersections=frozenset(ri_ids[ri_split[c] : ri_split[c + 1]]),
                     segments=tuple(starmap(SegmentCoverage, run_rows[lo:hi])),
                     full_segments=frozenset(segment[lo:hi][full[lo:hi]].tolist()),
                     core_nodes=tuple(
@@ -211,9 +287,10 @@ class CellBuilder:
                             (x, y),
                         )
                         for neighbour, ri, seg, offset, x, y in core_rows[
-                            core_split[b] : core_split[b + 1]
+                            core_split[c] : core_split[c + 1]
                         ]
                     ),
+                    cell_id=c,
                 )
             )
         return CellMap(
@@ -224,14 +301,20 @@ class CellBuilder:
         """The cells of covered runs as arrays (``CellTable``): a cell's runs are the covered
         runs in its component (``membership``); runs are maximal, so they are also its maximal
         runs of member bins."""
-        member_runs, member_ris = self.membership(runs)
-        bs, first, last = runs.bs[member_runs], runs.first[member_runs], runs.last[member_runs]
+        member = self.membership(runs)
+        keep = np.flatnonzero(member.run_cell >= 0)
+        keep = keep[np.argsort(member.run_cell[keep], kind="stable")]  # (cell, first bin)
+        cell = member.run_cell[keep]
+        bs, first, last = runs.bs[keep], runs.first[keep], runs.last[keep]
         offsets, segment = self.layout.segment_bin_offsets, self.layout.bin_segment[first]
         # G_cell^m edges: segments whose bins are all in the cell (paper, section III).
         full = (first == offsets[segment]) & (last == offsets[segment + 1] - 1)
-        core = self._core_nodes(bs, first, last, member_ris)
+        core = self._core_nodes(cell, first, last, member)
         start_m, end_m = self.layout.bin_start_m[first], self.layout.bin_end_m[last]
-        return CellTable(bs, segment, start_m, end_m, full, member_ris, core)
+        return CellTable(
+            member.cell_bs, cell, bs.astype(np.int64), segment, start_m, end_m, full,
+            member.ri_cell, member.ri_id, core,
+        )  # fmt: skip
 
     def _runs(self, member: NDArray[np.bool_]):
         """Maximal runs of member bins (rows, n_bins) within segments: (row, first bin, last
@@ -247,24 +330,29 @@ class CellBuilder:
 
     def _core_nodes(
         self,
-        bs: NDArray[np.int64],
+        cell: NDArray[np.int64],
         first: NDArray[np.int64],
         last: NDArray[np.int64],
-        member_ris: NDArray[np.bool_],
+        member: Membership,
     ) -> tuple[NDArray, ...]:
-        """Core nodes of every pair of connected cells (sharing an RI or a bin; paper, section
-        II-B), listed once per cell holding them: columns (cell, neighbour, RI or -1, segment,
-        offset_m; positions by ``core_xy``), sorted by cell, neighbour, the shared RIs (by id) before the
-        midpoints of shared bin runs touching no RI (by bin). The member runs (``bs``,
-        ``first``, ``last``) are sorted by BS and first bin; two cells' shared bins are the
-        overlaps of their runs on a segment, each a maximal shared run (a cell's runs on one
-        segment are separated by uncovered bins)."""
+        """Core nodes of every pair of connected cells (paper, section II-B: sharing an RI or a
+        bin; under the ``coverage`` rule also two runs on one segment that touch end to end,
+        where coverage continues from one cell into the other), listed once per cell holding
+        them: columns (cell, neighbour, RI or -1, segment, offset_m; positions by
+        ``core_xy``), sorted by cell, neighbour, the shared RIs (by id) before the points inside
+        segments (by bin): the midpoint of each shared bin run touching no RI, the boundary of
+        two touching runs. The member runs (``cell``, ``first``, ``last``) are sorted by cell
+        and first bin; two cells' shared bins are the overlaps of their runs on a segment, each
+        a maximal shared run (a cell's runs on one segment are separated by uncovered bins)."""
         layout = self.layout
         return _core_node_columns(
-            bs.astype(np.int64),
+            cell.astype(np.int64),
             first.astype(np.int64),
             last.astype(np.int64),
-            member_ris,
+            len(member.cell_bs),
+            member.ri_cell,
+            member.ri_id,
+            self.rule is CellRule.COVERAGE,
             layout.bin_segment,
             layout.segment_bin_offsets,
             layout.bin_start_m,
@@ -282,27 +370,26 @@ class CellBuilder:
 
 
 @njit(cache=True, nogil=True)
-def _core_node_columns(bs, first, last, member_ris, bin_segment, segment_bin_offsets, bin_start_m,
-                       bin_end_m):  # fmt: skip
+def _core_node_columns(cell, first, last, n_cells, ri_cell, ri_id, touching, bin_segment,
+                       segment_bin_offsets, bin_start_m, bin_end_m):  # fmt: skip
     """``CellBuilder._core_nodes`` compiled (one call per ESM and sweep point): the (a, b, RI)
-    of every RI in cells a < b, the (a, b, first bin, last bin) of every overlap of two cells'
-    runs on a segment touching no RI, then each listed for a and for b, sorted by (cell,
-    neighbour, kind, RI or first bin); no two entries tie."""
-    k_bs, n_ri = member_ris.shape
-    n_runs = len(bs)
-    holders = np.empty(k_bs, dtype=np.int64)
+    of every RI in cells a < b, the (a, b, first bin, last bin) of every overlap (with
+    ``touching``, also every end-to-end contact: first bin = last bin + 1) of two cells' runs
+    on a segment touching no RI, then each listed for a and for b, sorted by (cell, neighbour,
+    kind, RI or first bin); no two entries tie."""
+    n_runs = len(cell)
     pair_a, pair_b, pair_ri = [0], [0], [0]  # typed lists (first items dropped)
-    for ri in range(n_ri):
-        n_holders = 0
-        for c in range(k_bs):
-            if member_ris[c, ri]:
-                holders[n_holders] = c
-                n_holders += 1
-        for x in range(n_holders):
-            for y in range(x + 1, n_holders):
-                pair_a.append(holders[x])
-                pair_b.append(holders[y])
-                pair_ri.append(ri)
+    by_ri = np.argsort(ri_id, kind="mergesort")  # (RI, cell): ri_cell is sorted within an RI
+    lo_pair = 0
+    for x in range(len(by_ri) + 1):
+        if x < len(by_ri) and ri_id[by_ri[x]] == ri_id[by_ri[lo_pair]]:
+            continue
+        for i in range(lo_pair, x):
+            for j in range(i + 1, x):
+                pair_a.append(ri_cell[by_ri[i]])
+                pair_b.append(ri_cell[by_ri[j]])
+                pair_ri.append(ri_id[by_ri[i]])
+        lo_pair = x
     n_ri_pairs = len(pair_a) - 1
     # Runs by segment (a counting sort), then every two runs of different cells on one segment.
     n_segments = len(segment_bin_offsets) - 1
@@ -315,30 +402,31 @@ def _core_node_columns(bs, first, last, member_ris, bin_segment, segment_bin_off
     for r in range(n_runs):
         runs_of[fill[bin_segment[first[r]]]] = r
         fill[bin_segment[first[r]]] += 1
+    reach = 0 if touching else -1  # how far apart (bins) two runs may end and still connect
     point_lo, point_hi = [0], [0]
     for segment in range(n_segments):
         for x in range(by_segment[segment], by_segment[segment + 1]):
             for y in range(x + 1, by_segment[segment + 1]):
                 i, j = runs_of[x], runs_of[y]
                 lo, hi = max(first[i], first[j]), min(last[i], last[j])
-                if lo > hi or bs[i] == bs[j]:
+                if lo > hi + 1 + reach or cell[i] == cell[j]:
                     continue
                 if lo > segment_bin_offsets[segment] and hi < segment_bin_offsets[segment + 1] - 1:
-                    pair_a.append(min(bs[i], bs[j]))
-                    pair_b.append(max(bs[i], bs[j]))
+                    pair_a.append(min(cell[i], cell[j]))
+                    pair_b.append(max(cell[i], cell[j]))
                     point_lo.append(lo)
                     point_hi.append(hi)
     n_pairs = len(pair_a) - 1
-    position_range = max(n_ri, len(bin_segment))
+    position_range = max(len(bin_segment), ri_id.max() + 1 if len(ri_id) else 0)
     key = np.empty(2 * n_pairs, dtype=np.int64)
     for p in range(n_pairs):
         kind = 0 if p < n_ri_pairs else 1
         position = pair_ri[p + 1] if p < n_ri_pairs else point_lo[p - n_ri_pairs + 1]
         a, b = pair_a[p + 1], pair_b[p + 1]
-        key[p] = ((a * k_bs + b) * 2 + kind) * position_range + position
-        key[n_pairs + p] = ((b * k_bs + a) * 2 + kind) * position_range + position
+        key[p] = ((a * n_cells + b) * 2 + kind) * position_range + position
+        key[n_pairs + p] = ((b * n_cells + a) * 2 + kind) * position_range + position
     order = np.argsort(key, kind="mergesort")
-    cell = np.empty(2 * n_pairs, dtype=np.int64)
+    out_cell = np.empty(2 * n_pairs, dtype=np.int64)
     neighbour = np.empty(2 * n_pairs, dtype=np.int64)
     ri = np.full(2 * n_pairs, -1, dtype=np.int64)
     seg = np.full(2 * n_pairs, -1, dtype=np.int64)
@@ -346,14 +434,56 @@ def _core_node_columns(bs, first, last, member_ris, bin_segment, segment_bin_off
     for e in range(2 * n_pairs):
         p = order[e] % n_pairs if n_pairs else 0
         a, b = pair_a[p + 1], pair_b[p + 1]
-        cell[e], neighbour[e] = (a, b) if order[e] < n_pairs else (b, a)
+        out_cell[e], neighbour[e] = (a, b) if order[e] < n_pairs else (b, a)
         if p < n_ri_pairs:
             ri[e] = pair_ri[p + 1]
         else:
             lo, hi = point_lo[p - n_ri_pairs + 1], point_hi[p - n_ri_pairs + 1]
             seg[e] = bin_segment[lo]
+            # The overlap's midpoint; for touching runs (hi = lo - 1), their common boundary.
             offset[e] = 0.5 * (bin_start_m[lo] + bin_end_m[hi])
-    return cell, neighbour, ri, seg, offset
+    return out_cell, neighbour, ri, seg, offset
+
+
+@njit(cache=True, nogil=True)
+def _redundant_cells(run_cell, first, last, n_bins, n_cells, anchored):  # fmt: skip
+    """Cells (``coverage`` rule) removed greedily, smallest first (fewest bins; equal: the
+    higher id), while every bin of the cell is still covered by another remaining cell; cells
+    holding an anchor bin of their BS stay. Cells are unions of maximal runs of their BS's
+    coverage, so any two cells covering adjacent bins (or the two end bins at an RI) connect
+    there: removing a cell whose bins stay covered changes neither the covered road nor the
+    set of CC-feasible routes."""
+    n_runs = len(run_cell)
+    size = np.zeros(n_cells, dtype=np.int64)
+    cover = np.zeros(n_bins, dtype=np.int64)  # remaining cells covering each bin
+    runs_of = np.argsort(run_cell, kind="mergesort")
+    run_start = np.zeros(n_cells + 1, dtype=np.int64)
+    for r in range(n_runs):
+        size[run_cell[r]] += last[r] - first[r] + 1
+        run_start[run_cell[r] + 1] += 1
+        for b in range(first[r], last[r] + 1):
+            cover[b] += 1
+    run_start = np.cumsum(run_start)
+    redundant = np.zeros(n_cells, dtype=np.bool_)
+    for c in np.argsort(size * n_cells + (n_cells - 1 - np.arange(n_cells)), kind="mergesort"):
+        if anchored[c]:
+            continue
+        covered_elsewhere = True
+        for x in range(run_start[c], run_start[c + 1]):
+            r = runs_of[x]
+            for b in range(first[r], last[r] + 1):
+                if cover[b] < 2:
+                    covered_elsewhere = False
+                    break
+            if not covered_elsewhere:
+                break
+        if covered_elsewhere:
+            redundant[c] = True
+            for x in range(run_start[c], run_start[c + 1]):
+                r = runs_of[x]
+                for b in range(first[r], last[r] + 1):
+                    cover[b] -= 1
+    return redundant
 
 
 @njit(cache=True, nogil=True)
@@ -402,24 +532,6 @@ def _run_graph_edges(
             rows[n_edges], cols[n_edges] = holder, bs_base + anchor_bs[a]
             n_edges += 1
     return rows[:n_edges], cols[:n_edges]
-
-
-@njit(cache=True, nogil=True)
-def _run_membership(
-    rows: NDArray[np.int64], cols: NDArray[np.int64], bs: NDArray[np.int64], k_bs: int, n_ri: int
-) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
-    """The runs and RI copies in the component of their BS's node (``_run_graph_edges``)."""
-    n_runs = len(bs)
-    ri_base, bs_base = n_runs, n_runs + k_bs * n_ri
-    labels = _component_labels(bs_base + k_bs, rows, cols)
-    member_runs = np.empty(n_runs, dtype=np.bool_)
-    for r in range(n_runs):
-        member_runs[r] = labels[r] == labels[bs_base + bs[r]]
-    member_ris = np.empty((k_bs, n_ri), dtype=np.bool_)
-    for b in range(k_bs):
-        for i in range(n_ri):
-            member_ris[b, i] = labels[ri_base + b * n_ri + i] == labels[bs_base + b]
-    return member_runs, member_ris
 
 
 @njit(cache=True, nogil=True)

@@ -30,6 +30,7 @@ from ccav_core.cells.types import (
     check_gamma_epsilon,
 )
 from ccav_core.model.arrays import check_speeds, frozen
+from ccav_core.model.cell_rule import DEFAULT_CELL_RULE, CellRule
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.trust.validation import MapBounds
 
@@ -74,6 +75,7 @@ class RateMapEstimator:
         trim_senders: int = 0,
         sender_rate_per_s: float = np.inf,
         sender_burst: float = np.inf,
+        cell_rule: str | CellRule = DEFAULT_CELL_RULE,
     ) -> None:
         speeds = np.sort(np.asarray(speed_classes_mps, dtype=np.float64).ravel())
         gammas = np.sort(np.asarray(gamma_levels_mbps, dtype=np.float64).ravel())
@@ -96,7 +98,7 @@ class RateMapEstimator:
         if int(trim_senders) != trim_senders or trim_senders < 0:
             raise RateMapError("trim_senders: must be an integer >= 0")
         self.layout = BinLayout(network, bin_length_m)
-        self._builder = CellBuilder(self.layout, bs_xy_m)
+        self._builder = CellBuilder(self.layout, bs_xy_m, cell_rule)
         self.speed_classes_mps = frozen(speeds)
         self.gamma_levels_mbps = frozen(gammas)
         self.min_samples = int(min_samples)

@@ -13,6 +13,7 @@ from ccav_core.cells.types import (
     check_gamma_epsilon,
 )
 from ccav_core.model.arrays import check_speeds
+from ccav_core.model.cell_rule import DEFAULT_CELL_RULE, CellRule
 from ccav_core.model.radio import RadioModel
 from ccav_core.model.roadnet import RoadNetwork
 
@@ -46,11 +47,14 @@ def cells_from_model(
     bin_length_m: float = 10.0,
     revision: int = 0,
     esm_revision: int = 0,
+    cell_rule: str | CellRule = DEFAULT_CELL_RULE,
 ) -> CellMap:
-    """Ground-truth cells from the radio model's coverage probability at bin centres."""
+    """Ground-truth cells from the radio model's coverage probability at bin centres, under
+    ``cell_rule``."""
     same_bs = np.array_equal(np.asarray(bs_xy_m, dtype=np.float64), radio.bs_xy_m)
     if radio.network is not network or not same_bs:
         raise RateMapError("radio: must model the same network and BSs (bs_xy_m)")
     layout = BinLayout(network, bin_length_m)
     covered = model_covered_bins(layout, radio, esm_speeds_mps, gamma_mbps, epsilon)
-    return CellBuilder(layout, bs_xy_m).build(covered, gamma_mbps, epsilon, revision, esm_revision)
+    builder = CellBuilder(layout, bs_xy_m, cell_rule)
+    return builder.build(covered, gamma_mbps, epsilon, revision, esm_revision)

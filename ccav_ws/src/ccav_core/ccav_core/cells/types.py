@@ -3,9 +3,10 @@ cell map for one gamma.
 
 Outputs: a segment is an edge of G_cell^m (``full_segments``) when all its bins are in the cell;
 ``segments`` lists every covered run of bins of the cell (a segment can hold two runs, one from
-each end). Two cells are connected when they share an RI or a bin; their core nodes are the shared
-RIs and the midpoints of shared bin runs that touch no RI (runs strictly inside a segment, where
-the segment is split between the two cells).
+each end). Two cells are connected when they share an RI or a bin, or (``coverage`` rule) when
+one's run ends on a segment where the other's begins; their core nodes are the shared RIs, the
+midpoints of shared bin runs that touch no RI (runs strictly inside a segment, where the segment
+is split between the two cells) and the boundaries of touching runs.
 """
 
 from __future__ import annotations
@@ -36,10 +37,12 @@ class SegmentCoverage:
 
 @dataclass(frozen=True)
 class CoreNode:
-    """A node shared with a connected neighbour cell: a common RI (``intersection_id``) or the
-    midpoint of a common segment overlap containing no RI (``segment_id``, ``offset_m``)."""
+    """A node shared with a connected neighbour cell (``neighbour_cell_id``, its index in the
+    CellMap): a common RI (``intersection_id``), or a point inside a segment (``segment_id``,
+    ``offset_m``): the midpoint of a common overlap containing no RI, or where one cell's run
+    ends and the other's begins (``coverage`` rule)."""
 
-    neighbour_bs_id: int
+    neighbour_cell_id: int
     intersection_id: int | None
     segment_id: int | None
     offset_m: float | None
@@ -48,9 +51,11 @@ class CoreNode:
 
 @dataclass(frozen=True)
 class GammaCell:
-    """The gamma-rate cell of BS ``bs_id``: RIs inside, covered runs of segments (sorted by
-    segment, then start), the edges of G_cell^m (``full_segments``) and the core nodes shared with
-    connected cells. Empty (no segments) when the road at the BS itself is not covered."""
+    """A gamma-rate cell of BS ``bs_id`` (``cell_id``: its index in the CellMap; under the
+    ``paper`` cell rule, one per BS and ``cell_id == bs_id``, the default): RIs inside, covered
+    runs of segments (sorted by segment, then start), the edges of G_cell^m
+    (``full_segments``) and the core nodes shared with connected cells. Empty (no segments)
+    only under the ``paper`` rule, when the road at the BS itself is not covered."""
 
     bs_id: int
     bs_xy_m: tuple[float, float]
@@ -60,6 +65,11 @@ class GammaCell:
     segments: tuple[SegmentCoverage, ...]
     full_segments: frozenset[int]
     core_nodes: tuple[CoreNode, ...]
+    cell_id: int = -1
+
+    def __post_init__(self) -> None:
+        if self.cell_id == -1:  # one cell per BS (the paper's rule)
+            object.__setattr__(self, "cell_id", self.bs_id)
 
     @property
     def covered_length_m(self) -> float:
@@ -72,7 +82,8 @@ class GammaCell:
 
 @dataclass(frozen=True)
 class CellMap:
-    """All gamma-rate cells for one gamma (cells[i].bs_id == i)."""
+    """All gamma-rate cells for one gamma (cells[i].cell_id == i; a BS may hold several cells or
+    none, ``CellRule``)."""
 
     gamma_mbps: float
     epsilon: float

@@ -26,6 +26,10 @@ scenario uses reuse 3. ``self_contained_yaml`` writes a scenario as one YAML doc
 embeds its road network file (gzip + base64, with its sha256) and its resolved BS sites, so that
 a recording evaluates anywhere (``load_scenario_text``).
 
+Cells (``cell_rule``, optional): ``coverage`` (the default: every connected covered region of a
+BS is one of its cells, so every covered metre is usable) or ``paper`` (the paper's definition:
+only the region holding the BS); ``model.cell_rule``.
+
 Scripted radio events (``events``, optional): a list of ``{t_s, bs, tx_power_change_db}``, each
 changing BS ``bs``'s (index in the BS list) transmit power by that many dB (at most
 ``MAX_POWER_CHANGE_DB`` either way, not 0) at ``t_s`` simulated seconds after the fleet's trips
@@ -57,6 +61,7 @@ import yaml
 from numpy.typing import NDArray
 
 from ccav_core.errors import CcavError
+from ccav_core.model.cell_rule import DEFAULT_CELL_RULE, CellRule
 from ccav_core.model.channel_plan import (
     ChannelPlanError,
     lattice_reuse_pattern,
@@ -156,6 +161,7 @@ class Scenario:
     channel_reuse: int = 1  # base_stations.channel_reuse; 0: an explicit channels list
     bs_channels: NDArray[np.int64] | None = None  # channel id per BS; None: all on one channel
     events: tuple[TxPowerEvent, ...] = ()  # scripted transmit power changes, by time
+    cell_rule: CellRule = DEFAULT_CELL_RULE  # which covered components are cells
 
     @cached_property
     def _radio_model(self) -> RadioModel:
@@ -362,6 +368,9 @@ def _parse(root: _Section, source: str, base_dir: Path | None, text: str) -> Sce
     if sorted(set(speed_classes)) != list(speed_classes):
         raise ScenarioError("speed_classes_mps: must be strictly increasing")
     min_samples = root.integer("min_samples", 10, minimum=1)
+    rule = CellRule(
+        root.choice("cell_rule", tuple(r.value for r in CellRule), DEFAULT_CELL_RULE.value)
+    )
     esm = _parse_esm(root.section("esm"), seed)
     events = _parse_events(root, len(bs_xy))
     root.done()
@@ -388,6 +397,7 @@ def _parse(root: _Section, source: str, base_dir: Path | None, text: str) -> Sce
         channel_reuse=channel_reuse,
         bs_channels=bs_channels,
         events=events,
+        cell_rule=rule,
     )
 
 

@@ -58,10 +58,10 @@ class CellGraphError(CcavError):
 
 @dataclass(frozen=True, eq=False)
 class CellGraph:
-    """G_cell^m of cell ``bs_id`` with local node ids 0..n_nodes-1 (RI turn states by id, then
+    """G_cell^m of cell ``cell_id`` with local node ids 0..n_nodes-1 (RI turn states by id, then
     points by segment and offset). Pieces are sorted by (tail, head), one per node pair."""
 
-    bs_id: int
+    cell_id: int
     node_intersection: NDArray[np.int64]  # RI id, -1 for a point
     node_state: NDArray[np.int64]  # turn state id, -1 for a point
     node_segment: NDArray[np.int64]  # -1 for an RI
@@ -102,7 +102,7 @@ class CellGraph:
         if keys.size and (
             (index >= len(self._piece_keys)).any() or (self._piece_keys[index] != keys).any()
         ):
-            raise CellGraphError(f"cell {self.bs_id}: not a piece of the cell graph")
+            raise CellGraphError(f"cell {self.cell_id}: not a piece of the cell graph")
         return index
 
     def pieces_along(self, nodes: Sequence[int]) -> list[int]:
@@ -149,7 +149,7 @@ def build_cell_graphs(
     core_table = np.array(
         [
             (
-                q.neighbour_bs_id,
+                q.neighbour_cell_id,
                 -1 if q.intersection_id is None else q.intersection_id,
                 -1 if q.segment_id is None else q.segment_id,
                 np.nan if q.offset_m is None else q.offset_m,
@@ -169,7 +169,7 @@ def build_cell_graphs(
         (run_cell, run_seg, run_a, run_b),
         (core_cell, core_neighbour, core_ri, core_seg, core_off),
     )
-    return flat.graphs([int(c.bs_id) for c in cells])
+    return flat.graphs([int(c.cell_id) for c in cells])
 
 
 @dataclass(frozen=True, eq=False)
@@ -208,8 +208,8 @@ class CellGraphArrays:
             self.node_kind == 0, states[np.where(self.node_kind == 0, self.node_id, 0)], -1
         )
 
-    def graphs(self, bs_ids: Sequence[int]) -> tuple[CellGraph, ...]:
-        """The CellGraph of each cell (cell c has BS id ``bs_ids[c]``)."""
+    def graphs(self, cell_ids: Sequence[int]) -> tuple[CellGraph, ...]:
+        """The CellGraph of each cell (cell c has cell id ``cell_ids[c]``)."""
         k, node_start = self.n_cells, self.node_start
         piece_start = np.searchsorted(self.tail, node_start)
         core_start = np.searchsorted(self.core_cell, np.arange(k + 1))
@@ -224,7 +224,7 @@ class CellGraphArrays:
             is_ri, node_id = is_ri_all[nodes], self.node_id[nodes]
             graphs.append(
                 CellGraph(
-                    bs_id=int(bs_ids[c]),
+                    cell_id=int(cell_ids[c]),
                     node_intersection=frozen(self.node_intersection[nodes]),
                     node_state=frozen(np.where(is_ri, node_id, -1)),
                     node_segment=frozen(np.where(is_ri, -1, node_id)),
@@ -792,8 +792,8 @@ def build_layered_cells(
         if incremental
         else range(len(cells))
     )
-    if any(cells[i].bs_id != i for i in new_cells):
-        raise CellGraphError("cell_map: cells[i].bs_id must equal i")
+    if any(cells[i].cell_id != i for i in new_cells):
+        raise CellGraphError("cell_map: cells[i].cell_id must equal i")
     if not incremental:
         graphs = Chunked(build_cell_graphs(network, esm, cells))
         transitions = Chunked(cell_transitions(graphs, c) for c in range(len(cells)))

@@ -35,7 +35,7 @@ def oracle_graph(layered: LayeredCells) -> nx.DiGraph:
 
 def _labels(layered: LayeredCells) -> list:
     """Node labels by expanded id: (location, cell) pairs, then start and goal terminals."""
-    labels = [(g.location(u), g.bs_id) for g in layered.graphs for u in range(g.n_nodes)]
+    labels = [(g.location(u), g.cell_id) for g in layered.graphs for u in range(g.n_nodes)]
     n = layered.network.n_intersections
     return labels + [("start", r) for r in range(n)] + [("goal", r) for r in range(n)]
 

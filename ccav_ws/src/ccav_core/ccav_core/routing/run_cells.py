@@ -46,15 +46,14 @@ class RunLayered:
     def of(
         cls, network: RoadNetwork, esm_speeds_mps: NDArray[np.float64], table: CellTable
     ) -> RunLayered:
-        """The expansion of ``table``'s cells (cell c is BS c) at ``esm_speeds_mps``."""
-        k = len(table.member_ris)
-        ri_cell, ri_id = np.nonzero(table.member_ris)
+        """The expansion of ``table``'s cells (cell c of the table is cell c) at
+        ``esm_speeds_mps``."""
         graphs = cell_graph_arrays(
             network,
             esm_speeds_mps,
-            k,
-            (ri_cell, ri_id),
-            (table.bs, table.segment, table.start_m, table.end_m),
+            table.n_cells,
+            (table.ri_cell, table.ri_id),
+            (table.cell, table.segment, table.start_m, table.end_m),
             table.core,
         )
         return cls(network, graphs)

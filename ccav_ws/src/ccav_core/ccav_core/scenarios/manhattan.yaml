@@ -52,6 +52,7 @@ epsilon: 0.05
 bin_length_m: 10.0
 speed_classes_mps: [10.0, 20.0, 30.0]
 min_samples: 10                  # reports per bin, BS and speed class before a bin is known (= survey passes)
+cell_rule: coverage              # every covered region of a BS is a cell; paper: only the one holding the BS
 
 esm:
   kind: random                   # constant | per_segment | random | speed_limit

@@ -120,8 +120,8 @@ def check_cell_map(
     bounds: MapBounds,
     cells: Iterable[int] | None = None,
 ) -> CellMap:
-    """A cell map that fits the scenario: one cell per BS listed by id at the BS's position,
-    gamma and epsilon valid, every RI and segment id known, every covered stretch inside its
+    """A cell map that fits the scenario: cells listed by cell id, each of a known BS at that
+    BS's position, gamma and epsilon valid, every RI and segment id known, every covered stretch inside its
     segment, every core node finite and on the map. ``cells``: the positions whose cells to
     check (default every one); the others must have passed this check at their positions."""
     bs_xy = np.asarray(bs_xy_m, dtype=np.float64).reshape(-1, 2)
@@ -130,14 +130,15 @@ def check_cell_map(
         raise InvalidInput("invalid_cell_map", "gamma_mbps must be finite and > 0")
     if not 0.0 < cell_map.epsilon < 1.0:
         raise InvalidInput("invalid_cell_map", "epsilon must be in (0, 1)")
-    positions = range(n_bs) if cells is None else list(cells)
-    if len(cell_map.cells) != n_bs or any(cell_map.cells[i].bs_id != i for i in positions):
-        raise InvalidInput(
-            "invalid_cell_map", f"must list one cell per BS (0..{n_bs - 1}) by BS id"
-        )
+    n_cells = len(cell_map.cells)
+    positions = range(n_cells) if cells is None else list(cells)
+    if any(cell_map.cells[i].cell_id != i for i in positions):
+        raise InvalidInput("invalid_cell_map", "cells must be listed by cell id (0, 1, ...)")
     length_m = network.segment_length_m
     for cell in (cell_map.cells[i] for i in positions):
-        where = f"cell {cell.bs_id}: "
+        where = f"cell {cell.cell_id}: "
+        if not 0 <= cell.bs_id < n_bs:
+            raise InvalidInput("invalid_cell_map", where + f"BS id outside 0..{n_bs - 1}")
         if any(not 0 <= i < network.n_intersections for i in cell.intersections):
             raise InvalidInput("invalid_cell_map", where + "unknown intersection id")
         for s in cell.segments:
@@ -153,8 +154,8 @@ def check_cell_map(
         if not bounds.contains([p[0] for p in xy], [p[1] for p in xy]).all():
             raise InvalidInput("invalid_cell_map", where + "core node off the map")
         for core in cell.core_nodes:
-            if not 0 <= core.neighbour_bs_id < n_bs:
-                raise InvalidInput("invalid_cell_map", where + "core node of an unknown BS")
+            if not 0 <= core.neighbour_cell_id < n_cells or core.neighbour_cell_id == cell.cell_id:
+                raise InvalidInput("invalid_cell_map", where + "core node of an unknown cell")
             if core.intersection_id is None and core.segment_id is None:
                 raise InvalidInput(
                     "invalid_cell_map", where + "core node at no intersection and no segment"
