@@ -125,8 +125,10 @@ def run_graph(
     from ccav_bringup.graph import ccav_graph, default_params_file
     from ccav_bringup.launcher import Launcher, RestartPolicy, plan_processes
     from ccav_bringup.recorder_node import default_bag_path, run_files
-    from ccav_core.model.scenario import load_scenario, scenario_path
+    from ccav_core.model.scenario import load_scenario, require_usable, scenario_path
 
+    scenario = load_scenario(arguments.scenario)
+    require_usable(scenario)  # an unusable network is one line before any node starts
     bag_path = (
         None
         if arguments.no_record
@@ -143,7 +145,6 @@ def run_graph(
         if arguments.state_dir
         else ((bag_path or default_bag_path(str(bags_dir()))).with_suffix(".state"))
     )
-    scenario = load_scenario(arguments.scenario)
     specs = ccav_graph(
         range(len(scenario.bs_xy_m)),
         arguments.params_file or default_params_file(),
@@ -572,10 +573,12 @@ def _scenario_export(arguments: argparse.Namespace) -> int:
 
 
 def _scenario_check(arguments: argparse.Namespace) -> int:
-    from ccav_core.model.scenario import load_scenario
+    """The report on stdout; then, for a scenario no fleet can use, its one line (status 2)."""
+    from ccav_core.model.scenario import load_scenario, require_usable
     from ccav_core.offline import scenario_check
 
-    report = scenario_check(load_scenario(arguments.scenario))  # ScenarioError: main
+    scenario = load_scenario(arguments.scenario)  # ScenarioError: main
+    report = scenario_check(scenario)
     print(
         f"scenario {report['scenario']}: {report['intersections']} RIs, {report['segments']} RSs "
         f"({report['two_way_segments']} in two-way pairs), {report['road_length_m'] / 1e3:.1f} km of road"
@@ -590,8 +593,20 @@ def _scenario_check(arguments: argparse.Namespace) -> int:
         "trips are drawn inside it"
     )
     print(f"base stations: {report['base_stations']} on {report['bs_sites']} distinct sites")
+    if report["bs_closest_pair"] is not None:
+        i, j = report["bs_closest_pair"]
+        minimum = (
+            f"snapped: the minimum is {report['bs_min_distance_m']:.0f} m, closer pairs are warned"
+            if report["bs_snapped"]
+            else "sites as given, not snapped"
+        )
+        print(
+            f"closest BSs: {i} and {j}, {report['bs_closest_distance_m']:.0f} m apart ({minimum})"
+        )
     for warning in report["warnings"]:
         print(f"warning: {warning}")
+    sys.stdout.flush()
+    require_usable(scenario)  # UnusableNetworkError: main, one line
     return 0
 
 

@@ -19,7 +19,7 @@ from ccav_core.cells.bs_graph import bs_graph
 from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.cells.types import CellMap
 from ccav_core.errors import CcavError
-from ccav_core.model.scenario import Scenario
+from ccav_core.model.scenario import Scenario, closest_pair
 from ccav_core.routing.facade import RouteResult, RoutingSnapshot, build_snapshot, route
 
 
@@ -137,7 +137,8 @@ LARGEST_COMPONENT_WARNING_SHARE = 0.9  # warn when fewer RIs than this share are
 def scenario_check(scenario: Scenario) -> dict:
     """What `ccav scenario check` reports: network size, allowed moves, turn states, strongly
     connected components (``RoadNetwork.strong_components``; trips are drawn inside the
-    largest), BS sites, and warnings."""
+    largest), BS sites with their closest pair and the minimum distance snapping keeps
+    (``snapped_min_distance_m``; 0 when not snapped), and warnings (the placement's first)."""
     network = scenario.network
     a, b = network.allowed_moves()
     label, sizes = network.components  # all RSs, as the fleet and the experiment draw pairs
@@ -149,7 +150,8 @@ def scenario_check(scenario: Scenario) -> dict:
         )
     )
     sites, count = np.unique(np.round(scenario.bs_xy_m, 3), axis=0, return_counts=True)
-    warnings = []
+    warnings = list(scenario.warnings)
+    closest = closest_pair(scenario.bs_xy_m) if len(scenario.bs_xy_m) > 1 else None
     if largest < LARGEST_COMPONENT_WARNING_SHARE * n:
         warnings.append(
             f"only {largest} of {n} RIs ({100 * largest / max(n, 1):.1f} %) are in the largest strongly "
@@ -187,6 +189,10 @@ def scenario_check(scenario: Scenario) -> dict:
         "largest_component_share": largest / max(n, 1),
         "base_stations": int(len(scenario.bs_xy_m)),
         "bs_sites": int(len(sites)),
+        "bs_closest_pair": None if closest is None else list(closest[:2]),
+        "bs_closest_distance_m": None if closest is None else closest[2],
+        "bs_snapped": scenario.snap_to_intersection,
+        "bs_min_distance_m": scenario.bs_min_distance_m,
         "warnings": warnings,
     }
 

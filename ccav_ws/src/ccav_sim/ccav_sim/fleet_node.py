@@ -37,7 +37,12 @@ from std_msgs.msg import String
 
 from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.cells.types import CellMap, covered_length_agreement
-from ccav_core.model.scenario import self_contained_yaml
+from ccav_core.model.scenario import (
+    MIN_TRIP_RIS,
+    UnusableNetworkError,
+    require_usable,
+    self_contained_yaml,
+)
 from ccav_core.routing.batch import InvalidBatch
 from ccav_core.routing.facade import RouteStatus
 from ccav_core.routing.registry import ALGORITHMS as ROUTING_ALGORITHMS
@@ -279,14 +284,30 @@ class FleetNode(Node):
         self._ratemap_drained_wall_s: float | None = None
         self.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, STREAM_QOS)
         self.create_timer(self.step_s / self.sim_rate, self._tick)
+        try:
+            require_usable(self.scenario)  # the CLI refuses such a scenario before starting us
+        except UnusableNetworkError as error:
+            self._refuse(error)
+
+    def _refuse(self, error: UnusableNetworkError) -> None:
+        """A scenario no trip can use: one logged error, no survey, exit status 1."""
+        self.get_logger().error(f"scenario: {error}; stopping without trips")
+        self.phase = Phase.DONE
+        request_stop(exit_status=1)
 
     # ------------------------------------------------------------------ inputs
     def _plan_trips(self, cells: CellMap) -> list[tuple[str, int, str, int, int]]:
         """The same random start/goal pairs for every algorithm (a fair comparison), drawn among
         the intersections inside the converged cells and inside the road network's largest
         strongly connected component: trips that start and end in coverage, and that the road
-        network always joins (turn rules included)."""
+        network always joins (turn rules included). UnusableNetworkError when that component
+        holds fewer than two RIs (no trip is possible)."""
         joined = set(self.scenario.network.largest_component.tolist())
+        if len(joined) < MIN_TRIP_RIS:
+            raise UnusableNetworkError(
+                f"network: no trip is possible: its largest strongly connected component holds "
+                f"{len(joined)} of {self.scenario.network.n_intersections} RIs"
+            )
         self.get_logger().info(
             f"trip pairs drawn inside the largest strongly connected component of the road "
             f"network: {len(joined)} of {self.scenario.network.n_intersections} RIs"
@@ -464,7 +485,11 @@ class FleetNode(Node):
             f"radio model's cells: {agreement:.1%}"
         )
         self._diagnostics.values["cell_agreement_with_model"] = f"{agreement:.4f}"
-        self._queue = self._plan_trips(estimated)
+        try:
+            self._queue = self._plan_trips(estimated)
+        except UnusableNetworkError as error:
+            self._refuse(error)
+            return
         self.radio_schedule.origin_s = self.t_s  # scripted radio events count from here
         self.phase = Phase.TRIPS
 

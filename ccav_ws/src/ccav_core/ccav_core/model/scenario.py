@@ -17,9 +17,16 @@ Road networks: ``network.kind`` grid (the paper's Manhattan generator), sumo (a 
 Packaged scenarios (``scenarios/<name>.yaml``: ``manhattan``, ``city``) load by name as well as
 by path. BS sites: a lattice over the network's bounding box, random points, or explicit sites
 (``positions_m`` inline, or ``sites_file``: a CSV ``x_m,y_m[,name]`` or a GeoJSON file of
-Points in the network's metre frame, as nav2_route keeps its graphs); snapped sites go to
-distinct intersections, and a placement that degenerates is logged and kept in
-``Scenario.warnings``. Frequency channels (only co-channel BSs interfere, ``model.channel_plan``):
+Points in the network's metre frame, as nav2_route keeps its graphs; an explicit site with no
+road within ``base_stations.max_road_distance_m``, default ``MAX_SITE_ROAD_DISTANCE_M`` = 500 m,
+is refused, null turns the check off); snapped sites go to distinct intersections, and a
+placement that degenerates is logged and kept in ``Scenario.warnings``: a BS moved off its
+nearest RI, one snapped far from its position, and two snapped BSs closer than
+``snapped_min_distance_m`` (half the smallest distance between their placement positions).
+``require_usable`` refuses a scenario no fleet can drive (no strongly connected component of
+two RIs or more, fewer RIs than snapped BSs); the CLI calls it before starting any node.
+
+Frequency channels (only co-channel BSs interfere, ``model.channel_plan``):
 ``base_stations.channel_reuse`` k (lattice placement: ``lattice_channels``; 1, every BS on one
 channel, for any placement) or ``base_stations.channels``, one id per BS; the packaged Manhattan
 scenario uses reuse 3. ``self_contained_yaml`` writes a scenario as one YAML document that
@@ -50,7 +57,7 @@ from dataclasses import dataclass, fields
 from functools import cached_property
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import yaml
@@ -77,6 +84,9 @@ ESM_KINDS = ("constant", "per_segment", "random", "speed_limit")
 PLACEMENTS = ("lattice", "random", "explicit")
 NETWORK_KINDS = ("grid", "sumo", "nav2")  # nav2: a nav2_route GeoJSON graph file
 MAX_POWER_CHANGE_DB = 60.0  # a scripted transmit power change, either way
+MAX_SITE_ROAD_DISTANCE_M = 500.0  # default base_stations.max_road_distance_m (explicit sites)
+MIN_SNAPPED_SPACING_SHARE = 0.5  # of the sites' spacing: snapped BSs closer are warned
+MIN_TRIP_RIS = 2  # a usable network has a strongly connected component of at least this many RIs
 LOGGER = logging.getLogger(__name__)
 
 
@@ -97,7 +107,13 @@ class ScenarioError(CcavError):
 
 
 class PlacementError(ScenarioError):
-    """BS sites that cannot be placed (more BSs than intersections, two BSs on one site)."""
+    """BS sites that cannot be placed (more BSs than intersections, two BSs on one site, an
+    explicit site with no road near it)."""
+
+
+class UnusableNetworkError(ScenarioError):
+    """A scenario no fleet can drive (``require_usable``): no trip is possible on its road
+    network, or its BSs cannot be snapped to distinct intersections."""
 
 
 @dataclass(frozen=True)
@@ -156,6 +172,8 @@ class Scenario:
     channel_reuse: int = 1  # base_stations.channel_reuse; 0: an explicit channels list
     bs_channels: NDArray[np.int64] | None = None  # channel id per BS; None: all on one channel
     events: tuple[TxPowerEvent, ...] = ()  # scripted transmit power changes, by time
+    snap_to_intersection: bool = False  # base_stations.snap_to_intersection as loaded
+    bs_min_distance_m: float = 0.0  # snapped BSs closer than this are warned about (0: not snapped)
 
     @cached_property
     def _radio_model(self) -> RadioModel:
@@ -252,10 +270,14 @@ def self_contained_yaml(scenario: Scenario) -> str:
         "names",
         "channel_reuse",
         "channels",
+        "max_road_distance_m",
     ):
         stations.pop(key, None)
     stations.update(
-        placement="explicit", snap_to_intersection=False, positions_m=scenario.bs_xy_m.tolist()
+        placement="explicit",
+        snap_to_intersection=False,
+        max_road_distance_m=None,  # the sites as resolved, whatever the original placement
+        positions_m=scenario.bs_xy_m.tolist(),
     )
     if scenario.bs_channels is not None:
         stations["channels"] = scenario.bs_channels.tolist()
@@ -344,7 +366,8 @@ def _parse(root: _Section, source: str, base_dir: Path | None, text: str) -> Sce
     seed = root.integer("seed", 0)
     network, network_file = _parse_network(root.section("network"), base_dir)
     bs_section = root.section("base_stations")
-    bs_xy, bs_names, warnings = _parse_bs(bs_section, network, seed, base_dir)
+    sites = _parse_bs(bs_section, network, seed, base_dir)
+    bs_xy, bs_names, warnings = sites.xy_m, sites.names, sites.warnings
     channel_reuse, bs_channels = _parse_channels(bs_section, network, len(bs_xy))
     radio = _parse_radio(root.section("radio"), bs_section.integer("antennas", 128, minimum=1))
     bs_section.done()
@@ -385,6 +408,8 @@ def _parse(root: _Section, source: str, base_dir: Path | None, text: str) -> Sce
         network_sha256=_sha256(network_file),
         bs_names=bs_names,
         warnings=warnings,
+        snap_to_intersection=sites.snapped,
+        bs_min_distance_m=sites.min_distance_m,
         channel_reuse=channel_reuse,
         bs_channels=bs_channels,
         events=events,
@@ -509,14 +534,27 @@ def _embedded_bytes(section: _Section) -> tuple[str, bytes]:
     return name, raw
 
 
-def _parse_bs(
-    section: _Section, network: RoadNetwork, seed: int, base_dir: Path | None
-) -> tuple[NDArray[np.float64], tuple[str, ...], tuple[str, ...]]:
-    """BS positions, their names (explicit sites only) and placement warnings."""
+class _Sites(NamedTuple):
+    """Resolved BS sites (``_parse_bs``)."""
+
+    xy_m: NDArray[np.float64]
+    names: tuple[str, ...]  # explicit sites only; empty when unnamed
+    warnings: tuple[str, ...]
+    snapped: bool
+    min_distance_m: float  # snapped_min_distance_m of the placement positions (0: not snapped)
+
+
+def _parse_bs(section: _Section, network: RoadNetwork, seed: int, base_dir: Path | None) -> _Sites:
+    """BS positions, their names (explicit sites only), placement warnings and the snapping."""
     placement = section.choice("placement", PLACEMENTS, "lattice")
     snap = section.raw("snap_to_intersection", True)
     if not isinstance(snap, bool):
         raise ScenarioError(f"{section.key('snap_to_intersection')}: must be true or false")
+    max_road_m = (
+        None
+        if section.raw("max_road_distance_m", MAX_SITE_ROAD_DISTANCE_M) is None
+        else section.number("max_road_distance_m", MAX_SITE_ROAD_DISTANCE_M, 0.0, strict=True)
+    )
     names: tuple[str, ...] = ()
     if placement == "explicit":
         if section.has("sites_file") == section.has("positions_m"):
@@ -530,6 +568,8 @@ def _parse_bs(
             xy = _positions(section, "positions_m")
             names = _names(section, len(xy))
         key = section.key("sites_file" if section.has("sites_file") else "positions_m")
+        if max_road_m is not None:
+            _require_roads_near(network, xy, max_road_m, key)
     else:
         count = section.integer("count", 21, minimum=1)
         box = network.bounding_box_m()
@@ -539,12 +579,14 @@ def _parse_bs(
             xy = np.random.default_rng((seed, 2)).uniform(box[:2], box[2:], size=(count, 2))
         key = section.key("count")
     warnings: list[str] = []
+    min_distance_m = 0.0
     if snap:
         try:
             ids, notes = snap_to_distinct_intersections(network, xy)
         except PlacementError as error:
             raise PlacementError(f"{key}: {error}") from error
         warnings += [f"{key}: {note}" for note in notes]
+        min_distance_m = snapped_min_distance_m(xy)
         xy = network.intersection_xy_m[ids]
     else:
         _require_distinct(xy, key)
@@ -559,7 +601,22 @@ def _parse_bs(
         LOGGER.warning("BS placement: %s", warning)
     xy = np.array(xy, dtype=np.float64)
     xy.flags.writeable = False
-    return xy, names, tuple(warnings)
+    return _Sites(xy, names, tuple(warnings), snap, min_distance_m)
+
+
+def _require_roads_near(
+    network: RoadNetwork, xy_m: NDArray[np.float64], max_road_m: float, key: str
+) -> None:
+    """PlacementError for the first explicit site farther than ``max_road_m`` from every road."""
+    _, _, distance_m = network.project(xy_m, max_distance_m=max_road_m)
+    far = np.flatnonzero(~np.isfinite(distance_m))
+    if len(far):
+        b = int(far[0])
+        raise PlacementError(
+            f"{key}: BS {b} at ({xy_m[b, 0]:.1f}, {xy_m[b, 1]:.1f}) m has no road within "
+            f"{max_road_m:g} m ({len(far)} of {len(xy_m)} sites are that far; sites are map "
+            "metres in the road network's frame; base_stations.max_road_distance_m sets the bound)"
+        )
 
 
 def _parse_channels(
@@ -710,8 +767,9 @@ def snap_to_distinct_intersections(
 ) -> tuple[NDArray[np.int64], list[str]]:
     """Each position's nearest RI, no RI twice: positions whose nearest RIs coincide are
     served nearest first, the others take their nearest free RI. Returns the RI ids and a
-    note for every BS moved off its nearest RI or snapped farther than half the distance
-    between placement positions (an area without roads there)."""
+    note for every BS moved off its nearest RI, snapped farther than half the distance
+    between placement positions (an area without roads there), or snapped closer to another
+    BS than ``snapped_min_distance_m`` of the positions."""
     xy = np.asarray(xy_m, dtype=np.float64)
     if len(xy) > network.n_intersections:
         raise PlacementError(
@@ -731,16 +789,62 @@ def snap_to_distinct_intersections(
             )
         used.add(int(ids[b]))
     if len(xy) > 1:
-        spacing_m = float(
-            np.min([np.hypot(*(xy[b] - np.delete(xy, b, axis=0)).T).min() for b in range(len(xy))])
-        )
+        spacing_m = closest_pair(xy)[2]
         moved = np.hypot(*(xy - ri_xy[ids]).T)
         notes += [
             f"BS {b} snapped {moved[b]:.0f} m from its position (sites are {spacing_m:.0f} m apart): "
             "no road near it"
             for b in np.flatnonzero(moved > 0.5 * spacing_m).tolist()
         ]
+        minimum_m = snapped_min_distance_m(xy)
+        snapped = ri_xy[ids]
+        pair_m = np.hypot(*(snapped[:, None, :] - snapped[None, :, :]).transpose(2, 0, 1))
+        notes += [
+            f"BS {i} and BS {j} snapped {pair_m[i, j]:.0f} m apart, closer than the minimum "
+            f"{minimum_m:.0f} m ({MIN_SNAPPED_SPACING_SHARE:g} of the {spacing_m:.0f} m between "
+            "their closest placement positions)"
+            for i, j in zip(*np.nonzero(np.triu(pair_m < minimum_m, k=1)))
+        ]
     return ids, notes
+
+
+def closest_pair(xy_m: NDArray[np.float64]) -> tuple[int, int, float]:
+    """The two closest of at least two positions (k, 2): (i, j, distance in metres), i < j."""
+    xy = np.asarray(xy_m, dtype=np.float64)
+    pair_m = np.hypot(*(xy[:, None, :] - xy[None, :, :]).transpose(2, 0, 1))
+    pair_m[np.tril_indices(len(xy))] = np.inf
+    i, j = np.unravel_index(int(np.argmin(pair_m)), pair_m.shape)
+    return int(i), int(j), float(pair_m[i, j])
+
+
+def snapped_min_distance_m(xy_m: NDArray[np.float64]) -> float:
+    """The documented minimum distance between two snapped BSs: ``MIN_SNAPPED_SPACING_SHARE``
+    of the smallest distance between their placement positions (0 for one BS). Snapping that
+    puts two BSs closer is warned about (``snap_to_distinct_intersections``)."""
+    return MIN_SNAPPED_SPACING_SHARE * closest_pair(xy_m)[2] if len(xy_m) > 1 else 0.0
+
+
+def require_usable(scenario: Scenario) -> None:
+    """UnusableNetworkError when no fleet can use the scenario: no strongly connected component
+    of at least ``MIN_TRIP_RIS`` RIs (no trip is possible: every trip is drawn inside the
+    largest, ``RoadNetwork.largest_component``), or fewer RIs than BSs when the BSs are snapped
+    to distinct intersections. Sites with no road near them are refused at loading."""
+    network = scenario.network
+    n_bs = len(scenario.bs_xy_m)
+    if scenario.snap_to_intersection and network.n_intersections < n_bs:
+        raise UnusableNetworkError(
+            f"base_stations: {n_bs} BSs but only {network.n_intersections} intersections to "
+            "snap them to (snap_to_intersection: false keeps the sites as given)"
+        )
+    _, sizes = network.components
+    largest = int(sizes[0]) if len(sizes) else 0
+    if largest < MIN_TRIP_RIS:
+        what = "no RI lies on a cycle" if largest == 0 else f"the largest holds {largest} RI"
+        raise UnusableNetworkError(
+            f"network: no trip is possible: no strongly connected component holds "
+            f"{MIN_TRIP_RIS} or more of its {network.n_intersections} RIs ({what}; a trip needs "
+            "two RIs each reachable from the other by allowed moves)"
+        )
 
 
 def lattice_positions(

@@ -20,8 +20,9 @@ base_stations:
   count: 21                      # K
   antennas: 128                  # N_t
   placement: lattice             # lattice (uniform) | random | explicit
-  snap_to_intersection: true
+  snap_to_intersection: true     # distinct RIs; two BSs snapped closer than half their sites' spacing are warned
   # positions_m: [[500.0, 400.0], [1250.0, 1100.0]]   # placement: explicit
+  # max_road_distance_m: 500.0   # an explicit site farther from every road is refused (null: no check)
   # Frequency channels (ccav_core/model/channel_plan.py): only BSs on the serving BS's channel
   # interfere. Reuse 3 on the 3 x 7 lattice: no two neighbouring BSs share a channel, as the
   # paper has it ("adjacent cells often use different frequencies to avoid inter-cell
