@@ -132,3 +132,6 @@ def test_algorithms_lists_the_registry() -> None:
     assert [r["name"] for r in rows] == list(ALGORITHMS)
     assert [r["name"] for r in rows if r["default"]] == ["two_layer"]
     assert {r["name"] for r in rows if r["is_cc"]} == {n for n, a in ALGORITHMS.items() if a.is_cc}
+    greedy_cc = next(r for r in rows if r["name"] == "greedy_cc")  # not CC, and says why
+    assert not greedy_cc["is_cc"] and "switches to Greedy w/o CC" in greedy_cc["description"]
+    assert all(r["description"] and "``" not in r["description"] for r in rows)

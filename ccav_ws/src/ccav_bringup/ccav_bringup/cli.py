@@ -502,7 +502,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _algorithms(arguments: argparse.Namespace) -> int:
-    from ccav_core.routing.registry import ALGORITHMS, DEFAULT_ALGORITHM
+    from ccav_core.routing.registry import ALGORITHMS, DEFAULT_ALGORITHM, description
 
     rows = [
         {
@@ -512,6 +512,7 @@ def _algorithms(arguments: argparse.Namespace) -> int:
             "uses_cells": a.uses_cells,
             "in_paper_comparison": a.in_paper_comparison,
             "default": a.name == DEFAULT_ALGORITHM,
+            "description": description(a),
         }
         for a in ALGORITHMS.values()
     ]
@@ -525,6 +526,9 @@ def _algorithms(arguments: argparse.Namespace) -> int:
             f"{row['name']:<16} {row['label']:<24} {'yes' if row['is_cc'] else 'no':<4} "
             f"{'yes' if row['uses_cells'] else 'no':<6} {'yes' if row['in_paper_comparison'] else 'no'}{mark}"
         )
+    print()
+    for row in rows:
+        print(f"{row['name']}: {row['description']}")
     return 0
 
 

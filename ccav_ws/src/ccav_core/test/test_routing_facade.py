@@ -151,6 +151,30 @@ def test_greedy_cc_backtracks_then_falls_back():
     assert stuck.intersection_ids == (0, 1, 2, 3)  # Greedy without CC straight away
 
 
+def test_greedy_cc_detours_inside_the_cells_where_greedy_leaves_them():
+    """The cells hold only the northern street of the strip (0 -> 4 -> ... -> 7 -> 3): the
+    straight-line greedy move 0 -> 1 is not CC-drivable, no closer RS is, and no U-turn can
+    help at the start, so Greedy s.t. CC takes the local detour 0 -> 4 and stays in the cells
+    to the goal, while Greedy w/o CC drives the uncovered southern street."""
+    strip = STRIP
+    north = [(0, 4), (4, 5), (5, 6), (6, 7), (7, 3)]
+    cell = make_cell(strip, 0, {0, 3, 4, 5, 6, 7}, north + [(v, u) for u, v in north])
+    snapshot = build_snapshot(strip, np.full(strip.n_segments, 10.0), [cell_map(cell)])
+    drivable = snapshot.maps[0].layered.segment_cc_drivable
+    for seed in range(8):
+        cc = route(snapshot, 0, 3, 55.0, "greedy_cc", seed=seed)
+        free = route(snapshot, 0, 3, 55.0, "greedy", seed=seed)
+        assert cc.status == free.status == RouteStatus.OK
+        assert free.intersection_ids == (0, 1, 2, 3) and cc.segment_ids != free.segment_ids
+        assert cc.intersection_ids[:2] == (0, 4) and cc.intersection_ids[-4:] == (5, 6, 7, 3)
+        assert drivable[list(cc.segment_ids)].all() and cc.covered_fraction == 1.0
+        assert cc.segment_ids == route(snapshot, 0, 3, 55.0, "greedy_cc", seed=seed).segment_ids
+    # A bound of 0 RSs subject to CC is Greedy w/o CC from the start.
+    road = RoadGraph(strip, snapshot.esm_speeds_mps)
+    zero = greedy_cc_route(road, drivable, 0, 3, np.random.default_rng(0), max_cc_segments=0)
+    assert zero.intersection_ids == (0, 1, 2, 3)
+
+
 def _network(xy, pairs) -> RoadNetwork:
     xy = np.array(xy, dtype=np.float64)
     pairs = np.array(pairs)

@@ -408,3 +408,53 @@ def test_experiment_pairs_lie_in_the_largest_component(tmp_path):
         t = random_trial(network, (10.0, 20.0, 30.0), 2020, trial)
         assert {t.start, t.goal} <= largest and t.start != t.goal
         assert np.isfinite(line_graph_time(network, esm, t.start, t.goal))
+
+
+CITY_RECIPE_NETS = {  # net: least share of pairs on which Greedy s.t. CC != Greedy w/o CC
+    "tools/game/DRT/osm.net.xml": 0.7,  # measured 61 of 80 (76 %); 48 (60 %) before issue 22
+    "tools/game/bs3d/bs.net.xml": 0.5,  # measured 47 of 80 (59 %); 32 (40 %) before
+}
+
+
+@pytest.mark.parametrize("relative", list(CITY_RECIPE_NETS), ids=lambda r: Path(r).parent.name)
+def test_greedy_cc_differs_from_greedy_on_osm_nets_and_keeps_to_the_cells(relative, tmp_path):
+    """The README's recipe (the city's radio and speed limits, a 9-BS lattice): over random
+    pairs inside the cells and the largest component, Greedy s.t. CC drives other routes than
+    Greedy w/o CC on the stated share, its walk before the switch (``greedy_cc_walk``) is on
+    CC-drivable RSs only, and a route whose walk reached the goal is CC-drivable throughout."""
+    from ccav_core.model.scenario import load_scenario
+    from ccav_core.offline import model_snapshot
+    from ccav_core.routing.baselines import default_max_cc_segments, greedy_cc_walk
+
+    city = (
+        Path(__file__).resolve().parents[1] / "ccav_core" / "scenarios" / "city.yaml"
+    ).read_text()
+    text = city.replace("path: city.net.xml", f"path: '{sumo_file(relative)}'")
+    text = text.replace("placement: explicit", "placement: lattice\n  count: 9")
+    text = "\n".join(line for line in text.splitlines() if "sites_file" not in line)
+    (tmp_path / "net.yaml").write_text(text)
+    scenario = load_scenario(str(tmp_path / "net.yaml"))
+    snapshot = model_snapshot(scenario, [scenario.gamma_mbps])
+    prepared = snapshot.maps[0]
+    drivable = prepared.layered.segment_cc_drivable
+    covered = set().union(*(c.intersections for c in prepared.cell_map.cells))
+    ends = np.array(sorted(covered & set(scenario.network.largest_component.tolist())))
+    rng = np.random.default_rng(5)
+    differ = reached = 0
+    pairs = [tuple(int(i) for i in rng.choice(ends, 2, replace=False)) for _ in range(80)]
+    for start, goal in pairs:
+        cc = route(snapshot, start, goal, scenario.gamma_mbps, "greedy_cc", seed=start)
+        free = route(snapshot, start, goal, scenario.gamma_mbps, "greedy", seed=start)
+        differ += cc.segment_ids != free.segment_ids
+        bound = default_max_cc_segments(snapshot.road, start, goal)
+        walk, here, _ = greedy_cc_walk(
+            snapshot.road, drivable, start, goal, np.random.default_rng(start), bound
+        )
+        assert drivable[walk].all() and len(walk) <= bound
+        if cc.status is RouteStatus.OK:
+            assert list(cc.segment_ids[: len(walk)]) == walk
+        if here == goal:
+            reached += 1
+            assert cc.status is RouteStatus.OK and drivable[list(cc.segment_ids)].all()
+    assert differ >= CITY_RECIPE_NETS[relative] * len(pairs), (differ, len(pairs))
+    assert reached >= 0.1 * len(pairs), reached

@@ -14,11 +14,23 @@ the RS it arrived on (at the start, every RS leaving the start RI).
   is a closer one, never repeated): an RS after which the goal cannot be reached any more (a
   dead end, a one-way exit; ``RoadGraph.leads_to``) is taken only if nothing else is allowed,
   and RSs already driven are chosen only when no other is allowed.
-- Greedy subject to CC: the same choice restricted to RSs inside gamma-rate cells (CC-drivable,
-  ``LayeredCells.segment_cc_drivable``) and not yet tried from that RI; when none is left the AV
-  backtracks with a U-turn (the reverse RS) to the previous RI, but only where that U-turn is an
-  allowed move. After ``max_cc_segments`` RSs travelled, or when it cannot backtrack (no reverse
-  RS, not drivable, or the U-turn forbidden), it switches to Greedy without CC, as the paper does.
+- Greedy subject to CC (the paper's "Greedy s.t. CC"): the AV moves only onto CC-drivable RSs
+  (``LayeredCells.segment_cc_drivable``: inside the gamma-rate cells of the map the router
+  uses), each at most once from a given RI, and onto an RS after which the goal is out of
+  reach only when nothing else is allowed (as Greedy without CC). At each RI, in this order:
+  (1) a uniformly random choice among the allowed CC-drivable RSs not yet tried there that
+  end closer to the destination (the paper's rule); (2) the paper's backtracking: a U-turn
+  onto the reverse of the RS it arrived on, where that U-turn is allowed and CC-drivable, back
+  to the previous RI of the branch; (3) a local detour where no such U-turn exists (most RIs
+  of real networks): among the allowed CC-drivable RSs not yet tried there, the one ending
+  nearest to the destination (RIs not yet visited first, then the lower RS id); (4) where every
+  CC-drivable RS of the RI has been tried, the backtracking of a network without U-turns: the
+  fastest drive on CC-drivable RSs to the nearest RI (one already visited) where an allowed
+  CC-drivable RS is still untried. Only when no CC-drivable move is left at all, or after
+  ``max_cc_segments`` RSs, it switches to Greedy without CC for the rest of the trip, as the
+  paper does; that rest may leave the cells, so the algorithm is not CC (``is_cc`` False). On
+  the paper's grid, where every U-turn is allowed, (3) and (4) are taken only where the
+  U-turn is not CC-drivable or the branch is back at its start.
 
 Greedy routes are seeded (numpy Generator) and stop after ``max_segments`` RSs in total
 (None: no route), so they always terminate.
@@ -26,6 +38,7 @@ Greedy routes are seeded (numpy Generator) and stop after ``max_segments`` RSs i
 
 from __future__ import annotations
 
+import heapq
 import math
 from dataclasses import dataclass
 from functools import cached_property
@@ -143,9 +156,11 @@ def default_max_segments(road: RoadGraph) -> int:
 
 def default_max_cc_segments(road: RoadGraph, start: int, goal: int) -> int:
     """Bound on the RSs travelled subject to CC before switching to Greedy without CC: three
-    times the straight-line distance in shortest RS lengths, plus 10."""
+    times the straight-line distance in shortest RS lengths, plus 10, and at most half of
+    ``default_max_segments`` (real networks hold RSs of a metre)."""
     shortest_m = float(road.network.segment_length_m.min())
-    return 3 * math.ceil(float(road.distance_to_m(goal, np.array([start]))[0]) / shortest_m) + 10
+    straight = 3 * math.ceil(float(road.distance_to_m(goal, np.array([start]))[0]) / shortest_m)
+    return min(straight + 10, default_max_segments(road) // 2)
 
 
 def _greedy_walk(
@@ -209,47 +224,115 @@ def greedy_cc_route(
     max_cc_segments: int | None = None,
     max_segments: int | None = None,
 ) -> RoadPath | None:
-    """Greedy routing subject to communication constraints, with U-turn backtracking."""
-    net = road.network
+    """Greedy routing subject to communication constraints (module docstring): its walk on
+    CC-drivable RSs (``greedy_cc_walk``, at most ``max_cc_segments`` RSs, default
+    ``default_max_cc_segments``), then Greedy without CC for the rest; None when the total
+    bound ``max_segments`` is hit (None: the rest may take ``default_max_segments`` RSs)."""
     cc_bound = (
         default_max_cc_segments(road, start, goal) if max_cc_segments is None else max_cc_segments
     )
-    bound = default_max_segments(road) if max_segments is None else max_segments
+    if max_segments is not None:
+        cc_bound = min(cc_bound, max_segments)
+    route, here, state = greedy_cc_walk(road, cc_drivable, start, goal, rng, cc_bound)
+    if here != goal:
+        rest_bound = (
+            default_max_segments(road) if max_segments is None else max_segments - len(route)
+        )
+        rest = _greedy_walk(road, here, state, goal, rng, rest_bound)
+        if rest is None:
+            return None
+        route += rest
+    return road_path_from_segments(road.network, road.esm_speeds_mps, start, route)
+
+
+def greedy_cc_walk(
+    road: RoadGraph,
+    cc_drivable: NDArray[np.bool_],
+    start: int,
+    goal: int,
+    rng: np.random.Generator,
+    max_cc_segments: int,
+) -> tuple[list[int], int, int]:
+    """Greedy s.t. CC's walk on CC-drivable RSs only, rules (1)-(4) of the module docstring:
+    (its RS ids, the RI and the turn state where it ended: ``goal``, or where no CC-drivable
+    move was left, or after ``max_cc_segments`` RSs). Every forward move takes an RS not yet
+    tried from its RI, and every U-turn or drive back leads to one, so the walk ends whatever
+    the bound."""
+    net = road.network
     route: list[int] = []
     arrived_by: list[int] = []  # RS that led to each RI on the current branch
     tried: dict[int, set[int]] = {}
+    visited = {start}
     arrival = net.turn_states.segment_arrival_state
     # Every RI's distance to the goal, once (the walk looks up ~80 of them).
     ri_m = road.distance_to_m(goal, np.arange(net.n_intersections))
     head_m = ri_m[net.segment_to]
+    useful = road.leads_to(goal)  # RSs after which the goal can still be reached
     here = state = start
-    while here != goal and len(route) < min(cc_bound, bound):
-        here_m = float(ri_m[here])
-        options = road.options(state)
+    while here != goal and len(route) < max_cc_segments:
+        options = road.options(state).tolist()
         used = tried.setdefault(here, set())
-        ok = [
-            s
-            for s, d in zip(options.tolist(), head_m[options].tolist())
-            if cc_drivable[s] and d < here_m and s not in used
-        ]
+        fresh = [s for s in options if cc_drivable[s] and s not in used]
+        if any(useful[s] for s in fresh):  # never into a dead end while another move exists
+            fresh = [s for s in fresh if useful[s]]
+        closer = [s for s in fresh if head_m[s] < ri_m[here]]
         back = int(net.segment_reverse[arrived_by[-1]]) if arrived_by else -1
-        if ok:
-            step = ok[int(rng.integers(len(ok)))]
-            used.add(step)
-            arrived_by.append(step)
-        elif back >= 0 and back in options.tolist():  # backtrack: an allowed, drivable U-turn
+        backtrack = not closer and back >= 0 and bool(cc_drivable[back]) and back in options
+        if closer:  # (1) the paper's choice
+            step = closer[int(rng.integers(len(closer)))]
+        elif backtrack:  # (2) the paper's backtracking
             step = back
+        elif fresh:  # (3) a local detour inside the cells
+            step = min(fresh, key=lambda s: (int(net.segment_to[s]) in visited, head_m[s], s))
+        else:  # (4) back, inside the cells, to where an untried CC-drivable RS is left
+            way = _way_back(road, cc_drivable, state, tried)
+            if way is None or len(route) + len(way) > max_cc_segments:
+                break
+            route += way
+            here, state = int(net.segment_to[way[-1]]), int(arrival[way[-1]])
+            visited.update(net.segment_to[way].tolist())
+            arrived_by.clear()  # a new branch starts here
+            continue
+        if backtrack:
             arrived_by.pop()
         else:
-            break
+            used.add(step)
+            arrived_by.append(step)
         route.append(step)
         here, state = int(net.segment_to[step]), int(arrival[step])
-    if here != goal:
-        rest = _greedy_walk(road, here, state, goal, rng, bound - len(route))
-        if rest is None:
-            return None
-        route += rest
-    return road_path_from_segments(net, road.esm_speeds_mps, start, route)
+        visited.add(here)
+    return route, here, state
+
+
+def _way_back(
+    road: RoadGraph, cc_drivable: NDArray[np.bool_], state: int, tried: dict[int, set[int]]
+) -> list[int] | None:
+    """Greedy s.t. CC's rule (4): the fastest drive (RS ids) on allowed CC-drivable RSs from
+    turn state ``state`` to another turn state that may take a CC-drivable RS not yet tried
+    from its RI (``tried``: RI -> RSs taken from it); None when no such state is reachable."""
+    net = road.network
+    arrival, at_ri = net.turn_states.segment_arrival_state, net.turn_states.state_intersection
+    time_s = net.segment_length_m / road.esm_speeds_mps
+    best_s, came = {state: 0.0}, {}  # turn state -> (previous state, RS)
+    heap = [(0.0, state)]
+    while heap:
+        t_s, q = heapq.heappop(heap)
+        if t_s > best_s[q]:
+            continue
+        options = road.options(q).tolist()
+        used = tried.get(int(at_ri[q]), set())
+        if q != state and any(cc_drivable[s] and s not in used for s in options):
+            way = []
+            while q != state:
+                q, s = came[q]
+                way.append(s)
+            return way[::-1]
+        for s in options:
+            head, arrive_s = int(arrival[s]), t_s + float(time_s[s])
+            if cc_drivable[s] and arrive_s < best_s.get(head, math.inf):
+                best_s[head], came[head] = arrive_s, (q, s)
+                heapq.heappush(heap, (arrive_s, head))
+    return None
 
 
 GREEDY_BOUND_REASON = "greedy routing did not reach the goal within its segment bound"
@@ -285,11 +368,18 @@ class Greedy:
 
 
 class GreedyCc:
-    """Registry entry ``greedy_cc``: the greedy walk restricted to CC-drivable segments."""
+    """Registry entry ``greedy_cc``: the paper's Greedy s.t. CC (module docstring)."""
+
+    description = (
+        "the paper's greedy walk on CC-drivable RSs only (a random closer RS, else a U-turn "
+        "back, a detour or a drive back inside the cells); where no CC-drivable move is left "
+        "or at its bound it switches to Greedy w/o CC, and that rest of the trip may leave the "
+        "cells: not CC"
+    )
 
     name = "greedy_cc"
     label = "Greedy s.t. CC"
-    is_cc = False  # it can leave the cells where a segment is only partly covered
+    is_cc = False  # after its switch to Greedy without CC (module docstring) it leaves the cells
     uses_cells = True
     in_paper_comparison = True
     no_route_reason = GREEDY_BOUND_REASON

@@ -9,6 +9,7 @@ enumerate it; adding an algorithm is one module holding one such object.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterable, Mapping
 from importlib.metadata import entry_points
 from types import MappingProxyType
@@ -59,6 +60,15 @@ def build_registry(algorithms: Iterable[object]) -> Mapping[str, RoutingAlgorith
             raise RegistryError(f"routing algorithm {algorithm.name!r} is registered twice")  # type: ignore[attr-defined]
         table[algorithm.name] = algorithm  # type: ignore[attr-defined, assignment]
     return MappingProxyType(table)
+
+
+def description(algorithm: RoutingAlgorithm) -> str:
+    """What ``ccav algorithms`` says about an algorithm: its optional ``description``, else the
+    first paragraph of its class docstring without a leading "Registry entry ``name``:" (one
+    line, no reStructuredText quotes)."""
+    text = getattr(algorithm, "description", "") or (type(algorithm).__doc__ or "")
+    first = " ".join(text.strip().split("\n\n")[0].split())
+    return re.sub(r"^Registry entry ``[^`]*``:\s*", "", first).replace("``", "")
 
 
 ALGORITHMS = build_registry([*BUILTIN, *(e.load() for e in entry_points(group=ENTRY_POINT_GROUP))])
