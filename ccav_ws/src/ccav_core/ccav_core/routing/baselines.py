@@ -312,7 +312,7 @@ def _way_back(
     from its RI (``tried``: RI -> RSs taken from it); None when no such state is reachable."""
     net = road.network
     arrival, at_ri = net.turn_states.segment_arrival_state, net.turn_states.state_intersection
-    time_s = net.segment_length_m / road.esm_speeds_mps
+    length_m, speed_mps = net.segment_length_m, road.esm_speeds_mps  # options: speed > 0
     best_s, came = {state: 0.0}, {}  # turn state -> (previous state, RS)
     heap = [(0.0, state)]
     while heap:
@@ -328,7 +328,7 @@ def _way_back(
                 way.append(s)
             return way[::-1]
         for s in options:
-            head, arrive_s = int(arrival[s]), t_s + float(time_s[s])
+            head, arrive_s = int(arrival[s]), t_s + float(length_m[s] / speed_mps[s])
             if cc_drivable[s] and arrive_s < best_s.get(head, math.inf):
                 best_s[head], came[head] = arrive_s, (q, s)
                 heapq.heappush(heap, (arrive_s, head))
