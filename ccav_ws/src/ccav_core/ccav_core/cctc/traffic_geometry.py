@@ -1,8 +1,11 @@
-"""What traffic control needs to know of a cell's roads: lanes, road area, one-way roads.
+"""What traffic control needs to know of a BS's roads: lanes, road area, one-way roads.
 
 Paper, section IV-A: a cell's lanes L into (= out of) it and its BS coverage C (road surface
 covered, C / W = total lane length); section IV-B: one-way roads as sequences of cells, each
-with its lanes in the cell (the input of Lemma 2).
+with its lanes in the cell (the input of Lemma 2). On overlapping cells (several per BS, cells of
+different BSs covering the same road) the "cell" of traffic control is what one BS serves under
+the association rule of ccav_core.cctc.association: each covered road point belongs to exactly
+one BS, so L, C and the road parts of every BS follow from the stretches it serves.
 """
 
 from __future__ import annotations
@@ -11,10 +14,12 @@ import math
 import weakref
 from collections import Counter
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
+from ccav_core.cctc.association import Association, serving_association
 from ccav_core.cctc.cell_kpi import CellGeometry
 from ccav_core.cctc.channel_allocation import Road, RoadSegment
 from ccav_core.cells.types import CellMap
@@ -24,7 +29,7 @@ STRAIGHT_AHEAD_DEG = 30.0  # a road continues through an RI onto the segment clo
 
 
 def cell_lanes(roads: Sequence[Road]) -> Counter[str]:
-    """L_i per cell: the lanes of every one-way road part in it (the red cell of the paper's
+    """L_i per BS: the lanes of every one-way road part it serves (the red cell of the paper's
     Fig. traffic2 has L = 2, the green one L = 4), so that sum_j l_ij = L_i as Lemma 2 assumes."""
     lanes: Counter[str] = Counter()
     for road in roads:
@@ -39,19 +44,20 @@ def cell_geometry(
     bs_id: int,
     lane_width_m: float,
     roads: Sequence[Road] | None = None,
+    association: Association | None = None,
 ) -> CellGeometry | None:
-    """L and C of one cell (C = covered length x lanes x W over its segments); None when the
-    cell is empty or no road crosses it."""
-    cell = next((c for c in cell_map.cells if c.bs_id == bs_id), None)
-    roads = roads_through_cells(network, cell_map) if roads is None else roads
+    """L and C of the road BS ``bs_id`` serves (C = served length x lanes x W); None when it
+    serves no road. ``roads`` and ``association``, when given, must be of this cell map."""
+    if association is None:
+        association = serving_association(network, cell_map)
+    if roads is None:
+        roads = roads_through_cells(network, cell_map, association)
     lanes = cell_lanes(roads)[str(bs_id)]
-    if cell is None or lanes < 1:
-        return None
     area_m2 = sum(
-        (c.end_m - c.start_m) * int(network.segment_lanes[c.segment_id]) * lane_width_m
-        for c in cell.segments
+        (r.end_m - r.start_m) * int(network.segment_lanes[r.segment_id]) * lane_width_m
+        for r in association.bs_runs(bs_id)
     )
-    return CellGeometry(lanes=lanes, road_area_m2=area_m2) if area_m2 > 0 else None
+    return CellGeometry(lanes=lanes, road_area_m2=area_m2) if lanes >= 1 and area_m2 > 0 else None
 
 
 def _end_headings_rad(network: RoadNetwork) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -114,34 +120,48 @@ def _one_way_roads(network: RoadNetwork, max_turn_deg: float) -> tuple[tuple[int
     return tuple(roads)
 
 
-def _segment_cells(network: RoadNetwork, cell_map: CellMap) -> np.ndarray:
-    """Per segment, the BS whose cell covers most of it (-1 if none)."""
-    covered = np.zeros((network.n_segments, len(cell_map.cells)))
-    for cell in cell_map.cells:
-        for cover in cell.segments:
-            covered[cover.segment_id, cell.bs_id] += cover.end_m - cover.start_m
-    return np.where(covered.max(axis=1) > 0, covered.argmax(axis=1), -1)
+@dataclass(frozen=True)
+class RoadPart:
+    """The stretch of a one-way road one BS serves, between the parts of other BSs: the road's
+    most lanes there, and the association's runs in it (indices into Association.runs)."""
+
+    bs_id: int
+    lanes: int
+    run_indices: tuple[int, ...]
 
 
-def roads_through_cells(network: RoadNetwork, cell_map: CellMap) -> list[Road]:
-    """Lemma 2's roads: each one-way road as the cells it crosses in order, with its lanes there.
-
-    A segment belongs to the cell covering most of it; uncovered stretches are skipped (no BS
-    controls AVs there); a road within a single cell constrains nothing and is kept as is.
-    """
-    owner = _segment_cells(network, cell_map)
+def road_parts(network: RoadNetwork, association: Association) -> list[tuple[int, list[RoadPart]]]:
+    """Each one-way road (by its index in one_way_roads) crossing served road, as the BSs
+    serving it in driving order; stretches no BS serves are skipped."""
     roads = []
     for index, chain in enumerate(one_way_roads(network)):
-        parts: list[RoadSegment] = []
+        parts: list[RoadPart] = []
         for segment in chain:
-            bs = int(owner[segment])
-            if bs < 0:
-                continue
             lanes = int(network.segment_lanes[segment])
-            if parts and parts[-1].cell == str(bs):
-                parts[-1] = RoadSegment(str(bs), max(parts[-1].lanes, lanes))
-            else:
-                parts.append(RoadSegment(str(bs), lanes))
+            for k in association.segment_run_indices(segment):
+                bs = association.runs[k].bs_id
+                last = parts[-1] if parts else None
+                if last is not None and last.bs_id == bs:
+                    parts[-1] = RoadPart(bs, max(last.lanes, lanes), (*last.run_indices, k))
+                else:
+                    parts.append(RoadPart(bs, lanes, (k,)))
         if parts:
-            roads.append(Road(f"road_{index}", tuple(parts)))
+            roads.append((index, parts))
     return roads
+
+
+def roads_through_cells(
+    network: RoadNetwork, cell_map: CellMap, association: Association | None = None
+) -> list[Road]:
+    """Lemma 2's roads: each one-way road as the BSs serving it in order, with its lanes there.
+
+    Parts follow the association (sub-segment: a segment may be split between BSs); uncovered
+    stretches are skipped (no BS controls AVs there); a road served by a single BS constrains
+    nothing and is kept as is.
+    """
+    if association is None:
+        association = serving_association(network, cell_map)
+    return [
+        Road(f"road_{index}", tuple(RoadSegment(str(p.bs_id), p.lanes) for p in parts))
+        for index, parts in road_parts(network, association)
+    ]
