@@ -59,7 +59,7 @@ class TrafficMessages:
             return None
         keys = list(self._samples)
         xyv = np.array([self._samples[k] for k in keys], dtype=np.float64)
-        segments, _offset, _distance = network.project(xyv[:, :2])
+        segments, offsets_m, _distance = network.project(xyv[:, :2])
         t_s = np.array([ns for _av, ns in keys], dtype=np.float64) * 1e-9
         avs, speeds = np.array([av for av, _ns in keys]), xyv[:, 2]
         controllers = {
@@ -86,6 +86,7 @@ class TrafficMessages:
             t_s,
             avs,
             np.asarray(segments, dtype=np.int64),
+            np.asarray(offsets_m, dtype=np.float64),
             speeds,
             controllers,
             channels,

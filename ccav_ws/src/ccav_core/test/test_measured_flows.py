@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from ccav_core.cctc.association import serving_association
 from ccav_core.cctc.channel_allocation import Cell, allocate_channels
-from ccav_core.cctc.traffic_geometry import cell_lanes, one_way_roads, roads_through_cells
+from ccav_core.cctc.traffic_geometry import cell_lanes, road_parts, roads_through_cells
 from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.model.radio import RadioModel
 from ccav_core.model.roadnet import manhattan_grid
@@ -26,27 +27,19 @@ def area():
     return network, cell_map
 
 
-def _owner(network, cell_map):
-    covered = np.zeros((network.n_segments, len(cell_map.cells)))
-    for cell in cell_map.cells:
-        for cover in cell.segments:
-            covered[cover.segment_id, cell.bs_id] += cover.end_m - cover.start_m
-    return np.where(covered.max(axis=1) > 0, covered.argmax(axis=1), -1)
-
-
 def test_cell_and_road_flows_follow_from_the_states(area):
     network, cell_map = area
-    owner = _owner(network, cell_map)
-    roads = roads_through_cells(network, cell_map)
-    chains = [c for c in one_way_roads(network) if len({owner[s] for s in c} - {-1}) == 2]
-    chain = chains[0]
-    first = next(s for s in chain if owner[s] >= 0)
-    second = next(s for s in chain if owner[s] >= 0 and owner[s] != owner[first])
-    a, b = int(owner[first]), int(owner[second])
+    association = serving_association(network, cell_map)
+    roads = roads_through_cells(network, cell_map, association)
+    parts = next(p for _index, p in road_parts(network, association) if len(p) == 2)
+    a, b = parts[0].bs_id, parts[1].bs_id
+    # a point in each part (the middle of its first run): the states carry segment and offset
+    first, second = (association.runs[part.run_indices[0]] for part in parts)
+    point = {r: (r.segment_id, (r.start_m + r.end_m) / 2) for r in (first, second)}
     # AV "x" 4 ticks on `first`, 6 on `second`; AV "y" 10 ticks on `first`; one state per second
     t_s = np.concatenate([np.arange(10.0), np.arange(10.0)])
     av = np.array(["x"] * 10 + ["y"] * 10)
-    segment = np.array([first] * 4 + [second] * 6 + [first] * 10)
+    segment, offset = np.array([point[first]] * 4 + [point[second]] * 6 + [point[first]] * 10).T
     speed = np.array([5.0] * 4 + [10.0] * 6 + [8.0] * 10)
     lanes = cell_lanes(roads)
     controllers = {
@@ -67,7 +60,8 @@ def test_cell_and_road_flows_follow_from_the_states(area):
         cell_map,
         t_s[order],
         av[order],
-        segment[order],
+        segment[order].astype(np.int64),
+        offset[order],
         speed[order],
         controllers,
         channels,
@@ -108,6 +102,7 @@ def test_no_states_measure_nothing(area):
         empty,
         empty.astype(str),
         empty.astype(np.int64),
+        empty,
         empty,
         {0: point},
         {0: 2.0},

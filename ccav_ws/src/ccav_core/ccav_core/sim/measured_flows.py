@@ -1,11 +1,11 @@
 """Lemma 1 and Lemma 2 measured in traffic: cell and road flows from the AVs' trajectories.
 
-Input: the AV states a fleet published (one per AV and tick: time, AV, segment, speed; the SUMO
-fleet's or the kinematic one's), the cell map, each controller's operating point (v*, N, lanes L,
+Input: the AV states a fleet published (one per AV and tick: time, AV, segment, offset, speed; the
+SUMO fleet's or the kinematic one's), the cell map, each controller's operating point (v*, N, lanes L,
 road area C, F_m*: CellControl) and the channels per cell (Lemma 2's allocation).
 
-Per cell i (a segment belongs to the cell covering most of it, as for Lemma 2's roads:
-ccav_core.cctc.traffic_geometry):
+Per cell i (the road its BS serves: a state belongs to the BS serving its point under the
+association rule, ccav_core.cctc.association, as for L, C and Lemma 2's roads):
 - measured flow: AVs entering the cell's roads per minute (an AV state in cell i whose previous
   state of the same AV was outside it, or its first state), over the window from the first to
   the last state;
@@ -28,8 +28,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from ccav_core.cctc.association import serving_association
 from ccav_core.cctc.channel_allocation import Cell, Road, allocation_flows, equal_split
-from ccav_core.cctc.traffic_geometry import cell_lanes, one_way_roads, roads_through_cells
+from ccav_core.cctc.traffic_geometry import RoadPart, cell_lanes, road_parts, roads_through_cells
 from ccav_core.cells.types import CellMap
 from ccav_core.model.roadnet import RoadNetwork
 
@@ -88,6 +89,7 @@ def measure_flows(
     t_s: NDArray[np.float64],
     av_ids: NDArray,
     segment_ids: NDArray[np.int64],
+    offsets_m: NDArray[np.float64],
     speed_mps: NDArray[np.float64],
     controllers: Mapping[int, ControllerPoint],
     channels: Mapping[int, float],
@@ -96,13 +98,15 @@ def measure_flows(
     """The per-cell and per-road comparison (module docstring); states in any order."""
     order = np.lexsort((t_s, av_ids))
     t_s, av_ids = np.asarray(t_s)[order], np.asarray(av_ids)[order]
-    segment_ids, speed_mps = np.asarray(segment_ids)[order], np.asarray(speed_mps)[order]
+    segment_ids, offsets_m = np.asarray(segment_ids)[order], np.asarray(offsets_m)[order]
+    speed_mps = np.asarray(speed_mps)[order]
     window_s = float(t_s.max() - t_s.min()) if len(t_s) else 0.0
     minutes = max(window_s, 1e-9) / SECONDS_PER_MINUTE
     dt_s = _sample_durations(t_s, av_ids)
-    roads = roads_through_cells(network, cell_map)
-    owner = _segment_owner(network, cell_map)
-    cell_of = np.where(segment_ids >= 0, owner[np.maximum(segment_ids, 0)], -1)
+    association = serving_association(network, cell_map)
+    roads = roads_through_cells(network, cell_map, association)
+    run_of = association.run_indices(segment_ids, offsets_m)
+    cell_of = association.run_bs_ids[run_of]  # -1 (no BS) at run index -1
     new_av = (
         np.concatenate([[True], av_ids[1:] != av_ids[:-1]]) if len(av_ids) else np.zeros(0, bool)
     )
@@ -140,9 +144,8 @@ def measure_flows(
                 point.max_controllable_avs,
             )
         )
-    road_flows = _road_flows(
-        network, roads, owner, segment_ids, new_av, controllers, channels, minutes
-    )
+    parts = [p for _index, p in road_parts(network, association)]
+    road_flows = _road_flows(roads, parts, run_of, new_av, controllers, channels, minutes)
     return FlowMeasurement(window_s, tuple(cells), road_flows)
 
 
@@ -160,39 +163,10 @@ def _sample_durations(t_s: NDArray[np.float64], av_ids: NDArray) -> NDArray[np.f
     return dt
 
 
-def _segment_owner(network: RoadNetwork, cell_map: CellMap) -> NDArray[np.int64]:
-    """Per segment, the BS whose cell covers most of it (-1 if none)."""
-    covered = np.zeros((network.n_segments, max(len(cell_map.cells), 1)))
-    for cell in cell_map.cells:
-        for cover in cell.segments:
-            covered[cover.segment_id, cell.bs_id] += cover.end_m - cover.start_m
-    return np.where(covered.max(axis=1) > 0, covered.argmax(axis=1), -1)
-
-
-def _road_parts(network: RoadNetwork, owner: NDArray[np.int64]) -> list[list[set[int]]]:
-    """The segments of each cell part of every one-way road, as roads_through_cells forms them
-    (same roads, same order, uncovered stretches skipped)."""
-    parts_by_road = []
-    for chain in one_way_roads(network):
-        parts: list[tuple[int, set[int]]] = []
-        for segment in chain:
-            bs = int(owner[segment])
-            if bs < 0:
-                continue
-            if parts and parts[-1][0] == bs:
-                parts[-1][1].add(int(segment))
-            else:
-                parts.append((bs, {int(segment)}))
-        if parts:
-            parts_by_road.append([segments for _bs, segments in parts])
-    return parts_by_road
-
-
 def _road_flows(
-    network: RoadNetwork,
     roads: list[Road],
-    owner: NDArray[np.int64],
-    segment_ids: NDArray[np.int64],
+    parts_by_road: list[list[RoadPart]],
+    run_of: NDArray[np.int64],
     new_av: NDArray[np.bool_],
     controllers: Mapping[int, ControllerPoint],
     channels: Mapping[int, float],
@@ -211,7 +185,7 @@ def _road_flows(
     }
     chosen = [
         (road, parts)
-        for road, parts in zip(roads, _road_parts(network, owner))
+        for road, parts in zip(roads, parts_by_road)
         if len(road.segments) >= 2 and all(s.cell in operating for s in road.segments)
     ]
     if not chosen:
@@ -221,13 +195,13 @@ def _road_flows(
     allocated = allocation_flows(cells, kept, {c.name: channels[int(c.name)] for c in cells})
     total = sum(channels[int(c.name)] for c in cells)
     equal = allocation_flows(cells, kept, equal_split(cells, total))
-    previous = np.concatenate([[-1], segment_ids[:-1]]) if len(segment_ids) else segment_ids
+    previous = np.concatenate([[-1], run_of[:-1]]) if len(run_of) else run_of
     flows = []
     for road, parts in chosen:
         measured = []
         for part in parts:
-            members = np.fromiter(part, dtype=np.int64)
-            inside, before = np.isin(segment_ids, members), np.isin(previous, members)
+            members = np.array(part.run_indices, dtype=np.int64)
+            inside, before = np.isin(run_of, members), np.isin(previous, members)
             measured.append(float((inside & (new_av | ~before)).sum() / minutes))
         flows.append(
             RoadFlow(
