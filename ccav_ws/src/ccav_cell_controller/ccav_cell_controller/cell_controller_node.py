@@ -1,8 +1,10 @@
 """ccav_cell_controller: the traffic controller of one BS (parameter `bs_id`).
 
-Knows its gamma-rate cell (from /ccav/cell_maps/gamma_<g>), hence its lanes L and road area
-C; applies its channels from /ccav/channel_allocation (an equal share until one arrives);
-counts the AVs it serves (/ccav/av_states); publishes /ccav/bs_<id>/cell_control with the
+Knows the road it serves (from /ccav/cell_maps/gamma_<g>: the covered road points its BS serves
+under the association rule of ccav_core.cctc.association, whichever of its cells hold them),
+hence its lanes L and road area C; applies its channels from /ccav/channel_allocation (an equal
+share until one arrives); counts the AVs on the road it serves (/ccav/av_states, by their
+segment and offset under the same rule); publishes /ccav/bs_<id>/cell_control with the
 flow-maximising speed v* (Lemma 1, on one channel: exact numeric optimum, equal to the closed
 form where its assumptions hold), N = N(B), B, F_m* and its admission state, whenever it
 changes (checked on every input and every `publish_period_s`, when AVs time out; transient
@@ -21,6 +23,7 @@ import copy
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
+from ccav_core.cctc.association import Association, serving_association
 from ccav_core.cctc.cell_kpi import (
     CctcParameters,
     InvalidCctcParameters,
@@ -129,6 +132,7 @@ class CellControllerNode(Node):
         self.parameters = self._model_parameters({})
         self._bounds = MapBounds.of(self.scenario.network, 0.0)
         self._geometry = None
+        self._association: Association | None = None
         self._channels = self.total_channels / len(self.scenario.bs_xy_m)
         self._av_seen_s: dict[str, float] = {}
         self._last: CellControl | None = None
@@ -177,8 +181,13 @@ class CellControllerNode(Node):
         )
         if cells is None:
             return
+        self._association = serving_association(self.scenario.network, cells)
         self._geometry = cell_geometry(
-            self.scenario.network, cells, self.bs_id, self.parameters.lane_width_m
+            self.scenario.network,
+            cells,
+            self.bs_id,
+            self.parameters.lane_width_m,
+            association=self._association,
         )
         self._update()
 
@@ -205,7 +214,9 @@ class CellControllerNode(Node):
         except InvalidInput as error:
             self._diagnostics.reject(error, "an AV state")
             return
-        if state.serving_bs_id == self.bs_id:  # the clock read only here: 1 of 21 controllers
+        association = self._association
+        serving = -1 if association is None else association.bs_of(state.segment_id, state.offset_m)
+        if serving == self.bs_id:  # the clock read only here: 1 of 21 controllers
             self._av_seen_s[av_id] = self.get_clock().now().nanoseconds / 1e9
         else:
             self._av_seen_s.pop(av_id, None)

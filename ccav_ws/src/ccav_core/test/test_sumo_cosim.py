@@ -9,6 +9,8 @@ import numpy as np
 import pytest
 import sumolib
 
+from ccav_core.cctc.association import serving_association
+from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.model.radio import RadioModel
 from ccav_core.model.roadnet import manhattan_grid
 from ccav_core.model.scenario import load_scenario
@@ -194,8 +196,12 @@ def test_admission_holds_an_av_until_its_first_cell_has_room(grid, tmp_path):
     route = [_segment(grid, 0, 1)]
     speeds = np.full(grid.n_segments, 20.0)
     fleet = _fleet(grid, tmp_path, background_period_s=0.0)
+    radio = fleet.radio
+    cells = cells_from_model(grid, radio, radio.bs_xy_m, speeds, GAMMA_MBPS, EPSILON)
+    fleet.set_association(serving_association(grid, cells))  # who serves where: the cells'
     try:
-        bs = int(fleet.serving_bs[route[0]])
+        bs = fleet.serving_bs(route[0], 0.0)
+        assert bs >= 0
         fleet.set_admission_limit(bs, 0)  # N = 0: this BS controls no AV, it holds nobody
         assert fleet.admission_limit[bs] == np.inf
         fleet.set_admission_limit(bs, 1)

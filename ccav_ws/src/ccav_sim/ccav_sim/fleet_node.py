@@ -341,16 +341,16 @@ class FleetNode(Node):
         """The ESM speed of each segment, never above the v* its serving BS's controller publishes."""
         return np.minimum(self.esm_speeds_mps, self._controller_speed_mps[self._serving_bs])
 
-    def _on_cells(self, message: GammaCellMap) -> None:
-        if (
-            verified_cell_map(
-                message, self.scenario, self._bounds, self._security, self._diagnostics
-            )
-            is None
-        ):
-            return
+    def _on_cells(self, message: GammaCellMap) -> CellMap | None:
+        """Take a verified, valid cell map; the map, or None when it was refused."""
+        cells = verified_cell_map(
+            message, self.scenario, self._bounds, self._security, self._diagnostics
+        )
+        if cells is None:
+            return None
         self.cell_map = message
         self._cells_changed_wall_s = self._wall_s()
+        return cells
 
     def _on_diagnostics(self, message: DiagnosticArray) -> None:
         for status in message.status:

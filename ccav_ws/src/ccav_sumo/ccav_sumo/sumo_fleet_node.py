@@ -11,7 +11,8 @@ stays the kinematic drive of every road (the rate map's warm-up; SUMO starts wit
 trip).
 
 Also here: the controllers' N (`max_controllable_avs` of /ccav/bs_<id>/cell_control) is each
-cell's admission limit at departure (SumoFleet.set_admission_limit); a route SUMO rejects is
+BS's admission limit at departure (SumoFleet.set_admission_limit), over the road each BS serves
+under the association rule on the current cell map (SumoFleet.set_association); a route SUMO rejects is
 published as a trip without a route (`route_found` false), logged as an error and counted
 (`sumo_rejected_routes`, /diagnostics), never replaced.
 """
@@ -22,10 +23,12 @@ import os
 import pathlib
 import tempfile
 
+from ccav_core.cctc.association import serving_association
+from ccav_core.cells.types import CellMap
 from ccav_core.model.radio import RadioSchedule
 from ccav_core.sim.sumo_cosim import SumoFleet, SumoSettings, unrouted_record
 from ccav_core.sim.sumo_network import RouteRejected
-from ccav_msgs.msg import CellControl
+from ccav_msgs.msg import CellControl, GammaCellMap
 from ccav_ros.parameters import declare
 from ccav_ros.runtime import main_for
 from ccav_sim.fleet_node import FleetNode, Phase
@@ -125,6 +128,12 @@ class SumoFleetNode(FleetNode):
         ):
             self.t_s -= self.step_s  # FleetNode._tick adds it back: the same time again
         super()._tick()
+
+    def _on_cells(self, message: GammaCellMap) -> CellMap | None:
+        cells = super()._on_cells(message)
+        if cells is not None:
+            self.fleet.set_association(serving_association(self.scenario.network, cells))
+        return cells
 
     def _on_control(self, message: CellControl) -> bool:
         accepted = super()._on_control(message)

@@ -20,9 +20,11 @@ only who moves the AVs differs:
   node's ``driven_speeds_mps``), lowered before a slower next segment so that it arrives there at
   that speed (braking at ``AV_BRAKING_MPS2``); SUMO keeps it below the lane speed limit and the
   car ahead, and accelerates and brakes (AV type: speed factor 1, no deviation, no dawdling).
-- **Admission (the controller's N)**: an AV departs only when the BS serving its first segment
-  controls fewer than N of the fleet's AVs (``set_admission_limit``; the AVs a BS controls are
-  those on the segments it serves, the strongest BS at a segment's midpoint). Waiting AVs depart
+- **Admission (the controller's N)**: an AV departs only when the BS serving its start point (the
+  start of its first segment) controls fewer than N of the fleet's AVs (``set_admission_limit``;
+  the AVs a BS controls are those on the road it serves: ``set_association``, the association
+  rule of ccav_core.cctc.association on the current cell map, the same as the controllers' L,
+  C and N; an AV where no BS serves, or before any cell map, is held by none). Waiting AVs depart
   first come, first served; the wait is not part of the trip duration. AVs already driving are
   never stopped: a cell fills only at departures. A BS whose N is 0 (no channels: it controls no
   AV) holds nobody, or AVs starting there would wait forever.
@@ -49,6 +51,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
+from ccav_core.cctc.association import Association
 from ccav_core.errors import CcavError
 from ccav_core.model.radio import RadioModel
 from ccav_core.model.roadnet import RoadNetwork
@@ -125,6 +128,13 @@ class _SumoTrip:
     trajectory: Trajectory = field(default_factory=Trajectory)
     reroute_reasons: list[int] = field(default_factory=list)  # of the re-routes taken
 
+    def position(self) -> tuple[int, float]:
+        """(segment, offset m) of its last sample (segment -1 inside a junction: on no road BSs
+        serve); before its first sample, its start."""
+        if not self.trajectory.segment_id:
+            return self.segment_id, 0.0
+        return self.trajectory.segment_id[-1], self.trajectory.offset_m[-1]
+
 
 class SumoFleet:
     """AV trips driven by SUMO (see the module docstring); SUMO starts on the first use."""
@@ -159,8 +169,7 @@ class SumoFleet:
         self.refused_reroutes = 0
         self.teleports = 0
         self.admission_waits = 0  # AV-steps spent waiting for admission
-        midpoints = network.point_at(np.arange(network.n_segments), network.segment_length_m / 2)
-        self.serving_bs = np.argmax(radio.large_scale_gain_db(midpoints), axis=1)  # per segment
+        self.association: Association | None = None  # who serves each road point (admission)
         self.admission_limit = np.full(radio.n_bs, np.inf)
         self.origin_s: float | None = None
         self._sumo = None
@@ -272,6 +281,15 @@ class SumoFleet:
         return trips
 
     # ------------------------------------------------------------------ trips
+    def set_association(self, association: Association) -> None:
+        """The BS serving each road point, for admission (of the cell map in force)."""
+        self.association = association
+
+    def serving_bs(self, segment_id: int, offset_m: float) -> int:
+        """The BS whose N gates an AV at this point (-1: none)."""
+        association = self.association
+        return -1 if association is None else association.bs_of(segment_id, offset_m)
+
     def set_admission_limit(self, bs_id: int, max_avs: float) -> None:
         """The controller's N for BS ``bs_id``; N <= 0 (a BS without channels controls no AV)
         holds no departure: no limit, like inf."""
@@ -349,19 +367,15 @@ class SumoFleet:
 
     def _admit(self) -> None:
         """Insert the waiting AVs their first cell admits (first come, first served)."""
-        controlled = np.bincount(
-            [
-                self.serving_bs[trip.segment_id]
-                for trip in self.active.values()
-                if trip.inserted and trip.segment_id >= 0
-            ],
-            minlength=self.radio.n_bs,
-        )
+        serving = [
+            self.serving_bs(*trip.position()) for trip in self.active.values() if trip.inserted
+        ]
+        controlled = np.bincount([bs for bs in serving if bs >= 0], minlength=self.radio.n_bs)
         for trip in list(self.active.values()):
             if trip.inserted:
                 continue
-            bs = self.serving_bs[trip.segment_ids[0]]
-            if controlled[bs] >= self.admission_limit[bs]:
+            bs = self.serving_bs(trip.segment_ids[0], 0.0)
+            if bs >= 0 and controlled[bs] >= self.admission_limit[bs]:
                 self.admission_waits += 1
                 continue
             route_id = f"ccav_route_{self._route_count}"
@@ -376,7 +390,8 @@ class SumoFleet:
                 continue
             trip.inserted = True
             trip.segment_id = trip.segment_ids[0]
-            controlled[bs] += 1
+            if bs >= 0:
+                controlled[bs] += 1
             self._sumo.vehicle.setMaxSpeed(
                 trip.av_id, float(trip.driven_speed_mps[trip.segment_id])
             )
