@@ -197,7 +197,7 @@ def test_admission_holds_an_av_until_its_first_cell_has_room(grid, tmp_path):
     speeds = np.full(grid.n_segments, 20.0)
     fleet = _fleet(grid, tmp_path, background_period_s=0.0)
     radio = fleet.radio
-    cells = cells_from_model(grid, radio, radio.bs_xy_m, speeds, GAMMA_MBPS, EPSILON)
+    cells = cells_from_model(grid, radio, radio.bs_xy_m, speeds, 55.0, EPSILON)  # covers route
     fleet.set_association(serving_association(grid, cells))  # who serves where: the cells'
     try:
         bs = fleet.serving_bs(route[0], 0.0)
