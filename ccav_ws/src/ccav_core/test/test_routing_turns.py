@@ -410,17 +410,18 @@ def test_experiment_pairs_lie_in_the_largest_component(tmp_path):
         assert np.isfinite(line_graph_time(network, esm, t.start, t.goal))
 
 
-CITY_RECIPE_NETS = {  # net: least share of pairs on which Greedy s.t. CC != Greedy w/o CC
-    "tools/game/DRT/osm.net.xml": 0.7,  # measured 61 of 80 (76 %); 48 (60 %) before issue 22
-    "tools/game/bs3d/bs.net.xml": 0.5,  # measured 47 of 80 (59 %); 32 (40 %) before
+CITY_RECIPE_NETS = {  # net: least share of the pairs where Greedy w/o CC leaves the cells on
+    # which Greedy s.t. CC drives another route (coverage cells; seed 5, 80 pairs)
+    "tools/game/DRT/osm.net.xml": 0.7,  # measured 26 of 33 (79 %)
+    "tools/game/bs3d/bs.net.xml": 0.7,  # measured 16 of 16
 }
 
 
 @pytest.mark.parametrize("relative", list(CITY_RECIPE_NETS), ids=lambda r: Path(r).parent.name)
 def test_greedy_cc_differs_from_greedy_on_osm_nets_and_keeps_to_the_cells(relative, tmp_path):
     """The README's recipe (the city's radio and speed limits, a 9-BS lattice): over random
-    pairs inside the cells and the largest component, Greedy s.t. CC drives other routes than
-    Greedy w/o CC on the stated share, its walk before the switch (``greedy_cc_walk``) is on
+    pairs inside the cells and the largest component, where Greedy w/o CC leaves the cells,
+    Greedy s.t. CC drives another route on the stated share, its walk before the switch (``greedy_cc_walk``) is on
     CC-drivable RSs only, and a route whose walk reached the goal is CC-drivable throughout."""
     from ccav_core.model.scenario import load_scenario
     from ccav_core.offline import model_snapshot
@@ -440,12 +441,14 @@ def test_greedy_cc_differs_from_greedy_on_osm_nets_and_keeps_to_the_cells(relati
     covered = set().union(*(c.intersections for c in prepared.cell_map.cells))
     ends = np.array(sorted(covered & set(scenario.network.largest_component.tolist())))
     rng = np.random.default_rng(5)
-    differ = reached = 0
+    forced = differ = reached = 0
     pairs = [tuple(int(i) for i in rng.choice(ends, 2, replace=False)) for _ in range(80)]
     for start, goal in pairs:
         cc = route(snapshot, start, goal, scenario.gamma_mbps, "greedy_cc", seed=start)
         free = route(snapshot, start, goal, scenario.gamma_mbps, "greedy", seed=start)
-        differ += cc.segment_ids != free.segment_ids
+        if free.status is RouteStatus.OK and not drivable[list(free.segment_ids)].all():
+            forced += 1  # Greedy w/o CC leaves the cells: the cells force another walk
+            differ += cc.segment_ids != free.segment_ids
         bound = default_max_cc_segments(snapshot.road, start, goal)
         walk, here, _ = greedy_cc_walk(
             snapshot.road, drivable, start, goal, np.random.default_rng(start), bound
@@ -456,5 +459,5 @@ def test_greedy_cc_differs_from_greedy_on_osm_nets_and_keeps_to_the_cells(relati
         if here == goal:
             reached += 1
             assert cc.status is RouteStatus.OK and drivable[list(cc.segment_ids)].all()
-    assert differ >= CITY_RECIPE_NETS[relative] * len(pairs), (differ, len(pairs))
+    assert forced >= 5 and differ >= CITY_RECIPE_NETS[relative] * forced, (differ, forced)
     assert reached >= 0.1 * len(pairs), reached
