@@ -112,9 +112,13 @@ def test_revisions_that_do_not_fit_are_refused_or_converted(stream) -> None:
     with pytest.raises(InvalidCellMap, match="after the map's revision"):
         stream.accept(future, BOUNDS)
     swapped = message(second, revisions)
-    swapped.cells[0].bs_id, swapped.cells[1].bs_id = 1, 0  # same revisions, wrong positions
-    with pytest.raises(InvalidInput, match="one cell per BS"):
+    swapped.cells[0].bs_id, swapped.cells[1].bs_id = 1, 0  # same revisions, wrong BSs
+    with pytest.raises(InvalidInput, match="not at the BS's position"):
         stream.accept(swapped, BOUNDS)
+    renumbered = message(second, revisions)
+    renumbered.cells[0].cell_id, renumbered.cells[1].cell_id = 1, 0  # same revisions
+    with pytest.raises(InvalidInput, match="listed by cell id"):
+        stream.accept(renumbered, BOUNDS)
     unknown = message(second, [0] * len(revisions))  # revision 0: unknown, always converted
     stream.accept(unknown, BOUNDS)
     assert stream.converted == len(revisions)
@@ -169,18 +173,21 @@ def report_batch(scenario, segments: np.ndarray, bs_ids: np.ndarray, rate_mbps: 
 
 
 @pytest.mark.ros
-def test_rate_map_keeps_the_revision_of_its_unchanged_cells(ros_context) -> None:
+def test_rate_map_keeps_the_revision_of_its_unchanged_cells(ros_context, tmp_path) -> None:
     from conftest import SMALL_SCENARIO
     from rclpy.parameter import Parameter
 
     from ccav_core.model.scenario import load_scenario
     from ccav_ratemap.ratemap_node import RateMapNode
 
-    scenario = load_scenario(str(SMALL_SCENARIO))
+    # One cell per BS (the paper's rule), so that cell i is BS i's before and after the change.
+    paper = tmp_path / "small_grid_paper.yaml"
+    paper.write_text(SMALL_SCENARIO.read_text() + "\ncell_rule: paper\n")
+    scenario = load_scenario(str(paper))
     network = scenario.network
     node = RateMapNode(
         context=ros_context,
-        parameter_overrides=[Parameter("scenario", value=str(SMALL_SCENARIO))],
+        parameter_overrides=[Parameter("scenario", value=str(paper))],
     )
     sent: list[GammaCellMap] = []
     node._cell_publishers[scenario.gamma_mbps].publish = sent.append

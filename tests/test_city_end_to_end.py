@@ -4,6 +4,7 @@ and the recording, moved to another folder, evaluates from the file alone."""
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -36,9 +37,10 @@ def test_city_demo_finds_covered_two_layer_routes_and_its_moved_bag_evaluates(
         timeout_s=600,
     )
     assert result.returncode == 0, result.stderr[-3000:]
-    assert (
-        "covered road length agreement with the radio model's cells: 9" in result.stderr
-    )  # >= 90 %
+    agreement = re.search(
+        r"covered road length agreement with the radio model's cells: ([0-9.]+)%", result.stderr
+    )
+    assert agreement and float(agreement.group(1)) >= 90.0
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
     bag = elsewhere / "copy.mcap"

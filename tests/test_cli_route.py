@@ -30,19 +30,19 @@ def test_the_readme_route_that_exists() -> None:
 
 
 def test_the_readme_no_route_says_the_start_is_in_no_cell() -> None:
-    result = ccav("route", "0", "502")
+    result = ccav("route", "10", "502", "--gamma", "70")
     assert result.returncode == 1, result.stderr
     assert without_planning_time(result.stdout) == [
-        "NO_ROUTE: no CC-feasible route at gamma 55 Mbit/s; start is in no γ-rate cell",
+        "NO_ROUTE: no CC-feasible route at gamma 70 Mbit/s; start is in no γ-rate cell",
         "  hint: --relax retries on the scenario's lower gamma levels; it helps only where that end lies in "
         "one of their cells",
     ]
-    relaxed = ccav("route", "0", "502", "--relax")
-    assert relaxed.returncode == 1, relaxed.stderr
-    assert without_planning_time(relaxed.stdout) == [
-        "NO_ROUTE: no CC-feasible route at gamma 55 Mbit/s (relaxed down to 40); start is in no γ-rate cell"
-    ]
-    document = json.loads(ccav("route", "0", "502", "--json").stdout)
+    relaxed = ccav("route", "10", "502", "--gamma", "70", "--relax")
+    assert relaxed.returncode == 0, relaxed.stderr
+    assert without_planning_time(relaxed.stdout)[0] == (
+        "OK: two_layer route at gamma 40 Mbit/s, relaxed from 70"
+    )
+    document = json.loads(ccav("route", "10", "502", "--gamma", "70", "--json").stdout)
     assert (
         document["status"] == "NO_ROUTE"
         and document["intersections"] == []

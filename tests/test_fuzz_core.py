@@ -231,7 +231,7 @@ def test_corrupted_cell_maps_are_refused(data) -> None:
                 "core",
                 "gamma",
                 "epsilon",
-                "count",
+                "cell_id",
             ]
         )
     )
@@ -277,8 +277,16 @@ def test_corrupted_cell_maps_are_refused(data) -> None:
         )
     elif bad == "epsilon":
         cell_map = dataclasses.replace(CELLS, epsilon=value if not 0 < value < 1 else 1.0)
-    elif bad == "count":
-        cell_map = dataclasses.replace(CELLS, cells=CELLS.cells[:-1])
+    elif bad == "cell_id":  # a cell listed out of its place
+        cell_map = dataclasses.replace(
+            cell_map,
+            cells=tuple(
+                dataclasses.replace(c, cell_id=c.cell_id + data.draw(st.sampled_from([-100, 1, 7])))
+                if k == i
+                else c
+                for k, c in enumerate(cell_map.cells)
+            ),
+        )
     with pytest.raises(InvalidInput) as refused:
         check_cell_map(cell_map, NET, SCENARIO.bs_xy_m, BOUNDS)
     assert refused.value.reason == "invalid_cell_map"

@@ -111,20 +111,28 @@ def test_a_flooding_sender_does_not_grow_cells_into_a_dead_zone() -> None:
 
 def test_zero_rate_denial_does_not_erase_a_cell() -> None:
     """One AV with a valid key sends 57,600 zero-rate reports over a BS's cell: with
-    trim_senders = 1 its vote is the one left out; without it the cell is erased."""
+    trim_senders = 1 its vote is the one left out, so every bin the honest votes alone cover
+    stays covered (cells may still differ at bins only the trimmed honest estimate covered);
+    without it the BS's cells are erased."""
     for trim in (1, 0):
         estimator = surveyed(RADIO, trim_senders=trim)
         honest = estimator.cells(GAMMA, EPSILON, ESM)
-        bs = int(np.argmax([c.covered_length_m for c in honest.cells]))
+        bs = honest.cells[int(np.argmax([c.covered_length_m for c in honest.cells]))].bs_id
         inside = np.flatnonzero(estimator.covered_bins(GAMMA, EPSILON, ESM)[:, bs])
         estimator.add_reports(
             *liar_reports(estimator, inside, bs, 0.0, 57_600), senders=["av_0003"] * 57_600
         )
         attacked = estimator.cells(GAMMA, EPSILON, ESM)
-        if trim:
-            assert attacked.cells[bs] == honest.cells[bs]
+
+        def held_m(cell_map) -> float:  # the road the BS's cells hold
+            return sum(c.covered_length_m for c in cell_map.cells if c.bs_id == bs)
+
+        if trim:  # every bin the honest votes alone cover stays covered (the breakdown point)
+            untrimmed = surveyed(RADIO, trim_senders=0).covered_bins(GAMMA, EPSILON, ESM)[:, bs]
+            after = estimator.covered_bins(GAMMA, EPSILON, ESM)[:, bs]
+            assert untrimmed.any() and not (untrimmed & ~after).any()
         else:
-            assert attacked.cells[bs].covered_length_m < 0.5 * honest.cells[bs].covered_length_m
+            assert held_m(attacked) < 0.5 * held_m(honest)
 
 
 def test_honest_senders_still_give_exactly_the_model_cells() -> None:

@@ -98,6 +98,7 @@ def test_forged_cell_maps_and_esm_are_ignored_by_the_router(ros_probe, tmp_path,
                 SCENARIO.epsilon,
                 SCENARIO.bin_length_m,
                 revision=1,
+                cell_rule="paper",  # BS 0's cell leaves RIs in no cell: the goal below
             )
             for g in SCENARIO.gamma_levels_mbps
         }
@@ -376,7 +377,7 @@ def test_a_rogue_flood_and_a_zero_rate_denial_do_not_change_the_cells(
         bins = np.arange(layout.n_bins)
         covered = {b: np.zeros(len(bins), dtype=bool) for b in (0, 1)}
         for b in (0, 1):
-            for cover in truth.cells[b].segments:
+            for cover in (c for cell in truth.cells if cell.bs_id == b for c in cell.segments):
                 covered[b] |= (
                     (layout.bin_segment == cover.segment_id)
                     & (layout.bin_start_m >= cover.start_m - 1e-6)
@@ -419,7 +420,12 @@ def test_a_rogue_flood_and_a_zero_rate_denial_do_not_change_the_cells(
             lambda: maps and maps[-1].reports_used == honest_count and maps[-1],
             what="the surveyed cells",
         )
-        lengths = [c.covered_length_m for c in honest.cells]
+        def held_m(message: GammaCellMap) -> list[float]:  # road held by each BS's cells
+            return [
+                sum(c.covered_length_m for c in message.cells if c.bs_id == b) for b in (0, 1)
+            ]
+
+        lengths = held_m(honest)
         assert lengths[0] > 0 and lengths[1] > 0
         dead = np.flatnonzero(~covered[0])  # the 200 dead bins nearest BS 0, 100 reports each
         nearest = dead[
@@ -440,14 +446,14 @@ def test_a_rogue_flood_and_a_zero_rate_denial_do_not_change_the_cells(
             )
             settled = time.monotonic() + 1.0  # five recompute periods later
             spin_until(ros_probe, lambda: time.monotonic() > settled, what="five recompute periods")
-            assert [c.covered_length_m for c in maps[-1].cells] == lengths
+            assert held_m(maps[-1]) == lengths
             assert maps[-1].revision == honest.revision
         else:
             attacked = spin_until(  # both cells changed, in one map or in two recomputes
                 ros_probe,
                 lambda: (
-                    maps[-1].cells[0].covered_length_m > lengths[0]
-                    and maps[-1].cells[1].covered_length_m < lengths[1]
+                    held_m(maps[-1])[0] > lengths[0]
+                    and held_m(maps[-1])[1] < lengths[1]
                     and maps[-1]
                 ),
                 timeout_s=90.0,

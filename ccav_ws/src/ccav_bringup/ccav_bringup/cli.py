@@ -698,7 +698,8 @@ def format_route(document: dict, relax: bool = False) -> str:
             f"  length          {document['length_m']:.0f} m",
             f"  covered         {100 * document['covered_fraction']:.1f} % of the trip time inside "
             f"the gamma {document['gamma_used_mbps']:g} Mbit/s cells",
-            f"  cells crossed   {len(cells)}" + (f" (BS {_abbreviated(cells)})" if cells else ""),
+            f"  cells crossed   {len(cells)}"
+            + (f" (of BS {_abbreviated(document['bs'])})" if cells else ""),
             f"  RIs             {len(ris)}: {_abbreviated(ris)}",
             f"  RSs             {len(document['segments'])}",
         ]
@@ -779,6 +780,7 @@ def _response_document(response) -> dict:
         "segments": list(response.segment_ids),
         "covered_fraction": response.covered_fraction,
         "cells": list(response.cell_sequence),
+        "bs": list(response.bs_sequence),
         "gamma_used_mbps": response.gamma_used_mbps,
         "planning_time_s": response.planning_time_s,
     }

@@ -215,6 +215,7 @@ def result_document(result: RouteResult) -> dict:
         "segments": list(result.segment_ids),
         "covered_fraction": number(result.covered_fraction),
         "cells": list(result.cell_sequence),
+        "bs": list(result.bs_sequence),
         "gamma_used_mbps": number(result.gamma_used_mbps),
         "planning_time_s": result.planning_time_s,
         "top_layer_paths": result.top_layer_paths,

@@ -31,7 +31,7 @@ uint32[] path_offsets
 float64[] trip_duration_s         # sum of length / effective speed
 float64[] length_m
 float64[] covered_fraction        # share of trip time inside the gamma-rate cells used
-int32[] cell_sequence             # BS ids of the cells crossed, in order (two_layer*)
+int32[] cell_sequence             # cell ids (GammaCell.cell_id) of the cells crossed, in order (two_layer*)
 uint32[] cell_sequence_offsets
 float64[] gamma_used_mbps
 float64[] planning_time_s

@@ -347,6 +347,7 @@ class RouterNode(Node):
         response.length_m = result.length_m
         response.covered_fraction = result.covered_fraction
         response.cell_sequence = list(result.cell_sequence)
+        response.bs_sequence = list(result.bs_sequence)
         if with_path:
             stamp = self.get_clock().now().to_msg()
             response.path = route_path(self._shapes, result, stamp)

@@ -293,6 +293,7 @@ def _found(
         length_m=path.length_m,
         covered_fraction=_covered_fraction(prepared.layered, path, cc),
         cell_sequence=path.cell_sequence,
+        bs_sequence=tuple(prepared.cell_map.cells[c].bs_id for c in path.cell_sequence),
         gamma_used_mbps=prepared.gamma_mbps,
         planning_time_s=time.perf_counter() - began,
         top_layer_paths=paths_evaluated,

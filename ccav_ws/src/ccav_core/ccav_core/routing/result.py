@@ -38,7 +38,8 @@ class RouteResult:
     trip_duration_s: float = math.nan
     length_m: float = math.nan
     covered_fraction: float = math.nan  # share of trip time inside the cells of the map used
-    cell_sequence: tuple[int, ...] = ()  # BS ids of the cells crossed (two_layer*)
+    cell_sequence: tuple[int, ...] = ()  # cell ids of the cells crossed (two_layer*)
+    bs_sequence: tuple[int, ...] = ()  # the BS of each of those cells
     gamma_used_mbps: float = math.nan
     planning_time_s: float = 0.0
     top_layer_paths: int = 0  # two_layer_paper: complete top-layer paths evaluated

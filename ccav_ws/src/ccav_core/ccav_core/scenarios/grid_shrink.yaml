@@ -48,6 +48,11 @@ epsilon: 0.05
 bin_length_m: 10.0
 speed_classes_mps: [10.0, 20.0, 30.0]
 min_samples: 10                  # reports per bin, BS and speed class before a bin is known (= survey passes)
+# The paper's cell rule: only BS 1's own region is its cell, so the shrink forces re-routes. Under
+# the default "coverage" rule the other two BSs' covered islands can keep the routes covered (in
+# one run of tests/test_shrink_run.py no route had to change: the tracker re-routes only a route
+# that leaves every cell).
+cell_rule: paper
 
 esm:
   kind: random                   # constant | per_segment | random | speed_limit
