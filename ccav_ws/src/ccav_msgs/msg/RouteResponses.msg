@@ -33,6 +33,8 @@ float64[] length_m
 float64[] covered_fraction        # share of trip time inside the gamma-rate cells used
 int32[] cell_sequence             # cell ids (GammaCell.cell_id) of the cells crossed, in order (two_layer*)
 uint32[] cell_sequence_offsets
+int32[] bs_sequence               # the BS of each cell of cell_sequence
+uint32[] bs_sequence_offsets
 float64[] gamma_used_mbps
 float64[] planning_time_s
 uint32[] top_layer_paths          # paths enumerated (two_layer_paper)

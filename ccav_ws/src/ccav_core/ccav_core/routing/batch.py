@@ -20,7 +20,7 @@ from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.routing.result import RouteResult, RouteStatus
 
 MAX_OFFSET = 2**32 - 1  # offsets travel as uint32
-_SEQUENCES = ("intersection_ids", "segment_ids", "cell_sequence")  # the CSR fields
+_SEQUENCES = ("intersection_ids", "segment_ids", "cell_sequence", "bs_sequence")  # CSR fields
 
 
 class InvalidBatch(ValueError):
@@ -78,6 +78,8 @@ class RouteColumns:
     covered_fraction: NDArray[np.float64]
     cell_sequence: NDArray[np.int32]
     cell_sequence_offsets: NDArray[np.uint32]
+    bs_sequence: NDArray[np.int32]
+    bs_sequence_offsets: NDArray[np.uint32]
     gamma_used_mbps: NDArray[np.float64]
     planning_time_s: NDArray[np.float64]
     top_layer_paths: NDArray[np.uint32]
@@ -102,6 +104,7 @@ class RouteColumns:
             split(self.intersection_ids, self.intersection_ids_offsets),
             split(self.segment_ids, self.segment_ids_offsets),
             split(self.cell_sequence, self.cell_sequence_offsets),
+            split(self.bs_sequence, self.bs_sequence_offsets),
         ]
         columns = zip(
             self.status.tolist(),
@@ -126,7 +129,8 @@ class RouteColumns:
                 intersection_ids=tuple(row[3].tolist()),
                 segment_ids=tuple(row[4].tolist()),
                 cell_sequence=tuple(row[5].tolist()),
-                **dict(zip(_SCALARS, row[6:])),
+                bs_sequence=tuple(row[6].tolist()),
+                **dict(zip(_SCALARS, row[7:])),
             )
             for row in columns
         ]
@@ -194,6 +198,7 @@ def columns_of(results: Sequence[RouteResult]) -> RouteColumns:
     intersections, intersection_offsets = concatenated("intersection_ids", np.int64)
     segments, segment_offsets = concatenated("segment_ids", np.int64)
     cells, cell_offsets = concatenated("cell_sequence", np.int32)
+    bss, bs_offsets = concatenated("bs_sequence", np.int32)
     return RouteColumns(
         status=np.fromiter((r.status.value for r in results), np.uint8, len(results)),
         message=[r.message for r in results],
@@ -207,6 +212,8 @@ def columns_of(results: Sequence[RouteResult]) -> RouteColumns:
         covered_fraction=column("covered_fraction", np.float64),
         cell_sequence=cells,
         cell_sequence_offsets=cell_offsets,
+        bs_sequence=bss,
+        bs_sequence_offsets=bs_offsets,
         gamma_used_mbps=column("gamma_used_mbps", np.float64),
         planning_time_s=column("planning_time_s", np.float64),
         top_layer_paths=column("top_layer_paths", np.uint32),

@@ -26,7 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ccav_core.cells.types import CellMap
-from ccav_core.model.arrays import check_speeds
+from ccav_core.model.arrays import check_speeds, frozen
 from ccav_core.model.road_path import RoadPath
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.routing.algorithm import RouteQuery, RoutingAlgorithm
@@ -57,6 +57,12 @@ class MapRouting:
     @property
     def gamma_mbps(self) -> float:
         return self.layered.gamma_mbps
+
+    @cached_property
+    def cell_bs(self) -> NDArray[np.int64]:
+        """The BS of each cell, by cell id (an answer's ``bs_sequence``)."""
+        cells = self.cell_map.cells
+        return frozen(np.fromiter((c.bs_id for c in cells), np.int64, len(cells)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -293,7 +299,7 @@ def _found(
         length_m=path.length_m,
         covered_fraction=_covered_fraction(prepared.layered, path, cc),
         cell_sequence=path.cell_sequence,
-        bs_sequence=tuple(prepared.cell_map.cells[c].bs_id for c in path.cell_sequence),
+        bs_sequence=tuple(prepared.cell_bs[list(path.cell_sequence)].tolist()),
         gamma_used_mbps=prepared.gamma_mbps,
         planning_time_s=time.perf_counter() - began,
         top_layer_paths=paths_evaluated,
@@ -384,6 +390,8 @@ def _found_columns(
         covered_fraction=np.ones(count),  # a CC route, trip_duration_s > 0 (_covered_fraction)
         cell_sequence=cells,
         cell_sequence_offsets=cell_offsets,
+        bs_sequence=prepared.cell_bs[cells].astype(np.int32),
+        bs_sequence_offsets=cell_offsets,
         gamma_used_mbps=np.full(count, prepared.gamma_mbps),
         planning_time_s=np.full(count, time.perf_counter() - began),
         top_layer_paths=np.zeros(count, np.uint32),

@@ -345,7 +345,7 @@ def _from_turn_state(
         length_m=path.length_m,
         covered_fraction=1.0,
         cell_sequence=path.cell_sequence,
-        bs_sequence=tuple(prepared.cell_map.cells[c].bs_id for c in path.cell_sequence),
+        bs_sequence=tuple(prepared.cell_bs[list(path.cell_sequence)].tolist()),
     )
 
 
