@@ -124,7 +124,7 @@ def test_zero_rate_denial_does_not_erase_a_cell() -> None:
         )
         attacked = estimator.cells(GAMMA, EPSILON, ESM)
 
-        def held_m(cell_map) -> float:  # the road the BS's cells hold
+        def held_m(cell_map, bs: int = bs) -> float:  # the road the BS's cells hold
             return sum(c.covered_length_m for c in cell_map.cells if c.bs_id == bs)
 
         if trim:  # every bin the honest votes alone cover stays covered (the breakdown point)

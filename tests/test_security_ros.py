@@ -420,10 +420,9 @@ def test_a_rogue_flood_and_a_zero_rate_denial_do_not_change_the_cells(
             lambda: maps and maps[-1].reports_used == honest_count and maps[-1],
             what="the surveyed cells",
         )
+
         def held_m(message: GammaCellMap) -> list[float]:  # road held by each BS's cells
-            return [
-                sum(c.covered_length_m for c in message.cells if c.bs_id == b) for b in (0, 1)
-            ]
+            return [sum(c.covered_length_m for c in message.cells if c.bs_id == b) for b in (0, 1)]
 
         lengths = held_m(honest)
         assert lengths[0] > 0 and lengths[1] > 0
