@@ -63,13 +63,16 @@ def test_controllers_and_allocator_follow_the_cell_map(ros_probe, tmp_path) -> N
         tmp_path, "--no-record", "--compose", "all", "--insecure"
     )  # injects an unsigned map
     try:
-        allocation = spin_until(
+        allocation = spin_until(  # the allocator solves again as each controller's control comes
             ros_probe,
-            lambda: received["allocation"] and received["allocation"][-1],
-            what="a channel allocation",
+            lambda: (
+                received["allocation"]
+                and sorted(received["allocation"][-1].bs_ids) == [0, 1]
+                and received["allocation"][-1]
+            ),
+            what="a channel allocation over both BSs",
         )
         assert sum(allocation.channels) == pytest.approx(10.0)
-        assert sorted(allocation.bs_ids) == [0, 1]
 
         def applied(key: str, bs: int):
             share = allocation.channels[list(allocation.bs_ids).index(bs)]
