@@ -134,7 +134,10 @@ def test_parts_merge_into_one_batch_in_order(snapshot) -> None:
     expected = columns_of(results)
     for name in expected.__dataclass_fields__:
         a, b = getattr(whole, name), getattr(expected, name)
-        assert a == b if isinstance(a, list) else np.array_equal(a, b, equal_nan=True), name
+        if isinstance(a, list):
+            assert a == b, name
+        else:  # records (uncovered stretches) compare field by field, NaN-free
+            assert np.array_equal(a, b, equal_nan=a.dtype.names is None), name
     with pytest.raises(InvalidBatch, match="not each of"):
         merged([(order[:-1], columns_of([results[i] for i in order[:-1]]))], len(results))
     assert len(merged([], 0)) == 0

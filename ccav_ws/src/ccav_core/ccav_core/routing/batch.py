@@ -17,10 +17,24 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ccav_core.model.roadnet import RoadNetwork
-from ccav_core.routing.result import RouteResult, RouteStatus
+from ccav_core.routing.result import RouteResult, RouteStatus, UncoveredStretch
 
 MAX_OFFSET = 2**32 - 1  # offsets travel as uint32
-_SEQUENCES = ("intersection_ids", "segment_ids", "cell_sequence", "bs_sequence")  # CSR fields
+_SEQUENCES = (  # the CSR fields
+    "intersection_ids",
+    "segment_ids",
+    "cell_sequence",
+    "bs_sequence",
+    "uncovered_stretches",
+)
+STRETCH_DTYPE = np.dtype(  # an UncoveredStretch as one record
+    [
+        ("segment_id", np.int64),
+        ("start_m", np.float64),
+        ("end_m", np.float64),
+        ("duration_s", np.float64),
+    ]
+)
 
 
 class InvalidBatch(ValueError):
@@ -86,6 +100,9 @@ class RouteColumns:
     enumeration_truncated: NDArray[np.bool_]
     cell_map_revision: NDArray[np.uint64]
     esm_revision: NDArray[np.uint64]
+    uncovered_s: NDArray[np.float64]
+    uncovered_stretches: NDArray[np.void]  # STRETCH_DTYPE records
+    uncovered_stretches_offsets: NDArray[np.uint32]
 
     def __post_init__(self) -> None:
         count = len(self.status)
@@ -105,6 +122,7 @@ class RouteColumns:
             split(self.segment_ids, self.segment_ids_offsets),
             split(self.cell_sequence, self.cell_sequence_offsets),
             split(self.bs_sequence, self.bs_sequence_offsets),
+            split(self.uncovered_stretches, self.uncovered_stretches_offsets),
         ]
         columns = zip(
             self.status.tolist(),
@@ -120,6 +138,7 @@ class RouteColumns:
             self.enumeration_truncated.tolist(),
             self.cell_map_revision.tolist(),
             self.esm_revision.tolist(),
+            self.uncovered_s.tolist(),
         )
         return [
             RouteResult(
@@ -130,7 +149,8 @@ class RouteColumns:
                 segment_ids=tuple(row[4].tolist()),
                 cell_sequence=tuple(row[5].tolist()),
                 bs_sequence=tuple(row[6].tolist()),
-                **dict(zip(_SCALARS, row[7:])),
+                uncovered_stretches=tuple(UncoveredStretch(*r) for r in row[7].tolist()),
+                **dict(zip(_SCALARS, row[8:])),
             )
             for row in columns
         ]
@@ -178,6 +198,7 @@ _SCALARS = (  # RouteResult's scalar fields, in the order RouteColumns.results z
     "enumeration_truncated",
     "cell_map_revision",
     "esm_revision",
+    "uncovered_s",
 )
 
 
@@ -187,10 +208,10 @@ def columns_of(results: Sequence[RouteResult]) -> RouteColumns:
     def concatenated(name: str, dtype) -> tuple[NDArray, NDArray[np.uint32]]:
         sequences = [getattr(r, name) for r in results]
         lengths = np.fromiter(map(len, sequences), np.int64, len(sequences))
-        values = np.fromiter(
-            (v for sequence in sequences for v in sequence), dtype, int(lengths.sum())
-        )
-        return values, offsets_of(lengths)
+        flat = [v for sequence in sequences for v in sequence]
+        if dtype is STRETCH_DTYPE:
+            flat = [(s.segment_id, s.start_m, s.end_m, s.duration_s) for s in flat]
+        return np.array(flat, dtype).reshape(len(flat)), offsets_of(lengths)
 
     def column(name: str, dtype) -> NDArray:
         return np.fromiter((getattr(r, name) for r in results), dtype, len(results))
@@ -199,6 +220,7 @@ def columns_of(results: Sequence[RouteResult]) -> RouteColumns:
     segments, segment_offsets = concatenated("segment_ids", np.int64)
     cells, cell_offsets = concatenated("cell_sequence", np.int32)
     bss, bs_offsets = concatenated("bs_sequence", np.int32)
+    stretches, stretch_offsets = concatenated("uncovered_stretches", STRETCH_DTYPE)
     return RouteColumns(
         status=np.fromiter((r.status.value for r in results), np.uint8, len(results)),
         message=[r.message for r in results],
@@ -220,6 +242,9 @@ def columns_of(results: Sequence[RouteResult]) -> RouteColumns:
         enumeration_truncated=column("enumeration_truncated", np.bool_),
         cell_map_revision=column("cell_map_revision", np.uint64),
         esm_revision=column("esm_revision", np.uint64),
+        uncovered_s=column("uncovered_s", np.float64),
+        uncovered_stretches=stretches,
+        uncovered_stretches_offsets=stretch_offsets,
     )
 
 

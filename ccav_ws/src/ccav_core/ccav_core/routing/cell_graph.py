@@ -47,6 +47,7 @@ from ccav_core.errors import CcavError
 from ccav_core.model.arrays import check_speeds, frozen
 from ccav_core.model.road_path import RoadPath
 from ccav_core.model.roadnet import RoadNetwork
+from ccav_core.routing.best_effort import UncoveredRoad
 
 Location = int | tuple[int, float]  # an RI turn state, or (segment_id, offset_m) of a point
 Leg = tuple[int, Sequence[int]]  # (cell, its local piece ids in driving order); may be empty
@@ -627,26 +628,15 @@ class LayeredCells:
         return _road_path(cells, *walked)
 
     @cached_property
+    def uncovered(self) -> UncoveredRoad:
+        """The road outside every cell of the map (best-effort routing's costs)."""
+        return UncoveredRoad(self.network, self.esm_speeds_mps, self.cell_map)
+
+    @cached_property
     def segment_covered_fraction(self) -> NDArray[np.float64]:
         """(m,) share of each segment's length inside some cell (union of the covered runs)."""
         length = self.network.segment_length_m
-        rows = [(s.segment_id, s.start_m, s.end_m) for c in self.cell_map.cells for s in c.segments]
-        rows += [(s, 0.0, float(length[s])) for c in self.cell_map.cells for s in c.full_segments]
-        table = np.array(rows, dtype=np.float64).reshape(-1, 3)
-        seg = table[:, 0].astype(np.int64)
-        a, b = np.clip(table[:, 1], 0, length[seg]), np.clip(table[:, 2], 0, length[seg])
-        events_seg, events_pos = np.concatenate([seg, seg]), np.concatenate([a, b])
-        delta = np.concatenate([np.ones(len(seg), np.int64), -np.ones(len(seg), np.int64)])
-        order = np.lexsort((-delta, events_pos, events_seg))
-        events_seg, events_pos = events_seg[order], events_pos[order]
-        inside = np.cumsum(delta[order])[:-1] > 0  # depth after each event
-        gap = np.diff(events_pos) * (inside & (events_seg[1:] == events_seg[:-1]))
-        covered = (
-            np.bincount(events_seg[:-1], weights=gap, minlength=self.network.n_segments)
-            if len(gap)
-            else np.zeros(self.network.n_segments)
-        )
-        return frozen(np.clip(covered / length, 0.0, 1.0))
+        return frozen(np.clip(1.0 - self.uncovered.uncovered_length_m / length, 0.0, 1.0))
 
     @cached_property
     def segment_cc_drivable(self) -> NDArray[np.bool_]:

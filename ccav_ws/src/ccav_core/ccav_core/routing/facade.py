@@ -16,6 +16,7 @@ allowed moves: ``RoadGraph.reachable``), else NO_ROUTE (no route satisfying the 
 from __future__ import annotations
 
 import bisect
+import dataclasses
 import math
 import time
 from collections.abc import Iterable, Sequence
@@ -31,7 +32,13 @@ from ccav_core.model.road_path import RoadPath
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.routing.algorithm import RouteQuery, RoutingAlgorithm
 from ccav_core.routing.baselines import RoadGraph
-from ccav_core.routing.batch import RouteColumns, columns_of, merged, offsets_of
+from ccav_core.routing.batch import STRETCH_DTYPE, RouteColumns, columns_of, merged, offsets_of
+from ccav_core.routing.best_effort import (
+    ParetoRoutesError,
+    best_effort_path,
+    check_pareto_routes,
+    pareto_paths,
+)
 from ccav_core.routing.cell_graph import CellGraphError, LayeredCells, build_layered_cells
 from ccav_core.routing.registry import ALGORITHMS, DEFAULT_ALGORITHM
 from ccav_core.routing.result import RouteResult, RouteStatus
@@ -147,6 +154,8 @@ def route(
     seed: int = 0,
     max_top_layer_paths: int = DEFAULT_MAX_TOP_LAYER_PATHS,
     started_s: float | None = None,
+    best_effort: bool = False,
+    pareto_routes: int = 0,
 ) -> RouteResult:
     """Route between RIs ``start`` and ``goal`` for rate requirement ``gamma_mbps``.
 
@@ -155,7 +164,15 @@ def route(
     two_layer_paper's Step 1 (<= 0: the default). start == goal is a zero-length route (OK, one RI,
     covered_fraction 1 when the RI is in a cell, else 0). ``planning_time_s`` counts from
     ``started_s`` (a ``time.perf_counter()`` value, e.g. when a service got the request; default:
-    this call)."""
+    this call).
+
+    ``best_effort`` (CC algorithms): where no CC route exists but the goal is reachable, the
+    answer is the route with the least time outside the cells of the map serving gamma, the
+    fastest of those (``best_effort.best_effort_path``), with status BEST_EFFORT and its uncovered
+    stretches; an OK or UNREACHABLE answer is unchanged. ``pareto_routes`` k > 0 (at most
+    ``MAX_PARETO_ROUTES``, else INVALID_PARETO_ROUTES): the answer also carries up to k routes on
+    the Pareto front of duration vs uncovered time on that map (``pareto_front``, fastest first;
+    each OK when fully covered, else BEST_EFFORT), whatever the algorithm."""
     began = time.perf_counter() if started_s is None else started_s
     name = algorithm or DEFAULT_ALGORITHM
 
@@ -189,6 +206,10 @@ def route(
         return answer(
             RouteStatus.INVALID_GAMMA, f"gamma_mbps {gamma_mbps!r} must be finite and > 0"
         )
+    try:
+        k = check_pareto_routes(pareto_routes)
+    except ParetoRoutesError as error:
+        return answer(RouteStatus.INVALID_PARETO_ROUTES, str(error))
     if not snapshot.maps:
         return answer(RouteStatus.NO_CELL_MAP, "no gamma-rate cell map available yet")
     gammas = snapshot.gammas_mbps
@@ -213,8 +234,9 @@ def route(
         )
         if path is not None:
             break
+    served = snapshot.maps[first]
     if path is None:
-        return _not_found(
+        result = _not_found(
             snapshot,
             prepared,
             algorithm_entry,
@@ -227,8 +249,71 @@ def route(
             truncated,
             began,
         )
-    relaxed = f", relaxed from {gammas[first]:g}" if prepared is not snapshot.maps[first] else ""
-    return _found(snapshot, prepared, name, cc, path, paths_evaluated, truncated, relaxed, began)
+        if best_effort and cc and result.status is RouteStatus.NO_ROUTE:
+            result = _best_effort(snapshot, served, result, int(start), int(goal), began)
+    else:
+        relaxed = f", relaxed from {gammas[first]:g}" if prepared is not served else ""
+        result = _found(
+            snapshot, prepared, name, cc, path, paths_evaluated, truncated, relaxed, began
+        )
+    if not k or result.status is RouteStatus.UNREACHABLE:
+        return result
+    paths = pareto_paths(served.layered.uncovered, int(start), int(goal), k)
+    front = tuple(_uncovered_answer(snapshot, served, name, p, began) for p in paths)
+    return dataclasses.replace(result, pareto_front=front, planning_time_s=_since(began))
+
+
+def _since(began: float) -> float:
+    return time.perf_counter() - began
+
+
+def _uncovered_answer(
+    snapshot: RoutingSnapshot, prepared: MapRouting, name: str, path: RoadPath, began: float
+) -> RouteResult:
+    """A route chosen for its uncovered time on map ``prepared`` (a best-effort or Pareto
+    route): OK when every point of it lies in some cell, else BEST_EFFORT."""
+    uncovered = prepared.layered.uncovered
+    stretches = uncovered.along(path.segment_ids)
+    uncovered_s = float(sum(s.duration_s for s in stretches))
+    status = RouteStatus.BEST_EFFORT if stretches else RouteStatus.OK
+    return RouteResult(
+        status,
+        f"{uncovered_s:.1f} s of {path.trip_duration_s:.1f} s outside the gamma-rate cells "
+        f"of gamma {prepared.gamma_mbps:g} Mbit/s ({len(stretches)} stretches)",
+        name,
+        intersection_ids=path.intersection_ids,
+        segment_ids=path.segment_ids,
+        trip_duration_s=path.trip_duration_s,
+        length_m=path.length_m,
+        covered_fraction=_covered_fraction(prepared.layered, path, False),
+        gamma_used_mbps=prepared.gamma_mbps,
+        planning_time_s=_since(began),
+        cell_map_revision=prepared.cell_map.revision,
+        esm_revision=snapshot.esm_revision,
+        uncovered_s=uncovered_s,
+        uncovered_stretches=stretches,
+    )
+
+
+def _best_effort(
+    snapshot: RoutingSnapshot,
+    prepared: MapRouting,
+    no_route: RouteResult,
+    start: int,
+    goal: int,
+    began: float,
+) -> RouteResult:
+    """The best-effort answer on map ``prepared`` in place of ``no_route`` (NO_ROUTE: the goal
+    is reachable, so a route exists)."""
+    path = best_effort_path(prepared.layered.uncovered, start, goal)
+    found = _uncovered_answer(snapshot, prepared, no_route.algorithm, path, began)
+    return dataclasses.replace(
+        found,
+        status=RouteStatus.BEST_EFFORT,  # no CC route, even where the cells' union covers it
+        message=f"best effort: {no_route.message}; {found.message}",
+        top_layer_paths=no_route.top_layer_paths,
+        enumeration_truncated=no_route.enumeration_truncated,
+    )
 
 
 def _not_found(
@@ -306,22 +391,27 @@ def _found(
         enumeration_truncated=truncated,
         cell_map_revision=prepared.cell_map.revision,
         esm_revision=snapshot.esm_revision,
+        uncovered_s=prepared.layered.uncovered.uncovered_s(path.segment_ids),
+        uncovered_stretches=prepared.layered.uncovered.along(path.segment_ids),
     )
 
 
 def route_many(
     snapshot: RoutingSnapshot, queries: Sequence[tuple], started_s: float | None = None
 ) -> RouteColumns:
-    """``route(snapshot, *query)`` for each query (``route``'s arguments after the snapshot, from
-    start, goal and gamma_mbps on), in order, as columns (``planning_time_s`` counts from
-    ``started_s`` for all). The two-layer queries (``two_layer`` or the default algorithm)
-    between distinct RIs are routed in one compiled pass per cell map
+    """``route`` for each query, in order, as columns (``planning_time_s`` counts from
+    ``started_s`` for all). A query is ``route``'s arguments after the snapshot, from start,
+    goal and gamma_mbps on, without started_s (so best_effort and pareto_routes are its 8th
+    and 9th entries). The two-layer queries (``two_layer`` or the default algorithm) between
+    distinct RIs and without a Pareto front are routed in one compiled pass per cell map
     (``two_layer_batch.route_many``: the same answers); the others, and those that pass finds
-    no route for, by ``route``."""
+    no route for with relaxation or best effort asked, by ``route`` (columns carry no Pareto
+    front: ask ``route`` for those)."""
     began = time.perf_counter() if started_s is None else started_s
     by_map: dict[int, list[int]] = {}
     n, gammas = snapshot.network.n_intersections, snapshot.gammas_mbps
-    for q, (start, goal, gamma_mbps, algorithm, *_) in enumerate(queries):
+    for q, query in enumerate(queries):
+        start, goal, gamma_mbps, algorithm = query[:4]
         gamma = _as_gamma(gamma_mbps)
         if (
             algorithm in ("", TWO_LAYER.name)
@@ -329,6 +419,7 @@ def route_many(
             and _is_intersection(goal, n)
             and start != goal
             and gamma is not None
+            and not (len(query) > 8 and query[8])
         ):
             first = bisect.bisect_left(gammas, gamma - GAMMA_TOLERANCE_MBPS)
             if first < len(gammas):
@@ -344,7 +435,7 @@ def route_many(
         parts.append((positions, _found_columns(snapshot, prepared, many, routed, began)))
         answered[positions] = True
         for q in np.asarray(chosen)[many.not_found].tolist():  # no gamma relaxation asked
-            if not (len(queries[q]) > 4 and queries[q][4]):
+            if not any(queries[q][4:5] + queries[q][7:8]):  # relaxation, best effort
                 unrouted.append((q, prepared, gammas[first]))
     results = [
         _not_found(snapshot, prepared, TWO_LAYER, TWO_LAYER.name, *queries[q][:2], gamma_mbps,
@@ -353,7 +444,7 @@ def route_many(
     ]  # fmt: skip
     answered[[q for q, _, _ in unrouted]] = True
     rest = np.flatnonzero(~answered).tolist()
-    results += [route(snapshot, *queries[q], started_s=began) for q in rest]
+    results += [route(snapshot, *queries[q][:7], began, *queries[q][7:]) for q in rest]
     parts.append(([q for q, _, _ in unrouted] + rest, columns_of(results)))
     return merged(parts, len(queries))
 
@@ -388,6 +479,9 @@ def _found_columns(
         trip_duration_s=many.trip_duration_s[routed],
         length_m=many.length_m[routed],
         covered_fraction=np.ones(count),  # a CC route, trip_duration_s > 0 (_covered_fraction)
+        uncovered_s=np.zeros(count),  # a CC route lies in the cells
+        uncovered_stretches=np.zeros(0, STRETCH_DTYPE),
+        uncovered_stretches_offsets=np.zeros(count + 1, np.uint32),
         cell_sequence=cells,
         cell_sequence_offsets=cell_offsets,
         bs_sequence=prepared.cell_bs[cells].astype(np.int32),

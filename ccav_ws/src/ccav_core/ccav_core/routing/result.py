@@ -24,6 +24,19 @@ class RouteStatus(IntEnum):
     NO_CELL_MAP = 8
     INTERNAL_ERROR = 9
     UNREACHABLE = 10
+    BEST_EFFORT = 19  # no fully covered route: the one with the least uncovered time (asked for)
+    INVALID_PARETO_ROUTES = 20  # pareto_routes above best_effort.MAX_PARETO_ROUTES
+
+
+@dataclass(frozen=True)
+class UncoveredStretch:
+    """The part [start_m, end_m] of segment ``segment_id`` outside every cell of the map, driven
+    in ``duration_s`` at the ESM speed."""
+
+    segment_id: int
+    start_m: float
+    end_m: float
+    duration_s: float
 
 
 @dataclass(frozen=True)
@@ -46,3 +59,6 @@ class RouteResult:
     enumeration_truncated: bool = False  # two_layer_paper: the bound cut Step 1 short
     cell_map_revision: int = 0
     esm_revision: int = 0
+    uncovered_s: float = math.nan  # driving time outside every cell (0 for CC routes)
+    uncovered_stretches: tuple[UncoveredStretch, ...] = ()  # in driving order
+    pareto_front: tuple[RouteResult, ...] = ()  # pareto_routes > 0: fastest first
