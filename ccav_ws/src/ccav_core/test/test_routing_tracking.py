@@ -103,6 +103,39 @@ def test_no_feasible_continuation_ends_the_tracking(tracked):
     assert "no feasible continuation" in verdict.message
 
 
+def test_best_effort_tracks_the_least_uncovered_route_and_turns_ok_when_covered(tracked):
+    """A best-effort goal keeps being best effort where no feasible continuation exists (never
+    NO_CONTINUATION), takes a continuation with less uncovered time, and is OK again
+    (REASON_COVERED) once the cells cover a route; an OK best-effort goal that loses its
+    coverage is announced as best effort."""
+    snapshot, first = tracked
+    only_first_cell = update_snapshot(snapshot, cell_maps=[cells((300.0, 1.0, 1.0, 1.0), 2)])
+    progress = Progress(1, 0.0)
+    lost = judge(
+        only_first_cell, first.segment_ids, progress, GOAL, 55.0, "", 0.05, best_effort=True
+    )
+    assert lost.reason is Reason.INFEASIBLE and not lost.no_continuation
+    assert lost.status is RouteStatus.BEST_EFFORT and lost.cell_map_revision == 2
+    assert lost.segment_ids[:2] == first.segment_ids[:2]
+    assert NETWORK.forbidden_moves(lost.segment_ids) == 0
+    assert int(NETWORK.segment_to[lost.segment_ids[-1]]) == GOAL
+    uncovered = only_first_cell.maps[0].layered.uncovered
+    head = int(NETWORK.segment_to[first.segment_ids[1]])
+    best = route(only_first_cell, head, GOAL, 55.0, best_effort=True)  # every move allowed
+    assert uncovered.uncovered_s(lost.segment_ids[2:]) == pytest.approx(best.uncovered_s)
+    assert 0 < best.uncovered_s <= uncovered.uncovered_s(first.segment_ids[2:])
+    again = judge(
+        only_first_cell, lost.segment_ids, progress, GOAL, 55.0, "", 0.05, True, lost.status
+    )
+    assert again.reason is None and again.status is RouteStatus.BEST_EFFORT
+    assert not again.no_continuation
+    covered = judge(snapshot, lost.segment_ids, progress, GOAL, 55.0, "", 0.05, True, lost.status)
+    assert covered.reason is Reason.COVERED and covered.status is RouteStatus.OK
+    assert remaining_feasible(snapshot.maps[0], covered.segment_ids, progress)
+    still = judge(snapshot, first.segment_ids, progress, GOAL, 55.0, "", 0.05, True, lost.status)
+    assert still.reason is Reason.COVERED and still.segment_ids == first.segment_ids
+
+
 def test_a_faster_feasible_route_replaces_the_route_only_beyond_the_threshold(tracked):
     snapshot, first = tracked
     slowed = snapshot.esm_speeds_mps.copy()

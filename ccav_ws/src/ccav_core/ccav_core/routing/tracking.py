@@ -16,6 +16,14 @@ continuation:
 - an infeasible remaining route is replaced by a usable candidate (``Reason.INFEASIBLE``), or
   ends the tracking when there is none; a feasible one is replaced only when a usable candidate
   saves more than ``min_saving_fraction`` of the remaining trip time (``Reason.FASTER``).
+
+With best effort (the goal's ``best_effort``), a route is tracked with a status: OK while its
+remaining route is feasible, else BEST_EFFORT, and the tracking never ends for want of a
+continuation. An infeasible remaining route without a usable candidate is replaced by the
+best-effort continuation from the AV's turn state (``best_effort.best_effort_path``) when that
+has less uncovered time (``Reason.LESS_UNCOVERED``; ``Reason.INFEASIBLE`` when the route was OK
+until now, the route kept if it is no worse); a BEST_EFFORT route becomes OK again by a usable
+candidate, or by its own remaining route lying in the cells (``Reason.COVERED``).
 """
 
 from __future__ import annotations
@@ -33,6 +41,7 @@ from scipy.sparse import csr_array
 from scipy.sparse.csgraph import dijkstra
 
 from ccav_core.model.road_path import RoadPath
+from ccav_core.routing.best_effort import best_effort_path
 from ccav_core.routing.cell_graph import LayeredCells, Leg
 from ccav_core.routing.facade import (
     GAMMA_TOLERANCE_MBPS,
@@ -42,6 +51,7 @@ from ccav_core.routing.facade import (
     RoutingSnapshot,
     route,
 )
+from ccav_core.routing.result import UncoveredStretch
 
 COVERED_TOLERANCE = 1e-9  # a segment whose covered share is within this of 1 is inside the cells
 ARRIVAL_TOLERANCE_M = 1e-6
@@ -76,6 +86,8 @@ class Reason(IntEnum):
     INITIAL = 0
     INFEASIBLE = 1
     FASTER = 2
+    COVERED = 3  # best effort: fully covered again (status OK)
+    LESS_UNCOVERED = 4  # best effort: a continuation with less uncovered time
 
 
 def track_reason_name(code: int) -> str:
@@ -107,6 +119,8 @@ class Judgement:
     remaining_s: float = math.nan  # of the route kept or sent, from the AV's position
     saved_s: float = 0.0  # REASON_FASTER: remaining time saved
     no_continuation: bool = False
+    status: RouteStatus = RouteStatus.OK  # of the route kept or sent: OK or BEST_EFFORT
+    cell_map_revision: int = 0  # with a reason: of the map the route was judged on
 
 
 def locate(segment_ids: tuple[int, ...], progress: Progress, segment_id: int) -> int | None:
@@ -211,6 +225,15 @@ def remaining_duration_s(
     return float(np.sum(length_m / snapshot.esm_speeds_mps[seg]))
 
 
+def uncovered_along(
+    snapshot: RoutingSnapshot, gamma_mbps: float, segment_ids: tuple[int, ...]
+) -> tuple[UncoveredStretch, ...]:
+    """The stretches of these segments outside the cells of the map serving ``gamma_mbps``
+    (none without such a map)."""
+    prepared = served_map(snapshot, gamma_mbps)
+    return () if prepared is None else prepared.layered.uncovered.along(segment_ids)
+
+
 def judge(
     snapshot: RoutingSnapshot,
     segment_ids: tuple[int, ...],
@@ -219,11 +242,20 @@ def judge(
     gamma_mbps: float,
     algorithm: str,
     min_saving_fraction: float,
+    best_effort: bool = False,
+    tracked_status: RouteStatus = RouteStatus.OK,
 ) -> Judgement:
-    """Keep, replace or end a tracked route on ``snapshot`` (see the module docstring)."""
+    """Keep, replace or end a tracked route on ``snapshot`` (see the module docstring);
+    ``tracked_status``: the status the route was last sent with (best effort only)."""
     prepared = served_map(snapshot, gamma_mbps)
     if prepared is None or not segment_ids:
-        return Judgement(None, "no cell map for this gamma, or nothing left to drive: route kept")
+        return Judgement(
+            None,
+            "no cell map for this gamma, or nothing left to drive: route kept",
+            status=tracked_status,
+        )
+    revision = prepared.cell_map.revision
+    covered_again = best_effort and tracked_status is RouteStatus.BEST_EFFORT
     current = segment_ids[progress.index]
     kept_s = remaining_duration_s(snapshot, segment_ids, progress)
     feasible = remaining_feasible(prepared, segment_ids, progress)
@@ -234,8 +266,20 @@ def judge(
     ):  # its first move is forbidden after the current RS: search from the turn state
         candidate = _from_turn_state(prepared, current, goal, candidate)
     if candidate.status is not RouteStatus.OK:
+        if feasible and covered_again:
+            return Judgement(
+                Reason.COVERED,
+                "the remaining route lies inside the gamma-rate cells now",
+                segment_ids,
+                remaining_s=kept_s,
+                cell_map_revision=revision,
+            )
         if feasible:
             return Judgement(None, "remaining route still inside the cells", remaining_s=kept_s)
+        if best_effort:
+            return _best_effort_judgement(
+                snapshot, prepared, segment_ids, progress, goal, kept_s, tracked_status
+            )
         return Judgement(
             None,
             f"the remaining route leaves the gamma-rate cells and no feasible continuation "
@@ -247,13 +291,15 @@ def judge(
     new_s = remaining_duration_s(snapshot, new_ids, progress)
     if not feasible:
         return Judgement(
-            Reason.INFEASIBLE,
+            Reason.COVERED if covered_again else Reason.INFEASIBLE,
             f"the remaining route leaves the gamma-rate cells of gamma "
-            f"{prepared.gamma_mbps:g} Mbit/s: re-routed from RI {head}",
+            f"{prepared.gamma_mbps:g} Mbit/s: re-routed from RI {head}"
+            + (" on a fully covered route" if covered_again else ""),
             new_ids,
             candidate,
             new_s,
             kept_s - new_s,
+            cell_map_revision=revision,
         )
     saved_s = kept_s - new_s
     if new_ids != segment_ids and saved_s > min_saving_fraction * kept_s:
@@ -265,8 +311,64 @@ def judge(
             candidate,
             new_s,
             saved_s,
+            cell_map_revision=revision,
+        )
+    if covered_again:
+        return Judgement(
+            Reason.COVERED,
+            "the remaining route lies inside the gamma-rate cells now",
+            segment_ids,
+            remaining_s=kept_s,
+            cell_map_revision=revision,
         )
     return Judgement(None, "remaining route still inside the cells", remaining_s=kept_s)
+
+
+UNCOVERED_TOLERANCE_S = 1e-6  # a continuation must save more uncovered time than this
+
+
+def _best_effort_judgement(
+    snapshot: RoutingSnapshot,
+    prepared: MapRouting,
+    segment_ids: tuple[int, ...],
+    progress: Progress,
+    goal: int,
+    kept_s: float,
+    tracked_status: RouteStatus,
+) -> Judgement:
+    """A best-effort track whose remaining route leaves the cells and has no CC continuation:
+    the best-effort continuation from the AV's turn state when it has less uncovered time,
+    else the route kept (announced when it was OK until now)."""
+    network, uncovered = snapshot.network, prepared.layered.uncovered
+    current = segment_ids[progress.index]
+    head = int(network.segment_to[current])
+    state = int(network.turn_states.segment_arrival_state[current])
+    path = best_effort_path(uncovered, head, goal, source_state=state)
+    kept_uncovered_s = uncovered.uncovered_s(segment_ids[progress.index + 1 :])
+    better = path is not None and (
+        uncovered.uncovered_s(path.segment_ids) < kept_uncovered_s - UNCOVERED_TOLERANCE_S
+    )
+    if not better and tracked_status is RouteStatus.BEST_EFFORT:
+        return Judgement(
+            None,
+            "best effort: no continuation with less uncovered time, route kept",
+            remaining_s=kept_s,
+            status=RouteStatus.BEST_EFFORT,
+        )
+    new_ids = (*segment_ids[: progress.index + 1], *path.segment_ids) if better else segment_ids
+    new_s = remaining_duration_s(snapshot, new_ids, progress)
+    left = uncovered.uncovered_s(new_ids[progress.index + 1 :])
+    return Judgement(
+        Reason.LESS_UNCOVERED if tracked_status is RouteStatus.BEST_EFFORT else Reason.INFEASIBLE,
+        f"best effort: no fully covered continuation from RI {head} at gamma "
+        f"{prepared.gamma_mbps:g} Mbit/s; {left:.1f} s of the remaining route outside the cells",
+        new_ids,
+        None,
+        new_s,
+        kept_s - new_s,
+        status=RouteStatus.BEST_EFFORT,
+        cell_map_revision=prepared.cell_map.revision,
+    )
 
 
 def continuation_from_state(prepared: MapRouting, current: int, goal: int) -> RoadPath | None:
