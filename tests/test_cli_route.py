@@ -72,3 +72,29 @@ def test_the_readme_route_examples_are_what_the_cli_prints() -> None:
         result = ccav(*arguments)
         expected = [line for line in printed if not line.startswith("  planning time ")]
         assert without_planning_time(result.stdout) == expected, arguments
+
+
+def test_best_effort_and_the_pareto_front_where_no_route_is_fully_covered() -> None:
+    """`--best-effort` answers NO_ROUTE's pair with BEST_EFFORT (exit 0) and its uncovered
+    stretches; `--pareto K` adds the front; a K above 16 is one line and exit 2."""
+    text = ccav("route", "0", "502", "--best-effort", "--pareto", "3")
+    assert text.returncode == 0, text.stderr
+    lines = text.stdout.splitlines()
+    assert lines[0].startswith("BEST_EFFORT: best effort: no CC-feasible route at gamma 55")
+    assert any(line.startswith("  uncovered ") for line in lines)
+    assert any(line.startswith("  Pareto front    3 routes") for line in lines)
+    document = json.loads(
+        ccav("route", "0", "502", "--best-effort", "--pareto", "3", "--json").stdout
+    )
+    stretches = document["uncovered_stretches"]
+    assert document["status"] == "BEST_EFFORT" and stretches
+    assert document["uncovered_s"] == pytest.approx(sum(s["duration_s"] for s in stretches))
+    assert set(stretches[0]) == {"segment_id", "start_m", "end_m", "duration_s"}
+    front = document["pareto_front"]
+    assert len(front) == 3 and front[-1]["segments"] == document["segments"]
+    assert [r["trip_duration_s"] for r in front] == sorted(r["trip_duration_s"] for r in front)
+    assert ccav("route", "0", "502").returncode == 1  # unchanged without --best-effort
+    for k in ("17", "1000000", "-1"):
+        refused = ccav("route", "0", "502", "--pareto", k)
+        assert refused.returncode == 2 and refused.stdout == ""
+        assert refused.stderr.strip().count("\n") == 0 and "pareto_routes" in refused.stderr

@@ -24,7 +24,13 @@ from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.cells.types import CellMap
 from ccav_core.model.scenario import load_scenario
 from ccav_core.routing.batch import SegmentShapes, columns_of, split
-from ccav_core.routing.facade import RouteResult, build_snapshot, route, update_snapshot
+from ccav_core.routing.facade import (
+    RouteResult,
+    RouteStatus,
+    build_snapshot,
+    route,
+    update_snapshot,
+)
 from ccav_core.routing.tracking import Progress, Reason, TrackStatus, judge
 from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import AvState, GammaCellMap, RouteRequests
@@ -415,6 +421,52 @@ def test_cancel_no_continuation_and_bad_goals_end_with_a_status(ros_probe, route
     assert result.status == TrackStatus.NO_CONTINUATION and "no feasible" in result.message
     assert len(feedback) == 1  # no new route was sent
     assert tracker.result(own).status == TrackStatus.NO_CONTINUATION  # it was tracked too
+
+
+def test_a_best_effort_goal_is_tracked_until_coverage_allows(ros_probe, router, tracker) -> None:
+    """TrackRoute with best_effort where no fully covered route exists at 70 Mbit/s: tracked on
+    the best-effort route (feedback STATUS_BEST_EFFORT, its uncovered stretches), then OK on a
+    fully covered route once the 70 Mbit/s cells cover one (REASON_COVERED)."""
+    _, publishers, _ = router
+    n = SCENARIO.network.n_intersections
+    start, goal = next(
+        (s, g)
+        for s in range(n)
+        for g in range(n)
+        if s != g and route(SNAPSHOT, s, g, 70.0).status is RouteStatus.NO_ROUTE
+    )
+    first = route(SNAPSHOT, start, goal, 70.0, best_effort=True)
+    handle, result_future, feedback = tracker.send(
+        start, goal, trip_id=7, gamma=70.0, best_effort=True
+    )
+    spin_until(ros_probe, lambda: feedback, what="the first route")
+    initial = feedback[0]
+    assert initial.reason == TrackRoute.Feedback.REASON_INITIAL
+    assert initial.status == RouteStatus.BEST_EFFORT == first.status
+    assert tuple(initial.segment_ids) == first.segment_ids
+    assert initial.uncovered_s == pytest.approx(first.uncovered_s) and first.uncovered_s > 0
+    assert len(initial.uncovered_stretches) == len(first.uncovered_stretches)
+
+    wider = dataclasses.replace(  # the 55 Mbit/s cells, served at 70
+        MAPS[1],
+        gamma_mbps=70.0,
+        cells=tuple(dataclasses.replace(c, gamma_mbps=70.0) for c in MAPS[1].cells),
+        revision=70,
+    )
+    changed = update_snapshot(SNAPSHOT, cell_maps=[MAPS[0], MAPS[1], wider])
+    verdict = judge(
+        changed, first.segment_ids, Progress(0, 0.0), goal, 70.0, "", 0.1, True, first.status
+    )
+    assert verdict.reason is Reason.COVERED and verdict.status is RouteStatus.OK
+    publish_map(ros_probe, publishers, wider)
+    spin_until(ros_probe, lambda: len(feedback) > 1, what="the covered route")
+    covered = feedback[1]
+    assert covered.reason == TrackRoute.Feedback.REASON_COVERED
+    assert covered.status == RouteStatus.OK and not covered.uncovered_stretches
+    assert tuple(covered.segment_ids) == verdict.segment_ids
+    cancel = handle.cancel_goal_async()
+    spin_until(ros_probe, cancel.done, what="the cancel answer")
+    assert tracker.result(result_future).status == TrackStatus.CANCELED
 
 
 def cpu_s(pid: int) -> float:

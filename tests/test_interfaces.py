@@ -138,9 +138,12 @@ def constants(message_class) -> dict[str, int]:
 def columns_of_fields(single) -> dict[str, str]:
     """The columns a batch carries for the fields of ``single``: a primitive field is an array of
     it; a variable-length one its concatenation plus `<field>_offsets`; a Point its x and y; a
-    nav_msgs/Path its points' x and y plus `path_offsets`."""
+    nav_msgs/Path its points' x and y plus `path_offsets`. GetRoute's `pareto_front` is itself
+    columns (GetRoutes carries the fronts beside the responses, `pareto_fronts`)."""
     columns = {}
     for name, kind in single.get_fields_and_field_types().items():
+        if name == "pareto_front":
+            continue
         if kind == "geometry_msgs/Point":
             columns |= {f"{name}_x": "sequence<double>", f"{name}_y": "sequence<double>"}
         elif kind == "nav_msgs/Path":
@@ -175,7 +178,8 @@ def test_batch_and_tracking_statuses_extend_get_routes() -> None:
     assert batch["STATUS_BATCH_TOO_LARGE"] not in {s.value for s in RouteStatus}
     assert batch["STATUS_INVALID_BATCH"] not in {s.value for s in RouteStatus}
     track = {k: v for k, v in constants(action.TrackRoute.Result).items() if k.startswith("STATUS")}
-    shared = {f"STATUS_{s.name}": s.value for s in RouteStatus if s.name != "OFF_NETWORK"}
+    not_tracked = ("OFF_NETWORK", "INVALID_PARETO_ROUTES")  # no position or front in a goal
+    shared = {f"STATUS_{s.name}": s.value for s in RouteStatus if s.name not in not_tracked}
     shared.pop("STATUS_OK")  # a tracked route ends OK as ARRIVED, the same value
     extra = {f"STATUS_{s.name}": s.value for s in TrackStatus}
     assert track == shared | extra and len(set(track.values())) == len(track)

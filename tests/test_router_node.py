@@ -59,11 +59,9 @@ def router(ros_probe, tmp_path):
     assert process.wait(timeout=30) == 0, (tmp_path / "router.log").read_text()
 
 
-def test_router_answers_bad_requests_with_status_codes_and_routes_like_the_core(
-    ros_probe, router
-) -> None:
-    client = router
-    assert call(ros_probe, client).status == R.STATUS_NO_CELL_MAP  # before any cell map
+def publish_model_maps(ros_probe):
+    """The small scenario's model cell maps of every gamma level, published to the router:
+    (scenario, maps, the core's snapshot of them, the publishers, to keep)."""
     scenario = load_scenario(str(SMALL_SCENARIO))
     radio = scenario.radio_model()
     maps = [
@@ -90,6 +88,15 @@ def test_router_answers_bad_requests_with_status_codes_and_routes_like_the_core(
             )
         )
     snapshot = build_snapshot(scenario.network, scenario.esm_speeds_mps, maps)
+    return scenario, maps, snapshot, publishers
+
+
+def test_router_answers_bad_requests_with_status_codes_and_routes_like_the_core(
+    ros_probe, router
+) -> None:
+    client = router
+    assert call(ros_probe, client).status == R.STATUS_NO_CELL_MAP  # before any cell map
+    scenario, maps, snapshot, _publishers = publish_model_maps(ros_probe)
     covered = sorted(set().union(*(c.intersections for c in maps[1].cells)))
     start, goal = covered[0], covered[-1]
     expected = route(snapshot, start, goal, 55.0)
@@ -145,3 +152,71 @@ def _point(x: float, y: float):
     from geometry_msgs.msg import Point
 
     return Point(x=x, y=y)
+
+
+def test_router_answers_best_effort_and_pareto_fronts(ros_probe, router) -> None:
+    """GetRoute with best_effort where no fully covered route exists: STATUS_BEST_EFFORT and
+    its uncovered stretches, as the core's; a Pareto front on request; k = 10^6 refused;
+    GetRoutes carries both (columns, fronts with offsets); `ccav route --live --best-effort`."""
+    from ccav_msgs.srv import GetRoutes
+    from ccav_ros.route_batch import columns_of_response, request_columns, view
+
+    scenario, maps, snapshot, _publishers = publish_model_maps(ros_probe)
+    n = scenario.network.n_intersections
+    pairs = [(s, g) for s in range(n) for g in range(n) if s != g]
+    start, goal = next(p for p in pairs if route(snapshot, *p, 70.0).status.name == "NO_ROUTE")
+    expected = route(snapshot, start, goal, 70.0, best_effort=True, pareto_routes=4)
+    assert expected.status.name == "BEST_EFFORT" and expected.uncovered_stretches
+    response = spin_until(
+        ros_probe,
+        lambda: (
+            (r := call(ros_probe, router, start=start, goal=goal, gamma=70.0, best_effort=True))
+            .status == R.STATUS_BEST_EFFORT and r
+        ),
+        what="a best-effort route once the maps arrived",
+    )  # fmt: skip
+    assert list(response.segment_ids) == list(expected.segment_ids) and response.path.poses
+    assert response.uncovered_s == pytest.approx(expected.uncovered_s) and expected.uncovered_s > 0
+    assert [(s.segment_id, s.start_m, s.end_m) for s in response.uncovered_stretches] == [
+        (s.segment_id, s.start_m, s.end_m) for s in expected.uncovered_stretches
+    ]
+    assert "best effort" in response.message and len(response.pareto_front.status) == 0
+    plain = call(ros_probe, router, start=start, goal=goal, gamma=70.0)
+    assert plain.status == R.STATUS_NO_ROUTE and not plain.uncovered_stretches
+    front = call(
+        ros_probe, router, start=start, goal=goal, gamma=70.0, best_effort=True, pareto_routes=4
+    )
+    routes = columns_of_response(front.pareto_front).results()
+    assert [r.segment_ids for r in routes] == [r.segment_ids for r in expected.pareto_front]
+    assert routes[-1].segment_ids == expected.segment_ids and len(view(front.pareto_front.path_x))
+    refused = call(ros_probe, router, start=start, goal=goal, gamma=70.0, pareto_routes=10**6)
+    assert refused.status == R.STATUS_INVALID_PARETO_ROUTES and "pareto_routes" in refused.message
+
+    batch = ros_probe.create_client(GetRoutes, "/ccav/get_routes")
+    assert spin_until(ros_probe, batch.service_is_ready, what="the batch service")
+    requests = request_columns(
+        [start, start, start], [goal, goal, goal], [70.0] * 3,
+        best_effort=[True, False, True], pareto_routes=[0, 0, 3],
+    )  # fmt: skip
+    answer = call_with_retries(
+        ros_probe, batch, GetRoutes.Request(requests=requests), attempt_timeout_s=10.0
+    )
+    assert answer is not None and answer.status == GetRoutes.Response.STATUS_OK, answer
+    results = columns_of_response(answer.responses).results()
+    assert [r.status.name for r in results] == ["BEST_EFFORT", "NO_ROUTE", "BEST_EFFORT"]
+    assert results[0].uncovered_stretches == expected.uncovered_stretches
+    three = route(snapshot, start, goal, 70.0, best_effort=True, pareto_routes=3).pareto_front
+    assert list(answer.pareto_fronts_offsets) == [0, 0, 0, len(three)]
+    fronts = columns_of_response(answer.pareto_fronts).results()
+    assert fronts[-1].segment_ids == expected.segment_ids
+
+    live = ccav(
+        "route", str(start), str(goal), "--gamma", "70", "--best-effort", "--live", "--json",
+        timeout_s=120,
+    )  # fmt: skip
+    assert live.returncode == 0, live.stderr
+    document = json.loads(live.stdout)
+    assert document["status"] == "BEST_EFFORT" and document["segments"] == list(
+        expected.segment_ids
+    )
+    assert len(document["uncovered_stretches"]) == len(expected.uncovered_stretches)

@@ -22,6 +22,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ChannelAllocation.msg"
   "msg/AvState.msg"
   "msg/TripResult.msg"
+  "msg/UncoveredStretch.msg"
   "msg/RouteRequests.msg"
   "msg/RouteResponses.msg"
   "srv/GetRoute.srv"

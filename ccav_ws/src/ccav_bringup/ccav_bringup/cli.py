@@ -416,6 +416,19 @@ def build_parser() -> argparse.ArgumentParser:
         help="lower gamma when no route exists (Remark 1; "
         "two_layer* only): retries on the scenario's lower gamma levels",
     )
+    route_parser.add_argument(
+        "--best-effort",
+        action="store_true",
+        help="where no fully covered route exists (NO_ROUTE), the route with the least time "
+        "outside the cells, the fastest of those (BEST_EFFORT), with its uncovered stretches",
+    )
+    route_parser.add_argument(
+        "--pareto",
+        type=int,
+        default=0,
+        metavar="K",
+        help="also up to K (at most 16) routes on the Pareto front of duration vs uncovered time",
+    )
     route_parser.add_argument("--json", action="store_true", help="the answer as one JSON document")
     route_parser.add_argument("--scenario", help=SCENARIO_HELP)
     route_parser.add_argument(
@@ -618,8 +631,14 @@ def _route(arguments: argparse.Namespace) -> int:
 
     from ccav_core import offline
     from ccav_core.model.scenario import load_scenario
+    from ccav_core.routing.best_effort import ParetoRoutesError, check_pareto_routes
     from ccav_core.routing.facade import route
 
+    try:
+        check_pareto_routes(arguments.pareto)
+    except ParetoRoutesError as error:
+        print(f"ccav: route: --pareto: {error}", file=sys.stderr)
+        return 2
     if arguments.batch and arguments.live:
         return _route_batch_live(arguments)
     if arguments.batch:
@@ -648,6 +667,8 @@ def _route(arguments: argparse.Namespace) -> int:
         arguments.algorithm,
         arguments.relax,
         arguments.seed,
+        best_effort=arguments.best_effort,
+        pareto_routes=arguments.pareto,
     )
     return print_route(offline.result_document(result), arguments)
 
@@ -661,12 +682,15 @@ REQUEST_ERRORS = frozenset(
         "INVALID_GAMMA",
         "GAMMA_UNAVAILABLE",
         "UNKNOWN_ALGORITHM",
+        "INVALID_PARETO_ROUTES",
     }
 )
+ROUTED = ("OK", "BEST_EFFORT")  # statuses that carry a route
 
 
 def print_route(document: dict, arguments: argparse.Namespace) -> int:
-    """Print one route answer (text, or --json); 0 for a route, 1 for none, 2 for a bad request."""
+    """Print one route answer (text, or --json); 0 for a route (OK or BEST_EFFORT), 1 for none, 2
+    for a bad request."""
     if document["status"] in REQUEST_ERRORS:
         print(f"ccav: {document['message']} ({document['status']})", file=sys.stderr)
         return 2
@@ -675,7 +699,7 @@ def print_route(document: dict, arguments: argparse.Namespace) -> int:
         if arguments.json
         else format_route(document, arguments.relax)
     )
-    return 0 if document["status"] == "OK" else 1
+    return 0 if document["status"] in ROUTED else 1
 
 
 def _abbreviated(ids: list[int], keep: int = 4) -> str:
@@ -691,7 +715,7 @@ def _abbreviated(ids: list[int], keep: int = 4) -> str:
 def format_route(document: dict, relax: bool = False) -> str:
     """A `ccav route` answer (result_document's keys) for a person to read."""
     lines = [f"{document['status']}: {document['message']}"]
-    if document["status"] == "OK":
+    if document["status"] in ROUTED:
         ris, cells = document["intersections"], document["cells"]
         lines += [
             f"  duration        {document['trip_duration_s']:.1f} s",
@@ -703,6 +727,7 @@ def format_route(document: dict, relax: bool = False) -> str:
             f"  RIs             {len(ris)}: {_abbreviated(ris)}",
             f"  RSs             {len(document['segments'])}",
         ]
+        lines += _uncovered_lines(document)
     elif (
         document["status"] == "NO_ROUTE"
         and "in no γ-rate cell" in document["message"]
@@ -712,10 +737,43 @@ def format_route(document: dict, relax: bool = False) -> str:
             "  hint: --relax retries on the scenario's lower gamma levels; it helps only where that end "
             "lies in one of their cells"
         )
+    lines += _pareto_lines(document.get("pareto_front", []))
     lines.append(
         f"  planning time   {1e3 * document['planning_time_s']:.2f} ms (--json for every field)"
     )
     return "\n".join(lines)
+
+
+def _uncovered_lines(document: dict, shown: int = 10) -> list[str]:
+    """The uncovered stretches of a route (the first ``shown``; --json lists every one)."""
+    stretches = document.get("uncovered_stretches", [])
+    if not stretches:
+        return []
+    lines = [
+        f"  uncovered       {document['uncovered_s']:.1f} s outside the cells, "
+        f"{len(stretches)} stretches:"
+    ]
+    lines += [
+        f"    RS {s['segment_id']:<8} {s['start_m']:8.1f} – {s['end_m']:8.1f} m  "
+        f"{s['duration_s']:6.1f} s"
+        for s in stretches[:shown]
+    ]
+    if len(stretches) > shown:
+        lines.append(f"    … {len(stretches) - shown} more")
+    return lines
+
+
+def _pareto_lines(front: list[dict]) -> list[str]:
+    """The Pareto front of duration vs uncovered time, fastest first."""
+    if not front:
+        return []
+    lines = [f"  Pareto front    {len(front)} routes (duration, uncovered, RSs):"]
+    lines += [
+        f"    {i + 1:2d}. {r['trip_duration_s']:8.1f} s  {r['uncovered_s']:7.1f} s uncovered  "
+        f"{len(r['segments'])} RSs"
+        for i, r in enumerate(front)
+    ]
+    return lines
 
 
 def _route_live(arguments: argparse.Namespace) -> int:
@@ -753,6 +811,8 @@ def _route_live(arguments: argparse.Namespace) -> int:
             algorithm=arguments.algorithm,
             allow_gamma_relaxation=arguments.relax,
             seed=arguments.seed,
+            best_effort=arguments.best_effort,
+            pareto_routes=arguments.pareto,
         )
         response = call_with_retries(
             node, client, request, attempt_timeout_s=arguments.timeout / CALL_ATTEMPTS
@@ -768,8 +828,15 @@ def _route_live(arguments: argparse.Namespace) -> int:
 
 def _response_document(response) -> dict:
     """A GetRoute response as `ccav route`'s JSON document."""
+    from ccav_core import offline
     from ccav_ros.conversions import route_status_name
+    from ccav_ros.route_batch import columns_of_response
 
+    front = (  # empty columns when no front was asked for (a router may send no offsets)
+        columns_of_response(response.pareto_front).results()
+        if len(response.pareto_front.status)
+        else []
+    )
     return {
         "status": route_status_name(response.status),
         "message": response.message,
@@ -783,6 +850,12 @@ def _response_document(response) -> dict:
         "bs": list(response.bs_sequence),
         "gamma_used_mbps": response.gamma_used_mbps,
         "planning_time_s": response.planning_time_s,
+        "uncovered_s": response.uncovered_s,
+        "uncovered_stretches": [
+            {f: getattr(s, f) for f in ("segment_id", "start_m", "end_m", "duration_s")}
+            for s in response.uncovered_stretches
+        ],
+        "pareto_front": [offline.result_document(r) for r in front],
     }
 
 

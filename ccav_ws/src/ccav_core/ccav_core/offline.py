@@ -8,6 +8,7 @@ speed), one map per gamma; they are exactly what `ccav scenario export` writes.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from collections.abc import Iterable, Iterator
@@ -220,6 +221,9 @@ def result_document(result: RouteResult) -> dict:
         "planning_time_s": result.planning_time_s,
         "top_layer_paths": result.top_layer_paths,
         "enumeration_truncated": result.enumeration_truncated,
+        "uncovered_s": number(result.uncovered_s),
+        "uncovered_stretches": [dataclasses.asdict(s) for s in result.uncovered_stretches],
+        "pareto_front": [result_document(r) for r in result.pareto_front],
     }
 
 

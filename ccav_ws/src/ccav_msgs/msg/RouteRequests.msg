@@ -20,3 +20,5 @@ string[] algorithm                # "" or two_layer (default), two_layer_paper, 
 bool[] allow_gamma_relaxation     # Remark 1: lower gamma step by step when no route exists
 uint32[] seed                     # for the randomised greedy baselines
 uint32[] max_top_layer_paths      # two_layer_paper enumeration bound; 0: the router's default
+bool[] best_effort                # the best-effort route where no fully covered one exists
+uint32[] pareto_routes            # k > 0: the Pareto front (GetRoutes.pareto_fronts), at most 16

@@ -17,6 +17,9 @@ uint8 STATUS_NO_CELL_MAP = 8      # the router has not received a cell map yet
 uint8 STATUS_INTERNAL_ERROR = 9
 uint8 STATUS_UNREACHABLE = 10     # no trip at all from start to goal on the road network
                                   # (drivable segments, allowed turns), whatever gamma
+uint8 STATUS_BEST_EFFORT = 19     # best_effort asked and no fully covered route: the route with
+                                  # the least uncovered time (uncovered_stretches), fastest of those
+uint8 STATUS_INVALID_PARETO_ROUTES = 20  # pareto_routes above 16
 
 uint8[] status
 string[] message                  # human-readable reason
@@ -41,3 +44,6 @@ uint32[] top_layer_paths          # paths enumerated (two_layer_paper)
 bool[] enumeration_truncated      # the bound cut the enumeration short
 uint64[] cell_map_revision
 uint64[] esm_revision
+float64[] uncovered_s             # driving time outside every cell of the map (0 on CC routes)
+ccav_msgs/UncoveredStretch[] uncovered_stretches  # every answer's, in driving order
+uint32[] uncovered_stretches_offsets

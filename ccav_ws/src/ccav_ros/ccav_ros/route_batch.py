@@ -8,13 +8,14 @@ built with ``as_field`` and read with ``np.frombuffer`` (views, no copies).
 from __future__ import annotations
 
 import array
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ccav_core.routing.batch import InvalidBatch, RouteColumns
-from ccav_msgs.msg import RouteRequests, RouteResponses
+from ccav_core.routing.batch import STRETCH_DTYPE, InvalidBatch, RouteColumns
+from ccav_core.routing.result import UncoveredStretch as Stretch
+from ccav_msgs.msg import RouteRequests, RouteResponses, UncoveredStretch
 
 _TYPECODES = {
     np.dtype(np.uint8): "B",
@@ -52,6 +53,8 @@ def request_columns(
     algorithms: Sequence[str] = (),
     seeds: ArrayLike = (),
     allow_gamma_relaxation: Sequence[bool] = (),
+    best_effort: Sequence[bool] = (),
+    pareto_routes: ArrayLike = (),
 ) -> RouteRequests:
     """A batch of requests by RI ids (empty optional columns: GetRoute's defaults)."""
     return RouteRequests(
@@ -61,7 +64,22 @@ def request_columns(
         algorithm=list(algorithms),
         seed=as_field(seeds, np.uint32),
         allow_gamma_relaxation=list(allow_gamma_relaxation),
+        best_effort=list(best_effort),
+        pareto_routes=as_field(pareto_routes, np.uint32),
     )
+
+
+def stretch_messages(stretches: Iterable[Stretch]) -> list[UncoveredStretch]:
+    """UncoveredStretch messages of a route's stretches."""
+    return [
+        UncoveredStretch(
+            segment_id=int(s.segment_id),
+            start_m=float(s.start_m),
+            end_m=float(s.end_m),
+            duration_s=float(s.duration_s),
+        )
+        for s in stretches
+    ]
 
 
 def request_sizes(requests: RouteRequests) -> dict[str, int]:
@@ -81,6 +99,8 @@ def response_columns(
         value = getattr(columns, name)
         if isinstance(value, list):
             setattr(message, name, value)
+        elif value.dtype == STRETCH_DTYPE:
+            message.uncovered_stretches = stretch_messages(Stretch(*r) for r in value.tolist())
         elif value.dtype == np.bool_:
             message.enumeration_truncated = value.tolist()
         else:
@@ -102,6 +122,9 @@ def columns_of_response(message: RouteResponses) -> RouteColumns:
             values[name] = view(field)
         elif name == "enumeration_truncated":
             values[name] = np.array(field, dtype=np.bool_)
+        elif name == "uncovered_stretches":
+            rows = [(s.segment_id, s.start_m, s.end_m, s.duration_s) for s in field]
+            values[name] = np.array(rows, STRETCH_DTYPE).reshape(len(rows))
         else:
             values[name] = list(field)
     try:

@@ -45,6 +45,7 @@ from ccav_core.routing.batch import (
     batch_size,
     columns_of,
     merged,
+    offsets_of,
 )
 from ccav_core.routing.facade import (
     DEFAULT_MAX_TOP_LAYER_PATHS,
@@ -65,6 +66,7 @@ from ccav_core.routing.tracking import (
     given_route,
     judge,
     track_status_name,
+    uncovered_along,
 )
 from ccav_core.trust import auth
 from ccav_core.trust.validation import InvalidInput, MapBounds, bounded_name
@@ -87,14 +89,17 @@ from ccav_ros.parameters import declare
 from ccav_ros.qos import MAP_QOS, SERVICE_QOS, STREAM_QOS
 from ccav_ros.route_batch import (
     REQUIRED_REQUEST_COLUMNS,
+    as_field,
     request_sizes,
     response_columns,
+    stretch_messages,
     view,
 )
 from ccav_ros.runtime import run_nodes
 from ccav_ros.scenario_param import declare_scenario
 
 NONE = GetRoute.Request.NONE
+_TRACKABLE = (RouteStatus.OK, RouteStatus.BEST_EFFORT)  # first routes a track starts on
 
 
 def route_path(shapes: SegmentShapes, result: RouteResult, stamp) -> Path:
@@ -272,6 +277,8 @@ class RouterNode(Node):
             request.allow_gamma_relaxation,
             request.seed,
             request.max_top_layer_paths,
+            request.best_effort,
+            request.pareto_routes,
         )
         self._diagnostics.increment(f"requests_{result.status.name.lower()}")
         self._fill(response, result, publish=True, with_path=True)
@@ -288,6 +295,8 @@ class RouterNode(Node):
         allow_gamma_relaxation: bool,
         seed: int,
         max_top_layer_paths: int,
+        best_effort: bool = False,
+        pareto_routes: int = 0,
     ) -> RouteResult:
         """One request's answer on ``snapshot`` (start / goal None: a position off the network);
         bad input is a status and a message, never an exception."""
@@ -313,6 +322,8 @@ class RouterNode(Node):
                     seed,
                     self._top_layer_bound(max_top_layer_paths),
                     started,
+                    best_effort,
+                    pareto_routes,
                 )
         except InvalidInput as error:  # the string is neither echoed nor logged
             self._diagnostics.increment(f"rejected_{error.reason}")
@@ -339,7 +350,11 @@ class RouterNode(Node):
         response.cell_map_revision = result.cell_map_revision
         response.esm_revision = result.esm_revision
         response.planning_time_s = result.planning_time_s
-        if result.status is not RouteStatus.OK:
+        front = columns_of(result.pareto_front)  # always decodable, also when empty
+        response.pareto_front = response_columns(
+            front, self._shapes.polylines(front) if with_path else None
+        )
+        if result.status not in (RouteStatus.OK, RouteStatus.BEST_EFFORT):
             return
         response.intersection_ids = list(result.intersection_ids)
         response.segment_ids = list(result.segment_ids)
@@ -348,6 +363,8 @@ class RouterNode(Node):
         response.covered_fraction = result.covered_fraction
         response.cell_sequence = list(result.cell_sequence)
         response.bs_sequence = list(result.bs_sequence)
+        response.uncovered_s = result.uncovered_s
+        response.uncovered_stretches = stretch_messages(result.uncovered_stretches)
         if with_path:
             stamp = self.get_clock().now().to_msg()
             response.path = route_path(self._shapes, result, stamp)
@@ -445,12 +462,16 @@ class RouterNode(Node):
             self._diagnostics.increment(f"rejected_{reason}")
             self.get_logger().warn(response.message, throttle_duration_sec=5.0)
         else:
-            table = self._route_batch(columns, count, snapshot, snap, started)
+            table, fronts = self._route_batch(columns, count, snapshot, snap, started)
             for status, n in zip(*np.unique(table.status, return_counts=True)):
                 name = route_status_name(int(status)).lower()
                 self._diagnostics.increment(f"requests_{name}", int(n))
             paths = None if request.omit_paths else self._shapes.polylines(table)
             response.responses = response_columns(table, paths)
+            front = columns_of([r for routes in fronts for r in routes])
+            paths = None if request.omit_paths else self._shapes.polylines(front)
+            response.pareto_fronts = response_columns(front, paths)
+            response.pareto_fronts_offsets = as_field(offsets_of(list(map(len, fronts))), np.uint32)
             response.status = GetRoutes.Response.STATUS_OK
             response.message = f"{count} requests answered"
             self._diagnostics.increment("batches_ok")
@@ -458,10 +479,13 @@ class RouterNode(Node):
         response.planning_time_s = time.perf_counter() - started
         return response
 
-    def _route_batch(self, columns, count: int, snapshot, snap, started_s: float) -> RouteColumns:
+    def _route_batch(
+        self, columns, count: int, snapshot, snap, started_s: float
+    ) -> tuple[RouteColumns, list[tuple[RouteResult, ...]]]:
         """The answers to ``count`` requests given as RouteRequests columns, in order (an empty
-        optional column: GetRoute's default for every request); the two-layer ones' planning
-        times count from ``started_s``, the batch's arrival."""
+        optional column: GetRoute's default for every request), and each request's Pareto
+        front; the two-layer ones' planning times count from ``started_s``, the batch's
+        arrival."""
 
         def column(name: str, default) -> list:
             values = getattr(columns, name)
@@ -485,15 +509,19 @@ class RouterNode(Node):
                 list(columns.allow_gamma_relaxation) or [False] * count,
                 column("seed", 0),
                 column("max_top_layer_paths", 0),
+                list(columns.best_effort) or [False] * count,
+                column("pareto_routes", 0),
             )
         )
-        plain = [  # on the network, two_layer: one compiled pass (facade.route_many)
-            i for i, row in enumerate(rows) if None not in row[:2] and row[3] in ("", "two_layer")
+        plain = [  # on the network, two_layer, no front: one compiled pass (facade.route_many)
+            i
+            for i, row in enumerate(rows)
+            if None not in row[:2] and row[3] in ("", "two_layer") and not row[8]
         ]
         try:
             many = route_many(
                 snapshot,
-                [(*rows[i][:6], self._top_layer_bound(rows[i][6])) for i in plain],
+                [(*rows[i][:6], self._top_layer_bound(rows[i][6]), rows[i][7]) for i in plain],
                 started_s,
             )
         except Exception as error:  # answered one by one below, each guarded
@@ -502,8 +530,11 @@ class RouterNode(Node):
             )
             plain, many = [], columns_of([])
         rest = sorted(set(range(count)) - set(plain))
-        singles = columns_of([self._route(snapshot, snap, *rows[i]) for i in rest])
-        return merged([(plain, many), (rest, singles)], count)
+        answers = [self._route(snapshot, snap, *rows[i]) for i in rest]
+        fronts: list[tuple[RouteResult, ...]] = [()] * count
+        for i, answer in zip(rest, answers):
+            fronts[i] = answer.pareto_front
+        return merged([(plain, many), (rest, columns_of(answers))], count), fronts
 
     def _top_layer_bound(self, requested: int) -> int:
         """two_layer_paper's Step 1 bound: the request's, at most the node's (0: the node's)."""
@@ -597,8 +628,9 @@ class RouterNode(Node):
                     goal.goal_intersection,
                     goal.gamma_mbps,
                     algorithm,
+                    best_effort=goal.best_effort,
                 )
-                if len(goal.segment_ids) and first.status in (RouteStatus.OK, RouteStatus.NO_ROUTE):
+                if len(goal.segment_ids) and first.status in _TRACKABLE + (RouteStatus.NO_ROUTE,):
                     first = given_route(  # the AV's own route; judged at the next update
                         snapshot,
                         goal.start_intersection,
@@ -614,7 +646,7 @@ class RouterNode(Node):
                     )
                 else:
                     result.status, result.message = first.status.value, first.message
-                    if first.status is RouteStatus.OK:
+                    if first.status in _TRACKABLE:
                         track = _Track(key, goal, goal_handle, algorithm, first, self._wall_s())
                         self._tracks[key] = track
                         return track, result
@@ -636,6 +668,10 @@ class RouterNode(Node):
         feedback.remaining_duration_s = track.remaining_s
         feedback.cell_map_revision = track.cell_map_revision
         feedback.esm_revision = self._snapshot.esm_revision
+        feedback.status = track.status.value
+        stretches = uncovered_along(self._snapshot, track.goal.gamma_mbps, tuple(rest))
+        feedback.uncovered_s = float(sum(s.duration_s for s in stretches))
+        feedback.uncovered_stretches = stretch_messages(stretches)
         return feedback
 
     def _on_av_state(self, message: AvState) -> None:
@@ -690,14 +726,17 @@ class RouterNode(Node):
                 track.goal.gamma_mbps,
                 track.algorithm,
                 self.reroute_min_saving_fraction,
+                track.goal.best_effort,
+                track.status,
             )
+            track.status = verdict.status
             if verdict.no_continuation:
                 self._finish(track, TrackStatus.NO_CONTINUATION, verdict.message)
             elif verdict.reason is not None:
                 track.segment_ids = verdict.segment_ids
                 track.revision += 1
                 track.remaining_s = verdict.remaining_s
-                track.cell_map_revision = verdict.candidate.cell_map_revision
+                track.cell_map_revision = verdict.cell_map_revision
                 self._diagnostics.increment(f"reroutes_{verdict.reason.name.lower()}")
                 track.handle.publish_feedback(
                     self._feedback(track, verdict.reason, verdict.message, verdict.saved_s)
@@ -748,8 +787,10 @@ class _Track:
     revision: int = 0
     remaining_s: float = 0.0
     cell_map_revision: int = 0
+    status: RouteStatus = RouteStatus.OK  # OK or BEST_EFFORT (the goal's best_effort)
 
     def __post_init__(self) -> None:
+        self.status = self.first.status
         self.segment_ids = self.first.segment_ids
         self.remaining_s = self.first.trip_duration_s
         self.cell_map_revision = self.first.cell_map_revision
