@@ -639,6 +639,11 @@ def _route(arguments: argparse.Namespace) -> int:
     except ParetoRoutesError as error:
         print(f"ccav: route: --pareto: {error}", file=sys.stderr)
         return 2
+    if arguments.batch and (arguments.best_effort or arguments.pareto):
+        print(
+            "ccav: route: --best-effort and --pareto answer one query, not --batch", file=sys.stderr
+        )
+        return 2
     if arguments.batch and arguments.live:
         return _route_batch_live(arguments)
     if arguments.batch:
@@ -722,8 +727,14 @@ def format_route(document: dict, relax: bool = False) -> str:
             f"  length          {document['length_m']:.0f} m",
             f"  covered         {100 * document['covered_fraction']:.1f} % of the trip time inside "
             f"the gamma {document['gamma_used_mbps']:g} Mbit/s cells",
-            f"  cells crossed   {len(cells)}"
-            + (f" (of BS {_abbreviated(document['bs'])})" if cells else ""),
+            *(  # a best-effort route is no walk through the cells
+                [
+                    f"  cells crossed   {len(cells)}"
+                    + (f" (of BS {_abbreviated(document['bs'])})" if cells else "")
+                ]
+                if document["status"] == "OK"
+                else []
+            ),
             f"  RIs             {len(ris)}: {_abbreviated(ris)}",
             f"  RSs             {len(document['segments'])}",
         ]
