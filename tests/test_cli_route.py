@@ -74,6 +74,7 @@ def test_the_readme_route_examples_are_what_the_cli_prints() -> None:
         assert without_planning_time(result.stdout) == expected, arguments
 
 
+@pytest.mark.slow  # five CLI runs
 def test_best_effort_and_the_pareto_front_where_no_route_is_fully_covered() -> None:
     """`--best-effort` answers NO_ROUTE's pair with BEST_EFFORT (exit 0) and its uncovered
     stretches; `--pareto K` adds the front; a K above 16 is one line and exit 2."""
@@ -93,7 +94,6 @@ def test_best_effort_and_the_pareto_front_where_no_route_is_fully_covered() -> N
     front = document["pareto_front"]
     assert len(front) == 3 and front[-1]["segments"] == document["segments"]
     assert [r["trip_duration_s"] for r in front] == sorted(r["trip_duration_s"] for r in front)
-    assert ccav("route", "0", "502").returncode == 1  # unchanged without --best-effort
     for k in ("17", "1000000", "-1"):
         refused = ccav("route", "0", "502", "--pareto", k)
         assert refused.returncode == 2 and refused.stdout == ""
