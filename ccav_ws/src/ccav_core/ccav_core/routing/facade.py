@@ -444,7 +444,15 @@ def route_many(
     ]  # fmt: skip
     answered[[q for q, _, _ in unrouted]] = True
     rest = np.flatnonzero(~answered).tolist()
-    results += [route(snapshot, *queries[q][:7], began, *queries[q][7:]) for q in rest]
+    results += [
+        route(
+            snapshot,
+            *queries[q][:7],
+            started_s=began,
+            **dict(zip(("best_effort", "pareto_routes"), queries[q][7:9])),
+        )
+        for q in rest
+    ]
     parts.append(([q for q, _, _ in unrouted] + rest, columns_of(results)))
     return merged(parts, len(queries))
 
