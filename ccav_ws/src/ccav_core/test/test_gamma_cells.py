@@ -28,26 +28,13 @@ ESM = SCENARIO.esm_speeds_mps
 
 # ---------------------------------------------------------------------- helpers
 def oracle_members(builder: CellBuilder, covered: np.ndarray, b: int) -> tuple[set[int], set[int]]:
-    """The cell of BS b by the documented adjacency rules, with networkx."""
-    layout, net = builder.layout, builder.layout.network
-    graph = nx.Graph()
-    graph.add_node("bs")
-    for i in range(net.n_segments):
-        first, stop = int(layout.segment_bin_offsets[i]), int(layout.segment_bin_offsets[i + 1])
-        for j in range(first, stop - 1):
-            if covered[j, b] and covered[j + 1, b]:
-                graph.add_edge(j, j + 1)
-        if covered[first, b]:
-            graph.add_edge(first, ("ri", int(net.segment_from[i])))
-        if covered[stop - 1, b]:
-            graph.add_edge(stop - 1, ("ri", int(net.segment_to[i])))
-    for a in builder.anchors[b]:
-        if covered[a, b]:
-            graph.add_edge("bs", int(a))
-    component = nx.node_connected_component(graph, "bs")
-    bins = {n for n in component if isinstance(n, int)}
-    ris = {n[1] for n in component if isinstance(n, tuple)}
-    return bins, ris
+    """The cell of BS b by the documented adjacency rules (the paper's): the component of its
+    covered bins that holds a covered anchor bin (the BS node joins them all), or nothing."""
+    anchors = set(builder.anchors[b].tolist())
+    return next(
+        (comp for comp in bs_components(builder, covered, b) if comp[0] & anchors),
+        (set(), set()),
+    )
 
 
 def cell_bins(layout: BinLayout, cell) -> set[int]:
@@ -216,11 +203,9 @@ def check_coverage_cell_map(
     held = set().union(*(m[0] for m in members)) if members else set()
     assert held == {int(i) for i in np.flatnonzero(covered.any(axis=1))}  # every covered bin
     for b in range(builder.n_bs):
-        anchored = [
-            comp for comp in bs_components(builder, covered, b) if comp[0] & set(builder.anchors[b])
-        ]
-        for comp in anchored:  # the paper's cell of BS b is a cell
-            assert any(m[0] == comp[0] and m[2] == b for m in members)
+        paper_cell = oracle_members(builder, covered, b)[0]
+        if paper_cell:  # the paper's cell of BS b is a cell
+            assert any(m[0] == paper_cell and m[2] == b for m in members)
 
     def touching(a: int, b: int) -> bool:
         for ca in cells.cells[a].segments:

@@ -266,16 +266,8 @@ def judge(
     ):  # its first move is forbidden after the current RS: search from the turn state
         candidate = _from_turn_state(prepared, current, goal, candidate)
     if candidate.status is not RouteStatus.OK:
-        if feasible and covered_again:
-            return Judgement(
-                Reason.COVERED,
-                "the remaining route lies inside the gamma-rate cells now",
-                segment_ids,
-                remaining_s=kept_s,
-                cell_map_revision=revision,
-            )
         if feasible:
-            return Judgement(None, "remaining route still inside the cells", remaining_s=kept_s)
+            return _kept(segment_ids, kept_s, revision, covered_again)
         if best_effort:
             return _best_effort_judgement(
                 snapshot, prepared, segment_ids, progress, goal, kept_s, tracked_status
@@ -313,6 +305,14 @@ def judge(
             saved_s,
             cell_map_revision=revision,
         )
+    return _kept(segment_ids, kept_s, revision, covered_again)
+
+
+def _kept(
+    segment_ids: tuple[int, ...], kept_s: float, revision: int, covered_again: bool
+) -> Judgement:
+    """The judgement of a feasible route kept as it is: REASON_COVERED when it is a tracked
+    best-effort route that now lies inside the cells, else no change."""
     if covered_again:
         return Judgement(
             Reason.COVERED,
