@@ -40,6 +40,7 @@ def model_cell_maps(scenario: Scenario, gammas_mbps: Iterable[float]) -> list[Ce
             scenario.epsilon,
             scenario.bin_length_m,
             cell_rule=scenario.cell_rule,
+            handover_tolerance_m=scenario.handover_tolerance_m,
         )
         for gamma in sorted(set(float(g) for g in gammas_mbps))
     ]

@@ -123,6 +123,7 @@ class RateMapNode(Node):
             min_samples,
             **sender_limits,
             cell_rule=self.scenario.cell_rule,
+            handover_tolerance_m=self.scenario.handover_tolerance_m,
         )
         self._esm_speeds_mps = np.array(self.scenario.esm_speeds_mps)
         self._esm_revision = 0

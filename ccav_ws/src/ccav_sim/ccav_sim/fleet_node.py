@@ -478,6 +478,7 @@ class FleetNode(Node):
             self.scenario.epsilon,
             self.scenario.bin_length_m,
             cell_rule=self.scenario.cell_rule,
+            handover_tolerance_m=self.scenario.handover_tolerance_m,
         )
         agreement = covered_length_agreement(self.scenario.network, estimated, model)
         self.get_logger().info(

@@ -42,6 +42,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ccav_core.cells.bins import BinLayout
 from ccav_core.cells.types import (
+    END_TOLERANCE_M,
     CellMap,
     CoreNode,
     GammaCell,
@@ -49,7 +50,7 @@ from ccav_core.cells.types import (
     SegmentCoverage,
 )
 from ccav_core.model.arrays import frozen
-from ccav_core.model.cell_rule import DEFAULT_CELL_RULE, CellRule, cell_rule
+from ccav_core.model.cell_rule import DEFAULT_CELL_RULE, CellRule, cell_rule, handover_tolerance
 
 ANCHOR_TOLERANCE_M = 1.0
 
@@ -106,9 +107,16 @@ class CellBuilder:
     estimator."""
 
     def __init__(
-        self, layout: BinLayout, bs_xy_m: ArrayLike, rule: str | CellRule = DEFAULT_CELL_RULE
+        self,
+        layout: BinLayout,
+        bs_xy_m: ArrayLike,
+        rule: str | CellRule = DEFAULT_CELL_RULE,
+        handover_tolerance_m: float = 0.0,
     ) -> None:
         self.rule = cell_rule(rule, RateMapError)
+        self.handover_tolerance_m = handover_tolerance(
+            handover_tolerance_m, self.rule, RateMapError
+        )
         bs_xy = np.array(bs_xy_m, dtype=np.float64)
         if (
             bs_xy.ndim != 2
@@ -337,13 +345,15 @@ class CellBuilder:
     ) -> tuple[NDArray, ...]:
         """Core nodes of every pair of connected cells (paper, section II-B: sharing an RI or a
         bin; under the ``coverage`` rule also two runs on one segment that touch end to end,
-        where coverage continues from one cell into the other), listed once per cell holding
-        them: columns (cell, neighbour, RI or -1, segment, offset_m; positions by
-        ``core_xy``), sorted by cell, neighbour, the shared RIs (by id) before the points inside
-        segments (by bin): the midpoint of each shared bin run touching no RI, the boundary of
-        two touching runs. The member runs (``cell``, ``first``, ``last``) are sorted by cell
-        and first bin; two cells' shared bins are the overlaps of their runs on a segment, each
-        a maximal shared run (a cell's runs on one segment are separated by uncovered bins)."""
+        where coverage continues from one cell into the other, or end at most the handover
+        tolerance apart), listed once per cell holding them: columns (cell, neighbour, RI or
+        -1, segment, offset_m; positions by ``core_xy``), sorted by cell, neighbour, the shared
+        RIs (by id) before the points inside segments (by bin): the midpoint of each shared bin
+        run touching no RI, the boundary of two touching runs, the middle of the gap between
+        two runs within the tolerance. The member runs (``cell``, ``first``, ``last``) are
+        sorted by cell and first bin; two cells' shared bins are the overlaps of their runs on a
+        segment, each a maximal shared run (a cell's runs on one segment are separated by
+        uncovered bins)."""
         layout = self.layout
         return _core_node_columns(
             cell.astype(np.int64),
@@ -352,7 +362,7 @@ class CellBuilder:
             len(member.cell_bs),
             member.ri_cell,
             member.ri_id,
-            self.rule is CellRule.COVERAGE,
+            self.handover_tolerance_m if self.rule is CellRule.COVERAGE else -1.0,
             layout.bin_segment,
             layout.segment_bin_offsets,
             layout.bin_start_m,
@@ -370,11 +380,11 @@ class CellBuilder:
 
 
 @njit(cache=True, nogil=True)
-def _core_node_columns(cell, first, last, n_cells, ri_cell, ri_id, touching, bin_segment,
+def _core_node_columns(cell, first, last, n_cells, ri_cell, ri_id, gap_m, bin_segment,
                        segment_bin_offsets, bin_start_m, bin_end_m):  # fmt: skip
     """``CellBuilder._core_nodes`` compiled (one call per ESM and sweep point): the (a, b, RI)
     of every RI in cells a < b, the (a, b, first bin, last bin) of every overlap (with
-    ``touching``, also every end-to-end contact: first bin = last bin + 1) of two cells' runs
+    ``gap_m`` >= 0, also every two runs that end at most ``gap_m`` apart) of two cells' runs
     on a segment touching no RI, then each listed for a and for b, sorted by (cell, neighbour,
     kind, RI or first bin); no two entries tie."""
     n_runs = len(cell)
@@ -402,14 +412,15 @@ def _core_node_columns(cell, first, last, n_cells, ri_cell, ri_id, touching, bin
     for r in range(n_runs):
         runs_of[fill[bin_segment[first[r]]]] = r
         fill[bin_segment[first[r]]] += 1
-    reach = 0 if touching else -1  # how far apart (bins) two runs may end and still connect
     point_lo, point_hi = [0], [0]
     for segment in range(n_segments):
         for x in range(by_segment[segment], by_segment[segment + 1]):
             for y in range(x + 1, by_segment[segment + 1]):
                 i, j = runs_of[x], runs_of[y]
                 lo, hi = max(first[i], first[j]), min(last[i], last[j])
-                if lo > hi + 1 + reach or cell[i] == cell[j]:
+                if cell[i] == cell[j] or (
+                    lo > hi and not bin_start_m[lo] - bin_end_m[hi] <= gap_m + END_TOLERANCE_M
+                ):
                     continue
                 if lo > segment_bin_offsets[segment] and hi < segment_bin_offsets[segment + 1] - 1:
                     pair_a.append(min(cell[i], cell[j]))
@@ -440,7 +451,7 @@ def _core_node_columns(cell, first, last, n_cells, ri_cell, ri_id, touching, bin
         else:
             lo, hi = point_lo[p - n_ri_pairs + 1], point_hi[p - n_ri_pairs + 1]
             seg[e] = bin_segment[lo]
-            # The overlap's midpoint; for touching runs (hi = lo - 1), their common boundary.
+            # The overlap's midpoint; for runs apart (hi < lo), the middle of the gap between.
             offset[e] = 0.5 * (bin_start_m[lo] + bin_end_m[hi])
     return out_cell, neighbour, ri, seg, offset
 

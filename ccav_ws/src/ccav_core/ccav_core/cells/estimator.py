@@ -76,6 +76,7 @@ class RateMapEstimator:
         sender_rate_per_s: float = np.inf,
         sender_burst: float = np.inf,
         cell_rule: str | CellRule = DEFAULT_CELL_RULE,
+        handover_tolerance_m: float = 0.0,
     ) -> None:
         speeds = np.sort(np.asarray(speed_classes_mps, dtype=np.float64).ravel())
         gammas = np.sort(np.asarray(gamma_levels_mbps, dtype=np.float64).ravel())
@@ -98,7 +99,7 @@ class RateMapEstimator:
         if int(trim_senders) != trim_senders or trim_senders < 0:
             raise RateMapError("trim_senders: must be an integer >= 0")
         self.layout = BinLayout(network, bin_length_m)
-        self._builder = CellBuilder(self.layout, bs_xy_m, cell_rule)
+        self._builder = CellBuilder(self.layout, bs_xy_m, cell_rule, handover_tolerance_m)
         self.speed_classes_mps = frozen(speeds)
         self.gamma_levels_mbps = frozen(gammas)
         self.min_samples = int(min_samples)

@@ -48,13 +48,14 @@ def cells_from_model(
     revision: int = 0,
     esm_revision: int = 0,
     cell_rule: str | CellRule = DEFAULT_CELL_RULE,
+    handover_tolerance_m: float = 0.0,
 ) -> CellMap:
     """Ground-truth cells from the radio model's coverage probability at bin centres, under
-    ``cell_rule``."""
+    ``cell_rule`` and ``handover_tolerance_m``."""
     same_bs = np.array_equal(np.asarray(bs_xy_m, dtype=np.float64), radio.bs_xy_m)
     if radio.network is not network or not same_bs:
         raise RateMapError("radio: must model the same network and BSs (bs_xy_m)")
     layout = BinLayout(network, bin_length_m)
     covered = model_covered_bins(layout, radio, esm_speeds_mps, gamma_mbps, epsilon)
-    builder = CellBuilder(layout, bs_xy_m, cell_rule)
+    builder = CellBuilder(layout, bs_xy_m, cell_rule, handover_tolerance_m)
     return builder.build(covered, gamma_mbps, epsilon, revision, esm_revision)

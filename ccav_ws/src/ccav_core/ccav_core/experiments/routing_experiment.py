@@ -642,7 +642,9 @@ def prepare(
     network, speeds = loaded.network, loaded.speed_classes_mps
     layout = BinLayout(network, loaded.bin_length_m)
     bs_xy, bs_index = deployments(loaded, config.bs_counts)
-    builders = [CellBuilder(layout, xy, loaded.cell_rule) for xy in bs_xy]
+    builders = [
+        CellBuilder(layout, xy, loaded.cell_rule, loaded.handover_tolerance_m) for xy in bs_xy
+    ]
     keys = list(
         dict.fromkeys(
             [

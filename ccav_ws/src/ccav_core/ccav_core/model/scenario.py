@@ -35,7 +35,9 @@ a recording evaluates anywhere (``load_scenario_text``).
 
 Cells (``cell_rule``, optional): ``coverage`` (the default: every connected covered region of a
 BS is one of its cells, so every covered metre is usable) or ``paper`` (the paper's definition:
-only the region holding the BS); ``model.cell_rule``.
+only the region holding the BS); ``model.cell_rule``. ``handover_tolerance_m`` (optional, default
+0, ``coverage`` rule only): two cells connect on a segment where their covered runs end at most
+this far apart (0: where they touch); ``model.cell_rule.handover_tolerance``.
 
 Scripted radio events (``events``, optional): a list of ``{t_s, bs, tx_power_change_db}``, each
 changing BS ``bs``'s (index in the BS list) transmit power by that many dB (at most
@@ -68,7 +70,7 @@ import yaml
 from numpy.typing import NDArray
 
 from ccav_core.errors import CcavError
-from ccav_core.model.cell_rule import DEFAULT_CELL_RULE, CellRule
+from ccav_core.model.cell_rule import DEFAULT_CELL_RULE, CellRule, handover_tolerance
 from ccav_core.model.channel_plan import (
     ChannelPlanError,
     lattice_reuse_pattern,
@@ -178,6 +180,7 @@ class Scenario:
     bs_channels: NDArray[np.int64] | None = None  # channel id per BS; None: all on one channel
     events: tuple[TxPowerEvent, ...] = ()  # scripted transmit power changes, by time
     cell_rule: CellRule = DEFAULT_CELL_RULE  # which covered components are cells
+    handover_tolerance_m: float = 0.0  # longest uncovered gap two touching cells may leave
     snap_to_intersection: bool = False  # base_stations.snap_to_intersection as loaded
     bs_min_distance_m: float = 0.0  # snapped BSs closer than this are warned about (0: not snapped)
 
@@ -394,6 +397,7 @@ def _parse(root: _Section, source: str, base_dir: Path | None, text: str) -> Sce
     rule = CellRule(
         root.choice("cell_rule", tuple(r.value for r in CellRule), DEFAULT_CELL_RULE.value)
     )
+    tolerance_m = handover_tolerance(root.number("handover_tolerance_m", 0.0), rule, ScenarioError)
     esm = _parse_esm(root.section("esm"), seed)
     events = _parse_events(root, len(bs_xy))
     root.done()
@@ -423,6 +427,7 @@ def _parse(root: _Section, source: str, base_dir: Path | None, text: str) -> Sce
         bs_channels=bs_channels,
         events=events,
         cell_rule=rule,
+        handover_tolerance_m=tolerance_m,
     )
 
 

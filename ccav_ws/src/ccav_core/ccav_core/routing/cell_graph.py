@@ -45,12 +45,17 @@ from scipy.sparse.csgraph import dijkstra
 from ccav_core.cells.types import END_TOLERANCE_M, CellMap, GammaCell
 from ccav_core.errors import CcavError
 from ccav_core.model.arrays import check_speeds, frozen
+from ccav_core.model.cell_rule import MAX_HANDOVER_TOLERANCE_M
 from ccav_core.model.road_path import RoadPath
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.routing.best_effort import UncoveredRoad
 
 Location = int | tuple[int, float]  # an RI turn state, or (segment_id, offset_m) of a point
 Leg = tuple[int, Sequence[int]]  # (cell, its local piece ids in driving order); may be empty
+
+
+# A core point in a handover gap lies at most half the tolerance from each of its two runs.
+HANDOVER_REACH_M = 0.5 * MAX_HANDOVER_TOLERANCE_M + END_TOLERANCE_M
 
 
 class CellGraphError(CcavError):
@@ -639,6 +644,22 @@ class LayeredCells:
         return frozen(np.clip(1.0 - self.uncovered.uncovered_length_m / length, 0.0, 1.0))
 
     @cached_property
+    def has_handover_gaps(self) -> bool:
+        """True when some core point lies outside a run of its cell (a handover across an
+        uncovered gap, ``handover_tolerance_m`` > 0): CC routes may then leave the cells there."""
+        for cell in self.cell_map.cells:
+            for core in cell.core_nodes:
+                if core.segment_id is not None and not any(
+                    run.segment_id == core.segment_id
+                    and run.start_m - END_TOLERANCE_M
+                    <= core.offset_m
+                    <= run.end_m + END_TOLERANCE_M
+                    for run in cell.segments
+                ):
+                    return True
+        return False
+
+    @cached_property
     def segment_cc_drivable(self) -> NDArray[np.bool_]:
         """(m,) True where a whole segment can be driven CC-feasibly: a chain of its pieces,
         possibly changing cells at core nodes on it, from its start RI to its end RI."""
@@ -1141,12 +1162,25 @@ def _graph_arrays(
             else:
                 hi = middle
         r = lo - 1
-        if (
+        if not (
             r >= 0
             and run_cell[r] == node_cell[u]
             and run_seg[r] == node_id[u]
             and node_off[u] <= run_b[r] + END_TOLERANCE_M
         ):
+            # In a handover gap (``handover_tolerance_m``): the nearest run of its cell on
+            # its segment, within half the largest tolerance.
+            r, reach = -1, HANDOVER_REACH_M
+            for near in (lo - 1, lo):
+                if (
+                    0 <= near < n_runs
+                    and run_cell[near] == node_cell[u]
+                    and run_seg[near] == node_id[u]
+                ):
+                    gap = max(run_a[near] - node_off[u], node_off[u] - run_b[near])
+                    if gap <= reach:
+                        r, reach = near, gap
+        if r >= 0:
             point_run[u] = r
             run_points[r + 1] += 1
     run_points = np.cumsum(run_points)

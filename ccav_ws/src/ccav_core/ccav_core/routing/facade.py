@@ -285,7 +285,7 @@ def _uncovered_answer(
         segment_ids=path.segment_ids,
         trip_duration_s=path.trip_duration_s,
         length_m=path.length_m,
-        covered_fraction=_covered_fraction(prepared.layered, path, False),
+        covered_fraction=route_covered_fraction(prepared.layered, path, False),
         gamma_used_mbps=prepared.gamma_mbps,
         planning_time_s=_since(began),
         cell_map_revision=prepared.cell_map.revision,
@@ -382,7 +382,7 @@ def _found(
         segment_ids=path.segment_ids,
         trip_duration_s=path.trip_duration_s,
         length_m=path.length_m,
-        covered_fraction=_covered_fraction(prepared.layered, path, cc),
+        covered_fraction=route_covered_fraction(prepared.layered, path, cc),
         cell_sequence=path.cell_sequence,
         bs_sequence=tuple(prepared.cell_bs[list(path.cell_sequence)].tolist()),
         gamma_used_mbps=prepared.gamma_mbps,
@@ -457,6 +457,23 @@ def route_many(
     return merged(parts, len(queries))
 
 
+def _cc_coverage(
+    layered: LayeredCells, segment_ids: NDArray[np.int64], offsets: NDArray[np.uint32]
+) -> dict[str, NDArray[np.float64]]:
+    """``covered_fraction`` and ``uncovered_s`` of CC routes (``segment_ids[offsets[i]:
+    offsets[i + 1]]``, each non-empty): 1 and 0 by construction, unless the map hands over
+    across uncovered gaps."""
+    count = len(offsets) - 1
+    if not layered.has_handover_gaps:
+        return {"covered_fraction": np.ones(count), "uncovered_s": np.zeros(count)}
+    bounds = offsets.astype(np.int64)
+    routes = [tuple(segment_ids[a:b].tolist()) for a, b in zip(bounds[:-1], bounds[1:])]
+    return {
+        "covered_fraction": routes_covered_fraction(layered, segment_ids, bounds[:-1]),
+        "uncovered_s": np.array([layered.uncovered.uncovered_s(r) for r in routes], np.float64),
+    }
+
+
 def _found_columns(
     snapshot: RoutingSnapshot,
     prepared: MapRouting,
@@ -486,8 +503,7 @@ def _found_columns(
         segment_ids_offsets=segment_offsets,
         trip_duration_s=many.trip_duration_s[routed],
         length_m=many.length_m[routed],
-        covered_fraction=np.ones(count),  # a CC route, trip_duration_s > 0 (_covered_fraction)
-        uncovered_s=np.zeros(count),  # a CC route lies in the cells
+        **_cc_coverage(prepared.layered, segments, segment_offsets),
         uncovered_stretches=np.zeros(0, STRETCH_DTYPE),
         uncovered_stretches_offsets=np.zeros(count + 1, np.uint32),
         cell_sequence=cells,
@@ -526,15 +542,24 @@ def _outside_every_cell(layered: LayeredCells, start: int, goal: int) -> str:
     return "".join(f"; {end} is in no γ-rate cell" for end, cells in ends if not len(cells))
 
 
-def _covered_fraction(layered: LayeredCells, path: RoadPath, cc_route: bool) -> float:
-    """Share of the trip time inside the map's cells (1 for CC routes, by construction)."""
+def route_covered_fraction(layered: LayeredCells, path: RoadPath, cc_route: bool) -> float:
+    """Share of the trip time inside the map's cells (1 for CC routes, by construction, unless
+    the map hands over across uncovered gaps)."""
     if path.trip_duration_s <= 0:
         return 1.0 if len(layered.cells_at(path.intersection_ids[0])[0]) else 0.0
-    if cc_route:
+    if cc_route and not layered.has_handover_gaps:
         return 1.0
-    seg = np.asarray(path.segment_ids, dtype=np.int64)
-    time_s = layered.network.segment_length_m[seg] / layered.esm_speeds_mps[seg]
-    return float(np.dot(time_s, layered.segment_covered_fraction[seg]) / time_s.sum())
+    return routes_covered_fraction(layered, np.asarray(path.segment_ids, np.int64), [0])[0]
+
+
+def routes_covered_fraction(
+    layered: LayeredCells, segment_ids: NDArray[np.int64], starts: Sequence[int]
+) -> NDArray[np.float64]:
+    """Share of the trip time inside the map's cells of routes ``segment_ids[starts[i]:...]``
+    (each non-empty, at the ESM speeds)."""
+    time_s = layered.network.segment_length_m[segment_ids] / layered.esm_speeds_mps[segment_ids]
+    inside_s = time_s * layered.segment_covered_fraction[segment_ids]
+    return np.add.reduceat(inside_s, starts) / np.add.reduceat(time_s, starts)
 
 
 def _is_intersection(value: object, n: int) -> bool:

@@ -50,6 +50,7 @@ from ccav_core.routing.facade import (
     RouteStatus,
     RoutingSnapshot,
     route,
+    route_covered_fraction,
 )
 from ccav_core.routing.result import UncoveredStretch
 
@@ -207,10 +208,14 @@ def given_route(
 def remaining_feasible(
     prepared: MapRouting, segment_ids: tuple[int, ...], progress: Progress
 ) -> bool:
-    """True when every RS after the current one lies wholly inside the map's cells."""
+    """True when every RS after the current one lies wholly inside the map's cells (or, where
+    the map hands over across uncovered gaps, can be driven from cell to cell)."""
     rest = np.asarray(segment_ids[progress.index + 1 :], dtype=np.int64)
-    covered = prepared.layered.segment_covered_fraction[rest]
-    return bool(np.all(covered >= 1.0 - COVERED_TOLERANCE))
+    layered = prepared.layered
+    inside = layered.segment_covered_fraction[rest] >= 1.0 - COVERED_TOLERANCE
+    if layered.has_handover_gaps:
+        inside |= layered.segment_cc_drivable[rest]
+    return bool(np.all(inside))
 
 
 def remaining_duration_s(
@@ -445,7 +450,9 @@ def _from_turn_state(
         segment_ids=path.segment_ids,
         trip_duration_s=path.trip_duration_s,
         length_m=path.length_m,
-        covered_fraction=1.0,
+        covered_fraction=route_covered_fraction(prepared.layered, path, True),
+        uncovered_s=prepared.layered.uncovered.uncovered_s(path.segment_ids),
+        uncovered_stretches=prepared.layered.uncovered.along(path.segment_ids),
         cell_sequence=path.cell_sequence,
         bs_sequence=tuple(prepared.cell_bs[list(path.cell_sequence)].tolist()),
     )
