@@ -1043,6 +1043,13 @@ def fastest_cc_route(layered: LayeredCells, start: int, goal: int) -> RoadPath |
 
 
 @njit(cache=True, nogil=True)
+def _state_node(keys: NDArray[np.int64], key_node: NDArray[np.int64], key: int) -> int:
+    """The node of (cell, state) ``key`` (``_graph_arrays``' sorted keys), -1 when none."""
+    j = np.searchsorted(keys, key)
+    return key_node[j] if j < len(keys) and keys[j] == key else -1
+
+
+@njit(cache=True, nogil=True)
 def _stable_order(primary: NDArray[np.int64], secondary: NDArray[np.float64]) -> NDArray[np.int64]:
     """``np.lexsort((secondary, primary))``: by primary, then secondary, then position."""
     order = np.argsort(secondary, kind="mergesort")
@@ -1072,39 +1079,48 @@ def _graph_arrays(
 ):  # fmt: skip
     """``cell_graph_arrays`` as one compiled call: nodes in (cell, kind, id, offset) order,
     pieces sorted by (tail, head), the fastest of parallel ones kept."""
-    # Nodes: the turn states of each cell's RIs and core RIs (a dense table), then its core
-    # points by (segment, offset), unique.
-    has_state = np.zeros(k * n_states, dtype=np.bool_)
+    # Nodes: the turn states of each cell's RIs and core RIs, then its core points by
+    # (segment, offset), unique. The (cell, state) pairs that exist are the sorted keys
+    # cell * n_states + state (memory grows with them, not with cells x states).
+    n_keys, n_core = 0, 0
     for i in range(len(ri_id)):
-        for p in range(state_ptr[ri_id[i]], state_ptr[ri_id[i] + 1]):
-            has_state[ri_cell[i] * n_states + by_ri[p]] = True
-    n_core = 0
+        n_keys += state_ptr[ri_id[i] + 1] - state_ptr[ri_id[i]]
     for i in range(len(core_ri)):
         if core_ri[i] < 0:
             n_core += 1
         else:
             n_core += state_ptr[core_ri[i] + 1] - state_ptr[core_ri[i]]
+    keys = np.empty(n_keys + n_core, dtype=np.int64)
+    n_keys = 0
+    for i in range(len(ri_id)):
+        for p in range(state_ptr[ri_id[i]], state_ptr[ri_id[i] + 1]):
+            keys[n_keys] = ri_cell[i] * n_states + by_ri[p]
+            n_keys += 1
+    for i in range(len(core_ri)):
+        if core_ri[i] >= 0:
             for p in range(state_ptr[core_ri[i]], state_ptr[core_ri[i] + 1]):
-                has_state[core_cell[i] * n_states + by_ri[p]] = True
+                keys[n_keys] = core_cell[i] * n_states + by_ri[p]
+                n_keys += 1
+    keys = np.unique(keys[:n_keys])
+    key_node = np.empty(len(keys), dtype=np.int64)  # node of each (cell, state) key
     points = np.flatnonzero(core_ri < 0)
     point_order = points[_stable_order(core_cell[points] * len(length_m) + core_seg[points],
                                        core_off[points])]  # fmt: skip
-    n_nodes_max = int(has_state.sum()) + len(points)
+    n_nodes_max = len(keys) + len(points)
     node_cell = np.empty(n_nodes_max, dtype=np.int64)
     node_kind = np.empty(n_nodes_max, dtype=np.int64)
     node_id = np.empty(n_nodes_max, dtype=np.int64)
     node_off = np.zeros(n_nodes_max, dtype=np.float64)
-    state_node = np.full(k * n_states, -1, dtype=np.int64)  # node of (cell, turn state)
     point_node = np.empty(len(core_ri), dtype=np.int64)  # node of each core point
     node_start = np.empty(k + 1, dtype=np.int64)
-    n_nodes, q = 0, 0
+    n_nodes, q, j = 0, 0, 0
     for c in range(k):
         node_start[c] = n_nodes
-        for state in range(n_states):
-            if has_state[c * n_states + state]:
-                node_cell[n_nodes], node_kind[n_nodes], node_id[n_nodes] = c, 0, state
-                state_node[c * n_states + state] = n_nodes
-                n_nodes += 1
+        while j < len(keys) and keys[j] // n_states == c:
+            node_cell[n_nodes], node_kind[n_nodes], node_id[n_nodes] = c, 0, keys[j] % n_states
+            key_node[j] = n_nodes
+            n_nodes += 1
+            j += 1
         while q < len(point_order) and core_cell[point_order[q]] == c:
             i = point_order[q]
             if not (
@@ -1134,7 +1150,7 @@ def _graph_arrays(
         else:
             for p in range(state_ptr[core_ri[i]], state_ptr[core_ri[i] + 1]):
                 out_core_cell[e] = core_cell[i]
-                out_core_node[e] = state_node[core_cell[i] * n_states + by_ri[p]]
+                out_core_node[e] = _state_node(keys, key_node, core_cell[i] * n_states + by_ri[p])
                 out_core_neighbour[e] = core_neighbour[i]
                 e += 1
     # Locations on each run: the RI ends it reaches and the points inside it, by offset.
@@ -1200,7 +1216,7 @@ def _graph_arrays(
     for r in range(n_runs):
         at_start[r] = n_at
         s = run_seg[r]
-        node = state_node[run_cell[r] * n_states + segment_from[s]]
+        node = _state_node(keys, key_node, run_cell[r] * n_states + segment_from[s])
         if run_a[r] <= END_TOLERANCE_M and node >= 0:
             at_off[n_at], at_node[n_at], at_kind[n_at], at_run[n_at] = 0.0, node, 0, r
             n_at += 1
@@ -1208,7 +1224,7 @@ def _graph_arrays(
             u = point_at[j]
             at_off[n_at], at_node[n_at], at_kind[n_at], at_run[n_at] = node_off[u], u, 1, r
             n_at += 1
-        node = state_node[run_cell[r] * n_states + arrival_state[s]]
+        node = _state_node(keys, key_node, run_cell[r] * n_states + arrival_state[s])
         if run_b[r] >= length_m[s] - END_TOLERANCE_M and node >= 0:
             at_off[n_at], at_node[n_at], at_kind[n_at], at_run[n_at] = length_m[s], node, 2, r
             n_at += 1
@@ -1251,7 +1267,8 @@ def _graph_arrays(
         for p in range(departure_ptr[s], departure_ptr[s + 1]):
             if departure_state[p] == segment_from[s]:
                 continue
-            tail[n_pieces] = state_node[node_cell[tail[q]] * n_states + departure_state[p]]
+            key = node_cell[tail[q]] * n_states + departure_state[p]
+            tail[n_pieces] = _state_node(keys, key_node, key)
             head[n_pieces], seg_of[n_pieces] = head[q], s
             start_m[n_pieces], end_m[n_pieces], time_s[n_pieces] = start_m[q], end_m[q], time_s[q]
             n_pieces += 1
