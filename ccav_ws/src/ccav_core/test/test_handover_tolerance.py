@@ -62,7 +62,9 @@ def test_within_the_tolerance_the_cells_hand_over_in_the_gap(tolerance_m):
     # The uncovered gap is reported, not hidden: P_c = 1 - 2 s / 30 s.
     assert result.covered_fraction == pytest.approx(1.0 - GAP_M / 300.0)
     assert result.uncovered_s == pytest.approx(2.0)
-    (batched,) = route_many(snapshot, [(0, 3, 55.0, "two_layer")]).results()  # the compiled batch pass
+    (batched,) = route_many(
+        snapshot, [(0, 3, 55.0, "two_layer")]
+    ).results()  # the compiled batch pass
     assert batched.segment_ids == result.segment_ids
     assert batched.covered_fraction == pytest.approx(result.covered_fraction)
     assert batched.uncovered_s == pytest.approx(2.0)

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 from ccav_core.cells.types import END_TOLERANCE_M, CellMap
@@ -68,17 +69,34 @@ def uncovered_intervals(
     length = network.segment_length_m
     runs = [(s.segment_id, s.start_m, s.end_m) for c in cell_map.cells for s in c.segments]
     runs += [(s, 0.0, float(length[s])) for c in cell_map.cells for s in c.full_segments]
-    runs.sort()
-    gaps: list[tuple[int, float, float]] = []
-    reached: dict[int, float] = {}  # segment -> covered from 0 up to here, run by run
-    for segment, start_m, end_m in runs:
-        here = reached.get(segment, 0.0)
-        gaps.append((segment, here, min(start_m, float(length[segment]))))
-        reached[segment] = max(here, end_m)
-    gaps += [(s, reached.get(s, 0.0), float(length[s])) for s in range(network.n_segments)]
-    table = np.array(sorted(g for g in gaps if g[2] - g[1] > END_TOLERANCE_M), np.float64)
-    table = table.reshape(-1, 3)
-    return table[:, 0].astype(np.int64), table[:, 1].copy(), table[:, 2].copy()
+    run_seg, run_a, run_b = (np.array(column, dtype) for column, dtype in zip(
+        zip(*runs) if runs else ((), (), ()), (np.int64, np.float64, np.float64)
+    ))  # fmt: skip
+    order = np.lexsort((run_a, run_seg))
+    return _gaps(run_seg[order], run_a[order], run_b[order], length)
+
+
+@njit(cache=True, nogil=True)
+def _gaps(run_seg, run_a, run_b, length_m):  # fmt: skip
+    """``uncovered_intervals`` of runs sorted by (segment, start): per segment, the stretches
+    before each run not reached by the runs before it, and after the last."""
+    n_segments = len(length_m)
+    seg = np.empty(len(run_seg) + n_segments, dtype=np.int64)
+    start = np.empty(len(seg), dtype=np.float64)
+    end = np.empty(len(seg), dtype=np.float64)
+    n, r = 0, 0
+    for s in range(n_segments):
+        reached = 0.0  # covered from 0 up to here, run by run
+        while r < len(run_seg) and run_seg[r] == s:
+            if min(run_a[r], length_m[s]) - reached > END_TOLERANCE_M:
+                seg[n], start[n], end[n] = s, reached, min(run_a[r], length_m[s])
+                n += 1
+            reached = max(reached, run_b[r])
+            r += 1
+        if length_m[s] - reached > END_TOLERANCE_M:
+            seg[n], start[n], end[n] = s, reached, length_m[s]
+            n += 1
+    return seg[:n], start[:n], end[:n]
 
 
 @dataclass(frozen=True, eq=False)

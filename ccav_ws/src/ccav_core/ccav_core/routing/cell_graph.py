@@ -81,6 +81,7 @@ class CellGraph:
     core_entry_node: NDArray[np.int64]  # one per CoreNode of the cell: its local node ...
     core_entry_neighbour: NDArray[np.int64]  # ... and the neighbour cell it is shared with
     run_segments: NDArray[np.int64]  # segments with a covered run (their ESM matters)
+    gap_points: int = 0  # core points outside the cell's runs (handovers across a gap)
 
     @property
     def n_nodes(self) -> int:
@@ -190,6 +191,7 @@ class CellGraphArrays:
     node_kind: NDArray[np.int64]  # 0: a turn state, 1: a point
     node_id: NDArray[np.int64]  # turn state, or segment of a point
     node_off: NDArray[np.float64]  # offset of a point, 0 for a turn state
+    node_gap: NDArray[np.bool_]  # a point outside its cell's runs (a handover across a gap)
     tail: NDArray[np.int64]
     head: NDArray[np.int64]
     seg: NDArray[np.int64]
@@ -244,6 +246,7 @@ class CellGraphArrays:
                     core_entry_node=frozen(self.core_node[cores] - base),
                     core_entry_neighbour=frozen(self.core_neighbour[cores]),
                     run_segments=frozen(np.unique(self.run_seg[run_start[c] : run_start[c + 1]])),
+                    gap_points=int(np.count_nonzero(self.node_gap[nodes])),
                 )
             )
         return tuple(graphs)
@@ -644,20 +647,15 @@ class LayeredCells:
         return frozen(np.clip(1.0 - self.uncovered.uncovered_length_m / length, 0.0, 1.0))
 
     @cached_property
+    def gap_cells(self) -> frozenset[int]:
+        """Cells with a core point outside their runs (a handover across an uncovered gap,
+        ``handover_tolerance_m`` > 0)."""
+        return frozenset(c for c, g in enumerate(self.graphs) if g.gap_points)
+
+    @property
     def has_handover_gaps(self) -> bool:
-        """True when some core point lies outside a run of its cell (a handover across an
-        uncovered gap, ``handover_tolerance_m`` > 0): CC routes may then leave the cells there."""
-        for cell in self.cell_map.cells:
-            for core in cell.core_nodes:
-                if core.segment_id is not None and not any(
-                    run.segment_id == core.segment_id
-                    and run.start_m - END_TOLERANCE_M
-                    <= core.offset_m
-                    <= run.end_m + END_TOLERANCE_M
-                    for run in cell.segments
-                ):
-                    return True
-        return False
+        """True when CC routes may leave the cells at a handover across a gap."""
+        return bool(self.gap_cells)
 
     @cached_property
     def segment_cc_drivable(self) -> NDArray[np.bool_]:
@@ -922,7 +920,10 @@ def _indexed(layered: LayeredCells, previous: LayeredCells | None = None) -> Lay
         index = previous.query_index.patch(layered.graphs, rebuilt, n_states)
         layered.__dict__["query_index"] = index  # fills the cached_property
         layered.__dict__["segment_cells"] = previous.segment_cells.added(layered.graphs, rebuilt)
-    _ = layered.query_index, layered.segment_cells
+        layered.__dict__["gap_cells"] = previous.gap_cells.difference(rebuilt).union(
+            c for c in rebuilt if layered.graphs[c].gap_points
+        )
+    _ = layered.query_index, layered.segment_cells, layered.gap_cells
     return layered
 
 
@@ -1156,6 +1157,7 @@ def _graph_arrays(
     # Locations on each run: the RI ends it reaches and the points inside it, by offset.
     n_runs = len(run_seg)
     point_run = np.full(n_nodes, -1, dtype=np.int64)
+    node_gap = np.zeros(n_nodes, dtype=np.bool_)
     run_points = np.zeros(n_runs + 1, dtype=np.int64)
     for u in range(n_nodes):
         if node_kind[u] != 1:
@@ -1196,6 +1198,7 @@ def _graph_arrays(
                     gap = max(run_a[near] - node_off[u], node_off[u] - run_b[near])
                     if gap <= reach:
                         r, reach = near, gap
+            node_gap[u] = r >= 0
         if r >= 0:
             point_run[u] = r
             run_points[r + 1] += 1
@@ -1298,6 +1301,7 @@ def _graph_arrays(
         node_kind,
         node_id,
         node_off,
+        node_gap,
         tail[keep],
         head[keep],
         seg_of[keep],

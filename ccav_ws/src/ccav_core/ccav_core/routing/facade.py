@@ -391,8 +391,7 @@ def _found(
         enumeration_truncated=truncated,
         cell_map_revision=prepared.cell_map.revision,
         esm_revision=snapshot.esm_revision,
-        uncovered_s=prepared.layered.uncovered.uncovered_s(path.segment_ids),
-        uncovered_stretches=prepared.layered.uncovered.along(path.segment_ids),
+        **_uncovered_along(prepared.layered, path, cc),
     )
 
 
@@ -542,6 +541,18 @@ def _outside_every_cell(layered: LayeredCells, start: int, goal: int) -> str:
     return "".join(f"; {end} is in no γ-rate cell" for end, cells in ends if not len(cells))
 
 
+def _uncovered_along(layered: LayeredCells, path: RoadPath, cc_route: bool) -> dict:
+    """``uncovered_s`` and ``uncovered_stretches`` of a route: none on a CC route, by
+    construction, unless the map hands over across uncovered gaps."""
+    if cc_route and not layered.has_handover_gaps:
+        return {"uncovered_s": 0.0, "uncovered_stretches": ()}
+    road = layered.uncovered
+    return {
+        "uncovered_s": road.uncovered_s(path.segment_ids),
+        "uncovered_stretches": road.along(path.segment_ids),
+    }
+
+
 def route_covered_fraction(layered: LayeredCells, path: RoadPath, cc_route: bool) -> float:
     """Share of the trip time inside the map's cells (1 for CC routes, by construction, unless
     the map hands over across uncovered gaps)."""
@@ -549,7 +560,7 @@ def route_covered_fraction(layered: LayeredCells, path: RoadPath, cc_route: bool
         return 1.0 if len(layered.cells_at(path.intersection_ids[0])[0]) else 0.0
     if cc_route and not layered.has_handover_gaps:
         return 1.0
-    return routes_covered_fraction(layered, np.asarray(path.segment_ids, np.int64), [0])[0]
+    return float(routes_covered_fraction(layered, np.asarray(path.segment_ids, np.int64), [0])[0])
 
 
 def routes_covered_fraction(
