@@ -6,7 +6,8 @@ usage: ./ccav  (once, to set up) then
 
 A rate-map process and a router process run (the scenario's default, Manhattan); this process
 probes them. It first seeds the rate map: every bin of every segment far above gamma from its
-nearest BS. Each round erases one more cell (largest first): its covered segments get a batch of
+nearest BS, at the speed the ESM drives that segment (so the seeded cells hold every segment:
+checked). Each round erases one more cell (largest first): its covered segments get a batch of
 rate reports far below gamma (every bin, from MIN_SAMPLES AVs); the clock starts when the batch
 is published. Printed per round: when the new cell map
 (/ccav/cell_maps/gamma_<g>, new revision) arrived here, and when the first GetRoute answer
@@ -107,7 +108,8 @@ class Probe:
 
     def publish_reports(self, bs_ids: np.ndarray, segments: np.ndarray, rate_mbps: float) -> None:
         """MIN_SAMPLES reports (from as many AVs) at the centre of every bin of each segment,
-        from its BS, at one rate, in batches of at most the rate map's batch size."""
+        from its BS, at one rate and the segment's ESM speed, in batches of at most the rate
+        map's batch size."""
         from ccav_core.trust.validation import DEFAULT_MAX_BATCH_REPORTS
         from ccav_msgs.msg import RateReportArray
 
@@ -132,7 +134,7 @@ class Probe:
                     y_m=xy[lo:hi, 1].tolist(),
                     segment_ids=seg[lo:hi].tolist(),
                     offsets_m=offset[lo:hi].tolist(),
-                    speeds_mps=[10.0] * (hi - lo),
+                    speeds_mps=self.scenario.esm_speeds_mps[seg[lo:hi]].tolist(),
                     rates_mbps=[rate_mbps] * (hi - lo),
                     stamps_ns=[time.time_ns()] * (hi - lo),
                 )
@@ -166,16 +168,17 @@ def main() -> None:
         # Seed: every segment well above gamma from its nearest BS (Voronoi-like cells).
         every = np.arange(probe.scenario.network.n_segments)
         probe.publish_reports(probe.nearest_bs(every), every, 10 * arguments.gamma)
+
+        def held() -> int:  # segments wholly in some cell of the latest map
+            return len(set().union(*(c.full_segments for c in probe.cell_map().cells)))
+
         seeded = lambda: (  # noqa: E731
-            probe.maps
-            and probe.client.service_is_ready()
-            and all(len(c.intersections) for c in probe.cell_map().cells)
+            probe.maps and probe.client.service_is_ready() and held() == len(every)
         )
         if not probe.wait(seeded, 30):
-            found = probe.cell_map().cells if probe.maps else ()
             raise SystemExit(
-                "no seeded cell map or no router within 120 s: "
-                f"{[(len(c.intersections), len(c.full_segments), len(c.segments)) for c in found]}"
+                "no seeded cell map holding every segment, or no router, within 30 s: "
+                f"{held() if probe.maps else 0} of {len(every)} segments held"
             )
         cells = probe.cell_map().cells
         ranked = sorted(range(len(cells)), key=lambda c: -len(cells[c].full_segments))
@@ -187,18 +190,19 @@ def main() -> None:
             probe.call(start_ri, goal_ri)
             baseline.append(time.perf_counter() - began)
         print(
-            f"{len(cells)} cells at {arguments.gamma:g} Mbit/s; baseline GetRoute round trip p50 "
+            f"load average {os.getloadavg()[0]:.1f}; {len(cells)} cells at {arguments.gamma:g} "
+            f"Mbit/s holding all {len(every)} segments; baseline GetRoute round trip p50 "
             f"{np.median(baseline) * 1e3:.1f} ms; rate-map debounce "
             f"{arguments.recompute_period_s * 1e3:.0f} ms"
         )
-        for round_index, bs_id in enumerate(ranked[: arguments.rounds]):
-            segments = np.array(sorted(cells[bs_id].full_segments), dtype=np.int64)
-            covered = sorted(cells[bs_id].intersections)
+        for round_index, cell_id in enumerate(ranked[: arguments.rounds]):
+            segments = np.array(sorted(cells[cell_id].full_segments), dtype=np.int64)
+            covered = sorted(cells[cell_id].intersections)
             start_ri, goal_ri = covered[0], covered[-1]
             revision = probe.maps[-1][1].revision
             rate = 1.0
             began = time.perf_counter()
-            probe.publish_reports(np.full(len(segments), bs_id), segments, rate)
+            probe.publish_reports(np.full(len(segments), cells[cell_id].bs_id), segments, rate)
             first = None
             while time.perf_counter() - began < 30.0:
                 response, answered = probe.call(start_ri, goal_ri)
@@ -207,10 +211,10 @@ def main() -> None:
                     break
             arrived = next((t for t, m in probe.maps if m.revision > revision), math.nan)
             if first is None:
-                print(f"round {round_index}: cell {bs_id} erased: no new map in 30 s")
+                print(f"round {round_index}: cell {cell_id} erased: no new map in 30 s")
                 continue
             print(
-                f"round {round_index}: cell {bs_id} ({len(segments)} RSs) erased by reports at "
+                f"round {round_index}: cell {cell_id} ({len(segments)} RSs) erased by reports at "
                 f"{rate:g} Mbit/s -> new map here "
                 f"{(arrived - began) * 1e3:.0f} ms, first route on it {(first - began) * 1e3:.0f} ms "
                 f"(map -> route {(first - arrived) * 1e3:.0f} ms, "
