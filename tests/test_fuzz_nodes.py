@@ -131,7 +131,7 @@ def test_router_callbacks(ros_context) -> None:
 
     node = make(RouterNode, ros_context, max_top_layer_paths=200)
     try:
-        node._on_cells(valid_cell_map())
+        node._on_cells(valid_cell_map(), 55.0)
         node._on_esm(
             esm_to_msg(np.asarray(SCENARIO.esm_speeds_mps), 1, GammaCellMap().header.stamp)
         )
@@ -142,14 +142,14 @@ def test_router_callbacks(ros_context) -> None:
         assert huge.status == GetRoute.Response.STATUS_UNKNOWN_ALGORITHM and len(huge.message) < 100
         bad_map = valid_cell_map()
         bad_map.cells[0].segments[0].segment_id = -5
-        node._on_cells(bad_map)
+        node._on_cells(bad_map, 55.0)
 
         @FUZZ
         @given(st.lists(route_requests() | cell_maps() | esms(), min_size=1, max_size=5))
         def fuzz(messages) -> None:
             for message in messages:
                 if isinstance(message, GammaCellMap):
-                    node._on_cells(message)
+                    node._on_cells(message, 55.0)
                 elif isinstance(message, EffectiveSpeedMap):
                     node._on_esm(message)
                 else:
@@ -162,7 +162,7 @@ def test_router_callbacks(ros_context) -> None:
                     if len(message.algorithm.encode()) > MAX_NAME_BYTES:
                         assert response.status == GetRoute.Response.STATUS_UNKNOWN_ALGORITHM
             # a valid request still gets a route after whatever came before
-            node._on_cells(valid_cell_map())
+            node._on_cells(valid_cell_map(), 55.0)
             ok = node._on_get_route(
                 GetRoute.Request(start_intersection=0, goal_intersection=0, gamma_mbps=55.0),
                 GetRoute.Response(),
@@ -226,7 +226,7 @@ def test_controller_allocator_and_fleet_callbacks(ros_context) -> None:
                     fleet._on_esm(message)
                 elif isinstance(message, CellControl):
                     allocator._on_control(message, 0)
-                    fleet._on_control(message)
+                    fleet._on_control(message, 0)
                 elif isinstance(message, ChannelAllocation):
                     controller._on_allocation(message)
                 else:

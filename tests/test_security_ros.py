@@ -196,6 +196,22 @@ def test_forged_cell_maps_and_esm_are_ignored_by_the_router(ros_probe, tmp_path,
                     ),
                     what=f"forged map {count} counted",
                 )
+            # A genuine map replayed on another gamma's topic: its signed gamma gives it away.
+            replayed = sign_map(
+                cell_map_to_msg(
+                    dataclasses.replace(genuine[40.0], revision=98), later, SCENARIO.bin_length_m, 0
+                ),
+                "ratemap",
+                ratemap_key,
+            )
+            publishers[55.0].publish(replayed)
+            spin_until(
+                ros_probe,
+                lambda: (
+                    int(counters(diagnostics, "/ccav/router").get("rejected_wrong_topic", 0)) == 1
+                ),
+                what="the replayed map counted",
+            )
             answer = ask()
             assert (answer.status, answer.cell_map_revision, answer.esm_revision) == (
                 genuine_answer.status,

@@ -30,7 +30,7 @@ from ccav_core.cctc.channel_allocation import (
 from ccav_core.cctc.esm import effective_speed_map
 from ccav_core.cctc.traffic_geometry import cell_lanes, roads_through_cells
 from ccav_core.trust.auth import ALLOCATOR_ROLE
-from ccav_core.trust.validation import InvalidInput, MapBounds, check_cell_control
+from ccav_core.trust.validation import InvalidInput, MapBounds, check_cell_control, check_topic
 from ccav_msgs.msg import CellControl, EffectiveSpeedMap, GammaCellMap
 from ccav_msgs.msg import ChannelAllocation as ChannelAllocationMsg
 from ccav_ros.auth import Security
@@ -68,7 +68,7 @@ class AllocatorNode(Node):
     def __init__(self, **node_options) -> None:
         super().__init__("allocator", **node_options)
         self.scenario = declare_scenario(self)
-        gamma_mbps = declare_gamma(
+        self.gamma_mbps = declare_gamma(
             self, self.scenario, "the rate requirement whose cell map is allocated"
         )
         self.total_channels = declare(
@@ -121,7 +121,9 @@ class AllocatorNode(Node):
         )
         self._esm = tunable_publisher(self, EffectiveSpeedMap, "esm", MAP_QOS)
         self._cell_stream = CellMapStream(self.scenario.network, self.scenario.bs_xy_m)
-        self.create_subscription(GammaCellMap, gamma_topic(gamma_mbps), self._on_cells, MAP_QOS)
+        self.create_subscription(
+            GammaCellMap, gamma_topic(self.gamma_mbps), self._on_cells, MAP_QOS
+        )
         for bs_id in range(len(self.scenario.bs_xy_m)):
             self.create_subscription(
                 CellControl,
@@ -134,6 +136,7 @@ class AllocatorNode(Node):
     def _on_cells(self, message: GammaCellMap) -> None:
         cells = verified_cell_map(
             message,
+            self.gamma_mbps,
             self.scenario,
             self._bounds,
             self._security,
@@ -144,13 +147,14 @@ class AllocatorNode(Node):
             self._cell_map = cells
 
     def _on_control(self, message: CellControl, topic_bs_id: int) -> None:
+        try:
+            check_topic("CellControl", "bs_id", message.bs_id, topic_bs_id)
+        except InvalidInput as error:
+            self._diagnostics.reject(error, "a cell control")
+            return
         if not self._security.verify(message):
             return
         try:
-            if message.bs_id != topic_bs_id:
-                raise InvalidInput(
-                    "invalid_cell_control", f"bs_id {message.bs_id} on bs_{topic_bs_id}'s topic"
-                )
             check_cell_control(
                 message.bs_id,
                 message.optimal_speed_mps,

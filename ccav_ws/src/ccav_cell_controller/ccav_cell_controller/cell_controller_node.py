@@ -173,6 +173,7 @@ class CellControllerNode(Node):
     def _on_cells(self, message: GammaCellMap) -> None:
         cells = verified_cell_map(
             message,
+            self.gamma_mbps,
             self.scenario,
             self._bounds,
             self._security,

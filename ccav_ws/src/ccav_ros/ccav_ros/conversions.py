@@ -16,7 +16,7 @@ from ccav_core.cells.types import CellMap, CoreNode, GammaCell, SegmentCoverage
 from ccav_core.errors import CcavError
 from ccav_core.routing.cell_graph import changed_items
 from ccav_core.routing.facade import RouteStatus
-from ccav_core.trust.validation import InvalidInput, MapBounds, check_cell_map
+from ccav_core.trust.validation import InvalidInput, MapBounds, check_cell_map, check_topic
 from ccav_msgs.msg import CctcParameters as CctcParametersMsg
 from ccav_msgs.msg import CoreNode as CoreNodeMsg
 from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap
@@ -246,15 +246,22 @@ class CellMapStream:
 
 def verified_cell_map(
     message: GammaCellMap,
+    topic_gamma_mbps: float,
     scenario: Scenario,
     bounds: MapBounds,
     security: Security,
     diagnostics: DiagnosticCounters,
     stream: CellMapStream | None = None,
 ) -> CellMap | None:
-    """The message's cell map when its signature verifies and it is valid for `scenario`; else
-    None, the rejection counted and logged (by `security`, or as rejected_<reason>). With the
-    `stream` of the message's topic, only the cells the map changed are converted and checked."""
+    """The message's cell map when it is the map of its topic's gamma, its signature verifies
+    and it is valid for `scenario`; else None, the rejection counted and logged (by `security`,
+    or as rejected_<reason>). With the `stream` of the message's topic, only the cells the map
+    changed are converted and checked."""
+    try:
+        check_topic("GammaCellMap", "gamma_mbps", message.gamma_mbps, topic_gamma_mbps)
+    except InvalidInput as error:
+        diagnostics.reject(error, f"cell map revision {message.revision}")
+        return None
     if not security.verify(message):
         return None
     try:

@@ -69,7 +69,7 @@ from ccav_core.routing.tracking import (
     uncovered_along,
 )
 from ccav_core.trust import auth
-from ccav_core.trust.validation import InvalidInput, MapBounds, bounded_name
+from ccav_core.trust.validation import InvalidInput, MapBounds, bounded_name, check_topic
 from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import AvState, EffectiveSpeedMap, GammaCellMap
 from ccav_msgs.srv import GetRoute, GetRoutes
@@ -161,7 +161,7 @@ class RouterNode(Node):
             self.create_subscription(
                 GammaCellMap,
                 gamma_topic(gamma_mbps),
-                self._on_cells,
+                lambda message, topic_gamma=gamma_mbps: self._on_cells(message, topic_gamma),
                 MAP_QOS,
                 callback_group=updates,
             )
@@ -202,9 +202,14 @@ class RouterNode(Node):
         self._diagnostics.values["esm_revision"] = str(self._snapshot.esm_revision)
         self._rejudge_tracks()
 
-    def _on_cells(self, message: GammaCellMap) -> None:
-        """A new map of one gamma: only the cells it changed are converted and validated (all of
-        them for a gamma the scenario does not list)."""
+    def _on_cells(self, message: GammaCellMap, topic_gamma_mbps: float) -> None:
+        """A new map of the gamma of its topic: only the cells it changed are converted and
+        validated (all of them for a gamma the scenario does not list)."""
+        try:
+            check_topic("GammaCellMap", "gamma_mbps", message.gamma_mbps, topic_gamma_mbps)
+        except InvalidInput as error:
+            self._diagnostics.reject(error, f"cell map revision {message.revision}")
+            return
         if not self._security.verify(message):
             return
         stream = self._cell_streams.get(message.gamma_mbps) or CellMapStream(

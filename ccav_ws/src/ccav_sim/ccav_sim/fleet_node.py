@@ -50,7 +50,7 @@ from ccav_core.routing.registry import PAPER_COMPARISON
 from ccav_core.routing.tracking import track_status_name
 from ccav_core.sim.fleet import Fleet, StepOutput, TripRecord, survey_traces
 from ccav_core.sim.trip import measure
-from ccav_core.trust.validation import InvalidInput, MapBounds, check_cell_control
+from ccav_core.trust.validation import InvalidInput, MapBounds, check_cell_control, check_topic
 from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import (
     AvState,
@@ -275,7 +275,10 @@ class FleetNode(Node):
         )  # per segment
         for bs_id in range(len(self.scenario.bs_xy_m)):
             self.create_subscription(
-                CellControl, f"bs_{bs_id}/cell_control", self._on_control, MAP_QOS
+                CellControl,
+                f"bs_{bs_id}/cell_control",
+                lambda message, topic_bs=bs_id: self._on_control(message, topic_bs),
+                MAP_QOS,
             )
         self.create_subscription(
             GammaCellMap, gamma_topic(self.gamma_mbps), self._on_cells, MAP_QOS
@@ -339,8 +342,14 @@ class FleetNode(Node):
         self.esm_revision = message.revision
         self._esm_changed_wall_s = self._wall_s()
 
-    def _on_control(self, message: CellControl) -> bool:
-        """Take a verified, valid cell control's v*; whether it was accepted."""
+    def _on_control(self, message: CellControl, topic_bs_id: int) -> bool:
+        """Take a verified, valid cell control of BS ``topic_bs_id``'s topic; whether it was
+        accepted."""
+        try:
+            check_topic("CellControl", "bs_id", message.bs_id, topic_bs_id)
+        except InvalidInput as error:
+            self._diagnostics.reject(error, "a cell control")
+            return False
         if not self._security.verify(message):
             return False
         try:
@@ -365,7 +374,7 @@ class FleetNode(Node):
     def _on_cells(self, message: GammaCellMap) -> CellMap | None:
         """Take a verified, valid cell map; the map, or None when it was refused."""
         cells = verified_cell_map(
-            message, self.scenario, self._bounds, self._security, self._diagnostics
+            message, self.gamma_mbps, self.scenario, self._bounds, self._security, self._diagnostics
         )
         if cells is None:
             return None

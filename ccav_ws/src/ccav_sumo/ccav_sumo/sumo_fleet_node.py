@@ -135,8 +135,8 @@ class SumoFleetNode(FleetNode):
             self.fleet.set_association(serving_association(self.scenario.network, cells))
         return cells
 
-    def _on_control(self, message: CellControl) -> bool:
-        accepted = super()._on_control(message)
+    def _on_control(self, message: CellControl, topic_bs_id: int) -> bool:
+        accepted = super()._on_control(message, topic_bs_id)
         if accepted:
             self.fleet.set_admission_limit(message.bs_id, message.max_controllable_avs)
         return accepted

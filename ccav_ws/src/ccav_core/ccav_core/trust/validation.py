@@ -113,6 +113,15 @@ def check_report_batch(
     return n
 
 
+def check_topic(kind: str, field: str, carried: float, expected: float) -> None:
+    """A signed message replayed on another stream's topic: its own (signed) ``field`` says
+    ``carried`` where the topic it arrived on is that of ``expected``."""
+    if carried != expected:
+        raise InvalidInput(
+            "wrong_topic", f"{kind} with {field} {carried:g} on the topic of {field} {expected:g}"
+        )
+
+
 def check_cell_map(
     cell_map: CellMap,
     network: RoadNetwork,
