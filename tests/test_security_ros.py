@@ -6,6 +6,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
+import signal
 import subprocess
 import time
 
@@ -19,6 +20,7 @@ from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 
 from ccav_bringup.launcher import NodeSpec, find_executable
+from ccav_core import checkpoint
 from ccav_core.cells.bins import BinLayout
 from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.cells.types import SegmentCoverage
@@ -261,6 +263,51 @@ def batch_of(rows: int, av_ids: list[str], rate_mbps: float, bs: int = 0) -> Rat
     )
     batch.header.frame_id, batch.header.stamp = "map", now_stamp()
     return batch
+
+
+@pytest.mark.parametrize("security", MODES)
+def test_a_checkpoint_written_by_another_process_is_not_loaded(ros_probe, tmp_path, security):
+    """A local process writes a well-formed estimator checkpoint (valid checksum, no signature)
+    where the rate map keeps its own. With security on the rate map refuses it (counted, logged)
+    and starts empty; on a clean stop it writes its own, signed by its key. With security off
+    the file is loaded (the attack works)."""
+    path = tmp_path / "ratemap_estimator.ckpt"
+    forged_reports = 1234
+    checkpoint.save(
+        path, "ratemap_estimator", {"reports_accepted": np.array(forged_reports)}, {}
+    )  # not even a valid estimator state: only the signature check may refuse it first
+    process, keys = start_node(
+        tmp_path,
+        "ccav_ratemap",
+        "ratemap_node",
+        "ratemap",
+        security,
+        checkpoint_path=str(path),
+        checkpoint_period_s=0.5,
+    )
+    diagnostics = []
+    ros_probe.create_subscription(
+        DiagnosticArray, "/diagnostics", lambda m: diagnostics.extend(m.status), 10
+    )
+    expected = (
+        "rejected_checkpoint_signature" if security == "on" else "rejected_checkpoint_content"
+    )
+    try:
+        spin_until(
+            ros_probe,
+            lambda: int(counters(diagnostics, "/ccav/ratemap").get(expected, 0)) == 1,
+            what=f"{expected} counted",
+        )
+    finally:
+        process.send_signal(signal.SIGINT)
+        assert process.wait(timeout=30) == 0, (tmp_path / "ratemap.log").read_text()
+    trust = auth.load_trust(keys / auth.TRUST_FILE)
+    if security == "on":
+        assert "ignoring checkpoint (signature)" in (tmp_path / "ratemap.log").read_text()
+        arrays, _ = checkpoint.load(
+            path, "ratemap_estimator", lambda data, sig: trust.verify("ratemap", data, sig)
+        )  # its own, signed
+        assert int(arrays["reports_accepted"]) == 0
 
 
 @pytest.mark.parametrize("security", MODES)

@@ -11,6 +11,12 @@ old file or the new one, never a mix. `load` checks the header, the kind, the ve
 length and the checksum before it parses a single array (and never unpickles), so a torn,
 corrupt, foreign or wrong-version file raises `CheckpointError` with a reason and nothing of it
 is used.
+
+Signed checkpoints (``signer``/``verifier``, e.g. the rate map's Ed25519 key with security on):
+the header also carries ``signature``, the signer's signature of the canonical header without it
+(sorted keys, so it binds the kind, the version, the metadata and, through its sha256, the
+payload). A verifying `load` refuses a file without a signature or with one that does not
+verify (reason ``signature``), so a checkpoint written by another local process is not loaded.
 """
 
 from __future__ import annotations
@@ -23,11 +29,13 @@ import pathlib
 import tempfile
 import zipfile
 import zlib
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 
 import numpy as np
 from numpy.typing import NDArray
 
+Signer = Callable[[bytes], bytes]  # data -> signature
+Verifier = Callable[[bytes, bytes], bool]  # (data, signature) -> whether it verifies
 FORMAT = "ccav-checkpoint"
 FORMAT_VERSION = 1
 MAX_HEADER_BYTES = 65536
@@ -35,7 +43,7 @@ MAX_HEADER_BYTES = 65536
 
 class CheckpointError(ValueError):
     """A checkpoint that must be ignored; `reason` is one of missing, unreadable, corrupt,
-    kind, version, checksum, content."""
+    kind, version, checksum, signature, content."""
 
     def __init__(self, reason: str, message: str) -> None:
         super().__init__(message)
@@ -47,23 +55,25 @@ def save(
     kind: str,
     arrays: Mapping[str, NDArray],
     metadata: Mapping[str, object] | None = None,
+    signer: Signer | None = None,
 ) -> int:
-    """Write `arrays` (and JSON-serialisable `metadata`) to `path` atomically; return its size."""
+    """Write `arrays` (and JSON-serialisable `metadata`) to `path` atomically, signed by
+    `signer` when given; return its size."""
     path = pathlib.Path(path)
     buffer = io.BytesIO()
     np.savez(buffer, **{name: np.asarray(value) for name, value in arrays.items()})
     payload = buffer.getvalue()
-    header = json.dumps(
-        {
-            "format": FORMAT,
-            "version": FORMAT_VERSION,
-            "kind": kind,
-            "payload_bytes": len(payload),
-            "sha256": hashlib.sha256(payload).hexdigest(),
-            "metadata": dict(metadata or {}),
-        },
-        sort_keys=True,
-    ).encode()
+    fields = {
+        "format": FORMAT,
+        "version": FORMAT_VERSION,
+        "kind": kind,
+        "payload_bytes": len(payload),
+        "sha256": hashlib.sha256(payload).hexdigest(),
+        "metadata": dict(metadata or {}),
+    }
+    if signer is not None:
+        fields["signature"] = signer(_signed_bytes(fields)).hex()
+    header = json.dumps(fields, sort_keys=True).encode()
     path.parent.mkdir(parents=True, exist_ok=True)
     descriptor, temporary = tempfile.mkstemp(
         prefix=f".{path.name}.", suffix=".tmp", dir=path.parent
@@ -86,8 +96,17 @@ def save(
     return len(header) + 1 + len(payload)
 
 
-def load(path: pathlib.Path | str, kind: str) -> tuple[dict[str, NDArray], dict]:
-    """The arrays and metadata of a checkpoint of `kind`; `CheckpointError` if it is not valid whole."""
+def _signed_bytes(header: Mapping[str, object]) -> bytes:
+    """What a checkpoint's signature covers: its canonical header without the signature."""
+    unsigned = {key: value for key, value in header.items() if key != "signature"}
+    return json.dumps(unsigned, sort_keys=True).encode()
+
+
+def load(
+    path: pathlib.Path | str, kind: str, verifier: Verifier | None = None
+) -> tuple[dict[str, NDArray], dict]:
+    """The arrays and metadata of a checkpoint of `kind` (signed, when `verifier` is given);
+    `CheckpointError` if it is not valid whole."""
     path = pathlib.Path(path)
     try:
         data = path.read_bytes()
@@ -110,6 +129,20 @@ def load(path: pathlib.Path | str, kind: str) -> tuple[dict[str, NDArray], dict]
             f"{path}: format version {header.get('version')!r}, "
             f"this build reads version {FORMAT_VERSION}",
         )
+    if verifier is not None:
+        signature = header.get("signature")
+        try:
+            genuine = isinstance(signature, str) and verifier(
+                _signed_bytes(header), bytes.fromhex(signature)
+            )
+        except ValueError:  # not hex
+            genuine = False
+        if not genuine:
+            raise CheckpointError(
+                "signature",
+                f"{path}: {'no' if signature is None else 'a forged'} signature by the expected "
+                "key (written by another process?)",
+            )
     payload = data[end + 1 :]
     if len(payload) != header.get("payload_bytes"):
         raise CheckpointError(

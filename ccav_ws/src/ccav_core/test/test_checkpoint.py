@@ -184,3 +184,43 @@ def test_sender_votes_survive_a_checkpoint(tmp_path: pathlib.Path) -> None:
     restored.restore(checkpoint.load(path, KIND)[0])
     assert one_sender_report(restored) == 0 and restored.rejections["duplicate_vote"] == 1
     np.testing.assert_array_equal(restored.counts, original.counts)
+
+
+def test_a_signed_checkpoint_loads_only_with_a_genuine_signature(tmp_path) -> None:
+    """With a verifier, a checkpoint another local process wrote (valid checksum, no or a
+    foreign signature) or edited (metadata changed) is refused whole, reason ``signature``."""
+    from cryptography.hazmat.primitives.asymmetric.ed25519 import Ed25519PrivateKey
+
+    from ccav_core.trust.auth import TrustStore
+
+    own, rogue = Ed25519PrivateKey.generate(), Ed25519PrivateKey.generate()
+    trust = TrustStore({"ratemap": own.public_key().public_bytes_raw()})
+
+    def verifier(data: bytes, signature: bytes) -> bool:
+        return trust.verify("ratemap", data, signature)
+
+    arrays, metadata = {"counts": np.arange(6)}, {"cell_map_revision": 4}
+    path = tmp_path / "state.ckpt"
+    checkpoint.save(path, KIND, arrays, metadata, own.sign)
+    loaded, meta = checkpoint.load(path, KIND, verifier)
+    np.testing.assert_array_equal(loaded["counts"], arrays["counts"])
+    assert meta == metadata
+    assert checkpoint.load(path, KIND)[1] == metadata  # readable without a verifier too
+
+    def refused(path: pathlib.Path) -> str:
+        with pytest.raises(CheckpointError) as error:
+            checkpoint.load(path, KIND, verifier)
+        return error.value.reason
+
+    checkpoint.save(tmp_path / "unsigned.ckpt", KIND, arrays, metadata)
+    checkpoint.save(tmp_path / "rogue.ckpt", KIND, arrays, metadata, rogue.sign)
+    assert refused(tmp_path / "unsigned.ckpt") == refused(tmp_path / "rogue.ckpt") == "signature"
+    header, payload = path.read_bytes().split(b"\n", 1)
+    edited = json.loads(header)
+    edited["metadata"]["cell_map_revision"] = 99
+    (tmp_path / "edited.ckpt").write_bytes(json.dumps(edited).encode() + b"\n" + payload)
+    assert refused(tmp_path / "edited.ckpt") == "signature"
+    edited = json.loads(header)
+    edited["signature"] = "not hex"
+    (tmp_path / "garbled.ckpt").write_bytes(json.dumps(edited).encode() + b"\n" + payload)
+    assert refused(tmp_path / "garbled.ckpt") == "signature"

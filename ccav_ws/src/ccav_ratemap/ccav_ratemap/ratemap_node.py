@@ -212,6 +212,8 @@ class RateMapNode(Node):
             checkpoint_period_s,
             self._checkpoint_state,
             self._restore_state,
+            self._security.file_signer(),
+            self._security.file_verifier(),
         )
 
     # ------------------------------------------------------------------ reports

@@ -23,6 +23,7 @@ from __future__ import annotations
 import array
 import pathlib
 import struct
+from collections.abc import Callable
 
 import numpy as np
 from rclpy.node import Node
@@ -242,6 +243,20 @@ class Security:
             f"ignoring a forged {kind}: {reason}", throttle_duration_sec=LOG_THROTTLE_S
         )
         return False
+
+    # ------------------------------------------------------------------ own files
+    def file_signer(self) -> Callable[[bytes], bytes] | None:
+        """Signs bytes with this node's key (files it writes, e.g. checkpoints); None when
+        security is off or the node has no key."""
+        if not self.enabled or self._signing_key is None:
+            return None
+        return self._signing_key.sign
+
+    def file_verifier(self) -> Callable[[bytes, bytes], bool] | None:
+        """Verifies a signature by this node's role (its own files); None when security is off."""
+        if not self.enabled or not self.role:
+            return None
+        return lambda data, signature: self.trust.verify(self.role, data, signature)
 
     # ------------------------------------------------------------------ rate reports
     def verify_report(self, report: RateReport) -> bool:

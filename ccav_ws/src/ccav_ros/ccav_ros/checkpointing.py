@@ -4,7 +4,8 @@
 one: log an error, count `rejected_checkpoint_<reason>` in /diagnostics and start empty: never
 half-loaded), then every `period_s` copies the state when it changed (on the executor thread,
 a memory copy) and writes it on a background thread (ccav_core.checkpoint: atomic rename,
-versioned, checksummed), and writes a last one on `close()`. A kill -9 therefore loses what
+versioned, checksummed; signed and verified with `signer`/`verifier`, e.g. the node's key with
+security on), and writes a last one on `close()`. A kill -9 therefore loses what
 arrived since the last completed write: at most `period_s` plus one write.
 """
 
@@ -40,8 +41,11 @@ class PeriodicCheckpoint:
         period_s: float,
         get_state: StateGetter,
         set_state: StateSetter,
+        signer: checkpoint.Signer | None = None,
+        verifier: checkpoint.Verifier | None = None,
     ) -> None:
         self._node, self._diagnostics = node, diagnostics
+        self._signer, self._verifier = signer, verifier
         self.path, self._kind, self._get_state = pathlib.Path(path), kind, get_state
         self._saved_revision: object = None
         self._writer: threading.Thread | None = None
@@ -52,7 +56,7 @@ class PeriodicCheckpoint:
     def _restore(self, set_state: StateSetter) -> None:
         log = self._node.get_logger()
         try:
-            arrays, metadata = checkpoint.load(self.path, self._kind)
+            arrays, metadata = checkpoint.load(self.path, self._kind, self._verifier)
             set_state(arrays, metadata)
         except checkpoint.CheckpointError as error:
             if error.reason == "missing":
@@ -89,7 +93,7 @@ class PeriodicCheckpoint:
         """Write one checkpoint (any thread); the outcome goes to /diagnostics in `_report`."""
         started = time.perf_counter()
         try:
-            size = checkpoint.save(self.path, self._kind, arrays, metadata)
+            size = checkpoint.save(self.path, self._kind, arrays, metadata, self._signer)
         except OSError as error:
             self._outcome = error
             self._node.get_logger().error(
