@@ -26,6 +26,8 @@ ROS_PACKAGES = {
     "geometry_msgs",
     "nav_msgs",
     "diagnostic_msgs",
+    "action_msgs",
+    "service_msgs",
     "visualization_msgs",
     "rosgraph_msgs",
     "ccav_msgs",
@@ -58,6 +60,7 @@ IMPORT_KEYS = {
     "sumo": "python3-eclipse-sumo-pip",
     "libsumo": "python3-libsumo-pip",
     "traci": "python3-traci-pip",
+    "tornado": "python3-tornado",
     **{name: name for name in ROS_PACKAGES},
 }
 RUN_TAGS = ("depend", "exec_depend")

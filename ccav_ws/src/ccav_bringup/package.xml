@@ -9,6 +9,8 @@
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>ccav_msgs</exec_depend>
+  <exec_depend>action_msgs</exec_depend>  <!-- the web view: /ccav/track_route status -->
+  <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>ccav_core</exec_depend>
   <exec_depend>ccav_ros</exec_depend>
   <exec_depend>ccav_ratemap</exec_depend>
@@ -19,6 +21,7 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-mcap-pip</exec_depend>
+  <exec_depend>python3-tornado</exec_depend>  <!-- the web view's HTTP + WebSocket server -->
   <exec_depend>python3-pytest</exec_depend>  <!-- ccav test -->
 
   <test_depend>python3-pytest</test_depend>

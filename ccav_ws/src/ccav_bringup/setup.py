@@ -31,6 +31,7 @@ setup(
             "ccav = ccav_bringup.cli:main",
             "recorder_node = ccav_bringup.recorder_node:main",
             "component_container = ccav_bringup.container:main",
+            "view_node = ccav_bringup.view_node:main",
         ]
     },
 )

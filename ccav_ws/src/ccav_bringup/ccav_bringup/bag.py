@@ -4,7 +4,9 @@ Profile `ros2`; one `ros2msg` schema per type holding the type's .msg text follo
 dependency ("=" * 80, "MSG: pkg/Type", text) depth-first, once each; one `cdr` channel per
 topic with `offered_qos_profiles` (YAML) and `topic_type_hash` metadata; log_time = receive
 time and publish_time = source time, in nanoseconds. Service events (`pkg/srv/Name_Event`)
-get a schema built from the .srv file, so `rosbags` and mcap_ros2 can decode them.
+get a schema built from the .srv file, and action parts (`pkg/action/Name_FeedbackMessage`, the
+goal and result services' `_SendGoal_Event` / `_GetResult_Event`) one built from the .action
+file, so `rosbags`, mcap_ros2 and Foxglove can decode them.
 """
 
 from __future__ import annotations
@@ -116,14 +118,57 @@ def _service_parts(package: str, service: str, prefixes: Sequence[pathlib.Path])
     return {"Request": request.strip("\n"), "Response": response.strip("\n")}
 
 
-def _definition_text(type_name: str, prefixes: Sequence[pathlib.Path]) -> str:
-    """The interface text of one type: a message, a service part, or a service event.
+ACTION_PART_INDEX = {"Goal": 0, "Result": 1, "Feedback": 2}  # the three parts of a .action file
 
-    Service parts are also accepted as 'pkg/Name_Request' (the two-part form that ros2msg
-    field types use, and that mcap_ros2 requires).
+
+def _action_text(package: str, name: str, prefixes: Sequence[pathlib.Path]) -> str | None:
+    """The text of an action part, as rosidl generates it: `Name_Goal`, `_Result`, `_Feedback`,
+    `_FeedbackMessage` (the feedback topic), `_SendGoal_Request|Response|Event` and
+    `_GetResult_Request|Response|Event` (the goal and result services and their introspection
+    events, which rosbag2 records); None when `name` is not such a part."""
+    action, _, part = name.partition("_")
+    if part in ACTION_PART_INDEX:
+        text = _interface_file(package, "action", action, prefixes)
+        return re.split(r"^---\s*$", text, flags=re.M)[ACTION_PART_INDEX[part]].strip("\n")
+    prefix = f"{package}/{action}"
+    service, _, service_part = part.partition("_")
+    parts = {
+        "FeedbackMessage": f"unique_identifier_msgs/UUID goal_id\n{prefix}_Feedback feedback",
+        "SendGoal_Request": f"unique_identifier_msgs/UUID goal_id\n{prefix}_Goal goal",
+        "SendGoal_Response": "bool accepted\nbuiltin_interfaces/Time stamp",
+        "GetResult_Request": "unique_identifier_msgs/UUID goal_id",
+        "GetResult_Response": f"int8 status\n{prefix}_Result result",
+    }
+    if part in parts:
+        _interface_file(package, "action", action, prefixes)  # MessageDefinitionNotFound if none
+        return parts[part]
+    if service in ("SendGoal", "GetResult") and service_part == "Event":
+        _interface_file(package, "action", action, prefixes)
+        return (
+            f"service_msgs/ServiceEventInfo info\n{prefix}_{service}_Request[<=1] request\n"
+            f"{prefix}_{service}_Response[<=1] response\n"
+        )
+    return None
+
+
+def _definition_text(type_name: str, prefixes: Sequence[pathlib.Path]) -> str:
+    """The interface text of one type: a message, a service part, a service event, or an
+    action part (`_action_text`).
+
+    Service and action parts are also accepted as 'pkg/Name_Request' (the two-part form that
+    ros2msg field types use, and that mcap_ros2 requires).
     """
     package, kind, name = _split_type(type_name)
     service, _, part = name.rpartition("_")
+    if kind == "action" or (kind == "msg" and "_" in name):
+        try:
+            text = _action_text(package, name, prefixes)
+        except MessageDefinitionNotFound:
+            if kind == "action":
+                raise
+            text = None
+        if text is not None:
+            return text
     if kind == "msg" and part in ("Request", "Response"):
         try:
             return _interface_file(package, "msg", name, prefixes)

@@ -20,6 +20,7 @@ import tempfile
 import time
 from typing import TYPE_CHECKING
 
+from ccav_bringup import view_command  # light: argparse; its heavy parts load when it runs
 from ccav_bringup.launcher import COMPOSE_MODES  # light: standard library and yaml only
 
 if TYPE_CHECKING:
@@ -154,6 +155,7 @@ def run_graph(
         state_dir=state_dir,
         sim=getattr(arguments, "sim", "kinematic"),
         security=graph_security(arguments, bag_path, len(scenario.bs_xy_m)),
+        view_port=arguments.view,
     )
     launcher = Launcher(
         plan_processes(specs, arguments.compose),
@@ -222,6 +224,7 @@ def run_eval(arguments: argparse.Namespace) -> int:
 
 
 def add_graph_arguments(parser: argparse.ArgumentParser) -> None:
+    view_command.add_view_argument(parser)
     parser.add_argument("--params-file", help="ROS 2 parameter file (default: ccav_bringup's)")
     parser.add_argument(
         "--compose",
@@ -328,6 +331,7 @@ def build_parser() -> argparse.ArgumentParser:
     launch.add_argument("--simulate", action="store_true", help="also start the simulated AV fleet")
     launch.set_defaults(handler=run_launch)
 
+    view_command.add_parser(commands)
     evaluation = commands.add_parser(
         "eval", help="replay a recording: trip metrics and figures from the bag alone"
     )

@@ -1,7 +1,8 @@
 """Replay evaluation: trips, metrics and figures from one MCAP recording alone (no live nodes).
 
 Reads /ccav/trip_results (also the tracked trips' re-routes by reason and the coverage and trips
-they saved against keeping their first routes), the
+they saved against keeping their first routes), the /ccav/track_route action as recorded
+(goals, feedback, results: the re-routes by algorithm and reason, ``ActionRecord``), the
 last /ccav/cell_maps/gamma_<g> and /ccav/scenario (the scenario
 YAML the fleet ran, with its road network file and BS sites embedded: the bag needs no other
 file); messages are taken in file order, so evaluating the same bag twice gives identical numbers.
@@ -32,6 +33,10 @@ from ccav_ros.interfaces import interface_class
 
 TRIP_TOPIC = "/ccav/trip_results"
 SCENARIO_TOPIC = "/ccav/scenario"
+TRACK_ACTION = "/ccav/track_route/_action"
+FEEDBACK_TOPIC = f"{TRACK_ACTION}/feedback"
+GOAL_EVENT_TOPIC = f"{TRACK_ACTION}/send_goal/_service_event"
+RESULT_EVENT_TOPIC = f"{TRACK_ACTION}/get_result/_service_event"
 
 
 class NotAnEvaluableBag(CcavError):
@@ -90,6 +95,62 @@ def tracking_summaries(trips) -> list[TrackingSummary]:
     return summaries
 
 
+@dataclasses.dataclass
+class ActionRecord:
+    """/ccav/track_route as recorded (ccav_ros.action_introspection): each goal's algorithm
+    (its send_goal event), its re-routes by reason (feedback with route_revision > 0) and the
+    goals that ended (get_result events)."""
+
+    algorithm_of_goal: dict[bytes, str] = dataclasses.field(default_factory=dict)
+    reroutes: dict[bytes, list[str]] = dataclasses.field(default_factory=dict)
+    results: int = 0
+
+    def take(self, topic: str, type_name: str, data: bytes) -> bool:
+        """Fold one recorded message in; True when it was one of the action's."""
+        if topic not in (FEEDBACK_TOPIC, GOAL_EVENT_TOPIC, RESULT_EVENT_TOPIC):
+            return False
+        message = deserialize_message(data, interface_class(type_name))
+        if topic == FEEDBACK_TOPIC:
+            goal = bytes(message.goal_id.uuid)
+            self.reroutes.setdefault(goal, [])
+            if message.feedback.route_revision > 0:
+                self.reroutes[goal].append(track_reason_name(message.feedback.reason))
+        elif topic == GOAL_EVENT_TOPIC:
+            for request in message.request:
+                self.algorithm_of_goal[bytes(request.goal_id.uuid)] = (
+                    request.goal.algorithm or "two_layer"
+                )
+        else:
+            self.results += len(message.response)
+        return True
+
+    def by_algorithm(self) -> dict[str, dict[str, int]]:
+        """Algorithm ("?" without its goal event) -> re-route reason -> re-routes."""
+        table: dict[str, dict[str, int]] = {}
+        for goal, reasons in self.reroutes.items():
+            counts = table.setdefault(self.algorithm_of_goal.get(goal, "?"), {})
+            for reason in reasons:
+                counts[reason] = counts.get(reason, 0) + 1
+        return dict(sorted(table.items()))
+
+
+def format_action_record(record: ActionRecord) -> str:
+    """`ccav eval`'s line on the recorded /ccav/track_route goals and their re-routes."""
+    if not record.reroutes and not record.algorithm_of_goal:
+        return f"{TRACK_ACTION}: no goals or feedback recorded"
+    parts = [
+        f"{name} {sum(counts.values())} ("
+        + (", ".join(f"{n} {reason}" for reason, n in sorted(counts.items())) or "none")
+        + ")"
+        for name, counts in record.by_algorithm().items()
+    ]
+    return (
+        f"{TRACK_ACTION} as recorded: {len(record.algorithm_of_goal)} goals, "
+        f"{len(record.reroutes)} with feedback, {record.results} results; re-routes by "
+        f"algorithm: {'; '.join(parts) or 'none'}"
+    )
+
+
 def _mean_median(values: list[float]) -> tuple[float, float]:
     if not values:
         return math.nan, math.nan
@@ -125,6 +186,7 @@ class Evaluation:
     gamma_mbps: float
     flows: FlowMeasurement | None = None  # Lemma 1 / 2 in traffic (the fleet's AV states)
     tracking: list[TrackingSummary] = dataclasses.field(default_factory=list)
+    actions: ActionRecord = dataclasses.field(default_factory=ActionRecord)
 
 
 def evaluate(
@@ -134,10 +196,11 @@ def evaluate(
     bags = [bag] if isinstance(bag, (str, pathlib.Path)) else list(bag)
     trips, scenario_text, cell_messages = [], None, {}
     traffic = TrafficMessages()
+    actions = ActionRecord()
     for topic, type_name, data, _log, _publish in (
         m for path in bags for m in iter_raw_messages(path)
     ):
-        if traffic.take(topic, type_name, data):
+        if traffic.take(topic, type_name, data) or actions.take(topic, type_name, data):
             continue
         if topic == TRIP_TOPIC:
             trips.append(deserialize_message(data, interface_class(type_name)))
@@ -208,7 +271,9 @@ def evaluate(
         writer = csv.writer(file)
         writer.writerow([f.name for f in dataclasses.fields(AlgorithmSummary)])
         writer.writerows(dataclasses.astuple(s) for s in summaries)
-    return Evaluation(summaries, outcomes, figures, gamma_mbps, flows, tracking_summaries(trips))
+    return Evaluation(
+        summaries, outcomes, figures, gamma_mbps, flows, tracking_summaries(trips), actions
+    )
 
 
 def print_evaluation(evaluation: Evaluation) -> None:
@@ -220,5 +285,6 @@ def print_evaluation(evaluation: Evaluation) -> None:
         print(format_tracking(summary))
     if not any(summary.reroutes for summary in evaluation.tracking):
         print("re-routes: none")
+    print(format_action_record(evaluation.actions))
     for path in evaluation.figures:
         print(f"figure: {path}")

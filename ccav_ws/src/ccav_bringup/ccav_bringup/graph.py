@@ -38,6 +38,7 @@ def ccav_graph(
     security: dict | None = None,
     state_dir: pathlib.Path | str | None = None,
     sim: str = "kinematic",
+    view_port: int | None = None,
 ) -> list[NodeSpec]:
     """Rate map, router, allocator, one controller per BS, (when bag_path) the recorder, and
     (when `fleet` is given: its parameter overrides) the simulated fleet, whose end ends the graph.
@@ -46,7 +47,8 @@ def ccav_graph(
     `security` (`security`, `keys_dir`: ccav_ros.auth) is given to every node but the recorder;
     `state_dir` is where the run keeps the state that survives a node's restart (the rate map's
     estimator checkpoint); `sim` (SIMULATORS) is who drives the fleet's trips: CCAV's kinematic
-    model (ccav_sim) or SUMO (ccav_sumo, the same node with SUMO moving the AVs).
+    model (ccav_sim) or SUMO (ccav_sumo, the same node with SUMO moving the AVs); `view_port`
+    (not None) adds the live web view's node serving on 127.0.0.1:`view_port`.
     """
     if sim not in SIMULATORS:
         raise ValueError(f"sim must be one of {tuple(SIMULATORS)}, not {sim!r}")
@@ -110,6 +112,18 @@ def ccav_graph(
                 files,
                 {**shared, "report_subscribers": 1 + (bag_path is not None), **fleet},
                 ends_graph=True,
+            )
+        )
+    if view_port is not None:
+        specs.append(
+            NodeSpec(
+                "ccav_bringup",
+                "view_node",
+                "ccav_bringup.view_node:ViewNode",
+                "view",
+                NAMESPACE,
+                files,
+                {**({"scenario": scenario} if scenario else {}), "port": view_port},
             )
         )
     if bag_path is not None:

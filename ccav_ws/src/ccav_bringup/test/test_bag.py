@@ -247,3 +247,62 @@ def test_bag_info_shows_the_ros_distro_rosbag2_recorded(tmp_path) -> None:
         and "ROS Distro:        jazzy" in format_bag_info(info).splitlines()
     )
     assert bag_info_document(info)["ros_distro"] == "jazzy"
+
+
+ACTION_TOPICS = {  # topic -> type, as the router's action server and its introspection publish
+    "/ccav/track_route/_action/feedback": "ccav_msgs/action/TrackRoute_FeedbackMessage",
+    "/ccav/track_route/_action/send_goal/_service_event": "ccav_msgs/action/TrackRoute_SendGoal_Event",
+    "/ccav/track_route/_action/get_result/_service_event": "ccav_msgs/action/TrackRoute_GetResult_Event",
+}
+
+
+def test_action_feedback_goals_and_results_have_ros2msg_schemas_that_decode(tmp_path) -> None:
+    """The recorder can record /ccav/track_route (it logged "unsupported interface type"): each
+    part's schema comes from TrackRoute.action, parses in rosbags' ros2msg reader with the
+    fields of the generated class, and the recorded CDR decodes."""
+    from rclpy.serialization import deserialize_message
+
+    from ccav_msgs.action import TrackRoute
+    from ccav_ros.interfaces import interface_class
+
+    feedback = TrackRoute.Impl.FeedbackMessage()
+    feedback.goal_id.uuid = [9] * 16
+    feedback.feedback.route_revision, feedback.feedback.segment_ids = 2, [4, 5]
+    goal = TrackRoute.Impl.SendGoalService.Event()
+    request = TrackRoute.Impl.SendGoalService.Request()
+    request.goal.av_id, request.goal.algorithm = "av_3", "greedy_cc"
+    goal.request = [request]
+    result = TrackRoute.Impl.GetResultService.Event()
+    response = TrackRoute.Impl.GetResultService.Response(status=4)
+    response.result.reroutes = 2
+    result.response = [response]
+    path = tmp_path / "action.mcap"
+    writer = BagWriter(path)
+    for (topic, type_name), message in zip(ACTION_TOPICS.items(), (feedback, goal, result)):
+        writer.add_topic(topic, type_name)
+        writer.write(topic, serialize_message(message), 1, 1)
+    writer.close()
+    definition = message_definition(ACTION_TOPICS["/ccav/track_route/_action/feedback"])
+    assert definition.splitlines()[:2] == [
+        "unique_identifier_msgs/UUID goal_id",
+        "ccav_msgs/TrackRoute_Feedback feedback",
+    ]
+    assert "MSG: ccav_msgs/TrackRoute_Feedback" in definition
+    assert "uint8 REASON_FASTER = 2" in definition
+    with AnyReader([path], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
+        fields = {
+            c.msgtype: [name for name, _ in reader.typestore.fielddefs[c.msgtype][1]]
+            for c in reader.connections
+        }
+        nested = [n for n, _ in reader.typestore.fielddefs["ccav_msgs/msg/TrackRoute_Feedback"][1]]
+    for type_name in ACTION_TOPICS.values():
+        assert fields[type_name] == list(interface_class(type_name).get_fields_and_field_types())
+    assert nested == list(TrackRoute.Feedback.get_fields_and_field_types())
+    decoded = {
+        topic: deserialize_message(data, interface_class(type_name))
+        for topic, type_name, data, _log, _publish in iter_raw_messages(path)
+    }
+    topics = list(ACTION_TOPICS)
+    assert list(decoded[topics[0]].feedback.segment_ids) == [4, 5]
+    assert decoded[topics[1]].request[0].goal.algorithm == "greedy_cc"
+    assert decoded[topics[2]].response[0].result.reroutes == 2

@@ -53,3 +53,42 @@ def test_tracked_trips_reroutes_by_reason_and_trips_saved_or_lost() -> None:
     assert (greedy_cc.tracked_trips, greedy_cc.reroutes, greedy_cc.saved_trips) == (1, 0, 0)
     assert math.isnan(greedy_cc.coverage_saved)
     assert format_tracking(greedy_cc) == "greedy_cc: 1 tracked trips, 0 re-routes (none) in 0 trips"
+
+
+def test_action_record_counts_reroutes_by_algorithm_from_feedback_and_goal_events() -> None:
+    """`ccav eval`'s re-routes from the recorded action: feedback with route_revision > 0,
+    attributed to the algorithm of the goal's send_goal event ("?" without one)."""
+    from rclpy.serialization import serialize_message
+
+    from ccav_bringup.evaluate import (
+        FEEDBACK_TOPIC,
+        GOAL_EVENT_TOPIC,
+        ActionRecord,
+        format_action_record,
+    )
+    from ccav_msgs.action import TrackRoute
+
+    record = ActionRecord()
+    event = TrackRoute.Impl.SendGoalService.Event()
+    request = TrackRoute.Impl.SendGoalService.Request()
+    request.goal_id.uuid = [1] * 16
+    request.goal.algorithm = "greedy_cc"
+    event.request = [request]
+    assert record.take(
+        GOAL_EVENT_TOPIC, "ccav_msgs/action/TrackRoute_SendGoal_Event", serialize_message(event)
+    )
+    for goal, revision, reason in ((1, 0, 0), (1, 1, 1), (1, 2, 2), (2, 0, 0), (2, 1, 1)):
+        feedback = TrackRoute.Impl.FeedbackMessage()
+        feedback.goal_id.uuid = [goal] * 16
+        feedback.feedback.route_revision, feedback.feedback.reason = revision, reason
+        record.take(
+            FEEDBACK_TOPIC,
+            "ccav_msgs/action/TrackRoute_FeedbackMessage",
+            serialize_message(feedback),
+        )
+    assert not record.take("/ccav/av_states", "ccav_msgs/msg/AvState", b"")
+    assert record.by_algorithm() == {
+        "?": {"infeasible": 1},
+        "greedy_cc": {"faster": 1, "infeasible": 1},
+    }
+    assert "greedy_cc 2 (1 faster, 1 infeasible)" in format_action_record(record)

@@ -73,6 +73,7 @@ from ccav_core.trust.validation import InvalidInput, MapBounds, bounded_name
 from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import AvState, EffectiveSpeedMap, GammaCellMap
 from ccav_msgs.srv import GetRoute, GetRoutes
+from ccav_ros.action_introspection import ActionIntrospection
 from ccav_ros.auth import Security, canonical_bytes, stamp_ns
 from ccav_ros.conversions import (
     MAP_FRAME,
@@ -438,6 +439,7 @@ class RouterNode(Node):
             cancel_callback=lambda _goal: CancelResponse.ACCEPT,
             callback_group=ReentrantCallbackGroup(),
         )
+        self._track_events = ActionIntrospection(self, TrackRoute, "track_route")  # recorded
 
     def _on_get_routes(
         self, request: GetRoutes.Request, response: GetRoutes.Response
@@ -545,6 +547,7 @@ class RouterNode(Node):
         only when its track ends (``_finish``: arrival, no continuation, cancel, progress
         timeout; everything in between happens in the update callbacks), so no coroutine waits
         meanwhile: rclpy's executor resumes a waiting execute callback on every spin."""
+        self._track_events.goal_accepted(goal_handle.goal_id, goal_handle.request)
         track, result = self._start_track(goal_handle)
         if track is None:
             self._end(goal_handle, result)
@@ -569,6 +572,7 @@ class RouterNode(Node):
             goal_handle.canceled()
         else:
             goal_handle.abort()
+        self._track_events.result_sent(goal_handle.status, result)
         return result
 
     def _start_track(self, goal_handle) -> tuple[_Track | None, TrackRoute.Result]:

@@ -1,0 +1,117 @@
+"""The live web view's ROS shell: subscribes to what the page draws and serves it (view_server).
+
+Every subscription hands its message to ``view_scene.ViewState`` (the functional core); a timer
+renders the changed layers and hands them to the server's thread, only while a viewer is
+connected (no viewer: no rendering). The streams (AV states, action feedback, /diagnostics)
+are subscribed best effort, so a busy view never holds a publisher back; the maps (cell map,
+cell control, action status) reliable and transient local, so a late start still gets them.
+The server's counters are on /diagnostics (DIAGNOSTIC_KEYS).
+"""
+
+from __future__ import annotations
+
+import sys
+
+from action_msgs.msg import GoalStatusArray
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from ccav_bringup.view_command import LOOPBACK
+from ccav_bringup.view_scene import (
+    AV_STATES_TOPIC,
+    DIAGNOSTICS_TOPIC,
+    FEEDBACK_TOPIC,
+    STATUS_TOPIC,
+    ViewState,
+)
+from ccav_bringup.view_server import ViewServer
+from ccav_msgs.action import TrackRoute
+from ccav_msgs.msg import AvState, CellControl, GammaCellMap
+from ccav_ros.diagnostics import DiagnosticCounters
+from ccav_ros.parameters import declare
+from ccav_ros.qos import MAP_QOS
+from ccav_ros.runtime import run_nodes
+from ccav_ros.scenario_param import declare_gamma, declare_scenario
+
+STREAM_BEST_EFFORT = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=100,
+    reliability=ReliabilityPolicy.BEST_EFFORT,
+    durability=DurabilityPolicy.VOLATILE,
+)
+DIAGNOSTIC_KEYS = {  # /diagnostics key -> the server's counter
+    "viewer_frames_skipped": "dropped_frames",  # a slow viewer's skipped versions (by design)
+    "rejected_viewer_message": "malformed_messages",
+    "refused_viewers": "refused_viewers",
+    "viewer_bytes_sent": "bytes_sent",
+}
+ACTION_STATUS_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=1,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.TRANSIENT_LOCAL,
+)
+
+
+class ViewNode(Node):
+    """Serves the live web view of the graph on loopback (parameters host, port)."""
+
+    def __init__(self, **node_options) -> None:
+        super().__init__("view", **node_options)
+        scenario = declare_scenario(self)
+        gamma_mbps = declare_gamma(self, scenario, "gamma whose cells are drawn")
+        host = declare(self, "host", LOOPBACK, "address served on (loopback only by default)")
+        port = declare(
+            self, "port", 8765, "TCP port of the page (0: any free port)", min=0, max=65535
+        )
+        max_viewers = declare(
+            self, "max_viewers", 128, "viewers beyond this are refused [viewers]", min=1, max=10_000
+        )
+        period_s = declare(
+            self, "publish_period_s", 0.25, "the page is updated this often [s]", min=0.02, max=60.0
+        )
+        self.state = ViewState(scenario, gamma_mbps)
+        self._diagnostics = DiagnosticCounters(self)
+        self.server = ViewServer(host, port, max_viewers, info={"mode": "live"}).start()
+        subscribe = self.create_subscription
+        subscribe(AvState, AV_STATES_TOPIC, self._taker(AV_STATES_TOPIC), STREAM_BEST_EFFORT)
+        subscribe(
+            GammaCellMap, self.state.gamma_topic, self._taker(self.state.gamma_topic), MAP_QOS
+        )
+        for bs_id in range(len(scenario.bs_xy_m)):
+            topic = f"/ccav/bs_{bs_id}/cell_control"
+            subscribe(CellControl, topic, self._taker(topic), MAP_QOS)
+        subscribe(
+            DiagnosticArray, DIAGNOSTICS_TOPIC, self._taker(DIAGNOSTICS_TOPIC), STREAM_BEST_EFFORT
+        )
+        subscribe(
+            TrackRoute.Impl.FeedbackMessage,
+            FEEDBACK_TOPIC,
+            self._taker(FEEDBACK_TOPIC),
+            STREAM_BEST_EFFORT,
+        )
+        subscribe(GoalStatusArray, STATUS_TOPIC, self._taker(STATUS_TOPIC), ACTION_STATUS_QOS)
+        self.create_timer(period_s, self._publish)
+        self.get_logger().info(f"web view on {self.server.url}")
+
+    def _taker(self, topic: str):
+        def take(message) -> None:
+            self.state.apply(topic, message, self.get_clock().now().nanoseconds / 1e9)
+
+        return take
+
+    def _publish(self) -> None:
+        counts = self.server.counts
+        for key, server_key in DIAGNOSTIC_KEYS.items():
+            self._diagnostics.counts[key] = counts[server_key]
+        self._diagnostics.values["viewers"] = str(self.server.viewers)
+        if self.server.viewers:
+            self.server.publish(self.state.layers())
+
+    def close(self) -> None:
+        self.server.stop()
+
+
+def main() -> None:
+    sys.exit(run_nodes([ViewNode]))

@@ -1,0 +1,403 @@
+"""The web view's functional core: scene JSON from CCAV messages (live or from a bag); no rclpy.
+
+The page is drawn from *layers*, each a JSON text with a version that rises when it changes:
+
+- ``scene``: roads (one polyline per road, a segment and its coinciding reverse drawn once),
+  BSs and the map's bounds; sent once;
+- ``cells``: per cell its covered runs (polylines), BS, gamma, covered length;
+- ``routes``: each tracked route (``/ccav/track_route`` feedback) and its re-routes;
+- ``state``: AVs (position, speed, inside a cell or not), per-cell load (CellControl: v*, N,
+  active AVs), the rate map's /diagnostics counters, and what is missing (no scenario, no cells,
+  no AVs...), so the page can say so.
+
+``ViewState.apply(topic, message)`` takes a deserialised message (any object with the ROS
+fields: the core never imports rclpy); ``ViewState.layers()`` renders what changed. A server
+sends each client the newest version of each layer it has not seen, so a slow client skips
+versions (counted as dropped frames) and never holds anything back. ``Timeline`` samples a
+recording into the layers at fixed steps of log time for ``ccav view BAG``'s slider.
+"""
+
+from __future__ import annotations
+
+import bisect
+import json
+import math
+import re
+from collections import OrderedDict
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ccav_core.model.roadnet import RoadNetwork
+from ccav_core.model.scenario import Scenario
+
+LAYERS = ("scene", "cells", "routes", "state")
+SCENARIO_TOPIC = "/ccav/scenario"
+AV_STATES_TOPIC = "/ccav/av_states"
+CELL_MAPS_PREFIX = "/ccav/cell_maps/"
+CELL_CONTROL_RE = re.compile(r"^/ccav/bs_(\d+)/cell_control$")
+FEEDBACK_TOPIC = "/ccav/track_route/_action/feedback"
+STATUS_TOPIC = "/ccav/track_route/_action/status"
+DIAGNOSTICS_TOPIC = "/diagnostics"
+RATEMAP_NODE_SUFFIX = "/ratemap"
+MAX_ROUTES = 64  # tracked goals drawn at most (the newest)
+MAX_REVISIONS_PER_ROUTE = 8  # earlier routes of one goal kept, faint
+GOAL_DONE_STATUSES = frozenset({4, 5, 6})  # action_msgs GoalStatus SUCCEEDED, CANCELED, ABORTED
+DECIMALS = 1  # coordinates are sent in metres to 0.1 m
+SEND_GOAL_EVENT_TOPIC = "/ccav/track_route/_action/send_goal/_service_event"
+_EXACT_TOPICS = frozenset(
+    {
+        SCENARIO_TOPIC,
+        AV_STATES_TOPIC,
+        FEEDBACK_TOPIC,
+        STATUS_TOPIC,
+        DIAGNOSTICS_TOPIC,
+        SEND_GOAL_EVENT_TOPIC,
+    }
+)
+
+
+def is_view_topic(topic: str) -> bool:
+    """Whether the view draws anything from this topic (a bag reader skips the others)."""
+    return (
+        topic in _EXACT_TOPICS
+        or topic.startswith(CELL_MAPS_PREFIX)
+        or CELL_CONTROL_RE.match(topic) is not None
+    )
+
+
+def _flat(points_xy_m: np.ndarray) -> list[float]:
+    """(p, 2) metres -> [x0, y0, x1, y1, ...] rounded for the wire."""
+    return np.round(np.asarray(points_xy_m, dtype=float), DECIMALS).ravel().tolist()
+
+
+def run_polyline(network: RoadNetwork, segment_id: int, start_m: float, end_m: float) -> np.ndarray:
+    """The polyline of [start_m, end_m] along a segment: its two ends and the shape points between."""
+    shape = network.segment_shape(segment_id)
+    steps = np.hypot(*np.diff(shape, axis=0).T)
+    arc = np.concatenate([[0.0], np.cumsum(steps)])
+    scale = network.segment_length_m[segment_id] / arc[-1] if arc[-1] > 0 else 1.0
+    inner = shape[(arc * scale > start_m) & (arc * scale < end_m)]
+    ends = network.point_at(np.full(2, segment_id), np.array([start_m, end_m]))
+    return np.vstack([ends[:1], inner, ends[1:]])
+
+
+def scene_document(scenario: Scenario) -> dict:
+    """The static layer: roads, BSs, bounds (metres, map frame)."""
+    network = scenario.network
+    same = network.coincides_with_reverse
+    drawn = [
+        s for s in range(network.n_segments) if not same[s] or s < int(network.segment_reverse[s])
+    ]
+    x0, y0, x1, y1 = network.bounding_box_m()
+    return {
+        "name": scenario.name,
+        "bounds_m": [x0, y0, x1, y1],
+        "roads": [_flat(network.segment_shape(s)) for s in drawn],
+        "bss": [
+            {"bs_id": i, "x_m": round(float(x), DECIMALS), "y_m": round(float(y), DECIMALS)}
+            for i, (x, y) in enumerate(np.asarray(scenario.bs_xy_m))
+        ],
+        "gamma_mbps": scenario.gamma_mbps,
+    }
+
+
+@dataclass
+class _Route:
+    av_id: str
+    trip_id: int
+    revisions: list[dict] = field(default_factory=list)  # oldest first
+
+
+class ViewState:
+    """What the page shows, folded from messages; layers() renders the changed layers."""
+
+    def __init__(self, scenario: Scenario | None = None, gamma_mbps: float | None = None) -> None:
+        self.scenario: Scenario | None = None
+        self._gamma_mbps = gamma_mbps
+        self._cell_map = None  # the GammaCellMap message of the viewed gamma
+        self._covered: dict[int, list[tuple[float, float]]] = {}  # segment -> covered runs
+        self._avs: dict[str, object] = {}  # av_id -> its last AvState
+        self._controls: dict[int, object] = {}  # bs_id -> its last CellControl
+        self._diagnostics: dict[str, str] = {}
+        self._routes: OrderedDict[bytes, _Route] = OrderedDict()  # goal id -> route
+        self._goal_owner: dict[bytes, tuple[str, int]] = {}  # from send_goal events
+        self.ignored = 0  # messages of a known topic that could not be used (counted, not fatal)
+        self.time_s = 0.0
+        self._versions = dict.fromkeys(LAYERS, 0)
+        self._rendered: dict[str, tuple[int, str]] = {}
+        if scenario is not None:
+            self.set_scenario(scenario)
+
+    # ---------------------------------------------------------------- folding messages
+    def set_scenario(self, scenario: Scenario) -> None:
+        self.scenario = scenario
+        if self._gamma_mbps is None:
+            self._gamma_mbps = scenario.gamma_mbps
+        self._touch("scene", "cells", "state")
+
+    def _touch(self, *layers: str) -> None:
+        for layer in layers:
+            self._versions[layer] += 1
+
+    @property
+    def gamma_topic(self) -> str | None:
+        if self._gamma_mbps is None:
+            return None
+        return (
+            CELL_MAPS_PREFIX
+            + "gamma_"
+            + f"{self._gamma_mbps:g}".replace(".", "_").replace("-", "m")
+        )
+
+    def apply(self, topic: str, message: object, time_s: float | None = None) -> bool:
+        """Fold one message in; True when the topic is one the view draws."""
+        if time_s is not None:
+            self.time_s = time_s
+        if topic == AV_STATES_TOPIC:
+            self._avs[message.av_id] = message
+            self._touch("state")
+        elif topic == self.gamma_topic:
+            self._set_cell_map(message)
+        elif (match := CELL_CONTROL_RE.match(topic)) is not None:
+            self._controls[int(match.group(1))] = message
+            self._touch("state")
+        elif topic == DIAGNOSTICS_TOPIC:
+            for status in message.status:
+                if status.name.endswith(RATEMAP_NODE_SUFFIX):
+                    self._diagnostics = {kv.key: kv.value for kv in status.values}
+                    self._touch("state")
+        elif topic == FEEDBACK_TOPIC:
+            self._add_feedback(bytes(message.goal_id.uuid), message.feedback)
+        elif topic == STATUS_TOPIC:
+            done = {bytes(s.goal_info.goal_id.uuid) for s in message.status_list} & {
+                bytes(s.goal_info.goal_id.uuid)
+                for s in message.status_list
+                if s.status in GOAL_DONE_STATUSES
+            }
+            if done & set(self._routes):
+                for goal in done:
+                    self._routes.pop(goal, None)
+                self._touch("routes")
+        elif topic == SEND_GOAL_EVENT_TOPIC:
+            for request in message.request:
+                self._goal_owner[bytes(request.goal_id.uuid)] = (
+                    request.goal.av_id,
+                    int(request.goal.trip_id),
+                )
+        else:
+            return False
+        return True
+
+    def _set_cell_map(self, message: object) -> None:
+        covered: dict[int, list[tuple[float, float]]] = {}
+        for cell in message.cells:
+            for run in cell.segments:
+                covered.setdefault(int(run.segment_id), []).append(
+                    (float(run.start_m), float(run.end_m))
+                )
+        self._cell_map, self._covered = message, covered
+        self._touch("cells", "state")
+
+    def _add_feedback(self, goal: bytes, feedback: object) -> None:
+        owner = self._goal_owner.get(goal, ("", 0))
+        route = self._routes.pop(goal, None) or _Route(*owner)
+        self._routes[goal] = route  # newest last
+        route.revisions.append(
+            {
+                "revision": int(feedback.route_revision),
+                "reason": int(feedback.reason),
+                "segment_ids": [int(s) for s in feedback.segment_ids],
+            }
+        )
+        del route.revisions[:-MAX_REVISIONS_PER_ROUTE]
+        while len(self._routes) > MAX_ROUTES:
+            self._routes.popitem(last=False)
+        self._touch("routes")
+
+    def in_cell(self, segment_id: int, offset_m: float) -> bool:
+        """Whether a road position lies in a covered run of any cell."""
+        return any(a <= offset_m <= b for a, b in self._covered.get(segment_id, ()))
+
+    # ---------------------------------------------------------------- rendering
+    def missing(self) -> list[str]:
+        """What the page cannot show, in words (empty when everything arrived)."""
+        notes = []
+        if self.scenario is None:
+            notes.append(f"no scenario ({SCENARIO_TOPIC}): no roads or BSs")
+        if self._cell_map is None:
+            notes.append(f"no cell map ({self.gamma_topic or CELL_MAPS_PREFIX + '...'})")
+        elif not any(len(c.segments) for c in self._cell_map.cells):
+            notes.append("the cell map has no covered road yet")
+        if not self._avs:
+            notes.append(f"no AVs ({AV_STATES_TOPIC})")
+        if not self._controls:
+            notes.append("no cell control (/ccav/bs_<id>/cell_control): no load against N")
+        if not self._diagnostics:
+            notes.append("no rate-map diagnostics (/diagnostics)")
+        return notes
+
+    def _scene(self) -> dict:
+        return {} if self.scenario is None else scene_document(self.scenario)
+
+    def _cells(self) -> dict:
+        if self._cell_map is None or self.scenario is None:
+            return {"cells": [], "revision": None}
+        network = self.scenario.network
+        cells = []
+        for cell in self._cell_map.cells:
+            runs = [
+                _flat(run_polyline(network, int(r.segment_id), float(r.start_m), float(r.end_m)))
+                for r in cell.segments
+                if 0 <= r.segment_id < network.n_segments
+            ]
+            cells.append(
+                {
+                    "cell_id": int(cell.cell_id),
+                    "bs_id": int(cell.bs_id),
+                    "gamma_mbps": float(cell.gamma_mbps),
+                    "covered_length_m": round(float(cell.covered_length_m), 1),
+                    "runs": runs,
+                }
+            )
+        return {
+            "cells": cells,
+            "revision": int(self._cell_map.revision),
+            "reports_used": int(self._cell_map.reports_used),
+        }
+
+    def _routes_doc(self) -> dict:
+        if self.scenario is None:
+            return {"routes": []}
+        network = self.scenario.network
+
+        def line(segment_ids: Iterable[int]) -> list[float]:
+            valid = [s for s in segment_ids if 0 <= s < network.n_segments]
+            if not valid:
+                return []
+            return _flat(np.vstack([network.segment_shape(s) for s in valid]))
+
+        routes = []
+        for route in self._routes.values():
+            routes.append(
+                {
+                    "av_id": route.av_id,
+                    "trip_id": route.trip_id,
+                    "reroutes": route.revisions[-1]["revision"],
+                    "revisions": [
+                        {
+                            "revision": r["revision"],
+                            "reason": r["reason"],
+                            "xy_m": line(r["segment_ids"]),
+                        }
+                        for r in route.revisions
+                    ],
+                }
+            )
+        return {"routes": routes}
+
+    def _state(self) -> dict:
+        avs = []
+        for av_id, state in sorted(self._avs.items()):
+            p = state.pose.position
+            if not (math.isfinite(p.x) and math.isfinite(p.y)):
+                continue
+            avs.append(
+                {
+                    "av_id": av_id,
+                    "x_m": round(p.x, DECIMALS),
+                    "y_m": round(p.y, DECIMALS),
+                    "speed_mps": round(float(state.speed_mps), 2),
+                    "in_cell": self.in_cell(int(state.segment_id), float(state.offset_m)),
+                }
+            )
+        load = [
+            {
+                "bs_id": bs_id,
+                "v_star_mps": round(float(c.optimal_speed_mps), 3),
+                "n_max": int(c.max_controllable_avs),
+                "active_avs": int(c.active_avs),
+                "channels": round(float(c.allocated_channels), 3),
+            }
+            for bs_id, c in sorted(self._controls.items())
+        ]
+        return {
+            "time_s": round(self.time_s, 3),
+            "avs": avs,
+            "load": load,
+            "diagnostics": self._diagnostics,
+            "missing": self.missing(),
+        }
+
+    def layers(self) -> dict[str, tuple[int, str]]:
+        """Every layer as (version, JSON text), re-rendered only when its version rose."""
+        render = {
+            "scene": self._scene,
+            "cells": self._cells,
+            "routes": self._routes_doc,
+            "state": self._state,
+        }
+        for layer in LAYERS:
+            version = self._versions[layer]
+            if self._rendered.get(layer, (-1, ""))[0] != version:
+                document = {"layer": layer, "version": version, **render[layer]()}
+                self._rendered[layer] = (version, json.dumps(document, separators=(",", ":")))
+        return dict(self._rendered)
+
+
+class Timeline:
+    """A recording sampled into layers every ``step_s`` of log time, for the slider."""
+
+    def __init__(
+        self,
+        records: Iterable[tuple[str, object, int]],
+        scenario: Scenario | None = None,
+        step_s: float = 0.5,
+    ) -> None:
+        """``records``: (topic, message, log_time_ns) in file order; a /ccav/scenario message
+        (its ``data``: the YAML) loads the scenario unless one is given."""
+        from ccav_core.model.scenario import load_scenario_text
+
+        self.state = ViewState(scenario)
+        self.times_s: list[float] = []
+        self.frames: list[dict[str, tuple[int, str]]] = []
+        start_ns = None
+        for topic, message, log_ns in records:
+            start_ns = log_ns if start_ns is None else start_ns
+            t_s = (log_ns - start_ns) / 1e9
+            while self.times_s and t_s > self.times_s[-1] + step_s:  # frame T: all up to T
+                self._sample(self.times_s[-1] + step_s)
+            if not self.times_s:
+                self._sample(0.0)
+            if topic == SCENARIO_TOPIC and self.state.scenario is None:
+                self.state.set_scenario(load_scenario_text(message.data, SCENARIO_TOPIC))
+            else:
+                self.state.apply(topic, message)
+        self.state.time_s = self.times_s[-1] if self.times_s else 0.0
+        if self.times_s:
+            self.frames[-1] = self.state.layers()
+        else:
+            self._sample(0.0)
+
+    def _sample(self, t_s: float) -> None:
+        self.state.time_s = t_s
+        self.times_s.append(t_s)
+        self.frames.append(self.state.layers())
+
+    @property
+    def duration_s(self) -> float:
+        return self.times_s[-1]
+
+    def at(self, t_s: float) -> dict[str, tuple[int, str]]:
+        """The layers as they were at ``t_s`` seconds after the recording's first message."""
+        return self.frames[max(0, bisect.bisect_right(self.times_s, t_s) - 1)]
+
+
+def changed_layers(
+    layers: dict[str, tuple[int, str]], sent: dict[str, int]
+) -> Iterator[tuple[str, int, str]]:
+    """(layer, version, text) of the layers newer than what a client was sent, in LAYERS order."""
+    for layer in LAYERS:
+        if layer in layers and layers[layer][0] != sent.get(layer):
+            yield layer, *layers[layer]

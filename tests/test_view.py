@@ -1,0 +1,243 @@
+"""The web view's core (scene layers from a recording) and server (bounded, read-only WebSocket)."""
+
+from __future__ import annotations
+
+import asyncio
+import base64
+import json
+import os
+import socket
+
+import pytest
+from view_bag import AV_COUNT, CELL_SEGMENTS, MOVED_S, START_S, write_view_bag
+
+from ccav_bringup.view_command import bag_records
+from ccav_bringup.view_scene import LAYERS, Timeline, changed_layers
+from ccav_bringup.view_server import ViewServer
+
+
+@pytest.fixture(scope="module")
+def timeline(tmp_path_factory) -> Timeline:
+    bag = write_view_bag(tmp_path_factory.mktemp("view") / "view.mcap")
+    return Timeline(bag_records(bag), step_s=0.5)
+
+
+def document(layers, layer: str) -> dict:
+    return json.loads(layers[layer][1])
+
+
+def test_timeline_holds_roads_cells_bss_avs_routes_at_each_time(timeline) -> None:
+    end = timeline.at(timeline.duration_s)
+    scene, cells, routes, state = (document(end, layer) for layer in LAYERS)
+    network = timeline.state.scenario.network
+    # a two-way grid: each road's two segments coincide and are drawn once
+    assert len(scene["roads"]) == network.n_segments // 2
+    assert len(scene["bss"]) == len(timeline.state.scenario.bs_xy_m) == 2
+    assert [len(c["runs"]) for c in cells["cells"]] == [len(s) for s in CELL_SEGMENTS]
+    assert len(state["avs"]) == AV_COUNT
+    assert [av["in_cell"] for av in state["avs"]] == [True, True, False]
+    assert [load["active_avs"] for load in state["load"]] == [1, 2]
+    assert state["diagnostics"]["reports_received"] == "1000"
+    (route,) = routes["routes"]
+    assert route["reroutes"] == 1 and [r["revision"] for r in route["revisions"]] == [0, 1]
+    assert state["missing"] == []
+    before = document(timeline.at(START_S), "state")["avs"]
+    after = document(timeline.at(MOVED_S), "state")["avs"]
+    assert len(before) == len(after) == AV_COUNT
+    assert all((a["x_m"], a["y_m"]) != (b["x_m"], b["y_m"]) for a, b in zip(before, after))
+    assert document(timeline.at(0.0), "state")["avs"] == []  # before the first AV state
+
+
+def test_a_recording_without_cells_or_avs_says_what_is_missing(tmp_path) -> None:
+    bag = write_view_bag(tmp_path / "bare.mcap", with_cells=False, with_avs=False)
+    state = document(Timeline(bag_records(bag)).at(1e9), "state")
+    assert any(note.startswith("no cell map") for note in state["missing"])
+    assert any(note.startswith("no AVs") for note in state["missing"])
+
+
+def test_a_recording_without_any_view_topic_still_serves_a_page_that_says_so(tmp_path) -> None:
+    from ccav_bringup.bag import BagWriter
+
+    writer = BagWriter(tmp_path / "empty.mcap")
+    writer.close()
+    timeline = Timeline(bag_records(tmp_path / "empty.mcap"))
+    state = document(timeline.at(0.0), "state")
+    assert state["missing"][0].startswith("no scenario")
+    assert document(timeline.at(0.0), "scene") == {"layer": "scene", "version": 0}
+
+
+def test_changed_layers_sends_only_what_a_client_has_not_seen(timeline) -> None:
+    early, late = timeline.at(START_S), timeline.at(MOVED_S)
+    sent = {layer: version for layer, version, _ in changed_layers(early, {})}
+    assert set(sent) == set(LAYERS)
+    again = [layer for layer, _, _ in changed_layers(late, sent)]
+    assert "state" in again and "scene" not in again
+
+
+# ------------------------------------------------------------------------------ the server
+async def _receive_until(socket_, predicate, limit: int = 1000) -> list[dict]:
+    received = []
+    for _ in range(limit):
+        message = await socket_.read_message()
+        assert message is not None, "the server closed the connection"
+        received.append(json.loads(message))
+        if predicate(received[-1]):
+            return received
+    raise AssertionError(f"no awaited message among {limit}")
+
+
+def _connect(server: ViewServer):
+    from tornado.websocket import websocket_connect
+
+    return websocket_connect(f"ws://127.0.0.1:{server.port}/ws")
+
+
+def _layers(version: int) -> dict:
+    return {
+        layer: (
+            version if layer == "state" else 1,
+            json.dumps({"layer": layer, "version": version}),
+        )
+        for layer in LAYERS
+    }
+
+
+def test_a_recording_server_answers_a_seek_and_counts_a_malformed_message(timeline) -> None:
+    server = ViewServer(port=0, seek=timeline.at, info={"mode": "recording"}).start()
+
+    async def scenario() -> None:
+        client = await _connect(server)
+        first = await _receive_until(client, lambda m: m["layer"] == "stats")
+        assert {m["layer"] for m in first} >= set(LAYERS)
+        for garbage in (
+            "not json",
+            json.dumps({"at_s": "soon"}),
+            json.dumps({"at_s": float("nan")}),
+        ):
+            await client.write_message(garbage)
+            (error,) = await _receive_until(client, lambda m: True, limit=1)
+            assert error["layer"] == "error"
+        await client.write_message(json.dumps({"at_s": MOVED_S}))
+        answer = await _receive_until(client, lambda m: m["layer"] == "seeked")
+        (state,) = [m for m in answer if m["layer"] == "state"]
+        assert len(state["avs"]) == AV_COUNT
+        client.close()
+
+    try:
+        asyncio.run(scenario())
+        assert server.counts["malformed_messages"] == 3
+    finally:
+        server.stop()
+
+
+def _raw_viewer(port: int) -> socket.socket:
+    """A WebSocket client that completes the handshake and then never reads."""
+    raw = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    raw.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)  # before connect: a small window
+    raw.connect(("127.0.0.1", port))
+    key = base64.b64encode(os.urandom(16)).decode()
+    raw.sendall(
+        (
+            f"GET /ws HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nUpgrade: websocket\r\n"
+            f"Connection: Upgrade\r\nSec-WebSocket-Key: {key}\r\nSec-WebSocket-Version: 13\r\n\r\n"
+        ).encode()
+    )
+    return raw
+
+
+async def _until_viewers(server: ViewServer, count: int) -> None:
+    """Until the server's loop registered `count` viewers (each step yields to it)."""
+    while server.viewers < count:
+        await asyncio.sleep(0.01)
+
+
+async def _close(viewer) -> None:
+    viewer.close()
+    while await viewer.read_message() is not None:  # until the server saw the close
+        pass
+
+
+def test_a_viewer_that_never_reads_skips_versions_and_holds_one_message() -> None:
+    server = ViewServer(port=0, info={"mode": "live"}).start()
+    big = "x" * 1_000_000  # far more than loopback's socket buffers hold after a few versions
+    stuck = _raw_viewer(server.port)
+
+    async def scenario() -> None:
+        reader = await _connect(server)
+        await _until_viewers(server, 2)
+        for version in range(1, 51):
+            layers = _layers(version)
+            layers["state"] = (
+                version,
+                json.dumps({"layer": "state", "version": version, "pad": big}),
+            )
+            server.publish(layers)
+            await asyncio.sleep(0)
+        await _receive_until(reader, lambda m: m.get("layer") == "state" and m["version"] == 50)
+        await _close(reader)
+
+    try:
+        asyncio.run(scenario())
+        (stuck_client,) = server.clients
+        stream = stuck_client.ws_connection.stream
+        pending_bytes = stream._total_write_index - stream._total_write_done_index
+        assert stuck_client.sent["state"] < 50  # it skipped versions...
+        assert stuck_client.dropped_frames > 0 and server.counts["dropped_frames"] > 0
+        assert pending_bytes <= len(big) + 1024  # ...and holds at most one message
+    finally:
+        stuck.close()
+        server.stop()
+
+
+def test_100_viewers_and_a_malformed_frame_all_served() -> None:
+    """100 viewers each get the newest version; a raw garbage frame (reserved opcode, unmasked)
+    closes that one connection only."""
+    server = ViewServer(port=0, max_viewers=128, info={"mode": "live"}).start()
+    garbage = _raw_viewer(server.port)
+
+    async def scenario() -> None:
+        viewers = [await _connect(server) for _ in range(100)]
+        await _until_viewers(server, 101)
+        garbage.recv(4096)  # the handshake's answer
+        garbage.sendall(b"\x8f\x05hello")
+        for version in range(1, 21):
+            server.publish(_layers(version))
+            await asyncio.sleep(0)
+        for viewer in viewers:
+            await _receive_until(viewer, lambda m: m.get("layer") == "state" and m["version"] == 20)
+        for viewer in viewers:
+            await _close(viewer)
+
+    try:
+        asyncio.run(scenario())
+        assert server.viewers == 0  # the garbage frame's connection was closed too
+    finally:
+        garbage.close()
+        server.stop()
+
+
+def test_viewers_beyond_max_viewers_are_refused_and_counted() -> None:
+    server = ViewServer(port=0, max_viewers=2, info={"mode": "live"}).start()
+    server.publish(_layers(1))
+
+    async def scenario() -> None:
+        kept = [await _connect(server) for _ in range(2)]
+        refused = await _connect(server)
+        assert await refused.read_message() is None
+        assert refused.close_code == 1013
+        for viewer in kept:
+            assert (await viewer.read_message()) is not None
+
+    try:
+        asyncio.run(scenario())
+        assert server.counts["refused_viewers"] == 1
+    finally:
+        server.stop()
+
+
+def test_the_server_binds_loopback_by_default() -> None:
+    server = ViewServer(port=0).start()
+    try:
+        assert server.host == "127.0.0.1" and server.url.startswith("http://127.0.0.1:")
+    finally:
+        server.stop()
