@@ -36,7 +36,8 @@ def test_timeline_holds_roads_cells_bss_avs_routes_at_each_time(timeline) -> Non
     assert [len(c["runs"]) for c in cells["cells"]] == [len(s) for s in CELL_SEGMENTS]
     assert len(state["avs"]) == AV_COUNT
     assert [av["in_cell"] for av in state["avs"]] == [True, True, False]
-    assert [load["active_avs"] for load in state["load"]] == [1, 2]
+    assert [load["active_avs"] for load in state["load"]] == [1, 2]  # as CellControl says
+    assert [load["served_avs"] for load in state["load"]] == [2, 0]  # from the AV states
     assert state["diagnostics"]["reports_received"] == "1000"
     (route,) = routes["routes"]
     assert route["reroutes"] == 1 and [r["revision"] for r in route["revisions"]] == [0, 1]

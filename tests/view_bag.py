@@ -91,7 +91,11 @@ def _messages(with_cells: bool, with_avs: bool):
                 segment = CELL_SEGMENTS[0][i] if i < 2 else 20  # the third AV outside the cells
                 x, y = network.point_at(segment, offset_m)
                 state = AvState(
-                    av_id=f"av_{i}", segment_id=segment, offset_m=offset_m, speed_mps=10.0
+                    av_id=f"av_{i}",
+                    segment_id=segment,
+                    offset_m=offset_m,
+                    speed_mps=10.0,
+                    serving_bs_id=0 if i < 2 else -1,
                 )
                 state.pose.position.x, state.pose.position.y = float(x), float(y)
                 yield "/ccav/av_states", "ccav_msgs/msg/AvState", state, time_s

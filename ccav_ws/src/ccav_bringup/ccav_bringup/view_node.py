@@ -72,6 +72,7 @@ class ViewNode(Node):
             self, "publish_period_s", 0.25, "the page is updated this often [s]", min=0.02, max=60.0
         )
         self.state = ViewState(scenario, gamma_mbps)
+        self._started_ns = self.get_clock().now().nanoseconds  # the page's t = 0
         self._diagnostics = DiagnosticCounters(self)
         self.server = ViewServer(host, port, max_viewers, info={"mode": "live"}).start()
         subscribe = self.create_subscription
@@ -97,7 +98,8 @@ class ViewNode(Node):
 
     def _taker(self, topic: str):
         def take(message) -> None:
-            self.state.apply(topic, message, self.get_clock().now().nanoseconds / 1e9)
+            now_ns = self.get_clock().now().nanoseconds
+            self.state.apply(topic, message, (now_ns - self._started_ns) / 1e9)
 
         return take
 

@@ -23,7 +23,7 @@ import bisect
 import json
 import math
 import re
-from collections import OrderedDict
+from collections import Counter, OrderedDict
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 
@@ -42,6 +42,7 @@ STATUS_TOPIC = "/ccav/track_route/_action/status"
 DIAGNOSTICS_TOPIC = "/diagnostics"
 RATEMAP_NODE_SUFFIX = "/ratemap"
 MAX_ROUTES = 64  # tracked goals drawn at most (the newest)
+STALE_AV_S = 5.0  # an AV with no state for this long (its trip ended) is no longer drawn
 MAX_REVISIONS_PER_ROUTE = 8  # earlier routes of one goal kept, faint
 GOAL_DONE_STATUSES = frozenset({4, 5, 6})  # action_msgs GoalStatus SUCCEEDED, CANCELED, ABORTED
 DECIMALS = 1  # coordinates are sent in metres to 0.1 m
@@ -72,15 +73,23 @@ def _flat(points_xy_m: np.ndarray) -> list[float]:
     return np.round(np.asarray(points_xy_m, dtype=float), DECIMALS).ravel().tolist()
 
 
-def run_polyline(network: RoadNetwork, segment_id: int, start_m: float, end_m: float) -> np.ndarray:
-    """The polyline of [start_m, end_m] along a segment: its two ends and the shape points between."""
-    shape = network.segment_shape(segment_id)
-    steps = np.hypot(*np.diff(shape, axis=0).T)
-    arc = np.concatenate([[0.0], np.cumsum(steps)])
-    scale = network.segment_length_m[segment_id] / arc[-1] if arc[-1] > 0 else 1.0
-    inner = shape[(arc * scale > start_m) & (arc * scale < end_m)]
-    ends = network.point_at(np.full(2, segment_id), np.array([start_m, end_m]))
-    return np.vstack([ends[:1], inner, ends[1:]])
+def runs_polylines(
+    network: RoadNetwork, segment_ids: np.ndarray, start_m: np.ndarray, end_m: np.ndarray
+) -> list[np.ndarray]:
+    """The polyline of each covered run [start_m, end_m] of a segment: its two ends (vectorised)
+    and, on a curved segment, the shape points between them."""
+    ends = network.point_at(segment_ids[:, None], np.stack([start_m, end_m], axis=1))
+    lines = []
+    for i, segment in enumerate(segment_ids.tolist()):
+        shape = network.segment_shape(segment)
+        if len(shape) > 2:
+            arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(shape, axis=0).T))])
+            arc *= network.segment_length_m[segment] / arc[-1] if arc[-1] > 0 else 1.0
+            inner = shape[(arc > start_m[i]) & (arc < end_m[i])]
+            lines.append(np.vstack([ends[i, :1], inner, ends[i, 1:]]))
+        else:
+            lines.append(ends[i])
+    return lines
 
 
 def scene_document(scenario: Scenario) -> dict:
@@ -118,7 +127,8 @@ class ViewState:
         self._gamma_mbps = gamma_mbps
         self._cell_map = None  # the GammaCellMap message of the viewed gamma
         self._covered: dict[int, list[tuple[float, float]]] = {}  # segment -> covered runs
-        self._avs: dict[str, object] = {}  # av_id -> its last AvState
+        self._cell_documents: dict[tuple[int, int, int], dict] = {}  # (cell, BS, revision) -> JSON
+        self._avs: dict[str, tuple[float, object]] = {}  # av_id -> (time_s, its last AvState)
         self._controls: dict[int, object] = {}  # bs_id -> its last CellControl
         self._diagnostics: dict[str, str] = {}
         self._routes: OrderedDict[bytes, _Route] = OrderedDict()  # goal id -> route
@@ -156,7 +166,7 @@ class ViewState:
         if time_s is not None:
             self.time_s = time_s
         if topic == AV_STATES_TOPIC:
-            self._avs[message.av_id] = message
+            self._avs[message.av_id] = (self.time_s, message)
             self._touch("state")
         elif topic == self.gamma_topic:
             self._set_cell_map(message)
@@ -244,27 +254,33 @@ class ViewState:
     def _cells(self) -> dict:
         if self._cell_map is None or self.scenario is None:
             return {"cells": [], "revision": None}
-        network = self.scenario.network
         cells = []
+        rendered: dict[tuple[int, int, int], dict] = {}
         for cell in self._cell_map.cells:
-            runs = [
-                _flat(run_polyline(network, int(r.segment_id), float(r.start_m), float(r.end_m)))
-                for r in cell.segments
-                if 0 <= r.segment_id < network.n_segments
-            ]
-            cells.append(
-                {
-                    "cell_id": int(cell.cell_id),
-                    "bs_id": int(cell.bs_id),
-                    "gamma_mbps": float(cell.gamma_mbps),
-                    "covered_length_m": round(float(cell.covered_length_m), 1),
-                    "runs": runs,
-                }
-            )
+            key = (int(cell.cell_id), int(cell.bs_id), int(cell.revision))
+            document = self._cell_documents.get(key) if cell.revision > 0 else None
+            rendered[key] = document or self._cell_document(cell)
+            cells.append(rendered[key])
+        self._cell_documents = rendered  # a cell whose revision repeats is not drawn again
         return {
             "cells": cells,
             "revision": int(self._cell_map.revision),
             "reports_used": int(self._cell_map.reports_used),
+        }
+
+    def _cell_document(self, cell: object) -> dict:
+        network = self.scenario.network
+        runs = [r for r in cell.segments if 0 <= r.segment_id < network.n_segments]
+        segment_ids = np.fromiter((r.segment_id for r in runs), np.int64, len(runs))
+        start_m = np.fromiter((r.start_m for r in runs), float, len(runs))
+        end_m = np.fromiter((r.end_m for r in runs), float, len(runs))
+        lines = runs_polylines(network, segment_ids, start_m, end_m) if runs else []
+        return {
+            "cell_id": int(cell.cell_id),
+            "bs_id": int(cell.bs_id),
+            "gamma_mbps": float(cell.gamma_mbps),
+            "covered_length_m": round(float(cell.covered_length_m), 1),
+            "runs": [_flat(line) for line in lines],
         }
 
     def _routes_doc(self) -> dict:
@@ -297,9 +313,19 @@ class ViewState:
             )
         return {"routes": routes}
 
+    def _expire_avs(self) -> None:
+        """Forget the AVs without a state for STALE_AV_S (a finished trip's AV stops sending)."""
+        stale = [a for a, (t_s, _) in self._avs.items() if self.time_s - t_s > STALE_AV_S]
+        for av_id in stale:
+            del self._avs[av_id]
+        if stale:
+            self._touch("state")
+
     def _state(self) -> dict:
         avs = []
-        for av_id, state in sorted(self._avs.items()):
+        served: Counter[int] = Counter()
+        for av_id, (_t_s, state) in sorted(self._avs.items()):
+            served[int(state.serving_bs_id)] += 1
             p = state.pose.position
             if not (math.isfinite(p.x) and math.isfinite(p.y)):
                 continue
@@ -318,6 +344,7 @@ class ViewState:
                 "v_star_mps": round(float(c.optimal_speed_mps), 3),
                 "n_max": int(c.max_controllable_avs),
                 "active_avs": int(c.active_avs),
+                "served_avs": served[bs_id],  # AVs whose AvState names this BS as serving
                 "channels": round(float(c.allocated_channels), 3),
             }
             for bs_id, c in sorted(self._controls.items())
@@ -338,6 +365,7 @@ class ViewState:
             "routes": self._routes_doc,
             "state": self._state,
         }
+        self._expire_avs()
         for layer in LAYERS:
             version = self._versions[layer]
             if self._rendered.get(layer, (-1, ""))[0] != version:
@@ -373,7 +401,7 @@ class Timeline:
             if topic == SCENARIO_TOPIC and self.state.scenario is None:
                 self.state.set_scenario(load_scenario_text(message.data, SCENARIO_TOPIC))
             else:
-                self.state.apply(topic, message)
+                self.state.apply(topic, message, t_s)
         self.state.time_s = self.times_s[-1] if self.times_s else 0.0
         if self.times_s:
             self.frames[-1] = self.state.layers()

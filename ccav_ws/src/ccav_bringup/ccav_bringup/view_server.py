@@ -3,11 +3,12 @@
 Runs its own asyncio loop on a thread, so whoever produces the layers (the view node's ROS
 thread, or a recording's Timeline) never waits for a viewer. Each client has one sender task
 that writes, one message at a time, the newest version of every layer it has not been sent
-(``view_scene.changed_layers``): a client that reads slowly skips versions (``dropped_frames``)
-and holds at most one message in its socket; one that never reads is closed by the ping
-timeout. Beyond ``max_viewers`` a client is refused (close code 1013). The only message a page
-sends is ``{"at_s": seconds}`` (a recording's slider); anything else is counted as
-``malformed_messages``, logged, and answered with an ``error`` layer; the connection stays.
+(``view_scene.changed_layers``): a client that reads slowly skips versions (a state replaced
+before it was sent counts as a dropped frame) and holds at most one message in its socket; one
+that never reads is closed by the ping timeout. Beyond ``max_viewers`` a client is refused
+(close code 1013). The only message a page sends is ``{"at_s": seconds}`` (a recording's
+slider); anything else is counted as ``malformed_messages``, logged, and answered with an
+``error`` layer; the connection stays.
 """
 
 from __future__ import annotations
@@ -94,10 +95,6 @@ class _Client(tornado.websocket.WebSocketHandler):
                 self.changed.clear()
                 layers, seeked_at, self.seeked_at = self.layers, self.seeked_at, None
                 for layer, version, text in list(changed_layers(layers, self.sent)):
-                    previous = self.sent.get(layer)
-                    if server.seek is None and previous is not None and version > previous + 1:
-                        self.dropped_frames += version - previous - 1
-                        server.counts["dropped_frames"] += version - previous - 1
                     self.sent[layer] = version
                     await self.write_message(text)
                     server.counts["messages_sent"] += 1
@@ -193,6 +190,10 @@ class ViewServer:
     def _set_layers(self, layers: Layers) -> None:
         self.layers = layers
         for client in self.clients:
+            pending = client.layers.get("state", (None, ""))[0]
+            if pending is not None and client.sent.get("state") != pending:
+                client.dropped_frames += 1  # replaced before this client was sent it
+                self.counts["dropped_frames"] += 1
             client.layers = layers
             client.changed.set()
 

@@ -53,7 +53,8 @@ function bsText(bsId) {
   const lines = [`BS ${bsId}`, `cells: ${cells.map((c) => c.cell_id).join(", ") || "none"}`];
   if (cells.length) lines.push(`γ = ${cells[0].gamma_mbps} Mbit/s`);
   if (l) {
-    lines.push(`v* = ${fmt(l.v_star_mps, 2)} m/s`, `N = ${l.n_max}`, `load = ${l.active_avs} AVs`,
+    lines.push(`v* = ${fmt(l.v_star_mps, 2)} m/s`, `N = ${l.n_max}`,
+      `load = ${l.served_avs} AVs served now (${l.active_avs} under its control)`,
       `channels B = ${fmt(l.channels, 2)}`);
   } else lines.push("no cell control yet");
   return lines.join("\n");
@@ -130,15 +131,25 @@ function drawState(doc) {
   $("counts").textContent = `${doc.avs.length} AVs (${inside} inside a cell), ` +
     `${(view.cells && view.cells.cells.length) || 0} cells, ` +
     `${(view.scene && view.scene.bss && view.scene.bss.length) || 0} BSs`;
-  if (view.info.mode === "live") $("clock").textContent = `t = ${fmt(doc.time_s, 1)} s`;
+  if (view.info.mode === "live") $("clock").textContent = `t = ${fmt(doc.time_s, 1)} s since the view started`;
   const table = $("diagnostics");
   table.replaceChildren();
+  // the report counters first, then every other non-zero one; zeros are only counted
   const entries = Object.entries(doc.diagnostics);
+  const main = entries.filter(([k]) => k.startsWith("reports_"));
+  const rest = entries.filter(([k, v]) => !k.startsWith("reports_") && v !== "0");
   if (!entries.length) table.innerHTML = "<tr><td>none received</td></tr>";
-  for (const [key, value] of entries) {
+  for (const [key, value] of [...main, ...rest]) {
     const row = table.insertRow();
     row.insertCell().textContent = key;
     row.insertCell().textContent = value;
+  }
+  const zeros = entries.length - main.length - rest.length;
+  if (zeros) {
+    const cell = table.insertRow().insertCell();
+    cell.colSpan = 2;
+    cell.className = "note";
+    cell.textContent = `${zeros} more counters at 0`;
   }
   drawLoad();
 }
@@ -151,19 +162,19 @@ function drawLoad() {
   svg.setAttribute("height", Math.max(rowHeight, load.length * rowHeight + 14));
   if (!load.length) { el("text", { x: 0, y: 12 }, svg).textContent = "no cell control received"; return; }
   const width = 300;
-  const maxN = Math.max(1, ...load.map((l) => Math.max(l.n_max, l.active_avs)));
+  const maxN = Math.max(1, ...load.map((l) => Math.max(l.n_max, l.served_avs)));
   load.forEach((l, i) => {
     const y = i * rowHeight;
     el("text", { x: 0, y: y + 10 }, svg).textContent = `BS ${l.bs_id}`;
     el("rect", { class: "bar-n", x: 42, y: y + 2, height: 9, width: (width - 110) * l.n_max / maxN }, svg);
     el("rect", {
-      class: l.active_avs > l.n_max ? "bar-a over" : "bar-a", x: 42, y: y + 4, height: 5,
-      width: (width - 110) * l.active_avs / maxN, "data-bs": l.bs_id,
+      class: l.served_avs > l.n_max ? "bar-a over" : "bar-a", x: 42, y: y + 4, height: 5,
+      width: (width - 110) * l.served_avs / maxN, "data-bs": l.bs_id,
     }, svg);
-    el("text", { x: width - 62, y: y + 10 }, svg).textContent = `${l.active_avs} / ${l.n_max}`;
+    el("text", { x: width - 62, y: y + 10 }, svg).textContent = `${l.served_avs} / ${l.n_max}`;
   });
   el("text", { x: 42, y: load.length * rowHeight + 11 }, svg).textContent =
-    "grey: N (AVs a cell can control at v*), blue: active AVs";
+    "grey: N (AVs the cell can control at v*), blue: AVs it serves now (red: over N)";
 }
 
 function showTip(event, text) {
