@@ -10,11 +10,22 @@ answer; ``solve`` only searches.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, NamedTuple, Protocol
 
 if TYPE_CHECKING:
     from ccav_core.model.road_path import RoadPath
     from ccav_core.routing.facade import MapRouting, RoutingSnapshot
+
+
+@dataclass(frozen=True)
+class PlotStyle:
+    """How every figure draws one algorithm: a matplotlib colour, line style and marker (an
+    algorithm's optional ``plot_style``; ``registry.plot_style`` gives one to those without)."""
+
+    colour: str
+    line_style: str | tuple  # "-", "--", "-.", ":" or a dash tuple (offset, (on, off, ...))
+    marker: str
 
 
 class RouteQuery(NamedTuple):

@@ -51,7 +51,7 @@ from scipy.sparse.csgraph import dijkstra
 
 from ccav_core.model.road_path import RoadPath, road_path_from_segments
 from ccav_core.model.roadnet import RoadNetwork
-from ccav_core.routing.algorithm import RouteQuery, Solution
+from ccav_core.routing.algorithm import PlotStyle, RouteQuery, Solution
 
 if TYPE_CHECKING:
     from ccav_core.routing.facade import MapRouting, RoutingSnapshot
@@ -343,6 +343,7 @@ class ShortestTime:
 
     name = "shortest_time"
     label = "Shortest Time"
+    plot_style = PlotStyle("#9467bd", "-.", "^")  # purple, dash-dot
     is_cc = False
     uses_cells = False
     in_paper_comparison = True
@@ -357,6 +358,7 @@ class Greedy:
 
     name = "greedy"
     label = "Greedy w/o CC"
+    plot_style = PlotStyle("#d62728", ":", "v")  # red, dotted
     is_cc = False
     uses_cells = False
     in_paper_comparison = True
@@ -379,6 +381,7 @@ class GreedyCc:
 
     name = "greedy_cc"
     label = "Greedy s.t. CC"
+    plot_style = PlotStyle("#b8860b", (0, (6, 2, 1, 2)), "D")  # dark gold, dash-dot-dot
     is_cc = False  # after its switch to Greedy without CC (module docstring) it leaves the cells
     uses_cells = True
     in_paper_comparison = True

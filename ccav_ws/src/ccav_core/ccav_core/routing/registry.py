@@ -15,7 +15,7 @@ from importlib.metadata import entry_points
 from types import MappingProxyType
 
 from ccav_core.errors import CcavError
-from ccav_core.routing.algorithm import RoutingAlgorithm
+from ccav_core.routing.algorithm import PlotStyle, RoutingAlgorithm
 from ccav_core.routing.baselines import GREEDY, GREEDY_CC, SHORTEST_TIME
 from ccav_core.routing.two_layer import TWO_LAYER
 from ccav_core.routing.two_layer_paper import TWO_LAYER_PAPER
@@ -71,5 +71,28 @@ def description(algorithm: RoutingAlgorithm) -> str:
     return re.sub(r"^Registry entry ``[^`]*``:\s*", "", first).replace("``", "")
 
 
+FALLBACK_STYLES = (  # for an algorithm without its own plot_style, by its registry position
+    PlotStyle("#2ca02c", "-", "P"),
+    PlotStyle("#ff7f0e", "--", "X"),
+    PlotStyle("#8c564b", "-.", "*"),
+    PlotStyle("#e377c2", ":", "h"),
+    PlotStyle("#7f7f7f", (0, (4, 1, 1, 1, 1, 1)), "p"),
+)
+
+
+def plot_styles(table: Mapping[str, RoutingAlgorithm]) -> Mapping[str, PlotStyle]:
+    """Name -> the PlotStyle every figure draws that algorithm with: its own ``plot_style``, else
+    the next of FALLBACK_STYLES (in registry order, so the same in every figure of a run)."""
+    styles: dict[str, PlotStyle] = {}
+    fallback = 0
+    for name, algorithm in table.items():
+        style = getattr(algorithm, "plot_style", None)
+        if not isinstance(style, PlotStyle):
+            style, fallback = FALLBACK_STYLES[fallback % len(FALLBACK_STYLES)], fallback + 1
+        styles[name] = style
+    return MappingProxyType(styles)
+
+
 ALGORITHMS = build_registry([*BUILTIN, *(e.load() for e in entry_points(group=ENTRY_POINT_GROUP))])
+PLOT_STYLES = plot_styles(ALGORITHMS)
 PAPER_COMPARISON = tuple(name for name, a in ALGORITHMS.items() if a.in_paper_comparison)

@@ -40,7 +40,7 @@ from numpy.typing import NDArray
 from scipy.sparse.csgraph import dijkstra
 
 from ccav_core.model.road_path import RoadPath
-from ccav_core.routing.algorithm import RouteQuery, Solution
+from ccav_core.routing.algorithm import PlotStyle, RouteQuery, Solution
 from ccav_core.routing.cell_graph import CellGraph, Chunked, LayeredCells, Leg
 from ccav_core.routing.overlay import Overlay, build_overlay, needs_rebuild, update_overlay
 from ccav_core.routing.two_layer_batch import FlatTables, TablePool
@@ -338,6 +338,7 @@ class TwoLayer:
 
     name = "two_layer"
     label = "Two Layer"
+    plot_style = PlotStyle("#1f77b4", "-", "o")  # blue, solid
     is_cc = True
     uses_cells = True
     in_paper_comparison = True

@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ccav_core.model.road_path import RoadPath
-from ccav_core.routing.algorithm import RouteQuery, Solution
+from ccav_core.routing.algorithm import PlotStyle, RouteQuery, Solution
 from ccav_core.routing.cell_graph import Leg
 from ccav_core.routing.two_layer import TwoLayerIndex, path_from_core, path_in_cell, path_to_core
 
@@ -141,6 +141,7 @@ class TwoLayerPaper:
 
     name = "two_layer_paper"
     label = "Two Layer (paper mode)"
+    plot_style = PlotStyle("#17becf", "--", "s")  # cyan, dashed
     is_cc = True
     uses_cells = True
     in_paper_comparison = False
