@@ -9,6 +9,8 @@ import os
 import socket
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from view_bag import AV_COUNT, CELL_SEGMENTS, MOVED_S, START_S, write_view_bag
 
 from ccav_bringup.view_command import bag_records
@@ -242,3 +244,54 @@ def test_the_server_binds_loopback_by_default() -> None:
         assert server.host == "127.0.0.1" and server.url.startswith("http://127.0.0.1:")
     finally:
         server.stop()
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    av_id=st.text(max_size=20),
+    frame_id=st.text(max_size=8),
+    trip_id=st.integers(0, 2**64 - 1),
+    xy=st.tuples(*[st.floats(allow_nan=False, width=64)] * 2),
+    segment_id=st.integers(-(2**63), 2**63 - 1),
+    floats=st.tuples(*[st.floats(allow_nan=False)] * 2),
+    serving=st.integers(-(2**31), 2**31 - 1),
+    signature=st.binary(max_size=70),
+)
+def test_av_state_read_from_cdr_equals_the_deserialised_one(
+    av_id, frame_id, trip_id, xy, segment_id, floats, serving, signature
+) -> None:
+    from rclpy.serialization import serialize_message
+
+    from ccav_bringup.view_scene import av_sample, av_sample_from_cdr
+    from ccav_msgs.msg import AvState
+
+    state = AvState(
+        av_id=av_id,
+        trip_id=trip_id,
+        segment_id=segment_id,
+        offset_m=floats[0],
+        speed_mps=floats[1],
+        serving_bs_id=serving,
+        key_id="k" * (len(av_id) % 5),
+        signature=list(signature),
+    )
+    state.header.frame_id = frame_id
+    state.pose.position.x, state.pose.position.y = xy
+    assert av_sample_from_cdr(serialize_message(state)) == av_sample(state)
+
+
+def test_a_truncated_or_foreign_av_state_is_a_typed_error() -> None:
+    from rclpy.serialization import serialize_message
+
+    from ccav_bringup.view_scene import MalformedAvState, av_sample_from_cdr
+    from ccav_msgs.msg import AvState
+
+    data = serialize_message(AvState(av_id="av_1"))
+    for bad in (
+        data[:30],
+        b"",
+        b"\x01\x00\x00\x00" + data[4:],
+        data[:12] + b"\xff" * 4 + data[16:],
+    ):
+        with pytest.raises(MalformedAvState):
+            av_sample_from_cdr(bad)

@@ -2,7 +2,9 @@
 
 Every subscription hands its message to ``view_scene.ViewState`` (the functional core); a timer
 renders the changed layers and hands them to the server's thread, only while a viewer is
-connected (no viewer: no rendering). The streams (AV states, action feedback, /diagnostics)
+connected (no viewer: no rendering). AV states, hundreds a second, are taken raw and read
+straight from their CDR (``view_scene.av_sample_from_cdr``; a malformed one is counted as
+rejected_malformed_av_state and logged). The streams (AV states, action feedback, /diagnostics)
 are subscribed best effort, so a busy view never holds a publisher back; the maps (cell map,
 cell control, action status) reliable and transient local, so a late start still gets them.
 The server's counters are on /diagnostics (DIAGNOSTIC_KEYS).
@@ -23,7 +25,9 @@ from ccav_bringup.view_scene import (
     DIAGNOSTICS_TOPIC,
     FEEDBACK_TOPIC,
     STATUS_TOPIC,
+    MalformedAvState,
     ViewState,
+    av_sample_from_cdr,
 )
 from ccav_bringup.view_server import ViewServer
 from ccav_msgs.action import TrackRoute
@@ -76,7 +80,7 @@ class ViewNode(Node):
         self._diagnostics = DiagnosticCounters(self)
         self.server = ViewServer(host, port, max_viewers, info={"mode": "live"}).start()
         subscribe = self.create_subscription
-        subscribe(AvState, AV_STATES_TOPIC, self._taker(AV_STATES_TOPIC), STREAM_BEST_EFFORT)
+        subscribe(AvState, AV_STATES_TOPIC, self._take_av_state, STREAM_BEST_EFFORT, raw=True)
         subscribe(
             GammaCellMap, self.state.gamma_topic, self._taker(self.state.gamma_topic), MAP_QOS
         )
@@ -102,6 +106,16 @@ class ViewNode(Node):
             self.state.apply(topic, message, (now_ns - self._started_ns) / 1e9)
 
         return take
+
+    def _take_av_state(self, data: bytes) -> None:
+        """An AvState read straight from its CDR (the fleet sends hundreds a second)."""
+        try:
+            sample = av_sample_from_cdr(data)
+        except MalformedAvState as error:
+            self._diagnostics.reject(error, "an AvState", "malformed_av_state")
+            return
+        now_ns = self.get_clock().now().nanoseconds
+        self.state.apply(AV_STATES_TOPIC, sample, (now_ns - self._started_ns) / 1e9)
 
     def _publish(self) -> None:
         counts = self.server.counts

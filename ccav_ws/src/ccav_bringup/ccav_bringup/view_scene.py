@@ -23,6 +23,7 @@ import bisect
 import json
 import math
 import re
+import struct
 from collections import Counter, OrderedDict
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
@@ -112,6 +113,78 @@ def scene_document(scenario: Scenario) -> dict:
     }
 
 
+class MalformedAvState(ValueError):
+    """A serialized AvState too short or inconsistent to read (counted, never fatal)."""
+
+
+@dataclass(frozen=True)
+class AvSample:
+    """What the view draws of one AvState."""
+
+    av_id: str
+    x_m: float
+    y_m: float
+    segment_id: int
+    offset_m: float
+    speed_mps: float
+    serving_bs_id: int
+
+
+def av_sample(state: object) -> AvSample:
+    """The AvSample of a deserialised AvState."""
+    p = state.pose.position
+    return AvSample(
+        state.av_id,
+        float(p.x),
+        float(p.y),
+        int(state.segment_id),
+        float(state.offset_m),
+        float(state.speed_mps),
+        int(state.serving_bs_id),
+    )
+
+
+class _Cdr:
+    """A little-endian CDR (XCDR1, what rclpy writes) reader: alignment from the payload start."""
+
+    def __init__(self, data: bytes) -> None:
+        if len(data) < 4 or data[1] != 1:  # encapsulation CDR_LE (0x0001)
+            raise MalformedAvState("not little-endian CDR")
+        self.data, self.at = data, 4
+
+    def take(self, fmt: str, size: int):
+        self.at += -(self.at - 4) % size
+        if self.at + struct.calcsize(fmt) > len(self.data):
+            raise MalformedAvState("truncated")
+        values = struct.unpack_from(fmt, self.data, self.at)
+        self.at += struct.calcsize(fmt)
+        return values
+
+    def string(self) -> str:
+        (length,) = self.take("<I", 4)
+        if length == 0 or self.at + length > len(self.data):
+            raise MalformedAvState("bad string length")
+        text = self.data[self.at : self.at + length - 1]  # without its NUL
+        self.at += length
+        return text.decode("utf-8", "replace")
+
+
+def av_sample_from_cdr(data: bytes) -> AvSample:
+    """The AvSample of a serialized ccav_msgs/AvState, read directly (the view takes every AV
+    state of the fleet: deserialising each whole costs ~10 times more). Field order as in
+    AvState.msg: header (stamp, frame_id), av_id, trip_id, pose, segment_id, offset_m,
+    speed_mps, serving_bs_id; the rest is not read. Raises MalformedAvState."""
+    cdr = _Cdr(data)
+    cdr.take("<iI", 4)  # header.stamp
+    cdr.string()  # header.frame_id
+    av_id = cdr.string()
+    cdr.take("<Q", 8)  # trip_id
+    x, y, _z, _qx, _qy, _qz, _qw = cdr.take("<7d", 8)
+    segment_id, offset_m, speed_mps = cdr.take("<qdd", 8)
+    (serving_bs_id,) = cdr.take("<i", 4)
+    return AvSample(av_id, x, y, segment_id, offset_m, speed_mps, serving_bs_id)
+
+
 @dataclass
 class _Route:
     av_id: str
@@ -128,7 +201,7 @@ class ViewState:
         self._cell_map = None  # the GammaCellMap message of the viewed gamma
         self._covered: dict[int, list[tuple[float, float]]] = {}  # segment -> covered runs
         self._cell_documents: dict[tuple[int, int, int], dict] = {}  # (cell, BS, revision) -> JSON
-        self._avs: dict[str, tuple[float, object]] = {}  # av_id -> (time_s, its last AvState)
+        self._avs: dict[str, tuple[float, AvSample]] = {}  # av_id -> (time_s, its last state)
         self._controls: dict[int, object] = {}  # bs_id -> its last CellControl
         self._diagnostics: dict[str, str] = {}
         self._routes: OrderedDict[bytes, _Route] = OrderedDict()  # goal id -> route
@@ -162,11 +235,16 @@ class ViewState:
         )
 
     def apply(self, topic: str, message: object, time_s: float | None = None) -> bool:
-        """Fold one message in; True when the topic is one the view draws."""
+        """Fold one message in; True when the topic is one the view draws (None: a message
+        that could not be read, counted as ignored)."""
         if time_s is not None:
             self.time_s = time_s
+        if message is None:
+            self.ignored += 1
+            return False
         if topic == AV_STATES_TOPIC:
-            self._avs[message.av_id] = (self.time_s, message)
+            sample = message if isinstance(message, AvSample) else av_sample(message)
+            self._avs[sample.av_id] = (self.time_s, sample)
             self._touch("state")
         elif topic == self.gamma_topic:
             self._set_cell_map(message)
@@ -324,18 +402,17 @@ class ViewState:
     def _state(self) -> dict:
         avs = []
         served: Counter[int] = Counter()
-        for av_id, (_t_s, state) in sorted(self._avs.items()):
-            served[int(state.serving_bs_id)] += 1
-            p = state.pose.position
-            if not (math.isfinite(p.x) and math.isfinite(p.y)):
+        for av_id, (_t_s, av) in sorted(self._avs.items()):
+            served[av.serving_bs_id] += 1
+            if not (math.isfinite(av.x_m) and math.isfinite(av.y_m)):
                 continue
             avs.append(
                 {
                     "av_id": av_id,
-                    "x_m": round(p.x, DECIMALS),
-                    "y_m": round(p.y, DECIMALS),
-                    "speed_mps": round(float(state.speed_mps), 2),
-                    "in_cell": self.in_cell(int(state.segment_id), float(state.offset_m)),
+                    "x_m": round(av.x_m, DECIMALS),
+                    "y_m": round(av.y_m, DECIMALS),
+                    "speed_mps": round(av.speed_mps, 2),
+                    "in_cell": self.in_cell(av.segment_id, av.offset_m),
                 }
             )
         load = [
