@@ -1,0 +1,103 @@
+"""The live web view's ROS shell: what the graph publishes reaches a WebSocket viewer."""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import threading
+
+import pytest
+from conftest import SMALL_SCENARIO
+
+
+@pytest.mark.ros
+def test_view_node_serves_the_graphs_avs_and_cells_and_counts_a_malformed_state(
+    ros_context,
+) -> None:
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    from rclpy.parameter import Parameter
+    from tornado.websocket import websocket_connect
+
+    from ccav_bringup.view_node import ViewNode
+    from ccav_msgs.msg import AvState, GammaCell, GammaCellMap, SegmentCoverage
+    from ccav_ros.qos import MAP_QOS, STREAM_QOS
+
+    view = ViewNode(
+        context=ros_context,
+        parameter_overrides=[
+            Parameter("scenario", value=str(SMALL_SCENARIO)),
+            Parameter("port", value=0),
+            Parameter("publish_period_s", value=0.05),
+        ],
+    )
+    graph = Node("graph", namespace="/ccav", context=ros_context)
+    states = graph.create_publisher(AvState, "/ccav/av_states", STREAM_QOS)
+    maps = graph.create_publisher(GammaCellMap, "/ccav/cell_maps/gamma_55", MAP_QOS)
+    maps.publish(
+        GammaCellMap(
+            revision=1,
+            gamma_mbps=55.0,
+            cells=[
+                GammaCell(cell_id=0, bs_id=0, segments=[SegmentCoverage(segment_id=0, end_m=100.0)])
+            ],
+        )
+    )
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(view)
+    executor.add_node(graph)
+    spinning = threading.Thread(target=executor.spin, daemon=True)
+    spinning.start()
+
+    def publish(x_m: float) -> None:
+        state = AvState(av_id="av_0", segment_id=0, offset_m=50.0, serving_bs_id=0)
+        state.pose.position.x = x_m
+        states.publish(state)
+        states.publish(b"\x00\x01\x00\x00garbage")  # serialized, but not an AvState
+
+    async def until_state(client, predicate) -> dict:
+        while (message := await client.read_message()) is not None:
+            document = json.loads(message)
+            if document["layer"] == "state" and predicate(document):
+                return document
+        raise AssertionError("the view closed the connection")
+
+    async def run() -> tuple[dict, dict, dict]:
+        client = await websocket_connect(f"ws://127.0.0.1:{view.server.port}/ws")
+        cells = None
+        while cells is None:  # the transient-local map reaches a late-joining view
+            document = json.loads(await client.read_message())
+            if document["layer"] == "cells" and document["cells"]:
+                cells = document
+        first = None
+        while first is None:  # best effort: publish until the view has it (progress, no clock)
+            publish(100.0)
+            try:
+                first = await asyncio.wait_for(until_state(client, lambda d: d["avs"]), 0.5)
+            except TimeoutError:
+                continue
+        moved = None
+        while moved is None:
+            publish(200.0)
+            try:
+                moved = await asyncio.wait_for(
+                    until_state(client, lambda d: d["avs"][0]["x_m"] == 200.0), 0.5
+                )
+            except TimeoutError:
+                continue
+        client.close()
+        return cells, first, moved
+
+    try:
+        cells, first, moved = asyncio.run(run())
+    finally:
+        executor.shutdown()
+        spinning.join(timeout=10)
+        view.close()
+        view.destroy_node()
+        graph.destroy_node()
+    assert len(cells["cells"]) == 1 and cells["cells"][0]["bs_id"] == 0
+    assert first["avs"][0]["av_id"] == "av_0" and first["avs"][0]["in_cell"]
+    assert moved["avs"][0]["x_m"] == 200.0
+    assert first["load"] == [] and any("no cell control" in n for n in first["missing"])
+    assert view._diagnostics.counts["rejected_malformed_av_state"] >= 1
