@@ -295,3 +295,17 @@ def test_a_truncated_or_foreign_av_state_is_a_typed_error() -> None:
     ):
         with pytest.raises(MalformedAvState):
             av_sample_from_cdr(bad)
+
+
+def test_ccav_view_of_a_file_that_is_no_recording_is_one_line_and_status_2(
+    tmp_path, capsys
+) -> None:
+    from ccav_bringup.cli import main
+
+    text = tmp_path / "notes.mcap"
+    text.write_text("not a recording")
+    with pytest.raises(SystemExit) as exit_info:
+        main(["view", str(text)])
+    assert exit_info.value.code == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert line.startswith("ccav: ") and "not an MCAP file" in line

@@ -15,6 +15,7 @@ import ctypes
 import struct
 from collections.abc import Iterator
 
+from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.subscription import Subscription
 
 RCL_RET_OK = 0
@@ -22,6 +23,15 @@ RCL_RET_SUBSCRIPTION_TAKE_FAILED = 401  # nothing to take
 RMW_GID_STORAGE_SIZE = 16
 INITIAL_BUFFER_BYTES = 4096
 KEPT_BUFFER_BYTES = 1 << 20  # a larger message's buffer is shrunk back after it is taken
+
+
+class TakenGroup(ReentrantCallbackGroup):
+    """Its subscriptions stay out of the executor's wait set (their messages are taken with a
+    RawTaker by whoever drains them: the recorder's waitable, the view's timer); their event
+    handlers run as usual."""
+
+    def can_execute(self, entity) -> bool:
+        return not isinstance(entity, Subscription) and super().can_execute(entity)
 
 
 class _Allocator(ctypes.Structure):  # rcutils_allocator_t

@@ -45,7 +45,6 @@ import sys
 import time
 from collections.abc import Callable
 
-from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.duration import Duration
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
@@ -55,7 +54,7 @@ from rclpy.waitable import NumberOfEntities, Waitable
 
 from ccav_bringup.bag import BagWriter, qos_profiles_yaml
 from ccav_bringup.graph import share_file
-from ccav_bringup.raw_take import RawTaker
+from ccav_bringup.raw_take import RawTaker, TakenGroup
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.interfaces import interface_class
 from ccav_ros.parameters import declare
@@ -113,14 +112,6 @@ def run_files(path: pathlib.Path | str) -> list[pathlib.Path]:
 def free_path(path: pathlib.Path) -> pathlib.Path:
     """`path`, or its first split that does not exist yet."""
     return split_path(path, len(run_files(path)))
-
-
-class _DrainedByWaitable(ReentrantCallbackGroup):
-    """Its subscriptions stay out of the executor's wait set (`_Drains` waits on them and
-    takes their messages); their event handlers run as usual."""
-
-    def can_execute(self, entity) -> bool:
-        return not isinstance(entity, Subscription) and super().can_execute(entity)
 
 
 class _Drains(Waitable):
@@ -267,7 +258,7 @@ class RecorderNode(Node):
         self._recorded: dict[str, object] = {}  # topic -> its subscription (None: not recordable)
         self._takers: dict[str, RawTaker] = {}
         self._last_sequence: dict[bytes, int] = {}  # writer GID -> its last recorded sequence
-        self._drained_group = _DrainedByWaitable()
+        self._drained_group = TakenGroup()  # _Drains takes their messages
         self._drains = _Drains(self.default_callback_group)
         self.add_waitable(self._drains)
         self._closed = False

@@ -2,8 +2,9 @@
 
 Every subscription hands its message to ``view_scene.ViewState`` (the functional core); a timer
 renders the changed layers and hands them to the server's thread, only while a viewer is
-connected (no viewer: no rendering). AV states, hundreds a second, are taken raw and read
-straight from their CDR (``view_scene.av_sample_from_cdr``; a malformed one is counted as
+connected (no viewer: no rendering). AV states, hundreds a second, never wake the executor:
+the timer takes those that arrived since the last period through rcl (``raw_take``) and reads
+them straight from their CDR (``view_scene.av_sample_from_cdr``; a malformed one is counted as
 rejected_malformed_av_state and logged). The streams (AV states, action feedback, /diagnostics)
 are subscribed best effort, so a busy view never holds a publisher back; the maps (cell map,
 cell control, action status) reliable and transient local, so a late start still gets them.
@@ -19,6 +20,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from ccav_bringup.raw_take import RawTaker, TakenGroup
 from ccav_bringup.view_command import LOOPBACK
 from ccav_bringup.view_scene import (
     AV_STATES_TOPIC,
@@ -38,6 +40,12 @@ from ccav_ros.qos import MAP_QOS
 from ccav_ros.runtime import run_nodes
 from ccav_ros.scenario_param import declare_gamma, declare_scenario
 
+AV_STATES_QOS = QoSProfile(  # one publish period of a fleet's states (older ones: overwritten)
+    history=HistoryPolicy.KEEP_LAST,
+    depth=2000,
+    reliability=ReliabilityPolicy.BEST_EFFORT,
+    durability=DurabilityPolicy.VOLATILE,
+)
 STREAM_BEST_EFFORT = QoSProfile(
     history=HistoryPolicy.KEEP_LAST,
     depth=100,
@@ -80,7 +88,16 @@ class ViewNode(Node):
         self._diagnostics = DiagnosticCounters(self)
         self.server = ViewServer(host, port, max_viewers, info={"mode": "live"}).start()
         subscribe = self.create_subscription
-        subscribe(AvState, AV_STATES_TOPIC, self._take_av_state, STREAM_BEST_EFFORT, raw=True)
+        self._av_states = RawTaker(  # drained by the publish timer, never one callback each
+            subscribe(
+                AvState,
+                AV_STATES_TOPIC,
+                lambda _data: None,
+                AV_STATES_QOS,
+                callback_group=TakenGroup(),
+                raw=True,
+            )
+        )
         subscribe(
             GammaCellMap, self.state.gamma_topic, self._taker(self.state.gamma_topic), MAP_QOS
         )
@@ -107,17 +124,19 @@ class ViewNode(Node):
 
         return take
 
-    def _take_av_state(self, data: bytes) -> None:
-        """An AvState read straight from its CDR (the fleet sends hundreds a second)."""
-        try:
-            sample = av_sample_from_cdr(data)
-        except MalformedAvState as error:
-            self._diagnostics.reject(error, "an AvState", "malformed_av_state")
-            return
-        now_ns = self.get_clock().now().nanoseconds
-        self.state.apply(AV_STATES_TOPIC, sample, (now_ns - self._started_ns) / 1e9)
+    def _take_av_states(self) -> None:
+        """Every AvState that arrived since the last period, read straight from its CDR."""
+        now_s = (self.get_clock().now().nanoseconds - self._started_ns) / 1e9
+        for data, *_info in self._av_states.take(AV_STATES_QOS.depth):
+            try:
+                sample = av_sample_from_cdr(data)
+            except MalformedAvState as error:
+                self._diagnostics.reject(error, "an AvState", "malformed_av_state")
+                continue
+            self.state.apply(AV_STATES_TOPIC, sample, now_s)
 
     def _publish(self) -> None:
+        self._take_av_states()
         counts = self.server.counts
         for key, server_key in DIAGNOSTIC_KEYS.items():
             self._diagnostics.counts[key] = counts[server_key]
@@ -127,6 +146,7 @@ class ViewNode(Node):
 
     def close(self) -> None:
         self.server.stop()
+        self._av_states.close()
 
 
 def main() -> None:
