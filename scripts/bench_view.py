@@ -7,7 +7,8 @@ each, interleaved so every count sees the same phase of the run. Per window: CPU
 node's process and of the whole graph (utime + stime of the launcher's descendants,
 bench_idle_cpu), state updates per second each viewer received (the page's frame rate) and
 bytes per update. Prints medians per viewer count and their ratio to the 0-viewer windows of
-the same run. Then times `ccav view BAG --screenshot` on the small test recording.
+the same run, and the frames/s a real page (headless Chromium) draws. Then times
+`ccav view BAG --screenshot` on the small test recording.
 
     CCAV_ROOT=$PWD ROS_DOMAIN_ID=71 ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST \\
       bash -c '. scripts/env.sh; python scripts/bench_view.py [--window 4] [--rounds 4]'
@@ -113,6 +114,20 @@ async def window(url: str, viewers: int, window_s: float, launcher: int, view: i
     }
 
 
+async def page_frame_rate(port: int, seconds: float) -> float:
+    """State layers drawn per second by a real page (headless Chromium, its data-frames)."""
+    from ccav_bringup.browser import Browser
+
+    async with Browser() as browser:
+        await browser.open(f"http://127.0.0.1:{port}/")
+        await browser.wait_for("Number(document.body.dataset.frames) > 0")
+        first = int(await browser.evaluate("document.body.dataset.frames"))
+        started = time.monotonic()
+        await asyncio.sleep(seconds)
+        last = int(await browser.evaluate("document.body.dataset.frames"))
+        return (last - first) / (time.monotonic() - started)
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--window", type=float, default=4.0, help="seconds per window")
@@ -150,6 +165,7 @@ def main() -> int:
                     rows.append(asyncio.run(window(url, viewers, arguments.window, demo.pid, view)))
                     if demo.poll() is not None:
                         break
+            frame_rate = asyncio.run(page_frame_rate(arguments.port, 2 * arguments.window))
         finally:
             if demo.poll() is None:
                 os.killpg(demo.pid, signal.SIGINT)
@@ -171,6 +187,7 @@ def main() -> int:
             f"{median['view_pct']:.1f} ({median['view_pct'] / max(base['view'], 1e-9):.2f}x) | "
             f"{median['updates_per_s']:.2f} | {median['bytes_per_update']:.0f} | {median['bytes_per_s']:.0f}"
         )
+    print(f"a real page (headless Chromium): {frame_rate:.2f} frames/s")
     from view_bag import write_view_bag
 
     with tempfile.TemporaryDirectory(prefix="ccav_bench_shot_") as directory:
