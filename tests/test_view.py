@@ -8,6 +8,7 @@ import json
 import os
 import socket
 
+import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -309,3 +310,79 @@ def test_ccav_view_of_a_file_that_is_no_recording_is_one_line_and_status_2(
     assert exit_info.value.code == 2
     (line,) = capsys.readouterr().err.strip().splitlines()
     assert line.startswith("ccav: ") and "not an MCAP file" in line
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    cells=st.lists(
+        st.tuples(
+            st.integers(-(2**31), 2**31 - 1),  # bs_id
+            st.lists(st.integers(-(2**63), 2**63 - 1), max_size=4),  # intersection_ids
+            st.lists(
+                st.tuples(st.integers(0, 10**6), st.floats(0, 1e4), st.floats(0, 1e4)), max_size=5
+            ),
+            st.lists(
+                st.tuples(st.integers(-1, 50), st.integers(-1, 10**6)), max_size=3
+            ),  # core nodes
+            st.integers(0, 2**64 - 1),  # revision
+        ),
+        max_size=5,
+    ),
+    frame_id=st.text(max_size=5),
+    key_id=st.text(max_size=7),
+    signature=st.binary(max_size=9),
+)
+def test_cell_map_read_from_cdr_equals_the_deserialised_one(
+    cells, frame_id, key_id, signature
+) -> None:
+    from rclpy.serialization import serialize_message
+
+    from ccav_bringup.view_scene import cell_map_from_cdr, cell_map_sample
+    from ccav_msgs.msg import CoreNode, GammaCell, GammaCellMap, SegmentCoverage
+
+    message = GammaCellMap(
+        revision=7,
+        reports_used=12345,
+        key_id=key_id,
+        signature=list(signature),
+        cells=[
+            GammaCell(
+                cell_id=i,
+                bs_id=bs_id,
+                intersection_ids=ids,
+                segments=[SegmentCoverage(segment_id=s, start_m=a, end_m=b) for s, a, b in runs],
+                core_nodes=[
+                    CoreNode(neighbour_cell_id=n, segment_id=s, offset_m=0.5) for n, s in core
+                ],
+                covered_length_m=float(len(runs)),
+                revision=revision,
+            )
+            for i, (bs_id, ids, runs, core, revision) in enumerate(cells)
+        ],
+    )
+    message.header.frame_id = frame_id
+    read, expected = cell_map_from_cdr(serialize_message(message)), cell_map_sample(message)
+    assert (read.revision, read.reports_used, len(read.cells)) == (7, 12345, len(cells))
+    for got, want in zip(read.cells, expected.cells):
+        assert (got.cell_id, got.bs_id, got.revision, got.covered_length_m) == (
+            want.cell_id,
+            want.bs_id,
+            want.revision,
+            want.covered_length_m,
+        )
+        for field in ("segment_ids", "start_m", "end_m"):
+            assert np.array_equal(getattr(got, field), getattr(want, field))
+
+
+def test_a_truncated_cell_map_is_a_typed_error() -> None:
+    from rclpy.serialization import serialize_message
+
+    from ccav_bringup.view_scene import MalformedCellMap, cell_map_from_cdr
+    from ccav_msgs.msg import GammaCell, GammaCellMap, SegmentCoverage
+
+    data = serialize_message(
+        GammaCellMap(cells=[GammaCell(segments=[SegmentCoverage(segment_id=1)] * 3)])
+    )
+    for cut in (10, 60, len(data) // 2, len(data) - 20):
+        with pytest.raises(MalformedCellMap):
+            cell_map_from_cdr(data[:cut])

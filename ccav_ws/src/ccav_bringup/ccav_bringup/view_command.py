@@ -27,14 +27,17 @@ DEFAULT_STEP_S = 0.5
 
 def bag_records(path: pathlib.Path | str) -> Iterator[tuple[str, object, int]]:
     """(topic, message, log_time_ns) of the topics the view draws, in file order (an AV state
-    as a view_scene.AvSample, None when malformed)."""
+    as a view_scene.AvSample, a cell map as a CellMapSample, None when malformed)."""
     from rclpy.serialization import deserialize_message
 
     from ccav_bringup.bag import iter_raw_messages
     from ccav_bringup.view_scene import (
         AV_STATES_TOPIC,
+        CELL_MAPS_PREFIX,
         MalformedAvState,
+        MalformedCellMap,
         av_sample_from_cdr,
+        cell_map_from_cdr,
         is_view_topic,
     )
     from ccav_ros.interfaces import interface_class
@@ -43,10 +46,13 @@ def bag_records(path: pathlib.Path | str) -> Iterator[tuple[str, object, int]]:
     for topic, type_name, data, log_ns, _publish_ns in iter_raw_messages(path):
         if not is_view_topic(topic):
             continue
-        if topic == AV_STATES_TOPIC:  # most of a recording: read straight from the CDR
+        read = {AV_STATES_TOPIC: av_sample_from_cdr}.get(topic)  # most of a recording, and
+        if topic.startswith(CELL_MAPS_PREFIX):  # the largest messages: straight from the CDR
+            read = cell_map_from_cdr
+        if read is not None:
             try:
-                yield topic, av_sample_from_cdr(data), log_ns
-            except MalformedAvState:
+                yield topic, read(data), log_ns
+            except (MalformedAvState, MalformedCellMap):
                 yield topic, None, log_ns  # counted by ViewState.ignored
             continue
         if type_name not in classes:

@@ -5,10 +5,12 @@ renders the changed layers and hands them to the server's thread, only while a v
 connected (no viewer: no rendering). AV states, hundreds a second, never wake the executor:
 the timer takes those that arrived since the last period through rcl (``raw_take``) and reads
 them straight from their CDR (``view_scene.av_sample_from_cdr``; a malformed one is counted as
-rejected_malformed_av_state and logged). The streams (AV states, action feedback, /diagnostics)
-are subscribed best effort, so a busy view never holds a publisher back; the maps (cell map,
-cell control, action status) reliable and transient local, so a late start still gets them.
-The server's counters are on /diagnostics (DIAGNOSTIC_KEYS).
+rejected_malformed_av_state and logged); cell maps too (``cell_map_from_cdr``: rclpy would
+build ~10^4 Python objects of a Manhattan map; rejected_malformed_cell_map). The streams (AV
+states, action feedback, /diagnostics) are subscribed best effort, so a busy view never holds
+a publisher back; the maps (cell map, cell control, action status) reliable and transient
+local, so a late start still gets them. The server's counters are on /diagnostics
+(DIAGNOSTIC_KEYS).
 """
 
 from __future__ import annotations
@@ -28,8 +30,10 @@ from ccav_bringup.view_scene import (
     FEEDBACK_TOPIC,
     STATUS_TOPIC,
     MalformedAvState,
+    MalformedCellMap,
     ViewState,
     av_sample_from_cdr,
+    cell_map_from_cdr,
 )
 from ccav_bringup.view_server import ViewServer
 from ccav_msgs.action import TrackRoute
@@ -98,9 +102,7 @@ class ViewNode(Node):
                 raw=True,
             )
         )
-        subscribe(
-            GammaCellMap, self.state.gamma_topic, self._taker(self.state.gamma_topic), MAP_QOS
-        )
+        subscribe(GammaCellMap, self.state.gamma_topic, self._take_cell_map, MAP_QOS, raw=True)
         for bs_id in range(len(scenario.bs_xy_m)):
             topic = f"/ccav/bs_{bs_id}/cell_control"
             subscribe(CellControl, topic, self._taker(topic), MAP_QOS)
@@ -123,6 +125,15 @@ class ViewNode(Node):
             self.state.apply(topic, message, (now_ns - self._started_ns) / 1e9)
 
         return take
+
+    def _take_cell_map(self, data: bytes) -> None:
+        """A cell map read straight from its CDR (about 340 kB on Manhattan)."""
+        try:
+            sample = cell_map_from_cdr(data)
+        except MalformedCellMap as error:
+            self._diagnostics.reject(error, "a cell map", "malformed_cell_map")
+            return
+        self.state.apply(self.state.gamma_topic, sample)
 
     def _take_av_states(self) -> None:
         """Every AvState that arrived since the last period, read straight from its CDR."""

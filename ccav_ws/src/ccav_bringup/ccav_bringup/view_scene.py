@@ -117,6 +117,10 @@ class MalformedAvState(ValueError):
     """A serialized AvState too short or inconsistent to read (counted, never fatal)."""
 
 
+class MalformedCellMap(ValueError):
+    """A serialized GammaCellMap too short or inconsistent to read (counted, never fatal)."""
+
+
 @dataclass(frozen=True)
 class AvSample:
     """What the view draws of one AvState."""
@@ -145,25 +149,40 @@ def av_sample(state: object) -> AvSample:
 
 
 class _Cdr:
-    """A little-endian CDR (XCDR1, what rclpy writes) reader: alignment from the payload start."""
+    """A little-endian CDR (XCDR1, what rclpy writes) reader: alignment from the payload start;
+    every inconsistency raises ``error``."""
 
-    def __init__(self, data: bytes) -> None:
+    def __init__(self, data: bytes, error: type[ValueError] = MalformedAvState) -> None:
+        self.error = error
         if len(data) < 4 or data[1] != 1:  # encapsulation CDR_LE (0x0001)
-            raise MalformedAvState("not little-endian CDR")
+            raise error("not little-endian CDR")
         self.data, self.at = data, 4
 
     def take(self, fmt: str, size: int):
         self.at += -(self.at - 4) % size
         if self.at + struct.calcsize(fmt) > len(self.data):
-            raise MalformedAvState("truncated")
+            raise self.error("truncated")
         values = struct.unpack_from(fmt, self.data, self.at)
         self.at += struct.calcsize(fmt)
+        return values
+
+    def array(self, dtype, size: int) -> np.ndarray:
+        """A sequence of fixed-size elements aligned to ``size`` (a primitive or a struct of
+        8-byte members), as a numpy array viewing the data."""
+        (count,) = self.take("<I", 4)
+        dtype = np.dtype(dtype)
+        if count:
+            self.at += -(self.at - 4) % size
+        if self.at + count * dtype.itemsize > len(self.data):
+            raise self.error("sequence longer than the message")
+        values = np.frombuffer(self.data, dtype, count, self.at)
+        self.at += count * dtype.itemsize
         return values
 
     def string(self) -> str:
         (length,) = self.take("<I", 4)
         if length == 0 or self.at + length > len(self.data):
-            raise MalformedAvState("bad string length")
+            raise self.error("bad string length")
         text = self.data[self.at : self.at + length - 1]  # without its NUL
         self.at += length
         return text.decode("utf-8", "replace")
@@ -185,6 +204,100 @@ def av_sample_from_cdr(data: bytes) -> AvSample:
     return AvSample(av_id, x, y, segment_id, offset_m, speed_mps, serving_bs_id)
 
 
+@dataclass(frozen=True)
+class CellSample:
+    """What the view draws of one GammaCell: its covered runs as arrays."""
+
+    cell_id: int
+    bs_id: int
+    gamma_mbps: float
+    covered_length_m: float
+    revision: int
+    segment_ids: np.ndarray  # int64
+    start_m: np.ndarray
+    end_m: np.ndarray
+
+
+@dataclass(frozen=True)
+class CellMapSample:
+    """What the view draws of one GammaCellMap."""
+
+    revision: int
+    reports_used: int
+    cells: tuple[CellSample, ...]
+
+
+def cell_map_sample(message: object) -> CellMapSample:
+    """The CellMapSample of a deserialised GammaCellMap."""
+
+    def arrays(cell) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        runs = cell.segments
+        return (
+            np.fromiter((r.segment_id for r in runs), np.int64, len(runs)),
+            np.fromiter((r.start_m for r in runs), float, len(runs)),
+            np.fromiter((r.end_m for r in runs), float, len(runs)),
+        )
+
+    return CellMapSample(
+        int(message.revision),
+        int(message.reports_used),
+        tuple(
+            CellSample(
+                int(c.cell_id),
+                int(c.bs_id),
+                float(c.gamma_mbps),
+                float(c.covered_length_m),
+                int(c.revision),
+                *arrays(c),
+            )
+            for c in message.cells
+        ),
+    )
+
+
+def cell_map_from_cdr(data: bytes) -> CellMapSample:
+    """The CellMapSample of a serialized ccav_msgs/GammaCellMap, read directly (a Manhattan map
+    is about 340 kB of nested sequences: rclpy builds ~10^4 Python objects from it, this reads
+    the runs as arrays). Field order as in GammaCellMap.msg, GammaCell.msg, SegmentCoverage.msg
+    and CoreNode.msg (each core node skipped). Raises MalformedCellMap."""
+    cdr = _Cdr(data, MalformedCellMap)
+    cdr.take("<iI", 4)  # header.stamp
+    cdr.string()  # header.frame_id
+    (revision,) = cdr.take("<Q", 8)
+    cdr.take("<ddd", 8)  # gamma_mbps, epsilon, bin_length_m
+    _esm_revision, reports_used = cdr.take("<QQ", 8)
+    (n_cells,) = cdr.take("<I", 4)
+    cells = []
+    for _ in range(n_cells):
+        cell_id, bs_id = cdr.take("<ii", 4)
+        cdr.take("<ddd", 8)  # bs_position
+        gamma_mbps, _epsilon = cdr.take("<dd", 8)
+        cdr.array("<i8", 8)  # intersection_ids
+        runs = cdr.array([("segment_id", "<i8"), ("start_m", "<f8"), ("end_m", "<f8")], 8)
+        (n_core,) = cdr.take("<I", 4)
+        for _ in range(
+            n_core
+        ):  # neighbour_cell_id, intersection_id, segment_id, offset_m, position
+            cdr.take("<i", 4)
+            cdr.take("<qqd3d", 8)
+        covered_length_m, cell_revision = cdr.take("<dQ", 8)
+        cells.append(
+            CellSample(
+                cell_id,
+                bs_id,
+                gamma_mbps,
+                covered_length_m,
+                cell_revision,
+                runs["segment_id"].copy(),
+                runs["start_m"].copy(),
+                runs["end_m"].copy(),
+            )
+        )
+    cdr.string()  # key_id
+    cdr.array("<u1", 1)  # signature (read so that a truncated message is refused)
+    return CellMapSample(revision, reports_used, tuple(cells))
+
+
 @dataclass
 class _Route:
     av_id: str
@@ -198,7 +311,7 @@ class ViewState:
     def __init__(self, scenario: Scenario | None = None, gamma_mbps: float | None = None) -> None:
         self.scenario: Scenario | None = None
         self._gamma_mbps = gamma_mbps
-        self._cell_map = None  # the GammaCellMap message of the viewed gamma
+        self._cell_map: CellMapSample | None = None  # the viewed gamma's
         self._covered: dict[int, list[tuple[float, float]]] = {}  # segment -> covered runs
         self._cell_documents: dict[tuple[int, int, int], dict] = {}  # (cell, BS, revision) -> JSON
         self._avs: dict[str, tuple[float, AvSample]] = {}  # av_id -> (time_s, its last state)
@@ -279,13 +392,14 @@ class ViewState:
         return True
 
     def _set_cell_map(self, message: object) -> None:
+        sample = message if isinstance(message, CellMapSample) else cell_map_sample(message)
         covered: dict[int, list[tuple[float, float]]] = {}
-        for cell in message.cells:
-            for run in cell.segments:
-                covered.setdefault(int(run.segment_id), []).append(
-                    (float(run.start_m), float(run.end_m))
-                )
-        self._cell_map, self._covered = message, covered
+        for cell in sample.cells:
+            for segment, start_m, end_m in zip(
+                cell.segment_ids.tolist(), cell.start_m.tolist(), cell.end_m.tolist()
+            ):
+                covered.setdefault(segment, []).append((start_m, end_m))
+        self._cell_map, self._covered = sample, covered
         self._touch("cells", "state")
 
     def _add_feedback(self, goal: bytes, feedback: object) -> None:
@@ -316,7 +430,7 @@ class ViewState:
             notes.append(f"no scenario ({SCENARIO_TOPIC}): no roads or BSs")
         if self._cell_map is None:
             notes.append(f"no cell map ({self.gamma_topic or CELL_MAPS_PREFIX + '...'})")
-        elif not any(len(c.segments) for c in self._cell_map.cells):
+        elif not any(len(c.segment_ids) for c in self._cell_map.cells):
             notes.append("the cell map has no covered road yet")
         if not self._avs:
             notes.append(f"no AVs ({AV_STATES_TOPIC})")
@@ -335,29 +449,30 @@ class ViewState:
         cells = []
         rendered: dict[tuple[int, int, int], dict] = {}
         for cell in self._cell_map.cells:
-            key = (int(cell.cell_id), int(cell.bs_id), int(cell.revision))
+            key = (cell.cell_id, cell.bs_id, cell.revision)
             document = self._cell_documents.get(key) if cell.revision > 0 else None
             rendered[key] = document or self._cell_document(cell)
             cells.append(rendered[key])
         self._cell_documents = rendered  # a cell whose revision repeats is not drawn again
         return {
             "cells": cells,
-            "revision": int(self._cell_map.revision),
-            "reports_used": int(self._cell_map.reports_used),
+            "revision": self._cell_map.revision,
+            "reports_used": self._cell_map.reports_used,
         }
 
-    def _cell_document(self, cell: object) -> dict:
+    def _cell_document(self, cell: CellSample) -> dict:
         network = self.scenario.network
-        runs = [r for r in cell.segments if 0 <= r.segment_id < network.n_segments]
-        segment_ids = np.fromiter((r.segment_id for r in runs), np.int64, len(runs))
-        start_m = np.fromiter((r.start_m for r in runs), float, len(runs))
-        end_m = np.fromiter((r.end_m for r in runs), float, len(runs))
-        lines = runs_polylines(network, segment_ids, start_m, end_m) if runs else []
+        valid = (cell.segment_ids >= 0) & (cell.segment_ids < network.n_segments)
+        lines = (
+            runs_polylines(network, cell.segment_ids[valid], cell.start_m[valid], cell.end_m[valid])
+            if valid.any()
+            else []
+        )
         return {
-            "cell_id": int(cell.cell_id),
-            "bs_id": int(cell.bs_id),
-            "gamma_mbps": float(cell.gamma_mbps),
-            "covered_length_m": round(float(cell.covered_length_m), 1),
+            "cell_id": cell.cell_id,
+            "bs_id": cell.bs_id,
+            "gamma_mbps": cell.gamma_mbps,
+            "covered_length_m": round(cell.covered_length_m, 1),
             "runs": [_flat(line) for line in lines],
         }
 
