@@ -21,6 +21,7 @@ from rclpy.serialization import deserialize_message
 
 from ccav_bringup.bag import bag_info, iter_raw_messages
 from ccav_bringup.traffic_eval import TrafficMessages, format_flows, plot_flow_measurement
+from ccav_bringup.view_scene import FEEDBACK_TOPIC, RESULT_EVENT_TOPIC, SEND_GOAL_EVENT_TOPIC
 from ccav_core.errors import CcavError
 from ccav_core.experiments.metrics import AlgorithmSummary, TripOutcome, format_table, summarise
 from ccav_core.experiments.plots import plot_cdfs, plot_route_map
@@ -34,9 +35,6 @@ from ccav_ros.interfaces import interface_class
 TRIP_TOPIC = "/ccav/trip_results"
 SCENARIO_TOPIC = "/ccav/scenario"
 TRACK_ACTION = "/ccav/track_route/_action"
-FEEDBACK_TOPIC = f"{TRACK_ACTION}/feedback"
-GOAL_EVENT_TOPIC = f"{TRACK_ACTION}/send_goal/_service_event"
-RESULT_EVENT_TOPIC = f"{TRACK_ACTION}/get_result/_service_event"
 
 
 class NotAnEvaluableBag(CcavError):
@@ -107,7 +105,7 @@ class ActionRecord:
 
     def take(self, topic: str, type_name: str, data: bytes) -> bool:
         """Fold one recorded message in; True when it was one of the action's."""
-        if topic not in (FEEDBACK_TOPIC, GOAL_EVENT_TOPIC, RESULT_EVENT_TOPIC):
+        if topic not in (FEEDBACK_TOPIC, SEND_GOAL_EVENT_TOPIC, RESULT_EVENT_TOPIC):
             return False
         message = deserialize_message(data, interface_class(type_name))
         if topic == FEEDBACK_TOPIC:
@@ -115,7 +113,7 @@ class ActionRecord:
             self.reroutes.setdefault(goal, [])
             if message.feedback.route_revision > 0:
                 self.reroutes[goal].append(track_reason_name(message.feedback.reason))
-        elif topic == GOAL_EVENT_TOPIC:
+        elif topic == SEND_GOAL_EVENT_TOPIC:
             for request in message.request:
                 self.algorithm_of_goal[bytes(request.goal_id.uuid)] = (
                     request.goal.algorithm or "two_layer"

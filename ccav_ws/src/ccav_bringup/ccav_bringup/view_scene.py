@@ -6,12 +6,14 @@ The page is drawn from *layers*, each a JSON text with a version that rises when
   BSs and the map's bounds; sent once;
 - ``cells``: per cell its covered runs (polylines), BS, gamma, covered length;
 - ``routes``: each tracked route (``/ccav/track_route`` feedback) and its re-routes;
-- ``state``: AVs (position, speed, inside a cell or not), per-cell load (CellControl: v*, N,
-  active AVs), the rate map's /diagnostics counters, and what is missing (no scenario, no cells,
-  no AVs...), so the page can say so.
+- ``state``: AVs (position, speed, inside a cell or not), per-BS load (the AVs it serves, and
+  CellControl's v*, N, active AVs, channels), the rate map's /diagnostics counters, and what
+  is missing (no scenario, no cells, no AVs...), so the page can say so.
 
 ``ViewState.apply(topic, message)`` takes a deserialised message (any object with the ROS
-fields: the core never imports rclpy); ``ViewState.layers()`` renders what changed. A server
+fields: the core never imports rclpy), or for the two large streams an ``AvSample`` /
+``CellMapSample`` read straight from the CDR (``av_sample_from_cdr``, ``cell_map_from_cdr``);
+``ViewState.layers()`` renders what changed. A server
 sends each client the newest version of each layer it has not seen, so a slow client skips
 versions (counted as dropped frames) and never holds anything back. ``Timeline`` samples a
 recording into the layers at fixed steps of log time for ``ccav view BAG``'s slider.
@@ -48,6 +50,7 @@ MAX_REVISIONS_PER_ROUTE = 8  # earlier routes of one goal kept, faint
 GOAL_DONE_STATUSES = frozenset({4, 5, 6})  # action_msgs GoalStatus SUCCEEDED, CANCELED, ABORTED
 DECIMALS = 1  # coordinates are sent in metres to 0.1 m
 SEND_GOAL_EVENT_TOPIC = "/ccav/track_route/_action/send_goal/_service_event"
+RESULT_EVENT_TOPIC = "/ccav/track_route/_action/get_result/_service_event"
 _EXACT_TOPICS = frozenset(
     {
         SCENARIO_TOPIC,
@@ -372,7 +375,7 @@ class ViewState:
         elif topic == FEEDBACK_TOPIC:
             self._add_feedback(bytes(message.goal_id.uuid), message.feedback)
         elif topic == STATUS_TOPIC:
-            done = {bytes(s.goal_info.goal_id.uuid) for s in message.status_list} & {
+            done = {
                 bytes(s.goal_info.goal_id.uuid)
                 for s in message.status_list
                 if s.status in GOAL_DONE_STATUSES

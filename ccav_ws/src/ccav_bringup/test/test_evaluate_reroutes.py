@@ -60,12 +60,8 @@ def test_action_record_counts_reroutes_by_algorithm_from_feedback_and_goal_event
     attributed to the algorithm of the goal's send_goal event ("?" without one)."""
     from rclpy.serialization import serialize_message
 
-    from ccav_bringup.evaluate import (
-        FEEDBACK_TOPIC,
-        GOAL_EVENT_TOPIC,
-        ActionRecord,
-        format_action_record,
-    )
+    from ccav_bringup.evaluate import ActionRecord, format_action_record
+    from ccav_bringup.view_scene import FEEDBACK_TOPIC, SEND_GOAL_EVENT_TOPIC
     from ccav_msgs.action import TrackRoute
 
     record = ActionRecord()
@@ -75,7 +71,9 @@ def test_action_record_counts_reroutes_by_algorithm_from_feedback_and_goal_event
     request.goal.algorithm = "greedy_cc"
     event.request = [request]
     assert record.take(
-        GOAL_EVENT_TOPIC, "ccav_msgs/action/TrackRoute_SendGoal_Event", serialize_message(event)
+        SEND_GOAL_EVENT_TOPIC,
+        "ccav_msgs/action/TrackRoute_SendGoal_Event",
+        serialize_message(event),
     )
     for goal, revision, reason in ((1, 0, 0), (1, 1, 1), (1, 2, 2), (2, 0, 0), (2, 1, 1)):
         feedback = TrackRoute.Impl.FeedbackMessage()
