@@ -15,10 +15,12 @@ local, so a late start still gets them. The server's counters are on /diagnostic
 
 from __future__ import annotations
 
+import functools
 import sys
 
 from action_msgs.msg import GoalStatusArray
 from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
@@ -91,7 +93,12 @@ class ViewNode(Node):
         self._started_ns = self.get_clock().now().nanoseconds  # the page's t = 0
         self._diagnostics = DiagnosticCounters(self)
         self.server = ViewServer(host, port, max_viewers, info={"mode": "live"}).start()
-        subscribe = self.create_subscription
+        # no QoS event handlers: rclpy re-adds each to the wait set at every wake (with the 26
+        # subscriptions' defaults, 80 % of this node's CPU under a fleet, profiled)
+        subscribe = functools.partial(
+            self.create_subscription,
+            event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False),
+        )
         self._av_states = RawTaker(  # drained by the publish timer, never one callback each
             subscribe(
                 AvState,

@@ -22,6 +22,7 @@ recording into the layers at fixed steps of log time for ``ccav view BAG``'s sli
 from __future__ import annotations
 
 import bisect
+import functools
 import json
 import math
 import re
@@ -151,6 +152,11 @@ def av_sample(state: object) -> AvSample:
     )
 
 
+@functools.lru_cache(maxsize=64)
+def _struct(fmt: str) -> struct.Struct:
+    return struct.Struct(fmt)
+
+
 class _Cdr:
     """A little-endian CDR (XCDR1, what rclpy writes) reader: alignment from the payload start;
     every inconsistency raises ``error``."""
@@ -162,11 +168,12 @@ class _Cdr:
         self.data, self.at = data, 4
 
     def take(self, fmt: str, size: int):
+        layout = _struct(fmt)
         self.at += -(self.at - 4) % size
-        if self.at + struct.calcsize(fmt) > len(self.data):
+        if self.at + layout.size > len(self.data):
             raise self.error("truncated")
-        values = struct.unpack_from(fmt, self.data, self.at)
-        self.at += struct.calcsize(fmt)
+        values = layout.unpack_from(self.data, self.at)
+        self.at += layout.size
         return values
 
     def array(self, dtype, size: int) -> np.ndarray:
@@ -315,7 +322,7 @@ class ViewState:
         self.scenario: Scenario | None = None
         self._gamma_mbps = gamma_mbps
         self._cell_map: CellMapSample | None = None  # the viewed gamma's
-        self._covered: dict[int, list[tuple[float, float]]] = {}  # segment -> covered runs
+        self._covered = (np.zeros(0, np.int64), np.zeros(0), np.zeros(0))  # all runs by segment
         self._cell_documents: dict[tuple[int, int, int], dict] = {}  # (cell, BS, revision) -> JSON
         self._avs: dict[str, tuple[float, AvSample]] = {}  # av_id -> (time_s, its last state)
         self._controls: dict[int, object] = {}  # bs_id -> its last CellControl
@@ -396,13 +403,13 @@ class ViewState:
 
     def _set_cell_map(self, message: object) -> None:
         sample = message if isinstance(message, CellMapSample) else cell_map_sample(message)
-        covered: dict[int, list[tuple[float, float]]] = {}
-        for cell in sample.cells:
-            for segment, start_m, end_m in zip(
-                cell.segment_ids.tolist(), cell.start_m.tolist(), cell.end_m.tolist()
-            ):
-                covered.setdefault(segment, []).append((start_m, end_m))
-        self._cell_map, self._covered = sample, covered
+        segment_ids, start_m, end_m = (
+            np.concatenate([np.zeros(0, dtype), *(getattr(c, name) for c in sample.cells)])
+            for name, dtype in (("segment_ids", np.int64), ("start_m", float), ("end_m", float))
+        )
+        order = np.argsort(segment_ids, kind="stable")
+        self._cell_map = sample
+        self._covered = (segment_ids[order], start_m[order], end_m[order])
         self._touch("cells", "state")
 
     def _add_feedback(self, goal: bytes, feedback: object) -> None:
@@ -423,7 +430,9 @@ class ViewState:
 
     def in_cell(self, segment_id: int, offset_m: float) -> bool:
         """Whether a road position lies in a covered run of any cell."""
-        return any(a <= offset_m <= b for a, b in self._covered.get(segment_id, ()))
+        segments, start_m, end_m = self._covered
+        low, high = np.searchsorted(segments, [segment_id, segment_id + 1])
+        return bool(np.any((start_m[low:high] <= offset_m) & (offset_m <= end_m[low:high])))
 
     # ---------------------------------------------------------------- rendering
     def missing(self) -> list[str]:
