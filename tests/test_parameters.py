@@ -31,6 +31,7 @@ RCLPY_OWN = {"use_sim_time", "start_type_description_service"}  # declared by rc
 
 def node_classes():
     from ccav_bringup.recorder_node import RecorderNode
+    from ccav_bringup.view_node import ViewNode
     from ccav_cell_controller.allocator_node import AllocatorNode
     from ccav_cell_controller.cell_controller_node import CellControllerNode
     from ccav_ratemap.ratemap_node import RateMapNode
@@ -44,6 +45,7 @@ def node_classes():
         "allocator": AllocatorNode,
         "fleet": FleetNode,
         "recorder": RecorderNode,
+        "view": ViewNode,
     }
 
 
@@ -55,6 +57,7 @@ CASES = {
     "allocator": ({}, ("total_channels", 5.0), ("solve_period_s", -1.0)),
     "fleet": ({"exit_when_done": False}, ("min_samples", 3), ("sim_rate", 0.0)),
     "recorder": ({}, ("flush_period_s", 5.0), ("discovery_period_s", 1e9)),
+    "view": ({"port": 0}, ("max_viewers", 5), ("publish_period_s", 0.0)),
 }
 
 
