@@ -386,3 +386,14 @@ def test_a_truncated_cell_map_is_a_typed_error() -> None:
     for cut in (10, 60, len(data) // 2, len(data) - 20):
         with pytest.raises(MalformedCellMap):
             cell_map_from_cdr(data[:cut])
+
+
+def test_the_graph_has_the_view_node_only_with_view_port() -> None:
+    from ccav_bringup.graph import ccav_graph
+
+    with_view = {
+        s.name: s for s in ccav_graph(range(2), "p.yaml", view_port=8123, scenario="s.yaml")
+    }
+    assert with_view["view"].parameters == {"scenario": "s.yaml", "port": 8123}
+    assert with_view["view"].executable == "view_node" and not with_view["view"].ends_graph
+    assert "view" not in {s.name for s in ccav_graph(range(2), "p.yaml")}
