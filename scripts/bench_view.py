@@ -22,6 +22,7 @@ import json
 import os
 import pathlib
 import signal
+import socket
 import statistics
 import subprocess
 import sys
@@ -132,15 +133,19 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--window", type=float, default=4.0, help="seconds per window")
     parser.add_argument("--rounds", type=int, default=4)
-    parser.add_argument("--port", type=int, default=8779)
+    parser.add_argument("--port", type=int, default=0, help="the view's port (0: a free one)")
     parser.add_argument("--sim-rate", type=float, default=10.0)
     arguments = parser.parse_args()
+    if not arguments.port:
+        with socket.socket() as probe:  # a port free now (the view binds it a few seconds later)
+            probe.bind(("127.0.0.1", 0))
+            arguments.port = probe.getsockname()[1]
     url = f"ws://127.0.0.1:{arguments.port}/ws"
     with tempfile.TemporaryDirectory(prefix="ccav_bench_view_") as directory:
         log = open(pathlib.Path(directory, "demo.log"), "w")
         demo = subprocess.Popen(
             [sys.executable, "-m", "ccav_bringup.cli", "demo", "--view", str(arguments.port)]
-            + ["--sim-rate", str(arguments.sim_rate), "--trips", "60", "--insecure"]
+            + ["--sim-rate", str(arguments.sim_rate), "--trips", "150", "--insecure"]
             + ["--bag", str(pathlib.Path(directory, "bench.mcap"))]
             + ["--output", str(pathlib.Path(directory, "out"))],
             stdout=log,
@@ -162,10 +167,19 @@ def main() -> int:
             rows = []
             for _round in range(arguments.rounds):
                 for viewers in (0, 1, 5):
-                    rows.append(asyncio.run(window(url, viewers, arguments.window, demo.pid, view)))
-                    if demo.poll() is not None:
+                    try:
+                        rows.append(
+                            asyncio.run(window(url, viewers, arguments.window, demo.pid, view))
+                        )
+                    except OSError:  # the trips ended and the graph with them: keep the rows
                         break
-            frame_rate = asyncio.run(page_frame_rate(arguments.port, 2 * arguments.window))
+                if demo.poll() is not None or len(rows) % 3:
+                    break
+            frame_rate = (
+                asyncio.run(page_frame_rate(arguments.port, 2 * arguments.window))
+                if demo.poll() is None
+                else float("nan")
+            )
         finally:
             if demo.poll() is None:
                 os.killpg(demo.pid, signal.SIGINT)
