@@ -207,11 +207,12 @@ def av_sample_from_cdr(data: bytes) -> AvSample:
     cdr.take("<iI", 4)  # header.stamp
     cdr.string()  # header.frame_id
     av_id = cdr.string()
-    cdr.take("<Q", 8)  # trip_id
-    x, y, _z, _qx, _qy, _qz, _qw = cdr.take("<7d", 8)
-    segment_id, offset_m, speed_mps = cdr.take("<qdd", 8)
-    (serving_bs_id,) = cdr.take("<i", 4)
-    return AvSample(av_id, x, y, segment_id, offset_m, speed_mps, serving_bs_id)
+    # trip_id, pose (position, orientation), segment_id, offset_m, speed_mps, serving_bs_id:
+    # contiguous once trip_id is 8-aligned
+    _trip, x, y, _z, _qx, _qy, _qz, _qw, segment, offset_m, speed_mps, serving = cdr.take(
+        "<Q7dqddi", 8
+    )
+    return AvSample(av_id, x, y, segment, offset_m, speed_mps, serving)
 
 
 @dataclass(frozen=True)
@@ -323,6 +324,7 @@ class ViewState:
         self._gamma_mbps = gamma_mbps
         self._cell_map: CellMapSample | None = None  # the viewed gamma's
         self._covered = (np.zeros(0, np.int64), np.zeros(0), np.zeros(0))  # all runs by segment
+        self._covered_lists: tuple[list[float], list[float]] = ([], [])  # its starts, ends
         self._cell_documents: dict[tuple[int, int, int], dict] = {}  # (cell, BS, revision) -> JSON
         self._avs: dict[str, tuple[float, AvSample]] = {}  # av_id -> (time_s, its last state)
         self._controls: dict[int, object] = {}  # bs_id -> its last CellControl
@@ -410,6 +412,7 @@ class ViewState:
         order = np.argsort(segment_ids, kind="stable")
         self._cell_map = sample
         self._covered = (segment_ids[order], start_m[order], end_m[order])
+        self._covered_lists = (self._covered[1].tolist(), self._covered[2].tolist())
         self._touch("cells", "state")
 
     def _add_feedback(self, goal: bytes, feedback: object) -> None:
@@ -428,11 +431,16 @@ class ViewState:
             self._routes.popitem(last=False)
         self._touch("routes")
 
-    def in_cell(self, segment_id: int, offset_m: float) -> bool:
-        """Whether a road position lies in a covered run of any cell."""
+    def in_cells(self, segment_ids: list[int], offsets_m: list[float]) -> list[bool]:
+        """Whether each road position lies in a covered run of any cell."""
         segments, start_m, end_m = self._covered
-        low, high = np.searchsorted(segments, [segment_id, segment_id + 1])
-        return bool(np.any((start_m[low:high] <= offset_m) & (offset_m <= end_m[low:high])))
+        low = np.searchsorted(segments, segment_ids, "left").tolist()
+        high = np.searchsorted(segments, segment_ids, "right").tolist()
+        starts, ends = self._covered_lists
+        return [
+            any(starts[i] <= offset <= ends[i] for i in range(a, b))
+            for a, b, offset in zip(low, high, offsets_m)
+        ]
 
     # ---------------------------------------------------------------- rendering
     def missing(self) -> list[str]:
@@ -510,7 +518,7 @@ class ViewState:
                         {
                             "revision": r["revision"],
                             "reason": r["reason"],
-                            "xy_m": line(r["segment_ids"]),
+                            "xy_m": r.setdefault("xy_m", line(r["segment_ids"])),  # drawn once
                         }
                         for r in route.revisions
                     ],
@@ -529,17 +537,21 @@ class ViewState:
     def _state(self) -> dict:
         avs = []
         served: Counter[int] = Counter()
-        for av_id, (_t_s, av) in sorted(self._avs.items()):
-            served[av.serving_bs_id] += 1
-            if not (math.isfinite(av.x_m) and math.isfinite(av.y_m)):
-                continue
+        drawn = [
+            av
+            for _av_id, (_t_s, av) in sorted(self._avs.items())
+            if math.isfinite(av.x_m) and math.isfinite(av.y_m)
+        ]
+        served.update(av.serving_bs_id for _t_s, av in self._avs.values())
+        inside = self.in_cells([av.segment_id for av in drawn], [av.offset_m for av in drawn])
+        for av, in_cell in zip(drawn, inside):
             avs.append(
                 {
-                    "av_id": av_id,
+                    "av_id": av.av_id,
                     "x_m": round(av.x_m, DECIMALS),
                     "y_m": round(av.y_m, DECIMALS),
                     "speed_mps": round(av.speed_mps, 2),
-                    "in_cell": self.in_cell(av.segment_id, av.offset_m),
+                    "in_cell": in_cell,
                 }
             )
         load = [
