@@ -301,3 +301,34 @@ def test_fleet_waits_for_the_rate_map_whatever_its_diagnostics_say(ros_context) 
         assert fleet._ratemap_has_judged_the_survey()
     finally:
         fleet.destroy_node()
+
+
+def test_composed_controllers_serve_one_map_with_one_association(ros_context, monkeypatch) -> None:
+    """The controllers of one process compute the association and Lemma 2's roads once per map
+    message (a shared subscription hands them the same object), and each gets the geometry it
+    would compute alone."""
+    from ccav_cell_controller import cell_controller_node as module
+    from ccav_core.cctc.traffic_geometry import cell_geometry
+
+    calls = []
+    real = module.serving_association
+    monkeypatch.setattr(module, "serving_association", lambda *a: calls.append(1) or real(*a))
+    controllers = [make(module.CellControllerNode, ros_context, bs_id=b) for b in (0, 1)]
+    try:
+        message = valid_cell_map()
+        for controller in controllers:
+            controller._on_cells(message)
+        assert len(calls) == 1
+        cells = controllers[0]._cell_stream.accept(valid_cell_map(), controllers[0]._bounds)
+        for controller in controllers:
+            alone = cell_geometry(
+                SCENARIO.network, cells, controller.bs_id, controller.parameters.lane_width_m
+            )
+            assert controller._geometry == alone
+        message = valid_cell_map(2)
+        for controller in controllers:  # a new message: computed again, once
+            controller._on_cells(message)
+        assert len(calls) == 2
+    finally:
+        for controller in controllers:
+            controller.destroy_node()

@@ -78,6 +78,22 @@ def test_composed_nodes_share_one_subscription_and_count_malformed_bytes(
         writer.publish(AvState(av_id="again"))
         spin_until(lambda: all(len(got) == 1 for got in received))
         assert received[0][0] is received[1][0] and received[0][0].av_id == "again"
+        # Once the process is asked to stop, the other nodes' callbacks are skipped.
+        asked = []
+
+        def first_asks_to_stop(message: AvState) -> None:
+            received[0].append(message)
+            asked.append(True)
+
+        monkeypatch.setattr(shared_subscription, "stopping", lambda: bool(asked))
+        receivers = shared_subscription._shared[
+            next(k for k in shared_subscription._shared if k[2] == TOPIC)
+        ][2]
+        receivers[0] = (first_asks_to_stop, receivers[0][1])
+        writer.publish(AvState(av_id="last"))
+        spin_until(lambda: len(received[0]) == 2)
+        executor.spin_once(timeout_sec=0.2)
+        assert received[0][1].av_id == "last" and len(received[1]) == 1
     finally:
         executor.shutdown()
         for node in executor.get_nodes():

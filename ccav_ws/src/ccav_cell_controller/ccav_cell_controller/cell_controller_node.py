@@ -32,8 +32,10 @@ from ccav_core.cctc.cell_kpi import (
     max_controllable_avs,
     maximise_cell_flow,
 )
-from ccav_core.cctc.channel_allocation import DEFAULT_TOTAL_CHANNELS
-from ccav_core.cctc.traffic_geometry import cell_geometry
+from ccav_core.cctc.channel_allocation import DEFAULT_TOTAL_CHANNELS, Road
+from ccav_core.cctc.traffic_geometry import cell_geometry, roads_through_cells
+from ccav_core.cells.types import CellMap
+from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.trust.auth import controller_role
 from ccav_core.trust.validation import (
     InvalidInput,
@@ -182,13 +184,14 @@ class CellControllerNode(Node):
         )
         if cells is None:
             return
-        self._association = serving_association(self.scenario.network, cells)
+        self._association, roads = _served_roads(message, self.scenario.network, cells)
         self._geometry = cell_geometry(
             self.scenario.network,
             cells,
             self.bs_id,
             self.parameters.lane_width_m,
-            association=self._association,
+            roads,
+            self._association,
         )
         self._update()
 
@@ -261,6 +264,25 @@ class CellControllerNode(Node):
             message.header.stamp = self.get_clock().now().to_msg()
             self._publisher.publish(self._security.sign(message))
             self._diagnostics.values["optimal_speed_mps"] = f"{message.optimal_speed_mps:.3f}"
+
+
+# The association and Lemma 2's roads of the last cell map message, shared by the controllers
+# of one process: a shared subscription hands them the same message object, and each controller's
+# conversion of it is the same cell map, so the work is done once per map, not once per BS.
+_last_served: list[tuple[GammaCellMap, Association, list[Road]]] = []
+
+
+def _served_roads(
+    message: GammaCellMap, network: RoadNetwork, cells: CellMap
+) -> tuple[Association, list[Road]]:
+    """``serving_association`` and ``roads_through_cells`` of ``cells`` (converted from
+    ``message``), computed once per message object in this process."""
+    if _last_served and _last_served[0][0] is message:
+        return _last_served[0][1], _last_served[0][2]
+    association = serving_association(network, cells)
+    roads = roads_through_cells(network, cells, association)
+    _last_served[:] = [(message, association, roads)]
+    return association, roads
 
 
 main = main_for(CellControllerNode)

@@ -41,6 +41,11 @@ def request_stop(exit_status: int = 0) -> None:
     _STOP.set()
 
 
+def stopping() -> bool:
+    """Whether this process was asked to stop (work that can be skipped should be)."""
+    return _STOP.is_set()
+
+
 class DiscoveryRangeNotSet(RuntimeError):
     """The environment does not say how far DDS discovery may reach."""
 

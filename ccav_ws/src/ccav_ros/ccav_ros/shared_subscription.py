@@ -15,7 +15,9 @@ destroyed together, as ``ccav_ros.runtime.run_nodes`` makes them all before it s
 destroys them at its exit: the subscription is the owner's, and a node that joined after it had
 taken a transient-local topic's last message would not get that message. Bytes that are no
 message of the type (a rogue writer's) are counted as ``rejected_malformed_<type>`` on each
-node's diagnostics and logged; the nodes keep serving.
+node's diagnostics and logged; the nodes keep serving. Once the process is asked to stop, the
+remaining callbacks of a message and the rest of a burst are skipped, so that the stop is not
+delayed by up to 21 nodes' work.
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ from rclpy.serialization import deserialize_message
 from rclpy.subscription import Subscription
 
 from ccav_ros.diagnostics import DiagnosticCounters
+from ccav_ros.runtime import stopping
 
 DRAIN_MAX = 1_000  # messages taken per executor wake-up beyond the first (others then run)
 Receiver = tuple[Callable[[object], None], DiagnosticCounters]
@@ -72,6 +75,8 @@ def create_shared_subscription(
                 )
             return
         for receive, _ in receivers:
+            if stopping():  # a stop request is not delayed by the other nodes' callbacks
+                return
             receive(message)
 
     def on_raw(raw: bytes) -> None:
@@ -79,6 +84,8 @@ def create_shared_subscription(
         executor wake-up, and wait-set rebuild over all the process's nodes, per burst."""
         deliver(raw)
         for _ in range(DRAIN_MAX):
+            if stopping():
+                return
             with subscription.handle:
                 taken = subscription.handle.take_message(message_type, True)
             if taken is None:
