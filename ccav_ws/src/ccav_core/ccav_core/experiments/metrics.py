@@ -69,6 +69,34 @@ def summarise(outcomes: Iterable[TripOutcome]) -> list[AlgorithmSummary]:
     return summaries
 
 
+# summary.csv (the demo's evaluation and the experiment): every share in percent (0-100)
+SUMMARY_CSV_COLUMNS = (
+    "algorithm",
+    "trips",
+    "routes_found",
+    "median_duration_s",
+    "p90_duration_s",
+    "mean_covered_pct",
+    "success_pct",
+)
+
+
+def summary_csv_rows(summaries: Iterable[AlgorithmSummary]) -> list[tuple]:
+    """The rows of summary.csv under SUMMARY_CSV_COLUMNS (mean P_c in percent, as success_pct)."""
+    return [
+        (
+            s.algorithm,
+            s.trips,
+            s.routes_found,
+            s.median_duration_s,
+            s.p90_duration_s,
+            100.0 * s.mean_covered_fraction,
+            s.success_pct,
+        )
+        for s in summaries
+    ]
+
+
 def format_table(summaries: list[AlgorithmSummary]) -> str:
     """A plain-text table (also valid Markdown)."""
     lines = [

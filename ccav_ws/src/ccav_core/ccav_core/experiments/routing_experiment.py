@@ -61,7 +61,13 @@ from ccav_core.cells.builder import CellBuilder, CoveredRuns
 from ccav_core.cells.model_cells import model_covered_bins
 from ccav_core.cells.types import CellMap
 from ccav_core.experiments.findings import Finding, evaluate, write_findings
-from ccav_core.experiments.metrics import AlgorithmSummary, TripOutcome, summarise
+from ccav_core.experiments.metrics import (
+    SUMMARY_CSV_COLUMNS,
+    AlgorithmSummary,
+    TripOutcome,
+    summarise,
+    summary_csv_rows,
+)
 from ccav_core.experiments.plots import plot_cdfs, plot_sweep
 from ccav_core.model.radio import RadioModel
 from ccav_core.model.road_path import RoadPath
@@ -811,11 +817,7 @@ def _write_outputs(
             for i, o in enumerate(main)
         ],
     )
-    _write_csv(
-        paths[2],
-        [f.name for f in dataclasses.fields(AlgorithmSummary)],
-        [dataclasses.astuple(s) for s in summaries],
-    )
+    _write_csv(paths[2], SUMMARY_CSV_COLUMNS, summary_csv_rows(summaries))
     paths += plot_cdfs(main, output_dir, gamma_mbps)  # Figs. cdf_time, cdf_coverage
     for name, x_name, field, xlabel, ylabel, title in SWEEP_FIGURES:
         sweep, fixed = (
