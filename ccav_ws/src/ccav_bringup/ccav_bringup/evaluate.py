@@ -21,7 +21,14 @@ from rclpy.serialization import deserialize_message
 from ccav_bringup.bag import bag_info, iter_raw_messages
 from ccav_bringup.traffic_eval import TrafficMessages, format_flows, plot_flow_measurement
 from ccav_core.errors import CcavError
-from ccav_core.experiments.metrics import AlgorithmSummary, TripOutcome, format_table, summarise
+from ccav_core.experiments.metrics import (
+    SUMMARY_CSV_COLUMNS,
+    AlgorithmSummary,
+    TripOutcome,
+    format_table,
+    summarise,
+    summary_csv_rows,
+)
 from ccav_core.experiments.plots import plot_cdfs, plot_route_map
 from ccav_core.model.scenario import ScenarioError, load_scenario_text
 from ccav_core.routing.tracking import track_reason_name
@@ -206,13 +213,16 @@ def evaluate(
             )
     with open(output_dir / "summary.csv", "w", newline="") as file:
         writer = csv.writer(file)
-        writer.writerow([f.name for f in dataclasses.fields(AlgorithmSummary)])
-        writer.writerows(dataclasses.astuple(s) for s in summaries)
+        writer.writerow(SUMMARY_CSV_COLUMNS)
+        writer.writerows(summary_csv_rows(summaries))
     return Evaluation(summaries, outcomes, figures, gamma_mbps, flows, tracking_summaries(trips))
 
 
-def print_evaluation(evaluation: Evaluation) -> None:
-    print(f"gamma = {evaluation.gamma_mbps:g} Mbit/s, {len(evaluation.outcomes)} trips")
+def print_evaluation(evaluation: Evaluation, complete: bool = True) -> None:
+    """The evaluation's table, flows, re-routes and figures; `complete` False (a run stopped
+    before the fleet's end) marks the figures as those of a PARTIAL run."""
+    partial = "" if complete else " (PARTIAL run: stopped before the fleet's last trip)"
+    print(f"gamma = {evaluation.gamma_mbps:g} Mbit/s, {len(evaluation.outcomes)} trips{partial}")
     print(format_table(evaluation.summaries))
     if evaluation.flows is not None and evaluation.flows.cells:
         print(format_flows(evaluation.flows))

@@ -213,6 +213,8 @@ class Launcher:
         # never start DDS here without an explicit discovery range (loopback by default)
         self.environment.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
         self.failure: str | None = None
+        # why wait() returned: "signal", "failure", "job done" (the fleet's clean end), "stop_when"
+        self.stop_reason: str | None = None
         self._stopping = False
 
     def start(self) -> None:
@@ -307,10 +309,18 @@ class Launcher:
             s: signal.signal(s, lambda signum, _f: stop_signal.append(signum))
             for s in (signal.SIGINT, signal.SIGTERM)
         }
+        self.stop_reason = "signal"
         try:
             while not stop_signal:
                 self.failure = self.poll()
-                if self.failure or self.job_done() or (stop_when is not None and stop_when()):
+                if self.failure:
+                    self.stop_reason = "failure"
+                    break
+                if self.job_done():
+                    self.stop_reason = "job done"
+                    break
+                if stop_when is not None and stop_when():
+                    self.stop_reason = "stop_when"
                     break
                 time.sleep(poll_period_s)
         finally:

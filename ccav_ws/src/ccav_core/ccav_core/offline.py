@@ -227,48 +227,71 @@ def result_document(result: RouteResult) -> dict:
     }
 
 
-def parse_query(line: str) -> dict:
-    """A batch line: {"start": RI, "goal": RI, "gamma_mbps": G, "algorithm": A[, "seed": S]}."""
+def parse_query(line: str, default_gamma_mbps: float | None = None) -> dict:
+    """A batch line: {"start": RI, "goal": RI[, "gamma_mbps": G][, "algorithm": A][, "seed": S]
+    [, "id": ANY]}; a line without gamma_mbps gets ``default_gamma_mbps`` (the scenario's), as a
+    single query does."""
     try:
         query = json.loads(line)
     except json.JSONDecodeError as error:
         raise InvalidRouteQuery(f"not JSON: {error}") from None
+    if isinstance(query, dict) and "gamma_mbps" not in query and default_gamma_mbps is not None:
+        query["gamma_mbps"] = default_gamma_mbps
     if not isinstance(query, dict) or not {"start", "goal", "gamma_mbps"} <= set(query):
-        raise InvalidRouteQuery("needs the keys start, goal and gamma_mbps")
+        raise InvalidRouteQuery("needs the keys start, goal (and gamma_mbps, or a default)")
     if not isinstance(query.get("seed", 0), int) or not isinstance(query.get("algorithm", ""), str):
         raise InvalidRouteQuery("seed must be an integer and algorithm a string")
     return query
 
 
+def batch_queries(
+    lines: Iterable[str], default_gamma_mbps: float | None = None
+) -> list[tuple[dict, dict | InvalidRouteQuery]]:
+    """Each non-empty line's label (``line``: its 1-based number, ``id``: the query's own id when
+    it has one; every answer to it starts with these) and its query or the reason it is none."""
+    parsed: list[tuple[dict, dict | InvalidRouteQuery]] = []
+    for number, line in enumerate(lines, start=1):
+        if not line.strip():
+            continue
+        try:
+            query = parse_query(line, default_gamma_mbps)
+        except InvalidRouteQuery as error:
+            parsed.append(({"line": number}, error))
+            continue
+        label = {"line": number, **({"id": query["id"]} if "id" in query else {})}
+        parsed.append((label, query))
+    return parsed
+
+
 def answer_batch(scenario: Scenario, lines: Iterable[str]) -> Iterator[dict]:
-    """Answers, in order, on the model cells of every gamma the batch asks for."""
-    parsed = []
-    for line in lines:
-        if line.strip():
-            try:
-                parsed.append(parse_query(line))
-            except InvalidRouteQuery as error:
-                parsed.append(error)
-    gammas = [q["gamma_mbps"] for q in parsed if isinstance(q, dict) and _positive(q["gamma_mbps"])]
+    """Answers, in order, on the model cells of every gamma the batch asks for (a line without
+    gamma_mbps: the scenario's); each answer starts with its line's label (``batch_queries``)."""
+    parsed = batch_queries(lines, scenario.gamma_mbps)
+    gammas = [
+        q["gamma_mbps"] for _, q in parsed if isinstance(q, dict) and _positive(q["gamma_mbps"])
+    ]
     snapshot = (
         model_snapshot(scenario, gammas)
         if gammas
         else build_snapshot(scenario.network, scenario.esm_speeds_mps)
     )
-    for query in parsed:
+    for label, query in parsed:
         if isinstance(query, InvalidRouteQuery):
-            yield {"status": "INVALID_QUERY", "message": str(query)}
+            yield {**label, "status": "INVALID_QUERY", "message": str(query)}
             continue
-        yield result_document(
-            route(
-                snapshot,
-                query["start"],
-                query["goal"],
-                query["gamma_mbps"],
-                query.get("algorithm", "two_layer"),
-                seed=query.get("seed", 0),
-            )
-        )
+        yield {
+            **label,
+            **result_document(
+                route(
+                    snapshot,
+                    query["start"],
+                    query["goal"],
+                    query["gamma_mbps"],
+                    query.get("algorithm", "two_layer"),
+                    seed=query.get("seed", 0),
+                )
+            ),
+        }
 
 
 def _positive(value: object) -> bool:
