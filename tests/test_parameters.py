@@ -238,3 +238,30 @@ def test_security_on_fixes_every_parameter_once_running(ros_context, tmp_path) -
         assert router._diagnostics.counts["rejected_parameter_change"] == 1
     finally:
         close(router)
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_every_declaration_is_the_parameter_tables(name, ros_context, tmp_path) -> None:
+    """A node declares exactly its rows of ccav_ros.parameter_table, each with the row's type,
+    description, range and read-only flag (the SUMO fleet's rows: test_sumo_end_to_end)."""
+    from ccav_ros.parameter_table import node_parameters
+
+    rows = {r.name: r for r in node_parameters(name) if not r.name.startswith("sumo_")}
+    node = make(name, ros_context, tmp_path)
+    try:
+        declared = [
+            n for n in node._parameters if n not in RCLPY_OWN and not n.startswith("qos_overrides.")
+        ]
+        assert sorted(declared) == sorted(rows)
+        for descriptor in node.describe_parameters(declared):
+            row = rows[descriptor.name]
+            assert descriptor.description == row.description and (
+                descriptor.read_only == row.read_only
+            ), descriptor.name
+            ranges = [*descriptor.floating_point_range, *descriptor.integer_range]
+            if row.min is not None:
+                assert ranges and ranges[0].from_value == row.min, descriptor.name
+            if row.max is not None:
+                assert ranges and ranges[0].to_value == row.max, descriptor.name
+    finally:
+        close(node)

@@ -66,7 +66,6 @@ FASTDDS_PROFILES_VARIABLE = "FASTRTPS_DEFAULT_PROFILES_FILE"  # read by Fast DDS
 FASTDDS_PROFILES_FILE = "config/recorder_fastdds.xml"  # in ccav_bringup's share directory
 LINGER_S = 0.001  # a drain that took messages looks again this soon, without the executor,
 MAX_LINGER_S = 0.05  # for this long at most (timers and discovery run at most this late)
-READER_DEPTH = 5_000  # default queue_depth: Fast DDS's default max_samples of a reader
 
 
 def _duration_map(duration: Duration) -> dict[str, int]:
@@ -183,84 +182,21 @@ class RecorderNode(Node):
 
     def __init__(self, **node_options) -> None:
         super().__init__("recorder", **node_options)
-        output = declare(
-            self,
-            "output",
-            "",
-            "MCAP file to write (a split suffix _<n> is added when it exists); "
-            '"" = a timestamped file in output_dir',
-        )
-        directory = declare(
-            self,
-            "output_dir",
-            "bags",
-            'directory of the timestamped recordings (when output is "")',
-        )
+        output = declare(self, "output")
+        directory = declare(self, "output_dir")
         self._prefix = declare(
             self,
             "topic_prefix",
-            "/ccav",
-            "topics under this namespace are recorded",
             check=lambda p: None if p.startswith("/") else "must be an absolute namespace",
         )
         self._prefix = self._prefix.rstrip("/")
-        self._extra_topics = set(
-            declare(
-                self,
-                "extra_topics",
-                ["/diagnostics", "/clock"],
-                "topics recorded besides those under topic_prefix",
-            )
-        )
-        discovery_period_s = declare(
-            self,
-            "discovery_period_s",
-            0.25,
-            "period of the topic discovery [s]",
-            min=1e-3,
-            max=3600.0,
-        )
-        flush_period_s = declare(
-            self,
-            "flush_period_s",
-            1.0,
-            "the MCAP file is flushed this often [s]: a crash loses at most this last period",
-            min=1e-3,
-            max=3600.0,
-        )
-        self._max_bytes = declare(
-            self,
-            "max_message_bytes",
-            64 * 2**20,
-            "larger messages are not recorded (counted as skipped_oversized) [bytes]",
-            min=1,
-            max=2**31 - 1,
-        )
-        self._max_event_bytes = declare(
-            self,
-            "max_service_event_bytes",
-            2**20,
-            "larger service events (a request or response) are not recorded (counted) [bytes]",
-            min=1,
-            max=2**31 - 1,
-        )
-        self._depth = declare(
-            self,
-            "queue_depth",
-            READER_DEPTH,
-            "history depth of each recorded topic's reader (a burst beyond it is lost; Fast DDS "
-            "caps it at 5,000 unless a profile raises its max_samples) [msgs]",
-            min=1,
-            max=1_000_000,
-        )
-        self._max_batch = declare(
-            self,
-            "max_batch",
-            10_000,
-            "messages taken from one reader per wake-up at most (bounds a callback) [msgs]",
-            min=1,
-            max=1_000_000,
-        )
+        self._extra_topics = set(declare(self, "extra_topics"))
+        discovery_period_s = declare(self, "discovery_period_s")
+        flush_period_s = declare(self, "flush_period_s")
+        self._max_bytes = declare(self, "max_message_bytes")
+        self._max_event_bytes = declare(self, "max_service_event_bytes")
+        self._depth = declare(self, "queue_depth")
+        self._max_batch = declare(self, "max_batch")
         self._diagnostics = DiagnosticCounters(self)
         self.path = free_path(pathlib.Path(output) if output else default_bag_path(directory))
         self._writer = BagWriter(self.path)

@@ -21,7 +21,6 @@ from ccav_core.cctc.cell_kpi import (
     max_avs_per_channel,
 )
 from ccav_core.cctc.channel_allocation import (
-    DEFAULT_TOTAL_CHANNELS,
     Cell,
     ChannelAllocationError,
     Objective,
@@ -68,45 +67,13 @@ class AllocatorNode(Node):
     def __init__(self, **node_options) -> None:
         super().__init__("allocator", **node_options)
         self.scenario = declare_scenario(self)
-        gamma_mbps = declare_gamma(
-            self, self.scenario, "the rate requirement whose cell map is allocated"
-        )
-        self.total_channels = declare(
-            self,
-            "total_channels",
-            DEFAULT_TOTAL_CHANNELS,
-            "B_0, total channels shared by the cells [channels]",
-            min=0.0,
-            max=1e6,
-            check=positive,
-        )
+        gamma_mbps = declare_gamma(self, self.scenario)
+        self.total_channels = declare(self, "total_channels", check=positive)
         objectives = [o.value for o in Objective]
-        self.objective = Objective(
-            declare(
-                self,
-                "objective",
-                Objective.MAX_TOTAL_THROUGHPUT.value,
-                f"Lemma 2's objective, one of {objectives}",
-                check=one_of(objectives),
-            )
-        )
-        granularity = declare(
-            self,
-            "granularity_channels",
-            0.0,
-            "allocation step [channels]: 0 = continuous, 1.0 = whole channels (MILP)",
-            min=0.0,
-            max=1e6,
-        )
+        self.objective = Objective(declare(self, "objective", check=one_of(objectives)))
+        granularity = declare(self, "granularity_channels")
         self.granularity = granularity if granularity > 0 else None
-        period_s = declare(
-            self,
-            "solve_period_s",
-            1.0,
-            "Lemma 2 / ESM solve period [s] (solved only when the inputs changed)",
-            min=1e-3,
-            max=3600.0,
-        )
+        period_s = declare(self, "solve_period_s")
         self._diagnostics = DiagnosticCounters(self)
         self._bounds = MapBounds.of(self.scenario.network, 0.0)
         self._security = Security(self, self._diagnostics, ALLOCATOR_ROLE)

@@ -32,7 +32,6 @@ from ccav_core.cctc.cell_kpi import (
     max_controllable_avs,
     maximise_cell_flow,
 )
-from ccav_core.cctc.channel_allocation import DEFAULT_TOTAL_CHANNELS
 from ccav_core.cctc.traffic_geometry import cell_geometry
 from ccav_core.trust.auth import controller_role
 from ccav_core.trust.validation import (
@@ -58,17 +57,19 @@ from ccav_ros.shared_subscription import create_shared_subscription
 
 # ROS parameter name -> (default, description, minimum); the names are CctcParameters' fields
 # (ccav_msgs/CctcParameters), checked together by CctcParameters on every change
-MODEL_PARAMETERS = {  # ranges: bounds of each alone; CctcParameters checks the strict ones and lambda_m T_m < 1
-    "alpha": (2.0, "pilot-rate scaling: T_v = 1 / (alpha f_D(v)) [1], > 1", 1.0),
-    "t_pilot_s": (0.5e-3, "pilot duration T_pilot [s], > 0", 0.0),
-    "t_slot_s": (0.1e-3, "slot duration T_slot [s], > 0", 0.0),
-    "message_rate_hz": (50.0, "safety-message rate lambda_m [Hz], lambda_m T_m < 1", 0.0),
-    "t_message_s": (5.0e-3, "safety-message duration T_m [s], > 0", 0.0),
-    "mimo_users": (10, "AVs served per channel by MIMO, L [AVs]", 1),
-    "lane_width_m": (3.0, "lane width W [m], > 0", 0.0),
-    "min_headway_m": (0.0, "minimum headway D(v) [m]; 0 = neglected (eq. flow)", 0.0),
-    "speed_limit_mps": (30.0, "speed limit v_l [m/s], > 0", 0.0),
-}
+# Lemma 1's model, applied at run time (rows of ccav_ros.parameter_table; ranges: bounds of each
+# alone; CctcParameters checks the strict ones and lambda_m T_m < 1)
+MODEL_PARAMETERS = (
+    "alpha",
+    "t_pilot_s",
+    "t_slot_s",
+    "message_rate_hz",
+    "t_message_s",
+    "mimo_users",
+    "lane_width_m",
+    "min_headway_m",
+    "speed_limit_mps",
+)
 AV_STATE_TIMEOUT_S = 5.0
 
 
@@ -78,54 +79,15 @@ class CellControllerNode(Node):
     def __init__(self, **node_options) -> None:
         super().__init__("cell_controller", **node_options)
         self.scenario = declare_scenario(self)
-        self.bs_id = declare(
-            self,
-            "bs_id",
-            -1,
-            "the BS this controller runs (index into the scenario's BSs)",
-            min=-1,
-            max=len(self.scenario.bs_xy_m) - 1,
-        )
+        self.bs_id = declare(self, "bs_id", max=len(self.scenario.bs_xy_m) - 1)
         if not 0 <= self.bs_id < len(self.scenario.bs_xy_m):
             raise ValueError(f"bs_id {self.bs_id} is not a BS of scenario {self.scenario.name!r}")
-        self.gamma_mbps = declare_gamma(
-            self, self.scenario, "the rate requirement whose cell map it follows"
-        )
-        self.total_channels = declare(
-            self,
-            "total_channels",
-            DEFAULT_TOTAL_CHANNELS,
-            "B_0, total channels of the "
-            "area [channels], for the equal share used until an allocation arrives",
-            min=0.0,
-            max=1e6,
-            check=positive,
-        )
-        period_s = declare(
-            self,
-            "publish_period_s",
-            1.0,
-            "re-check period (AV timeouts) [s]; published only on change",
-            min=1e-3,
-            max=3600.0,
-        )
-        declare(
-            self,
-            "carrier_frequency_hz",
-            self.scenario.radio.carrier_frequency_hz,
-            "carrier frequency f_c [Hz]; default: the scenario's radio",
-            min=0.0,
-            read_only=False,
-        )
-        for name, (default, description, minimum) in MODEL_PARAMETERS.items():
-            declare(
-                self,
-                name,
-                default,
-                description + "; applied at run time",
-                min=minimum,
-                read_only=False,
-            )
+        self.gamma_mbps = declare_gamma(self, self.scenario)
+        self.total_channels = declare(self, "total_channels", check=positive)
+        period_s = declare(self, "publish_period_s")
+        declare(self, "carrier_frequency_hz", default=self.scenario.radio.carrier_frequency_hz)
+        for name in MODEL_PARAMETERS:
+            declare(self, name)
         self._diagnostics = DiagnosticCounters(self, hardware_id=f"bs_{self.bs_id}")
         self._security = Security(self, self._diagnostics, controller_role(self.bs_id))
         parameters_of(self).guard(self._check_model)

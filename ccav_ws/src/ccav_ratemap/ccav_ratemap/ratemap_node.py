@@ -37,7 +37,6 @@ from ccav_core.cells.report_queue import Columns, ReportQueue
 from ccav_core.cells.types import RateMapError
 from ccav_core.trust.auth import RATEMAP_ROLE
 from ccav_core.trust.validation import (
-    DEFAULT_MAX_BATCH_REPORTS,
     REPORT_COLUMNS,
     InvalidInput,
     bounded_name,
@@ -69,50 +68,12 @@ class RateMapNode(Node):
     def __init__(self, **node_options) -> None:
         super().__init__("ratemap", **node_options)
         self.scenario = declare_scenario(self)
-        period_s = declare(
-            self,
-            "recompute_period_s",
-            1.0,
-            "debounce [s]: cells are recomputed at most this often, after new reports or a new ESM",
-            min=1e-3,
-            max=3600.0,
-        )
-        min_samples = declare(
-            self,
-            "min_samples",
-            self.scenario.min_samples,
-            "reports per bin, BS and speed "
-            "class before a bin is known [reports]; default: the scenario's min_samples (set it "
-            "there, so the live graph and the offline commands agree)",
-            min=1,
-            max=1_000_000,
-        )
+        period_s = declare(self, "recompute_period_s")
+        min_samples = declare(self, "min_samples", default=self.scenario.min_samples)
         sender_limits = {  # issue 9: per-sender limits on authenticated reports
-            "trim_senders": declare(
-                self,
-                "trim_senders",
-                0,
-                "lowest sender votes left out of each bin's estimate "
-                "[senders] (1: one lying AV per bin cannot uncover it)",
-                min=0,
-                max=1000,
-            ),
-            "sender_rate_per_s": declare(
-                self,
-                "sender_rate_per_s",
-                1000.0,
-                "token-bucket refill per AV [reports/s]",
-                min=1e-6,
-                max=1e9,
-            ),
-            "sender_burst": declare(
-                self,
-                "sender_burst",
-                100000.0,
-                "token-bucket size per AV [reports]",
-                min=1.0,
-                max=1e12,
-            ),
+            "trim_senders": declare(self, "trim_senders"),
+            "sender_rate_per_s": declare(self, "sender_rate_per_s"),
+            "sender_burst": declare(self, "sender_burst"),
         }
         self._estimator = RateMapEstimator(
             self.scenario.network,
@@ -132,35 +93,14 @@ class RateMapNode(Node):
         self.max_batch_reports = declare(
             self,
             "max_batch_reports",
-            DEFAULT_MAX_BATCH_REPORTS,
-            "larger RateReportArray messages are refused "
-            "whole (counted) [reports]; applied at run time",
-            min=1,
-            max=100_000_000,
-            read_only=False,
             on_change=lambda value: setattr(self, "max_batch_reports", value),
         )
         self.ingest_slice_reports = declare(
             self,
             "ingest_slice_reports",
-            10_000,
-            "reports ingested per work step (bounds how long one step holds "
-            "the node) [reports]; applied at run time",
-            min=1,
-            max=100_000_000,
-            read_only=False,
             on_change=lambda value: setattr(self, "ingest_slice_reports", value),
         )
-        self._queue = ReportQueue(
-            declare(
-                self,
-                "max_queued_reports",
-                2_000_000,
-                "reports waiting for ingestion; beyond, messages are dropped (counted) [reports]",
-                min=1,
-                max=1_000_000_000,
-            )
-        )
+        self._queue = ReportQueue(declare(self, "max_queued_reports"))
         self._rejected: Counter[str] = Counter()  # whole messages refused, in reports, by reason
         self._diagnostics = DiagnosticCounters(self)
         self._security = Security(self, self._diagnostics, RATEMAP_ROLE, keyring=True)
@@ -187,22 +127,8 @@ class RateMapNode(Node):
         self._work_timer = self.create_timer(WORK_PERIOD_S, self._work)
         self._work_timer.cancel()  # runs only while there is work
         self._update_counters()
-        checkpoint_path = declare(
-            self,
-            "checkpoint_path",
-            "",
-            "estimator checkpoint file, restored at start "
-            '("": no checkpoints; ccav launch sets <run state dir>/ratemap_estimator.ckpt)',
-        )
-        checkpoint_period_s = declare(
-            self,
-            "checkpoint_period_s",
-            5.0,
-            "estimator checkpoint period [s]: a crash "
-            "loses at most the reports of this last period",
-            min=0.01,
-            max=86400.0,
-        )
+        checkpoint_path = declare(self, "checkpoint_path")
+        checkpoint_period_s = declare(self, "checkpoint_period_s")
         self._checkpoint = checkpoint_path and PeriodicCheckpoint(
             self,
             self._diagnostics,

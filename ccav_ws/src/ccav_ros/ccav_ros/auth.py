@@ -141,28 +141,8 @@ class Security:
     ) -> None:
         parameters = parameters_of(node)
         parameters.diagnostics = diagnostics
-        mode = (
-            str(
-                declare(
-                    node,
-                    "security",
-                    "off",
-                    'message authentication: "on" (signed maps, '
-                    'authenticated reports, parameters fixed at start-up) or "off"',
-                )
-            )
-            .strip()
-            .lower()
-        )
-        keys_dir = str(
-            declare(
-                node,
-                "keys_dir",
-                "",
-                "directory of the key files (ccav keys generate --out DIR); "
-                "needed when security is on",
-            )
-        )
+        mode = str(declare(node, "security")).strip().lower()
+        keys_dir = str(declare(node, "keys_dir"))
         if mode not in SECURITY_MODES:
             raise SecurityConfigError(f"security: must be one of {SECURITY_MODES}, not {mode!r}")
         self._node, self._diagnostics, self.role = node, diagnostics, role

@@ -1,11 +1,11 @@
-"""Parameter declaration for every CCAV node: one descriptor helper, one validation callback.
+"""Parameter declaration for every CCAV node: from the one table, with one validation callback.
 
-`declare(node, name, default, description, ...)` declares a parameter with an
-rcl_interfaces ParameterDescriptor: its description (with units), its type (that of
-`default`), a FloatingPointRange / IntegerRange when `min`/`max` are given, and read_only
-(the default: most parameters are read once at start-up; rcl itself refuses to change them).
-A parameter a node applies at run time is declared with `read_only=False` and `on_change`
-(called with the new value after a change was accepted) or is read with get_parameter when used.
+`declare(node, name)` declares a parameter of ``ccav_ros.parameter_table.TABLE`` (the row of
+the node's name) with an rcl_interfaces ParameterDescriptor: its description (with units), its
+type (that of the default), a FloatingPointRange / IntegerRange when the row has a min or max,
+and read_only (most parameters are read once at start-up; rcl itself refuses to change them).
+The node adds only run-time hooks: `check`, `on_change` (called with the new value after a
+change was accepted), the default of a FROM_SCENARIO row, or a `max` known only at start-up.
 
 Each node gets one on-set-parameters callback (`NodeParameters`, made on the first
 `declare`): it checks the per-parameter `check` functions, then the node's guards (whole-change
@@ -30,6 +30,8 @@ from rcl_interfaces.msg import (
 )
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+
+from ccav_ros.parameter_table import FROM_SCENARIO, spec
 
 INT64_MIN, INT64_MAX = -(2**63), 2**63 - 1
 LOG_THROTTLE_S = 5.0
@@ -109,30 +111,35 @@ class NodeParameters:
     def declare(
         self,
         name: str,
-        default: Any,
-        description: str,
         *,
-        min: float | None = None,
+        default: Any = None,
         max: float | None = None,
-        read_only: bool = True,
         check: Check | None = None,
         on_change: Callable[[Any], None] | None = None,
         constraints: str = "",
     ) -> Any:
+        row = spec(self._node.get_name(), name)
+        if (row.default == FROM_SCENARIO) != (default is not None):
+            raise TypeError(
+                f"{name}: a default is given exactly for the table's FROM_SCENARIO rows"
+            )
+        if max is not None and row.max is not None:
+            raise TypeError(f"{name}: the table already bounds it (max {row.max})")
+        value = row.default if default is None else default
         if check:
             self._checks[name] = check
         if on_change:
             self._appliers[name] = on_change
         return self._node.declare_parameter(
             name,
-            default,
+            value,
             descriptor(
                 name,
-                default,
-                description,
-                min=min,
-                max=max,
-                read_only=read_only,
+                value,
+                row.description,
+                min=row.min,
+                max=row.max if max is None else max,
+                read_only=row.read_only,
                 constraints=constraints,
             ),
         ).value
@@ -178,10 +185,10 @@ def parameters_of(node: Node) -> NodeParameters:
     return node._ccav_parameters
 
 
-def declare(node: Node, name: str, default: Any, description: str, **options) -> Any:
-    """Declare `name` on `node` with its descriptor and checks (see NodeParameters.declare);
-    returns its value (the parameter file's or `default`)."""
-    return parameters_of(node).declare(name, default, description, **options)
+def declare(node: Node, name: str, **options) -> Any:
+    """Declare `name` on `node` from the parameter table, with its checks (see
+    NodeParameters.declare); returns its value (the parameter file's or the default)."""
+    return parameters_of(node).declare(name, **options)
 
 
 def positive(value: float) -> str | None:

@@ -10,14 +10,7 @@ from ccav_ros.parameters import declare
 
 def declare_scenario(node: Node) -> Scenario:
     """Declare `scenario` and load it (a bad file fails the node's start with its reason)."""
-    path = declare(
-        node,
-        "scenario",
-        "",
-        "scenario YAML file (road network, BSs, radio, gamma levels, "
-        'min_samples, ...); "" = the packaged default (Manhattan). The scenario is the one source '
-        "of scenario-level settings",
-    )
+    path = declare(node, "scenario")
     scenario = load_scenario(path or None)
     node.get_logger().info(
         f"scenario {scenario.name!r} ({scenario.source}): "
@@ -27,16 +20,14 @@ def declare_scenario(node: Node) -> Scenario:
     return scenario
 
 
-def declare_gamma(node: Node, scenario: Scenario, role: str) -> float:
-    """Declare the read-only `gamma_mbps` (`role`: what the node does with it), one of the
-    scenario's gamma levels (the rate map publishes cell maps for those only)."""
+def declare_gamma(node: Node, scenario: Scenario) -> float:
+    """Declare the read-only `gamma_mbps` (its description, per node, in the parameter table),
+    one of the scenario's gamma levels (the rate map publishes cell maps for those only)."""
     levels = list(scenario.gamma_levels_mbps)
     return declare(
         node,
         "gamma_mbps",
-        scenario.gamma_mbps,
-        f"{role} [Mbit/s]; one of the scenario's gamma_levels_mbps, default its gamma_mbps",
-        min=0.0,
+        default=scenario.gamma_mbps,
         check=lambda gamma: (
             None if gamma in levels else f"not one of the scenario's gamma levels {levels}"
         ),

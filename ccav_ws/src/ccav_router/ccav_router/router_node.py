@@ -48,7 +48,6 @@ from ccav_core.routing.batch import (
     offsets_of,
 )
 from ccav_core.routing.facade import (
-    DEFAULT_MAX_TOP_LAYER_PATHS,
     RouteResult,
     RouteStatus,
     build_snapshot,
@@ -123,28 +122,11 @@ class RouterNode(Node):
         super().__init__("router", **node_options)
         self.scenario = declare_scenario(self)
         self._set_snap_tolerance(
-            declare(
-                self,
-                "snap_tolerance_m",
-                50.0,
-                "request positions farther than this from every RI are refused, and "
-                "so are cell maps reaching outside the road network's bounding box grown by it [m]; applied at run "
-                "time",
-                min=0.0,
-                max=1e6,
-                read_only=False,
-                on_change=self._set_snap_tolerance,
-            )
+            declare(self, "snap_tolerance_m", on_change=self._set_snap_tolerance)
         )
         self.max_top_layer_paths = declare(
             self,
             "max_top_layer_paths",
-            DEFAULT_MAX_TOP_LAYER_PATHS,
-            "enumeration bound of two_layer_paper, the "
-            "cap on a request's own bound [paths]; applied at run time",
-            min=1,
-            max=10_000_000,
-            read_only=False,
             on_change=lambda value: setattr(self, "max_top_layer_paths", value),
         )
         self._diagnostics = DiagnosticCounters(self)
@@ -375,40 +357,10 @@ class RouterNode(Node):
     # /ccav/get_routes (batches on one snapshot) and /ccav/track_route (tracked routes that are
     # re-judged on every new snapshot; the decisions are ccav_core.routing.tracking's).
     def _init_fleet_api(self, updates: MutuallyExclusiveCallbackGroup) -> None:
-        self.max_batch_routes = declare(
-            self,
-            "max_batch_routes",
-            10_000,
-            "largest /ccav/get_routes batch answered; larger ones are refused whole [requests]",
-            min=1,
-            max=1_000_000,
-        )
-        self.reroute_min_saving_fraction = declare(
-            self,
-            "reroute_min_saving_fraction",
-            0.1,
-            "a tracked route is replaced by a faster feasible one only when it saves more than "
-            "this share of the remaining trip time [1]",
-            min=0.0,
-            max=1.0,
-        )
-        self.progress_timeout_s = declare(
-            self,
-            "progress_timeout_s",
-            30.0,
-            "a tracked route ends (PROGRESS_TIMEOUT) after this long without an AvState of "
-            "its AV [s, wall time]",
-            min=0.1,
-            max=1e6,
-        )
-        self.max_tracked_routes = declare(
-            self,
-            "max_tracked_routes",
-            10_000,
-            "tracked routes at once; a goal beyond it ends with TOO_MANY_GOALS [goals]",
-            min=1,
-            max=1_000_000,
-        )
+        self.max_batch_routes = declare(self, "max_batch_routes")
+        self.reroute_min_saving_fraction = declare(self, "reroute_min_saving_fraction")
+        self.progress_timeout_s = declare(self, "progress_timeout_s")
+        self.max_tracked_routes = declare(self, "max_tracked_routes")
         self._batch_service = self.create_service(
             GetRoutes,
             "get_routes",

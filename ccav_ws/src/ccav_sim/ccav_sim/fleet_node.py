@@ -46,7 +46,6 @@ from ccav_core.model.scenario import (
 from ccav_core.routing.batch import InvalidBatch
 from ccav_core.routing.facade import RouteStatus
 from ccav_core.routing.registry import ALGORITHMS as ROUTING_ALGORITHMS
-from ccav_core.routing.registry import PAPER_COMPARISON
 from ccav_core.routing.tracking import track_status_name
 from ccav_core.sim.fleet import Fleet, StepOutput, TripRecord, survey_traces
 from ccav_core.sim.trip import measure
@@ -110,108 +109,23 @@ class FleetNode(Node):
     def __init__(self, **node_options) -> None:
         super().__init__("fleet", **node_options)
         self.scenario = declare_scenario(self)
-        self.gamma_mbps = declare_gamma(self, self.scenario, "the rate requirement of the trips")
-        self.algorithms = list(
-            declare(
-                self,
-                "algorithms",
-                list(PAPER_COMPARISON),
-                "routing algorithms compared, each over "
-                "the same trips (ccav_core.routing.facade names)",
-                check=_names,
-            )
-        )
-        self.trips_per_algorithm = declare(
-            self, "trips_per_algorithm", 25, "trips per algorithm [trips]", min=0, max=1_000_000
-        )
-        self.max_concurrent_trips = declare(
-            self, "max_concurrent_trips", 50, "trips driven at once [trips]", min=1, max=1_000_000
-        )
-        self.step_s = declare(
-            self, "step_s", 1.0, "simulated time per tick [s]", min=1e-3, max=60.0
-        )
-        self.sim_rate = declare(
-            self, "sim_rate", 100.0, "simulated seconds per wall second [1]", min=1e-3, max=1e6
-        )
-        self.survey_passes = declare(
-            self,
-            "min_samples",
-            self.scenario.min_samples,
-            "survey passes per speed "
-            "class [passes] (= the rate map's min_samples, reports per bin, BS and speed "
-            "class); default: the scenario's min_samples",
-            min=1,
-            max=1_000_000,
-        )
-        self.report_subscribers = declare(
-            self,
-            "report_subscribers",
-            1,
-            "rate-report subscribers to wait for before the survey [subscribers]",
-            min=0,
-            max=1000,
-        )
-        self.route_timeout_s = declare(
-            self,
-            "route_timeout_s",
-            5.0,
-            "time for a route answer before a retry [s]",
-            min=1e-3,
-            max=3600.0,
-        )
-        self.settle_s = declare(
-            self,
-            "settle_s",
-            3.0,
-            "the cell map and ESM must be unchanged this long before trips start [wall s]",
-            min=0.0,
-            max=3600.0,
-        )
-        self.convergence_timeout_s = declare(
-            self,
-            "convergence_timeout_s",
-            120.0,
-            "longest wait for the cell map and ESM to converge [wall s]",
-            min=0.0,
-            max=86400.0,
-        )
+        self.gamma_mbps = declare_gamma(self, self.scenario)
+        self.algorithms = list(declare(self, "algorithms", check=_names))
+        self.trips_per_algorithm = declare(self, "trips_per_algorithm")
+        self.max_concurrent_trips = declare(self, "max_concurrent_trips")
+        self.step_s = declare(self, "step_s")
+        self.sim_rate = declare(self, "sim_rate")
+        self.survey_passes = declare(self, "min_samples", default=self.scenario.min_samples)
+        self.report_subscribers = declare(self, "report_subscribers")
+        self.route_timeout_s = declare(self, "route_timeout_s")
+        self.settle_s = declare(self, "settle_s")
+        self.convergence_timeout_s = declare(self, "convergence_timeout_s")
         self._converging_since_s: float | None = None
-        self.track_routes = declare(
-            self,
-            "track_routes",
-            True,
-            "CC trips are tracked over /ccav/track_route and drive the re-routes it sends",
-        )
-        self.exit_when_done = declare(
-            self,
-            "exit_when_done",
-            True,
-            "exit 0 when every trip is done (the launcher then stops the graph)",
-        )
-        seed = declare(
-            self,
-            "seed",
-            7,
-            "seed of the trips and the AVs' measurement noise",
-            min=0,
-            max=2**32 - 1,
-        )
-        bs_per_report = declare(
-            self,
-            "bs_per_report",
-            2,
-            "strongest BSs each AV measures per sample [BSs]",
-            min=1,
-            max=1000,
-        )
-        gps_noise_m = declare(
-            self,
-            "gps_noise_m",
-            0.0,
-            "standard deviation of the reported positions [m]",
-            min=0.0,
-            max=1e4,
-        )
+        self.track_routes = declare(self, "track_routes")
+        self.exit_when_done = declare(self, "exit_when_done")
+        seed = declare(self, "seed")
+        bs_per_report = declare(self, "bs_per_report")
+        gps_noise_m = declare(self, "gps_noise_m")
         self.radio = self.scenario.radio_model()
         self.radio_schedule = self.scenario.radio_schedule()  # scripted events over time
         self.fleet = Fleet(

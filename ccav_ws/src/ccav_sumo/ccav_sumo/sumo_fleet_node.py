@@ -51,52 +51,17 @@ class SumoFleetNode(FleetNode):
 
     def __init__(self, **node_options) -> None:
         super().__init__(**node_options)
-        gui = declare(self, "sumo_gui", False, "run sumo-gui (needs a display) instead of libsumo")
+        gui = declare(self, "sumo_gui")
         if gui and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
             self.get_logger().warn("sumo_gui: no display; running SUMO without its GUI")
             gui = False
-        cache_dir = declare(
-            self,
-            "sumo_cache_dir",
-            "",
-            "where the SUMO network generated from a grid and the background demand are kept "
-            "(empty: <tmp>/ccav_sumo)",
-        )
+        cache_dir = declare(self, "sumo_cache_dir")
         settings = SumoSettings(
             step_length_s=self.step_s,
-            background_period_s=declare(
-                self,
-                "sumo_background_period_s",
-                SumoSettings.background_period_s,
-                "one SUMO background trip (randomTrips.py) every this many SUMO seconds; "
-                "0: no background traffic [s]",
-                min=0.0,
-                max=3600.0,
-            ),
-            background_end_s=declare(
-                self,
-                "sumo_background_end_s",
-                SumoSettings.background_end_s,
-                "last departure of the background traffic [SUMO s]",
-                min=0.0,
-                max=1e6,
-            ),
-            warmup_s=declare(
-                self,
-                "sumo_warmup_s",
-                SumoSettings.warmup_s,
-                "background traffic simulated before the first AV departs [s]",
-                min=0.0,
-                max=1e5,
-            ),
-            time_to_teleport_s=declare(
-                self,
-                "sumo_time_to_teleport_s",
-                SumoSettings.time_to_teleport_s,
-                "SUMO's --time-to-teleport for jammed vehicles; AV teleports are counted [s]",
-                min=-1.0,
-                max=1e6,
-            ),
+            background_period_s=declare(self, "sumo_background_period_s"),
+            background_end_s=declare(self, "sumo_background_end_s"),
+            warmup_s=declare(self, "sumo_warmup_s"),
+            time_to_teleport_s=declare(self, "sumo_time_to_teleport_s"),
             gui=gui,
             work_dir=pathlib.Path(cache_dir or pathlib.Path(tempfile.gettempdir(), "ccav_sumo")),
         )

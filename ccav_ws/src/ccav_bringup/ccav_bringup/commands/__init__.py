@@ -14,6 +14,7 @@ from ccav_bringup.commands import (
     experiment,
     keys,
     launch,
+    params,
     route,
     scenario,
     test,
@@ -23,6 +24,7 @@ from ccav_bringup.commands import (
 COMMANDS = (
     demo,
     launch,
+    params,
     evaluation,
     bag,
     cctc,
