@@ -26,8 +26,11 @@ def loopback_discovery() -> None:
 
 
 @pytest.fixture
-def ros_domain(monkeypatch: pytest.MonkeyPatch):
-    """A ROS_DOMAIN_ID no other test (in this or a parallel run) holds, set in os.environ."""
+def ros_domain(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch):
+    """A ROS_DOMAIN_ID no other test (in this or a parallel run) holds, set in os.environ; only
+    for tests marked `ros` (the quick tier leaves them out: the mark must be accurate)."""
+    if request.node.get_closest_marker("ros") is None:
+        pytest.fail("this test starts ROS nodes (ros_domain): mark it pytest.mark.ros")
     for domain_id in range(10, 100):
         lock = open(f"/tmp/ccav-ros-domain-{domain_id}.lock", "w")
         try:

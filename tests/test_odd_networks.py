@@ -91,6 +91,7 @@ def test_check_reports_the_closest_bss_and_warns_below_the_minimum(scenarios) ->
     assert grid.returncode == 0 and "closest BSs: " in grid.stdout and "warning" not in grid.stdout
 
 
+@pytest.mark.ros  # an in-process fleet node
 def test_the_fleet_refuses_an_unusable_network_with_a_logged_error(
     scenarios, ros_context, monkeypatch
 ) -> None:
