@@ -25,6 +25,14 @@ def loopback_discovery() -> None:
     )
 
 
+@pytest.fixture(scope="session", autouse=True)
+def cell_cache(tmp_path_factory) -> pathlib.Path:
+    """One cell cache for the session's CLI runs (shared, never the user's ~/.cache)."""
+    directory = tmp_path_factory.mktemp("ccav_cache")
+    os.environ["CCAV_CACHE_DIR"] = str(directory)
+    return directory / "cells"
+
+
 @pytest.fixture
 def ros_domain(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch):
     """A ROS_DOMAIN_ID no other test (in this or a parallel run) holds, set in os.environ; only

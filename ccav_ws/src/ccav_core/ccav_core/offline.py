@@ -3,14 +3,25 @@ commands (`ccav cells`, `ccav scenario export`, `ccav scenario check`, `ccav rou
 `ccav route --batch`) share.
 
 Cells come from the radio model at the scenario's ESM (each segment's bins judged at its ESM
-speed), one map per gamma; they are exactly what `ccav scenario export` writes.
+speed), one map per gamma; they are exactly what `ccav scenario export` writes. Built maps are
+kept in a cache directory (``cell_cache_dir``), one file per map keyed by the scenario's
+content, the gamma and the ccav_core sources: written atomically (concurrent runs at worst
+build the same map twice), and an entry that cannot be read is rebuilt with a log line.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import functools
+import hashlib
 import json
+import logging
 import math
+import os
+import pathlib
+import pickle
+import stat
+import tempfile
 from collections.abc import Iterable, Iterator
 
 import networkx as nx
@@ -28,26 +39,112 @@ class InvalidRouteQuery(CcavError):
     """A batch line that is not a route query."""
 
 
-def model_cell_maps(scenario: Scenario, gammas_mbps: Iterable[float]) -> list[CellMap]:
+CELL_CACHE_FORMAT = 1  # bump when what a cache file holds changes shape
+_log = logging.getLogger("ccav.cell_cache")
+
+
+def cell_cache_dir() -> pathlib.Path:
+    """$CCAV_CACHE_DIR, else $XDG_CACHE_HOME/ccav (default ~/.cache/ccav), + /cells."""
+    root = os.environ.get("CCAV_CACHE_DIR") or pathlib.Path(
+        os.environ.get("XDG_CACHE_HOME") or pathlib.Path.home() / ".cache", "ccav"
+    )
+    return pathlib.Path(root) / "cells"
+
+
+@functools.cache
+def _sources_digest() -> str:
+    """The ccav_core sources' digest: a change of the code invalidates every cached map."""
+    package = pathlib.Path(__file__).resolve().parent
+    digest = hashlib.sha256()
+    for path in sorted(package.rglob("*.py")):
+        digest.update(str(path.relative_to(package)).encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()
+
+
+def cell_map_key(scenario: Scenario, gamma_mbps: float) -> str:
+    """The cache key of one model cell map: everything the map is computed from."""
+    digest = hashlib.sha256(f"{CELL_CACHE_FORMAT}|{float(gamma_mbps)!r}|".encode())
+    digest.update(_sources_digest().encode())
+    digest.update(scenario.text.encode() + b"\0" + scenario.network_sha256.encode())
+    for array in (scenario.bs_xy_m, scenario.esm_speeds_mps, scenario.bs_channels):
+        digest.update(b"\0" if array is None else np.ascontiguousarray(array).tobytes())
+    return digest.hexdigest()
+
+
+def _private_dir(directory: pathlib.Path) -> bool:
+    """Created 0700 when missing; usable only when this user owns it and no one else may write
+    it (the cache holds pickles)."""
+    directory.mkdir(parents=True, exist_ok=True, mode=0o700)
+    status = directory.stat()
+    return status.st_uid == os.getuid() and not status.st_mode & (stat.S_IWGRP | stat.S_IWOTH)
+
+
+def _cached_cell_map(
+    scenario: Scenario, gamma_mbps: float, directory: pathlib.Path | None
+) -> CellMap:
+    if directory is not None and not _private_dir(directory):
+        _log.warning("cell cache: %s is writable by others; not used", directory)
+        directory = None
+    path = None if directory is None else directory / f"{cell_map_key(scenario, gamma_mbps)}.pickle"
+    if path is not None:
+        try:
+            with open(path, "rb") as file:
+                cached = pickle.load(file)
+            if isinstance(cached, CellMap) and cached.gamma_mbps == gamma_mbps:
+                return cached
+            _log.warning("cell cache: %s holds no cell map of gamma %g; rebuilt", path, gamma_mbps)
+        except FileNotFoundError:
+            pass
+        except Exception as error:  # a torn or foreign file: rebuilt, never fatal
+            _log.warning("cell cache: %s unreadable (%s); rebuilt", path, type(error).__name__)
     radio = scenario.radio_model()
+    cell_map = cells_from_model(
+        scenario.network,
+        radio,
+        scenario.bs_xy_m,
+        scenario.esm_speeds_mps,
+        gamma_mbps,
+        scenario.epsilon,
+        scenario.bin_length_m,
+        cell_rule=scenario.cell_rule,
+    )
+    if path is not None:
+        _write_atomically(path, pickle.dumps(cell_map, protocol=pickle.HIGHEST_PROTOCOL))
+    return cell_map
+
+
+def _write_atomically(path: pathlib.Path, data: bytes) -> None:
+    """A reader sees the old file or the whole new one; a failed write is logged, not fatal."""
+    temporary = None
+    try:
+        with tempfile.NamedTemporaryFile(dir=path.parent, suffix=".tmp", delete=False) as file:
+            temporary = pathlib.Path(file.name)
+            file.write(data)
+        os.replace(temporary, path)
+    except OSError as error:
+        _log.warning("cell cache: cannot write %s (%s)", path, error.strerror or error)
+        if temporary is not None:
+            temporary.unlink(missing_ok=True)
+
+
+def model_cell_maps(
+    scenario: Scenario, gammas_mbps: Iterable[float], cache_dir: pathlib.Path | None = None
+) -> list[CellMap]:
+    """One model cell map per distinct gamma, ascending; with ``cache_dir``, taken from (and
+    kept in) the cell cache there."""
     return [
-        cells_from_model(
-            scenario.network,
-            radio,
-            scenario.bs_xy_m,
-            scenario.esm_speeds_mps,
-            gamma,
-            scenario.epsilon,
-            scenario.bin_length_m,
-            cell_rule=scenario.cell_rule,
-        )
+        _cached_cell_map(scenario, gamma, cache_dir)
         for gamma in sorted(set(float(g) for g in gammas_mbps))
     ]
 
 
-def model_snapshot(scenario: Scenario, gammas_mbps: Iterable[float]) -> RoutingSnapshot:
+def model_snapshot(
+    scenario: Scenario, gammas_mbps: Iterable[float], cache_dir: pathlib.Path | None = None
+) -> RoutingSnapshot:
     return build_snapshot(
-        scenario.network, scenario.esm_speeds_mps, model_cell_maps(scenario, gammas_mbps)
+        scenario.network,
+        scenario.esm_speeds_mps,
+        model_cell_maps(scenario, gammas_mbps, cache_dir),
     )
 
 
@@ -263,7 +360,9 @@ def batch_queries(
     return parsed
 
 
-def answer_batch(scenario: Scenario, lines: Iterable[str]) -> Iterator[dict]:
+def answer_batch(
+    scenario: Scenario, lines: Iterable[str], cache_dir: pathlib.Path | None = None
+) -> Iterator[dict]:
     """Answers, in order, on the model cells of every gamma the batch asks for (a line without
     gamma_mbps: the scenario's); each answer starts with its line's label (``batch_queries``)."""
     parsed = batch_queries(lines, scenario.gamma_mbps)
@@ -271,7 +370,7 @@ def answer_batch(scenario: Scenario, lines: Iterable[str]) -> Iterator[dict]:
         q["gamma_mbps"] for _, q in parsed if isinstance(q, dict) and _positive(q["gamma_mbps"])
     ]
     snapshot = (
-        model_snapshot(scenario, gammas)
+        model_snapshot(scenario, gammas, cache_dir)
         if gammas
         else build_snapshot(scenario.network, scenario.esm_speeds_mps)
     )

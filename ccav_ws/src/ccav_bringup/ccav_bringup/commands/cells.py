@@ -20,11 +20,13 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 
 def run(arguments: argparse.Namespace) -> int:
     from ccav_core.model.scenario import load_scenario
-    from ccav_core.offline import coverage_statistics, model_cell_maps
+    from ccav_core.offline import cell_cache_dir, coverage_statistics, model_cell_maps
 
     scenario = load_scenario(arguments.scenario)
     (cell_map,) = model_cell_maps(
-        scenario, [scenario.gamma_mbps if arguments.gamma is None else arguments.gamma]
+        scenario,
+        [scenario.gamma_mbps if arguments.gamma is None else arguments.gamma],
+        cell_cache_dir(),
     )
     print(
         f"scenario {scenario.name}: gamma {cell_map.gamma_mbps:g} Mbit/s, epsilon {cell_map.epsilon:g}, "

@@ -159,7 +159,7 @@ def route_batch(scenario, lines: list[str]) -> int:
     from ccav_core import offline
 
     answers = []
-    for answer in offline.answer_batch(scenario, lines):
+    for answer in offline.answer_batch(scenario, lines, offline.cell_cache_dir()):
         answers.append(answer)
         print(json.dumps(answer), flush=True)
     return report_batch(answers)
@@ -170,7 +170,9 @@ def route_offline(arguments: argparse.Namespace, scenario, gamma_mbps: float) ->
     from ccav_core import offline
     from ccav_core.routing.facade import route
 
-    snapshot = offline.model_snapshot(scenario, [*scenario.gamma_levels_mbps, gamma_mbps])
+    snapshot = offline.model_snapshot(
+        scenario, [*scenario.gamma_levels_mbps, gamma_mbps], offline.cell_cache_dir()
+    )
     result = route(
         snapshot,
         arguments.start,

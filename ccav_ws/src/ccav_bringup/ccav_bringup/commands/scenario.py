@@ -30,10 +30,10 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 
 def run_export(arguments: argparse.Namespace) -> int:
     from ccav_core.model.scenario import load_scenario
-    from ccav_core.offline import export_document, model_cell_maps
+    from ccav_core.offline import cell_cache_dir, export_document, model_cell_maps
 
     scenario = load_scenario(arguments.scenario)
-    (cell_map,) = model_cell_maps(scenario, [arguments.gamma])
+    (cell_map,) = model_cell_maps(scenario, [arguments.gamma], cell_cache_dir())
     output = pathlib.Path(arguments.output)
     output.parent.mkdir(parents=True, exist_ok=True)
     output.write_text(json.dumps(export_document(scenario, cell_map)))
