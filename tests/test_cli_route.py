@@ -29,6 +29,7 @@ def test_the_readme_route_that_exists() -> None:
     assert document["covered_fraction"] == 1.0 and document["cells"]
 
 
+@pytest.mark.slow
 def test_the_readme_no_route_says_the_start_is_in_no_cell() -> None:
     result = ccav("route", "10", "502", "--gamma", "70")
     assert result.returncode == 1, result.stderr
@@ -65,6 +66,7 @@ def readme_examples() -> list[tuple[list[str], list[str]]]:
     return examples
 
 
+@pytest.mark.slow
 def test_the_readme_route_examples_are_what_the_cli_prints() -> None:
     examples = readme_examples()
     assert len(examples) >= 2

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import pytest
 from conftest import ccav
 
 
+@pytest.mark.slow
 def test_cells_of_the_packaged_city_by_name() -> None:
     result = ccav("cells", "--scenario", "city", "--gamma", "55")
     assert result.returncode == 0, result.stderr
@@ -13,6 +15,7 @@ def test_cells_of_the_packaged_city_by_name() -> None:
     )
 
 
+@pytest.mark.slow
 def test_a_scenario_whose_network_file_is_missing_or_broken_gives_one_line(tmp_path) -> None:
     (tmp_path / "broken.net.xml").write_text("<net version='1.20'><edge id='a' from='x'")
     for name, network, expected in (

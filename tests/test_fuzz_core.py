@@ -94,6 +94,7 @@ def test_short_columns_are_refused_whole() -> None:
         )
     )
 )
+@pytest.mark.slow
 def test_estimator_accepts_or_counts_every_row(columns) -> None:
     estimator = new_estimator()
     before = sum(estimator.rejections.values())

@@ -263,6 +263,7 @@ DASK_CONFIG = ExperimentConfig(
 )
 
 
+@pytest.mark.slow
 def test_a_run_on_a_local_dask_cluster_is_byte_identical_to_the_local_run(scenario_path, tmp_path):
     """``ccav experiment --scheduler``: 2 worker processes on loopback, no dashboard."""
     from dask.distributed import LocalCluster

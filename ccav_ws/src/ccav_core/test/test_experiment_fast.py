@@ -406,6 +406,7 @@ def test_trial_outcomes_equal_the_facade_on_the_builders_cells(any_points):
     assert_trials_equal_the_facade(*any_points, TRIALS)
 
 
+@pytest.mark.slow
 def test_trial_outcomes_equal_the_facade_on_manhattan():
     """The packaged scenario of the experiment (21 BSs, reuse 3), at two gammas."""
     assert_trials_equal_the_facade(*point_models(None, (30.0, 55.0)), 3)

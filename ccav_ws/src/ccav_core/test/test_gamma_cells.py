@@ -271,6 +271,7 @@ def test_smaller_covered_sets_give_nested_coverage(world, seed, density, keep):
     assert held(high) <= held(low)
 
 
+@pytest.mark.slow
 def test_coverage_cells_of_real_shadowing_and_the_bad_inputs():
     """The default scenario's model cells under both rules: the coverage cells hold every
     covered bin and the paper's cells among them; a BS covering every bin gives one cell
@@ -340,6 +341,7 @@ def test_cell_types_are_frozen():
 
 
 # ---------------------------------------------------------------------- ground truth
+@pytest.mark.slow
 def test_model_cells_of_the_default_scenario():
     builder = CellBuilder(LAYOUT, SCENARIO.bs_xy_m, "paper")
     previous = None
@@ -359,6 +361,7 @@ def test_model_cells_of_the_default_scenario():
     assert not all(cell.is_empty for cell in previous.cells)
 
 
+@pytest.mark.slow
 def test_cells_judge_each_segment_at_its_esm_speed():
     slow = model_covered_bins(LAYOUT, RADIO, np.full(GRID.n_segments, 10.0), 55.0, 0.05)
     fast = model_covered_bins(LAYOUT, RADIO, np.full(GRID.n_segments, 30.0), 55.0, 0.05)
@@ -392,6 +395,7 @@ def new_estimator(**kwargs) -> RateMapEstimator:
     )
 
 
+@pytest.mark.slow
 def test_noiseless_reports_reproduce_the_model_cells():
     quiet = RadioModel(
         GRID,
@@ -426,6 +430,7 @@ def test_noiseless_reports_reproduce_the_model_cells():
         )
 
 
+@pytest.mark.slow
 def test_noisy_reports_estimate_the_model_cells():
     """Realistic reports (random positions in the bins, the model's fluctuation) on a small map."""
     net = manhattan_grid(4, 6)

@@ -54,6 +54,7 @@ def test_one_way_grid_alternates_directions():
     assert (east[~avenue] == ((y[~avenue] / 100) % 2 == 0)).all()
 
 
+@pytest.mark.slow
 def test_large_grid_has_the_stated_size():  # size only: timings belong to the benchmarks
     net = manhattan_grid(1000, 1000)
     assert net.n_intersections == 10**6 and net.n_segments == 4 * 999 * 1000

@@ -5,6 +5,7 @@ overlay's edge and row pools grow without changing an answer, and two updates of
 snapshot (sharing its pools) are both exact while the snapshot itself stays valid."""
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scipy.sparse import csr_array
@@ -89,6 +90,7 @@ def _grid_case(seed: int):
     return rng, network, bs_xy, radius, esm
 
 
+@pytest.mark.slow
 @settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.integers(0, 2**32 - 1))
 def test_pools_grow_and_updates_of_one_snapshot_share_them(seed):

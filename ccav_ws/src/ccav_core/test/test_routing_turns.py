@@ -85,6 +85,7 @@ def restricted_cases(draw):
     return draw_disc_case(draw, network, max_bs=5, max_queries=6)
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(restricted_cases())
 def test_restricted_grids_two_layer_equals_the_turn_aware_oracle(case):
@@ -304,6 +305,7 @@ def sumo_snapshot(request, tmp_path_factory):
     return model_snapshot(scenario, [40.0, 55.0])
 
 
+@pytest.mark.slow
 def test_sumo_nets_every_route_is_legal_and_two_layer_is_the_oracle(sumo_snapshot):
     network = sumo_snapshot.network
     rng = np.random.default_rng(9)

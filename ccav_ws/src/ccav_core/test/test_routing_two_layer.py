@@ -40,6 +40,7 @@ def cases(draw):
     return draw_disc_case(draw, network, max_bs=6, max_queries=8)
 
 
+@pytest.mark.slow
 @settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(cases())
 def test_two_layer_is_the_oracle_optimum_and_cc_feasible(case):
