@@ -318,3 +318,20 @@ def test_the_output_probe_leaves_nothing_behind(tmp_path) -> None:
     assert list(tmp_path.iterdir()) == []
     with pytest.raises(common.InputError, match="cannot write there"):
         common.require_writable_dir(Path("/proc/x"), "--output")
+
+
+@pytest.mark.parametrize(
+    "command", [("demo",), ("eval", "x.mcap"), ("experiment",), ("cctc", "figures")]
+)
+def test_outputs_go_under_the_repository_whatever_the_current_folder(
+    command, tmp_path, monkeypatch
+) -> None:
+    """Figures land in out/<command> beside bags/ (both under CCAV_ROOT), not in the cwd."""
+    monkeypatch.setenv("CCAV_ROOT", str(tmp_path / "repo"))
+    monkeypatch.chdir(tmp_path)
+    arguments = cli.build_parser().parse_args(list(command))
+    name = "eval" if command[0] == "eval" else command[0]
+    assert common.output_dir(arguments) == tmp_path / "repo" / "out" / name
+    assert common.bags_dir() == tmp_path / "repo" / "bags"
+    given = cli.build_parser().parse_args([*command, "--output", "mine"])
+    assert common.output_dir(given) == Path("mine")

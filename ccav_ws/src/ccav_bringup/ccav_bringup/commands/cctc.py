@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import argparse
-import pathlib
+
+from ccav_bringup.commands.common import add_output_argument, output_dir
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
@@ -14,13 +15,13 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     figures = cctc_commands.add_parser(
         "figures", help="the paper's traffic_020 / traffic_040 figures and CSVs"
     )
-    figures.add_argument("--output", default="out/cctc", help="directory for the PNGs and CSVs")
+    add_output_argument(figures, "cctc", "the PNGs and CSVs")
     figures.set_defaults(handler=run_figures)
 
 
 def run_figures(arguments: argparse.Namespace) -> int:
     from ccav_core.experiments.cctc_figures import write_figures
 
-    for path in write_figures(pathlib.Path(arguments.output)):
+    for path in write_figures(output_dir(arguments)):
         print(path)
     return 0

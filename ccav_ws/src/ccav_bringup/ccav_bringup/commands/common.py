@@ -31,6 +31,23 @@ def bags_dir() -> pathlib.Path:
     return repository_root() / "bags"
 
 
+def add_output_argument(parser: argparse.ArgumentParser, name: str, what: str) -> None:
+    """--output DIR, by default out/<name> in the repository (beside bags/, whatever the
+    current folder)."""
+    parser.add_argument(
+        "--output",
+        help=f"directory for {what} (default: out/{name} in the repository, beside bags/)",
+    )
+    parser.set_defaults(output_name=name)
+
+
+def output_dir(arguments: argparse.Namespace) -> pathlib.Path:
+    """The --output of a command that has one (add_output_argument), or its default."""
+    if arguments.output:
+        return pathlib.Path(arguments.output)
+    return repository_root() / "out" / arguments.output_name
+
+
 def packaged_scenario_names() -> list[str]:
     """The packaged scenarios' names, found without importing ccav_core (keeps --help fast)."""
     spec = importlib.util.find_spec("ccav_core")

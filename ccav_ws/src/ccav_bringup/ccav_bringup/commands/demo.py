@@ -5,12 +5,13 @@ from __future__ import annotations
 
 import argparse
 import os
-import pathlib
 import sys
 import time
 
 from ccav_bringup.commands.common import (
     InputError,
+    add_output_argument,
+    output_dir,
     positive_int_argument,
     require_writable_dir,
     sim_rate_argument,
@@ -36,9 +37,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         help="simulated seconds per wall second (default: the parameter file's, 100); lower "
         "lets the rate map and the router follow a scripted radio event more closely",
     )
-    parser.add_argument(
-        "--output", default="out/demo", help="directory for the figures and summary.csv"
-    )
+    add_output_argument(parser, "demo", "the figures and summary.csv")
     parser.add_argument(
         "--sim",
         choices=("kinematic", "sumo"),
@@ -60,7 +59,7 @@ def check_arguments(arguments: argparse.Namespace) -> None:
         if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
             raise InputError("--gui needs a display (DISPLAY is not set)")
     check_graph_arguments(arguments)
-    require_writable_dir(arguments.output, "--output")
+    require_writable_dir(output_dir(arguments), "--output")
 
 
 def run(arguments: argparse.Namespace) -> int:
@@ -88,7 +87,7 @@ def run(arguments: argparse.Namespace) -> int:
             file=sys.stderr,
         )
     try:
-        evaluation = evaluate(graph_run.files, pathlib.Path(arguments.output))
+        evaluation = evaluate(graph_run.files, output_dir(arguments))
     except NotAnEvaluableBag as error:  # e.g. stopped (Ctrl-C) before the first trip ended
         print(
             f"[ccav] nothing to evaluate: {error}; the recording is {graph_run.files[0]}",

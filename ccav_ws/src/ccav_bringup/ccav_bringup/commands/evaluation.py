@@ -3,9 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import pathlib
 
-from ccav_bringup.commands.common import require_readable_file, require_writable_dir
+from ccav_bringup.commands.common import (
+    add_output_argument,
+    output_dir,
+    require_readable_file,
+    require_writable_dir,
+)
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
@@ -13,18 +17,14 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         "eval", help="replay a recording: trip metrics and figures from the bag alone"
     )
     parser.add_argument("bag", help="an MCAP recording (e.g. bags/ccav_<time>.mcap)")
-    parser.add_argument(
-        "--output", default="out/eval", help="directory for the figures and summary.csv"
-    )
+    add_output_argument(parser, "eval", "the figures and summary.csv")
     parser.set_defaults(handler=run)
 
 
 def run(arguments: argparse.Namespace) -> int:
     require_readable_file(arguments.bag)  # before the evaluation's imports (seconds)
-    require_writable_dir(arguments.output, "--output")
+    output = require_writable_dir(output_dir(arguments), "--output")
     from ccav_bringup.evaluate import evaluate, print_evaluation
 
-    print_evaluation(
-        evaluate(arguments.bag, pathlib.Path(arguments.output))
-    )  # NotAnEvaluableBag: main
+    print_evaluation(evaluate(arguments.bag, output))  # NotAnEvaluableBag: main
     return 0

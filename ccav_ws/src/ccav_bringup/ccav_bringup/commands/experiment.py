@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import pathlib
 
-from ccav_bringup.commands.common import positive_int_argument
+from ccav_bringup.commands.common import add_output_argument, output_dir, positive_int_argument
 
 # ccav_core.experiments.routing_experiment.DEFAULT_SEED, here so that --help shows it without
 # importing the core (a test keeps the two equal)
@@ -22,9 +21,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--quick", action="store_true", help="a small run (200 ESMs, coarser sweeps)"
     )
-    parser.add_argument(
-        "--output", default="out/experiment", help="directory for the figures and CSVs"
-    )
+    add_output_argument(parser, "experiment", "the figures and CSVs")
     parser.add_argument(
         "--seed", type=int, default=DEFAULT_SEED, help="master seed (default: %(default)s)"
     )
@@ -53,14 +50,14 @@ def run(arguments: argparse.Namespace) -> int:
     from ccav_core.experiments.metrics import format_table
     from ccav_core.experiments.routing_experiment import FULL, QUICK, run_experiment
 
-    require_writable_dir(arguments.output, "--output")
+    output = require_writable_dir(output_dir(arguments), "--output")
     config = QUICK if arguments.quick else FULL
     if arguments.trials is not None or arguments.sweep_trials is not None:
         trials = config.trials if arguments.trials is None else arguments.trials
         sweep = trials if arguments.sweep_trials is None else arguments.sweep_trials
         config = dataclasses.replace(config, trials=trials, sweep_trials=min(sweep, trials))
     result = run_experiment(
-        pathlib.Path(arguments.output),
+        output,
         quick=arguments.quick,
         seed=arguments.seed,
         config=config,
