@@ -46,6 +46,8 @@ def test_rows_are_unique_typed_and_within_their_range() -> None:
         if row.default != FROM_SCENARIO and isinstance(row.default, (int, float)):
             assert row.min is None or row.default >= row.min, row.name
             assert row.max is None or row.default <= row.max, row.name
+        if row.default == FROM_SCENARIO:
+            assert row.min is not None, row.name  # its bound's type is the parameter's
         if row.unit and row.unit != "1":
             assert f"[{row.unit}" in row.description, row.name  # the description states it
 

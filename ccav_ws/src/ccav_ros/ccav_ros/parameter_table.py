@@ -41,9 +41,8 @@ class ParameterSpec:
 
     @property
     def type_name(self) -> str:
-        default = self.default
-        if default == FROM_SCENARIO:
-            return "double" if self.unit in ("Mbit/s", "Hz") else "integer"
+        """The ROS type: that of the default (of the range's bound for a FROM_SCENARIO row)."""
+        default = self.min if self.default == FROM_SCENARIO else self.default
         for kind, name in ((bool, "bool"), (int, "integer"), (float, "double"), (str, "string")):
             if isinstance(default, kind):
                 return name
