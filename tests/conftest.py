@@ -86,6 +86,32 @@ def ccav(
     )
 
 
+def ccav_in_process(
+    *arguments: str, cwd: pathlib.Path | None = None
+) -> subprocess.CompletedProcess:
+    """`ccav` run in this process (its `main`), for inputs refused before anything starts: the
+    same status and output as `ccav()` without a child's start-up (seconds on 2 cores)."""
+    import contextlib
+    import io
+
+    from ccav_bringup import cli
+
+    out, err = io.StringIO(), io.StringIO()
+    previous = os.getcwd()
+    try:
+        if cwd is not None:
+            os.chdir(cwd)
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            try:
+                cli.main(list(arguments))
+                status = 0
+            except SystemExit as done:
+                status = done.code if isinstance(done.code, int) else 1
+    finally:
+        os.chdir(previous)
+    return subprocess.CompletedProcess(["ccav", *arguments], status, out.getvalue(), err.getvalue())
+
+
 def run_helper(name: str, *args: str, **popen_options) -> subprocess.Popen:
     """Start tests/helpers/<name>.py as a separate process (a real, separate DDS participant)."""
     return subprocess.Popen(

@@ -11,7 +11,7 @@ import xml.etree.ElementTree as ElementTree
 from pathlib import Path
 
 import pytest
-from conftest import SMALL_SCENARIO, ccav
+from conftest import SMALL_SCENARIO, ccav, ccav_in_process
 
 PACKAGE_XML = (
     Path(__file__).resolve().parents[1] / "ccav_ws" / "src" / "ccav_bringup" / "package.xml"
@@ -101,7 +101,7 @@ CASES = {  # name: (arguments, what the one line must say)
 @pytest.mark.parametrize("name", list(CASES))
 def test_bad_input_is_one_line_and_status_2(files, name) -> None:
     arguments, expected = CASES[name]
-    result = ccav(*arguments, cwd=files)
+    result = ccav_in_process(*arguments, cwd=files)
     assert_one_line(result, expected)
     assert result.stdout == ""
 

@@ -9,7 +9,7 @@ import json
 from pathlib import Path
 
 import pytest
-from conftest import ccav
+from conftest import ccav, ccav_in_process
 from test_cli_errors import assert_one_line
 
 ONE_WAY_2X2 = "network: {avenues: 2, streets: 2, two_way: false}\nbase_stations: {count: 1}\n"
@@ -70,7 +70,9 @@ COMMANDS = {
 @pytest.mark.parametrize("command", list(COMMANDS))
 @pytest.mark.parametrize("name", list(CASES))
 def test_an_unusable_network_is_one_line_before_any_node_starts(scenarios, name, command) -> None:
-    result = ccav(*COMMANDS[command], "--scenario", str(scenarios / f"{name}.yaml"), cwd=scenarios)
+    result = ccav_in_process(
+        *COMMANDS[command], "--scenario", str(scenarios / f"{name}.yaml"), cwd=scenarios
+    )
     assert_one_line(result, f"ccav: scenario: {CASES[name]}")
     assert "[ccav] starting" not in result.stderr and not (scenarios / "bags").exists()
     if command != "check" or name in ("crowded", "far_site"):  # refused while loading

@@ -40,6 +40,9 @@ CONFIG = ExperimentConfig(
 )
 
 
+pytestmark = pytest.mark.slow  # the module's reduced experiment takes ~40 s at a load of 7
+
+
 @pytest.fixture(scope="module")
 def scenario_path(tmp_path_factory):
     path = tmp_path_factory.mktemp("scenario") / "small.yaml"
@@ -263,7 +266,6 @@ DASK_CONFIG = ExperimentConfig(
 )
 
 
-@pytest.mark.slow
 def test_a_run_on_a_local_dask_cluster_is_byte_identical_to_the_local_run(scenario_path, tmp_path):
     """``ccav experiment --scheduler``: 2 worker processes on loopback, no dashboard."""
     from dask.distributed import LocalCluster
