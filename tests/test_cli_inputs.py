@@ -7,13 +7,12 @@ from __future__ import annotations
 
 import csv
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
-from conftest import SMALL_SCENARIO
+from conftest import SMALL_SCENARIO, ccav_in_process
 
 from ccav_bringup import cli
 from ccav_bringup.commands import common
@@ -164,14 +163,9 @@ def test_batch_lines_default_gamma_carry_their_label_and_the_status_says_if_any_
     lines = f"{good}\n\nnot json\n" + json.dumps({"start": 0, "goal": 10**9, "id": 7}) + "\n"
 
     def batch(text: str) -> subprocess.CompletedProcess:
-        return subprocess.run(
-            [sys.executable, "-m", "ccav_bringup.cli", "route", "--batch", "-"]
-            + ["--scenario", str(SMALL_SCENARIO)],
-            input=text,
-            text=True,
-            capture_output=True,
-            env=dict(os.environ),
-            timeout=300,
+        (tmp_path / "batch.jsonl").write_text(text)
+        return ccav_in_process(
+            "route", "--batch", "batch.jsonl", "--scenario", str(SMALL_SCENARIO), cwd=tmp_path
         )
 
     result = batch(lines)

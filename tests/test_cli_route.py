@@ -8,7 +8,7 @@ import pathlib
 import shlex
 
 import pytest
-from conftest import ccav
+from conftest import ccav, ccav_in_process
 
 
 def without_planning_time(text: str) -> list[str]:
@@ -21,7 +21,7 @@ def without_planning_time(text: str) -> list[str]:
 
 def test_the_readme_route_that_exists() -> None:
     """The printed example itself is compared in the last test; here the same answer in JSON."""
-    document = json.loads(ccav("route", "155", "502", "--json").stdout)
+    document = json.loads(ccav_in_process("route", "155", "502", "--json").stdout)
     assert document["status"] == "OK" and document["trip_duration_s"] == pytest.approx(
         236.7, abs=0.05
     )
