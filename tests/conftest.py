@@ -25,9 +25,20 @@ def loopback_discovery() -> None:
     )
 
 
+@pytest.fixture(scope="session", autouse=True)
+def cell_cache(tmp_path_factory) -> pathlib.Path:
+    """One cell cache for the session's CLI runs (shared, never the user's ~/.cache)."""
+    directory = tmp_path_factory.mktemp("ccav_cache")
+    os.environ["CCAV_CACHE_DIR"] = str(directory)
+    return directory / "cells"
+
+
 @pytest.fixture
-def ros_domain(monkeypatch: pytest.MonkeyPatch):
-    """A ROS_DOMAIN_ID no other test (in this or a parallel run) holds, set in os.environ."""
+def ros_domain(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch):
+    """A ROS_DOMAIN_ID no other test (in this or a parallel run) holds, set in os.environ; only
+    for tests marked `ros` (the quick tier leaves them out: the mark must be accurate)."""
+    if request.node.get_closest_marker("ros") is None:
+        pytest.fail("this test starts ROS nodes (ros_domain): mark it pytest.mark.ros")
     for domain_id in range(10, 100):
         lock = open(f"/tmp/ccav-ros-domain-{domain_id}.lock", "w")
         try:
@@ -73,6 +84,32 @@ def ccav(
         env=dict(os.environ),
         timeout=timeout_s,
     )
+
+
+def ccav_in_process(
+    *arguments: str, cwd: pathlib.Path | None = None
+) -> subprocess.CompletedProcess:
+    """`ccav` run in this process (its `main`), for inputs refused before anything starts: the
+    same status and output as `ccav()` without a child's start-up (seconds on 2 cores)."""
+    import contextlib
+    import io
+
+    from ccav_bringup import cli
+
+    out, err = io.StringIO(), io.StringIO()
+    previous = os.getcwd()
+    try:
+        if cwd is not None:
+            os.chdir(cwd)
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            try:
+                cli.main(list(arguments))
+                status = 0
+            except SystemExit as done:
+                status = done.code if isinstance(done.code, int) else 1
+    finally:
+        os.chdir(previous)
+    return subprocess.CompletedProcess(["ccav", *arguments], status, out.getvalue(), err.getvalue())
 
 
 def run_helper(name: str, *args: str, **popen_options) -> subprocess.Popen:

@@ -9,7 +9,7 @@ import json
 from pathlib import Path
 
 import pytest
-from conftest import ccav
+from conftest import ccav, ccav_in_process
 from test_cli_errors import assert_one_line
 
 ONE_WAY_2X2 = "network: {avenues: 2, streets: 2, two_way: false}\nbase_stations: {count: 1}\n"
@@ -70,7 +70,9 @@ COMMANDS = {
 @pytest.mark.parametrize("command", list(COMMANDS))
 @pytest.mark.parametrize("name", list(CASES))
 def test_an_unusable_network_is_one_line_before_any_node_starts(scenarios, name, command) -> None:
-    result = ccav(*COMMANDS[command], "--scenario", str(scenarios / f"{name}.yaml"), cwd=scenarios)
+    result = ccav_in_process(
+        *COMMANDS[command], "--scenario", str(scenarios / f"{name}.yaml"), cwd=scenarios
+    )
     assert_one_line(result, f"ccav: scenario: {CASES[name]}")
     assert "[ccav] starting" not in result.stderr and not (scenarios / "bags").exists()
     if command != "check" or name in ("crowded", "far_site"):  # refused while loading
@@ -91,6 +93,7 @@ def test_check_reports_the_closest_bss_and_warns_below_the_minimum(scenarios) ->
     assert grid.returncode == 0 and "closest BSs: " in grid.stdout and "warning" not in grid.stdout
 
 
+@pytest.mark.ros  # an in-process fleet node
 def test_the_fleet_refuses_an_unusable_network_with_a_logged_error(
     scenarios, ros_context, monkeypatch
 ) -> None:

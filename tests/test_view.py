@@ -14,7 +14,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from view_bag import AV_COUNT, CELL_SEGMENTS, MOVED_S, START_S, write_view_bag
 
-from ccav_bringup.view_command import bag_records
+from ccav_bringup.commands.view import bag_records
 from ccav_bringup.view_scene import LAYERS, Timeline, changed_layers
 from ccav_bringup.view_server import ViewServer
 

@@ -18,7 +18,7 @@ from conftest import REPO
 from view_bag import AV_COUNT, CELL_SEGMENTS, MOVED_S, START_S, write_view_bag
 
 from ccav_bringup.browser import READY, Browser, find_chromium
-from ccav_bringup.view_command import serve_recording
+from ccav_bringup.commands.view import serve_recording
 
 ARTIFACTS = REPO / "out" / "test_artifacts"
 

@@ -25,7 +25,6 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from ccav_bringup.raw_take import RawTaker, TakenGroup
-from ccav_bringup.view_command import LOOPBACK
 from ccav_bringup.view_scene import (
     AV_STATES_TOPIC,
     DIAGNOSTICS_TOPIC,
@@ -78,17 +77,11 @@ class ViewNode(Node):
     def __init__(self, **node_options) -> None:
         super().__init__("view", **node_options)
         scenario = declare_scenario(self)
-        gamma_mbps = declare_gamma(self, scenario, "gamma whose cells are drawn")
-        host = declare(self, "host", LOOPBACK, "address served on (loopback only by default)")
-        port = declare(
-            self, "port", 8765, "TCP port of the page (0: any free port)", min=0, max=65535
-        )
-        max_viewers = declare(
-            self, "max_viewers", 128, "viewers beyond this are refused [viewers]", min=1, max=10_000
-        )
-        period_s = declare(
-            self, "publish_period_s", 0.25, "the page is updated this often [s]", min=0.02, max=60.0
-        )
+        gamma_mbps = declare_gamma(self, scenario)
+        host = declare(self, "host")
+        port = declare(self, "port")
+        max_viewers = declare(self, "max_viewers")
+        period_s = declare(self, "publish_period_s")
         self.state = ViewState(scenario, gamma_mbps)
         self._started_ns = self.get_clock().now().nanoseconds  # the page's t = 0
         self._diagnostics = DiagnosticCounters(self)

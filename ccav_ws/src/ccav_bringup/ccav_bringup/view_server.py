@@ -28,7 +28,7 @@ import tornado.websocket
 from tornado.httpserver import HTTPServer
 from tornado.netutil import bind_sockets
 
-from ccav_bringup.view_command import LOOPBACK
+from ccav_bringup.commands.view import LOOPBACK
 from ccav_bringup.view_scene import changed_layers
 
 STATIC_DIR = pathlib.Path(__file__).with_name("view_static")

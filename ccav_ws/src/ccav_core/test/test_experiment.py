@@ -40,6 +40,9 @@ CONFIG = ExperimentConfig(
 )
 
 
+pytestmark = pytest.mark.slow  # the module's reduced experiment takes ~40 s at a load of 7
+
+
 @pytest.fixture(scope="module")
 def scenario_path(tmp_path_factory):
     path = tmp_path_factory.mktemp("scenario") / "small.yaml"
