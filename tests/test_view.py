@@ -163,7 +163,7 @@ async def _close(viewer) -> None:
 
 def test_a_viewer_that_never_reads_skips_versions_and_holds_one_message() -> None:
     server = ViewServer(port=0, info={"mode": "live"}).start()
-    big = "x" * 1_000_000  # far more than loopback's socket buffers hold after a few versions
+    big = "x" * 8_000_000  # each version alone more than loopback's socket buffers hold (4 MB)
     stuck = _raw_viewer(server.port)
 
     async def scenario() -> None:
