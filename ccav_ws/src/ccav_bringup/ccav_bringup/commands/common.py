@@ -13,7 +13,7 @@ import math
 import os
 import pathlib
 import tempfile
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 
 # Fast DDS maps a domain id to UDP ports; ids above 232 overflow the port range (ROS 2's limit).
 ROS_DOMAIN_ID_MAX = 232
@@ -75,61 +75,41 @@ def did_you_mean(name: str, choices: Iterable[str]) -> str:
     return f" (did you mean {close[0]}?)" if close else ""
 
 
-def sim_rate_argument(text: str) -> float:
-    """--sim-rate: simulated seconds per wall second, within the fleet's parameter range."""
-    try:
-        rate = float(text)
-    except ValueError:
-        rate = math.nan
-    if not (math.isfinite(rate) and 1e-3 <= rate <= 1e6):
-        raise argparse.ArgumentTypeError(f"sim rate must be a number in [0.001, 1e6], not {text!r}")
-    return rate
+def _argument_type(
+    convert: Callable[[str], float], valid: Callable[[float], bool], requirement: str
+) -> Callable[[str], float]:
+    """An argparse type: ``convert(text)`` when it parses and is ``valid``, else one line
+    "<requirement>, not '<text>'"."""
+
+    def parse(text: str):
+        try:
+            value = convert(text)
+        except ValueError:
+            value = None
+        if value is None or not valid(value):
+            raise argparse.ArgumentTypeError(f"{requirement}, not {text!r}")
+        return value
+
+    return parse
 
 
-def gamma_argument(text: str) -> float:
-    """--gamma: a rate requirement in Mbit/s, finite and > 0."""
-    try:
-        gamma = float(text)
-    except ValueError:
-        gamma = math.nan
-    if not (math.isfinite(gamma) and gamma > 0):
-        raise argparse.ArgumentTypeError(
-            f"gamma must be a finite number of Mbit/s > 0, not {text!r}"
-        )
-    return gamma
-
-
-def positive_int_argument(text: str) -> int:
-    """An integer >= 1 (a count such as --trips)."""
-    try:
-        value = int(text)
-    except ValueError:
-        value = 0
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be an integer >= 1, not {text!r}")
-    return value
-
-
-def non_negative_int_argument(text: str) -> int:
-    """An integer >= 0."""
-    try:
-        value = int(text)
-    except ValueError:
-        value = -1
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be an integer >= 0, not {text!r}")
-    return value
-
-
-def positive_float_argument(text: str) -> float:
-    """A finite number > 0 (seconds, e.g. --duration, --timeout)."""
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"must be a finite number > 0, not {text!r}")
-    return value
+# --sim-rate: simulated seconds per wall second, within the fleet's parameter range.
+sim_rate_argument = _argument_type(
+    float,
+    lambda v: math.isfinite(v) and 1e-3 <= v <= 1e6,
+    "sim rate must be a number in [0.001, 1e6]",
+)
+# --gamma: a rate requirement in Mbit/s, finite and > 0.
+gamma_argument = _argument_type(
+    float, lambda v: math.isfinite(v) and v > 0, "gamma must be a finite number of Mbit/s > 0"
+)
+# A count such as --trips.
+positive_int_argument = _argument_type(int, lambda v: v >= 1, "must be an integer >= 1")
+non_negative_int_argument = _argument_type(int, lambda v: v >= 0, "must be an integer >= 0")
+# Seconds, e.g. --duration, --timeout.
+positive_float_argument = _argument_type(
+    float, lambda v: math.isfinite(v) and v > 0, "must be a finite number > 0"
+)
 
 
 def require_ros_domain_id(environ: dict[str, str] | None = None) -> None:
