@@ -21,4 +21,5 @@ bool[] allow_gamma_relaxation     # Remark 1: lower gamma step by step when no r
 uint32[] seed                     # for the randomised greedy baselines
 uint32[] max_top_layer_paths      # two_layer_paper enumeration bound; 0: the router's default
 bool[] best_effort                # the best-effort route where no fully covered one exists
+bool[] capacity_blind             # route as if alone (GetRoute.capacity_blind)
 uint32[] pareto_routes            # k > 0: the Pareto front (GetRoutes.pareto_fronts), at most 16

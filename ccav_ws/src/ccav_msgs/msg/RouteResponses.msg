@@ -20,6 +20,7 @@ uint8 STATUS_UNREACHABLE = 10     # no trip at all from start to goal on the roa
 uint8 STATUS_BEST_EFFORT = 19     # best_effort asked and no fully covered route: the route with
                                   # the least uncovered time (uncovered_stretches), fastest of those
 uint8 STATUS_INVALID_PARETO_ROUTES = 20  # pareto_routes above 16
+uint8 STATUS_NO_CAPACITY = 21     # capacity-aware: every route within the delay bound enters a full BS
 
 uint8[] status
 string[] message                  # human-readable reason
@@ -45,5 +46,6 @@ bool[] enumeration_truncated      # the bound cut the enumeration short
 uint64[] cell_map_revision
 uint64[] esm_revision
 float64[] uncovered_s             # driving time outside every cell of the map (0 on CC routes)
+float64[] departure_delay_s       # capacity-aware: wait at the origin before departing [s]
 ccav_msgs/UncoveredStretch[] uncovered_stretches  # every answer's, in driving order
 uint32[] uncovered_stretches_offsets

@@ -17,4 +17,5 @@ int64[] segment_ids
 uint32 reroutes                   # routes replaced while driving (/ccav/track_route re-routes taken)
 float64 first_route_covered_fraction  # P_c had the AV kept its first route (NaN: no route)
 bool tracked                      # its route was tracked over /ccav/track_route
+float64 origin_wait_s             # held at the origin before departing (capacity-aware admission)
 uint8[] reroute_reasons           # TrackRoute feedback REASON_* of each re-route taken, in order

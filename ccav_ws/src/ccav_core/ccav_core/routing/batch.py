@@ -101,6 +101,7 @@ class RouteColumns:
     cell_map_revision: NDArray[np.uint64]
     esm_revision: NDArray[np.uint64]
     uncovered_s: NDArray[np.float64]
+    departure_delay_s: NDArray[np.float64]
     uncovered_stretches: NDArray[np.void]  # STRETCH_DTYPE records
     uncovered_stretches_offsets: NDArray[np.uint32]
 
@@ -139,6 +140,7 @@ class RouteColumns:
             self.cell_map_revision.tolist(),
             self.esm_revision.tolist(),
             self.uncovered_s.tolist(),
+            self.departure_delay_s.tolist(),
         )
         return [
             RouteResult(
@@ -199,6 +201,7 @@ _SCALARS = (  # RouteResult's scalar fields, in the order RouteColumns.results z
     "cell_map_revision",
     "esm_revision",
     "uncovered_s",
+    "departure_delay_s",
 )
 
 
@@ -243,6 +246,7 @@ def columns_of(results: Sequence[RouteResult]) -> RouteColumns:
         cell_map_revision=column("cell_map_revision", np.uint64),
         esm_revision=column("esm_revision", np.uint64),
         uncovered_s=column("uncovered_s", np.float64),
+        departure_delay_s=column("departure_delay_s", np.float64),
         uncovered_stretches=stretches,
         uncovered_stretches_offsets=stretch_offsets,
     )

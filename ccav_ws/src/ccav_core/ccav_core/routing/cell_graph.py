@@ -606,23 +606,47 @@ class LayeredCells:
         RI r has a start terminal N + r (-> its free state in every cell, cost 0) and a goal
         terminal N + n + r (<- each of its states in every cell), N = node_offset[-1], n =
         number of RIs."""
+        columns = self.expanded_columns()
+        return columns["tail"], columns["head"], columns["time_s"]
+
+    def expanded_columns(self) -> dict[str, NDArray]:
+        """``expanded_edges`` as columns tail, head, time_s, plus segment, start_m and end_m
+        of each piece (-1 and NaN for transitions and terminal edges)."""
         offset, n = self.node_offset, self.network.n_intersections
         total = int(offset[-1])
-        tails, heads, weights = [], [], []
+        tails, heads, weights, segments, starts, ends = [], [], [], [], [], []
         for c, (g, t) in enumerate(zip(self.graphs, self.transitions)):
-            tails += [offset[c] + g.piece_tail, offset[c] + t[:, 0]]
-            heads += [offset[c] + g.piece_head, offset[t[:, 1]] + t[:, 2]]
-            weights += [g.piece_time_s, np.zeros(len(t))]
             free_local = np.flatnonzero((g.node_state >= 0) & (g.node_state < n))
             ri_local = np.flatnonzero(g.node_intersection >= 0)
+            tails += [offset[c] + g.piece_tail, offset[c] + t[:, 0]]
+            heads += [offset[c] + g.piece_head, offset[t[:, 1]] + t[:, 2]]
             tails += [total + g.node_state[free_local], offset[c] + ri_local]
             heads += [offset[c] + free_local, total + n + g.node_intersection[ri_local]]
-            weights += [np.zeros(len(free_local)), np.zeros(len(ri_local))]
-        return (
-            _concatenate(tails, np.int64),
-            _concatenate(heads, np.int64),
-            _concatenate(weights, np.float64),
-        )
+            weights += [g.piece_time_s, np.zeros(len(t) + len(free_local) + len(ri_local))]
+            segments += [g.piece_segment, np.full(len(t) + len(free_local) + len(ri_local), -1)]
+            starts += [g.piece_start_m, np.full(len(t) + len(free_local) + len(ri_local), np.nan)]
+            ends += [g.piece_end_m, np.full(len(t) + len(free_local) + len(ri_local), np.nan)]
+        return {
+            "tail": _concatenate(tails, np.int64),
+            "head": _concatenate(heads, np.int64),
+            "time_s": _concatenate(weights, np.float64),
+            "segment": _concatenate(segments, np.int64),
+            "start_m": _concatenate(starts, np.float64),
+            "end_m": _concatenate(ends, np.float64),
+        }
+
+    def path_of_expanded(self, start: int, expanded: NDArray[np.int64]) -> RoadPath:
+        """The RoadPath from RI ``start`` of a walk given by its expanded node ids (terminals
+        excluded)."""
+        offset = self.node_offset
+        cell = np.searchsorted(offset, expanded, side="right") - 1
+        local = expanded - offset[cell]
+        legs: list[Leg] = []
+        cuts = np.flatnonzero(np.diff(cell)) + 1  # a transition between consecutive stays
+        for stay in np.split(np.arange(len(expanded)), cuts):
+            c = int(cell[stay[0]])
+            legs.append((c, self.graphs[c].pieces_along(local[stay])))
+        return self.describe(start, legs)
 
     def describe(self, start: int, legs: Sequence[Leg]) -> RoadPath:
         """The RoadPath of a walk in the expansion from RI ``start``, given as legs inside
@@ -1033,14 +1057,7 @@ def fastest_cc_route(layered: LayeredCells, start: int, goal: int) -> RoadPath |
     expanded = terminal_walk(tail, head, time_s, np.lexsort((head, tail)), total, n, start, goal)
     if expanded is None:
         return None
-    cell = np.searchsorted(offset, expanded, side="right") - 1
-    local = expanded - offset[cell]
-    legs: list[Leg] = []
-    cuts = np.flatnonzero(np.diff(cell)) + 1  # a transition between consecutive stays
-    for stay in np.split(np.arange(len(expanded)), cuts):
-        c = int(cell[stay[0]])
-        legs.append((c, layered.graphs[c].pieces_along(local[stay])))
-    return layered.describe(start, legs)
+    return layered.path_of_expanded(start, expanded)
 
 
 @njit(cache=True, nogil=True)

@@ -253,7 +253,7 @@ def route(
             result = _best_effort(snapshot, served, result, int(start), int(goal), began)
     else:
         relaxed = f", relaxed from {gammas[first]:g}" if prepared is not served else ""
-        result = _found(
+        result = found_result(
             snapshot, prepared, name, cc, path, paths_evaluated, truncated, relaxed, began
         )
     if not k or result.status is RouteStatus.UNREACHABLE:
@@ -362,7 +362,7 @@ def _ok_message(name: str, gamma_mbps: float, relaxed: str = "") -> str:
     return f"{name} route at gamma {gamma_mbps:g} Mbit/s{relaxed}"
 
 
-def _found(
+def found_result(
     snapshot: RoutingSnapshot,
     prepared: MapRouting,
     name: str,
@@ -480,7 +480,7 @@ def _found_columns(
     routed: NDArray[np.bool_],
     began: float,
 ) -> RouteColumns:
-    """``route``'s OK answers (``_found``) of the ``routed`` queries of a compiled pass."""
+    """``route``'s OK answers (``found_result``) of the ``routed`` queries of a compiled pass."""
     count = int(routed.sum())
 
     def sequence(name: str, dtype) -> tuple[NDArray, NDArray[np.uint32]]:
@@ -515,6 +515,7 @@ def _found_columns(
         enumeration_truncated=np.zeros(count, np.bool_),
         cell_map_revision=np.full(count, prepared.cell_map.revision, np.uint64),
         esm_revision=np.full(count, snapshot.esm_revision, np.uint64),
+        departure_delay_s=np.zeros(count),
     )
 
 

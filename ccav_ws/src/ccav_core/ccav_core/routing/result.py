@@ -26,6 +26,7 @@ class RouteStatus(IntEnum):
     UNREACHABLE = 10
     BEST_EFFORT = 19  # no fully covered route: the one with the least uncovered time (asked for)
     INVALID_PARETO_ROUTES = 20  # pareto_routes above best_effort.MAX_PARETO_ROUTES
+    NO_CAPACITY = 21  # capacity-aware: every route within the delay bound enters a full BS
 
 
 @dataclass(frozen=True)
@@ -61,4 +62,5 @@ class RouteResult:
     esm_revision: int = 0
     uncovered_s: float = math.nan  # driving time outside every cell (0 for CC routes)
     uncovered_stretches: tuple[UncoveredStretch, ...] = ()  # in driving order
+    departure_delay_s: float = 0.0  # capacity-aware: how long the AV waits at its origin
     pareto_front: tuple[RouteResult, ...] = ()  # pareto_routes > 0: fastest first

@@ -1,0 +1,197 @@
+"""Bookings: the planned stays of every tracked route, per BS, over time (no ROS imports).
+
+A booking is one goal's stays (``stays.Stay``: BS, entry, exit), replaced whole when the goal's
+route or progress changes, released when it ends, and expiring on its own at ``expires_s`` (an
+AV gone silent). Occupancy of BS b at time t = the bookings with a stay of b holding t (stays
+are half-open, [entry_s, exit_s)); b is *full* where that reaches its capacity (N, or a fraction
+of it): a new route may not be under b there. Hostile input is bounded: a table holds at most
+``max_bookings`` goals of at most ``max_stays`` stays each, every stay within ``horizon_s`` of
+now; a clock that jumps back by more than ``max_clock_jump_s`` is refused.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Hashable, Iterable, Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ccav_core.capacity.stays import Stay
+from ccav_core.errors import CcavError
+
+Intervals = tuple[NDArray[np.float64], NDArray[np.float64]]  # sorted disjoint [start, end)
+ALWAYS: Intervals = (np.array([-math.inf]), np.array([math.inf]))  # an N = 0 BS is always full
+
+
+class BookingRefused(CcavError):
+    """A booking refused whole; ``reason`` is its diagnostics counter key."""
+
+    def __init__(self, reason: str, message: str) -> None:
+        super().__init__(message)
+        self.reason = reason
+
+
+@dataclass(frozen=True)
+class BookingLimits:
+    max_bookings: int = 20_000  # goals (tracked routes and held answers) at once
+    max_stays: int = 10_000  # per booking
+    horizon_s: float = 4 * 3600.0  # every stay lies in [now - horizon_s, now + horizon_s]
+    max_clock_jump_s: float = 60.0  # how far back `now` may go (message reordering)
+
+
+@dataclass(frozen=True)
+class _Booking:
+    stays: tuple[Stay, ...]
+    expires_s: float
+
+
+class Bookings:
+    """Per-BS occupancy over time of the routes booked so far."""
+
+    def __init__(self, limits: BookingLimits = BookingLimits()) -> None:
+        self.limits = limits
+        self._bookings: dict[Hashable, _Booking] = {}
+        self._by_bs: dict[int, dict[Hashable, list[tuple[float, float]]]] = {}
+        self._arrays: dict[int, tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
+        self.now_s = -math.inf
+
+    def __len__(self) -> int:
+        return len(self._bookings)
+
+    def __contains__(self, key: Hashable) -> bool:
+        return key in self._bookings
+
+    def stays(self, key: Hashable) -> tuple[Stay, ...]:
+        return self._bookings[key].stays
+
+    def advance(self, now_s: float) -> list[Hashable]:
+        """Move the clock to ``now_s`` and drop what expired or ended; the dropped keys."""
+        if not math.isfinite(now_s):
+            raise BookingRefused("booking_bad_clock", f"clock {now_s!r} is not finite")
+        if now_s < self.now_s - self.limits.max_clock_jump_s:
+            raise BookingRefused(
+                "booking_clock_jump",
+                f"clock went back {self.now_s - now_s:.1f} s (more than "
+                f"{self.limits.max_clock_jump_s:g} s)",
+            )
+        self.now_s = max(self.now_s, now_s)
+        gone = [
+            key
+            for key, booking in self._bookings.items()
+            if booking.expires_s <= self.now_s
+            or not booking.stays
+            or booking.stays[-1].exit_s <= self.now_s
+        ]
+        for key in gone:
+            self.release(key)
+        return gone
+
+    def book(self, key: Hashable, stays: Sequence[Stay], expires_s: float) -> None:
+        """Book (or re-book) goal ``key``'s stays; BookingRefused leaves the table unchanged."""
+        limits = self.limits
+        if key not in self._bookings and len(self._bookings) >= limits.max_bookings:
+            raise BookingRefused(
+                "booking_table_full", f"{limits.max_bookings} bookings held already"
+            )
+        if len(stays) > limits.max_stays:
+            raise BookingRefused(
+                "booking_too_long", f"{len(stays)} stays (at most {limits.max_stays})"
+            )
+        if not math.isfinite(expires_s):
+            raise BookingRefused("booking_bad_time", "expiry is not finite")
+        now_s = self.now_s if math.isfinite(self.now_s) else stays[0].entry_s if stays else 0.0
+        for stay in stays:
+            if not (math.isfinite(stay.entry_s) and math.isfinite(stay.exit_s)):
+                raise BookingRefused("booking_bad_time", "a stay time is not finite")
+            if stay.exit_s < stay.entry_s:
+                raise BookingRefused("booking_bad_time", "a stay ends before it starts")
+            if abs(stay.entry_s - now_s) > limits.horizon_s or (
+                abs(stay.exit_s - now_s) > limits.horizon_s
+            ):
+                raise BookingRefused(
+                    "booking_out_of_horizon",
+                    f"a stay at {stay.entry_s:.0f}..{stay.exit_s:.0f} s is more than "
+                    f"{limits.horizon_s:g} s from now ({now_s:.0f} s)",
+                )
+        self.release(key)
+        self._bookings[key] = _Booking(tuple(stays), float(expires_s))
+        for stay in stays:
+            self._by_bs.setdefault(stay.bs_id, {}).setdefault(key, []).append(
+                (stay.entry_s, stay.exit_s)
+            )
+            self._arrays.pop(stay.bs_id, None)
+
+    def release(self, key: Hashable) -> bool:
+        """Drop goal ``key``'s booking; whether it had one."""
+        booking = self._bookings.pop(key, None)
+        if booking is None:
+            return False
+        for bs_id in {stay.bs_id for stay in booking.stays}:
+            self._by_bs[bs_id].pop(key, None)
+            self._arrays.pop(bs_id, None)
+        return True
+
+    def _stay_arrays(self, bs_id: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """(entries, exits) of every stay of BS ``bs_id``, cached until its bookings change."""
+        cached = self._arrays.get(bs_id)
+        if cached is None:
+            pairs = [p for stays in self._by_bs.get(bs_id, {}).values() for p in stays]
+            both = np.array(pairs, dtype=np.float64).reshape(-1, 2)
+            cached = self._arrays[bs_id] = (both[:, 0].copy(), both[:, 1].copy())
+        return cached
+
+    def occupancy(self, bs_id: int, t_s: float) -> int:
+        """Booked AVs under BS ``bs_id`` at ``t_s``."""
+        entries, exits = self._stay_arrays(bs_id)
+        return int(np.count_nonzero((entries <= t_s) & (t_s < exits)))
+
+    def occupancy_steps(
+        self, bs_id: int, exclude: Hashable | None = None
+    ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+        """The occupancy step function of ``bs_id`` (without goal ``exclude``'s booking): event
+        times and the count from each on."""
+        entries, exits = self._stay_arrays(bs_id)
+        own = np.array(self._by_bs.get(bs_id, {}).get(exclude, []), np.float64).reshape(-1, 2)
+        times = np.concatenate([exits, own[:, 0], entries, own[:, 1]])
+        down, up = len(exits) + len(own), len(entries) + len(own)
+        delta = np.concatenate([-np.ones(down, np.int64), np.ones(up, np.int64)])
+        order = np.lexsort((delta, times))  # at one instant, exits before entries: [entry, exit)
+        return times[order], np.cumsum(delta[order])
+
+    def peak(self, bs_id: int, from_s: float, to_s: float) -> int:
+        """The highest occupancy of ``bs_id`` over [from_s, to_s)."""
+        times, count = self.occupancy_steps(bs_id)
+        inside = (times >= from_s) & (times < to_s)
+        return max(self.occupancy(bs_id, from_s), int(count[inside].max(initial=0)))
+
+    def entries(self, bs_id: int, from_s: float, to_s: float) -> int:
+        """Booked entries under ``bs_id`` in [from_s, to_s) (F_m's numerator)."""
+        entries, _exits = self._stay_arrays(bs_id)
+        return int(np.count_nonzero((entries >= from_s) & (entries < to_s)))
+
+    def full(
+        self, capacity: Mapping[int, int], exclude: Hashable | None = None
+    ) -> dict[int, Intervals]:
+        """Where each BS of ``capacity`` (BS -> AVs it may hold) is full: occupancy >= capacity
+        (goal ``exclude``'s own booking not counted)."""
+        full: dict[int, Intervals] = {}
+        for bs_id, limit in capacity.items():
+            if limit <= 0:
+                full[bs_id] = ALWAYS
+                continue
+            times, count = self.occupancy_steps(bs_id, exclude)
+            if not len(times) or count.max() < limit:
+                continue
+            # count[i] holds on [times[i], times[i + 1]); keep the last count of equal times
+            last = np.append(times[1:] != times[:-1], True)
+            times, count = times[last], count[last]
+            at_full = count >= limit
+            rising = np.flatnonzero(at_full & ~np.append(False, at_full[:-1]))
+            falling = np.flatnonzero(~at_full & np.append(False, at_full[:-1]))
+            full[bs_id] = (times[rising], times[falling])
+        return full
+
+    def keys(self) -> Iterable[Hashable]:
+        return self._bookings.keys()

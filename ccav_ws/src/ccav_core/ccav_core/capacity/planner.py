@@ -1,0 +1,356 @@
+"""Capacity-aware admission: the router's bookings, and routes that never fill a BS beyond N.
+
+``CapacityPlanner`` holds the bookings (``bookings.Bookings``) of every tracked route and of
+every capacity-aware answer not yet tracked (a *hold*, kept ``hold_s`` past its departure so
+that the answers of one batch, and of back-to-back requests, see each other; the first tracked
+goal driving that route claims it), and each BS's capacity: ``capacity_fraction`` x N (the
+KPI N_Gamma^{v*}(B) its cell controller publishes; a BS without a published N is not limited).
+
+``admit`` turns a capacity-blind answer into a capacity-aware one: the answer itself when its
+stays (``stays.route_stays``, at the ESM speeds from the departure) meet no window where a BS is
+full, else the earliest-arrival CC route that does (``search.earliest_feasible_walk`` over the
+cell-layered expansion, departures held at the origin in ``departure_step_s`` steps up to
+``max_departure_delay_s``), else NO_CAPACITY. Without bookings or limits the answer is
+unchanged: the paper's tables do not move.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from collections import Counter, deque
+from collections.abc import Hashable, Sequence
+from dataclasses import dataclass
+from itertools import count
+
+import numpy as np
+from scipy.sparse import csr_array
+from scipy.sparse.csgraph import dijkstra
+
+from ccav_core.capacity.bookings import BookingLimits, BookingRefused, Bookings
+from ccav_core.capacity.search import (
+    EdgeOccupancy,
+    SearchBudgetExceeded,
+    TimedWalk,
+    allowed,
+    earliest_feasible_walk,
+)
+from ccav_core.capacity.stays import Stay, UndrivableRoute, route_stays
+from ccav_core.cctc.association import Association, serving_association
+from ccav_core.model.roadnet import RoadNetwork
+from ccav_core.routing.cell_graph import LayeredCells
+from ccav_core.routing.facade import (
+    GAMMA_TOLERANCE_MBPS,
+    MapRouting,
+    RoutingSnapshot,
+    found_result,
+)
+from ccav_core.routing.result import RouteResult, RouteStatus
+
+CAPACITY_AWARE_ALGORITHM = "two_layer"  # the CC optimum: what the search generalises
+
+
+@dataclass(frozen=True)
+class CapacitySettings:
+    capacity_fraction: float = 1.0  # of N a route may fill a BS to
+    max_departure_delay_s: float = 300.0  # arrival at most this much later than capacity-blind
+    departure_step_s: float = 5.0  # held departures: multiples of this
+    max_labels: int = 200_000  # search bound (then NO_CAPACITY, counted)
+    hold_s: float = 60.0  # an untracked answer stays booked this long past its departure
+    booking_ttl_s: float = 60.0  # a tracked booking without progress for this long expires
+
+
+class CapacityGraph:
+    """One map's cell-layered expansion as a timed graph: CSR by tail, each piece's BS parts."""
+
+    def __init__(self, layered: LayeredCells, association: Association) -> None:
+        columns = layered.expanded_columns()
+        order = np.lexsort((columns["head"], columns["tail"]))
+        self.layered = layered
+        self.association = association
+        self.total = int(layered.node_offset[-1])
+        self.n = layered.network.n_intersections
+        size = self.total + 2 * self.n
+        self.heads = columns["head"][order]
+        self.time_s = columns["time_s"][order]
+        self.segment = columns["segment"][order]
+        self.start_m = columns["start_m"][order]
+        self.end_m = columns["end_m"][order]
+        tails = columns["tail"][order]
+        self.indptr = np.searchsorted(tails, np.arange(size + 1))
+        self._reverse = csr_array(  # explicit zeros are zero-cost edges for csgraph
+            (self.time_s, (self.heads, tails)), shape=(size, size)
+        )
+        self._occupancy: dict[int, EdgeOccupancy] = {}
+
+    def occupancy(self, edge: int) -> EdgeOccupancy:
+        """The BS parts of an edge: (BS, start fraction, end fraction) of its time."""
+        parts = self._occupancy.get(edge)
+        if parts is None:
+            parts = ()
+            segment = int(self.segment[edge])
+            if segment >= 0:
+                a_m, b_m = float(self.start_m[edge]), float(self.end_m[edge])
+                runs = self.association.runs
+                for k in self.association.segment_run_indices(segment):
+                    lo, hi = max(runs[k].start_m, a_m), min(runs[k].end_m, b_m)
+                    if hi > lo and b_m > a_m:
+                        parts += (
+                            (runs[k].bs_id, (lo - a_m) / (b_m - a_m), (hi - a_m) / (b_m - a_m)),
+                        )
+            self._occupancy[edge] = parts
+        return parts
+
+    def search(
+        self, start: int, goal: int, depart_s: float, full, settings: CapacitySettings
+    ) -> TimedWalk | None:
+        target = self.total + self.n + goal
+        time_to_target_s = dijkstra(self._reverse, indices=target)
+        return earliest_feasible_walk(
+            self.indptr,
+            self.heads,
+            self.time_s,
+            self.occupancy,
+            self.total + start,
+            target,
+            depart_s,
+            full,
+            time_to_target_s,
+            settings.max_departure_delay_s,
+            settings.departure_step_s,
+            settings.max_labels,
+        )
+
+
+class CapacityPlanner:
+    """Bookings, capacities and capacity-aware answers (not thread-safe: one lock outside)."""
+
+    def __init__(
+        self,
+        network: RoadNetwork,
+        settings: CapacitySettings = CapacitySettings(),
+        limits: BookingLimits | None = None,
+    ) -> None:
+        self.network = network
+        self.settings = settings
+        self.bookings = Bookings(limits or BookingLimits())
+        self.capacity_avs: dict[int, int] = {}  # BS -> N (cell controls)
+        self.counters: Counter[str] = Counter()
+        self._holds: dict[tuple[int, ...], deque[Hashable]] = {}
+        self._hold_serials = count()
+        self._associations: dict[int, tuple[object, Association]] = {}
+        self._graphs: dict[int, CapacityGraph] = {}
+
+    # ------------------------------------------------------------------ inputs
+    def set_capacity(self, bs_id: int, max_avs: int) -> None:
+        self.capacity_avs[int(bs_id)] = max(int(max_avs), 0)
+
+    def limits(self) -> dict[int, int]:
+        """BS -> the AVs a route may find it holding at most (exclusive): floor(fraction N)."""
+        fraction = self.settings.capacity_fraction
+        return {bs: math.floor(fraction * n + 1e-9) for bs, n in self.capacity_avs.items()}
+
+    def association(self, cell_map) -> Association:
+        """The serving association of ``cell_map`` (cached by identity: maps are immutable)."""
+        cached = self._associations.get(id(cell_map))
+        if cached is None or cached[0] is not cell_map:
+            if len(self._associations) >= 8:
+                self._associations.clear()
+                self._graphs.clear()
+            cached = self._associations[id(cell_map)] = (
+                cell_map,
+                serving_association(self.network, cell_map),
+            )
+        return cached[1]
+
+    def _graph(self, prepared: MapRouting) -> CapacityGraph:
+        layered = prepared.layered
+        graph = self._graphs.get(layered.serial)
+        if graph is None:
+            graph = self._graphs[layered.serial] = CapacityGraph(
+                layered, self.association(prepared.cell_map)
+            )
+        return graph
+
+    def advance(self, now_s: float) -> list[Hashable]:
+        """The clock: bookings that expired or ended are dropped (BookingRefused on a jump back)."""
+        gone = self.bookings.advance(now_s)
+        if gone:
+            self.counters["bookings_expired"] += sum(1 for k in gone if not _is_hold(k))
+            self.counters["holds_expired"] += sum(1 for k in gone if _is_hold(k))
+            self._forget_holds(gone)
+        return gone
+
+    # ------------------------------------------------------------------ answers
+    def admit(
+        self,
+        snapshot: RoutingSnapshot,
+        result: RouteResult,
+        start: int,
+        goal: int,
+        depart_s: float,
+        exclude: Hashable | None = None,
+    ) -> RouteResult:
+        """The capacity-aware answer for a capacity-blind ``result`` departing at ``depart_s``
+        (module docstring); with ``exclude``, that goal's own booking does not count."""
+        if result.status is not RouteStatus.OK or result.algorithm != CAPACITY_AWARE_ALGORITHM:
+            return result
+        limits = self.limits()
+        full = self.bookings.full(limits, exclude) if limits else {}
+        if not full:
+            return result
+        prepared = _map_of(snapshot, result.gamma_used_mbps)
+        association = self.association(prepared.cell_map)
+        stays = self._stays(snapshot, association, result.segment_ids, depart_s)
+        if stays is not None and all(
+            allowed(full.get(s.bs_id), s.entry_s, s.exit_s) for s in stays
+        ):
+            return result
+        began = time.perf_counter()
+        try:
+            walk = self._graph(prepared).search(start, goal, depart_s, full, self.settings)
+        except SearchBudgetExceeded as error:
+            self.counters["capacity_search_budget"] += 1
+            return _no_capacity(result, str(error))
+        if walk is None:
+            self.counters["refused_no_capacity"] += 1
+            return _no_capacity(
+                result,
+                "every CC route departing within "
+                f"{self.settings.max_departure_delay_s:g} s enters a BS at its capacity",
+            )
+        path = prepared.layered.path_of_expanded(start, np.asarray(walk.nodes[1:-1], np.int64))
+        delay_s = walk.depart_s - depart_s
+        self.counters["capacity_rerouted" if delay_s == 0 else "capacity_held"] += 1
+        answer = found_result(snapshot, prepared, result.algorithm, True, path, 0, False, "", began)
+        return dataclasses.replace(
+            answer,
+            message=f"{answer.message}, capacity-aware (held {delay_s:g} s, "
+            f"{walk.labels_expanded} labels)",
+            departure_delay_s=delay_s,
+            planning_time_s=result.planning_time_s + answer.planning_time_s,
+        )
+
+    def _stays(
+        self, snapshot, association, segment_ids: Sequence[int], depart_s: float, offset_m=0.0
+    ) -> tuple[Stay, ...] | None:
+        try:
+            return route_stays(
+                association, self.network, snapshot.esm_speeds_mps, segment_ids, depart_s, offset_m
+            )
+        except UndrivableRoute:
+            self.counters["undrivable_booking"] += 1
+            return None
+
+    # ------------------------------------------------------------------ bookings
+    def hold(self, snapshot: RoutingSnapshot, result: RouteResult, depart_s: float) -> None:
+        """Book an answer until a tracked goal claims it (or ``hold_s`` past its departure)."""
+        if result.status is not RouteStatus.OK or not self.capacity_avs or not result.segment_ids:
+            return
+        prepared = _map_of(snapshot, result.gamma_used_mbps)
+        departure_s = depart_s + result.departure_delay_s
+        stays = self._stays(
+            snapshot, self.association(prepared.cell_map), result.segment_ids, departure_s
+        )
+        if stays is None:
+            return
+        key = ("hold", next(self._hold_serials))
+        if self._book(key, stays, departure_s + self.settings.hold_s):
+            self._holds.setdefault(tuple(result.segment_ids), deque()).append(key)
+
+    def track(
+        self,
+        key: Hashable,
+        snapshot: RoutingSnapshot,
+        gamma_mbps: float,
+        segment_ids: Sequence[int],
+        offset_m: float,
+        now_s: float,
+    ) -> None:
+        """Book a tracked goal from its AV's position (start of ``segment_ids`` at ``offset_m``
+        at ``now_s``); the first time, a hold of the same route is claimed (its departure kept
+        when it lies ahead)."""
+        if key not in self.bookings:
+            claimed = self._claim(tuple(segment_ids))
+            if claimed is not None and claimed[0].entry_s >= now_s:
+                self._book(key, claimed, claimed[-1].exit_s + self.settings.booking_ttl_s)
+                return
+        try:
+            prepared = _map_of(snapshot, gamma_mbps)
+        except LookupError:
+            return
+        stays = self._stays(
+            snapshot, self.association(prepared.cell_map), segment_ids, now_s, offset_m
+        )
+        if stays is not None:
+            self._book(key, stays, now_s + self.settings.booking_ttl_s)
+
+    def release(self, key: Hashable) -> None:
+        self.bookings.release(key)
+
+    def _book(self, key: Hashable, stays: Sequence[Stay], expires_s: float) -> bool:
+        try:
+            self.bookings.book(key, stays, expires_s)
+        except BookingRefused as error:
+            self.counters[f"rejected_{error.reason}"] += 1
+            return False
+        return True
+
+    def _claim(self, segment_ids: tuple[int, ...]) -> tuple[Stay, ...] | None:
+        keys = self._holds.get(segment_ids)
+        while keys:
+            key = keys.popleft()
+            if key in self.bookings:
+                stays = self.bookings.stays(key)
+                self.bookings.release(key)
+                if not keys:
+                    del self._holds[segment_ids]
+                return stays
+        self._holds.pop(segment_ids, None)
+        return None
+
+    def _forget_holds(self, gone: Sequence[Hashable]) -> None:
+        if any(_is_hold(k) for k in gone):
+            for route_key in [
+                r for r, keys in self._holds.items() if not any(k in self.bookings for k in keys)
+            ]:
+                del self._holds[route_key]
+
+    def status(self, horizon_s: float = 600.0) -> dict[int, tuple[int, int, int]]:
+        """BS -> (limit, booked now, peak booked over the next ``horizon_s``)."""
+        now_s = self.bookings.now_s if math.isfinite(self.bookings.now_s) else 0.0
+        return {
+            bs: (
+                limit,
+                self.bookings.occupancy(bs, now_s),
+                self.bookings.peak(bs, now_s, now_s + horizon_s),
+            )
+            for bs, limit in sorted(self.limits().items())
+        }
+
+
+def _is_hold(key: Hashable) -> bool:
+    return isinstance(key, tuple) and len(key) == 2 and key[0] == "hold"
+
+
+def _map_of(snapshot: RoutingSnapshot, gamma_mbps: float) -> MapRouting:
+    for prepared in snapshot.maps:
+        if abs(prepared.gamma_mbps - gamma_mbps) <= GAMMA_TOLERANCE_MBPS:
+            return prepared
+    for prepared in snapshot.maps:  # a tracked goal's gamma: the smallest map serving it
+        if prepared.gamma_mbps >= gamma_mbps - GAMMA_TOLERANCE_MBPS:
+            return prepared
+    raise LookupError(f"no cell map serves gamma {gamma_mbps:g} Mbit/s")
+
+
+def _no_capacity(result: RouteResult, message: str) -> RouteResult:
+    return RouteResult(
+        RouteStatus.NO_CAPACITY,
+        message,
+        result.algorithm,
+        gamma_used_mbps=result.gamma_used_mbps,
+        planning_time_s=result.planning_time_s,
+        cell_map_revision=result.cell_map_revision,
+        esm_revision=result.esm_revision,
+    )

@@ -1,0 +1,130 @@
+"""Earliest arrival that never enters a full BS: a time-dependent search (no ROS imports).
+
+The graph's edges take fixed times (the ESM's); each edge keeps the AV under some BSs over
+parts of it (``EdgeOccupancy``: BS and the fractions of the edge's time it starts and ends at).
+An edge driven from t over d seconds is *allowed* when none of its parts [t + a d, t + b d)
+meets a window where its BS is full (``bookings.Bookings.full``). The AV may wait at the source
+in steps of ``wait_step_s`` (a held departure), never on the road. The answer is the walk (loops
+allowed: circling a block is driving) of earliest arrival among those arriving within
+``max_delay_s`` of the earliest arrival that ignores capacity: an A* over (node, time) labels,
+ordered by time + the capacity-blind time to the target (a lower bound, so the first label at
+the target is optimal), labels at the same node and time merged. Exact: it is the search of the
+time-expanded graph, built lazily.
+"""
+
+from __future__ import annotations
+
+import bisect
+import heapq
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ccav_core.capacity.bookings import Intervals
+from ccav_core.errors import CcavError
+
+EdgeOccupancy = tuple[tuple[int, float, float], ...]  # (BS, start fraction, end fraction)
+TIME_KEY_DECIMALS = 6  # labels at one node whose times agree to the microsecond are one label
+
+
+class SearchBudgetExceeded(CcavError):
+    """The search expanded ``max_labels`` labels without an answer."""
+
+
+@dataclass(frozen=True)
+class TimedWalk:
+    """A walk of the search: its nodes and edge ids, departure and arrival times."""
+
+    depart_s: float
+    arrive_s: float
+    nodes: tuple[int, ...]
+    edges: tuple[int, ...]
+    labels_expanded: int
+
+
+def allowed(full: Intervals | None, from_s: float, to_s: float) -> bool:
+    """Whether [from_s, to_s) meets no window of ``full`` (sorted disjoint [start, end))."""
+    if full is None or to_s <= from_s:
+        return True
+    starts, ends = full
+    i = bisect.bisect_left(starts, to_s) - 1  # the last window starting before to_s
+    return i < 0 or ends[i] <= from_s
+
+
+def earliest_feasible_walk(
+    indptr: NDArray[np.int64],
+    heads: NDArray[np.int64],
+    time_s: NDArray[np.float64],
+    occupancy: Callable[[int], EdgeOccupancy],
+    source: int,
+    target: int,
+    depart_s: float,
+    full: Mapping[int, Intervals],
+    time_to_target_s: NDArray[np.float64],
+    max_delay_s: float,
+    wait_step_s: float,
+    max_labels: int,
+) -> TimedWalk | None:
+    """The earliest-arrival allowed walk source -> target over the CSR graph (indptr, heads,
+    time_s), departing at ``depart_s`` or a multiple of ``wait_step_s`` later; None when none
+    arrives within ``max_delay_s`` of ``depart_s + time_to_target_s[source]``. Raises
+    SearchBudgetExceeded after ``max_labels`` labels."""
+    free_arrival_s = depart_s + float(time_to_target_s[source])
+    if not math.isfinite(free_arrival_s):
+        return None
+    bound_s = free_arrival_s + max_delay_s
+    label_node: list[int] = [source]
+    label_time: list[float] = [depart_s]
+    label_parent: list[int] = [-1]
+    label_edge: list[int] = [-1]  # -1: waited at the source
+    heap = [(free_arrival_s, depart_s, 0)]
+    seen: set[tuple[int, float]] = set()
+    expanded = 0
+    while heap:
+        _f, t_s, label = heapq.heappop(heap)
+        node = label_node[label]
+        key = (node, round(t_s, TIME_KEY_DECIMALS))
+        if key in seen:
+            continue
+        seen.add(key)
+        if node == target:
+            return _walk(label, label_node, label_edge, label_parent, label_time, expanded)
+        expanded += 1
+        if expanded > max_labels:
+            raise SearchBudgetExceeded(
+                f"capacity-aware search stopped after {max_labels} labels without an answer"
+            )
+
+        def push(head: int, at_s: float, edge: int, parent: int = label) -> None:
+            f_s = at_s + float(time_to_target_s[head])
+            if f_s <= bound_s + 1e-9 and (head, round(at_s, TIME_KEY_DECIMALS)) not in seen:
+                label_node.append(head)
+                label_time.append(at_s)
+                label_parent.append(parent)
+                label_edge.append(edge)
+                heapq.heappush(heap, (f_s, at_s, len(label_node) - 1))
+
+        if label_edge[label] == -1:  # at the source, not driven yet: wait one more step
+            push(source, t_s + wait_step_s, -1)
+        for edge in range(int(indptr[node]), int(indptr[node + 1])):
+            d_s = float(time_s[edge])
+            if all(
+                allowed(full.get(bs_id), t_s + a * d_s, t_s + b * d_s)
+                for bs_id, a, b in occupancy(edge)
+            ):
+                push(int(heads[edge]), t_s + d_s, edge)
+    return None
+
+
+def _walk(label, label_node, label_edge, label_parent, label_time, expanded) -> TimedWalk:
+    nodes, edges = [], []
+    arrive_s = label_time[label]
+    while label >= 0 and label_edge[label] != -1:
+        nodes.append(label_node[label])
+        edges.append(label_edge[label])
+        label = label_parent[label]
+    nodes.append(label_node[label])
+    return TimedWalk(label_time[label], arrive_s, tuple(nodes[::-1]), tuple(edges[::-1]), expanded)

@@ -1,0 +1,177 @@
+"""Capacity-aware admission on a grid (ccav_core.capacity): answers unchanged without bookings,
+never under a full BS with them (checked on the answer's own stays), the N = 0 case against a
+static Dijkstra that drops every piece the BS serves, held departures within the bound, holds
+claimed by tracked goals, and hostile bookings refused and counted."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.sparse import csr_array
+from scipy.sparse.csgraph import dijkstra
+
+from ccav_core.capacity.bookings import BookingLimits, BookingRefused, Bookings
+from ccav_core.capacity.planner import CapacityGraph, CapacityPlanner, CapacitySettings
+from ccav_core.capacity.search import allowed
+from ccav_core.capacity.stays import Stay, route_stays
+from ccav_core.cells.disc_cells import disc_cell_map
+from ccav_core.model.roadnet import manhattan_grid
+from ccav_core.routing.facade import RouteStatus, build_snapshot, route
+
+NETWORK = manhattan_grid(avenues=6, streets=10, block_length_m=200.0, block_width_m=100.0)
+BS_XY = [(300.0, 200.0), (700.0, 200.0), (300.0, 700.0), (700.0, 700.0)]
+CELLS = disc_cell_map(NETWORK, BS_XY, (300.0,) * 4, gamma_mbps=55.0)
+SNAPSHOT = build_snapshot(NETWORK, np.full(NETWORK.n_segments, 10.0), [CELLS])
+START = min(CELLS.cells[0].intersections)
+GOAL = max(CELLS.cells[-1].intersections)
+
+
+def blind():
+    answer = route(SNAPSHOT, START, GOAL, 55.0)
+    assert answer.status is RouteStatus.OK
+    return answer
+
+
+def planner(**settings) -> CapacityPlanner:
+    return CapacityPlanner(NETWORK, CapacitySettings(**settings))
+
+
+def stays_of(p: CapacityPlanner, answer, depart_s=0.0):
+    association = p.association(CELLS)
+    return route_stays(
+        association,
+        NETWORK,
+        SNAPSHOT.esm_speeds_mps,
+        answer.segment_ids,
+        depart_s + answer.departure_delay_s,
+    )
+
+
+def test_without_limits_or_bookings_the_answer_is_the_capacity_blind_one():
+    p, answer = planner(), blind()
+    assert p.admit(SNAPSHOT, answer, START, GOAL, 0.0) is answer
+    for bs in range(4):
+        p.set_capacity(bs, 5)
+    assert p.admit(SNAPSHOT, answer, START, GOAL, 0.0) is answer
+
+
+def fill(p: CapacityPlanner, bs_id: int, from_s: float, to_s: float, avs: int) -> None:
+    for k in range(avs):
+        p.bookings.book(("filler", bs_id, k), [Stay(bs_id, from_s, to_s)], to_s + 10.0)
+
+
+def test_a_full_bs_on_the_route_is_avoided_and_the_answer_never_meets_it():
+    p, answer = planner(max_departure_delay_s=600.0), blind()
+    for bs in range(4):
+        p.set_capacity(bs, 2)
+    first = stays_of(p, answer)
+    crossed = sorted({s.bs_id for s in first[1:-1]}) or [first[0].bs_id]
+    fill(p, crossed[0], 0.0, 400.0, 2)
+    aware = p.admit(SNAPSHOT, answer, START, GOAL, 0.0)
+    assert aware.status is RouteStatus.OK and aware.covered_fraction == pytest.approx(1.0)
+    full = p.bookings.full(p.limits())
+    assert all(allowed(full.get(s.bs_id), s.entry_s, s.exit_s) for s in stays_of(p, aware))
+    assert aware.segment_ids != answer.segment_ids or aware.departure_delay_s > 0
+    arrival = aware.departure_delay_s + aware.trip_duration_s
+    assert arrival >= answer.trip_duration_s - 1e-9
+    assert arrival <= answer.trip_duration_s + 600.0
+
+
+def test_a_bs_with_n_zero_is_never_entered_the_fastest_route_without_its_road():
+    p, answer = planner(), blind()
+    for bs in range(4):
+        p.set_capacity(bs, 5)
+    barred = stays_of(p, answer)[1].bs_id
+    p.set_capacity(barred, 0)
+    aware = p.admit(SNAPSHOT, answer, START, GOAL, 0.0)
+    # oracle: a static Dijkstra on the expansion without the pieces the barred BS serves
+    graph = CapacityGraph(SNAPSHOT.maps[0].layered, p.association(CELLS))
+    keep = np.array(
+        [all(bs != barred for bs, _a, _b in graph.occupancy(e)) for e in range(len(graph.heads))]
+    )
+    tails = np.repeat(np.arange(len(graph.indptr) - 1), np.diff(graph.indptr))
+    size = len(graph.indptr) - 1
+    static = csr_array((graph.time_s[keep], (tails[keep], graph.heads[keep])), shape=(size, size))
+    best_s = dijkstra(static, indices=graph.total + START)[graph.total + graph.n + GOAL]
+    if math.isinf(best_s):
+        assert aware.status is RouteStatus.NO_CAPACITY
+    else:
+        assert aware.status is RouteStatus.OK and aware.departure_delay_s == 0.0
+        assert aware.trip_duration_s == pytest.approx(best_s)
+        assert barred not in {s.bs_id for s in stays_of(p, aware)}
+
+
+def test_a_start_under_a_full_bs_departs_when_it_frees_or_not_beyond_the_bound():
+    p, answer = planner(max_departure_delay_s=120.0, departure_step_s=5.0), blind()
+    for bs in range(4):
+        p.set_capacity(bs, 1)
+    origin_bs = stays_of(p, answer)[0].bs_id
+    fill(p, origin_bs, 0.0, 42.0, 1)
+    aware = p.admit(SNAPSHOT, answer, START, GOAL, 0.0)
+    assert aware.status is RouteStatus.OK and aware.departure_delay_s == 45.0  # next 5 s step
+    assert aware.trip_duration_s == pytest.approx(answer.trip_duration_s)  # same road, later
+    fill(p, origin_bs, 0.0, 1000.0, 1)
+    refused = p.admit(SNAPSHOT, answer, START, GOAL, 0.0)
+    assert refused.status is RouteStatus.NO_CAPACITY and p.counters["refused_no_capacity"] == 1
+
+
+def test_back_to_back_answers_see_each_other_and_a_tracked_goal_claims_its_hold():
+    p, answer = planner(max_departure_delay_s=600.0), blind()
+    for bs in range(4):
+        p.set_capacity(bs, 1)
+    p.advance(0.0)
+    first = p.admit(SNAPSHOT, answer, START, GOAL, 0.0)
+    assert first is answer
+    p.hold(SNAPSHOT, first, 0.0)
+    second = p.admit(SNAPSHOT, answer, START, GOAL, 0.0)
+    assert second.status is RouteStatus.OK and second is not answer
+    full = p.bookings.full(p.limits())
+    assert all(allowed(full.get(s.bs_id), s.entry_s, s.exit_s) for s in stays_of(p, second))
+    p.track(("av0", 1), SNAPSHOT, 55.0, first.segment_ids, 0.0, 0.0)
+    assert len(p.bookings) == 1 and ("av0", 1) in p.bookings  # the hold became the booking
+    # its own booking does not block the goal's own re-planning
+    assert p.admit(SNAPSHOT, answer, START, GOAL, 0.0, exclude=("av0", 1)) is answer
+    p.release(("av0", 1))
+    assert p.admit(SNAPSHOT, answer, START, GOAL, 0.0) is answer
+
+
+def test_bookings_expire_and_hostile_bookings_are_refused_and_bounded():
+    table = Bookings(
+        BookingLimits(max_bookings=2, max_stays=3, horizon_s=100.0, max_clock_jump_s=5.0)
+    )
+    table.advance(0.0)
+    table.book("a", [Stay(0, 0.0, 10.0)], expires_s=5.0)
+    assert table.occupancy(0, 1.0) == 1 and table.occupancy(0, 10.0) == 0  # half-open stays
+    for bad, reason in (
+        ([Stay(0, 500.0, 510.0)], "booking_out_of_horizon"),
+        ([Stay(0, -500.0, 1.0)], "booking_out_of_horizon"),
+        ([Stay(0, 5.0, 1.0)], "booking_bad_time"),
+        ([Stay(0, math.nan, 1.0)], "booking_bad_time"),
+        ([Stay(0, 1.0, 2.0)] * 4, "booking_too_long"),
+    ):
+        with pytest.raises(BookingRefused) as refused:
+            table.book("b", bad, 10.0)
+        assert refused.value.reason == reason and "b" not in table
+    table.book("b", [Stay(1, 0.0, 50.0)], 60.0)
+    with pytest.raises(BookingRefused) as refused:
+        table.book("c", [Stay(1, 0.0, 1.0)], 60.0)
+    assert refused.value.reason == "booking_table_full"
+    with pytest.raises(BookingRefused) as refused:
+        table.advance(-10.0)
+    assert refused.value.reason == "booking_clock_jump"
+    assert table.advance(6.0) == ["a"] and len(table) == 1  # "a" expired (its AV went silent)
+    assert table.advance(50.0) == ["b"] and len(table) == 0  # "b" ended
+    assert not table.release("unknown")
+
+
+def test_full_windows_are_where_occupancy_reaches_the_limit():
+    table = Bookings()
+    table.advance(0.0)
+    for key, (a, b) in enumerate([(0, 10), (5, 15), (10, 20), (30, 40)]):
+        table.book(key, [Stay(0, float(a), float(b))], 100.0)
+    starts, ends = table.full({0: 2})[0]
+    assert starts.tolist() == [5.0] and ends.tolist() == [15.0]  # 2 on [5, 15), 1 elsewhere
+    assert table.full({0: 3}) == {}
+    starts, ends = table.full({0: 2}, exclude=1)[0] if table.full({0: 2}, exclude=1) else ([], [])
+    assert list(starts) == []  # without booking 1 nobody overlaps
+    assert table.peak(0, 0.0, 100.0) == 2 and table.entries(0, 0.0, 12.0) == 3
