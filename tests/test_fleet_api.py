@@ -16,10 +16,16 @@ import time
 
 import numpy as np
 import pytest
+from builtin_interfaces.msg import Time
 from conftest import SMALL_SCENARIO, spin_until
+from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.action import ActionClient
+from rosgraph_msgs.msg import Clock
 
 from ccav_bringup.launcher import NodeSpec, find_executable
+from ccav_core.capacity.bookings import Bookings
+from ccav_core.capacity.stays import route_stays
+from ccav_core.cctc.association import serving_association
 from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.cells.types import CellMap
 from ccav_core.model.scenario import load_scenario
@@ -33,7 +39,7 @@ from ccav_core.routing.facade import (
 )
 from ccav_core.routing.tracking import Progress, Reason, TrackStatus, judge
 from ccav_msgs.action import TrackRoute
-from ccav_msgs.msg import AvState, GammaCellMap, RouteRequests
+from ccav_msgs.msg import AvState, CellControl, GammaCellMap, RouteRequests
 from ccav_msgs.srv import GetRoutes
 from ccav_ros.conversions import cell_map_to_msg, gamma_topic
 from ccav_ros.qos import MAP_QOS, STREAM_QOS
@@ -488,3 +494,68 @@ def test_open_tracked_goals_leave_the_router_idle(ros_probe, router, tracker) ->
     time.sleep(3.0)
     busy_s = cpu_s(process.pid) - before_s
     assert busy_s < 0.5, f"the router used {busy_s:.2f} s of CPU in 3 s with 50 goals open"
+
+
+def test_a_batch_never_fills_a_bs_beyond_n_and_capacity_blind_stays_one_flag_away(
+    ros_probe, router
+) -> None:
+    """Every BS publishes N = 1: the batch's answers, each seeing the holds of those before it,
+    never put two AVs under one BS at once (checked on their own stays); capacity_blind answers
+    as the paper does."""
+    client, _publishers, _process = router
+    controls = [
+        ros_probe.create_publisher(CellControl, f"/ccav/bs_{bs}/cell_control", MAP_QOS)
+        for bs in range(len(SCENARIO.bs_xy_m))
+    ]
+    for bs, publisher in enumerate(controls):
+        publisher.publish(
+            CellControl(
+                bs_id=bs, optimal_speed_mps=10.0, max_controllable_avs=1, lanes=1, road_area_m2=1.0
+            )
+        )
+    bad = ros_probe.create_publisher(CellControl, "/ccav/bs_0/cell_control", MAP_QOS)
+    clock = ros_probe.create_publisher(Clock, "/clock", 10)
+    clock.publish(Clock(clock=Time(sec=1000)))
+    seen: dict[str, str] = {}
+    ros_probe.create_subscription(
+        DiagnosticArray,
+        "/diagnostics",
+        lambda m: seen.update(
+            {v.key: v.value for s in m.status if "router" in s.name for v in s.values}
+        ),
+        10,
+    )
+    spin_until(
+        ros_probe,
+        lambda: all(f"capacity_bs_{bs}" in seen for bs in range(len(controls))),
+        what="the router's capacities",
+    )
+    bad.publish(CellControl(bs_id=0, optimal_speed_mps=10.0, max_controllable_avs=-3))
+    start, goal = COVERED[0], COVERED[-1]
+    columns = requests([(start, goal)] * 4)
+    columns.capacity_blind = [False, False, False, True]
+    results = answers(batch(ros_probe, client, columns, omit_paths=True))
+    blind = route(SNAPSHOT, start, goal, 55.0)
+    assert results[0].segment_ids == blind.segment_ids and results[0].departure_delay_s == 0
+    assert results[3].segment_ids == blind.segment_ids and results[3].departure_delay_s == 0
+    association = serving_association(SCENARIO.network, MAPS[1])
+    table = Bookings()
+    for k, result in enumerate(results[:3]):
+        assert result.status in (RouteStatus.OK, RouteStatus.NO_CAPACITY), result.message
+        if result.status is RouteStatus.OK:
+            stays = route_stays(
+                association,
+                SCENARIO.network,
+                SCENARIO.esm_speeds_mps,
+                result.segment_ids,
+                1000.0 + result.departure_delay_s,
+            )
+            table.book(k, stays, 1e9)
+    assert any(r.departure_delay_s > 0 or r.segment_ids != blind.segment_ids for r in results[1:3])
+    for bs in range(len(controls)):
+        assert table.peak(bs, -math.inf, math.inf) <= 1, f"BS {bs} holds two AVs at once"
+    spin_until(
+        ros_probe,
+        lambda: int(seen.get("rejected_invalid_cell_control", 0)) >= 1,
+        what="the bad cell control counted",
+    )

@@ -32,6 +32,14 @@
     max_batch_routes: 10000                 # requests, [1, 1000000]
     reroute_min_saving_fraction: 0.1        # [0, 1]
     progress_timeout_s: 30.0                # s, wall time, [0.1, 1000000]
+    capacity_aware: true
+    capacity_fraction: 1.0                  # [0, 1]
+    max_departure_delay_s: 300.0            # s, [0, 86400]
+    departure_step_s: 5.0                   # s, [0.1, 3600]
+    capacity_max_labels: 200000             # labels, [1, 100000000]
+    booking_hold_s: 60.0                    # s, sim time, [0, 86400]
+    booking_ttl_s: 60.0                     # s, sim time, [0.1, 86400]
+    max_bookings: 20000                     # bookings, [1, 10000000]
     max_tracked_routes: 10000               # goals, [1, 1000000]
 
 /ccav/allocator:

@@ -15,6 +15,8 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
 
+from ccav_core.capacity.bookings import BookingLimits
+from ccav_core.capacity.planner import CapacitySettings
 from ccav_core.cctc.channel_allocation import DEFAULT_TOTAL_CHANNELS, Objective
 from ccav_core.routing.facade import DEFAULT_MAX_TOP_LAYER_PATHS
 from ccav_core.routing.registry import PAPER_COMPARISON
@@ -223,6 +225,80 @@ TABLE: tuple[ParameterSpec, ...] = (
         "AV [s, wall time]",
         min=0.1,
         max=1000000.0,
+    ),
+    P(
+        "router",
+        "capacity_aware",
+        True,
+        "",
+        "answer two_layer requests capacity-aware (no BS above capacity_fraction x N; a "
+        "request's capacity_blind opts out); false: the paper's capacity-blind routing",
+    ),
+    P(
+        "router",
+        "capacity_fraction",
+        CapacitySettings.capacity_fraction,
+        "1",
+        "share of a BS's N (its cell control's max_controllable_avs) that bookings may fill [1]",
+        min=0.0,
+        max=1.0,
+    ),
+    P(
+        "router",
+        "max_departure_delay_s",
+        CapacitySettings.max_departure_delay_s,
+        "s",
+        "a capacity-aware route arrives at most this much later than the capacity-blind one "
+        "(held at the origin and detours); beyond it NO_CAPACITY [s]",
+        min=0.0,
+        max=86400.0,
+    ),
+    P(
+        "router",
+        "departure_step_s",
+        CapacitySettings.departure_step_s,
+        "s",
+        "held departures are multiples of this [s]",
+        min=0.1,
+        max=3600.0,
+    ),
+    P(
+        "router",
+        "capacity_max_labels",
+        CapacitySettings.max_labels,
+        "labels",
+        "bound of one capacity-aware search; beyond it NO_CAPACITY, counted [labels]",
+        min=1,
+        max=100000000,
+    ),
+    P(
+        "router",
+        "booking_hold_s",
+        CapacitySettings.hold_s,
+        "s, sim time",
+        "an answered capacity-aware route stays booked this long past its departure until a "
+        "tracked goal drives it [s, sim time]",
+        min=0.0,
+        max=86400.0,
+    ),
+    P(
+        "router",
+        "booking_ttl_s",
+        CapacitySettings.booking_ttl_s,
+        "s, sim time",
+        "a tracked route's booking expires this long after its AV's last progress [s, sim time]",
+        min=0.1,
+        max=86400.0,
+    ),
+    P(
+        "router",
+        "max_bookings",
+        BookingLimits.max_bookings,
+        "bookings",
+        "bookings (tracked routes and held answers) at once; beyond it a booking is refused, "
+        "counted [bookings]",
+        min=1,
+        max=10000000,
     ),
     P(
         "router",

@@ -55,6 +55,7 @@ def request_columns(
     allow_gamma_relaxation: Sequence[bool] = (),
     best_effort: Sequence[bool] = (),
     pareto_routes: ArrayLike = (),
+    capacity_blind: Sequence[bool] = (),
 ) -> RouteRequests:
     """A batch of requests by RI ids (empty optional columns: GetRoute's defaults)."""
     return RouteRequests(
@@ -65,6 +66,7 @@ def request_columns(
         seed=as_field(seeds, np.uint32),
         allow_gamma_relaxation=list(allow_gamma_relaxation),
         best_effort=list(best_effort),
+        capacity_blind=list(capacity_blind),
         pareto_routes=as_field(pareto_routes, np.uint32),
     )
 

@@ -97,6 +97,7 @@ from ccav_ros.route_batch import (
 )
 from ccav_ros.runtime import run_nodes
 from ccav_ros.scenario_param import declare_scenario
+from ccav_router.capacity import RouterCapacity
 
 NONE = GetRoute.Request.NONE
 _TRACKABLE = (RouteStatus.OK, RouteStatus.BEST_EFFORT)  # first routes a track starts on
@@ -162,6 +163,7 @@ class RouterNode(Node):
         self._service.configure_introspection(
             self.get_clock(), STREAM_QOS, ServiceIntrospectionState.CONTENTS
         )
+        self._capacity = RouterCapacity(self, self._security, self._diagnostics, updates)
         self._init_fleet_api(updates)
 
     def _set_snap_tolerance(self, tolerance_m: float) -> None:
@@ -268,6 +270,10 @@ class RouterNode(Node):
             request.best_effort,
             request.pareto_routes,
         )
+        if self._capacity.active:
+            (result,) = self._capacity.admit(
+                snapshot, [result], [start], [goal], [request.capacity_blind]
+            )
         self._diagnostics.increment(f"requests_{result.status.name.lower()}")
         self._fill(response, result, publish=True, with_path=True)
         return response
@@ -352,6 +358,7 @@ class RouterNode(Node):
         response.cell_sequence = list(result.cell_sequence)
         response.bs_sequence = list(result.bs_sequence)
         response.uncovered_s = result.uncovered_s
+        response.departure_delay_s = result.departure_delay_s
         response.uncovered_stretches = stretch_messages(result.uncovered_stretches)
         if with_path:
             stamp = self.get_clock().now().to_msg()
@@ -493,7 +500,17 @@ class RouterNode(Node):
         fronts: list[tuple[RouteResult, ...]] = [()] * count
         for i, answer in zip(rest, answers):
             fronts[i] = answer.pareto_front
-        return merged([(plain, many), (rest, columns_of(answers))], count), fronts
+        table = merged([(plain, many), (rest, columns_of(answers))], count)
+        if not self._capacity.active:
+            return table, fronts
+        admitted = self._capacity.admit(
+            snapshot,
+            table.results(),
+            starts,
+            goals,
+            list(columns.capacity_blind) or [False] * count,
+        )
+        return columns_of(admitted), fronts
 
     def _top_layer_bound(self, requested: int) -> int:
         """two_layer_paper's Step 1 bound: the request's, at most the node's (0: the node's)."""
@@ -610,6 +627,9 @@ class RouterNode(Node):
                     if first.status in _TRACKABLE:
                         track = _Track(key, goal, goal_handle, algorithm, first, self._wall_s())
                         self._tracks[key] = track
+                        self._capacity.track(
+                            key, snapshot, goal.gamma_mbps, track.segment_ids, 0, 0.0
+                        )
                         return track, result
         self._diagnostics.increment("rejected_track_goal")
         self.get_logger().warn(f"refused a track goal: {result.message}", throttle_duration_sec=5.0)
@@ -667,6 +687,15 @@ class RouterNode(Node):
             return
         track.progress = progress
         track.progress_wall_s = self._wall_s()
+        self._capacity.track(
+            track.key,
+            self._snapshot,
+            track.goal.gamma_mbps,
+            track.segment_ids,
+            progress.index,
+            progress.offset_m,
+            stamp_ns(message.header.stamp) / 1e9,
+        )
         if arrived(self._snapshot, track.segment_ids, track.progress):
             self._finish(track, TrackStatus.ARRIVED, "arrived at the goal")
 
@@ -695,6 +724,15 @@ class RouterNode(Node):
                 self._finish(track, TrackStatus.NO_CONTINUATION, verdict.message)
             elif verdict.reason is not None:
                 track.segment_ids = verdict.segment_ids
+                self._capacity.track(
+                    track.key,
+                    snapshot,
+                    track.goal.gamma_mbps,
+                    track.segment_ids,
+                    track.progress.index,
+                    track.progress.offset_m,
+                    rebook=True,
+                )
                 track.revision += 1
                 track.remaining_s = verdict.remaining_s
                 track.cell_map_revision = verdict.cell_map_revision
@@ -720,6 +758,7 @@ class RouterNode(Node):
         with self._tracks_lock:
             if self._tracks.pop(track.key, None) is None:
                 return
+        self._capacity.release(track.key)
         result = TrackRoute.Result(
             status=status,
             message=message,

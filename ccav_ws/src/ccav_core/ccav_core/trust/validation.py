@@ -186,15 +186,22 @@ def check_cell_map(
 
 
 def check_cell_control(
-    bs_id: int, optimal_speed_mps: float, lanes: int, road_area_m2: float, n_bs: int
+    bs_id: int,
+    optimal_speed_mps: float,
+    lanes: int,
+    road_area_m2: float,
+    n_bs: int,
+    max_controllable_avs: int = 0,
 ) -> None:
-    """A controller's operating point: a known BS, finite non-negative speed, lanes and area."""
+    """A controller's operating point: a known BS, finite non-negative speed, lanes, area, N."""
     if not 0 <= bs_id < n_bs:
         raise InvalidInput("invalid_cell_control", f"unknown BS {bs_id}")
     if not (math.isfinite(optimal_speed_mps) and optimal_speed_mps >= 0):
         raise InvalidInput("invalid_cell_control", "optimal_speed_mps must be finite and >= 0")
     if lanes < 0 or not (math.isfinite(road_area_m2) and road_area_m2 >= 0):
         raise InvalidInput("invalid_cell_control", "lanes and road_area_m2 must be finite and >= 0")
+    if max_controllable_avs < 0:
+        raise InvalidInput("invalid_cell_control", "max_controllable_avs must be >= 0")
 
 
 def check_allocation(

@@ -1,0 +1,188 @@
+"""The router's capacity-aware admission: the ROS side of ccav_core.capacity.planner.
+
+Takes each BS's N from its verified /ccav/bs_<id>/cell_control (max_controllable_avs), the
+simulated time from /clock (the system clock when nobody publishes one), books every tracked
+route from its AV's progress (re-booked when the AV enters a new segment or is re-routed,
+released at its end) and every capacity-aware answer until a tracked goal claims it, and
+answers two_layer requests capacity-aware unless the request asks ``capacity_blind`` or the
+node's ``capacity_aware`` is false. Counters (refusals, held and detoured answers, bookings
+refused by reason) and per-BS bookings (`capacity_bs_<id>`: limit / booked now / peak over the
+next 10 min) go to /diagnostics.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import time
+from collections.abc import Hashable, Sequence
+
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+
+from ccav_core.capacity.bookings import BookingLimits, BookingRefused
+from ccav_core.capacity.planner import CapacityPlanner, CapacitySettings
+from ccav_core.routing.facade import RouteResult, RoutingSnapshot
+from ccav_core.trust.validation import InvalidInput, check_cell_control, check_topic
+from ccav_msgs.msg import CellControl
+from ccav_ros.auth import Security, stamp_ns
+from ccav_ros.diagnostics import DiagnosticCounters
+from ccav_ros.parameters import declare
+from ccav_ros.qos import MAP_QOS
+
+ADVANCE_PERIOD_S = 1.0  # expiry sweeps at most this often (simulated time)
+
+
+class RouterCapacity:
+    """Bookings and capacities of one router; thread-safe (one lock)."""
+
+    def __init__(
+        self, node: Node, security: Security, diagnostics: DiagnosticCounters, callback_group
+    ) -> None:
+        self._node, self._security, self._diagnostics = node, security, diagnostics
+        self.enabled = declare(node, "capacity_aware")
+        settings = CapacitySettings(
+            capacity_fraction=declare(node, "capacity_fraction"),
+            max_departure_delay_s=declare(node, "max_departure_delay_s"),
+            departure_step_s=declare(node, "departure_step_s"),
+            max_labels=declare(node, "capacity_max_labels"),
+            hold_s=declare(node, "booking_hold_s"),
+            booking_ttl_s=declare(node, "booking_ttl_s"),
+        )
+        limits = BookingLimits(max_bookings=declare(node, "max_bookings"))
+        self.planner = CapacityPlanner(node.scenario.network, settings, limits)
+        self._n_bs = len(node.scenario.bs_xy_m)
+        self._lock = threading.Lock()
+        self._clock_s: float | None = None
+        self._advanced_s = -math.inf
+        self._booked_index: dict[Hashable, int] = {}
+        for bs_id in range(self._n_bs):
+            node.create_subscription(
+                CellControl,
+                f"bs_{bs_id}/cell_control",
+                lambda message, topic_bs=bs_id: self._on_control(message, topic_bs),
+                MAP_QOS,
+                callback_group=callback_group,
+            )
+        node.create_subscription(Clock, "/clock", self._on_clock, 10, callback_group=callback_group)
+        node.create_timer(1.0, self._publish_status, callback_group=callback_group)
+
+    # ------------------------------------------------------------------ inputs
+    def _on_control(self, message: CellControl, topic_bs_id: int) -> None:
+        try:
+            check_topic("CellControl", "bs_id", message.bs_id, topic_bs_id)
+        except InvalidInput as error:
+            self._diagnostics.reject(error, "a cell control")
+            return
+        if not self._security.verify(message):
+            return
+        try:
+            check_cell_control(
+                message.bs_id,
+                message.optimal_speed_mps,
+                message.lanes,
+                message.road_area_m2,
+                self._n_bs,
+                message.max_controllable_avs,
+            )
+        except InvalidInput as error:
+            self._diagnostics.reject(error, f"cell control of BS {topic_bs_id}")
+            return
+        with self._lock:
+            self.planner.set_capacity(message.bs_id, message.max_controllable_avs)
+
+    def _on_clock(self, message: Clock) -> None:
+        now_s = stamp_ns(message.clock) / 1e9
+        with self._lock:
+            if self._clock_s is not None and now_s < self._clock_s:
+                self._diagnostics.increment("rejected_clock_back")
+                self._node.get_logger().warn(
+                    f"/clock went back {self._clock_s - now_s:.3f} s: kept {self._clock_s:.3f}",
+                    throttle_duration_sec=5.0,
+                )
+                return
+            self._clock_s = now_s
+            if now_s - self._advanced_s >= ADVANCE_PERIOD_S:
+                self._advance(now_s)
+
+    def now_s(self) -> float:
+        """Simulated time (/clock), else the system clock."""
+        return self._clock_s if self._clock_s is not None else time.time()
+
+    def _advance(self, now_s: float) -> None:
+        try:
+            for key in self.planner.advance(now_s):
+                self._booked_index.pop(key, None)
+        except BookingRefused as error:
+            self._diagnostics.increment(f"rejected_{error.reason}")
+        self._advanced_s = now_s
+
+    # ------------------------------------------------------------------ answers
+    def admit(
+        self,
+        snapshot: RoutingSnapshot,
+        results: Sequence[RouteResult],
+        starts: Sequence[int | None],
+        goals: Sequence[int | None],
+        capacity_blind: Sequence[bool],
+    ) -> list[RouteResult]:
+        """The capacity-aware answers, in order (each sees the bookings of those before it)."""
+        if not self.enabled:
+            return list(results)
+        answers = []
+        with self._lock:
+            now_s = self.now_s()
+            for result, start, goal, blind in zip(results, starts, goals, capacity_blind):
+                if not blind and start is not None and goal is not None:
+                    result = self.planner.admit(snapshot, result, start, goal, now_s)
+                    self.planner.hold(snapshot, result, now_s)
+                answers.append(result)
+            self._sync_counters()
+        return answers
+
+    @property
+    def active(self) -> bool:
+        """Whether answers may change: on, and some BS's N is known."""
+        return self.enabled and bool(self.planner.capacity_avs)
+
+    # ------------------------------------------------------------------ bookings
+    def track(
+        self,
+        key: Hashable,
+        snapshot: RoutingSnapshot,
+        gamma_mbps: float,
+        segment_ids: Sequence[int],
+        index: int,
+        offset_m: float,
+        stamp_s: float | None = None,
+        rebook: bool = False,
+    ) -> None:
+        """Book a tracked route from its AV's position (RS ``index`` of ``segment_ids``, at
+        ``offset_m``): on the first call, when the AV enters a new RS, or with ``rebook``."""
+        with self._lock:
+            if not rebook and self._booked_index.get(key) == index:
+                return
+            self._booked_index[key] = index
+            now_s = self.now_s() if stamp_s is None else stamp_s
+            self.planner.track(key, snapshot, gamma_mbps, segment_ids[index:], offset_m, now_s)
+            self._sync_counters()
+
+    def release(self, key: Hashable) -> None:
+        with self._lock:
+            self.planner.release(key)
+            self._booked_index.pop(key, None)
+
+    def _sync_counters(self) -> None:
+        self._diagnostics.counts.update(  # the planner's counters, mirrored
+            {
+                name: value - self._diagnostics.counts[name]
+                for name, value in self.planner.counters.items()
+            }
+        )
+
+    def _publish_status(self) -> None:
+        with self._lock:
+            values = self._diagnostics.values
+            values["bookings"] = str(len(self.planner.bookings))
+            for bs_id, (limit, now, peak) in self.planner.status().items():
+                values[f"capacity_bs_{bs_id}"] = f"{limit} / {now} / {peak}"
