@@ -4,7 +4,7 @@
      frees its history sooner and overflows it (dropping unacknowledged samples) less often.
      Readers keep Fast DDS's default resource limits (at most 5,000 samples): a deeper reader
      history (unlimited, or 10,000) cost the recorder twice the CPU a message and lost more at
-     50,000 msg/s (scripts/bench_recorder.py, same-run A/B, README "recorder throughput"). -->
+     50,000 msg/s (scripts/bench_recorder.py, same-run A/B, docs/scale.md, Benchmarks, "recorder throughput"). -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <data_reader profile_name="ccav_recorder_reader" is_default_profile="true">
