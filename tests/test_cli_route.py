@@ -1,5 +1,6 @@
-"""`ccav route` on the default Manhattan scenario, exactly as the README prints it: a route that
-exists, and NO_ROUTE with its reason (start in no γ-rate cell), with and without --relax."""
+"""`ccav route` on the default Manhattan scenario, exactly as the README and docs/routing.md print
+it: a route that exists, and NO_ROUTE with its reason (start in no γ-rate cell), with and without
+--relax."""
 
 from __future__ import annotations
 
@@ -52,24 +53,29 @@ def test_the_readme_no_route_says_the_start_is_in_no_cell() -> None:
 
 
 def readme_examples() -> list[tuple[list[str], list[str]]]:
-    """Every `$ ccav route ...` block of the README: (arguments, printed lines)."""
-    lines = (pathlib.Path(__file__).resolve().parents[1] / "README.md").read_text().splitlines()
-    examples = []
-    for i, line in enumerate(lines):
-        if line.startswith("    $ ccav route "):
-            block = []
-            for out in lines[i + 1 :]:
-                if not out.startswith("    ") or out.startswith("    $ "):
-                    break
-                block.append(out[4:])
-            examples.append((shlex.split(line[len("    $ ccav ") :]), block))
+    """Every `$ ccav route ...` block of the README and of docs/*.md (the quick start shows one,
+    docs/routing.md the rest): (arguments, printed lines), each distinct block once."""
+    repo = pathlib.Path(__file__).resolve().parents[1]
+    examples: list[tuple[list[str], list[str]]] = []
+    for page in [repo / "README.md", *sorted((repo / "docs").glob("*.md"))]:
+        lines = page.read_text().splitlines()
+        for i, line in enumerate(lines):
+            if line.startswith("    $ ccav route "):
+                block = []
+                for out in lines[i + 1 :]:
+                    if not out.startswith("    ") or out.startswith("    $ "):
+                        break
+                    block.append(out[4:])
+                example = (shlex.split(line[len("    $ ccav ") :]), block)
+                if example not in examples:
+                    examples.append(example)
     return examples
 
 
 @pytest.mark.slow
 def test_the_readme_route_examples_are_what_the_cli_prints() -> None:
     examples = readme_examples()
-    assert len(examples) >= 2
+    assert len(examples) >= 3  # README's route; docs/routing.md's NO_ROUTE and best effort
     for arguments, printed in examples:
         result = ccav(*arguments)
         expected = [line for line in printed if not line.startswith("  planning time ")]
