@@ -22,6 +22,13 @@ from rclpy.serialization import deserialize_message
 from ccav_bringup.bag import bag_info, iter_raw_messages
 from ccav_bringup.traffic_eval import TrafficMessages, format_flows, plot_flow_measurement
 from ccav_bringup.view_scene import FEEDBACK_TOPIC, RESULT_EVENT_TOPIC, SEND_GOAL_EVENT_TOPIC
+from ccav_core.capacity.measured import (
+    CapacityMeasurement,
+    format_capacity,
+    measure_capacity,
+    measured_stays,
+)
+from ccav_core.cctc.association import serving_association
 from ccav_core.errors import CcavError
 from ccav_core.experiments.metrics import (
     SUMMARY_CSV_COLUMNS,
@@ -192,6 +199,7 @@ class Evaluation:
     flows: FlowMeasurement | None = None  # Lemma 1 / 2 in traffic (the fleet's AV states)
     tracking: list[TrackingSummary] = dataclasses.field(default_factory=list)
     actions: ActionRecord = dataclasses.field(default_factory=ActionRecord)
+    capacity: CapacityMeasurement | None = None  # AVs under each BS against its N
 
 
 def evaluate(
@@ -242,13 +250,21 @@ def evaluate(
     output_dir.mkdir(parents=True, exist_ok=True)
     figures = plot_cdfs(outcomes, output_dir, gamma_mbps)
     topic = f"/ccav/{gamma_topic(gamma_mbps)}"
-    flows = None
+    flows = capacity = None
     if topic in cell_messages:
         type_name, data = cell_messages[topic]
         cell_map = cell_map_from_msg(
             deserialize_message(data, interface_class(type_name)), scenario.network.segment_length_m
         )
         flows = traffic.measure(scenario.network, cell_map)
+        t_s, avs, segments, offsets_m, _speeds = traffic.trip_samples(scenario.network)
+        if len(t_s) and traffic.capacity_avs():
+            stays = measured_stays(
+                serving_association(scenario.network, cell_map), t_s, avs, segments, offsets_m
+            )
+            capacity = measure_capacity(
+                stays, traffic.capacity_avs(), [t.origin_wait_s for t in trips]
+            )
         if flows is not None and flows.cells:
             figures.append(plot_flow_measurement(flows, output_dir / "lemma_flows.png"))
         by_trip: dict[int, dict[str, list[int]]] = {}
@@ -277,7 +293,14 @@ def evaluate(
         writer.writerow(SUMMARY_CSV_COLUMNS)
         writer.writerows(summary_csv_rows(summaries))
     return Evaluation(
-        summaries, outcomes, figures, gamma_mbps, flows, tracking_summaries(trips), actions
+        summaries,
+        outcomes,
+        figures,
+        gamma_mbps,
+        flows,
+        tracking_summaries(trips),
+        actions,
+        capacity,
     )
 
 
@@ -289,6 +312,11 @@ def print_evaluation(evaluation: Evaluation, complete: bool = True) -> None:
     print(format_table(evaluation.summaries))
     if evaluation.flows is not None and evaluation.flows.cells:
         print(format_flows(evaluation.flows))
+    print(
+        format_capacity(evaluation.capacity)
+        if evaluation.capacity is not None
+        else "capacity: not measured (the bag holds no trip samples, cell map or cell controls)"
+    )
     for summary in evaluation.tracking:
         print(format_tracking(summary))
     if not any(summary.reroutes for summary in evaluation.tracking):

@@ -8,6 +8,7 @@ import math
 import re
 
 import numpy as np
+from numpy.typing import NDArray
 from rclpy.serialization import deserialize_message
 
 from ccav_core.cells.types import CellMap
@@ -52,16 +53,32 @@ class TrafficMessages:
             self._controls[int(control.group(1))] = message
         return True
 
+    def trip_samples(self, network: RoadNetwork) -> tuple[NDArray, ...]:
+        """The trips' samples map-matched to segments: (t_s, AV ids, segments, offsets_m,
+        speeds_mps)."""
+        keys = list(self._samples)
+        xyv = np.array([self._samples[k] for k in keys], dtype=np.float64).reshape(-1, 3)
+        segments, offsets_m, _distance = network.project(xyv[:, :2])
+        t_s = np.array([ns for _av, ns in keys], dtype=np.float64) * 1e-9
+        avs = np.array([av for av, _ns in keys])
+        return (
+            t_s,
+            avs,
+            np.asarray(segments, dtype=np.int64),
+            np.asarray(offsets_m, dtype=np.float64),
+            xyv[:, 2],
+        )
+
+    def capacity_avs(self) -> dict[int, int]:
+        """Each BS's N, from its last cell control."""
+        return {bs: int(c.max_controllable_avs) for bs, c in self._controls.items()}
+
     def measure(self, network: RoadNetwork, cell_map: CellMap) -> FlowMeasurement | None:
         """The measurement (samples map-matched to segments), or None without trip samples or
         controls."""
         if not self._samples or not self._controls:
             return None
-        keys = list(self._samples)
-        xyv = np.array([self._samples[k] for k in keys], dtype=np.float64)
-        segments, offsets_m, _distance = network.project(xyv[:, :2])
-        t_s = np.array([ns for _av, ns in keys], dtype=np.float64) * 1e-9
-        avs, speeds = np.array([av for av, _ns in keys]), xyv[:, 2]
+        t_s, avs, segments, offsets_m, speeds = self.trip_samples(network)
         controllers = {
             bs: ControllerPoint(
                 c.optimal_speed_mps,
@@ -85,8 +102,8 @@ class TrafficMessages:
             cell_map,
             t_s,
             avs,
-            np.asarray(segments, dtype=np.int64),
-            np.asarray(offsets_m, dtype=np.float64),
+            segments,
+            offsets_m,
             speeds,
             controllers,
             channels,

@@ -35,8 +35,8 @@
     capacity_aware: true
     capacity_fraction: 1.0                  # [0, 1]
     max_departure_delay_s: 300.0            # s, [0, 86400]
-    departure_step_s: 5.0                   # s, [0.1, 3600]
-    capacity_max_labels: 200000             # labels, [1, 100000000]
+    departure_step_s: 10.0                  # s, [0.1, 3600]
+    capacity_max_labels: 50000              # labels, [1, 100000000]
     booking_hold_s: 60.0                    # s, sim time, [0, 86400]
     booking_ttl_s: 60.0                     # s, sim time, [0.1, 86400]
     max_bookings: 20000                     # bookings, [1, 10000000]
@@ -70,10 +70,13 @@
     max_concurrent_trips: 50                # trips, [1, 1000000]
     step_s: 1.0                             # s, [0.001, 60]
     sim_rate: 100.0                         # [0.001, 1000000]
-    route_timeout_s: 5.0                    # s, [0.001, 3600]
+    route_timeout_s: 30.0                   # s, [0.001, 3600]
     settle_s: 3.0                           # wall s, [0, 3600]
     convergence_timeout_s: 120.0            # wall s, [0, 86400]
     track_routes: true
+    capacity_blind: false
+    max_capacity_retries: 3                 # requests, [0, 1000]
+    capacity_retry_s: 60.0                  # s, sim time, [0, 86400]
     exit_when_done: true
     seed: 7                                 # [0, 4294967295]
     bs_per_report: 4                        # BSs, [1, 1000]

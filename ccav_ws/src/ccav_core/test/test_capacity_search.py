@@ -93,7 +93,7 @@ def test_the_search_arrives_when_the_time_expanded_oracle_does(seed):
         0.0,
         full,
         h,
-        float(max_delay),
+        h[source] + max_delay,
         1.0,
         100_000,
     )
@@ -133,7 +133,7 @@ def line_graph():
 def test_a_full_window_is_waited_out_or_detoured_whichever_arrives_first():
     indptr, heads, times, occupancy, h = line_graph()
     search = lambda full, delay: earliest_feasible_walk(  # noqa: E731
-        indptr, heads, times, occupancy, 0, 2, 0.0, full, h, delay, 5.0, 10_000
+        indptr, heads, times, occupancy, 0, 2, 0.0, full, h, 20.0 + delay, 5.0, 10_000
     )
     free = search({}, 0.0)
     assert (free.depart_s, free.arrive_s, free.nodes) == (0.0, 20.0, (0, 1, 2))

@@ -15,6 +15,7 @@ LAYERS = (
     "cells",
     "routing",
     "cctc",
+    "capacity",
     "sim",
     "experiments",
     "offline",

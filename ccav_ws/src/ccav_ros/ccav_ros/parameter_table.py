@@ -519,7 +519,7 @@ TABLE: tuple[ParameterSpec, ...] = (
     P(
         "fleet",
         "route_timeout_s",
-        5.0,
+        30.0,
         "s",
         "time for a route answer before a retry [s]",
         min=0.001,
@@ -549,6 +549,34 @@ TABLE: tuple[ParameterSpec, ...] = (
         True,
         "",
         "CC trips are tracked over /ccav/track_route and drive the re-routes it sends",
+    ),
+    P(
+        "fleet",
+        "capacity_blind",
+        False,
+        "",
+        "ask the router for capacity-blind routes (the paper's routing; `ccav demo "
+        "--capacity-blind`); false: capacity-aware, an AV held at its origin when the router "
+        "says so",
+    ),
+    P(
+        "fleet",
+        "max_capacity_retries",
+        3,
+        "requests",
+        "a trip answered NO_CAPACITY is asked again this many times, capacity_retry_s apart "
+        "[requests]",
+        min=0,
+        max=1000,
+    ),
+    P(
+        "fleet",
+        "capacity_retry_s",
+        60.0,
+        "s, sim time",
+        "wait before a trip answered NO_CAPACITY is asked again [s, sim time]",
+        min=0.0,
+        max=86400.0,
     ),
     P(
         "fleet",

@@ -33,9 +33,6 @@ DISCOVERY_RANGE_HELP = (
 NodeFactory = Callable[[], Node]
 _STOP = threading.Event()  # the one stop mechanism: set by a signal or by a node's request
 _STOP_STATUS: list[int] = []
-# a process still running this long after a stop signal prints every thread's stack to stderr
-# (the launcher escalates to SIGTERM after its 10 s grace period): where a shutdown hangs
-STUCK_STOP_REPORT_S = 6.0
 
 
 def request_stop(exit_status: int = 0) -> None:
@@ -43,11 +40,6 @@ def request_stop(exit_status: int = 0) -> None:
     SIGINT/SIGTERM ask with 0). Safe from signal handlers and any thread."""
     _STOP_STATUS.append(exit_status)
     _STOP.set()
-
-
-def _on_stop_signal(_signum: int, _frame: object) -> None:
-    request_stop()
-    faulthandler.dump_traceback_later(STUCK_STOP_REPORT_S)
 
 
 def stopping() -> bool:
@@ -82,7 +74,14 @@ def run_nodes(
     )
     _STOP.clear()
     _STOP_STATUS.clear()
-    previous = {s: signal.signal(s, _on_stop_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    previous = {
+        s: signal.signal(s, lambda _signum, _frame: request_stop())
+        for s in (signal.SIGINT, signal.SIGTERM)
+    }
+    # the launcher sends SIGTERM only to a process its SIGINT did not stop within the grace
+    # period: then every thread's stack goes to stderr at once (a C-level handler, so also when
+    # the main thread is stuck in C), before the Python handler above
+    faulthandler.register(signal.SIGTERM, all_threads=True, chain=True)
     nodes: list[Node] = []
     executor = (
         MultiThreadedExecutor(num_threads=threads) if threads > 1 else rclpy.get_global_executor()
@@ -119,7 +118,7 @@ def run_nodes(
             status = status or max(_STOP_STATUS)
         for signum, handler in previous.items():
             signal.signal(signum, handler)
-        faulthandler.cancel_dump_traceback_later()
+        faulthandler.unregister(signal.SIGTERM)
     return status
 
 

@@ -88,6 +88,9 @@ class RouterCapacity:
         except InvalidInput as error:
             self._diagnostics.reject(error, f"cell control of BS {topic_bs_id}")
             return
+        if message.lanes == 0:  # a controller without its road yet: no capacity known
+            self._diagnostics.increment("capacity_controls_without_road")
+            return
         with self._lock:
             self.planner.set_capacity(message.bs_id, message.max_controllable_avs)
 
@@ -130,14 +133,14 @@ class RouterCapacity:
         if not self.enabled:
             return list(results)
         answers = []
-        with self._lock:
-            now_s = self.now_s()
-            for result, start, goal, blind in zip(results, starts, goals, capacity_blind):
-                if not blind and start is not None and goal is not None:
+        now_s = self.now_s()
+        for result, start, goal, blind in zip(results, starts, goals, capacity_blind):
+            if not blind and start is not None and goal is not None:
+                with self._lock:  # per answer: bookings and capacities may change in between
                     result = self.planner.admit(snapshot, result, start, goal, now_s)
                     self.planner.hold(snapshot, result, now_s)
-                answers.append(result)
-            self._sync_counters()
+                    self._sync_counters()
+            answers.append(result)
         return answers
 
     @property

@@ -122,6 +122,9 @@ class FleetNode(Node):
         self.convergence_timeout_s = declare(self, "convergence_timeout_s")
         self._converging_since_s: float | None = None
         self.track_routes = declare(self, "track_routes")
+        self.capacity_blind = declare(self, "capacity_blind")
+        self.max_capacity_retries = declare(self, "max_capacity_retries")
+        self.capacity_retry_s = declare(self, "capacity_retry_s")
         self.exit_when_done = declare(self, "exit_when_done")
         seed = declare(self, "seed")
         bs_per_report = declare(self, "bs_per_report")
@@ -157,6 +160,10 @@ class FleetNode(Node):
         self.cell_map: GammaCellMap | None = None
         self._cells_changed_wall_s = 0.0
         self._queue: list[tuple[str, int, str, int, int]] = []
+        # capacity-aware admission: trips held at their origin (departure s, trip, route answer)
+        self._held: list[tuple[float, tuple[str, int, str, int, int], object]] = []
+        self._origin_wait_s: dict[tuple[str, int], float] = {}  # trip -> held at origin [s]
+        self._capacity_retries: dict[tuple[str, int], int] = {}
         self._batch: tuple | None = None  # (trips, future, sent wall s, attempt) in flight
         self.results: list[TripRecord] = []
         self._diagnostics = DiagnosticCounters(self)
@@ -232,9 +239,29 @@ class FleetNode(Node):
         covered = sorted(joined & set().union(*(cell.intersections for cell in cells.cells)))
         if len(covered) < 2:
             covered = sorted(joined)
+        starts, goals = covered, covered
+        demand = self.scenario.demand
+        for name, region in (
+            ("origins", demand and demand.origins),
+            ("goals", demand and demand.goals),
+        ):
+            if region is not None:
+                inside = region.intersections(self.scenario.network, covered)
+                if not inside:
+                    raise UnusableNetworkError(
+                        f"demand.{name}: no covered RI of the largest strongly connected "
+                        f"component within {region.radius_m:g} m of {list(region.center_m)}"
+                    )
+                starts, goals = (inside, goals) if name == "origins" else (starts, inside)
+        if len(set(starts) | set(goals)) < 2:
+            raise UnusableNetworkError("demand: origins and goals hold a single RI")
         pairs = []
         while len(pairs) < self.trips_per_algorithm:
-            start, goal = (covered[int(i)] for i in self.rng.integers(0, len(covered), size=2))
+            if starts is goals:  # anywhere covered: one draw of both (the paper's trips)
+                start, goal = (starts[int(i)] for i in self.rng.integers(0, len(starts), size=2))
+            else:
+                start = starts[int(self.rng.integers(0, len(starts)))]
+                goal = goals[int(self.rng.integers(0, len(goals)))]
             if start != goal:
                 pairs.append((start, goal))
         return [
@@ -319,7 +346,14 @@ class FleetNode(Node):
 
     # ------------------------------------------------------------------ the tick
     def _tick(self) -> None:
-        self.t_s += self.step_s
+        """One step of simulated time; while a route batch is unanswered (or the router is not
+        up yet) the clock stands still: every AV departs at the time its route was asked at,
+        as the router booked it (capacity-aware admission), whatever the router's wall-clock
+        latency (same seed, same traffic)."""
+        if self.phase is not Phase.TRIPS or not (
+            self._batch is not None or (self._queue and not self._router.service_is_ready())
+        ):
+            self.t_s += self.step_s
         self._clock_publisher.publish(Clock(clock=sim_stamp(self.t_s)))
         if self.phase is Phase.SURVEY:
             self._survey_tick()
@@ -419,7 +453,8 @@ class FleetNode(Node):
         self.phase = Phase.TRIPS
 
     def _trips_tick(self) -> None:
-        room = self.max_concurrent_trips - len(self.fleet.active)
+        self._depart_held()
+        room = self.max_concurrent_trips - len(self.fleet.active) - len(self._held)
         if self._batch is None and self._queue and room > 0 and self._router.service_is_ready():
             planned = self._queue[: min(room, FLEET_BATCH_ROUTES)]
             del self._queue[: len(planned)]
@@ -429,7 +464,7 @@ class FleetNode(Node):
         self._announce_radio_events()
         out = self.fleet.step(self.t_s)
         self._publish_step(out)
-        if not self._queue and self._batch is None and not self.fleet.active:
+        if not self._queue and self._batch is None and not self.fleet.active and not self._held:
             self.phase = Phase.DONE
             self.get_logger().info(f"all {len(self.results)} trips done")
             if self.exit_when_done:
@@ -460,7 +495,12 @@ class FleetNode(Node):
         """One /ccav/get_routes batch for these trips: all routed on one routing snapshot."""
         _avs, trip_ids, algorithms, starts, goals = zip(*planned)
         requests = request_columns(
-            starts, goals, [self.gamma_mbps] * len(planned), algorithms, seeds=trip_ids
+            starts,
+            goals,
+            [self.gamma_mbps] * len(planned),
+            algorithms,
+            seeds=trip_ids,
+            capacity_blind=[self.capacity_blind] * len(planned),
         )
         future = self._router.call_async(GetRoutes.Request(requests=requests, omit_paths=True))
         self._batch = (planned, future, self._wall_s(), attempt)
@@ -495,20 +535,26 @@ class FleetNode(Node):
                 else:
                     self._diagnostics.increment("rejected_route_batch")
                     self.get_logger().error(f"{len(results)} answers to {len(planned)} trips")
-        for (av_id, trip_id, algorithm, start, goal), response in zip(planned, responses):
+        for trip, response in zip(planned, responses):
+            av_id, trip_id, algorithm, start, goal = trip
             if response is not None and response.status is RouteStatus.OK:
-                self.fleet.start_trip(
-                    av_id,
-                    trip_id,
-                    algorithm,
-                    start,
-                    goal,
-                    response.trip_duration_s,
-                    list(response.segment_ids),
-                    self.driven_speeds_mps(),
-                    self.t_s,
-                )
-                self._track(av_id, trip_id, algorithm, start, goal, response.segment_ids)
+                if response.departure_delay_s > 0:  # capacity-aware: wait at the origin
+                    self._wait((av_id, trip_id), response.departure_delay_s)
+                    self._held.append((self.t_s + response.departure_delay_s, trip, response))
+                    self._diagnostics.increment("trips_held_at_origin")
+                else:
+                    self._depart(trip, response)
+                continue
+            retries = self._capacity_retries.get((av_id, trip_id), 0)
+            if (
+                response is not None
+                and response.status is RouteStatus.NO_CAPACITY
+                and retries < self.max_capacity_retries
+            ):  # every BS on the way full within the delay bound: asked again later
+                self._capacity_retries[(av_id, trip_id)] = retries + 1
+                self._wait((av_id, trip_id), self.capacity_retry_s)
+                self._held.append((self.t_s + self.capacity_retry_s, trip, None))
+                self._diagnostics.increment("trips_no_capacity_retried")
                 continue
             reason = (
                 "no response"
@@ -523,6 +569,37 @@ class FleetNode(Node):
             )
             self._diagnostics.increment(f"no_route_{algorithm}")
             self.get_logger().debug(f"{av_id}: {reason}")
+
+    def _depart(self, trip: tuple[str, int, str, int, int], response) -> None:
+        """Starts a routed trip now (and has the router track it)."""
+        av_id, trip_id, algorithm, start, goal = trip
+        self.fleet.start_trip(
+            av_id,
+            trip_id,
+            algorithm,
+            start,
+            goal,
+            response.trip_duration_s,
+            list(response.segment_ids),
+            self.driven_speeds_mps(),
+            self.t_s,
+        )
+        self._track(av_id, trip_id, algorithm, start, goal, response.segment_ids)
+
+    def _wait(self, trip: tuple[str, int], wait_s: float) -> None:
+        self._origin_wait_s[trip] = self._origin_wait_s.get(trip, 0.0) + wait_s
+
+    def _depart_held(self) -> None:
+        """Held trips whose time has come: depart on their answer, or are routed again."""
+        due = [h for h in self._held if h[0] <= self.t_s]
+        if not due:
+            return
+        self._held = [h for h in self._held if h[0] > self.t_s]
+        for _due_s, trip, response in due:
+            if response is None:
+                self._queue.insert(0, trip)
+            else:
+                self._depart(trip, response)
 
     # ------------------------------------------------------------------ tracked routes
     def _track(
@@ -693,6 +770,7 @@ class FleetNode(Node):
             reroutes=record.reroutes,
             first_route_covered_fraction=record.first_route_covered_fraction,
             tracked=record.av_id in self._ever_tracked,
+            origin_wait_s=self._origin_wait_s.pop((record.av_id, record.trip_id), 0.0),
             reroute_reasons=list(record.reroute_reasons),
         )
         result.header.stamp = sim_stamp(self.t_s)

@@ -31,7 +31,7 @@ from ccav_core.sim.sumo_network import RouteRejected
 from ccav_msgs.msg import CellControl, GammaCellMap
 from ccav_ros.parameters import declare
 from ccav_ros.runtime import main_for
-from ccav_sim.fleet_node import FleetNode, Phase
+from ccav_sim.fleet_node import FleetNode
 
 
 class _RejectingSumoFleet(SumoFleet):
@@ -83,16 +83,6 @@ class SumoFleetNode(FleetNode):
             f"SUMO network {self.fleet.net.path} ({self.scenario.network.n_segments} edges), "
             f"background every {settings.background_period_s:g} s"
         )
-
-    def _tick(self) -> None:
-        """While a route asked for is unanswered (or the router is not up yet), the clock and
-        SUMO stand still: every AV departs at the SUMO time its route was asked at, whatever
-        the router's wall-clock latency (same seed, same traffic)."""
-        if self.phase is Phase.TRIPS and (
-            self._batch is not None or (self._queue and not self._router.service_is_ready())
-        ):
-            self.t_s -= self.step_s  # FleetNode._tick adds it back: the same time again
-        super()._tick()
 
     def _on_cells(self, message: GammaCellMap) -> CellMap | None:
         cells = super()._on_cells(message)

@@ -48,6 +48,12 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--gui", action="store_true", help="--sim sumo: show sumo-gui (needs a display)"
     )
+    parser.add_argument(
+        "--capacity-blind",
+        action="store_true",
+        help="route every AV as if alone (the paper's routing) instead of never filling a BS "
+        "beyond its N (docs/capacity.md); for the comparison",
+    )
     parser.set_defaults(handler=run)
 
 
@@ -72,6 +78,8 @@ def run(arguments: argparse.Namespace) -> int:
         fleet["sim_rate"] = arguments.sim_rate
     if arguments.gui:
         fleet["sumo_gui"] = True
+    if arguments.capacity_blind:
+        fleet["capacity_blind"] = True
     graph_run = run_graph(arguments, fleet)
     if graph_run.status != 0 or not graph_run.files:
         return graph_run.status

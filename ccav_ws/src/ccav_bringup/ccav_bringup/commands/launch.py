@@ -150,6 +150,8 @@ def run_graph(arguments: argparse.Namespace, fleet: dict | None = None) -> Graph
 
     scenario = load_scenario(arguments.scenario)
     require_usable(scenario)  # an unusable network is one line before any node starts
+    if scenario.demand is not None:  # the scenario's trips, unless given here (e.g. --trips)
+        fleet = scenario.demand.fleet_parameters() | (fleet or {})
     bag_path = (
         None
         if arguments.no_record

@@ -20,15 +20,16 @@ import dataclasses
 import math
 import time
 from collections import Counter, deque
-from collections.abc import Hashable, Sequence
+from collections.abc import Hashable, Iterable, Sequence
 from dataclasses import dataclass
 from itertools import count
 
 import numpy as np
+from numpy.typing import NDArray
 from scipy.sparse import csr_array
 from scipy.sparse.csgraph import dijkstra
 
-from ccav_core.capacity.bookings import BookingLimits, BookingRefused, Bookings
+from ccav_core.capacity.bookings import ALWAYS, BookingLimits, BookingRefused, Bookings
 from ccav_core.capacity.search import (
     EdgeOccupancy,
     SearchBudgetExceeded,
@@ -55,8 +56,8 @@ CAPACITY_AWARE_ALGORITHM = "two_layer"  # the CC optimum: what the search genera
 class CapacitySettings:
     capacity_fraction: float = 1.0  # of N a route may fill a BS to
     max_departure_delay_s: float = 300.0  # arrival at most this much later than capacity-blind
-    departure_step_s: float = 5.0  # held departures: multiples of this
-    max_labels: int = 200_000  # search bound (then NO_CAPACITY, counted)
+    departure_step_s: float = 10.0  # held departures: multiples of this
+    max_labels: int = 50_000  # search bound (then NO_CAPACITY, counted)
     hold_s: float = 60.0  # an untracked answer stays booked this long past its departure
     booking_ttl_s: float = 60.0  # a tracked booking without progress for this long expires
 
@@ -79,10 +80,10 @@ class CapacityGraph:
         self.end_m = columns["end_m"][order]
         tails = columns["tail"][order]
         self.indptr = np.searchsorted(tails, np.arange(size + 1))
-        self._reverse = csr_array(  # explicit zeros are zero-cost edges for csgraph
-            (self.time_s, (self.heads, tails)), shape=(size, size)
-        )
+        self._tails = tails
+        self._size = size
         self._occupancy: dict[int, EdgeOccupancy] = {}
+        self._edges_of_bs: dict[int, NDArray[np.int64]] | None = None
 
     def occupancy(self, edge: int) -> EdgeOccupancy:
         """The BS parts of an edge: (BS, start fraction, end fraction) of its time."""
@@ -102,11 +103,39 @@ class CapacityGraph:
             self._occupancy[edge] = parts
         return parts
 
+    def edges_of_bs(self, bs_id: int) -> NDArray[np.int64]:
+        """The edges with a part under BS ``bs_id`` (built once for all BSs)."""
+        if self._edges_of_bs is None:
+            by_bs: dict[int, list[int]] = {}
+            for edge in np.flatnonzero(self.segment >= 0).tolist():
+                for bs, _a, _b in self.occupancy(edge):
+                    by_bs.setdefault(bs, []).append(edge)
+            self._edges_of_bs = {bs: np.array(e, np.int64) for bs, e in by_bs.items()}
+        return self._edges_of_bs.get(bs_id, np.zeros(0, np.int64))
+
+    def time_to_target_s(self, target: int, barred: Iterable[int]) -> NDArray[np.float64]:
+        """Capacity-blind time to ``target`` from every node without the edges of the
+        ``barred`` BSs (always full: N = 0): A*'s lower bound, exact where nothing is full."""
+        keep = np.ones(len(self.heads), dtype=bool)
+        for bs_id in barred:
+            keep[self.edges_of_bs(bs_id)] = False
+        reverse = csr_array(  # explicit zeros are zero-cost edges for csgraph
+            (self.time_s[keep], (self.heads[keep], self._tails[keep])), shape=(self._size,) * 2
+        )
+        return dijkstra(reverse, indices=target)
+
     def search(
-        self, start: int, goal: int, depart_s: float, full, settings: CapacitySettings
+        self,
+        start: int,
+        goal: int,
+        depart_s: float,
+        latest_arrival_s: float,
+        full,
+        settings: CapacitySettings,
     ) -> TimedWalk | None:
         target = self.total + self.n + goal
-        time_to_target_s = dijkstra(self._reverse, indices=target)
+        barred = [bs for bs, windows in full.items() if windows is ALWAYS]
+        time_to_target_s = self.time_to_target_s(target, barred)
         return earliest_feasible_walk(
             self.indptr,
             self.heads,
@@ -117,7 +146,7 @@ class CapacityGraph:
             depart_s,
             full,
             time_to_target_s,
-            settings.max_departure_delay_s,
+            latest_arrival_s,
             settings.departure_step_s,
             settings.max_labels,
         )
@@ -209,7 +238,10 @@ class CapacityPlanner:
             return result
         began = time.perf_counter()
         try:
-            walk = self._graph(prepared).search(start, goal, depart_s, full, self.settings)
+            latest_s = depart_s + result.trip_duration_s + self.settings.max_departure_delay_s
+            walk = self._graph(prepared).search(
+                start, goal, depart_s, latest_s, full, self.settings
+            )
         except SearchBudgetExceeded as error:
             self.counters["capacity_search_budget"] += 1
             return _no_capacity(result, str(error))
@@ -273,6 +305,7 @@ class CapacityPlanner:
         when it lies ahead)."""
         if key not in self.bookings:
             claimed = self._claim(tuple(segment_ids))
+            self.counters["holds_claimed" if claimed is not None else "tracks_without_hold"] += 1
             if claimed is not None and claimed[0].entry_s >= now_s:
                 self._book(key, claimed, claimed[-1].exit_s + self.settings.booking_ttl_s)
                 return
@@ -283,8 +316,20 @@ class CapacityPlanner:
         stays = self._stays(
             snapshot, self.association(prepared.cell_map), segment_ids, now_s, offset_m
         )
-        if stays is not None:
-            self._book(key, stays, now_s + self.settings.booking_ttl_s)
+        if stays is not None and self._book(key, stays, now_s + self.settings.booking_ttl_s):
+            self._count_overruns(stays)
+
+    def _count_overruns(self, stays: Sequence[Stay]) -> None:
+        """A re-booked route (the AV's actual progress) that takes a BS above its limit is an
+        overrun: counted, never refused (the AV is on the road)."""
+        limits = self.limits()
+        for stay in stays:
+            limit = limits.get(stay.bs_id)
+            if (
+                limit is not None
+                and self.bookings.peak(stay.bs_id, stay.entry_s, stay.exit_s) > limit
+            ):
+                self.counters["booking_overruns"] += 1
 
     def release(self, key: Hashable) -> None:
         self.bookings.release(key)

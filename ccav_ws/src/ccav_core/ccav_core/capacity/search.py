@@ -5,8 +5,9 @@ parts of it (``EdgeOccupancy``: BS and the fractions of the edge's time it start
 An edge driven from t over d seconds is *allowed* when none of its parts [t + a d, t + b d)
 meets a window where its BS is full (``bookings.Bookings.full``). The AV may wait at the source
 in steps of ``wait_step_s`` (a held departure), never on the road. The answer is the walk (loops
-allowed: circling a block is driving) of earliest arrival among those arriving within
-``max_delay_s`` of the earliest arrival that ignores capacity: an A* over (node, time) labels,
+allowed: circling a block is driving) of earliest arrival among those arriving by
+``latest_arrival_s`` (the router's: the capacity-blind arrival plus its delay bound): an A* over
+(node, time) labels,
 ordered by time + the capacity-blind time to the target (a lower bound, so the first label at
 the target is optimal), labels at the same node and time merged. Exact: it is the search of the
 time-expanded graph, built lazily.
@@ -16,7 +17,6 @@ from __future__ import annotations
 
 import bisect
 import heapq
-import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
@@ -64,18 +64,18 @@ def earliest_feasible_walk(
     depart_s: float,
     full: Mapping[int, Intervals],
     time_to_target_s: NDArray[np.float64],
-    max_delay_s: float,
+    latest_arrival_s: float,
     wait_step_s: float,
     max_labels: int,
 ) -> TimedWalk | None:
     """The earliest-arrival allowed walk source -> target over the CSR graph (indptr, heads,
     time_s), departing at ``depart_s`` or a multiple of ``wait_step_s`` later; None when none
-    arrives within ``max_delay_s`` of ``depart_s + time_to_target_s[source]``. Raises
-    SearchBudgetExceeded after ``max_labels`` labels."""
+    arrives by ``latest_arrival_s``. ``time_to_target_s`` is a lower bound on every node's
+    time to the target (inf: none). Raises SearchBudgetExceeded after ``max_labels`` labels."""
     free_arrival_s = depart_s + float(time_to_target_s[source])
-    if not math.isfinite(free_arrival_s):
-        return None
-    bound_s = free_arrival_s + max_delay_s
+    if not (free_arrival_s <= latest_arrival_s and free_arrival_s < float("inf")):
+        return None  # unreachable, or not even capacity-blind in time
+    bound_s = latest_arrival_s
     label_node: list[int] = [source]
     label_time: list[float] = [depart_s]
     label_parent: list[int] = [-1]

@@ -76,6 +76,7 @@ from ccav_core.model.channel_plan import (
     lattice_reuse_pattern,
     validate_channels,
 )
+from ccav_core.model.demand import Demand, Region
 from ccav_core.model.radio import (
     RadioModel,
     RadioModelError,
@@ -183,6 +184,7 @@ class Scenario:
     handover_tolerance_m: float = 0.0  # longest uncovered gap two touching cells may leave
     snap_to_intersection: bool = False  # base_stations.snap_to_intersection as loaded
     bs_min_distance_m: float = 0.0  # snapped BSs closer than this are warned about (0: not snapped)
+    demand: Demand | None = None  # the trips a demo drives (``demand``, optional)
 
     @cached_property
     def _radio_model(self) -> RadioModel:
@@ -400,6 +402,7 @@ def _parse(root: _Section, source: str, base_dir: Path | None, text: str) -> Sce
     tolerance_m = handover_tolerance(root.number("handover_tolerance_m", 0.0), rule, ScenarioError)
     esm = _parse_esm(root.section("esm"), seed)
     events = _parse_events(root, len(bs_xy))
+    demand = _parse_demand(root) if root.has("demand") else None
     root.done()
     return Scenario(
         name=name,
@@ -428,7 +431,39 @@ def _parse(root: _Section, source: str, base_dir: Path | None, text: str) -> Sce
         events=events,
         cell_rule=rule,
         handover_tolerance_m=tolerance_m,
+        demand=demand,
     )
+
+
+def _parse_demand(root: _Section) -> Demand:
+    """``demand``: the trips a demo drives (ccav_core.model.demand)."""
+    section = root.section("demand")
+    algorithms = section.raw("algorithms", None)
+    if algorithms is not None and (
+        not isinstance(algorithms, list)
+        or not algorithms
+        or not all(isinstance(a, str) and a for a in algorithms)
+    ):
+        raise ScenarioError("demand.algorithms: must be a non-empty list of algorithm names")
+    regions = {}
+    for name in ("origins", "goals"):
+        if section.has(name):
+            region = section.section(name)
+            center = region.numbers("center_m", minimum=-math.inf)
+            if len(center) != 2:
+                raise ScenarioError(f"{region.key('center_m')}: must be [x, y]")
+            regions[name] = Region(
+                (center[0], center[1]), region.number("radius_m", minimum=0.0, strict=True)
+            )
+            region.done()
+    counts = {
+        name: section.integer(name, minimum=1)
+        for name in ("trips_per_algorithm", "max_concurrent_trips")
+        if section.has(name)
+    }
+    demand = Demand(algorithms=tuple(algorithms) if algorithms else None, **counts, **regions)
+    section.done()
+    return demand
 
 
 def _parse_events(root: _Section, n_bs: int) -> tuple[TxPowerEvent, ...]:
