@@ -286,7 +286,8 @@ TABLE: tuple[ParameterSpec, ...] = (
         "booking_ttl_s",
         CapacitySettings.booking_ttl_s,
         "s, sim time",
-        "a tracked route's booking expires this long after its AV's last progress [s, sim time]",
+        "a tracked route's booking outlives its planned arrival this long (a silent AV's track "
+        "ends on progress_timeout_s first) [s, sim time]",
         min=0.1,
         max=86400.0,
     ),

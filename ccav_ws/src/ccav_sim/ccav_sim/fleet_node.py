@@ -189,6 +189,8 @@ class FleetNode(Node):
         self.create_subscription(EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS)
         # as real AVs: each listens to the controller of the BS serving it (its v*)
         self._controller_speed_mps = np.full(len(self.scenario.bs_xy_m), np.inf)
+        self._control_points: dict[int, tuple[int, int]] = {}  # BS -> (N, lanes) last published
+        self._controls_changed_wall_s = 0.0
         network = self.scenario.network
         midpoints = network.point_at(np.arange(network.n_segments), network.segment_length_m / 2)
         self._serving_bs = np.argmax(
@@ -306,6 +308,10 @@ class FleetNode(Node):
             return False
         if message.optimal_speed_mps > 0:
             self._controller_speed_mps[message.bs_id] = message.optimal_speed_mps
+        point = (message.max_controllable_avs, message.lanes)
+        if self._control_points.get(message.bs_id) != point:
+            self._control_points[message.bs_id] = point
+            self._controls_changed_wall_s = self._wall_s()
         return True
 
     def driven_speeds_mps(self) -> np.ndarray:
@@ -392,8 +398,9 @@ class FleetNode(Node):
         self.survey_reports += len(m.bs_id)
 
     def _converging_tick(self) -> None:
-        """Converged: the rate map has judged the whole survey, a cell map at the latest ESM, and
-        neither has changed for `settle_s` since."""
+        """Converged: the rate map has judged the whole survey, a cell map at the latest ESM,
+        every BS of the map has a cell control (N: capacity-aware routes), and none of them has
+        changed for `settle_s` since."""
         now_s = self._wall_s()
         if self._converging_since_s is None:
             self._converging_since_s = now_s
@@ -406,11 +413,13 @@ class FleetNode(Node):
             self._converging_since_s,
             self._esm_changed_wall_s or 0.0,
             self._cells_changed_wall_s,
+            self._controls_changed_wall_s,
             self._ratemap_drained_wall_s or math.inf,
         )
         converged = (
             cells is not None
             and cells.esm_revision == self.esm_revision
+            and all(c.bs_id in self._control_points for c in cells.cells)
             and self._esm_changed_wall_s is not None
             and now_s - quiet_since_s >= self.settle_s
         )

@@ -59,7 +59,7 @@ class CapacitySettings:
     departure_step_s: float = 10.0  # held departures: multiples of this
     max_labels: int = 50_000  # search bound (then NO_CAPACITY, counted)
     hold_s: float = 60.0  # an untracked answer stays booked this long past its departure
-    booking_ttl_s: float = 60.0  # a tracked booking without progress for this long expires
+    booking_ttl_s: float = 60.0  # a tracked booking outlives its planned arrival this long
 
 
 class CapacityGraph:
@@ -304,7 +304,7 @@ class CapacityPlanner:
         at ``now_s``); the first time, a hold of the same route is claimed (its departure kept
         when it lies ahead)."""
         if key not in self.bookings:
-            claimed = self._claim(tuple(segment_ids))
+            claimed = self._claim(tuple(segment_ids), now_s)
             self.counters["holds_claimed" if claimed is not None else "tracks_without_hold"] += 1
             if claimed is not None and claimed[0].entry_s >= now_s:
                 self._book(key, claimed, claimed[-1].exit_s + self.settings.booking_ttl_s)
@@ -316,7 +316,10 @@ class CapacityPlanner:
         stays = self._stays(
             snapshot, self.association(prepared.cell_map), segment_ids, now_s, offset_m
         )
-        if stays is not None and self._book(key, stays, now_s + self.settings.booking_ttl_s):
+        # kept until the planned arrival (progress may lag at high simulation rates) plus the
+        # grace period; a silent AV's track ends on the router's progress timeout first
+        expires_s = (stays[-1].exit_s if stays else now_s) + self.settings.booking_ttl_s
+        if stays is not None and self._book(key, stays, expires_s):
             self._count_overruns(stays)
 
     def _count_overruns(self, stays: Sequence[Stay]) -> None:
@@ -342,18 +345,27 @@ class CapacityPlanner:
             return False
         return True
 
-    def _claim(self, segment_ids: tuple[int, ...]) -> tuple[Stay, ...] | None:
-        keys = self._holds.get(segment_ids)
-        while keys:
-            key = keys.popleft()
-            if key in self.bookings:
-                stays = self.bookings.stays(key)
-                self.bookings.release(key)
-                if not keys:
-                    del self._holds[segment_ids]
-                return stays
-        self._holds.pop(segment_ids, None)
-        return None
+    def _claim(self, segment_ids: tuple[int, ...], now_s: float) -> tuple[Stay, ...] | None:
+        """Release and return the hold of this route departing closest to ``now_s`` (several
+        AVs may be held on one route, at different departures)."""
+        keys = [k for k in self._holds.get(segment_ids, ()) if k in self.bookings]
+        if not keys:
+            self._holds.pop(segment_ids, None)
+            return None
+
+        def departure_gap_s(key: Hashable) -> float:
+            stays = self.bookings.stays(key)
+            return abs(stays[0].entry_s - now_s) if stays else math.inf
+
+        key = min(keys, key=departure_gap_s)
+        stays = self.bookings.stays(key)
+        self.bookings.release(key)
+        keys.remove(key)
+        if keys:
+            self._holds[segment_ids] = deque(keys)
+        else:
+            del self._holds[segment_ids]
+        return stays
 
     def _forget_holds(self, gone: Sequence[Hashable]) -> None:
         if any(_is_hold(k) for k in gone):
