@@ -101,17 +101,24 @@ def _number(value: float, digits: int = 1) -> str:
 def format_flows(flows: FlowMeasurement) -> str:
     """Markdown: the cells the AVs drove through, then the roads' flow spreads."""
     lines = [
-        f"Traffic flows (Lemma 1, Lemma 2) over {flows.window_s:.0f} s of trips, from the AVs' samples:",
+        f"Traffic flows (Lemma 1, Lemma 2) over {flows.window_s:.0f} s of trips, from the AVs' samples "
+        "(measured: AV visits per minute, trip starts included; docs/traffic_measured.md):",
         "| cell | v* (m/s) | N | mean AVs | mean speed (m/s) | measured (AVs/min) "
-        "| eq. (flow) at measured (AVs/min) | Lemma 1 F_m* (AVs/min) |",
-        "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
+        "| of them trip starts | m driven per visit | C / (W L) (m) "
+        "| eq. (flow) at measured (AVs/min) | L / L as visits count "
+        "| eq. (flow) with that L (AVs/min) | Lemma 1 F_m* (AVs/min) |",
+        "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: "
+        "| ---: |",
     ]
     for c in flows.cells:
         if c.mean_avs > 0:
             lines.append(
                 f"| {c.bs_id} | {_number(c.optimal_speed_mps)} | {c.max_controllable_avs} "
                 f"| {_number(c.mean_avs, 2)} | {_number(c.mean_speed_mps)} "
-                f"| {_number(c.measured_av_per_min, 2)} | {_number(c.model_at_measured_av_per_min, 2)} "
+                f"| {_number(c.measured_av_per_min, 2)} | {_number(c.trip_starts_av_per_min, 2)} "
+                f"| {_number(c.driven_per_visit_m, 0)} | {_number(c.lane_length_per_lane_m, 0)} "
+                f"| {_number(c.model_at_measured_av_per_min, 2)} | {c.lanes} / {c.entry_lanes} "
+                f"| {_number(c.model_entry_lanes_av_per_min, 2)} "
                 f"| {_number(c.lemma1_capacity_av_per_min)} |"
             )
     roads = flows.roads
@@ -124,7 +131,7 @@ def format_flows(flows: FlowMeasurement) -> str:
             "| --- | ---: | ---: |",
         ]
         for label, per_road in (
-            ("measured (AV entries per minute)", [r.measured_av_per_min for r in roads]),
+            ("measured (AV visits per minute)", [r.measured_av_per_min for r in roads]),
             ("Lemma 2 allocation (predicted)", [r.lemma2_av_per_min for r in roads]),
             ("equal split (predicted)", [r.equal_split_av_per_min for r in roads]),
         ):

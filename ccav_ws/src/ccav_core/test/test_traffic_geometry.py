@@ -3,10 +3,12 @@
 import numpy as np
 import pytest
 
+from ccav_core.cctc.association import serving_association
 from ccav_core.cctc.esm import effective_speed_map
 from ccav_core.cctc.traffic_geometry import (
     cell_geometry,
     cell_lanes,
+    entry_lanes,
     one_way_roads,
     roads_through_cells,
 )
@@ -119,3 +121,26 @@ def test_esm_takes_the_slowest_covering_cell_capped_by_the_limit(grid) -> None:
         effective_speed_map(grid, cells, {0: 1e6})[a] == grid.segment_speed_limit_mps[a]
     )  # capped
     assert np.array_equal(effective_speed_map(grid, cells, {}), grid.segment_speed_limit_mps)
+
+
+@pytest.mark.parametrize(
+    ("hole_bs", "far_stretch", "lanes_l", "lanes_as_visits"),
+    [
+        (1, False, 4, 2),  # a 20 m stretch of BS 1: L counts the road again, a visit goes on
+        (None, True, 2, 4),  # 20 m unserved, then 200 m unserved: L never counts it again
+    ],
+)
+def test_entry_lanes_count_a_road_again_only_after_a_long_stretch_outside(
+    grid, hole_bs, far_stretch, lanes_l, lanes_as_visits
+) -> None:
+    first, second = segment_between(grid, 0, 1), segment_between(grid, 1, 2)  # street 0, east
+    covers = [(first, 0.0, 100.0), (first, 120.0, 250.0)] + [(second, 200.0, 250.0)] * far_stretch
+    cells = [cell(0, grid, covers, {0})]
+    if hole_bs is not None:
+        cells.append(cell(hole_bs, grid, [(first, 100.0, 120.0)], set(), (250.0, 0.0)))
+    cell_map = CellMap(55.0, 0.05, tuple(cells), 1, 1)
+    association = serving_association(grid, cell_map)
+    assert association.bs_of(first, 110.0) == (-1 if hole_bs is None else hole_bs)
+    assert cell_lanes(roads_through_cells(grid, cell_map, association))["0"] == lanes_l
+    assert entry_lanes(grid, association)[0] == lanes_as_visits
+    assert entry_lanes(grid, association, gap_m=10.0)[0] == 2 * (2 + far_stretch)  # 20 m > 10

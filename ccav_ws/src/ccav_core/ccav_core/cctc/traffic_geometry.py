@@ -26,6 +26,10 @@ from ccav_core.cells.types import CellMap
 from ccav_core.model.roadnet import RoadNetwork
 
 STRAIGHT_AHEAD_DEG = 30.0  # a road continues through an RI onto the segment closest to straight
+# An AV back on a BS's road within this much road outside it has not left (ccav_core.sim.
+# measured_flows's visits): a coverage hole or a junction on the scenarios' 10 m bins with 50 m
+# shadowing decorrelation, not a block (100-250 m).
+REENTRY_GAP_M = 50.0
 
 
 def cell_lanes(roads: Sequence[Road]) -> Counter[str]:
@@ -148,6 +152,28 @@ def road_parts(network: RoadNetwork, association: Association) -> list[tuple[int
         if parts:
             roads.append((index, parts))
     return roads
+
+
+def entry_lanes(
+    network: RoadNetwork, association: Association, gap_m: float = REENTRY_GAP_M
+) -> Counter[int]:
+    """L per BS counted as the measured visits are: the lanes of each one-way road where it
+    reaches the BS's runs, counted again only where the road comes back after more than
+    ``gap_m`` of road outside them (cell_lanes counts a road part again after any stretch of
+    another BS, and never after a stretch no BS serves)."""
+    lanes: Counter[int] = Counter()
+    chains = one_way_roads(network)
+    for index, parts in road_parts(network, association):
+        chain = list(chains[index])
+        lengths_m = network.segment_length_m[chain]
+        chain_start_m = dict(zip(chain, (np.cumsum(lengths_m) - lengths_m).tolist()))
+        left_m: dict[int, float] = {}  # per BS, where the road last left its runs
+        for run in (association.runs[k] for part in parts for k in part.run_indices):
+            at_m = chain_start_m[run.segment_id] + run.start_m
+            if at_m - left_m.get(run.bs_id, -math.inf) > gap_m:
+                lanes[run.bs_id] += int(network.segment_lanes[run.segment_id])
+            left_m[run.bs_id] = chain_start_m[run.segment_id] + run.end_m
+    return lanes
 
 
 def roads_through_cells(
