@@ -128,8 +128,9 @@ class _States:
             return starts
         left_m = self.driven_before_m[k] + self.speed_mps[k] * self.dt_s[k]  # where it left
         same_av = self.av_ids[k[1:]] == self.av_ids[k[:-1]]
+        came_back = k[1:] > k[:-1] + 1  # states outside in between
         outside_m = self.driven_before_m[k[1:]] - left_m[:-1]
-        starts[k] = np.concatenate([[True], ~same_av | (outside_m > REENTRY_GAP_M)])
+        starts[k] = np.concatenate([[True], ~same_av | (came_back & (outside_m > REENTRY_GAP_M))])
         return starts
 
 
