@@ -1,8 +1,9 @@
 """Lemma 1 in traffic, one recording measured twice: by this tree's measured_flows and by the one
 of a git revision (default e86f340, before visits were counted once; docs/traffic_measured.md).
 
-Both get the same inputs (ccav_bringup.traffic_eval.TrafficMessages.measurement_arguments: the
-recorded trips' samples map-matched as `ccav eval` does, the last cell controls and allocation).
+Both get the same inputs: `ccav eval`'s own TrafficMessages.measure (the recorded trips' samples
+map-matched, the last cell controls and allocation), run once with the revision's
+measure_flows and ControllerPoint in place of this tree's.
 Prints per cell the measured flow before and after, eq. (flow) at the measured point, the
 distance per visit beside C / (W L), L beside L as the visits count it, and F_m*. Run after
 `export CCAV_ROOT=$PWD && . scripts/env.sh`:
@@ -22,9 +23,9 @@ from pathlib import Path
 import numpy as np
 from rclpy.serialization import deserialize_message
 
+from ccav_bringup import traffic_eval
 from ccav_bringup.bag import iter_raw_messages
 from ccav_bringup.evaluate import SCENARIO_TOPIC, TRIP_TOPIC
-from ccav_bringup.traffic_eval import TrafficMessages
 from ccav_core.model.scenario import load_scenario_text
 from ccav_core.sim import measured_flows
 from ccav_ros.conversions import cell_map_from_msg, gamma_topic
@@ -52,8 +53,8 @@ def measurement_at(revision: str, root: Path):
 
 
 def read(bag: Path):
-    """The scenario's network, the trips' cell map and the flow measurement's inputs."""
-    traffic, scenario_text, cell_maps, gamma_mbps = TrafficMessages(), None, {}, None
+    """The scenario's network, the trips' cell map and the recording's flow messages."""
+    traffic, scenario_text, cell_maps, gamma_mbps = traffic_eval.TrafficMessages(), None, {}, None
     for topic, type_name, data, _log, _publish in iter_raw_messages(bag):
         if traffic.take(topic, type_name, data):
             continue
@@ -68,10 +69,23 @@ def read(bag: Path):
     network = load_scenario_text(scenario_text, f"{bag}:{SCENARIO_TOPIC}").network
     type_name, data = cell_maps[f"/ccav/{gamma_topic(gamma_mbps)}"]
     message = deserialize_message(data, interface_class(type_name))
-    arguments = traffic.measurement_arguments(network)
-    if arguments is None:
-        sys.exit(f"{bag}: no trip samples or cell controls")
-    return network, cell_map_from_msg(message, network.segment_length_m), arguments
+    return network, cell_map_from_msg(message, network.segment_length_m), traffic
+
+
+def measure_with(module, traffic, network, cell_map):
+    """TrafficMessages.measure with ``module``'s measure_flows and ControllerPoint."""
+    names = ("measure_flows", "ControllerPoint")
+    kept = {name: getattr(traffic_eval, name) for name in names}
+    try:
+        for name in names:
+            setattr(traffic_eval, name, getattr(module, name))
+        measurement = traffic.measure(network, cell_map)
+    finally:
+        for name, value in kept.items():
+            setattr(traffic_eval, name, value)
+    if measurement is None:
+        sys.exit("no trip samples or cell controls in the recording")
+    return measurement
 
 
 def summary(name: str, ratios: np.ndarray) -> str:
@@ -87,15 +101,10 @@ def main() -> None:
     parser.add_argument("--before", default="e86f340", help="git revision (default e86f340)")
     arguments = parser.parse_args()
     root = Path(__file__).resolve().parents[1]
-    network, cell_map, inputs = read(arguments.bag)
-    old = measurement_at(arguments.before, root)
-    old_inputs = dict(inputs)
-    old_inputs["controllers"] = {
-        bs: old.ControllerPoint(**vars(p)) for bs, p in inputs["controllers"].items()
-    }
-    before = old.measure_flows(network, cell_map, **old_inputs)
-    after = measured_flows.measure_flows(network, cell_map, **inputs)
-    print(f"{arguments.bag}: {after.window_s:.0f} s, {len(set(inputs['av_ids']))} AVs")
+    network, cell_map, traffic = read(arguments.bag)
+    before = measure_with(measurement_at(arguments.before, root), traffic, network, cell_map)
+    after = measure_with(measured_flows, traffic, network, cell_map)
+    print(f"{arguments.bag}: {after.window_s:.0f} s of trips")
     print(
         f"| cell | N | N̄ | v̄ (m/s) | measured {arguments.before} (AVs/min) | measured now "
         "| of them trip starts | m per visit | C / (W L) (m) | eq. (flow) at (N̄, v̄) "

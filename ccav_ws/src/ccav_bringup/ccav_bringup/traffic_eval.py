@@ -55,17 +55,13 @@ class TrafficMessages:
     def measure(self, network: RoadNetwork, cell_map: CellMap) -> FlowMeasurement | None:
         """The measurement (samples map-matched to segments), or None without trip samples or
         controls."""
-        arguments = self.measurement_arguments(network)
-        return None if arguments is None else measure_flows(network, cell_map, **arguments)
-
-    def measurement_arguments(self, network: RoadNetwork) -> dict | None:
-        """measure_flows' keyword arguments after the network and cell map (None without trip
-        samples or controls): what any version of the measurement is given."""
         if not self._samples or not self._controls:
             return None
         keys = list(self._samples)
         xyv = np.array([self._samples[k] for k in keys], dtype=np.float64)
         segments, offsets_m, _distance = network.project(xyv[:, :2])
+        t_s = np.array([ns for _av, ns in keys], dtype=np.float64) * 1e-9
+        avs, speeds = np.array([av for av, _ns in keys]), xyv[:, 2]
         controllers = {
             bs: ControllerPoint(
                 c.optimal_speed_mps,
@@ -83,16 +79,19 @@ class TrafficMessages:
             if allocation is not None
             else {bs: c.allocated_channels for bs, c in self._controls.items()}
         )
-        return {
-            "t_s": np.array([ns for _av, ns in keys], dtype=np.float64) * 1e-9,
-            "av_ids": np.array([av for av, _ns in keys]),
-            "segment_ids": np.asarray(segments, dtype=np.int64),
-            "offsets_m": np.asarray(offsets_m, dtype=np.float64),
-            "speed_mps": xyv[:, 2],
-            "controllers": controllers,
-            "channels": channels,
-            "lane_width_m": next(iter(self._controls.values())).parameters.lane_width_m,
-        }
+        lane_width_m = next(iter(self._controls.values())).parameters.lane_width_m
+        return measure_flows(
+            network,
+            cell_map,
+            t_s,
+            avs,
+            np.asarray(segments, dtype=np.int64),
+            np.asarray(offsets_m, dtype=np.float64),
+            speeds,
+            controllers,
+            channels,
+            lane_width_m,
+        )
 
 
 def _number(value: float, digits: int = 1) -> str:
