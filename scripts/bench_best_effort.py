@@ -1,5 +1,5 @@
 """An answer when full coverage is impossible (issue 22 item 4): per network (the Manhattan grid,
-the packaged city, SUMO's DRT and bs3d with the README's recipe, ``bench_coverage.scenarios``)
+the packaged city, SUMO's DRT and bs3d with the recipe of docs/networks.md, ``bench_coverage.scenarios``)
 at 55 and 70 Mbit/s on the radio model's cells, over start/goal pairs (RIs, seed 1, up to 20
 starts x every goal):
 

@@ -2,7 +2,7 @@
 routes of the fully covered trips, under the paper's cell rule and the default ``coverage`` rule.
 
 Per network (the Manhattan grid, the packaged city, SUMO's OSM imports DRT and bs3d with the
-README's recipe: the city's radio and speed limits, a 9-BS lattice), at the scenario's gamma on
+docs/networks.md's recipe: the city's radio and speed limits, a 9-BS lattice), at the scenario's gamma on
 the radio model's cells (``ccav_core.offline``):
 
 - road covered by some BS (every 10 m bin, at its segment's ESM speed) vs held by the cells;
@@ -37,7 +37,7 @@ REL = 1e-9
 
 
 def city_recipe(work: Path, name: str, net_file: Path) -> Scenario:
-    """The README's recipe for a SUMO network: city.yaml with a 9-BS lattice."""
+    """The recipe of docs/networks.md for a SUMO network: city.yaml with a 9-BS lattice."""
     text = (SCENARIOS / "city.yaml").read_text()
     text = text.replace("path: city.net.xml", f"path: '{net_file}'")
     text = text.replace("placement: explicit", "placement: lattice\n  count: 9")

@@ -36,7 +36,7 @@ pytestmark = pytest.mark.ros
 # load (1.2 s at load average 17); on a shared 2-core machine it took 1.6-3.5 s over 11 runs of
 # this release and 5.1 s once in a fresh-clone CI run (discovery of the new participant and the
 # transient-local maps under load), so the assertion is a liveness bound with room for that, not
-# the speed goal (README: measured figures); without a rebuild it never answers.
+# the speed goal (docs/robustness.md: measured figures); without a rebuild it never answers.
 ROUTER_RESTART_TO_SERVICE_S = 8.0
 CHECKPOINT_PERIOD_S = 1.0
 EXECUTABLES = (

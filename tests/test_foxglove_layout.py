@@ -8,7 +8,7 @@ import re
 from conftest import REPO
 
 LAYOUT = REPO / "foxglove" / "ccav.layout.json"
-TOPIC_TYPES = {  # what the graph publishes (README, ROS interfaces), as regexes
+TOPIC_TYPES = {  # what the graph publishes (docs/interfaces.md), as regexes
     r"/ccav/bs_\d+/cell_control": "ccav_msgs/msg/CellControl",
     r"/ccav/cell_maps/gamma_\d+": "ccav_msgs/msg/GammaCellMap",
     r"/ccav/cell_markers": "visualization_msgs/msg/MarkerArray",

@@ -1,7 +1,7 @@
 """The offline routing experiment (paper, section III-B): file formats, reproducibility and the
 paper's findings (experiments/findings.py) on a small seeded run: an 11 x 21 grid with the
 Manhattan scenario's BS density and channel reuse 3, 60 ESMs, every one of them at every sweep
-point (gamma 30/55/70 Mbit/s, 4/9/16 BSs). The full-size values are in the README."""
+point (gamma 30/55/70 Mbit/s, 4/9/16 BSs). The full-size values are in docs/experiment.md."""
 
 import csv
 

@@ -421,7 +421,7 @@ CITY_RECIPE_NETS = {  # net: least share of the pairs where Greedy w/o CC leaves
 
 @pytest.mark.parametrize("relative", list(CITY_RECIPE_NETS), ids=lambda r: Path(r).parent.name)
 def test_greedy_cc_differs_from_greedy_on_osm_nets_and_keeps_to_the_cells(relative, tmp_path):
-    """The README's recipe (the city's radio and speed limits, a 9-BS lattice): over random
+    """The recipe of docs/networks.md (the city's radio and speed limits, a 9-BS lattice): over random
     pairs inside the cells and the largest component, where Greedy w/o CC leaves the cells,
     Greedy s.t. CC drives another route on the stated share, its walk before the switch (``greedy_cc_walk``) is on
     CC-drivable RSs only, and a route whose walk reached the goal is CC-drivable throughout."""
