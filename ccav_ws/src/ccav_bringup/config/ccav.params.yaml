@@ -75,7 +75,7 @@
     convergence_timeout_s: 120.0            # wall s, [0, 86400]
     track_routes: true
     capacity_blind: false
-    max_capacity_retries: 3                 # requests, [0, 1000]
+    max_capacity_retries: 10                # requests, [0, 1000]
     capacity_retry_s: 60.0                  # s, sim time, [0, 86400]
     exit_when_done: true
     seed: 7                                 # [0, 4294967295]

@@ -175,3 +175,14 @@ def test_full_windows_are_where_occupancy_reaches_the_limit():
     starts, ends = table.full({0: 2}, exclude=1)[0] if table.full({0: 2}, exclude=1) else ([], [])
     assert list(starts) == []  # without booking 1 nobody overlaps
     assert table.peak(0, 0.0, 100.0) == 2 and table.entries(0, 0.0, 12.0) == 3
+
+
+def test_a_tracked_av_may_keep_its_own_booking_but_not_move_into_a_full_bs():
+    p, answer = planner(), blind()
+    for bs in range(4):
+        p.set_capacity(bs, 1)
+    p.advance(0.0)
+    p.track(("av0", 1), SNAPSHOT, 55.0, answer.segment_ids, 0.0, 0.0)
+    assert p.allows(("av0", 1), SNAPSHOT, 55.0, answer.segment_ids, 0.0, 0.0)  # its own
+    assert not p.allows(("av1", 1), SNAPSHOT, 55.0, answer.segment_ids, 0.0, 0.0)  # taken
+    assert p.allows(("av1", 1), SNAPSHOT, 55.0, answer.segment_ids, 0.0, 1e4)  # after it

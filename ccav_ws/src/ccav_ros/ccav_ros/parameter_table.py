@@ -563,7 +563,7 @@ TABLE: tuple[ParameterSpec, ...] = (
     P(
         "fleet",
         "max_capacity_retries",
-        3,
+        10,
         "requests",
         "a trip answered NO_CAPACITY is asked again this many times, capacity_retry_s apart "
         "[requests]",

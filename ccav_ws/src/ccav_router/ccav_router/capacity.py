@@ -170,6 +170,24 @@ class RouterCapacity:
             self.planner.track(key, snapshot, gamma_mbps, segment_ids[index:], offset_m, now_s)
             self._sync_counters()
 
+    def allows(
+        self,
+        key: Hashable,
+        snapshot: RoutingSnapshot,
+        gamma_mbps: float,
+        segment_ids: Sequence[int],
+        index: int,
+        offset_m: float,
+    ) -> bool:
+        """Whether a tracked AV may take this route from its position now: under no full BS
+        (its own booking aside); always when capacity-aware routing is off."""
+        if not self.active:
+            return True
+        with self._lock:
+            return self.planner.allows(
+                key, snapshot, gamma_mbps, segment_ids[index:], offset_m, self.now_s()
+            )
+
     def release(self, key: Hashable) -> None:
         with self._lock:
             self.planner.release(key)

@@ -722,6 +722,15 @@ class RouterNode(Node):
             track.status = verdict.status
             if verdict.no_continuation:
                 self._finish(track, TrackStatus.NO_CONTINUATION, verdict.message)
+            elif verdict.reason is Reason.FASTER and not self._capacity.allows(
+                track.key,
+                snapshot,
+                track.goal.gamma_mbps,
+                verdict.segment_ids,
+                track.progress.index,
+                track.progress.offset_m,
+            ):  # a faster route through a full BS is no improvement (its own booking aside)
+                self._diagnostics.increment("reroutes_refused_capacity")
             elif verdict.reason is not None:
                 track.segment_ids = verdict.segment_ids
                 self._capacity.track(
@@ -758,7 +767,8 @@ class RouterNode(Node):
         with self._tracks_lock:
             if self._tracks.pop(track.key, None) is None:
                 return
-        self._capacity.release(track.key)
+        if status == TrackStatus.ARRIVED:  # else it may still drive: booked to its planned
+            self._capacity.release(track.key)  # arrival (+ booking_ttl_s)
         result = TrackRoute.Result(
             status=status,
             message=message,

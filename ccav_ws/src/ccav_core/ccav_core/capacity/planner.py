@@ -334,6 +334,30 @@ class CapacityPlanner:
             ):
                 self.counters["booking_overruns"] += 1
 
+    def allows(
+        self,
+        key: Hashable,
+        snapshot: RoutingSnapshot,
+        gamma_mbps: float,
+        segment_ids: Sequence[int],
+        offset_m: float,
+        now_s: float,
+    ) -> bool:
+        """Whether goal ``key``'s AV, at ``offset_m`` on the first of ``segment_ids`` now, may
+        drive them under no full BS (its own booking aside)."""
+        limits = self.limits()
+        full = self.bookings.full(limits, key) if limits else {}
+        if not full:
+            return True
+        try:
+            prepared = _map_of(snapshot, gamma_mbps)
+        except LookupError:
+            return True
+        stays = self._stays(
+            snapshot, self.association(prepared.cell_map), segment_ids, now_s, offset_m
+        )
+        return stays is None or all(allowed(full.get(s.bs_id), s.entry_s, s.exit_s) for s in stays)
+
     def release(self, key: Hashable) -> None:
         self.bookings.release(key)
 
