@@ -36,9 +36,10 @@
     capacity_fraction: 1.0                  # [0, 1]
     max_departure_delay_s: 300.0            # s, [0, 86400]
     departure_step_s: 10.0                  # s, [0.1, 3600]
-    capacity_max_labels: 50000              # labels, [1, 100000000]
+    capacity_max_labels: 20000              # labels, [1, 100000000]
     booking_hold_s: 60.0                    # s, sim time, [0, 86400]
     booking_ttl_s: 60.0                     # s, sim time, [0.1, 86400]
+    booking_margin_s: 2.0                   # s, sim time, [0, 600]
     max_bookings: 20000                     # bookings, [1, 10000000]
     max_tracked_routes: 10000               # goals, [1, 1000000]
 

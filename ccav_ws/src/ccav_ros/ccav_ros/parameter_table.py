@@ -293,6 +293,15 @@ TABLE: tuple[ParameterSpec, ...] = (
     ),
     P(
         "router",
+        "booking_margin_s",
+        CapacitySettings.margin_s,
+        "s, sim time",
+        "every booked stay is held this much longer at each end (headway, sampling) [s, sim time]",
+        min=0.0,
+        max=600.0,
+    ),
+    P(
+        "router",
         "max_bookings",
         BookingLimits.max_bookings,
         "bookings",

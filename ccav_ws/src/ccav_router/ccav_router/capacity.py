@@ -48,6 +48,7 @@ class RouterCapacity:
             max_labels=declare(node, "capacity_max_labels"),
             hold_s=declare(node, "booking_hold_s"),
             booking_ttl_s=declare(node, "booking_ttl_s"),
+            margin_s=declare(node, "booking_margin_s"),
         )
         limits = BookingLimits(max_bookings=declare(node, "max_bookings"))
         self.planner = CapacityPlanner(node.scenario.network, settings, limits)

@@ -57,9 +57,11 @@ class CapacitySettings:
     capacity_fraction: float = 1.0  # of N a route may fill a BS to
     max_departure_delay_s: float = 300.0  # arrival at most this much later than capacity-blind
     departure_step_s: float = 10.0  # held departures: multiples of this
-    max_labels: int = 50_000  # search bound (then NO_CAPACITY, counted)
+    max_labels: int = 20_000  # search bound (then NO_CAPACITY, counted)
     hold_s: float = 60.0  # an untracked answer stays booked this long past its departure
     booking_ttl_s: float = 60.0  # a tracked booking outlives its planned arrival this long
+    margin_s: float = 2.0  # every booked stay is held this much longer at each end (headway,
+    # and the fleets' 1 s sampling: an AV booked to enter as another leaves is seen with it)
 
 
 class CapacityGraph:
@@ -288,7 +290,7 @@ class CapacityPlanner:
         if stays is None:
             return
         key = ("hold", next(self._hold_serials))
-        if self._book(key, stays, departure_s + self.settings.hold_s):
+        if self._book(key, self._padded(stays), departure_s + self.settings.hold_s):
             self._holds.setdefault(tuple(result.segment_ids), deque()).append(key)
 
     def track(
@@ -306,7 +308,7 @@ class CapacityPlanner:
         if key not in self.bookings:
             claimed = self._claim(tuple(segment_ids), now_s)
             self.counters["holds_claimed" if claimed is not None else "tracks_without_hold"] += 1
-            if claimed is not None and claimed[0].entry_s >= now_s:
+            if claimed is not None and claimed[0].entry_s + self.settings.margin_s >= now_s:
                 self._book(key, claimed, claimed[-1].exit_s + self.settings.booking_ttl_s)
                 return
         try:
@@ -319,8 +321,12 @@ class CapacityPlanner:
         # kept until the planned arrival (progress may lag at high simulation rates) plus the
         # grace period; a silent AV's track ends on the router's progress timeout first
         expires_s = (stays[-1].exit_s if stays else now_s) + self.settings.booking_ttl_s
-        if stays is not None and self._book(key, stays, expires_s):
+        if stays is not None and self._book(key, self._padded(stays), expires_s):
             self._count_overruns(stays)
+
+    def _padded(self, stays: Sequence[Stay]) -> tuple[Stay, ...]:
+        margin_s = self.settings.margin_s
+        return tuple(Stay(s.bs_id, s.entry_s - margin_s, s.exit_s + margin_s) for s in stays)
 
     def _count_overruns(self, stays: Sequence[Stay]) -> None:
         """A re-booked route (the AV's actual progress) that takes a BS above its limit is an

@@ -28,6 +28,7 @@ from ccav_core.errors import CcavError
 
 EdgeOccupancy = tuple[tuple[int, float, float], ...]  # (BS, start fraction, end fraction)
 TIME_KEY_DECIMALS = 6  # labels at one node whose times agree to the microsecond are one label
+TOUCH_S = 1e-6  # an interval and a window overlapping by less only touch (stays.TIME_DECIMALS)
 
 
 class SearchBudgetExceeded(CcavError):
@@ -46,12 +47,13 @@ class TimedWalk:
 
 
 def allowed(full: Intervals | None, from_s: float, to_s: float) -> bool:
-    """Whether [from_s, to_s) meets no window of ``full`` (sorted disjoint [start, end))."""
+    """Whether [from_s, to_s) meets no window of ``full`` (sorted disjoint [start, end)) by
+    more than ``TOUCH_S``."""
     if full is None or to_s <= from_s:
         return True
     starts, ends = full
-    i = bisect.bisect_left(starts, to_s) - 1  # the last window starting before to_s
-    return i < 0 or ends[i] <= from_s
+    i = bisect.bisect_left(starts, to_s - TOUCH_S) - 1  # the last window starting before to_s
+    return i < 0 or ends[i] <= from_s + TOUCH_S
 
 
 def earliest_feasible_walk(

@@ -20,6 +20,8 @@ from ccav_core.errors import CcavError
 from ccav_core.model.roadnet import RoadNetwork
 
 CONTIGUOUS_S = 1e-6  # stays of one BS this close in time are one visit
+TIME_DECIMALS = 6  # stay times are kept to the microsecond: sums of piece times in another
+# order (the search's) then meet a stay's end exactly, not 1e-14 s inside it
 
 
 class UndrivableRoute(CcavError):
@@ -58,8 +60,8 @@ def route_stays(
             start_m, end_m = max(run.start_m, origin_m), min(run.end_m, length_m)
             if end_m <= start_m:
                 continue
-            entry_s = t_s + (start_m - origin_m) / speed_mps
-            exit_s = t_s + (end_m - origin_m) / speed_mps
+            entry_s = round(t_s + (start_m - origin_m) / speed_mps, TIME_DECIMALS)
+            exit_s = round(t_s + (end_m - origin_m) / speed_mps, TIME_DECIMALS)
             if (
                 stays
                 and stays[-1].bs_id == run.bs_id
