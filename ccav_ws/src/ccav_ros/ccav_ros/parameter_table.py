@@ -296,7 +296,8 @@ TABLE: tuple[ParameterSpec, ...] = (
         "booking_margin_s",
         CapacitySettings.margin_s,
         "s, sim time",
-        "every booked stay is held this much longer at each end (headway, sampling) [s, sim time]",
+        "a capacity-aware route keeps this far from where a BS is full (headway, sampling) "
+        "[s, sim time]",
         min=0.0,
         max=600.0,
     ),

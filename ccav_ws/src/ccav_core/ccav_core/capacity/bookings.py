@@ -172,10 +172,11 @@ class Bookings:
         return int(np.count_nonzero((entries >= from_s) & (entries < to_s)))
 
     def full(
-        self, capacity: Mapping[int, int], exclude: Hashable | None = None
+        self, capacity: Mapping[int, int], exclude: Hashable | None = None, margin_s: float = 0.0
     ) -> dict[int, Intervals]:
         """Where each BS of ``capacity`` (BS -> AVs it may hold) is full: occupancy >= capacity
-        (goal ``exclude``'s own booking not counted)."""
+        (goal ``exclude``'s own booking not counted), each window widened by ``margin_s`` at
+        both ends (then they may overlap; starts and ends stay sorted)."""
         full: dict[int, Intervals] = {}
         for bs_id, limit in capacity.items():
             if limit <= 0:
@@ -190,7 +191,7 @@ class Bookings:
             at_full = count >= limit
             rising = np.flatnonzero(at_full & ~np.append(False, at_full[:-1]))
             falling = np.flatnonzero(~at_full & np.append(False, at_full[:-1]))
-            full[bs_id] = (times[rising], times[falling])
+            full[bs_id] = (times[rising] - margin_s, times[falling] + margin_s)
         return full
 
     def keys(self) -> Iterable[Hashable]:

@@ -60,8 +60,8 @@ class CapacitySettings:
     max_labels: int = 20_000  # search bound (then NO_CAPACITY, counted)
     hold_s: float = 60.0  # an untracked answer stays booked this long past its departure
     booking_ttl_s: float = 60.0  # a tracked booking outlives its planned arrival this long
-    margin_s: float = 2.0  # every booked stay is held this much longer at each end (headway,
-    # and the fleets' 1 s sampling: an AV booked to enter as another leaves is seen with it)
+    margin_s: float = 2.0  # a new stay keeps this far from where a BS is full (headway, and
+    # the fleets' 1 s sampling: an AV booked to enter as another leaves is seen with it)
 
 
 class CapacityGraph:
@@ -228,7 +228,7 @@ class CapacityPlanner:
         if result.status is not RouteStatus.OK or result.algorithm != CAPACITY_AWARE_ALGORITHM:
             return result
         limits = self.limits()
-        full = self.bookings.full(limits, exclude) if limits else {}
+        full = self.bookings.full(limits, exclude, self.settings.margin_s) if limits else {}
         if not full:
             return result
         prepared = _map_of(snapshot, result.gamma_used_mbps)
@@ -290,7 +290,7 @@ class CapacityPlanner:
         if stays is None:
             return
         key = ("hold", next(self._hold_serials))
-        if self._book(key, self._padded(stays), departure_s + self.settings.hold_s):
+        if self._book(key, stays, departure_s + self.settings.hold_s):
             self._holds.setdefault(tuple(result.segment_ids), deque()).append(key)
 
     def track(
@@ -308,7 +308,7 @@ class CapacityPlanner:
         if key not in self.bookings:
             claimed = self._claim(tuple(segment_ids), now_s)
             self.counters["holds_claimed" if claimed is not None else "tracks_without_hold"] += 1
-            if claimed is not None and claimed[0].entry_s + self.settings.margin_s >= now_s:
+            if claimed is not None and claimed[0].entry_s >= now_s:
                 self._book(key, claimed, claimed[-1].exit_s + self.settings.booking_ttl_s)
                 return
         try:
@@ -321,12 +321,8 @@ class CapacityPlanner:
         # kept until the planned arrival (progress may lag at high simulation rates) plus the
         # grace period; a silent AV's track ends on the router's progress timeout first
         expires_s = (stays[-1].exit_s if stays else now_s) + self.settings.booking_ttl_s
-        if stays is not None and self._book(key, self._padded(stays), expires_s):
+        if stays is not None and self._book(key, stays, expires_s):
             self._count_overruns(stays)
-
-    def _padded(self, stays: Sequence[Stay]) -> tuple[Stay, ...]:
-        margin_s = self.settings.margin_s
-        return tuple(Stay(s.bs_id, s.entry_s - margin_s, s.exit_s + margin_s) for s in stays)
 
     def _count_overruns(self, stays: Sequence[Stay]) -> None:
         """A re-booked route (the AV's actual progress) that takes a BS above its limit is an
@@ -352,7 +348,7 @@ class CapacityPlanner:
         """Whether goal ``key``'s AV, at ``offset_m`` on the first of ``segment_ids`` now, may
         drive them under no full BS (its own booking aside)."""
         limits = self.limits()
-        full = self.bookings.full(limits, key) if limits else {}
+        full = self.bookings.full(limits, key, self.settings.margin_s) if limits else {}
         if not full:
             return True
         try:

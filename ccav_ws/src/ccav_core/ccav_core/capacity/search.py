@@ -47,8 +47,8 @@ class TimedWalk:
 
 
 def allowed(full: Intervals | None, from_s: float, to_s: float) -> bool:
-    """Whether [from_s, to_s) meets no window of ``full`` (sorted disjoint [start, end)) by
-    more than ``TOUCH_S``."""
+    """Whether [from_s, to_s) meets no window of ``full`` ([start, end), starts and ends sorted)
+    by more than ``TOUCH_S``."""
     if full is None or to_s <= from_s:
         return True
     starts, ends = full
