@@ -46,7 +46,7 @@ def bench(name: str, tracked: int, queries: int) -> None:
     rng = np.random.default_rng(1)
     pairs = rng.choice(covered, size=(tracked + queries, 2))
     pairs = pairs[pairs[:, 0] != pairs[:, 1]]
-    routed = route_many(snapshot, [(int(a), int(b), GAMMA_MBPS) for a, b in pairs[:tracked]])
+    routed = route_many(snapshot, [(int(a), int(b), GAMMA_MBPS, "") for a, b in pairs[:tracked]])
     results = [r for r in routed.results() if r.status is RouteStatus.OK]
     planner = CapacityPlanner(network, CapacitySettings())
     planner.association(snapshot.maps[0].cell_map)  # built once per map, outside the figures

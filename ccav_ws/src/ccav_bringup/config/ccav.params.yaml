@@ -39,7 +39,7 @@
     capacity_max_labels: 20000              # labels, [1, 100000000]
     booking_hold_s: 60.0                    # s, sim time, [0, 86400]
     booking_ttl_s: 60.0                     # s, sim time, [0.1, 86400]
-    booking_margin_s: 2.0                   # s, sim time, [0, 600]
+    booking_margin_s: 4.0                   # s, sim time, [0, 600]
     max_bookings: 20000                     # bookings, [1, 10000000]
     max_tracked_routes: 10000               # goals, [1, 1000000]
 

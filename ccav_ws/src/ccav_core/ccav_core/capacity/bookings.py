@@ -11,6 +11,7 @@ now; a clock that jumps back by more than ``max_clock_jump_s`` is refused.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Hashable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -55,6 +56,7 @@ class Bookings:
         self._bookings: dict[Hashable, _Booking] = {}
         self._by_bs: dict[int, dict[Hashable, list[tuple[float, float]]]] = {}
         self._arrays: dict[int, tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
+        self._steps: dict[int, tuple[NDArray[np.float64], NDArray[np.int64]]] = {}
         self.now_s = -math.inf
 
     def __len__(self) -> int:
@@ -122,6 +124,7 @@ class Bookings:
                 (stay.entry_s, stay.exit_s)
             )
             self._arrays.pop(stay.bs_id, None)
+            self._steps.pop(stay.bs_id, None)
 
     def release(self, key: Hashable) -> bool:
         """Drop goal ``key``'s booking; whether it had one."""
@@ -131,15 +134,21 @@ class Bookings:
         for bs_id in {stay.bs_id for stay in booking.stays}:
             self._by_bs[bs_id].pop(key, None)
             self._arrays.pop(bs_id, None)
+            self._steps.pop(bs_id, None)
         return True
 
     def _stay_arrays(self, bs_id: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """(entries, exits) of every stay of BS ``bs_id``, cached until its bookings change."""
         cached = self._arrays.get(bs_id)
         if cached is None:
-            pairs = [p for stays in self._by_bs.get(bs_id, {}).values() for p in stays]
-            both = np.array(pairs, dtype=np.float64).reshape(-1, 2)
-            cached = self._arrays[bs_id] = (both[:, 0].copy(), both[:, 1].copy())
+            by_key = self._by_bs.get(bs_id, {})
+            count = sum(map(len, by_key.values()))
+            flat = np.fromiter(
+                itertools.chain.from_iterable(itertools.chain.from_iterable(by_key.values())),
+                np.float64,
+                2 * count,
+            ).reshape(-1, 2)
+            cached = self._arrays[bs_id] = (flat[:, 0].copy(), flat[:, 1].copy())
         return cached
 
     def occupancy(self, bs_id: int, t_s: float) -> int:
@@ -152,19 +161,33 @@ class Bookings:
     ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
         """The occupancy step function of ``bs_id`` (without goal ``exclude``'s booking): event
         times and the count from each on."""
+        own_pairs = self._by_bs.get(bs_id, {}).get(exclude, [])
+        if not own_pairs and bs_id in self._steps:
+            return self._steps[bs_id]
         entries, exits = self._stay_arrays(bs_id)
-        own = np.array(self._by_bs.get(bs_id, {}).get(exclude, []), np.float64).reshape(-1, 2)
+        own = np.array(own_pairs, np.float64).reshape(-1, 2)
         times = np.concatenate([exits, own[:, 0], entries, own[:, 1]])
         down, up = len(exits) + len(own), len(entries) + len(own)
         delta = np.concatenate([-np.ones(down, np.int64), np.ones(up, np.int64)])
         order = np.lexsort((delta, times))  # at one instant, exits before entries: [entry, exit)
-        return times[order], np.cumsum(delta[order])
+        steps = times[order], np.cumsum(delta[order])
+        if not own_pairs:
+            self._steps[bs_id] = steps
+        return steps
 
     def peak(self, bs_id: int, from_s: float, to_s: float) -> int:
-        """The highest occupancy of ``bs_id`` over [from_s, to_s)."""
-        times, count = self.occupancy_steps(bs_id)
-        inside = (times >= from_s) & (times < to_s)
-        return max(self.occupancy(bs_id, from_s), int(count[inside].max(initial=0)))
+        """The highest occupancy of ``bs_id`` over [from_s, to_s): the stays meeting it only,
+        clipped to it (no sort of the whole table)."""
+        entries, exits = self._stay_arrays(bs_id)
+        meeting = (entries < to_s) & (exits > from_s) & (exits > entries)
+        if not meeting.any():
+            return 0
+        starts = np.maximum(entries[meeting], from_s)
+        ends = exits[meeting]
+        times = np.concatenate([ends, starts])
+        delta = np.concatenate([-np.ones(len(ends), np.int64), np.ones(len(starts), np.int64)])
+        order = np.lexsort((delta, times))
+        return int(np.cumsum(delta[order]).max())
 
     def entries(self, bs_id: int, from_s: float, to_s: float) -> int:
         """Booked entries under ``bs_id`` in [from_s, to_s) (F_m's numerator)."""

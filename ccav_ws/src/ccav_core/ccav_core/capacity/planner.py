@@ -60,7 +60,7 @@ class CapacitySettings:
     max_labels: int = 20_000  # search bound (then NO_CAPACITY, counted)
     hold_s: float = 60.0  # an untracked answer stays booked this long past its departure
     booking_ttl_s: float = 60.0  # a tracked booking outlives its planned arrival this long
-    margin_s: float = 2.0  # a new stay keeps this far from where a BS is full (headway, and
+    margin_s: float = 4.0  # a new stay keeps this far from where a BS is full (headway, and
     # the fleets' 1 s sampling: an AV booked to enter as another leaves is seen with it)
 
 
