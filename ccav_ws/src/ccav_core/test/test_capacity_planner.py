@@ -102,13 +102,15 @@ def test_a_bs_with_n_zero_is_never_entered_the_fastest_route_without_its_road():
 
 
 def test_a_start_under_a_full_bs_departs_when_it_frees_or_not_beyond_the_bound():
-    p, answer = planner(max_departure_delay_s=120.0, departure_step_s=5.0), blind()
+    p = planner(max_departure_delay_s=120.0, departure_step_s=5.0, margin_s=4.0)
+    answer = blind()
     for bs in range(4):
         p.set_capacity(bs, 1)
     origin_bs = stays_of(p, answer)[0].bs_id
     fill(p, origin_bs, 0.0, 42.0, 1)
     aware = p.admit(SNAPSHOT, answer, START, GOAL, 0.0)
-    assert aware.status is RouteStatus.OK and aware.departure_delay_s == 45.0  # next 5 s step
+    # full until 42 s, kept 4 s clear of: the next 5 s step after 46 s
+    assert aware.status is RouteStatus.OK and aware.departure_delay_s == 50.0
     assert aware.trip_duration_s == pytest.approx(answer.trip_duration_s)  # same road, later
     fill(p, origin_bs, 0.0, 1000.0, 1)
     refused = p.admit(SNAPSHOT, answer, START, GOAL, 0.0)

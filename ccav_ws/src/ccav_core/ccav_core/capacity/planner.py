@@ -303,12 +303,12 @@ class CapacityPlanner:
         now_s: float,
     ) -> None:
         """Book a tracked goal from its AV's position (start of ``segment_ids`` at ``offset_m``
-        at ``now_s``); the first time, a hold of the same route is claimed (its departure kept
-        when it lies ahead)."""
+        at ``now_s``); the first time, the hold of the same route departing closest to now is
+        claimed instead (its times kept: the AV departed as held, its goal may arrive later)."""
         if key not in self.bookings:
             claimed = self._claim(tuple(segment_ids), now_s)
             self.counters["holds_claimed" if claimed is not None else "tracks_without_hold"] += 1
-            if claimed is not None and claimed[0].entry_s >= now_s:
+            if claimed is not None:  # the AV departs when its hold said (the goal may lag)
                 self._book(key, claimed, claimed[-1].exit_s + self.settings.booking_ttl_s)
                 return
         try:
