@@ -11,7 +11,6 @@ now; a clock that jumps back by more than ``max_clock_jump_s`` is refused.
 
 from __future__ import annotations
 
-import itertools
 import math
 from collections.abc import Hashable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -48,13 +47,44 @@ class _Booking:
     expires_s: float
 
 
+class _StayColumns:
+    """One BS's stays as two growable columns (entry, exit); a released row is NaN, reused."""
+
+    def __init__(self) -> None:
+        self.entry = np.full(16, np.nan)
+        self.exit = np.full(16, np.nan)
+        self.size = 0
+        self.free: list[int] = []
+
+    def add(self, entry_s: float, exit_s: float) -> int:
+        if self.free:
+            row = self.free.pop()
+        else:
+            if self.size == len(self.entry):
+                self.entry = np.concatenate([self.entry, np.full(self.size, np.nan)])
+                self.exit = np.concatenate([self.exit, np.full(self.size, np.nan)])
+            row, self.size = self.size, self.size + 1
+        self.entry[row], self.exit[row] = entry_s, exit_s
+        return row
+
+    def remove(self, row: int) -> None:
+        self.entry[row] = self.exit[row] = np.nan
+        self.free.append(row)
+
+    def live(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        entries = self.entry[: self.size]
+        kept = ~np.isnan(entries)
+        return entries[kept], self.exit[: self.size][kept]
+
+
 class Bookings:
     """Per-BS occupancy over time of the routes booked so far."""
 
     def __init__(self, limits: BookingLimits = BookingLimits()) -> None:
         self.limits = limits
         self._bookings: dict[Hashable, _Booking] = {}
-        self._by_bs: dict[int, dict[Hashable, list[tuple[float, float]]]] = {}
+        self._columns: dict[int, _StayColumns] = {}
+        self._rows: dict[Hashable, list[tuple[int, int]]] = {}  # goal -> its (BS, row)s
         self._arrays: dict[int, tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
         self._steps: dict[int, tuple[NDArray[np.float64], NDArray[np.int64]]] = {}
         self.now_s = -math.inf
@@ -119,20 +149,19 @@ class Bookings:
                 )
         self.release(key)
         self._bookings[key] = _Booking(tuple(stays), float(expires_s))
+        rows = self._rows[key] = []
         for stay in stays:
-            self._by_bs.setdefault(stay.bs_id, {}).setdefault(key, []).append(
-                (stay.entry_s, stay.exit_s)
-            )
+            columns = self._columns.setdefault(stay.bs_id, _StayColumns())
+            rows.append((stay.bs_id, columns.add(stay.entry_s, stay.exit_s)))
             self._arrays.pop(stay.bs_id, None)
             self._steps.pop(stay.bs_id, None)
 
     def release(self, key: Hashable) -> bool:
         """Drop goal ``key``'s booking; whether it had one."""
-        booking = self._bookings.pop(key, None)
-        if booking is None:
+        if self._bookings.pop(key, None) is None:
             return False
-        for bs_id in {stay.bs_id for stay in booking.stays}:
-            self._by_bs[bs_id].pop(key, None)
+        for bs_id, row in self._rows.pop(key):
+            self._columns[bs_id].remove(row)
             self._arrays.pop(bs_id, None)
             self._steps.pop(bs_id, None)
         return True
@@ -141,14 +170,10 @@ class Bookings:
         """(entries, exits) of every stay of BS ``bs_id``, cached until its bookings change."""
         cached = self._arrays.get(bs_id)
         if cached is None:
-            by_key = self._by_bs.get(bs_id, {})
-            count = sum(map(len, by_key.values()))
-            flat = np.fromiter(
-                itertools.chain.from_iterable(itertools.chain.from_iterable(by_key.values())),
-                np.float64,
-                2 * count,
-            ).reshape(-1, 2)
-            cached = self._arrays[bs_id] = (flat[:, 0].copy(), flat[:, 1].copy())
+            columns = self._columns.get(bs_id)
+            cached = self._arrays[bs_id] = (
+                columns.live() if columns is not None else (np.zeros(0), np.zeros(0))
+            )
         return cached
 
     def occupancy(self, bs_id: int, t_s: float) -> int:
@@ -161,7 +186,11 @@ class Bookings:
     ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
         """The occupancy step function of ``bs_id`` (without goal ``exclude``'s booking): event
         times and the count from each on."""
-        own_pairs = self._by_bs.get(bs_id, {}).get(exclude, [])
+        own_pairs = [
+            (self._columns[b].entry[row], self._columns[b].exit[row])
+            for b, row in self._rows.get(exclude, ())
+            if b == bs_id
+        ]
         if not own_pairs and bs_id in self._steps:
             return self._steps[bs_id]
         entries, exits = self._stay_arrays(bs_id)
