@@ -25,11 +25,13 @@ from ccav_bringup.view_scene import FEEDBACK_TOPIC, RESULT_EVENT_TOPIC, SEND_GOA
 from ccav_core.capacity.measured import (
     CapacityMeasurement,
     format_capacity,
+    load_over_time,
     measure_capacity,
     measured_stays,
 )
 from ccav_core.cctc.association import serving_association
 from ccav_core.errors import CcavError
+from ccav_core.experiments.flow_figure import plot_capacity_load
 from ccav_core.experiments.metrics import (
     SUMMARY_CSV_COLUMNS,
     AlgorithmSummary,
@@ -264,6 +266,12 @@ def evaluate(
             )
             capacity = measure_capacity(
                 stays, traffic.capacity_avs(), [t.origin_wait_s for t in trips]
+            )
+            figures.append(
+                plot_capacity_load(
+                    {"this run": load_over_time(stays, traffic.capacity_avs())},
+                    output_dir / "capacity_load.png",
+                )
             )
         if flows is not None and flows.cells:
             figures.append(plot_flow_measurement(flows, output_dir / "lemma_flows.png"))

@@ -7,7 +7,7 @@ released at its end) and every capacity-aware answer until a tracked goal claims
 answers two_layer requests capacity-aware unless the request asks ``capacity_blind`` or the
 node's ``capacity_aware`` is false. Counters (refusals, held and detoured answers, bookings
 refused by reason) and per-BS bookings (`capacity_bs_<id>`: limit / booked now / peak over the
-next 10 min) go to /diagnostics.
+next 10 min / booked entries per minute over them) go to /diagnostics.
 """
 
 from __future__ import annotations
@@ -206,5 +206,5 @@ class RouterCapacity:
         with self._lock:
             values = self._diagnostics.values
             values["bookings"] = str(len(self.planner.bookings))
-            for bs_id, (limit, now, peak) in self.planner.status().items():
-                values[f"capacity_bs_{bs_id}"] = f"{limit} / {now} / {peak}"
+            for bs_id, (limit, now, peak, per_min) in self.planner.status().items():
+                values[f"capacity_bs_{bs_id}"] = f"{limit} / {now} / {peak} / {per_min:.2f}"

@@ -103,6 +103,24 @@ def measure_capacity(
     )
 
 
+def load_over_time(
+    stays: Sequence[tuple[str, Stay]], capacity_avs: Mapping[int, int]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The highest AVs-under-BS / N over the BSs with a known N > 0, as a step function: event
+    times and the ratio from each on."""
+    table = Bookings(BookingLimits(max_bookings=max(1, len(stays)), horizon_s=math.inf))
+    for k, (_av, stay) in enumerate(stays):
+        table.book(k, [stay], stay.exit_s + 1.0)
+    bs_ids = sorted({s.bs_id for _av, s in stays if capacity_avs.get(s.bs_id, 0) > 0})
+    steps = [table.occupancy_steps(b) for b in bs_ids]
+    times = np.unique(np.concatenate([t for t, _c in steps] or [np.zeros(0)]))
+    ratio = np.zeros(len(times))
+    for b, (t, count) in zip(bs_ids, steps):
+        at = np.searchsorted(t, times, side="right") - 1  # the count in force at each time
+        ratio = np.maximum(ratio, np.where(at >= 0, count[np.maximum(at, 0)], 0) / capacity_avs[b])
+    return times, ratio
+
+
 def _weighted_quantile(values: NDArray, weights: NDArray, q: float) -> float:
     if not len(values):
         return 0.0

@@ -400,14 +400,16 @@ class CapacityPlanner:
             ]:
                 del self._holds[route_key]
 
-    def status(self, horizon_s: float = 600.0) -> dict[int, tuple[int, int, int]]:
-        """BS -> (limit, booked now, peak booked over the next ``horizon_s``)."""
+    def status(self, horizon_s: float = 600.0) -> dict[int, tuple[int, int, int, float]]:
+        """BS -> (limit, booked now, peak booked over the next ``horizon_s``, booked entries per
+        minute over it: what F_m limits)."""
         now_s = self.bookings.now_s if math.isfinite(self.bookings.now_s) else 0.0
         return {
             bs: (
                 limit,
                 self.bookings.occupancy(bs, now_s),
                 self.bookings.peak(bs, now_s, now_s + horizon_s),
+                60.0 * self.bookings.entries(bs, now_s, now_s + horizon_s) / horizon_s,
             )
             for bs, limit in sorted(self.limits().items())
         }

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pathlib
+from collections.abc import Mapping
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -60,6 +61,28 @@ def plot_flow_measurement(measurement: FlowMeasurement, path: pathlib.Path) -> p
     roads_axis.set_title(f"Road flows along {len(roads)} multi-cell roads")
     roads_axis.legend(fontsize=8)
     roads_axis.grid(alpha=0.3)
+    figure.tight_layout()
+    figure.savefig(path, dpi=120)
+    return path
+
+
+def plot_capacity_load(
+    runs: Mapping[str, tuple[np.ndarray, np.ndarray]], path: pathlib.Path
+) -> pathlib.Path:
+    """The highest AVs under a BS / its N over time, one step curve per run (label -> times
+    from the run's first sample, ratios), and the line where a BS holds N."""
+    figure = Figure(figsize=(8.0, 3.8))
+    axis = figure.subplots()
+    for (label, (times_s, ratio)), style in zip(runs.items(), ("-", "--", ":", "-.")):
+        if len(times_s):
+            axis.step(times_s - times_s[0], ratio, where="post", linestyle=style, label=label)
+    axis.axhline(1.0, color="k", linewidth=0.8, label="N (the BS's capacity)")
+    axis.set_xlabel("time from the first trip sample (s)")
+    axis.set_ylabel("max over BSs of AVs under the BS / N")
+    axis.set_title("Cell load over time")
+    axis.set_ylim(bottom=0.0)
+    axis.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    axis.grid(alpha=0.3)
     figure.tight_layout()
     figure.savefig(path, dpi=120)
     return path
