@@ -109,6 +109,7 @@ class SumoFleetNode(FleetNode):
                 sumo_av_teleports=str(self.fleet.teleports),
                 sumo_changed_routes=str(self.fleet.changed_routes),
                 sumo_admission_waits=str(self.fleet.admission_waits),
+                sumo_off_road_samples=str(self.fleet.off_road_samples),
             )
 
     def destroy_node(self) -> None:

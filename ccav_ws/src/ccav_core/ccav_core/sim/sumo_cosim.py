@@ -41,6 +41,7 @@ steps of ``step_length_s`` until it reaches ``t_s`` (lock step). Same seed, same
 from __future__ import annotations
 
 import hashlib
+import math
 import os
 import subprocess
 import sys
@@ -169,6 +170,7 @@ class SumoFleet:
         self.refused_reroutes = 0
         self.teleports = 0
         self.admission_waits = 0  # AV-steps spent waiting for admission
+        self.off_road_samples = 0  # AV-steps SUMO reported no speed for (teleporting)
         self.association: Association | None = None  # who serves each road point (admission)
         self.admission_limit = np.full(radio.n_bs, np.inf)
         self.origin_s: float | None = None
@@ -433,6 +435,10 @@ class SumoFleet:
         """Append the AV's SUMO position, speed and segment to its trajectory and set its maximum
         speed for the next step; its heading (rad from +x)."""
         api, av = self._sumo, trip.av_id
+        speed_mps = float(api.vehicle.getSpeed(av))
+        if not (math.isfinite(speed_mps) and speed_mps >= 0):  # off the road (teleporting):
+            self.off_road_samples += 1  # TraCI's invalid value; no sample this step
+            return float(np.radians(90.0 - api.vehicle.getAngle(av)))
         segment = self.net.edge_map.segment(api.vehicle.getRoadID(av))
         offset_m = float("nan")
         lane_length_m = lane_position_m = 0.0  # inside a junction: at the end of the segment
@@ -442,7 +448,6 @@ class SumoFleet:
             lane_position_m = api.vehicle.getLanePosition(av)
             fraction = min(1.0, lane_position_m / lane_length_m)
             offset_m = float(fraction * self.network.segment_length_m[segment])
-        speed_mps = float(api.vehicle.getSpeed(av))
         api.vehicle.setMaxSpeed(
             av, self._speed_limit_mps(trip, speed_mps, lane_length_m - lane_position_m)
         )
