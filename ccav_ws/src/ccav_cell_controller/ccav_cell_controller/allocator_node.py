@@ -29,7 +29,7 @@ from ccav_core.cctc.channel_allocation import (
 from ccav_core.cctc.esm import effective_speed_map
 from ccav_core.cctc.traffic_geometry import cell_lanes, roads_through_cells
 from ccav_core.trust.auth import ALLOCATOR_ROLE
-from ccav_core.trust.validation import InvalidInput, MapBounds, check_cell_control, check_topic
+from ccav_core.trust.validation import InvalidInput, MapBounds
 from ccav_msgs.msg import CellControl, EffectiveSpeedMap, GammaCellMap
 from ccav_msgs.msg import ChannelAllocation as ChannelAllocationMsg
 from ccav_ros.auth import Security
@@ -38,6 +38,7 @@ from ccav_ros.conversions import (
     cctc_parameters_from_msg,
     esm_to_msg,
     gamma_topic,
+    verified_cell_control,
     verified_cell_map,
 )
 from ccav_ros.diagnostics import DiagnosticCounters
@@ -114,21 +115,11 @@ class AllocatorNode(Node):
             self._cell_map = cells
 
     def _on_control(self, message: CellControl, topic_bs_id: int) -> None:
-        try:
-            check_topic("CellControl", "bs_id", message.bs_id, topic_bs_id)
-        except InvalidInput as error:
-            self._diagnostics.reject(error, "a cell control")
-            return
-        if not self._security.verify(message):
+        if not verified_cell_control(
+            message, topic_bs_id, len(self.scenario.bs_xy_m), self._security, self._diagnostics
+        ):
             return
         try:
-            check_cell_control(
-                message.bs_id,
-                message.optimal_speed_mps,
-                message.lanes,
-                message.road_area_m2,
-                len(self.scenario.bs_xy_m),
-            )
             if (
                 message.optimal_speed_mps > 0 and message.lanes > 0
             ):  # what _solve uses: it must compute

@@ -16,10 +16,16 @@ from ccav_core.cells.types import CellMap, CoreNode, GammaCell, SegmentCoverage
 from ccav_core.errors import CcavError
 from ccav_core.routing.cell_graph import changed_items
 from ccav_core.routing.facade import RouteStatus
-from ccav_core.trust.validation import InvalidInput, MapBounds, check_cell_map, check_topic
+from ccav_core.trust.validation import (
+    InvalidInput,
+    MapBounds,
+    check_cell_control,
+    check_cell_map,
+    check_topic,
+)
 from ccav_msgs.msg import CctcParameters as CctcParametersMsg
+from ccav_msgs.msg import CellControl, EffectiveSpeedMap, GammaCellMap
 from ccav_msgs.msg import CoreNode as CoreNodeMsg
-from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap
 from ccav_msgs.msg import GammaCell as GammaCellMsg
 from ccav_msgs.msg import SegmentCoverage as SegmentCoverageMsg
 
@@ -276,6 +282,38 @@ def verified_cell_map(
     except (InvalidCellMap, InvalidInput) as error:
         diagnostics.reject(error, f"cell map revision {message.revision}")
         return None
+
+
+def verified_cell_control(
+    message: CellControl,
+    topic_bs_id: int,
+    n_bs: int,
+    security: Security,
+    diagnostics: DiagnosticCounters,
+) -> bool:
+    """Whether a cell control is BS ``topic_bs_id``'s own (its topic's), its signature verifies
+    and its operating point is valid; else the rejection is counted and logged (by `security`,
+    or as rejected_<reason>)."""
+    try:
+        check_topic("CellControl", "bs_id", message.bs_id, topic_bs_id)
+    except InvalidInput as error:
+        diagnostics.reject(error, "a cell control")
+        return False
+    if not security.verify(message):
+        return False
+    try:
+        check_cell_control(
+            message.bs_id,
+            message.optimal_speed_mps,
+            message.lanes,
+            message.road_area_m2,
+            n_bs,
+            message.max_controllable_avs,
+        )
+    except InvalidInput as error:
+        diagnostics.reject(error, f"cell control of BS {topic_bs_id}")
+        return False
+    return True
 
 
 def esm_to_msg(speeds_mps: np.ndarray, revision: int, stamp: Time) -> EffectiveSpeedMap:

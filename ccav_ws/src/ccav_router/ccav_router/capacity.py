@@ -23,9 +23,9 @@ from rosgraph_msgs.msg import Clock
 from ccav_core.capacity.bookings import BookingLimits, BookingRefused
 from ccav_core.capacity.planner import CapacityPlanner, CapacitySettings
 from ccav_core.routing.facade import RouteResult, RoutingSnapshot
-from ccav_core.trust.validation import InvalidInput, check_cell_control, check_topic
 from ccav_msgs.msg import CellControl
 from ccav_ros.auth import Security, stamp_ns
+from ccav_ros.conversions import verified_cell_control
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.parameters import declare
 from ccav_ros.qos import MAP_QOS
@@ -70,24 +70,9 @@ class RouterCapacity:
 
     # ------------------------------------------------------------------ inputs
     def _on_control(self, message: CellControl, topic_bs_id: int) -> None:
-        try:
-            check_topic("CellControl", "bs_id", message.bs_id, topic_bs_id)
-        except InvalidInput as error:
-            self._diagnostics.reject(error, "a cell control")
-            return
-        if not self._security.verify(message):
-            return
-        try:
-            check_cell_control(
-                message.bs_id,
-                message.optimal_speed_mps,
-                message.lanes,
-                message.road_area_m2,
-                self._n_bs,
-                message.max_controllable_avs,
-            )
-        except InvalidInput as error:
-            self._diagnostics.reject(error, f"cell control of BS {topic_bs_id}")
+        if not verified_cell_control(
+            message, topic_bs_id, self._n_bs, self._security, self._diagnostics
+        ):
             return
         if message.lanes == 0:  # a controller without its road yet: no capacity known
             self._diagnostics.increment("capacity_controls_without_road")

@@ -49,7 +49,7 @@ from ccav_core.routing.registry import ALGORITHMS as ROUTING_ALGORITHMS
 from ccav_core.routing.tracking import track_status_name
 from ccav_core.sim.fleet import Fleet, StepOutput, TripRecord, survey_traces
 from ccav_core.sim.trip import measure
-from ccav_core.trust.validation import InvalidInput, MapBounds, check_cell_control, check_topic
+from ccav_core.trust.validation import MapBounds
 from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import (
     AvState,
@@ -67,6 +67,7 @@ from ccav_ros.conversions import (
     cell_map_from_msg,
     esm_from_msg,
     gamma_topic,
+    verified_cell_control,
     verified_cell_map,
 )
 from ccav_ros.diagnostics import DiagnosticCounters
@@ -288,23 +289,13 @@ class FleetNode(Node):
     def _on_control(self, message: CellControl, topic_bs_id: int) -> bool:
         """Take a verified, valid cell control of BS ``topic_bs_id``'s topic; whether it was
         accepted."""
-        try:
-            check_topic("CellControl", "bs_id", message.bs_id, topic_bs_id)
-        except InvalidInput as error:
-            self._diagnostics.reject(error, "a cell control")
-            return False
-        if not self._security.verify(message):
-            return False
-        try:
-            check_cell_control(
-                message.bs_id,
-                message.optimal_speed_mps,
-                message.lanes,
-                message.road_area_m2,
-                len(self._controller_speed_mps),
-            )
-        except InvalidInput as error:
-            self._diagnostics.reject(error, "a cell control")
+        if not verified_cell_control(
+            message,
+            topic_bs_id,
+            len(self._controller_speed_mps),
+            self._security,
+            self._diagnostics,
+        ):
             return False
         if message.optimal_speed_mps > 0:
             self._controller_speed_mps[message.bs_id] = message.optimal_speed_mps

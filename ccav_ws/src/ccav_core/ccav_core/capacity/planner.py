@@ -277,16 +277,25 @@ class CapacityPlanner:
             self.counters["undrivable_booking"] += 1
             return None
 
+    def _stays_at(
+        self, snapshot, gamma_mbps: float, segment_ids, depart_s: float, offset_m: float = 0.0
+    ) -> tuple[Stay, ...] | None:
+        """``_stays`` under the association of the map serving ``gamma_mbps`` (None: no map)."""
+        try:
+            prepared = _map_of(snapshot, gamma_mbps)
+        except LookupError:
+            return None
+        return self._stays(
+            snapshot, self.association(prepared.cell_map), segment_ids, depart_s, offset_m
+        )
+
     # ------------------------------------------------------------------ bookings
     def hold(self, snapshot: RoutingSnapshot, result: RouteResult, depart_s: float) -> None:
         """Book an answer until a tracked goal claims it (or ``hold_s`` past its departure)."""
         if result.status is not RouteStatus.OK or not self.capacity_avs or not result.segment_ids:
             return
-        prepared = _map_of(snapshot, result.gamma_used_mbps)
         departure_s = depart_s + result.departure_delay_s
-        stays = self._stays(
-            snapshot, self.association(prepared.cell_map), result.segment_ids, departure_s
-        )
+        stays = self._stays_at(snapshot, result.gamma_used_mbps, result.segment_ids, departure_s)
         if stays is None:
             return
         key = ("hold", next(self._hold_serials))
@@ -311,13 +320,7 @@ class CapacityPlanner:
             if claimed is not None:  # the AV departs when its hold said (the goal may lag)
                 self._book(key, claimed, claimed[-1].exit_s + self.settings.booking_ttl_s)
                 return
-        try:
-            prepared = _map_of(snapshot, gamma_mbps)
-        except LookupError:
-            return
-        stays = self._stays(
-            snapshot, self.association(prepared.cell_map), segment_ids, now_s, offset_m
-        )
+        stays = self._stays_at(snapshot, gamma_mbps, segment_ids, now_s, offset_m)
         # kept until the planned arrival (progress may lag at high simulation rates) plus the
         # grace period; a silent AV's track ends on the router's progress timeout first
         expires_s = (stays[-1].exit_s if stays else now_s) + self.settings.booking_ttl_s
@@ -351,13 +354,7 @@ class CapacityPlanner:
         full = self.bookings.full(limits, key, self.settings.margin_s) if limits else {}
         if not full:
             return True
-        try:
-            prepared = _map_of(snapshot, gamma_mbps)
-        except LookupError:
-            return True
-        stays = self._stays(
-            snapshot, self.association(prepared.cell_map), segment_ids, now_s, offset_m
-        )
+        stays = self._stays_at(snapshot, gamma_mbps, segment_ids, now_s, offset_m)
         return stays is None or all(allowed(full.get(s.bs_id), s.entry_s, s.exit_s) for s in stays)
 
     def release(self, key: Hashable) -> None:
