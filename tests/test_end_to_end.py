@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from collections import Counter
 
 import pytest
@@ -36,6 +37,10 @@ def test_demo_graph_records_a_bag_that_replays_into_trips(ros_domain, tmp_path) 
     assert result.returncode == 0, result.stderr[-3000:]
     # the trips began once the rate map had judged the whole survey, not after a timeout
     assert "did not settle in time" not in result.stderr and "cells converged" in result.stderr
+    # progress, not silence: the trips say where they stand (plain lines, not a terminal here),
+    # and of the nodes' info lines only the fleet's milestones are shown
+    assert re.search(r"^\[ccav\] trips +\d+% \d+/\d+ trips", result.stderr, re.M)
+    assert set(re.findall(r"\[INFO\] \[[0-9.]+\] \[([\w.]+)\]", result.stderr)) == {"ccav.fleet"}
     info = bag_info(bag)
     counts = {t.topic: t.message_count for t in info.topics}
     assert info.complete
@@ -44,7 +49,10 @@ def test_demo_graph_records_a_bag_that_replays_into_trips(ros_domain, tmp_path) 
     assert counts["/ccav/av_states"] > 0 and counts["/ccav/rate_report_batches"] > 0
     assert counts["/ccav/cell_maps/gamma_55"] >= 1 and counts["/ccav/esm"] >= 1
 
-    first = evaluate(bag, tmp_path / "eval_1")
+    read: list = []  # the evaluation's progress: MB of the recording read, to the end
+    first = evaluate(bag, tmp_path / "eval_1", read.append)
+    assert read and {s.phase for s in read} == {"evaluation"} and read[-1].finished
+    assert read[-1].total == round(bag.stat().st_size / 1e6, 1)
     second = evaluate(bag, tmp_path / "eval_2")
     assert first.summaries == second.summaries  # replaying the same bag gives the same numbers
     assert {s.algorithm for s in first.summaries} == set(ALGORITHMS)

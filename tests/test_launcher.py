@@ -8,6 +8,7 @@ import pathlib
 import signal
 import subprocess
 import sys
+from dataclasses import replace
 
 import pytest
 from conftest import graph_node_names, pid_alive, start_graph, wait_for
@@ -263,3 +264,46 @@ def test_a_restart_wakes_the_warm_standby_and_a_new_one_is_prepared(tmp_path) ->
     )
     assert f"{next_spare} woken" not in lines  # stopped without starting
     assert not any(pid_alive(p) for p in (first, spare, next_spare))
+
+
+def test_with_an_output_every_line_of_every_child_and_of_the_launcher_goes_there() -> None:
+    """The CLI's progress line stays clean: the children's stdout and stderr (merged, line by
+    line, unbuffered) and the launcher's own messages all pass through `output`."""
+    lines: list[str] = []
+    talker = python_process(
+        "talker",
+        "import sys; print('to stdout'); print('to stderr', file=sys.stderr); raise SystemExit(4)",
+        respawn=True,
+    )
+    job = python_process("job", "import time; time.sleep(1.0)", ends_graph=True)
+    launcher = Launcher(
+        [talker, job],
+        grace_period_s=5.0,
+        restart_policy=RestartPolicy(initial_delay_s=5.0),  # not restarted before the job ends
+        output=lines.append,
+    )
+    launcher.start()
+    assert launcher.wait(poll_period_s=0.01) == 1  # the talker's own exit status 4 at the stop
+    assert "to stdout\n" in lines and "to stderr\n" in lines
+    assert any("talker" in line and "exit status 4" in line for line in lines)
+
+
+def test_log_levels_reach_each_process_and_a_container_takes_its_most_verbose_nodes() -> None:
+    from ccav_bringup.graph import ccav_graph, default_params_file
+    from ccav_bringup.launcher import NodeSpec, plan_processes
+
+    specs = ccav_graph(range(2), default_params_file(), fleet={}, quiet=True)
+    assert {s.name: s.log_level for s in specs if s.ends_graph} == {"fleet": ""}  # its milestones
+    assert {s.log_level for s in specs if not s.ends_graph} == {"warn"}
+    processes = {p.label: p.command for p in plan_processes(specs, "controllers")}
+    router = processes["/ccav/router"]
+    assert router[router.index("--log-level") + 1] == "warn"
+    assert processes["component_container[2 nodes]"][-3:] == ["--ros-args", "--log-level", "warn"]
+    assert "--log-level" not in processes["/ccav/fleet"]
+    composed = plan_processes(specs, "all")[0]  # the fleet runs alone: the rest stays quiet
+    assert composed.command[-3:] == ["--ros-args", "--log-level", "warn"]
+    loud = [replace(specs[0], log_level="info"), *specs[1:3]]
+    assert plan_processes(loud, "all")[0].command[-1] == "info"
+    assert "--log-level" not in ccav_graph(range(2), default_params_file())[0].ros_args()
+    with pytest.raises(ValueError, match="log_level"):
+        NodeSpec("p", "e", "m:C", "n", log_level="loud")

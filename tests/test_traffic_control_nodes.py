@@ -135,3 +135,7 @@ def test_controllers_and_allocator_follow_the_cell_map(ros_probe, tmp_path) -> N
         assert slower.optimal_speed_mps < v_star[0]  # v* falls with alpha (Lemma 1)
     finally:
         assert stop_graph(launcher) == 0, (tmp_path / "launcher.log").read_text()
+    # --insecure: the launcher warns once for the graph; no node repeats it as a warning (a
+    # node's warnings are still shown: every node but the fleet runs at log level warn)
+    log = (tmp_path / "launcher.log").read_text()
+    assert log.count("SECURITY OFF") == 1 and "[ccav] --insecure: SECURITY OFF" in log, log

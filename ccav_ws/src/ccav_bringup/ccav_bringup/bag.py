@@ -17,7 +17,7 @@ import pathlib
 import re
 import struct
 from collections import Counter
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field, replace
 
 import yaml
@@ -30,6 +30,7 @@ from ccav_core.errors import CcavError
 PROFILE = "ros2"
 SCHEMA_ENCODING = "ros2msg"
 MESSAGE_ENCODING = "cdr"
+PROGRESS_MESSAGES = 5_000  # iter_raw_messages reports its position this often
 SEPARATOR = "=" * 80
 PRIMITIVE_TYPES = frozenset(
     {
@@ -334,12 +335,18 @@ def _iter_records(stream) -> Iterator[tuple]:
         return
 
 
-def iter_raw_messages(path: pathlib.Path | str) -> Iterator[tuple[str, str, bytes, int, int]]:
-    """(topic, type, cdr bytes, log_time_ns, publish_time_ns) in file order (torn files too).
-    Raises NotAnMcapFile for a file that is not MCAP at all."""
+def iter_raw_messages(
+    path: pathlib.Path | str, on_bytes_read: Callable[[int], None] | None = None
+) -> Iterator[tuple[str, str, bytes, int, int]]:
+    """(topic, type, cdr bytes, log_time_ns, publish_time_ns) in file order (torn files too);
+    `on_bytes_read(position)` is told how far into the file it has read every
+    PROGRESS_MESSAGES messages and at the end. Raises NotAnMcapFile for a file that is not
+    MCAP at all."""
     check_mcap_magic(path)
     with open(path, "rb") as stream:
-        for schema, channel, message in _iter_records(stream):
+        for count, (schema, channel, message) in enumerate(_iter_records(stream), 1):
+            if on_bytes_read is not None and count % PROGRESS_MESSAGES == 0:
+                on_bytes_read(stream.tell())
             yield (
                 channel.topic,
                 schema.name if schema else "",
@@ -347,6 +354,8 @@ def iter_raw_messages(path: pathlib.Path | str) -> Iterator[tuple[str, str, byte
                 message.log_time,
                 message.publish_time,
             )
+        if on_bytes_read is not None:
+            on_bytes_read(stream.tell())
 
 
 def _ros_distro(reader) -> str:

@@ -15,11 +15,12 @@ import dataclasses
 import math
 import pathlib
 import statistics
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 from rclpy.serialization import deserialize_message
 
 from ccav_bringup.bag import bag_info, iter_raw_messages
+from ccav_bringup.progress import Status
 from ccav_bringup.traffic_eval import TrafficMessages, format_flows, plot_flow_measurement
 from ccav_bringup.view_scene import FEEDBACK_TOPIC, RESULT_EVENT_TOPIC, SEND_GOAL_EVENT_TOPIC
 from ccav_core.capacity.measured import (
@@ -205,15 +206,34 @@ class Evaluation:
 
 
 def evaluate(
-    bag: pathlib.Path | str | Sequence[pathlib.Path | str], output_dir: pathlib.Path
+    bag: pathlib.Path | str | Sequence[pathlib.Path | str],
+    output_dir: pathlib.Path,
+    progress: Callable[[Status], None] | None = None,
 ) -> Evaluation:
-    """Evaluate one recording, or the files of one run in order (a restarted recorder's splits)."""
+    """Evaluate one recording, or the files of one run in order (a restarted recorder's splits);
+    `progress` is told how much of the recording has been read (MB), e.g. a ProgressDisplay's
+    update."""
     bags = [bag] if isinstance(bag, (str, pathlib.Path)) else list(bag)
     trips, scenario_text, cell_messages = [], None, {}
     traffic = TrafficMessages()
     actions = ActionRecord()
+    sizes_mb = [pathlib.Path(path).stat().st_size / 1e6 for path in bags]
+
+    def reading(index: int) -> Callable[[int], None] | None:
+        if progress is None:
+            return None
+        return lambda position: progress(
+            Status(
+                "evaluation",
+                round(sum(sizes_mb[:index]) + position / 1e6, 1),
+                round(sum(sizes_mb), 1),
+                "MB read",
+                "replaying the recording",
+            )
+        )
+
     for topic, type_name, data, _log, _publish in (
-        m for path in bags for m in iter_raw_messages(path)
+        m for index, path in enumerate(bags) for m in iter_raw_messages(path, reading(index))
     ):
         if traffic.take(topic, type_name, data) or actions.take(topic, type_name, data):
             continue

@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 import pathlib
 from collections.abc import Iterable
+from dataclasses import replace
 
 from ccav_bringup.launcher import NAMESPACE, NodeSpec
 
@@ -39,6 +40,7 @@ def ccav_graph(
     state_dir: pathlib.Path | str | None = None,
     sim: str = "kinematic",
     view_port: int | None = None,
+    quiet: bool = False,
 ) -> list[NodeSpec]:
     """Rate map, router, allocator, one controller per BS, (when bag_path) the recorder, and
     (when `fleet` is given: its parameter overrides) the simulated fleet, whose end ends the graph.
@@ -48,7 +50,9 @@ def ccav_graph(
     `state_dir` is where the run keeps the state that survives a node's restart (the rate map's
     estimator checkpoint); `sim` (SIMULATORS) is who drives the fleet's trips: CCAV's kinematic
     model (ccav_sim) or SUMO (ccav_sumo, the same node with SUMO moving the AVs); `view_port`
-    (not None) adds the live web view's node serving on 127.0.0.1:`view_port`.
+    (not None) adds the live web view's node serving on 127.0.0.1:`view_port`; `quiet`: every
+    node but the fleet logs warnings and errors only (the fleet's info lines are the run's
+    milestones), as the CLI runs the graph without --verbose.
     """
     if sim not in SIMULATORS:
         raise ValueError(f"sim must be one of {tuple(SIMULATORS)}, not {sim!r}")
@@ -138,4 +142,6 @@ def ccav_graph(
                 {"output": str(bag_path)},
             )
         )
+    if quiet:
+        specs = [spec if spec.ends_graph else replace(spec, log_level="warn") for spec in specs]
     return specs

@@ -32,6 +32,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
@@ -39,6 +40,7 @@ from dataclasses import asdict, dataclass, field
 import yaml
 
 COMPOSE_MODES = ("none", "controllers", "all")
+LOG_LEVELS = ("debug", "info", "warn", "error", "fatal")  # rcutils severities, most verbose first
 NAMESPACE = "/ccav"
 STANDBY_DELAY_S = 5.0  # after the start or a restart, before a (new) warm standby is prepared
 STANDBY_NAME = "ccav-standby"  # /proc/<pid>/comm of a waiting standby
@@ -62,6 +64,11 @@ class NodeSpec:
         1  # executor threads it needs (rclpy's multi-threaded executor polls: only where needed)
     )
     standby: bool = False  # keep a warm standby process for fast restarts (when it runs alone)
+    log_level: str = ""  # rcutils severity of its process's loggers ("": the default, info)
+
+    def __post_init__(self) -> None:
+        if self.log_level and self.log_level not in LOG_LEVELS:
+            raise ValueError(f"log_level must be one of {LOG_LEVELS} or '', not {self.log_level!r}")
 
     @property
     def fully_qualified_name(self) -> str:
@@ -74,6 +81,8 @@ class NodeSpec:
         does), because rcl lets a node's entry in a parameter file win over `-p` arguments.
         """
         args = ["--ros-args", "-r", f"__node:={self.name}", "-r", f"__ns:={self.namespace}"]
+        if self.log_level:
+            args += ["--log-level", self.log_level]
         for params_file in self.params_files:
             args += ["--params-file", params_file]
         if self.parameters:
@@ -108,6 +117,13 @@ def find_executable(package: str, executable: str) -> str:
         f"no executable {package}/{executable} on AMENT_PREFIX_PATH "
         "(is the workspace built? run ./ccav)"
     )
+
+
+def _forward_lines(pipe, output: Callable[[str], None]) -> None:
+    """Hand each line a child writes to `output` until it closes its end."""
+    with pipe:
+        for line in iter(pipe.readline, b""):
+            output(line.decode(errors="replace"))
 
 
 def _die_with_parent() -> None:
@@ -159,6 +175,9 @@ def plan_processes(specs: Sequence[NodeSpec], compose: str = "none") -> list[Pro
         )
 
     def container(group: Sequence[NodeSpec], *options: str) -> list[str]:
+        # logger levels are the process's: the container's is its most verbose node's
+        levels = {s.log_level for s in group}
+        level = "" if "" in levels else min(levels, key=LOG_LEVELS.index)
         return [
             find_executable("ccav_bringup", "component_container"),
             *options,
@@ -166,6 +185,7 @@ def plan_processes(specs: Sequence[NodeSpec], compose: str = "none") -> list[Pro
             str(max(s.threads for s in group)),
             "--nodes",
             json.dumps([asdict(s) for s in group]),
+            *(("--ros-args", "--log-level", level) if level else ()),
         ]
 
     respawns = [spec.respawn and not spec.ends_graph for spec in specs]
@@ -204,14 +224,21 @@ class Launcher:
         environment: dict[str, str] | None = None,
         restart_policy: RestartPolicy | None = RestartPolicy(),
         standby_delay_s: float = STANDBY_DELAY_S,
+        output: Callable[[str], None] | None = None,
     ) -> None:
         self.processes = list(processes)
+        # None: the children write to this process's stdout/stderr; else each line they write
+        # (stdout and stderr merged) is handed to `output`, e.g. a progress display's
+        self.output = output
         self.standby_delay_s = standby_delay_s
         self.grace_period_s = grace_period_s
         self.restart_policy = restart_policy
         self.environment = dict(os.environ if environment is None else environment)
         # never start DDS here without an explicit discovery range (loopback by default)
         self.environment.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+        if output is not None:  # the children write to a pipe: every line as soon as it is made
+            self.environment.setdefault("PYTHONUNBUFFERED", "1")
+            self.environment.setdefault("RCUTILS_LOGGING_BUFFERED_STREAM", "1")  # line buffered
         self.failure: str | None = None
         # why wait() returned: "signal", "failure", "job done" (the fleet's clean end), "stop_when"
         self.stop_reason: str | None = None
@@ -224,13 +251,20 @@ class Launcher:
                 process.standby_due_s = time.monotonic() + self.standby_delay_s
 
     def _popen(self, command: list[str], **options) -> subprocess.Popen:
-        return subprocess.Popen(
+        if self.output is not None:
+            options.update(stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+        popen = subprocess.Popen(
             command,
             env=self.environment,
             start_new_session=True,
             preexec_fn=_die_with_parent,
             **options,
         )
+        if self.output is not None:
+            threading.Thread(
+                target=_forward_lines, args=(popen.stdout, self.output), daemon=True
+            ).start()
+        return popen
 
     def _restart(self, process: Process, now_s: float) -> None:
         """Wake the warm standby if there is one (then prepare the next), else start anew."""
@@ -256,6 +290,13 @@ class Launcher:
             process.standby_due_s = None
             process.standby = self._popen(process.standby_command, stdin=subprocess.PIPE)
 
+    def _say(self, text: str) -> None:
+        """One line of the launcher's own (through `output` when the children's go there)."""
+        if self.output is not None:
+            self.output(text)
+        else:
+            print(text, file=sys.stderr)
+
     def pids(self) -> list[int]:
         return [p.popen.pid for p in self.processes if p.popen is not None]
 
@@ -274,10 +315,9 @@ class Launcher:
                     process.restarts_s.append(now_s)
                     woken = process.standby is not None
                     self._restart(process, now_s)
-                    print(
+                    self._say(
                         f"[ccav launch] restarted {process.label} (pid {process.popen.pid}"
-                        f"{', warm standby' if woken else ''})",
-                        file=sys.stderr,
+                        f"{', warm standby' if woken else ''})"
                     )
                 continue
             status = process.popen.poll() if process.popen else None
@@ -295,10 +335,9 @@ class Launcher:
                 return f"{died}; giving up after {recent} restarts within {policy.window_s:g} s"
             delay_s = policy.delay_s(recent)
             process.restart_at_s = now_s + delay_s
-            print(
+            self._say(
                 f"[ccav launch] {died}; restarting in {delay_s:.2f} s (restart {recent + 1} of at most "
-                f"{policy.max_restarts} within {policy.window_s:g} s)",
-                file=sys.stderr,
+                f"{policy.max_restarts} within {policy.window_s:g} s)"
             )
         return None
 
@@ -327,7 +366,7 @@ class Launcher:
             for signum, handler in handlers.items():
                 signal.signal(signum, handler)
         if self.failure:
-            print(f"[ccav launch] {self.failure}; stopping the graph", file=sys.stderr)
+            self._say(f"[ccav launch] {self.failure}; stopping the graph")
         status = self.stop()
         return 1 if self.failure else status
 
@@ -362,10 +401,7 @@ class Launcher:
                 code = process.popen.wait(timeout=self.grace_period_s)
                 break
             except subprocess.TimeoutExpired:
-                print(
-                    f"[ccav launch] {process.label} did not stop; sending {escalate.name}",
-                    file=sys.stderr,
-                )
+                self._say(f"[ccav launch] {process.label} did not stop; sending {escalate.name}")
                 process.popen.send_signal(escalate)
         else:
             code = process.popen.wait()

@@ -21,6 +21,7 @@ restart the node with new parameters instead."""
 from __future__ import annotations
 
 import array
+import os
 import pathlib
 import struct
 from collections.abc import Callable
@@ -39,6 +40,9 @@ OFF_WARNING = (
     "DDS domain can inject rate reports and forge maps (unauthenticated mode, for "
     "quick local runs only)"
 )
+# set to "1" by a launcher that has itself warned that the whole graph runs with security off:
+# each node then logs its own notice at info, not one warning per node
+OFF_ANNOUNCED_VARIABLE = "CCAV_SECURITY_OFF_ANNOUNCED"
 LOG_THROTTLE_S = 5.0
 
 
@@ -153,7 +157,10 @@ class Security:
         self._sequence = auth.SequenceCounter()
         self._last_stamp_ns: dict[tuple, int] = {}
         if not self.enabled:
-            node.get_logger().warn(OFF_WARNING)
+            if os.environ.get(OFF_ANNOUNCED_VARIABLE) == "1":  # the launcher warned once for all
+                node.get_logger().info(OFF_WARNING)
+            else:
+                node.get_logger().warn(OFF_WARNING)
             diagnostics.values["security"] = "OFF (unauthenticated)"
             return
         if not keys_dir:

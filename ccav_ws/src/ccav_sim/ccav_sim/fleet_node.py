@@ -155,6 +155,8 @@ class FleetNode(Node):
         )
         self.survey_reports = 0
         self._survey_traces = 0
+        self._survey_traces_total = self.survey_passes * len(self.scenario.speed_classes_mps)
+        self._quiet_s = 0.0  # converging: how long the cells, ESM and controls have been still
         self.esm_speeds_mps = np.array(self.scenario.esm_speeds_mps)
         self.esm_revision = 0
         self._esm_changed_wall_s = None
@@ -358,11 +360,24 @@ class FleetNode(Node):
             self._converging_tick()
         elif self.phase is Phase.TRIPS:
             self._trips_tick()
+        # the run's progress (ccav_bringup.progress.fleet_status draws it on the CLI); a new
+        # phase is published at once, so that even a phase shorter than the period is seen
+        new_phase = self._diagnostics.values.get("phase") != self.phase.value
         self._diagnostics.values.update(
             phase=self.phase.value,
+            survey_passes_done=str(self._survey_traces),
+            survey_passes_total=str(self._survey_traces_total),
+            survey_reports=str(self.survey_reports),
+            ratemap_reports_judged=self._ratemap_status.get("reports_judged", "0"),
+            quiet_s=f"{self._quiet_s:.1f}",
+            settle_s=f"{self.settle_s:g}",
             trips_done=str(len(self.results)),
+            trips_total=str(self.trips_per_algorithm * len(self.algorithms)),
             active_avs=str(len(self.fleet.active)),
+            held_avs=str(len(self._held)),
         )
+        if new_phase:
+            self._diagnostics.publish()
 
     def _survey_tick(self) -> None:
         if self._reports.get_subscription_count() < self.report_subscribers:
@@ -407,6 +422,7 @@ class FleetNode(Node):
             self._controls_changed_wall_s,
             self._ratemap_drained_wall_s or math.inf,
         )
+        self._quiet_s = max(0.0, now_s - quiet_since_s)
         converged = (
             cells is not None
             and cells.esm_revision == self.esm_revision

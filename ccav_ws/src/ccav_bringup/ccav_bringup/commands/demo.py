@@ -70,6 +70,7 @@ def check_arguments(arguments: argparse.Namespace) -> None:
 
 def run(arguments: argparse.Namespace) -> int:
     from ccav_bringup.evaluate import NotAnEvaluableBag, evaluate, print_evaluation
+    from ccav_bringup.progress import ProgressDisplay
 
     check_arguments(arguments)
     started = time.monotonic()
@@ -94,13 +95,16 @@ def run(arguments: argparse.Namespace) -> int:
             "the evaluation covers only the trips recorded so far",
             file=sys.stderr,
         )
+    display = ProgressDisplay()
     try:
-        evaluation = evaluate(graph_run.files, output_dir(arguments))
+        evaluation = evaluate(graph_run.files, output_dir(arguments), display.update)
     except NotAnEvaluableBag as error:  # e.g. stopped (Ctrl-C) before the first trip ended
+        display.close()
         print(
             f"[ccav] nothing to evaluate: {error}; the recording is {graph_run.files[0]}",
             file=sys.stderr,
         )
         return 0
+    display.close()
     print_evaluation(evaluation, complete=graph_run.ended_by_itself)
     return 0

@@ -25,6 +25,12 @@ def run(arguments: argparse.Namespace) -> int:
     require_readable_file(arguments.bag)  # before the evaluation's imports (seconds)
     output = require_writable_dir(output_dir(arguments), "--output")
     from ccav_bringup.evaluate import evaluate, print_evaluation
+    from ccav_bringup.progress import ProgressDisplay
 
-    print_evaluation(evaluate(arguments.bag, output))  # NotAnEvaluableBag: main
+    display = ProgressDisplay()
+    try:
+        evaluation = evaluate(arguments.bag, output, display.update)  # NotAnEvaluableBag: main
+    finally:
+        display.close()
+    print_evaluation(evaluation)
     return 0

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import atexit
+import os
 import pathlib
 import shutil
 import sys
@@ -86,6 +87,12 @@ def add_graph_arguments(parser: argparse.ArgumentParser) -> None:
         "(default: the bag path with .state, removed after a clean stop; "
         "a given one is kept, and reusing it resumes its estimator)",
     )
+    parser.add_argument(
+        "--verbose",
+        action="store_true",
+        help="every node's info lines (start-up, maps, allocations); default: warnings and "
+        "errors, the fleet's milestones and a progress line",
+    )
 
 
 def check_graph_arguments(arguments: argparse.Namespace) -> None:
@@ -145,8 +152,11 @@ def run_graph(arguments: argparse.Namespace, fleet: dict | None = None) -> Graph
     from ccav_bringup import bag
     from ccav_bringup.graph import ccav_graph, default_params_file
     from ccav_bringup.launcher import Launcher, RestartPolicy, plan_processes
+    from ccav_bringup.progress import ProgressDisplay
+    from ccav_bringup.progress_monitor import ProgressMonitor
     from ccav_bringup.recorder_node import default_bag_path, run_files
     from ccav_core.model.scenario import load_scenario, require_usable, scenario_path
+    from ccav_ros.auth import OFF_ANNOUNCED_VARIABLE
 
     scenario = load_scenario(arguments.scenario)
     require_usable(scenario)  # an unusable network is one line before any node starts
@@ -166,6 +176,7 @@ def run_graph(arguments: argparse.Namespace, fleet: dict | None = None) -> Graph
         if arguments.state_dir
         else ((bag_path or default_bag_path(str(bags_dir()))).with_suffix(".state"))
     )
+    security = graph_security(arguments, bag_path, len(scenario.bs_xy_m))
     specs = ccav_graph(
         range(len(scenario.bs_xy_m)),
         arguments.params_file or default_params_file(),
@@ -174,12 +185,20 @@ def run_graph(arguments: argparse.Namespace, fleet: dict | None = None) -> Graph
         fleet=fleet,
         state_dir=state_dir,
         sim=getattr(arguments, "sim", "kinematic"),
-        security=graph_security(arguments, bag_path, len(scenario.bs_xy_m)),
+        security=security,
         view_port=arguments.view,
+        quiet=not arguments.verbose,
     )
+    display = ProgressDisplay()
+    environment = dict(os.environ)
+    if security["security"] == "off":  # graph_security has warned once for every node
+        environment[OFF_ANNOUNCED_VARIABLE] = "1"
     launcher = Launcher(
         plan_processes(specs, arguments.compose),
         restart_policy=None if arguments.stop_on_failure else RestartPolicy(),
+        environment=environment,
+        # on a terminal the nodes' lines go above the progress line, not through it
+        output=display.write_line if display.tty else None,
     )
     supervision = "stop on failure" if arguments.stop_on_failure else "restart on failure"
     print(
@@ -187,9 +206,18 @@ def run_graph(arguments: argparse.Namespace, fleet: dict | None = None) -> Graph
         f"(compose={arguments.compose}, {supervision}, state in {state_dir}); Ctrl-C stops",
         file=sys.stderr,
     )
+    monitor = ProgressMonitor(display) if fleet is not None else None
     launcher.start()
+    if monitor is not None:
+        monitor.start()
     deadline = None if arguments.duration is None else time.monotonic() + arguments.duration
-    status = launcher.wait(stop_when=(lambda: time.monotonic() >= deadline) if deadline else None)
+    try:
+        status = launcher.wait(
+            stop_when=(lambda: time.monotonic() >= deadline) if deadline else None
+        )
+    finally:
+        if monitor is not None:
+            monitor.stop()
     if status == 0 and not arguments.state_dir:  # a clean end: nothing to resume (the rate map's
         shutil.rmtree(state_dir, ignore_errors=True)  # checkpoint is 37 MB on Manhattan)
     files = run_files(bag_path) if bag_path is not None else []
