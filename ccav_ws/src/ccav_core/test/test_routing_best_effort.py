@@ -5,8 +5,9 @@
   each segment read from the radio model's covered bins (not the cells), on the Manhattan grid
   at 70 Mbit/s, the packaged city and SUMO's DRT with 30 % of its moves removed;
 - the Pareto front against every simple route of small restricted grids with random coverage
-  (brute force): every route returned is non-dominated, its ends are the lexicographic optima
-  and, with k large enough, it is exactly the corners of the front's convex hull;
+  (brute force): it is exactly the front (its non-convex dents included), a bounded search
+  keeps an exact part of it, and k routes of it are the k that dominate the largest area
+  (hypervolume, against every subset);
 - the facade's request handling: OK answers unchanged, UNREACHABLE kept, k of 0, 17, 10^6.
 """
 
@@ -29,7 +30,10 @@ from ccav_core.routing.best_effort import (
     MAX_PARETO_ROUTES,
     MICROSECONDS_PER_S,
     UncoveredRoad,
+    pareto_front,
     pareto_paths,
+    representative_points,
+    supported_points,
 )
 from ccav_core.routing.facade import RouteStatus, build_snapshot, route, route_many
 
@@ -186,22 +190,9 @@ def random_coverage(network, rng) -> CellMap:
     return CellMap(1.0, 0.1, (cell,), 0, 0)
 
 
-def lower_hull(front: set[tuple[int, int]]) -> set[tuple[int, int]]:
-    """The corners of the convex hull of the front's points (monotone chain, exact: collinear
-    points are not corners)."""
-    hull: list[tuple[int, int]] = []
-    for p in sorted(front):
-        while len(hull) >= 2:
-            (x1, y1), (x2, y2) = hull[-2], hull[-1]
-            if (x2 - x1) * (p[1] - y1) - (y2 - y1) * (p[0] - x1) > 0:
-                break
-            hull.pop()
-        hull.append(p)
-    return set(hull)
-
-
-@pytest.mark.parametrize("seed", range(16))
-def test_pareto_front_against_every_simple_route(seed):
+def brute_force(seed: int):
+    """A small restricted grid with random coverage, and the costs of every simple route from
+    its first RI to its last, with their Pareto front (brute force)."""
     rng = np.random.default_rng(seed)
     base = manhattan_grid(avenues=3, streets=3, block_length_m=80.0, block_width_m=100.0)
     network = restricted(base, rng, keep=0.85 if seed % 2 else 1.0, keep_u_turn=0.3 * (seed % 2))
@@ -220,15 +211,70 @@ def test_pareto_front_against_every_simple_route(seed):
         for path in nx.all_simple_paths(graph, "start", ("goal", goal))
         if isinstance(path[-2], int)
     ]
-    if not every:
-        assert pareto_paths(road, start, goal, 4) == ()
-        return
     front, least_uncovered = set(), None  # scan by time, then uncovered: strict new minima
     for p in sorted(set(every)):
         if least_uncovered is None or p[1] < least_uncovered:
             front.add(p)
             least_uncovered = p[1]
-    corners = lower_hull(front)
+    return network, road, costs, start, goal, every, front
+
+
+SEEDS = range(16)
+
+
+def area(points) -> int:
+    """The area these front points (by duration) dominate up to (slowest, most uncovered)."""
+    points = sorted(points)
+    top = points[0][1]
+    return sum((b[0] - a[0]) * (top - a[1]) for a, b in itertools.pairwise(points))
+
+
+def subsets_with_ends(points, k: int):
+    """Every choice of min(k, n) of the points that keeps both ends (brute force)."""
+    if len(points) <= k:
+        return [points]
+    inner = itertools.combinations(points[1:-1], k - 2)
+    return [(points[0], *middle, points[-1]) for middle in inner]
+
+
+def test_k_of_a_front_are_those_that_cover_the_most_of_the_trade_off():
+    knee = ((0, 10), (1, 9), (2, 1), (10, 0))
+    assert representative_points(knee, 3) == [0, 2, 3]  # the knee, not the near neighbour
+    assert representative_points(knee, 4) == [0, 1, 2, 3] == representative_points(knee, 16)
+    rng = np.random.default_rng(11)
+    for _ in range(200):
+        n, k = int(rng.integers(3, 11)), int(rng.integers(2, 8))
+        time_us = np.cumsum(rng.integers(1, 1_000_000, n)).tolist()
+        uncovered_us = np.cumsum(rng.integers(1, 1_000_000, n))[::-1].tolist()
+        points = tuple(zip(time_us, uncovered_us))
+        chosen = [points[i] for i in representative_points(points, k)]
+        assert chosen[0] == points[0] and chosen[-1] == points[-1] and chosen == sorted(chosen)
+        assert area(chosen) == max(area(c) for c in subsets_with_ends(points, k))
+
+
+def test_the_random_fronts_have_points_the_convex_hull_misses():
+    """The exactness test below means something: some fronts have non-convex dents."""
+    assert (
+        sum(
+            len(front - set(supported_points(tuple(front))))
+            for *_, front in map(brute_force, SEEDS)
+        )
+        > 0
+    )
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_pareto_front_against_every_simple_route(seed):
+    network, road, costs, start, goal, every, front = brute_force(seed)
+    if not every:
+        assert pareto_paths(road, start, goal, 4) == ()
+        assert pareto_front(road, start, goal).points == ()
+        return
+    exact = pareto_front(road, start, goal)
+    assert exact.complete and list(exact.points) == sorted(front)  # the whole front, dents too
+    assert [cost_of(r, costs) for r in exact.segments] == list(exact.points)
+    budget = pareto_front(road, start, goal, max_labels=3)  # a bounded search: exact points
+    assert set(budget.points) <= front and budget.points[-1] == exact.points[-1]
     for k in (1, 2, 3, MAX_PARETO_ROUTES):
         paths = pareto_paths(road, start, goal, k)
         points = [cost_of(p.segment_ids, costs) for p in paths]
@@ -237,9 +283,9 @@ def test_pareto_front_against_every_simple_route(seed):
         assert points[-1] == min(every, key=lambda p: (p[1], p[0]))  # least uncovered
         if k > 1:
             assert points[0] == min(every)  # fastest, then least uncovered
-        assert set(points) <= corners
-        if k == MAX_PARETO_ROUTES and len(corners) < k:
-            assert set(points) == corners
+            assert area(points) == max(  # the k covering the most of the trade-off
+                area(chosen) for chosen in subsets_with_ends(exact.points, k)
+            )
         for p in paths:
             assert network.forbidden_moves(list(p.segment_ids)) == 0
 

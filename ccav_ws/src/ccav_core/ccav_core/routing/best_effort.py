@@ -1,5 +1,5 @@
 """Routes when full coverage is impossible: the best-effort route and the Pareto front of duration
-vs uncovered time (issue 22 item 4; no ROS imports).
+vs uncovered time (no ROS imports).
 
 A road point is *uncovered* on a cell map when it lies outside every cell of the map (outside
 the union of the cells' covered runs, ``GammaCell.segments`` and ``full_segments``); a segment's
@@ -15,12 +15,18 @@ exactly (Python ints), so float noise cannot flip an order. Exactness claims, on
 - ``best_effort_path`` (lexicographic Dijkstra on (uncovered, duration) pairs): no route has less
   uncovered time, and none with as little is faster. With zero uncovered time it is the fastest
   fully covered route (the coverage oracle's answer).
-- ``pareto_paths`` (Aneja and Nair's dichotomic weighted-sum search): the two ends are the
-  lexicographic optima (fastest then least uncovered; least uncovered then fastest), and every
-  route between minimises w_t * duration + w_u * uncovered for some w_t, w_u > 0, so no route
-  returned is dominated by any route. The routes returned are the *extreme supported* points of
-  the front (the corners of its convex hull), found breadth first until ``k`` are found or none
-  is left; non-dominated routes inside a non-convex dent of the front are not returned.
+- ``pareto_front`` (bi-objective Dijkstra: BOA* of Hernandez et al., 2020, with zero
+  heuristics): the whole Pareto front of (duration, uncovered time), one route per
+  non-dominated cost pair, fastest first, its non-convex dents included. Labels are taken in
+  lexicographic (time, uncovered) order and a label is pruned when a label taken earlier at its
+  turn state, or a route found earlier to the goal, has no more uncovered time: each route found
+  is non-dominated, and none is missed. At most ``MAX_PARETO_LABELS`` labels are taken; beyond
+  that the front found so far (its fastest part, exact) is kept and the least uncovered route
+  added (``ParetoFront.complete`` False).
+- ``pareto_paths``: ``k`` routes of that front, fastest first: all of them when the front has
+  at most ``k``, else the ``k`` that dominate the largest area of the (duration, uncovered)
+  plane up to the front's worst point (hypervolume subset selection, exact by dynamic
+  programming over the front sorted by duration; both ends always included).
 """
 
 from __future__ import annotations
@@ -41,6 +47,7 @@ from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.routing.result import UncoveredStretch
 
 MAX_PARETO_ROUTES = 16  # a request for more Pareto routes is refused (INVALID_PARETO_ROUTES)
+MAX_PARETO_LABELS = 1_000_000  # labels a Pareto front search takes at most (module docstring)
 MICROSECONDS_PER_S = 1_000_000
 
 
@@ -201,10 +208,6 @@ def _least_uncovered(t_us: int, u_us: int) -> tuple[int, int]:
     return (u_us, t_us)
 
 
-def _fastest(t_us: int, u_us: int) -> tuple[int, int]:
-    return (t_us, u_us)
-
-
 def best_effort_path(
     road: UncoveredRoad, start: int, goal: int, source_state: int | None = None
 ) -> RoadPath | None:
@@ -218,39 +221,134 @@ def best_effort_path(
     return None if segments is None else _path(road, start, segments)
 
 
+@dataclass(frozen=True)
+class ParetoFront:
+    """The Pareto front of duration vs uncovered time from one RI to another: (time_us,
+    uncovered_us) and segments of each point, fastest first; ``complete`` False when the label
+    budget ran out (module docstring)."""
+
+    points: tuple[tuple[int, int], ...]
+    segments: tuple[tuple[int, ...], ...]
+    complete: bool
+
+
+def pareto_front(
+    road: UncoveredRoad, start: int, goal: int, max_labels: int = MAX_PARETO_LABELS
+) -> ParetoFront:
+    """The Pareto front from RI ``start`` to RI ``goal`` (start != goal; module docstring);
+    no points when the goal cannot be reached."""
+    at_ri = road.network.turn_states.state_intersection
+    adjacency = road._adjacency
+    parent: list[tuple[int, int]] = [(-1, -1)]  # label -> (its parent label, segment entered)
+    heap = [(0, 0, 0, start)]  # (time_us, uncovered_us, label, turn state)
+    least_uncovered_at: dict[int, int] = {}  # turn state -> the least uncovered taken there
+    goal_uncovered = None  # the least uncovered of the routes found so far
+    found: list[tuple[int, int, int]] = []  # (time_us, uncovered_us, label)
+    taken = 0
+    while heap:
+        time_us, uncovered_us, label, q = heapq.heappop(heap)
+        if uncovered_us >= least_uncovered_at.get(q, uncovered_us + 1) or (
+            goal_uncovered is not None and uncovered_us >= goal_uncovered
+        ):
+            continue  # dominated by a label taken earlier, or by a route found earlier
+        taken += 1
+        if taken > max_labels:
+            break
+        least_uncovered_at[q] = uncovered_us
+        if q != start and at_ri[q] == goal:
+            found.append((time_us, uncovered_us, label))
+            goal_uncovered = uncovered_us
+            continue
+        for s, head, t_us, u_us in adjacency[q]:
+            cost = uncovered_us + u_us
+            if cost < least_uncovered_at.get(head, cost + 1) and (
+                goal_uncovered is None or cost < goal_uncovered
+            ):
+                parent.append((label, s))
+                heapq.heappush(heap, (time_us + t_us, cost, len(parent) - 1, head))
+    complete = not heap or taken <= max_labels
+
+    def segments_of(label: int) -> tuple[int, ...]:
+        segments = []
+        while label > 0:
+            label, s = parent[label]
+            segments.append(s)
+        return tuple(segments[::-1])
+
+    points = [(t, u) for t, u, _ in found]
+    routes = [segments_of(label) for _, _, label in found]
+    if not complete:  # the fastest part of the front is exact; add its least uncovered end
+        least = _search(road, start, goal, _least_uncovered)
+        cost = _cost_of(road, start, least)
+        if not points or cost[1] < points[-1][1]:
+            points.append(cost)
+            routes.append(tuple(least))
+    return ParetoFront(tuple(points), tuple(routes), complete)
+
+
+def _cost_of(road: UncoveredRoad, start: int, segments: list[int]) -> tuple[int, int]:
+    """(time_us, uncovered_us) of a route leaving RI ``start`` by these segments."""
+    state, time_us, uncovered_us = start, 0, 0
+    for s in segments:
+        move = next(m for m in road._adjacency[state] if m[0] == s)
+        state, time_us, uncovered_us = move[1], time_us + move[2], uncovered_us + move[3]
+    return time_us, uncovered_us
+
+
+def supported_points(points: tuple[tuple[int, int], ...]) -> tuple[tuple[int, int], ...]:
+    """The corners of a front's lower convex hull (exact on the integer costs; collinear points
+    are not corners): the points a weighted sum of duration and uncovered time can single out.
+    The rest of the front lies in its non-convex dents."""
+    hull: list[tuple[int, int]] = []
+    for p in sorted(points):
+        while len(hull) >= 2:
+            (x1, y1), (x2, y2) = hull[-2], hull[-1]
+            if (x2 - x1) * (p[1] - y1) - (y2 - y1) * (p[0] - x1) > 0:
+                break
+            hull.pop()
+        hull.append(p)
+    return tuple(hull)
+
+
 def pareto_paths(road: UncoveredRoad, start: int, goal: int, k: int) -> tuple[RoadPath, ...]:
-    """Up to ``k`` (1 .. MAX_PARETO_ROUTES) routes on the Pareto front of duration vs uncovered
-    time, fastest first (module docstring: the extreme supported points, breadth first; with
-    k = 1 the best-effort route alone); () when the goal cannot be reached."""
+    """Up to ``k`` (0 .. MAX_PARETO_ROUTES) routes of the Pareto front of duration vs uncovered
+    time, fastest first (module docstring); with k = 1 the best-effort route alone; () when the
+    goal cannot be reached."""
     k = check_pareto_routes(k)
-    least = [] if start == goal else _search(road, start, goal, _least_uncovered)
-    if least is None or k == 0:
+    if k == 0:
         return ()
-    if k == 1 or not least:
-        return (_path(road, start, least),)
-    fastest = _search(road, start, goal, _fastest)
-    costs = {}  # (time_us, uncovered_us) -> segments
+    if start == goal:
+        return (_path(road, start, []),)
+    if k == 1:
+        least = _search(road, start, goal, _least_uncovered)
+        return () if least is None else (_path(road, start, least),)
+    front = pareto_front(road, start, goal)
+    chosen = representative_points(front.points, k)
+    return tuple(_path(road, start, list(front.segments[i])) for i in chosen)
 
-    def cost_of(segments: list[int]) -> tuple[int, int]:
-        state, time_us, uncovered_us = start, 0, 0
-        for s in segments:
-            move = next(m for m in road._adjacency[state] if m[0] == s)
-            state, time_us, uncovered_us = move[1], time_us + move[2], uncovered_us + move[3]
-        return time_us, uncovered_us
 
-    ends = cost_of(fastest), cost_of(least)
-    costs |= {ends[0]: fastest, ends[1]: least}
-    pending = [ends] if ends[0] != ends[1] else []
-    while pending and len(costs) < k:
-        (t_a, u_a), (t_b, u_b) = pending.pop(0)
-        w_t, w_u = u_a - u_b, t_b - t_a  # > 0: the normal of the segment from a to b
-
-        def weighted(t_us: int, u_us: int, w_t: int = w_t, w_u: int = w_u) -> tuple[int, int]:
-            return (w_t * t_us + w_u * u_us, t_us)
-
-        found = _search(road, start, goal, weighted)
-        point = cost_of(found)
-        if weighted(*point)[0] < w_t * t_a + w_u * u_a and point not in costs:
-            costs[point] = found
-            pending += [((t_a, u_a), point), (point, (t_b, u_b))]
-    return tuple(_path(road, start, costs[c]) for c in sorted(costs))
+def representative_points(points: tuple[tuple[int, int], ...], k: int) -> list[int]:
+    """Indices of the ``k`` points of a Pareto front (sorted by duration, so by decreasing
+    uncovered time) whose dominated area up to the reference point (the slowest duration, the
+    most uncovered time) is largest; both ends included (module docstring). All points when
+    there are at most ``k``."""
+    n = len(points)
+    if n <= k:
+        return list(range(n))
+    time_s, uncovered_s = (np.array(c, dtype=np.float64) / MICROSECONDS_PER_S for c in zip(*points))
+    height_s = uncovered_s[0] - uncovered_s  # of point i's rectangle, up to the reference
+    # area[c][j]: the largest area of a chain of c + 1 points from the fastest to point j; a
+    # chain i -> j adds the rectangle (time_j - time_i) x height_i
+    area = np.full((k, n), -np.inf)
+    came = np.zeros((k, n), dtype=np.int64)
+    area[0, 0] = 0.0
+    for c in range(1, k):
+        for j in range(c, n):
+            gain = area[c - 1, :j] + (time_s[j] - time_s[:j]) * height_s[:j]
+            came[c, j] = int(np.argmax(gain))
+            area[c, j] = gain[came[c, j]]
+    chain, j = [n - 1], n - 1
+    for c in range(k - 1, 0, -1):
+        j = int(came[c, j])
+        chain.append(j)
+    return chain[::-1]
