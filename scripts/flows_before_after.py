@@ -21,15 +21,12 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
-from rclpy.serialization import deserialize_message
 
 from ccav_bringup import traffic_eval
-from ccav_bringup.bag import iter_raw_messages
-from ccav_bringup.evaluate import SCENARIO_TOPIC, TRIP_TOPIC
+from ccav_bringup.evaluate import SCENARIO_TOPIC, read_recording
 from ccav_core.model.scenario import load_scenario_text
 from ccav_core.sim import measured_flows
-from ccav_ros.conversions import cell_map_from_msg, gamma_topic
-from ccav_ros.interfaces import interface_class
+from ccav_ros.conversions import cell_map_from_msg
 
 MODULE_PATH = "ccav_ws/src/ccav_core/ccav_core/sim/measured_flows.py"
 
@@ -54,22 +51,12 @@ def measurement_at(revision: str, root: Path):
 
 def read(bag: Path):
     """The scenario's network, the trips' cell map and the recording's flow messages."""
-    traffic, scenario_text, cell_maps, gamma_mbps = traffic_eval.TrafficMessages(), None, {}, None
-    for topic, type_name, data, _log, _publish in iter_raw_messages(bag):
-        if traffic.take(topic, type_name, data):
-            continue
-        if topic == SCENARIO_TOPIC:
-            scenario_text = deserialize_message(data, interface_class(type_name)).data
-        elif topic.startswith("/ccav/cell_maps/"):
-            cell_maps[topic] = (type_name, data)
-        elif topic == TRIP_TOPIC and gamma_mbps is None:
-            gamma_mbps = deserialize_message(data, interface_class(type_name)).gamma_mbps
-    if scenario_text is None or gamma_mbps is None:
+    recording = read_recording([bag])
+    if recording.scenario_text is None or not recording.trips:
         sys.exit(f"{bag}: no scenario or no trip results (record a `ccav demo` run)")
-    network = load_scenario_text(scenario_text, f"{bag}:{SCENARIO_TOPIC}").network
-    type_name, data = cell_maps[f"/ccav/{gamma_topic(gamma_mbps)}"]
-    message = deserialize_message(data, interface_class(type_name))
-    return network, cell_map_from_msg(message, network.segment_length_m), traffic
+    network = load_scenario_text(recording.scenario_text, f"{bag}:{SCENARIO_TOPIC}").network
+    message = recording.last_cell_map(recording.trips[0].gamma_mbps)
+    return network, cell_map_from_msg(message, network.segment_length_m), recording.traffic
 
 
 def measure_with(module, traffic, network, cell_map):

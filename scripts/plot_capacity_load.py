@@ -9,32 +9,21 @@ from __future__ import annotations
 import pathlib
 import sys
 
-from rclpy.serialization import deserialize_message
-
-from ccav_bringup.bag import iter_raw_messages
-from ccav_bringup.traffic_eval import TrafficMessages
+from ccav_bringup.evaluate import read_recording
 from ccav_core.capacity.measured import load_over_time, measured_stays
 from ccav_core.cctc.association import serving_association
 from ccav_core.experiments.flow_figure import plot_capacity_load
 from ccav_core.model.scenario import load_scenario_text
-from ccav_ros.conversions import cell_map_from_msg, gamma_topic
-from ccav_ros.interfaces import interface_class
+from ccav_ros.conversions import cell_map_from_msg
 
 
 def run_load(bag: str):
-    traffic, scenario_text, cells = TrafficMessages(), None, {}
-    for topic, type_name, data, _log, _publish in iter_raw_messages(bag):
-        if traffic.take(topic, type_name, data):
-            continue
-        if topic == "/ccav/scenario":
-            scenario_text = deserialize_message(data, interface_class(type_name)).data
-        elif topic.startswith("/ccav/cell_maps/"):
-            cells[topic] = (type_name, data)  # the last one counts
-    scenario = load_scenario_text(scenario_text, bag)
-    type_name, data = cells[f"/ccav/{gamma_topic(scenario.gamma_mbps)}"]
+    recording = read_recording([bag])
+    scenario = load_scenario_text(recording.scenario_text, bag)
     cell_map = cell_map_from_msg(
-        deserialize_message(data, interface_class(type_name)), scenario.network.segment_length_m
+        recording.last_cell_map(scenario.gamma_mbps), scenario.network.segment_length_m
     )
+    traffic = recording.traffic
     t_s, avs, segments, offsets_m, _speeds = traffic.trip_samples(scenario.network)
     stays = measured_stays(
         serving_association(scenario.network, cell_map), t_s, avs, segments, offsets_m

@@ -358,6 +358,26 @@ def iter_raw_messages(
             on_bytes_read(stream.tell())
 
 
+class MessageDecoder:
+    """Decodes recorded CDR into ROS messages; a message that cannot be decoded as its channel's
+    type (malformed, truncated, an unknown type) gives None and is counted in ``malformed`` by
+    topic, so one bad message never ends a replay."""
+
+    def __init__(self) -> None:
+        self.malformed: Counter[str] = Counter()
+
+    def decode(self, topic: str, type_name: str, data: bytes) -> object | None:
+        from rclpy.serialization import deserialize_message
+
+        from ccav_ros.interfaces import interface_class
+
+        try:
+            return deserialize_message(data, interface_class(type_name))
+        except (RuntimeError, ValueError, ImportError, AttributeError):  # RMWError: bad CDR
+            self.malformed[topic] += 1
+            return None
+
+
 def _ros_distro(reader) -> str:
     """The distro rosbag2 notes in its "rosbag2" metadata record ("" for our recorder's files)."""
     try:

@@ -17,12 +17,15 @@ import pathlib
 import statistics
 from collections.abc import Callable, Sequence
 
-from rclpy.serialization import deserialize_message
-
-from ccav_bringup.bag import bag_info, iter_raw_messages
+from ccav_bringup.bag import MessageDecoder, bag_info, iter_raw_messages
 from ccav_bringup.progress import Status
 from ccav_bringup.traffic_eval import TrafficMessages, format_flows, plot_flow_measurement
-from ccav_bringup.view_scene import FEEDBACK_TOPIC, RESULT_EVENT_TOPIC, SEND_GOAL_EVENT_TOPIC
+from ccav_bringup.view_scene import (
+    CELL_MAPS_PREFIX,
+    FEEDBACK_TOPIC,
+    RESULT_EVENT_TOPIC,
+    SEND_GOAL_EVENT_TOPIC,
+)
 from ccav_core.capacity.measured import (
     CapacityMeasurement,
     format_capacity,
@@ -47,7 +50,6 @@ from ccav_core.routing.tracking import track_reason_name
 from ccav_core.sim.fleet import is_success
 from ccav_core.sim.measured_flows import FlowMeasurement
 from ccav_ros.conversions import cell_map_from_msg, gamma_topic
-from ccav_ros.interfaces import interface_class
 
 TRIP_TOPIC = "/ccav/trip_results"
 SCENARIO_TOPIC = "/ccav/scenario"
@@ -120,11 +122,13 @@ class ActionRecord:
     reroutes: dict[bytes, list[str]] = dataclasses.field(default_factory=dict)
     results: int = 0
 
-    def take(self, topic: str, type_name: str, data: bytes) -> bool:
-        """Fold one recorded message in; True when it was one of the action's."""
-        if topic not in (FEEDBACK_TOPIC, SEND_GOAL_EVENT_TOPIC, RESULT_EVENT_TOPIC):
-            return False
-        message = deserialize_message(data, interface_class(type_name))
+    @staticmethod
+    def wants(topic: str) -> bool:
+        """Whether the topic is one of the action's."""
+        return topic in (FEEDBACK_TOPIC, SEND_GOAL_EVENT_TOPIC, RESULT_EVENT_TOPIC)
+
+    def take(self, topic: str, message) -> None:
+        """Fold one (decoded) message of a topic it ``wants`` in."""
         if topic == FEEDBACK_TOPIC:
             goal = bytes(message.goal_id.uuid)
             self.reroutes.setdefault(goal, [])
@@ -137,7 +141,6 @@ class ActionRecord:
                 )
         else:
             self.results += len(message.response)
-        return True
 
     def by_algorithm(self) -> dict[str, dict[str, int]]:
         """Algorithm ("?" without its goal event) -> re-route reason -> re-routes."""
@@ -203,20 +206,36 @@ class Evaluation:
     tracking: list[TrackingSummary] = dataclasses.field(default_factory=list)
     actions: ActionRecord = dataclasses.field(default_factory=ActionRecord)
     capacity: CapacityMeasurement | None = None  # AVs under each BS against its N
+    malformed: dict[str, int] = dataclasses.field(default_factory=dict)  # topic -> skipped
 
 
-def evaluate(
-    bag: pathlib.Path | str | Sequence[pathlib.Path | str],
-    output_dir: pathlib.Path,
-    progress: Callable[[Status], None] | None = None,
-) -> Evaluation:
-    """Evaluate one recording, or the files of one run in order (a restarted recorder's splits);
-    `progress` is told how much of the recording has been read (MB), e.g. a ProgressDisplay's
-    update."""
-    bags = [bag] if isinstance(bag, (str, pathlib.Path)) else list(bag)
-    trips, scenario_text, cell_messages = [], None, {}
-    traffic = TrafficMessages()
-    actions = ActionRecord()
+@dataclasses.dataclass
+class Recording:
+    """What the evaluation reads of a recording, in file order: the trip results, the last
+    scenario, the flow and action messages, every cell map (kept as CDR: large, decoded on
+    demand) and the messages that could not be decoded (``decoder.malformed``)."""
+
+    trips: list = dataclasses.field(default_factory=list)
+    scenario_text: str | None = None
+    traffic: TrafficMessages = dataclasses.field(default_factory=TrafficMessages)
+    actions: ActionRecord = dataclasses.field(default_factory=ActionRecord)
+    cell_maps: dict[str, list[tuple[str, bytes]]] = dataclasses.field(default_factory=dict)
+    decoder: MessageDecoder = dataclasses.field(default_factory=MessageDecoder)
+
+    def last_cell_map(self, gamma_mbps: float):
+        """The last cell map of this gamma that decodes (None: none)."""
+        topic = f"/ccav/{gamma_topic(gamma_mbps)}"
+        for type_name, data in reversed(self.cell_maps.get(topic, [])):
+            if (message := self.decoder.decode(topic, type_name, data)) is not None:
+                return message
+        return None
+
+
+def read_recording(
+    bags: Sequence[pathlib.Path | str], progress: Callable[[Status], None] | None = None
+) -> Recording:
+    """Read the files of one run in order; `progress` is told how much has been read (MB)."""
+    recording = Recording()
     sizes_mb = [pathlib.Path(path).stat().st_size / 1e6 for path in bags]
 
     def reading(index: int) -> Callable[[int], None] | None:
@@ -232,17 +251,39 @@ def evaluate(
             )
         )
 
+    traffic, actions = recording.traffic, recording.actions
     for topic, type_name, data, _log, _publish in (
         m for index, path in enumerate(bags) for m in iter_raw_messages(path, reading(index))
     ):
-        if traffic.take(topic, type_name, data) or actions.take(topic, type_name, data):
+        taker = traffic if traffic.wants(topic) else actions if actions.wants(topic) else None
+        if taker is None and topic not in (TRIP_TOPIC, SCENARIO_TOPIC):
+            if topic.startswith(CELL_MAPS_PREFIX):
+                recording.cell_maps.setdefault(topic, []).append((type_name, data))
             continue
-        if topic == TRIP_TOPIC:
-            trips.append(deserialize_message(data, interface_class(type_name)))
-        elif topic == SCENARIO_TOPIC:
-            scenario_text = deserialize_message(data, interface_class(type_name)).data
-        elif topic.startswith("/ccav/cell_maps/"):
-            cell_messages[topic] = (type_name, data)  # the last one counts
+        message = recording.decoder.decode(topic, type_name, data)  # None: counted, skipped
+        if message is None:
+            continue
+        if taker is not None:
+            taker.take(topic, message)
+        elif topic == TRIP_TOPIC:
+            recording.trips.append(message)
+        else:
+            recording.scenario_text = message.data
+    return recording
+
+
+def evaluate(
+    bag: pathlib.Path | str | Sequence[pathlib.Path | str],
+    output_dir: pathlib.Path,
+    progress: Callable[[Status], None] | None = None,
+) -> Evaluation:
+    """Evaluate one recording, or the files of one run in order (a restarted recorder's splits);
+    `progress` is told how much of the recording has been read (MB), e.g. a ProgressDisplay's
+    update."""
+    bags = [bag] if isinstance(bag, (str, pathlib.Path)) else list(bag)
+    recording = read_recording(bags, progress)
+    trips, scenario_text = recording.trips, recording.scenario_text
+    traffic, actions = recording.traffic, recording.actions
     if not trips or scenario_text is None:
         torn = [
             path for path in bags if not bag_info(path).complete
@@ -271,13 +312,10 @@ def evaluate(
     summaries = summarise(outcomes)
     output_dir.mkdir(parents=True, exist_ok=True)
     figures = plot_cdfs(outcomes, output_dir, gamma_mbps)
-    topic = f"/ccav/{gamma_topic(gamma_mbps)}"
     flows = capacity = None
-    if topic in cell_messages:
-        type_name, data = cell_messages[topic]
-        cell_map = cell_map_from_msg(
-            deserialize_message(data, interface_class(type_name)), scenario.network.segment_length_m
-        )
+    last_map = recording.last_cell_map(gamma_mbps)
+    if last_map is not None:
+        cell_map = cell_map_from_msg(last_map, scenario.network.segment_length_m)
         flows = traffic.measure(scenario.network, cell_map)
         t_s, avs, segments, offsets_m, _speeds = traffic.trip_samples(scenario.network)
         if len(t_s) and traffic.capacity_avs():
@@ -329,6 +367,7 @@ def evaluate(
         tracking_summaries(trips),
         actions,
         capacity,
+        dict(sorted(recording.decoder.malformed.items())),
     )
 
 
@@ -350,5 +389,10 @@ def print_evaluation(evaluation: Evaluation, complete: bool = True) -> None:
     if not any(summary.reroutes for summary in evaluation.tracking):
         print("re-routes: none")
     print(format_action_record(evaluation.actions))
+    if evaluation.malformed:
+        print(
+            "malformed messages skipped (not decodable as their topic's type): "
+            + ", ".join(f"{topic} {n}" for topic, n in evaluation.malformed.items())
+        )
     for path in evaluation.figures:
         print(f"figure: {path}")

@@ -9,13 +9,11 @@ import re
 
 import numpy as np
 from numpy.typing import NDArray
-from rclpy.serialization import deserialize_message
 
 from ccav_core.cells.types import CellMap
 from ccav_core.experiments.flow_figure import plot_flow_measurement
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.sim.measured_flows import ControllerPoint, FlowMeasurement, measure_flows, spread
-from ccav_ros.interfaces import interface_class
 
 __all__ = ["TrafficMessages", "format_flows", "plot_flow_measurement"]
 REPORTS_TOPIC = "/ccav/rate_report_batches"
@@ -33,12 +31,13 @@ class TrafficMessages:
         self._controls: dict[int, object] = {}
         self._allocation = None
 
-    def take(self, topic: str, type_name: str, data: bytes) -> bool:
-        """Keep the message if it is one of those; whether it was."""
-        control = CONTROL_TOPIC.match(topic)
-        if topic != REPORTS_TOPIC and topic != ALLOCATION_TOPIC and control is None:
-            return False
-        message = deserialize_message(data, interface_class(type_name))
+    @staticmethod
+    def wants(topic: str) -> bool:
+        """Whether messages of this topic are among those."""
+        return topic in (REPORTS_TOPIC, ALLOCATION_TOPIC) or CONTROL_TOPIC.match(topic) is not None
+
+    def take(self, topic: str, message) -> None:
+        """Keep one (decoded) message of a topic it ``wants``."""
         if topic == REPORTS_TOPIC:
             published_ns = message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
             # a trip batch reports samples already driven; a survey batch, its whole drive ahead
@@ -50,8 +49,7 @@ class TrafficMessages:
         elif topic == ALLOCATION_TOPIC:
             self._allocation = message
         else:
-            self._controls[int(control.group(1))] = message
-        return True
+            self._controls[int(CONTROL_TOPIC.match(topic).group(1))] = message
 
     def trip_samples(self, network: RoadNetwork) -> tuple[NDArray, ...]:
         """The trips' samples map-matched to segments: (t_s, AV ids, segments, offsets_m,

@@ -58,8 +58,6 @@ def test_tracked_trips_reroutes_by_reason_and_trips_saved_or_lost() -> None:
 def test_action_record_counts_reroutes_by_algorithm_from_feedback_and_goal_events() -> None:
     """`ccav eval`'s re-routes from the recorded action: feedback with route_revision > 0,
     attributed to the algorithm of the goal's send_goal event ("?" without one)."""
-    from rclpy.serialization import serialize_message
-
     from ccav_bringup.evaluate import ActionRecord, format_action_record
     from ccav_bringup.view_scene import FEEDBACK_TOPIC, SEND_GOAL_EVENT_TOPIC
     from ccav_msgs.action import TrackRoute
@@ -70,21 +68,14 @@ def test_action_record_counts_reroutes_by_algorithm_from_feedback_and_goal_event
     request.goal_id.uuid = [1] * 16
     request.goal.algorithm = "greedy_cc"
     event.request = [request]
-    assert record.take(
-        SEND_GOAL_EVENT_TOPIC,
-        "ccav_msgs/action/TrackRoute_SendGoal_Event",
-        serialize_message(event),
-    )
+    assert record.wants(SEND_GOAL_EVENT_TOPIC)
+    record.take(SEND_GOAL_EVENT_TOPIC, event)
     for goal, revision, reason in ((1, 0, 0), (1, 1, 1), (1, 2, 2), (2, 0, 0), (2, 1, 1)):
         feedback = TrackRoute.Impl.FeedbackMessage()
         feedback.goal_id.uuid = [goal] * 16
         feedback.feedback.route_revision, feedback.feedback.reason = revision, reason
-        record.take(
-            FEEDBACK_TOPIC,
-            "ccav_msgs/action/TrackRoute_FeedbackMessage",
-            serialize_message(feedback),
-        )
-    assert not record.take("/ccav/av_states", "ccav_msgs/msg/AvState", b"")
+        record.take(FEEDBACK_TOPIC, feedback)
+    assert not record.wants("/ccav/av_states")
     assert record.by_algorithm() == {
         "?": {"infeasible": 1},
         "greedy_cc": {"faster": 1, "infeasible": 1},
