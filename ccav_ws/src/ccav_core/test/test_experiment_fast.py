@@ -32,14 +32,10 @@ from ccav_core.experiments.routing_experiment import (
 )
 from ccav_core.model.scenario import load_scenario
 from ccav_core.routing.baselines import RoadGraph, shortest_time_route
-from ccav_core.routing.cell_graph import (
-    _graph_arrays,
-    build_cell_graphs,
-    build_layered_cells,
-    cell_transitions,
-    fastest_cc_route,
-)
+from ccav_core.routing.cell_graph import build_cell_graphs, cell_transitions
+from ccav_core.routing.cell_graph_kernels import graph_arrays
 from ccav_core.routing.facade import RouteStatus, build_snapshot, route
+from ccav_core.routing.layered import build_layered_cells, fastest_cc_route
 from ccav_core.routing.oracle import oracle_graph, oracle_route
 from ccav_core.routing.run_cells import RunLayered
 from ccav_core.routing.two_layer import build_two_layer
@@ -325,7 +321,7 @@ def test_both_paths_build_cell_graphs_with_one_compiled_signature(points):
     build_cell_graphs(network, esm, cells)
     build_cell_graphs(network, esm, alone)
     RunLayered.of(network, esm, model.builder.cell_table(model.runs(esm)))
-    assert len(_graph_arrays.signatures) == 1, _graph_arrays.signatures
+    assert len(graph_arrays.signatures) == 1, graph_arrays.signatures
 
 
 def test_the_one_query_search_equals_the_two_layer_tables_and_the_oracle(points):

@@ -9,6 +9,7 @@ CORE = pathlib.Path(__file__).resolve().parents[1] / "ccav_core"
 # lowest first; a layer may import the layers before it
 LAYERS = (
     "errors",
+    "chunked",
     "checkpoint",
     "model",
     "trust",

@@ -1,7 +1,5 @@
 """Cell graphs G_cell^m and the layered expansion on small hand-checked cases."""
 
-import platform
-
 import numpy as np
 import pytest
 from test_routing_helpers import (
@@ -15,15 +13,9 @@ from test_routing_helpers import (
 
 from ccav_core.cells.disc_cells import disc_cell_map, uniform_disc_cells
 from ccav_core.model.roadnet import manhattan_grid
-from ccav_core.routing import cell_graph
-from ccav_core.routing.cell_graph import (
-    CellGraphError,
-    Chunked,
-    SegmentCells,
-    build_layered_cells,
-    changed_items,
-)
+from ccav_core.routing.cell_graph import CellGraphError
 from ccav_core.routing.facade import build_snapshot, route
+from ccav_core.routing.layered import SegmentCells, build_layered_cells
 from ccav_core.routing.oracle import oracle_graph, oracle_route
 
 
@@ -178,38 +170,6 @@ def test_disc_cells_follow_the_cell_map_contract():
     larger = disc_cell_map(network, [c.bs_xy_m for c in cells], 800.0).cells
     smaller = disc_cell_map(network, [c.bs_xy_m for c in cells], 400.0).cells
     assert all(s.intersections <= b.intersections for s, b in zip(smaller, larger))
-
-
-def test_chunked_replaced_copies_only_the_changed_chunks(monkeypatch):
-    monkeypatch.setattr(cell_graph, "CHUNK_BITS", 2)  # chunks of 4 items
-    items = [object() for _ in range(10)]
-    seq = Chunked(items)
-    assert (
-        len(seq) == 10
-        and list(seq) == items
-        and seq[-1] is items[9]
-        and seq[2:4] == (items[2], items[3])
-    )
-    with pytest.raises(IndexError):
-        seq[10]
-    new = object()
-    copy = seq.replaced({5: new})
-    assert list(copy) == items[:5] + [new] + items[6:] and list(seq) == items  # seq unchanged
-    shared = [a is b for a, b in zip(seq._chunks, copy._chunks)]
-    assert shared == [True, False, True]
-    with pytest.raises(IndexError):
-        seq.replaced({10: new})
-
-
-def test_changed_items_compares_by_value_and_reads_cpython_tuples():
-    old = tuple(frozenset({i}) for i in range(600))
-    new = list(old)
-    new[3] = frozenset({3})  # another object, equal: unchanged
-    new[7] = frozenset({-7})
-    new[599] = frozenset()
-    assert changed_items(old, tuple(new)) == [7, 599]
-    assert changed_items(old, old) == []
-    assert (platform.python_implementation() == "CPython") == cell_graph._TUPLE_ADDRESSES
 
 
 def test_segment_cells_finds_the_cells_of_base_and_patch():

@@ -10,12 +10,11 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from test_routing_helpers import draw_disc_case, walk_is_cc_feasible
 
-from ccav_core import offline
+from ccav_core import chunked, offline
 from ccav_core.cells.disc_cells import disc_cell_map
 from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.model.roadnet import manhattan_grid
 from ccav_core.model.scenario import load_scenario
-from ccav_core.routing import cell_graph
 from ccav_core.routing.facade import build_snapshot, route, update_snapshot
 from ccav_core.routing.oracle import oracle_graph, oracle_route
 
@@ -215,9 +214,9 @@ def _overlay_edges(overlay):
     return keys[order], time_s[order]
 
 
-@pytest.mark.parametrize("chunk_bits", [cell_graph.CHUNK_BITS, 1])
+@pytest.mark.parametrize("chunk_bits", [chunked.CHUNK_BITS, 1])
 def test_incremental_update_equals_rebuild(monkeypatch, chunk_bits):
-    monkeypatch.setattr(cell_graph, "CHUNK_BITS", chunk_bits)  # 1: the 6 cells in 3 chunks
+    monkeypatch.setattr(chunked, "CHUNK_BITS", chunk_bits)  # 1: the 6 cells in 3 chunks
     network = manhattan_grid(avenues=6, streets=8, block_length_m=150.0, block_width_m=100.0)
     rng = np.random.default_rng(11)
     bs_xy = rng.uniform((0, 0), (750, 700), size=(6, 2))

@@ -13,8 +13,8 @@ from geometry_msgs.msg import Point
 
 from ccav_core.cctc.cell_kpi import CctcParameters
 from ccav_core.cells.types import CellMap, CoreNode, GammaCell, SegmentCoverage
+from ccav_core.chunked import changed_items
 from ccav_core.errors import CcavError
-from ccav_core.routing.cell_graph import changed_items
 from ccav_core.routing.facade import RouteStatus
 from ccav_core.trust.validation import (
     InvalidInput,

@@ -40,13 +40,13 @@ from ccav_core.capacity.search import (
 from ccav_core.capacity.stays import Stay, UndrivableRoute, route_stays
 from ccav_core.cctc.association import Association, serving_association
 from ccav_core.model.roadnet import RoadNetwork
-from ccav_core.routing.cell_graph import LayeredCells
 from ccav_core.routing.facade import (
     GAMMA_TOLERANCE_MBPS,
     MapRouting,
     RoutingSnapshot,
     found_result,
 )
+from ccav_core.routing.layered import LayeredCells
 from ccav_core.routing.result import RouteResult, RouteStatus
 
 CAPACITY_AWARE_ALGORITHM = "two_layer"  # the CC optimum: what the search generalises

@@ -23,7 +23,7 @@ the cells, so their routes are computed once per trial and only their P_c is eva
 point; every distinct route of a trial is driven once (its duration, the bins of its samples);
 the trial's RoadGraph is shared by its points. Two-Layer answers the trial's one query
 by one search on the cell-layered expansion (``RunLayered.fastest_route``, the route of
-``cell_graph.fastest_cc_route``: the scheme's optimum, tested equal), run only when both ends
+``layered.fastest_cc_route``: the scheme's optimum, tested equal), run only when both ends
 of the query lie in some cell. ``scripts/bench_experiment.py`` measures the cost per
 ESM-point against a baseline revision on the same ESMs.
 
@@ -69,15 +69,11 @@ from ccav_core.experiments.metrics import (
     summary_csv_rows,
 )
 from ccav_core.experiments.plots import plot_cdfs, plot_sweep
+from ccav_core.model.bs_placement import lattice_positions
 from ccav_core.model.radio import RadioModel
 from ccav_core.model.road_path import RoadPath
 from ccav_core.model.roadnet import RoadNetwork
-from ccav_core.model.scenario import (
-    EsmSpec,
-    Scenario,
-    lattice_positions,
-    load_scenario,
-)
+from ccav_core.model.scenario import EsmSpec, Scenario, load_scenario
 from ccav_core.routing.algorithm import RouteQuery
 from ccav_core.routing.baselines import RoadGraph, default_max_cc_segments
 from ccav_core.routing.facade import DEFAULT_MAX_TOP_LAYER_PATHS, MapRouting, RoutingSnapshot

@@ -39,7 +39,8 @@ from ccav_core.routing.best_effort import (
     check_pareto_routes,
     pareto_paths,
 )
-from ccav_core.routing.cell_graph import CellGraphError, LayeredCells, build_layered_cells
+from ccav_core.routing.cell_graph import CellGraphError
+from ccav_core.routing.layered import LayeredCells, build_layered_cells
 from ccav_core.routing.registry import ALGORITHMS, DEFAULT_ALGORITHM
 from ccav_core.routing.result import RouteResult, RouteStatus
 from ccav_core.routing.two_layer import TWO_LAYER, TwoLayerIndex, build_two_layer

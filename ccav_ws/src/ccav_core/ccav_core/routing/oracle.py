@@ -14,7 +14,8 @@ import networkx as nx
 import numpy as np
 
 from ccav_core.model.road_path import RoadPath
-from ccav_core.routing.cell_graph import LayeredCells, Leg
+from ccav_core.routing.cell_graph import Leg
+from ccav_core.routing.layered import LayeredCells
 
 
 def oracle_graph(layered: LayeredCells) -> nx.DiGraph:

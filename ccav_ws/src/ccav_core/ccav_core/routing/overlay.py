@@ -41,7 +41,7 @@ from scipy.sparse.csgraph import dijkstra
 from ccav_core.routing.alt_search import alt_search, scratch_arrays, warm_up
 
 if TYPE_CHECKING:
-    from ccav_core.routing.cell_graph import LayeredCells
+    from ccav_core.routing.layered import LayeredCells
     from ccav_core.routing.two_layer import CellTable
 
 N_LANDMARKS = 16  # landmarks, each giving a "to" and a "from" potential

@@ -24,14 +24,9 @@ from ccav_core.cells.builder import CellTable
 from ccav_core.cells.types import END_TOLERANCE_M
 from ccav_core.model.road_path import RoadPath
 from ccav_core.model.roadnet import RoadNetwork
-from ccav_core.routing.cell_graph import (
-    CellGraphArrays,
-    _insertion_sort,
-    _reached_from,
-    cell_graph_arrays,
-    csr_terminal_walk,
-    road_path_of_pieces,
-)
+from ccav_core.routing.cell_graph import CellGraphArrays, cell_graph_arrays
+from ccav_core.routing.cell_graph_kernels import insertion_sort, reached_from
+from ccav_core.routing.layered import csr_terminal_walk, road_path_of_pieces
 
 
 @dataclass(frozen=True, eq=False)
@@ -219,7 +214,7 @@ def _search_csr(piece_tail, piece_head, piece_time_s, trans_tail, trans_head, no
         order[fill[tail[q]]] = q
         fill[tail[q]] += 1
     for row in range(size):  # (tail, head) pairs are unique
-        _insertion_sort(order, head, time_s, indptr[row], indptr[row + 1])
+        insertion_sort(order, head, time_s, indptr[row], indptr[row + 1])
     return time_s[order], head[order], indptr
 
 
@@ -277,7 +272,7 @@ def _cc_drivable(seg, tail, head, start_m, end_m, node_kind, trans_tail, trans_h
         if start_m[q] <= END_TOLERANCE_M:
             sources[n_sources] = edge_tail[q]
             n_sources += 1
-    reached = _reached_from(
+    reached = reached_from(
         n_vertices, edge_tail[:n_edges], edge_head[:n_edges], sources[:n_sources]
     )
     drivable = np.zeros(len(length_m), dtype=np.bool_)

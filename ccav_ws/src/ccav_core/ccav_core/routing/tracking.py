@@ -42,7 +42,7 @@ from scipy.sparse.csgraph import dijkstra
 
 from ccav_core.model.road_path import RoadPath
 from ccav_core.routing.best_effort import best_effort_path
-from ccav_core.routing.cell_graph import LayeredCells, Leg
+from ccav_core.routing.cell_graph import Leg
 from ccav_core.routing.facade import (
     GAMMA_TOLERANCE_MBPS,
     MapRouting,
@@ -52,6 +52,7 @@ from ccav_core.routing.facade import (
     route,
     route_covered_fraction,
 )
+from ccav_core.routing.layered import LayeredCells
 from ccav_core.routing.result import UncoveredStretch
 
 COVERED_TOLERANCE = 1e-9  # a segment whose covered share is within this of 1 is inside the cells

@@ -39,9 +39,11 @@ from numba import njit
 from numpy.typing import NDArray
 from scipy.sparse.csgraph import dijkstra
 
+from ccav_core.chunked import Chunked
 from ccav_core.model.road_path import RoadPath
 from ccav_core.routing.algorithm import PlotStyle, RouteQuery, Solution
-from ccav_core.routing.cell_graph import CellGraph, Chunked, LayeredCells, Leg
+from ccav_core.routing.cell_graph import CellGraph, Leg
+from ccav_core.routing.layered import LayeredCells
 from ccav_core.routing.overlay import Overlay, build_overlay, needs_rebuild, update_overlay
 from ccav_core.routing.two_layer_batch import FlatTables, TablePool
 from ccav_core.routing.two_layer_batch import warm_up as batch_warm_up

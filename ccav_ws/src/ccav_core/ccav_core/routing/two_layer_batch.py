@@ -9,7 +9,7 @@ store shared by an index and its updates, which appends the tables of the cells 
 rebuilt, the first time a batch is routed on it, and copies the live ones into larger arrays
 when it is full (older indexes keep the arrays they were given). The answers are
 ``TwoLayerIndex.route``'s, field for field (tested): the same candidates in the same order,
-the same search (``alt_search``) and the same walk (``cell_graph._walk``), durations summed as
+the same search (``alt_search``) and the same walk (``cell_graph_kernels.walk_pieces``), durations summed as
 numpy sums them. The kernel leaves to ``TwoLayerIndex.route`` a query whose best candidate may be the
 direct route inside a cell where neither end is a core node (a Dijkstra in the cell).
 """
@@ -28,7 +28,7 @@ from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from ccav_core.routing.alt_search import alt_search
-from ccav_core.routing.cell_graph import _walk
+from ccav_core.routing.cell_graph_kernels import walk_pieces
 from ccav_core.routing.overlay import SEARCH_THREADS, goal_constants
 
 if TYPE_CHECKING:
@@ -484,7 +484,7 @@ def _route_many(
         if n_legs == 0:
             continue
         # The route's description (``LayeredCells.describe``).
-        walked_ris, walked_segments, walked_s, walked_m = _walk(
+        walked_ris, walked_segments, walked_s, walked_m = walk_pieces(
             start, legs[:n_legs], sizes[:n_legs], pieces[:n_pieces], piece_start, patched,
             base_ids, base_numbers, patch_ids, patch_numbers,
         )  # fmt: skip
