@@ -101,7 +101,7 @@ def test_the_fleet_refuses_an_unusable_network_with_a_logged_error(
 
     import ccav_sim.fleet_node as fleet_node
     from ccav_core.cells.types import CellMap
-    from ccav_core.model.scenario import UnusableNetworkError
+    from ccav_core.model.scenario_errors import UnusableNetworkError
 
     stops: list[int] = []
     monkeypatch.setattr(fleet_node, "request_stop", lambda exit_status=0: stops.append(exit_status))

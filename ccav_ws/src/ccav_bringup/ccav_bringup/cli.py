@@ -71,7 +71,7 @@ def user_error_message(error: BaseException) -> str | None:
         text = str(error)
     else:
         from ccav_core.errors import CcavError
-        from ccav_core.model.scenario import ScenarioError
+        from ccav_core.model.scenario_errors import ScenarioError
 
         if isinstance(error, ScenarioError):  # its message names the key (or path) at fault
             text = f"scenario: {error}"

@@ -41,7 +41,8 @@ from ccav_core.experiments.metrics import (
     summary_csv_rows,
 )
 from ccav_core.experiments.plots import plot_cdfs, plot_route_map
-from ccav_core.model.scenario import ScenarioError, load_scenario_text
+from ccav_core.model.scenario import load_scenario_text
+from ccav_core.model.scenario_errors import ScenarioError
 from ccav_core.routing.tracking import track_reason_name
 from ccav_core.sim.fleet import is_success
 from ccav_core.sim.measured_flows import FlowMeasurement

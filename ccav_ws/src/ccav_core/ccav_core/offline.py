@@ -31,7 +31,8 @@ from ccav_core.cells.bs_graph import bs_graph
 from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.cells.types import CellMap
 from ccav_core.errors import CcavError
-from ccav_core.model.scenario import Scenario, closest_pair
+from ccav_core.model.bs_placement import closest_pair
+from ccav_core.model.scenario import Scenario
 from ccav_core.routing.facade import RouteResult, RoutingSnapshot, build_snapshot, route
 
 

@@ -12,7 +12,8 @@ from ccav_core.capacity.stays import Stay
 from ccav_core.cctc.association import Association, ServedRun
 from ccav_core.model.demand import Region
 from ccav_core.model.roadnet import manhattan_grid
-from ccav_core.model.scenario import ScenarioError, load_scenario, load_scenario_text
+from ccav_core.model.scenario import load_scenario, load_scenario_text
+from ccav_core.model.scenario_errors import ScenarioError
 
 # segment 0 served by BS 0 on [0, 100], BS 1 on (100, 200]
 ASSOCIATION = Association((ServedRun(0, 0.0, 100.0, 0), ServedRun(0, 100.0, 200.0, 1)))

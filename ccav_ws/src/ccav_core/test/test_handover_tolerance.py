@@ -9,7 +9,8 @@ from ccav_core.cells.bins import BinLayout
 from ccav_core.cells.builder import CellBuilder
 from ccav_core.cells.types import RateMapError
 from ccav_core.model.cell_rule import MAX_HANDOVER_TOLERANCE_M
-from ccav_core.model.scenario import ScenarioError, load_scenario_text
+from ccav_core.model.scenario import load_scenario_text
+from ccav_core.model.scenario_errors import ScenarioError
 from ccav_core.routing.facade import build_snapshot, route, route_many
 from ccav_core.routing.tracking import Progress, judge, remaining_feasible
 

@@ -10,12 +10,8 @@ import pytest
 
 from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.model.nav2_graph import load_nav2_graph
-from ccav_core.model.scenario import (
-    ScenarioError,
-    load_scenario,
-    load_scenario_text,
-    self_contained_yaml,
-)
+from ccav_core.model.scenario import load_scenario, load_scenario_text, self_contained_yaml
+from ccav_core.model.scenario_errors import ScenarioError
 from ccav_core.sim.fleet import survey_segments
 
 

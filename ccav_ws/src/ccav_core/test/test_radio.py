@@ -9,15 +9,11 @@ from hypothesis import strategies as st
 from scipy.special import j0
 
 from ccav_core.cells.model_cells import cells_from_model
+from ccav_core.model.bs_placement import lattice_channels, lattice_positions
 from ccav_core.model.channel_plan import ChannelPlanError
 from ccav_core.model.radio import RadioModel, RadioModelError, RadioParameters
 from ccav_core.model.roadnet import manhattan_grid
-from ccav_core.model.scenario import (
-    lattice_channels,
-    lattice_positions,
-    load_scenario,
-    load_scenario_text,
-)
+from ccav_core.model.scenario import load_scenario, load_scenario_text
 
 SCENARIO = load_scenario()
 RADIO = SCENARIO.radio_model()  # channel reuse 3 (the packaged default)

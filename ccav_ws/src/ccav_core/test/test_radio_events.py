@@ -9,12 +9,8 @@ from test_trip_fleet import route
 
 from ccav_core.model.radio import RadioModel, RadioModelError, RadioSchedule, TxPowerEvent
 from ccav_core.model.roadnet import manhattan_grid
-from ccav_core.model.scenario import (
-    ScenarioError,
-    load_scenario,
-    load_scenario_text,
-    self_contained_yaml,
-)
+from ccav_core.model.scenario import load_scenario, load_scenario_text, self_contained_yaml
+from ccav_core.model.scenario_errors import ScenarioError
 from ccav_core.sim.fleet import Fleet
 from ccav_core.sim.trip import REMARK3_ACCELERATION_MPS2, best_coverage_probability, drive
 

@@ -7,8 +7,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from ccav_core.model.bs_placement import lattice_positions
 from ccav_core.model.roadnet import RoadNetwork, RoadNetworkError, manhattan_grid
-from ccav_core.model.scenario import ScenarioError, lattice_positions, load_scenario
+from ccav_core.model.scenario import load_scenario
+from ccav_core.model.scenario_errors import ScenarioError
 
 PAPER_GRID = manhattan_grid()
 

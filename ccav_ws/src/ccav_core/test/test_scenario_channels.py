@@ -6,13 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ccav_core.model.scenario import (
-    ScenarioError,
-    lattice_channels,
-    load_scenario,
-    load_scenario_text,
-    self_contained_yaml,
-)
+from ccav_core.model.bs_placement import lattice_channels
+from ccav_core.model.scenario import load_scenario, load_scenario_text, self_contained_yaml
+from ccav_core.model.scenario_errors import ScenarioError
 
 SMALL = "network: {avenues: 5, streets: 11}\n"
 

@@ -11,16 +11,15 @@ import numpy as np
 import pytest
 import yaml
 
+from ccav_core.model.bs_placement import snap_to_distinct_intersections
 from ccav_core.model.roadnet import manhattan_grid
 from ccav_core.model.scenario import (
-    PlacementError,
-    ScenarioError,
     load_scenario,
     load_scenario_text,
     packaged_scenarios,
     self_contained_yaml,
-    snap_to_distinct_intersections,
 )
+from ccav_core.model.scenario_errors import PlacementError, ScenarioError
 
 pytest.importorskip("sumolib")
 

@@ -9,19 +9,15 @@ import dataclasses
 import numpy as np
 import pytest
 
-from ccav_core.model.roadnet import RoadNetwork, manhattan_grid
-from ccav_core.model.scenario import (
+from ccav_core.model.bs_placement import (
     MIN_SNAPPED_SPACING_SHARE,
-    PlacementError,
-    ScenarioError,
-    UnusableNetworkError,
     closest_pair,
-    load_scenario_text,
-    require_usable,
-    self_contained_yaml,
     snap_to_distinct_intersections,
     snapped_min_distance_m,
 )
+from ccav_core.model.roadnet import RoadNetwork, manhattan_grid
+from ccav_core.model.scenario import load_scenario_text, require_usable, self_contained_yaml
+from ccav_core.model.scenario_errors import PlacementError, ScenarioError, UnusableNetworkError
 from ccav_core.offline import scenario_check
 
 SMALL = "network: {avenues: 3, streets: 3}\nbase_stations: {count: 2}\n"

@@ -203,7 +203,7 @@ def test_no_edges_for_the_vehicle_class():
 
 
 def test_a_scenario_names_the_bad_network(tmp_path):
-    from ccav_core.model.scenario import ScenarioError
+    from ccav_core.model.scenario_errors import ScenarioError
 
     (tmp_path / "city.net.xml").write_text("<net><edge")
     scenario_file = tmp_path / "scenario.yaml"

@@ -37,12 +37,8 @@ from std_msgs.msg import String
 
 from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.cells.types import CellMap, covered_length_agreement
-from ccav_core.model.scenario import (
-    MIN_TRIP_RIS,
-    UnusableNetworkError,
-    require_usable,
-    self_contained_yaml,
-)
+from ccav_core.model.scenario import MIN_TRIP_RIS, require_usable, self_contained_yaml
+from ccav_core.model.scenario_errors import UnusableNetworkError
 from ccav_core.routing.batch import InvalidBatch
 from ccav_core.routing.facade import RouteStatus
 from ccav_core.routing.registry import ALGORITHMS as ROUTING_ALGORITHMS

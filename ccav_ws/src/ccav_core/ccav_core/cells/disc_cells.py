@@ -24,8 +24,8 @@ from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
 from ccav_core.cells.types import END_TOLERANCE_M, CellMap, CoreNode, GammaCell, SegmentCoverage
+from ccav_core.model.bs_placement import lattice_positions
 from ccav_core.model.roadnet import RoadNetwork
-from ccav_core.model.scenario import lattice_positions
 
 # Radii / BS spacing of the default layout: NLOS discs that do not meet, line-of-sight arms along
 # the BS's own streets that overlap the neighbours' (few core nodes per cell, like model cells).
@@ -196,7 +196,7 @@ def uniform_disc_cells(
     gamma_mbps: float = 55.0,
     epsilon: float = 0.05,
 ) -> CellMap:
-    """Discs around ``n_bs`` BSs placed uniformly (``scenario.lattice_positions``, snapped to the
+    """Discs around ``n_bs`` BSs placed uniformly (``bs_placement.lattice_positions``, snapped to the
     nearest RI); radius and LOS arm radius (None: no arms) = factor x the BS spacing
     sqrt(area / n_bs)."""
     x0, y0, x1, y1 = network.bounding_box_m()

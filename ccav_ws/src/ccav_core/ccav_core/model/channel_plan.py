@@ -6,7 +6,7 @@ channel), and cells on different channels do not interfere. The radio model
 (``model.radio.RadioModel``, ``channels``) therefore counts as interference only the BSs on the
 serving BS's channel. A plan is one integer channel id per BS; ids need not be contiguous.
 
-Reuse k on the BS lattice (``scenario.lattice_positions``: cols x rows, row-major, a partial last
+Reuse k on the BS lattice (``bs_placement.lattice_positions``: cols x rows, row-major, a partial last
 row spread evenly): BS (c, r) takes channel (c + s r) mod k, the shift s in [0, k) being the one
 whose co-channel BSs are farthest apart (largest minimum distance between two BSs on one channel
 of the actual lattice positions; smallest s on ties). Reuse 1 puts every BS on channel 0, the

@@ -17,12 +17,14 @@ Road networks: ``network.kind`` grid (the paper's Manhattan generator), sumo (a 
 Packaged scenarios (``scenarios/<name>.yaml``: ``manhattan``, ``city``) load by name as well as
 by path. BS sites: a lattice over the network's bounding box, random points, or explicit sites
 (``positions_m`` inline, or ``sites_file``: a CSV ``x_m,y_m[,name]`` or a GeoJSON file of
-Points in the network's metre frame, as nav2_route keeps its graphs; an explicit site with no
-road within ``base_stations.max_road_distance_m``, default ``MAX_SITE_ROAD_DISTANCE_M`` = 500 m,
-is refused, null turns the check off); snapped sites go to distinct intersections, and a
+Points in the network's metre frame, as nav2_route keeps its graphs, ``model.site_files``; an
+explicit site with no road within ``base_stations.max_road_distance_m``, default
+``MAX_SITE_ROAD_DISTANCE_M`` = 500 m, is refused, null turns the check off); snapped sites go
+to distinct intersections, and a
 placement that degenerates is logged and kept in ``Scenario.warnings``: a BS moved off its
 nearest RI, one snapped far from its position, and two snapped BSs closer than
-``snapped_min_distance_m`` (half the smallest distance between their placement positions).
+``snapped_min_distance_m`` (half the smallest distance between their placement positions);
+the placement itself is ``model.bs_placement``.
 ``require_usable`` refuses a scenario no fleet can drive (no strongly connected component of
 two RIs or more, fewer RIs than snapped BSs); the CLI calls it before starting any node.
 
@@ -49,12 +51,9 @@ while AVs drive through it (``scenarios/manhattan_shrink.yaml``).
 from __future__ import annotations
 
 import base64
-import csv
 import difflib
 import gzip
 import hashlib
-import io
-import json
 import logging
 import math
 import re
@@ -69,13 +68,17 @@ import numpy as np
 import yaml
 from numpy.typing import NDArray
 
-from ccav_core.errors import CcavError
-from ccav_core.model.cell_rule import DEFAULT_CELL_RULE, CellRule, handover_tolerance
-from ccav_core.model.channel_plan import (
-    ChannelPlanError,
-    lattice_reuse_pattern,
-    validate_channels,
+from ccav_core.model.bs_placement import (
+    MAX_SITE_ROAD_DISTANCE_M,
+    lattice_channels,
+    lattice_positions,
+    require_distinct_sites,
+    require_roads_near,
+    snap_to_distinct_intersections,
+    snapped_min_distance_m,
 )
+from ccav_core.model.cell_rule import DEFAULT_CELL_RULE, CellRule, handover_tolerance
+from ccav_core.model.channel_plan import ChannelPlanError, validate_channels
 from ccav_core.model.demand import Demand, Region
 from ccav_core.model.radio import (
     RadioModel,
@@ -85,6 +88,8 @@ from ccav_core.model.radio import (
     TxPowerEvent,
 )
 from ccav_core.model.roadnet import RoadNetwork, RoadNetworkError, manhattan_grid
+from ccav_core.model.scenario_errors import PlacementError, ScenarioError, UnusableNetworkError
+from ccav_core.model.site_files import read_sites_file
 
 DEFAULT_SCENARIO = "manhattan.yaml"
 EMBEDDED_ENCODING = "gzip+base64"
@@ -92,8 +97,6 @@ ESM_KINDS = ("constant", "per_segment", "random", "speed_limit")
 PLACEMENTS = ("lattice", "random", "explicit")
 NETWORK_KINDS = ("grid", "sumo", "nav2")  # nav2: a nav2_route GeoJSON graph file
 MAX_POWER_CHANGE_DB = 60.0  # a scripted transmit power change, either way
-MAX_SITE_ROAD_DISTANCE_M = 500.0  # default base_stations.max_road_distance_m (explicit sites)
-MIN_SNAPPED_SPACING_SHARE = 0.5  # of the sites' spacing: snapped BSs closer are warned
 MIN_TRIP_RIS = 2  # a usable network has a strongly connected component of at least this many RIs
 LOGGER = logging.getLogger(__name__)
 
@@ -108,20 +111,6 @@ _Loader.add_implicit_resolver(
     re.compile(r"^[-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)[eE][-+]?[0-9]+$"),
     list("-+0123456789."),
 )
-
-
-class ScenarioError(CcavError):
-    """A scenario file that cannot be used; the message starts with the offending key path."""
-
-
-class PlacementError(ScenarioError):
-    """BS sites that cannot be placed (more BSs than intersections, two BSs on one site, an
-    explicit site with no road near it)."""
-
-
-class UnusableNetworkError(ScenarioError):
-    """A scenario no fleet can drive (``require_usable``): no trip is possible on its road
-    network, or its BSs cannot be snapped to distinct intersections."""
 
 
 @dataclass(frozen=True)
@@ -613,13 +602,15 @@ def _parse_bs(section: _Section, network: RoadNetwork, seed: int, base_dir: Path
                 "positions_m and sites_file"
             )
         if section.has("sites_file"):
-            xy, names = _read_sites_file(section, base_dir, network)
+            xy, names = read_sites_file(
+                section.raw("sites_file"), section.key("sites_file"), base_dir, network
+            )
         else:
             xy = _positions(section, "positions_m")
             names = _names(section, len(xy))
         key = section.key("sites_file" if section.has("sites_file") else "positions_m")
         if max_road_m is not None:
-            _require_roads_near(network, xy, max_road_m, key)
+            require_roads_near(network, xy, max_road_m, key)
     else:
         count = section.integer("count", 21, minimum=1)
         box = network.bounding_box_m()
@@ -639,7 +630,7 @@ def _parse_bs(section: _Section, network: RoadNetwork, seed: int, base_dir: Path
         min_distance_m = snapped_min_distance_m(xy)
         xy = network.intersection_xy_m[ids]
     else:
-        _require_distinct(xy, key)
+        require_distinct_sites(xy, key)
     x0, y0, x1, y1 = network.bounding_box_m()
     outside = np.flatnonzero((xy[:, 0] < x0) | (xy[:, 0] > x1) | (xy[:, 1] < y0) | (xy[:, 1] > y1))
     warnings += [
@@ -652,21 +643,6 @@ def _parse_bs(section: _Section, network: RoadNetwork, seed: int, base_dir: Path
     xy = np.array(xy, dtype=np.float64)
     xy.flags.writeable = False
     return _Sites(xy, names, tuple(warnings), snap, min_distance_m)
-
-
-def _require_roads_near(
-    network: RoadNetwork, xy_m: NDArray[np.float64], max_road_m: float, key: str
-) -> None:
-    """PlacementError for the first explicit site farther than ``max_road_m`` from every road."""
-    _, _, distance_m = network.project(xy_m, max_distance_m=max_road_m)
-    far = np.flatnonzero(~np.isfinite(distance_m))
-    if len(far):
-        b = int(far[0])
-        raise PlacementError(
-            f"{key}: BS {b} at ({xy_m[b, 0]:.1f}, {xy_m[b, 1]:.1f}) m has no road within "
-            f"{max_road_m:g} m ({len(far)} of {len(xy_m)} sites are that far; sites are map "
-            "metres in the road network's frame; base_stations.max_road_distance_m sets the bound)"
-        )
 
 
 def _parse_channels(
@@ -720,160 +696,6 @@ def _names(section: _Section, count: int) -> tuple[str, ...]:
     return tuple(names)
 
 
-def _read_sites_file(
-    section: _Section, base_dir: Path | None, network: RoadNetwork
-) -> tuple[NDArray[np.float64], tuple[str, ...]]:
-    """Operator sites: CSV with header ``x_m,y_m[,name]``, or GeoJSON (.geojson / .json) Points
-    (a FeatureCollection, Features or geometries) whose coordinates are map metres in the
-    network's frame, ``properties.name`` (or ``id``) naming them."""
-    key = section.key("sites_file")
-    value = section.raw("sites_file")
-    if not isinstance(value, str) or not value:
-        raise ScenarioError(f"{key}: must be a file path")
-    file = Path(value)
-    if not file.is_absolute():
-        if base_dir is None:
-            raise ScenarioError(f"{key}: relative path {value!r} in a scenario read from text")
-        file = base_dir / file
-    if not file.is_file():
-        raise ScenarioError(f"{key}: no such sites file: {file}")
-    text = file.read_text(encoding="utf-8")
-    sites = (
-        _geojson_sites(text, key)
-        if file.suffix.lower() in (".geojson", ".json")
-        else _csv_sites(text, key)
-    )
-    if not sites:
-        raise ScenarioError(f"{key}: {file} holds no sites")
-    xy = np.array([(x, y) for x, y, _ in sites], dtype=np.float64)
-    names = tuple(name for _, _, name in sites)
-    x0, y0, x1, y1 = network.bounding_box_m()
-    looks_geographic = (np.abs(xy[:, 0]) <= 180).all() and (np.abs(xy[:, 1]) <= 90).all()
-    if looks_geographic and not ((xy >= (x0, y0)) & (xy <= (x1, y1))).all():
-        raise ScenarioError(
-            f"{key}: the sites look like longitude/latitude degrees; give map metres "
-            "in the road network's frame"
-        )
-    return xy, names if any(names) else ()
-
-
-def _csv_sites(text: str, key: str) -> list[tuple[float, float, str]]:
-    rows = list(csv.DictReader(io.StringIO(text)))
-    sites = []
-    for line, row in enumerate(rows, start=2):
-        try:
-            x, y = float(row["x_m"]), float(row["y_m"])
-        except (KeyError, TypeError, ValueError):
-            raise ScenarioError(
-                f"{key}: line {line}: needs numbers in columns x_m and y_m (header x_m,y_m[,name])"
-            ) from None
-        if not (math.isfinite(x) and math.isfinite(y)):
-            raise ScenarioError(f"{key}: line {line}: x_m and y_m must be finite")
-        sites.append((x, y, (row.get("name") or "").strip()))
-    return sites
-
-
-def _geojson_sites(text: str, key: str) -> list[tuple[float, float, str]]:
-    try:
-        document = json.loads(text)
-    except json.JSONDecodeError as error:
-        raise ScenarioError(f"{key}: not valid JSON: {error}") from None
-    features = document.get("features") if isinstance(document, dict) else None
-    items = features if isinstance(features, list) else [document]
-    sites = []
-    for i, item in enumerate(items):
-        geometry = item.get("geometry", item) if isinstance(item, dict) else None
-        properties = (item.get("properties") or {}) if isinstance(item, dict) else {}
-        coordinates = geometry.get("coordinates") if isinstance(geometry, dict) else None
-        if (
-            not isinstance(geometry, dict)
-            or geometry.get("type") != "Point"
-            or not isinstance(coordinates, list)
-            or len(coordinates) < 2
-            or not all(
-                isinstance(c, (int, float)) and not isinstance(c, bool) and math.isfinite(c)
-                for c in coordinates[:2]
-            )
-        ):
-            raise ScenarioError(
-                f"{key}: feature {i}: must be a Point with finite [x, y] coordinates"
-            )
-        name = properties.get(
-            "name", properties.get("id", item.get("id", "") if isinstance(item, dict) else "")
-        )
-        sites.append((float(coordinates[0]), float(coordinates[1]), str(name)))
-    return sites
-
-
-def _require_distinct(xy: NDArray[np.float64], key: str) -> None:
-    _, first, counts = np.unique(xy, axis=0, return_index=True, return_counts=True)
-    if (counts > 1).any():
-        b = int(first[np.flatnonzero(counts > 1)[0]])
-        raise PlacementError(f"{key}: two BSs on one site ({xy[b, 0]:g}, {xy[b, 1]:g}) m")
-
-
-def snap_to_distinct_intersections(
-    network: RoadNetwork, xy_m: NDArray[np.float64]
-) -> tuple[NDArray[np.int64], list[str]]:
-    """Each position's nearest RI, no RI twice: positions whose nearest RIs coincide are
-    served nearest first, the others take their nearest free RI. Returns the RI ids and a
-    note for every BS moved off its nearest RI, snapped farther than half the distance
-    between placement positions (an area without roads there), or snapped closer to another
-    BS than ``snapped_min_distance_m`` of the positions."""
-    xy = np.asarray(xy_m, dtype=np.float64)
-    if len(xy) > network.n_intersections:
-        raise PlacementError(
-            f"{len(xy)} BSs but only {network.n_intersections} intersections to place them on"
-        )
-    nearest = network.nearest_intersection(xy)
-    ri_xy = network.intersection_xy_m
-    distance = np.hypot(*(xy - ri_xy[nearest]).T)
-    ids, used, notes = nearest.copy(), set(), []
-    for b in np.argsort(distance, kind="stable").tolist():
-        if int(nearest[b]) in used:
-            order = np.argsort(np.hypot(*(ri_xy - xy[b]).T), kind="stable")
-            ids[b] = next(int(r) for r in order.tolist() if r not in used)
-            notes.append(
-                f"BS {b} shares its nearest intersection {int(nearest[b])} with another BS: "
-                f"moved to intersection {int(ids[b])}"
-            )
-        used.add(int(ids[b]))
-    if len(xy) > 1:
-        spacing_m = closest_pair(xy)[2]
-        moved = np.hypot(*(xy - ri_xy[ids]).T)
-        notes += [
-            f"BS {b} snapped {moved[b]:.0f} m from its position (sites are {spacing_m:.0f} m apart): "
-            "no road near it"
-            for b in np.flatnonzero(moved > 0.5 * spacing_m).tolist()
-        ]
-        minimum_m = snapped_min_distance_m(xy)
-        snapped = ri_xy[ids]
-        pair_m = np.hypot(*(snapped[:, None, :] - snapped[None, :, :]).transpose(2, 0, 1))
-        notes += [
-            f"BS {i} and BS {j} snapped {pair_m[i, j]:.0f} m apart, closer than the minimum "
-            f"{minimum_m:.0f} m ({MIN_SNAPPED_SPACING_SHARE:g} of the {spacing_m:.0f} m between "
-            "their closest placement positions)"
-            for i, j in zip(*np.nonzero(np.triu(pair_m < minimum_m, k=1)))
-        ]
-    return ids, notes
-
-
-def closest_pair(xy_m: NDArray[np.float64]) -> tuple[int, int, float]:
-    """The two closest of at least two positions (k, 2): (i, j, distance in metres), i < j."""
-    xy = np.asarray(xy_m, dtype=np.float64)
-    pair_m = np.hypot(*(xy[:, None, :] - xy[None, :, :]).transpose(2, 0, 1))
-    pair_m[np.tril_indices(len(xy))] = np.inf
-    i, j = np.unravel_index(int(np.argmin(pair_m)), pair_m.shape)
-    return int(i), int(j), float(pair_m[i, j])
-
-
-def snapped_min_distance_m(xy_m: NDArray[np.float64]) -> float:
-    """The documented minimum distance between two snapped BSs: ``MIN_SNAPPED_SPACING_SHARE``
-    of the smallest distance between their placement positions (0 for one BS). Snapping that
-    puts two BSs closer is warned about (``snap_to_distinct_intersections``)."""
-    return MIN_SNAPPED_SPACING_SHARE * closest_pair(xy_m)[2] if len(xy_m) > 1 else 0.0
-
-
 def require_usable(scenario: Scenario) -> None:
     """UnusableNetworkError when no fleet can use the scenario: no strongly connected component
     of at least ``MIN_TRIP_RIS`` RIs (no trip is possible: every trip is drawn inside the
@@ -895,46 +717,6 @@ def require_usable(scenario: Scenario) -> None:
             f"{MIN_TRIP_RIS} or more of its {network.n_intersections} RIs ({what}; a trip needs "
             "two RIs each reachable from the other by allowed moves)"
         )
-
-
-def lattice_positions(
-    count: int, bounding_box_m: tuple[float, float, float, float]
-) -> NDArray[np.float64]:
-    """``count`` positions spread uniformly over a box: centres of a cols x rows lattice with
-    rows = ceil(count / cols) and cols chosen so the lattice cells are closest to square; a
-    partial last row is spread evenly (21 BSs on the paper's grid: 3 x 7)."""
-    return _lattice(count, bounding_box_m)[2]
-
-
-def lattice_channels(
-    count: int, bounding_box_m: tuple[float, float, float, float], reuse: int
-) -> NDArray[np.int64]:
-    """Channel ids of the ``count`` ``lattice_positions`` BSs under reuse ``reuse``
-    (``channel_plan.lattice_reuse_pattern``; reuse 1: all on channel 0)."""
-    col, row, xy = _lattice(count, bounding_box_m)
-    return lattice_reuse_pattern(col, row, xy, reuse)
-
-
-def _lattice(
-    count: int, bounding_box_m: tuple[float, float, float, float]
-) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]]:
-    """Column, row and position of each ``lattice_positions`` site, row-major."""
-    x0, y0, x1, y1 = bounding_box_m
-    width, height = max(x1 - x0, 1e-9), max(y1 - y0, 1e-9)
-    cols = min(
-        range(1, count + 1),
-        key=lambda c: abs(math.log((width / c) / (height / math.ceil(count / c)))),
-    )
-    rows = math.ceil(count / cols)
-    sites = []
-    for r in range(rows):
-        in_row = min(cols, count - r * cols)
-        sites += [
-            (c, r, x0 + width * (c + 0.5) / in_row, y0 + height * (r + 0.5) / rows)
-            for c in range(in_row)
-        ]
-    table = np.array(sites, dtype=np.float64).reshape(-1, 4)
-    return table[:, 0].astype(np.int64), table[:, 1].astype(np.int64), table[:, 2:]
 
 
 def _parse_radio(section: _Section, antennas: int) -> RadioParameters:
