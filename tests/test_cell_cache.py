@@ -1,10 +1,12 @@
-"""The offline commands' cell cache: a warm run takes the built maps from it; an entry is keyed
-by everything the map depends on; a corrupt entry is rebuilt with a log line; concurrent runs
-leave a valid entry. No ROS: the small grid, in process and in two child processes."""
+"""The offline commands' cell cache: a warm run takes the built maps and the routing snapshot
+from it; an entry is keyed by everything it depends on; a corrupt entry is rebuilt with a log
+line; concurrent runs leave valid entries. No ROS: the small grid, in process and in two child
+processes."""
 
 from __future__ import annotations
 
 import dataclasses
+import io
 import json
 import os
 import pickle
@@ -16,6 +18,7 @@ from conftest import SMALL_SCENARIO
 
 from ccav_core import offline
 from ccav_core.model.scenario import load_scenario
+from ccav_core.routing.facade import RoutingSnapshot, route
 
 
 @pytest.fixture
@@ -91,5 +94,87 @@ def test_concurrent_runs_leave_one_valid_entry(tmp_path) -> None:
     assert answers[0] == answers[1] and answers[0]["status"] == "OK"
     entries = list((tmp_path / "cells").glob("*"))
     assert entries and all(e.suffix == ".pickle" for e in entries)  # no temporary file left
-    for entry in entries:
+    snapshots = [e for e in entries if e.name.endswith(".snapshot.pickle")]
+    assert len(snapshots) == 1  # beside one map per gamma
+    for entry in set(entries) - set(snapshots):
         assert pickle.loads(entry.read_bytes()).gamma_mbps > 0
+    assert offline.model_snapshot(load_scenario(str(SMALL_SCENARIO)), [55.0], tmp_path / "cells")
+
+
+def answers(snapshot: RoutingSnapshot, scenario) -> list[dict]:
+    """Every pair of RIs of the small grid, as `ccav route --json` answers (no planning time)."""
+    n = scenario.network.n_intersections
+    documents = []
+    for start in range(n):
+        for goal in range(n):
+            document = offline.result_document(route(snapshot, start, goal, 55.0))
+            document.pop("planning_time_s")
+            documents.append(document)
+    return documents
+
+
+def test_a_warm_snapshot_is_loaded_not_built_and_answers_the_same(
+    scenario, tmp_path, monkeypatch
+) -> None:
+    cold = offline.model_snapshot(scenario, [40.0, 55.0], tmp_path)
+    (entry,) = tmp_path.glob("*.snapshot.pickle")
+    assert entry.name == f"{offline.snapshot_key(scenario, [55.0, 40.0])}.snapshot.pickle"
+    monkeypatch.setattr(offline, "build_snapshot", lambda *a, **k: pytest.fail("rebuilt"))
+    fresh = load_scenario(str(SMALL_SCENARIO))  # another run: its own network object
+    warm = offline.model_snapshot(fresh, [55.0, 40.0, 55.0], tmp_path)
+    assert warm is not cold and warm.gammas_mbps == cold.gammas_mbps == (40.0, 55.0)
+    assert warm.network is fresh.network  # the scenario's, not a copy (stored by reference)
+    assert answers(warm, fresh) == answers(cold, scenario)
+
+
+def test_the_snapshot_key_follows_the_gammas_and_the_scenario_content(scenario) -> None:
+    key = offline.snapshot_key(scenario, [40.0, 55.0])
+    assert key == offline.snapshot_key(load_scenario(str(SMALL_SCENARIO)), [55.0, 40.0])
+    assert key != offline.snapshot_key(scenario, [55.0])
+    assert key != offline.cell_map_key(scenario, 55.0)
+    moved = dataclasses.replace(scenario, bs_xy_m=scenario.bs_xy_m + 1.0)
+    slower = dataclasses.replace(scenario, esm_speeds_mps=scenario.esm_speeds_mps * 0.5)
+    edited = dataclasses.replace(scenario, text=scenario.text + "\n# edited\n")
+    keys = {offline.snapshot_key(s, [40.0, 55.0]) for s in (moved, slower, edited)}
+    assert len({key, *keys}) == 4
+
+
+def _referring_to_an_unknown_shared_object() -> bytes:
+    """A pickle that refers to a shared object by a name no loader provides."""
+
+    class Pickler(pickle.Pickler):
+        def persistent_id(self, obj: object) -> str | None:
+            return "unknown" if obj == "shared" else None
+
+    buffer = io.BytesIO()
+    Pickler(buffer).dump(["shared"])
+    return buffer.getvalue()
+
+
+@pytest.mark.parametrize(
+    "content",
+    [b"", b"not a pickle", pickle.dumps({"a": 1}), "unknown shared object", "other gammas"],
+)
+def test_a_corrupt_snapshot_entry_is_rebuilt_with_a_log_line(
+    scenario, tmp_path, caplog, content
+) -> None:
+    built = offline.model_snapshot(scenario, [55.0], tmp_path)
+    (entry,) = tmp_path.glob("*.snapshot.pickle")
+    if content == "unknown shared object":
+        content = _referring_to_an_unknown_shared_object()
+    elif content == "other gammas":  # a valid snapshot, of other gammas
+        offline.model_snapshot(scenario, [40.0, 55.0], tmp_path)
+        (content,) = [e.read_bytes() for e in tmp_path.glob("*.snapshot.pickle") if e != entry]
+    entry.write_bytes(content)
+    with caplog.at_level("WARNING", logger="ccav.cell_cache"):
+        rebuilt = offline.model_snapshot(scenario, [55.0], tmp_path)
+    if content[:1] == b"\x80" and b"unknown" not in content:
+        expected = f"cell cache: {entry} holds no routing snapshot of gammas [55.0]; rebuilt"
+    else:
+        error = "EOFError" if not content else "UnpicklingError"
+        expected = f"cell cache: {entry} unreadable ({error}); rebuilt"
+    assert [r.getMessage() for r in caplog.records] == [expected]
+    assert answers(rebuilt, scenario) == answers(built, scenario)
+    with caplog.at_level("WARNING", logger="ccav.cell_cache"):
+        offline.model_snapshot(scenario, [55.0], tmp_path)  # the entry was written again
+    assert len(caplog.records) == 1

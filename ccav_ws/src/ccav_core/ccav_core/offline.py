@@ -5,15 +5,19 @@ commands (`ccav cells`, `ccav scenario export`, `ccav scenario check`, `ccav rou
 Cells come from the radio model at the scenario's ESM (each segment's bins judged at its ESM
 speed), one map per gamma; they are exactly what `ccav scenario export` writes. Built maps are
 kept in a cache directory (``cell_cache_dir``), one file per map keyed by the scenario's
-content, the gamma and the ccav_core sources: written atomically (concurrent runs at worst
-build the same map twice), and an entry that cannot be read is rebuilt with a log line.
+content, the gamma and the ccav_core sources, and beside them the routing snapshot built on
+them (``model_snapshot``: one file per set of gammas, keyed by their maps' keys): written
+atomically (concurrent runs at worst build the same entry twice), and an entry that cannot be
+read is rebuilt with a log line.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import functools
+import gc
 import hashlib
+import io
 import json
 import logging
 import math
@@ -22,18 +26,17 @@ import pathlib
 import pickle
 import stat
 import tempfile
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Mapping
 
-import networkx as nx
 import numpy as np
 
-from ccav_core.cells.bs_graph import bs_graph
 from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.cells.types import CellMap
 from ccav_core.errors import CcavError
 from ccav_core.model.bs_placement import closest_pair
 from ccav_core.model.scenario import Scenario
 from ccav_core.routing.facade import RouteResult, RoutingSnapshot, build_snapshot, route
+from ccav_core.routing.two_layer import warm_up_queries
 
 
 class InvalidRouteQuery(CcavError):
@@ -80,39 +83,97 @@ def _private_dir(directory: pathlib.Path) -> bool:
     return status.st_uid == os.getuid() and not status.st_mode & (stat.S_IWGRP | stat.S_IWOTH)
 
 
-def _cached_cell_map(
-    scenario: Scenario, gamma_mbps: float, directory: pathlib.Path | None
-) -> CellMap:
+def _cached(
+    directory: pathlib.Path | None,
+    name: str,
+    build: Callable[[], object],
+    holds: Callable[[object], bool],
+    what: str,
+    shared: Mapping[str, object] | None = None,
+):
+    """The object cached in ``directory`` under ``name`` when it ``holds`` (a predicate), else
+    ``build()``, kept there (atomically). A file that cannot be read or holds something else
+    is rebuilt with a log line; a folder others may write is not used (the cache holds
+    pickles). ``shared`` objects (e.g. the scenario's network) are stored by name, not
+    pickled: the loaded object holds the caller's, as one built from them does."""
+    shared = shared or {}
     if directory is not None and not _private_dir(directory):
         _log.warning("cell cache: %s is writable by others; not used", directory)
         directory = None
-    path = None if directory is None else directory / f"{cell_map_key(scenario, gamma_mbps)}.pickle"
+    path = None if directory is None else directory / name
     if path is not None:
         try:
             with open(path, "rb") as file:
-                cached = pickle.load(file)
-            if isinstance(cached, CellMap) and cached.gamma_mbps == gamma_mbps:
+                cached = _load(file, shared)
+            if holds(cached):
                 return cached
-            _log.warning("cell cache: %s holds no cell map of gamma %g; rebuilt", path, gamma_mbps)
+            _log.warning("cell cache: %s holds no %s; rebuilt", path, what)
         except FileNotFoundError:
             pass
         except Exception as error:  # a torn or foreign file: rebuilt, never fatal
             _log.warning("cell cache: %s unreadable (%s); rebuilt", path, type(error).__name__)
-    radio = scenario.radio_model()
-    cell_map = cells_from_model(
-        scenario.network,
-        radio,
-        scenario.bs_xy_m,
-        scenario.esm_speeds_mps,
-        gamma_mbps,
-        scenario.epsilon,
-        scenario.bin_length_m,
-        cell_rule=scenario.cell_rule,
-        handover_tolerance_m=scenario.handover_tolerance_m,
-    )
+    value = build()
     if path is not None:
-        _write_atomically(path, pickle.dumps(cell_map, protocol=pickle.HIGHEST_PROTOCOL))
-    return cell_map
+        _write_atomically(path, _dumps(value, shared))
+    return value
+
+
+def _dumps(value: object, shared: Mapping[str, object]) -> bytes:
+    """``value`` pickled, each of the ``shared`` objects in it as a reference by name."""
+    names = {id(obj): name for name, obj in shared.items()}
+
+    class Pickler(pickle.Pickler):
+        def persistent_id(self, obj: object) -> str | None:
+            return names.get(id(obj))
+
+    buffer = io.BytesIO()
+    Pickler(buffer, protocol=pickle.HIGHEST_PROTOCOL).dump(value)
+    return buffer.getvalue()
+
+
+def _load(file, shared: Mapping[str, object]) -> object:
+    """pickle.load with the ``shared`` objects (``_dumps``), without the cyclic garbage
+    collector, which would otherwise scan the many objects a snapshot holds again and again
+    while they are created (none is garbage)."""
+
+    class Unpickler(pickle.Unpickler):
+        def persistent_load(self, name: str) -> object:
+            if name not in shared:
+                raise pickle.UnpicklingError(f"no shared object {name!r}")
+            return shared[name]
+
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        return Unpickler(file).load()
+    finally:
+        if enabled:
+            gc.enable()
+
+
+def _cached_cell_map(
+    scenario: Scenario, gamma_mbps: float, directory: pathlib.Path | None
+) -> CellMap:
+    def build() -> CellMap:
+        return cells_from_model(
+            scenario.network,
+            scenario.radio_model(),
+            scenario.bs_xy_m,
+            scenario.esm_speeds_mps,
+            gamma_mbps,
+            scenario.epsilon,
+            scenario.bin_length_m,
+            cell_rule=scenario.cell_rule,
+            handover_tolerance_m=scenario.handover_tolerance_m,
+        )
+
+    return _cached(
+        directory,
+        f"{cell_map_key(scenario, gamma_mbps)}.pickle",
+        build,
+        lambda cached: isinstance(cached, CellMap) and cached.gamma_mbps == gamma_mbps,
+        f"cell map of gamma {gamma_mbps:g}",
+    )
 
 
 def _write_atomically(path: pathlib.Path, data: bytes) -> None:
@@ -140,18 +201,51 @@ def model_cell_maps(
     ]
 
 
+def snapshot_key(scenario: Scenario, gammas_mbps: Iterable[float]) -> str:
+    """The cache key of the routing snapshot of the model cell maps of these gammas: their
+    maps' keys (everything each map is computed from, the ESM and the network included)."""
+    digest = hashlib.sha256(f"{CELL_CACHE_FORMAT}|snapshot|".encode())
+    for gamma in sorted(set(float(g) for g in gammas_mbps)):
+        digest.update(cell_map_key(scenario, gamma).encode())
+    return digest.hexdigest()
+
+
 def model_snapshot(
     scenario: Scenario, gammas_mbps: Iterable[float], cache_dir: pathlib.Path | None = None
 ) -> RoutingSnapshot:
-    return build_snapshot(
-        scenario.network,
-        scenario.esm_speeds_mps,
-        model_cell_maps(scenario, gammas_mbps, cache_dir),
+    """The routing snapshot of the model cell maps of these gammas; with ``cache_dir``, the
+    snapshot itself is taken from (and kept in) the cache there, beside the maps, so a warm
+    run builds neither the cells nor the routing tables."""
+    gammas = sorted(set(float(g) for g in gammas_mbps))
+
+    def build() -> RoutingSnapshot:
+        return build_snapshot(
+            scenario.network,
+            scenario.esm_speeds_mps,
+            model_cell_maps(scenario, gammas, cache_dir),
+        )
+
+    if cache_dir is None:
+        return build()
+    snapshot = _cached(
+        cache_dir,
+        f"{snapshot_key(scenario, gammas)}.snapshot.pickle",
+        build,
+        lambda cached: isinstance(cached, RoutingSnapshot) and list(cached.gammas_mbps) == gammas,
+        f"routing snapshot of gammas {gammas}",
+        shared={"network": scenario.network, "esm": scenario.esm_speeds_mps},
     )
+    for prepared in snapshot.maps[:1]:  # the kernels are shared by every map
+        warm_up_queries(prepared.index)
+    return snapshot
 
 
 def coverage_statistics(scenario: Scenario, cell_map: CellMap) -> dict:
     """Covered share of the road length (any cell), per-cell sizes and G_BS connectivity."""
+    import networkx as nx
+
+    from ccav_core.cells.bs_graph import bs_graph
+
     network = scenario.network
     covered = [set() for _ in range(network.n_segments)]
     for cell in cell_map.cells:

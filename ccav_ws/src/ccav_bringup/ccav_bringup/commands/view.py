@@ -8,7 +8,6 @@ Chromium instead and exits.
 from __future__ import annotations
 
 import argparse
-import asyncio
 import pathlib
 import sys
 import threading
@@ -154,6 +153,8 @@ def run(arguments: argparse.Namespace) -> int:
     try:
         if arguments.screenshot:
             at_s = timeline.duration_s if arguments.at is None else arguments.at
+            import asyncio  # only for a screenshot (keeps every command's start fast)
+
             errors = asyncio.run(screenshot(f"{server.url}?at={at_s:g}", arguments.screenshot))
             for error in errors:
                 print(f"[ccav] view: page console error: {error}", file=sys.stderr)

@@ -76,8 +76,6 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.ndimage import gaussian_filter
-from scipy.special import j0, ndtr
 
 from ccav_core.errors import CcavError
 from ccav_core.model.channel_plan import ChannelPlanError, validate_channels
@@ -253,6 +251,8 @@ class RadioModel:
             .astype(np.float32)
         )
         kernel_std = 0.5 * p.shadowing_decorrelation_m / p.shadowing_grid_m
+        from scipy.ndimage import gaussian_filter
+
         smooth = gaussian_filter(noise, sigma=(0.0, kernel_std, kernel_std), mode="reflect")
         smooth /= smooth.std(axis=(1, 2), keepdims=True)
         fields_ = np.ascontiguousarray(smooth.transpose(1, 2, 0))  # (ny, nx, K): K values per node
@@ -341,6 +341,8 @@ class RadioModel:
             / SPEED_OF_LIGHT_MPS
             * p.csi_delay_s
         )
+        from scipy.special import j0
+
         return np.where(x < J0_FIRST_ZERO, j0(x), 0.0)
 
     def _link(
@@ -434,6 +436,8 @@ class RadioModel:
         gamma = np.asarray(gamma_mbps, dtype=np.float64)
         if not (np.isfinite(gamma) & (gamma > 0)).all():
             raise RadioModelError("gamma_mbps: must be finite and > 0")
+        from scipy.special import ndtr
+
         with np.errstate(divide="ignore", invalid="ignore"):
             margin = np.log(rate) - np.log(gamma) - 0.5 * log_std**2
             probability = ndtr(margin / log_std)

@@ -35,15 +35,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING
 
-import networkx as nx
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.sparse import csr_array
-from scipy.sparse.csgraph import connected_components
-from scipy.spatial import cKDTree
 
 from ccav_core.errors import CcavError
+
+if TYPE_CHECKING:
+    import networkx as nx
+    from scipy.spatial import cKDTree
 
 # Map matching: densified polyline points at most MATCH_SPACING_M apart in a k-d tree; exact
 # projection onto the polyline pieces of the MATCH_CANDIDATES nearest points (widened on demand).
@@ -292,6 +293,8 @@ class RoadNetwork:
     @cached_property
     def _matcher(self) -> tuple[cKDTree, NDArray[np.int64]]:
         """k-d tree over densified polyline points (one of each coincident reverse pair)."""
+        from scipy.spatial import cKDTree
+
         pieces = self._pieces
         keep = ~(self.coincides_with_reverse & (np.arange(self.n_segments) > self.segment_reverse))
         piece_ids = np.flatnonzero(keep[pieces["segment"]])
@@ -406,6 +409,8 @@ class RoadNetwork:
 
     @cached_property
     def _intersection_tree(self) -> cKDTree:
+        from scipy.spatial import cKDTree
+
         return cKDTree(self.intersection_xy_m)
 
     def nearest_intersection(
@@ -522,6 +527,9 @@ class RoadNetwork:
         turn states: an RI takes the largest component among its states; a trip from RI a
         enters the states of a's component through a's free state, which allows every move
         any state of a allows."""
+        from scipy.sparse import csr_array
+        from scipy.sparse.csgraph import connected_components
+
         states = self.turn_states
         tail, head, _ = states.edges(drivable)
         count = len(states.state_intersection)
@@ -571,6 +579,8 @@ class RoadNetwork:
         """G_road as a DiGraph: nodes are RI ids (attribute ``xy_m``), edges carry
         ``segment_id`` and ``length_m``. Of parallel segments (same from/to) the shortest is kept.
         The view ignores move rules; the turn-aware graph is ``turn_states``."""
+        import networkx as nx
+
         graph = nx.DiGraph()
         graph.add_nodes_from(
             (i, {"xy_m": (float(x), float(y))})

@@ -46,14 +46,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.sparse import csr_array
-from scipy.sparse.csgraph import dijkstra
 
 from ccav_core.model.road_path import RoadPath, road_path_from_segments
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.routing.algorithm import PlotStyle, RouteQuery, Solution
 
 if TYPE_CHECKING:
+    from scipy.sparse import csr_array
+
     from ccav_core.routing.facade import MapRouting, RoutingSnapshot
 
 
@@ -80,6 +80,8 @@ class RoadGraph:
     def leads_to(self, goal: int) -> NDArray[np.bool_]:
         """(m,) True where a vehicle arriving on the RS can still reach RI ``goal`` (drivable
         RSs, allowed moves): one breadth-first search on the reversed turn-state graph."""
+        from scipy.sparse.csgraph import dijkstra
+
         graph, _ = self.fastest
         ptr, by_ri = self.network.turn_states.by_intersection
         reach = dijkstra(
@@ -93,6 +95,8 @@ class RoadGraph:
     @cached_property
     def fastest(self) -> tuple[csr_array, NDArray[np.int64]]:
         """Travel-time CSR over turn states (fastest RS per state pair) and the RS of each entry."""
+        from scipy.sparse import csr_array
+
         net, speed = self.network, self.esm_speeds_mps
         tail, head, seg = net.turn_states.edges(speed > 0)
         time_s = net.segment_length_m[seg] / speed[seg]
@@ -129,6 +133,8 @@ class RoadGraph:
 def shortest_time_route(road: RoadGraph, start: int, goal: int) -> RoadPath | None:
     """Shortest Time: edge-based Dijkstra from RI ``start``'s free state to the nearest turn
     state of RI ``goal``, no communication constraint."""
+    from scipy.sparse.csgraph import dijkstra
+
     graph, segment_of = road.fastest
     time_s, pred = dijkstra(graph, indices=start, return_predecessors=True)
     ptr, by_ri = road.network.turn_states.by_intersection

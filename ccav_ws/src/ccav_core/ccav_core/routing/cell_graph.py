@@ -31,16 +31,19 @@ import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property, partial
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.sparse import csr_array
 
 from ccav_core.cells.types import GammaCell
 from ccav_core.errors import CcavError
 from ccav_core.model.arrays import frozen
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.routing.cell_graph_kernels import graph_arrays
+
+if TYPE_CHECKING:
+    from scipy.sparse import csr_array
 
 Location = int | tuple[int, float]  # an RI turn state, or (segment_id, offset_m) of a point
 Leg = tuple[int, Sequence[int]]  # (cell, its local piece ids in driving order); may be empty
@@ -71,6 +74,11 @@ class CellGraph:
     run_segments: NDArray[np.int64]  # segments with a covered run (their ESM matters)
     gap_points: int = 0  # core points outside the cell's runs (handovers across a gap)
 
+    def __getstate__(self) -> dict:
+        """Pickled (the CLI's snapshot cache) without the cached ``csr``, scipy's, built again
+        on first use: loading a snapshot then needs no scipy."""
+        return {k: v for k, v in self.__dict__.items() if k != "csr"}
+
     @property
     def n_nodes(self) -> int:
         return len(self.node_intersection)
@@ -83,6 +91,8 @@ class CellGraph:
     @cached_property
     def csr(self) -> csr_array:
         """Travel-time adjacency (n_nodes x n_nodes) for scipy.sparse.csgraph."""
+        from scipy.sparse import csr_array
+
         indptr = np.searchsorted(self.piece_tail, np.arange(self.n_nodes + 1))
         return csr_array((self.piece_time_s, self.piece_head, indptr), shape=(self.n_nodes,) * 2)
 

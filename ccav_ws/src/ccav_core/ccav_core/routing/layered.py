@@ -15,8 +15,6 @@ from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.sparse import csr_array
-from scipy.sparse.csgraph import dijkstra
 
 from ccav_core.cells.types import END_TOLERANCE_M, CellMap
 from ccav_core.chunked import Chunked, changed_items
@@ -228,6 +226,11 @@ class LayeredCells:
     transitions: Chunked[NDArray[np.int64]]
     update: LayeredUpdate | None = None
     serial: int = field(default_factory=lambda: next(_SERIALS))
+
+    def __setstate__(self, state: dict) -> None:
+        """Unpickled (the CLI's snapshot cache) with a serial of this process, so that it is
+        never taken for another expansion's parent."""
+        self.__dict__.update(state, serial=next(_SERIALS))
 
     @property
     def gamma_mbps(self) -> float:
@@ -572,6 +575,9 @@ def csr_terminal_walk(
     goal: int,
 ) -> NDArray[np.int64] | None:
     """``terminal_walk`` over its edges already as CSR arrays (rows by tail, each by head)."""
+    from scipy.sparse import csr_array
+    from scipy.sparse.csgraph import dijkstra
+
     size = total + 2 * n
     graph = csr_array(
         (time_s, indices, indptr), shape=(size, size)

@@ -35,12 +35,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numba import njit
 from numpy.typing import NDArray
-from scipy.sparse import csr_array
-from scipy.sparse.csgraph import dijkstra
 
 from ccav_core.routing.alt_search import alt_search, scratch_arrays, warm_up
 
 if TYPE_CHECKING:
+    from scipy.sparse import csr_array
+
     from ccav_core.routing.layered import LayeredCells
     from ccav_core.routing.two_layer import CellTable
 
@@ -61,6 +61,12 @@ class EdgePool:
         self.head, self.time_s, self.used = head, time_s, used
         self.lock = threading.Lock()
 
+    def __getstate__(self) -> dict:  # pickled (the CLI's snapshot cache) without its lock
+        return {k: v for k, v in self.__dict__.items() if k != "lock"}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state, lock=threading.Lock())
+
     def append(self, head: NDArray[np.int64], time_s: NDArray[np.float64]) -> int | None:
         """Start of the appended edges, None when they do not fit."""
         with self.lock:
@@ -80,6 +86,12 @@ class SearchScratch:
     def __init__(self, n_rows: int) -> None:
         self.lock = threading.Lock()
         self._n_rows, self._arrays, self._epoch = n_rows, (), 0
+
+    def __getstate__(self) -> dict:  # pickled as new: no lock, scratch made on first use
+        return {"_n_rows": self._n_rows}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__init__(state["_n_rows"])
 
     def next_epoch(self, count: int = 1) -> tuple[tuple, int]:
         """The scratch arrays and the first of ``count`` fresh epochs, one per search (call
@@ -104,6 +116,12 @@ class RowPool:
         # Scratch for searches on every overlay of this pool, one set per concurrent search:
         # single searches take the first, a batch's parallel searches one each.
         self.scratches = tuple(SearchScratch(len(cell)) for _ in range(SEARCH_THREADS))
+
+    def __getstate__(self) -> dict:  # pickled without its lock
+        return {k: v for k, v in self.__dict__.items() if k != "lock"}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state, lock=threading.Lock())
 
     def reserve(self, count: int) -> int | None:
         """First of ``count`` new rows (the caller fills them), None when they do not fit."""
@@ -172,6 +190,8 @@ class Overlay:
 
     def graph(self) -> csr_array:
         """The overlay as a scipy CSR array of times (n x n)."""
+        from scipy.sparse import csr_array
+
         tail, head, time_s = self.live_edges()
         indptr = np.searchsorted(tail, np.arange(self.n + 1))
         return csr_array((time_s, head, indptr), shape=(self.n, self.n))
@@ -274,6 +294,8 @@ def build_overlay(layered: LayeredCells, tables: Sequence[CellTable]) -> Overlay
     row_start = np.searchsorted(tail, np.arange(n))
     row_end = np.searchsorted(tail, np.arange(n), side="right")
     indptr = np.append(row_start, len(tail))
+    from scipy.sparse import csr_array
+
     potential = _landmark_potentials(
         csr_array((time_s, head, indptr), shape=(n, n)) if n else None, n
     )
@@ -305,6 +327,8 @@ def _landmark_potentials(graph: csr_array | None, n: int) -> NDArray[np.float64]
     """(2 L, n) potentials d(., L) and -d(L, .) of L landmarks chosen farthest-first by the
     round-trip time (unreachable rows get a value beyond every finite one, which keeps them
     feasible)."""
+    from scipy.sparse.csgraph import dijkstra
+
     if graph is None:
         return np.zeros((2 * N_LANDMARKS, 0))
     reverse = graph.T.tocsr()

@@ -37,14 +37,20 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numba import njit
 from numpy.typing import NDArray
-from scipy.sparse.csgraph import dijkstra
 
 from ccav_core.chunked import Chunked
 from ccav_core.model.road_path import RoadPath
 from ccav_core.routing.algorithm import PlotStyle, RouteQuery, Solution
+from ccav_core.routing.alt_search import warm_up as search_warm_up
 from ccav_core.routing.cell_graph import CellGraph, Leg
 from ccav_core.routing.layered import LayeredCells
-from ccav_core.routing.overlay import Overlay, build_overlay, needs_rebuild, update_overlay
+from ccav_core.routing.overlay import (
+    Overlay,
+    build_overlay,
+    goal_constants,
+    needs_rebuild,
+    update_overlay,
+)
 from ccav_core.routing.two_layer_batch import FlatTables, TablePool
 from ccav_core.routing.two_layer_batch import warm_up as batch_warm_up
 
@@ -119,6 +125,8 @@ def build_cell_table(graph: CellGraph) -> CellTable:
             np.zeros((0, 2), np.int64),
             np.zeros(0),
         )
+    from scipy.sparse.csgraph import dijkstra
+
     from_s, from_pred = dijkstra(graph.csr, indices=cores, return_predecessors=True)
     to_s, to_next = dijkstra(graph.csr.T.tocsr(), indices=cores, return_predecessors=True)
     core_s = from_s[:, cores]
@@ -200,6 +208,8 @@ def path_in_cell(table: CellTable, start: int, goal: int) -> tuple[float, Sequen
         return float(table.to_core_s[row, start]), path_to_core(table, start, row)
     if table.core_position[start] >= 0 or row >= 0:
         return np.inf, None
+    from scipy.sparse.csgraph import dijkstra
+
     time_s, pred = dijkstra(table.graph.csr, indices=start, return_predecessors=True)
     if not np.isfinite(time_s[goal]):
         return np.inf, None
@@ -333,6 +343,18 @@ def build_two_layer(layered: LayeredCells, previous: TwoLayerIndex | None = None
             overlay = build_overlay(layered, tables)
         pool = previous.table_pool
     return TwoLayerIndex(layered, tables, overlay, pool)
+
+
+def warm_up_queries(index: TwoLayerIndex) -> None:
+    """Load the compiled kernels a ``TwoLayerIndex.route`` runs (from numba's cache), as
+    building an index does, for an index built elsewhere (the CLI's snapshot cache): the first
+    query's planning time then counts no loading."""
+    none, one = np.zeros(0, np.int64), np.zeros(1, np.int64)
+    index.layered.query_index.walk(0, none, none, none)
+    tree = np.zeros((1, 1), np.int32)
+    _tree_path(tree, tree, 0, 0, 0, True)
+    goal_constants(np.zeros((1, 1)), one, np.zeros(1))
+    search_warm_up()
 
 
 class TwoLayer:

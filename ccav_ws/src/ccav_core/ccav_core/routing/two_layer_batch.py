@@ -69,6 +69,12 @@ class TablePool:
             weakref.WeakKeyDictionary()
         )
 
+    def __getstate__(self) -> dict:  # pickled empty: the tables are appended again on first use
+        return {}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__init__()
+
     def flat(self, tables: Sequence[CellTable]) -> FlatTables:
         """The tables' blocks, appending those not in the pool yet."""
         with self._lock:
