@@ -178,3 +178,15 @@ def test_a_corrupt_snapshot_entry_is_rebuilt_with_a_log_line(
     with caplog.at_level("WARNING", logger="ccav.cell_cache"):
         offline.model_snapshot(scenario, [55.0], tmp_path)  # the entry was written again
     assert len(caplog.records) == 1
+
+
+def test_only_the_last_written_snapshots_are_kept(scenario, tmp_path) -> None:
+    sets = [[55.0], [40.0], [70.0], [40.0, 55.0], [55.0, 70.0], [40.0, 70.0]]
+    for i, gammas in enumerate(sets):
+        offline.model_snapshot(scenario, gammas, tmp_path)
+        entry = tmp_path / f"{offline.snapshot_key(scenario, gammas)}.snapshot.pickle"
+        os.utime(entry, (1e9 + i, 1e9 + i))  # written in this order
+    kept = {e.name for e in tmp_path.glob("*.snapshot.pickle")}
+    assert len(kept) == offline.SNAPSHOT_CACHE_ENTRIES == 4
+    assert kept == {f"{offline.snapshot_key(scenario, g)}.snapshot.pickle" for g in sets[-4:]}
+    assert len(list(tmp_path.glob("*.pickle"))) == 4 + 3  # the cell maps are all kept

@@ -44,6 +44,7 @@ class InvalidRouteQuery(CcavError):
 
 
 CELL_CACHE_FORMAT = 1  # bump when what a cache file holds changes shape
+SNAPSHOT_CACHE_ENTRIES = 4  # routing snapshots kept, the last written (Manhattan: 26 MB each)
 _log = logging.getLogger("ccav.cell_cache")
 
 
@@ -116,6 +117,24 @@ def _cached(
     if path is not None:
         _write_atomically(path, _dumps(value, shared))
     return value
+
+
+def _prune(directory: pathlib.Path, pattern: str, keep: int) -> None:
+    """Remove all but the ``keep`` last written entries matching ``pattern`` (a run reading
+    one that goes meanwhile still reads it whole, or rebuilds it)."""
+
+    def written(entry: pathlib.Path) -> float:
+        try:
+            return entry.stat().st_mtime
+        except OSError:
+            return -math.inf
+
+    entries = sorted(directory.glob(pattern), key=written, reverse=True)
+    for entry in entries[keep:]:
+        try:
+            entry.unlink(missing_ok=True)
+        except OSError as error:
+            _log.warning("cell cache: cannot remove %s (%s)", entry, error.strerror or error)
 
 
 def _dumps(value: object, shared: Mapping[str, object]) -> bytes:
@@ -235,6 +254,8 @@ def model_snapshot(
         f"routing snapshot of gammas {gammas}",
         shared={"network": scenario.network, "esm": scenario.esm_speeds_mps},
     )
+    if _private_dir(cache_dir):  # never prune a folder others may write
+        _prune(cache_dir, "*.snapshot.pickle", SNAPSHOT_CACHE_ENTRIES)
     for prepared in snapshot.maps[:1]:  # the kernels are shared by every map
         warm_up_queries(prepared.index)
     return snapshot
