@@ -19,3 +19,6 @@ python3-traci-pip:
 python3-dask-distributed-pip:
   debian: {pip: {packages: [dask, distributed]}}
   ubuntu: {pip: {packages: [dask, distributed]}}
+python3-foxglove-sdk-pip:
+  debian: {pip: {packages: [foxglove-sdk]}}
+  ubuntu: {pip: {packages: [foxglove-sdk]}}

@@ -61,6 +61,7 @@ IMPORT_KEYS = {
     "libsumo": "python3-libsumo-pip",
     "traci": "python3-traci-pip",
     "tornado": "python3-tornado",
+    "foxglove": "python3-foxglove-sdk-pip",
     **{name: name for name in ROS_PACKAGES},
 }
 RUN_TAGS = ("depend", "exec_depend")

@@ -30,6 +30,7 @@ RCLPY_OWN = {"use_sim_time", "start_type_description_service"}  # declared by rc
 
 
 def node_classes():
+    from ccav_bringup.foxglove_node import FoxgloveBridgeNode
     from ccav_bringup.recorder_node import RecorderNode
     from ccav_bringup.view_node import ViewNode
     from ccav_cell_controller.allocator_node import AllocatorNode
@@ -46,6 +47,7 @@ def node_classes():
         "fleet": FleetNode,
         "recorder": RecorderNode,
         "view": ViewNode,
+        "foxglove_bridge": FoxgloveBridgeNode,
     }
 
 
@@ -58,6 +60,7 @@ CASES = {
     "fleet": ({"exit_when_done": False}, ("min_samples", 3), ("sim_rate", 0.0)),
     "recorder": ({}, ("flush_period_s", 5.0), ("discovery_period_s", 1e9)),
     "view": ({"port": 0}, ("max_viewers", 5), ("publish_period_s", 0.0)),
+    "foxglove_bridge": ({"port": 0}, ("queue_depth", 5), ("drain_period_s", 0.0)),
 }
 
 
@@ -65,6 +68,8 @@ def make(name: str, context, tmp_path: pathlib.Path, **overrides):
     parameters = {"scenario": str(SMALL_SCENARIO), **CASES[name][0], **overrides}
     if name == "recorder":
         parameters = {"output": str(tmp_path / "run.mcap"), **overrides}
+    elif name == "foxglove_bridge":  # holds no scenario
+        parameters = {**CASES[name][0], **overrides}
     node = node_classes()[name](
         context=context,
         namespace="/ccav",

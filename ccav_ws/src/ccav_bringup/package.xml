@@ -22,6 +22,7 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-mcap-pip</exec_depend>
   <exec_depend>python3-tornado</exec_depend>  <!-- the web view's HTTP + WebSocket server -->
+  <exec_depend>python3-foxglove-sdk-pip</exec_depend>  <!-- the live Foxglove WebSocket server -->
   <exec_depend>python3-pytest</exec_depend>  <!-- ccav test -->
 
   <test_depend>python3-pytest</test_depend>

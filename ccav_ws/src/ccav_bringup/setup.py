@@ -32,6 +32,7 @@ setup(
             "recorder_node = ccav_bringup.recorder_node:main",
             "component_container = ccav_bringup.container:main",
             "view_node = ccav_bringup.view_node:main",
+            "foxglove_node = ccav_bringup.foxglove_node:main",
         ]
     },
 )

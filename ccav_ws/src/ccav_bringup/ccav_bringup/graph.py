@@ -40,6 +40,7 @@ def ccav_graph(
     state_dir: pathlib.Path | str | None = None,
     sim: str = "kinematic",
     view_port: int | None = None,
+    foxglove_port: int | None = None,
     quiet: bool = False,
 ) -> list[NodeSpec]:
     """Rate map, router, allocator, one controller per BS, (when bag_path) the recorder, and
@@ -50,7 +51,8 @@ def ccav_graph(
     `state_dir` is where the run keeps the state that survives a node's restart (the rate map's
     estimator checkpoint); `sim` (SIMULATORS) is who drives the fleet's trips: CCAV's kinematic
     model (ccav_sim) or SUMO (ccav_sumo, the same node with SUMO moving the AVs); `view_port`
-    (not None) adds the live web view's node serving on 127.0.0.1:`view_port`; `quiet`: every
+    (not None) adds the live web view's node serving on 127.0.0.1:`view_port`, `foxglove_port`
+    the Foxglove bridge serving ws://127.0.0.1:`foxglove_port`; `quiet`: every
     node but the fleet logs warnings and errors only (the fleet's info lines are the run's
     milestones), as the CLI runs the graph without --verbose.
     """
@@ -128,6 +130,18 @@ def ccav_graph(
                 NAMESPACE,
                 files,
                 {**({"scenario": scenario} if scenario else {}), "port": view_port},
+            )
+        )
+    if foxglove_port is not None:
+        specs.append(
+            NodeSpec(
+                "ccav_bringup",
+                "foxglove_node",
+                "ccav_bringup.foxglove_node:FoxgloveBridgeNode",
+                "foxglove_bridge",
+                NAMESPACE,
+                files,
+                {"port": foxglove_port},
             )
         )
     if bag_path is not None:

@@ -114,6 +114,10 @@ class RawTaker:
         self._info = _MessageInfo()
         self._closed = False
 
+    @property
+    def subscription(self) -> Subscription:
+        return self._subscription
+
     def take(self, limit: int) -> Iterator[tuple[bytes, int, int, int, bytes]]:
         """Up to `limit` ready messages as (cdr, source_ns, received_ns, sequence, writer_gid);
         none once closed."""

@@ -89,6 +89,25 @@ def qos_map(qos: QoSProfile) -> dict:
     }
 
 
+def matching_qos(offered: list[QoSProfile], depth: int) -> QoSProfile:
+    """A subscription that every publisher of a topic serves (their offered QoS): reliable and
+    transient local only when they all are, so map-like state published earlier arrives too."""
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST,
+        depth=depth,
+        reliability=(
+            ReliabilityPolicy.RELIABLE
+            if all(q.reliability == ReliabilityPolicy.RELIABLE for q in offered)
+            else ReliabilityPolicy.BEST_EFFORT
+        ),
+        durability=(
+            DurabilityPolicy.TRANSIENT_LOCAL
+            if all(q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in offered)
+            else DurabilityPolicy.VOLATILE
+        ),
+    )
+
+
 def default_bag_path(directory: str) -> pathlib.Path:
     stamp = datetime.datetime.now().strftime("%Y%m%d_%H%M%S")
     return pathlib.Path(directory) / f"ccav_{stamp}.mcap"
@@ -224,25 +243,11 @@ class RecorderNode(Node):
                 self.get_logger().error(f"cannot record {topic} ({type_name}): {error}")
                 self._recorded[topic] = None  # do not retry every period
                 continue
-            qos = QoSProfile(
-                history=HistoryPolicy.KEEP_LAST,
-                depth=self._depth,
-                reliability=(
-                    ReliabilityPolicy.RELIABLE
-                    if all(q.reliability == ReliabilityPolicy.RELIABLE for q in offered)
-                    else ReliabilityPolicy.BEST_EFFORT
-                ),
-                durability=(
-                    DurabilityPolicy.TRANSIENT_LOCAL
-                    if all(q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in offered)
-                    else DurabilityPolicy.VOLATILE
-                ),
-            )
             subscription = self.create_subscription(
                 message_class,
                 topic,
                 lambda _message: None,  # never called: the drain takes the messages
-                qos,
+                matching_qos(offered, self._depth),
                 callback_group=self._drained_group,
                 raw=True,
                 event_callbacks=SubscriptionEventCallbacks(

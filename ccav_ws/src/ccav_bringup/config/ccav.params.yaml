@@ -107,3 +107,16 @@
     port: 8765                              # [0, 65535]
     max_viewers: 128                        # viewers, [1, 10000]
     publish_period_s: 0.25                  # s, [0.02, 60]
+
+/ccav/foxglove_bridge:
+  ros__parameters:
+    host: "127.0.0.1"
+    port: 8766                              # [0, 65535]
+    topic_prefix: "/ccav"
+    extra_topics: [/diagnostics, /clock]
+    discovery_period_s: 1.0                 # s, [0.01, 3600]
+    drain_period_s: 0.05                    # s, [0.001, 60]
+    queue_depth: 2000                       # msgs, [1, 1000000]
+    max_batch: 10000                        # msgs, [1, 1000000]
+    max_message_bytes: 16777216             # bytes, [1, 2147483647]
+    message_backlog_size: 1024              # msgs, [1, 1000000]

@@ -821,8 +821,96 @@ TABLE: tuple[ParameterSpec, ...] = (
         min=0.02,
         max=60.0,
     ),
+    P(
+        "foxglove_bridge",
+        "host",
+        "127.0.0.1",
+        "",
+        "address the Foxglove WebSocket server binds (loopback by default)",
+    ),
+    P(
+        "foxglove_bridge",
+        "port",
+        8766,
+        "",
+        "TCP port of the Foxglove WebSocket server (0: any free port; ccav launch|demo "
+        "--foxglove sets it)",
+        min=0,
+        max=65535,
+    ),
+    P("foxglove_bridge", "topic_prefix", "/ccav", "", "topics under this namespace are served"),
+    P(
+        "foxglove_bridge",
+        "extra_topics",
+        ["/diagnostics", "/clock"],
+        "",
+        "topics served besides those under topic_prefix",
+    ),
+    P(
+        "foxglove_bridge",
+        "discovery_period_s",
+        1.0,
+        "s",
+        "period of the topic discovery [s]",
+        min=0.01,
+        max=3600.0,
+    ),
+    P(
+        "foxglove_bridge",
+        "drain_period_s",
+        0.05,
+        "s",
+        "the messages of the subscribed topics are taken and sent this often [s]",
+        min=0.001,
+        max=60.0,
+    ),
+    P(
+        "foxglove_bridge",
+        "queue_depth",
+        2_000,
+        "msgs",
+        "history depth of each served topic's reader (older messages are overwritten) [msgs]",
+        min=1,
+        max=1000000,
+    ),
+    P(
+        "foxglove_bridge",
+        "max_batch",
+        10000,
+        "msgs",
+        "messages taken from one reader per period at most [msgs]",
+        min=1,
+        max=1000000,
+    ),
+    P(
+        "foxglove_bridge",
+        "max_message_bytes",
+        16 * 2**20,
+        "bytes",
+        "larger messages are not sent (counted as skipped_oversized) [bytes]",
+        min=1,
+        max=2**31 - 1,
+    ),
+    P(
+        "foxglove_bridge",
+        "message_backlog_size",
+        1024,
+        "msgs",
+        "messages queued per client at most; the oldest is dropped when it fills [msgs]",
+        min=1,
+        max=1000000,
+    ),
 )
-NODES = ("ratemap", "router", "allocator", "cell_controller", "fleet", "recorder", "view")
+NODES = (
+    "ratemap",
+    "router",
+    "allocator",
+    "cell_controller",
+    "fleet",
+    "recorder",
+    "view",
+    "foxglove_bridge",
+)
 # The nodes that declare the EVERY_NODE rows (the recorder holds no scenario and no keys).
 SHARED_BY = ("ratemap", "router", "allocator", "cell_controller", "fleet")
 
@@ -903,6 +991,7 @@ YAML_SECTIONS = {  # node -> the parameter file's key for it
     "fleet": "/ccav/fleet",
     "recorder": "/ccav/recorder",
     "view": "/ccav/view",
+    "foxglove_bridge": "/ccav/foxglove_bridge",
 }
 YAML_HEADER = """\
 # CCAV node parameters, in the standard ROS 2 parameter-file format: the same file works with

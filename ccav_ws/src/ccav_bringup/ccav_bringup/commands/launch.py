@@ -50,8 +50,20 @@ def run(arguments: argparse.Namespace) -> int:
     return run_graph(arguments, {} if arguments.simulate else None).status
 
 
+FOXGLOVE_PORT = 8766  # the Foxglove bridge's default (foxglove_bridge's own is 8765, the view's)
+
+
 def add_graph_arguments(parser: argparse.ArgumentParser) -> None:
     view.add_view_argument(parser)
+    parser.add_argument(
+        "--foxglove",
+        nargs="?",
+        type=view.port_argument,
+        const=FOXGLOVE_PORT,
+        metavar="PORT",
+        help=f"serve the graph's topics to Foxglove on ws://{view.LOOPBACK}:PORT "
+        f"(default {FOXGLOVE_PORT}; docs/view.md#foxglove)",
+    )
     parser.add_argument("--params-file", help="ROS 2 parameter file (default: ccav_bringup's)")
     parser.add_argument(
         "--compose",
@@ -187,6 +199,7 @@ def run_graph(arguments: argparse.Namespace, fleet: dict | None = None) -> Graph
         sim=getattr(arguments, "sim", "kinematic"),
         security=security,
         view_port=arguments.view,
+        foxglove_port=arguments.foxglove,
         quiet=not arguments.verbose,
     )
     display = ProgressDisplay()
