@@ -1,7 +1,7 @@
-"""The live Foxglove bridge, with a Foxglove WebSocket client (the foxglove.websocket.v1
+"""The live Foxglove bridge, with a Foxglove WebSocket client (the foxglove.sdk.v1
 protocol, as Foxglove's app speaks it): channels advertised with their ros2msg schemas, a topic
 subscribed in ROS only while a client wants it, its messages delivered as the graph's CDR, and
-a malformed client frame that ends that client only."""
+a malformed client frame refused while the bridge keeps serving."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ import threading
 
 import pytest
 
-PROTOCOL = "foxglove.websocket.v1"
+PROTOCOL = "foxglove.sdk.v1"  # the SDK's WebSocket protocol (Foxglove's app speaks it)
 MESSAGE_DATA = 0x01  # binary opcode: subscription id (u32), log time (u64), payload
 
 
@@ -21,7 +21,7 @@ def test_foxglove_clients_get_the_graphs_topics_as_recorded(ros_context) -> None
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
     from rclpy.parameter import Parameter
-    from rclpy.serialization import serialize_message
+    from rclpy.serialization import deserialize_message
     from tornado.websocket import websocket_connect
 
     from ccav_bringup.bag import message_definition
@@ -67,7 +67,7 @@ def test_foxglove_clients_get_the_graphs_topics_as_recorded(ros_context) -> None
 
     async def run() -> None:
         rude = await websocket_connect(url, subprotocols=[PROTOCOL])
-        await rude.write_message("{not json")  # a malformed frame: this client only is dropped
+        await rude.write_message("{not json")  # a malformed frame: refused (the SDK logs it)
         client = await websocket_connect(url, subprotocols=[PROTOCOL])
         topics = {"/ccav/bs_0/cell_control", "/ccav/av_states"}
         channels = await channels_of(client, topics)
@@ -90,8 +90,10 @@ def test_foxglove_clients_get_the_graphs_topics_as_recorded(ros_context) -> None
                 }
             )
         )
-        # map-like state: the control published before anyone subscribed arrives (transient local)
-        assert await asyncio.wait_for(data(client), 30) == (7, serialize_message(control))
+        # map-like state: the control published before anyone subscribed arrives (transient
+        # local), as the graph's CDR (its padding bytes are not defined: compared decoded)
+        subscription, payload = await asyncio.wait_for(data(client), 30)
+        assert subscription == 7 and deserialize_message(payload, CellControl) == control
         assert set(bridge._takers) == {"/ccav/bs_0/cell_control"}  # the av_states: not wanted
         await client.write_message(json.dumps({"op": "unsubscribe", "subscriptionIds": [7]}))
         while bridge._takers:  # the ROS subscription ends with its last client's

@@ -68,13 +68,13 @@ class FoxgloveBridgeNode(Node):
         self._max_bytes = declare(self, "max_message_bytes")
         self._max_batch = declare(self, "max_batch")
         self._diagnostics = DiagnosticCounters(self)
-        self._context = foxglove.Context()
+        self._foxglove_context = foxglove.Context()
         self._listener = _Subscriptions()
         self.server = foxglove.start_server(
             name="ccav",
             host=host,
             port=port,
-            context=self._context,
+            context=self._foxglove_context,
             server_listener=self._listener,
             capabilities=[],  # read-only
             supported_encodings=[MESSAGE_ENCODING],
@@ -82,17 +82,17 @@ class FoxgloveBridgeNode(Node):
         )
         self._channels: dict[str, foxglove.Channel] = {}  # topic -> its channel (None: unusable)
         self._types: dict[str, str] = {}
-        self._clients: dict[str, int] = {}  # topic -> client subscriptions now
+        self._client_count: dict[str, int] = {}  # topic -> client subscriptions now
         self._takers: dict[str, RawTaker] = {}  # topic -> its ROS subscription, while wanted
         self._group = TakenGroup()  # drained by the timer, never one callback a message
         self.create_timer(declare(self, "discovery_period_s"), self._discover)
         self.create_timer(declare(self, "drain_period_s"), self._drain)
-        self.get_logger().info(f"Foxglove WebSocket server on ws://{host}:{self.server.port()}")
+        self.get_logger().info(f"Foxglove WebSocket server on ws://{host}:{self.server.port}")
         self._discover()
 
     @property
     def port(self) -> int:
-        return self.server.port()
+        return self.server.port
 
     def _selected(self, topic: str) -> bool:
         return topic in self._extra_topics or topic.startswith(self._prefix + "/")
@@ -117,7 +117,10 @@ class FoxgloveBridgeNode(Node):
                 self._channels[topic] = None  # not retried every period
                 continue
             self._channels[topic] = foxglove.Channel(
-                topic, message_encoding=MESSAGE_ENCODING, schema=schema, context=self._context
+                topic,
+                message_encoding=MESSAGE_ENCODING,
+                schema=schema,
+                context=self._foxglove_context,
             )
             self._types[topic] = type_name
         self._diagnostics.values["foxglove_channels"] = str(
@@ -131,8 +134,8 @@ class FoxgloveBridgeNode(Node):
                 topic, change = self._listener.changes.get_nowait()
             except queue.Empty:
                 break
-            clients = max(0, self._clients.get(topic, 0) + change)
-            self._clients[topic] = clients
+            clients = max(0, self._client_count.get(topic, 0) + change)
+            self._client_count[topic] = clients
             if clients and topic not in self._takers and self._channels.get(topic) is not None:
                 offered = [p.qos_profile for p in self.get_publishers_info_by_topic(topic)]
                 subscription = self.create_subscription(
@@ -149,7 +152,7 @@ class FoxgloveBridgeNode(Node):
                 taker = self._takers.pop(topic)
                 self.destroy_subscription(taker.subscription)
                 taker.close()
-        self._diagnostics.values["foxglove_subscriptions"] = str(sum(self._clients.values()))
+        self._diagnostics.values["foxglove_subscriptions"] = str(sum(self._client_count.values()))
 
     def _drain(self) -> None:
         """Send every message taken since the last period on its channel, as it is (CDR)."""
