@@ -86,10 +86,20 @@ def test_view_node_serves_the_graphs_avs_and_cells_and_counts_a_malformed_state(
             except TimeoutError:
                 continue
         client.close()
-        return cells, first, moved
+        while view.server.viewers:  # the view sees it leave
+            await asyncio.sleep(0.01)
+        await asyncio.sleep(0.2)  # a period or more with no viewer: no AV state is read
+        for _ in range(3):  # while nobody watches (best effort: more than once)
+            publish(300.0)
+        later = await websocket_connect(f"ws://127.0.0.1:{view.server.port}/ws")
+        # the next viewer's first state is fresh, read from the states waiting in the reader's
+        # history, not the one the last viewer was sent
+        again = await asyncio.wait_for(until_state(later, lambda d: True), 30)
+        later.close()
+        return cells, first, moved, again
 
     try:
-        cells, first, moved = asyncio.run(run())
+        cells, first, moved, again = asyncio.run(run())
     finally:
         executor.shutdown()
         spinning.join(timeout=10)
@@ -99,5 +109,6 @@ def test_view_node_serves_the_graphs_avs_and_cells_and_counts_a_malformed_state(
     assert len(cells["cells"]) == 1 and cells["cells"][0]["bs_id"] == 0
     assert first["avs"][0]["av_id"] == "av_0" and first["avs"][0]["in_cell"]
     assert moved["avs"][0]["x_m"] == 200.0
+    assert again["avs"][0]["x_m"] == 300.0
     assert first["load"] == [] and any("no cell control" in n for n in first["missing"])
     assert view._diagnostics.counts["rejected_malformed_av_state"] >= 1

@@ -118,6 +118,7 @@ class ViewNode(Node):
             STREAM_BEST_EFFORT,
         )
         subscribe(GoalStatusArray, STATUS_TOPIC, self._taker(STATUS_TOPIC), ACTION_STATUS_QOS)
+        self._had_viewers = False
         self.create_timer(period_s, self._publish)
         self.get_logger().info(f"web view on {self.server.url}")
 
@@ -149,14 +150,18 @@ class ViewNode(Node):
             self.state.apply(AV_STATES_TOPIC, sample, now_s)
 
     def _publish(self) -> None:
-        if self.server.viewers:  # no viewer: the states wait in the reader's history (its
-            self._take_av_states()  # newest AV_STATES_QOS.depth), read when one connects
+        viewers = self.server.viewers
+        if viewers:  # no viewer: the states wait in the reader's history (its newest
+            self._take_av_states()  # AV_STATES_QOS.depth), read when one connects
         counts = self.server.counts
         for key, server_key in DIAGNOSTIC_KEYS.items():
             self._diagnostics.counts[key] = counts[server_key]
-        self._diagnostics.values["viewers"] = str(self.server.viewers)
-        if self.server.viewers:
+        self._diagnostics.values["viewers"] = str(viewers)
+        if viewers:
             self.server.publish(self.state.layers())
+        elif self._had_viewers:  # the last one left: the next waits for fresh layers, rather
+            self.server.publish({})  # than first getting those of this session's end
+        self._had_viewers = bool(viewers)
 
     def close(self) -> None:
         self.server.stop()
