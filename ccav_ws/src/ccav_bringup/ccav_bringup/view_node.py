@@ -2,10 +2,10 @@
 
 Every subscription hands its message to ``view_scene.ViewState`` (the functional core); a timer
 renders the changed layers and hands them to the server's thread, only while a viewer is
-connected (no viewer: no rendering, and no AV state read). AV states, hundreds a second, never
-wake the executor: the timer takes those that arrived since the last period through rcl
-(``raw_take``; while no viewer is connected they wait in the reader's history, whose newest
-AV_STATES_QOS.depth are read when one connects) and reads
+connected (no viewer: no rendering; when the last one leaves, the served layers are dropped, so
+the next viewer's first layers are fresh). AV states, hundreds a second, never wake the
+executor: the timer takes those that arrived since the last period through rcl (``raw_take``)
+and reads
 them straight from their CDR (``view_scene.av_sample_from_cdr``; a malformed one is counted as
 rejected_malformed_av_state and logged); cell maps too (``cell_map_from_cdr``: rclpy would
 build ~10^4 Python objects of a Manhattan map; rejected_malformed_cell_map). The streams (AV
@@ -151,8 +151,7 @@ class ViewNode(Node):
 
     def _publish(self) -> None:
         viewers = self.server.viewers
-        if viewers:  # no viewer: the states wait in the reader's history (its newest
-            self._take_av_states()  # AV_STATES_QOS.depth), read when one connects
+        self._take_av_states()
         counts = self.server.counts
         for key, server_key in DIAGNOSTIC_KEYS.items():
             self._diagnostics.counts[key] = counts[server_key]
