@@ -307,3 +307,29 @@ def test_log_levels_reach_each_process_and_a_container_takes_its_most_verbose_no
     assert "--log-level" not in ccav_graph(range(2), default_params_file())[0].ros_args()
     with pytest.raises(ValueError, match="log_level"):
         NodeSpec("p", "e", "m:C", "n", log_level="loud")
+
+
+def test_a_node_that_sigint_does_not_stop_is_asked_for_its_stacks_then_terminated(tmp_path) -> None:
+    """The launcher's escalation: SIGINT, then (after the grace period) the stack-dump signal the
+    nodes' runtime registers with faulthandler and SIGTERM, never SIGTERM alone to dump."""
+    from ccav_bringup import launcher as launcher_module
+    from ccav_ros import runtime
+
+    assert launcher_module.STACK_DUMP_SIGNAL == runtime.STACK_DUMP_SIGNAL
+    dumped = tmp_path / "dumped"
+    stuck = python_process(
+        "stuck",
+        "import faulthandler, signal, time\n"
+        "signal.signal(signal.SIGINT, lambda *_: None)\n"  # a node stuck: SIGINT does nothing
+        # as ccav_ros.runtime registers it (to a file here)
+        f"faulthandler.register(signal.SIGUSR1, file=open({str(dumped)!r}, 'w'), all_threads=True)\n"
+        "open(" + repr(str(tmp_path / "ready")) + ", 'w').close()\n"
+        "while True: time.sleep(0.01)\n",
+        dumps_stacks=True,
+    )
+    launcher = Launcher([stuck], grace_period_s=0.5, restart_policy=None)
+    launcher.start()
+    wait_for(lambda: (tmp_path / "ready").exists(), 30.0, 0.01, "the stuck process")
+    assert launcher.stop() == 1
+    assert "most recent call first" in dumped.read_text()  # its stacks, before SIGTERM
+    assert stuck.popen.returncode == -signal.SIGTERM

@@ -23,6 +23,7 @@ standby is prepared `standby_delay_s` later, off the critical path.
 from __future__ import annotations
 
 import atexit
+import contextlib
 import ctypes
 import json
 import os
@@ -44,6 +45,10 @@ LOG_LEVELS = ("debug", "info", "warn", "error", "fatal")  # rcutils severities, 
 NAMESPACE = "/ccav"
 STANDBY_DELAY_S = 5.0  # after the start or a restart, before a (new) warm standby is prepared
 STANDBY_NAME = "ccav-standby"  # /proc/<pid>/comm of a waiting standby
+# ccav_ros.runtime.STACK_DUMP_SIGNAL (not imported: the launcher stays free of rclpy), sent before
+# SIGTERM to a node process that SIGINT did not stop
+STACK_DUMP_SIGNAL = signal.SIGUSR1
+STACK_DUMP_S = 0.5  # given to the dump before SIGTERM
 _PR_SET_PDEATHSIG = 1
 
 
@@ -160,6 +165,7 @@ class Process:
     standby_command: list[str] | None = None  # a warm standby of this process, woken on restart
     standby: subprocess.Popen | None = None
     standby_due_s: float | None = None  # prepare a standby at this monotonic time
+    dumps_stacks: bool = False  # a CCAV node process: STACK_DUMP_SIGNAL prints its threads' stacks
 
 
 def plan_processes(specs: Sequence[NodeSpec], compose: str = "none") -> list[Process]:
@@ -195,6 +201,7 @@ def plan_processes(specs: Sequence[NodeSpec], compose: str = "none") -> list[Pro
             [find_executable(spec.package, spec.executable), *spec.ros_args()],
             is_recorder=spec.package == "ccav_bringup",
             ends_graph=spec.ends_graph,
+            dumps_stacks=True,
             respawn=respawn,
             standby_command=container([spec], "--standby") if spec.standby and respawn else None,
         )
@@ -209,6 +216,7 @@ def plan_processes(specs: Sequence[NodeSpec], compose: str = "none") -> list[Pro
                 f"component_container[{len(grouped)} nodes]",
                 container(grouped),
                 respawn=all(s.respawn for s in grouped),
+                dumps_stacks=True,
             ),
         )
     return processes
@@ -402,6 +410,13 @@ class Launcher:
                 break
             except subprocess.TimeoutExpired:
                 self._say(f"[ccav launch] {process.label} did not stop; sending {escalate.name}")
+                if escalate == signal.SIGTERM and process.dumps_stacks:  # why it is stuck
+                    process.popen.send_signal(STACK_DUMP_SIGNAL)
+                    with contextlib.suppress(subprocess.TimeoutExpired):  # written before
+                        process.popen.wait(timeout=STACK_DUMP_S)  # SIGTERM can end it
+                    if process.popen.poll() is not None:
+                        code = process.popen.returncode
+                        break
                 process.popen.send_signal(escalate)
         else:
             code = process.popen.wait()

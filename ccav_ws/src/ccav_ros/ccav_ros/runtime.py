@@ -21,6 +21,9 @@ from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
+STACK_DUMP_SIGNAL = (
+    signal.SIGUSR1
+)  # every thread's stack to stderr (ccav_bringup.launcher sends it)
 DISCOVERY_RANGE_VARIABLE = "ROS_AUTOMATIC_DISCOVERY_RANGE"
 # 78: the launcher never restarts a node refusing its configuration
 EXIT_NO_DISCOVERY_RANGE = os.EX_CONFIG
@@ -78,10 +81,12 @@ def run_nodes(
         s: signal.signal(s, lambda _signum, _frame: request_stop())
         for s in (signal.SIGINT, signal.SIGTERM)
     }
-    # the launcher sends SIGTERM only to a process its SIGINT did not stop within the grace
-    # period: then every thread's stack goes to stderr at once (a C-level handler, so also when
-    # the main thread is stuck in C), before the Python handler above
-    faulthandler.register(signal.SIGTERM, all_threads=True, chain=True)
+    # the launcher sends STACK_DUMP_SIGNAL to a process its SIGINT did not stop within the grace
+    # period, before SIGTERM: every thread's stack goes to stderr at once (a C-level handler, so
+    # also when the main thread is stuck in C). Not on SIGTERM itself: reading the stacks of
+    # running threads can crash the process (a router asked to stop by SIGTERM died with SIGSEGV
+    # in the dump while a thread ran numpy)
+    faulthandler.register(STACK_DUMP_SIGNAL, all_threads=True)
     nodes: list[Node] = []
     executor = (
         MultiThreadedExecutor(num_threads=threads) if threads > 1 else rclpy.get_global_executor()
@@ -118,7 +123,7 @@ def run_nodes(
             status = status or max(_STOP_STATUS)
         for signum, handler in previous.items():
             signal.signal(signum, handler)
-        faulthandler.unregister(signal.SIGTERM)
+        faulthandler.unregister(STACK_DUMP_SIGNAL)
     return status
 
 
