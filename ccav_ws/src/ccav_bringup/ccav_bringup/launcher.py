@@ -4,8 +4,9 @@ Each node is a `NodeSpec`; by default every node is a process of its own (one co
 process per BS), started like `ros2 run` would (the package's executable with
 `--ros-args -r __node:= -r __ns:= --params-file ... -p ...`). Nodes can instead be composed
 into component-container processes. SIGINT/SIGTERM stop every child cleanly (SIGINT, then
-SIGTERM, then SIGKILL after a grace period; the recorder last, so it finalises its file with
-everything). Children die with the launcher (PDEATHSIG).
+after a grace period SIGUSR1, so that a stuck node prints every thread's stack, and SIGTERM,
+then SIGKILL; the recorder last, so it finalises its file with everything). Children die with
+the launcher (PDEATHSIG).
 
 Supervision, like `respawn: true` in a ROS launch file: a child that dies on its own is
 reported with its exit status and restarted after an exponential backoff (`RestartPolicy`),
