@@ -3,13 +3,16 @@
 Gathers every controller's /ccav/bs_<id>/cell_control and the cell map, solves Lemma 2 over
 the one-way roads crossing the cells (ccav_core.cctc.channel_allocation, HiGHS) and publishes
 /ccav/channel_allocation; builds the effective speed map from the controllers' v*
-(ccav_core.cctc.esm) and publishes /ccav/esm with a new revision whenever it changes. Both topics
-are transient local, for late joiners (router, rate map, controllers). Cell maps and cell
-controls are validated on arrival (ccav_core.trust.validation); a bad one is ignored, counted as
-rejected_<reason> on /diagnostics and logged.
+(ccav_core.cctc.esm) and publishes /ccav/esm with a new revision whenever it changes (both
+revisions count on from a wall-clock floor, so a restarted allocator never goes back:
+ccav_core.revision). Both topics are transient local, for late joiners (router, rate map,
+controllers). Cell maps and cell controls are validated on arrival (ccav_core.trust.validation);
+a bad one is ignored, counted as rejected_<reason> on /diagnostics and logged.
 """
 
 from __future__ import annotations
+
+import time
 
 import numpy as np
 from rclpy.node import Node
@@ -28,6 +31,7 @@ from ccav_core.cctc.channel_allocation import (
 )
 from ccav_core.cctc.esm import effective_speed_map
 from ccav_core.cctc.traffic_geometry import cell_lanes, roads_through_cells
+from ccav_core.revision import revision_floor
 from ccav_core.trust.auth import ALLOCATOR_ROLE
 from ccav_core.trust.validation import InvalidInput, MapBounds
 from ccav_msgs.msg import CellControl, EffectiveSpeedMap, GammaCellMap
@@ -81,8 +85,8 @@ class AllocatorNode(Node):
         self._controls: dict[int, CellControl] = {}
         self._cell_map = None
         self._solved_inputs = None
-        self._allocation_revision = 0
-        self._esm_revision = 0
+        # never below what this node published before a restart (ccav_core.revision)
+        self._allocation_revision = self._esm_revision = revision_floor(time.time())
         self._esm_speeds_mps: np.ndarray | None = None
         self._allocation = tunable_publisher(
             self, ChannelAllocationMsg, "channel_allocation", MAP_QOS

@@ -17,7 +17,8 @@ reports_received, reports_accepted, rejected_<reason>, dropped_queue_full (no ro
 
 With `checkpoint_path` set, the estimator is checkpointed every `checkpoint_period_s` and
 restored when the node starts (ccav_ros.checkpointing), so a restarted rate map keeps the
-reports it had.
+reports it had. Map revisions count on from a wall-clock floor (or the checkpoint's, when
+higher), so a restarted rate map never publishes a lower one (ccav_core.revision).
 """
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ from visualization_msgs.msg import MarkerArray
 from ccav_core.cells.estimator import RateMapEstimator
 from ccav_core.cells.report_queue import Columns, ReportQueue
 from ccav_core.cells.types import RateMapError
+from ccav_core.revision import revision_floor
 from ccav_core.trust.auth import RATEMAP_ROLE
 from ccav_core.trust.validation import (
     REPORT_COLUMNS,
@@ -88,7 +90,9 @@ class RateMapNode(Node):
         )
         self._esm_speeds_mps = np.array(self.scenario.esm_speeds_mps)
         self._esm_revision = 0
-        self._revision = 0
+        self._revision = revision_floor(
+            time.time()
+        )  # never back after a restart: ccav_core.revision
         self._published_state: tuple[int, int] | None = None
         self._last_maps: dict[float, tuple] = {}  # gamma -> (CellMap, cell revisions, message) sent
         self.max_batch_reports = declare(
@@ -378,7 +382,7 @@ class RateMapNode(Node):
                 f"checkpoint metadata: cell_map_revision {revision!r} is not an integer >= 0"
             )
         self._estimator.restore(arrays)
-        self._revision = revision  # published maps keep counting up from the checkpoint's
+        self._revision = max(self._revision, revision)  # maps count on from the higher one
         self._diagnostics.counts["reports_accepted"] = self._estimator.reports_accepted
 
 
