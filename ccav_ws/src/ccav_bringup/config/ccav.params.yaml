@@ -72,6 +72,9 @@
     step_s: 1.0                             # s, [0.001, 60]
     sim_rate: 100.0                         # [0.001, 1000000]
     route_timeout_s: 30.0                   # s, [0.001, 3600]
+    max_route_retries: 8                    # requests, [0, 1000]
+    route_retry_s: 0.5                      # wall s, [0, 3600]
+    route_retry_max_s: 8.0                  # wall s, [0, 3600]
     settle_s: 3.0                           # wall s, [0, 3600]
     convergence_timeout_s: 120.0            # wall s, [0, 86400]
     track_routes: true

@@ -20,6 +20,7 @@ from ccav_core.capacity.planner import CapacitySettings
 from ccav_core.cctc.channel_allocation import DEFAULT_TOTAL_CHANNELS, Objective
 from ccav_core.routing.facade import DEFAULT_MAX_TOP_LAYER_PATHS
 from ccav_core.routing.registry import PAPER_COMPARISON
+from ccav_core.sim.route_retry import RouteRetryPolicy
 from ccav_core.sim.sumo_cosim import SumoSettings
 from ccav_core.trust.validation import DEFAULT_MAX_BATCH_REPORTS
 
@@ -534,6 +535,36 @@ TABLE: tuple[ParameterSpec, ...] = (
         "s",
         "time for a route answer before a retry [s]",
         min=0.001,
+        max=3600.0,
+    ),
+    P(
+        "fleet",
+        "max_route_retries",
+        RouteRetryPolicy.max_retries,
+        "requests",
+        "a trip answered NO_CELL_MAP or GAMMA_UNAVAILABLE, or not answered (the router "
+        "restarting), is asked again at most this many times, then recorded as not routed "
+        "[requests]",
+        min=0,
+        max=1000,
+    ),
+    P(
+        "fleet",
+        "route_retry_s",
+        RouteRetryPolicy.initial_delay_s,
+        "wall s",
+        "wait before the first such retry; each next one waits twice as long, at most "
+        "route_retry_max_s [wall s]",
+        min=0.0,
+        max=3600.0,
+    ),
+    P(
+        "fleet",
+        "route_retry_max_s",
+        RouteRetryPolicy.max_delay_s,
+        "wall s",
+        "longest wait between two such retries (>= route_retry_s) [wall s]",
+        min=0.0,
         max=3600.0,
     ),
     P(

@@ -44,6 +44,7 @@ from ccav_core.routing.facade import RouteStatus
 from ccav_core.routing.registry import ALGORITHMS as ROUTING_ALGORITHMS
 from ccav_core.routing.tracking import track_status_name
 from ccav_core.sim.fleet import Fleet, StepOutput, TripRecord, survey_traces
+from ccav_core.sim.route_retry import RouteRetryPolicy, is_transient
 from ccav_core.sim.trip import measure
 from ccav_core.trust.validation import MapBounds
 from ccav_msgs.action import TrackRoute
@@ -88,6 +89,11 @@ def _names(algorithms: list[str]) -> str | None:
     return None
 
 
+def _at_least(bound: float, name: str):
+    """A check: refuses values below `bound` (the value of parameter `name`)."""
+    return lambda value: None if value >= bound else f"must be >= {name} ({bound:g})"
+
+
 class Phase(enum.Enum):
     SURVEY = "survey"
     CONVERGING = "converging"
@@ -122,6 +128,15 @@ class FleetNode(Node):
         self.capacity_blind = declare(self, "capacity_blind")
         self.max_capacity_retries = declare(self, "max_capacity_retries")
         self.capacity_retry_s = declare(self, "capacity_retry_s")
+        first_retry_s = declare(self, "route_retry_s")
+        self._route_retry = RouteRetryPolicy(
+            declare(self, "max_route_retries"),
+            first_retry_s,
+            declare(self, "route_retry_max_s", check=_at_least(first_retry_s, "route_retry_s")),
+        )
+        self._route_retries: dict[tuple[str, int], int] = {}  # trip -> transient answers retried
+        self._retrying: list[tuple[str, int, str, int, int]] = []  # asked again at the due time
+        self._retry_due_wall_s = 0.0
         self.exit_when_done = declare(self, "exit_when_done")
         seed = declare(self, "seed")
         bs_per_report = declare(self, "bs_per_report")
@@ -341,12 +356,15 @@ class FleetNode(Node):
 
     # ------------------------------------------------------------------ the tick
     def _tick(self) -> None:
-        """One step of simulated time; while a route batch is unanswered (or the router is not
-        up yet) the clock stands still: every AV departs at the time its route was asked at,
-        as the router booked it (capacity-aware admission), whatever the router's wall-clock
-        latency (same seed, same traffic)."""
+        """One step of simulated time; while routes are being asked for (a batch unanswered,
+        trips waiting to be asked again, or the router not up) the clock stands still: every AV
+        departs at the time its route was asked at, as the router booked it (capacity-aware
+        admission), whatever the router's wall-clock latency or restarts (same seed, same
+        traffic)."""
         if self.phase is not Phase.TRIPS or not (
-            self._batch is not None or (self._queue and not self._router.service_is_ready())
+            self._batch is not None
+            or self._retrying
+            or (self._queue and not self._router.service_is_ready())
         ):
             self.t_s += self.step_s
         self._clock_publisher.publish(Clock(clock=sim_stamp(self.t_s)))
@@ -371,6 +389,7 @@ class FleetNode(Node):
             trips_total=str(self.trips_per_algorithm * len(self.algorithms)),
             active_avs=str(len(self.fleet.active)),
             held_avs=str(len(self._held)),
+            retrying_trips=str(len(self._retrying)),
         )
         if new_phase:
             self._diagnostics.publish()
@@ -466,8 +485,16 @@ class FleetNode(Node):
 
     def _trips_tick(self) -> None:
         self._depart_held()
+        if self._retrying and self._wall_s() >= self._retry_due_wall_s:
+            self._queue[:0], self._retrying = self._retrying, []  # asked first, in one batch
         room = self.max_concurrent_trips - len(self.fleet.active) - len(self._held)
-        if self._batch is None and self._queue and room > 0 and self._router.service_is_ready():
+        if (
+            self._batch is None
+            and not self._retrying
+            and self._queue
+            and room > 0
+            and self._router.service_is_ready()
+        ):
             planned = self._queue[: min(room, FLEET_BATCH_ROUTES)]
             del self._queue[: len(planned)]
             self._request_routes(planned, attempt=1)
@@ -476,7 +503,7 @@ class FleetNode(Node):
         self._announce_radio_events()
         out = self.fleet.step(self.t_s)
         self._publish_step(out)
-        if not self._queue and self._batch is None and not self.fleet.active and not self._held:
+        if not (self._queue or self._batch or self._retrying or self.fleet.active or self._held):
             self.phase = Phase.DONE
             self.get_logger().info(f"all {len(self.results)} trips done")
             if self.exit_when_done:
@@ -518,24 +545,29 @@ class FleetNode(Node):
         self._batch = (planned, future, self._wall_s(), attempt)
 
     def _collect_routes(self) -> None:
-        """Starts the trips of an answered batch; retries a batch without an answer in time."""
+        """Starts the trips of an answered batch; resends a batch without an answer in time
+        (the reply path may still be being discovered), and gives up on it at once when the
+        router has left the graph: its trips are then asked again later (`_retry_later`)."""
         planned, future, sent_s, attempt = self._batch
+        router_up = self._router.service_is_ready()
         if future.done():
             answer = future.result()
-        elif self._wall_s() - sent_s <= self.route_timeout_s:
+        elif router_up and self._wall_s() - sent_s <= self.route_timeout_s:
             return
         else:
             self._router.remove_pending_request(future)
-            if attempt < CALL_ATTEMPTS:  # a response can be lost while the reply path is
-                self._diagnostics.increment("route_request_retries")  # still being discovered
+            if router_up and attempt < CALL_ATTEMPTS:
+                self._diagnostics.increment("route_request_retries")
                 self._request_routes(planned, attempt + 1)
                 return
             answer = None
         self._batch = None
-        if answer is not None and answer.status != GetRoutes.Response.STATUS_OK:
+        refused = answer is not None and answer.status != GetRoutes.Response.STATUS_OK
+        if refused:  # final: the same batch would be refused again
             self.get_logger().error(f"route batch refused: {answer.message}")
         responses = [None] * len(planned)
-        if answer is not None and answer.status == GetRoutes.Response.STATUS_OK:
+        if answer is not None and not refused:
+            refused = True  # a malformed answer is as final, unless its answers fit
             try:
                 results = columns_of_response(answer.responses).results()
             except (InvalidBatch, ValueError) as error:
@@ -543,19 +575,23 @@ class FleetNode(Node):
                 self.get_logger().error(f"malformed route batch answer: {error}")
             else:
                 if len(results) == len(planned):
-                    responses = results
+                    responses, refused = results, False
                 else:
                     self._diagnostics.increment("rejected_route_batch")
                     self.get_logger().error(f"{len(results)} answers to {len(planned)} trips")
         for trip, response in zip(planned, responses):
             av_id, trip_id, algorithm, start, goal = trip
             if response is not None and response.status is RouteStatus.OK:
+                self._route_retries.pop((av_id, trip_id), None)
                 if response.departure_delay_s > 0:  # capacity-aware: wait at the origin
                     self._wait((av_id, trip_id), response.departure_delay_s)
                     self._held.append((self.t_s + response.departure_delay_s, trip, response))
                     self._diagnostics.increment("trips_held_at_origin")
                 else:
                     self._depart(trip, response)
+                continue
+            status = None if response is None else response.status
+            if not refused and self._retry_later(trip, status):
                 continue
             retries = self._capacity_retries.get((av_id, trip_id), 0)
             if (
@@ -572,7 +608,7 @@ class FleetNode(Node):
                 "no response"
                 if response is None
                 else f"status {response.status.value}: {response.message}"
-            )
+            ) + f" ({self._route_retries.pop((av_id, trip_id), 0)} retries)"
             self._record(
                 TripRecord(
                     av_id, trip_id, algorithm, start, goal, math.nan, math.nan, 0.0, 0.0, ()
@@ -581,6 +617,25 @@ class FleetNode(Node):
             )
             self._diagnostics.increment(f"no_route_{algorithm}")
             self.get_logger().debug(f"{av_id}: {reason}")
+
+    def _retry_later(
+        self, trip: tuple[str, int, str, int, int], status: RouteStatus | None
+    ) -> bool:
+        """A transient answer (no map yet, no answer: ccav_core.sim.route_retry) within the
+        trip's retry bound: the trip is asked again after the policy's backoff (with every trip
+        waiting then); whether it will be. Counted: route_retries, route_retries_exhausted."""
+        key = trip[:2]
+        done = self._route_retries.get(key, 0)
+        delay_s = self._route_retry.next_delay_s(status, done)
+        if delay_s is None:
+            if is_transient(status):
+                self._diagnostics.increment("route_retries_exhausted")
+            return False
+        self._route_retries[key] = done + 1
+        self._retrying.append(trip)
+        self._retry_due_wall_s = max(self._retry_due_wall_s, self._wall_s() + delay_s)
+        self._diagnostics.increment("route_retries")
+        return True
 
     def _depart(self, trip: tuple[str, int, str, int, int], response) -> None:
         """Starts a routed trip now (and has the router track it)."""
