@@ -1,5 +1,6 @@
-"""Fault injection: kill -9 the router, the rate map, the controllers and the recorder while the
-fleet drives; each is restarted, nothing else dies, service and state come back.
+"""Fault injection: kill -9 the router, the rate map, the controllers, the recorder and the fleet
+itself while the fleet drives; each is restarted, nothing else dies, service and state come back
+(the restarted fleet resumes its trips from its journal, without a second survey).
 
 One graph (`ccav launch --simulate`, small scenario) serves every kill in turn. Measured and
 printed (run with -s): kill-to-service and restart-to-service times per node.
@@ -82,6 +83,8 @@ class Probe:
         self.cell_maps: list[tuple[float, object]] = []  # (monotonic receive time, message)
         self.controls: list[float] = []
         self.av_states = 0
+        self.fleet_status: dict[str, str] = {}  # the fleet's last /diagnostics values
+        node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, 10)
         node.create_subscription(
             GammaCellMap,
             "/ccav/cell_maps/gamma_55",
@@ -101,6 +104,11 @@ class Probe:
 
     def _on_state(self, _message) -> None:
         self.av_states += 1
+
+    def _on_diagnostics(self, message: DiagnosticArray) -> None:
+        for status in message.status:
+            if status.name == "/ccav/fleet":
+                self.fleet_status = {kv.key: kv.value for kv in status.values}
 
     def spin_until(self, predicate, timeout_s: float, what: str):
         deadline = time.monotonic() + timeout_s
@@ -248,6 +256,28 @@ def test_killed_nodes_are_restarted_and_state_and_service_come_back(ros_probe, t
         probe.spin_until(
             lambda: probe.av_states > states_before + 10, 20.0, "the fleet still driving"
         )
+
+        # the fleet: restarted, it resumes its planned trips (no survey: it would take minutes)
+        killed_s, restarted_s = kill_and_wait_for_restart(launcher.pid, pids, "fleet_node")
+        probe.spin_until(  # the restarted fleet's own status (the old one's counted no resume)
+            lambda: (
+                probe.fleet_status.get("fleet_resumed") == "1"
+                and probe.fleet_status.get("phase") == "trips"
+            ),
+            120.0,
+            "the restarted fleet back at its trips",
+        )
+        resumed_s = time.monotonic()
+        done_before = int(probe.fleet_status["trips_done"])
+        assert done_before > 0  # the trips recorded before the kill count, none again
+        states_before = probe.av_states
+        probe.spin_until(
+            lambda: probe.av_states > states_before, 60.0, "the restarted fleet driving"
+        )
+        timings["fleet"] = (
+            f"kill -> trips resumed {resumed_s - killed_s:.2f} s ({done_before} trips done "
+            f"before), restart -> trips resumed {resumed_s - restarted_s:.2f} s"
+        )
         assert set(node_pids(launcher.pid).items()) == set(pids.items())
     finally:
         status = stop_graph(launcher)
@@ -255,7 +285,7 @@ def test_killed_nodes_are_restarted_and_state_and_service_come_back(ros_probe, t
         print("\n" + "\n".join(f"{node}: {text}" for node, text in timings.items()))
     assert status == 0, log[-3000:]
     assert not [p for p in pids.values() if pid_alive(p)]
-    assert log.count("restarted ") == 4 and log.count("warm standby") == 2, log[
+    assert log.count("restarted ") == 5 and log.count("warm standby") == 2, log[
         -3000:
     ]  # router, rate map
     torn, second = bag_info(bag), bag_info(split)

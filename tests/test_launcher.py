@@ -214,6 +214,60 @@ def test_deaths_that_are_never_restarted_stop_the_graph(case) -> None:
     assert not dying.restarts_s and f"exit status {status}" in launcher.failure
 
 
+@pytest.mark.parametrize("death", ["kill -9", "exit status 1"])
+def test_the_fleet_job_is_restarted_when_it_dies_and_its_clean_exit_ends_the_graph(
+    tmp_path, death
+) -> None:
+    """The graph's fleet, as planned for `ccav launch`, played by a small job: killed (or
+    failing) in its first life, it is restarted, and its second life's exit 0 ends the graph
+    normally while a node keeps running throughout."""
+    from ccav_bringup.graph import ccav_graph, default_params_file
+    from ccav_bringup.launcher import plan_processes
+
+    specs = ccav_graph(range(1), default_params_file(), fleet={}, state_dir=tmp_path)
+    (fleet,) = [p for p in plan_processes(specs) if p.ends_graph]
+    assert fleet.label == "/ccav/fleet" and fleet.respawn
+    (spec,) = [s for s in specs if s.ends_graph]  # where a restarted fleet finds its trips
+    assert pathlib.Path(spec.parameters["trip_journal_path"]).parent == tmp_path
+    lives = tmp_path / "lives"
+    die = "os.kill(os.getpid(), signal.SIGKILL)" if death == "kill -9" else "raise SystemExit(1)"
+    job = replace(
+        fleet,
+        command=[
+            sys.executable,
+            "-c",
+            f"import os, pathlib, signal; f = pathlib.Path({str(lives)!r})\n"
+            "f.write_text(f.read_text() + 'x' if f.exists() else 'x')\n"
+            f"if len(f.read_text()) == 1: {die}\n",
+        ],
+    )
+    node = python_process("node", SERVE, respawn=True)
+    launcher = Launcher(
+        [node, job], grace_period_s=5.0, restart_policy=RestartPolicy(initial_delay_s=0.01)
+    )
+    launcher.start()
+    node_pid = node.popen.pid
+    assert launcher.wait(poll_period_s=0.01) == 0 and launcher.stop_reason == "job done"
+    assert lives.read_text() == "xx" and len(job.restarts_s) == 1
+    assert node.popen.pid == node_pid and not node.restarts_s
+
+
+def test_a_job_that_gave_up_is_not_restarted() -> None:
+    """Exit 69 (ccav_ros.runtime.EXIT_GAVE_UP: the fleet without a cell map after its survey):
+    a restart would only survey and wait again."""
+    from ccav_ros.runtime import EXIT_GAVE_UP
+
+    job = python_process("job", f"raise SystemExit({EXIT_GAVE_UP})", respawn=True, ends_graph=True)
+    launcher = Launcher(
+        [job, python_process("other", SERVE, respawn=True)],
+        grace_period_s=5.0,
+        restart_policy=RestartPolicy(initial_delay_s=0.01),
+    )
+    launcher.start()
+    assert launcher.wait(poll_period_s=0.01) == 1
+    assert not job.restarts_s and f"exit status {EXIT_GAVE_UP}" in launcher.failure
+
+
 def test_a_restart_wakes_the_warm_standby_and_a_new_one_is_prepared(tmp_path) -> None:
     """The standby has started (and imported) before the death; the restart only wakes it."""
     log = tmp_path / "log"

@@ -114,7 +114,7 @@ def test_the_fleet_refuses_an_unusable_network_with_a_logged_error(
         ],
     )
     try:
-        assert node.phase is fleet_node.Phase.DONE and stops == [1]
+        assert node.phase is fleet_node.Phase.DONE and stops == [78]  # never restarted
         with pytest.raises(UnusableNetworkError, match="no trip is possible"):
             node._plan_trips(CellMap(55.0, 0.05, (), 0, 0))
     finally:

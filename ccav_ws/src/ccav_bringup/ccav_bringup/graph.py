@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import pathlib
+import time
 from collections.abc import Iterable
 from dataclasses import replace
 
@@ -30,6 +31,11 @@ def default_params_file() -> pathlib.Path:
     return share_file("ccav_bringup", f"config/{PARAMS_FILE_NAME}")
 
 
+def fleet_journal_name() -> str:
+    """This run's fleet trip journal file name: its start time and the launcher's PID."""
+    return f"fleet_trips_{time.strftime('%Y%m%dT%H%M%S')}_{os.getpid()}.jsonl"
+
+
 def ccav_graph(
     bs_ids: Iterable[int],
     params_file: pathlib.Path | str,
@@ -44,13 +50,16 @@ def ccav_graph(
     quiet: bool = False,
 ) -> list[NodeSpec]:
     """Rate map, router, allocator, one controller per BS, (when bag_path) the recorder, and
-    (when `fleet` is given: its parameter overrides) the simulated fleet, whose end ends the graph.
+    (when `fleet` is given: its parameter overrides) the simulated fleet, whose clean end ends the
+    graph (restarted, as every node, when it dies: ccav_bringup.launcher).
 
     `scenario` (a scenario YAML path) overrides the parameter files' `scenario` for every node;
     `security` (`security`, `keys_dir`: ccav_ros.auth) is given to every node but the recorder;
     `state_dir` is where the run keeps the state that survives a node's restart (the rate map's
-    estimator checkpoint); `sim` (SIMULATORS) is who drives the fleet's trips: CCAV's kinematic
-    model (ccav_sim) or SUMO (ccav_sumo, the same node with SUMO moving the AVs); `view_port`
+    estimator checkpoint, the fleet's trip journal, named after this run so that a reused
+    `state_dir` never resumes another run's trips); `sim` (SIMULATORS) is who drives the
+    fleet's trips: CCAV's kinematic model (ccav_sim) or SUMO (ccav_sumo, the same node with SUMO
+    moving the AVs); `view_port`
     (not None) adds the live web view's node serving on 127.0.0.1:`view_port`, `foxglove_port`
     the Foxglove bridge serving ws://127.0.0.1:`foxglove_port`; `quiet`: every
     node but the fleet logs warnings and errors only (the fleet's info lines are the run's
@@ -116,7 +125,16 @@ def ccav_graph(
                 "fleet",
                 NAMESPACE,
                 files,
-                {**shared, "report_subscribers": 1 + (bag_path is not None), **fleet},
+                {
+                    **shared,
+                    "report_subscribers": 1 + (bag_path is not None),
+                    **(
+                        {"trip_journal_path": str(pathlib.Path(state_dir, fleet_journal_name()))}
+                        if state_dir
+                        else {}
+                    ),
+                    **fleet,
+                },
                 ends_graph=True,
             )
         )

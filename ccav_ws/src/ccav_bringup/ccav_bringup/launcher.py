@@ -11,9 +11,12 @@ the launcher (PDEATHSIG).
 Supervision, like `respawn: true` in a ROS launch file: a child that dies on its own is
 reported with its exit status and restarted after an exponential backoff (`RestartPolicy`),
 while the others keep running. A child that exceeds its restart budget (or refuses its
-configuration, exit status 78) ends the graph with a failure, as does any death when
-supervision is off (`restart_policy=None`: `ccav launch --stop-on-failure`). A job's clean
-exit (`ends_graph`, the simulated fleet) ends the graph normally.
+configuration, exit status 78, or gives up on its work, 69: `FINAL_EXIT_STATUSES`) ends the
+graph with a failure, as does any death when supervision is off (`restart_policy=None`:
+`ccav launch --stop-on-failure`). A job (`ends_graph`, the simulated fleet) is supervised the
+same way: its clean exit (status 0) ends the graph normally, its death by a signal or a
+non-zero status restarts it (what a restarted fleet does with the trips done:
+ccav_sim.fleet_node).
 
 A node whose restart must be quick (`standby`: the router and the rate map) gets a warm standby: a component
 container that has already started Python and imported the node's modules, and waits on its
@@ -51,6 +54,9 @@ STANDBY_NAME = "ccav-standby"  # /proc/<pid>/comm of a waiting standby
 STACK_DUMP_SIGNAL = signal.SIGUSR1
 STACK_DUMP_S = 0.5  # given to the dump before SIGTERM
 _PR_SET_PDEATHSIG = 1
+# ccav_ros.runtime's EXIT_CONFIGURATION_REFUSED (EX_CONFIG) and EXIT_GAVE_UP (EX_UNAVAILABLE):
+# a restart would end the same way
+FINAL_EXIT_STATUSES = (os.EX_CONFIG, os.EX_UNAVAILABLE)
 
 
 @dataclass(frozen=True)
@@ -65,7 +71,7 @@ class NodeSpec:
     params_files: tuple[str, ...] = ()
     parameters: dict = field(default_factory=dict)
     ends_graph: bool = False  # its clean exit (status 0) stops the graph: OnProcessExit -> Shutdown
-    respawn: bool = True  # restarted when it dies (a job that ends the graph never is)
+    respawn: bool = True  # restarted when it dies (a job too: only its clean exit is its end)
     threads: int = (
         1  # executor threads it needs (rclpy's multi-threaded executor polls: only where needed)
     )
@@ -195,7 +201,6 @@ def plan_processes(specs: Sequence[NodeSpec], compose: str = "none") -> list[Pro
             *(("--ros-args", "--log-level", level) if level else ()),
         ]
 
-    respawns = [spec.respawn and not spec.ends_graph for spec in specs]
     processes = [
         Process(
             spec.fully_qualified_name,
@@ -203,10 +208,12 @@ def plan_processes(specs: Sequence[NodeSpec], compose: str = "none") -> list[Pro
             is_recorder=spec.package == "ccav_bringup",
             ends_graph=spec.ends_graph,
             dumps_stacks=True,
-            respawn=respawn,
-            standby_command=container([spec], "--standby") if spec.standby and respawn else None,
+            respawn=spec.respawn,
+            standby_command=(
+                container([spec], "--standby") if spec.standby and spec.respawn else None
+            ),
         )
-        for spec, respawn in zip(specs, respawns)
+        for spec in specs
         if not composable(spec)
     ]
     grouped = [spec for spec in specs if composable(spec)]
@@ -335,8 +342,8 @@ class Launcher:
             how = f"killed by signal {-status}" if status < 0 else f"exit status {status}"
             died = f"{process.label} (pid {process.popen.pid}) exited unexpectedly: {how}"
             policy = self.restart_policy
-            # EX_CONFIG: the node refused its configuration (e.g. ccav_ros.runtime's loopback guard)
-            if policy is None or not process.respawn or status == os.EX_CONFIG:
+            # e.g. EX_CONFIG: the node refused its configuration (ccav_ros.runtime's loopback guard)
+            if policy is None or not process.respawn or status in FINAL_EXIT_STATUSES:
                 return died
             process.restarts_s = [t for t in process.restarts_s if now_s - t < policy.window_s]
             recent = len(process.restarts_s)

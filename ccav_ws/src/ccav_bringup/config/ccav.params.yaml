@@ -5,7 +5,7 @@
 # file (a test fails when they differ). Every parameter is listed at its default; those whose
 # default is the scenario's (gamma_mbps, min_samples, carrier_frequency_hz) are left out, so
 # the scenario file stays their one source, and so are those the launcher sets for each run
-# (bs_id, checkpoint_path, output, report_subscribers). `ccav params` lists units, ranges and
+# (bs_id, checkpoint_path, output, report_subscribers, trip_journal_path). `ccav params` lists units, ranges and
 # descriptions.
 
 /**:

@@ -539,6 +539,16 @@ TABLE: tuple[ParameterSpec, ...] = (
     ),
     P(
         "fleet",
+        "trip_journal_path",
+        "",
+        "",
+        "trip journal (ccav_core.sim.trip_journal): a restarted fleet drives only the trips "
+        'without a result ("": it starts over; ccav launch sets <run state dir>/'
+        "fleet_trips_<run>.jsonl)",
+        per_run=True,
+    ),
+    P(
+        "fleet",
         "max_route_retries",
         RouteRetryPolicy.max_retries,
         "requests",
@@ -1032,7 +1042,7 @@ YAML_HEADER = """\
 # file (a test fails when they differ). Every parameter is listed at its default; those whose
 # default is the scenario's (gamma_mbps, min_samples, carrier_frequency_hz) are left out, so
 # the scenario file stays their one source, and so are those the launcher sets for each run
-# (bs_id, checkpoint_path, output, report_subscribers). `ccav params` lists units, ranges and
+# (bs_id, checkpoint_path, output, report_subscribers, trip_journal_path). `ccav params` lists units, ranges and
 # descriptions.
 """
 

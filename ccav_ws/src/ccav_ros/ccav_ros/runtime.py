@@ -26,7 +26,11 @@ STACK_DUMP_SIGNAL = (
 )  # every thread's stack to stderr (ccav_bringup.launcher sends it)
 DISCOVERY_RANGE_VARIABLE = "ROS_AUTOMATIC_DISCOVERY_RANGE"
 # 78: the launcher never restarts a node refusing its configuration
-EXIT_NO_DISCOVERY_RANGE = os.EX_CONFIG
+EXIT_CONFIGURATION_REFUSED = os.EX_CONFIG
+EXIT_NO_DISCOVERY_RANGE = EXIT_CONFIGURATION_REFUSED
+# 69: nor a job that gave up on its work (the fleet without a cell map after its survey): a
+# restart would only do the same again
+EXIT_GAVE_UP = os.EX_UNAVAILABLE
 DISCOVERY_RANGE_HELP = (
     f"{DISCOVERY_RANGE_VARIABLE} is not set: refusing to start DDS, whose default discovery "
     "multicasts on every interface. Set it to LOCALHOST (what ./ccav does), or to SUBNET for "

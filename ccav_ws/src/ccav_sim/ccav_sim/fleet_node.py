@@ -17,14 +17,24 @@ on /ccav/bs_<id>/cell_control), with /ccav/av_states, reports and, at the end,
 /ccav/trip_results (P_c from the radio model at the speeds driven) -> done: the process exits 0 so
 the launcher stops the graph.
 
+Restarts: the launcher restarts a fleet that crashed (a signal, a non-zero status; not one that
+refused its scenario, exit 78, or gave up without a cell map, exit 69). With `trip_journal_path`
+(ccav launch sets it), the trip plan and every recorded trip are journaled
+(ccav_core.sim.trip_journal): a restarted fleet skips the survey, waits for convergence again,
+then drives only the planned trips without a result (those on the road at the crash from their
+start; scripted radio events count from the restarted trips phase). Without a journal it starts
+over, and the trips recorded before the crash are published again.
+
 Scripted radio events (the scenario's ``events``): their times count from the start of the trips
 phase; from each event's time on, the AVs measure, report and are judged under the changed
 transmit power (ccav_core.sim.fleet), so their reports reshape the rate map's cells."""
 
 from __future__ import annotations
 
+import contextlib
 import enum
 import math
+import pathlib
 
 import numpy as np
 from builtin_interfaces.msg import Time
@@ -46,6 +56,7 @@ from ccav_core.routing.tracking import track_status_name
 from ccav_core.sim.fleet import Fleet, StepOutput, TripRecord, survey_traces
 from ccav_core.sim.route_retry import RouteRetryPolicy, is_transient
 from ccav_core.sim.trip import measure
+from ccav_core.sim.trip_journal import JournalState, TripJournal, read_journal
 from ccav_core.trust.validation import MapBounds
 from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import (
@@ -71,11 +82,12 @@ from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.parameters import declare
 from ccav_ros.qos import MAP_QOS, REPORT_QOS, SERVICE_QOS, STREAM_QOS, tunable_publisher
 from ccav_ros.route_batch import columns_of_response, request_columns
-from ccav_ros.runtime import main_for, request_stop
+from ccav_ros.runtime import EXIT_CONFIGURATION_REFUSED, EXIT_GAVE_UP, main_for, request_stop
 from ccav_ros.scenario_param import declare_gamma, declare_scenario
 from ccav_ros.service_calls import CALL_ATTEMPTS
 
 ACK_TIMEOUT_S = 10.0
+JOURNAL_CLOCK_SLACK_S = 10.0  # sim s: the journaled clock is never further behind than this
 FLEET_BATCH_ROUTES = (
     1000  # trips routed per /ccav/get_routes call (the router's default bound: 10,000)
 )
@@ -181,6 +193,8 @@ class FleetNode(Node):
         self._batch: tuple | None = None  # (trips, future, sent wall s, attempt) in flight
         self.results: list[TripRecord] = []
         self._diagnostics = DiagnosticCounters(self)
+        self._journal, self._resumed = self._open_journal(declare(self, "trip_journal_path"))
+        self._journaled_s = -math.inf  # the simulated time last journaled
         self._bounds = MapBounds.of(self.scenario.network, 0.0)
         self._security = Security(self, self._diagnostics, keyring=True)  # the AVs' and BSs' keys
         self._credentials: dict[str, str] = {}  # simulated AV -> the keyring AV id it reports as
@@ -230,10 +244,41 @@ class FleetNode(Node):
             self._refuse(error)
 
     def _refuse(self, error: UnusableNetworkError) -> None:
-        """A scenario no trip can use: one logged error, no survey, exit status 1."""
+        """A scenario no trip can use: one logged error, no survey, exit status 78 (never
+        restarted)."""
         self.get_logger().error(f"scenario: {error}; stopping without trips")
         self.phase = Phase.DONE
-        request_stop(exit_status=1)
+        request_stop(exit_status=EXIT_CONFIGURATION_REFUSED)
+
+    def _open_journal(self, path: str) -> tuple[TripJournal | None, JournalState]:
+        """The trip journal and what it holds; a fleet restarted with a plan there resumes it:
+        no survey. An unreadable journal is counted, logged and replaced (the trips start over)."""
+        if not path:
+            return None, JournalState()
+        try:
+            state = read_journal(pathlib.Path(path))
+        except (OSError, ValueError) as error:
+            self._diagnostics.increment("rejected_trip_journal")
+            self.get_logger().error(f"ignoring the trip journal: {error}; starting over")
+            with contextlib.suppress(OSError):
+                pathlib.Path(path).unlink(missing_ok=True)
+            state = JournalState()
+        try:
+            journal = TripJournal(pathlib.Path(path))
+        except OSError as error:
+            self._diagnostics.increment("error_trip_journal")
+            self.get_logger().error(f"trip journal: {error}; a restart will start over")
+            journal = None
+        if state.clock_s is not None:  # after every stamp the crashed fleet signed
+            self.t_s = max(self.t_s, state.clock_s + JOURNAL_CLOCK_SLACK_S)
+        if state.plan is not None:
+            self.phase = Phase.CONVERGING
+            self.get_logger().info(
+                f"restarted: {len(state.plan) - len(state.remaining())} of {len(state.plan)} "
+                f"trips recorded before; no survey, driving the {len(state.remaining())} others"
+            )
+            self._diagnostics.increment("fleet_resumed")
+        return journal, state
 
     # ------------------------------------------------------------------ inputs
     def _plan_trips(self, cells: CellMap) -> list[tuple[str, int, str, int, int]]:
@@ -340,11 +385,13 @@ class FleetNode(Node):
 
     def _ratemap_has_judged_the_survey(self) -> bool:
         """The rate map received every survey report, has none queued, and its cell maps reflect
-        every report it accepted (its /diagnostics: reports_received, queued_reports, reports_judged)."""
+        every report it accepted (its /diagnostics: reports_received, queued_reports, reports_judged;
+        a rate map restarted since it last received a report has no reports_received: 0, which
+        only a fleet resumed without a survey of its own accepts)."""
         status = self._ratemap_status
         try:
             return (
-                int(status["reports_received"]) >= self.survey_reports
+                int(status.get("reports_received", "0")) >= self.survey_reports
                 and status["queued_reports"] == "0"
                 and status["reports_judged"] == str(status.get("reports_accepted"))
             )
@@ -367,6 +414,9 @@ class FleetNode(Node):
             or (self._queue and not self._router.service_is_ready())
         ):
             self.t_s += self.step_s
+        if self._journal is not None and self.t_s > self._journaled_s + JOURNAL_CLOCK_SLACK_S:
+            self._journaled_s = self.t_s  # before anything is stamped with it
+            self._journal_write(TripJournal.write_clock, self.t_s)
         self._clock_publisher.publish(Clock(clock=sim_stamp(self.t_s)))
         if self.phase is Phase.SURVEY:
             self._survey_tick()
@@ -385,7 +435,7 @@ class FleetNode(Node):
             ratemap_reports_judged=self._ratemap_status.get("reports_judged", "0"),
             quiet_s=f"{self._quiet_s:.1f}",
             settle_s=f"{self.settle_s:g}",
-            trips_done=str(len(self.results)),
+            trips_done=str(self._trips_done()),
             trips_total=str(self.trips_per_algorithm * len(self.algorithms)),
             active_avs=str(len(self.fleet.active)),
             held_avs=str(len(self._held)),
@@ -451,7 +501,7 @@ class FleetNode(Node):
             if cells is None:
                 self.get_logger().error("no cell map after the survey: stopping")
                 self.phase = Phase.DONE
-                request_stop(exit_status=1)
+                request_stop(exit_status=EXIT_GAVE_UP)
                 return
             self.get_logger().warn(
                 "cells and ESM did not settle in time: starting the trips anyway"
@@ -475,11 +525,15 @@ class FleetNode(Node):
             f"radio model's cells: {agreement:.1%}"
         )
         self._diagnostics.values["cell_agreement_with_model"] = f"{agreement:.4f}"
-        try:
-            self._queue = self._plan_trips(estimated)
-        except UnusableNetworkError as error:
-            self._refuse(error)
-            return
+        if self._resumed.plan is not None:
+            self._queue = self._resumed.remaining()
+        else:
+            try:
+                self._queue = self._plan_trips(estimated)
+            except UnusableNetworkError as error:
+                self._refuse(error)
+                return
+            self._journal_write(TripJournal.write_plan, self._queue)
         self.radio_schedule.origin_s = self.t_s  # scripted radio events count from here
         self.phase = Phase.TRIPS
 
@@ -505,7 +559,7 @@ class FleetNode(Node):
         self._publish_step(out)
         if not (self._queue or self._batch or self._retrying or self.fleet.active or self._held):
             self.phase = Phase.DONE
-            self.get_logger().info(f"all {len(self.results)} trips done")
+            self.get_logger().info(f"all {self._trips_done()} trips done")
             if self.exit_when_done:
                 for publisher in (
                     self._results,
@@ -818,7 +872,23 @@ class FleetNode(Node):
             self._arrived(record)
             self._record(record, route_found=True)
 
+    def _trips_done(self) -> int:
+        """Trips recorded in this run, those recorded before a restart included."""
+        return len(self._resumed.recorded) + len(self.results)
+
+    def _journal_write(self, write, *arguments) -> None:
+        """One journal line; a failed write is logged and ends the journal (the fleet goes on)."""
+        if self._journal is None:
+            return
+        try:
+            write(self._journal, *arguments)
+        except OSError as error:
+            self._diagnostics.increment("error_trip_journal")
+            self.get_logger().error(f"trip journal: {error}; not journaling any more")
+            self._journal = None
+
     def _record(self, record: TripRecord, route_found: bool) -> None:
+        self._journal_write(TripJournal.write_recorded, record.av_id, record.trip_id)
         self.results.append(record)
         result = TripResult(
             av_id=record.av_id,
@@ -842,7 +912,7 @@ class FleetNode(Node):
         )
         result.header.stamp = sim_stamp(self.t_s)
         self._results.publish(result)
-        done, total = len(self.results), self.trips_per_algorithm * len(self.algorithms)
+        done, total = self._trips_done(), self.trips_per_algorithm * len(self.algorithms)
         if done % max(1, total // 10) == 0 or done == total:
             self.get_logger().info(f"trips: {done}/{total} done")
 
