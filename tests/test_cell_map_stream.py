@@ -207,14 +207,15 @@ def test_rate_map_keeps_the_revision_of_its_unchanged_cells(ros_context, tmp_pat
             np.linalg.norm(middle[:, None, :] - scenario.bs_xy_m[None, :, :], axis=2), axis=1
         )
         publish(report_batch(scenario, every, nearest, 10 * scenario.gamma_mbps))
-        assert len(sent) == 1 and [c.revision for c in sent[0].cells] == [1, 1]
+        first = sent[0].revision  # from the rate map's wall-clock floor (ccav_core.revision)
+        assert len(sent) == 1 and [c.revision for c in sent[0].cells] == [first, first]
         cell = cell_map_from_msg(sent[0], network.segment_length_m).cells[1]
         own = np.array(sorted(cell.full_segments))
         far = own[np.argmax(np.linalg.norm(middle[own] - scenario.bs_xy_m[0], axis=1))]
         road = np.array([far, network.segment_reverse[far]])  # cell 1's road farthest from BS 0
         publish(report_batch(scenario, road, np.ones(2, np.int64), 1.0))
-        assert len(sent) == 2 and sent[1].revision == 2
-        assert [c.revision for c in sent[1].cells] == [1, 2]
+        assert len(sent) == 2 and sent[1].revision == first + 1
+        assert [c.revision for c in sent[1].cells] == [first, first + 1]
         assert sent[1].cells[0] is sent[0].cells[0]  # the unchanged cell's message reused
         assert len(sent[1].cells[1].segments) < len(sent[0].cells[1].segments)
         stream = CellMapStream(network, scenario.bs_xy_m)
