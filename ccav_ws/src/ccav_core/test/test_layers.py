@@ -11,6 +11,7 @@ LAYERS = (
     "errors",
     "chunked",
     "checkpoint",
+    "revision",
     "model",
     "trust",
     "cells",
