@@ -35,6 +35,7 @@ import contextlib
 import enum
 import math
 import pathlib
+from collections.abc import Callable
 
 import numpy as np
 from builtin_interfaces.msg import Time
@@ -101,7 +102,7 @@ def _names(algorithms: list[str]) -> str | None:
     return None
 
 
-def _at_least(bound: float, name: str):
+def _at_least(bound: float, name: str) -> Callable[[float], str | None]:
     """A check: refuses values below `bound` (the value of parameter `name`)."""
     return lambda value: None if value >= bound else f"must be >= {name} ({bound:g})"
 
@@ -876,7 +877,7 @@ class FleetNode(Node):
         """Trips recorded in this run, those recorded before a restart included."""
         return len(self._resumed.recorded) + len(self.results)
 
-    def _journal_write(self, write, *arguments) -> None:
+    def _journal_write(self, write: Callable[..., None], *arguments: object) -> None:
         """One journal line; a failed write is logged and ends the journal (the fleet goes on)."""
         if self._journal is None:
             return
