@@ -58,7 +58,7 @@ def run(mode: str, domain_id: int, seconds: float) -> tuple[float, int]:
 
     if mode == "per node":
         controller.create_shared_subscription = (
-            lambda node, message_type, topic, callback, qos, _diagnostics: node.create_subscription(
+            lambda node, message_type, topic, callback, qos, _security: node.create_subscription(
                 message_type, topic, callback, qos
             )
         )

@@ -21,6 +21,7 @@ import time
 import numpy as np
 from builtin_interfaces.msg import Time
 from cryptography.hazmat.primitives.asymmetric.ed25519 import Ed25519PrivateKey
+from cryptography.hazmat.primitives.serialization import Encoding, PublicFormat
 
 from ccav_core.cells.estimator import RateMapEstimator
 from ccav_core.cells.model_cells import cells_from_model, model_covered_bins
@@ -29,15 +30,14 @@ from ccav_core.model.scenario import load_scenario
 from ccav_core.offline import model_cell_maps
 from ccav_core.sim.fleet import survey_traces
 from ccav_core.sim.trip import measure
-from ccav_core.trust import auth
+from ccav_core.trust import auth, envelope
 from ccav_msgs.msg import CellControl, ChannelAllocation, RateReport, RateReportArray
 from ccav_ros.auth import (
     batch_bytes,
-    canonical_bytes,
     mac_batch,
     mac_report,
     report_bytes,
-    sign_map,
+    signed_map_bytes,
 )
 from ccav_ros.conversions import cell_map_to_msg, esm_to_msg
 
@@ -160,7 +160,9 @@ def main() -> None:
     )
 
     key = Ed25519PrivateKey.generate()
-    public = key.public_key()
+    trust = auth.TrustStore(
+        {"ratemap": key.public_key().public_bytes(Encoding.Raw, PublicFormat.Raw)}
+    )
     stamp = Time(sec=1)
     (cells,) = model_cell_maps(scenario, [scenario.gamma_mbps])
     k_bs = len(scenario.bs_xy_m)
@@ -174,19 +176,19 @@ def main() -> None:
         ),
         "CellControl": CellControl(bs_id=1, optimal_speed_mps=22.5),
     }
-    print("per message, canonical encoding + Ed25519 (median of 50):")
+    print("per message, serialization + Ed25519 over the bytes (median of 50):")
     for name, message in messages.items():
         sign_times, verify_times = [], []
         for _ in range(50):
             started = time.perf_counter()
-            sign_map(message, "ratemap", key)
+            raw = signed_map_bytes(message, "/ccav/topic", "ratemap", key)
             sign_times.append(time.perf_counter() - started)
             started = time.perf_counter()
-            public.verify(bytes(message.signature), canonical_bytes(message))
+            assert envelope.check_bytes(raw, "/ccav/topic", "ratemap", trust, len(raw)) is None
             verify_times.append(time.perf_counter() - started)
         print(
             f"  {name:<36} sign {statistics.median(sign_times) * 1e3:6.3f} ms  "
-            f"verify {statistics.median(verify_times) * 1e3:6.3f} ms  ({len(canonical_bytes(message)):,} bytes)"
+            f"verify {statistics.median(verify_times) * 1e3:6.3f} ms  ({len(raw):,} bytes)"
         )
 
 

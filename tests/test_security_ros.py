@@ -18,6 +18,7 @@ from cryptography.hazmat.primitives.asymmetric.ed25519 import Ed25519PrivateKey
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
+from rclpy.serialization import deserialize_message
 
 from ccav_bringup.launcher import NodeSpec, find_executable
 from ccav_core import checkpoint
@@ -25,10 +26,11 @@ from ccav_core.cells.bins import BinLayout
 from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.cells.types import SegmentCoverage
 from ccav_core.model.scenario import load_scenario
-from ccav_core.trust import auth
-from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap, RateReport, RateReportArray
+from ccav_core.trust import auth, envelope
+from ccav_msgs.msg import EffectiveSpeedMap, GammaCell, GammaCellMap, RateReport, RateReportArray
+from ccav_msgs.msg import SegmentCoverage as SegmentCoverageMsg
 from ccav_msgs.srv import GetRoute
-from ccav_ros.auth import canonical_bytes, mac_batch, mac_report, sign_map
+from ccav_ros.auth import mac_batch, mac_report, signed_map_bytes
 from ccav_ros.conversions import cell_map_to_msg, esm_to_msg, gamma_topic
 from ccav_ros.qos import MAP_QOS, STREAM_QOS
 
@@ -109,12 +111,17 @@ def test_forged_cell_maps_and_esm_are_ignored_by_the_router(ros_probe, tmp_path,
             for g in genuine
         }
         stamp = ros_probe.get_clock().now().to_msg()
-        for g, cells in genuine.items():
-            publishers[g].publish(
-                sign_map(
-                    cell_map_to_msg(cells, stamp, SCENARIO.bin_length_m, 0), "ratemap", ratemap_key
-                )
+        genuine_bytes = {
+            g: signed_map_bytes(
+                cell_map_to_msg(cells, stamp, SCENARIO.bin_length_m, 0),
+                f"/ccav/{gamma_topic(g)}",
+                "ratemap",
+                ratemap_key,
             )
+            for g, cells in genuine.items()
+        }
+        for g, raw in genuine_bytes.items():
+            publishers[g].publish(raw)
         covered = genuine[55.0].cells[0].intersections
         start, goal = (
             min(covered),
@@ -164,19 +171,23 @@ def test_forged_cell_maps_and_esm_are_ignored_by_the_router(ros_probe, tmp_path,
         later = ros_probe.get_clock().now().to_msg()
         unsigned = cell_map_to_msg(forged_cells, later, SCENARIO.bin_length_m, 0)
         unsigned.key_id, unsigned.signature = "ratemap", bytes(64)
+        topic_55 = f"/ccav/{gamma_topic(55.0)}"
         forgeries = [
             unsigned,
-            sign_map(
+            signed_map_bytes(
                 cell_map_to_msg(forged_cells, later, SCENARIO.bin_length_m, 0),
+                topic_55,
                 "ratemap",
                 Ed25519PrivateKey.generate(),
             ),  # the rogue's own key
-            sign_map(
+            signed_map_bytes(
                 cell_map_to_msg(forged_cells, later, SCENARIO.bin_length_m, 0),
+                topic_55,
                 "allocator",
                 auth.load_signing_key(auth.signing_key_path(keys, "allocator")),
-            ),
-        ]  # another role's
+            ),  # another role's
+            genuine_bytes[40.0],  # the genuine gamma-40 map replayed on gamma 55's topic
+        ]
         esm = ros_probe.create_publisher(EffectiveSpeedMap, "/ccav/esm", MAP_QOS)
         slow = esm_to_msg(np.full(SCENARIO.network.n_segments, 1.0), 7, later)
         slow.key_id, slow.signature = "allocator", bytes(64)
@@ -198,22 +209,43 @@ def test_forged_cell_maps_and_esm_are_ignored_by_the_router(ros_probe, tmp_path,
                     ),
                     what=f"forged map {count} counted",
                 )
-            # A genuine map replayed on another gamma's topic: its signed gamma gives it away.
-            replayed = sign_map(
-                cell_map_to_msg(
-                    dataclasses.replace(genuine[40.0], revision=98), later, SCENARIO.bin_length_m, 0
-                ),
+            # The genuine gamma-55 map replayed: its signer_sequence does not rise. The forged
+            # map signed by the rate map's (stolen) key but expired. A map far above the size
+            # bound (the issue's 21 x 50,000 segments), refused before it is decoded.
+            expired = signed_map_bytes(
+                cell_map_to_msg(forged_cells, later, SCENARIO.bin_length_m, 0),
+                topic_55,
                 "ratemap",
                 ratemap_key,
+                lifetime_s=-1.0,
             )
-            publishers[55.0].publish(replayed)
-            spin_until(
-                ros_probe,
-                lambda: (
-                    int(counters(diagnostics, "/ccav/router").get("rejected_wrong_topic", 0)) == 1
-                ),
-                what="the replayed map counted",
+            huge = GammaCellMap(
+                cells=[
+                    GammaCell(
+                        cell_id=i,
+                        segments=[SegmentCoverageMsg(segment_id=0, end_m=1.0)] * 50_000,
+                    )
+                    for i in range(21)
+                ]
             )
+            for raw, reason in (
+                (genuine_bytes[55.0], "replayed"),
+                (expired, "expired"),
+                (signed_map_bytes(huge, topic_55, "ratemap", ratemap_key), "oversized"),
+            ):
+                publishers[55.0].publish(raw)
+                spin_until(
+                    ros_probe,
+                    lambda reason=reason: (
+                        int(
+                            counters(diagnostics, "/ccav/router").get(
+                                f"rejected_{reason}_GammaCellMap", 0
+                            )
+                        )
+                        == 1
+                    ),
+                    what=f"the {reason} map counted",
+                )
             answer = ask()
             assert (answer.status, answer.cell_map_revision, answer.esm_revision) == (
                 genuine_answer.status,
@@ -327,9 +359,14 @@ def test_the_rate_map_takes_only_authentic_fresh_reports(ros_probe, tmp_path, se
     try:
         keyring = auth.load_keyring(keys / auth.KEYRING_FILE)
         trust = auth.load_trust(keys / auth.TRUST_FILE)
-        maps, diagnostics = [], []
+        maps, raw_maps, diagnostics = [], [], []
+
+        def on_map(raw: bytes) -> None:
+            raw_maps.append(raw)
+            maps.append(deserialize_message(raw, GammaCellMap))
+
         ros_probe.create_subscription(
-            GammaCellMap, "/ccav/cell_maps/gamma_55", maps.append, MAP_QOS
+            GammaCellMap, "/ccav/cell_maps/gamma_55", on_map, MAP_QOS, raw=True
         )
         ros_probe.create_subscription(
             DiagnosticArray, "/diagnostics", lambda m: diagnostics.extend(m.status), 10
@@ -390,7 +427,12 @@ def test_the_rate_map_takes_only_authentic_fresh_reports(ros_probe, tmp_path, se
             # and changed the cells: a map is republished only then) the single report's 4th.
             assert {m.reports_used for m in maps} <= {3, 4}
             assert cell_map.key_id == "ratemap"
-            assert trust.verify("ratemap", canonical_bytes(cell_map), bytes(cell_map.signature))
+            assert (
+                envelope.check_bytes(
+                    raw_maps[-1], "/ccav/cell_maps/gamma_55", "ratemap", trust, 10**7
+                )
+                is None
+            )
         else:
             assert len(cell_map.signature) == 0
         assert process.poll() is None

@@ -1,6 +1,7 @@
 """ccav_ros.shared_subscription: the nodes of one process share one subscription of a topic, so a
-message is taken and deserialized once; bytes that are no message of the type are counted and
-logged while the nodes keep serving; nodes made after the owner's destruction get a new one."""
+message is taken and deserialized once; bytes above the type's size bound (never decoded) and
+bytes that are no message of the type are counted and logged while the nodes keep serving; nodes
+made after the owner's destruction get a new one."""
 
 from __future__ import annotations
 
@@ -8,12 +9,15 @@ import time
 
 import pytest
 
+from ccav_core.trust.envelope import MessageSizeBounds
 from ccav_msgs.msg import AvState
 from ccav_ros import shared_subscription
 from ccav_ros.qos import STREAM_QOS
 
 TOPIC = "/test/shared_av_states"
 ROGUE_BYTES = b"\x00\x01\x00\x00\xff"  # a rogue writer's bytes: no AvState
+BOUNDS = MessageSizeBounds(n_segments=10, n_intersections=10, n_bs=1)
+OVERSIZED_BYTES = ROGUE_BYTES + bytes(BOUNDS.max_bytes("AvState"))
 
 
 @pytest.mark.ros
@@ -23,16 +27,18 @@ def test_composed_nodes_share_one_subscription_and_count_malformed_bytes(
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
 
+    from ccav_ros import bounded
+    from ccav_ros.auth import Security
     from ccav_ros.diagnostics import DiagnosticCounters
 
     decoded: list[bytes] = []
-    real = shared_subscription.deserialize_message
+    real = bounded.deserialize_message
 
     def counting(raw: bytes, message_type):
         decoded.append(raw)
         return real(raw, message_type)
 
-    monkeypatch.setattr(shared_subscription, "deserialize_message", counting)
+    monkeypatch.setattr(bounded, "deserialize_message", counting)
     executor = SingleThreadedExecutor(context=ros_context)
     writer_node = Node("shared_writer", context=ros_context)
     writer = writer_node.create_publisher(AvState, TOPIC, STREAM_QOS)
@@ -45,12 +51,16 @@ def test_composed_nodes_share_one_subscription_and_count_malformed_bytes(
         assert done()
 
     def composed(prefix: str, count: int):
-        nodes = [Node(f"{prefix}_{i}", context=ros_context) for i in range(count)]
+        nodes = [  # named as the composed controllers, whose parameters Security declares
+            Node("cell_controller", namespace=f"/{prefix}_{i}", context=ros_context)
+            for i in range(count)
+        ]
         received: list[list[AvState]] = [[] for _ in nodes]
         counters = [DiagnosticCounters(node) for node in nodes]
         for node, got, diagnostics in zip(nodes, received, counters):
+            security = Security(node, diagnostics, BOUNDS)  # off: the size bound only
             shared_subscription.create_shared_subscription(
-                node, AvState, TOPIC, got.append, STREAM_QOS, diagnostics
+                node, AvState, TOPIC, got.append, STREAM_QOS, security
             )
             executor.add_node(node)
         return nodes, received, counters
@@ -60,6 +70,7 @@ def test_composed_nodes_share_one_subscription_and_count_malformed_bytes(
         assert sum(len(list(n.subscriptions)) for n in nodes) == 1
         spin_until(lambda: writer.get_subscription_count() == 1)
         writer.publish(ROGUE_BYTES)
+        writer.publish(OVERSIZED_BYTES)
         for k in range(5):
             writer.publish(AvState(av_id=f"av{k}", segment_id=k))
         spin_until(lambda: all(len(got) == 5 for got in received))
@@ -70,6 +81,7 @@ def test_composed_nodes_share_one_subscription_and_count_malformed_bytes(
         assert decoded.count(ROGUE_BYTES) == 1 and len(decoded) == 6
         for diagnostics in counters:
             assert diagnostics.counts["rejected_malformed_AvState"] == 1
+            assert diagnostics.counts["rejected_oversized_AvState"] == 1  # never decoded
         for node in nodes:  # the process's nodes go together; new ones share a new subscription
             executor.remove_node(node)
             node.destroy_node()
@@ -89,7 +101,7 @@ def test_composed_nodes_share_one_subscription_and_count_malformed_bytes(
         receivers = shared_subscription._shared[
             next(k for k in shared_subscription._shared if k[2] == TOPIC)
         ][2]
-        receivers[0] = (first_asks_to_stop, receivers[0][1])
+        receivers[0] = (first_asks_to_stop, *receivers[0][1:])
         writer.publish(AvState(av_id="last"))
         spin_until(lambda: len(received[0]) == 2)
         executor.spin_once(timeout_sec=0.2)

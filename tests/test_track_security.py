@@ -21,7 +21,7 @@ from ccav_core.trust import auth
 from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import AvState, GammaCellMap
 from ccav_msgs.srv import GetRoute
-from ccav_ros.auth import canonical_bytes, sign_map
+from ccav_ros.auth import canonical_bytes, signed_map_bytes
 from ccav_ros.conversions import cell_map_to_msg, gamma_topic
 from ccav_ros.qos import MAP_QOS, STREAM_QOS
 
@@ -79,9 +79,11 @@ def test_forged_replayed_or_unsigned_progress_cannot_end_another_avs_track(
         ratemap_key = auth.load_signing_key(auth.signing_key_path(keys, "ratemap"))
         stamp = ros_probe.get_clock().now().to_msg()
         for g, cell_map in cells.items():
-            ros_probe.create_publisher(GammaCellMap, f"/ccav/{gamma_topic(g)}", MAP_QOS).publish(
-                sign_map(
+            topic = f"/ccav/{gamma_topic(g)}"
+            ros_probe.create_publisher(GammaCellMap, topic, MAP_QOS).publish(
+                signed_map_bytes(
                     cell_map_to_msg(cell_map, stamp, SCENARIO.bin_length_m, 0),
+                    topic,
                     "ratemap",
                     ratemap_key,
                 )

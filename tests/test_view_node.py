@@ -112,3 +112,70 @@ def test_view_node_serves_the_graphs_avs_and_cells_and_counts_a_malformed_state(
     assert again["avs"][0]["x_m"] == 300.0
     assert first["load"] == [] and any("no cell control" in n for n in first["missing"])
     assert view._diagnostics.counts["rejected_malformed_av_state"] >= 1
+
+
+@pytest.mark.ros
+def test_with_security_on_the_view_draws_only_signed_maps(ros_context, tmp_path) -> None:
+    """A cell map signed by a rogue key is refused (counted) before it is read; the genuine
+    one, signed by the rate map's key, is drawn."""
+    from cryptography.hazmat.primitives.asymmetric.ed25519 import Ed25519PrivateKey
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    from rclpy.parameter import Parameter
+    from tornado.websocket import websocket_connect
+
+    from ccav_bringup.view_node import ViewNode
+    from ccav_core.trust import auth
+    from ccav_msgs.msg import GammaCell, GammaCellMap, SegmentCoverage
+    from ccav_ros.auth import signed_map_bytes
+    from ccav_ros.qos import MAP_QOS
+
+    keys = auth.provision(tmp_path / "keys", auth.av_ids(1), range(2))
+    view = ViewNode(
+        context=ros_context,
+        parameter_overrides=[
+            Parameter("scenario", value=str(SMALL_SCENARIO)),
+            Parameter("port", value=0),
+            Parameter("publish_period_s", value=0.05),
+            Parameter("security", value="on"),
+            Parameter("keys_dir", value=str(keys)),
+        ],
+    )
+    graph = Node("graph", namespace="/ccav", context=ros_context)
+    topic = "/ccav/cell_maps/gamma_55"
+    maps = graph.create_publisher(GammaCellMap, topic, MAP_QOS)
+
+    def cell_map(bs_id: int) -> GammaCellMap:
+        cell = GammaCell(cell_id=0, bs_id=bs_id, segments=[SegmentCoverage(segment_id=0)])
+        return GammaCellMap(revision=1, gamma_mbps=55.0, cells=[cell])
+
+    ratemap_key = auth.load_signing_key(auth.signing_key_path(keys, "ratemap"))
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(view)
+    executor.add_node(graph)
+    try:
+        maps.publish(signed_map_bytes(cell_map(0), topic, "ratemap", Ed25519PrivateKey.generate()))
+        for _ in range(2400):  # at most 120 s of spins without the forged map counted
+            if view._diagnostics.counts["rejected_forged_GammaCellMap"]:
+                break
+            executor.spin_once(timeout_sec=0.05)
+        maps.publish(signed_map_bytes(cell_map(1), topic, "ratemap", ratemap_key))
+        spinning = threading.Thread(target=executor.spin, daemon=True)
+        spinning.start()
+
+        async def drawn_cells() -> list:
+            client = await websocket_connect(f"ws://127.0.0.1:{view.server.port}/ws")
+            while True:
+                document = json.loads(await client.read_message())
+                if document["layer"] == "cells" and document["cells"]:
+                    client.close()
+                    return document["cells"]
+
+        cells = asyncio.run(asyncio.wait_for(drawn_cells(), 120))
+    finally:
+        executor.shutdown()
+        view.close()
+        view.destroy_node()
+        graph.destroy_node()
+    assert [c["bs_id"] for c in cells] == [1]
+    assert view._diagnostics.counts["rejected_forged_GammaCellMap"] == 1

@@ -19,6 +19,7 @@ from collections.abc import Callable, Sequence
 
 from ccav_bringup.bag import MessageDecoder, bag_info, iter_raw_messages
 from ccav_bringup.progress import Status
+from ccav_bringup.recorded_trust import format_signatures, recorded_signatures
 from ccav_bringup.traffic_eval import TrafficMessages, format_flows, plot_flow_measurement
 from ccav_bringup.view_scene import (
     CELL_MAPS_PREFIX,
@@ -50,6 +51,7 @@ from ccav_core.model.scenario_errors import ScenarioError
 from ccav_core.routing.tracking import track_reason_name
 from ccav_core.sim.fleet import is_success
 from ccav_core.sim.measured_flows import FlowMeasurement
+from ccav_core.trust.envelope import RecordedSignatures
 from ccav_ros.conversions import cell_map_from_msg, gamma_topic
 
 TRIP_TOPIC = "/ccav/trip_results"
@@ -208,6 +210,9 @@ class Evaluation:
     actions: ActionRecord = dataclasses.field(default_factory=ActionRecord)
     capacity: CapacityMeasurement | None = None  # AVs under each BS against its N
     malformed: dict[str, int] = dataclasses.field(default_factory=dict)  # topic -> skipped
+    signatures: RecordedSignatures = dataclasses.field(
+        default_factory=lambda: RecordedSignatures(None)
+    )
 
 
 @dataclasses.dataclass
@@ -222,6 +227,9 @@ class Recording:
     actions: ActionRecord = dataclasses.field(default_factory=ActionRecord)
     cell_maps: dict[str, list[tuple[str, bytes]]] = dataclasses.field(default_factory=dict)
     decoder: MessageDecoder = dataclasses.field(default_factory=MessageDecoder)
+    signatures: RecordedSignatures = dataclasses.field(
+        default_factory=lambda: RecordedSignatures(None)
+    )
 
     def last_cell_map(self, gamma_mbps: float):
         """The last cell map of this gamma that decodes (None: none)."""
@@ -233,10 +241,14 @@ class Recording:
 
 
 def read_recording(
-    bags: Sequence[pathlib.Path | str], progress: Callable[[Status], None] | None = None
+    bags: Sequence[pathlib.Path | str],
+    progress: Callable[[Status], None] | None = None,
+    signatures: RecordedSignatures | None = None,
 ) -> Recording:
-    """Read the files of one run in order; `progress` is told how much has been read (MB)."""
-    recording = Recording()
+    """Read the files of one run in order; `progress` is told how much has been read (MB). With
+    `signatures` (verifying: recorded_trust.recorded_signatures), a signed topic's message that
+    is not genuine is skipped and counted there before it is decoded."""
+    recording = Recording(signatures=signatures or RecordedSignatures(None))
     sizes_mb = [pathlib.Path(path).stat().st_size / 1e6 for path in bags]
 
     def reading(index: int) -> Callable[[int], None] | None:
@@ -256,6 +268,8 @@ def read_recording(
     for topic, type_name, data, _log, _publish in (
         m for index, path in enumerate(bags) for m in iter_raw_messages(path, reading(index))
     ):
+        if not recording.signatures.genuine(topic, data):
+            continue
         taker = traffic if traffic.wants(topic) else actions if actions.wants(topic) else None
         if taker is None and topic not in (TRIP_TOPIC, SCENARIO_TOPIC):
             if topic.startswith(CELL_MAPS_PREFIX):
@@ -277,12 +291,15 @@ def evaluate(
     bag: pathlib.Path | str | Sequence[pathlib.Path | str],
     output_dir: pathlib.Path,
     progress: Callable[[Status], None] | None = None,
+    trust_file: pathlib.Path | None = None,
 ) -> Evaluation:
     """Evaluate one recording, or the files of one run in order (a restarted recorder's splits);
     `progress` is told how much of the recording has been read (MB), e.g. a ProgressDisplay's
-    update."""
+    update. The signed topics are verified with `trust_file` (default: the run's, beside the
+    first file, when it exists; else nothing is verified and the evaluation says so)."""
     bags = [bag] if isinstance(bag, (str, pathlib.Path)) else list(bag)
-    recording = read_recording(bags, progress)
+    signatures = recorded_signatures(bags[0], trust_file)  # KeyFileError: main
+    recording = read_recording(bags, progress, signatures)
     trips, scenario_text = recording.trips, recording.scenario_text
     traffic, actions = recording.traffic, recording.actions
     if not trips or scenario_text is None:
@@ -369,6 +386,7 @@ def evaluate(
         actions,
         capacity,
         dict(sorted(recording.decoder.malformed.items())),
+        recording.signatures,
     )
 
 
@@ -390,6 +408,7 @@ def print_evaluation(evaluation: Evaluation, complete: bool = True) -> None:
     if not any(summary.reroutes for summary in evaluation.tracking):
         print("re-routes: none")
     print(format_action_record(evaluation.actions))
+    print(format_signatures(evaluation.signatures))
     if evaluation.malformed:
         print(
             "malformed messages skipped (not decodable as their topic's type): "

@@ -47,7 +47,8 @@ def ccav_graph(
     (when `fleet` is given: its parameter overrides) the simulated fleet, whose end ends the graph.
 
     `scenario` (a scenario YAML path) overrides the parameter files' `scenario` for every node;
-    `security` (`security`, `keys_dir`: ccav_ros.auth) is given to every node but the recorder;
+    `security` (`security`, `keys_dir`: ccav_ros.auth) is given to every node but the recorder
+    and the Foxglove bridge (the web view verifies what it draws);
     `state_dir` is where the run keeps the state that survives a node's restart (the rate map's
     estimator checkpoint); `sim` (SIMULATORS) is who drives the fleet's trips: CCAV's kinematic
     model (ccav_sim) or SUMO (ccav_sumo, the same node with SUMO moving the AVs); `view_port`
@@ -129,7 +130,7 @@ def ccav_graph(
                 "view",
                 NAMESPACE,
                 files,
-                {**({"scenario": scenario} if scenario else {}), "port": view_port},
+                {**shared, "port": view_port},
             )
         )
     if foxglove_port is not None:

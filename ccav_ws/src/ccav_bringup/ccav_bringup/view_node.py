@@ -39,8 +39,10 @@ from ccav_bringup.view_scene import (
     cell_map_from_cdr,
 )
 from ccav_bringup.view_server import ViewServer
+from ccav_core.trust.envelope import MessageSizeBounds
 from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import AvState, CellControl, GammaCellMap
+from ccav_ros.auth import Security
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.parameters import declare
 from ccav_ros.qos import MAP_QOS
@@ -87,6 +89,10 @@ class ViewNode(Node):
         self.state = ViewState(scenario, gamma_mbps)
         self._started_ns = self.get_clock().now().nanoseconds  # the page's t = 0
         self._diagnostics = DiagnosticCounters(self)
+        self._security = Security(  # the trust file only: forged maps are not drawn
+            self, self._diagnostics, MessageSizeBounds.of(scenario.network, len(scenario.bs_xy_m))
+        )
+        self._accepts_cell_map = self._security.acceptor(GammaCellMap)
         self.server = ViewServer(host, port, max_viewers, info={"mode": "live"}).start()
         # no QoS event handlers: rclpy re-adds each to the wait set at every wake (with the 26
         # subscriptions' defaults, 80 % of this node's CPU under a fleet, profiled)
@@ -107,7 +113,14 @@ class ViewNode(Node):
         subscribe(GammaCellMap, self.state.gamma_topic, self._take_cell_map, MAP_QOS, raw=True)
         for bs_id in range(len(scenario.bs_xy_m)):
             topic = f"/ccav/bs_{bs_id}/cell_control"
-            subscribe(CellControl, topic, self._taker(topic), MAP_QOS)
+            self._security.subscribe(
+                CellControl,
+                topic,
+                self._taker(topic),
+                MAP_QOS,
+                bs_id=bs_id,
+                event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False),
+            )
         subscribe(
             DiagnosticArray, DIAGNOSTICS_TOPIC, self._taker(DIAGNOSTICS_TOPIC), STREAM_BEST_EFFORT
         )
@@ -130,7 +143,10 @@ class ViewNode(Node):
         return take
 
     def _take_cell_map(self, data: bytes) -> None:
-        """A cell map read straight from its CDR (about 340 kB on Manhattan)."""
+        """A cell map read straight from its CDR (about 340 kB on Manhattan), once its bytes
+        pass the size bound and, with security on, its signature and freshness."""
+        if not self._accepts_cell_map(data, self.state.gamma_topic):
+            return
         try:
             sample = cell_map_from_cdr(data)
         except MalformedCellMap as error:

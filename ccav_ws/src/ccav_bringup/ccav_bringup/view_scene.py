@@ -304,6 +304,7 @@ def cell_map_from_cdr(data: bytes) -> CellMapSample:
                 runs["end_m"].copy(),
             )
         )
+    cdr.take("<QiI", 8)  # signer_sequence, expires
     cdr.string()  # key_id
     cdr.array("<u1", 1)  # signature (read so that a truncated message is refused)
     return CellMapSample(revision, reports_used, tuple(cells))

@@ -13,6 +13,7 @@
     scenario: ""
     security: "off"
     keys_dir: ""
+    signature_lifetime_s: 600.0             # s, [2, 86400]
 
 /ccav/ratemap:
   ros__parameters:
@@ -103,6 +104,8 @@
 
 /ccav/view:
   ros__parameters:
+    security: "off"
+    keys_dir: ""
     host: "127.0.0.1"
     port: 8765                              # [0, 65535]
     max_viewers: 128                        # viewers, [1, 10000]

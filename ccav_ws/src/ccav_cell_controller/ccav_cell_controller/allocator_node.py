@@ -29,6 +29,7 @@ from ccav_core.cctc.channel_allocation import (
 from ccav_core.cctc.esm import effective_speed_map
 from ccav_core.cctc.traffic_geometry import cell_lanes, roads_through_cells
 from ccav_core.trust.auth import ALLOCATOR_ROLE
+from ccav_core.trust.envelope import MessageSizeBounds
 from ccav_core.trust.validation import InvalidInput, MapBounds
 from ccav_msgs.msg import CellControl, EffectiveSpeedMap, GammaCellMap
 from ccav_msgs.msg import ChannelAllocation as ChannelAllocationMsg
@@ -77,7 +78,12 @@ class AllocatorNode(Node):
         period_s = declare(self, "solve_period_s")
         self._diagnostics = DiagnosticCounters(self)
         self._bounds = MapBounds.of(self.scenario.network, 0.0)
-        self._security = Security(self, self._diagnostics, ALLOCATOR_ROLE)
+        self._security = Security(
+            self,
+            self._diagnostics,
+            MessageSizeBounds.of(self.scenario.network, len(self.scenario.bs_xy_m)),
+            ALLOCATOR_ROLE,
+        )
         self._controls: dict[int, CellControl] = {}
         self._cell_map = None
         self._solved_inputs = None
@@ -89,15 +95,16 @@ class AllocatorNode(Node):
         )
         self._esm = tunable_publisher(self, EffectiveSpeedMap, "esm", MAP_QOS)
         self._cell_stream = CellMapStream(self.scenario.network, self.scenario.bs_xy_m)
-        self.create_subscription(
+        self._security.subscribe(
             GammaCellMap, gamma_topic(self.gamma_mbps), self._on_cells, MAP_QOS
         )
         for bs_id in range(len(self.scenario.bs_xy_m)):
-            self.create_subscription(
+            self._security.subscribe(
                 CellControl,
                 f"bs_{bs_id}/cell_control",
                 lambda message, topic_bs=bs_id: self._on_control(message, topic_bs),
                 MAP_QOS,
+                bs_id=bs_id,
             )
         self.create_timer(period_s, self._solve)
 
@@ -107,7 +114,6 @@ class AllocatorNode(Node):
             self.gamma_mbps,
             self.scenario,
             self._bounds,
-            self._security,
             self._diagnostics,
             self._cell_stream,
         )
@@ -116,7 +122,7 @@ class AllocatorNode(Node):
 
     def _on_control(self, message: CellControl, topic_bs_id: int) -> None:
         if not verified_cell_control(
-            message, topic_bs_id, len(self.scenario.bs_xy_m), self._security, self._diagnostics
+            message, topic_bs_id, len(self.scenario.bs_xy_m), self._diagnostics
         ):
             return
         try:
@@ -161,10 +167,8 @@ class AllocatorNode(Node):
             return
         self._esm_speeds_mps = speeds
         self._esm_revision += 1
-        self._esm.publish(
-            self._security.sign(
-                esm_to_msg(speeds, self._esm_revision, self.get_clock().now().to_msg())
-            )
+        self._security.publish(
+            self._esm, esm_to_msg(speeds, self._esm_revision, self.get_clock().now().to_msg())
         )
         self._diagnostics.values["esm_revision"] = str(self._esm_revision)
 
@@ -218,7 +222,7 @@ class AllocatorNode(Node):
             road_throughput_av_per_min=float(result.flows.throughput_av_per_min),
         )
         message.header.stamp = self.get_clock().now().to_msg()
-        self._allocation.publish(self._security.sign(message))
+        self._security.publish(self._allocation, message)
         self._diagnostics.values["allocation_revision"] = str(self._allocation_revision)
 
 

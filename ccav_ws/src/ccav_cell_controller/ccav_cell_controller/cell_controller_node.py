@@ -37,6 +37,7 @@ from ccav_core.cctc.traffic_geometry import cell_geometry, roads_through_cells
 from ccav_core.cells.types import CellMap
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.trust.auth import controller_role
+from ccav_core.trust.envelope import MessageSizeBounds
 from ccav_core.trust.validation import (
     InvalidInput,
     MapBounds,
@@ -92,7 +93,12 @@ class CellControllerNode(Node):
         for name in MODEL_PARAMETERS:
             declare(self, name)
         self._diagnostics = DiagnosticCounters(self, hardware_id=f"bs_{self.bs_id}")
-        self._security = Security(self, self._diagnostics, controller_role(self.bs_id))
+        self._security = Security(
+            self,
+            self._diagnostics,
+            MessageSizeBounds.of(self.scenario.network, len(self.scenario.bs_xy_m)),
+            controller_role(self.bs_id),
+        )
         parameters_of(self).guard(self._check_model)
         self.parameters = self._model_parameters({})
         self._bounds = MapBounds.of(self.scenario.network, 0.0)
@@ -109,7 +115,7 @@ class CellControllerNode(Node):
             (ChannelAllocation, "/ccav/channel_allocation", self._on_allocation, MAP_QOS),
             (AvState, "/ccav/av_states", self._on_av_state, STREAM_QOS),
         ):
-            create_shared_subscription(self, message_type, topic, callback, qos, self._diagnostics)
+            create_shared_subscription(self, message_type, topic, callback, qos, self._security)
         self.create_timer(period_s, self._update)  # expires AVs; publishes only what changed
         self.add_post_set_parameters_callback(lambda _parameters: self._update())  # a model change
 
@@ -141,7 +147,6 @@ class CellControllerNode(Node):
             self.gamma_mbps,
             self.scenario,
             self._bounds,
-            self._security,
             self._diagnostics,
             self._cell_stream,
         )
@@ -159,8 +164,6 @@ class CellControllerNode(Node):
         self._update()
 
     def _on_allocation(self, message: ChannelAllocation) -> None:
-        if not self._security.verify(message):
-            return
         try:
             channels = check_allocation(
                 list(message.bs_ids),
@@ -225,7 +228,7 @@ class CellControllerNode(Node):
         ):  # compared before stamping: content only (transient local keeps it)
             self._last = copy.deepcopy(message)
             message.header.stamp = self.get_clock().now().to_msg()
-            self._publisher.publish(self._security.sign(message))
+            self._security.publish(self._publisher, message)
             self._diagnostics.values["optimal_speed_mps"] = f"{message.optimal_speed_mps:.3f}"
 
 

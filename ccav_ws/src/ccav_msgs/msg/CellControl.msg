@@ -12,6 +12,8 @@ float64 road_area_m2              # C: road surface covered by the cell
 int32 active_avs                  # AVs currently controlled
 int32 admission_remaining         # AVs the cell can still accept now
 CctcParameters parameters
-string key_id                     # signing role (ccav_core.auth.expected_signer)
-uint8[] signature                 # Ed25519 over this message's CDR serialization with signature
-                                  # empty (ccav_ros.auth); empty when security is off
+uint64 signer_sequence            # rises with each message its signer publishes, across restarts
+builtin_interfaces/Time expires   # wall clock: refused after it (a replay); re-signed before it
+string key_id                     # signing role (ccav_core.trust.auth.expected_signer)
+uint8[] signature                 # Ed25519 over the topic and the serialized message before these
+                                  # 64 bytes (ccav_core.trust.envelope); empty when security is off

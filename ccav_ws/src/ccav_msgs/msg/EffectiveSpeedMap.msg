@@ -6,6 +6,8 @@ std_msgs/Header header
 uint64 revision
 int64[] segment_ids
 float64[] speeds_mps              # same length as segment_ids
-string key_id                     # signing role (ccav_core.auth.expected_signer)
-uint8[] signature                 # Ed25519 over this message's CDR serialization with signature
-                                  # empty (ccav_ros.auth); empty when security is off
+uint64 signer_sequence            # rises with each message its signer publishes, across restarts
+builtin_interfaces/Time expires   # wall clock: refused after it (a replay); re-signed before it
+string key_id                     # signing role (ccav_core.trust.auth.expected_signer)
+uint8[] signature                 # Ed25519 over the topic and the serialized message before these
+                                  # 64 bytes (ccav_core.trust.envelope); empty when security is off

@@ -10,6 +10,8 @@ float64 bin_length_m
 uint64 esm_revision               # the effective speed map the cells were judged at
 uint64 reports_used               # accepted reports behind this estimate
 GammaCell[] cells
-string key_id                     # signing role (ccav_core.auth.expected_signer)
-uint8[] signature                 # Ed25519 over this message's CDR serialization with signature
-                                  # empty (ccav_ros.auth); empty when security is off
+uint64 signer_sequence            # rises with each message its signer publishes, across restarts
+builtin_interfaces/Time expires   # wall clock: refused after it (a replay); re-signed before it
+string key_id                     # signing role (ccav_core.trust.auth.expected_signer)
+uint8[] signature                 # Ed25519 over the topic and the serialized message before these
+                                  # 64 bytes (ccav_core.trust.envelope); empty when security is off

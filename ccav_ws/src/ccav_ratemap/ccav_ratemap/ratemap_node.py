@@ -23,6 +23,7 @@ reports it had.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import time
 from collections import Counter
 from collections.abc import Iterator
@@ -36,6 +37,7 @@ from ccav_core.cells.estimator import RateMapEstimator
 from ccav_core.cells.report_queue import Columns, ReportQueue
 from ccav_core.cells.types import RateMapError
 from ccav_core.trust.auth import RATEMAP_ROLE
+from ccav_core.trust.envelope import MessageSizeBounds, report_array_max_bytes
 from ccav_core.trust.validation import (
     REPORT_COLUMNS,
     InvalidInput,
@@ -44,6 +46,7 @@ from ccav_core.trust.validation import (
 )
 from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap, RateReport, RateReportArray
 from ccav_ros.auth import Security
+from ccav_ros.bounded import create_bounded_subscription
 from ccav_ros.checkpointing import PeriodicCheckpoint
 from ccav_ros.conversions import (
     InvalidSpeedMap,
@@ -104,25 +107,32 @@ class RateMapNode(Node):
         self._queue = ReportQueue(declare(self, "max_queued_reports"))
         self._rejected: Counter[str] = Counter()  # whole messages refused, in reports, by reason
         self._diagnostics = DiagnosticCounters(self)
-        self._security = Security(self, self._diagnostics, RATEMAP_ROLE, keyring=True)
+        bounds = MessageSizeBounds.of(self.scenario.network, len(self.scenario.bs_xy_m))
+        self._security = Security(self, self._diagnostics, bounds, RATEMAP_ROLE, keyring=True)
         self._cell_publishers = {
             g: tunable_publisher(self, GammaCellMap, gamma_topic(g), MAP_QOS)
             for g in self.scenario.gamma_levels_mbps
         }
         self._markers = self.create_publisher(MarkerArray, "cell_markers", MAP_QOS)
         lost = SubscriptionEventCallbacks(message_lost=self._on_lost)
-        tunable_subscription(
-            self, RateReport, "rate_reports", self._on_report, REPORT_QOS, event_callbacks=lost
-        )
-        tunable_subscription(
-            self,
-            RateReportArray,
-            "rate_report_batches",
-            self._on_batch,
-            REPORT_QOS,
-            event_callbacks=lost,
-        )
-        self.create_subscription(EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS)
+        for message_type, topic, callback in (
+            (RateReport, "rate_reports", self._on_report),
+            (RateReportArray, "rate_report_batches", self._on_batch),
+        ):
+            create_bounded_subscription(
+                self,
+                message_type,
+                topic,
+                callback,
+                REPORT_QOS,
+                (lambda: report_array_max_bytes(self.max_batch_reports))
+                if message_type is RateReportArray
+                else bounds.max_bytes("RateReport"),
+                self._diagnostics,
+                create=functools.partial(tunable_subscription, self),
+                event_callbacks=lost,
+            )
+        self._security.subscribe(EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS)
         self.create_timer(period_s, self._recompute)
         self._cell_job: Iterator[None] | None = None
         self._work_timer = self.create_timer(WORK_PERIOD_S, self._work)
@@ -293,8 +303,6 @@ class RateMapNode(Node):
         self._diagnostics.values["queued_reports"] = str(len(self._queue))
 
     def _on_esm(self, message: EffectiveSpeedMap) -> None:
-        if not self._security.verify(message):
-            return
         try:
             self._esm_speeds_mps = esm_from_msg(
                 message, self.scenario.network.n_segments, self._esm_speeds_mps
@@ -352,7 +360,7 @@ class RateMapNode(Node):
                 last_message,
             )
             self._last_maps[gamma_mbps] = (cell_map, revisions, message)
-            self._cell_publishers[gamma_mbps].publish(self._security.sign(message))
+            self._security.publish(self._cell_publishers[gamma_mbps], message)
             if gamma_mbps == self.scenario.gamma_mbps:
                 yield
                 self._markers.publish(cell_markers(self.scenario.network, cell_map, stamp))

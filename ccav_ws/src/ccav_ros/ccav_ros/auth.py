@@ -5,13 +5,13 @@ Every node declares `security` ("on" | "off") and `keys_dir` (the layout of
 ccav_core.trust.auth.provision) through `Security`. Security off is loud: a warning at start and
 `security: OFF ...` among the node's /diagnostics values.
 
-Maps (GammaCellMap, EffectiveSpeedMap, ChannelAllocation, CellControl) are signed with Ed25519 over
-`canonical_bytes`: the message type and every field but `signature`, nested ones included, in
-declaration order. (Not the CDR serialization: Fast CDR leaves alignment padding uninitialised, so
-two processes serialize the same message to different bytes.) A verified map must also carry the
-owner's role as key_id (ccav_core.trust.auth.expected_signer) and a stamp not older than the last
-one accepted on its stream (so an old genuine map cannot be replayed). Forged maps are counted
-(`rejected_forged_<Kind>`), logged (throttled) and ignored. Rate reports and relayed batches carry
+Maps (GammaCellMap, EffectiveSpeedMap, ChannelAllocation, CellControl) are published as signed
+bytes (`Security.publish`, ccav_core.trust.envelope: Ed25519 over the topic and the serialized
+message) and received raw (`Security.subscribe`): a message above its kind's size bound, unsigned
+or not signed by the topic's owner (ccav_core.trust.auth.expected_signer) for this topic is
+refused before it is decoded; a decoded one whose signer_sequence does not rise or whose expiry
+has passed is refused as a replay. Refusals are counted (`rejected_<reason>_<Kind>`), logged
+(throttled) and ignored. Rate reports and relayed batches carry
 HMAC-SHA256 tags (ccav_core.trust.auth.report_bytes / batch_bytes); tracked-route goals and
 progress carry one of the AV's key over canonical_bytes (`sign_av_message`). With security on, a node also
 refuses parameter changes once it runs (`rejected_parameter_change`): ROS parameter services answer
@@ -24,13 +24,19 @@ import array
 import os
 import pathlib
 import struct
+import time
 from collections.abc import Callable
 
 import numpy as np
 from rclpy.node import Node
+from rclpy.publisher import Publisher
+from rclpy.qos import QoSProfile
+from rclpy.serialization import serialize_message
 
-from ccav_core.trust import auth
+from ccav_core.trust import auth, envelope, key_admin
+from ccav_core.trust.envelope import MessageSizeBounds
 from ccav_msgs.msg import RateReport, RateReportArray
+from ccav_ros.bounded import decode, refuse
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.parameters import declare, parameters_of
 
@@ -44,6 +50,7 @@ OFF_WARNING = (
 # each node then logs its own notice at info, not one warning per node
 OFF_ANNOUNCED_VARIABLE = "CCAV_SECURITY_OFF_ANNOUNCED"
 LOG_THROTTLE_S = 5.0
+KEYS_POLL_PERIOD_S = 1.0  # the keys dir is checked this often for rotated or revoked keys
 
 
 class SecurityConfigError(ValueError):
@@ -113,11 +120,18 @@ def _encode(value, parts: list[bytes]) -> None:
             _encode(item, parts)
 
 
-def sign_map(message, role: str, key) -> object:
-    """Sets key_id = `role` and the Ed25519 signature of `key` (a private key); returns `message`."""
-    message.key_id = role
-    message.signature = key.sign(canonical_bytes(message))
-    return message
+def signed_map_bytes(
+    message, topic: str, role: str, key, sequence: int | None = None, lifetime_s: float = 600.0
+) -> bytes:
+    """The serialized ``message`` signed by ``key`` (an Ed25519 private key) as ``role`` for
+    ``topic`` (what Security.publish publishes; tests and attack scripts use it to forge and
+    replay). ``sequence``: the signer_sequence (default: the wall clock in ns)."""
+    sequence = time.time_ns() if sequence is None else sequence
+    expires_ns = time.time_ns() + int(lifetime_s * 1e9)
+    message.key_id, message.signer_sequence = role, sequence
+    message.expires.sec, message.expires.nanosec = divmod(expires_ns, 1_000_000_000)
+    message.signature = envelope.placeholder_signature()
+    return envelope.seal(serialize_message(message), topic, role, sequence, expires_ns, key.sign)
 
 
 def mac_report(report: RateReport, sequence: int, key: bytes) -> RateReport:
@@ -134,13 +148,15 @@ def mac_batch(batch: RateReportArray, relay: str, sequence: int, key: bytes) -> 
 
 class Security:
     """One node's keys: the trust file always, its own signing key (`role`), the keyring
-        (`keyring=True`: the rate map, which checks reports, the fleet, which makes them and signs its
-    tracked routes, and the router, which checks those)."""
+    (`keyring=True`: the rate map, which checks reports, the fleet, which makes them and signs its
+    tracked routes, and the router, which checks those). ``size_bounds``: the scenario's message
+    size bounds (refused above them before decoding, with security on or off)."""
 
     def __init__(
         self,
         node: Node,
         diagnostics: DiagnosticCounters,
+        size_bounds: MessageSizeBounds,
         role: str | None = None,
         keyring: bool = False,
     ) -> None:
@@ -151,11 +167,12 @@ class Security:
         if mode not in SECURITY_MODES:
             raise SecurityConfigError(f"security: must be one of {SECURITY_MODES}, not {mode!r}")
         self._node, self._diagnostics, self.role = node, diagnostics, role
+        self.size_bounds = size_bounds
         self.enabled = mode == "on"
         self.keyring: auth.Keyring | None = None
         self.authenticator: auth.ReportAuthenticator | None = None
         self._sequence = auth.SequenceCounter()
-        self._last_stamp_ns: dict[tuple, int] = {}
+        self._latest: dict[Publisher, object] = {}  # the last map of each publisher (refresh)
         if not self.enabled:
             if os.environ.get(OFF_ANNOUNCED_VARIABLE) == "1":  # the launcher warned once for all
                 node.get_logger().info(OFF_WARNING)
@@ -167,18 +184,25 @@ class Security:
             raise SecurityConfigError(
                 "security is on but keys_dir is empty (ccav keys generate --out DIR)"
             )
-        directory = pathlib.Path(keys_dir)
+        self._keys_dir = directory = pathlib.Path(keys_dir)
+        self._with_keyring = keyring
+        self._key_listeners: list[Callable[[], None]] = []
+        self._watch = key_admin.KeysWatch(*self._key_files())
         try:
-            self.trust = auth.load_trust(directory / auth.TRUST_FILE)
-            self._signing_key = (
-                auth.load_signing_key(auth.signing_key_path(directory, role)) if role else None
-            )
-            if keyring:
-                self.keyring = auth.load_keyring(directory / auth.KEYRING_FILE)
-                self.authenticator = auth.ReportAuthenticator(self.keyring)
+            self.trust, self.keyring, self._signing_key = self._load_keys()
         except auth.KeyFileError as error:
             raise SecurityConfigError(str(error)) from None
+        if role and self._signing_key is None:
+            raise SecurityConfigError(f"no signing key for {role} in {directory} (revoked?)")
+        if keyring:
+            self.authenticator = auth.ReportAuthenticator(self.keyring)
+        self.keys_revision = 1
         diagnostics.values["security"] = "on"
+        diagnostics.values["keys_revision"] = "1"
+        node.create_timer(KEYS_POLL_PERIOD_S, self._reload_keys_if_changed)
+        if role:
+            self._lifetime_s = float(declare(node, "signature_lifetime_s"))
+            node.create_timer(self._lifetime_s / 2, self._refresh)
         parameters.guard(self._refuse_changes)
         self._running = False
         self._started = node.create_timer(
@@ -187,6 +211,66 @@ class Security:
         node.get_logger().info(
             f"security on: keys from {directory}" + (f", signing as {role}" if role else "")
         )
+
+    # ------------------------------------------------------------------ keys, live
+    def _key_files(self) -> list[pathlib.Path]:
+        files = [self._keys_dir / auth.TRUST_FILE]
+        if self._with_keyring:
+            files.append(self._keys_dir / auth.KEYRING_FILE)
+        if self.role:
+            files.append(auth.signing_key_path(self._keys_dir, self.role))
+        return files
+
+    def _load_keys(self):
+        """(trust store, keyring or None, signing key or None: revoked) from the keys dir."""
+        trust = auth.load_trust(self._keys_dir / auth.TRUST_FILE)
+        keyring = (
+            auth.load_keyring(self._keys_dir / auth.KEYRING_FILE) if self._with_keyring else None
+        )
+        key = None
+        if self.role:
+            path = auth.signing_key_path(self._keys_dir, self.role)
+            key = auth.load_signing_key(path) if path.exists() else None
+        return trust, keyring, key
+
+    def on_keys_changed(self, listener: Callable[[], None]) -> None:
+        """``listener()`` runs after each reload of the keys (e.g. to rebuild a checker)."""
+        self._key_listeners.append(listener)
+
+    def _reload_keys_if_changed(self) -> None:
+        """Reloads the keys dir when one of its files changed (ccav keys rotate|revoke): the
+        trust file, the keyring, this node's signing key. A malformed file keeps the previous
+        keys (counted); a revoked signing key stops this node's publishing (counted); a new one
+        re-signs and publishes again its latest maps at once and after KEYS_POLL_PERIOD_S x 3
+        (consumers may reload the trust file after it)."""
+        if not self._watch.changed():
+            return
+        logger = self._node.get_logger()
+        try:
+            trust, keyring, key = self._load_keys()
+        except auth.KeyFileError as error:
+            self._diagnostics.increment("rejected_keys_reload")
+            logger.error(f"kept the previous keys: {error}")
+            return
+        new_signer = _public_bytes(key) != _public_bytes(self._signing_key)
+        self.trust, self._signing_key = trust, key
+        if keyring is not None:
+            self.keyring = self.authenticator.keyring = keyring
+        self.keys_revision += 1
+        self._diagnostics.values["keys_revision"] = str(self.keys_revision)
+        logger.warn(f"keys reloaded from {self._keys_dir} (revision {self.keys_revision})")
+        for listener in self._key_listeners:
+            listener()
+        if self.role and key is None:
+            logger.error(f"{self.role}'s signing key was revoked: this node publishes no map")
+        elif new_signer:
+            self._refresh()
+
+            def again() -> None:
+                self._node.destroy_timer(timer)
+                self._refresh()
+
+            timer = self._node.create_timer(3 * KEYS_POLL_PERIOD_S, again)
 
     def _on_start(self) -> None:
         self._running = True
@@ -203,33 +287,123 @@ class Security:
         )
 
     # ------------------------------------------------------------------ maps
-    def sign(self, message):
-        """Sets key_id and the Ed25519 signature (no-op with security off); returns `message`."""
-        return sign_map(message, self.role, self._signing_key) if self.enabled else message
-
-    def verify(self, message) -> bool:
-        """Whether to accept a map message: security off, or signed by its owner and fresh."""
-        if not self.enabled:
-            return True
+    def publish(self, publisher: Publisher, message) -> None:
+        """Publishes a map message: with security on, signed for the publisher's topic
+        (ccav_core.trust.envelope) and re-signed and published again every half
+        signature_lifetime_s, so that it never expires while it is the topic's latest. A
+        message above its kind's size bound is not published (counted, logged)."""
         kind = type(message).__name__
-        bs_id = int(getattr(message, "bs_id", -1))
-        signer = auth.expected_signer(kind, bs_id)
-        stream = (kind, bs_id, float(getattr(message, "gamma_mbps", 0.0)))
-        stamp = stamp_ns(message.header.stamp)
-        if message.key_id != signer:
-            reason = f"key_id {message.key_id!r}, expected {signer!r}"
-        elif not self.trust.verify(signer, canonical_bytes(message), bytes(message.signature)):
-            reason = "bad signature"
-        elif stamp < self._last_stamp_ns.get(stream, stamp):
-            reason = "older than the last accepted (replay)"
-        else:
-            self._last_stamp_ns[stream] = stamp
-            return True
-        self._diagnostics.increment(f"rejected_forged_{kind}")
-        self._node.get_logger().error(
-            f"ignoring a forged {kind}: {reason}", throttle_duration_sec=LOG_THROTTLE_S
+        if not self.enabled:
+            publisher.publish(message)
+            return
+        self._latest[publisher] = message
+        if self._signing_key is None:
+            self._diagnostics.increment(f"error_unsigned_{kind}")
+            return
+        raw = signed_map_bytes(
+            message,
+            publisher.topic_name,
+            self.role,
+            self._signing_key,
+            self._sequence.next(),
+            self._lifetime_s,
         )
-        return False
+        bound = self.size_bounds.max_bytes(kind)
+        if len(raw) > bound:
+            self._diagnostics.increment(f"error_oversized_{kind}")
+            self._node.get_logger().error(
+                f"not publishing a {len(raw):,}-byte {kind} on {publisher.topic_name}: above "
+                f"its size bound of {bound:,} bytes (docs/security.md)",
+                throttle_duration_sec=LOG_THROTTLE_S,
+            )
+            return
+        publisher.publish(raw)
+
+    def _refresh(self) -> None:
+        """Re-signs and publishes again each publisher's latest message (a new sequence and
+        expiry, the same content)."""
+        for publisher, message in list(self._latest.items()):
+            self.publish(publisher, message)
+
+    def signer_of(self, message_type: type, bs_id: int = -1) -> str | None:
+        """The role that signs messages of ``message_type`` (on BS ``bs_id``'s topic); None for
+        a kind that is not signed."""
+        kind = message_type.__name__
+        return auth.expected_signer(kind, bs_id) if kind in envelope.SIGNED_KINDS else None
+
+    def screen(self, raw: bytes, message_type: type, topic: str, bs_id: int = -1) -> str | None:
+        """None when serialized ``raw`` may be decoded: within its kind's size bound and, for a
+        signed kind with security on, signed by its owner for ``topic``; else the reason
+        (envelope.BYTE_REASONS). Decodes nothing."""
+        kind = message_type.__name__
+        bound = self.size_bounds.max_bytes(kind)
+        role = self.signer_of(message_type, bs_id)
+        if not self.enabled or role is None:
+            return "oversized" if len(raw) > bound else None
+        return envelope.check_bytes(raw, topic, role, self.trust, bound)
+
+    def admitter(self, message_type: type, bs_id: int = -1) -> Callable[[bytes, str], bool]:
+        """One subscription's freshness check of screened bytes (``admit(raw, topic)``, still
+        undecoded): for a signed kind with security on, its key_id the owner's, its
+        signer_sequence above the last one admitted and not expired; refusals counted, logged."""
+        role = self.signer_of(message_type, bs_id)
+        if not self.enabled or role is None:
+            return lambda _raw, _topic: True
+        freshness, kind = envelope.Freshness(), message_type.__name__
+
+        def admit(raw: bytes, topic: str) -> bool:
+            reason = freshness.admit(raw, role, time.time_ns())
+            if reason:
+                refuse((self._diagnostics,), kind, reason, topic)
+            return reason is None
+
+        return admit
+
+    def subscribe(
+        self,
+        message_type: type,
+        topic: str,
+        callback: Callable[[object], None],
+        qos: QoSProfile,
+        bs_id: int = -1,
+        **options,
+    ):
+        """A subscription whose callback gets only messages that pass ``screen`` and the
+        ``admitter``, both before decoding; every refusal is counted as
+        rejected_<reason>_<Kind> and logged. ``bs_id``: a CellControl topic's BS."""
+        accepts = self.acceptor(message_type, bs_id)
+        subscription = None
+
+        def on_raw(raw: bytes) -> None:
+            name = subscription.topic_name
+            if accepts(raw, name):
+                message = decode(raw, message_type, name, (self._diagnostics,))
+                if message is not None:
+                    callback(message)
+
+        subscription = self._node.create_subscription(
+            message_type, topic, on_raw, qos, raw=True, **options
+        )
+        return subscription
+
+    def acceptor(self, message_type: type, bs_id: int = -1) -> Callable[[bytes, str], bool]:
+        """One subscription's check of undecoded bytes (``accepts(raw, topic)``): ``screen``,
+        then the ``admitter``; refusals counted and logged. For consumers that read the bytes
+        themselves (the web view's cell maps)."""
+        kind, admit = message_type.__name__, self.admitter(message_type, bs_id)
+
+        def accepts(raw: bytes, topic: str) -> bool:
+            reason = self.screen(raw, message_type, topic, bs_id)
+            if reason:
+                refuse((self._diagnostics,), kind, reason, topic)
+                return False
+            return admit(raw, topic)
+
+        return accepts
+
+    @property
+    def diagnostics(self) -> DiagnosticCounters:
+        return self._diagnostics
 
     # ------------------------------------------------------------------ own files
     def file_signer(self) -> Callable[[bytes], bytes] | None:
@@ -296,15 +470,36 @@ class Security:
         with security off); returns ``message``."""
         if not self.enabled:
             return message
+        key = self.keyring.avs.get(av_key_id)
+        if key is None:  # revoked while this node runs: sent unsigned, the receiver refuses it
+            self._diagnostics.increment("error_revoked_av_key")
+            return message
         message.key_id, message.sequence = av_key_id, self._sequence.next()
-        message.signature = auth.hmac_tag(self.keyring.avs[av_key_id], canonical_bytes(message))
+        message.signature = auth.hmac_tag(key, canonical_bytes(message))
         return message
+
+    def revoked(self, av_key_ids) -> np.ndarray:
+        """Per keyring AV id: True where it is no longer in the keyring (revoked while this
+        node runs); all False with security off."""
+        if not self.enabled:
+            return np.zeros(len(av_key_ids), dtype=bool)
+        return np.fromiter(
+            (a not in self.keyring.avs for a in av_key_ids), dtype=bool, count=len(av_key_ids)
+        )
 
     def sign_batch(self, batch: RateReportArray, relay: str) -> RateReportArray:
         """The BS side: key_id, sequence and HMAC of relay `relay`'s key."""
         if not self.enabled:
             return batch
-        return mac_batch(batch, relay, self._sequence.next(), self.keyring.relays[relay])
+        key = self.keyring.relays.get(relay)
+        if key is None:  # revoked while this node runs: sent unsigned, the rate map refuses it
+            self._diagnostics.increment("error_revoked_relay_key")
+            return batch
+        return mac_batch(batch, relay, self._sequence.next(), key)
+
+
+def _public_bytes(key) -> bytes | None:
+    return None if key is None else key.public_key().public_bytes_raw()
 
 
 def relay_of(bs_ids) -> str:

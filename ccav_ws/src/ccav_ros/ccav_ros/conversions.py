@@ -32,7 +32,6 @@ from ccav_msgs.msg import SegmentCoverage as SegmentCoverageMsg
 if TYPE_CHECKING:
     from ccav_core.model.roadnet import RoadNetwork
     from ccav_core.model.scenario import Scenario
-    from ccav_ros.auth import Security
     from ccav_ros.diagnostics import DiagnosticCounters
 
 MAP_FRAME = "map"
@@ -255,20 +254,17 @@ def verified_cell_map(
     topic_gamma_mbps: float,
     scenario: Scenario,
     bounds: MapBounds,
-    security: Security,
     diagnostics: DiagnosticCounters,
     stream: CellMapStream | None = None,
 ) -> CellMap | None:
-    """The message's cell map when it is the map of its topic's gamma, its signature verifies
-    and it is valid for `scenario`; else None, the rejection counted and logged (by `security`,
-    or as rejected_<reason>). With the `stream` of the message's topic, only the cells the map
-    changed are converted and checked."""
+    """The cell map of a message whose signature was verified (ccav_ros.auth.Security.subscribe)
+    when it is the map of its topic's gamma and valid for `scenario`; else None, the rejection
+    counted and logged as rejected_<reason>. With the `stream` of the message's topic, only the
+    cells the map changed are converted and checked."""
     try:
         check_topic("GammaCellMap", "gamma_mbps", message.gamma_mbps, topic_gamma_mbps)
     except InvalidInput as error:
         diagnostics.reject(error, f"cell map revision {message.revision}")
-        return None
-    if not security.verify(message):
         return None
     try:
         if stream is not None:
@@ -288,18 +284,15 @@ def verified_cell_control(
     message: CellControl,
     topic_bs_id: int,
     n_bs: int,
-    security: Security,
     diagnostics: DiagnosticCounters,
 ) -> bool:
-    """Whether a cell control is BS ``topic_bs_id``'s own (its topic's), its signature verifies
-    and its operating point is valid; else the rejection is counted and logged (by `security`,
-    or as rejected_<reason>)."""
+    """Whether a cell control whose signature was verified (Security.subscribe) is BS
+    ``topic_bs_id``'s own (its topic's) and its operating point is valid; else the rejection is
+    counted and logged as rejected_<reason>."""
     try:
         check_topic("CellControl", "bs_id", message.bs_id, topic_bs_id)
     except InvalidInput as error:
         diagnostics.reject(error, "a cell control")
-        return False
-    if not security.verify(message):
         return False
     try:
         check_cell_control(

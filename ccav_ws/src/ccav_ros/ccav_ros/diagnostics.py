@@ -27,6 +27,10 @@ class DiagnosticCounters:
         self._published_ns = 0
         node.create_timer(DIAGNOSTICS_PERIOD_S, self._publish_if_due)
 
+    @property
+    def node(self) -> Node:
+        return self._node
+
     def _publish_if_due(self) -> None:
         """Publish on change or heartbeat: an idle graph then sends almost nothing."""
         now_ns = self._node.get_clock().now().nanoseconds

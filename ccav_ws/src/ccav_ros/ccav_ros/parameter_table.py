@@ -78,6 +78,16 @@ TABLE: tuple[ParameterSpec, ...] = (
         "directory of the key files (ccav keys generate --out DIR); needed when security is on",
     ),
     P(
+        "*",
+        "signature_lifetime_s",
+        600.0,
+        "s",
+        "a signed map expires this long after it is signed (receivers then refuse it as a "
+        "replay); its signer signs and publishes it again every half lifetime",
+        min=2.0,
+        max=86400.0,
+    ),
+    P(
         "ratemap",
         "recompute_period_s",
         1.0,
@@ -781,8 +791,24 @@ TABLE: tuple[ParameterSpec, ...] = (
         "",
         "",
         "scenario YAML file the web view draws (the file's /** section, or the launcher's "
-        '--scenario); "" = the packaged default (Manhattan). The view holds no keys',
+        '--scenario); "" = the packaged default (Manhattan)',
         per_run=True,
+    ),
+    P(
+        "view",
+        "security",
+        "off",
+        "",
+        '"on": the view draws only maps and cell controls signed by their owner (it holds the '
+        'trust file only, no secret key); "off": it draws whatever arrives',
+    ),
+    P(
+        "view",
+        "keys_dir",
+        "",
+        "",
+        "directory of the trust file (trust.json) the view verifies with; needed when security "
+        "is on",
     ),
     P(
         "view",

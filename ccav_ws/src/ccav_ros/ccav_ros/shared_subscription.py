@@ -13,9 +13,11 @@ every entity of the process's nodes per wake-up (21 controllers: 126 parameter s
 timers), which costs more than the messages. The nodes sharing a subscription are made and
 destroyed together, as ``ccav_ros.runtime.run_nodes`` makes them all before it spins and
 destroys them at its exit: the subscription is the owner's, and a node that joined after it had
-taken a transient-local topic's last message would not get that message. Bytes that are no
-message of the type (a rogue writer's) are counted as ``rejected_malformed_<type>`` on each
-node's diagnostics and logged; the nodes keep serving. Once the process is asked to stop, the
+taken a transient-local topic's last message would not get that message. Bytes refused before
+decoding (above the type's size bound, unsigned or forged: ccav_ros.auth.Security.screen, done
+once) and bytes that are no message of the type are counted as ``rejected_<reason>_<type>`` on
+each node's diagnostics and logged; the nodes keep serving. A forged map thus costs the process
+one signature check, not one decoding per node. Once the process is asked to stop, the
 remaining callbacks of a message and the rest of a burst are skipped, so that the stop is not
 delayed by up to 21 nodes' work.
 """
@@ -23,17 +25,22 @@ delayed by up to 21 nodes' work.
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
-from rclpy.serialization import deserialize_message
 from rclpy.subscription import Subscription
 
+from ccav_ros.bounded import decode, refuse
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.runtime import stopping
 
+if TYPE_CHECKING:
+    from ccav_ros.auth import Security
+
 DRAIN_MAX = 1_000  # messages taken per executor wake-up beyond the first (others then run)
-Receiver = tuple[Callable[[object], None], DiagnosticCounters]
+# a node's callback, its counters and its own admission (ccav_ros.auth.Security.admitter)
+Receiver = tuple[Callable[[object], None], DiagnosticCounters, Callable[[bytes, str], bool]]
 # per shared subscription: its owner, the subscription and its nodes' callbacks
 _shared: dict[tuple, tuple[Node, Subscription, list[Receiver]]] = {}
 
@@ -44,37 +51,41 @@ def create_shared_subscription(
     topic: str,
     callback: Callable[[object], None],
     qos: QoSProfile,
-    diagnostics: DiagnosticCounters,
+    security: Security,
 ) -> None:
-    """``node.create_subscription(message_type, topic, callback, qos)``, shared with the other
-    nodes of this process that ask for the same (see the module docstring)."""
+    """``security.subscribe(message_type, topic, callback, qos)``, shared with the other nodes
+    of this process that ask for the same (see the module docstring): the bytes are screened
+    (size bound, signature) by the owner's ``security``, admitted (their freshness) by each
+    node's own, and decoded once."""
     key = (
         id(node.context),
         message_type,
         node.resolve_topic_name(topic),
         (qos.history, qos.depth, qos.reliability, qos.durability),
     )
+    receiver = (callback, security.diagnostics, security.admitter(message_type))
     shared = _shared.get(key)
     if shared is not None:
         owner, subscription, receivers = shared
         if owner.context is node.context and subscription in owner.subscriptions:
-            receivers.append((callback, diagnostics))
+            receivers.append(receiver)
             return
         # its owner was destroyed (and with it the nodes sharing it): a new one
-    receivers = [(callback, diagnostics)]
+    receivers = [receiver]
+    kind = message_type.__name__
 
     def deliver(raw: bytes) -> None:
-        try:
-            message = deserialize_message(raw, message_type)
-        except RuntimeError as error:  # rclpy's RMWError: not a message of this type
-            for _, counters in receivers:
-                counters.reject(
-                    error,
-                    f"a {message_type.__name__} on {topic}",
-                    f"malformed_{message_type.__name__}",
-                )
+        name = subscription.topic_name
+        counters = [counters for _, counters, _ in receivers]
+        reason = security.screen(raw, message_type, name)
+        if reason:
+            refuse(counters, kind, reason, name)
             return
-        for receive, _ in receivers:
+        admitted = [receive for receive, _, admit in receivers if admit(raw, name)]
+        message = decode(raw, message_type, name, counters) if admitted else None
+        if message is None:
+            return
+        for receive in admitted:
             if stopping():  # a stop request is not delayed by the other nodes' callbacks
                 return
             receive(message)

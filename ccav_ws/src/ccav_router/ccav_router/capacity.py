@@ -58,21 +58,20 @@ class RouterCapacity:
         self._advanced_s = -math.inf
         self._booked_index: dict[Hashable, int] = {}
         for bs_id in range(self._n_bs):
-            node.create_subscription(
+            security.subscribe(
                 CellControl,
                 f"bs_{bs_id}/cell_control",
                 lambda message, topic_bs=bs_id: self._on_control(message, topic_bs),
                 MAP_QOS,
+                bs_id=bs_id,
                 callback_group=callback_group,
             )
-        node.create_subscription(Clock, "/clock", self._on_clock, 10, callback_group=callback_group)
+        security.subscribe(Clock, "/clock", self._on_clock, 10, callback_group=callback_group)
         node.create_timer(1.0, self._publish_status, callback_group=callback_group)
 
     # ------------------------------------------------------------------ inputs
     def _on_control(self, message: CellControl, topic_bs_id: int) -> None:
-        if not verified_cell_control(
-            message, topic_bs_id, self._n_bs, self._security, self._diagnostics
-        ):
+        if not verified_cell_control(message, topic_bs_id, self._n_bs, self._diagnostics):
             return
         if message.lanes == 0:  # a controller without its road yet: no capacity known
             self._diagnostics.increment("capacity_controls_without_road")

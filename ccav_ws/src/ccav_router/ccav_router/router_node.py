@@ -68,6 +68,7 @@ from ccav_core.routing.tracking import (
     uncovered_along,
 )
 from ccav_core.trust import auth
+from ccav_core.trust.envelope import MessageSizeBounds
 from ccav_core.trust.validation import InvalidInput, MapBounds, bounded_name, check_topic
 from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import AvState, EffectiveSpeedMap, GammaCellMap
@@ -132,7 +133,12 @@ class RouterNode(Node):
             on_change=lambda value: setattr(self, "max_top_layer_paths", value),
         )
         self._diagnostics = DiagnosticCounters(self)
-        self._security = Security(self, self._diagnostics, keyring=True)  # AVs' keys: tracking
+        self._security = Security(
+            self,
+            self._diagnostics,
+            MessageSizeBounds.of(self.scenario.network, len(self.scenario.bs_xy_m)),
+            keyring=True,
+        )  # AVs' keys: tracking
         self._cell_maps: dict[float, CellMap] = {}
         self._snapshot = build_snapshot(self.scenario.network, self.scenario.esm_speeds_mps)
         self._shapes = SegmentShapes.of(self.scenario.network)  # route polylines
@@ -142,14 +148,14 @@ class RouterNode(Node):
             for g in self.scenario.gamma_levels_mbps
         }
         for gamma_mbps in self.scenario.gamma_levels_mbps:
-            self.create_subscription(
+            self._security.subscribe(
                 GammaCellMap,
                 gamma_topic(gamma_mbps),
                 lambda message, topic_gamma=gamma_mbps: self._on_cells(message, topic_gamma),
                 MAP_QOS,
                 callback_group=updates,
             )
-        self.create_subscription(
+        self._security.subscribe(
             EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS, callback_group=updates
         )
         self._route_publisher = self.create_publisher(Path, "route", MAP_QOS)
@@ -195,8 +201,6 @@ class RouterNode(Node):
         except InvalidInput as error:
             self._diagnostics.reject(error, f"cell map revision {message.revision}")
             return
-        if not self._security.verify(message):
-            return
         stream = self._cell_streams.get(message.gamma_mbps) or CellMapStream(
             self.scenario.network, self.scenario.bs_xy_m
         )
@@ -213,8 +217,6 @@ class RouterNode(Node):
         self._swap(cell_maps=list(self._cell_maps.values()))
 
     def _on_esm(self, message: EffectiveSpeedMap) -> None:
-        if not self._security.verify(message):
-            return
         try:
             speeds = esm_from_msg(
                 message, self.scenario.network.n_segments, self._snapshot.esm_speeds_mps
@@ -387,10 +389,14 @@ class RouterNode(Node):
         self._track_auth = (  # goals and progress signed by the AV's key (security on)
             auth.TrackAuthenticator(self._security.keyring) if self._security.enabled else None
         )
+        if self._track_auth is not None:  # rotated or revoked AV keys, live
+            self._security.on_keys_changed(
+                lambda: self._track_auth.set_keyring(self._security.keyring)
+            )
         self._tracks: dict[tuple[str, int], _Track] = {}
         self._results: dict[bytes, TrackRoute.Result] = {}  # goal UUID -> its result
         self._tracks_lock = threading.Lock()  # tracks change in the updates group and in goals
-        self.create_subscription(
+        self._security.subscribe(
             AvState, "track_progress", self._on_av_state, STREAM_QOS, callback_group=updates
         )
         self.create_timer(1.0, self._expire_tracks, callback_group=updates)

@@ -45,6 +45,7 @@ from ccav_core.routing.registry import ALGORITHMS as ROUTING_ALGORITHMS
 from ccav_core.routing.tracking import track_status_name
 from ccav_core.sim.fleet import Fleet, StepOutput, TripRecord, survey_traces
 from ccav_core.sim.trip import measure
+from ccav_core.trust.envelope import MessageSizeBounds
 from ccav_core.trust.validation import MapBounds
 from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import (
@@ -58,6 +59,7 @@ from ccav_msgs.msg import (
 )
 from ccav_msgs.srv import GetRoutes
 from ccav_ros.auth import Security, relay_of
+from ccav_ros.bounded import create_bounded_subscription
 from ccav_ros.conversions import (
     InvalidSpeedMap,
     cell_map_from_msg,
@@ -167,7 +169,10 @@ class FleetNode(Node):
         self.results: list[TripRecord] = []
         self._diagnostics = DiagnosticCounters(self)
         self._bounds = MapBounds.of(self.scenario.network, 0.0)
-        self._security = Security(self, self._diagnostics, keyring=True)  # the AVs' and BSs' keys
+        self._size_bounds = MessageSizeBounds.of(self.scenario.network, len(self.scenario.bs_xy_m))
+        self._security = Security(
+            self, self._diagnostics, self._size_bounds, keyring=True
+        )  # the AVs' and BSs' keys
         self._credentials: dict[str, str] = {}  # simulated AV -> the keyring AV id it reports as
         self._clock_publisher = self.create_publisher(Clock, "/clock", 10)
         self._reports = tunable_publisher(self, RateReportArray, "rate_report_batches", REPORT_QOS)
@@ -185,7 +190,7 @@ class FleetNode(Node):
         self.create_publisher(String, "scenario", MAP_QOS).publish(
             String(data=self_contained_yaml(self.scenario))
         )
-        self.create_subscription(EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS)
+        self._security.subscribe(EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS)
         # as real AVs: each listens to the controller of the BS serving it (its v*)
         self._controller_speed_mps = np.full(len(self.scenario.bs_xy_m), np.inf)
         self._control_points: dict[int, tuple[int, int]] = {}  # BS -> (N, lanes) last published
@@ -196,18 +201,27 @@ class FleetNode(Node):
             self.radio.large_scale_gain_db(midpoints), axis=1
         )  # per segment
         for bs_id in range(len(self.scenario.bs_xy_m)):
-            self.create_subscription(
+            self._security.subscribe(
                 CellControl,
                 f"bs_{bs_id}/cell_control",
                 lambda message, topic_bs=bs_id: self._on_control(message, topic_bs),
                 MAP_QOS,
+                bs_id=bs_id,
             )
-        self.create_subscription(
+        self._security.subscribe(
             GammaCellMap, gamma_topic(self.gamma_mbps), self._on_cells, MAP_QOS
         )
         self._ratemap_status: dict[str, str] = {}  # the rate map's last /diagnostics values
         self._ratemap_drained_wall_s: float | None = None
-        self.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, STREAM_QOS)
+        create_bounded_subscription(
+            self,
+            DiagnosticArray,
+            "/diagnostics",
+            self._on_diagnostics,
+            STREAM_QOS,
+            self._size_bounds.max_bytes("DiagnosticArray"),
+            self._diagnostics,
+        )
         self.create_timer(self.step_s / self.sim_rate, self._tick)
         try:
             require_usable(self.scenario)  # the CLI refuses such a scenario before starting us
@@ -272,8 +286,6 @@ class FleetNode(Node):
         ]
 
     def _on_esm(self, message: EffectiveSpeedMap) -> None:
-        if not self._security.verify(message):
-            return
         try:
             self.esm_speeds_mps = esm_from_msg(
                 message, self.scenario.network.n_segments, self.esm_speeds_mps
@@ -291,7 +303,6 @@ class FleetNode(Node):
             message,
             topic_bs_id,
             len(self._controller_speed_mps),
-            self._security,
             self._diagnostics,
         ):
             return False
@@ -310,7 +321,7 @@ class FleetNode(Node):
     def _on_cells(self, message: GammaCellMap) -> CellMap | None:
         """Take a verified, valid cell map; the map, or None when it was refused."""
         cells = verified_cell_map(
-            message, self.gamma_mbps, self.scenario, self._bounds, self._security, self._diagnostics
+            message, self.gamma_mbps, self.scenario, self._bounds, self._diagnostics
         )
         if cells is None:
             return None
@@ -704,6 +715,8 @@ class FleetNode(Node):
         credential = self._credentials.get(av)
         if credential is None:
             ids = sorted(self._security.keyring.avs)
+            if not ids:  # every AV revoked: unsigned, refused by its receivers
+                return av
             if len(self._credentials) == len(ids):
                 self.get_logger().warn(
                     f"more simulated AVs than the keyring's {len(ids)}: reusing ids", once=True
@@ -712,10 +725,17 @@ class FleetNode(Node):
         return credential
 
     def _publish_reports(self, av_ids, bs, xy, speed, rate, t_s) -> None:
+        credentials = [self._credential(av) for av in av_ids]
+        revoked = self._security.revoked(credentials)
+        if revoked.any():  # as a BS relay would: a revoked AV's rows are not relayed
+            self._diagnostics.increment("dropped_revoked_av_reports", int(revoked.sum()))
+            kept = ~revoked
+            credentials = [c for c, keep in zip(credentials, kept) if keep]
+            bs, xy, speed, rate, t_s = bs[kept], xy[kept], speed[kept], rate[kept], t_s[kept]
         if not len(bs):
             return
         batch = RateReportArray(
-            av_ids=[self._credential(av) for av in av_ids],
+            av_ids=credentials,
             bs_ids=bs.astype(np.int32).tolist(),
             x_m=xy[:, 0].tolist(),
             y_m=xy[:, 1].tolist(),

@@ -1,4 +1,4 @@
-"""`ccav keys generate`: key material for authenticated reports and signed maps."""
+"""`ccav keys generate|rotate|revoke`: key material for authenticated reports and signed maps."""
 
 from __future__ import annotations
 
@@ -38,6 +38,30 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     )
     add_scenario_argument(generate)
     generate.set_defaults(handler=run_generate)
+    for name, handler, text in (
+        (
+            "rotate",
+            run_rotate,
+            "a fresh key for an AV, a BS relay (bs_<id>) or a signing role; the old one is "
+            "refused from then on (a stolen key stops working)",
+        ),
+        (
+            "revoke",
+            run_revoke,
+            "remove an AV, a BS relay or a signing role from the keys; its messages are refused",
+        ),
+    ):
+        command = keys_commands.add_parser(
+            name, help=text + "; running nodes reload the keys within a second"
+        )
+        command.add_argument("identity", help="e.g. av_0003, bs_2, ratemap, cell_controller_4")
+        command.add_argument(
+            "--keys",
+            required=True,
+            metavar="DIR",
+            help="the keys directory (a run's is <bag>.keys/)",
+        )
+        command.set_defaults(handler=handler)
 
 
 def existing_keys(directory: pathlib.Path) -> list[pathlib.Path]:
@@ -48,6 +72,27 @@ def existing_keys(directory: pathlib.Path) -> list[pathlib.Path]:
         return []
     named = [directory / auth.KEYRING_FILE, directory / auth.TRUST_FILE]
     return [p for p in named if p.exists()] + sorted(directory.glob("*.pem"))
+
+
+def run_rotate(arguments: argparse.Namespace) -> int:
+    from ccav_core.trust import key_admin
+
+    print(key_admin.rotate(require_keys_dir(arguments.keys), arguments.identity))
+    return 0
+
+
+def run_revoke(arguments: argparse.Namespace) -> int:
+    from ccav_core.trust import key_admin
+
+    print(key_admin.revoke(require_keys_dir(arguments.keys), arguments.identity))
+    return 0
+
+
+def require_keys_dir(path: str) -> pathlib.Path:
+    directory = pathlib.Path(path)
+    if not existing_keys(directory):
+        raise InputError(f"--keys {directory}: no keys there (ccav keys generate --out DIR)")
+    return directory
 
 
 def run_generate(arguments: argparse.Namespace) -> int:

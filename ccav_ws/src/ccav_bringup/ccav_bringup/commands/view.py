@@ -18,15 +18,19 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:  # heavy (numpy, tornado): imported by the commands, so `ccav --help` is fast
     from ccav_bringup.view_scene import Timeline
     from ccav_bringup.view_server import ViewServer
+    from ccav_core.trust.envelope import RecordedSignatures
 
 LOOPBACK = "127.0.0.1"
 DEFAULT_PORT = 8765
 DEFAULT_STEP_S = 0.5
 
 
-def bag_records(path: pathlib.Path | str) -> Iterator[tuple[str, object, int]]:
+def bag_records(
+    path: pathlib.Path | str, signatures: RecordedSignatures | None = None
+) -> Iterator[tuple[str, object, int]]:
     """(topic, message, log_time_ns) of the topics the view draws, in file order (an AV state
-    as a view_scene.AvSample, a cell map as a CellMapSample, None when malformed)."""
+    as a view_scene.AvSample, a cell map as a CellMapSample, None when malformed); with
+    ``signatures`` (verifying), signed topics' messages that are not genuine are left out."""
     from rclpy.serialization import deserialize_message
 
     from ccav_bringup.bag import iter_raw_messages
@@ -43,7 +47,7 @@ def bag_records(path: pathlib.Path | str) -> Iterator[tuple[str, object, int]]:
 
     classes: dict[str, type] = {}
     for topic, type_name, data, log_ns, _publish_ns in iter_raw_messages(path):
-        if not is_view_topic(topic):
+        if not is_view_topic(topic) or (signatures and not signatures.genuine(topic, data)):
             continue
         read = {AV_STATES_TOPIC: av_sample_from_cdr}.get(topic)  # most of a recording, and
         if topic.startswith(CELL_MAPS_PREFIX):  # the largest messages: straight from the CDR
@@ -110,14 +114,16 @@ def serve_recording(
     bag: pathlib.Path | str, host: str = LOOPBACK, port: int = 0, step_s: float = DEFAULT_STEP_S
 ) -> tuple[ViewServer, Timeline]:
     """Read a recording and serve its view (started); the caller stops the server."""
+    from ccav_bringup.recorded_trust import format_signatures, recorded_signatures
     from ccav_bringup.view_scene import Timeline
     from ccav_bringup.view_server import ViewServer
 
     started = time.monotonic()
-    timeline = Timeline(bag_records(bag), step_s=step_s)
+    signatures = recorded_signatures(bag)
+    timeline = Timeline(bag_records(bag, signatures), step_s=step_s)
     print(
         f"[ccav] view: {bag}: {len(timeline.frames)} frames over {timeline.duration_s:.1f} s "
-        f"read in {time.monotonic() - started:.1f} s",
+        f"read in {time.monotonic() - started:.1f} s; {format_signatures(signatures)}",
         file=sys.stderr,
     )
     info = {

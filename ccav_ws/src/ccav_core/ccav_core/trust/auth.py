@@ -43,6 +43,8 @@ from cryptography.exceptions import InvalidSignature
 from cryptography.hazmat.primitives import serialization
 from cryptography.hazmat.primitives.asymmetric.ed25519 import Ed25519PrivateKey, Ed25519PublicKey
 
+from ccav_core.errors import CcavError
+
 KEYRING_FILE = "keyring.json"
 TRUST_FILE = "trust.json"
 KEYRING_FORMAT = "ccav-keyring-1"
@@ -56,7 +58,7 @@ REJECTION_REASONS = ("unknown_sender", "bad_mac", "replayed", "stale")
 TRACK_REJECTION_REASONS = ("unsigned", "wrong_key", *REJECTION_REASONS)
 
 
-class KeyFileError(ValueError):
+class KeyFileError(CcavError):
     """A keys file that is missing, unreadable, malformed or readable by others."""
 
 
@@ -203,7 +205,7 @@ class TrustStore:
         return True
 
 
-def _read_private(path: pathlib.Path) -> bytes:
+def read_private_file(path: pathlib.Path) -> bytes:
     """A secret file's bytes; refused when group or others may read it (like ssh does)."""
     try:
         mode = path.stat().st_mode
@@ -230,9 +232,11 @@ def _hex_keys(table: object, what: str, size: int) -> dict[str, bytes]:
 
 def load_keyring(path: str | os.PathLike) -> Keyring:
     try:
-        document = json.loads(_read_private(pathlib.Path(path)))
+        document = json.loads(read_private_file(pathlib.Path(path)), object_pairs_hook=_unique)
     except json.JSONDecodeError as error:
         raise KeyFileError(f"{path}: not JSON: {error}") from error
+    except KeyFileError as error:
+        raise KeyFileError(f"{path}: {error}") from None
     if not isinstance(document, dict) or document.get("format") != KEYRING_FORMAT:
         raise KeyFileError(f"{path}: not a {KEYRING_FORMAT} file")
     return Keyring(
@@ -243,20 +247,25 @@ def load_keyring(path: str | os.PathLike) -> Keyring:
 
 def load_trust(path: str | os.PathLike) -> TrustStore:
     try:
-        document = json.loads(pathlib.Path(path).read_text())
-    except (OSError, json.JSONDecodeError) as error:
+        document = json.loads(pathlib.Path(path).read_text(), object_pairs_hook=_unique)
+    except (OSError, json.JSONDecodeError, KeyFileError) as error:
         raise KeyFileError(f"{path}: {error}") from error
     if not isinstance(document, dict) or document.get("format") != TRUST_FORMAT:
         raise KeyFileError(f"{path}: not a {TRUST_FORMAT} file")
+    publishers = _hex_keys(document.get("publishers"), f"{path}: publishers", 32)
+    if len(set(publishers.values())) != len(publishers):
+        raise KeyFileError(f"{path}: one public key listed for two roles")
     try:
-        return TrustStore(_hex_keys(document.get("publishers"), f"{path}: publishers", 32))
+        return TrustStore(publishers)
     except ValueError as error:
         raise KeyFileError(f"{path}: {error}") from error
 
 
 def load_signing_key(path: str | os.PathLike) -> Ed25519PrivateKey:
     try:
-        key = serialization.load_pem_private_key(_read_private(pathlib.Path(path)), password=None)
+        key = serialization.load_pem_private_key(
+            read_private_file(pathlib.Path(path)), password=None
+        )
     except (ValueError, TypeError) as error:
         raise KeyFileError(f"{path}: not a PEM private key: {error}") from error
     if not isinstance(key, Ed25519PrivateKey):
@@ -268,7 +277,16 @@ def signing_key_path(keys_dir: str | os.PathLike, role: str) -> pathlib.Path:
     return pathlib.Path(keys_dir) / f"{role}.pem"
 
 
-def _write(path: pathlib.Path, data: bytes, mode: int) -> None:
+def _unique(pairs: list[tuple[str, object]]) -> dict:
+    """A JSON object whose keys are distinct (json keeps the last of a repeated one silently)."""
+    keys = [key for key, _ in pairs]
+    if len(set(keys)) != len(keys):
+        repeated = next(key for key in keys if keys.count(key) > 1)
+        raise KeyFileError(f"{repeated!r} listed twice")
+    return dict(pairs)
+
+
+def write_key_file(path: pathlib.Path, data: bytes, mode: int) -> None:
     """Atomically (rename) write `data` to `path`, created with `mode` (never wider)."""
     temporary = path.with_name(f".{path.name}.tmp")
     descriptor = os.open(temporary, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, mode)
@@ -291,11 +309,11 @@ def provision(
         "avs": {av: secrets.token_hex(HMAC_KEY_BYTES) for av in avs},
         "relays": {relay_id(b): secrets.token_hex(HMAC_KEY_BYTES) for b in bs},
     }
-    _write(directory / KEYRING_FILE, json.dumps(keyring, indent=1).encode(), 0o600)
+    write_key_file(directory / KEYRING_FILE, json.dumps(keyring, indent=1).encode(), 0o600)
     public = {}
     for role in signer_roles(bs):
         key = Ed25519PrivateKey.generate()
-        _write(
+        write_key_file(
             signing_key_path(directory, role),
             key.private_bytes(
                 serialization.Encoding.PEM,
@@ -309,7 +327,7 @@ def provision(
             .public_bytes(serialization.Encoding.Raw, serialization.PublicFormat.Raw)
             .hex()
         )
-    _write(
+    write_key_file(
         directory / TRUST_FILE,
         json.dumps({"format": TRUST_FORMAT, "publishers": public}, indent=1).encode(),
         0o644,
@@ -434,6 +452,10 @@ class TrackAuthenticator:
             kind: Counter({reason: 0 for reason in TRACK_REJECTION_REASONS})
             for kind in ("goal", "progress")
         }
+
+    def set_keyring(self, keyring: Keyring) -> None:
+        """The keyring after a rotation or revocation (replay state kept)."""
+        self._goals.keyring = self._progress.keyring = keyring
 
     def check_goal(
         self, key_id: str, data: bytes, mac: bytes, sequence: int, now_ns: int | None = None

@@ -1,0 +1,114 @@
+"""`ccav eval` and `ccav view BAG` trust only what is signed (issue 27, item 5): with the run's
+trust file, a recorded map that is forged, or a genuine one recorded again (a replay), is
+ignored and counted by topic and reason; without one the evaluation says UNVERIFIED."""
+
+from __future__ import annotations
+
+from conftest import SMALL_SCENARIO, ccav_in_process
+from cryptography.hazmat.primitives.asymmetric.ed25519 import Ed25519PrivateKey
+from view_bag import _messages
+
+from ccav_core.model.scenario import load_scenario
+from ccav_core.trust import auth
+from ccav_core.trust.envelope import signer_of_topic
+
+TRIPS = 2
+GENUINE = 1 + len(load_scenario(str(SMALL_SCENARIO)).bs_xy_m)  # its map, its cell controls
+RECORDED = GENUINE + 2  # and the forged map, the replayed control
+
+
+def write_signed_bag(path, keys) -> str:
+    """A small run's recording, its maps and cell controls signed by their owners' keys, then
+    a forged last cell map and a cell control recorded again; returns the cell map topic."""
+    from rclpy.serialization import serialize_message
+
+    from ccav_bringup.bag import BagWriter
+    from ccav_msgs.msg import TripResult
+    from ccav_ros.auth import signed_map_bytes
+
+    writer = BagWriter(path)
+    start_ns = 1_800_000_000_000_000_000
+    records = []
+    for topic, type_name, message, time_s in _messages(True, True):
+        role = signer_of_topic(topic)
+        data = (
+            signed_map_bytes(
+                message, topic, role, auth.load_signing_key(auth.signing_key_path(keys, role))
+            )
+            if role
+            else serialize_message(message)
+        )
+        records.append((topic, type_name, data, time_s))
+    gamma = next(r for r in records if r[0].startswith("/ccav/cell_maps/"))
+    control = next(r for r in records if r[0] == "/ccav/bs_0/cell_control")
+    forged = signed_map_bytes(
+        serialize_cells_everywhere(), gamma[0], "ratemap", Ed25519PrivateKey.generate()
+    )
+    records += [(gamma[0], gamma[1], forged, 4.0), (*control[:3], 4.5)]
+    for trip in range(TRIPS):
+        result = TripResult(
+            av_id=f"av_{trip}",
+            trip_id=trip,
+            algorithm="two_layer",
+            route_found=True,
+            success=True,
+            gamma_mbps=float(gamma[0].rsplit("_", 1)[1]),
+            trip_duration_s=100.0,
+            covered_fraction=1.0,
+            segment_ids=[0, 1],
+        )
+        records.append(
+            ("/ccav/trip_results", "ccav_msgs/msg/TripResult", serialize_message(result), 3.0)
+        )
+    for topic, type_name, data, time_s in sorted(records, key=lambda r: r[3]):
+        writer.add_topic(topic, type_name)
+        writer.write(topic, data, start_ns + int(time_s * 1e9), start_ns + int(time_s * 1e9))
+    writer.close()
+    return gamma[0]
+
+
+def serialize_cells_everywhere():
+    from ccav_msgs.msg import GammaCell, GammaCellMap, SegmentCoverage
+
+    return GammaCellMap(
+        revision=99,
+        cells=[GammaCell(cell_id=0, segments=[SegmentCoverage(segment_id=0, end_m=1.0)])],
+    )
+
+
+def test_forged_and_replayed_recorded_maps_are_ignored_and_counted(tmp_path) -> None:
+    bag = tmp_path / "run.mcap"
+    keys = auth.provision(bag.with_suffix(".keys"), auth.av_ids(2), range(3))
+    gamma_topic = write_signed_bag(bag, keys)
+    result = ccav_in_process("eval", str(bag), "--output", str(tmp_path / "out"))
+    assert result.returncode == 0, result.stderr
+    line = next(x for x in result.stdout.splitlines() if x.startswith("signatures:"))
+    assert line.startswith(
+        f"signatures: {GENUINE} of {RECORDED} signed map messages genuine; ignored: "
+    )
+    assert f"{gamma_topic} forged 1" in line and "/ccav/bs_0/cell_control replayed 1" in line
+    # the view of the recording leaves them out too: its last cell map is the genuine one
+    from ccav_bringup.commands.view import bag_records
+    from ccav_bringup.recorded_trust import recorded_signatures
+
+    signatures = recorded_signatures(bag)
+    maps = [m for topic, m, _ in bag_records(bag, signatures) if topic == gamma_topic]
+    assert len(maps) == 1 and sum(signatures.refused.values()) == 2
+
+
+def test_without_a_trust_file_the_evaluation_says_unverified(tmp_path) -> None:
+    bag = tmp_path / "run.mcap"
+    keys = auth.provision(tmp_path / "elsewhere", auth.av_ids(2), range(3))
+    write_signed_bag(bag, keys)
+    result = ccav_in_process("eval", str(bag), "--output", str(tmp_path / "out"))
+    assert result.returncode == 0, result.stderr
+    assert "signatures: UNVERIFIED" in result.stdout
+    verified = ccav_in_process(
+        "eval", str(bag), "--trust", str(keys / auth.TRUST_FILE), "--output", str(tmp_path / "o")
+    )
+    assert f"signatures: {GENUINE} of {RECORDED} signed map messages genuine" in verified.stdout
+    wrong = auth.provision(tmp_path / "other", auth.av_ids(2), range(3))  # another run's keys
+    refused = ccav_in_process(
+        "eval", str(bag), "--trust", str(wrong / auth.TRUST_FILE), "--output", str(tmp_path / "w")
+    )
+    assert f"signatures: 0 of {RECORDED} signed map messages genuine" in refused.stdout
