@@ -13,10 +13,10 @@
     scenario: ""
     security: "off"
     keys_dir: ""
-    signature_lifetime_s: 600.0             # s, [2, 86400]
 
 /ccav/ratemap:
   ros__parameters:
+    signature_lifetime_s: 600.0             # s, [2, 86400]
     recompute_period_s: 1.0                 # s, [0.001, 3600]
     trim_senders: 0                         # senders, [0, 1000]
     sender_rate_per_s: 1000.0               # reports/s, [1e-06, 1000000000]
@@ -46,6 +46,7 @@
 
 /ccav/allocator:
   ros__parameters:
+    signature_lifetime_s: 600.0             # s, [2, 86400]
     total_channels: 10.0                    # channels, [0, 1000000]
     objective: "max_total_throughput"
     granularity_channels: 0.0               # channels, [0, 1000000]
@@ -53,6 +54,7 @@
 
 /**/cell_controller:
   ros__parameters:
+    signature_lifetime_s: 600.0             # s, [2, 86400]
     total_channels: 10.0                    # channels, [0, 1000000]
     publish_period_s: 1.0                   # s, [0.001, 3600]
     alpha: 2.0                              # [1, inf]

@@ -173,6 +173,8 @@ class Security:
         self.authenticator: auth.ReportAuthenticator | None = None
         self._sequence = auth.SequenceCounter()
         self._latest: dict[Publisher, object] = {}  # the last map of each publisher (refresh)
+        if role:  # a signer (declared with security off too: one table of parameters)
+            self._lifetime_s = float(declare(node, "signature_lifetime_s"))
         if not self.enabled:
             if os.environ.get(OFF_ANNOUNCED_VARIABLE) == "1":  # the launcher warned once for all
                 node.get_logger().info(OFF_WARNING)
@@ -201,7 +203,6 @@ class Security:
         diagnostics.values["keys_revision"] = "1"
         node.create_timer(KEYS_POLL_PERIOD_S, self._reload_keys_if_changed)
         if role:
-            self._lifetime_s = float(declare(node, "signature_lifetime_s"))
             node.create_timer(self._lifetime_s / 2, self._refresh)
         parameters.guard(self._refuse_changes)
         self._running = False

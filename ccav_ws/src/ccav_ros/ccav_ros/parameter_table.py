@@ -78,12 +78,35 @@ TABLE: tuple[ParameterSpec, ...] = (
         "directory of the key files (ccav keys generate --out DIR); needed when security is on",
     ),
     P(
-        "*",
+        "ratemap",
         "signature_lifetime_s",
         600.0,
         "s",
-        "a signed map expires this long after it is signed (receivers then refuse it as a "
-        "replay); its signer signs and publishes it again every half lifetime",
+        "with security on, a map this node signs expires this long after it is signed [s] "
+        "(receivers then refuse it as a replay); it is signed and published again every half "
+        "lifetime",
+        min=2.0,
+        max=86400.0,
+    ),
+    P(
+        "allocator",
+        "signature_lifetime_s",
+        600.0,
+        "s",
+        "with security on, a map this node signs expires this long after it is signed [s] "
+        "(receivers then refuse it as a replay); it is signed and published again every half "
+        "lifetime",
+        min=2.0,
+        max=86400.0,
+    ),
+    P(
+        "cell_controller",
+        "signature_lifetime_s",
+        600.0,
+        "s",
+        "with security on, a map this node signs expires this long after it is signed [s] "
+        "(receivers then refuse it as a replay); it is signed and published again every half "
+        "lifetime",
         min=2.0,
         max=86400.0,
     ),
