@@ -74,9 +74,9 @@ COVERED = sorted(set().union(*(c.intersections for c in MAPS[1].cells)))
 
 
 @pytest.fixture
-def router(ros_probe, tmp_path):
+def router(ros_probe, tmp_path, request):
     """The router on the small scenario, with every model cell map published to it: (batch
-    client, map publishers, router process)."""
+    client, map publishers, router process). Indirect parameters: more router parameters."""
     spec = NodeSpec(
         "ccav_router",
         "router_node",
@@ -86,6 +86,7 @@ def router(ros_probe, tmp_path):
             "scenario": str(SMALL_SCENARIO),
             "max_batch_routes": MAX_BATCH,
             "progress_timeout_s": 600.0,
+            **getattr(request, "param", {}),
         },
     )
     process = subprocess.Popen(
@@ -253,6 +254,46 @@ def test_cli_route_batch_live_uses_get_routes(ros_probe, router, tmp_path) -> No
         route(SNAPSHOT, goal, start, 55.0).status.name,
     ]
     assert answers[0]["segments"] == list(route(SNAPSHOT, start, goal, 55.0).segment_ids)
+
+
+@pytest.mark.parametrize("router", [{"max_batch_work_s": 0.0}], indirect=True)
+def test_a_batch_past_its_work_bound_defers_the_rest_and_clients_send_them_again(
+    ros_probe, router, tmp_path
+) -> None:
+    """With a work bound of 0 s, a batch's compiled two_layer pass is answered whole, then one
+    request routed one by one (two_layer_paper here) and the rest DEFERRED: a costly batch
+    holds the service for its bound at most. `ccav route --batch --live` sends the deferred
+    ones again until each has its answer, the offline one."""
+    client, _, _ = router
+    pairs = [(COVERED[i], COVERED[-1 - i]) for i in range(4)]
+    queries = [(s, g, 55.0, "two_layer_paper") for s, g in pairs] + [(*pairs[0], 55.0, "")]
+    response = batch(ros_probe, client, requests(queries))
+    results = answers(response)
+    statuses = [r.status.name for r in results]
+    assert statuses[1:4] == ["DEFERRED"] * 3 and "3 of them deferred" in response.message
+    assert statuses[0] == route(SNAPSHOT, *pairs[0], 55.0, "two_layer_paper").status.name
+    assert statuses[4] == route(SNAPSHOT, *pairs[0], 55.0).status.name  # the compiled pass
+    assert "max_batch_work_s" in results[1].message
+    lines = tmp_path / "queries.jsonl"
+    lines.write_text(
+        "".join(
+            json.dumps({"start": s, "goal": g, "gamma_mbps": 55.0, "algorithm": a}) + "\n"
+            for s, g, _, a in queries
+        )
+    )
+    live = subprocess.run(
+        [sys.executable, "-m", "ccav_bringup.cli", "route", "--batch", str(lines), "--live"],
+        capture_output=True,
+        text=True,
+        env=dict(os.environ),
+        timeout=120,
+    )
+    documents = [json.loads(line) for line in live.stdout.splitlines()]
+    assert [d["status"] for d in documents] == [
+        route(SNAPSHOT, s, g, 55.0, a).status.name for s, g, _, a in queries
+    ], live.stderr
+    for (s, g, _, a), document in zip(queries, documents):
+        assert document["segments"] == list(route(SNAPSHOT, s, g, 55.0, a).segment_ids)
 
 
 def test_every_batch_is_answered_on_one_snapshot(ros_probe, router) -> None:

@@ -178,7 +178,8 @@ def test_batch_and_tracking_statuses_extend_get_routes() -> None:
     assert batch["STATUS_BATCH_TOO_LARGE"] not in {s.value for s in RouteStatus}
     assert batch["STATUS_INVALID_BATCH"] not in {s.value for s in RouteStatus}
     track = {k: v for k, v in constants(action.TrackRoute.Result).items() if k.startswith("STATUS")}
-    not_tracked = ("OFF_NETWORK", "INVALID_PARETO_ROUTES")  # no position or front in a goal
+    # no position or front in a goal; a goal is no batch (DEFERRED: a batch's work bound)
+    not_tracked = ("OFF_NETWORK", "INVALID_PARETO_ROUTES", "DEFERRED")
     shared = {f"STATUS_{s.name}": s.value for s in RouteStatus if s.name not in not_tracked}
     shared.pop("STATUS_OK")  # a tracked route ends OK as ARRIVED, the same value
     extra = {f"STATUS_{s.name}": s.value for s in TrackStatus}

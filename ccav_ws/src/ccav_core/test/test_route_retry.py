@@ -6,8 +6,12 @@ from ccav_core.routing.result import RouteStatus
 from ccav_core.sim.route_retry import TRANSIENT_STATUSES, RouteRetryPolicy, is_transient
 
 
-def test_only_a_missing_map_or_a_missing_answer_is_transient() -> None:
-    assert {RouteStatus.NO_CELL_MAP, RouteStatus.GAMMA_UNAVAILABLE} == TRANSIENT_STATUSES
+def test_only_a_missing_map_a_deferral_or_a_missing_answer_is_transient() -> None:
+    assert {
+        RouteStatus.NO_CELL_MAP,
+        RouteStatus.GAMMA_UNAVAILABLE,
+        RouteStatus.DEFERRED,
+    } == TRANSIENT_STATUSES
     assert is_transient(None)  # no answer: the router unavailable or restarting
     final = set(RouteStatus) - TRANSIENT_STATUSES
     assert RouteStatus.NO_ROUTE in final and RouteStatus.NO_CAPACITY in final

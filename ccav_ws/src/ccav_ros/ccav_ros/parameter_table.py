@@ -242,6 +242,18 @@ TABLE: tuple[ParameterSpec, ...] = (
     ),
     P(
         "router",
+        "max_batch_work_s",
+        10.0,
+        "s",
+        "work bound of one /ccav/get_routes batch [s]: once its routing has taken this long, "
+        "its remaining requests answer STATUS_DEFERRED (send them again), so one costly batch "
+        "(e.g. 2,000 two_layer_paper requests) holds the service at most this long; at least "
+        "one request of a batch is always routed",
+        min=0.0,
+        max=86400.0,
+    ),
+    P(
+        "router",
         "reroute_min_saving_fraction",
         0.1,
         "1",

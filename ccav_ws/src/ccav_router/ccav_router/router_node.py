@@ -373,6 +373,7 @@ class RouterNode(Node):
     # re-judged on every new snapshot; the decisions are ccav_core.routing.tracking's).
     def _init_fleet_api(self, updates: MutuallyExclusiveCallbackGroup) -> None:
         self.max_batch_routes = declare(self, "max_batch_routes")
+        self.max_batch_work_s = declare(self, "max_batch_work_s")
         self.reroute_min_saving_fraction = declare(self, "reroute_min_saving_fraction")
         self.progress_timeout_s = declare(self, "progress_timeout_s")
         self.max_tracked_routes = declare(self, "max_tracked_routes")
@@ -445,7 +446,12 @@ class RouterNode(Node):
             response.pareto_fronts = response_columns(front, paths)
             response.pareto_fronts_offsets = as_field(offsets_of(list(map(len, fronts))), np.uint32)
             response.status = GetRoutes.Response.STATUS_OK
-            response.message = f"{count} requests answered"
+            deferred = int(np.count_nonzero(table.status == RouteStatus.DEFERRED))
+            response.message = f"{count} requests answered" + (
+                f", {deferred} of them deferred (max_batch_work_s): send those again"
+                if deferred
+                else ""
+            )
             self._diagnostics.increment("batches_ok")
         response.esm_revision = snapshot.esm_revision
         response.planning_time_s = time.perf_counter() - started
@@ -502,7 +508,12 @@ class RouterNode(Node):
             )
             plain, many = [], columns_of([])
         rest = sorted(set(range(count)) - set(plain))
-        answers = [self._route(snapshot, snap, *rows[i]) for i in rest]
+        answers = []
+        for i in rest:  # one by one, within the batch's work bound (the first one always)
+            if answers and time.perf_counter() - started_s > self.max_batch_work_s:
+                answers += [self._deferred(rows[j][3]) for j in rest[len(answers) :]]
+                break
+            answers.append(self._route(snapshot, snap, *rows[i]))
         fronts: list[tuple[RouteResult, ...]] = [()] * count
         for i, answer in zip(rest, answers):
             fronts[i] = answer.pareto_front
@@ -517,6 +528,14 @@ class RouterNode(Node):
             list(columns.capacity_blind) or [False] * count,
         )
         return columns_of(admitted), fronts
+
+    def _deferred(self, algorithm: str) -> RouteResult:
+        return RouteResult(
+            RouteStatus.DEFERRED,
+            f"not routed: this batch reached max_batch_work_s = {self.max_batch_work_s:g} s "
+            "first; send it again",
+            algorithm,
+        )
 
     def _top_layer_bound(self, requested: int) -> int:
         """two_layer_paper's Step 1 bound: the request's, at most the node's (0: the node's)."""

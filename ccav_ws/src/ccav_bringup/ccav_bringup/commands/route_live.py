@@ -89,11 +89,13 @@ def route_batch_live(
     arguments: argparse.Namespace, lines: Iterable[str], default_gamma_mbps: float
 ) -> int:
     """The lines as /ccav/get_routes batches; one JSON answer per line, in order, each starting
-    with its line's label (INVALID_QUERY for a line that is no query, as offline)."""
+    with its line's label (INVALID_QUERY for a line that is no query, as offline); requests the
+    router deferred (its work bound) are sent again until answered."""
     import rclpy
 
     from ccav_core import offline
     from ccav_core.routing.batch import InvalidBatch
+    from ccav_core.routing.result import RouteStatus
     from ccav_msgs.srv import GetRoutes
     from ccav_ros.qos import SERVICE_QOS
     from ccav_ros.route_batch import columns_of_response, request_columns
@@ -115,27 +117,37 @@ def route_batch_live(
             )
         for first in range(0, len(valid), arguments.batch_size):
             chunk = valid[first : first + arguments.batch_size]
-            columns = request_columns(
-                *([q[key] for q in chunk] for key in ("start", "goal", "gamma_mbps", "algorithm")),
-                seeds=[q["seed"] for q in chunk],
-            )
-            response = call_with_retries(
-                node,
-                client,
-                GetRoutes.Request(requests=columns, omit_paths=True),
-                attempt_timeout_s=arguments.timeout / CALL_ATTEMPTS,
-            )
-            if response is None or response.status != GetRoutes.Response.STATUS_OK:
-                reason = "no response" if response is None else response.message
-                raise ServiceUnavailable(f"/ccav/get_routes: {reason}")
-            try:
-                results = columns_of_response(response.responses).results()
-            except (InvalidBatch, ValueError) as error:
-                raise ServiceUnavailable(f"/ccav/get_routes: malformed answer: {error}") from None
-            if len(results) != len(chunk):
-                raise ServiceUnavailable(
-                    f"/ccav/get_routes: {len(results)} answers to {len(chunk)} requests"
+            results = [None] * len(chunk)
+            pending = list(range(len(chunk)))
+            while pending:  # the ones the router deferred are sent again (>= 1 routed each time)
+                asked = [chunk[i] for i in pending]
+                columns = request_columns(
+                    *([q[k] for q in asked] for k in ("start", "goal", "gamma_mbps", "algorithm")),
+                    seeds=[q["seed"] for q in asked],
                 )
+                response = call_with_retries(
+                    node,
+                    client,
+                    GetRoutes.Request(requests=columns, omit_paths=True),
+                    attempt_timeout_s=arguments.timeout / CALL_ATTEMPTS,
+                )
+                if response is None or response.status != GetRoutes.Response.STATUS_OK:
+                    reason = "no response" if response is None else response.message
+                    raise ServiceUnavailable(f"/ccav/get_routes: {reason}")
+                try:
+                    got = columns_of_response(response.responses).results()
+                except (InvalidBatch, ValueError) as error:
+                    raise ServiceUnavailable(
+                        f"/ccav/get_routes: malformed answer: {error}"
+                    ) from None
+                if len(got) != len(asked) or all(r.status is RouteStatus.DEFERRED for r in got):
+                    raise ServiceUnavailable(
+                        f"/ccav/get_routes: {len(got)} answers to {len(asked)} requests"
+                        + (", all deferred" if len(got) == len(asked) else "")
+                    )
+                for i, result in zip(pending, got):
+                    results[i] = result
+                pending = [i for i in pending if results[i].status is RouteStatus.DEFERRED]
             answers += [offline.result_document(r) for r in results]  # as offline
     finally:
         node.destroy_node()

@@ -27,6 +27,7 @@ class RouteStatus(IntEnum):
     BEST_EFFORT = 19  # no fully covered route: the one with the least uncovered time (asked for)
     INVALID_PARETO_ROUTES = 20  # pareto_routes above best_effort.MAX_PARETO_ROUTES
     NO_CAPACITY = 21  # capacity-aware: every route within the delay bound enters a full BS
+    DEFERRED = 22  # GetRoutes: the batch's work bound was reached first; send it again
 
 
 @dataclass(frozen=True)

@@ -3,8 +3,9 @@
 An answer is *transient* when asking again later may succeed with nothing changed on the
 fleet's side: the router has no cell map yet (NO_CELL_MAP) or none at the trip's γ
 (GAMMA_UNAVAILABLE), as right after a router restart until the transient-local maps arrive;
-or there was no answer at all (``None``: the service left the graph or did not answer in time,
-e.g. the router restarting). Every other status is final (NO_CAPACITY has a rule of its own:
+or the router deferred it (DEFERRED: its batch reached the router's work bound first); or there
+was no answer at all (``None``: the service left the graph or did not answer in time, e.g. the
+router restarting). Every other status is final (NO_CAPACITY has a rule of its own:
 the fleet's capacity retries, in simulated time). Pure Python: the fleet node only applies it.
 """
 
@@ -14,7 +15,9 @@ from dataclasses import dataclass
 
 from ccav_core.routing.result import RouteStatus
 
-TRANSIENT_STATUSES = frozenset({RouteStatus.NO_CELL_MAP, RouteStatus.GAMMA_UNAVAILABLE})
+TRANSIENT_STATUSES = frozenset(
+    {RouteStatus.NO_CELL_MAP, RouteStatus.GAMMA_UNAVAILABLE, RouteStatus.DEFERRED}
+)
 
 
 def is_transient(status: RouteStatus | None) -> bool:
