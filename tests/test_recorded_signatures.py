@@ -112,3 +112,46 @@ def test_without_a_trust_file_the_evaluation_says_unverified(tmp_path) -> None:
         "eval", str(bag), "--trust", str(wrong / auth.TRUST_FILE), "--output", str(tmp_path / "w")
     )
     assert f"signatures: 0 of {RECORDED} signed map messages genuine" in refused.stdout
+
+
+def test_a_recording_of_a_previous_message_layout_is_read_by_its_own_definition(tmp_path) -> None:
+    """Cell controls recorded before the signature envelope existed (their schema in the file
+    lacks signer_sequence and expires) decode by the recorded layout, not as malformed; with a
+    trust file they are ignored as previous_scheme, not called forged."""
+    from mcap_ros2._dynamic import serialize_dynamic
+    from rclpy.serialization import serialize_message
+
+    from ccav_bringup.bag import BagWriter, MessageDecoder, message_definition, recorded_definitions
+    from ccav_bringup.evaluate import read_recording
+    from ccav_bringup.recorded_trust import recorded_signatures
+    from ccav_msgs.msg import TripResult
+
+    type_name = "ccav_msgs/msg/CellControl"
+    current = message_definition(type_name)
+    old = "\n".join(
+        line
+        for line in current.splitlines()
+        if not line.startswith(("uint64 signer_sequence", "builtin_interfaces/Time expires"))
+    )
+    encode = serialize_dynamic(type_name, old)[type_name]
+    bag = tmp_path / "old.mcap"
+    writer = BagWriter(bag)
+    writer.add_topic("/ccav/bs_0/cell_control", type_name, definition=old)
+    writer.add_topic("/ccav/trip_results", "ccav_msgs/msg/TripResult")
+    control = {"bs_id": 0, "optimal_speed_mps": 12.5, "max_controllable_avs": 7, "lanes": 2}
+    writer.write("/ccav/bs_0/cell_control", encode(control), 1, 1)
+    writer.write("/ccav/trip_results", serialize_message(TripResult(trip_id=3)), 2, 2)
+    writer.close()
+    assert "signer_sequence" not in recorded_definitions(bag)[type_name]
+    recording = read_recording([bag])
+    assert not recording.decoder.malformed
+    assert recording.decoder.by_recorded_layout[type_name] == 1
+    decoded = MessageDecoder(recorded_definitions(bag)).decode(
+        "/ccav/bs_0/cell_control", type_name, encode(control)
+    )
+    assert (decoded.bs_id, decoded.max_controllable_avs, decoded.lanes) == (0, 7, 2)
+    assert recording.trips[0].trip_id == 3  # an unchanged type: this build's decoder
+    auth.provision(bag.with_suffix(".keys"), auth.av_ids(1), range(1))
+    signatures = recorded_signatures(bag)
+    read_recording([bag], signatures=signatures)
+    assert signatures.refused == {("/ccav/bs_0/cell_control", "previous_scheme"): 1}

@@ -358,13 +358,57 @@ def iter_raw_messages(
             on_bytes_read(stream.tell())
 
 
+def recorded_definitions(path: pathlib.Path | str) -> dict[str, str]:
+    """Type name -> the ros2msg definition a recording's schemas hold (from its summary; {} for
+    a torn file, which has none)."""
+    try:
+        with open(path, "rb") as stream:
+            summary = make_reader(stream).get_summary()
+    except (McapError, EOFError, ValueError, AssertionError, struct.error, OSError):
+        return {}
+    if summary is None:
+        return {}
+    return {s.name: s.data.decode("utf-8", "replace") for s in summary.schemas.values()}
+
+
+def layout(definition: str) -> list[str]:
+    """The lines of a ros2msg definition that decide its CDR layout: no comments, blank lines
+    or constants."""
+    lines = (line.split("#", 1)[0].strip() for line in definition.splitlines())
+    return [line for line in lines if line and "=" not in line]
+
+
 class MessageDecoder:
     """Decodes recorded CDR into ROS messages; a message that cannot be decoded as its channel's
     type (malformed, truncated, an unknown type) gives None and is counted in ``malformed`` by
-    topic, so one bad message never ends a replay."""
+    topic, so one bad message never ends a replay. With the recording's own definitions
+    (``recorded_definitions``), a type whose recorded layout is not this build's (a recording
+    made before a message changed) is decoded by that layout instead (mcap_ros2's dynamic
+    decoder: objects with the recorded fields, slower than rclpy's)."""
 
-    def __init__(self) -> None:
+    def __init__(self, definitions: dict[str, str] | None = None) -> None:
         self.malformed: Counter[str] = Counter()
+        self.by_recorded_layout: Counter[str] = Counter()  # type -> messages decoded that way
+        self._definitions = definitions or {}
+        self._readers: dict[str, Callable[[bytes], object] | None] = {}
+
+    def _recorded_reader(self, type_name: str) -> Callable[[bytes], object] | None:
+        """The recorded layout's decoder of ``type_name``; None when it is this build's."""
+        if type_name not in self._readers:
+            from mcap_ros2._dynamic import generate_dynamic
+
+            recorded, reader = self._definitions.get(type_name), None
+            try:
+                current = message_definition(type_name)
+            except MessageDefinitionNotFound:
+                current = ""
+            if recorded and layout(recorded) != layout(current):
+                try:
+                    reader = generate_dynamic(type_name, recorded)[type_name]
+                except Exception:  # a definition the dynamic decoder cannot read
+                    reader = None
+            self._readers[type_name] = reader
+        return self._readers[type_name]
 
     def decode(self, topic: str, type_name: str, data: bytes) -> object | None:
         from rclpy.serialization import deserialize_message
@@ -372,8 +416,12 @@ class MessageDecoder:
         from ccav_ros.interfaces import interface_class
 
         try:
+            if (reader := self._recorded_reader(type_name)) is not None:
+                message = reader(data)
+                self.by_recorded_layout[type_name] += 1
+                return message
             return deserialize_message(data, interface_class(type_name))
-        except (RuntimeError, ValueError, ImportError, AttributeError):  # RMWError: bad CDR
+        except Exception:  # RMWError, or the dynamic decoder's errors: bad CDR
             self.malformed[topic] += 1
             return None
 

@@ -17,7 +17,7 @@ import pathlib
 import statistics
 from collections.abc import Callable, Sequence
 
-from ccav_bringup.bag import MessageDecoder, bag_info, iter_raw_messages
+from ccav_bringup.bag import MessageDecoder, bag_info, iter_raw_messages, recorded_definitions
 from ccav_bringup.progress import Status
 from ccav_bringup.recorded_trust import format_signatures, recorded_signatures
 from ccav_bringup.traffic_eval import TrafficMessages, format_flows, plot_flow_measurement
@@ -248,7 +248,10 @@ def read_recording(
     """Read the files of one run in order; `progress` is told how much has been read (MB). With
     `signatures` (verifying: recorded_trust.recorded_signatures), a signed topic's message that
     is not genuine is skipped and counted there before it is decoded."""
-    recording = Recording(signatures=signatures or RecordedSignatures(None))
+    recording = Recording(
+        decoder=MessageDecoder(recorded_definitions(bags[0]) if bags else None),
+        signatures=signatures or RecordedSignatures(None),
+    )
     sizes_mb = [pathlib.Path(path).stat().st_size / 1e6 for path in bags]
 
     def reading(index: int) -> Callable[[int], None] | None:
@@ -268,7 +271,7 @@ def read_recording(
     for topic, type_name, data, _log, _publish in (
         m for index, path in enumerate(bags) for m in iter_raw_messages(path, reading(index))
     ):
-        if not recording.signatures.genuine(topic, data):
+        if not recording.signatures.genuine(topic, data, type_name):
             continue
         taker = traffic if traffic.wants(topic) else actions if actions.wants(topic) else None
         if taker is None and topic not in (TRIP_TOPIC, SCENARIO_TOPIC):

@@ -5,8 +5,9 @@ from __future__ import annotations
 
 import pathlib
 
+from ccav_bringup.bag import recorded_definitions
 from ccav_core.trust.auth import TRUST_FILE, load_trust
-from ccav_core.trust.envelope import RecordedSignatures
+from ccav_core.trust.envelope import SIGNED_KINDS, RecordedSignatures
 
 
 def run_trust_file(bag: pathlib.Path | str) -> pathlib.Path:
@@ -20,7 +21,12 @@ def recorded_signatures(
     """The check with ``trust_file`` (default: the run's, when it exists; else nothing is
     verified). Raises KeyFileError for a trust file that is not one."""
     trust_file = trust_file or run_trust_file(bag)
-    return RecordedSignatures(load_trust(trust_file) if trust_file.exists() else None)
+    previous = frozenset(
+        name
+        for name, definition in recorded_definitions(bag).items()
+        if name.rsplit("/", 1)[-1] in SIGNED_KINDS and "signer_sequence" not in definition
+    )
+    return RecordedSignatures(load_trust(trust_file) if trust_file.exists() else None, previous)
 
 
 def format_signatures(signatures: RecordedSignatures) -> str:
@@ -38,4 +44,6 @@ def format_signatures(signatures: RecordedSignatures) -> str:
         line += "; ignored: " + ", ".join(
             f"{topic} {reason} {n}" for (topic, reason), n in sorted(signatures.refused.items())
         )
+    if any(reason == "previous_scheme" for _, reason in signatures.refused):
+        line += " (previous_scheme: recorded before signatures covered the bytes; unverifiable)"
     return line

@@ -47,7 +47,9 @@ def bag_records(
 
     classes: dict[str, type] = {}
     for topic, type_name, data, log_ns, _publish_ns in iter_raw_messages(path):
-        if not is_view_topic(topic) or (signatures and not signatures.genuine(topic, data)):
+        if not is_view_topic(topic) or (
+            signatures and not signatures.genuine(topic, data, type_name)
+        ):
             continue
         read = {AV_STATES_TOPIC: av_sample_from_cdr}.get(topic)  # most of a recording, and
         if topic.startswith(CELL_MAPS_PREFIX):  # the largest messages: straight from the CDR

@@ -76,10 +76,13 @@ class RecordedSignatures:
     """The signature check of a recording (``ccav eval``): each message of a signed topic must
     carry its owner's signature for that topic (``check_bytes``, any size) and not repeat an
     earlier one (a replay records the same bytes again). ``refused`` counts the others by
-    topic and reason; ``trust`` None: nothing is verified (``verified`` False)."""
+    topic and reason; ``trust`` None: nothing is verified (``verified`` False).
+    ``previous_scheme``: the types recorded without the envelope (before signatures covered
+    the bytes), which cannot be verified: refused as ``previous_scheme``."""
 
-    def __init__(self, trust: TrustStore | None) -> None:
+    def __init__(self, trust: TrustStore | None, previous_scheme: frozenset[str] = frozenset()):
         self.trust = trust
+        self.previous_scheme = previous_scheme
         self.refused: dict[tuple[str, str], int] = {}
         self.checked = 0
         self._seen: dict[str, set[bytes]] = {}
@@ -88,13 +91,18 @@ class RecordedSignatures:
     def verified(self) -> bool:
         return self.trust is not None
 
-    def genuine(self, topic: str, raw: bytes) -> bool:
-        """Whether to believe a recorded message (True for unsigned topics, or unverified)."""
+    def genuine(self, topic: str, raw: bytes, type_name: str = "") -> bool:
+        """Whether to believe a recorded message of ``type_name`` (True for unsigned topics,
+        or unverified)."""
         role = signer_of_topic(topic)
         if role is None or self.trust is None:
             return True
         self.checked += 1
-        reason = check_bytes(raw, topic, role, self.trust, len(raw))
+        reason = (
+            "previous_scheme"
+            if type_name in self.previous_scheme
+            else check_bytes(raw, topic, role, self.trust, len(raw))
+        )
         seen = self._seen.setdefault(topic, set())
         if reason is None and raw[-SIGNATURE_BYTES:] in seen:
             reason = "replayed"
