@@ -247,9 +247,10 @@ def test_killed_nodes_are_restarted_and_state_and_service_come_back(ros_probe, t
             "/ccav/av_states",
             "/ccav/cell_maps/gamma_55",
         }  # the latter re-sent: transient local
-        wait_for(
+        wait_for(  # a liveness bound: the killed recorder's reliable readers are unmatched only
+            # after the DDS lease (~20 s), while the fleet's publishes to them can block
             lambda: recorded <= {t.topic for t in bag_info(split).topics},
-            timeout_s=30.0,
+            timeout_s=90.0,
             what="the new recorder recording the graph",
         )
         states_before = probe.av_states

@@ -13,13 +13,15 @@ from ccav_core.trust import auth
 from ccav_core.trust.envelope import signer_of_topic
 
 TRIPS = 2
-GENUINE = 1 + len(load_scenario(str(SMALL_SCENARIO)).bs_xy_m)  # its map, its cell controls
-RECORDED = GENUINE + 2  # and the forged map, the replayed control
+# its map, its cell controls, its trip results
+GENUINE = 1 + len(load_scenario(str(SMALL_SCENARIO)).bs_xy_m) + TRIPS
+RECORDED = GENUINE + 4  # and the forged map, the replayed control, two forged trip results
 
 
 def write_signed_bag(path, keys) -> str:
-    """A small run's recording, its maps and cell controls signed by their owners' keys, then
-    a forged last cell map and a cell control recorded again; returns the cell map topic."""
+    """A small run's recording, its maps, cell controls and trip results signed by their
+    owners' keys, then a forged last cell map, a cell control recorded again and two forged
+    trip results (unsigned, signed by a rogue key); returns the cell map topic."""
     from rclpy.serialization import serialize_message
 
     from ccav_bringup.bag import BagWriter
@@ -45,7 +47,9 @@ def write_signed_bag(path, keys) -> str:
         serialize_cells_everywhere(), gamma[0], "ratemap", Ed25519PrivateKey.generate()
     )
     records += [(gamma[0], gamma[1], forged, 4.0), (*control[:3], 4.5)]
-    for trip in range(TRIPS):
+    fleet_key = auth.load_signing_key(auth.signing_key_path(keys, auth.FLEET_ROLE))
+    rogue = Ed25519PrivateKey.generate()
+    for trip in range(TRIPS + 2):
         result = TripResult(
             av_id=f"av_{trip}",
             trip_id=trip,
@@ -57,9 +61,15 @@ def write_signed_bag(path, keys) -> str:
             covered_fraction=1.0,
             segment_ids=[0, 1],
         )
-        records.append(
-            ("/ccav/trip_results", "ccav_msgs/msg/TripResult", serialize_message(result), 3.0)
+        topic = "/ccav/trip_results"
+        data = (
+            signed_map_bytes(result, topic, auth.FLEET_ROLE, fleet_key)
+            if trip < TRIPS
+            else serialize_message(result)
+            if trip == TRIPS
+            else signed_map_bytes(result, topic, auth.FLEET_ROLE, rogue)
         )
+        records.append((topic, "ccav_msgs/msg/TripResult", data, 3.0))
     for topic, type_name, data, time_s in sorted(records, key=lambda r: r[3]):
         writer.add_topic(topic, type_name)
         writer.write(topic, data, start_ns + int(time_s * 1e9), start_ns + int(time_s * 1e9))
@@ -84,9 +94,11 @@ def test_forged_and_replayed_recorded_maps_are_ignored_and_counted(tmp_path) -> 
     assert result.returncode == 0, result.stderr
     line = next(x for x in result.stdout.splitlines() if x.startswith("signatures:"))
     assert line.startswith(
-        f"signatures: {GENUINE} of {RECORDED} signed map messages genuine; ignored: "
+        f"signatures: {GENUINE} of {RECORDED} signed messages genuine; ignored: "
     )
     assert f"{gamma_topic} forged 1" in line and "/ccav/bs_0/cell_control replayed 1" in line
+    assert "/ccav/trip_results forged 1" in line and "/ccav/trip_results unsigned 1" in line
+    assert f", {TRIPS} trips" in result.stdout.splitlines()[0]  # the forged ones not counted
     # the view of the recording leaves them out too: its last cell map is the genuine one
     from ccav_bringup.commands.view import bag_records
     from ccav_bringup.recorded_trust import recorded_signatures
@@ -106,18 +118,19 @@ def test_without_a_trust_file_the_evaluation_says_unverified(tmp_path) -> None:
     verified = ccav_in_process(
         "eval", str(bag), "--trust", str(keys / auth.TRUST_FILE), "--output", str(tmp_path / "o")
     )
-    assert f"signatures: {GENUINE} of {RECORDED} signed map messages genuine" in verified.stdout
+    assert f"signatures: {GENUINE} of {RECORDED} signed messages genuine" in verified.stdout
     wrong = auth.provision(tmp_path / "other", auth.av_ids(2), range(3))  # another run's keys
     refused = ccav_in_process(
         "eval", str(bag), "--trust", str(wrong / auth.TRUST_FILE), "--output", str(tmp_path / "w")
     )
-    assert f"signatures: 0 of {RECORDED} signed map messages genuine" in refused.stdout
+    assert refused.returncode == 2 and "no genuine trip result" in refused.stderr
+    assert f"signatures: 0 of {RECORDED} signed messages genuine" in refused.stderr
 
 
 def test_a_recording_of_a_previous_message_layout_is_read_by_its_own_definition(tmp_path) -> None:
     """Cell controls recorded before the signature envelope existed (their schema in the file
     lacks signer_sequence and expires) decode by the recorded layout, not as malformed; with a
-    trust file they are ignored as previous_scheme, not called forged."""
+    trust file they cannot be verified: used, counted as unverifiable, not called forged."""
     from mcap_ros2._dynamic import serialize_dynamic
     from rclpy.serialization import serialize_message
 
@@ -137,7 +150,7 @@ def test_a_recording_of_a_previous_message_layout_is_read_by_its_own_definition(
     bag = tmp_path / "old.mcap"
     writer = BagWriter(bag)
     writer.add_topic("/ccav/bs_0/cell_control", type_name, definition=old)
-    writer.add_topic("/ccav/trip_results", "ccav_msgs/msg/TripResult")
+    writer.add_topic("/ccav/trip_results", "ccav_msgs/msg/TripResult")  # this build's layout
     control = {"bs_id": 0, "optimal_speed_mps": 12.5, "max_controllable_avs": 7, "lanes": 2}
     writer.write("/ccav/bs_0/cell_control", encode(control), 1, 1)
     writer.write("/ccav/trip_results", serialize_message(TripResult(trip_id=3)), 2, 2)
@@ -154,4 +167,5 @@ def test_a_recording_of_a_previous_message_layout_is_read_by_its_own_definition(
     auth.provision(bag.with_suffix(".keys"), auth.av_ids(1), range(1))
     signatures = recorded_signatures(bag)
     read_recording([bag], signatures=signatures)
-    assert signatures.refused == {("/ccav/bs_0/cell_control", "previous_scheme"): 1}
+    assert signatures.unverifiable == {"/ccav/bs_0/cell_control": 1}
+    assert signatures.refused == {("/ccav/trip_results", "unsigned"): 1}  # this build's: signed

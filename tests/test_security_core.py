@@ -406,11 +406,12 @@ def test_keys_generate_writes_a_private_keys_directory(tmp_path) -> None:
         "keys", "generate", "--avs", "5", "--out", str(out), "--scenario", str(SMALL_SCENARIO)
     )
     assert result.returncode == 0, result.stderr
-    assert "5 AV keys, 2 BS relay keys, 4 signing keys" in result.stdout
+    assert "5 AV keys, 2 BS relay keys, 5 signing keys" in result.stdout
     assert sorted(p.name for p in out.iterdir()) == [
         "allocator.pem",
         "cell_controller_0.pem",
         "cell_controller_1.pem",
+        "fleet.pem",
         "keyring.json",
         "ratemap.pem",
         "trust.json",

@@ -142,6 +142,9 @@ def test_forged_replayed_or_unsigned_progress_cannot_end_another_avs_track(
         assert feedback[0].reason == TrackRoute.Feedback.REASON_INITIAL
 
         progress = ros_probe.create_publisher(AvState, "/ccav/track_progress", STREAM_QOS)
+        spin_until(  # volatile: a message published before the router's reader matched is lost
+            ros_probe, progress.get_subscription_count, what="the router's progress reader"
+        )
 
         def state(segment: int, offset_m: float) -> AvState:
             message = AvState(av_id=VICTIM, trip_id=2, segment_id=segment, offset_m=offset_m)

@@ -305,6 +305,12 @@ def evaluate(
     recording = read_recording(bags, progress, signatures)
     trips, scenario_text = recording.trips, recording.scenario_text
     traffic, actions = recording.traffic, recording.actions
+    refused_trips = sum(n for (t, _), n in recording.signatures.refused.items() if t == TRIP_TOPIC)
+    if not trips and refused_trips:
+        raise NotAnEvaluableBag(
+            f"{bags[0]}: no genuine trip result: {refused_trips} refused by their signature "
+            f"({format_signatures(recording.signatures)}); is the trust file this run's?"
+        )
     if not trips or scenario_text is None:
         torn = [
             path for path in bags if not bag_info(path).complete

@@ -33,17 +33,21 @@ def format_signatures(signatures: RecordedSignatures) -> str:
     if not signatures.verified:
         return (
             "signatures: UNVERIFIED: no trust file for this recording (a secure run keeps it in "
-            "<bag>.keys/trust.json; --trust FILE): forged maps would be believed"
+            "<bag>.keys/trust.json; --trust FILE): forged maps and trip results would be believed"
         )
     refused = sum(signatures.refused.values())
     line = (
-        f"signatures: {signatures.checked - refused} of {signatures.checked} signed map "
+        f"signatures: {signatures.checked - refused} of {signatures.checked} signed "
         "messages genuine"
     )
     if refused:
         line += "; ignored: " + ", ".join(
             f"{topic} {reason} {n}" for (topic, reason), n in sorted(signatures.refused.items())
         )
-    if any(reason == "previous_scheme" for _, reason in signatures.refused):
-        line += " (previous_scheme: recorded before signatures covered the bytes; unverifiable)"
+    if signatures.unverifiable:
+        line += (
+            f"; {sum(signatures.unverifiable.values())} messages of "
+            f"{len(signatures.unverifiable)} topics recorded before signatures covered the "
+            "bytes: used UNVERIFIED"
+        )
     return line

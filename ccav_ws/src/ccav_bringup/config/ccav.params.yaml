@@ -70,6 +70,7 @@
 
 /ccav/fleet:
   ros__parameters:
+    signature_lifetime_s: 600.0             # s, [2, 86400]
     algorithms: [two_layer, shortest_time, greedy, greedy_cc]
     trips_per_algorithm: 25                 # trips, [0, 1000000]
     max_concurrent_trips: 50                # trips, [1, 1000000]

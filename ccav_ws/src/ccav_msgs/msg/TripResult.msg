@@ -19,3 +19,8 @@ float64 first_route_covered_fraction  # P_c had the AV kept its first route (NaN
 bool tracked                      # its route was tracked over /ccav/track_route
 float64 origin_wait_s             # held at the origin before departing (capacity-aware admission)
 uint8[] reroute_reasons           # TrackRoute feedback REASON_* of each re-route taken, in order
+uint64 signer_sequence            # rises with each result the fleet publishes, across restarts
+builtin_interfaces/Time expires   # wall clock (ccav_core.trust.envelope)
+string key_id                     # signing role: fleet
+uint8[] signature                 # Ed25519 over the topic and the serialized message before these
+                                  # 64 bytes (ccav_core.trust.envelope); empty when security is off

@@ -288,16 +288,18 @@ class Security:
         )
 
     # ------------------------------------------------------------------ maps
-    def publish(self, publisher: Publisher, message) -> None:
+    def publish(self, publisher: Publisher, message, refresh: bool = True) -> None:
         """Publishes a map message: with security on, signed for the publisher's topic
         (ccav_core.trust.envelope) and re-signed and published again every half
         signature_lifetime_s, so that it never expires while it is the topic's latest. A
-        message above its kind's size bound is not published (counted, logged)."""
+        message above its kind's size bound is not published (counted, logged). ``refresh``
+        False: a stream's message (a trip result), published once."""
         kind = type(message).__name__
         if not self.enabled:
             publisher.publish(message)
             return
-        self._latest[publisher] = message
+        if refresh:
+            self._latest[publisher] = message
         if self._signing_key is None:
             self._diagnostics.increment(f"error_unsigned_{kind}")
             return

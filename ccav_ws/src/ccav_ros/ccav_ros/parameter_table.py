@@ -79,6 +79,16 @@ TABLE: tuple[ParameterSpec, ...] = (
         "directory of the key files (ccav keys generate --out DIR); needed when security is on",
     ),
     P(
+        "fleet",
+        "signature_lifetime_s",
+        600.0,
+        "s",
+        "with security on, a trip result the fleet signs expires this long after it is signed [s]"
+        " (its receivers then refuse it as a replay)",
+        min=2.0,
+        max=86400.0,
+    ),
+    P(
         "ratemap",
         "signature_lifetime_s",
         600.0,

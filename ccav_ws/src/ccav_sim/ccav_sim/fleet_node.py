@@ -58,6 +58,7 @@ from ccav_core.sim.fleet import Fleet, StepOutput, TripRecord, survey_traces
 from ccav_core.sim.route_retry import RouteRetryPolicy, is_transient
 from ccav_core.sim.trip import measure
 from ccav_core.sim.trip_journal import JournalState, TripJournal, read_journal
+from ccav_core.trust.auth import FLEET_ROLE
 from ccav_core.trust.envelope import MessageSizeBounds
 from ccav_core.trust.validation import MapBounds
 from ccav_msgs.action import TrackRoute
@@ -201,8 +202,8 @@ class FleetNode(Node):
         self._bounds = MapBounds.of(self.scenario.network, 0.0)
         self._size_bounds = MessageSizeBounds.of(self.scenario.network, len(self.scenario.bs_xy_m))
         self._security = Security(
-            self, self._diagnostics, self._size_bounds, keyring=True
-        )  # the AVs' and BSs' keys
+            self, self._diagnostics, self._size_bounds, FLEET_ROLE, keyring=True
+        )  # the AVs' and BSs' keys; its own signs the trip results
         self._credentials: dict[str, str] = {}  # simulated AV -> the keyring AV id it reports as
         self._clock_publisher = self.create_publisher(Clock, "/clock", 10)
         self._reports = tunable_publisher(self, RateReportArray, "rate_report_batches", REPORT_QOS)
@@ -932,7 +933,7 @@ class FleetNode(Node):
             reroute_reasons=list(record.reroute_reasons),
         )
         result.header.stamp = sim_stamp(self.t_s)
-        self._results.publish(result)
+        self._security.publish(self._results, result, refresh=False)
         done, total = self._trips_done(), self.trips_per_algorithm * len(self.algorithms)
         if done % max(1, total // 10) == 0 or done == total:
             self.get_logger().info(f"trips: {done}/{total} done")

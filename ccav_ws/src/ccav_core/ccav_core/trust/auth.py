@@ -54,6 +54,7 @@ MAC_BYTES = 32  # HMAC-SHA256
 SIGNATURE_BYTES = 64  # Ed25519
 RATEMAP_ROLE = "ratemap"
 ALLOCATOR_ROLE = "allocator"
+FLEET_ROLE = "fleet"  # signs the trip results (what ccav eval counts)
 REJECTION_REASONS = ("unknown_sender", "bad_mac", "replayed", "stale")
 TRACK_REJECTION_REASONS = ("unsigned", "wrong_key", *REJECTION_REASONS)
 
@@ -76,7 +77,7 @@ def controller_role(bs_id: int) -> str:
 
 
 def signer_roles(bs_ids: Iterable[int]) -> list[str]:
-    return [RATEMAP_ROLE, ALLOCATOR_ROLE, *(controller_role(b) for b in bs_ids)]
+    return [RATEMAP_ROLE, ALLOCATOR_ROLE, FLEET_ROLE, *(controller_role(b) for b in bs_ids)]
 
 
 def expected_signer(kind: str, bs_id: int = -1) -> str:
@@ -88,6 +89,8 @@ def expected_signer(kind: str, bs_id: int = -1) -> str:
         return ALLOCATOR_ROLE
     if kind == "CellControl":
         return controller_role(bs_id)
+    if kind == "TripResult":
+        return FLEET_ROLE
     raise ValueError(f"no signer for message kind {kind!r}")
 
 

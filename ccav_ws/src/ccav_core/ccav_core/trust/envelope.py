@@ -32,6 +32,7 @@ from typing import TYPE_CHECKING
 
 from ccav_core.trust.auth import (
     ALLOCATOR_ROLE,
+    FLEET_ROLE,
     RATEMAP_ROLE,
     SIGNATURE_BYTES,
     TrustStore,
@@ -47,7 +48,13 @@ SIGNED_TAG = b"ccav/signed-map/2\0"
 CDR_LITTLE_ENDIAN = (b"\x00\x01", b"\x00\x07")  # CDR_LE, PL_CDR2_LE (rmw encapsulation ids)
 SIGNATURE_PREFIX = struct.pack("<I", SIGNATURE_BYTES)  # the uint8[]'s length, then its bytes
 TRAILER_BYTES = len(SIGNATURE_PREFIX) + SIGNATURE_BYTES
-SIGNED_KINDS = ("GammaCellMap", "EffectiveSpeedMap", "ChannelAllocation", "CellControl")
+SIGNED_KINDS = (
+    "GammaCellMap",
+    "EffectiveSpeedMap",
+    "ChannelAllocation",
+    "CellControl",
+    "TripResult",
+)
 # reasons a signed message is refused (counters rejected_<reason>_<Kind>)
 BYTE_REASONS = ("oversized", "unsigned", "forged")
 FIELD_REASONS = ("wrong_signer", "replayed", "expired")
@@ -55,7 +62,7 @@ FIELD_REASONS = ("wrong_signer", "replayed", "expired")
 
 _SIGNED_TOPIC = re.compile(
     r"/(?:(?P<map>cell_maps/gamma_[^/]+)|(?P<allocator>esm|channel_allocation)"
-    r"|bs_(?P<bs>\d+)/cell_control)$"
+    r"|bs_(?P<bs>\d+)/cell_control|(?P<fleet>trip_results))$"
 )
 
 
@@ -69,6 +76,8 @@ def signer_of_topic(topic: str) -> str | None:
         return RATEMAP_ROLE
     if match["allocator"]:
         return ALLOCATOR_ROLE
+    if match["fleet"]:
+        return FLEET_ROLE
     return controller_role(int(match["bs"]))
 
 
@@ -77,12 +86,14 @@ class RecordedSignatures:
     carry its owner's signature for that topic (``check_bytes``, any size) and not repeat an
     earlier one (a replay records the same bytes again). ``refused`` counts the others by
     topic and reason; ``trust`` None: nothing is verified (``verified`` False).
-    ``previous_scheme``: the types recorded without the envelope (before signatures covered
-    the bytes), which cannot be verified: refused as ``previous_scheme``."""
+    ``previous_scheme``: the types recorded without the envelope (a recording made before
+    signatures covered the bytes: only the recorder writes a file's schemas), which cannot be
+    verified: used, and counted by topic in ``unverifiable``."""
 
     def __init__(self, trust: TrustStore | None, previous_scheme: frozenset[str] = frozenset()):
         self.trust = trust
         self.previous_scheme = previous_scheme
+        self.unverifiable: dict[str, int] = {}
         self.refused: dict[tuple[str, str], int] = {}
         self.checked = 0
         self._seen: dict[str, set[bytes]] = {}
@@ -97,12 +108,11 @@ class RecordedSignatures:
         role = signer_of_topic(topic)
         if role is None or self.trust is None:
             return True
+        if type_name in self.previous_scheme:
+            self.unverifiable[topic] = self.unverifiable.get(topic, 0) + 1
+            return True
         self.checked += 1
-        reason = (
-            "previous_scheme"
-            if type_name in self.previous_scheme
-            else check_bytes(raw, topic, role, self.trust, len(raw))
-        )
+        reason = check_bytes(raw, topic, role, self.trust, len(raw))
         seen = self._seen.setdefault(topic, set())
         if reason is None and raw[-SIGNATURE_BYTES:] in seen:
             reason = "replayed"
