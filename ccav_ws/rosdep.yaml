@@ -4,6 +4,9 @@
 python3-mcap-pip:
   debian: {pip: {packages: [mcap]}}
   ubuntu: {pip: {packages: [mcap]}}
+python3-mcap-ros2-support-pip:
+  debian: {pip: {packages: [mcap-ros2-support]}}
+  ubuntu: {pip: {packages: [mcap-ros2-support]}}
 python3-sumolib-pip:
   debian: {pip: {packages: [sumolib]}}
   ubuntu: {pip: {packages: [sumolib]}}

@@ -56,6 +56,7 @@ IMPORT_KEYS = {
     "hypothesis": "python3-hypothesis",
     "rosbags": "python3-rosbags-pip",
     "mcap": "python3-mcap-pip",
+    "mcap_ros2": "python3-mcap-ros2-support-pip",
     "sumolib": "python3-sumolib-pip",
     "sumo": "python3-eclipse-sumo-pip",
     "libsumo": "python3-libsumo-pip",

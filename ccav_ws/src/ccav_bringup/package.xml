@@ -21,6 +21,7 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-mcap-pip</exec_depend>
+  <exec_depend>python3-mcap-ros2-support-pip</exec_depend>  <!-- older recordings' layouts -->
   <exec_depend>python3-tornado</exec_depend>  <!-- the web view's HTTP + WebSocket server -->
   <exec_depend>python3-foxglove-sdk-pip</exec_depend>  <!-- the live Foxglove WebSocket server -->
   <exec_depend>python3-pytest</exec_depend>  <!-- ccav test -->

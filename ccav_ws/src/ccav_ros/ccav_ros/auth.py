@@ -5,7 +5,8 @@ Every node declares `security` ("on" | "off") and `keys_dir` (the layout of
 ccav_core.trust.auth.provision) through `Security`. Security off is loud: a warning at start and
 `security: OFF ...` among the node's /diagnostics values.
 
-Maps (GammaCellMap, EffectiveSpeedMap, ChannelAllocation, CellControl) are published as signed
+Maps (GammaCellMap, EffectiveSpeedMap, ChannelAllocation, CellControl) and the fleet's trip
+results are published as signed
 bytes (`Security.publish`, ccav_core.trust.envelope: Ed25519 over the topic and the serialized
 message) and received raw (`Security.subscribe`): a message above its kind's size bound, unsigned
 or not signed by the topic's owner (ccav_core.trust.auth.expected_signer) for this topic is

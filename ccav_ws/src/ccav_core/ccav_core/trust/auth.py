@@ -7,9 +7,10 @@ DDS Security is not in the Fast DDS build used here, so CCAV authenticates above
   the rate map) over `report_bytes`, every field of the report and its sequence number;
 - batches relayed by a BS (RateReportArray): HMAC-SHA256 with that BS's relay key over
   `batch_bytes`, every column, the header, the relay id and the sequence number;
-- maps (GammaCellMap, EffectiveSpeedMap, ChannelAllocation, CellControl): an Ed25519 signature
-  (the `cryptography` library) by the node that owns them, checked against the *trust file*
-  (public keys per publisher role); `expected_signer` says which role signs which message;
+- maps (GammaCellMap, EffectiveSpeedMap, ChannelAllocation, CellControl) and trip results: an
+  Ed25519 signature (the `cryptography` library) by the node that owns them over their bytes
+  (ccav_core.trust.envelope), checked against the *trust file* (public keys per publisher
+  role); `expected_signer` says which role signs which message;
 - tracked routes (TrackRoute goals and /ccav/track_progress AvStates): HMAC-SHA256 with the
   AV's keyring key over the message's canonical encoding; a goal binds its track to that key,
   and `TrackAuthenticator` accepts progress only under the key of its goal;
@@ -19,7 +20,7 @@ DDS Security is not in the Fast DDS build used here, so CCAV authenticates above
   to a restarted receiver either; simulated time runs ahead of the clock, never behind).
 
 Keys directory (`provision`): keyring.json (0600: the HMAC keys of every AV and BS relay),
-<role>.pem (0600: the Ed25519 private key of each signing role: ratemap, allocator,
+<role>.pem (0600: the Ed25519 private key of each signing role: ratemap, allocator, fleet,
 cell_controller_<bs>), trust.json (0644: the public keys of those roles).
 """
 

@@ -1,6 +1,7 @@
-"""Signed map messages checked on their bytes, before they are decoded (pure: no rclpy).
+"""Signed messages checked on their bytes, before they are decoded (pure: no rclpy).
 
-A signed map message (GammaCellMap, EffectiveSpeedMap, ChannelAllocation, CellControl) ends in
+A signed message (the maps GammaCellMap, EffectiveSpeedMap, ChannelAllocation, CellControl,
+and the fleet's TripResult: SIGNED_KINDS) ends in
 ``uint64 signer_sequence``, ``builtin_interfaces/Time expires``, ``string key_id`` and ``uint8[]
 signature``. Its signer serializes it with a signature of SIGNATURE_BYTES zero bytes, signs
 ``signed_data(topic, body)``, where ``body`` is that serialization without the signature's
