@@ -78,48 +78,24 @@ TABLE: tuple[ParameterSpec, ...] = (
         "",
         "directory of the key files (ccav keys generate --out DIR); needed when security is on",
     ),
-    P(
-        "fleet",
-        "signature_lifetime_s",
-        600.0,
-        "s",
-        "with security on, a trip result the fleet signs expires this long after it is signed [s]"
-        " (its receivers then refuse it as a replay)",
-        min=2.0,
-        max=86400.0,
-    ),
-    P(
-        "ratemap",
-        "signature_lifetime_s",
-        600.0,
-        "s",
-        "with security on, a map this node signs expires this long after it is signed [s] "
-        "(receivers then refuse it as a replay); it is signed and published again every half "
-        "lifetime",
-        min=2.0,
-        max=86400.0,
-    ),
-    P(
-        "allocator",
-        "signature_lifetime_s",
-        600.0,
-        "s",
-        "with security on, a map this node signs expires this long after it is signed [s] "
-        "(receivers then refuse it as a replay); it is signed and published again every half "
-        "lifetime",
-        min=2.0,
-        max=86400.0,
-    ),
-    P(
-        "cell_controller",
-        "signature_lifetime_s",
-        600.0,
-        "s",
-        "with security on, a map this node signs expires this long after it is signed [s] "
-        "(receivers then refuse it as a replay); it is signed and published again every half "
-        "lifetime",
-        min=2.0,
-        max=86400.0,
+    *(  # every node that signs (ccav_ros.auth.Security with a role)
+        P(
+            node,
+            "signature_lifetime_s",
+            600.0,
+            "s",
+            f"with security on, {what} this node signs expires this long after it is signed [s] "
+            "(receivers then refuse it as a replay)"
+            + ("" if node == "fleet" else "; it is signed and published again every half lifetime"),
+            min=2.0,
+            max=86400.0,
+        )
+        for node, what in (
+            ("fleet", "a trip result"),
+            ("ratemap", "a map"),
+            ("allocator", "a map"),
+            ("cell_controller", "a map"),
+        )
     ),
     P(
         "ratemap",

@@ -300,6 +300,22 @@ def write_key_file(path: pathlib.Path, data: bytes, mode: int) -> None:
     os.replace(temporary, path)
 
 
+def new_signing_key(directory: pathlib.Path, role: str) -> str:
+    """A fresh Ed25519 key for ``role``, written to its ``<role>.pem`` (0600); returns its
+    public key in hex (the trust file's entry)."""
+    key = Ed25519PrivateKey.generate()
+    write_key_file(
+        signing_key_path(directory, role),
+        key.private_bytes(
+            serialization.Encoding.PEM,
+            serialization.PrivateFormat.PKCS8,
+            serialization.NoEncryption(),
+        ),
+        0o600,
+    )
+    return key.public_key().public_bytes_raw().hex()
+
+
 def provision(
     keys_dir: str | os.PathLike, avs: Iterable[str], bs_ids: Iterable[int]
 ) -> pathlib.Path:
@@ -314,23 +330,7 @@ def provision(
         "relays": {relay_id(b): secrets.token_hex(HMAC_KEY_BYTES) for b in bs},
     }
     write_key_file(directory / KEYRING_FILE, json.dumps(keyring, indent=1).encode(), 0o600)
-    public = {}
-    for role in signer_roles(bs):
-        key = Ed25519PrivateKey.generate()
-        write_key_file(
-            signing_key_path(directory, role),
-            key.private_bytes(
-                serialization.Encoding.PEM,
-                serialization.PrivateFormat.PKCS8,
-                serialization.NoEncryption(),
-            ),
-            0o600,
-        )
-        public[role] = (
-            key.public_key()
-            .public_bytes(serialization.Encoding.Raw, serialization.PublicFormat.Raw)
-            .hex()
-        )
+    public = {role: new_signing_key(directory, role) for role in signer_roles(bs)}
     write_key_file(
         directory / TRUST_FILE,
         json.dumps({"format": TRUST_FORMAT, "publishers": public}, indent=1).encode(),

@@ -23,9 +23,6 @@ import os
 import pathlib
 import secrets
 
-from cryptography.hazmat.primitives import serialization
-from cryptography.hazmat.primitives.asymmetric.ed25519 import Ed25519PrivateKey
-
 from ccav_core.trust.auth import (
     HMAC_KEY_BYTES,
     KEYRING_FILE,
@@ -35,6 +32,7 @@ from ccav_core.trust.auth import (
     KeyFileError,
     load_keyring,
     load_trust,
+    new_signing_key,
     read_private_file,
     signing_key_path,
     write_key_file,
@@ -82,21 +80,8 @@ def rotate(keys_dir: str | os.PathLike, identity: str) -> str:
         keys[identity] = secrets.token_hex(HMAC_KEY_BYTES)
         _write_keyring(directory, document)
         return f"{identity}: new HMAC key in {KEYRING_FILE}"
-    key = Ed25519PrivateKey.generate()
-    write_key_file(  # the private key first: the signer may reload before the consumers
-        signing_key_path(directory, identity),
-        key.private_bytes(
-            serialization.Encoding.PEM,
-            serialization.PrivateFormat.PKCS8,
-            serialization.NoEncryption(),
-        ),
-        0o600,
-    )
-    keys[identity] = (
-        key.public_key()
-        .public_bytes(serialization.Encoding.Raw, serialization.PublicFormat.Raw)
-        .hex()
-    )
+    # the private key first: the signer may reload before the consumers
+    keys[identity] = new_signing_key(directory, identity)
     _write_trust(directory, document)
     return f"{identity}: new Ed25519 key ({identity}.pem, {TRUST_FILE})"
 
