@@ -4,10 +4,11 @@ Prints: reports/s ingested by the estimator without and with the sender limits, 
 relayed batch's HMAC checked too (one survey trace per batch, map-matched); single-report HMAC
 checks per second; and per-message sign / verify times (canonical encoding + Ed25519) of each
 signed map type. With --trim, also what `trim_senders` costs in accuracy without liars: the
-cells estimated from the demo's whole survey (10 passes, noisy reports, one AV per trace) with
-trim_senders 0 and 1 against the radio model's. Run after `export CCAV_ROOT=$PWD && . scripts/env.sh`:
+cells estimated from the demo's whole survey (10 passes, noisy reports, one AV per trace; or
+--passes N) with trim_senders 0, 1 and 2 against the radio model's. Run after
+`export CCAV_ROOT=$PWD && . scripts/env.sh`:
 
-    python scripts/bench_security.py [--trim]
+    python scripts/bench_security.py [--trim [--passes N]]
 """
 
 from __future__ import annotations
@@ -192,7 +193,7 @@ def main() -> None:
         )
 
 
-def trim_accuracy() -> None:
+def trim_accuracy(passes: int) -> None:
     scenario = load_scenario()
     radio = scenario.radio_model()
     rng = np.random.default_rng(1)
@@ -206,10 +207,10 @@ def trim_accuracy() -> None:
             10,
             trim_senders=k,
         )
-        for k in (0, 1)
+        for k in (0, 1, 2)
     }
     for i, trace in enumerate(
-        survey_traces(scenario.network, scenario.speed_classes_mps, 10, scenario.bin_length_m)
+        survey_traces(scenario.network, scenario.speed_classes_mps, passes, scenario.bin_length_m)
     ):
         m = measure(radio, trace, rng, 2, 0.0)
         for estimator in estimators.values():
@@ -227,7 +228,7 @@ def trim_accuracy() -> None:
     )
     truth = model_covered_bins(estimators[0].layout, radio, esm, gamma, epsilon)
     print(
-        f"accuracy without liars (the demo's survey, gamma {gamma:g}, "
+        f"accuracy without liars ({passes} survey passes, gamma {gamma:g}, "
         f"{truth.sum():,} covered bin-BS pairs in the model):"
     )
     for k, estimator in estimators.items():
@@ -242,6 +243,8 @@ def trim_accuracy() -> None:
 
 
 if __name__ == "__main__":
+    arguments = sys.argv[1:]
     main()
-    if "--trim" in sys.argv[1:]:
-        trim_accuracy()
+    if "--trim" in arguments:
+        passes = int(arguments[arguments.index("--passes") + 1]) if "--passes" in arguments else 10
+        trim_accuracy(passes)

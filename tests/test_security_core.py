@@ -109,19 +109,20 @@ def test_a_flooding_sender_does_not_grow_cells_into_a_dead_zone() -> None:
             assert grown > 1000.0  # the same flood without sender limits: the attack works
 
 
-def test_zero_rate_denial_does_not_erase_a_cell() -> None:
-    """One AV with a valid key sends 57,600 zero-rate reports over a BS's cell: with
-    trim_senders = 1 its vote is the one left out, so every bin the honest votes alone cover
+def test_zero_rate_denial_by_two_stolen_keys_does_not_erase_a_cell() -> None:
+    """Two AVs with valid keys send 57,600 zero-rate reports each over a BS's cell: with
+    trim_senders = 2 their votes are the ones left out, so every bin the honest votes alone cover
     stays covered (cells may still differ at bins only the trimmed honest estimate covered);
     without it the BS's cells are erased."""
-    for trim in (1, 0):
+    for trim in (2, 0):
         estimator = surveyed(RADIO, trim_senders=trim)
         honest = estimator.cells(GAMMA, EPSILON, ESM)
         bs = honest.cells[int(np.argmax([c.covered_length_m for c in honest.cells]))].bs_id
         inside = np.flatnonzero(estimator.covered_bins(GAMMA, EPSILON, ESM)[:, bs])
-        estimator.add_reports(
-            *liar_reports(estimator, inside, bs, 0.0, 57_600), senders=["av_0003"] * 57_600
-        )
+        for stolen in ("av_0003", "av_0004"):
+            estimator.add_reports(
+                *liar_reports(estimator, inside, bs, 0.0, 57_600), senders=[stolen] * 57_600
+            )
         attacked = estimator.cells(GAMMA, EPSILON, ESM)
 
         def held_m(cell_map, bs: int = bs) -> float:  # the road the BS's cells hold
@@ -186,21 +187,42 @@ def one_bin_covered(
     return bool(estimator.covered_bins(55.0, 0.05, np.full(TINY.n_segments, 10.0))[0, 0])
 
 
-@settings(max_examples=150, deadline=None)
-@given(n=st.integers(10, 60), trim=st.integers(0, 4), data=st.data())
-def test_up_to_trim_liars_cannot_uncover_a_covered_bin(n, trim, data) -> None:
-    """Honest votes alone give P >= 1 - epsilon; at most `trim` liars, voting anything."""
-    below = data.draw(st.integers(0, math.floor(0.05 * n)))
+def honest_share_above(above: int, below: int, left_out: int, highest: bool) -> float:
+    """P(rate > gamma) of honest votes alone with their `left_out` highest (or lowest) votes left
+    out: sorted votes, written independently of the estimator's counters."""
+    votes = sorted([0] * below + [1] * above)
+    kept = votes[: len(votes) - left_out] if highest else votes[left_out:]
+    return sum(kept) / len(kept)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    above=st.integers(0, 60),
+    below=st.integers(0, 60),
+    trim=st.integers(0, 4),
+    data=st.data(),
+)
+def test_up_to_trim_liars_neither_uncover_nor_cover_a_bin(above, below, trim, data) -> None:
+    """The breakdown point (RateMapEstimator): a bin with >= min_samples honest votes, and up to
+    k = trim_senders liars voting anything. If the honest votes without their k highest show it
+    covered, it stays covered; if they show it uncovered without their k lowest, it stays
+    uncovered."""
+    if above + below < 10:
+        above += 10 - (above + below)
     liars = data.draw(st.lists(st.sampled_from([0.0, BELOW, ABOVE]), max_size=trim))
-    assert one_bin_covered(n - below, below, liars, trim, min_samples=10)
+    covered = one_bin_covered(above, below, liars, trim, min_samples=10)
+    if honest_share_above(above, below, trim, highest=True) >= 0.95:
+        assert covered
+    if honest_share_above(above, below, trim, highest=False) < 0.95:
+        assert not covered
 
 
 @settings(max_examples=150, deadline=None)
 @given(n=st.integers(10, 40), trim=st.integers(0, 3), data=st.data())
 def test_a_dead_bin_needs_many_liars_to_be_covered(n, trim, data) -> None:
-    """n honest votes below gamma: fewer than (1 - eps)(n - k)/eps liars cannot cover it (171 for
-    n = 10, k = 1); that many can (the bound is tight)."""
-    bound = math.ceil(0.95 * (n - trim) / 0.05 - 1e-9)
+    """n honest votes below gamma: fewer than k + (1 - eps)(n - k)/eps liars cannot cover it
+    (k = trim_senders; 191 for n = 10, k = 0), and that many can (the bound is tight)."""
+    bound = trim + math.ceil(0.95 * (n - trim) / 0.05 - 1e-9)
     liars = data.draw(st.integers(0, bound - 1))
     assert not one_bin_covered(0, n, [ABOVE] * liars, trim, min_samples=10)
     assert one_bin_covered(0, n, [ABOVE] * bound, trim, min_samples=10)

@@ -52,6 +52,8 @@
     objective: "max_total_throughput"
     granularity_channels: 0.0               # channels, [0, 1000000]
     solve_period_s: 1.0                     # s, [0.001, 3600]
+    esm_rise_hold_s: 10.0                   # wall s, [0, 86400]
+    esm_max_rise_hold_s: 3600.0             # wall s, [0, 86400]
 
 /**/cell_controller:
   ros__parameters:

@@ -3,8 +3,10 @@
 Gathers every controller's /ccav/bs_<id>/cell_control and the cell map, solves Lemma 2 over
 the one-way roads crossing the cells (ccav_core.cctc.channel_allocation, HiGHS) and publishes
 /ccav/channel_allocation; builds the effective speed map from the controllers' v*
-(ccav_core.cctc.esm) and publishes /ccav/esm with a new revision whenever it changes (both
-revisions count on from a wall-clock floor, so a restarted allocator never goes back:
+(ccav_core.cctc.esm), damped so that the loop cells -> v* -> ESM cannot oscillate (a segment
+slows down at once and speeds up only after a hold that doubles on each reversal:
+ccav_core.cctc.esm_damping), and publishes /ccav/esm with a new revision whenever it changes
+(both revisions count on from a wall-clock floor, so a restarted allocator never goes back:
 ccav_core.revision). Both topics are transient local, for late joiners (router, rate map,
 controllers). Cell maps and cell controls are validated on arrival (ccav_core.trust.validation);
 a bad one is ignored, counted as rejected_<reason> on /diagnostics and logged.
@@ -30,6 +32,7 @@ from ccav_core.cctc.channel_allocation import (
     allocate_channels,
 )
 from ccav_core.cctc.esm import effective_speed_map
+from ccav_core.cctc.esm_damping import EsmDamper, EsmDamping, EsmDampingError
 from ccav_core.cctc.traffic_geometry import cell_lanes, roads_through_cells
 from ccav_core.revision import revision_floor
 from ccav_core.trust.auth import ALLOCATOR_ROLE
@@ -47,7 +50,7 @@ from ccav_ros.conversions import (
     verified_cell_map,
 )
 from ccav_ros.diagnostics import DiagnosticCounters
-from ccav_ros.parameters import declare, one_of, positive
+from ccav_ros.parameters import at_least, declare, one_of, positive
 from ccav_ros.qos import MAP_QOS, tunable_publisher
 from ccav_ros.runtime import main_for
 from ccav_ros.scenario_param import declare_gamma, declare_scenario
@@ -80,6 +83,13 @@ class AllocatorNode(Node):
         granularity = declare(self, "granularity_channels")
         self.granularity = granularity if granularity > 0 else None
         period_s = declare(self, "solve_period_s")
+        rise_hold_s = declare(self, "esm_rise_hold_s")
+        damping = EsmDamping(
+            rise_hold_s,
+            declare(self, "esm_max_rise_hold_s", check=at_least(rise_hold_s, "esm_rise_hold_s")),
+        )
+        self._esm_damper = EsmDamper(self.scenario.network.n_segments, damping)
+        self._esm_proposal_mps: np.ndarray | None = None
         self._diagnostics = DiagnosticCounters(self)
         self._bounds = MapBounds.of(self.scenario.network, 0.0)
         self._security = Security(
@@ -158,15 +168,26 @@ class AllocatorNode(Node):
                 )
             ),
         )
-        if inputs == self._solved_inputs:
-            return
-        self._solved_inputs = inputs
-        self._publish_esm({bs: c.optimal_speed_mps for bs, c in controls.items()})
-        if controls:
-            self._publish_allocation(controls)
+        if inputs != self._solved_inputs:
+            self._solved_inputs = inputs
+            self._esm_proposal_mps = effective_speed_map(
+                self.scenario.network,
+                self._cell_map,
+                {bs: c.optimal_speed_mps for bs, c in controls.items()},
+            )
+            if controls:
+                self._publish_allocation(controls)
+        self._publish_esm()  # every period: a damped rise may have come due
 
-    def _publish_esm(self, optimal_speeds_mps: dict[int, float]) -> None:
-        speeds = effective_speed_map(self.scenario.network, self._cell_map, optimal_speeds_mps)
+    def _publish_esm(self) -> None:
+        try:
+            speeds = self._esm_damper.update(self._esm_proposal_mps, time.monotonic())
+        except EsmDampingError as error:
+            self._diagnostics.increment("error_esm")
+            self.get_logger().error(f"ESM not updated: {error}", throttle_duration_sec=10.0)
+            return
+        self._diagnostics.values["esm_reversals"] = str(self._esm_damper.reversals)
+        self._diagnostics.values["esm_rises_pending"] = str(self._esm_damper.pending_rises)
         if self._esm_speeds_mps is not None and np.array_equal(speeds, self._esm_speeds_mps):
             return
         self._esm_speeds_mps = speeds

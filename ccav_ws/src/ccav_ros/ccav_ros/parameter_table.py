@@ -18,6 +18,7 @@ from typing import Any
 from ccav_core.capacity.bookings import BookingLimits
 from ccav_core.capacity.planner import CapacitySettings
 from ccav_core.cctc.channel_allocation import DEFAULT_TOTAL_CHANNELS, Objective
+from ccav_core.cctc.esm_damping import EsmDamping
 from ccav_core.routing.facade import DEFAULT_MAX_TOP_LAYER_PATHS
 from ccav_core.routing.registry import PAPER_COMPARISON
 from ccav_core.sim.route_retry import RouteRetryPolicy
@@ -122,8 +123,9 @@ TABLE: tuple[ParameterSpec, ...] = (
         "trim_senders",
         0,
         "senders",
-        "lowest sender votes left out of each bin's estimate [senders] (1: one lying AV per"
-        " bin cannot uncover it)",
+        "lowest and highest sender votes left out of each bin's estimate [senders] (k: k lying"
+        " AVs per bin can neither uncover nor cover it past the honest votes' own trimmed"
+        " estimates)",
         min=0,
         max=1000,
     ),
@@ -385,6 +387,26 @@ TABLE: tuple[ParameterSpec, ...] = (
         "Lemma 2 / ESM solve period [s] (solved only when the inputs changed)",
         min=0.001,
         max=3600.0,
+    ),
+    P(
+        "allocator",
+        "esm_rise_hold_s",
+        EsmDamping.rise_hold_s,
+        "wall s",
+        "steady time a segment's proposed ESM speed must stay higher before it rises [wall s]"
+        " (falls are at once; ccav_core.cctc.esm_damping)",
+        min=0.0,
+        max=86400.0,
+    ),
+    P(
+        "allocator",
+        "esm_max_rise_hold_s",
+        EsmDamping.max_rise_hold_s,
+        "wall s",
+        "longest rise hold [wall s]: each reversal (a fall within the hold after a rise) doubles"
+        " a segment's hold up to it",
+        min=0.0,
+        max=86400.0,
     ),
     P(
         "cell_controller",

@@ -196,6 +196,11 @@ def positive(value: float) -> str | None:
     return None if value > 0 else "must be > 0"
 
 
+def at_least(bound: float, name: str) -> Check:
+    """A check: refuses values below `bound` (the value of parameter `name`)."""
+    return lambda value: None if value >= bound else f"must be >= {name} ({bound:g})"
+
+
 def one_of(choices: Sequence[str]) -> Check:
     """A Check: refuses strings outside `choices`."""
     return lambda value: (

@@ -83,7 +83,7 @@ from ccav_ros.conversions import (
     verified_cell_map,
 )
 from ccav_ros.diagnostics import DiagnosticCounters
-from ccav_ros.parameters import declare
+from ccav_ros.parameters import at_least, declare
 from ccav_ros.qos import MAP_QOS, REPORT_QOS, SERVICE_QOS, STREAM_QOS, tunable_publisher
 from ccav_ros.route_batch import columns_of_response, request_columns
 from ccav_ros.runtime import EXIT_CONFIGURATION_REFUSED, EXIT_GAVE_UP, main_for, request_stop
@@ -103,11 +103,6 @@ def _names(algorithms: list[str]) -> str | None:
     if unknown or not algorithms:
         return f"unknown {unknown}; use some of {list(ROUTING_ALGORITHMS)}" if unknown else "empty"
     return None
-
-
-def _at_least(bound: float, name: str) -> Callable[[float], str | None]:
-    """A check: refuses values below `bound` (the value of parameter `name`)."""
-    return lambda value: None if value >= bound else f"must be >= {name} ({bound:g})"
 
 
 class Phase(enum.Enum):
@@ -148,7 +143,7 @@ class FleetNode(Node):
         self._route_retry = RouteRetryPolicy(
             declare(self, "max_route_retries"),
             first_retry_s,
-            declare(self, "route_retry_max_s", check=_at_least(first_retry_s, "route_retry_s")),
+            declare(self, "route_retry_max_s", check=at_least(first_retry_s, "route_retry_s")),
         )
         self._route_retries: dict[tuple[str, int], int] = {}  # trip -> transient answers retried
         self._retrying: list[tuple[str, int, str, int, int]] = []  # asked again at the due time

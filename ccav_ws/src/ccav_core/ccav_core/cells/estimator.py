@@ -46,11 +46,13 @@ class RateMapEstimator:
     Robustness to lying senders (issue 9; ccav_core.cells.sender_votes): reports that name their
     senders give each sender one vote per (speed class, bin, BS) and spend its token bucket
     (`sender_rate_per_s`, `sender_burst`); a bin's estimate leaves out its `trim_senders`
-    lowest votes. Breakdown points, for k = trim_senders: up to k liars on a bin cannot uncover
-    a bin whose honest votes alone (untrimmed) give P >= 1 - epsilon; a bin whose n honest
-    votes all lie below gamma stays uncovered against fewer than (1 - epsilon) (n - k) / epsilon
-    liars (171 for n = 10, k = 1, epsilon = 0.05); a bin no honest sender reported needs
-    min_samples liars. Reports without senders (trusted bulk input) are counted as they come.
+    lowest and its `trim_senders` highest votes (``trimmed_votes``). Breakdown point, for
+    k = trim_senders and a bin with at least min_samples honest votes H: whatever up to k liars
+    vote there, the estimate lies between P(H without its k highest votes) and P(H without its
+    k lowest votes), so k liars cannot uncover a bin that the first shows covered, nor cover
+    one that the second shows uncovered (docs/security.md states the false-coverage cost
+    without liars). A bin with n < min_samples honest votes needs min_samples - n liars to be
+    judged at all. Reports without senders (trusted bulk input) are counted as they come.
     """
 
     REJECTION_REASONS = (
@@ -278,10 +280,7 @@ class RateMapEstimator:
         level = self._level(gamma_mbps)
         counts = self._esm_counts(esm_speeds_mps)
         total, above = _sum_levels(counts, 0), _sum_levels(counts, level + 1)
-        kept = total
-        if self.trim_senders:  # leave out the k lowest votes: k = trim_senders, lowest levels first
-            left_out = np.minimum(total, self.trim_senders)
-            kept, above = total - left_out, above - np.maximum(left_out - (total - above), 0)
+        kept, above = trimmed_votes(total, above, self.trim_senders)
         with np.errstate(invalid="ignore", divide="ignore"):
             return np.where((total >= self.min_samples) & (kept > 0), above / kept, np.nan)
 
@@ -363,6 +362,21 @@ class RateMapEstimator:
         self.revision = int(state["revision"])
         self.rejections = Counter({reason: 0 for reason in self.REJECTION_REASONS})
         self.rejections.update(dict(zip(reasons.tolist(), rejected.tolist(), strict=True)))
+
+
+def trimmed_votes(
+    total: NDArray[np.int64], above: NDArray[np.int64], k: int
+) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """(kept, above gamma among them) once a bin's k lowest and then k highest votes are left
+    out (a symmetric trimmed estimate: k liars can neither lower nor raise it past the honest
+    votes' own estimates with their k highest or k lowest votes left out)."""
+    if not k:
+        return total, above
+    below = total - above
+    low = np.minimum(total, k)  # the k lowest: below gamma first
+    above = above - np.maximum(low - below, 0)
+    high = np.minimum(total - low, k)  # then the k highest: above gamma first
+    return total - low - high, above - np.minimum(high, above)
 
 
 def _sum_levels(counts: NDArray[np.uint32], first: int) -> NDArray[np.int64]:
