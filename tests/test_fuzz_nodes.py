@@ -303,6 +303,92 @@ def test_fleet_waits_for_the_rate_map_whatever_its_diagnostics_say(ros_context) 
         fleet.destroy_node()
 
 
+def test_fleet_takes_only_the_rate_maps_signed_status(ros_context, tmp_path) -> None:
+    """Security on (issue 27, item 4): the rate map's status starts the trips only when the rate
+    map signed it (ccav_core.trust.status_signature); an unsigned, forged (another role's key),
+    tampered, replayed or expired status is ignored and counted."""
+    import time
+
+    from cryptography.hazmat.primitives.asymmetric.ed25519 import Ed25519PrivateKey
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+    from ccav_core.model.scenario import load_scenario
+    from ccav_core.trust import auth, status_signature
+    from ccav_sim.fleet_node import FleetNode
+
+    n_bs = len(load_scenario(str(SMALL_SCENARIO)).bs_xy_m)
+    keys = auth.provision(tmp_path / "keys", auth.av_ids(4), range(n_bs))
+    ratemap_key = auth.load_signing_key(auth.signing_key_path(keys, auth.RATEMAP_ROLE))
+    judged = [
+        ("queued_reports", "0"),
+        ("reports_accepted", "500"),
+        ("reports_judged", "500"),
+        ("reports_received", "500"),
+    ]
+
+    def signed(
+        values, key=ratemap_key, sequence=None, expires_ns=None, name="/ccav/ratemap", role=None
+    ) -> list[tuple[str, str]]:
+        return status_signature.sign_status(
+            "/diagnostics",
+            name,
+            0,
+            "ok",
+            "",
+            values,
+            role or auth.RATEMAP_ROLE,
+            sequence or time.time_ns(),
+            expires_ns or time.time_ns() + 60 * 10**9,
+            key.sign,
+        )
+
+    def array(values) -> DiagnosticArray:
+        return DiagnosticArray(
+            status=[
+                DiagnosticStatus(
+                    name="/ccav/ratemap",
+                    message="ok",
+                    values=[KeyValue(key=k, value=v) for k, v in values],
+                )
+            ]
+        )
+
+    fleet = FleetNode(
+        context=ros_context,
+        namespace="/ccav",
+        parameter_overrides=[
+            Parameter("scenario", value=str(SMALL_SCENARIO)),
+            Parameter("exit_when_done", value=False),
+            Parameter("security", value="on"),
+            Parameter("keys_dir", value=str(keys)),
+        ],
+    )
+    try:
+        fleet.survey_reports = 500
+        genuine = signed(judged)
+        tampered = [(k, "0" if k == "queued_reports" else v) for k, v in signed(
+            [("queued_reports", "7"), *judged[1:]]
+        )]  # fmt: skip
+        for values, reason in (
+            (judged, "unsigned"),
+            (signed(judged, key=Ed25519PrivateKey.generate()), "forged"),
+            (signed(judged, role=auth.FLEET_ROLE), "wrong_signer"),
+            (tampered, "forged"),
+            (signed(judged, expires_ns=time.time_ns() - 1), "expired"),
+        ):
+            fleet._on_diagnostics(array(values))
+            assert not fleet._ratemap_has_judged_the_survey(), reason
+            assert fleet._diagnostics.counts[f"rejected_{reason}_DiagnosticStatus"] >= 1, reason
+        fleet._on_diagnostics(array(genuine))
+        assert fleet._ratemap_has_judged_the_survey()
+        fleet._ratemap_status = {}
+        fleet._on_diagnostics(array(genuine))  # the same signed status again: a replay
+        assert not fleet._ratemap_has_judged_the_survey()
+        assert fleet._diagnostics.counts["rejected_replayed_DiagnosticStatus"] == 1
+    finally:
+        fleet.destroy_node()
+
+
 def test_composed_controllers_serve_one_map_with_one_association(ros_context, monkeypatch) -> None:
     """The controllers of one process compute the association and Lemma 2's roads once per map
     message (a shared subscription hands them the same object), and each gets the geometry it

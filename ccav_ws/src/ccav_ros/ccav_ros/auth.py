@@ -29,12 +29,13 @@ import time
 from collections.abc import Callable
 
 import numpy as np
+from diagnostic_msgs.msg import DiagnosticStatus
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 from rclpy.qos import QoSProfile
 from rclpy.serialization import serialize_message
 
-from ccav_core.trust import auth, envelope, key_admin
+from ccav_core.trust import auth, envelope, key_admin, status_signature
 from ccav_core.trust.envelope import MessageSizeBounds
 from ccav_msgs.msg import RateReport, RateReportArray
 from ccav_ros.bounded import decode, refuse
@@ -205,6 +206,7 @@ class Security:
         node.create_timer(KEYS_POLL_PERIOD_S, self._reload_keys_if_changed)
         if role:
             node.create_timer(self._lifetime_s / 2, self._refresh)
+            diagnostics.signer = self._sign_status
         parameters.guard(self._refuse_changes)
         self._running = False
         self._started = node.create_timer(
@@ -328,6 +330,54 @@ class Security:
         expiry, the same content)."""
         for publisher, message in list(self._latest.items()):
             self.publish(publisher, message)
+
+    def _sign_status(
+        self, topic: str, name: str, level: int, message: str, hardware_id: str, values
+    ) -> list[tuple[str, str]]:
+        """A diagnostics status's values signed as this node's role (unsigned, and counted, once
+        its key is revoked)."""
+        if self._signing_key is None:
+            self._diagnostics.increment("error_unsigned_DiagnosticStatus")
+            return values
+        expires_ns = time.time_ns() + int(self._lifetime_s * 1e9)
+        return status_signature.sign_status(
+            topic,
+            name,
+            level,
+            message,
+            hardware_id,
+            values,
+            self.role,
+            self._sequence.next(),
+            expires_ns,
+            self._signing_key.sign,
+        )
+
+    def status_checker(self, role: str) -> Callable[[str, DiagnosticStatus], bool]:
+        """``check(topic, status)``: True when ``status`` is ``role``'s, signed, fresh and
+        unexpired (always with security off); refusals counted as
+        rejected_<reason>_DiagnosticStatus and logged."""
+        if not self.enabled:
+            return lambda _topic, _status: True
+        freshness = status_signature.StatusFreshness()
+
+        def check(topic: str, status: DiagnosticStatus) -> bool:
+            reason = freshness.check_status(
+                topic,
+                status.name,
+                status_level(status),
+                status.message,
+                status.hardware_id,
+                [(kv.key, kv.value) for kv in status.values],
+                role,
+                self.trust,
+                time.time_ns(),
+            )
+            if reason:
+                refuse((self._diagnostics,), "DiagnosticStatus", reason, topic, status.name)
+            return reason is None
+
+        return check
 
     def signer_of(self, message_type: type, bs_id: int = -1) -> str | None:
         """The role that signs messages of ``message_type`` (on BS ``bs_id``'s topic); None for
@@ -504,6 +554,12 @@ class Security:
 
 def _public_bytes(key) -> bytes | None:
     return None if key is None else key.public_key().public_bytes_raw()
+
+
+def status_level(status: DiagnosticStatus) -> int:
+    """A status's level as an int (rclpy gives a byte field as bytes)."""
+    level = status.level
+    return level[0] if isinstance(level, bytes) else int(level)
 
 
 def relay_of(bs_ids) -> str:

@@ -1,8 +1,10 @@
-"""Counters published as diagnostic_msgs/DiagnosticArray on /diagnostics."""
+"""Counters published as diagnostic_msgs/DiagnosticArray on /diagnostics (signed by the node's
+role when its Security has a signing key: ccav_core.trust.status_signature)."""
 
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Callable
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.duration import Duration
@@ -11,6 +13,9 @@ from rclpy.node import Node
 DIAGNOSTICS_TOPIC = "/diagnostics"
 DIAGNOSTICS_PERIOD_S = 1.0  # checked this often, published when a counter or value changed,
 DIAGNOSTICS_HEARTBEAT_S = 4.0  # and at least this often (diagnostic_aggregator: stale after 5 s)
+
+# (topic, name, level, message, hardware_id, values) -> the values with their signature
+StatusSigner = Callable[[str, str, int, str, str, list[tuple[str, str]]], list[tuple[str, str]]]
 
 
 class DiagnosticCounters:
@@ -25,6 +30,7 @@ class DiagnosticCounters:
         self._publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, 10)
         self._published: tuple[dict, dict] | None = None
         self._published_ns = 0
+        self.signer: StatusSigner | None = None  # set by ccav_ros.auth.Security
         node.create_timer(DIAGNOSTICS_PERIOD_S, self._publish_if_due)
 
     @property
@@ -55,13 +61,21 @@ class DiagnosticCounters:
             for k, v in self.counts.items()
             if k.startswith(("rejected", "error", "dropped", "lost"))
         )
+        level = DiagnosticStatus.WARN if errors else DiagnosticStatus.OK
+        name = self._node.get_fully_qualified_name()
+        message = f"{errors} rejected, dropped or failed" if errors else "ok"
+        values = [(k, str(v)) for k, v in sorted(self.counts.items())]
+        values += sorted(self.values.items())
+        if self.signer is not None:
+            values = self.signer(
+                self._publisher.topic_name, name, level[0], message, self._hardware_id, values
+            )
         status = DiagnosticStatus(
-            level=DiagnosticStatus.WARN if errors else DiagnosticStatus.OK,
-            name=self._node.get_fully_qualified_name(),
-            message=f"{errors} rejected, dropped or failed" if errors else "ok",
+            level=level,
+            name=name,
+            message=message,
             hardware_id=self._hardware_id,
-            values=[KeyValue(key=k, value=str(v)) for k, v in sorted(self.counts.items())]
-            + [KeyValue(key=k, value=v) for k, v in sorted(self.values.items())],
+            values=[KeyValue(key=k, value=v) for k, v in values],
         )
         array = DiagnosticArray(status=[status])
         now = self._node.get_clock().now()

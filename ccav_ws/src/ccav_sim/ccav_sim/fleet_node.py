@@ -58,7 +58,7 @@ from ccav_core.sim.fleet import Fleet, StepOutput, TripRecord, survey_traces
 from ccav_core.sim.route_retry import RouteRetryPolicy, is_transient
 from ccav_core.sim.trip import measure
 from ccav_core.sim.trip_journal import JournalState, TripJournal, read_journal
-from ccav_core.trust.auth import FLEET_ROLE
+from ccav_core.trust.auth import FLEET_ROLE, RATEMAP_ROLE
 from ccav_core.trust.envelope import MessageSizeBounds
 from ccav_core.trust.validation import MapBounds
 from ccav_msgs.action import TrackRoute
@@ -82,7 +82,7 @@ from ccav_ros.conversions import (
     verified_cell_control,
     verified_cell_map,
 )
-from ccav_ros.diagnostics import DiagnosticCounters
+from ccav_ros.diagnostics import DIAGNOSTICS_TOPIC, DiagnosticCounters
 from ccav_ros.parameters import at_least, declare
 from ccav_ros.qos import MAP_QOS, REPORT_QOS, SERVICE_QOS, STREAM_QOS, tunable_publisher
 from ccav_ros.route_batch import columns_of_response, request_columns
@@ -239,10 +239,11 @@ class FleetNode(Node):
         )
         self._ratemap_status: dict[str, str] = {}  # the rate map's last /diagnostics values
         self._ratemap_drained_wall_s: float | None = None
+        self._ratemap_status_genuine = self._security.status_checker(RATEMAP_ROLE)
         create_bounded_subscription(
             self,
             DiagnosticArray,
-            "/diagnostics",
+            DIAGNOSTICS_TOPIC,
             self._on_diagnostics,
             STREAM_QOS,
             self._size_bounds.max_bytes("DiagnosticArray"),
@@ -387,8 +388,12 @@ class FleetNode(Node):
         return cells
 
     def _on_diagnostics(self, message: DiagnosticArray) -> None:
+        """The rate map's status, taken only when signed by the rate map (security on): a forged
+        one cannot start the trips early (rejected_<reason>_DiagnosticStatus)."""
         for status in message.status:
-            if status.name == f"{self.get_namespace().rstrip('/')}/ratemap":
+            if status.name == f"{self.get_namespace().rstrip('/')}/ratemap" and (
+                self._ratemap_status_genuine(DIAGNOSTICS_TOPIC, status)
+            ):
                 self._ratemap_status = {kv.key: kv.value for kv in status.values}
 
     def _ratemap_has_judged_the_survey(self) -> bool:
