@@ -248,7 +248,7 @@ def test_controller_allocator_and_fleet_callbacks(ros_context) -> None:
 
 
 def test_fleet_waits_for_the_rate_map_whatever_its_diagnostics_say(ros_context) -> None:
-    """/diagnostics is unauthenticated: malformed or huge values never start the trips early,
+    """Security off (/diagnostics unsigned): malformed or huge values never start the trips early,
     another node's status is ignored, and only a rate map that judged the whole survey counts."""
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
