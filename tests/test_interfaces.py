@@ -135,14 +135,33 @@ def constants(message_class) -> dict[str, int]:
     return {name: getattr(message_class, name) for name in names}
 
 
+CLIENT_SIGNATURE_FIELDS = ("key_id", "sequence", "signature")
+
+
+def test_route_requests_carry_one_client_signature() -> None:
+    for request in (srv.GetRoute.Request, srv.GetRoutes.Request):
+        fields = request.get_fields_and_field_types()
+        assert tuple(fields)[-3:] == CLIENT_SIGNATURE_FIELDS
+        assert [fields[f] for f in CLIENT_SIGNATURE_FIELDS] == [
+            "string",
+            "uint64",
+            "sequence<uint8>",
+        ]
+    assert (
+        srv.GetRoutes.Response.STATUS_UNAUTHENTICATED
+        == srv.GetRoute.Response.STATUS_UNAUTHENTICATED
+    )
+
+
 def columns_of_fields(single) -> dict[str, str]:
     """The columns a batch carries for the fields of ``single``: a primitive field is an array of
     it; a variable-length one its concatenation plus `<field>_offsets`; a Point its x and y; a
     nav_msgs/Path its points' x and y plus `path_offsets`. GetRoute's `pareto_front` is itself
-    columns (GetRoutes carries the fronts beside the responses, `pareto_fronts`)."""
+    columns (GetRoutes carries the fronts beside the responses, `pareto_fronts`); its client
+    signature is no column (a batch is signed whole: GetRoutes' own key_id, sequence, signature)."""
     columns = {}
     for name, kind in single.get_fields_and_field_types().items():
-        if name == "pareto_front":
+        if name in ("pareto_front", *CLIENT_SIGNATURE_FIELDS):
             continue
         if kind == "geometry_msgs/Point":
             columns |= {f"{name}_x": "sequence<double>", f"{name}_y": "sequence<double>"}
@@ -178,8 +197,9 @@ def test_batch_and_tracking_statuses_extend_get_routes() -> None:
     assert batch["STATUS_BATCH_TOO_LARGE"] not in {s.value for s in RouteStatus}
     assert batch["STATUS_INVALID_BATCH"] not in {s.value for s in RouteStatus}
     track = {k: v for k, v in constants(action.TrackRoute.Result).items() if k.startswith("STATUS")}
-    # no position or front in a goal; a goal is no batch (DEFERRED: a batch's work bound)
-    not_tracked = ("OFF_NETWORK", "INVALID_PARETO_ROUTES", "DEFERRED")
+    # no position or front in a goal; a goal is no batch (DEFERRED); UNAUTHENTICATED is the
+    # same code for a goal (TrackStatus: not signed by its AV) and a route client's request
+    not_tracked = ("OFF_NETWORK", "INVALID_PARETO_ROUTES", "DEFERRED", "UNAUTHENTICATED")
     shared = {f"STATUS_{s.name}": s.value for s in RouteStatus if s.name not in not_tracked}
     shared.pop("STATUS_OK")  # a tracked route ends OK as ARRIVED, the same value
     extra = {f"STATUS_{s.name}": s.value for s in TrackStatus}

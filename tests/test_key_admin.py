@@ -62,7 +62,7 @@ def test_revoked_identities_leave_the_keys(keys) -> None:
     assert not auth.signing_key_path(keys, controller).exists()
     assert not auth.load_trust(keys / auth.TRUST_FILE).verify(controller, b"control", signature)
     for identity in ("av_0002", "nobody"):
-        with pytest.raises(auth.KeyFileError, match="no AV, relay or signing role"):
+        with pytest.raises(auth.KeyFileError, match="no AV, relay, route client or signing role"):
             key_admin.rotate(keys, identity)
 
 
@@ -99,7 +99,10 @@ def test_ccav_keys_rotate_and_revoke(keys) -> None:
     revoked = ccav_in_process("keys", "revoke", "av_0001", "--keys", str(keys))
     assert revoked.returncode == 0 and "av_0001: revoked" in revoked.stdout
     missing = ccav_in_process("keys", "revoke", "av_0001", "--keys", str(keys))
-    assert missing.returncode == 2 and "no AV, relay or signing role 'av_0001'" in missing.stderr
+    assert (
+        missing.returncode == 2
+        and "no AV, relay, route client or signing role 'av_0001'" in missing.stderr
+    )
     empty = ccav_in_process("keys", "rotate", "av_0000", "--keys", str(keys.parent / "none"))
     assert empty.returncode == 2 and "no keys there" in empty.stderr
 
@@ -166,7 +169,9 @@ def test_a_running_router_applies_a_rotated_signing_key_live(ros_probe, tmp_path
     from ccav_ros.conversions import cell_map_to_msg, gamma_topic
     from ccav_ros.qos import MAP_QOS
 
-    process, keys_dir = start_node(tmp_path, "ccav_router", "router_node", "router", "on")
+    process, keys_dir = start_node(
+        tmp_path, "ccav_router", "router_node", "router", "on", anonymous_clients=True
+    )
     try:
         diagnostics = []
         ros_probe.create_subscription(

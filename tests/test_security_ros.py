@@ -83,7 +83,9 @@ def test_forged_cell_maps_and_esm_are_ignored_by_the_router(ros_probe, tmp_path,
     """The genuine (signed) cells cover part of the map; an ordinary node publishes a cell map
     claiming everything is covered (unsigned, self-signed, signed by another role) and an ESM of
     1 m/s. With security on the router keeps answering on the genuine map and ESM."""
-    process, keys = start_node(tmp_path, "ccav_router", "router_node", "router", security)
+    process, keys = start_node(
+        tmp_path, "ccav_router", "router_node", "router", security, anonymous_clients=True
+    )
     try:
         diagnostics = []
         ros_probe.create_subscription(

@@ -68,7 +68,9 @@ def tracked_pair(cells) -> tuple[int, int, tuple[int, ...]]:
 def test_forged_replayed_or_unsigned_progress_cannot_end_another_avs_track(
     ros_probe, tmp_path, security
 ) -> None:
-    process, keys = start_node(tmp_path, "ccav_router", "router_node", "router", security)
+    process, keys = start_node(
+        tmp_path, "ccav_router", "router_node", "router", security, anonymous_clients=True
+    )
     try:
         keyring = auth.load_keyring(keys / auth.KEYRING_FILE)
         diagnostics = []

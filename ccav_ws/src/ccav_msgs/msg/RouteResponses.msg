@@ -21,7 +21,9 @@ uint8 STATUS_BEST_EFFORT = 19     # best_effort asked and no fully covered route
                                   # the least uncovered time (uncovered_stretches), fastest of those
 uint8 STATUS_INVALID_PARETO_ROUTES = 20  # pareto_routes above 16
 uint8 STATUS_NO_CAPACITY = 21     # capacity-aware: every route within the delay bound enters a full BS
-uint8 STATUS_DEFERRED = 22        # the batch's work bound (max_batch_work_s) came first: send it again
+uint8 STATUS_DEFERRED = 22        # the client's routing budget or the batch's work bound came
+                                  # first: send it again (later)
+uint8 STATUS_UNAUTHENTICATED = 18 # (GetRoute only: a batch without a valid signature is refused whole)
 
 uint8[] status
 string[] message                  # human-readable reason

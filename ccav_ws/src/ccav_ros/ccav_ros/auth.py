@@ -136,6 +136,15 @@ def signed_map_bytes(
     return envelope.seal(serialize_message(message), topic, role, sequence, expires_ns, key.sign)
 
 
+def sign_client_request(request, client_id: str, service: str, sequence: int, key: bytes):
+    """``request`` (GetRoute or GetRoutes) with key_id, sequence and the HMAC of route client
+    ``client_id``'s ``key`` over the service name and its canonical bytes (what
+    ccav_core.trust.auth.ClientAuthenticator checks)."""
+    request.key_id, request.sequence = client_id, sequence
+    request.signature = auth.hmac_tag(key, auth.text_bytes(service) + canonical_bytes(request))
+    return request
+
+
 def mac_report(report: RateReport, sequence: int, key: bytes) -> RateReport:
     report.sequence = sequence
     report.mac = auth.hmac_tag(key, report_bytes(report))
@@ -531,6 +540,18 @@ class Security:
         message.key_id, message.sequence = av_key_id, self._sequence.next()
         message.signature = auth.hmac_tag(key, canonical_bytes(message))
         return message
+
+    def sign_client_request(self, request, client_id: str, service: str):
+        """A GetRoute or GetRoutes request signed as keyring route client ``client_id`` for
+        ``service`` (its full name): key_id, sequence, HMAC-SHA256 over the service name and
+        canonical_bytes (no-op with security off); returns ``request``."""
+        if not self.enabled:
+            return request
+        key = self.keyring.clients.get(client_id)
+        if key is None:  # revoked while this node runs: sent unsigned, the router refuses it
+            self._diagnostics.increment("error_revoked_client_key")
+            return request
+        return sign_client_request(request, client_id, service, self._sequence.next(), key)
 
     def revoked(self, av_key_ids) -> np.ndarray:
         """Per keyring AV id: True where it is no longer in the keyring (revoked while this

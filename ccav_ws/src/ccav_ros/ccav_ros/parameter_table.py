@@ -19,6 +19,7 @@ from ccav_core.capacity.bookings import BookingLimits
 from ccav_core.capacity.planner import CapacitySettings
 from ccav_core.cctc.channel_allocation import DEFAULT_TOTAL_CHANNELS, Objective
 from ccav_core.cctc.esm_damping import EsmDamping
+from ccav_core.routing.client_budget import WorkBudget
 from ccav_core.routing.facade import DEFAULT_MAX_TOP_LAYER_PATHS
 from ccav_core.routing.registry import PAPER_COMPARISON
 from ccav_core.sim.route_retry import RouteRetryPolicy
@@ -238,6 +239,35 @@ TABLE: tuple[ParameterSpec, ...] = (
         "(e.g. 2,000 two_layer_paper requests) holds the service at most this long; at least "
         "one request of a batch is always routed",
         min=0.0,
+        max=86400.0,
+    ),
+    P(
+        "router",
+        "anonymous_clients",
+        False,
+        "",
+        "with security on, also answer GetRoute(s) requests that carry no route-client"
+        " signature (they share one routing budget; a failed signature is refused"
+        " whatever this says)",
+    ),
+    P(
+        "router",
+        "client_work_rate",
+        WorkBudget.rate,
+        "s/s",
+        "routing seconds each route client's budget regains per second [s/s] (its long-run"
+        " share of the router; requests beyond its budget answer STATUS_DEFERRED)",
+        min=0.001,
+        max=1000.0,
+    ),
+    P(
+        "router",
+        "client_work_burst_s",
+        WorkBudget.burst_s,
+        "s",
+        "routing seconds a route client's budget holds at most [s]: how long one client's"
+        " batch can hold the service before another client's is served",
+        min=0.001,
         max=86400.0,
     ),
     P(

@@ -99,6 +99,7 @@ from ccav_ros.route_batch import (
 from ccav_ros.runtime import run_nodes
 from ccav_ros.scenario_param import declare_scenario
 from ccav_router.capacity import RouterCapacity
+from ccav_router.clients import RouteClients
 
 NONE = GetRoute.Request.NONE
 _TRACKABLE = (RouteStatus.OK, RouteStatus.BEST_EFFORT)  # first routes a track starts on
@@ -170,6 +171,7 @@ class RouterNode(Node):
             self.get_clock(), STREAM_QOS, ServiceIntrospectionState.CONTENTS
         )
         self._capacity = RouterCapacity(self, self._security, self._diagnostics, updates)
+        self._route_clients = RouteClients(self, self._security, self._diagnostics)
         self._init_fleet_api(updates)
 
     def _set_snap_tolerance(self, tolerance_m: float) -> None:
@@ -259,20 +261,36 @@ class RouterNode(Node):
                 (request.goal_intersection, request.goal_position),
             )
         )
-        result = self._route(
-            snapshot,
-            snap,
-            start,
-            goal,
-            request.gamma_mbps,
-            request.algorithm,
-            request.allow_gamma_relaxation,
-            request.seed,
-            request.max_top_layer_paths,
-            request.best_effort,
-            request.pareto_routes,
-        )
-        if self._capacity.active:
+        client = self._route_clients.client_of(request, self.resolve_service_name("get_route"))
+        if client is None:
+            result = RouteResult(
+                RouteStatus.UNAUTHENTICATED, self._route_clients.refusal(), DEFAULT_ALGORITHM
+            )
+        elif self._route_clients.available_s(client) <= 0:
+            self._route_clients.deferred(1)
+            result = RouteResult(
+                RouteStatus.DEFERRED,
+                "not routed: this client's routing budget (client_work_rate, "
+                f"client_work_burst_s) is spent; send it again in "
+                f"{self._route_clients.wait_s(client):.1f} s",
+                DEFAULT_ALGORITHM,
+            )
+        else:
+            result = self._route(
+                snapshot,
+                snap,
+                start,
+                goal,
+                request.gamma_mbps,
+                request.algorithm,
+                request.allow_gamma_relaxation,
+                request.seed,
+                request.max_top_layer_paths,
+                request.best_effort,
+                request.pareto_routes,
+            )
+            self._route_clients.spend(client, result.planning_time_s)
+        if self._capacity.active and result.status is not RouteStatus.DEFERRED:
             (result,) = self._capacity.admit(
                 snapshot, [result], [start], [goal], [request.capacity_blind]
             )
@@ -418,13 +436,20 @@ class RouterNode(Node):
         started = time.perf_counter()
         snapshot, snap = self._snapshot, self._snap  # one snapshot for the whole batch
         columns = request.requests
+        client = self._route_clients.client_of(request, self.resolve_service_name("get_routes"))
         try:
             count = batch_size(request_sizes(columns), REQUIRED_REQUEST_COLUMNS)
         except InvalidBatch as error:
             count, refusal = 0, (GetRoutes.Response.STATUS_INVALID_BATCH, "invalid_batch", error)
         else:
             refusal = None
-        if count > self.max_batch_routes:
+        if client is None:  # counted as rejected_client_<reason>
+            refusal = (
+                GetRoutes.Response.STATUS_UNAUTHENTICATED,
+                None,
+                self._route_clients.refusal(),
+            )
+        elif count > self.max_batch_routes:
             error = (
                 f"{count} requests in one batch; at most max_batch_routes = {self.max_batch_routes}"
             )
@@ -432,10 +457,14 @@ class RouterNode(Node):
         if refusal is not None:
             response.status, reason, error = refusal
             response.message = f"{error}: none answered"
-            self._diagnostics.increment(f"rejected_{reason}")
-            self.get_logger().warn(response.message, throttle_duration_sec=5.0)
+            if reason:
+                self._diagnostics.increment(f"rejected_{reason}")
+                self.get_logger().warn(response.message, throttle_duration_sec=5.0)
         else:
-            table, fronts = self._route_batch(columns, count, snapshot, snap, started)
+            available_s = self._route_clients.available_s(client)
+            work_bound_s = min(self.max_batch_work_s, available_s) if available_s > 0 else None
+            table, fronts = self._route_batch(columns, count, snapshot, snap, started, work_bound_s)
+            self._route_clients.spend(client, time.perf_counter() - started)
             for status, n in zip(*np.unique(table.status, return_counts=True)):
                 name = route_status_name(int(status)).lower()
                 self._diagnostics.increment(f"requests_{name}", int(n))
@@ -448,7 +477,8 @@ class RouterNode(Node):
             response.status = GetRoutes.Response.STATUS_OK
             deferred = int(np.count_nonzero(table.status == RouteStatus.DEFERRED))
             response.message = f"{count} requests answered" + (
-                f", {deferred} of them deferred (max_batch_work_s): send those again"
+                f", {deferred} of them deferred (max_batch_work_s or this client's routing "
+                f"budget): send those again"
                 if deferred
                 else ""
             )
@@ -458,12 +488,13 @@ class RouterNode(Node):
         return response
 
     def _route_batch(
-        self, columns, count: int, snapshot, snap, started_s: float
+        self, columns, count: int, snapshot, snap, started_s: float, work_bound_s: float | None
     ) -> tuple[RouteColumns, list[tuple[RouteResult, ...]]]:
         """The answers to ``count`` requests given as RouteRequests columns, in order (an empty
         optional column: GetRoute's default for every request), and each request's Pareto
         front; the two-layer ones' planning times count from ``started_s``, the batch's
-        arrival."""
+        arrival. Requests left once ``work_bound_s`` of routing is spent are deferred (at least
+        one is routed), every one when it is None (the client's budget is spent)."""
 
         def column(name: str, default) -> list:
             values = getattr(columns, name)
@@ -496,6 +527,8 @@ class RouterNode(Node):
             for i, row in enumerate(rows)
             if None not in row[:2] and row[3] in ("", "two_layer") and not row[8]
         ]
+        if work_bound_s is None:  # the client's budget is spent: nothing routed
+            plain = []
         try:
             many = route_many(
                 snapshot,
@@ -509,8 +542,11 @@ class RouterNode(Node):
             plain, many = [], columns_of([])
         rest = sorted(set(range(count)) - set(plain))
         answers = []
-        for i in rest:  # one by one, within the batch's work bound (the first one always)
-            if answers and time.perf_counter() - started_s > self.max_batch_work_s:
+        for i in rest:  # one by one, within the work bound (the first one always, if any bound)
+            elapsed_s = time.perf_counter() - started_s
+            if work_bound_s is None or (answers and elapsed_s > work_bound_s):
+                if work_bound_s is None or work_bound_s < self.max_batch_work_s:  # the budget's
+                    self._route_clients.deferred(len(rest) - len(answers))
                 answers += [self._deferred(rows[j][3]) for j in rest[len(answers) :]]
                 break
             answers.append(self._route(snapshot, snap, *rows[i]))
@@ -532,8 +568,8 @@ class RouterNode(Node):
     def _deferred(self, algorithm: str) -> RouteResult:
         return RouteResult(
             RouteStatus.DEFERRED,
-            f"not routed: this batch reached max_batch_work_s = {self.max_batch_work_s:g} s "
-            "first; send it again",
+            f"not routed: this batch reached its work bound first (max_batch_work_s = "
+            f"{self.max_batch_work_s:g} s, or this client's routing budget); send it again",
             algorithm,
         )
 

@@ -58,7 +58,7 @@ from ccav_core.sim.fleet import Fleet, StepOutput, TripRecord, survey_traces
 from ccav_core.sim.route_retry import RouteRetryPolicy, is_transient
 from ccav_core.sim.trip import measure
 from ccav_core.sim.trip_journal import JournalState, TripJournal, read_journal
-from ccav_core.trust.auth import FLEET_ROLE, RATEMAP_ROLE
+from ccav_core.trust.auth import FLEET_CLIENT, FLEET_ROLE, RATEMAP_ROLE
 from ccav_core.trust.envelope import MessageSizeBounds
 from ccav_core.trust.validation import MapBounds
 from ccav_msgs.action import TrackRoute
@@ -608,7 +608,12 @@ class FleetNode(Node):
             seeds=trip_ids,
             capacity_blind=[self.capacity_blind] * len(planned),
         )
-        future = self._router.call_async(GetRoutes.Request(requests=requests, omit_paths=True))
+        request = self._security.sign_client_request(
+            GetRoutes.Request(requests=requests, omit_paths=True),
+            FLEET_CLIENT,
+            self.resolve_service_name("get_routes"),
+        )
+        future = self._router.call_async(request)
         self._batch = (planned, future, self._wall_s(), attempt)
 
     def _collect_routes(self) -> None:

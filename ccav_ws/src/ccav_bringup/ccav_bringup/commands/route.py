@@ -70,6 +70,13 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         "--timeout", type=positive_float_argument, default=10.0, help="--live: seconds to wait"
     )
     parser.add_argument(
+        "--keys",
+        metavar="DIR",
+        help="--live: sign the requests as route client client_cli with DIR's keyring (a "
+        "secure run's keys directory, <bag>.keys/, printed by ccav launch); without it the "
+        "requests are anonymous, which a secure router refuses unless anonymous_clients is true",
+    )
+    parser.add_argument(
         "--batch",
         help="JSON lines {start, goal[, gamma_mbps][, algorithm][, seed][, id]}; '-' = stdin; "
         "each answer starts with the line's number (line) and its id; gamma_mbps defaults to "
@@ -98,6 +105,10 @@ def check_arguments(arguments: argparse.Namespace) -> None:
         raise InputError("route: --best-effort and --pareto answer one query, not --batch")
     if not arguments.batch and (arguments.start is None or arguments.goal is None):
         raise InputError("route: give START and GOAL (or --batch FILE) (see `ccav route --help`)")
+    if arguments.keys is not None:
+        if not arguments.live:
+            raise InputError("route: --keys signs --live requests; add --live")
+        client_key(arguments.keys)
     if arguments.algorithm and arguments.algorithm not in ALGORITHMS:
         raise InputError(
             f"unknown algorithm {arguments.algorithm!r}; one of {list(ALGORITHMS)}"
@@ -185,3 +196,22 @@ def route_offline(arguments: argparse.Namespace, scenario, gamma_mbps: float) ->
         pareto_routes=arguments.pareto,
     )
     return print_route(offline.result_document(result), arguments)
+
+
+def client_key(keys_dir: str) -> bytes:
+    """The CLI's route-client key in ``keys_dir``'s keyring (InputError when there is none)."""
+    import pathlib
+
+    from ccav_core.trust import auth
+
+    try:
+        keyring = auth.load_keyring(pathlib.Path(keys_dir) / auth.KEYRING_FILE)
+    except auth.KeyFileError as error:
+        raise InputError(f"route: --keys: {error}") from None
+    key = keyring.clients.get(auth.CLI_CLIENT)
+    if key is None:
+        raise InputError(
+            f"route: --keys {keys_dir}: no route client {auth.CLI_CLIENT} in its keyring "
+            "(revoked, or keys made before route clients: ccav keys generate)"
+        )
+    return key

@@ -5,14 +5,29 @@ from __future__ import annotations
 
 import argparse
 import json
+import time
 from collections.abc import Iterable
 
 from ccav_bringup.commands.common import InputError
 from ccav_bringup.commands.route_format import print_route, report_batch
 
+DEFERRED_WAIT_S = 1.0  # between two sends of a batch the router deferred whole
+
 
 class ServiceUnavailable(InputError):
     """The running graph does not answer (or answers malformed data): one line, status 2."""
+
+
+def signed(request, arguments: argparse.Namespace, service: str):
+    """``request`` signed as route client client_cli when ``--keys`` is given."""
+    if arguments.keys is None:
+        return request
+    from ccav_bringup.commands.route import client_key
+    from ccav_core.trust import auth
+    from ccav_ros.auth import sign_client_request
+
+    key = client_key(arguments.keys)
+    return sign_client_request(request, auth.CLI_CLIENT, service, time.time_ns(), key)
 
 
 def route_live(arguments: argparse.Namespace, gamma_mbps: float) -> int:
@@ -42,7 +57,10 @@ def route_live(arguments: argparse.Namespace, gamma_mbps: float) -> int:
             pareto_routes=arguments.pareto,
         )
         response = call_with_retries(
-            node, client, request, attempt_timeout_s=arguments.timeout / CALL_ATTEMPTS
+            node,
+            client,
+            signed(request, arguments, "/ccav/get_route"),
+            attempt_timeout_s=arguments.timeout / CALL_ATTEMPTS,
         )
         if response is None:
             raise ServiceUnavailable("/ccav/get_route gave no response")
@@ -119,16 +137,18 @@ def route_batch_live(
             chunk = valid[first : first + arguments.batch_size]
             results = [None] * len(chunk)
             pending = list(range(len(chunk)))
+            waited_s = 0.0
             while pending:  # the ones the router deferred are sent again (>= 1 routed each time)
                 asked = [chunk[i] for i in pending]
                 columns = request_columns(
                     *([q[k] for q in asked] for k in ("start", "goal", "gamma_mbps", "algorithm")),
                     seeds=[q["seed"] for q in asked],
                 )
+                request = GetRoutes.Request(requests=columns, omit_paths=True)
                 response = call_with_retries(
                     node,
                     client,
-                    GetRoutes.Request(requests=columns, omit_paths=True),
+                    signed(request, arguments, "/ccav/get_routes"),
                     attempt_timeout_s=arguments.timeout / CALL_ATTEMPTS,
                 )
                 if response is None or response.status != GetRoutes.Response.STATUS_OK:
@@ -140,11 +160,20 @@ def route_batch_live(
                     raise ServiceUnavailable(
                         f"/ccav/get_routes: malformed answer: {error}"
                     ) from None
-                if len(got) != len(asked) or all(r.status is RouteStatus.DEFERRED for r in got):
+                if len(got) != len(asked):
                     raise ServiceUnavailable(
                         f"/ccav/get_routes: {len(got)} answers to {len(asked)} requests"
-                        + (", all deferred" if len(got) == len(asked) else "")
                     )
+                if all(r.status is RouteStatus.DEFERRED for r in got):  # this client's budget
+                    waited_s += DEFERRED_WAIT_S
+                    if waited_s > arguments.timeout:
+                        raise ServiceUnavailable(
+                            f"/ccav/get_routes: every request deferred for {arguments.timeout:g} s"
+                            f" ({got[0].message})"
+                        )
+                    time.sleep(DEFERRED_WAIT_S)
+                    continue
+                waited_s = 0.0
                 for i, result in zip(pending, got):
                     results[i] = result
                 pending = [i for i in pending if results[i].status is RouteStatus.DEFERRED]

@@ -27,7 +27,8 @@ class RouteStatus(IntEnum):
     BEST_EFFORT = 19  # no fully covered route: the one with the least uncovered time (asked for)
     INVALID_PARETO_ROUTES = 20  # pareto_routes above best_effort.MAX_PARETO_ROUTES
     NO_CAPACITY = 21  # capacity-aware: every route within the delay bound enters a full BS
-    DEFERRED = 22  # GetRoutes: the batch's work bound was reached first; send it again
+    DEFERRED = 22  # the client's routing budget or the batch's work bound came first; send again
+    UNAUTHENTICATED = 18  # no valid route-client signature (TrackRoute: goal), anonymous refused
 
 
 @dataclass(frozen=True)

@@ -14,12 +14,16 @@ DDS Security is not in the Fast DDS build used here, so CCAV authenticates above
 - tracked routes (TrackRoute goals and /ccav/track_progress AvStates): HMAC-SHA256 with the
   AV's keyring key over the message's canonical encoding; a goal binds its track to that key,
   and `TrackAuthenticator` accepts progress only under the key of its goal;
+- route requests (GetRoute, GetRoutes): HMAC-SHA256 with a *client's* keyring key (CLIENT_IDS:
+  the simulated fleet and the CLI) over the request's canonical encoding and its service name,
+  checked by `ClientAuthenticator` (anonymous requests only where the router allows them);
 - replays: `ReplayGuard` accepts a sender's message only when its sequence number is above the
   last one accepted from that sender and its stamp is not older, by more than a window, than
   the last accepted stamp nor than the receiver's clock (so recorded traffic cannot be replayed
   to a restarted receiver either; simulated time runs ahead of the clock, never behind).
 
-Keys directory (`provision`): keyring.json (0600: the HMAC keys of every AV and BS relay),
+Keys directory (`provision`): keyring.json (0600: the HMAC keys of every AV, BS relay and route
+client),
 <role>.pem (0600: the Ed25519 private key of each signing role: ratemap, allocator, fleet,
 cell_controller_<bs>), trust.json (0644: the public keys of those roles).
 """
@@ -37,7 +41,7 @@ import struct
 import time
 from collections import Counter
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from cryptography.exceptions import InvalidSignature
@@ -58,6 +62,9 @@ ALLOCATOR_ROLE = "allocator"
 FLEET_ROLE = "fleet"  # signs the trip results (what ccav eval counts)
 REJECTION_REASONS = ("unknown_sender", "bad_mac", "replayed", "stale")
 TRACK_REJECTION_REASONS = ("unsigned", "wrong_key", *REJECTION_REASONS)
+CLIENT_REJECTION_REASONS = ("unsigned", *REJECTION_REASONS)
+FLEET_CLIENT, CLI_CLIENT = "client_fleet", "client_cli"  # the simulated fleet, `ccav route --live`
+CLIENT_IDS = (FLEET_CLIENT, CLI_CLIENT)  # route clients provisioned
 
 
 class KeyFileError(CcavError):
@@ -184,10 +191,11 @@ def hmac_ok(key: bytes, data: bytes, tag: bytes) -> bool:
 # ---------------------------------------------------------------------- key files
 @dataclass(frozen=True)
 class Keyring:
-    """Secret HMAC keys: per AV id, and per BS relay id (bs_<id>)."""
+    """Secret HMAC keys: per AV id, per BS relay id (bs_<id>) and per route client id."""
 
     avs: dict[str, bytes]
     relays: dict[str, bytes]
+    clients: dict[str, bytes] = field(default_factory=dict)
 
 
 class TrustStore:
@@ -246,6 +254,7 @@ def load_keyring(path: str | os.PathLike) -> Keyring:
     return Keyring(
         _hex_keys(document.get("avs"), f"{path}: avs", HMAC_KEY_BYTES),
         _hex_keys(document.get("relays"), f"{path}: relays", HMAC_KEY_BYTES),
+        _hex_keys(document.get("clients", {}), f"{path}: clients", HMAC_KEY_BYTES),
     )
 
 
@@ -319,7 +328,8 @@ def new_signing_key(directory: pathlib.Path, role: str) -> str:
 def provision(
     keys_dir: str | os.PathLike, avs: Iterable[str], bs_ids: Iterable[int]
 ) -> pathlib.Path:
-    """Fresh keys for a deployment: the keyring (AVs, BS relays), one Ed25519 key per signing role
+    """Fresh keys for a deployment: the keyring (AVs, BS relays, route clients), one Ed25519 key per
+    signing role
     and the trust file, in `keys_dir` (created 0700). Returns the directory."""
     directory = pathlib.Path(keys_dir)
     directory.mkdir(parents=True, exist_ok=True, mode=0o700)
@@ -328,6 +338,7 @@ def provision(
         "format": KEYRING_FORMAT,
         "avs": {av: secrets.token_hex(HMAC_KEY_BYTES) for av in avs},
         "relays": {relay_id(b): secrets.token_hex(HMAC_KEY_BYTES) for b in bs},
+        "clients": {client: secrets.token_hex(HMAC_KEY_BYTES) for client in CLIENT_IDS},
     }
     write_key_file(directory / KEYRING_FILE, json.dumps(keyring, indent=1).encode(), 0o600)
     public = {role: new_signing_key(directory, role) for role in signer_roles(bs)}
@@ -495,4 +506,47 @@ class TrackAuthenticator:
     def _count(self, kind: str, reason: str | None) -> str | None:
         if reason:
             self.rejections[kind][reason] += 1
+        return reason
+
+
+class ClientAuthenticator:
+    """The router's check of route requests: a keyring client's HMAC over the request's
+    canonical bytes (with its service's name), a sequence number above the client's last one
+    on that service (the client's wall-clock nanoseconds, `SequenceCounter`, also its stamp:
+    at most `replay_window_s` old). Rejections counted in `rejections` (CLIENT_REJECTION_REASONS)."""
+
+    def __init__(self, keyring: Keyring, replay_window_s: float = 60.0) -> None:
+        self._checks: dict[str, ReportAuthenticator] = {}
+        self._keyring, self._window_s = keyring, replay_window_s
+        self.rejections: Counter[str] = Counter({r: 0 for r in CLIENT_REJECTION_REASONS})
+
+    def set_keyring(self, keyring: Keyring) -> None:
+        """The keyring after a rotation or revocation (replay state kept)."""
+        self._keyring = keyring
+        for check in self._checks.values():
+            check.keyring = keyring
+
+    def check(
+        self, service: str, client_id: str, data: bytes, mac: bytes, sequence: int, now_ns: int
+    ) -> str | None:
+        """None when the request (canonical ``data``) on ``service`` is signed by keyring client
+        ``client_id`` and fresh; else the reason."""
+        if not client_id or not mac:
+            reason = "unsigned"
+        else:
+            check = self._checks.get(service)
+            if check is None:
+                check = self._checks[service] = ReportAuthenticator(self._keyring, self._window_s)
+            reason = check._check(
+                self._keyring.clients,
+                client_id,
+                text_bytes(service) + data,
+                mac,
+                sequence,
+                sequence,
+                now_ns,
+                1,
+            )
+        if reason:
+            self.rejections[reason] += 1
         return reason

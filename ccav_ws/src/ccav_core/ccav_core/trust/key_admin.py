@@ -3,7 +3,8 @@
 A keys directory (ccav_core.trust.auth.provision) holds the keyring (HMAC keys of the AVs and
 BS relays), one Ed25519 key per signing role and the trust file (their public keys). Here:
 
-- ``rotate(keys_dir, identity)``: a fresh key for an AV, a relay (``bs_<id>``) or a signing role
+- ``rotate(keys_dir, identity)``: a fresh key for an AV, a relay (``bs_<id>``), a route client
+  (``client_fleet``, ``client_cli``) or a signing role
   (its ``<role>.pem`` and its public key in the trust file). Whoever held the old one is refused
   from then on: a stolen key stops working.
 - ``revoke(keys_dir, identity)``: the identity leaves the keyring or the trust file (a role's
@@ -60,16 +61,18 @@ def _write_trust(directory: pathlib.Path, document: dict) -> None:
 
 
 def _holder(directory: pathlib.Path, identity: str) -> tuple[str, dict, dict]:
-    """Which table holds ``identity``: ("avs" | "relays" | "publishers", that table, its
-    document); KeyFileError when none does."""
+    """Which table holds ``identity``: ("avs" | "relays" | "clients" | "publishers", that table,
+    its document); KeyFileError when none does."""
     keyring = _keyring_document(directory)
-    for table in ("avs", "relays"):
+    for table in ("avs", "relays", "clients"):
         if identity in keyring.get(table, {}):
             return table, keyring[table], keyring
     trust = _trust_document(directory)
     if identity in trust.get("publishers", {}):
         return "publishers", trust["publishers"], trust
-    raise KeyFileError(f"{directory}: no AV, relay or signing role {identity!r} in its keys")
+    raise KeyFileError(
+        f"{directory}: no AV, relay, route client or signing role {identity!r} in its keys"
+    )
 
 
 def rotate(keys_dir: str | os.PathLike, identity: str) -> str:
