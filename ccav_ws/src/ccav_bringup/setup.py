@@ -17,7 +17,7 @@ setup(
         ("share/" + PACKAGE, ["package.xml"]),
         (
             "share/" + PACKAGE + "/config",
-            ["config/ccav.params.yaml", "config/recorder_fastdds.xml"],
+            ["config/ccav.params.yaml", "config/recorder_fastdds.xml", "config/nodes_fastdds.xml"],
         ),
     ],
     include_package_data=True,

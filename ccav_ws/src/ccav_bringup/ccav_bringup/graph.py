@@ -27,6 +27,26 @@ def share_file(package: str, relative: str) -> pathlib.Path:
     raise FileNotFoundError(f"{package}/share/{relative} not found on AMENT_PREFIX_PATH")
 
 
+NODES_FASTDDS_PROFILES = "config/nodes_fastdds.xml"
+# glibc's allocator: a fixed mmap threshold (glibc raises it after each large free, so later large
+# buffers come from the heap, which is not returned to the system) and a trim threshold
+ALLOCATOR_ENVIRONMENT = {
+    "MALLOC_MMAP_THRESHOLD_": str(1 << 20),
+    "MALLOC_TRIM_THRESHOLD_": str(4 << 20),
+}
+
+
+def bounded_memory_environment() -> dict[str, str]:
+    """The nodes' environment for memory that large refused messages do not keep: Fast DDS
+    readers that free each payload once taken (nodes_fastdds.xml, read by rmw_fastrtps with
+    RMW_FASTRTPS_USE_QOS_FROM_XML) and ALLOCATOR_ENVIRONMENT (scripts/bench_memory_attack.py)."""
+    return {
+        **ALLOCATOR_ENVIRONMENT,
+        "RMW_FASTRTPS_USE_QOS_FROM_XML": "1",
+        "FASTRTPS_DEFAULT_PROFILES_FILE": str(share_file("ccav_bringup", NODES_FASTDDS_PROFILES)),
+    }
+
+
 def default_params_file() -> pathlib.Path:
     return share_file("ccav_bringup", f"config/{PARAMS_FILE_NAME}")
 

@@ -53,7 +53,7 @@ from rclpy.subscription import Subscription
 from rclpy.waitable import NumberOfEntities, Waitable
 
 from ccav_bringup.bag import BagWriter, qos_profiles_yaml
-from ccav_bringup.graph import share_file
+from ccav_bringup.graph import NODES_FASTDDS_PROFILES, share_file
 from ccav_bringup.raw_take import RawTaker, TakenGroup
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.interfaces import interface_class
@@ -332,8 +332,13 @@ class RecorderNode(Node):
 
 def main() -> None:
     """The recorder process: Fast DDS readers that acknowledge heartbeats at once (unless the
-    environment names a profiles file of its own), then one RecorderNode."""
-    os.environ.setdefault(
-        FASTDDS_PROFILES_VARIABLE, str(share_file("ccav_bringup", FASTDDS_PROFILES_FILE))
-    )
+    environment names a profiles file of its own other than the nodes' one), then one
+    RecorderNode."""
+    if os.environ.get(FASTDDS_PROFILES_VARIABLE) in (
+        None,
+        str(share_file("ccav_bringup", NODES_FASTDDS_PROFILES)),
+    ):
+        os.environ[FASTDDS_PROFILES_VARIABLE] = str(
+            share_file("ccav_bringup", FASTDDS_PROFILES_FILE)
+        )
     sys.exit(run_nodes([RecorderNode]))

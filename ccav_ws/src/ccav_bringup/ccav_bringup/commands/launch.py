@@ -162,7 +162,7 @@ def graph_security(
 def run_graph(arguments: argparse.Namespace, fleet: dict | None = None) -> GraphRun:
     """Start the graph, supervise it until Ctrl-C / --duration / the fleet's end / a failure."""
     from ccav_bringup import bag
-    from ccav_bringup.graph import ccav_graph, default_params_file
+    from ccav_bringup.graph import bounded_memory_environment, ccav_graph, default_params_file
     from ccav_bringup.launcher import Launcher, RestartPolicy, plan_processes
     from ccav_bringup.progress import ProgressDisplay
     from ccav_bringup.progress_monitor import ProgressMonitor
@@ -203,7 +203,7 @@ def run_graph(arguments: argparse.Namespace, fleet: dict | None = None) -> Graph
         quiet=not arguments.verbose,
     )
     display = ProgressDisplay()
-    environment = dict(os.environ)
+    environment = {**bounded_memory_environment(), **os.environ}  # the user's settings win
     if security["security"] == "off":  # graph_security has warned once for every node
         environment[OFF_ANNOUNCED_VARIABLE] = "1"
     launcher = Launcher(

@@ -1,0 +1,24 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- Fast DDS profile of the graph's nodes (ccav_bringup.launcher.bounded_memory_environment,
+     with RMW_FASTRTPS_USE_QOS_FROM_XML=1, which makes rmw_fastrtps take the history memory
+     policy and the publication mode from here). Writers keep rmw_fastrtps' own defaults
+     (asynchronous publication, preallocated history with reallocation). Readers allocate each
+     sample's payload dynamically and free it once taken: with rmw_fastrtps' default
+     (preallocated with reallocation) a reader's payload pool grows to the largest message it
+     ever received and keeps it, so a few refused 24 MB messages held ~96 MB in a router for
+     good (scripts/bench_memory_attack.py, docs/robustness.md). -->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <data_writer profile_name="ccav_writer" is_default_profile="true">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <data_reader profile_name="ccav_reader" is_default_profile="true">
+      <historyMemoryPolicy>DYNAMIC</historyMemoryPolicy>
+    </data_reader>
+  </profiles>
+</dds>
