@@ -25,9 +25,13 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from enum import StrEnum
+from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.optimize import Bounds, LinearConstraint, OptimizeResult, milp
+
+if TYPE_CHECKING:  # scipy.optimize is imported where it is used: ~0.45 s that every node's
+    # parameter table (ccav_ros.parameter_table) would pay for DEFAULT_TOTAL_CHANNELS
+    from scipy.optimize import Bounds, LinearConstraint, OptimizeResult
 
 from ccav_core.errors import CcavError
 
@@ -202,6 +206,8 @@ def _solve(
     bounds: Bounds,
     integrality: np.ndarray,
 ) -> OptimizeResult:
+    from scipy.optimize import milp
+
     result = milp(
         -objective,  # milp minimises
         constraints=constraints,
@@ -232,6 +238,8 @@ def allocate_channels(
     one granule's flow g F_ij / B_i with a granularity, and inf when `match_flows` is False.
     `demand_weights` (road -> w_j > 0, default 1) weight the total or set the fair shares.
     """
+    from scipy.optimize import Bounds, LinearConstraint
+
     index = _validated_cells(cells, roads)
     _check_total(total_channels)
     if granularity_channels is not None and not (
