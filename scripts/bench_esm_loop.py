@@ -17,7 +17,7 @@ from functools import cache
 
 import numpy as np
 
-from ccav_core.cctc.cell_kpi import CctcParameters
+from ccav_core.cctc.cell_kpi import controller_parameters
 from ccav_core.cctc.esm_damping import EsmDamper
 from ccav_core.cctc.esm_loop import esm_proposal
 from ccav_core.cells.estimator import RateMapEstimator
@@ -38,17 +38,7 @@ def main() -> None:
     parser.add_argument("--scenario", default=None)
     scenario = load_scenario(parser.parse_args().scenario)
     network = scenario.network
-    parameters = CctcParameters(  # the cell controllers' defaults (ccav.params.yaml)
-        carrier_frequency_hz=scenario.radio.carrier_frequency_hz,
-        alpha=2.0,
-        t_pilot_s=5e-4,
-        t_slot_s=1e-4,
-        message_rate_hz=50.0,
-        t_message_s=5e-3,
-        mimo_users=10,
-        lane_width_m=3.0,
-        speed_limit_mps=30.0,
-    )
+    parameters = controller_parameters(scenario.radio.carrier_frequency_hz)
     gamma, epsilon = scenario.gamma_mbps, scenario.epsilon
     for trim in (0, 2):
         estimator = RateMapEstimator(

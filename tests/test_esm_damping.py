@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from conftest import SMALL_SCENARIO
 
-from ccav_core.cctc.cell_kpi import CctcParameters
+from ccav_core.cctc.cell_kpi import controller_parameters
 from ccav_core.cctc.esm_damping import EsmDamper, EsmDamping, EsmDampingError
 from ccav_core.cctc.esm_loop import esm_proposal
 from ccav_core.cells.estimator import RateMapEstimator
@@ -21,17 +21,7 @@ from ccav_core.sim.trip import measure
 
 SCENARIO = load_scenario(str(SMALL_SCENARIO))
 NET = SCENARIO.network
-CCTC = CctcParameters(  # the cell controllers' defaults (ccav.params.yaml)
-    carrier_frequency_hz=SCENARIO.radio.carrier_frequency_hz,
-    alpha=2.0,
-    t_pilot_s=5e-4,
-    t_slot_s=1e-4,
-    message_rate_hz=50.0,
-    t_message_s=5e-3,
-    mimo_users=10,
-    lane_width_m=3.0,
-    speed_limit_mps=30.0,
-)
+CCTC = controller_parameters(SCENARIO.radio.carrier_frequency_hz)
 SOLVE_PERIOD_S = 5.0  # steady seconds between two turns of the loop
 
 

@@ -17,6 +17,7 @@ from typing import Any
 
 from ccav_core.capacity.bookings import BookingLimits
 from ccav_core.capacity.planner import CapacitySettings
+from ccav_core.cctc.cell_kpi import CONTROLLER_DEFAULTS
 from ccav_core.cctc.channel_allocation import DEFAULT_TOTAL_CHANNELS, Objective
 from ccav_core.cctc.esm_damping import EsmDamping
 from ccav_core.routing.client_budget import WorkBudget
@@ -478,7 +479,7 @@ TABLE: tuple[ParameterSpec, ...] = (
     P(
         "cell_controller",
         "alpha",
-        2.0,
+        CONTROLLER_DEFAULTS["alpha"],
         "1",
         "pilot-rate scaling: T_v = 1 / (alpha f_D(v)) [1], > 1; applied at run time",
         min=1.0,
@@ -487,7 +488,7 @@ TABLE: tuple[ParameterSpec, ...] = (
     P(
         "cell_controller",
         "t_pilot_s",
-        0.0005,
+        CONTROLLER_DEFAULTS["t_pilot_s"],
         "s",
         "pilot duration T_pilot [s], > 0; applied at run time",
         min=0.0,
@@ -496,7 +497,7 @@ TABLE: tuple[ParameterSpec, ...] = (
     P(
         "cell_controller",
         "t_slot_s",
-        0.0001,
+        CONTROLLER_DEFAULTS["t_slot_s"],
         "s",
         "slot duration T_slot [s], > 0; applied at run time",
         min=0.0,
@@ -505,7 +506,7 @@ TABLE: tuple[ParameterSpec, ...] = (
     P(
         "cell_controller",
         "message_rate_hz",
-        50.0,
+        CONTROLLER_DEFAULTS["message_rate_hz"],
         "Hz",
         "safety-message rate lambda_m [Hz], lambda_m T_m < 1; applied at run time",
         min=0.0,
@@ -514,7 +515,7 @@ TABLE: tuple[ParameterSpec, ...] = (
     P(
         "cell_controller",
         "t_message_s",
-        0.005,
+        CONTROLLER_DEFAULTS["t_message_s"],
         "s",
         "safety-message duration T_m [s], > 0; applied at run time",
         min=0.0,
@@ -523,7 +524,7 @@ TABLE: tuple[ParameterSpec, ...] = (
     P(
         "cell_controller",
         "mimo_users",
-        10,
+        CONTROLLER_DEFAULTS["mimo_users"],
         "AVs",
         "AVs served per channel by MIMO, L [AVs]; applied at run time",
         min=1,
@@ -532,7 +533,7 @@ TABLE: tuple[ParameterSpec, ...] = (
     P(
         "cell_controller",
         "lane_width_m",
-        3.0,
+        CONTROLLER_DEFAULTS["lane_width_m"],
         "m",
         "lane width W [m], > 0; applied at run time",
         min=0.0,
@@ -541,7 +542,7 @@ TABLE: tuple[ParameterSpec, ...] = (
     P(
         "cell_controller",
         "min_headway_m",
-        0.0,
+        CONTROLLER_DEFAULTS["min_headway_m"],
         "m",
         "minimum headway D(v) [m]; 0 = neglected (eq. flow); applied at run time",
         min=0.0,
@@ -550,7 +551,7 @@ TABLE: tuple[ParameterSpec, ...] = (
     P(
         "cell_controller",
         "speed_limit_mps",
-        30.0,
+        CONTROLLER_DEFAULTS["speed_limit_mps"],
         "m/s",
         "speed limit v_l [m/s], > 0; applied at run time",
         min=0.0,

@@ -30,7 +30,9 @@ Units: SI throughout (s, Hz, m, m^2, m/s, m/s^2); flows in AVs per minute.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
 
 import numpy as np
 
@@ -121,6 +123,28 @@ class CctcParameters:
     def message_load(self) -> float:
         """q = lambda_m T_m, the share of downlink time one group of L AVs needs."""
         return self.message_rate_hz * self.t_message_s
+
+
+# The cell controllers' model defaults: their parameter rows (ccav_ros.parameter_table) and the
+# in-process loop's (ccav_core.cctc.esm_loop users); the carrier is the scenario's
+CONTROLLER_DEFAULTS: Mapping[str, float] = MappingProxyType(
+    {
+        "alpha": 2.0,
+        "t_pilot_s": 0.0005,
+        "t_slot_s": 0.0001,
+        "message_rate_hz": 50.0,
+        "t_message_s": 0.005,
+        "mimo_users": 10,
+        "lane_width_m": 3.0,
+        "min_headway_m": 0.0,
+        "speed_limit_mps": 30.0,
+    }
+)
+
+
+def controller_parameters(carrier_frequency_hz: float) -> CctcParameters:
+    """A cell controller's CctcParameters at its defaults."""
+    return CctcParameters(carrier_frequency_hz=carrier_frequency_hz, **CONTROLLER_DEFAULTS)
 
 
 @dataclass(frozen=True)
