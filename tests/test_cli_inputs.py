@@ -17,6 +17,7 @@ from conftest import SMALL_SCENARIO, ccav_in_process
 from ccav_bringup import cli
 from ccav_bringup.commands import common
 from ccav_bringup.commands.route_format import NO_CELL_MAP_HINT, batch_status, format_route
+from ccav_core.trust import auth
 
 
 class Started(AssertionError):
@@ -73,6 +74,10 @@ GRAPH = ("--insecure", "--no-record")
             "--keys nokeys: no keyring.json in it (`ccav keys generate --out DIR`",
         ),
         (("launch", "--state-dir", "a_file/state"), "--state-dir a_file/state: cannot write"),
+        (
+            ("launch", "--keys", "old_keys"),
+            "--keys old_keys: its keyring has no route client client_fleet (made before route",
+        ),
     ],
 )
 def test_a_graph_run_refuses_bad_input_before_any_node_starts(
@@ -82,9 +87,19 @@ def test_a_graph_run_refuses_bad_input_before_any_node_starts(
     (tmp_path / "broken.yaml").write_text("/**:\n  ros__parameters: [unclosed\n")
     (tmp_path / "flat.yaml").write_text("/ccav/router:\n  snap_tolerance_m: 50.0\n")
     (tmp_path / "a_file").write_text("")
+    old_keys = tmp_path / "old_keys"  # a keys directory made before route clients
+    auth.provision(old_keys, auth.av_ids(2), range(2))
+    keyring = json.loads((old_keys / auth.KEYRING_FILE).read_text())
+    del keyring["clients"]
+    auth.write_key_file(old_keys / auth.KEYRING_FILE, json.dumps(keyring).encode(), 0o600)
     line = refused(capsys, *arguments, *GRAPH)
     assert expected in line, line
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["a_file", "broken.yaml", "flat.yaml"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "a_file",
+        "broken.yaml",
+        "flat.yaml",
+        "old_keys",
+    ]
 
 
 @pytest.mark.parametrize("value", ["300", "abc", "-1", "233"])

@@ -124,10 +124,21 @@ def check_graph_arguments(arguments: argparse.Namespace) -> None:
     if arguments.keys:
         from ccav_core.trust import auth
 
-        if not (pathlib.Path(arguments.keys) / auth.KEYRING_FILE).is_file():
+        keyring_file = pathlib.Path(arguments.keys) / auth.KEYRING_FILE
+        if not keyring_file.is_file():
             raise InputError(
                 f"--keys {arguments.keys}: no {auth.KEYRING_FILE} in it "
                 "(`ccav keys generate --out DIR` makes a keys directory)"
+            )
+        try:
+            clients = auth.load_keyring(keyring_file).clients
+        except auth.KeyFileError as error:
+            raise InputError(f"--keys: {error}") from None
+        if auth.FLEET_CLIENT not in clients:
+            raise InputError(
+                f"--keys {arguments.keys}: its keyring has no route client "
+                f"{auth.FLEET_CLIENT} (made before route clients, or revoked), so the router "
+                "would refuse the fleet's requests; `ccav keys generate --out DIR` makes new keys"
             )
     if arguments.state_dir:
         require_writable_dir(arguments.state_dir, "--state-dir")
