@@ -19,7 +19,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     keys_commands = parser.add_subparsers(dest="keys_command", required=True)
     generate = keys_commands.add_parser(
         "generate",
-        help="a keys directory: keyring.json (AV and BS relay "
+        help="a keys directory: keyring.json (AV, BS relay and route client "
         "HMAC keys), <role>.pem (Ed25519, per signing node), trust.json",
     )
     generate.add_argument(
@@ -42,19 +42,23 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         (
             "rotate",
             run_rotate,
-            "a fresh key for an AV, a BS relay (bs_<id>) or a signing role; the old one is "
-            "refused from then on (a stolen key stops working)",
+            "a fresh key for an AV, a BS relay (bs_<id>), a route client (client_fleet, "
+            "client_cli) or a signing role; the old one is refused from then on (a stolen key "
+            "stops working)",
         ),
         (
             "revoke",
             run_revoke,
-            "remove an AV, a BS relay or a signing role from the keys; its messages are refused",
+            "remove an AV, a BS relay, a route client or a signing role from the keys; its "
+            "messages are refused",
         ),
     ):
         command = keys_commands.add_parser(
             name, help=text + "; running nodes reload the keys within a second"
         )
-        command.add_argument("identity", help="e.g. av_0003, bs_2, ratemap, cell_controller_4")
+        command.add_argument(
+            "identity", help="e.g. av_0003, bs_2, client_cli, ratemap, cell_controller_4"
+        )
         command.add_argument(
             "--keys",
             required=True,
