@@ -27,8 +27,10 @@ from ccav_bringup.graph import RATEMAP_CHECKPOINT, default_params_file
 from ccav_bringup.launcher import NodeSpec, find_executable
 from ccav_core import checkpoint
 from ccav_core.model.scenario import load_scenario
+from ccav_core.trust import auth
 from ccav_msgs.msg import AvState, CellControl, GammaCellMap, RateReportArray
 from ccav_msgs.srv import GetRoute
+from ccav_ros.auth import sign_client_request
 from ccav_ros.qos import MAP_QOS, SERVICE_QOS, STREAM_QOS
 
 pytestmark = pytest.mark.ros
@@ -78,8 +80,8 @@ def node_pids(launcher_pid: int) -> dict[str, int]:
 class Probe:
     """The test's window on the graph: cell maps, cell control, AV states, the route service."""
 
-    def __init__(self, node) -> None:
-        self.node = node
+    def __init__(self, node, keys_dir: pathlib.Path) -> None:
+        self.node, self.keys_dir = node, keys_dir  # the run's keys (route requests are signed)
         self.cell_maps: list[tuple[float, object]] = []  # (monotonic receive time, message)
         self.controls: list[float] = []
         self.av_states = 0
@@ -120,13 +122,20 @@ class Probe:
         raise AssertionError(f"timed out after {timeout_s} s waiting for {what}")
 
     def route_ok(self, start: int, goal: int, timeout_s: float = 0.2) -> bool:
-        """One GetRoute call; True when it answered STATUS_OK within timeout_s."""
+        """One GetRoute call, signed as the run's route client client_cli; True when it
+        answered STATUS_OK within timeout_s."""
         if not self.client.service_is_ready():
             self.executor.spin_once(timeout_sec=0.02)
             return False
-        future = self.client.call_async(
-            GetRoute.Request(start_intersection=start, goal_intersection=goal, gamma_mbps=55.0)
+        key = auth.load_keyring(self.keys_dir / auth.KEYRING_FILE).clients[auth.CLI_CLIENT]
+        request = sign_client_request(
+            GetRoute.Request(start_intersection=start, goal_intersection=goal, gamma_mbps=55.0),
+            auth.CLI_CLIENT,
+            "/ccav/get_route",
+            time.time_ns(),
+            key,
         )
+        future = self.client.call_async(request)
         deadline = time.monotonic() + timeout_s
         while not future.done() and time.monotonic() < deadline:
             self.executor.spin_once(timeout_sec=0.01)
@@ -174,7 +183,7 @@ def test_killed_nodes_are_restarted_and_state_and_service_come_back(ros_probe, t
     )
     timings: dict[str, str] = {}
     try:
-        probe = Probe(ros_probe)
+        probe = Probe(ros_probe, bag.with_suffix(".keys"))
         probe.spin_until(lambda: probe.av_states > 0, 180.0, "the fleet's trips")
         pids = node_pids(launcher.pid)
         assert set(pids) == set(EXECUTABLES)
