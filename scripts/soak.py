@@ -3,7 +3,8 @@
 usage: ./ccav  (once, to set up) then
        CCAV_ROOT=$PWD . scripts/env.sh && python scripts/soak.py [--messages N] [--scenario F] [--attach]
 
-Starts `ccav launch --simulate` (fleet kept alive after its trips, no recording) on the scenario
+Starts `ccav launch --simulate` (fleet kept alive after its trips, no recording; the router
+answers unsigned route requests, `anonymous_clients`) on the scenario
 (default: the small test grid), unless --attach (use the graph already running on this
 ROS_DOMAIN_ID). Sends N messages of every type a CCAV node subscribes to (rate reports and
 batches, cell maps, ESM, cell controls, channel allocations, AV states) and GetRoute requests,
@@ -269,6 +270,8 @@ def start_graph(scenario: str, directory: pathlib.Path) -> subprocess.Popen:
 
     params = yaml.safe_load(default_params_file().read_text())
     params["/ccav/fleet"]["ros__parameters"].update(trips_per_algorithm=2, exit_when_done=False)
+    # the fuzzed and probe route requests are unsigned: answered, so that they reach the routing
+    params["/ccav/router"]["ros__parameters"]["anonymous_clients"] = True
     params_file = directory / "params.yaml"
     params_file.write_text(yaml.safe_dump(params))
     return subprocess.Popen(
