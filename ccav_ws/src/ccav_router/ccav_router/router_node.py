@@ -262,6 +262,7 @@ class RouterNode(Node):
             )
         )
         client = self._route_clients.client_of(request, self.resolve_service_name("get_route"))
+        served = False
         if client is None:
             result = RouteResult(
                 RouteStatus.UNAUTHENTICATED, self._route_clients.refusal(), DEFAULT_ALGORITHM
@@ -290,7 +291,8 @@ class RouterNode(Node):
                 request.pareto_routes,
             )
             self._route_clients.spend(client, result.planning_time_s)
-        if self._capacity.active and result.status is not RouteStatus.DEFERRED:
+            served = True
+        if self._capacity.active and served:
             (result,) = self._capacity.admit(
                 snapshot, [result], [start], [goal], [request.capacity_blind]
             )
