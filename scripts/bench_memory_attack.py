@@ -94,10 +94,10 @@ def run(
             topic, kind, role = "/ccav/esm", EffectiveSpeedMap, auth.ALLOCATOR_ROLE
             message = esm_to_msg(scenario.esm_speeds_mps, 1, probe.get_clock().now().to_msg())
         else:
-            topic, kind, role = f"/ccav/{gamma_topic(scenario.gamma_mbps)}", GammaCellMap, None
+            topic = f"/ccav/{gamma_topic(scenario.gamma_mbps)}"
+            kind, role = GammaCellMap, auth.RATEMAP_ROLE
             cell_map = next(iter(model_cell_maps(scenario, [scenario.gamma_mbps])))
             message = cell_map_to_msg(cell_map, probe.get_clock().now().to_msg(), 10.0, 0)
-            role = auth.RATEMAP_ROLE
         maps = probe.create_publisher(kind, topic, MAP_QOS)
         controls = probe.create_publisher(CellControl, "/ccav/bs_0/cell_control", MAP_QOS)
         states = probe.create_publisher(AvState, "/ccav/av_states", STREAM_QOS)

@@ -123,3 +123,21 @@ def test_budgets_forget_the_fullest_beyond_max_clients() -> None:
         budgets.spend(f"claimed_{i}", 1.0 + i, float(i))
     assert budgets.clients == 3
     assert budgets.available_s("claimed_9", 9.0) < 10.0  # the emptiest are kept
+
+
+@pytest.mark.parametrize(
+    "clients", ["not a table", {"client_cli": "zz"}, {"client_cli": "00" * 8}, [1, 2]]
+)
+def test_a_malformed_clients_table_is_refused(tmp_path, clients) -> None:
+    """The keyring's route clients are keys like the others: a table that is not id -> 32-byte
+    hex key refuses the whole keyring (nodes then keep their previous keys)."""
+    import json
+
+    from ccav_core.trust import auth
+
+    keys = auth.provision(tmp_path / "keys", auth.av_ids(1), range(1))
+    document = json.loads((keys / auth.KEYRING_FILE).read_text())
+    document["clients"] = clients
+    auth.write_key_file(keys / auth.KEYRING_FILE, json.dumps(document).encode(), 0o600)
+    with pytest.raises(auth.KeyFileError, match="clients"):
+        auth.load_keyring(keys / auth.KEYRING_FILE)

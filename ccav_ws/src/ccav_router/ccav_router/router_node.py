@@ -172,6 +172,9 @@ class RouterNode(Node):
         )
         self._capacity = RouterCapacity(self, self._security, self._diagnostics, updates)
         self._route_clients = RouteClients(self, self._security, self._diagnostics)
+        # what a route client's signature covers (its service's full name)
+        self._route_service_name = self.resolve_service_name("get_route")
+        self._batch_service_name = self.resolve_service_name("get_routes")
         self._init_fleet_api(updates)
 
     def _set_snap_tolerance(self, tolerance_m: float) -> None:
@@ -261,7 +264,7 @@ class RouterNode(Node):
                 (request.goal_intersection, request.goal_position),
             )
         )
-        client = self._route_clients.client_of(request, self.resolve_service_name("get_route"))
+        client = self._route_clients.client_of(request, self._route_service_name)
         served = False
         if client is None:
             result = RouteResult(
@@ -438,7 +441,7 @@ class RouterNode(Node):
         started = time.perf_counter()
         snapshot, snap = self._snapshot, self._snap  # one snapshot for the whole batch
         columns = request.requests
-        client = self._route_clients.client_of(request, self.resolve_service_name("get_routes"))
+        client = self._route_clients.client_of(request, self._batch_service_name)
         try:
             count = batch_size(request_sizes(columns), REQUIRED_REQUEST_COLUMNS)
         except InvalidBatch as error:
