@@ -110,7 +110,8 @@ def test_ccav_keys_rotate_and_revoke(keys) -> None:
 @pytest.mark.ros
 def test_a_running_rate_map_applies_a_revocation_live(ros_probe, tmp_path) -> None:
     """A keyring AV's signed reports are taken; once it is revoked (the rate map reloads its
-    keyring within a second: keys_revision 2), its next reports are refused as unknown."""
+    keyring within a second: keys_revision 2), its past report's vote is taken back from the
+    estimate and its next reports are refused as unknown."""
     from test_security_ros import SCENARIO, counters, now_stamp, start_node, stop_node
 
     from ccav_msgs.msg import RateReport
@@ -143,6 +144,11 @@ def test_a_running_rate_map_applies_a_revocation_live(ros_probe, tmp_path) -> No
         spin_until(ros_probe, lambda: ratemap("reports_accepted") == 1, what="the report taken")
         key_admin.revoke(keys_dir, "av_0001")
         spin_until(ros_probe, lambda: ratemap("keys_revision") == 2, what="the keys reloaded")
+        spin_until(  # its past report leaves the estimate: its vote (and its twin's) taken back
+            ros_probe,
+            lambda: ratemap("revoked_votes_taken_back") in (1, 2),
+            what="the revoked AV's vote taken back",
+        )
         single.publish(report(2))
         spin_until(
             ros_probe,

@@ -476,3 +476,55 @@ def test_sender_votes_survive_a_state_round_trip() -> None:
     assert restored.votes.pairs == estimator.votes.pairs
     with pytest.raises(ValueError):
         restored.votes.restore({**estimator.votes.state(), "tokens": np.zeros(2)})
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    n_reports=st.integers(1, 300),
+    forgotten=st.sets(st.sampled_from(["a", "b", "c"]), max_size=3),
+)
+def test_forgetting_senders_leaves_the_counts_of_the_others_reports(
+    seed, n_reports, forgotten
+) -> None:
+    """A revoked AV's votes taken back (forget_senders): the counts equal those of the same
+    batches without its reports (duplicates, rate limits and reverse-segment twins included);
+    the votes stay consistent through a checkpoint, and the forgotten AV may vote anew."""
+    rng = np.random.default_rng(seed)
+    segment = rng.integers(0, NET.n_segments, n_reports)
+    columns = (
+        rng.integers(0, len(SCENARIO.bs_xy_m), n_reports),
+        np.zeros(n_reports),
+        np.zeros(n_reports),
+        rng.choice(np.asarray(SCENARIO.speed_classes_mps), n_reports),
+        rng.uniform(0.0, 100.0, n_reports),
+        segment,
+        rng.uniform(0.0, 1.0, n_reports) * NET.segment_length_m[segment],
+    )
+    senders = rng.choice(["a", "b", "c"], n_reports).tolist()
+    batches = np.array_split(np.arange(n_reports), 3)
+    everyone, without = (new_estimator(sender_rate_per_s=2.0, sender_burst=40) for _ in range(2))
+    for t_s, rows in enumerate(batches):
+        everyone.add_reports(*(c[rows] for c in columns), [senders[i] for i in rows], t_s)
+        kept = [i for i in rows if senders[i] not in forgotten]
+        without.add_reports(*(c[kept] for c in columns), [senders[i] for i in kept], t_s)
+    votes_before = everyone.votes.pairs
+    taken_back = everyone.forget_senders(sorted(forgotten) + ["never_seen"])
+    assert np.array_equal(everyone.counts, without.counts)
+    assert everyone.votes.pairs == without.votes.pairs == votes_before - taken_back
+    restored = new_estimator(sender_rate_per_s=2.0, sender_burst=40)
+    restored.restore(everyone.state())
+    for sender in forgotten:  # votes anew where it had voted, once its bucket refilled
+        assert restored.add_reports(*(c[:1] for c in columns), [sender], 1e6) == 1
+
+
+def test_a_checkpoint_of_votes_without_levels_is_refused() -> None:
+    """Checkpoints from before votes kept their level (``votes_pairs``) cannot be taken back
+    per sender: restore refuses them (the node starts empty, counted)."""
+    from ccav_core.cells.estimator import RateMapError
+
+    estimator = new_estimator()
+    state = estimator.state()
+    state["votes_pairs"] = state.pop("votes_ballots")
+    with pytest.raises(RateMapError, match="votes_pairs"):
+        new_estimator().restore(state)

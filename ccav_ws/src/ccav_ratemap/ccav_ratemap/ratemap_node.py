@@ -14,6 +14,9 @@ all gammas are done, so they are judged on the same reports). The longest steps 
 /diagnostics (max_ingest_slice_ms, max_recompute_step_ms). Counters (all in reports, on /diagnostics):
 reports_received, reports_accepted, rejected_<reason>, dropped_queue_full (no room in the
 `max_queued_reports` queue) and lost_messages (messages DDS reports lost before delivery).
+With security on, an AV revoked while the node runs (``ccav keys revoke``) loses its past
+reports too: its votes are taken back from the estimate (revoked_votes_taken_back, in votes)
+and its reports still queued are dropped (dropped_revoked_av_reports).
 
 With `checkpoint_path` set, the estimator is checkpointed every `checkpoint_period_s` and
 restored when the node starts (ccav_ros.checkpointing), so a restarted rate map keeps the
@@ -113,6 +116,8 @@ class RateMapNode(Node):
         self._diagnostics = DiagnosticCounters(self)
         bounds = MessageSizeBounds.of(self.scenario.network, len(self.scenario.bs_xy_m))
         self._security = Security(self, self._diagnostics, bounds, RATEMAP_ROLE, keyring=True)
+        self._revoked_senders: set[str] = set()
+        self._security.on_keys_changed(self._forget_revoked_senders)
         self._cell_publishers = {
             g: tunable_publisher(self, GammaCellMap, gamma_topic(g), MAP_QOS)
             for g in self.scenario.gamma_levels_mbps
@@ -261,13 +266,18 @@ class RateMapNode(Node):
                 senders = (
                     senders if self._security.enabled else None
                 )  # sender limits need authentic ids
+                if senders is not None and self._revoked_senders:
+                    kept = np.array([s not in self._revoked_senders for s in senders], dtype=bool)
+                    self._diagnostics.increment("dropped_revoked_av_reports", int((~kept).sum()))
+                    report_columns = [np.asarray(c)[kept] for c in report_columns]
+                    senders = [s for s, keep in zip(senders, kept) if keep]
                 accepted = self._estimator.add_reports(
                     *report_columns, senders, self.get_clock().now().nanoseconds / 1e9
                 )
                 self._diagnostics.increment("reports_accepted", accepted)
-                if accepted < len(columns[0]):
+                if accepted < len(report_columns[0]):
                     self.get_logger().warn(
-                        f"rejected {len(columns[0]) - accepted} rate reports: "
+                        f"rejected {len(report_columns[0]) - accepted} rate reports: "
                         f"{dict((k, v) for k, v in self._estimator.rejections.items() if v)}",
                         throttle_duration_sec=5.0,
                     )
@@ -316,6 +326,22 @@ class RateMapNode(Node):
             self.get_logger().error(f"ignoring ESM revision {message.revision}: {error}")
             return
         self._esm_revision = message.revision
+
+    def _forget_revoked_senders(self) -> None:
+        """After a keys reload: the reports of AVs no longer in the keyring (``ccav keys
+        revoke``) leave the estimate, and the next recomputation judges the cells without them."""
+        keyring = self._security.keyring
+        if keyring is None:
+            return
+        revoked = [s for s in self._estimator.votes.senders if s not in keyring.avs]
+        self._revoked_senders = set(revoked)  # their reports still queued are dropped too
+        taken_back = self._estimator.forget_senders(revoked)
+        if taken_back:
+            self._diagnostics.increment("revoked_votes_taken_back", taken_back)
+            self.get_logger().warn(
+                f"took back {taken_back:,} votes of {len(revoked)} revoked AVs"
+                f" ({', '.join(sorted(revoked)[:5])}{', ...' if len(revoked) > 5 else ''})"
+            )
 
     def _recompute(self) -> None:
         """After new data or a new ESM, start rebuilding every gamma's cells (in steps, see _work)."""

@@ -184,6 +184,7 @@ class Security:
         self.authenticator: auth.ReportAuthenticator | None = None
         self._sequence = auth.SequenceCounter()
         self._latest: dict[Publisher, object] = {}  # the last map of each publisher (refresh)
+        self._key_listeners: list[Callable[[], None]] = []  # never called with security off
         if role:  # a signer (declared with security off too: one table of parameters)
             self._lifetime_s = float(declare(node, "signature_lifetime_s"))
         if not self.enabled:
@@ -199,7 +200,6 @@ class Security:
             )
         self._keys_dir = directory = pathlib.Path(keys_dir)
         self._with_keyring = keyring
-        self._key_listeners: list[Callable[[], None]] = []
         self._watch = key_admin.KeysWatch(*self._key_files())
         try:
             self.trust, self.keyring, self._signing_key = self._load_keys()

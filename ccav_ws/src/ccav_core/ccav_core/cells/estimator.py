@@ -112,7 +112,12 @@ class RateMapEstimator:
         )
         self.trim_senders = int(trim_senders)
         try:
-            self.votes = SenderVotes(self.counts[..., 0].size, sender_rate_per_s, sender_burst)
+            self.votes = SenderVotes(
+                self.counts[..., 0].size,
+                sender_rate_per_s,
+                sender_burst,
+                n_levels=self.counts.shape[-1],
+            )
         except ValueError as error:
             raise RateMapError(str(error)) from None
         self.rejections: Counter[str] = Counter({reason: 0 for reason in self.REJECTION_REASONS})
@@ -243,7 +248,7 @@ class RateMapEstimator:
             + bs[all_rows].astype(np.int64)
         ) * shape[3] + level
         if senders is not None:  # one vote per sender per (speed class, bin, BS)
-            first = self.votes.first_votes(sender[all_rows], flat // shape[3])
+            first = self.votes.first_votes(sender[all_rows], flat)
             flat, voted = flat[first], np.unique(all_rows[first])
             self._reject_senders("duplicate_vote", len(rows) - len(voted))
             rows = voted
@@ -251,6 +256,15 @@ class RateMapEstimator:
         self.reports_accepted += len(rows)
         self.revision += bool(len(rows))
         return len(rows)
+
+    def forget_senders(self, senders: Sequence[str]) -> int:
+        """Take back every vote ``senders`` gave (e.g. AVs whose keys were revoked): the counts
+        are then those of the same reports without theirs. Returns the votes taken back."""
+        slots = self.votes.forget(senders)
+        if len(slots):
+            np.subtract.at(self.counts.reshape(-1), slots, np.uint32(1))
+            self.revision += 1
+        return len(slots)
 
     def _reject_senders(self, reason: str, count: int) -> None:
         """Sender-limit rejections (rate_limited, duplicate_vote): counted once they occur."""

@@ -1,17 +1,17 @@
-"""Per-sender limits of the rate-map estimator (issue 9): one vote per sender per estimator
-cell, and a token-bucket rate limit per sender.
+"""Per-sender limits of the rate-map estimator: one vote per sender per estimator cell, and a
+token-bucket rate limit per sender.
 
 An estimator *cell* is one (speed class, bin, BS) counter group of ccav_core.cells.estimator. A
 sender (an authenticated AV id) adds at most one report to each cell, whatever it sends, so
 one AV cannot outvote the others however much it floods; its further reports there are
-duplicate votes. With the estimator's `trim_senders = k` (the k lowest votes of a bin left out
-of its estimate), this gives the breakdown points stated in RateMapEstimator's docstring and
-tested in tests/test_security_core.py.
+duplicate votes. With the estimator's `trim_senders = k`, this gives the breakdown points
+stated in RateMapEstimator's docstring and tested in tests/test_security_core.py.
 
-Memory: the set of (sender, cell) pairs seen, as sorted int64 keys (8 bytes a pair, kept for
-ever: 17.5 MB after the Manhattan survey) in two levels: a large main array and a small recent
-one merged into it when it grows past a quarter of the main one, so an insert costs
-O(batch log batch) plus an amortised linear merge.
+Each vote is kept with the level it counted at, so a sender's votes can be taken back
+(`forget`: a revoked AV's reports leave the estimate). Memory: one int64 a vote, the key
+(sender, cell, level) in sorted order (17.5 MB after the Manhattan survey), in two levels: a
+large main array and a small recent one merged into it when it grows past a quarter of the
+main one, so an insert costs O(batch log batch) plus an amortised linear merge.
 """
 
 from __future__ import annotations
@@ -26,12 +26,23 @@ MIN_RECENT = 1 << 16
 
 
 class SenderVotes:
-    """Sender ids -> indices; the pairs each sender has voted on; each sender's token bucket."""
+    """Sender ids -> indices; each sender's votes (cell and level); each sender's token bucket.
+    A vote is a *slot* ``cell * n_levels + level``, as the estimator's flat counter index."""
 
-    def __init__(self, n_cells: int, rate_per_s: float = math.inf, burst: float = math.inf) -> None:
+    def __init__(
+        self,
+        n_cells: int,
+        rate_per_s: float = math.inf,
+        burst: float = math.inf,
+        n_levels: int = 1,
+    ) -> None:
         if not (rate_per_s > 0 and burst >= 1):
             raise ValueError("sender rate limit: rate_per_s must be > 0 and burst >= 1")
+        if n_levels < 1:
+            raise ValueError("sender votes: n_levels must be >= 1")
         self.n_cells = int(n_cells)
+        self.n_levels = int(n_levels)
+        self._slots = self.n_cells * self.n_levels  # per sender
         self.rate_per_s = float(rate_per_s)
         self.burst = float(burst)
         self._index: dict[str, int] = {}
@@ -43,6 +54,10 @@ class SenderVotes:
     @property
     def n_senders(self) -> int:
         return len(self._index)
+
+    @property
+    def senders(self) -> list[str]:
+        return list(self._index)
 
     @property
     def pairs(self) -> int:
@@ -60,14 +75,14 @@ class SenderVotes:
             "senders": np.array(list(self._index), dtype=str),
             "tokens": self._tokens.copy(),
             "refilled_s": self._refilled_s.copy(),
-            "pairs": _merge(self._main, self._recent),
+            "ballots": _merge(self._main, self._recent),  # sender * slots + slot, sorted
         }
 
     def restore(self, state: dict[str, NDArray]) -> None:
         """Take back a `state()`; raises ValueError (nothing changed) when it does not fit."""
-        senders, pairs = (
+        senders, ballots = (
             [str(s) for s in state["senders"]],
-            np.asarray(state["pairs"], dtype=np.int64),
+            np.asarray(state["ballots"], dtype=np.int64),
         )
         tokens, refilled = (
             np.asarray(state[k], dtype=np.float64) for k in ("tokens", "refilled_s")
@@ -78,18 +93,21 @@ class SenderVotes:
             or refilled.shape != tokens.shape
         ):
             raise ValueError("sender votes: senders, tokens and refill times must match one to one")
-        if len(pairs) and (
-            np.any(np.diff(pairs) <= 0) or pairs[0] < 0 or pairs[-1] >= len(senders) * self.n_cells
+        if len(ballots) and (
+            np.any(np.diff(ballots // self.n_levels) <= 0)
+            or ballots[0] < 0
+            or ballots[-1] >= len(senders) * self._slots
         ):
             raise ValueError(
-                "sender votes: pairs must be sorted, distinct and of known senders and cells"
+                "sender votes: ballots must be sorted, one per sender and cell, of known senders"
+                " and cells"
             )
         self._index = {s: i for i, s in enumerate(senders)}
         self._tokens, self._refilled_s, self._main, self._recent = (
             tokens,
             refilled,
-            pairs,
-            pairs[:0],
+            ballots,
+            ballots[:0],
         )
 
     def indices(self, senders: Sequence[str]) -> NDArray[np.int64]:
@@ -121,32 +139,49 @@ class SenderVotes:
         self._refilled_s[ids] = now_s
         return _first_of_each(sender, ids, allowed)
 
-    def first_votes(self, sender: NDArray[np.int64], cell: NDArray[np.int64]) -> NDArray[np.bool_]:
-        """Entries that are their sender's first vote on their cell (earlier batches included);
-        records them."""
-        keys = sender * self.n_cells + cell
-        order = np.argsort(keys, kind="stable")
-        ordered = keys[order]
-        first = np.ones(len(keys), dtype=bool)
+    def first_votes(self, sender: NDArray[np.int64], slot: NDArray[np.int64]) -> NDArray[np.bool_]:
+        """Entries that are their sender's first vote on their cell (``slot // n_levels``;
+        earlier batches included); records them with their level."""
+        pairs = sender * self.n_cells + slot // self.n_levels
+        order = np.argsort(pairs, kind="stable")
+        ordered = pairs[order]
+        first = np.ones(len(pairs), dtype=bool)
         first[1:] = ordered[1:] != ordered[:-1]
         unique, first_row = ordered[first], order[first]
-        new = ~(_contains(self._main, unique) | _contains(self._recent, unique))
-        fresh = np.zeros(len(keys), dtype=bool)
+        new = ~(self._voted(self._main, unique) | self._voted(self._recent, unique))
+        fresh = np.zeros(len(pairs), dtype=bool)
         fresh[first_row[new]] = True
-        self._recent = _merge(self._recent, unique[new])
+        ballots = unique[new] * self.n_levels + slot[first_row[new]] % self.n_levels
+        self._recent = _merge(self._recent, ballots)
         if len(self._recent) > max(MIN_RECENT, len(self._main) // 4):
             self._main, self._recent = _merge(self._main, self._recent), self._recent[:0]
         return fresh
+
+    def forget(self, senders: Sequence[str]) -> NDArray[np.int64]:
+        """Take back every vote of ``senders`` (unknown ones: none); returns their slots, one
+        entry per vote, for the caller to uncount. Their token buckets stay."""
+        known = sorted(self._index[s] for s in set(senders) if s in self._index)
+        slots = []
+        for index in known:
+            low, high = index * self._slots, (index + 1) * self._slots
+            for name in ("_main", "_recent"):
+                ballots = getattr(self, name)
+                a, b = np.searchsorted(ballots, [low, high])
+                slots.append(ballots[a:b] - low)
+                setattr(self, name, np.concatenate([ballots[:a], ballots[b:]]))
+        return np.concatenate(slots) if slots else np.zeros(0, dtype=np.int64)
+
+    def _voted(self, ballots: NDArray[np.int64], pairs: NDArray[np.int64]) -> NDArray[np.bool_]:
+        """Whether each (sender, cell) pair has a ballot in sorted ``ballots``."""
+        if not len(ballots):
+            return np.zeros(len(pairs), dtype=bool)
+        position = np.searchsorted(ballots, pairs * self.n_levels).clip(max=len(ballots) - 1)
+        return ballots[position] // self.n_levels == pairs
 
 
 def _merge(a: NDArray[np.int64], b: NDArray[np.int64]) -> NDArray[np.int64]:
     """The sorted union of two sorted disjoint arrays (timsort merges the two runs in O(n))."""
     return np.sort(np.concatenate([a, b]), kind="stable")
-
-
-def _contains(sorted_keys: NDArray[np.int64], keys: NDArray[np.int64]) -> NDArray[np.bool_]:
-    position = np.searchsorted(sorted_keys, keys).clip(max=max(len(sorted_keys) - 1, 0))
-    return sorted_keys[position] == keys if len(sorted_keys) else np.zeros(len(keys), dtype=bool)
 
 
 def _first_of_each(
