@@ -6,9 +6,12 @@ until the page's state layer holds AVs (the trips run), then cycles 0, 1 and 5 v
 each, interleaved so every count sees the same phase of the run. Per window: CPU of the view
 node's process and of the whole graph (utime + stime of the launcher's descendants,
 bench_idle_cpu), state updates per second each viewer received (the page's frame rate) and
-bytes per update. Prints medians per viewer count and their ratio to the 0-viewer windows of
-the same run, and the frames/s a real page (headless Chromium) draws. Then times
-`ccav view BAG --screenshot` on the small test recording.
+bytes per update; and, as the same-run floor, the CPU of an rclpy node that takes the same AV
+state stream with an empty callback (what receiving the fleet's states costs any subscriber),
+and the view node's threads (Python's main thread, Fast DDS's). Prints medians per viewer
+count and their ratio to the 0-viewer windows and to the floor of the same run, and the
+frames/s a real page (headless Chromium) draws. Then times `ccav view BAG --screenshot` on the
+small test recording.
 
     CCAV_ROOT=$PWD ROS_DOMAIN_ID=71 ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST \\
       bash -c '. scripts/env.sh; python scripts/bench_view.py [--window 4] [--rounds 4]'
@@ -21,6 +24,7 @@ import asyncio
 import json
 import os
 import pathlib
+import re
 import signal
 import socket
 import statistics
@@ -36,6 +40,21 @@ sys.path.insert(0, str(SCRIPTS))
 sys.path.insert(0, str(SCRIPTS.parent / "tests"))
 from bench_idle_cpu import CLOCK_TICKS_PER_S, cpu_ticks, descendants  # noqa: E402
 
+# the same-run floor: an rclpy node taking the same AvState stream, one empty callback each
+FLOOR_SUBSCRIBER = """
+import rclpy
+from rclpy.node import Node
+from ccav_bringup.view_node import AV_STATES_QOS
+from ccav_msgs.msg import AvState
+rclpy.init()
+node = Node("bench_view_floor")
+node.create_subscription(AvState, "/ccav/av_states", lambda _data: None, AV_STATES_QOS, raw=True)
+try:
+    rclpy.spin(node)
+except KeyboardInterrupt:
+    pass
+"""
+
 
 def view_pid(launcher: int) -> int | None:
     for pid in descendants(launcher):
@@ -46,6 +65,21 @@ def view_pid(launcher: int) -> int | None:
         if b"view_node" in argv:
             return pid
     return None
+
+
+def thread_ticks(pid: int) -> dict[str, int]:
+    """utime + stime of each thread of a process, summed by thread name (Python's main thread is
+    the process's name; Fast DDS names its own threads, e.g. dds.shm.*, dds.udp.*)."""
+    ticks: dict[str, int] = {}
+    for task in pathlib.Path(f"/proc/{pid}/task").glob("*"):
+        try:
+            comm = (task / "comm").read_text().strip()
+            fields = (task / "stat").read_text().rsplit(")", 1)[1].split()
+        except (FileNotFoundError, ProcessLookupError):
+            continue
+        name = "main" if task.name == str(pid) else re.sub(r"[.\d]+$", "", comm)
+        ticks[name] = ticks.get(name, 0) + int(fields[11]) + int(fields[12])
+    return ticks
 
 
 class Viewer:
@@ -83,7 +117,9 @@ async def state_has_avs(url: str) -> bool:
         socket.close()
 
 
-async def window(url: str, viewers: int, window_s: float, launcher: int, view: int) -> dict:
+async def window(
+    url: str, viewers: int, window_s: float, launcher: int, view: int, floor: int
+) -> dict:
     stop = asyncio.Event()
     clients = [Viewer() for _ in range(viewers)]
     tasks = [asyncio.ensure_future(c.run(url, stop)) for c in clients]
@@ -92,10 +128,14 @@ async def window(url: str, viewers: int, window_s: float, launcher: int, view: i
         c.states = c.state_bytes = c.bytes = 0
     pids = [launcher, *descendants(launcher)]
     before = {pid: cpu_ticks(pid) for pid in pids}
+    floor_before = cpu_ticks(floor)
+    threads_before = thread_ticks(view)
     started = time.monotonic()
     await asyncio.sleep(window_s)
     elapsed = time.monotonic() - started
     after = {pid: cpu_ticks(pid) for pid in pids}
+    floor_after = cpu_ticks(floor)
+    threads = thread_ticks(view)
     stop.set()
     await asyncio.gather(*tasks)
     ticks = {
@@ -105,6 +145,7 @@ async def window(url: str, viewers: int, window_s: float, launcher: int, view: i
         "viewers": viewers,
         "graph_pct": 100 * sum(ticks.values()) / CLOCK_TICKS_PER_S / elapsed,
         "view_pct": 100 * ticks.get(view, 0) / CLOCK_TICKS_PER_S / elapsed,
+        "floor_pct": 100 * (floor_after - floor_before) / CLOCK_TICKS_PER_S / elapsed,
         "updates_per_s": statistics.fmean(c.states / elapsed for c in clients) if clients else 0.0,
         "bytes_per_update": (
             sum(c.state_bytes for c in clients) / max(1, sum(c.states for c in clients))
@@ -112,6 +153,13 @@ async def window(url: str, viewers: int, window_s: float, launcher: int, view: i
             else 0.0
         ),
         "bytes_per_s": sum(c.bytes for c in clients) / elapsed / max(1, viewers),
+        **{
+            f"thread {name}": 100
+            * (ticks - threads_before.get(name, 0))
+            / CLOCK_TICKS_PER_S
+            / elapsed
+            for name, ticks in threads.items()
+        },
     }
 
 
@@ -152,6 +200,7 @@ def main() -> int:
             stderr=subprocess.STDOUT,
             start_new_session=True,
         )
+        floor = None
         try:
             while demo.poll() is None:  # the view serves, and the trips have started
                 try:
@@ -164,12 +213,16 @@ def main() -> int:
                 print(pathlib.Path(directory, "demo.log").read_text()[-3000:], file=sys.stderr)
                 return 1
             view = view_pid(demo.pid)
+            floor = subprocess.Popen([sys.executable, "-c", FLOOR_SUBSCRIBER])
+            time.sleep(2 * arguments.window)  # matched, and past its start-up
             rows = []
             for _round in range(arguments.rounds):
                 for viewers in (0, 1, 5):
                     try:
                         rows.append(
-                            asyncio.run(window(url, viewers, arguments.window, demo.pid, view))
+                            asyncio.run(
+                                window(url, viewers, arguments.window, demo.pid, view, floor.pid)
+                            )
                         )
                     except OSError:  # the trips ended and the graph with them: keep the rows
                         break
@@ -181,25 +234,38 @@ def main() -> int:
                 else float("nan")
             )
         finally:
+            if floor is not None:
+                floor.send_signal(signal.SIGINT)
+                floor.wait(timeout=60)
             if demo.poll() is None:
                 os.killpg(demo.pid, signal.SIGINT)
                 demo.wait(timeout=120)
     print(f"{len(rows)} windows of {arguments.window:g} s, viewer counts interleaved (same run)")
     print(
-        "viewers | graph CPU (% core) | view node CPU | updates/s per viewer | bytes/update | bytes/s per viewer"
+        "viewers | graph CPU (% core) | view node CPU | its ratio to the floor | updates/s per viewer"
+        " | bytes/update | bytes/s per viewer"
     )
     base = {}
     for viewers in (0, 1, 5):
         picked = [r for r in rows if r["viewers"] == viewers]
         if not picked:
             continue
-        median = {k: statistics.median(r[k] for r in picked) for k in picked[0]}
+        keys = sorted({k for r in picked for k in r})
+        median = {k: statistics.median(r.get(k, 0.0) for r in picked) for k in keys}
         base.setdefault("graph", median["graph_pct"])
         base.setdefault("view", median["view_pct"])
         print(
             f"{viewers} | {median['graph_pct']:.1f} ({median['graph_pct'] / base['graph']:.2f}x) | "
             f"{median['view_pct']:.1f} ({median['view_pct'] / max(base['view'], 1e-9):.2f}x) | "
+            f"{median['view_pct'] / max(median['floor_pct'], 1e-9):.2f} of {median['floor_pct']:.1f} | "
             f"{median['updates_per_s']:.2f} | {median['bytes_per_update']:.0f} | {median['bytes_per_s']:.0f}"
+        )
+        threads = {
+            k.removeprefix("thread "): v for k, v in median.items() if k.startswith("thread ")
+        }
+        print(
+            "    view node by thread (% core): "
+            + ", ".join(f"{name} {pct:.1f}" for name, pct in sorted(threads.items()) if pct >= 0.05)
         )
     print(f"a real page (headless Chromium): {frame_rate:.2f} frames/s")
     from view_bag import write_view_bag

@@ -136,6 +136,7 @@ def test_genuine_maps_fit_their_bounds_and_the_reported_forgery_does_not(name: s
     from builtin_interfaces.msg import Time
     from rclpy.serialization import serialize_message
 
+    from ccav_msgs.action import TrackRoute
     from ccav_msgs.msg import GammaCell, GammaCellMap, SegmentCoverage
     from ccav_ros.conversions import cell_map_to_msg, esm_to_msg
 
@@ -150,6 +151,9 @@ def test_genuine_maps_fit_their_bounds_and_the_reported_forgery_does_not(name: s
     esm = esm_to_msg(scenario.esm_speeds_mps, 1, Time(sec=1))
     esm.key_id, esm.signature = "allocator", envelope.placeholder_signature()
     assert len(serialize_message(esm)) <= bounds.max_bytes("EffectiveSpeedMap")
+    feedback = TrackRoute.Impl.FeedbackMessage()  # a route through every segment
+    feedback.feedback.segment_ids = list(range(scenario.network.n_segments))
+    assert len(serialize_message(feedback)) <= bounds.max_bytes("TrackRoute_FeedbackMessage")
     if name == "manhattan":
         forged = GammaCellMap(
             cells=[

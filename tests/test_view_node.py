@@ -179,3 +179,105 @@ def test_with_security_on_the_view_draws_only_signed_maps(ros_context, tmp_path)
         graph.destroy_node()
     assert [c["bs_id"] for c in cells] == [1]
     assert view._diagnostics.counts["rejected_forged_GammaCellMap"] == 1
+
+
+@pytest.mark.ros
+def test_view_node_draws_load_the_rate_maps_status_and_routes_and_refuses_oversized(
+    ros_context,
+) -> None:
+    """Cell controls, the rate map's /diagnostics status and tracked-route feedback, all taken by
+    the view's timer (none wakes the executor), reach the page; other nodes' statuses are not
+    drawn, and a /diagnostics array above its size bound is refused before decoding, counted."""
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    from rclpy.parameter import Parameter
+    from tornado.websocket import websocket_connect
+
+    from ccav_bringup.raw_take import TakenGroup
+    from ccav_bringup.view_node import STREAM_BEST_EFFORT, ViewNode
+    from ccav_bringup.view_scene import FEEDBACK_TOPIC
+    from ccav_msgs.action import TrackRoute
+    from ccav_msgs.msg import CellControl
+    from ccav_ros.qos import MAP_QOS
+
+    view = ViewNode(
+        context=ros_context,
+        parameter_overrides=[
+            Parameter("scenario", value=str(SMALL_SCENARIO)),
+            Parameter("port", value=0),
+            Parameter("publish_period_s", value=0.05),
+        ],
+    )
+    assert all(isinstance(s.callback_group, TakenGroup) for s in view.subscriptions)
+    graph = Node("graph", namespace="/ccav", context=ros_context)
+    controls = graph.create_publisher(CellControl, "/ccav/bs_1/cell_control", MAP_QOS)
+    controls.publish(CellControl(bs_id=1, optimal_speed_mps=12.5, max_controllable_avs=7))
+    diagnostics = graph.create_publisher(DiagnosticArray, "/diagnostics", STREAM_BEST_EFFORT)
+    feedback = graph.create_publisher(
+        TrackRoute.Impl.FeedbackMessage, FEEDBACK_TOPIC, STREAM_BEST_EFFORT
+    )
+
+    def status(name: str, key: str) -> DiagnosticStatus:
+        return DiagnosticStatus(name=name, values=[KeyValue(key=key, value="1")])
+
+    def publish_streams() -> None:
+        diagnostics.publish(
+            DiagnosticArray(
+                status=[
+                    status("/ccav/router", "router_only"),
+                    status("/ccav/ratemap", "reports_received"),
+                ]
+            )
+        )
+        diagnostics.publish(DiagnosticArray(status=[status("/ccav/ratemap", "x" * 2_000_000)]))
+        message = TrackRoute.Impl.FeedbackMessage()
+        message.goal_id.uuid = list(range(16))
+        message.feedback.segment_ids = [0, 1]
+        feedback.publish(message)
+
+    async def until(client, layer: str, predicate) -> dict:
+        while (message := await client.read_message()) is not None:
+            document = json.loads(message)
+            if document["layer"] == layer and predicate(document):
+                return document
+        raise AssertionError("the view closed the connection")
+
+    async def run() -> tuple[dict, dict]:
+        client = await websocket_connect(
+            f"ws://127.0.0.1:{view.server.port}/ws", max_message_size=2**26
+        )
+        state = routes = None
+        while state is None or routes is None:  # best effort: publish until drawn (no clock)
+            publish_streams()
+            try:
+                state = state or await asyncio.wait_for(
+                    until(client, "state", lambda d: d["load"] and d["diagnostics"]), 0.5
+                )
+                routes = routes or await asyncio.wait_for(
+                    until(client, "routes", lambda d: d["routes"]), 0.5
+                )
+            except TimeoutError:
+                continue
+        client.close()
+        return state, routes
+
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(view)
+    executor.add_node(graph)
+    spinning = threading.Thread(target=executor.spin, daemon=True)
+    spinning.start()
+    try:
+        state, routes = asyncio.run(asyncio.wait_for(run(), 120))
+    finally:
+        executor.shutdown()
+        spinning.join(timeout=10)
+        view.close()
+        view.destroy_node()
+        graph.destroy_node()
+    assert [(row["bs_id"], row["v_star_mps"], row["n_max"]) for row in state["load"]] == [
+        (1, 12.5, 7)
+    ]
+    assert state["diagnostics"] == {"reports_received": "1"}
+    assert len(routes["routes"]) == 1 and routes["routes"][0]["revisions"][0]["xy_m"]
+    assert view._diagnostics.counts["rejected_oversized_DiagnosticArray"] >= 1

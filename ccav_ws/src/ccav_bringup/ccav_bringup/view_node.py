@@ -1,24 +1,26 @@
 """The live web view's ROS shell: subscribes to what the page draws and serves it (view_server).
 
-Every subscription hands its message to ``view_scene.ViewState`` (the functional core); a timer
-renders the changed layers and hands them to the server's thread, only while a viewer is
-connected (no viewer: no rendering; when the last one leaves, the served layers are dropped, so
-the next viewer's first layers are fresh). AV states, hundreds a second, never wake the
-executor: the timer takes those that arrived since the last period through rcl (``raw_take``)
-and reads
-them straight from their CDR (``view_scene.av_sample_from_cdr``; a malformed one is counted as
-rejected_malformed_av_state and logged); cell maps too (``cell_map_from_cdr``: rclpy would
-build ~10^4 Python objects of a Manhattan map; rejected_malformed_cell_map). The streams (AV
-states, action feedback, /diagnostics) are subscribed best effort, so a busy view never holds
-a publisher back; the maps (cell map, cell control, action status) reliable and transient
-local, so a late start still gets them. The server's counters are on /diagnostics
-(DIAGNOSTIC_KEYS).
+Nothing the view subscribes wakes the executor: every subscription is in a TakenGroup and its
+messages are taken through rcl (``raw_take``) by one timer every ``publish_period_s``, then
+checked on their bytes (the type's size bound and, with security on, the owner's signature:
+``Security.acceptor``) before any decoding, and handed to ``view_scene.ViewState`` (the
+functional core). AV states, hundreds a second, and cell maps (~10^4 Python objects of a
+Manhattan map if rclpy built them) are read straight from their CDR
+(``view_scene.av_sample_from_cdr``, ``cell_map_from_cdr``; a malformed one is counted as
+rejected_malformed_av_state / _cell_map and logged); of /diagnostics only the rate map's status
+is decoded, and drawn only when the rate map signed it. The same timer renders the changed
+layers and hands them to the server's thread, only while a viewer is connected (no viewer: no
+rendering; when the last one leaves, the served layers are dropped, so the next viewer's first
+layers are fresh). The streams (AV states, action feedback, /diagnostics) are subscribed best
+effort, so a busy view never holds a publisher back; the maps (cell map, cell control, action
+status) reliable and transient local, so a late start still gets them. The server's counters
+are on /diagnostics (DIAGNOSTIC_KEYS).
 """
 
 from __future__ import annotations
 
-import functools
 import sys
+from collections.abc import Callable
 
 from action_msgs.msg import GoalStatusArray
 from diagnostic_msgs.msg import DiagnosticArray
@@ -31,6 +33,7 @@ from ccav_bringup.view_scene import (
     AV_STATES_TOPIC,
     DIAGNOSTICS_TOPIC,
     FEEDBACK_TOPIC,
+    RATEMAP_NODE_SUFFIX,
     STATUS_TOPIC,
     MalformedAvState,
     MalformedCellMap,
@@ -39,10 +42,12 @@ from ccav_bringup.view_scene import (
     cell_map_from_cdr,
 )
 from ccav_bringup.view_server import ViewServer
+from ccav_core.trust.auth import RATEMAP_ROLE
 from ccav_core.trust.envelope import MessageSizeBounds
 from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import AvState, CellControl, GammaCellMap
 from ccav_ros.auth import Security
+from ccav_ros.bounded import decode
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.parameters import declare
 from ccav_ros.qos import MAP_QOS
@@ -67,6 +72,7 @@ DIAGNOSTIC_KEYS = {  # /diagnostics key -> the server's counter
     "refused_viewers": "refused_viewers",
     "viewer_bytes_sent": "bytes_sent",
 }
+RATEMAP_NAME_BYTES = RATEMAP_NODE_SUFFIX.encode()  # in the bytes of each array that has its status
 ACTION_STATUS_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST,
     depth=1,
@@ -92,82 +98,113 @@ class ViewNode(Node):
         self._security = Security(  # the trust file only: forged maps are not drawn
             self, self._diagnostics, MessageSizeBounds.of(scenario.network, len(scenario.bs_xy_m))
         )
-        self._accepts_cell_map = self._security.acceptor(GammaCellMap)
         self.server = ViewServer(host, port, max_viewers, info={"mode": "live"}).start()
-        # no QoS event handlers: rclpy re-adds each to the wait set at every wake (with the 26
-        # subscriptions' defaults, 80 % of this node's CPU under a fleet, profiled)
-        subscribe = functools.partial(
-            self.create_subscription,
-            event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False),
-        )
-        self._av_states = RawTaker(  # drained by the publish timer, never one callback each
-            subscribe(
-                AvState,
-                AV_STATES_TOPIC,
-                lambda _data: None,
-                AV_STATES_QOS,
-                callback_group=TakenGroup(),
-                raw=True,
-            )
-        )
-        subscribe(GammaCellMap, self.state.gamma_topic, self._take_cell_map, MAP_QOS, raw=True)
+        # drained by the publish timer (what arrived since the last period, at most a QoS depth)
+        self._drains: list[tuple[RawTaker, int, Callable[[bytes, float], None]]] = []
+        self._taken = TakenGroup()
+        self._drain(AvState, AV_STATES_TOPIC, AV_STATES_QOS, self._take_av_state)
+        self._drain(GammaCellMap, self.state.gamma_topic, MAP_QOS, self._take_cell_map)
         for bs_id in range(len(scenario.bs_xy_m)):
             topic = f"/ccav/bs_{bs_id}/cell_control"
-            self._security.subscribe(
-                CellControl,
-                topic,
-                self._taker(topic),
-                MAP_QOS,
-                bs_id=bs_id,
-                event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False),
-            )
-        subscribe(
-            DiagnosticArray, DIAGNOSTICS_TOPIC, self._taker(DIAGNOSTICS_TOPIC), STREAM_BEST_EFFORT
-        )
-        subscribe(
-            TrackRoute.Impl.FeedbackMessage,
+            self._drain(CellControl, topic, MAP_QOS, self._decoding(CellControl, topic), bs_id)
+        self._ratemap_status_genuine = self._security.status_checker(RATEMAP_ROLE)
+        self._drain(DiagnosticArray, DIAGNOSTICS_TOPIC, STREAM_BEST_EFFORT, self._take_diagnostics)
+        feedback_type = TrackRoute.Impl.FeedbackMessage
+        self._drain(
+            feedback_type,
             FEEDBACK_TOPIC,
-            self._taker(FEEDBACK_TOPIC),
             STREAM_BEST_EFFORT,
+            self._decoding(feedback_type, FEEDBACK_TOPIC),
         )
-        subscribe(GoalStatusArray, STATUS_TOPIC, self._taker(STATUS_TOPIC), ACTION_STATUS_QOS)
+        self._drain(
+            GoalStatusArray,
+            STATUS_TOPIC,
+            ACTION_STATUS_QOS,
+            self._decoding(GoalStatusArray, STATUS_TOPIC),
+        )
         self._had_viewers = False
         self.create_timer(period_s, self._publish)
         self.get_logger().info(f"web view on {self.server.url}")
 
-    def _taker(self, topic: str):
-        def take(message) -> None:
-            now_ns = self.get_clock().now().nanoseconds
-            self.state.apply(topic, message, (now_ns - self._started_ns) / 1e9)
+    def _drain(
+        self,
+        message_type: type,
+        topic: str,
+        qos: QoSProfile,
+        take: Callable[[bytes, float], None],
+        bs_id: int = -1,
+    ) -> None:
+        """Subscribe ``topic`` out of the wait set; the publish timer hands ``take`` each
+        message's CDR that passes its size bound (and, for a signed kind, its owner's signature;
+        ``bs_id``: a CellControl topic's BS)."""
+        subscription = self.create_subscription(
+            message_type,
+            topic,
+            lambda _data: None,
+            qos,
+            callback_group=self._taken,
+            raw=True,
+            # no QoS event handlers: rclpy re-adds each to the wait set at every wake
+            event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False),
+        )
+        accepts = self._security.acceptor(message_type, bs_id)
+
+        def take_accepted(data: bytes, now_s: float) -> None:
+            if accepts(data, topic):
+                take(data, now_s)
+
+        self._drains.append((RawTaker(subscription), max(1, qos.depth), take_accepted))
+
+    def _decoding(self, message_type: type, topic: str) -> Callable[[bytes, float], None]:
+        """A take that decodes the message (counted as malformed when it is none) for the state."""
+
+        def take(data: bytes, now_s: float) -> None:
+            message = decode(data, message_type, topic, (self._diagnostics,))
+            if message is not None:
+                self.state.apply(topic, message, now_s)
 
         return take
 
-    def _take_cell_map(self, data: bytes) -> None:
-        """A cell map read straight from its CDR (about 340 kB on Manhattan), once its bytes
-        pass the size bound and, with security on, its signature and freshness."""
-        if not self._accepts_cell_map(data, self.state.gamma_topic):
+    def _take_av_state(self, data: bytes, now_s: float) -> None:
+        try:
+            sample = av_sample_from_cdr(data)
+        except MalformedAvState as error:
+            self._diagnostics.reject(error, "an AvState", "malformed_av_state")
             return
+        self.state.apply(AV_STATES_TOPIC, sample, now_s)
+
+    def _take_cell_map(self, data: bytes, now_s: float) -> None:
+        """A cell map read straight from its CDR (about 340 kB on Manhattan)."""
         try:
             sample = cell_map_from_cdr(data)
         except MalformedCellMap as error:
             self._diagnostics.reject(error, "a cell map", "malformed_cell_map")
             return
-        self.state.apply(self.state.gamma_topic, sample)
+        self.state.apply(self.state.gamma_topic, sample, now_s)
 
-    def _take_av_states(self) -> None:
-        """Every AvState that arrived since the last period, read straight from its CDR."""
-        now_s = (self.get_clock().now().nanoseconds - self._started_ns) / 1e9
-        for data, *_info in self._av_states.take(AV_STATES_QOS.depth):
-            try:
-                sample = av_sample_from_cdr(data)
-            except MalformedAvState as error:
-                self._diagnostics.reject(error, "an AvState", "malformed_av_state")
-                continue
-            self.state.apply(AV_STATES_TOPIC, sample, now_s)
+    def _take_diagnostics(self, data: bytes, now_s: float) -> None:
+        """The rate map's status, when the rate map signed it; the other nodes' arrays (most of
+        the topic) are not decoded."""
+        if RATEMAP_NAME_BYTES not in data:
+            return
+        message = decode(data, DiagnosticArray, DIAGNOSTICS_TOPIC, (self._diagnostics,))
+        if message is None:
+            return
+        message.status = [
+            status
+            for status in message.status
+            if status.name.endswith(RATEMAP_NODE_SUFFIX)
+            and self._ratemap_status_genuine(DIAGNOSTICS_TOPIC, status)
+        ]
+        if message.status:
+            self.state.apply(DIAGNOSTICS_TOPIC, message, now_s)
 
     def _publish(self) -> None:
         viewers = self.server.viewers
-        self._take_av_states()
+        now_s = (self.get_clock().now().nanoseconds - self._started_ns) / 1e9
+        for taker, limit, take in self._drains:
+            for data, *_info in taker.take(limit):
+                take(data, now_s)
         counts = self.server.counts
         for key, server_key in DIAGNOSTIC_KEYS.items():
             self._diagnostics.counts[key] = counts[server_key]
@@ -180,7 +217,8 @@ class ViewNode(Node):
 
     def close(self) -> None:
         self.server.stop()
-        self._av_states.close()
+        for taker, _limit, _take in self._drains:
+            taker.close()
 
 
 def main() -> None:

@@ -30,6 +30,7 @@ import struct
 from collections import Counter, OrderedDict
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -125,8 +126,7 @@ class MalformedCellMap(ValueError):
     """A serialized GammaCellMap too short or inconsistent to read (counted, never fatal)."""
 
 
-@dataclass(frozen=True)
-class AvSample:
+class AvSample(NamedTuple):  # a tuple: built 720 times a second under a fleet
     """What the view draws of one AvState."""
 
     av_id: str
@@ -161,7 +161,7 @@ class _Cdr:
     """A little-endian CDR (XCDR1, what rclpy writes) reader: alignment from the payload start;
     every inconsistency raises ``error``."""
 
-    def __init__(self, data: bytes, error: type[ValueError] = MalformedAvState) -> None:
+    def __init__(self, data: bytes, error: type[ValueError]) -> None:
         self.error = error
         if len(data) < 4 or data[1] != 1:  # encapsulation CDR_LE (0x0001)
             raise error("not little-endian CDR")
@@ -198,19 +198,37 @@ class _Cdr:
         return text.decode("utf-8", "replace")
 
 
+_AV_HEAD = struct.Struct("<4xiII")  # encapsulation, header.stamp (sec, nanosec), frame_id length
+_UINT32 = struct.Struct("<I")
+# trip_id, pose (position, orientation), segment_id, offset_m, speed_mps, serving_bs_id:
+# contiguous once trip_id is 8-aligned
+_AV_BODY = struct.Struct("<Q7dqddi")
+
+
 def av_sample_from_cdr(data: bytes) -> AvSample:
     """The AvSample of a serialized ccav_msgs/AvState, read directly (the view takes every AV
     state of the fleet: deserialising each whole costs ~10 times more). Field order as in
     AvState.msg: header (stamp, frame_id), av_id, trip_id, pose, segment_id, offset_m,
     speed_mps, serving_bs_id; the rest is not read. Raises MalformedAvState."""
-    cdr = _Cdr(data)
-    cdr.take("<iI", 4)  # header.stamp
-    cdr.string()  # header.frame_id
-    av_id = cdr.string()
-    # trip_id, pose (position, orientation), segment_id, offset_m, speed_mps, serving_bs_id:
-    # contiguous once trip_id is 8-aligned
-    _trip, x, y, _z, _qx, _qy, _qz, _qw, segment, offset_m, speed_mps, serving = cdr.take(
-        "<Q7dqddi", 8
+    size = len(data)
+    if size < _AV_HEAD.size or data[1] != 1:  # encapsulation CDR_LE (0x0001)
+        raise MalformedAvState("not little-endian CDR")
+    frame_id_length = _AV_HEAD.unpack_from(data)[2]
+    at = _AV_HEAD.size + frame_id_length
+    at += -(at - 4) % 4  # CDR alignment counts from the payload start, after the encapsulation
+    if frame_id_length == 0 or at + 4 > size:
+        raise MalformedAvState("bad frame_id length")
+    (av_id_length,) = _UINT32.unpack_from(data, at)
+    at += 4
+    if av_id_length == 0 or at + av_id_length > size:
+        raise MalformedAvState("bad av_id length")
+    av_id = data[at : at + av_id_length - 1].decode("utf-8", "replace")  # without its NUL
+    at += av_id_length
+    at += -(at - 4) % 8
+    if at + _AV_BODY.size > size:
+        raise MalformedAvState("truncated")
+    _trip, x, y, _z, _qx, _qy, _qz, _qw, segment, offset_m, speed_mps, serving = (
+        _AV_BODY.unpack_from(data, at)
     )
     return AvSample(av_id, x, y, segment, offset_m, speed_mps, serving)
 

@@ -261,10 +261,12 @@ class MessageSizeBounds:
             return SMALL_MESSAGE_BYTES + 32 * self.n_bs
         if kind == "RateReportArray":
             return report_array_max_bytes(self.max_batch_reports)
-        if kind == "TripResult":  # its route's segments
+        if kind in ("TripResult", "TrackRoute_FeedbackMessage"):  # a route's segments
             return SMALL_MESSAGE_BYTES + 16 * self.n_segments
         if kind in ("CellControl", "RateReport", "AvState", "Clock"):
             return SMALL_MESSAGE_BYTES
         if kind == "DiagnosticArray":  # one status per node and its key values
+            return 256 * SMALL_MESSAGE_BYTES
+        if kind == "GoalStatusArray":  # ~30 bytes per goal: over 30,000 tracked goals
             return 256 * SMALL_MESSAGE_BYTES
         raise ValueError(f"no size bound for message kind {kind!r}")
