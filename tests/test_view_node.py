@@ -116,15 +116,17 @@ def test_view_node_serves_the_graphs_avs_and_cells_and_counts_a_malformed_state(
 
 @pytest.mark.ros
 def test_with_security_on_the_view_draws_only_signed_maps(ros_context, tmp_path) -> None:
-    """A cell map signed by a rogue key is refused (counted) before it is read; the genuine
-    one, signed by the rate map's key, is drawn."""
+    """A cell map signed by a rogue key is refused (counted) before it is read, and an unsigned
+    rate-map status is not drawn (counted); the genuine map, signed by the rate map's key, is
+    drawn."""
     from cryptography.hazmat.primitives.asymmetric.ed25519 import Ed25519PrivateKey
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
     from rclpy.parameter import Parameter
     from tornado.websocket import websocket_connect
 
-    from ccav_bringup.view_node import ViewNode
+    from ccav_bringup.view_node import STREAM_BEST_EFFORT, ViewNode
     from ccav_core.trust import auth
     from ccav_msgs.msg import GammaCell, GammaCellMap, SegmentCoverage
     from ccav_ros.auth import signed_map_bytes
@@ -153,12 +155,23 @@ def test_with_security_on_the_view_draws_only_signed_maps(ros_context, tmp_path)
     executor = SingleThreadedExecutor(context=ros_context)
     executor.add_node(view)
     executor.add_node(graph)
+    statuses = graph.create_publisher(DiagnosticArray, "/diagnostics", STREAM_BEST_EFFORT)
+    unsigned = DiagnosticArray(status=[DiagnosticStatus(name="/ccav/ratemap")])
+
+    def status_refused() -> bool:
+        return any(
+            k.startswith("rejected_") and k.endswith("_DiagnosticStatus") and v
+            for k, v in view._diagnostics.counts.items()
+        )
+
     try:
         maps.publish(signed_map_bytes(cell_map(0), topic, "ratemap", Ed25519PrivateKey.generate()))
-        for _ in range(2400):  # at most 120 s of spins without the forged map counted
-            if view._diagnostics.counts["rejected_forged_GammaCellMap"]:
+        for _ in range(2400):  # at most 120 s of spins without the forgeries counted
+            if view._diagnostics.counts["rejected_forged_GammaCellMap"] and status_refused():
                 break
+            statuses.publish(unsigned)  # best effort: until one is taken
             executor.spin_once(timeout_sec=0.05)
+        assert view.state.layers()["state"][1].find('"diagnostics":{}') > 0  # not drawn
         maps.publish(signed_map_bytes(cell_map(1), topic, "ratemap", ratemap_key))
         spinning = threading.Thread(target=executor.spin, daemon=True)
         spinning.start()
