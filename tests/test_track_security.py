@@ -1,7 +1,8 @@
 """A rogue participant cannot steer a tracked route: with security on, /ccav/track_route goals
-must be signed by a keyring AV, and /ccav/track_progress is taken only when signed with the key
-of its goal (forged, replayed, unsigned progress is ignored and counted). With security off the
-same rogue ends another AV's tracked route by reporting its arrival (the test could fail)."""
+must be signed by a keyring AV (others are rejected before acceptance; each AV's goals are
+rate-limited), and /ccav/track_progress is taken only when signed with the key of its goal
+(forged, replayed, unsigned progress is ignored and counted). With security off the same rogue
+ends another AV's tracked route by reporting its arrival (the test could fail)."""
 
 from __future__ import annotations
 
@@ -128,14 +129,16 @@ def test_forged_replayed_or_unsigned_progress_cannot_end_another_avs_track(
                 segment_ids=list(segments),
             )
 
-        if security == "on":  # goals: unsigned, signed with a key not in the keyring, or by
-            for forged in (  # another keyring AV claiming the victim's av_id (an insider)
+        if security == "on":  # goals unsigned or signed with a key not in the keyring are
+            for forged in (  # rejected before acceptance (no goal handle, no result)
                 track_goal(1),
                 signed(track_goal(1), VICTIM, secrets.token_bytes(32)),
-                signed(track_goal(2), OTHER, keyring.avs[OTHER]),
             ):
-                refused = result_of(send(forged)[0])
-                assert refused.status == TrackStatus.UNAUTHENTICATED and refused.message
+                future = client.send_goal_async(forged)
+                assert not spin_until(ros_probe, lambda f=future: f.done() and f.result()).accepted
+            insider = signed(track_goal(2), OTHER, keyring.avs[OTHER])  # claims the victim's id
+            refused = result_of(send(insider)[0])
+            assert refused.status == TrackStatus.UNAUTHENTICATED and refused.message
         goal_message = track_goal(2)
         if security == "on":
             signed(goal_message, VICTIM, keyring.avs[VICTIM])
@@ -184,5 +187,45 @@ def test_forged_replayed_or_unsigned_progress_cannot_end_another_avs_track(
         progress.publish(signed(state(last, arrival_m), VICTIM, keyring.avs[VICTIM]))
         result = result_of(result_future)
         assert result.status == TrackStatus.ARRIVED and result.reroutes == 0
+    finally:
+        stop_node(process, tmp_path, "router")
+
+
+def test_an_avs_goals_beyond_its_bucket_are_rejected(ros_probe, tmp_path) -> None:
+    """track_goal_burst 2 and a slow refill: of one AV's three signed goals sent at once the
+    third is rejected (rejected_track_goal_rate_limited) while another AV's goal is accepted."""
+    process, keys = start_node(
+        tmp_path,
+        "ccav_router",
+        "router_node",
+        "router",
+        "on",
+        track_goal_burst=2.0,
+        track_goal_rate=0.001,
+    )
+    try:
+        keyring = auth.load_keyring(keys / auth.KEYRING_FILE)
+        diagnostics = []
+        ros_probe.create_subscription(
+            DiagnosticArray, "/diagnostics", lambda m: diagnostics.extend(m.status), 10
+        )
+        client = ActionClient(ros_probe, TrackRoute, "/ccav/track_route")
+        assert spin_until(ros_probe, client.server_is_ready, what="the track_route server")
+
+        def accepted(av_id: str, trip_id: int) -> bool:
+            goal = TrackRoute.Goal(start_intersection=0, goal_intersection=1, av_id=av_id)
+            goal.trip_id = trip_id
+            future = client.send_goal_async(signed(goal, av_id, keyring.avs[av_id]))
+            return spin_until(ros_probe, lambda: future.done() and future.result()).accepted
+
+        assert [accepted(VICTIM, trip) for trip in (1, 2, 3)] == [True, True, False]
+        assert accepted(OTHER, 1)
+        spin_until(
+            ros_probe,
+            lambda: (
+                counters(diagnostics, "/ccav/router").get("rejected_track_goal_rate_limited") == "1"
+            ),
+            what="the rate-limited goal counted",
+        )
     finally:
         stop_node(process, tmp_path, "router")

@@ -386,6 +386,25 @@ TABLE: tuple[ParameterSpec, ...] = (
         max=1000000,
     ),
     P(
+        "router",
+        "track_goal_rate",
+        1.0,
+        "goals/s",
+        "with security on, TrackRoute goals each keyring AV may send per second over time"
+        " [goals/s]; goals beyond its bucket are rejected (rejected_track_goal_rate_limited)",
+        min=0.001,
+        max=1000.0,
+    ),
+    P(
+        "router",
+        "track_goal_burst",
+        10.0,
+        "goals",
+        "with security on, TrackRoute goals a keyring AV may send at once [goals]",
+        min=1.0,
+        max=100000.0,
+    ),
+    P(
         "allocator",
         "total_channels",
         DEFAULT_TOTAL_CHANNELS,

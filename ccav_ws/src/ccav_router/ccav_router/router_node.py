@@ -31,7 +31,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path
-from rclpy.action import ActionServer, CancelResponse
+from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.node import Node
@@ -47,6 +47,7 @@ from ccav_core.routing.batch import (
     merged,
     offsets_of,
 )
+from ccav_core.routing.client_budget import ClientBudgets, WorkBudget
 from ccav_core.routing.facade import (
     RouteResult,
     RouteStatus,
@@ -424,10 +425,14 @@ class RouterNode(Node):
             AvState, "track_progress", self._on_av_state, STREAM_QOS, callback_group=updates
         )
         self.create_timer(1.0, self._expire_tracks, callback_group=updates)
+        self._goal_budgets = ClientBudgets(  # tokens are goals here, not routing seconds
+            WorkBudget(declare(self, "track_goal_rate"), declare(self, "track_goal_burst"))
+        )
         self._track_server = ActionServer(
             self,
             TrackRoute,
             "track_route",
+            goal_callback=self._admit_goal,
             execute_callback=self._end_track,
             handle_accepted_callback=self._track,
             cancel_callback=lambda _goal: CancelResponse.ACCEPT,
@@ -582,6 +587,30 @@ class RouterNode(Node):
         """two_layer_paper's Step 1 bound: the request's, at most the node's (0: the node's)."""
         return min(requested or self.max_top_layer_paths, self.max_top_layer_paths)
 
+    def _admit_goal(self, goal: TrackRoute.Goal) -> GoalResponse:
+        """Before a goal is accepted, with security on: a goal without a keyring AV's valid
+        signature, or beyond its AV's bucket (``track_goal_rate``, ``track_goal_burst``), is
+        rejected at once (counted as rejected_track_goal_<reason>), so it never becomes a goal
+        handle, a status entry or a result: a flood of them costs its decoding and an HMAC."""
+        if self._track_auth is None:
+            return GoalResponse.ACCEPT
+        reason = self._track_auth.check_goal(
+            goal.key_id,
+            canonical_bytes(goal),
+            bytes(goal.signature),
+            goal.sequence,
+            self.get_clock().now().nanoseconds,
+        )
+        now_s = time.monotonic()
+        if reason is None and self._goal_budgets.available_s(goal.key_id, now_s) < 1.0:
+            reason = "rate_limited"
+        if reason:
+            self._diagnostics.increment(f"rejected_track_goal_{reason}")
+            self.get_logger().warn(f"rejected a track goal: {reason}", throttle_duration_sec=5.0)
+            return GoalResponse.REJECT
+        self._goal_budgets.spend(goal.key_id, 1.0, now_s)
+        return GoalResponse.ACCEPT
+
     def _track(self, goal_handle) -> None:
         """An accepted goal: plans the first route and registers the track. The goal executes
         only when its track ends (``_finish``: arrival, no continuation, cancel, progress
@@ -617,22 +646,7 @@ class RouterNode(Node):
 
     def _start_track(self, goal_handle) -> tuple[_Track | None, TrackRoute.Result]:
         """A registered track with its first route, or None and the result saying why not."""
-        goal, result = goal_handle.request, TrackRoute.Result()
-        reason = self._track_auth and self._track_auth.check_goal(
-            goal.key_id,
-            canonical_bytes(goal),
-            bytes(goal.signature),
-            goal.sequence,
-            self.get_clock().now().nanoseconds,
-        )
-        if reason:
-            self._diagnostics.increment(f"rejected_track_goal_{reason}")
-            self.get_logger().warn(
-                f"refused an unauthenticated track goal: {reason}", throttle_duration_sec=5.0
-            )
-            result.status = TrackStatus.UNAUTHENTICATED
-            result.message = f"security on: the goal must be signed by a keyring AV ({reason})"
-            return None, result
+        goal, result = goal_handle.request, TrackRoute.Result()  # signed: _admit_goal
         try:
             av_id = bounded_name(goal.av_id, "av_id")
             algorithm = bounded_name(goal.algorithm, "algorithm") or DEFAULT_ALGORITHM

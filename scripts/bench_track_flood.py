@@ -1,0 +1,200 @@
+"""What a flood of unsigned TrackRoute goals costs a legitimate AV (issue 27, item 4).
+
+usage: CCAV_ROOT=$PWD . scripts/env.sh && python scripts/bench_track_flood.py [--rate R]
+       [--seconds T] [--goals N] [--domain ID]
+
+Starts the router alone (security on, fresh keys, the Manhattan scenario) with every model cell
+map published to it, signed. A flooder process sends unsigned TrackRoute goals at --rate per
+second (default 338, the trust review's) for --seconds (default 40) and never asks for their
+results; meanwhile one keyring AV sends --goals (default 30) signed goals, one a second, each
+for a covered pair, and cancels each once it is answered. Prints the legitimate goals answered
+(goal response within 10 s), their response time (median, max), the same without the flood
+(first, as the same-run baseline), the router's CPU over the flood, and the goals the flooder
+sent and got answered.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import pathlib
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+from bench_idle_cpu import CLOCK_TICKS_PER_S, cpu_ticks
+
+ANSWER_WAIT_S = 10.0
+
+FLOODER = """
+import sys, time
+import rclpy
+from rclpy.action import ActionClient
+from ccav_msgs.action import TrackRoute
+rate, seconds, start, goal = float(sys.argv[1]), float(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
+rclpy.init()
+node = rclpy.create_node("bench_track_flooder")
+client = ActionClient(node, TrackRoute, "/ccav/track_route")
+while not client.server_is_ready():
+    rclpy.spin_once(node, timeout_sec=0.1)
+print("ready", flush=True)
+sys.stdin.readline()
+sent, answered, begun = 0, [0], time.monotonic()
+while time.monotonic() < begun + seconds:
+    due = int((time.monotonic() - begun) * rate)
+    while sent < due:
+        goal_message = TrackRoute.Goal(start_intersection=start, goal_intersection=goal,
+                                       gamma_mbps=55.0, av_id="mallory", trip_id=sent)
+        client.send_goal_async(goal_message).add_done_callback(
+            lambda _f: answered.__setitem__(0, answered[0] + 1))
+        sent += 1
+    rclpy.spin_once(node, timeout_sec=0.001)
+print(f"sent {sent} answered {answered[0]}", flush=True)
+"""
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--rate", type=float, default=338.0, help="unsigned goals per second")
+    parser.add_argument("--seconds", type=float, default=40.0, help="flood duration [s]")
+    parser.add_argument("--goals", type=int, default=30, help="legitimate goals (one a second)")
+    parser.add_argument("--domain", type=int, default=int(os.environ.get("ROS_DOMAIN_ID", 48)))
+    arguments = parser.parse_args()
+    os.environ["ROS_DOMAIN_ID"] = str(arguments.domain)
+
+    import rclpy
+    import rclpy.executors
+    from builtin_interfaces.msg import Time
+    from rclpy.action import ActionClient
+
+    from ccav_bringup.launcher import NodeSpec, find_executable
+    from ccav_core.model.scenario import load_scenario
+    from ccav_core.offline import model_cell_maps
+    from ccav_core.trust import auth
+    from ccav_msgs.action import TrackRoute
+    from ccav_msgs.msg import GammaCellMap
+    from ccav_ros.auth import canonical_bytes, signed_map_bytes
+    from ccav_ros.conversions import cell_map_to_msg, gamma_topic
+    from ccav_ros.qos import MAP_QOS
+
+    scenario = load_scenario()
+    maps = model_cell_maps(scenario, scenario.gamma_levels_mbps)
+    directory = pathlib.Path(tempfile.mkdtemp(prefix="ccav_bench_track_flood_"))
+    keys = auth.provision(directory / "keys", auth.av_ids(1), range(len(scenario.bs_xy_m)))
+    keyring = auth.load_keyring(keys / auth.KEYRING_FILE)
+    av_id = next(iter(keyring.avs))
+    ratemap_key = auth.load_signing_key(auth.signing_key_path(keys, "ratemap"))
+    parameters = {"security": "on", "keys_dir": str(keys), "anonymous_clients": True}
+    spec = NodeSpec("ccav_router", "router_node", "", "router", parameters=parameters)
+    log = open(directory / "router.log", "w")
+    router = subprocess.Popen(
+        [find_executable(spec.package, spec.executable), *spec.ros_args()],
+        stdout=log,
+        stderr=subprocess.STDOUT,
+    )
+    context = rclpy.Context()
+    rclpy.init(context=context, domain_id=arguments.domain)
+    node = rclpy.create_node("bench_track_flood", context=context)
+    executor = rclpy.executors.SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    flooder = None
+    try:
+        stamp = Time(sec=int(time.time()))
+        for cell_map in maps:
+            topic = f"/ccav/{gamma_topic(cell_map.gamma_mbps)}"
+            message = cell_map_to_msg(cell_map, stamp, scenario.bin_length_m, 0)
+            node.create_publisher(GammaCellMap, topic, MAP_QOS).publish(
+                signed_map_bytes(message, topic, "ratemap", ratemap_key)
+            )
+        cell = next(c for c in maps[1].cells if len(c.intersections) >= 2)
+        start, goal = (int(i) for i in sorted(cell.intersections)[:2])
+        client = ActionClient(node, TrackRoute, "/ccav/track_route")
+        while not client.server_is_ready():
+            executor.spin_once(timeout_sec=0.1)
+        sequence = auth.SequenceCounter()
+
+        def until(predicate, limit_s: float) -> bool:
+            ends = time.monotonic() + limit_s
+            while time.monotonic() < ends:
+                if predicate():
+                    return True
+                executor.spin_once(timeout_sec=0.01)
+            return False
+
+        def legitimate(goals: int) -> list[float | None]:
+            """Response times of ``goals`` signed goals sent one a second (None: unanswered)."""
+            times: list[float | None] = []
+            for _ in range(goals):
+                began = time.monotonic()
+                message = TrackRoute.Goal(
+                    start_intersection=start,
+                    goal_intersection=goal,
+                    gamma_mbps=55.0,
+                    av_id=av_id,
+                    trip_id=int(time.time_ns()),
+                )
+                message.key_id, message.sequence = av_id, sequence.next()
+                message.signature = auth.hmac_tag(keyring.avs[av_id], canonical_bytes(message))
+                future = client.send_goal_async(message)
+                if until(future.done, ANSWER_WAIT_S):
+                    times.append(time.monotonic() - began)
+                    handle = future.result()
+                    if handle.accepted:
+                        handle.cancel_goal_async()
+                else:
+                    times.append(None)
+                until(lambda: False, max(0.0, 1.0 - (time.monotonic() - began)))
+            return times
+
+        # the first route needs the maps: wait until a goal is accepted with a route
+        until(lambda: False, 2.0)
+        baseline = legitimate(min(10, arguments.goals))
+        flooder = subprocess.Popen(
+            [sys.executable, "-c", FLOODER, str(arguments.rate), str(arguments.seconds),
+             str(start), str(goal)],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            text=True,
+        )  # fmt: skip
+        assert flooder.stdout.readline().strip() == "ready"
+        flooder.stdin.write("go\n")
+        flooder.stdin.flush()
+        ticks, began = cpu_ticks(router.pid), time.monotonic()
+        flooded = legitimate(arguments.goals)
+        router_cpu = (
+            (cpu_ticks(router.pid) - ticks) / CLOCK_TICKS_PER_S / (time.monotonic() - began)
+        )
+        flood_line = flooder.stdout.readline().strip()
+    finally:
+        if flooder is not None:
+            flooder.kill()
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.shutdown(context=context)
+        router.terminate()
+        router.wait(timeout=30)
+
+    def summary(times: list[float | None]) -> str:
+        answered = [t for t in times if t is not None]
+        if not answered:
+            return f"0 of {len(times)} answered"
+        return (
+            f"{len(answered)} of {len(times)} answered, response median "
+            f"{1e3 * statistics.median(answered):.0f} ms, max {1e3 * max(answered):.0f} ms"
+        )
+
+    print(f"router alone, Manhattan, security on; load {os.getloadavg()[0]:.1f}")
+    print(f"  no flood (baseline): {summary(baseline)}")
+    print(f"  {arguments.rate:g} unsigned goals/s: {summary(flooded)}")
+    print(
+        f"  router CPU during the flood: {100 * router_cpu:.0f} % of a core; flooder: {flood_line}"
+    )
+    print(f"  router counters: see {directory / 'router.log'}")
+    return 0 if np.isfinite(router_cpu) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
