@@ -1,7 +1,7 @@
 """A node's resident memory before and after rounds of malformed input (issue 27, item 8).
 
 usage: CCAV_ROOT=$PWD . scripts/env.sh && python scripts/bench_memory_attack.py [--rounds N]
-       [--node router|ratemap|cell_controller] [--domain ID]
+       [--node router|ratemap|cell_controller|recorder] [--domain ID]
 
 Starts one node alone (security on, fresh keys, the Manhattan scenario) twice: with the
 defaults of rmw_fastrtps and glibc, and with the environment `ccav launch` gives its nodes
@@ -12,8 +12,9 @@ ESM, the others' a cell map), a publisher sends --rounds rounds (default 20) of:
 map (24 MB of bytes, refused by size before decoding), a forged one (2.5 MB, refused by its
 signature; by its size on the ESM), malformed CellControl
 and AvState bytes (refused as malformed), and to the router a GetRoute with a 1 MB algorithm
-name. Prints the node's VmRSS (from /proc) at the baseline, at its peak during the rounds and
-5 s after the last, and after / baseline.
+name. The recorder takes every one of them (it records what is published, oversized and
+forged messages included, up to its max_message_bytes). Prints the node's VmRSS (from /proc)
+at the baseline, at its peak during the rounds and 5 s after the last, and after / baseline.
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ NODES = {  # --node: (package, executable, name)
     "router": ("ccav_router", "router_node", "router"),
     "ratemap": ("ccav_ratemap", "ratemap_node", "ratemap"),
     "cell_controller": ("ccav_cell_controller", "cell_controller_node", "cell_controller"),
+    "recorder": ("ccav_bringup", "recorder_node", "recorder"),
 }
 SCENARIO = "manhattan"
 
@@ -69,6 +71,8 @@ def run(
     parameters = {"scenario": SCENARIO, "security": "on", "keys_dir": str(keys)}
     if node == "cell_controller":
         parameters["bs_id"] = 0
+    if node == "recorder":  # records every /ccav topic, the rounds' messages too (as they come)
+        parameters = {"output_dir": tempfile.mkdtemp(prefix="ccav_bench_bag_")}
     spec = NodeSpec(package, executable, "", name, parameters=parameters)
     log = tempfile.NamedTemporaryFile("w", suffix=".log", delete=False)
     env = {**os.environ, "ROS_DOMAIN_ID": str(domain), **allocator_env}
