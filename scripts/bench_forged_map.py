@@ -3,14 +3,27 @@
 usage: CCAV_ROOT=$PWD . scripts/env.sh && python scripts/bench_forged_map.py [--domain ID]
 
 Runs, in this process, one CellControllerNode per BS of the Manhattan scenario (21) on one
-single-threaded executor with security on (fresh keys), as the launcher's controllers container
-does. A publisher process sends on /ccav/cell_maps/gamma_55, one after another: the genuine
-model cell map signed by the rate map's key (the baseline: what a real map costs), a forged map
-of 21 x 5,000 segments (2.6 MB, within Manhattan's size bound: refused by its signature) and one
-of 21 x 50,000 segments (24 MB, above the bound: refused by its size). For each, the process's
-CPU time (executor, DDS threads) from its publication until all 21 controllers have taken or
-counted it. For reference, the cost of the previous path measured in this run on the 24 MB map:
-decoding it, then the field-wise canonical encoding its signature check needed.
+single-threaded executor with security on (fresh keys), in the launcher's environment (Fast DDS
+profile and allocator settings: ccav_bringup.graph.bounded_memory_environment; the script runs
+itself again in it), as the launcher's controllers container does. A publisher process sends on
+/ccav/cell_maps/gamma_55, one after another: the genuine model cell map signed by the rate map's
+key (the baseline: what a real map costs), a forged map of 21 x 5,000 segments (2.6 MB, within
+Manhattan's size bound: refused by its signature) and one of 21 x 50,000 segments (24 MB, above
+the bound: refused by its size). For each, from its publication until all 21 controllers have
+taken or counted it:
+
+- its cost: the CPU of the process's DDS threads (receiving, reassembling; from
+  /proc/self/task/*/schedstat) plus that of the main thread's executor turn that took it and ran
+  the controllers on it (screen, counting; for the genuine map, their geometry);
+- the process's CPU over the window, which also counts the executor's other turns meanwhile
+  (the controllers' timers: 1-3 ms a turn, mostly the wait-set rebuild over 21 nodes), and the
+  process's idle CPU over as long, from its rate over 2 s before the first map.
+
+Then the take alone, A/B in this run, on the 24 MB map (the publisher's last sample, which a
+late-joining reader gets): rclpy's raw take (the previous path: rmw's copy into its buffer,
+rclpy's into bytes) and ccav_ros.raw_take's bounded take (dropped by rmw uncopied), each on a new
+subscription's reader with its DDS reassembly. For reference, the cost of the path before raw
+takes: decoding the map, then the field-wise canonical encoding its signature check needed.
 """
 
 from __future__ import annotations
@@ -19,11 +32,34 @@ import argparse
 import multiprocessing
 import os
 import pathlib
+import sys
 import tempfile
 import time
 
 SCENARIO = "manhattan"
 TOPIC = "/ccav/cell_maps/gamma_55"
+
+
+POLL_S = 0.01  # poll period of a late-joining reader's take, and of the first warm-up
+TURN_TIMEOUT_S = 1.0  # an executor turn runs the first ready callback (a timer, the message)
+REPEATS = 5  # times the 24 MB map is sent
+
+
+def thread_cpu_ns() -> dict[str, int]:
+    """CPU time [ns] of each thread of this process so far, by thread id ("main": the main)."""
+    times = {}
+    for tid in os.listdir("/proc/self/task"):
+        try:
+            with open(f"/proc/self/task/{tid}/schedstat") as stat:
+                times["main" if int(tid) == os.getpid() else tid] = int(stat.read().split()[0])
+        except OSError:  # the thread ended
+            continue
+    return times
+
+
+def threads_s(before: dict[str, int], after: dict[str, int]) -> float:
+    """CPU [s] of the threads other than the main one between two thread_cpu_ns()."""
+    return sum(ns - before.get(tid, 0) for tid, ns in after.items() if tid != "main") / 1e9
 
 
 def forged_map(segments_per_cell: int):
@@ -42,8 +78,9 @@ def forged_map(segments_per_cell: int):
     )
 
 
-def publish(domain_id: int, keys_dir: str, go, sent) -> None:
-    """Publishes the three maps, each when ``go`` is set (its own process)."""
+def publish(domain_id: int, keys_dir: str, go, sent, done) -> None:
+    """Publishes the maps (the 24 MB one REPEATS times), each when ``go`` is set, and stays
+    until ``done`` is (its own process: late joiners get the last map)."""
     import rclpy
     from builtin_interfaces.msg import Time
     from cryptography.hazmat.primitives.asymmetric.ed25519 import Ed25519PrivateKey
@@ -69,7 +106,7 @@ def publish(domain_id: int, keys_dir: str, go, sent) -> None:
     messages = [
         genuine,
         signed_map_bytes(forged_map(5_000), TOPIC, "ratemap", rogue),
-        signed_map_bytes(forged_map(50_000), TOPIC, "ratemap", rogue),
+        *[signed_map_bytes(forged_map(50_000), TOPIC, "ratemap", rogue)] * REPEATS,
     ]
     rclpy.init(domain_id=domain_id)
     node = Node("bench_forger")
@@ -79,9 +116,41 @@ def publish(domain_id: int, keys_dir: str, go, sent) -> None:
         go.clear()
         publisher.publish(raw)
         sent.put(len(raw))
-    time.sleep(2.0)
+    done.wait()
     node.destroy_node()
     rclpy.shutdown()
+
+
+def take_alone(node, how: str, max_bytes: int) -> tuple[float, float, int]:
+    """A new subscription of ``node`` on TOPIC takes the publisher's last map, ``how`` "rclpy"
+    (its raw take) or "bounded" (ccav_ros.raw_take): (DDS threads' CPU [s] from the
+    subscription until the take, the take's CPU [s], the size it reports)."""
+    from ccav_msgs.msg import GammaCellMap
+    from ccav_ros.qos import MAP_QOS
+    from ccav_ros.raw_take import RawTaker, TakenGroup
+
+    before = thread_cpu_ns()
+    subscription = node.create_subscription(
+        GammaCellMap, TOPIC, lambda _raw: None, MAP_QOS, raw=True, callback_group=TakenGroup()
+    )
+    taker = RawTaker(subscription, max_bytes)
+    while True:
+        started = time.thread_time()
+        if how == "rclpy":
+            with subscription.handle:
+                taken = subscription.handle.take_message(GammaCellMap, True)
+            size = len(taken[0]) if taken else 0
+            del taken  # freeing the bytes is part of the take
+        else:
+            size = sum(size for _, size in taker.take_bounded(1))
+        take_s = time.thread_time() - started
+        if size:
+            break
+        time.sleep(POLL_S)
+    dds_s = threads_s(before, thread_cpu_ns())
+    taker.close()
+    node.destroy_subscription(subscription)
+    return dds_s, take_s, size
 
 
 def main() -> None:
@@ -89,24 +158,36 @@ def main() -> None:
     parser.add_argument("--domain", type=int, default=int(os.environ.get("ROS_DOMAIN_ID", 47)))
     arguments = parser.parse_args()
 
+    from ccav_bringup.graph import bounded_memory_environment
+
+    launcher_environment = bounded_memory_environment()
+    if any(os.environ.get(name) != value for name, value in launcher_environment.items()):
+        # the allocator settings are read at the process's start: run again in them
+        os.execve(sys.executable, [sys.executable, *sys.argv], os.environ | launcher_environment)
+
     import rclpy
     from rclpy.context import Context
     from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
     from rclpy.parameter import Parameter
     from rclpy.serialization import deserialize_message, serialize_message
 
     import ccav_cell_controller.cell_controller_node as controller
     from ccav_core.model.scenario import load_scenario
     from ccav_core.trust import auth
+    from ccav_core.trust.envelope import MessageSizeBounds
     from ccav_msgs.msg import GammaCellMap
     from ccav_ros.auth import canonical_bytes
 
     keys_dir = pathlib.Path(tempfile.mkdtemp(prefix="ccav_bench_keys_")) / "keys"
-    n_bs = len(load_scenario(SCENARIO).bs_xy_m)
+    scenario = load_scenario(SCENARIO)
+    n_bs = len(scenario.bs_xy_m)
     auth.provision(keys_dir, auth.av_ids(1), range(n_bs))
     spawn = multiprocessing.get_context("spawn")
-    go, sent = spawn.Event(), spawn.Queue()
-    publisher = spawn.Process(target=publish, args=(arguments.domain, str(keys_dir), go, sent))
+    go, sent, done = spawn.Event(), spawn.Queue(), spawn.Event()
+    publisher = spawn.Process(
+        target=publish, args=(arguments.domain, str(keys_dir), go, sent, done)
+    )
     publisher.start()
     context = Context()
     rclpy.init(context=context, domain_id=arguments.domain)
@@ -127,46 +208,80 @@ def main() -> None:
     for node in nodes:
         executor.add_node(node)
 
-    def taken(counter: str | None) -> bool:
+    def taken(counter: str | None, count: int) -> bool:
         if counter is None:  # the genuine map: every controller has its geometry
             return all(node._geometry is not None for node in nodes)
-        return all(node._diagnostics.counts[counter] == 1 for node in nodes)
+        return all(node._diagnostics.counts[counter] == count for node in nodes)
 
-    print(f"21 composed controllers, security on; load {os.getloadavg()[0]:.1f}")
-    results = []
+    print(
+        f"{n_bs} composed controllers, security on, the launcher's environment; "
+        f"load {os.getloadavg()[0]:.1f}"
+    )
+    costs = {}
     try:
         warm_until = time.monotonic() + 3.0  # discovery
         while time.monotonic() < warm_until:
-            executor.spin_once(timeout_sec=0.05)
-        for what, counter in (
-            ("genuine map", None),
-            ("forged 21 x 5,000 segments", "rejected_forged_GammaCellMap"),
-            ("forged 21 x 50,000 segments", "rejected_oversized_GammaCellMap"),
+            executor.spin_once(timeout_sec=POLL_S)
+        idle_cpu_s, idle_wall_s = time.process_time(), time.monotonic()
+        while time.monotonic() < idle_wall_s + 2.0:
+            executor.spin_once(timeout_sec=TURN_TIMEOUT_S)
+        idle_rate = (time.process_time() - idle_cpu_s) / (time.monotonic() - idle_wall_s)
+        print(f"  idle: {idle_rate * 1e3:.0f} ms of CPU a second")
+        for what, counter, count in (
+            ("genuine map", None, 1),
+            ("forged 21 x 5,000 segments", "rejected_forged_GammaCellMap", 1),
+            *[
+                (f"forged 21 x 50,000 segments #{k}", "rejected_oversized_GammaCellMap", k)
+                for k in range(1, REPEATS + 1)
+            ],
         ):
-            cpu_s, wall_s = time.process_time(), time.monotonic()
+            threads = thread_cpu_ns()
+            cpu_s, wall_s, turns = time.process_time(), time.monotonic(), 0
             go.set()
-            while not taken(counter):
-                executor.spin_once(timeout_sec=0.01)
+            while True:
+                started = time.thread_time()
+                executor.spin_once(timeout_sec=TURN_TIMEOUT_S)
+                turn_s = time.thread_time() - started
+                if taken(counter, count):
+                    break
+                turns += 1
             cpu_s, wall_s = time.process_time() - cpu_s, time.monotonic() - wall_s
+            dds_s = threads_s(threads, thread_cpu_ns())
             size = sent.get(timeout=60)
-            results.append(cpu_s)
-            print(f"  {what:<30} {size / 1e6:6.2f} MB  CPU {cpu_s * 1e3:8.1f} ms "
-                  f"(wall {wall_s * 1e3:7.1f} ms)")  # fmt: skip
+            costs[what] = dds_s + turn_s
+            print(f"  {what:<28} {size / 1e6:5.2f} MB: cost {costs[what] * 1e3:7.1f} ms "
+                  f"(DDS threads {dds_s * 1e3:5.1f}, its executor turn {turn_s * 1e3:7.1f}); "
+                  f"window {wall_s * 1e3:5.0f} ms: process CPU {cpu_s * 1e3:7.1f} ms "
+                  f"({turns} other turns {(cpu_s - costs[what]) * 1e3:6.1f}), idle "
+                  f"{idle_rate * wall_s * 1e3:6.1f} ms; load {os.getloadavg()[0]:.1f}")  # fmt: skip
     finally:
         executor.shutdown()
         for node in nodes:
             node.destroy_node()
-        rclpy.shutdown(context=context)
-        publisher.join()
+    genuine = costs["genuine map"]
+    forged = sorted(cost for what, cost in costs.items() if "50,000" in what)
+    print(f"  forged 24 MB: median {forged[len(forged) // 2] * 1e3:.1f} ms, "
+          f"max {forged[-1] * 1e3:.1f} ms of {REPEATS}; "
+          f"median / genuine map: {forged[len(forged) // 2] / genuine:.3f}; "
+          f"forged 2.6 MB / genuine map: {costs['forged 21 x 5,000 segments'] / genuine:.3f}")  # fmt: skip
+    node = Node("bench_take", context=context)
+    bound = MessageSizeBounds.of(scenario.network, n_bs).max_bytes("GammaCellMap")
+    takes = {how: take_alone(node, how, bound) for how in ("rclpy", "bounded")}
+    for how, (dds_s, take_s, size) in takes.items():
+        print(f"  the 24 MB map on a new reader, {how} take: DDS threads {dds_s * 1e3:5.1f} ms, "
+              f"take {take_s * 1e3:5.1f} ms ({size / 1e6:.2f} MB); "
+              f"load {os.getloadavg()[0]:.1f}")  # fmt: skip
+    print(f"  bounded / rclpy take: {takes['bounded'][1] / takes['rclpy'][1]:.2f}")
+    node.destroy_node()
+    rclpy.shutdown(context=context)
+    done.set()
+    publisher.join()
     raw = serialize_message(forged_map(50_000))
     started = time.process_time()
     canonical_bytes(deserialize_message(raw, GammaCellMap))
     before_s = time.process_time() - started
-    print(f"  previous path on the 24 MB map (decode + canonical encoding, once): "
-          f"{before_s * 1e3:.0f} ms")  # fmt: skip
-    print(f"forged 24 MB / genuine map: {results[2] / results[0]:.2f}; "
-          f"forged 2.6 MB / genuine map: {results[1] / results[0]:.2f}; "
-          f"load {os.getloadavg()[0]:.1f}")  # fmt: skip
+    print(f"  path before raw takes on the 24 MB map (decode + canonical encoding, once): "
+          f"{before_s * 1e3:.0f} ms; load {os.getloadavg()[0]:.1f}")  # fmt: skip
 
 
 if __name__ == "__main__":

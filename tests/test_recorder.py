@@ -369,8 +369,8 @@ def test_a_message_larger_than_the_kept_take_buffer_is_recorded_whole(in_process
     before and after it are recorded byte for byte too."""
     from rclpy.serialization import serialize_message
 
-    from ccav_bringup.raw_take import KEPT_BUFFER_BYTES
     from ccav_msgs.msg import RateReport
+    from ccav_ros.raw_take import KEPT_BUFFER_BYTES
 
     recording = in_process()
     (publisher,) = recording.report_publishers(1)

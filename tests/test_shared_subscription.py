@@ -1,7 +1,7 @@
 """ccav_ros.shared_subscription: the nodes of one process share one subscription of a topic, so a
-message is taken and deserialized once; bytes above the type's size bound (never decoded) and
-bytes that are no message of the type are counted and logged while the nodes keep serving; nodes
-made after the owner's destruction get a new one."""
+message is taken and deserialized once; bytes above the type's size bound (dropped by rmw, never
+copied into Python) and bytes that are no message of the type are counted and logged while the
+nodes keep serving; nodes made after the owner's destruction get a new one."""
 
 from __future__ import annotations
 
@@ -39,6 +39,14 @@ def test_composed_nodes_share_one_subscription_and_count_malformed_bytes(
         return real(raw, message_type)
 
     monkeypatch.setattr(bounded, "deserialize_message", counting)
+    screened: list[int] = []  # the sizes of the bytes taken into Python
+    real_screen = Security.screen
+
+    def screening(self, raw: bytes, *arguments) -> str | None:
+        screened.append(len(raw))
+        return real_screen(self, raw, *arguments)
+
+    monkeypatch.setattr(Security, "screen", screening)
     executor = SingleThreadedExecutor(context=ros_context)
     writer_node = Node("shared_writer", context=ros_context)
     writer = writer_node.create_publisher(AvState, TOPIC, STREAM_QOS)
@@ -79,6 +87,7 @@ def test_composed_nodes_share_one_subscription_and_count_malformed_bytes(
         for k in range(5):  # every node got the same object: deserialized once
             assert received[1][k] is received[0][k] and received[2][k] is received[0][k]
         assert decoded.count(ROGUE_BYTES) == 1 and len(decoded) == 6
+        assert len(screened) == 6 and len(OVERSIZED_BYTES) not in screened  # never taken
         for diagnostics in counters:
             assert diagnostics.counts["rejected_malformed_AvState"] == 1
             assert diagnostics.counts["rejected_oversized_AvState"] == 1  # never decoded

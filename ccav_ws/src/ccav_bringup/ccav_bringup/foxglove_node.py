@@ -27,11 +27,11 @@ from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 
 from ccav_bringup.bag import SCHEMA_ENCODING, message_definition
-from ccav_bringup.raw_take import RawTaker, TakenGroup
 from ccav_bringup.recorder_node import matching_qos
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.interfaces import interface_class
 from ccav_ros.parameters import declare
+from ccav_ros.raw_take import RawTaker, TakenGroup
 from ccav_ros.runtime import run_nodes
 
 MESSAGE_ENCODING = "cdr"

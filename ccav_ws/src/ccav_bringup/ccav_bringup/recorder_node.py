@@ -54,10 +54,10 @@ from rclpy.waitable import NumberOfEntities, Waitable
 
 from ccav_bringup.bag import BagWriter, qos_profiles_yaml
 from ccav_bringup.graph import NODES_FASTDDS_PROFILES, share_file
-from ccav_bringup.raw_take import RawTaker, TakenGroup
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.interfaces import interface_class
 from ccav_ros.parameters import declare
+from ccav_ros.raw_take import RawTaker, TakenGroup
 from ccav_ros.runtime import run_nodes
 
 _INFINITE_NS = 9223372036854775807
