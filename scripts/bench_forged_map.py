@@ -1,20 +1,24 @@
 """CPU the composed cell controllers spend on a forged cell map (issue 27, item 1).
 
 usage: CCAV_ROOT=$PWD . scripts/env.sh && python scripts/bench_forged_map.py [--domain ID]
+       [--small-pages] [--repeats N]
 
 Runs, in this process, one CellControllerNode per BS of the Manhattan scenario (21) on one
 single-threaded executor with security on (fresh keys), in the launcher's environment (Fast DDS
-profile and allocator settings: ccav_bringup.graph.bounded_memory_environment; the script runs
-itself again in it), as the launcher's controllers container does. A publisher process sends on
-/ccav/cell_maps/gamma_55, one after another: the genuine model cell map signed by the rate map's
-key (the baseline: what a real map costs), a forged map of 21 x 5,000 segments (2.6 MB, within
-Manhattan's size bound: refused by its signature) and one of 21 x 50,000 segments (24 MB, above
-the bound: refused by its size). For each, from its publication until all 21 controllers have
-taken or counted it:
+profile and allocator settings: ccav_bringup.graph.bounded_memory_environment, which the script
+runs itself again in; --small-pages: without its GLIBC_TUNABLES, i.e. without transparent huge
+pages for glibc's mmapped buffers), as the launcher's controllers container does. A publisher
+process sends on /ccav/cell_maps/gamma_55, one after another: the genuine model cell map signed
+by the rate map's key (the baseline: what a real map costs), a forged map of 21 x 5,000 segments
+(2.6 MB, within Manhattan's size bound: refused by its signature) and --repeats (5) times one of
+21 x 50,000 segments (24 MB, above the bound: refused by its size). For each, from its
+publication until all 21 controllers have taken or counted it:
 
 - its cost: the CPU of the process's DDS threads (receiving, reassembling; from
   /proc/self/task/*/schedstat) plus that of the main thread's executor turn that took it and ran
-  the controllers on it (screen, counting; for the genuine map, their geometry);
+  the controllers on it (screen, counting; for the genuine map, their geometry), and of that
+  turn, the rcl take (Fast DDS's take, rmw's copy) and Python's garbage collections (which
+  any turn may run);
 - the process's CPU over the window, which also counts the executor's other turns meanwhile
   (the controllers' timers: 1-3 ms a turn, mostly the wait-set rebuild over 21 nodes), and the
   process's idle CPU over as long, from its rate over 2 s before the first map.
@@ -32,6 +36,7 @@ import argparse
 import multiprocessing
 import os
 import pathlib
+import statistics
 import sys
 import tempfile
 import time
@@ -42,7 +47,6 @@ TOPIC = "/ccav/cell_maps/gamma_55"
 
 POLL_S = 0.01  # poll period of a late-joining reader's take, and of the first warm-up
 TURN_TIMEOUT_S = 1.0  # an executor turn runs the first ready callback (a timer, the message)
-REPEATS = 5  # times the 24 MB map is sent
 
 
 def thread_cpu_ns() -> dict[str, int]:
@@ -62,6 +66,38 @@ def threads_s(before: dict[str, int], after: dict[str, int]) -> float:
     return sum(ns - before.get(tid, 0) for tid, ns in after.items() if tid != "main") / 1e9
 
 
+class TurnParts:
+    """CPU [s] spent in rcl takes and in garbage collections since the last reset()."""
+
+    def __init__(self) -> None:
+        import gc
+
+        from ccav_ros import raw_take
+
+        self.take_s = self.gc_s = 0.0
+        self._gc_started = 0.0
+        rcl_take = raw_take._rcl.rcl_take_serialized_message
+
+        def timed_take(*arguments) -> int:
+            started = time.thread_time()
+            try:
+                return rcl_take(*arguments)
+            finally:
+                self.take_s += time.thread_time() - started
+
+        raw_take._rcl.rcl_take_serialized_message = timed_take
+        gc.callbacks.append(self._on_gc)
+
+    def _on_gc(self, phase: str, _info: dict) -> None:
+        if phase == "start":
+            self._gc_started = time.thread_time()
+        else:
+            self.gc_s += time.thread_time() - self._gc_started
+
+    def reset(self) -> None:
+        self.take_s = self.gc_s = 0.0
+
+
 def forged_map(segments_per_cell: int):
     from ccav_msgs.msg import GammaCell, GammaCellMap, SegmentCoverage
 
@@ -78,8 +114,8 @@ def forged_map(segments_per_cell: int):
     )
 
 
-def publish(domain_id: int, keys_dir: str, go, sent, done) -> None:
-    """Publishes the maps (the 24 MB one REPEATS times), each when ``go`` is set, and stays
+def publish(domain_id: int, keys_dir: str, repeats: int, go, sent, done) -> None:
+    """Publishes the maps (the 24 MB one ``repeats`` times), each when ``go`` is set, and stays
     until ``done`` is (its own process: late joiners get the last map)."""
     import rclpy
     from builtin_interfaces.msg import Time
@@ -106,7 +142,7 @@ def publish(domain_id: int, keys_dir: str, go, sent, done) -> None:
     messages = [
         genuine,
         signed_map_bytes(forged_map(5_000), TOPIC, "ratemap", rogue),
-        *[signed_map_bytes(forged_map(50_000), TOPIC, "ratemap", rogue)] * REPEATS,
+        *[signed_map_bytes(forged_map(50_000), TOPIC, "ratemap", rogue)] * repeats,
     ]
     rclpy.init(domain_id=domain_id)
     node = Node("bench_forger")
@@ -156,14 +192,22 @@ def take_alone(node, how: str, max_bytes: int) -> tuple[float, float, int]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--domain", type=int, default=int(os.environ.get("ROS_DOMAIN_ID", 47)))
+    parser.add_argument(
+        "--small-pages", action="store_true", help="without the launcher's GLIBC_TUNABLES"
+    )
+    parser.add_argument("--repeats", type=int, default=5, help="times the 24 MB map is sent")
     arguments = parser.parse_args()
 
     from ccav_bringup.graph import bounded_memory_environment
 
-    launcher_environment = bounded_memory_environment()
-    if any(os.environ.get(name) != value for name, value in launcher_environment.items()):
-        # the allocator settings are read at the process's start: run again in them
-        os.execve(sys.executable, [sys.executable, *sys.argv], os.environ | launcher_environment)
+    environment = bounded_memory_environment()
+    if arguments.small_pages:
+        environment.pop("GLIBC_TUNABLES")
+    wanted = os.environ | environment
+    if arguments.small_pages:
+        wanted.pop("GLIBC_TUNABLES", None)
+    if wanted != dict(os.environ):  # the allocator's settings are read at the start: run again
+        os.execve(sys.executable, [sys.executable, *sys.argv], wanted)
 
     import rclpy
     from rclpy.context import Context
@@ -186,7 +230,7 @@ def main() -> None:
     spawn = multiprocessing.get_context("spawn")
     go, sent, done = spawn.Event(), spawn.Queue(), spawn.Event()
     publisher = spawn.Process(
-        target=publish, args=(arguments.domain, str(keys_dir), go, sent, done)
+        target=publish, args=(arguments.domain, str(keys_dir), arguments.repeats, go, sent, done)
     )
     publisher.start()
     context = Context()
@@ -207,14 +251,16 @@ def main() -> None:
     ]
     for node in nodes:
         executor.add_node(node)
+    parts = TurnParts()
 
     def taken(counter: str | None, count: int) -> bool:
         if counter is None:  # the genuine map: every controller has its geometry
             return all(node._geometry is not None for node in nodes)
         return all(node._diagnostics.counts[counter] == count for node in nodes)
 
+    pages = "4 KiB pages" if arguments.small_pages else "huge pages for large buffers"
     print(
-        f"{n_bs} composed controllers, security on, the launcher's environment; "
+        f"{n_bs} composed controllers, security on, the launcher's environment ({pages}); "
         f"load {os.getloadavg()[0]:.1f}"
     )
     costs = {}
@@ -232,7 +278,7 @@ def main() -> None:
             ("forged 21 x 5,000 segments", "rejected_forged_GammaCellMap", 1),
             *[
                 (f"forged 21 x 50,000 segments #{k}", "rejected_oversized_GammaCellMap", k)
-                for k in range(1, REPEATS + 1)
+                for k in range(1, arguments.repeats + 1)
             ],
         ):
             threads = thread_cpu_ns()
@@ -240,6 +286,7 @@ def main() -> None:
             go.set()
             while True:
                 started = time.thread_time()
+                parts.reset()
                 executor.spin_once(timeout_sec=TURN_TIMEOUT_S)
                 turn_s = time.thread_time() - started
                 if taken(counter, count):
@@ -250,7 +297,8 @@ def main() -> None:
             size = sent.get(timeout=60)
             costs[what] = dds_s + turn_s
             print(f"  {what:<28} {size / 1e6:5.2f} MB: cost {costs[what] * 1e3:7.1f} ms "
-                  f"(DDS threads {dds_s * 1e3:5.1f}, its executor turn {turn_s * 1e3:7.1f}); "
+                  f"(DDS threads {dds_s * 1e3:5.1f}, its executor turn {turn_s * 1e3:7.1f}: "
+                  f"rcl take {parts.take_s * 1e3:5.1f}, GC {parts.gc_s * 1e3:5.1f}); "
                   f"window {wall_s * 1e3:5.0f} ms: process CPU {cpu_s * 1e3:7.1f} ms "
                   f"({turns} other turns {(cpu_s - costs[what]) * 1e3:6.1f}), idle "
                   f"{idle_rate * wall_s * 1e3:6.1f} ms; load {os.getloadavg()[0]:.1f}")  # fmt: skip
@@ -259,10 +307,10 @@ def main() -> None:
         for node in nodes:
             node.destroy_node()
     genuine = costs["genuine map"]
-    forged = sorted(cost for what, cost in costs.items() if "50,000" in what)
-    print(f"  forged 24 MB: median {forged[len(forged) // 2] * 1e3:.1f} ms, "
-          f"max {forged[-1] * 1e3:.1f} ms of {REPEATS}; "
-          f"median / genuine map: {forged[len(forged) // 2] / genuine:.3f}; "
+    forged = [cost for what, cost in costs.items() if "50,000" in what]
+    print(f"  forged 24 MB: median {statistics.median(forged) * 1e3:.1f} ms, "
+          f"max {max(forged) * 1e3:.1f} ms of {arguments.repeats}; "
+          f"median / genuine map: {statistics.median(forged) / genuine:.3f}; "
           f"forged 2.6 MB / genuine map: {costs['forged 21 x 5,000 segments'] / genuine:.3f}")  # fmt: skip
     node = Node("bench_take", context=context)
     bound = MessageSizeBounds.of(scenario.network, n_bs).max_bytes("GammaCellMap")

@@ -6,7 +6,7 @@ usage: CCAV_ROOT=$PWD . scripts/env.sh && python scripts/bench_memory_attack.py 
 Starts one node alone (security on, fresh keys, the Manhattan scenario) twice: with the
 defaults of rmw_fastrtps and glibc, and with the environment `ccav launch` gives its nodes
 (ccav_bringup.graph.bounded_memory_environment: Fast DDS readers that free each payload once
-taken, a fixed glibc mmap threshold). Each time,
+taken, a fixed glibc mmap threshold, huge pages for its mmapped buffers). Each time,
 after the node is up and has taken a genuine signed map (the baseline; the rate map's is the
 ESM, the others' a cell map), a publisher sends --rounds rounds (default 20) of: an oversized
 map (24 MB of bytes, refused by size before decoding), a forged one (2.5 MB, refused by its

@@ -29,10 +29,14 @@ def share_file(package: str, relative: str) -> pathlib.Path:
 
 NODES_FASTDDS_PROFILES = "config/nodes_fastdds.xml"
 # glibc's allocator: a fixed mmap threshold (glibc raises it after each large free, so later large
-# buffers come from the heap, which is not returned to the system) and a trim threshold
+# buffers come from the heap, which is not returned to the system), a trim threshold, and
+# transparent huge pages asked for its mmapped buffers (glibc.malloc.hugetlb=1: madvise), so that
+# filling a fresh large buffer (Fast DDS reassembling a 24 MB message, rmw copying it) faults
+# 2 MiB pages, not 4 KiB ones: a third of the CPU (scripts/bench_forged_map.py)
 ALLOCATOR_ENVIRONMENT = {
     "MALLOC_MMAP_THRESHOLD_": str(1 << 20),
     "MALLOC_TRIM_THRESHOLD_": str(4 << 20),
+    "GLIBC_TUNABLES": "glibc.malloc.hugetlb=1",
 }
 
 
