@@ -207,12 +207,12 @@ def test_view_node_draws_load_the_rate_maps_status_and_routes_and_refuses_oversi
     from rclpy.parameter import Parameter
     from tornado.websocket import websocket_connect
 
-    from ccav_bringup.raw_take import TakenGroup
     from ccav_bringup.view_node import STREAM_BEST_EFFORT, ViewNode
     from ccav_bringup.view_scene import FEEDBACK_TOPIC
     from ccav_msgs.action import TrackRoute
     from ccav_msgs.msg import CellControl
     from ccav_ros.qos import MAP_QOS
+    from ccav_ros.raw_take import TakenGroup
 
     view = ViewNode(
         context=ros_context,

@@ -28,7 +28,6 @@ from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from ccav_bringup.raw_take import RawTaker, TakenGroup
 from ccav_bringup.view_scene import (
     AV_STATES_TOPIC,
     DIAGNOSTICS_TOPIC,
@@ -51,6 +50,7 @@ from ccav_ros.bounded import decode
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.parameters import declare
 from ccav_ros.qos import MAP_QOS
+from ccav_ros.raw_take import RawTaker, TakenGroup
 from ccav_ros.runtime import run_nodes
 from ccav_ros.scenario_param import declare_gamma, declare_scenario
 

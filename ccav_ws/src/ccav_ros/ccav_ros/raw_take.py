@@ -7,13 +7,21 @@ itself loaded) into one reused buffer and returns the whole `rmw_message_info_t`
 receive time, the writer's sequence number and its GID (the `endpoint_gid` that
 `get_publishers_info_by_topic` reports). The structure layouts are those of the installed rmw
 (Jazzy); ROS 2 keeps the ABI of its core packages stable within a distribution.
+
+With ``max_bytes``, the buffer's allocator refuses to grow it beyond that bound: a larger message
+is then taken out of the DDS reader and dropped by rmw without being copied into the buffer or
+into Python (``take_bounded`` reports its size). Fast DDS has reassembled it by then (a reader
+of an unbounded type cannot refuse a sample by its size), and rmw has copied it once into its
+own take buffer; the two copies of rmw's and rclpy's take are saved
+(scripts/bench_forged_map.py).
 """
 
 from __future__ import annotations
 
 import ctypes
 import struct
-from collections.abc import Iterator
+import weakref
+from collections.abc import Callable, Iterator
 
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.subscription import Subscription
@@ -87,6 +95,8 @@ _rcutils.rcutils_uint8_array_init.argtypes = [
 _rcutils.rcutils_uint8_array_resize.argtypes = [ctypes.POINTER(_SerializedMessage), ctypes.c_size_t]
 _rcutils.rcutils_uint8_array_fini.argtypes = [ctypes.POINTER(_SerializedMessage)]
 _rcutils.rcutils_get_error_string.restype = ctypes.c_char * 1024  # rcutils_error_string_t
+# rcutils_allocator_t.reallocate
+_Reallocate = ctypes.CFUNCTYPE(ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p)
 
 
 class RclTakeError(RuntimeError):
@@ -99,20 +109,41 @@ def _rcl_error(what: str, code: int) -> RclTakeError:
     return RclTakeError(f"{what} failed ({code}): {message}")
 
 
-class RawTaker:
-    """Takes the serialized messages ready on one rclpy subscription, with their writer."""
+def _free(message: _SerializedMessage) -> None:
+    _rcutils.rcutils_uint8_array_fini(ctypes.byref(message))
 
-    def __init__(self, subscription: Subscription) -> None:
+
+class RawTaker:
+    """Takes the serialized messages ready on one rclpy subscription, with their writer; with
+    ``max_bytes`` (bytes, or a function giving them at each take), drops larger ones uncopied."""
+
+    def __init__(
+        self, subscription: Subscription, max_bytes: int | Callable[[], int] | None = None
+    ) -> None:
         self._subscription = subscription
         self._message = _SerializedMessage()
         self._allocator = _rcutils.rcutils_get_default_allocator()
+        self._bound = (lambda: max_bytes) if isinstance(max_bytes, int) else max_bytes
+        self._limit = 0  # the bound of the take under way
+        self._refused = 0  # the size rmw asked the buffer to grow to, above the bound
+        if self._bound is not None:
+            grow = _Reallocate(self._allocator.reallocate)
+
+            def reallocate(pointer: int | None, size: int, state: int | None) -> int | None:
+                if size > self._limit:
+                    self._refused = size
+                    return None  # rcutils_uint8_array_resize fails: rmw drops the message
+                return grow(pointer, size, state)
+
+            self._reallocate = _Reallocate(reallocate)  # kept alive with the buffer
+            self._allocator.reallocate = ctypes.cast(self._reallocate, ctypes.c_void_p)
         code = _rcutils.rcutils_uint8_array_init(
             ctypes.byref(self._message), INITIAL_BUFFER_BYTES, ctypes.byref(self._allocator)
         )
         if code != RCL_RET_OK:
             raise _rcl_error("rcutils_uint8_array_init", code)
         self._info = _MessageInfo()
-        self._closed = False
+        self._free = weakref.finalize(self, _free, self._message)
 
     @property
     def subscription(self) -> Subscription:
@@ -120,8 +151,8 @@ class RawTaker:
 
     def take(self, limit: int) -> Iterator[tuple[bytes, int, int, int, bytes]]:
         """Up to `limit` ready messages as (cdr, source_ns, received_ns, sequence, writer_gid);
-        none once closed."""
-        if self._closed:
+        none once closed. For a taker without ``max_bytes``."""
+        if not self._free.alive:
             return
         take = _rcl.rcl_take_serialized_message
         message = self._message
@@ -142,8 +173,33 @@ class RawTaker:
                 if length > KEPT_BUFFER_BYTES:  # do not keep a huge message's buffer
                     _rcutils.rcutils_uint8_array_resize(ctypes.byref(message), INITIAL_BUFFER_BYTES)
 
+    def take_bounded(self, limit: int) -> Iterator[tuple[bytes | None, int]]:
+        """Up to `limit` ready messages as (cdr, size), cdr None for one above ``max_bytes``
+        (taken out of the reader and dropped uncopied); none once closed."""
+        if not self._free.alive:
+            return
+        take = _rcl.rcl_take_serialized_message
+        message = self._message
+        message_address, info_address = ctypes.addressof(message), ctypes.addressof(self._info)
+        handle = self._subscription.handle
+        with handle:
+            pointer = handle.pointer
+            for _ in range(limit):
+                self._limit, self._refused = self._bound(), 0
+                code = take(pointer, message_address, info_address, None)
+                if code == RCL_RET_SUBSCRIPTION_TAKE_FAILED:
+                    return
+                if code != RCL_RET_OK:
+                    if not self._refused:
+                        raise _rcl_error("rcl_take_serialized_message", code)
+                    _rcutils.rcutils_reset_error()  # rmw's "failed to allocate"
+                    yield None, self._refused
+                    continue
+                length = message.buffer_length
+                yield ctypes._string_at(message.buffer, length), length
+                if length > KEPT_BUFFER_BYTES:  # do not keep a huge message's buffer
+                    _rcutils.rcutils_uint8_array_resize(ctypes.byref(message), INITIAL_BUFFER_BYTES)
+
     def close(self) -> None:
-        """Free the take buffer (once)."""
-        if not self._closed:
-            self._closed = True
-            _rcutils.rcutils_uint8_array_fini(ctypes.byref(self._message))
+        """Free the take buffer (once; else when the taker is collected)."""
+        self._free()
