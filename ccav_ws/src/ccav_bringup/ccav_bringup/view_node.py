@@ -1,9 +1,10 @@
 """The live web view's ROS shell: subscribes to what the page draws and serves it (view_server).
 
 Nothing the view subscribes wakes the executor: every subscription is in a TakenGroup and its
-messages are taken through rcl (``raw_take``) by one timer every ``publish_period_s``, then
-checked on their bytes (the type's size bound and, with security on, the owner's signature:
-``Security.acceptor``) before any decoding, and handed to ``view_scene.ViewState`` (the
+messages are taken through rcl (``raw_take``) by one timer every ``publish_period_s`` into a
+buffer bounded by the type's size bound (a larger one is dropped uncopied, counted), then checked
+on their bytes (with security on, the owner's signature: ``Security.acceptor``) before any
+decoding, and handed to ``view_scene.ViewState`` (the
 functional core). AV states, hundreds a second, and cell maps (~10^4 Python objects of a
 Manhattan map if rclpy built them) are read straight from their CDR
 (``view_scene.av_sample_from_cdr``, ``cell_map_from_cdr``; a malformed one is counted as
@@ -46,7 +47,7 @@ from ccav_core.trust.envelope import MessageSizeBounds
 from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import AvState, CellControl, GammaCellMap
 from ccav_ros.auth import Security
-from ccav_ros.bounded import decode
+from ccav_ros.bounded import decode, refuse
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.parameters import declare
 from ccav_ros.qos import MAP_QOS
@@ -100,7 +101,7 @@ class ViewNode(Node):
         )
         self.server = ViewServer(host, port, max_viewers, info={"mode": "live"}).start()
         # drained by the publish timer (what arrived since the last period, at most a QoS depth)
-        self._drains: list[tuple[RawTaker, int, Callable[[bytes, float], None]]] = []
+        self._drains: list[tuple[RawTaker, int, Callable[[bytes | None, int, float], None]]] = []
         self._taken = TakenGroup()
         self._drain(AvState, AV_STATES_TOPIC, AV_STATES_QOS, self._take_av_state)
         self._drain(GammaCellMap, self.state.gamma_topic, MAP_QOS, self._take_cell_map)
@@ -148,12 +149,17 @@ class ViewNode(Node):
             event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False),
         )
         accepts = self._security.acceptor(message_type, bs_id)
+        kind = message_type.__name__
+        max_bytes = self._security.size_bounds.max_bytes(kind)
 
-        def take_accepted(data: bytes, now_s: float) -> None:
-            if accepts(data, topic):
+        def take_accepted(data: bytes | None, size: int, now_s: float) -> None:
+            if data is None:  # above the bound: dropped by rmw, never copied here
+                refuse((self._diagnostics,), kind, "oversized", topic, f"{size:,} bytes")
+            elif accepts(data, topic):
                 take(data, now_s)
 
-        self._drains.append((RawTaker(subscription), max(1, qos.depth), take_accepted))
+        taker = RawTaker(subscription, max_bytes)
+        self._drains.append((taker, max(1, qos.depth), take_accepted))
 
     def _decoding(self, message_type: type, topic: str) -> Callable[[bytes, float], None]:
         """A take that decodes the message (counted as malformed when it is none) for the state."""
@@ -203,8 +209,8 @@ class ViewNode(Node):
         viewers = self.server.viewers
         now_s = (self.get_clock().now().nanoseconds - self._started_ns) / 1e9
         for taker, limit, take in self._drains:
-            for data, *_info in taker.take(limit):
-                take(data, now_s)
+            for data, size in taker.take_bounded(limit):
+                take(data, size, now_s)
         counts = self.server.counts
         for key, server_key in DIAGNOSTIC_KEYS.items():
             self._diagnostics.counts[key] = counts[server_key]
