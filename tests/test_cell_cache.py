@@ -13,11 +13,12 @@ import pickle
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 from conftest import SMALL_SCENARIO
 
 from ccav_core import offline
-from ccav_core.model.scenario import load_scenario
+from ccav_core.model.scenario import load_scenario, scenario_path
 from ccav_core.routing.facade import RoutingSnapshot, route
 
 
@@ -190,3 +191,103 @@ def test_only_the_last_written_snapshots_are_kept(scenario, tmp_path) -> None:
     assert len(kept) == offline.SNAPSHOT_CACHE_ENTRIES == 4
     assert kept == {f"{offline.snapshot_key(scenario, g)}.snapshot.pickle" for g in sets[-4:]}
     assert len(list(tmp_path.glob("*.pickle"))) == 4 + 3  # the cell maps are all kept
+
+
+INTERPRETED_QUERIES = """
+import json, pathlib, sys
+from ccav_core import offline
+from ccav_core.kernels import interpreted
+from ccav_core.model.scenario import load_scenario
+from ccav_core.routing.facade import route
+scenario = load_scenario(sys.argv[1])
+snapshot = offline.model_snapshot(scenario, json.loads(sys.argv[3]), pathlib.Path(sys.argv[2]))
+with interpreted():
+    documents = [offline.result_document(route(snapshot, *q[:6], best_effort=q[6], pareto_routes=q[7]))
+                 for q in json.load(sys.stdin)]
+assert "numba" not in sys.modules, "a kernel ran compiled"
+print(json.dumps(documents))
+"""
+
+
+def without_planning_time(document: dict) -> dict:
+    return {
+        **{k: v for k, v in document.items() if k != "planning_time_s"},
+        "pareto_front": [without_planning_time(d) for d in document["pareto_front"]],
+    }
+
+
+def assert_interpreted_answers_are_compiled(scenario_path, gammas, queries, tmp_path) -> None:
+    """The queries (start, goal, gamma, algorithm, relax, seed, best effort, Pareto routes)
+    answered in a child process from the cached snapshot, its kernels interpreted and numba
+    never imported (as `ccav route` answers), equal this process's compiled answers."""
+    scenario = load_scenario(str(scenario_path))
+    snapshot = offline.model_snapshot(scenario, gammas, tmp_path)  # built: kernels compiled
+    compiled = [
+        offline.result_document(route(snapshot, *q[:6], best_effort=q[6], pareto_routes=q[7]))
+        for q in queries
+    ]
+    child = subprocess.run(
+        [sys.executable, "-c", INTERPRETED_QUERIES, str(scenario_path), str(tmp_path)]
+        + [json.dumps(gammas)],
+        input=json.dumps(queries),
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    interpreted = json.loads(child.stdout)
+    assert [without_planning_time(d) for d in interpreted] == [
+        without_planning_time(d) for d in json.loads(json.dumps(compiled))
+    ]
+    assert {d["status"] for d in compiled} >= {"OK", "NO_ROUTE"}
+
+
+def test_a_query_with_interpreted_kernels_answers_as_the_compiled_ones(tmp_path) -> None:
+    from ccav_core.routing.registry import ALGORITHMS
+
+    n = load_scenario(str(SMALL_SCENARIO)).network.n_intersections
+    queries = [[s, g, 55.0, "", False, 0, False, 0] for s in range(n) for g in range(n)]
+    queries += [
+        [s, n - 1 - s, 70.0, name, True, 3, True, 0] for s in range(n) for name in ALGORITHMS
+    ]
+    queries += [[s, n - 1 - s, 70.0, "", False, 0, False, 3] for s in range(n)]
+    assert_interpreted_answers_are_compiled(SMALL_SCENARIO, [40.0, 55.0, 70.0], queries, tmp_path)
+
+
+@pytest.mark.slow
+def test_manhattan_queries_with_interpreted_kernels_answer_as_the_compiled_ones(tmp_path) -> None:
+    """The default scenario, as `ccav route` runs it: 300 random pairs at 55 Mbit/s (the
+    README's among them), 30 with best effort at 70 Mbit/s."""
+    scenario = load_scenario()
+    pairs = np.random.default_rng(7).integers(0, scenario.network.n_intersections, (330, 2))
+    queries = [[155, 502, 55.0, "", False, 0, False, 0]]
+    queries += [[int(s), int(g), 55.0, "", False, 0, False, 0] for s, g in pairs[:300]]
+    queries += [[int(s), int(g), 70.0, "", False, 0, True, 0] for s, g in pairs[300:]]
+    assert_interpreted_answers_are_compiled(
+        scenario_path("manhattan"), [55.0, 70.0], queries, tmp_path
+    )
+
+
+@pytest.mark.parametrize("relax", [False, True])
+@pytest.mark.parametrize("gamma_mbps", [40.0, 55.0, 60.0, 55.0 + 1e-10, 80.0])
+def test_a_query_on_its_gammas_maps_answers_as_on_every_level(
+    scenario, tmp_path, gamma_mbps, relax
+) -> None:
+    """`ccav route` builds or loads only the maps its query can use (``query_gammas``): the
+    same answers as on the snapshot of every gamma level and the query's own."""
+    gammas = offline.query_gammas(scenario, gamma_mbps, relax)
+    assert gammas == sorted(gammas) and len(gammas) == (
+        1 if not relax else 1 + sum(g < gamma_mbps - 1e-9 for g in scenario.gamma_levels_mbps)
+    )
+    some = offline.model_snapshot(scenario, gammas, tmp_path)
+    every = offline.model_snapshot(scenario, [*scenario.gamma_levels_mbps, gamma_mbps], tmp_path)
+    n = scenario.network.n_intersections
+    for start in range(n):
+        for goal in range(n):
+            for best_effort in (False, True):
+                answers = [
+                    offline.result_document(
+                        route(snapshot, start, goal, gamma_mbps, "", relax, best_effort=best_effort)
+                    )
+                    for snapshot in (some, every)
+                ]
+                assert without_planning_time(answers[0]) == without_planning_time(answers[1])

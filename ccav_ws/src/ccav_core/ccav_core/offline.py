@@ -13,6 +13,7 @@ read is rebuilt with a log line.
 
 from __future__ import annotations
 
+import bisect
 import dataclasses
 import functools
 import gc
@@ -35,7 +36,13 @@ from ccav_core.cells.types import CellMap
 from ccav_core.errors import CcavError
 from ccav_core.model.bs_placement import closest_pair
 from ccav_core.model.scenario import Scenario
-from ccav_core.routing.facade import RouteResult, RoutingSnapshot, build_snapshot, route
+from ccav_core.routing.facade import (
+    GAMMA_TOLERANCE_MBPS,
+    RouteResult,
+    RoutingSnapshot,
+    build_snapshot,
+    route,
+)
 from ccav_core.routing.two_layer import warm_up_queries
 
 
@@ -244,21 +251,34 @@ def model_snapshot(
             model_cell_maps(scenario, gammas, cache_dir),
         )
 
+    def build_to_keep() -> RoutingSnapshot:
+        snapshot = build()
+        # The road's components kept in the entry: a warm NO_ROUTE answer imports no scipy.
+        snapshot.road.components  # noqa: B018
+        return snapshot
+
     if cache_dir is None:
         return build()
     snapshot = _cached(
         cache_dir,
         f"{snapshot_key(scenario, gammas)}.snapshot.pickle",
-        build,
+        build_to_keep,
         lambda cached: isinstance(cached, RoutingSnapshot) and list(cached.gammas_mbps) == gammas,
         f"routing snapshot of gammas {gammas}",
         shared={"network": scenario.network, "esm": scenario.esm_speeds_mps},
     )
     if _private_dir(cache_dir):  # never prune a folder others may write
         _prune(cache_dir, "*.snapshot.pickle", SNAPSHOT_CACHE_ENTRIES)
-    for prepared in snapshot.maps[:1]:  # the kernels are shared by every map
-        warm_up_queries(prepared.index)
     return snapshot
+
+
+def query_gammas(scenario: Scenario, gamma_mbps: float, relax: bool) -> list[float]:
+    """The gammas whose maps one query for ``gamma_mbps`` can use, of the scenario's levels and
+    ``gamma_mbps`` itself: the map serving it (``routing.facade.route``) and, with ``relax``,
+    every lower one. A snapshot of these answers the query as one of all of them does."""
+    gammas = sorted({*map(float, scenario.gamma_levels_mbps), float(gamma_mbps)})
+    first = bisect.bisect_left(gammas, gamma_mbps - GAMMA_TOLERANCE_MBPS)
+    return gammas[: first + 1] if relax else [gammas[first]]
 
 
 def coverage_statistics(scenario: Scenario, cell_map: CellMap) -> dict:
@@ -491,6 +511,8 @@ def answer_batch(
         if gammas
         else build_snapshot(scenario.network, scenario.esm_speeds_mps)
     )
+    for prepared in snapshot.maps[:1]:  # kernels loaded before the first line's planning time
+        warm_up_queries(prepared.index)
     for label, query in parsed:
         if isinstance(query, InvalidRouteQuery):
             yield {**label, "status": "INVALID_QUERY", "message": str(query)}

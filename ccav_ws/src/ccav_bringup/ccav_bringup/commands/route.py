@@ -177,24 +177,28 @@ def route_batch(scenario, lines: list[str]) -> int:
 
 
 def route_offline(arguments: argparse.Namespace, scenario, gamma_mbps: float) -> int:
-    """One query on the scenario's model cells, in this process."""
+    """One query on the scenario's model cells, in this process, on the maps it can use
+    (``offline.query_gammas``). With the routing snapshot from the cell cache, its kernels run
+    as Python (``kernels.interpreted``: the same answer; numba's import and the kernels'
+    loading would take longer than the query)."""
     from ccav_core import offline
+    from ccav_core.kernels import interpreted
     from ccav_core.routing.facade import route
 
-    snapshot = offline.model_snapshot(
-        scenario, [*scenario.gamma_levels_mbps, gamma_mbps], offline.cell_cache_dir()
-    )
-    result = route(
-        snapshot,
-        arguments.start,
-        arguments.goal,
-        gamma_mbps,
-        arguments.algorithm,
-        arguments.relax,
-        arguments.seed,
-        best_effort=arguments.best_effort,
-        pareto_routes=arguments.pareto,
-    )
+    gammas = offline.query_gammas(scenario, gamma_mbps, arguments.relax)
+    snapshot = offline.model_snapshot(scenario, gammas, offline.cell_cache_dir())
+    with interpreted():
+        result = route(
+            snapshot,
+            arguments.start,
+            arguments.goal,
+            gamma_mbps,
+            arguments.algorithm,
+            arguments.relax,
+            arguments.seed,
+            best_effort=arguments.best_effort,
+            pareto_routes=arguments.pareto,
+        )
     return print_route(offline.result_document(result), arguments)
 
 

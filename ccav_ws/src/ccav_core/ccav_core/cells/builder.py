@@ -37,7 +37,6 @@ from functools import partial
 from itertools import starmap
 
 import numpy as np
-from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from ccav_core.cells.bins import BinLayout
@@ -49,6 +48,7 @@ from ccav_core.cells.types import (
     RateMapError,
     SegmentCoverage,
 )
+from ccav_core.kernels import kernel
 from ccav_core.model.arrays import frozen
 from ccav_core.model.cell_rule import DEFAULT_CELL_RULE, CellRule, cell_rule, handover_tolerance
 
@@ -379,7 +379,7 @@ class CellBuilder:
         return xy
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def _core_node_columns(cell, first, last, n_cells, ri_cell, ri_id, gap_m, bin_segment,
                        segment_bin_offsets, bin_start_m, bin_end_m):  # fmt: skip
     """``CellBuilder._core_nodes`` compiled (one call per ESM and sweep point): the (a, b, RI)
@@ -456,7 +456,7 @@ def _core_node_columns(cell, first, last, n_cells, ri_cell, ri_id, gap_m, bin_se
     return out_cell, neighbour, ri, seg, offset
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def _redundant_cells(run_cell, first, last, n_bins, n_cells, anchored):  # fmt: skip
     """Cells (``coverage`` rule) removed greedily, smallest first (fewest bins; equal: the
     higher id), while every bin of the cell is still covered by another remaining cell; cells
@@ -497,7 +497,7 @@ def _redundant_cells(run_cell, first, last, n_bins, n_cells, anchored):  # fmt: 
     return redundant
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def _run_graph_edges(
     bs: NDArray[np.int64],
     first: NDArray[np.int64],
@@ -545,7 +545,7 @@ def _run_graph_edges(
     return rows[:n_edges], cols[:n_edges]
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def _component_labels(size: int, rows: NDArray[np.int64], cols: NDArray[np.int64]) -> NDArray:
     """A label per node of the undirected graph on ``size`` nodes with edges rows[i]-cols[i],
     equal exactly within a connected component (its smallest node): union-find with path

@@ -52,7 +52,6 @@ from functools import cached_property
 from importlib import resources
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 from tqdm import tqdm
 
@@ -69,6 +68,7 @@ from ccav_core.experiments.metrics import (
     summary_csv_rows,
 )
 from ccav_core.experiments.plots import plot_cdfs, plot_sweep
+from ccav_core.kernels import kernel
 from ccav_core.model.bs_placement import lattice_positions
 from ccav_core.model.radio import RadioModel
 from ccav_core.model.road_path import RoadPath
@@ -344,7 +344,7 @@ class PointModel:
         )
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def _runs_of_classes(
     run_segment: NDArray[np.int64],
     run_class: NDArray[np.int64],

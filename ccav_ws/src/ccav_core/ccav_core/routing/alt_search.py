@@ -17,7 +17,8 @@ later is expanded again, so the result is the same. Per-row scratch arrays are v
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from ccav_core.kernels import kernel
 
 
 def scratch_arrays(n_rows: int) -> tuple:
@@ -34,7 +35,7 @@ def scratch_arrays(n_rows: int) -> tuple:
     )
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def alt_search(
     row_start,
     row_end,
@@ -129,12 +130,12 @@ def alt_search(
     return best, goal_j[best_row], rows
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def _doubled(array):
     return np.concatenate((array, array))
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def _push(keys, rows, size, key, row):
     """Adds (key, row) to the binary min-heap ``keys[:size]``, ``rows[:size]`` (ordered by key,
     then row, as heapq orders such tuples; the arrays have room for one more)."""
@@ -148,7 +149,7 @@ def _push(keys, rows, size, key, row):
     keys[i], rows[i] = key, row
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def _pop(keys, rows, size):
     """Removes and returns the smallest (key, row) of the heap of ``size`` entries."""
     top_key, top_row = keys[0], rows[0]
@@ -172,7 +173,7 @@ def _pop(keys, rows, size):
     return top_key, top_row
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def _heuristic(potential, active, const, v):
     h = 0.0
     for k in range(len(active)):

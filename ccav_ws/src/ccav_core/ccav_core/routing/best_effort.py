@@ -37,11 +37,11 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
 from ccav_core.cells.types import END_TOLERANCE_M, CellMap
 from ccav_core.errors import CcavError
+from ccav_core.kernels import kernel
 from ccav_core.model.road_path import RoadPath, road_path_from_segments
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.routing.result import UncoveredStretch
@@ -83,7 +83,7 @@ def uncovered_intervals(
     return _gaps(run_seg[order], run_a[order], run_b[order], length)
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def _gaps(run_seg, run_a, run_b, length_m):  # fmt: skip
     """``uncovered_intervals`` of runs sorted by (segment, start): per segment, the stretches
     before each run not reached by the runs before it, and after the last."""

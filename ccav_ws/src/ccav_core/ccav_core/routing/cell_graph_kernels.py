@@ -11,17 +11,17 @@ argument types the callers pass (contiguous int64 / float64 arrays).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
 from ccav_core.cells.types import END_TOLERANCE_M
+from ccav_core.kernels import kernel
 from ccav_core.model.cell_rule import MAX_HANDOVER_TOLERANCE_M
 
 # A core point in a handover gap lies at most half the tolerance from each of its two runs.
 HANDOVER_REACH_M = 0.5 * MAX_HANDOVER_TOLERANCE_M + END_TOLERANCE_M
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def walk_pieces(
     start,
     cells,
@@ -63,7 +63,7 @@ def walk_pieces(
     return intersections[:n_ris], segments[:n_segments], time_s, length_m
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def reached_from(
     size: int, tail: NDArray[np.int64], head: NDArray[np.int64], sources: NDArray[np.int64]
 ) -> NDArray[np.bool_]:
@@ -99,21 +99,21 @@ def reached_from(
     return reached
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def state_node(keys: NDArray[np.int64], key_node: NDArray[np.int64], key: int) -> int:
     """The node of (cell, state) ``key`` (``graph_arrays``' sorted keys), -1 when none."""
     j = np.searchsorted(keys, key)
     return key_node[j] if j < len(keys) and keys[j] == key else -1
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def stable_order(primary: NDArray[np.int64], secondary: NDArray[np.float64]) -> NDArray[np.int64]:
     """``np.lexsort((secondary, primary))``: by primary, then secondary, then position."""
     order = np.argsort(secondary, kind="mergesort")
     return order[np.argsort(primary[order], kind="mergesort")]
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def insertion_sort(order, primary, secondary, lo, hi):  # fmt: skip
     """Sort ``order[lo:hi]`` stably by (primary, secondary) of its items (short ranges)."""
     for i in range(lo + 1, hi):
@@ -128,7 +128,7 @@ def insertion_sort(order, primary, secondary, lo, hi):  # fmt: skip
         order[j + 1] = item
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def graph_arrays(
     k, ri_cell, ri_id, run_cell, run_seg, run_a, run_b, core_cell, core_neighbour, core_ri,
     core_seg, core_off, esm_speeds_mps, length_m, segment_from, arrival_state, departure_ptr,

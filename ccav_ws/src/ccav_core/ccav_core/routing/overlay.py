@@ -33,9 +33,9 @@ from functools import cached_property
 from typing import TYPE_CHECKING
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
+from ccav_core.kernels import kernel
 from ccav_core.routing.alt_search import alt_search, scratch_arrays, warm_up
 
 if TYPE_CHECKING:
@@ -238,7 +238,7 @@ class Overlay:
         return i, int(j), rows
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def goal_constants(potential, dst, dst_s):
     """(K,) the goal side of the ALT bounds: min over the reachable ends j (dst_s[j] finite) of
     dst_s[j] - potential[dst[j], k] (inf when there is none); a loop, as a gather of every

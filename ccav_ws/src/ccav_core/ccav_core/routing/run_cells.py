@@ -17,11 +17,11 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
 from ccav_core.cells.builder import CellTable
 from ccav_core.cells.types import END_TOLERANCE_M
+from ccav_core.kernels import kernel
 from ccav_core.model.road_path import RoadPath
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.routing.cell_graph import CellGraphArrays, cell_graph_arrays
@@ -128,7 +128,7 @@ class RunLayered:
         return road_path_of_pieces(start, stay_cells.tolist(), pieces)
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def _transition_pairs(k, core_cell, core_node, core_neighbour, node_kind, node_id, node_off,
                       id_range):  # fmt: skip
     """``RunLayered.transitions`` compiled: the core entries grouped by location (kind, id, then
@@ -174,7 +174,7 @@ def _transition_pairs(k, core_cell, core_node, core_neighbour, node_kind, node_i
     return tail[order], head[order]
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def _search_csr(piece_tail, piece_head, piece_time_s, trans_tail, trans_head, node_kind, node_id,
                 node_intersection, n):  # fmt: skip
     """The CSR (time_s, heads, row pointers; rows by tail, each by head) of the one-query graph
@@ -218,7 +218,7 @@ def _search_csr(piece_tail, piece_head, piece_time_s, trans_tail, trans_head, no
     return time_s[order], head[order], indptr
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def _cc_drivable(seg, tail, head, start_m, end_m, node_kind, trans_tail, trans_head,
                  length_m):  # fmt: skip
     """``cc_drivable_segments`` as one compiled call: pieces on one node copy per segment for

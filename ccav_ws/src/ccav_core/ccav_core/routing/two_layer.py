@@ -35,10 +35,10 @@ from functools import cached_property
 from typing import TYPE_CHECKING
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
 from ccav_core.chunked import Chunked
+from ccav_core.kernels import kernel
 from ccav_core.model.road_path import RoadPath
 from ccav_core.routing.algorithm import PlotStyle, RouteQuery, Solution
 from ccav_core.routing.alt_search import warm_up as search_warm_up
@@ -182,7 +182,7 @@ def path_to_core(table: CellTable, node: int, row: int) -> NDArray[np.int64]:
     return _tree_path(table.to_core_next, table.to_core_piece, row, table.cores[row], node, False)
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def _tree_path(tree, piece, row, root, node, towards_node):
     """The pieces between ``node`` and the ``root`` of shortest-path tree ``row`` (``tree``: each
     node's neighbour towards the root, ``piece``: the piece between them), in driving order:

@@ -24,9 +24,9 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
+from ccav_core.kernels import kernel
 from ccav_core.routing.alt_search import alt_search
 from ccav_core.routing.cell_graph_kernels import walk_pieces
 from ccav_core.routing.overlay import SEARCH_THREADS, goal_constants
@@ -214,7 +214,7 @@ def warm_up() -> None:
     )  # fmt: skip
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def _at_state(
     state, base_ptr, base_cell, base_local, patched, patch_state, patch_cell, patch_local
 ):
@@ -238,7 +238,7 @@ def _at_state(
     return cells[:n], local[:n]
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def _tree_walk(ints, tree_at, piece_at, n, row, root, node, towards_node, out, count):
     """``two_layer._tree_path`` on a flat table: appends the pieces between ``node`` and the
     root of tree ``row`` to ``out`` from ``count``; returns the new count, -1 when the node is
@@ -255,7 +255,7 @@ def _tree_walk(ints, tree_at, piece_at, n, row, root, node, towards_node, out, c
     return count
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def _pairwise_sum(values, first, n):
     """numpy's float64 ``sum`` of ``values[first:first + n]``, bit for bit, so the durations
     equal a single route's: its pairwise summation (a range of up to 128 in 8 accumulators, a
@@ -282,7 +282,7 @@ def _pairwise_sum(values, first, n):
     return done[0]
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def _block_sum(values, first, n):
     """numpy's pairwise sum of at most 128 values: sequential below 8, else 8 accumulators."""
     if n < 8:
@@ -302,7 +302,7 @@ def _block_sum(values, first, n):
     return total
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def _grown(array, needed):
     if needed <= len(array):
         return array
@@ -311,7 +311,7 @@ def _grown(array, needed):
     return bigger
 
 
-@njit(cache=True, nogil=True)
+@kernel
 def _route_many(
     starts, goals,
     base_ptr, base_cell, base_local, patched, patch_state, patch_cell, patch_local, piece_start,
