@@ -187,6 +187,25 @@ def test_nearest_intersection():
     assert net.nearest_intersection([[125.0, 50.0]]).tolist() in ([0], [1], [11], [12])
 
 
+def test_the_direct_nearest_intersection_is_the_k_d_trees() -> None:
+    """``nearest_intersection`` compares every RI without scipy where that decides as the k-d
+    tree does (a clear nearest, a distance clear of the tolerance): the same ids as the tree,
+    on random positions and on exact ties (those left to the tree)."""
+    net = manhattan_grid(11, 51)
+    tree = net._intersection_tree
+    x0, y0, x1, y1 = net.bounding_box_m()
+    rng = np.random.default_rng(3)
+    random_xy = rng.uniform([x0 - 300, y0 - 300], [x1 + 300, y1 + 300], (500, 2))
+    ties_xy = net.intersection_xy_m[:20] + [125.0, 50.0]  # block centres: four RIs as near
+    for xy in (random_xy, ties_xy):
+        for tolerance_m in (np.inf, 60.0):
+            distance, index = tree.query(xy, k=1, distance_upper_bound=tolerance_m)
+            expected = np.where(np.isfinite(distance), index, -1)
+            assert (net.nearest_intersection(xy, tolerance_m) == expected).all()
+    assert net._nearest_by_scan(random_xy, np.inf) is not None  # decided without the tree
+    assert net._nearest_by_scan(ties_xy, np.inf) is None
+
+
 def test_to_networkx():
     net = manhattan_grid(3, 4)
     graph = net.to_networkx()

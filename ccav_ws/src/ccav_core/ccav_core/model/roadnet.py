@@ -51,6 +51,8 @@ if TYPE_CHECKING:
 MATCH_SPACING_M = 10.0
 MATCH_CANDIDATES = 2
 MAX_COORDINATE_M = 1e150  # positions farther out are never matched
+NEAREST_SCAN_MAX_PAIRS = 1 << 20  # positions x RIs compared directly, without scipy's k-d tree
+NEAREST_MARGIN = 1e-9  # relative: a direct comparison decides only beyond this margin
 
 
 class RoadNetworkError(CcavError):
@@ -423,11 +425,38 @@ class RoadNetwork:
         flat = xy.reshape(-1, 2)
         ids = np.full(len(flat), -1, dtype=np.int64)
         finite = np.isfinite(flat).all(axis=1)
-        distance, index = self._intersection_tree.query(
-            flat[finite], k=1, distance_upper_bound=tolerance_m
-        )
-        ids[finite] = np.where(np.isfinite(distance), index, -1)
+        found = self._nearest_by_scan(flat[finite], tolerance_m)
+        if found is None:
+            distance, index = self._intersection_tree.query(
+                flat[finite], k=1, distance_upper_bound=tolerance_m
+            )
+            found = np.where(np.isfinite(distance), index, -1)
+        ids[finite] = found
         return ids.reshape(xy.shape[:-1])
+
+    def _nearest_by_scan(
+        self, xy_m: NDArray[np.float64], tolerance_m: float
+    ) -> NDArray[np.int64] | None:
+        """``nearest_intersection`` of finite positions by comparing every RI (no scipy import,
+        which costs a `ccav route` 0.2-0.5 s), where that decides as the k-d tree would: each
+        nearest RI closer than the next by more than ``NEAREST_MARGIN`` (relative) and its
+        distance that far from ``tolerance_m``; None (the k-d tree's turn) otherwise, or when
+        more than ``NEAREST_SCAN_MAX_PAIRS`` distances would be compared."""
+        n = self.n_intersections
+        if not len(xy_m) or n < 2 or len(xy_m) * n > NEAREST_SCAN_MAX_PAIRS:
+            return None
+        offset = xy_m[:, None, :] - self.intersection_xy_m[None, :, :]
+        squared_m2 = np.einsum("pij,pij->pi", offset, offset)
+        two = np.partition(squared_m2, 1, axis=1)[:, :2]
+        if not (two[:, 1] > two[:, 0] * (1 + NEAREST_MARGIN) ** 2).all():
+            return None  # a tie, or one within rounding: the k-d tree decides
+        nearest = np.argmin(squared_m2, axis=1)
+        if tolerance_m == np.inf:
+            return nearest
+        distance_m = np.sqrt(two[:, 0])
+        if (np.abs(distance_m - tolerance_m) <= NEAREST_MARGIN * tolerance_m).any():
+            return None
+        return np.where(distance_m < tolerance_m, nearest, -1)
 
     # ------------------------------------------------------------------ allowed moves
     @property
