@@ -21,6 +21,29 @@ if [ ! -x "$VENV/bin/python" ] || [ "$(cat "$VENV/.ccav-deps" 2>/dev/null)" != "
   log "dependencies ready in $(( $(date +%s) - start )) s"
 fi
 
+# The `ccav` entry point in the venv: sets the environment, then runs the CLI.
+shim="$VENV/bin/ccav"
+if [ ! -x "$shim" ] || ! grep -qF "CCAV_ROOT=\"$CCAV_ROOT\"" "$shim"; then
+  cat > "$shim" <<SHIM
+#!/usr/bin/env bash
+export CCAV_ROOT="$CCAV_ROOT"
+. "\$CCAV_ROOT/scripts/env.sh"
+exec python -m ccav_bringup.cli "\$@"
+SHIM
+  chmod +x "$shim"
+fi
+
+# Nothing more to do when no entry of ccav_ws/src changed (ctime: any write, rename, addition
+# or removal; the caches aside) since a run found it built and compiled: that saves every
+# ./ccav the hashing below (~50 ms). A run that hashes marks the time it began, once done.
+checked="$CCAV_ROOT/ccav_ws/install/.ccav-checked"
+if [ -f "$checked" ] && [ -f "$CCAV_ROOT/ccav_ws/install/.ccav-src" ] && [ -z "$(find "$CCAV_ROOT/ccav_ws/src" \( -name __pycache__ -o -name .hypothesis \) -prune -o -cnewer "$checked" -print -quit)" ]; then
+  exit 0
+fi
+mkdir -p "$CCAV_ROOT/ccav_ws/install"
+checking="$(mktemp "$checked.XXXXXX")"
+trap 'rm -f "$checking"' EXIT
+
 # The overlay is built with --symlink-install: edits to Python modules need no rebuild; any
 # other file (package.xml, setup.py, CMakeLists.txt, .msg, YAML) and any added or removed
 # file does.
@@ -34,7 +57,7 @@ if [ "$(cat "$CCAV_ROOT/ccav_ws/install/.ccav-src" 2>/dev/null)" != "$src_hash" 
   log "building ccav_ws with colcon"
   (
     export CCAV_ROOT
-    unset COLCON_PREFIX_PATH
+    unset COLCON_PREFIX_PATH CCAV_OVERLAY
     # shellcheck disable=SC1091
     . "$CCAV_ROOT/scripts/env.sh"
     cd "$CCAV_ROOT/ccav_ws" && mkdir -p log
@@ -64,15 +87,4 @@ if [ "$(cat "$CCAV_ROOT/ccav_ws/install/.ccav-py" 2>/dev/null)" != "$py_hash" ];
   log "$(tail -1 "$CCAV_ROOT/ccav_ws/log/precompile.out")"
   echo "$py_hash" > "$CCAV_ROOT/ccav_ws/install/.ccav-py"
 fi
-
-# The `ccav` entry point in the venv: sets the environment, then runs the CLI.
-shim="$VENV/bin/ccav"
-if [ ! -x "$shim" ] || ! grep -qF "CCAV_ROOT=\"$CCAV_ROOT\"" "$shim"; then
-  cat > "$shim" <<SHIM
-#!/usr/bin/env bash
-export CCAV_ROOT="$CCAV_ROOT"
-. "\$CCAV_ROOT/scripts/env.sh"
-exec python -m ccav_bringup.cli "\$@"
-SHIM
-  chmod +x "$shim"
-fi
+mv -f "$checking" "$checked"

@@ -22,6 +22,25 @@ def test_second_setup_run_does_nothing_and_is_fast() -> None:
     assert elapsed_s < 5.0, f"warm setup took {elapsed_s:.1f} s"
 
 
+def test_setup_hashes_the_sources_again_only_after_one_changed() -> None:
+    """A run that finds nothing under ccav_ws/src changed since the last complete one leaves
+    its mark (.ccav-checked) as it is, without hashing; a source whose status changed (touched
+    here: the same content, so nothing is rebuilt) makes the next run hash them again."""
+    mark = REPO / "ccav_ws" / "install" / ".ccav-checked"
+
+    def setup() -> str:
+        result = subprocess.run(
+            [str(REPO / "scripts" / "setup.sh")], capture_output=True, text=True, check=True
+        )
+        return result.stderr
+
+    assert setup() == "" and mark.is_file()
+    checked_ns = mark.stat().st_mtime_ns
+    assert setup() == "" and mark.stat().st_mtime_ns == checked_ns
+    os.utime(REPO / "ccav_ws" / "src" / "ccav_core" / "ccav_core" / "__init__.py")
+    assert setup() == "" and mark.stat().st_mtime_ns > checked_ns
+
+
 def test_a_venv_chosen_by_another_checkouts_env_is_not_used(tmp_path) -> None:
     """A shell that sourced another checkout's scripts/env.sh exports its venv; this checkout's
     ./ccav must set up and run with its own venv, not create or repoint that one."""
