@@ -75,10 +75,13 @@ def test_a_budget_refills_at_its_rate_up_to_its_burst() -> None:
 
 
 def test_a_client_sending_without_pause_gets_its_rate_and_delays_another_by_its_burst() -> None:
-    """The fairness bound: a serial server, an attacker that sends a batch as soon as it can (each
-    batch takes all its budget, up to the node's bound of 10 s), and the fleet asking once a
-    minute for 0.1 s of work: over an hour the attacker gets at most rate x T + burst of routing,
-    and the fleet never waits for more than one attacker batch (<= burst)."""
+    """The fairness bound: a serial server, an attacker that sends a batch as soon as it may (each
+    batch takes all its budget, up to the node's bound of 10 s, and at least one request's work:
+    the node stops a batch once its budget is spent), retrying every 0.1 s when deferred, and the
+    fleet asking once a minute for 0.1 s of work: over an hour the attacker gets at most
+    rate x T + burst of routing (and one request beyond), and the fleet never waits for more than
+    one attacker batch (<= burst)."""
+    request_s, retry_s = 0.05, 0.1
     budget = WorkBudget(rate=0.5, burst_s=10.0)
     budgets = ClientBudgets(budget)
     now_s, attacker_s, fleet_waits = 0.0, 0.0, []
@@ -91,14 +94,15 @@ def test_a_client_sending_without_pause_gets_its_rate_and_delays_another_by_its_
             now_s += 0.1
             next_fleet_s += 60.0
             continue
-        work_s = min(10.0, budgets.available_s(ANONYMOUS, now_s))
-        if work_s <= 0:  # deferred at once: no routing
-            now_s += 0.01
+        available_s = budgets.available_s(ANONYMOUS, now_s)
+        if available_s <= 0:  # deferred at once: no routing
+            now_s += retry_s
             continue
+        work_s = max(request_s, min(10.0, available_s))
         budgets.spend(ANONYMOUS, work_s, now_s)
         attacker_s += work_s
         now_s += work_s
-    assert attacker_s <= budget.rate * now_s + budget.burst_s + 1e-6
+    assert attacker_s <= budget.rate * now_s + budget.burst_s + request_s + 1e-6
     assert max(fleet_waits) <= budget.burst_s + 1e-6
 
 
