@@ -1,7 +1,9 @@
 """Fuzzing over ROS: generated reports, batches, cell maps and route requests sent to a running rate
 map and router (separate processes). Both stay alive, every route request is answered with a
-status code, and the rate map's /diagnostics account for every report sent: received == sent
-and received == accepted + rejected by reason + dropped + queued.
+status code, and the rate map's /diagnostics account for every report sent: a message above its
+type's size bound is refused undecoded (counted as one rejected_oversized_<kind> message: its
+reports cannot be counted), every other one's reports are received, and received == accepted +
+rejected by reason + dropped + queued.
 """
 
 from __future__ import annotations
@@ -12,17 +14,20 @@ import subprocess
 import pytest
 from conftest import SMALL_SCENARIO, pid_alive, spin_until
 from diagnostic_msgs.msg import DiagnosticArray
-from fuzz_strategies import batches, cell_maps, reports, route_requests
+from fuzz_strategies import SCENARIO, batches, cell_maps, reports, route_requests
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from rclpy.serialization import serialize_message
 
 from ccav_bringup.launcher import NodeSpec, find_executable
+from ccav_core.trust.envelope import MessageSizeBounds, report_array_max_bytes
 from ccav_core.trust.validation import REPORT_COLUMNS
 from ccav_msgs.msg import GammaCellMap, RateReport, RateReportArray
 from ccav_msgs.srv import GetRoute
 from ccav_ros.qos import MAP_QOS, REPORT_QOS
 
 pytestmark = pytest.mark.ros
+MAX_BATCH_REPORTS = 25  # the rate map's max_batch_reports here
 
 
 def start(package: str, executable: str, name: str, log, **parameters) -> subprocess.Popen:
@@ -84,6 +89,13 @@ def test_nodes_survive_generated_traffic(ros_probe, tmp_path) -> None:
             what="the nodes' endpoints",
         )
         sent = [0]
+        oversized = {"RateReport": 0, "RateReportArray": 0}  # messages refused undecoded
+        max_bytes = {
+            "RateReport": MessageSizeBounds.of(SCENARIO.network, len(SCENARIO.bs_xy_m)).max_bytes(
+                "RateReport"
+            ),
+            "RateReportArray": report_array_max_bytes(MAX_BATCH_REPORTS),
+        }
 
         @settings(
             max_examples=25,
@@ -98,7 +110,11 @@ def test_nodes_survive_generated_traffic(ros_probe, tmp_path) -> None:
         def fuzz(report_messages, requests, cell_map) -> None:
             for message in report_messages:
                 (single if isinstance(message, RateReport) else batch).publish(message)
-                sent[0] += report_count(message)
+                kind = type(message).__name__
+                if len(serialize_message(message)) > max_bytes[kind]:
+                    oversized[kind] += 1
+                else:
+                    sent[0] += report_count(message)
             cells.publish(cell_map)
             futures = [client.call_async(request) for request in requests]
             spin_until(
@@ -118,8 +134,12 @@ def test_nodes_survive_generated_traffic(ros_probe, tmp_path) -> None:
 
         def balanced() -> bool:
             counts = {k: int(v) for k, v in status.get("/ccav/ratemap", {}).items() if v.isdigit()}
-            rejected = sum(
-                v for k, v in counts.items() if k.startswith("rejected_") and k != "rejected_esm"
+            rejected = sum(  # in reports (the oversized messages' count is in messages)
+                v
+                for k, v in counts.items()
+                if k.startswith("rejected_")
+                and k != "rejected_esm"
+                and k.removeprefix("rejected_oversized_") not in oversized
             )
             return (
                 counts.get("reports_received") == sent[0]
@@ -127,6 +147,7 @@ def test_nodes_survive_generated_traffic(ros_probe, tmp_path) -> None:
                 and counts["reports_received"]
                 == counts["reports_accepted"] + rejected + counts["dropped_queue_full"]
                 and counts.get("lost_messages", 0) == 0
+                and all(counts.get(f"rejected_oversized_{k}", 0) == n for k, n in oversized.items())
             )
 
         spin_until(
@@ -135,7 +156,14 @@ def test_nodes_survive_generated_traffic(ros_probe, tmp_path) -> None:
             timeout_s=20,
             what=f"the rate map to account for all {sent[0]} reports",
         )
-        assert int(status["/ccav/router"].get("rejected_cell_map", "0")) > 0
+
+        def router_refused_maps() -> int:  # by content, or by their gamma's topic
+            router = status.get("/ccav/router", {})
+            return int(router.get("rejected_cell_map", "0")) + int(
+                router.get("rejected_wrong_topic", "0")
+            )
+
+        spin_until(ros_probe, router_refused_maps, what="the router to count refused cell maps")
         future = client.call_async(
             GetRoute.Request(start_intersection=0, goal_intersection=3, gamma_mbps=55.0)
         )

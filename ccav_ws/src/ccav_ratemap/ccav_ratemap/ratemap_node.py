@@ -177,7 +177,10 @@ class RateMapNode(Node):
 
     def _enqueue(self, columns: Columns) -> None:
         self._diagnostics.increment("reports_received", len(columns[0]))
-        if not self._queue.push(columns):
+        pushed = self._queue.push(columns)
+        # with the count received: never received == sent beside a stale queued_reports 0
+        self._diagnostics.values["queued_reports"] = str(len(self._queue))
+        if not pushed:
             self.get_logger().warn(
                 f"ingestion queue full ({len(self._queue)} reports): dropped "
                 f"{self._queue.dropped} so far",
