@@ -17,6 +17,14 @@ HELPERS = pathlib.Path(__file__).resolve().parent / "helpers"
 SMALL_SCENARIO = pathlib.Path(__file__).resolve().parent / "data" / "small_grid.yaml"
 
 
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """The longest tests first (slow, then those starting nodes; otherwise in collection
+    order), so that on several processes (``ccav test``: pytest-xdist) none starts last."""
+    items.sort(
+        key=lambda item: (not item.get_closest_marker("slow"), not item.get_closest_marker("ros"))
+    )
+
+
 @pytest.fixture(scope="session", autouse=True)
 def loopback_discovery() -> None:
     """Every node this suite starts inherits this environment: DDS must stay on loopback."""

@@ -1,9 +1,14 @@
 """One-command setup: idempotent (a second run skips straight to the job) and what CI runs."""
 
+import argparse
 import os
 import pathlib
 import subprocess
 import time
+
+import pytest
+
+from ccav_bringup.commands import test as test_command
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
 
@@ -78,3 +83,28 @@ def test_lock_pins_every_requirement() -> None:
         if line.strip() and not line.startswith("#")
     ]
     assert [w for w in wanted if w not in {x.replace("_", "-") for x in lock}] == []
+
+
+@pytest.mark.parametrize(
+    ("jobs", "pytest_args", "expected"),
+    [
+        (None, [], ["-n", "2", "--dist", "worksteal"]),  # one process per core (2 here)
+        (3, ["-k", "route"], ["-n", "3", "--dist", "worksteal"]),
+        (1, [], []),  # in this process
+        (None, ["-n", "4"], []),  # the user's own choice wins
+        (None, ["-n4"], []),
+        (None, ["--numprocesses=auto"], []),
+        (None, ["-p", "no:xdist"], []),
+    ],
+)
+def test_ccav_test_runs_one_process_per_core_unless_told(
+    jobs, pytest_args, expected, monkeypatch
+) -> None:
+    monkeypatch.setattr(test_command.os, "sched_getaffinity", lambda _pid: {0, 1})
+    assert test_command.process_options(jobs, pytest_args) == expected
+
+
+@pytest.mark.parametrize("text", ["0", "-2", "two", "1.5"])
+def test_ccav_test_refuses_a_bad_jobs_count(text) -> None:
+    with pytest.raises(argparse.ArgumentTypeError, match="integer >= 1"):
+        test_command.jobs_count(text)
