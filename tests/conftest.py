@@ -127,14 +127,53 @@ def run_helper(name: str, *args: str, **popen_options) -> subprocess.Popen:
     )
 
 
-def wait_for(predicate, timeout_s: float = 20.0, period_s: float = 0.1, what: str = "condition"):
-    deadline = time.monotonic() + timeout_s
+def wait_for(
+    predicate,
+    timeout_s: float = 20.0,
+    period_s: float = 0.1,
+    what: str = "condition",
+    progress=None,
+    max_extensions: float = 10.0,
+):
+    """Poll ``predicate`` until truthy (its value) for ``timeout_s``; with ``progress`` (a
+    function whose value changes while the awaited work advances, e.g. ``tree_cpu_s`` of the
+    processes doing it), for ``timeout_s`` after its last change (a loaded machine is slower,
+    not a failure), at most ``max_extensions`` x ``timeout_s`` in all."""
+    started = time.monotonic()
+    deadline, limit = started + timeout_s, started + max_extensions * timeout_s
+    last = progress() if progress else None
     while time.monotonic() < deadline:
         value = predicate()
         if value:
             return value
         time.sleep(period_s)
-    raise AssertionError(f"timed out after {timeout_s} s waiting for {what}")
+        if progress and (now := progress()) != last:
+            last, deadline = now, min(limit, time.monotonic() + timeout_s)
+    waited_s = time.monotonic() - started
+    raise AssertionError(
+        f"timed out after {waited_s:.1f} s ({timeout_s} s without progress) waiting for {what}"
+    )
+
+
+def tree_cpu_s(pid: int, resolution_s: float = 0.5) -> float:
+    """CPU seconds used by ``pid``'s living descendants, rounded to ``resolution_s`` (a
+    progress measure for ``wait_for``: a process tree that computes or starts advances)."""
+    total_ticks, pending = 0, [pid]
+    while pending:
+        parent = pending.pop()
+        try:
+            found = pathlib.Path(f"/proc/{parent}/task/{parent}/children").read_text().split()
+        except FileNotFoundError:
+            continue
+        for child in map(int, found):
+            try:
+                fields = pathlib.Path(f"/proc/{child}/stat").read_text().rsplit(")", 1)[1].split()
+            except FileNotFoundError:
+                continue
+            total_ticks += int(fields[11]) + int(fields[12])  # utime, stime
+            pending.append(child)
+    seconds = total_ticks / os.sysconf("SC_CLK_TCK")
+    return round(seconds / resolution_s) * resolution_s
 
 
 def pid_alive(pid: int) -> bool:

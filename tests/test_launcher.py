@@ -11,7 +11,7 @@ import sys
 from dataclasses import replace
 
 import pytest
-from conftest import graph_node_names, pid_alive, start_graph, wait_for
+from conftest import graph_node_names, pid_alive, start_graph, tree_cpu_s, wait_for
 
 from ccav_bringup.bag import bag_info
 from ccav_bringup.launcher import Launcher, Process, RestartPolicy
@@ -55,9 +55,15 @@ def environment_of(pid: int) -> dict[str, str]:
 def test_launcher_starts_every_node_as_a_process_and_sigint_stops_all(ros_probe, tmp_path) -> None:
     launcher = start_launcher(tmp_path, "--compose", "none")
     try:
-        wait_for(lambda: graph_node_names(ros_probe) >= GRAPH, what="the whole graph")
+        wait_for(
+            lambda: graph_node_names(ros_probe) >= GRAPH,
+            what="the whole graph",
+            progress=lambda: tree_cpu_s(launcher.pid),
+        )
         pids = children(launcher.pid)
-        assert len(pids) == len(GRAPH)  # one process per node, one controller per BS
+        assert len(pids) == len(GRAPH), [  # one process per node, one controller per BS
+            pathlib.Path(f"/proc/{p}/cmdline").read_bytes()[:200] for p in pids
+        ]
         for pid in pids:
             assert environment_of(pid)["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
             assert environment_of(pid)["ROS_DOMAIN_ID"] == os.environ["ROS_DOMAIN_ID"]
@@ -101,7 +107,11 @@ def test_composed_graph_has_the_same_nodes_in_fewer_processes(
 def test_with_stop_on_failure_a_node_that_dies_stops_the_graph(ros_probe, tmp_path) -> None:
     launcher = start_launcher(tmp_path, "--stop-on-failure")
     try:
-        wait_for(lambda: graph_node_names(ros_probe) >= GRAPH, what="the whole graph")
+        wait_for(
+            lambda: graph_node_names(ros_probe) >= GRAPH,
+            what="the whole graph",
+            progress=lambda: tree_cpu_s(launcher.pid),
+        )
         pids = children(launcher.pid)
         router = next(
             pid for pid in pids if "router_node" in pathlib.Path(f"/proc/{pid}/cmdline").read_text()

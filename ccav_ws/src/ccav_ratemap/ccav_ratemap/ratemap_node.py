@@ -396,7 +396,9 @@ class RateMapNode(Node):
             self._security.publish(self._cell_publishers[gamma_mbps], message)
             if gamma_mbps == self.scenario.gamma_mbps:
                 yield
-                self._markers.publish(cell_markers(self.scenario.network, cell_map, stamp))
+                self._diagnostics.publish_on(
+                    self._markers, cell_markers(self.scenario.network, cell_map, stamp)
+                )
             yield
         self._diagnostics.values.update(
             cell_map_revision=str(self._revision),

@@ -308,7 +308,7 @@ class Security:
         False: a stream's message (a trip result), published once."""
         kind = type(message).__name__
         if not self.enabled:
-            publisher.publish(message)
+            self._diagnostics.publish_on(publisher, message)
             return
         if refresh:
             self._latest[publisher] = message
@@ -332,7 +332,7 @@ class Security:
                 throttle_duration_sec=LOG_THROTTLE_S,
             )
             return
-        publisher.publish(raw)
+        self._diagnostics.publish_on(publisher, raw)
 
     def _refresh(self) -> None:
         """Re-signs and publishes again each publisher's latest message (a new sequence and

@@ -1,5 +1,9 @@
 """Counters published as diagnostic_msgs/DiagnosticArray on /diagnostics (signed by the node's
-role when its Security has a signing key: ccav_core.trust.status_signature)."""
+role when its Security has a signing key: ccav_core.trust.status_signature), and the node's
+publishing of what it sends (``publish_on``): Fast DDS refuses a write now and then under load
+(rmw's "cannot publish data": a reliable writer blocked past its max_blocking_time), which
+rclpy raises; the message is then counted as ``error_publish_failed`` and logged, and the node
+carries on (its next message, or the same on its next period, goes out)."""
 
 from __future__ import annotations
 
@@ -7,12 +11,15 @@ from collections import Counter
 from collections.abc import Callable
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy._rclpy_pybind11 import RCLError  # rcl_publish's failure, as rclpy raises it
 from rclpy.duration import Duration
 from rclpy.node import Node
+from rclpy.publisher import Publisher
 
 DIAGNOSTICS_TOPIC = "/diagnostics"
 DIAGNOSTICS_PERIOD_S = 1.0  # checked this often, published when a counter or value changed,
 DIAGNOSTICS_HEARTBEAT_S = 4.0  # and at least this often (diagnostic_aggregator: stale after 5 s)
+LOG_THROTTLE_S = 5.0
 
 # (topic, name, level, message, hardware_id, values) -> the values with their signature
 StatusSigner = Callable[[str, str, int, str, str, list[tuple[str, str]]], list[tuple[str, str]]]
@@ -53,7 +60,22 @@ class DiagnosticCounters:
         """Count an ignored input as rejected_<reason> (the error's own reason when it has one,
         e.g. ccav_core.trust.validation.InvalidInput) and log it, throttled to one line per 5 s."""
         self.increment(f"rejected_{getattr(error, 'reason', reason)}")
-        self._node.get_logger().warn(f"ignoring {what}: {error}", throttle_duration_sec=5.0)
+        self._node.get_logger().warn(
+            f"ignoring {what}: {error}", throttle_duration_sec=LOG_THROTTLE_S
+        )
+
+    def publish_on(self, publisher: Publisher, message) -> bool:
+        """``publisher.publish(message)``; False when the write was refused (counted, logged)."""
+        try:
+            publisher.publish(message)
+        except RCLError as error:
+            self.increment("error_publish_failed")
+            self._node.get_logger().error(
+                f"a message on {publisher.topic_name} not sent: {error}",
+                throttle_duration_sec=LOG_THROTTLE_S,
+            )
+            return False
+        return True
 
     def publish(self) -> None:
         errors = sum(
@@ -80,7 +102,8 @@ class DiagnosticCounters:
         array = DiagnosticArray(status=[status])
         now = self._node.get_clock().now()
         array.header.stamp = now.to_msg()
-        self._publisher.publish(array)
+        if not self.publish_on(self._publisher, array):
+            return  # sent on the next period
         self._published, self._published_ns = (
             (dict(self.counts), dict(self.values)),
             now.nanoseconds,

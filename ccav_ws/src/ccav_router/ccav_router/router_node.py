@@ -390,7 +390,7 @@ class RouterNode(Node):
             stamp = self.get_clock().now().to_msg()
             response.path = route_path(self._shapes, result, stamp)
         if publish:
-            self._route_publisher.publish(response.path)
+            self._diagnostics.publish_on(self._route_publisher, response.path)
 
     # ------------------------------------------------------------------ fleet API
     # /ccav/get_routes (batches on one snapshot) and /ccav/track_route (tracked routes that are

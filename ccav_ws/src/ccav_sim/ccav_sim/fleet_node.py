@@ -430,7 +430,7 @@ class FleetNode(Node):
         if self._journal is not None and self.t_s > self._journaled_s + JOURNAL_CLOCK_SLACK_S:
             self._journaled_s = self.t_s  # before anything is stamped with it
             self._journal_write(TripJournal.write_clock, self.t_s)
-        self._clock_publisher.publish(Clock(clock=sim_stamp(self.t_s)))
+        self._diagnostics.publish_on(self._clock_publisher, Clock(clock=sim_stamp(self.t_s)))
         if self.phase is Phase.SURVEY:
             self._survey_tick()
         elif self.phase is Phase.CONVERGING:
@@ -820,7 +820,9 @@ class FleetNode(Node):
     def _publish_progress(self, state: AvState) -> None:
         """A tracked AV's progress under the identity and key its TrackRoute goal named."""
         state.av_id = self._credential(state.av_id)
-        self._progress.publish(self._security.sign_av_message(state, state.av_id))
+        self._diagnostics.publish_on(
+            self._progress, self._security.sign_av_message(state, state.av_id)
+        )
 
     # ------------------------------------------------------------------ outputs
     def _credential(self, av: str) -> str:
@@ -863,7 +865,9 @@ class FleetNode(Node):
         )
         batch.header.stamp = sim_stamp(self.t_s)
         batch.header.frame_id = "map"
-        self._reports.publish(self._security.sign_batch(batch, relay_of(batch.bs_ids)))
+        self._diagnostics.publish_on(
+            self._reports, self._security.sign_batch(batch, relay_of(batch.bs_ids))
+        )
         self._diagnostics.increment("reports_published", len(bs))
 
     def _publish_step(self, out: StepOutput) -> None:
@@ -891,7 +895,7 @@ class FleetNode(Node):
             state.pose.position.x, state.pose.position.y = s.xy_m
             state.pose.orientation.z = math.sin(s.heading_rad / 2)
             state.pose.orientation.w = math.cos(s.heading_rad / 2)
-            self._states.publish(state)
+            self._diagnostics.publish_on(self._states, state)
             if s.av_id in self._tracked and self._progress_segment.get(s.av_id) != s.segment_id:
                 self._progress_segment[s.av_id] = s.segment_id
                 self._publish_progress(state)
