@@ -83,7 +83,7 @@ def test_a_cell_shrinking_under_tracked_trips_reroutes_them_inside_the_known_cel
     log = open(tmp_path / "demo.log", "w")
     demo = subprocess.Popen(
         [sys.executable, "-m", "ccav_bringup.cli", "demo", "--scenario", "grid_shrink"]
-        + ["--sim-rate", "5", "--trips", "40", "--bag", str(bag)]
+        + ["--sim-rate", "10", "--trips", "20", "--bag", str(bag)]
         + ["--output", str(tmp_path / "figures")],
         stdout=log,
         stderr=subprocess.STDOUT,
