@@ -156,22 +156,19 @@ def wait_for(
 
 
 def tree_cpu_s(pid: int, resolution_s: float = 0.5) -> float:
-    """CPU seconds used by ``pid``'s living descendants, rounded to ``resolution_s`` (a
-    progress measure for ``wait_for``: a process tree that computes or starts advances)."""
+    """CPU seconds used by ``pid`` and its living descendants, rounded to ``resolution_s`` (a
+    progress measure for ``wait_for`` and ``spin_until``: a process tree that computes or
+    starts advances; an idle node's timers take a minute to move it)."""
     total_ticks, pending = 0, [pid]
     while pending:
-        parent = pending.pop()
+        process = pending.pop()
         try:
-            found = pathlib.Path(f"/proc/{parent}/task/{parent}/children").read_text().split()
+            fields = pathlib.Path(f"/proc/{process}/stat").read_text().rsplit(")", 1)[1].split()
+            found = pathlib.Path(f"/proc/{process}/task/{process}/children").read_text().split()
         except FileNotFoundError:
             continue
-        for child in map(int, found):
-            try:
-                fields = pathlib.Path(f"/proc/{child}/stat").read_text().rsplit(")", 1)[1].split()
-            except FileNotFoundError:
-                continue
-            total_ticks += int(fields[11]) + int(fields[12])  # utime, stime
-            pending.append(child)
+        total_ticks += int(fields[11]) + int(fields[12])  # utime, stime
+        pending.extend(map(int, found))
     seconds = total_ticks / os.sysconf("SC_CLK_TCK")
     return round(seconds / resolution_s) * resolution_s
 
@@ -216,22 +213,37 @@ def graph_node_names(node) -> set[str]:
     return {f"{ns.rstrip('/')}/{name}" for name, ns in node.get_node_names_and_namespaces()}
 
 
-def spin_until(node, predicate, timeout_s: float = 30.0, what: str = "condition"):
-    """Spin `node` (on its own context) until predicate() is truthy; return its value."""
+def spin_until(
+    node,
+    predicate,
+    timeout_s: float = 30.0,
+    what: str = "condition",
+    progress=None,
+    max_extensions: float = 10.0,
+):
+    """Spin `node` (on its own context) until predicate() is truthy; return its value. With
+    ``progress``, the deadline moves as in ``wait_for``."""
     from rclpy.executors import SingleThreadedExecutor
 
     executor = SingleThreadedExecutor(context=node.context)
     executor.add_node(node)
+    started = time.monotonic()
+    deadline, limit = started + timeout_s, started + max_extensions * timeout_s
+    last = progress() if progress else None
     try:
-        deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline:
             executor.spin_once(timeout_sec=0.05)
             value = predicate()
             if value:
                 return value
+            if progress and (now := progress()) != last:
+                last, deadline = now, min(limit, time.monotonic() + timeout_s)
     finally:
         executor.remove_node(node)
-    raise AssertionError(f"timed out after {timeout_s} s waiting for {what}")
+    waited_s = time.monotonic() - started
+    raise AssertionError(
+        f"timed out after {waited_s:.1f} s ({timeout_s} s without progress) waiting for {what}"
+    )
 
 
 def start_graph(tmp_path: pathlib.Path, *options: str) -> subprocess.Popen:

@@ -17,7 +17,7 @@ import time
 import numpy as np
 import pytest
 from builtin_interfaces.msg import Time
-from conftest import SMALL_SCENARIO, spin_until
+from conftest import SMALL_SCENARIO, spin_until, tree_cpu_s
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.action import ActionClient
 from rosgraph_msgs.msg import Clock
@@ -358,12 +358,15 @@ def track_pair():
 
 
 class Tracker:
-    """An action client collecting one goal's feedback."""
+    """An action client collecting one goal's feedback; its waits last while ``progress`` (the
+    router's CPU) moves."""
 
-    def __init__(self, node) -> None:
-        self.node = node
+    def __init__(self, node, progress) -> None:
+        self.node, self.progress = node, progress
         self.client = ActionClient(node, TrackRoute, "/ccav/track_route")
-        assert spin_until(node, self.client.server_is_ready, what="the track_route server")
+        assert spin_until(
+            node, self.client.server_is_ready, what="the track_route server", progress=progress
+        )
 
     def send(self, start: int, goal: int, trip_id: int, av_id: str = "av_1", **fields):
         feedback = []
@@ -378,12 +381,22 @@ class Tracker:
             ),
             feedback_callback=lambda message: feedback.append(message.feedback),
         )
-        handle = spin_until(self.node, lambda: goal_future.done() and goal_future.result())
+        handle = spin_until(
+            self.node,
+            lambda: goal_future.done() and goal_future.result(),
+            what="the goal's acceptance",
+            progress=self.progress,
+        )
         assert handle.accepted
         return handle, handle.get_result_async(), feedback
 
     def result(self, result_future):
-        return spin_until(self.node, lambda: result_future.done() and result_future.result()).result
+        return spin_until(
+            self.node,
+            lambda: result_future.done() and result_future.result(),
+            what="the goal's result",
+            progress=self.progress,
+        ).result
 
 
 @pytest.fixture
@@ -391,7 +404,8 @@ def tracker(ros_probe, router):
     """A Tracker on the probe; its action client is destroyed after the test (the probe's
     node.destroy_node leaves an action client, which keeps the probe's DDS participant, with
     its map publishers, alive in this process for the next tests on the domain)."""
-    tracker = Tracker(ros_probe)
+    process = router[2]
+    tracker = Tracker(ros_probe, progress=lambda: tree_cpu_s(process.pid))
     yield tracker
     tracker.client.destroy()
 
@@ -403,13 +417,13 @@ def test_a_cell_shrinking_under_a_tracked_route_reroutes_then_it_arrives(
     start, goal, first, segment, verdict = track_pair()
     states = ros_probe.create_publisher(AvState, "/ccav/track_progress", STREAM_QOS)
     handle, result_future, feedback = tracker.send(start, goal, trip_id=1)
-    spin_until(ros_probe, lambda: feedback, what="the first route")
+    spin_until(ros_probe, lambda: feedback, what="the first route", progress=tracker.progress)
     assert feedback[0].reason == TrackRoute.Feedback.REASON_INITIAL
     assert list(feedback[0].segment_ids) == list(first.segment_ids)
     assert feedback[0].intersection_ids[0] == start and feedback[0].intersection_ids[-1] == goal
 
     publish_map(ros_probe, publishers, erased(MAPS[1], segment))
-    spin_until(ros_probe, lambda: len(feedback) > 1, what="the re-route")
+    spin_until(ros_probe, lambda: len(feedback) > 1, what="the re-route", progress=tracker.progress)
     new = feedback[1]
     assert new.reason == TrackRoute.Feedback.REASON_INFEASIBLE and new.message
     assert tuple(new.segment_ids) == verdict.segment_ids and segment not in new.segment_ids
@@ -449,14 +463,14 @@ def test_cancel_no_continuation_and_bad_goals_end_with_a_status(ros_probe, route
 
     route_given = route(SNAPSHOT, start, goal, 55.0).segment_ids
     _, own, feedback = tracker.send(start, goal, trip_id=5, segment_ids=list(route_given))
-    spin_until(ros_probe, lambda: feedback, what="the first route")
+    spin_until(ros_probe, lambda: feedback, what="the first route", progress=tracker.progress)
     assert tuple(feedback[0].segment_ids) == route_given  # the AV's own route is tracked
     detour = (*route_given[:-1], *route_given[:-1])  # does not end at the goal
     _, bad, _ = tracker.send(start, goal, trip_id=6, segment_ids=list(detour))
     assert tracker.result(bad).status == TrackStatus.INVALID_GOAL
 
     _, dead_end, feedback = tracker.send(start, goal, trip_id=4)
-    spin_until(ros_probe, lambda: feedback, what="the first route")
+    spin_until(ros_probe, lambda: feedback, what="the first route", progress=tracker.progress)
     empty = tuple(
         dataclasses.replace(
             c, intersections=frozenset(), segments=(), full_segments=frozenset(), core_nodes=()
@@ -486,7 +500,7 @@ def test_a_best_effort_goal_is_tracked_until_coverage_allows(ros_probe, router, 
     handle, result_future, feedback = tracker.send(
         start, goal, trip_id=7, gamma=70.0, best_effort=True
     )
-    spin_until(ros_probe, lambda: feedback, what="the first route")
+    spin_until(ros_probe, lambda: feedback, what="the first route", progress=tracker.progress)
     initial = feedback[0]
     assert initial.reason == TrackRoute.Feedback.REASON_INITIAL
     assert initial.status == RouteStatus.BEST_EFFORT == first.status
@@ -506,7 +520,9 @@ def test_a_best_effort_goal_is_tracked_until_coverage_allows(ros_probe, router, 
     )
     assert verdict.reason is Reason.COVERED and verdict.status is RouteStatus.OK
     publish_map(ros_probe, publishers, wider)
-    spin_until(ros_probe, lambda: len(feedback) > 1, what="the covered route")
+    spin_until(
+        ros_probe, lambda: len(feedback) > 1, what="the covered route", progress=tracker.progress
+    )
     covered = feedback[1]
     assert covered.reason == TrackRoute.Feedback.REASON_COVERED
     assert covered.status == RouteStatus.OK and not covered.uncovered_stretches
