@@ -127,32 +127,48 @@ def run_helper(name: str, *args: str, **popen_options) -> subprocess.Popen:
     )
 
 
+class Deadline:
+    """``timeout_s`` from now; with ``progress`` (a function whose value changes while the awaited
+    work advances, e.g. ``tree_cpu_s`` of the processes doing it), ``timeout_s`` after its last
+    change (a loaded machine is slower, not a failure), at most ``max_extensions`` x
+    ``timeout_s`` in all."""
+
+    def __init__(self, timeout_s: float, progress=None, max_extensions: float = 10.0) -> None:
+        self.timeout_s, self.progress = timeout_s, progress
+        self.started = time.monotonic()
+        self.deadline = self.started + timeout_s
+        self.limit = self.started + max_extensions * timeout_s
+        self.last = progress() if progress else None
+
+    def open(self) -> bool:
+        """Whether to go on waiting (the deadline moved on if the work progressed)."""
+        if self.progress and (now := self.progress()) != self.last:
+            self.last, self.deadline = now, min(self.limit, time.monotonic() + self.timeout_s)
+        return time.monotonic() < self.deadline
+
+    def expired(self, what: str) -> AssertionError:
+        waited_s = time.monotonic() - self.started
+        return AssertionError(
+            f"timed out after {waited_s:.1f} s ({self.timeout_s} s without progress) waiting "
+            f"for {what}"
+        )
+
+
 def wait_for(
     predicate,
     timeout_s: float = 20.0,
     period_s: float = 0.1,
     what: str = "condition",
     progress=None,
-    max_extensions: float = 10.0,
 ):
-    """Poll ``predicate`` until truthy (its value) for ``timeout_s``; with ``progress`` (a
-    function whose value changes while the awaited work advances, e.g. ``tree_cpu_s`` of the
-    processes doing it), for ``timeout_s`` after its last change (a loaded machine is slower,
-    not a failure), at most ``max_extensions`` x ``timeout_s`` in all."""
-    started = time.monotonic()
-    deadline, limit = started + timeout_s, started + max_extensions * timeout_s
-    last = progress() if progress else None
-    while time.monotonic() < deadline:
+    """Poll ``predicate`` until truthy (its value), within a ``Deadline``."""
+    deadline = Deadline(timeout_s, progress)
+    while deadline.open():
         value = predicate()
         if value:
             return value
         time.sleep(period_s)
-        if progress and (now := progress()) != last:
-            last, deadline = now, min(limit, time.monotonic() + timeout_s)
-    waited_s = time.monotonic() - started
-    raise AssertionError(
-        f"timed out after {waited_s:.1f} s ({timeout_s} s without progress) waiting for {what}"
-    )
+    raise deadline.expired(what)
 
 
 def tree_cpu_s(pid: int, resolution_s: float = 0.5) -> float:
@@ -213,37 +229,23 @@ def graph_node_names(node) -> set[str]:
     return {f"{ns.rstrip('/')}/{name}" for name, ns in node.get_node_names_and_namespaces()}
 
 
-def spin_until(
-    node,
-    predicate,
-    timeout_s: float = 30.0,
-    what: str = "condition",
-    progress=None,
-    max_extensions: float = 10.0,
-):
-    """Spin `node` (on its own context) until predicate() is truthy; return its value. With
-    ``progress``, the deadline moves as in ``wait_for``."""
+def spin_until(node, predicate, timeout_s: float = 30.0, what: str = "condition", progress=None):
+    """Spin `node` (on its own context) until predicate() is truthy (its value), within a
+    ``Deadline``."""
     from rclpy.executors import SingleThreadedExecutor
 
     executor = SingleThreadedExecutor(context=node.context)
     executor.add_node(node)
-    started = time.monotonic()
-    deadline, limit = started + timeout_s, started + max_extensions * timeout_s
-    last = progress() if progress else None
+    deadline = Deadline(timeout_s, progress)
     try:
-        while time.monotonic() < deadline:
+        while deadline.open():
             executor.spin_once(timeout_sec=0.05)
             value = predicate()
             if value:
                 return value
-            if progress and (now := progress()) != last:
-                last, deadline = now, min(limit, time.monotonic() + timeout_s)
     finally:
         executor.remove_node(node)
-    waited_s = time.monotonic() - started
-    raise AssertionError(
-        f"timed out after {waited_s:.1f} s ({timeout_s} s without progress) waiting for {what}"
-    )
+    raise deadline.expired(what)
 
 
 def start_graph(tmp_path: pathlib.Path, *options: str) -> subprocess.Popen:

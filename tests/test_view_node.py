@@ -10,27 +10,31 @@ import pytest
 from conftest import SMALL_SCENARIO
 
 
+def small_view(ros_context, **parameters):
+    """A ViewNode on the small scenario, any free port, a 50 ms publish period."""
+    from rclpy.parameter import Parameter
+
+    from ccav_bringup.view_node import ViewNode
+
+    values = {"scenario": str(SMALL_SCENARIO), "port": 0, "publish_period_s": 0.05, **parameters}
+    return ViewNode(
+        context=ros_context,
+        parameter_overrides=[Parameter(name, value=value) for name, value in values.items()],
+    )
+
+
 @pytest.mark.ros
 def test_view_node_serves_the_graphs_avs_and_cells_and_counts_a_malformed_state(
     ros_context,
 ) -> None:
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
-    from rclpy.parameter import Parameter
     from tornado.websocket import websocket_connect
 
-    from ccav_bringup.view_node import ViewNode
     from ccav_msgs.msg import AvState, GammaCell, GammaCellMap, SegmentCoverage
     from ccav_ros.qos import MAP_QOS, STREAM_QOS
 
-    view = ViewNode(
-        context=ros_context,
-        parameter_overrides=[
-            Parameter("scenario", value=str(SMALL_SCENARIO)),
-            Parameter("port", value=0),
-            Parameter("publish_period_s", value=0.05),
-        ],
-    )
+    view = small_view(ros_context)
     graph = Node("graph", namespace="/ccav", context=ros_context)
     states = graph.create_publisher(AvState, "/ccav/av_states", STREAM_QOS)
     maps = graph.create_publisher(GammaCellMap, "/ccav/cell_maps/gamma_55", MAP_QOS)
@@ -123,26 +127,16 @@ def test_with_security_on_the_view_draws_only_signed_maps(ros_context, tmp_path)
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
-    from rclpy.parameter import Parameter
     from tornado.websocket import websocket_connect
 
-    from ccav_bringup.view_node import STREAM_BEST_EFFORT, ViewNode
+    from ccav_bringup.view_node import STREAM_BEST_EFFORT
     from ccav_core.trust import auth
     from ccav_msgs.msg import GammaCell, GammaCellMap, SegmentCoverage
     from ccav_ros.auth import signed_map_bytes
     from ccav_ros.qos import MAP_QOS
 
     keys = auth.provision(tmp_path / "keys", auth.av_ids(1), range(2))
-    view = ViewNode(
-        context=ros_context,
-        parameter_overrides=[
-            Parameter("scenario", value=str(SMALL_SCENARIO)),
-            Parameter("port", value=0),
-            Parameter("publish_period_s", value=0.05),
-            Parameter("security", value="on"),
-            Parameter("keys_dir", value=str(keys)),
-        ],
-    )
+    view = small_view(ros_context, security="on", keys_dir=str(keys))
     graph = Node("graph", namespace="/ccav", context=ros_context)
     topic = "/ccav/cell_maps/gamma_55"
     maps = graph.create_publisher(GammaCellMap, topic, MAP_QOS)
@@ -204,24 +198,16 @@ def test_view_node_draws_load_the_rate_maps_status_and_routes_and_refuses_oversi
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
-    from rclpy.parameter import Parameter
     from tornado.websocket import websocket_connect
 
-    from ccav_bringup.view_node import STREAM_BEST_EFFORT, ViewNode
+    from ccav_bringup.view_node import STREAM_BEST_EFFORT
     from ccav_bringup.view_scene import FEEDBACK_TOPIC
     from ccav_msgs.action import TrackRoute
     from ccav_msgs.msg import CellControl
     from ccav_ros.qos import MAP_QOS
     from ccav_ros.raw_take import TakenGroup
 
-    view = ViewNode(
-        context=ros_context,
-        parameter_overrides=[
-            Parameter("scenario", value=str(SMALL_SCENARIO)),
-            Parameter("port", value=0),
-            Parameter("publish_period_s", value=0.05),
-        ],
-    )
+    view = small_view(ros_context)
     assert all(isinstance(s.callback_group, TakenGroup) for s in view.subscriptions)
     graph = Node("graph", namespace="/ccav", context=ros_context)
     controls = graph.create_publisher(CellControl, "/ccav/bs_1/cell_control", MAP_QOS)
