@@ -13,10 +13,10 @@ cells estimated from the demo's whole survey (10 passes, noisy reports, one AV p
 
 from __future__ import annotations
 
+import argparse
 import itertools
 import math
 import statistics
-import sys
 import time
 
 import numpy as np
@@ -243,8 +243,14 @@ def trim_accuracy(passes: int) -> None:
 
 
 if __name__ == "__main__":
-    arguments = sys.argv[1:]
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument(
+        "--trim", action="store_true", help="also measure trim_senders' cost with no liars"
+    )
+    parser.add_argument(
+        "--passes", type=int, default=10, help="survey passes of the --trim measurement"
+    )
+    arguments = parser.parse_args()
     main()
-    if "--trim" in arguments:
-        passes = int(arguments[arguments.index("--passes") + 1]) if "--passes" in arguments else 10
-        trim_accuracy(passes)
+    if arguments.trim:
+        trim_accuracy(arguments.passes)
