@@ -131,9 +131,11 @@ class Deadline:
     """``timeout_s`` from now; with ``progress`` (a function whose value changes while the awaited
     work advances, e.g. ``tree_cpu_s`` of the processes doing it), ``timeout_s`` after its last
     change (a loaded machine is slower, not a failure), at most ``max_extensions`` x
-    ``timeout_s`` in all."""
+    ``timeout_s`` in all. The default progress is the CPU time of the test's child processes
+    (the nodes it started): a wait on them lasts while they work."""
 
     def __init__(self, timeout_s: float, progress=None, max_extensions: float = 10.0) -> None:
+        progress = progress or children_cpu_s
         self.timeout_s, self.progress = timeout_s, progress
         self.started = time.monotonic()
         self.deadline = self.started + timeout_s
@@ -171,10 +173,11 @@ def wait_for(
     raise deadline.expired(what)
 
 
-def tree_cpu_s(pid: int, resolution_s: float = 0.5) -> float:
-    """CPU seconds used by ``pid`` and its living descendants, rounded to ``resolution_s`` (a
-    progress measure for ``wait_for`` and ``spin_until``: a process tree that computes or
-    starts advances; an idle node's timers take a minute to move it)."""
+def tree_cpu_s(pid: int, resolution_s: float = 0.5, with_root: bool = True) -> float:
+    """CPU seconds used by ``pid`` (unless not ``with_root``) and its living descendants,
+    rounded to ``resolution_s`` (a progress measure for ``wait_for`` and ``spin_until``: a
+    process tree that computes or starts advances; an idle node's timers take a minute to move
+    it)."""
     total_ticks, pending = 0, [pid]
     while pending:
         process = pending.pop()
@@ -183,10 +186,16 @@ def tree_cpu_s(pid: int, resolution_s: float = 0.5) -> float:
             found = pathlib.Path(f"/proc/{process}/task/{process}/children").read_text().split()
         except FileNotFoundError:
             continue
-        total_ticks += int(fields[11]) + int(fields[12])  # utime, stime
+        if with_root or process != pid:
+            total_ticks += int(fields[11]) + int(fields[12])  # utime, stime
         pending.extend(map(int, found))
     seconds = total_ticks / os.sysconf("SC_CLK_TCK")
     return round(seconds / resolution_s) * resolution_s
+
+
+def children_cpu_s() -> float:
+    """CPU seconds of this test process's descendants (not its own: it spins while it waits)."""
+    return tree_cpu_s(os.getpid(), with_root=False)
 
 
 def pid_alive(pid: int) -> bool:

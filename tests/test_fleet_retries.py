@@ -165,3 +165,25 @@ def test_a_batch_without_an_answer_is_resent_then_backed_off(fleet) -> None:
     fleet._trips_tick()
     assert fleet._retrying == [TRIP] and not fleet.results
     assert fleet._diagnostics.counts["route_retries"] == 1
+
+
+def test_a_batch_write_that_rmw_refuses_is_resent_at_the_next_check(fleet) -> None:
+    """Fast DDS refuses a request write now and then under load (RCLError "cannot publish
+    data"): the fleet counts it and resends at its next check, as for a lost request."""
+    from rclpy._rclpy_pybind11 import RCLError
+
+    router, refusals = fleet._router, [RCLError("Failed to send request: cannot publish data")]
+
+    def refusing_call(request: GetRoutes.Request) -> Future:
+        if refusals:
+            raise refusals.pop()
+        return StandInRouter.call_async(router, request)
+
+    router.call_async = refusing_call
+    fleet._trips_tick()  # refused, then resent by the same tick's check (no route timeout)
+    counts = fleet._diagnostics.counts
+    assert (counts["error_request_failed"], counts["route_request_retries"]) == (1, 1)
+    assert len(router.calls) == 1 and not router.calls[0].done()
+    router.answer(RouteStatus.OK)
+    fleet._trips_tick()
+    assert TRIP[0] in fleet.fleet.active and not fleet.results

@@ -3,12 +3,15 @@ role when its Security has a signing key: ccav_core.trust.status_signature), and
 publishing of what it sends (``publish_on``): Fast DDS refuses a write now and then under load
 (rmw's "cannot publish data": a reliable writer blocked past its max_blocking_time), which
 rclpy raises; the message is then counted as ``error_publish_failed`` and logged, and the node
-carries on (its next message, or the same on its next period, goes out)."""
+carries on (its next message, or the same on its next period, goes out). A refused request
+(a service call, an action's goal, result or cancel request: ``send``) is counted as
+``error_request_failed`` and handled by its caller as a request lost on the way."""
 
 from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Callable
+from typing import TypeVar
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy._rclpy_pybind11 import RCLError  # rcl_publish's failure, as rclpy raises it
@@ -16,6 +19,7 @@ from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 
+Sent = TypeVar("Sent")
 DIAGNOSTICS_TOPIC = "/diagnostics"
 DIAGNOSTICS_PERIOD_S = 1.0  # checked this often, published when a counter or value changed,
 DIAGNOSTICS_HEARTBEAT_S = 4.0  # and at least this often (diagnostic_aggregator: stale after 5 s)
@@ -66,16 +70,27 @@ class DiagnosticCounters:
 
     def publish_on(self, publisher: Publisher, message) -> bool:
         """``publisher.publish(message)``; False when the write was refused (counted, logged)."""
+        sent = self.send(
+            f"a message on {publisher.topic_name}",
+            lambda: publisher.publish(message) or True,
+            counter="error_publish_failed",
+        )
+        return sent is not None
+
+    def send(
+        self, what: str, write: Callable[[], Sent], counter: str = "error_request_failed"
+    ) -> Sent | None:
+        """``write()``'s value (a request's future, a goal's...), or None when rmw refused the
+        write: ``counter`` counts it and it is logged (throttled); the caller treats it as a
+        message lost on the way."""
         try:
-            publisher.publish(message)
+            return write()
         except RCLError as error:
-            self.increment("error_publish_failed")
+            self.increment(counter)
             self._node.get_logger().error(
-                f"a message on {publisher.topic_name} not sent: {error}",
-                throttle_duration_sec=LOG_THROTTLE_S,
+                f"{what} not sent: {error}", throttle_duration_sec=LOG_THROTTLE_S
             )
-            return False
-        return True
+            return None
 
     def publish(self) -> None:
         errors = sum(

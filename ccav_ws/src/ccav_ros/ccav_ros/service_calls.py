@@ -3,13 +3,15 @@
 Right after a client discovers a server (`service_is_ready`), the server's reply writer may not
 yet be matched to the client's reply reader, and a response sent then is lost. A call therefore
 resends its request when no answer came within `attempt_timeout_s` (the fleet does the same
-asynchronously, counting `route_request_retries`).
+asynchronously, counting `route_request_retries`). A request rmw refuses to write (Fast DDS,
+under load) counts as one attempt.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
+from rclpy._rclpy_pybind11 import RCLError
 from rclpy.client import Client
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
@@ -30,7 +32,11 @@ def call_with_retries(
     executor.add_node(node)
     try:
         for _ in range(attempts):
-            future = client.call_async(request)
+            try:
+                future = client.call_async(request)
+            except RCLError:  # rmw refused the write (under load): as a request lost on the way
+                executor.spin_once(timeout_sec=attempt_timeout_s / 10)
+                continue
             executor.spin_until_future_complete(future, timeout_sec=attempt_timeout_s)
             if future.done():
                 return future.result()

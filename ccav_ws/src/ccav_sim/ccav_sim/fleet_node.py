@@ -43,6 +43,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.action import ActionClient
 from rclpy.duration import Duration
 from rclpy.node import Node
+from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 
@@ -613,7 +614,10 @@ class FleetNode(Node):
             FLEET_CLIENT,
             self.resolve_service_name("get_routes"),
         )
-        future = self._router.call_async(request)
+        future = self._diagnostics.send("a route batch", lambda: self._router.call_async(request))
+        if future is None:  # refused by rmw: resent at the next check, as an unanswered one
+            self._batch = (planned, Future(), -math.inf, attempt)
+            return
         self._batch = (planned, future, self._wall_s(), attempt)
 
     def _collect_routes(self) -> None:
@@ -764,9 +768,16 @@ class FleetNode(Node):
         self._security.sign_av_message(goal_message, goal_message.av_id)
         self._tracked[av_id] = None
         self._ever_tracked.add(av_id)
-        sent = self._tracker.send_goal_async(
-            goal_message, feedback_callback=lambda m, av=av_id: self._on_reroute(av, m.feedback)
+        sent = self._diagnostics.send(
+            f"{av_id}'s TrackRoute goal",
+            lambda: self._tracker.send_goal_async(
+                goal_message,
+                feedback_callback=lambda m, av=av_id: self._on_reroute(av, m.feedback),
+            ),
         )
+        if sent is None:  # refused by rmw: the trip drives untracked
+            self._tracked.pop(av_id, None)
+            return
         sent.add_done_callback(lambda future, av=av_id: self._on_track_accepted(av, future))
         self._diagnostics.increment("tracked_trips")
 
@@ -774,15 +785,23 @@ class FleetNode(Node):
         handle = future.result()
         if handle is None or not handle.accepted or av_id not in self._tracked:
             if handle is not None and handle.accepted:  # the trip ended meanwhile
-                handle.cancel_goal_async()
+                self._cancel(av_id, handle)
             self._tracked.pop(av_id, None)
             return
         self._tracked[av_id] = handle
-        handle.get_result_async().add_done_callback(
-            lambda result: self._diagnostics.increment(
-                f"track_result_{track_status_name(result.result().result.status).lower()}"
-            )
+        result = self._diagnostics.send(
+            f"{av_id}'s TrackRoute result request", handle.get_result_async
         )
+        if result is not None:  # else the track goes on, its result uncounted
+            result.add_done_callback(
+                lambda result: self._diagnostics.increment(
+                    f"track_result_{track_status_name(result.result().result.status).lower()}"
+                )
+            )
+
+    def _cancel(self, av_id: str, handle) -> None:
+        """Cancel a track (refused by rmw: the router ends it once the AV's progress stops)."""
+        self._diagnostics.send(f"{av_id}'s TrackRoute cancel", handle.cancel_goal_async)
 
     def _on_reroute(self, av_id: str, feedback: TrackRoute.Feedback) -> None:
         """Drives a re-route: the rest of the trip from the AV's current RS (feedback's first)."""
@@ -795,7 +814,7 @@ class FleetNode(Node):
         self._diagnostics.increment("reroutes_too_late")  # the AV has left that RS: stop tracking
         handle = self._tracked.pop(av_id, None)
         if handle is not None:
-            handle.cancel_goal_async()
+            self._cancel(av_id, handle)
 
     def _arrived(self, record: TripRecord) -> None:
         """A tracked trip's last progress: at the end of its last RS, so the router sees it arrive."""
