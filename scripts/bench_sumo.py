@@ -22,7 +22,8 @@ from scipy.sparse import csr_array
 from scipy.sparse.csgraph import dijkstra
 
 from ccav_core.model.scenario import load_scenario
-from ccav_core.sim.sumo_cosim import SumoFleet, SumoSettings
+from ccav_core.sim.sumo_cosim import SumoFleet
+from ccav_core.sim.sumo_settings import SumoSettings
 
 
 def random_routes(scenario, count: int, seed: int) -> list[list[int]]:

@@ -14,13 +14,14 @@ from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.model.radio import RadioModel
 from ccav_core.model.roadnet import manhattan_grid
 from ccav_core.model.scenario import load_scenario
-from ccav_core.sim.sumo_cosim import SumoFleet, SumoSettings
+from ccav_core.sim.sumo_cosim import SumoFleet
 from ccav_core.sim.sumo_network import (
     EdgeMap,
     RouteRejected,
     SumoNetworkError,
     sumo_network,
 )
+from ccav_core.sim.sumo_settings import SumoSettings
 from ccav_core.sim.trip import covered_fraction
 
 GAMMA_MBPS, EPSILON = 100.0, 0.05  # partly covered routes on the small grid

@@ -24,7 +24,7 @@ from ccav_core.routing.client_budget import WorkBudget
 from ccav_core.routing.facade import DEFAULT_MAX_TOP_LAYER_PATHS
 from ccav_core.routing.registry import PAPER_COMPARISON
 from ccav_core.sim.route_retry import RouteRetryPolicy
-from ccav_core.sim.sumo_cosim import SumoSettings
+from ccav_core.sim.sumo_settings import SumoSettings
 from ccav_core.trust.validation import DEFAULT_MAX_BATCH_REPORTS
 
 FROM_SCENARIO = "the scenario's"  # a default the node takes from its scenario at start-up

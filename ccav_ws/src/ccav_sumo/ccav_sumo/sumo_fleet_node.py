@@ -26,8 +26,9 @@ import tempfile
 from ccav_core.cctc.association import serving_association
 from ccav_core.cells.types import CellMap
 from ccav_core.model.radio import RadioSchedule
-from ccav_core.sim.sumo_cosim import SumoFleet, SumoSettings, unrouted_record
+from ccav_core.sim.sumo_cosim import SumoFleet, unrouted_record
 from ccav_core.sim.sumo_network import RouteRejected
+from ccav_core.sim.sumo_settings import SumoSettings
 from ccav_msgs.msg import CellControl, GammaCellMap
 from ccav_ros.parameters import declare
 from ccav_ros.runtime import main_for

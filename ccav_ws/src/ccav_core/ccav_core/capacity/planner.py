@@ -26,8 +26,6 @@ from itertools import count
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.sparse import csr_array
-from scipy.sparse.csgraph import dijkstra
 
 from ccav_core.capacity.bookings import ALWAYS, BookingLimits, BookingRefused, Bookings
 from ccav_core.capacity.search import (
@@ -118,6 +116,9 @@ class CapacityGraph:
     def time_to_target_s(self, target: int, barred: Iterable[int]) -> NDArray[np.float64]:
         """Capacity-blind time to ``target`` from every node without the edges of the
         ``barred`` BSs (always full: N = 0): A*'s lower bound, exact where nothing is full."""
+        from scipy.sparse import csr_array  # here: the nodes start without scipy
+        from scipy.sparse.csgraph import dijkstra
+
         keep = np.ones(len(self.heads), dtype=bool)
         for bs_id in barred:
             keep[self.edges_of_bs(bs_id)] = False

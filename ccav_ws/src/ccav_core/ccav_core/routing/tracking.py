@@ -34,11 +34,10 @@ import functools
 import math
 from dataclasses import dataclass
 from enum import IntEnum
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.sparse import csr_array
-from scipy.sparse.csgraph import dijkstra
 
 from ccav_core.model.road_path import RoadPath
 from ccav_core.routing.best_effort import best_effort_path
@@ -54,6 +53,9 @@ from ccav_core.routing.facade import (
 )
 from ccav_core.routing.layered import LayeredCells
 from ccav_core.routing.result import UncoveredStretch
+
+if TYPE_CHECKING:
+    from scipy.sparse import csr_array
 
 COVERED_TOLERANCE = 1e-9  # a segment whose covered share is within this of 1 is inside the cells
 ARRIVAL_TOLERANCE_M = 1e-6
@@ -393,6 +395,8 @@ def continuation_from_state(prepared: MapRouting, current: int, goal: int) -> Ro
         return None
     offset = layered.node_offset
     target = int(offset[-1]) + network.n_intersections + int(goal)  # the goal's terminal
+    from scipy.sparse.csgraph import dijkstra  # here: the nodes start without scipy
+
     distance_s, predecessor, _source = dijkstra(
         _expansion(layered),
         indices=offset[cells] + local,
@@ -421,6 +425,8 @@ def continuation_from_state(prepared: MapRouting, current: int, goal: int) -> Ro
 def _expansion(layered: LayeredCells) -> csr_array:
     """The expansion of a map as a CSR graph, parallel edges merged to the fastest (cached for
     the latest maps: re-routes on one map share it)."""
+    from scipy.sparse import csr_array
+
     tail, head, time_s = layered.expanded_edges()
     n = int(layered.node_offset[-1]) + 2 * layered.network.n_intersections
     order = np.lexsort((time_s, head, tail))

@@ -58,28 +58,17 @@ from ccav_core.model.radio import RadioModel
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.sim.fleet import AvSnapshot, StepOutput, TripRecord
 from ccav_core.sim.sumo_network import RouteRejected, SumoNet, sumo_binary, sumo_network, sumo_tool
+from ccav_core.sim.sumo_settings import SumoSettings
 from ccav_core.sim.trip import TripTrace, covered_fraction, empty_trace, measure
 
 AV_TYPE = "ccav_av"
 AV_BRAKING_MPS2 = 2.0  # planned deceleration before a slower segment (SUMO's default decel: 4.5)
 BACKGROUND_PREFIX = "bg"
+DEFAULT_SETTINGS = SumoSettings()
 
 
 class SumoCosimError(CcavError):
     """SUMO could not be started or driven (the message has SUMO's reason)."""
-
-
-@dataclass(frozen=True)
-class SumoSettings:
-    """How SUMO runs; times in SUMO seconds."""
-
-    step_length_s: float = 1.0
-    background_period_s: float = 2.0  # one background trip per this many s; 0: none
-    background_end_s: float = 7200.0
-    warmup_s: float = 120.0
-    time_to_teleport_s: float = 300.0  # SUMO's jam resolution; AV teleports are counted
-    gui: bool = False  # sumo-gui over TraCI instead of libsumo (needs a display)
-    work_dir: Path | None = None  # generated net and demand (None: a temporary directory)
 
 
 @dataclass
@@ -148,7 +137,7 @@ class SumoFleet:
         gamma_mbps: float,
         epsilon: float,
         seed: int,
-        settings: SumoSettings = SumoSettings(),
+        settings: SumoSettings = DEFAULT_SETTINGS,
         bs_per_report: int = 2,
         gps_noise_m: float = 0.0,
     ) -> None:
