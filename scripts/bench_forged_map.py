@@ -124,10 +124,10 @@ def publish(domain_id: int, keys_dir: str, repeats: int, go, sent, done) -> None
 
     from ccav_core.model.scenario import load_scenario
     from ccav_core.offline import model_cell_maps
-    from ccav_core.trust import auth
+    from ccav_core.trust import key_files
     from ccav_msgs.msg import GammaCellMap
-    from ccav_ros.auth import signed_map_bytes
     from ccav_ros.conversions import cell_map_to_msg
+    from ccav_ros.message_signing import signed_map_bytes
     from ccav_ros.qos import MAP_QOS
 
     scenario = load_scenario(SCENARIO)
@@ -136,7 +136,7 @@ def publish(domain_id: int, keys_dir: str, repeats: int, go, sent, done) -> None
         cell_map_to_msg(cells, Time(sec=1), scenario.bin_length_m, 0),
         TOPIC,
         "ratemap",
-        auth.load_signing_key(auth.signing_key_path(keys_dir, "ratemap")),
+        key_files.load_signing_key(key_files.signing_key_path(keys_dir, "ratemap")),
     )
     rogue = Ed25519PrivateKey.generate()
     messages = [
@@ -218,15 +218,15 @@ def main() -> None:
 
     import ccav_cell_controller.cell_controller_node as controller
     from ccav_core.model.scenario import load_scenario
-    from ccav_core.trust import auth
+    from ccav_core.trust import identities, key_files
     from ccav_core.trust.envelope import MessageSizeBounds
     from ccav_msgs.msg import GammaCellMap
-    from ccav_ros.auth import canonical_bytes
+    from ccav_ros.message_signing import canonical_bytes
 
     keys_dir = pathlib.Path(tempfile.mkdtemp(prefix="ccav_bench_keys_")) / "keys"
     scenario = load_scenario(SCENARIO)
     n_bs = len(scenario.bs_xy_m)
-    auth.provision(keys_dir, auth.av_ids(1), range(n_bs))
+    key_files.provision(keys_dir, identities.av_ids(1), range(n_bs))
     spawn = multiprocessing.get_context("spawn")
     go, sent, done = spawn.Event(), spawn.Queue(), spawn.Event()
     publisher = spawn.Process(

@@ -56,16 +56,18 @@ def run(
     from ccav_bringup.launcher import NodeSpec, find_executable
     from ccav_core.model.scenario import load_scenario
     from ccav_core.offline import model_cell_maps
-    from ccav_core.trust import auth
+    from ccav_core.trust import identities, key_files
     from ccav_msgs.msg import AvState, CellControl, EffectiveSpeedMap, GammaCellMap
     from ccav_msgs.srv import GetRoute
-    from ccav_ros.auth import signed_map_bytes
     from ccav_ros.conversions import cell_map_to_msg, esm_to_msg, gamma_topic
+    from ccav_ros.message_signing import signed_map_bytes
     from ccav_ros.qos import MAP_QOS, SERVICE_QOS, STREAM_QOS
 
     scenario = load_scenario(SCENARIO)
-    keys = auth.provision(
-        tempfile.mkdtemp(prefix="ccav_bench_keys_"), auth.av_ids(4), range(len(scenario.bs_xy_m))
+    keys = key_files.provision(
+        tempfile.mkdtemp(prefix="ccav_bench_keys_"),
+        identities.av_ids(4),
+        range(len(scenario.bs_xy_m)),
     )
     package, executable, name = NODES[node]
     parameters = {"scenario": SCENARIO, "security": "on", "keys_dir": str(keys)}
@@ -95,18 +97,18 @@ def run(
 
     try:
         if node == "ratemap":  # its map-like input: the ESM, signed by the allocator
-            topic, kind, role = "/ccav/esm", EffectiveSpeedMap, auth.ALLOCATOR_ROLE
+            topic, kind, role = "/ccav/esm", EffectiveSpeedMap, identities.ALLOCATOR_ROLE
             message = esm_to_msg(scenario.esm_speeds_mps, 1, probe.get_clock().now().to_msg())
         else:
             topic = f"/ccav/{gamma_topic(scenario.gamma_mbps)}"
-            kind, role = GammaCellMap, auth.RATEMAP_ROLE
+            kind, role = GammaCellMap, identities.RATEMAP_ROLE
             cell_map = next(iter(model_cell_maps(scenario, [scenario.gamma_mbps])))
             message = cell_map_to_msg(cell_map, probe.get_clock().now().to_msg(), 10.0, 0)
         maps = probe.create_publisher(kind, topic, MAP_QOS)
         controls = probe.create_publisher(CellControl, "/ccav/bs_0/cell_control", MAP_QOS)
         states = probe.create_publisher(AvState, "/ccav/av_states", STREAM_QOS)
         routes = probe.create_client(GetRoute, "/ccav/get_route", qos_profile=SERVICE_QOS)
-        key = auth.load_signing_key(auth.signing_key_path(keys, role))
+        key = key_files.load_signing_key(key_files.signing_key_path(keys, role))
         while maps.get_subscription_count() == 0:
             spin(0.2)
         spin(3.0)  # start-up done

@@ -31,16 +31,16 @@ from ccav_core.model.scenario import load_scenario
 from ccav_core.offline import model_cell_maps
 from ccav_core.sim.fleet import survey_traces
 from ccav_core.sim.trip import measure
-from ccav_core.trust import auth, envelope
+from ccav_core.trust import authenticators, canonical, envelope, key_files
 from ccav_msgs.msg import CellControl, ChannelAllocation, RateReport, RateReportArray
-from ccav_ros.auth import (
+from ccav_ros.conversions import cell_map_to_msg, esm_to_msg
+from ccav_ros.message_signing import (
     batch_bytes,
     mac_batch,
     mac_report,
     report_bytes,
     signed_map_bytes,
 )
-from ccav_ros.conversions import cell_map_to_msg, esm_to_msg
 
 ROUNDS = 7
 
@@ -88,14 +88,14 @@ def main() -> None:
     def ingestion(senders: bool, verify: bool):
         """A function ingesting four batches (each of another, new sender) into one estimator."""
         target = estimator()
-        checker = auth.ReportAuthenticator(
-            auth.Keyring({"av_0001": relay_key}, {"bs_0": relay_key})
+        checker = authenticators.ReportAuthenticator(
+            key_files.Keyring({"av_0001": relay_key}, {"bs_0": relay_key})
         )
         fresh = itertools.count(2)  # sequence numbers, and senders never seen before
         tags = {}
         for sequence in range(2, 2 + 4 * ROUNDS):  # the relay's tags, made before the clock runs
             batch.sequence = sequence
-            tags[sequence] = auth.hmac_tag(relay_key, batch_bytes(batch))
+            tags[sequence] = canonical.hmac_tag(relay_key, batch_bytes(batch))
 
         def run() -> None:
             for _ in range(4):
@@ -141,8 +141,10 @@ def main() -> None:
         f"  + relay HMAC-SHA256 check of each batch:        {verified:,.0f} reports/s ({verified / plain:.2f}x)"
     )
     mac_batch(batch, "bs_0", 1, relay_key)
-    assert auth.hmac_ok(relay_key, batch_bytes(batch), bytes(batch.mac))
-    batch_s = best_of(lambda: auth.hmac_ok(relay_key, batch_bytes(batch), bytes(batch.mac)), 20)
+    assert canonical.hmac_ok(relay_key, batch_bytes(batch), bytes(batch.mac))
+    batch_s = best_of(
+        lambda: canonical.hmac_ok(relay_key, batch_bytes(batch), bytes(batch.mac)), 20
+    )
     print(f"  the batch check alone: {batch_s * 1e3:.2f} ms per {n:,}-row batch")
 
     report = RateReport(
@@ -152,7 +154,8 @@ def main() -> None:
     count = 20_000
     single_s = best_of(
         lambda: [
-            auth.hmac_ok(relay_key, report_bytes(report), bytes(report.mac)) for _ in range(count)
+            canonical.hmac_ok(relay_key, report_bytes(report), bytes(report.mac))
+            for _ in range(count)
         ],
         3,
     )
@@ -161,7 +164,7 @@ def main() -> None:
     )
 
     key = Ed25519PrivateKey.generate()
-    trust = auth.TrustStore(
+    trust = key_files.TrustStore(
         {"ratemap": key.public_key().public_bytes(Encoding.Raw, PublicFormat.Raw)}
     )
     stamp = Time(sec=1)

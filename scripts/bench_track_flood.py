@@ -73,20 +73,22 @@ def main() -> int:
     from ccav_bringup.launcher import NodeSpec, find_executable
     from ccav_core.model.scenario import load_scenario
     from ccav_core.offline import model_cell_maps
-    from ccav_core.trust import auth
+    from ccav_core.trust import canonical, identities, key_files, replay
     from ccav_msgs.action import TrackRoute
     from ccav_msgs.msg import GammaCellMap
-    from ccav_ros.auth import canonical_bytes, signed_map_bytes
     from ccav_ros.conversions import cell_map_to_msg, gamma_topic
+    from ccav_ros.message_signing import canonical_bytes, signed_map_bytes
     from ccav_ros.qos import MAP_QOS
 
     scenario = load_scenario()
     maps = model_cell_maps(scenario, scenario.gamma_levels_mbps)
     directory = pathlib.Path(tempfile.mkdtemp(prefix="ccav_bench_track_flood_"))
-    keys = auth.provision(directory / "keys", auth.av_ids(1), range(len(scenario.bs_xy_m)))
-    keyring = auth.load_keyring(keys / auth.KEYRING_FILE)
+    keys = key_files.provision(
+        directory / "keys", identities.av_ids(1), range(len(scenario.bs_xy_m))
+    )
+    keyring = key_files.load_keyring(keys / key_files.KEYRING_FILE)
     av_id = next(iter(keyring.avs))
-    ratemap_key = auth.load_signing_key(auth.signing_key_path(keys, "ratemap"))
+    ratemap_key = key_files.load_signing_key(key_files.signing_key_path(keys, "ratemap"))
     parameters = {"security": "on", "keys_dir": str(keys), "anonymous_clients": True}
     spec = NodeSpec("ccav_router", "router_node", "", "router", parameters=parameters)
     log = open(directory / "router.log", "w")
@@ -114,7 +116,7 @@ def main() -> int:
         client = ActionClient(node, TrackRoute, "/ccav/track_route")
         while not client.server_is_ready():
             executor.spin_once(timeout_sec=0.1)
-        sequence = auth.SequenceCounter()
+        sequence = replay.SequenceCounter()
 
         def until(predicate, limit_s: float) -> bool:
             ends = time.monotonic() + limit_s
@@ -137,7 +139,7 @@ def main() -> int:
                     trip_id=int(time.time_ns()),
                 )
                 message.key_id, message.sequence = av_id, sequence.next()
-                message.signature = auth.hmac_tag(keyring.avs[av_id], canonical_bytes(message))
+                message.signature = canonical.hmac_tag(keyring.avs[av_id], canonical_bytes(message))
                 future = client.send_goal_async(message)
                 if until(future.done, ANSWER_WAIT_S):
                     times.append(time.monotonic() - began)

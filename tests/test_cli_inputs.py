@@ -17,7 +17,7 @@ from conftest import SMALL_SCENARIO, ccav_in_process
 from ccav_bringup import cli
 from ccav_bringup.commands import common
 from ccav_bringup.commands.route_format import NO_CELL_MAP_HINT, batch_status, format_route
-from ccav_core.trust import auth
+from ccav_core.trust import identities, key_files
 
 
 class Started(AssertionError):
@@ -88,10 +88,10 @@ def test_a_graph_run_refuses_bad_input_before_any_node_starts(
     (tmp_path / "flat.yaml").write_text("/ccav/router:\n  snap_tolerance_m: 50.0\n")
     (tmp_path / "a_file").write_text("")
     old_keys = tmp_path / "old_keys"  # a keys directory made before route clients
-    auth.provision(old_keys, auth.av_ids(2), range(2))
-    keyring = json.loads((old_keys / auth.KEYRING_FILE).read_text())
+    key_files.provision(old_keys, identities.av_ids(2), range(2))
+    keyring = json.loads((old_keys / key_files.KEYRING_FILE).read_text())
     del keyring["clients"]
-    auth.write_key_file(old_keys / auth.KEYRING_FILE, json.dumps(keyring).encode(), 0o600)
+    key_files.write_key_file(old_keys / key_files.KEYRING_FILE, json.dumps(keyring).encode(), 0o600)
     line = refused(capsys, *arguments, *GRAPH)
     assert expected in line, line
     assert sorted(p.name for p in tmp_path.iterdir()) == [

@@ -14,12 +14,12 @@ from hypothesis import strategies as st
 
 from ccav_core.model.scenario import load_scenario
 from ccav_core.offline import model_cell_maps
-from ccav_core.trust import auth, envelope
+from ccav_core.trust import envelope, key_files
 from ccav_core.trust.envelope import Freshness, MessageSizeBounds
 
 TOPIC = "/ccav/cell_maps/gamma_55"
 KEYS = {role: Ed25519PrivateKey.generate() for role in ("ratemap", "allocator")}
-TRUST = auth.TrustStore(
+TRUST = key_files.TrustStore(
     {
         role: key.public_key().public_bytes(Encoding.Raw, PublicFormat.Raw)
         for role, key in KEYS.items()

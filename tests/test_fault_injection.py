@@ -27,10 +27,10 @@ from ccav_bringup.graph import RATEMAP_CHECKPOINT, default_params_file
 from ccav_bringup.launcher import NodeSpec, find_executable
 from ccav_core import checkpoint
 from ccav_core.model.scenario import load_scenario
-from ccav_core.trust import auth
+from ccav_core.trust import identities, key_files
 from ccav_msgs.msg import AvState, CellControl, GammaCellMap, RateReportArray
 from ccav_msgs.srv import GetRoute
-from ccav_ros.auth import sign_client_request
+from ccav_ros.message_signing import sign_client_request
 from ccav_ros.qos import MAP_QOS, SERVICE_QOS, STREAM_QOS
 
 pytestmark = pytest.mark.ros
@@ -127,10 +127,12 @@ class Probe:
         if not self.client.service_is_ready():
             self.executor.spin_once(timeout_sec=0.02)
             return False
-        key = auth.load_keyring(self.keys_dir / auth.KEYRING_FILE).clients[auth.CLI_CLIENT]
+        key = key_files.load_keyring(self.keys_dir / key_files.KEYRING_FILE).clients[
+            identities.CLI_CLIENT
+        ]
         request = sign_client_request(
             GetRoute.Request(start_intersection=start, goal_intersection=goal, gamma_mbps=55.0),
-            auth.CLI_CLIENT,
+            identities.CLI_CLIENT,
             "/ccav/get_route",
             time.time_ns(),
             key,

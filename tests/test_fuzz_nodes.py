@@ -313,12 +313,14 @@ def test_fleet_takes_only_the_rate_maps_signed_status(ros_context, tmp_path) -> 
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
     from ccav_core.model.scenario import load_scenario
-    from ccav_core.trust import auth, status_signature
+    from ccav_core.trust import identities, key_files, status_signature
     from ccav_sim.fleet_node import FleetNode
 
     n_bs = len(load_scenario(str(SMALL_SCENARIO)).bs_xy_m)
-    keys = auth.provision(tmp_path / "keys", auth.av_ids(4), range(n_bs))
-    ratemap_key = auth.load_signing_key(auth.signing_key_path(keys, auth.RATEMAP_ROLE))
+    keys = key_files.provision(tmp_path / "keys", identities.av_ids(4), range(n_bs))
+    ratemap_key = key_files.load_signing_key(
+        key_files.signing_key_path(keys, identities.RATEMAP_ROLE)
+    )
     judged = [
         ("queued_reports", "0"),
         ("reports_accepted", "500"),
@@ -336,7 +338,7 @@ def test_fleet_takes_only_the_rate_maps_signed_status(ros_context, tmp_path) -> 
             "ok",
             "",
             values,
-            role or auth.RATEMAP_ROLE,
+            role or identities.RATEMAP_ROLE,
             sequence or time.time_ns(),
             expires_ns or time.time_ns() + 60 * 10**9,
             key.sign,
@@ -372,7 +374,7 @@ def test_fleet_takes_only_the_rate_maps_signed_status(ros_context, tmp_path) -> 
         for values, reason in (
             (judged, "unsigned"),
             (signed(judged, key=Ed25519PrivateKey.generate()), "forged"),
-            (signed(judged, role=auth.FLEET_ROLE), "wrong_signer"),
+            (signed(judged, role=identities.FLEET_ROLE), "wrong_signer"),
             (tampered, "forged"),
             (signed(judged, expires_ns=time.time_ns() - 1), "expired"),
         ):

@@ -13,14 +13,14 @@ import pytest
 from conftest import ccav_in_process, spin_until
 from diagnostic_msgs.msg import DiagnosticArray
 
-from ccav_core.trust import auth, key_admin
+from ccav_core.trust import identities, key_admin, key_files
 
 BS_COUNT = 3
 
 
 @pytest.fixture
 def keys(tmp_path):
-    return auth.provision(tmp_path / "keys", auth.av_ids(3), range(BS_COUNT))
+    return key_files.provision(tmp_path / "keys", identities.av_ids(3), range(BS_COUNT))
 
 
 def mode(path) -> int:
@@ -28,64 +28,73 @@ def mode(path) -> int:
 
 
 def test_rotating_an_av_key_changes_only_that_key(keys) -> None:
-    before = auth.load_keyring(keys / auth.KEYRING_FILE)
+    before = key_files.load_keyring(keys / key_files.KEYRING_FILE)
     key_admin.rotate(keys, "av_0001")
-    after = auth.load_keyring(keys / auth.KEYRING_FILE)
+    after = key_files.load_keyring(keys / key_files.KEYRING_FILE)
     assert after.avs["av_0001"] != before.avs["av_0001"]
     assert {k: v for k, v in after.avs.items() if k != "av_0001"} == {
         k: v for k, v in before.avs.items() if k != "av_0001"
     }
-    assert after.relays == before.relays and mode(keys / auth.KEYRING_FILE) == 0o600
+    assert after.relays == before.relays and mode(keys / key_files.KEYRING_FILE) == 0o600
     key_admin.rotate(keys, "bs_2")
-    assert auth.load_keyring(keys / auth.KEYRING_FILE).relays["bs_2"] != before.relays["bs_2"]
+    assert (
+        key_files.load_keyring(keys / key_files.KEYRING_FILE).relays["bs_2"]
+        != before.relays["bs_2"]
+    )
 
 
 def test_a_rotated_signing_key_is_trusted_and_the_old_one_refused(keys) -> None:
-    old = auth.load_signing_key(auth.signing_key_path(keys, "ratemap"))
+    old = key_files.load_signing_key(key_files.signing_key_path(keys, "ratemap"))
     key_admin.rotate(keys, "ratemap")
-    new = auth.load_signing_key(auth.signing_key_path(keys, "ratemap"))
-    trust = auth.load_trust(keys / auth.TRUST_FILE)
+    new = key_files.load_signing_key(key_files.signing_key_path(keys, "ratemap"))
+    trust = key_files.load_trust(keys / key_files.TRUST_FILE)
     assert trust.verify("ratemap", b"map", new.sign(b"map"))
     assert not trust.verify("ratemap", b"map", old.sign(b"map"))  # a stolen key stops working
-    allocator = auth.load_signing_key(auth.signing_key_path(keys, "allocator"))
+    allocator = key_files.load_signing_key(key_files.signing_key_path(keys, "allocator"))
     assert trust.verify("allocator", b"esm", allocator.sign(b"esm"))  # the others unchanged
-    assert mode(auth.signing_key_path(keys, "ratemap")) == 0o600
-    assert mode(keys / auth.TRUST_FILE) == 0o644
+    assert mode(key_files.signing_key_path(keys, "ratemap")) == 0o600
+    assert mode(keys / key_files.TRUST_FILE) == 0o644
 
 
 def test_revoked_identities_leave_the_keys(keys) -> None:
     key_admin.revoke(keys, "av_0002")
-    assert "av_0002" not in auth.load_keyring(keys / auth.KEYRING_FILE).avs
-    controller = auth.controller_role(1)
-    signature = auth.load_signing_key(auth.signing_key_path(keys, controller)).sign(b"control")
+    assert "av_0002" not in key_files.load_keyring(keys / key_files.KEYRING_FILE).avs
+    controller = identities.controller_role(1)
+    signature = key_files.load_signing_key(key_files.signing_key_path(keys, controller)).sign(
+        b"control"
+    )
     key_admin.revoke(keys, controller)
-    assert not auth.signing_key_path(keys, controller).exists()
-    assert not auth.load_trust(keys / auth.TRUST_FILE).verify(controller, b"control", signature)
+    assert not key_files.signing_key_path(keys, controller).exists()
+    assert not key_files.load_trust(keys / key_files.TRUST_FILE).verify(
+        controller, b"control", signature
+    )
     for identity in ("av_0002", "nobody"):
-        with pytest.raises(auth.KeyFileError, match="no AV, relay, route client or signing role"):
+        with pytest.raises(
+            key_files.KeyFileError, match="no AV, relay, route client or signing role"
+        ):
             key_admin.rotate(keys, identity)
 
 
 def test_a_key_listed_twice_and_loose_permissions_are_refused(keys) -> None:
-    trust_file = keys / auth.TRUST_FILE
+    trust_file = keys / key_files.TRUST_FILE
     text = trust_file.read_text()
     publishers = json.loads(text)["publishers"]
     twice = text.replace('"publishers": {', f'"publishers": {{\n  "ratemap": "{"00" * 32}",', 1)
     trust_file.write_text(twice)
-    with pytest.raises(auth.KeyFileError, match="'ratemap' listed twice"):
-        auth.load_trust(trust_file)
+    with pytest.raises(key_files.KeyFileError, match="'ratemap' listed twice"):
+        key_files.load_trust(trust_file)
     publishers["allocator"] = publishers["ratemap"]  # one key for two roles
-    trust_file.write_text(json.dumps({"format": auth.TRUST_FORMAT, "publishers": publishers}))
-    with pytest.raises(auth.KeyFileError, match="one public key listed for two roles"):
-        auth.load_trust(trust_file)
-    keyring = keys / auth.KEYRING_FILE
+    trust_file.write_text(json.dumps({"format": key_files.TRUST_FORMAT, "publishers": publishers}))
+    with pytest.raises(key_files.KeyFileError, match="one public key listed for two roles"):
+        key_files.load_trust(trust_file)
+    keyring = keys / key_files.KEYRING_FILE
     keyring.chmod(0o644)
-    with pytest.raises(auth.KeyFileError, match="must be 0600"):
+    with pytest.raises(key_files.KeyFileError, match="must be 0600"):
         key_admin.rotate(keys, "av_0000")
 
 
 def test_the_watch_sees_a_rewritten_file(keys) -> None:
-    watch = key_admin.KeysWatch(keys / auth.TRUST_FILE, keys / auth.KEYRING_FILE)
+    watch = key_admin.KeysWatch(keys / key_files.TRUST_FILE, keys / key_files.KEYRING_FILE)
     assert not watch.changed()
     key_admin.rotate(keys, "av_0000")
     assert watch.changed() and not watch.changed()
@@ -115,12 +124,12 @@ def test_a_running_rate_map_applies_a_revocation_live(ros_probe, tmp_path) -> No
     from test_security_ros import SCENARIO, counters, now_stamp, start_node, stop_node
 
     from ccav_msgs.msg import RateReport
-    from ccav_ros.auth import mac_report
+    from ccav_ros.message_signing import mac_report
     from ccav_ros.qos import STREAM_QOS
 
     process, keys_dir = start_node(tmp_path, "ccav_ratemap", "ratemap_node", "ratemap", "on")
     try:
-        keyring = auth.load_keyring(keys_dir / auth.KEYRING_FILE)
+        keyring = key_files.load_keyring(keys_dir / key_files.KEYRING_FILE)
         diagnostics = []
         ros_probe.create_subscription(
             DiagnosticArray, "/diagnostics", lambda m: diagnostics.extend(m.status), 10
@@ -171,8 +180,8 @@ def test_a_running_router_applies_a_rotated_signing_key_live(ros_probe, tmp_path
     from ccav_core.offline import model_cell_maps
     from ccav_msgs.msg import GammaCellMap
     from ccav_msgs.srv import GetRoute
-    from ccav_ros.auth import signed_map_bytes
     from ccav_ros.conversions import cell_map_to_msg, gamma_topic
+    from ccav_ros.message_signing import signed_map_bytes
     from ccav_ros.qos import MAP_QOS
 
     process, keys_dir = start_node(
@@ -188,7 +197,7 @@ def test_a_running_router_applies_a_rotated_signing_key_live(ros_probe, tmp_path
         topic = f"/ccav/{gamma_topic(55.0)}"
         publisher = ros_probe.create_publisher(GammaCellMap, topic, MAP_QOS)
         (cells,) = model_cell_maps(SCENARIO, [55.0])
-        old_key = auth.load_signing_key(auth.signing_key_path(keys_dir, "ratemap"))
+        old_key = key_files.load_signing_key(key_files.signing_key_path(keys_dir, "ratemap"))
 
         def publish(revision: int, key) -> None:
             message = cell_map_to_msg(cells, Time(sec=revision), SCENARIO.bin_length_m, 0)
@@ -216,7 +225,7 @@ def test_a_running_router_applies_a_rotated_signing_key_live(ros_probe, tmp_path
             lambda: router("rejected_forged_GammaCellMap") == 1,
             what="the old key's map refused",
         )
-        publish(3, auth.load_signing_key(auth.signing_key_path(keys_dir, "ratemap")))
+        publish(3, key_files.load_signing_key(key_files.signing_key_path(keys_dir, "ratemap")))
         spin_until(ros_probe, lambda: revision_served() == 3, what="the new key's map")
     finally:
         stop_node(process, tmp_path, "router")

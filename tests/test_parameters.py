@@ -224,14 +224,16 @@ def test_min_samples_has_one_source(ros_context, tmp_path) -> None:
 
 
 def test_security_on_fixes_every_parameter_once_running(ros_context, tmp_path) -> None:
-    """ccav_ros.auth's refusal is one guard of the node's one callback: declarations pass, a run-time
-    change of a mutable parameter is refused with the reason and counted once."""
+    """ccav_ros.security's refusal is one guard of the node's one callback: declarations pass, a
+    run-time change of a mutable parameter is refused with the reason and counted once."""
     from rclpy.executors import SingleThreadedExecutor
 
-    from ccav_core.trust import auth
+    from ccav_core.trust import identities, key_files
 
-    keys = auth.provision(
-        tmp_path / "keys", auth.av_ids(2), range(len(load_scenario(str(SMALL_SCENARIO)).bs_xy_m))
+    keys = key_files.provision(
+        tmp_path / "keys",
+        identities.av_ids(2),
+        range(len(load_scenario(str(SMALL_SCENARIO)).bs_xy_m)),
     )
     router = make("router", ros_context, tmp_path, security="on", keys_dir=str(keys))
     try:

@@ -9,7 +9,7 @@ from cryptography.hazmat.primitives.asymmetric.ed25519 import Ed25519PrivateKey
 from view_bag import _messages
 
 from ccav_core.model.scenario import load_scenario
-from ccav_core.trust import auth
+from ccav_core.trust import identities, key_files
 from ccav_core.trust.envelope import signer_of_topic
 
 TRIPS = 2
@@ -26,7 +26,7 @@ def write_signed_bag(path, keys) -> str:
 
     from ccav_bringup.bag import BagWriter
     from ccav_msgs.msg import TripResult
-    from ccav_ros.auth import signed_map_bytes
+    from ccav_ros.message_signing import signed_map_bytes
 
     writer = BagWriter(path)
     start_ns = 1_800_000_000_000_000_000
@@ -35,7 +35,10 @@ def write_signed_bag(path, keys) -> str:
         role = signer_of_topic(topic)
         data = (
             signed_map_bytes(
-                message, topic, role, auth.load_signing_key(auth.signing_key_path(keys, role))
+                message,
+                topic,
+                role,
+                key_files.load_signing_key(key_files.signing_key_path(keys, role)),
             )
             if role
             else serialize_message(message)
@@ -47,7 +50,7 @@ def write_signed_bag(path, keys) -> str:
         serialize_cells_everywhere(), gamma[0], "ratemap", Ed25519PrivateKey.generate()
     )
     records += [(gamma[0], gamma[1], forged, 4.0), (*control[:3], 4.5)]
-    fleet_key = auth.load_signing_key(auth.signing_key_path(keys, auth.FLEET_ROLE))
+    fleet_key = key_files.load_signing_key(key_files.signing_key_path(keys, identities.FLEET_ROLE))
     rogue = Ed25519PrivateKey.generate()
     for trip in range(TRIPS + 2):
         result = TripResult(
@@ -63,11 +66,11 @@ def write_signed_bag(path, keys) -> str:
         )
         topic = "/ccav/trip_results"
         data = (
-            signed_map_bytes(result, topic, auth.FLEET_ROLE, fleet_key)
+            signed_map_bytes(result, topic, identities.FLEET_ROLE, fleet_key)
             if trip < TRIPS
             else serialize_message(result)
             if trip == TRIPS
-            else signed_map_bytes(result, topic, auth.FLEET_ROLE, rogue)
+            else signed_map_bytes(result, topic, identities.FLEET_ROLE, rogue)
         )
         records.append((topic, "ccav_msgs/msg/TripResult", data, 3.0))
     for topic, type_name, data, time_s in sorted(records, key=lambda r: r[3]):
@@ -88,7 +91,7 @@ def serialize_cells_everywhere():
 
 def test_forged_and_replayed_recorded_maps_are_ignored_and_counted(tmp_path) -> None:
     bag = tmp_path / "run.mcap"
-    keys = auth.provision(bag.with_suffix(".keys"), auth.av_ids(2), range(3))
+    keys = key_files.provision(bag.with_suffix(".keys"), identities.av_ids(2), range(3))
     gamma_topic = write_signed_bag(bag, keys)
     result = ccav_in_process("eval", str(bag), "--output", str(tmp_path / "out"))
     assert result.returncode == 0, result.stderr
@@ -110,18 +113,30 @@ def test_forged_and_replayed_recorded_maps_are_ignored_and_counted(tmp_path) -> 
 
 def test_without_a_trust_file_the_evaluation_says_unverified(tmp_path) -> None:
     bag = tmp_path / "run.mcap"
-    keys = auth.provision(tmp_path / "elsewhere", auth.av_ids(2), range(3))
+    keys = key_files.provision(tmp_path / "elsewhere", identities.av_ids(2), range(3))
     write_signed_bag(bag, keys)
     result = ccav_in_process("eval", str(bag), "--output", str(tmp_path / "out"))
     assert result.returncode == 0, result.stderr
     assert "signatures: UNVERIFIED" in result.stdout
     verified = ccav_in_process(
-        "eval", str(bag), "--trust", str(keys / auth.TRUST_FILE), "--output", str(tmp_path / "o")
+        "eval",
+        str(bag),
+        "--trust",
+        str(keys / key_files.TRUST_FILE),
+        "--output",
+        str(tmp_path / "o"),
     )
     assert f"signatures: {GENUINE} of {RECORDED} signed messages genuine" in verified.stdout
-    wrong = auth.provision(tmp_path / "other", auth.av_ids(2), range(3))  # another run's keys
+    wrong = key_files.provision(
+        tmp_path / "other", identities.av_ids(2), range(3)
+    )  # another run's keys
     refused = ccav_in_process(
-        "eval", str(bag), "--trust", str(wrong / auth.TRUST_FILE), "--output", str(tmp_path / "w")
+        "eval",
+        str(bag),
+        "--trust",
+        str(wrong / key_files.TRUST_FILE),
+        "--output",
+        str(tmp_path / "w"),
     )
     assert refused.returncode == 2 and "no genuine trip result" in refused.stderr
     assert f"signatures: 0 of {RECORDED} signed messages genuine" in refused.stderr
@@ -164,7 +179,7 @@ def test_a_recording_of_a_previous_message_layout_is_read_by_its_own_definition(
     )
     assert (decoded.bs_id, decoded.max_controllable_avs, decoded.lanes) == (0, 7, 2)
     assert recording.trips[0].trip_id == 3  # an unchanged type: this build's decoder
-    auth.provision(bag.with_suffix(".keys"), auth.av_ids(1), range(1))
+    key_files.provision(bag.with_suffix(".keys"), identities.av_ids(1), range(1))
     signatures = recorded_signatures(bag)
     read_recording([bag], signatures=signatures)
     assert signatures.unverifiable == {"/ccav/bs_0/cell_control": 1}

@@ -14,14 +14,10 @@ from ccav_core.routing.client_budget import (
     ClientBudgets,
     WorkBudget,
 )
-from ccav_core.trust.auth import (
-    CLI_CLIENT,
-    FLEET_CLIENT,
-    ClientAuthenticator,
-    Keyring,
-    hmac_tag,
-    text_bytes,
-)
+from ccav_core.trust.authenticators import ClientAuthenticator
+from ccav_core.trust.canonical import hmac_tag, text_bytes
+from ccav_core.trust.identities import CLI_CLIENT, FLEET_CLIENT
+from ccav_core.trust.key_files import Keyring
 
 KEY = bytes(range(32))
 KEYRING = Keyring(avs={"av_0001": bytes(32)}, relays={}, clients={FLEET_CLIENT: KEY})
@@ -137,11 +133,11 @@ def test_a_malformed_clients_table_is_refused(tmp_path, clients) -> None:
     hex key refuses the whole keyring (nodes then keep their previous keys)."""
     import json
 
-    from ccav_core.trust import auth
+    from ccav_core.trust import identities, key_files
 
-    keys = auth.provision(tmp_path / "keys", auth.av_ids(1), range(1))
-    document = json.loads((keys / auth.KEYRING_FILE).read_text())
+    keys = key_files.provision(tmp_path / "keys", identities.av_ids(1), range(1))
+    document = json.loads((keys / key_files.KEYRING_FILE).read_text())
     document["clients"] = clients
-    auth.write_key_file(keys / auth.KEYRING_FILE, json.dumps(document).encode(), 0o600)
-    with pytest.raises(auth.KeyFileError, match="clients"):
-        auth.load_keyring(keys / auth.KEYRING_FILE)
+    key_files.write_key_file(keys / key_files.KEYRING_FILE, json.dumps(document).encode(), 0o600)
+    with pytest.raises(key_files.KeyFileError, match="clients"):
+        key_files.load_keyring(keys / key_files.KEYRING_FILE)

@@ -12,10 +12,10 @@ from conftest import SMALL_SCENARIO, ccav, spin_until
 from test_router_node import publish_model_maps
 from test_security_ros import start_node, stop_node
 
-from ccav_core.trust import auth
+from ccav_core.trust import identities, key_files
 from ccav_msgs.msg import RouteRequests
 from ccav_msgs.srv import GetRoute, GetRoutes
-from ccav_ros.auth import sign_client_request
+from ccav_ros.message_signing import sign_client_request
 
 pytestmark = pytest.mark.ros
 R = GetRoute.Response
@@ -46,10 +46,12 @@ def test_route_requests_need_a_clients_signature(ros_probe, tmp_path, anonymous)
         single = ros_probe.create_client(GetRoute, "/ccav/get_route")
         batch = ros_probe.create_client(GetRoutes, "/ccav/get_routes")
         assert spin_until(ros_probe, lambda: single.service_is_ready() and batch.service_is_ready())
-        key = auth.load_keyring(keys / auth.KEYRING_FILE).clients[auth.CLI_CLIENT]
+        key = key_files.load_keyring(keys / key_files.KEYRING_FILE).clients[identities.CLI_CLIENT]
 
         def signed(request, service: str, with_key: bytes = key):
-            return sign_client_request(request, auth.CLI_CLIENT, service, time.time_ns(), with_key)
+            return sign_client_request(
+                request, identities.CLI_CLIENT, service, time.time_ns(), with_key
+            )
 
         answered = R.STATUS_NO_CELL_MAP  # no cell map published: past the client check
         unsigned = ask(ros_probe, single, route_request())

@@ -20,7 +20,7 @@ from ccav_core.cells.model_cells import cells_from_model, model_covered_bins
 from ccav_core.model.radio import RadioModel
 from ccav_core.model.roadnet import manhattan_grid
 from ccav_core.model.scenario import load_scenario
-from ccav_core.trust import auth
+from ccav_core.trust import authenticators, canonical, identities, key_files, replay
 
 SCENARIO = load_scenario(str(SMALL_SCENARIO))
 NET = SCENARIO.network
@@ -298,7 +298,7 @@ FIELDS = dict(
 @given(field=st.sampled_from(sorted(FIELDS)), seed=st.integers(0, 2**16))
 def test_a_report_mac_covers_every_field(field, seed) -> None:
     key = bytes(range(32))
-    tag = auth.hmac_tag(key, auth.report_bytes(**FIELDS))
+    tag = canonical.hmac_tag(key, canonical.report_bytes(**FIELDS))
     rng = np.random.default_rng(seed)
     value = FIELDS[field]
     changed = {
@@ -306,28 +306,28 @@ def test_a_report_mac_covers_every_field(field, seed) -> None:
         "frame_id": "odom",
         "xyz_m": (10.0, 20.0, float(rng.integers(1, 9))),
     }.get(field, value + int(rng.integers(1, 9)) if isinstance(value, int) else 1.5)
-    assert auth.hmac_ok(key, auth.report_bytes(**FIELDS), tag)
-    assert not auth.hmac_ok(key, auth.report_bytes(**{**FIELDS, field: changed}), tag)
-    assert not auth.hmac_ok(bytes(32), auth.report_bytes(**FIELDS), tag)
+    assert canonical.hmac_ok(key, canonical.report_bytes(**FIELDS), tag)
+    assert not canonical.hmac_ok(key, canonical.report_bytes(**{**FIELDS, field: changed}), tag)
+    assert not canonical.hmac_ok(bytes(32), canonical.report_bytes(**FIELDS), tag)
 
 
 def test_a_batch_encoding_covers_every_column() -> None:
-    columns = {name: np.arange(3) + 1 for name, _ in auth.BATCH_COLUMNS}
-    base = auth.batch_bytes("bs_0", "map", 5, 7, ["a", "b", "c"], columns)
+    columns = {name: np.arange(3) + 1 for name, _ in canonical.BATCH_COLUMNS}
+    base = canonical.batch_bytes("bs_0", "map", 5, 7, ["a", "b", "c"], columns)
     variants = [
-        auth.batch_bytes("bs_1", "map", 5, 7, ["a", "b", "c"], columns),
-        auth.batch_bytes("bs_0", "map", 5, 8, ["a", "b", "c"], columns),
-        auth.batch_bytes("bs_0", "map", 5, 7, ["a", "bc", ""], columns),
-        auth.batch_bytes("bs_0", "map", 5, 7, ["a", "b"], columns),
+        canonical.batch_bytes("bs_1", "map", 5, 7, ["a", "b", "c"], columns),
+        canonical.batch_bytes("bs_0", "map", 5, 8, ["a", "b", "c"], columns),
+        canonical.batch_bytes("bs_0", "map", 5, 7, ["a", "bc", ""], columns),
+        canonical.batch_bytes("bs_0", "map", 5, 7, ["a", "b"], columns),
     ]
-    for name, _ in auth.BATCH_COLUMNS:
+    for name, _ in canonical.BATCH_COLUMNS:
         variants.append(
-            auth.batch_bytes(
+            canonical.batch_bytes(
                 "bs_0", "map", 5, 7, ["a", "b", "c"], {**columns, name: np.array([1, 2, 4])}
             )
         )
         variants.append(
-            auth.batch_bytes(
+            canonical.batch_bytes(
                 "bs_0", "map", 5, 7, ["a", "b", "c"], {**columns, name: np.array([1, 2])}
             )
         )
@@ -335,17 +335,19 @@ def test_a_batch_encoding_covers_every_column() -> None:
 
 
 def test_the_authenticator_rejects_unknown_forged_and_replayed_reports() -> None:
-    keyring = auth.Keyring({"av_0": bytes(32), "av_1": bytes([1] * 32)}, {"bs_0": bytes([2] * 32)})
-    checker = auth.ReportAuthenticator(keyring, replay_window_s=10.0)
+    keyring = key_files.Keyring(
+        {"av_0": bytes(32), "av_1": bytes([1] * 32)}, {"bs_0": bytes([2] * 32)}
+    )
+    checker = authenticators.ReportAuthenticator(keyring, replay_window_s=10.0)
 
     def report(av: str, sequence: int, stamp_ns: int, key: bytes | None = None):
-        data = auth.report_bytes(
+        data = canonical.report_bytes(
             **{**FIELDS, "av_id": av, "sequence": sequence, "stamp_ns": stamp_ns}
         )
         return (
             av,
             data,
-            auth.hmac_tag(keyring.avs.get(av, bytes(32)) if key is None else key, data),
+            canonical.hmac_tag(keyring.avs.get(av, bytes(32)) if key is None else key, data),
             sequence,
             stamp_ns,
         )
@@ -367,8 +369,10 @@ def test_the_authenticator_rejects_unknown_forged_and_replayed_reports() -> None
     assert (
         checker.check_report(*report("av_1", 1, 0, key=bytes(32))) == "bad_mac"
     )  # another AV's key
-    data = auth.batch_bytes("bs_0", "map", 0, 1, [], {name: [] for name, _ in auth.BATCH_COLUMNS})
-    relay_tag = auth.hmac_tag(keyring.relays["bs_0"], data)
+    data = canonical.batch_bytes(
+        "bs_0", "map", 0, 1, [], {name: [] for name, _ in canonical.BATCH_COLUMNS}
+    )
+    relay_tag = canonical.hmac_tag(keyring.relays["bs_0"], data)
     assert checker.check_batch("bs_0", data, relay_tag, 1, 0, ["av_0", "av_1"]) is None
     assert (
         checker.check_batch("bs_9", data, relay_tag, 2, 0, ["av_0"] * 40) == "unknown_sender"
@@ -385,40 +389,42 @@ def test_the_authenticator_rejects_unknown_forged_and_replayed_reports() -> None
 
 
 def test_provisioned_keys_sign_verify_and_are_private(tmp_path) -> None:
-    keys = auth.provision(tmp_path / "keys", auth.av_ids(3), range(2))
-    for name in (auth.KEYRING_FILE, "ratemap.pem", "allocator.pem", "cell_controller_1.pem"):
+    keys = key_files.provision(tmp_path / "keys", identities.av_ids(3), range(2))
+    for name in (key_files.KEYRING_FILE, "ratemap.pem", "allocator.pem", "cell_controller_1.pem"):
         assert stat.S_IMODE(os.stat(keys / name).st_mode) == 0o600, name
     assert stat.S_IMODE(os.stat(keys).st_mode) == 0o700
-    keyring = auth.load_keyring(keys / auth.KEYRING_FILE)
+    keyring = key_files.load_keyring(keys / key_files.KEYRING_FILE)
     assert sorted(keyring.avs) == ["av_0000", "av_0001", "av_0002"] and sorted(keyring.relays) == [
         "bs_0",
         "bs_1",
     ]
-    trust = auth.load_trust(keys / auth.TRUST_FILE)
-    signature = auth.load_signing_key(auth.signing_key_path(keys, "ratemap")).sign(b"cells")
+    trust = key_files.load_trust(keys / key_files.TRUST_FILE)
+    signature = key_files.load_signing_key(key_files.signing_key_path(keys, "ratemap")).sign(
+        b"cells"
+    )
     assert trust.verify("ratemap", b"cells", signature)
     assert not trust.verify("allocator", b"cells", signature)  # another role's key
     assert not trust.verify("ratemap", b"cells!", signature)
     assert not trust.verify("nobody", b"cells", signature)
-    assert auth.expected_signer("CellControl", 1) == "cell_controller_1"
-    os.chmod(keys / auth.KEYRING_FILE, 0o644)
-    with pytest.raises(auth.KeyFileError, match="0600"):
-        auth.load_keyring(keys / auth.KEYRING_FILE)
+    assert identities.expected_signer("CellControl", 1) == "cell_controller_1"
+    os.chmod(keys / key_files.KEYRING_FILE, 0o644)
+    with pytest.raises(key_files.KeyFileError, match="0600"):
+        key_files.load_keyring(keys / key_files.KEYRING_FILE)
     (keys / "bad.json").write_text(
-        json.dumps({"format": auth.KEYRING_FORMAT, "avs": {"a": "zz"}, "relays": {}})
+        json.dumps({"format": key_files.KEYRING_FORMAT, "avs": {"a": "zz"}, "relays": {}})
     )
     os.chmod(keys / "bad.json", 0o600)
-    with pytest.raises(auth.KeyFileError, match="not hex"):
-        auth.load_keyring(keys / "bad.json")
-    with pytest.raises(auth.KeyFileError):
-        auth.load_trust(keys / "missing.json")
+    with pytest.raises(key_files.KeyFileError, match="not hex"):
+        key_files.load_keyring(keys / "bad.json")
+    with pytest.raises(key_files.KeyFileError):
+        key_files.load_trust(keys / "missing.json")
 
 
 def test_sequence_numbers_rise_across_restarts() -> None:
-    first = auth.SequenceCounter()
+    first = replay.SequenceCounter()
     numbers = [first.next() for _ in range(1000)]
     assert all(b > a for a, b in zip(numbers, numbers[1:]))
-    assert auth.SequenceCounter().next() > numbers[-1]  # a restarted sender is not a replay
+    assert replay.SequenceCounter().next() > numbers[-1]  # a restarted sender is not a replay
 
 
 def test_keys_generate_writes_a_private_keys_directory(tmp_path) -> None:
@@ -439,10 +445,12 @@ def test_keys_generate_writes_a_private_keys_directory(tmp_path) -> None:
         "trust.json",
     ]
     assert all(
-        stat.S_IMODE(p.stat().st_mode) == 0o600 for p in out.iterdir() if p.name != auth.TRUST_FILE
+        stat.S_IMODE(p.stat().st_mode) == 0o600
+        for p in out.iterdir()
+        if p.name != key_files.TRUST_FILE
     )
-    assert sorted(auth.load_trust(out / auth.TRUST_FILE).roles) == sorted(
-        auth.signer_roles(range(2))
+    assert sorted(key_files.load_trust(out / key_files.TRUST_FILE).roles) == sorted(
+        identities.signer_roles(range(2))
     )
 
 

@@ -26,12 +26,12 @@ from ccav_core.cells.bins import BinLayout
 from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.cells.types import SegmentCoverage
 from ccav_core.model.scenario import load_scenario
-from ccav_core.trust import auth, envelope
+from ccav_core.trust import envelope, identities, key_files
 from ccav_msgs.msg import EffectiveSpeedMap, GammaCell, GammaCellMap, RateReport, RateReportArray
 from ccav_msgs.msg import SegmentCoverage as SegmentCoverageMsg
 from ccav_msgs.srv import GetRoute
-from ccav_ros.auth import mac_batch, mac_report, signed_map_bytes
 from ccav_ros.conversions import cell_map_to_msg, esm_to_msg, gamma_topic
+from ccav_ros.message_signing import mac_batch, mac_report, signed_map_bytes
 from ccav_ros.qos import MAP_QOS, STREAM_QOS
 
 pytestmark = pytest.mark.ros
@@ -40,7 +40,9 @@ MODES = ("on", "off")
 
 
 def start_node(tmp_path, package: str, executable: str, name: str, security: str, **parameters):
-    keys = auth.provision(tmp_path / "keys", auth.av_ids(4), range(len(SCENARIO.bs_xy_m)))
+    keys = key_files.provision(
+        tmp_path / "keys", identities.av_ids(4), range(len(SCENARIO.bs_xy_m))
+    )
     spec = NodeSpec(
         package,
         executable,
@@ -93,7 +95,7 @@ def test_forged_cell_maps_and_esm_are_ignored_by_the_router(ros_probe, tmp_path,
         )
         client = ros_probe.create_client(GetRoute, "/ccav/get_route")
         assert spin_until(ros_probe, client.service_is_ready, what="the router service")
-        ratemap_key = auth.load_signing_key(auth.signing_key_path(keys, "ratemap"))
+        ratemap_key = key_files.load_signing_key(key_files.signing_key_path(keys, "ratemap"))
         genuine = {
             g: cells_from_model(
                 SCENARIO.network,
@@ -186,7 +188,7 @@ def test_forged_cell_maps_and_esm_are_ignored_by_the_router(ros_probe, tmp_path,
                 cell_map_to_msg(forged_cells, later, SCENARIO.bin_length_m, 0),
                 topic_55,
                 "allocator",
-                auth.load_signing_key(auth.signing_key_path(keys, "allocator")),
+                key_files.load_signing_key(key_files.signing_key_path(keys, "allocator")),
             ),  # another role's
             genuine_bytes[40.0],  # the genuine gamma-40 map replayed on gamma 55's topic
         ]
@@ -335,7 +337,7 @@ def test_a_checkpoint_written_by_another_process_is_not_loaded(ros_probe, tmp_pa
     finally:
         process.send_signal(signal.SIGINT)
         assert process.wait(timeout=30) == 0, (tmp_path / "ratemap.log").read_text()
-    trust = auth.load_trust(keys / auth.TRUST_FILE)
+    trust = key_files.load_trust(keys / key_files.TRUST_FILE)
     if security == "on":
         assert "ignoring checkpoint (signature)" in (tmp_path / "ratemap.log").read_text()
         arrays, _ = checkpoint.load(
@@ -359,8 +361,8 @@ def test_the_rate_map_takes_only_authentic_fresh_reports(ros_probe, tmp_path, se
         recompute_period_s=0.2,
     )
     try:
-        keyring = auth.load_keyring(keys / auth.KEYRING_FILE)
-        trust = auth.load_trust(keys / auth.TRUST_FILE)
+        keyring = key_files.load_keyring(keys / key_files.KEYRING_FILE)
+        trust = key_files.load_trust(keys / key_files.TRUST_FILE)
         maps, raw_maps, diagnostics = [], [], []
 
         def on_map(raw: bytes) -> None:
@@ -382,7 +384,9 @@ def test_the_rate_map_takes_only_authentic_fresh_reports(ros_probe, tmp_path, se
             lambda: single.get_subscription_count() and batches.get_subscription_count(),
             what="the rate map's subscriptions",
         )
-        honest = mac_batch(batch_of(3, auth.av_ids(3), 80.0), "bs_0", 10, keyring.relays["bs_0"])
+        honest = mac_batch(
+            batch_of(3, identities.av_ids(3), 80.0), "bs_0", 10, keyring.relays["bs_0"]
+        )
         batches.publish(honest)
         batches.publish(honest)  # replayed as recorded
         x, y = SCENARIO.network.intersection_xy_m[5] + np.array([40.0, 0.0])
@@ -459,7 +463,7 @@ def test_a_rogue_flood_and_a_zero_rate_denial_do_not_change_the_cells(
         recompute_period_s=0.2,
     )
     try:
-        relay = auth.load_keyring(keys / auth.KEYRING_FILE).relays["bs_0"]
+        relay = key_files.load_keyring(keys / key_files.KEYRING_FILE).relays["bs_0"]
         maps, diagnostics = [], []
         ros_probe.create_subscription(
             GammaCellMap, "/ccav/cell_maps/gamma_55", maps.append, MAP_QOS
@@ -510,7 +514,7 @@ def test_a_rogue_flood_and_a_zero_rate_denial_do_not_change_the_cells(
             return batch
 
         for sequence, av in enumerate(
-            auth.av_ids(3), 1
+            identities.av_ids(3), 1
         ):  # the survey: the model's verdict, one vote per bin and BS
             for b in (0, 1):
                 batches.publish(

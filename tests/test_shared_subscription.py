@@ -28,8 +28,8 @@ def test_composed_nodes_share_one_subscription_and_count_malformed_bytes(
     from rclpy.node import Node
 
     from ccav_ros import bounded
-    from ccav_ros.auth import Security
     from ccav_ros.diagnostics import DiagnosticCounters
+    from ccav_ros.security import Security
 
     decoded: list[bytes] = []
     real = bounded.deserialize_message

@@ -8,7 +8,7 @@ import pytest
 from cryptography.hazmat.primitives.asymmetric.ed25519 import Ed25519PrivateKey
 from cryptography.hazmat.primitives.serialization import Encoding, PublicFormat
 
-from ccav_core.trust.auth import TrustStore
+from ccav_core.trust.key_files import TrustStore
 from ccav_core.trust.status_signature import SIGNATURE_KEYS, StatusFreshness, sign_status
 
 KEY = Ed25519PrivateKey.generate()

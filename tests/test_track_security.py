@@ -18,22 +18,22 @@ from test_security_ros import MODES, SCENARIO, counters, now_stamp, start_node, 
 from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.routing.facade import RouteStatus, build_snapshot, route
 from ccav_core.routing.tracking import TrackStatus
-from ccav_core.trust import auth
+from ccav_core.trust import canonical, identities, key_files
 from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import AvState, GammaCellMap
 from ccav_msgs.srv import GetRoute
-from ccav_ros.auth import canonical_bytes, signed_map_bytes
 from ccav_ros.conversions import cell_map_to_msg, gamma_topic
+from ccav_ros.message_signing import canonical_bytes, signed_map_bytes
 from ccav_ros.qos import MAP_QOS, STREAM_QOS
 
 pytestmark = pytest.mark.ros
-VICTIM, OTHER = auth.av_ids(2)
+VICTIM, OTHER = identities.av_ids(2)
 
 
 def signed(message, key_id: str, key: bytes, sequence: int | None = None):
-    """What an AV sends: key_id, a rising sequence and the HMAC of its key (ccav_ros.auth)."""
+    """What an AV sends: key_id, a rising sequence and the HMAC of its key (ccav_ros.security)."""
     message.key_id, message.sequence = key_id, sequence or time.time_ns()
-    message.signature = auth.hmac_tag(key, canonical_bytes(message))
+    message.signature = canonical.hmac_tag(key, canonical_bytes(message))
     return message
 
 
@@ -73,13 +73,13 @@ def test_forged_replayed_or_unsigned_progress_cannot_end_another_avs_track(
         tmp_path, "ccav_router", "router_node", "router", security, anonymous_clients=True
     )
     try:
-        keyring = auth.load_keyring(keys / auth.KEYRING_FILE)
+        keyring = key_files.load_keyring(keys / key_files.KEYRING_FILE)
         diagnostics = []
         ros_probe.create_subscription(
             DiagnosticArray, "/diagnostics", lambda m: diagnostics.extend(m.status), 10
         )
         cells = model_cells()
-        ratemap_key = auth.load_signing_key(auth.signing_key_path(keys, "ratemap"))
+        ratemap_key = key_files.load_signing_key(key_files.signing_key_path(keys, "ratemap"))
         stamp = ros_probe.get_clock().now().to_msg()
         for g, cell_map in cells.items():
             topic = f"/ccav/{gamma_topic(g)}"
@@ -204,7 +204,7 @@ def test_an_avs_goals_beyond_its_bucket_are_rejected(ros_probe, tmp_path) -> Non
         track_goal_rate=0.001,
     )
     try:
-        keyring = auth.load_keyring(keys / auth.KEYRING_FILE)
+        keyring = key_files.load_keyring(keys / key_files.KEYRING_FILE)
         diagnostics = []
         ros_probe.create_subscription(
             DiagnosticArray, "/diagnostics", lambda m: diagnostics.extend(m.status), 10

@@ -130,12 +130,12 @@ def test_with_security_on_the_view_draws_only_signed_maps(ros_context, tmp_path)
     from tornado.websocket import websocket_connect
 
     from ccav_bringup.view_node import STREAM_BEST_EFFORT
-    from ccav_core.trust import auth
+    from ccav_core.trust import identities, key_files
     from ccav_msgs.msg import GammaCell, GammaCellMap, SegmentCoverage
-    from ccav_ros.auth import signed_map_bytes
+    from ccav_ros.message_signing import signed_map_bytes
     from ccav_ros.qos import MAP_QOS
 
-    keys = auth.provision(tmp_path / "keys", auth.av_ids(1), range(2))
+    keys = key_files.provision(tmp_path / "keys", identities.av_ids(1), range(2))
     view = small_view(ros_context, security="on", keys_dir=str(keys))
     graph = Node("graph", namespace="/ccav", context=ros_context)
     topic = "/ccav/cell_maps/gamma_55"
@@ -145,7 +145,7 @@ def test_with_security_on_the_view_draws_only_signed_maps(ros_context, tmp_path)
         cell = GammaCell(cell_id=0, bs_id=bs_id, segments=[SegmentCoverage(segment_id=0)])
         return GammaCellMap(revision=1, gamma_mbps=55.0, cells=[cell])
 
-    ratemap_key = auth.load_signing_key(auth.signing_key_path(keys, "ratemap"))
+    ratemap_key = key_files.load_signing_key(key_files.signing_key_path(keys, "ratemap"))
     executor = SingleThreadedExecutor(context=ros_context)
     executor.add_node(view)
     executor.add_node(graph)

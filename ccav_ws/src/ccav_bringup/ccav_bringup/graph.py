@@ -78,7 +78,7 @@ def ccav_graph(
     graph (restarted, as every node, when it dies: ccav_bringup.launcher).
 
     `scenario` (a scenario YAML path) overrides the parameter files' `scenario` for every node;
-    `security` (`security`, `keys_dir`: ccav_ros.auth) is given to every node but the recorder
+    `security` (`security`, `keys_dir`: ccav_ros.security) is given to every node but the recorder
     and the Foxglove bridge (the web view verifies what it draws);
     `state_dir` is where the run keeps the state that survives a node's restart (the rate map's
     estimator checkpoint, the fleet's trip journal, named after this run so that a reused

@@ -6,8 +6,8 @@ from __future__ import annotations
 import pathlib
 
 from ccav_bringup.bag import recorded_definitions
-from ccav_core.trust.auth import TRUST_FILE, load_trust
 from ccav_core.trust.envelope import SIGNED_KINDS, RecordedSignatures
+from ccav_core.trust.key_files import TRUST_FILE, load_trust
 
 
 def run_trust_file(bag: pathlib.Path | str) -> pathlib.Path:

@@ -42,11 +42,10 @@ from ccav_bringup.view_scene import (
     cell_map_from_cdr,
 )
 from ccav_bringup.view_server import ViewServer
-from ccav_core.trust.auth import RATEMAP_ROLE
 from ccav_core.trust.envelope import MessageSizeBounds
+from ccav_core.trust.identities import RATEMAP_ROLE
 from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import AvState, CellControl, GammaCellMap
-from ccav_ros.auth import Security
 from ccav_ros.bounded import decode, refuse
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.parameters import declare
@@ -54,6 +53,7 @@ from ccav_ros.qos import MAP_QOS
 from ccav_ros.raw_take import RawTaker, TakenGroup
 from ccav_ros.runtime import run_nodes
 from ccav_ros.scenario_param import declare_gamma, declare_scenario
+from ccav_ros.security import Security
 
 AV_STATES_QOS = QoSProfile(  # one publish period of a fleet's states (older ones: overwritten)
     history=HistoryPolicy.KEEP_LAST,

@@ -35,12 +35,11 @@ from ccav_core.cctc.esm import effective_speed_map
 from ccav_core.cctc.esm_damping import EsmDamper, EsmDamping, EsmDampingError
 from ccav_core.cctc.traffic_geometry import cell_lanes, roads_through_cells
 from ccav_core.revision import revision_floor
-from ccav_core.trust.auth import ALLOCATOR_ROLE
 from ccav_core.trust.envelope import MessageSizeBounds
+from ccav_core.trust.identities import ALLOCATOR_ROLE
 from ccav_core.trust.validation import InvalidInput, MapBounds
 from ccav_msgs.msg import CellControl, EffectiveSpeedMap, GammaCellMap
 from ccav_msgs.msg import ChannelAllocation as ChannelAllocationMsg
-from ccav_ros.auth import Security
 from ccav_ros.conversions import (
     CellMapStream,
     cctc_parameters_from_msg,
@@ -54,6 +53,7 @@ from ccav_ros.parameters import at_least, declare, one_of, positive
 from ccav_ros.qos import MAP_QOS, tunable_publisher
 from ccav_ros.runtime import main_for
 from ccav_ros.scenario_param import declare_gamma, declare_scenario
+from ccav_ros.security import Security
 
 
 def flow_per_channel_av_per_min(control: CellControl) -> float:

@@ -36,8 +36,8 @@ from ccav_core.cctc.channel_allocation import Road
 from ccav_core.cctc.traffic_geometry import cell_geometry, roads_through_cells
 from ccav_core.cells.types import CellMap
 from ccav_core.model.roadnet import RoadNetwork
-from ccav_core.trust.auth import controller_role
 from ccav_core.trust.envelope import MessageSizeBounds
+from ccav_core.trust.identities import controller_role
 from ccav_core.trust.validation import (
     InvalidInput,
     MapBounds,
@@ -45,7 +45,6 @@ from ccav_core.trust.validation import (
     check_allocation,
 )
 from ccav_msgs.msg import AvState, CellControl, ChannelAllocation, GammaCellMap
-from ccav_ros.auth import Security
 from ccav_ros.conversions import (
     CellMapStream,
     cctc_parameters_to_msg,
@@ -57,6 +56,7 @@ from ccav_ros.parameters import declare, parameters_of, positive
 from ccav_ros.qos import MAP_QOS, STREAM_QOS, tunable_publisher
 from ccav_ros.runtime import main_for
 from ccav_ros.scenario_param import declare_gamma, declare_scenario
+from ccav_ros.security import Security
 from ccav_ros.shared_subscription import create_shared_subscription
 
 # ROS parameter name -> (default, description, minimum); the names are CctcParameters' fields

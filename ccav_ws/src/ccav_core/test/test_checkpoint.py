@@ -191,7 +191,7 @@ def test_a_signed_checkpoint_loads_only_with_a_genuine_signature(tmp_path) -> No
     foreign signature) or edited (metadata changed) is refused whole, reason ``signature``."""
     from cryptography.hazmat.primitives.asymmetric.ed25519 import Ed25519PrivateKey
 
-    from ccav_core.trust.auth import TrustStore
+    from ccav_core.trust.key_files import TrustStore
 
     own, rogue = Ed25519PrivateKey.generate(), Ed25519PrivateKey.generate()
     trust = TrustStore({"ratemap": own.public_key().public_bytes_raw()})

@@ -11,7 +11,8 @@ int32 serving_bs_id               # -1 when no BS serves it at gamma
 float64 rate_mbps                 # the rate it measures now (radio model, with noise)
 
 # Set on /ccav/track_progress with security on (empty elsewhere): the HMAC-SHA256 of the keyring
-# key of AV `key_id` (the key its TrackRoute goal named) over ccav_ros.auth.canonical_bytes.
+# key of AV `key_id` (the key its TrackRoute goal named) over
+# ccav_ros.message_signing.canonical_bytes.
 string key_id
 uint64 sequence                   # strictly increasing per key (replay guard)
 uint8[] signature

@@ -8,6 +8,6 @@ int64[] segment_ids
 float64[] speeds_mps              # same length as segment_ids
 uint64 signer_sequence            # rises with each message its signer publishes, across restarts
 builtin_interfaces/Time expires   # wall clock: refused after it (a replay); re-signed before it
-string key_id                     # signing role (ccav_core.trust.auth.expected_signer)
+string key_id                     # signing role (ccav_core.trust.identities.expected_signer)
 uint8[] signature                 # Ed25519 over the topic and the serialized message before these
                                   # 64 bytes (ccav_core.trust.envelope); empty when security is off

@@ -41,8 +41,8 @@ from ccav_core.cells.estimator import RateMapEstimator
 from ccav_core.cells.report_queue import Columns, ReportQueue
 from ccav_core.cells.types import RateMapError
 from ccav_core.revision import revision_floor
-from ccav_core.trust.auth import RATEMAP_ROLE
 from ccav_core.trust.envelope import MessageSizeBounds, report_array_max_bytes
+from ccav_core.trust.identities import RATEMAP_ROLE
 from ccav_core.trust.validation import (
     REPORT_COLUMNS,
     InvalidInput,
@@ -50,7 +50,6 @@ from ccav_core.trust.validation import (
     check_report_batch,
 )
 from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap, RateReport, RateReportArray
-from ccav_ros.auth import Security
 from ccav_ros.bounded import create_bounded_subscription
 from ccav_ros.checkpointing import PeriodicCheckpoint
 from ccav_ros.conversions import (
@@ -66,6 +65,7 @@ from ccav_ros.parameters import declare
 from ccav_ros.qos import MAP_QOS, REPORT_QOS, tunable_publisher, tunable_subscription
 from ccav_ros.runtime import main_for
 from ccav_ros.scenario_param import declare_scenario
+from ccav_ros.security import Security
 
 WORK_PERIOD_S = 0.002  # the work timer's period while reports are queued or cells recomputed
 

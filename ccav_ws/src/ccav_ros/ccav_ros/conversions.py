@@ -192,15 +192,15 @@ class CellMapStream:
     """The last cell map accepted from one GammaCellMap topic and its cells' revisions; ``accept``
     converts and validates only the cells a new map changed.
 
-    A cell of the new map whose position (= cell_id), bs_id and GammaCell.revision (> 0) repeat the previous
-    map's is that map's cell object, when the new map continues the stream: a higher map revision,
-    the same gamma, epsilon, cell count and validation bounds. The revision is trusted to name
-    the cell's content: with security on, only the rate map signs maps (the signature covers every
-    cell and its revision, ccav_ros.auth), and a restarted rate map marks every cell of its first
-    map with its new revision; a lower map revision starts the stream anew. (Left open: a receiver
-    that misses a restarted rate map's first maps — the topic keeps the last one only — while the
-    restarted revisions overtake its last map's could keep a cell the old stream gave the same
-    revision.) With security off, any participant may publish a map, and a forged cell that
+    A cell of the new map whose position (= cell_id), bs_id and GammaCell.revision (> 0) repeat the
+    previous map's is that map's cell object, when the new map continues the stream: a higher map
+    revision, the same gamma, epsilon, cell count and validation bounds. The revision is trusted to
+    name the cell's content: with security on, only the rate map signs maps (the signature covers
+    every cell and its revision, ccav_ros.security), and a restarted rate map marks every cell of
+    its first map with its new revision; a lower map revision starts the stream anew. (Left open: a
+    receiver that misses a restarted rate map's first maps — the topic keeps the last one only —
+    while the restarted revisions overtake its last map's could keep a cell the old stream gave the
+    same revision.) With security off, any participant may publish a map, and a forged cell that
     repeats an existing cell's revision keeps that cell's earlier content until the cell changes
     again (as a forged map could replace it anyway)."""
 
@@ -257,7 +257,7 @@ def verified_cell_map(
     diagnostics: DiagnosticCounters,
     stream: CellMapStream | None = None,
 ) -> CellMap | None:
-    """The cell map of a message whose signature was verified (ccav_ros.auth.Security.subscribe)
+    """The cell map of a message whose signature was verified (ccav_ros.security.Security.subscribe)
     when it is the map of its topic's gamma and valid for `scenario`; else None, the rejection
     counted and logged as rejected_<reason>. With the `stream` of the message's topic, only the
     cells the map changed are converted and checked."""

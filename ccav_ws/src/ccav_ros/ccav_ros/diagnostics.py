@@ -37,7 +37,7 @@ class DiagnosticCounters:
         self._publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, 10)
         self._published: tuple[dict, dict] | None = None
         self._published_ns = 0
-        self.signer: StatusSigner | None = None  # set by ccav_ros.auth.Security
+        self.signer: StatusSigner | None = None  # set by ccav_ros.security.Security
         node.create_timer(DIAGNOSTICS_PERIOD_S, self._publish_if_due)
 
     @property

@@ -81,7 +81,7 @@ TABLE: tuple[ParameterSpec, ...] = (
         "",
         "directory of the key files (ccav keys generate --out DIR); needed when security is on",
     ),
-    *(  # every node that signs (ccav_ros.auth.Security with a role)
+    *(  # every node that signs (ccav_ros.security.Security with a role)
         P(
             node,
             "signature_lifetime_s",

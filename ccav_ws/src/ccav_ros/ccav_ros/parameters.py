@@ -9,7 +9,7 @@ change was accepted), the default of a FROM_SCENARIO row, or a `max` known only 
 
 Each node gets one on-set-parameters callback (`NodeParameters`, made on the first
 `declare`): it checks the per-parameter `check` functions, then the node's guards (whole-change
-checks: the cell controller's model, ccav_ros.auth's "security on: parameters are fixed").
+checks: the cell controller's model, ccav_ros.security's "security on: parameters are fixed").
 A refusal answers with its reason, is counted (`refused` by parameter; on /diagnostics as
 rejected_parameter_change once the node attached its DiagnosticCounters) and logged. Range
 and type errors are refused by rcl before the callback, also with a reason; a bad value in a

@@ -20,7 +20,7 @@ of the owner takes its messages. The nodes sharing a subscription are made and
 destroyed together, as ``ccav_ros.runtime.run_nodes`` makes them all before it spins and
 destroys them at its exit: the subscription is the owner's, and a node that joined after it had
 taken a transient-local topic's last message would not get that message. Bytes refused before
-decoding (above the type's size bound, unsigned or forged: ccav_ros.auth.Security.screen, done
+decoding (above the type's size bound, unsigned or forged: ccav_ros.security.Security.screen, done
 once) and bytes that are no message of the type are counted as ``rejected_<reason>_<type>`` on
 each node's diagnostics and logged; the nodes keep serving. A forged map thus costs the process
 one signature check, not one decoding per node. Once the process is asked to stop, the
@@ -44,10 +44,10 @@ from ccav_ros.raw_take import RawTaker, TakenGroup
 from ccav_ros.runtime import stopping
 
 if TYPE_CHECKING:
-    from ccav_ros.auth import Security
+    from ccav_ros.security import Security
 
 DRAIN_MAX = 1_000  # messages taken per executor wake-up beyond the first (others then run)
-# a node's callback, its counters and its own admission (ccav_ros.auth.Security.admitter)
+# a node's callback, its counters and its own admission (ccav_ros.security.Security.admitter)
 Receiver = tuple[Callable[[object], None], DiagnosticCounters, Callable[[bytes, str], bool]]
 # per shared subscription: its owner, the subscription and its nodes' callbacks
 _shared: dict[tuple, tuple[Node, Subscription, list[Receiver]]] = {}

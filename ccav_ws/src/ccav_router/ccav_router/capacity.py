@@ -24,11 +24,12 @@ from ccav_core.capacity.bookings import BookingLimits, BookingRefused
 from ccav_core.capacity.planner import CapacityPlanner, CapacitySettings
 from ccav_core.routing.facade import RouteResult, RoutingSnapshot
 from ccav_msgs.msg import CellControl
-from ccav_ros.auth import Security, stamp_ns
 from ccav_ros.conversions import verified_cell_control
 from ccav_ros.diagnostics import DiagnosticCounters
+from ccav_ros.message_signing import stamp_ns
 from ccav_ros.parameters import declare
 from ccav_ros.qos import MAP_QOS
+from ccav_ros.security import Security
 
 ADVANCE_PERIOD_S = 1.0  # expiry sweeps at most this often (simulated time)
 

@@ -1,10 +1,10 @@
 """The router's route clients: who asks (authenticated), and how much routing each may take.
 
 With security on, a GetRoute or GetRoutes request must carry a keyring route client's HMAC
-(`key_id`, `sequence`, `signature`: ccav_core.trust.auth.ClientAuthenticator); an unsigned one
-is answered STATUS_UNAUTHENTICATED unless `anonymous_clients` is true (then every anonymous
-caller shares one budget), and a request whose signature fails is refused whatever that
-setting. With security off the claimed `key_id` names the budget (unchecked). Each client's
+(`key_id`, `sequence`, `signature`: ccav_core.trust.authenticators.ClientAuthenticator); an
+unsigned one is answered STATUS_UNAUTHENTICATED unless `anonymous_clients` is true (then every
+anonymous caller shares one budget), and a request whose signature fails is refused whatever
+that setting. With security off the claimed `key_id` names the budget (unchecked). Each client's
 routing work is bounded by its token bucket of routing seconds (`client_work_rate`,
 `client_work_burst_s`: ccav_core.routing.client_budget). Counters on /diagnostics:
 `rejected_client_<reason>`, `deferred_client_budget`.
@@ -18,10 +18,11 @@ import time
 from rclpy.node import Node
 
 from ccav_core.routing.client_budget import ANONYMOUS, ClientBudgets, WorkBudget
-from ccav_core.trust import auth
-from ccav_ros.auth import Security, canonical_bytes
+from ccav_core.trust import authenticators
 from ccav_ros.diagnostics import DiagnosticCounters
+from ccav_ros.message_signing import canonical_bytes
 from ccav_ros.parameters import declare
+from ccav_ros.security import Security
 
 
 class RouteClients:
@@ -35,7 +36,7 @@ class RouteClients:
         )
         self._lock = threading.Lock()
         self._authenticator = (
-            auth.ClientAuthenticator(security.keyring) if security.enabled else None
+            authenticators.ClientAuthenticator(security.keyring) if security.enabled else None
         )
         if self._authenticator is not None:  # rotated or revoked client keys, live
             security.on_keys_changed(lambda: self._authenticator.set_keyring(security.keyring))

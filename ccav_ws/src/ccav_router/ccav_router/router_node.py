@@ -18,7 +18,7 @@ one snapshot; /ccav/track_route (ccav_msgs/action/TrackRoute) tracks routes from
 on /ccav/track_progress and re-judges them on every new snapshot (ccav_core.routing.tracking).
 With security on, a goal must carry the HMAC of a keyring AV's key and binds its track to that
 key: progress signed otherwise, unsigned or replayed is ignored and counted
-(`rejected_progress_<reason>`, ccav_core.trust.auth.TrackAuthenticator).
+(`rejected_progress_<reason>`, ccav_core.trust.authenticators.TrackAuthenticator).
 """
 
 from __future__ import annotations
@@ -68,14 +68,13 @@ from ccav_core.routing.tracking import (
     track_status_name,
     uncovered_along,
 )
-from ccav_core.trust import auth
+from ccav_core.trust import authenticators
 from ccav_core.trust.envelope import MessageSizeBounds
 from ccav_core.trust.validation import InvalidInput, MapBounds, bounded_name, check_topic
 from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import AvState, EffectiveSpeedMap, GammaCellMap
 from ccav_msgs.srv import GetRoute, GetRoutes
 from ccav_ros.action_introspection import ActionIntrospection
-from ccav_ros.auth import Security, canonical_bytes, stamp_ns
 from ccav_ros.conversions import (
     MAP_FRAME,
     CellMapStream,
@@ -87,6 +86,7 @@ from ccav_ros.conversions import (
     route_status_name,
 )
 from ccav_ros.diagnostics import DiagnosticCounters
+from ccav_ros.message_signing import canonical_bytes, stamp_ns
 from ccav_ros.parameters import declare
 from ccav_ros.qos import MAP_QOS, SERVICE_QOS, STREAM_QOS
 from ccav_ros.route_batch import (
@@ -99,6 +99,7 @@ from ccav_ros.route_batch import (
 )
 from ccav_ros.runtime import run_nodes
 from ccav_ros.scenario_param import declare_scenario
+from ccav_ros.security import Security
 from ccav_router.capacity import RouterCapacity
 from ccav_router.clients import RouteClients
 
@@ -412,7 +413,9 @@ class RouterNode(Node):
             self.get_clock(), STREAM_QOS, ServiceIntrospectionState.CONTENTS
         )
         self._track_auth = (  # goals and progress signed by the AV's key (security on)
-            auth.TrackAuthenticator(self._security.keyring) if self._security.enabled else None
+            authenticators.TrackAuthenticator(self._security.keyring)
+            if self._security.enabled
+            else None
         )
         if self._track_auth is not None:  # rotated or revoked AV keys, live
             self._security.on_keys_changed(

@@ -58,8 +58,8 @@ from ccav_core.sim.fleet import Fleet, StepOutput, TripRecord, survey_traces
 from ccav_core.sim.route_retry import RouteRetryPolicy, is_transient
 from ccav_core.sim.trip import measure
 from ccav_core.sim.trip_journal import JournalState, TripJournal, read_journal
-from ccav_core.trust.auth import FLEET_CLIENT, FLEET_ROLE, RATEMAP_ROLE
 from ccav_core.trust.envelope import MessageSizeBounds
+from ccav_core.trust.identities import FLEET_CLIENT, FLEET_ROLE, RATEMAP_ROLE
 from ccav_core.trust.validation import MapBounds
 from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import (
@@ -72,7 +72,6 @@ from ccav_msgs.msg import (
     TripResult,
 )
 from ccav_msgs.srv import GetRoutes
-from ccav_ros.auth import Security, relay_of
 from ccav_ros.bounded import create_bounded_subscription
 from ccav_ros.conversions import (
     InvalidSpeedMap,
@@ -83,11 +82,13 @@ from ccav_ros.conversions import (
     verified_cell_map,
 )
 from ccav_ros.diagnostics import DIAGNOSTICS_TOPIC, DiagnosticCounters
+from ccav_ros.message_signing import relay_of
 from ccav_ros.parameters import at_least, declare
 from ccav_ros.qos import MAP_QOS, REPORT_QOS, SERVICE_QOS, STREAM_QOS, tunable_publisher
 from ccav_ros.route_batch import columns_of_response, request_columns
 from ccav_ros.runtime import EXIT_CONFIGURATION_REFUSED, EXIT_GAVE_UP, main_for, request_stop
 from ccav_ros.scenario_param import declare_gamma, declare_scenario
+from ccav_ros.security import Security
 from ccav_ros.service_calls import CALL_ATTEMPTS
 
 ACK_TIMEOUT_S = 10.0

@@ -70,11 +70,11 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 
 def existing_keys(directory: pathlib.Path) -> list[pathlib.Path]:
     """The key files `directory` already holds (keyring, trust file, signing keys)."""
-    from ccav_core.trust import auth
+    from ccav_core.trust import key_files
 
     if not directory.is_dir():
         return []
-    named = [directory / auth.KEYRING_FILE, directory / auth.TRUST_FILE]
+    named = [directory / key_files.KEYRING_FILE, directory / key_files.TRUST_FILE]
     return [p for p in named if p.exists()] + sorted(directory.glob("*.pem"))
 
 
@@ -101,7 +101,7 @@ def require_keys_dir(path: str) -> pathlib.Path:
 
 def run_generate(arguments: argparse.Namespace) -> int:
     from ccav_core.model.scenario import load_scenario
-    from ccav_core.trust import auth
+    from ccav_core.trust import identities, key_files
 
     directory = pathlib.Path(arguments.out)
     present = existing_keys(directory)
@@ -115,9 +115,9 @@ def run_generate(arguments: argparse.Namespace) -> int:
     if arguments.force:
         for path in present:  # no signing key of a former BS count left behind
             path.unlink()
-    auth.provision(directory, auth.av_ids(arguments.avs), range(bs_count))
+    key_files.provision(directory, identities.av_ids(arguments.avs), range(bs_count))
     print(
         f"wrote {directory}: {arguments.avs} AV keys, {bs_count} BS relay keys, "
-        f"{len(auth.signer_roles(range(bs_count)))} signing keys, {auth.TRUST_FILE}"
+        f"{len(identities.signer_roles(range(bs_count)))} signing keys, {key_files.TRUST_FILE}"
     )
     return 0

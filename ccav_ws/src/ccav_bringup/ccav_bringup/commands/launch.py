@@ -122,22 +122,22 @@ def check_graph_arguments(arguments: argparse.Namespace) -> None:
             )
         require_writable_dir(bag.parent, "--bag")
     if arguments.keys:
-        from ccav_core.trust import auth
+        from ccav_core.trust import identities, key_files
 
-        keyring_file = pathlib.Path(arguments.keys) / auth.KEYRING_FILE
+        keyring_file = pathlib.Path(arguments.keys) / key_files.KEYRING_FILE
         if not keyring_file.is_file():
             raise InputError(
-                f"--keys {arguments.keys}: no {auth.KEYRING_FILE} in it "
+                f"--keys {arguments.keys}: no {key_files.KEYRING_FILE} in it "
                 "(`ccav keys generate --out DIR` makes a keys directory)"
             )
         try:
-            clients = auth.load_keyring(keyring_file).clients
-        except auth.KeyFileError as error:
+            clients = key_files.load_keyring(keyring_file).clients
+        except key_files.KeyFileError as error:
             raise InputError(f"--keys: {error}") from None
-        if auth.FLEET_CLIENT not in clients:
+        if identities.FLEET_CLIENT not in clients:
             raise InputError(
                 f"--keys {arguments.keys}: its keyring has no route client "
-                f"{auth.FLEET_CLIENT} (made before route clients, or revoked), so the router "
+                f"{identities.FLEET_CLIENT} (made before route clients, or revoked), so the router "
                 "would refuse the fleet's requests; `ccav keys generate --out DIR` makes new keys"
             )
     if arguments.state_dir:
@@ -150,7 +150,7 @@ def graph_security(
     """The nodes' security parameters: off with --insecure; else the keys of --keys DIR, or keys
     provisioned for this run next to its recording (<bag>.keys/, 0600 files) or in a temporary
     directory removed at exit."""
-    from ccav_core.trust import auth
+    from ccav_core.trust import identities, key_files
 
     if arguments.insecure:
         print(
@@ -165,7 +165,7 @@ def graph_security(
     else:
         keys_dir = pathlib.Path(tempfile.mkdtemp(prefix="ccav_keys_"))
         atexit.register(shutil.rmtree, keys_dir, ignore_errors=True)
-    auth.provision(keys_dir, auth.av_ids(RUN_AVS), range(bs_count))
+    key_files.provision(keys_dir, identities.av_ids(RUN_AVS), range(bs_count))
     print(f"[ccav] security on: keys for this run in {keys_dir}", file=sys.stderr)
     return {"security": "on", "keys_dir": str(keys_dir.resolve())}
 
@@ -179,7 +179,7 @@ def run_graph(arguments: argparse.Namespace, fleet: dict | None = None) -> Graph
     from ccav_bringup.progress_monitor import ProgressMonitor
     from ccav_bringup.recorder_node import default_bag_path, run_files
     from ccav_core.model.scenario import load_scenario, require_usable, scenario_path
-    from ccav_ros.auth import OFF_ANNOUNCED_VARIABLE
+    from ccav_ros.security import OFF_ANNOUNCED_VARIABLE
 
     scenario = load_scenario(arguments.scenario)
     require_usable(scenario)  # an unusable network is one line before any node starts

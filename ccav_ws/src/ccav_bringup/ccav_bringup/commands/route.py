@@ -206,16 +206,16 @@ def client_key(keys_dir: str) -> bytes:
     """The CLI's route-client key in ``keys_dir``'s keyring (InputError when there is none)."""
     import pathlib
 
-    from ccav_core.trust import auth
+    from ccav_core.trust import identities, key_files
 
     try:
-        keyring = auth.load_keyring(pathlib.Path(keys_dir) / auth.KEYRING_FILE)
-    except auth.KeyFileError as error:
+        keyring = key_files.load_keyring(pathlib.Path(keys_dir) / key_files.KEYRING_FILE)
+    except key_files.KeyFileError as error:
         raise InputError(f"route: --keys: {error}") from None
-    key = keyring.clients.get(auth.CLI_CLIENT)
+    key = keyring.clients.get(identities.CLI_CLIENT)
     if key is None:
         raise InputError(
-            f"route: --keys {keys_dir}: no route client {auth.CLI_CLIENT} in its keyring "
+            f"route: --keys {keys_dir}: no route client {identities.CLI_CLIENT} in its keyring "
             "(revoked, or keys made before route clients: ccav keys generate)"
         )
     return key

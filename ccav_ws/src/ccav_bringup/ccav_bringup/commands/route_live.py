@@ -23,11 +23,11 @@ def signed(request, arguments: argparse.Namespace, service: str):
     if arguments.keys is None:
         return request
     from ccav_bringup.commands.route import client_key
-    from ccav_core.trust import auth
-    from ccav_ros.auth import sign_client_request
+    from ccav_core.trust import identities
+    from ccav_ros.message_signing import sign_client_request
 
     key = client_key(arguments.keys)
-    return sign_client_request(request, auth.CLI_CLIENT, service, time.time_ns(), key)
+    return sign_client_request(request, identities.CLI_CLIENT, service, time.time_ns(), key)
 
 
 def route_live(arguments: argparse.Namespace, gamma_mbps: float) -> int:

@@ -9,7 +9,7 @@ survey, in its cells and its checkpoint), and drives only the trips without a re
 that was on the road at the crash is driven again from its start. A trip's line is written
 just before its result is published, so a crash between the two loses that one result rather
 than publishing it twice. The clock lets the restarted fleet's clock start after every stamp
-its predecessor signed (receivers refuse a sender's stamps that go back: ccav_core.trust.auth).
+its predecessor signed (receivers refuse a sender's stamps that go back: ccav_core.trust.replay).
 A torn last line (a kill during the write) is ignored.
 """
 

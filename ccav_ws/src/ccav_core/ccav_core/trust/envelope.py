@@ -31,15 +31,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from ccav_core.trust.auth import (
-    ALLOCATOR_ROLE,
-    FLEET_ROLE,
-    RATEMAP_ROLE,
-    SIGNATURE_BYTES,
-    TrustStore,
-    controller_role,
-    text_bytes,
-)
+from ccav_core.trust.canonical import text_bytes
+from ccav_core.trust.identities import ALLOCATOR_ROLE, FLEET_ROLE, RATEMAP_ROLE, controller_role
+from ccav_core.trust.key_files import SIGNATURE_BYTES, TrustStore
 from ccav_core.trust.validation import DEFAULT_MAX_BATCH_REPORTS
 
 if TYPE_CHECKING:

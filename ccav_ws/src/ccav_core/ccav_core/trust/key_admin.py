@@ -1,6 +1,6 @@
 """Key rotation and revocation in a keys directory, and noticing that it changed (pure: no rclpy).
 
-A keys directory (ccav_core.trust.auth.provision) holds the keyring (HMAC keys of the AVs and
+A keys directory (ccav_core.trust.key_files.provision) holds the keyring (HMAC keys of the AVs and
 BS relays), one Ed25519 key per signing role and the trust file (their public keys). Here:
 
 - ``rotate(keys_dir, identity)``: a fresh key for an AV, a relay (``bs_<id>``), a route client
@@ -12,9 +12,9 @@ BS relays), one Ed25519 key per signing role and the trust file (their public ke
   reports stay in the rate map's estimate (votes are not kept per sender); new ones are not
   taken.
 
-Every file is rewritten atomically with its mode (ccav_core.trust.auth), so a node reading the
+Every file is rewritten atomically with its mode (ccav_core.trust.key_files), so a node reading the
 directory meanwhile sees the old file or the new one. Running nodes reload the directory when it
-changes (``KeysWatch``: the files' size, mtime and inode), within ccav_ros.auth's poll period.
+changes (``KeysWatch``: the files' size, mtime and inode), within ccav_ros.security's poll period.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ import os
 import pathlib
 import secrets
 
-from ccav_core.trust.auth import (
+from ccav_core.trust.key_files import (
     HMAC_KEY_BYTES,
     KEYRING_FILE,
     KEYRING_FORMAT,

@@ -16,7 +16,8 @@ from __future__ import annotations
 import struct
 from collections.abc import Callable, Sequence
 
-from ccav_core.trust.auth import SIGNATURE_BYTES, TrustStore, text_bytes
+from ccav_core.trust.canonical import text_bytes
+from ccav_core.trust.key_files import SIGNATURE_BYTES, TrustStore
 
 STATUS_TAG = b"ccav/signed-status/1\0"
 SIGNATURE_KEYS = ("signer_sequence", "expires_ns", "key_id", "signature")

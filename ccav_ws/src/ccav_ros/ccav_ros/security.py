@@ -1,30 +1,30 @@
-"""Message authentication for the CCAV nodes (issue 9): parameters, keys, sign and verify.
+"""A node's message security (``Security``): its parameters, its keys (reloaded live), and the
+signing and checking of what it publishes and receives.
 
-ccav_core.trust.auth holds the rules (encodings, key files, replay guard); this is the ROS side.
+ccav_core.trust holds the rules (encodings, key files, replay guard, authenticators) and
+ccav_ros.message_signing the ROS messages' signed bytes; this is the node's side (docs/security.md).
 Every node declares `security` ("on" | "off") and `keys_dir` (the layout of
-ccav_core.trust.auth.provision) through `Security`. Security off is loud: a warning at start and
-`security: OFF ...` among the node's /diagnostics values.
+ccav_core.trust.key_files.provision) through `Security`. Security off is loud: a warning at start
+and `security: OFF ...` among the node's /diagnostics values.
 
 Maps (GammaCellMap, EffectiveSpeedMap, ChannelAllocation, CellControl) and the fleet's trip
-results are published as signed
-bytes (`Security.publish`, ccav_core.trust.envelope: Ed25519 over the topic and the serialized
-message) and received raw (`Security.subscribe`): a message above its kind's size bound, unsigned
-or not signed by the topic's owner (ccav_core.trust.auth.expected_signer) for this topic is
-refused before it is decoded; a decoded one whose signer_sequence does not rise or whose expiry
-has passed is refused as a replay. Refusals are counted (`rejected_<reason>_<Kind>`), logged
-(throttled) and ignored. Rate reports and relayed batches carry
-HMAC-SHA256 tags (ccav_core.trust.auth.report_bytes / batch_bytes); tracked-route goals and
-progress carry one of the AV's key over canonical_bytes (`sign_av_message`). With security on, a node also
-refuses parameter changes once it runs (`rejected_parameter_change`): ROS parameter services answer
-any DDS participant, which could otherwise retune a controller's v* and so the ESM and the routes;
-restart the node with new parameters instead."""
+results are published as signed bytes (`Security.publish`, ccav_core.trust.envelope: Ed25519 over
+the topic and the serialized message) and received raw (`Security.subscribe`): a message above
+its kind's size bound, unsigned or not signed by the topic's owner
+(ccav_core.trust.identities.expected_signer) for this topic is refused before it is decoded; a
+decoded one whose signer_sequence does not rise or whose expiry has passed is refused as a
+replay. Refusals are counted (`rejected_<reason>_<Kind>`), logged (throttled) and ignored. Rate
+reports and relayed batches carry HMAC-SHA256 tags (ccav_core.trust.canonical.report_bytes /
+batch_bytes); tracked-route goals and progress carry one of the AV's key over canonical_bytes
+(`sign_av_message`). With security on, a node also refuses parameter changes once it runs
+(`rejected_parameter_change`): ROS parameter services answer any DDS participant, which could
+otherwise retune a controller's v* and so the ESM and the routes; restart the node with new
+parameters instead."""
 
 from __future__ import annotations
 
-import array
 import os
 import pathlib
-import struct
 import time
 from collections.abc import Callable
 
@@ -33,13 +33,30 @@ from diagnostic_msgs.msg import DiagnosticStatus
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 from rclpy.qos import QoSProfile
-from rclpy.serialization import serialize_message
 
-from ccav_core.trust import auth, envelope, key_admin, status_signature
+from ccav_core.trust import (
+    authenticators,
+    canonical,
+    envelope,
+    identities,
+    key_admin,
+    key_files,
+    replay,
+    status_signature,
+)
 from ccav_core.trust.envelope import MessageSizeBounds
 from ccav_msgs.msg import RateReport, RateReportArray
 from ccav_ros.bounded import decode, refuse
 from ccav_ros.diagnostics import DiagnosticCounters
+from ccav_ros.message_signing import (
+    batch_bytes,
+    canonical_bytes,
+    mac_batch,
+    report_bytes,
+    sign_client_request,
+    signed_map_bytes,
+    stamp_ns,
+)
 from ccav_ros.parameters import declare, parameters_of
 
 SECURITY_MODES = ("on", "off")
@@ -57,104 +74,6 @@ KEYS_POLL_PERIOD_S = 1.0  # the keys dir is checked this often for rotated or re
 
 class SecurityConfigError(ValueError):
     """Bad security parameters or key files: the node refuses to start, with the reason."""
-
-
-def stamp_ns(stamp) -> int:
-    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
-
-
-def report_bytes(report: RateReport) -> bytes:
-    p = report.position
-    return auth.report_bytes(
-        report.av_id,
-        report.header.frame_id,
-        stamp_ns(report.header.stamp),
-        report.bs_id,
-        (p.x, p.y, p.z),
-        report.segment_id,
-        report.offset_m,
-        report.speed_mps,
-        report.rate_mbps,
-        report.sequence,
-    )
-
-
-def batch_bytes(batch: RateReportArray) -> bytes:
-    return auth.batch_bytes(
-        batch.key_id,
-        batch.header.frame_id,
-        stamp_ns(batch.header.stamp),
-        batch.sequence,
-        batch.av_ids,
-        {name: getattr(batch, name) for name, _ in auth.BATCH_COLUMNS},
-    )
-
-
-def canonical_bytes(message) -> bytes:
-    """Deterministic encoding of a ROS message without its `signature` field: the type name,
-    then every field in declaration order (numbers little-endian fixed width, strings and
-    sequences length-prefixed)."""
-    parts = [f"{type(message).__module__}.{type(message).__name__}\0".encode()]
-    for name in message.get_fields_and_field_types():
-        if name != "signature":
-            _encode(getattr(message, name), parts)
-    return b"".join(parts)
-
-
-def _encode(value, parts: list[bytes]) -> None:
-    if hasattr(value, "get_fields_and_field_types"):
-        for name in value.get_fields_and_field_types():
-            _encode(getattr(value, name), parts)
-    elif isinstance(value, bool):
-        parts.append(b"\1" if value else b"\0")
-    elif isinstance(value, int):
-        parts.append(value.to_bytes(9, "little", signed=True))
-    elif isinstance(value, float):
-        parts.append(struct.pack("<d", value))
-    elif isinstance(value, str):
-        parts.append(auth.text_bytes(value))
-    elif isinstance(value, (bytes, array.array, np.ndarray)):
-        data = value.tobytes() if not isinstance(value, bytes) else value
-        parts += [struct.pack("<I", len(data)), data]
-    else:  # a sequence of strings or messages
-        parts.append(struct.pack("<I", len(value)))
-        for item in value:
-            _encode(item, parts)
-
-
-def signed_map_bytes(
-    message, topic: str, role: str, key, sequence: int | None = None, lifetime_s: float = 600.0
-) -> bytes:
-    """The serialized ``message`` signed by ``key`` (an Ed25519 private key) as ``role`` for
-    ``topic`` (what Security.publish publishes; tests and attack scripts use it to forge and
-    replay). ``sequence``: the signer_sequence (default: the wall clock in ns)."""
-    sequence = time.time_ns() if sequence is None else sequence
-    expires_ns = time.time_ns() + int(lifetime_s * 1e9)
-    message.key_id, message.signer_sequence = role, sequence
-    message.expires.sec, message.expires.nanosec = divmod(expires_ns, 1_000_000_000)
-    message.signature = envelope.placeholder_signature()
-    return envelope.seal(serialize_message(message), topic, role, sequence, expires_ns, key.sign)
-
-
-def sign_client_request(request, client_id: str, service: str, sequence: int, key: bytes):
-    """``request`` (GetRoute or GetRoutes) with key_id, sequence and the HMAC of route client
-    ``client_id``'s ``key`` over the service name and its canonical bytes (what
-    ccav_core.trust.auth.ClientAuthenticator checks)."""
-    request.key_id, request.sequence = client_id, sequence
-    request.signature = auth.hmac_tag(key, auth.text_bytes(service) + canonical_bytes(request))
-    return request
-
-
-def mac_report(report: RateReport, sequence: int, key: bytes) -> RateReport:
-    report.sequence = sequence
-    report.mac = auth.hmac_tag(key, report_bytes(report))
-    return report
-
-
-def mac_batch(batch: RateReportArray, relay: str, sequence: int, key: bytes) -> RateReportArray:
-    batch.key_id, batch.sequence = relay, sequence
-    batch.mac = auth.hmac_tag(key, batch_bytes(batch))
-    return batch
 
 
 class Security:
@@ -180,9 +99,9 @@ class Security:
         self._node, self._diagnostics, self.role = node, diagnostics, role
         self.size_bounds = size_bounds
         self.enabled = mode == "on"
-        self.keyring: auth.Keyring | None = None
-        self.authenticator: auth.ReportAuthenticator | None = None
-        self._sequence = auth.SequenceCounter()
+        self.keyring: key_files.Keyring | None = None
+        self.authenticator: authenticators.ReportAuthenticator | None = None
+        self._sequence = replay.SequenceCounter()
         self._latest: dict[Publisher, object] = {}  # the last map of each publisher (refresh)
         self._key_listeners: list[Callable[[], None]] = []  # never called with security off
         if role:  # a signer (declared with security off too: one table of parameters)
@@ -203,12 +122,12 @@ class Security:
         self._watch = key_admin.KeysWatch(*self._key_files())
         try:
             self.trust, self.keyring, self._signing_key = self._load_keys()
-        except auth.KeyFileError as error:
+        except key_files.KeyFileError as error:
             raise SecurityConfigError(str(error)) from None
         if role and self._signing_key is None:
             raise SecurityConfigError(f"no signing key for {role} in {directory} (revoked?)")
         if keyring:
-            self.authenticator = auth.ReportAuthenticator(self.keyring)
+            self.authenticator = authenticators.ReportAuthenticator(self.keyring)
         self.keys_revision = 1
         diagnostics.values["security"] = "on"
         diagnostics.values["keys_revision"] = "1"
@@ -227,23 +146,25 @@ class Security:
 
     # ------------------------------------------------------------------ keys, live
     def _key_files(self) -> list[pathlib.Path]:
-        files = [self._keys_dir / auth.TRUST_FILE]
+        files = [self._keys_dir / key_files.TRUST_FILE]
         if self._with_keyring:
-            files.append(self._keys_dir / auth.KEYRING_FILE)
+            files.append(self._keys_dir / key_files.KEYRING_FILE)
         if self.role:
-            files.append(auth.signing_key_path(self._keys_dir, self.role))
+            files.append(key_files.signing_key_path(self._keys_dir, self.role))
         return files
 
     def _load_keys(self):
         """(trust store, keyring or None, signing key or None: revoked) from the keys dir."""
-        trust = auth.load_trust(self._keys_dir / auth.TRUST_FILE)
+        trust = key_files.load_trust(self._keys_dir / key_files.TRUST_FILE)
         keyring = (
-            auth.load_keyring(self._keys_dir / auth.KEYRING_FILE) if self._with_keyring else None
+            key_files.load_keyring(self._keys_dir / key_files.KEYRING_FILE)
+            if self._with_keyring
+            else None
         )
         key = None
         if self.role:
-            path = auth.signing_key_path(self._keys_dir, self.role)
-            key = auth.load_signing_key(path) if path.exists() else None
+            path = key_files.signing_key_path(self._keys_dir, self.role)
+            key = key_files.load_signing_key(path) if path.exists() else None
         return trust, keyring, key
 
     def on_keys_changed(self, listener: Callable[[], None]) -> None:
@@ -261,7 +182,7 @@ class Security:
         logger = self._node.get_logger()
         try:
             trust, keyring, key = self._load_keys()
-        except auth.KeyFileError as error:
+        except key_files.KeyFileError as error:
             self._diagnostics.increment("rejected_keys_reload")
             logger.error(f"kept the previous keys: {error}")
             return
@@ -392,7 +313,7 @@ class Security:
         """The role that signs messages of ``message_type`` (on BS ``bs_id``'s topic); None for
         a kind that is not signed."""
         kind = message_type.__name__
-        return auth.expected_signer(kind, bs_id) if kind in envelope.SIGNED_KINDS else None
+        return identities.expected_signer(kind, bs_id) if kind in envelope.SIGNED_KINDS else None
 
     def screen(self, raw: bytes, message_type: type, topic: str, bs_id: int = -1) -> str | None:
         """None when serialized ``raw`` may be decoded: within its kind's size bound and, for a
@@ -538,7 +459,7 @@ class Security:
             self._diagnostics.increment("error_revoked_av_key")
             return message
         message.key_id, message.sequence = av_key_id, self._sequence.next()
-        message.signature = auth.hmac_tag(key, canonical_bytes(message))
+        message.signature = canonical.hmac_tag(key, canonical_bytes(message))
         return message
 
     def sign_client_request(self, request, client_id: str, service: str):
@@ -581,9 +502,3 @@ def status_level(status: DiagnosticStatus) -> int:
     """A status's level as an int (rclpy gives a byte field as bytes)."""
     level = status.level
     return level[0] if isinstance(level, bytes) else int(level)
-
-
-def relay_of(bs_ids) -> str:
-    """The BS that relays a batch: the one most of its rows measured."""
-    counts = np.bincount(np.asarray(bs_ids, dtype=np.int64).clip(0))
-    return auth.relay_id(int(counts.argmax()) if len(counts) else 0)
