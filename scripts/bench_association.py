@@ -1,4 +1,5 @@
-"""Traffic control on overlapping cells (issue 22 item 5): how many BSs end with L = 0 or N = 0.
+"""Traffic control on overlapping cells (docs/traffic_control.md): how many BSs end with L = 0 or N
+= 0.
 
 Per network (the Manhattan grid, the packaged city, SUMO's DRT and bs3d with a 9-BS lattice and
 a random ESM), on the model cells at the scenario's gamma (ccav_core.offline.model_cell_maps):

@@ -1,4 +1,4 @@
-"""How long a client's costly GetRoutes batches hold the batch service (issue 27, item 4).
+"""How long a client's costly GetRoutes batches hold the batch service (docs/security.md).
 
 usage: CCAV_ROOT=$PWD . scripts/env.sh && python scripts/bench_batch_budget.py [--attack N]
        [--seconds T] [--domain ID]

@@ -1,5 +1,5 @@
-"""Capacity-aware routing at scale (issue 23 item 5), on the radio model's cells at 55 Mbit/s:
-Manhattan with 10,000 tracked AVs, the packaged city with 1,000.
+"""Capacity-aware routing at scale (docs/capacity.md#scale), on the radio model's cells at 55
+Mbit/s: Manhattan with 10,000 tracked AVs, the packaged city with 1,000.
 
 Each tracked AV drives a two-layer route between random covered RIs, departing uniformly over
 an hour; its stays are booked (``CapacityPlanner.track``). Every BS's N is set to its booked

@@ -1,5 +1,6 @@
-"""Coverage on real roads (issue 22): what the cells keep of the coverage, and what the router
-routes of the fully covered trips, under the paper's cell rule and the default ``coverage`` rule.
+"""Coverage on real roads (docs/networks.md): what the cells keep of the coverage, and what the
+router routes of the fully covered trips, under the paper's cell rule and the default ``coverage``
+rule.
 
 Per network (the Manhattan grid, the packaged city, SUMO's OSM imports DRT and bs3d with the
 docs/networks.md's recipe: the city's radio and speed limits, a 9-BS lattice), at the scenario's gamma on

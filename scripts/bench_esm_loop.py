@@ -1,4 +1,4 @@
-"""The ESM loop under two stolen keys, in process (issue 27, item 3), on a packaged scenario.
+"""The ESM loop under two stolen keys, in process (docs/security.md), on a packaged scenario.
 
 The demo's survey (10 passes at every speed class, noisy reports, one AV per trace), then two
 stolen AV keys report zero rates for every BS on every bin at the 10 m/s speed class. Prints,

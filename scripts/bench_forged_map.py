@@ -1,4 +1,4 @@
-"""CPU the composed cell controllers spend on a forged cell map (issue 27, item 1).
+"""CPU the composed cell controllers spend on a forged cell map (docs/security.md).
 
 usage: CCAV_ROOT=$PWD . scripts/env.sh && python scripts/bench_forged_map.py [--domain ID]
        [--small-pages] [--repeats N]

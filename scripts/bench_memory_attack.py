@@ -1,4 +1,4 @@
-"""A node's resident memory before and after rounds of malformed input (issue 27, item 8).
+"""A node's resident memory before and after rounds of malformed input (docs/robustness.md).
 
 usage: CCAV_ROOT=$PWD . scripts/env.sh && python scripts/bench_memory_attack.py [--rounds N]
        [--node router|ratemap|cell_controller|recorder] [--domain ID]

@@ -1,4 +1,5 @@
-"""The cost of CCAV's application-level security (issue 9), in process, on the default scenario.
+"""The cost of CCAV's application-level security (docs/security.md), in process, on the default
+scenario.
 
 Prints: reports/s ingested by the estimator without and with the sender limits, and with the
 relayed batch's HMAC checked too (one survey trace per batch, map-matched); single-report HMAC

@@ -1,4 +1,4 @@
-"""What a flood of unsigned TrackRoute goals costs a legitimate AV (issue 27, item 4).
+"""What a flood of unsigned TrackRoute goals costs a legitimate AV (docs/security.md).
 
 usage: CCAV_ROOT=$PWD . scripts/env.sh && python scripts/bench_track_flood.py [--rate R]
        [--seconds T] [--goals N] [--domain ID]

@@ -1,4 +1,4 @@
-"""Every bad input to the CLI prints one line `ccav: <message>` and a non-zero status (issue 14);
+"""Every bad input to the CLI prints one line `ccav: <message>` and a non-zero status (docs/cli.md);
 --debug shows the traceback instead; --version prints the package version."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Issue 27, item 3: the ESM loop cannot oscillate (ccav_core.cctc.esm_damping), shown on the
+"""The ESM loop cannot oscillate (ccav_core.cctc.esm_damping), shown on the
 closed loop cells -> v* -> ESM -> cells driven by two stolen keys, and its bound on a loop
 that alternates for ever."""
 
@@ -149,7 +149,7 @@ def esm_changes(history: list[np.ndarray]) -> int:
 
 
 def test_two_stolen_keys_make_the_undamped_loop_alternate() -> None:
-    """The attack's effect without damping (issue 27: 11.2 <-> 30 m/s every ~10 s): the ESM
+    """The attack's effect without damping (docs/security.md: 11.2 <-> 30 m/s every ~10 s): the ESM
     changes on every turn."""
     history = run_loop(40, damper=None)
     assert esm_changes(history) == 40

@@ -1,4 +1,4 @@
-"""A fleet restarted after a crash goes on with its run (issue 27, item 7): with its trip journal
+"""A fleet restarted after a crash goes on with its run (docs/robustness.md): with its trip journal
 (ccav_core.sim.trip_journal) it skips the survey and drives only the planned trips without a
 result, each recorded once. In process; a crash is the first node gone without a goodbye."""
 

@@ -1,4 +1,4 @@
-"""The fleet asks again for routes the router could not give yet (issue 27, item 7): NO_CELL_MAP,
+"""The fleet asks again for routes the router could not give yet (docs/robustness.md): NO_CELL_MAP,
 GAMMA_UNAVAILABLE and no answer (the router restarting) are retried with a bounded backoff
 (ccav_core.sim.route_retry); a trip is recorded as not routed only on a final status or once
 its retries are spent. The fleet node runs in process against a stand-in router; its wall

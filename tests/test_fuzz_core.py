@@ -55,7 +55,8 @@ def new_estimator() -> RateMapEstimator:
 
 # ---------------------------------------------------------------------- the issue's crash
 def test_huge_position_report_is_rejected_not_raised() -> None:
-    """Issue 9: position (1e300, 1e300), segment -1, offset NaN raised IndexError in _candidates."""
+    """Position (1e300, 1e300), segment -1, offset NaN: rejected (it once raised IndexError in
+    _candidates)."""
     estimator = new_estimator()
     x, y = NET.intersection_xy_m[1]
     accepted = estimator.add_reports(
@@ -71,7 +72,7 @@ def test_huge_position_report_is_rejected_not_raised() -> None:
 
 
 def test_short_columns_are_refused_whole() -> None:
-    """Issue 9: batches with short av_ids or stamps_ns were accepted."""
+    """Batches with short av_ids or stamps_ns, once accepted, are refused whole."""
     columns = {name: [0.0] * 3 for name in REPORT_COLUMNS}
     columns["av_ids"] = ["a"]
     with pytest.raises(InvalidInput) as refused:

@@ -86,7 +86,7 @@ def test_rate_map_callbacks(ros_context) -> None:
         crash = RateReport(
             av_id="av", bs_id=0, segment_id=-1, offset_m=math.nan, speed_mps=10.0, rate_mbps=60.0
         )
-        crash.position.x = crash.position.y = 1e300  # issue 9: raised IndexError in the rate map
+        crash.position.x = crash.position.y = 1e300  # once raised IndexError in the rate map
         node._on_report(crash)
         node._on_report(RateReport(av_id="x" * (MAX_NAME_BYTES + 1)))
         while node.busy:
@@ -304,9 +304,9 @@ def test_fleet_waits_for_the_rate_map_whatever_its_diagnostics_say(ros_context) 
 
 
 def test_fleet_takes_only_the_rate_maps_signed_status(ros_context, tmp_path) -> None:
-    """Security on (issue 27, item 4): the rate map's status starts the trips only when the rate
-    map signed it (ccav_core.trust.status_signature); an unsigned, forged (another role's key),
-    tampered, replayed or expired status is ignored and counted."""
+    """Security on (docs/security.md#signed-diagnostics): the rate map's status starts the trips
+    only when the rate map signed it (ccav_core.trust.status_signature); an unsigned, forged
+    (another role's key), tampered, replayed or expired status is ignored and counted."""
     import time
 
     from cryptography.hazmat.primitives.asymmetric.ed25519 import Ed25519PrivateKey

@@ -1,6 +1,6 @@
 """ccav_core.trust.key_admin and `ccav keys rotate|revoke`: a rotated key replaces the old one
 (which is refused from then on), a revoked identity leaves the keys, bad key files are refused;
-and running nodes apply both live (issue 27, item 6)."""
+and running nodes apply both live (docs/security.md#keys)."""
 
 from __future__ import annotations
 

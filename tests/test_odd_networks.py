@@ -1,4 +1,4 @@
-"""Odd networks are refused up front (issue 22, item 6): `ccav scenario check`, `ccav demo` and
+"""Odd networks are refused up front (docs/networks.md): `ccav scenario check`, `ccav demo` and
 `ccav launch` say in one line why a network cannot be used, before any node starts; `scenario
 check` reports the closest BSs and the minimum distance snapping keeps; the fleet node refuses
 such a scenario with a logged error instead of a traceback."""

@@ -1,4 +1,4 @@
-"""ROS parameter conventions of every CCAV node (issue 14, part 4), in process and fast.
+"""ROS parameter conventions of every CCAV node (docs/parameters.md), in process and fast.
 
 Every declared parameter carries a ParameterDescriptor with a description; read-only ones are
 refused at run time; out-of-range values are refused with a reason (at run time where the

@@ -1,4 +1,4 @@
-"""`ccav eval` and `ccav view BAG` trust only what is signed (issue 27, item 5): with the run's
+"""`ccav eval` and `ccav view BAG` trust only what is signed (docs/security.md): with the run's
 trust file, a recorded map that is forged, or a genuine one recorded again (a replay), is
 ignored and counted by topic and reason; without one the evaluation says UNVERIFIED."""
 

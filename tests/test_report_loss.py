@@ -1,4 +1,4 @@
-"""No silent loss in an ordinary simulated run (issue 9: the rate map took in 630 of the fleet's
+"""No silent loss in an ordinary simulated run (the rate map once took in 630 of the fleet's
 5,120 trip-phase reports): on the small scenario, the rate map receives every report the fleet
 published, DDS reports no lost message, and every report is either accepted or rejected under a
 counted reason; in this honest run the only rejections are the per-sender vote cap's (an AV that

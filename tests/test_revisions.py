@@ -1,4 +1,4 @@
-"""Published revisions never go back when their publisher restarts (issue 27, item 7): the
+"""Published revisions never go back when their publisher restarts (docs/robustness.md): the
 allocator's ESM and channel allocation, the rate map's cell maps (ccav_core.revision). The
 nodes run in process; a restart is a second node of the same kind after the first is gone."""
 

@@ -1,4 +1,4 @@
-"""Route clients in the core (issue 27, item 4): their HMAC (ClientAuthenticator) and their
+"""Route clients in the core (docs/security.md): their HMAC (ClientAuthenticator) and their
 routing budgets (ClientBudgets), with the fairness bound they give."""
 
 from __future__ import annotations

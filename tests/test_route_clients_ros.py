@@ -1,4 +1,4 @@
-"""Route clients over ROS (issue 27, item 4): a secure router answers only route requests a
+"""Route clients over ROS (docs/security.md): a secure router answers only route requests a
 keyring client signed (anonymous ones where anonymous_clients allows), refuses forged and
 replayed ones whatever that says, and bounds each client's routing by its budget."""
 

@@ -1,5 +1,6 @@
-"""Issue 9, in the core: authentication rules and key files, and the estimator's robustness to
-senders with valid keys that lie (flooding, zero-rate denial), with its breakdown points."""
+"""Application-level security in the core: authentication rules and key files, and the estimator's
+robustness to senders with valid keys that lie (flooding, zero-rate denial), with its breakdown
+points."""
 
 from __future__ import annotations
 
@@ -86,8 +87,9 @@ RADIO = SCENARIO.radio_model()
 
 
 def test_a_flooding_sender_does_not_grow_cells_into_a_dead_zone() -> None:
-    """One AV with a valid key floods 336,000 reports of 75 Mbit/s for one BS into the bins
-    outside its cell (issue 9's attack): its one vote per bin cannot outweigh the survey's."""
+    """One AV with a valid key floods 336,000 reports of 75 Mbit/s for one BS into the bins outside
+    its cell (the flooding attack of docs/security.md): its one vote per bin cannot outweigh the
+    survey's."""
     for limited in (True, False):
         estimator = surveyed(RADIO)
         honest = estimator.cells(GAMMA, EPSILON, ESM)

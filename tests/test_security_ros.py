@@ -1,5 +1,5 @@
-"""Issue 9 over ROS: a rogue participant on the DDS domain cannot steer routing. Each test runs
-the attack with security on (it fails) and off (it works: the test could fail)."""
+"""Application-level security over ROS: a rogue participant on the DDS domain cannot steer routing.
+Each test runs the attack with security on (it fails) and off (it works: the test could fail)."""
 
 from __future__ import annotations
 
@@ -450,9 +450,10 @@ def test_the_rate_map_takes_only_authentic_fresh_reports(ros_probe, tmp_path, se
 def test_a_rogue_flood_and_a_zero_rate_denial_do_not_change_the_cells(
     ros_probe, tmp_path, security
 ) -> None:
-    """Issue 9's attacks over ROS: after an honest signed survey, a rogue node floods 75 Mbit/s
-    reports for BS 0 into the dead bins next to its cell and zero-rate reports over BS 1's cell. With
-    security on they are rejected and the cells stay; with security off both cells change."""
+    """The rate map's attacks of docs/security.md over ROS: after an honest signed survey, a rogue
+    node floods 75 Mbit/s reports for BS 0 into the dead bins next to its cell and zero-rate reports
+    over BS 1's cell. With security on they are rejected and the cells stay; with security off both
+    cells change."""
     process, keys = start_node(
         tmp_path,
         "ccav_ratemap",

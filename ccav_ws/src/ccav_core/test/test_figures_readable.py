@@ -1,7 +1,7 @@
-"""Every routing figure, rendered, has what a reader needs (issue 24): one colour and line style
-per algorithm in all of them (the registry's), CDFs from 0, coinciding curves both visible and
-named, P_c spelled so, units on the axes, and a route map whose thin routes lie over visible
-roads and cells, with start and goal marked and the legend beside the data, not over it."""
+"""Every routing figure, rendered, has what a reader needs (docs/view.md#figures): one colour and
+line style per algorithm in all of them (the registry's), CDFs from 0, coinciding curves both
+visible and named, P_c spelled so, units on the axes, and a route map whose thin routes lie over
+visible roads and cells, with start and goal marked and the legend beside the data, not over it."""
 
 from __future__ import annotations
 

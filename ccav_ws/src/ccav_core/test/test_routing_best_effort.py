@@ -1,4 +1,4 @@
-"""Best effort where full coverage is impossible (issue 22 item 4), against independent oracles:
+"""Best effort where full coverage is impossible (docs/cells.md), against independent oracles:
 
 - the best-effort route against networkx on the turn-expanded line graph weighted by
   uncovered_us * BIG + time_us (Python ints: lexicographic and exact), the uncovered length of

@@ -1,4 +1,4 @@
-"""Odd networks refused up front (issue 22, item 6): ``require_usable`` (no trip possible, fewer
+"""Odd networks refused up front (docs/networks.md): ``require_usable`` (no trip possible, fewer
 RIs than snapped BSs), explicit sites with no road near them, and snapped BSs closer than the
 documented minimum."""
 

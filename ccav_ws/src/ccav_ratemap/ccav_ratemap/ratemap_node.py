@@ -78,7 +78,7 @@ class RateMapNode(Node):
         self.scenario = declare_scenario(self)
         period_s = declare(self, "recompute_period_s")
         min_samples = declare(self, "min_samples", default=self.scenario.min_samples)
-        sender_limits = {  # issue 9: per-sender limits on authenticated reports
+        sender_limits = {  # per-sender limits on authenticated reports (docs/security.md)
             "trim_senders": declare(self, "trim_senders"),
             "sender_rate_per_s": declare(self, "sender_rate_per_s"),
             "sender_burst": declare(self, "sender_burst"),

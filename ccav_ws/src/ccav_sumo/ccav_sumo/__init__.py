@@ -1,1 +1,1 @@
-"""CCAV SUMO co-simulation: the fleet driven by SUMO (issue 11)."""
+"""CCAV SUMO co-simulation: the fleet driven by SUMO (docs/sumo.md)."""

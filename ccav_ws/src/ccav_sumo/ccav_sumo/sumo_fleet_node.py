@@ -1,4 +1,4 @@
-"""ccav_sumo fleet: ccav_sim's fleet node whose trips SUMO drives (issue 11).
+"""ccav_sumo fleet: ccav_sim's fleet node whose trips SUMO drives (docs/sumo.md).
 
 Everything the kinematic fleet does stays as it is (ccav_sim.fleet_node: the survey, waiting for
 the cells and ESM, the same random trips per algorithm over /ccav/get_routes, signed report

@@ -4,8 +4,8 @@ The ESM closes a loop: cells are judged at the ESM's speeds, the controllers' v*
 cells, and the ESM from the v*. That loop need not have a fixed point. Two stolen AV keys
 reporting zero rates at the speed class the ESM drives empty the cells there; with no v* the
 ESM returns to the speed limit, where the cells are whole again, so v* and the ESM fall back.
-Undamped, the ESM alternates between the two for as long as the attack lasts (issue 27 measured
-11.2 <-> 30 m/s every ~10 s).
+Undamped, the ESM alternates between the two for as long as the attack lasts (measured:
+11.2 <-> 30 m/s every ~10 s, docs/security.md).
 
 ``EsmDamper`` filters each segment's proposed speed:
 

@@ -43,16 +43,16 @@ class RateMapEstimator:
     default scenario). Reports are binned at the nearest speed class; the ESM speed of a segment
     selects the class its bins are judged at.
 
-    Robustness to lying senders (issue 9; ccav_core.cells.sender_votes): reports that name their
-    senders give each sender one vote per (speed class, bin, BS) and spend its token bucket
-    (`sender_rate_per_s`, `sender_burst`); a bin's estimate leaves out its `trim_senders`
-    lowest and its `trim_senders` highest votes (``trimmed_votes``). Breakdown point, for
-    k = trim_senders and a bin with at least min_samples honest votes H: whatever up to k liars
-    vote there, the estimate lies between P(H without its k highest votes) and P(H without its
-    k lowest votes), so k liars cannot uncover a bin that the first shows covered, nor cover
-    one that the second shows uncovered (docs/security.md states the false-coverage cost
-    without liars). A bin with n < min_samples honest votes needs min_samples - n liars to be
-    judged at all. Reports without senders (trusted bulk input) are counted as they come.
+    Robustness to lying senders (docs/security.md; ccav_core.cells.sender_votes): reports that name
+    their senders give each sender one vote per (speed class, bin, BS) and spend its token bucket
+    (`sender_rate_per_s`, `sender_burst`); a bin's estimate leaves out its `trim_senders` lowest and
+    its `trim_senders` highest votes (``trimmed_votes``). Breakdown point, for k = trim_senders and
+    a bin with at least min_samples honest votes H: whatever up to k liars vote there, the estimate
+    lies between P(H without its k highest votes) and P(H without its k lowest votes), so k liars
+    cannot uncover a bin that the first shows covered, nor cover one that the second shows uncovered
+    (docs/security.md states the false-coverage cost without liars). A bin with n < min_samples
+    honest votes needs min_samples - n liars to be judged at all. Reports without senders (trusted
+    bulk input) are counted as they come.
     """
 
     REJECTION_REASONS = (

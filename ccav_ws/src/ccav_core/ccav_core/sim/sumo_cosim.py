@@ -1,4 +1,5 @@
-"""Lock-step SUMO co-simulation: CCAV's AVs driven by SUMO among SUMO background traffic (issue 11).
+"""Lock-step SUMO co-simulation: CCAV's AVs driven by SUMO among SUMO background traffic
+(docs/sumo.md).
 
 ``SumoFleet`` has the interface of ``ccav_core.sim.fleet.Fleet`` (``start_trip``, ``step``,
 ``active``), so the fleet node's logic (trip planning, routing, reports, results) is unchanged;
