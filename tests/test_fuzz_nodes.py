@@ -86,7 +86,7 @@ def test_rate_map_callbacks(ros_context) -> None:
         crash = RateReport(
             av_id="av", bs_id=0, segment_id=-1, offset_m=math.nan, speed_mps=10.0, rate_mbps=60.0
         )
-        crash.position.x = crash.position.y = 1e300  # issue 9: raised IndexError in the rate map
+        crash.position.x = crash.position.y = 1e300  # once raised IndexError in the rate map
         node._on_report(crash)
         node._on_report(RateReport(av_id="x" * (MAX_NAME_BYTES + 1)))
         while node.busy:
@@ -304,21 +304,23 @@ def test_fleet_waits_for_the_rate_map_whatever_its_diagnostics_say(ros_context) 
 
 
 def test_fleet_takes_only_the_rate_maps_signed_status(ros_context, tmp_path) -> None:
-    """Security on (issue 27, item 4): the rate map's status starts the trips only when the rate
-    map signed it (ccav_core.trust.status_signature); an unsigned, forged (another role's key),
-    tampered, replayed or expired status is ignored and counted."""
+    """Security on (docs/security.md#signed-diagnostics): the rate map's status starts the trips
+    only when the rate map signed it (ccav_core.trust.status_signature); an unsigned, forged
+    (another role's key), tampered, replayed or expired status is ignored and counted."""
     import time
 
     from cryptography.hazmat.primitives.asymmetric.ed25519 import Ed25519PrivateKey
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
     from ccav_core.model.scenario import load_scenario
-    from ccav_core.trust import auth, status_signature
+    from ccav_core.trust import identities, key_files, status_signature
     from ccav_sim.fleet_node import FleetNode
 
     n_bs = len(load_scenario(str(SMALL_SCENARIO)).bs_xy_m)
-    keys = auth.provision(tmp_path / "keys", auth.av_ids(4), range(n_bs))
-    ratemap_key = auth.load_signing_key(auth.signing_key_path(keys, auth.RATEMAP_ROLE))
+    keys = key_files.provision(tmp_path / "keys", identities.av_ids(4), range(n_bs))
+    ratemap_key = key_files.load_signing_key(
+        key_files.signing_key_path(keys, identities.RATEMAP_ROLE)
+    )
     judged = [
         ("queued_reports", "0"),
         ("reports_accepted", "500"),
@@ -336,7 +338,7 @@ def test_fleet_takes_only_the_rate_maps_signed_status(ros_context, tmp_path) -> 
             "ok",
             "",
             values,
-            role or auth.RATEMAP_ROLE,
+            role or identities.RATEMAP_ROLE,
             sequence or time.time_ns(),
             expires_ns or time.time_ns() + 60 * 10**9,
             key.sign,
@@ -372,7 +374,7 @@ def test_fleet_takes_only_the_rate_maps_signed_status(ros_context, tmp_path) -> 
         for values, reason in (
             (judged, "unsigned"),
             (signed(judged, key=Ed25519PrivateKey.generate()), "forged"),
-            (signed(judged, role=auth.FLEET_ROLE), "wrong_signer"),
+            (signed(judged, role=identities.FLEET_ROLE), "wrong_signer"),
             (tampered, "forged"),
             (signed(judged, expires_ns=time.time_ns() - 1), "expired"),
         ):

@@ -1,4 +1,4 @@
-"""ROS parameter conventions of every CCAV node (issue 14, part 4), in process and fast.
+"""ROS parameter conventions of every CCAV node (docs/parameters.md), in process and fast.
 
 Every declared parameter carries a ParameterDescriptor with a description; read-only ones are
 refused at run time; out-of-range values are refused with a reason (at run time where the
@@ -224,14 +224,16 @@ def test_min_samples_has_one_source(ros_context, tmp_path) -> None:
 
 
 def test_security_on_fixes_every_parameter_once_running(ros_context, tmp_path) -> None:
-    """ccav_ros.auth's refusal is one guard of the node's one callback: declarations pass, a run-time
-    change of a mutable parameter is refused with the reason and counted once."""
+    """ccav_ros.security's refusal is one guard of the node's one callback: declarations pass, a
+    run-time change of a mutable parameter is refused with the reason and counted once."""
     from rclpy.executors import SingleThreadedExecutor
 
-    from ccav_core.trust import auth
+    from ccav_core.trust import identities, key_files
 
-    keys = auth.provision(
-        tmp_path / "keys", auth.av_ids(2), range(len(load_scenario(str(SMALL_SCENARIO)).bs_xy_m))
+    keys = key_files.provision(
+        tmp_path / "keys",
+        identities.av_ids(2),
+        range(len(load_scenario(str(SMALL_SCENARIO)).bs_xy_m)),
     )
     router = make("router", ros_context, tmp_path, security="on", keys_dir=str(keys))
     try:
