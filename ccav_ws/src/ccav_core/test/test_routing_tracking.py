@@ -19,6 +19,7 @@ from ccav_core.routing.tracking import (
     advanced,
     arrived,
     continuation_from_state,
+    first_route,
     given_route,
     judge,
     locate,
@@ -179,6 +180,18 @@ def test_a_clients_route_is_tracked_only_when_it_drives_from_start_to_goal(track
     assert given.cell_map_revision == snapshot.maps[0].cell_map.revision
     for bad in ((), ids[1:], ids[:-1], (*ids[:2], *ids[3:]), (*ids[:-1], 10**6)):
         assert given_route(snapshot, START, GOAL, 55.0, "", bad) is None, bad
+
+
+def test_a_track_starts_on_the_facades_route_or_on_the_clients_own(tracked):
+    snapshot, first = tracked
+    ids = first.segment_ids
+    planned = first_route(snapshot, START, GOAL, 55.0, "two_layer", False, ())
+    assert planned.segment_ids == ids and planned.message == first.message
+    own = first_route(snapshot, START, GOAL, 55.0, "two_layer", False, ids)
+    assert own.message == "the client's route" and own.segment_ids == ids
+    assert first_route(snapshot, START, GOAL, 55.0, "two_layer", False, ids[1:]) is None
+    unknown = first_route(snapshot, START, GOAL, 55.0, "no_such_algorithm", False, ids)
+    assert unknown.status is RouteStatus.UNKNOWN_ALGORITHM  # not replaced by the client's
 
 
 def test_progress_reports_off_route_malformed_huge_or_stale_are_refused(tracked):

@@ -57,6 +57,7 @@ from ccav_core.routing.result import UncoveredStretch
 
 COVERED_TOLERANCE = 1e-9  # a segment whose covered share is within this of 1 is inside the cells
 ARRIVAL_TOLERANCE_M = 1e-6
+TRACKABLE = (RouteStatus.OK, RouteStatus.BEST_EFFORT)  # the statuses a track starts on
 
 
 class TrackStatus(IntEnum):
@@ -204,6 +205,24 @@ def given_route(
         cell_map_revision=0 if prepared is None else prepared.cell_map.revision,
         esm_revision=snapshot.esm_revision,
     )
+
+
+def first_route(
+    snapshot: RoutingSnapshot,
+    start: int,
+    goal: int,
+    gamma_mbps: float,
+    algorithm: str,
+    best_effort: bool,
+    segment_ids,
+) -> RouteResult | None:
+    """The route a track starts on: the facade's, or the AV's own ``segment_ids`` when it sent
+    some and the facade found a route or none (``given_route``: judged at the next update);
+    None when those do not drive from start to goal with allowed moves."""
+    first = route(snapshot, start, goal, gamma_mbps, algorithm, best_effort=best_effort)
+    if len(segment_ids) and first.status in (*TRACKABLE, RouteStatus.NO_ROUTE):
+        return given_route(snapshot, start, goal, gamma_mbps, algorithm, segment_ids)
+    return first
 
 
 def remaining_feasible(
