@@ -136,7 +136,7 @@ def test_router_callbacks(ros_context) -> None:
             esm_to_msg(np.asarray(SCENARIO.esm_speeds_mps), 1, GammaCellMap().header.stamp)
         )
         assert node._diagnostics.counts["rejected_cell_map"] == 0
-        huge = node._on_get_route(
+        huge = node.route_service.on_get_route(
             GetRoute.Request(algorithm="x" * 100_000, gamma_mbps=55.0), GetRoute.Response()
         )
         assert huge.status == GetRoute.Response.STATUS_UNKNOWN_ALGORITHM and len(huge.message) < 100
@@ -153,7 +153,7 @@ def test_router_callbacks(ros_context) -> None:
                 elif isinstance(message, EffectiveSpeedMap):
                     node._on_esm(message)
                 else:
-                    response = node._on_get_route(message, GetRoute.Response())
+                    response = node.route_service.on_get_route(message, GetRoute.Response())
                     assert response.status != GetRoute.Response.STATUS_INTERNAL_ERROR, (
                         response.message
                     )
@@ -163,7 +163,7 @@ def test_router_callbacks(ros_context) -> None:
                         assert response.status == GetRoute.Response.STATUS_UNKNOWN_ALGORITHM
             # a valid request still gets a route after whatever came before
             node._on_cells(valid_cell_map(), 55.0)
-            ok = node._on_get_route(
+            ok = node.route_service.on_get_route(
                 GetRoute.Request(start_intersection=0, goal_intersection=0, gamma_mbps=55.0),
                 GetRoute.Response(),
             )
