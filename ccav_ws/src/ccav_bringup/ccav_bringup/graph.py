@@ -94,12 +94,25 @@ def ccav_graph(
         raise ValueError(f"sim must be one of {tuple(SIMULATORS)}, not {sim!r}")
     files = (str(params_file),)
     shared = {**({"scenario": scenario} if scenario else {}), **(security or {})}
+    specs = [*_service_specs(files, shared, state_dir), *_controller_specs(bs_ids, files, shared)]
+    if fleet is not None:
+        specs.append(_fleet_spec(sim, files, shared, fleet, state_dir, bag_path is not None))
+    specs += _observer_specs(files, shared, bag_path, view_port, foxglove_port)
+    if quiet:
+        specs = [spec if spec.ends_graph else replace(spec, log_level="warn") for spec in specs]
+    return specs
+
+
+def _service_specs(
+    files: tuple[str, ...], shared: dict, state_dir: pathlib.Path | str | None
+) -> list[NodeSpec]:
+    """The rate map (its estimator checkpointed in `state_dir`), the router and the allocator."""
     ratemap = (
         {**shared, "checkpoint_path": str(pathlib.Path(state_dir, RATEMAP_CHECKPOINT))}
         if state_dir
         else shared
     )
-    specs = [
+    return [
         NodeSpec(
             "ccav_ratemap",
             "ratemap_node",
@@ -131,7 +144,13 @@ def ccav_graph(
             shared,
         ),
     ]
-    specs += [
+
+
+def _controller_specs(
+    bs_ids: Iterable[int], files: tuple[str, ...], shared: dict
+) -> list[NodeSpec]:
+    """One cell controller per BS, in the BS's namespace."""
+    return [
         NodeSpec(
             "ccav_cell_controller",
             "cell_controller_node",
@@ -143,26 +162,47 @@ def ccav_graph(
         )
         for bs_id in bs_ids
     ]
-    if fleet is not None:
-        specs.append(
-            NodeSpec(
-                *SIMULATORS[sim],
-                "fleet",
-                NAMESPACE,
-                files,
-                {
-                    **shared,
-                    "report_subscribers": 1 + (bag_path is not None),
-                    **(
-                        {"trip_journal_path": str(pathlib.Path(state_dir, fleet_journal_name()))}
-                        if state_dir
-                        else {}
-                    ),
-                    **fleet,
-                },
-                ends_graph=True,
-            )
-        )
+
+
+def _fleet_spec(
+    sim: str,
+    files: tuple[str, ...],
+    shared: dict,
+    fleet: dict,
+    state_dir: pathlib.Path | str | None,
+    recorded: bool,
+) -> NodeSpec:
+    """The fleet `sim` drives (its trip journal in `state_dir`; `recorded`: the recorder also
+    subscribes to its reports), whose clean end ends the graph."""
+    return NodeSpec(
+        *SIMULATORS[sim],
+        "fleet",
+        NAMESPACE,
+        files,
+        {
+            **shared,
+            "report_subscribers": 1 + recorded,
+            **(
+                {"trip_journal_path": str(pathlib.Path(state_dir, fleet_journal_name()))}
+                if state_dir
+                else {}
+            ),
+            **fleet,
+        },
+        ends_graph=True,
+    )
+
+
+def _observer_specs(
+    files: tuple[str, ...],
+    shared: dict,
+    bag_path: pathlib.Path | str | None,
+    view_port: int | None,
+    foxglove_port: int | None,
+) -> list[NodeSpec]:
+    """The nodes that only watch the graph, each when asked for: the web view, the Foxglove
+    bridge and the recorder."""
+    specs = []
     if view_port is not None:
         specs.append(
             NodeSpec(
@@ -199,6 +239,4 @@ def ccav_graph(
                 {"output": str(bag_path)},
             )
         )
-    if quiet:
-        specs = [spec if spec.ends_graph else replace(spec, log_level="warn") for spec in specs]
     return specs
