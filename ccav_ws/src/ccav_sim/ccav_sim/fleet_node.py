@@ -124,6 +124,29 @@ class FleetNode(Node):
         super().__init__("fleet", **node_options)
         self.scenario = declare_scenario(self)
         self.gamma_mbps = declare_gamma(self, self.scenario)
+        self._init_trip_parameters()
+        self._init_simulation()
+        self._init_trip_bookkeeping()
+        self._diagnostics = DiagnosticCounters(self)
+        self._journal, self._resumed = self._open_journal(declare(self, "trip_journal_path"))
+        self._journaled_s = -math.inf  # the simulated time last journaled
+        self._bounds = MapBounds.of(self.scenario.network, 0.0)
+        self._size_bounds = MessageSizeBounds.of(self.scenario.network, len(self.scenario.bs_xy_m))
+        self._security = Security(
+            self, self._diagnostics, self._size_bounds, FLEET_ROLE, keyring=True
+        )  # the AVs' and BSs' keys; its own signs the trip results
+        self._credentials: dict[str, str] = {}  # simulated AV -> the keyring AV id it reports as
+        self._init_outputs()
+        self._init_inputs()
+        self.create_timer(self.step_s / self.sim_rate, self._tick)
+        try:
+            require_usable(self.scenario)  # the CLI refuses such a scenario before starting us
+        except UnusableNetworkError as error:
+            self._refuse(error)
+
+    def _init_trip_parameters(self) -> None:
+        """The run's parameters (trips, pacing, survey, convergence, tracking, capacity and route
+        retries) and the route-retry state."""
         self.algorithms = list(declare(self, "algorithms", check=_names))
         self.trips_per_algorithm = declare(self, "trips_per_algorithm")
         self.max_concurrent_trips = declare(self, "max_concurrent_trips")
@@ -149,6 +172,10 @@ class FleetNode(Node):
         self._retrying: list[tuple[str, int, str, int, int]] = []  # asked again at the due time
         self._retry_due_wall_s = 0.0
         self.exit_when_done = declare(self, "exit_when_done")
+
+    def _init_simulation(self) -> None:
+        """The simulated AVs (ccav_core.sim.fleet.Fleet), the radio and its scripted events, the
+        simulated clock and the survey's traces."""
         seed = declare(self, "seed")
         bs_per_report = declare(self, "bs_per_report")
         gps_noise_m = declare(self, "gps_noise_m")
@@ -178,6 +205,10 @@ class FleetNode(Node):
         self.survey_reports = 0
         self._survey_traces = 0
         self._survey_traces_total = self.survey_passes * len(self.scenario.speed_classes_mps)
+
+    def _init_trip_bookkeeping(self) -> None:
+        """What converging and the trips keep: the ESM and cells seen, the queued, held and
+        in-flight trips, the results."""
         self._quiet_s = 0.0  # converging: how long the cells, ESM and controls have been still
         self.esm_speeds_mps = np.array(self.scenario.esm_speeds_mps)
         self.esm_revision = 0
@@ -191,15 +222,10 @@ class FleetNode(Node):
         self._capacity_retries: dict[tuple[str, int], int] = {}
         self._batch: tuple | None = None  # (trips, future, sent wall s, attempt) in flight
         self.results: list[TripRecord] = []
-        self._diagnostics = DiagnosticCounters(self)
-        self._journal, self._resumed = self._open_journal(declare(self, "trip_journal_path"))
-        self._journaled_s = -math.inf  # the simulated time last journaled
-        self._bounds = MapBounds.of(self.scenario.network, 0.0)
-        self._size_bounds = MessageSizeBounds.of(self.scenario.network, len(self.scenario.bs_xy_m))
-        self._security = Security(
-            self, self._diagnostics, self._size_bounds, FLEET_ROLE, keyring=True
-        )  # the AVs' and BSs' keys; its own signs the trip results
-        self._credentials: dict[str, str] = {}  # simulated AV -> the keyring AV id it reports as
+
+    def _init_outputs(self) -> None:
+        """Publishers (clock, reports, AV states, progress, results, the scenario) and the router's
+        clients."""
         self._clock_publisher = self.create_publisher(Clock, "/clock", 10)
         self._reports = tunable_publisher(self, RateReportArray, "rate_report_batches", REPORT_QOS)
         self._states = tunable_publisher(self, AvState, "av_states", STREAM_QOS)
@@ -216,6 +242,10 @@ class FleetNode(Node):
         self.create_publisher(String, "scenario", MAP_QOS).publish(
             String(data=self_contained_yaml(self.scenario))
         )
+
+    def _init_inputs(self) -> None:
+        """Subscriptions: the ESM, every BS's cell control (its v*; each segment's serving BS), the
+        cell map and the rate map's /diagnostics."""
         self._security.subscribe(EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS)
         # as real AVs: each listens to the controller of the BS serving it (its v*)
         self._controller_speed_mps = np.full(len(self.scenario.bs_xy_m), np.inf)
@@ -249,11 +279,6 @@ class FleetNode(Node):
             self._size_bounds.max_bytes("DiagnosticArray"),
             self._diagnostics,
         )
-        self.create_timer(self.step_s / self.sim_rate, self._tick)
-        try:
-            require_usable(self.scenario)  # the CLI refuses such a scenario before starting us
-        except UnusableNetworkError as error:
-            self._refuse(error)
 
     def _refuse(self, error: UnusableNetworkError) -> None:
         """A scenario no trip can use: one logged error, no survey, exit status 78 (never
