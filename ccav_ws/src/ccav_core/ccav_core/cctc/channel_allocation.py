@@ -238,8 +238,6 @@ def allocate_channels(
     one granule's flow g F_ij / B_i with a granularity, and inf when `match_flows` is False.
     `demand_weights` (road -> w_j > 0, default 1) weight the total or set the fair shares.
     """
-    from scipy.optimize import Bounds, LinearConstraint
-
     index = _validated_cells(cells, roads)
     _check_total(total_channels)
     if granularity_channels is not None and not (
@@ -248,14 +246,81 @@ def allocate_channels(
         raise ChannelAllocationError(
             f"granularity_channels must be finite and > 0, got {granularity_channels!r}"
         )
-    if demand_weights is None:
-        weights = np.ones(len(roads))
+    weights = _road_weights(roads, demand_weights)
+    unit = granularity_channels or 1.0
+    programme = _programme(
+        cells, roads, index, total_channels, granularity_channels, match_flows, objective
+    )
+    if programme.fair:
+        result = _solve_max_min_fair(programme, cells, roads, weights, granularity_channels)
     else:
-        if set(demand_weights) != {road.name for road in roads}:
-            raise ChannelAllocationError("demand_weights must give a weight for exactly the roads")
-        weights = np.array([demand_weights[road.name] for road in roads], dtype=float)
-        if not np.all(np.isfinite(weights) & (weights > 0)):
-            raise ChannelAllocationError("demand weights must be finite and > 0")
+        total = np.zeros(programme.n_vars)
+        total[programme.road_var] = weights
+        result = _solve(total, programme.constraints, programme.bounds, programme.integrality)
+
+    n_cells = len(cells)
+    y = np.round(result.x[:n_cells]) if granularity_channels else result.x[:n_cells]
+    channels = {cell.name: float(unit * max(y[i], 0.0)) for i, cell in enumerate(cells)}
+    flows = allocation_flows(cells, roads, channels)
+    if flows.throughput_av_per_min <= 0:
+        raise ChannelAllocationError(
+            "no allocation gives a positive road-network throughput: "
+            + (
+                "under uniform control this lane geometry admits no allocation that makes every "
+                "road's flows equal in all its cells (pass match_flows=False to optimise the "
+                "bottlenecks alone)"
+                if match_flows and not granularity_channels
+                else "too few channels (or granules) to give every cell of a road at least one"
+            )
+        )
+    return ChannelAllocation(
+        channels=channels,
+        flows=flows,
+        objective=objective.value + ("_weighted" if demand_weights is not None else ""),
+        granularity_channels=float(granularity_channels or 0.0),
+        solver_status=result.message,
+    )
+
+
+def _road_weights(roads: Sequence[Road], demand_weights: Mapping[str, float] | None) -> np.ndarray:
+    """The demand weights w_j in road order (1 when not given), checked."""
+    if demand_weights is None:
+        return np.ones(len(roads))
+    if set(demand_weights) != {road.name for road in roads}:
+        raise ChannelAllocationError("demand_weights must give a weight for exactly the roads")
+    weights = np.array([demand_weights[road.name] for road in roads], dtype=float)
+    if not np.all(np.isfinite(weights) & (weights > 0)):
+        raise ChannelAllocationError("demand weights must be finite and > 0")
+    return weights
+
+
+@dataclass(frozen=True)
+class _Programme:
+    """Lemma 2's programme over the variables [y_i | f_j | t] (t: max-min fairness only)."""
+
+    constraints: list[LinearConstraint]
+    bounds: Bounds
+    integrality: np.ndarray
+    road_var: np.ndarray  # the variable of each f_j
+    fair: bool
+
+    @property
+    def n_vars(self) -> int:
+        return len(self.integrality)
+
+
+def _programme(
+    cells: Sequence[Cell],
+    roads: Sequence[Road],
+    index: dict[str, int],
+    total_channels: float,
+    granularity_channels: float | None,
+    match_flows: bool,
+    objective: Objective,
+) -> _Programme:
+    """The budget sum_i B_i <= B_0 and Lemma 2's equal flows f_j <= F_ij <= f_j + tol_ij, with
+    the variables' bounds and integrality (t's shares are _solve_max_min_fair's)."""
+    from scipy.optimize import Bounds, LinearConstraint
 
     unit = granularity_channels or 1.0
     # sum_i B_i <= B_0 (no channel in two cells), in units; whole granules when integer
@@ -288,56 +353,45 @@ def allocate_channels(
         LinearConstraint(budget, -np.inf, budget_units),
         LinearConstraint(np.array(rows), 0.0, np.array(upper)),  # f_j <= F_ij (<= f_j + tol_ij)
     ]
-    total = np.zeros(n_vars)
-    total[road_var] = weights
-    if fair:
-        shares = np.zeros((n_roads, n_vars))
-        shares[np.arange(n_roads), road_var] = 1.0
-        shares[:, -1] = -weights  # f_j - w_j t >= 0
-        constraints.append(LinearConstraint(shares, 0.0, np.inf))
     upper_bounds = np.full(n_vars, np.inf)
     upper_bounds[:n_cells] = budget_units
-    bounds = Bounds(np.zeros(n_vars), upper_bounds)
     integrality = np.zeros(n_vars)
     if granularity_channels:
         integrality[:n_cells] = 1
-
-    if fair:
-        level = np.zeros(n_vars)
-        level[-1] = 1.0
-        first = _solve(level, constraints, bounds, integrality).x
-        best_level = first[-1]
-        if granularity_channels:
-            # the level of the whole granules themselves: HiGHS's integrality tolerance lets
-            # y_i be off a whole number by 1e-6, which can lift t just above every integer point
-            whole = {c.name: unit * round(first[i]) for i, c in enumerate(cells)}
-            road_flows = allocation_flows(cells, roads, whole).road_flows_av_per_min
-            best_level = min(road_flows[road.name] / w for road, w in zip(roads, weights))
-        # second stage: keep the fair level, then use what is left for the total (Pareto point)
-        keep = LinearConstraint(level[np.newaxis, :], best_level * (1 - _REL_TOL), np.inf)
-        total[road_var] = 1.0
-        result = _solve(total, [*constraints, keep], bounds, integrality)
-    else:
-        result = _solve(total, constraints, bounds, integrality)
-
-    y = np.round(result.x[:n_cells]) if granularity_channels else result.x[:n_cells]
-    channels = {cell.name: float(unit * max(y[i], 0.0)) for i, cell in enumerate(cells)}
-    flows = allocation_flows(cells, roads, channels)
-    if flows.throughput_av_per_min <= 0:
-        raise ChannelAllocationError(
-            "no allocation gives a positive road-network throughput: "
-            + (
-                "under uniform control this lane geometry admits no allocation that makes every "
-                "road's flows equal in all its cells (pass match_flows=False to optimise the "
-                "bottlenecks alone)"
-                if match_flows and not granularity_channels
-                else "too few channels (or granules) to give every cell of a road at least one"
-            )
-        )
-    return ChannelAllocation(
-        channels=channels,
-        flows=flows,
-        objective=objective.value + ("_weighted" if demand_weights is not None else ""),
-        granularity_channels=float(granularity_channels or 0.0),
-        solver_status=result.message,
+    return _Programme(
+        constraints, Bounds(np.zeros(n_vars), upper_bounds), integrality, road_var, fair
     )
+
+
+def _solve_max_min_fair(
+    programme: _Programme,
+    cells: Sequence[Cell],
+    roads: Sequence[Road],
+    weights: np.ndarray,
+    granularity_channels: float | None,
+) -> OptimizeResult:
+    """Max-min fairness in two stages: the highest level t with f_j >= w_j t for every road, then,
+    keeping that level, the most total throughput sum_j f_j (a Pareto point)."""
+    from scipy.optimize import LinearConstraint
+
+    n_vars, road_var = programme.n_vars, programme.road_var
+    shares = np.zeros((len(roads), n_vars))
+    shares[np.arange(len(roads)), road_var] = 1.0
+    shares[:, -1] = -weights  # f_j - w_j t >= 0
+    constraints = [*programme.constraints, LinearConstraint(shares, 0.0, np.inf)]
+    bounds, integrality = programme.bounds, programme.integrality
+    level = np.zeros(n_vars)
+    level[-1] = 1.0
+    first = _solve(level, constraints, bounds, integrality).x
+    best_level = first[-1]
+    if granularity_channels:
+        # the level of the whole granules themselves: HiGHS's integrality tolerance lets
+        # y_i be off a whole number by 1e-6, which can lift t just above every integer point
+        whole = {c.name: granularity_channels * round(first[i]) for i, c in enumerate(cells)}
+        road_flows = allocation_flows(cells, roads, whole).road_flows_av_per_min
+        best_level = min(road_flows[road.name] / w for road, w in zip(roads, weights))
+    # second stage: keep the fair level, then use what is left for the total (Pareto point)
+    keep = LinearConstraint(level[np.newaxis, :], best_level * (1 - _REL_TOL), np.inf)
+    total = np.zeros(n_vars)
+    total[road_var] = 1.0
+    return _solve(total, [*constraints, keep], bounds, integrality)
