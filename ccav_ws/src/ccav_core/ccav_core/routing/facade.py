@@ -176,66 +176,19 @@ def route(
     each OK when fully covered, else BEST_EFFORT), whatever the algorithm."""
     began = time.perf_counter() if started_s is None else started_s
     name = algorithm or DEFAULT_ALGORITHM
-
-    def answer(status: RouteStatus, message: str, **fields) -> RouteResult:
-        return RouteResult(
-            status,
-            message,
-            name,
-            planning_time_s=time.perf_counter() - began,
-            esm_revision=snapshot.esm_revision,
-            **fields,
-        )
-
-    n = snapshot.network.n_intersections
-    algorithm_entry = ALGORITHMS.get(name) if isinstance(name, str) else None
-    if algorithm_entry is None:
-        return answer(
-            RouteStatus.UNKNOWN_ALGORITHM,
-            f"unknown algorithm {algorithm!r}; one of {list(ALGORITHMS)}",
-        )
-    if not _is_intersection(start, n):
-        return answer(
-            RouteStatus.UNKNOWN_START, f"start {start!r} is not an intersection id in [0, {n})"
-        )
-    if not _is_intersection(goal, n):
-        return answer(
-            RouteStatus.UNKNOWN_GOAL, f"goal {goal!r} is not an intersection id in [0, {n})"
-        )
-    gamma = _as_gamma(gamma_mbps)
-    if gamma is None:
-        return answer(
-            RouteStatus.INVALID_GAMMA, f"gamma_mbps {gamma_mbps!r} must be finite and > 0"
-        )
-    try:
-        k = check_pareto_routes(pareto_routes)
-    except ParetoRoutesError as error:
-        return answer(RouteStatus.INVALID_PARETO_ROUTES, str(error))
-    if not snapshot.maps:
-        return answer(RouteStatus.NO_CELL_MAP, "no gamma-rate cell map available yet")
-    gammas = snapshot.gammas_mbps
-    first = bisect.bisect_left(gammas, gamma - GAMMA_TOLERANCE_MBPS)
-    if first == len(gammas):
-        return answer(
-            RouteStatus.GAMMA_UNAVAILABLE,
-            f"gamma {gamma:g} Mbit/s is above every available cell map {list(gammas)}",
-        )
+    request = _checked_request(
+        snapshot, name, algorithm, start, goal, gamma_mbps, pareto_routes, began
+    )
+    if isinstance(request, RouteResult):
+        return request
+    algorithm_entry, first, k = request
     cc = algorithm_entry.is_cc
     relax = allow_gamma_relaxation and cc
-    tried = [first, *range(first - 1, -1, -1)] if relax else [first]
-    max_paths = (
-        int(max_top_layer_paths)
-        if isinstance(max_top_layer_paths, (int, np.integer)) and max_top_layer_paths > 0
-        else DEFAULT_MAX_TOP_LAYER_PATHS
+    max_paths = _max_paths(max_top_layer_paths)
+    prepared, (path, paths_evaluated, truncated) = _first_route(
+        snapshot, first, relax, algorithm_entry, int(start), int(goal), int(seed), max_paths
     )
-    for i in tried:
-        prepared = snapshot.maps[i]
-        path, paths_evaluated, truncated = _solve(
-            snapshot, prepared, algorithm_entry, int(start), int(goal), int(seed), max_paths
-        )
-        if path is not None:
-            break
-    served = snapshot.maps[first]
+    served, gamma_served = snapshot.maps[first], snapshot.gammas_mbps[first]
     if path is None:
         result = _not_found(
             snapshot,
@@ -244,7 +197,7 @@ def route(
             name,
             int(start),
             int(goal),
-            gammas[first],
+            gamma_served,
             relax,
             paths_evaluated,
             truncated,
@@ -253,7 +206,7 @@ def route(
         if best_effort and cc and result.status is RouteStatus.NO_ROUTE:
             result = _best_effort(snapshot, served, result, int(start), int(goal), began)
     else:
-        relaxed = f", relaxed from {gammas[first]:g}" if prepared is not served else ""
+        relaxed = f", relaxed from {gamma_served:g}" if prepared is not served else ""
         result = found_result(
             snapshot, prepared, name, cc, path, paths_evaluated, truncated, relaxed, began
         )
@@ -262,6 +215,94 @@ def route(
     paths = pareto_paths(served.layered.uncovered, int(start), int(goal), k)
     front = tuple(_uncovered_answer(snapshot, served, name, p, began) for p in paths)
     return dataclasses.replace(result, pareto_front=front, planning_time_s=_since(began))
+
+
+def _checked_request(
+    snapshot: RoutingSnapshot,
+    name: str,
+    algorithm: str,
+    start: int,
+    goal: int,
+    gamma_mbps: float,
+    pareto_routes: int,
+    began: float,
+) -> tuple[RoutingAlgorithm, int, int] | RouteResult:
+    """``route``'s request checked, in order: (the algorithm, the index of the map serving gamma,
+    the Pareto routes asked), or the answer refusing it."""
+
+    def refused(status: RouteStatus, message: str) -> RouteResult:
+        return RouteResult(
+            status,
+            message,
+            name,
+            planning_time_s=_since(began),
+            esm_revision=snapshot.esm_revision,
+        )
+
+    n = snapshot.network.n_intersections
+    algorithm_entry = ALGORITHMS.get(name) if isinstance(name, str) else None
+    if algorithm_entry is None:
+        return refused(
+            RouteStatus.UNKNOWN_ALGORITHM,
+            f"unknown algorithm {algorithm!r}; one of {list(ALGORITHMS)}",
+        )
+    if not _is_intersection(start, n):
+        return refused(
+            RouteStatus.UNKNOWN_START, f"start {start!r} is not an intersection id in [0, {n})"
+        )
+    if not _is_intersection(goal, n):
+        return refused(
+            RouteStatus.UNKNOWN_GOAL, f"goal {goal!r} is not an intersection id in [0, {n})"
+        )
+    gamma = _as_gamma(gamma_mbps)
+    if gamma is None:
+        return refused(
+            RouteStatus.INVALID_GAMMA, f"gamma_mbps {gamma_mbps!r} must be finite and > 0"
+        )
+    try:
+        k = check_pareto_routes(pareto_routes)
+    except ParetoRoutesError as error:
+        return refused(RouteStatus.INVALID_PARETO_ROUTES, str(error))
+    if not snapshot.maps:
+        return refused(RouteStatus.NO_CELL_MAP, "no gamma-rate cell map available yet")
+    gammas = snapshot.gammas_mbps
+    first = bisect.bisect_left(gammas, gamma - GAMMA_TOLERANCE_MBPS)
+    if first == len(gammas):
+        return refused(
+            RouteStatus.GAMMA_UNAVAILABLE,
+            f"gamma {gamma:g} Mbit/s is above every available cell map {list(gammas)}",
+        )
+    return algorithm_entry, first, k
+
+
+def _max_paths(max_top_layer_paths: int) -> int:
+    """two_layer_paper's Step 1 bound: ``max_top_layer_paths`` when a positive integer, else the
+    default."""
+    return (
+        int(max_top_layer_paths)
+        if isinstance(max_top_layer_paths, (int, np.integer)) and max_top_layer_paths > 0
+        else DEFAULT_MAX_TOP_LAYER_PATHS
+    )
+
+
+def _first_route(
+    snapshot: RoutingSnapshot,
+    first: int,
+    relax: bool,
+    algorithm: RoutingAlgorithm,
+    start: int,
+    goal: int,
+    seed: int,
+    max_paths: int,
+) -> tuple[MapRouting, tuple[RoadPath | None, int, bool]]:
+    """The first map where ``algorithm`` finds a route, with ``_solve``'s answer there, else the
+    last map tried, with its answer: map ``first``, then (``relax``: Remark 1) the lower ones."""
+    for i in [first, *range(first - 1, -1, -1)] if relax else [first]:
+        prepared = snapshot.maps[i]
+        solved = _solve(snapshot, prepared, algorithm, start, goal, seed, max_paths)
+        if solved[0] is not None:
+            break
+    return prepared, solved
 
 
 def _since(began: float) -> float:
