@@ -65,44 +65,58 @@ def evaluate(
     trials: dict[str, list[TripOutcome]] = {}
     for outcome in main:
         trials.setdefault(outcome.algorithm, []).append(outcome)
-    found = [o.covered_fraction for o in trials["two_layer"] if o.route_found]
-    findings = [
-        Finding(
-            "two_layer_full_coverage",
-            "Two-Layer routes are covered 100 % of the time (P_c = 100 %)",
-            "min P_c over Two-Layer's routes (routes found)",
-            f"{100 * min(found):.1f} % over {len(found)} routes" if found else "no route",
-            bool(found) and min(found) >= 1.0 - 1e-12,
-        )
+    return [
+        _two_layer_full_coverage(trials["two_layer"]),
+        _shortest_time_covers_worse(per["shortest_time"], per["greedy"]),
+        *_gamma_sweep_findings(gamma_sweep),
+        *_bs_sweep_findings(bs_sweep),
+        _duration_close(trials["two_layer"], trials["shortest_time"]),
+        _greedy_cc_steps(trials["greedy_cc"], greedy_cc_segments, greedy_cc_bound),
     ]
-    st, greedy = per["shortest_time"], per["greedy"]
-    findings.append(
-        Finding(
-            "shortest_time_covers_worse_than_greedy",
-            "Shortest Time has a worse P_c than Greedy w/o CC (fast roads, Doppler)",
-            "mean P_c, Shortest Time vs Greedy w/o CC (main run)",
-            f"{100 * st.mean_covered_fraction:.1f} % vs {100 * greedy.mean_covered_fraction:.1f} %",
-            st.mean_covered_fraction < greedy.mean_covered_fraction,
-        )
+
+
+def _two_layer_full_coverage(two_layer: Sequence[TripOutcome]) -> Finding:
+    """Two-Layer's routes are covered all the way (main run)."""
+    found = [o.covered_fraction for o in two_layer if o.route_found]
+    return Finding(
+        "two_layer_full_coverage",
+        "Two-Layer routes are covered 100 % of the time (P_c = 100 %)",
+        "min P_c over Two-Layer's routes (routes found)",
+        f"{100 * min(found):.1f} % over {len(found)} routes" if found else "no route",
+        bool(found) and min(found) >= 1.0 - 1e-12,
     )
+
+
+def _shortest_time_covers_worse(st: AlgorithmSummary, greedy: AlgorithmSummary) -> Finding:
+    """Shortest Time covers less than Greedy w/o CC (main run)."""
+    return Finding(
+        "shortest_time_covers_worse_than_greedy",
+        "Shortest Time has a worse P_c than Greedy w/o CC (fast roads, Doppler)",
+        "mean P_c, Shortest Time vs Greedy w/o CC (main run)",
+        f"{100 * st.mean_covered_fraction:.1f} % vs {100 * greedy.mean_covered_fraction:.1f} %",
+        st.mean_covered_fraction < greedy.mean_covered_fraction,
+    )
+
+
+def _gamma_sweep_findings(gamma_sweep: dict[float, list[AlgorithmSummary]]) -> list[Finding]:
+    """The gamma sweep: successful trips fall as gamma rises; Two-Layer has the most at every
+    gamma."""
     gammas = list(gamma_sweep)
     success = _series(gamma_sweep, "success_pct")
     falls = {a: all(b <= c for b, c in zip(v[1:], v)) and v[-1] < v[0] for a, v in success.items()}
-    findings.append(
+    best = [
+        g
+        for g, s in gamma_sweep.items()
+        if all(_by_algorithm(s)["two_layer"].success_pct >= x.success_pct for x in s)
+    ]
+    return [
         Finding(
             "success_falls_with_gamma",
             "successful trips fall as gamma rises, for every algorithm",
             f"successful trips (%) at gamma {_points(gammas)} Mbit/s: never rising, last < first",
             "; ".join(f"{a} {_fmt(v)}" for a, v in success.items()),
             all(falls.values()),
-        )
-    )
-    best = [
-        g
-        for g, s in gamma_sweep.items()
-        if all(_by_algorithm(s)["two_layer"].success_pct >= x.success_pct for x in s)
-    ]
-    findings.append(
+        ),
         Finding(
             "two_layer_most_successful_every_gamma",
             "Two-Layer has the most successful trips at every gamma",
@@ -110,9 +124,14 @@ def evaluate(
             f"{len(best)} of {len(gammas)}"
             + "".join(f"; not at {g:g} Mbit/s" for g in gammas if g not in best),
             len(best) == len(gammas),
-        )
-    )
+        ),
+    ]
+
+
+def _bs_sweep_findings(bs_sweep: dict[int, list[AlgorithmSummary]]) -> list[Finding]:
+    """The BS-count sweep: P_c and successful trips rise with the number of BSs."""
     counts = list(bs_sweep)
+    findings = []
     for field, label, scale in (
         ("mean_covered_fraction", "mean P_c (%)", 100.0),
         ("success_pct", "successful trips (%)", 1.0),
@@ -130,39 +149,49 @@ def evaluate(
                 all(rises.values()),
             )
         )
+    return findings
+
+
+def _duration_close(
+    two_layer: Sequence[TripOutcome], shortest_time: Sequence[TripOutcome]
+) -> Finding:
+    """Two-Layer's trips last about as long as Shortest Time's (main run, query by query)."""
     ratio = [
         t.trip_duration_s / s.trip_duration_s
-        for t, s in zip(trials["two_layer"], trials["shortest_time"])
+        for t, s in zip(two_layer, shortest_time)
         if t.route_found and s.route_found and s.trip_duration_s > 0
     ]
     median_ratio = float(np.median(ratio)) if ratio else float("nan")
-    findings.append(
-        Finding(
-            "two_layer_duration_close_to_shortest_time",
-            "Two-Layer's trip duration is close to Shortest Time's",
-            f"median of T_two_layer / T_shortest_time on the queries both answer "
-            f"(close: <= {CLOSE_DURATION_RATIO})",
-            f"{median_ratio:.3f} over {len(ratio)} queries",
-            bool(ratio) and median_ratio <= CLOSE_DURATION_RATIO,
-        )
+    return Finding(
+        "two_layer_duration_close_to_shortest_time",
+        "Two-Layer's trip duration is close to Shortest Time's",
+        f"median of T_two_layer / T_shortest_time on the queries both answer "
+        f"(close: <= {CLOSE_DURATION_RATIO})",
+        f"{median_ratio:.3f} over {len(ratio)} queries",
+        bool(ratio) and median_ratio <= CLOSE_DURATION_RATIO,
     )
+
+
+def _greedy_cc_steps(
+    greedy_cc: Sequence[TripOutcome],
+    greedy_cc_segments: NDArray[np.int64],
+    greedy_cc_bound: NDArray[np.int64],
+) -> Finding:
+    """Greedy s.t. CC's duration CDF steps where its backtracking reaches the segment bound."""
     at_bound = greedy_cc_segments >= greedy_cc_bound
-    durations = np.array([o.trip_duration_s for o in trials["greedy_cc"]])
-    found_cc = np.array([o.route_found for o in trials["greedy_cc"]])
+    durations = np.array([o.trip_duration_s for o in greedy_cc])
+    found_cc = np.array([o.route_found for o in greedy_cc])
     hit, rest = durations[at_bound & found_cc], durations[~at_bound & found_cc]
     step = float(np.median(hit) / np.median(rest)) if len(hit) and len(rest) else float("nan")
     share = float(at_bound.mean()) if len(at_bound) else 0.0
-    findings.append(
-        Finding(
-            "greedy_cc_cdf_steps_at_segment_bound",
-            "Greedy s.t. CC's duration CDF steps where its backtracking reaches the segment bound",
-            f"share of its trips driving >= the CC segment bound (>= {STEP_MIN_SHARE:.0%}) and "
-            f"their median duration over the others' (>= {STEP_MIN_RATIO})",
-            f"{100 * share:.1f} % of trips, median ratio {step:.2f}",
-            share >= STEP_MIN_SHARE and step >= STEP_MIN_RATIO,
-        )
+    return Finding(
+        "greedy_cc_cdf_steps_at_segment_bound",
+        "Greedy s.t. CC's duration CDF steps where its backtracking reaches the segment bound",
+        f"share of its trips driving >= the CC segment bound (>= {STEP_MIN_SHARE:.0%}) and "
+        f"their median duration over the others' (>= {STEP_MIN_RATIO})",
+        f"{100 * share:.1f} % of trips, median ratio {step:.2f}",
+        share >= STEP_MIN_SHARE and step >= STEP_MIN_RATIO,
     )
-    return findings
 
 
 def write_findings(findings: Sequence[Finding], output_dir: pathlib.Path) -> list[pathlib.Path]:
