@@ -168,6 +168,45 @@ class RateMapEstimator:
         also to a coincident reverse segment (reports carry no heading). Bad rows are counted
         in ``rejections`` by reason, never raised.
         """
+        batch = self._batch_columns(bs_index, x_m, y_m, speed_mps, rate_mbps, segment_id, offset_m)
+        if batch is None:
+            return 0
+        bs, x, y, speed, rate, segment, offset = batch
+        n = len(bs)
+        if senders is not None and len(senders) != n:
+            self.rejections["malformed_batch"] += max(n, len(senders))
+            return 0
+        ok = self._valid_rows(bs, speed, rate, segment)
+        direct, seg, offset = self._locate(ok, x, y, segment, offset)
+        rows = np.flatnonzero(ok)
+        if senders is not None:
+            sender = self.votes.indices(senders)
+            within = self.votes.within_rate(sender[rows], now_s)
+            self._reject_senders("rate_limited", int((~within).sum()))
+            rows = rows[within]
+        all_rows, flat = self._counter_slots(rows, direct, seg, offset, bs, speed, rate)
+        if senders is not None:  # one vote per sender per (speed class, bin, BS)
+            first = self.votes.first_votes(sender[all_rows], flat)
+            flat, voted = flat[first], np.unique(all_rows[first])
+            self._reject_senders("duplicate_vote", len(rows) - len(voted))
+            rows = voted
+        np.add.at(self.counts.reshape(-1), flat, 1)
+        self.reports_accepted += len(rows)
+        self.revision += bool(len(rows))
+        return len(rows)
+
+    def _batch_columns(
+        self,
+        bs_index: ArrayLike,
+        x_m: ArrayLike,
+        y_m: ArrayLike,
+        speed_mps: ArrayLike,
+        rate_mbps: ArrayLike,
+        segment_id: ArrayLike | None,
+        offset_m: ArrayLike | None,
+    ) -> tuple[NDArray[np.float64], ...] | None:
+        """The batch as float columns (bs, x, y, speed, rate, segment, offset; segment -1 and
+        offset NaN when not given), or None when it is malformed (counted)."""
         try:
             columns = [
                 np.asarray(c, dtype=np.float64).ravel()
@@ -186,16 +225,22 @@ class RateMapEstimator:
             )
         except (TypeError, ValueError):
             self.rejections["malformed_batch"] += _batch_length(bs_index)
-            return 0
+            return None
         if any(len(c) != n for c in (*columns, segment, offset)):
             self.rejections["malformed_batch"] += max(len(c) for c in (*columns, segment, offset))
-            return 0
-        if senders is not None and len(senders) != n:
-            self.rejections["malformed_batch"] += max(n, len(senders))
-            return 0
-        bs, x, y, speed, rate = columns
+            return None
+        return (*columns, segment, offset)
+
+    def _valid_rows(
+        self,
+        bs: NDArray[np.float64],
+        speed: NDArray[np.float64],
+        rate: NDArray[np.float64],
+        segment: NDArray[np.float64],
+    ) -> NDArray[np.bool_]:
+        """The rows with a known BS, usable speed and rate, and a valid segment (or none)."""
         net, k_bs = self.network, self._builder.n_bs
-        ok = np.ones(n, dtype=bool)
+        ok = np.ones(len(bs), dtype=bool)
         for reason, bad in (
             ("invalid_bs", ~((bs >= 0) & (bs < k_bs) & (bs == np.floor(bs)))),
             (
@@ -209,10 +254,23 @@ class RateMapEstimator:
             ),
         ):
             self._reject(reason, bad, ok)
+        return ok
+
+    def _locate(
+        self,
+        ok: NDArray[np.bool_],
+        x: NDArray[np.float64],
+        y: NDArray[np.float64],
+        segment: NDArray[np.float64],
+        offset: NDArray[np.float64],
+    ) -> tuple[NDArray[np.bool_], NDArray[np.int64], NDArray[np.float64]]:
+        """(direct, segment, offset) of every row: the rows that name their segment at a valid
+        offset, and the others map-matched from (x, y); rows out of bounds or off the network
+        are dropped from ``ok``."""
+        net, tolerance = self.network, self.match_tolerance_m
         direct = ok & (segment >= 0) & np.isfinite(offset)
         seg = np.where(direct, segment, 0).astype(np.int64)
         length = net.segment_length_m[seg]
-        tolerance = self.match_tolerance_m
         inside = (offset >= -tolerance) & (offset <= length + tolerance)
         self._reject("invalid_offset", direct & ~inside, ok)
         direct &= ok
@@ -222,18 +280,27 @@ class RateMapEstimator:
         matched = np.flatnonzero(ok & ~direct)
         if len(matched):
             m_seg, m_off, _ = net.project(np.column_stack([x[matched], y[matched]]), tolerance)
-            off_network = np.zeros(n, dtype=bool)
+            off_network = np.zeros(len(ok), dtype=bool)
             off_network[matched[m_seg < 0]] = True
             self._reject("off_network", off_network, ok)
             seg[matched] = m_seg.clip(0)
             offset = offset.copy()  # never write into the caller's array
             offset[matched] = m_off
-        rows = np.flatnonzero(ok)
-        if senders is not None:
-            sender = self.votes.indices(senders)
-            within = self.votes.within_rate(sender[rows], now_s)
-            self._reject_senders("rate_limited", int((~within).sum()))
-            rows = rows[within]
+        return direct, seg, offset
+
+    def _counter_slots(
+        self,
+        rows: NDArray[np.int64],
+        direct: NDArray[np.bool_],
+        seg: NDArray[np.int64],
+        offset: NDArray[np.float64],
+        bs: NDArray[np.float64],
+        speed: NDArray[np.float64],
+        rate: NDArray[np.float64],
+    ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """(row, flat counter index) of every count the accepted ``rows`` add: map-matched rows
+        also count for a reverse segment on the same centre line (reports carry no heading)."""
+        net = self.network
         twin = rows[~direct[rows] & net.coincides_with_reverse[seg[rows]]]
         all_rows = np.concatenate([rows, twin])
         all_seg = np.concatenate([seg[rows], net.segment_reverse[seg[twin]]])
@@ -247,15 +314,7 @@ class RateMapEstimator:
             (self.speed_class(speed[all_rows]) * shape[1] + bins) * shape[2]
             + bs[all_rows].astype(np.int64)
         ) * shape[3] + level
-        if senders is not None:  # one vote per sender per (speed class, bin, BS)
-            first = self.votes.first_votes(sender[all_rows], flat)
-            flat, voted = flat[first], np.unique(all_rows[first])
-            self._reject_senders("duplicate_vote", len(rows) - len(voted))
-            rows = voted
-        np.add.at(self.counts.reshape(-1), flat, 1)
-        self.reports_accepted += len(rows)
-        self.revision += bool(len(rows))
-        return len(rows)
+        return all_rows, flat
 
     def forget_senders(self, senders: Sequence[str]) -> int:
         """Take back every vote ``senders`` gave (e.g. AVs whose keys were revoked): the counts
