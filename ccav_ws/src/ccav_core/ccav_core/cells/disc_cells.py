@@ -55,63 +55,12 @@ def disc_cell_map(
         if los_radius_m is None
         else np.broadcast_to(np.asarray(los_radius_m, dtype=np.float64), (k,))
     )
-    xy, seg_from, seg_to = network.intersection_xy_m, network.segment_from, network.segment_to
+    pair_bs, pair_seg, t0, t1 = _chords(network, bs_xy, radius, los_radius)
     length = network.segment_length_m
-    p0, delta = xy[seg_from], xy[seg_to] - xy[seg_from]
-    # Candidate (BS, segment) pairs: segment midpoints within radius + half the longest chord.
-    chord = np.hypot(delta[:, 0], delta[:, 1])
-    reach = np.maximum(radius, los_radius) + 0.5 * float(chord.max(initial=0.0)) + 1e-9
-    near = cKDTree(p0 + 0.5 * delta).query_ball_point(bs_xy, reach)
-    pair_bs = np.repeat(np.arange(k), [len(s) for s in near])
-    pair_seg = np.fromiter((s for ss in near for s in ss), np.int64, len(pair_bs))
-    # Chord of each segment inside its disc: |p0 + t delta - bs| = r, t in [0, 1].
-    rel = p0[pair_seg] - bs_xy[pair_bs]
-    d = delta[pair_seg]
-    qa = np.maximum((d * d).sum(axis=1), 1e-300)
-    on_line = np.abs(d[:, 0] * rel[:, 1] - d[:, 1] * rel[:, 0]) <= LOS_LINE_TOLERANCE_M * np.sqrt(
-        qa
-    )
-    r = np.where(on_line, los_radius[pair_bs], radius[pair_bs])
-    qb = (d * rel).sum(axis=1)
-    qc = (rel * rel).sum(axis=1) - r**2
-    root = np.sqrt(np.maximum(qb * qb - qa * qc, 0.0))
-    t0 = np.clip((-qb - root) / qa, 0.0, 1.0)
-    t1 = np.clip((-qb + root) / qa, 0.0, 1.0)
-    hit = (qb * qb - qa * qc > 0) & (t1 > t0)
-    pair_bs, pair_seg, t0, t1 = pair_bs[hit], pair_seg[hit], t0[hit], t1[hit]
     run_a = np.where(t0 <= 0.0, 0.0, t0 * length[pair_seg])
     run_b = np.where(t1 >= 1.0, length[pair_seg], t1 * length[pair_seg])
-    # RIs reached by a run, and the component (via whole segments) of the one nearest the BS.
-    ri_bs = np.concatenate([pair_bs[t0 <= 0.0], pair_bs[t1 >= 1.0]])
-    ri_id = np.concatenate([seg_from[pair_seg[t0 <= 0.0]], seg_to[pair_seg[t1 >= 1.0]]])
-    keys = np.unique(ri_bs * network.n_intersections + ri_id)
-    ri_bs, ri_id = np.divmod(keys, network.n_intersections)
-    full = (t0 <= 0.0) & (t1 >= 1.0)
-    u = np.searchsorted(keys, pair_bs[full] * network.n_intersections + seg_from[pair_seg[full]])
-    v = np.searchsorted(keys, pair_bs[full] * network.n_intersections + seg_to[pair_seg[full]])
-    graph = coo_array((np.ones(len(u)), (u, v)), shape=(len(keys),) * 2)
-    _, label = connected_components(graph, directed=False)
-    distance = np.hypot(*(xy[ri_id] - bs_xy[ri_bs]).T)
-    nearest = np.full(k, -1, dtype=np.int64)
-    by_distance = np.lexsort((distance, ri_bs))
-    first = np.ones(len(by_distance), dtype=bool)
-    first[1:] = ri_bs[by_distance][1:] != ri_bs[by_distance][:-1]
-    nearest[ri_bs[by_distance][first]] = by_distance[first]
-    kept_ri = label == label[np.maximum(nearest[ri_bs], 0)]
-
-    def kept(bs: np.ndarray, ri: np.ndarray) -> np.ndarray:
-        """Whether RI ``ri`` is in the cell of ``bs``."""
-        if not len(keys):
-            return np.zeros(len(bs), dtype=bool)
-        key = bs * network.n_intersections + ri
-        pos = np.minimum(np.searchsorted(keys, key), len(keys) - 1)
-        return (keys[pos] == key) & kept_ri[pos]
-
-    keep = ((t0 <= 0.0) & kept(pair_bs, seg_from[pair_seg])) | (
-        (t1 >= 1.0) & kept(pair_bs, seg_to[pair_seg])
-    )
+    keep, ri_bs, ri_id = _contiguous(network, bs_xy, pair_bs, pair_seg, t0, t1)
     pair_bs, pair_seg, run_a, run_b = pair_bs[keep], pair_seg[keep], run_a[keep], run_b[keep]
-    ri_bs, ri_id = ri_bs[kept_ri], ri_id[kept_ri]
     cores = _core_nodes(network, ri_bs, ri_id, pair_bs, pair_seg, run_a, run_b)
     ri_split = np.searchsorted(ri_bs, np.arange(k + 1))
     run_order = np.lexsort((pair_seg, pair_bs))
@@ -143,6 +92,80 @@ def disc_cell_map(
     return CellMap(
         float(gamma_mbps), float(epsilon), tuple(cells), int(revision), int(esm_revision)
     )
+
+
+def _chords(
+    network: RoadNetwork, bs_xy: np.ndarray, radius: np.ndarray, los_radius: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(BS, segment, t0, t1) of every segment crossing a BS's disc: the chord p0 + t delta,
+    t in [t0, t1] (the LOS radius on the BS's own streets)."""
+    xy, seg_from, seg_to = network.intersection_xy_m, network.segment_from, network.segment_to
+    p0, delta = xy[seg_from], xy[seg_to] - xy[seg_from]
+    # Candidate (BS, segment) pairs: segment midpoints within radius + half the longest chord.
+    chord = np.hypot(delta[:, 0], delta[:, 1])
+    reach = np.maximum(radius, los_radius) + 0.5 * float(chord.max(initial=0.0)) + 1e-9
+    near = cKDTree(p0 + 0.5 * delta).query_ball_point(bs_xy, reach)
+    pair_bs = np.repeat(np.arange(len(bs_xy)), [len(s) for s in near])
+    pair_seg = np.fromiter((s for ss in near for s in ss), np.int64, len(pair_bs))
+    # Chord of each segment inside its disc: |p0 + t delta - bs| = r, t in [0, 1].
+    rel = p0[pair_seg] - bs_xy[pair_bs]
+    d = delta[pair_seg]
+    qa = np.maximum((d * d).sum(axis=1), 1e-300)
+    on_line = np.abs(d[:, 0] * rel[:, 1] - d[:, 1] * rel[:, 0]) <= LOS_LINE_TOLERANCE_M * np.sqrt(
+        qa
+    )
+    r = np.where(on_line, los_radius[pair_bs], radius[pair_bs])
+    qb = (d * rel).sum(axis=1)
+    qc = (rel * rel).sum(axis=1) - r**2
+    root = np.sqrt(np.maximum(qb * qb - qa * qc, 0.0))
+    t0 = np.clip((-qb - root) / qa, 0.0, 1.0)
+    t1 = np.clip((-qb + root) / qa, 0.0, 1.0)
+    hit = (qb * qb - qa * qc > 0) & (t1 > t0)
+    return pair_bs[hit], pair_seg[hit], t0[hit], t1[hit]
+
+
+def _contiguous(
+    network: RoadNetwork,
+    bs_xy: np.ndarray,
+    pair_bs: np.ndarray,
+    pair_seg: np.ndarray,
+    t0: np.ndarray,
+    t1: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The paper's condition 2 (a contiguous cell): (which chords to keep, the BS and RI of every
+    kept RI, by BS): the RIs connected through wholly covered segments to the RI nearest the BS,
+    and the chords reaching one of them."""
+    xy, seg_from, seg_to = network.intersection_xy_m, network.segment_from, network.segment_to
+    # RIs reached by a run, and the component (via whole segments) of the one nearest the BS.
+    ri_bs = np.concatenate([pair_bs[t0 <= 0.0], pair_bs[t1 >= 1.0]])
+    ri_id = np.concatenate([seg_from[pair_seg[t0 <= 0.0]], seg_to[pair_seg[t1 >= 1.0]]])
+    keys = np.unique(ri_bs * network.n_intersections + ri_id)
+    ri_bs, ri_id = np.divmod(keys, network.n_intersections)
+    full = (t0 <= 0.0) & (t1 >= 1.0)
+    u = np.searchsorted(keys, pair_bs[full] * network.n_intersections + seg_from[pair_seg[full]])
+    v = np.searchsorted(keys, pair_bs[full] * network.n_intersections + seg_to[pair_seg[full]])
+    graph = coo_array((np.ones(len(u)), (u, v)), shape=(len(keys),) * 2)
+    _, label = connected_components(graph, directed=False)
+    distance = np.hypot(*(xy[ri_id] - bs_xy[ri_bs]).T)
+    nearest = np.full(len(bs_xy), -1, dtype=np.int64)
+    by_distance = np.lexsort((distance, ri_bs))
+    first = np.ones(len(by_distance), dtype=bool)
+    first[1:] = ri_bs[by_distance][1:] != ri_bs[by_distance][:-1]
+    nearest[ri_bs[by_distance][first]] = by_distance[first]
+    kept_ri = label == label[np.maximum(nearest[ri_bs], 0)]
+
+    def kept(bs: np.ndarray, ri: np.ndarray) -> np.ndarray:
+        """Whether RI ``ri`` is in the cell of ``bs``."""
+        if not len(keys):
+            return np.zeros(len(bs), dtype=bool)
+        key = bs * network.n_intersections + ri
+        pos = np.minimum(np.searchsorted(keys, key), len(keys) - 1)
+        return (keys[pos] == key) & kept_ri[pos]
+
+    keep = ((t0 <= 0.0) & kept(pair_bs, seg_from[pair_seg])) | (
+        (t1 >= 1.0) & kept(pair_bs, seg_to[pair_seg])
+    )
+    return keep, ri_bs[kept_ri], ri_id[kept_ri]
 
 
 def _core_nodes(
