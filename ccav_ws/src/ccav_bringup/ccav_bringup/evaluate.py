@@ -35,6 +35,7 @@ from ccav_core.capacity.measured import (
     measured_stays,
 )
 from ccav_core.cctc.association import serving_association
+from ccav_core.cells.types import CellMap
 from ccav_core.errors import CcavError
 from ccav_core.experiments.flow_figure import plot_capacity_load
 from ccav_core.experiments.metrics import (
@@ -46,7 +47,7 @@ from ccav_core.experiments.metrics import (
     summary_csv_rows,
 )
 from ccav_core.experiments.plots import plot_cdfs, plot_route_map
-from ccav_core.model.scenario import load_scenario_text
+from ccav_core.model.scenario import Scenario, load_scenario_text
 from ccav_core.model.scenario_errors import ScenarioError
 from ccav_core.routing.tracking import track_reason_name
 from ccav_core.sim.fleet import is_success
@@ -303,8 +304,49 @@ def evaluate(
     bags = [bag] if isinstance(bag, (str, pathlib.Path)) else list(bag)
     signatures = recorded_signatures(bags[0], trust_file)  # KeyFileError: main
     recording = read_recording(bags, progress, signatures)
+    scenario = _recorded_scenario(bags, recording)
+    trips = recording.trips
+    gamma_mbps = trips[0].gamma_mbps
+    outcomes = [
+        TripOutcome(t.algorithm, t.route_found, t.trip_duration_s, t.covered_fraction)
+        for t in trips
+    ]
+    summaries = summarise(outcomes)
+    output_dir.mkdir(parents=True, exist_ok=True)
+    figures = plot_cdfs(outcomes, output_dir, gamma_mbps)
+    flows = capacity = None
+    last_map = recording.last_cell_map(gamma_mbps)
+    if last_map is not None:
+        cell_map = cell_map_from_msg(last_map, scenario.network.segment_length_m)
+        flows = recording.traffic.measure(scenario.network, cell_map)
+        capacity, load_figures = _measured_capacity(recording, scenario, cell_map, output_dir)
+        figures += load_figures
+        if flows is not None and flows.cells:
+            figures.append(plot_flow_measurement(flows, output_dir / "lemma_flows.png"))
+        figures += _route_map(trips, scenario, cell_map, gamma_mbps, output_dir)
+    with open(output_dir / "summary.csv", "w", newline="") as file:
+        writer = csv.writer(file)
+        writer.writerow(SUMMARY_CSV_COLUMNS)
+        writer.writerows(summary_csv_rows(summaries))
+    return Evaluation(
+        summaries,
+        outcomes,
+        figures,
+        gamma_mbps,
+        flows,
+        tracking_summaries(trips),
+        recording.actions,
+        capacity,
+        dict(sorted(recording.decoder.malformed.items())),
+        recording.signatures,
+    )
+
+
+def _recorded_scenario(bags: Sequence[pathlib.Path | str], recording: Recording) -> Scenario:
+    """The scenario the recording's fleet ran; NotAnEvaluableBag without trip results (refused
+    by their signatures, lost with a torn file's last chunk, or never recorded) or without a
+    loadable scenario."""
     trips, scenario_text = recording.trips, recording.scenario_text
-    traffic, actions = recording.traffic, recording.actions
     refused_trips = sum(n for (t, _), n in recording.signatures.refused.items() if t == TRIP_TOPIC)
     if not trips and refused_trips:
         raise NotAnEvaluableBag(
@@ -326,77 +368,66 @@ def evaluate(
             "(record a `ccav demo` run)"
         )
     try:
-        scenario = load_scenario_text(scenario_text, f"{bags[0]}:{SCENARIO_TOPIC}")
+        return load_scenario_text(scenario_text, f"{bags[0]}:{SCENARIO_TOPIC}")
     except ScenarioError as error:  # e.g. a bag recorded before scenarios were self-contained
         raise NotAnEvaluableBag(
             f"{bags[0]}: the recorded scenario cannot be loaded: {error}"
         ) from error
-    gamma_mbps = trips[0].gamma_mbps
-    outcomes = [
-        TripOutcome(t.algorithm, t.route_found, t.trip_duration_s, t.covered_fraction)
-        for t in trips
-    ]
-    summaries = summarise(outcomes)
-    output_dir.mkdir(parents=True, exist_ok=True)
-    figures = plot_cdfs(outcomes, output_dir, gamma_mbps)
-    flows = capacity = None
-    last_map = recording.last_cell_map(gamma_mbps)
-    if last_map is not None:
-        cell_map = cell_map_from_msg(last_map, scenario.network.segment_length_m)
-        flows = traffic.measure(scenario.network, cell_map)
-        t_s, avs, segments, offsets_m, _speeds = traffic.trip_samples(scenario.network)
-        if len(t_s) and traffic.capacity_avs():
-            stays = measured_stays(
-                serving_association(scenario.network, cell_map), t_s, avs, segments, offsets_m
-            )
-            capacity = measure_capacity(
-                stays, traffic.capacity_avs(), [t.origin_wait_s for t in trips]
-            )
-            figures.append(
-                plot_capacity_load(
-                    {"this run": load_over_time(stays, traffic.capacity_avs())},
-                    output_dir / "capacity_load.png",
-                )
-            )
-        if flows is not None and flows.cells:
-            figures.append(plot_flow_measurement(flows, output_dir / "lemma_flows.png"))
-        by_trip: dict[int, dict[str, list[int]]] = {}
-        for t in trips:
-            if t.route_found:
-                by_trip.setdefault(t.trip_id, {})[t.algorithm] = list(t.segment_ids)
-        algorithms = {t.algorithm for t in trips}
-        query = next(
-            (trip for trip, routes in sorted(by_trip.items()) if set(routes) == algorithms), None
-        )
-        if query is not None:
-            first = next(t for t in trips if t.trip_id == query)
-            figures.append(
-                plot_route_map(
-                    scenario.network,
-                    cell_map,
-                    scenario.bs_xy_m,
-                    by_trip[query],
-                    output_dir / "route_map.png",
-                    f"Trip {query}: RI {first.start_intersection} to RI {first.goal_intersection}, "
-                    f"gamma = {gamma_mbps:g} Mbit/s",
-                )
-            )
-    with open(output_dir / "summary.csv", "w", newline="") as file:
-        writer = csv.writer(file)
-        writer.writerow(SUMMARY_CSV_COLUMNS)
-        writer.writerows(summary_csv_rows(summaries))
-    return Evaluation(
-        summaries,
-        outcomes,
-        figures,
-        gamma_mbps,
-        flows,
-        tracking_summaries(trips),
-        actions,
-        capacity,
-        dict(sorted(recording.decoder.malformed.items())),
-        recording.signatures,
+
+
+def _measured_capacity(
+    recording: Recording,
+    scenario: Scenario,
+    cell_map: CellMap,
+    output_dir: pathlib.Path,
+) -> tuple[CapacityMeasurement | None, list[pathlib.Path]]:
+    """The AVs under each BS against its N, from the fleet's trip samples, and its load figure
+    (None and no figure without samples or cell controls)."""
+    traffic, network = recording.traffic, scenario.network
+    t_s, avs, segments, offsets_m, _speeds = traffic.trip_samples(network)
+    if not (len(t_s) and traffic.capacity_avs()):
+        return None, []
+    stays = measured_stays(serving_association(network, cell_map), t_s, avs, segments, offsets_m)
+    capacity = measure_capacity(
+        stays, traffic.capacity_avs(), [t.origin_wait_s for t in recording.trips]
     )
+    figure = plot_capacity_load(
+        {"this run": load_over_time(stays, traffic.capacity_avs())},
+        output_dir / "capacity_load.png",
+    )
+    return capacity, [figure]
+
+
+def _route_map(
+    trips: list,
+    scenario: Scenario,
+    cell_map: CellMap,
+    gamma_mbps: float,
+    output_dir: pathlib.Path,
+) -> list[pathlib.Path]:
+    """The route map of the first trip every algorithm found a route for ([] when none did)."""
+    by_trip: dict[int, dict[str, list[int]]] = {}
+    for t in trips:
+        if t.route_found:
+            by_trip.setdefault(t.trip_id, {})[t.algorithm] = list(t.segment_ids)
+    algorithms = {t.algorithm for t in trips}
+    query = next(
+        (trip for trip, routes in sorted(by_trip.items()) if set(routes) == algorithms), None
+    )
+    if query is None:
+        return []
+    first = next(t for t in trips if t.trip_id == query)
+    return [
+        plot_route_map(
+            scenario.network,
+            cell_map,
+            scenario.bs_xy_m,
+            by_trip[query],
+            output_dir / "route_map.png",
+            f"Trip {query}: RI {first.start_intersection} to RI {first.goal_intersection}, "
+            f"gamma = {gamma_mbps:g} Mbit/s",
+        )
+    ]
 
 
 def print_evaluation(evaluation: Evaluation, complete: bool = True) -> None:
