@@ -255,13 +255,14 @@ def test_a_query_with_interpreted_kernels_answers_as_the_compiled_ones(tmp_path)
 
 @pytest.mark.slow
 def test_manhattan_queries_with_interpreted_kernels_answer_as_the_compiled_ones(tmp_path) -> None:
-    """The default scenario, as `ccav route` runs it: 300 random pairs at 55 Mbit/s (the
-    README's among them), 30 with best effort at 70 Mbit/s."""
+    """The default scenario, as `ccav route` runs it: 100 random pairs at 55 Mbit/s, the
+    README's route and docs/routing.md's NO_ROUTE, 12 with best effort at 70 Mbit/s (the small
+    grid's test asks every pair)."""
     scenario = load_scenario()
-    pairs = np.random.default_rng(7).integers(0, scenario.network.n_intersections, (330, 2))
-    queries = [[155, 502, 55.0, "", False, 0, False, 0]]
-    queries += [[int(s), int(g), 55.0, "", False, 0, False, 0] for s, g in pairs[:300]]
-    queries += [[int(s), int(g), 70.0, "", False, 0, True, 0] for s, g in pairs[300:]]
+    pairs = np.random.default_rng(7).integers(0, scenario.network.n_intersections, (112, 2))
+    queries = [[155, 502, 55.0, "", False, 0, False, 0], [10, 502, 70.0, "", False, 0, False, 0]]
+    queries += [[int(s), int(g), 55.0, "", False, 0, False, 0] for s, g in pairs[:100]]
+    queries += [[int(s), int(g), 70.0, "", False, 0, True, 0] for s, g in pairs[100:]]
     assert_interpreted_answers_are_compiled(
         scenario_path("manhattan"), [55.0, 70.0], queries, tmp_path
     )

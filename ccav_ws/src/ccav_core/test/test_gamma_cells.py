@@ -191,13 +191,12 @@ def check_coverage_cell_map(
     cells hold every covered bin, the BS's own component (the paper's cell) is one of them, and
     two cells have core nodes exactly where they share an RI or a bin or touch end to end."""
     net = layout.network
+    components = {b: bs_components(builder, covered, b) for b in {c.bs_id for c in cells.cells}}
     members = []
     for c, cell in enumerate(cells.cells):
         assert cell.cell_id == c and tuple(builder.bs_xy_m[cell.bs_id]) == cell.bs_xy_m
         bins = cell_bins(layout, cell)
-        assert bins and (bins, set(cell.intersections)) in bs_components(
-            builder, covered, cell.bs_id
-        )
+        assert bins and (bins, set(cell.intersections)) in components[cell.bs_id]
         members.append((bins, set(cell.intersections), cell.bs_id))
     assert [m[2] for m in members] == sorted(m[2] for m in members)  # numbered by BS
     held = set().union(*(m[0] for m in members)) if members else set()
@@ -207,17 +206,24 @@ def check_coverage_cell_map(
         if paper_cell:  # the paper's cell of BS b is a cell
             assert any(m[0] == paper_cell and m[2] == b for m in members)
 
+    ends_inside: list[dict[int, list[float]]] = []  # per cell: segment -> its runs' inner ends
+    starts: list[dict[int, list[float]]] = []  # per cell: segment -> its runs' starts
+    for cell in cells.cells:
+        ends_inside.append({})
+        starts.append({})
+        for run in cell.segments:
+            if 0 < run.end_m < net.segment_length_m[run.segment_id]:
+                ends_inside[-1].setdefault(run.segment_id, []).append(run.end_m)
+            starts[-1].setdefault(run.segment_id, []).append(run.start_m)
+
     def touching(a: int, b: int) -> bool:
-        for ca in cells.cells[a].segments:
-            for cb in cells.cells[b].segments:
-                inside = 0 < ca.end_m < net.segment_length_m[ca.segment_id]
-                if (
-                    ca.segment_id == cb.segment_id
-                    and inside
-                    and ca.end_m == pytest.approx(cb.start_m, abs=1e-6)
-                ):
-                    return True
-        return False
+        """A run of cell a ends inside a segment where one of cell b's starts."""
+        return any(
+            abs(end_m - start_m) <= 1e-6
+            for segment in ends_inside[a].keys() & starts[b].keys()
+            for end_m in ends_inside[a][segment]
+            for start_m in starts[b][segment]
+        )
 
     graph = bs_graph(cells)
     for a in range(len(members)):
