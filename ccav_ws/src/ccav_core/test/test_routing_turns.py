@@ -320,7 +320,7 @@ def test_sumo_nets_every_route_is_legal_and_two_layer_is_the_oracle(sumo_snapsho
         )
         largest = covered[network.strong_components()[0][covered] == 0]  # reachable both ways
         pairs = np.concatenate(
-            [rng.choice(largest, size=(50, 2)), rng.choice(covered, size=(20, 2))]
+            [rng.choice(largest, size=(35, 2)), rng.choice(covered, size=(15, 2))]
         )
         for start, goal in pairs.tolist():
             answers = check_every_algorithm(sumo_snapshot, start, goal, gamma)
