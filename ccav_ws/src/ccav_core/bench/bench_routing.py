@@ -45,7 +45,7 @@ from ccav_core.cells.types import CellMap
 from ccav_core.model.roadnet import manhattan_grid
 from ccav_core.routing.facade import RoutingSnapshot, build_snapshot, route, update_snapshot
 from ccav_core.routing.oracle import oracle_graph
-from ccav_core.routing.two_layer import build_cell_table
+from ccav_core.routing.two_layer import build_intra_cell_tables
 
 GRIDS = {"1e4": (63, 158), "1e5": (200, 500), "1e6": (632, 1581)}  # avenues x streets
 QUERIES = {"manhattan": 1000, "drt": 1000, "1e4": 200, "1e5": 50, "1e6": 20}
@@ -268,7 +268,7 @@ def update_timings(
     rebuilt = [c for c in range(len(new_tables)) if new_tables[c] is not old_tables[c]]
     began = time.perf_counter()
     for c in rebuilt:
-        build_cell_table(new_tables[c].graph)
+        build_intra_cell_tables(new_tables[c].graph)
     tables_s = time.perf_counter() - began
     print(
         f"[{name}] coverage change (one of the {len(update_s)} largest cells loses one road; last: cell "
@@ -288,7 +288,7 @@ def update_timings(
     rebuilt = [c for c in range(len(new_tables)) if new_tables[c] is not old_tables[c]]
     began = time.perf_counter()
     for c in rebuilt:
-        build_cell_table(new_tables[c].graph)
+        build_intra_cell_tables(new_tables[c].graph)
     tables_s = time.perf_counter() - began
     first_ms = first_route_ms(updated, queries, gamma)
     print(

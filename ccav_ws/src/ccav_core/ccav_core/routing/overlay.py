@@ -1,9 +1,9 @@
 """The overlay graph of the two-layer router, its goal-directed search and its update per cell.
 
 Nodes are *core rows*, one per (cell, core node): cell c's rows are ``row_first[c] + i`` for
-row i of its CellTable. Edges are a cell's unsplit core-to-core times (Step 2,
-``CellTable.overlay_pairs``) and the zero-cost transitions between cells (paper, section
-III-A). Row v's edges are the range ``row_start[v]:row_end[v]`` of an append-only
+row i of its ``IntraCellTables``. Edges are a cell's unsplit core-to-core times (Step 2,
+``IntraCellTables.overlay_pairs``) and the zero-cost transitions between cells (paper,
+section III-A). Row v's edges are the range ``row_start[v]:row_end[v]`` of an append-only
 ``EdgePool`` shared by an overlay and its updates: a changed cell appends its new block and
 those of the neighbours whose transitions changed, and the new overlay points those rows at
 them (``update_overlay``); the edge arrays and the potentials are not copied. A rebuilt cell
@@ -42,7 +42,7 @@ if TYPE_CHECKING:
     from scipy.sparse import csr_array
 
     from ccav_core.routing.layered import LayeredCells
-    from ccav_core.routing.two_layer import CellTable
+    from ccav_core.routing.two_layer import IntraCellTables
 
 N_LANDMARKS = 16  # landmarks, each giving a "to" and a "from" potential
 POOL_SLACK = 0.25  # spare share of a pool for the blocks and rows of later updates ...
@@ -258,9 +258,9 @@ def goal_constants(potential, dst, dst_s):
 
 def cell_block(
     c: int,
-    table: CellTable,
+    table: IntraCellTables,
     transitions: NDArray[np.int64],
-    tables: Sequence[CellTable],
+    tables: Sequence[IntraCellTables],
     row_first: NDArray[np.int64],
 ) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]]:
     """(tail, head, time) of the edges leaving cell c's rows, sorted by (tail, head): its
@@ -278,7 +278,7 @@ def cell_block(
     return tail[order], head[order], time_s[order]
 
 
-def build_overlay(layered: LayeredCells, tables: Sequence[CellTable]) -> Overlay:
+def build_overlay(layered: LayeredCells, tables: Sequence[IntraCellTables]) -> Overlay:
     """The overlay of all cells, with freshly chosen landmarks."""
     warm_up()
     goal_constants(np.zeros((1, 1)), np.zeros(1, np.int64), np.zeros(1))  # compile / load it
@@ -351,9 +351,9 @@ def _finite(d: NDArray[np.float64]) -> NDArray[np.float64]:
 
 def update_overlay(
     previous: Overlay,
-    previous_tables: Sequence[CellTable],
+    previous_tables: Sequence[IntraCellTables],
     layered: LayeredCells,
-    tables: Sequence[CellTable],
+    tables: Sequence[IntraCellTables],
     rebuilt: tuple[int, ...],
     affected: tuple[int, ...],
 ) -> Overlay:
@@ -451,7 +451,7 @@ def _larger_edges(overlay: Overlay, extra: int) -> tuple[EdgePool, NDArray, NDAr
     )
 
 
-def _core_locations(table: CellTable) -> list:
+def _core_locations(table: IntraCellTables) -> list:
     return [table.graph.location(u) for u in table.cores.tolist()]
 
 

@@ -1,8 +1,9 @@
 """Two-layer CCR, fast (the default router mode ``two_layer``; paper, section III-A).
 
 Step 2 (intra-cell routing) does not depend on the query, so it is done once per cell and
-cached, as the paper's Remark 3 suggests: ``CellTable`` holds the shortest travel times inside
-G_cell^m from each core node of the cell to every node and from every node to each core node.
+cached, as the paper's Remark 3 suggests: a cell's ``IntraCellTables`` hold the shortest travel
+times inside G_cell^m from each core node of the cell to every node and from every node to each
+core node.
 The core-to-core times of all cells form the *overlay* graph (``overlay.Overlay``). Its nodes
 are core rows, one per (cell, core node); its edges are the finite core-to-core times of each
 cell, except those a third core node of the same cell already splits (T[i,k] + T[k,j] = T[i,j],
@@ -61,7 +62,7 @@ SPLIT_TOLERANCE = 1e-12  # relative: T[i,k] + T[k,j] <= T[i,j] (1 + this) splits
 
 
 @dataclass(frozen=True, eq=False)
-class CellTable:
+class IntraCellTables:
     """Step 2 for one cell, cached: Dijkstra in G_cell^m from and to each core node.
 
     Row i is core node ``cores[i]``: ``from_core_s[i, v]`` is the time from it to local node v
@@ -105,14 +106,14 @@ class CellTable:
         )
 
 
-def build_cell_table(graph: CellGraph) -> CellTable:
+def build_intra_cell_tables(graph: CellGraph) -> IntraCellTables:
     """Step 2 (intra-cell Dijkstra) for one cell, and the core pairs that become overlay edges."""
     cores, n = graph.core_nodes, graph.n_nodes
     position = np.full(n, -1, dtype=np.int64)
     position[cores] = np.arange(len(cores))
     if len(cores) == 0:
         empty_s, empty_p = np.zeros((0, n)), np.zeros((0, n), dtype=np.int32)
-        return CellTable(
+        return IntraCellTables(
             graph,
             cores,
             position,
@@ -131,7 +132,7 @@ def build_cell_table(graph: CellGraph) -> CellTable:
     to_s, to_next = dijkstra(graph.csr.T.tocsr(), indices=cores, return_predecessors=True)
     core_s = from_s[:, cores]
     pairs = _unsplit_pairs(core_s)
-    return CellTable(
+    return IntraCellTables(
         graph,
         cores,
         position,
@@ -170,14 +171,14 @@ def _unsplit_pairs(core_s: NDArray[np.float64]) -> NDArray[np.int64]:
     return np.argwhere(keep)
 
 
-def path_from_core(table: CellTable, row: int, node: int) -> NDArray[np.int64]:
+def path_from_core(table: IntraCellTables, row: int, node: int) -> NDArray[np.int64]:
     """Pieces of the fastest path in the cell from core ``table.cores[row]`` to ``node``."""
     return _tree_path(
         table.from_core_pred, table.from_core_piece, row, table.cores[row], node, True
     )
 
 
-def path_to_core(table: CellTable, node: int, row: int) -> NDArray[np.int64]:
+def path_to_core(table: IntraCellTables, node: int, row: int) -> NDArray[np.int64]:
     """Pieces of the fastest path in the cell from ``node`` to core ``table.cores[row]``."""
     return _tree_path(table.to_core_next, table.to_core_piece, row, table.cores[row], node, False)
 
@@ -198,7 +199,9 @@ def _tree_path(tree, piece, row, root, node, towards_node):
     return pieces[:count][::-1].copy() if towards_node else pieces[:count]
 
 
-def path_in_cell(table: CellTable, start: int, goal: int) -> tuple[float, Sequence[int] | None]:
+def path_in_cell(
+    table: IntraCellTables, start: int, goal: int
+) -> tuple[float, Sequence[int] | None]:
     """Fastest time and pieces from ``start`` to ``goal`` staying in the cell (inf, None)."""
     row = table.core_position[start]
     if row >= 0 and np.isfinite(table.from_core_s[row, goal]):
@@ -221,12 +224,12 @@ def path_in_cell(table: CellTable, start: int, goal: int) -> tuple[float, Sequen
 
 @dataclass(frozen=True, eq=False)
 class TwoLayerIndex:
-    """The precomputed two-layer structure of one cell map: a CellTable per cell and the
+    """The precomputed two-layer structure of one cell map: an IntraCellTables per cell and the
     overlay on their core rows (``overlay.Overlay``: row ``row_first[c] + i`` is core row i of
     cell c)."""
 
     layered: LayeredCells
-    tables: Chunked[CellTable]
+    tables: Chunked[IntraCellTables]
     overlay: Overlay
     table_pool: TablePool  # shared with the indexes updated from this one
 
@@ -326,7 +329,7 @@ def build_two_layer(layered: LayeredCells, previous: TwoLayerIndex | None = None
     if previous is None or update is None or update.parent is not previous.layered.serial:
         one = np.zeros((1, 1), np.int32)
         _tree_path(one, one, 0, 0, 0, True)  # compile (or load from numba's cache) before a query
-        tables = Chunked(build_cell_table(g) for g in layered.graphs)
+        tables = Chunked(build_intra_cell_tables(g) for g in layered.graphs)
         overlay = build_overlay(layered, tables)
         batch_warm_up()
         pool = TablePool()
@@ -334,7 +337,7 @@ def build_two_layer(layered: LayeredCells, previous: TwoLayerIndex | None = None
         tables, overlay, pool = previous.tables, previous.overlay, previous.table_pool
     else:
         tables = previous.tables.replaced(
-            {c: build_cell_table(layered.graphs[c]) for c in update.rebuilt}
+            {c: build_intra_cell_tables(layered.graphs[c]) for c in update.rebuilt}
         )
         overlay = update_overlay(
             previous.overlay, previous.tables, layered, tables, update.rebuilt, update.affected

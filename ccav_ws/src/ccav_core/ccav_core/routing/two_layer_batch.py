@@ -32,7 +32,7 @@ from ccav_core.routing.cell_graph_kernels import walk_pieces
 from ccav_core.routing.overlay import SEARCH_THREADS, goal_constants
 
 if TYPE_CHECKING:
-    from ccav_core.routing.two_layer import CellTable, TwoLayerIndex
+    from ccav_core.routing.two_layer import IntraCellTables, TwoLayerIndex
 
 POOL_SLACK = 0.25  # spare share of a grown pool ...
 POOL_MARGIN = 1 << 16  # ... plus this many values
@@ -59,13 +59,13 @@ class FlatTables:
 
 
 class TablePool:
-    """Append-only flat arrays of CellTables (see the module docstring), thread-safe."""
+    """Append-only flat arrays of IntraCellTables (see the module docstring), thread-safe."""
 
     def __init__(self) -> None:
         self._lock = threading.Lock()
         self._arrays = (np.empty(0), np.empty(0, np.int32), np.empty(0, np.int64))
         self._used = [0, 0, 0]
-        self._where: weakref.WeakKeyDictionary[CellTable, tuple[int, int, int]] = (
+        self._where: weakref.WeakKeyDictionary[IntraCellTables, tuple[int, int, int]] = (
             weakref.WeakKeyDictionary()
         )
 
@@ -75,7 +75,7 @@ class TablePool:
     def __setstate__(self, state: dict) -> None:
         self.__init__()
 
-    def flat(self, tables: Sequence[CellTable]) -> FlatTables:
+    def flat(self, tables: Sequence[IntraCellTables]) -> FlatTables:
         """The tables' blocks, appending those not in the pool yet."""
         with self._lock:
             missing = [t for t in tables if t not in self._where]
@@ -95,7 +95,7 @@ class TablePool:
             np.array([len(t.cores) for t in tables], np.int64),
         )
 
-    def _grow(self, live: Sequence[CellTable]) -> None:
+    def _grow(self, live: Sequence[IntraCellTables]) -> None:
         """New arrays with room for ``live`` (which the caller appends) and more."""
         total = [sum(_sizes(t)[i] for t in live) for i in range(3)]
         self._arrays = tuple(
@@ -105,7 +105,7 @@ class TablePool:
         self._used = [0, 0, 0]
         self._where = weakref.WeakKeyDictionary()
 
-    def _append(self, table: CellTable):
+    def _append(self, table: IntraCellTables):
         parts = (
             (table.from_core_s, table.to_core_s),
             (table.from_core_pred, table.from_core_piece, table.to_core_next, table.to_core_piece),
@@ -119,7 +119,7 @@ class TablePool:
             yield start
 
 
-def _sizes(table: CellTable) -> tuple[int, int, int]:
+def _sizes(table: IntraCellTables) -> tuple[int, int, int]:
     block = len(table.cores) * table.graph.n_nodes
     return 2 * block, 4 * block, len(table.cores) + table.graph.n_nodes
 

@@ -3,8 +3,8 @@ III-A, Steps 1-3), on the cached Step 2 tables of ``two_layer``.
 
 Step 1 enumerates, by BFS on G_BS, the simple top-layer paths from a source cell to a
 destination cell (cells containing the start / goal RI; with several, all pairs). Step 2 is the
-intra-cell Dijkstra between core nodes (``CellTable``, cached since it does not depend on the
-query). Step 3 is the DP T_opt^{i,j} = min_n (T_n^{i,j-1} + T_{n,m}^{i,j}) along each path, then
+intra-cell Dijkstra between core nodes (``IntraCellTables``, cached since it does not depend on
+the query). Step 3 is the DP T_opt^{i,j} = min_n (T_n^{i,j-1} + T_{n,m}^{i,j}) along each path, then
 the minimum over paths. Enumeration is exponential, so it stops after generating
 ``max_paths`` top-layer paths (partial ones included) and says so. A simple top-layer path
 enters every cell once: an optimum entering some cell twice is out of reach (a limit of the
