@@ -126,7 +126,7 @@ def drop_one_road(cell_map: CellMap, cell_id: int, network) -> CellMap | None:
         full_segments=cell.full_segments - gone,
         segments=tuple(r for r in cell.segments if r.segment_id not in gone),
     )
-    cells = tuple(changed if c.bs_id == cell_id else c for c in cell_map.cells)
+    cells = tuple(changed if c.cell_id == cell_id else c for c in cell_map.cells)
     return dataclasses.replace(cell_map, cells=cells, revision=cell_map.revision + 1)
 
 
