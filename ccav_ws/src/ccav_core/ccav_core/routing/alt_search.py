@@ -16,15 +16,30 @@ later is expanded again, so the result is the same. Per-row scratch arrays are v
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
+from numpy.typing import NDArray
 
 from ccav_core.kernels import kernel
 
 
-def scratch_arrays(n_rows: int) -> tuple:
-    """Per-row scratch for ``alt_search`` over ``n_rows`` rows, in its argument order: dist, pred,
-    heuristic, stamp, goal_s, goal_j, goal_stamp (stamps 0: no row valid at any epoch >= 1)."""
-    return (
+class ScratchArrays(NamedTuple):
+    """Per-row scratch of ``alt_search``, in its argument order (valid where stamp == epoch)."""
+
+    dist: NDArray[np.float64]
+    pred: NDArray[np.int64]
+    heuristic: NDArray[np.float64]
+    stamp: NDArray[np.int32]
+    goal_s: NDArray[np.float64]
+    goal_j: NDArray[np.int64]
+    goal_stamp: NDArray[np.int32]
+
+
+def scratch_arrays(n_rows: int) -> ScratchArrays:
+    """Scratch for ``alt_search`` over ``n_rows`` rows (stamps 0: no row valid at any epoch
+    >= 1)."""
+    return ScratchArrays(
         np.empty(n_rows),
         np.empty(n_rows, np.int64),
         np.empty(n_rows),

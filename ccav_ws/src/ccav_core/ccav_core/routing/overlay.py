@@ -36,7 +36,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ccav_core.kernels import kernel
-from ccav_core.routing.alt_search import alt_search, scratch_arrays, warm_up
+from ccav_core.routing.alt_search import ScratchArrays, alt_search, scratch_arrays, warm_up
 
 if TYPE_CHECKING:
     from scipy.sparse import csr_array
@@ -85,7 +85,8 @@ class SearchScratch:
 
     def __init__(self, n_rows: int) -> None:
         self.lock = threading.Lock()
-        self._n_rows, self._arrays, self._epoch = n_rows, (), 0
+        self._n_rows, self._epoch = n_rows, 0
+        self._arrays: ScratchArrays | None = None
 
     def __getstate__(self) -> dict:  # pickled as new: no lock, scratch made on first use
         return {"_n_rows": self._n_rows}
@@ -93,13 +94,13 @@ class SearchScratch:
     def __setstate__(self, state: dict) -> None:
         self.__init__(state["_n_rows"])
 
-    def next_epoch(self, count: int = 1) -> tuple[tuple, int]:
+    def next_epoch(self, count: int = 1) -> tuple[ScratchArrays, int]:
         """The scratch arrays and the first of ``count`` fresh epochs, one per search (call
         under ``lock``)."""
-        if not self._arrays:
+        if self._arrays is None:
             self._arrays = scratch_arrays(self._n_rows)
         if self._epoch + count >= 2**31 - 1:
-            self._arrays[3][:], self._arrays[6][:], self._epoch = 0, 0, 0
+            self._arrays.stamp[:], self._arrays.goal_stamp[:], self._epoch = 0, 0, 0
         self._epoch += count
         return self._arrays, self._epoch - count + 1
 
