@@ -10,6 +10,8 @@ argument types the callers pass (contiguous int64 / float64 arrays).
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -128,6 +130,18 @@ def insertion_sort(order, primary, secondary, lo, hi):  # fmt: skip
         order[j + 1] = item
 
 
+class CellNodes(NamedTuple):
+    """The nodes of every cell graph, cell after cell (cell c's from ``start[c]``): each one's
+    cell, kind (0: a turn state of an RI, 1: a core point inside a segment), id (the state or
+    the segment) and offset on the segment [m] (0 for states)."""
+
+    start: NDArray[np.int64]
+    cell: NDArray[np.int64]
+    kind: NDArray[np.int64]
+    id: NDArray[np.int64]
+    off: NDArray[np.float64]
+
+
 @kernel
 def graph_arrays(
     k, ri_cell, ri_id, run_cell, run_seg, run_a, run_b, core_cell, core_neighbour, core_ri,
@@ -136,9 +150,47 @@ def graph_arrays(
 ):  # fmt: skip
     """``cell_graph_arrays`` as one compiled call: nodes in (cell, kind, id, offset) order,
     pieces sorted by (tail, head), the fastest of parallel ones kept."""
-    # Nodes: the turn states of each cell's RIs and core RIs, then its core points by
-    # (segment, offset), unique. The (cell, state) pairs that exist are the sorted keys
-    # cell * n_states + state (memory grows with them, not with cells x states).
+    keys, n_core = _state_keys(ri_cell, ri_id, core_cell, core_ri, state_ptr, by_ri, n_states)
+    nodes, key_node, point_node = _cell_nodes(
+        k, keys, core_cell, core_ri, core_seg, core_off, len(length_m), n_states
+    )
+    entry_cell, entry_node, entry_neighbour = _core_entries(
+        n_core, core_cell, core_neighbour, core_ri, point_node, keys, key_node, state_ptr, by_ri,
+        n_states,
+    )  # fmt: skip
+    point_run, node_gap = _runs_of_points(nodes, run_cell, run_seg, run_a, run_b)
+    at_off, at_node, at_run = _run_locations(
+        nodes, point_run, keys, key_node, n_states, run_cell, run_seg, run_a, run_b, length_m,
+        segment_from, arrival_state,
+    )  # fmt: skip
+    tail, head, seg_of, start_m, end_m, time_s = _pieces(
+        nodes, at_off, at_node, at_run, keys, key_node, n_states, run_seg, esm_speeds_mps,
+        segment_from, departure_ptr, departure_state,
+    )  # fmt: skip
+    keep = _fastest_per_pair(tail, head, time_s, len(nodes.kind))
+    return (
+        nodes.start,
+        nodes.kind,
+        nodes.id,
+        nodes.off,
+        node_gap,
+        tail[keep],
+        head[keep],
+        seg_of[keep],
+        start_m[keep],
+        end_m[keep],
+        time_s[keep],
+        entry_cell,
+        entry_node,
+        entry_neighbour,
+    )
+
+
+@kernel
+def _state_keys(ri_cell, ri_id, core_cell, core_ri, state_ptr, by_ri, n_states):
+    """The (cell, turn state) pairs that exist, as the sorted keys cell * n_states + state (the
+    states of each cell's RIs and core RIs; memory grows with them, not with cells x states),
+    and the number of core entries (a core RI once per turn state)."""
     n_keys, n_core = 0, 0
     for i in range(len(ri_id)):
         n_keys += state_ptr[ri_id[i] + 1] - state_ptr[ri_id[i]]
@@ -158,17 +210,23 @@ def graph_arrays(
             for p in range(state_ptr[core_ri[i]], state_ptr[core_ri[i] + 1]):
                 keys[n_keys] = core_cell[i] * n_states + by_ri[p]
                 n_keys += 1
-    keys = np.unique(keys[:n_keys])
-    key_node = np.empty(len(keys), dtype=np.int64)  # node of each (cell, state) key
+    return np.unique(keys[:n_keys]), n_core
+
+
+@kernel
+def _cell_nodes(k, keys, core_cell, core_ri, core_seg, core_off, n_segments, n_states):
+    """The nodes (``CellNodes``): per cell its (cell, state) keys, then its core points by
+    (segment, offset), unique; and the node of each key and of each core point."""
+    key_node = np.empty(len(keys), dtype=np.int64)
     points = np.flatnonzero(core_ri < 0)
-    point_order = points[stable_order(core_cell[points] * len(length_m) + core_seg[points],
+    point_order = points[stable_order(core_cell[points] * n_segments + core_seg[points],
                                        core_off[points])]  # fmt: skip
     n_nodes_max = len(keys) + len(points)
     node_cell = np.empty(n_nodes_max, dtype=np.int64)
     node_kind = np.empty(n_nodes_max, dtype=np.int64)
     node_id = np.empty(n_nodes_max, dtype=np.int64)
     node_off = np.zeros(n_nodes_max, dtype=np.float64)
-    point_node = np.empty(len(core_ri), dtype=np.int64)  # node of each core point
+    point_node = np.empty(len(core_ri), dtype=np.int64)
     node_start = np.empty(k + 1, dtype=np.int64)
     n_nodes, q, j = 0, 0, 0
     for c in range(k):
@@ -192,9 +250,20 @@ def graph_arrays(
             point_node[i] = n_nodes - 1
             q += 1
     node_start[k] = n_nodes
-    node_cell, node_kind = node_cell[:n_nodes], node_kind[:n_nodes]
-    node_id, node_off = node_id[:n_nodes], node_off[:n_nodes]
-    # Core entries (a core RI once per turn state, in place), in the cells' order.
+    nodes = CellNodes(
+        node_start, node_cell[:n_nodes], node_kind[:n_nodes], node_id[:n_nodes],
+        node_off[:n_nodes],
+    )  # fmt: skip
+    return nodes, key_node, point_node
+
+
+@kernel
+def _core_entries(
+    n_core, core_cell, core_neighbour, core_ri, point_node, keys, key_node, state_ptr, by_ri,
+    n_states,
+):  # fmt: skip
+    """The core entries (cell, node, neighbour cell), a core RI once per turn state, in place,
+    in the cells' order."""
     out_core_cell = np.empty(n_core, dtype=np.int64)
     out_core_node = np.empty(n_core, dtype=np.int64)
     out_core_neighbour = np.empty(n_core, dtype=np.int64)
@@ -210,25 +279,28 @@ def graph_arrays(
                 out_core_node[e] = state_node(keys, key_node, core_cell[i] * n_states + by_ri[p])
                 out_core_neighbour[e] = core_neighbour[i]
                 e += 1
-    # Locations on each run: the RI ends it reaches and the points inside it, by offset.
-    n_runs = len(run_seg)
+    return out_core_cell, out_core_node, out_core_neighbour
+
+
+@kernel
+def _runs_of_points(nodes, run_cell, run_seg, run_a, run_b):
+    """The run of each core point (-1 for the other nodes and for points on no run), and
+    whether the point lies in a handover gap next to it (``handover_tolerance_m``)."""
+    n_nodes, n_runs = len(nodes.kind), len(run_seg)
     point_run = np.full(n_nodes, -1, dtype=np.int64)
     node_gap = np.zeros(n_nodes, dtype=np.bool_)
-    run_points = np.zeros(n_runs + 1, dtype=np.int64)
     for u in range(n_nodes):
-        if node_kind[u] != 1:
+        if nodes.kind[u] != 1:
             continue
+        cell, seg, off = nodes.cell[u], nodes.id[u], nodes.off[u]
         lo, hi = 0, n_runs  # the last run at or before (cell, segment, offset + tolerance)
         while lo < hi:
             middle = (lo + hi) // 2
-            before = run_cell[middle] < node_cell[u] or (
-                run_cell[middle] == node_cell[u]
+            before = run_cell[middle] < cell or (
+                run_cell[middle] == cell
                 and (
-                    run_seg[middle] < node_id[u]
-                    or (
-                        run_seg[middle] == node_id[u]
-                        and run_a[middle] - END_TOLERANCE_M <= node_off[u]
-                    )
+                    run_seg[middle] < seg
+                    or (run_seg[middle] == seg and run_a[middle] - END_TOLERANCE_M <= off)
                 )
             )
             if before:
@@ -238,26 +310,35 @@ def graph_arrays(
         r = lo - 1
         if not (
             r >= 0
-            and run_cell[r] == node_cell[u]
-            and run_seg[r] == node_id[u]
-            and node_off[u] <= run_b[r] + END_TOLERANCE_M
+            and run_cell[r] == cell
+            and run_seg[r] == seg
+            and off <= run_b[r] + END_TOLERANCE_M
         ):
-            # In a handover gap (``handover_tolerance_m``): the nearest run of its cell on
-            # its segment, within half the largest tolerance.
+            # In a handover gap: the nearest run of its cell on its segment, within half the
+            # largest tolerance.
             r, reach = -1, HANDOVER_REACH_M
             for near in (lo - 1, lo):
-                if (
-                    0 <= near < n_runs
-                    and run_cell[near] == node_cell[u]
-                    and run_seg[near] == node_id[u]
-                ):
-                    gap = max(run_a[near] - node_off[u], node_off[u] - run_b[near])
+                if 0 <= near < n_runs and run_cell[near] == cell and run_seg[near] == seg:
+                    gap = max(run_a[near] - off, off - run_b[near])
                     if gap <= reach:
                         r, reach = near, gap
             node_gap[u] = r >= 0
-        if r >= 0:
-            point_run[u] = r
-            run_points[r + 1] += 1
+        point_run[u] = r
+    return point_run, node_gap
+
+
+@kernel
+def _run_locations(
+    nodes, point_run, keys, key_node, n_states, run_cell, run_seg, run_a, run_b, length_m,
+    segment_from, arrival_state,
+):  # fmt: skip
+    """The locations on each run, run after run, by offset (ties: starts, points by node,
+    ends): the RI ends it reaches and the core points on it, as (offset, node, run)."""
+    n_nodes, n_runs = len(nodes.kind), len(run_seg)
+    run_points = np.zeros(n_runs + 1, dtype=np.int64)
+    for u in range(n_nodes):
+        if point_run[u] >= 0:
+            run_points[point_run[u] + 1] += 1
     run_points = np.cumsum(run_points)
     n_at_max = 2 * n_runs + run_points[n_runs]
     at_off = np.empty(n_at_max, dtype=np.float64)
@@ -281,7 +362,7 @@ def graph_arrays(
             n_at += 1
         for j in range(run_points[r], run_points[r + 1]):
             u = point_at[j]
-            at_off[n_at], at_node[n_at], at_kind[n_at], at_run[n_at] = node_off[u], u, 1, r
+            at_off[n_at], at_node[n_at], at_kind[n_at], at_run[n_at] = nodes.off[u], u, 1, r
             n_at += 1
         node = state_node(keys, key_node, run_cell[r] * n_states + arrival_state[s])
         if run_b[r] >= length_m[s] - END_TOLERANCE_M and node >= 0:
@@ -289,15 +370,24 @@ def graph_arrays(
             n_at += 1
     at_start[n_runs] = n_at
     order = np.arange(n_at)
-    tie = at_kind * n_nodes + at_node  # ties: starts, points (by node), ends
+    tie = at_kind * n_nodes + at_node
     for r in range(n_runs):
         insertion_sort(order, at_off, tie, at_start[r], at_start[r + 1])
-    at_off, at_node, at_run = at_off[order], at_node[order], at_run[order]
-    # Pieces between consecutive locations of a run, then their copies leaving an RI from its
-    # other turn states allowing the segment.
+    return at_off[order], at_node[order], at_run[order]
+
+
+@kernel
+def _pieces(
+    nodes, at_off, at_node, at_run, keys, key_node, n_states, run_seg, esm_speeds_mps,
+    segment_from, departure_ptr, departure_state,
+):  # fmt: skip
+    """The pieces (tail, head, segment, start_m, end_m, time_s) between consecutive locations
+    of a run at its segment's ESM speed, then their copies leaving an RI from its other turn
+    states allowing the segment (tail -1 where such a state is in no cell)."""
+    n_at = len(at_off)
     n_max = n_at
     for j in range(n_at - 1):
-        if node_kind[at_node[j]] == 0:
+        if nodes.kind[at_node[j]] == 0:
             s = run_seg[at_run[j]]
             n_max += departure_ptr[s + 1] - departure_ptr[s]
     tail = np.empty(n_max, dtype=np.int64)
@@ -320,19 +410,26 @@ def graph_arrays(
         n_pieces += 1
     n_own = n_pieces
     for q in range(n_own):
-        if node_kind[tail[q]] != 0:
+        if nodes.kind[tail[q]] != 0:
             continue
         s = seg_of[q]
         for p in range(departure_ptr[s], departure_ptr[s + 1]):
             if departure_state[p] == segment_from[s]:
                 continue
-            key = node_cell[tail[q]] * n_states + departure_state[p]
+            key = nodes.cell[tail[q]] * n_states + departure_state[p]
             tail[n_pieces] = state_node(keys, key_node, key)
             head[n_pieces], seg_of[n_pieces] = head[q], s
             start_m[n_pieces], end_m[n_pieces], time_s[n_pieces] = start_m[q], end_m[q], time_s[q]
             n_pieces += 1
-    # The fastest piece per node pair, sorted by (tail, head): by tail (a stable counting
-    # sort; a tail is -1 where a state is in no cell), then by (head, time) within a tail.
+    n = n_pieces
+    return tail[:n], head[:n], seg_of[:n], start_m[:n], end_m[:n], time_s[:n]
+
+
+@kernel
+def _fastest_per_pair(tail, head, time_s, n_nodes):
+    """The fastest piece per node pair, sorted by (tail, head): by tail (a stable counting
+    sort; a tail is -1 where a state is in no cell), then by (head, time) within a tail."""
+    n_pieces = len(tail)
     by_tail = np.zeros(n_nodes + 2, dtype=np.int64)
     for q in range(n_pieces):
         by_tail[tail[q] + 2] += 1
@@ -351,20 +448,4 @@ def graph_arrays(
         if j == 0 or tail[q] != tail[order[j - 1]] or head[q] != head[order[j - 1]]:
             keep[n_keep] = q
             n_keep += 1
-    keep = keep[:n_keep]
-    return (
-        node_start,
-        node_kind,
-        node_id,
-        node_off,
-        node_gap,
-        tail[keep],
-        head[keep],
-        seg_of[keep],
-        start_m[keep],
-        end_m[keep],
-        time_s[keep],
-        out_core_cell,
-        out_core_node,
-        out_core_neighbour,
-    )
+    return keep[:n_keep]
