@@ -8,6 +8,7 @@ import json
 import math
 import os
 import stat
+import time
 from dataclasses import replace
 
 import numpy as np
@@ -359,10 +360,10 @@ def test_the_authenticator_rejects_unknown_forged_and_replayed_reports() -> None
         checker.check_report(*report("av_0", 5, 100 * 10**9)) == "replayed"
     )  # the same report again
     assert checker.check_report(*report("av_0", 4, 101 * 10**9)) == "replayed"
-    assert (
-        checker.check_report(*report("av_0", 6, 80 * 10**9)) == "stale"
-    )  # 20 s older than the last
-    assert checker.check_report(*report("av_0", 7, 95 * 10**9)) is None  # within the window
+    assert checker.check_report(*report("av_0", 6, 2**62)) is None  # stamped far ahead ...
+    assert checker.check_report(*report("av_0", 7, 95 * 10**9)) is None  # ... locks nothing out
+    future = time.time_ns() + 61 * 10**9  # a sequence ahead of the clock by more than the window
+    assert checker.check_report(*report("av_0", future, 96 * 10**9)) == "future"
     assert (
         checker.check_report(*report("av_0", 8, 96 * 10**9), now_ns=200 * 10**9) == "stale"
     )  # behind the clock
@@ -386,7 +387,8 @@ def test_the_authenticator_rejects_unknown_forged_and_replayed_reports() -> None
         "unknown_sender": 43,
         "bad_mac": 1,
         "replayed": 2,
-        "stale": 2,
+        "stale": 1,
+        "future": 1,
     }
 
 

@@ -21,7 +21,7 @@ from ccav_core.trust.canonical import hmac_ok, text_bytes
 from ccav_core.trust.key_files import Keyring
 from ccav_core.trust.replay import ReplayGuard
 
-REJECTION_REASONS = ("unknown_sender", "bad_mac", "replayed", "stale")
+REJECTION_REASONS = ("unknown_sender", "bad_mac", "replayed", "stale", "future")
 TRACK_REJECTION_REASONS = ("unsigned", "wrong_key", *REJECTION_REASONS)
 CLIENT_REJECTION_REASONS = ("unsigned", *REJECTION_REASONS)
 

@@ -2,9 +2,12 @@
 the receiver's ``ReplayGuard``.
 
 A receiver accepts a sender's message only when its sequence number is above the last one
-accepted from that sender and its stamp is not older, by more than a window, than the last
-accepted stamp nor than the receiver's clock (so recorded traffic cannot be replayed to a
-restarted receiver either; simulated time runs ahead of the clock, never behind).
+accepted from that sender but not ahead of the receiver's wall clock by more than a window (a
+sequence is the sender's wall-clock nanoseconds), and its stamp is not older, by more than the
+window, than the receiver's clock (so recorded traffic cannot be replayed to a restarted
+receiver either; simulated time runs ahead of the clock, never behind). The sequence alone
+orders a sender's messages: a stamp far in the future (simulated time has no bound ahead)
+locks no later message out, and neither does a sequence far ahead, which is refused.
 """
 
 from __future__ import annotations
@@ -13,27 +16,31 @@ import time
 
 
 class ReplayGuard:
-    """Per sender: the sequence number must rise, and the stamp must not lie more than
-    `window_ns` below the last accepted one, nor below the receiver's clock `now_ns` (when
-    given). Holds one entry per sender that passed its MAC."""
+    """Per sender: the sequence number must rise and lie at most `window_ns` ahead of the
+    receiver's wall clock; the stamp must not lie more than `window_ns` below the receiver's
+    clock `now_ns` (when given). Holds one entry per sender that passed its MAC."""
 
     def __init__(self, window_ns: int) -> None:
         self.window_ns = int(window_ns)
-        self._last: dict[str, tuple[int, int]] = {}
+        self._last: dict[str, int] = {}
 
     def admit(
-        self, sender: str, sequence: int, stamp_ns: int, now_ns: int | None = None
+        self,
+        sender: str,
+        sequence: int,
+        stamp_ns: int,
+        now_ns: int | None = None,
+        wall_ns: int | None = None,
     ) -> str | None:
-        """None (and remembered) when fresh; else the rejection reason."""
+        """None (and remembered) when fresh; else the rejection reason. ``wall_ns``: the
+        receiver's wall clock (default: now)."""
         if now_ns is not None and stamp_ns < now_ns - self.window_ns:
             return "stale"
-        last = self._last.get(sender)
-        if last is not None:
-            if sequence <= last[0]:
-                return "replayed"
-            if stamp_ns < last[1] - self.window_ns:
-                return "stale"
-        self._last[sender] = (sequence, max(stamp_ns, last[1]) if last else stamp_ns)
+        if sequence > (time.time_ns() if wall_ns is None else wall_ns) + self.window_ns:
+            return "future"  # it would refuse every later message of the sender as replayed
+        if sequence <= self._last.get(sender, -1):
+            return "replayed"
+        self._last[sender] = sequence
         return None
 
 
