@@ -1,7 +1,7 @@
 """A node's resident memory before and after rounds of malformed input (docs/robustness.md).
 
 usage: CCAV_ROOT=$PWD . scripts/env.sh && python scripts/bench_memory_attack.py [--rounds N]
-       [--node router|ratemap|cell_controller|recorder] [--domain ID]
+       [--node router|ratemap|cell_controller|recorder|fleet] [--domain ID]
 
 Starts one node alone (security on, fresh keys, the Manhattan scenario) twice: with the
 defaults of rmw_fastrtps and glibc, and with the environment `ccav launch` gives its nodes
@@ -31,6 +31,7 @@ NODES = {  # --node: (package, executable, name)
     "ratemap": ("ccav_ratemap", "ratemap_node", "ratemap"),
     "cell_controller": ("ccav_cell_controller", "cell_controller_node", "cell_controller"),
     "recorder": ("ccav_bringup", "recorder_node", "recorder"),
+    "fleet": ("ccav_sim", "fleet_node", "fleet"),  # alone, it waits for a rate map: no survey
 }
 SCENARIO = "manhattan"
 

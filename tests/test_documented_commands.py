@@ -162,6 +162,8 @@ def test_every_printed_script_exists_and_parses_its_printed_arguments(tmp_path) 
     checks, problems = [], []
     for line, argv in PYTHON_VECTORS:
         if argv[0] == "-m":
+            if len(argv) == 1:  # a sentence mentioning `python -m`
+                continue
             module = argv[1]
             found = subprocess.run([sys.executable, "-c", f"import {module}"], capture_output=True)
             if found.returncode:

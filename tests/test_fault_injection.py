@@ -18,7 +18,15 @@ import time
 
 import pytest
 import yaml
-from conftest import SMALL_SCENARIO, pid_alive, spin_until, start_graph, stop_graph, wait_for
+from conftest import (
+    SMALL_SCENARIO,
+    pid_alive,
+    spin_until,
+    start_graph,
+    stop_graph,
+    tree_cpu_s,
+    wait_for,
+)
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.executors import SingleThreadedExecutor
 
@@ -35,12 +43,12 @@ from ccav_ros.qos import MAP_QOS, SERVICE_QOS, STREAM_QOS
 
 pytestmark = pytest.mark.ros
 
-# router process up (warm standby woken) -> first OK route: the goal is 2 s, met here at moderate
-# load (1.2 s at load average 17); on a shared 2-core machine it took 1.6-3.5 s over 11 runs of
-# this release and 5.1 s once in a fresh-clone CI run (discovery of the new participant and the
-# transient-local maps under load), so the assertion is a liveness bound with room for that, not
-# the speed goal (docs/robustness.md: measured figures); without a rebuild it never answers.
-ROUTER_RESTART_TO_SERVICE_S = 8.0
+# router process up (warm standby woken) -> first OK route: the goal is 2 s of wall time, a
+# figure of the machine's load (docs/robustness.md: bench_fleet_restarts.py measures it); the
+# test bounds the router's own work for it instead, its CPU time from the restart to the first
+# OK route (rebuilding the snapshot from the transient-local maps), which load does not inflate;
+# without a rebuild it never answers (the wait for the route fails).
+ROUTER_RESTART_CPU_S = 5.0
 CHECKPOINT_PERIOD_S = 1.0
 EXECUTABLES = (
     "ratemap_node",
@@ -197,14 +205,16 @@ def test_killed_nodes_are_restarted_and_state_and_service_come_back(ros_probe, t
 
         # router: rebuilds from the transient-local cell maps and ESM
         killed_s, restarted_s = kill_and_wait_for_restart(launcher.pid, pids, "router_node")
+        restarted_cpu_s = tree_cpu_s(pids["router_node"], resolution_s=0.01)
         probe.spin_until(lambda: probe.route_ok(start, goal), 30.0, "the restarted router's route")
         served_s = time.monotonic()
+        work_s = tree_cpu_s(pids["router_node"], resolution_s=0.01) - restarted_cpu_s
         assert "warm standby" in (tmp_path / "launcher.log").read_text()
         timings["router"] = (
             f"kill -> OK route {served_s - killed_s:.2f} s, "
-            f"restart -> OK route {served_s - restarted_s:.2f} s"
+            f"restart -> OK route {served_s - restarted_s:.2f} s ({work_s:.2f} s of its CPU)"
         )
-        assert served_s - restarted_s < ROUTER_RESTART_TO_SERVICE_S, timings["router"]
+        assert work_s < ROUTER_RESTART_CPU_S, timings["router"]
 
         # rate map: restores its estimator from the checkpoint (every survey report at least)
         converged_reports = probe.cell_maps[-1][1].reports_used

@@ -18,6 +18,12 @@ PARAMS_FILE = REPO / "ccav_ws/src/ccav_bringup/config/ccav.params.yaml"
 DECLARING_SOURCES = {  # file -> the node whose rows it declares
     "ccav_ratemap/ccav_ratemap/ratemap_node.py": "ratemap",
     "ccav_router/ccav_router/router_node.py": "router",
+    "ccav_router/ccav_router/route_service.py": "router",
+    "ccav_router/ccav_router/route_tracker.py": "router",
+    "ccav_router/ccav_router/capacity.py": "router",
+    "ccav_router/ccav_router/clients.py": "router",
+    "ccav_bringup/ccav_bringup/view_node.py": "view",
+    "ccav_bringup/ccav_bringup/foxglove_node.py": "foxglove_bridge",
     "ccav_cell_controller/ccav_cell_controller/allocator_node.py": "allocator",
     "ccav_cell_controller/ccav_cell_controller/cell_controller_node.py": "cell_controller",
     "ccav_sim/ccav_sim/fleet_node.py": "fleet",
@@ -67,6 +73,23 @@ def test_ccav_params_lists_every_row_name_first(capsys) -> None:
     except SystemExit as done:
         assert done.code == 2
     assert "(did you mean router?)" in capsys.readouterr().err
+
+
+SHARED_DECLARING = {  # declare() itself, and the rows every node has (its first argument)
+    "ccav_ros/ccav_ros/parameters.py",
+    "ccav_ros/ccav_ros/scenario_param.py",
+    "ccav_ros/ccav_ros/security.py",
+}
+
+
+def test_every_file_that_declares_parameters_is_checked() -> None:
+    source = REPO / "ccav_ws/src"
+    declaring = {
+        str(path.relative_to(source))
+        for path in source.glob("*/*/*.py")
+        if "declare(" in path.read_text()
+    }
+    assert declaring - SHARED_DECLARING == set(DECLARING_SOURCES)
 
 
 def test_nodes_declare_only_names_and_run_time_hooks() -> None:

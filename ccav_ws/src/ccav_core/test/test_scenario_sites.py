@@ -52,6 +52,8 @@ def test_packaged_city_loads_by_name_with_its_operator_sites(city) -> None:
         ScenarioError, match="^path: no such scenario file or packaged scenario: nowhere .*city"
     ):
         load_scenario("nowhere")
+    with pytest.raises(ScenarioError, match=r"\(did you mean city\?\)$"):
+        load_scenario("citty")
 
 
 def test_colliding_sites_snap_to_distinct_intersections_and_warn(tmp_path, caplog) -> None:

@@ -70,12 +70,12 @@ class DiagnosticCounters:
 
     def publish_on(self, publisher: Publisher, message) -> bool:
         """``publisher.publish(message)``; False when the write was refused (counted, logged)."""
-        sent = self.send(
-            f"a message on {publisher.topic_name}",
-            lambda: publisher.publish(message) or True,
-            counter="error_publish_failed",
-        )
-        return sent is not None
+        try:
+            publisher.publish(message)
+        except RCLError as error:
+            self._refused("error_publish_failed", f"a message on {publisher.topic_name}", error)
+            return False
+        return True
 
     def send(
         self, what: str, write: Callable[[], Sent], counter: str = "error_request_failed"
@@ -86,11 +86,14 @@ class DiagnosticCounters:
         try:
             return write()
         except RCLError as error:
-            self.increment(counter)
-            self._node.get_logger().error(
-                f"{what} not sent: {error}", throttle_duration_sec=LOG_THROTTLE_S
-            )
+            self._refused(counter, what, error)
             return None
+
+    def _refused(self, counter: str, what: str, error: RCLError) -> None:
+        self.increment(counter)
+        self._node.get_logger().error(
+            f"{what} not sent: {error}", throttle_duration_sec=LOG_THROTTLE_S
+        )
 
     def publish(self) -> None:
         errors = sum(

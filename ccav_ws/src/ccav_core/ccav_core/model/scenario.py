@@ -215,9 +215,11 @@ def scenario_path(spec: str | None) -> Path:
     packaged = Path(str(resources.files("ccav_core") / "scenarios" / name))
     if "/" not in spec and packaged.is_file():
         return packaged
+    close = difflib.get_close_matches(spec.removesuffix(".yaml"), packaged_scenarios(), n=1)
     raise ScenarioError(
         f"path: no such scenario file or packaged scenario: {spec} "
         f"(packaged: {', '.join(packaged_scenarios())})"
+        + (f" (did you mean {close[0]}?)" if close else "")
     )
 
 
