@@ -70,7 +70,8 @@ def test_a_restarted_fleet_drives_only_the_trips_without_a_result(ros_context, t
         assert restarted.phase is Phase.CONVERGING  # no second survey
         assert restarted.t_s >= stamped_s
         judged = {"queued_reports": "0", "reports_accepted": "9", "reports_judged": "9"}
-        restarted._on_diagnostics(  # a rate map restarted since the survey: none received
+        # a rate map restarted since the survey: none received
+        restarted.convergence.on_diagnostics(
             DiagnosticArray(
                 status=[
                     DiagnosticStatus(
@@ -80,7 +81,7 @@ def test_a_restarted_fleet_drives_only_the_trips_without_a_result(ros_context, t
                 ]
             )
         )
-        assert restarted._ratemap_has_judged_the_survey()
+        assert restarted.convergence.ratemap_has_judged(restarted.survey.reports)
         assert restarted._diagnostics.counts["fleet_resumed"] == 1
         converge(restarted)
         assert restarted._queue == [t for i, t in enumerate(plan) if i not in (0, 3)]
@@ -96,7 +97,7 @@ def test_without_a_journal_or_with_a_broken_one_the_fleet_starts_over(
 
     fresh = fleet_node(ros_context, "")
     try:
-        assert fresh.phase is Phase.SURVEY and fresh._journal is None
+        assert fresh.phase is Phase.SURVEY and not fresh.journal.writing
     finally:
         fresh.destroy_node()
     journal = tmp_path / "fleet_trips.jsonl"

@@ -2,7 +2,7 @@
 GAMMA_UNAVAILABLE and no answer (the router restarting) are retried with a bounded backoff
 (ccav_core.sim.route_retry); a trip is recorded as not routed only on a final status or once
 its retries are spent. The fleet node runs in process against a stand-in router; its wall
-clock is the test's, so the backoff is stepped, never slept."""
+clock (the node's and its route requests') is the test's, so the backoff is stepped, never slept."""
 
 from __future__ import annotations
 
@@ -85,8 +85,8 @@ def fleet(ros_context):
         ],
     )
     node.now_s = 1000.0
-    node._wall_s = lambda: node.now_s
-    node._router = StandInRouter()
+    node._wall_s = node.route_requests.wall_s = lambda: node.now_s
+    node.route_requests.client = StandInRouter()
     node.phase, node._queue = Phase.TRIPS, [TRIP]
     node.trips_per_algorithm, node.algorithms = 1, ["shortest_time"]
     try:
@@ -96,11 +96,11 @@ def fleet(ros_context):
 
 
 def test_no_map_yet_is_asked_again_after_the_backoff_then_driven(fleet) -> None:
-    router = fleet._router
+    router = fleet.route_requests.client
     fleet._trips_tick()
     router.answer(RouteStatus.NO_CELL_MAP)  # the router restarted, its maps not in yet
     fleet._trips_tick()
-    assert not fleet.results and fleet._retrying == [TRIP]
+    assert not fleet.results and fleet.route_requests.retrying == [TRIP]
     t_s = fleet.t_s
     fleet._tick()  # the clock stands still while the trip waits for its route
     assert fleet.t_s == t_s
@@ -122,11 +122,11 @@ def test_no_map_yet_is_asked_again_after_the_backoff_then_driven(fleet) -> None:
 
 
 def test_a_router_that_left_is_given_up_at_once_and_asked_again_when_back(fleet) -> None:
-    router = fleet._router
+    router = fleet.route_requests.client
     fleet._trips_tick()
     router.ready = False  # killed with the batch in flight: no answer will come
     fleet._trips_tick()
-    assert router.abandoned == router.calls and fleet._retrying == [TRIP]
+    assert router.abandoned == router.calls and fleet.route_requests.retrying == [TRIP]
     fleet.now_s += 10.0
     fleet._trips_tick()
     assert len(router.calls) == 1 and fleet._queue == [TRIP]  # waits for the router
@@ -138,13 +138,13 @@ def test_a_router_that_left_is_given_up_at_once_and_asked_again_when_back(fleet)
 
 
 def test_a_trip_is_not_routed_once_its_retries_are_spent_or_its_status_is_final(fleet) -> None:
-    router = fleet._router
+    router = fleet.route_requests.client
     for _ in range(4):  # the first answer and 3 retries
         fleet._trips_tick()
         router.answer(RouteStatus.NO_CELL_MAP)
         fleet._trips_tick()
         fleet.now_s += 2.0
-    assert [r.trip_id for r in fleet.results] == [0] and not fleet._retrying
+    assert [r.trip_id for r in fleet.results] == [0] and not fleet.route_requests.retrying
     counts = fleet._diagnostics.counts
     assert (counts["route_retries"], counts["route_retries_exhausted"]) == (3, 1)
     fleet._queue = [TRIP[:1] + (1,) + TRIP[2:]]
@@ -155,7 +155,7 @@ def test_a_trip_is_not_routed_once_its_retries_are_spent_or_its_status_is_final(
 
 
 def test_a_batch_without_an_answer_is_resent_then_backed_off(fleet) -> None:
-    router = fleet._router
+    router = fleet.route_requests.client
     fleet._trips_tick()
     for _ in range(2):  # CALL_ATTEMPTS: resent at once while the reply path may be discovered
         fleet.now_s += 5.01
@@ -163,7 +163,7 @@ def test_a_batch_without_an_answer_is_resent_then_backed_off(fleet) -> None:
     assert len(router.calls) == 3 and fleet._diagnostics.counts["route_request_retries"] == 2
     fleet.now_s += 5.01
     fleet._trips_tick()
-    assert fleet._retrying == [TRIP] and not fleet.results
+    assert fleet.route_requests.retrying == [TRIP] and not fleet.results
     assert fleet._diagnostics.counts["route_retries"] == 1
 
 
@@ -172,7 +172,10 @@ def test_a_batch_write_that_rmw_refuses_is_resent_at_the_next_check(fleet) -> No
     data"): the fleet counts it and resends at its next check, as for a lost request."""
     from rclpy._rclpy_pybind11 import RCLError
 
-    router, refusals = fleet._router, [RCLError("Failed to send request: cannot publish data")]
+    router, refusals = (
+        fleet.route_requests.client,
+        [RCLError("Failed to send request: cannot publish data")],
+    )
 
     def refusing_call(request: GetRoutes.Request) -> Future:
         if refusals:

@@ -272,7 +272,7 @@ def test_fleet_waits_for_the_rate_map_whatever_its_diagnostics_say(ros_context) 
         ],
     )
     try:
-        fleet.survey_reports = 500
+        fleet.survey.reports = 500
         judged = {"queued_reports": "0", "reports_accepted": "500", "reports_judged": "500"}
         for message in (
             status("/ccav/ratemap", reports_received="1e999", **judged),
@@ -295,10 +295,10 @@ def test_fleet_waits_for_the_rate_map_whatever_its_diagnostics_say(ros_context) 
             status("/ccav/ratemap", reports_received="500"),
             status("/ccav/router", reports_received="500", **judged),
         ):
-            fleet._on_diagnostics(message)
-            assert not fleet._ratemap_has_judged_the_survey()
-        fleet._on_diagnostics(status("/ccav/ratemap", reports_received="500", **judged))
-        assert fleet._ratemap_has_judged_the_survey()
+            fleet.convergence.on_diagnostics(message)
+            assert not fleet.convergence.ratemap_has_judged(fleet.survey.reports)
+        fleet.convergence.on_diagnostics(status("/ccav/ratemap", reports_received="500", **judged))
+        assert fleet.convergence.ratemap_has_judged(fleet.survey.reports)
     finally:
         fleet.destroy_node()
 
@@ -366,7 +366,7 @@ def test_fleet_takes_only_the_rate_maps_signed_status(ros_context, tmp_path) -> 
         ],
     )
     try:
-        fleet.survey_reports = 500
+        fleet.survey.reports = 500
         genuine = signed(judged)
         tampered = [(k, "0" if k == "queued_reports" else v) for k, v in signed(
             [("queued_reports", "7"), *judged[1:]]
@@ -378,14 +378,14 @@ def test_fleet_takes_only_the_rate_maps_signed_status(ros_context, tmp_path) -> 
             (tampered, "forged"),
             (signed(judged, expires_ns=time.time_ns() - 1), "expired"),
         ):
-            fleet._on_diagnostics(array(values))
-            assert not fleet._ratemap_has_judged_the_survey(), reason
+            fleet.convergence.on_diagnostics(array(values))
+            assert not fleet.convergence.ratemap_has_judged(fleet.survey.reports), reason
             assert fleet._diagnostics.counts[f"rejected_{reason}_DiagnosticStatus"] >= 1, reason
-        fleet._on_diagnostics(array(genuine))
-        assert fleet._ratemap_has_judged_the_survey()
-        fleet._ratemap_status = {}
-        fleet._on_diagnostics(array(genuine))  # the same signed status again: a replay
-        assert not fleet._ratemap_has_judged_the_survey()
+        fleet.convergence.on_diagnostics(array(genuine))
+        assert fleet.convergence.ratemap_has_judged(fleet.survey.reports)
+        fleet.convergence.ratemap_status = {}
+        fleet.convergence.on_diagnostics(array(genuine))  # the same signed status again: a replay
+        assert not fleet.convergence.ratemap_has_judged(fleet.survey.reports)
         assert fleet._diagnostics.counts["rejected_replayed_DiagnosticStatus"] == 1
     finally:
         fleet.destroy_node()

@@ -102,6 +102,7 @@ def test_the_fleet_refuses_an_unusable_network_with_a_logged_error(
     import ccav_sim.fleet_node as fleet_node
     from ccav_core.cells.types import CellMap
     from ccav_core.model.scenario_errors import UnusableNetworkError
+    from ccav_sim.trip_plan import plan_trips
 
     stops: list[int] = []
     monkeypatch.setattr(fleet_node, "request_stop", lambda exit_status=0: stops.append(exit_status))
@@ -116,6 +117,13 @@ def test_the_fleet_refuses_an_unusable_network_with_a_logged_error(
     try:
         assert node.phase is fleet_node.Phase.DONE and stops == [78]  # never restarted
         with pytest.raises(UnusableNetworkError, match="no trip is possible"):
-            node._plan_trips(CellMap(55.0, 0.05, (), 0, 0))
+            plan_trips(
+                node.scenario,
+                CellMap(55.0, 0.05, (), 0, 0),
+                node.trips_per_algorithm,
+                node.algorithms,
+                node.rng,
+                node.get_logger().info,
+            )
     finally:
         node.destroy_node()

@@ -1,0 +1,165 @@
+"""The fleet's TrackRoute client: the router tracks each CC trip's route over /ccav/track_route
+(ccav_msgs/action/TrackRoute).
+
+A CC trip's goal names the batch answer it drives and the keyring AV it reports as (signed with
+that AV's key when security is on); a tracked AV's progress goes out on /ccav/track_progress on
+entering each RS and at arrival only. A re-route (action feedback) is driven from the AV's
+current RS, or, when the AV has left that RS, counted too late and its track cancelled. Counted
+on /diagnostics: tracked_trips, reroutes_taken, reroutes_too_late, track_result_<status>, and
+error_request_failed for a goal, result request or cancel that rmw refused (the trip drives
+untracked, the track's result goes uncounted, the router ends the track once progress stops)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from rclpy.action import ActionClient
+from rclpy.node import Node
+
+from ccav_core.model.roadnet import RoadNetwork
+from ccav_core.routing.registry import ALGORITHMS as ROUTING_ALGORITHMS
+from ccav_core.routing.tracking import track_status_name
+from ccav_core.sim.fleet import TripRecord
+from ccav_msgs.action import TrackRoute
+from ccav_msgs.msg import AvState
+from ccav_ros.conversions import MAP_FRAME
+from ccav_ros.diagnostics import DiagnosticCounters
+from ccav_ros.qos import STREAM_QOS
+from ccav_ros.security import Security
+
+Reroute = Callable[[str, list[int], int], bool]  # (AV, route from its RS, reason): driven?
+Stamp = Callable[[], object]  # builtin_interfaces/Time of the simulated clock now
+
+
+class TrackClient:
+    """The tracked AVs: their goals, handles and last announced RS."""
+
+    def __init__(
+        self,
+        node: Node,
+        security: Security,
+        diagnostics: DiagnosticCounters,
+        network: RoadNetwork,
+        gamma_mbps: float,
+        enabled: bool,
+        credential: Callable[[str], str],
+        reroute: Reroute,
+        stamp: Stamp,
+    ) -> None:
+        self._security, self._diagnostics, self._logger = security, diagnostics, node.get_logger()
+        self._network, self._gamma_mbps, self._enabled = network, gamma_mbps, enabled
+        self._credential, self._reroute, self._stamp = credential, reroute, stamp
+        self._progress = node.create_publisher(AvState, "track_progress", STREAM_QOS)
+        self._progress_segment: dict[str, int] = {}  # tracked AV -> RS last announced
+        self._client = ActionClient(node, TrackRoute, "track_route")
+        self._tracked: dict[str, object] = {}  # av_id -> its goal handle once accepted
+        self._ever_tracked: set[str] = set()  # trips whose goal was sent (TripResult.tracked)
+
+    def ever_tracked(self, av_id: str) -> bool:
+        """Whether the trip's goal was sent (TripResult.tracked)."""
+        return av_id in self._ever_tracked
+
+    def track(
+        self, av_id: str, trip_id: int, algorithm: str, start: int, goal: int, segment_ids
+    ) -> None:
+        """Has the router track a CC trip's route (the batch answer it drives); its progress:
+        our AvStates."""
+        if not (
+            self._enabled and ROUTING_ALGORITHMS[algorithm].is_cc and self._client.server_is_ready()
+        ):
+            return
+        goal_message = TrackRoute.Goal(
+            start_intersection=start,
+            goal_intersection=goal,
+            gamma_mbps=self._gamma_mbps,
+            algorithm=algorithm,
+            av_id=self._credential(av_id),  # with security on, the router binds it to the key
+            trip_id=trip_id,
+            segment_ids=segment_ids,
+        )
+        self._security.sign_av_message(goal_message, goal_message.av_id)
+        self._tracked[av_id] = None
+        self._ever_tracked.add(av_id)
+        sent = self._diagnostics.send(
+            f"{av_id}'s TrackRoute goal",
+            lambda: self._client.send_goal_async(
+                goal_message,
+                feedback_callback=lambda m, av=av_id: self._on_reroute(av, m.feedback),
+            ),
+        )
+        if sent is None:  # refused by rmw: the trip drives untracked
+            self._tracked.pop(av_id, None)
+            return
+        sent.add_done_callback(lambda future, av=av_id: self._on_accepted(av, future))
+        self._diagnostics.increment("tracked_trips")
+
+    def _on_accepted(self, av_id: str, future) -> None:
+        handle = future.result()
+        if handle is None or not handle.accepted or av_id not in self._tracked:
+            if handle is not None and handle.accepted:  # the trip ended meanwhile
+                self._cancel(av_id, handle)
+            self._tracked.pop(av_id, None)
+            return
+        self._tracked[av_id] = handle
+        result = self._diagnostics.send(
+            f"{av_id}'s TrackRoute result request", handle.get_result_async
+        )
+        if result is not None:  # else the track goes on, its result uncounted
+            result.add_done_callback(
+                lambda result: self._diagnostics.increment(
+                    f"track_result_{track_status_name(result.result().result.status).lower()}"
+                )
+            )
+
+    def _cancel(self, av_id: str, handle) -> None:
+        """Cancel a track (refused by rmw: the router ends it once the AV's progress stops)."""
+        self._diagnostics.send(f"{av_id}'s TrackRoute cancel", handle.cancel_goal_async)
+
+    def _on_reroute(self, av_id: str, feedback: TrackRoute.Feedback) -> None:
+        """Drives a re-route: the rest of the trip from the AV's current RS (feedback's first)."""
+        if feedback.reason == TrackRoute.Feedback.REASON_INITIAL:
+            return
+        if self._reroute(av_id, list(feedback.segment_ids), feedback.reason):
+            self._diagnostics.increment("reroutes_taken")
+            self._logger.info(f"{av_id}: re-routed ({feedback.message})")
+            return
+        self._diagnostics.increment("reroutes_too_late")  # the AV has left that RS: stop tracking
+        handle = self._tracked.pop(av_id, None)
+        if handle is not None:
+            self._cancel(av_id, handle)
+
+    def driving(self, state: AvState) -> None:
+        """A tracked AV's state (as published on /ccav/av_states): its progress on entering an
+        RS."""
+        if state.av_id in self._tracked and self._progress_segment.get(state.av_id) != (
+            state.segment_id
+        ):
+            self._progress_segment[state.av_id] = state.segment_id
+            self._publish_progress(state)
+
+    def arrived(self, record: TripRecord) -> None:
+        """A tracked trip's last progress: at the end of its last RS, so the router sees it arrive."""
+        self._progress_segment.pop(record.av_id, None)
+        if self._tracked.pop(record.av_id, False) is False or not record.segment_ids:
+            return
+        last = record.segment_ids[-1]
+        state = AvState(
+            av_id=record.av_id,
+            trip_id=record.trip_id,
+            segment_id=last,
+            offset_m=float(self._network.segment_length_m[last]),
+            serving_bs_id=-1,
+        )
+        state.header.stamp = self._stamp()
+        state.header.frame_id = MAP_FRAME
+        state.pose.position.x, state.pose.position.y = self._network.point_at(
+            last, state.offset_m
+        ).tolist()
+        self._publish_progress(state)
+
+    def _publish_progress(self, state: AvState) -> None:
+        """A tracked AV's progress under the identity and key its TrackRoute goal named."""
+        state.av_id = self._credential(state.av_id)
+        self._diagnostics.publish_on(
+            self._progress, self._security.sign_av_message(state, state.av_id)
+        )
