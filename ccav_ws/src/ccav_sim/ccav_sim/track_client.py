@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+from builtin_interfaces.msg import Time
 from rclpy.action import ActionClient
 from rclpy.node import Node
 
@@ -28,7 +29,7 @@ from ccav_ros.qos import STREAM_QOS
 from ccav_ros.security import Security
 
 Reroute = Callable[[str, list[int], int], bool]  # (AV, route from its RS, reason): driven?
-Stamp = Callable[[], object]  # builtin_interfaces/Time of the simulated clock now
+Stamp = Callable[[], Time]  # the simulated clock now
 
 
 class TrackClient:
