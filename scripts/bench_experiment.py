@@ -6,12 +6,14 @@ usage: ./ccav  (once, to set up) then
 
 The full-size experiment's points (``FULL``: the main run and the 12 sweep points, every one
 evaluated on each of the first 10,000 ESMs) are prepared once with this tree (coverage tables,
-covered runs per class) and handed, pickled, to child processes that run ``_run_trial`` on the
+covered runs per class) and handed, pickled, to child processes that run ``run_trial`` on the
 same ESMs (trials T..T+N-1, one process, one core) with this tree's ``ccav_core`` and with the
 baseline revision's (``git archive REV``), alternately R times each (the machine's load drifts).
 Printed: ms per ESM-point of both, their ratio, whether every trial outcome is identical (found,
 duration, P_c, segments, segment bound), and the full size's projected wall time on 2 worker
 processes (ESM-points x ms / 2, plus the preparation).
+The baseline must have the same module layout (``experiments.trial_run``): the pickled
+setup names its classes by module.
 """
 
 from __future__ import annotations
@@ -29,12 +31,12 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 PACKAGE = "ccav_ws/src/ccav_core"
 CHILD = """
 import pickle, sys, time
-from ccav_core.experiments.routing_experiment import _run_trial
+from ccav_core.experiments.trial_run import run_trial
 setup = pickle.load(open(sys.argv[1], "rb"))
 first, count = int(sys.argv[2]), int(sys.argv[3])
-_run_trial(setup, first + count)  # warm-up, outside the timed trials
+run_trial(setup, first + count)  # warm-up, outside the timed trials
 start = time.process_time()
-outcomes = [_run_trial(setup, t) for t in range(first, first + count)]
+outcomes = [run_trial(setup, t) for t in range(first, first + count)]
 seconds = time.process_time() - start
 pickle.dump((seconds, outcomes), open(sys.argv[4], "wb"))
 """
@@ -71,7 +73,8 @@ def main() -> None:
     parser.add_argument("--scenario", default=None, help="scenario YAML (default: Manhattan)")
     args = parser.parse_args()
 
-    from ccav_core.experiments.routing_experiment import DEFAULT_SEED, FULL, prepare
+    from ccav_core.experiments.routing_experiment import prepare
+    from ccav_core.experiments.trial_plan import DEFAULT_SEED, FULL
 
     start = time.perf_counter()
     _, setup, keys, _, _ = prepare(FULL, DEFAULT_SEED, 2, args.scenario)

@@ -261,12 +261,12 @@ def test_scenario_help_lists_every_packaged_scenario(capsys, command) -> None:
 
 def test_experiment_seed_help_shows_the_seed_the_experiment_uses(capsys) -> None:
     from ccav_bringup.commands import experiment
-    from ccav_core.experiments import routing_experiment
+    from ccav_core.experiments import trial_plan
 
-    assert experiment.DEFAULT_SEED == routing_experiment.DEFAULT_SEED
+    assert experiment.DEFAULT_SEED == trial_plan.DEFAULT_SEED
     with pytest.raises(SystemExit):
         cli.main(["experiment", "--help"])
-    assert f"master seed (default: {routing_experiment.DEFAULT_SEED})" in " ".join(
+    assert f"master seed (default: {trial_plan.DEFAULT_SEED})" in " ".join(
         capsys.readouterr().out.split()
     )
 

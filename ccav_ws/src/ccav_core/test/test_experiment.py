@@ -10,16 +10,10 @@ import pytest
 
 from ccav_core.cells.bins import BinLayout
 from ccav_core.cells.builder import CellBuilder
-from ccav_core.experiments.routing_experiment import (
-    ALGORITHMS,
-    TRIAL_COLUMNS,
-    ExperimentConfig,
-    PointModel,
-    coverage_table,
-    lookup_covered_fraction,
-    random_trial,
-    run_experiment,
-)
+from ccav_core.experiments.point_model import PointModel, coverage_table, lookup_covered_fraction
+from ccav_core.experiments.result_files import TRIAL_COLUMNS
+from ccav_core.experiments.routing_experiment import run_experiment
+from ccav_core.experiments.trial_plan import ALGORITHMS, ExperimentConfig, random_trial
 from ccav_core.model.scenario import load_scenario
 from ccav_core.sim.trip import covered_fraction, drive
 

@@ -18,18 +18,10 @@ from scipy.sparse.csgraph import connected_components
 from ccav_core.cells.bins import BinLayout
 from ccav_core.cells.builder import CellBuilder
 from ccav_core.cells.types import END_TOLERANCE_M
-from ccav_core.experiments.routing_experiment import (
-    ALGORITHMS,
-    ExperimentConfig,
-    PointModel,
-    _run_trial,
-    _Setup,
-    coverage_table,
-    random_trial,
-    remark3_duration_s,
-    run_experiment,
-    speed_class,
-)
+from ccav_core.experiments.point_model import PointModel, coverage_table, speed_class
+from ccav_core.experiments.routing_experiment import run_experiment
+from ccav_core.experiments.trial_plan import ALGORITHMS, ExperimentConfig, random_trial
+from ccav_core.experiments.trial_run import TrialSetup, remark3_duration_s, run_trial
 from ccav_core.model.scenario import load_scenario
 from ccav_core.routing.baselines import RoadGraph, shortest_time_route
 from ccav_core.routing.cell_graph import build_cell_graphs, cell_transitions
@@ -362,16 +354,18 @@ def test_the_one_query_search_equals_the_two_layer_tables_and_the_oracle(points)
 
 
 def assert_trials_equal_the_facade(scenario, models, trials: int) -> None:
-    """``_run_trial`` against ``facade.route`` on ``build_snapshot`` of ``CellBuilder.build``'s
+    """``run_trial`` against ``facade.route`` on ``build_snapshot`` of ``CellBuilder.build``'s
     cells: routes found, P_c and Remark 3 durations identical (Two-Layer: identical ESM
     durations; among equally fast routes the two searches may pick different ones)."""
     network = scenario.network
-    setup = _Setup(network, scenario.bin_length_m, scenario.speed_classes_mps, SEED, trials, models)
+    setup = TrialSetup(
+        network, scenario.bin_length_m, scenario.speed_classes_mps, SEED, trials, models
+    )
     two_layer = ALGORITHMS.index("two_layer")
     found = 0
     for index in range(trials):
         trial = random_trial(network, scenario.speed_classes_mps, SEED, index)
-        outcome = _run_trial(setup, index)
+        outcome = run_trial(setup, index)
         for p, model in enumerate(models):
             esm = trial.esm_speeds_mps
             cells = model.builder.build(esm_mask(model, esm), model.gamma_mbps, model.epsilon)

@@ -395,7 +395,7 @@ def test_export_connections_are_the_moves_batch_routes_use(tmp_path):
 
 
 def test_experiment_pairs_lie_in_the_largest_component(tmp_path):
-    from ccav_core.experiments.routing_experiment import random_trial
+    from ccav_core.experiments.trial_plan import random_trial
     from ccav_core.model.scenario import load_scenario
 
     scenario_file = tmp_path / "scenario.yaml"

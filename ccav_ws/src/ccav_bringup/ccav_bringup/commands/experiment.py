@@ -7,7 +7,7 @@ import dataclasses
 
 from ccav_bringup.commands.common import add_output_argument, output_dir, positive_int_argument
 
-# ccav_core.experiments.routing_experiment.DEFAULT_SEED, here so that --help shows it without
+# ccav_core.experiments.trial_plan.DEFAULT_SEED, here so that --help shows it without
 # importing the core (a test keeps the two equal)
 DEFAULT_SEED = 2020
 
@@ -48,7 +48,8 @@ def run(arguments: argparse.Namespace) -> int:
     from ccav_bringup.commands.common import require_writable_dir
     from ccav_core.experiments.findings import format_findings
     from ccav_core.experiments.metrics import format_table
-    from ccav_core.experiments.routing_experiment import FULL, QUICK, run_experiment
+    from ccav_core.experiments.routing_experiment import run_experiment
+    from ccav_core.experiments.trial_plan import FULL, QUICK
 
     output = require_writable_dir(output_dir(arguments), "--output")
     config = QUICK if arguments.quick else FULL
