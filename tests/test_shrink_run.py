@@ -10,12 +10,14 @@ import sys
 
 import numpy as np
 import pytest
+import yaml
 from conftest import spin_until
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosbags.highlevel import AnyReader
 from rosbags.typesys import Stores, get_typestore
 
 from ccav_bringup.evaluate import evaluate
+from ccav_bringup.graph import default_params_file
 from ccav_core.model.scenario import load_scenario
 from ccav_core.routing.registry import ALGORITHMS
 from ccav_msgs.action import TrackRoute
@@ -81,10 +83,16 @@ def test_a_cell_shrinking_under_tracked_trips_reroutes_them_inside_the_known_cel
     )
     bag = tmp_path / "shrink.mcap"
     log = open(tmp_path / "demo.log", "w")
+    params = yaml.safe_load(default_params_file().read_text())
+    # the tracked algorithm and the fastest one: the greedy baselines' wandering trips (up to
+    # 740 s of simulated driving) would make up most of the run
+    params["/ccav/fleet"]["ros__parameters"]["algorithms"] = ["two_layer", "shortest_time"]
+    params_file = tmp_path / "shrink.params.yaml"
+    params_file.write_text(yaml.safe_dump(params))
     demo = subprocess.Popen(
         [sys.executable, "-m", "ccav_bringup.cli", "demo", "--scenario", "grid_shrink"]
         + ["--sim-rate", "10", "--trips", "20", "--bag", str(bag)]
-        + ["--output", str(tmp_path / "figures")],
+        + ["--params-file", str(params_file), "--output", str(tmp_path / "figures")],
         stdout=log,
         stderr=subprocess.STDOUT,
     )
