@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import fcntl
 import gc
 import os
@@ -47,6 +48,14 @@ def ros_domain(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch):
     for tests marked `ros` (the quick tier leaves them out: the mark must be accurate)."""
     if request.node.get_closest_marker("ros") is None:
         pytest.fail("this test starts ROS nodes (ros_domain): mark it pytest.mark.ros")
+    with private_domain() as domain_id:
+        monkeypatch.setenv("ROS_DOMAIN_ID", str(domain_id))
+        yield domain_id
+
+
+@contextlib.contextmanager
+def private_domain():
+    """A ROS domain id no other holder of this lock (test, run) has, while in the block."""
     for domain_id in range(10, 100):
         lock = open(f"/tmp/ccav-ros-domain-{domain_id}.lock", "w")
         try:
@@ -54,7 +63,6 @@ def ros_domain(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch):
         except BlockingIOError:
             lock.close()
             continue
-        monkeypatch.setenv("ROS_DOMAIN_ID", str(domain_id))
         try:
             yield domain_id
         finally:

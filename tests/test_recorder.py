@@ -9,7 +9,7 @@ import subprocess
 
 import pytest
 import yaml
-from conftest import run_helper, wait_for
+from conftest import private_domain, run_helper, wait_for
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 from rclpy.serialization import deserialize_message
@@ -57,9 +57,16 @@ def wait_done(process: subprocess.Popen) -> list[str]:
     raise AssertionError(f"helper ended early: {lines}")
 
 
-@pytest.fixture
-def recorded_bag(ros_domain, tmp_path):
-    """A bag of a publisher process, a router process and the recorder process."""
+@pytest.fixture(scope="module")
+def recorded_bag(tmp_path_factory):
+    """A bag of a publisher process, a router process and the recorder process, recorded once
+    for the tests that read it (on a private domain, as ``ros_domain`` gives a test)."""
+    with private_domain() as domain_id, pytest.MonkeyPatch.context() as environment:
+        environment.setenv("ROS_DOMAIN_ID", str(domain_id))
+        return record_traffic(tmp_path_factory.mktemp("recorded"))
+
+
+def record_traffic(tmp_path: pathlib.Path) -> pathlib.Path:
     bag = tmp_path / "traffic.mcap"
     # transient-local data published before the recorder exists must still be recorded
     publisher = run_helper(
