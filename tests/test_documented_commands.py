@@ -40,13 +40,14 @@ SAMPLES = {  # placeholder -> a value of the kind it stands for
     "ADDRESS": "tcp://127.0.0.1:8786",
     "<time>": "20261221_120000",
 }
-COMPLETE: set[str] = set()  # lines printed in a code block, not mentioned in a sentence
 GENERIC = ("<command>", "python -c", "python3 -c", "python -X")  # about Python or any command
 
 
-def printed_commands() -> dict[str, str]:
-    """command line -> the page that prints it first (fenced blocks' lines and inline code)."""
+def printed_commands() -> tuple[dict[str, str], set[str]]:
+    """(command line -> the page that prints it first, the lines a code block prints whole
+    rather than a sentence mentioning them): fenced blocks' lines and inline code."""
     found: dict[str, str] = {}
+    complete_lines: set[str] = set()
     for page in PAGES:
         text = page.read_text()
         fenced = re.findall(r"```[^\n]*\n(.*?)```", text, re.S)
@@ -57,8 +58,8 @@ def printed_commands() -> dict[str, str]:
             if COMMAND.match(line) and not any(generic in line for generic in GENERIC):
                 found.setdefault(line, page.name)
                 if complete:
-                    COMPLETE.add(line)
-    return found
+                    complete_lines.add(line)
+    return found, complete_lines
 
 
 def expansions(line: str) -> list[list[str]]:
@@ -88,7 +89,7 @@ def _sample(token: str) -> str:
     return SAMPLES.get(token, token)
 
 
-COMMANDS = printed_commands()
+COMMANDS, COMPLETE = printed_commands()
 CCAV_VECTORS = sorted(
     {
         (line, tuple(vector[1:]))
