@@ -224,6 +224,22 @@ def test_deaths_that_are_never_restarted_stop_the_graph(case) -> None:
     assert not dying.restarts_s and f"exit status {status}" in launcher.failure
 
 
+def test_a_launcher_that_ignores_sigint_still_stops_its_children_with_it(capfd) -> None:
+    """A launcher started with SIGINT ignored (nohup, a background job) does not pass that on:
+    a node still starting up when the graph stops ends on SIGINT, not after the grace period."""
+    dying = python_process("dying", "raise SystemExit(2)", respawn=True)
+    starting = python_process("starting", "import time; time.sleep(0.5)\n" + SERVE, respawn=True)
+    launcher = Launcher([dying, starting], grace_period_s=5.0, restart_policy=None)
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        launcher.start()
+        assert launcher.wait(poll_period_s=0.01) == 1
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    assert starting.popen.returncode == -signal.SIGINT
+    assert "did not stop" not in capfd.readouterr().err
+
+
 @pytest.mark.parametrize("death", ["kill -9", "exit status 1"])
 def test_the_fleet_job_is_restarted_when_it_dies_and_its_clean_exit_ends_the_graph(
     tmp_path, death

@@ -139,7 +139,11 @@ def _forward_lines(pipe, output: Callable[[str], None]) -> None:
 
 
 def _die_with_parent() -> None:
+    """In the child before exec: die with the launcher, and stop on SIGINT, the stop signal,
+    even when the launcher's own shell ignores it (nohup, a background job: exec keeps an
+    ignored signal ignored, so a child still starting up would miss it for the grace period)."""
     ctypes.CDLL("libc.so.6", use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 @dataclass(frozen=True)
