@@ -1,16 +1,18 @@
 """What a flood of unsigned TrackRoute goals costs a legitimate AV (docs/security.md).
 
 usage: CCAV_ROOT=$PWD . scripts/env.sh && python scripts/bench_track_flood.py [--rate R]
-       [--seconds T] [--goals N] [--domain ID]
+       [--seconds T] [--goals N] [--resend-s S] [--domain ID]
 
 Starts the router alone (security on, fresh keys, the Manhattan scenario) with every model cell
 map published to it, signed. A flooder process sends unsigned TrackRoute goals at --rate per
 second (default 338, the trust review's) for --seconds (default 40) and never asks for their
 results; meanwhile one keyring AV sends --goals (default 30) signed goals, one a second, each
-for a covered pair, and cancels each once it is answered. Prints the legitimate goals answered
-(goal response within 10 s), their response time (median, max), the same without the flood
-(first, as the same-run baseline), the router's CPU over the flood, and the goals the flooder
-sent and got answered.
+for a covered pair, and cancels each once it is answered; with --resend-s S it sends a goal
+again (signed anew) when no response came within S s, as the fleet does after its
+`track_goal_timeout_s`. Prints the legitimate goals answered (goal response within 10 s of the
+first send), their response time (median, max) and resends, the same without the flood (first,
+as the same-run baseline), the router's CPU over the flood, and the goals the flooder sent and
+got answered.
 """
 
 from __future__ import annotations
@@ -61,6 +63,12 @@ def main() -> int:
     parser.add_argument("--rate", type=float, default=338.0, help="unsigned goals per second")
     parser.add_argument("--seconds", type=float, default=40.0, help="flood duration [s]")
     parser.add_argument("--goals", type=int, default=30, help="legitimate goals (one a second)")
+    parser.add_argument(
+        "--resend-s",
+        type=float,
+        default=0.0,
+        help="send a legitimate goal again after this long without a response (0: never)",
+    )
     parser.add_argument("--domain", type=int, default=int(os.environ.get("ROS_DOMAIN_ID", 48)))
     arguments = parser.parse_args()
     os.environ["ROS_DOMAIN_ID"] = str(arguments.domain)
@@ -126,8 +134,17 @@ def main() -> int:
                 executor.spin_once(timeout_sec=0.01)
             return False
 
+        resends = [0]
+
+        def send_signed(message: TrackRoute.Goal):
+            message.key_id, message.sequence = av_id, sequence.next()
+            message.signature = canonical.hmac_tag(keyring.avs[av_id], canonical_bytes(message))
+            return client.send_goal_async(message)
+
         def legitimate(goals: int) -> list[float | None]:
-            """Response times of ``goals`` signed goals sent one a second (None: unanswered)."""
+            """Response times of ``goals`` signed goals sent one a second (None: unanswered),
+            each sent again every --resend-s without a response; every accepted send is
+            cancelled."""
             times: list[float | None] = []
             for _ in range(goals):
                 began = time.monotonic()
@@ -138,17 +155,23 @@ def main() -> int:
                     av_id=av_id,
                     trip_id=int(time.time_ns()),
                 )
-                message.key_id, message.sequence = av_id, sequence.next()
-                message.signature = canonical.hmac_tag(keyring.avs[av_id], canonical_bytes(message))
-                future = client.send_goal_async(message)
-                if until(future.done, ANSWER_WAIT_S):
-                    times.append(time.monotonic() - began)
-                    handle = future.result()
-                    if handle.accepted:
-                        handle.cancel_goal_async()
-                else:
-                    times.append(None)
+                futures = [send_signed(message)]
+                answered = None
+                while answered is None and time.monotonic() - began < ANSWER_WAIT_S:
+                    wait_s = ANSWER_WAIT_S - (time.monotonic() - began)
+                    if arguments.resend_s > 0:
+                        wait_s = min(wait_s, arguments.resend_s)
+                    if until(lambda sent=futures: any(f.done() for f in sent), wait_s):
+                        answered = time.monotonic() - began
+                    elif time.monotonic() - began < ANSWER_WAIT_S:
+                        futures.append(send_signed(message))
+                        resends[0] += 1
+                times.append(answered)
                 until(lambda: False, max(0.0, 1.0 - (time.monotonic() - began)))
+                for future in futures:
+                    future.add_done_callback(
+                        lambda f: f.result().accepted and f.result().cancel_goal_async()
+                    )
             return times
 
         # the first route needs the maps: wait until a goal is accepted with a route
@@ -190,7 +213,11 @@ def main() -> int:
 
     print(f"router alone, Manhattan, security on; load {os.getloadavg()[0]:.1f}")
     print(f"  no flood (baseline): {summary(baseline)}")
-    print(f"  {arguments.rate:g} unsigned goals/s: {summary(flooded)}")
+    resent = f", resend after {arguments.resend_s:g} s" if arguments.resend_s > 0 else ""
+    print(
+        f"  {arguments.rate:g} unsigned goals/s: {summary(flooded)}{resent} "
+        f"({resends[0]} resends, baseline included)"
+    )
     print(
         f"  router CPU during the flood: {100 * router_cpu:.0f} % of a core; flooder: {flood_line}"
     )

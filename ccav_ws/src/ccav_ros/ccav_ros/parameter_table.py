@@ -707,6 +707,16 @@ TABLE: tuple[ParameterSpec, ...] = (
     ),
     P(
         "fleet",
+        "track_goal_timeout_s",
+        5.0,
+        "s",
+        "time for a TrackRoute goal's response before the goal is sent again, with the route "
+        "retries' backoff and bound [s] (wall clock)",
+        min=0.001,
+        max=3600.0,
+    ),
+    P(
+        "fleet",
         "capacity_blind",
         False,
         "",

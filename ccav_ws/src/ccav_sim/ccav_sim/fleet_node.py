@@ -148,6 +148,7 @@ class FleetNode(Node):
         self.settle_s = declare(self, "settle_s")
         self.convergence_timeout_s = declare(self, "convergence_timeout_s")
         self.track_routes = declare(self, "track_routes")
+        self.track_goal_timeout_s = declare(self, "track_goal_timeout_s")
         self.capacity_blind = declare(self, "capacity_blind")
         self.max_capacity_retries = declare(self, "max_capacity_retries")
         self.capacity_retry_s = declare(self, "capacity_retry_s")
@@ -218,6 +219,9 @@ class FleetNode(Node):
             self.outputs.credential,
             lambda av, segment_ids, reason: self.fleet.reroute(av, segment_ids, self.t_s, reason),
             lambda: sim_stamp(self.t_s),
+            self._route_retry,
+            self.track_goal_timeout_s,
+            self._wall_s,
         )
         # the scenario itself, road network file and BS sites embedded, so that a recording
         # can be evaluated alone, anywhere (ccav eval)
@@ -425,6 +429,7 @@ class FleetNode(Node):
             requests.request(planned)
         for trip, response in requests.collect():
             self._start_answered(trip, response)
+        self.track_client.resend_unanswered()
         self._announce_radio_events()
         out = self.fleet.step(self.t_s)
         self._publish_step(out)

@@ -7,11 +7,17 @@ entering each RS and at arrival only. A re-route (action feedback) is driven fro
 current RS, or, when the AV has left that RS, counted too late and its track cancelled. Counted
 on /diagnostics: tracked_trips, reroutes_taken, reroutes_too_late, track_result_<status>, and
 error_request_failed for a goal, result request or cancel that rmw refused (the trip drives
-untracked, the track's result goes uncounted, the router ends the track once progress stops)."""
+untracked, the track's result goes uncounted, the router ends the track once progress stops).
+A goal with no response within ``answer_timeout_s`` (lost under a flood of other goals, or the
+router restarting) is signed and sent again after the route retries' backoff
+(``ccav_core.sim.route_retry``), counted as track_goals_resent; a late response to an earlier
+send is cancelled if accepted; after the last retry the trip drives untracked
+(track_goals_unanswered)."""
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 
 from builtin_interfaces.msg import Time
 from rclpy.action import ActionClient
@@ -21,6 +27,7 @@ from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.routing.registry import ALGORITHMS as ROUTING_ALGORITHMS
 from ccav_core.routing.tracking import track_status_name
 from ccav_core.sim.fleet import TripRecord
+from ccav_core.sim.route_retry import RouteRetryPolicy
 from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import AvState
 from ccav_ros.conversions import MAP_FRAME
@@ -32,8 +39,20 @@ Reroute = Callable[[str, list[int], int], bool]  # (AV, route from its RS, reaso
 Stamp = Callable[[], Time]  # the simulated clock now
 
 
+@dataclass
+class UnansweredGoal:
+    """A goal sent and not yet answered: its message, send number, when it was sent, and when
+    it is due again once it timed out (wall s)."""
+
+    message: TrackRoute.Goal
+    retries: int
+    sent_wall_s: float
+    resend_wall_s: float | None = None
+
+
 class TrackClient:
-    """The tracked AVs: their goals, handles and last announced RS."""
+    """The tracked AVs: their goals, handles and last announced RS. ``client`` (the action
+    client) and ``wall_s`` (the wall clock [s]) are the seams a test replaces."""
 
     def __init__(
         self,
@@ -46,13 +65,22 @@ class TrackClient:
         credential: Callable[[str], str],
         reroute: Reroute,
         stamp: Stamp,
+        retry_policy: RouteRetryPolicy,
+        answer_timeout_s: float,
+        wall_s: Callable[[], float],
     ) -> None:
         self._security, self._diagnostics, self._logger = security, diagnostics, node.get_logger()
         self._network, self._gamma_mbps, self._enabled = network, gamma_mbps, enabled
         self._credential, self._reroute, self._stamp = credential, reroute, stamp
+        self._retry_policy, self._answer_timeout_s, self.wall_s = (
+            retry_policy,
+            answer_timeout_s,
+            wall_s,
+        )
+        self._unanswered: dict[str, UnansweredGoal] = {}  # av_id -> its goal awaiting a response
         self._progress = node.create_publisher(AvState, "track_progress", STREAM_QOS)
         self._progress_segment: dict[str, int] = {}  # tracked AV -> RS last announced
-        self._client = ActionClient(node, TrackRoute, "track_route")
+        self.client = ActionClient(node, TrackRoute, "track_route")
         self._tracked: dict[str, object] = {}  # av_id -> its goal handle once accepted
         self._ever_tracked: set[str] = set()  # trips whose goal was sent (TripResult.tracked)
 
@@ -66,7 +94,7 @@ class TrackClient:
         """Has the router track a CC trip's route (the batch answer it drives); its progress:
         our AvStates."""
         if not (
-            self._enabled and ROUTING_ALGORITHMS[algorithm].is_cc and self._client.server_is_ready()
+            self._enabled and ROUTING_ALGORITHMS[algorithm].is_cc and self.client.server_is_ready()
         ):
             return
         goal_message = TrackRoute.Goal(
@@ -78,24 +106,63 @@ class TrackClient:
             trip_id=trip_id,
             segment_ids=segment_ids,
         )
-        self._security.sign_av_message(goal_message, goal_message.av_id)
         self._tracked[av_id] = None
         self._ever_tracked.add(av_id)
+        if self._send(av_id, UnansweredGoal(goal_message, 0, self.wall_s())):
+            self._diagnostics.increment("tracked_trips")
+
+    def _send(self, av_id: str, goal: UnansweredGoal) -> bool:
+        """Sign and send a goal (each send its own sequence number); False if rmw refused it
+        (the trip then drives untracked)."""
+        self._security.sign_av_message(goal.message, goal.message.av_id)
         sent = self._diagnostics.send(
             f"{av_id}'s TrackRoute goal",
-            lambda: self._client.send_goal_async(
-                goal_message,
+            lambda: self.client.send_goal_async(
+                goal.message,
                 feedback_callback=lambda m, av=av_id: self._on_reroute(av, m.feedback),
             ),
         )
-        if sent is None:  # refused by rmw: the trip drives untracked
+        if sent is None:
             self._tracked.pop(av_id, None)
-            return
-        sent.add_done_callback(lambda future, av=av_id: self._on_accepted(av, future))
-        self._diagnostics.increment("tracked_trips")
+            self._unanswered.pop(av_id, None)
+            return False
+        self._unanswered[av_id] = goal
+        sent.add_done_callback(
+            lambda future, av=av_id, send=goal.retries: self._on_accepted(av, future, send)
+        )
+        return True
 
-    def _on_accepted(self, av_id: str, future) -> None:
+    def resend_unanswered(self) -> None:
+        """Send again the goals unanswered for ``answer_timeout_s``, each after the retry
+        policy's delay; give up on those whose retries are spent (they drive untracked)."""
+        now_s = self.wall_s()
+        for av_id, goal in list(self._unanswered.items()):
+            if goal.resend_wall_s is None:
+                if now_s - goal.sent_wall_s <= self._answer_timeout_s:
+                    continue
+                delay_s = self._retry_policy.next_delay_s(None, goal.retries)
+                if delay_s is None:
+                    del self._unanswered[av_id]
+                    self._tracked.pop(av_id, None)
+                    self._diagnostics.increment("track_goals_unanswered")
+                    self._logger.warn(
+                        f"{av_id}: no response to its TrackRoute goal after {goal.retries} "
+                        "retries; the trip drives untracked"
+                    )
+                    continue
+                goal.resend_wall_s = now_s + delay_s
+            if now_s >= goal.resend_wall_s:
+                self._diagnostics.increment("track_goals_resent")
+                self._send(av_id, UnansweredGoal(goal.message, goal.retries + 1, now_s))
+
+    def _on_accepted(self, av_id: str, future, send: int) -> None:
         handle = future.result()
+        goal = self._unanswered.get(av_id)
+        if goal is None or goal.retries != send:  # an earlier send answered late: not driven
+            if handle is not None and handle.accepted:
+                self._cancel(av_id, handle)
+            return
+        del self._unanswered[av_id]
         if handle is None or not handle.accepted or av_id not in self._tracked:
             if handle is not None and handle.accepted:  # the trip ended meanwhile
                 self._cancel(av_id, handle)
@@ -141,6 +208,7 @@ class TrackClient:
     def arrived(self, record: TripRecord) -> None:
         """A tracked trip's last progress: at the end of its last RS, so the router sees it arrive."""
         self._progress_segment.pop(record.av_id, None)
+        self._unanswered.pop(record.av_id, None)
         if self._tracked.pop(record.av_id, False) is False or not record.segment_ids:
             return
         last = record.segment_ids[-1]
