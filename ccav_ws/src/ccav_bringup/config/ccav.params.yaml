@@ -90,7 +90,7 @@
     settle_s: 3.0                           # wall s, [0, 3600]
     convergence_timeout_s: 120.0            # wall s, [0, 86400]
     track_routes: true
-    track_goal_timeout_s: 5.0               # s, [0.001, 3600]
+    track_goal_timeout_s: 5.0               # wall s, [0.001, 3600]
     capacity_blind: false
     max_capacity_retries: 10                # requests, [0, 1000]
     capacity_retry_s: 60.0                  # s, sim time, [0, 86400]

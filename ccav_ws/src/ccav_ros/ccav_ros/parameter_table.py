@@ -709,9 +709,9 @@ TABLE: tuple[ParameterSpec, ...] = (
         "fleet",
         "track_goal_timeout_s",
         5.0,
-        "s",
+        "wall s",
         "time for a TrackRoute goal's response before the goal is sent again, with the route "
-        "retries' backoff and bound [s] (wall clock)",
+        "retries' backoff and bound [wall s]",
         min=0.001,
         max=3600.0,
     ),
