@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from test_routing_turns import sumo_file
 
 from ccav_core.cells.bins import BinLayout
 from ccav_core.cells.bs_graph import bs_graph
@@ -38,6 +39,7 @@ def oracle_members(builder: CellBuilder, covered: np.ndarray, b: int) -> tuple[s
 
 
 def cell_bins(layout: BinLayout, cell) -> set[int]:
+    """The bins of a cell's runs (``bin_index`` maps a run's start to its first bin exactly)."""
     bins = set()
     for cover in cell.segments:
         first = layout.bin_index(cover.segment_id, cover.start_m)
@@ -257,6 +259,34 @@ def test_coverage_cells_keep_every_covered_bin(world, seed, density):
     check_coverage_cell_map(layout, builder, cells, covered)
 
 
+REAL_NETS = ("city", "tools/game/DRT/osm.net.xml", "tools/game/bs3d/bs.net.xml")
+
+
+@pytest.mark.parametrize("net", REAL_NETS, ids=lambda net: net.split("/")[-2:][0])
+def test_coverage_cells_of_real_nets_are_whole_components(net, tmp_path):
+    """OSM nets (the packaged city, SUMO's DRT and bs3d with a 9-BS lattice at the scenario's
+    gamma): bins of 5 m to 10 m, single-bin segments down to 0.2 m (internal junction lanes)
+    and twin carriageways. Each cell is a whole component of its BS's covered bins."""
+    if net == "city":
+        scenario = load_scenario("city")
+    else:
+        scenario_file = tmp_path / "scenario.yaml"
+        scenario_file.write_text(
+            f"network: {{kind: sumo, path: '{sumo_file(net)}'}}\n"
+            "base_stations: {count: 9}\nesm: {kind: random}\n"
+        )
+        scenario = load_scenario(str(scenario_file))
+    layout = BinLayout(scenario.network, scenario.bin_length_m)
+    covered = model_covered_bins(
+        layout, scenario.radio_model(), scenario.esm_speeds_mps, scenario.gamma_mbps,
+        scenario.epsilon,
+    )  # fmt: skip
+    builder = CellBuilder(layout, scenario.bs_xy_m, "coverage")
+    cells = builder.build(covered, scenario.gamma_mbps, scenario.epsilon)
+    assert len(cells.cells) > builder.n_bs  # several components per BS: the rule matters here
+    check_coverage_cell_map(layout, builder, cells, covered)
+
+
 @settings(max_examples=25, deadline=None)
 @given(
     world=world,
@@ -333,6 +363,21 @@ def test_bin_layout():
     np.testing.assert_allclose(layout.bin_center_xy_m[4], [4.75, 0.0])
     with pytest.raises(RateMapError, match="^bin_length_m:"):
         BinLayout(net, 0.0)
+
+
+def test_bin_index_is_exact_at_bin_boundaries():
+    """A bin's start maps to that bin and the offset just below it to the bin before, though
+    offset / size rounds: 257.62 m (a DRT segment) in 26 bins puts bin 13 at 128.81 m, and
+    128.81 / 9.9085 = 12.999999999999998."""
+    layout = BinLayout(manhattan_grid(2, 2, block_length_m=257.62, block_width_m=101.35), 10.0)
+    segment, bins = layout.bin_segment, np.arange(layout.n_bins)
+    assert (layout.bin_index(segment, layout.bin_start_m) == bins).all()
+    inner = layout.bin_start_m > 0
+    below = np.nextafter(layout.bin_start_m[inner], -np.inf)
+    assert (layout.bin_index(segment[inner], below) == bins[inner] - 1).all()
+    last = layout.segment_bin_offsets[1:] - 1
+    ends = layout.bin_end_m[last]
+    assert (layout.bin_index(np.arange(layout.network.n_segments), ends) == last).all()  # clipped
 
 
 def test_cell_types_are_frozen():

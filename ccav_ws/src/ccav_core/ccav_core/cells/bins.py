@@ -75,12 +75,19 @@ class BinLayout:
         )
 
     def bin_index(self, segment_id: ArrayLike, offset_m: ArrayLike) -> NDArray[np.int64]:
-        """Bin holding each (segment, offset) (offsets clipped to the segment)."""
+        """Bin holding each (segment, offset) (offsets clipped to the segment): the bin whose
+        [bin_start_m, bin_end_m) holds the offset, exactly by those arrays, so a bin's own start
+        maps to it (offset / size alone can round 13 * size / size to 12.999..., the bin before)."""
         segment = np.asarray(segment_id, dtype=np.int64)
+        offset = np.asarray(offset_m, dtype=np.float64)
         first = self.segment_bin_offsets[segment]
         count = self.segment_bin_offsets[segment + 1] - first
-        local = np.floor(np.asarray(offset_m, dtype=np.float64) / self._bin_size_m[segment])
-        return first + np.clip(local, 0, count - 1).astype(np.int64)
+        size = self._bin_size_m[segment]
+        local = np.clip(np.floor(offset / size), 0, count - 1).astype(np.int64)
+        # The division errs by at most one bin near a boundary: compare with the bins' starts.
+        local -= (local > 0) & (offset < local * size)
+        local += (local < count - 1) & (offset >= (local + 1) * size)
+        return first + local
 
     @cached_property
     def adjacency(self) -> dict[str, NDArray[np.int64]]:
