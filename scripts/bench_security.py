@@ -6,10 +6,13 @@ relayed batch's HMAC checked too (one survey trace per batch, map-matched); sing
 checks per second; and per-message sign / verify times (canonical encoding + Ed25519) of each
 signed map type. With --trim, also what `trim_senders` costs in accuracy without liars: the
 cells estimated from the demo's whole survey (10 passes, noisy reports, one AV per trace; or
---passes N) with trim_senders 0, 1 and 2 against the radio model's. Run after
+--passes N) with trim_senders 0, 1 and 2 against the radio model's. With --states, what signing
+the fleet's AV states costs: per state, the fleet's serialization before (unsigned) and its
+signing now, and a consumer's decoding before and its check of the bytes (Ed25519 and freshness)
+then decoding now, and the share of one core both take at STATES_PER_S. Run after
 `export CCAV_ROOT=$PWD && . scripts/env.sh`:
 
-    python scripts/bench_security.py [--trim [--passes N]]
+    python scripts/bench_security.py [--trim [--passes N]] [--states]
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ from __future__ import annotations
 import argparse
 import itertools
 import math
+import os
 import statistics
 import time
 
@@ -44,6 +48,7 @@ from ccav_ros.message_signing import (
 )
 
 ROUNDS = 7
+STATES_PER_S = 500  # the fleet's AV states while it drives on Manhattan (shared_subscription)
 
 
 def best_of(function, repeats: int = 5) -> float:
@@ -197,6 +202,60 @@ def main() -> None:
         )
 
 
+def state_signing() -> None:
+    """The --states figures (median of interleaved rounds, microseconds per AV state)."""
+    from rclpy.serialization import deserialize_message, serialize_message
+
+    from ccav_bringup.view_scene import av_sample_from_cdr
+    from ccav_msgs.msg import AvState
+
+    key = Ed25519PrivateKey.generate()
+    trust = key_files.TrustStore(
+        {"fleet": key.public_key().public_bytes(Encoding.Raw, PublicFormat.Raw)}
+    )
+    topic, count = "/ccav/av_states", 2_000
+    state = AvState(av_id="av_0001", trip_id=7, segment_id=1234, offset_m=56.0, speed_mps=11.2)
+    raw = signed_map_bytes(state, topic, "fleet", key)
+    freshness = envelope.Freshness()
+
+    def consume(decode) -> None:
+        assert envelope.check_bytes(raw, topic, "fleet", trust, 4_096) is None
+        freshness.last_sequence = -1  # the same bytes each time: fresh for the measurement
+        assert freshness.admit(raw, "fleet", 0) is None
+        decode(raw)
+
+    modes = {
+        "fleet: serialize (before)": lambda: serialize_message(state),
+        "fleet: serialize and sign (now)": lambda: signed_map_bytes(state, topic, "fleet", key),
+        "controllers: decode (before)": lambda: deserialize_message(raw, AvState),
+        "controllers: check, decode (now)": lambda: consume(
+            lambda data: deserialize_message(data, AvState)
+        ),
+        "view: read the CDR (before)": lambda: av_sample_from_cdr(raw),
+        "view: check, read the CDR (now)": lambda: consume(av_sample_from_cdr),
+    }
+    rounds: dict[str, list[float]] = {mode: [] for mode in modes}
+    for _ in range(ROUNDS):  # interleaved, so that load from elsewhere hits every mode alike
+        for mode, run in modes.items():
+            started = time.perf_counter()
+            for _ in range(count):
+                run()
+            rounds[mode].append((time.perf_counter() - started) / count * 1e6)
+    print(
+        f"AV states ({len(raw)} bytes signed), median of {ROUNDS} interleaved rounds of "
+        f"{count:,}; load average {os.getloadavg()[0]:.1f}:"
+    )
+    names = list(modes)
+    for before, now in zip(names[::2], names[1::2]):
+        before_us, now_us = (statistics.median(rounds[m]) for m in (before, now))
+        print(f"  {before:<34} {before_us:6.1f} us")
+        print(
+            f"  {now:<34} {now_us:6.1f} us ({now_us / before_us:.1f}x; at {STATES_PER_S} "
+            f"states/s {now_us * STATES_PER_S / 1e4:.1f} % of a core, "
+            f"+{(now_us - before_us) * STATES_PER_S / 1e4:.1f} %)"
+        )
+
+
 def trim_accuracy(passes: int) -> None:
     scenario = load_scenario()
     radio = scenario.radio_model()
@@ -254,7 +313,13 @@ if __name__ == "__main__":
     parser.add_argument(
         "--passes", type=int, default=10, help="survey passes of the --trim measurement"
     )
+    parser.add_argument(
+        "--states", action="store_true", help="only the cost of signing the fleet's AV states"
+    )
     arguments = parser.parse_args()
-    main()
+    if arguments.states:
+        state_signing()
+    else:
+        main()
     if arguments.trim:
         trim_accuracy(arguments.passes)

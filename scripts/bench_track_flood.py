@@ -73,11 +73,11 @@ def main() -> int:
     from ccav_bringup.launcher import NodeSpec, find_executable
     from ccav_core.model.scenario import load_scenario
     from ccav_core.offline import model_cell_maps
-    from ccav_core.trust import canonical, identities, key_files, replay
+    from ccav_core.trust import identities, key_files, replay
     from ccav_msgs.action import TrackRoute
     from ccav_msgs.msg import GammaCellMap
     from ccav_ros.conversions import cell_map_to_msg, gamma_topic
-    from ccav_ros.message_signing import canonical_bytes, signed_map_bytes
+    from ccav_ros.message_signing import mac_av_message, signed_map_bytes
     from ccav_ros.qos import MAP_QOS
 
     scenario = load_scenario()
@@ -138,8 +138,7 @@ def main() -> int:
                     av_id=av_id,
                     trip_id=int(time.time_ns()),
                 )
-                message.key_id, message.sequence = av_id, sequence.next()
-                message.signature = canonical.hmac_tag(keyring.avs[av_id], canonical_bytes(message))
+                mac_av_message(message, av_id, sequence.next(), keyring.avs[av_id])
                 future = client.send_goal_async(message)
                 if until(future.done, ANSWER_WAIT_S):
                     times.append(time.monotonic() - began)

@@ -12,7 +12,7 @@ MALFORMED = {  # topic -> (its type, how many malformed copies)
     "/ccav/trip_results": ("ccav_msgs/msg/TripResult", 2),
     "/ccav/bs_0/cell_control": ("ccav_msgs/msg/CellControl", 1),
     "/ccav/track_route/_action/feedback": ("ccav_msgs/action/TrackRoute_FeedbackMessage", 1),
-    "/ccav/scenario": ("std_msgs/msg/String", 1),
+    "/ccav/scenario": ("ccav_msgs/msg/Scenario", 1),
 }
 
 

@@ -20,7 +20,6 @@ from builtin_interfaces.msg import Time
 from conftest import SMALL_SCENARIO, spin_until, tree_cpu_s
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.action import ActionClient
-from rosgraph_msgs.msg import Clock
 
 from ccav_bringup.launcher import NodeSpec, find_executable
 from ccav_core.capacity.bookings import Bookings
@@ -39,7 +38,7 @@ from ccav_core.routing.facade import (
 )
 from ccav_core.routing.tracking import Progress, Reason, TrackStatus, judge
 from ccav_msgs.action import TrackRoute
-from ccav_msgs.msg import AvState, CellControl, GammaCellMap, RouteRequests
+from ccav_msgs.msg import AvState, CellControl, GammaCellMap, RouteRequests, SimClock
 from ccav_msgs.srv import GetRoutes
 from ccav_ros.conversions import cell_map_to_msg, gamma_topic
 from ccav_ros.qos import MAP_QOS, STREAM_QOS
@@ -571,8 +570,8 @@ def test_a_batch_never_fills_a_bs_beyond_n_and_capacity_blind_stays_one_flag_awa
             )
         )
     bad = ros_probe.create_publisher(CellControl, "/ccav/bs_0/cell_control", MAP_QOS)
-    clock = ros_probe.create_publisher(Clock, "/clock", 10)
-    clock.publish(Clock(clock=Time(sec=1000)))
+    clock = ros_probe.create_publisher(SimClock, "/ccav/sim_clock", 10)
+    clock.publish(SimClock(clock=Time(sec=1000)))
     seen: dict[str, str] = {}
     ros_probe.create_subscription(
         DiagnosticArray,

@@ -20,6 +20,8 @@ MESSAGES = [
     "ChannelAllocation",
     "AvState",
     "TripResult",
+    "Scenario",
+    "SimClock",
     "RouteRequests",
     "RouteResponses",
 ]

@@ -1,31 +1,37 @@
 """`ccav eval` and `ccav view BAG` trust only what is signed (docs/security.md): with the run's
-trust file, a recorded map that is forged, or a genuine one recorded again (a replay), is
-ignored and counted by topic and reason; without one the evaluation says UNVERIFIED."""
+trust file, a recorded map, trip result, AV state or scenario that is forged or unsigned, or a
+genuine one recorded again (a replay), is ignored and counted by topic and reason; without one
+the evaluation says UNVERIFIED."""
 
 from __future__ import annotations
 
 from conftest import SMALL_SCENARIO, ccav_in_process
 from cryptography.hazmat.primitives.asymmetric.ed25519 import Ed25519PrivateKey
-from view_bag import _messages
+from view_bag import AV_COUNT, _messages
 
 from ccav_core.model.scenario import load_scenario
 from ccav_core.trust import identities, key_files
 from ccav_core.trust.envelope import signer_of_topic
 
 TRIPS = 2
-# its map, its cell controls, its trip results
-GENUINE = 1 + len(load_scenario(str(SMALL_SCENARIO)).bs_xy_m) + TRIPS
-RECORDED = GENUINE + 4  # and the forged map, the replayed control, two forged trip results
+# its scenario, map, cell controls, AV states (at two times) and trip results
+GENUINE = 2 + len(load_scenario(str(SMALL_SCENARIO)).bs_xy_m) + 2 * AV_COUNT + TRIPS
+# and the forged map, the replayed control, two forged trip results, a forged, an unsigned and
+# a replayed AV state, a forged scenario
+RECORDED = GENUINE + 8
+AV_STATES, SCENARIO_TOPIC = "/ccav/av_states", "/ccav/scenario"
 
 
 def write_signed_bag(path, keys) -> str:
-    """A small run's recording, its maps, cell controls and trip results signed by their
-    owners' keys, then a forged last cell map, a cell control recorded again and two forged
-    trip results (unsigned, signed by a rogue key); returns the cell map topic."""
+    """A small run's recording, its scenario, maps, cell controls, AV states and trip results
+    signed by their owners' keys, then a forged last cell map, a cell control recorded again,
+    two forged trip results (unsigned, signed by a rogue key), a forged, an unsigned and a
+    replayed AV state and a forged scenario (one that cannot be loaded); returns the cell map
+    topic."""
     from rclpy.serialization import serialize_message
 
     from ccav_bringup.bag import BagWriter
-    from ccav_msgs.msg import TripResult
+    from ccav_msgs.msg import AvState, Scenario, TripResult
     from ccav_ros.message_signing import signed_map_bytes
 
     writer = BagWriter(path)
@@ -52,6 +58,24 @@ def write_signed_bag(path, keys) -> str:
     records += [(gamma[0], gamma[1], forged, 4.0), (*control[:3], 4.5)]
     fleet_key = key_files.load_signing_key(key_files.signing_key_path(keys, identities.FLEET_ROLE))
     rogue = Ed25519PrivateKey.generate()
+    state_type = "ccav_msgs/msg/AvState"
+    first_state = next(r for r in records if r[0] == AV_STATES)
+    records += [
+        (
+            AV_STATES,
+            state_type,
+            signed_map_bytes(AvState(av_id="av_forged"), AV_STATES, "fleet", rogue),
+            5.0,
+        ),
+        (AV_STATES, state_type, serialize_message(AvState(av_id="av_unsigned")), 5.1),
+        (*first_state[:3], 5.2),
+        (
+            SCENARIO_TOPIC,
+            "ccav_msgs/msg/Scenario",
+            signed_map_bytes(Scenario(data="not: a scenario"), SCENARIO_TOPIC, "fleet", rogue),
+            5.3,
+        ),
+    ]
     for trip in range(TRIPS + 2):
         result = TripResult(
             av_id=f"av_{trip}",
@@ -101,14 +125,20 @@ def test_forged_and_replayed_recorded_maps_are_ignored_and_counted(tmp_path) -> 
     )
     assert f"{gamma_topic} forged 1" in line and "/ccav/bs_0/cell_control replayed 1" in line
     assert "/ccav/trip_results forged 1" in line and "/ccav/trip_results unsigned 1" in line
+    assert f"{AV_STATES} forged 1" in line and f"{AV_STATES} unsigned 1" in line
+    assert f"{AV_STATES} replayed 1" in line and f"{SCENARIO_TOPIC} forged 1" in line
     assert f", {TRIPS} trips" in result.stdout.splitlines()[0]  # the forged ones not counted
     # the view of the recording leaves them out too: its last cell map is the genuine one
     from ccav_bringup.commands.view import bag_records
     from ccav_bringup.recorded_trust import recorded_signatures
 
     signatures = recorded_signatures(bag)
-    maps = [m for topic, m, _ in bag_records(bag, signatures) if topic == gamma_topic]
-    assert len(maps) == 1 and sum(signatures.refused.values()) == 2
+    records = list(bag_records(bag, signatures))
+    maps = [m for topic, m, _ in records if topic == gamma_topic]
+    assert len(maps) == 1
+    states = [m.av_id for topic, m, _ in records if topic == AV_STATES]
+    assert sorted(states) == sorted(f"av_{i}" for i in range(AV_COUNT) for _ in range(2))
+    assert sum(signatures.refused.values()) == 6  # map, control, AV states, scenario
 
 
 def test_without_a_trust_file_the_evaluation_says_unverified(tmp_path) -> None:
@@ -116,8 +146,9 @@ def test_without_a_trust_file_the_evaluation_says_unverified(tmp_path) -> None:
     keys = key_files.provision(tmp_path / "elsewhere", identities.av_ids(2), range(3))
     write_signed_bag(bag, keys)
     result = ccav_in_process("eval", str(bag), "--output", str(tmp_path / "out"))
-    assert result.returncode == 0, result.stderr
-    assert "signatures: UNVERIFIED" in result.stdout
+    # the forged scenario, recorded last, is believed
+    assert result.returncode == 2 and "the recorded scenario cannot be loaded" in result.stderr
+    assert "signatures: UNVERIFIED" in result.stderr
     verified = ccav_in_process(
         "eval",
         str(bag),

@@ -18,12 +18,12 @@ from test_security_ros import MODES, SCENARIO, counters, now_stamp, start_node, 
 from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.routing.facade import RouteStatus, build_snapshot, route
 from ccav_core.routing.tracking import TrackStatus
-from ccav_core.trust import canonical, identities, key_files
+from ccav_core.trust import identities, key_files
 from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import AvState, GammaCellMap
 from ccav_msgs.srv import GetRoute
 from ccav_ros.conversions import cell_map_to_msg, gamma_topic
-from ccav_ros.message_signing import canonical_bytes, signed_map_bytes
+from ccav_ros.message_signing import mac_av_message, signed_map_bytes
 from ccav_ros.qos import MAP_QOS, STREAM_QOS
 
 pytestmark = pytest.mark.ros
@@ -32,9 +32,7 @@ VICTIM, OTHER = identities.av_ids(2)
 
 def signed(message, key_id: str, key: bytes, sequence: int | None = None):
     """What an AV sends: key_id, a rising sequence and the HMAC of its key (ccav_ros.security)."""
-    message.key_id, message.sequence = key_id, sequence or time.time_ns()
-    message.signature = canonical.hmac_tag(key, canonical_bytes(message))
-    return message
+    return mac_av_message(message, key_id, sequence or time.time_ns(), key)
 
 
 def model_cells():

@@ -19,15 +19,21 @@ def _messages(with_cells: bool, with_avs: bool):
     """(topic, type, message, time_s) of the recording."""
     from action_msgs.msg import GoalStatusArray
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-    from std_msgs.msg import String
 
     from ccav_core.model.scenario import load_scenario
     from ccav_msgs.action import TrackRoute
-    from ccav_msgs.msg import AvState, CellControl, GammaCell, GammaCellMap, SegmentCoverage
+    from ccav_msgs.msg import (
+        AvState,
+        CellControl,
+        GammaCell,
+        GammaCellMap,
+        Scenario,
+        SegmentCoverage,
+    )
 
     scenario = load_scenario(str(SMALL_SCENARIO))
     network = scenario.network
-    yield "/ccav/scenario", "std_msgs/msg/String", String(data=SMALL_SCENARIO.read_text()), 0.0
+    yield "/ccav/scenario", "ccav_msgs/msg/Scenario", Scenario(data=SMALL_SCENARIO.read_text()), 0.0
     if with_cells:
         cells = [
             GammaCell(

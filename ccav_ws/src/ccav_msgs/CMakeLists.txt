@@ -22,6 +22,8 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ChannelAllocation.msg"
   "msg/AvState.msg"
   "msg/TripResult.msg"
+  "msg/Scenario.msg"
+  "msg/SimClock.msg"
   "msg/UncoveredStretch.msg"
   "msg/RouteRequests.msg"
   "msg/RouteResponses.msg"

@@ -370,8 +370,9 @@ def _recorded_scenario(bags: Sequence[pathlib.Path | str], recording: Recording)
     try:
         return load_scenario_text(scenario_text, f"{bags[0]}:{SCENARIO_TOPIC}")
     except ScenarioError as error:  # e.g. a bag recorded before scenarios were self-contained
-        raise NotAnEvaluableBag(
-            f"{bags[0]}: the recorded scenario cannot be loaded: {error}"
+        raise NotAnEvaluableBag(  # unverified, it may be a rogue's: say so
+            f"{bags[0]}: the recorded scenario cannot be loaded: {error} "
+            f"({format_signatures(recording.signatures)})"
         ) from error
 
 

@@ -8,7 +8,10 @@ encoding. A topic is subscribed in ROS only while some client subscribes to its 
 client: no subscription and no cost), with the QoS its publishers offer
 (`recorder_node.matching_qos`: map-like state arrives at once). Its messages are taken raw
 (`raw_take`) every `drain_period_s` and sent as they are, never decoded; a message over
-`max_message_bytes` is not sent (counted). Each client has a backlog of
+`max_message_bytes` is not sent (counted). A message of a signed kind (maps, cell controls,
+trip results, AV states, the scenario: ccav_core.trust.envelope) is sent only when it passes
+``Security.acceptor`` (with security on: its owner's signature for its topic, fresh; refused
+ones counted as rejected_<reason>_<Kind>), so Foxglove never shows a forgery. Each client has a backlog of
 `message_backlog_size` messages whose oldest are dropped when it fills (the SDK), so a slow
 client never holds the graph back. Read-only: the server offers no client publishing, services
 or parameters, and binds loopback unless `host` says otherwise.
@@ -21,6 +24,7 @@ from __future__ import annotations
 
 import queue
 import sys
+from collections.abc import Callable
 
 import foxglove
 from rclpy.event_handler import SubscriptionEventCallbacks
@@ -28,11 +32,14 @@ from rclpy.node import Node
 
 from ccav_bringup.bag import SCHEMA_ENCODING, message_definition
 from ccav_bringup.recorder_node import matching_qos
+from ccav_core.trust.envelope import MessageSizeBounds, topic_bs_id
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.interfaces import interface_class
 from ccav_ros.parameters import declare
 from ccav_ros.raw_take import RawTaker, TakenGroup
 from ccav_ros.runtime import run_nodes
+from ccav_ros.scenario_param import declare_scenario
+from ccav_ros.security import Security
 
 MESSAGE_ENCODING = "cdr"
 
@@ -68,6 +75,12 @@ class FoxgloveBridgeNode(Node):
         self._max_bytes = declare(self, "max_message_bytes")
         self._max_batch = declare(self, "max_batch")
         self._diagnostics = DiagnosticCounters(self)
+        scenario = declare_scenario(self)  # the size bounds of its messages
+        self._security = Security(  # the trust file only: forged messages are not sent
+            self, self._diagnostics, MessageSizeBounds.of(scenario.network, len(scenario.bs_xy_m))
+        )
+        # topic -> the check of its signed kind's bytes (None: not a signed kind)
+        self._accepts: dict[str, Callable[[bytes, str], bool] | None] = {}
         self._foxglove_context = foxglove.Context()
         self._listener = _Subscriptions()
         self.server = foxglove.start_server(
@@ -138,8 +151,15 @@ class FoxgloveBridgeNode(Node):
             self._client_count[topic] = clients
             if clients and topic not in self._takers and self._channels.get(topic) is not None:
                 offered = [p.qos_profile for p in self.get_publishers_info_by_topic(topic)]
+                message_type = interface_class(self._types[topic])
+                bs_id = topic_bs_id(topic)
+                self._accepts[topic] = (
+                    self._security.acceptor(message_type, bs_id)
+                    if self._security.signer_of(message_type, bs_id)
+                    else None
+                )
                 subscription = self.create_subscription(
-                    interface_class(self._types[topic]),
+                    message_type,
                     topic,
                     lambda _message: None,  # never called: the timer takes the messages
                     matching_qos(offered, self._depth),
@@ -158,10 +178,12 @@ class FoxgloveBridgeNode(Node):
         """Send every message taken since the last period on its channel, as it is (CDR)."""
         self._apply_subscription_changes()
         for topic, taker in self._takers.items():
-            channel = self._channels[topic]
+            channel, accepts = self._channels[topic], self._accepts[topic]
             for data, source_ns, *_rest in taker.take(self._max_batch):
                 if len(data) > self._max_bytes:
                     self._diagnostics.increment("skipped_oversized")
+                    continue
+                if accepts is not None and not accepts(data, topic):
                     continue
                 channel.log(data, log_time=source_ns)
                 self._diagnostics.increment("foxglove_messages_sent")

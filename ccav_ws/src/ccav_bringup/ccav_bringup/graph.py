@@ -224,7 +224,7 @@ def _observer_specs(
                 "foxglove_bridge",
                 NAMESPACE,
                 files,
-                {"port": foxglove_port},
+                {**shared, "port": foxglove_port},
             )
         )
     if bag_path is not None:

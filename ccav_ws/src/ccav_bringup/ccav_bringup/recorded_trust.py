@@ -6,7 +6,7 @@ from __future__ import annotations
 import pathlib
 
 from ccav_bringup.bag import recorded_definitions
-from ccav_core.trust.envelope import SIGNED_KINDS, RecordedSignatures
+from ccav_core.trust.envelope import RecordedSignatures
 from ccav_core.trust.key_files import TRUST_FILE, load_trust
 
 
@@ -21,10 +21,10 @@ def recorded_signatures(
     """The check with ``trust_file`` (default: the run's, when it exists; else nothing is
     verified). Raises KeyFileError for a trust file that is not one."""
     trust_file = trust_file or run_trust_file(bag)
-    previous = frozenset(
+    previous = frozenset(  # consulted on signed topics only (e.g. a scenario recorded as a String)
         name
         for name, definition in recorded_definitions(bag).items()
-        if name.rsplit("/", 1)[-1] in SIGNED_KINDS and "signer_sequence" not in definition
+        if "signer_sequence" not in definition
     )
     return RecordedSignatures(load_trust(trust_file) if trust_file.exists() else None, previous)
 
@@ -33,7 +33,8 @@ def format_signatures(signatures: RecordedSignatures) -> str:
     if not signatures.verified:
         return (
             "signatures: UNVERIFIED: no trust file for this recording (a secure run keeps it in "
-            "<bag>.keys/trust.json; --trust FILE): forged maps and trip results would be believed"
+            "<bag>.keys/trust.json; --trust FILE): forged maps, trip results, AV states and scenarios "
+            "would be believed"
         )
     refused = sum(signatures.refused.values())
     line = (

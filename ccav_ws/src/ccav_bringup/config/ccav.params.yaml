@@ -127,6 +127,8 @@
 
 /ccav/foxglove_bridge:
   ros__parameters:
+    security: "off"
+    keys_dir: ""
     host: "127.0.0.1"
     port: 8766                              # [0, 65535]
     topic_prefix: "/ccav"

@@ -10,9 +10,13 @@ float64 speed_mps
 int32 serving_bs_id               # -1 when no BS serves it at gamma
 float64 rate_mbps                 # the rate it measures now (radio model, with noise)
 
-# Set on /ccav/track_progress with security on (empty elsewhere): the HMAC-SHA256 of the keyring
-# key of AV `key_id` (the key its TrackRoute goal named) over
-# ccav_ros.message_signing.canonical_bytes.
+# Signed, as the last four fields. On /ccav/av_states (security on): by the fleet's Ed25519 key
+# (role "fleet", ccav_core.trust.envelope, like the maps and trip results: signer_sequence rising,
+# expires, key_id "fleet", a 64-byte signature over the topic and the serialized message).
+# On /ccav/track_progress: the HMAC-SHA256 of the keyring key of AV `key_id` (the key its
+# TrackRoute goal named) over ccav_ros.message_signing.canonical_bytes, signer_sequence
+# strictly increasing per key (replay guard). Empty with security off.
+uint64 signer_sequence
+builtin_interfaces/Time expires
 string key_id
-uint64 sequence                   # strictly increasing per key (replay guard)
 uint8[] signature

@@ -14,7 +14,7 @@ import numpy as np
 from rclpy.serialization import serialize_message
 
 from ccav_core.trust import canonical, envelope, identities
-from ccav_msgs.msg import RateReport, RateReportArray
+from ccav_msgs.msg import AvState, RateReport, RateReportArray
 
 
 def stamp_ns(stamp) -> int:
@@ -103,6 +103,19 @@ def sign_client_request(request, client_id: str, service: str, sequence: int, ke
         key, canonical.text_bytes(service) + canonical_bytes(request)
     )
     return request
+
+
+def mac_av_message(message, av_key_id: str, sequence: int, key: bytes):
+    """A TrackRoute goal or a progress AvState with key_id, its sequence (an AvState's
+    signer_sequence) and the HMAC of keyring AV ``av_key_id``'s ``key`` over canonical_bytes
+    (what ccav_core.trust.authenticators.TrackAuthenticator checks)."""
+    message.key_id = av_key_id
+    if isinstance(message, AvState):
+        message.signer_sequence = sequence
+    else:
+        message.sequence = sequence
+    message.signature = canonical.hmac_tag(key, canonical_bytes(message))
+    return message
 
 
 def mac_report(report: RateReport, sequence: int, key: bytes) -> RateReport:

@@ -89,12 +89,16 @@ TABLE: tuple[ParameterSpec, ...] = (
             "s",
             f"with security on, {what} this node signs expires this long after it is signed [s] "
             "(receivers then refuse it as a replay)"
-            + ("" if node == "fleet" else "; it is signed and published again every half lifetime"),
+            + (
+                "; the scenario is signed and published again every half lifetime"
+                if node == "fleet"
+                else "; it is signed and published again every half lifetime"
+            ),
             min=2.0,
             max=86400.0,
         )
         for node, what in (
-            ("fleet", "a trip result"),
+            ("fleet", "a trip result, AV state, clock tick or scenario"),
             ("ratemap", "a map"),
             ("allocator", "a map"),
             ("cell_controller", "a map"),
@@ -933,8 +937,8 @@ TABLE: tuple[ParameterSpec, ...] = (
         "security",
         "off",
         "",
-        '"on": the view draws only maps and cell controls signed by their owner (it holds the '
-        'trust file only, no secret key); "off": it draws whatever arrives',
+        '"on": the view draws only maps, cell controls and AV states signed by their owner (it '
+        'holds the trust file only, no secret key); "off": it draws whatever arrives',
     ),
     P(
         "view",
@@ -980,6 +984,31 @@ TABLE: tuple[ParameterSpec, ...] = (
         "the web view's page is updated this often [s]",
         min=0.02,
         max=60.0,
+    ),
+    P(
+        "foxglove_bridge",
+        "scenario",
+        "",
+        "",
+        "scenario YAML file whose message size bounds the bridge applies to signed kinds (the "
+        'launcher\'s --scenario); "" = the packaged default (Manhattan)',
+        per_run=True,
+    ),
+    P(
+        "foxglove_bridge",
+        "security",
+        "off",
+        "",
+        '"on": the bridge sends only maps, cell controls, trip results, AV states and scenarios '
+        'signed by their owner (it holds the trust file only); "off": whatever arrives',
+    ),
+    P(
+        "foxglove_bridge",
+        "keys_dir",
+        "",
+        "",
+        "directory of the trust file (trust.json) the bridge verifies with; needed when "
+        "security is on",
     ),
     P(
         "foxglove_bridge",

@@ -8,18 +8,18 @@ ccav_core.trust.key_files.provision) through `Security`. Security off is loud: a
 and `security: OFF ...` among the node's /diagnostics values.
 
 Maps (GammaCellMap, EffectiveSpeedMap, ChannelAllocation, CellControl) and the fleet's trip
-results are published as signed bytes (`Security.publish`, ccav_core.trust.envelope: Ed25519 over
-the topic and the serialized message) and received raw (`Security.subscribe`): a message above
-its kind's size bound, unsigned or not signed by the topic's owner
-(ccav_core.trust.identities.expected_signer) for this topic is refused before it is decoded; a
-decoded one whose signer_sequence does not rise or whose expiry has passed is refused as a
-replay. Refusals are counted (`rejected_<reason>_<Kind>`), logged (throttled) and ignored. Rate
-reports and relayed batches carry HMAC-SHA256 tags (ccav_core.trust.canonical.report_bytes /
-batch_bytes); tracked-route goals and progress carry one of the AV's key over canonical_bytes
-(`sign_av_message`). With security on, a node also refuses parameter changes once it runs
-(`rejected_parameter_change`): ROS parameter services answer any DDS participant, which could
-otherwise retune a controller's v* and so the ESM and the routes; restart the node with new
-parameters instead."""
+results, AV states, scenario and simulated clock are published as signed bytes
+(`Security.publish`, ccav_core.trust.envelope: Ed25519 over the topic and the serialized
+message) and received raw (`Security.subscribe`): a message above its kind's size bound,
+unsigned or not signed by the topic's owner (ccav_core.trust.identities.expected_signer) for
+this topic is refused before it is decoded; a decoded one whose signer_sequence does not rise or
+whose expiry has passed is refused as a replay. Refusals are counted
+(`rejected_<reason>_<Kind>`), logged (throttled) and ignored. Rate reports and relayed batches
+carry HMAC-SHA256 tags (ccav_core.trust.canonical.report_bytes / batch_bytes); tracked-route
+goals and progress carry one of the AV's key over canonical_bytes (`sign_av_message`). With
+security on, a node also refuses parameter changes once it runs (`rejected_parameter_change`):
+ROS parameter services answer any DDS participant, which could otherwise retune a controller's
+v* and so the ESM and the routes; restart the node with new parameters instead."""
 
 from __future__ import annotations
 
@@ -36,7 +36,6 @@ from rclpy.qos import QoSProfile
 
 from ccav_core.trust import (
     authenticators,
-    canonical,
     envelope,
     identities,
     key_admin,
@@ -50,7 +49,7 @@ from ccav_ros.bounded import decode, refuse
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.message_signing import (
     batch_bytes,
-    canonical_bytes,
+    mac_av_message,
     mac_batch,
     report_bytes,
     sign_client_request,
@@ -226,7 +225,7 @@ class Security:
         (ccav_core.trust.envelope) and re-signed and published again every half
         signature_lifetime_s, so that it never expires while it is the topic's latest. A
         message above its kind's size bound is not published (counted, logged). ``refresh``
-        False: a stream's message (a trip result), published once."""
+        False: a stream's message (a trip result, an AV state), published once."""
         kind = type(message).__name__
         if not self.enabled:
             self._diagnostics.publish_on(publisher, message)
@@ -309,28 +308,43 @@ class Security:
 
         return check
 
-    def signer_of(self, message_type: type, bs_id: int = -1) -> str | None:
+    def signer_of(
+        self, message_type: type, bs_id: int = -1, owner_signed: bool = True
+    ) -> str | None:
         """The role that signs messages of ``message_type`` (on BS ``bs_id``'s topic); None for
-        a kind that is not signed."""
+        a kind that is not signed, or with ``owner_signed`` False: a topic whose messages of a
+        signed kind carry another tag, checked once decoded (the tracked routes' progress
+        AvStates: the HMAC of the AV's key, TrackAuthenticator)."""
         kind = message_type.__name__
-        return identities.expected_signer(kind, bs_id) if kind in envelope.SIGNED_KINDS else None
+        if not owner_signed or kind not in envelope.SIGNED_KINDS:
+            return None
+        return identities.expected_signer(kind, bs_id)
 
-    def screen(self, raw: bytes, message_type: type, topic: str, bs_id: int = -1) -> str | None:
+    def screen(
+        self,
+        raw: bytes,
+        message_type: type,
+        topic: str,
+        bs_id: int = -1,
+        owner_signed: bool = True,
+    ) -> str | None:
         """None when serialized ``raw`` may be decoded: within its kind's size bound and, for a
         signed kind with security on, signed by its owner for ``topic``; else the reason
         (envelope.BYTE_REASONS). Decodes nothing."""
         kind = message_type.__name__
         bound = self.size_bounds.max_bytes(kind)
-        role = self.signer_of(message_type, bs_id)
+        role = self.signer_of(message_type, bs_id, owner_signed)
         if not self.enabled or role is None:
             return "oversized" if len(raw) > bound else None
         return envelope.check_bytes(raw, topic, role, self.trust, bound)
 
-    def admitter(self, message_type: type, bs_id: int = -1) -> Callable[[bytes, str], bool]:
+    def admitter(
+        self, message_type: type, bs_id: int = -1, owner_signed: bool = True
+    ) -> Callable[[bytes, str], bool]:
         """One subscription's freshness check of screened bytes (``admit(raw, topic)``, still
         undecoded): for a signed kind with security on, its key_id the owner's, its
         signer_sequence above the last one admitted and not expired; refusals counted, logged."""
-        role = self.signer_of(message_type, bs_id)
+        role = self.signer_of(message_type, bs_id, owner_signed)
         if not self.enabled or role is None:
             return lambda _raw, _topic: True
         freshness, kind = envelope.Freshness(), message_type.__name__
@@ -350,12 +364,14 @@ class Security:
         callback: Callable[[object], None],
         qos: QoSProfile,
         bs_id: int = -1,
+        owner_signed: bool = True,
         **options,
     ):
         """A subscription whose callback gets only messages that pass ``screen`` and the
         ``admitter``, both before decoding; every refusal is counted as
-        rejected_<reason>_<Kind> and logged. ``bs_id``: a CellControl topic's BS."""
-        accepts = self.acceptor(message_type, bs_id)
+        rejected_<reason>_<Kind> and logged. ``bs_id``: a CellControl topic's BS;
+        ``owner_signed``: see ``signer_of``."""
+        accepts = self.acceptor(message_type, bs_id, owner_signed)
         subscription = None
 
         def on_raw(raw: bytes) -> None:
@@ -370,14 +386,17 @@ class Security:
         )
         return subscription
 
-    def acceptor(self, message_type: type, bs_id: int = -1) -> Callable[[bytes, str], bool]:
+    def acceptor(
+        self, message_type: type, bs_id: int = -1, owner_signed: bool = True
+    ) -> Callable[[bytes, str], bool]:
         """One subscription's check of undecoded bytes (``accepts(raw, topic)``): ``screen``,
         then the ``admitter``; refusals counted and logged. For consumers that read the bytes
-        themselves (the web view's cell maps)."""
-        kind, admit = message_type.__name__, self.admitter(message_type, bs_id)
+        themselves (the web view's cell maps and AV states)."""
+        kind = message_type.__name__
+        admit = self.admitter(message_type, bs_id, owner_signed)
 
         def accepts(raw: bytes, topic: str) -> bool:
-            reason = self.screen(raw, message_type, topic, bs_id)
+            reason = self.screen(raw, message_type, topic, bs_id, owner_signed)
             if reason:
                 refuse((self._diagnostics,), kind, reason, topic)
                 return False
@@ -450,17 +469,15 @@ class Security:
     # ------------------------------------------------------------------ tracked routes
     def sign_av_message(self, message, av_key_id: str):
         """A TrackRoute goal or a progress AvState signed by keyring AV ``av_key_id``: key_id,
-        sequence and the HMAC-SHA256 of its key over canonical_bytes in ``signature`` (no-op
-        with security off); returns ``message``."""
+        sequence (an AvState's signer_sequence) and the HMAC-SHA256 of its key over
+        canonical_bytes in ``signature`` (no-op with security off); returns ``message``."""
         if not self.enabled:
             return message
         key = self.keyring.avs.get(av_key_id)
         if key is None:  # revoked while this node runs: sent unsigned, the receiver refuses it
             self._diagnostics.increment("error_revoked_av_key")
             return message
-        message.key_id, message.sequence = av_key_id, self._sequence.next()
-        message.signature = canonical.hmac_tag(key, canonical_bytes(message))
-        return message
+        return mac_av_message(message, av_key_id, self._sequence.next(), key)
 
     def sign_client_request(self, request, client_id: str, service: str):
         """A GetRoute or GetRoutes request signed as keyring route client ``client_id`` for

@@ -1,7 +1,8 @@
 """The router's capacity-aware admission: the ROS side of ccav_core.capacity.planner.
 
 Takes each BS's N from its verified /ccav/bs_<id>/cell_control (max_controllable_avs), the
-simulated time from /clock (the system clock when nobody publishes one), books every tracked
+simulated time from the fleet's signed /ccav/sim_clock (the system clock when nobody publishes
+one; /clock, which cannot be signed, is not read), books every tracked
 route from its AV's progress (re-booked when the AV enters a new segment or is re-routed,
 released at its end) and every capacity-aware answer until a tracked goal claims it, and
 answers two_layer requests capacity-aware unless the request asks ``capacity_blind`` or the
@@ -18,12 +19,11 @@ import time
 from collections.abc import Hashable, Sequence
 
 from rclpy.node import Node
-from rosgraph_msgs.msg import Clock
 
 from ccav_core.capacity.bookings import BookingLimits, BookingRefused
 from ccav_core.capacity.planner import CapacityPlanner, CapacitySettings
 from ccav_core.routing.facade import RouteResult, RoutingSnapshot
-from ccav_msgs.msg import CellControl
+from ccav_msgs.msg import CellControl, SimClock
 from ccav_ros.conversions import verified_cell_control
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.message_signing import stamp_ns
@@ -67,7 +67,7 @@ class RouterCapacity:
                 bs_id=bs_id,
                 callback_group=callback_group,
             )
-        security.subscribe(Clock, "/clock", self._on_clock, 10, callback_group=callback_group)
+        security.subscribe(SimClock, "sim_clock", self._on_clock, 10, callback_group=callback_group)
         node.create_timer(1.0, self._publish_status, callback_group=callback_group)
 
     # ------------------------------------------------------------------ inputs
@@ -80,13 +80,14 @@ class RouterCapacity:
         with self._lock:
             self.planner.set_capacity(message.bs_id, message.max_controllable_avs)
 
-    def _on_clock(self, message: Clock) -> None:
+    def _on_clock(self, message: SimClock) -> None:
         now_s = stamp_ns(message.clock) / 1e9
         with self._lock:
             if self._clock_s is not None and now_s < self._clock_s:
                 self._diagnostics.increment("rejected_clock_back")
                 self._node.get_logger().warn(
-                    f"/clock went back {self._clock_s - now_s:.3f} s: kept {self._clock_s:.3f}",
+                    f"the simulated clock went back {self._clock_s - now_s:.3f} s: kept "
+                    f"{self._clock_s:.3f}",
                     throttle_duration_sec=5.0,
                 )
                 return
@@ -95,7 +96,7 @@ class RouterCapacity:
                 self._advance(now_s)
 
     def now_s(self) -> float:
-        """Simulated time (/clock), else the system clock."""
+        """Simulated time (/ccav/sim_clock), else the system clock."""
         return self._clock_s if self._clock_s is not None else time.time()
 
     def _advance(self, now_s: float) -> None:

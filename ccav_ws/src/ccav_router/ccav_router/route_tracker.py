@@ -110,8 +110,13 @@ class RouteTracker:
         self._tracks: dict[TrackKey, _Track] = {}
         self._results: dict[bytes, TrackRoute.Result] = {}  # goal UUID -> its result
         self._lock = threading.Lock()
-        security.subscribe(
-            AvState, "track_progress", self._on_av_state, STREAM_QOS, callback_group=updates
+        security.subscribe(  # progress carries its AV's HMAC (_authentic), not the fleet's
+            AvState,
+            "track_progress",
+            self._on_av_state,
+            STREAM_QOS,
+            owner_signed=False,
+            callback_group=updates,
         )
         node.create_timer(1.0, self._expire, callback_group=updates)
         self._goal_budgets = ClientBudgets(  # tokens are goals here, not routing seconds
@@ -332,7 +337,7 @@ class RouteTracker:
             message.key_id,
             canonical_bytes(message),
             bytes(message.signature),
-            message.sequence,
+            message.signer_sequence,
             stamp_ns(message.header.stamp),
             self._clock.now().nanoseconds,
         )

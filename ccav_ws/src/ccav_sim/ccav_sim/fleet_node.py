@@ -2,7 +2,8 @@
 
 Simulated time: this node is the graph's only clock for simulated events. It advances
 `step_s` of simulated time every `step_s / sim_rate` of wall time, publishes it on /clock
-(rosgraph_msgs/Clock, so any node may run with use_sim_time), and stamps every AvState,
+(rosgraph_msgs/Clock, so ROS tools may run with use_sim_time) and, signed, on /ccav/sim_clock
+(what the router books by: /clock cannot carry a signature), and stamps every AvState,
 rate report and TripResult with it; other nodes only react to those stamped messages.
 
 Phases: survey (every directed road segment, both directions of a two-way road wherever they are
@@ -45,7 +46,6 @@ import numpy as np
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
-from std_msgs.msg import String
 
 from ccav_core.cells.types import CellMap
 from ccav_core.model.scenario import require_usable, self_contained_yaml
@@ -58,7 +58,7 @@ from ccav_core.sim.trip_journal import JournalState
 from ccav_core.trust.envelope import MessageSizeBounds
 from ccav_core.trust.identities import FLEET_ROLE
 from ccav_core.trust.validation import MapBounds
-from ccav_msgs.msg import CellControl, EffectiveSpeedMap, GammaCellMap
+from ccav_msgs.msg import CellControl, EffectiveSpeedMap, GammaCellMap, Scenario, SimClock
 from ccav_ros.conversions import (
     InvalidSpeedMap,
     cell_map_from_msg,
@@ -197,6 +197,7 @@ class FleetNode(Node):
         """Publishers (clock, reports, AV states, results, the scenario) and the router's clients:
         route batches (ccav_sim.route_requests) and tracked routes (ccav_sim.track_client)."""
         self._clock_publisher = self.create_publisher(Clock, "/clock", 10)
+        self._sim_clock_publisher = self.create_publisher(SimClock, "sim_clock", 10)
         self.outputs = FleetOutputs(self, self._security, self._diagnostics, self.gamma_mbps)
         self.route_requests = RouteRequests(
             self,
@@ -221,8 +222,9 @@ class FleetNode(Node):
         )
         # the scenario itself, road network file and BS sites embedded, so that a recording
         # can be evaluated alone, anywhere (ccav eval)
-        self.create_publisher(String, "scenario", MAP_QOS).publish(
-            String(data=self_contained_yaml(self.scenario))
+        self._security.publish(
+            self.create_publisher(Scenario, "scenario", MAP_QOS),
+            Scenario(data=self_contained_yaml(self.scenario)),
         )
 
     def _init_inputs(self) -> None:
@@ -333,7 +335,9 @@ class FleetNode(Node):
         ):
             self.t_s += self.step_s
         self.journal.clock(self.t_s)
-        self._diagnostics.publish_on(self._clock_publisher, Clock(clock=sim_stamp(self.t_s)))
+        stamp = sim_stamp(self.t_s)
+        self._diagnostics.publish_on(self._clock_publisher, Clock(clock=stamp))
+        self._security.publish(self._sim_clock_publisher, SimClock(clock=stamp), refresh=False)
         if self.phase is Phase.SURVEY:
             self._survey_tick()
         elif self.phase is Phase.CONVERGING:

@@ -1,6 +1,6 @@
 """What the fleet publishes for its AVs, stamped with the simulated clock: rate report batches
 (/ccav/rate_report_batches, signed as their BSs' relay), AV states (/ccav/av_states) and trip
-results (/ccav/trip_results, signed by the fleet). With security on, each simulated AV reports
+results (/ccav/trip_results), both signed by the fleet. With security on, each simulated AV reports
 under a keyring AV id of its own (``credential``); a revoked AV's reports are not relayed
 (dropped_revoked_av_reports)."""
 
@@ -87,7 +87,7 @@ class FleetOutputs:
         self._diagnostics.increment("reports_published", len(bs))
 
     def publish_state(self, snapshot: AvSnapshot, stamp: Time) -> AvState:
-        """An AV's state; the message published."""
+        """An AV's state, signed by the fleet; the message published."""
         state = AvState(
             av_id=snapshot.av_id,
             trip_id=snapshot.trip_id,
@@ -102,7 +102,7 @@ class FleetOutputs:
         state.pose.position.x, state.pose.position.y = snapshot.xy_m
         state.pose.orientation.z = math.sin(snapshot.heading_rad / 2)
         state.pose.orientation.w = math.cos(snapshot.heading_rad / 2)
-        self._diagnostics.publish_on(self.states, state)
+        self._security.publish(self.states, state, refresh=False)
         return state
 
     def publish_result(

@@ -1,7 +1,7 @@
 """Signed messages checked on their bytes, before they are decoded (pure: no rclpy).
 
 A signed message (the maps GammaCellMap, EffectiveSpeedMap, ChannelAllocation, CellControl,
-and the fleet's TripResult: SIGNED_KINDS) ends in
+and the fleet's TripResult, AvState, Scenario and SimClock: SIGNED_KINDS) ends in
 ``uint64 signer_sequence``, ``builtin_interfaces/Time expires``, ``string key_id`` and ``uint8[]
 signature``. Its signer serializes it with a signature of SIGNATURE_BYTES zero bytes, signs
 ``signed_data(topic, body)``, where ``body`` is that serialization without the signature's
@@ -49,6 +49,9 @@ SIGNED_KINDS = (
     "ChannelAllocation",
     "CellControl",
     "TripResult",
+    "AvState",
+    "Scenario",
+    "SimClock",
 )
 # reasons a signed message is refused (counters rejected_<reason>_<Kind>)
 BYTE_REASONS = ("oversized", "unsigned", "forged")
@@ -57,7 +60,7 @@ FIELD_REASONS = ("wrong_signer", "replayed", "expired")
 
 _SIGNED_TOPIC = re.compile(
     r"/(?:(?P<map>cell_maps/gamma_[^/]+)|(?P<allocator>esm|channel_allocation)"
-    r"|bs_(?P<bs>\d+)/cell_control|(?P<fleet>trip_results))$"
+    r"|bs_(?P<bs>\d+)/cell_control|(?P<fleet>trip_results|av_states|scenario|sim_clock))$"
 )
 
 
@@ -76,10 +79,18 @@ def signer_of_topic(topic: str) -> str | None:
     return controller_role(int(match["bs"]))
 
 
+def topic_bs_id(topic: str) -> int:
+    """The BS whose cell control a topic carries (/ccav/bs_<id>/cell_control); -1 for another."""
+    match = _SIGNED_TOPIC.search(topic)
+    return int(match["bs"]) if match and match["bs"] else -1
+
+
 class RecordedSignatures:
     """The signature check of a recording (``ccav eval``): each message of a signed topic must
-    carry its owner's signature for that topic (``check_bytes``, any size) and not repeat an
-    earlier one (a replay records the same bytes again). ``refused`` counts the others by
+    carry its owner's signature for that topic (``check_bytes``, any size) and a signer_sequence
+    above the last genuine one of that topic (a replay records an earlier message again; the
+    fleet's AV states are hundreds a second, so a sequence is kept per topic, not every
+    signature seen). ``refused`` counts the others by
     topic and reason; ``trust`` None: nothing is verified (``verified`` False).
     ``previous_scheme``: the types recorded without the envelope (a recording made before
     signatures covered the bytes: only the recorder writes a file's schemas), which cannot be
@@ -91,7 +102,7 @@ class RecordedSignatures:
         self.unverifiable: dict[str, int] = {}
         self.refused: dict[tuple[str, str], int] = {}
         self.checked = 0
-        self._seen: dict[str, set[bytes]] = {}
+        self._last_sequence: dict[str, int] = {}
 
     @property
     def verified(self) -> bool:
@@ -108,13 +119,15 @@ class RecordedSignatures:
             return True
         self.checked += 1
         reason = check_bytes(raw, topic, role, self.trust, len(raw))
-        seen = self._seen.setdefault(topic, set())
-        if reason is None and raw[-SIGNATURE_BYTES:] in seen:
+        fields = None if reason else signed_fields(raw, role)
+        if reason is None and fields is None:
+            reason = "wrong_signer"
+        elif reason is None and fields[0] <= self._last_sequence.get(topic, -1):
             reason = "replayed"
         if reason:
             self.refused[topic, reason] = self.refused.get((topic, reason), 0) + 1
             return False
-        seen.add(raw[-SIGNATURE_BYTES:])
+        self._last_sequence[topic] = fields[0]
         return True
 
 
@@ -223,6 +236,9 @@ class Freshness:
 SMALL_MESSAGE_BYTES = 4_096  # a fixed-size message with its strings bounded (MAX_NAME_BYTES)
 CELL_MAP_BYTES_PER_ELEMENT = 256  # per (BS, road element): its runs, RIs and core nodes
 REPORT_ROW_BYTES = 4 + 64 + 4 + 7 * 8 + 8  # av_id (bounded), BS, 7 numbers, padding
+# per road element and per BS of a self-contained scenario (its network file embedded: the
+# packaged OSM city takes 139 bytes an element)
+SCENARIO_BYTES_PER_ELEMENT = 4_096
 
 
 def report_array_max_bytes(max_reports: int) -> int:
@@ -257,8 +273,11 @@ class MessageSizeBounds:
             return report_array_max_bytes(self.max_batch_reports)
         if kind in ("TripResult", "TrackRoute_FeedbackMessage"):  # a route's segments
             return SMALL_MESSAGE_BYTES + 16 * self.n_segments
-        if kind in ("CellControl", "RateReport", "AvState", "Clock"):
+        if kind in ("CellControl", "RateReport", "AvState", "Clock", "SimClock"):
             return SMALL_MESSAGE_BYTES
+        if kind == "Scenario":  # the YAML with its road network embedded
+            elements = self.n_segments + self.n_intersections + self.n_bs
+            return SMALL_MESSAGE_BYTES + SCENARIO_BYTES_PER_ELEMENT * elements
         if kind == "DiagnosticArray":  # one status per node and its key values
             return 256 * SMALL_MESSAGE_BYTES
         if kind == "GoalStatusArray":  # ~30 bytes per goal: over 30,000 tracked goals

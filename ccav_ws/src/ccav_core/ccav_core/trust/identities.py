@@ -7,7 +7,7 @@ from collections.abc import Iterable
 
 RATEMAP_ROLE = "ratemap"
 ALLOCATOR_ROLE = "allocator"
-FLEET_ROLE = "fleet"  # signs the trip results (what ccav eval counts)
+FLEET_ROLE = "fleet"  # the trip results (what ccav eval counts), AV states, scenario, sim clock
 FLEET_CLIENT, CLI_CLIENT = "client_fleet", "client_cli"  # the simulated fleet, `ccav route --live`
 CLIENT_IDS = (FLEET_CLIENT, CLI_CLIENT)  # route clients provisioned
 
@@ -38,6 +38,6 @@ def expected_signer(kind: str, bs_id: int = -1) -> str:
         return ALLOCATOR_ROLE
     if kind == "CellControl":
         return controller_role(bs_id)
-    if kind == "TripResult":
+    if kind in ("TripResult", "AvState", "Scenario", "SimClock"):
         return FLEET_ROLE
     raise ValueError(f"no signer for message kind {kind!r}")
