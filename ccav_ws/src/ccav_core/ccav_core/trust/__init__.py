@@ -11,8 +11,9 @@ Python; the ROS side is ccav_ros.security and ccav_ros.message_signing):
 - ``replay``: sequence numbers that must rise and stamps that must be fresh;
 - ``authenticators``: the receivers' checks of HMAC-tagged reports, batches, tracked routes and
   route requests;
-- ``envelope``: maps (GammaCellMap, EffectiveSpeedMap, ChannelAllocation, CellControl) and trip
-  results signed with Ed25519 by the node that owns them, checked on their bytes against the
-  trust file; ``status_signature``: the same for diagnostics statuses;
+- ``envelope``: maps (GammaCellMap, EffectiveSpeedMap, ChannelAllocation, CellControl) and the
+  fleet's trip results, AV states, scenario and simulated clock signed with Ed25519 by the node
+  that owns them, checked on their bytes against the trust file; ``status_signature``: the same
+  for diagnostics statuses;
 - ``key_admin``: key rotation and revocation; ``validation``: every message's bounds.
 """
