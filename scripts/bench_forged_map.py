@@ -1,13 +1,15 @@
 """CPU the composed cell controllers spend on a forged cell map (docs/security.md).
 
 usage: CCAV_ROOT=$PWD . scripts/env.sh && python scripts/bench_forged_map.py [--domain ID]
-       [--small-pages] [--repeats N]
+       [--small-pages] [--repeats N] [--node controllers|router|ratemap|allocator|fleet]
+       [--fastdds-profile FILE]
 
 Runs, in this process, one CellControllerNode per BS of the Manhattan scenario (21) on one
 single-threaded executor with security on (fresh keys), in the launcher's environment (Fast DDS
 profile and allocator settings: ccav_bringup.graph.bounded_memory_environment, which the script
 runs itself again in; --small-pages: without its GLIBC_TUNABLES, i.e. without transparent huge
-pages for glibc's mmapped buffers), as the launcher's controllers container does. A publisher
+pages for glibc's mmapped buffers; --fastdds-profile FILE: that Fast DDS profile instead of the
+launcher's, for an A/B of DDS settings), as the launcher's controllers container does. A publisher
 process sends on /ccav/cell_maps/gamma_55, one after another: the genuine model cell map signed
 by the rate map's key (the baseline: what a real map costs), a forged map of 21 x 5,000 segments
 (2.6 MB, within Manhattan's size bound: refused by its signature) and --repeats (5) times one of
@@ -28,6 +30,15 @@ late-joining reader gets): rclpy's raw take (the previous path: rmw's copy into 
 rclpy's into bytes) and ccav_ros.raw_take's bounded take (dropped by rmw uncopied), each on a new
 subscription's reader with its DDS reassembly. For reference, the cost of the path before raw
 takes: decoding the map, then the field-wise canonical encoding its signature check needed.
+
+--node NODE (other than the default, the composed controllers): that node alone in this process
+(security on, Manhattan, one single-threaded executor), made --rounds (2) times with the path
+before bounded takes (rclpy's raw take, which copies the message into Python bytes, then the
+size check: ccav_ros.bounded.subscribe_bytes replaced by PREVIOUS_PATH) and as many times with
+its bounded subscriptions, alternately; each time it is sent --repeats 24 MB messages above
+their kind's bound on one of its topics (a forged cell map, or to the rate map a report batch)
+and each one's cost is measured as above (DDS threads plus the executor turn that refused it).
+Prints each path's median and max and the same-run ratio after / before.
 """
 
 from __future__ import annotations
@@ -43,6 +54,15 @@ import time
 
 SCENARIO = "manhattan"
 TOPIC = "/ccav/cell_maps/gamma_55"
+BATCH_TOPIC = "/ccav/rate_report_batches"
+OVERSIZED_BATCH_REPORTS = 1_000_000  # 24 MB of report batch, above the bound at 100,000 reports
+# --node: the node's class, its topic for the 24 MB message, that message's kind
+NODES = {
+    "router": ("ccav_router.router_node", "RouterNode", TOPIC, "GammaCellMap"),
+    "ratemap": ("ccav_ratemap.ratemap_node", "RateMapNode", BATCH_TOPIC, "RateReportArray"),
+    "allocator": ("ccav_cell_controller.allocator_node", "AllocatorNode", TOPIC, "GammaCellMap"),
+    "fleet": ("ccav_sim.fleet_node", "FleetNode", TOPIC, "GammaCellMap"),
+}
 
 
 POLL_S = 0.01  # poll period of a late-joining reader's take, and of the first warm-up
@@ -189,6 +209,151 @@ def take_alone(node, how: str, max_bytes: int) -> tuple[float, float, int]:
     return dds_s, take_s, size
 
 
+def oversized_batch():
+    from ccav_msgs.msg import RateReportArray
+
+    return RateReportArray(
+        key_id="bs_0", rates_mbps=[1.0] * OVERSIZED_BATCH_REPORTS, x_m=[0.0] * 2_000_000
+    )
+
+
+def publish_oversized(domain_id: int, topic: str, kind: str, go, sent, done) -> None:
+    """Publishes one 24 MB message of ``kind`` on ``topic`` each time ``go`` is set, until
+    ``done`` is (its own process)."""
+    import rclpy
+    from rclpy.node import Node
+    from rclpy.serialization import serialize_message
+
+    from ccav_msgs.msg import GammaCellMap, RateReportArray
+    from ccav_ros.qos import MAP_QOS, REPORT_QOS
+
+    message_type, qos = {
+        "GammaCellMap": (GammaCellMap, MAP_QOS),
+        "RateReportArray": (RateReportArray, REPORT_QOS),
+    }[kind]
+    raw = serialize_message(forged_map(50_000) if kind == "GammaCellMap" else oversized_batch())
+    rclpy.init(domain_id=domain_id)
+    node = Node("bench_forger")
+    publisher = node.create_publisher(message_type, topic, qos)
+    while not done.is_set():
+        if go.wait(timeout=0.1):
+            go.clear()
+            publisher.publish(raw)
+            sent.put(len(raw))
+    node.destroy_node()
+    rclpy.shutdown()
+
+
+def previous_path(node, message_type, topic, on_bytes, qos, max_bytes, counters, create=None,
+                  callback_group=None, **options):  # fmt: skip
+    """The path before bounded takes, for ccav_ros.bounded.subscribe_bytes's callers: rclpy's
+    raw take (rmw's copy into its serialized message, rclpy's into bytes), then the size check."""
+    from ccav_ros.bounded import refuse
+
+    bound = max_bytes if callable(max_bytes) else lambda: max_bytes
+    kind = message_type.__name__
+
+    def on_raw(raw: bytes) -> None:
+        if len(raw) > bound():
+            refuse(counters(), kind, "oversized", topic, f"{len(raw):,} bytes")
+        else:
+            on_bytes(raw)
+
+    factory = create or node.create_subscription
+    return factory(
+        message_type, topic, on_raw, qos, raw=True, callback_group=callback_group, **options
+    )
+
+
+def bench_node(arguments, keys_dir: pathlib.Path) -> None:
+    """--node: the node alone, its 24 MB messages' cost with the previous path and with bounded
+    takes, alternately in this run (see the module docstring)."""
+    import importlib
+
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.parameter import Parameter
+
+    import ccav_ros.bounded
+    import ccav_ros.security
+    import ccav_ros.shared_subscription
+
+    module, class_name, topic, kind = NODES[arguments.node]
+    node_class = getattr(importlib.import_module(module), class_name)
+    bounded_path = ccav_ros.bounded.subscribe_bytes
+    patched = (ccav_ros.bounded, ccav_ros.security, ccav_ros.shared_subscription)
+    spawn = multiprocessing.get_context("spawn")
+    go, sent, done = spawn.Event(), spawn.Queue(), spawn.Event()
+    publisher = spawn.Process(
+        target=publish_oversized, args=(arguments.domain, topic, kind, go, sent, done)
+    )
+    publisher.start()
+    context = Context()
+    rclpy.init(context=context, domain_id=arguments.domain)
+    counter = f"rejected_oversized_{kind}"
+    costs: dict[str, list[float]] = {"before": [], "after": []}
+    published = 0
+    print(f"--node {arguments.node}: {kind} on {topic}, security on, Fast DDS profile "
+          f"{os.environ['FASTRTPS_DEFAULT_PROFILES_FILE']}, GLIBC_TUNABLES "
+          f"{os.environ.get('GLIBC_TUNABLES', '(none)')}; load {os.getloadavg()[0]:.1f}")  # fmt: skip
+    try:
+        for round_ in range(arguments.rounds):
+            for path in ("before", "after"):
+                for module_ in patched:
+                    module_.subscribe_bytes = previous_path if path == "before" else bounded_path
+                node = node_class(
+                    context=context,
+                    namespace="/ccav",
+                    parameter_overrides=[
+                        Parameter("scenario", value=SCENARIO),
+                        Parameter("security", value="on"),
+                        Parameter("keys_dir", value=str(keys_dir)),
+                    ],
+                )
+                executor = SingleThreadedExecutor(context=context)
+                executor.add_node(node)
+                subscription = next(s for s in node.subscriptions if s.topic_name == topic)
+                while subscription.get_publisher_count() == 0:
+                    executor.spin_once(timeout_sec=POLL_S)
+                counts = node._diagnostics.counts
+                # a late joiner of a map topic first gets the last one published
+                joined = 1 if published and kind == "GammaCellMap" else 0
+                while counts[counter] < joined:
+                    executor.spin_once(timeout_sec=POLL_S)
+                for k in range(1, arguments.repeats + 1):
+                    threads = thread_cpu_ns()
+                    go.set()
+                    while True:
+                        started = time.thread_time()
+                        executor.spin_once(timeout_sec=TURN_TIMEOUT_S)
+                        turn_s = time.thread_time() - started
+                        if counts[counter] == joined + k:
+                            break
+                    dds_s = threads_s(threads, thread_cpu_ns())
+                    size = sent.get(timeout=60)
+                    published += 1
+                    costs[path].append(dds_s + turn_s)
+                    print(f"  round {round_ + 1} {path:<6} #{k}: {size / 1e6:5.2f} MB, cost "
+                          f"{costs[path][-1] * 1e3:6.1f} ms (DDS threads {dds_s * 1e3:5.1f}, "
+                          f"its turn {turn_s * 1e3:5.1f}); load {os.getloadavg()[0]:.1f}")  # fmt: skip
+                executor.shutdown()
+                node.destroy_node()
+    finally:
+        for module_ in patched:
+            module_.subscribe_bytes = bounded_path
+        done.set()
+        publisher.join()
+        rclpy.shutdown(context=context)
+    medians = {path: statistics.median(values) for path, values in costs.items()}
+    for path, values in costs.items():
+        label = "rclpy raw take" if path == "before" else "bounded take"
+        print(f"  {path} ({label}): median {medians[path] * 1e3:.1f} ms, "
+              f"max {max(values) * 1e3:.1f} ms of {len(values)}")  # fmt: skip
+    print(f"  after / before (medians): {medians['after'] / medians['before']:.2f}; "
+          f"load {os.getloadavg()[0]:.1f}")  # fmt: skip
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--domain", type=int, default=int(os.environ.get("ROS_DOMAIN_ID", 47)))
@@ -196,6 +361,9 @@ def main() -> None:
         "--small-pages", action="store_true", help="without the launcher's GLIBC_TUNABLES"
     )
     parser.add_argument("--repeats", type=int, default=5, help="times the 24 MB map is sent")
+    parser.add_argument("--fastdds-profile", help="a Fast DDS XML profile instead of ccav's")
+    parser.add_argument("--node", choices=["controllers", *NODES], default="controllers")
+    parser.add_argument("--rounds", type=int, default=2, help="--node: rounds of both paths")
     arguments = parser.parse_args()
 
     from ccav_bringup.graph import bounded_memory_environment
@@ -203,6 +371,10 @@ def main() -> None:
     environment = bounded_memory_environment()
     if arguments.small_pages:
         environment.pop("GLIBC_TUNABLES")
+    if arguments.fastdds_profile:
+        environment["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(
+            pathlib.Path(arguments.fastdds_profile).resolve()
+        )
     wanted = os.environ | environment
     if arguments.small_pages:
         wanted.pop("GLIBC_TUNABLES", None)
@@ -227,6 +399,9 @@ def main() -> None:
     scenario = load_scenario(SCENARIO)
     n_bs = len(scenario.bs_xy_m)
     key_files.provision(keys_dir, identities.av_ids(1), range(n_bs))
+    if arguments.node != "controllers":
+        bench_node(arguments, keys_dir)
+        return
     spawn = multiprocessing.get_context("spawn")
     go, sent, done = spawn.Event(), spawn.Queue(), spawn.Event()
     publisher = spawn.Process(
@@ -259,8 +434,10 @@ def main() -> None:
         return all(node._diagnostics.counts[counter] == count for node in nodes)
 
     pages = "4 KiB pages" if arguments.small_pages else "huge pages for large buffers"
+    profile = os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"]
     print(
-        f"{n_bs} composed controllers, security on, the launcher's environment ({pages}); "
+        f"{n_bs} composed controllers, security on, the launcher's environment ({pages}, "
+        f"Fast DDS profile {profile}); "
         f"load {os.getloadavg()[0]:.1f}"
     )
     costs = {}

@@ -46,11 +46,11 @@ from ccav_core.trust.envelope import MessageSizeBounds
 from ccav_core.trust.identities import RATEMAP_ROLE
 from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import AvState, CellControl, GammaCellMap
-from ccav_ros.bounded import decode, refuse
+from ccav_ros.bounded import BoundedTaker, decode
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.parameters import declare
 from ccav_ros.qos import MAP_QOS
-from ccav_ros.raw_take import RawTaker, TakenGroup
+from ccav_ros.raw_take import TakenGroup
 from ccav_ros.runtime import run_nodes
 from ccav_ros.scenario_param import declare_gamma, declare_scenario
 from ccav_ros.security import Security
@@ -101,7 +101,7 @@ class ViewNode(Node):
         )
         self.server = ViewServer(host, port, max_viewers, info={"mode": "live"}).start()
         # drained by the publish timer (what arrived since the last period, at most a QoS depth)
-        self._drains: list[tuple[RawTaker, int, Callable[[bytes | None, int, float], None]]] = []
+        self._drains: list[tuple[BoundedTaker, int, Callable[[bytes, float], None]]] = []
         self._taken = TakenGroup()
         self._drain(AvState, AV_STATES_TOPIC, AV_STATES_QOS, self._take_av_state)
         self._drain(GammaCellMap, self.state.gamma_topic, MAP_QOS, self._take_cell_map)
@@ -149,16 +149,17 @@ class ViewNode(Node):
             event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False),
         )
         accepts = self._security.acceptor(message_type, bs_id)
-        kind = message_type.__name__
-        max_bytes = self._security.size_bounds.max_bytes(kind)
 
-        def take_accepted(data: bytes | None, size: int, now_s: float) -> None:
-            if data is None:  # above the bound: dropped by rmw, never copied here
-                refuse((self._diagnostics,), kind, "oversized", topic, f"{size:,} bytes")
-            elif accepts(data, topic):
+        def take_accepted(data: bytes, now_s: float) -> None:
+            if accepts(data, topic):
                 take(data, now_s)
 
-        taker = RawTaker(subscription, max_bytes)
+        taker = BoundedTaker(
+            subscription,
+            message_type,
+            lambda: self._security.size_bounds.max_bytes(message_type.__name__),
+            lambda: (self._diagnostics,),
+        )
         self._drains.append((taker, max(1, qos.depth), take_accepted))
 
     def _decoding(self, message_type: type, topic: str) -> Callable[[bytes, float], None]:
@@ -209,8 +210,8 @@ class ViewNode(Node):
         viewers = self.server.viewers
         now_s = (self.get_clock().now().nanoseconds - self._started_ns) / 1e9
         for taker, limit, take in self._drains:
-            for data, size in taker.take_bounded(limit):
-                take(data, size, now_s)
+            for data in taker.take(limit):
+                take(data, now_s)
         counts = self.server.counts
         for key, server_key in DIAGNOSTIC_KEYS.items():
             self._diagnostics.counts[key] = counts[server_key]

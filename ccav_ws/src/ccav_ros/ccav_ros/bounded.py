@@ -1,23 +1,36 @@
-"""Subscriptions that refuse a message above its type's size bound before decoding it.
+"""Subscriptions that refuse a message above its type's size bound before it is copied out of rmw.
 
-rclpy decodes a message before the callback sees it, so a 50 MB string or a 24 MB forged map
-would be decoded (and kept) in full first. These subscriptions take the serialized bytes
-(``raw=True``), refuse and count the ones above ``max_bytes`` (``rejected_oversized_<Kind>``)
-and the ones that do not decode as the type (``rejected_malformed_<Kind>``), and hand the
-callback the decoded rest. The bounds are ccav_core.trust.envelope.MessageSizeBounds.
+rclpy decodes a message before the callback sees it, and even its raw take copies the whole
+message twice (rmw into its serialized message, rclpy into bytes), so a 50 MB string or a 24 MB
+forged map would be copied (and, decoded, kept) in full first. A bounded subscription is kept out
+of the executor's wait set (raw_take.TakenGroup); a waitable of the node, in the callback group
+asked for, takes its messages through rcl (raw_take.RawTaker) into a buffer that may not grow
+beyond ``max_bytes``, so that rmw drops a larger message uncopied; that one is counted
+(``rejected_oversized_<Kind>``) and logged, and the node keeps serving. Each executor wake-up
+takes the messages already waiting (at most 1 + DRAIN_MAX), one wait-set rebuild over the
+process's nodes per burst. ``subscribe_bytes`` hands the callback the bytes within the bound
+(Security.subscribe checks their signature, the shared subscription serves several nodes);
+``create_bounded_subscription`` decodes them first (a message that does not decode as the type:
+``rejected_malformed_<Kind>``). The bounds are ccav_core.trust.envelope.MessageSizeBounds.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Iterator, Sequence
 
+from rclpy.callback_groups import CallbackGroup, ReentrantCallbackGroup
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rclpy.serialization import deserialize_message
+from rclpy.subscription import Subscription
+from rclpy.waitable import NumberOfEntities, Waitable
 
 from ccav_ros.diagnostics import DiagnosticCounters
+from ccav_ros.raw_take import RawTaker, TakenGroup
+from ccav_ros.runtime import stopping
 
 LOG_THROTTLE_S = 5.0
+DRAIN_MAX = 1_000  # messages taken per executor wake-up beyond the first (others then run)
 
 
 def refuse(
@@ -47,14 +60,125 @@ def decode(
         return None
 
 
-def oversized(
-    raw: bytes, max_bytes: int, kind: str, topic: str, counters: Iterable[DiagnosticCounters]
-) -> bool:
-    """Whether ``raw`` exceeds ``max_bytes`` (then counted and logged)."""
-    if len(raw) <= max_bytes:
-        return False
-    refuse(counters, kind, "oversized", topic, f"{len(raw):,} bytes, at most {max_bytes:,}")
-    return True
+class BoundedTaker:
+    """The serialized messages ready on ``subscription`` (kept out of the wait set) within
+    ``max_bytes()``; a larger one is dropped by rmw uncopied and counted on ``counters()``."""
+
+    def __init__(
+        self,
+        subscription: Subscription,
+        message_type: type,
+        max_bytes: Callable[[], int],
+        counters: Callable[[], Sequence[DiagnosticCounters]],
+    ) -> None:
+        self._taker = RawTaker(subscription, max_bytes)
+        self._kind, self._max_bytes, self._counters = message_type.__name__, max_bytes, counters
+
+    @property
+    def subscription(self) -> Subscription:
+        return self._taker.subscription
+
+    def take(self, limit: int) -> Iterator[bytes]:
+        """Up to ``limit`` ready messages' CDR (the oversized ones among them counted)."""
+        for raw, size in self._taker.take_bounded(limit):
+            if raw is None:
+                refuse(
+                    self._counters(),
+                    self._kind,
+                    "oversized",
+                    self.subscription.topic_name,
+                    f"{size:,} bytes, at most {self._max_bytes():,}",
+                )
+            else:
+                yield raw
+
+    def close(self) -> None:
+        """Free the take buffer (once; else when the taker is collected)."""
+        self._taker.close()
+
+
+class _Ready(Waitable):
+    """Waits on one subscription kept out of the executor's wait set and, when it has data,
+    runs ``drain`` (which takes the messages)."""
+
+    def __init__(self, subscription: Subscription, drain: Callable[[], None], group) -> None:
+        super().__init__(group)
+        self._handle = subscription.handle
+        self._drain = drain
+        self._entered = False  # a destroyed subscription cannot be entered, nor waited on
+        self._index = -1
+        self._ready = False
+
+    def __enter__(self) -> None:
+        self._handle.__enter__()
+        self._entered = True
+
+    def __exit__(self, *exception) -> None:
+        self._entered = False
+        self._handle.__exit__(*exception)
+
+    def add_to_wait_set(self, wait_set) -> None:
+        self._index = wait_set.add_subscription(self._handle) if self._entered else -1
+
+    def is_ready(self, wait_set) -> bool:
+        self._ready = self._index >= 0 and wait_set.is_ready("subscription", self._index)
+        return self._ready
+
+    def take_data(self) -> bool:
+        ready, self._ready = self._ready, False
+        return ready
+
+    async def execute(self, taken_data: bool) -> None:
+        if taken_data:
+            self._drain()
+
+    def get_num_entities(self) -> NumberOfEntities:
+        return NumberOfEntities(num_subs=1)
+
+
+def subscribe_bytes(
+    node: Node,
+    message_type: type,
+    topic: str,
+    on_bytes: Callable[[bytes], None],
+    qos: QoSProfile,
+    max_bytes: int | Callable[[], int],
+    counters: Callable[[], Sequence[DiagnosticCounters]],
+    create: Callable | None = None,
+    callback_group: CallbackGroup | None = None,
+    **options,
+) -> Subscription:
+    """A subscription of ``topic`` whose messages within ``max_bytes`` (a number, or a function
+    giving it: a bound that a parameter changes at run time) are handed to ``on_bytes`` as CDR,
+    in ``callback_group`` (the node's default one unless given; not a reentrant one: its
+    messages are taken into one buffer); the larger ones are counted on ``counters()`` (see the
+    module docstring). ``create``: the factory to use instead of ``node.create_subscription``,
+    e.g. ccav_ros.qos.tunable_subscription bound to the node; ``options``: its own (QoS event
+    callbacks)."""
+    group = callback_group or node.default_callback_group
+    if isinstance(group, ReentrantCallbackGroup):
+        raise ValueError(f"{topic}: a bounded subscription's group may not be reentrant")
+    bound = max_bytes if callable(max_bytes) else lambda: max_bytes
+    factory = create or node.create_subscription
+    subscription = factory(
+        message_type,
+        topic,
+        lambda _raw: None,
+        qos,
+        raw=True,
+        callback_group=TakenGroup(),
+        **options,
+    )
+    taker = BoundedTaker(subscription, message_type, bound, counters)
+
+    def drain() -> None:
+        for raw in taker.take(1 + DRAIN_MAX):
+            on_bytes(raw)
+            if stopping():  # a stop request is not delayed by the rest of a burst
+                return
+
+    node.add_waitable(_Ready(subscription, drain, group))
+    return subscription
 
 
 def create_bounded_subscription(
@@ -65,24 +189,19 @@ def create_bounded_subscription(
     qos: QoSProfile,
     max_bytes: int | Callable[[], int],
     diagnostics: DiagnosticCounters,
-    create: Callable | None = None,
     **options,
-):
-    """``node.create_subscription(message_type, topic, callback, qos, **options)`` that refuses
-    messages above ``max_bytes`` or malformed before the callback (see the module docstring).
-    ``max_bytes``: a number, or a function giving it (a bound that a parameter changes at run
-    time). ``create``: the factory to use instead of ``node.create_subscription``, e.g.
-    ccav_ros.qos.tunable_subscription bound to the node."""
-    kind = message_type.__name__
+) -> Subscription:
+    """``subscribe_bytes`` whose callback gets the decoded messages (malformed ones counted);
+    ``options``: subscribe_bytes's (``create``, ``callback_group``, QoS event callbacks)."""
     counters = (diagnostics,)
-    bound = max_bytes if callable(max_bytes) else lambda: max_bytes
+    subscription = None
 
-    def on_raw(raw: bytes) -> None:
-        if oversized(raw, bound(), kind, topic, counters):
-            return
-        message = decode(raw, message_type, topic, counters)
+    def on_bytes(raw: bytes) -> None:
+        message = decode(raw, message_type, subscription.topic_name, counters)
         if message is not None:
             callback(message)
 
-    factory = create or node.create_subscription
-    return factory(message_type, topic, on_raw, qos, raw=True, **options)
+    subscription = subscribe_bytes(
+        node, message_type, topic, on_bytes, qos, max_bytes, lambda: counters, **options
+    )
+    return subscription

@@ -9,7 +9,8 @@ and `security: OFF ...` among the node's /diagnostics values.
 
 Maps (GammaCellMap, EffectiveSpeedMap, ChannelAllocation, CellControl) and the fleet's trip
 results are published as signed bytes (`Security.publish`, ccav_core.trust.envelope: Ed25519 over
-the topic and the serialized message) and received raw (`Security.subscribe`): a message above
+the topic and the serialized message) and received raw (`Security.subscribe`, ccav_ros.bounded:
+one above its kind's size bound is dropped by rmw uncopied): a message above
 its kind's size bound, unsigned or not signed by the topic's owner
 (ccav_core.trust.identities.expected_signer) for this topic is refused before it is decoded; a
 decoded one whose signer_sequence does not rise or whose expiry has passed is refused as a
@@ -46,7 +47,7 @@ from ccav_core.trust import (
 )
 from ccav_core.trust.envelope import MessageSizeBounds
 from ccav_msgs.msg import RateReport, RateReportArray
-from ccav_ros.bounded import decode, refuse
+from ccav_ros.bounded import decode, refuse, subscribe_bytes
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.message_signing import (
     batch_bytes,
@@ -352,21 +353,31 @@ class Security:
         bs_id: int = -1,
         **options,
     ):
-        """A subscription whose callback gets only messages that pass ``screen`` and the
+        """A bounded subscription (ccav_ros.bounded: one above the kind's size bound is dropped
+        by rmw uncopied) whose callback gets only messages that pass ``screen`` and the
         ``admitter``, both before decoding; every refusal is counted as
-        rejected_<reason>_<Kind> and logged. ``bs_id``: a CellControl topic's BS."""
+        rejected_<reason>_<Kind> and logged. ``bs_id``: a CellControl topic's BS; ``options``:
+        ccav_ros.bounded.subscribe_bytes's."""
         accepts = self.acceptor(message_type, bs_id)
+        kind, counters = message_type.__name__, (self._diagnostics,)
         subscription = None
 
-        def on_raw(raw: bytes) -> None:
+        def on_bytes(raw: bytes) -> None:
             name = subscription.topic_name
             if accepts(raw, name):
-                message = decode(raw, message_type, name, (self._diagnostics,))
+                message = decode(raw, message_type, name, counters)
                 if message is not None:
                     callback(message)
 
-        subscription = self._node.create_subscription(
-            message_type, topic, on_raw, qos, raw=True, **options
+        subscription = subscribe_bytes(
+            self._node,
+            message_type,
+            topic,
+            on_bytes,
+            qos,
+            lambda: self.size_bounds.max_bytes(kind),
+            lambda: counters,
+            **options,
         )
         return subscription
 
