@@ -67,6 +67,7 @@ NODES = {
 
 POLL_S = 0.01  # poll period of a late-joining reader's take, and of the first warm-up
 TURN_TIMEOUT_S = 1.0  # an executor turn runs the first ready callback (a timer, the message)
+MATCH_S = 1.0  # --node: a new node's reader and the publisher's writer discover each other
 
 
 def thread_cpu_ns() -> dict[str, int]:
@@ -238,6 +239,8 @@ def publish_oversized(domain_id: int, topic: str, kind: str, go, sent, done) -> 
     while not done.is_set():
         if go.wait(timeout=0.1):
             go.clear()
+            while publisher.get_subscription_count() == 0:  # a new reader, not yet matched
+                time.sleep(POLL_S)
             publisher.publish(raw)
             sent.put(len(raw))
     node.destroy_node()
@@ -314,7 +317,8 @@ def bench_node(arguments, keys_dir: pathlib.Path) -> None:
                 executor = SingleThreadedExecutor(context=context)
                 executor.add_node(node)
                 subscription = next(s for s in node.subscriptions if s.topic_name == topic)
-                while subscription.get_publisher_count() == 0:
+                matched_s = time.monotonic() + MATCH_S
+                while subscription.get_publisher_count() == 0 or time.monotonic() < matched_s:
                     executor.spin_once(timeout_sec=POLL_S)
                 counts = node._diagnostics.counts
                 # a late joiner of a map topic first gets the last one published
