@@ -16,7 +16,11 @@ router does (``CellMapStream.accept``: only the changed cells are converted and 
 
 Printed per map, in ms from the publish call: the message built (cell_map_to_msg), published
 (rclpy serializes it), received (the callback starts: DDS delivery and rclpy's deserialization),
-converted + validated, snapshot ready, first route. Baselines of the same run on the same
+converted + validated (and the time of each: ``cell_map_from_msg``, ``check_cell_map``; the rest
+is ``accept``'s own revision look-ups), snapshot ready, first route, and the time the cyclic
+garbage collector took within them; and the process's resident
+set once the full map is routable (what a router holds at this size, beside the publisher's
+copy of the map). Baselines of the same run on the same
 received message: the full conversion and validation of every cell (what the router did before
 per-cell revisions) and ``update_snapshot`` on its result (every cell a new object, compared by
 value), and ``update_snapshot`` in process with the publisher's changed cell object in the
@@ -41,6 +45,25 @@ sys.path.insert(0, str(ROOT / "ccav_ws" / "src" / "ccav_core" / "bench"))
 TOPIC = "bench_live_map/cells"
 
 
+class GcPauses:
+    """Time the cyclic garbage collector spends, per round (``gc.callbacks``)."""
+
+    def __init__(self) -> None:
+        self.seconds, self._began = 0.0, 0.0
+        gc.callbacks.append(self._on_collection)
+
+    def _on_collection(self, phase: str, info: dict) -> None:
+        if phase == "start":
+            self._began = time.perf_counter()
+        else:
+            self.seconds += time.perf_counter() - self._began
+
+    def take_s(self) -> float:
+        """Seconds collected since the last call."""
+        seconds, self.seconds = self.seconds, 0.0
+        return seconds
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -53,7 +76,9 @@ def main() -> None:
 
     import rclpy
     from bench_routing import GRIDS, drop_one_road, grid_case
+    from peak_rss import MIB, PeakRss, rss_bytes
 
+    import ccav_ros.conversions
     from ccav_core.routing.facade import build_snapshot, route, update_snapshot
     from ccav_core.trust.validation import MapBounds, check_cell_map
     from ccav_msgs.msg import GammaCellMap
@@ -91,6 +116,8 @@ def main() -> None:
         range(len(cell_map.cells)), key=lambda c: -len(cell_map.cells[c].full_segments)
     )
     published, revisions, message = None, (), None
+    probe = PeakRss()  # times conversion and validation inside stream.accept
+    collecting = GcPauses()
     maps = [cell_map]
     for bs_id in by_size:  # each round: one more cell loses one road
         if len(maps) > arguments.rounds:
@@ -123,6 +150,7 @@ def main() -> None:
 
     try:
         for round_index, sent in enumerate(maps):
+            collecting.take_s()
             t0 = time.perf_counter()
             revisions = cell_revisions(published, revisions, sent)
             stamp = node.get_clock().now().to_msg()
@@ -134,7 +162,11 @@ def main() -> None:
             while not received:
                 rclpy.spin_once(node, timeout_sec=0.05)
             t3, wired = received.pop()
-            accepted = stream.accept(wired, bounds)
+            with (
+                probe.watch(ccav_ros.conversions, "cell_map_from_msg", "conversion"),
+                probe.watch(ccav_ros.conversions, "check_cell_map", "validation"),
+            ):
+                accepted = stream.accept(wired, bounds)
             t4 = time.perf_counter()
             previous = snapshot
             snapshot = update_snapshot(snapshot, cell_maps=[accepted])
@@ -148,10 +180,14 @@ def main() -> None:
                 f"round {round_index} ({label}, {stream.converted} cells converted): message "
                 f"built {(t1 - t0) * 1e3:.0f}, published {(t2 - t0) * 1e3:.0f}, received "
                 f"{(t3 - t0) * 1e3:.0f}, converted + validated {(t4 - t0) * 1e3:.1f} "
-                f"(+{(t4 - t3) * 1e3:.1f}), snapshot ready {(t5 - t0) * 1e3:.1f} "
-                f"(+{(t5 - t4) * 1e3:.1f}), first route {(t6 - t0) * 1e3:.1f} "
-                f"(+{(t6 - t5) * 1e3:.1f}, {answer.status.name}) ms"
+                f"(+{(t4 - t3) * 1e3:.1f}: conversion {probe.last_s('conversion') * 1e3:.1f}, "
+                f"validation {probe.last_s('validation') * 1e3:.1f}), snapshot ready "
+                f"{(t5 - t0) * 1e3:.1f} (+{(t5 - t4) * 1e3:.1f}), first route {(t6 - t0) * 1e3:.1f} "
+                f"(+{(t6 - t5) * 1e3:.1f}, {answer.status.name}) ms; garbage collections in "
+                f"these {collecting.take_s() * 1e3:.1f} ms"
             )
+            if round_index == 0:
+                print(f"  resident set with the map routable: {rss_bytes() / MIB:.0f} MiB")
             if round_index:
                 baselines(wired, previous, sent, changed_ids, t4 - t3, t5 - t4)
             f0 = time.perf_counter()

@@ -19,6 +19,9 @@ each of the ``UPDATE_CELLS`` largest cells that have such a road, and after the 
 largest one's segments changes ("cell tables" is the Step 2 Dijkstras of the
 rebuilt cells alone; "update" the whole ``update_snapshot``), and the memory of the
 precomputed tables. On Manhattan, two_layer_paper runs too and its differences are counted.
+Memory: the peak resident set of each step (the synthetic network and cells, and the steps of
+``build_snapshot``: ``peak_rss``) and the bytes of the snapshot's arrays by table, per covered
+run (a cell's run of one segment) and per move (a piece of a cell graph).
 
     python bench/bench_routing.py [--sizes manhattan,drt,1e4,1e5,1e6] [--queries N] [--seed S]
                                   [--no-networkx]
@@ -40,9 +43,12 @@ from scipy.sparse.csgraph import dijkstra
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from peak_rss import MIB, PeakRss
+
 from ccav_core.cells.disc_cells import uniform_disc_cells
 from ccav_core.cells.types import CellMap
 from ccav_core.model.roadnet import manhattan_grid
+from ccav_core.routing import facade, layered, two_layer
 from ccav_core.routing.facade import RoutingSnapshot, build_snapshot, route, update_snapshot
 from ccav_core.routing.oracle import oracle_graph
 from ccav_core.routing.two_layer import build_intra_cell_tables
@@ -83,11 +89,65 @@ def drt_case(seed: int):
     return scenario.network, scenario.esm_speeds_mps, maps
 
 
-def grid_case(avenues: int, streets: int, seed: int):
-    network = manhattan_grid(avenues=avenues, streets=streets)
+def grid_case(avenues: int, streets: int, seed: int, probe: PeakRss | None = None):
+    probe = probe or PeakRss()
+    with probe.step("road network"):
+        network = manhattan_grid(avenues=avenues, streets=streets)
     esm = np.random.default_rng((seed, 1)).choice([10.0, 20.0, 30.0], network.n_segments)
     n_bs = max(1, round(network.n_intersections * BS_PER_RI))
-    return network, esm, [uniform_disc_cells(network, n_bs, gamma_mbps=55.0)]
+    with probe.step("cell map (Python objects)"):
+        cells = uniform_disc_cells(network, n_bs, gamma_mbps=55.0)
+    return network, esm, [cells]
+
+
+def measured_build(probe: PeakRss, network, esm, maps) -> RoutingSnapshot:
+    """``build_snapshot`` with the peak resident set of each of its steps in ``probe``."""
+    steps = [
+        (facade, "build_layered_cells"),
+        (layered, "build_cell_graphs"),
+        (layered, "_indexed"),
+        (facade, "build_two_layer"),
+        (two_layer, "build_overlay"),
+        (facade, "RoadGraph"),
+    ]
+    with contextlib.ExitStack() as stack:
+        for module, name in steps:
+            stack.enter_context(probe.watch(module, name))
+        with probe.step("build_snapshot"):
+            return build_snapshot(network, esm, maps)
+
+
+def _array_bytes(items) -> int:
+    """Bytes of the numpy arrays held (directly, by attribute) by each of ``items``."""
+    return sum(a.nbytes for item in items for a in vars(item).values() if isinstance(a, np.ndarray))
+
+
+def table_bytes(prepared) -> dict[str, int]:
+    """Bytes of one map's routing arrays by table."""
+    lay, index = prepared.layered, prepared.index
+    return {
+        "cell graphs": _array_bytes(lay.graphs),
+        "transitions": sum(t.nbytes for t in lay.transitions),
+        "query index": _array_bytes([lay.query_index])
+        + _array_bytes([lay.query_index.base_pieces, lay.query_index.patch_pieces]),
+        "segment cells": _array_bytes([lay.segment_cells]),
+        "intra-cell tables": sum(t.nbytes for t in index.tables),
+        "overlay": index.overlay.nbytes,
+    }
+
+
+def print_table_bytes(name: str, prepared) -> None:
+    graphs = prepared.layered.graphs
+    runs = sum(len(c.segments) for c in prepared.cell_map.cells)
+    moves = sum(len(g.piece_tail) for g in graphs)
+    tables = table_bytes(prepared)
+    total = sum(tables.values())
+    print(
+        f"[{name}] arrays by table (MiB): "
+        + ", ".join(f"{k} {v / MIB:.1f}" for k, v in sorted(tables.items(), key=lambda kv: -kv[1]))
+        + f"; total {total / MIB:.1f} MiB for {runs} covered runs and {moves} moves "
+        f"({total / (runs + moves):.0f} B per run or move)"
+    )
 
 
 def percentile_ms(values, q: float) -> float:
@@ -140,9 +200,11 @@ def run(
     seed: int,
     paper: bool,
     with_networkx: bool = True,
+    probe: PeakRss | None = None,
 ) -> None:
+    probe = probe or PeakRss()
     began = time.perf_counter()
-    snapshot = build_snapshot(network, esm, maps)
+    snapshot = measured_build(probe, network, esm, maps)
     build_s = time.perf_counter() - began
     index = snapshot.gammas_mbps.index(gamma)
     prepared = snapshot.maps[index]
@@ -154,6 +216,7 @@ def run(
         f"; snapshot build {build_s:.2f} s "
         f"({len(maps)} map(s)); tables {snapshot.tables_nbytes / 2**20:.1f} MiB"
     )
+    print_table_bytes(name, prepared)
     began = time.perf_counter()
     csr, terminals = oracle_csr(snapshot, index)
     graph = oracle_graph(prepared.layered) if with_networkx else None
@@ -331,18 +394,24 @@ def main() -> None:
                     with_networkx=not args.no_networkx,
                 )
         else:
-            network, esm, maps = grid_case(*GRIDS[size], args.seed)
-            run(
-                size,
-                network,
-                esm,
-                maps,
-                55.0,
-                n_queries,
-                args.seed,
-                paper=False,
-                with_networkx=not args.no_networkx,
-            )
+            probe = PeakRss()
+            with probe.step("whole run"):
+                with probe.step("kernels loaded (a 12 x 12 grid's snapshot)"):
+                    build_snapshot(*grid_case(12, 12, args.seed))
+                network, esm, maps = grid_case(*GRIDS[size], args.seed, probe)
+                run(
+                    size,
+                    network,
+                    esm,
+                    maps,
+                    55.0,
+                    n_queries,
+                    args.seed,
+                    paper=False,
+                    with_networkx=not args.no_networkx,
+                    probe=probe,
+                )
+            print(probe.report(f"[{size}]"))
         sys.stdout.flush()
     print(f"total {time.perf_counter() - began:.0f} s")
 
