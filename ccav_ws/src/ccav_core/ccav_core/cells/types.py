@@ -26,7 +26,7 @@ class RateMapError(CcavError):
     """Invalid gamma-cell or estimator input; the message names the field."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)  # slots: 10^5-10^6 of them per map
 class SegmentCoverage:
     """The part [start_m, end_m] of segment ``segment_id`` inside a cell."""
 
@@ -35,7 +35,7 @@ class SegmentCoverage:
     end_m: float
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)  # slots: 10^5-10^6 of them per map
 class CoreNode:
     """A node shared with a connected neighbour cell (``neighbour_cell_id``, its index in the
     CellMap): a common RI (``intersection_id``), or a point inside a segment (``segment_id``,
@@ -49,7 +49,7 @@ class CoreNode:
     xy_m: tuple[float, float]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)  # slots: 10^5-10^6 of them per map
 class GammaCell:
     """A gamma-rate cell of BS ``bs_id`` (``cell_id``: its index in the CellMap; under the
     ``paper`` cell rule, one per BS and ``cell_id == bs_id``, the default): RIs inside, covered

@@ -141,15 +141,22 @@ def build_cell_graphs(
     ri_id = np.fromiter(
         itertools.chain.from_iterable(c.intersections for c in cells), np.int64, len(ri_cell)
     )
-    runs = [[(s.segment_id, s.start_m, s.end_m) for s in c.segments] for c in cells]
-    for c, cell in enumerate(cells):
-        listed = {s for s, _, _ in runs[c]}
-        runs[c] += [(s, 0.0, float(length[s])) for s in cell.full_segments - listed]
-        runs[c].sort()  # cell_graph_arrays takes runs by (cell, segment, start_m)
-    run_cell = np.repeat(np.arange(k), [len(r) for r in runs])
-    run_table = np.array([r for rs in runs for r in rs], dtype=np.float64).reshape(-1, 3)
-    run_seg = run_table[:, 0].astype(np.int64)
-    run_a, run_b = run_table[:, 1], run_table[:, 2]
+    # Runs as columns, read without a Python tuple per run (10^6-10^7 of them in a city).
+    n_listed = [len(c.segments) for c in cells]
+    listed = partial(itertools.chain.from_iterable, [c.segments for c in cells])
+    listed_seg = np.fromiter((r.segment_id for r in listed()), np.int64, sum(n_listed))
+    listed_a = np.fromiter((r.start_m for r in listed()), np.float64, len(listed_seg))
+    listed_b = np.fromiter((r.end_m for r in listed()), np.float64, len(listed_seg))
+    full = [c.full_segments.difference(r.segment_id for r in c.segments) for c in cells]
+    full_seg = np.fromiter(itertools.chain.from_iterable(full), np.int64, sum(map(len, full)))
+    run_cell = np.concatenate(
+        [np.repeat(np.arange(k), n_listed), np.repeat(np.arange(k), [len(f) for f in full])]
+    )
+    run_seg = np.concatenate([listed_seg, full_seg])  # a full segment's run is [0, length]
+    run_a = np.concatenate([listed_a, np.zeros(len(full_seg))])
+    run_b = np.concatenate([listed_b, length[full_seg]])
+    order = np.lexsort((run_b, run_a, run_seg, run_cell))  # cell_graph_arrays' order
+    run_cell, run_seg, run_a, run_b = run_cell[order], run_seg[order], run_a[order], run_b[order]
     core_cell = np.repeat(np.arange(k), [len(c.core_nodes) for c in cells])
     core_table = np.array(
         [
