@@ -75,7 +75,7 @@ def main() -> None:
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 
     import rclpy
-    from bench_routing import GRIDS, drop_one_road, grid_case
+    from bench_routing import GRIDS, drop_one_road, grid_case, load_average
     from peak_rss import MIB, PeakRss, rss_bytes
 
     import ccav_ros.conversions
@@ -184,7 +184,7 @@ def main() -> None:
                 f"validation {probe.last_s('validation') * 1e3:.1f}), snapshot ready "
                 f"{(t5 - t0) * 1e3:.1f} (+{(t5 - t4) * 1e3:.1f}), first route {(t6 - t0) * 1e3:.1f} "
                 f"(+{(t6 - t5) * 1e3:.1f}, {answer.status.name}) ms; garbage collections in "
-                f"these {collecting.take_s() * 1e3:.1f} ms"
+                f"these {collecting.take_s() * 1e3:.1f} ms; {load_average()}"
             )
             if round_index == 0:
                 print(f"  resident set with the map routable: {rss_bytes() / MIB:.0f} MiB")

@@ -32,6 +32,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import dataclasses
+import os
 import sys
 import time
 from pathlib import Path
@@ -148,6 +149,11 @@ def print_table_bytes(name: str, prepared) -> None:
         + f"; total {total / MIB:.1f} MiB for {runs} covered runs and {moves} moves "
         f"({total / (runs + moves):.0f} B per run or move)"
     )
+
+
+def load_average() -> str:
+    """The machine's load averages (1, 5, 15 min): how shared the cores were."""
+    return "load average " + ", ".join(f"{x:.1f}" for x in os.getloadavg())
 
 
 def percentile_ms(values, q: float) -> float:
@@ -376,6 +382,7 @@ def main() -> None:
         "--no-networkx", action="store_true", help="skip the networkx baseline (slow at 10^6)"
     )
     args = parser.parse_args()
+    print(load_average())
     began = time.perf_counter()
     for size in args.sizes.split(","):
         n_queries = args.queries or QUERIES[size]
@@ -413,7 +420,7 @@ def main() -> None:
                 )
             print(probe.report(f"[{size}]"))
         sys.stdout.flush()
-    print(f"total {time.perf_counter() - began:.0f} s")
+    print(f"total {time.perf_counter() - began:.0f} s; {load_average()}")
 
 
 if __name__ == "__main__":

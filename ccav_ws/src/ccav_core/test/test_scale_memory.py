@@ -1,8 +1,10 @@
-"""Memory proportional to the map: building the routing snapshot of a 10^5-RI grid
-(bench_routing's synthetic cells, 3,743 cells) grows the resident set by less than a bound that a
-table of one entry per cell x turn state (3,743 x 10^5 entries, the layout that made 10^6 RIs run
-out of memory) would exceed many times over."""
+"""Memory proportional to the map, at 10^5 RIs (bench_routing's synthetic grid, 3,743 disc
+cells): the snapshot build's peak growth of the resident set and the snapshot's routing arrays,
+per covered run and per move (a piece of a cell graph), stay under bounds that a table of one
+entry per cell x turn state (3,743 x 10^5 entries, about 3.4 GiB: the layout that made 10^6 RIs
+run out of memory) exceeds fifteenfold; and a route on it is the oracle's fastest."""
 
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -10,39 +12,51 @@ from pathlib import Path
 import pytest
 
 BENCH = Path(__file__).resolve().parents[1] / "bench"
-GROWTH_BOUND_MIB = 512  # measured about 70 MiB; the dense tables needed about 3,400 MiB
+# Measured (2026-12-21, bench_routing.py --sizes 1e5): build peak growth 256 B (146 MiB), arrays
+# 135 B (76.9 MiB) per run or move, of 373,724 runs and 224,526 moves.
+BUILD_GROWTH_BOUND_B = 400  # per covered run or move
+ARRAY_BOUND_B = 200  # per covered run or move
 
-# The build's own high-water mark: RSS sampled every 5 ms while it runs, after a small build has
-# compiled (or loaded) every kernel on its path, so compilation is not counted.
+# In a fresh process: a small build first loads every kernel on the path (not counted), then
+# the 10^5 build's exact peak (the kernel's high-water mark, reset before it: peak_rss).
 BUILD = f"""
-import os, sys, threading, time
+import json, sys
 sys.path.insert(0, {str(BENCH)!r})
+import numpy as np
+from scipy.sparse.csgraph import dijkstra
 import bench_routing
-from ccav_core.routing.facade import build_snapshot
-PAGE = os.sysconf("SC_PAGE_SIZE")
-def rss_mib():
-    with open("/proc/self/statm") as statm:
-        return int(statm.read().split()[1]) * PAGE / 2**20
-build_snapshot(*bench_routing.grid_case(12, 12, 0)[:2], bench_routing.grid_case(12, 12, 0)[2])
+from peak_rss import PeakRss
+from ccav_core.routing.facade import build_snapshot, route
+build_snapshot(*bench_routing.grid_case(12, 12, 0))
 network, esm, maps = bench_routing.grid_case(*bench_routing.GRIDS["1e5"], 0)
-base, peak, done = rss_mib(), [0.0], threading.Event()
-def sample():
-    while not done.is_set():
-        peak[0] = max(peak[0], rss_mib())
-        time.sleep(0.005)
-sampler = threading.Thread(target=sample)
-sampler.start()
-snapshot = build_snapshot(network, esm, maps)
-done.set()
-sampler.join()
-assert len(snapshot.maps[0].cell_map.cells) > 3000
-print(round(base), round(max(peak[0], rss_mib()) - base))
+probe = PeakRss()
+snapshot = bench_routing.measured_build(probe, network, esm, maps)
+build = next(s for s in probe.steps if s.name == "build_snapshot")
+prepared = snapshot.maps[0]
+csr, terminals = bench_routing.oracle_csr(snapshot, 0)
+start, goal = sorted(prepared.cell_map.cells[0].intersections)[0], sorted(
+    prepared.cell_map.cells[-1].intersections)[-1]
+answer = route(snapshot, start, goal, 55.0)
+best = dijkstra(csr, indices=terminals + start)[terminals + network.n_intersections + goal]
+print(json.dumps(dict(
+    cells=len(prepared.cell_map.cells),
+    runs=sum(len(c.segments) for c in prepared.cell_map.cells),
+    moves=sum(len(g.piece_tail) for g in prepared.layered.graphs),
+    growth=build.peak_bytes - build.start_bytes,
+    arrays=sum(bench_routing.table_bytes(prepared).values()),
+    status=answer.status.name, duration=answer.trip_duration_s, best=float(best),
+)))
 """
 
 
 @pytest.mark.slow
-def test_a_1e5_ri_snapshot_build_grows_memory_within_its_bound():
+def test_a_1e5_ri_snapshot_grows_with_its_runs_and_moves_and_routes():
     done = subprocess.run([sys.executable, "-c", BUILD], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr[-2000:]
-    base_mib, growth_mib = map(int, done.stdout.split()[-2:])
-    assert growth_mib < GROWTH_BOUND_MIB, f"the build grew RSS by {growth_mib} MiB over {base_mib}"
+    got = json.loads(done.stdout.splitlines()[-1])
+    units = got["runs"] + got["moves"]
+    assert got["cells"] > 3000
+    assert got["growth"] / units < BUILD_GROWTH_BOUND_B, got
+    assert got["arrays"] / units < ARRAY_BOUND_B, got
+    assert got["status"] == "OK", got
+    assert got["duration"] == pytest.approx(got["best"], rel=1e-9), got
