@@ -174,42 +174,23 @@ class CellBuilder:
         rows, cols = self._run_edges(runs)
         n_runs, n_ri = len(runs.bs), self.layout.network.n_intersections
         bs_base = n_runs + self.n_bs * n_ri  # _run_graph_edges' node ids
-        copy_keys, copy_index = np.unique(cols[cols < bs_base], return_inverse=True)
-        n_copies = len(copy_keys)
-        # Compressed ids: runs, the RI copies that have edges, the BS nodes.
-        nodes = np.where(cols < bs_base, 0, cols - bs_base + n_runs + n_copies)
-        nodes[cols < bs_base] = n_runs + copy_index
-        labels = _component_labels(n_runs + n_copies + self.n_bs, rows, nodes)
-        run_label = labels[:n_runs]
-        copy_label, copy_bs = labels[n_runs : n_runs + n_copies], (copy_keys - n_runs) // n_ri
-        copy_ri = (copy_keys - n_runs) % n_ri
+        # A component's label is its smallest node: its first run (runs come first).
+        labels = _component_labels(bs_base + self.n_bs, rows, cols)
         if self.rule is CellRule.PAPER:
-            bs_label = labels[n_runs + n_copies :]
-            run_cell = np.where(run_label == bs_label[runs.bs], runs.bs, -1)
-            member = copy_label == bs_label[copy_bs]
+            # The RI copies with edges, by (BS, RI): BS b's cell b holds those of its component.
+            copy_bs, copy_ri = np.divmod(np.unique(cols[cols < bs_base]) - n_runs, n_ri)
+            bs_label = labels[bs_base:]
+            run_cell = np.where(labels[:n_runs] == bs_label[runs.bs], runs.bs, -1)
+            member = labels[n_runs + copy_bs * n_ri + copy_ri] == bs_label[copy_bs]
             cell_bs = np.arange(self.n_bs, dtype=np.int64)
             ri_cell, ri_id = copy_bs[member], copy_ri[member]
         else:
-            # A component's label is its smallest node, here its first run (runs come first).
-            roots = np.unique(run_label)
-            run_cell = np.searchsorted(roots, run_label)
-            anchored = np.zeros(len(roots), dtype=bool)
-            anchored[run_cell[rows[cols >= bs_base]]] = True
-            redundant = _redundant_cells(
-                run_cell, runs.first.astype(np.int64), runs.last.astype(np.int64),
-                self.layout.n_bins, len(roots), anchored,
+            cell_bs, run_cell, ri_cell, ri_id = _coverage_cells(
+                labels, rows, cols, runs.bs.astype(np.int64), runs.first.astype(np.int64),
+                runs.last.astype(np.int64), self.layout.n_bins, n_ri, self.n_bs,
             )  # fmt: skip
-            number = np.cumsum(~redundant) - 1  # the kept cells renumbered in order
-            run_cell = np.where(redundant[run_cell], -1, number[run_cell])
-            cell_bs = runs.bs[roots[~redundant]].astype(np.int64)
-            kept_copy = ~redundant[np.searchsorted(roots, copy_label)]
-            ri_cell = number[np.searchsorted(roots, copy_label[kept_copy])]
-            ri_id = copy_ri[kept_copy]
-        order = np.lexsort((ri_id, ri_cell))
         as_ids = partial(np.asarray, dtype=np.int64)
-        return Membership(
-            as_ids(cell_bs), as_ids(run_cell), as_ids(ri_cell[order]), as_ids(ri_id[order])
-        )
+        return Membership(as_ids(cell_bs), as_ids(run_cell), as_ids(ri_cell), as_ids(ri_id))
 
     def linked_runs(self, runs: CoveredRuns) -> NDArray[np.bool_]:
         """Whether each run can lie in a cell whatever the other runs are: every run under the
@@ -454,6 +435,53 @@ def _core_node_columns(cell, first, last, n_cells, ri_cell, ri_id, gap_m, bin_se
             # The overlap's midpoint; for runs apart (hi < lo), the middle of the gap between.
             offset[e] = 0.5 * (bin_start_m[lo] + bin_end_m[hi])
     return out_cell, neighbour, ri, seg, offset
+
+
+@kernel
+def _coverage_cells(labels, rows, cols, bs, first, last, n_bins, n_ri, k_bs):  # fmt: skip
+    """``membership`` under the ``coverage`` rule from the run graph's component ``labels``
+    (each node's smallest node, a run for every component holding one) and its edges (compiled:
+    one run graph per ESM and sweep point): the components holding runs numbered by their first
+    run, the redundant ones (``_redundant_cells``) dropped and the rest renumbered in order; the
+    cell's BS, the cell of each run (-1: in none) and the (cell, RI) pairs of the RI copies with
+    edges, sorted."""
+    n_runs = len(bs)
+    bs_base = n_runs + k_bs * n_ri
+    component = np.full(n_runs, -1, dtype=np.int64)  # of each root run
+    roots = np.empty(n_runs, dtype=np.int64)
+    n_components = 0
+    for r in range(n_runs):
+        if labels[r] == r:
+            component[r] = n_components
+            roots[n_components] = r
+            n_components += 1
+    run_component = np.empty(n_runs, dtype=np.int64)
+    for r in range(n_runs):
+        run_component[r] = component[labels[r]]
+    anchored = np.zeros(n_components, dtype=np.bool_)
+    has_edge = np.zeros(k_bs * n_ri, dtype=np.bool_)  # RI copies (BS * n + RI) with edges
+    for e in range(len(rows)):
+        if cols[e] >= bs_base:
+            anchored[run_component[rows[e]]] = True
+        else:
+            has_edge[cols[e] - n_runs] = True
+    redundant = _redundant_cells(run_component, first, last, n_bins, n_components, anchored)
+    number = np.cumsum(~redundant) - 1  # the kept cells renumbered in order
+    cell_bs = bs[roots[:n_components][~redundant]]
+    run_cell = np.empty(n_runs, dtype=np.int64)
+    for r in range(n_runs):
+        c = run_component[r]
+        run_cell[r] = -1 if redundant[c] else number[c]
+    ri_key = np.empty(k_bs * n_ri, dtype=np.int64)  # cell * n + RI of each kept copy
+    n_kept = 0
+    for copy in range(k_bs * n_ri):
+        if has_edge[copy]:
+            c = run_component[labels[n_runs + copy]]
+            if not redundant[c]:
+                ri_key[n_kept] = number[c] * n_ri + copy % n_ri
+                n_kept += 1
+    ri_key = np.sort(ri_key[:n_kept])  # a cell has one BS, so one copy per (cell, RI)
+    return cell_bs, run_cell, ri_key // n_ri, ri_key % n_ri
 
 
 @kernel

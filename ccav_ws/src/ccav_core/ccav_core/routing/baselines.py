@@ -79,7 +79,21 @@ class RoadGraph:
 
     def leads_to(self, goal: int) -> NDArray[np.bool_]:
         """(m,) True where a vehicle arriving on the RS can still reach RI ``goal`` (drivable
-        RSs, allowed moves): one breadth-first search on the reversed turn-state graph."""
+        RSs, allowed moves), read-only: one breadth-first search on the reversed turn-state
+        graph, kept for the last goal asked (a trial's greedy walks, at every point, ask one)."""
+        memo = self._leads_to_memo
+        leads = memo.get(goal)
+        if leads is None:
+            leads = self._search_leads_to(goal)
+            memo.clear()
+            memo[goal] = leads
+        return leads
+
+    @cached_property
+    def _leads_to_memo(self) -> dict[int, NDArray[np.bool_]]:
+        return {}
+
+    def _search_leads_to(self, goal: int) -> NDArray[np.bool_]:
         from scipy.sparse.csgraph import dijkstra
 
         graph, _ = self.fastest
@@ -90,7 +104,9 @@ class RoadGraph:
             min_only=True,
             unweighted=True,
         )
-        return np.isfinite(reach)[self.network.turn_states.segment_arrival_state]
+        leads = np.isfinite(reach)[self.network.turn_states.segment_arrival_state]
+        leads.flags.writeable = False
+        return leads
 
     @cached_property
     def fastest(self) -> tuple[csr_array, NDArray[np.int64]]:
