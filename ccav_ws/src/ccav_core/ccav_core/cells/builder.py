@@ -370,7 +370,8 @@ def _core_node_columns(cell, first, last, n_cells, ri_cell, ri_id, gap_m, bin_se
     kind, RI or first bin); no two entries tie."""
     n_runs = len(cell)
     pair_a, pair_b, pair_ri = [0], [0], [0]  # typed lists (first items dropped)
-    by_ri = np.argsort(ri_id, kind="mergesort")  # (RI, cell): ri_cell is sorted within an RI
+    # By (RI, cell): ri_cell is sorted within an RI.
+    by_ri = _counting_order(ri_id, ri_id.max() + 1 if len(ri_id) else 0, False)
     lo_pair = 0
     for x in range(len(by_ri) + 1):
         if x < len(by_ri) and ri_id[by_ri[x]] == ri_id[by_ri[lo_pair]]:
@@ -417,7 +418,7 @@ def _core_node_columns(cell, first, last, n_cells, ri_cell, ri_id, gap_m, bin_se
         a, b = pair_a[p + 1], pair_b[p + 1]
         key[p] = ((a * n_cells + b) * 2 + kind) * position_range + position
         key[n_pairs + p] = ((b * n_cells + a) * 2 + kind) * position_range + position
-    order = np.argsort(key, kind="mergesort")
+    order = np.argsort(key)  # keys are unique
     out_cell = np.empty(2 * n_pairs, dtype=np.int64)
     neighbour = np.empty(2 * n_pairs, dtype=np.int64)
     ri = np.full(2 * n_pairs, -1, dtype=np.int64)
@@ -495,7 +496,6 @@ def _redundant_cells(run_cell, first, last, n_bins, n_cells, anchored):  # fmt: 
     n_runs = len(run_cell)
     size = np.zeros(n_cells, dtype=np.int64)
     cover = np.zeros(n_bins, dtype=np.int64)  # remaining cells covering each bin
-    runs_of = np.argsort(run_cell, kind="mergesort")
     run_start = np.zeros(n_cells + 1, dtype=np.int64)
     for r in range(n_runs):
         size[run_cell[r]] += last[r] - first[r] + 1
@@ -503,8 +503,9 @@ def _redundant_cells(run_cell, first, last, n_bins, n_cells, anchored):  # fmt: 
         for b in range(first[r], last[r] + 1):
             cover[b] += 1
     run_start = np.cumsum(run_start)
+    runs_of = _counting_order(run_cell, n_cells, False)  # by cell, then run
     redundant = np.zeros(n_cells, dtype=np.bool_)
-    for c in np.argsort(size * n_cells + (n_cells - 1 - np.arange(n_cells)), kind="mergesort"):
+    for c in _counting_order(size, n_bins + 1, True):  # by size, then the higher id first
         if anchored[c]:
             continue
         covered_elsewhere = True
@@ -523,6 +524,22 @@ def _redundant_cells(run_cell, first, last, n_bins, n_cells, anchored):  # fmt: 
                 for b in range(first[r], last[r] + 1):
                     cover[b] -= 1
     return redundant
+
+
+@kernel
+def _counting_order(key, n_keys, reverse_ties):  # fmt: skip
+    """The indices sorted by ``key`` (ints in [0, n_keys)), ties by index, descending with
+    ``reverse_ties``: a counting sort."""
+    start = np.zeros(n_keys + 1, dtype=np.int64)
+    for i in range(len(key)):
+        start[key[i] + 1] += 1
+    start = np.cumsum(start)
+    order = np.empty(len(key), dtype=np.int64)
+    for x in range(len(key)):
+        i = len(key) - 1 - x if reverse_ties else x
+        order[start[key[i]]] = i
+        start[key[i]] += 1
+    return order
 
 
 @kernel
