@@ -21,13 +21,14 @@ from ccav_core.cells.types import END_TOLERANCE_M
 from ccav_core.experiments.point_model import PointModel, coverage_table, speed_class
 from ccav_core.experiments.routing_experiment import run_experiment
 from ccav_core.experiments.trial_plan import ALGORITHMS, ExperimentConfig, random_trial
-from ccav_core.experiments.trial_run import TrialSetup, remark3_duration_s, run_trial
+from ccav_core.experiments.trial_run import TrialSetup, run_trial
 from ccav_core.model.scenario import load_scenario
 from ccav_core.routing.baselines import RoadGraph, shortest_time_route
 from ccav_core.routing.cell_graph import build_cell_graphs, cell_transitions
 from ccav_core.routing.cell_graph_kernels import graph_arrays
 from ccav_core.routing.facade import RouteStatus, build_snapshot, route
 from ccav_core.routing.layered import build_layered_cells, fastest_cc_route
+from ccav_core.routing.move_cost import driven_duration_s
 from ccav_core.routing.oracle import oracle_graph, oracle_route
 from ccav_core.routing.run_cells import RunLayered
 from ccav_core.routing.two_layer import build_two_layer
@@ -386,7 +387,7 @@ def assert_trials_equal_the_facade(scenario, models, trials: int) -> None:
                     fast = model.route(fast_snapshot, trial, algorithm)
                     assert math.isclose(fast.trip_duration_s, result.trip_duration_s, rel_tol=1e-12)
                 else:
-                    duration = remark3_duration_s(network, result.segment_ids, esm)
+                    duration = driven_duration_s(network, result.segment_ids, esm)
                     assert outcome.duration_s[p, a] == duration
                     assert outcome.segments[p, a] == len(result.segment_ids)
     assert found  # Two-Layer routes were compared, not only its misses
@@ -411,14 +412,14 @@ def test_remark3_durations_brake_before_slower_segments(points):
         shortest_time_route(RoadGraph(network, esm), trial.start, trial.goal).segment_ids
     )
     assert len(set(esm[segments].tolist())) > 1  # the speed changes along the route
-    duration = remark3_duration_s(network, segments, esm)
+    duration = driven_duration_s(network, segments, esm)
     planned = float((network.segment_length_m[segments] / esm[segments]).sum())
     assert duration > planned
     profiled = drive(network, segments, esm, 1.0, REMARK3_ACCELERATION_MPS2).duration_s
     assert math.isclose(duration, profiled, rel_tol=1e-12)
     uniform = np.full(network.n_segments, 20.0)
     assert math.isclose(
-        remark3_duration_s(network, segments, uniform),
+        driven_duration_s(network, segments, uniform),
         float(network.segment_length_m[segments].sum() / 20.0),
         rel_tol=1e-12,
     )

@@ -5,8 +5,8 @@ Shortest Time and Greedy w/o CC do not look at the cells, so their routes are co
 trial and only their P_c is evaluated per point; every distinct route of a trial is driven once
 (its duration, the bins of its samples); the trial's RoadGraph is shared by its points.
 The CC algorithms (``is_cc``) run only when both ends of the query lie in some cell. Trip
-durations are those of Remark 3's speed profile (``remark3_duration_s``: braking before a
-slower segment, as the fleet drives). ``scripts/bench_experiment.py`` measures the cost per
+durations are those of Remark 3's speed profile (``move_cost.driven_duration_s``:
+braking before a slower segment, as the fleet drives). ``scripts/bench_experiment.py`` measures the cost per
 ESM-point against a baseline revision on the same ESMs.
 """
 
@@ -25,8 +25,9 @@ from ccav_core.model.road_path import RoadPath
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.routing.baselines import RoadGraph, default_max_cc_segments
 from ccav_core.routing.facade import RoutingSnapshot
+from ccav_core.routing.move_cost import driven_duration_s
 from ccav_core.routing.registry import ALGORITHMS as REGISTRY
-from ccav_core.sim.trip import REMARK3_ACCELERATION_MPS2, SpeedProfile, drive
+from ccav_core.sim.trip import drive
 
 ROAD_ALGORITHMS = tuple(
     a for a in ALGORITHMS if not REGISTRY[a].uses_cells
@@ -57,20 +58,6 @@ class TrialOutcome:
     covered_fraction: NDArray[np.float64]
     segments: NDArray[np.int64]
     cc_segment_bound: int
-
-
-def remark3_duration_s(
-    network: RoadNetwork, segment_ids: Sequence[int], esm_speeds_mps: NDArray[np.float64]
-) -> float:
-    """A route's trip duration when driven with Remark 3's speed profile (``trip.SpeedProfile``,
-    as the fleet drives it): the ESM speed caps each segment, and the AV brakes before a
-    slower segment and accelerates after it at REMARK3_ACCELERATION_MPS2."""
-    segments = np.asarray(segment_ids, dtype=np.int64)
-    return SpeedProfile.of(
-        network.segment_length_m[segments],
-        esm_speeds_mps[segments],
-        REMARK3_ACCELERATION_MPS2,
-    ).duration_s
 
 
 def _ends_in_cells(snapshot: RoutingSnapshot, trial: Trial) -> bool:
@@ -120,7 +107,7 @@ def run_trial(setup: TrialSetup, index: int) -> TrialOutcome:
             if segments not in driven:
                 trace = drive(network, segments, trial.esm_speeds_mps, setup.bin_length_m)
                 driven[segments] = (
-                    remark3_duration_s(network, segments, trial.esm_speeds_mps),
+                    driven_duration_s(network, segments, trial.esm_speeds_mps),
                     trace_bins(trace, point.builder.layout, point.speeds_mps),
                     trace.dt_s,
                 )

@@ -4,8 +4,11 @@ Every baseline moves on the turn states of ``RoadNetwork.turn_states`` (the exac
 form of the segment line graph): at an RI it may only take the RSs the move rules allow after
 the RS it arrived on (at the start, every RS leaving the start RI).
 
-- Shortest Time: edge-based Dijkstra without the communication constraint (scipy.sparse.csgraph
-  on the turn-state graph; without move restrictions that graph is G_road itself).
+- Shortest Time: no communication constraint; Dijkstra (scipy.sparse.csgraph) on the segment
+  line graph of the allowed moves, each move costing the time Remark 3's speed profile adds
+  there (``move_cost``), and edge-based Dijkstra on cruise times (the turn-state graph; without
+  move restrictions G_road itself); of the two routes the faster as driven
+  (``shortest_time_route``).
 - Greedy without CC: at each RI, a uniformly random choice among the allowed RSs whose end RI
   is closer (straight-line distance) to the destination than the current RI. When none is closer
   (possible off grids), the least-bad allowed RS: the one ending nearest to the destination,
@@ -50,6 +53,7 @@ from numpy.typing import NDArray
 from ccav_core.model.road_path import RoadPath, road_path_from_segments
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.routing.algorithm import PlotStyle, RouteQuery, Solution
+from ccav_core.routing.move_cost import driven_duration_s, move_ramp_s
 
 if TYPE_CHECKING:
     from scipy.sparse import csr_array
@@ -109,6 +113,25 @@ class RoadGraph:
         return csr_array((time_s, head, np.searchsorted(tail, np.arange(n + 1))), shape=(n, n)), seg
 
     @cached_property
+    def driven(self) -> tuple[csr_array, NDArray[np.float64]]:
+        """The segment line graph over drivable RSs with the planned time of a trip's moves: the
+        entry s -> t of each allowed move costs s's cruise time (length / ESM speed) plus the
+        move's ramp (``move_cost.move_ramp_s``); and the cruise time of each RS (the last
+        one's is added at the goal)."""
+        from scipy.sparse import csr_array
+
+        net, speed = self.network, self.esm_speeds_mps
+        with np.errstate(divide="ignore"):
+            cruise_s = np.where(speed > 0, net.segment_length_m / speed, np.inf)
+        a, b = net.allowed_moves()
+        keep = (speed[a] > 0) & (speed[b] > 0)
+        a, b = a[keep], b[keep]
+        cost_s = cruise_s[a] + move_ramp_s(net, speed, a, b)
+        m = net.n_segments
+        graph = csr_array((cost_s, b, np.searchsorted(a, np.arange(m + 1))), shape=(m, m))
+        return graph, cruise_s
+
+    @cached_property
     def components(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
         """``RoadNetwork.strong_components`` over the drivable RSs (ESM speed > 0; the network's
         cached ones when every RS is drivable)."""
@@ -131,18 +154,56 @@ class RoadGraph:
 
 
 def shortest_time_route(road: RoadGraph, start: int, goal: int) -> RoadPath | None:
-    """Shortest Time: edge-based Dijkstra from RI ``start``'s free state to the nearest turn
-    state of RI ``goal``, no communication constraint."""
+    """Shortest Time, no communication constraint: of the route least in planned time (cruise
+    plus move costs, ``planned_route``) and the route least in cruise time (``cruise_route``),
+    the faster as driven with Remark 3's profile (the first on a tie). The fastest as driven
+    when the planned time is exact on the first; else at most its driven minus planned time
+    slower than the fastest (the planned time is a lower bound of every route's driven time)."""
+    if start == goal:
+        return road_path_from_segments(road.network, road.esm_speeds_mps, start, [])
+    planned = planned_route(road, start, goal)
+    if planned is None:
+        return None
+    cruise = cruise_route(road, start, goal)
+    net, speed = road.network, road.esm_speeds_mps
+    if cruise != planned and driven_duration_s(net, cruise, speed) < driven_duration_s(
+        net, planned, speed
+    ):
+        planned = cruise
+    return road_path_from_segments(net, speed, start, planned)
+
+
+def planned_route(road: RoadGraph, start: int, goal: int) -> list[int] | None:
+    """The RSs of the route from RI ``start`` to RI ``goal`` least in planned time (Dijkstra on
+    ``RoadGraph.driven``), None when none exists (``start`` != ``goal``)."""
+    from scipy.sparse.csgraph import dijkstra
+
+    graph, cruise_s = road.driven
+    first = road.options(start)
+    ends = np.flatnonzero((road.network.segment_to == goal) & np.isfinite(cruise_s))
+    if not len(first) or not len(ends):
+        return None
+    time_s, pred, _ = dijkstra(graph, indices=first, return_predecessors=True, min_only=True)
+    end = int(ends[np.argmin(time_s[ends] + cruise_s[ends])])
+    if not np.isfinite(time_s[end]):
+        return None
+    route = [end]
+    while pred[route[-1]] >= 0:
+        route.append(int(pred[route[-1]]))
+    route.reverse()
+    return route
+
+
+def cruise_route(road: RoadGraph, start: int, goal: int) -> list[int]:
+    """The RSs of the route from RI ``start`` to reachable RI ``goal`` least in cruise time
+    (length / ESM speed; edge-based Dijkstra on the turn states, ``RoadGraph.fastest``)."""
     from scipy.sparse.csgraph import dijkstra
 
     graph, segment_of = road.fastest
     time_s, pred = dijkstra(graph, indices=start, return_predecessors=True)
     ptr, by_ri = road.network.turn_states.by_intersection
     goals = by_ri[ptr[goal] : ptr[goal + 1]]
-    end = int(goals[np.argmin(time_s[goals])])
-    if not np.isfinite(time_s[end]):
-        return None
-    nodes = [end]
+    nodes = [int(goals[np.argmin(time_s[goals])])]
     while nodes[-1] != start:
         nodes.append(int(pred[nodes[-1]]))
     nodes.reverse()
@@ -150,9 +211,7 @@ def shortest_time_route(road: RoadGraph, start: int, goal: int) -> RoadPath | No
         graph.indptr[u] + np.searchsorted(graph.indices[graph.indptr[u] : graph.indptr[u + 1]], v)
         for u, v in zip(nodes[:-1], nodes[1:])
     ]
-    return road_path_from_segments(
-        road.network, road.esm_speeds_mps, start, segment_of[entry].tolist()
-    )
+    return segment_of[entry].tolist()
 
 
 def default_max_segments(road: RoadGraph) -> int:

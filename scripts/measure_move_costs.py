@@ -1,0 +1,122 @@
+"""How often the move cost (``routing.move_cost``) is the exact time Remark 3's profile adds.
+
+usage: CCAV_ROOT=$PWD . scripts/env.sh && python scripts/measure_move_costs.py [--trials N]
+       [--experiment]
+
+Per network (Manhattan, the city, and SUMO's DRT and bs3d when the SUMO package holds them), on
+the experiment's random ESMs (``trial_plan.random_trial``, the scenario's speed classes):
+
+- the share of allowed moves between different caps whose ramp does not fit in the fast
+  segment's near half (there the move cost is a strict lower bound of the profile's extra);
+- on N trials (random start/goal): how often the route least in planned time has its planned
+  time (the lower bound) equal to its driven time, the gap (how much slower than the fastest as
+  driven Shortest Time can be), and how often Shortest Time's route is faster as driven than the
+  route least in cruise time (the former Shortest Time), with the mean gain;
+- with --experiment, on the quick experiment's 200 trials (main point): the trials where some
+  algorithm's route is faster as driven than Shortest Time's, before and after.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import os
+import pathlib
+
+import numpy as np
+
+from ccav_core.experiments.routing_experiment import DEFAULT_SEED, prepare
+from ccav_core.experiments.trial_plan import ALGORITHMS, QUICK, random_trial
+from ccav_core.experiments.trial_run import run_trial
+from ccav_core.model.scenario import load_scenario, load_scenario_text
+from ccav_core.routing.baselines import RoadGraph, cruise_route, planned_route, shortest_time_route
+from ccav_core.routing.move_cost import driven_duration_s, planned_duration_s, ramp_fits
+
+
+def networks() -> list[tuple[str, object]]:
+    loaded = [("manhattan", load_scenario("manhattan")), ("city", load_scenario("city"))]
+    try:
+        import sumo
+    except ImportError:
+        return loaded
+    for name, relative in (
+        ("DRT", "tools/game/DRT/osm.net.xml"),
+        ("bs3d", "tools/game/bs3d/bs.net.xml"),
+    ):
+        path = pathlib.Path(sumo.SUMO_HOME) / relative
+        if path.is_file():
+            text = f"network: {{kind: sumo, path: '{path}'}}\nbase_stations: {{count: 9}}\nesm: {{kind: random}}\n"
+            loaded.append((name, load_scenario_text(text)))
+    return loaded
+
+
+def road_nets(trials: int) -> None:
+    for name, scenario in networks():
+        network, classes = scenario.network, scenario.speed_classes_mps
+        a, b = network.allowed_moves()
+        not_fit = differ = exact = faster = routes = 0
+        gain_s, gap_s = [], []
+        for t in range(trials):
+            trial = random_trial(network, classes, 0, t)
+            esm = trial.esm_speeds_mps
+            distinct = esm[a] != esm[b]
+            differ += int(distinct.sum())
+            not_fit += int((distinct & ~ramp_fits(network, esm, a, b)).sum())
+            road = RoadGraph(network, esm)
+            planned = planned_route(road, trial.start, trial.goal)
+            if planned is None:
+                continue
+            routes += 1
+            lower_s = planned_duration_s(network, planned, esm)
+            gap_s.append(driven_duration_s(network, planned, esm) - lower_s)
+            exact += gap_s[-1] <= 1e-6
+            chosen = shortest_time_route(road, trial.start, trial.goal).segment_ids
+            driven_s = driven_duration_s(network, chosen, esm)
+            before_s = driven_duration_s(network, cruise_route(road, trial.start, trial.goal), esm)
+            faster += driven_s < before_s - 1e-6
+            gain_s.append(before_s - driven_s)
+        print(
+            f"{name:9s} {len(a):5d} moves: ramp not fitting its half segment on "
+            f"{100 * not_fit / max(differ, 1):4.1f} % of the moves between different caps | "
+            f"bound exact on {exact}/{routes} planned routes (gap mean {np.mean(gap_s):.2f} s, "
+            f"max {np.max(gap_s):.2f} s) | Shortest Time faster as driven than the cruise-time "
+            f"route on {faster}/{routes}, mean {np.mean(gain_s):.2f} s"
+        )
+
+
+def experiment_trials() -> None:
+    """The quick experiment's main point: trials where some algorithm's route is faster as
+    driven than Shortest Time's, with Shortest Time's cruise-time route (before) and its route
+    now (after)."""
+    config = dataclasses.replace(QUICK, sweep_trials=0, gamma_sweep_mbps=(), bs_counts=(9,))
+    _, setup, *_ = prepare(config, DEFAULT_SEED, 1, None)
+    st = ALGORITHMS.index("shortest_time")
+    before = after = 0
+    for index in range(config.trials):
+        outcome = run_trial(setup, index)
+        trial = random_trial(setup.network, setup.speeds_mps, setup.seed, index)
+        road = RoadGraph(setup.network, trial.esm_speeds_mps)
+        cruise = cruise_route(road, trial.start, trial.goal)
+        cruise_s = driven_duration_s(setup.network, cruise, trial.esm_speeds_mps)
+        others = np.delete(np.where(outcome.found[0], outcome.duration_s[0], np.inf), st)
+        before += bool((others < cruise_s - 1e-9).any())
+        after += bool((others < outcome.duration_s[0, st] - 1e-9).any())
+    print(
+        f"quick experiment ({config.trials} trials, main point): some algorithm faster as driven "
+        f"than Shortest Time on {before} trials before, {after} after"
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--trials", type=int, default=200)
+    parser.add_argument("--experiment", action="store_true", help="also the quick experiment")
+    args = parser.parse_args()
+    print(f"load average {os.getloadavg()[0]:.1f}; {args.trials} random ESMs per network")
+    road_nets(args.trials)
+    if args.experiment:
+        experiment_trials()
+
+
+if __name__ == "__main__":
+    main()
