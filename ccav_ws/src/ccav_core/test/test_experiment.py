@@ -159,7 +159,6 @@ def test_two_layer_is_fastest_among_routes_inside_the_cells(models, gamma_mbps):
         best = results["two_layer"]
         if best is not None:
             assert drivable[list(best.segment_ids)].all()
-            assert best.trip_duration_s >= results["shortest_time"].trip_duration_s - 1e-9
         for algorithm in ALGORITHMS[1:]:
             result = results[algorithm]
             if result is not None and drivable[list(result.segment_ids)].all():
@@ -253,6 +252,18 @@ def test_trip_durations_follow_the_paper(run):
     )
     assert summaries["shortest_time"].median_duration_s <= summaries["greedy"].median_duration_s
     assert summaries["greedy_cc"].p90_duration_s >= summaries["greedy"].p90_duration_s
+
+
+def test_no_route_is_faster_as_driven_than_shortest_time(run):
+    """trials.csv's durations are driven with Remark 3's profile; Shortest Time plans with its
+    move costs, so on every trial no algorithm's route is faster as driven."""
+    trials = by_trial(read_trials(run[1]))
+    assert len(trials) == CONFIG.trials
+    for t in trials.values():
+        fastest_s = float(t["shortest_time"]["trip_duration_s"])
+        for algorithm, row in t.items():
+            if row["route_found"] == "1":
+                assert float(row["trip_duration_s"]) >= fastest_s - 1e-9, algorithm
 
 
 DASK_CONFIG = ExperimentConfig(

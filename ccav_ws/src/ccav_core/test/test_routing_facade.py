@@ -12,6 +12,7 @@ from ccav_core.cells.disc_cells import disc_cell_map
 from ccav_core.model.roadnet import RoadNetwork, manhattan_grid
 from ccav_core.routing.baselines import RoadGraph, greedy_cc_route, greedy_route
 from ccav_core.routing.facade import RouteStatus, build_snapshot, route, update_snapshot
+from ccav_core.routing.move_cost import driven_duration_s
 from ccav_core.routing.registry import ALGORITHMS
 
 
@@ -117,7 +118,8 @@ def test_every_algorithm_answers_consistently(grid_snapshot):
         )
         assert result.length_m == pytest.approx(float(network.segment_length_m[seg].sum()))
         assert 0.0 <= result.covered_fraction <= 1.0 and result.planning_time_s > 0
-    assert results["shortest_time"].trip_duration_s <= results["two_layer"].trip_duration_s
+    driven_s = {a: driven_duration_s(network, r.segment_ids, esm) for a, r in results.items()}
+    assert driven_s["shortest_time"] <= min(driven_s.values())  # the fastest as driven
     assert results["two_layer"].trip_duration_s <= results["two_layer_paper"].trip_duration_s + 1e-9
     assert results["two_layer"].cell_sequence and not results["greedy"].cell_sequence
 

@@ -14,7 +14,9 @@ from test_routing_helpers import cell_map, draw_disc_case, make_cell, walk_is_cc
 
 from ccav_core.cells.disc_cells import disc_cell_map
 from ccav_core.model.roadnet import RoadNetwork, manhattan_grid
+from ccav_core.routing.baselines import RoadGraph, cruise_route
 from ccav_core.routing.facade import RouteStatus, build_snapshot, route
+from ccav_core.routing.move_cost import driven_duration_s
 from ccav_core.routing.oracle import oracle_graph, oracle_route
 from ccav_core.routing.registry import ALGORITHMS
 
@@ -67,6 +69,17 @@ def check_every_algorithm(snapshot, start: int, goal: int, gamma: float) -> dict
     return answers
 
 
+def assert_shortest_time_turn_exact(
+    network: RoadNetwork, esm: np.ndarray, start: int, goal: int, answer, reference_s: float
+) -> None:
+    """Shortest Time's cruise-time candidate is the line graph's optimum (``reference_s``) and
+    its answer is no slower than that candidate as driven (Remark 3's profile)."""
+    cruise = cruise_route(RoadGraph(network, esm), start, goal)
+    assert same_time(float(np.sum(network.segment_length_m[cruise] / esm[cruise])), reference_s)
+    driven_s = driven_duration_s(network, answer.segment_ids, esm)
+    assert driven_s <= driven_duration_s(network, cruise, esm) * (1 + REL)
+
+
 @st.composite
 def restricted_cases(draw):
     base = manhattan_grid(
@@ -105,7 +118,7 @@ def test_restricted_grids_two_layer_equals_the_turn_aware_oracle(case):
         reference = line_graph_time(network, esm, start, goal)
         assert (free.status is RouteStatus.OK) == np.isfinite(reference)
         if np.isfinite(reference):
-            assert same_time(free.trip_duration_s, reference)
+            assert_shortest_time_turn_exact(network, esm, start, goal, free, reference)
         else:
             assert all(a.status is RouteStatus.UNREACHABLE for a in answers.values())
         best = oracle_route(graph, layered, start, goal)
@@ -148,9 +161,13 @@ def test_one_cell_covering_everything_gives_the_line_graph_optimum():
         for algorithm in ("two_layer", "two_layer_paper", "shortest_time"):
             answer = answers[algorithm]
             assert (answer.status is RouteStatus.OK) == np.isfinite(reference), algorithm
-            if np.isfinite(reference):
+            if not np.isfinite(reference):
+                continue
+            if algorithm == "shortest_time":
+                assert_shortest_time_turn_exact(network, esm, start, goal, answer, reference)
+            else:
                 assert same_time(answer.trip_duration_s, reference), algorithm
-                checked += 1
+            checked += 1
     assert checked > 100
 
 
