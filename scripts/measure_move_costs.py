@@ -1,7 +1,7 @@
 """How often the move cost (``routing.move_cost``) is the exact time Remark 3's profile adds.
 
 usage: CCAV_ROOT=$PWD . scripts/env.sh && python scripts/measure_move_costs.py [--trials N]
-       [--experiment]
+       [--experiment] [--pairs N]
 
 Per network (Manhattan, the city, and SUMO's DRT and bs3d when the SUMO package holds them), on
 the experiment's random ESMs (``trial_plan.random_trial``, the scenario's speed classes):
@@ -13,7 +13,9 @@ the experiment's random ESMs (``trial_plan.random_trial``, the scenario's speed 
   driven Shortest Time can be), and how often Shortest Time's route is faster as driven than the
   route least in cruise time (the former Shortest Time), with the mean gain;
 - with --experiment, on the quick experiment's 200 trials (main point): the trials where some
-  algorithm's route is faster as driven than Shortest Time's, before and after.
+  algorithm's route is faster as driven than Shortest Time's, before and after;
+- with --pairs N, through the router's facade on each scenario's ESM and model cells: the
+  pairs where some algorithm's route is faster as driven than Shortest Time's.
 """
 
 from __future__ import annotations
@@ -29,8 +31,11 @@ from ccav_core.experiments.routing_experiment import DEFAULT_SEED, prepare
 from ccav_core.experiments.trial_plan import ALGORITHMS, QUICK, random_trial
 from ccav_core.experiments.trial_run import run_trial
 from ccav_core.model.scenario import load_scenario, load_scenario_text
+from ccav_core.offline import model_snapshot
 from ccav_core.routing.baselines import RoadGraph, cruise_route, planned_route, shortest_time_route
+from ccav_core.routing.facade import RouteStatus, route
 from ccav_core.routing.move_cost import driven_duration_s, planned_duration_s, ramp_fits
+from ccav_core.routing.registry import ALGORITHMS as REGISTRY
 
 
 def networks() -> list[tuple[str, object]]:
@@ -107,15 +112,48 @@ def experiment_trials() -> None:
     )
 
 
+def routed_pairs(pairs: int) -> None:
+    """Through the router's facade, on each network's scenario ESM and model cells: the pairs
+    (random start/goal) where some algorithm's route is faster as driven than Shortest Time's."""
+    for name, scenario in networks():
+        snapshot = model_snapshot(scenario, [scenario.gamma_mbps])
+        network, esm = scenario.network, snapshot.esm_speeds_mps
+        rng = np.random.default_rng(5)
+        routed = beaten = 0
+        lead_s = 0.0
+        for start, goal in rng.integers(0, network.n_intersections, (pairs, 2)).tolist():
+            answers = [
+                route(snapshot, start, goal, scenario.gamma_mbps, a, seed=1) for a in REGISTRY
+            ]
+            driven_s = {
+                a.algorithm: driven_duration_s(network, a.segment_ids, esm)
+                for a in answers
+                if a.status is RouteStatus.OK
+            }
+            if start == goal or "shortest_time" not in driven_s:
+                continue
+            routed += 1
+            lead = driven_s["shortest_time"] - min(driven_s.values())
+            beaten += lead > 1e-9
+            lead_s = max(lead_s, lead)
+        print(
+            f"{name:9s} {routed} routed pairs: some algorithm faster as driven than Shortest "
+            f"Time on {beaten} (by at most {lead_s:.2f} s)"
+        )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--trials", type=int, default=200)
     parser.add_argument("--experiment", action="store_true", help="also the quick experiment")
+    parser.add_argument("--pairs", type=int, default=0, help="also N routed pairs per network")
     args = parser.parse_args()
     print(f"load average {os.getloadavg()[0]:.1f}; {args.trials} random ESMs per network")
     road_nets(args.trials)
     if args.experiment:
         experiment_trials()
+    if args.pairs:
+        routed_pairs(args.pairs)
 
 
 if __name__ == "__main__":

@@ -53,6 +53,8 @@ def test_a_ramp_that_fits_costs_the_closed_form_on_either_side():
             rel_tol=1e-12,
         )  # exact when the ramp fits
     assert move_ramp_s(network, np.array([20.0, 20.0]), [0], [1])[0] == 0.0
+    assert driven_duration_s(network, [], np.array([20.0, 20.0])) == 0.0
+    assert planned_duration_s(network, [], np.array([20.0, 20.0])) == 0.0
 
 
 def test_a_ramp_longer_than_the_half_segment_counts_that_half_only():

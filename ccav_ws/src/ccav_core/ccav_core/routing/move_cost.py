@@ -108,8 +108,10 @@ def driven_duration_s(
 ) -> float:
     """A route's trip duration driven with Remark 3's speed profile (``trip.SpeedProfile``, as
     the fleet drives it): the ESM speed caps each segment, and the AV brakes before a slower
-    segment and accelerates after it at ``acceleration_mps2``."""
+    segment and accelerates after it at ``acceleration_mps2``; 0 for a route of no segment."""
     segments = np.asarray(segment_ids, dtype=np.int64)
+    if not len(segments):
+        return 0.0
     return SpeedProfile.of(
         network.segment_length_m[segments],
         np.asarray(speed_mps, dtype=np.float64)[segments],
