@@ -25,6 +25,7 @@ from ccav_core.cells.types import CellMap, GammaCell, SegmentCoverage
 from ccav_core.model.roadnet import manhattan_grid
 from ccav_core.model.scenario import load_scenario
 from ccav_core.offline import model_snapshot
+from ccav_core.routing.baselines import RoadGraph, cruise_route
 from ccav_core.routing.batch import columns_of
 from ccav_core.routing.best_effort import (
     MAX_PARETO_ROUTES,
@@ -167,8 +168,11 @@ def test_pareto_front_ends_are_the_fastest_and_the_best_effort_route(case):
         assert 1 <= len(front) <= 8
         points = [cost_of(r.segment_ids, costs) for r in front]
         assert all(a[0] < b[0] and a[1] > b[1] for a, b in itertools.pairwise(points))
-        fastest = route(snapshot, start, goal, gamma, "shortest_time")
-        assert same_time(front[0].trip_duration_s, fastest.trip_duration_s)
+        fastest = cruise_route(RoadGraph(network, snapshot.esm_speeds_mps), start, goal)
+        fastest_s = float(
+            np.sum(network.segment_length_m[fastest] / snapshot.esm_speeds_mps[fastest])
+        )
+        assert same_time(front[0].trip_duration_s, fastest_s)  # the front is on cruise times
         assert front[-1].segment_ids == answer.segment_ids
         assert all(r.status is RouteStatus.BEST_EFFORT for r in front)  # no covered route
         assert all(network.forbidden_moves(list(r.segment_ids)) == 0 for r in front)

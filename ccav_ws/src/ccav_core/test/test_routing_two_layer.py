@@ -15,6 +15,7 @@ from ccav_core.cells.disc_cells import disc_cell_map
 from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.model.roadnet import manhattan_grid
 from ccav_core.model.scenario import load_scenario
+from ccav_core.routing.baselines import RoadGraph, cruise_route
 from ccav_core.routing.facade import build_snapshot, route, update_snapshot
 from ccav_core.routing.oracle import oracle_graph, oracle_route
 
@@ -63,8 +64,9 @@ def test_two_layer_is_the_oracle_optimum_and_cc_feasible(case):
         assert same_time(fast.trip_duration_s, best.trip_duration_s)
         assert fast.intersection_ids[0] == start and fast.intersection_ids[-1] == goal
         assert walk_is_cc_feasible(network, cells, fast.intersection_ids, fast.segment_ids)
-        free = route(snapshot, start, goal, 55.0, "shortest_time")
-        assert fast.trip_duration_s >= free.trip_duration_s * (1 - REL)
+        free = cruise_route(RoadGraph(network, esm), start, goal)  # least cruise time, no CC
+        free_s = float(np.sum(network.segment_length_m[free] / esm[free]))
+        assert fast.trip_duration_s >= free_s * (1 - REL)
         assert same_time(
             fast.trip_duration_s,
             float(
