@@ -20,6 +20,7 @@ from collections.abc import Hashable, Sequence
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
+from ccav_core.capacity.arrival_margin import ArrivalMargin
 from ccav_core.capacity.bookings import BookingLimits, BookingRefused
 from ccav_core.capacity.planner import CapacityPlanner, CapacitySettings
 from ccav_core.routing.facade import RouteResult, RoutingSnapshot
@@ -50,6 +51,10 @@ class RouterCapacity:
             hold_s=declare(node, "booking_hold_s"),
             booking_ttl_s=declare(node, "booking_ttl_s"),
             margin_s=declare(node, "booking_margin_s"),
+            arrival=ArrivalMargin(
+                early_per_s=declare(node, "booking_early_per_s"),
+                late_per_s=declare(node, "booking_late_per_s"),
+            ),
         )
         limits = BookingLimits(max_bookings=declare(node, "max_bookings"))
         self.planner = CapacityPlanner(node.scenario.network, settings, limits)

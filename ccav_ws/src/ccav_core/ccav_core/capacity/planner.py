@@ -27,6 +27,7 @@ from itertools import count
 import numpy as np
 from numpy.typing import NDArray
 
+from ccav_core.capacity.arrival_margin import ArrivalMargin
 from ccav_core.capacity.bookings import ALWAYS, BookingLimits, BookingRefused, Bookings
 from ccav_core.capacity.search import (
     EdgeOccupancy,
@@ -60,6 +61,7 @@ class CapacitySettings:
     booking_ttl_s: float = 60.0  # a tracked booking outlives its planned arrival this long
     margin_s: float = 4.0  # a new stay keeps this far from where a BS is full (headway, and
     # the fleets' 1 s sampling: an AV booked to enter as another leaves is seen with it)
+    arrival: ArrivalMargin = ArrivalMargin()  # booked stays widen with their lead
 
 
 class CapacityGraph:
@@ -152,6 +154,7 @@ class CapacityGraph:
             latest_arrival_s,
             settings.departure_step_s,
             settings.max_labels,
+            settings.arrival,
         )
 
 
@@ -268,15 +271,23 @@ class CapacityPlanner:
         )
 
     def _stays(
-        self, snapshot, association, segment_ids: Sequence[int], depart_s: float, offset_m=0.0
+        self,
+        snapshot,
+        association,
+        segment_ids: Sequence[int],
+        depart_s: float,
+        offset_m: float = 0.0,
     ) -> tuple[Stay, ...] | None:
+        """The stays to book for a route driven from ``depart_s`` (the AV waits until then, or
+        is on the road now), widened for the arrival error from then on; None: undrivable."""
         try:
-            return route_stays(
+            stays = route_stays(
                 association, self.network, snapshot.esm_speeds_mps, segment_ids, depart_s, offset_m
             )
         except UndrivableRoute:
             self.counters["undrivable_booking"] += 1
             return None
+        return self.settings.arrival.widened(stays, depart_s)
 
     def _stays_at(
         self, snapshot, gamma_mbps: float, segment_ids, depart_s: float, offset_m: float = 0.0

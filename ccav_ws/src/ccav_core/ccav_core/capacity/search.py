@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from ccav_core.capacity.arrival_margin import ArrivalMargin
 from ccav_core.capacity.bookings import Intervals
 from ccav_core.errors import CcavError
 
@@ -69,11 +70,13 @@ def earliest_feasible_walk(
     latest_arrival_s: float,
     wait_step_s: float,
     max_labels: int,
+    margin: ArrivalMargin = ArrivalMargin(),
 ) -> TimedWalk | None:
     """The earliest-arrival allowed walk source -> target over the CSR graph (indptr, heads,
     time_s), departing at ``depart_s`` or a multiple of ``wait_step_s`` later; None when none
     arrives by ``latest_arrival_s``. ``time_to_target_s`` is a lower bound on every node's
-    time to the target (inf: none). Raises SearchBudgetExceeded after ``max_labels`` labels."""
+    time to the target (inf: none); ``margin`` widens each part for the arrival error. Raises
+    SearchBudgetExceeded after ``max_labels`` labels."""
     free_arrival_s = depart_s + float(time_to_target_s[source])
     if not (free_arrival_s <= latest_arrival_s and free_arrival_s < float("inf")):
         return None  # unreachable, or not even capacity-blind in time
@@ -82,6 +85,7 @@ def earliest_feasible_walk(
     label_time: list[float] = [depart_s]
     label_parent: list[int] = [-1]
     label_edge: list[int] = [-1]  # -1: waited at the source
+    label_depart: list[float] = [depart_s]  # when the walk leaves the source: leads count from it
     heap = [(free_arrival_s, depart_s, 0)]
     seen: set[tuple[int, float]] = set()
     expanded = 0
@@ -107,6 +111,7 @@ def earliest_feasible_walk(
                 label_time.append(at_s)
                 label_parent.append(parent)
                 label_edge.append(edge)
+                label_depart.append(at_s if edge == -1 else label_depart[parent])
                 heapq.heappush(heap, (f_s, at_s, len(label_node) - 1))
 
         if label_edge[label] == -1:  # at the source, not driven yet: wait one more step
@@ -114,7 +119,10 @@ def earliest_feasible_walk(
         for edge in range(int(indptr[node]), int(indptr[node + 1])):
             d_s = float(time_s[edge])
             if all(
-                allowed(full.get(bs_id), t_s + a * d_s, t_s + b * d_s)
+                allowed(
+                    full.get(bs_id),
+                    *margin.interval(t_s + a * d_s, t_s + b * d_s, label_depart[label]),
+                )
                 for bs_id, a, b in occupancy(edge)
             ):
                 push(int(heads[edge]), t_s + d_s, edge)
