@@ -124,16 +124,14 @@ def main() -> None:
                 f" p1/p10/p50/p90/p99 {' / '.join(f'{v:+.0f}' for v in q)} s; late > margin "
                 f"{np.mean(errors[sel] > args.margin_s):.0%}, early {np.mean(errors[sel] < -args.margin_s):.0%}"
             )
-    exit_errors = np.array(
-        [driven[k][1].exit_s - p.exit_s for k, p in matched.items()]
-    )
+    exit_errors = np.array([driven[k][1].exit_s - p.exit_s for k, p in matched.items()])
     if len(exit_errors):
         q = np.quantile(exit_errors, [0.01, 0.5, 0.99])
         print(f"  exit error p1/p50/p99 {' / '.join(f'{v:+.0f}' for v in q)} s")
 
     # overrun intervals and what put the extra AVs there
     by_bs = defaultdict(list)
-    for k, (av, stay) in enumerate(driven):
+    for k, (_av, stay) in enumerate(driven):
         by_bs[stay.bs_id].append(k)
     causes = defaultdict(float)
     above_last = above_in_force = 0.0

@@ -45,6 +45,8 @@
     booking_hold_s: 60.0                    # s, sim time, [0, 86400]
     booking_ttl_s: 60.0                     # s, sim time, [0.1, 86400]
     booking_margin_s: 4.0                   # s, sim time, [0, 600]
+    booking_early_per_s: 0.0                # s/s, [0, 10]
+    booking_late_per_s: 0.0                 # s/s, [0, 10]
     max_bookings: 20000                     # bookings, [1, 10000000]
     max_tracked_routes: 10000               # goals, [1, 1000000]
     track_goal_rate: 1.0                    # goals/s, [0.001, 1000]

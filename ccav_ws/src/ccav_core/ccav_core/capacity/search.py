@@ -29,6 +29,7 @@ from ccav_core.errors import CcavError
 
 EdgeOccupancy = tuple[tuple[int, float, float], ...]  # (BS, start fraction, end fraction)
 TIME_KEY_DECIMALS = 6  # labels at one node whose times agree to the microsecond are one label
+NO_MARGIN = ArrivalMargin()
 TOUCH_S = 1e-6  # an interval and a window overlapping by less only touch (stays.TIME_DECIMALS)
 
 
@@ -70,7 +71,7 @@ def earliest_feasible_walk(
     latest_arrival_s: float,
     wait_step_s: float,
     max_labels: int,
-    margin: ArrivalMargin = ArrivalMargin(),
+    margin: ArrivalMargin = NO_MARGIN,
 ) -> TimedWalk | None:
     """The earliest-arrival allowed walk source -> target over the CSR graph (indptr, heads,
     time_s), departing at ``depart_s`` or a multiple of ``wait_step_s`` later; None when none
