@@ -73,6 +73,29 @@ def in_force(history, t_s: float, default):
     return history[k][1] if k >= 0 else default
 
 
+def reporting_trips(trips, avs, segments) -> dict:
+    """Reporting AV id -> its trip result (with security on an AV reports under a keyring id,
+    not its trip's name): the routed trip whose route holds most of the AV's sampled segments."""
+    sampled = defaultdict(set)
+    for av, segment in zip(avs.tolist(), segments.tolist()):
+        sampled[av].add(segment)
+    routed = [t for t in trips if t.route_found]
+    pairs = sorted(
+        (
+            (-len(seen & set(t.segment_ids)) / len(seen), av, k)
+            for av, seen in sampled.items()
+            for k, t in enumerate(routed)
+        ),
+    )
+    taken_avs, taken_trips, out = set(), set(), {}
+    for score, av, k in pairs:
+        if score < -0.5 and av not in taken_avs and k not in taken_trips:
+            taken_avs.add(av)
+            taken_trips.add(k)
+            out[av] = routed[k]
+    return out
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("bag")
@@ -94,11 +117,9 @@ def main() -> None:
     departure = {}
     for av, t in zip(avs.tolist(), t_s.tolist()):
         departure[av] = min(t, departure.get(av, np.inf))
-    trips = {t.av_id: t for t in recording.trips if t.route_found}
+    trips = reporting_trips(recording.trips, avs, segments)
     planned = {}
     for av, trip in trips.items():
-        if av not in departure:
-            continue
         esm = in_force(esms, departure[av], np.asarray(scenario.esm_speeds_mps))
         planned[av] = route_stays(association, network, esm, trip.segment_ids, departure[av])
 
