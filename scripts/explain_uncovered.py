@@ -20,8 +20,8 @@ from ccav_bringup.evaluate import SCENARIO_TOPIC, read_recording
 from ccav_core.cells.bins import BinLayout
 from ccav_core.experiments.point_model import speed_class
 from ccav_core.model.scenario import load_scenario_text
+from ccav_core.model.speed_profile import REMARK3_ACCELERATION_MPS2
 from ccav_core.sim.trip import (
-    REMARK3_ACCELERATION_MPS2,
     best_coverage_probability,
     covered_fraction,
     drive,

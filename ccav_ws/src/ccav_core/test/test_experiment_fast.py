@@ -23,6 +23,7 @@ from ccav_core.experiments.routing_experiment import run_experiment
 from ccav_core.experiments.trial_plan import ALGORITHMS, ExperimentConfig, random_trial
 from ccav_core.experiments.trial_run import TrialSetup, run_trial
 from ccav_core.model.scenario import load_scenario
+from ccav_core.model.speed_profile import REMARK3_ACCELERATION_MPS2
 from ccav_core.routing.baselines import RoadGraph, shortest_time_route
 from ccav_core.routing.cell_graph import build_cell_graphs, cell_transitions
 from ccav_core.routing.cell_graph_kernels import graph_arrays
@@ -32,7 +33,7 @@ from ccav_core.routing.move_cost import driven_duration_s
 from ccav_core.routing.oracle import oracle_graph, oracle_route
 from ccav_core.routing.run_cells import RunLayered
 from ccav_core.routing.two_layer import build_two_layer
-from ccav_core.sim.trip import REMARK3_ACCELERATION_MPS2, drive
+from ccav_core.sim.trip import drive
 
 SEED = 5
 SCENARIO = """

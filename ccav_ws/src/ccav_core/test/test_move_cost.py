@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 from test_routing_turns import restricted
 
 from ccav_core.model.roadnet import RoadNetwork, manhattan_grid
+from ccav_core.model.speed_profile import REMARK3_ACCELERATION_MPS2
 from ccav_core.routing.baselines import RoadGraph, cruise_route, planned_route, shortest_time_route
 from ccav_core.routing.move_cost import (
     driven_duration_s,
@@ -18,7 +19,6 @@ from ccav_core.routing.move_cost import (
     planned_duration_s,
     ramp_fits,
 )
-from ccav_core.sim.trip import REMARK3_ACCELERATION_MPS2
 
 A = REMARK3_ACCELERATION_MPS2
 

@@ -11,8 +11,9 @@ from ccav_core.model.radio import RadioModel, RadioModelError, RadioSchedule, Tx
 from ccav_core.model.roadnet import manhattan_grid
 from ccav_core.model.scenario import load_scenario, load_scenario_text, self_contained_yaml
 from ccav_core.model.scenario_errors import ScenarioError
+from ccav_core.model.speed_profile import REMARK3_ACCELERATION_MPS2
 from ccav_core.sim.fleet import Fleet
-from ccav_core.sim.trip import REMARK3_ACCELERATION_MPS2, best_coverage_probability, drive
+from ccav_core.sim.trip import best_coverage_probability, drive
 
 GAMMA_MBPS, EPSILON = 55.0, 0.05
 

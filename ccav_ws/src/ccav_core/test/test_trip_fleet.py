@@ -8,11 +8,13 @@ import pytest
 from ccav_core.experiments.metrics import TripOutcome, summarise
 from ccav_core.model.radio import RadioModel
 from ccav_core.model.roadnet import manhattan_grid
-from ccav_core.sim.fleet import Fleet, survey_segments, survey_traces
-from ccav_core.sim.trip import (
+from ccav_core.model.speed_profile import (
     REMARK3_ACCELERATION_MPS2,
     SpeedProfile,
-    TripError,
+    SpeedProfileError,
+)
+from ccav_core.sim.fleet import Fleet, survey_segments, survey_traces
+from ccav_core.sim.trip import (
     best_coverage_probability,
     covered_fraction,
     drive,
@@ -95,9 +97,9 @@ def test_remark3_profile_slows_down_before_a_slower_segment(world) -> None:
     flat = SpeedProfile.of(lengths, np.full(4, 20.0), a)
     assert flat.duration_s == pytest.approx(lengths.sum() / 20.0)
     for bad in (0.0, -1.0, float("inf"), float("nan")):
-        with pytest.raises(TripError, match="^acceleration_mps2:"):
+        with pytest.raises(SpeedProfileError, match="^acceleration_mps2:"):
             SpeedProfile.of(lengths, caps, bad)
-    with pytest.raises(TripError, match="^cap_mps:"):
+    with pytest.raises(SpeedProfileError, match="^cap_mps:"):
         SpeedProfile.of(lengths, [30.0, 0.0, 30.0, 20.0], a)
 
 

@@ -1,6 +1,6 @@
 """The time Remark 3's speed profile adds at each move (segment s -> segment t), as a move cost.
 
-Trips are driven with Remark 3's profile (``sim.trip.SpeedProfile``): the AV brakes before a
+Trips are driven with Remark 3's profile (``model.speed_profile.SpeedProfile``): the AV brakes before a
 slower segment and accelerates after entering a faster one, |d(v^2)/dx| <= 2a, crossing the
 boundary at the slower cap. On a boundary between caps v_hi > v_lo the ramp lies on the fast
 side, (v_hi^2 - v_lo^2) / (2a) long, and costs (v_hi - v_lo)^2 / (2 a v_hi) more than cruising
@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ccav_core.model.roadnet import RoadNetwork
-from ccav_core.sim.trip import REMARK3_ACCELERATION_MPS2, SpeedProfile
+from ccav_core.model.speed_profile import REMARK3_ACCELERATION_MPS2, SpeedProfile
 
 
 def _ramp_s(
@@ -106,7 +106,7 @@ def driven_duration_s(
     speed_mps: ArrayLike,
     acceleration_mps2: float = REMARK3_ACCELERATION_MPS2,
 ) -> float:
-    """A route's trip duration driven with Remark 3's speed profile (``trip.SpeedProfile``, as
+    """A route's trip duration driven with Remark 3's speed profile (``speed_profile.SpeedProfile``, as
     the fleet drives it): the ESM speed caps each segment, and the AV brakes before a slower
     segment and accelerates after it at ``acceleration_mps2``; 0 for a route of no segment."""
     segments = np.asarray(segment_ids, dtype=np.int64)

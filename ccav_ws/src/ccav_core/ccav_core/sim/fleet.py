@@ -26,8 +26,8 @@ from numpy.typing import NDArray
 from ccav_core.cctc.traffic_geometry import one_way_roads
 from ccav_core.model.radio import RadioModel, RadioSchedule
 from ccav_core.model.roadnet import RoadNetwork
+from ccav_core.model.speed_profile import REMARK3_ACCELERATION_MPS2
 from ccav_core.sim.trip import (
-    REMARK3_ACCELERATION_MPS2,
     Measurements,
     TripTrace,
     covered_fraction,
