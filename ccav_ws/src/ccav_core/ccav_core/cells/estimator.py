@@ -10,9 +10,9 @@ The estimator keeps, per speed class, per bin, per BS, G + 1 uint32 counters (G 
 levels): counts[..., k] = reports whose rate exceeds exactly the k lowest levels, so
 P(rate > gamma_g) = sum_{k > g} counts[..., k] / sum_k counts[..., k]; bins with fewer than
 ``min_samples`` reports at the class are unknown, hence not covered. A report is counted at the
-fastest class at or below its speed and a segment judged at the slowest class at or above its ESM
-speed (ccav_core.cells.speed_classes); a segment faster than every class is not covered. (uint32 counters wrap after
-4.29e9 reports per bin, BS, class and level.)
+fastest class at or below its speed and a segment judged at the slowest class at or above its
+ESM speed (ccav_core.cells.speed_classes); a segment faster than every class is not covered.
+(uint32 counters wrap after 4.29e9 reports per bin, BS, class and level.)
 """
 
 from __future__ import annotations
@@ -149,7 +149,9 @@ class RateMapEstimator:
         """How many segments the ESM drives faster than the fastest speed class (not covered:
         no class holds reports at their speed)."""
         speed = check_speeds(esm_speeds_mps, self.network.n_segments, RateMapError)
-        return int((speed > self.speed_classes_mps[-1]).sum())
+        return int(
+            (judged_class(speed, self.speed_classes_mps) == len(self.speed_classes_mps)).sum()
+        )
 
     def add_reports(
         self,

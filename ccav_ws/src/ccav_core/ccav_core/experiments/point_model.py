@@ -5,8 +5,8 @@ The cells are the radio model's at the trial's ESM: coverage per bin, BS and spe
 not depend on the ESM, so it is tabulated once per (BS deployment, gamma) (``coverage_table``)
 with its covered runs per speed class (``PointModel.class_runs``), and at an ESM each segment
 keeps the runs of the class it is judged at (``PointModel.runs``: the slowest class at or above
-its ESM speed, ``speed_classes.judged_class``; none above the fastest). The cells of those runs stay arrays
-(``CellBuilder.cell_table``) and their cell-layered expansion is built from the arrays
+its ESM speed, ``speed_classes.judged_class``; none above the fastest). The cells of those runs
+stay arrays (``CellBuilder.cell_table``) and their cell-layered expansion is built from the arrays
 (``run_cells.RunLayered``: the expansion ``build_layered_cells`` gives for the CellMap, tested
 equal), so no CellMap objects are made on the trials' path. Two-Layer answers the trial's one
 query by one search on the cell-layered expansion (``RunLayered.fastest_route``, the route of
