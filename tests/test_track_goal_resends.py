@@ -1,8 +1,8 @@
 """The fleet's TrackRoute goals are not lost silently (docs/robustness.md): a goal without a
 response within `track_goal_timeout_s` (dropped under a flood of other goals, or the router
-restarting) is signed and sent again after the route retries' backoff; a late response to an
-earlier send is cancelled, not driven; once the retries are spent the trip drives untracked,
-counted. The fleet node runs in process against a stand-in action client; its wall clock is the
+restarting) is signed and sent again after the route retries' backoff; the first send accepted
+is tracked and a later acceptance cancelled; once the retries are spent the trip drives
+untracked, counted. The fleet node runs in process against a stand-in action client; its wall clock is the
 test's, so the backoff is stepped, never slept."""
 
 from __future__ import annotations
@@ -101,6 +101,35 @@ def test_an_unanswered_goal_is_sent_again_and_a_late_answer_is_cancelled(trackin
     assert client._tracked["av_0"] is driven
     step(node, client, 60.0)
     assert len(server.sent) == 2 and "track_goals_unanswered" not in counts
+
+
+def test_a_slow_first_send_accepted_after_its_refused_resend_is_tracked(tracking) -> None:
+    """Only slow, not lost: the router tracks the first send and so refuses the resend (this
+    av_id and trip_id are already tracked); the first send's late acceptance is the track."""
+    node, client = tracking
+    server = client.client
+    client.track("av_0", 7, "two_layer", START, GOAL, [SEGMENT])
+    step(node, client, 5.1)
+    step(node, client, 1.0)
+    assert len(server.sent) == 2
+    server.answer(1, accepted=False)
+    assert client._tracked["av_0"] is None  # still waiting for the first send
+    first = server.answer(0)
+    assert client._tracked["av_0"] is first and not first.cancelled
+    step(node, client, 60.0)
+    assert len(server.sent) == 2
+
+
+def test_a_goal_every_send_of_which_is_refused_drives_untracked(tracking) -> None:
+    node, client = tracking
+    server = client.client
+    client.track("av_0", 7, "two_layer", START, GOAL, [SEGMENT])
+    step(node, client, 5.1)
+    step(node, client, 1.0)
+    server.answer(0, accepted=False)
+    assert "av_0" in client._tracked  # the resend may still be accepted
+    server.answer(1, accepted=False)
+    assert "av_0" not in client._tracked
 
 
 def test_a_goal_never_answered_drives_untracked_once_its_retries_are_spent(tracking) -> None:

@@ -128,7 +128,7 @@ def test_restricted_grids_two_layer_equals_the_turn_aware_oracle(case):
             continue
         assert network.forbidden_moves(best.segment_ids) == 0
         assert same_time(fast.trip_duration_s, best.trip_duration_s)
-        assert fast.trip_duration_s >= free.trip_duration_s * (1 - REL)
+        assert fast.trip_duration_s >= reference * (1 - REL)  # no faster than the free optimum
         assert walk_is_cc_feasible(network, cells, fast.intersection_ids, fast.segment_ids)
         if not paper.enumeration_truncated and len(set(fast.cell_sequence)) == len(
             fast.cell_sequence

@@ -10,9 +10,10 @@ error_request_failed for a goal, result request or cancel that rmw refused (the 
 untracked, the track's result goes uncounted, the router ends the track once progress stops).
 A goal with no response within ``answer_timeout_s`` (lost under a flood of other goals, or the
 router restarting) is signed and sent again after the route retries' backoff
-(``ccav_core.sim.route_retry``), counted as track_goals_resent; a late response to an earlier
-send is cancelled if accepted; after the last retry the trip drives untracked
-(track_goals_unanswered)."""
+(``ccav_core.sim.route_retry``), counted as track_goals_resent; the first send accepted is
+tracked, a later acceptance cancelled (a send that was only slow may be accepted after its
+resend, which the router then refuses as already tracked); after the last retry the trip drives
+untracked (track_goals_unanswered)."""
 
 from __future__ import annotations
 
@@ -41,12 +42,13 @@ Stamp = Callable[[], Time]  # the simulated clock now
 
 @dataclass
 class UnansweredGoal:
-    """A goal sent and not yet answered: its message, send number, when it was sent, and when
-    it is due again once it timed out (wall s)."""
+    """A goal not yet accepted: its message, how often it was sent again, its sends not yet
+    answered, when it was last sent and when it is due again once that timed out (wall s)."""
 
     message: TrackRoute.Goal
-    retries: int
-    sent_wall_s: float
+    retries: int = 0
+    outstanding: int = 0
+    sent_wall_s: float = 0.0
     resend_wall_s: float | None = None
 
 
@@ -108,12 +110,13 @@ class TrackClient:
         )
         self._tracked[av_id] = None
         self._ever_tracked.add(av_id)
-        if self._send(av_id, UnansweredGoal(goal_message, 0, self.wall_s())):
+        self._unanswered[av_id] = UnansweredGoal(goal_message)
+        if self._send(av_id, self._unanswered[av_id]):
             self._diagnostics.increment("tracked_trips")
 
     def _send(self, av_id: str, goal: UnansweredGoal) -> bool:
         """Sign and send a goal (each send its own sequence number); False if rmw refused it
-        (the trip then drives untracked)."""
+        (with no earlier send outstanding the trip then drives untracked)."""
         self._security.sign_av_message(goal.message, goal.message.av_id)
         sent = self._diagnostics.send(
             f"{av_id}'s TrackRoute goal",
@@ -122,14 +125,14 @@ class TrackClient:
                 feedback_callback=lambda m, av=av_id: self._on_reroute(av, m.feedback),
             ),
         )
+        goal.sent_wall_s, goal.resend_wall_s = self.wall_s(), None
         if sent is None:
-            self._tracked.pop(av_id, None)
-            self._unanswered.pop(av_id, None)
+            if not goal.outstanding:
+                self._tracked.pop(av_id, None)
+                self._unanswered.pop(av_id, None)
             return False
-        self._unanswered[av_id] = goal
-        sent.add_done_callback(
-            lambda future, av=av_id, send=goal.retries: self._on_accepted(av, future, send)
-        )
+        goal.outstanding += 1
+        sent.add_done_callback(lambda future, av=av_id: self._on_answered(av, future, goal))
         return True
 
     def resend_unanswered(self) -> None:
@@ -152,22 +155,27 @@ class TrackClient:
                     continue
                 goal.resend_wall_s = now_s + delay_s
             if now_s >= goal.resend_wall_s:
+                goal.retries += 1
                 self._diagnostics.increment("track_goals_resent")
-                self._send(av_id, UnansweredGoal(goal.message, goal.retries + 1, now_s))
+                self._send(av_id, goal)
 
-    def _on_accepted(self, av_id: str, future, send: int) -> None:
+    def _on_answered(self, av_id: str, future, goal: UnansweredGoal) -> None:
+        """A send's response: the first acceptance is tracked, any later one cancelled (the
+        router refuses a send whose goal it already tracks); the trip drives untracked once
+        every send was refused."""
         handle = future.result()
-        goal = self._unanswered.get(av_id)
-        if goal is None or goal.retries != send:  # an earlier send answered late: not driven
-            if handle is not None and handle.accepted:
-                self._cancel(av_id, handle)
+        goal.outstanding -= 1
+        accepted = handle is not None and handle.accepted
+        waiting = self._unanswered.get(av_id) is goal and av_id in self._tracked
+        if not accepted:
+            if waiting and not goal.outstanding:
+                del self._unanswered[av_id]
+                self._tracked.pop(av_id, None)
+            return
+        if not waiting:  # a duplicate, given up on, or the trip ended meanwhile
+            self._cancel(av_id, handle)
             return
         del self._unanswered[av_id]
-        if handle is None or not handle.accepted or av_id not in self._tracked:
-            if handle is not None and handle.accepted:  # the trip ended meanwhile
-                self._cancel(av_id, handle)
-            self._tracked.pop(av_id, None)
-            return
         self._tracked[av_id] = handle
         result = self._diagnostics.send(
             f"{av_id}'s TrackRoute result request", handle.get_result_async
