@@ -9,6 +9,7 @@ from __future__ import annotations
 import time
 
 import pytest
+from conftest import Deadline
 
 from ccav_core.trust.envelope import MessageSizeBounds
 from ccav_msgs.msg import AvState
@@ -65,8 +66,8 @@ def test_bounded_subscriptions_drop_oversized_messages_before_python_and_count_t
     ]
 
     def spin_until(done, timeout_s: float = 10.0) -> None:
-        deadline = time.monotonic() + timeout_s
-        while not done() and time.monotonic() < deadline:
+        deadline = Deadline(timeout_s, progress=time.process_time)  # while this process works
+        while not done() and deadline.open():
             executor.spin_once(timeout_sec=0.05)
         assert done()
 
