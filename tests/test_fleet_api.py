@@ -5,6 +5,7 @@ status)."""
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import math
@@ -360,12 +361,34 @@ class Tracker:
     """An action client collecting one goal's feedback; its waits last while ``progress`` (the
     router's CPU) moves."""
 
+    HANDSHAKE_ATTEMPTS = 5
+
     def __init__(self, node, progress) -> None:
         self.node, self.progress = node, progress
         self.client = ActionClient(node, TrackRoute, "/ccav/track_route")
         assert spin_until(
             node, self.client.server_is_ready, what="the track_route server", progress=progress
         )
+        self._handshake()
+
+    def _handshake(self) -> None:
+        """One goal's first feedback received, then cancelled: proof that the router's feedback
+        writer has matched this client's reader. `server_is_ready` sees only this side's match
+        (the router's writers known here); the router learns of the reader separately, and
+        feedback it publishes before then is lost (seen at load 20). A goal whose feedback does
+        not come while the router idles is cancelled and sent again."""
+        start, goal = COVERED[0], COVERED[-1]
+        for attempt in range(self.HANDSHAKE_ATTEMPTS):
+            handle, result, feedback = self.send(
+                start, goal, trip_id=10**9 + attempt, av_id="probe"
+            )
+            with contextlib.suppress(AssertionError):  # lost: cancel, send again
+                spin_until(self.node, feedback.__len__, timeout_s=5.0, progress=self.progress)
+            handle.cancel_goal_async()
+            spin_until(self.node, result.done, what="the handshake goal's end")
+            if feedback:
+                return
+        raise AssertionError(f"no feedback of {self.HANDSHAKE_ATTEMPTS} handshake goals")
 
     def send(self, start: int, goal: int, trip_id: int, av_id: str = "av_1", **fields):
         feedback = []
