@@ -151,7 +151,13 @@ def test_forged_cell_maps_and_esm_are_ignored_by_the_router(ros_probe, tmp_path,
                     return response
             raise AssertionError(f"timed out waiting for {what}")
 
-        genuine_answer = ask(lambda r: r.cell_map_revision == 1, "the genuine map")
+        # answered on the gamma-55 map itself: a gamma-55 request is answered on the smallest
+        # gamma >= 55 the router holds, so the gamma-70 map alone would answer it too; the
+        # forgeries below would then replace the genuine map in the publisher's history (depth
+        # 1) before the router's reader matched it, and its replay would be taken as new
+        genuine_answer = ask(
+            lambda r: (r.cell_map_revision, r.gamma_used_mbps) == (1, 55.0), "the genuine map"
+        )
         assert genuine_answer.status != GetRoute.Response.STATUS_OK  # the goal lies in no cell
         everything = tuple(
             SegmentCoverage(s, 0.0, float(SCENARIO.network.segment_length_m[s]))

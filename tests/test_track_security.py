@@ -100,7 +100,10 @@ def test_forged_replayed_or_unsigned_progress_cannot_end_another_avs_track(
                 ask.gamma_mbps = gamma
                 future = router.call_async(ask)
                 answers.append(spin_until(ros_probe, lambda f=future: f.done() and f.result()))
-            return all(a.cell_map_revision == 1 for a in answers)
+            return all(  # each on its own gamma's map (a higher one would also answer)
+                (a.cell_map_revision, a.gamma_used_mbps) == (1, g)
+                for a, g in zip(answers, SCENARIO.gamma_levels_mbps, strict=True)
+            )
 
         spin_until(ros_probe, routes_on_the_maps, what="the router's cell maps")
         client = ActionClient(ros_probe, TrackRoute, "/ccav/track_route")
