@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import SMALL_SCENARIO
+from conftest import SMALL_SCENARIO, Deadline
 from fuzz_strategies import (
     SCENARIO,
     batches,
@@ -29,6 +29,7 @@ from fuzz_strategies import (
 )
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 
 from ccav_core.trust.validation import MAX_NAME_BYTES
@@ -130,11 +131,21 @@ def test_router_callbacks(ros_context) -> None:
     from ccav_router.router_node import RouterNode
 
     node = make(RouterNode, ros_context, max_top_layer_paths=200)
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(node)
+
+    def built() -> None:  # the builder's thread has built what was handed in, and swapped it in
+        deadline = Deadline(30.0)
+        while node._builder.busy:
+            assert deadline.open(), "the router's snapshot builder did not finish"
+            executor.spin_once(timeout_sec=0.01)
+
     try:
         node._on_cells(valid_cell_map(), 55.0)
         node._on_esm(
             esm_to_msg(np.asarray(SCENARIO.esm_speeds_mps), 1, GammaCellMap().header.stamp)
         )
+        built()
         assert node._diagnostics.counts["rejected_cell_map"] == 0
         huge = node.route_service.on_get_route(
             GetRoute.Request(algorithm="x" * 100_000, gamma_mbps=55.0), GetRoute.Response()
@@ -163,6 +174,7 @@ def test_router_callbacks(ros_context) -> None:
                         assert response.status == GetRoute.Response.STATUS_UNKNOWN_ALGORITHM
             # a valid request still gets a route after whatever came before
             node._on_cells(valid_cell_map(), 55.0)
+            built()
             ok = node.route_service.on_get_route(
                 GetRoute.Request(start_intersection=0, goal_intersection=0, gamma_mbps=55.0),
                 GetRoute.Response(),
@@ -176,6 +188,8 @@ def test_router_callbacks(ros_context) -> None:
             counts["rejected_update"] == 0
         )  # validation caught every map the routing core refuses
     finally:
+        node.close()
+        executor.remove_node(node)
         node.destroy_node()
 
 

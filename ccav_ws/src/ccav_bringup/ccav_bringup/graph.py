@@ -131,9 +131,8 @@ def _service_specs(
             NAMESPACE,
             files,
             shared,
-            threads=2,
             standby=True,
-        ),  # rebuilds beside queries
+        ),
         NodeSpec(
             "ccav_cell_controller",
             "allocator_node",

@@ -8,21 +8,21 @@ route tracker (the TrackRoute action: ccav_router.route_tracker), the route clie
 each update is validated (ccav_core.trust.validation; refusals counted by reason on
 /diagnostics) and builds a new immutable routing snapshot (ccav_core.routing.facade,
 recomputing only the cells that changed: a cell whose GammaCell.revision repeats is not even
-converted, ccav_ros.conversions.CellMapStream), swapped in with one assignment, so a query
-always sees one consistent state; then every tracked route is re-judged on it.
+converted, ccav_ros.conversions.CellMapStream) on the builder's thread
+(ccav_router.snapshot_builder: the map of the scenario's gamma first, the inputs that arrived
+during a build in one), swapped in with one assignment, so a query always sees one consistent
+state; then every tracked route is re-judged on it. The executor is single-threaded: queries
+are answered on the previous snapshot while a new one is built.
 `snap_tolerance_m` and `max_top_layer_paths` may be changed at run time (security off): the
 next request uses them.
 """
 
 from __future__ import annotations
 
-import time
-
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 
-from ccav_core.cells.types import CellMap
-from ccav_core.routing.facade import build_snapshot, update_snapshot
+from ccav_core.routing.facade import build_snapshot
 from ccav_core.trust.envelope import MessageSizeBounds
 from ccav_core.trust.validation import InvalidInput, check_topic
 from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap
@@ -43,6 +43,7 @@ from ccav_router.capacity import RouterCapacity
 from ccav_router.clients import RouteClients
 from ccav_router.route_service import RouteService, Snap
 from ccav_router.route_tracker import RouteTracker
+from ccav_router.snapshot_builder import Built, SnapshotBuilder
 
 
 class RouterNode(Node):
@@ -62,9 +63,12 @@ class RouterNode(Node):
             MessageSizeBounds.of(network, len(self.scenario.bs_xy_m)),
             keyring=True,
         )  # AVs' keys: tracking
-        self._cell_maps: dict[float, CellMap] = {}
         self._snapshot = build_snapshot(network, self.scenario.esm_speeds_mps)
-        updates = MutuallyExclusiveCallbackGroup()  # rebuilds never block queries (own thread)
+        self._esm_speeds_mps = self._snapshot.esm_speeds_mps  # the last ESM handed in
+        self._builder = SnapshotBuilder(
+            self, self._snapshot, self.scenario.gamma_mbps, self._on_built
+        )
+        updates = MutuallyExclusiveCallbackGroup()
         self._subscribe_maps(updates)
         capacity = RouterCapacity(self, self._security, self._diagnostics, updates)
         clients = RouteClients(self, self._security, self._diagnostics)
@@ -112,17 +116,25 @@ class RouterNode(Node):
     def snap_tolerance_m(self) -> float:
         return self._snap.tolerance_m
 
-    def _swap(self, **changes) -> None:
-        started = time.perf_counter()
-        try:
-            self._snapshot = update_snapshot(self._snapshot, **changes)  # one atomic assignment
-        except ValueError as error:
+    def _on_built(self, built: Built) -> None:
+        """A snapshot the builder finished: swapped in, the tracked routes re-judged on it."""
+        if built.snapshot is None:
             self._diagnostics.increment("rejected_update")
-            self.get_logger().error(f"kept the previous routing state: {error}")
+            self.get_logger().error(f"kept the previous routing state: {built.error}")
             return
-        self._diagnostics.values["snapshot_build_s"] = f"{time.perf_counter() - started:.4f}"
+        added = set(built.snapshot.gammas_mbps) - set(self._snapshot.gammas_mbps)
+        self._snapshot = built.snapshot  # one atomic assignment
+        if added:
+            self.get_logger().info(
+                f"routing at gamma {', '.join(f'{g:g}' for g in sorted(added))} Mbit/s "
+                f"(its snapshot built in {built.build_s:.2f} s)"
+            )
+        self._diagnostics.values["snapshot_build_s"] = f"{built.build_s:.4f}"
         self._diagnostics.values["esm_revision"] = str(self._snapshot.esm_revision)
         self.route_tracker.rejudge()
+
+    def close(self) -> None:
+        self._builder.close()
 
     def _on_cells(self, message: GammaCellMap, topic_gamma_mbps: float) -> None:
         """A new map of the gamma of its topic: only the cells it changed are converted and
@@ -144,22 +156,20 @@ class RouterNode(Node):
             )
             return
         self._diagnostics.values["cells_converted"] = str(stream.converted)
-        self._cell_maps[cell_map.gamma_mbps] = cell_map
-        self._swap(cell_maps=list(self._cell_maps.values()))
+        self._builder.submit(cell_map=cell_map)
 
     def _on_esm(self, message: EffectiveSpeedMap) -> None:
         try:
-            speeds = esm_from_msg(
-                message, self.scenario.network.n_segments, self._snapshot.esm_speeds_mps
-            )
+            speeds = esm_from_msg(message, self.scenario.network.n_segments, self._esm_speeds_mps)
         except InvalidSpeedMap as error:
             self._diagnostics.increment("rejected_esm")
             self.get_logger().error(
                 f"ignoring ESM revision {message.revision}: {error}", throttle_duration_sec=5.0
             )
             return
-        self._swap(esm_speeds_mps=speeds, esm_revision=message.revision)
+        self._esm_speeds_mps = speeds
+        self._builder.submit(esm=(speeds, message.revision))
 
 
 def main() -> None:
-    raise SystemExit(run_nodes([RouterNode], threads=2))
+    raise SystemExit(run_nodes([RouterNode]))
