@@ -9,9 +9,10 @@ while the executor keeps answering on the previous one. Inputs that arrive durin
 built together in the next one (the transient-local maps and ESM a restarted router receives at
 once: one build, not one per message). The map of ``first_gamma_mbps`` (the gamma the fleet
 asks for) goes first: while the snapshot lacks it, a gamma the snapshot lacks too waits for it
-(at most ``first_gamma_wait_s`` after that gamma's map was handed in) and is built afterwards in
-a build of its own, so a restarted router answers its first routes after one map's build.
-Each finished build (or its ValueError) is handed to ``on_built`` on the executor (a guard
+(at most ``first_gamma_wait_s`` after the first map still waiting was handed in) and is built
+afterwards, in one build with the other waiting ones, so a restarted router answers its first
+routes after one map's build. Each finished build (or its ValueError: the previous snapshot is
+kept, that build's inputs dropped) is handed to ``on_built`` on the executor (a guard
 condition), which swaps the snapshot in.
 """
 
@@ -94,14 +95,15 @@ class SnapshotBuilder:
         yet. Called with the lock held."""
         if not self._maps and self._esm is None:
             return None
-        have, first, now = set(self._latest.gammas_mbps), self._first_gamma_mbps, time.monotonic()
+        have, first = set(self._latest.gammas_mbps), self._first_gamma_mbps
+        waited_s = time.monotonic() - min((t for _m, t in self._maps.values()), default=0.0)
 
-        def held(gamma: float, handed_in: float) -> bool:  # a gamma lacked, behind the first
+        def held(gamma: float) -> bool:  # a gamma lacked, behind the first
             if gamma in have or gamma == first or first in have:
                 return False
-            return first in self._maps or now - handed_in < self._first_gamma_wait_s
+            return first in self._maps or waited_s < self._first_gamma_wait_s
 
-        taken = {g: m for g, (m, t) in self._maps.items() if not held(g, t)}
+        taken = {g: m for g, (m, _t) in self._maps.items() if not held(g)}
         if not taken and self._esm is None:
             return None
         for g in taken:
