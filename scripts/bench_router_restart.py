@@ -8,7 +8,7 @@ a component container that imported the node's modules and waits for a line on s
 what the rate map and the allocator keep on their transient-local topics: the radio model's
 signed cell map of every gamma and a signed ESM. Each round prepares a standby, waits until it
 waits, wakes it, asks GetRoute at the scenario's gamma (signed as `client_cli`, a new request
-every 0.05 s, each given 0.5 s) until one answers STATUS_OK, then kill -9s it. Printed per
+every 0.2 s, each given 0.5 s) until one answers STATUS_OK, then kill -9s it. Printed per
 round: wake -> the service seen, -> the first answer (any status), -> the first OK route, and
 the router's log lines timed from the wake. Baselines in the same run: a cold start (the router
 process started from nothing, as without a standby) -> first OK, and the round trip of a route
@@ -30,7 +30,7 @@ import threading
 import time
 
 STANDBY_NAME = "ccav-standby"
-ASK_PERIOD_S = 0.05
+ASK_PERIOD_S = 0.2
 ASK_TIMEOUT_S = 0.5
 LOG_STAMP = re.compile(r"\[(\d+\.\d+)\]")  # rcutils' default format: [SEVERITY] [stamp] [node]
 

@@ -29,7 +29,7 @@ from rclpy.node import Node
 from ccav_core.cells.types import CellMap
 from ccav_core.routing.facade import RoutingSnapshot, update_snapshot
 
-FIRST_GAMMA_WAIT_S = 1.0  # a restarted router gets its transient-local maps within about this
+FIRST_GAMMA_WAIT_S = 3.0  # at load 22 a woken router took the gamma-55 map > 1 s after gamma 40
 
 
 @dataclass(frozen=True)
