@@ -18,10 +18,12 @@ to the running router. The load average is printed at the start and the end.
 from __future__ import annotations
 
 import argparse
+import atexit
 import json
 import os
 import pathlib
 import re
+import shutil
 import signal
 import statistics
 import subprocess
@@ -212,8 +214,10 @@ def main() -> None:
     from ccav_core.trust import identities, key_files
 
     scenario = load_scenario(arguments.scenario or None)
+    keys_parent = pathlib.Path(tempfile.mkdtemp(prefix="bench_router_restart_"))
+    atexit.register(shutil.rmtree, keys_parent, ignore_errors=True)
     keys = key_files.provision(
-        pathlib.Path(tempfile.mkdtemp(prefix="bench_router_restart_")) / "keys",
+        keys_parent / "keys",
         identities.av_ids(4),
         range(len(scenario.bs_xy_m)),
     )
