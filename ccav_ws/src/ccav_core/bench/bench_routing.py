@@ -47,7 +47,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from peak_rss import MIB, PeakRss
 
 from ccav_core.cells.disc_cells import uniform_disc_cells
-from ccav_core.cells.types import CellMap
+from ccav_core.cells.types import CellMap, SegmentRuns
 from ccav_core.model.roadnet import manhattan_grid
 from ccav_core.routing import facade, layered, two_layer
 from ccav_core.routing.facade import RoutingSnapshot, build_snapshot, route, update_snapshot
@@ -59,6 +59,7 @@ QUERIES = {"manhattan": 1000, "drt": 1000, "1e4": 200, "1e5": 50, "1e6": 20}
 BS_PER_RI = 21 / 561
 UPDATE_CELLS = 10  # one-cell coverage changes timed per size
 REL = 1e-9
+CELL_MAP_STEP = "cell map (runs as columns)"
 
 
 def manhattan_case():
@@ -96,7 +97,7 @@ def grid_case(avenues: int, streets: int, seed: int, probe: PeakRss | None = Non
         network = manhattan_grid(avenues=avenues, streets=streets)
     esm = np.random.default_rng((seed, 1)).choice([10.0, 20.0, 30.0], network.n_segments)
     n_bs = max(1, round(network.n_intersections * BS_PER_RI))
-    with probe.step("cell map (Python objects)"):
+    with probe.step(CELL_MAP_STEP):
         cells = uniform_disc_cells(network, n_bs, gamma_mbps=55.0)
     return network, esm, [cells]
 
@@ -187,10 +188,14 @@ def drop_one_road(cell_map: CellMap, cell_id: int, network) -> CellMap | None:
     if seg is None:
         return None
     gone = {seg, int(network.segment_reverse[seg])}  # -1 (no reverse RS) removes nothing
+    runs = cell.segments
+    kept = ~np.isin(runs.segment_id, list(gone))
     changed = dataclasses.replace(
         cell,
         full_segments=cell.full_segments - gone,
-        segments=tuple(r for r in cell.segments if r.segment_id not in gone),
+        segments=SegmentRuns.from_columns(
+            *(column[kept] for column in (runs.segment_id, runs.start_m, runs.end_m))
+        ),
     )
     cells = tuple(changed if c.cell_id == cell_id else c for c in cell_map.cells)
     return dataclasses.replace(cell_map, cells=cells, revision=cell_map.revision + 1)

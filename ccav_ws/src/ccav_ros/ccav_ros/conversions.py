@@ -12,7 +12,7 @@ from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point
 
 from ccav_core.cctc.cell_kpi import CctcParameters
-from ccav_core.cells.types import CellMap, CoreNode, GammaCell, SegmentCoverage
+from ccav_core.cells.types import CellMap, CoreNode, GammaCell, SegmentRuns
 from ccav_core.chunked import changed_items
 from ccav_core.errors import CcavError
 from ccav_core.routing.facade import RouteStatus
@@ -70,8 +70,12 @@ def cell_to_msg(cell: GammaCell, revision: int) -> GammaCellMsg:
         epsilon=cell.epsilon,
         intersection_ids=sorted(cell.intersections),
         segments=[
-            SegmentCoverageMsg(segment_id=s.segment_id, start_m=s.start_m, end_m=s.end_m)
-            for s in cell.segments
+            SegmentCoverageMsg(segment_id=s, start_m=a, end_m=b)
+            for s, a, b in zip(
+                cell.segments.segment_id.tolist(),
+                cell.segments.start_m.tolist(),
+                cell.segments.end_m.tolist(),
+            )
         ],
         core_nodes=[
             CoreNodeMsg(
@@ -130,10 +134,12 @@ class InvalidCellMap(CcavError):
 
 def cell_from_msg(cell: GammaCellMsg, full_length_m: np.ndarray) -> GammaCell:
     """The core GammaCell of a message cell; raises InvalidCellMap for an unknown segment id."""
-    segments = tuple(
-        SegmentCoverage(int(s.segment_id), float(s.start_m), float(s.end_m)) for s in cell.segments
+    runs = cell.segments
+    segments = SegmentRuns.from_columns(
+        [s.segment_id for s in runs], [s.start_m for s in runs], [s.end_m for s in runs]
     )
-    if any(not 0 <= s.segment_id < len(full_length_m) for s in segments):
+    seg = segments.segment_id
+    if ((seg < 0) | (seg >= len(full_length_m))).any():
         raise InvalidCellMap(
             f"cell {cell.cell_id}: segment ids outside 0..{len(full_length_m) - 1}"
         )
@@ -146,9 +152,7 @@ def cell_from_msg(cell: GammaCellMsg, full_length_m: np.ndarray) -> GammaCell:
         intersections=frozenset(int(i) for i in cell.intersection_ids),
         segments=segments,
         full_segments=frozenset(
-            s.segment_id
-            for s in segments
-            if s.start_m <= 0.0 and s.end_m >= full_length_m[s.segment_id]
+            seg[(segments.start_m <= 0.0) & (segments.end_m >= full_length_m[seg])].tolist()
         ),
         core_nodes=tuple(
             CoreNode(

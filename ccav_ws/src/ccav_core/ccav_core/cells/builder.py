@@ -34,7 +34,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import partial
-from itertools import starmap
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -46,7 +45,7 @@ from ccav_core.cells.types import (
     CoreNode,
     GammaCell,
     RateMapError,
-    SegmentCoverage,
+    SegmentRuns,
 )
 from ccav_core.kernels import kernel
 from ccav_core.model.arrays import frozen
@@ -250,7 +249,6 @@ class CellBuilder:
         run_split = np.searchsorted(table.cell, cells_at)
         ri_split = np.searchsorted(table.ri_cell, cells_at)
         core_split = np.searchsorted(core[0], cells_at)
-        run_rows = list(zip(segment.tolist(), table.start_m.tolist(), table.end_m.tolist()))
         core_rows = list(
             zip(*(column.tolist() for column in core[1:]), *self.core_xy(core).T.tolist())
         )
@@ -265,7 +263,9 @@ class CellBuilder:
                     gamma_mbps=float(gamma_mbps),
                     epsilon=float(epsilon),
                     intersections=frozenset(ri_ids[ri_split[c] : ri_split[c + 1]]),
-                    segments=tuple(starmap(SegmentCoverage, run_rows[lo:hi])),
+                    segments=SegmentRuns.from_columns(
+                        segment[lo:hi], table.start_m[lo:hi], table.end_m[lo:hi]
+                    ),
                     full_segments=frozenset(segment[lo:hi][full[lo:hi]].tolist()),
                     core_nodes=tuple(
                         CoreNode(

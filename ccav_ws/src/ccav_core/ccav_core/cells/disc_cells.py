@@ -23,7 +23,7 @@ from scipy.sparse import coo_array
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-from ccav_core.cells.types import END_TOLERANCE_M, CellMap, CoreNode, GammaCell, SegmentCoverage
+from ccav_core.cells.types import END_TOLERANCE_M, CellMap, CoreNode, GammaCell, SegmentRuns
 from ccav_core.model.bs_placement import lattice_positions
 from ccav_core.model.roadnet import RoadNetwork
 
@@ -74,7 +74,7 @@ def disc_cell_map(
     cells = []
     for b in range(k):
         lo, hi = run_split[b], run_split[b + 1]
-        segs, a_m, b_m = pair_seg[lo:hi].tolist(), run_a[lo:hi].tolist(), run_b[lo:hi].tolist()
+        segs, a_m, b_m = pair_seg[lo:hi], run_a[lo:hi], run_b[lo:hi]
         cells.append(
             GammaCell(
                 bs_id=b,
@@ -82,10 +82,8 @@ def disc_cell_map(
                 gamma_mbps=float(gamma_mbps),
                 epsilon=float(epsilon),
                 intersections=frozenset(ri_id[ri_split[b] : ri_split[b + 1]].tolist()),
-                segments=tuple(SegmentCoverage(s, x0, x1) for s, x0, x1 in zip(segs, a_m, b_m)),
-                full_segments=frozenset(
-                    s for s, x0, x1 in zip(segs, a_m, b_m) if x0 == 0.0 and x1 == float(length[s])
-                ),
+                segments=SegmentRuns.from_columns(segs, a_m, b_m),
+                full_segments=frozenset(segs[(a_m == 0.0) & (b_m == length[segs])].tolist()),
                 core_nodes=tuple(cores[b]),
             )
         )

@@ -11,12 +11,15 @@ is split between the two cells) and the boundaries of touching runs.
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
+from typing import overload
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from ccav_core.errors import CcavError
+from ccav_core.model.arrays import frozen
 from ccav_core.model.roadnet import RoadNetwork
 
 END_TOLERANCE_M = 1e-6  # a run ending within this of a segment end reaches the RI there
@@ -33,6 +36,68 @@ class SegmentCoverage:
     segment_id: int
     start_m: float
     end_m: float
+
+
+@dataclass(frozen=True, eq=False, slots=True)
+class SegmentRuns(Sequence[SegmentCoverage]):
+    """A cell's covered runs as read-only columns (a city's map holds 10^6-10^7 runs: 24 B
+    each here, about 150 B as a SegmentCoverage object each); items are SegmentCoverage."""
+
+    segment_id: NDArray[np.int64]
+    start_m: NDArray[np.float64]
+    end_m: NDArray[np.float64]
+
+    @classmethod
+    def from_columns(
+        cls, segment_id: ArrayLike, start_m: ArrayLike, end_m: ArrayLike
+    ) -> SegmentRuns:
+        """The runs of equal-length columns (copied)."""
+        columns = (
+            np.array(segment_id, dtype=np.int64).reshape(-1),
+            np.array(start_m, dtype=np.float64).reshape(-1),
+            np.array(end_m, dtype=np.float64).reshape(-1),
+        )
+        if not len(columns[0]) == len(columns[1]) == len(columns[2]):
+            raise RateMapError("segments: segment_id, start_m and end_m differ in length")
+        return cls(*map(frozen, columns))
+
+    @classmethod
+    def of(cls, runs: Iterable[SegmentCoverage]) -> SegmentRuns:
+        rows = [(r.segment_id, r.start_m, r.end_m) for r in runs]
+        return cls.from_columns(*(np.array(rows, dtype=np.float64).reshape(-1, 3).T))
+
+    def __len__(self) -> int:
+        return len(self.segment_id)
+
+    @overload
+    def __getitem__(self, index: int) -> SegmentCoverage: ...
+    @overload
+    def __getitem__(self, index: slice) -> SegmentRuns: ...
+    def __getitem__(self, index: int | slice) -> SegmentCoverage | SegmentRuns:
+        if isinstance(index, slice):
+            return SegmentRuns(self.segment_id[index], self.start_m[index], self.end_m[index])
+        return SegmentCoverage(
+            int(self.segment_id[index]), float(self.start_m[index]), float(self.end_m[index])
+        )
+
+    def __iter__(self) -> Iterator[SegmentCoverage]:
+        columns = (self.segment_id.tolist(), self.start_m.tolist(), self.end_m.tolist())
+        return (SegmentCoverage(*row) for row in zip(*columns))
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, SegmentRuns):
+            return NotImplemented
+        return all(
+            np.array_equal(a, b)
+            for a, b in (
+                (self.segment_id, other.segment_id),
+                (self.start_m, other.start_m),
+                (self.end_m, other.end_m),
+            )
+        )
+
+    def __hash__(self) -> int:
+        return hash((self.segment_id.tobytes(), self.start_m.tobytes(), self.end_m.tobytes()))
 
 
 @dataclass(frozen=True, slots=True)  # slots: 10^5-10^6 of them per map
@@ -53,7 +118,7 @@ class CoreNode:
 class GammaCell:
     """A gamma-rate cell of BS ``bs_id`` (``cell_id``: its index in the CellMap; under the
     ``paper`` cell rule, one per BS and ``cell_id == bs_id``, the default): RIs inside, covered
-    runs of segments (sorted by segment, then start), the edges of G_cell^m
+    runs of segments (``SegmentRuns``, sorted by segment, then start), the edges of G_cell^m
     (``full_segments``) and the core nodes shared with connected cells. Empty (no segments)
     only under the ``paper`` rule, when the road at the BS itself is not covered."""
 
@@ -62,18 +127,20 @@ class GammaCell:
     gamma_mbps: float
     epsilon: float
     intersections: frozenset[int]
-    segments: tuple[SegmentCoverage, ...]
+    segments: SegmentRuns
     full_segments: frozenset[int]
     core_nodes: tuple[CoreNode, ...]
     cell_id: int = -1
 
     def __post_init__(self) -> None:
+        if not isinstance(self.segments, SegmentRuns):  # a sequence of SegmentCoverage
+            object.__setattr__(self, "segments", SegmentRuns.of(self.segments))
         if self.cell_id == -1:  # one cell per BS (the paper's rule)
             object.__setattr__(self, "cell_id", self.bs_id)
 
     @property
     def covered_length_m(self) -> float:
-        return float(sum(s.end_m - s.start_m for s in self.segments))
+        return float((self.segments.end_m - self.segments.start_m).sum())
 
     @property
     def is_empty(self) -> bool:
@@ -100,8 +167,11 @@ def covered_length_agreement(network: RoadNetwork, a: CellMap, b: CellMap) -> fl
             (network.n_segments, int(np.ceil(network.segment_length_m.max()))), dtype=bool
         )
         for cell in cell_map.cells:
-            for c in cell.segments:
-                marks[c.segment_id, int(c.start_m) : int(np.ceil(c.end_m))] = True
+            runs = cell.segments
+            for s, a, b in zip(
+                runs.segment_id.tolist(), runs.start_m.tolist(), runs.end_m.tolist()
+            ):
+                marks[s, int(a) : int(np.ceil(b))] = True
         return marks
 
     first, second = covered(a), covered(b)

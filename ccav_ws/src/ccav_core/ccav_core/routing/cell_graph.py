@@ -141,13 +141,11 @@ def build_cell_graphs(
     ri_id = np.fromiter(
         itertools.chain.from_iterable(c.intersections for c in cells), np.int64, len(ri_cell)
     )
-    # Runs as columns, read without a Python tuple per run (10^6-10^7 of them in a city).
     n_listed = [len(c.segments) for c in cells]
-    listed = partial(itertools.chain.from_iterable, [c.segments for c in cells])
-    listed_seg = np.fromiter((r.segment_id for r in listed()), np.int64, sum(n_listed))
-    listed_a = np.fromiter((r.start_m for r in listed()), np.float64, len(listed_seg))
-    listed_b = np.fromiter((r.end_m for r in listed()), np.float64, len(listed_seg))
-    full = [c.full_segments.difference(r.segment_id for r in c.segments) for c in cells]
+    listed_seg = np.concatenate([c.segments.segment_id for c in cells] + [np.zeros(0, np.int64)])
+    listed_a = np.concatenate([c.segments.start_m for c in cells] + [np.zeros(0)])
+    listed_b = np.concatenate([c.segments.end_m for c in cells] + [np.zeros(0)])
+    full = [c.full_segments.difference(c.segments.segment_id.tolist()) for c in cells]
     full_seg = np.fromiter(itertools.chain.from_iterable(full), np.int64, sum(map(len, full)))
     run_cell = np.concatenate(
         [np.repeat(np.arange(k), n_listed), np.repeat(np.arange(k), [len(f) for f in full])]

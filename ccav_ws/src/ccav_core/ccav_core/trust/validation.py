@@ -150,13 +150,14 @@ def check_cell_map(
             raise InvalidInput("invalid_cell_map", where + f"BS id outside 0..{n_bs - 1}")
         if any(not 0 <= i < network.n_intersections for i in cell.intersections):
             raise InvalidInput("invalid_cell_map", where + "unknown intersection id")
-        for s in cell.segments:
-            if not 0 <= s.segment_id < network.n_segments:
-                raise InvalidInput("invalid_cell_map", where + "unknown segment id")
-            if not 0.0 <= s.start_m <= s.end_m <= length_m[s.segment_id] + 1e-6:
-                raise InvalidInput(
-                    "invalid_cell_map", where + f"stretch outside segment {s.segment_id}"
-                )
+        runs = cell.segments
+        if ((runs.segment_id < 0) | (runs.segment_id >= network.n_segments)).any():
+            raise InvalidInput("invalid_cell_map", where + "unknown segment id")
+        inside = (runs.start_m >= 0.0) & (runs.start_m <= runs.end_m)
+        inside &= runs.end_m <= length_m[runs.segment_id] + 1e-6
+        if not inside.all():
+            outside = int(runs.segment_id[np.argmin(inside)])
+            raise InvalidInput("invalid_cell_map", where + f"stretch outside segment {outside}")
         if not np.allclose(cell.bs_xy_m, bs_xy[cell.bs_id], rtol=0.0, atol=1e-6):
             raise InvalidInput("invalid_cell_map", where + "not at the BS's position")
         xy = [c.xy_m for c in cell.core_nodes]
