@@ -41,7 +41,7 @@ class SegmentCoverage:
 @dataclass(frozen=True, eq=False, slots=True)
 class SegmentRuns(Sequence[SegmentCoverage]):
     """A cell's covered runs as read-only columns (a city's map holds 10^6-10^7 runs: 24 B
-    each here, about 150 B as a SegmentCoverage object each); items are SegmentCoverage."""
+    each here, about 140 B as a SegmentCoverage object each); items are SegmentCoverage."""
 
     segment_id: NDArray[np.int64]
     start_m: NDArray[np.float64]
