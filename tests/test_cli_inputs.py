@@ -271,6 +271,14 @@ def test_experiment_seed_help_shows_the_seed_the_experiment_uses(capsys) -> None
     )
 
 
+def test_experiment_jobs_is_a_positive_worker_count(capsys) -> None:
+    assert cli.build_parser().parse_args(["experiment", "--jobs", "3"]).jobs == 3
+    assert cli.build_parser().parse_args(["experiment"]).jobs is None  # one per core
+    with pytest.raises(SystemExit):
+        cli.build_parser().parse_args(["experiment", "--jobs", "0"])
+    assert "argument --jobs: must be an integer >= 1, not '0'" in capsys.readouterr().err
+
+
 def test_a_graph_run_knows_whether_it_ended_by_itself() -> None:
     """The launcher says why it stopped: the fleet's clean end (a complete demo) or not."""
     from ccav_bringup.launcher import Launcher, Process

@@ -8,6 +8,7 @@ parameters file."""
 import dataclasses
 import json
 import math
+import os
 from importlib import resources
 
 import numpy as np
@@ -18,6 +19,7 @@ from scipy.sparse.csgraph import connected_components
 from ccav_core.cells.bins import BinLayout
 from ccav_core.cells.builder import CellBuilder
 from ccav_core.cells.types import END_TOLERANCE_M
+from ccav_core.experiments import routing_experiment
 from ccav_core.experiments.point_model import PointModel, coverage_table, speed_class
 from ccav_core.experiments.routing_experiment import run_experiment
 from ccav_core.experiments.trial_plan import ALGORITHMS, ExperimentConfig, random_trial
@@ -441,6 +443,29 @@ def test_parameters_name_no_absolute_path(scenario_path, tmp_path):
     assert not [s for s in strings(parameters) if s.startswith("/") or ":\\" in s]
     assert parameters["scenario"]["source"] == "small_fast.yaml"
     assert len(parameters["scenario"]["text_sha256"]) == 64
+
+
+class _Prepared(Exception):
+    """Raised instead of preparing the run: its worker count is all the test needs."""
+
+
+@pytest.mark.parametrize(("workers", "expected"), [(None, 3), (1, 1)])
+def test_the_experiment_runs_one_worker_per_available_core(
+    monkeypatch, tmp_path, workers, expected
+):
+    """By default one worker process per core of this process's CPU affinity (not the
+    machine's core count), else the number asked for."""
+    seen = []
+
+    def prepare(config, seed, workers, scenario):
+        seen.append(workers)
+        raise _Prepared
+
+    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {0, 3, 5})
+    monkeypatch.setattr(routing_experiment, "prepare", prepare)
+    with pytest.raises(_Prepared):
+        run_experiment(tmp_path, workers=workers)
+    assert seen == [expected]
 
 
 def test_greedy_cc_reads_the_distances_it_read_one_by_one(points):

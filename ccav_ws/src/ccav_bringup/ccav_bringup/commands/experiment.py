@@ -36,6 +36,12 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         help="the first ESMs also run at every sweep point (default: all of them)",
     )
     parser.add_argument(
+        "--jobs",
+        type=positive_int_argument,
+        help="worker processes (default: one per core this process may run on); the results "
+        "are the same whatever the number",
+    )
+    parser.add_argument(
         "--scheduler",
         metavar="ADDRESS",
         help="run the trials on this Dask distributed scheduler (e.g. tcp://host:8786) instead "
@@ -61,6 +67,7 @@ def run(arguments: argparse.Namespace) -> int:
         output,
         quick=arguments.quick,
         seed=arguments.seed,
+        workers=arguments.jobs,
         config=config,
         scheduler=arguments.scheduler,
     )

@@ -7,6 +7,7 @@ from __future__ import annotations
 import ctypes
 import gc
 import multiprocessing
+import os
 import sys
 from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
@@ -19,6 +20,12 @@ OPENBLAS_SET_THREADS = (
     "scipy_openblas_set_num_threads",
     "openblas_set_num_threads",
 )
+
+
+def available_cores() -> int:
+    """The cores this process may run on (its CPU affinity, e.g. under ``taskset`` or a
+    container's cpuset): the experiment's default number of worker processes."""
+    return len(os.sched_getaffinity(0))
 
 
 def _one_blas_thread() -> None:

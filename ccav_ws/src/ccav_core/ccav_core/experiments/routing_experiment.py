@@ -26,7 +26,7 @@ from ccav_core.cells.bins import BinLayout
 from ccav_core.cells.builder import CellBuilder
 from ccav_core.experiments.findings import Finding, evaluate, write_findings
 from ccav_core.experiments.metrics import AlgorithmSummary, TripOutcome, summarise
-from ccav_core.experiments.parallel import parallel_map
+from ccav_core.experiments.parallel import available_cores, parallel_map
 from ccav_core.experiments.point_model import PointModel, coverage_table
 from ccav_core.experiments.result_files import run_parameters, write_outputs
 from ccav_core.experiments.trial_plan import (
@@ -137,16 +137,19 @@ def run_experiment(
     output_dir: pathlib.Path,
     quick: bool = False,
     seed: int = DEFAULT_SEED,
-    workers: int = 2,
+    workers: int | None = None,
     scenario: str | None = None,
     config: ExperimentConfig | None = None,
     scheduler: str | None = None,
 ) -> ExperimentResult:
     """Run the experiment (``config``, else FULL or QUICK) on ``scenario`` (a YAML path; None:
-    the packaged Manhattan one) with ``workers`` processes, or its trials on the Dask distributed
-    scheduler at ``scheduler`` (e.g. "tcp://10.0.0.5:8786"; same results); write the figures, their CSVs,
-    trials.csv, summary.csv and parameters.json into ``output_dir``."""
+    the packaged Manhattan one) with ``workers`` processes (None: one per available core,
+    ``available_cores``), or its trials on the Dask distributed scheduler at ``scheduler``
+    (e.g. "tcp://10.0.0.5:8786"); the files are the same whatever the workers or scheduler.
+    Write the figures, their CSVs, trials.csv, summary.csv and parameters.json into
+    ``output_dir``."""
     config = config or (QUICK if quick else FULL)
+    workers = available_cores() if workers is None else workers
     loaded, setup, keys, bs_xy, bs_index = prepare(config, seed, workers, scenario)
     outcomes = run_trials(setup, config.trials, workers, scheduler)
 
