@@ -3,7 +3,7 @@ of an algorithm (default two_layer) re-driven from the recording alone, at the l
 ESM with Remark 3's profile, as the fleet drives it. Prints the re-driven P_c beside the
 recorded one and, per uncovered sample, its bin, its distance from the bin's centre, the speed
 driven there and the best BS's P(rate > gamma) at that speed and at the speed class the
-estimator judges the bin's segment at (the class nearest its ESM speed). Run after
+estimator judges the bin's segment at (the slowest class at or above its ESM speed). Run after
 `export CCAV_ROOT=$PWD && . scripts/env.sh`:
 
     python scripts/explain_uncovered.py bags/ccav_<time>.mcap [--algorithm two_layer]
@@ -18,7 +18,7 @@ import numpy as np
 from ccav_bringup.bag import iter_raw_messages
 from ccav_bringup.evaluate import SCENARIO_TOPIC, read_recording
 from ccav_core.cells.bins import BinLayout
-from ccav_core.experiments.point_model import speed_class
+from ccav_core.cells.speed_classes import judged_class
 from ccav_core.model.scenario import load_scenario_text
 from ccav_core.model.speed_profile import REMARK3_ACCELERATION_MPS2
 from ccav_core.sim.trip import (
@@ -55,10 +55,14 @@ def main() -> None:
     layout = BinLayout(network, scenario.bin_length_m)
     esm_mps = last_esm_mps(args.bag, recording, network.n_segments)
     classes_mps = np.asarray(scenario.speed_classes_mps, dtype=np.float64)
-    judged_mps = classes_mps[speed_class(esm_mps, classes_mps)]
+    # NaN: faster than every class, so not covered by the cells
+    judged_mps = np.append(classes_mps, np.nan)[judged_class(esm_mps, classes_mps)]
     trips = [t for t in recording.trips if t.algorithm == args.algorithm and t.route_found]
     missed = [t for t in trips if not t.success]
-    print(f"{args.algorithm}: {len(trips)} routes, {len(missed)} with P_c < 100 %")
+    print(
+        f"{args.algorithm}: {len(trips)} routes, {len(missed)} with P_c < 100 %; "
+        f"{int(np.isnan(judged_mps).sum())} segments faster than every speed class"
+    )
     for trip in missed:
         gamma = trip.gamma_mbps
         trace = drive(

@@ -15,6 +15,7 @@ from ccav_core.cctc.cell_kpi import controller_parameters
 from ccav_core.cctc.esm_damping import EsmDamper, EsmDamping, EsmDampingError
 from ccav_core.cctc.esm_loop import esm_proposal
 from ccav_core.cells.estimator import RateMapEstimator
+from ccav_core.cells.speed_classes import judged_class
 from ccav_core.model.scenario import load_scenario
 from ccav_core.sim.fleet import survey_traces
 from ccav_core.sim.trip import measure
@@ -23,6 +24,11 @@ SCENARIO = load_scenario(str(SMALL_SCENARIO))
 NET = SCENARIO.network
 CCTC = controller_parameters(SCENARIO.radio.carrier_frequency_hz)
 SOLVE_PERIOD_S = 5.0  # steady seconds between two turns of the loop
+HONEST_ESM_MPS = 11.2  # the honest loop's ESM (every cell's v* about 11.2 m/s)
+# the attack: the speed class that ESM is judged at (20 m/s)
+ATTACKED_CLASS_MPS = SCENARIO.speed_classes_mps[
+    int(judged_class(HONEST_ESM_MPS, SCENARIO.speed_classes_mps))
+]
 
 
 def test_a_fall_is_at_once_and_a_rise_waits_for_its_hold() -> None:
@@ -88,7 +94,8 @@ def test_a_loop_that_alternates_for_ever_reverses_logarithmically_often() -> Non
 @cache
 def surveyed() -> RateMapEstimator:
     """The demo's survey (10 passes at every speed class, one AV per trace, noisy reports), then
-    two stolen keys reporting zero rates for every BS on every bin at the 10 m/s class."""
+    two stolen keys reporting zero rates for every BS on every bin at the class the honest ESM
+    is judged at."""
     estimator = RateMapEstimator(
         NET,
         SCENARIO.bs_xy_m,
@@ -114,7 +121,7 @@ def surveyed() -> RateMapEstimator:
             bs,
             xy[:, 0],
             xy[:, 1],
-            np.full(len(bs), 10.0),
+            np.full(len(bs), ATTACKED_CLASS_MPS),
             np.zeros(len(bs)),
             np.repeat(layout.bin_segment, k_bs),
             np.repeat(0.5 * (layout.bin_start_m + layout.bin_end_m), k_bs),
@@ -135,7 +142,7 @@ def proposal(esm: np.ndarray) -> np.ndarray:
 
 
 def run_loop(turns: int, damper: EsmDamper | None) -> list[np.ndarray]:
-    esm = np.full(NET.n_segments, 11.2)  # the honest loop's ESM (every cell's v* 11.2 m/s)
+    esm = np.full(NET.n_segments, HONEST_ESM_MPS)
     history = [esm]
     for turn in range(1, turns + 1):
         proposed = proposal(esm)

@@ -13,7 +13,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 
 from ccav_bringup.launcher import NodeSpec, find_executable
 from ccav_core.model.scenario import load_scenario
-from ccav_msgs.msg import GammaCellMap, RateReport, RateReportArray
+from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap, RateReport, RateReportArray
 from ccav_ros.qos import MAP_QOS, STREAM_QOS
 
 pytestmark = pytest.mark.ros
@@ -127,6 +127,19 @@ def test_bad_reports_are_counted_and_the_map_keeps_coming(ros_probe, tmp_path) -
         cell_map = maps[-1]
         assert cell_map.gamma_mbps == 55.0  # 30 reports make no bin known: no cell yet
         assert all(0 <= c.bs_id < len(scenario.bs_xy_m) for c in cell_map.cells)
+        # an ESM faster than the fastest speed class on three segments: counted (not covered)
+        esm = ros_probe.create_publisher(EffectiveSpeedMap, "/ccav/esm", MAP_QOS)
+        fastest = scenario.speed_classes_mps[-1]
+        esm.publish(
+            EffectiveSpeedMap(
+                revision=1, segment_ids=[0, 1, 2], speeds_mps=[fastest + 1.0, fastest * 2, 99.0]
+            )
+        )
+        spin_until(
+            ros_probe,
+            lambda: counters().get("esm_segments_above_speed_classes") == 3,
+            what="the segments above the fastest speed class counted",
+        )
         assert process.poll() is None  # still serving
     finally:
         process.terminate()

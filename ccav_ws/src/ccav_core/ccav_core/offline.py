@@ -408,6 +408,15 @@ def scenario_check(scenario: Scenario) -> dict:
         warnings.append(
             f"{int((scenario.esm_speeds_mps <= 0).sum())} RSs have ESM speed 0 (not drivable)"
         )
+    fastest_class_mps = scenario.speed_classes_mps[-1]
+    # the live ESM is capped by the speed limit; above the fastest class a segment is not covered
+    too_fast = np.maximum(scenario.esm_speeds_mps, network.segment_speed_limit_mps)
+    if (too_fast > fastest_class_mps).any():
+        warnings.append(
+            f"{int((too_fast > fastest_class_mps).sum())} RSs have an ESM speed or speed limit "
+            f"above the fastest speed class ({fastest_class_mps:g} m/s): driven faster than it, "
+            "they lie in no cell"
+        )
     return {
         "scenario": scenario.name,
         "intersections": n,

@@ -17,8 +17,9 @@ from scipy.sparse.csgraph import connected_components
 
 from ccav_core.cells.bins import BinLayout
 from ccav_core.cells.builder import CellBuilder
+from ccav_core.cells.speed_classes import judged_class
 from ccav_core.cells.types import END_TOLERANCE_M
-from ccav_core.experiments.point_model import PointModel, coverage_table, speed_class
+from ccav_core.experiments.point_model import PointModel, coverage_table
 from ccav_core.experiments.routing_experiment import run_experiment
 from ccav_core.experiments.trial_plan import ALGORITHMS, ExperimentConfig, random_trial
 from ccav_core.experiments.trial_run import TrialSetup, run_trial
@@ -96,9 +97,9 @@ def any_points(request):
 
 
 def esm_mask(point: PointModel, esm_speeds_mps) -> np.ndarray:
-    """(n_bins, K) covered mask at an ESM: each bin at its segment's speed class."""
+    """(n_bins, K) covered mask at an ESM: each bin at the class its segment is judged at."""
     layout = point.builder.layout
-    bin_class = speed_class(esm_speeds_mps, point.speeds_mps)[layout.bin_segment]
+    bin_class = judged_class(esm_speeds_mps, point.speeds_mps)[layout.bin_segment]
     return point.covered[bin_class, np.arange(layout.n_bins)]
 
 

@@ -585,13 +585,13 @@ def test_ingestion_validates_and_counts_rejections():
 
 def test_counts_are_per_speed_class_and_gamma_level():
     estimator = new_estimator(min_samples=1)
-    # rates 30 (< every level), 50 (> 40), 60 (> 55), 80 (> 70) at speeds 12, 16, 26, 100 m/s,
-    # i.e. speed classes 10, 20, 30, 30 (the nearest)
+    # rates 30 (< every level), 50 (> 40), 60 (> 55), 80 (> 70) at speeds 12, 20, 30, 100 m/s,
+    # i.e. speed classes 10, 20, 30, 30 (the fastest at or below)
     estimator.add_reports(
         np.zeros(4),
         np.zeros(4),
         np.zeros(4),
-        [12.0, 16.0, 26.0, 100.0],
+        [12.0, 20.0, 30.0, 100.0],
         [30.0, 50.0, 60.0, 80.0],
         np.zeros(4),
         np.full(4, 1.0),

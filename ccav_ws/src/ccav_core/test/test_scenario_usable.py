@@ -131,3 +131,17 @@ def test_closest_pair() -> None:
     )
     report = scenario_check(unsnapped)
     assert report["bs_closest_distance_m"] == 5.0 and report["bs_min_distance_m"] == 0.0
+
+
+def test_speed_limits_above_the_fastest_speed_class_are_warned() -> None:
+    """A segment driven faster than the fastest speed class lies in no cell
+    (ccav_core.cells.speed_classes): ``scenario check`` says how many could be."""
+    fast = "network: {avenues: 3, streets: 3, speed_limit_mps: 30}\nbase_stations: {count: 2}\n"
+    slow_classes = load_scenario_text(fast + "speed_classes_mps: [5, 10, 15]\n")
+    warned = [w for w in scenario_check(slow_classes)["warnings"] if "fastest speed class" in w]
+    assert warned == [
+        f"{slow_classes.network.n_segments} RSs have an ESM speed or speed limit above the "
+        "fastest speed class (15 m/s): driven faster than it, they lie in no cell"
+    ]
+    covering = load_scenario_text(fast + "speed_classes_mps: [10, 20, 30]\n")
+    assert not any("fastest speed class" in w for w in scenario_check(covering)["warnings"])

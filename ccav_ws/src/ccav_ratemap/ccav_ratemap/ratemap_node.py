@@ -16,7 +16,9 @@ reports_received, reports_accepted, rejected_<reason>, dropped_queue_full (no ro
 `max_queued_reports` queue) and lost_messages (messages DDS reports lost before delivery).
 With security on, an AV revoked while the node runs (``ccav keys revoke``) loses its past
 reports too: its votes are taken back from the estimate (revoked_votes_taken_back, in votes)
-and its reports still queued are dropped (dropped_revoked_av_reports).
+and its reports still queued are dropped (dropped_revoked_av_reports). The value
+esm_segments_above_speed_classes counts the segments the current ESM drives faster than the
+fastest speed class (judged not covered: ccav_core.cells.speed_classes).
 
 With `checkpoint_path` set, the estimator is checkpointed every `checkpoint_period_s` and
 restored when the node starts (ccav_ros.checkpointing), so a restarted rate map keeps the
@@ -114,6 +116,7 @@ class RateMapNode(Node):
         self._queue = ReportQueue(declare(self, "max_queued_reports"))
         self._rejected: Counter[str] = Counter()  # whole messages refused, in reports, by reason
         self._diagnostics = DiagnosticCounters(self)
+        self._count_segments_above_classes()
         bounds = MessageSizeBounds.of(self.scenario.network, len(self.scenario.bs_xy_m))
         self._security = Security(self, self._diagnostics, bounds, RATEMAP_ROLE, keyring=True)
         self._revoked_senders: set[str] = set()
@@ -329,6 +332,18 @@ class RateMapNode(Node):
             self.get_logger().error(f"ignoring ESM revision {message.revision}: {error}")
             return
         self._esm_revision = message.revision
+        self._count_segments_above_classes()
+
+    def _count_segments_above_classes(self) -> None:
+        """Diagnostics value ``esm_segments_above_speed_classes``: the segments the ESM drives
+        faster than the fastest speed class, hence judged not covered (logged on change)."""
+        above = self._estimator.segments_above_classes(self._esm_speeds_mps)
+        if str(above) != self._diagnostics.values.get("esm_segments_above_speed_classes", "0"):
+            self.get_logger().warn(
+                f"{above} segments of the ESM are faster than the fastest speed class "
+                f"({self.scenario.speed_classes_mps[-1]:g} m/s; not covered)"
+            )
+        self._diagnostics.values["esm_segments_above_speed_classes"] = str(above)
 
     def _forget_revoked_senders(self) -> None:
         """After a keys reload: the reports of AVs no longer in the keyring (``ccav keys

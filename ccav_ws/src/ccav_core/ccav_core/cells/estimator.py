@@ -9,8 +9,10 @@ segment is the driving direction.
 The estimator keeps, per speed class, per bin, per BS, G + 1 uint32 counters (G = number of gamma
 levels): counts[..., k] = reports whose rate exceeds exactly the k lowest levels, so
 P(rate > gamma_g) = sum_{k > g} counts[..., k] / sum_k counts[..., k]; bins with fewer than
-``min_samples`` reports at the class are unknown, hence not covered. (uint32 counters wrap after
-4.29e9 reports per bin, BS, class and level.)
+``min_samples`` reports at the class are unknown, hence not covered. A report is counted at the
+fastest class at or below its speed and a segment judged at the slowest class at or above its
+ESM speed (ccav_core.cells.speed_classes); a segment faster than every class is not covered.
+(uint32 counters wrap after 4.29e9 reports per bin, BS, class and level.)
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ from numpy.typing import ArrayLike, NDArray
 from ccav_core.cells.bins import BinLayout
 from ccav_core.cells.builder import CellBuilder
 from ccav_core.cells.sender_votes import SenderVotes
+from ccav_core.cells.speed_classes import judged_class, report_class
 from ccav_core.cells.types import (
     CellMap,
     RateMapError,
@@ -40,8 +43,9 @@ class RateMapEstimator:
 
     State: ``counts`` uint32 (S, n_bins, K, G + 1) for S speed classes and G gamma levels (see
     the module docstring), i.e. 4 S K (G + 1) bytes per bin (1008 B, 36.8 MB in all for the
-    default scenario). Reports are binned at the nearest speed class; the ESM speed of a segment
-    selects the class its bins are judged at.
+    default scenario). Reports are binned at the fastest speed class at or below their speed;
+    a segment's bins are judged at the slowest class at or above its ESM speed (none above the
+    fastest class: not covered, ``segments_above_classes``).
 
     Robustness to lying senders (docs/security.md; ccav_core.cells.sender_votes): reports that name
     their senders give each sender one vote per (speed class, bin, BS) and spend its token bucket
@@ -141,10 +145,13 @@ class RateMapEstimator:
     def bytes_per_bin(self) -> int:
         return int(self.counts[:, 0].nbytes) if self.layout.n_bins else 0
 
-    def speed_class(self, speed_mps: ArrayLike) -> NDArray[np.int64]:
-        """Index of the nearest speed class."""
-        middles = 0.5 * (self.speed_classes_mps[1:] + self.speed_classes_mps[:-1])
-        return np.searchsorted(middles, np.asarray(speed_mps, dtype=np.float64))
+    def segments_above_classes(self, esm_speeds_mps: ArrayLike) -> int:
+        """How many segments the ESM drives faster than the fastest speed class (not covered:
+        no class holds reports at their speed)."""
+        speed = check_speeds(esm_speeds_mps, self.network.n_segments, RateMapError)
+        return int(
+            (judged_class(speed, self.speed_classes_mps) == len(self.speed_classes_mps)).sum()
+        )
 
     def add_reports(
         self,
@@ -311,7 +318,7 @@ class RateMapEstimator:
         )  # levels below rate
         shape = self.counts.shape
         flat = (
-            (self.speed_class(speed[all_rows]) * shape[1] + bins) * shape[2]
+            (report_class(speed[all_rows], self.speed_classes_mps) * shape[1] + bins) * shape[2]
             + bs[all_rows].astype(np.int64)
         ) * shape[3] + level
         return all_rows, flat
@@ -337,13 +344,17 @@ class RateMapEstimator:
         ok &= ~bad
 
     def _esm_counts(self, esm_speeds_mps: ArrayLike) -> NDArray[np.uint32]:
-        """(n_bins, K, G + 1) counters at each bin's ESM speed class."""
+        """(n_bins, K, G + 1) counters at the class each bin's segment is judged at (zero above
+        the fastest class)."""
         speed = check_speeds(esm_speeds_mps, self.network.n_segments, RateMapError)
-        speed_class = self.speed_class(speed)[self.layout.bin_segment]
-        return self.counts[speed_class, np.arange(self.layout.n_bins)]
+        n_classes = len(self.speed_classes_mps)
+        judged = judged_class(speed, self.speed_classes_mps)[self.layout.bin_segment]
+        counts = self.counts[np.minimum(judged, n_classes - 1), np.arange(len(judged))]
+        counts[judged == n_classes] = 0  # faster than every class: no reports at its speed
+        return counts
 
     def sample_counts(self, esm_speeds_mps: ArrayLike) -> NDArray[np.int64]:
-        """(n_bins, K) reports behind each bin's estimate at its ESM speed class."""
+        """(n_bins, K) reports behind each bin's estimate at the class it is judged at."""
         return _sum_levels(self._esm_counts(esm_speeds_mps), 0)
 
     def coverage_estimate(

@@ -4,8 +4,9 @@ its cells at an ESM and the algorithms' routes on them.
 The cells are the radio model's at the trial's ESM: coverage per bin, BS and speed class does
 not depend on the ESM, so it is tabulated once per (BS deployment, gamma) (``coverage_table``)
 with its covered runs per speed class (``PointModel.class_runs``), and at an ESM each segment
-keeps the runs of its ESM speed class (``PointModel.runs``). The cells of those runs stay arrays
-(``CellBuilder.cell_table``) and their cell-layered expansion is built from the arrays
+keeps the runs of the class it is judged at (``PointModel.runs``: the slowest class at or above
+its ESM speed, ``speed_classes.judged_class``; none above the fastest). The cells of those runs
+stay arrays (``CellBuilder.cell_table``) and their cell-layered expansion is built from the arrays
 (``run_cells.RunLayered``: the expansion ``build_layered_cells`` gives for the CellMap, tested
 equal), so no CellMap objects are made on the trials' path. Two-Layer answers the trial's one
 query by one search on the cell-layered expansion (``RunLayered.fastest_route``, the route of
@@ -27,6 +28,7 @@ from numpy.typing import NDArray
 from ccav_core.cells.bins import BinLayout
 from ccav_core.cells.builder import CellBuilder, CoveredRuns
 from ccav_core.cells.model_cells import model_covered_bins
+from ccav_core.cells.speed_classes import judged_class
 from ccav_core.cells.types import CellMap
 from ccav_core.experiments.trial_plan import Trial
 from ccav_core.kernels import kernel
@@ -38,12 +40,6 @@ from ccav_core.routing.facade import DEFAULT_MAX_TOP_LAYER_PATHS, MapRouting, Ro
 from ccav_core.routing.registry import ALGORITHMS as REGISTRY
 from ccav_core.routing.run_cells import RunLayered
 from ccav_core.sim.trip import TripTrace
-
-
-def speed_class(speeds_mps: NDArray[np.float64], classes_mps: Sequence[float]) -> NDArray[np.int64]:
-    """Index of the nearest speed class of each speed."""
-    classes = np.asarray(classes_mps, dtype=np.float64)
-    return np.searchsorted(0.5 * (classes[1:] + classes[:-1]), speeds_mps)
 
 
 def coverage_table(
@@ -66,16 +62,18 @@ def lookup_covered_fraction(
     best_covered: NDArray[np.bool_],
     speeds_mps: Sequence[float],
 ) -> float:
-    """P_c of a trace sampled every bin length: ``trip.covered_fraction`` by table look-up;
-    ``best_covered`` (S, n_bins) says whether some BS meets the requirement in a bin at a class."""
+    """P_c of a trace sampled every bin length: ``trip.covered_fraction`` by table look-up
+    (exact where the trace drives class speeds, as the experiment's do; a sample between classes
+    is judged at the class above); ``best_covered`` (S + 1, n_bins) says whether some BS meets
+    the requirement in a bin at a class (row S: above every class, never)."""
     return bins_covered_fraction(best_covered, trace_bins(trace, layout, speeds_mps), trace.dt_s)
 
 
 def trace_bins(
     trace: TripTrace, layout: BinLayout, speeds_mps: Sequence[float]
 ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-    """The (speed class, bin) of each sample of a trace (the same at every point)."""
-    return speed_class(trace.speed_mps, speeds_mps), layout.bin_index(
+    """The (judged speed class, bin) of each sample of a trace (the same at every point)."""
+    return judged_class(trace.speed_mps, speeds_mps), layout.bin_index(
         trace.segment_id, trace.offset_m
     )
 
@@ -107,8 +105,10 @@ class PointModel:
 
     @cached_property
     def best_covered(self) -> NDArray[np.bool_]:
-        """(S, n_bins): some BS meets the requirement (P_c ground truth per bin)."""
-        return self.covered.any(axis=2)
+        """(S + 1, n_bins): some BS meets the requirement (P_c ground truth per bin); row S,
+        a speed above every class, is never covered."""
+        above_every_class = np.zeros((1, self.covered.shape[1]), dtype=bool)
+        return np.concatenate([self.covered.any(axis=2), above_every_class])
 
     @cached_property
     def class_runs(self) -> tuple[CoveredRuns, NDArray[np.int64]]:
@@ -130,12 +130,15 @@ class PointModel:
         return CoveredRuns(bs[order], first[order], last[order]), classes[order]
 
     def runs(self, esm_speeds_mps: NDArray[np.float64]) -> CoveredRuns:
-        """The covered runs at an ESM that can lie in a cell: each segment's bins judged at its
-        ESM speed, i.e. the covered runs of each segment's row of its ESM speed class (runs
-        never cross a segment), selected from ``class_runs`` (no per-bin work)."""
+        """The covered runs at an ESM that can lie in a cell: each segment's bins judged at the
+        slowest class at or above its ESM speed, i.e. the covered runs of each segment's row of
+        that class (none above the fastest; runs never cross a segment), selected from
+        ``class_runs`` (no per-bin work)."""
         segment, classes, table = self.run_table
         return CoveredRuns(
-            *_runs_of_classes(segment, classes, table, speed_class(esm_speeds_mps, self.speeds_mps))
+            *_runs_of_classes(
+                segment, classes, table, judged_class(esm_speeds_mps, self.speeds_mps)
+            )
         )
 
     @cached_property
