@@ -1,6 +1,7 @@
 """The speed-class rules: a segment is judged at the slowest class at or above its ESM speed, a
 report counted at the fastest class at or below its speed, so the estimated cells never hold a
-bin the radio model leaves uncovered at the speed the ESM gives."""
+bin the radio model leaves uncovered at the speed the ESM gives; and the reports driven at an
+ESM speed between classes still take lost coverage out of the cells."""
 
 import numpy as np
 from test_gamma_cells import cell_bins
@@ -105,3 +106,36 @@ def test_a_segment_faster_than_every_class_is_not_covered_and_counted():
     assert not covered[on_fast].any()
     np.testing.assert_array_equal(covered[~on_fast], covered_at_fastest[~on_fast])
     assert (estimator.sample_counts(esm)[on_fast] == 0).all()
+
+
+def test_reports_driven_at_an_esm_between_classes_erase_coverage_they_lose():
+    """The survey's reports cover a bin at both classes around v*; AVs driving at v* (counted at
+    the class below) then report rates under gamma: the bin leaves the cells at v*, although the
+    class it is judged at still holds only the survey's covered reports."""
+    scenario = load_scenario("city")
+    estimator = RateMapEstimator(
+        scenario.network, scenario.bs_xy_m, scenario.bin_length_m, CLASSES_MPS, min_samples=2
+    )
+    layout = estimator.layout
+    bs, bins, speed, rate = model_reports(scenario, layout, CLASSES_MPS, 2)
+    centre = layout.bin_center_xy_m[bins]
+    offset = 0.5 * (layout.bin_start_m[bins] + layout.bin_end_m[bins])
+    estimator.add_reports(bs, *centre.T, speed, rate, layout.bin_segment[bins], offset)
+    esm = np.full(scenario.network.n_segments, V_STAR_MPS)
+    before = estimator.covered_bins(GAMMA_MBPS, scenario.epsilon, esm)
+    lost_bin, lost_bs = (int(i[0]) for i in np.nonzero(before))
+
+    def drive_at_v_star(rate_mbps: float) -> None:
+        x, y = layout.bin_center_xy_m[lost_bin]
+        middle = 0.5 * (layout.bin_start_m[lost_bin] + layout.bin_end_m[lost_bin])
+        segment = layout.bin_segment[lost_bin]
+        estimator.add_reports([lost_bs], [x], [y], [V_STAR_MPS], [rate_mbps], [segment], [middle])
+
+    drive_at_v_star(2 * GAMMA_MBPS)  # still covered at v*: the bin stays
+    np.testing.assert_array_equal(estimator.covered_bins(GAMMA_MBPS, scenario.epsilon, esm), before)
+    drive_at_v_star(0.0)  # coverage lost at v*: 3 of 4 reports at the class below meet gamma
+    after = estimator.covered_bins(GAMMA_MBPS, scenario.epsilon, esm)
+    assert not after[lost_bin, lost_bs]
+    assert (after ^ before).sum() == 1
+    at_judged_class = np.full(scenario.network.n_segments, CLASSES_MPS[2])
+    assert estimator.covered_bins(GAMMA_MBPS, scenario.epsilon, at_judged_class)[lost_bin, lost_bs]

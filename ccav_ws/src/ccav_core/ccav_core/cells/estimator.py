@@ -11,7 +11,8 @@ levels): counts[..., k] = reports whose rate exceeds exactly the k lowest levels
 P(rate > gamma_g) = sum_{k > g} counts[..., k] / sum_k counts[..., k]; bins with fewer than
 ``min_samples`` reports at the class are unknown, hence not covered. A report is counted at the
 fastest class at or below its speed and a segment judged at the slowest class at or above its
-ESM speed (ccav_core.cells.speed_classes); a segment faster than every class is not covered.
+ESM speed, its estimate capped by the class below (ccav_core.cells.speed_classes); a segment
+faster than every class is not covered.
 (uint32 counters wrap after 4.29e9 reports per bin, BS, class and level.)
 """
 
@@ -45,7 +46,8 @@ class RateMapEstimator:
     the module docstring), i.e. 4 S K (G + 1) bytes per bin (1008 B, 36.8 MB in all for the
     default scenario). Reports are binned at the fastest speed class at or below their speed;
     a segment's bins are judged at the slowest class at or above its ESM speed (none above the
-    fastest class: not covered, ``segments_above_classes``).
+    fastest class: not covered, ``segments_above_classes``), capped by the estimate at the class
+    below, where the reports driven at the ESM speed count.
 
     Robustness to lying senders (docs/security.md; ccav_core.cells.sender_votes): reports that name
     their senders give each sender one vote per (speed class, bin, BS) and spend its token bucket
@@ -343,26 +345,37 @@ class RateMapEstimator:
         self.rejections[reason] += int(bad.sum())
         ok &= ~bad
 
-    def _esm_counts(self, esm_speeds_mps: ArrayLike) -> NDArray[np.uint32]:
+    def _esm_counts(
+        self, esm_speeds_mps: ArrayLike
+    ) -> tuple[NDArray[np.uint32], NDArray[np.uint32]]:
         """(n_bins, K, G + 1) counters at the class each bin's segment is judged at (zero above
-        the fastest class)."""
+        the fastest class) and at the class its ESM speed's reports are counted at."""
         speed = check_speeds(esm_speeds_mps, self.network.n_segments, RateMapError)
-        n_classes = len(self.speed_classes_mps)
+        n_classes, bins = len(self.speed_classes_mps), np.arange(self.layout.n_bins)
         judged = judged_class(speed, self.speed_classes_mps)[self.layout.bin_segment]
-        counts = self.counts[np.minimum(judged, n_classes - 1), np.arange(len(judged))]
-        counts[judged == n_classes] = 0  # faster than every class: no reports at its speed
-        return counts
+        above = self.counts[np.minimum(judged, n_classes - 1), bins]
+        above[judged == n_classes] = 0  # faster than every class: no reports at its speed
+        reported = report_class(speed, self.speed_classes_mps)[self.layout.bin_segment]
+        return above, self.counts[reported, bins]
 
     def sample_counts(self, esm_speeds_mps: ArrayLike) -> NDArray[np.int64]:
-        """(n_bins, K) reports behind each bin's estimate at the class it is judged at."""
-        return _sum_levels(self._esm_counts(esm_speeds_mps), 0)
+        """(n_bins, K) reports behind each bin's estimate: the fewer of its two classes'."""
+        above, below = self._esm_counts(esm_speeds_mps)
+        return np.minimum(_sum_levels(above, 0), _sum_levels(below, 0))
 
     def coverage_estimate(
         self, gamma_mbps: float, esm_speeds_mps: ArrayLike
     ) -> NDArray[np.float64]:
-        """(n_bins, K) estimated P(rate > gamma); NaN where a bin is unknown (< min_samples)."""
+        """(n_bins, K) estimated P(rate > gamma) at the ESM speed: the lower of the estimates at
+        the class judged and the class below (``speed_classes``); NaN where a bin is unknown at
+        either (< min_samples)."""
         level = self._level(gamma_mbps)
-        counts = self._esm_counts(esm_speeds_mps)
+        return np.minimum(
+            *(self._class_estimate(counts, level) for counts in self._esm_counts(esm_speeds_mps))
+        )
+
+    def _class_estimate(self, counts: NDArray[np.uint32], level: int) -> NDArray[np.float64]:
+        """(n_bins, K) P(rate > gamma level) from one class's counters; NaN where unknown."""
         total, above = _sum_levels(counts, 0), _sum_levels(counts, level + 1)
         kept, above = trimmed_votes(total, above, self.trim_senders)
         with np.errstate(invalid="ignore", divide="ignore"):

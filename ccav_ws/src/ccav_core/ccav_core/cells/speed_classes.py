@@ -9,7 +9,13 @@ gives lacks:
   not covered;
 - a report is counted at the fastest class at or below its speed (``report_class``), so the
   reports of a class were driven no slower than any ESM speed judged at it; a report slower than
-  every class is counted at the slowest (the one place a class holds reports driven slower).
+  every class is counted at the slowest (the one place a class holds reports driven slower);
+- a segment's estimate is the lower of the estimates at its judged class and at the class its
+  ESM speed's reports are counted at (the class below, or the same one at a class speed). P at
+  the ESM speed is at most P at the class below, so an estimate below the requirement there
+  means the bin is not covered at the ESM speed either; and the reports driven at the ESM speed,
+  which only the class below holds, thus take a bin out of its cell when its coverage is lost
+  (the class above holds only reports driven at or above its speed, the survey's).
 """
 
 from __future__ import annotations
