@@ -67,5 +67,10 @@ esm:
 # 37.6 km covered leave every cell. The AVs' reports from then on erase the lost part from the
 # rate map's cells, and the router re-routes the tracked trips whose remaining route crosses it
 # (`ccav demo --scenario grid_shrink --sim-rate 5`).
+# Live, the AVs drive at the controllers' v* (11.2 m/s), between the speed classes 10 and 20: the
+# rate map judges their segments at 20 m/s (BS 1's model cell there: 25.6 -> 3.3 km), its
+# estimate capped by the 10 m/s class, where the AVs' reports count (ccav_core.cells.
+# speed_classes). That cap is what lets their reports erase the lost bins: the 20 m/s class holds
+# only the survey's reports from before the drop.
 events:
   - {t_s: 10.0, bs: 1, tx_power_change_db: -35.0}
