@@ -462,6 +462,57 @@ def test_a_cell_shrinking_under_a_tracked_route_reroutes_then_it_arrives(
     assert tuple(result.segment_ids) == verdict.segment_ids
 
 
+def missed_reroute_pair():
+    """As ``track_pair``, where the AV misses the re-route (it is on the first route's second RS
+    when the re-route comes) and the core re-routes it again from there."""
+    for start in COVERED:
+        for goal in reversed(COVERED):
+            first = route(SNAPSHOT, start, goal, 55.0)
+            for segment in first.segment_ids[2:]:
+                changed = update_snapshot(
+                    SNAPSHOT, cell_maps=[MAPS[0], erased(MAPS[1], segment), MAPS[2]]
+                )
+                verdicts = [
+                    judge(changed, first.segment_ids, Progress(i, 0.0), goal, 55.0, "", 0.1)
+                    for i in (0, 1)
+                ]
+                if all(v.reason is Reason.INFEASIBLE for v in verdicts):
+                    return start, goal, first, segment, verdicts
+    raise AssertionError("no RS erasure re-routes a covered pair of the small scenario twice")
+
+
+def test_a_reroute_the_av_missed_is_sent_again_from_where_it_drives(
+    ros_probe, router, tracker
+) -> None:
+    """The AV left the RS a re-route starts on before it came, so it drives on its first route:
+    its progress there takes the track back to that route and re-routes it from its RS."""
+    _, publishers, _ = router
+    start, goal, first, segment, (missed, again) = missed_reroute_pair()
+    states = ros_probe.create_publisher(AvState, "/ccav/track_progress", STREAM_QOS)
+    handle, result_future, feedback = tracker.send(start, goal, trip_id=8)
+    spin_until(ros_probe, lambda: feedback, what="the first route", progress=tracker.progress)
+    publish_map(ros_probe, publishers, erased(MAPS[1], segment))
+    spin_until(ros_probe, lambda: len(feedback) > 1, what="the re-route", progress=tracker.progress)
+    assert tuple(feedback[1].segment_ids) == missed.segment_ids
+
+    states.publish(AvState(av_id="av_1", trip_id=8, segment_id=first.segment_ids[1]))
+    spin_until(
+        ros_probe, lambda: len(feedback) > 2, what="the second re-route", progress=tracker.progress
+    )
+    resent = feedback[2]
+    assert resent.reason == TrackRoute.Feedback.REASON_INFEASIBLE and resent.route_revision == 2
+    assert tuple(resent.segment_ids) == again.segment_ids[1:]  # from the RS the AV is on
+    assert segment not in resent.segment_ids
+
+    last = resent.segment_ids[-1]
+    arrival = AvState(av_id="av_1", trip_id=8, segment_id=last)
+    arrival.offset_m = float(SCENARIO.network.segment_length_m[last])
+    states.publish(arrival)
+    result = tracker.result(result_future)
+    assert result.status == TrackStatus.ARRIVED and result.reroutes == 2
+    assert tuple(result.segment_ids) == again.segment_ids
+
+
 def test_cancel_no_continuation_and_bad_goals_end_with_a_status(ros_probe, router, tracker) -> None:
     _, publishers, _ = router
     start, goal = COVERED[0], COVERED[-1]

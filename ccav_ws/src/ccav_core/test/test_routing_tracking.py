@@ -20,6 +20,7 @@ from ccav_core.routing.tracking import (
     arrived,
     continuation_from_state,
     first_route,
+    followed,
     given_route,
     judge,
     locate,
@@ -212,6 +213,26 @@ def test_progress_reports_off_route_malformed_huge_or_stale_are_refused(tracked)
         (ids[-1], 1e300),
     ):
         assert advanced(lengths, ids, here, segment_id, offset_m) is None, (segment_id, offset_m)
+
+
+def test_progress_shows_which_route_the_av_drives_after_a_re_route_it_may_have_missed(tracked):
+    """A re-route replaces the route after the AV's RS; a report ahead on the replaced route only
+    (the re-route reached the AV too late) says it drives that one, and where both go on alike
+    the route sent last is taken."""
+    _, first = tracked
+    old, lengths = first.segment_ids, NETWORK.segment_length_m
+    here = Progress(1, 10.0)
+    detour = next(  # another RS out of the end of the AV's RS
+        int(s)
+        for s in np.flatnonzero(NETWORK.segment_from == NETWORK.segment_to[old[1]])
+        if s != old[2] and NETWORK.segment_to[s] != NETWORK.segment_from[old[1]]
+    )
+    new = (*old[:2], detour)
+    assert followed(lengths, (new, old), here, old[1], 50.0) == (0, Progress(1, 50.0))
+    assert followed(lengths, (new, old), here, detour, 0.0) == (0, Progress(2, 0.0))
+    assert followed(lengths, (new, old), here, old[2], 0.0) == (1, Progress(2, 0.0))
+    assert followed(lengths, (new, old), here, old[0], 0.0) is None  # behind on both
+    assert followed(lengths, (), here, old[1], 50.0) is None
 
 
 # ---------------------------------------------------------------- re-routes from the turn state

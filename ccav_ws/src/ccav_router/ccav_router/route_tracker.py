@@ -4,7 +4,10 @@ A goal gets its first route (the facade's, or the AV's own: ccav_core.routing.tr
 first_route) and becomes a track; the AV's progress on /ccav/track_progress advances it, every
 new routing snapshot re-judges it (``rejudge``, called by the node: kept, re-routed or ended by
 ccav_core.routing.tracking.judge; a faster route through a full BS is refused), and a track
-whose AV sends no progress for `progress_timeout_s` ends. Every route sent is action feedback,
+whose AV sends no progress for `progress_timeout_s` ends. A re-route can reach the AV after it
+left the RS the re-route starts on (the AV then drives on): progress on a route the last re-route
+replaced takes the track back to it (`reroutes_missed`) and re-judges it from there, so a new
+re-route starts where the AV is. Every route sent is action feedback,
 the end of a track the goal's result. With security on, a goal must carry the HMAC of a
 keyring AV's key, within that AV's goal bucket (`track_goal_rate`, `track_goal_burst`), and
 binds its track to that key: progress signed otherwise, unsigned or replayed is ignored and
@@ -37,6 +40,7 @@ from ccav_core.routing.tracking import (
     advanced,
     arrived,
     first_route,
+    followed,
     judge,
     track_status_name,
     uncovered_along,
@@ -56,6 +60,8 @@ from ccav_router.capacity import RouterCapacity
 
 TrackKey = tuple[str, int]  # (av_id, trip_id)
 
+MAX_REPLACED_ROUTES = 4  # routes a track keeps that its AV may still drive (re-routes in flight)
+
 
 @dataclass(eq=False)
 class _Track:
@@ -74,6 +80,8 @@ class _Track:
     remaining_s: float = 0.0
     cell_map_revision: int = 0
     status: RouteStatus = RouteStatus.OK  # OK or BEST_EFFORT (the goal's best_effort)
+    replaced: tuple[tuple[int, ...], ...] = ()  # routes sent before, newest first, the AV's
+    # progress has not ruled out (a re-route that reached it too late is not driven)
 
     def __post_init__(self) -> None:
         self.status = self.first.status
@@ -304,16 +312,21 @@ class RouteTracker:
         track = self._tracks.get((message.av_id, message.trip_id))
         if track is None or not self._authentic(track, message):
             return
-        progress = advanced(
-            self._network.segment_length_m,
-            track.segment_ids,
-            track.progress,
-            message.segment_id,
-            message.offset_m,
-        )
-        if progress is None:
+        lengths_m = self._network.segment_length_m
+        routes = (track.segment_ids, *track.replaced)
+        found = followed(lengths_m, routes, track.progress, message.segment_id, message.offset_m)
+        if found is None:
             self._diagnostics.increment("rejected_off_route_progress")
             return
+        driven, progress = found
+        track.replaced = tuple(  # the older routes this report is also on
+            r
+            for r in routes[driven + 1 :]
+            if advanced(lengths_m, r, track.progress, message.segment_id, message.offset_m)
+        )
+        if driven:  # the AV did not take the re-route(s) sent after the route it drives
+            track.segment_ids = routes[driven]
+            self._diagnostics.increment("reroutes_missed")
         track.progress = progress
         track.progress_wall_s = time.monotonic()
         snapshot = self._snapshot()  # swapped in this callback group only: stays the same
@@ -325,9 +338,12 @@ class RouteTracker:
             progress.index,
             progress.offset_m,
             stamp_ns(message.header.stamp) / 1e9,
+            rebook=bool(driven),
         )
         if arrived(snapshot, track.segment_ids, track.progress):
             self._finish(track, TrackStatus.ARRIVED, "arrived at the goal")
+        elif driven:
+            self._judge(track, snapshot)  # a new re-route from where the AV is, if needed
 
     def _authentic(self, track: _Track, message: AvState) -> bool:
         """Whether the progress may move its track: with security on, signed by the goal's
@@ -355,39 +371,43 @@ class RouteTracker:
         """Re-judges every tracked route on the current snapshot (paper's CC condition)."""
         snapshot = self._snapshot()
         for track in list(self._tracks.values()):
-            if not track.announced:
-                continue  # its first feedback is not out yet
-            if track.handle.is_cancel_requested:
-                self._finish(track, TrackStatus.CANCELED, "canceled")
-                continue
-            verdict = judge(
-                snapshot,
-                track.segment_ids,
-                track.progress,
-                int(track.goal.goal_intersection),
-                track.goal.gamma_mbps,
-                track.algorithm,
-                self.reroute_min_saving_fraction,
-                track.goal.best_effort,
-                track.status,
-            )
-            track.status = verdict.status
-            if verdict.no_continuation:
-                self._finish(track, TrackStatus.NO_CONTINUATION, verdict.message)
-            elif verdict.reason is Reason.FASTER and not self._capacity.allows(
-                track.key,
-                snapshot,
-                track.goal.gamma_mbps,
-                verdict.segment_ids,
-                track.progress.index,
-                track.progress.offset_m,
-            ):  # a faster route through a full BS is no improvement (its own booking aside)
-                self._diagnostics.increment("reroutes_refused_capacity")
-            elif verdict.reason is not None:
-                self._reroute(track, verdict, snapshot)
+            if track.announced:  # else its first feedback is not out yet
+                self._judge(track, snapshot)
+
+    def _judge(self, track: _Track, snapshot: RoutingSnapshot) -> None:
+        """Keeps, re-routes or ends one announced track on ``snapshot``."""
+        if track.handle.is_cancel_requested:
+            self._finish(track, TrackStatus.CANCELED, "canceled")
+            return
+        verdict = judge(
+            snapshot,
+            track.segment_ids,
+            track.progress,
+            int(track.goal.goal_intersection),
+            track.goal.gamma_mbps,
+            track.algorithm,
+            self.reroute_min_saving_fraction,
+            track.goal.best_effort,
+            track.status,
+        )
+        track.status = verdict.status
+        if verdict.no_continuation:
+            self._finish(track, TrackStatus.NO_CONTINUATION, verdict.message)
+        elif verdict.reason is Reason.FASTER and not self._capacity.allows(
+            track.key,
+            snapshot,
+            track.goal.gamma_mbps,
+            verdict.segment_ids,
+            track.progress.index,
+            track.progress.offset_m,
+        ):  # a faster route through a full BS is no improvement (its own booking aside)
+            self._diagnostics.increment("reroutes_refused_capacity")
+        elif verdict.reason is not None:
+            self._reroute(track, verdict, snapshot)
 
     def _reroute(self, track: _Track, verdict: Judgement, snapshot: RoutingSnapshot) -> None:
         """Sends the judged route (re-booked from the AV's position)."""
+        track.replaced = (track.segment_ids, *track.replaced)[:MAX_REPLACED_ROUTES]
         track.segment_ids = verdict.segment_ids
         self._capacity.track(
             track.key,

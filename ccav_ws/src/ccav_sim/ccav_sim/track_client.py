@@ -4,7 +4,9 @@
 A CC trip's goal names the batch answer it drives and the keyring AV it reports as (signed with
 that AV's key when security is on); a tracked AV's progress goes out on /ccav/track_progress on
 entering each RS and at arrival only. A re-route (action feedback) is driven from the AV's
-current RS, or, when the AV has left that RS, counted too late and its track cancelled. Counted
+current RS, or, when the AV has left that RS, counted too late and not driven: the AV keeps its
+route and reports progress on it, from which the router re-judges the track (a new re-route
+then starts where the AV is). Counted
 on /diagnostics: tracked_trips, reroutes_taken, reroutes_too_late, track_result_<status>, and
 error_request_failed for a goal, result request or cancel that rmw refused (the trip drives
 untracked, the track's result goes uncounted, the router ends the track once progress stops).
@@ -199,10 +201,7 @@ class TrackClient:
             self._diagnostics.increment("reroutes_taken")
             self._logger.info(f"{av_id}: re-routed ({feedback.message})")
             return
-        self._diagnostics.increment("reroutes_too_late")  # the AV has left that RS: stop tracking
-        handle = self._tracked.pop(av_id, None)
-        if handle is not None:
-            self._cancel(av_id, handle)
+        self._diagnostics.increment("reroutes_too_late")  # the AV has left that RS: drives on
 
     def driving(self, state: AvState) -> None:
         """A tracked AV's state (as published on /ccav/av_states): its progress on entering an

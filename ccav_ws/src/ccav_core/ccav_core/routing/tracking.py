@@ -157,6 +157,24 @@ def advanced(
     return Progress(index, float(offset_m))
 
 
+def followed(
+    lengths_m: NDArray[np.float64],
+    routes: tuple[tuple[int, ...], ...],
+    progress: Progress,
+    segment_id: int,
+    offset_m: float,
+) -> tuple[int, Progress] | None:
+    """Which of ``routes`` the AV's report shows it drives: the index of the first one the
+    report ``advanced`` on (the route sent last first, then those it replaced while the AV may
+    not have taken the replacement), with the new progress; None when it advances on none.
+    Every route shares the driven part up to ``progress``: a re-route keeps it."""
+    for index, segment_ids in enumerate(routes):
+        moved = advanced(lengths_m, segment_ids, progress, segment_id, offset_m)
+        if moved is not None:
+            return index, moved
+    return None
+
+
 def arrived(snapshot: RoutingSnapshot, segment_ids: tuple[int, ...], progress: Progress) -> bool:
     """True when the AV is at the end of the route's last RS (an empty route: at once)."""
     if not segment_ids:
