@@ -262,6 +262,7 @@ def spin_until(node, predicate, timeout_s: float = 30.0, what: str = "condition"
                 return value
     finally:
         executor.remove_node(node)
+        executor.shutdown()  # its guard conditions now, not in a __del__ after rclpy's shutdown
     raise deadline.expired(what)
 
 
