@@ -236,7 +236,10 @@ def test_a_launcher_that_ignores_sigint_still_stops_its_children_with_it(capfd) 
         assert launcher.wait(poll_period_s=0.01) == 1
     finally:
         signal.signal(signal.SIGINT, previous)
-    assert starting.popen.returncode == -signal.SIGINT
+    # ended by SIGINT: in its sleep (-SIGINT), or in the interpreter's start-up, where an
+    # unhandled KeyboardInterrupt exits with status 1; SIGINT ignored, it would run on until
+    # the grace period's SIGTERM ("did not stop")
+    assert starting.popen.returncode in (-signal.SIGINT, 1)
     assert "did not stop" not in capfd.readouterr().err
 
 
