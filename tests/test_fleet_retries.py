@@ -47,7 +47,7 @@ class StandInRouter:
     def remove_pending_request(self, future: Future) -> None:
         self.abandoned.append(future)
 
-    def answer(self, status: RouteStatus) -> None:
+    def answer(self, status: RouteStatus, call: int = -1) -> None:
         result = RouteResult(status, status.name, "shortest_time")
         if status is RouteStatus.OK:
             length_m = float(SCENARIO.network.segment_length_m[SEGMENT])
@@ -61,7 +61,7 @@ class StandInRouter:
                 length_m=length_m,
                 covered_fraction=1.0,
             )
-        self.calls[-1].set_result(
+        self.calls[call].set_result(
             GetRoutes.Response(responses=response_columns(columns_of([result])))
         )
 
@@ -165,6 +165,20 @@ def test_a_batch_without_an_answer_is_resent_then_backed_off(fleet) -> None:
     fleet._trips_tick()
     assert fleet.route_requests.retrying == [TRIP] and not fleet.results
     assert fleet._diagnostics.counts["route_retries"] == 1
+
+
+def test_a_slow_batchs_answer_after_its_resend_is_taken(fleet) -> None:
+    """The first send was only slow (a long capacity-aware search): its answer, coming after
+    the resend, routes the trips; the resend is abandoned, not waited for."""
+    router = fleet.route_requests.client
+    fleet._trips_tick()
+    fleet.now_s += 5.01
+    fleet._trips_tick()
+    assert len(router.calls) == 2 and not router.abandoned
+    router.answer(RouteStatus.OK, call=0)
+    fleet._trips_tick()
+    assert TRIP[0] in fleet.fleet.active and not fleet.results
+    assert router.abandoned == [router.calls[1]] and not fleet.route_requests.pending
 
 
 def test_a_batch_write_that_rmw_refuses_is_resent_at_the_next_check(fleet) -> None:

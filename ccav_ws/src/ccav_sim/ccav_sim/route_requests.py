@@ -2,7 +2,10 @@
 
 Trips are asked for in one batch, routed by the router on one routing snapshot. A batch without
 an answer within `route_timeout_s` is resent (the reply path may still be being discovered), at
-most CALL_ATTEMPTS times, and given up on at once when the router has left the graph. A
+most CALL_ATTEMPTS times, and given up on at once when the router has left the graph; the first
+answer of any of its sends is taken (a send that was only slow, e.g. a capacity-aware batch
+searched longer than the timeout, answers after its resend, which the client budget it spent
+may defer). A
 transient answer (no map yet, no answer: ccav_core.sim.route_retry) is asked again after the
 policy's backoff, with every trip waiting then; a refused or malformed batch is final. Counted
 on /diagnostics: route_request_retries, route_retries, route_retries_exhausted,
@@ -56,7 +59,7 @@ class RouteRequests:
         self._retries: dict[tuple[str, int], int] = {}  # trip -> transient answers retried
         self.retrying: list[PlannedTrip] = []  # asked again at the due time
         self._retry_due_wall_s = 0.0
-        self._batch: tuple | None = None  # (trips, future, sent wall s, attempt) in flight
+        self._batch: tuple | None = None  # (trips, its sends' futures, last sent wall s, attempt)
 
     def router_ready(self) -> bool:
         return self.client.service_is_ready()
@@ -78,8 +81,11 @@ class RouteRequests:
         """The transient answers retried for a trip that is given up; forgotten."""
         return self._retries.pop(trip[:2], 0)
 
-    def request(self, planned: list[PlannedTrip], attempt: int = 1) -> None:
-        """One /ccav/get_routes batch for these trips: all routed on one routing snapshot."""
+    def request(
+        self, planned: list[PlannedTrip], attempt: int = 1, earlier: tuple[Future, ...] = ()
+    ) -> None:
+        """One /ccav/get_routes batch for these trips: all routed on one routing snapshot
+        (``earlier``: the futures of its sends still unanswered, a resend's)."""
         _avs, trip_ids, algorithms, starts, goals = zip(*planned)
         requests = request_columns(
             starts,
@@ -96,9 +102,9 @@ class RouteRequests:
         )
         future = self._diagnostics.send("a route batch", lambda: self.client.call_async(request))
         if future is None:  # refused by rmw: resent at the next check, as an unanswered one
-            self._batch = (planned, Future(), -math.inf, attempt)
+            self._batch = (planned, earlier, -math.inf, attempt)
             return
-        self._batch = (planned, future, self.wall_s(), attempt)
+        self._batch = (planned, (*earlier, future), self.wall_s(), attempt)
 
     def collect(self) -> list[Answer]:
         """The final answers of the batch in flight, in its trips' order (none while it waits);
@@ -106,19 +112,19 @@ class RouteRequests:
         left the graph, and keeps the trips of transient answers to ask again (`_retry_later`)."""
         if self._batch is None:
             return []
-        planned, future, sent_s, attempt = self._batch
+        planned, futures, sent_s, attempt = self._batch
         router_up = self.router_ready()
-        if future.done():
-            answer = future.result()
-        elif router_up and self.wall_s() - sent_s <= self._route_timeout_s:
+        answered = next((f for f in futures if f.done()), None)  # whichever send answered
+        if answered is None and router_up and self.wall_s() - sent_s <= self._route_timeout_s:
             return []
-        else:
-            self.client.remove_pending_request(future)
-            if router_up and attempt < CALL_ATTEMPTS:
-                self._diagnostics.increment("route_request_retries")
-                self.request(planned, attempt + 1)
-                return []
-            answer = None
+        if answered is None and router_up and attempt < CALL_ATTEMPTS:
+            self._diagnostics.increment("route_request_retries")
+            self.request(planned, attempt + 1, futures)
+            return []
+        for future in futures:
+            if future is not answered:
+                self.client.remove_pending_request(future)
+        answer = None if answered is None else answered.result()
         self._batch = None
         responses, refused = self._responses(answer, len(planned))
         answers = []
