@@ -341,20 +341,26 @@ def erased(cell_map: CellMap, segment: int) -> CellMap:
     return dataclasses.replace(cell_map, cells=cells, revision=cell_map.revision + 1)
 
 
-def track_pair():
-    """A start/goal pair and an RS of its route (after the first) whose erasure re-routes it,
-    by the core's decision (ccav_core.routing.tracking.judge)."""
+def track_pair(progress_at: tuple[int, ...] = (0,)):
+    """A start/goal pair and an RS of its route (after the RSs of ``progress_at``) whose erasure
+    re-routes the AV from each RS of ``progress_at``, by the core's decision
+    (ccav_core.routing.tracking.judge): the pair, its first route, the RS and the verdicts."""
     for start in COVERED:
         for goal in reversed(COVERED):
             first = route(SNAPSHOT, start, goal, 55.0)
-            for segment in first.segment_ids[1:]:
+            for segment in first.segment_ids[max(progress_at) + 1 :]:
                 changed = update_snapshot(
                     SNAPSHOT, cell_maps=[MAPS[0], erased(MAPS[1], segment), MAPS[2]]
                 )
-                verdict = judge(changed, first.segment_ids, Progress(0, 0.0), goal, 55.0, "", 0.1)
-                if verdict.reason is Reason.INFEASIBLE:
-                    return start, goal, first, segment, verdict
-    raise AssertionError("no RS erasure re-routes any covered pair of the small scenario")
+                verdicts = [
+                    judge(changed, first.segment_ids, Progress(i, 0.0), goal, 55.0, "", 0.1)
+                    for i in progress_at
+                ]
+                if all(v.reason is Reason.INFEASIBLE for v in verdicts):
+                    return start, goal, first, segment, verdicts
+    raise AssertionError(
+        f"no RS erasure re-routes a covered pair of the small scenario {progress_at}"
+    )
 
 
 class Tracker:
@@ -436,7 +442,7 @@ def test_a_cell_shrinking_under_a_tracked_route_reroutes_then_it_arrives(
     ros_probe, router, tracker
 ) -> None:
     _, publishers, _ = router
-    start, goal, first, segment, verdict = track_pair()
+    start, goal, first, segment, (verdict,) = track_pair()
     states = ros_probe.create_publisher(AvState, "/ccav/track_progress", STREAM_QOS)
     handle, result_future, feedback = tracker.send(start, goal, trip_id=1)
     spin_until(ros_probe, lambda: feedback, what="the first route", progress=tracker.progress)
@@ -462,32 +468,13 @@ def test_a_cell_shrinking_under_a_tracked_route_reroutes_then_it_arrives(
     assert tuple(result.segment_ids) == verdict.segment_ids
 
 
-def missed_reroute_pair():
-    """As ``track_pair``, where the AV misses the re-route (it is on the first route's second RS
-    when the re-route comes) and the core re-routes it again from there."""
-    for start in COVERED:
-        for goal in reversed(COVERED):
-            first = route(SNAPSHOT, start, goal, 55.0)
-            for segment in first.segment_ids[2:]:
-                changed = update_snapshot(
-                    SNAPSHOT, cell_maps=[MAPS[0], erased(MAPS[1], segment), MAPS[2]]
-                )
-                verdicts = [
-                    judge(changed, first.segment_ids, Progress(i, 0.0), goal, 55.0, "", 0.1)
-                    for i in (0, 1)
-                ]
-                if all(v.reason is Reason.INFEASIBLE for v in verdicts):
-                    return start, goal, first, segment, verdicts
-    raise AssertionError("no RS erasure re-routes a covered pair of the small scenario twice")
-
-
 def test_a_reroute_the_av_missed_is_sent_again_from_where_it_drives(
     ros_probe, router, tracker
 ) -> None:
     """The AV left the RS a re-route starts on before it came, so it drives on its first route:
     its progress there takes the track back to that route and re-routes it from its RS."""
     _, publishers, _ = router
-    start, goal, first, segment, (missed, again) = missed_reroute_pair()
+    start, goal, first, segment, (missed, again) = track_pair(progress_at=(0, 1))
     states = ros_probe.create_publisher(AvState, "/ccav/track_progress", STREAM_QOS)
     handle, result_future, feedback = tracker.send(start, goal, trip_id=8)
     spin_until(ros_probe, lambda: feedback, what="the first route", progress=tracker.progress)
