@@ -266,6 +266,23 @@ def spin_until(node, predicate, timeout_s: float = 30.0, what: str = "condition"
     raise deadline.expired(what)
 
 
+def in_process_fleet(context, **parameters):
+    """A fleet node in this process on the small test scenario, staying up when its trips are
+    done, with ``parameters`` (name=value) set too."""
+    from rclpy.parameter import Parameter
+
+    from ccav_sim.fleet_node import FleetNode
+
+    defaults = {"scenario": str(SMALL_SCENARIO), "exit_when_done": False}
+    return FleetNode(
+        context=context,
+        namespace="/ccav",
+        parameter_overrides=[
+            Parameter(name, value=value) for name, value in (defaults | parameters).items()
+        ],
+    )
+
+
 def start_graph(tmp_path: pathlib.Path, *options: str) -> subprocess.Popen:
     """`ccav launch` on the small test scenario, logging to tmp_path/launcher.log."""
     log = open(tmp_path / "launcher.log", "w")

@@ -8,10 +8,9 @@ import json
 import math
 
 import pytest
-from conftest import SMALL_SCENARIO
+from conftest import in_process_fleet
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from fuzz_strategies import valid_cell_map
-from rclpy.parameter import Parameter
 
 from ccav_core.sim.fleet import TripRecord
 
@@ -19,18 +18,11 @@ pytestmark = pytest.mark.ros
 
 
 def fleet_node(context, journal: str):
-    from ccav_sim.fleet_node import FleetNode
-
-    return FleetNode(
-        context=context,
-        namespace="/ccav",
-        parameter_overrides=[
-            Parameter("scenario", value=str(SMALL_SCENARIO)),
-            Parameter("exit_when_done", value=False),
-            Parameter("trips_per_algorithm", value=2),
-            Parameter("convergence_timeout_s", value=0.0),  # planned at the first tick
-            Parameter("trip_journal_path", value=journal),
-        ],
+    return in_process_fleet(
+        context,
+        trips_per_algorithm=2,
+        convergence_timeout_s=0.0,  # planned at the first tick
+        trip_journal_path=journal,
     )
 
 

@@ -7,9 +7,8 @@ clock (the node's and its route requests') is the test's, so the backoff is step
 from __future__ import annotations
 
 import pytest
-from conftest import SMALL_SCENARIO
+from conftest import in_process_fleet
 from fuzz_strategies import SCENARIO
-from rclpy.parameter import Parameter
 from rclpy.task import Future
 
 from ccav_core.routing.batch import columns_of
@@ -69,20 +68,15 @@ class StandInRouter:
 @pytest.fixture
 def fleet(ros_context):
     """A fleet in its trips phase with one trip queued, a stand-in router and a settable clock."""
-    from ccav_sim.fleet_node import FleetNode, Phase
+    from ccav_sim.fleet_node import Phase
 
-    node = FleetNode(
-        context=ros_context,
-        namespace="/ccav",
-        parameter_overrides=[
-            Parameter("scenario", value=str(SMALL_SCENARIO)),
-            Parameter("exit_when_done", value=False),
-            Parameter("track_routes", value=False),
-            Parameter("max_route_retries", value=3),
-            Parameter("route_retry_s", value=1.0),
-            Parameter("route_retry_max_s", value=2.0),
-            Parameter("route_timeout_s", value=5.0),
-        ],
+    node = in_process_fleet(
+        ros_context,
+        track_routes=False,
+        max_route_retries=3,
+        route_retry_s=1.0,
+        route_retry_max_s=2.0,
+        route_timeout_s=5.0,
     )
     node.now_s = 1000.0
     node._wall_s = node.route_requests.wall_s = lambda: node.now_s

@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import SMALL_SCENARIO, Deadline
+from conftest import SMALL_SCENARIO, Deadline, in_process_fleet
 from fuzz_strategies import (
     SCENARIO,
     batches,
@@ -266,8 +266,6 @@ def test_fleet_waits_for_the_rate_map_whatever_its_diagnostics_say(ros_context) 
     another node's status is ignored, and only a rate map that judged the whole survey counts."""
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
-    from ccav_sim.fleet_node import FleetNode
-
     def status(name: str, **values: str) -> DiagnosticArray:
         return DiagnosticArray(
             status=[
@@ -277,14 +275,7 @@ def test_fleet_waits_for_the_rate_map_whatever_its_diagnostics_say(ros_context) 
             ]
         )
 
-    fleet = FleetNode(
-        context=ros_context,
-        namespace="/ccav",
-        parameter_overrides=[
-            Parameter("scenario", value=str(SMALL_SCENARIO)),
-            Parameter("exit_when_done", value=False),
-        ],
-    )
+    fleet = in_process_fleet(ros_context)
     try:
         fleet.survey.reports = 500
         judged = {"queued_reports": "0", "reports_accepted": "500", "reports_judged": "500"}

@@ -8,9 +8,8 @@ test's, so the backoff is stepped, never slept."""
 from __future__ import annotations
 
 import pytest
-from conftest import SMALL_SCENARIO
+from conftest import in_process_fleet
 from fuzz_strategies import SCENARIO
-from rclpy.parameter import Parameter
 from rclpy.task import Future
 
 pytestmark = pytest.mark.ros
@@ -55,19 +54,12 @@ class StandInTrackServer:
 @pytest.fixture
 def tracking(ros_context):
     """A fleet's TrackClient with a stand-in server and a settable clock."""
-    from ccav_sim.fleet_node import FleetNode
-
-    node = FleetNode(
-        context=ros_context,
-        namespace="/ccav",
-        parameter_overrides=[
-            Parameter("scenario", value=str(SMALL_SCENARIO)),
-            Parameter("exit_when_done", value=False),
-            Parameter("max_route_retries", value=2),
-            Parameter("route_retry_s", value=1.0),
-            Parameter("route_retry_max_s", value=2.0),
-            Parameter("track_goal_timeout_s", value=5.0),
-        ],
+    node = in_process_fleet(
+        ros_context,
+        max_route_retries=2,
+        route_retry_s=1.0,
+        route_retry_max_s=2.0,
+        track_goal_timeout_s=5.0,
     )
     node.now_s = 1000.0
     client = node.track_client
