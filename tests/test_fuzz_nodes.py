@@ -134,6 +134,11 @@ def test_router_callbacks(ros_context) -> None:
     executor = SingleThreadedExecutor(context=ros_context)
     executor.add_node(node)
 
+    def ask(request: GetRoute.Request) -> GetRoute.Response:
+        """The route service's answer, its client named as the service names it."""
+        service = node.route_service
+        return service.on_get_route(request, GetRoute.Response(), service.route_client(request))
+
     def built() -> None:  # the builder's thread has built what was handed in, and swapped it in
         deadline = Deadline(30.0)
         while node._builder.busy:
@@ -147,9 +152,7 @@ def test_router_callbacks(ros_context) -> None:
         )
         built()
         assert node._diagnostics.counts["rejected_cell_map"] == 0
-        huge = node.route_service.on_get_route(
-            GetRoute.Request(algorithm="x" * 100_000, gamma_mbps=55.0), GetRoute.Response()
-        )
+        huge = ask(GetRoute.Request(algorithm="x" * 100_000, gamma_mbps=55.0))
         assert huge.status == GetRoute.Response.STATUS_UNKNOWN_ALGORITHM and len(huge.message) < 100
         bad_map = valid_cell_map()
         bad_map.cells[0].segments[0].segment_id = -5
@@ -164,7 +167,7 @@ def test_router_callbacks(ros_context) -> None:
                 elif isinstance(message, EffectiveSpeedMap):
                     node._on_esm(message)
                 else:
-                    response = node.route_service.on_get_route(message, GetRoute.Response())
+                    response = ask(message)
                     assert response.status != GetRoute.Response.STATUS_INTERNAL_ERROR, (
                         response.message
                     )
@@ -175,10 +178,7 @@ def test_router_callbacks(ros_context) -> None:
             # a valid request still gets a route after whatever came before
             node._on_cells(valid_cell_map(), 55.0)
             built()
-            ok = node.route_service.on_get_route(
-                GetRoute.Request(start_intersection=0, goal_intersection=0, gamma_mbps=55.0),
-                GetRoute.Response(),
-            )
+            ok = ask(GetRoute.Request(start_intersection=0, goal_intersection=0, gamma_mbps=55.0))
             assert ok.status == GetRoute.Response.STATUS_OK
 
         fuzz()

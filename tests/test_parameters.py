@@ -157,7 +157,10 @@ def test_router_applies_a_new_snap_tolerance(ros_context, tmp_path) -> None:
         )  # 400 m east of the corner RI
 
         def status() -> int:
-            return router.route_service.on_get_route(request, GetRoute.Response()).status
+            service = router.route_service
+            return service.on_get_route(
+                request, GetRoute.Response(), service.route_client(request)
+            ).status
 
         assert status() == GetRoute.Response.STATUS_OFF_NETWORK
         assert router.set_parameters([Parameter("snap_tolerance_m", value=500.0)])[0].successful

@@ -32,6 +32,7 @@
     max_top_layer_paths: 10000              # paths, [1, 10000000]
     max_batch_routes: 10000                 # requests, [1, 1000000]
     max_batch_work_s: 10.0                  # s, [0, 86400]
+    max_queued_calls: 1000                  # [1, 100000]
     anonymous_clients: false
     client_work_rate: 0.5                   # s/s, [0.001, 1000]
     client_work_burst_s: 10.0               # s, [0.001, 86400]

@@ -249,6 +249,17 @@ TABLE: tuple[ParameterSpec, ...] = (
     ),
     P(
         "router",
+        "max_queued_calls",
+        1_000,
+        "",
+        "calls of one route client queued per service (/ccav/get_route, /ccav/get_routes; "
+        "callers are answered in turn); a call beyond it is dropped unanswered and counted "
+        "(dropped_queue_full_<service>)",
+        min=1,
+        max=100_000,
+    ),
+    P(
+        "router",
         "anonymous_clients",
         False,
         "",

@@ -24,6 +24,7 @@ import weakref
 from collections.abc import Callable, Iterator
 
 from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.service import Service
 from rclpy.subscription import Subscription
 
 RCL_RET_OK = 0
@@ -34,12 +35,12 @@ KEPT_BUFFER_BYTES = 1 << 20  # a larger message's buffer is shrunk back after it
 
 
 class TakenGroup(ReentrantCallbackGroup):
-    """Its subscriptions stay out of the executor's wait set (their messages are taken with a
-    RawTaker by whoever drains them: the recorder's waitable, the view's timer); their event
-    handlers run as usual."""
+    """Its subscriptions and services stay out of the executor's wait set (their messages are
+    taken by whoever drains them: a RawTaker in the recorder's waitable or the view's timer,
+    ccav_ros.fair_service's waitable); their event handlers run as usual."""
 
     def can_execute(self, entity) -> bool:
-        return not isinstance(entity, Subscription) and super().can_execute(entity)
+        return not isinstance(entity, Subscription | Service) and super().can_execute(entity)
 
 
 class _Allocator(ctypes.Structure):  # rcutils_allocator_t

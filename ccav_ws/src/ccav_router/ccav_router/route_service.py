@@ -7,8 +7,9 @@ never an exception: each request is validated first (ccav_core.trust.validation:
 name of at most 64 bytes, never echoed; finite positions inside the map's bounding box plus the
 snap tolerance; the enumeration bound capped at the router's `max_top_layer_paths`, which may
 change at run time); refusals are counted by reason on /diagnostics. Who may ask and how much
-routing each client may take: ccav_router.clients; capacity-aware answers:
-ccav_router.capacity. Service introspection publishes every call on
+routing each client may take: ccav_router.clients; callers are answered in turn, not first
+come, first served (ccav_ros.fair_service: one client's calls in flight do not queue another's
+behind them); capacity-aware answers: ccav_router.capacity. Service introspection publishes every call on
 /ccav/get_route/_service_event and /ccav/get_routes/_service_event (recorded); the last single
 route is published on /ccav/route (nav_msgs/Path).
 """
@@ -24,7 +25,6 @@ from typing import NamedTuple
 import numpy as np
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 from rclpy.service_introspection import ServiceIntrospectionState
 
@@ -44,6 +44,7 @@ from ccav_core.trust.validation import InvalidInput, MapBounds, bounded_name
 from ccav_msgs.srv import GetRoute, GetRoutes
 from ccav_ros.conversions import MAP_FRAME, point, route_status_name
 from ccav_ros.diagnostics import DiagnosticCounters
+from ccav_ros.fair_service import FairService
 from ccav_ros.parameters import declare
 from ccav_ros.qos import MAP_QOS, SERVICE_QOS, STREAM_QOS
 from ccav_ros.route_batch import (
@@ -140,28 +141,34 @@ class RouteService:
         self.max_batch_work_s = declare(node, "max_batch_work_s")
         self._shapes = SegmentShapes.of(network)  # route polylines
         self._route_publisher = node.create_publisher(Path, "route", MAP_QOS)
-        for kind, name, callback in (
-            (GetRoute, "get_route", self.on_get_route),
-            (GetRoutes, "get_routes", self.on_get_routes),
-        ):
-            service = node.create_service(
-                kind,
-                name,
-                callback,
-                qos_profile=SERVICE_QOS,
-                callback_group=MutuallyExclusiveCallbackGroup(),
-            )
-            service.configure_introspection(  # recorded
-                node.get_clock(), STREAM_QOS, ServiceIntrospectionState.CONTENTS
-            )
         # what a route client's signature covers (its service's full name)
         self._route_service_name = node.resolve_service_name("get_route")
         self._batch_service_name = node.resolve_service_name("get_routes")
+        max_queued_calls = declare(node, "max_queued_calls")
+        for kind, name, handler, client_of in (
+            (GetRoute, "get_route", self.on_get_route, self.route_client),
+            (GetRoutes, "get_routes", self.on_get_routes, self.batch_client),
+        ):
+            served = FairService(  # callers in turn, each call authenticated once
+                node, kind, name, handler, client_of, SERVICE_QOS, max_queued_calls, diagnostics
+            )
+            served.service.configure_introspection(  # recorded
+                node.get_clock(), STREAM_QOS, ServiceIntrospectionState.CONTENTS
+            )
+
+    def route_client(self, request: GetRoute.Request) -> str | None:
+        """Whose budget a GetRoute request is served from (None: refused; ccav_router.clients)."""
+        return self._clients.client_of(request, self._route_service_name)
+
+    def batch_client(self, request: GetRoutes.Request) -> str | None:
+        """Whose budget a GetRoutes batch is served from (None: refused)."""
+        return self._clients.client_of(request, self._batch_service_name)
 
     # ------------------------------------------------------------------ one route
     def on_get_route(
-        self, request: GetRoute.Request, response: GetRoute.Response
+        self, request: GetRoute.Request, response: GetRoute.Response, client: str | None
     ) -> GetRoute.Response:
+        """The answer to one GetRoute from ``client`` (route_client's, None: refused)."""
         snapshot, snap = self._state()  # one consistent state for the whole query
         start, goal = (
             endpoints(self._network, [r_id], [p.x], [p.y], snap)[0]
@@ -170,7 +177,7 @@ class RouteService:
                 (request.goal_intersection, request.goal_position),
             )
         )
-        result, served = self._served(request, snapshot, snap, start, goal)
+        result, served = self._served(request, client, snapshot, snap, start, goal)
         if self._capacity.active and served:
             (result,) = self._capacity.admit(
                 snapshot, [result], [start], [goal], [request.capacity_blind]
@@ -182,13 +189,13 @@ class RouteService:
     def _served(
         self,
         request: GetRoute.Request,
+        client: str | None,
         snapshot: RoutingSnapshot,
         snap: Snap,
         start: int | None,
         goal: int | None,
     ) -> tuple[RouteResult, bool]:
         """The request's answer, and whether it was routed (not refused, not deferred)."""
-        client = self._clients.client_of(request, self._route_service_name)
         if client is None:
             return RouteResult(
                 RouteStatus.UNAUTHENTICATED, self._clients.refusal(), DEFAULT_ALGORITHM
@@ -310,11 +317,11 @@ class RouteService:
 
     # ------------------------------------------------------------------ batches
     def on_get_routes(
-        self, request: GetRoutes.Request, response: GetRoutes.Response
+        self, request: GetRoutes.Request, response: GetRoutes.Response, client: str | None
     ) -> GetRoutes.Response:
+        """The answers to one GetRoutes batch from ``client`` (batch_client's, None: refused)."""
         started = time.perf_counter()
         snapshot, snap = self._state()  # one snapshot for the whole batch
-        client = self._clients.client_of(request, self._batch_service_name)
         count, refusal = self._batch_refusal(request.requests, client)
         if refusal is not None:
             self._refuse_batch(response, *refusal)
