@@ -3,7 +3,10 @@
 start the trips early, rejected_<reason>_DiagnosticStatus), there is a cell map at the latest
 ESM, every BS of the map has a cell control (N: capacity-aware routes), and none of them has
 changed for `settle_s` since (wall time: under load, ingestion can lag the survey by
-minutes). How far the converged cells agree with the radio model's: ``model_agreement``."""
+minutes). The wait ends unsettled only once nothing has progressed for `convergence_timeout_s`
+(``stalled_s``: the rate map receiving or judging reports, a new cell map, ESM or cell control),
+at most MAX_WAIT_TIMEOUTS such timeouts in all: a loaded machine is slower, not stuck. How far
+the converged cells agree with the radio model's: ``model_agreement``."""
 
 from __future__ import annotations
 
@@ -24,6 +27,9 @@ from ccav_ros.bounded import create_bounded_subscription
 from ccav_ros.diagnostics import DIAGNOSTICS_TOPIC, DiagnosticCounters
 from ccav_ros.qos import STREAM_QOS
 from ccav_ros.security import Security
+
+MAX_WAIT_TIMEOUTS = 10  # the longest convergence wait, in convergence_timeout_s
+PROGRESS_KEYS = ("reports_received", "queued_reports", "reports_accepted", "reports_judged")
 
 
 class Convergence:
@@ -48,6 +54,8 @@ class Convergence:
         self._ratemap_name = f"{node.get_namespace().rstrip('/')}/ratemap"
         self.ratemap_status: dict[str, str] = {}  # the rate map's last /diagnostics values
         self._ratemap_drained_wall_s: float | None = None
+        self._ratemap_progress: tuple[str | None, ...] = ()  # its PROGRESS_KEYS values last seen
+        self._progress_wall_s = 0.0  # when an input last changed (``settled`` sees it)
         self._ratemap_status_genuine = security.status_checker(RATEMAP_ROLE)
         create_bounded_subscription(
             node,
@@ -94,6 +102,9 @@ class Convergence:
         point of every BS of it, all still for `settle_s` since the rate map judged the survey."""
         if self.since_s is None:
             self.since_s = now_s
+        progress = tuple(self.ratemap_status.get(key) for key in PROGRESS_KEYS)
+        if progress != self._ratemap_progress:
+            self._ratemap_progress, self._progress_wall_s = progress, now_s
         if self._ratemap_drained_wall_s is None and self.ratemap_has_judged(survey_reports):
             self._ratemap_drained_wall_s = now_s
         quiet_since_s = max(
@@ -111,6 +122,20 @@ class Convergence:
             and self.esm_changed_wall_s is not None
             and now_s - quiet_since_s >= self._settle_s
         )
+
+    def given_up(self, now_s: float, timeout_s: float) -> bool:
+        """Whether to stop waiting unsettled at ``now_s``: nothing progressed for ``timeout_s``
+        (the rate map's counters, the cells, ESM and controls), or MAX_WAIT_TIMEOUTS x
+        ``timeout_s`` have passed since the wait began."""
+        since_s = self.since_s if self.since_s is not None else now_s
+        progressed_s = max(
+            since_s,
+            self._progress_wall_s,
+            self.esm_changed_wall_s or 0.0,
+            self.cells_changed_wall_s,
+            self.controls_changed_wall_s,
+        )
+        return now_s - progressed_s >= timeout_s or now_s - since_s >= MAX_WAIT_TIMEOUTS * timeout_s
 
 
 def model_agreement(
