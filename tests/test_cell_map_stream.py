@@ -21,6 +21,7 @@ from ccav_ros.conversions import (
     cell_map_from_msg,
     cell_map_to_msg,
     cell_revisions,
+    message_column,
 )
 
 NET = manhattan_grid(avenues=12, streets=20)
@@ -137,6 +138,16 @@ def test_a_map_that_does_not_continue_the_stream_is_converted_whole(stream) -> N
     third = shrunk(restarted, 0, 3)
     stream.accept(message(third, (2,) + (1,) * (len(revisions) - 1)), MapBounds.of(NET, 40.0))
     assert stream.converted == len(revisions)  # other bounds: every cell checked again
+
+
+def test_message_columns_are_the_fields_of_every_cell() -> None:
+    second, revisions = second_map()
+    cells = message(second, revisions).cells
+    assert message_column(cells, "revision", np.uint64).tolist() == list(revisions)
+    assert message_column(cells, "bs_id", np.int64).tolist() == [c.bs_id for c in cells]
+    assert message_column([], "revision", np.uint64).size == 0
+    with pytest.raises(TypeError, match="no field 'revisions'"):
+        message_column(cells, "revisions", np.uint64)
 
 
 def test_security_off_a_repeated_revision_keeps_the_earlier_content(stream) -> None:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import operator
 from collections.abc import Iterable, Sequence
 from typing import TYPE_CHECKING
 
@@ -192,6 +193,16 @@ def cell_map_from_msg(
     )
 
 
+def message_column(messages: Sequence, field: str, dtype: type) -> np.ndarray:
+    """One numeric field of every message (all of one generated type) as an array, read from
+    the slot that the field's property returns (rosidl's ``_<field>``) without that Python
+    call: about 1 µs a message through the property under load, 20-50 times less this way.
+    Raises TypeError for a type without that slot."""
+    if messages and "_" + field not in type(messages[0]).__slots__:
+        raise TypeError(f"{type(messages[0]).__name__} has no field {field!r}")
+    return np.fromiter(map(operator.attrgetter("_" + field), messages), dtype, len(messages))
+
+
 class CellMapStream:
     """The last cell map accepted from one GammaCellMap topic and its cells' revisions; ``accept``
     converts and validates only the cells a new map changed.
@@ -212,16 +223,18 @@ class CellMapStream:
         self._network, self._bs_xy_m = network, bs_xy_m
         self.cell_map: CellMap | None = None
         self._revisions = np.zeros(0, dtype=np.uint64)
+        self._bs_ids = np.zeros(0, dtype=np.int64)  # of cell_map's cells
         self._bounds: MapBounds | None = None
         self.converted = 0  # cells the last accepted map converted (diagnostics, benchmarks)
 
     def accept(self, message: GammaCellMap, bounds: MapBounds) -> CellMap:
         """The message's validated cell map, which becomes the stream's last; raises
-        InvalidCellMap or InvalidInput (the stream unchanged)."""
-        n_cells = len(message.cells)
-        cell_ids = np.fromiter((c.cell_id for c in message.cells), np.int64, n_cells)
-        bs_ids = np.fromiter((c.bs_id for c in message.cells), np.int64, n_cells)
-        revisions = np.fromiter((c.revision for c in message.cells), np.uint64, n_cells)
+        InvalidCellMap or InvalidInput (the stream unchanged). The cells' ids and revisions
+        are compared as arrays; only the changed cells are converted and checked."""
+        cell_ids = message_column(message.cells, "cell_id", np.int64)
+        bs_ids = message_column(message.cells, "bs_id", np.int64)
+        revisions = message_column(message.cells, "revision", np.uint64)
+        n_cells = len(revisions)
         if np.any(revisions > message.revision):
             raise InvalidCellMap(f"cell revisions after the map's revision {message.revision}")
         previous = self.cell_map
@@ -230,7 +243,7 @@ class CellMapStream:
             and message.revision > previous.revision
             and message.gamma_mbps == previous.gamma_mbps
             and message.epsilon == previous.epsilon
-            and len(revisions) == len(self._revisions)
+            and n_cells == len(self._revisions)
             and bounds == self._bounds
         )
         if continues:
@@ -238,7 +251,7 @@ class CellMapStream:
                 (revisions == self._revisions)
                 & (revisions > 0)
                 & (cell_ids == np.arange(n_cells))
-                & (bs_ids == np.fromiter((c.bs_id for c in previous.cells), np.int64, n_cells))
+                & (bs_ids == self._bs_ids)
             )
             changed = np.flatnonzero(~kept).tolist()
             cell_map = cell_map_from_msg(
@@ -249,7 +262,8 @@ class CellMapStream:
             cell_map = cell_map_from_msg(message, self._network.segment_length_m)
         check_cell_map(cell_map, self._network, self._bs_xy_m, bounds, changed)
         self.cell_map, self._revisions, self._bounds = cell_map, revisions, bounds
-        self.converted = len(cell_map.cells) if changed is None else len(changed)
+        self._bs_ids = bs_ids  # the checked cells' own; a kept cell's equals its previous one
+        self.converted = n_cells if changed is None else len(changed)
         return cell_map
 
 
