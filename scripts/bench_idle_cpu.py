@@ -1,9 +1,15 @@
 """Idle CPU of the whole CCAV graph: `ccav launch` (no fleet, recorder on), nothing sent to it.
 
-For each --compose mode: start the graph on its own ROS domain, wait --warmup s (start-up
-and discovery), then sum utime + stime of the launcher and every descendant process from
-/proc/<pid>/stat over --window s. Prints CPU per process (in % of one core) and the total,
-and the ratio between the modes. Run after `export CCAV_ROOT=$PWD && . scripts/env.sh`:
+For each --compose mode: start the graph on its own ROS domain and wait for it to be ready by
+its own signals: a signed cell map on every gamma's topic and a signed ESM (transient local:
+the rate map and the allocator have computed and published them) and a /diagnostics status
+from every node of the graph (``ccav_bringup.graph.ccav_graph``'s nodes: each publishes one at
+least every 4 s once it runs). The probe's participant then leaves the domain, and utime +
+stime of the launcher and every descendant process (/proc/<pid>/stat) are summed over --window
+s. Prints the start-up time to ready, CPU per process (in % of one core) and the total, the
+load average at the window's start and end, the ratio between the modes, and the same run's
+baseline: one idle rclpy process (a node, no entities, spinning) over the same window, and
+that times the graph's process count. Run after `export CCAV_ROOT=$PWD && . scripts/env.sh`:
 
     python scripts/bench_idle_cpu.py [--compose none controllers] [--window 30] [--scenario F]
 """
@@ -12,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import collections
+import math
 import os
 import pathlib
 import signal
@@ -60,10 +67,111 @@ def label(pid: int) -> str:
     return next((n for n in names if n.endswith("_node")), "launcher")
 
 
+def graph_node_names(scenario: str | None) -> set[str]:
+    """Fully qualified names of the nodes `ccav launch --bag B` runs (no fleet)."""
+    from ccav_bringup.graph import ccav_graph, default_params_file
+    from ccav_core.model.scenario import load_scenario
+
+    n_bs = len(load_scenario(scenario).bs_xy_m)
+    specs = ccav_graph(range(n_bs), default_params_file(), "idle.mcap", scenario or "")
+    return {f"{spec.namespace.rstrip('/')}/{spec.name}" for spec in specs}
+
+
+def wait_until_ready(
+    domain_id: int, scenario: str | None, launcher: subprocess.Popen, timeout_s: float
+) -> float:
+    """Seconds until the graph on ``domain_id`` is ready (see the module docstring); raises
+    SystemExit with what is missing after ``timeout_s`` or when the launcher exits."""
+    import rclpy
+    from diagnostic_msgs.msg import DiagnosticArray
+    from rclpy.executors import SingleThreadedExecutor
+
+    from ccav_core.model.scenario import load_scenario
+    from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap
+    from ccav_ros.conversions import gamma_topic
+    from ccav_ros.qos import MAP_QOS
+
+    began = time.monotonic()
+    missing_nodes = graph_node_names(scenario)
+    missing_maps = {f"/ccav/{gamma_topic(g)}" for g in load_scenario(scenario).gamma_levels_mbps}
+    missing_maps.add("/ccav/esm")
+    context = rclpy.Context()
+    rclpy.init(context=context, domain_id=domain_id)
+    try:
+        node = rclpy.create_node("bench_idle_cpu_probe", context=context)
+        executor = SingleThreadedExecutor(context=context)
+        executor.add_node(node)
+
+        def on_map(topic: str, message) -> None:
+            if len(message.signature):  # signed by its owner (verified by the graph's nodes)
+                missing_maps.discard(topic)
+
+        for topic in sorted(missing_maps):
+            kind = EffectiveSpeedMap if topic.endswith("/esm") else GammaCellMap
+            node.create_subscription(kind, topic, lambda m, t=topic: on_map(t, m), MAP_QOS)
+        node.create_subscription(
+            DiagnosticArray,
+            "/diagnostics",
+            lambda m: missing_nodes.difference_update(s.name for s in m.status),
+            100,
+        )
+        while missing_maps or missing_nodes:
+            waited_s = time.monotonic() - began
+            if waited_s > timeout_s or launcher.poll() is not None:
+                raise SystemExit(
+                    f"graph not ready after {waited_s:.0f} s (launcher "
+                    f"{'exited' if launcher.poll() is not None else 'running'}): no signed "
+                    f"{sorted(missing_maps)}, no /diagnostics from {sorted(missing_nodes)}"
+                )
+            executor.spin_once(timeout_sec=0.1)
+        executor.shutdown()
+        node.destroy_node()
+    finally:
+        context.try_shutdown()  # the probe's participant leaves before the window
+    return time.monotonic() - began
+
+
+def window_cpu(pids: list[int], window_s: float) -> dict[int, float]:
+    """CPU share (of one core) of each of ``pids`` over ``window_s`` (those that lived
+    through it)."""
+    before = {pid: cpu_ticks(pid) for pid in pids}
+    started = time.monotonic()
+    time.sleep(window_s)
+    after = {pid: cpu_ticks(pid) for pid in pids}
+    elapsed_s = time.monotonic() - started
+    return {
+        pid: (after[pid] - before[pid]) / CLOCK_TICKS_PER_S / elapsed_s
+        for pid in pids
+        if before[pid] is not None and after[pid] is not None
+    }
+
+
+def idle_rclpy_process(window_s: float, domain_id: int) -> float:
+    """The baseline: CPU share of one idle rclpy process (an empty node, spinning)."""
+    code = (
+        "import rclpy, sys; rclpy.init(); node = rclpy.create_node('idle_baseline'); "
+        "print('up', flush=True); rclpy.spin(node)"
+    )
+    environment = {**os.environ, "ROS_DOMAIN_ID": str(domain_id)}
+    process = subprocess.Popen(
+        [sys.executable, "-c", code], env=environment, stdout=subprocess.PIPE, text=True
+    )
+    try:
+        process.stdout.readline()  # its node is up
+        return window_cpu([process.pid], window_s).get(process.pid, math.nan)
+    finally:
+        process.send_signal(signal.SIGINT)
+        process.wait(timeout=30)
+
+
+def load_average() -> str:
+    return "load average " + ", ".join(f"{x:.1f}" for x in os.getloadavg())
+
+
 def measure(
-    compose: str, window_s: float, warmup_s: float, scenario: str | None, domain_id: int
+    compose: str, window_s: float, ready_timeout_s: float, scenario: str | None, domain_id: int
 ) -> dict[str, float]:
-    """CPU share (of one core) per process label over `window_s` of an idle graph."""
+    """CPU share (of one core) per process label over `window_s` of an idle, ready graph."""
     with tempfile.TemporaryDirectory(prefix="ccav_bench_idle_") as directory:
         command = [
             sys.executable,
@@ -83,17 +191,13 @@ def measure(
             command, env=environment, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
         )
         try:
-            time.sleep(warmup_s)
+            ready_s = wait_until_ready(domain_id, scenario, launcher, ready_timeout_s)
             pids = [launcher.pid, *descendants(launcher.pid)]
-            before = {pid: cpu_ticks(pid) for pid in pids}
-            started = time.monotonic()
-            time.sleep(window_s)
-            after = {pid: cpu_ticks(pid) for pid in pids}
-            elapsed_s = time.monotonic() - started
+            print(f"compose={compose}: ready after {ready_s:.0f} s; window from {load_average()}")
             usage: dict[str, float] = collections.defaultdict(float)
-            for pid in pids:
-                if before[pid] is not None and after[pid] is not None:
-                    usage[label(pid)] += (after[pid] - before[pid]) / CLOCK_TICKS_PER_S / elapsed_s
+            for pid, share in window_cpu(pids, window_s).items():
+                usage[label(pid)] += share
+            print(f"compose={compose}: window to {load_average()}")
             usage["processes"] = len(pids)
             return dict(usage)
         finally:
@@ -111,20 +215,24 @@ def main() -> None:
     parser.add_argument("--compose", nargs="+", default=["none", "controllers"])
     parser.add_argument("--window", type=float, default=30.0, help="seconds measured")
     parser.add_argument(
-        "--warmup",
+        "--ready-timeout",
         type=float,
-        default=30.0,
-        help="seconds before measuring (start-up of 28 processes takes long on a loaded machine)",
+        default=900.0,
+        help="seconds the graph may take to be ready (start-up is slow on a loaded machine)",
     )
     parser.add_argument(
         "--scenario", help="scenario YAML (default: the packaged Manhattan, 21 BSs)"
     )
     parser.add_argument("--domain-id", type=int, default=int(os.environ.get("ROS_DOMAIN_ID", "0")))
     arguments = parser.parse_args()
-    totals = {}
+    totals, processes_of = {}, {}
     for compose in arguments.compose:
         usage = measure(
-            compose, arguments.window, arguments.warmup, arguments.scenario, arguments.domain_id
+            compose,
+            arguments.window,
+            arguments.ready_timeout,
+            arguments.scenario,
+            arguments.domain_id,
         )
         processes = int(usage.pop("processes"))
         totals[compose] = sum(usage.values())
@@ -134,10 +242,23 @@ def main() -> None:
         )
         for name, share in sorted(usage.items(), key=lambda item: -item[1]):
             print(f"  {name:<24} {100 * share:6.1f} %")
+        processes_of[compose] = processes
     if len(totals) > 1:
         first, *rest = arguments.compose
         for compose in rest:
             print(f"ratio {compose}/{first}: {totals[compose] / totals[first]:.2f}")
+    baseline = idle_rclpy_process(arguments.window, arguments.domain_id)
+    print(
+        f"baseline, same run: one idle rclpy process {100 * baseline:.2f} % of one core over "
+        f"{arguments.window:g} s ({load_average()}); "
+        + "; ".join(
+            f"compose={c}: {processes_of[c]} of them {100 * baseline * processes_of[c]:.1f} % "
+            f"(graph / that {totals[c] / (baseline * processes_of[c]):.1f}x)"
+            if baseline > 0
+            else f"compose={c}: below the clock-tick resolution"
+            for c in arguments.compose
+        )
+    )
 
 
 if __name__ == "__main__":

@@ -10,21 +10,26 @@ publisher and a subscriber on a private topic with the cell maps' QoS (reliable,
 over DDS on loopback). It publishes the full map, then ``--rounds`` maps each with one more cell
 losing one road (bench_routing.drop_one_road). The publisher does what the rate map does
 (``cell_revisions``: an unchanged cell keeps its GammaCell.revision and its GammaCell message
-of the previous map); the subscriber does what the
-router does (``CellMapStream.accept``: only the changed cells are converted and validated, then
-``update_snapshot``) and answers one route inside the changed cell on the new snapshot.
+of the previous map); the subscriber does what the router does (its subscription takes the
+bytes, decodes them, and ``CellMapStream.accept`` reads the cells' revisions from the bytes in one
+compiled walk: only the changed cells are converted and validated, then ``update_snapshot``) and
+answers one route inside the changed cell on the new snapshot.
 
 Printed per map, in ms from the publish call: the message built (cell_map_to_msg), published
-(rclpy serializes it), received (the callback starts: DDS delivery and rclpy's deserialization),
-converted + validated (and the time of each: ``cell_map_from_msg``, ``check_cell_map``; the rest
-is ``accept``'s own revision look-ups), snapshot ready, first route, and the time the cyclic
-garbage collector took within them; and the process's resident
-set once the full map is routable (what a router holds at this size, beside the publisher's
-copy of the map). Baselines of the same run on the same
-received message: the full conversion and validation of every cell (what the router did before
-per-cell revisions) and ``update_snapshot`` on its result (every cell a new object, compared by
-value), and ``update_snapshot`` in process with the publisher's changed cell object in the
-previous map (bench_routing's figure; after a collection of the baselines' garbage).
+(rclpy serializes it), received (the bytes' callback starts: DDS delivery), decoded (rclpy's
+deserialization), converted + validated (and the time of each: ``cell_map_from_msg``,
+``check_cell_map``; the rest is ``accept``'s revision comparison), snapshot ready, first route,
+the CPU time of this thread in accept and in update_snapshot (on a loaded machine the wall time
+of a few milliseconds is mostly waiting for a core), and the time the cyclic garbage collector
+took up to the decoded message, in accept, in update_snapshot and in the route; and the
+process's resident set once the full map is routable (what a router holds at this size, beside
+the publisher's copy of the map). Baselines of the same run on the same received message: the
+cells' ids and revisions read from the bytes vs from every decoded cell (``message_column``,
+what accept does without the bytes), the full conversion and validation of every cell (what
+the router did before per-cell revisions) and ``update_snapshot`` on its result (every cell a
+new object, compared by value), and ``update_snapshot`` in process with the publisher's changed
+cell object in the previous map (bench_routing's figure; after a collection of the baselines'
+garbage).
 """
 
 from __future__ import annotations
@@ -77,8 +82,10 @@ def main() -> None:
     import rclpy
     from bench_routing import GRIDS, drop_one_road, grid_case, load_average
     from peak_rss import MIB, PeakRss, rss_bytes
+    from rclpy.serialization import deserialize_message
 
     import ccav_ros.conversions
+    from ccav_core.cells.cdr_index import cell_index_from_cdr
     from ccav_core.routing.facade import build_snapshot, route, update_snapshot
     from ccav_core.trust.validation import MapBounds, check_cell_map
     from ccav_msgs.msg import GammaCellMap
@@ -87,6 +94,7 @@ def main() -> None:
         cell_map_from_msg,
         cell_map_to_msg,
         cell_revisions,
+        message_column,
     )
     from ccav_ros.qos import MAP_QOS
 
@@ -104,9 +112,13 @@ def main() -> None:
     rclpy.init()
     node = rclpy.create_node("bench_live_map")
     stream = CellMapStream(network, bs_xy_m)
-    received: list[tuple[float, GammaCellMap]] = []
+    received: list[tuple[float, bytes]] = []  # as the router's subscription: the bytes
     node.create_subscription(
-        GammaCellMap, TOPIC, lambda m: received.append((time.perf_counter(), m)), MAP_QOS
+        GammaCellMap,
+        TOPIC,
+        lambda raw: received.append((time.perf_counter(), raw)),
+        MAP_QOS,
+        raw=True,
     )
     publisher = node.create_publisher(GammaCellMap, TOPIC, MAP_QOS)
     while publisher.get_subscription_count() == 0:
@@ -126,7 +138,26 @@ def main() -> None:
         if changed is not None:
             maps.append(changed)
 
-    def baselines(wired, previous, sent, changed_ids, accept_s: float, update_s: float) -> None:
+    def baselines(
+        raw,
+        wired,
+        previous,
+        sent,
+        changed_ids,
+        accept_s: float,
+        update_s: float,
+        update_cpu_s: float,
+    ) -> None:
+        i0 = time.perf_counter()
+        cell_index_from_cdr(raw, len(wired.cells))
+        i1 = time.perf_counter()
+        for field, dtype in (("cell_id", np.int64), ("bs_id", np.int64), ("revision", np.uint64)):
+            message_column(wired.cells, field, dtype)
+        i2 = time.perf_counter()
+        print(
+            f"  baselines: the cells' ids and revisions from the bytes {(i1 - i0) * 1e3:.2f} ms, "
+            f"from every decoded cell {(i2 - i1) * 1e3:.2f} ms (ratio {(i1 - i0) / (i2 - i1):.3f})"
+        )
         b0 = time.perf_counter()
         full = check_cell_map(
             cell_map_from_msg(wired, network.segment_length_m), network, bs_xy_m, bounds
@@ -138,14 +169,15 @@ def main() -> None:
         in_process = tuple(sent.cells[i] if i in changed_ids else c for i, c in enumerate(before))
         in_process_map = dataclasses.replace(sent, cells=in_process)
         gc.collect()  # not timed: the collection the full conversion's garbage would trigger
-        b2 = time.perf_counter()
+        b2, cpu2 = time.perf_counter(), time.thread_time()
         update_snapshot(previous, cell_maps=[in_process_map])
-        b3 = time.perf_counter()
+        b3, cpu3 = time.perf_counter(), time.thread_time()
         print(
-            f"  baselines: full conversion + validation {(b1 - b0) * 1e3:.0f} ms (ratio "
+            f"  full conversion + validation {(b1 - b0) * 1e3:.0f} ms (ratio "
             f"reused / full {accept_s / (b1 - b0):.5f}); update_snapshot on it "
-            f"{by_value_s * 1e3:.1f} ms; in-process update_snapshot {(b3 - b2) * 1e3:.1f} ms "
-            f"(ratio live / in process {update_s / (b3 - b2):.2f})"
+            f"{by_value_s * 1e3:.1f} ms; in-process update_snapshot {(b3 - b2) * 1e3:.1f} ms, "
+            f"CPU {(cpu3 - cpu2) * 1e3:.1f} ms (ratio live / in process {update_s / (b3 - b2):.2f}, "
+            f"CPU {update_cpu_s / (cpu3 - cpu2):.2f})"
         )
 
     try:
@@ -161,16 +193,22 @@ def main() -> None:
             published = sent
             while not received:
                 rclpy.spin_once(node, timeout_sec=0.05)
-            t3, wired = received.pop()
+            t3, raw = received.pop()
+            wired = deserialize_message(raw, GammaCellMap)  # as Security.subscribe decodes it
+            t3d = time.perf_counter()
+            delivery_gc_s = collecting.take_s()
+            c3 = time.thread_time()
             with (
                 probe.watch(ccav_ros.conversions, "cell_map_from_msg", "conversion"),
                 probe.watch(ccav_ros.conversions, "check_cell_map", "validation"),
             ):
-                accepted = stream.accept(wired, bounds)
-            t4 = time.perf_counter()
+                accepted = stream.accept(wired, bounds, raw)
+            t4, c4 = time.perf_counter(), time.thread_time()
+            accept_gc_s = collecting.take_s()
             previous = snapshot
             snapshot = update_snapshot(snapshot, cell_maps=[accepted])
-            t5 = time.perf_counter()
+            t5, c5 = time.perf_counter(), time.thread_time()
+            update_gc_s = collecting.take_s()
             changed_ids = [i for i, r in enumerate(revisions) if r == sent.revision]
             inside = sorted(accepted.cells[changed_ids[0]].intersections)
             answer = route(snapshot, inside[0], inside[-1], 55.0)
@@ -179,19 +217,22 @@ def main() -> None:
             print(
                 f"round {round_index} ({label}, {stream.converted} cells converted): message "
                 f"built {(t1 - t0) * 1e3:.0f}, published {(t2 - t0) * 1e3:.0f}, received "
-                f"{(t3 - t0) * 1e3:.0f}, converted + validated {(t4 - t0) * 1e3:.1f} "
-                f"(+{(t4 - t3) * 1e3:.1f}: conversion {probe.last_s('conversion') * 1e3:.1f}, "
-                f"validation {probe.last_s('validation') * 1e3:.1f}), snapshot ready "
-                f"{(t5 - t0) * 1e3:.1f} (+{(t5 - t4) * 1e3:.1f}), first route {(t6 - t0) * 1e3:.1f} "
-                f"(+{(t6 - t5) * 1e3:.1f}, {answer.status.name}) ms; garbage collections in "
-                f"these {collecting.take_s() * 1e3:.1f} ms; {load_average()}"
+                f"{(t3 - t0) * 1e3:.0f}, decoded {(t3d - t0) * 1e3:.0f}, converted + validated "
+                f"{(t4 - t0) * 1e3:.1f} (+{(t4 - t3d) * 1e3:.1f}, CPU {(c4 - c3) * 1e3:.1f}: conversion "
+                f"{probe.last_s('conversion') * 1e3:.1f}, validation "
+                f"{probe.last_s('validation') * 1e3:.1f}), snapshot ready {(t5 - t0) * 1e3:.1f} "
+                f"(+{(t5 - t4) * 1e3:.1f}, CPU {(c5 - c4) * 1e3:.1f}), first route "
+                f"{(t6 - t0) * 1e3:.1f} (+{(t6 - t5) * 1e3:.1f}, {answer.status.name}) ms; "
+                f"garbage collections: up to the decoded message {delivery_gc_s * 1e3:.1f}, in "
+                f"accept {accept_gc_s * 1e3:.1f}, in update_snapshot {update_gc_s * 1e3:.1f}, "
+                f"in the route {collecting.take_s() * 1e3:.1f} ms; {load_average()}"
             )
             if round_index == 0:
                 print(f"  resident set with the map routable: {rss_bytes() / MIB:.0f} MiB")
             if round_index:
-                baselines(wired, previous, sent, changed_ids, t4 - t3, t5 - t4)
+                baselines(raw, wired, previous, sent, changed_ids, t4 - t3d, t5 - t4, c5 - c4)
             f0 = time.perf_counter()
-            del wired  # as the router's callback returns: the received message's objects freed
+            del wired, raw  # as the router's callback returns: the received message's objects freed
             print(f"  received message freed in {(time.perf_counter() - f0) * 1e3:.0f} ms")
     finally:
         node.destroy_node()

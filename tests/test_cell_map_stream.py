@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
 
+from ccav_core.cells.cdr_index import cell_index_from_cdr
 from ccav_core.cells.disc_cells import uniform_disc_cells
 from ccav_core.cells.types import CellMap
 from ccav_core.model.roadnet import manhattan_grid
@@ -148,6 +149,28 @@ def test_message_columns_are_the_fields_of_every_cell() -> None:
     assert message_column([], "revision", np.uint64).size == 0
     with pytest.raises(TypeError, match="no field 'revisions'"):
         message_column(cells, "revisions", np.uint64)
+
+
+def test_revisions_read_from_the_bytes_are_those_of_the_decoded_cells(stream) -> None:
+    before = stream.cell_map
+    second, revisions = second_map()
+    sent = cell_map_to_msg(second, GammaCellMap().header.stamp, 10.0, 0, revisions)
+    sent.header.frame_id = "a longer frame id"  # shifts every later field's alignment
+    raw = serialize_message(sent)
+    index = cell_index_from_cdr(raw, len(sent.cells))
+    assert index.revisions.tolist() == list(revisions) and index.map_revision == 2
+    assert index.cell_ids.tolist() == list(range(len(sent.cells)))
+    assert index.bs_ids.tolist() == [c.bs_id for c in sent.cells]
+    wired = deserialize_message(raw, GammaCellMap)
+    for bad in (raw[: len(raw) // 2], serialize_message(message(FIRST)), b"\x00\x07" + raw[2:]):
+        with pytest.raises(InvalidCellMap, match="cell map bytes"):
+            stream.accept(wired, BOUNDS, bad)
+        assert stream.cell_map is before
+    accepted = stream.accept(wired, BOUNDS, raw)
+    assert stream.converted == 1 and accepted.cells[CHANGED] == second.cells[CHANGED]
+    assert all(
+        accepted.cells[i] is before.cells[i] for i in range(len(before.cells)) if i != CHANGED
+    )
 
 
 def test_security_off_a_repeated_revision_keeps_the_earlier_content(stream) -> None:

@@ -31,6 +31,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
+from rclpy.serialization import serialize_message
 
 from ccav_core.trust.validation import MAX_NAME_BYTES
 from ccav_msgs.msg import (
@@ -127,6 +128,11 @@ def test_rate_map_callbacks(ros_context) -> None:
         node.destroy_node()
 
 
+def wired(message: GammaCellMap) -> tuple[GammaCellMap, bytes]:
+    """A cell map as the router's subscription hands it in: the message and its bytes."""
+    return message, serialize_message(message)
+
+
 def test_router_callbacks(ros_context) -> None:
     from ccav_router.router_node import RouterNode
 
@@ -141,7 +147,7 @@ def test_router_callbacks(ros_context) -> None:
             executor.spin_once(timeout_sec=0.01)
 
     try:
-        node._on_cells(valid_cell_map(), 55.0)
+        node._on_cells(*wired(valid_cell_map()), 55.0)
         node._on_esm(
             esm_to_msg(np.asarray(SCENARIO.esm_speeds_mps), 1, GammaCellMap().header.stamp)
         )
@@ -153,14 +159,14 @@ def test_router_callbacks(ros_context) -> None:
         assert huge.status == GetRoute.Response.STATUS_UNKNOWN_ALGORITHM and len(huge.message) < 100
         bad_map = valid_cell_map()
         bad_map.cells[0].segments[0].segment_id = -5
-        node._on_cells(bad_map, 55.0)
+        node._on_cells(*wired(bad_map), 55.0)
 
         @FUZZ
         @given(st.lists(route_requests() | cell_maps() | esms(), min_size=1, max_size=5))
         def fuzz(messages) -> None:
             for message in messages:
                 if isinstance(message, GammaCellMap):
-                    node._on_cells(message, 55.0)
+                    node._on_cells(*wired(message), 55.0)
                 elif isinstance(message, EffectiveSpeedMap):
                     node._on_esm(message)
                 else:
@@ -173,7 +179,7 @@ def test_router_callbacks(ros_context) -> None:
                     if len(message.algorithm.encode()) > MAX_NAME_BYTES:
                         assert response.status == GetRoute.Response.STATUS_UNKNOWN_ALGORITHM
             # a valid request still gets a route after whatever came before
-            node._on_cells(valid_cell_map(), 55.0)
+            node._on_cells(*wired(valid_cell_map()), 55.0)
             built()
             ok = node.route_service.on_get_route(
                 GetRoute.Request(start_intersection=0, goal_intersection=0, gamma_mbps=55.0),

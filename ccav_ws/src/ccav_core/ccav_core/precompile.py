@@ -3,8 +3,8 @@
 ``python -m ccav_core.precompile`` (``./ccav``'s setup runs it whenever a Python source changed,
 after dropping the old cache): cells from rate counts (the rate map's ``CellBuilder``), a routing
 snapshot, its update, batch routes and single routes of every algorithm, on the packaged city
-(a real street network with move restrictions), so each kernel is compiled for the argument
-types the nodes pass.
+(a real street network with move restrictions), and the walk over a received cell map's CDR
+(``cell_index_from_cdr``), so each kernel is compiled for the argument types the nodes pass.
 Without it a node compiles a kernel the first time it needs one and answers nothing meanwhile:
 the batch-route kernel alone takes 15-45 s to compile on these 2 cores.
 """
@@ -16,10 +16,15 @@ import time
 
 import numpy as np
 
+from ccav_core.cells.cdr_index import cell_index_from_cdr
 from ccav_core.model.scenario import load_scenario
 from ccav_core.offline import model_cell_maps
 from ccav_core.routing.facade import build_snapshot, route, route_many, update_snapshot
 from ccav_core.routing.registry import ALGORITHMS
+
+# a GammaCellMap of no cells as CDR: encapsulation, stamp, frame_id "", 8-aligned revision and
+# the five fields after it, no cells (the fields after the cells are not read)
+EMPTY_CELL_MAP_CDR = b"\x00\x01\x00\x00" + bytes(8) + b"\x01\x00\x00\x00" + bytes(1 + 3 + 48 + 4)
 
 
 def main() -> None:
@@ -39,6 +44,7 @@ def main() -> None:
     for name in ALGORITHMS:  # each algorithm's kernels (Greedy s.t. CC's drivable segments, ...)
         for start, goal, *_ in queries[:8]:
             route(snapshot, start, goal, gamma, name)
+    cell_index_from_cdr(EMPTY_CELL_MAP_CDR, 0)  # the router's walk over a received map
     print(f"numba kernels compiled or loaded in {time.perf_counter() - began:.0f} s")
 
 

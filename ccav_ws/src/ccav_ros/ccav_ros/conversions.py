@@ -13,6 +13,7 @@ from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point
 
 from ccav_core.cctc.cell_kpi import CctcParameters
+from ccav_core.cells.cdr_index import MalformedCellMapCdr, cell_index_from_cdr
 from ccav_core.cells.types import CellMap, CoreNode, GammaCell, SegmentRuns
 from ccav_core.chunked import changed_items
 from ccav_core.errors import CcavError
@@ -227,13 +228,13 @@ class CellMapStream:
         self._bounds: MapBounds | None = None
         self.converted = 0  # cells the last accepted map converted (diagnostics, benchmarks)
 
-    def accept(self, message: GammaCellMap, bounds: MapBounds) -> CellMap:
+    def accept(self, message: GammaCellMap, bounds: MapBounds, raw: bytes | None = None) -> CellMap:
         """The message's validated cell map, which becomes the stream's last; raises
         InvalidCellMap or InvalidInput (the stream unchanged). The cells' ids and revisions
-        are compared as arrays; only the changed cells are converted and checked."""
-        cell_ids = message_column(message.cells, "cell_id", np.int64)
-        bs_ids = message_column(message.cells, "bs_id", np.int64)
-        revisions = message_column(message.cells, "revision", np.uint64)
+        are compared as arrays, read from ``raw`` (the bytes the message was decoded from) in
+        one compiled walk when given, else from every decoded cell; only the changed cells are
+        converted and checked."""
+        cell_ids, bs_ids, revisions = self._index(message, raw)
         n_cells = len(revisions)
         if np.any(revisions > message.revision):
             raise InvalidCellMap(f"cell revisions after the map's revision {message.revision}")
@@ -265,6 +266,27 @@ class CellMapStream:
         self._bs_ids = bs_ids  # the checked cells' own; a kept cell's equals its previous one
         self.converted = n_cells if changed is None else len(changed)
         return cell_map
+
+    @staticmethod
+    def _index(message: GammaCellMap, raw: bytes | None) -> tuple[np.ndarray, ...]:
+        """The cells' ids, BS ids and revisions (raises InvalidCellMap for bytes that are not
+        the message's)."""
+        if raw is None:
+            return tuple(
+                message_column(message.cells, field, dtype)
+                for field, dtype in (
+                    ("cell_id", np.int64),
+                    ("bs_id", np.int64),
+                    ("revision", np.uint64),
+                )
+            )
+        try:
+            index = cell_index_from_cdr(raw, len(message.cells))
+        except MalformedCellMapCdr as error:
+            raise InvalidCellMap(f"cell map bytes: {error}") from error
+        if len(index.revisions) != len(message.cells) or index.map_revision != message.revision:
+            raise InvalidCellMap("cell map bytes are not those of the decoded message")
+        return index.cell_ids, index.bs_ids, index.revisions
 
 
 def verified_cell_map(

@@ -362,17 +362,20 @@ class Security:
         self,
         message_type: type,
         topic: str,
-        callback: Callable[[object], None],
+        callback: Callable[..., None],
         qos: QoSProfile,
         bs_id: int = -1,
         owner_signed: bool = True,
+        with_bytes: bool = False,
         **options,
     ):
         """A bounded subscription (ccav_ros.bounded: one above the kind's size bound is dropped
         by rmw uncopied) whose callback gets only messages that pass ``screen`` and the
         ``admitter``, both before decoding; every refusal is counted as
         rejected_<reason>_<Kind> and logged. ``bs_id``: a CellControl topic's BS;
-        ``owner_signed``: see ``signer_of``; ``options``: ccav_ros.bounded.subscribe_bytes's."""
+        ``owner_signed``: see ``signer_of``; ``with_bytes``: the callback also gets the bytes
+        the message was decoded from, ``callback(message, raw)``; ``options``:
+        ccav_ros.bounded.subscribe_bytes's."""
         accepts = self.acceptor(message_type, bs_id, owner_signed)
         kind, counters = message_type.__name__, (self._diagnostics,)
         subscription = None
@@ -382,7 +385,7 @@ class Security:
             if accepts(raw, name):
                 message = decode(raw, message_type, name, counters)
                 if message is not None:
-                    callback(message)
+                    callback(message, raw) if with_bytes else callback(message)
 
         subscription = subscribe_bytes(
             self._node,

@@ -8,7 +8,8 @@ route tracker (the TrackRoute action: ccav_router.route_tracker), the route clie
 each update is validated (ccav_core.trust.validation; refusals counted by reason on
 /diagnostics) and builds a new immutable routing snapshot (ccav_core.routing.facade,
 recomputing only the cells that changed: a cell whose GammaCell.revision repeats is not even
-converted, ccav_ros.conversions.CellMapStream) on the builder's thread
+converted, ccav_ros.conversions.CellMapStream, which reads the cells' revisions from the
+received bytes) on the builder's thread
 (ccav_router.snapshot_builder: the map of the scenario's gamma first, the inputs that arrived
 during a build in one), swapped in with one assignment, so a query always sees one consistent
 state; then every tracked route is re-judged on it. The executor is single-threaded: queries
@@ -100,8 +101,11 @@ class RouterNode(Node):
             self._security.subscribe(
                 GammaCellMap,
                 gamma_topic(gamma_mbps),
-                lambda message, topic_gamma=gamma_mbps: self._on_cells(message, topic_gamma),
+                lambda message, raw, topic_gamma=gamma_mbps: self._on_cells(
+                    message, raw, topic_gamma
+                ),
                 MAP_QOS,
+                with_bytes=True,
                 callback_group=updates,
             )
         self._security.subscribe(
@@ -136,9 +140,10 @@ class RouterNode(Node):
     def close(self) -> None:
         self._builder.close()
 
-    def _on_cells(self, message: GammaCellMap, topic_gamma_mbps: float) -> None:
-        """A new map of the gamma of its topic: only the cells it changed are converted and
-        validated (all of them for a gamma the scenario does not list)."""
+    def _on_cells(self, message: GammaCellMap, raw: bytes, topic_gamma_mbps: float) -> None:
+        """A new map of the gamma of its topic (``raw``: its bytes, where the cells' revisions
+        are read): only the cells it changed are converted and validated (all of them for a
+        gamma the scenario does not list)."""
         try:
             check_topic("GammaCellMap", "gamma_mbps", message.gamma_mbps, topic_gamma_mbps)
         except InvalidInput as error:
@@ -148,7 +153,7 @@ class RouterNode(Node):
             self.scenario.network, self.scenario.bs_xy_m
         )
         try:
-            cell_map = stream.accept(message, self._snap.bounds)
+            cell_map = stream.accept(message, self._snap.bounds, raw)
         except (InvalidCellMap, InvalidInput) as error:
             self._diagnostics.increment("rejected_cell_map")
             self.get_logger().error(
