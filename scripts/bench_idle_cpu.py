@@ -1,15 +1,16 @@
 """Idle CPU of the whole CCAV graph: `ccav launch` (no fleet, recorder on), nothing sent to it.
 
 For each --compose mode: start the graph on its own ROS domain and wait for it to be ready by
-its own signals: a signed cell map on every gamma's topic and a signed ESM (transient local:
-the rate map and the allocator have computed and published them) and a /diagnostics status
-from every node of the graph (``ccav_bringup.graph.ccav_graph``'s nodes: each publishes one at
-least every 4 s once it runs). The probe's participant then leaves the domain, and utime +
-stime of the launcher and every descendant process (/proc/<pid>/stat) are summed over --window
-s. Prints the start-up time to ready, CPU per process (in % of one core) and the total, the
-load average at the window's start and end, the ratio between the modes, and the same run's
-baseline: one idle rclpy process (a node, no entities, spinning) over the same window, and
-that times the graph's process count. Run after `export CCAV_ROOT=$PWD && . scripts/env.sh`:
+its own signals: a /diagnostics status from every node of the graph
+(``ccav_bringup.graph.ccav_graph``'s nodes: each publishes its first once it is constructed and
+its executor spins, then at least every 4 s) and every warm standby of the launcher prepared
+and waiting (its process named ``ccav-standby``). (An idle graph publishes no cell map, the
+rate map waiting for its first report, and so no ESM.) The probe's participant then leaves the
+domain, and utime + stime of the launcher and every descendant process (/proc/<pid>/stat) are
+summed over --window s. Prints the start-up time to ready, CPU per process (in % of one core)
+and the total, the load average at the window's start and end, the ratio between the modes,
+and the same run's baseline: one idle rclpy process (a node, no entities, spinning) over the
+same window, and that times the graph's process count. Run after `export CCAV_ROOT=$PWD && . scripts/env.sh`:
 
     python scripts/bench_idle_cpu.py [--compose none controllers] [--window 30] [--scenario F]
 """
@@ -67,61 +68,69 @@ def label(pid: int) -> str:
     return next((n for n in names if n.endswith("_node")), "launcher")
 
 
-def graph_node_names(scenario: str | None) -> set[str]:
-    """Fully qualified names of the nodes `ccav launch --bag B` runs (no fleet)."""
+def graph_plan(scenario: str | None, compose: str) -> tuple[set[str], int]:
+    """Fully qualified names of the nodes `ccav launch --bag B --compose C` runs (no fleet), and
+    how many warm standbys its launcher keeps."""
     from ccav_bringup.graph import ccav_graph, default_params_file
+    from ccav_bringup.launcher import plan_processes
     from ccav_core.model.scenario import load_scenario
 
     n_bs = len(load_scenario(scenario).bs_xy_m)
     specs = ccav_graph(range(n_bs), default_params_file(), "idle.mcap", scenario or "")
-    return {f"{spec.namespace.rstrip('/')}/{spec.name}" for spec in specs}
+    names = {f"{spec.namespace.rstrip('/')}/{spec.name}" for spec in specs}
+    return names, sum(p.standby_command is not None for p in plan_processes(specs, compose))
+
+
+def waiting_standbys(launcher_pid: int) -> int:
+    """The launcher's warm standbys that are prepared and waiting (named STANDBY_NAME)."""
+    from ccav_bringup.launcher import STANDBY_NAME
+
+    count = 0
+    for pid in descendants(launcher_pid):
+        try:
+            count += pathlib.Path(f"/proc/{pid}/comm").read_text().strip() == STANDBY_NAME
+        except FileNotFoundError:
+            continue
+    return count
 
 
 def wait_until_ready(
-    domain_id: int, scenario: str | None, launcher: subprocess.Popen, timeout_s: float
+    domain_id: int,
+    scenario: str | None,
+    compose: str,
+    launcher: subprocess.Popen,
+    timeout_s: float,
 ) -> float:
     """Seconds until the graph on ``domain_id`` is ready (see the module docstring); raises
     SystemExit with what is missing after ``timeout_s`` or when the launcher exits."""
     import rclpy
     from diagnostic_msgs.msg import DiagnosticArray
     from rclpy.executors import SingleThreadedExecutor
-
-    from ccav_core.model.scenario import load_scenario
-    from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap
-    from ccav_ros.conversions import gamma_topic
-    from ccav_ros.qos import MAP_QOS
+    from rclpy.signals import SignalHandlerOptions
 
     began = time.monotonic()
-    missing_nodes = graph_node_names(scenario)
-    missing_maps = {f"/ccav/{gamma_topic(g)}" for g in load_scenario(scenario).gamma_levels_mbps}
-    missing_maps.add("/ccav/esm")
+    missing_nodes, standbys = graph_plan(scenario, compose)
     context = rclpy.Context()
-    rclpy.init(context=context, domain_id=domain_id)
+    # no rclpy signal handler: Ctrl-C raises here and ``measure`` stops the graph
+    rclpy.init(context=context, domain_id=domain_id, signal_handler_options=SignalHandlerOptions.NO)
     try:
         node = rclpy.create_node("bench_idle_cpu_probe", context=context)
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(node)
-
-        def on_map(topic: str, message) -> None:
-            if len(message.signature):  # signed by its owner (verified by the graph's nodes)
-                missing_maps.discard(topic)
-
-        for topic in sorted(missing_maps):
-            kind = EffectiveSpeedMap if topic.endswith("/esm") else GammaCellMap
-            node.create_subscription(kind, topic, lambda m, t=topic: on_map(t, m), MAP_QOS)
         node.create_subscription(
             DiagnosticArray,
             "/diagnostics",
             lambda m: missing_nodes.difference_update(s.name for s in m.status),
             100,
         )
-        while missing_maps or missing_nodes:
+        while missing_nodes or waiting_standbys(launcher.pid) < standbys:
             waited_s = time.monotonic() - began
             if waited_s > timeout_s or launcher.poll() is not None:
                 raise SystemExit(
                     f"graph not ready after {waited_s:.0f} s (launcher "
-                    f"{'exited' if launcher.poll() is not None else 'running'}): no signed "
-                    f"{sorted(missing_maps)}, no /diagnostics from {sorted(missing_nodes)}"
+                    f"{'exited' if launcher.poll() is not None else 'running'}): no /diagnostics "
+                    f"from {sorted(missing_nodes)}; {waiting_standbys(launcher.pid)} of "
+                    f"{standbys} warm standbys waiting"
                 )
             executor.spin_once(timeout_sec=0.1)
         executor.shutdown()
@@ -149,8 +158,10 @@ def window_cpu(pids: list[int], window_s: float) -> dict[int, float]:
 def idle_rclpy_process(window_s: float, domain_id: int) -> float:
     """The baseline: CPU share of one idle rclpy process (an empty node, spinning)."""
     code = (
-        "import rclpy, sys; rclpy.init(); node = rclpy.create_node('idle_baseline'); "
-        "print('up', flush=True); rclpy.spin(node)"
+        "import rclpy\nfrom rclpy.executors import ExternalShutdownException\n"
+        "rclpy.init()\nnode = rclpy.create_node('idle_baseline')\nprint('up', flush=True)\n"
+        "try:\n    rclpy.spin(node)\nexcept (KeyboardInterrupt, ExternalShutdownException):\n"
+        "    pass\n"
     )
     environment = {**os.environ, "ROS_DOMAIN_ID": str(domain_id)}
     process = subprocess.Popen(
@@ -191,7 +202,7 @@ def measure(
             command, env=environment, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
         )
         try:
-            ready_s = wait_until_ready(domain_id, scenario, launcher, ready_timeout_s)
+            ready_s = wait_until_ready(domain_id, scenario, compose, launcher, ready_timeout_s)
             pids = [launcher.pid, *descendants(launcher.pid)]
             print(f"compose={compose}: ready after {ready_s:.0f} s; window from {load_average()}")
             usage: dict[str, float] = collections.defaultdict(float)

@@ -1,7 +1,7 @@
 """ccav_ros.bounded: a node's own bounded subscriptions (create_bounded_subscription, the rate
-map's reports and the fleet's /diagnostics; Security.subscribe, every map consumer) drop a
-message above its type's size bound in rmw, before it is copied into Python, count it as
-rejected_oversized_<Kind> and keep serving; bytes that are no message of the type are counted as
+map's reports and the fleet's /diagnostics; Security.subscribe, every map consumer, which hands
+the callback the bytes too when asked) drop a message above its type's size bound in rmw,
+before it is copied into Python, count it as rejected_oversized_<Kind> and keep serving; bytes that are no message of the type are counted as
 rejected_malformed_<Kind>; a reentrant callback group is refused."""
 
 from __future__ import annotations
@@ -27,6 +27,7 @@ def test_bounded_subscriptions_drop_oversized_messages_before_python_and_count_t
     from rclpy.callback_groups import ReentrantCallbackGroup
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
+    from rclpy.serialization import deserialize_message
 
     from ccav_ros import bounded
     from ccav_ros import security as security_module
@@ -59,7 +60,13 @@ def test_bounded_subscriptions_drop_oversized_messages_before_python_and_count_t
         lambda: BOUNDS.max_bytes("AvState"),  # a bound read at each take
         diagnostics,
     )
-    security.subscribe(AvState, "/test/secured_av_states", received["security"].append, STREAM_QOS)
+    raws: list[bytes] = []  # with_bytes: the bytes each message was decoded from
+
+    def on_secured(message: AvState, raw: bytes) -> None:
+        received["security"].append(message)
+        raws.append(raw)
+
+    security.subscribe(AvState, "/test/secured_av_states", on_secured, STREAM_QOS, with_bytes=True)
     writers = [
         writer_node.create_publisher(AvState, topic, STREAM_QOS)
         for topic in ("/test/bounded_av_states", "/test/secured_av_states")
@@ -81,6 +88,7 @@ def test_bounded_subscriptions_drop_oversized_messages_before_python_and_count_t
         spin_until(lambda: all(len(got) == 3 for got in received.values()))
         for got in received.values():
             assert [m.av_id for m in got] == ["av0", "av1", "av2"]
+        assert [deserialize_message(r, AvState) for r in raws] == received["security"]
         assert len(taken) == 8 and len(OVERSIZED_BYTES) not in taken  # never copied
         assert diagnostics.counts["rejected_oversized_AvState"] == 2
         assert diagnostics.counts["rejected_malformed_AvState"] == 2
