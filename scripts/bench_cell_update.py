@@ -6,8 +6,9 @@ usage: ./ccav  (once, to set up) then
 
 A rate-map process and a router process run (the scenario's default, Manhattan); this process
 probes them. It first seeds the rate map: every bin of every segment far above gamma from its
-nearest BS, at the speed the ESM drives that segment (so the seeded cells hold every segment:
-checked). Each round erases one more cell (largest first): its covered segments get a batch of
+nearest BS, at the speed the ESM drives that segment, and waits until the rate map's published
+maps reflect every report it took (its /diagnostics ``reports_judged``); the seeded cells must
+hold every segment (checked). Each round erases one more cell (largest first): its covered segments get a batch of
 rate reports far below gamma (every bin, from MIN_SAMPLES AVs); the clock starts when the batch
 is published. Printed per round: when the new cell map
 (/ccav/cell_maps/gamma_<g>, new revision) arrived here, and when the first GetRoute answer
@@ -27,6 +28,7 @@ import time
 import numpy as np
 
 MIN_SAMPLES = 10  # the estimator's default: reports a bin needs before it counts
+STALLED_S = 60.0  # the seeding gives up when the rate map's counts did not move for this long
 
 
 def start(package: str, executable: str, name: str, **parameters) -> subprocess.Popen:
@@ -45,6 +47,7 @@ class Probe:
 
     def __init__(self, gamma_mbps: float, scenario: str) -> None:
         import rclpy
+        from diagnostic_msgs.msg import DiagnosticArray
 
         from ccav_core.model.scenario import load_scenario
         from ccav_msgs.msg import GammaCellMap, RateReportArray
@@ -68,6 +71,35 @@ class Probe:
         )
         self.client = self.node.create_client(GetRoute, "get_route")
         self.request_type = GetRoute.Request
+        self.ratemap_status: dict[str, str] = {}  # the rate map's last /diagnostics values
+        self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, 100)
+
+    def _on_diagnostics(self, message) -> None:
+        for status in message.status:
+            if status.name == "/ccav/ratemap":
+                self.ratemap_status = {v.key: v.value for v in status.values}
+
+    def ratemap_count(self, key: str) -> int:
+        return int(self.ratemap_status.get(key, 0))
+
+    def wait_judged(self, sent: int, stalled_s: float) -> None:
+        """Until the rate map has taken ``sent`` more reports than it had and its published
+        maps reflect every report it accepted (its /diagnostics ``reports_judged``), giving up
+        when neither its reports nor its judged count moved for ``stalled_s``."""
+        received = self.ratemap_count("reports_received") + sent
+        progress, moved = None, time.perf_counter()
+        while True:
+            now = (self.ratemap_count("reports_received"), self.ratemap_count("reports_judged"))
+            if now[0] >= received and now[1] == self.ratemap_count("reports_accepted"):
+                return
+            if now != progress:
+                progress, moved = now, time.perf_counter()
+            elif time.perf_counter() - moved > stalled_s:
+                raise SystemExit(
+                    f"the rate map stalled: {now[0]:,} reports received of {received:,}, "
+                    f"{now[1]:,} judged of {self.ratemap_count('reports_accepted'):,} accepted"
+                )
+            self.spin(0.1)
 
     def spin(self, seconds: float) -> None:
         import rclpy
@@ -106,10 +138,10 @@ class Probe:
         distance = np.linalg.norm(xy[:, None, :] - self.scenario.bs_xy_m[None, :, :], axis=2)
         return np.argmin(distance, axis=1)
 
-    def publish_reports(self, bs_ids: np.ndarray, segments: np.ndarray, rate_mbps: float) -> None:
+    def publish_reports(self, bs_ids: np.ndarray, segments: np.ndarray, rate_mbps: float) -> int:
         """MIN_SAMPLES reports (from as many AVs) at the centre of every bin of each segment,
         from its BS, at one rate and the segment's ESM speed, in batches of at most the rate
-        map's batch size."""
+        map's batch size; returns how many."""
         from ccav_core.trust.validation import DEFAULT_MAX_BATCH_REPORTS
         from ccav_msgs.msg import RateReportArray
 
@@ -139,6 +171,7 @@ class Probe:
                     stamps_ns=[time.time_ns()] * (hi - lo),
                 )
             )
+        return len(seg)
 
 
 def main() -> None:
@@ -165,21 +198,23 @@ def main() -> None:
     try:
         probe = Probe(arguments.gamma, arguments.scenario)
         probe.wait(lambda: probe.reports.get_subscription_count() > 0, 120)
+        probe.wait(lambda: bool(probe.ratemap_status), 120)  # its first /diagnostics
         # Seed: every segment well above gamma from its nearest BS (Voronoi-like cells).
         every = np.arange(probe.scenario.network.n_segments)
-        probe.publish_reports(probe.nearest_bs(every), every, 10 * arguments.gamma)
+        sent = probe.publish_reports(probe.nearest_bs(every), every, 10 * arguments.gamma)
+        probe.wait_judged(sent, STALLED_S)
 
         def held() -> int:  # segments wholly in some cell of the latest map
             return len(set().union(*(c.full_segments for c in probe.cell_map().cells)))
 
-        seeded = lambda: (  # noqa: E731
-            probe.maps and probe.client.service_is_ready() and held() == len(every)
-        )
-        if not probe.wait(seeded, 30):
+        if not probe.maps or held() != len(every):
             raise SystemExit(
-                "no seeded cell map holding every segment, or no router, within 30 s: "
-                f"{held() if probe.maps else 0} of {len(every)} segments held"
+                f"the seeded cell map holds {held() if probe.maps else 0} of {len(every)} "
+                f"segments ({probe.ratemap_count('reports_accepted'):,} reports accepted of "
+                f"{sent:,} sent)"
             )
+        if not probe.wait(probe.client.service_is_ready, 120):
+            raise SystemExit("no router's get_route within 120 s")
         cells = probe.cell_map().cells
         ranked = sorted(range(len(cells)), key=lambda c: -len(cells[c].full_segments))
         covered = sorted(cells[ranked[0]].intersections)
