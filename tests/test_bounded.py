@@ -1,8 +1,9 @@
 """ccav_ros.bounded: a node's own bounded subscriptions (create_bounded_subscription, the rate
 map's reports and the fleet's /diagnostics; Security.subscribe, every map consumer, which hands
 the callback the bytes too when asked) drop a message above its type's size bound in rmw,
-before it is copied into Python, count it as rejected_oversized_<Kind> and keep serving; bytes that are no message of the type are counted as
-rejected_malformed_<Kind>; a reentrant callback group is refused."""
+before it is copied into Python, count it as rejected_oversized_<Kind> and keep serving; bytes
+that are no message of the type are counted as rejected_malformed_<Kind>; a reentrant callback
+group is refused."""
 
 from __future__ import annotations
 
