@@ -197,8 +197,8 @@ def cell_map_from_msg(
 def message_column(messages: Sequence, field: str, dtype: type) -> np.ndarray:
     """One numeric field of every message (all of one generated type) as an array, read from
     the slot that the field's property returns (rosidl's ``_<field>``) without that Python
-    call: about 1 µs a message through the property under load, 20-50 times less this way.
-    Raises TypeError for a type without that slot."""
+    call (4-16 times faster over 37,403 cells, the more so under load). Raises TypeError for a
+    type without that slot."""
     if messages and "_" + field not in type(messages[0]).__slots__:
         raise TypeError(f"{type(messages[0]).__name__} has no field {field!r}")
     return np.fromiter(map(operator.attrgetter("_" + field), messages), dtype, len(messages))
