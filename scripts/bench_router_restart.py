@@ -8,7 +8,8 @@ a component container that imported the node's modules and waits for a line on s
 what the rate map and the allocator keep on their transient-local topics: the radio model's
 signed cell map of every gamma and a signed ESM. Each round prepares a standby, waits until it
 waits, wakes it, asks GetRoute at the scenario's gamma (signed as `client_cli`, a new request
-every 0.2 s, each given 0.5 s) until one answers STATUS_OK, then kill -9s it. Printed per
+every 0.2 s, each given 0.5 s) until one answers STATUS_OK, then kill -9s it. The standby
+is woken once it says it holds the snapshot of every gamma (warm in state: ccav_router.standby). Printed per
 round: wake -> the service seen, -> the first answer (any status), -> the first OK route, and
 the router's log lines timed from the wake. Baselines in the same run: a cold start (the router
 process started from nothing, as without a standby) -> first OK, and the round trip of a route
@@ -34,6 +35,7 @@ import time
 STANDBY_NAME = "ccav-standby"
 ASK_PERIOD_S = 0.2
 ASK_TIMEOUT_S = 0.5
+WARM_LINE = "warm: routing snapshot at gamma"  # ccav_router.standby, after each build
 LOG_STAMP = re.compile(r"\[(\d+\.\d+)\]")  # rcutils' default format: [SEVERITY] [stamp] [node]
 
 
@@ -249,11 +251,21 @@ def main() -> None:
 
     figures = []
     for round_number in range(1, arguments.restarts + 1):
+        prepared = time.time()
         process, log = start(router_command(spec, standby=True), environment, standby=True)
         while comm(process.pid) != STANDBY_NAME:  # imports done, waiting on stdin
             if process.poll() is not None:
                 raise SystemExit("\n".join(line for _, line in log.lines))
             time.sleep(0.05)
+        # warm in state: the standby built the snapshot of every gamma (ccav_router.standby)
+        while not any(
+            WARM_LINE in line and line.count(",") == len(scenario.gamma_levels_mbps) - 1
+            for _, line in log.lines
+        ):
+            if process.poll() is not None or time.time() - prepared > arguments.limit_s:
+                raise SystemExit("\n".join(line for _, line in log.lines))
+            time.sleep(0.05)
+        warm_s = time.time() - prepared
         time.sleep(1.0)  # the old router's service leaves the graph
         woken = time.time()
         process.stdin.write("start\n")
@@ -261,7 +273,8 @@ def main() -> None:
         marks = prober.until_ok(woken, arguments.limit_s)
         figures.append(marks["ok"])
         print(
-            f"round {round_number}: wake -> service {marks['service']:.2f} s, first answer "
+            f"round {round_number}: standby warm {warm_s:.2f} s after its start; "
+            f"wake -> service {marks['service']:.2f} s, first answer "
             f"{marks['answer']:.2f} s, first OK {marks['ok']:.2f} s (load "
             f"{os.getloadavg()[0]:.1f})"
         )

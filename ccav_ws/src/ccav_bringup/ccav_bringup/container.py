@@ -4,6 +4,9 @@
 name, namespace, parameter files and overrides through node-specific arguments. With
 `--standby` it is a launcher's warm standby: it imports the nodes' modules, names itself
 `ccav-standby` and waits for a line on stdin (then starts the nodes) or end of input (exits 0).
+A node class with a `STANDBY` node class is warm in state too: its standby node, given the
+node's parameters under its own name, spins while the process waits and is handed to the node
+at the wake (`node_class(warm=standby.handover(), ...)`: the router's built snapshots).
 """
 
 from __future__ import annotations
@@ -12,18 +15,76 @@ import argparse
 import ctypes
 import importlib
 import json
+import pathlib
 import sys
+import threading
+
+import yaml
+from rclpy.node import Node
+from rclpy.parameter import Parameter
 
 from ccav_bringup.launcher import STANDBY_NAME, NodeSpec
-from ccav_ros.runtime import run_nodes
+from ccav_ros.runtime import WarmStandby, run_nodes
 
 _PR_SET_NAME = 15
 
 
-def node_factory(spec: NodeSpec):
+def node_class_of(spec: NodeSpec) -> type[Node]:
     module_name, _, class_name = spec.plugin.partition(":")
-    node_class = getattr(importlib.import_module(module_name), class_name)
+    return getattr(importlib.import_module(module_name), class_name)
+
+
+def node_factory(spec: NodeSpec):
+    node_class = node_class_of(spec)
     return lambda: node_class(cli_args=spec.ros_args(), use_global_arguments=False)
+
+
+def spec_parameters(spec: NodeSpec) -> list[Parameter]:
+    """The parameters the node of ``spec`` gets from its parameter files (its own entries and
+    the wildcard ones, later files winning), for a node of another name."""
+    args = spec.ros_args()
+    files = [args[i + 1] for i, arg in enumerate(args) if arg == "--params-file"]
+    values = {}
+    for path in files:  # not rclpy's parameter_dict_from_yaml_file: it reads a quoted 'on' as True
+        entries = yaml.safe_load(pathlib.Path(path).read_text()) or {}
+        for node in ("/**", spec.fully_qualified_name):
+            values |= (entries.get(node) or {}).get("ros__parameters") or {}
+    return [Parameter(name, value=value) for name, value in values.items()]
+
+
+def warm_standby(specs: list[NodeSpec]) -> WarmStandby:
+    """The standby of these nodes: each one's STANDBY node (if its class has one) until a line
+    on stdin (start) or end of input (exit)."""
+    classes = [node_class_of(s) for s in specs]  # imports every module now
+    line: list[str] = []
+    read = threading.Event()
+
+    def wait_for_line() -> None:
+        line.append(sys.stdin.readline())
+        read.set()
+
+    threading.Thread(target=wait_for_line, name="standby_stdin", daemon=True).start()
+
+    def prepare() -> list[Node]:
+        return [
+            c.STANDBY(s.namespace, spec_parameters(s))
+            for s, c in zip(specs, classes, strict=True)
+            if hasattr(c, "STANDBY")
+        ]
+
+    def wake(prepared: list[Node]) -> list[Node]:
+        _set_process_name(specs[0].name)
+        standbys = iter(prepared)
+        return [
+            c(
+                cli_args=s.ros_args(),
+                use_global_arguments=False,
+                **({"warm": next(standbys).handover()} if hasattr(c, "STANDBY") else {}),
+            )
+            for s, c in zip(specs, classes, strict=True)
+        ]
+
+    return WarmStandby(prepare, wake, lambda: bool(line[0]) if read.is_set() else None)
 
 
 def main() -> None:
@@ -44,13 +105,13 @@ def main() -> None:
         NodeSpec(**{**d, "params_files": tuple(d["params_files"])})
         for d in json.loads(arguments.nodes)
     ]
-    factories = [node_factory(s) for s in specs]  # imports every module now
+    args = [sys.argv[0], *ros_arguments]
     if arguments.standby:
+        standby = warm_standby(specs)
         _set_process_name(STANDBY_NAME)
-        if not sys.stdin.readline():
-            sys.exit(0)
-        _set_process_name(specs[0].name)
-    sys.exit(run_nodes(factories, args=[sys.argv[0], *ros_arguments], threads=arguments.threads))
+        sys.exit(run_nodes(standby, args=args, threads=arguments.threads))
+    factories = [node_factory(s) for s in specs]  # imports every module now
+    sys.exit(run_nodes(factories, args=args, threads=arguments.threads))
 
 
 def _set_process_name(name: str) -> None:

@@ -118,7 +118,8 @@ class NodeParameters:
         on_change: Callable[[Any], None] | None = None,
         constraints: str = "",
     ) -> Any:
-        row = spec(self._node.get_name(), name)
+        # a node declaring another node's table rows names it (the router's warm standby)
+        row = spec(getattr(self._node, "PARAMETER_TABLE_NODE", self._node.get_name()), name)
         if (row.default == FROM_SCENARIO) != (default is not None):
             raise TypeError(
                 f"{name}: a default is given exactly for the table's FROM_SCENARIO rows"

@@ -15,6 +15,7 @@ import sys
 import threading
 import traceback
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 import rclpy
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
@@ -38,6 +39,19 @@ DISCOVERY_RANGE_HELP = (
 )
 
 NodeFactory = Callable[[], Node]
+
+
+@dataclass(frozen=True)
+class WarmStandby:
+    """A standby process's nodes: ``prepare`` creates the nodes that spin until ``woken``
+    answers True (start: ``wake`` creates the process's nodes from them, then they are
+    destroyed) or False (exit 0); ``woken`` answers None while it should wait."""
+
+    prepare: Callable[[], list[Node]]
+    wake: Callable[[list[Node]], list[Node]]
+    woken: Callable[[], bool | None]
+
+
 _STOP = threading.Event()  # the one stop mechanism: set by a signal or by a node's request
 _STOP_STATUS: list[int] = []
 
@@ -67,9 +81,12 @@ def require_discovery_range(environ: os._Environ[str] | dict[str, str] = os.envi
 
 
 def run_nodes(
-    factories: Sequence[NodeFactory], args: Sequence[str] | None = None, threads: int = 1
+    factories: Sequence[NodeFactory] | WarmStandby,
+    args: Sequence[str] | None = None,
+    threads: int = 1,
 ) -> int:
-    """Create the nodes, spin them until SIGINT/SIGTERM, close them cleanly; return the status."""
+    """Create the nodes (a WarmStandby's after its wake), spin them until SIGINT/SIGTERM, close
+    them cleanly; return the status."""
     try:
         require_discovery_range()
     except DiscoveryRangeNotSet as error:
@@ -97,10 +114,13 @@ def run_nodes(
     )
     status = 0
     try:
-        for factory in factories:
-            node = factory()
-            nodes.append(node)
-            executor.add_node(node)
+        if isinstance(factories, WarmStandby):
+            if not _spin_standby(factories, executor, nodes):
+                return status
+        else:
+            for factory in factories:
+                nodes.append(factory())
+                executor.add_node(nodes[-1])
         _align_timers(nodes)
         while not _STOP.is_set() and rclpy.ok():
             executor.spin_once(timeout_sec=0.1)
@@ -129,6 +149,27 @@ def run_nodes(
             signal.signal(signum, handler)
         faulthandler.unregister(STACK_DUMP_SIGNAL)
     return status
+
+
+def _spin_standby(standby: WarmStandby, executor, nodes: list[Node]) -> bool:
+    """Spin the standby's prepared nodes until the wake; then the woken nodes replace them in
+    ``nodes`` and the executor. False: not woken (end of input or a stop)."""
+    nodes.extend(standby.prepare())
+    for node in nodes:
+        executor.add_node(node)
+    while (woken := standby.woken()) is None and not _STOP.is_set() and rclpy.ok():
+        executor.spin_once(timeout_sec=0.05)
+    if not woken or _STOP.is_set():
+        return False
+    prepared = list(nodes)
+    nodes.clear()
+    for node in standby.wake(prepared):
+        nodes.append(node)
+        executor.add_node(node)
+    for node in prepared:
+        executor.remove_node(node)
+        node.destroy_node()
+    return True
 
 
 def _align_timers(nodes: Sequence[Node]) -> None:

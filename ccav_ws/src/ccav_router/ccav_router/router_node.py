@@ -22,20 +22,9 @@ from __future__ import annotations
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 
-from ccav_core.routing.facade import build_snapshot
 from ccav_core.trust.envelope import MessageSizeBounds
-from ccav_core.trust.validation import InvalidInput, check_topic
-from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap
-from ccav_ros.conversions import (
-    CellMapStream,
-    InvalidCellMap,
-    InvalidSpeedMap,
-    esm_from_msg,
-    gamma_topic,
-)
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.parameters import declare
-from ccav_ros.qos import MAP_QOS
 from ccav_ros.runtime import run_nodes
 from ccav_ros.scenario_param import declare_scenario
 from ccav_ros.security import Security
@@ -43,13 +32,18 @@ from ccav_router.capacity import RouterCapacity
 from ccav_router.clients import RouteClients
 from ccav_router.route_service import RouteService, Snap
 from ccav_router.route_tracker import RouteTracker
-from ccav_router.snapshot_builder import Built, SnapshotBuilder
+from ccav_router.routing_inputs import RoutingInputs, Warm
+from ccav_router.snapshot_builder import Built
+from ccav_router.standby import RouterStandby
 
 
 class RouterNode(Node):
     """Holds the latest routing snapshot; the route service and the route tracker use it."""
 
-    def __init__(self, **node_options) -> None:
+    STANDBY = RouterStandby  # what ccav_bringup.container runs while on standby
+
+    def __init__(self, warm: Warm | None = None, **node_options) -> None:
+        """``warm``: what a warm standby built (its snapshot is served at once)."""
         super().__init__("router", **node_options)
         self.scenario = declare_scenario(self)
         network = self.scenario.network
@@ -63,13 +57,18 @@ class RouterNode(Node):
             MessageSizeBounds.of(network, len(self.scenario.bs_xy_m)),
             keyring=True,
         )  # AVs' keys: tracking
-        self._snapshot = build_snapshot(network, self.scenario.esm_speeds_mps)
-        self._esm_speeds_mps = self._snapshot.esm_speeds_mps  # the last ESM handed in
-        self._builder = SnapshotBuilder(
-            self, self._snapshot, self.scenario.gamma_mbps, self._on_built
-        )
         updates = MutuallyExclusiveCallbackGroup()
-        self._subscribe_maps(updates)
+        self._inputs = RoutingInputs(
+            self,
+            self.scenario,
+            self._security,
+            self._diagnostics,
+            lambda: self._snap.bounds,
+            self._on_built,
+            updates,
+            warm,
+        )
+        self._snapshot = self._inputs.initial
         capacity = RouterCapacity(self, self._security, self._diagnostics, updates)
         clients = RouteClients(self, self._security, self._diagnostics)
         self.route_service = RouteService(
@@ -88,24 +87,6 @@ class RouterNode(Node):
             self._security,
             capacity,
             updates,
-        )
-
-    def _subscribe_maps(self, updates: MutuallyExclusiveCallbackGroup) -> None:
-        """The cell map of every configured gamma and the ESM, in the updates group."""
-        self._cell_streams = {  # the last map of each gamma (Security's stream: kind and gamma)
-            g: CellMapStream(self.scenario.network, self.scenario.bs_xy_m)
-            for g in self.scenario.gamma_levels_mbps
-        }
-        for gamma_mbps in self.scenario.gamma_levels_mbps:
-            self._security.subscribe(
-                GammaCellMap,
-                gamma_topic(gamma_mbps),
-                lambda message, topic_gamma=gamma_mbps: self._on_cells(message, topic_gamma),
-                MAP_QOS,
-                callback_group=updates,
-            )
-        self._security.subscribe(
-            EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS, callback_group=updates
         )
 
     def _set_snap_tolerance(self, tolerance_m: float) -> None:
@@ -134,41 +115,7 @@ class RouterNode(Node):
         self.route_tracker.rejudge()
 
     def close(self) -> None:
-        self._builder.close()
-
-    def _on_cells(self, message: GammaCellMap, topic_gamma_mbps: float) -> None:
-        """A new map of the gamma of its topic: only the cells it changed are converted and
-        validated (all of them for a gamma the scenario does not list)."""
-        try:
-            check_topic("GammaCellMap", "gamma_mbps", message.gamma_mbps, topic_gamma_mbps)
-        except InvalidInput as error:
-            self._diagnostics.reject(error, f"cell map revision {message.revision}")
-            return
-        stream = self._cell_streams.get(message.gamma_mbps) or CellMapStream(
-            self.scenario.network, self.scenario.bs_xy_m
-        )
-        try:
-            cell_map = stream.accept(message, self._snap.bounds)
-        except (InvalidCellMap, InvalidInput) as error:
-            self._diagnostics.increment("rejected_cell_map")
-            self.get_logger().error(
-                f"ignoring cell map revision {message.revision}: {error}", throttle_duration_sec=5.0
-            )
-            return
-        self._diagnostics.values["cells_converted"] = str(stream.converted)
-        self._builder.submit(cell_map=cell_map)
-
-    def _on_esm(self, message: EffectiveSpeedMap) -> None:
-        try:
-            speeds = esm_from_msg(message, self.scenario.network.n_segments, self._esm_speeds_mps)
-        except InvalidSpeedMap as error:
-            self._diagnostics.increment("rejected_esm")
-            self.get_logger().error(
-                f"ignoring ESM revision {message.revision}: {error}", throttle_duration_sec=5.0
-            )
-            return
-        self._esm_speeds_mps = speeds
-        self._builder.submit(esm=(speeds, message.revision))
+        self._inputs.builder.close()
 
 
 def main() -> None:
