@@ -1,19 +1,25 @@
 """Router restart: kill -9 the router and time its warm standby's way to the first OK route.
 
 usage: CCAV_ROOT=$PWD . scripts/env.sh && python scripts/bench_router_restart.py
-       [--scenario F] [--restarts N] [--algorithm NAME]
+       [--scenario F] [--restarts N] [--algorithm NAME] [--wake-when warm|waiting]
 
 The router as `ccav launch` runs it (security on, the launcher's environment, a warm standby:
-a component container that imported the node's modules and waits for a line on stdin), fed
-what the rate map and the allocator keep on their transient-local topics: the radio model's
-signed cell map of every gamma and a signed ESM. Each round prepares a standby, waits until it
-waits, wakes it, asks GetRoute at the scenario's gamma (signed as `client_cli`, a new request
-every 0.2 s, each given 0.5 s) until one answers STATUS_OK, then kill -9s it. The standby
-is woken once it says it holds the snapshot of every gamma (warm in state: ccav_router.standby). Printed per
-round: wake -> the service seen, -> the first answer (any status), -> the first OK route, and
-the router's log lines timed from the wake. Baselines in the same run: a cold start (the router
-process started from nothing, as without a standby) -> first OK, and the round trip of a route
-to the running router. The load average is printed at the start and the end.
+a component container that imported the node's modules and waits for a line on stdin, its
+RouterStandby building the routing snapshots meanwhile: ccav_router.standby), fed what the rate
+map and the allocator keep on their transient-local topics: the radio model's signed cell map
+of every gamma and a signed ESM. Each round prepares a standby while the previous router serves,
+waits until it waits on stdin and (``--wake-when warm``, the default) until its /diagnostics say
+``warm`` (its snapshot holds every gamma the scenario lists), kill -9s the serving router, waits
+until its service has left the graph, wakes the standby and asks GetRoute at the scenario's gamma
+(signed as `client_cli`, a new request every 0.2 s, each given 0.5 s) until one answers
+STATUS_OK. ``--wake-when waiting`` wakes it as soon as it waits on stdin (what a standby that
+held no routing state gave; it also runs against an install without ccav_router.standby).
+Printed per round: the standby's RSS just before its wake, wake -> the service seen, -> the
+first answer (any status), -> the first OK route, the woken process's CPU time from the wake to
+that OK route (what load does not inflate), and its log lines timed from the wake. Baselines in
+the same run: a cold start (the router process started from nothing, as without a standby) ->
+first OK, and the round trip of a route to the running router. The load average is printed at
+the start and the end.
 """
 
 from __future__ import annotations
@@ -35,7 +41,6 @@ import time
 STANDBY_NAME = "ccav-standby"
 ASK_PERIOD_S = 0.2
 ASK_TIMEOUT_S = 0.5
-WARM_LINE = "warm: routing snapshot at gamma"  # ccav_router.standby, after each build
 LOG_STAMP = re.compile(r"\[(\d+\.\d+)\]")  # rcutils' default format: [SEVERITY] [stamp] [node]
 
 
@@ -44,6 +49,17 @@ def comm(pid: int) -> str:
         return pathlib.Path(f"/proc/{pid}/comm").read_text().strip()
     except OSError:
         return ""
+
+
+def cpu_s(pid: int) -> float:
+    """User + system CPU seconds of process ``pid`` (all its threads) so far."""
+    fields = pathlib.Path(f"/proc/{pid}/stat").read_text().rpartition(")")[2].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def rss_mib(pid: int) -> float:
+    status = pathlib.Path(f"/proc/{pid}/status").read_text()
+    return int(re.search(r"VmRSS:\s+(\d+) kB", status)[1]) / 1024
 
 
 class RouterLog:
@@ -63,6 +79,7 @@ class Prober:
 
     def __init__(self, scenario, keys: pathlib.Path, algorithm: str) -> None:
         import rclpy
+        from diagnostic_msgs.msg import DiagnosticArray
 
         from ccav_core.offline import model_cell_maps
         from ccav_core.trust import identities, key_files
@@ -74,6 +91,8 @@ class Prober:
 
         rclpy.init()
         self.node = rclpy.create_node("bench_router_restart")
+        self.statuses: dict[str, dict[str, str]] = {}  # the last /diagnostics values by node
+        self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, 10)
         self.executor = rclpy.executors.SingleThreadedExecutor()
         self.executor.add_node(self.node)
         stamp = self.node.get_clock().now().to_msg()
@@ -104,6 +123,27 @@ class Prober:
         largest = max(gamma_map.cells, key=lambda c: len(c.intersections))
         self.start, self.goal = min(largest.intersections), max(largest.intersections)
         self.algorithm = algorithm
+
+    def _on_diagnostics(self, message) -> None:
+        for status in message.status:
+            self.statuses[status.name] = {v.key: v.value for v in status.values}
+
+    def until_warm(self, standby_name: str, limit_s: float) -> None:
+        """Spin until the standby's /diagnostics say it is warm (ccav_router.standby)."""
+        self.statuses.pop(standby_name, None)  # the previous standby's
+        deadline = time.monotonic() + limit_s
+        while self.statuses.get(standby_name, {}).get("warm") != "true":
+            if time.monotonic() > deadline:
+                raise SystemExit(f"the standby not warm within {limit_s} s")
+            self.executor.spin_once(timeout_sec=0.05)
+
+    def until_service_gone(self, limit_s: float) -> None:
+        """Spin until the killed router's service has left the graph."""
+        deadline = time.monotonic() + limit_s
+        while self.client.service_is_ready():
+            if time.monotonic() > deadline:
+                raise SystemExit(f"the killed router's service still there after {limit_s} s")
+            self.executor.spin_once(timeout_sec=0.05)
 
     def call(self, timeout_s: float):
         """One signed GetRoute; its response or None (no service yet, or no answer in time)."""
@@ -206,6 +246,12 @@ def main() -> None:
     parser.add_argument("--restarts", type=int, default=5, help="standby wakes timed")
     parser.add_argument("--algorithm", default="two_layer")
     parser.add_argument("--limit-s", type=float, default=120.0, help="give up a round after")
+    parser.add_argument(
+        "--wake-when",
+        choices=("warm", "waiting"),
+        default="warm",
+        help="wake the standby once its /diagnostics say warm, or as soon as it waits on stdin",
+    )
     arguments = parser.parse_args()
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     print(f"load average at start: {' '.join(f'{v:.1f}' for v in os.getloadavg())}")
@@ -245,44 +291,48 @@ def main() -> None:
         asked = time.perf_counter()
         assert prober.call(5.0) is not None, "the running router did not answer"
         round_trips.append(time.perf_counter() - asked)
-    kill(process)
     print(f"cold start -> first OK {cold['ok']:.2f} s (service {cold['service']:.2f} s)")
     print(f"route round trip, running router: median {statistics.median(round_trips) * 1e3:.1f} ms")
 
-    figures = []
+    standby_name = ""
+    if arguments.wake_when == "warm":
+        from ccav_router.standby import STANDBY_NODE_NAME
+
+        standby_name = f"{spec.namespace}/{STANDBY_NODE_NAME}"
+    figures, cpu_figures = [], []
     for round_number in range(1, arguments.restarts + 1):
         prepared = time.time()
-        process, log = start(router_command(spec, standby=True), environment, standby=True)
-        while comm(process.pid) != STANDBY_NAME:  # imports done, waiting on stdin
-            if process.poll() is not None:
+        standby, log = start(router_command(spec, standby=True), environment, standby=True)
+        while comm(standby.pid) != STANDBY_NAME:  # imports done, waiting on stdin
+            if standby.poll() is not None:
                 raise SystemExit("\n".join(line for _, line in log.lines))
             time.sleep(0.05)
-        # warm in state: the standby built the snapshot of every gamma (ccav_router.standby)
-        while not any(
-            WARM_LINE in line and line.count(",") == len(scenario.gamma_levels_mbps) - 1
-            for _, line in log.lines
-        ):
-            if process.poll() is not None or time.time() - prepared > arguments.limit_s:
-                raise SystemExit("\n".join(line for _, line in log.lines))
-            time.sleep(0.05)
-        warm_s = time.time() - prepared
-        time.sleep(1.0)  # the old router's service leaves the graph
-        woken = time.time()
-        process.stdin.write("start\n")
-        process.stdin.close()
+        if standby_name:  # warm in state: its snapshot holds every gamma (its own signal)
+            prober.until_warm(standby_name, arguments.limit_s)
+        ready_s, ready_rss_mib = time.time() - prepared, rss_mib(standby.pid)
+        kill(process)
+        prober.until_service_gone(arguments.limit_s)
+        woken, woken_cpu_s = time.time(), cpu_s(standby.pid)
+        standby.stdin.write("start\n")
+        standby.stdin.close()
         marks = prober.until_ok(woken, arguments.limit_s)
+        answer_cpu_s = cpu_s(standby.pid) - woken_cpu_s
         figures.append(marks["ok"])
+        cpu_figures.append(answer_cpu_s)
         print(
-            f"round {round_number}: standby warm {warm_s:.2f} s after its start; "
-            f"wake -> service {marks['service']:.2f} s, first answer "
-            f"{marks['answer']:.2f} s, first OK {marks['ok']:.2f} s (load "
-            f"{os.getloadavg()[0]:.1f})"
+            f"round {round_number}: standby {arguments.wake_when} {ready_s:.2f} s after its "
+            f"start, RSS {ready_rss_mib:.1f} MiB; wake -> service {marks['service']:.2f} s, "
+            f"first answer {marks['answer']:.2f} s, first OK {marks['ok']:.2f} s, "
+            f"{answer_cpu_s:.2f} s of its CPU (load {os.getloadavg()[0]:.1f})"
         )
         print_log(log, woken, marks["ok"])
-        kill(process)
+        process = standby
+    print(f"woken router's RSS after its first OK route: {rss_mib(process.pid):.1f} MiB")
+    kill(process)
     print(
         f"wake -> first OK: median {statistics.median(figures):.2f} s, max {max(figures):.2f} s "
-        f"of {len(figures)}; {statistics.median(figures) / cold['ok']:.2f} of the cold start"
+        f"of {len(figures)}; {statistics.median(figures) / cold['ok']:.2f} of the cold start; "
+        f"its CPU median {statistics.median(cpu_figures):.2f} s, max {max(cpu_figures):.2f} s"
     )
     print(f"load average at end: {' '.join(f'{v:.1f}' for v in os.getloadavg())}")
 

@@ -5,9 +5,12 @@ woken. It takes the router's parameters (scenario, security, keys, snap toleranc
 own name, subscribes the cell maps and the ESM through the same Security and validation as the
 router (ccav_router.routing_inputs: the same keys, the same refusals, counted on its own
 /diagnostics) and builds their routing snapshot on its builder thread. It serves no service or
-action (not even parameter services). Woken, it hands what it holds to the router
-(``handover``), which answers on that snapshot at once while it receives the transient-local
-maps again itself: a map's build (seconds on Manhattan) is done before the wake, not after.
+action (not even parameter services). Its /diagnostics values say what it holds: `gammas_mbps`
+(the snapshot's gammas), `esm_revision` and `warm` ("true" once the snapshot holds every gamma
+the scenario lists: from then on a wake pays off; scripts/bench_router_restart.py waits for it).
+Woken, it hands what it holds to the router (``handover``), which answers on that snapshot at
+once while it receives the transient-local maps again itself: a map's build (seconds on
+Manhattan) is done before the wake, not after.
 """
 
 from __future__ import annotations
@@ -61,12 +64,23 @@ class RouterStandby(Node):
             MutuallyExclusiveCallbackGroup(),
         )
         self.snapshot = self._inputs.initial
+        self._report()
+
+    def _report(self) -> None:
+        """The held snapshot on /diagnostics (module docstring)."""
+        gammas = self.snapshot.gammas_mbps
+        values = self.diagnostics.values
+        values["gammas_mbps"] = " ".join(f"{g:g}" for g in gammas)
+        values["esm_revision"] = str(self.snapshot.esm_revision)
+        values["warm"] = str(set(self.scenario.gamma_levels_mbps) <= set(gammas)).lower()
 
     def _on_built(self, built: Built) -> None:
         if built.snapshot is None:
+            self.diagnostics.increment("rejected_update")
             self.get_logger().error(f"kept the previous routing state: {built.error}")
             return
         self.snapshot = built.snapshot
+        self._report()
         self.get_logger().info(
             "warm: routing snapshot at gamma "
             f"{', '.join(f'{g:g}' for g in self.snapshot.gammas_mbps)} Mbit/s, ESM revision "
