@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 from conftest import SMALL_SCENARIO, wait_for
 from rclpy.executors import SingleThreadedExecutor
@@ -21,7 +23,7 @@ pytestmark = pytest.mark.ros
 SCENARIO = load_scenario(SMALL_SCENARIO)
 
 
-def test_a_woken_router_answers_on_the_standby_snapshot_without_a_forged_map(
+def test_a_woken_router_answers_on_the_standby_snapshot_of_genuine_maps_only(
     ros_probe, tmp_path
 ) -> None:
     keys = key_files.provision(
@@ -39,34 +41,47 @@ def test_a_woken_router_answers_on_the_standby_snapshot_without_a_forged_map(
     executor = SingleThreadedExecutor(context=context)
     executor.add_node(standby)
     stamp = ros_probe.get_clock().now().to_msg()
-    publishers = {}
-    maps = {m.gamma_mbps: m for m in model_cell_maps(SCENARIO, (40.0, 55.0))}
-    for gamma, key in ((55.0, ratemap), (40.0, allocator)):  # 40: signed with another key
+    maps = {m.gamma_mbps: m for m in model_cell_maps(SCENARIO, SCENARIO.gamma_levels_mbps)}
+    publishers = {
+        g: ros_probe.create_publisher(GammaCellMap, f"/ccav/{gamma_topic(g)}", MAP_QOS)
+        for g in maps
+    }
+
+    def publish(gamma: float, cells, key) -> None:
         topic = f"/ccav/{gamma_topic(gamma)}"
-        cells = maps[gamma]
-        publishers[gamma] = ros_probe.create_publisher(GammaCellMap, topic, MAP_QOS)
-        publishers[gamma].publish(
-            signed_map_bytes(
-                cell_map_to_msg(cells, stamp, SCENARIO.bin_length_m, 0), topic, "ratemap", key
-            )
-        )
+        message = cell_map_to_msg(cells, stamp, SCENARIO.bin_length_m, 0)
+        publishers[gamma].publish(signed_map_bytes(message, topic, "ratemap", key))
+
+    forged = dataclasses.replace(maps[40.0], cells=maps[40.0].cells[:1])
+    publish(40.0, forged, allocator)  # signed as the rate map with another key
+    for gamma in (55.0, 70.0):
+        publish(gamma, maps[gamma], ratemap)
     executor.add_node(ros_probe)
 
     def spin(predicate, what: str) -> None:
         wait_for(lambda: executor.spin_once(timeout_sec=0.05) or predicate(), 30.0, 0.0, what)
 
-    spin(lambda: standby.snapshot.gammas_mbps == (55.0,), "the standby's gamma-55 snapshot")
+    def held() -> dict[float, tuple]:
+        return {m.cell_map.gamma_mbps: m.cell_map.cells for m in standby.snapshot.maps}
+
     spin(
-        lambda: standby.diagnostics.counts["rejected_forged_GammaCellMap"] >= 1,
-        "the forged gamma-40 map refused",
+        lambda: (
+            standby.diagnostics.counts["rejected_forged_GammaCellMap"] >= 1
+            and set(held()) == {55.0, 70.0}
+        ),
+        "the forged gamma-40 map refused, the genuine ones built",
     )
+    assert standby.diagnostics.values["warm"] == "false"  # the scenario lists gamma 40 too
+    publish(40.0, maps[40.0], ratemap)  # the genuine one
+    spin(lambda: 40.0 in held(), "the standby's genuine gamma-40 snapshot")
+    assert standby.diagnostics.values["warm"] == "true"
+    assert len(held()[40.0]) == len(maps[40.0].cells) > len(forged.cells)
     built = standby.snapshot
     router = RouterNode(
         warm=standby.handover(), namespace="/ccav", parameter_overrides=parameters, context=context
     )
     try:
         assert router._snapshot is built  # served at once, nothing rebuilt
-        assert 40.0 not in router._snapshot.gammas_mbps
     finally:
         router.close()
         router.destroy_node()
