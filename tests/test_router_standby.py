@@ -1,4 +1,5 @@
-"""The router's warm standby: it builds from the maps the router would accept, and only those."""
+"""The router's warm standby: it builds from the maps the router would accept, and only those;
+the router it wakes as serves that snapshot at once and takes the same maps in again for nothing."""
 
 from __future__ import annotations
 
@@ -21,69 +22,114 @@ from ccav_router.standby import RouterStandby
 
 pytestmark = pytest.mark.ros
 SCENARIO = load_scenario(SMALL_SCENARIO)
+MAPS = {m.gamma_mbps: m for m in model_cell_maps(SCENARIO, SCENARIO.gamma_levels_mbps)}
 
 
-def test_a_woken_router_answers_on_the_standby_snapshot_of_genuine_maps_only(
+class StandbyBench:
+    """A RouterStandby (security on) and the probe's signed cell map publishers, one executor."""
+
+    def __init__(self, ros_probe, tmp_path) -> None:
+        keys = key_files.provision(
+            tmp_path / "keys", identities.av_ids(2), range(len(SCENARIO.bs_xy_m))
+        )
+        self.keys = {
+            role: key_files.load_signing_key(key_files.signing_key_path(keys, role))
+            for role in ("ratemap", "allocator")
+        }
+        self.parameters = [
+            Parameter("scenario", value=str(SMALL_SCENARIO)),
+            Parameter("security", value="on"),
+            Parameter("keys_dir", value=str(keys)),
+        ]
+        self.context, self.probe = ros_probe.context, ros_probe
+        self.standby = RouterStandby("/ccav", self.parameters, context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.standby)
+        self.executor.add_node(ros_probe)
+        self.publishers = {
+            g: ros_probe.create_publisher(GammaCellMap, f"/ccav/{gamma_topic(g)}", MAP_QOS)
+            for g in MAPS
+        }
+
+    def publish(self, gamma: float, cells, signer: str = "ratemap") -> None:
+        """``cells`` signed as the rate map with ``signer``'s key (another's: a forgery)."""
+        topic = f"/ccav/{gamma_topic(gamma)}"
+        stamp = self.probe.get_clock().now().to_msg()
+        message = cell_map_to_msg(cells, stamp, SCENARIO.bin_length_m, 0)
+        self.publishers[gamma].publish(
+            signed_map_bytes(message, topic, "ratemap", self.keys[signer])
+        )
+
+    def spin(self, predicate, what: str) -> None:
+        wait_for(lambda: self.executor.spin_once(timeout_sec=0.05) or predicate(), 30.0, 0.0, what)
+
+    def held(self) -> dict[float, tuple]:
+        return {m.cell_map.gamma_mbps: m.cell_map.cells for m in self.standby.snapshot.maps}
+
+    def wake(self) -> RouterNode:
+        """The router woken with the standby's handover, spun in the standby's place."""
+        router = RouterNode(
+            warm=self.standby.handover(),
+            namespace="/ccav",
+            parameter_overrides=self.parameters,
+            context=self.context,
+        )
+        self.executor.add_node(router)
+        self.executor.remove_node(self.standby)
+        self.standby.destroy_node()
+        return router
+
+
+def test_a_woken_router_serves_the_standby_snapshot_of_genuine_maps_only(
     ros_probe, tmp_path
 ) -> None:
-    keys = key_files.provision(
-        tmp_path / "keys", identities.av_ids(2), range(len(SCENARIO.bs_xy_m))
-    )
-    ratemap = key_files.load_signing_key(key_files.signing_key_path(keys, "ratemap"))
-    allocator = key_files.load_signing_key(key_files.signing_key_path(keys, "allocator"))
-    context = ros_probe.context
-    parameters = [
-        Parameter("scenario", value=str(SMALL_SCENARIO)),
-        Parameter("security", value="on"),
-        Parameter("keys_dir", value=str(keys)),
-    ]
-    standby = RouterStandby("/ccav", parameters, context=context)
-    executor = SingleThreadedExecutor(context=context)
-    executor.add_node(standby)
-    stamp = ros_probe.get_clock().now().to_msg()
-    maps = {m.gamma_mbps: m for m in model_cell_maps(SCENARIO, SCENARIO.gamma_levels_mbps)}
-    publishers = {
-        g: ros_probe.create_publisher(GammaCellMap, f"/ccav/{gamma_topic(g)}", MAP_QOS)
-        for g in maps
-    }
-
-    def publish(gamma: float, cells, key) -> None:
-        topic = f"/ccav/{gamma_topic(gamma)}"
-        message = cell_map_to_msg(cells, stamp, SCENARIO.bin_length_m, 0)
-        publishers[gamma].publish(signed_map_bytes(message, topic, "ratemap", key))
-
-    forged = dataclasses.replace(maps[40.0], cells=maps[40.0].cells[:1])
-    publish(40.0, forged, allocator)  # signed as the rate map with another key
+    bench = StandbyBench(ros_probe, tmp_path)
+    forged = dataclasses.replace(MAPS[40.0], cells=MAPS[40.0].cells[:1])
+    bench.publish(40.0, forged, signer="allocator")
     for gamma in (55.0, 70.0):
-        publish(gamma, maps[gamma], ratemap)
-    executor.add_node(ros_probe)
-
-    def spin(predicate, what: str) -> None:
-        wait_for(lambda: executor.spin_once(timeout_sec=0.05) or predicate(), 30.0, 0.0, what)
-
-    def held() -> dict[float, tuple]:
-        return {m.cell_map.gamma_mbps: m.cell_map.cells for m in standby.snapshot.maps}
-
-    spin(
+        bench.publish(gamma, MAPS[gamma])
+    diagnostics = bench.standby.diagnostics
+    bench.spin(
         lambda: (
-            standby.diagnostics.counts["rejected_forged_GammaCellMap"] >= 1
-            and set(held()) == {55.0, 70.0}
+            diagnostics.counts["rejected_forged_GammaCellMap"] >= 1
+            and set(bench.held()) == {55.0, 70.0}
         ),
         "the forged gamma-40 map refused, the genuine ones built",
     )
-    assert standby.diagnostics.values["warm"] == "false"  # the scenario lists gamma 40 too
-    publish(40.0, maps[40.0], ratemap)  # the genuine one
-    spin(lambda: 40.0 in held(), "the standby's genuine gamma-40 snapshot")
-    assert standby.diagnostics.values["warm"] == "true"
-    assert len(held()[40.0]) == len(maps[40.0].cells) > len(forged.cells)
-    built = standby.snapshot
-    router = RouterNode(
-        warm=standby.handover(), namespace="/ccav", parameter_overrides=parameters, context=context
-    )
+    assert diagnostics.values["warm"] == "false"  # the scenario lists gamma 40 too
+    bench.publish(40.0, MAPS[40.0])  # the genuine one
+    bench.spin(lambda: 40.0 in bench.held(), "the standby's genuine gamma-40 snapshot")
+    assert diagnostics.values["warm"] == "true"
+    assert len(bench.held()[40.0]) == len(MAPS[40.0].cells) > len(forged.cells)
+    built = bench.standby.snapshot
+    router = bench.wake()
     try:
-        assert router._snapshot is built  # served at once, nothing rebuilt
+        assert router._snapshot is built  # served at once
+        counts = router._diagnostics.counts
+        bench.spin(  # the transient-local maps again: recognized by their bytes, not decoded
+            lambda: counts["repeated_GammaCellMap"] == len(MAPS), "the maps taken in again"
+        )
+        assert router._snapshot is built and not router._inputs.builder.busy
     finally:
         router.close()
         router.destroy_node()
-        executor.remove_node(standby)
-        standby.destroy_node()
+
+
+def test_a_standby_woken_with_a_build_pending_hands_no_digests(ros_probe, tmp_path) -> None:
+    bench = StandbyBench(ros_probe, tmp_path)
+    for gamma, cell_map in MAPS.items():
+        bench.publish(gamma, cell_map)
+    bench.spin(lambda: bench.standby.diagnostics.values["warm"] == "true", "a warm standby")
+    bench.publish(55.0, dataclasses.replace(MAPS[55.0], revision=MAPS[55.0].revision + 1))
+    bench.spin(lambda: bench.standby._inputs.builder.busy, "the new gamma-55 map handed in")
+    router = bench.wake()  # its build unfinished: the router must take that map in itself
+    try:
+        counts = router._diagnostics.counts
+        bench.spin(
+            lambda: router._snapshot.maps[1].cell_map.revision == MAPS[55.0].revision + 1,
+            "the woken router's build of the new gamma-55 map",
+        )
+        assert counts["repeated_GammaCellMap"] == 0
+    finally:
+        router.close()
+        router.destroy_node()

@@ -24,6 +24,7 @@ v* and so the ESM and the routes; restart the node with new parameters instead."
 
 from __future__ import annotations
 
+import hashlib
 import os
 import pathlib
 import time
@@ -366,13 +367,17 @@ class Security:
         qos: QoSProfile,
         bs_id: int = -1,
         owner_signed: bool = True,
+        delivered: dict[str, bytes] | None = None,
         **options,
     ):
         """A bounded subscription (ccav_ros.bounded: one above the kind's size bound is dropped
         by rmw uncopied) whose callback gets only messages that pass ``screen`` and the
         ``admitter``, both before decoding; every refusal is counted as
         rejected_<reason>_<Kind> and logged. ``bs_id``: a CellControl topic's BS;
-        ``owner_signed``: see ``signer_of``; ``options``: ccav_ros.bounded.subscribe_bytes's."""
+        ``owner_signed``: see ``signer_of``; ``delivered``: the sha256 of the last message
+        handed to ``callback`` by topic, kept up to date here (a warm standby hands it to the
+        node it wakes as): a message with that digest, admitted, is neither decoded nor handed
+        over again (counted as repeated_<Kind>); ``options``: ccav_ros.bounded.subscribe_bytes's."""
         accepts = self.acceptor(message_type, bs_id, owner_signed)
         kind, counters = message_type.__name__, (self._diagnostics,)
         subscription = None
@@ -380,6 +385,12 @@ class Security:
         def on_bytes(raw: bytes) -> None:
             name = subscription.topic_name
             if accepts(raw, name):
+                if delivered is not None:
+                    digest = hashlib.sha256(raw).digest()
+                    if delivered.get(name) == digest:
+                        self._diagnostics.increment(f"repeated_{kind}")
+                        return
+                    delivered[name] = digest
                 message = decode(raw, message_type, name, counters)
                 if message is not None:
                     callback(message)

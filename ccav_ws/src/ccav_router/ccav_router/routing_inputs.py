@@ -33,11 +33,14 @@ from ccav_router.snapshot_builder import Built, SnapshotBuilder
 
 @dataclass(frozen=True)
 class Warm:
-    """What a warm standby built: the last snapshot, each gamma's stream, the last ESM."""
+    """What a warm standby built: the last snapshot, each gamma's stream, the last ESM, and the
+    digests of the messages they came from (``Security.subscribe``'s ``delivered``: the woken
+    router neither decodes nor converts again the transient-local maps it receives anew)."""
 
     snapshot: RoutingSnapshot
     cell_streams: dict[float, CellMapStream]
     esm_speeds_mps: np.ndarray
+    delivered: dict[str, bytes]
 
 
 class RoutingInputs:
@@ -69,6 +72,7 @@ class RoutingInputs:
             if warm is None
             else warm.cell_streams
         )
+        self._delivered = {} if warm is None else warm.delivered  # Security.subscribe's
         self.builder = SnapshotBuilder(node, self.initial, scenario.gamma_mbps, on_built)
         for gamma_mbps in scenario.gamma_levels_mbps:
             security.subscribe(
@@ -77,15 +81,25 @@ class RoutingInputs:
                 lambda message, topic_gamma=gamma_mbps: self._on_cells(message, topic_gamma),
                 MAP_QOS,
                 callback_group=callback_group,
+                delivered=self._delivered,
             )
         security.subscribe(
-            EffectiveSpeedMap, "esm", self._on_esm, MAP_QOS, callback_group=callback_group
+            EffectiveSpeedMap,
+            "esm",
+            self._on_esm,
+            MAP_QOS,
+            callback_group=callback_group,
+            delivered=self._delivered,
         )
 
     def warm(self, snapshot: RoutingSnapshot) -> Warm:
-        """Stop building; what is held, with ``snapshot`` the last one built."""
+        """Stop building; what is held, with ``snapshot`` the last one built. The digests of
+        the messages taken in go with it only when ``snapshot`` holds all of them (the builder
+        idle); else the woken router takes every map in again."""
+        idle = not self.builder.busy
         self.builder.close()
-        return Warm(snapshot, self.cell_streams, self._esm_speeds_mps)
+        delivered = dict(self._delivered) if idle else {}
+        return Warm(snapshot, self.cell_streams, self._esm_speeds_mps, delivered)
 
     def _on_cells(self, message: GammaCellMap, topic_gamma_mbps: float) -> None:
         """A new map of the gamma of its topic: only the cells it changed are converted and
