@@ -44,11 +44,12 @@ from ccav_ros.qos import MAP_QOS, SERVICE_QOS, STREAM_QOS
 pytestmark = pytest.mark.ros
 
 # router process up (warm standby woken) -> first OK route: the goal is 2 s of wall time, a
-# figure of the machine's load (docs/robustness.md: bench_fleet_restarts.py measures it); the
+# figure of the machine's load (docs/robustness.md: bench_router_restart.py measures it); the
 # test bounds the router's own work for it instead, its CPU time from the restart to the first
-# OK route (rebuilding the snapshot from the transient-local maps), which load does not inflate;
-# without a rebuild it never answers (the wait for the route fails).
-ROUTER_RESTART_CPU_S = 5.0
+# OK route, which load does not inflate: its warm standby built the snapshot from the
+# transient-local maps before the wake (0.02-0.12 s measured; a rebuild after the wake took
+# seconds); without any snapshot it never answers (the wait for the route fails).
+ROUTER_RESTART_CPU_S = 1.0
 CHECKPOINT_PERIOD_S = 1.0
 EXECUTABLES = (
     "ratemap_node",
