@@ -91,6 +91,14 @@ class RunLayered:
         drivable.flags.writeable = False
         return drivable
 
+    @cached_property
+    def search_csr(self) -> tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64]]:
+        """The CSR (time_s, heads, row pointers) of ``fastest_route``'s search graph: the
+        pieces, the transitions, and the start and goal terminals of every RI."""
+        g = self.graphs
+        return _search_csr(g.tail, g.head, g.time_s, *self.transitions, g.node_kind, g.node_id,
+                           g.node_intersection, self.network.n_intersections)  # fmt: skip
+
     def starts_in_cells(self, intersection_id: int) -> bool:
         """Whether some cell holds the RI's free state (``LayeredCells.cells_at``)."""
         g = self.graphs
@@ -107,9 +115,7 @@ class RunLayered:
         if start == goal:
             return None
         g, n, total = self.graphs, self.network.n_intersections, self.n_nodes
-        csr = _search_csr(g.tail, g.head, g.time_s, *self.transitions, g.node_kind, g.node_id,
-                          g.node_intersection, n)  # fmt: skip
-        walk = csr_terminal_walk(*csr, total, n, start, goal)
+        walk = csr_terminal_walk(*self.search_csr, total, n, start, goal)
         if walk is None:
             return None
         cell = np.searchsorted(g.node_start, walk, side="right") - 1
