@@ -168,13 +168,17 @@ class PointModel:
     def route(self, snapshot: RoutingSnapshot, trial: Trial, algorithm: str) -> RoadPath | None:
         """The algorithm's route for the trial's query (its ``solve`` on this point's map, as
         ``facade.route`` calls it; the trial's start and goal are distinct RIs)."""
-        query = RouteQuery(trial.start, trial.goal, trial.seed, DEFAULT_MAX_TOP_LAYER_PATHS)
-        return REGISTRY[algorithm].solve(snapshot, snapshot.maps[0], query).path
+        return REGISTRY[algorithm].solve(snapshot, snapshot.maps[0], trial_query(trial)).path
 
     def covered_fraction(self, trace: TripTrace) -> float:
         return lookup_covered_fraction(
             trace, self.builder.layout, self.best_covered, self.speeds_mps
         )
+
+
+def trial_query(trial: Trial) -> RouteQuery:
+    """The trial's one query, seeded with the trial's seed."""
+    return RouteQuery(trial.start, trial.goal, trial.seed, DEFAULT_MAX_TOP_LAYER_PATHS)
 
 
 @kernel

@@ -19,11 +19,21 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ccav_core.experiments.parallel import parallel_map
-from ccav_core.experiments.point_model import PointModel, bins_covered_fraction, trace_bins
+from ccav_core.experiments.point_model import (
+    PointModel,
+    bins_covered_fraction,
+    trace_bins,
+    trial_query,
+)
 from ccav_core.experiments.trial_plan import ALGORITHMS, Trial, random_trial
 from ccav_core.model.road_path import RoadPath
 from ccav_core.model.roadnet import RoadNetwork
-from ccav_core.routing.baselines import RoadGraph, default_max_cc_segments
+from ccav_core.routing.baselines import (
+    GREEDY_CC,
+    LookedUpMask,
+    RoadGraph,
+    default_max_cc_segments,
+)
 from ccav_core.routing.facade import RoutingSnapshot
 from ccav_core.routing.move_cost import driven_duration_s
 from ccav_core.routing.registry import ALGORITHMS as REGISTRY
@@ -68,6 +78,26 @@ def _ends_in_cells(snapshot: RoutingSnapshot, trial: Trial) -> bool:
     return layered.starts_in_cells(trial.start) and layered.ends_in_cells(trial.goal)
 
 
+@dataclass
+class _GreedyCcRoutes:
+    """Greedy s.t. CC's routes of one trial, each with the RSs its walk looked up in its
+    CC-drivable mask and their values there: at a point whose mask has those values, the walk
+    (the same road, query and seed) makes the same moves, so the route is reused."""
+
+    found: list[tuple[NDArray[np.int64], NDArray[np.bool_], RoadPath | None]]
+
+    def route(self, snapshot: RoutingSnapshot, trial: Trial) -> RoadPath | None:
+        mask = snapshot.maps[0].layered.segment_cc_drivable
+        for looked_up, values, path in self.found:
+            if np.array_equal(mask[looked_up], values):
+                return path
+        recorded = LookedUpMask(mask)
+        path = GREEDY_CC.route(snapshot.road, recorded, trial_query(trial))
+        looked_up = np.fromiter(recorded.looked_up, np.int64, len(recorded.looked_up))
+        self.found.append((looked_up, mask[looked_up], path))
+        return path
+
+
 def _run_chunk(setup: TrialSetup, trials: Sequence[int]) -> list[TrialOutcome]:
     return [run_trial(setup, t) for t in trials]
 
@@ -87,6 +117,7 @@ def run_trial(setup: TrialSetup, index: int) -> TrialOutcome:
         default_max_cc_segments(road_graph, trial.start, trial.goal),
     )
     road: dict[str, RoadPath | None] = {}  # the cell-independent routes, once
+    greedy_cc = _GreedyCcRoutes([])
     # Per distinct route (many repeat over the points): its Remark 3 duration, the (class,
     # bin) and duration of its trace's samples (the points share one BinLayout: ``prepare``).
     driven: dict[tuple[int, ...], tuple[float, tuple, NDArray[np.float64]]] = {}
@@ -97,6 +128,8 @@ def run_trial(setup: TrialSetup, index: int) -> TrialOutcome:
                 path = road[algorithm]
             elif REGISTRY[algorithm].is_cc and not _ends_in_cells(snapshot, trial):
                 continue  # no route: not found, P_c 0
+            elif algorithm == GREEDY_CC.name:
+                path = greedy_cc.route(snapshot, trial)
             else:
                 path = point.route(snapshot, trial, algorithm)
                 if algorithm in ROAD_ALGORITHMS:

@@ -296,9 +296,23 @@ def greedy_route(
     )
 
 
+class LookedUpMask:
+    """A CC-drivable mask (m,) that records the RSs looked up in it (``looked_up``): Greedy s.t.
+    CC's route depends on its mask only through them, so a mask equal to this one there gives
+    the same route (the routing experiment's points reuse it)."""
+
+    def __init__(self, mask: NDArray[np.bool_]) -> None:
+        self.mask = mask
+        self.looked_up: set[int] = set()
+
+    def __getitem__(self, segment: int) -> bool:
+        self.looked_up.add(segment)
+        return bool(self.mask[segment])
+
+
 def greedy_cc_route(
     road: RoadGraph,
-    cc_drivable: NDArray[np.bool_],
+    cc_drivable: NDArray[np.bool_] | LookedUpMask,
     start: int,
     goal: int,
     rng: np.random.Generator,
@@ -328,7 +342,7 @@ def greedy_cc_route(
 
 def greedy_cc_walk(
     road: RoadGraph,
-    cc_drivable: NDArray[np.bool_],
+    cc_drivable: NDArray[np.bool_] | LookedUpMask,
     start: int,
     goal: int,
     rng: np.random.Generator,
@@ -386,7 +400,10 @@ def greedy_cc_walk(
 
 
 def _way_back(
-    road: RoadGraph, cc_drivable: NDArray[np.bool_], state: int, tried: dict[int, set[int]]
+    road: RoadGraph,
+    cc_drivable: NDArray[np.bool_] | LookedUpMask,
+    state: int,
+    tried: dict[int, set[int]],
 ) -> list[int] | None:
     """Greedy s.t. CC's rule (4): the fastest drive (RS ids) on allowed CC-drivable RSs from
     turn state ``state`` to another turn state that may take a CC-drivable RS not yet tried
@@ -469,9 +486,15 @@ class GreedyCc:
     no_route_reason = GREEDY_BOUND_REASON
 
     def solve(self, snapshot: RoutingSnapshot, prepared: MapRouting, query: RouteQuery) -> Solution:
+        return Solution(self.route(snapshot.road, prepared.layered.segment_cc_drivable, query))
+
+    @staticmethod
+    def route(
+        road: RoadGraph, cc_drivable: NDArray[np.bool_] | LookedUpMask, query: RouteQuery
+    ) -> RoadPath | None:
+        """The query's route on the CC-drivable RSs ``cc_drivable``."""
         rng = np.random.default_rng(query.seed % 2**64)
-        cc_drivable = prepared.layered.segment_cc_drivable
-        return Solution(greedy_cc_route(snapshot.road, cc_drivable, query.start, query.goal, rng))
+        return greedy_cc_route(road, cc_drivable, query.start, query.goal, rng)
 
 
 SHORTEST_TIME, GREEDY, GREEDY_CC = ShortestTime(), Greedy(), GreedyCc()
