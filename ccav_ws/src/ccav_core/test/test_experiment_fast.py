@@ -21,13 +21,13 @@ from ccav_core.cells.builder import CellBuilder
 from ccav_core.cells.speed_classes import judged_class
 from ccav_core.cells.types import END_TOLERANCE_M
 from ccav_core.experiments import routing_experiment
-from ccav_core.experiments.point_model import PointModel, coverage_table
+from ccav_core.experiments.point_model import PointModel, coverage_table, trial_query
 from ccav_core.experiments.routing_experiment import run_experiment
 from ccav_core.experiments.trial_plan import ALGORITHMS, ExperimentConfig, random_trial
-from ccav_core.experiments.trial_run import TrialSetup, run_trial
+from ccav_core.experiments.trial_run import TrialSetup, _GreedyCcRoutes, run_trial
 from ccav_core.model.scenario import load_scenario
 from ccav_core.model.speed_profile import REMARK3_ACCELERATION_MPS2
-from ccav_core.routing.baselines import RoadGraph, shortest_time_route
+from ccav_core.routing.baselines import GREEDY_CC, LookedUpMask, RoadGraph, shortest_time_route
 from ccav_core.routing.cell_graph import build_cell_graphs, cell_transitions
 from ccav_core.routing.cell_graph_kernels import graph_arrays
 from ccav_core.routing.facade import RouteStatus, build_snapshot, route
@@ -481,3 +481,30 @@ def test_greedy_cc_reads_the_distances_it_read_one_by_one(points):
         all_m = road.distance_to_m(goal, everyone)
         one_m = [road.distance_to_m(goal, np.array([i]))[0] for i in everyone.tolist()]
         assert all_m.tolist() == one_m
+
+
+def test_greedy_cc_routes_are_reused_only_where_the_walk_repeats(points):
+    """Greedy s.t. CC's route depends on its CC-drivable mask only through the RSs its walk
+    looked up (``LookedUpMask``): with every other RS flipped the route is the same. A trial's
+    points reuse routes by that rule (``_GreedyCcRoutes``): each gets the route a fresh walk
+    on its own mask gives, and some are reused."""
+    scenario, models = points
+    network = scenario.network
+    reused = compared = 0
+    for index in range(TRIALS):
+        trial = random_trial(network, scenario.speed_classes_mps, SEED, index)
+        road = RoadGraph(network, trial.esm_speeds_mps)
+        routes = _GreedyCcRoutes([])
+        for model in models:
+            snapshot = model.snapshot(trial, road)
+            mask = snapshot.maps[0].layered.segment_cc_drivable
+            recorded = LookedUpMask(mask)
+            fresh = GREEDY_CC.route(road, recorded, trial_query(trial))
+            flipped = ~mask
+            flipped[list(recorded.looked_up)] = mask[list(recorded.looked_up)]
+            assert GREEDY_CC.route(road, flipped, trial_query(trial)) == fresh
+            before = len(routes.found)
+            assert routes.route(snapshot, trial) == fresh
+            reused += len(routes.found) == before
+            compared += 1
+    assert 0 < reused < compared
