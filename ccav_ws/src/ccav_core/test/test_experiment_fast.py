@@ -413,7 +413,7 @@ def test_remark3_durations_brake_before_slower_segments(points):
     trial = random_trial(network, scenario.speed_classes_mps, SEED, 0)
     esm = trial.esm_speeds_mps
     segments = list(
-        shortest_time_route(RoadGraph(network, esm), trial.start, trial.goal).segment_ids
+        shortest_time_route(RoadGraph(network, esm), trial.start, trial.goal).path.segment_ids
     )
     assert len(set(esm[segments].tolist())) > 1  # the speed changes along the route
     duration = driven_duration_s(network, segments, esm)

@@ -1,4 +1,5 @@
-"""The move cost of Remark 3's profile (``routing.move_cost``) and Shortest Time planned on it."""
+"""Remark 3's profile as Shortest Time's objective: the pair costs (``routing.move_cost``), a
+lower bound of the time as driven, and the exact search on them (``routing.driven_search``)."""
 
 import itertools
 import math
@@ -8,62 +9,79 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from scipy.sparse.csgraph import dijkstra
 from test_routing_turns import restricted
 
 from ccav_core.model.roadnet import RoadNetwork, manhattan_grid
-from ccav_core.model.speed_profile import REMARK3_ACCELERATION_MPS2
-from ccav_core.routing.baselines import RoadGraph, cruise_route, planned_route, shortest_time_route
-from ccav_core.routing.move_cost import (
-    driven_duration_s,
-    move_ramp_s,
-    planned_duration_s,
-    ramp_fits,
-)
+from ccav_core.model.speed_profile import REMARK3_ACCELERATION_MPS2, SpeedProfile
+from ccav_core.routing.baselines import RoadGraph, shortest_time_route
+from ccav_core.routing.driven_search import fastest_driven_route
+from ccav_core.routing.move_cost import driven_duration_s, move_pair_graph, planned_duration_s
 
 A = REMARK3_ACCELERATION_MPS2
 
 
-def line(lengths_m) -> RoadNetwork:
-    """A one-way line of straight segments 0 -> 1 -> ... (segment k from RI k to RI k + 1)."""
-    x = np.concatenate([[0.0], np.cumsum(lengths_m)])
-    xy = np.column_stack([x, np.zeros(len(x))])
+def straight_segments(xy_m, segment_from, segment_to, lengths_m) -> RoadNetwork:
+    """One-way straight segments between RIs at ``xy_m``, of ``lengths_m``."""
+    xy = np.asarray(xy_m, dtype=np.float64)
+    tail, head = np.asarray(segment_from), np.asarray(segment_to)
     m = len(lengths_m)
     return RoadNetwork(
         intersection_xy_m=xy,
-        segment_from=np.arange(m),
-        segment_to=np.arange(1, m + 1),
+        segment_from=tail,
+        segment_to=head,
         segment_length_m=np.asarray(lengths_m, dtype=np.float64),
         segment_lanes=np.ones(m, np.int32),
         segment_speed_limit_mps=np.full(m, 30.0),
         segment_reverse=np.full(m, -1),
-        shape_xy_m=np.stack([xy[:-1], xy[1:]], axis=1).reshape(-1, 2),
+        shape_xy_m=np.stack([xy[tail], xy[head]], axis=1).reshape(-1, 2),
         shape_offsets=np.arange(0, 2 * m + 1, 2),
     )
 
 
-def test_a_ramp_that_fits_costs_the_closed_form_on_either_side():
+def line(lengths_m) -> RoadNetwork:
+    """A one-way line of segments 0 -> 1 -> ... (segment k from RI k to RI k + 1)."""
+    x = np.concatenate([[0.0], np.cumsum(lengths_m)])
+    m = len(lengths_m)
+    xy = np.column_stack([x, np.zeros(m + 1)])
+    return straight_segments(xy, np.arange(m), np.arange(1, m + 1), lengths_m)
+
+
+def two_ways() -> tuple[RoadNetwork, np.ndarray]:
+    """RI 0 to RI 3 along 400 m at 30 m/s, 20 m at 30 m/s, 400 m at 10 m/s (planned 55.04 s:
+    the braking to 10 m/s crosses the 20 m segment, driven 57.33 s) or along one segment of
+    56.2 s: the least planned time is not the fastest as driven."""
+    lengths = [400.0, 20.0, 400.0, 820.0]
+    xy = [[0.0, 0.0], [400.0, 0.0], [420.0, 0.0], [820.0, 0.0]]
+    network = straight_segments(xy, [0, 1, 2, 0], [1, 2, 3, 3], lengths)
+    return network, np.array([30.0, 30.0, 10.0, 820.0 / 56.2])
+
+
+def test_the_planned_time_is_exact_where_each_boundary_is_set_by_its_two_segments():
     network = line([400.0, 400.0])
-    for speeds in ([30.0, 10.0], [10.0, 30.0]):
-        cost = move_ramp_s(network, np.array(speeds), [0], [1])[0]
-        assert math.isclose(cost, (30.0 - 10.0) ** 2 / (2 * A * 30.0), rel_tol=1e-12)
-        assert ramp_fits(network, np.array(speeds), [0], [1])[0]
+    for speeds in ([30.0, 10.0], [10.0, 30.0], [20.0, 20.0]):
         assert math.isclose(
             planned_duration_s(network, [0, 1], np.array(speeds)),
             driven_duration_s(network, [0, 1], np.array(speeds)),
             rel_tol=1e-12,
-        )  # exact when the ramp fits
-    assert move_ramp_s(network, np.array([20.0, 20.0]), [0], [1])[0] == 0.0
-    assert driven_duration_s(network, [], np.array([20.0, 20.0])) == 0.0
-    assert planned_duration_s(network, [], np.array([20.0, 20.0])) == 0.0
+        )
+    # a segment too short to reach its cap between two slow ones: its peak, still exact
+    network = line([400.0, 30.0, 400.0])
+    speeds = np.array([10.0, 30.0, 10.0])
+    assert math.isclose(
+        planned_duration_s(network, [0, 1, 2], speeds),
+        driven_duration_s(network, [0, 1, 2], speeds),
+        rel_tol=1e-12,
+    )
+    assert driven_duration_s(network, [], speeds) == planned_duration_s(network, [], speeds) == 0.0
 
 
-def test_a_ramp_longer_than_the_half_segment_counts_that_half_only():
-    network = line([100.0, 400.0])  # the 30 m/s ramp is 200 m; the half segment 50 m
-    speeds = np.array([30.0, 10.0])
-    assert not ramp_fits(network, speeds, [0], [1])[0]
-    half_s = (math.sqrt(10.0**2 + 2 * A * 50.0) - 10.0) / A - 50.0 / 30.0
-    assert math.isclose(move_ramp_s(network, speeds, [0], [1])[0], half_s, rel_tol=1e-12)
-    assert planned_duration_s(network, [0, 1], speeds) < driven_duration_s(network, [0, 1], speeds)
+def test_a_ramp_across_a_whole_segment_makes_the_planned_time_a_strict_lower_bound():
+    network = line([400.0, 20.0, 400.0])  # braking from 30 to 10 m/s takes 200 m: past segment 1
+    speeds = np.array([30.0, 30.0, 10.0])
+    assert planned_duration_s(network, [0, 1, 2], speeds) < driven_duration_s(
+        network, [0, 1, 2], speeds
+    )
 
 
 @settings(max_examples=100, deadline=None)
@@ -71,14 +89,15 @@ def test_a_ramp_longer_than_the_half_segment_counts_that_half_only():
     st.lists(st.sampled_from([10.0, 40.0, 100.0, 250.0, 600.0]), min_size=1, max_size=12),
     st.lists(st.sampled_from([5.0, 10.0, 20.0, 30.0]), min_size=12, max_size=12),
 )
-def test_the_planned_time_is_a_lower_bound_exact_where_every_ramp_fits(lengths, caps):
+def test_the_planned_time_is_a_lower_bound_exact_where_no_ramp_crosses_a_segment(lengths, caps):
     network = line(lengths)
     speeds = np.array(caps[: len(lengths)])
     route = np.arange(len(lengths))
     planned = planned_duration_s(network, route, speeds)
     driven = driven_duration_s(network, route, speeds)
     assert planned <= driven * (1 + 1e-12)
-    if ramp_fits(network, speeds, route[:-1], route[1:]).all():
+    boundary_mps = SpeedProfile.of(lengths, speeds, A).entry_mps[1:]
+    if np.allclose(boundary_mps, np.minimum(speeds[:-1], speeds[1:]), rtol=1e-12):
         assert math.isclose(planned, driven, rel_tol=1e-9)
 
 
@@ -99,36 +118,73 @@ def routes_between(network: RoadNetwork, start: int, goal: int, drivable) -> lis
     return found
 
 
-@pytest.mark.slow  # ~30 s at a load of 11: every route of 72 pairs, 8 networks
-@pytest.mark.parametrize("restricted_moves", [False, True])
-def test_shortest_time_is_the_fastest_as_driven_up_to_its_certified_gap(restricted_moves):
-    """On small grids against every route (independent enumeration): the planned route is least
-    in planned time; Shortest Time is never slower as driven than it or the cruise-time route,
-    and slower than the fastest route as driven by at most the planned route's gap (driven -
-    planned), so exactly the fastest where that bound is exact."""
+def small_grids():
+    """Small grids of 60 m blocks (ramps of up to 200 m cross whole segments) with random caps
+    and 10 % of the segments undrivable: two 2 x 2 grids with every move, six 3 x 2 grids with
+    20 % of the moves removed (every route of a 3 x 2 grid with every move: ~30 s)."""
     rng = np.random.default_rng(7)
-    exact = 0
-    for _ in range(4):
-        network = manhattan_grid(avenues=3, streets=2, block_length_m=120.0, block_width_m=60.0)
-        if restricted_moves:
+    for avenues in (2, 2, 3, 3, 3, 3, 3, 3):
+        network = manhattan_grid(avenues, 2, block_length_m=60.0, block_width_m=30.0)
+        if avenues == 3:
             network = restricted(network, rng, keep=0.8, keep_u_turn=0.3)
         speeds = rng.choice([10.0, 20.0, 30.0], network.n_segments)
         speeds[rng.random(network.n_segments) < 0.1] = 0.0  # undrivable
+        yield network, speeds
+
+
+@pytest.mark.slow  # ~15 s at a load of 11: every route of 144 pairs
+def test_shortest_time_is_the_fastest_route_as_driven():
+    """On small grids against every route (independent enumeration): the move-pair graph's
+    distance is the least planned time, and Shortest Time's route is the fastest as driven."""
+    exact = answered = 0
+    for network, speeds in small_grids():
         road = RoadGraph(network, speeds)
+        graph = road.move_pairs
         for start, goal in itertools.permutations(range(network.n_intersections), 2):
             every = routes_between(network, start, goal, speeds > 0)
             answer = shortest_time_route(road, start, goal)
-            assert (answer is None) == (not every)
-            if answer is None:
+            assert (answer.path is None) == (not every)
+            if answer.path is None:
                 continue
-            planned = planned_route(road, start, goal)
+            assert not answer.truncated
+            to_goal_s = dijkstra(graph.reverse, indices=graph.arrival_node(goal))
             least_planned = min(planned_duration_s(network, r, speeds) for r in every)
-            assert math.isclose(planned_duration_s(network, planned, speeds), least_planned)
-            fastest = min(driven_duration_s(network, r, speeds) for r in every)
-            driven = driven_duration_s(network, answer.segment_ids, speeds)
-            assert driven <= driven_duration_s(network, planned, speeds) + 1e-9
-            assert driven <= driven_duration_s(network, cruise_route(road, start, goal), speeds)
-            gap = driven_duration_s(network, planned, speeds) - least_planned
-            assert fastest - 1e-9 <= driven <= fastest + gap + 1e-9
-            exact += gap < 1e-9
-    assert exact  # the exact case is exercised
+            first = graph.first_nodes(road.options(start))
+            assert math.isclose(to_goal_s[first].min(), least_planned, rel_tol=1e-12)
+            driven = {tuple(r): driven_duration_s(network, r, speeds) for r in every}
+            fastest = min(driven.values())
+            assert math.isclose(driven[answer.path.segment_ids], fastest, rel_tol=1e-12)
+            exact += math.isclose(least_planned, fastest, rel_tol=1e-12)
+            answered += 1
+    assert exact < answered  # some bounds are inexact (two_ways: one where it changes the route)
+
+
+def test_the_search_re_times_past_a_planned_fastest_route_that_is_slower_as_driven():
+    network, speeds = two_ways()
+    assert (
+        planned_duration_s(network, [0, 1, 2], speeds)
+        < 56.2
+        < driven_duration_s(network, [0, 1, 2], speeds)
+    )
+    answer = shortest_time_route(RoadGraph(network, speeds), 0, 3)
+    assert answer.path.segment_ids == (3,) and answer.top_layer_paths == 2
+    assert not answer.truncated
+
+
+def test_a_search_cut_short_says_so_and_still_answers():
+    """One expansion allowed once a route is found: the planned-fastest route, flagged."""
+    network, speeds = two_ways()
+    road = RoadGraph(network, speeds)
+    found = fastest_driven_route(
+        network, speeds, road.move_pairs, road.options(0), 3, max_expansions=1
+    )
+    assert found == ([0, 1, 2], 1, True)
+
+
+def test_the_move_pair_graph_leaves_out_undrivable_segments():
+    network = line([100.0, 100.0, 100.0])
+    graph = move_pair_graph(network, np.array([10.0, 0.0, 10.0]))
+    assert not len(graph.move_from)  # both moves touch segment 1
+    to_goal_s = dijkstra(graph.reverse, indices=graph.arrival_node(3))
+    assert np.isinf(to_goal_s[graph.first_nodes([0])]).all()
+    assert to_goal_s[graph.first_nodes([2])][0] == pytest.approx(10.0)

@@ -69,14 +69,7 @@ class SpeedProfile:
         backward = np.minimum.accumulate((w + 2 * a * x)[::-1])[::-1] - 2 * a * x
         u = np.sqrt(np.minimum(forward, backward))
         u0, u1 = np.minimum(u[:-1], cap), np.minimum(u[1:], cap)
-        rise = (cap**2 - u0**2) / (2 * a)
-        fall = length - (cap**2 - u1**2) / (2 * a)
-        peak = np.clip(0.5 * length + (u1**2 - u0**2) / (4 * a), 0.0, length)
-        short = rise > fall
-        rise_end = np.where(short, peak, rise)
-        fall_start = np.where(short, peak, fall)
-        top = np.where(short, np.sqrt(np.minimum(u0**2 + 2 * a * peak, cap**2)), cap)
-        within = (top - u0) / a + (fall_start - rise_end) / cap + (top - u1) / a
+        rise_end, fall_start, top, within = _segment_shape(length, cap, u0, u1, a)
         start = np.concatenate([[0.0], np.cumsum(within)[:-1]])
         return cls(length, cap, u0, u1, a, rise_end, fall_start, top, start)
 
@@ -102,3 +95,46 @@ class SpeedProfile:
         remaining = np.maximum(self.length_m[k] - np.maximum(s, fall_start), 0.0)
         falling = (top - np.sqrt(np.minimum(u1**2 + 2 * a * remaining, top**2))) / a
         return self.start_s[k] + rising + cruising + falling
+
+
+def _segment_shape(
+    length_m: NDArray[np.float64],
+    cap_mps: NDArray[np.float64],
+    entry_mps: NDArray[np.float64],
+    exit_mps: NDArray[np.float64],
+    a: float,
+) -> tuple[NDArray[np.float64], ...]:
+    """Per segment, the profile between consistent boundary speeds (|exit^2 - entry^2| <=
+    2a length, both <= the cap): where the rise ends, where the fall starts, the top speed and
+    the time to drive it."""
+    rise = (cap_mps**2 - entry_mps**2) / (2 * a)
+    fall = length_m - (cap_mps**2 - exit_mps**2) / (2 * a)
+    peak = np.clip(0.5 * length_m + (exit_mps**2 - entry_mps**2) / (4 * a), 0.0, length_m)
+    short = rise > fall
+    rise_end = np.where(short, peak, rise)
+    fall_start = np.where(short, peak, fall)
+    top = np.where(short, np.sqrt(np.minimum(entry_mps**2 + 2 * a * peak, cap_mps**2)), cap_mps)
+    within_s = (top - entry_mps) / a + (fall_start - rise_end) / cap_mps + (top - exit_mps) / a
+    return rise_end, fall_start, top, within_s
+
+
+def segment_time_s(
+    length_m: ArrayLike,
+    cap_mps: ArrayLike,
+    entry_bound_mps: ArrayLike,
+    exit_bound_mps: ArrayLike,
+    acceleration_mps2: float,
+) -> NDArray[np.float64]:
+    """Per segment, the time to drive it with Remark 3's profile when its boundary speeds are
+    at most ``entry_bound_mps`` and ``exit_bound_mps`` (each at most the cap) and nothing else
+    constrains it: v(x) = min(cap, sqrt(e^2 + 2ax), sqrt(f^2 + 2a(length - x))). A lower bound
+    of its time inside any route whose boundary speeds obey those bounds, exact when they are
+    the boundary speeds."""
+    length = np.asarray(length_m, dtype=np.float64)
+    cap = np.asarray(cap_mps, dtype=np.float64)
+    e = np.asarray(entry_bound_mps, dtype=np.float64)
+    f = np.asarray(exit_bound_mps, dtype=np.float64)
+    a = float(acceleration_mps2)
+    entry = np.minimum(e, np.sqrt(f**2 + 2 * a * length))  # the largest consistent pair
+    exit_ = np.minimum(f, np.sqrt(e**2 + 2 * a * length))
+    return _segment_shape(length, cap, entry, exit_, a)[3]

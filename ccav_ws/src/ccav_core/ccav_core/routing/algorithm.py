@@ -41,8 +41,9 @@ class Solution(NamedTuple):
     """What ``solve`` found on one cell map."""
 
     path: RoadPath | None  # None: no route
-    top_layer_paths: int = 0  # complete top-layer paths evaluated (two_layer_paper)
-    truncated: bool = False  # the enumeration bound cut Step 1 short
+    top_layer_paths: int = 0  # complete candidates evaluated: two_layer_paper's top-layer
+    # paths, Shortest Time's routes re-timed as driven
+    truncated: bool = False  # the enumeration bound cut Step 1 (Shortest Time: its search) short
 
 
 class RoutingAlgorithm(Protocol):

@@ -4,11 +4,10 @@ Every baseline moves on the turn states of ``RoadNetwork.turn_states`` (the exac
 form of the segment line graph): at an RI it may only take the RSs the move rules allow after
 the RS it arrived on (at the start, every RS leaving the start RI).
 
-- Shortest Time: no communication constraint; Dijkstra (scipy.sparse.csgraph) on the segment
-  line graph of the allowed moves, each move costing the time Remark 3's speed profile adds
-  there (``move_cost``), and edge-based Dijkstra on cruise times (the turn-state graph; without
-  move restrictions G_road itself); of the two routes the faster as driven
-  (``shortest_time_route``).
+- Shortest Time: no communication constraint; the route fastest as driven with Remark 3's
+  speed profile, as the fleet drives it (``driven_search``: routes enumerated in increasing
+  lower bound on the graph of move pairs, ``move_cost``, and re-timed until the bound reaches
+  the best; ``shortest_time_route``).
 - Greedy without CC: at each RI, a uniformly random choice among the allowed RSs whose end RI
   is closer (straight-line distance) to the destination than the current RI. When none is closer
   (possible off grids), the least-bad allowed RS: the one ending nearest to the destination,
@@ -53,7 +52,8 @@ from numpy.typing import NDArray
 from ccav_core.model.road_path import RoadPath, road_path_from_segments
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.routing.algorithm import PlotStyle, RouteQuery, Solution
-from ccav_core.routing.move_cost import driven_duration_s, move_ramp_s
+from ccav_core.routing.driven_search import fastest_driven_route
+from ccav_core.routing.move_cost import MovePairGraph, move_pair_graph
 
 if TYPE_CHECKING:
     from scipy.sparse import csr_array
@@ -129,23 +129,9 @@ class RoadGraph:
         return csr_array((time_s, head, np.searchsorted(tail, np.arange(n + 1))), shape=(n, n)), seg
 
     @cached_property
-    def driven(self) -> tuple[csr_array, NDArray[np.float64]]:
-        """The segment line graph over drivable RSs with the planned time of a trip's moves: the
-        entry s -> t of each allowed move costs s's cruise time (length / ESM speed) plus the
-        move's ramp (``move_cost.move_ramp_s``); and the cruise time of each RS (the last
-        one's is added at the goal)."""
-        from scipy.sparse import csr_array
-
-        net, speed = self.network, self.esm_speeds_mps
-        with np.errstate(divide="ignore"):
-            cruise_s = np.where(speed > 0, net.segment_length_m / speed, np.inf)
-        a, b = net.allowed_moves()
-        keep = (speed[a] > 0) & (speed[b] > 0)
-        a, b = a[keep], b[keep]
-        cost_s = cruise_s[a] + move_ramp_s(net, speed, a, b)
-        m = net.n_segments
-        graph = csr_array((cost_s, b, np.searchsorted(a, np.arange(m + 1))), shape=(m, m))
-        return graph, cruise_s
+    def move_pairs(self) -> MovePairGraph:
+        """The lower bounds of the time as driven, per move pair (``move_cost``)."""
+        return move_pair_graph(self.network, self.esm_speeds_mps)
 
     @cached_property
     def components(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
@@ -158,56 +144,32 @@ class RoadGraph:
 
     def reachable(self, start: int, goal: int) -> bool:
         """True when some trip from RI ``start`` arrives at RI ``goal`` on drivable RSs, by
-        allowed moves (a component look-up, else one Dijkstra)."""
+        allowed moves (a component look-up, else ``leads_to``)."""
         label, _ = self.components
         if start == goal or (label[start] >= 0 and label[start] == label[goal]):
             return True
-        return shortest_time_route(self, start, goal) is not None
+        return bool(self.leads_to(goal)[self.options(start)].any())
 
     def distance_to_m(self, goal: int, intersection_ids: NDArray[np.int64]) -> NDArray[np.float64]:
         xy = self.network.intersection_xy_m
         return np.hypot(*(xy[intersection_ids] - xy[goal]).T)
 
 
-def shortest_time_route(road: RoadGraph, start: int, goal: int) -> RoadPath | None:
-    """Shortest Time, no communication constraint: of the route least in planned time (cruise
-    plus move costs, ``planned_route``) and the route least in cruise time (``cruise_route``),
-    the faster as driven with Remark 3's profile (the first on a tie). The fastest as driven
-    when the planned time is exact on the first; else at most its driven minus planned time
-    slower than the fastest (the planned time is a lower bound of every route's driven time)."""
-    if start == goal:
-        return road_path_from_segments(road.network, road.esm_speeds_mps, start, [])
-    planned = planned_route(road, start, goal)
-    if planned is None:
-        return None
-    cruise = cruise_route(road, start, goal)
+def shortest_time_route(road: RoadGraph, start: int, goal: int) -> Solution:
+    """Shortest Time, no communication constraint: the route from RI ``start`` to RI ``goal``
+    fastest as driven with Remark 3's profile (``driven_search.fastest_driven_route``; its
+    ``top_layer_paths`` the routes re-timed, ``truncated`` when its bound cut the search
+    short), no path when none exists."""
     net, speed = road.network, road.esm_speeds_mps
-    if cruise != planned and driven_duration_s(net, cruise, speed) < driven_duration_s(
-        net, planned, speed
-    ):
-        planned = cruise
-    return road_path_from_segments(net, speed, start, planned)
-
-
-def planned_route(road: RoadGraph, start: int, goal: int) -> list[int] | None:
-    """The RSs of the route from RI ``start`` to RI ``goal`` least in planned time (Dijkstra on
-    ``RoadGraph.driven``), None when none exists (``start`` != ``goal``)."""
-    from scipy.sparse.csgraph import dijkstra
-
-    graph, cruise_s = road.driven
-    first = road.options(start)
-    ends = np.flatnonzero((road.network.segment_to == goal) & np.isfinite(cruise_s))
-    if not len(first) or not len(ends):
-        return None
-    time_s, pred, _ = dijkstra(graph, indices=first, return_predecessors=True, min_only=True)
-    end = int(ends[np.argmin(time_s[ends] + cruise_s[ends])])
-    if not np.isfinite(time_s[end]):
-        return None
-    route = [end]
-    while pred[route[-1]] >= 0:
-        route.append(int(pred[route[-1]]))
-    route.reverse()
-    return route
+    if start == goal:
+        return Solution(road_path_from_segments(net, speed, start, []))
+    found = fastest_driven_route(net, speed, road.move_pairs, road.options(start), goal)
+    path = (
+        None
+        if found.segment_ids is None
+        else road_path_from_segments(net, speed, start, found.segment_ids)
+    )
+    return Solution(path, found.routes_timed, found.truncated)
 
 
 def cruise_route(road: RoadGraph, start: int, goal: int) -> list[int]:
@@ -431,7 +393,7 @@ class ShortestTime:
     no_route_reason = "no route"  # never used: it fails only when the goal is unreachable
 
     def solve(self, snapshot: RoutingSnapshot, prepared: MapRouting, query: RouteQuery) -> Solution:
-        return Solution(shortest_time_route(snapshot.road, query.start, query.goal))
+        return shortest_time_route(snapshot.road, query.start, query.goal)
 
 
 class Greedy:

@@ -1,88 +1,110 @@
-"""The time Remark 3's speed profile adds at each move (segment s -> segment t), as a move cost.
+"""Lower bounds of a route's time driven with Remark 3's speed profile, per pair of moves.
 
-Trips are driven with Remark 3's profile (``model.speed_profile.SpeedProfile``): the AV brakes before a
-slower segment and accelerates after entering a faster one, |d(v^2)/dx| <= 2a, crossing the
-boundary at the slower cap. On a boundary between caps v_hi > v_lo the ramp lies on the fast
-side, (v_hi^2 - v_lo^2) / (2a) long, and costs (v_hi - v_lo)^2 / (2 a v_hi) more than cruising
-at v_hi over it. The exact profile is global (v(x)^2 = min_j (v_j^2 + 2a dist(x, segment j))):
-with short segments ramps overlap and propagate, so no cost of the move alone is exact.
+Trips are driven with Remark 3's profile (``model.speed_profile.SpeedProfile``): along the
+route v(x)^2 = min_j (v_j^2 + 2a dist(x, segment j)), the AV braking before a slower segment
+and accelerating after a faster one. The j = s, t terms alone bound the speed at the boundary
+of consecutive segments s -> t by min(v_s, v_t), so on a route ... a -> b -> c ... segment b is
+driven no faster than between an entry at min(v_a, v_b) and an exit at min(v_b, v_c) (the
+route's first segment enters at its cap, its last leaves at it): its time there is at least
+the *pair cost* ``speed_profile.segment_time_s`` of those two bounds, a cost of the move pair
+(a -> b, b -> c). It is b's exact time unless a farther segment's ramp reaches across a whole
+segment to b's boundary (a segment shorter than that ramp). A route's planned time, the sum
+of its pair costs (``planned_duration_s``), is therefore a lower bound of its driven time
+(``driven_duration_s``), exact where no ramp crosses a segment.
 
-The move cost is the extra time of the single-boundary ramp integrated over the half of the fast
-segment nearest the boundary only (``move_ramp_s``): for a ramp of length r > h = half the
-fast segment, (sqrt(v_lo^2 + 2a h) - v_lo) / a - h / v_hi. Each half segment of a route belongs
-to one boundary, and the driven speed there is at most that boundary's ramp, so a route's
-cruise time plus its moves' costs (``planned_duration_s``) is a lower bound of its driven time,
-exact when every ramp of the route fits in its half segment (``ramp_fits``). A route planned
-on these costs whose bound is exact on it is therefore the fastest as driven.
+``MovePairGraph`` holds these costs as a graph on the turn graph's moves (its line graph), in
+which every route from an RI to an RI is one path whose length is the route's planned time.
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ccav_core.model.roadnet import RoadNetwork
-from ccav_core.model.speed_profile import REMARK3_ACCELERATION_MPS2, SpeedProfile
+from ccav_core.model.speed_profile import (
+    REMARK3_ACCELERATION_MPS2,
+    SpeedProfile,
+    segment_time_s,
+)
+
+if TYPE_CHECKING:
+    from scipy.sparse import csr_array
 
 
-def _ramp_s(
-    length_m: NDArray[np.float64],
+@dataclass(frozen=True, eq=False)
+class MovePairGraph:
+    """The pair costs as a graph. Nodes: ``k`` < n_moves, the AV on segment ``move_to[k]``,
+    arrived by move k from ``move_from[k]``; n_moves + s, the AV on segment s, the route's
+    first; n_moves + n_segments + r, the route has arrived at RI r. Edges: a node on segment b
+    to each move b -> c it may take, costing b's pair cost, and to the RI b ends at, costing
+    b's time as the route's last segment. Allowed moves between drivable segments only."""
+
+    move_from: NDArray[np.int64]
+    move_to: NDArray[np.int64]
+    n_segments: int
+    forward: csr_array
+    reverse: csr_array  # forward transposed: Dijkstra from an RI's node gives the time to it
+
+    def first_nodes(self, segment_ids: ArrayLike) -> NDArray[np.int64]:
+        """The nodes of routes starting on ``segment_ids``."""
+        return len(self.move_from) + np.asarray(segment_ids, dtype=np.int64)
+
+    def arrival_node(self, intersection_id: int) -> int:
+        """The node of routes arriving at RI ``intersection_id``."""
+        return len(self.move_from) + self.n_segments + int(intersection_id)
+
+    def segment_of(self, node: int) -> int:
+        """The segment the AV is on at ``node`` (< ``arrival_node(0)``)."""
+        n_moves = len(self.move_from)
+        return int(self.move_to[node]) if node < n_moves else node - n_moves
+
+
+def move_pair_graph(
+    network: RoadNetwork,
     speed_mps: NDArray[np.float64],
-    from_segment: NDArray[np.int64],
-    to_segment: NDArray[np.int64],
-    acceleration_mps2: float,
-) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
-    """Per move: the ramp's extra time over the fast segment's near half, and whether the ramp
-    fits in that half."""
-    v_from, v_to = speed_mps[from_segment], speed_mps[to_segment]
-    fast_is_from = v_from >= v_to
-    v_hi = np.where(fast_is_from, v_from, v_to)
-    v_lo = np.where(fast_is_from, v_to, v_from)
-    half_m = 0.5 * length_m[np.where(fast_is_from, from_segment, to_segment)]
-    ramp_m = (v_hi**2 - v_lo**2) / (2 * acceleration_mps2)
-    within_m = np.minimum(ramp_m, half_m)
-    end_mps = np.sqrt(v_lo**2 + 2 * acceleration_mps2 * within_m)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        extra_s = np.where(
-            v_lo > 0, (end_mps - v_lo) / acceleration_mps2 - within_m / v_hi, 0.0
-        )  # a move touching an undrivable segment is no route's: cost 0, dropped by the callers
-    return np.maximum(extra_s, 0.0), ramp_m <= half_m
-
-
-def move_ramp_s(
-    network: RoadNetwork,
-    speed_mps: ArrayLike,
-    from_segment: ArrayLike,
-    to_segment: ArrayLike,
     acceleration_mps2: float = REMARK3_ACCELERATION_MPS2,
-) -> NDArray[np.float64]:
-    """The move cost (module docstring) of each move ``from_segment[i] -> to_segment[i]`` at the
-    segment caps ``speed_mps`` (the ESM speeds), in seconds (0 between equal caps)."""
-    return _ramp_s(
-        network.segment_length_m,
-        np.asarray(speed_mps, dtype=np.float64),
-        np.asarray(from_segment, dtype=np.int64),
-        np.asarray(to_segment, dtype=np.int64),
-        acceleration_mps2,
-    )[0]
+) -> MovePairGraph:
+    """The ``MovePairGraph`` of ``network`` at the segment caps ``speed_mps`` (the ESM speeds;
+    a segment at 0 is not drivable)."""
+    from scipy.sparse import csr_array
 
-
-def ramp_fits(
-    network: RoadNetwork,
-    speed_mps: ArrayLike,
-    from_segment: ArrayLike,
-    to_segment: ArrayLike,
-    acceleration_mps2: float = REMARK3_ACCELERATION_MPS2,
-) -> NDArray[np.bool_]:
-    """Per move: whether its ramp fits in the fast segment's half nearest the boundary (where
-    ``move_ramp_s`` is the profile's exact extra, given the same of the neighbouring moves)."""
-    return _ramp_s(
-        network.segment_length_m,
-        np.asarray(speed_mps, dtype=np.float64),
-        np.asarray(from_segment, dtype=np.int64),
-        np.asarray(to_segment, dtype=np.int64),
-        acceleration_mps2,
-    )[1]
+    length, speed = network.segment_length_m, np.asarray(speed_mps, dtype=np.float64)
+    m, a = network.n_segments, float(acceleration_mps2)
+    move_from, move_to = network.allowed_moves()
+    keep = (speed[move_from] > 0) & (speed[move_to] > 0)
+    move_from, move_to = move_from[keep], move_to[keep]
+    n_moves = len(move_from)
+    out_ptr = np.searchsorted(move_from, np.arange(m + 1))  # moves out of each segment
+    # node -> its segment b, the entry bound on b and the moves b -> c it may take
+    node_segment = np.concatenate([move_to, np.arange(m)])
+    entry_mps = np.concatenate([np.minimum(speed[move_from], speed[move_to]), speed])
+    drivable = np.flatnonzero(np.concatenate([np.ones(n_moves, bool), speed > 0]))
+    count = out_ptr[node_segment[drivable] + 1] - out_ptr[node_segment[drivable]]
+    tail = np.repeat(drivable, count)
+    within = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
+    head = out_ptr[node_segment[tail]] + within
+    b = node_segment[tail]
+    pair_s = segment_time_s(
+        length[b], speed[b], entry_mps[tail], np.minimum(speed[b], speed[move_to[head]]), a
+    )
+    last = node_segment[drivable]  # every drivable node may end the route where b ends
+    last_s = segment_time_s(length[last], speed[last], entry_mps[drivable], speed[last], a)
+    n = n_moves + m + network.n_intersections
+    forward = csr_array(
+        (
+            np.concatenate([pair_s, last_s]),
+            (
+                np.concatenate([tail, drivable]),
+                np.concatenate([head, n_moves + m + network.segment_to[last]]),
+            ),
+        ),
+        shape=(n, n),
+    )
+    return MovePairGraph(move_from, move_to, m, forward, forward.T.tocsr())
 
 
 def planned_duration_s(
@@ -91,13 +113,17 @@ def planned_duration_s(
     speed_mps: ArrayLike,
     acceleration_mps2: float = REMARK3_ACCELERATION_MPS2,
 ) -> float:
-    """A route's planned time: its cruise time (length / cap) plus the cost of each of its
-    moves; a lower bound of its time driven with Remark 3's profile (module docstring)."""
+    """A route's planned time: the sum of its segments' pair costs (module docstring), a
+    lower bound of its time driven with Remark 3's profile; 0 for a route of no segment."""
     segments = np.asarray(segment_ids, dtype=np.int64)
-    speed = np.asarray(speed_mps, dtype=np.float64)
-    cruise_s = float(np.sum(network.segment_length_m[segments] / speed[segments]))
-    moves_s = move_ramp_s(network, speed, segments[:-1], segments[1:], acceleration_mps2)
-    return cruise_s + float(moves_s.sum())
+    if not len(segments):
+        return 0.0
+    cap = np.asarray(speed_mps, dtype=np.float64)[segments]
+    boundary = np.minimum(cap[:-1], cap[1:])
+    entry = np.concatenate([cap[:1], boundary])
+    exit_ = np.concatenate([boundary, cap[-1:]])
+    length = network.segment_length_m[segments]
+    return float(segment_time_s(length, cap, entry, exit_, acceleration_mps2).sum())
 
 
 def driven_duration_s(

@@ -58,8 +58,8 @@ class RouteResult:
     bs_sequence: tuple[int, ...] = ()  # the BS of each of those cells
     gamma_used_mbps: float = math.nan
     planning_time_s: float = 0.0
-    top_layer_paths: int = 0  # two_layer_paper: complete top-layer paths evaluated
-    enumeration_truncated: bool = False  # two_layer_paper: the bound cut Step 1 short
+    top_layer_paths: int = 0  # two_layer_paper: top-layer paths; shortest_time: routes re-timed
+    enumeration_truncated: bool = False  # the bound cut Step 1 (shortest_time: its search) short
     cell_map_revision: int = 0
     esm_revision: int = 0
     uncovered_s: float = math.nan  # driving time outside every cell (0 for CC routes)
