@@ -1,4 +1,5 @@
-"""How often the move cost (``routing.move_cost``) is the exact time Remark 3's profile adds.
+"""How tight Shortest Time's lower bound (``routing.move_cost``) is and what its exact search
+(``routing.driven_search``) costs.
 
 usage: CCAV_ROOT=$PWD . scripts/env.sh && python scripts/measure_move_costs.py [--trials N]
        [--experiment] [--pairs N]
@@ -6,14 +7,15 @@ usage: CCAV_ROOT=$PWD . scripts/env.sh && python scripts/measure_move_costs.py [
 Per network (Manhattan, the city, and SUMO's DRT and bs3d when the SUMO package holds them), on
 the experiment's random ESMs (``trial_plan.random_trial``, the scenario's speed classes):
 
-- the share of allowed moves between different caps whose ramp does not fit in the fast
-  segment's near half (there the move cost is a strict lower bound of the profile's extra);
-- on N trials (random start/goal): how often the route least in planned time has its planned
-  time (the lower bound) equal to its driven time, the gap (how much slower than the fastest as
-  driven Shortest Time can be), and how often Shortest Time's route is faster as driven than the
-  route least in cruise time (the former Shortest Time), with the mean gain;
+- on N trials (random start/goal): how often the least planned time (the lower bound) is the
+  driven time of its route, the routes the search re-timed (p50 / max), the searches cut short,
+  the search's time per query (p50, the move-pair graph built beforehand) as a ratio to the
+  cruise-time Dijkstra's (``baselines.cruise_route``) in the same run, and how often
+  Shortest Time's route is faster as driven than the route least in cruise time (the paper's
+  Shortest Time), with the mean gain;
 - with --experiment, on the quick experiment's 200 trials (main point): the trials where some
-  algorithm's route is faster as driven than Shortest Time's, before and after;
+  algorithm's route is faster as driven than Shortest Time's, with the cruise-time route
+  (before) and Shortest Time's route (after);
 - with --pairs N, through the router's facade on each scenario's ESM and model cells: the
   pairs where some algorithm's route is faster as driven than Shortest Time's.
 """
@@ -22,8 +24,10 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import math
 import os
 import pathlib
+import time
 
 import numpy as np
 
@@ -32,9 +36,9 @@ from ccav_core.experiments.trial_plan import ALGORITHMS, QUICK, random_trial
 from ccav_core.experiments.trial_run import run_trial
 from ccav_core.model.scenario import load_scenario, load_scenario_text
 from ccav_core.offline import model_snapshot
-from ccav_core.routing.baselines import RoadGraph, cruise_route, planned_route, shortest_time_route
+from ccav_core.routing.baselines import RoadGraph, cruise_route, shortest_time_route
 from ccav_core.routing.facade import RouteStatus, route
-from ccav_core.routing.move_cost import driven_duration_s, planned_duration_s, ramp_fits
+from ccav_core.routing.move_cost import driven_duration_s, planned_duration_s
 from ccav_core.routing.registry import ALGORITHMS as REGISTRY
 
 
@@ -58,34 +62,39 @@ def networks() -> list[tuple[str, object]]:
 def road_nets(trials: int) -> None:
     for name, scenario in networks():
         network, classes = scenario.network, scenario.speed_classes_mps
-        a, b = network.allowed_moves()
-        not_fit = differ = exact = faster = routes = 0
-        gain_s, gap_s = [], []
+        exact = faster = cut = 0
+        timed, search_s, cruise_search_s, gain_s = [], [], [], []
         for t in range(trials):
             trial = random_trial(network, classes, 0, t)
             esm = trial.esm_speeds_mps
-            distinct = esm[a] != esm[b]
-            differ += int(distinct.sum())
-            not_fit += int((distinct & ~ramp_fits(network, esm, a, b)).sum())
             road = RoadGraph(network, esm)
-            planned = planned_route(road, trial.start, trial.goal)
-            if planned is None:
+            assert road.move_pairs  # built once per ESM by the router: not in the query time
+            began = time.perf_counter()
+            answer = shortest_time_route(road, trial.start, trial.goal)
+            search_s.append(time.perf_counter() - began)
+            if answer.path is None:
                 continue
-            routes += 1
-            lower_s = planned_duration_s(network, planned, esm)
-            gap_s.append(driven_duration_s(network, planned, esm) - lower_s)
-            exact += gap_s[-1] <= 1e-6
-            chosen = shortest_time_route(road, trial.start, trial.goal).segment_ids
-            driven_s = driven_duration_s(network, chosen, esm)
-            before_s = driven_duration_s(network, cruise_route(road, trial.start, trial.goal), esm)
+            assert road.fastest  # the cruise-time graph, likewise built beforehand
+            began = time.perf_counter()
+            cruise = cruise_route(road, trial.start, trial.goal)
+            cruise_search_s.append(time.perf_counter() - began)
+            timed.append(answer.top_layer_paths)
+            cut += answer.truncated
+            driven_s = driven_duration_s(network, answer.path.segment_ids, esm)
+            exact += answer.top_layer_paths == 1 and math.isclose(
+                planned_duration_s(network, answer.path.segment_ids, esm), driven_s, rel_tol=1e-12
+            )
+            before_s = driven_duration_s(network, cruise, esm)
             faster += driven_s < before_s - 1e-6
             gain_s.append(before_s - driven_s)
         print(
-            f"{name:9s} {len(a):5d} moves: ramp not fitting its half segment on "
-            f"{100 * not_fit / max(differ, 1):4.1f} % of the moves between different caps | "
-            f"bound exact on {exact}/{routes} planned routes (gap mean {np.mean(gap_s):.2f} s, "
-            f"max {np.max(gap_s):.2f} s) | Shortest Time faster as driven than the cruise-time "
-            f"route on {faster}/{routes}, mean {np.mean(gain_s):.2f} s"
+            f"{name:9s} {network.n_segments:5d} segments: bound exact on the first route "
+            f"{exact}/{len(timed)} | routes re-timed p50 {np.median(timed):.0f}, max "
+            f"{max(timed)}, cut short {cut} | search p50 {1e3 * np.median(search_s):.2f} ms, "
+            f"{np.median(search_s) / np.median(cruise_search_s):.1f}x the cruise-time "
+            f"Dijkstra's | "
+            f"faster as driven than the cruise-time route on {faster}/{len(timed)}, mean "
+            f"{np.mean(gain_s):.2f} s"
         )
 
 

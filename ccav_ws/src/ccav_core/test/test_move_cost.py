@@ -132,7 +132,6 @@ def small_grids():
         yield network, speeds
 
 
-@pytest.mark.slow  # ~15 s at a load of 11: every route of 144 pairs
 def test_shortest_time_is_the_fastest_route_as_driven():
     """On small grids against every route (independent enumeration): the move-pair graph's
     distance is the least planned time, and Shortest Time's route is the fastest as driven."""
@@ -184,7 +183,7 @@ def test_a_search_cut_short_says_so_and_still_answers():
 def test_the_move_pair_graph_leaves_out_undrivable_segments():
     network = line([100.0, 100.0, 100.0])
     graph = move_pair_graph(network, np.array([10.0, 0.0, 10.0]))
-    assert not len(graph.move_from)  # both moves touch segment 1
+    assert graph.node_segment.tolist() == [0, 2] and graph.first_node[1] == -1
     to_goal_s = dijkstra(graph.reverse, indices=graph.arrival_node(3))
     assert np.isinf(to_goal_s[graph.first_nodes([0])]).all()
     assert to_goal_s[graph.first_nodes([2])][0] == pytest.approx(10.0)

@@ -56,6 +56,7 @@ def fastest_driven_route(
     goal_node = graph.arrival_node(goal)
     to_goal_s = dijkstra(graph.reverse, indices=goal_node)
     ptr, head, cost_s = graph.forward.indptr, graph.forward.indices, graph.forward.data
+    node_segment = graph.node_segment
     heap = [(to_goal_s[q], 0.0, int(q), -1) for q in graph.first_nodes(first_segments)]
     heap = [entry for entry in heap if np.isfinite(entry[0])]
     heapq.heapify(heap)
@@ -79,7 +80,7 @@ def fastest_driven_route(
                 best, best_s = route, driven_s
             continue
         here = len(segment)
-        segment.append(graph.segment_of(node))
+        segment.append(node_segment[node])
         parent.append(prefix)
         for k in range(ptr[node], ptr[node + 1]):
             nxt = int(head[k])

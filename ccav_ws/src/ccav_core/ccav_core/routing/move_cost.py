@@ -12,8 +12,10 @@ segment to b's boundary (a segment shorter than that ramp). A route's planned ti
 of its pair costs (``planned_duration_s``), is therefore a lower bound of its driven time
 (``driven_duration_s``), exact where no ramp crosses a segment.
 
-``MovePairGraph`` holds these costs as a graph on the turn graph's moves (its line graph), in
-which every route from an RI to an RI is one path whose length is the route's planned time.
+``MovePairGraph`` holds these costs as a graph in which every route from an RI to an RI is one
+path whose length is the route's planned time. Segment b's pair cost depends on the move before
+only through its entry bound min(v_a, v_b), so a node is a segment with an entry bound (at most
+one per distinct cap at or below b's: a few per segment on the speed classes), not a move.
 """
 
 from __future__ import annotations
@@ -32,35 +34,30 @@ from ccav_core.model.speed_profile import (
 )
 
 if TYPE_CHECKING:
-    from scipy.sparse import csr_array
+    from scipy.sparse import csr_matrix
 
 
 @dataclass(frozen=True, eq=False)
 class MovePairGraph:
-    """The pair costs as a graph. Nodes: ``k`` < n_moves, the AV on segment ``move_to[k]``,
-    arrived by move k from ``move_from[k]``; n_moves + s, the AV on segment s, the route's
-    first; n_moves + n_segments + r, the route has arrived at RI r. Edges: a node on segment b
-    to each move b -> c it may take, costing b's pair cost, and to the RI b ends at, costing
-    b's time as the route's last segment. Allowed moves between drivable segments only."""
+    """The pair costs as a graph. Node q < len(``node_segment``): the AV on segment
+    ``node_segment[q]``, entered at most at ``node_entry_mps[q]``; node len(node_segment) + r:
+    the route has arrived at RI r. Edges: a node on segment b to the node of each allowed move
+    b -> c (entry bound min(v_b, v_c)), costing b's pair cost, and to the RI b ends at, costing
+    b's time as the route's last segment. Drivable segments only (ESM speed > 0)."""
 
-    move_from: NDArray[np.int64]
-    move_to: NDArray[np.int64]
-    n_segments: int
-    forward: csr_array
-    reverse: csr_array  # forward transposed: Dijkstra from an RI's node gives the time to it
+    node_segment: NDArray[np.int64]
+    node_entry_mps: NDArray[np.float64]
+    first_node: NDArray[np.int64]  # per segment: its node as a route's first (-1: undrivable)
+    forward: csr_matrix
+    reverse: csr_matrix  # forward transposed: Dijkstra from an RI's node gives the time to it
 
     def first_nodes(self, segment_ids: ArrayLike) -> NDArray[np.int64]:
-        """The nodes of routes starting on ``segment_ids``."""
-        return len(self.move_from) + np.asarray(segment_ids, dtype=np.int64)
+        """The nodes of routes starting on (drivable) ``segment_ids``."""
+        return self.first_node[np.asarray(segment_ids, dtype=np.int64)]
 
     def arrival_node(self, intersection_id: int) -> int:
         """The node of routes arriving at RI ``intersection_id``."""
-        return len(self.move_from) + self.n_segments + int(intersection_id)
-
-    def segment_of(self, node: int) -> int:
-        """The segment the AV is on at ``node`` (< ``arrival_node(0)``)."""
-        n_moves = len(self.move_from)
-        return int(self.move_to[node]) if node < n_moves else node - n_moves
+        return len(self.node_segment) + int(intersection_id)
 
 
 def move_pair_graph(
@@ -70,41 +67,54 @@ def move_pair_graph(
 ) -> MovePairGraph:
     """The ``MovePairGraph`` of ``network`` at the segment caps ``speed_mps`` (the ESM speeds;
     a segment at 0 is not drivable)."""
-    from scipy.sparse import csr_array
+    from scipy.sparse import csr_matrix
 
     length, speed = network.segment_length_m, np.asarray(speed_mps, dtype=np.float64)
     m, a = network.n_segments, float(acceleration_mps2)
     move_from, move_to = network.allowed_moves()
     keep = (speed[move_from] > 0) & (speed[move_to] > 0)
     move_from, move_to = move_from[keep], move_to[keep]
-    n_moves = len(move_from)
-    out_ptr = np.searchsorted(move_from, np.arange(m + 1))  # moves out of each segment
-    # node -> its segment b, the entry bound on b and the moves b -> c it may take
-    node_segment = np.concatenate([move_to, np.arange(m)])
-    entry_mps = np.concatenate([np.minimum(speed[move_from], speed[move_to]), speed])
-    drivable = np.flatnonzero(np.concatenate([np.ones(n_moves, bool), speed > 0]))
-    count = out_ptr[node_segment[drivable] + 1] - out_ptr[node_segment[drivable]]
-    tail = np.repeat(drivable, count)
-    within = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
-    head = out_ptr[node_segment[tail]] + within
+    drivable = np.flatnonzero(speed > 0)
+    # a node per distinct (segment, entry bound): after each move, and first (entered at its cap)
+    pairs = np.column_stack(
+        [
+            np.concatenate([move_to, drivable]),
+            np.concatenate([np.minimum(speed[move_from], speed[move_to]), speed[drivable]]),
+        ]
+    )
+    unique, node_of = np.unique(pairs, axis=0, return_inverse=True)
+    node_of = node_of.reshape(-1)
+    node_segment, node_entry = unique[:, 0].astype(np.int64), unique[:, 1]
+    first_node = np.full(m, -1, dtype=np.int64)
+    first_node[drivable] = node_of[len(move_from) :]
+    move_node = node_of[: len(move_from)]
+    out_ptr = np.searchsorted(move_from, np.arange(m + 1))  # the moves out of each segment
+    count = out_ptr[node_segment + 1] - out_ptr[node_segment]
+    tail = np.repeat(np.arange(len(node_segment)), count)
+    move = (
+        out_ptr[node_segment[tail]]
+        + np.arange(count.sum())
+        - np.repeat(np.cumsum(count) - count, count)
+    )
     b = node_segment[tail]
     pair_s = segment_time_s(
-        length[b], speed[b], entry_mps[tail], np.minimum(speed[b], speed[move_to[head]]), a
+        length[b], speed[b], node_entry[tail], np.minimum(speed[b], speed[move_to[move]]), a
     )
-    last = node_segment[drivable]  # every drivable node may end the route where b ends
-    last_s = segment_time_s(length[last], speed[last], entry_mps[drivable], speed[last], a)
-    n = n_moves + m + network.n_intersections
-    forward = csr_array(
-        (
-            np.concatenate([pair_s, last_s]),
-            (
-                np.concatenate([tail, drivable]),
-                np.concatenate([head, n_moves + m + network.segment_to[last]]),
-            ),
-        ),
+    last_s = segment_time_s(
+        length[node_segment], speed[node_segment], node_entry, speed[node_segment], a
+    )
+    n_nodes = len(node_segment)
+    n = n_nodes + network.n_intersections
+    rows = np.concatenate([tail, np.arange(n_nodes)])
+    cols = np.concatenate([move_node[move], n_nodes + network.segment_to[node_segment]])
+    forward = csr_matrix(
+        (np.concatenate([pair_s, last_s]), (rows.astype(np.int32), cols.astype(np.int32))),
         shape=(n, n),
     )
-    return MovePairGraph(move_from, move_to, m, forward, forward.T.tocsr())
+    reverse = forward.T.tocsr()
+    for graph in (forward, reverse):  # int32 indices: scipy's Dijkstra would copy others
+        graph.indices, graph.indptr = graph.indices.astype(np.int32), graph.indptr.astype(np.int32)
+    return MovePairGraph(node_segment, node_entry, first_node, forward, reverse)
 
 
 def planned_duration_s(
