@@ -121,10 +121,11 @@ def routes_between(network: RoadNetwork, start: int, goal: int, drivable) -> lis
 def small_grids():
     """Small grids of 60 m blocks (ramps of up to 200 m cross whole segments) with random caps
     and 10 % of the segments undrivable: two 2 x 2 grids with every move, six 3 x 2 grids with
-    20 % of the moves removed (every route of a 3 x 2 grid with every move: ~30 s)."""
+    20 % of the moves removed (every route of a 3 x 2 grid with every move: ~30 s); then the
+    same with 12 m x 6 m blocks (a ramp crosses up to 30 segments: long windows)."""
     rng = np.random.default_rng(7)
-    for avenues in (2, 2, 3, 3, 3, 3, 3, 3):
-        network = manhattan_grid(avenues, 2, block_length_m=60.0, block_width_m=30.0)
+    for avenues, block_m in itertools.product((2, 2, 3, 3, 3, 3, 3, 3), (60.0, 12.0)):
+        network = manhattan_grid(avenues, 2, block_length_m=block_m, block_width_m=block_m / 2)
         if avenues == 3:
             network = restricted(network, rng, keep=0.8, keep_u_turn=0.3)
         speeds = rng.choice([10.0, 20.0, 30.0], network.n_segments)
@@ -150,12 +151,93 @@ def test_shortest_time_is_the_fastest_route_as_driven():
             least_planned = min(planned_duration_s(network, r, speeds) for r in every)
             first = graph.first_nodes(road.options(start))
             assert math.isclose(to_goal_s[first].min(), least_planned, rel_tol=1e-12)
-            driven = {tuple(r): driven_duration_s(network, r, speeds) for r in every}
-            fastest = min(driven.values())
-            assert math.isclose(driven[answer.path.segment_ids], fastest, rel_tol=1e-12)
+            fastest = min(driven_duration_s(network, r, speeds) for r in every)
+            answer_s = driven_duration_s(network, answer.path.segment_ids, speeds)
+            assert math.isclose(answer_s, fastest, rel_tol=1e-12)
             exact += math.isclose(least_planned, fastest, rel_tol=1e-12)
             answered += 1
     assert exact < answered  # some bounds are inexact (two_ways: one where it changes the route)
+
+
+CAPS_MPS = [10.0, 20.0, 30.0]
+LENGTHS_M = [0.2, 3.0, 15.0, 40.0, 120.0]
+sequences = st.lists(
+    st.tuples(st.sampled_from(LENGTHS_M), st.sampled_from(CAPS_MPS)), min_size=1, max_size=12
+)
+
+
+def duration_s(*parts) -> float:
+    """Remark 3's time of the segments of ``parts`` (lists of (length, cap)) driven in order."""
+    lengths, caps = zip(*itertools.chain(*parts))
+    return SpeedProfile.of(lengths, caps, A).duration_s
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    sequences,
+    st.tuples(st.sampled_from(LENGTHS_M), st.sampled_from(CAPS_MPS)),
+    sequences,
+    sequences,
+)
+def test_a_route_driving_a_segment_twice_is_never_faster_than_without_the_cycle(
+    before, twice, cycle, after
+):
+    """The search drops a window that drives a segment twice: A s C s B is never faster as
+    driven than A s B (the speed change across s C takes at least |u1 - u2| / a)."""
+    assert duration_s(before, [twice], after) <= duration_s(
+        before, [twice], cycle, [twice], after
+    ) * (1 + 1e-12)
+
+
+@settings(max_examples=150, deadline=None)
+@given(sequences, sequences, sequences)
+def test_the_profile_before_a_prefix_cut_does_not_depend_on_what_follows(prefix, one, other):
+    """The search's cut: the time to the end of the prefix's last segment capped at the
+    slowest cap, and to the point D = (v_max^2 - v_min^2) / 2a before the prefix's end, is the
+    same whatever follows."""
+    lengths, caps = map(np.array, zip(*prefix))
+    ends_m = np.cumsum(lengths)
+    cuts_m = [ends_m[-1] - (max(CAPS_MPS) ** 2 - min(CAPS_MPS) ** 2) / (2 * A)]
+    slowest = np.flatnonzero(caps == min(CAPS_MPS))
+    if len(slowest):
+        cuts_m.append(ends_m[slowest[-1]])
+    for cut_m in cuts_m:
+        if cut_m <= 0:
+            continue
+        k = int(np.searchsorted(ends_m, cut_m))  # the segment the cut is in (or ends)
+        offset_m = cut_m - (ends_m[k] - lengths[k])
+        times = [
+            float(SpeedProfile.of(*zip(*prefix, *rest), A).time_s(k, offset_m))
+            for rest in (one, other)
+        ]
+        assert math.isclose(*times, rel_tol=1e-12, abs_tol=1e-12)
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    sequences,
+    sequences,
+    st.lists(
+        st.tuples(st.sampled_from([40.0, 120.0]), st.sampled_from([20.0, 30.0])),
+        min_size=5,
+        max_size=8,
+    ),
+    sequences,
+)
+def test_past_a_window_of_d_a_prefix_acts_on_the_rest_only_through_psi(one, other, window, rest):
+    """The dominance: behind a window at least D long, the time after a prefix H (its part of
+    the route's time taken off) depends on H only through psi, and falls as psi rises."""
+    after_s, psi_sq = [], []
+    for prefix in (one, other):
+        lengths, caps = zip(*prefix, *window, *rest)
+        profile = SpeedProfile.of(lengths, caps, A)
+        k = len(prefix) - 1
+        after_s.append(profile.duration_s - float(profile.time_s(k, lengths[k])))
+        psi_sq.append(SpeedProfile.of(*zip(*prefix, (1e3, max(CAPS_MPS))), A).entry_mps[-1] ** 2)
+    (low_s, _), (high_s, _) = sorted(zip(after_s, psi_sq), key=lambda pair: pair[1])
+    assert high_s <= low_s * (1 + 1e-12)
+    if math.isclose(*psi_sq, rel_tol=1e-12):
+        assert math.isclose(*after_s, rel_tol=1e-9)
 
 
 def test_the_search_re_times_past_a_planned_fastest_route_that_is_slower_as_driven():
@@ -171,13 +253,12 @@ def test_the_search_re_times_past_a_planned_fastest_route_that_is_slower_as_driv
 
 
 def test_a_search_cut_short_says_so_and_still_answers():
-    """One expansion allowed once a route is found: the planned-fastest route, flagged."""
+    """One expansion allowed once a route is found (the direct segment, found first): that
+    route, flagged as not proven the fastest."""
     network, speeds = two_ways()
     road = RoadGraph(network, speeds)
-    found = fastest_driven_route(
-        network, speeds, road.move_pairs, road.options(0), 3, max_expansions=1
-    )
-    assert found == ([0, 1, 2], 1, True)
+    found = fastest_driven_route(road.move_pairs, road.options(0), 3, max_expansions=1)
+    assert found == ([3], 1, True)
 
 
 def test_the_move_pair_graph_leaves_out_undrivable_segments():

@@ -42,7 +42,7 @@ class Solution(NamedTuple):
 
     path: RoadPath | None  # None: no route
     top_layer_paths: int = 0  # complete candidates evaluated: two_layer_paper's top-layer
-    # paths, Shortest Time's routes re-timed as driven
+    # paths, Shortest Time's complete routes timed as driven
     truncated: bool = False  # the enumeration bound cut Step 1 (Shortest Time: its search) short
 
 

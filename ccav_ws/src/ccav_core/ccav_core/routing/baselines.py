@@ -5,9 +5,8 @@ form of the segment line graph): at an RI it may only take the RSs the move rule
 the RS it arrived on (at the start, every RS leaving the start RI).
 
 - Shortest Time: no communication constraint; the route fastest as driven with Remark 3's
-  speed profile, as the fleet drives it (``driven_search``: routes enumerated in increasing
-  lower bound on the graph of move pairs, ``move_cost``, and re-timed until the bound reaches
-  the best; ``shortest_time_route``).
+  speed profile, as the fleet drives it (``driven_search``: a label search with dominance,
+  keyed by the pair-cost bound of ``move_cost``; ``shortest_time_route``).
 - Greedy without CC: at each RI, a uniformly random choice among the allowed RSs whose end RI
   is closer (straight-line distance) to the destination than the current RI. When none is closer
   (possible off grids), the least-bad allowed RS: the one ending nearest to the destination,
@@ -158,12 +157,12 @@ class RoadGraph:
 def shortest_time_route(road: RoadGraph, start: int, goal: int) -> Solution:
     """Shortest Time, no communication constraint: the route from RI ``start`` to RI ``goal``
     fastest as driven with Remark 3's profile (``driven_search.fastest_driven_route``; its
-    ``top_layer_paths`` the routes re-timed, ``truncated`` when its bound cut the search
+    ``top_layer_paths`` the complete routes timed, ``truncated`` when its bound cut the search
     short), no path when none exists."""
     net, speed = road.network, road.esm_speeds_mps
     if start == goal:
         return Solution(road_path_from_segments(net, speed, start, []))
-    found = fastest_driven_route(net, speed, road.move_pairs, road.options(start), goal)
+    found = fastest_driven_route(road.move_pairs, road.options(start), goal)
     path = (
         None
         if found.segment_ids is None

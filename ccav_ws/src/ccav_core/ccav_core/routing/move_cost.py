@@ -21,7 +21,8 @@ one per distinct cap at or below b's: a few per segment on the speed classes), n
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from functools import cached_property
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -48,8 +49,26 @@ class MovePairGraph:
     node_segment: NDArray[np.int64]
     node_entry_mps: NDArray[np.float64]
     first_node: NDArray[np.int64]  # per segment: its node as a route's first (-1: undrivable)
-    forward: csr_matrix
-    reverse: csr_matrix  # forward transposed: Dijkstra from an RI's node gives the time to it
+    move_from: NDArray[np.int64]  # the drivable moves, by segment: move_ptr[b]:move_ptr[b + 1]
+    move_to: NDArray[np.int64]
+    move_node: NDArray[np.int64]  # the node each move enters
+    move_ptr: NDArray[np.int64]
+    reverse: csr_matrix  # the edges reversed: Dijkstra from an RI's node gives the time to it
+    length_m: NDArray[np.float64]  # per segment
+    speed_mps: NDArray[np.float64]  # per segment, its cap (0: undrivable)
+    segment_to: NDArray[np.int64]
+    acceleration_mps2: float
+
+    @cached_property
+    def lists(self) -> SegmentLists:
+        """The per-segment inputs of ``driven_search`` as Python lists (built once)."""
+        return SegmentLists(
+            self.length_m.tolist(),
+            (self.speed_mps**2).tolist(),
+            self.segment_to.tolist(),
+            self.move_ptr.tolist(),
+            self.move_to.tolist(),
+        )
 
     def first_nodes(self, segment_ids: ArrayLike) -> NDArray[np.int64]:
         """The nodes of routes starting on (drivable) ``segment_ids``."""
@@ -58,6 +77,16 @@ class MovePairGraph:
     def arrival_node(self, intersection_id: int) -> int:
         """The node of routes arriving at RI ``intersection_id``."""
         return len(self.node_segment) + int(intersection_id)
+
+
+class SegmentLists(NamedTuple):
+    """Per segment: length, cap^2, end RI; the drivable moves b -> move_to[move_ptr[b]:...]."""
+
+    length_m: list[float]
+    cap_sq: list[float]
+    segment_to: list[int]
+    move_ptr: list[int]
+    move_to: list[int]
 
 
 def move_pair_graph(
@@ -107,14 +136,28 @@ def move_pair_graph(
     n = n_nodes + network.n_intersections
     rows = np.concatenate([tail, np.arange(n_nodes)])
     cols = np.concatenate([move_node[move], n_nodes + network.segment_to[node_segment]])
-    forward = csr_matrix(
-        (np.concatenate([pair_s, last_s]), (rows.astype(np.int32), cols.astype(np.int32))),
+    reverse = csr_matrix(  # edge u -> v stored as v -> u
+        (np.concatenate([pair_s, last_s]), (cols.astype(np.int32), rows.astype(np.int32))),
         shape=(n, n),
     )
-    reverse = forward.T.tocsr()
-    for graph in (forward, reverse):  # int32 indices: scipy's Dijkstra would copy others
-        graph.indices, graph.indptr = graph.indices.astype(np.int32), graph.indptr.astype(np.int32)
-    return MovePairGraph(node_segment, node_entry, first_node, forward, reverse)
+    reverse.indices, reverse.indptr = (  # int32: scipy's Dijkstra would copy other indices
+        reverse.indices.astype(np.int32),
+        reverse.indptr.astype(np.int32),
+    )
+    return MovePairGraph(
+        node_segment,
+        node_entry,
+        first_node,
+        move_from,
+        move_to,
+        move_node,
+        out_ptr,
+        reverse,
+        length,
+        speed,
+        network.segment_to,
+        a,
+    )
 
 
 def planned_duration_s(

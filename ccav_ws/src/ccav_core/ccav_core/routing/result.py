@@ -58,7 +58,7 @@ class RouteResult:
     bs_sequence: tuple[int, ...] = ()  # the BS of each of those cells
     gamma_used_mbps: float = math.nan
     planning_time_s: float = 0.0
-    top_layer_paths: int = 0  # two_layer_paper: top-layer paths; shortest_time: routes re-timed
+    top_layer_paths: int = 0  # two_layer_paper: top-layer paths; shortest_time: routes timed
     enumeration_truncated: bool = False  # the bound cut Step 1 (shortest_time: its search) short
     cell_map_revision: int = 0
     esm_revision: int = 0
