@@ -8,7 +8,7 @@ Per network (Manhattan, the city, and SUMO's DRT and bs3d when the SUMO package 
 the experiment's random ESMs (``trial_plan.random_trial``, the scenario's speed classes):
 
 - on N trials (random start/goal): how often the least planned time (the lower bound) is the
-  driven time of its route, the routes the search re-timed (p50 / max), the searches cut short,
+  driven time of its route, the complete routes the search timed (p50 / max), the searches cut short,
   the search's time per query (p50, the move-pair graph built beforehand) as a ratio to the
   cruise-time Dijkstra's (``baselines.cruise_route``) in the same run, and how often
   Shortest Time's route is faster as driven than the route least in cruise time (the paper's
@@ -37,8 +37,9 @@ from ccav_core.experiments.trial_run import run_trial
 from ccav_core.model.scenario import load_scenario, load_scenario_text
 from ccav_core.offline import model_snapshot
 from ccav_core.routing.baselines import RoadGraph, cruise_route, shortest_time_route
+from ccav_core.routing.driven_search import fastest_driven_route
 from ccav_core.routing.facade import RouteStatus, route
-from ccav_core.routing.move_cost import driven_duration_s, planned_duration_s
+from ccav_core.routing.move_cost import driven_duration_s, move_pair_graph, planned_duration_s
 from ccav_core.routing.registry import ALGORITHMS as REGISTRY
 
 
@@ -89,7 +90,7 @@ def road_nets(trials: int) -> None:
             gain_s.append(before_s - driven_s)
         print(
             f"{name:9s} {network.n_segments:5d} segments: bound exact on the first route "
-            f"{exact}/{len(timed)} | routes re-timed p50 {np.median(timed):.0f}, max "
+            f"{exact}/{len(timed)} | routes timed p50 {np.median(timed):.0f}, max "
             f"{max(timed)}, cut short {cut} | search p50 {1e3 * np.median(search_s):.2f} ms, "
             f"{np.median(search_s) / np.median(cruise_search_s):.1f}x the cruise-time "
             f"Dijkstra's | "
@@ -123,13 +124,19 @@ def experiment_trials() -> None:
 
 def routed_pairs(pairs: int) -> None:
     """Through the router's facade, on each network's scenario ESM and model cells: the pairs
-    (random start/goal) where some algorithm's route is faster as driven than Shortest Time's."""
+    (random start/goal) where some algorithm's route is faster as driven than Shortest Time's;
+    and where Two-Layer's route (the fastest fully covered route in cruise time) is slower as
+    driven than the fastest fully covered route as driven (``driven_search`` on the segments
+    Two-Layer can drive whole, ``LayeredCells.segment_cc_drivable``: under the coverage cell
+    rule exactly the fully covered ones)."""
     for name, scenario in networks():
         snapshot = model_snapshot(scenario, [scenario.gamma_mbps])
         network, esm = scenario.network, snapshot.esm_speeds_mps
+        covered = snapshot.maps[0].layered.segment_cc_drivable
+        covered_graph = move_pair_graph(network, np.where(covered, esm, 0.0))
         rng = np.random.default_rng(5)
-        routed = beaten = 0
-        lead_s = 0.0
+        routed = beaten = covered_routes = cc_slower = 0
+        lead_s = cc_lead_s = 0.0
         for start, goal in rng.integers(0, network.n_intersections, (pairs, 2)).tolist():
             answers = [
                 route(snapshot, start, goal, scenario.gamma_mbps, a, seed=1) for a in REGISTRY
@@ -139,6 +146,13 @@ def routed_pairs(pairs: int) -> None:
                 for a in answers
                 if a.status is RouteStatus.OK
             }
+            if start != goal and "two_layer" in driven_s:
+                first = [s for s in snapshot.road.options(start).tolist() if covered[s]]
+                fastest = fastest_driven_route(covered_graph, first, goal).segment_ids
+                cc_lead = driven_s["two_layer"] - driven_duration_s(network, fastest, esm)
+                covered_routes += 1
+                cc_slower += cc_lead > 1e-9
+                cc_lead_s = max(cc_lead_s, cc_lead)
             if start == goal or "shortest_time" not in driven_s:
                 continue
             routed += 1
@@ -147,7 +161,9 @@ def routed_pairs(pairs: int) -> None:
             lead_s = max(lead_s, lead)
         print(
             f"{name:9s} {routed} routed pairs: some algorithm faster as driven than Shortest "
-            f"Time on {beaten} (by at most {lead_s:.2f} s)"
+            f"Time on {beaten} (by at most {lead_s:.2f} s); Two-Layer's route slower as "
+            f"driven than the fastest fully covered route as driven on {cc_slower} of "
+            f"{covered_routes} (by at most {cc_lead_s:.2f} s)"
         )
 
 
@@ -163,6 +179,7 @@ def main() -> None:
         experiment_trials()
     if args.pairs:
         routed_pairs(args.pairs)
+    print(f"load average {os.getloadavg()[0]:.1f} at the end")
 
 
 if __name__ == "__main__":

@@ -12,7 +12,9 @@ package (its connections as the turn rules), 9 BSs on the default lattice, model
 and 40 Mbit/s, random ESM. Queries are random pairs of RIs inside cells; the fast mode is timed through the façade
 (``routing.route``), the baselines on the oracle graph (layered expansion with terminals):
 networkx ``dijkstra_path_length`` (stops at the target) and scipy ``dijkstra`` (one source).
-Every query's duration is checked against scipy's (exact to 1e-9 relative).
+Every query's duration is checked against scipy's (exact to 1e-9 relative). On Manhattan and
+DRT, Shortest Time (the fastest route as driven) is timed beside the cruise-time Dijkstra on the
+same queries.
 
 Also timed: an incremental update after one cell loses coverage of one road (both RSs), for
 each of the ``UPDATE_CELLS`` largest cells that have such a road, and after the ESM of the
@@ -50,6 +52,7 @@ from ccav_core.cells.disc_cells import uniform_disc_cells
 from ccav_core.cells.types import CellMap, SegmentRuns
 from ccav_core.model.roadnet import manhattan_grid
 from ccav_core.routing import facade, layered, two_layer
+from ccav_core.routing.baselines import cruise_route
 from ccav_core.routing.facade import RoutingSnapshot, build_snapshot, route, update_snapshot
 from ccav_core.routing.oracle import oracle_graph
 from ccav_core.routing.two_layer import build_intra_cell_tables
@@ -275,6 +278,7 @@ def run(
     )
     if paper:
         compare_paper(name, snapshot, queries[:500], gamma)
+        compare_shortest_time(name, snapshot, queries[:500], gamma)
     update_timings(name, snapshot, network, esm, maps, index, build_s, queries[:5], gamma)
 
 
@@ -296,6 +300,32 @@ def compare_paper(name: str, snapshot: RoutingSnapshot, queries, gamma: float) -
         f"p90 {percentile_ms(times, 90):.2f} ms; enumeration truncated {truncated}; worse than two_layer "
         f"{slower + no_route} (slower {slower}, no route {no_route}), of which the optimum enters a cell "
         f"twice: {reentry}"
+    )
+
+
+def compare_shortest_time(name: str, snapshot: RoutingSnapshot, queries, gamma: float) -> None:
+    """Shortest Time (the fastest route as driven, through the facade) beside the cruise-time
+    Dijkstra on the same turn states (``baselines.cruise_route``), on the same queries."""
+    began = time.perf_counter()
+    assert snapshot.road.move_pairs and snapshot.road.move_pairs.lists  # built once per ESM
+    build_ms = (time.perf_counter() - began) * 1e3
+    driven_s, cruise_s, truncated = [], [], 0
+    for start, goal in queries:
+        if start == goal or not snapshot.road.reachable(start, goal):
+            continue
+        t0 = time.perf_counter()
+        answer = route(snapshot, start, goal, gamma, "shortest_time")
+        driven_s.append(time.perf_counter() - t0)
+        truncated += answer.enumeration_truncated
+        t0 = time.perf_counter()
+        cruise_route(snapshot.road, start, goal)
+        cruise_s.append(time.perf_counter() - t0)
+    print(
+        f"[{name}] shortest_time on {len(driven_s)} queries (move-pair graph built in "
+        f"{build_ms:.1f} ms): p50 / p90 {percentile_ms(driven_s, 50):.3f} / "
+        f"{percentile_ms(driven_s, 90):.3f} ms, cut short {truncated} | cruise-time Dijkstra "
+        f"{percentile_ms(cruise_s, 50):.3f} / {percentile_ms(cruise_s, 90):.3f} ms | p50 ratio "
+        f"{np.median(driven_s) / np.median(cruise_s):.1f}"
     )
 
 
