@@ -27,7 +27,9 @@ skips took at least |u1 - u2| / a, as |dv/dt| <= a.
 
 The search is best-first (A*) over labels: a label's key is its time driven with a free end
 (beta at the last cap) plus the least pair-cost time from its last segment to the goal
-(``move_cost.MovePairGraph``, one reverse Dijkstra), a lower bound of every completion. A
+(``move_cost.MovePairGraph``, one reverse Dijkstra), a lower bound of every completion. A move
+out of an expanded label is timed only when it comes first: until then it waits keyed by the
+label's free-end time plus the pair-cost time from the move on, a lower bound too. A
 label ending at the goal is a route timed exactly; the search stops when the least key left
 reaches the best route's time: that route is the fastest as driven (to ``TIE_S``).
 
@@ -74,8 +76,8 @@ def fastest_driven_route(
     onward_s = np.full(len(graph.length_m), np.inf)  # the least bound from a segment's end on
     leaving = np.flatnonzero(np.diff(graph.move_ptr) > 0)
     onward_s[leaving] = np.minimum.reduceat(to_goal_s[graph.move_node], graph.move_ptr[leaving])
-    onward = onward_s.tolist()
-    length, cap_sq, ends, move_ptr, move_to = graph.lists
+    onward, to_goal = onward_s.tolist(), to_goal_s.tolist()
+    length, cap_sq, ends, move_ptr, move_to, move_node = graph.lists
     caps = graph.speed_mps[graph.speed_mps > 0]
     if not len(caps):
         return DrivenSearch(None, 0, False)
@@ -83,23 +85,29 @@ def fastest_driven_route(
     slowest_sq, fastest_sq = float(caps.min()) ** 2, float(caps.max()) ** 2
     reach_m = (fastest_sq - slowest_sq) / a2
 
-    # labels by id: last segment, parent label, window, committed time (C), psi; alive
+    # labels by id: last segment, parent label, window, committed time (C), psi, time with a
+    # free end; alive
     segment: list[int] = []
     parent: list[int] = []
     window: list[tuple[int, ...]] = []
     committed_s: list[float] = []
     psi_sq: list[float] = []
+    free_s: list[float] = []
     alive: list[bool] = []
     by_state: dict[object, list[int]] = {}  # window (the last segment if empty): its labels
-    heap: list[tuple[float, int]] = []
+    heap: list[tuple[float, int, int]] = []  # (key, label, -1) or a move not timed yet:
+    # (the label's free-end time + the move's pair-cost bound to the goal, label, move)
     best_label, best_s, routes, expansions = -1, math.inf, 0, 0
 
-    def new_label(last: int, prev: int, tail: tuple[int, ...], c_s: float, start: float) -> int:
+    def new_label(
+        last: int, prev: int, tail: tuple[int, ...], c_s: float, start: float, driven_s: float
+    ) -> int:
         segment.append(last)
         parent.append(prev)
         window.append(tail)
         committed_s.append(c_s)
         psi_sq.append(start)
+        free_s.append(driven_s)
         alive.append(True)
         return len(segment) - 1
 
@@ -137,7 +145,7 @@ def fastest_driven_route(
         if ends[nxt] == goal:  # a route: driving on past its goal is never faster
             routes += 1
             if driven_s < best_s:
-                best_s, best_label = driven_s, new_label(nxt, label, (), c_s, 0.0)
+                best_s, best_label = driven_s, new_label(nxt, label, (), c_s, 0.0, driven_s)
             return
         key = driven_s + onward[nxt]
         if not key < best_s - TIE_S:
@@ -154,10 +162,10 @@ def fastest_driven_route(
                 alive[r] = False
             else:
                 kept.append(r)
-        new = new_label(nxt, label, tail, c_s, start)
+        new = new_label(nxt, label, tail, c_s, start, driven_s)
         kept.append(new)
         by_state[state] = kept
-        heapq.heappush(heap, (key, new))
+        heapq.heappush(heap, (key, new, -1))
 
     for first in np.asarray(first_segments, dtype=np.int64).tolist():
         if cap_sq[first] > 0:
@@ -165,13 +173,18 @@ def fastest_driven_route(
     while heap and heap[0][0] < best_s - TIE_S:
         if best_label >= 0 and expansions >= max_expansions:
             return DrivenSearch(_route(segment, parent, best_label), routes, True)
-        _, label = heapq.heappop(heap)
-        if not alive[label]:
+        _, label, move = heapq.heappop(heap)
+        if not alive[label]:  # dropped: the label dominating it has its moves
+            continue
+        if move >= 0:
+            extend(label, move_to[move])
             continue
         expansions += 1
-        last = segment[label]
+        last, base_s = segment[label], free_s[label]
         for k in range(move_ptr[last], move_ptr[last + 1]):
-            extend(label, move_to[k])
+            bound_s = base_s + to_goal[move_node[k]]
+            if bound_s < best_s - TIE_S:
+                heapq.heappush(heap, (bound_s, label, k))
     if best_label < 0:
         return DrivenSearch(None, routes, False)
     return DrivenSearch(_route(segment, parent, best_label), routes, False)

@@ -68,6 +68,7 @@ class MovePairGraph:
             self.segment_to.tolist(),
             self.move_ptr.tolist(),
             self.move_to.tolist(),
+            self.move_node.tolist(),
         )
 
     def first_nodes(self, segment_ids: ArrayLike) -> NDArray[np.int64]:
@@ -80,13 +81,15 @@ class MovePairGraph:
 
 
 class SegmentLists(NamedTuple):
-    """Per segment: length, cap^2, end RI; the drivable moves b -> move_to[move_ptr[b]:...]."""
+    """Per segment: length, cap^2, end RI; the drivable moves b -> move_to[move_ptr[b]:...]
+    and the node each enters."""
 
     length_m: list[float]
     cap_sq: list[float]
     segment_to: list[int]
     move_ptr: list[int]
     move_to: list[int]
+    move_node: list[int]
 
 
 def move_pair_graph(
