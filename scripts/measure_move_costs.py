@@ -9,8 +9,9 @@ the experiment's random ESMs (``trial_plan.random_trial``, the scenario's speed 
 
 - on N trials (random start/goal): how often the least planned time (the lower bound) is the
   driven time of its route, the complete routes the search timed (p50 / max), the searches cut short,
-  the search's time per query (p50, the move-pair graph built beforehand) as a ratio to the
-  cruise-time Dijkstra's (``baselines.cruise_route``) in the same run, and how often
+  the search's CPU time per query (p50, the move-pair graph built beforehand; CPU time, as a
+  query preempted on a loaded machine takes several times its CPU time in wall time) as a
+  ratio to the cruise-time Dijkstra's (``baselines.cruise_route``) in the same run, and how often
   Shortest Time's route is faster as driven than the route least in cruise time (the paper's
   Shortest Time), with the mean gain;
 - with --experiment, on the quick experiment's 200 trials (main point): the trials where some
@@ -69,16 +70,16 @@ def road_nets(trials: int) -> None:
             trial = random_trial(network, classes, 0, t)
             esm = trial.esm_speeds_mps
             road = RoadGraph(network, esm)
-            assert road.move_pairs  # built once per ESM by the router: not in the query time
-            began = time.perf_counter()
+            assert road.move_pairs.lists  # built once per ESM by the router: not in the query time
+            began = time.process_time()
             answer = shortest_time_route(road, trial.start, trial.goal)
-            search_s.append(time.perf_counter() - began)
+            search_s.append(time.process_time() - began)
             if answer.path is None:
                 continue
             assert road.fastest  # the cruise-time graph, likewise built beforehand
-            began = time.perf_counter()
+            began = time.process_time()
             cruise = cruise_route(road, trial.start, trial.goal)
-            cruise_search_s.append(time.perf_counter() - began)
+            cruise_search_s.append(time.process_time() - began)
             timed.append(answer.top_layer_paths)
             cut += answer.truncated
             driven_s = driven_duration_s(network, answer.path.segment_ids, esm)
@@ -91,7 +92,7 @@ def road_nets(trials: int) -> None:
         print(
             f"{name:9s} {network.n_segments:5d} segments: bound exact on the first route "
             f"{exact}/{len(timed)} | routes timed p50 {np.median(timed):.0f}, max "
-            f"{max(timed)}, cut short {cut} | search p50 {1e3 * np.median(search_s):.2f} ms, "
+            f"{max(timed)}, cut short {cut} | search CPU p50 {1e3 * np.median(search_s):.2f} ms, "
             f"{np.median(search_s) / np.median(cruise_search_s):.1f}x the cruise-time "
             f"Dijkstra's | "
             f"faster as driven than the cruise-time route on {faster}/{len(timed)}, mean "

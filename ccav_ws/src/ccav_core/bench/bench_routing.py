@@ -305,7 +305,9 @@ def compare_paper(name: str, snapshot: RoutingSnapshot, queries, gamma: float) -
 
 def compare_shortest_time(name: str, snapshot: RoutingSnapshot, queries, gamma: float) -> None:
     """Shortest Time (the fastest route as driven, through the facade) beside the cruise-time
-    Dijkstra on the same turn states (``baselines.cruise_route``), on the same queries."""
+    Dijkstra on the same turn states (``baselines.cruise_route``), on the same queries: CPU
+    time per query (a query preempted on a loaded machine takes several times it in wall
+    time)."""
     began = time.perf_counter()
     assert snapshot.road.move_pairs and snapshot.road.move_pairs.lists  # built once per ESM
     build_ms = (time.perf_counter() - began) * 1e3
@@ -313,16 +315,16 @@ def compare_shortest_time(name: str, snapshot: RoutingSnapshot, queries, gamma: 
     for start, goal in queries:
         if start == goal or not snapshot.road.reachable(start, goal):
             continue
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         answer = route(snapshot, start, goal, gamma, "shortest_time")
-        driven_s.append(time.perf_counter() - t0)
+        driven_s.append(time.process_time() - t0)
         truncated += answer.enumeration_truncated
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         cruise_route(snapshot.road, start, goal)
-        cruise_s.append(time.perf_counter() - t0)
+        cruise_s.append(time.process_time() - t0)
     print(
         f"[{name}] shortest_time on {len(driven_s)} queries (move-pair graph built in "
-        f"{build_ms:.1f} ms): p50 / p90 {percentile_ms(driven_s, 50):.3f} / "
+        f"{build_ms:.1f} ms): CPU p50 / p90 {percentile_ms(driven_s, 50):.3f} / "
         f"{percentile_ms(driven_s, 90):.3f} ms, cut short {truncated} | cruise-time Dijkstra "
         f"{percentile_ms(cruise_s, 50):.3f} / {percentile_ms(cruise_s, 90):.3f} ms | p50 ratio "
         f"{np.median(driven_s) / np.median(cruise_s):.1f}"
