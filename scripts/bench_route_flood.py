@@ -29,6 +29,7 @@ import time
 from collections import Counter
 
 from bench_idle_cpu import CLOCK_TICKS_PER_S, cpu_ticks
+from router_alone import publish_model_maps, start_router
 
 ANSWER_WAIT_S = 10.0
 CALL_PERIOD_S = 0.1
@@ -86,17 +87,12 @@ def main() -> int:
 
     import rclpy
     import rclpy.executors
-    from builtin_interfaces.msg import Time
 
-    from ccav_bringup.launcher import NodeSpec, find_executable
     from ccav_core.model.scenario import load_scenario
     from ccav_core.offline import model_cell_maps
     from ccav_core.trust import identities, key_files
-    from ccav_msgs.msg import GammaCellMap
     from ccav_msgs.srv import GetRoute
-    from ccav_ros.conversions import cell_map_to_msg, gamma_topic
-    from ccav_ros.message_signing import sign_client_request, signed_map_bytes
-    from ccav_ros.qos import MAP_QOS
+    from ccav_ros.message_signing import sign_client_request
 
     scenario = load_scenario()
     maps = model_cell_maps(scenario, scenario.gamma_levels_mbps)
@@ -106,13 +102,7 @@ def main() -> int:
     client_key = key_files.load_keyring(keyring_path).clients[identities.CLI_CLIENT]
     ratemap_key = key_files.load_signing_key(key_files.signing_key_path(keys, "ratemap"))
     parameters = {"security": "on", "keys_dir": str(keys), "anonymous_clients": False}
-    spec = NodeSpec("ccav_router", "router_node", "", "router", parameters=parameters)
-    log = open(directory / "router.log", "w")
-    router = subprocess.Popen(
-        [find_executable(spec.package, spec.executable), *spec.ros_args()],
-        stdout=log,
-        stderr=subprocess.STDOUT,
-    )
+    router = start_router(directory, parameters)
     context = rclpy.Context()
     rclpy.init(context=context, domain_id=arguments.domain)
     node = rclpy.create_node("bench_route_flood", context=context)
@@ -121,13 +111,7 @@ def main() -> int:
     results: list[tuple[str, list[tuple[float, int] | None], str, float]] = []
     flooder = None
     try:
-        stamp = Time(sec=int(time.time()))
-        for cell_map in maps:
-            topic = f"/ccav/{gamma_topic(cell_map.gamma_mbps)}"
-            message = cell_map_to_msg(cell_map, stamp, scenario.bin_length_m, 0)
-            node.create_publisher(GammaCellMap, topic, MAP_QOS).publish(
-                signed_map_bytes(message, topic, "ratemap", ratemap_key)
-            )
+        publish_model_maps(node, scenario, maps, ratemap_key)
         cell = next(c for c in maps[1].cells if len(c.intersections) >= 2)
         start, goal = (int(i) for i in sorted(cell.intersections)[:2])
         client = node.create_client(GetRoute, "/ccav/get_route")

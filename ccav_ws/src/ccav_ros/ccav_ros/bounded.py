@@ -23,10 +23,9 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rclpy.serialization import deserialize_message
 from rclpy.subscription import Subscription
-from rclpy.waitable import NumberOfEntities, Waitable
 
 from ccav_ros.diagnostics import DiagnosticCounters
-from ccav_ros.raw_take import RawTaker, TakenGroup
+from ccav_ros.raw_take import RawTaker, TakenGroup, TakenReady
 from ccav_ros.runtime import stopping
 
 LOG_THROTTLE_S = 5.0
@@ -97,45 +96,6 @@ class BoundedTaker:
         self._taker.close()
 
 
-class _Ready(Waitable):
-    """Waits on one subscription kept out of the executor's wait set and, when it has data,
-    runs ``drain`` (which takes the messages)."""
-
-    def __init__(self, subscription: Subscription, drain: Callable[[], None], group) -> None:
-        super().__init__(group)
-        self._handle = subscription.handle
-        self._drain = drain
-        self._entered = False  # a destroyed subscription cannot be entered, nor waited on
-        self._index = -1
-        self._ready = False
-
-    def __enter__(self) -> None:
-        self._handle.__enter__()
-        self._entered = True
-
-    def __exit__(self, *exception) -> None:
-        self._entered = False
-        self._handle.__exit__(*exception)
-
-    def add_to_wait_set(self, wait_set) -> None:
-        self._index = wait_set.add_subscription(self._handle) if self._entered else -1
-
-    def is_ready(self, wait_set) -> bool:
-        self._ready = self._index >= 0 and wait_set.is_ready("subscription", self._index)
-        return self._ready
-
-    def take_data(self) -> bool:
-        ready, self._ready = self._ready, False
-        return ready
-
-    async def execute(self, taken_data: bool) -> None:
-        if taken_data:
-            self._drain()
-
-    def get_num_entities(self) -> NumberOfEntities:
-        return NumberOfEntities(num_subs=1)
-
-
 def subscribe_bytes(
     node: Node,
     message_type: type,
@@ -177,7 +137,7 @@ def subscribe_bytes(
             if stopping():  # a stop request is not delayed by the rest of a burst
                 return
 
-    node.add_waitable(_Ready(subscription, drain, group))
+    node.add_waitable(TakenReady(subscription, drain, group))
     return subscription
 
 

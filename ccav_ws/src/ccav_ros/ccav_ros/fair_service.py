@@ -24,12 +24,10 @@ from collections.abc import Callable, Hashable
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
-from rclpy.service import Service
-from rclpy.waitable import NumberOfEntities, Waitable
 
 from ccav_core.routing.fair_queue import FairQueue
 from ccav_ros.diagnostics import DiagnosticCounters
-from ccav_ros.raw_take import TakenGroup
+from ccav_ros.raw_take import TakenGroup, TakenReady
 from ccav_ros.runtime import stopping
 
 DRAIN_MAX = 1_000  # requests taken per turn beyond the first
@@ -37,45 +35,6 @@ SERVE_PER_TURN = 32  # calls answered per executor turn before others run
 LOG_THROTTLE_S = 5.0
 
 Handler = Callable[[object, object, Hashable], object]  # (request, response, client) -> response
-
-
-class _RequestsReady(Waitable):
-    """Waits on one service kept out of the executor's wait set; runs ``serve`` when a request
-    is waiting."""
-
-    def __init__(self, service: Service, serve: Callable[[], None], group) -> None:
-        super().__init__(group)
-        self._handle = service.handle
-        self._serve = serve
-        self._entered = False  # a destroyed service can neither be entered nor waited on
-        self._index = -1
-        self._ready = False
-
-    def __enter__(self) -> None:
-        self._handle.__enter__()
-        self._entered = True
-
-    def __exit__(self, *exception) -> None:
-        self._entered = False
-        self._handle.__exit__(*exception)
-
-    def add_to_wait_set(self, wait_set) -> None:
-        self._index = wait_set.add_service(self._handle) if self._entered else -1
-
-    def is_ready(self, wait_set) -> bool:
-        self._ready = self._index >= 0 and wait_set.is_ready("service", self._index)
-        return self._ready
-
-    def take_data(self) -> bool:
-        ready, self._ready = self._ready, False
-        return ready
-
-    async def execute(self, taken_data: bool) -> None:
-        if taken_data:
-            self._serve()
-
-    def get_num_entities(self) -> NumberOfEntities:
-        return NumberOfEntities(num_services=1)
 
 
 class FairService:
@@ -104,7 +63,7 @@ class FairService:
         self._queue: FairQueue[tuple[object, object]] = FairQueue(max_queued)
         group = MutuallyExclusiveCallbackGroup()
         self._more = node.create_guard_condition(self._serve, callback_group=group)
-        node.add_waitable(_RequestsReady(self.service, self._serve, group))
+        node.add_waitable(TakenReady(self.service, self._serve, group))
 
     @staticmethod
     def _never_called(request, response):  # the executor never takes this service's requests

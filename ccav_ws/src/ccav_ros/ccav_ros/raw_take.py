@@ -26,6 +26,7 @@ from collections.abc import Callable, Iterator
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.service import Service
 from rclpy.subscription import Subscription
+from rclpy.waitable import NumberOfEntities, Waitable
 
 RCL_RET_OK = 0
 RCL_RET_SUBSCRIPTION_TAKE_FAILED = 401  # nothing to take
@@ -41,6 +42,53 @@ class TakenGroup(ReentrantCallbackGroup):
 
     def can_execute(self, entity) -> bool:
         return not isinstance(entity, Subscription | Service) and super().can_execute(entity)
+
+
+class TakenReady(Waitable):
+    """Waits on one subscription or service of a TakenGroup (kept out of the executor's wait
+    set) and, when it has data, runs ``take`` (which takes it), in ``group``."""
+
+    def __init__(self, entity: Subscription | Service, take: Callable[[], None], group) -> None:
+        super().__init__(group)
+        self._handle = entity.handle
+        self._kind = "service" if isinstance(entity, Service) else "subscription"
+        self._take = take
+        self._entered = False  # a destroyed entity can neither be entered nor waited on
+        self._index = -1
+        self._ready = False
+
+    def __enter__(self) -> None:
+        self._handle.__enter__()
+        self._entered = True
+
+    def __exit__(self, *exception) -> None:
+        self._entered = False
+        self._handle.__exit__(*exception)
+
+    def add_to_wait_set(self, wait_set) -> None:
+        if not self._entered:
+            self._index = -1
+        elif self._kind == "service":
+            self._index = wait_set.add_service(self._handle)
+        else:
+            self._index = wait_set.add_subscription(self._handle)
+
+    def is_ready(self, wait_set) -> bool:
+        self._ready = self._index >= 0 and wait_set.is_ready(self._kind, self._index)
+        return self._ready
+
+    def take_data(self) -> bool:
+        ready, self._ready = self._ready, False
+        return ready
+
+    async def execute(self, taken_data: bool) -> None:
+        if taken_data:
+            self._take()
+
+    def get_num_entities(self) -> NumberOfEntities:
+        if self._kind == "service":
+            return NumberOfEntities(num_services=1)
+        return NumberOfEntities(num_subs=1)
 
 
 class _Allocator(ctypes.Structure):  # rcutils_allocator_t
