@@ -348,7 +348,7 @@ def export_document(scenario: Scenario, cell_map: CellMap) -> dict:
             {
                 "cell_id": cell.cell_id,
                 "bs_id": cell.bs_id,
-                "intersections": sorted(cell.intersections),
+                "intersections": cell.intersections.ids.tolist(),
                 "segments": [
                     {"id": c.segment_id, "start_m": c.start_m, "end_m": c.end_m}
                     for c in cell.segments

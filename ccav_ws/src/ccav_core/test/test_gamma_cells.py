@@ -15,7 +15,7 @@ from ccav_core.cells.bs_graph import bs_graph
 from ccav_core.cells.builder import CellBuilder
 from ccav_core.cells.estimator import RateMapEstimator
 from ccav_core.cells.model_cells import cells_from_model, model_covered_bins
-from ccav_core.cells.types import CellMap, RateMapError
+from ccav_core.cells.types import CellMap, IdSet, RateMapError
 from ccav_core.model.radio import RadioModel
 from ccav_core.model.roadnet import manhattan_grid
 from ccav_core.model.scenario import load_scenario
@@ -388,7 +388,22 @@ def test_cell_types_are_frozen():
     for obj, field in ((cells, "revision"), (cell, "segments"), (cell.segments[0], "end_m")):
         with pytest.raises(dataclasses.FrozenInstanceError):
             setattr(obj, field, 0)
-    assert isinstance(cell.intersections, frozenset) and isinstance(cell.full_segments, frozenset)
+    assert isinstance(cell.intersections, IdSet) and isinstance(cell.full_segments, IdSet)
+    with pytest.raises(ValueError):
+        cell.intersections.ids[0] = -1  # read-only
+
+
+@given(st.lists(st.integers(0, 50), max_size=30), st.lists(st.integers(0, 50), max_size=30))
+def test_id_sets_behave_as_frozensets(a, b):
+    ids, other = IdSet.of(a), frozenset(b)
+    assert ids == frozenset(a) and frozenset(a) == ids and hash(ids) == hash(frozenset(a))
+    assert list(ids) == sorted(set(a)) and len(ids) == len(set(a))
+    assert all((x in ids) == (x in a) for x in range(-1, 52)) and "1" not in ids
+    for op in ("__sub__", "__and__", "__or__", "__xor__"):
+        result = getattr(ids, op)(other)
+        assert isinstance(result, IdSet) and result == getattr(frozenset(a), op)(other)
+    assert (ids == IdSet.of(b)) == (set(a) == set(b)) and ids.isdisjoint(b) == set(a).isdisjoint(b)
+    assert IdSet.of(ids) is ids and IdSet.of(np.array(a, np.int64)) == ids
 
 
 # ---------------------------------------------------------------------- ground truth

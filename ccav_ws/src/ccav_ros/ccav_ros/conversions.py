@@ -12,7 +12,7 @@ from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point
 
 from ccav_core.cctc.cell_kpi import CctcParameters
-from ccav_core.cells.types import CellMap, CoreNode, GammaCell, SegmentRuns
+from ccav_core.cells.types import CellMap, CoreNode, GammaCell, IdSet, SegmentRuns
 from ccav_core.chunked import changed_items
 from ccav_core.errors import CcavError
 from ccav_core.routing.facade import RouteStatus
@@ -68,7 +68,7 @@ def cell_to_msg(cell: GammaCell, revision: int) -> GammaCellMsg:
         bs_position=point(cell.bs_xy_m),
         gamma_mbps=cell.gamma_mbps,
         epsilon=cell.epsilon,
-        intersection_ids=sorted(cell.intersections),
+        intersection_ids=cell.intersections.ids.tolist(),
         segments=[
             SegmentCoverageMsg(segment_id=s, start_m=a, end_m=b)
             for s, a, b in zip(
@@ -149,10 +149,10 @@ def cell_from_msg(cell: GammaCellMsg, full_length_m: np.ndarray) -> GammaCell:
         bs_xy_m=(cell.bs_position.x, cell.bs_position.y),
         gamma_mbps=float(cell.gamma_mbps),
         epsilon=float(cell.epsilon),
-        intersections=frozenset(int(i) for i in cell.intersection_ids),
+        intersections=IdSet.of(np.asarray(cell.intersection_ids, dtype=np.int64)),
         segments=segments,
-        full_segments=frozenset(
-            seg[(segments.start_m <= 0.0) & (segments.end_m >= full_length_m[seg])].tolist()
+        full_segments=IdSet.of(
+            seg[(segments.start_m <= 0.0) & (segments.end_m >= full_length_m[seg])]
         ),
         core_nodes=tuple(
             CoreNode(

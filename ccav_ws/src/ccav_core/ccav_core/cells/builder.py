@@ -44,6 +44,7 @@ from ccav_core.cells.types import (
     CellMap,
     CoreNode,
     GammaCell,
+    IdSet,
     RateMapError,
     SegmentRuns,
 )
@@ -252,7 +253,6 @@ class CellBuilder:
         core_rows = list(
             zip(*(column.tolist() for column in core[1:]), *self.core_xy(core).T.tolist())
         )
-        ri_ids = table.ri_id.tolist()
         cells = []
         for c, b in enumerate(table.cell_bs.tolist()):
             lo, hi = run_split[c], run_split[c + 1]
@@ -262,11 +262,11 @@ class CellBuilder:
                     bs_xy_m=(float(self.bs_xy_m[b, 0]), float(self.bs_xy_m[b, 1])),
                     gamma_mbps=float(gamma_mbps),
                     epsilon=float(epsilon),
-                    intersections=frozenset(ri_ids[ri_split[c] : ri_split[c + 1]]),
+                    intersections=IdSet.of(table.ri_id[ri_split[c] : ri_split[c + 1]]),
                     segments=SegmentRuns.from_columns(
                         segment[lo:hi], table.start_m[lo:hi], table.end_m[lo:hi]
                     ),
-                    full_segments=frozenset(segment[lo:hi][full[lo:hi]].tolist()),
+                    full_segments=IdSet.of(segment[lo:hi][full[lo:hi]]),
                     core_nodes=tuple(
                         CoreNode(
                             neighbour,

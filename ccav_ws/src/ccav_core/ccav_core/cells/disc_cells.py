@@ -23,7 +23,14 @@ from scipy.sparse import coo_array
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-from ccav_core.cells.types import END_TOLERANCE_M, CellMap, CoreNode, GammaCell, SegmentRuns
+from ccav_core.cells.types import (
+    END_TOLERANCE_M,
+    CellMap,
+    CoreNode,
+    GammaCell,
+    IdSet,
+    SegmentRuns,
+)
 from ccav_core.model.bs_placement import lattice_positions
 from ccav_core.model.roadnet import RoadNetwork
 
@@ -32,6 +39,7 @@ from ccav_core.model.roadnet import RoadNetwork
 DEFAULT_RADIUS_FACTOR = 0.45
 DEFAULT_LOS_RADIUS_FACTOR = 0.7
 LOS_LINE_TOLERANCE_M = 1.0  # a segment whose line passes this close to the BS is one of its streets
+CHORD_BLOCK_BSS = 1024  # BSs whose candidate segments are examined at once (bounds the memory)
 
 
 def disc_cell_map(
@@ -81,9 +89,9 @@ def disc_cell_map(
                 bs_xy_m=(float(bs_xy[b, 0]), float(bs_xy[b, 1])),
                 gamma_mbps=float(gamma_mbps),
                 epsilon=float(epsilon),
-                intersections=frozenset(ri_id[ri_split[b] : ri_split[b + 1]].tolist()),
+                intersections=IdSet.of(ri_id[ri_split[b] : ri_split[b + 1]]),
                 segments=SegmentRuns.from_columns(segs, a_m, b_m),
-                full_segments=frozenset(segs[(a_m == 0.0) & (b_m == length[segs])].tolist()),
+                full_segments=IdSet.of(segs[(a_m == 0.0) & (b_m == length[segs])]),
                 core_nodes=tuple(cores[b]),
             )
         )
@@ -96,14 +104,39 @@ def _chords(
     network: RoadNetwork, bs_xy: np.ndarray, radius: np.ndarray, los_radius: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """(BS, segment, t0, t1) of every segment crossing a BS's disc: the chord p0 + t delta,
-    t in [t0, t1] (the LOS radius on the BS's own streets)."""
+    t in [t0, t1] (the LOS radius on the BS's own streets), by BS; CHORD_BLOCK_BSS BSs at a
+    time, so the candidates held at once stay few at any number of BSs."""
     xy, seg_from, seg_to = network.intersection_xy_m, network.segment_from, network.segment_to
     p0, delta = xy[seg_from], xy[seg_to] - xy[seg_from]
     # Candidate (BS, segment) pairs: segment midpoints within radius + half the longest chord.
     chord = np.hypot(delta[:, 0], delta[:, 1])
     reach = np.maximum(radius, los_radius) + 0.5 * float(chord.max(initial=0.0)) + 1e-9
-    near = cKDTree(p0 + 0.5 * delta).query_ball_point(bs_xy, reach)
-    pair_bs = np.repeat(np.arange(len(bs_xy)), [len(s) for s in near])
+    tree = cKDTree(p0 + 0.5 * delta)
+    blocks = [
+        _block_chords(tree, p0, delta, bs_xy, radius, los_radius, reach, lo)
+        for lo in range(0, len(bs_xy), CHORD_BLOCK_BSS)
+    ]
+    columns = zip(*blocks) if blocks else ([], [], [], [])
+    return tuple(
+        np.concatenate([*column, np.zeros(0, dtype)])
+        for column, dtype in zip(columns, (np.int64, np.int64, np.float64, np.float64))
+    )
+
+
+def _block_chords(
+    tree: cKDTree,
+    p0: np.ndarray,
+    delta: np.ndarray,
+    bs_xy: np.ndarray,
+    radius: np.ndarray,
+    los_radius: np.ndarray,
+    reach: np.ndarray,
+    lo: int,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``_chords`` of the CHORD_BLOCK_BSS BSs from ``lo``."""
+    hi = min(lo + CHORD_BLOCK_BSS, len(bs_xy))
+    near = tree.query_ball_point(bs_xy[lo:hi], reach[lo:hi])
+    pair_bs = np.repeat(np.arange(lo, hi), [len(s) for s in near])
     pair_seg = np.fromiter((s for ss in near for s in ss), np.int64, len(pair_bs))
     # Chord of each segment inside its disc: |p0 + t delta - bs| = r, t in [0, 1].
     rel = p0[pair_seg] - bs_xy[pair_bs]
@@ -171,7 +204,7 @@ def _core_nodes(
 ) -> dict[int, list[CoreNode]]:
     """Core nodes per BS: shared RIs, and midpoints of run overlaps touching no RI."""
     cores: dict[int, list[CoreNode]] = defaultdict(list)
-    xy = network.intersection_xy_m
+    xy, seg_from, seg_to = network.intersection_xy_m, network.segment_from, network.segment_to
     for group in _groups(ri_id):
         ri = int(ri_id[group[0]])
         point = (float(xy[ri, 0]), float(xy[ri, 1]))
@@ -186,8 +219,9 @@ def _core_nodes(
                 lo, hi = max(run_a[i], run_a[j]), min(run_b[i], run_b[j])
                 s = int(run_seg[i])
                 if hi - lo > 0 and lo > END_TOLERANCE_M and hi < length[s] - END_TOLERANCE_M:
-                    middle = 0.5 * (lo + hi)
-                    px, py = network.point_at(s, middle).tolist()
+                    middle = 0.5 * (lo + hi)  # on the straight line, as the chords are
+                    at = middle / length[s]
+                    px, py = (xy[seg_from[s]] + at * (xy[seg_to[s]] - xy[seg_from[s]])).tolist()
                     for a, b in ((i, j), (j, i)):
                         cores[int(run_bs[a])].append(
                             CoreNode(int(run_bs[b]), None, s, float(middle), (px, py))

@@ -11,7 +11,7 @@ is split between the two cells) and the boundaries of touching runs.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Iterable, Iterator, Sequence, Set
 from dataclasses import dataclass
 from typing import overload
 
@@ -100,6 +100,48 @@ class SegmentRuns(Sequence[SegmentCoverage]):
         return hash((self.segment_id.tobytes(), self.start_m.tobytes(), self.end_m.tobytes()))
 
 
+@dataclass(frozen=True, eq=False, slots=True)
+class IdSet(Set[int]):
+    """A frozen set of RI or segment ids as one sorted, read-only int64 array (a city's map
+    holds 10^6-10^7 of them: 8 B each here, about 65 B each in a frozenset)."""
+
+    ids: NDArray[np.int64]
+
+    @classmethod
+    def of(cls, ids: Iterable[int] | ArrayLike) -> IdSet:
+        """The set of ``ids`` (an IdSet, an array or any iterable of ints)."""
+        if isinstance(ids, IdSet):
+            return ids
+        if not isinstance(ids, np.ndarray):
+            ids = np.fromiter(ids, np.int64)
+        return cls(frozen(np.unique(np.asarray(ids, dtype=np.int64).reshape(-1))))
+
+    _from_iterable = of  # the set operations of Set build their results with it
+
+    def __len__(self) -> int:
+        return len(self.ids)
+
+    def __contains__(self, item: object) -> bool:
+        if not isinstance(item, int | np.integer):
+            return False
+        at = int(np.searchsorted(self.ids, item))
+        return at < len(self.ids) and int(self.ids[at]) == item
+
+    def __iter__(self) -> Iterator[int]:
+        return iter(self.ids.tolist())
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, IdSet):
+            return np.array_equal(self.ids, other.ids)
+        return Set.__eq__(self, other)
+
+    def __hash__(self) -> int:
+        return self._hash()  # equal to a frozenset's of the same ids, as equality is
+
+    def __repr__(self) -> str:
+        return f"IdSet({self.ids.tolist()})"
+
+
 @dataclass(frozen=True, slots=True)  # slots: 10^5-10^6 of them per map
 class CoreNode:
     """A node shared with a connected neighbour cell (``neighbour_cell_id``, its index in the
@@ -119,22 +161,25 @@ class GammaCell:
     """A gamma-rate cell of BS ``bs_id`` (``cell_id``: its index in the CellMap; under the
     ``paper`` cell rule, one per BS and ``cell_id == bs_id``, the default): RIs inside, covered
     runs of segments (``SegmentRuns``, sorted by segment, then start), the edges of G_cell^m
-    (``full_segments``) and the core nodes shared with connected cells. Empty (no segments)
-    only under the ``paper`` rule, when the road at the BS itself is not covered."""
+    (``full_segments``; both ``IdSet``s, given as any ids) and the core nodes shared with
+    connected cells. Empty (no segments) only under the ``paper`` rule, when the road at the
+    BS itself is not covered."""
 
     bs_id: int
     bs_xy_m: tuple[float, float]
     gamma_mbps: float
     epsilon: float
-    intersections: frozenset[int]
+    intersections: IdSet
     segments: SegmentRuns
-    full_segments: frozenset[int]
+    full_segments: IdSet
     core_nodes: tuple[CoreNode, ...]
     cell_id: int = -1
 
     def __post_init__(self) -> None:
         if not isinstance(self.segments, SegmentRuns):  # a sequence of SegmentCoverage
             object.__setattr__(self, "segments", SegmentRuns.of(self.segments))
+        for name in ("intersections", "full_segments"):  # any ids: an IdSet of them
+            object.__setattr__(self, name, IdSet.of(getattr(self, name)))
         if self.cell_id == -1:  # one cell per BS (the paper's rule)
             object.__setattr__(self, "cell_id", self.bs_id)
 

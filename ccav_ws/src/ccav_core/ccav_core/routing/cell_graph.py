@@ -27,7 +27,6 @@ start (goal) may lie in any cell containing it.
 
 from __future__ import annotations
 
-import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property, partial
@@ -136,17 +135,15 @@ def build_cell_graphs(
     """G_cell^m of each cell (see the module docstring), built for all ``cells`` at once."""
     length = network.segment_length_m
     k = len(cells)
-    # Flatten the cells' Python objects.
+    # Flatten the cells' columns.
     ri_cell = np.repeat(np.arange(k), [len(c.intersections) for c in cells])
-    ri_id = np.fromiter(
-        itertools.chain.from_iterable(c.intersections for c in cells), np.int64, len(ri_cell)
-    )
+    ri_id = np.concatenate([c.intersections.ids for c in cells] + [np.zeros(0, np.int64)])
     n_listed = [len(c.segments) for c in cells]
     listed_seg = np.concatenate([c.segments.segment_id for c in cells] + [np.zeros(0, np.int64)])
     listed_a = np.concatenate([c.segments.start_m for c in cells] + [np.zeros(0)])
     listed_b = np.concatenate([c.segments.end_m for c in cells] + [np.zeros(0)])
-    full = [c.full_segments.difference(c.segments.segment_id.tolist()) for c in cells]
-    full_seg = np.fromiter(itertools.chain.from_iterable(full), np.int64, sum(map(len, full)))
+    full = [np.setdiff1d(c.full_segments.ids, c.segments.segment_id) for c in cells]
+    full_seg = np.concatenate(full + [np.zeros(0, np.int64)])
     run_cell = np.concatenate(
         [np.repeat(np.arange(k), n_listed), np.repeat(np.arange(k), [len(f) for f in full])]
     )

@@ -148,7 +148,8 @@ def check_cell_map(
         where = f"cell {cell.cell_id}: "
         if not 0 <= cell.bs_id < n_bs:
             raise InvalidInput("invalid_cell_map", where + f"BS id outside 0..{n_bs - 1}")
-        if any(not 0 <= i < network.n_intersections for i in cell.intersections):
+        ids = cell.intersections.ids
+        if len(ids) and (ids[0] < 0 or ids[-1] >= network.n_intersections):  # sorted ids
             raise InvalidInput("invalid_cell_map", where + "unknown intersection id")
         runs = cell.segments
         if ((runs.segment_id < 0) | (runs.segment_id >= network.n_segments)).any():
