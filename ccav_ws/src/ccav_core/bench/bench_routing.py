@@ -235,9 +235,7 @@ def run(
         f"[{name}] oracle graph: {csr.shape[0]} nodes, {csr.nnz} edges (CSR + networkx built in "
         f"{time.perf_counter() - began:.2f} s)"
     )
-    covered = np.unique(
-        np.concatenate([np.fromiter(c.intersections, np.int64) for c in prepared.cell_map.cells])
-    )
+    covered = np.unique(np.concatenate([c.intersections.ids for c in prepared.cell_map.cells]))
     queries = np.random.default_rng((seed, 2)).choice(covered, size=(n_queries, 2)).tolist()
     n = network.n_intersections
     fast_s, results = [], []

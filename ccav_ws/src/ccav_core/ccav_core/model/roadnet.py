@@ -41,6 +41,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ccav_core.errors import CcavError
+from ccav_core.model.arrays import frozen
 
 if TYPE_CHECKING:
     import networkx as nx
@@ -488,14 +489,14 @@ class RoadNetwork:
         n, m = self.n_intersections, self.n_segments
         ptr, order = self._out
         if self.move_from_segment is None:
-            return TurnStates(
+            return TurnStates(  # the network's read-only arrays shared, not copied
                 n,
                 np.arange(n, dtype=np.int64),
-                self.segment_to.copy(),
+                self.segment_to,
                 ptr,
                 order,
                 np.arange(m + 1, dtype=np.int64),
-                self.segment_from.copy(),
+                self.segment_from,
             )
         a, b = self.move_from_segment, self.move_to_segment
         move_ptr = np.searchsorted(a, np.arange(m + 1))
@@ -524,7 +525,9 @@ class RoadNetwork:
         owner = np.repeat(np.arange(len(state_ri)), sizes)
         by_segment = np.lexsort((owner, out))
         depart_ptr = np.searchsorted(out[by_segment], np.arange(m + 1))
-        return TurnStates(n, state_ri, arrival, state_ptr, out, depart_ptr, owner[by_segment])
+        return TurnStates(  # read-only as the free branch's (one compiled kernel for both)
+            n, state_ri, frozen(arrival), state_ptr, out, depart_ptr, frozen(owner[by_segment])
+        )
 
     def moves_out_of(self, segment_id: int) -> NDArray[np.int64]:
         """Segments a vehicle arriving on ``segment_id`` may continue on."""

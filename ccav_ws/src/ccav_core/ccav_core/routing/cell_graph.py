@@ -73,11 +73,6 @@ class CellGraph:
     run_segments: NDArray[np.int64]  # segments with a covered run (their ESM matters)
     gap_points: int = 0  # core points outside the cell's runs (handovers across a gap)
 
-    def __getstate__(self) -> dict:
-        """Pickled (the CLI's snapshot cache) without the cached ``csr``, scipy's, built again
-        on first use: loading a snapshot then needs no scipy."""
-        return {k: v for k, v in self.__dict__.items() if k != "csr"}
-
     @property
     def n_nodes(self) -> int:
         return len(self.node_intersection)
@@ -87,9 +82,10 @@ class CellGraph:
         """Local ids of the core nodes, sorted."""
         return np.unique(self.core_entry_node)
 
-    @cached_property
+    @property
     def csr(self) -> csr_array:
-        """Travel-time adjacency (n_nodes x n_nodes) for scipy.sparse.csgraph."""
+        """Travel-time adjacency (n_nodes x n_nodes) for scipy.sparse.csgraph, made on each use
+        (kept for every cell of a city, scipy's objects would cost more than the pieces)."""
         from scipy.sparse import csr_array
 
         indptr = np.searchsorted(self.piece_tail, np.arange(self.n_nodes + 1))
@@ -120,9 +116,10 @@ class CellGraph:
             state if state >= 0 else (int(self.node_segment[node]), float(self.node_offset_m[node]))
         )
 
-    @cached_property
+    @property
     def core_lookup(self) -> dict[tuple[int, Location], int]:
-        """(neighbour cell, location) -> local node, over the cell's core nodes."""
+        """(neighbour cell, location) -> local node, over the cell's core nodes (made on each
+        use: ``cell_transitions`` keeps them while it needs them)."""
         return {
             (int(b), self.location(int(u))): int(u)
             for u, b in zip(self.core_entry_node.tolist(), self.core_entry_neighbour.tolist())
@@ -315,14 +312,20 @@ def check_cell_ids(
         raise CellGraphError("cell map: RI or segment ids outside the road network")
 
 
-def cell_transitions(graphs: Sequence[CellGraph], cell: int) -> NDArray[np.int64]:
+def cell_transitions(
+    graphs: Sequence[CellGraph], cell: int, lookups: dict[int, dict] | None = None
+) -> NDArray[np.int64]:
     """Transitions out of ``cell``, (T, 3) rows (local node, neighbour cell, neighbour's local
-    node): core nodes the neighbour lists towards ``cell`` at the same location."""
+    node): core nodes the neighbour lists towards ``cell`` at the same location. ``lookups``
+    holds the neighbours' ``core_lookup``s as they are made (one for the cells of a build)."""
     graph = graphs[cell]
+    lookups = {} if lookups is None else lookups
     rows = set()
     for u, b in zip(graph.core_entry_node.tolist(), graph.core_entry_neighbour.tolist()):
         if 0 <= b < len(graphs) and b != cell:
-            v = graphs[b].core_lookup.get((cell, graph.location(u)))
+            if b not in lookups:
+                lookups[b] = graphs[b].core_lookup
+            v = lookups[b].get((cell, graph.location(u)))
             if v is not None:
                 rows.add((u, b, v))
     return frozen(np.array(sorted(rows), dtype=np.int64).reshape(-1, 3))

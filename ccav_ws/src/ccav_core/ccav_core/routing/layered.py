@@ -272,12 +272,12 @@ class LayeredCells:
         RI r has a start terminal N + r (-> its free state in every cell, cost 0) and a goal
         terminal N + n + r (<- each of its states in every cell), N = node_offset[-1], n =
         number of RIs."""
-        columns = self.expanded_columns()
+        columns = self.expanded_columns(with_pieces=False)
         return columns["tail"], columns["head"], columns["time_s"]
 
-    def expanded_columns(self) -> dict[str, NDArray]:
-        """``expanded_edges`` as columns tail, head, time_s, plus segment, start_m and end_m
-        of each piece (-1 and NaN for transitions and terminal edges)."""
+    def expanded_columns(self, with_pieces: bool = True) -> dict[str, NDArray]:
+        """``expanded_edges`` as columns tail, head, time_s, plus (``with_pieces``) segment,
+        start_m and end_m of each piece (-1 and NaN for transitions and terminal edges)."""
         offset, n = self.node_offset, self.network.n_intersections
         total = int(offset[-1])
         tails, heads, weights, segments, starts, ends = [], [], [], [], [], []
@@ -288,18 +288,22 @@ class LayeredCells:
             heads += [offset[c] + g.piece_head, offset[t[:, 1]] + t[:, 2]]
             tails += [total + g.node_state[free_local], offset[c] + ri_local]
             heads += [offset[c] + free_local, total + n + g.node_intersection[ri_local]]
-            weights += [g.piece_time_s, np.zeros(len(t) + len(free_local) + len(ri_local))]
-            segments += [g.piece_segment, np.full(len(t) + len(free_local) + len(ri_local), -1)]
-            starts += [g.piece_start_m, np.full(len(t) + len(free_local) + len(ri_local), np.nan)]
-            ends += [g.piece_end_m, np.full(len(t) + len(free_local) + len(ri_local), np.nan)]
-        return {
+            others = len(t) + len(free_local) + len(ri_local)
+            weights += [g.piece_time_s, np.zeros(others)]
+            if with_pieces:
+                segments += [g.piece_segment, np.full(others, -1)]
+                starts += [g.piece_start_m, np.full(others, np.nan)]
+                ends += [g.piece_end_m, np.full(others, np.nan)]
+        columns = {
             "tail": _concatenate(tails, np.int64),
             "head": _concatenate(heads, np.int64),
             "time_s": _concatenate(weights, np.float64),
-            "segment": _concatenate(segments, np.int64),
-            "start_m": _concatenate(starts, np.float64),
-            "end_m": _concatenate(ends, np.float64),
         }
+        if with_pieces:
+            columns["segment"] = _concatenate(segments, np.int64)
+            columns["start_m"] = _concatenate(starts, np.float64)
+            columns["end_m"] = _concatenate(ends, np.float64)
+        return columns
 
     def path_of_expanded(self, start: int, expanded: NDArray[np.int64]) -> RoadPath:
         """The RoadPath from RI ``start`` of a walk given by its expanded node ids (terminals
@@ -459,7 +463,8 @@ def build_layered_cells(
         raise CellGraphError("cell_map: cells[i].cell_id must equal i")
     if not incremental:
         graphs = Chunked(build_cell_graphs(network, esm, cells))
-        transitions = Chunked(cell_transitions(graphs, c) for c in range(len(cells)))
+        lookups: dict[int, dict] = {}
+        transitions = Chunked(cell_transitions(graphs, c, lookups) for c in range(len(cells)))
         return _indexed(LayeredCells(network, esm, cell_map, graphs, transitions))
     rebuilt = set(new_cells)
     changed_speed = None if same_esm else previous.esm_speeds_mps != esm
@@ -474,7 +479,10 @@ def build_layered_cells(
         affected.update(previous.graphs[c].core_entry_neighbour.tolist())
         affected.update(graphs[c].core_entry_neighbour.tolist())
     affected = tuple(sorted(a for a in affected if 0 <= a < len(cells)))
-    transitions = previous.transitions.replaced({c: cell_transitions(graphs, c) for c in affected})
+    lookups: dict[int, dict] = {}
+    transitions = previous.transitions.replaced(
+        {c: cell_transitions(graphs, c, lookups) for c in affected}
+    )
     update = LayeredUpdate(previous.serial, tuple(rebuilt), affected)
     return _indexed(LayeredCells(network, esm, cell_map, graphs, transitions, update), previous)
 

@@ -112,7 +112,10 @@ class RowPool:
     def __init__(self, cell: NDArray[np.int64], local: NDArray[np.int64], potential_s, used: int):
         self.cell, self.local, self.potential_s, self.used = cell, local, potential_s, used
         # (K,) above every value of each potential: the value of rows that cannot reach it
-        self.top_s = 2 * np.maximum(np.abs(potential_s).max(axis=0, initial=0.0), 1.0)
+        high = np.maximum(
+            potential_s.max(axis=0, initial=0.0), -potential_s.min(axis=0, initial=0.0)
+        )
+        self.top_s = 2 * np.maximum(high, 1.0)  # (max |potential|, without a copy of them all)
         self.lock = threading.Lock()
         # Scratch for searches on every overlay of this pool, one set per concurrent search:
         # single searches take the first, a batch's parallel searches one each.
@@ -297,9 +300,9 @@ def build_overlay(layered: LayeredCells, tables: Sequence[IntraCellTables]) -> O
     indptr = np.append(row_start, len(tail))
     from scipy.sparse import csr_array
 
-    potential = _landmark_potentials(
-        csr_array((time_s, head, indptr), shape=(n, n)) if n else None, n
-    )
+    potential = np.zeros((_grown(n), 2 * N_LANDMARKS))  # the pool's rows, filled in place
+    if n:
+        _landmark_potentials(csr_array((time_s, head, indptr), shape=(n, n)), potential[:n])
     cell = np.repeat(np.arange(k), row_count)
     local = np.arange(n) - np.repeat(row_first, row_count)
     return Overlay(
@@ -308,11 +311,9 @@ def build_overlay(layered: LayeredCells, tables: Sequence[IntraCellTables]) -> O
         row_start,
         row_end,
         EdgePool(_padded(head, _grown(len(head))), _padded(time_s, _grown(len(head))), len(head)),
-        RowPool(
-            _padded(cell, _grown(n)), _padded(local, _grown(n)), _padded(potential.T, _grown(n)), n
-        ),
+        RowPool(_padded(cell, _grown(n)), _padded(local, _grown(n)), potential, n),
         n,
-        np.ones(len(potential), dtype=bool),
+        np.ones(2 * N_LANDMARKS, dtype=bool),
     )
 
 
@@ -324,25 +325,22 @@ def _padded(a: NDArray, length: int) -> NDArray:
     return out
 
 
-def _landmark_potentials(graph: csr_array | None, n: int) -> NDArray[np.float64]:
-    """(2 L, n) potentials d(., L) and -d(L, .) of L landmarks chosen farthest-first by the
-    round-trip time (unreachable rows get a value beyond every finite one, which keeps them
-    feasible)."""
+def _landmark_potentials(graph: csr_array, out: NDArray[np.float64]) -> None:
+    """Fill ``out`` (n, 2 L) with the potentials d(., L) and -d(L, .) of L landmarks chosen
+    farthest-first by the round-trip time, side by side per row (unreachable rows get a value
+    beyond every finite one, which keeps them feasible)."""
     from scipy.sparse.csgraph import dijkstra
 
-    if graph is None:
-        return np.zeros((2 * N_LANDMARKS, 0))
     reverse = graph.T.tocsr()
-    potentials, spread = [], np.full(n, np.inf)
+    spread = np.full(graph.shape[0], np.inf)
     landmark = 0  # the first core row; then each next is the farthest from those chosen
-    for _ in range(N_LANDMARKS):
+    for i in range(N_LANDMARKS):
         d_from = dijkstra(graph, indices=landmark)
         d_to = dijkstra(reverse, indices=landmark)
-        potentials += [_finite(d_to), -_finite(d_from)]
+        out[:, 2 * i], out[:, 2 * i + 1] = _finite(d_to), -_finite(d_from)
         round_trip = d_from + d_to
         np.minimum(spread, np.where(np.isfinite(round_trip), round_trip, 0.0), out=spread)
         landmark = int(np.argmax(spread))
-    return np.array(potentials)
 
 
 def _finite(d: NDArray[np.float64]) -> NDArray[np.float64]:

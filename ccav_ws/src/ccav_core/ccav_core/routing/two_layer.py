@@ -128,8 +128,9 @@ def build_intra_cell_tables(graph: CellGraph) -> IntraCellTables:
         )
     from scipy.sparse.csgraph import dijkstra
 
-    from_s, from_pred = dijkstra(graph.csr, indices=cores, return_predecessors=True)
-    to_s, to_next = dijkstra(graph.csr.T.tocsr(), indices=cores, return_predecessors=True)
+    csr = graph.csr
+    from_s, from_pred = dijkstra(csr, indices=cores, return_predecessors=True)
+    to_s, to_next = dijkstra(csr.T.tocsr(), indices=cores, return_predecessors=True)
     core_s = from_s[:, cores]
     pairs = _unsplit_pairs(core_s)
     return IntraCellTables(
