@@ -167,9 +167,12 @@ def oracle_csr(snapshot: RoutingSnapshot, index: int) -> tuple[csr_array, int]:
     total = int(snapshot.maps[index].layered.node_offset[-1])
     n = total + 2 * snapshot.network.n_intersections
     order = np.lexsort((head, tail))
-    return csr_array(
-        (weight[order], head[order], np.searchsorted(tail[order], np.arange(n + 1))), shape=(n, n)
-    ), total
+    indptr = np.searchsorted(tail[order], np.arange(n + 1))
+    del tail  # one column sorted at a time: the baseline's transient stays a few columns
+    head = head[order].astype(np.int32 if n < 2**31 else np.int64)
+    weight = weight[order]
+    del order
+    return csr_array((weight, head, indptr), shape=(n, n)), total
 
 
 def drop_one_road(cell_map: CellMap, cell_id: int, network) -> CellMap | None:
@@ -229,8 +232,9 @@ def run(
     )
     print_table_bytes(name, prepared)
     began = time.perf_counter()
-    csr, terminals = oracle_csr(snapshot, index)
-    graph = oracle_graph(prepared.layered) if with_networkx else None
+    with probe.step("oracle graph (the baselines' CSR)"):
+        csr, terminals = oracle_csr(snapshot, index)
+        graph = oracle_graph(prepared.layered) if with_networkx else None
     print(
         f"[{name}] oracle graph: {csr.shape[0]} nodes, {csr.nnz} edges (CSR + networkx built in "
         f"{time.perf_counter() - began:.2f} s)"
@@ -239,17 +243,22 @@ def run(
     queries = np.random.default_rng((seed, 2)).choice(covered, size=(n_queries, 2)).tolist()
     n = network.n_intersections
     fast_s, results = [], []
-    for start, goal in queries:  # each method in its own loop over the same queries
-        t0 = time.perf_counter()
-        results.append(route(snapshot, start, goal, gamma))
-        fast_s.append(time.perf_counter() - t0)
+    with probe.step("two_layer queries"):
+        for start, goal in queries:  # each method in its own loop over the same queries
+            t0 = time.perf_counter()
+            results.append(route(snapshot, start, goal, gamma))
+            fast_s.append(time.perf_counter() - t0)
     scipy_s, best = [], []
-    for start, goal in queries:
-        t0 = time.perf_counter()
-        best.append(
-            dijkstra(csr, indices=terminals + start)[terminals + n + goal] if start != goal else 0.0
-        )
-        scipy_s.append(time.perf_counter() - t0)
+    with probe.step("scipy dijkstra queries"):
+        for start, goal in queries:
+            t0 = time.perf_counter()
+            best.append(
+                dijkstra(csr, indices=terminals + start)[terminals + n + goal]
+                if start != goal
+                else 0.0
+            )
+            scipy_s.append(time.perf_counter() - t0)
+    del csr  # the baseline's graph is not the snapshot's: the updates below are measured without
     nx_s = []
     for start, goal in queries if with_networkx else ():
         t0 = time.perf_counter()
@@ -273,7 +282,8 @@ def run(
     )
     if paper:
         compare_paper(name, snapshot, queries[:500], gamma)
-    update_timings(name, snapshot, network, esm, maps, index, build_s, queries[:5], gamma)
+    with probe.step("updates (one cell's coverage, one cell's ESM)"):
+        update_timings(name, snapshot, network, esm, maps, index, build_s, queries[:5], gamma)
 
 
 def compare_paper(name: str, snapshot: RoutingSnapshot, queries, gamma: float) -> None:

@@ -3,7 +3,7 @@ cells): the snapshot build's peak growth of the resident set and the snapshot's 
 per covered run and per move (a piece of a cell graph), stay under bounds that a table of one
 entry per cell x turn state (3,743 x 10^5 entries, about 3.4 GiB: the layout that made 10^6 RIs
 run out of memory) exceeds fifteenfold; the cell map holds its runs as columns (a Python
-object per run exceeds the bound per run); the whole run peaks under 0.5 GiB; and a route on it
+object per run exceeds the bound per run); the whole run peaks under 448 MiB; and a route on it
 is the oracle's fastest."""
 
 import json
@@ -14,14 +14,15 @@ from pathlib import Path
 import pytest
 
 BENCH = Path(__file__).resolve().parents[1] / "bench"
-# Measured (2026-12-21, bench_routing.py --sizes 1e5): build peak growth 256 B (146 MiB), arrays
-# 135 B (76.9 MiB) per run or move, of 373,724 runs and 224,526 moves; the cell map kept 236 B
-# per run (84 MiB with its RI and segment sets and core nodes; 353 B with a SegmentCoverage
-# object per run); the whole run peaked at 482 MiB (524 MiB with the objects).
-BUILD_GROWTH_BOUND_B = 320  # per covered run or move
+# Measured (2026-12-21, bench_routing.py --sizes 1e5): build peak growth 109 B (62 MiB), arrays
+# 135 B (76.9 MiB) per run or move, of 373,724 runs and 224,526 moves; the cell map kept 199 B
+# per run (71 MiB with its core nodes and id arrays; 236 B with frozensets of ids, 353 B with a
+# SegmentCoverage object per run); the whole run peaked at 409 MiB (482 MiB with the frozensets,
+# a cached scipy adjacency per cell and the overlay's potentials copied thrice).
+BUILD_GROWTH_BOUND_B = 160  # per covered run or move
 ARRAY_BOUND_B = 160  # per covered run or move
-CELL_MAP_BOUND_B = 290  # per covered run
-PEAK_BOUND_B = 512 * 2**20  # the whole run: kernels, network, cell map, build, oracle
+CELL_MAP_BOUND_B = 230  # per covered run
+PEAK_BOUND_B = 448 * 2**20  # the whole run: kernels, network, cell map, build, oracle
 
 # In a fresh process: a small build first loads every kernel on the path (not counted), then
 # the 10^5 build's exact peak (the kernel's high-water mark, reset before it: peak_rss).
