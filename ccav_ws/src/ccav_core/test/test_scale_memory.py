@@ -17,7 +17,7 @@ BENCH = Path(__file__).resolve().parents[1] / "bench"
 # Measured (2026-12-21, bench_routing.py --sizes 1e5): build peak growth 109 B (62 MiB), arrays
 # 135 B (76.9 MiB) per run or move, of 373,724 runs and 224,526 moves; the cell map kept 199 B
 # per run (71 MiB with its core nodes and id arrays; 236 B with frozensets of ids, 353 B with a
-# SegmentCoverage object per run); the whole run peaked at 409 MiB (482 MiB with the frozensets,
+# SegmentCoverage object per run); the whole run peaked at 403 MiB (482 MiB with the frozensets,
 # a cached scipy adjacency per cell and the overlay's potentials copied thrice).
 BUILD_GROWTH_BOUND_B = 160  # per covered run or move
 ARRAY_BOUND_B = 160  # per covered run or move
