@@ -676,3 +676,57 @@ def test_a_batch_never_fills_a_bs_beyond_n_and_capacity_blind_stays_one_flag_awa
         lambda: int(seen.get("rejected_invalid_cell_control", 0)) >= 1,
         what="the bad cell control counted",
     )
+
+
+@pytest.mark.parametrize("router", [{"progress_timeout_s": 100.0}], indirect=True)
+def test_a_track_times_out_on_the_fleets_simulated_clock_not_the_wall(
+    ros_probe, router, tracker
+) -> None:
+    """progress_timeout_s (100 s) counts the fleet's /ccav/sim_clock: a track lives through 90 s
+    of simulated time without progress (a fleet whose clock stands still while a route batch is
+    answered sends none), and ends PROGRESS_TIMEOUT as soon as the clock passes 100 s (with a
+    wall-clock timeout it would take 100 s of wall time)."""
+    seen: dict[str, str] = {}
+    published = [0]  # the router's /diagnostics messages: its 1 s timers' progress
+
+    def on_diagnostics(message: DiagnosticArray) -> None:
+        router_values = [v for s in message.status if "router" in s.name for v in s.values]
+        if router_values:
+            published[0] += 1
+            seen.update({v.key: v.value for v in router_values})
+
+    ros_probe.create_subscription(DiagnosticArray, "/diagnostics", on_diagnostics, 10)
+    clock = ros_probe.create_publisher(SimClock, "/ccav/sim_clock", 10)
+    spin_until(ros_probe, lambda: clock.get_subscription_count() > 0, what="the router's clock")
+
+    def clock_at(seconds: int, confirmations: int) -> None:
+        """The router's clock at ``seconds``, confirmed by the clock-back refusal of
+        ``seconds - 1`` sent after it (counted on /diagnostics; one reliable publisher, in
+        order)."""
+        clock.publish(SimClock(clock=Time(sec=seconds)))
+        clock.publish(SimClock(clock=Time(sec=seconds - 1)))
+        spin_until(
+            ros_probe,
+            lambda: int(seen.get("rejected_clock_back", 0)) >= confirmations,
+            what=f"the router's clock at {seconds} s",
+        )
+
+    clock_at(1000, 1)
+    start, goal = COVERED[0], COVERED[-1]
+    states = ros_probe.create_publisher(AvState, "/ccav/track_progress", STREAM_QOS)
+    _handle, lives, feedback = tracker.send(start, goal, trip_id=9)
+    spin_until(ros_probe, lambda: feedback, what="the first route", progress=tracker.progress)
+    _handle, times_out, _ = tracker.send(start, goal, trip_id=10)
+    clock_at(1090, 2)
+    swept = published[0] + 2  # two more 1 s diagnostics: the 1 s expiry sweep ran since
+    spin_until(ros_probe, lambda: published[0] >= swept, what="an expiry sweep")
+    assert not lives.done() and not times_out.done()  # 90 s of simulated time without progress
+    last = feedback[0].segment_ids[-1]
+    arrival = AvState(av_id="av_1", trip_id=9, segment_id=last)
+    arrival.offset_m = float(SCENARIO.network.segment_length_m[last])
+    arrival.header.stamp = Time(sec=1090)
+    spin_until(ros_probe, lambda: states.get_subscription_count() > 0, what="the router's progress")
+    states.publish(arrival)
+    assert tracker.result(lives).status == TrackStatus.ARRIVED
+    clock_at(1101, 3)
+    assert tracker.result(times_out).status == TrackStatus.PROGRESS_TIMEOUT

@@ -109,7 +109,7 @@ def test_a_start_under_a_full_bs_departs_when_it_frees_or_not_beyond_the_bound()
     origin_bs = stays_of(p, answer)[0].bs_id
     fill(p, origin_bs, 0.0, 42.0, 1)
     aware = p.admit(SNAPSHOT, answer, START, GOAL, 0.0)
-    # full until 42 s, kept 4 s clear of: the next 5 s step after 46 s
+    # full until 42 s, held 4 s longer, and the new stay's own 4 s: the 5 s step at 50 s
     assert aware.status is RouteStatus.OK and aware.departure_delay_s == 50.0
     assert aware.trip_duration_s == pytest.approx(answer.trip_duration_s)  # same road, later
     fill(p, origin_bs, 0.0, 1000.0, 1)
@@ -177,6 +177,23 @@ def test_full_windows_are_where_occupancy_reaches_the_limit():
     starts, ends = table.full({0: 2}, exclude=1)[0] if table.full({0: 2}, exclude=1) else ([], [])
     assert list(starts) == []  # without booking 1 nobody overlaps
     assert table.peak(0, 0.0, 100.0) == 2 and table.entries(0, 0.0, 12.0) == 3
+
+
+def test_the_margin_holds_every_booked_stay_so_a_handover_below_the_limit_counts():
+    """Limit 2: A under the BS until 50 s as B enters at 50 s (never 2 at once as booked). A new
+    stay from 50 s would make 3 as soon as A leaves a second late; with every stay held the
+    2 s margin longer at each end, A and B overlap on [48, 52): full there, the new stay's own
+    margin widens it to [46, 54)."""
+    table = Bookings()
+    table.advance(0.0)
+    table.book("A", [Stay(0, 0.0, 50.0)], 200.0)
+    table.book("B", [Stay(0, 50.0, 100.0)], 200.0)
+    assert table.full({0: 2}) == {}  # as booked, at most one AV at a time
+    starts, ends = table.full({0: 2}, margin_s=2.0)[0]
+    assert starts.tolist() == [46.0] and ends.tolist() == [54.0]
+    assert not allowed((starts, ends), 50.0, 100.0) and allowed((starts, ends), 54.0, 100.0)
+    assert table.full({0: 2}, exclude="A", margin_s=2.0) == {}  # A re-planning its own route
+    assert table.occupancy_steps(0)[0].tolist() == [0.0, 50.0, 50.0, 100.0]  # kept as booked
 
 
 def test_a_tracked_av_may_keep_its_own_booking_but_not_move_into_a_full_bs():

@@ -15,7 +15,6 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
 
-from ccav_core.capacity.arrival_margin import ArrivalMargin
 from ccav_core.capacity.bookings import BookingLimits
 from ccav_core.capacity.planner import CapacitySettings
 from ccav_core.cctc.cell_kpi import CONTROLLER_DEFAULTS
@@ -289,10 +288,11 @@ TABLE: tuple[ParameterSpec, ...] = (
     P(
         "router",
         "progress_timeout_s",
-        30.0,
-        "s, wall time",
+        400.0,
+        "s, sim time",
         "a tracked route ends (PROGRESS_TIMEOUT) after this long without an AvState of its "
-        "AV [s, wall time]",
+        "AV, on the fleet's signed /ccav/sim_clock (the system clock without one; longer than "
+        "SUMO's time_to_teleport, after which a jammed AV moves on) [s, sim time]",
         min=0.1,
         max=1000000.0,
     ),
@@ -356,8 +356,8 @@ TABLE: tuple[ParameterSpec, ...] = (
         "booking_ttl_s",
         CapacitySettings.booking_ttl_s,
         "s, sim time",
-        "a tracked route's booking outlives its planned arrival this long (a silent AV's track "
-        "ends on progress_timeout_s first) [s, sim time]",
+        "a tracked route's booking outlives its planned arrival this long (an AV later than "
+        "that is booked again from its next progress) [s, sim time]",
         min=0.1,
         max=86400.0,
     ),
@@ -366,15 +366,15 @@ TABLE: tuple[ParameterSpec, ...] = (
         "booking_margin_s",
         CapacitySettings.margin_s,
         "s, sim time",
-        "a capacity-aware route keeps this far from where a BS is full (headway, sampling) "
-        "[s, sim time]",
+        "every booked stay is held this much longer at each end (headway, sampling): two AVs "
+        "booked into a full BS one after the other are twice this apart [s, sim time]",
         min=0.0,
         max=600.0,
     ),
     P(
         "router",
         "booking_early_per_s",
-        ArrivalMargin.early_per_s,
+        CapacitySettings.arrival.early_per_s,
         "s/s",
         "a booked stay begins this much earlier per second it lies ahead (AVs running early: "
         "the measured arrival error) [s/s]",
@@ -384,7 +384,7 @@ TABLE: tuple[ParameterSpec, ...] = (
     P(
         "router",
         "booking_late_per_s",
-        ArrivalMargin.late_per_s,
+        CapacitySettings.arrival.late_per_s,
         "s/s",
         "a booked stay ends this much later per second it lies ahead (AVs running late: lights, "
         "queues; the measured arrival error) [s/s]",

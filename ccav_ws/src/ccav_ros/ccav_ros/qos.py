@@ -47,6 +47,21 @@ SERVICE_QOS = QoSProfile(
     reliability=ReliabilityPolicy.RELIABLE,
     durability=DurabilityPolicy.VOLATILE,
 )
+# Actions (/ccav/track_route): their goal, result and cancel services queue a burst as
+# SERVICE_QOS does (a fleet departing many AVs in one tick sends their goals at once; at rclpy's
+# depth 10 the oldest were dropped while the router was busy), their feedback is a stream.
+ACTION_SERVER_QOS = {
+    "goal_service_qos_profile": SERVICE_QOS,
+    "result_service_qos_profile": SERVICE_QOS,
+    "cancel_service_qos_profile": SERVICE_QOS,
+    "feedback_pub_qos_profile": STREAM_QOS,
+}
+ACTION_CLIENT_QOS = {
+    "goal_service_qos_profile": SERVICE_QOS,
+    "result_service_qos_profile": SERVICE_QOS,
+    "cancel_service_qos_profile": SERVICE_QOS,
+    "feedback_sub_qos_profile": STREAM_QOS,
+}
 
 
 def tunable_publisher(node: Node, message_type, topic: str, profile: QoSProfile, **options):

@@ -4,7 +4,9 @@ A goal gets its first route (the facade's, or the AV's own: ccav_core.routing.tr
 first_route) and becomes a track; the AV's progress on /ccav/track_progress advances it, every
 new routing snapshot re-judges it (``rejudge``, called by the node: kept, re-routed or ended by
 ccav_core.routing.tracking.judge; a faster route through a full BS is refused), and a track
-whose AV sends no progress for `progress_timeout_s` ends. A re-route can reach the AV after it
+whose AV sends no progress for `progress_timeout_s` of the fleet's simulated time ends (the
+router's clock, ccav_router.capacity: a fleet whose clock stands still, as it does while its
+route batch is answered, never times its AVs out). A re-route can reach the AV after it
 left the RS the re-route starts on (the AV then drives on): progress on a route the last re-route
 replaced takes the track back to it (`reroutes_missed`) and re-judges it from there, so a new
 re-route starts where the AV is. Every route sent is action feedback,
@@ -53,7 +55,7 @@ from ccav_ros.action_introspection import ActionIntrospection
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.message_signing import canonical_bytes, stamp_ns
 from ccav_ros.parameters import declare
-from ccav_ros.qos import STREAM_QOS
+from ccav_ros.qos import ACTION_SERVER_QOS, STREAM_QOS
 from ccav_ros.route_batch import stretch_messages
 from ccav_ros.security import Security
 from ccav_router.capacity import RouterCapacity
@@ -72,7 +74,7 @@ class _Track:
     handle: ServerGoalHandle
     algorithm: str
     first: RouteResult
-    progress_wall_s: float
+    progress_s: float  # the router's clock at the goal or the last progress [s, simulated]
     announced: bool = False  # the first route has gone out as feedback
     segment_ids: tuple[int, ...] = ()
     progress: Progress = Progress(0, 0.0)
@@ -139,6 +141,7 @@ class RouteTracker:
             handle_accepted_callback=self._track,
             cancel_callback=lambda _goal: CancelResponse.ACCEPT,
             callback_group=ReentrantCallbackGroup(),
+            **ACTION_SERVER_QOS,
         )
         self._events = ActionIntrospection(node, TrackRoute, "track_route")  # recorded
 
@@ -264,7 +267,7 @@ class RouteTracker:
         result.status, result.message = first.status.value, first.message
         if first.status not in TRACKABLE:
             return None
-        track = _Track(key, goal, goal_handle, algorithm, first, time.monotonic())
+        track = _Track(key, goal, goal_handle, algorithm, first, self._capacity.now_s())
         self._tracks[key] = track
         self._capacity.track(key, snapshot, goal.gamma_mbps, track.segment_ids, 0, 0.0)
         return track
@@ -328,7 +331,7 @@ class RouteTracker:
             track.segment_ids = routes[driven]
             self._diagnostics.increment("reroutes_missed")
         track.progress = progress
-        track.progress_wall_s = time.monotonic()
+        track.progress_s = self._capacity.now_s()
         snapshot = self._snapshot()  # swapped in this callback group only: stays the same
         self._capacity.track(
             track.key,
@@ -427,12 +430,13 @@ class RouteTracker:
         )
 
     def _expire(self) -> None:
-        """Ends the canceled tracks and those whose AV sent no progress for too long."""
-        now_s = time.monotonic()
+        """Ends the canceled tracks and those whose AV sent no progress for too long (simulated
+        time)."""
+        now_s = self._capacity.now_s()
         for track in list(self._tracks.values()):
             if track.handle.is_cancel_requested:
                 self._finish(track, TrackStatus.CANCELED, "canceled")
-            elif now_s - track.progress_wall_s > self.progress_timeout_s:
+            elif now_s - track.progress_s > self.progress_timeout_s:
                 self._finish(
                     track,
                     TrackStatus.PROGRESS_TIMEOUT,

@@ -35,7 +35,7 @@ from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import AvState
 from ccav_ros.conversions import MAP_FRAME
 from ccav_ros.diagnostics import DiagnosticCounters
-from ccav_ros.qos import STREAM_QOS
+from ccav_ros.qos import ACTION_CLIENT_QOS, STREAM_QOS
 from ccav_ros.security import Security
 
 Reroute = Callable[[str, list[int], int], bool]  # (AV, route from its RS, reason): driven?
@@ -84,7 +84,7 @@ class TrackClient:
         self._unanswered: dict[str, UnansweredGoal] = {}  # av_id -> its goal awaiting a response
         self._progress = node.create_publisher(AvState, "track_progress", STREAM_QOS)
         self._progress_segment: dict[str, int] = {}  # tracked AV -> RS last announced
-        self.client = ActionClient(node, TrackRoute, "track_route")
+        self.client = ActionClient(node, TrackRoute, "track_route", **ACTION_CLIENT_QOS)
         self._tracked: dict[str, object] = {}  # av_id -> its goal handle once accepted
         self._ever_tracked: set[str] = set()  # trips whose goal was sent (TripResult.tracked)
 

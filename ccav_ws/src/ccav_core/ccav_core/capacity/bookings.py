@@ -86,7 +86,7 @@ class Bookings:
         self._columns: dict[int, _StayColumns] = {}
         self._rows: dict[Hashable, list[tuple[int, int]]] = {}  # goal -> its (BS, row)s
         self._arrays: dict[int, tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
-        self._steps: dict[int, tuple[NDArray[np.float64], NDArray[np.int64]]] = {}
+        self._steps: dict[tuple[int, float], tuple[NDArray[np.float64], NDArray[np.int64]]] = {}
         self.now_s = -math.inf
 
     def __len__(self) -> int:
@@ -154,7 +154,7 @@ class Bookings:
             columns = self._columns.setdefault(stay.bs_id, _StayColumns())
             rows.append((stay.bs_id, columns.add(stay.entry_s, stay.exit_s)))
             self._arrays.pop(stay.bs_id, None)
-            self._steps.pop(stay.bs_id, None)
+            self._forget_steps(stay.bs_id)
 
     def release(self, key: Hashable) -> bool:
         """Drop goal ``key``'s booking; whether it had one."""
@@ -163,8 +163,12 @@ class Bookings:
         for bs_id, row in self._rows.pop(key):
             self._columns[bs_id].remove(row)
             self._arrays.pop(bs_id, None)
-            self._steps.pop(bs_id, None)
+            self._forget_steps(bs_id)
         return True
+
+    def _forget_steps(self, bs_id: int) -> None:
+        for key in [k for k in self._steps if k[0] == bs_id]:
+            del self._steps[key]
 
     def _stay_arrays(self, bs_id: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """(entries, exits) of every stay of BS ``bs_id``, cached until its bookings change."""
@@ -182,26 +186,27 @@ class Bookings:
         return int(np.count_nonzero((entries <= t_s) & (t_s < exits)))
 
     def occupancy_steps(
-        self, bs_id: int, exclude: Hashable | None = None
+        self, bs_id: int, exclude: Hashable | None = None, held_s: float = 0.0
     ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
-        """The occupancy step function of ``bs_id`` (without goal ``exclude``'s booking): event
-        times and the count from each on."""
+        """The occupancy step function of ``bs_id`` (without goal ``exclude``'s booking), every
+        stay held ``held_s`` longer at each end: event times and the count from each on."""
         own_pairs = [
             (self._columns[b].entry[row], self._columns[b].exit[row])
             for b, row in self._rows.get(exclude, ())
             if b == bs_id
         ]
-        if not own_pairs and bs_id in self._steps:
-            return self._steps[bs_id]
+        if not own_pairs and (bs_id, held_s) in self._steps:
+            return self._steps[bs_id, held_s]
         entries, exits = self._stay_arrays(bs_id)
-        own = np.array(own_pairs, np.float64).reshape(-1, 2)
+        entries, exits = entries - held_s, exits + held_s
+        own = np.array(own_pairs, np.float64).reshape(-1, 2) + [-held_s, held_s]
         times = np.concatenate([exits, own[:, 0], entries, own[:, 1]])
         down, up = len(exits) + len(own), len(entries) + len(own)
         delta = np.concatenate([-np.ones(down, np.int64), np.ones(up, np.int64)])
         order = np.lexsort((delta, times))  # at one instant, exits before entries: [entry, exit)
         steps = times[order], np.cumsum(delta[order])
         if not own_pairs:
-            self._steps[bs_id] = steps
+            self._steps[bs_id, held_s] = steps
         return steps
 
     def peak(self, bs_id: int, from_s: float, to_s: float) -> int:
@@ -227,14 +232,18 @@ class Bookings:
         self, capacity: Mapping[int, int], exclude: Hashable | None = None, margin_s: float = 0.0
     ) -> dict[int, Intervals]:
         """Where each BS of ``capacity`` (BS -> AVs it may hold) is full: occupancy >= capacity
-        (goal ``exclude``'s own booking not counted), each window widened by ``margin_s`` at
-        both ends (then they may overlap; starts and ends stay sorted)."""
+        with every booked stay held ``margin_s`` longer at each end (goal ``exclude``'s own
+        booking not counted), each window widened by ``margin_s`` again at both ends, for the
+        new stay's own margin (then they may overlap; starts and ends stay sorted). So a stay
+        that meets no window keeps every BS within capacity while each AV, the new one
+        included, runs up to ``margin_s`` off its booking: also where one AV leaves a BS as
+        another enters it."""
         full: dict[int, Intervals] = {}
         for bs_id, limit in capacity.items():
             if limit <= 0:
                 full[bs_id] = ALWAYS
                 continue
-            times, count = self.occupancy_steps(bs_id, exclude)
+            times, count = self.occupancy_steps(bs_id, exclude, margin_s)
             if not len(times) or count.max() < limit:
                 continue
             # count[i] holds on [times[i], times[i + 1]); keep the last count of equal times
