@@ -37,6 +37,15 @@ def test_a_trip_is_retried_until_its_bound_then_its_answer_is_final() -> None:
     assert RouteRetryPolicy(max_retries=0).next_delay_s(None, 0) is None
 
 
+def test_a_deferred_trip_is_asked_again_past_the_bound_at_the_capped_backoff() -> None:
+    """DEFERRED: the router answers, it is paying off this client's earlier work: never final."""
+    policy = RouteRetryPolicy(max_retries=3, initial_delay_s=1.0, max_delay_s=8.0)
+    waits = [policy.next_delay_s(RouteStatus.DEFERRED, done) for done in range(6)]
+    assert waits == [1.0, 2.0, 4.0, 8.0, 8.0, 8.0]
+    assert policy.next_delay_s(RouteStatus.DEFERRED, 10_000) == 8.0
+    assert policy.next_delay_s(None, 3) is None  # no answer: the router may be gone, bounded
+
+
 @pytest.mark.parametrize(
     "settings",
     [

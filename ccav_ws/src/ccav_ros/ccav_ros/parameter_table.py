@@ -682,7 +682,7 @@ TABLE: tuple[ParameterSpec, ...] = (
         "requests",
         "a trip answered NO_CELL_MAP or GAMMA_UNAVAILABLE, or not answered (the router "
         "restarting), is asked again at most this many times, then recorded as not routed "
-        "[requests]",
+        "(a DEFERRED one is asked again until routed) [requests]",
         min=0,
         max=1000,
     ),

@@ -6,7 +6,11 @@ fleet's side: the router has no cell map yet (NO_CELL_MAP) or none at the trip's
 or the router deferred it (DEFERRED: its batch reached the router's work bound first); or there
 was no answer at all (``None``: the service left the graph or did not answer in time, e.g. the
 router restarting). Every other status is final (NO_CAPACITY has a rule of its own:
-the fleet's capacity retries, in simulated time). Pure Python: the fleet node only applies it.
+the fleet's capacity retries, in simulated time). A deferred trip is asked again until it is
+routed, never given up on: the router is up and answering, and what it waits for is this
+client's budget, which refills as the router's earlier work for it is paid off (at load one
+batch of capacity searches took 75 s of wall time, and its debt deferred the next batch for
+longer than 8 bounded retries waited). Pure Python: the fleet node only applies it.
 """
 
 from __future__ import annotations
@@ -48,7 +52,10 @@ class RouteRetryPolicy:
 
     def next_delay_s(self, status: RouteStatus | None, retries_done: int) -> float | None:
         """The wait before asking again for a trip answered `status` after `retries_done`
-        retries; None when that answer is final (a final status, or the bound reached)."""
-        if not is_transient(status) or retries_done >= self.max_retries:
+        retries; None when that answer is final (a final status, or the bound reached, which
+        a deferral never reaches)."""
+        if not is_transient(status):
+            return None
+        if retries_done >= self.max_retries and status is not RouteStatus.DEFERRED:
             return None
         return self.delay_s(retries_done + 1)
