@@ -719,7 +719,8 @@ TABLE: tuple[ParameterSpec, ...] = (
         "convergence_timeout_s",
         120.0,
         "wall s",
-        "longest wait for the cell map and ESM to converge [wall s]",
+        "longest wait for the cell map and ESM to converge in which nothing moves (no report "
+        "judged by the rate map, no new cell map, ESM or cell control) [wall s]",
         min=0.0,
         max=86400.0,
     ),

@@ -3,7 +3,10 @@
 start the trips early, rejected_<reason>_DiagnosticStatus), there is a cell map at the latest
 ESM, every BS of the map has a cell control (N: capacity-aware routes), and none of them has
 changed for `settle_s` since (wall time: under load, ingestion can lag the survey by
-minutes). How far the converged cells agree with the radio model's: ``model_agreement``."""
+minutes). ``progress_s``: when anything last moved (a report judged, a cell map, ESM or cell
+control), from which the fleet's `convergence_timeout_s` counts, so a loaded rate map that is
+still judging is waited for (at load 15 it judged 79 % of a SUMO survey in 120 s of wall time).
+How far the converged cells agree with the radio model's: ``model_agreement``."""
 
 from __future__ import annotations
 
@@ -48,6 +51,8 @@ class Convergence:
         self._ratemap_name = f"{node.get_namespace().rstrip('/')}/ratemap"
         self.ratemap_status: dict[str, str] = {}  # the rate map's last /diagnostics values
         self._ratemap_drained_wall_s: float | None = None
+        self._judged: str | None = None  # the rate map's reports_judged last seen
+        self._judged_changed_wall_s = 0.0
         self._ratemap_status_genuine = security.status_checker(RATEMAP_ROLE)
         create_bounded_subscription(
             node,
@@ -94,6 +99,9 @@ class Convergence:
         point of every BS of it, all still for `settle_s` since the rate map judged the survey."""
         if self.since_s is None:
             self.since_s = now_s
+        judged = self.ratemap_status.get("reports_judged")
+        if judged != self._judged:
+            self._judged, self._judged_changed_wall_s = judged, now_s
         if self._ratemap_drained_wall_s is None and self.ratemap_has_judged(survey_reports):
             self._ratemap_drained_wall_s = now_s
         quiet_since_s = max(
@@ -110,6 +118,18 @@ class Convergence:
             and all(c.bs_id in control_points for c in cells.cells)
             and self.esm_changed_wall_s is not None
             and now_s - quiet_since_s >= self._settle_s
+        )
+
+    @property
+    def progress_s(self) -> float:
+        """When anything last moved (wall s): the phase's start, a report judged, the cell map,
+        the ESM or a cell control (as of the last ``settled``)."""
+        return max(
+            self.since_s or 0.0,
+            self._judged_changed_wall_s,
+            self.esm_changed_wall_s or 0.0,
+            self.cells_changed_wall_s,
+            self.controls_changed_wall_s,
         )
 
 

@@ -376,14 +376,15 @@ class FleetNode(Node):
             self.phase = Phase.CONVERGING
 
     def _converging_tick(self) -> None:
-        """Once converged (ccav_sim.convergence), or not in `convergence_timeout_s`: the trips
+        """Once converged (ccav_sim.convergence), or once nothing moved for
+        `convergence_timeout_s` (no report judged, no new map, ESM or control): the trips
         are planned (or resumed) and start; without a cell map by then the fleet gives up."""
         now_s = self._wall_s()
         cells = self.cell_map
         if not self.convergence.settled(
             now_s, cells, self.esm_revision, self._control_points, self.survey.reports
         ):
-            if now_s - self.convergence.since_s < self.convergence_timeout_s:
+            if now_s - self.convergence.progress_s < self.convergence_timeout_s:
                 return
             if cells is None:
                 self.get_logger().error("no cell map after the survey: stopping")
