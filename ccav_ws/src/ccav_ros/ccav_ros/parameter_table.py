@@ -15,6 +15,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
 
+from ccav_core.capacity.arrival_margin import ArrivalMargin
 from ccav_core.capacity.bookings import BookingLimits
 from ccav_core.capacity.planner import CapacitySettings
 from ccav_core.cctc.cell_kpi import CONTROLLER_DEFAULTS
@@ -374,7 +375,7 @@ TABLE: tuple[ParameterSpec, ...] = (
     P(
         "router",
         "booking_early_per_s",
-        CapacitySettings.arrival.early_per_s,
+        ArrivalMargin.early_per_s,
         "s/s",
         "a booked stay begins this much earlier per second it lies ahead (AVs running early: "
         "the measured arrival error) [s/s]",
@@ -384,7 +385,7 @@ TABLE: tuple[ParameterSpec, ...] = (
     P(
         "router",
         "booking_late_per_s",
-        CapacitySettings.arrival.late_per_s,
+        ArrivalMargin.late_per_s,
         "s/s",
         "a booked stay ends this much later per second it lies ahead (AVs running late: lights, "
         "queues; the measured arrival error) [s/s]",

@@ -61,9 +61,7 @@ class CapacitySettings:
     booking_ttl_s: float = 60.0  # a tracked booking outlives its planned arrival this long
     margin_s: float = 2.0  # every booked stay is held this much longer at each end (headway,
     # and the fleets' 1 s sampling: an AV booked to enter as another leaves is seen with it)
-    # booked stays widen with their lead, at the rates that hold 99.6 % of the early entries and
-    # 97.8 % of the late exits SUMO's AVs drove in a rush run (docs/capacity.md, arrival error)
-    arrival: ArrivalMargin = ArrivalMargin(early_per_s=0.02, late_per_s=0.05)
+    arrival: ArrivalMargin = ArrivalMargin()  # booked stays widen with their lead
 
 
 class CapacityGraph:
