@@ -37,7 +37,7 @@
     client_work_rate: 0.5                   # s/s, [0.001, 1000]
     client_work_burst_s: 10.0               # s, [0.001, 86400]
     reroute_min_saving_fraction: 0.1        # [0, 1]
-    progress_timeout_s: 30.0                # s, wall time, [0.1, 1000000]
+    progress_timeout_s: 400.0               # s, sim time, [0.1, 1000000]
     capacity_aware: true
     capacity_fraction: 1.0                  # [0, 1]
     max_departure_delay_s: 300.0            # s, [0, 86400]
@@ -45,7 +45,7 @@
     capacity_max_labels: 20000              # labels, [1, 100000000]
     booking_hold_s: 60.0                    # s, sim time, [0, 86400]
     booking_ttl_s: 60.0                     # s, sim time, [0.1, 86400]
-    booking_margin_s: 4.0                   # s, sim time, [0, 600]
+    booking_margin_s: 2.0                   # s, sim time, [0, 600]
     booking_early_per_s: 0.0                # s/s, [0, 10]
     booking_late_per_s: 0.0                 # s/s, [0, 10]
     max_bookings: 20000                     # bookings, [1, 10000000]

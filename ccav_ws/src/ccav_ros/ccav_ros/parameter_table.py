@@ -300,10 +300,11 @@ TABLE: tuple[ParameterSpec, ...] = (
     P(
         "router",
         "progress_timeout_s",
-        30.0,
-        "s, wall time",
+        400.0,
+        "s, sim time",
         "a tracked route ends (PROGRESS_TIMEOUT) after this long without an AvState of its "
-        "AV [s, wall time]",
+        "AV, on the fleet's signed /ccav/sim_clock (the system clock without one; longer than "
+        "SUMO's time_to_teleport, after which a jammed AV moves on) [s, sim time]",
         min=0.1,
         max=1000000.0,
     ),
@@ -367,8 +368,8 @@ TABLE: tuple[ParameterSpec, ...] = (
         "booking_ttl_s",
         CapacitySettings.booking_ttl_s,
         "s, sim time",
-        "a tracked route's booking outlives its planned arrival this long (a silent AV's track "
-        "ends on progress_timeout_s first) [s, sim time]",
+        "a tracked route's booking outlives its planned arrival this long (an AV later than "
+        "that is booked again from its next progress) [s, sim time]",
         min=0.1,
         max=86400.0,
     ),
@@ -377,8 +378,8 @@ TABLE: tuple[ParameterSpec, ...] = (
         "booking_margin_s",
         CapacitySettings.margin_s,
         "s, sim time",
-        "a capacity-aware route keeps this far from where a BS is full (headway, sampling) "
-        "[s, sim time]",
+        "every booked stay is held this much longer at each end (headway, sampling): two AVs "
+        "booked into a full BS one after the other are twice this apart [s, sim time]",
         min=0.0,
         max=600.0,
     ),
@@ -693,7 +694,7 @@ TABLE: tuple[ParameterSpec, ...] = (
         "requests",
         "a trip answered NO_CELL_MAP or GAMMA_UNAVAILABLE, or not answered (the router "
         "restarting), is asked again at most this many times, then recorded as not routed "
-        "[requests]",
+        "(a DEFERRED one is asked again until routed) [requests]",
         min=0,
         max=1000,
     ),
