@@ -22,6 +22,7 @@ DECLARING_SOURCES = {  # file -> the node whose rows it declares
     "ccav_router/ccav_router/route_tracker.py": "router",
     "ccav_router/ccav_router/capacity.py": "router",
     "ccav_router/ccav_router/clients.py": "router",
+    "ccav_router/ccav_router/standby.py": "router",
     "ccav_bringup/ccav_bringup/view_node.py": "view",
     "ccav_bringup/ccav_bringup/foxglove_node.py": "foxglove_bridge",
     "ccav_cell_controller/ccav_cell_controller/allocator_node.py": "allocator",
