@@ -33,6 +33,7 @@ from ccav_core.cctc.channel_allocation import (
 from ccav_core.cctc.traffic_geometry import cell_geometry, cell_lanes, roads_through_cells
 from ccav_core.model.scenario import Scenario, load_scenario
 from ccav_core.offline import model_cell_maps
+from ccav_ros.parameter_table import spec
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "ccav_ws/src/ccav_core/ccav_core/scenarios"
 SUMO_NETS = {"DRT": "tools/game/DRT/osm.net.xml", "bs3d": "tools/game/bs3d/bs.net.xml"}
@@ -57,7 +58,7 @@ def scenarios(work: Path) -> dict[str, Scenario]:
 def measure(scenario: Scenario) -> dict[str, int]:
     (cells,) = model_cell_maps(scenario, [scenario.gamma_mbps])
     network = scenario.network
-    defaults = {name: default for name, (default, _text, _min) in MODEL_PARAMETERS.items()}
+    defaults = {name: spec("cell_controller", name).default for name in MODEL_PARAMETERS}
     params = CctcParameters(carrier_frequency_hz=scenario.radio.carrier_frequency_hz, **defaults)
     roads = roads_through_cells(network, cells)
     with_cells = sorted({c.bs_id for c in cells.cells if not c.is_empty})
