@@ -29,7 +29,7 @@ from ccav_core.cctc.channel_allocation import (
     Cell,
     ChannelAllocationError,
     Objective,
-    allocate_channels,
+    allocate_or_share,
 )
 from ccav_core.cctc.esm import effective_speed_map
 from ccav_core.cctc.esm_damping import EsmDamper, EsmDamping, EsmDampingError
@@ -207,26 +207,14 @@ class AllocatorNode(Node):
         ]
         known = {cell.name for cell in cells}
         roads = [road for road in roads if all(part.cell in known for part in road.segments)]
-        objective = self.objective.value
         try:
-            try:
-                result = allocate_channels(
-                    cells,
-                    roads,
-                    self.total_channels,
-                    objective=self.objective,
-                    granularity_channels=self.granularity,
-                )
-            except ChannelAllocationError:  # no allocation equalises every road: bottlenecks only
-                result = allocate_channels(
-                    cells,
-                    roads,
-                    self.total_channels,
-                    objective=self.objective,
-                    granularity_channels=self.granularity,
-                    match_flows=False,
-                )
-                objective += " (flows not matchable on every road)"
+            result, objective = allocate_or_share(
+                cells,
+                roads,
+                self.total_channels,
+                objective=self.objective,
+                granularity_channels=self.granularity,
+            )
         except ChannelAllocationError as error:
             self._diagnostics.increment("error_allocation")
             self.get_logger().error(

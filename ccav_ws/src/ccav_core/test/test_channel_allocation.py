@@ -17,6 +17,7 @@ from ccav_core.cctc.channel_allocation import (
     Road,
     RoadSegment,
     allocate_channels,
+    allocate_or_share,
     allocation_flows,
     equal_split,
 )
@@ -174,6 +175,28 @@ def test_inconsistent_geometry_needs_bottleneck_mode() -> None:
     assert not result.flows.flows_matched
     assert min(result.flows.road_flows_av_per_min.values()) > 0
     assert sum(result.channels.values()) <= 10.0 * (1 + 1e-9)
+
+
+def test_unmatchable_flows_leave_no_crossed_cell_without_channels() -> None:
+    """Where no allocation equalises every road, the bottlenecks' total alone gives c0 nothing
+    (road r0 then carries nothing); allocate_or_share's max-min fallback gives every cell a
+    road crosses channels (and says so)."""
+    cells = [Cell("c0", 1.0, 3), Cell("c1", 5.0, 2), Cell("c2", 2.0, 3)]
+    roads = [
+        Road("r0", (RoadSegment("c0", 1), RoadSegment("c1", 1), RoadSegment("c2", 1))),
+        Road("r1", (RoadSegment("c1", 1), RoadSegment("c2", 2))),
+    ]
+    with pytest.raises(ChannelAllocationError):
+        allocate_channels(cells, roads, 10.0)
+    assert allocate_channels(cells, roads, 10.0, match_flows=False).channels["c0"] == 0.0
+    shared, objective = allocate_or_share(cells, roads, 10.0)
+    assert objective == "max_min_fairness (flows not matchable on every road)"
+    assert (
+        min(shared.channels.values()) > 0 and min(shared.flows.road_flows_av_per_min.values()) > 0
+    )
+    assert sum(shared.channels.values()) <= 10.0 * (1 + 1e-9)
+    matched, objective = allocate_or_share(*two_cell(), 10.0)  # matchable: Lemma 2's own
+    assert objective == "max_total_throughput" and matched.flows.flows_matched
 
 
 def networks(max_cells: int) -> st.SearchStrategy:

@@ -220,6 +220,39 @@ def _solve(
     return result
 
 
+def allocate_or_share(
+    cells: Sequence[Cell],
+    roads: Sequence[Road],
+    total_channels: float,
+    *,
+    objective: Objective = Objective.MAX_TOTAL_THROUGHPUT,
+    granularity_channels: float | None = None,
+) -> tuple[ChannelAllocation, str]:
+    """Lemma 2's allocation under ``objective``, and the objective it met; where no allocation
+    equalises every road's flows, the roads' bottleneck flows under max-min fairness instead
+    (labelled so): the bottlenecks' total alone can give every channel to one cell and none to
+    the others that roads cross (a bs3d demo: 8 of 9 BSs with AVs at N = 0), the worst road's
+    flow cannot be raised without a channel in every cell it crosses."""
+    try:
+        return allocate_channels(
+            cells,
+            roads,
+            total_channels,
+            objective=objective,
+            granularity_channels=granularity_channels,
+        ), objective.value
+    except ChannelAllocationError:  # no allocation equalises every road: bottlenecks only
+        shared = allocate_channels(
+            cells,
+            roads,
+            total_channels,
+            objective=Objective.MAX_MIN_FAIRNESS,
+            granularity_channels=granularity_channels,
+            match_flows=False,
+        )
+        return shared, f"{Objective.MAX_MIN_FAIRNESS.value} (flows not matchable on every road)"
+
+
 def allocate_channels(
     cells: Sequence[Cell],
     roads: Sequence[Road],
