@@ -11,7 +11,9 @@ strings, equal column lengths; rows are then checked by the estimator). Work run
 steps of a timer, so no callback holds the node for long: a step ingests at most
 `ingest_slice_reports` queued reports, or computes one gamma's cells (ingestion waits until
 all gammas are done, so they are judged on the same reports). The longest steps are on
-/diagnostics (max_ingest_slice_ms, max_recompute_step_ms). Counters (all in reports, on /diagnostics):
+/diagnostics (max_ingest_slice_ms, max_recompute_step_ms). Once the queue has drained after a
+burst of at least `TRIM_AFTER_REPORTS` reports, the freed heap goes back to the kernel
+(ccav_ros.heap; max_heap_trim_ms). Counters (all in reports, on /diagnostics):
 reports_received, reports_accepted, rejected_<reason>, dropped_queue_full (no room in the
 `max_queued_reports` queue) and lost_messages (messages DDS reports lost before delivery).
 With security on, an AV revoked while the node runs (``ccav keys revoke``) loses its past
@@ -62,6 +64,7 @@ from ccav_ros.conversions import (
     gamma_topic,
 )
 from ccav_ros.diagnostics import DiagnosticCounters
+from ccav_ros.heap import release_free_heap
 from ccav_ros.markers import cell_markers
 from ccav_ros.parameters import declare
 from ccav_ros.qos import MAP_QOS, REPORT_QOS, tunable_publisher, tunable_subscription
@@ -70,6 +73,7 @@ from ccav_ros.scenario_param import declare_scenario
 from ccav_ros.security import Security
 
 WORK_PERIOD_S = 0.002  # the work timer's period while reports are queued or cells recomputed
+TRIM_AFTER_REPORTS = 100_000  # a drained burst this large gives its freed heap back
 
 
 class RateMapNode(Node):
@@ -114,6 +118,7 @@ class RateMapNode(Node):
             on_change=lambda value: setattr(self, "ingest_slice_reports", value),
         )
         self._queue = ReportQueue(declare(self, "max_queued_reports"))
+        self._ingested_since_trim = 0  # reports popped from the queue since the last heap trim
         self._rejected: Counter[str] = Counter()  # whole messages refused, in reports, by reason
         self._diagnostics = DiagnosticCounters(self)
         self._count_segments_above_classes()
@@ -268,6 +273,7 @@ class RateMapNode(Node):
         else:
             columns = self._queue.pop(max(1, self.ingest_slice_reports))
             if columns is not None:
+                self._ingested_since_trim += len(columns[0])
                 *report_columns, senders = columns
                 senders = (
                     senders if self._security.enabled else None
@@ -291,6 +297,11 @@ class RateMapNode(Node):
             self._record_stall("ingest_slice", started)
         if not self.busy:
             self._work_timer.cancel()
+            if self._ingested_since_trim >= TRIM_AFTER_REPORTS:
+                started = time.perf_counter(), time.thread_time()
+                release_free_heap()
+                self._ingested_since_trim = 0
+                self._record_stall("heap_trim", started)
 
     def close(self) -> None:
         """On shutdown: ingest every queued report, checkpoint the latest state, then publish the
