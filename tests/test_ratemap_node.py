@@ -14,6 +14,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from ccav_bringup.launcher import NodeSpec, find_executable
 from ccav_core.model.scenario import load_scenario
 from ccav_msgs.msg import EffectiveSpeedMap, GammaCellMap, RateReport, RateReportArray
+from ccav_ratemap.ratemap_node import TRIM_AFTER_REPORTS
 from ccav_ros.qos import MAP_QOS, STREAM_QOS
 
 pytestmark = pytest.mark.ros
@@ -140,6 +141,27 @@ def test_bad_reports_are_counted_and_the_map_keeps_coming(ros_probe, tmp_path) -
             lambda: counters().get("esm_segments_above_speed_classes") == 3,
             what="the segments above the fastest speed class counted",
         )
+        # a burst as large as a survey trace's: once ingested, the freed heap goes back
+        burst = TRIM_AFTER_REPORTS
+        batches.publish(
+            RateReportArray(
+                bs_ids=[0] * burst,
+                x_m=[x] * burst,
+                y_m=[y] * burst,
+                speeds_mps=[10.0] * burst,
+                rates_mbps=[80.0] * burst,
+                segment_ids=[-1] * burst,
+                offsets_m=[math.nan] * burst,
+                stamps_ns=[0] * burst,
+                av_ids=["b"] * burst,
+            )
+        )
+        spin_until(
+            ros_probe,
+            lambda: "max_heap_trim_ms" in {kv.key for kv in diagnostics[-1].values},
+            what="the heap trimmed after the burst",
+        )
+        assert counters()["reports_accepted"] == good + burst
         assert process.poll() is None  # still serving
     finally:
         process.terminate()
