@@ -147,13 +147,13 @@ def test_router_callbacks(ros_context) -> None:
 
     def built() -> None:  # the builder's thread has built what was handed in, and swapped it in
         deadline = Deadline(30.0)
-        while node._builder.busy:
+        while node._inputs.builder.busy:
             assert deadline.open(), "the router's snapshot builder did not finish"
             executor.spin_once(timeout_sec=0.01)
 
     try:
-        node._on_cells(*wired(valid_cell_map()), 55.0)
-        node._on_esm(
+        node._inputs._on_cells(*wired(valid_cell_map()), 55.0)
+        node._inputs._on_esm(
             esm_to_msg(np.asarray(SCENARIO.esm_speeds_mps), 1, GammaCellMap().header.stamp)
         )
         built()
@@ -162,16 +162,16 @@ def test_router_callbacks(ros_context) -> None:
         assert huge.status == GetRoute.Response.STATUS_UNKNOWN_ALGORITHM and len(huge.message) < 100
         bad_map = valid_cell_map()
         bad_map.cells[0].segments[0].segment_id = -5
-        node._on_cells(*wired(bad_map), 55.0)
+        node._inputs._on_cells(*wired(bad_map), 55.0)
 
         @FUZZ
         @given(st.lists(route_requests() | cell_maps() | esms(), min_size=1, max_size=5))
         def fuzz(messages) -> None:
             for message in messages:
                 if isinstance(message, GammaCellMap):
-                    node._on_cells(*wired(message), 55.0)
+                    node._inputs._on_cells(*wired(message), 55.0)
                 elif isinstance(message, EffectiveSpeedMap):
-                    node._on_esm(message)
+                    node._inputs._on_esm(message)
                 else:
                     response = ask(message)
                     assert response.status != GetRoute.Response.STATUS_INTERNAL_ERROR, (
@@ -182,7 +182,7 @@ def test_router_callbacks(ros_context) -> None:
                     if len(message.algorithm.encode()) > MAX_NAME_BYTES:
                         assert response.status == GetRoute.Response.STATUS_UNKNOWN_ALGORITHM
             # a valid request still gets a route after whatever came before
-            node._on_cells(*wired(valid_cell_map()), 55.0)
+            node._inputs._on_cells(*wired(valid_cell_map()), 55.0)
             built()
             ok = ask(GetRoute.Request(start_intersection=0, goal_intersection=0, gamma_mbps=55.0))
             assert ok.status == GetRoute.Response.STATUS_OK
