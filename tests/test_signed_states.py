@@ -219,12 +219,17 @@ def test_the_foxglove_bridge_sends_only_the_fleets_signed_av_states(ros_context,
         await client.write_message(json.dumps(subscribe))
         while AV_STATES not in bridge._takers:
             await asyncio.sleep(0.01)
-        states.publish(state_bytes(Ed25519PrivateKey.generate(), "av_forged", 0))
-        states.publish(unsigned_bytes("av_unsigned", 1))
-        states.publish(state_bytes(fleet, "av_0", 2))
         sent = []
         while "av_0" not in sent:  # the genuine one, published last, ends what was sent
-            message = await client.read_message()
+            # the three again until the bridge's reader has matched (a volatile topic: what
+            # was published before it is lost), each signed anew
+            states.publish(state_bytes(Ed25519PrivateKey.generate(), "av_forged", 0))
+            states.publish(unsigned_bytes("av_unsigned", 1))
+            states.publish(state_bytes(fleet, "av_0", 2))
+            try:
+                message = await asyncio.wait_for(client.read_message(), 1.0)
+            except TimeoutError:
+                continue
             assert message is not None, "the bridge closed the connection"
             if isinstance(message, bytes) and message[0] == MESSAGE_DATA:
                 assert struct.unpack_from("<I", message, 1) == (1,)  # our subscription
@@ -239,8 +244,8 @@ def test_the_foxglove_bridge_sends_only_the_fleets_signed_av_states(ros_context,
         bridge.close()
         bridge.destroy_node()
         graph.destroy_node()
-    assert sent == ["av_0"]
-    assert counts["rejected_forged_AvState"] == 1 and counts["rejected_unsigned_AvState"] >= 1
+    assert set(sent) == {"av_0"}  # only the fleet's signed states, however often sent
+    assert counts["rejected_forged_AvState"] >= 1 and counts["rejected_unsigned_AvState"] >= 1
 
 
 def test_the_router_books_by_the_fleets_signed_clock_only(ros_context, tmp_path) -> None:
