@@ -96,9 +96,9 @@ def main() -> int:
     while demo.poll() is None and phase[0] != "stopped":
         sample = {}
         for pid in descendants(demo.pid):
-            kib = rss_kib(pid)
-            if kib is not None and label(pid) != "launcher":
-                sample[(label(pid), pid)] = kib
+            kib, name = rss_kib(pid), label(pid)
+            if kib is not None and name != "launcher":
+                sample[(name, pid)] = kib
         for key, kib in sample.items():
             peak[key] = max(peak[key], kib)
         if sum(sample.values()) > peak_sum[0]:
