@@ -51,6 +51,7 @@
     max_bookings: 20000                     # bookings, [1, 10000000]
     max_tracked_routes: 10000               # goals, [1, 1000000]
     track_goal_rate: 1.0                    # goals/s, [0.001, 1000]
+    max_queued_goals: 1000                  # [1, 100000]
     track_goal_burst: 10.0                  # goals, [1, 100000]
 
 /ccav/allocator:

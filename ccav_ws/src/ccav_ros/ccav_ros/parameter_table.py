@@ -434,6 +434,17 @@ TABLE: tuple[ParameterSpec, ...] = (
     ),
     P(
         "router",
+        "max_queued_goals",
+        1_000,
+        "",
+        "TrackRoute goals of one sender queued (senders are answered in turn; the refused "
+        "senders share one queue); a goal beyond it is dropped unanswered and counted "
+        "(dropped_queue_full_<action>)",
+        min=1,
+        max=100_000,
+    ),
+    P(
+        "router",
         "track_goal_burst",
         10.0,
         "goals",

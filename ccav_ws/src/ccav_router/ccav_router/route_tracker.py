@@ -24,7 +24,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from rclpy.action import ActionServer, CancelResponse, GoalResponse
+from rclpy.action import CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
 from rclpy.callback_groups import CallbackGroup, ReentrantCallbackGroup
 from rclpy.node import Node
@@ -53,6 +53,7 @@ from ccav_msgs.action import TrackRoute
 from ccav_msgs.msg import AvState
 from ccav_ros.action_introspection import ActionIntrospection
 from ccav_ros.diagnostics import DiagnosticCounters
+from ccav_ros.fair_action import FairActionServer
 from ccav_ros.message_signing import canonical_bytes, stamp_ns
 from ccav_ros.parameters import declare
 from ccav_ros.qos import ACTION_SERVER_QOS, STREAM_QOS
@@ -132,10 +133,13 @@ class RouteTracker:
         self._goal_budgets = ClientBudgets(  # tokens are goals here, not routing seconds
             WorkBudget(declare(node, "track_goal_rate"), declare(node, "track_goal_burst"))
         )
-        self._server = ActionServer(
+        self._server = FairActionServer(
             node,
             TrackRoute,
             "track_route",
+            sender_of=self._goal_sender,
+            max_queued=declare(node, "max_queued_goals"),
+            diagnostics=diagnostics,
             goal_callback=self._admit_goal,
             execute_callback=self._end_track,
             handle_accepted_callback=self._track,
@@ -146,13 +150,13 @@ class RouteTracker:
         self._events = ActionIntrospection(node, TrackRoute, "track_route")  # recorded
 
     # ------------------------------------------------------------------ goals
-    def _admit_goal(self, goal: TrackRoute.Goal) -> GoalResponse:
-        """Before a goal is accepted, with security on: a goal without a keyring AV's valid
-        signature, or beyond its AV's bucket (``track_goal_rate``, ``track_goal_burst``), is
-        rejected at once (counted as rejected_track_goal_<reason>), so it never becomes a goal
-        handle, a status entry or a result: a flood of them costs its decoding and an HMAC."""
+    def _goal_sender(self, goal: TrackRoute.Goal) -> str | None:
+        """Who sent ``goal``, as the fair action server queues it: with security on, the keyring
+        AV whose valid signature it carries, or None (refused at once: counted as
+        rejected_track_goal_<reason>, so it never becomes a goal handle, a status entry or a
+        result; a flood of them costs its decoding and an HMAC); with security off, its AV."""
         if self._auth is None:
-            return GoalResponse.ACCEPT
+            return goal.av_id
         reason = self._auth.check_goal(
             goal.key_id,
             canonical_bytes(goal),
@@ -160,15 +164,27 @@ class RouteTracker:
             goal.sequence,
             self._clock.now().nanoseconds,
         )
+        if reason is None:
+            return goal.key_id
+        self._refuse_goal(reason)
+        return None
+
+    def _admit_goal(self, goal: TrackRoute.Goal) -> GoalResponse:
+        """An authentic goal (``_goal_sender``) within its AV's bucket (``track_goal_rate``,
+        ``track_goal_burst``; security on) is accepted; beyond it rejected
+        (rejected_track_goal_rate_limited)."""
+        if self._auth is None:
+            return GoalResponse.ACCEPT
         now_s = time.monotonic()
-        if reason is None and self._goal_budgets.available_s(goal.key_id, now_s) < 1.0:
-            reason = "rate_limited"
-        if reason:
-            self._diagnostics.increment(f"rejected_track_goal_{reason}")
-            self._logger.warn(f"rejected a track goal: {reason}", throttle_duration_sec=5.0)
+        if self._goal_budgets.available_s(goal.key_id, now_s) < 1.0:
+            self._refuse_goal("rate_limited")
             return GoalResponse.REJECT
         self._goal_budgets.spend(goal.key_id, 1.0, now_s)
         return GoalResponse.ACCEPT
+
+    def _refuse_goal(self, reason: str) -> None:
+        self._diagnostics.increment(f"rejected_track_goal_{reason}")
+        self._logger.warn(f"rejected a track goal: {reason}", throttle_duration_sec=5.0)
 
     def _track(self, goal_handle) -> None:
         """An accepted goal: plans the first route and registers the track. The goal executes
