@@ -1,23 +1,28 @@
 """Batch routing throughput: /ccav/get_routes vs single /ccav/get_route calls, graph running.
 
 usage: CCAV_ROOT=$PWD . scripts/env.sh && python scripts/bench_fleet_api.py [--seconds S]
-       [--batch N] [--scenario F] [--domain ID] [--phase {survey,trips}] [--message-costs]
+       [--batch N] [--scenario F] [--domain ID] [--phase {survey,trips}] [--router-alone]
+       [--message-costs]
 
 Starts `ccav launch --simulate --insecure` (the whole graph with the fleet driving; default the
-Manhattan scenario) on its own ROS domain and an empty-handler server process (GetRoutes and
-GetRoute servers that answer every request with a default response, no routing), waits until
-the router answers on a gamma-55 cell map (--phase trips: also until the fleet has finished its
-survey and drives trips, with enough trips configured to last the whole run; default survey: the
-start-up survey drive, 2.2 M rate reports in about 100 s, is still on), then for --seconds each,
-from this process (one
-client): GetRoutes batches of --batch requests (without and with paths) to the router and to the
-empty handler, and sequential single GetRoute calls to both; then the same routes in this
-process on the model cells, one core (ccav_core.routing.facade.route one at a time, and
-route_many on batches of --batch, as the batch service routes them: the routing's own cost).
-Starts and goals are random RIs inside the gamma-55 cells (from the cell map topic). Prints
-routes/s per case, the share of a live batch's round trip spent routing in the router
-(planning_time_s), and the ratios batch / single, live / empty handler of the same type and
-live / in process, all from this one run.
+Manhattan scenario) on its own ROS domain, waits until the router answers on a gamma-55 cell map
+(--phase trips: also until the fleet has finished its survey and drives trips, with enough trips
+configured to last the whole run; default survey: the start-up survey drive, 2.2 M rate reports
+in about 100 s, is still on). --router-alone starts the router alone instead (security off, the
+client budget lifted so that no request is deferred), fed the scenario's model cell maps: the
+batch service without the graph's other processes on the 2 cores. Then it takes one live answer
+of --batch requests without and one with paths, and starts an empty-handler server process
+(GetRoutes and GetRoute servers that route nothing: GetRoutes answers every call with the live
+answer of the same kind, so its response has the router's type and size; GetRoute a default
+response), and, for --seconds each, from this process (one client): GetRoutes batches of --batch
+requests (without and with paths) to the router and to the empty handler, and sequential single
+GetRoute calls to both; then the same routes in this process on the model cells, one core
+(ccav_core.routing.facade.route one at a time, and route_many on batches of --batch, as the
+batch service routes them: the routing's own cost). Starts and goals are random RIs inside the
+gamma-55 cells (from the cell map topic). Prints routes/s per case, the share of a live batch's
+round trip spent routing in the router (planning_time_s), and the ratios batch / single, live /
+empty handler of the same type and size and live / in process, all from this one run, and the
+load average.
 
 --message-costs (no graph): the per-route cost of each step of a batch in this process, on the
 model cells — routing, building the answer columns, serialising and parsing request and answer,
@@ -38,41 +43,28 @@ import time
 import numpy as np
 
 GAMMA_MBPS = 55.0
+ANSWER_FILES = {False: "with_paths.cdr", True: "without_paths.cdr"}  # by omit_paths
 
 
-def empty_server() -> None:
-    """GetRoutes and GetRoute servers under /bench that route nothing."""
+def empty_server(answers: pathlib.Path) -> None:
+    """GetRoutes and GetRoute servers under /bench that route nothing: GetRoutes answers with the
+    router's answer of the same kind held in ``answers`` (serialised, with and without paths)."""
     import rclpy
     from rclpy.executors import ExternalShutdownException
+    from rclpy.serialization import deserialize_message
 
     from ccav_msgs.srv import GetRoute, GetRoutes
     from ccav_ros.qos import SERVICE_QOS
-    from ccav_ros.route_batch import as_field
 
-    def batch(request, response):
-        """Default answers (zeros, empty strings and sequences), one per request."""
-        count = len(request.requests.start_intersection)
-        columns = response.responses
-        for name, kind in columns.get_fields_and_field_types().items():
-            if kind == "sequence<string>":
-                setattr(columns, name, [""] * count)
-            elif kind == "sequence<boolean>":
-                setattr(columns, name, [False] * count)
-            elif name.endswith("_offsets"):
-                setattr(columns, name, as_field(np.zeros(count + 1), np.uint32))
-            elif name not in (
-                "intersection_ids",
-                "segment_ids",
-                "cell_sequence",
-                "path_x",
-                "path_y",
-            ):
-                setattr(columns, name, as_field(np.zeros(count), getattr(columns, name).typecode))
-        return response
-
+    canned = {
+        omit: deserialize_message((answers / ANSWER_FILES[omit]).read_bytes(), GetRoutes.Response)
+        for omit in (False, True)
+    }
     rclpy.init()
     node = rclpy.create_node("bench_empty_handler", namespace="/bench")
-    node.create_service(GetRoutes, "get_routes", batch, qos_profile=SERVICE_QOS)
+    node.create_service(
+        GetRoutes, "get_routes", lambda r, _response: canned[r.omit_paths], qos_profile=SERVICE_QOS
+    )
     node.create_service(
         GetRoute, "get_route", lambda _req, response: response, qos_profile=SERVICE_QOS
     )
@@ -83,6 +75,48 @@ def empty_server() -> None:
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
+
+
+def save_live_answers(node, client, rng, ris, size: int, directory: pathlib.Path) -> None:
+    """One live answer to a batch of ``size`` requests without and one with paths, serialised
+    into ``directory`` (the empty handler's answers)."""
+    from rclpy.serialization import serialize_message
+
+    from ccav_msgs.srv import GetRoutes
+
+    for omit, name in ANSWER_FILES.items():
+        answer = call(
+            node, client, GetRoutes.Request(requests=requests(rng, ris, size), omit_paths=omit)
+        )
+        if answer is None or answer.status != GetRoutes.Response.STATUS_OK:
+            raise SystemExit(f"no live answer to a batch of {size} for the empty handler")
+        (directory / name).write_bytes(serialize_message(answer))
+
+
+def start_router_alone(node, directory: pathlib.Path, scenario: str | None) -> subprocess.Popen:
+    """The router alone (security off, no client budget), fed the scenario's model cell maps
+    from ``node`` (kept: their publishers are transient local)."""
+    from router_alone import start_router
+
+    from ccav_core.model.scenario import load_scenario
+    from ccav_core.offline import model_cell_maps
+    from ccav_msgs.msg import GammaCellMap
+    from ccav_ros.conversions import cell_map_to_msg, gamma_topic
+    from ccav_ros.qos import MAP_QOS
+
+    loaded = load_scenario(scenario)
+    parameters = {"security": "off", "client_work_rate": 1000.0, "client_work_burst_s": 86400.0}
+    if scenario:
+        parameters["scenario"] = scenario
+    router = start_router(directory, parameters)
+    for cell_map in model_cell_maps(loaded, loaded.gamma_levels_mbps):
+        publisher = node.create_publisher(
+            GammaCellMap, f"/ccav/{gamma_topic(cell_map.gamma_mbps)}", MAP_QOS
+        )
+        publisher.publish(
+            cell_map_to_msg(cell_map, node.get_clock().now().to_msg(), loaded.bin_length_m, 0)
+        )
+    return router
 
 
 def covered_intersections(node, timeout_s: float) -> np.ndarray:
@@ -236,7 +270,7 @@ def message_costs(scenario: str | None, size: int) -> None:
     loaded = load_scenario(scenario)
     snapshot = model_snapshot(loaded, [GAMMA_MBPS])
     cells = model_cell_maps(loaded, [GAMMA_MBPS])[0].cells
-    ris = np.unique(np.concatenate([list(c.intersections) for c in cells]))
+    ris = np.unique(np.concatenate([c.intersections.ids for c in cells]))
     rng = np.random.default_rng(7)
     request = GetRoutes.Request(requests=requests(rng, ris, size))
     pairs = list(zip(request.requests.start_intersection, request.requests.goal_intersection))
@@ -287,7 +321,10 @@ def main() -> None:
     parser.add_argument(
         "--phase", choices=("survey", "trips"), default="survey", help="see above (default survey)"
     )
-    parser.add_argument("--empty-server", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument(
+        "--router-alone", action="store_true", help="the router alone on the model maps (above)"
+    )
+    parser.add_argument("--empty-server", type=pathlib.Path, help=argparse.SUPPRESS)
     parser.add_argument("--message-costs", action="store_true", help="see above; no graph")
     arguments = parser.parse_args()
     if arguments.message_costs:
@@ -296,7 +333,7 @@ def main() -> None:
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     os.environ["ROS_DOMAIN_ID"] = str(arguments.domain)
     if arguments.empty_server:
-        empty_server()
+        empty_server(arguments.empty_server)
         return
     import rclpy
 
@@ -304,61 +341,45 @@ def main() -> None:
     from ccav_ros.qos import SERVICE_QOS
 
     with tempfile.TemporaryDirectory(prefix="ccav_bench_fleet_api_") as directory:
-        graph_command = [sys.executable, "-m", "ccav_bringup.cli", "launch", "--simulate"]
-        graph_command += ["--insecure", "--bag", str(pathlib.Path(directory, "bench.mcap"))]
-        if arguments.scenario:
-            graph_command += ["--scenario", arguments.scenario]
-        if arguments.phase == "trips":
-            graph_command += ["--params-file", str(long_trips_params(pathlib.Path(directory)))]
-        log = open(pathlib.Path(directory, "launch.log"), "w")
-        graph = subprocess.Popen(graph_command, stdout=log, stderr=subprocess.STDOUT)
-        empty = subprocess.Popen([sys.executable, __file__, "--empty-server"])
         rclpy.init()
         node = rclpy.create_node("bench_fleet_api")
+        processes = [start_graph(arguments, node, pathlib.Path(directory))]
         try:
-            if arguments.phase == "trips":  # first: the cells are those of the converged map
-                wait_for_fleet_phase(node, "trips", arguments.startup_timeout)
+            if arguments.phase == "trips" and not arguments.router_alone:
+                wait_for_fleet_phase(node, "trips", arguments.startup_timeout)  # converged cells
             ris = covered_intersections(node, arguments.startup_timeout)
             live_batch = node.create_client(GetRoutes, "/ccav/get_routes", qos_profile=SERVICE_QOS)
             live_single = node.create_client(GetRoute, "/ccav/get_route", qos_profile=SERVICE_QOS)
+            rng = np.random.default_rng(7)
+            ready(node, [live_batch, live_single], rng, ris)
+            save_live_answers(node, live_batch, rng, ris, arguments.batch, pathlib.Path(directory))
+            processes.append(
+                subprocess.Popen([sys.executable, __file__, "--empty-server", directory])
+            )
             empty_batch = node.create_client(
                 GetRoutes, "/bench/get_routes", qos_profile=SERVICE_QOS
             )
             empty_single = node.create_client(GetRoute, "/bench/get_route", qos_profile=SERVICE_QOS)
-            for client in (live_batch, live_single, empty_batch, empty_single):
-                if not client.wait_for_service(timeout_sec=60):
-                    raise SystemExit(f"{client.srv_name} not available")
-            rng = np.random.default_rng(7)
-            for client in (live_batch, empty_batch):  # warm-up: the reply paths are matched
-                batches_per_s(node, client, rng, ris, 10, 1.0, False)
-            for client in (live_single, empty_single):
-                singles_per_s(node, client, rng, ris, 1.0)
+            ready(node, [empty_batch, empty_single], rng, ris, arguments.batch)
+            graph = "the router alone" if arguments.router_alone else "graph running"
             print(
                 f"{len(ris)} RIs inside the gamma-{GAMMA_MBPS:g} cells; {arguments.seconds:g} s "
-                f"per case; batches of {arguments.batch}; graph running (fleet phase at the "
-                f"start: {arguments.phase})"
+                f"per case; batches of {arguments.batch}; {graph} (fleet phase at the "
+                f"start: {arguments.phase}); load {load()}"
             )
             print(f"{'case':<44} {'routes/s':>10} {'OK':>6} {'failed':>6} {'routing':>8}")
             rows = {}
+
+            def batches(client, paths: bool):
+                return lambda: batches_per_s(
+                    node, client, rng, ris, arguments.batch, arguments.seconds, paths
+                )
+
             for name, run in (
-                (
-                    "GetRoutes batch, live, no paths",
-                    lambda: batches_per_s(
-                        node, live_batch, rng, ris, arguments.batch, arguments.seconds, False
-                    ),
-                ),
-                (
-                    "GetRoutes batch, live, with paths",
-                    lambda: batches_per_s(
-                        node, live_batch, rng, ris, arguments.batch, arguments.seconds, True
-                    ),
-                ),
-                (
-                    "GetRoutes batch, empty handler",
-                    lambda: batches_per_s(
-                        node, empty_batch, rng, ris, arguments.batch, arguments.seconds, False
-                    ),
-                ),
+                ("GetRoutes batch, live, no paths", batches(live_batch, False)),
+                ("GetRoutes batch, empty handler, no paths", batches(empty_batch, False)),
+                ("GetRoutes batch, live, with paths", batches(live_batch, True)),
+                ("GetRoutes batch, empty handler, with paths", batches(empty_batch, True)),
                 (
                     "GetRoute single calls, live",
                     lambda: singles_per_s(node, live_single, rng, ris, arguments.seconds),
@@ -380,27 +401,66 @@ def main() -> None:
             ):
                 rate, ok, failed, routing = rows[name] = run()
                 print(f"{name:<44} {rate:>10,.0f} {ok:>6.1%} {failed:>6} {routing:>8.0%}")
-            batch_rate = rows["GetRoutes batch, live, no paths"][0]
+            rate = {name: row[0] for name, row in rows.items()}
+            batch_rate = rate["GetRoutes batch, live, no paths"]
+            paths_rate = rate["GetRoutes batch, live, with paths"]
             print(
-                f"ratios: live batch / live single {batch_rate / rows['GetRoute single calls, live'][0]:.1f}x; "
-                f"live batch / empty batch handler {batch_rate / rows['GetRoutes batch, empty handler'][0]:.2f}; "
+                f"ratios: live batch / empty handler, no paths "
+                f"{batch_rate / rate['GetRoutes batch, empty handler, no paths']:.2f}, with paths "
+                f"{paths_rate / rate['GetRoutes batch, empty handler, with paths']:.2f}; "
+                f"live batch / live single {batch_rate / rate['GetRoute single calls, live']:.1f}x; "
                 f"live single / empty single handler "
-                f"{rows['GetRoute single calls, live'][0] / rows['GetRoute single calls, empty handler'][0]:.2f}; "
-                f"with paths / without {rows['GetRoutes batch, live, with paths'][0] / batch_rate:.2f}; "
+                f"{rate['GetRoute single calls, live'] / rate['GetRoute single calls, empty handler']:.2f}; "
+                f"with paths / without {paths_rate / batch_rate:.2f}; "
                 f"live batch / route_many in process "
-                f"{batch_rate / rows['route_many() in process (one core)'][0]:.2f}"
+                f"{batch_rate / rate['route_many() in process (one core)']:.2f}; load {load()}"
             )
             print("routing: share of the wall time the server spent answering (planning_time_s)")
         finally:
             node.destroy_node()
             rclpy.shutdown()
-            empty.send_signal(signal.SIGINT)
-            graph.send_signal(signal.SIGINT)
-            for process in (empty, graph):
+            for process in processes:
+                process.send_signal(signal.SIGINT)
+            for process in processes:
                 try:
                     process.wait(timeout=60)
                 except subprocess.TimeoutExpired:
                     process.kill()
+
+
+def start_graph(arguments, node, directory: pathlib.Path) -> subprocess.Popen:
+    """The graph (`ccav launch --simulate`) or, with --router-alone, the router alone."""
+    if arguments.router_alone:
+        return start_router_alone(node, directory, arguments.scenario)
+    command = [sys.executable, "-m", "ccav_bringup.cli", "launch", "--simulate"]
+    command += ["--insecure", "--bag", str(directory / "bench.mcap")]
+    if arguments.scenario:
+        command += ["--scenario", arguments.scenario]
+    if arguments.phase == "trips":
+        command += ["--params-file", str(long_trips_params(directory))]
+    log = open(directory / "launch.log", "w")
+    return subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT)
+
+
+def ready(node, clients, rng, ris, size: int = 10, timeout_s: float = 600.0) -> None:
+    """Until every client's service is up and its batches are answered with routes (the router
+    has built its snapshot), one warm-up second each (the reply paths are matched)."""
+    from ccav_msgs.srv import GetRoutes
+
+    deadline = time.monotonic() + timeout_s
+    for client in clients:
+        if not client.wait_for_service(timeout_sec=60):
+            raise SystemExit(f"{client.srv_name} not available")
+        if client.srv_type is not GetRoutes:
+            singles_per_s(node, client, rng, ris, 1.0)
+            continue
+        while batches_per_s(node, client, rng, ris, size, 1.0, False)[1] < 0.5:
+            if time.monotonic() > deadline:
+                raise SystemExit(f"{client.srv_name}: no routes within {timeout_s:g} s")
+
+
+def load() -> str:
+    return "/".join(f"{v:.1f}" for v in os.getloadavg())
 
 
 if __name__ == "__main__":
