@@ -367,8 +367,17 @@ def main() -> None:
                 f"per case; batches of {arguments.batch}; {graph} (fleet phase at the "
                 f"start: {arguments.phase}); load {load()}"
             )
-            print(f"{'case':<44} {'routes/s':>10} {'OK':>6} {'failed':>6} {'routing':>8}")
-            rows = {}
+            router_pid = (
+                processes[0].pid
+                if arguments.router_alone
+                else descendant(processes[0].pid, "__node:=router\0")
+            )
+            servers = {"live": router_pid, "empty": processes[1].pid}
+            print(
+                f"{'case':<44} {'routes/s':>10} {'OK':>6} {'failed':>6} {'routing':>8} "
+                f"{'server CPU us/route':>20} {'client':>7}"
+            )
+            rows, cpu_us = {}, {}
 
             def batches(client, paths: bool):
                 return lambda: batches_per_s(
@@ -399,8 +408,16 @@ def main() -> None:
                     ),
                 ),
             ):
+                server = next((pid for kind, pid in servers.items() if f" {kind}" in name), None)
+                server_began_s, client_began_s = cpu_s(server), time.process_time()
+                began_s = time.perf_counter()
                 rate, ok, failed, routing = rows[name] = run()
-                print(f"{name:<44} {rate:>10,.0f} {ok:>6.1%} {failed:>6} {routing:>8.0%}")
+                routes = max(rate * (time.perf_counter() - began_s), 1.0)
+                server_us = 1e6 * (cpu_s(server) - server_began_s) / routes
+                client_us = 1e6 * (time.process_time() - client_began_s) / routes
+                cpu_us[name] = server_us + client_us
+                cpu = f"{server_us:>20,.0f} {client_us:>7,.0f}" if server else f"{'-':>20} {'-':>7}"
+                print(f"{name:<44} {rate:>10,.0f} {ok:>6.1%} {failed:>6} {routing:>8.0%} {cpu}")
             rate = {name: row[0] for name, row in rows.items()}
             batch_rate = rate["GetRoutes batch, live, no paths"]
             paths_rate = rate["GetRoutes batch, live, with paths"]
@@ -415,7 +432,19 @@ def main() -> None:
                 f"live batch / route_many in process "
                 f"{batch_rate / rate['route_many() in process (one core)']:.2f}; load {load()}"
             )
-            print("routing: share of the wall time the server spent answering (planning_time_s)")
+            no_paths, paths = (
+                cpu_us[f"GetRoutes batch, live, {kind}"]
+                / cpu_us[f"GetRoutes batch, empty handler, {kind}"]
+                for kind in ("no paths", "with paths")
+            )
+            print(
+                "CPU per route (server + this client), live / empty handler: "
+                f"no paths {no_paths:.2f}x, with paths {paths:.2f}x"
+            )
+            print(
+                "routing: share of the wall time the server spent answering (planning_time_s; "
+                "the empty handler repeats the live answer's); server CPU: /proc/<pid>/stat"
+            )
         finally:
             node.destroy_node()
             rclpy.shutdown()
@@ -457,6 +486,37 @@ def ready(node, clients, rng, ris, size: int = 10, timeout_s: float = 600.0) -> 
         while batches_per_s(node, client, rng, ris, size, 1.0, False)[1] < 0.5:
             if time.monotonic() > deadline:
                 raise SystemExit(f"{client.srv_name}: no routes within {timeout_s:g} s")
+
+
+def cpu_s(pid: int | None) -> float:
+    """User + system CPU seconds of process ``pid`` so far (0 for None), from /proc."""
+    if pid is None:
+        return 0.0
+    fields = pathlib.Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def descendant(pid: int, name: str) -> int | None:
+    """The process below ``pid`` whose command line holds ``name`` (None: none)."""
+    for stat in pathlib.Path("/proc").glob("[0-9]*/stat"):
+        try:
+            command = (stat.parent / "cmdline").read_bytes().decode(errors="replace")
+            parent = int(stat.read_text().rsplit(")", 1)[1].split()[1])
+        except (OSError, ValueError):
+            continue
+        while name in command and parent > 1:
+            if parent == pid:
+                return int(stat.parent.name)
+            try:
+                parent = int(
+                    (pathlib.Path("/proc") / str(parent) / "stat")
+                    .read_text()
+                    .rsplit(")", 1)[1]
+                    .split()[1]
+                )
+            except (OSError, ValueError):
+                break
+    return None
 
 
 def load() -> str:
