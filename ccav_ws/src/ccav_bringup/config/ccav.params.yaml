@@ -30,7 +30,7 @@
   ros__parameters:
     snap_tolerance_m: 50.0                  # m, [0, 1000000]
     max_top_layer_paths: 10000              # paths, [1, 10000000]
-    max_batch_routes: 10000                 # requests, [1, 1000000]
+    max_batch_routes: 10000                 # requests, [1, 10000]
     max_batch_work_s: 10.0                  # s, [0, 86400]
     max_queued_calls: 1000                  # [1, 100000]
     anonymous_clients: false

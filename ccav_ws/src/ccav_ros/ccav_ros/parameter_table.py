@@ -231,9 +231,10 @@ TABLE: tuple[ParameterSpec, ...] = (
         "max_batch_routes",
         10000,
         "requests",
-        "largest /ccav/get_routes batch answered; larger ones are refused whole [requests]",
+        "largest /ccav/get_routes batch answered; larger ones are refused whole [requests]; "
+        "at most the request type's bound, 10,000",
         min=1,
-        max=1000000,
+        max=10000,
     ),
     P(
         "router",
