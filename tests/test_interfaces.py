@@ -145,9 +145,9 @@ def test_route_requests_carry_one_client_signature() -> None:
         fields = request.get_fields_and_field_types()
         assert tuple(fields)[-3:] == CLIENT_SIGNATURE_FIELDS
         assert [fields[f] for f in CLIENT_SIGNATURE_FIELDS] == [
-            "string",
+            "string<64>",
             "uint64",
-            "sequence<uint8>",
+            "sequence<uint8, 64>",
         ]
     assert (
         srv.GetRoutes.Response.STATUS_UNAUTHENTICATED
@@ -155,38 +155,47 @@ def test_route_requests_carry_one_client_signature() -> None:
     )
 
 
-def columns_of_fields(single) -> dict[str, str]:
+def columns_of_fields(single, bound: int | None = None) -> dict[str, str]:
     """The columns a batch carries for the fields of ``single``: a primitive field is an array of
-    it; a variable-length one its concatenation plus `<field>_offsets`; a Point its x and y; a
-    nav_msgs/Path its points' x and y plus `path_offsets`. GetRoute's `pareto_front` is itself
-    columns (GetRoutes carries the fronts beside the responses, `pareto_fronts`); its client
-    signature is no column (a batch is signed whole: GetRoutes' own key_id, sequence, signature)."""
+    it (of at most ``bound`` entries: the request columns'); a variable-length one its
+    concatenation plus `<field>_offsets`; a Point its x and y; a nav_msgs/Path its points' x and y
+    plus `path_offsets`. GetRoute's `pareto_front` is itself columns (GetRoutes carries the fronts
+    beside the responses, `pareto_fronts`); its client signature is no column (a batch is signed
+    whole: GetRoutes' own key_id, sequence, signature)."""
     columns = {}
+
+    def column(kind: str) -> str:
+        return f"sequence<{kind}, {bound}>" if bound else f"sequence<{kind}>"
+
     for name, kind in single.get_fields_and_field_types().items():
         if name in ("pareto_front", *CLIENT_SIGNATURE_FIELDS):
             continue
         if kind == "geometry_msgs/Point":
-            columns |= {f"{name}_x": "sequence<double>", f"{name}_y": "sequence<double>"}
+            columns |= {f"{name}_x": column("double"), f"{name}_y": column("double")}
         elif kind == "nav_msgs/Path":
             columns |= {f"{name}_{axis}": "sequence<double>" for axis in "xy"}
             columns[f"{name}_offsets"] = "sequence<uint32>"
         elif kind.startswith("sequence<"):
             columns |= {name: kind, f"{name}_offsets": "sequence<uint32>"}
         else:
-            columns[name] = f"sequence<{kind}>"
+            columns[name] = column(kind)
     return columns
 
 
 def test_batch_columns_are_exactly_get_routes_fields_and_constants() -> None:
     """RouteRequests / RouteResponses are GetRoute's request / response as columns (same
-    fields, same status codes): they stay equal."""
-    for columns, single in (
-        (msg.RouteRequests, srv.GetRoute.Request),
-        (msg.RouteResponses, srv.GetRoute.Response),
+    fields, same status codes): they stay equal. The request columns hold at most
+    max_batch_routes' largest value (a bounded request type: docs/security.md)."""
+    from ccav_ros.parameter_table import spec
+
+    batch_bound = spec("router", "max_batch_routes").max
+    for columns, single, bound in (
+        (msg.RouteRequests, srv.GetRoute.Request, batch_bound),
+        (msg.RouteResponses, srv.GetRoute.Response, None),
     ):
         fields = columns.get_fields_and_field_types()
-        assert fields == columns_of_fields(single)
-        assert list(fields) == list(columns_of_fields(single))  # in GetRoute's order, too
+        assert fields == columns_of_fields(single, bound)
+        assert list(fields) == list(columns_of_fields(single, bound))  # in GetRoute's order
         assert constants(columns) == constants(single)
 
 
