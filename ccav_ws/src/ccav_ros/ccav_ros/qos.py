@@ -47,6 +47,14 @@ SERVICE_QOS = QoSProfile(
     reliability=ReliabilityPolicy.RELIABLE,
     durability=DurabilityPolicy.VOLATILE,
 )
+# The batch service (/ccav/get_routes): its request reader is preallocated (the graph's Fast DDS
+# profile: a request larger than the type's bound is refused before decoding), and such a reader
+# keeps every payload it allocated, each of the type's largest size (1.4 MB), one per request
+# queued at once; its depth bounds what a burst leaves in the router's memory (32 x 1.4 MB),
+# while a fleet sends one batch at a time and the router takes every waiting call before each
+# answer (ccav_ros.fair_service).
+BATCH_SERVICE_QOS = copy.copy(SERVICE_QOS)
+BATCH_SERVICE_QOS.depth = 32
 # Actions (/ccav/track_route): their goal, result and cancel services queue a burst as
 # SERVICE_QOS does (a fleet departing many AVs in one tick sends their goals at once; at rclpy's
 # depth 10 the oldest were dropped while the router was busy), their feedback is a stream.

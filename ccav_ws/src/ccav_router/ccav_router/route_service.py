@@ -46,7 +46,7 @@ from ccav_ros.conversions import MAP_FRAME, point, route_status_name
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.fair_service import FairService
 from ccav_ros.parameters import declare
-from ccav_ros.qos import MAP_QOS, SERVICE_QOS, STREAM_QOS
+from ccav_ros.qos import BATCH_SERVICE_QOS, MAP_QOS, SERVICE_QOS, STREAM_QOS
 from ccav_ros.route_batch import (
     REQUIRED_REQUEST_COLUMNS,
     as_field,
@@ -145,12 +145,12 @@ class RouteService:
         self._route_service_name = node.resolve_service_name("get_route")
         self._batch_service_name = node.resolve_service_name("get_routes")
         max_queued_calls = declare(node, "max_queued_calls")
-        for kind, name, handler, client_of in (
-            (GetRoute, "get_route", self.on_get_route, self.route_client),
-            (GetRoutes, "get_routes", self.on_get_routes, self.batch_client),
+        for kind, name, handler, client_of, qos in (
+            (GetRoute, "get_route", self.on_get_route, self.route_client, SERVICE_QOS),
+            (GetRoutes, "get_routes", self.on_get_routes, self.batch_client, BATCH_SERVICE_QOS),
         ):
             served = FairService(  # callers in turn, each call authenticated once
-                node, kind, name, handler, client_of, SERVICE_QOS, max_queued_calls, diagnostics
+                node, kind, name, handler, client_of, qos, max_queued_calls, diagnostics
             )
             served.service.configure_introspection(  # recorded
                 node.get_clock(), STREAM_QOS, ServiceIntrospectionState.CONTENTS
