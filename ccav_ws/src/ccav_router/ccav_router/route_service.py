@@ -16,7 +16,9 @@ route is published on /ccav/route (nav_msgs/Path).
 
 from __future__ import annotations
 
+import contextlib
 import math
+import threading
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import replace
@@ -28,6 +30,7 @@ from nav_msgs.msg import Path
 from rclpy.node import Node
 from rclpy.service_introspection import ServiceIntrospectionState
 
+from ccav_core.kernels import interpreted
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.routing.batch import (
     InvalidBatch,
@@ -128,8 +131,10 @@ class RouteService:
         diagnostics: DiagnosticCounters,
         clients: RouteClients,
         capacity: RouterCapacity,
+        kernels_loaded: threading.Event,
     ) -> None:
         self._network, self._state, self._diagnostics = network, state, diagnostics
+        self._kernels_loaded = kernels_loaded  # until set, single routes run the kernels as Python
         self._clients, self._capacity = clients, capacity
         self._logger, self._clock = node.get_logger(), node.get_clock()
         self.max_top_layer_paths = declare(
@@ -245,19 +250,21 @@ class RouteService:
         try:
             name = bounded_name(algorithm, "algorithm")
             if start is not None and goal is not None:
-                return route(  # its planning_time_s counts from ``started``
-                    snapshot,
-                    start,
-                    goal,
-                    gamma_mbps,
-                    name,
-                    allow_gamma_relaxation,
-                    seed,
-                    self._top_layer_bound(max_top_layer_paths),
-                    started,
-                    best_effort,
-                    pareto_routes,
-                )
+                loaded = self._kernels_loaded.is_set()
+                with contextlib.nullcontext() if loaded else interpreted():
+                    return route(  # its planning_time_s counts from ``started``
+                        snapshot,
+                        start,
+                        goal,
+                        gamma_mbps,
+                        name,
+                        allow_gamma_relaxation,
+                        seed,
+                        self._top_layer_bound(max_top_layer_paths),
+                        started,
+                        best_effort,
+                        pareto_routes,
+                    )
             result = RouteResult(
                 RouteStatus.OFF_NETWORK,
                 f"{'start' if start is None else 'goal'} position is not finite or farther "

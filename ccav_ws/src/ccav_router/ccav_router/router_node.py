@@ -14,15 +14,21 @@ received bytes) on the builder's thread
 during a build in one), swapped in with one assignment, so a query always sees one consistent
 state; then every tracked route is re-judged on it. The executor is single-threaded: queries
 are answered on the previous snapshot while a new one is built.
+Woken from a warm standby (whose kernels ran as Python: ccav_router.standby), it loads numba's
+compiled kernels on a thread of its own (a route and a batch route on the handed snapshot) and
+answers single routes with the kernels as Python until they are loaded.
 `snap_tolerance_m` and `max_top_layer_paths` may be changed at run time (security off): the
 next request uses them.
 """
 
 from __future__ import annotations
 
+import threading
+
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 
+from ccav_core.routing.facade import route, route_many
 from ccav_core.trust.envelope import MessageSizeBounds
 from ccav_ros.diagnostics import DiagnosticCounters
 from ccav_ros.parameters import declare
@@ -70,6 +76,11 @@ class RouterNode(Node):
             warm,
         )
         self._snapshot = self._inputs.initial
+        self._kernels_loaded = threading.Event()
+        if warm is None:
+            self._kernels_loaded.set()
+        else:
+            threading.Thread(target=self._load_kernels, name="kernel_loader", daemon=True).start()
         capacity = RouterCapacity(self, self._security, self._diagnostics, updates)
         clients = RouteClients(self, self._security, self._diagnostics)
         self.route_service = RouteService(
@@ -79,6 +90,7 @@ class RouterNode(Node):
             self._diagnostics,
             clients,
             capacity,
+            self._kernels_loaded,
         )
         self.route_tracker = RouteTracker(
             self,
@@ -89,6 +101,15 @@ class RouterNode(Node):
             capacity,
             updates,
         )
+
+    def _load_kernels(self) -> None:
+        """numba's kernels of a route and of a batch route, from its cache (module docstring)."""
+        gamma_mbps, goal = self.scenario.gamma_mbps, self.scenario.network.n_intersections - 1
+        try:
+            route(self._snapshot, 0, goal, gamma_mbps)
+            route_many(self._snapshot, [(0, goal, gamma_mbps, "")])
+        finally:  # the answers do not matter, and a failed load leaves each kernel to its call
+            self._kernels_loaded.set()
 
     def _set_snap_tolerance(self, tolerance_m: float) -> None:
         """Applies `snap_tolerance_m`: one assignment of (tolerance, the bounds grown by it)."""

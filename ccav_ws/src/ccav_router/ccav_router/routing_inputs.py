@@ -2,11 +2,14 @@
 through the node's Security (signature, freshness, size bound), validated
 (ccav_core.trust.validation; refusals counted by reason on /diagnostics) and handed to a
 SnapshotBuilder. Used by the router and by its warm standby (ccav_router.standby), which hands
-what it holds (``Warm``) to the router it wakes as.
+what it holds (``Warm``) to the router it wakes as. ``interpreted`` (the standby): every kernel
+they call (the initial build, the walk over a map's bytes, the builds) runs as Python
+(ccav_core.kernels.interpreted: the same results without importing numba).
 """
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -14,6 +17,7 @@ import numpy as np
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 
+from ccav_core.kernels import interpreted as interpreted_kernels
 from ccav_core.model.scenario import Scenario
 from ccav_core.routing.facade import RoutingSnapshot, build_snapshot
 from ccav_core.trust.validation import InvalidInput, MapBounds, check_topic
@@ -57,13 +61,16 @@ class RoutingInputs:
         on_built: Callable[[Built], None],
         callback_group: MutuallyExclusiveCallbackGroup,
         warm: Warm | None = None,
+        interpreted: bool = False,
     ) -> None:
         self._node, self._scenario, self._diagnostics = node, scenario, diagnostics
         self._snap_bounds = snap_bounds
+        self._interpreted = interpreted
         network = scenario.network
-        self.initial = (
-            build_snapshot(network, scenario.esm_speeds_mps) if warm is None else warm.snapshot
-        )
+        with self._kernels():
+            self.initial = (
+                build_snapshot(network, scenario.esm_speeds_mps) if warm is None else warm.snapshot
+            )
         self._esm_speeds_mps = (  # the last ESM handed in
             self.initial.esm_speeds_mps if warm is None else warm.esm_speeds_mps
         )
@@ -73,7 +80,9 @@ class RoutingInputs:
             else warm.cell_streams
         )
         self._delivered = {} if warm is None else warm.delivered  # Security.subscribe's
-        self.builder = SnapshotBuilder(node, self.initial, scenario.gamma_mbps, on_built)
+        self.builder = SnapshotBuilder(
+            node, self.initial, scenario.gamma_mbps, on_built, interpreted=interpreted
+        )
         for gamma_mbps in scenario.gamma_levels_mbps:
             security.subscribe(
                 GammaCellMap,
@@ -94,6 +103,10 @@ class RoutingInputs:
             callback_group=callback_group,
             delivered=self._delivered,
         )
+
+    def _kernels(self) -> contextlib.AbstractContextManager:
+        """Where this thread runs the kernels: as Python when ``interpreted``."""
+        return interpreted_kernels() if self._interpreted else contextlib.nullcontext()
 
     def warm(self, snapshot: RoutingSnapshot) -> Warm:
         """Stop building; what is held, with ``snapshot`` the last one built. The digests of
@@ -117,7 +130,8 @@ class RoutingInputs:
             self._scenario.network, self._scenario.bs_xy_m
         )
         try:
-            cell_map = stream.accept(message, self._snap_bounds(), raw)
+            with self._kernels():
+                cell_map = stream.accept(message, self._snap_bounds(), raw)
         except (InvalidCellMap, InvalidInput) as error:
             self._diagnostics.increment("rejected_cell_map")
             self._node.get_logger().error(

@@ -13,11 +13,13 @@ asks for) goes first: while the snapshot lacks it, a gamma the snapshot lacks to
 afterwards, in one build with the other waiting ones, so a restarted router answers its first
 routes after one map's build. Each finished build (or its ValueError: the previous snapshot is
 kept, that build's inputs dropped) is handed to ``on_built`` on the executor (a guard
-condition), which swaps the snapshot in.
+condition), which swaps the snapshot in. With ``interpreted`` (the router's warm standby) the
+builds run the kernels as Python (ccav_core.kernels.interpreted: same snapshot, no numba).
 """
 
 from __future__ import annotations
 
+import contextlib
 import threading
 import time
 from collections.abc import Callable
@@ -27,6 +29,7 @@ import numpy as np
 from rclpy.node import Node
 
 from ccav_core.cells.types import CellMap
+from ccav_core.kernels import interpreted
 from ccav_core.routing.facade import RoutingSnapshot, update_snapshot
 
 FIRST_GAMMA_WAIT_S = 3.0  # at load 22 a woken router took the gamma-55 map > 1 s after gamma 40
@@ -51,10 +54,12 @@ class SnapshotBuilder:
         first_gamma_mbps: float,
         on_built: Callable[[Built], None],
         first_gamma_wait_s: float = FIRST_GAMMA_WAIT_S,
+        interpreted: bool = False,
     ) -> None:
         self._latest = initial  # the last snapshot built (the builder thread's)
         self._first_gamma_mbps, self._first_gamma_wait_s = first_gamma_mbps, first_gamma_wait_s
         self._on_built = on_built
+        self._interpreted = interpreted  # the kernels run as Python (no numba) in the builds
         self._changed = threading.Condition()
         self._maps: dict[float, tuple[CellMap, float]] = {}  # gamma -> (map, monotonic handed in)
         self._esm: tuple[np.ndarray, int] | None = None  # (speeds, revision)
@@ -123,11 +128,16 @@ class SnapshotBuilder:
             started = time.perf_counter()
             maps = {m.gamma_mbps: m.cell_map for m in self._latest.maps} | cell_maps
             try:
-                snapshot = update_snapshot(
-                    self._latest,
-                    cell_maps=list(maps.values()),
-                    **({} if esm is None else {"esm_speeds_mps": esm[0], "esm_revision": esm[1]}),
-                )
+                with interpreted() if self._interpreted else contextlib.nullcontext():
+                    snapshot = update_snapshot(
+                        self._latest,
+                        cell_maps=list(maps.values()),
+                        **(
+                            {}
+                            if esm is None
+                            else {"esm_speeds_mps": esm[0], "esm_revision": esm[1]}
+                        ),
+                    )
             except ValueError as error:
                 built = Built(None, error, time.perf_counter() - started)
             else:

@@ -4,7 +4,9 @@ A launcher's standby process (ccav_bringup.container --standby) runs this node u
 woken. It takes the router's parameters (scenario, security, keys, snap tolerance) under its
 own name, subscribes the cell maps and the ESM through the same Security and validation as the
 router (ccav_router.routing_inputs: the same keys, the same refusals, counted on its own
-/diagnostics) and builds their routing snapshot on its builder thread. It serves no service or
+/diagnostics) and builds their routing snapshot on its builder thread, its kernels run as Python
+(ccav_core.kernels.interpreted: the same snapshot, about as fast on Manhattan, and no numba in
+the waiting process, about 100 MiB of resident set; the woken router loads it). It serves no service or
 action (not even parameter services). Its /diagnostics values say what it holds: `gammas_mbps`
 (the snapshot's gammas), `esm_revision` and `warm` ("true" once the snapshot holds every gamma
 the scenario lists: from then on a wake pays off; scripts/bench_router_restart.py waits for it).
@@ -62,6 +64,7 @@ class RouterStandby(Node):
             lambda: snap.bounds,
             self._on_built,
             MutuallyExclusiveCallbackGroup(),
+            interpreted=True,
         )
         self.snapshot = self._inputs.initial
         self._report()

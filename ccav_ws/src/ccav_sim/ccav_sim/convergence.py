@@ -18,6 +18,7 @@ from rclpy.node import Node
 
 from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.cells.types import CellMap, covered_length_agreement
+from ccav_core.kernels import interpreted
 from ccav_core.model.radio import RadioModel
 from ccav_core.model.scenario import Scenario
 from ccav_core.trust.envelope import MessageSizeBounds
@@ -146,16 +147,20 @@ def model_agreement(
     gamma_mbps: float,
 ) -> float:
     """The covered road length agreement of the ``estimated`` cells with the cells the radio
-    model gives at the ESM speeds (ccav_core.cells.types.covered_length_agreement)."""
-    model = cells_from_model(
-        scenario.network,
-        radio,
-        scenario.bs_xy_m,
-        esm_speeds_mps,
-        gamma_mbps,
-        scenario.epsilon,
-        scenario.bin_length_m,
-        cell_rule=scenario.cell_rule,
-        handover_tolerance_m=scenario.handover_tolerance_m,
-    )
+    model gives at the ESM speeds (ccav_core.cells.types.covered_length_agreement). The model's
+    cells are built once, with the kernels as Python (the same cells; on Manhattan 0.6 s of CPU
+    against 1.0 s compiled with numba's import, which would add about 100 MiB to the fleet's
+    resident set)."""
+    with interpreted():
+        model = cells_from_model(
+            scenario.network,
+            radio,
+            scenario.bs_xy_m,
+            esm_speeds_mps,
+            gamma_mbps,
+            scenario.epsilon,
+            scenario.bin_length_m,
+            cell_rule=scenario.cell_rule,
+            handover_tolerance_m=scenario.handover_tolerance_m,
+        )
     return covered_length_agreement(scenario.network, estimated, model)
