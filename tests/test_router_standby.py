@@ -4,6 +4,9 @@ the router it wakes as serves that snapshot at once and takes the same maps in a
 from __future__ import annotations
 
 import dataclasses
+import json
+import subprocess
+import sys
 
 import pytest
 from conftest import SMALL_SCENARIO, wait_for
@@ -11,7 +14,8 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 
 from ccav_core.model.scenario import load_scenario
-from ccav_core.offline import model_cell_maps
+from ccav_core.offline import model_cell_maps, result_document
+from ccav_core.routing.facade import build_snapshot, route
 from ccav_core.trust import identities, key_files
 from ccav_msgs.msg import GammaCellMap
 from ccav_ros.conversions import cell_map_to_msg, gamma_topic
@@ -133,3 +137,72 @@ def test_a_standby_woken_with_a_build_pending_hands_no_digests(ros_probe, tmp_pa
     finally:
         router.close()
         router.destroy_node()
+
+
+STANDBY_PROCESS = """
+import json, sys, time
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+from ccav_core.kernels import interpreted
+from ccav_core.model.scenario import load_scenario
+from ccav_core.offline import model_cell_maps, result_document
+from ccav_core.routing.facade import route
+from ccav_msgs.msg import GammaCellMap
+from ccav_ros.conversions import cell_map_to_msg, gamma_topic
+from ccav_ros.qos import MAP_QOS
+from ccav_router.router_node import RouterNode
+from ccav_router.standby import RouterStandby
+scenario = load_scenario(sys.argv[1])
+with interpreted():
+    maps = model_cell_maps(scenario, scenario.gamma_levels_mbps)
+context = Context()
+rclpy.init(context=context, domain_id=int(sys.argv[2]))
+parameters = [Parameter("scenario", value=sys.argv[1])]
+standby = RouterStandby("/ccav", parameters, context=context)
+probe = rclpy.create_node("ccav_test_maps", context=context)
+executor = SingleThreadedExecutor(context=context)
+executor.add_node(standby)
+executor.add_node(probe)
+for m in maps:
+    publisher = probe.create_publisher(GammaCellMap, f"/ccav/{gamma_topic(m.gamma_mbps)}", MAP_QOS)
+    publisher.publish(cell_map_to_msg(m, probe.get_clock().now().to_msg(), scenario.bin_length_m, 0))
+deadline = time.monotonic() + 60.0
+while standby.diagnostics.values["warm"] != "true" and time.monotonic() < deadline:
+    executor.spin_once(timeout_sec=0.05)
+assert standby.diagnostics.values["warm"] == "true", "the standby never held every gamma"
+assert "numba" not in sys.modules, "the standby ran a kernel compiled"
+router = RouterNode(warm=standby.handover(), namespace="/ccav", parameter_overrides=parameters,
+                    context=context)
+with interpreted():
+    answers = [result_document(route(router._snapshot, *q)) for q in json.load(sys.stdin)]
+assert router._kernels_loaded.wait(60.0) and "numba" in sys.modules, "the router loaded no numba"
+router.close()
+print(json.dumps(answers))
+"""
+
+
+@pytest.mark.slow
+def test_a_standby_process_holds_no_numba_and_its_snapshot_routes_as_a_compiled_one(
+    ros_domain,
+) -> None:
+    """The standby builds with its kernels as Python (no numba while it waits); the snapshot it
+    hands over answers as one built compiled from the same maps; the woken router loads numba."""
+    n = SCENARIO.network.n_intersections
+    queries = [[s, g, gamma, ""] for s in range(n) for g in range(0, n, 3) for gamma in MAPS]
+    child = subprocess.run(
+        [sys.executable, "-c", STANDBY_PROCESS, str(SMALL_SCENARIO), str(ros_domain)],
+        input=json.dumps(queries),
+        capture_output=True,
+        text=True,
+        timeout=180,
+    )
+    assert child.returncode == 0, child.stderr[-2000:]
+    compiled = build_snapshot(SCENARIO.network, SCENARIO.esm_speeds_mps, list(MAPS.values()))
+    expected = [result_document(route(compiled, *q)) for q in queries]
+    drop = "planning_time_s"
+    assert [{k: v for k, v in d.items() if k != drop} for d in json.loads(child.stdout)] == [
+        {k: v for k, v in d.items() if k != drop} for d in json.loads(json.dumps(expected))
+    ]
+    assert {d["status"] for d in expected} >= {"OK"}
