@@ -93,7 +93,7 @@ class _GreedyCcRoutes:
                 return path
         recorded = LookedUpMask(mask)
         path = GREEDY_CC.route(snapshot.road, recorded, trial_query(trial))
-        looked_up = np.fromiter(recorded.looked_up, np.int64, len(recorded.looked_up))
+        looked_up = recorded.looked_up
         self.found.append((looked_up, mask[looked_up], path))
         return path
 

@@ -48,6 +48,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from ccav_core.kernels import kernel
 from ccav_core.model.road_path import RoadPath, road_path_from_segments
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.routing.algorithm import PlotStyle, RouteQuery, Solution
@@ -258,17 +259,19 @@ def greedy_route(
 
 
 class LookedUpMask:
-    """A CC-drivable mask (m,) that records the RSs looked up in it (``looked_up``): Greedy s.t.
-    CC's route depends on its mask only through them, so a mask equal to this one there gives
-    the same route (the routing experiment's points reuse it)."""
+    """A CC-drivable mask (m,) that records the RSs looked up in it (``looked``, set by
+    ``greedy_cc_walk``): Greedy s.t. CC's route depends on its mask only through them, so a
+    mask equal to this one there gives the same route (the routing experiment's points reuse
+    it)."""
 
     def __init__(self, mask: NDArray[np.bool_]) -> None:
         self.mask = mask
-        self.looked_up: set[int] = set()
+        self.looked = np.zeros(len(mask), dtype=np.bool_)
 
-    def __getitem__(self, segment: int) -> bool:
-        self.looked_up.add(segment)
-        return bool(self.mask[segment])
+    @property
+    def looked_up(self) -> NDArray[np.int64]:
+        """The RSs looked up so far, ascending."""
+        return np.flatnonzero(self.looked)
 
 
 def greedy_cc_route(
@@ -313,85 +316,137 @@ def greedy_cc_walk(
     (its RS ids, the RI and the turn state where it ended: ``goal``, or where no CC-drivable
     move was left, or after ``max_cc_segments`` RSs). Every forward move takes an RS not yet
     tried from its RI, and every U-turn or drive back leads to one, so the walk ends whatever
-    the bound."""
+    the bound. One compiled call (``_greedy_cc_steps``), drawing from ``rng`` as numpy does."""
     net = road.network
-    route: list[int] = []
-    arrived_by: list[int] = []  # RS that led to each RI on the current branch
-    tried: dict[int, set[int]] = {}
-    visited = {start}
-    arrival = net.turn_states.segment_arrival_state
+    if isinstance(cc_drivable, LookedUpMask):
+        mask, looked = cc_drivable.mask, cc_drivable.looked
+    else:
+        mask, looked = cc_drivable, np.zeros(net.n_segments, dtype=np.bool_)
+    ptr, seg = road._allowed
     # Every RI's distance to the goal, once (the walk looks up ~80 of them).
     ri_m = road.distance_to_m(goal, np.arange(net.n_intersections))
-    head_m = ri_m[net.segment_to]
-    useful = road.leads_to(goal)  # RSs after which the goal can still be reached
+    route, here, state = _greedy_cc_steps(
+        ptr, seg, np.asarray(mask, dtype=np.bool_), looked, road.leads_to(goal), ri_m,
+        net.segment_to, net.segment_reverse, net.turn_states.segment_arrival_state,
+        net.segment_length_m, road.esm_speeds_mps, start, goal, rng, max_cc_segments,
+    )  # fmt: skip
+    return route.tolist(), int(here), int(state)
+
+
+@kernel
+def _greedy_cc_steps(ptr, seg, cc, looked, useful, ri_m, segment_to, segment_reverse, arrival,
+                     length_m, speed_mps, start, goal, rng, max_cc_segments):  # fmt: skip
+    """``greedy_cc_walk`` compiled: RSs allowed from turn state q are seg[ptr[q]:ptr[q + 1]],
+    ``looked`` marks every RS whose ``cc`` value the walk read, ``useful`` is
+    ``leads_to(goal)``. A RS leaves one RI, so the RSs tried from each RI are one flag per RS."""
+    head_m = ri_m[segment_to]
+    tried = np.zeros(len(cc), dtype=np.bool_)
+    visited = np.zeros(len(ri_m), dtype=np.bool_)
+    visited[start] = True
+    arrived_by = np.empty(len(cc) + 1, dtype=np.int64)  # RS that led to each RI of the branch
+    n_arrived = 0
+    route = [np.int64(0)][:0]
+    fresh = np.empty(len(seg), dtype=np.int64)
     here = state = start
+    step = np.int64(-1)
     while here != goal and len(route) < max_cc_segments:
-        options = road.options(state).tolist()
-        used = tried.setdefault(here, set())
-        fresh = [s for s in options if cc_drivable[s] and s not in used]
-        if any(useful[s] for s in fresh):  # never into a dead end while another move exists
-            fresh = [s for s in fresh if useful[s]]
-        closer = [s for s in fresh if head_m[s] < ri_m[here]]
-        back = int(net.segment_reverse[arrived_by[-1]]) if arrived_by else -1
-        backtrack = not closer and back >= 0 and bool(cc_drivable[back]) and back in options
-        if closer:  # (1) the paper's choice
-            step = closer[int(rng.integers(len(closer)))]
+        lo, hi = ptr[state], ptr[state + 1]
+        n_fresh, any_useful = 0, False
+        for k in range(lo, hi):
+            s = seg[k]
+            looked[s] = True
+            if cc[s] and not tried[s]:
+                fresh[n_fresh] = s
+                n_fresh += 1
+                any_useful = any_useful or useful[s]
+        if any_useful:  # never into a dead end while another move exists
+            kept = 0
+            for x in range(n_fresh):
+                if useful[fresh[x]]:
+                    fresh[kept] = fresh[x]
+                    kept += 1
+            n_fresh = kept
+        n_closer = 0
+        for x in range(n_fresh):
+            n_closer += head_m[fresh[x]] < ri_m[here]
+        back = segment_reverse[arrived_by[n_arrived - 1]] if n_arrived else -1
+        backtrack = False
+        if n_closer == 0 and back >= 0:
+            looked[back] = True
+            if cc[back]:
+                for k in range(lo, hi):
+                    backtrack = backtrack or seg[k] == back
+        if n_closer:  # (1) the paper's choice
+            pick = rng.integers(0, n_closer)
+            for x in range(n_fresh):
+                if head_m[fresh[x]] < ri_m[here]:
+                    if pick == 0:
+                        step = fresh[x]
+                        break
+                    pick -= 1
         elif backtrack:  # (2) the paper's backtracking
             step = back
-        elif fresh:  # (3) a local detour inside the cells
-            step = min(fresh, key=lambda s: (int(net.segment_to[s]) in visited, head_m[s], s))
+        elif n_fresh:  # (3) a local detour inside the cells: unvisited end, nearest, lower id
+            step = fresh[0]
+            for x in range(1, n_fresh):
+                s = fresh[x]
+                key = (visited[segment_to[s]], head_m[s], s)
+                if key < (visited[segment_to[step]], head_m[step], step):
+                    step = s
         else:  # (4) back, inside the cells, to where an untried CC-drivable RS is left
-            way = _way_back(road, cc_drivable, state, tried)
-            if way is None or len(route) + len(way) > max_cc_segments:
+            way = _way_back(ptr, seg, cc, looked, tried, arrival, length_m, speed_mps, state)
+            if len(way) == 0 or len(route) + len(way) > max_cc_segments:
                 break
-            route += way
-            here, state = int(net.segment_to[way[-1]]), int(arrival[way[-1]])
-            visited.update(net.segment_to[way].tolist())
-            arrived_by.clear()  # a new branch starts here
+            for s in way:
+                route.append(s)
+                visited[segment_to[s]] = True
+            here, state = segment_to[way[-1]], arrival[way[-1]]
+            n_arrived = 0  # a new branch starts here
             continue
         if backtrack:
-            arrived_by.pop()
+            n_arrived -= 1
         else:
-            used.add(step)
-            arrived_by.append(step)
+            tried[step] = True
+            arrived_by[n_arrived] = step
+            n_arrived += 1
         route.append(step)
-        here, state = int(net.segment_to[step]), int(arrival[step])
-        visited.add(here)
-    return route, here, state
+        here, state = segment_to[step], arrival[step]
+        visited[here] = True
+    return np.array(route, dtype=np.int64), here, state
 
 
-def _way_back(
-    road: RoadGraph,
-    cc_drivable: NDArray[np.bool_] | LookedUpMask,
-    state: int,
-    tried: dict[int, set[int]],
-) -> list[int] | None:
+@kernel
+def _way_back(ptr, seg, cc, looked, tried, arrival, length_m, speed_mps, state):  # fmt: skip
     """Greedy s.t. CC's rule (4): the fastest drive (RS ids) on allowed CC-drivable RSs from
     turn state ``state`` to another turn state that may take a CC-drivable RS not yet tried
-    from its RI (``tried``: RI -> RSs taken from it); None when no such state is reachable."""
-    net = road.network
-    arrival, at_ri = net.turn_states.segment_arrival_state, net.turn_states.state_intersection
-    length_m, speed_mps = net.segment_length_m, road.esm_speeds_mps  # options: speed > 0
-    best_s, came = {state: 0.0}, {}  # turn state -> (previous state, RS)
+    (Dijkstra, ties by state id); empty when no such state is reachable."""
+    best_s = np.full(len(ptr) - 1, np.inf)
+    came_state = np.full(len(ptr) - 1, -1, dtype=np.int64)
+    came_segment = np.full(len(ptr) - 1, -1, dtype=np.int64)
+    best_s[state] = 0.0
     heap = [(0.0, state)]
     while heap:
         t_s, q = heapq.heappop(heap)
         if t_s > best_s[q]:
             continue
-        options = road.options(q).tolist()
-        used = tried.get(int(at_ri[q]), set())
-        if q != state and any(cc_drivable[s] and s not in used for s in options):
-            way = []
-            while q != state:
-                q, s = came[q]
-                way.append(s)
-            return way[::-1]
-        for s in options:
-            head, arrive_s = int(arrival[s]), t_s + float(length_m[s] / speed_mps[s])
-            if cc_drivable[s] and arrive_s < best_s.get(head, math.inf):
-                best_s[head], came[head] = arrive_s, (q, s)
+        if q != state:
+            for k in range(ptr[q], ptr[q + 1]):
+                s = seg[k]
+                looked[s] = True
+                if cc[s] and not tried[s]:
+                    way = []
+                    while q != state:
+                        way.append(came_segment[q])
+                        q = came_state[q]
+                    return np.array(way, dtype=np.int64)[::-1].copy()
+        for k in range(ptr[q], ptr[q + 1]):
+            s = seg[k]
+            looked[s] = True
+            head, arrive_s = arrival[s], t_s + length_m[s] / speed_mps[s]
+            if cc[s] and arrive_s < best_s[head]:
+                best_s[head], came_state[head], came_segment[head] = arrive_s, q, s
                 heapq.heappush(heap, (arrive_s, head))
-    return None
+    return np.empty(0, dtype=np.int64)
 
 
 GREEDY_BOUND_REASON = "greedy routing did not reach the goal within its segment bound"

@@ -108,15 +108,15 @@ def move_pair_graph(
     move_from, move_to = move_from[keep], move_to[keep]
     drivable = np.flatnonzero(speed > 0)
     # a node per distinct (segment, entry bound): after each move, and first (entered at its cap)
-    pairs = np.column_stack(
-        [
-            np.concatenate([move_to, drivable]),
-            np.concatenate([np.minimum(speed[move_from], speed[move_to]), speed[drivable]]),
-        ]
-    )
-    unique, node_of = np.unique(pairs, axis=0, return_inverse=True)
-    node_of = node_of.reshape(-1)
-    node_segment, node_entry = unique[:, 0].astype(np.int64), unique[:, 1]
+    pair_segment = np.concatenate([move_to, drivable])
+    pair_entry = np.concatenate([np.minimum(speed[move_from], speed[move_to]), speed[drivable]])
+    # the distinct pairs in (segment, entry) order, as np.unique(axis=0) without its row sort
+    order = np.lexsort((pair_entry, pair_segment))
+    new = np.ones(len(order), dtype=bool)
+    new[1:] = (np.diff(pair_segment[order]) != 0) | (np.diff(pair_entry[order]) != 0)
+    node_of = np.empty(len(order), dtype=np.int64)
+    node_of[order] = np.cumsum(new) - 1
+    node_segment, node_entry = pair_segment[order[new]], pair_entry[order[new]]
     first_node = np.full(m, -1, dtype=np.int64)
     first_node[drivable] = node_of[len(move_from) :]
     move_node = node_of[: len(move_from)]
