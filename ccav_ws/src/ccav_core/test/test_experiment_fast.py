@@ -27,7 +27,14 @@ from ccav_core.experiments.trial_plan import ALGORITHMS, ExperimentConfig, rando
 from ccav_core.experiments.trial_run import TrialSetup, _GreedyCcRoutes, run_trial
 from ccav_core.model.scenario import load_scenario
 from ccav_core.model.speed_profile import REMARK3_ACCELERATION_MPS2
-from ccav_core.routing.baselines import GREEDY_CC, LookedUpMask, RoadGraph, shortest_time_route
+from ccav_core.routing import baselines
+from ccav_core.routing.baselines import (
+    GREEDY_CC,
+    LookedUpMask,
+    RoadGraph,
+    default_max_cc_segments,
+    shortest_time_route,
+)
 from ccav_core.routing.cell_graph import build_cell_graphs, cell_transitions
 from ccav_core.routing.cell_graph_kernels import graph_arrays
 from ccav_core.routing.facade import RouteStatus, build_snapshot, route
@@ -508,3 +515,36 @@ def test_greedy_cc_routes_are_reused_only_where_the_walk_repeats(points):
             reused += len(routes.found) == before
             compared += 1
     assert 0 < reused < compared
+
+
+def test_the_compiled_greedy_cc_walk_equals_its_python_function(any_points):
+    """Greedy s.t. CC's walk is one compiled call drawing from the query's numpy Generator;
+    its Python function (what runs without numba, e.g. ``ccav route`` from a cached snapshot)
+    makes the same moves, reads the same RSs and leaves the Generator in the same state, at
+    every point of a few trials."""
+    scenario, models = any_points
+    network = scenario.network
+    walks = 0
+    for index in range(TRIALS):
+        trial = random_trial(network, scenario.speed_classes_mps, SEED, index)
+        road = RoadGraph(network, trial.esm_speeds_mps)
+        for model in models:
+            mask = model.snapshot(trial, road).maps[0].layered.segment_cc_drivable
+            ptr, seg = road._allowed
+            ri_m = road.distance_to_m(trial.goal, np.arange(network.n_intersections))
+            bound = default_max_cc_segments(road, trial.start, trial.goal)
+            results = []
+            for steps in (baselines._greedy_cc_steps, baselines._greedy_cc_steps.py_func):
+                rng, looked = np.random.default_rng(trial.seed), np.zeros(len(mask), bool)
+                walk, here, state = steps(
+                    ptr, seg, mask, looked, road.leads_to(trial.goal), ri_m,
+                    network.segment_to, network.segment_reverse,
+                    network.turn_states.segment_arrival_state, network.segment_length_m,
+                    road.esm_speeds_mps, trial.start, trial.goal, rng, bound,
+                )  # fmt: skip
+                results.append(
+                    (walk.tolist(), int(here), int(state), looked.tolist(), rng.random())
+                )
+            assert results[0] == results[1]
+            walks += len(results[0][0]) > 0
+    assert walks > 0
