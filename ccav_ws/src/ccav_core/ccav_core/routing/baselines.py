@@ -322,6 +322,8 @@ def greedy_cc_walk(
         mask, looked = cc_drivable.mask, cc_drivable.looked
     else:
         mask, looked = cc_drivable, np.zeros(net.n_segments, dtype=np.bool_)
+    if len(mask) != net.n_segments or len(looked) != net.n_segments:
+        raise ValueError(f"cc_drivable: must hold one flag per RS ({net.n_segments})")
     ptr, seg = road._allowed
     # Every RI's distance to the goal, once (the walk looks up ~80 of them).
     ri_m = road.distance_to_m(goal, np.arange(net.n_intersections))
