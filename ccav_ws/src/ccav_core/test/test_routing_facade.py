@@ -151,6 +151,8 @@ def test_greedy_cc_backtracks_then_falls_back():
     assert path.intersection_ids[:3] == (0, 1, 0) and path.intersection_ids[-1] == 3
     stuck = greedy_cc_route(road, drivable, 0, 3, np.random.default_rng(0), max_cc_segments=0)
     assert stuck.intersection_ids == (0, 1, 2, 3)  # Greedy without CC straight away
+    with pytest.raises(ValueError, match="one flag per RS"):  # the compiled walk reads no further
+        greedy_cc_route(road, drivable[:-1], 0, 3, np.random.default_rng(0))
 
 
 def test_greedy_cc_detours_inside_the_cells_where_greedy_leaves_them():
