@@ -1,6 +1,8 @@
 """The capacity-aware search (ccav_core.capacity.search) against an independent oracle: the
 explicit time-expanded graph (networkx) of small random graphs with whole-second edge times and
-full windows, where earliest arrival is plain reachability over (node, second)."""
+full windows, where earliest arrival is plain reachability over (node, second); with arrival
+margins, one such graph per departure. The relaxation that prunes the search and proves
+refusals is thereby checked exact too."""
 
 import random
 
@@ -10,8 +12,14 @@ import pytest
 from scipy.sparse import csr_array
 from scipy.sparse.csgraph import dijkstra
 
+from ccav_core.capacity.arrival_margin import ArrivalMargin
 from ccav_core.capacity.bookings import ALWAYS
-from ccav_core.capacity.search import SearchBudgetExceeded, allowed, earliest_feasible_walk
+from ccav_core.capacity.search import (
+    SearchBudgetExceeded,
+    allowed,
+    earliest_feasible_walk,
+    latest_departures,
+)
 
 
 def random_case(rng: random.Random):
@@ -150,6 +158,93 @@ def test_a_full_window_is_waited_out_or_detoured_whichever_arrives_first():
 
 def test_the_label_budget_is_a_typed_error():
     indptr, heads, times, occupancy, h = line_graph()
-    full = {0: ALWAYS, 1: ALWAYS}
+    # feasible only from a departure at 1,000 s (BS 0 full over [5, 1000), BS 1 always): 1,000
+    # waiting labels, which waiting anywhere (the relaxation) does not rule out
+    full = {0: (np.array([5.0]), np.array([1000.0])), 1: ALWAYS}
+    search = lambda labels: earliest_feasible_walk(  # noqa: E731
+        indptr, heads, times, occupancy, 0, 2, 0.0, full, h, 1e6, 1.0, labels
+    )
     with pytest.raises(SearchBudgetExceeded):
-        earliest_feasible_walk(indptr, heads, times, occupancy, 0, 2, 0.0, full, h, 1e6, 1.0, 50)
+        search(50)
+    assert search(10_000).depart_s == 1000.0
+
+
+def test_a_refusal_the_relaxation_proves_needs_no_label_budget():
+    indptr, heads, times, occupancy, h = line_graph()
+    # every road full until 1,000 s, arrival bound 100 s: no walk, even waiting anywhere
+    windows = (np.array([0.0]), np.array([1000.0]))
+    full = {0: windows, 1: windows}
+    assert (
+        earliest_feasible_walk(indptr, heads, times, occupancy, 0, 2, 0.0, full, h, 100.0, 1.0, 1)
+        is None
+    )
+    # node 1 can be left for node 2 only until 5 s (BS 0 full from 15 s on): labels reaching it
+    # later are dropped; node 0 would have to be left by -5 s (not listed): refused at once
+    full = {0: (np.array([15.0]), np.array([1000.0])), 1: ALWAYS}
+    latest = latest_departures(indptr, heads, times, occupancy, 2, 0.0, full, 100.0)
+    assert latest == {2: 100.0, 1: 5.0}
+    assert (
+        earliest_feasible_walk(indptr, heads, times, occupancy, 0, 2, 0.0, full, h, 100.0, 1.0, 1)
+        is None
+    )
+
+
+def oracle_arrival_with_margin(
+    n, tails, heads, times, occupancy, full, source, target, bound, margin
+):
+    """Earliest arrival over departures 0, 1, .. (whole seconds), each its own time-expanded
+    graph whose edges are checked widened by ``margin`` from that departure; None: none."""
+    best = None
+    for depart in range(int(bound) + 1):
+        graph = nx.DiGraph()
+        graph.add_node((source, depart))
+        for t in range(depart, int(bound) + 1):
+            for k, (u, v, d) in enumerate(zip(tails, heads, times)):
+                if t + d <= bound and all(
+                    allowed(full.get(bs), *margin.interval(t + a * d, t + b * d, depart))
+                    for bs, a, b in occupancy[k]
+                ):
+                    graph.add_edge((u, t), (v, t + d))
+        reached = [t for (v, t) in nx.descendants(graph, (source, depart)) if v == target]
+        if reached and (best is None or min(reached) < best):
+            best = min(reached)
+    return best
+
+
+@pytest.mark.parametrize("seed", range(60))
+def test_with_arrival_margins_the_search_arrives_when_the_oracle_does(seed):
+    rng = random.Random(1000 + seed)
+    n, tails, heads, times, occupancy, full = random_case(rng)
+    if not tails:
+        return
+    source, target = rng.sample(range(n), 2)
+    indptr, sorted_heads, sorted_times, order = csr_of(n, tails, heads, times)
+    reverse = csr_array(
+        (sorted_times, (sorted_heads, np.repeat(np.arange(n), np.diff(indptr)))), shape=(n, n)
+    )
+    h = dijkstra(reverse, indices=target)
+    if not np.isfinite(h[source]):
+        return
+    margin = ArrivalMargin(
+        early_per_s=rng.choice([0.0, 0.1, 0.3]), late_per_s=rng.choice([0.1, 0.25])
+    )
+    bound = h[source] + rng.randint(0, 8)
+    walk = earliest_feasible_walk(
+        indptr,
+        sorted_heads,
+        sorted_times,
+        [occupancy[k] for k in order].__getitem__,
+        source,
+        target,
+        0.0,
+        full,
+        h,
+        bound,
+        1.0,
+        100_000,
+        margin,
+    )
+    expected = oracle_arrival_with_margin(
+        n, tails, heads, times, occupancy, full, source, target, bound, margin
+    )
+    assert (walk.arrive_s if walk is not None else None) == expected

@@ -11,12 +11,19 @@ allowed: circling a block is driving) of earliest arrival among those arriving b
 ordered by time + the capacity-blind time to the target (a lower bound, so the first label at
 the target is optimal), labels at the same node and time merged. Exact: it is the search of the
 time-expanded graph, built lazily.
+
+Before it, a relaxation proves most refusals at once and prunes the rest (``latest_departures``):
+with waiting allowed at every node (a superset of the walks) the latest time each node may be
+left and still reach the target by ``latest_arrival_s`` is one backward Dijkstra; a label later
+than its node's is dropped (no walk from it arrives in time), and a source whose latest time is
+before the departure is a refusal without a label.
 """
 
 from __future__ import annotations
 
 import bisect
 import heapq
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
@@ -31,6 +38,9 @@ EdgeOccupancy = tuple[tuple[int, float, float], ...]  # (BS, start fraction, end
 TIME_KEY_DECIMALS = 6  # labels at one node whose times agree to the microsecond are one label
 NO_MARGIN = ArrivalMargin()
 TOUCH_S = 1e-6  # an interval and a window overlapping by less only touch (stays.TIME_DECIMALS)
+EPS_S = 1e-9  # float tolerance of time comparisons
+RELAXED_SLACK_S = 1e-3  # a label is pruned only this far past its node's latest time: each
+# window a relaxed latest time is moved before may cost it a few TOUCH_S (rounding)
 
 
 class SearchBudgetExceeded(CcavError):
@@ -81,6 +91,11 @@ def earliest_feasible_walk(
     free_arrival_s = depart_s + float(time_to_target_s[source])
     if not (free_arrival_s <= latest_arrival_s and free_arrival_s < float("inf")):
         return None  # unreachable, or not even capacity-blind in time
+    latest_at = latest_departures(
+        indptr, heads, time_s, occupancy, target, depart_s, full, latest_arrival_s
+    )
+    if latest_at.get(source, -math.inf) < depart_s - RELAXED_SLACK_S:
+        return None  # even waiting anywhere, no walk arrives in time
     bound_s = latest_arrival_s
     label_node: list[int] = [source]
     label_time: list[float] = [depart_s]
@@ -107,7 +122,11 @@ def earliest_feasible_walk(
 
         def push(head: int, at_s: float, edge: int, parent: int = label) -> None:
             f_s = at_s + float(time_to_target_s[head])
-            if f_s <= bound_s + 1e-9 and (head, round(at_s, TIME_KEY_DECIMALS)) not in seen:
+            if (
+                f_s <= bound_s + EPS_S
+                and at_s <= latest_at.get(head, -math.inf) + RELAXED_SLACK_S
+                and (head, round(at_s, TIME_KEY_DECIMALS)) not in seen
+            ):
                 label_node.append(head)
                 label_time.append(at_s)
                 label_parent.append(parent)
@@ -128,6 +147,82 @@ def earliest_feasible_walk(
             ):
                 push(int(heads[edge]), t_s + d_s, edge)
     return None
+
+
+def latest_departures(
+    indptr: NDArray[np.int64],
+    heads: NDArray[np.int64],
+    time_s: NDArray[np.float64],
+    occupancy: Callable[[int], EdgeOccupancy],
+    target: int,
+    earliest_s: float,
+    full: Mapping[int, Intervals],
+    latest_arrival_s: float,
+) -> dict[int, float]:
+    """Node -> the latest time it may be left to reach ``target`` by ``latest_arrival_s`` when
+    the AV may wait at every node (a relaxation of the search: its walks are a subset), each
+    part checked unwidened (every arrival margin widens it) and ``TOUCH_S`` narrower (rounding).
+    Nodes whose time is before ``earliest_s`` (no label is at a node before it) are left out."""
+    reverse = _reverse_csr(indptr, heads)
+    latest: dict[int, float] = {target: latest_arrival_s}
+    heap = [(-latest_arrival_s, target)]
+    done: set[int] = set()
+    while heap:
+        neg_s, node = heapq.heappop(heap)
+        if node in done:
+            continue
+        if -neg_s < earliest_s - RELAXED_SLACK_S:
+            break
+        done.add(node)
+        rev_start, rev_end = int(reverse.indptr[node]), int(reverse.indptr[node + 1])
+        for edge in reverse.edges[rev_start:rev_end].tolist():
+            tail = int(reverse.tails[edge])
+            if tail in done:
+                continue
+            d_s = float(time_s[edge])
+            leave_s = _latest_allowed_start(full, occupancy(edge), -neg_s - d_s, d_s)
+            if leave_s > latest.get(tail, -math.inf):
+                latest[tail] = leave_s
+                heapq.heappush(heap, (-leave_s, tail))
+    return {node: at_s for node, at_s in latest.items() if at_s >= earliest_s - RELAXED_SLACK_S}
+
+
+def _latest_allowed_start(
+    full: Mapping[int, Intervals], parts: EdgeOccupancy, by_s: float, d_s: float
+) -> float:
+    """The latest t <= ``by_s`` from which an edge of ``d_s`` seconds meets no full window of
+    its parts' BSs ([t + a d, t + b d) narrowed by ``TOUCH_S``); -inf: none."""
+    t_s = by_s
+    moved = True
+    while moved and t_s > -math.inf:
+        moved = False
+        for bs_id, a, b in parts:
+            windows = full.get(bs_id)
+            if windows is None:
+                continue
+            starts, ends = windows
+            from_s, to_s = t_s + a * d_s + TOUCH_S, t_s + b * d_s - TOUCH_S
+            if to_s <= from_s:
+                continue
+            i = bisect.bisect_left(starts, to_s - TOUCH_S) - 1
+            if i >= 0 and ends[i] > from_s + TOUCH_S:  # meets window i: end the part at its start
+                t_s = float(starts[i]) - b * d_s
+                moved = True
+    return t_s
+
+
+@dataclass(frozen=True)
+class _ReverseCsr:
+    indptr: NDArray[np.int64]  # by head
+    edges: NDArray[np.int64]  # the forward edge ids into each head
+    tails: NDArray[np.int64]  # forward edge id -> its tail
+
+
+def _reverse_csr(indptr: NDArray[np.int64], heads: NDArray[np.int64]) -> _ReverseCsr:
+    tails = np.repeat(np.arange(len(indptr) - 1, dtype=np.int64), np.diff(indptr))
+    edges = np.argsort(heads, kind="stable").astype(np.int64)
+    rev_indptr = np.searchsorted(heads[edges], np.arange(len(indptr)))
+    return _ReverseCsr(rev_indptr, edges, tails)
 
 
 def _walk(label, label_node, label_edge, label_parent, label_time, expanded) -> TimedWalk:
