@@ -12,7 +12,7 @@ in force then; the router's first booking of a tracked route). Prints
   *unplanned* (under a BS its planned route never enters: a re-route, or map matching at a
   junction), or *as planned* (every AV inside its planned stay: the plan itself was above N);
   and the same against the N in force at each time (a BS whose N dropped after admission);
-- the router's capacity counters from its last /diagnostics.
+- the router's capacity counters (and its client-budget deferrals) from its last /diagnostics.
 
     . scripts/env.sh && .venv/bin/python scripts/capacity_overruns.py BAG [--margin-s 4]
 """
@@ -37,7 +37,7 @@ from ccav_ros.conversions import cell_map_from_msg, esm_from_msg
 CONTROL = re.compile(r"^/ccav/bs_(\d+)/cell_control$")
 ROUTER_COUNTERS = re.compile(
     r"booking_overruns|reroutes_|capacity_|refused_no_capacity|holds_|tracks_without_hold|"
-    r"bookings_expired|track_result|readmi"
+    r"bookings_expired|track_result|readmi|deferred_client"
 )
 
 

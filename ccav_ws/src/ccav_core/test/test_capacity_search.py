@@ -181,7 +181,7 @@ def test_a_refusal_the_relaxation_proves_needs_no_label_budget():
     # node 1 can be left for node 2 only until 5 s (BS 0 full from 15 s on): labels reaching it
     # later are dropped; node 0 would have to be left by -5 s (not listed): refused at once
     full = {0: (np.array([15.0]), np.array([1000.0])), 1: ALWAYS}
-    latest = latest_departures(indptr, heads, times, occupancy, 2, 0.0, full, 100.0)
+    latest = latest_departures(indptr, heads, times, occupancy, 2, np.zeros(3), full, 100.0)
     assert latest == {2: 100.0, 1: 5.0}
     assert (
         earliest_feasible_walk(indptr, heads, times, occupancy, 0, 2, 0.0, full, h, 100.0, 1.0, 1)

@@ -91,8 +91,9 @@ def earliest_feasible_walk(
     free_arrival_s = depart_s + float(time_to_target_s[source])
     if not (free_arrival_s <= latest_arrival_s and free_arrival_s < float("inf")):
         return None  # unreachable, or not even capacity-blind in time
+    earliest_at = depart_s + free_times_from(indptr, heads, time_s, source)
     latest_at = latest_departures(
-        indptr, heads, time_s, occupancy, target, depart_s, full, latest_arrival_s
+        indptr, heads, time_s, occupancy, target, earliest_at, full, latest_arrival_s
     )
     if latest_at.get(source, -math.inf) < depart_s - RELAXED_SLACK_S:
         return None  # even waiting anywhere, no walk arrives in time
@@ -155,25 +156,29 @@ def latest_departures(
     time_s: NDArray[np.float64],
     occupancy: Callable[[int], EdgeOccupancy],
     target: int,
-    earliest_s: float,
+    earliest_at: NDArray[np.float64],
     full: Mapping[int, Intervals],
     latest_arrival_s: float,
 ) -> dict[int, float]:
     """Node -> the latest time it may be left to reach ``target`` by ``latest_arrival_s`` when
     the AV may wait at every node (a relaxation of the search: its walks are a subset), each
     part checked unwidened (every arrival margin widens it) and ``TOUCH_S`` narrower (rounding).
-    Nodes whose time is before ``earliest_s`` (no label is at a node before it) are left out."""
+    ``earliest_at``: a lower bound on every label's time at each node; a node whose latest time
+    is before it holds no useful label, and is neither expanded nor listed."""
     reverse = _reverse_csr(indptr, heads)
     latest: dict[int, float] = {target: latest_arrival_s}
     heap = [(-latest_arrival_s, target)]
     done: set[int] = set()
+    first_s = float(np.min(earliest_at))
     while heap:
         neg_s, node = heapq.heappop(heap)
         if node in done:
             continue
-        if -neg_s < earliest_s - RELAXED_SLACK_S:
+        if -neg_s < first_s - RELAXED_SLACK_S:
             break
         done.add(node)
+        if -neg_s < float(earliest_at[node]) - RELAXED_SLACK_S:
+            continue
         rev_start, rev_end = int(reverse.indptr[node]), int(reverse.indptr[node + 1])
         for edge in reverse.edges[rev_start:rev_end].tolist():
             tail = int(reverse.tails[edge])
@@ -184,7 +189,27 @@ def latest_departures(
             if leave_s > latest.get(tail, -math.inf):
                 latest[tail] = leave_s
                 heapq.heappush(heap, (-leave_s, tail))
-    return {node: at_s for node, at_s in latest.items() if at_s >= earliest_s - RELAXED_SLACK_S}
+    return {
+        node: at_s
+        for node, at_s in latest.items()
+        if at_s >= float(earliest_at[node]) - RELAXED_SLACK_S
+    }
+
+
+def free_times_from(
+    indptr: NDArray[np.int64], heads: NDArray[np.int64], time_s: NDArray[np.float64], source: int
+) -> NDArray[np.float64]:
+    """Every node's fastest time from ``source`` ignoring capacity (inf: unreachable)."""
+    from scipy.sparse import csr_array  # here: the nodes start without scipy
+    from scipy.sparse.csgraph import dijkstra
+
+    size = len(indptr) - 1
+    tails = np.repeat(np.arange(size, dtype=np.int64), np.diff(indptr))
+    order = np.lexsort((time_s, heads, tails))  # parallel edges: keep the fastest
+    tails, ends, times = tails[order], heads[order], time_s[order]
+    first = np.append(True, (tails[1:] != tails[:-1]) | (ends[1:] != ends[:-1]))
+    graph = csr_array((times[first], (tails[first], ends[first])), shape=(size, size))
+    return dijkstra(graph, indices=source)
 
 
 def _latest_allowed_start(
