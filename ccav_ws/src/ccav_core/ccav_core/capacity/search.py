@@ -12,7 +12,7 @@ ordered by time + the capacity-blind time to the target (a lower bound, so the f
 the target is optimal), labels at the same node and time merged. Exact: it is the search of the
 time-expanded graph, built lazily.
 
-Before it, a relaxation proves most refusals at once and prunes the rest (``latest_departures``):
+Before it, a relaxation proves some refusals at once and prunes the search (``latest_departures``):
 with waiting allowed at every node (a superset of the walks) the latest time each node may be
 left and still reach the target by ``latest_arrival_s`` is one backward Dijkstra; a label later
 than its node's is dropped (no walk from it arrives in time), and a source whose latest time is
