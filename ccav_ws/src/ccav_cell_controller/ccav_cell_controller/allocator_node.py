@@ -1,8 +1,9 @@
 """ccav_cell_controller allocator: channels across cells (Lemma 2) and the ESM.
 
 Gathers every controller's /ccav/bs_<id>/cell_control and the cell map, solves Lemma 2 over
-the one-way roads crossing the cells (ccav_core.cctc.channel_allocation, HiGHS) and publishes
-/ccav/channel_allocation; builds the effective speed map from the controllers' v*
+the one-way roads crossing the cells and every BS serving them, 0 channels or not
+(ccav_core.cctc.traffic_geometry.lemma2_problem, ccav_core.cctc.channel_allocation, HiGHS) and
+publishes /ccav/channel_allocation; builds the effective speed map from the controllers' v*
 (ccav_core.cctc.esm), damped so that the loop cells -> v* -> ESM cannot oscillate (a segment
 slows down at once and speeds up only after a hold that doubles on each reversal:
 ccav_core.cctc.esm_damping), and publishes /ccav/esm with a new revision whenever it changes
@@ -26,14 +27,13 @@ from ccav_core.cctc.cell_kpi import (
     max_avs_per_channel,
 )
 from ccav_core.cctc.channel_allocation import (
-    Cell,
     ChannelAllocationError,
     Objective,
     allocate_or_share,
 )
 from ccav_core.cctc.esm import effective_speed_map
 from ccav_core.cctc.esm_damping import EsmDamper, EsmDamping, EsmDampingError
-from ccav_core.cctc.traffic_geometry import cell_lanes, roads_through_cells
+from ccav_core.cctc.traffic_geometry import lemma2_problem, roads_through_cells
 from ccav_core.revision import revision_floor
 from ccav_core.trust.envelope import MessageSizeBounds
 from ccav_core.trust.identities import ALLOCATOR_ROLE
@@ -198,15 +198,11 @@ class AllocatorNode(Node):
         self._diagnostics.values["esm_revision"] = str(self._esm_revision)
 
     def _publish_allocation(self, controls: dict[int, CellControl]) -> None:
-        roads = roads_through_cells(self.scenario.network, self._cell_map)
-        lanes = cell_lanes(roads)  # from this cell map (a controller may still hold an older one)
-        cells = [
-            Cell(str(bs), flow_per_channel_av_per_min(c), lanes[str(bs)])
-            for bs, c in sorted(controls.items())
-            if lanes[str(bs)] > 0
-        ]
-        known = {cell.name for cell in cells}
-        roads = [road for road in roads if all(part.cell in known for part in road.segments)]
+        # L from this cell map (a controller may still hold an older one)
+        cells, roads = lemma2_problem(
+            roads_through_cells(self.scenario.network, self._cell_map),
+            {bs: flow_per_channel_av_per_min(c) for bs, c in controls.items()},
+        )
         try:
             result, objective = allocate_or_share(
                 cells,

@@ -6,9 +6,10 @@ hence its lanes L and road area C; applies its channels from /ccav/channel_alloc
 share until one arrives); counts the AVs on the road it serves (/ccav/av_states, by their
 segment and offset under the same rule); publishes /ccav/bs_<id>/cell_control with the
 flow-maximising speed v* (Lemma 1, on one channel: exact numeric optimum, equal to the closed
-form where its assumptions hold), N = N(B), B, F_m* and its admission state, whenever it
-changes (checked on every input and every `publish_period_s`, when AVs time out; transient
-local, so a late joiner gets the last one). Model parameters are ROS parameters, validated in
+form where its assumptions hold), L, C, N = N(B), B, F_m* and its admission state, whenever
+it changes (checked on every input and every `publish_period_s`, when AVs time out; transient
+local, so a late joiner gets the last one). v*, L and C are published whatever its channels, 0
+included: the allocator needs them to give it channels again. Model parameters are ROS parameters, validated in
 a parameter callback: a bad value is refused with its reason and the previous value stays.
 Composed with the other controllers in one process, it shares one subscription of each input
 topic with them (ccav_ros.shared_subscription). Every input message is validated first
@@ -28,9 +29,7 @@ from ccav_core.cctc.cell_kpi import (
     CctcParameters,
     InvalidCctcParameters,
     cell_admission,
-    cell_sum_flow_av_per_min,
-    max_controllable_avs,
-    maximise_cell_flow,
+    controller_operating_point,
 )
 from ccav_core.cctc.channel_allocation import Road
 from ccav_core.cctc.traffic_geometry import cell_geometry, roads_through_cells
@@ -203,23 +202,16 @@ class CellControllerNode(Node):
             av: t for av, t in self._av_seen_s.items() if now_s - t <= AV_STATE_TIMEOUT_S
         }
         message.active_avs = len(self._av_seen_s)
-        if self._geometry is not None and self._channels > 0:
+        if self._geometry is not None:  # whatever its channels: Lemma 2 needs v*, L and C
             try:
-                # Lemma 1 on one channel (the paper's analysis, with N(B) = B N(1)): v* does not
-                # depend on B, so the ESM built from it does not move with the allocation
-                speed_mps = maximise_cell_flow(self.parameters, self._geometry, 1.0).speed_mps
-                controllable = max_controllable_avs(speed_mps, self.parameters, self._channels)
-                admission = cell_admission(int(controllable), message.active_avs)
+                point = controller_operating_point(self.parameters, self._geometry, self._channels)
+                admission = cell_admission(point.controllable_avs, message.active_avs)
             except InvalidCctcParameters as error:
                 self.get_logger().warn(f"no operating point: {error}", throttle_duration_sec=10.0)
             else:
-                message.optimal_speed_mps = speed_mps
-                message.max_controllable_avs = int(controllable)
-                message.cell_sum_flow_av_per_min = float(
-                    cell_sum_flow_av_per_min(
-                        controllable, speed_mps, self._geometry, self.parameters
-                    )
-                )
+                message.optimal_speed_mps = point.speed_mps
+                message.max_controllable_avs = point.controllable_avs
+                message.cell_sum_flow_av_per_min = point.flow_av_per_min
                 message.lanes = self._geometry.lanes
                 message.road_area_m2 = self._geometry.road_area_m2
                 message.admission_remaining = admission.remaining_avs

@@ -403,6 +403,17 @@ def maximise_cell_flow(
     )
 
 
+def controller_operating_point(
+    params: CctcParameters, geometry: CellGeometry, channels: float
+) -> OperatingPoint:
+    """A cell controller's operating point: v* by Lemma 1 on one channel (v* does not depend on
+    B, since N_Gamma^v(B) = floor(B N_Gamma^v(1))), then N and F_m* on its ``channels``, 0
+    included: a cell without channels keeps its v* and N_Gamma^v(1), which Lemma 2 needs to give
+    it channels again."""
+    speed_mps = maximise_cell_flow(params, geometry, 1.0).speed_mps
+    return _operating_point(speed_mps, params, geometry, channels, None, False)
+
+
 def boundary_speed_profile_mps(
     offset_from_boundary_m: float | np.ndarray,
     speed_before_mps: float,

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 import weakref
 from collections import Counter
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 
 from ccav_core.cctc.association import Association, serving_association
 from ccav_core.cctc.cell_kpi import CellGeometry
-from ccav_core.cctc.channel_allocation import Road, RoadSegment
+from ccav_core.cctc.channel_allocation import Cell, Road, RoadSegment
 from ccav_core.cells.types import CellMap
 from ccav_core.model.roadnet import RoadNetwork
 
@@ -191,3 +191,20 @@ def roads_through_cells(
         Road(f"road_{index}", tuple(RoadSegment(str(p.bs_id), p.lanes) for p in parts))
         for index, parts in road_parts(network, association)
     ]
+
+
+def lemma2_problem(
+    roads: Sequence[Road], flow_per_channel_by_bs: Mapping[int, float]
+) -> tuple[list[Cell], list[Road]]:
+    """Lemma 2's cells and roads: every BS that serves road (L_i >= 1 in ``roads``) and has an
+    operating point (phi_i > 0 in ``flow_per_channel_by_bs``, whatever channels it holds now:
+    a BS a solve gave 0 channels is in the next one), and the roads all of whose parts are
+    such BSs (a BS without an operating point yet leaves its roads out until it has one)."""
+    lanes = cell_lanes(roads)
+    cells = [
+        Cell(str(bs), phi, lanes[str(bs)])
+        for bs, phi in sorted(flow_per_channel_by_bs.items())
+        if phi > 0 and lanes[str(bs)] > 0
+    ]
+    known = {cell.name for cell in cells}
+    return cells, [road for road in roads if all(part.cell in known for part in road.segments)]
