@@ -3,7 +3,8 @@
 Gathers every controller's /ccav/bs_<id>/cell_control and the cell map, solves Lemma 2 over
 the one-way roads crossing the cells and every BS serving them, 0 channels or not
 (ccav_core.cctc.traffic_geometry.lemma2_problem, ccav_core.cctc.channel_allocation, HiGHS) and
-publishes /ccav/channel_allocation; builds the effective speed map from the controllers' v*
+publishes /ccav/channel_allocation (parameter `objective`: Lemma 2's, or `equal_split`, the
+paper's baseline B_0 / n, to drive the same traffic under both); builds the effective speed map from the controllers' v*
 (ccav_core.cctc.esm), damped so that the loop cells -> v* -> ESM cannot oscillate (a segment
 slows down at once and speeds up only after a hold that doubles on each reversal:
 ccav_core.cctc.esm_damping), and publishes /ccav/esm with a new revision whenever it changes
@@ -27,9 +28,9 @@ from ccav_core.cctc.cell_kpi import (
     max_avs_per_channel,
 )
 from ccav_core.cctc.channel_allocation import (
+    ALLOCATOR_OBJECTIVES,
     ChannelAllocationError,
-    Objective,
-    allocate_or_share,
+    allocate,
 )
 from ccav_core.cctc.esm import effective_speed_map
 from ccav_core.cctc.esm_damping import EsmDamper, EsmDamping, EsmDampingError
@@ -78,8 +79,7 @@ class AllocatorNode(Node):
         self.scenario = declare_scenario(self)
         self.gamma_mbps = declare_gamma(self, self.scenario)
         self.total_channels = declare(self, "total_channels", check=positive)
-        objectives = [o.value for o in Objective]
-        self.objective = Objective(declare(self, "objective", check=one_of(objectives)))
+        self.objective = declare(self, "objective", check=one_of(list(ALLOCATOR_OBJECTIVES)))
         granularity = declare(self, "granularity_channels")
         self.granularity = granularity if granularity > 0 else None
         period_s = declare(self, "solve_period_s")
@@ -204,7 +204,7 @@ class AllocatorNode(Node):
             {bs: flow_per_channel_av_per_min(c) for bs, c in controls.items()},
         )
         try:
-            result, objective = allocate_or_share(
+            result, objective = allocate(
                 cells,
                 roads,
                 self.total_channels,

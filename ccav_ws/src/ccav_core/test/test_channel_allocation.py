@@ -11,11 +11,13 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from ccav_core.cctc.channel_allocation import (
+    EQUAL_SPLIT,
     Cell,
     ChannelAllocationError,
     Objective,
     Road,
     RoadSegment,
+    allocate,
     allocate_channels,
     allocate_or_share,
     allocation_flows,
@@ -197,6 +199,21 @@ def test_unmatchable_flows_leave_no_crossed_cell_without_channels() -> None:
     assert sum(shared.channels.values()) <= 10.0 * (1 + 1e-9)
     matched, objective = allocate_or_share(*two_cell(), 10.0)  # matchable: Lemma 2's own
     assert objective == "max_total_throughput" and matched.flows.flows_matched
+
+
+def test_the_equal_split_objective_is_the_baseline_not_lemma_2() -> None:
+    cells, roads = two_cell()
+    split, objective = allocate(cells, roads, 10.0, objective=EQUAL_SPLIT)
+    assert objective == EQUAL_SPLIT and split.channels == equal_split(cells, 10.0)
+    assert split.flows == allocation_flows(cells, roads, split.channels)
+    assert not split.flows.flows_matched
+    lemma2, objective = allocate(cells, roads, 10.0)
+    assert objective == "max_total_throughput" and lemma2.flows.flows_matched
+    assert lemma2.flows.throughput_av_per_min > split.flows.throughput_av_per_min
+    with pytest.raises(ChannelAllocationError, match="objective"):
+        allocate(cells, roads, 10.0, objective="equal")
+    with pytest.raises(ChannelAllocationError, match="no roads"):
+        allocate(cells, [], 10.0, objective=EQUAL_SPLIT)
 
 
 def networks(max_cells: int) -> st.SearchStrategy:

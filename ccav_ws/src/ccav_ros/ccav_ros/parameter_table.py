@@ -19,7 +19,11 @@ from ccav_core.capacity.arrival_margin import ArrivalMargin
 from ccav_core.capacity.bookings import BookingLimits
 from ccav_core.capacity.planner import CapacitySettings
 from ccav_core.cctc.cell_kpi import CONTROLLER_DEFAULTS
-from ccav_core.cctc.channel_allocation import DEFAULT_TOTAL_CHANNELS, Objective
+from ccav_core.cctc.channel_allocation import (
+    ALLOCATOR_OBJECTIVES,
+    DEFAULT_TOTAL_CHANNELS,
+    Objective,
+)
 from ccav_core.cctc.esm_damping import EsmDamping
 from ccav_core.routing.client_budget import WorkBudget
 from ccav_core.routing.facade import DEFAULT_MAX_TOP_LAYER_PATHS
@@ -455,7 +459,8 @@ TABLE: tuple[ParameterSpec, ...] = (
         "objective",
         Objective.MAX_TOTAL_THROUGHPUT.value,
         "",
-        f"Lemma 2's objective, one of {[o.value for o in Objective]}",
+        f"Lemma 2's objective, one of {list(ALLOCATOR_OBJECTIVES)} (equal_split: B_0 / n per "
+        "BS, the paper's baseline, not Lemma 2)",
     ),
     P(
         "allocator",

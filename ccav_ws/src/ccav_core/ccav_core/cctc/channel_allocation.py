@@ -51,6 +51,10 @@ class Objective(StrEnum):
     MAX_MIN_FAIRNESS = "max_min_fairness"  # max t with f_j >= t w_j, then max sum_j f_j
 
 
+EQUAL_SPLIT = "equal_split"  # the baseline: B_0 / n channels per cell, no Lemma 2
+ALLOCATOR_OBJECTIVES = (*(o.value for o in Objective), EQUAL_SPLIT)
+
+
 @dataclass(frozen=True)
 class Cell:
     """A cell: its total lanes L_i and its cell sum traffic flow per channel phi_i."""
@@ -251,6 +255,34 @@ def allocate_or_share(
             match_flows=False,
         )
         return shared, f"{Objective.MAX_MIN_FAIRNESS.value} (flows not matchable on every road)"
+
+
+def allocate(
+    cells: Sequence[Cell],
+    roads: Sequence[Road],
+    total_channels: float,
+    *,
+    objective: str = Objective.MAX_TOTAL_THROUGHPUT.value,
+    granularity_channels: float | None = None,
+) -> tuple[ChannelAllocation, str]:
+    """The allocator's answer for ``objective`` (one of ALLOCATOR_OBJECTIVES), and the objective
+    it met: Lemma 2 (``allocate_or_share``), or the equal split, the paper's baseline, to drive
+    the same traffic under both (continuous: B_0 / n, whatever the granularity)."""
+    if objective not in ALLOCATOR_OBJECTIVES:
+        raise ChannelAllocationError(f"objective must be one of {ALLOCATOR_OBJECTIVES}")
+    if objective != EQUAL_SPLIT:
+        return allocate_or_share(
+            cells,
+            roads,
+            total_channels,
+            objective=Objective(objective),
+            granularity_channels=granularity_channels,
+        )
+    _validated_cells(cells, roads)
+    channels = equal_split(cells, total_channels)
+    return ChannelAllocation(
+        channels, allocation_flows(cells, roads, channels), EQUAL_SPLIT, 0.0, "not solved"
+    ), EQUAL_SPLIT
 
 
 def allocate_channels(
