@@ -269,6 +269,7 @@ class RateMapNode(Node):
         if self._cell_job is not None:
             if next(self._cell_job, StopIteration) is StopIteration:
                 self._cell_job = None
+            self._diagnostics.increment("recompute_steps")  # progress the fleet's wait sees
             self._record_stall("recompute_step", started)
         else:
             columns = self._queue.pop(max(1, self.ingest_slice_reports))

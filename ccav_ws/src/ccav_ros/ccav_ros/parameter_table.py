@@ -749,7 +749,8 @@ TABLE: tuple[ParameterSpec, ...] = (
         120.0,
         "wall s",
         "longest wait without progress for the cell map and ESM to converge [wall s]: the"
-        " rate map receiving or judging reports, a new cell map, ESM or cell control restart"
+        " rate map receiving or judging reports or building cells, a new cell map, ESM or"
+        " cell control restart"
         " it, up to 10 times it in all; then the trips start unsettled",
         min=0.0,
         max=86400.0,

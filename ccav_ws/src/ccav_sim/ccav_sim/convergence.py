@@ -4,9 +4,9 @@ start the trips early, rejected_<reason>_DiagnosticStatus), there is a cell map 
 ESM, every BS of the map has a cell control (N: capacity-aware routes), and none of them has
 changed for `settle_s` since (wall time: under load, ingestion can lag the survey by
 minutes). The wait ends unsettled only once nothing has progressed for `convergence_timeout_s`
-(``stalled_s``: the rate map receiving or judging reports, a new cell map, ESM or cell control),
-at most MAX_WAIT_TIMEOUTS such timeouts in all: a loaded machine is slower, not stuck. How far
-the converged cells agree with the radio model's: ``model_agreement``."""
+(the rate map receiving or judging reports or building cells, a new cell map, ESM or cell
+control), at most MAX_WAIT_TIMEOUTS such timeouts in all: a loaded machine is slower, not stuck.
+How far the converged cells agree with the radio model's: ``model_agreement``."""
 
 from __future__ import annotations
 
@@ -30,7 +30,15 @@ from ccav_ros.qos import STREAM_QOS
 from ccav_ros.security import Security
 
 MAX_WAIT_TIMEOUTS = 10  # the longest convergence wait, in convergence_timeout_s
-PROGRESS_KEYS = ("reports_received", "queued_reports", "reports_accepted", "reports_judged")
+# the rate map's counters that move while it works (recompute_steps: one gamma's cells or one
+# map published; a cell build at load can take minutes without any report counted)
+PROGRESS_KEYS = (
+    "reports_received",
+    "queued_reports",
+    "reports_accepted",
+    "reports_judged",
+    "recompute_steps",
+)
 
 
 class Convergence:
