@@ -311,3 +311,23 @@ def stop_graph(launcher: subprocess.Popen) -> int:
         return launcher.wait(timeout=60)
     finally:
         launcher.kill()
+
+
+class Recorder:
+    """Stands in for a publisher: keeps what is published."""
+
+    def __init__(self) -> None:
+        self.messages: list = []
+
+    def publish(self, message) -> None:
+        self.messages.append(message)
+
+
+def small_grid_node(node_class, context, **parameters):
+    """A ``node_class`` node in ``context`` on the small grid scenario, with ``parameters``."""
+    from rclpy.parameter import Parameter
+
+    overrides = [Parameter("scenario", value=str(SMALL_SCENARIO))] + [
+        Parameter(k, value=v) for k, v in parameters.items()
+    ]
+    return node_class(context=context, parameter_overrides=overrides)

@@ -5,38 +5,20 @@ includes it and gives it channels where roads cross it. The nodes run in process
 from __future__ import annotations
 
 import pytest
-from conftest import SMALL_SCENARIO
+from conftest import Recorder, small_grid_node
 from fuzz_strategies import valid_cell_map
-from rclpy.parameter import Parameter
 
 from ccav_msgs.msg import ChannelAllocation
 
 pytestmark = pytest.mark.ros
 
 
-class Recorder:
-    """Stands in for a publisher: keeps what is published."""
-
-    def __init__(self) -> None:
-        self.messages: list = []
-
-    def publish(self, message) -> None:
-        self.messages.append(message)
-
-
-def make(node_class, context, **parameters):
-    overrides = [Parameter("scenario", value=str(SMALL_SCENARIO))] + [
-        Parameter(k, value=v) for k, v in parameters.items()
-    ]
-    return node_class(context=context, parameter_overrides=overrides)
-
-
 def test_a_controller_given_no_channels_gets_them_back(ros_context) -> None:
     from ccav_cell_controller.allocator_node import AllocatorNode
     from ccav_cell_controller.cell_controller_node import CellControllerNode
 
-    controllers = [make(CellControllerNode, ros_context, bs_id=bs) for bs in (0, 1)]
-    allocator = make(AllocatorNode, ros_context)
+    controllers = [small_grid_node(CellControllerNode, ros_context, bs_id=bs) for bs in (0, 1)]
+    allocator = small_grid_node(AllocatorNode, ros_context)
     try:
         allocator._allocation = Recorder()
         allocator._on_cells(valid_cell_map())

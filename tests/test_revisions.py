@@ -7,31 +7,13 @@ from __future__ import annotations
 import math
 
 import pytest
-from conftest import SMALL_SCENARIO
+from conftest import Recorder, small_grid_node
 from fuzz_strategies import SCENARIO, valid_cell_map
-from rclpy.parameter import Parameter
 
 from ccav_core.revision import revision_floor
 from ccav_msgs.msg import RateReport
 
 pytestmark = pytest.mark.ros
-
-
-class Recorder:
-    """Stands in for a publisher: keeps what is published."""
-
-    def __init__(self) -> None:
-        self.messages: list = []
-
-    def publish(self, message) -> None:
-        self.messages.append(message)
-
-
-def make(node_class, context, **parameters):
-    overrides = [Parameter("scenario", value=str(SMALL_SCENARIO))] + [
-        Parameter(k, value=v) for k, v in parameters.items()
-    ]
-    return node_class(context=context, parameter_overrides=overrides)
 
 
 def test_revision_floor_is_milliseconds_of_wall_time() -> None:
@@ -47,8 +29,8 @@ def allocator_run(context) -> tuple[int, int]:
     from ccav_cell_controller.allocator_node import AllocatorNode
     from ccav_cell_controller.cell_controller_node import CellControllerNode
 
-    controller = make(CellControllerNode, context, bs_id=0)
-    allocator = make(AllocatorNode, context)
+    controller = small_grid_node(CellControllerNode, context, bs_id=0)
+    allocator = small_grid_node(AllocatorNode, context)
     try:
         controller._publisher = Recorder()
         allocator._esm, allocator._allocation = Recorder(), Recorder()
@@ -76,7 +58,7 @@ def ratemap_run(context, **parameters) -> int:
     """One rate map's life: one valid report in, the revision of the maps it published out."""
     from ccav_ratemap.ratemap_node import RateMapNode
 
-    node = make(RateMapNode, context, **parameters)
+    node = small_grid_node(RateMapNode, context, **parameters)
     try:
         node._cell_publishers = {g: Recorder() for g in node._cell_publishers}
         node._markers = Recorder()

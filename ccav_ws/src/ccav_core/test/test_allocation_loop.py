@@ -3,6 +3,7 @@ per channel and is in every later solve, so a map that needs it gives it channel
 
 import numpy as np
 import pytest
+from small_grid_cells import cell, small_grid
 
 from ccav_core.cctc.association import serving_association
 from ccav_core.cctc.cell_kpi import (
@@ -17,8 +18,7 @@ from ccav_core.cctc.traffic_geometry import (
     one_way_roads,
     roads_through_cells,
 )
-from ccav_core.cells.types import CellMap, GammaCell, SegmentCoverage
-from ccav_core.model.roadnet import manhattan_grid
+from ccav_core.cells.types import CellMap
 
 TOTAL_CHANNELS = 10.0
 PARAMETERS = controller_parameters(1e9)
@@ -26,20 +26,7 @@ PARAMETERS = controller_parameters(1e9)
 
 @pytest.fixture(scope="module")
 def grid():
-    return manhattan_grid(avenues=2, streets=4, block_length_m=250.0, block_width_m=100.0)
-
-
-def cell(bs_id: int, bs_xy_m, covers) -> GammaCell:
-    return GammaCell(
-        bs_id=bs_id,
-        bs_xy_m=tuple(bs_xy_m),
-        gamma_mbps=55.0,
-        epsilon=0.05,
-        intersections=frozenset(),
-        segments=tuple(SegmentCoverage(s, a, b) for s, a, b in sorted(covers)),
-        full_segments=frozenset(),
-        core_nodes=(),
-    )
+    return small_grid()
 
 
 def solve(network, cells: CellMap, channels: dict[int, float]) -> dict[int, float]:

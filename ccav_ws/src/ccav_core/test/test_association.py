@@ -3,6 +3,7 @@ and Lemma 2's road parts follow from what each BS serves (cells overlap, a BS ma
 
 import numpy as np
 import pytest
+from small_grid_cells import cell, small_grid
 
 from ccav_core.cctc.association import serving_association
 from ccav_core.cctc.traffic_geometry import (
@@ -11,28 +12,14 @@ from ccav_core.cctc.traffic_geometry import (
     one_way_roads,
     roads_through_cells,
 )
-from ccav_core.cells.types import CellMap, GammaCell, SegmentCoverage
-from ccav_core.model.roadnet import manhattan_grid
+from ccav_core.cells.types import CellMap, GammaCell
 
 LANE_WIDTH_M = 3.0
 
 
 @pytest.fixture(scope="module")
 def grid():
-    return manhattan_grid(avenues=2, streets=4, block_length_m=250.0, block_width_m=100.0)
-
-
-def cell(bs_id: int, bs_xy_m, covers) -> GammaCell:
-    return GammaCell(
-        bs_id=bs_id,
-        bs_xy_m=tuple(bs_xy_m),
-        gamma_mbps=55.0,
-        epsilon=0.05,
-        intersections=frozenset(),
-        segments=tuple(SegmentCoverage(s, a, b) for s, a, b in sorted(covers)),
-        full_segments=frozenset(),
-        core_nodes=(),
-    )
+    return small_grid()
 
 
 def cell_map(*cells: GammaCell) -> CellMap:
