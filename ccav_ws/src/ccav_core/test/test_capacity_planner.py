@@ -205,3 +205,75 @@ def test_a_tracked_av_may_keep_its_own_booking_but_not_move_into_a_full_bs():
     assert p.allows(("av0", 1), SNAPSHOT, 55.0, answer.segment_ids, 0.0, 0.0)  # its own
     assert not p.allows(("av1", 1), SNAPSHOT, 55.0, answer.segment_ids, 0.0, 0.0)  # taken
     assert p.allows(("av1", 1), SNAPSHOT, 55.0, answer.segment_ids, 0.0, 1e4)  # after it
+
+
+def test_an_n_that_drops_is_counted_with_its_overbooking_and_held_answers_admit_again():
+    p, answer = planner(max_departure_delay_s=600.0), blind()
+    for bs in range(4):
+        p.set_capacity(bs, 2)
+    p.advance(0.0)
+    holds = []
+    for _ in range(2):  # two answers on the same route: within N = 2
+        admitted = p.admit(SNAPSHOT, answer, START, GOAL, 0.0)
+        assert admitted is answer
+        holds.append(p.hold(SNAPSHOT, admitted, 0.0))
+    assert p.limit_drops == 0 and None not in holds
+    crossed = stays_of(p, answer)[0].bs_id
+    p.set_capacity(crossed, 1)
+    assert p.limit_drops == 1 and p.counters["capacity_n_dropped"] == 1
+    assert p.counters["capacity_overbooked_by_n_drop"] == 1  # two booked, one allowed now
+    p.set_capacity(crossed, 3)  # a rise is no drop
+    assert p.limit_drops == 1
+    p.set_capacity(crossed, 1)
+    p.release_holds(holds)
+    assert len(p.bookings) == 0
+    first = p.admit(SNAPSHOT, answer, START, GOAL, 0.0)
+    p.hold(SNAPSHOT, first, 0.0)
+    second = p.admit(SNAPSHOT, answer, START, GOAL, 0.0)
+    assert first is answer and second is not answer  # the second now detours, waits or not
+    if second.status is RouteStatus.OK:
+        full = p.bookings.full(p.limits(), margin_s=p.settings.margin_s)
+        assert all(allowed(full.get(s.bs_id), s.entry_s, s.exit_s) for s in stays_of(p, second))
+
+
+class DropsNOnEntry:
+    """A lock around each admission of a batch; on its ``at``-th entry a cell control lowers
+    ``bs_id``'s N first, as one arriving while the batch is answered does."""
+
+    def __init__(self, p: CapacityPlanner, bs_id: int, n: int, at: int) -> None:
+        self.p, self.bs_id, self.n, self.at, self.entries = p, bs_id, n, at, 0
+
+    def __enter__(self) -> None:
+        self.entries += 1
+        if self.entries == self.at:
+            self.p.set_capacity(self.bs_id, self.n)
+
+    def __exit__(self, *_exc) -> None:
+        return None
+
+
+def test_a_batch_whose_n_drops_while_it_is_answered_is_admitted_again_under_the_new_n():
+    p, answer = planner(max_departure_delay_s=600.0), blind()
+    for bs in range(4):
+        p.set_capacity(bs, 2)
+    p.advance(0.0)
+    crossed = stays_of(p, answer)[0].bs_id
+    requests = [(answer, START, GOAL)] * 2
+    # entry 1 reads the drop count, 2 admits the first answer, 3 (N drops) the second
+    lock = DropsNOnEntry(p, crossed, 1, at=3)
+    first, second = p.admit_batch(SNAPSHOT, [answer] * 2, requests, 0.0, lock)
+    assert p.counters["capacity_batch_readmitted"] == 1
+    assert first is answer and second is not answer
+    assert len(p.bookings) == (2 if second.status is RouteStatus.OK else 1)  # no stale holds
+    # the property that matters: no BS booked above its new limit anywhere
+    assert all(p.bookings.peak(bs, -math.inf, math.inf) <= n for bs, n in p.limits().items())
+    # without a drop one pass: both on the route within N = 2
+    q = planner()
+    for bs in range(4):
+        q.set_capacity(bs, 2)
+    q.advance(0.0)
+    assert q.admit_batch(SNAPSHOT, [answer] * 2, requests, 0.0, DropsNOnEntry(q, 0, 2, 0)) == [
+        answer,
+        answer,
+    ]
+    assert q.counters["capacity_batch_readmitted"] == 0

@@ -84,6 +84,7 @@ class RouterCapacity:
             return
         with self._lock:
             self.planner.set_capacity(message.bs_id, message.max_controllable_avs)
+            self._sync_counters()
 
     def _on_clock(self, message: SimClock) -> None:
         now_s = stamp_ns(message.clock) / 1e9
@@ -121,18 +122,16 @@ class RouterCapacity:
         goals: Sequence[int | None],
         capacity_blind: Sequence[bool],
     ) -> list[RouteResult]:
-        """The capacity-aware answers, in order (each sees the bookings of those before it)."""
+        """The capacity-aware answers, in order (CapacityPlanner.admit_batch)."""
         if not self.enabled:
             return list(results)
-        answers = []
-        now_s = self.now_s()
-        for result, start, goal, blind in zip(results, starts, goals, capacity_blind):
-            if not blind and start is not None and goal is not None:
-                with self._lock:  # per answer: bookings and capacities may change in between
-                    result = self.planner.admit(snapshot, result, start, goal, now_s)
-                    self.planner.hold(snapshot, result, now_s)
-                    self._sync_counters()
-            answers.append(result)
+        requests = [
+            (result, start, goal) if not blind and start is not None and goal is not None else None
+            for result, start, goal, blind in zip(results, starts, goals, capacity_blind)
+        ]
+        answers = self.planner.admit_batch(snapshot, results, requests, self.now_s(), self._lock)
+        with self._lock:
+            self._sync_counters()
         return answers
 
     @property

@@ -21,6 +21,7 @@ import math
 import time
 from collections import Counter, deque
 from collections.abc import Hashable, Iterable, Sequence
+from contextlib import AbstractContextManager
 from dataclasses import dataclass
 from itertools import count
 
@@ -49,6 +50,7 @@ from ccav_core.routing.layered import LayeredCells
 from ccav_core.routing.result import RouteResult, RouteStatus
 
 CAPACITY_AWARE_ALGORITHM = "two_layer"  # the CC optimum: what the search generalises
+MAX_ADMISSION_PASSES = 3  # a batch admitted again at most this often while N drops
 
 
 @dataclass(frozen=True)
@@ -172,6 +174,7 @@ class CapacityPlanner:
         self.bookings = Bookings(limits or BookingLimits())
         self.capacity_avs: dict[int, int] = {}  # BS -> N (cell controls)
         self.counters: Counter[str] = Counter()
+        self.limit_drops = 0  # how often a BS's N went down
         self._holds: dict[tuple[int, ...], deque[Hashable]] = {}
         self._hold_serials = count()
         self._associations: dict[int, tuple[object, Association]] = {}
@@ -179,7 +182,18 @@ class CapacityPlanner:
 
     # ------------------------------------------------------------------ inputs
     def set_capacity(self, bs_id: int, max_avs: int) -> None:
-        self.capacity_avs[int(bs_id)] = max(int(max_avs), 0)
+        """A BS's N; one that drops is counted (``limit_drops``: answers admitted under the old
+        N and not yet sent are admitted again), and so are its bookings now above it."""
+        bs_id, n = int(bs_id), max(int(max_avs), 0)
+        old = self.capacity_avs.get(bs_id)
+        self.capacity_avs[bs_id] = n
+        if old is None or n >= old:
+            return
+        self.limit_drops += 1
+        self.counters["capacity_n_dropped"] += 1
+        now_s = self.bookings.now_s if math.isfinite(self.bookings.now_s) else -math.inf
+        if self.bookings.peak(bs_id, now_s, math.inf) > self.limits()[bs_id]:
+            self.counters["capacity_overbooked_by_n_drop"] += 1
 
     def limits(self) -> dict[int, int]:
         """BS -> the AVs a route may find it holding at most (exclusive): floor(fraction N)."""
@@ -270,6 +284,37 @@ class CapacityPlanner:
             planning_time_s=result.planning_time_s + answer.planning_time_s,
         )
 
+    def admit_batch(
+        self,
+        snapshot: RoutingSnapshot,
+        results: Sequence[RouteResult],
+        requests: Sequence[tuple[RouteResult, int, int] | None],
+        depart_s: float,
+        lock: AbstractContextManager,
+    ) -> list[RouteResult]:
+        """The answers of one batch (``requests[k]``: capacity-blind answer, start, goal; None:
+        ``results[k]`` as it is), admitted and held in order, each under ``lock`` (N
+        may change in between); admitted again from the first, their holds released, while an
+        N dropped during the pass (at most ``MAX_ADMISSION_PASSES``: a batch can take a minute
+        of wall time at load, and its answers are not sent before its end)."""
+        with lock:
+            drops = self.limit_drops
+        passes = 0
+        while True:
+            passes += 1
+            answers, holds = list(results), []
+            for k, request in enumerate(requests):
+                if request is not None:
+                    with lock:
+                        answers[k] = self.admit(snapshot, *request, depart_s)
+                        holds.append(self.hold(snapshot, answers[k], depart_s))
+            with lock:
+                if self.limit_drops == drops or passes == MAX_ADMISSION_PASSES:
+                    return answers
+                drops = self.limit_drops
+                self.release_holds(holds)
+                self.counters["capacity_batch_readmitted"] += 1
+
     def _stays(
         self,
         snapshot,
@@ -302,17 +347,27 @@ class CapacityPlanner:
         )
 
     # ------------------------------------------------------------------ bookings
-    def hold(self, snapshot: RoutingSnapshot, result: RouteResult, depart_s: float) -> None:
-        """Book an answer until a tracked goal claims it (or ``hold_s`` past its departure)."""
+    def hold(
+        self, snapshot: RoutingSnapshot, result: RouteResult, depart_s: float
+    ) -> Hashable | None:
+        """Book an answer until a tracked goal claims it (or ``hold_s`` past its departure);
+        the hold's key (None: nothing booked)."""
         if result.status is not RouteStatus.OK or not self.capacity_avs or not result.segment_ids:
-            return
+            return None
         departure_s = depart_s + result.departure_delay_s
         stays = self._stays_at(snapshot, result.gamma_used_mbps, result.segment_ids, departure_s)
         if stays is None:
-            return
+            return None
         key = ("hold", next(self._hold_serials))
-        if self._book(key, stays, departure_s + self.settings.hold_s):
-            self._holds.setdefault(tuple(result.segment_ids), deque()).append(key)
+        if not self._book(key, stays, departure_s + self.settings.hold_s):
+            return None
+        self._holds.setdefault(tuple(result.segment_ids), deque()).append(key)
+        return key
+
+    def release_holds(self, keys: Iterable[Hashable | None]) -> None:
+        """Drop the holds of answers not sent (they are admitted again)."""
+        gone = [key for key in keys if key is not None and self.bookings.release(key)]
+        self._forget_holds(gone)
 
     def track(
         self,
