@@ -55,7 +55,9 @@ def bench(name: str, tracked: int, queries: int) -> None:
     tracemalloc.start()
     began = time.perf_counter()
     for k, (result, depart_s) in enumerate(zip(results, departures)):
-        planner.track(("av", k), snapshot, GAMMA_MBPS, result.segment_ids, 0.0, float(depart_s))
+        planner.track(
+            ("av", k), snapshot, GAMMA_MBPS, result.segment_ids, 0.0, float(depart_s), first=True
+        )
     build_s = time.perf_counter() - began
     memory_mb = tracemalloc.get_traced_memory()[0] / 1e6
     tracemalloc.stop()
@@ -85,7 +87,15 @@ def bench(name: str, tracked: int, queries: int) -> None:
         segments = results[k].segment_ids
         index = len(segments) // 2
         began = time.perf_counter()
-        planner.track(("av", k), snapshot, GAMMA_MBPS, segments[index:], 0.0, float(departures[k]))
+        planner.track(
+            ("av", k),
+            snapshot,
+            GAMMA_MBPS,
+            segments[index:],
+            0.0,
+            float(departures[k]),
+            first=False,
+        )
         update_us.append(1e6 * (time.perf_counter() - began))
     blind_p50, aware_p50 = statistics.median(blind_ms), statistics.median(aware_ms)
     print(

@@ -129,7 +129,7 @@ def test_back_to_back_answers_see_each_other_and_a_tracked_goal_claims_its_hold(
     assert second.status is RouteStatus.OK and second is not answer
     full = p.bookings.full(p.limits())
     assert all(allowed(full.get(s.bs_id), s.entry_s, s.exit_s) for s in stays_of(p, second))
-    p.track(("av0", 1), SNAPSHOT, 55.0, first.segment_ids, 0.0, 0.0)
+    p.track(("av0", 1), SNAPSHOT, 55.0, first.segment_ids, 0.0, 0.0, first=True)
     assert len(p.bookings) == 1 and ("av0", 1) in p.bookings  # the hold became the booking
     # its own booking does not block the goal's own re-planning
     assert p.admit(SNAPSHOT, answer, START, GOAL, 0.0, exclude=("av0", 1)) is answer
@@ -201,7 +201,7 @@ def test_a_tracked_av_may_keep_its_own_booking_but_not_move_into_a_full_bs():
     for bs in range(4):
         p.set_capacity(bs, 1)
     p.advance(0.0)
-    p.track(("av0", 1), SNAPSHOT, 55.0, answer.segment_ids, 0.0, 0.0)
+    p.track(("av0", 1), SNAPSHOT, 55.0, answer.segment_ids, 0.0, 0.0, first=True)
     assert p.allows(("av0", 1), SNAPSHOT, 55.0, answer.segment_ids, 0.0, 0.0)  # its own
     assert not p.allows(("av1", 1), SNAPSHOT, 55.0, answer.segment_ids, 0.0, 0.0)  # taken
     assert p.allows(("av1", 1), SNAPSHOT, 55.0, answer.segment_ids, 0.0, 1e4)  # after it
@@ -277,3 +277,20 @@ def test_a_batch_whose_n_drops_while_it_is_answered_is_admitted_again_under_the_
         answer,
     ]
     assert q.counters["capacity_batch_readmitted"] == 0
+
+
+def test_a_late_av_whose_booking_ended_is_booked_again_not_counted_without_a_hold():
+    p, answer = planner(), blind()
+    for bs in range(4):
+        p.set_capacity(bs, 2)
+    p.advance(0.0)
+    p.hold(SNAPSHOT, answer, 0.0)
+    p.track(("av0", 1), SNAPSHOT, 55.0, answer.segment_ids, 0.0, 0.0, first=True)
+    assert p.counters["holds_claimed"] == 1
+    booked_arrival_s = p.bookings.stays(("av0", 1))[-1].exit_s
+    p.advance(booked_arrival_s + 1.0)  # the AV is late: its booking ended
+    assert ("av0", 1) not in p.bookings
+    rest = answer.segment_ids[len(answer.segment_ids) // 2 :]
+    p.track(("av0", 1), SNAPSHOT, 55.0, rest, 0.0, booked_arrival_s + 1.0, first=False)
+    assert ("av0", 1) in p.bookings
+    assert p.counters["bookings_renewed"] == 1 and p.counters["tracks_without_hold"] == 0

@@ -150,15 +150,19 @@ class RouterCapacity:
         offset_m: float,
         stamp_s: float | None = None,
         rebook: bool = False,
+        first: bool = False,
     ) -> None:
         """Book a tracked route from its AV's position (RS ``index`` of ``segment_ids``, at
-        ``offset_m``): on the first call, when the AV enters a new RS, or with ``rebook``."""
+        ``offset_m``): ``first`` (the goal's, claiming its hold), when the AV enters a new RS,
+        or with ``rebook``."""
         with self._lock:
-            if not rebook and self._booked_index.get(key) == index:
+            if not (rebook or first) and self._booked_index.get(key) == index:
                 return
             self._booked_index[key] = index
             now_s = self.now_s() if stamp_s is None else stamp_s
-            self.planner.track(key, snapshot, gamma_mbps, segment_ids[index:], offset_m, now_s)
+            self.planner.track(
+                key, snapshot, gamma_mbps, segment_ids[index:], offset_m, now_s, first=first
+            )
             self._sync_counters()
 
     def allows(

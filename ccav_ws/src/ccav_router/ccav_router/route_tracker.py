@@ -285,7 +285,7 @@ class RouteTracker:
             return None
         track = _Track(key, goal, goal_handle, algorithm, first, self._capacity.now_s())
         self._tracks[key] = track
-        self._capacity.track(key, snapshot, goal.gamma_mbps, track.segment_ids, 0, 0.0)
+        self._capacity.track(key, snapshot, goal.gamma_mbps, track.segment_ids, 0, 0.0, first=True)
         return track
 
     def _refusal(self, key: TrackKey, algorithm: str) -> tuple[int, str] | None:

@@ -377,16 +377,22 @@ class CapacityPlanner:
         segment_ids: Sequence[int],
         offset_m: float,
         now_s: float,
+        *,
+        first: bool,
     ) -> None:
         """Book a tracked goal from its AV's position (start of ``segment_ids`` at ``offset_m``
-        at ``now_s``); the first time, the hold of the same route departing closest to now is
-        claimed instead (its times kept: the AV departed as held, its goal may arrive later)."""
-        if key not in self.bookings:
+        at ``now_s``); the ``first`` time, the hold of the same route departing closest to now
+        is claimed instead (its times kept: the AV departed as held, its goal may arrive later).
+        A booking that ended before its AV did (late past its booked arrival) is booked again
+        from the AV's progress (``bookings_renewed``), not counted as a track without a hold."""
+        if first:
             claimed = self._claim(tuple(segment_ids), now_s)
             self.counters["holds_claimed" if claimed is not None else "tracks_without_hold"] += 1
             if claimed is not None:  # the AV departs when its hold said (the goal may lag)
                 self._book(key, claimed, claimed[-1].exit_s + self.settings.booking_ttl_s)
                 return
+        elif key not in self.bookings:
+            self.counters["bookings_renewed"] += 1
         stays = self._stays_at(snapshot, gamma_mbps, segment_ids, now_s, offset_m)
         # kept until the planned arrival (progress may lag at high simulation rates) plus the
         # grace period; a silent AV's track ends on the router's progress timeout first
