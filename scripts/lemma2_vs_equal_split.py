@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from ccav_bringup.evaluate import evaluate
+from ccav_bringup.traffic_eval import format_allocation_objectives
 from ccav_core.capacity.measured import format_capacity
 from ccav_core.sim.measured_flows import FlowMeasurement, spread
 
@@ -135,6 +136,7 @@ def main() -> None:
             f"{run}: {bag}, {flows[run].window_s:.0f} s of trips, {len(trips)} trips, "
             f"{len(durations)} routed, median duration {np.median(durations):.0f} s"
         )
+        print(f"  {format_allocation_objectives(evaluations[run].allocation_objectives)}")
         if evaluations[run].capacity is not None:
             print(f"  {format_capacity(evaluations[run].capacity)}")
     print(f"load average {' '.join(f'{x:.1f}' for x in os.getloadavg())}")

@@ -307,6 +307,28 @@ def test_a_partial_evaluation_says_so(capsys) -> None:
     assert capsys.readouterr().out.splitlines()[0] == "gamma = 55 Mbit/s, 0 trips"
 
 
+def test_the_evaluation_names_the_objective_each_recorded_allocation_met() -> None:
+    from ccav_bringup.traffic_eval import (
+        ALLOCATION_TOPIC,
+        TrafficMessages,
+        format_allocation_objectives,
+    )
+    from ccav_msgs.msg import ChannelAllocation
+
+    traffic = TrafficMessages()
+    assert format_allocation_objectives(traffic.allocation_objectives()).endswith(
+        "none recorded (predictions use the cell controls' channels)"
+    )
+    fallback = "max_min_fairness (flows not matchable on every road)"
+    for label in ("max_total_throughput", fallback, "max_total_throughput", fallback):
+        traffic.take(ALLOCATION_TOPIC, ChannelAllocation(objective=label))
+    assert traffic.allocation_objectives() == ("max_total_throughput", fallback) * 2
+    assert format_allocation_objectives(traffic.allocation_objectives()) == (
+        f"channel allocations: 4 recorded, objective max_total_throughput ×2, {fallback} ×2; "
+        f"the last: {fallback}"
+    )
+
+
 def test_summary_csv_states_every_share_in_percent(tmp_path) -> None:
     from ccav_core.experiments.metrics import (
         SUMMARY_CSV_COLUMNS,

@@ -20,7 +20,12 @@ from collections.abc import Callable, Sequence
 from ccav_bringup.bag import MessageDecoder, bag_info, iter_raw_messages, recorded_definitions
 from ccav_bringup.progress import Status
 from ccav_bringup.recorded_trust import format_signatures, recorded_signatures
-from ccav_bringup.traffic_eval import TrafficMessages, format_flows, plot_flow_measurement
+from ccav_bringup.traffic_eval import (
+    TrafficMessages,
+    format_allocation_objectives,
+    format_flows,
+    plot_flow_measurement,
+)
 from ccav_bringup.view_scene import (
     CELL_MAPS_PREFIX,
     FEEDBACK_TOPIC,
@@ -214,6 +219,7 @@ class Evaluation:
     signatures: RecordedSignatures = dataclasses.field(
         default_factory=lambda: RecordedSignatures(None)
     )
+    allocation_objectives: tuple[str, ...] = ()  # every channel allocation's label, in order
 
 
 @dataclasses.dataclass
@@ -339,6 +345,7 @@ def evaluate(
         capacity,
         dict(sorted(recording.decoder.malformed.items())),
         recording.signatures,
+        recording.traffic.allocation_objectives(),
     )
 
 
@@ -439,6 +446,7 @@ def print_evaluation(evaluation: Evaluation, complete: bool = True) -> None:
     print(format_table(evaluation.summaries))
     if evaluation.flows is not None and evaluation.flows.cells:
         print(format_flows(evaluation.flows))
+        print(format_allocation_objectives(evaluation.allocation_objectives))
     print(
         format_capacity(evaluation.capacity)
         if evaluation.capacity is not None

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import math
 import re
+from collections import Counter
+from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import NDArray
@@ -15,7 +17,12 @@ from ccav_core.experiments.flow_figure import plot_flow_measurement
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.sim.measured_flows import ControllerPoint, FlowMeasurement, measure_flows, spread
 
-__all__ = ["TrafficMessages", "format_flows", "plot_flow_measurement"]
+__all__ = [
+    "TrafficMessages",
+    "format_allocation_objectives",
+    "format_flows",
+    "plot_flow_measurement",
+]
 REPORTS_TOPIC = "/ccav/rate_report_batches"
 ALLOCATION_TOPIC = "/ccav/channel_allocation"
 CONTROL_TOPIC = re.compile(r"^/ccav/bs_(\d+)/cell_control$")
@@ -24,12 +31,14 @@ CONTROL_TOPIC = re.compile(r"^/ccav/bs_(\d+)/cell_control$")
 class TrafficMessages:
     """Collects, in file order, what the flow measurement needs: the trips' samples (from the
     signed report batches, which the recorder keeps whole, unlike the per-AV state stream), the
-    last cell control of each BS and the last channel allocation."""
+    last cell control of each BS, the last channel allocation and every allocation's objective
+    label."""
 
     def __init__(self) -> None:
         self._samples: dict[tuple[str, int], tuple[float, float, float]] = {}  # (AV, ns) -> x, y, v
         self._controls: dict[int, object] = {}
         self._allocation = None
+        self._objectives: list[str] = []
 
     @staticmethod
     def wants(topic: str) -> bool:
@@ -48,8 +57,14 @@ class TrafficMessages:
                     self._samples[(row[0], row[1])] = row[2:]  # one per sample, not per BS
         elif topic == ALLOCATION_TOPIC:
             self._allocation = message
+            self._objectives.append(message.objective)
         else:
             self._controls[int(CONTROL_TOPIC.match(topic).group(1))] = message
+
+    def allocation_objectives(self) -> tuple[str, ...]:
+        """The objective label of every recorded channel allocation, in file order: the one the
+        allocator met, e.g. its max-min fallback where Lemma 2's flows cannot match."""
+        return tuple(self._objectives)
 
     def trip_samples(self, network: RoadNetwork) -> tuple[NDArray, ...]:
         """The trips' samples map-matched to segments: (t_s, AV ids, segments, offsets_m,
@@ -111,6 +126,16 @@ class TrafficMessages:
 
 def _number(value: float, digits: int = 1) -> str:
     return f"{value:.{digits}f}" if math.isfinite(value) else ("∞" if value > 0 else "–")
+
+
+def format_allocation_objectives(objectives: Sequence[str]) -> str:
+    """One line: how many allocations the recording holds, the count of each objective label
+    (in order of first use) and the last one's (whose channels the flow predictions take)."""
+    if not objectives:
+        return "channel allocations: none recorded (predictions use the cell controls' channels)"
+    counts = Counter(objectives)
+    used = ", ".join(f"{label} ×{n}" for label, n in counts.items())
+    return f"channel allocations: {len(objectives)} recorded, objective {used}; the last: {objectives[-1]}"
 
 
 def format_flows(flows: FlowMeasurement) -> str:
