@@ -35,6 +35,7 @@ from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.cells.types import CellMap
 from ccav_core.errors import CcavError
 from ccav_core.model.bs_placement import closest_pair
+from ccav_core.model.cell_rule import CellRule
 from ccav_core.model.scenario import Scenario
 from ccav_core.routing.facade import (
     GAMMA_TOLERANCE_MBPS,
@@ -249,6 +250,7 @@ def model_snapshot(
             scenario.network,
             scenario.esm_speeds_mps,
             model_cell_maps(scenario, gammas, cache_dir),
+            two_layer_as_driven=scenario.cell_rule is CellRule.COVERAGE,
         )
 
     def build_to_keep() -> RoutingSnapshot:

@@ -14,6 +14,7 @@ import numpy as np
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 
+from ccav_core.model.cell_rule import CellRule
 from ccav_core.model.scenario import Scenario
 from ccav_core.routing.facade import RoutingSnapshot, build_snapshot
 from ccav_core.trust.validation import InvalidInput, MapBounds, check_topic
@@ -62,7 +63,13 @@ class RoutingInputs:
         self._snap_bounds = snap_bounds
         network = scenario.network
         self.initial = (
-            build_snapshot(network, scenario.esm_speeds_mps) if warm is None else warm.snapshot
+            build_snapshot(
+                network,
+                scenario.esm_speeds_mps,
+                two_layer_as_driven=scenario.cell_rule is CellRule.COVERAGE,
+            )
+            if warm is None
+            else warm.snapshot
         )
         self._esm_speeds_mps = (  # the last ESM handed in
             self.initial.esm_speeds_mps if warm is None else warm.esm_speeds_mps

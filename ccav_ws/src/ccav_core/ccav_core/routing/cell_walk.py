@@ -1,0 +1,92 @@
+"""A route's cell walk: the cells a given segment route is driven in, with the fewest handovers.
+
+Two-Layer under the ``coverage`` cell rule plans the segment route as driven
+(``driven_search`` on the segments it can drive whole) and then assigns the walk in the
+cell-layered expansion (``layered``) that drives exactly that route: each piece in a cell whose
+run holds it, a change of cell only along an existing transition (the handover rules of
+``cell_graph.cell_transitions``). A 0-1 breadth-first search over (cell, local node, position
+on the route): a piece on the route's next segment costs 0, a transition 1, so the walk found
+has the fewest handovers. None when no walk drives the route.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Sequence
+
+import numpy as np
+
+from ccav_core.cells.types import END_TOLERANCE_M
+from ccav_core.routing.cell_graph import Leg
+from ccav_core.routing.layered import LayeredCells
+
+
+def cell_walk(layered: LayeredCells, start: int, segment_ids: Sequence[int]) -> list[Leg] | None:
+    """The legs (cell, local pieces) of the walk from RI ``start`` driving ``segment_ids`` with
+    the fewest handovers, or None when no walk of the expansion drives them."""
+    route = list(segment_ids)
+    if not route:
+        return None
+    graphs, transitions = layered.graphs, layered.transitions
+    length_m = layered.network.segment_length_m
+    pieces_of: dict[tuple[int, int], dict[int, list[int]]] = {}  # (cell, segment) -> tail -> pieces
+
+    def pieces_on(cell: int, segment: int) -> dict[int, list[int]]:
+        found = pieces_of.get((cell, segment))
+        if found is None:
+            g = graphs[cell]
+            found = {}
+            for p in np.flatnonzero(g.piece_segment == segment).tolist():
+                found.setdefault(int(g.piece_tail[p]), []).append(p)
+            pieces_of[cell, segment] = found
+        return found
+
+    # state (cell, local node, k: the index of the route's segment driven next)
+    best: dict[tuple[int, int, int], int] = {}
+    came: dict[tuple[int, int, int], tuple[tuple[int, int, int], int]] = {}  # parent, piece or -1
+    queue: deque[tuple[int, tuple[int, int, int]]] = deque()
+    cells, local = layered.cells_at(start)
+    for c, u in zip(cells.tolist(), local.tolist()):
+        best[c, u, 0] = 0
+        queue.append((0, (c, u, 0)))
+    while queue:
+        cost, state = queue.popleft()
+        if best.get(state, -1) != cost:
+            continue
+        c, u, k = state
+        if k == len(route):  # a walk driving the whole route: the fewest handovers (0-1 BFS)
+            return _legs(came, state)
+        g, segment = graphs[c], route[k]
+        for p in pieces_on(c, segment).get(u, ()):
+            h = int(g.piece_head[p])
+            ends = g.node_intersection[h] >= 0 and (
+                g.piece_end_m[p] >= length_m[segment] - END_TOLERANCE_M
+            )
+            nxt = (c, h, k + 1 if ends else k)
+            if best.get(nxt, cost + 1) > cost:
+                best[nxt], came[nxt] = cost, (state, p)
+                queue.appendleft((cost, nxt))
+        moves = transitions[c]
+        for b, v in moves[moves[:, 0] == u][:, 1:].tolist():
+            nxt = (b, v, k)
+            if best.get(nxt, cost + 2) > cost + 1:
+                best[nxt], came[nxt] = cost + 1, (state, -1)
+                queue.append((cost + 1, nxt))
+    return None
+
+
+def _legs(came: dict, state: tuple[int, int, int]) -> list[Leg]:
+    """The legs of the walk ending in ``state``: its pieces, split where it changes cell."""
+    steps: list[tuple[int, int]] = []  # (cell, piece) in reverse driving order, -1: handover
+    while state in came:
+        state, piece = came[state]
+        steps.append((state[0], piece))
+    legs: list[Leg] = []
+    for cell, piece in reversed(steps):
+        if piece < 0:
+            continue
+        if legs and legs[-1][0] == cell:
+            legs[-1][1].append(piece)
+        else:
+            legs.append((cell, [piece]))
+    return legs
