@@ -370,7 +370,7 @@ class TwoLayer:
     ``coverage`` cell rule, whose CC routes are the routes on the segments some cell chain
     drives whole), the route is the fastest of those as driven with Remark 3's profile
     (``driven_search`` on ``MapRouting.cc_move_pairs``) and its cells the walk driving it with
-    the fewest handovers (``cell_walk``); where no walk drives it (not measured on the nets of
+    the fewest handovers (``cell_walk``); where no walk drives it (none on the nets measured in
     docs/models.md), the tables' route in cruise time."""
 
     name = "two_layer"
