@@ -70,9 +70,7 @@ def fastest_driven_route(
 ) -> DrivenSearch:
     """The route starting on one of ``first_segments`` (the undrivable ones ignored) and ending
     at RI ``goal`` fastest as driven at ``graph``'s segment caps (module docstring)."""
-    from scipy.sparse.csgraph import dijkstra
-
-    to_goal_s = dijkstra(graph.reverse, indices=graph.arrival_node(goal))
+    to_goal_s = graph.time_to(goal)
     onward_s = np.full(len(graph.length_m), np.inf)  # the least bound from a segment's end on
     leaving = np.flatnonzero(np.diff(graph.move_ptr) > 0)
     onward_s[leaving] = np.minimum.reduceat(to_goal_s[graph.move_node], graph.move_ptr[leaving])
