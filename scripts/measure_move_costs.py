@@ -71,7 +71,7 @@ def road_nets(trials: int) -> None:
             trial = random_trial(network, classes, 0, t)
             esm = trial.esm_speeds_mps
             road = RoadGraph(network, esm)
-            assert road.move_pairs.lists  # built once per ESM by the router: not in the query time
+            assert road.move_pairs  # built once per ESM by the router: not in the query time
             began = time.process_time()
             answer = shortest_time_route(road, trial.start, trial.goal)
             search_s.append(time.process_time() - began)

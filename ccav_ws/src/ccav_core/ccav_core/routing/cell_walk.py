@@ -14,33 +14,62 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Sequence
 
-import numpy as np
-
 from ccav_core.cells.types import END_TOLERANCE_M
 from ccav_core.routing.cell_graph import Leg
 from ccav_core.routing.layered import LayeredCells
 
 
-def cell_walk(layered: LayeredCells, start: int, segment_ids: Sequence[int]) -> list[Leg] | None:
+class CellWalkLookup:
+    """Per cell of one expansion, made on first use and kept: its pieces by (segment, tail)
+    with each piece's head and whether it ends its segment at an RI, and its transitions by
+    tail (the walk's look-ups as dicts, not array scans per state). Pickled empty."""
+
+    def __init__(self, layered: LayeredCells) -> None:
+        self._layered = layered
+        self._pieces: dict[int, dict[tuple[int, int], list[tuple[int, int, bool]]]] = {}
+        self._moves: dict[int, dict[int, list[tuple[int, int]]]] = {}
+
+    def __getstate__(self) -> dict:
+        return {"_layered": self._layered, "_pieces": {}, "_moves": {}}
+
+    def pieces(self, cell: int) -> dict[tuple[int, int], list[tuple[int, int, bool]]]:
+        """(segment, tail) -> [(piece, head, whether it ends the segment at an RI)]."""
+        found = self._pieces.get(cell)
+        if found is None:
+            g = self._layered.graphs[cell]
+            length_m = self._layered.network.segment_length_m
+            segment = g.piece_segment
+            ends = (g.node_intersection[g.piece_head] >= 0) & (
+                g.piece_end_m >= length_m[segment] - END_TOLERANCE_M
+            )
+            found = {}
+            for p, (s, t, h, e) in enumerate(
+                zip(segment.tolist(), g.piece_tail.tolist(), g.piece_head.tolist(), ends.tolist())
+            ):
+                found.setdefault((s, t), []).append((p, h, e))
+            self._pieces[cell] = found
+        return found
+
+    def moves(self, cell: int) -> dict[int, list[tuple[int, int]]]:
+        """Local node -> [(cell, local node)] of the transitions out of ``cell``."""
+        found = self._moves.get(cell)
+        if found is None:
+            found = {}
+            for u, b, v in self._layered.transitions[cell].tolist():
+                found.setdefault(u, []).append((b, v))
+            self._moves[cell] = found
+        return found
+
+
+def cell_walk(
+    layered: LayeredCells, lookup: CellWalkLookup, start: int, segment_ids: Sequence[int]
+) -> list[Leg] | None:
     """The legs (cell, local pieces) of the walk from RI ``start`` driving ``segment_ids`` with
-    the fewest handovers, or None when no walk of the expansion drives them."""
+    the fewest handovers, or None when no walk of the expansion drives them (``lookup``:
+    ``layered``'s)."""
     route = list(segment_ids)
     if not route:
         return None
-    graphs, transitions = layered.graphs, layered.transitions
-    length_m = layered.network.segment_length_m
-    pieces_of: dict[tuple[int, int], dict[int, list[int]]] = {}  # (cell, segment) -> tail -> pieces
-
-    def pieces_on(cell: int, segment: int) -> dict[int, list[int]]:
-        found = pieces_of.get((cell, segment))
-        if found is None:
-            g = graphs[cell]
-            found = {}
-            for p in np.flatnonzero(g.piece_segment == segment).tolist():
-                found.setdefault(int(g.piece_tail[p]), []).append(p)
-            pieces_of[cell, segment] = found
-        return found
-
     # state (cell, local node, k: the index of the route's segment driven next)
     best: dict[tuple[int, int, int], int] = {}
     came: dict[tuple[int, int, int], tuple[tuple[int, int, int], int]] = {}  # parent, piece or -1
@@ -56,18 +85,12 @@ def cell_walk(layered: LayeredCells, start: int, segment_ids: Sequence[int]) -> 
         c, u, k = state
         if k == len(route):  # a walk driving the whole route: the fewest handovers (0-1 BFS)
             return _legs(came, state)
-        g, segment = graphs[c], route[k]
-        for p in pieces_on(c, segment).get(u, ()):
-            h = int(g.piece_head[p])
-            ends = g.node_intersection[h] >= 0 and (
-                g.piece_end_m[p] >= length_m[segment] - END_TOLERANCE_M
-            )
+        for p, h, ends in lookup.pieces(c).get((route[k], u), ()):
             nxt = (c, h, k + 1 if ends else k)
             if best.get(nxt, cost + 1) > cost:
                 best[nxt], came[nxt] = cost, (state, p)
                 queue.appendleft((cost, nxt))
-        moves = transitions[c]
-        for b, v in moves[moves[:, 0] == u][:, 1:].tolist():
+        for b, v in lookup.moves(c).get(u, ()):
             nxt = (b, v, k)
             if best.get(nxt, cost + 2) > cost + 1:
                 best[nxt], came[nxt] = cost + 1, (state, -1)

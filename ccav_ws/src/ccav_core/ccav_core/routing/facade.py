@@ -40,6 +40,7 @@ from ccav_core.routing.best_effort import (
     pareto_paths,
 )
 from ccav_core.routing.cell_graph import CellGraphError
+from ccav_core.routing.cell_walk import CellWalkLookup
 from ccav_core.routing.layered import LayeredCells, build_layered_cells
 from ccav_core.routing.move_cost import MovePairGraph, move_pair_graph
 from ccav_core.routing.registry import ALGORITHMS, DEFAULT_ALGORITHM
@@ -66,6 +67,11 @@ class MapRouting:
         layered = self.layered
         caps = np.where(layered.segment_cc_drivable, layered.esm_speeds_mps, 0.0)
         return move_pair_graph(layered.network, caps)
+
+    @cached_property
+    def cc_walk_lookup(self) -> CellWalkLookup:
+        """The look-ups of Two-Layer's cell walks (``cell_walk``) in ``layered``."""
+        return CellWalkLookup(self.layered)
 
     @property
     def cell_map(self) -> CellMap:
@@ -141,7 +147,7 @@ def build_snapshot(
         layered = build_layered_cells(network, map_esm, cell_map, before and before.layered)
         prepared = MapRouting(layered, build_two_layer(layered, before and before.index))
         if two_layer_as_driven:
-            prepared.cc_move_pairs.lists  # noqa: B018  (built now, not in the first query)
+            prepared.cc_move_pairs  # noqa: B018  (built now, not in the first query)
         maps.append(prepared)
     road = previous.road if same_esm and previous.network is network else RoadGraph(network, esm)
     return RoutingSnapshot(

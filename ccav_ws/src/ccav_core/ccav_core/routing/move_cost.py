@@ -21,8 +21,6 @@ one per distinct cap at or below b's: a few per segment on the speed classes), n
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
-from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -58,22 +56,6 @@ class MovePairGraph:
     speed_mps: NDArray[np.float64]  # per segment, its cap (0: undrivable)
     segment_to: NDArray[np.int64]
     acceleration_mps2: float
-
-    @cached_property
-    def lists(self) -> SegmentLists:
-        """The per-segment inputs of ``driven_search`` as Python lists (built once)."""
-        return SegmentLists(
-            self.length_m.tolist(),
-            (self.speed_mps**2).tolist(),
-            self.segment_to.tolist(),
-            self.move_ptr.tolist(),
-            self.move_to.tolist(),
-            self.move_node.tolist(),
-        )
-
-    def first_nodes(self, segment_ids: ArrayLike) -> NDArray[np.int64]:
-        """The nodes of routes starting on (drivable) ``segment_ids``."""
-        return self.first_node[np.asarray(segment_ids, dtype=np.int64)]
 
     def arrival_node(self, intersection_id: int) -> int:
         """The node of routes arriving at RI ``intersection_id``."""
@@ -125,18 +107,6 @@ def reverse_dijkstra(ptr, node, weight, source):
                     )
                 heap_s[j], heap_node[j] = arrive_s, v
     return time_s
-
-
-class SegmentLists(NamedTuple):
-    """Per segment: length, cap^2, end RI; the drivable moves b -> move_to[move_ptr[b]:...]
-    and the node each enters."""
-
-    length_m: list[float]
-    cap_sq: list[float]
-    segment_to: list[int]
-    move_ptr: list[int]
-    move_to: list[int]
-    move_node: list[int]
 
 
 def move_pair_graph(

@@ -399,7 +399,7 @@ def driven_cc_route(
     found = fastest_driven_route(graph, first[graph.speed_mps[first] > 0], goal)
     if found.segment_ids is None:
         return None
-    legs = cell_walk(prepared.layered, start, found.segment_ids)
+    legs = cell_walk(prepared.layered, prepared.cc_walk_lookup, start, found.segment_ids)
     return None if legs is None else prepared.layered.describe(start, legs)
 
 
