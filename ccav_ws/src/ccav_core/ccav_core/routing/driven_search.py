@@ -74,7 +74,9 @@ def fastest_driven_route(
     caps = graph.speed_mps[graph.speed_mps > 0]
     if not len(caps):
         return DrivenSearch(None, 0, False)
-    to_goal_s = graph.time_to(goal)
+    firsts = np.asarray(first_segments, dtype=np.int64)
+    starts = graph.first_nodes(firsts)
+    to_goal_s = graph.time_to(goal, starts[starts >= 0])  # exact near the route, below farther
     onward_s = np.full(len(graph.length_m), np.inf)  # the least bound from a segment's end on
     leaving = np.flatnonzero(np.diff(graph.move_ptr) > 0)
     onward_s[leaving] = np.minimum.reduceat(to_goal_s[graph.move_node], graph.move_ptr[leaving])
@@ -89,7 +91,7 @@ def fastest_driven_route(
         graph.move_node,
         onward_s,
         to_goal_s,
-        np.asarray(first_segments, dtype=np.int64),
+        firsts,
         int(goal),
         slowest_sq,
         (fastest_sq - slowest_sq) / a2,
