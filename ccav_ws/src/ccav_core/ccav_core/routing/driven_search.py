@@ -26,15 +26,20 @@ brakes earlier on A, by at most (u1 - u2) / a (u1 < u2: on s B, likewise); the p
 skips took at least |u1 - u2| / a, as |dv/dt| <= a.
 
 The search is best-first (A*) over labels: a label's key is its time driven with a free end
-(beta at the last cap) plus the least pair-cost time from its last segment to the goal
-(``move_cost.MovePairGraph``, one reverse Dijkstra), a lower bound of every completion. A move
+(beta at the last cap) plus a lower bound of the pair-cost time from its last segment to the
+goal (``move_cost.MovePairGraph.time_to`` near the start: one reverse Dijkstra, exact within a
+radius of the goal a little beyond the start, that radius farther), a lower bound of every
+completion (any lower bound keeps the search exact; a tighter one expands fewer labels). A move
 out of an expanded label is timed only when it comes first: until then it waits keyed by the
 label's free-end time plus the pair-cost time from the move on, a lower bound too. A
 label ending at the goal is a route timed exactly; the search stops when the least key left
 reaches the best route's time: that route is the fastest as driven (to ``TIE_S``).
 
 The search is bounded: after ``max_expansions`` labels expanded with a route already found,
-it returns the fastest route found so far, flagged as cut short.
+it returns the fastest route found so far, flagged as cut short. It runs as one compiled
+kernel (``_label_search``): labels in growing arrays, windows in an append-only pool, the
+labels of a window chained from a dict of its hash (rivals compared by content), heap entries
+ordered as (key, label, move).
 """
 
 from __future__ import annotations
