@@ -16,13 +16,7 @@ from ccav_core.model.roadnet import RoadNetwork, manhattan_grid
 from ccav_core.model.speed_profile import REMARK3_ACCELERATION_MPS2, SpeedProfile
 from ccav_core.routing.baselines import RoadGraph, shortest_time_route
 from ccav_core.routing.driven_search import fastest_driven_route
-from ccav_core.routing.move_cost import (
-    NEAR_RATIO,
-    NEAR_SLACK_S,
-    driven_duration_s,
-    move_pair_graph,
-    planned_duration_s,
-)
+from ccav_core.routing.move_cost import driven_duration_s, move_pair_graph, planned_duration_s
 
 A = REMARK3_ACCELERATION_MPS2
 
@@ -289,26 +283,3 @@ def test_the_time_to_an_ri_is_scipys_dijkstra_on_the_reversed_graph():
     for goal in rng.choice(network.n_intersections, size=8, replace=False).tolist():
         expected = dijkstra(reverse, indices=graph.arrival_node(goal))
         assert np.allclose(graph.time_to(goal), expected, rtol=1e-12, equal_nan=False)
-
-
-def test_the_time_to_an_ri_near_some_nodes_is_exact_within_its_radius_and_a_bound_beyond():
-    network = manhattan_grid(6, 7, 80.0)
-    rng = np.random.default_rng(5)
-    speeds = rng.choice([0.0, 10.0, 20.0, 30.0], size=network.n_segments, p=[0.1, 0.3, 0.3, 0.3])
-    graph = move_pair_graph(network, speeds)
-    cut = 0
-    for start, goal in rng.choice(network.n_intersections, size=(12, 2)).tolist():
-        exact_s = graph.time_to(goal)
-        near = graph.first_nodes(RoadGraph(network, speeds).options(start))
-        near = near[near >= 0]
-        bounded_s = graph.time_to(goal, near)
-        assert (bounded_s <= exact_s).all()  # a lower bound everywhere
-        if not np.isfinite(exact_s[near]).any():
-            continue
-        radius_s = NEAR_RATIO * exact_s[near].min() + NEAR_SLACK_S
-        inside = exact_s < radius_s
-        assert (bounded_s[inside] == exact_s[inside]).all()
-        farther = ~inside & np.isfinite(exact_s)
-        assert (bounded_s[farther] == radius_s).all()
-        cut += int(farther.sum())
-    assert cut  # some radius left nodes out

@@ -26,10 +26,8 @@ brakes earlier on A, by at most (u1 - u2) / a (u1 < u2: on s B, likewise); the p
 skips took at least |u1 - u2| / a, as |dv/dt| <= a.
 
 The search is best-first (A*) over labels: a label's key is its time driven with a free end
-(beta at the last cap) plus a lower bound of the pair-cost time from its last segment to the
-goal (``move_cost.MovePairGraph.time_to`` near the start: one reverse Dijkstra, exact within a
-radius of the goal a little beyond the start, that radius farther), a lower bound of every
-completion (any lower bound keeps the search exact; a tighter one expands fewer labels). A move
+(beta at the last cap) plus the least pair-cost time from its last segment to the goal
+(``move_cost.MovePairGraph``, one reverse Dijkstra), a lower bound of every completion. A move
 out of an expanded label is timed only when it comes first: until then it waits keyed by the
 label's free-end time plus the pair-cost time from the move on, a lower bound too. A
 label ending at the goal is a route timed exactly; the search stops when the least key left
@@ -79,9 +77,7 @@ def fastest_driven_route(
     caps = graph.speed_mps[graph.speed_mps > 0]
     if not len(caps):
         return DrivenSearch(None, 0, False)
-    firsts = np.asarray(first_segments, dtype=np.int64)
-    starts = graph.first_nodes(firsts)
-    to_goal_s = graph.time_to(goal, starts[starts >= 0])  # exact near the route, below farther
+    to_goal_s = graph.time_to(goal)
     onward_s = np.full(len(graph.length_m), np.inf)  # the least bound from a segment's end on
     leaving = np.flatnonzero(np.diff(graph.move_ptr) > 0)
     onward_s[leaving] = np.minimum.reduceat(to_goal_s[graph.move_node], graph.move_ptr[leaving])
@@ -96,7 +92,7 @@ def fastest_driven_route(
         graph.move_node,
         onward_s,
         to_goal_s,
-        firsts,
+        np.asarray(first_segments, dtype=np.int64),
         int(goal),
         slowest_sq,
         (fastest_sq - slowest_sq) / a2,

@@ -33,9 +33,6 @@ from ccav_core.model.speed_profile import (
     segment_time_s,
 )
 
-NO_NODES = np.zeros(0, np.int64)
-NEAR_RATIO, NEAR_SLACK_S = 1.25, 10.0  # time_to's radius around an RI, for routes from ``near``
-
 
 @dataclass(frozen=True, eq=False)
 class MovePairGraph:
@@ -68,46 +65,26 @@ class MovePairGraph:
         """The node of routes arriving at RI ``intersection_id``."""
         return len(self.node_segment) + int(intersection_id)
 
-    def time_to(
-        self, intersection_id: int, near: NDArray[np.int64] = NO_NODES
-    ) -> NDArray[np.float64]:
-        """Per node, the least pair-cost time from it to RI ``intersection_id`` (inf: none).
-        With ``near`` (nodes), only within the radius R = ``NEAR_RATIO`` x the least of theirs
-        + ``NEAR_SLACK_S`` of the RI, and R (a lower bound) for the nodes farther."""
+    def time_to(self, intersection_id: int) -> NDArray[np.float64]:
+        """Per node, the least pair-cost time from it to RI ``intersection_id`` (inf: none)."""
         return reverse_dijkstra(
-            self.reverse_ptr,
-            self.reverse_node,
-            self.reverse_s,
-            self.arrival_node(intersection_id),
-            near,
-            NEAR_RATIO,
-            NEAR_SLACK_S,
+            self.reverse_ptr, self.reverse_node, self.reverse_s, self.arrival_node(intersection_id)
         )
 
 
 @kernel
-def reverse_dijkstra(ptr, node, weight, source, near, ratio, slack_s):
+def reverse_dijkstra(ptr, node, weight, source):
     """Dijkstra from ``source`` over the CSR graph (``ptr``, ``node``, ``weight``): each node's
-    least time (inf: unreached), with a binary heap of (time, node) pushed per relaxation.
-    Once a node of ``near`` (if any) is settled at t, it stops at the radius ratio x t +
-    slack_s: every node not settled by then is at least that far, and gets that time."""
+    least time (inf: unreached), with a binary heap of (time, node) pushed per relaxation."""
     n = len(ptr) - 1
     time_s = np.full(n, np.inf)
     done = np.zeros(n, np.bool_)
-    wanted = np.zeros(n, np.bool_)
-    wanted[near] = True
     heap_s = np.empty(len(weight) + 1)
     heap_node = np.empty(len(weight) + 1, np.int64)
     heap_s[0], heap_node[0], size = 0.0, source, 1
     time_s[source] = 0.0
-    radius_s = np.inf
     while size:
         t, u = heap_s[0], heap_node[0]
-        if t >= radius_s:
-            for v in range(n):
-                if not done[v]:
-                    time_s[v] = radius_s
-            break
         size -= 1
         last_s, last_node, i = heap_s[size], heap_node[size], 0
         while 2 * i + 1 < size:  # sift the last entry down from the root
@@ -121,8 +98,6 @@ def reverse_dijkstra(ptr, node, weight, source, near, ratio, slack_s):
         if done[u]:
             continue
         done[u] = True
-        if wanted[u] and radius_s == np.inf:
-            radius_s = ratio * t + slack_s
         for k in range(ptr[u], ptr[u + 1]):
             v, arrive_s = node[k], t + weight[k]
             if arrive_s < time_s[v]:
