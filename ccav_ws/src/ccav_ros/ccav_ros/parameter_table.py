@@ -19,7 +19,11 @@ from ccav_core.capacity.arrival_margin import ArrivalMargin
 from ccav_core.capacity.bookings import BookingLimits
 from ccav_core.capacity.planner import CapacitySettings
 from ccav_core.cctc.cell_kpi import CONTROLLER_DEFAULTS
-from ccav_core.cctc.channel_allocation import DEFAULT_TOTAL_CHANNELS, Objective
+from ccav_core.cctc.channel_allocation import (
+    ALLOCATOR_OBJECTIVES,
+    DEFAULT_TOTAL_CHANNELS,
+    Objective,
+)
 from ccav_core.cctc.esm_damping import EsmDamping
 from ccav_core.routing.client_budget import WorkBudget
 from ccav_core.routing.facade import DEFAULT_MAX_TOP_LAYER_PATHS
@@ -231,9 +235,10 @@ TABLE: tuple[ParameterSpec, ...] = (
         "max_batch_routes",
         10000,
         "requests",
-        "largest /ccav/get_routes batch answered; larger ones are refused whole [requests]",
+        "largest /ccav/get_routes batch answered; larger ones are refused whole [requests]; "
+        "at most the request type's bound, 10,000",
         min=1,
-        max=1000000,
+        max=10000,
     ),
     P(
         "router",
@@ -434,6 +439,17 @@ TABLE: tuple[ParameterSpec, ...] = (
     ),
     P(
         "router",
+        "max_queued_goals",
+        1_000,
+        "",
+        "TrackRoute goals of one sender queued (senders are answered in turn; the refused "
+        "senders share one queue); a goal beyond it is dropped unanswered and counted "
+        "(dropped_queue_full_<action>)",
+        min=1,
+        max=100_000,
+    ),
+    P(
+        "router",
         "track_goal_burst",
         10.0,
         "goals",
@@ -455,7 +471,8 @@ TABLE: tuple[ParameterSpec, ...] = (
         "objective",
         Objective.MAX_TOTAL_THROUGHPUT.value,
         "",
-        f"Lemma 2's objective, one of {[o.value for o in Objective]}",
+        f"Lemma 2's objective, one of {list(ALLOCATOR_OBJECTIVES)} (equal_split: B_0 / n per "
+        "BS, the paper's baseline, not Lemma 2)",
     ),
     P(
         "allocator",
@@ -732,7 +749,8 @@ TABLE: tuple[ParameterSpec, ...] = (
         120.0,
         "wall s",
         "longest wait without progress for the cell map and ESM to converge [wall s]: the"
-        " rate map receiving or judging reports, a new cell map, ESM or cell control restart"
+        " rate map receiving or judging reports or building cells, a new cell map, ESM or"
+        " cell control restart"
         " it, up to 10 times it in all; then the trips start unsettled",
         min=0.0,
         max=86400.0,

@@ -4,9 +4,9 @@ start the trips early, rejected_<reason>_DiagnosticStatus), there is a cell map 
 ESM, every BS of the map has a cell control (N: capacity-aware routes), and none of them has
 changed for `settle_s` since (wall time: under load, ingestion can lag the survey by
 minutes). The wait ends unsettled only once nothing has progressed for `convergence_timeout_s`
-(``stalled_s``: the rate map receiving or judging reports, a new cell map, ESM or cell control),
-at most MAX_WAIT_TIMEOUTS such timeouts in all: a loaded machine is slower, not stuck. How far
-the converged cells agree with the radio model's: ``model_agreement``."""
+(the rate map receiving or judging reports or building cells, a new cell map, ESM or cell
+control), at most MAX_WAIT_TIMEOUTS such timeouts in all: a loaded machine is slower, not stuck.
+How far the converged cells agree with the radio model's: ``model_agreement``."""
 
 from __future__ import annotations
 
@@ -18,6 +18,7 @@ from rclpy.node import Node
 
 from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.cells.types import CellMap, covered_length_agreement
+from ccav_core.kernels import interpreted
 from ccav_core.model.radio import RadioModel
 from ccav_core.model.scenario import Scenario
 from ccav_core.trust.envelope import MessageSizeBounds
@@ -29,7 +30,15 @@ from ccav_ros.qos import STREAM_QOS
 from ccav_ros.security import Security
 
 MAX_WAIT_TIMEOUTS = 10  # the longest convergence wait, in convergence_timeout_s
-PROGRESS_KEYS = ("reports_received", "queued_reports", "reports_accepted", "reports_judged")
+# the rate map's counters that move while it works (recompute_steps: one gamma's cells or one
+# map published; a cell build at load can take minutes without any report counted)
+PROGRESS_KEYS = (
+    "reports_received",
+    "queued_reports",
+    "reports_accepted",
+    "reports_judged",
+    "recompute_steps",
+)
 
 
 class Convergence:
@@ -146,16 +155,20 @@ def model_agreement(
     gamma_mbps: float,
 ) -> float:
     """The covered road length agreement of the ``estimated`` cells with the cells the radio
-    model gives at the ESM speeds (ccav_core.cells.types.covered_length_agreement)."""
-    model = cells_from_model(
-        scenario.network,
-        radio,
-        scenario.bs_xy_m,
-        esm_speeds_mps,
-        gamma_mbps,
-        scenario.epsilon,
-        scenario.bin_length_m,
-        cell_rule=scenario.cell_rule,
-        handover_tolerance_m=scenario.handover_tolerance_m,
-    )
+    model gives at the ESM speeds (ccav_core.cells.types.covered_length_agreement). The model's
+    cells are built once, with the kernels as Python (the same cells; on Manhattan 0.6 s of CPU
+    against 1.0 s compiled with numba's import, which would add about 100 MiB to the fleet's
+    resident set)."""
+    with interpreted():
+        model = cells_from_model(
+            scenario.network,
+            radio,
+            scenario.bs_xy_m,
+            esm_speeds_mps,
+            gamma_mbps,
+            scenario.epsilon,
+            scenario.bin_length_m,
+            cell_rule=scenario.cell_rule,
+            handover_tolerance_m=scenario.handover_tolerance_m,
+        )
     return covered_length_agreement(scenario.network, estimated, model)
