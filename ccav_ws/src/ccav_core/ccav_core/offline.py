@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import bisect
 import dataclasses
-import functools
 import gc
 import hashlib
 import io
@@ -45,6 +44,7 @@ from ccav_core.routing.facade import (
     route,
 )
 from ccav_core.routing.two_layer import warm_up_queries
+from ccav_core.sources import sources_digest
 
 
 class InvalidRouteQuery(CcavError):
@@ -64,20 +64,10 @@ def cell_cache_dir() -> pathlib.Path:
     return pathlib.Path(root) / "cells"
 
 
-@functools.cache
-def _sources_digest() -> str:
-    """The ccav_core sources' digest: a change of the code invalidates every cached map."""
-    package = pathlib.Path(__file__).resolve().parent
-    digest = hashlib.sha256()
-    for path in sorted(package.rglob("*.py")):
-        digest.update(str(path.relative_to(package)).encode() + b"\0" + path.read_bytes())
-    return digest.hexdigest()
-
-
 def cell_map_key(scenario: Scenario, gamma_mbps: float) -> str:
     """The cache key of one model cell map: everything the map is computed from."""
     digest = hashlib.sha256(f"{CELL_CACHE_FORMAT}|{float(gamma_mbps)!r}|".encode())
-    digest.update(_sources_digest().encode())
+    digest.update(sources_digest().encode())
     digest.update(scenario.text.encode() + b"\0" + scenario.network_sha256.encode())
     for array in (scenario.bs_xy_m, scenario.esm_speeds_mps, scenario.bs_channels):
         digest.update(b"\0" if array is None else np.ascontiguousarray(array).tobytes())
