@@ -471,10 +471,11 @@ def route_many(
     goal and gamma_mbps on, without started_s (so best_effort and pareto_routes are its 8th
     and 9th entries). The two-layer queries (``two_layer`` or the default algorithm) between
     distinct RIs and without a Pareto front are routed in one compiled pass per cell map
-    (``two_layer_batch.route_many``: the same answers), unless Two-Layer plans as driven (then
-    by ``route``, one driven search each: the same answers); the others, and those that pass finds
-    no route for with relaxation or best effort asked, by ``route`` (columns carry no Pareto
-    front: ask ``route`` for those)."""
+    (``two_layer_batch.route_many``: the same answers); where Two-Layer plans as driven, that
+    pass answers only the queries it finds no route for (``route`` answers those with the same
+    tables), the others go to ``route``, one driven search each; the others, and those that pass
+    finds no route for with relaxation or best effort asked, by ``route`` (columns carry no
+    Pareto front: ask ``route`` for those)."""
     began = time.perf_counter() if started_s is None else started_s
     by_map: dict[int, list[int]] = {}
     n, gammas = snapshot.network.n_intersections, snapshot.gammas_mbps
@@ -483,7 +484,6 @@ def route_many(
         gamma = _as_gamma(gamma_mbps)
         if (
             algorithm in ("", TWO_LAYER.name)
-            and not snapshot.two_layer_as_driven
             and _is_intersection(start, n)
             and _is_intersection(goal, n)
             and start != goal
@@ -499,10 +499,11 @@ def route_many(
         many = route_two_layer_many(
             prepared.index, [queries[q][0] for q in chosen], [queries[q][1] for q in chosen]
         )
-        routed = many.routed & (many.trip_duration_s > 0)  # else route's covered_fraction rule
-        positions = np.asarray(chosen, np.int64)[routed]
-        parts.append((positions, _found_columns(snapshot, prepared, many, routed, began)))
-        answered[positions] = True
+        if not snapshot.two_layer_as_driven:
+            routed = many.routed & (many.trip_duration_s > 0)  # else route's covered_fraction rule
+            positions = np.asarray(chosen, np.int64)[routed]
+            parts.append((positions, _found_columns(snapshot, prepared, many, routed, began)))
+            answered[positions] = True
         for q in np.asarray(chosen)[many.not_found].tolist():  # no gamma relaxation asked
             if not any(queries[q][4:5] + queries[q][7:8]):  # relaxation, best effort
                 unrouted.append((q, prepared, gammas[first]))
