@@ -10,6 +10,7 @@ CORE = pathlib.Path(__file__).resolve().parents[1] / "ccav_core"
 LAYERS = (
     "errors",
     "chunked",
+    "sources",
     "kernels",
     "checkpoint",
     "revision",
