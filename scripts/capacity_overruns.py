@@ -295,8 +295,9 @@ def main() -> None:
 
     def booked_at(av, t_s: float):
         """AV ``av``'s booking as the router had it at ``t_s`` (None: not booked yet): from its
-        last progress report before then, else its hold (departing as answered)."""
-        if admitted_s[av] > t_s:
+        last progress report before then, else its hold (departing as answered); an AV whose
+        answer is not in the bag is not booked."""
+        if av not in admitted_s or admitted_s[av] > t_s:
             return None
         reports = [r for r in history.progress.get(av, ()) if r[0] <= t_s]
         route = route_of[av]
