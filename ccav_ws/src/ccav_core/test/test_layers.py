@@ -10,7 +10,6 @@ CORE = pathlib.Path(__file__).resolve().parents[1] / "ccav_core"
 LAYERS = (
     "errors",
     "chunked",
-    "sources",
     "kernels",
     "checkpoint",
     "revision",
