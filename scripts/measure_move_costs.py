@@ -40,9 +40,8 @@ from ccav_core.offline import model_snapshot
 from ccav_core.routing.baselines import RoadGraph, cruise_route, shortest_time_route
 from ccav_core.routing.driven_search import fastest_driven_route
 from ccav_core.routing.facade import RouteStatus, route
-from ccav_core.routing.move_cost import driven_duration_s, planned_duration_s
+from ccav_core.routing.move_cost import driven_duration_s, move_pair_graph, planned_duration_s
 from ccav_core.routing.registry import ALGORITHMS as REGISTRY
-from ccav_core.routing.two_layer import driven_cc_route
 
 
 def networks() -> list[tuple[str, object]]:
@@ -71,7 +70,7 @@ def road_nets(trials: int) -> None:
             trial = random_trial(network, classes, 0, t)
             esm = trial.esm_speeds_mps
             road = RoadGraph(network, esm)
-            assert road.move_pairs  # built once per ESM by the router: not in the query time
+            assert road.move_pairs.lists  # built once per ESM by the router: not in the query time
             began = time.process_time()
             answer = shortest_time_route(road, trial.start, trial.goal)
             search_s.append(time.process_time() - began)
@@ -127,20 +126,18 @@ def experiment_trials() -> None:
 def routed_pairs(pairs: int) -> None:
     """Through the router's facade, on each network's scenario ESM and model cells: the pairs
     (random start/goal) where some algorithm's route is faster as driven than Shortest Time's;
-    where Two-Layer's route is slower as driven than the fastest fully covered route as driven
-    (``driven_search`` on the segments Two-Layer can drive whole, ``MapRouting.cc_move_pairs``:
-    under the coverage cell rule exactly the fully covered ones) and where the cruise-time
-    route of its tables (Two-Layer before) is; the routes no cell walk drives (Two-Layer's
-    fallback to its tables' route); and Two-Layer's CPU time per query (p50) as driven against
-    its tables' (``TwoLayerIndex.route``) in the same run."""
+    and where Two-Layer's route (the fastest fully covered route in cruise time) is slower as
+    driven than the fastest fully covered route as driven (``driven_search`` on the segments
+    Two-Layer can drive whole, ``LayeredCells.segment_cc_drivable``: under the coverage cell
+    rule exactly the fully covered ones)."""
     for name, scenario in networks():
         snapshot = model_snapshot(scenario, [scenario.gamma_mbps])
-        network, esm, prepared = scenario.network, snapshot.esm_speeds_mps, snapshot.maps[0]
-        covered_graph = prepared.cc_move_pairs
+        network, esm = scenario.network, snapshot.esm_speeds_mps
+        covered = snapshot.maps[0].layered.segment_cc_drivable
+        covered_graph = move_pair_graph(network, np.where(covered, esm, 0.0))
         rng = np.random.default_rng(5)
-        routed = beaten = covered_routes = cc_slower = tables_slower = no_walk = 0
-        lead_s = cc_lead_s = tables_lead_s = 0.0
-        driven_cpu_s, tables_cpu_s = [], []
+        routed = beaten = covered_routes = cc_slower = 0
+        lead_s = cc_lead_s = 0.0
         for start, goal in rng.integers(0, network.n_intersections, (pairs, 2)).tolist():
             answers = [
                 route(snapshot, start, goal, scenario.gamma_mbps, a, seed=1) for a in REGISTRY
@@ -151,28 +148,12 @@ def routed_pairs(pairs: int) -> None:
                 if a.status is RouteStatus.OK
             }
             if start != goal and "two_layer" in driven_s:
-                first = [
-                    s
-                    for s in snapshot.road.options(start).tolist()
-                    if covered_graph.speed_mps[s] > 0
-                ]
-                fastest_s = driven_duration_s(
-                    network, fastest_driven_route(covered_graph, first, goal).segment_ids, esm
-                )
-                began = time.process_time()
-                walked = driven_cc_route(snapshot, prepared, start, goal)
-                driven_cpu_s.append(time.process_time() - began)
-                began = time.process_time()
-                tables = prepared.index.route(start, goal)
-                tables_cpu_s.append(time.process_time() - began)
-                no_walk += walked is None
+                first = [s for s in snapshot.road.options(start).tolist() if covered[s]]
+                fastest = fastest_driven_route(covered_graph, first, goal).segment_ids
+                cc_lead = driven_s["two_layer"] - driven_duration_s(network, fastest, esm)
                 covered_routes += 1
-                cc_lead = driven_s["two_layer"] - fastest_s
                 cc_slower += cc_lead > 1e-9
                 cc_lead_s = max(cc_lead_s, cc_lead)
-                tables_lead = driven_duration_s(network, tables.segment_ids, esm) - fastest_s
-                tables_slower += tables_lead > 1e-9
-                tables_lead_s = max(tables_lead_s, tables_lead)
             if start == goal or "shortest_time" not in driven_s:
                 continue
             routed += 1
@@ -181,13 +162,9 @@ def routed_pairs(pairs: int) -> None:
             lead_s = max(lead_s, lead)
         print(
             f"{name:9s} {routed} routed pairs: some algorithm faster as driven than Shortest "
-            f"Time on {beaten} (by at most {lead_s:.2f} s); of {covered_routes} Two-Layer "
-            f"routes, slower as driven than the fastest fully covered route as driven: "
-            f"{cc_slower} (by at most {cc_lead_s:.2f} s; the tables' cruise-time route: "
-            f"{tables_slower}, by at most {tables_lead_s:.2f} s), no cell walk: {no_walk}; "
-            f"Two-Layer CPU p50 {1e3 * np.median(driven_cpu_s):.2f} ms as driven, "
-            f"{1e3 * np.median(tables_cpu_s):.2f} ms the tables' "
-            f"({np.median(driven_cpu_s) / np.median(tables_cpu_s):.1f}x)"
+            f"Time on {beaten} (by at most {lead_s:.2f} s); Two-Layer's route slower as "
+            f"driven than the fastest fully covered route as driven on {cc_slower} of "
+            f"{covered_routes} (by at most {cc_lead_s:.2f} s)"
         )
 
 

@@ -69,12 +69,14 @@ if [ "$(cat "$CCAV_ROOT/ccav_ws/install/.ccav-src" 2>/dev/null)" != "$src_hash" 
   log "workspace built in $(( $(date +%s) - start )) s"
 fi
 
-# numba's cache is kept per version of the ccav_core sources (ccav_core.kernels): whenever any
-# Python source changed, the nodes' kernels are compiled for the new version here
-# (ccav_core.precompile), not by a node at its first map.
+# numba's cache (cache=True) keys a compiled function by its own file: one that calls compiled
+# functions of other modules would keep their old code after they change. So every cached
+# function is dropped whenever any Python source changed, and the nodes' kernels are compiled
+# again here (ccav_core.precompile), not by a node at its first map.
 py_hash="$(cd "$CCAV_ROOT/ccav_ws/src" && find . -name '*.py' ! -path '*/__pycache__/*' -print0 \
   | LC_ALL=C sort -z | xargs -0 -r sha1sum | sha1sum | cut -d' ' -f1)"
 if [ "$(cat "$CCAV_ROOT/ccav_ws/install/.ccav-py" 2>/dev/null)" != "$py_hash" ]; then
+  find "$CCAV_ROOT/ccav_ws/src" -path '*/__pycache__/*' \( -name '*.nbi' -o -name '*.nbc' \) -delete
   log "compiling the numba kernels"
   (
     export CCAV_ROOT

@@ -28,7 +28,6 @@ from ccav_core.capacity.stays import route_stays
 from ccav_core.cctc.association import serving_association
 from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.cells.types import CellMap
-from ccav_core.model.cell_rule import CellRule
 from ccav_core.model.scenario import load_scenario
 from ccav_core.routing.batch import SegmentShapes, columns_of, split
 from ccav_core.routing.facade import (
@@ -70,12 +69,7 @@ def model_maps(revision: int) -> list[CellMap]:
 
 
 MAPS = model_maps(1)
-SNAPSHOT = build_snapshot(  # as the router builds it (Two-Layer as driven under the coverage rule)
-    SCENARIO.network,
-    SCENARIO.esm_speeds_mps,
-    MAPS,
-    two_layer_as_driven=SCENARIO.cell_rule is CellRule.COVERAGE,
-)
+SNAPSHOT = build_snapshot(SCENARIO.network, SCENARIO.esm_speeds_mps, MAPS)
 COVERED = sorted(set().union(*(c.intersections for c in MAPS[1].cells)))
 
 

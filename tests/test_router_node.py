@@ -12,7 +12,6 @@ from conftest import SMALL_SCENARIO, ccav, spin_until
 
 from ccav_bringup.launcher import NodeSpec, find_executable
 from ccav_core.cells.model_cells import cells_from_model
-from ccav_core.model.cell_rule import CellRule
 from ccav_core.model.scenario import load_scenario
 from ccav_core.routing.facade import build_snapshot, route
 from ccav_msgs.msg import GammaCellMap
@@ -88,12 +87,7 @@ def publish_model_maps(ros_probe):
                 cell_map, ros_probe.get_clock().now().to_msg(), scenario.bin_length_m, 0
             )
         )
-    snapshot = build_snapshot(
-        scenario.network,
-        scenario.esm_speeds_mps,
-        maps,
-        two_layer_as_driven=scenario.cell_rule is CellRule.COVERAGE,  # as the router builds it
-    )
+    snapshot = build_snapshot(scenario.network, scenario.esm_speeds_mps, maps)
     return scenario, maps, snapshot, publishers
 
 

@@ -13,7 +13,6 @@ from conftest import SMALL_SCENARIO, wait_for
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 
-from ccav_core.model.cell_rule import CellRule
 from ccav_core.model.scenario import load_scenario
 from ccav_core.offline import model_cell_maps, result_document
 from ccav_core.routing.facade import build_snapshot, route
@@ -200,12 +199,7 @@ def test_a_standby_process_holds_no_numba_and_its_snapshot_routes_as_a_compiled_
         timeout=180,
     )
     assert child.returncode == 0, child.stderr[-2000:]
-    compiled = build_snapshot(
-        SCENARIO.network,
-        SCENARIO.esm_speeds_mps,
-        list(MAPS.values()),
-        two_layer_as_driven=SCENARIO.cell_rule is CellRule.COVERAGE,  # as the router plans
-    )
+    compiled = build_snapshot(SCENARIO.network, SCENARIO.esm_speeds_mps, list(MAPS.values()))
     expected = [result_document(route(compiled, *q)) for q in queries]
     drop = "planning_time_s"
     assert [{k: v for k, v in d.items() if k != drop} for d in json.loads(child.stdout)] == [

@@ -317,7 +317,7 @@ def compare_shortest_time(name: str, snapshot: RoutingSnapshot, queries, gamma: 
     time per query (a query preempted on a loaded machine takes several times it in wall
     time)."""
     began = time.perf_counter()
-    assert snapshot.road.move_pairs  # built once per ESM
+    assert snapshot.road.move_pairs and snapshot.road.move_pairs.lists  # built once per ESM
     build_ms = (time.perf_counter() - began) * 1e3
     driven_s, cruise_s, truncated = [], [], 0
     for start, goal in queries:

@@ -9,13 +9,6 @@ dispatchers and Python callers pay no wrapper. Inside ``interpreted()``, a kerne
 dispatcher yet runs its Python function instead, with the same operations in the same order
 (no fast-math), hence the same results: a process that answers one query from a cached
 routing snapshot (``ccav route``) needs no numba at all.
-
-numba's cache checks only the text of a kernel's own file, yet a compiled kernel holds the
-code of the kernels and constants it uses from other modules; and it stamps an entry when the
-kernel is compiled, not when its module was imported. So the cache goes in a directory of its
-own per version of the sources (``ccav_core.sources``, read when the first kernel is defined):
-a change of any module, an edit while a process runs or a checkout of another version never
-loads code compiled from other sources. The newest ``CACHE_VERSIONS`` directories are kept.
 """
 
 from __future__ import annotations
@@ -23,18 +16,12 @@ from __future__ import annotations
 import contextlib
 import contextvars
 import functools
-import os
-import pathlib
-import shutil
 import sys
 import threading
 from collections.abc import Callable, Iterator
 from typing import Any
 
-from ccav_core.sources import sources_digest
-
 NUMBA_OPTIONS = {"cache": True, "nogil": True}
-CACHE_VERSIONS = 4  # numba cache directories kept, one per version of the sources
 _interpreting = contextvars.ContextVar("ccav_kernels_interpreting", default=False)
 _lock = threading.RLock()
 _kernels: list[Kernel] = []
@@ -74,7 +61,6 @@ def kernel(function: Callable) -> Any:
             from numba import njit
 
             return njit(**NUMBA_OPTIONS)(function)
-        sources_digest()  # the sources as imported: the version the cache is keyed on
         wrapped = Kernel(function)
         _kernels.append(wrapped)
         return wrapped
@@ -87,9 +73,8 @@ def compile_kernels() -> None:
     with _lock:
         if _compiling:
             return
-        from numba import config, njit
+        from numba import njit
 
-        config.CACHE_DIR = str(_versioned_cache_dir(config.CACHE_DIR))
         for wrapped in _kernels:
             wrapped._dispatcher = njit(**NUMBA_OPTIONS)(wrapped.py_func)
         namespaces = {id(k.py_func.__globals__): k.py_func.__globals__ for k in _kernels}
@@ -101,22 +86,6 @@ def compile_kernels() -> None:
                 if isinstance(value, Kernel):
                     namespace[name] = value._dispatcher
         _compiling = True
-
-
-def _versioned_cache_dir(user_dir: str) -> pathlib.Path:
-    """numba's cache directory for these sources, under ``user_dir`` ($NUMBA_CACHE_DIR) or
-    ccav_core's ``__pycache__``; the older versions' beyond ``CACHE_VERSIONS`` removed."""
-    root = pathlib.Path(user_dir or pathlib.Path(__file__).resolve().parent / "__pycache__")
-    directory = root / f"numba-{sources_digest()[:16]}"
-    try:
-        directory.mkdir(parents=True, exist_ok=True)
-        os.utime(directory)  # the version in use is the newest
-        versions = sorted(root.glob("numba-*"), key=lambda d: d.stat().st_mtime, reverse=True)
-    except OSError:  # not writable: numba falls back to its own locations (and logs nothing)
-        return directory
-    for old in versions[CACHE_VERSIONS:]:
-        shutil.rmtree(old, ignore_errors=True)
-    return directory
 
 
 @contextlib.contextmanager

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import bisect
 import dataclasses
+import functools
 import gc
 import hashlib
 import io
@@ -34,7 +35,6 @@ from ccav_core.cells.model_cells import cells_from_model
 from ccav_core.cells.types import CellMap
 from ccav_core.errors import CcavError
 from ccav_core.model.bs_placement import closest_pair
-from ccav_core.model.cell_rule import CellRule
 from ccav_core.model.scenario import Scenario
 from ccav_core.routing.facade import (
     GAMMA_TOLERANCE_MBPS,
@@ -44,7 +44,6 @@ from ccav_core.routing.facade import (
     route,
 )
 from ccav_core.routing.two_layer import warm_up_queries
-from ccav_core.sources import sources_digest
 
 
 class InvalidRouteQuery(CcavError):
@@ -64,10 +63,20 @@ def cell_cache_dir() -> pathlib.Path:
     return pathlib.Path(root) / "cells"
 
 
+@functools.cache
+def _sources_digest() -> str:
+    """The ccav_core sources' digest: a change of the code invalidates every cached map."""
+    package = pathlib.Path(__file__).resolve().parent
+    digest = hashlib.sha256()
+    for path in sorted(package.rglob("*.py")):
+        digest.update(str(path.relative_to(package)).encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()
+
+
 def cell_map_key(scenario: Scenario, gamma_mbps: float) -> str:
     """The cache key of one model cell map: everything the map is computed from."""
     digest = hashlib.sha256(f"{CELL_CACHE_FORMAT}|{float(gamma_mbps)!r}|".encode())
-    digest.update(sources_digest().encode())
+    digest.update(_sources_digest().encode())
     digest.update(scenario.text.encode() + b"\0" + scenario.network_sha256.encode())
     for array in (scenario.bs_xy_m, scenario.esm_speeds_mps, scenario.bs_channels):
         digest.update(b"\0" if array is None else np.ascontiguousarray(array).tobytes())
@@ -240,7 +249,6 @@ def model_snapshot(
             scenario.network,
             scenario.esm_speeds_mps,
             model_cell_maps(scenario, gammas, cache_dir),
-            two_layer_as_driven=scenario.cell_rule is CellRule.COVERAGE,
         )
 
     def build_to_keep() -> RoutingSnapshot:

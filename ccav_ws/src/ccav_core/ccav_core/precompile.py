@@ -1,10 +1,9 @@
 """Compile the numba kernels the nodes use into numba's cache, ahead of the nodes.
 
-``python -m ccav_core.precompile`` (``./ccav``'s setup runs it whenever a Python source changed:
-numba's cache is kept per version of the sources, ``ccav_core.kernels``): cells from rate
-counts (the rate map's ``CellBuilder``), a routing snapshot, its update, batch routes and single
-routes of every algorithm and of Two-Layer as driven, on the packaged city (a real street
-network with move restrictions), and the walk over a received cell map's CDR
+``python -m ccav_core.precompile`` (``./ccav``'s setup runs it whenever a Python source changed,
+after dropping the old cache): cells from rate counts (the rate map's ``CellBuilder``), a routing
+snapshot, its update, batch routes and single routes of every algorithm, on the packaged city
+(a real street network with move restrictions), and the walk over a received cell map's CDR
 (``cell_index_from_cdr``), so each kernel is compiled for the argument types the nodes pass.
 Without it a node compiles a kernel the first time it needs one and answers nothing meanwhile:
 the batch-route kernel alone takes 15-45 s to compile on these 2 cores.
@@ -45,11 +44,6 @@ def main() -> None:
     for name in ALGORITHMS:  # each algorithm's kernels (Greedy s.t. CC's drivable segments, ...)
         for start, goal, *_ in queries[:8]:
             route(snapshot, start, goal, gamma, name)
-    driven = build_snapshot(
-        scenario.network, scenario.esm_speeds_mps, maps, two_layer_as_driven=True
-    )
-    for start, goal, *_ in queries[:8]:  # the label search and the cell walk (`coverage` rule)
-        route(driven, start, goal, gamma, "two_layer")
     cell_index_from_cdr(EMPTY_CELL_MAP_CDR, 0)  # the router's walk over a received map
     print(f"numba kernels compiled or loaded in {time.perf_counter() - began:.0f} s")
 

@@ -147,7 +147,7 @@ def test_shortest_time_is_the_fastest_route_as_driven():
             if answer.path is None:
                 continue
             assert not answer.truncated
-            to_goal_s = graph.time_to(goal)
+            to_goal_s = dijkstra(graph.reverse, indices=graph.arrival_node(goal))
             least_planned = min(planned_duration_s(network, r, speeds) for r in every)
             first = graph.first_nodes(road.options(start))
             assert math.isclose(to_goal_s[first].min(), least_planned, rel_tol=1e-12)
@@ -265,21 +265,6 @@ def test_the_move_pair_graph_leaves_out_undrivable_segments():
     network = line([100.0, 100.0, 100.0])
     graph = move_pair_graph(network, np.array([10.0, 0.0, 10.0]))
     assert graph.node_segment.tolist() == [0, 2] and graph.first_node[1] == -1
-    to_goal_s = graph.time_to(3)
+    to_goal_s = dijkstra(graph.reverse, indices=graph.arrival_node(3))
     assert np.isinf(to_goal_s[graph.first_nodes([0])]).all()
     assert to_goal_s[graph.first_nodes([2])][0] == pytest.approx(10.0)
-
-
-def test_the_time_to_an_ri_is_scipys_dijkstra_on_the_reversed_graph():
-    from scipy.sparse import csr_matrix
-
-    network = manhattan_grid(6, 7, 80.0)
-    rng = np.random.default_rng(4)
-    speeds = rng.choice([0.0, 10.0, 20.0, 30.0], size=network.n_segments, p=[0.1, 0.3, 0.3, 0.3])
-    graph = move_pair_graph(network, speeds)
-    n = len(graph.reverse_ptr) - 1
-    tails = np.repeat(np.arange(n), np.diff(graph.reverse_ptr))
-    reverse = csr_matrix((graph.reverse_s, (tails, graph.reverse_node)), shape=(n, n))
-    for goal in rng.choice(network.n_intersections, size=8, replace=False).tolist():
-        expected = dijkstra(reverse, indices=graph.arrival_node(goal))
-        assert np.allclose(graph.time_to(goal), expected, rtol=1e-12, equal_nan=False)

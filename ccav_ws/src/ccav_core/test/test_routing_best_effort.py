@@ -128,14 +128,14 @@ def test_best_effort_is_the_lexicographic_optimum_of_the_oracle(case):
             time_us, uncovered_us = cost_of(answer.segment_ids, costs)
             assert network.forbidden_moves(list(answer.segment_ids)) == 0
             assert answer.intersection_ids[0] == start and answer.intersection_ids[-1] == goal
-            if plain.status is RouteStatus.OK:  # Two-Layer's route (as driven, when so planned)
+            assert (uncovered_us, time_us) == optimum, (start, goal)
+            if plain.status is RouteStatus.OK:
                 counts["ok"] += 1
-                assert optimum[0] == 0 == uncovered_us and time_us >= optimum[1], (start, goal)
+                assert optimum[0] == 0
                 assert answer == dataclasses.replace(plain, planning_time_s=answer.planning_time_s)
                 assert answer.uncovered_s == 0 and answer.uncovered_stretches == ()
                 continue
             counts["best effort"] += 1
-            assert (uncovered_us, time_us) == optimum, (start, goal)
             assert plain.status is RouteStatus.NO_ROUTE and optimum[0] > 0
             assert answer.status is RouteStatus.BEST_EFFORT
             stretches = answer.uncovered_stretches

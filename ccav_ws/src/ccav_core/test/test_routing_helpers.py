@@ -190,25 +190,3 @@ def test_walker_rejects_touching_runs_without_core_node():
     b = make_cell(strip, 1, {2, 3}, [(2, 3)], [(1, 2, 50.0, 100.0)])
     segs = [segment_between(strip, 0, 1), segment_between(strip, 1, 2)]
     assert not walk_is_cc_feasible(strip, cell_map(a, b), [0, 1, 2], segs)
-
-
-def two_layer_is_optimal(snapshot, prepared, fast, best, start: int, goal: int) -> bool:
-    """Whether Two-Layer's answer ``fast`` (a RouteResult) is optimal given the cruise-time
-    oracle's route ``best``: the same time, or on a snapshot planning as driven, the tables'
-    route at the oracle's time and ``fast`` as fast as driven as the driven search over the
-    segments the cells drive whole (``MapRouting.cc_move_pairs``)."""
-    from ccav_core.routing.driven_search import fastest_driven_route
-    from ccav_core.routing.move_cost import driven_duration_s
-
-    close = lambda a, b: abs(a - b) <= 1e-9 * max(1.0, abs(b))  # noqa: E731
-    if not snapshot.two_layer_as_driven:
-        return close(fast.trip_duration_s, best.trip_duration_s)
-    tables = prepared.index.route(start, goal)
-    graph, esm = prepared.cc_move_pairs, prepared.layered.esm_speeds_mps
-    first = [s for s in snapshot.road.options(start).tolist() if graph.speed_mps[s] > 0]
-    fastest = fastest_driven_route(graph, first, goal).segment_ids
-    network = snapshot.network
-    return close(tables.trip_duration_s, best.trip_duration_s) and close(
-        driven_duration_s(network, list(fast.segment_ids), esm),
-        driven_duration_s(network, fastest, esm),
-    )

@@ -14,7 +14,7 @@ from test_routing_two_layer import _assert_same_index, cases, same_time
 
 from ccav_core.cells.disc_cells import disc_cell_map
 from ccav_core.model.roadnet import manhattan_grid
-from ccav_core.routing.facade import build_snapshot, update_snapshot
+from ccav_core.routing.facade import build_snapshot, route, update_snapshot
 from ccav_core.routing.oracle import oracle_graph, oracle_route
 
 
@@ -26,9 +26,9 @@ def assert_oracle(snapshot, queries) -> int:
         for start, goal in queries:
             if start == goal:
                 continue
-            fast = prepared.index.route(start, goal)  # the landmark search on the overlay
+            fast = route(snapshot, start, goal, prepared.gamma_mbps)
             best = oracle_route(graph, prepared.layered, start, goal)
-            assert (fast is not None) == (best is not None), (start, goal)
+            assert (fast.status.name == "OK") == (best is not None), (start, goal)
             if best is not None:
                 found += 1
                 assert same_time(fast.trip_duration_s, best.trip_duration_s), (start, goal)

@@ -10,13 +10,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from test_routing_helpers import (
-    cell_map,
-    draw_disc_case,
-    make_cell,
-    two_layer_is_optimal,
-    walk_is_cc_feasible,
-)
+from test_routing_helpers import cell_map, draw_disc_case, make_cell, walk_is_cc_feasible
 
 from ccav_core.cells.disc_cells import disc_cell_map
 from ccav_core.model.roadnet import RoadNetwork, manhattan_grid
@@ -362,19 +356,20 @@ def test_sumo_nets_every_route_is_legal_and_two_layer_is_the_oracle(sumo_snapsho
                 )
                 assert paper.status is fast.status
                 continue
-            assert fast.status is RouteStatus.OK
-            assert two_layer_is_optimal(sumo_snapshot, prepared, fast, best, start, goal)
+            assert fast.status is RouteStatus.OK and same_time(
+                fast.trip_duration_s, best.trip_duration_s
+            )
             assert walk_is_cc_feasible(
                 network, prepared.cell_map, fast.intersection_ids, fast.segment_ids
             )
-            if not paper.enumeration_truncated and len(set(best.cell_sequence)) == len(
-                best.cell_sequence
+            if not paper.enumeration_truncated and len(set(fast.cell_sequence)) == len(
+                fast.cell_sequence
             ):
                 assert paper.status is RouteStatus.OK and same_time(
-                    paper.trip_duration_s, best.trip_duration_s
+                    paper.trip_duration_s, fast.trip_duration_s
                 )
             elif paper.status is RouteStatus.OK:
-                assert paper.trip_duration_s >= best.trip_duration_s * (1 - REL)
+                assert paper.trip_duration_s >= fast.trip_duration_s * (1 - REL)
     assert outcomes["OK"] >= 10 and outcomes["NO_ROUTE"] >= 1, outcomes
 
 

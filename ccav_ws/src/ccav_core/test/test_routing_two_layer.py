@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from test_routing_helpers import draw_disc_case, two_layer_is_optimal, walk_is_cc_feasible
+from test_routing_helpers import draw_disc_case, walk_is_cc_feasible
 
 from ccav_core import chunked, offline
 from ccav_core.cells.disc_cells import disc_cell_map
@@ -112,7 +112,7 @@ def test_two_layer_equals_the_oracle_on_model_cells(model_snapshot):
                 assert fast.status.name == "OK" if start == goal else fast.status.name == "NO_ROUTE"
                 continue
             found += 1
-            assert two_layer_is_optimal(model_snapshot, prepared, fast, best, start, goal)
+            assert same_time(fast.trip_duration_s, best.trip_duration_s)
             assert walk_is_cc_feasible(
                 layered.network, cells, fast.intersection_ids, fast.segment_ids
             )

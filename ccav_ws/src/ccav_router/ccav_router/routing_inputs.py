@@ -18,7 +18,6 @@ from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 
 from ccav_core.kernels import interpreted as interpreted_kernels
-from ccav_core.model.cell_rule import CellRule
 from ccav_core.model.scenario import Scenario
 from ccav_core.routing.facade import RoutingSnapshot, build_snapshot
 from ccav_core.trust.validation import InvalidInput, MapBounds, check_topic
@@ -70,13 +69,7 @@ class RoutingInputs:
         network = scenario.network
         with self._kernels():
             self.initial = (
-                build_snapshot(
-                    network,
-                    scenario.esm_speeds_mps,
-                    two_layer_as_driven=scenario.cell_rule is CellRule.COVERAGE,
-                )
-                if warm is None
-                else warm.snapshot
+                build_snapshot(network, scenario.esm_speeds_mps) if warm is None else warm.snapshot
             )
         self._esm_speeds_mps = (  # the last ESM handed in
             self.initial.esm_speeds_mps if warm is None else warm.esm_speeds_mps

@@ -34,22 +34,18 @@ label ending at the goal is a route timed exactly; the search stops when the lea
 reaches the best route's time: that route is the fastest as driven (to ``TIE_S``).
 
 The search is bounded: after ``max_expansions`` labels expanded with a route already found,
-it returns the fastest route found so far, flagged as cut short. It runs as one compiled
-kernel (``_label_search``): labels in growing arrays, windows in an append-only pool, the
-labels of a window chained from a dict of its hash (rivals compared by content), heap entries
-ordered as (key, label, move).
+it returns the fastest route found so far, flagged as cut short.
 """
 
 from __future__ import annotations
 
+import heapq
 import math
 from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ccav_core.kernels import kernel
-from ccav_core.routing.alt_search import _doubled, _pop, _push
 from ccav_core.routing.move_cost import MovePairGraph
 
 TIE_S = 1e-9  # a label whose bound is within this of the best time is not expanded
@@ -74,119 +70,63 @@ def fastest_driven_route(
 ) -> DrivenSearch:
     """The route starting on one of ``first_segments`` (the undrivable ones ignored) and ending
     at RI ``goal`` fastest as driven at ``graph``'s segment caps (module docstring)."""
-    caps = graph.speed_mps[graph.speed_mps > 0]
-    if not len(caps):
-        return DrivenSearch(None, 0, False)
-    to_goal_s = graph.time_to(goal)
+    from scipy.sparse.csgraph import dijkstra
+
+    to_goal_s = dijkstra(graph.reverse, indices=graph.arrival_node(goal))
     onward_s = np.full(len(graph.length_m), np.inf)  # the least bound from a segment's end on
     leaving = np.flatnonzero(np.diff(graph.move_ptr) > 0)
     onward_s[leaving] = np.minimum.reduceat(to_goal_s[graph.move_node], graph.move_ptr[leaving])
+    onward, to_goal = onward_s.tolist(), to_goal_s.tolist()
+    length, cap_sq, ends, move_ptr, move_to, move_node = graph.lists
+    caps = graph.speed_mps[graph.speed_mps > 0]
+    if not len(caps):
+        return DrivenSearch(None, 0, False)
     a2 = 2 * graph.acceleration_mps2
     slowest_sq, fastest_sq = float(caps.min()) ** 2, float(caps.max()) ** 2
-    route, routes, truncated = _label_search(
-        graph.length_m,
-        graph.speed_mps**2,
-        graph.segment_to,
-        graph.move_ptr,
-        graph.move_to,
-        graph.move_node,
-        onward_s,
-        to_goal_s,
-        np.asarray(first_segments, dtype=np.int64),
-        int(goal),
-        slowest_sq,
-        (fastest_sq - slowest_sq) / a2,
-        a2,
-        int(max_expansions),
-        TIE_S,
-    )
-    return DrivenSearch(route.tolist() if route[0] >= 0 else None, int(routes), bool(truncated))
+    reach_m = (fastest_sq - slowest_sq) / a2
 
+    # labels by id: last segment, parent label, window, committed time (C), psi, time with a
+    # free end; alive
+    segment: list[int] = []
+    parent: list[int] = []
+    window: list[tuple[int, ...]] = []
+    committed_s: list[float] = []
+    psi_sq: list[float] = []
+    free_s: list[float] = []
+    alive: list[bool] = []
+    by_state: dict[object, list[int]] = {}  # window (the last segment if empty): its labels
+    heap: list[tuple[float, int, int]] = []  # (key, label, -1) or a move not timed yet:
+    # (the label's free-end time + the move's pair-cost bound to the goal, label, move)
+    best_label, best_s, routes, expansions = -1, math.inf, 0, 0
 
-@kernel
-def _label_search(
-    length, cap_sq, ends, move_ptr, move_to, move_node, onward, to_goal, firsts, goal,
-    slowest_sq, reach_m, a2, max_expansions, tie_s,
-):  # fmt: skip
-    """The search of the module docstring: (the route's segments, or [-1] for none; the
-    complete routes timed; whether ``max_expansions`` cut it short). Labels live in growing
-    arrays, windows in an append-only pool; labels of one window are chained from a dict of
-    the window's hash (rivals compared by content); heap entries are (key, label x moves +
-    move + 1), a move of -1 the label itself, ordered as (key, label, move)."""
-    n_moves = len(move_to) + 1
-    size = 64
-    segment = np.empty(size, np.int64)
-    parent = np.empty(size, np.int64)
-    win_at = np.empty(size, np.int64)
-    win_len = np.empty(size, np.int64)
-    committed_s = np.empty(size)
-    psi_sq = np.empty(size)
-    free_s = np.empty(size)
-    alive = np.empty(size, np.bool_)
-    chained = np.empty(size, np.int64)  # the next label of the same window hash
-    pool = np.empty(256, np.int64)
-    pool_used, labels = 0, 0
-    bucket = dict()
-    bucket[-1 - len(length)] = -1  # typed (no window hashes so)
-    heap_key, heap_row, heap_size = np.empty(64), np.empty(64, np.int64), 0
-    best_label, best_s, routes, expansions = -1, np.inf, 0, 0
-    queue_label, queue_next, key = -1, -1, 0.0
-    k_first = 0
-    while True:
-        # the next extension: the first segments, then moves popped off the heap
-        if k_first < len(firsts):
-            queue_label, queue_next = -1, firsts[k_first]
-            k_first += 1
-            if cap_sq[queue_next] <= 0:
-                continue
-        else:
-            if heap_size == 0 or not heap_key[0] < best_s - tie_s:
-                break
-            if best_label >= 0 and expansions >= max_expansions:
-                return _route(segment, parent, best_label), routes, True
-            _, row = _pop(heap_key, heap_row, heap_size)
-            heap_size -= 1
-            label, move = row // n_moves, row % n_moves - 1
-            if not alive[label]:  # dropped: the label dominating it has its moves
-                continue
-            if move >= 0:
-                queue_label, queue_next = label, move_to[move]
-            else:
-                expansions += 1
-                last, base_s = segment[label], free_s[label]
-                for k in range(move_ptr[last], move_ptr[last + 1]):
-                    bound_s = base_s + to_goal[move_node[k]]
-                    if bound_s < best_s - tie_s:
-                        if heap_size == len(heap_key):
-                            heap_key, heap_row = _doubled(heap_key), _doubled(heap_row)
-                        _push(heap_key, heap_row, heap_size, bound_s, label * n_moves + k + 1)
-                        heap_size += 1
-                continue
-        label, nxt = queue_label, queue_next
-        # extend(label, nxt)
+    def new_label(
+        last: int, prev: int, tail: tuple[int, ...], c_s: float, start: float, driven_s: float
+    ) -> int:
+        segment.append(last)
+        parent.append(prev)
+        window.append(tail)
+        committed_s.append(c_s)
+        psi_sq.append(start)
+        free_s.append(driven_s)
+        alive.append(True)
+        return len(segment) - 1
+
+    def extend(label: int, nxt: int) -> None:
+        nonlocal best_label, best_s, routes
         if label < 0:
-            n, start_sq, before_s = 1, cap_sq[nxt], 0.0
-            seq = np.empty(1, np.int64)
+            seq, start_sq, before_s = (nxt,), cap_sq[nxt], 0.0
+        elif nxt in window[label]:  # a cycle inside the window: never faster (module docstring)
+            return
         else:
-            w0, wn = win_at[label], win_len[label]
-            cycle = False
-            for i in range(wn):
-                if pool[w0 + i] == nxt:
-                    cycle = True
-            if cycle:  # a cycle inside the window: never faster (module docstring)
-                continue
-            n, start_sq, before_s = wn + 1, psi_sq[label], committed_s[label]
-            seq = np.empty(n, np.int64)
-            seq[:wn] = pool[w0 : w0 + wn]
-        seq[n - 1] = nxt
+            seq, start_sq, before_s = window[label] + (nxt,), psi_sq[label], committed_s[label]
+        n = len(seq)
         # Remark 3's boundary speeds^2 over seq (entered at most at psi, left at the last cap)
-        forward = np.empty(n + 1)
-        forward[0] = min(start_sq, cap_sq[seq[0]])
+        forward = [min(start_sq, cap_sq[seq[0]])]
         for k in range(1, n):
             bound = min(cap_sq[seq[k - 1]], cap_sq[seq[k]])
-            forward[k] = min(bound, forward[k - 1] + a2 * length[seq[k - 1]])
-        forward[n] = min(cap_sq[nxt], forward[n - 1] + a2 * length[nxt])
-        speed_sq = forward.copy()
+            forward.append(min(bound, forward[k - 1] + a2 * length[seq[k - 1]]))
+        forward.append(min(cap_sq[nxt], forward[n - 1] + a2 * length[nxt]))
+        speed_sq = forward[:]
         for k in range(n - 1, -1, -1):
             speed_sq[k] = min(speed_sq[k], speed_sq[k + 1] + a2 * length[seq[k]])
         cut, tail_m = n, 0.0
@@ -202,118 +142,65 @@ def _label_search(
             else:
                 driven_s += t
         driven_s += c_s
-        is_route = ends[nxt] == goal  # a route: driving on past its goal is never faster
-        if is_route:
+        if ends[nxt] == goal:  # a route: driving on past its goal is never faster
             routes += 1
-            if not driven_s < best_s:
-                continue
-        else:
-            key = driven_s + onward[nxt]
-            if not key < best_s - tie_s:
-                continue
-        tail_n = 0 if is_route else n - cut
-        state = _window_hash(seq, cut, n, nxt)
-        head = bucket[state] if state in bucket else -1  # noqa: SIM401  (numba: get is Optional)
-        start = forward[cut]
-        if not is_route:
-            dominated = False
-            r = head
-            while r >= 0:
-                if (
-                    alive[r]
-                    and committed_s[r] <= c_s
-                    and psi_sq[r] >= start
-                    and _same_window(pool, win_at[r], win_len[r], segment[r], seq, cut, n)
-                ):
-                    dominated = True
-                    break
-                r = chained[r]
-            if dominated:
-                continue
-            r = head
-            while r >= 0:
-                if (
-                    alive[r]
-                    and c_s <= committed_s[r]
-                    and start >= psi_sq[r]
-                    and _same_window(pool, win_at[r], win_len[r], segment[r], seq, cut, n)
-                ):
-                    alive[r] = False
-                r = chained[r]
-        # a new label (the route's last one when is_route)
-        if labels == len(segment):
-            segment, parent, win_at, win_len = (
-                _doubled(segment), _doubled(parent), _doubled(win_at), _doubled(win_len)
-            )  # fmt: skip
-            committed_s, psi_sq, free_s = _doubled(committed_s), _doubled(psi_sq), _doubled(free_s)
-            alive, chained = _doubled(alive), _doubled(chained)
-        while pool_used + tail_n > len(pool):
-            pool = _doubled(pool)
-        pool[pool_used : pool_used + tail_n] = seq[cut : cut + tail_n]
-        new = labels
-        labels += 1
-        segment[new], parent[new], win_at[new], win_len[new] = nxt, label, pool_used, tail_n
-        committed_s[new], free_s[new], alive[new] = c_s, driven_s, True
-        psi_sq[new] = 0.0 if is_route else start
-        pool_used += tail_n
-        if is_route:
-            alive[new] = False  # never expanded, nobody's rival
-            chained[new] = -1
-            best_s, best_label = driven_s, new
+            if driven_s < best_s:
+                best_s, best_label = driven_s, new_label(nxt, label, (), c_s, 0.0, driven_s)
+            return
+        key = driven_s + onward[nxt]
+        if not key < best_s - TIE_S:
+            return
+        tail, start = seq[cut:], forward[cut]
+        state = tail if tail else nxt
+        rivals = by_state.get(state, [])
+        for r in rivals:
+            if committed_s[r] <= c_s and psi_sq[r] >= start:  # dominated
+                return
+        kept = []
+        for r in rivals:
+            if c_s <= committed_s[r] and start >= psi_sq[r]:
+                alive[r] = False
+            else:
+                kept.append(r)
+        new = new_label(nxt, label, tail, c_s, start, driven_s)
+        kept.append(new)
+        by_state[state] = kept
+        heapq.heappush(heap, (key, new, -1))
+
+    for first in np.asarray(first_segments, dtype=np.int64).tolist():
+        if cap_sq[first] > 0:
+            extend(-1, first)
+    while heap and heap[0][0] < best_s - TIE_S:
+        if best_label >= 0 and expansions >= max_expansions:
+            return DrivenSearch(_route(segment, parent, best_label), routes, True)
+        _, label, move = heapq.heappop(heap)
+        if not alive[label]:  # dropped: the label dominating it has its moves
             continue
-        chained[new] = head
-        bucket[state] = new
-        if heap_size == len(heap_key):
-            heap_key, heap_row = _doubled(heap_key), _doubled(heap_row)
-        _push(heap_key, heap_row, heap_size, key, new * n_moves)
-        heap_size += 1
+        if move >= 0:
+            extend(label, move_to[move])
+            continue
+        expansions += 1
+        last, base_s = segment[label], free_s[label]
+        for k in range(move_ptr[last], move_ptr[last + 1]):
+            bound_s = base_s + to_goal[move_node[k]]
+            if bound_s < best_s - TIE_S:
+                heapq.heappush(heap, (bound_s, label, k))
     if best_label < 0:
-        return np.full(1, -1, np.int64), routes, False
-    return _route(segment, parent, best_label), routes, False
+        return DrivenSearch(None, routes, False)
+    return DrivenSearch(_route(segment, parent, best_label), routes, False)
 
 
-@kernel
-def _window_hash(seq, cut, n, last):
-    """A hash of the window seq[cut:n] (of ``last`` alone when it is empty)."""
-    if cut == n:
-        return -1 - last
-    h = 0
-    for k in range(cut, n):
-        h = (h * 48271 + seq[k] + 1) % 2147483647
-    return h
-
-
-@kernel
-def _same_window(pool, at, count, last, seq, cut, n):
-    """Whether a label's window (``pool[at:at + count]``, its last segment ``last`` when
-    empty) is seq[cut:n] (seq[n - 1] when that is empty)."""
-    if count != n - cut:
-        return False
-    if count == 0:
-        return last == seq[n - 1]
-    for k in range(count):  # noqa: SIM110  (numba compiles no all() of a generator)
-        if pool[at + k] != seq[cut + k]:
-            return False
-    return True
-
-
-@kernel
-def _route(segment, parent, label):
+def _route(segment: list[int], parent: list[int], label: int) -> list[int]:
     """The segments of ``label``'s prefix, first to last."""
-    count, v = 0, label
-    while v >= 0:
-        count += 1
-        v = parent[v]
-    route = np.empty(count, np.int64)
-    v = label
-    for i in range(count - 1, -1, -1):
-        route[i] = segment[v]
-        v = parent[v]
+    route = []
+    while label >= 0:
+        route.append(segment[label])
+        label = parent[label]
+    route.reverse()
     return route
 
 
-@kernel
-def _segment_s(length_m, cap_sq, entry_sq, exit_sq, a2):
+def _segment_s(length_m: float, cap_sq: float, entry_sq: float, exit_sq: float, a2: float) -> float:
     """One segment's time between consistent boundary speeds^2 (``speed_profile``'s shape;
     ``a2`` = 2a)."""
     rise_m = (cap_sq - entry_sq) / a2

@@ -40,9 +40,7 @@ from ccav_core.routing.best_effort import (
     pareto_paths,
 )
 from ccav_core.routing.cell_graph import CellGraphError
-from ccav_core.routing.cell_walk import CellWalkLookup
 from ccav_core.routing.layered import LayeredCells, build_layered_cells
-from ccav_core.routing.move_cost import MovePairGraph, move_pair_graph
 from ccav_core.routing.registry import ALGORITHMS, DEFAULT_ALGORITHM
 from ccav_core.routing.result import RouteResult, RouteStatus
 from ccav_core.routing.two_layer import TWO_LAYER, TwoLayerIndex, build_two_layer
@@ -59,19 +57,6 @@ class MapRouting:
 
     layered: LayeredCells
     index: TwoLayerIndex
-
-    @cached_property
-    def cc_move_pairs(self) -> MovePairGraph:
-        """The move-pair graph of the segments Two-Layer can drive whole (the others
-        undrivable): Two-Layer's route set as driven under the ``coverage`` cell rule."""
-        layered = self.layered
-        caps = np.where(layered.segment_cc_drivable, layered.esm_speeds_mps, 0.0)
-        return move_pair_graph(layered.network, caps)
-
-    @cached_property
-    def cc_walk_lookup(self) -> CellWalkLookup:
-        """The look-ups of Two-Layer's cell walks (``cell_walk``) in ``layered``."""
-        return CellWalkLookup(self.layered)
 
     @property
     def cell_map(self) -> CellMap:
@@ -97,7 +82,6 @@ class RoutingSnapshot:
     esm_revision: int
     maps: tuple[MapRouting, ...]
     road: RoadGraph = field(repr=False)
-    two_layer_as_driven: bool = False  # Two-Layer plans as driven (the ``coverage`` rule's maps)
 
     @cached_property
     def gammas_mbps(self) -> tuple[float, ...]:
@@ -115,15 +99,10 @@ def build_snapshot(
     cell_maps: Iterable[CellMap] = (),
     esm_revision: int = 0,
     previous: RoutingSnapshot | None = None,
-    two_layer_as_driven: bool | None = None,
 ) -> RoutingSnapshot:
     """A snapshot for these cell maps (distinct gammas) and ESM. With ``previous``, the map of
     the same gamma is updated incrementally: only cells whose GammaCell or segment speeds
-    changed get new graphs and tables. ``two_layer_as_driven`` (default: ``previous``'s, else
-    False): Two-Layer answers the fastest route as driven (``two_layer.TwoLayer``), for maps
-    built under the ``coverage`` cell rule. Raises ValueError (CellGraphError) on bad input."""
-    if two_layer_as_driven is None:
-        two_layer_as_driven = previous is not None and previous.two_layer_as_driven
+    changed get new graphs and tables. Raises ValueError (CellGraphError) on bad input."""
     same_esm = previous is not None and esm_speeds_mps is previous.esm_speeds_mps
     esm = (
         previous.esm_speeds_mps
@@ -145,14 +124,9 @@ def build_snapshot(
         # The same ESM as before is passed as the object the previous map holds (not re-checked).
         map_esm = before.layered.esm_speeds_mps if same_esm and before else esm
         layered = build_layered_cells(network, map_esm, cell_map, before and before.layered)
-        prepared = MapRouting(layered, build_two_layer(layered, before and before.index))
-        if two_layer_as_driven:
-            prepared.cc_move_pairs  # noqa: B018  (built now, not in the first query)
-        maps.append(prepared)
+        maps.append(MapRouting(layered, build_two_layer(layered, before and before.index)))
     road = previous.road if same_esm and previous.network is network else RoadGraph(network, esm)
-    return RoutingSnapshot(
-        network, esm, int(esm_revision), tuple(maps), road, bool(two_layer_as_driven)
-    )
+    return RoutingSnapshot(network, esm, int(esm_revision), tuple(maps), road)
 
 
 def update_snapshot(
@@ -471,11 +445,9 @@ def route_many(
     goal and gamma_mbps on, without started_s (so best_effort and pareto_routes are its 8th
     and 9th entries). The two-layer queries (``two_layer`` or the default algorithm) between
     distinct RIs and without a Pareto front are routed in one compiled pass per cell map
-    (``two_layer_batch.route_many``: the same answers); where Two-Layer plans as driven, that
-    pass answers only the queries it finds no route for (``route`` answers those with the same
-    tables), the others go to ``route``, one driven search each; the others, and those that pass
-    finds no route for with relaxation or best effort asked, by ``route`` (columns carry no
-    Pareto front: ask ``route`` for those)."""
+    (``two_layer_batch.route_many``: the same answers); the others, and those that pass finds
+    no route for with relaxation or best effort asked, by ``route`` (columns carry no Pareto
+    front: ask ``route`` for those)."""
     began = time.perf_counter() if started_s is None else started_s
     by_map: dict[int, list[int]] = {}
     n, gammas = snapshot.network.n_intersections, snapshot.gammas_mbps
@@ -499,11 +471,10 @@ def route_many(
         many = route_two_layer_many(
             prepared.index, [queries[q][0] for q in chosen], [queries[q][1] for q in chosen]
         )
-        if not snapshot.two_layer_as_driven:
-            routed = many.routed & (many.trip_duration_s > 0)  # else route's covered_fraction rule
-            positions = np.asarray(chosen, np.int64)[routed]
-            parts.append((positions, _found_columns(snapshot, prepared, many, routed, began)))
-            answered[positions] = True
+        routed = many.routed & (many.trip_duration_s > 0)  # else route's covered_fraction rule
+        positions = np.asarray(chosen, np.int64)[routed]
+        parts.append((positions, _found_columns(snapshot, prepared, many, routed, began)))
+        answered[positions] = True
         for q in np.asarray(chosen)[many.not_found].tolist():  # no gamma relaxation asked
             if not any(queries[q][4:5] + queries[q][7:8]):  # relaxation, best effort
                 unrouted.append((q, prepared, gammas[first]))

@@ -21,17 +21,21 @@ one per distinct cap at or below b's: a few per segment on the speed classes), n
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ccav_core.kernels import kernel
 from ccav_core.model.roadnet import RoadNetwork
 from ccav_core.model.speed_profile import (
     REMARK3_ACCELERATION_MPS2,
     SpeedProfile,
     segment_time_s,
 )
+
+if TYPE_CHECKING:
+    from scipy.sparse import csr_matrix
 
 
 @dataclass(frozen=True, eq=False)
@@ -49,13 +53,23 @@ class MovePairGraph:
     move_to: NDArray[np.int64]
     move_node: NDArray[np.int64]  # the node each move enters
     move_ptr: NDArray[np.int64]
-    reverse_ptr: NDArray[np.int64]  # the edges reversed, as CSR (v -> u for each u -> v):
-    reverse_node: NDArray[np.int64]  # ``time_to`` from an RI's node gives the time to it
-    reverse_s: NDArray[np.float64]
+    reverse: csr_matrix  # the edges reversed: Dijkstra from an RI's node gives the time to it
     length_m: NDArray[np.float64]  # per segment
     speed_mps: NDArray[np.float64]  # per segment, its cap (0: undrivable)
     segment_to: NDArray[np.int64]
     acceleration_mps2: float
+
+    @cached_property
+    def lists(self) -> SegmentLists:
+        """The per-segment inputs of ``driven_search`` as Python lists (built once)."""
+        return SegmentLists(
+            self.length_m.tolist(),
+            (self.speed_mps**2).tolist(),
+            self.segment_to.tolist(),
+            self.move_ptr.tolist(),
+            self.move_to.tolist(),
+            self.move_node.tolist(),
+        )
 
     def first_nodes(self, segment_ids: ArrayLike) -> NDArray[np.int64]:
         """The nodes of routes starting on (drivable) ``segment_ids``."""
@@ -65,52 +79,17 @@ class MovePairGraph:
         """The node of routes arriving at RI ``intersection_id``."""
         return len(self.node_segment) + int(intersection_id)
 
-    def time_to(self, intersection_id: int) -> NDArray[np.float64]:
-        """Per node, the least pair-cost time from it to RI ``intersection_id`` (inf: none)."""
-        return reverse_dijkstra(
-            self.reverse_ptr, self.reverse_node, self.reverse_s, self.arrival_node(intersection_id)
-        )
 
+class SegmentLists(NamedTuple):
+    """Per segment: length, cap^2, end RI; the drivable moves b -> move_to[move_ptr[b]:...]
+    and the node each enters."""
 
-@kernel
-def reverse_dijkstra(ptr, node, weight, source):
-    """Dijkstra from ``source`` over the CSR graph (``ptr``, ``node``, ``weight``): each node's
-    least time (inf: unreached), with a binary heap of (time, node) pushed per relaxation."""
-    n = len(ptr) - 1
-    time_s = np.full(n, np.inf)
-    done = np.zeros(n, np.bool_)
-    heap_s = np.empty(len(weight) + 1)
-    heap_node = np.empty(len(weight) + 1, np.int64)
-    heap_s[0], heap_node[0], size = 0.0, source, 1
-    time_s[source] = 0.0
-    while size:
-        t, u = heap_s[0], heap_node[0]
-        size -= 1
-        last_s, last_node, i = heap_s[size], heap_node[size], 0
-        while 2 * i + 1 < size:  # sift the last entry down from the root
-            c = 2 * i + 1
-            if c + 1 < size and heap_s[c + 1] < heap_s[c]:
-                c += 1
-            if heap_s[c] >= last_s:
-                break
-            heap_s[i], heap_node[i], i = heap_s[c], heap_node[c], c
-        heap_s[i], heap_node[i] = last_s, last_node
-        if done[u]:
-            continue
-        done[u] = True
-        for k in range(ptr[u], ptr[u + 1]):
-            v, arrive_s = node[k], t + weight[k]
-            if arrive_s < time_s[v]:
-                time_s[v], j = arrive_s, size
-                size += 1
-                while j > 0 and heap_s[(j - 1) // 2] > arrive_s:  # sift up
-                    heap_s[j], heap_node[j], j = (
-                        heap_s[(j - 1) // 2],
-                        heap_node[(j - 1) // 2],
-                        (j - 1) // 2,
-                    )
-                heap_s[j], heap_node[j] = arrive_s, v
-    return time_s
+    length_m: list[float]
+    cap_sq: list[float]
+    segment_to: list[int]
+    move_ptr: list[int]
+    move_to: list[int]
+    move_node: list[int]
 
 
 def move_pair_graph(
@@ -120,6 +99,8 @@ def move_pair_graph(
 ) -> MovePairGraph:
     """The ``MovePairGraph`` of ``network`` at the segment caps ``speed_mps`` (the ESM speeds;
     a segment at 0 is not drivable)."""
+    from scipy.sparse import csr_matrix
+
     length, speed = network.segment_length_m, np.asarray(speed_mps, dtype=np.float64)
     m, a = network.n_segments, float(acceleration_mps2)
     move_from, move_to = network.allowed_moves()
@@ -158,9 +139,14 @@ def move_pair_graph(
     n = n_nodes + network.n_intersections
     rows = np.concatenate([tail, np.arange(n_nodes)])
     cols = np.concatenate([move_node[move], n_nodes + network.segment_to[node_segment]])
-    weight_s = np.concatenate([pair_s, last_s])
-    order = np.lexsort((rows, cols))  # edge u -> v stored as v -> u, by v
-    reverse_ptr = np.searchsorted(cols[order], np.arange(n + 1)).astype(np.int64)
+    reverse = csr_matrix(  # edge u -> v stored as v -> u
+        (np.concatenate([pair_s, last_s]), (cols.astype(np.int32), rows.astype(np.int32))),
+        shape=(n, n),
+    )
+    reverse.indices, reverse.indptr = (  # int32: scipy's Dijkstra would copy other indices
+        reverse.indices.astype(np.int32),
+        reverse.indptr.astype(np.int32),
+    )
     return MovePairGraph(
         node_segment,
         node_entry,
@@ -169,9 +155,7 @@ def move_pair_graph(
         move_to,
         move_node,
         out_ptr,
-        reverse_ptr,
-        rows[order].astype(np.int64),
-        weight_s[order],
+        reverse,
         length,
         speed,
         network.segment_to,

@@ -44,8 +44,6 @@ from ccav_core.model.road_path import RoadPath
 from ccav_core.routing.algorithm import PlotStyle, RouteQuery, Solution
 from ccav_core.routing.alt_search import warm_up as search_warm_up
 from ccav_core.routing.cell_graph import CellGraph, Leg
-from ccav_core.routing.cell_walk import cell_walk
-from ccav_core.routing.driven_search import fastest_driven_route
 from ccav_core.routing.layered import LayeredCells
 from ccav_core.routing.overlay import (
     Overlay,
@@ -364,14 +362,7 @@ def warm_up_queries(index: TwoLayerIndex) -> None:
 
 
 class TwoLayer:
-    """Registry entry ``two_layer``: the scheme's fastest route on the cached Step 2 tables.
-
-    On a snapshot planning as driven (``RoutingSnapshot.two_layer_as_driven``: the
-    ``coverage`` cell rule, whose CC routes are the routes on the segments some cell chain
-    drives whole), the route is the fastest of those as driven with Remark 3's profile
-    (``driven_search`` on ``MapRouting.cc_move_pairs``) and its cells the walk driving it with
-    the fewest handovers (``cell_walk``); where no walk drives it (none on the nets measured in
-    docs/models.md), the tables' route in cruise time."""
+    """Registry entry ``two_layer``: the scheme's fastest route on the cached Step 2 tables."""
 
     name = "two_layer"
     label = "Two Layer"
@@ -382,25 +373,7 @@ class TwoLayer:
     no_route_reason = "no CC-feasible route"
 
     def solve(self, snapshot: RoutingSnapshot, prepared: MapRouting, query: RouteQuery) -> Solution:
-        if snapshot.two_layer_as_driven:
-            path = driven_cc_route(snapshot, prepared, query.start, query.goal)
-            if path is not None:
-                return Solution(path)
         return Solution(prepared.index.route(query.start, query.goal))
-
-
-def driven_cc_route(
-    snapshot: RoutingSnapshot, prepared: MapRouting, start: int, goal: int
-) -> RoadPath | None:
-    """The fastest route as driven on the segments ``prepared``'s cells drive whole, with the
-    cell walk driving it (None: no such route, or no walk drives it)."""
-    graph = prepared.cc_move_pairs
-    first = snapshot.road.options(start)
-    found = fastest_driven_route(graph, first[graph.speed_mps[first] > 0], goal)
-    if found.segment_ids is None:
-        return None
-    legs = cell_walk(prepared.layered, prepared.cc_walk_lookup, start, found.segment_ids)
-    return None if legs is None else prepared.layered.describe(start, legs)
 
 
 TWO_LAYER = TwoLayer()
